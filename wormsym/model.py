@@ -1,0 +1,198 @@
+"""Modeling: the friction law, Newton's equations and the eight modes.
+
+Paper section "Modeling": ``eqn_dyn`` (Newton's equations for two unit masses),
+``eqn_friction`` (asymmetric Coulomb friction), ``tbl_cases`` (the eight modes),
+``eqn_cases_v``, ``eqn_cases_u`` and ``eqn_cases_d`` (closed forms per case).
+
+Everything here is derived: each mode's accelerations come from substituting the
+friction law for the mode's velocity signs into Newton's equations, and the
+closed forms come from integrating those accelerations.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import sympy as sp
+
+from .symbols import F, alpha, beta, f_0, f_bw, f_fw, s, t, to_primary
+
+#: TABLE I of the paper (``tbl_cases``): case -> (sign f, sign x1', sign x2').
+#: This is the paper's *numbering* of the sign combinations (a definition).
+CASE_SIGNS: dict[int, tuple[int, int, int]] = {
+    1: (+1, +1, -1),
+    2: (+1, +1, +1),
+    3: (+1, -1, +1),
+    4: (-1, -1, +1),
+    5: (-1, +1, +1),
+    6: (-1, +1, -1),
+    7: (+1, -1, -1),
+    8: (-1, -1, -1),
+}
+
+
+def friction(xdot: sp.Expr) -> sp.Piecewise:
+    """The asymmetric Coulomb friction law ``eqn_friction`` on one block.
+
+    Parameters
+    ----------
+    xdot : sympy.Expr
+        The block's velocity.
+
+    Returns
+    -------
+    sympy.Piecewise
+        ``-f_fw`` if ``xdot > 0``, ``f_bw`` if ``xdot < 0``, ``f_0`` at rest.
+    """
+    return sp.Piecewise((-f_fw, xdot > 0), (f_bw, xdot < 0), (f_0, True))
+
+
+def newton(force: sp.Expr, fr1: sp.Expr, fr2: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+    """Newton's equations ``eqn_dyn`` for unit masses: ``(x1'', x2'')``.
+
+    ``-f + f_1 = m_1 x1''`` and ``f + f_2 = m_2 x2''`` with ``m_1 = m_2 = 1``.
+    """
+    return -force + fr1, force + fr2
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One of the eight modes of ``tbl_cases``, with its derived dynamics.
+
+    Attributes
+    ----------
+    case : int
+        The paper's case number, 1-8.
+    sign_f, sign_x1, sign_x2 : int
+        Signs of the actuator force and of the two block velocities.
+    x1dd, x2dd : sympy.Expr
+        Accelerations of the blocks in terms of ``F = |f|``.
+    udot, vdot : sympy.Expr
+        ``u' = (x1''+x2'')/2`` and ``v' = (x2''-x1'')/2``.
+    """
+
+    case: int
+    sign_f: int
+    sign_x1: int
+    sign_x2: int
+    x1dd: sp.Expr
+    x2dd: sp.Expr
+    udot: sp.Expr
+    vdot: sp.Expr
+
+
+def _derive_mode(case: int, Fval: sp.Expr) -> Mode:
+    sf, s1, s2 = CASE_SIGNS[case]
+    # a velocity of the given sign: a positive symbol times the sign
+    w = sp.Symbol("w", positive=True)
+    fr1 = friction(s1 * w).subs(w, 1)
+    fr2 = friction(s2 * w).subs(w, 1)
+    x1dd, x2dd = newton(sf * Fval, fr1, fr2)
+    udot = sp.expand((x1dd + x2dd) / 2)
+    vdot = sp.expand((x2dd - x1dd) / 2)
+    return Mode(case, sf, s1, s2, x1dd, x2dd, udot, vdot)
+
+
+@cache
+def modes(Fval: sp.Expr | None = None) -> dict[int, Mode]:
+    """All eight modes, derived from ``eqn_friction`` and ``eqn_dyn``.
+
+    Parameters
+    ----------
+    Fval : sympy.Expr, optional
+        The actuator magnitude ``F``; default a plain symbol ``F``.
+    """
+    Fval = sp.Symbol("F", positive=True) if Fval is None else Fval
+    return {c: _derive_mode(c, Fval) for c in CASE_SIGNS}
+
+
+def in_paper_terms(expr: sp.Expr) -> sp.Expr:
+    """Rewrite ``f_fw, f_bw`` combinations as the paper's ``alpha, beta``."""
+    a, b = sp.symbols("a b")
+    sol = sp.solve([sp.Eq(a, to_primary(alpha)), sp.Eq(b, to_primary(beta))], [f_fw, f_bw])
+    return sp.expand(sp.sympify(expr).subs(sol)).subs({a: alpha, b: beta})
+
+
+@dataclass(frozen=True)
+class ImpossibleCase:
+    """Why a case cannot occur in a forward gait."""
+
+    case: int
+    u_expr: sp.Expr  #: u written with positive speeds a, b
+    u_is_negative: bool  #: SymPy's verdict that u < 0
+    udot: sp.Expr  #: u' in that case (f_bw > 0: the worm is sliding backward)
+
+
+@cache
+def impossible_cases() -> tuple[ImpossibleCase, ...]:
+    """Show symbolically that cases 7 and 8 contradict ``u >= 0``.
+
+    In both cases both velocities are negative, ``x1' = -a``, ``x2' = -b`` with
+    ``a, b > 0``; then ``u = (x1'+x2')/2 = -(a+b)/2 < 0``, which SymPy decides
+    from the assumptions alone. Cases 1-6 each have velocities of both signs or
+    both positive, so no such contradiction arises for them.
+    """
+    a, b = sp.symbols("a b", positive=True)
+    out = []
+    for case, m in modes().items():
+        if m.sign_x1 < 0 and m.sign_x2 < 0:
+            uexpr = (m.sign_x1 * a + m.sign_x2 * b) / 2
+            out.append(ImpossibleCase(case, uexpr, bool(uexpr.is_negative), m.udot))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class ClosedForm:
+    """Closed forms of one case (``eqn_cases_v``, ``eqn_cases_u``, ``eqn_cases_d``).
+
+    Attributes
+    ----------
+    v, u, d : sympy.Expr
+        Functions of ``t`` on ``[t_i, t_i + T_i]`` with initial values
+        ``v_i, u_i, d_i``, for a general ``F(t)`` (as integrals of ``F``).
+    v_const, u_const, d_const : sympy.Expr
+        The same for constant ``F``.
+    """
+
+    case: int
+    v: sp.Expr
+    u: sp.Expr
+    d: sp.Expr
+    v_const: sp.Expr
+    u_const: sp.Expr
+    d_const: sp.Expr
+
+
+@cache
+def closed_form(case: int) -> ClosedForm:
+    """Integrate the mode's ``u'`` and ``v'`` from ``t_i`` with a general ``F(t)``.
+
+    ``d' = 2 v`` (``d = x2 - x1``), so ``d = d_i + 2 int_{t_i}^t v``
+    (``eqn_cases_d``).
+    """
+    ti, vi, ui, di = sp.symbols(f"t{case} v{case} u{case} d{case}", real=True)
+    sig = sp.Symbol("sigma", real=True)
+    Fc = sp.Symbol("F", positive=True)
+    m = modes()[case]
+
+    def integrate_rate(rate: sp.Expr, initial: sp.Expr) -> sp.Expr:
+        # rate = k F + c with k, c constants: split so that the F part stays an
+        # Integral of the undefined function F and the rest integrates exactly
+        k, c = rate.coeff(Fc), rate.subs(Fc, 0)
+        return initial + k * sp.Integral(F(sig), (sig, ti, t)) + c * (t - ti)
+
+    v_gen = integrate_rate(m.vdot, vi)
+    u_gen = integrate_rate(m.udot, ui)
+    sig2 = sp.Symbol("sigma2", real=True)
+    k, c = m.vdot.coeff(Fc), m.vdot.subs(Fc, 0)
+    inner = sp.Integral(F(sig), (sig, ti, sig2))
+    d_gen = (
+        di
+        + 2 * sp.integrate(vi + c * (sig2 - ti), (sig2, ti, t))
+        + 2 * k * sp.Integral(inner, (sig2, ti, t))
+    )
+    v_c = sp.expand(vi + sp.integrate(m.vdot, (s, ti, t)))
+    u_c = sp.expand(ui + sp.integrate(m.udot, (s, ti, t)))
+    d_c = sp.expand(di + 2 * sp.integrate(v_c.subs(t, s), (s, ti, t)))
+    return ClosedForm(case, v_gen, u_gen, d_gen, v_c, u_c, d_c)

@@ -1,0 +1,154 @@
+"""STEP 3 and STEP 5: the Pontryagin solution for ``G`` and ``P_u`` as a function of ``Tmin``.
+
+Paper: the Hamiltonians ``eqn_G_ham``, the bang-bang force ``eqn_optimal_G`` with
+switching times ``tau1``, ``tau2``, and STEP 5 ("a long computation shows that
+``P_u`` ends up with a quadratic equation of ``Tmin``"), derived here explicitly.
+
+Local time ``s = t - t2`` on case 2. The reduced problem is
+``min J = int_0^Tmin G ds - int_Tmin^T2 G ds`` with ``G' = F``, ``F in [f_bw, f_u]``,
+``G(0) = 0``, ``G(Tmin) = G_mid`` (``eqn_G_internal``) and ``G(T2) = G_end``
+(``eqn_G_bound_final``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import sympy as sp
+
+from . import boundary, gait, performance
+from .calculus import tidy
+from .symbols import T2, JGa, JGb, T, Tmin, f_bw, f_u, tau1, tau2
+
+s_loc = sp.Symbol("s", real=True)
+_lam = sp.Symbol("lambda", real=True)
+_G = sp.Symbol("G", real=True)
+_Fs = sp.Symbol("F", positive=True)
+
+
+@dataclass(frozen=True)
+class OptimalResult:
+    """Derived optimal control of case 2.
+
+    Attributes
+    ----------
+    hamiltonian1, hamiltonian2 : sympy.Expr
+        ``G + lambda F`` (running cost ``+G`` on ``[0, Tmin]``) and ``-G + lambda F``
+        (running cost ``-G`` on ``[Tmin, T2]``).
+    lambda1_rate, lambda2_rate : sympy.Expr
+        ``-dH/dG``: ``-1`` and ``+1``, so the co-states are linear in ``s`` and each
+        changes sign at most once: one switch per phase.
+    F_low_when_lambda_positive : bool
+        Minimising ``H`` over ``F`` gives ``F = f_bw`` where ``lambda > 0`` and
+        ``F = f_u`` where ``lambda < 0`` (the coefficient of ``F`` is ``lambda``).
+    tau1 : sympy.Expr
+        Length of the initial ``f_bw`` arc on ``[0, Tmin]``.
+    tau2 : sympy.Expr
+        Length of the ``f_u`` arc that starts at ``Tmin``.
+    tau1_Tmin_range, tau2_Tmin_range : tuple
+        ``(lo, hi)`` in ``Tmin`` for ``0 <= tau1 <= Tmin`` and ``0 <= tau2 <= T2 - Tmin``.
+    force : sympy.Piecewise
+        The optimal ``F(s)`` on ``[0, T2]``: ``f_bw, f_u, f_bw`` with switches at
+        ``tau1`` and ``Tmin + tau2`` (``eqn_optimal_G``).
+    J_Ga, J_Gb : sympy.Expr
+        ``int G`` over the two phases for the optimal ``G``.
+    W_T : sympy.Expr
+        ``W_{T,T1}`` for the optimal ``G`` with ``E(T) = L``.
+    P_u : sympy.Expr
+        ``W_T / (T X)``.
+    P_u_coeffs : tuple
+        ``(a, b, c)`` with ``P_u = a Tmin^2 + b Tmin + c``.
+    Tmin_vertex : sympy.Expr
+        ``-b / (2 a)``.
+    """
+
+    hamiltonian1: sp.Expr
+    hamiltonian2: sp.Expr
+    lambda1_rate: sp.Expr
+    lambda2_rate: sp.Expr
+    F_low_when_lambda_positive: bool
+    tau1: sp.Expr
+    tau2: sp.Expr
+    tau1_Tmin_range: tuple[sp.Expr, sp.Expr]
+    tau2_Tmin_range: tuple[sp.Expr, sp.Expr]
+    force: sp.Piecewise
+    J_Ga: sp.Expr
+    J_Gb: sp.Expr
+    W_T: sp.Expr
+    P_u: sp.Expr
+    P_u_coeffs: tuple[sp.Expr, sp.Expr, sp.Expr]
+    Tmin_vertex: sp.Expr
+
+
+def _range_in_Tmin(expr: sp.Expr, upper: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+    """``Tmin`` interval on which ``0 <= expr <= upper``; ``expr - upper`` linear in Tmin."""
+    slope = sp.cancel(sp.diff(expr - upper, Tmin))
+    slope0 = sp.cancel(sp.diff(expr, Tmin))
+    a = sp.solve(expr, Tmin)[0]
+    b = sp.solve(expr - upper, Tmin)[0]
+    # with f_u > f_bw: expr increases in Tmin; expr - upper increases in Tmin
+    assert sp.ask(sp.Q.positive(slope0.subs(f_u, f_bw + sp.Symbol("e", positive=True))))
+    assert sp.ask(sp.Q.positive(slope.subs(f_u, f_bw + sp.Symbol("e", positive=True))))
+    return tidy(a), tidy(b)
+
+
+@cache
+def derive() -> OptimalResult:
+    """Pontryagin's minimum principle on the two phases of case 2, then STEP 5."""
+    ham1 = _G + _lam * _Fs
+    ham2 = -_G + _lam * _Fs
+    rate1 = -sp.diff(ham1, _G)
+    rate2 = -sp.diff(ham2, _G)
+    # H is linear in F with coefficient lambda: the minimiser is at the lower bound
+    # where lambda > 0
+    low_when_pos = sp.diff(ham1, _Fs) == _lam and sp.diff(ham2, _Fs) == _lam
+    b = boundary.derive()
+    dur = gait.durations()
+    T2e = dur[T2]
+    # phase 1: lambda1 = tau1 - s > 0 first -> f_bw on [0, tau1], f_u on [tau1, Tmin]
+    tau1_e = sp.solve(sp.Eq(f_bw * tau1 + f_u * (Tmin - tau1), b.G_mid), tau1)[0]
+    # phase 2: lambda2 = s - (Tmin + tau2) < 0 first -> f_u on [Tmin, Tmin+tau2]
+    tau2_e = sp.solve(sp.Eq(f_u * tau2 + f_bw * (T2e - Tmin - tau2), b.G_end - b.G_mid), tau2)[0]
+    tau1_e, tau2_e = tidy(tau1_e), tidy(tau2_e)
+    r1 = _range_in_Tmin(tau1_e, Tmin)
+    r2 = _range_in_Tmin(tau2_e, T2e - Tmin)
+    s = s_loc
+    force = sp.Piecewise(
+        (f_bw, s < tau1_e),
+        (f_u, s < Tmin + tau2_e),
+        (f_bw, True),
+    )
+    # G(s) on each arc and its integrals
+    g1 = f_bw * s
+    g2 = f_bw * tau1_e + f_u * (s - tau1_e)
+    g3 = b.G_mid + f_u * (s - Tmin)
+    g4 = b.G_mid + f_u * tau2_e + f_bw * (s - Tmin - tau2_e)
+    JGa_e = sp.integrate(g1, (s, 0, tau1_e)) + sp.integrate(g2, (s, tau1_e, Tmin))
+    JGb_e = sp.integrate(g3, (s, Tmin, Tmin + tau2_e)) + sp.integrate(g4, (s, Tmin + tau2_e, T2e))
+    JGa_e, JGb_e = tidy(JGa_e), tidy(JGb_e)
+    perf = performance.derive()
+    W_T = tidy(perf.W_T_L.subs({JGa: JGa_e, JGb: JGb_e}))
+    P_u = tidy(W_T / (T * perf.X))
+    poly = sp.Poly(sp.expand(sp.cancel(P_u)), Tmin)
+    assert poly.degree() == 2, poly.degree()
+    a2, a1, a0 = (tidy(c) for c in poly.all_coeffs())
+    vertex = tidy(-a1 / (2 * a2))
+    return OptimalResult(
+        hamiltonian1=ham1,
+        hamiltonian2=ham2,
+        lambda1_rate=rate1,
+        lambda2_rate=rate2,
+        F_low_when_lambda_positive=bool(low_when_pos),
+        tau1=tau1_e,
+        tau2=tau2_e,
+        tau1_Tmin_range=r1,
+        tau2_Tmin_range=r2,
+        force=force,
+        J_Ga=JGa_e,
+        J_Gb=JGb_e,
+        W_T=W_T,
+        P_u=P_u,
+        P_u_coeffs=(a2, a1, a0),
+        Tmin_vertex=vertex,
+    )
