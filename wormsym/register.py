@@ -22,6 +22,7 @@ registered under ``unlabelled:...`` keys.
 
 from __future__ import annotations
 
+import os
 import re
 from dataclasses import dataclass, field
 from functools import cache
@@ -89,7 +90,28 @@ def _cmp(what: str, printed_expr: sp.Expr, derived_expr: sp.Expr, agree: bool = 
     return Comparison(what, sp.sympify(printed_expr), sp.sympify(derived_expr), agree)
 
 
-PAPER = Path(__file__).resolve().parent.parent / ".." / "shared" / "paper"
+#: every label of the paper's source, in order (the test suite checks this list against
+#: the source itself, ``../shared/paper/*.txt`` or ``$WORMSYM_PAPER``)
+PAPER_LABELS = (
+    "fig_model eqn_dyn eqn_friction table_example tbl_cases eqn_cases_v eqn_cases_u "
+    "eqn_cases_d fig_first_case fig_second_case fig_sim eqn_actuator eqn_T2 eqn_T3 eqn_X_P "
+    "eqn_V_T eqn_P_U eqn_H eqn_G eqn_I eqn_H_bound eqn_G_bound eqn_I_bound eqn_H_bound_final "
+    "eqn_G_bound_final eqn_I_bound_final eqn_excursion_compute eqn_excursion_compute_final "
+    "eqn_excursion_compute_final_L eqn_G_internal eqn_V_final eqn_work eqn_work_final_L "
+    "eqn_G_ham eqn_optimal_G eqn_bound_final_u eqn_bound_final_v eqn_bound_final_Tmin "
+    "eqn_bound_final_T1 eqn_bound_final_eta fig_sim_P_U fig_opt_f fig_sim_x"
+).split()
+
+
+def find_paper() -> Path | None:
+    """The paper's LaTeX source: ``$WORMSYM_PAPER``, else ``../shared/paper/*.txt``."""
+    env = os.environ.get("WORMSYM_PAPER")
+    if env:
+        return Path(env)
+    here = Path(__file__).resolve().parent.parent
+    for cand in sorted((here.parent / "shared" / "paper").glob("*.txt")):
+        return cand
+    return None
 
 
 def paper_labels(source: str) -> list[str]:
@@ -299,7 +321,8 @@ def entries() -> tuple[Entry, ...]:
             "integrand of case 2 has the constant -alpha T1 - u1; it is v(t2) = -(beta T1 + u1), "
             "since x2'(t2) = u(t2) + v(t2) = 0 and u(t2) = u1 + beta T1 (with -alpha T1 - u1, "
             "x2'(t2) = -f_fw T1). h computed from the printed integrands therefore differs from "
-            "the derived h by (alpha - beta) T1 (T2 - 2 Tmin). The paper never prints h.",
+            "the derived h by (alpha - beta) T1 (2 Tmin - T2) = f_fw T1 (2 Tmin - T2). "
+            "The paper never prints h.",
             "tests/test_excursion.py::test_h_printed_integrand_fails",
             (
                 _cmp("E(T) structure", printed.E_STRUCTURE.subs(printed.h_sym, e.h), e.E),

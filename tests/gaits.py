@@ -1,0 +1,142 @@
+"""Feasible parameter points and forces of the paper's design, for the tests.
+
+Points are drawn with small-denominator rationals inside the derived feasible
+intervals; forces are built from the derived boundary values. What the tests then
+*expect* (mode durations, periodicity, E, X, work) comes from the exact physics in
+:mod:`direct`, never from the formulas that built the force.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+from direct import t
+from hypothesis import strategies as st
+
+from wormsym import bounds, exact
+from wormsym.symbols import T1, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
+
+R = sp.Rational
+
+
+@dataclass
+class Point:
+    vals: dict  # symbol -> Rational
+    nums: dict  # formula name -> Rational
+
+    def __getitem__(self, k):
+        return self.vals[k] if not isinstance(k, str) else self.nums[k]
+
+
+def make_point(fbw, rho, eta, period, r1, ru, rv, rt, ell=10) -> Point:
+    """A feasible point from relative positions ``r*`` in (0, 1) of each interval."""
+    vals = {f_bw: fbw, f_fw: rho * fbw, f_u: eta * fbw, T: period, L: R(ell)}
+    iv = bounds.feasible_intervals(vals)
+    lo, hi = iv["T1"]
+    vals[T1] = lo + r1 * (hi - lo)
+    lo, hi = bounds.feasible_intervals(vals)["u1"]
+    vals[u1] = lo + ru * (hi - lo)
+    iv = bounds.feasible_intervals(vals)
+    lo, hi = iv["v1"]
+    vals[v1] = lo + rv * (hi - lo)
+    lo, hi = iv["Tmin"]
+    vals[Tmin] = lo + rt * (hi - lo)
+    nums = {k: sp.nsimplify(e.subs(vals)) for k, e in exact.formulas().items()}
+    return Point(vals, nums)
+
+
+fractions = st.integers(1, 15).map(lambda k: R(k, 16))
+points = st.builds(
+    make_point,
+    fbw=st.sampled_from([R(1), R(3, 2), R(2)]),
+    rho=st.sampled_from([R(1, 10), R(1, 4), R(1, 2), R(3, 4)]),
+    eta=st.sampled_from([R(2), R(3), R(5)]),
+    period=st.sampled_from([R(4), R(10), R(12)]),
+    r1=fractions,
+    ru=fractions,
+    rv=fractions,
+    rt=fractions,
+)
+
+
+def linear_force(mean, length, q, fbw, fu):
+    """F(s) = mean + k (s - length/2), with |k| as a fraction q of the admissible slope."""
+    k = q * 2 * min(mean - fbw, fu - mean) / length
+    s = sp.Symbol("s", real=True)
+    return sp.expand(mean + k * (s - length / 2)), s
+
+
+SLOPES = (R(1, 2), R(-1, 3), R(1, 4), R(-1, 2))
+
+
+def gait_segments(p: Point, slopes=SLOPES, G_force=None):
+    """Segments ``(ta, tb, f(t))`` of one period of the paper's symmetric design.
+
+    Case 1 and 3 and the two parts of case 2 each get a linear ``F`` with the
+    integral that the derived boundary values demand; ``G_force`` may replace
+    case 2 by a list of ``(s_a, s_b, F)`` arcs (local time ``s = t - t2``).
+    """
+    fbw, fu = p[f_bw], p[f_u]
+    T1v, T2v, T3v, Tm = p[T1], p["T2"], p["T3"], p[Tmin]
+    t2, t3 = T1v, T1v + T2v
+    specs = [
+        (0, T1v, p["H_end"], slopes[0]),
+        (t2, Tm, p["G_mid"], slopes[1]),
+        (t2 + Tm, T2v - Tm, p["G_end"] - p["G_mid"], slopes[2]),
+        (t3, T3v, p["I_end"], slopes[3]),
+    ]
+    half = []
+    for k, (start, length, integ, q) in enumerate(specs):
+        if k in (1, 2) and G_force is not None:
+            continue
+        F, s = linear_force(integ / length, length, q, fbw, fu)
+        half.append((start, start + length, sp.expand(F.subs(s, t - start))))
+    if G_force is not None:
+        for sa, sb, F in G_force:
+            half.append((t2 + sa, t2 + sb, sp.sympify(F)))
+    half.sort(key=lambda seg: seg[0])
+    Th = p[T] / 2
+    second = [(a + Th, b + Th, -sp.expand(F.subs(t, t - Th))) for a, b, F in half]
+    return half + second
+
+
+def initial_velocities(p: Point):
+    """``(x1'(t1), x2'(t1)) = (u1 - v1, u1 + v1)`` (the definitions of u, v)."""
+    return (p[u1] - p[v1], p[u1] + p[v1])
+
+
+def integrals_of_force(p: Point, segs):
+    """``J_H, J_Ga, J_Gb, J_I`` computed directly from the force segments.
+
+    ``H, G, I`` are the running integrals of ``F = |f|`` from the start of cases
+    1, 2, 3; each ``J`` integrates one of them over its interval.
+    """
+    t2 = p[T1]
+    tm = t2 + p[Tmin]
+    t3 = t2 + p["T2"]
+    t4 = p[T] / 2
+
+    def running_integral_then_integrate(a, b, start):
+        tau = sp.Symbol("tau", real=True)
+        total = 0
+        for sa, sb, f in segs:
+            lo, hi = max(sa, a), min(sb, b)
+            if lo >= hi:
+                continue
+            # running integral of F from `start` to t, for t in [lo, hi]
+            before = sum(
+                sp.integrate(ff, (t, max(xa, start), min(xb, lo)))
+                for xa, xb, ff in segs
+                if max(xa, start) < min(xb, lo)
+            )
+            run = before + sp.integrate(f.subs(t, tau), (tau, lo, t))
+            total += sp.integrate(run, (t, lo, hi))
+        return sp.simplify(total)
+
+    return {
+        "J_H": running_integral_then_integrate(0, t2, 0),
+        "J_Ga": running_integral_then_integrate(t2, tm, t2),
+        "J_Gb": running_integral_then_integrate(tm, t3, t2),
+        "J_I": running_integral_then_integrate(t3, t4, t3),
+    }

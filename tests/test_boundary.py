@@ -1,0 +1,38 @@
+"""STEP 1 boundary conditions against the exact simulation."""
+
+import sympy as sp
+from direct import simulate, t
+from gaits import gait_segments, initial_velocities, points
+from hypothesis import given
+
+from wormsym import boundary
+from wormsym.symbols import T1, Tmin, f_bw, f_fw, v1
+
+
+def _at(pcs, time, attr):
+    for p in pcs:
+        if sp.simplify(p.ta - time) <= 0 <= sp.simplify(p.tb - time):
+            return sp.simplify(getattr(p, attr).subs(t, time))
+    raise AssertionError(time)
+
+
+@given(points)
+def test_boundary_by_direct_integration(p):
+    """With the derived H, G, I end values the physics gives x2'(t2) = 0, x1'(t3) = 0,
+    v(t4) = -v1 and v(t2 + Tmin) = 0."""
+    pcs = simulate(gait_segments(p), p[f_fw], p[f_bw], initial_velocities(p))
+    t2 = p[T1]
+    t3 = t2 + p["T2"]
+    t4 = t3 + p["T3"]
+    assert _at(pcs, t2, "w2") == 0
+    assert _at(pcs, t3, "w1") == 0
+    assert (_at(pcs, t4, "w2") - _at(pcs, t4, "w1")) / 2 == -p[v1]
+    tm = t2 + p[Tmin]
+    assert _at(pcs, tm, "w2") - _at(pcs, tm, "w1") == 0
+
+
+def test_constants_free_of_T1():
+    b = boundary.derive()
+    for c in (b.c1, b.c2, b.c3):
+        assert not sp.cancel(c).has(T1)
+    assert b.u_t4_minus_u1 == 0

@@ -1,0 +1,127 @@
+"""STEP 4: the existence conditions, and the two erratum findings, by direct checks."""
+
+import sympy as sp
+from direct import merged_modes, simulate, t
+from gaits import Point, R, initial_velocities
+from hypothesis import given
+from hypothesis import strategies as st
+
+from wormsym import bounds, exact, printed
+from wormsym.params import ParameterError
+from wormsym.register import _primary
+from wormsym.symbols import T1, K, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
+
+BASE = {f_bw: R(1), f_fw: R(1, 10), f_u: R(5), T: R(10), L: R(10)}
+
+
+def _point(vals):
+    nums = {k: sp.nsimplify(e.subs(vals)) for k, e in exact.formulas().items()}
+    return Point(vals, nums)
+
+
+def _piece_means(p):
+    """Mean force each piece needs: (H_end/T1, G_mid/Tmin, (G_end-G_mid)/(T2-Tmin), I_end/T3)."""
+    return (
+        p["H_end"] / p[T1],
+        p["G_mid"] / p[Tmin],
+        (p["G_end"] - p["G_mid"]) / (p["T2"] - p[Tmin]),
+        p["I_end"] / p["T3"],
+    )
+
+
+def _constant_gait(p):
+    means = _piece_means(p)
+    t2, tm, t3, Th = p[T1], p[T1] + p[Tmin], p[T1] + p["T2"], p[T] / 2
+    half = [(0, t2, means[0]), (t2, tm, means[1]), (tm, t3, means[2]), (t3, Th, means[3])]
+    return half + [(a + Th, b + Th, -c) for a, b, c in half]
+
+
+fr = st.integers(-4, 20).map(lambda k: R(k, 16))
+
+
+@given(fr, fr, fr, fr)
+def test_bounds_by_sampling(r1, ru, rv, rt):
+    """Over a box that reaches outside the feasible set: check_feasible accepts a point
+    iff every piece's needed mean force lies in [f_bw, f_u] (and T3 > 0)."""
+    vals = dict(BASE)
+    T1max = BASE[T] * BASE[f_fw] / (BASE[f_bw] + BASE[f_fw])
+    vals[T1] = T1max * (R(1, 32) + r1 * R(31, 32))
+    vals[u1] = R(1) + ru * 10
+    vals[v1] = -vals[u1] - R(1, 2) - rv * 10
+    vals[Tmin] = R(1, 16) + rt * 4
+    p = _point(vals)
+    if not (0 < p["T3"] and 0 < vals[Tmin] < p["T2"]):
+        return
+    direct_ok = all(BASE[f_bw] <= m <= BASE[f_u] for m in _piece_means(p))
+    try:
+        bounds.check_feasible(vals)
+        derived_ok = True
+    except ParameterError:
+        derived_ok = False
+    assert derived_ok == direct_ok
+
+
+def test_feasible_constant_gait_closes():
+    """A point inside the derived bounds: constant forces give the gait exactly."""
+    vals = dict(BASE)
+    vals[T1] = R(1, 3)
+    iv = bounds.feasible_intervals(vals)
+    vals[u1] = sum(iv["u1"]) / 2
+    iv = bounds.feasible_intervals(vals)
+    vals[v1] = sum(iv["v1"]) / 2
+    vals[Tmin] = sum(iv["Tmin"]) / 2
+    p = _point(vals)
+    pcs = simulate(_constant_gait(p), p[f_fw], p[f_bw], initial_velocities(p))
+    assert [m for m, _ in merged_modes(pcs)] == [1, 2, 3, 4, 5, 6]
+
+
+def test_v1_bound_printed_excludes_feasible_gait():
+    """A v1 below the paper's lower bound (with K = (eta-1)T3/T1 - 1) but above the
+    derived one gives an admissible force and an exact periodic gait."""
+    vals = dict(BASE)
+    vals[T1] = R(1, 3)
+    iv = bounds.feasible_intervals(vals)
+    vals[u1] = iv["u1"][0] + (iv["u1"][1] - iv["u1"][0]) / 5
+    K_val = _primary(printed.K_PRINTED).subs(vals)
+    v_lo_printed = _primary(printed.V1_BOUNDS[0].subs(K, K_val)).subs(vals)
+    v_lo_derived = bounds.feasible_intervals(vals)["v1"][0]
+    assert v_lo_derived < v_lo_printed  # the printed bound is stricter here
+    vals[v1] = (v_lo_derived + v_lo_printed) / 2
+    iv = bounds.feasible_intervals(vals)
+    vals[Tmin] = sum(iv["Tmin"]) / 2
+    bounds.check_feasible(vals)
+    p = _point(vals)
+    means = _piece_means(p)
+    assert all(BASE[f_bw] <= m <= BASE[f_u] for m in means)
+    pcs = simulate(_constant_gait(p), p[f_fw], p[f_bw], initial_velocities(p))
+    modes = merged_modes(pcs)
+    assert [m for m, _ in modes] == [1, 2, 3, 4, 5, 6]
+    assert [d for _, d in modes] == [p[T1], p["T2"], p["T3"]] * 2
+    end = pcs[-1]
+    assert (end.w1.subs(t, end.tb), end.w2.subs(t, end.tb)) == initial_velocities(p)
+
+
+def test_T1_printed_interval_not_sufficient():
+    """For T1 inside the paper's interval but above T rho/(1+rho) (eta-1)/(eta+1), no v1
+    makes both H(t1+T1)/T1 and I(t3+T3)/T3 admissible."""
+    vals = dict(BASE)
+    T1max = BASE[T] * BASE[f_fw] / (BASE[f_bw] + BASE[f_fw])
+    eta_v = BASE[f_u] / BASE[f_bw]
+    vals[T1] = T1max * ((eta_v - 1) / (eta_v + 1) + 1) / 2
+    vals[u1] = R(3)
+    x = sp.Symbol("x", real=True)
+    b = exact.formulas()
+    T3v = b["T3"].subs(vals)
+    H_mean = (b["H_end"] / T1).subs(vals).subs(v1, x)
+    I_mean = b["I_end"].subs(vals).subs(v1, x) / T3v
+
+    def admissible(mean):
+        return sp.Intersection(
+            sp.solve_univariate_inequality(mean >= BASE[f_bw], x, relational=False),
+            sp.solve_univariate_inequality(mean <= BASE[f_u], x, relational=False),
+        )
+
+    ok_H, ok_I = admissible(H_mean), admissible(I_mean)
+    assert ok_H != sp.EmptySet and ok_I != sp.EmptySet
+    assert ok_H.intersect(ok_I) == sp.EmptySet
+    assert 0 < vals[T1] < T1max
