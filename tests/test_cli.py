@@ -73,3 +73,59 @@ def test_evaluate_errors_are_one_line(change, needle):
     assert r.returncode == 2
     assert needle in r.stderr
     assert "Traceback" not in r.stderr
+
+
+SIM = [
+    "--T",
+    "10",
+    "--f-bw",
+    "1",
+    "--f-fw",
+    "1/10",
+    "--f-u",
+    "5",
+    "--L",
+    "10",
+    "--T1",
+    "10/33",
+    "--u1",
+    "15/4",
+    "--v1",
+    "-655/132",
+    "--Tmin",
+    "459/220",
+]
+
+
+@pytest.mark.parametrize("method", ["exact", "ivp"])
+def test_simulate_json(capsys, method):
+    assert main(["simulate", *SIM, "--json", "--method", method]) == 0
+    d = json.loads(capsys.readouterr().out)
+    for k in (
+        "E",
+        "X",
+        "V",
+        "W",
+        "actuator_work",
+        "dissipation",
+        "period_error",
+        "t_dmin",
+        "t_dmax",
+        "modes",
+    ):
+        assert k in d
+    assert [m["case"] for m in d["modes"]] == [1, 2, 3, 4, 5, 6]
+    assert d["W"] == pytest.approx(d["actuator_work"] / 2, rel=1e-12)
+    assert d["period_error"] < 1e-8
+    # t_dmin = T1 + Tmin = 10/33 + 459/220
+    assert d["t_dmin"] == pytest.approx(10 / 33 + 459 / 220, rel=1e-9)
+
+
+def test_simulate_piece_out_of_band_is_an_error():
+    args = list(SIM)
+    args[args.index("--f-u") + 1] = "2"
+    r = subprocess.run(
+        [sys.executable, "-m", "wormsym", "simulate", *args], capture_output=True, text=True
+    )
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "eqn_bound" in r.stderr or "outside [f_bw, f_u]" in r.stderr

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 from collections.abc import Callable, Sequence
 from fractions import Fraction
@@ -78,6 +79,37 @@ def cmd_evaluate(ns: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_simulate(ns: argparse.Namespace) -> int:
+    """Build the gait's force over one period from the derived values and simulate it."""
+    from .design import half_period_arcs, period_force
+    from .exact import evaluate
+    from .simulate import simulate
+    from .simulate.result import summary
+
+    p = _gait(ns)
+    values = evaluate(p, check=not ns.no_check)
+    arcs = half_period_arcs(values, p.as_dict(), kind=ns.design)
+    force = period_force(arcs, p.T)
+    y0 = (0.0, 0.0, float(p.u1 - p.v1), float(p.u1 + p.v1))
+    result = simulate((p.f_fw, p.f_bw), force, y0, periods=1, method=ns.method, rtol=ns.rtol)
+    out = summary(result, float(p.T))
+    out["force"] = [{"start": float(a), "end": float(b), "F": float(F)} for a, b, F in arcs]
+    if ns.json:
+        print(json.dumps(out, indent=2))
+    else:
+        for k, v in out.items():
+            if k in ("modes", "force"):
+                continue
+            print(f"{k:24s} {v}")
+        print("modes (case, start, end):")
+        for m in out["modes"]:
+            print(f"  {m['case']!s:5s} {m['start']:.12g}  {m['end']:.12g}")
+        print("force on [0, T/2) (F = |f|; f(t + T/2) = -f(t)):")
+        for a in out["force"]:
+            print(f"  [{a['start']:.12g}, {a['end']:.12g})  F = {a['F']:.12g}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``wormsym`` command."""
     p = argparse.ArgumentParser(
@@ -97,13 +129,47 @@ def build_parser() -> argparse.ArgumentParser:
         help="skip the existence conditions of STEP 4 (results may be meaningless)",
     )
     e.set_defaults(func=cmd_evaluate)
+    sm = sub.add_parser("simulate", help="simulate one period of the gait's force")
+    _add_gait_options(sm)
+    sm.add_argument("--json", action="store_true", help="print one JSON object")
+    sm.add_argument(
+        "--method",
+        choices=("exact", "ivp"),
+        default="exact",
+        help="exact event-driven route (default) or solve_ivp",
+    )
+    sm.add_argument("--rtol", type=float, default=1e-10, help="solve_ivp tolerance")
+    sm.add_argument(
+        "--design",
+        choices=("constant", "optimal"),
+        default="constant",
+        help="case-2 force: two constants (default) or the bang-bang optimum",
+    )
+    sm.add_argument("--no-check", action="store_true", help="skip the STEP 4 conditions")
+    sm.set_defaults(func=cmd_simulate)
     return p
+
+
+def _join_negative_values(argv: Sequence[str]) -> list[str]:
+    """``--v1 -7/2`` -> ``--v1=-7/2`` (argparse would take ``-7/2`` for an option)."""
+    out: list[str] = []
+    it = iter(range(len(argv)))
+    for i in it:
+        a = argv[i]
+        nxt = argv[i + 1] if i + 1 < len(argv) else ""
+        if a.startswith("--") and "=" not in a and re.match(r"^-[0-9.]", nxt):
+            out.append(f"{a}={nxt}")
+            next(it, None)
+        else:
+            out.append(a)
+    return out
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``wormsym`` console script."""
     parser = build_parser()
-    ns = parser.parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    ns = parser.parse_args(_join_negative_values(argv))
     func: Callable[[argparse.Namespace], int] = ns.func
     try:
         return func(ns)

@@ -16,20 +16,8 @@ from functools import cache
 
 import sympy as sp
 
+from .cases import CASE_SIGNS  # TABLE I (tbl_cases): the paper's numbering
 from .symbols import F, alpha, beta, f_0, f_bw, f_fw, s, t, to_primary
-
-#: TABLE I of the paper (``tbl_cases``): case -> (sign f, sign x1', sign x2').
-#: This is the paper's *numbering* of the sign combinations (a definition).
-CASE_SIGNS: dict[int, tuple[int, int, int]] = {
-    1: (+1, +1, -1),
-    2: (+1, +1, +1),
-    3: (+1, -1, +1),
-    4: (-1, -1, +1),
-    5: (-1, +1, +1),
-    6: (-1, +1, -1),
-    7: (+1, -1, -1),
-    8: (-1, -1, -1),
-}
 
 
 def friction(xdot: sp.Expr) -> sp.Piecewise:

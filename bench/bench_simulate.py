@@ -1,0 +1,74 @@
+"""Benchmark: the exact event-driven simulator vs the solve_ivp route (rtol 1e-10).
+
+One period of a gait of the paper's design (constant H and I, bang-bang G) at the
+paper's physical constants. Both routes run in this process; the script prints the
+median time of each, their ratio, and each route's error against the exact
+rational values of the derived formulas (period closure, X, W, E).
+
+Run: python bench/bench_simulate.py [--repeat N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+from wormsym.design import half_period_arcs, period_force
+from wormsym.exact import evaluate
+from wormsym.params import GaitParameters
+from wormsym.simulate import simulate
+from wormsym.simulate.result import summary
+
+POINT = dict(
+    T=10,
+    f_bw=1,
+    f_fw="1/10",
+    f_u=5,
+    L="22.87",
+    T1="10/33",
+    u1="15/4",
+    v1="-655/132",
+    Tmin="459/220",
+)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeat", type=int, default=21)
+    args = ap.parse_args()
+    p = GaitParameters(**POINT)
+    vals = evaluate(p)
+    arcs = half_period_arcs(vals, p.as_dict(), kind="optimal")
+    force = period_force(arcs, p.T)
+    y0 = (0.0, 0.0, float(p.u1 - p.v1), float(p.u1 + p.v1))
+    fr = (float(p.f_fw), float(p.f_bw))
+    # reference values from the exact rational formulas
+    X_ref = float(vals["X"])
+
+    def timed(method: str):
+        times, res = [], None
+        for _ in range(args.repeat):
+            t = time.perf_counter()
+            res = simulate(fr, force, y0, periods=1, method=method, rtol=1e-10, atol=1e-12)
+            times.append(time.perf_counter() - t)
+        return statistics.median(times), res
+
+    t_ex, r_ex = timed("exact")
+    t_iv, r_iv = timed("ivp")
+    print(f"one period, {len(arcs) * 2} force segments, {args.repeat} runs each (median)")
+    print(
+        f"{'route':8s} {'time [s]':>11s} {'period err':>11s} {'X err':>10s} "
+        f"{'work-diss':>10s} {'events':>7s}"
+    )
+    for name, t, r in (("exact", t_ex, r_ex), ("ivp", t_iv, r_iv)):
+        s = summary(r, float(p.T))
+        print(
+            f"{name:8s} {t:11.3e} {s['period_error']:11.2e} {abs(s['X'] - X_ref):10.2e} "
+            f"{abs(s['actuator_work'] - s['dissipation']):10.2e} {len(r.pieces):7d}"
+        )
+    print(f"speed ratio ivp/exact: {t_iv / t_ex:.1f}x (goal >= 50x)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,189 @@
+"""The simulator: physics checks, agreement with the derived formulas, ODE cross-check."""
+
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+from gaits import integrals_of_force, points
+from hypothesis import given
+from hypothesis import strategies as st
+
+from wormsym import excursion, performance
+from wormsym.design import half_period_arcs, period_force
+from wormsym.params import Friction, ParameterError
+from wormsym.simulate import PiecewiseConstant, Profile, periodic_orbit, simulate
+from wormsym.simulate.result import summary
+from wormsym.symbols import JH, JI, T1, JGa, JGb, T, Tmin, f_bw, f_fw, f_u, u1, v1
+
+REL = 1e-9
+
+
+def _values(p):
+    return {k: p[k] for k in ("T2", "T3", "H_end", "G_mid", "G_end", "I_end", "tau1", "tau2")}
+
+
+def _params(p):
+    return {"T": p[T], "T1": p[T1], "Tmin": p[Tmin], "f_bw": p[f_bw], "f_u": p[f_u]}
+
+
+def _run(p, kind, method="exact"):
+    from fractions import Fraction
+
+    vals = {k: Fraction(int(v.p), int(v.q)) for k, v in _values(p).items()}
+    prm = {k: Fraction(int(v.p), int(v.q)) for k, v in _params(p).items()}
+    arcs = half_period_arcs(vals, prm, kind)
+    force = period_force(arcs, prm["T"])
+    y0 = (0.0, 0.0, float(p[u1] - p[v1]), float(p[u1] + p[v1]))
+    r = simulate((float(p[f_fw]), float(p[f_bw])), force, y0, periods=1, method=method)
+    return r, arcs
+
+
+def _J_from_arcs(p, arcs):
+    from direct import t as ts
+
+    segs = [(sp.Rational(a), sp.Rational(b), sp.Rational(F) + 0 * ts) for a, b, F in arcs]
+    j = integrals_of_force(p, segs)
+    return {JH: j["J_H"], JGa: j["J_Ga"], JGb: j["J_Gb"], JI: j["J_I"]}
+
+
+@given(points, st.sampled_from(["constant", "optimal"]))
+def test_simulator_reproduces_the_derived_gait(p, kind):
+    """Modes 1-6 with durations T1, T2, T3; periodic (d, v, u); X, V, W, E(T) of the
+    derived formulas; work = dissipation -- all to 1e-9 relative."""
+    r, arcs = _run(p, kind)
+    s = summary(r, float(p[T]))
+    modes = [m for m in s["modes"]]
+    assert [m["case"] for m in modes] == [1, 2, 3, 4, 5, 6]
+    want = [float(p[T1]), float(p["T2"]), float(p["T3"])] * 2
+    got = [m["end"] - m["start"] for m in modes]
+    np.testing.assert_allclose(got, want, rtol=REL, atol=REL * float(p[T]))
+    scale = max(abs(float(p[u1])), abs(float(p[v1])), 1.0) * float(p[T])
+    assert s["period_error"] <= REL * scale
+    pf = performance.derive()
+    np.testing.assert_allclose(s["X"], float(pf.X.subs(p.vals)), rtol=REL)
+    np.testing.assert_allclose(s["V"], float(pf.V.subs(p.vals)), rtol=REL)
+    J = _J_from_arcs(p, arcs)
+    W_formula = float(pf.W_T.subs(p.vals).subs(J))
+    np.testing.assert_allclose(s["W"], W_formula, rtol=REL, atol=REL * scale)
+    E_formula = float(excursion.derive().E.subs(p.vals).subs(J))
+    np.testing.assert_allclose(s["E"], E_formula, rtol=REL)
+    np.testing.assert_allclose(s["actuator_work"], s["dissipation"], rtol=REL, atol=REL * scale)
+    np.testing.assert_allclose(s["t_dmin"], float(p[T1] + p[Tmin]), rtol=REL)
+
+
+segments = st.lists(st.tuples(st.floats(0.05, 1.0), st.floats(-3.0, 3.0)), min_size=1, max_size=8)
+
+
+@given(segments, st.floats(-2, 2), st.floats(-2, 2))
+def test_exact_and_ivp_agree(segs, w1, w2):
+    """Random piecewise-constant profiles (sticking included, friction band [-1, 0.5])."""
+    breaks = np.concatenate([[0.0], np.cumsum([d for d, _ in segs])])
+    force = PiecewiseConstant(tuple(breaks), tuple(v for _, v in segs))
+    fr = (0.5, 1.0)
+    r1 = simulate(fr, force, (0, 0, w1, w2), t_span=(0, breaks[-1]))
+    r2 = simulate(
+        fr, force, (0, 0, w1, w2), t_span=(0, breaks[-1]), method="ivp", rtol=1e-11, atol=1e-13
+    )
+    ts = np.linspace(0, breaks[-1], 37)
+    a, b = r1.sample(ts), r2.sample(ts)
+    for k in ("x1", "x2", "x1dot", "x2dot"):
+        np.testing.assert_allclose(a[k], b[k], atol=1e-7)
+    np.testing.assert_allclose(r1.actuator_work, r2.actuator_work, atol=1e-7)
+    np.testing.assert_allclose(r1.dissipation, r2.dissipation, atol=1e-7)
+    # energy: work in = dissipation + kinetic energy change (both routes)
+    for r in (r1, r2):
+        np.testing.assert_allclose(
+            r.actuator_work, r.dissipation + r.kinetic_energy_change, atol=1e-7
+        )
+
+
+def test_static_friction_band():
+    fr = (0.5, 1.0)
+    # block 1 is pushed with -f: f = 0.9 -> push -0.9 within [-1, 0.5]: stays; block 2 gets
+    # +0.9 > 0.5: breaks away forward
+    r = simulate(fr, PiecewiseConstant((0, 1), (0.9,)), (0, 0, 0, 0), t_span=(0, 1))
+    x1, x2, w1, w2 = r.final_state
+    assert (x1, w1) == (0.0, 0.0)
+    assert w2 == pytest.approx(0.4) and x2 == pytest.approx(0.2)
+    # exactly at the threshold: sticks
+    r = simulate(fr, PiecewiseConstant((0, 1), (0.5,)), (0, 0, 0, 0), t_span=(0, 1))
+    assert r.final_state == (0.0, 0.0, 0.0, 0.0)
+    assert r.modes()[0]["regime"] == "00"
+    # f = -1.2: block 1 gets +1.2 > 0.5 -> forward; block 2 gets -1.2 < -1 -> backward
+    r = simulate(fr, PiecewiseConstant((0, 1), (-1.2,)), (0, 0, 0, 0), t_span=(0, 1))
+    assert r.modes()[0]["regime"] == "+-"
+    assert r.final_state[2] == pytest.approx(0.7) and r.final_state[3] == pytest.approx(-0.2)
+
+
+def test_block_stops_and_sticks():
+    """A sliding block decelerates to rest and stays there when the push is in the band."""
+    fr = (0.5, 1.0)
+    r = simulate(fr, PiecewiseConstant((0, 3), (0.2,)), (0, 0, 1.0, 0.0), t_span=(0, 3))
+    # block 1: push -0.2, friction -0.5 -> a = -0.7, stops at t = 1/0.7, then sticks
+    assert r.switch_times()[0] == pytest.approx(1 / 0.7, rel=1e-15)
+    assert r.final_state[2] == 0.0
+    assert r.final_state[0] == pytest.approx(0.5 / 0.7, rel=1e-14)
+
+
+def test_ivp_handles_smooth_force():
+    fr = (0.1, 1.0)
+    prof = Profile(lambda t: 3 * math.sin(2 * math.pi * t / 4), period=4.0)
+    r = simulate(fr, prof, (0, 0, 0, 0), t_span=(0, 8), method="ivp")
+    np.testing.assert_allclose(r.actuator_work, r.dissipation + r.kinetic_energy_change, rtol=1e-8)
+    assert r.com_distance > 0  # the asymmetric friction drives it forward
+
+
+@given(points)
+def test_periodic_orbit_recovers_gait_velocities(p):
+    """Shooting from a distant guess finds the orbit; it has the derived V."""
+    r, arcs = _run(p, "constant")
+    force = period_force(arcs, sp.Rational(p[T]))
+    fr = (float(p[f_fw]), float(p[f_bw]))
+    po = periodic_orbit(fr, force, guess=(1.0, 1.0))
+    assert po.residual < 1e-9
+    pf = performance.derive()
+    np.testing.assert_allclose(po.V, float(pf.V.subs(p.vals)), rtol=1e-9)
+    np.testing.assert_allclose(po.work_per_period, r.actuator_work, rtol=1e-8, atol=1e-9)
+    assert abs(po.d_drift) < 1e-8
+
+
+def test_periodic_orbit_needs_periodic_force():
+    with pytest.raises(ParameterError, match="periodic"):
+        periodic_orbit((0.1, 1.0), PiecewiseConstant((0, 1), (1.0,)))
+
+
+@pytest.mark.parametrize(
+    "kwargs, msg",
+    [
+        (dict(friction=(0.0, 1.0)), "f_fw > 0"),
+        (dict(friction=(2.0, 1.0)), "f_bw >= f_fw"),
+        (dict(friction=(0.1, 1.0, -1.0, 1.0)), "m1 > 0"),
+        (dict(t_span=(1.0, 1.0)), "empty"),
+        (dict(t_span=(0.0, math.inf)), "finite"),
+        (dict(y0=(0, 0, math.nan, 0)), "finite"),
+        (dict(force=lambda t: math.nan, method="ivp"), "not finite"),
+        (dict(method="rk4"), "method"),
+        (dict(force=lambda t: 1.0), "PiecewiseConstant"),
+    ],
+)
+def test_bad_input(kwargs, msg):
+    args = dict(
+        friction=(0.1, 1.0),
+        force=PiecewiseConstant((0, 1), (2.0,)),
+        y0=(0, 0, 0, 0),
+        t_span=(0.0, 1.0),
+    )
+    args.update(kwargs)
+    with pytest.raises(ParameterError, match=msg):
+        simulate(**args)
+
+
+def test_force_validation():
+    with pytest.raises(ParameterError, match="finite"):
+        PiecewiseConstant((0, 1), (math.inf,))
+    with pytest.raises(ParameterError, match="increasing"):
+        PiecewiseConstant((0, 1, 1), (1.0, 2.0))
+    with pytest.raises(ParameterError, match="n\\+1 breaks"):
+        PiecewiseConstant((0, 1), (1.0, 2.0))
+    assert isinstance(Friction(0.1, 1), Friction)

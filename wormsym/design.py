@@ -1,0 +1,77 @@
+"""The actuator force of the paper's gait design, built from the derived values.
+
+One period of ``f(t)`` (``t1 = 0``): cases 1-3 with ``f = +F`` on ``[0, T/2)``, and
+``f(t) = -f(t - T/2)`` on ``[T/2, T)`` (the symmetric design). The magnitudes come
+from the derived boundary values (:mod:`wormsym.boundary`):
+
+``"constant"``
+    ``F = H(t1+T1)/T1`` on case 1, ``F = I(t3+T3)/T3`` on case 3, and on case 2 the
+    two constants ``G(t2+Tmin)/Tmin`` and ``(G(t2+T2) - G(t2+Tmin))/(T2 - Tmin)``
+    that meet the internal-point condition ``eqn_G_internal``.
+``"optimal"``
+    the bang-bang ``G`` of ``eqn_optimal_G`` on case 2 (constant H and I).
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from .params import ParameterError
+from .simulate.force import PiecewiseConstant
+
+KINDS = ("constant", "optimal")
+
+
+def half_period_arcs(values: dict[str, Fraction], params: dict, kind: str = "constant"):
+    """``[(start, end, F), ...]`` on ``[0, T/2)``, exact fractions.
+
+    Parameters
+    ----------
+    values : dict
+        The output of :func:`wormsym.exact.evaluate` (``T2, T3, H_end, G_mid, G_end,
+        I_end, tau1, tau2``).
+    params : dict
+        ``T, T1, Tmin, f_bw, f_u`` (Fractions or numbers).
+    kind : {"constant", "optimal"}
+        The design of case 2 (see the module docstring).
+
+    Raises
+    ------
+    ParameterError
+        If a piece's force leaves ``[f_bw, f_u]`` (the name says which).
+    """
+    if kind not in KINDS:
+        raise ParameterError(f"kind must be one of {KINDS}, got {kind!r}")
+    fr = {k: Fraction(params[k]) for k in ("T", "T1", "Tmin", "f_bw", "f_u")}
+    T1, Tm, T2, T3 = fr["T1"], fr["Tmin"], values["T2"], values["T3"]
+    t2, t3 = T1, T1 + T2
+    arcs = [("case 1 (H)", 0, t2, values["H_end"] / T1)]
+    if kind == "constant":
+        arcs += [
+            ("case 2 before Tmin (G)", t2, t2 + Tm, values["G_mid"] / Tm),
+            ("case 2 after Tmin (G)", t2 + Tm, t3, (values["G_end"] - values["G_mid"]) / (T2 - Tm)),
+        ]
+    else:
+        tau1, tau2 = values["tau1"], values["tau2"]
+        arcs += [
+            ("case 2, f_bw arc", t2, t2 + tau1, fr["f_bw"]),
+            ("case 2, f_u arc", t2 + tau1, t2 + Tm + tau2, fr["f_u"]),
+            ("case 2, final f_bw arc", t2 + Tm + tau2, t3, fr["f_bw"]),
+        ]
+    arcs.append(("case 3 (I)", t3, t3 + T3, values["I_end"] / T3))
+    for name, a, b, F in arcs:
+        if b > a and not fr["f_bw"] <= F <= fr["f_u"]:
+            raise ParameterError(
+                f"the force of {name} is {float(F):.12g}, outside [f_bw, f_u] = "
+                f"[{float(fr['f_bw']):.12g}, {float(fr['f_u']):.12g}]"
+            )
+    return [(a, b, F) for _, a, b, F in arcs if b > a]
+
+
+def period_force(arcs, T) -> PiecewiseConstant:
+    """The periodic signed force ``f`` from the half-period arcs (``f(t+T/2) = -f(t)``)."""
+    Th = Fraction(T) / 2
+    breaks = [float(a) for a, _, _ in arcs] + [float(b + Th) for b in (a for a, _, _ in arcs)]
+    breaks.append(float(2 * Th))
+    values = [float(F) for _, _, F in arcs] + [-float(F) for _, _, F in arcs]
+    return PiecewiseConstant(tuple(breaks), tuple(values), periodic=True)

@@ -1,0 +1,92 @@
+"""The original equations of motion of the two-block worm, simulated.
+
+This package knows only the physics: Newton's equations ``eqn_dyn`` for two blocks
+joined by the actuator, the asymmetric Coulomb friction ``eqn_friction`` with static
+friction at rest, a force profile and an initial state. It imports neither SymPy nor
+the derivation modules, so it is an independent check of the derived formulas.
+
+Two routes:
+
+``method="exact"``
+    piecewise-constant forces; event to event in closed form (round-off accuracy).
+``method="ivp"``
+    any force; ``scipy.integrate.solve_ivp`` with mode switching at events.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+from ..params import Friction, ParameterError
+from .common import as_friction, check_span, check_state
+from .exact import simulate_exact
+from .force import PiecewiseConstant, Profile, as_profile
+from .ivp import simulate_ivp
+from .periodic import PeriodicOrbit, periodic_orbit
+from .result import Piece, SimulationResult
+
+__all__ = [
+    "Friction",
+    "PiecewiseConstant",
+    "Profile",
+    "Piece",
+    "SimulationResult",
+    "PeriodicOrbit",
+    "simulate",
+    "periodic_orbit",
+]
+
+
+def simulate(
+    friction: Friction | Sequence[float],
+    force: PiecewiseConstant | Profile | Callable[[float], float],
+    y0: Sequence[float],
+    t_span: tuple[float, float] | None = None,
+    periods: int | None = None,
+    method: str = "exact",
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+) -> SimulationResult:
+    """Simulate the worm under an actuator force.
+
+    Parameters
+    ----------
+    friction : Friction or tuple
+        ``Friction(f_fw, f_bw, m1=1, m2=1)`` or ``(f_fw, f_bw[, m1, m2])``.
+    force : PiecewiseConstant, Profile or callable
+        The signed force ``f(t)`` (``f > 0`` pushes the blocks apart).
+    y0 : sequence
+        ``(x1, x2, x1', x2')`` at the start.
+    t_span : (t0, t1), optional
+        Time span. Either this or ``periods``.
+    periods : int, optional
+        Number of periods of a periodic force, from its first break.
+    method : {"exact", "ivp"}
+        The exact event-driven route (piecewise-constant forces) or ``solve_ivp``.
+    rtol, atol : float
+        Tolerances of the ``ivp`` route.
+
+    Returns
+    -------
+    SimulationResult
+    """
+    fr = as_friction(friction)
+    y = check_state(y0)
+    if (t_span is None) == (periods is None):
+        raise ParameterError("give exactly one of t_span and periods")
+    if periods is not None:
+        if isinstance(periods, bool) or not isinstance(periods, int) or periods < 1:
+            raise ParameterError(f"periods must be a positive integer, got {periods!r}")
+        P = force.period if isinstance(force, PiecewiseConstant) else getattr(force, "period", None)
+        if not P:
+            raise ParameterError("periods needs a periodic force (one with a period)")
+        start = force.breaks[0] if isinstance(force, PiecewiseConstant) else 0.0
+        t_span = (start, start + periods * P)
+    t0, t1 = check_span(*t_span)
+    if method == "exact":
+        return simulate_exact(fr, force, y, t0, t1)  # type: ignore[arg-type]
+    if method == "ivp":
+        if not (rtol > 0 and atol > 0):
+            raise ParameterError(f"rtol and atol must be positive, got {rtol}, {atol}")
+        return simulate_ivp(fr, as_profile(force), y, t0, t1, rtol=rtol, atol=atol)
+    raise ParameterError(f"method must be 'exact' or 'ivp', got {method!r}")

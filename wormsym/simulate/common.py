@@ -1,0 +1,71 @@
+"""What both routes share: inputs, the friction rule at rest, validation."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from ..params import Friction, ParameterError
+
+
+def as_friction(friction: Friction | Sequence[float]) -> Friction:
+    """A :class:`~wormsym.params.Friction` from itself or ``(f_fw, f_bw[, m1, m2])``."""
+    if isinstance(friction, Friction):
+        return friction
+    try:
+        return Friction(*friction)
+    except TypeError:
+        raise ParameterError(
+            "friction must be a Friction or a tuple (f_fw, f_bw[, m1, m2])"
+        ) from None
+
+
+def check_state(y0: Sequence[float]) -> tuple[float, float, float, float]:
+    """``(x1, x2, x1', x2')`` as finite floats."""
+    if len(y0) != 4:
+        raise ParameterError(f"the initial state is (x1, x2, x1', x2'), got {len(y0)} values")
+    y = tuple(float(x) for x in y0)
+    if not all(math.isfinite(x) for x in y):
+        raise ParameterError(f"the initial state must be finite, got {y0!r}")
+    return y  # type: ignore[return-value]
+
+
+def check_span(t0: float, t1: float) -> tuple[float, float]:
+    """A non-empty, finite time span."""
+    t0, t1 = float(t0), float(t1)
+    if not (math.isfinite(t0) and math.isfinite(t1)):
+        raise ParameterError(f"the time span must be finite, got ({t0}, {t1})")
+    if not t1 > t0:
+        raise ParameterError(f"the time span is empty: t1 = {t1} <= t0 = {t0}")
+    return t0, t1
+
+
+def regime_at_rest(applied: float, fr: Friction) -> int:
+    """Static friction: a block at rest moves only if the push leaves ``[-f_bw, f_fw]``.
+
+    Returns ``+1`` (breaks away forward), ``-1`` (backward) or ``0`` (sticks).
+    """
+    if applied > fr.f_fw:
+        return 1
+    if applied < -fr.f_bw:
+        return -1
+    return 0
+
+
+def acceleration(applied: float, regime: int, mass: float, fr: Friction) -> float:
+    """``x''`` of a block under the applied force and the friction of its regime."""
+    if regime > 0:
+        return (applied - fr.f_fw) / mass
+    if regime < 0:
+        return (applied + fr.f_bw) / mass
+    return 0.0
+
+
+def friction_power(regime: int, fr: Friction) -> float:
+    """Magnitude of the kinetic friction force of a regime (0 when stuck)."""
+    return fr.f_fw if regime > 0 else (fr.f_bw if regime < 0 else 0.0)
+
+
+def sign(x: float) -> int:
+    """``-1, 0, +1``."""
+    return int(x > 0) - int(x < 0)

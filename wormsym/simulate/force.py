@@ -1,0 +1,139 @@
+"""Actuator force profiles ``f(t)`` for the simulator (signed, as in ``eqn_dyn``)."""
+
+from __future__ import annotations
+
+import bisect
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from ..params import ParameterError
+
+
+@dataclass(frozen=True)
+class PiecewiseConstant:
+    """A piecewise-constant force, optionally periodic.
+
+    Parameters
+    ----------
+    breaks : sequence of float
+        Increasing times ``b_0 < b_1 < ... < b_n``; the force is ``values[k]`` on
+        ``[b_k, b_{k+1})``.
+    values : sequence of float
+        ``n`` finite force values (signed: ``f > 0`` pushes the blocks apart).
+    periodic : bool, default False
+        Repeat with period ``b_n - b_0``; otherwise the force is 0 outside.
+    """
+
+    breaks: tuple[float, ...]
+    values: tuple[float, ...]
+    periodic: bool = False
+
+    def __post_init__(self) -> None:
+        b = tuple(float(x) for x in self.breaks)
+        v = tuple(float(x) for x in self.values)
+        if len(b) < 2 or len(v) != len(b) - 1:
+            raise ParameterError(
+                "a piecewise-constant force needs n+1 breaks and n values "
+                f"(got {len(b)} breaks, {len(v)} values)"
+            )
+        if not all(math.isfinite(x) for x in b + v):
+            raise ParameterError("force breaks and values must be finite numbers")
+        if any(b1 <= b0 for b0, b1 in zip(b, b[1:], strict=False)):
+            raise ParameterError("force breaks must be strictly increasing")
+        object.__setattr__(self, "breaks", b)
+        object.__setattr__(self, "values", v)
+
+    @property
+    def period(self) -> float:
+        """``b_n - b_0``."""
+        return self.breaks[-1] - self.breaks[0]
+
+    def segments(self, t0: float, t1: float) -> list[tuple[float, float, float]]:
+        """``[(a, b, value), ...]`` covering ``[t0, t1]`` with constant force on each."""
+        out: list[tuple[float, float, float]] = []
+        b0, P = self.breaks[0], self.period
+        if self.periodic:
+            k = math.floor((t0 - b0) / P)
+            while True:
+                shift = k * P
+                for a, b, val in zip(self.breaks, self.breaks[1:], self.values, strict=False):
+                    lo, hi = max(a + shift, t0), min(b + shift, t1)
+                    if hi > lo:
+                        out.append((lo, hi, val))
+                k += 1
+                if self.breaks[0] + k * P >= t1:
+                    break
+        else:
+            if t0 < self.breaks[0]:
+                out.append((t0, min(self.breaks[0], t1), 0.0))
+            for a, b, val in zip(self.breaks, self.breaks[1:], self.values, strict=False):
+                lo, hi = max(a, t0), min(b, t1)
+                if hi > lo:
+                    out.append((lo, hi, val))
+            if t1 > self.breaks[-1]:
+                out.append((max(self.breaks[-1], t0), t1, 0.0))
+        return out
+
+    def __call__(self, t: float) -> float:
+        """The force at time ``t`` (right-continuous)."""
+        b0 = self.breaks[0]
+        if self.periodic:
+            t = b0 + (t - b0) % self.period
+        elif t < b0 or t >= self.breaks[-1]:
+            return 0.0
+        k = bisect.bisect_right(self.breaks, t) - 1
+        return self.values[min(max(k, 0), len(self.values) - 1)]
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A general force ``f(t)``: a callable, with the times where it may jump.
+
+    Parameters
+    ----------
+    func : callable
+        ``f(t) -> float``, finite.
+    breakpoints : sequence of float, optional
+        Times of discontinuities of ``f`` (the ODE route never integrates across them).
+    period : float, optional
+        If given, ``breakpoints`` are repeated with this period.
+    """
+
+    func: Callable[[float], float]
+    breakpoints: Sequence[float] = ()
+    period: float | None = None
+
+    def __call__(self, t: float) -> float:
+        """``f(t)``; a non-finite value is an error."""
+        val = float(self.func(t))
+        if not math.isfinite(val):
+            raise ParameterError(f"the force is not finite at t = {t}: f(t) = {val}")
+        return val
+
+    def breaks_in(self, t0: float, t1: float) -> list[float]:
+        """Breakpoints strictly inside ``(t0, t1)``."""
+        pts: list[float] = []
+        if self.period:
+            for b in self.breakpoints:
+                k = math.ceil((t0 - b) / self.period)
+                while b + k * self.period < t1:
+                    x = b + k * self.period
+                    if x > t0:
+                        pts.append(x)
+                    k += 1
+        else:
+            pts = [b for b in self.breakpoints if t0 < b < t1]
+        return sorted(set(pts))
+
+
+def as_profile(force: PiecewiseConstant | Profile | Callable[[float], float]) -> Profile:
+    """Wrap any force as a :class:`Profile` (for the ODE route)."""
+    if isinstance(force, Profile):
+        return force
+    if isinstance(force, PiecewiseConstant):
+        pc = force
+        return Profile(pc, pc.breaks, pc.period if pc.periodic else None)
+    if callable(force):
+        return Profile(force)
+    raise ParameterError(f"a force must be callable or piecewise constant, got {force!r}")
