@@ -33,6 +33,7 @@ class Piece:
     x1: sp.Expr
     x2: sp.Expr
     regime: tuple[str, str]  # per block: '+', '-' or '0' (stuck)
+    edge: tuple[str, str] = ("0", "0")  # stuck exactly at a static threshold: its side
 
 
 def _sign_right(expr: sp.Expr, t0: sp.Expr) -> int:
@@ -87,7 +88,7 @@ def simulate(
         tc = ta
         while sp.simplify(tc - tb) < 0:
             applied = (-f, f)  # block 1 gets -f, block 2 gets +f
-            regime, acc = [], []
+            regime, acc, edge = [], [], []
             for i in (0, 1):
                 if w[i] != 0:
                     s = 1 if w[i] > 0 else -1
@@ -100,6 +101,9 @@ def simulate(
                         s = 0
                 fr = -f_fw if s > 0 else (f_bw if s < 0 else -applied[i])
                 regime.append("+-0"[[1, -1, 0].index(s)])
+                at_fw = s == 0 and sp.expand(applied[i] - f_fw) == 0
+                at_bw = s == 0 and sp.expand(applied[i] + f_bw) == 0
+                edge.append("+" if at_fw else ("-" if at_bw else "0"))
                 acc.append(sp.expand(applied[i] + fr))
             tau = sp.Symbol("tau", real=True)
             wt = [sp.expand(w[i] + sp.integrate(acc[i].subs(t, tau), (tau, tc, t))) for i in (0, 1)]
@@ -120,7 +124,7 @@ def simulate(
             for r in events:
                 if sp.simplify(r - te) < 0:
                     te = r
-            pieces.append(Piece(tc, te, f, wt[0], wt[1], xt[0], xt[1], tuple(regime)))
+            pieces.append(Piece(tc, te, f, wt[0], wt[1], xt[0], xt[1], tuple(regime), tuple(edge)))
             w = [sp.simplify(wt[i].subs(t, te)) for i in (0, 1)]
             x = [sp.simplify(xt[i].subs(t, te)) for i in (0, 1)]
             tc = te
@@ -140,7 +144,12 @@ def mode_of(piece: Piece) -> int | str:
         ("+", "-", "-"): 7,
         ("-", "-", "-"): 8,
     }
-    key = (sf, *piece.regime)
+    # a block stuck exactly at a static threshold feels the kinetic friction of that
+    # side: the motion is the boundary of the sliding case
+    key = (
+        sf,
+        *(e if r == "0" and e != "0" else r for r, e in zip(piece.regime, piece.edge, strict=True)),
+    )
     return table.get(key, f"f{sf} x1'{piece.regime[0]} x2'{piece.regime[1]}")
 
 

@@ -69,7 +69,7 @@ def cmd_evaluate(ns: argparse.Namespace) -> int:
     """Evaluate every derived quantity at one parameter point."""
     from .exact import evaluate
 
-    values = evaluate(_gait(ns), check=not ns.no_check)
+    values = evaluate(_gait(ns), check=not ns.no_check, strict=ns.strict)
     if ns.json:
         print(json.dumps({k: _json_value(v) for k, v in values.items()}, indent=2))
     else:
@@ -87,13 +87,25 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
     from .simulate.result import summary
 
     p = _gait(ns)
-    values = evaluate(p, check=not ns.no_check)
+    values = evaluate(p, check=not ns.no_check, strict=ns.strict)
     arcs = half_period_arcs(values, p.as_dict(), kind=ns.design)
+    meets_L = ns.design == "optimal" and bool(values["L_attainable"])
+    if ns.design == "optimal" and not meets_L:
+        print(
+            f"wormsym simulate: note: L = {float(p.L):.12g} is not attainable "
+            f"(E in [{float(values['E_min']):.12g}, {float(values['E_max']):.12g}]); "
+            "H and I are constant, so E(T) != L",
+            file=sys.stderr,
+        )
     force = period_force(arcs, p.T)
     y0 = (0.0, 0.0, float(p.u1 - p.v1), float(p.u1 + p.v1))
     result = simulate((p.f_fw, p.f_bw), force, y0, periods=1, method=ns.method, rtol=ns.rtol)
     out = summary(result, float(p.T))
     out["force"] = [{"start": float(a), "end": float(b), "F": float(F)} for a, b, F in arcs]
+    out["design"] = ns.design
+    out["L_attainable"] = bool(values["L_attainable"])
+    out["H_I"] = "meet E(T) = L" if meets_L else "constant"
+    out["P_u"] = out["W"] / (float(p.T) * out["X"])
     if ns.json:
         print(json.dumps(out, indent=2))
     else:
@@ -124,6 +136,11 @@ def build_parser() -> argparse.ArgumentParser:
     _add_gait_options(e)
     e.add_argument("--json", action="store_true", help="print one JSON object")
     e.add_argument(
+        "--strict",
+        action="store_true",
+        help="an unattainable L (E(T) = L impossible) is an error",
+    )
+    e.add_argument(
         "--no-check",
         action="store_true",
         help="skip the existence conditions of STEP 4 (results may be meaningless)",
@@ -141,9 +158,15 @@ def build_parser() -> argparse.ArgumentParser:
     sm.add_argument("--rtol", type=float, default=1e-10, help="solve_ivp tolerance")
     sm.add_argument(
         "--design",
-        choices=("constant", "optimal"),
-        default="constant",
-        help="case-2 force: two constants (default) or the bang-bang optimum",
+        choices=("optimal", "constant"),
+        default="optimal",
+        help="optimal (default): bang-bang G, and H, I meeting E(T) = L when L is "
+        "attainable; constant: constant pieces",
+    )
+    sm.add_argument(
+        "--strict",
+        action="store_true",
+        help="an unattainable L (E(T) = L impossible) is an error",
     )
     sm.add_argument("--no-check", action="store_true", help="skip the STEP 4 conditions")
     sm.set_defaults(func=cmd_simulate)

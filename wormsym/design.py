@@ -9,7 +9,10 @@ from the derived boundary values (:mod:`wormsym.boundary`):
     two constants ``G(t2+Tmin)/Tmin`` and ``(G(t2+T2) - G(t2+Tmin))/(T2 - Tmin)``
     that meet the internal-point condition ``eqn_G_internal``.
 ``"optimal"``
-    the bang-bang ``G`` of ``eqn_optimal_G`` on case 2 (constant H and I).
+    the bang-bang ``G`` of ``eqn_optimal_G`` on case 2; when ``L`` is attainable, H and
+    I each have one ``f_u`` arc (length ``sigma_H``/``sigma_I``, start ``p_H``/``p_I``,
+    :func:`wormsym.excursion.attainable`) placed so that ``E(T) = L``; otherwise the
+    constant H and I above (and ``E(T) != L``).
 """
 
 from __future__ import annotations
@@ -45,7 +48,17 @@ def half_period_arcs(values: dict[str, Fraction], params: dict, kind: str = "con
     fr = {k: Fraction(params[k]) for k in ("T", "T1", "Tmin", "f_bw", "f_u")}
     T1, Tm, T2, T3 = fr["T1"], fr["Tmin"], values["T2"], values["T3"]
     t2, t3 = T1, T1 + T2
-    arcs = [("case 1 (H)", 0, t2, values["H_end"] / T1)]
+    fbw, fu = fr["f_bw"], fr["f_u"]
+    meet_L = kind == "optimal" and bool(values.get("L_attainable", False))
+    if meet_L:
+        pH, sH, pI, sI = values["p_H"], values["sigma_H"], values["p_I"], values["sigma_I"]
+        arcs = [
+            ("case 1 (H), f_bw arc", 0, pH, fbw),
+            ("case 1 (H), f_u arc", pH, pH + sH, fu),
+            ("case 1 (H), final f_bw arc", pH + sH, t2, fbw),
+        ]
+    else:
+        arcs = [("case 1 (H)", 0, t2, values["H_end"] / T1)]
     if kind == "constant":
         arcs += [
             ("case 2 before Tmin (G)", t2, t2 + Tm, values["G_mid"] / Tm),
@@ -54,11 +67,21 @@ def half_period_arcs(values: dict[str, Fraction], params: dict, kind: str = "con
     else:
         tau1, tau2 = values["tau1"], values["tau2"]
         arcs += [
-            ("case 2, f_bw arc", t2, t2 + tau1, fr["f_bw"]),
-            ("case 2, f_u arc", t2 + tau1, t2 + Tm + tau2, fr["f_u"]),
-            ("case 2, final f_bw arc", t2 + Tm + tau2, t3, fr["f_bw"]),
+            ("case 2 (G), f_bw arc", t2, t2 + tau1, fbw),
+            ("case 2 (G), f_u arc", t2 + tau1, t2 + Tm + tau2, fu),
+            ("case 2 (G), final f_bw arc", t2 + Tm + tau2, t3, fbw),
         ]
-    arcs.append(("case 3 (I)", t3, t3 + T3, values["I_end"] / T3))
+    if meet_L:
+        arcs += [
+            ("case 3 (I), f_bw arc", t3, t3 + pI, fbw),
+            ("case 3 (I), f_u arc", t3 + pI, t3 + pI + sI, fu),
+            ("case 3 (I), final f_bw arc", t3 + pI + sI, t3 + T3, fbw),
+        ]
+    else:
+        arcs.append(("case 3 (I)", t3, t3 + T3, values["I_end"] / T3))
+    for name, a, b, _ in arcs:
+        if b < a:
+            raise ParameterError(f"the {name} has negative length ({float(b - a):.3g})")
     for name, a, b, F in arcs:
         if b > a and not fr["f_bw"] <= F <= fr["f_u"]:
             raise ParameterError(

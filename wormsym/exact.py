@@ -55,10 +55,14 @@ def formulas() -> dict[str, sp.Expr]:
     (``eqn_excursion_compute_final``); ``X, V`` (``eqn_V_final``); ``W1_const,
     W2_const, W3_const, W_const`` (STEP 2); ``tau1, tau2`` (STEP 3); ``W_T, P_u``
     (``eqn_work_final_L`` with the optimal G, ``eqn_P_U``); ``t_dmin = t2 + Tmin``
-    and ``t_dmax = t5 + Tmin`` (times of minimum and maximum ``d``).
+    and ``t_dmax = t5 + Tmin`` (times of minimum and maximum ``d``); ``E_min, E_max``
+    (the excursion that admissible H and I reach with the optimal G); ``sigma_H,
+    sigma_I, p_H, p_I`` (length and start of the ``f_u`` arcs of H and I that meet
+    ``E(T) = L``); ``V_max`` (problem 2) and ``P_u_floor`` (the friction floor).
     """
     g, b, e = gait.derive(), boundary.derive(), excursion.derive()
     pf, op = performance.derive(), optimal.derive()
+    at, p2 = excursion.attainable(), optimal.problem2()
     dur = gait.durations()
     t2 = T1
     return {
@@ -84,11 +88,21 @@ def formulas() -> dict[str, sp.Expr]:
         "P_u": op.P_u,
         "t_dmin": t2 + Tmin,
         "t_dmax": t2 + Tmin + T / 2,
+        "E_min": at.E_min,
+        "E_max": at.E_max,
+        "sigma_H": at.sigma_H,
+        "sigma_I": at.sigma_I,
+        "p_H": at.p_H,
+        "p_I": at.p_I,
+        "V_max": p2.V_max,
+        "P_u_floor": p2.P_u_floor,
         "_T3": dur[T3],
     }
 
 
-def evaluate(p: GaitParameters, check: bool = True) -> dict[str, Fraction]:
+def evaluate(
+    p: GaitParameters, check: bool = True, strict: bool = False
+) -> dict[str, Fraction | bool]:
     """Evaluate every derived quantity exactly at ``p``.
 
     Parameters
@@ -99,16 +113,21 @@ def evaluate(p: GaitParameters, check: bool = True) -> dict[str, Fraction]:
         Check the existence conditions of STEP 4 first
         (:func:`wormsym.bounds.check_feasible`); an infeasible point raises
         :class:`~wormsym.params.ParameterError` naming the violated bound.
+    strict : bool, default False
+        Also raise if ``L`` is outside the attainable interval ``[E_min, E_max]``.
 
     Returns
     -------
     dict
-        ``name -> Fraction``, plus ``Tmin_lo, Tmin_hi`` (the feasible ``Tmin``
-        interval) and ``Tmin_opt`` (the vertex of ``P_u(Tmin)`` clipped to it).
+        ``name -> Fraction`` for :func:`formulas`, plus ``Tmin_lo, Tmin_hi`` (the
+        feasible ``Tmin`` interval), ``Tmin_opt`` (the vertex of ``P_u(Tmin)`` clipped
+        to it), ``P_u_over_floor`` and ``L_attainable`` (a bool).
     """
+    from .params import ParameterError
+
     vals = exact_values(p)
     iv = bounds.check_feasible(vals) if check else bounds.feasible_intervals(vals)
-    out: dict[str, Fraction] = {}
+    out: dict[str, Fraction | bool] = {}
     for name, expr in formulas().items():
         if name.startswith("_"):
             continue
@@ -118,6 +137,15 @@ def evaluate(p: GaitParameters, check: bool = True) -> dict[str, Fraction]:
         vertex = optimal.derive().Tmin_vertex.subs(vals)
         out["Tmin_lo"], out["Tmin_hi"] = _fraction(lo), _fraction(hi)
         out["Tmin_opt"] = _fraction(sp.Min(sp.Max(vertex, lo), hi))
+    out["P_u_over_floor"] = out["P_u"] / out["P_u_floor"]  # type: ignore[operator]
+    E_lo, E_hi, Lv = out["E_min"], out["E_max"], vals[L]
+    out["L_attainable"] = bool(E_lo <= Lv <= E_hi)  # type: ignore[operator]
+    if strict and not out["L_attainable"]:
+        raise ParameterError(
+            f"E(T) = L cannot be met (eqn_excursion_compute_final_L): L = {float(Lv):.12g}, "
+            f"attainable interval [{float(E_lo):.12g}, {float(E_hi):.12g}] for these "
+            "(T1, u1, v1, Tmin) with the optimal G"
+        )
     return out
 
 

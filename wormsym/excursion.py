@@ -91,3 +91,105 @@ def zero_crossing_conditions() -> dict[str, sp.Expr]:
     """
     r = derive()
     return {"-v(t2)": sp.expand(-r.v_t2), "v(t3)": sp.expand(r.v_t3)}
+
+
+@dataclass(frozen=True)
+class AttainableResult:
+    """The excursion interval that admissible ``H`` and ``I`` reach, and a choice meeting L.
+
+    With ``F in [f_bw, f_u]`` and the end value ``H(t1+T1)`` fixed, ``J_H = int H dt =
+    int_0^T1 (T1 - s) F(t1 + s) ds`` is largest when ``F = f_u`` comes first and
+    smallest when it comes last (the weight ``T1 - s`` decreases); the same holds for
+    ``J_I``. A single ``f_u`` arc of length ``sigma`` starting at ``p`` spans the whole
+    range, linearly in ``p``.
+
+    Attributes
+    ----------
+    sigma_H, sigma_I : sympy.Expr
+        Lengths of the ``f_u`` arcs of case 1 and case 3 (the rest is ``f_bw``).
+    J_H_of_p, J_I_of_p : sympy.Expr
+        ``J_H`` and ``J_I`` as functions of the arc start ``p`` (symbol ``p``).
+    D_min, D_max : sympy.Expr
+        Range of ``J_I - J_H``.
+    E_min, E_max : sympy.Expr
+        Range of ``E(T)`` for the bang-bang ``G`` of STEP 3 (``J_Ga, J_Gb`` inserted).
+    lam : sympy.Expr
+        ``lambda in [0, 1]`` with ``E = L`` for ``p_H = lambda (T1 - sigma_H)``,
+        ``p_I = (1 - lambda)(T3 - sigma_I)``.
+    p_H, p_I : sympy.Expr
+        The arc starts (relative to ``t1`` and ``t3``) that meet ``E(T) = L``.
+    """
+
+    sigma_H: sp.Expr
+    sigma_I: sp.Expr
+    J_H_of_p: sp.Expr
+    J_I_of_p: sp.Expr
+    D_min: sp.Expr
+    D_max: sp.Expr
+    E_min: sp.Expr
+    E_max: sp.Expr
+    lam: sp.Expr
+    p_H: sp.Expr
+    p_I: sp.Expr
+
+
+p_arc = sp.Symbol("p", real=True)
+
+
+def _J_one_arc(length: sp.Expr, sigma: sp.Expr, p: sp.Expr) -> sp.Expr:
+    """``int_0^length X(s) ds`` for ``X' = f_bw + (f_u - f_bw) 1[p, p + sigma]``, ``X(0) = 0``."""
+    from .symbols import f_bw, f_u
+
+    s = sp.Symbol("s", real=True)
+    k = f_u - f_bw
+    x1 = f_bw * s
+    x2 = f_bw * s + k * (s - p)
+    x3 = f_bw * s + k * sigma
+    return sp.expand(
+        sp.integrate(x1, (s, 0, p))
+        + sp.integrate(x2, (s, p, p + sigma))
+        + sp.integrate(x3, (s, p + sigma, length))
+    )
+
+
+@cache
+def attainable() -> AttainableResult:
+    """Derive the attainable ``E`` interval and an ``(H, I)`` pair with ``E(T) = L``."""
+    from . import optimal
+    from .symbols import T1, T3, f_bw, f_u
+
+    b = boundary.derive()
+    dur = gait.durations()
+    T3e = dur[T3]
+    sH = tidy((b.H_end - f_bw * T1) / (f_u - f_bw))
+    sI = tidy((b.I_end - f_bw * T3e) / (f_u - f_bw))
+    JHp = tidy(_J_one_arc(T1, sH, p_arc))
+    JIp = tidy(_J_one_arc(T3e, sI, p_arc))
+    # J decreases in p: the f_u arc first gives the largest J
+    assert sp.cancel(sp.diff(JHp, p_arc) + (f_u - f_bw) * sH) == 0
+    D_min = tidy(JIp.subs(p_arc, T3e - sI) - JHp.subs(p_arc, 0))
+    D_max = tidy(JIp.subs(p_arc, 0) - JHp.subs(p_arc, T1 - sH))
+    e = derive()
+    op = optimal.derive()
+    E_of_D = e.E.subs(JI, D_IH + JH).subs({JGa: op.J_Ga, JGb: op.J_Gb})
+    assert not sp.expand(E_of_D).has(JH)
+    E_min = tidy(E_of_D.subs(D_IH, D_min))
+    E_max = tidy(E_of_D.subs(D_IH, D_max))
+    lam = sp.Symbol("lambda", real=True)
+    pH, pI = lam * (T1 - sH), (1 - lam) * (T3e - sI)
+    D_lam = JIp.subs(p_arc, pI) - JHp.subs(p_arc, pH)
+    D_need = e.D_IH.subs({JGa: op.J_Ga, JGb: op.J_Gb})
+    lam_e = tidy(sp.solve(sp.Eq(D_lam, D_need), lam)[0])
+    return AttainableResult(
+        sigma_H=sH,
+        sigma_I=sI,
+        J_H_of_p=JHp,
+        J_I_of_p=JIp,
+        D_min=D_min,
+        D_max=D_max,
+        E_min=E_min,
+        E_max=E_max,
+        lam=lam_e,
+        p_H=tidy(pH.subs(lam, lam_e)),
+        p_I=tidy(pI.subs(lam, lam_e)),
+    )

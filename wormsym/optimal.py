@@ -152,3 +152,63 @@ def derive() -> OptimalResult:
         P_u_coeffs=(a2, a1, a0),
         Tmin_vertex=vertex,
     )
+
+
+@dataclass(frozen=True)
+class Problem2Result:
+    """The second optimisation problem and the energy floor.
+
+    Attributes
+    ----------
+    dV_dT1 : sympy.Expr
+        ``dV/dT1`` at fixed ``u1`` (``beta > 0``: the paper's argument).
+    V_at_u1_upper : sympy.Expr
+        ``V`` with ``u1`` at its upper bound (``eqn_bound_final_u``): free of ``T1``.
+    V_max : sympy.Expr
+        The supremum of ``V`` over all feasible ``(T1, u1)``, ``T beta f_u / (4 alpha)``.
+    dissipation_floor_per_distance : sympy.Expr
+        ``D / X >= 2 f_fw`` for any periodic gait (mechanical work per unit distance).
+    P_u_floor : sympy.Expr
+        The same floor in the paper's normalisation: ``P_u >= f_fw / T``.
+    """
+
+    dV_dT1: sp.Expr
+    V_at_u1_upper: sp.Expr
+    V_max: sp.Expr
+    dissipation_floor_per_distance: sp.Expr
+    P_u_floor: sp.Expr
+
+
+@cache
+def problem2() -> Problem2Result:
+    """V over the feasible set, and the friction floor on the work per unit distance.
+
+    Energy floor: over one period of any periodic gait, block ``i`` slides forward a
+    distance ``a_i`` and backward ``b_i``; ``d`` periodic gives ``a_i - b_i = X`` for
+    both blocks. Friction dissipates ``D = sum_i f_fw a_i + f_bw b_i``, which is linear
+    in ``b_i >= 0`` with positive coefficients, so ``D >= 2 f_fw X`` with equality iff
+    neither block slides backward (an inchworm gait). The actuator's mechanical work
+    equals ``D`` (the kinetic energy returns), and the paper's ``W`` is half of it.
+    """
+    from . import bounds
+    from .symbols import T1, f_fw, u1
+
+    pf = performance.derive()
+    dV = sp.diff(pf.V, T1)
+    V_up = tidy(pf.V.subs(u1, bounds.derive().u1_upper[0]))
+    assert not V_up.has(T1)
+    X, b1, b2 = sp.symbols("X b1 b2", nonnegative=True)
+    from .symbols import f_bw as fb
+
+    D = sum(f_fw * (X + bi) + fb * bi for bi in (b1, b2))
+    # D is increasing in b1, b2 (positive coefficients): the minimum is at b = 0
+    assert all(sp.diff(D, bi).is_positive for bi in (b1, b2))
+    floor = sp.cancel(D.subs({b1: 0, b2: 0}) / X)
+
+    return Problem2Result(
+        dV_dT1=sp.factor(dV),
+        V_at_u1_upper=V_up,
+        V_max=V_up,
+        dissipation_floor_per_distance=floor,
+        P_u_floor=sp.cancel(floor / 2 / T),
+    )

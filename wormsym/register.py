@@ -34,12 +34,15 @@ from . import boundary, bounds, excursion, gait, model, optimal, performance, pr
 from .symbols import (
     H1,
     I3,
+    JH,
+    JI,
     T1,
     T2,
     T3,
     F,
     G_end,
     K,
+    Tmin,
     eta,
     gamma,
     t,
@@ -128,6 +131,7 @@ def entries() -> tuple[Entry, ...]:
     pf = performance.derive()
     op = optimal.derive()
     bd = bounds.derive()
+    p2 = optimal.problem2()
     m = model.modes()
     Fs = sp.Symbol("F", positive=True)
     sig = printed.sigma
@@ -530,6 +534,51 @@ def entries() -> tuple[Entry, ...]:
         Entry("fig_sim_P_U", "Fig. 3: P_u over (T1r, Tminr)", "not a formula"),
         Entry("fig_opt_f", "Fig. 4: the optimal force", "not a formula"),
         Entry("fig_sim_x", "Fig. 5: x1, x2 and the centre of mass", "not a formula"),
+        Entry(
+            "unlabelled:STEP5_quadratic",
+            "STEP 5: P_u is a quadratic in Tmin",
+            "agrees",
+            "Derived: P_u = a Tmin^2 + b Tmin + c with a > 0 (f_u > f_bw), vertex "
+            "Tmin = T(f_bw - f_fw)/(4 f_bw); the optimum is the vertex clipped to the Tmin "
+            "bounds (wormsym.optimal).",
+            "tests/test_optimal.py::test_P_u_is_convex_quadratic_in_Tmin",
+            (_cmp("degree of P_u in Tmin", 2, sp.Poly(sp.cancel(op.P_u), Tmin).degree()),),
+        ),
+        Entry(
+            "unlabelled:problem2_V",
+            "Problem 2: V is maximal at T1 = T rho/(1+rho)",
+            "erratum",
+            "dV/dT1 = beta > 0 holds at fixed u1, but T1 = T rho/(1+rho) is infeasible (T3 = 0, "
+            "and the v1 interval is empty above T rho/(1+rho)(eta-1)/(eta+1)). u1 is bounded by "
+            "eqn_bound_final_u, and V at the upper bound of u1 is T beta f_u/(4 alpha) for every "
+            "T1: the maximum of V is reached along that edge for every feasible T1, not at a "
+            "particular T1.",
+            "tests/test_optimal_checks.py::test_problem2_V_claim",
+            (
+                _cmp(
+                    "claimed maximiser T1 vs the largest feasible T1",
+                    printed.T1_BOUNDS[1],
+                    bd.T1_upper[1],
+                    False,
+                ),
+                _cmp("d V_max / d T1", 0, sp.diff(p2.V_max, T1)),
+            ),
+        ),
+        Entry(
+            "unlabelled:discussion_H_I",
+            "Discussion: all admissible H, I meeting eqn_excursion_compute_final_L give the same "
+            "power",
+            "agrees",
+            "W_{T,T1} under E(T) = L contains no integral of H or I.",
+            "tests/test_optimal_checks.py::test_complete_optimal_force_simulated",
+            (
+                _cmp(
+                    "d W_T_L / d J_H + d W_T_L / d J_I",
+                    0,
+                    sp.diff(pf.W_T_L, JH) + sp.diff(pf.W_T_L, JI),
+                ),
+            ),
+        ),
         Entry(
             "unlabelled:T2_ratio",
             "T2 = (1-rho)/(2 rho) (T1 + T3) from u(t1+T) = u(t1)",

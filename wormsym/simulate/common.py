@@ -52,6 +52,14 @@ def regime_at_rest(applied: float, fr: Friction) -> int:
     return 0
 
 
+def threshold_edge(regime, applied, fr: Friction) -> tuple[int, int]:
+    """For stuck blocks pushed exactly at a static threshold, its direction (else 0)."""
+    out = []
+    for r, a in zip(regime, applied, strict=True):
+        out.append(0 if r != 0 else (1 if a == fr.f_fw else (-1 if a == -fr.f_bw else 0)))
+    return (out[0], out[1])
+
+
 def acceleration(applied: float, regime: int, mass: float, fr: Friction) -> float:
     """``x''`` of a block under the applied force and the friction of its regime."""
     if regime > 0:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..params import Friction, ParameterError
-from .common import acceleration, friction_power, regime_at_rest, sign
+from .common import acceleration, friction_power, regime_at_rest, sign, threshold_edge
 from .force import PiecewiseConstant
 from .result import Piece, SimulationResult
 
@@ -127,6 +127,7 @@ def simulate_exact(
                     dissipation=diss,
                     state=state,
                     v_zeros=vz,
+                    edge=threshold_edge(regime, applied, fr),
                 )
             )
             y, tc = y_end, te

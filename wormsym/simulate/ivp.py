@@ -12,7 +12,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..params import Friction
-from .common import acceleration, friction_power, regime_at_rest, sign
+from .common import acceleration, friction_power, regime_at_rest, sign, threshold_edge
 from .force import Profile
 from .result import Piece, SimulationResult
 
@@ -152,6 +152,7 @@ def simulate_ivp(
                     dissipation=float(y_end[6] - y[6]),
                     state=(lambda t, dense=dense: tuple(dense(t)[:4])),
                     v_zeros=vz,
+                    edge=threshold_edge(regime, (-f_c, f_c), fr),
                 )
             )
             y, tc = y_end, te

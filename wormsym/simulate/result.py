@@ -31,6 +31,11 @@ class Piece:
         gives arrays).
     v_zeros : tuple
         Times in ``[t0, t1]`` where ``v = (x2' - x1')/2`` vanishes (extrema of d).
+    edge : tuple
+        For a stuck block whose push is exactly at a static threshold (``f_fw``
+        forward, ``-f_bw`` backward) the direction of that threshold, else 0: the
+        static friction then equals the kinetic one, and the motion is the boundary
+        of the sliding case (e.g. case 3 with ``x1' = 0`` under ``F = f_bw``).
     """
 
     t0: float
@@ -44,11 +49,17 @@ class Piece:
     dissipation: float
     state: Callable[[np.ndarray | float], tuple]
     v_zeros: tuple[float, ...] = ()
+    edge: tuple[int, int] = (0, 0)
 
     @property
     def case(self) -> int | None:
-        """The paper's case number (1-8), or ``None`` while a block sticks."""
-        return case_of(self.sign_f, *self.regime)
+        """The paper's case number (1-8), or ``None`` while a block sticks.
+
+        A block stuck exactly at a static threshold counts as sliding in that
+        direction (see ``edge``).
+        """
+        signs = [r if r != 0 else e for r, e in zip(self.regime, self.edge, strict=True)]
+        return case_of(self.sign_f, *signs)
 
 
 @dataclass
@@ -127,13 +138,22 @@ class SimulationResult:
         """Consecutive pieces of the same regime merged.
 
         Each item has ``start, end, duration, case`` (1-8, or ``None`` while a block
-        sticks) and ``regime`` (e.g. ``"+0"``: block 1 forward, block 2 stuck) and
-        ``sign_f``.
+        sticks off a threshold), ``regime`` (of its first piece, e.g. ``"+0"``: block 1
+        forward, block 2 stuck) and ``sign_f``. Pieces of the same case merge.
         """
         out: list[dict] = []
         for p in self.pieces:
             reg = "".join("+-0"[(1, -1, 0).index(r)] for r in p.regime)
-            if out and out[-1]["regime"] == reg and out[-1]["sign_f"] == p.sign_f:
+            c = p.case
+            same = (
+                out
+                and out[-1]["sign_f"] == p.sign_f
+                and (
+                    (c is not None and out[-1]["case"] == c)
+                    or (c is None and out[-1]["case"] is None and out[-1]["regime"] == reg)
+                )
+            )
+            if same:
                 out[-1]["end"] = p.t1
             else:
                 out.append(

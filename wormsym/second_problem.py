@@ -1,0 +1,208 @@
+"""The paper's second problem, numerically: the best ``(T1, Tmin)`` pair for ``P_u``.
+
+The gait variables are placed by their *relative* position between the lower and
+upper bounds of STEP 4, as in the paper's Simulations section:
+
+* ``T1 = T1r * T1_hi`` with ``T1_hi = min(T rho/(1+rho), T rho/(1+rho) (eta-1)/(eta+1))``
+  (``bounds="derived"``) or ``T rho/(1+rho)`` (``bounds="paper"``, the printed
+  ``eqn_bound_final_T1``);
+* ``u1 = u_lo + u_ratio (u_hi - u_lo)`` (``eqn_bound_final_u``);
+* ``v1 = v_lo + v_ratio (v_hi - v_lo)`` (``eqn_bound_final_v``; ``bounds="paper"``
+  uses the printed ``K``);
+* ``Tmin = Tmin_lo + Tminr (Tmin_hi - Tmin_lo)`` (``eqn_bound_final_Tmin``).
+
+For fixed ``T1``, ``P_u`` is a convex quadratic in ``Tmin`` (STEP 5), so the best
+``Tmin`` on each interval where ``E(T) = L`` is attainable is the clipped vertex;
+the best ``T1r`` is then found by a grid search refined with a bounded scalar
+minimisation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+import sympy as sp
+from scipy.optimize import minimize_scalar
+
+from . import bounds, excursion, gait, optimal, printed
+from .register import _primary
+from .symbols import T1, K, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
+
+_ARGS = (T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin)
+
+
+@cache
+def _fns() -> dict:
+    b, op, at = bounds.derive(), optimal.derive(), excursion.attainable()
+    K_p = _primary(printed.K_PRINTED)
+    v_lo_paper = _primary(printed.V1_BOUNDS[0].subs(K, K_p))
+
+    def lam(expr):
+        return sp.lambdify(_ARGS, expr, modules="numpy", cse=True)
+
+    def poly_coeffs(expr):
+        return [lam(c) for c in sp.Poly(sp.expand(sp.cancel(expr)), Tmin).all_coeffs()]
+
+    return {
+        "T1_hi_derived": lam(sp.Min(*b.T1_upper)),
+        "T1_hi_paper": lam(gait.derive().T1_max),
+        "u_lo": lam(b.u1_lower[0]),
+        "u_hi": lam(b.u1_upper[0]),
+        "v_lo_derived": lam(sp.Max(*b.v1_lower)),
+        "v_lo_paper": lam(v_lo_paper),
+        "v_hi": lam(b.v1_upper[0]),
+        "tm_lo": lam(sp.Max(*b.Tmin_lower)),
+        "tm_hi": lam(sp.Min(*b.Tmin_upper)),
+        "P_u": lam(op.P_u),
+        "P_u_coeffs": poly_coeffs(op.P_u),
+        "E_min": lam(at.E_min),
+        "E_max": lam(at.E_max),
+        "E_min_coeffs": poly_coeffs(at.E_min),
+        "E_max_coeffs": poly_coeffs(at.E_max),
+    }
+
+
+@dataclass(frozen=True)
+class Constants:
+    """The physical constants of a sweep: ``T, f_bw, f_fw, f_u, L``."""
+
+    T: float
+    f_bw: float
+    f_fw: float
+    f_u: float
+    L: float
+
+    def args(self, T1v, u1v=0.0, v1v=0.0, Tminv=0.0) -> tuple:
+        """Positional arguments of the generated evaluators."""
+        return (self.T, self.f_bw, self.f_fw, self.f_u, self.L, T1v, u1v, v1v, Tminv)
+
+
+def place(
+    c: Constants,
+    T1r: np.ndarray | float,
+    Tminr: np.ndarray | float,
+    u_ratio: float,
+    v_ratio: float,
+    bounds_kind: str = "derived",
+) -> dict[str, np.ndarray]:
+    """Absolute ``T1, u1, v1, Tmin`` from relative positions (see the module docstring)."""
+    if bounds_kind not in ("derived", "paper"):
+        raise ValueError(f"bounds_kind must be 'derived' or 'paper', got {bounds_kind!r}")
+    fn = _fns()
+    T1r, Tminr = np.broadcast_arrays(np.asarray(T1r, float), np.asarray(Tminr, float))
+    T1v = T1r * fn[f"T1_hi_{bounds_kind}"](*c.args(0.0))
+    u_lo, u_hi = fn["u_lo"](*c.args(T1v)), fn["u_hi"](*c.args(T1v))
+    u1v = u_lo + u_ratio * (u_hi - u_lo)
+    v_lo = fn[f"v_lo_{bounds_kind}"](*c.args(T1v, u1v))
+    v_hi = fn["v_hi"](*c.args(T1v, u1v))
+    v1v = v_lo + v_ratio * (v_hi - v_lo)
+    tlo, thi = fn["tm_lo"](*c.args(T1v, u1v, v1v)), fn["tm_hi"](*c.args(T1v, u1v, v1v))
+    Tm = tlo + Tminr * (thi - tlo)
+    return {
+        "T1": T1v,
+        "u1": u1v,
+        "v1": v1v,
+        "Tmin": Tm,
+        "Tmin_lo": tlo,
+        "Tmin_hi": thi,
+        "v1_lo": v_lo,
+        "v1_hi": v_hi,
+        "u1_lo": u_lo,
+        "u1_hi": u_hi,
+    }
+
+
+def P_u_grid(c: Constants, T1r, Tminr, u_ratio, v_ratio, bounds_kind="derived") -> dict:
+    """``P_u`` (optimal G, ``E = L``) and the attainability of ``L`` on a grid."""
+    fn = _fns()
+    pl = place(c, T1r, Tminr, u_ratio, v_ratio, bounds_kind)
+    a = c.args(pl["T1"], pl["u1"], pl["v1"], pl["Tmin"])
+    E_lo, E_hi = fn["E_min"](*a), fn["E_max"](*a)
+    return {
+        **pl,
+        "P_u": fn["P_u"](*a),
+        "E_min": E_lo,
+        "E_max": E_hi,
+        "attainable": (E_lo <= c.L) & (c.L <= E_hi),
+    }
+
+
+def best_Tmin(c: Constants, T1v: float, u1v: float, v1v: float, lo: float, hi: float):
+    """The ``Tmin`` in ``[lo, hi]`` minimising ``P_u`` where ``E(T) = L`` is attainable.
+
+    Returns ``(Tmin, P_u)`` or ``(nan, inf)`` if ``L`` is attainable nowhere.
+    """
+    fn = _fns()
+    a = c.args(T1v, u1v, v1v, 0.0)
+    cuts = [lo, hi]
+    for key in ("E_min_coeffs", "E_max_coeffs"):
+        co = [float(f(*a)) for f in fn[key]]
+        co[-1] -= c.L
+        for r in np.roots(co) if any(co[:-1]) else []:
+            if abs(r.imag) < 1e-12 and lo < r.real < hi:
+                cuts.append(float(r.real))
+    cuts = sorted(cuts)
+    pc = [float(f(*a)) for f in fn["P_u_coeffs"]]
+    vertex = -pc[1] / (2 * pc[0])
+    best = (float("nan"), float("inf"))
+    for x0, x1 in zip(cuts, cuts[1:], strict=False):
+        mid = 0.5 * (x0 + x1)
+        am = c.args(T1v, u1v, v1v, mid)
+        if not fn["E_min"](*am) <= c.L <= fn["E_max"](*am):
+            continue
+        x = min(max(vertex, x0), x1)
+        val = float(np.polyval(pc, x))
+        if val < best[1]:
+            best = (x, val)
+    return best
+
+
+@dataclass(frozen=True)
+class OptimalPair:
+    """The optimum of the second problem for ``P_u``."""
+
+    T1r: float
+    Tminr: float
+    T1: float
+    Tmin: float
+    u1: float
+    v1: float
+    P_u: float
+
+
+def optimal_pair(
+    c: Constants, u_ratio: float, v_ratio: float, bounds_kind: str = "derived", n_grid: int = 400
+) -> OptimalPair:
+    """Minimise ``P_u`` over ``(T1r, Tminr)`` subject to ``E(T) = L`` being attainable.
+
+    Raises
+    ------
+    ValueError
+        If ``E(T) = L`` is attainable nowhere on the ``T1`` range.
+    """
+
+    def f(T1r: float) -> float:
+        pl = place(c, T1r, 0.0, u_ratio, v_ratio, bounds_kind)
+        vals = [float(np.asarray(pl[k])) for k in ("T1", "u1", "v1", "Tmin_lo", "Tmin_hi")]
+        if not vals[3] <= vals[4]:
+            return float("inf")
+        return best_Tmin(c, *vals)[1]
+
+    grid = (np.arange(n_grid) + 0.5) / n_grid
+    vals = np.array([f(x) for x in grid])
+    if not np.isfinite(vals).any():
+        raise ValueError("E(T) = L is attainable for no T1 in the range: L is out of reach")
+    k = int(np.argmin(vals))
+    lo, hi = grid[max(k - 1, 0)] - 0.5 / n_grid, grid[min(k + 1, n_grid - 1)] + 0.5 / n_grid
+    res = minimize_scalar(
+        f, bounds=(max(lo, 1e-12), min(hi, 1 - 1e-12)), method="bounded", options={"xatol": 1e-12}
+    )
+    T1r = float(res.x) if res.fun <= vals[k] else float(grid[k])
+    pl = place(c, T1r, 0.0, u_ratio, v_ratio, bounds_kind)
+    T1v, u1v, v1v, tlo, thi = (
+        float(np.asarray(pl[k])) for k in ("T1", "u1", "v1", "Tmin_lo", "Tmin_hi")
+    )
+    Tm, Pu = best_Tmin(c, T1v, u1v, v1v, tlo, thi)
+    return OptimalPair(T1r, (Tm - tlo) / (thi - tlo), T1v, Tm, u1v, v1v, Pu)
