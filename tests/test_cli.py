@@ -49,9 +49,22 @@ def test_evaluate_json_keys(capsys):
 
 
 def test_evaluate_table(capsys):
-    assert main(["evaluate", *ARGS]) == 0
+    assert main(["evaluate", *ARGS, "--exact"]) == 0
     out = capsys.readouterr().out
     assert "T2" in out and "(= 45/11)" in out
+    assert main(["evaluate", *ARGS]) == 0
+    out = capsys.readouterr().out
+    assert "4.09090909090909" in out
+
+
+def test_evaluate_numeric_equals_exact(capsys):
+    assert main(["evaluate", *ARGS, "--json", "--exact"]) == 0
+    ex = json.loads(capsys.readouterr().out)
+    assert main(["evaluate", *ARGS, "--json"]) == 0
+    nu = json.loads(capsys.readouterr().out)
+    assert ex.keys() == nu.keys()
+    for k in ex:
+        assert nu[k] == pytest.approx(ex[k], rel=1e-12, abs=1e-12), k
 
 
 @pytest.mark.parametrize(

@@ -21,6 +21,7 @@ import sympy as sp
 
 from . import boundary, gait
 from .calculus import tidy
+from .labels import BOUND_LABEL, ETA_MESSAGE
 from .symbols import T1, T2, T3, Tmin, f_bw, f_fw, f_u, u1, v1
 
 
@@ -188,15 +189,6 @@ def feasible_intervals(values: dict[sp.Symbol, sp.Expr]) -> dict[str, Interval]:
     return out
 
 
-#: the paper's label of each gait variable's bound
-BOUND_LABEL = {
-    "T1": "eqn_bound_final_T1 (with the v1 interval non-empty)",
-    "u1": "eqn_bound_final_u",
-    "v1": "eqn_bound_final_v (as derived; see the register)",
-    "Tmin": "eqn_bound_final_Tmin",
-}
-
-
 def check_feasible(values: dict[sp.Symbol, sp.Expr]) -> dict[str, Interval]:
     """Raise :class:`~wormsym.params.ParameterError` unless the point is feasible.
 
@@ -211,10 +203,7 @@ def check_feasible(values: dict[sp.Symbol, sp.Expr]) -> dict[str, Interval]:
     from .params import ParameterError
 
     if not values[f_u] > values[f_bw]:
-        raise ParameterError(
-            "f_u > f_bw (eta > 1) is needed: with f_u = f_bw the only admissible force "
-            "is F = f_bw and the switching times tau1, tau2 of STEP 3 are undefined"
-        )
+        raise ParameterError(ETA_MESSAGE)
     iv = feasible_intervals(values)
     names = {"T1": T1, "u1": u1, "v1": v1, "Tmin": Tmin}
     for key in ("T1", "u1", "v1", "Tmin"):

@@ -46,6 +46,8 @@ def _gait(ns: argparse.Namespace) -> GaitParameters:
 
 
 def _fmt(x: object) -> str:
+    if isinstance(x, float):
+        return f"{x:.15g}"
     if isinstance(x, Fraction):
         return f"{float(x):.15g}" + ("" if x.denominator == 1 else f"  (= {x})")
     return str(x)
@@ -65,11 +67,34 @@ def cmd_derive(ns: argparse.Namespace) -> int:
     return 0
 
 
+def _numeric_values(p: GaitParameters, strict: bool) -> dict[str, object]:
+    from . import numeric
+
+    kw = {k: float(v) for k, v in p.as_dict().items()}
+    values: dict[str, object] = {
+        k: float(v) for k, v in numeric.evaluate_all(**kw).items() if k != "L_attainable"
+    }
+    values["L_attainable"] = bool(numeric.L_attainable(**kw))
+    if strict and not values["L_attainable"]:
+        raise ParameterError(
+            f"E(T) = L cannot be met (eqn_excursion_compute_final_L): L = {kw['L']:.12g}, "
+            f"attainable interval [{values['E_min']:.12g}, {values['E_max']:.12g}] for these "
+            "(T1, u1, v1, Tmin) with the optimal G"
+        )
+    return values
+
+
 def cmd_evaluate(ns: argparse.Namespace) -> int:
     """Evaluate every derived quantity at one parameter point."""
-    from .exact import evaluate
+    p = _gait(ns)
+    if ns.exact:
+        from .exact import evaluate
 
-    values = evaluate(_gait(ns), check=not ns.no_check, strict=ns.strict)
+        values = evaluate(p, check=not ns.no_check, strict=ns.strict)
+    elif ns.no_check:
+        raise ParameterError("--no-check needs --exact (the numeric evaluators always check)")
+    else:
+        values = _numeric_values(p, ns.strict)
     if ns.json:
         print(json.dumps({k: _json_value(v) for k, v in values.items()}, indent=2))
     else:
@@ -122,6 +147,15 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_export(ns: argparse.Namespace) -> int:
+    """Write the formulas as code in one language."""
+    from .export import export
+
+    for path in export(ns.lang, ns.out):
+        print(path)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``wormsym`` command."""
     p = argparse.ArgumentParser(
@@ -136,6 +170,11 @@ def build_parser() -> argparse.ArgumentParser:
     _add_gait_options(e)
     e.add_argument("--json", action="store_true", help="print one JSON object")
     e.add_argument(
+        "--exact",
+        action="store_true",
+        help="exact rational evaluation with SymPy (slower start); default: generated numpy",
+    )
+    e.add_argument(
         "--strict",
         action="store_true",
         help="an unattainable L (E(T) = L impossible) is an error",
@@ -143,7 +182,7 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument(
         "--no-check",
         action="store_true",
-        help="skip the existence conditions of STEP 4 (results may be meaningless)",
+        help="with --exact: skip the existence conditions of STEP 4 (results may be meaningless)",
     )
     e.set_defaults(func=cmd_evaluate)
     sm = sub.add_parser("simulate", help="simulate one period of the gait's force")
@@ -170,6 +209,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sm.add_argument("--no-check", action="store_true", help="skip the STEP 4 conditions")
     sm.set_defaults(func=cmd_simulate)
+    x = sub.add_parser("export", help="write the formulas as code (SymPy printers)")
+    x.add_argument(
+        "--lang",
+        required=True,
+        choices=("python", "c", "fortran", "julia", "octave", "latex", "json"),
+    )
+    x.add_argument("--out", required=True, help="output folder (created)")
+    x.set_defaults(func=cmd_export)
     return p
 
 

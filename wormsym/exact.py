@@ -12,7 +12,8 @@ from fractions import Fraction
 
 import sympy as sp
 
-from . import boundary, bounds, excursion, gait, optimal, performance
+from . import bounds, gait
+from .catalog import catalog
 from .params import GaitParameters
 from .symbols import T1, T3, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
 
@@ -48,56 +49,12 @@ def exact_values(p: GaitParameters) -> dict[sp.Symbol, sp.Rational]:
 def formulas() -> dict[str, sp.Expr]:
     """Every quantity that ``wormsym evaluate`` reports, as a SymPy expression.
 
-    Keys and meaning (paper normalisation, ``t1 = 0``):
-
-    ``T2, T3`` (``eqn_T2``, ``eqn_T3``); ``c1, c2, c3`` and ``H_end, G_end, I_end,
-    G_mid`` (``eqn_*_bound_final``, ``eqn_G_internal``); ``h``
-    (``eqn_excursion_compute_final``); ``X, V`` (``eqn_V_final``); ``W1_const,
-    W2_const, W3_const, W_const`` (STEP 2); ``tau1, tau2`` (STEP 3); ``W_T, P_u``
-    (``eqn_work_final_L`` with the optimal G, ``eqn_P_U``); ``t_dmin = t2 + Tmin``
-    and ``t_dmax = t5 + Tmin`` (times of minimum and maximum ``d``); ``E_min, E_max``
-    (the excursion that admissible H and I reach with the optimal G); ``sigma_H,
-    sigma_I, p_H, p_I`` (length and start of the ``f_u`` arcs of H and I that meet
-    ``E(T) = L``); ``V_max`` (problem 2) and ``P_u_floor`` (the friction floor).
+    The catalogue :func:`wormsym.catalog.catalog` (names, paper labels, meanings),
+    plus ``_T3`` (private: ``T3`` with the derived durations inserted).
     """
-    g, b, e = gait.derive(), boundary.derive(), excursion.derive()
-    pf, op = performance.derive(), optimal.derive()
-    at, p2 = excursion.attainable(), optimal.problem2()
-    dur = gait.durations()
-    t2 = T1
-    return {
-        "T2": g.T2,
-        "T3": g.T3,
-        "c1": b.c1,
-        "c2": b.c2,
-        "c3": b.c3,
-        "H_end": b.H_end,
-        "G_end": b.G_end,
-        "G_mid": b.G_mid,
-        "I_end": b.I_end,
-        "h": e.h,
-        "X": pf.X,
-        "V": pf.V,
-        "W1_const": pf.W1_const,
-        "W2_const": pf.W2_const,
-        "W3_const": pf.W3_const,
-        "W_const": pf.W_const,
-        "tau1": op.tau1,
-        "tau2": op.tau2,
-        "W_T": op.W_T,
-        "P_u": op.P_u,
-        "t_dmin": t2 + Tmin,
-        "t_dmax": t2 + Tmin + T / 2,
-        "E_min": at.E_min,
-        "E_max": at.E_max,
-        "sigma_H": at.sigma_H,
-        "sigma_I": at.sigma_I,
-        "p_H": at.p_H,
-        "p_I": at.p_I,
-        "V_max": p2.V_max,
-        "P_u_floor": p2.P_u_floor,
-        "_T3": dur[T3],
-    }
+    out = {f.name: f.expr for f in catalog()}
+    out["_T3"] = gait.durations()[T3]
+    return out
 
 
 def evaluate(
@@ -119,25 +76,19 @@ def evaluate(
     Returns
     -------
     dict
-        ``name -> Fraction`` for :func:`formulas`, plus ``Tmin_lo, Tmin_hi`` (the
-        feasible ``Tmin`` interval), ``Tmin_opt`` (the vertex of ``P_u(Tmin)`` clipped
-        to it), ``P_u_over_floor`` and ``L_attainable`` (a bool).
+        ``name -> Fraction`` for every formula of the catalogue, and ``L_attainable``
+        (a bool: ``E_min <= L <= E_max``).
     """
     from .params import ParameterError
 
     vals = exact_values(p)
-    iv = bounds.check_feasible(vals) if check else bounds.feasible_intervals(vals)
+    if check:
+        bounds.check_feasible(vals)
     out: dict[str, Fraction | bool] = {}
     for name, expr in formulas().items():
         if name.startswith("_"):
             continue
         out[name] = _fraction(sp.sympify(expr).subs(vals))
-    if "Tmin" in iv:
-        lo, hi = iv["Tmin"]
-        vertex = optimal.derive().Tmin_vertex.subs(vals)
-        out["Tmin_lo"], out["Tmin_hi"] = _fraction(lo), _fraction(hi)
-        out["Tmin_opt"] = _fraction(sp.Min(sp.Max(vertex, lo), hi))
-    out["P_u_over_floor"] = out["P_u"] / out["P_u_floor"]  # type: ignore[operator]
     E_lo, E_hi, Lv = out["E_min"], out["E_max"], vals[L]
     out["L_attainable"] = bool(E_lo <= Lv <= E_hi)  # type: ignore[operator]
     if strict and not out["L_attainable"]:

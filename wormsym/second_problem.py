@@ -26,7 +26,7 @@ import numpy as np
 import sympy as sp
 from scipy.optimize import minimize_scalar
 
-from . import bounds, excursion, gait, optimal, printed
+from . import printed
 from .register import _primary
 from .symbols import T1, K, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
 
@@ -34,34 +34,50 @@ _ARGS = (T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin)
 
 
 @cache
-def _fns() -> dict:
-    b, op, at = bounds.derive(), optimal.derive(), excursion.attainable()
+def _paper_v_lo():
+    """The printed lower bound of v1 (with the paper's K), for ``bounds_kind="paper"``."""
     K_p = _primary(printed.K_PRINTED)
-    v_lo_paper = _primary(printed.V1_BOUNDS[0].subs(K, K_p))
+    expr = _primary(printed.V1_BOUNDS[0].subs(K, K_p))
+    return sp.lambdify(_ARGS, expr, modules="numpy", cse=True)
 
-    def lam(expr):
-        return sp.lambdify(_ARGS, expr, modules="numpy", cse=True)
 
-    def poly_coeffs(expr):
-        return [lam(c) for c in sp.Poly(sp.expand(sp.cancel(expr)), Tmin).all_coeffs()]
+class _Generated:
+    """The generated evaluators (no validation), called with all nine parameters."""
 
-    return {
-        "T1_hi_derived": lam(sp.Min(*b.T1_upper)),
-        "T1_hi_paper": lam(gait.derive().T1_max),
-        "u_lo": lam(b.u1_lower[0]),
-        "u_hi": lam(b.u1_upper[0]),
-        "v_lo_derived": lam(sp.Max(*b.v1_lower)),
-        "v_lo_paper": lam(v_lo_paper),
-        "v_hi": lam(b.v1_upper[0]),
-        "tm_lo": lam(sp.Max(*b.Tmin_lower)),
-        "tm_hi": lam(sp.Min(*b.Tmin_upper)),
-        "P_u": lam(op.P_u),
-        "P_u_coeffs": poly_coeffs(op.P_u),
-        "E_min": lam(at.E_min),
-        "E_max": lam(at.E_max),
-        "E_min_coeffs": poly_coeffs(at.E_min),
-        "E_max_coeffs": poly_coeffs(at.E_max),
-    }
+    def __getitem__(self, name):
+        from .numeric import ARGS, formulas
+
+        fn = getattr(formulas, name)
+        idx = [
+            ("T", "f_bw", "f_fw", "f_u", "L", "T1", "u1", "v1", "Tmin").index(a) for a in ARGS[name]
+        ]
+        return lambda *a: fn(*(a[i] for i in idx))
+
+
+def _fns() -> dict:
+    g = _Generated()
+    names = (
+        "T1_hi",
+        "u1_lo",
+        "u1_hi",
+        "v1_lo",
+        "v1_hi",
+        "Tmin_lo",
+        "Tmin_hi",
+        "P_u",
+        "E_min",
+        "E_max",
+    )
+    out = {n: g[n] for n in names}
+    out["T1_hi_derived"] = out.pop("T1_hi")
+    out["T1_hi_paper"] = lambda *a: a[0] * a[2] / (a[1] + a[2])  # printed eqn_bound_final_T1
+    out["u_lo"], out["u_hi"], out["v_hi"] = out.pop("u1_lo"), out.pop("u1_hi"), out.pop("v1_hi")
+    out["v_lo_derived"] = out.pop("v1_lo")
+    out["v_lo_paper"] = _paper_v_lo()
+    out["tm_lo"], out["tm_hi"] = out.pop("Tmin_lo"), out.pop("Tmin_hi")
+    for key in ("P_u", "E_min", "E_max"):
+        out[f"{key}_coeffs"] = [g[f"{key}_{c}"] for c in "abc"]
+    return out
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,171 @@
+"""Exported code is tested by running it against the numpy evaluators.
+
+C (gcc) and Fortran (gfortran) are compiled and called through ctypes; Octave files are
+run by octave-cli. `.ci/run` installs gfortran and octave from Debian's packages; where a
+toolchain is missing the test is skipped and says so. Julia is not in the registries
+reachable here: its output is checked by structure only (every function defined once,
+balanced `function`/`end`), which this file states rather than claims more.
+"""
+
+import ctypes
+import json
+import re
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from wormsym import catalog, export, numeric
+
+RNG = np.random.default_rng(20261213)
+
+
+def feasible_points(n=12):
+    """Random feasible parameter points (placed inside the derived intervals)."""
+    pts = []
+    for _ in range(n):
+        kw = dict(T=RNG.uniform(4, 12), f_bw=RNG.uniform(0.5, 2), f_u=0.0, L=RNG.uniform(5, 30))
+        kw["f_fw"] = kw["f_bw"] * RNG.uniform(0.05, 0.8)
+        kw["f_u"] = kw["f_bw"] * RNG.uniform(1.5, 6)
+        kw["T1"] = RNG.uniform(0.05, 0.95) * numeric.T1_hi(**kw)
+        kw["u1"] = numeric.u1_lo(**kw) + RNG.uniform(0.05, 0.95) * (
+            numeric.u1_hi(**kw) - numeric.u1_lo(**kw)
+        )
+        kw["v1"] = numeric.v1_lo(**kw) + RNG.uniform(0.05, 0.95) * (
+            numeric.v1_hi(**kw) - numeric.v1_lo(**kw)
+        )
+        kw["Tmin"] = numeric.Tmin_lo(**kw) + RNG.uniform(0.05, 0.95) * (
+            numeric.Tmin_hi(**kw) - numeric.Tmin_lo(**kw)
+        )
+        pts.append({k: float(v) for k, v in kw.items()})
+    return pts
+
+
+POINTS = feasible_points()
+
+
+def _compare(name, got, want):
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * (1 + abs(want)), err_msg=name)
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory):
+    root = tmp_path_factory.mktemp("export")
+    for lang in export.LANGUAGES:
+        export.export(lang, root / lang)
+    return root
+
+
+def test_c_through_ctypes(exported):
+    if not shutil.which("gcc"):
+        pytest.skip("gcc not installed")
+    d = exported / "c"
+    lib = d / "libwormsym.so"
+    subprocess.run(
+        ["gcc", "-O2", "-shared", "-fPIC", "-o", str(lib), str(d / "wormsym.c"), "-lm"],
+        check=True,
+        cwd=d,
+    )
+    so = ctypes.CDLL(str(lib))
+    assert "#ifndef" in (d / "wormsym.h").read_text()
+    for f in catalog.catalog():
+        fn = getattr(so, "wormsym_" + f.name)
+        fn.restype = ctypes.c_double
+        fn.argtypes = [ctypes.c_double] * len(numeric.ARGS[f.name])
+        for kw in POINTS:
+            args = [kw[a] for a in numeric.ARGS[f.name]]
+            _compare(f.name, fn(*args), getattr(numeric, f.name)(**kw))
+
+
+def test_fortran_through_ctypes(exported):
+    if not shutil.which("gfortran"):
+        pytest.skip("gfortran not installed (.ci/run installs it)")
+    d = exported / "fortran"
+    lib = d / "libwormsym_f.so"
+    subprocess.run(
+        [
+            "gfortran",
+            "-O2",
+            "-shared",
+            "-fPIC",
+            "-ffree-line-length-none",
+            "-o",
+            str(lib),
+            str(d / "wormsym.f90"),
+        ],
+        check=True,
+        cwd=d,
+    )
+    so = ctypes.CDLL(str(lib))
+    for f in catalog.catalog():
+        fn = getattr(so, "wormsym_" + f.name.lower() + "_")  # gfortran name mangling
+        fn.restype = ctypes.c_double
+        fn.argtypes = [ctypes.POINTER(ctypes.c_double)] * len(numeric.ARGS[f.name])
+        for kw in POINTS:
+            args = [ctypes.byref(ctypes.c_double(kw[a])) for a in numeric.ARGS[f.name]]
+            _compare(f.name, fn(*args), getattr(numeric, f.name)(**kw))
+
+
+def test_octave_files_run(exported):
+    octave = shutil.which("octave-cli") or shutil.which("octave")
+    if not octave:
+        pytest.skip("octave not installed (.ci/run installs it)")
+    d = exported / "octave"
+    lines = ["format long;"]
+    for f in catalog.catalog():
+        for i, kw in enumerate(POINTS):
+            args = ", ".join(repr(kw[a]) for a in numeric.ARGS[f.name])
+            lines.append(f'printf("%s %d %.17g\\n", "{f.name}", {i}, wormsym_{f.name}({args}));')
+    (d / "run_all.m").write_text("\n".join(lines) + "\n")
+    out = subprocess.run(
+        [octave, "--no-gui", "--quiet", "--no-window-system", "run_all.m"],
+        cwd=d,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    seen = 0
+    for line in out.splitlines():
+        name, i, val = line.split()
+        _compare(name, float(val), getattr(numeric, name)(**POINTS[int(i)]))
+        seen += 1
+    assert seen == len(catalog.catalog()) * len(POINTS)
+
+
+def test_julia_structure_only(exported):
+    """Julia cannot be installed here (not in the reachable registries): structure only."""
+    text = (exported / "julia" / "wormsym.jl").read_text()
+    names = re.findall(r"^function (wormsym_\w+)\(([^)]*)\)", text, re.M)
+    assert [n for n, _ in names] == ["wormsym_" + f.name for f in catalog.catalog()]
+    for (_, args), f in zip(names, catalog.catalog(), strict=True):
+        assert [a.strip() for a in args.split(",")] == list(numeric.ARGS[f.name])
+    assert len(re.findall(r"^end$", text, re.M)) == len(names)
+
+
+def test_latex_document(exported):
+    text = (exported / "latex" / "wormsym_formulas.tex").read_text()
+    assert text.count(r"\begin{dmath*}") == text.count(r"\end{dmath*}") == len(catalog.catalog())
+    assert text.count("{") == text.count("}")
+    for f in catalog.catalog():
+        assert f.label.replace("_", r"\_") in text
+    assert r"\begin{document}" in text and r"\end{document}" in text
+
+
+def test_json_records_round_trip(exported):
+    recs = json.loads((exported / "json" / "wormsym_formulas.json").read_text())
+    assert [r["name"] for r in recs] == [f.name for f in catalog.catalog()]
+    from wormsym.register import STATUSES
+
+    for r, f in zip(recs, catalog.catalog(), strict=True):
+        expr = sp.sympify(eval(r["srepr"], sp.__dict__.copy()))  # noqa: S307 (our own srepr)
+        assert sp.srepr(expr) == r["srepr"]
+        assert [str(s) for s in sorted(expr.free_symbols, key=str)] == sorted(r["arguments"])
+        assert r["status"] in STATUSES
+        assert r["label"] == f.label
+
+
+def test_unknown_language():
+    with pytest.raises(ValueError, match="unknown language"):
+        export.sources("cobol")
