@@ -81,6 +81,12 @@ def catalog() -> tuple[Formula, ...]:
         ("sigma_I", at.sigma_I, "eqn_excursion_compute_final_L", "length of the f_u arc of I"),
         ("p_H", at.p_H, "eqn_excursion_compute_final_L", "start of the f_u arc of H for E = L"),
         ("p_I", at.p_I, "eqn_excursion_compute_final_L", "start of the f_u arc of I for E = L"),
+        (
+            "lambda_L",
+            at.lam,
+            "eqn_excursion_compute_final_L",
+            "position in [0, 1] of E = L between E_min (0) and E_max (1)",
+        ),
         ("V_max", p2.V_max, "unlabelled:problem2_V", "largest V over all feasible gaits"),
         ("P_u_floor", p2.P_u_floor, "eqn_P_U", "friction floor of P_u (any periodic gait)"),
         ("T1_hi", sp.Min(*bd.T1_upper), "eqn_bound_final_T1", "upper end of the T1 interval"),

@@ -156,6 +156,15 @@ def cmd_export(ns: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_reproduce(ns: argparse.Namespace) -> int:
+    """Reproduce the paper's Simulations section: figures and the results table."""
+    from .reproduce import reproduce
+
+    for path in reproduce(ns.out):
+        print(path)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``wormsym`` command."""
     p = argparse.ArgumentParser(
@@ -217,6 +226,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     x.add_argument("--out", required=True, help="output folder (created)")
     x.set_defaults(func=cmd_export)
+    r = sub.add_parser("reproduce", help="the paper's Simulations section: figures, results")
+    r.add_argument("--out", default="build/reproduce", help="output folder (default %(default)s)")
+    r.set_defaults(func=cmd_reproduce)
     return p
 
 

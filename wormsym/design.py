@@ -25,7 +25,12 @@ from .simulate.force import PiecewiseConstant
 KINDS = ("constant", "optimal")
 
 
-def half_period_arcs(values: dict[str, Fraction], params: dict, kind: str = "constant"):
+def half_period_arcs(
+    values: dict[str, Fraction],
+    params: dict,
+    kind: str = "constant",
+    unattainable: str = "constant",
+):
     """``[(start, end, F), ...]`` on ``[0, T/2)``, exact fractions.
 
     Parameters
@@ -37,6 +42,10 @@ def half_period_arcs(values: dict[str, Fraction], params: dict, kind: str = "con
         ``T, T1, Tmin, f_bw, f_u`` (Fractions or numbers).
     kind : {"constant", "optimal"}
         The design of case 2 (see the module docstring).
+    unattainable : {"constant", "nearest"}
+        With ``kind="optimal"`` and ``L`` outside ``[E_min, E_max]``: constant H and I
+        (default), or the H and I whose excursion is the nearest end of the interval
+        (``lambda_L`` clipped to [0, 1]).
 
     Raises
     ------
@@ -49,9 +58,17 @@ def half_period_arcs(values: dict[str, Fraction], params: dict, kind: str = "con
     T1, Tm, T2, T3 = fr["T1"], fr["Tmin"], values["T2"], values["T3"]
     t2, t3 = T1, T1 + T2
     fbw, fu = fr["f_bw"], fr["f_u"]
-    meet_L = kind == "optimal" and bool(values.get("L_attainable", False))
+    if unattainable not in ("constant", "nearest"):
+        raise ParameterError(f"unattainable must be 'constant' or 'nearest', got {unattainable!r}")
+    attainable = bool(values.get("L_attainable", False))
+    meet_L = kind == "optimal" and (attainable or unattainable == "nearest")
     if meet_L:
-        pH, sH, pI, sI = values["p_H"], values["sigma_H"], values["p_I"], values["sigma_I"]
+        sH, sI = values["sigma_H"], values["sigma_I"]
+        if attainable:
+            pH, pI = values["p_H"], values["p_I"]
+        else:  # the nearest end of [E_min, E_max]: lambda clipped to [0, 1]
+            lam = min(max(Fraction(values["lambda_L"]), Fraction(0)), Fraction(1))
+            pH, pI = lam * (T1 - sH), (1 - lam) * (T3 - sI)
         arcs = [
             ("case 1 (H), f_bw arc", 0, pH, fbw),
             ("case 1 (H), f_u arc", pH, pH + sH, fu),

@@ -35,6 +35,7 @@ ARGS = {
     'sigma_I': ('f_bw', 'f_u', 'u1', 'v1'),
     'p_H': ('T', 'f_bw', 'f_fw', 'f_u', 'L', 'T1', 'u1', 'v1', 'Tmin'),
     'p_I': ('T', 'f_bw', 'f_fw', 'f_u', 'L', 'T1', 'u1', 'v1', 'Tmin'),
+    'lambda_L': ('T', 'f_bw', 'f_fw', 'f_u', 'L', 'T1', 'u1', 'v1', 'Tmin'),
     'V_max': ('T', 'f_bw', 'f_fw', 'f_u'),
     'P_u_floor': ('T', 'f_fw'),
     'T1_hi': ('T', 'f_bw', 'f_fw', 'f_u'),
@@ -86,6 +87,7 @@ LABELS = {
     'sigma_I': 'eqn_excursion_compute_final_L',
     'p_H': 'eqn_excursion_compute_final_L',
     'p_I': 'eqn_excursion_compute_final_L',
+    'lambda_L': 'eqn_excursion_compute_final_L',
     'V_max': 'unlabelled:problem2_V',
     'P_u_floor': 'eqn_P_U',
     'T1_hi': 'eqn_bound_final_T1',
@@ -137,6 +139,7 @@ DOCS = {
     'sigma_I': 'length of the f_u arc of I',
     'p_H': 'start of the f_u arc of H for E = L',
     'p_I': 'start of the f_u arc of I for E = L',
+    'lambda_L': 'position in [0, 1] of E = L between E_min (0) and E_max (1)',
     'V_max': 'largest V over all feasible gaits',
     'P_u_floor': 'friction floor of P_u (any periodic gait)',
     'T1_hi': 'upper end of the T1 interval',
@@ -460,6 +463,26 @@ def p_I(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
     x50 = f_bw*f_fw
     x51 = x19 - 2*x50
     return (T**3*f_fw*x17*x20*x3 + T1*(T1*(2*T*x0*x3*(x15*x18 + x15*x27 + 2*x38 + x43 - 2*x46) - 2*x10*(x48 - x49 + x51) - 2*x35*(5*x27 + x49 + x51) - 2*x8*(x19 + 17*x27 + x31 - x34 - 6*x50)) + u1*(2*T*x0*(-f_bw*x47 + f_fw*x47 + f_fw*x48 + 5*x26 + 3*x39 + x44 - 6*x46) - x24*(7*f_bw - x45) - 8*x8*(5*f_bw - x45)) + v1*(-x24*(x2 + x40) + 2*x5*(11*f_fw*x27 + x41 + x43 + x44)) + x16*x21 - x33*(f_fw*x42 + x18 - 3*x19)) + Tmin*(T1*x22*x29 + Tmin*(8*T*f_bw*f_fw*f_u*x0*x3 - x10*x34 - x34*x35 - x34*x8) + x10*x30 + x30*x8 - x31*x33) + u1*(u1*(4*T*x0*(f_fw*x37 + x20 - 5*x36) - x11 - x9) + v1*(-24*x10 + 4*x5*(7*f_bw*f_fw + x20 - 7*x36)) + x23 - x32*(x19*x40 - 4*x26 + x36*x37 - x38 + x39 - x41)) + v1*(v1*(x13*x6 - x24) + x23 - x25*(f_bw**3*f_u - 17*f_bw*x26 + f_fw**4 + 7*x19*x27 + 8*x19*x28)) - x15*x16*x5)/(T1*(f_bw*x12 + f_bw*x13*x14*(f_bw + f_u) + 32*f_bw*x3*x8) + u1*(x12 + x3*x9 - x7) + v1*(16*v1*x1*x3 - x7))
+
+
+def lambda_L(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
+    """position in [0, 1] of E = L between E_min (0) and E_max (1) (eqn_excursion_compute_final_L)."""
+    x0 = f_bw + f_fw
+    x1 = -16*v1*x0
+    x2 = -f_u
+    x3 = f_bw + x2
+    x4 = 8*T*f_fw*x3
+    x5 = 16*x0
+    x6 = 32*x0
+    x7 = v1*x6
+    x8 = 8*x0
+    x9 = 4*x0
+    x10 = f_bw - f_fw
+    x11 = f_bw*f_u
+    x12 = -f_fw**2
+    x13 = T*(f_fw + x2)
+    x14 = 2*x0
+    return (L*x3*x9 - T**2*x10*(x11 + x12) + T1*(T1*x14*(3*f_bw**2 + 2*f_bw*f_fw + 4*x11 + x12) + f_bw*v1*x5 + 8*u1*x0**2 - x10*x13*x14) + Tmin*(T*f_u*x10*x9 - Tmin*x11*x8) + u1*(-x1 - x13*x9) + v1**2*x8)/(T1*(T1*f_bw*x5*(f_bw + f_u) + f_bw*u1*x6 + f_bw*x7) + u1*(u1*x5 - x4 + x7) + v1*(-x1 - x4))
 
 
 def V_max(T, f_bw, f_fw, f_u):

@@ -1,0 +1,116 @@
+"""The reproduction of the Simulations section: figure data checked against the simulator."""
+
+from fractions import Fraction
+
+import numpy as np
+import pytest
+
+from wormsym import numeric, reproduce
+from wormsym.cli import main
+from wormsym.design import half_period_arcs, period_force
+from wormsym.simulate import simulate
+from wormsym.simulate.result import summary
+
+
+@pytest.fixture(scope="module")
+def rep():
+    return reproduce.compute()
+
+
+def test_figure2_orbit_is_periodic(rep):
+    r = rep.fig2["result"]
+    y0, y1 = r.pieces[0].y0, r.final_state
+    np.testing.assert_allclose(y1[2:], y0[2:], atol=1e-12)  # velocities return
+    np.testing.assert_allclose(y1[1] - y1[0], y0[1] - y0[0], atol=1e-12)  # d returns
+    assert [m["case"] for m in r.modes()] == [1, 2, 3, 4, 5, 6]
+    assert rep.fig2["positive_roots"] == []
+    assert rep.fig2["family"]["v1"] == pytest.approx(-199 / 67, rel=1e-15)
+    # the plotted data are the simulator's
+    np.testing.assert_allclose(rep.fig2["sample"]["v"][0], -199 / 67, rtol=1e-15)
+
+
+def _simulated_P_u(pt, L=None, unattainable="nearest"):
+    kw = dict(pt)
+    if L is not None:
+        kw["L"] = L
+    vals = {
+        k: Fraction(float(v)) for k, v in numeric.evaluate_all(**kw).items() if k != "L_attainable"
+    }
+    vals["L_attainable"] = bool(numeric.L_attainable(**kw))
+    prm = {k: Fraction(kw[k]) for k in ("T", "T1", "Tmin", "f_bw", "f_u")}
+    arcs = half_period_arcs(vals, prm, "optimal", unattainable=unattainable)
+    r = simulate(
+        (kw["f_fw"], kw["f_bw"]),
+        period_force(arcs, prm["T"]),
+        (0.0, 40.0, kw["u1"] - kw["v1"], kw["u1"] + kw["v1"]),
+        periods=1,
+    )
+    s = summary(r, kw["T"])
+    return s, s["W"] / (kw["T"] * s["X"])
+
+
+@pytest.mark.parametrize("ij", [(10, 30), (70, 112), (110, 170)])
+def test_figure3_values_against_simulation(rep, ij):
+    """The plotted P_u(L) is affine in L; the simulated gait with the nearest attainable
+    E has P_u = P_u(L = E_simulated)."""
+    i, j = ij
+    f3 = rep.fig3
+    pt = reproduce._point(float(f3["T1r"][i]), float(f3["Tminr"][j]))
+    s, pu_sim = _simulated_P_u(pt)
+    pu_formula_at_E = float(numeric.P_u(**{**pt, "L": s["E"]}))
+    np.testing.assert_allclose(pu_sim, pu_formula_at_E, rtol=1e-9)
+    np.testing.assert_allclose(f3["P_u"][i, j], float(numeric.P_u(**pt)), rtol=1e-12)
+    assert not f3["attainable"][i, j] and f3["feasible"][i, j]
+
+
+def test_figure3_P_u_independent_of_T1r_by_simulation(rep):
+    """Two T1r on the line of minima, one attainable L: the simulated P_u is the same."""
+    line = rep.fig3["line_Tminr"]
+    pts = [reproduce._point(t1r, line) for t1r in (0.2, 0.5)]
+    lo = max(float(numeric.E_min(**p)) for p in pts)
+    hi = min(float(numeric.E_max(**p)) for p in pts)
+    assert lo < hi
+    L = 0.5 * (lo + hi)
+    res = [_simulated_P_u(p, L=L, unattainable="constant") for p in pts]
+    for s, _ in res:
+        np.testing.assert_allclose(s["E"], L, rtol=1e-9)
+    np.testing.assert_allclose(res[0][1], res[1][1], rtol=1e-9)
+    np.testing.assert_allclose(res[0][1], float(numeric.P_u(**{**pts[0], "L": L})), rtol=1e-9)
+
+
+def test_figure4_and_5_against_the_simulator(rep):
+    f4, s = rep.fig4, rep.fig4["summary"]
+    pt = f4["point"]
+    assert [m["case"] for m in s["modes"]] == [1, 2, 3, 4, 5, 6]
+    np.testing.assert_allclose(s["t_dmin"], pt["T1"] + pt["Tmin"], rtol=1e-9)
+    np.testing.assert_allclose(s["t_dmax"], s["t_dmin"] + pt["T"] / 2, rtol=1e-9)
+    np.testing.assert_allclose(s["E"], f4["values"]["E_max"], rtol=1e-9)  # nearest end
+    np.testing.assert_allclose(s["X"], f4["values"]["X"], rtol=1e-9)
+    levels = {F for _, _, F in f4["arcs"]}
+    assert levels <= {pt["f_bw"], pt["f_u"]}  # bang-bang everywhere
+    smp = rep.fig5["sample"]
+    assert smp["x2"][0] - smp["x1"][0] == pytest.approx(40.0)
+    com = (smp["x1"] + smp["x2"]) / 2
+    np.testing.assert_allclose(com[-1] - com[0], f4["values"]["X"], rtol=1e-9)
+
+
+def test_results_table(rep):
+    keys = {"quantity", "paper", "wormsym", "agrees", "explanation"}
+    assert all(set(r) == keys for r in rep.rows)
+    q = {r["quantity"]: r for r in rep.rows}
+    assert q["Tminr at the minimum of P_u"]["agrees"] is True
+    assert q["L = E(T) met at the optimum"]["agrees"] is False
+    assert q["maximum excursion time t_dmax"]["agrees"] is False
+    for r in rep.rows:
+        assert r["explanation"]
+
+
+def test_cli_reproduce_is_deterministic(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    assert main(["reproduce", "--out", str(a)]) == 0
+    assert main(["reproduce", "--out", str(b)]) == 0
+    assert (a / "results.json").read_bytes() == (b / "results.json").read_bytes()
+    for name in ("figure2", "figure3", "figure4", "figure5"):
+        assert (a / f"{name}.png").stat().st_size > 10_000
+        assert (a / f"{name}.svg").read_text().startswith("<?xml")
+    assert (a / "results.md").read_text().startswith("# Paper vs wormsym")
