@@ -165,6 +165,21 @@ def cmd_reproduce(ns: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_book(ns: argparse.Namespace) -> int:
+    """Build the Jupyter Book and the reproduction report; print where to open them."""
+    from .book import BuildError, build
+
+    try:
+        paths = build(pdf=ns.pdf, report=not ns.no_report)
+    except BuildError as exc:
+        print(f"wormsym book: error: {exc}", file=sys.stderr)
+        return 1
+    print(f"book: open {paths[0]}")
+    for p in paths[1:]:
+        print(f"also: {p}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``wormsym`` command."""
     p = argparse.ArgumentParser(
@@ -229,6 +244,14 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("reproduce", help="the paper's Simulations section: figures, results")
     r.add_argument("--out", default="build/reproduce", help="output folder (default %(default)s)")
     r.set_defaults(func=cmd_reproduce)
+    bk = sub.add_parser("book", help="build the Jupyter Book (HTML; --pdf for the PDF)")
+    bk.add_argument("--pdf", action="store_true", help="also build the PDF (needs TeX Live)")
+    bk.add_argument(
+        "--no-report",
+        action="store_true",
+        help="skip the standalone HTML report of the reproduction",
+    )
+    bk.set_defaults(func=cmd_book)
     return p
 
 

@@ -104,12 +104,24 @@ def in_paper_terms(expr: sp.Expr) -> sp.Expr:
 
 @dataclass(frozen=True)
 class ImpossibleCase:
-    """Why a case cannot occur in a forward gait."""
+    """Why a case cannot occur in a forward gait.
+
+    Attributes
+    ----------
+    case : int
+        7 or 8.
+    u_expr : sympy.Expr
+        ``u`` written with positive speeds ``a, b``.
+    u_is_negative : bool
+        SymPy's verdict that ``u < 0``.
+    udot : sympy.Expr
+        ``u'`` in that case (``f_bw``: the worm would slide backward).
+    """
 
     case: int
-    u_expr: sp.Expr  #: u written with positive speeds a, b
-    u_is_negative: bool  #: SymPy's verdict that u < 0
-    udot: sp.Expr  #: u' in that case (f_bw > 0: the worm is sliding backward)
+    u_expr: sp.Expr
+    u_is_negative: bool
+    udot: sp.Expr
 
 
 @cache

@@ -1,0 +1,20 @@
+format: jb-book
+root: book/intro
+parts:
+  - caption: The derivations
+    chapters:
+      - file: derivations/01-model
+      - file: derivations/02-gait
+      - file: derivations/03-boundary-conditions
+      - file: derivations/04-performance
+      - file: derivations/05-pontryagin
+      - file: derivations/06-existence
+  - caption: Results
+    chapters:
+      - file: derivations/07-simulations
+      - file: derivations/08-errata
+      - file: derivations/09-export
+  - caption: Reference
+    chapters:
+      - file: book/cite
+      - file: book/api
