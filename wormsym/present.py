@@ -15,7 +15,9 @@ def eq(lhs: str | sp.Expr, rhs: sp.Expr, label: str | None = None):
     from IPython.display import Math, display
 
     left = lhs if isinstance(lhs, str) else sp.latex(lhs)
-    tag = rf"\qquad\text{{({label})}}" if label else ""
+    # \mathtt with escaped underscores and explicit spaces: valid in MathJax and in LaTeX
+    lab = (label or "").replace("_", r"\_").replace(" ", r"\ ")
+    tag = rf"\qquad \mathtt{{({lab})}}" if label else ""
     display(Math(f"{left} = {sp.latex(rhs)}{tag}"))
 
 
