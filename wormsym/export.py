@@ -131,25 +131,26 @@ def _routines(gen, prefix: str = "wormsym_"):
     ]
 
 
-def c_sources() -> dict[str, str]:
-    """``{"wormsym.h": ..., "wormsym.c": ...}``: one C99 function per formula."""
-    gen = C99CodeGen(project="wormsym")
+def _one_file(gen_class) -> dict[str, str]:
+    """All formulas through one SymPy code generator, as one file (plus header)."""
+    gen = gen_class(project="wormsym")
     files = gen.write(_routines(gen), "wormsym", to_files=False, header=False, empty=False)
     return dict(files)
+
+
+def c_sources() -> dict[str, str]:
+    """``{"wormsym.h": ..., "wormsym.c": ...}``: one C99 function per formula."""
+    return _one_file(C99CodeGen)
 
 
 def fortran_sources() -> dict[str, str]:
     """``{"wormsym.f90": ..., "wormsym.h": ...}``: one F95 function per formula."""
-    gen = FCodeGen(project="wormsym")
-    files = gen.write(_routines(gen), "wormsym", to_files=False, header=False, empty=False)
-    return dict(files)
+    return _one_file(FCodeGen)
 
 
 def julia_sources() -> dict[str, str]:
     """``{"wormsym.jl": ...}``: one Julia function per formula."""
-    gen = JuliaCodeGen(project="wormsym")
-    files = gen.write(_routines(gen), "wormsym", to_files=False, header=False, empty=False)
-    return dict(files)
+    return _one_file(JuliaCodeGen)
 
 
 def octave_sources() -> dict[str, str]:
