@@ -11,7 +11,7 @@ settings.register_profile(
     max_examples=8,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
-    derandomize=True,
+    derandomize=False,  # a fixed --hypothesis-seed (pyproject) instead: tests share points
     # no shrinking: every example is an exact symbolic computation; a failure is
     # reported with its inputs as found
     phases=[Phase.explicit, Phase.reuse, Phase.generate],

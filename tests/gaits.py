@@ -8,6 +8,7 @@ intervals; forces are built from the derived boundary values. What the tests the
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import sympy as sp
@@ -29,6 +30,7 @@ class Point:
         return self.vals[k] if not isinstance(k, str) else self.nums[k]
 
 
+@functools.lru_cache(maxsize=256)
 def make_point(fbw, rho, eta, period, r1, ru, rv, rt, ell=10) -> Point:
     """A feasible point from relative positions ``r*`` in (0, 1) of each interval."""
     vals = {f_bw: fbw, f_fw: rho * fbw, f_u: eta * fbw, T: period, L: R(ell)}
@@ -42,7 +44,7 @@ def make_point(fbw, rho, eta, period, r1, ru, rv, rt, ell=10) -> Point:
     vals[v1] = lo + rv * (hi - lo)
     lo, hi = iv["Tmin"]
     vals[Tmin] = lo + rt * (hi - lo)
-    nums = {k: sp.nsimplify(e.subs(vals)) for k, e in exact.formulas().items()}
+    nums = {k: sp.sympify(e).subs(vals) for k, e in exact.formulas().items()}
     return Point(vals, nums)
 
 
@@ -140,3 +142,39 @@ def integrals_of_force(p: Point, segs):
         "J_Gb": running_integral_then_integrate(tm, t3, t2),
         "J_I": running_integral_then_integrate(t3, t4, t3),
     }
+
+
+def _key(p: Point):
+    return tuple(sorted((str(k), v) for k, v in p.vals.items()))
+
+
+_SIMULATED: dict = {}
+_INTEGRALS: dict = {}
+
+
+def simulated_gait(p: Point):
+    """``(segments, pieces)`` of the default gait force at ``p``, simulated exactly.
+
+    Cached per point: several tests check different quantities of the same simulation
+    (hypothesis draws the same derandomised points for each).
+    """
+    from direct import simulate
+
+    k = _key(p)
+    if k not in _SIMULATED:
+        segs = gait_segments(p)
+        _SIMULATED[k] = (segs, simulate(segs, p[f_fw], p[f_bw], initial_velocities(p)))
+    return _SIMULATED[k]
+
+
+def gait_integrals(p: Point):
+    """``integrals_of_force`` of the default gait force at ``p`` (cached)."""
+    k = _key(p)
+    if k not in _INTEGRALS:
+        _INTEGRALS[k] = integrals_of_force(p, simulated_gait(p)[0])
+    return _INTEGRALS[k]
+
+
+def cache_stats() -> dict:
+    """How many distinct points were simulated (for checking that tests share them)."""
+    return {"simulated": len(_SIMULATED), "integrals": len(_INTEGRALS)}

@@ -1,12 +1,12 @@
 """STEP 1 boundary conditions against the exact simulation."""
 
 import sympy as sp
-from direct import simulate, t
-from gaits import gait_segments, initial_velocities, points
+from direct import t
+from gaits import points, simulated_gait
 from hypothesis import given
 
 from wormsym import boundary
-from wormsym.symbols import T1, Tmin, f_bw, f_fw, v1
+from wormsym.symbols import T1, Tmin, v1
 
 
 def _at(pcs, time, attr):
@@ -20,7 +20,7 @@ def _at(pcs, time, attr):
 def test_boundary_by_direct_integration(p):
     """With the derived H, G, I end values the physics gives x2'(t2) = 0, x1'(t3) = 0,
     v(t4) = -v1 and v(t2 + Tmin) = 0."""
-    pcs = simulate(gait_segments(p), p[f_fw], p[f_bw], initial_velocities(p))
+    _, pcs = simulated_gait(p)
     t2 = p[T1]
     t3 = t2 + p["T2"]
     t4 = t3 + p["T3"]

@@ -8,14 +8,14 @@ from hypothesis import strategies as st
 
 from wormsym import bounds, exact, printed
 from wormsym.params import ParameterError
-from wormsym.register import _primary
+from wormsym.register import as_primary
 from wormsym.symbols import T1, K, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
 
 BASE = {f_bw: R(1), f_fw: R(1, 10), f_u: R(5), T: R(10), L: R(10)}
 
 
 def _point(vals):
-    nums = {k: sp.nsimplify(e.subs(vals)) for k, e in exact.formulas().items()}
+    nums = {k: sp.sympify(e).subs(vals) for k, e in exact.formulas().items()}
     return Point(vals, nums)
 
 
@@ -82,8 +82,8 @@ def test_v1_bound_printed_excludes_feasible_gait():
     vals[T1] = R(1, 3)
     iv = bounds.feasible_intervals(vals)
     vals[u1] = iv["u1"][0] + (iv["u1"][1] - iv["u1"][0]) / 5
-    K_val = _primary(printed.K_PRINTED).subs(vals)
-    v_lo_printed = _primary(printed.V1_BOUNDS[0].subs(K, K_val)).subs(vals)
+    K_val = as_primary(printed.K_PRINTED).subs(vals)
+    v_lo_printed = as_primary(printed.V1_BOUNDS[0].subs(K, K_val)).subs(vals)
     v_lo_derived = bounds.feasible_intervals(vals)["v1"][0]
     assert v_lo_derived < v_lo_printed  # the printed bound is stricter here
     vals[v1] = (v_lo_derived + v_lo_printed) / 2

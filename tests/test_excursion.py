@@ -2,7 +2,15 @@
 
 import sympy as sp
 from direct import d_extrema, simulate
-from gaits import gait_segments, initial_velocities, integrals_of_force, make_point, points
+from gaits import (
+    gait_integrals,
+    gait_segments,
+    initial_velocities,
+    integrals_of_force,
+    make_point,
+    points,
+    simulated_gait,
+)
 from hypothesis import given
 
 from wormsym import excursion, printed
@@ -11,8 +19,8 @@ from wormsym.symbols import JH, JI, T1, JGa, JGb, L, T, Tmin, f_bw, f_fw
 R = sp.Rational
 
 
-def _J(p, segs):
-    j = integrals_of_force(p, segs)
+def _J(p, segs=None):
+    j = gait_integrals(p) if segs is None else integrals_of_force(p, segs)
     return {JH: j["J_H"], JGa: j["J_Ga"], JGb: j["J_Gb"], JI: j["J_I"]}
 
 
@@ -20,12 +28,11 @@ def _J(p, segs):
 def test_excursion_by_direct_integration(p):
     """E = max d - min d of the simulated period equals the derived E(T); the extrema
     are at t2 + Tmin and t5 + Tmin; E = L is the derived constraint on J_I - J_H."""
-    segs = gait_segments(p)
-    pcs = simulate(segs, p[f_fw], p[f_bw], initial_velocities(p))
+    segs, pcs = simulated_gait(p)
     (tlo, dlo), (thi, dhi) = d_extrema(pcs)
     assert tlo == p[T1] + p[Tmin]
     assert thi == tlo + p[T] / 2
-    J = _J(p, segs)
+    J = _J(p)
     e = excursion.derive()
     E_formula = e.E.subs(p.vals).subs(J)
     assert sp.simplify(E_formula - (dhi - dlo)) == 0
@@ -44,9 +51,9 @@ def test_h_printed_integrand_fails():
     (_, dlo), (_, dhi) = d_extrema(pcs)
     J = _J(p, segs)
     structure = printed.E_STRUCTURE.subs(J)
-    from wormsym.register import _primary
+    from wormsym.register import as_primary
 
-    h_printed = _primary(printed.H_FUNCTION).subs(p.vals)
+    h_printed = as_primary(printed.H_FUNCTION).subs(p.vals)
     h_derived = excursion.derive().h.subs(p.vals)
     E_printed = structure.subs(printed.h_sym, h_printed)
     E_derived = structure.subs(printed.h_sym, h_derived)

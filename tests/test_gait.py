@@ -1,8 +1,8 @@
 """Periodic gait: T2, T3 against an exact simulation of the two-block equations."""
 
 import sympy as sp
-from direct import merged_modes, simulate, t
-from gaits import gait_segments, initial_velocities, points
+from direct import merged_modes, t
+from gaits import initial_velocities, points, simulated_gait
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -15,7 +15,7 @@ R = sp.Rational
 @given(points)
 def test_T3_from_sequence(p):
     """The simulated modes are 1..6 with durations T1, T2, T3, T1, T2, T3, and periodic."""
-    pcs = simulate(gait_segments(p), p[f_fw], p[f_bw], initial_velocities(p))
+    _, pcs = simulated_gait(p)
     modes = merged_modes(pcs)
     assert [m for m, _ in modes] == [1, 2, 3, 4, 5, 6]
     durs = [d for _, d in modes]

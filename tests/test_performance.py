@@ -1,8 +1,8 @@
 """STEP 2: X, V, the work and the energy balance against the exact simulation."""
 
 import sympy as sp
-from direct import d_extrema, integral, simulate
-from gaits import gait_segments, initial_velocities, integrals_of_force, points
+from direct import d_extrema, integral
+from gaits import gait_integrals, points, simulated_gait
 from hypothesis import given
 
 from wormsym import performance
@@ -10,8 +10,7 @@ from wormsym.symbols import JH, JI, JGa, JGb, L, T, f_bw, f_fw
 
 
 def _sim(p):
-    segs = gait_segments(p)
-    return segs, simulate(segs, p[f_fw], p[f_bw], initial_velocities(p))
+    return simulated_gait(p)
 
 
 def _dissipation(p, pcs):
@@ -45,7 +44,7 @@ def test_work_by_direct_integration(p):
     simulated excursion)."""
     segs, pcs = _sim(p)
     W = integral(pcs, lambda q: q.f * (q.w2 - q.w1) / 2)
-    j = integrals_of_force(p, segs)
+    j = gait_integrals(p)
     J = {JH: j["J_H"], JGa: j["J_Ga"], JGb: j["J_Gb"], JI: j["J_I"]}
     pf = performance.derive()
     assert sp.simplify(pf.W_T.subs(p.vals).subs(J) - W) == 0

@@ -101,7 +101,8 @@ def evaluate(
 
 
 def _fraction(x: sp.Expr) -> Fraction:
-    x = sp.nsimplify(x) if not isinstance(x, sp.Rational) else x
+    """An exact Fraction; every formula is rational in rational inputs."""
+    x = sp.sympify(x)
     if not isinstance(x, sp.Rational):
         raise ValueError(f"not a rational number: {x}")
     return Fraction(int(x.p), int(x.q))

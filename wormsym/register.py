@@ -64,7 +64,7 @@ class Comparison:
     @property
     def difference(self) -> sp.Expr:
         """``printed - derived`` in the primary symbols, cancelled."""
-        return sp.cancel(sp.together(_primary(self.printed) - _primary(self.derived)))
+        return sp.cancel(sp.together(as_primary(self.printed) - as_primary(self.derived)))
 
     @property
     def equal(self) -> bool:
@@ -84,7 +84,8 @@ class Entry:
     comparisons: tuple[Comparison, ...] = field(default_factory=tuple)
 
 
-def _primary(expr: sp.Expr) -> sp.Expr:
+def as_primary(expr: sp.Expr) -> sp.Expr:
+    """A printed formula in the primary symbols, with the derived ``T2, T3`` inserted."""
     dur = gait.durations()
     return sp.sympify(to_primary(sp.sympify(expr))).subs({T2: dur[T2], T3: dur[T3]})
 

@@ -134,7 +134,7 @@ def compute(progress: Progress | None = None) -> Reproduction:
     T1_hi = float(
         numeric.T1_hi(T=PAPER["T"], f_bw=PAPER["f_bw"], f_fw=PAPER["f_fw"], f_u=PAPER["f_u"])
     )
-    T1_paper = PAPER["T"] * PAPER["f_fw"] / (PAPER["f_bw"] + PAPER["f_fw"])
+    T1_paper = float(place(c, 1.0, 0.0, U_RATIO, V_RATIO, "paper")["T1"])  # printed bound
     rep.fig3["T1r_feasible_max"] = T1_hi / T1_paper
     prog.step("figure 3: P_u over (T1r, Tminr)")
     # -- Figure 4 and 5: the optimal force at the optimum, and the motion -----------------
@@ -170,6 +170,15 @@ def _mode_at(result, ts) -> np.ndarray:
     starts = np.array([p.t0 for p in result.pieces])
     idx = np.clip(np.searchsorted(starts, ts, side="right") - 1, 0, len(result.pieces) - 1)
     return np.array([result.pieces[i].case or 0 for i in idx])
+
+
+def _printed_T2() -> float:
+    """The paper's printed eqn_T2 at the simulation parameters (the transcription)."""
+    from . import printed
+    from .symbols import T, f_bw, f_fw, to_primary
+
+    vals = {T: PAPER["T"], f_bw: PAPER["f_bw"], f_fw: PAPER["f_fw"]}
+    return float(to_primary(printed.T2_PRINTED).subs(vals))
 
 
 def _row(quantity, paper, ours, agrees, explanation) -> dict:
@@ -265,7 +274,7 @@ def _rows(rep: Reproduction) -> list[dict]:
     rows.append(
         _row(
             "T2 at the simulation parameters (eqn_T2)",
-            10 / 2 * (1 + 0.1) / (1 - 0.1),
+            _printed_T2(),
             round(float(numeric.T2(T=10, f_bw=1, f_fw=0.1)), 9),
             False,
             "Typo in eqn_T2 (fraction inverted): the printed value exceeds T/2 = 5, leaving no "

@@ -27,18 +27,25 @@ import sympy as sp
 from scipy.optimize import minimize_scalar
 
 from . import printed
-from .register import _primary
+from .register import as_primary
 from .symbols import T1, K, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
 
 _ARGS = (T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin)
 
 
 @cache
-def _paper_v_lo():
-    """The printed lower bound of v1 (with the paper's K), for ``bounds_kind="paper"``."""
-    K_p = _primary(printed.K_PRINTED)
-    expr = _primary(printed.V1_BOUNDS[0].subs(K, K_p))
-    return sp.lambdify(_ARGS, expr, modules="numpy", cse=True)
+def _paper_bounds():
+    """The paper's printed ``T1`` upper bound and ``v1`` lower bound, numerically.
+
+    With the paper's ``K``; functions of the nine parameters, for ``bounds_kind="paper"``.
+    """
+    K_p = as_primary(printed.K_PRINTED)
+    v_lo = as_primary(printed.V1_BOUNDS[0].subs(K, K_p))
+    t1_hi = as_primary(printed.T1_BOUNDS[1])
+    return (
+        sp.lambdify(_ARGS, t1_hi, modules="numpy", cse=True),
+        sp.lambdify(_ARGS, v_lo, modules="numpy", cse=True),
+    )
 
 
 class _Generated:
@@ -70,10 +77,9 @@ def _fns() -> dict:
     )
     out = {n: g[n] for n in names}
     out["T1_hi_derived"] = out.pop("T1_hi")
-    out["T1_hi_paper"] = lambda *a: a[0] * a[2] / (a[1] + a[2])  # printed eqn_bound_final_T1
+    out["T1_hi_paper"], out["v_lo_paper"] = _paper_bounds()
     out["u_lo"], out["u_hi"], out["v_hi"] = out.pop("u1_lo"), out.pop("u1_hi"), out.pop("v1_hi")
     out["v_lo_derived"] = out.pop("v1_lo")
-    out["v_lo_paper"] = _paper_v_lo()
     out["tm_lo"], out["tm_hi"] = out.pop("Tmin_lo"), out.pop("Tmin_hi")
     for key in ("P_u", "E_min", "E_max"):
         out[f"{key}_coeffs"] = [g[f"{key}_{c}"] for c in "abc"]
