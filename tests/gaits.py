@@ -173,8 +173,3 @@ def gait_integrals(p: Point):
     if k not in _INTEGRALS:
         _INTEGRALS[k] = integrals_of_force(p, simulated_gait(p)[0])
     return _INTEGRALS[k]
-
-
-def cache_stats() -> dict:
-    """How many distinct points were simulated (for checking that tests share them)."""
-    return {"simulated": len(_SIMULATED), "integrals": len(_INTEGRALS)}

@@ -20,6 +20,7 @@ def derived_results() -> list[tuple[str, list[tuple[str, object]]]]:
     m = model.modes()
     g, b, e = gait.derive(), boundary.derive(), excursion.derive()
     pf, op, bd = performance.derive(), optimal.derive(), bounds.derive()
+    at, p2 = excursion.attainable(), optimal.problem2()
     modes_rows = [
         (
             f"case {c}  (f {'+-'[md.sign_f < 0]}, x1' {'+-'[md.sign_x1 < 0]}, "
@@ -94,6 +95,24 @@ def derived_results() -> list[tuple[str, list[tuple[str, object]]]]:
                 ("b", op.P_u_coeffs[1]),
                 ("c", op.P_u_coeffs[2]),
                 ("vertex Tmin = -b/(2a)", op.Tmin_vertex),
+            ],
+        ),
+        (
+            "E(T) = L: the excursion admissible H and I reach (optimal G)",
+            [
+                ("sigma_H (f_u arc of H)", at.sigma_H),
+                ("sigma_I (f_u arc of I)", at.sigma_I),
+                ("E_min", at.E_min),
+                ("E_max", at.E_max),
+            ],
+        ),
+        (
+            "Problem 2 and the friction floor",
+            [
+                ("dV/dT1 at fixed u1", p2.dV_dT1),
+                ("V at the upper bound of u1 (= V_max, for every T1)", p2.V_max),
+                ("actuator work per distance >=", p2.dissipation_floor_per_distance),
+                ("P_u >=", p2.P_u_floor),
             ],
         ),
         (
