@@ -66,11 +66,11 @@ def _describe(mask: np.ndarray, values: dict[str, np.ndarray], keys) -> str:
 
 def violations(**kwargs) -> np.ndarray | bool:
     """``True`` where the given parameters violate a condition (see the module doc)."""
-    bad, _ = _check(_arrays(kwargs), raise_=False)
-    return bad
+    return _check(_arrays(kwargs), raise_=False)
 
 
-def _check(a: dict[str, np.ndarray], raise_: bool) -> tuple[np.ndarray, None]:
+def _check(a: dict[str, np.ndarray], raise_: bool) -> np.ndarray:
+    """Where the conditions fail (``raise_=False``), or raise at the first failure."""
     shape = np.broadcast_shapes(*(v.shape for v in a.values())) if a else ()
     bad: np.ndarray = np.zeros((), dtype=bool)
 
@@ -128,7 +128,7 @@ def _check(a: dict[str, np.ndarray], raise_: bool) -> tuple[np.ndarray, None]:
             return f"{BOUND_LABEL[var]} is violated: {_describe(m, a, (var,))}; {iv}"
 
         flag(mask, msg)
-    return bad, None
+    return bad
 
 
 def _raw(name: str, a: dict[str, np.ndarray]) -> np.ndarray:
@@ -148,7 +148,7 @@ def _make(name: str) -> Callable[..., np.ndarray]:
         if invalid not in ("raise", "nan"):
             raise ValueError(f"invalid must be 'raise' or 'nan', got {invalid!r}")
         a = _arrays(kwargs)
-        bad, _ = _check(a, raise_=invalid == "raise")
+        bad = _check(a, raise_=invalid == "raise")
         with np.errstate(divide="ignore", invalid="ignore"):
             out = _raw(name, a)
         if invalid == "nan" and np.any(bad):
