@@ -1,14 +1,11 @@
 """The reproduction of the Simulations section: figure data checked against the simulator."""
 
-from fractions import Fraction
-
 import numpy as np
 import pytest
 
 from wormsym import numeric, reproduce
 from wormsym.cli import main
-from wormsym.design import half_period_arcs, period_force
-from wormsym.simulate import simulate
+from wormsym.design import simulate_design
 from wormsym.simulate.result import summary
 
 
@@ -33,18 +30,7 @@ def _simulated_P_u(pt, L=None, unattainable="nearest"):
     kw = dict(pt)
     if L is not None:
         kw["L"] = L
-    vals = {
-        k: Fraction(float(v)) for k, v in numeric.evaluate_all(**kw).items() if k != "L_attainable"
-    }
-    vals["L_attainable"] = bool(numeric.L_attainable(**kw))
-    prm = {k: Fraction(kw[k]) for k in ("T", "T1", "Tmin", "f_bw", "f_u")}
-    arcs = half_period_arcs(vals, prm, "optimal", unattainable=unattainable)
-    r = simulate(
-        (kw["f_fw"], kw["f_bw"]),
-        period_force(arcs, prm["T"]),
-        (0.0, 40.0, kw["u1"] - kw["v1"], kw["u1"] + kw["v1"]),
-        periods=1,
-    )
+    _, r = simulate_design(kw, "optimal", unattainable=unattainable, d0=40.0)
     s = summary(r, kw["T"])
     return s, s["W"] / (kw["T"] * s["X"])
 

@@ -115,3 +115,47 @@ def period_force(arcs, T) -> PiecewiseConstant:
     breaks.append(float(2 * Th))
     values = [float(F) for _, _, F in arcs] + [-float(F) for _, _, F in arcs]
     return PiecewiseConstant(tuple(breaks), tuple(values), periodic=True)
+
+
+def simulate_design(
+    params: dict,
+    kind: str = "optimal",
+    unattainable: str = "constant",
+    d0: float = 0.0,
+    method: str = "exact",
+):
+    """Evaluate the gait at ``params``, build its force and simulate one period.
+
+    Parameters
+    ----------
+    params : dict
+        ``T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin`` (numbers).
+    kind, unattainable : str
+        As in :func:`half_period_arcs`.
+    d0 : float
+        ``d(t1)``: block 1 starts at 0, block 2 at ``d0``.
+    method : {"exact", "ivp"}
+        Simulator route.
+
+    Returns
+    -------
+    arcs : list
+        ``(start, end, F)`` on the first half period.
+    result : wormsym.simulate.SimulationResult
+        One period from ``x1' = u1 - v1``, ``x2' = u1 + v1``.
+    """
+    from . import numeric
+    from .simulate import simulate
+
+    kw = {k: float(params[k]) for k in numeric.PARAMS}
+    values: dict = {
+        k: Fraction(float(v)) for k, v in numeric.evaluate_all(**kw).items() if k != "L_attainable"
+    }
+    values["L_attainable"] = bool(numeric.L_attainable(**kw))
+    prm = {k: Fraction(kw[k]) for k in ("T", "T1", "Tmin", "f_bw", "f_u")}
+    arcs = half_period_arcs(values, prm, kind, unattainable=unattainable)
+    y0 = (0.0, float(d0), kw["u1"] - kw["v1"], kw["u1"] + kw["v1"])
+    result = simulate(
+        (kw["f_fw"], kw["f_bw"]), period_force(arcs, prm["T"]), y0, periods=1, method=method
+    )
+    return arcs, result

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from . import numeric
-from .design import half_period_arcs, period_force
+from .design import period_force, simulate_design
 from .second_problem import Constants, P_u_grid, place
 from .simulate import PiecewiseConstant, simulate
 from .simulate.result import summary
@@ -139,23 +139,16 @@ def compute(progress: Progress | None = None) -> Reproduction:
     prog.step("figure 3: P_u over (T1r, Tminr)")
     # -- Figure 4 and 5: the optimal force at the optimum, and the motion -----------------
     pt = _point(PAPER_T1R, line)
-    vals = {
-        key: (bool(v) if key == "L_attainable" else Fraction(float(v)))
-        for key, v in numeric.evaluate_all(**pt).items()
-    }
-    vals["L_attainable"] = bool(numeric.L_attainable(**pt))
-    prm = {key: Fraction(pt[key]) for key in ("T", "T1", "Tmin", "f_bw", "f_u")}
-    arcs = half_period_arcs(vals, prm, "optimal", unattainable="nearest")
-    force = period_force(arcs, prm["T"])
-    y0 = (0.0, D1, pt["u1"] - pt["v1"], pt["u1"] + pt["v1"])
-    r = simulate((pt["f_fw"], pt["f_bw"]), force, y0, periods=1)
+    values = {k: float(v) for k, v in numeric.evaluate_all(**pt).items() if k != "L_attainable"}
+    values["L_attainable"] = bool(numeric.L_attainable(**pt))
+    arcs, r = simulate_design(pt, "optimal", unattainable="nearest", d0=D1)
     s = summary(r, pt["T"])
     tt = np.linspace(0, pt["T"], 2001)
     rep.fig4 = {
         "point": pt,
-        "values": {k: (float(v) if not isinstance(v, bool) else v) for k, v in vals.items()},
+        "values": values,
         "arcs": [(float(a), float(b), float(F)) for a, b, F in arcs],
-        "force": force,
+        "force": period_force(arcs, Fraction(pt["T"])),
         "summary": s,
     }
     prog.step("figure 4: the optimal force")
