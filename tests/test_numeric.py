@@ -12,10 +12,9 @@ from hypothesis import given
 
 from wormsym import catalog, export, numeric
 from wormsym.params import ParameterError
-from wormsym.symbols import PARAMETERS
+from wormsym.symbols import CODE_NAME
 
 SHIPPED = Path(numeric.__file__).parent / "formulas.py"
-NAME = {s: ("Tmin" if s.name == "T_min" else s.name) for s in PARAMETERS}
 KW = dict(T=10, f_bw=1, f_fw=0.1, f_u=5, L=28, T1=10 / 33, u1=15 / 4, v1=-655 / 132, Tmin=459 / 220)
 
 
@@ -31,7 +30,7 @@ def test_every_catalogue_formula_has_an_evaluator():
 
 @given(points)
 def test_numeric_equals_exact_rational_evaluation(p):
-    kw = {NAME[s]: float(v) for s, v in p.vals.items()}
+    kw = {CODE_NAME[s]: float(v) for s, v in p.vals.items()}
     for f in catalog.catalog():
         exact = f.expr.subs(p.vals)
         got = getattr(numeric, f.name)(**kw)

@@ -122,8 +122,3 @@ def catalog() -> tuple[Formula, ...]:
                 )
             )
     return tuple(Formula(n, sp.sympify(x), lab, d) for n, x, lab, d in rows)
-
-
-def by_name() -> dict[str, Formula]:
-    """The catalogue as ``{name: Formula}``."""
-    return {f.name: f for f in catalog()}

@@ -69,17 +69,14 @@ def cmd_derive(ns: argparse.Namespace) -> int:
 
 def _numeric_values(p: GaitParameters, strict: bool) -> dict[str, object]:
     from . import numeric
+    from .labels import unattainable_message
 
-    kw = {k: float(v) for k, v in p.as_dict().items()}
-    values: dict[str, object] = {
-        k: float(v) for k, v in numeric.evaluate_all(**kw).items() if k != "L_attainable"
-    }
-    values["L_attainable"] = bool(numeric.L_attainable(**kw))
+    values: dict[str, object] = numeric.evaluate_point(
+        **{k: float(v) for k, v in p.as_dict().items()}
+    )
     if strict and not values["L_attainable"]:
         raise ParameterError(
-            f"E(T) = L cannot be met (eqn_excursion_compute_final_L): L = {kw['L']:.12g}, "
-            f"attainable interval [{values['E_min']:.12g}, {values['E_max']:.12g}] for these "
-            "(T1, u1, v1, Tmin) with the optimal G"
+            unattainable_message(float(p.L), values["E_min"], values["E_max"])  # type: ignore[arg-type]
         )
     return values
 

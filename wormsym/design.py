@@ -149,9 +149,9 @@ def simulate_design(
 
     kw = {k: float(params[k]) for k in numeric.PARAMS}
     values: dict = {
-        k: Fraction(float(v)) for k, v in numeric.evaluate_all(**kw).items() if k != "L_attainable"
+        k: (v if k == "L_attainable" else Fraction(v))
+        for k, v in numeric.evaluate_point(**kw).items()
     }
-    values["L_attainable"] = bool(numeric.L_attainable(**kw))
     prm = {k: Fraction(kw[k]) for k in ("T", "T1", "Tmin", "f_bw", "f_u")}
     arcs = half_period_arcs(values, prm, kind, unattainable=unattainable)
     y0 = (0.0, float(d0), kw["u1"] - kw["v1"], kw["u1"] + kw["v1"])

@@ -15,20 +15,10 @@ import sympy as sp
 from . import bounds, gait
 from .catalog import catalog
 from .params import GaitParameters
-from .symbols import T1, T3, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
+from .symbols import CODE_NAME, T3, L
 
 #: CLI/API name -> primary symbol
-SYMBOL_OF = {
-    "T": T,
-    "f_bw": f_bw,
-    "f_fw": f_fw,
-    "f_u": f_u,
-    "L": L,
-    "T1": T1,
-    "u1": u1,
-    "v1": v1,
-    "Tmin": Tmin,
-}
+SYMBOL_OF = {name: s for s, name in CODE_NAME.items()}
 
 
 def to_rational(x: int | float | Fraction) -> sp.Rational:
@@ -79,6 +69,7 @@ def evaluate(
         ``name -> Fraction`` for every formula of the catalogue, and ``L_attainable``
         (a bool: ``E_min <= L <= E_max``).
     """
+    from .labels import unattainable_message
     from .params import ParameterError
 
     vals = exact_values(p)
@@ -92,11 +83,7 @@ def evaluate(
     E_lo, E_hi, Lv = out["E_min"], out["E_max"], vals[L]
     out["L_attainable"] = bool(E_lo <= Lv <= E_hi)  # type: ignore[operator]
     if strict and not out["L_attainable"]:
-        raise ParameterError(
-            f"E(T) = L cannot be met (eqn_excursion_compute_final_L): L = {float(Lv):.12g}, "
-            f"attainable interval [{float(E_lo):.12g}, {float(E_hi):.12g}] for these "
-            "(T1, u1, v1, Tmin) with the optimal G"
-        )
+        raise ParameterError(unattainable_message(float(Lv), float(E_lo), float(E_hi)))
     return out
 
 

@@ -84,15 +84,6 @@ def derive() -> ExcursionResult:
     )
 
 
-def zero_crossing_conditions() -> dict[str, sp.Expr]:
-    """Expressions that must be positive for ``d`` to have its minimum inside case 2.
-
-    ``-v(t2) = u1 + beta T1 > 0`` and ``v(t3) > 0``.
-    """
-    r = derive()
-    return {"-v(t2)": sp.expand(-r.v_t2), "v(t3)": sp.expand(r.v_t3)}
-
-
 @dataclass(frozen=True)
 class AttainableResult:
     """The excursion interval that admissible ``H`` and ``I`` reach, and a choice meeting L.

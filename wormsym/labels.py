@@ -8,6 +8,16 @@ BOUND_LABEL = {
     "Tmin": "eqn_bound_final_Tmin",
 }
 
+
+def unattainable_message(L: float, E_min: float, E_max: float) -> str:
+    """The error for ``E(T) = L`` out of reach (``--strict``)."""
+    return (
+        f"E(T) = L cannot be met (eqn_excursion_compute_final_L): L = {L:.12g}, "
+        f"attainable interval [{E_min:.12g}, {E_max:.12g}] for these (T1, u1, v1, Tmin) "
+        "with the optimal G"
+    )
+
+
 #: the condition of eta > 1
 ETA_MESSAGE = (
     "f_u > f_bw (eta > 1) is needed: with f_u = f_bw the only admissible force "

@@ -128,5 +128,3 @@ TMIN_LOWER = (gamma, T2 * (1 + rho) - gamma * eta)
 TMIN_UPPER = (gamma * eta, T2 * (1 + rho / eta) - gamma)
 T1_BOUNDS = (0, T * rho / (1 + rho))
 ETA_LOWER = 1
-
-__all__ = [name for name in dir() if name.isupper() or name in {"c1", "c2", "c3"}]

@@ -139,8 +139,7 @@ def compute(progress: Progress | None = None) -> Reproduction:
     prog.step("figure 3: P_u over (T1r, Tminr)")
     # -- Figure 4 and 5: the optimal force at the optimum, and the motion -----------------
     pt = _point(PAPER_T1R, line)
-    values = {k: float(v) for k, v in numeric.evaluate_all(**pt).items() if k != "L_attainable"}
-    values["L_attainable"] = bool(numeric.L_attainable(**pt))
+    values = numeric.evaluate_point(**pt)
     arcs, r = simulate_design(pt, "optimal", unattainable="nearest", d0=D1)
     s = summary(r, pt["T"])
     tt = np.linspace(0, pt["T"], 2001)

@@ -52,12 +52,10 @@ class _Generated:
     """The generated evaluators (no validation), called with all nine parameters."""
 
     def __getitem__(self, name):
-        from .numeric import ARGS, formulas
+        from .numeric import ARGS, PARAMS, formulas
 
         fn = getattr(formulas, name)
-        idx = [
-            ("T", "f_bw", "f_fw", "f_u", "L", "T1", "u1", "v1", "Tmin").index(a) for a in ARGS[name]
-        ]
+        idx = [PARAMS.index(a) for a in ARGS[name]]
         return lambda *a: fn(*(a[i] for i in idx))
 
 

@@ -82,6 +82,9 @@ DEFINITIONS: dict[sp.Symbol, sp.Expr] = {
 #: the gait parameters that every evaluator takes, in CLI order
 PARAMETERS = (T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin)
 
+#: parameter symbol -> its name in the CLI, the API and exported code
+CODE_NAME = {s: ("Tmin" if s is Tmin else s.name) for s in PARAMETERS}
+
 
 def to_primary(expr: sp.Expr) -> sp.Expr:
     """Replace rho, alpha, beta, eta by their definitions in f_fw, f_bw, f_u.

@@ -173,21 +173,48 @@ for _name in NAMES:
     globals()[_name] = _make(_name)
 
 
+def _attainable(E_lo, E_hi, L) -> np.ndarray:
+    L = np.asarray(L, dtype=float)
+    return (E_lo <= L) & (L <= E_hi)
+
+
 def L_attainable(*, invalid: str = "raise", **kwargs) -> np.ndarray:
     """``E_min <= L <= E_max``: whether ``E(T) = L`` can be met (needs all parameters)."""
     lo = globals()["E_min"](invalid=invalid, **kwargs)
     hi = globals()["E_max"](invalid=invalid, **kwargs)
-    L = np.asarray(kwargs["L"], dtype=float)
-    return (lo <= L) & (L <= hi)
+    return _attainable(lo, hi, kwargs["L"])
 
 
 def evaluate_all(*, invalid: str = "raise", **kwargs) -> dict[str, np.ndarray]:
-    """Every formula (the keys of ``wormsym evaluate --json``) at the given parameters."""
-    out = {n: globals()[n](invalid=invalid, **kwargs) for n in NAMES}
-    out["L_attainable"] = (out["E_min"] <= np.asarray(kwargs["L"], float)) & (
-        np.asarray(kwargs["L"], float) <= out["E_max"]
-    )
+    """Every formula (the keys of ``wormsym evaluate --json``) at the given parameters.
+
+    The inputs are validated once; ``L_attainable`` is included.
+    """
+    if invalid not in ("raise", "nan"):
+        raise ValueError(f"invalid must be 'raise' or 'nan', got {invalid!r}")
+    missing = [k for k in PARAMS if k not in kwargs]
+    if missing:
+        raise TypeError(f"evaluate_all() needs {', '.join(missing)}")
+    a = _arrays(kwargs)
+    bad = _check(a, raise_=invalid == "raise")
+    out = {}
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for n in NAMES:
+            val = _raw(n, a)
+            if invalid == "nan" and np.any(bad):
+                val = np.where(
+                    np.broadcast_to(bad, np.broadcast_shapes(val.shape, bad.shape)), np.nan, val
+                )
+            out[n] = val[()] if val.ndim == 0 else val
+    out["L_attainable"] = _attainable(out["E_min"], out["E_max"], a["L"])
     return out
+
+
+def evaluate_point(**kwargs) -> dict[str, float | bool]:
+    """:func:`evaluate_all` at one point, as plain floats (and a bool ``L_attainable``)."""
+    return {
+        k: (bool(v) if k == "L_attainable" else float(v)) for k, v in evaluate_all(**kwargs).items()
+    }
 
 
 __all__ = [
@@ -197,6 +224,7 @@ __all__ = [
     "PARAMS",
     "L_attainable",
     "evaluate_all",
+    "evaluate_point",
     "violations",
     *NAMES,
 ]

@@ -67,10 +67,6 @@ def simulate_ivp(
             def rhs(t, z, regime=regime):
                 f = force(t)
                 acc = [acceleration((-f, f)[i], regime[i], masses[i], fr) for i in (0, 1)]
-                if regime[0] == 0:
-                    acc[0] = 0.0
-                if regime[1] == 0:
-                    acc[1] = 0.0
                 p = f * (z[3] - z[2])
                 diss = sum(friction_power(regime[i], fr) * abs(z[2 + i]) for i in (0, 1))
                 return [z[2], z[3], acc[0], acc[1], p, max(p, 0.0), diss]

@@ -123,11 +123,6 @@ class SimulationResult:
             "d": x2 - x1,
         }
 
-    def state_at(self, t: float) -> tuple[float, float, float, float]:
-        """``(x1, x2, x1', x2')`` at one time."""
-        s = self.sample(t)
-        return (s["x1"][0], s["x2"][0], s["x1dot"][0], s["x2dot"][0])
-
     @property
     def final_state(self) -> tuple[float, float, float, float]:
         """``(x1, x2, x1', x2')`` at the end."""
