@@ -23,3 +23,27 @@ ETA_MESSAGE = (
     "f_u > f_bw (eta > 1) is needed: with f_u = f_bw the only admissible force "
     "is F = f_bw and the switching times tau1, tau2 of STEP 3 are undefined"
 )
+
+
+#: The conditions on the physical constants, in the order they are checked:
+#: ``(left, relation, right, name)`` — ``left relation right`` must hold, ``right`` a
+#: parameter name or a number. One declared source for the numeric evaluators
+#: (:mod:`wormsym.numeric`) and the exported JavaScript (the book's Explore page).
+CONSTANT_RULES: tuple[tuple[str, str, str | int, str], ...] = (
+    ("f_fw", ">", 0, "f_fw > 0"),
+    ("f_bw", ">", 0, "f_bw > 0"),
+    ("f_bw", ">=", "f_fw", "f_bw >= f_fw"),
+    ("f_bw", "!=", "f_fw", "f_bw > f_fw (beta > 0)"),
+    ("T", ">", 0, "T > 0"),
+    ("L", ">", 0, "L > 0"),
+    ("f_u", ">", "f_bw", ETA_MESSAGE),
+)
+
+#: STEP 4, in order: ``(variable, parameters needed, lower-bound formula or None (0),
+#: upper-bound formula, open interval)``; the bound formulas are in the catalogue.
+GAIT_BOUNDS: tuple[tuple[str, tuple[str, ...], str | None, str, bool], ...] = (
+    ("T1", ("T", "f_bw", "f_fw", "f_u", "T1"), None, "T1_hi", True),
+    ("u1", ("T", "f_bw", "f_fw", "T1", "u1"), "u1_lo", "u1_hi", False),
+    ("v1", ("f_bw", "f_fw", "f_u", "T", "T1", "u1", "v1"), "v1_lo", "v1_hi", False),
+    ("Tmin", ("T", "f_bw", "f_fw", "f_u", "T1", "u1", "Tmin"), "Tmin_lo", "Tmin_hi", False),
+)

@@ -25,7 +25,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..labels import BOUND_LABEL, ETA_MESSAGE
+from ..labels import BOUND_LABEL, CONSTANT_RULES, ETA_MESSAGE, GAIT_BOUNDS
 from ..params import ParameterError
 from . import formulas as _gen
 
@@ -85,26 +85,18 @@ def _check(a: dict[str, np.ndarray], raise_: bool) -> np.ndarray:
     def has(*ks):
         return all(k in a for k in ks)
 
-    simple = [
-        (("f_fw",), lambda: a["f_fw"] <= 0, "f_fw > 0"),
-        (("f_bw",), lambda: a["f_bw"] <= 0, "f_bw > 0"),
-        (("f_bw", "f_fw"), lambda: a["f_fw"] > a["f_bw"], "f_bw >= f_fw"),
-        (("f_bw", "f_fw"), lambda: a["f_fw"] == a["f_bw"], "f_bw > f_fw (beta > 0)"),
-        (("T",), lambda: a["T"] <= 0, "T > 0"),
-        (("L",), lambda: a["L"] <= 0, "L > 0"),
-    ]
-    for ks, cond, name in simple:
-        if has(*ks):
-            flag(cond(), lambda m, ks=ks, name=name: f"{name} is violated: {_describe(m, a, ks)}")
-    if has("f_u", "f_bw"):
-        flag(a["f_u"] <= a["f_bw"], lambda m: f"{ETA_MESSAGE}: {_describe(m, a, ('f_u', 'f_bw'))}")
+    ops = {">": np.greater, ">=": np.greater_equal, "!=": np.not_equal}
+    for left, rel, right, name in CONSTANT_RULES:
+        ks = (left,) if not isinstance(right, str) else (left, right)
+        if not has(*ks):
+            continue
+        mask = ~ops[rel](a[left], a[right] if isinstance(right, str) else right)
+        if name == ETA_MESSAGE:
+            flag(mask, lambda m, ks=ks: f"{ETA_MESSAGE}: {_describe(m, a, ks)}")
+        else:
+            flag(mask, lambda m, ks=ks, name=name: f"{name} is violated: {_describe(m, a, ks)}")
     # gait variables, in the order of STEP 4
-    order = [
-        ("T1", ("T", "f_bw", "f_fw", "f_u", "T1"), None, "T1_hi", True),
-        ("u1", ("T", "f_bw", "f_fw", "T1", "u1"), "u1_lo", "u1_hi", False),
-        ("v1", ("f_bw", "f_fw", "f_u", "T", "T1", "u1", "v1"), "v1_lo", "v1_hi", False),
-        ("Tmin", ("T", "f_bw", "f_fw", "f_u", "T1", "u1", "Tmin"), "Tmin_lo", "Tmin_hi", False),
-    ]
+    order = GAIT_BOUNDS
     for var, needs, lo_name, hi_name, open_ in order:
         if not has(*needs):
             continue
