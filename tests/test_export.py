@@ -1,10 +1,11 @@
 """Exported code is tested by running it against the numpy evaluators.
 
 C (gcc) and Fortran (gfortran) are compiled and called through ctypes; Octave files are
-run by octave-cli. `.ci/run` installs gfortran and octave from Debian's packages; where a
-toolchain is missing the test is skipped and says so. Julia is not in the registries
-reachable here: its output is checked by structure only (every function defined once,
-balanced `function`/`end`), which this file states rather than claims more.
+run by octave-cli, the JavaScript module by Node.js (node). `.ci/run` installs gfortran
+and octave from Debian's packages; where a toolchain is missing the test is skipped and
+says so. Julia is not in the registries reachable here: its output is checked by
+structure only (every function defined once, balanced `function`/`end`), which this file
+states rather than claims more.
 """
 
 import ctypes
@@ -132,6 +133,70 @@ def test_octave_files_run(exported):
         _compare(name, float(val), getattr(numeric, name)(**POINTS[int(i)]))
         seen += 1
     assert seen == len(catalog.catalog()) * len(POINTS)
+
+
+def _node(d, script):
+    node = shutil.which("node")
+    if not node:
+        pytest.skip("node (Node.js) is not installed: the JavaScript export is not run")
+    (d / "run_all.js").write_text(script)
+    out = subprocess.run([node, "run_all.js"], cwd=d, capture_output=True, text=True, check=True)
+    return json.loads(out.stdout)
+
+
+def test_javascript_under_node(exported):
+    d = exported / "javascript"
+    pts = json.dumps(POINTS)
+    res = _node(
+        d,
+        'const w = require("./wormsym.js");\n'
+        f"const pts = {pts};\n"
+        "const out = {};\n"
+        "for (const n of w.NAMES) out[n] = pts.map((p) => w.evaluate(n, p));\n"
+        "out.__violations = pts.map((p) => w.violation(p));\n"
+        "console.log(JSON.stringify(out));\n",
+    )
+    assert [n for n in res if n != "__violations"] == [f.name for f in catalog.catalog()]
+    for f in catalog.catalog():
+        assert len(res[f.name]) == len(POINTS)
+        for kw, got in zip(POINTS, res[f.name], strict=True):
+            _compare(f.name, got, getattr(numeric, f.name)(**kw))
+    assert res["__violations"] == [None] * len(POINTS)
+
+
+def test_javascript_conditions_match_numeric(exported):
+    """Each input condition, broken on purpose: JS names the condition numeric raises."""
+    from wormsym.params import ParameterError
+
+    base = POINTS[0]
+    cases = [
+        dict(base, f_fw=-0.1),
+        dict(base, f_bw=base["f_fw"] / 2),
+        dict(base, f_bw=base["f_fw"]),
+        dict(base, T=-1.0),
+        dict(base, L=0.0),
+        dict(base, f_u=base["f_bw"]),
+        dict(base, T1=1.5 * numeric.T1_hi(**base)),
+    ]
+    for var, lo, hi in (("u1", "u1_lo", "u1_hi"), ("v1", "v1_lo", "v1_hi")):
+        lo_v, hi_v = getattr(numeric, lo)(**base), getattr(numeric, hi)(**base)
+        cases += [
+            dict(base, **{var: float(hi_v + 0.5 * (hi_v - lo_v) + 1e-3)}),
+            dict(base, **{var: float(lo_v - 0.5 * (hi_v - lo_v) - 1e-3)}),
+        ]
+    tl, th = numeric.Tmin_lo(**base), numeric.Tmin_hi(**base)
+    cases.append(dict(base, Tmin=float(th + 0.5 * (th - tl) + 1e-3)))
+    cases = [{k: float(v) for k, v in c.items()} for c in cases]
+    res = _node(
+        exported / "javascript",
+        'const w = require("./wormsym.js");\n'
+        f"console.log(JSON.stringify({json.dumps(cases)}.map((p) => w.violation(p))));\n",
+    )
+    for kw, got in zip(cases, res, strict=True):
+        with pytest.raises(ParameterError) as err:
+            numeric.evaluate_all(**kw)
+        assert got is not None, kw
+        assert str(err.value).startswith(got["label"]), (str(err.value), got["label"])
 
 
 def test_julia_structure_only(exported):

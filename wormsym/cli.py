@@ -234,7 +234,7 @@ def build_parser() -> argparse.ArgumentParser:
     x.add_argument(
         "--lang",
         required=True,
-        choices=("python", "c", "fortran", "julia", "octave", "latex", "json"),
+        choices=("python", "c", "fortran", "julia", "octave", "javascript", "latex", "json"),
     )
     x.add_argument("--out", required=True, help="output folder (created)")
     x.set_defaults(func=cmd_export)

@@ -2,7 +2,8 @@
 
 Languages: ``python`` (a numpy module, the one shipped as
 ``wormsym/numeric/formulas.py``), ``c`` (C99 header and source), ``fortran`` (F95
-module file), ``julia``, ``octave`` (one ``.m`` file per function), ``latex`` (a
+module file), ``julia``, ``octave`` (one ``.m`` file per function), ``javascript``
+(one script for the browser and Node.js, with the input conditions), ``latex`` (a
 document of all results with their paper labels) and ``json`` (a record per formula:
 name, arguments, srepr, LaTeX, paper label, register status).
 
@@ -17,12 +18,13 @@ from pathlib import Path
 
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
+from sympy.printing.str import StrPrinter
 from sympy.utilities.codegen import C99CodeGen, FCodeGen, JuliaCodeGen, OctaveCodeGen
 
 from .catalog import Formula, catalog
 from .symbols import CODE_NAME, PARAMETERS
 
-LANGUAGES = ("python", "c", "fortran", "julia", "octave", "latex", "json")
+LANGUAGES = ("python", "c", "fortran", "julia", "octave", "javascript", "latex", "json")
 
 _CODE_SYMBOL = {s: sp.Symbol(CODE_NAME[s], real=True) for s in PARAMETERS}
 
@@ -87,16 +89,157 @@ class _Printer(NumPyPrinter):
         return self._fold("minimum", expr)
 
 
+#: unit roundoff of IEEE double precision (round to nearest)
+_U = 2.0**-53
+#: the generated error bounds are multiplied by this (covers second-order terms and the
+#: rounding of the bound's own evaluation, both far below 1 % where a bound certifies)
+_SAFETY = 2
+
+
+def _gamma(k: int) -> sp.Float:
+    """``gamma_k = k u / (1 - k u)``: the classical bound of ``k`` rounding errors."""
+    return sp.Float(k * _U / (1 - k * _U), 17)
+
+
+def _dyadic(c: sp.Rational) -> bool:
+    q = int(c.q)
+    return q & (q - 1) == 0 and abs(int(c.p)) < 2**53
+
+
+class _Err:
+    """Static error model of one node of a generated expression (see :func:`error_model`).
+
+    A *polynomial* node (``+, -, *`` and positive integer powers only) has the rigorous
+    bound ``|fl(e) - e| <= gamma_k M`` (``M``: the node evaluated on absolute values,
+    every subtraction an addition; ``k``: the most rounding errors any monomial of the
+    node collects, counting one for the rounding of each input). Other nodes carry an
+    absolute error bound ``err`` as an expression of computed values.
+    """
+
+    def __init__(self, M=None, k=0, deg=0, err=None):
+        self.M, self.k, self.deg, self.err = M, k, deg, err
+
+    @property
+    def poly(self) -> bool:
+        return self.M is not None
+
+    def abs_err(self) -> sp.Expr:
+        return _gamma(self.k) * self.M if self.poly else self.err
+
+
+def _abs_symbol(s: sp.Symbol) -> sp.Symbol:
+    return sp.Symbol("A_" + s.name, nonnegative=True)
+
+
+def error_model(e: sp.Expr) -> _Err:
+    """The error model of an expression as :func:`compact` writes it.
+
+    Rational nodes (products with negative powers) add the relative errors of their
+    factors; sums of non-polynomial terms add absolute errors and one rounding per
+    addition; ``Min``/``Max`` take the largest error of their arguments. ``deg`` is the
+    largest total degree in the inputs of any product the evaluation forms (the
+    overflow/underflow guard of :mod:`wormsym.numeric` is derived from it).
+    """
+    if isinstance(e, sp.Symbol):
+        return _Err(M=_abs_symbol(e), k=1, deg=1)
+    if isinstance(e, sp.Rational):
+        return _Err(M=abs(e), k=0 if _dyadic(e) else 1, deg=0)
+    if isinstance(e, sp.Min | sp.Max):
+        parts = [error_model(a) for a in e.args]
+        return _Err(err=sp.Max(*(p.abs_err() for p in parts)), deg=max(p.deg for p in parts))
+    if isinstance(e, sp.Pow) and e.exp.is_Integer and e.exp > 0:
+        b, n = error_model(e.base), int(e.exp)
+        if b.poly:
+            return _Err(M=b.M**n, k=n * b.k + n, deg=n * b.deg)
+        return _Err(err=(n * b.err / sp.Abs(e.base) + 2 * n * _U) * sp.Abs(e), deg=n * b.deg)
+    if isinstance(e, sp.Add):
+        parts = [error_model(a) for a in e.args]
+        if all(p.poly for p in parts):
+            k = max(p.k for p in parts) + len(parts) - 1
+            return _Err(M=sp.Add(*(p.M for p in parts)), k=k, deg=max(p.deg for p in parts))
+        err = sp.Add(*(p.abs_err() for p in parts))
+        err += _gamma(len(parts) - 1) * sp.Add(*(sp.Abs(a) for a in e.args))
+        return _Err(err=err, deg=max(p.deg for p in parts))
+    if isinstance(e, sp.Mul):
+        inverse = [isinstance(a, sp.Pow) and a.exp.is_Integer and a.exp < 0 for a in e.args]
+        if not any(inverse):
+            parts = [error_model(a) for a in e.args]
+            if all(p.poly for p in parts):
+                k = sum(p.k for p in parts) + len(parts) - 1
+                return _Err(M=sp.Mul(*(p.M for p in parts)), k=k, deg=sum(p.deg for p in parts))
+        rel, deg = sp.Integer(2 * len(e.args)) * _U, 0  # one rounding per * and /
+        for a, inv in zip(e.args, inverse, strict=True):
+            b, n = (error_model(a.base), -int(a.exp)) if inv else (error_model(a), 1)
+            base = a.base if inv else a
+            if b.poly and base.is_Number:
+                rel += b.k * _U
+            else:
+                rel += n * b.abs_err() / sp.Abs(base) + (2 * n * _U if inv else 0)
+            deg += n * b.deg
+        return _Err(err=rel * sp.Abs(e), deg=deg)
+    raise NotImplementedError(f"no error model for {type(e).__name__}: {e}")
+
+
+def _certified(f: Formula) -> tuple[sp.Expr, sp.Expr, int]:
+    """``(value, absolute error bound, degree)`` of a formula's generated code."""
+    e = _code_expr(f)
+    m = error_model(e)
+    return e, _SAFETY * m.abs_err(), max(m.deg, 1)
+
+
+class _ExactPrinter(StrPrinter):
+    """Python source in exact rational arithmetic: ``Fraction`` constants, ``min``/``max``."""
+
+    def _print_Rational(self, expr):  # noqa: N802
+        if expr.q == 1:
+            return str(expr.p)
+        return f"_F({expr.p}, {expr.q})"
+
+    def _print_Integer(self, expr):  # noqa: N802
+        return str(expr.p)
+
+    def _print_Pow(self, expr):  # noqa: N802
+        b, n = expr.base, expr.exp
+        if not n.is_Integer:
+            raise NotImplementedError(f"non-integer power {expr}")
+        base = self.parenthesize(b, 1000)
+        return f"{base}**{n}" if n > 0 else f"1/{base}**{-n}"
+
+    def _print_Min(self, expr):  # noqa: N802
+        return "min(" + ", ".join(self._print(a) for a in expr.args) + ")"
+
+    def _print_Max(self, expr):  # noqa: N802
+        return "max(" + ", ".join(self._print(a) for a in expr.args) + ")"
+
+
+#: the largest binary exponent, over all inputs, of any value the certified evaluation
+#: forms; with ``|x|`` in ``[2**-E, 2**E]`` (or 0) and ``E * degree <= _EXP_BUDGET`` no
+#: product overflows or underflows, so the bounds hold
+_EXP_BUDGET = 900
+
+
 def python_source() -> str:
-    """The numpy module of evaluators (text)."""
+    """The numpy module of evaluators (text).
+
+    Three functions per formula: ``NAME`` (the value), ``NAME_bound`` (the value and a
+    rigorous bound on its absolute rounding error, :func:`error_model`) and
+    ``NAME_exact`` (exact rational arithmetic on ``Fraction`` inputs, the fallback of
+    :mod:`wormsym.numeric` where the bound does not certify the value).
+    """
     pr = _Printer({"fully_qualified_modules": True})
+    xp = _ExactPrinter()
     forms = catalog()
     lines = [
         '"""Numeric evaluators of the wormsym formulas.',
         "",
         HEADER,
-        "Each function is vectorised (numpy broadcasting) and takes the parameters its",
-        'formula depends on. Validation lives in :mod:`wormsym.numeric`."""',
+        "Each formula has three functions: ``NAME`` (vectorised, numpy broadcasting),",
+        "``NAME_bound`` (the same value and a rigorous bound on its absolute rounding error,",
+        "valid for inputs with ``|x|`` in ``[2**-E, 2**E]`` or 0, ``E = SAFE_EXPONENT[NAME]``)",
+        "and ``NAME_exact`` (exact rational arithmetic on ``fractions.Fraction`` inputs).",
+        'Validation and the choice between them live in :mod:`wormsym.numeric`."""',
+        "",
+        "from fractions import Fraction as _F",
         "",
         "import numpy",
         "",
@@ -108,15 +251,30 @@ def python_source() -> str:
     lines += ["}", "", "DOCS = {"]
     lines += [f"    {f.name!r}: {f.doc!r}," for f in forms]
     lines += ["}", ""]
+    body: list[str] = []
+    safe: dict[str, int] = {}
     for f in forms:
         args = ", ".join(str(a) for a in _code_args(f))
-        reps, (red,) = sp.cse(_code_expr(f), symbols=sp.numbered_symbols("x"))
-        lines += ["", f"def {f.name}({args}):", f'    """{f.doc} ({f.label})."""']
-        for sym, val in reps:
-            lines.append(f"    {sym} = {pr.doprint(val)}")
-        lines.append(f"    return {pr.doprint(red)}")
-        lines.append("")
-    return "\n".join(lines).rstrip() + "\n"
+        value, bound, deg = _certified(f)
+        safe[f.name] = _EXP_BUDGET // deg
+        reps, (red,) = sp.cse(value, symbols=sp.numbered_symbols("x"))
+        body += ["", f"def {f.name}({args}):", f'    """{f.doc} ({f.label})."""']
+        body += [f"    {s} = {pr.doprint(v)}" for s, v in reps]
+        body += [f"    return {pr.doprint(red)}", ""]
+        reps, (red, err) = sp.cse([value, bound], symbols=sp.numbered_symbols("x"))
+        used = sorted(bound.free_symbols - value.free_symbols, key=str)
+        body += ["", f"def {f.name}_bound({args}):", f'    """{f.name} and its error bound."""']
+        body += [f"    {a} = numpy.abs({a.name[2:]})" for a in used]
+        body += [f"    {s} = {pr.doprint(v)}" for s, v in reps]
+        body += [f"    return {pr.doprint(red)}, {pr.doprint(err)}", ""]
+        reps, (red,) = sp.cse(value, symbols=sp.numbered_symbols("x"))
+        body += ["", f"def {f.name}_exact({args}):", f'    """{f.name}, exact."""']
+        body += [f"    {s} = {xp.doprint(v)}" for s, v in reps]
+        body += [f"    return {xp.doprint(red)}", ""]
+    lines += ["#: the input exponent range of each NAME_bound", "SAFE_EXPONENT = {"]
+    lines += [f"    {n!r}: {e}," for n, e in safe.items()]
+    lines += ["}", ""]
+    return "\n".join(lines + body).rstrip() + "\n"
 
 
 def _routines(gen, prefix: str = "wormsym_"):
@@ -208,6 +366,120 @@ def json_source() -> str:
     return json.dumps(rec, indent=1) + "\n"
 
 
+_JS_RUNTIME = r"""
+  const OPS = {">": (a, b) => a > b, ">=": (a, b) => a >= b, "!=": (a, b) => a !== b};
+
+  /** Evaluate one formula at p, an object {T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin}. */
+  function evaluate(name, p) {
+    return FORMULAS[name](...ARGS[name].map((k) => p[k]));
+  }
+
+  /** Every formula at p (no validation; see violation). */
+  function evaluateAll(p) {
+    const out = {};
+    for (const name of NAMES) out[name] = evaluate(name, p);
+    out.L_attainable = out.E_min <= p.L && p.L <= out.E_max;
+    return out;
+  }
+
+  /**
+   * The first input condition that p violates, or null. The checks and their order are
+   * those of wormsym.numeric: finite numbers, CONSTANT_RULES, then STEP 4 (GAIT_BOUNDS,
+   * closed bounds with the relative slack SLACK). Returns {variable, label, lo, hi,
+   * open, message}; lo and hi are the feasible interval for a STEP 4 bound.
+   */
+  function violation(p) {
+    for (const k of PARAMS) {
+      if (typeof p[k] !== "number" || !Number.isFinite(p[k])) {
+        return {variable: k, label: k + " must be finite", message: k + " must be finite"};
+      }
+    }
+    for (const [left, rel, right, name] of CONSTANT_RULES) {
+      const b = typeof right === "string" ? p[right] : right;
+      if (!OPS[rel](p[left], b)) {
+        return {variable: left, label: name, message: name + " is violated"};
+      }
+    }
+    for (const [v, , loName, hiName, open] of GAIT_BOUNDS) {
+      const hi = evaluate(hiName, p);
+      const lo = loName === null ? 0 : evaluate(loName, p);
+      const x = p[v];
+      const tol = SLACK * (Math.abs(lo) + Math.abs(hi) + 1);
+      const bad = open ? x <= lo || x >= hi : x < lo - tol || x > hi + tol;
+      if (bad) {
+        const iv = lo > hi ? "the interval is empty" : "feasible interval";
+        return {variable: v, label: BOUND_LABEL[v], lo, hi, open,
+                message: BOUND_LABEL[v] + " is violated: " + v + " = " + x + "; " + iv +
+                  " " + (open ? "(" : "[") + lo + ", " + hi + (open ? ")" : "]")};
+      }
+    }
+    return null;
+  }
+"""
+
+
+def javascript_sources() -> dict[str, str]:
+    """``{"wormsym.js": ...}``: one JavaScript function per formula (SymPy's printer).
+
+    A plain script for the browser (it defines the global ``wormsym``) and a CommonJS
+    module for Node.js (``require("./wormsym.js")``). Beside the functions it carries
+    ``ARGS``, ``LABELS``, ``DOCS``, ``evaluate(name, p)``, ``evaluateAll(p)`` and the
+    input conditions of :mod:`wormsym.numeric` as data (``CONSTANT_RULES``,
+    ``GAIT_BOUNDS``, ``BOUND_LABEL``, ``SLACK``) with ``violation(p)``, which returns the
+    first violated condition and its paper label.
+    """
+    from sympy.printing.jscode import JavascriptCodePrinter
+
+    from . import labels, numeric
+
+    pr = JavascriptCodePrinter({"full_prec": "auto"})
+    forms = catalog()
+
+    def js(obj) -> str:
+        return json.dumps(obj)
+
+    lines = [
+        "// Generated by `wormsym export --lang javascript` from the derivations. Do not edit.",
+        f"// SymPy {sp.__version__}; every function takes the parameters its formula depends",
+        "// on, named as the CLI options, in the order of ARGS[name].",
+        "(function (root, factory) {",
+        "  const api = factory();",
+        '  if (typeof module === "object" && module.exports) module.exports = api;',
+        "  else root.wormsym = api;",
+        '})(typeof globalThis !== "undefined" ? globalThis : this, function () {',
+        '  "use strict";',
+        f"  const PARAMS = {js([CODE_NAME[s] for s in PARAMETERS])};",
+        "  const ARGS = {",
+    ]
+    lines += [f"    {f.name}: {js([CODE_NAME[s] for s in f.args])}," for f in forms]
+    lines += ["  };", "  const LABELS = {"]
+    lines += [f"    {f.name}: {js(f.label)}," for f in forms]
+    lines += ["  };", "  const DOCS = {"]
+    lines += [f"    {f.name}: {js(f.doc)}," for f in forms]
+    lines += ["  };", f"  const NAMES = {js([f.name for f in forms])};"]
+    lines.append(f"  const CONSTANT_RULES = {js([list(r) for r in labels.CONSTANT_RULES])};")
+    lines.append(f"  const GAIT_BOUNDS = {js([list(r) for r in labels.GAIT_BOUNDS])};")
+    lines.append(f"  const BOUND_LABEL = {js(labels.BOUND_LABEL)};")
+    lines.append(f"  const SLACK = {float(getattr(numeric, 'SLACK', 1e-12))!r};")
+    for f in forms:
+        args = ", ".join(str(a) for a in _code_args(f))
+        reps, (red,) = sp.cse(_code_expr(f), symbols=sp.numbered_symbols("x"))
+        lines += ["", f"  /** {f.doc} ({f.label}). */", f"  function {f.name}({args}) {{"]
+        for sym, val in reps:
+            lines.append(f"    const {sym} = {pr.doprint(val)};")
+        lines += [f"    return {pr.doprint(red)};", "  }"]
+    lines.append("")
+    lines.append("  const FORMULAS = {" + ", ".join(f.name for f in forms) + "};")
+    lines.append(_JS_RUNTIME.rstrip("\n"))
+    lines += [
+        "",
+        "  return {PARAMS, ARGS, LABELS, DOCS, NAMES, FORMULAS, CONSTANT_RULES, GAIT_BOUNDS,",
+        "          BOUND_LABEL, SLACK, evaluate, evaluateAll, violation};",
+        "});",
+    ]
+    return {"wormsym.js": "\n".join(lines) + "\n"}
+
+
 def sources(lang: str) -> dict[str, str]:
     """``{file name: text}`` for one language."""
     if lang == "python":
@@ -220,6 +492,8 @@ def sources(lang: str) -> dict[str, str]:
         return julia_sources()
     if lang == "octave":
         return octave_sources()
+    if lang == "javascript":
+        return javascript_sources()
     if lang == "latex":
         return {"wormsym_formulas.tex": latex_source()}
     if lang == "json":
