@@ -33,15 +33,23 @@ from .symbols import T1, K, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
 _ARGS = (T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin)
 
 
+def paper_bound_exprs() -> tuple[sp.Expr, sp.Expr]:
+    """The paper's printed ``T1`` upper bound and ``v1`` lower bound (with its ``K``).
+
+    SymPy expressions in the primary symbols: the placement ``bounds_kind="paper"``
+    (also exported as JavaScript for the book's Explore page).
+    """
+    K_p = as_primary(printed.K_PRINTED)
+    return as_primary(printed.T1_BOUNDS[1]), as_primary(printed.V1_BOUNDS[0].subs(K, K_p))
+
+
 @cache
 def _paper_bounds():
     """The paper's printed ``T1`` upper bound and ``v1`` lower bound, numerically.
 
     With the paper's ``K``; functions of the nine parameters, for ``bounds_kind="paper"``.
     """
-    K_p = as_primary(printed.K_PRINTED)
-    v_lo = as_primary(printed.V1_BOUNDS[0].subs(K, K_p))
-    t1_hi = as_primary(printed.T1_BOUNDS[1])
+    t1_hi, v_lo = paper_bound_exprs()
     return (
         sp.lambdify(_ARGS, t1_hi, modules="numpy", cse=True),
         sp.lambdify(_ARGS, v_lo, modules="numpy", cse=True),
