@@ -1,0 +1,29 @@
+"""Is the paper's gait optimal? Global optima over all periodic forces, with certificates.
+
+``optimize(problem, T, f_bw, f_fw, f_u, L, excursion="equal")`` returns the best gait found
+(measured by the exact simulator) and a bound valid for every admissible ``T``-periodic
+force ``|f| <= f_u`` (:mod:`wormsym.optimize.bounds`, proofs in its docstring and in the
+book chapter "How good is the paper's gait?"). The numeric modules import no SymPy; the
+closed forms are derived in :mod:`wormsym.optimize.symbolic`.
+"""
+
+from .bounds import energy_floor, kappa, max_excursion, speed_bound, v_max
+from .core import Gait, OptimizeResult, Problem, admissible, measure, optimize, paper_class
+from .relay import RelayGait, relay
+
+__all__ = [
+    "Gait",
+    "OptimizeResult",
+    "Problem",
+    "RelayGait",
+    "admissible",
+    "energy_floor",
+    "kappa",
+    "max_excursion",
+    "measure",
+    "optimize",
+    "paper_class",
+    "relay",
+    "speed_bound",
+    "v_max",
+]

@@ -1,0 +1,89 @@
+"""Bounds valid for every admissible periodic force (numeric, SymPy-free).
+
+The closed forms are derived in :mod:`wormsym.optimize.symbolic`; a test checks that
+these functions equal them. Notation: unit masses, ``alpha = (f_fw + f_bw)/2``,
+``beta = (f_bw - f_fw)/2``, ``u = (x1' + x2')/2``, ``v = (x2' - x1')/2``, ``d = x2 - x1``.
+
+Proofs (written out in ``derivations/10-optimality.md``)
+--------------------------------------------------------
+Friction is monotone: the friction force ``F(w)`` of a block is ``f_fw`` for ``w > 0``,
+``-f_bw`` for ``w < 0`` and lies in ``[-f_bw, f_fw]`` at rest, so ``x2' > x1'`` implies
+``F2 >= F1``. With ``v' = f - (F2 - F1)/2`` and ``|f| <= f_u``:
+
+(R) while ``v > 0``: ``v' <= f_u`` and ``v' >= -(f_u + alpha)``; symmetric for ``v < 0``.
+
+*Largest excursion* (:func:`max_excursion`). On a swing of ``d`` (a maximal interval on
+which ``v`` keeps one sign; ``v = 0`` at both ends) of length ``tau``, ``|v|`` rises at
+rate ``<= f_u`` and falls at rate ``<= f_u + alpha``, so its peak ``h`` obeys
+``h/f_u + h/(f_u + alpha) <= tau``, i.e. ``h <= kappa tau`` with
+``1/kappa = 1/f_u + 1/(f_u + alpha)``, and ``d`` moves at most ``2 * h tau / 2 <= kappa tau^2``.
+``E = L`` needs a rising and a falling swing, one of them no longer than ``T/2``:
+``L <= kappa T^2 / 4``.
+
+*Speed bound* (:func:`speed_bound`). (i) On a swing with ``|v| > h`` during a time
+``delta > 0``, ``d`` moves at least ``h^2/f_u + 2 h delta + h^2/(f_u + alpha)``
+(rise, plateau, fall) and at most ``L``; the swing lasts at least ``delta + h/kappa``.
+Hence the fraction of any period with ``|v| > h`` is at most
+``phi(h) = (L - h^2/kappa) / (L + h^2/kappa)`` (and 0 for ``h^2 >= kappa L``).
+(ii) Where ``u > |v|`` both blocks slide forward and ``u' = -f_fw``; where
+``0 < u <= |v|`` one block slides backward or sticks and ``u' <= beta`` (stuck block:
+``F >= -f_bw``). On each maximal interval where ``u > h >= 0`` the integral of ``u'``
+vanishes, so ``|v| >= u > h`` on at least a fraction ``theta = f_fw / alpha`` of it.
+Hence ``meas{u > h} <= T min(1, phi(h)/theta)`` and, integrating over ``h`` (layer
+cake), ``V = mean(u) <= int_0^{sqrt(kappa L)} min(1, phi(h)/theta) dh``. The bound
+increases with ``L``, so it also bounds the variant ``E <= L``.
+
+*Energy floor* (:func:`energy_floor`, :func:`wormsym.optimal.problem2`):
+``P_u >= f_fw / T``, with equality iff no block slides backward.
+"""
+
+from __future__ import annotations
+
+import math
+
+__all__ = ["kappa", "max_excursion", "speed_bound", "energy_floor", "v_max"]
+
+
+def kappa(f_bw: float, f_fw: float, f_u: float) -> float:
+    """``kappa = 1 / (1/f_u + 1/(f_u + alpha))``: peak ``|v|`` per unit swing time.
+
+    Parameters
+    ----------
+    f_bw, f_fw, f_u : float
+        Friction coefficients and the actuator bound.
+
+    Returns
+    -------
+    float
+    """
+    alpha = (f_fw + f_bw) / 2
+    return 1.0 / (1.0 / f_u + 1.0 / (f_u + alpha))
+
+
+def max_excursion(T: float, f_bw: float, f_fw: float, f_u: float) -> float:
+    """``kappa T^2 / 4``: no periodic gait with ``|f| <= f_u`` reaches a larger ``E(T)``."""
+    return kappa(f_bw, f_fw, f_u) * T * T / 4
+
+
+def v_max(L: float, f_bw: float, f_fw: float, f_u: float) -> float:
+    """``sqrt(kappa L)``: ``|v|`` never exceeds it on a periodic gait with ``E <= L``."""
+    return math.sqrt(kappa(f_bw, f_fw, f_u) * L)
+
+
+def speed_bound(L: float, f_bw: float, f_fw: float, f_u: float) -> float:
+    """Upper bound on ``V`` for every periodic gait with ``E(T) <= L`` (module docstring).
+
+    Closed form (:func:`wormsym.optimize.symbolic.speed_bound`): with
+    ``s1 = sqrt((1 - theta)/(1 + theta))``, ``theta = f_fw/alpha``,
+    ``V <= sqrt(kappa L) (s1 + (pi/2 - 2 atan(s1) - 1 + s1) / theta)``.
+    Independent of ``T``.
+    """
+    alpha = (f_fw + f_bw) / 2
+    theta = f_fw / alpha
+    s1 = math.sqrt((1 - theta) / (1 + theta))
+    return v_max(L, f_bw, f_fw, f_u) * (s1 + (math.pi / 2 - 2 * math.atan(s1) - 1 + s1) / theta)
+
+
+def energy_floor(T: float, f_fw: float) -> float:
+    """``f_fw / T``: ``P_u`` of every periodic gait is at least this (``eqn_P_U``)."""
+    return f_fw / T

@@ -1,0 +1,428 @@
+"""Global optima of the energy and speed problems over all periodic forces, with bounds.
+
+Every answer is a pair: a gait (piecewise-constant force over one period and the
+velocities at ``t = 0``) whose value is *measured* by the exact simulator, and a bound
+that holds for every admissible periodic force (:mod:`wormsym.optimize.bounds`). The
+gait is the best of these candidates, each simulated exactly:
+
+* relay gaits (:mod:`wormsym.optimize.relay`; no backward sliding, so ``P_u`` equals the
+  floor), on the curve ``E = L`` of their two parameters;
+* the paper's class (the symmetric six-mode gait, :mod:`wormsym.design`), sampled over
+  its four relative parameters where ``E(T) = L`` is attainable;
+* local improvement of the best one by a general piecewise-constant force
+  (:mod:`wormsym.optimize.search`), unless ``fast``.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..params import ParameterError
+from ..simulate import PiecewiseConstant, simulate
+from ..simulate.result import summary
+from . import bounds
+from .relay import relay
+
+__all__ = ["Problem", "Gait", "OptimizeResult", "optimize", "measure", "paper_class"]
+
+PROBLEMS = ("energy", "speed")
+EXCURSIONS = ("equal", "at-most")
+REL_E = 1e-9
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One instance: problem, excursion variant and the physical constants.
+
+    Raises
+    ------
+    ParameterError
+        If a constant violates ``T > 0, f_bw > f_fw > 0, f_u >= f_bw, L > 0``, or
+        ``E = L`` is asked beyond the largest excursion any gait reaches
+        (:func:`wormsym.optimize.bounds.max_excursion`).
+    """
+
+    problem: str
+    excursion: str
+    T: float
+    f_bw: float
+    f_fw: float
+    f_u: float
+    L: float
+
+    def __post_init__(self) -> None:
+        if self.problem not in PROBLEMS:
+            raise ParameterError(f"problem must be one of {PROBLEMS}, got {self.problem!r}")
+        if self.excursion not in EXCURSIONS:
+            raise ParameterError(f"excursion must be one of {EXCURSIONS}, got {self.excursion!r}")
+        for k in ("T", "f_bw", "f_fw", "f_u", "L"):
+            x = float(getattr(self, k))
+            if not math.isfinite(x):
+                raise ParameterError(f"{k} must be finite, got {x}")
+            object.__setattr__(self, k, x)
+        for k in ("T", "f_fw", "L"):
+            if not getattr(self, k) > 0:
+                raise ParameterError(f"{k} > 0 is violated: {k} = {getattr(self, k)}")
+        if not self.f_bw > self.f_fw:
+            raise ParameterError(
+                f"f_bw > f_fw is violated (a forward gait needs beta > 0): "
+                f"f_fw = {self.f_fw}, f_bw = {self.f_bw}"
+            )
+        if not self.f_u >= self.f_bw:
+            raise ParameterError(f"f_u >= f_bw is violated: f_u = {self.f_u}, f_bw = {self.f_bw}")
+        Emax = bounds.max_excursion(self.T, self.f_bw, self.f_fw, self.f_u)
+        if self.excursion == "equal" and self.L > Emax:
+            raise ParameterError(
+                f"E(T) = L is infeasible: L = {self.L:.12g} exceeds kappa T^2/4 = {Emax:.12g}, "
+                "the largest excursion of any periodic gait with |f| <= f_u"
+            )
+
+    @property
+    def floor(self) -> float:
+        """``f_fw / T``."""
+        return bounds.energy_floor(self.T, self.f_fw)
+
+    def bound(self) -> float:
+        """The certified bound: lower on ``P_u`` (energy), upper on ``V`` (speed)."""
+        if self.problem == "energy":
+            return self.floor
+        return bounds.speed_bound(self.L, self.f_bw, self.f_fw, self.f_u)
+
+
+@dataclass
+class Gait:
+    """A candidate gait and its exactly simulated performance.
+
+    Attributes
+    ----------
+    segments : list
+        ``[[duration, force], ...]`` over one period from ``t = 0``.
+    state0 : tuple
+        ``(x1', x2')`` at ``t = 0`` (``x1 = x2 = 0``).
+    source : str
+        Where it comes from.
+    E, X, V, P_u, period_error, d_drift, max_force : float
+        Measured on one exactly simulated period.
+    """
+
+    segments: list
+    state0: tuple[float, float]
+    source: str
+    E: float = float("nan")
+    X: float = float("nan")
+    V: float = float("nan")
+    P_u: float = float("nan")
+    period_error: float = float("nan")
+    d_drift: float = float("nan")
+    max_force: float = float("nan")
+    modes: list = field(default_factory=list)
+
+    def force(self) -> PiecewiseConstant:
+        """The periodic force."""
+        br = np.concatenate([[0.0], np.cumsum([s[0] for s in self.segments])])
+        return PiecewiseConstant(tuple(br), tuple(float(s[1]) for s in self.segments), True)
+
+
+def measure(gait: Gait, prob: Problem) -> Gait:
+    """Simulate one period exactly from ``gait.state0`` and record what it achieves."""
+    r = simulate(
+        (prob.f_fw, prob.f_bw), gait.force(), (0.0, 0.0, *gait.state0), periods=1, method="exact"
+    )
+    s = summary(r, prob.T)
+    y0, y1 = r.pieces[0].y0, r.final_state
+    gait.E, gait.X, gait.V = s["E"], s["X"], s["V"]
+    gait.P_u = s["W"] / (prob.T * s["X"]) if s["X"] > 0 else float("inf")
+    gait.period_error = max(abs(y1[2] - y0[2]), abs(y1[3] - y0[3]))
+    gait.d_drift = abs((y1[1] - y1[0]) - (y0[1] - y0[0]))
+    gait.max_force = max(abs(v) for _, v in gait.segments)
+    gait.modes = s["modes"]
+    return gait
+
+
+def admissible(g: Gait, prob: Problem, L: float | None = None) -> bool:
+    """Periodic (velocities and ``d``, 1e-9), ``|f| <= f_u``, excursion condition met."""
+    L = prob.L if L is None else L
+    scale = max(1.0, abs(g.state0[0]), abs(g.state0[1]))
+    ok = g.period_error <= 1e-9 * scale and g.d_drift <= 1e-9 * max(1.0, g.E)
+    ok = ok and g.max_force <= prob.f_u * (1 + 1e-12) and g.X > 0
+    if prob.excursion == "equal":
+        return ok and abs(g.E - L) <= REL_E * L
+    return ok and g.E <= L * (1 + REL_E)
+
+
+def _value(g: Gait, prob: Problem) -> float:
+    return g.P_u if prob.problem == "energy" else g.V
+
+
+def _better(a: Gait, b: Gait | None, prob: Problem) -> bool:
+    if b is None:
+        return True
+    return _value(a, prob) < _value(b, prob) if prob.problem == "energy" else _value(
+        a, prob
+    ) > _value(b, prob)
+
+
+# -- relay gaits ------------------------------------------------------------------------
+def relay_max_excursion(prob: Problem) -> float:
+    """The largest ``E`` of a relay gait (pump ``c = f_bw``, relay ``F = f_u``)."""
+    return relay(prob.T, prob.f_bw, prob.f_fw, prob.f_u, prob.f_bw).E
+
+
+def relay_on_curve(prob: Problem, L: float, F: float):
+    """The relay gait with relay force ``F`` and ``E = L`` (``c`` by a root), or None."""
+    T, fb, ff = prob.T, prob.f_bw, prob.f_fw
+
+    def g(c):
+        return relay(T, fb, ff, F, c).E - L
+
+    lo = ff * (1 + 1e-12)
+    if g(fb) < 0 or g(lo) > 0:
+        return None
+    c = fb if g(fb) == 0 else brentq(g, lo, fb, xtol=1e-15, rtol=1e-15, maxiter=200)
+    return relay(T, fb, ff, F, c)
+
+
+def relay_candidates(prob: Problem, L: float, n: int = 24) -> list[Gait]:
+    """Relay gaits with ``E = L`` over a grid of relay forces ``F`` in ``(f_fw, f_u]``."""
+    out = []
+    for F in np.linspace(prob.f_fw, prob.f_u, n + 1)[1:]:
+        rg = relay_on_curve(prob, L, float(F))
+        if rg is not None:
+            g = Gait(rg.segments, rg.state0, f"relay gait (c = {rg.c:.6g}, F = {rg.F:.6g})")
+            out.append(measure(g, prob))
+    return out
+
+
+# -- the paper's class --------------------------------------------------------------------
+def paper_class(prob: Problem, L: float | None = None, n_sample: int = 4000, n_sim: int = 12,
+                seed: int = 0) -> Gait | None:
+    """The best gait of the paper's class at ``prob`` (``E(T) = L``), measured, or None.
+
+    Samples the class's four relative parameters ``(T1r, u_ratio, v_ratio, Tminr)``
+    (:func:`wormsym.second_problem.place`), keeps the points where ``E(T) = L`` is
+    attainable and the existence conditions hold, and simulates the ``n_sim`` best by the
+    derived formula (:mod:`wormsym.design`, bang-bang ``G``, ``H``, ``I`` placed so that
+    ``E = L``). The best *measured* admissible gait is returned. A sampled optimum: a
+    lower (speed) or upper (energy) estimate of the class's optimum.
+    """
+    from .. import numeric
+    from ..design import half_period_arcs, period_force
+    from ..second_problem import Constants, _fns, _Generated
+
+    L = prob.L if L is None else L
+    c = Constants(prob.T, prob.f_bw, prob.f_fw, prob.f_u, L)
+    fn, g = _fns(), _Generated()
+    rng = np.random.default_rng(seed)
+    T1r, Tr, ur, vr = rng.random((4, n_sample)) * (1 - 2e-6) + 1e-6
+    with np.errstate(all="ignore"):
+        T1v = T1r * fn["T1_hi_derived"](*c.args(0.0))
+        ulo, uhi = fn["u_lo"](*c.args(T1v)), fn["u_hi"](*c.args(T1v))
+        u1 = ulo + ur * (uhi - ulo)
+        vlo, vhi = fn["v_lo_derived"](*c.args(T1v, u1)), fn["v_hi"](*c.args(T1v, u1))
+        v1 = vlo + vr * (vhi - vlo)
+        tlo, thi = fn["tm_lo"](*c.args(T1v, u1, v1)), fn["tm_hi"](*c.args(T1v, u1, v1))
+        Tm = tlo + Tr * (thi - tlo)
+        a = c.args(T1v, u1, v1, Tm)
+        El, Eh = fn["E_min"](*a), fn["E_max"](*a)
+        key = g["V"](*a) if prob.problem == "speed" else -g["P_u"](*a)
+        bad = numeric.violations(
+            T=prob.T, f_bw=prob.f_bw, f_fw=prob.f_fw, f_u=prob.f_u, L=L, T1=T1v, u1=u1, v1=v1,
+            Tmin=Tm,
+        )
+        ok = ~bad & (El <= L) & (L <= Eh) & np.isfinite(key) & (thi > tlo)
+        if prob.problem == "energy":  # the formula can undercut the floor where it is invalid
+            ok &= -key >= prob.floor * (1 - 1e-9)
+    idx = np.where(ok)[0]
+    if idx.size == 0:
+        return None
+    best = None
+    for j in idx[np.argsort(-key[idx])][:n_sim]:
+        kw = dict(T=prob.T, f_bw=prob.f_bw, f_fw=prob.f_fw, f_u=prob.f_u, L=L, T1=T1v[j],
+                  u1=u1[j], v1=v1[j], Tmin=Tm[j])
+        try:
+            vals = numeric.evaluate_point(**{k: float(x) for k, x in kw.items()})
+            from fractions import Fraction
+
+            values = {k: (v if k == "L_attainable" else Fraction(v)) for k, v in vals.items()}
+            prm = {k: Fraction(float(kw[k])) for k in ("T", "T1", "Tmin", "f_bw", "f_u")}
+            arcs = half_period_arcs(values, prm, "optimal")
+        except (ParameterError, ValueError, ZeroDivisionError):
+            continue
+        force = period_force(arcs, prm["T"])
+        segs = [[b - a_, v] for a_, b, v in zip(force.breaks, force.breaks[1:], force.values,
+                                                   strict=False)]
+        w0 = (float(u1[j] - v1[j]), float(u1[j] + v1[j]))
+        gt = measure(Gait(segs, w0, "paper's class (symmetric six-mode gait)"), prob)
+        sub = Problem(prob.problem, "equal", prob.T, prob.f_bw, prob.f_fw, prob.f_u, L)
+        if admissible(gt, sub) and _better(gt, best, prob):
+            best = gt
+    return best
+
+
+# -- the driver ----------------------------------------------------------------------------
+@dataclass
+class OptimizeResult:
+    """An answer: the best measured gait, the certified bound and their gap.
+
+    Attributes
+    ----------
+    problem : Problem
+    gait : Gait
+        Its ``segments``/``state0`` simulate exactly to ``value``.
+    value : float
+        ``P_u`` (energy) or ``V`` (speed) of ``gait``, measured.
+    bound : float
+        Lower bound on ``P_u`` / upper bound on ``V`` over every admissible force.
+    gap : float
+        ``|value - bound| / |bound|``.
+    paper_class : Gait or None
+        The best sampled gait of the paper's class at the same parameters.
+    paper_class_reason : str
+        Why ``paper_class`` is None, if it is.
+    method : str
+        How the gait and the bound were obtained.
+    seconds : float
+        Wall time.
+    """
+
+    problem: Problem
+    gait: Gait
+    value: float
+    bound: float
+    gap: float
+    paper_class: Gait | None
+    paper_class_reason: str
+    method: str
+    seconds: float
+
+    def as_json(self) -> dict:
+        """The keys of ``wormsym optimize --json``."""
+        g = self.gait
+        pc = self.paper_class
+        return {
+            "problem": self.problem.problem,
+            "excursion": self.problem.excursion,
+            "value": self.value,
+            "bound": self.bound,
+            "gap": self.gap,
+            "segments": [[float(a), float(b)] for a, b in g.segments],
+            "x1_dot0": g.state0[0],
+            "x2_dot0": g.state0[1],
+            "E": g.E,
+            "X": g.X,
+            "V": g.V,
+            "P_u": g.P_u,
+            "paper_class_value": None if pc is None else _value(pc, self.problem),
+            "paper_class_reason": self.paper_class_reason,
+            "source": g.source,
+            "method": self.method,
+            "seconds": self.seconds,
+        }
+
+
+def _progress(on: bool, msg: str) -> None:
+    if on:
+        print(f"wormsym optimize: {msg}", file=sys.stderr, flush=True)
+
+
+def optimize(
+    problem: str,
+    T: float,
+    f_bw: float,
+    f_fw: float,
+    f_u: float,
+    L: float,
+    excursion: str = "equal",
+    fast: bool = False,
+    progress: bool = False,
+    paper: bool = True,
+) -> OptimizeResult:
+    """Solve the energy or speed problem over all ``T``-periodic forces ``|f| <= f_u``.
+
+    Parameters
+    ----------
+    problem : {"energy", "speed"}
+        Minimise ``P_u`` or maximise ``V``.
+    T, f_bw, f_fw, f_u, L : float
+        Period, friction, actuator bound, excursion.
+    excursion : {"equal", "at-most"}
+        ``E(T) = L`` or ``E(T) <= L``.
+    fast : bool
+        Skip the local improvement (still certified: the bound does not depend on it).
+    progress : bool
+        Print progress to stderr.
+    paper : bool
+        Also compute the paper's class optimum (``paper_class``).
+
+    Returns
+    -------
+    OptimizeResult
+
+    Raises
+    ------
+    ParameterError
+        Bad constants, ``L`` beyond every gait's reach, or no admissible gait found.
+    """
+    t0 = time.perf_counter()
+    prob = Problem(problem, excursion, T, f_bw, f_fw, f_u, L)
+    bound = prob.bound()
+    Lr = relay_max_excursion(prob)
+    cands: list[Gait] = []
+    method = []
+    # relay gaits: E = L directly, or E = min(L, their reach) for the variant E <= L
+    targets = [L] if excursion == "equal" else sorted({min(L, Lr)})
+    for Lt in targets:
+        if Lt <= Lr * (1 + 1e-12):
+            n = 1 if problem == "energy" else (8 if fast else 24)
+            Fs = [f_u] if problem == "energy" else None
+            if Fs:
+                rg = relay_on_curve(prob, Lt, f_u)
+                if rg is not None:
+                    cands.append(measure(Gait(rg.segments, rg.state0, f"relay gait (c = "
+                                              f"{rg.c:.6g}, F = {rg.F:.6g})"), prob))
+            else:
+                cands += relay_candidates(prob, Lt, n)
+    _progress(progress, f"{len(cands)} relay gait(s) simulated ({time.perf_counter() - t0:.2f} s)")
+    method.append("relay gaits (no backward sliding, closed form)")
+    pc, reason = None, ""
+    if paper or not cands or problem == "speed":
+        pc = paper_class(prob, n_sample=1500 if fast else 6000, n_sim=4 if fast else 16)
+        reason = "" if pc is not None else (
+            "no sampled point of the paper's class reaches E(T) = L (outside its attainable band)"
+        )
+        if pc is not None:
+            cands.append(pc)
+        _progress(progress, f"paper's class sampled ({time.perf_counter() - t0:.2f} s)")
+        method.append("the paper's class (sampled, simulated)")
+    good = [g for g in cands if admissible(g, prob)]
+    best = None
+    for g in good:
+        if _better(g, best, prob):
+            best = g
+    if not fast and best is not None and not (problem == "energy" and best.P_u <= bound * (1 + 1e-12)):
+        from .search import improve
+
+        imp = improve(best, prob, progress=progress)
+        if imp is not None and admissible(imp, prob) and _better(imp, best, prob):
+            best = imp
+        method.append("local improvement (general piecewise-constant force, exact simulation)")
+    if best is None:
+        raise ParameterError(
+            f"no admissible gait found for L = {L:.12g} (the relay gaits reach E <= {Lr:.12g}; "
+            f"no gait reaches more than kappa T^2/4 = "
+            f"{bounds.max_excursion(T, f_bw, f_fw, f_u):.12g})"
+        )
+    value = _value(best, prob)
+    gap = abs(value - bound) / abs(bound)
+    method.append(
+        "bound: energy floor f_fw/T (eqn_P_U)" if problem == "energy"
+        else "bound: layer-cake speed bound (wormsym.optimize.bounds.speed_bound)"
+    )
+    return OptimizeResult(prob, best, value, bound, gap, pc, reason, "; ".join(method),
+                          time.perf_counter() - t0)
