@@ -249,6 +249,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="skip the standalone HTML report of the reproduction",
     )
     bk.set_defaults(func=cmd_book)
+    from .optimize.command import add_parser as add_optimize
+
+    add_optimize(sub)
     return p
 
 

@@ -163,9 +163,11 @@ def _value(g: Gait, prob: Problem) -> float:
 def _better(a: Gait, b: Gait | None, prob: Problem) -> bool:
     if b is None:
         return True
-    return _value(a, prob) < _value(b, prob) if prob.problem == "energy" else _value(
-        a, prob
-    ) > _value(b, prob)
+    return (
+        _value(a, prob) < _value(b, prob)
+        if prob.problem == "energy"
+        else _value(a, prob) > _value(b, prob)
+    )
 
 
 # -- relay gaits ------------------------------------------------------------------------
@@ -200,8 +202,9 @@ def relay_candidates(prob: Problem, L: float, n: int = 24) -> list[Gait]:
 
 
 # -- the paper's class --------------------------------------------------------------------
-def paper_class(prob: Problem, L: float | None = None, n_sample: int = 4000, n_sim: int = 12,
-                seed: int = 0) -> Gait | None:
+def paper_class(
+    prob: Problem, L: float | None = None, n_sample: int = 4000, n_sim: int = 12, seed: int = 0
+) -> Gait | None:
     """The best gait of the paper's class at ``prob`` (``E(T) = L``), measured, or None.
 
     Samples the class's four relative parameters ``(T1r, u_ratio, v_ratio, Tminr)``
@@ -232,7 +235,14 @@ def paper_class(prob: Problem, L: float | None = None, n_sample: int = 4000, n_s
         El, Eh = fn["E_min"](*a), fn["E_max"](*a)
         key = g["V"](*a) if prob.problem == "speed" else -g["P_u"](*a)
         bad = numeric.violations(
-            T=prob.T, f_bw=prob.f_bw, f_fw=prob.f_fw, f_u=prob.f_u, L=L, T1=T1v, u1=u1, v1=v1,
+            T=prob.T,
+            f_bw=prob.f_bw,
+            f_fw=prob.f_fw,
+            f_u=prob.f_u,
+            L=L,
+            T1=T1v,
+            u1=u1,
+            v1=v1,
             Tmin=Tm,
         )
         ok = ~bad & (El <= L) & (L <= Eh) & np.isfinite(key) & (thi > tlo)
@@ -243,8 +253,17 @@ def paper_class(prob: Problem, L: float | None = None, n_sample: int = 4000, n_s
         return None
     best = None
     for j in idx[np.argsort(-key[idx])][:n_sim]:
-        kw = dict(T=prob.T, f_bw=prob.f_bw, f_fw=prob.f_fw, f_u=prob.f_u, L=L, T1=T1v[j],
-                  u1=u1[j], v1=v1[j], Tmin=Tm[j])
+        kw = dict(
+            T=prob.T,
+            f_bw=prob.f_bw,
+            f_fw=prob.f_fw,
+            f_u=prob.f_u,
+            L=L,
+            T1=T1v[j],
+            u1=u1[j],
+            v1=v1[j],
+            Tmin=Tm[j],
+        )
         try:
             vals = numeric.evaluate_point(**{k: float(x) for k, x in kw.items()})
             from fractions import Fraction
@@ -255,8 +274,10 @@ def paper_class(prob: Problem, L: float | None = None, n_sample: int = 4000, n_s
         except (ParameterError, ValueError, ZeroDivisionError):
             continue
         force = period_force(arcs, prm["T"])
-        segs = [[b - a_, v] for a_, b, v in zip(force.breaks, force.breaks[1:], force.values,
-                                                   strict=False)]
+        segs = [
+            [b - a_, v]
+            for a_, b, v in zip(force.breaks, force.breaks[1:], force.values, strict=False)
+        ]
         w0 = (float(u1[j] - v1[j]), float(u1[j] + v1[j]))
         gt = measure(Gait(segs, w0, "paper's class (symmetric six-mode gait)"), prob)
         sub = Problem(prob.problem, "equal", prob.T, prob.f_bw, prob.f_fw, prob.f_u, L)
@@ -384,17 +405,33 @@ def optimize(
             if Fs:
                 rg = relay_on_curve(prob, Lt, f_u)
                 if rg is not None:
-                    cands.append(measure(Gait(rg.segments, rg.state0, f"relay gait (c = "
-                                              f"{rg.c:.6g}, F = {rg.F:.6g})"), prob))
+                    cands.append(
+                        measure(
+                            Gait(
+                                rg.segments,
+                                rg.state0,
+                                f"relay gait (c = {rg.c:.6g}, F = {rg.F:.6g})",
+                            ),
+                            prob,
+                        )
+                    )
             else:
                 cands += relay_candidates(prob, Lt, n)
     _progress(progress, f"{len(cands)} relay gait(s) simulated ({time.perf_counter() - t0:.2f} s)")
     method.append("relay gaits (no backward sliding, closed form)")
     pc, reason = None, ""
     if paper or not cands or problem == "speed":
-        pc = paper_class(prob, n_sample=1500 if fast else 6000, n_sim=4 if fast else 16)
-        reason = "" if pc is not None else (
-            "no sampled point of the paper's class reaches E(T) = L (outside its attainable band)"
+        try:
+            pc = paper_class(prob, n_sample=1500 if fast else 6000, n_sim=4 if fast else 16)
+        except Exception as exc:  # noqa: BLE001 (the class's evaluators may refuse a point)
+            pc, reason = None, f"the paper's class could not be evaluated: {exc}"
+        reason = reason or (
+            ""
+            if pc is not None
+            else (
+                "no sampled point of the paper's class reaches E(T) = L "
+                "(L outside its attainable band)"
+            )
         )
         if pc is not None:
             cands.append(pc)
@@ -405,12 +442,23 @@ def optimize(
     for g in good:
         if _better(g, best, prob):
             best = g
-    if not fast and best is not None and not (problem == "energy" and best.P_u <= bound * (1 + 1e-12)):
+    done = problem == "energy" and best is not None and best.P_u <= bound * (1 + 1e-12)
+    if not fast and best is not None and not done:
         from .search import improve
 
-        imp = improve(best, prob, progress=progress)
-        if imp is not None and admissible(imp, prob) and _better(imp, best, prob):
-            best = imp
+        starts = sorted(good, key=lambda g: _value(g, prob), reverse=problem == "speed")[:2]
+        for start in starts:
+            cur = start
+            for _ in range(3):  # rounds while they improve, within the time budget
+                left = 50.0 - (time.perf_counter() - t0)
+                if left < 5:
+                    break
+                imp = improve(cur, prob, progress=progress, budget=min(15.0, left - 2))
+                if imp is None or not admissible(imp, prob) or not _better(imp, cur, prob):
+                    break
+                cur = imp
+            if _better(cur, best, prob):
+                best = cur
         method.append("local improvement (general piecewise-constant force, exact simulation)")
     if best is None:
         raise ParameterError(
@@ -421,8 +469,10 @@ def optimize(
     value = _value(best, prob)
     gap = abs(value - bound) / abs(bound)
     method.append(
-        "bound: energy floor f_fw/T (eqn_P_U)" if problem == "energy"
+        "bound: energy floor f_fw/T (eqn_P_U)"
+        if problem == "energy"
         else "bound: layer-cake speed bound (wormsym.optimize.bounds.speed_bound)"
     )
-    return OptimizeResult(prob, best, value, bound, gap, pc, reason, "; ".join(method),
-                          time.perf_counter() - t0)
+    return OptimizeResult(
+        prob, best, value, bound, gap, pc, reason, "; ".join(method), time.perf_counter() - t0
+    )

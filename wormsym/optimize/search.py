@@ -58,15 +58,14 @@ def improve(gait, prob, progress: bool = False, maxiter: int = 60, budget: float
 
     t0 = time.perf_counter()
     N = len(gait.segments)
-    x0 = np.array([s[0] for s in gait.segments] + [s[1] for s in gait.segments]
-                  + list(gait.state0))
+    x0 = np.array([s[0] for s in gait.segments] + [s[1] for s in gait.segments] + list(gait.state0))
     T, L = prob.T, prob.L
     cache: dict = {}
 
     def ev(x):
         key = x.tobytes()
         if key not in cache:
-            durs, vals, w0 = x[:N], x[N:2 * N], x[2 * N:]
+            durs, vals, w0 = x[:N], x[N : 2 * N], x[2 * N :]
             if np.any(durs <= 0):
                 cache[key] = None
             else:
@@ -101,17 +100,27 @@ def improve(gait, prob, progress: bool = False, maxiter: int = 60, budget: float
         cons.append({"type": "ineq", "fun": lambda x: (L - (ev(x) or {"E": 2 * L})["E"]) / L})
     bnds = [(1e-6, T)] * N + [(-prob.f_u, prob.f_u)] * N + [(None, None)] * 2
     try:
-        res = minimize(obj, x0, method="SLSQP", bounds=bnds, constraints=cons,
-                       options={"maxiter": maxiter, "ftol": 1e-12, "eps": 1e-7})
+        res = minimize(
+            obj,
+            x0,
+            method="SLSQP",
+            bounds=bnds,
+            constraints=cons,
+            options={"maxiter": maxiter, "ftol": 1e-12, "eps": 1e-7},
+        )
         x = res.x
     except TimeoutError:
         return None
     if progress:
-        print(f"wormsym optimize: local search {time.perf_counter() - t0:.1f} s, "
-              f"{len(cache)} simulations", file=sys.stderr, flush=True)
+        print(
+            f"wormsym optimize: local search {time.perf_counter() - t0:.1f} s, "
+            f"{len(cache)} simulations",
+            file=sys.stderr,
+            flush=True,
+        )
     # Newton polish: velocities, the first force and the first/last durations
     x = x.copy()
-    x[N:2 * N] = np.clip(x[N:2 * N], -prob.f_u, prob.f_u)
+    x[N : 2 * N] = np.clip(x[N : 2 * N], -prob.f_u, prob.f_u)
     x[:N] *= T / np.sum(x[:N])
     free = [2 * N, 2 * N + 1, N]
     if prob.excursion == "equal":
@@ -130,10 +139,12 @@ def improve(gait, prob, progress: bool = False, maxiter: int = 60, budget: float
 
     sol = root(polish, x[free], method="hybr", options={"xtol": 1e-14})
     x[free] = sol.x
-    if np.any(np.abs(x[N:2 * N]) > prob.f_u) or np.any(x[:N] <= 0):
+    if np.any(np.abs(x[N : 2 * N]) > prob.f_u) or np.any(x[:N] <= 0):
         return None
-    g = Gait([[float(a), float(b)] for a, b in zip(x[:N], x[N:2 * N], strict=True)],
-             (float(x[2 * N]), float(x[2 * N + 1])),
-             f"local improvement of: {gait.source}")
+    g = Gait(
+        [[float(a), float(b)] for a, b in zip(x[:N], x[N : 2 * N], strict=True)],
+        (float(x[2 * N]), float(x[2 * N + 1])),
+        gait.source if gait.source.startswith("local") else f"local improvement of: {gait.source}",
+    )
     g = measure(g, prob)
     return g if admissible(g, prob) else None

@@ -1,0 +1,69 @@
+"""``wormsym optimize``: the parser and the command (``wormsym.cli`` registers them)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+from ..params import ParameterError, as_number
+
+CONSTANTS = {
+    "T": "period T > 0",
+    "f_bw": "backward friction f_bw > f_fw",
+    "f_fw": "forward friction f_fw > 0",
+    "f_u": "actuator bound f_u >= f_bw",
+    "L": "excursion L > 0",
+}
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    """Add the ``optimize`` subcommand to ``sub`` (an argparse subparsers object)."""
+    o = sub.add_parser(
+        "optimize", help="global optimum over all periodic forces: a gait and a certified bound"
+    )
+    o.add_argument("--problem", choices=("energy", "speed"), required=True)
+    o.add_argument(
+        "--excursion",
+        choices=("equal", "at-most"),
+        default="equal",
+        help="E(T) = L (default) or E(T) <= L",
+    )
+    for name, text in CONSTANTS.items():
+        o.add_argument(
+            "--" + name.replace("_", "-"), dest=name, required=True, metavar="X", help=text
+        )
+    o.add_argument("--fast", action="store_true", help="no local search (< 5 s; certified)")
+    o.add_argument("--json", action="store_true", help="print one JSON object")
+    o.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    o.set_defaults(func=run)
+    return o
+
+
+def run(ns: argparse.Namespace) -> int:
+    """Run ``wormsym optimize``; ParameterError propagates (the CLI prints one line, exit 2)."""
+    from .core import optimize
+
+    vals = {k: float(as_number(k, getattr(ns, k))) for k in CONSTANTS}
+    for k, x in vals.items():
+        if not math.isfinite(x):
+            raise ParameterError(f"{k} must be finite, got {x}")
+    res = optimize(
+        ns.problem,
+        excursion=ns.excursion,
+        fast=ns.fast,
+        progress=not ns.quiet and not ns.json,
+        **vals,
+    )
+    out = res.as_json()
+    if ns.json:
+        print(json.dumps(out, indent=2))
+        return 0
+    for k, v in out.items():
+        if k == "segments":
+            continue
+        print(f"{k:20s} {v}")
+    print("force over one period ([duration, force]):")
+    for d, f in out["segments"]:
+        print(f"  {d:.12g}  {f:.12g}")
+    return 0
