@@ -363,6 +363,7 @@ def optimize(
     fast: bool = False,
     progress: bool = False,
     paper: bool = True,
+    budget: float = 50.0,
 ) -> OptimizeResult:
     """Solve the energy or speed problem over all ``T``-periodic forces ``|f| <= f_u``.
 
@@ -380,6 +381,8 @@ def optimize(
         Print progress to stderr.
     paper : bool
         Also compute the paper's class optimum (``paper_class``).
+    budget : float
+        Wall-time budget of the local search, seconds.
 
     Returns
     -------
@@ -450,7 +453,7 @@ def optimize(
         for start in starts:
             cur = start
             for _ in range(3):  # rounds while they improve, within the time budget
-                left = 50.0 - (time.perf_counter() - t0)
+                left = budget - (time.perf_counter() - t0)
                 if left < 5:
                     break
                 imp = improve(cur, prob, progress=progress, budget=min(15.0, left - 2))

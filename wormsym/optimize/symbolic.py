@@ -1,0 +1,97 @@
+"""Closed forms of :mod:`wormsym.optimize`, derived with SymPy (tests compare the numeric code).
+
+* :func:`relay_closed_form`: the relay gait (no backward sliding) from Newton's equations
+  piece by piece: periodicity, ``p + q = T/2``, the excursion ``E``, the distance ``X`` and
+  ``P_u = f_fw / T`` (the dissipation is ``f_fw`` times the distance both blocks slide).
+* :func:`speed_bound`: the layer-cake integral of :mod:`wormsym.optimize.bounds`.
+* :func:`max_excursion`: the bang-bang swing of ``|v|``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import sympy as sp
+
+from ..symbols import T, L, f_bw, f_fw, f_u
+
+__all__ = ["RelayClosedForm", "relay_closed_form", "speed_bound", "max_excursion", "kappa"]
+
+c, F, t, h, tau = sp.symbols("c F t h tau", positive=True)
+
+
+@dataclass(frozen=True)
+class RelayClosedForm:
+    """The relay gait in closed form (symbols ``c`` pump force, ``F`` relay force)."""
+
+    S: sp.Expr
+    s: sp.Expr
+    p: sp.Expr
+    q: sp.Expr
+    E: sp.Expr
+    X: sp.Expr
+    P_u: sp.Expr
+
+
+@cache
+def relay_closed_form() -> RelayClosedForm:
+    """Derive the relay gait from the block equations ``x_i'' = push_i - friction_i``.
+
+    Pump (duration ``p``): block 1 at rest (push ``-c`` in the static band), block 2:
+    ``x2'' = c - f_fw``. Relay (``q``): ``f = -F``; block 2 ``x2'' = -F - f_fw`` to rest,
+    block 1 ``x1'' = F - f_fw`` from rest. Then the blocks exchange roles.
+    """
+    s_, p_, q_ = sp.symbols("s p q", positive=True)
+    S_ = s_ + (c - f_fw) * p_
+    sol = sp.solve(
+        [sp.Eq(S_ - (F + f_fw) * q_, 0), sp.Eq((F - f_fw) * q_, s_), sp.Eq(p_ + q_, T / 2)],
+        [s_, p_, q_],
+        dict=True,
+    )[0]
+    S = sp.factor(S_.subs(sol))
+    s, p, q = (sp.factor(sol[k]) for k in (s_, p_, q_))
+    # velocities during this stroke's relay (time t from its start)
+    w2 = S - (F + f_fw) * t
+    w1 = (F - f_fw) * t
+    t_star = sp.solve(sp.Eq(w1, w2), t)[0]  # d is maximal here
+    # d gains: rest of the previous relay (blocks exchanged) after its crossing, the pump,
+    # and this relay up to its crossing
+    gain_prev = sp.integrate(w1 - w2, (t, t_star, q_))
+    gain_pump = sp.integrate(s_ + (c - f_fw) * t, (t, 0, p_))
+    gain_relay = sp.integrate(w2 - w1, (t, 0, t_star))
+    E = sp.factor(sp.expand((gain_prev + gain_pump + gain_relay).subs(sol).subs(q_, q)))
+    # block 2 over one period: pump, its relay (to rest), stuck, the other relay (from rest)
+    X2 = gain_pump + sp.integrate(w2, (t, 0, q_)) + sp.integrate(w1, (t, 0, q_))
+    X = sp.factor(sp.expand(X2.subs(sol).subs(q_, q)))
+    D = f_fw * 2 * X  # both blocks slide forward only, each the distance X
+    P_u = sp.cancel(D / 2 / (T * X))
+    return RelayClosedForm(S, s, p, q, E, X, P_u)
+
+
+@cache
+def kappa() -> sp.Expr:
+    """``kappa``: the peak of ``|v|`` per unit time of a swing (rise ``f_u``, fall ``f_u+alpha``)."""
+    alpha = (f_fw + f_bw) / 2
+    return sp.factor(sp.solve(sp.Eq(h / f_u + h / (f_u + alpha), tau), h)[0] / tau)
+
+
+@cache
+def max_excursion() -> sp.Expr:
+    """``kappa T^2/4``: ``d``'s largest move in a swing of length ``T/2`` (``2 * peak * tau/2``)."""
+    peak = kappa() * tau
+    return sp.factor((2 * peak * tau / 2).subs(tau, T / 2))
+
+
+@cache
+def speed_bound() -> sp.Expr:
+    """``int_0^{sqrt(kappa L)} min(1, phi(h)/theta) dh`` in closed form."""
+    k = kappa()
+    alpha = (f_fw + f_bw) / 2
+    theta = f_fw / alpha
+    x = sp.symbols("x", positive=True)  # x = h / sqrt(kappa L)
+    phi = (1 - x**2) / (1 + x**2)
+    x1 = sp.sqrt((1 - theta) / (1 + theta))
+    assert sp.simplify(phi.subs(x, x1) - theta) == 0
+    integral = x1 + sp.integrate(phi / theta, (x, x1, 1))
+    return sp.sqrt(k * L) * integral
