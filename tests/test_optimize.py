@@ -16,7 +16,11 @@ from wormsym.optimize import bounds, optimize, relay, symbolic
 from wormsym.params import ParameterError
 from wormsym.simulate import PiecewiseConstant, periodic_orbit, simulate
 from wormsym.simulate.result import summary
-from wormsym.symbols import L as L_, T as T_, f_bw as fb_, f_fw as ff_, f_u as fu_
+from wormsym.symbols import L as L_
+from wormsym.symbols import T as T_
+from wormsym.symbols import f_bw as fb_
+from wormsym.symbols import f_fw as ff_
+from wormsym.symbols import f_u as fu_
 
 PAPER = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0)
 LS = (15.0, 25.0, 35.0, 45.0, 55.0)  # spanning the paper class's band [12.2, 62.4]
@@ -144,7 +148,7 @@ def test_closed_forms_equal_the_numeric_code():
 
 
 def test_relay_gait_is_exactly_the_closed_form_in_the_simulator():
-    T, fb, ff, fu = 10.0, 1.0, 0.1, 5.0
+    T, fb, ff = 10.0, 1.0, 0.1
     for c, F in ((0.3, 2.0), (1.0, 5.0), (0.6, 4.0)):
         g = relay.relay(T, fb, ff, F, c)
         br = np.concatenate([[0.0], np.cumsum([s[0] for s in g.segments])])

@@ -14,7 +14,7 @@ from functools import cache
 
 import sympy as sp
 
-from ..symbols import T, L, f_bw, f_fw, f_u
+from ..symbols import L, T, f_bw, f_fw, f_u
 
 __all__ = ["RelayClosedForm", "relay_closed_form", "speed_bound", "max_excursion", "kappa"]
 
@@ -71,7 +71,7 @@ def relay_closed_form() -> RelayClosedForm:
 
 @cache
 def kappa() -> sp.Expr:
-    """``kappa``: the peak of ``|v|`` per unit time of a swing (rise ``f_u``, fall ``f_u+alpha``)."""
+    """``kappa``: peak ``|v|`` per unit time of a swing (rise ``f_u``, fall ``f_u + alpha``)."""
     alpha = (f_fw + f_bw) / 2
     return sp.factor(sp.solve(sp.Eq(h / f_u + h / (f_u + alpha), tau), h)[0] / tau)
 
