@@ -1,0 +1,58 @@
+"""Time of ``wormsym optimize`` at the paper's parameters, and 1000 random forces vs the bounds.
+
+Usage: ``.venv/bin/python bench/bench_optimize.py [--forces 1000]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import numpy as np
+
+from wormsym.optimize import optimize
+
+sys.path.insert(0, "tests")
+from test_optimize import random_force_verdict  # noqa: E402
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--forces", type=int, default=1000)
+    a = ap.parse_args()
+    P = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0)
+    for fast in (True, False):
+        for pb in ("energy", "speed"):
+            for L in (30.0, 45.0, 62.0):
+                t = time.perf_counter()
+                r = optimize(pb, L=L, fast=fast, **P)
+                dt = time.perf_counter() - t
+                pcv = r.as_json()["paper_class_value"]
+                print(
+                    f"{'fast' if fast else 'full'} {pb:6s} L={L:5g}: {dt:6.2f} s"
+                    f"  value {r.value:.6g} bound {r.bound:.6g} gap {r.gap:.4f}"
+                    f"  paper class {pcv}",
+                    flush=True,
+                )
+    rng = np.random.default_rng(7)
+    n_ok = 0
+    t = time.perf_counter()
+    for k in range(a.forces):
+        n = int(rng.integers(1, 7))
+        s = random_force_verdict(
+            10.0, 0.1, 1.0, 5.0, rng.uniform(-5, 5, n), rng.uniform(0.05, 1, n)
+        )
+        n_ok += s is not None
+        if (k + 1) % 100 == 0:
+            print(
+                f"random forces: {k + 1}/{a.forces} ({n_ok} with a d-periodic orbit), "
+                f"{time.perf_counter() - t:.1f} s",
+                flush=True,
+            )
+    print(f"bounds held for all {n_ok} admissible random forces of {a.forces}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

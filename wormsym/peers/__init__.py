@@ -1,0 +1,1 @@
+"""Peer tools (optional extras): independent checks by the tools a user would pick."""
