@@ -1,20 +1,35 @@
-"""The equation register: complete, and every recorded status backed by a check."""
+"""The equation register: complete, every recorded status backed by a check, and the
+evidence of the second audit (each test settles a finding by an independent route:
+exact simulation with ``tests/direct.py``, or a derivation from first principles)."""
 
 import re
 from pathlib import Path
 
 import pytest
+import sympy as sp
+from direct import integral, merged_modes, simulate
+from gaits import make_point, simulated_gait
 
-from wormsym import register
+from wormsym import gait, optimal, printed, register
+from wormsym.symbols import DEFINITIONS, T1, T, Tmin, alpha, beta, eta, f_bw, f_fw, f_u, rho, u1, v1
+from wormsym.symbols import t as t_sym
 
 ROOT = Path(__file__).resolve().parent.parent
+R = sp.Rational
 
 
-def test_labels_match_paper_source():
+def _paper_source() -> str:
     paper = register.find_paper()
     if paper is None or not paper.exists():
         pytest.skip("paper source not found (set WORMSYM_PAPER)")
-    assert register.paper_labels(paper.read_text()) == register.PAPER_LABELS
+    return paper.read_text()
+
+
+# --- completeness and consistency ------------------------------------------------------
+
+
+def test_labels_match_paper_source():
+    assert register.paper_labels(_paper_source()) == register.PAPER_LABELS
 
 
 def test_every_label_has_one_entry():
@@ -35,18 +50,243 @@ def test_entry_status_is_backed(entry):
         assert entry.comparisons or entry.evidence
     if entry.status == "erratum":
         assert entry.note and entry.evidence
-        assert (
-            entry.comparisons == ()
-            or not all(c.expect_equal for c in entry.comparisons)
-            or entry.label in {"eqn_cases_d", "eqn_G_ham"}
-        )
+        # an erratum with comparisons shows at least one printed form failing
+        assert entry.comparisons == () or not all(c.expect_equal for c in entry.comparisons)
     if entry.evidence:
         path, _, name = entry.evidence.partition("::")
         text = (ROOT / path).read_text()
         assert re.search(rf"^def {name}\(", text, re.M), entry.evidence
 
 
-def test_register_table_lists_every_entry():
-    tab = register.table()
-    for e in register.entries():
-        assert e.label in tab
+def test_register_table_lists_every_label_of_the_paper():
+    """The table's label column, against the labels parsed from the paper's source."""
+    source_labels = register.paper_labels(_paper_source())
+    column = [ln.split()[0] for ln in register.table().splitlines()[2:] if not ln.startswith(" ")]
+    assert column == [e.label for e in register.entries()]
+    assert [lb for lb in column if not lb.startswith("unlabelled:")] == source_labels
+
+
+def _readme_findings() -> str:
+    text = (ROOT / "README.md").read_text()
+    start = text.index("## Findings")
+    return text[start : text.index("\n## ", start + 1)]
+
+
+def test_readme_findings_table_is_the_registers_errata():
+    """Every erratum of the register, and nothing else, is a row of the README's table;
+    the counts the README states are the register's."""
+    sec = _readme_findings()
+    rows = [ln for ln in sec.splitlines() if ln.startswith("| `")]
+    labels = [lb for ln in rows for lb in re.findall(r"`([^`]+)`", ln.split("|")[1])]
+    errata = [e.label for e in register.entries() if e.status == "erratum"]
+    assert labels == errata
+    n = register.counts()
+    stated = re.search(r"(\d+) entries: (\d+) agree, (\d+) errata, (\d+) definitions", sec)
+    assert stated, "the README's Findings section states the register's counts"
+    assert tuple(int(x) for x in stated.groups()) == (
+        len(register.entries()),
+        n["agrees"],
+        n["erratum"],
+        n["definition"],
+    )
+
+
+def test_errata_chapter_counts_come_from_the_register():
+    """The chapter computes its counts and tables from the register and states none by hand."""
+    text = (ROOT / "derivations" / "08-errata.md").read_text()
+    cells = re.findall(r"```\{code-cell\}[^\n]*\n(.*?)```", text, re.S)
+    code = "\n".join(cells)
+    assert "register.counts()" in code and "register.entries()" in code
+    prose = re.sub(r"```.*?```", "", text, flags=re.S)
+    assert not re.search(r"\b\d+\s+(errata|agree|entries|definitions)\b", prose)
+
+
+# --- evidence of the second audit -----------------------------------------------------
+
+POINTS = (
+    make_point(R(1), R(1, 2), R(3), R(4), R(1, 2), R(1, 2), R(1, 2), R(1, 2)),
+    make_point(R(3, 2), R(1, 2), R(5), R(4), R(1, 4), R(3, 4), R(1, 4), R(3, 4)),
+)
+
+
+def _dissipation(p, pcs):
+    """Energy friction takes from the blocks: f_fw w (forward), -f_bw w (backward)."""
+
+    def power(q):
+        out = 0
+        for w, reg in ((q.w1, q.regime[0]), (q.w2, q.regime[1])):
+            out += p[f_fw] * w if reg == "+" else (-p[f_bw] * w if reg == "-" else 0)
+        return out
+
+    return integral(pcs, power)
+
+
+def test_alpha_beta_are_forces():
+    """Scaling every force by k scales alpha and beta by k (forces), rho and eta not."""
+    k = sp.Rational(7, 3)
+    scale = {f_fw: k * f_fw, f_bw: k * f_bw, f_u: k * f_u}
+    for sym, factor in ((alpha, k), (beta, k), (rho, 1), (eta, 1)):
+        e = DEFINITIONS[sym]
+        assert sp.cancel(e.subs(scale, simultaneous=True) - factor * e) == 0, sym
+    # and the physics is homogeneous: forces x k (time fixed) gives velocities x k, so
+    # beta T1 (added to the velocity u1 in eqn_V_final) is a velocity only if beta is a force
+    segs = [(0, 1, R(3)), (1, 2, R(-3))]
+    a = simulate(segs, R(1, 10), R(1), (R(1, 2), R(-1, 4)))
+    b = simulate([(x, y, k * f) for x, y, f in segs], k / 10, k, (k / 2, -k / 4))
+    assert [(q.ta, q.tb) for q in a] == [(q.ta, q.tb) for q in b]
+    assert all(sp.expand(qb.w1 - k * qa.w1) == 0 for qa, qb in zip(a, b, strict=True))
+
+
+@pytest.mark.parametrize("p", POINTS, ids=["p1", "p2"])
+def test_gait_moves_forward_and_closes(p):
+    """u > 0 over the whole period, and (x1', x2', d) return after T (exact simulation)."""
+    _, pcs = simulated_gait(p)
+    for q in pcs:  # u is linear on each piece (u' = (f1 + f2)/2, constant friction)
+        for tt in (q.ta, q.tb):
+            assert sp.expand(((q.w1 + q.w2) / 2).subs(t_sym, tt)) > 0
+    first, last = pcs[0], pcs[-1]
+    for w in ("w1", "w2"):
+        assert (
+            sp.simplify(getattr(last, w).subs(t_sym, last.tb) - getattr(first, w).subs(t_sym, 0))
+            == 0
+        )
+    d0 = (first.x2 - first.x1).subs(t_sym, 0)
+    assert sp.simplify((last.x2 - last.x1).subs(t_sym, last.tb) - d0) == 0
+
+
+@pytest.mark.parametrize("p", POINTS, ids=["p1", "p2"])
+def test_P_with_abs_f_vanishes_over_a_period(p):
+    """int |f| v over a period of the paper's gait is exactly 0; int f v is half the
+    dissipated energy (half the actuator's work) and positive."""
+    _, pcs = simulated_gait(p)
+
+    def abs_f_v(q):  # f keeps its sign on each piece (|f| >= f_bw > 0)
+        sign = sp.sign(q.f.subs(t_sym, (q.ta + q.tb) / 2))
+        return sign * q.f * (q.w2 - q.w1) / 2
+
+    assert integral(pcs, abs_f_v) == 0
+    W = integral(pcs, lambda q: q.f * (q.w2 - q.w1) / 2)
+    assert W > 0 and sp.simplify(2 * W - _dissipation(p, pcs)) == 0
+
+
+def test_substitution_limits():
+    """int_{t2}^{t3} F G = G(t3)^2/2 (limits G(t2)..G(t3)); the printed limits G(0)..G(t1+T1),
+    with G the running integral of F from t2, give -H(t1+T1)^2/2 instead."""
+    p = POINTS[0]
+    segs, _ = simulated_gait(p)
+    t2, t3 = p[T1], p[T1] + p["T2"]
+    tau = sp.Symbol("tau", real=True)
+
+    def G_at(x):  # running integral of F from t2 (F = f on the first half)
+        lo, hi, sgn = (t2, x, 1) if x >= t2 else (x, t2, -1)
+        return sgn * sum(
+            sp.integrate(f, (t_sym, max(a, lo), min(b, hi)))
+            for a, b, f in segs
+            if max(a, lo) < min(b, hi)
+        )
+
+    FG = 0
+    for a, b, f in segs:
+        lo, hi = max(a, t2), min(b, t3)
+        if lo < hi:
+            G = G_at(lo) + sp.integrate(f.subs(t_sym, tau), (tau, lo, t_sym))
+            FG += sp.integrate(f * G, (t_sym, lo, hi))
+    assert sp.simplify(FG - G_at(t3) ** 2 / 2) == 0
+    lo_t, hi_t = (sp.sympify(x).subs(p.vals) for x in printed.SUBSTITUTION_LIMITS["G"])
+    printed_value = (G_at(hi_t) ** 2 - G_at(lo_t) ** 2) / 2
+    assert G_at(hi_t) == 0 and sp.simplify(printed_value - FG) != 0
+
+
+# a point with the paper's constants: beta T1 + u1 = 3, so gamma = 3/5, gamma eta = 3,
+# T2 (1 + rho) - gamma eta = 3/2; H(t1+T1) = 3 T1 is admissible
+_C = {T: R(10), f_bw: R(1), f_fw: R(1, 10), f_u: R(5), T1: R(1, 10)}
+_C[u1] = 3 - (_C[f_bw] - _C[f_fw]) / 2 * _C[T1]
+_C[v1] = R(-2, 5) - _C[u1]
+
+
+def _state_at(pcs, tt):
+    q = next(q for q in pcs if q.ta <= tt <= q.tb)
+    return q.w1.subs(t_sym, tt), q.w2.subs(t_sym, tt)
+
+
+def _case1_segment():
+    # case 1 by Newton: x2'' = F + f_bw, so x2'(t2) = 0 needs F = -(u1+v1)/T1 - f_bw
+    F1 = -(_C[u1] + _C[v1]) / _C[T1] - _C[f_bw]
+    assert _C[f_bw] <= F1 <= _C[f_u]
+    return (0, _C[T1], F1)
+
+
+def test_tau1_condition_needs_its_lower_side():
+    """Tmin = 3/10 satisfies the printed condition Tmin <= (beta T1 + u1)/f_bw but lies below
+    gamma: even F = f_u on all of [t2, t2+Tmin] leaves v(t2+Tmin) < 0."""
+    vals = dict(_C)
+    vals[Tmin] = R(3, 10)
+    assert vals[Tmin] <= printed.TAU1_CONDITION_UPPER.subs(DEFINITIONS).subs(vals)
+    assert optimal.derive().tau1.subs(vals) < 0
+    t2 = vals[T1]
+    segs = [_case1_segment(), (t2, t2 + 1, vals[f_u])]  # the largest admissible force
+    pcs = simulate(segs, vals[f_fw], vals[f_bw], (vals[u1] - vals[v1], vals[u1] + vals[v1]))
+    assert merged_modes(pcs)[0] == (1, t2)
+    w1, w2 = _state_at(pcs, t2 + vals[Tmin])
+    assert (w2 - w1) / 2 < 0  # d is still decreasing: no admissible G has G(t2+Tmin) = G_mid
+
+
+def test_tau2_condition_needs_its_lower_side():
+    """Tmin = 1 satisfies the printed tau2 condition (and gamma <= Tmin <= gamma eta) but lies
+    below T2(1+rho) - gamma eta: with v(t2+Tmin) = 0 reached, even F = f_bw (the smallest
+    force, the slowest deceleration of block 1) stops block 1 before t2 + T2."""
+    vals = dict(_C)
+    vals[Tmin] = R(1)
+    T2v = gait.derive().T2.subs(vals)
+    up = printed.TAU2_CONDITION_UPPER.subs(DEFINITIONS).subs({printed.T2: T2v}).subs(vals)
+    assert vals[Tmin] <= up
+    assert optimal.derive().tau2.subs(vals) < 0
+    t2 = vals[T1]
+    w0 = (vals[u1] - vals[v1], vals[u1] + vals[v1])
+    pre = simulate([_case1_segment()], vals[f_fw], vals[f_bw], w0)
+    w1, w2 = _state_at(pre, t2)
+    assert w2 == 0  # case 1 ended at t2
+    F2a = -((w2 - w1) / 2) / vals[Tmin]  # v' = F on case 2: v(t2 + Tmin) = 0
+    assert vals[f_bw] <= F2a <= vals[f_u]
+    segs = [_case1_segment(), (t2, t2 + vals[Tmin], F2a), (t2 + vals[Tmin], t2 + T2v, vals[f_bw])]
+    pcs = simulate(segs, vals[f_fw], vals[f_bw], w0)
+    assert _state_at(pcs, t2 + vals[Tmin]) == (_state_at(pcs, t2 + vals[Tmin])[0],) * 2  # v = 0
+    stop = next(q.ta for q in pcs if q.ta > t2 and q.regime[0] != "+")
+    assert stop < t2 + T2v
+
+
+def test_G_end_display_integrates_the_second_phase():
+    """On the simulated gait, G(t2+T2) = int_{t2+Tmin}^{t3} F + G(t2+Tmin), not
+    int_{t2}^{t2+Tmin} F + G(t2+Tmin) (printed line 1)."""
+    p = POINTS[1]
+    segs, pcs = simulated_gait(p)
+    t2, tm, t3 = p[T1], p[T1] + p[Tmin], p[T1] + p["T2"]
+    assert [m for m, _ in merged_modes(pcs)][:3] == [1, 2, 3]
+    assert merged_modes(pcs)[1][1] == p["T2"]  # case 2 is [t2, t3] in the physics
+
+    def integ(a, b):
+        return sum(
+            sp.integrate(f, (t_sym, max(x, a), min(y, b)))
+            for x, y, f in segs
+            if max(x, a) < min(y, b)
+        )
+
+    G_end, G_mid = integ(t2, t3), integ(t2, tm)
+    assert G_end == integ(tm, t3) + G_mid
+    assert G_end != integ(t2, tm) + G_mid
+
+
+@pytest.mark.parametrize("T1v", [R(1, 2), R(1), R(3, 2)])
+def test_eta_1_admits_no_gait(T1v):
+    """With f_u = f_bw the only admissible force is F = f_bw. Newton fixes (x1', x2')(t1)
+    from x2'(t2) = 0 and x1'(t3) = 0; the exact simulation then misses the half-period
+    mirror (x1', x2')(T/2) = (x2', x1')(0) that the symmetric gait needs."""
+    Tv, fbw, ffw = R(10), R(1), R(1, 4)
+    T2v = Tv / 2 * (fbw - ffw) / (fbw + ffw)  # u(t1+T) = u1 (eqn_T2, derived)
+    w2_0 = -2 * fbw * T1v  # case 1: x2'' = F + f_bw = 2 f_bw
+    w1_0 = (fbw + ffw) * (T1v + T2v)  # cases 1, 2: x1'' = -F - f_fw
+    pcs = simulate([(0, Tv / 2, fbw)], ffw, fbw, (w1_0, w2_0))
+    modes = merged_modes(pcs)
+    assert modes[:2] == [(1, T1v), (2, T2v)]
+    w1, w2 = _state_at(pcs, Tv / 2)
+    assert (w1, w2) != (w2_0, w1_0)

@@ -1,0 +1,199 @@
+"""Register, section "Modeling": Newton's equations, friction, the eight modes, the gait."""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from .. import printed
+from ..symbols import F, t
+from .core import Check, Derived, Record
+
+SECTION = "Modeling"
+
+_Fs = sp.Symbol("F", positive=True)
+
+
+def _upper_limit_t(ex: sp.Expr) -> sp.Expr:
+    return ex.replace(
+        lambda a: isinstance(a, sp.Integral),
+        lambda a: sp.Integral(a.function, (printed.sigma, printed.ti, t)),
+    )
+
+
+def _cases_v(d: Derived) -> tuple[Check, ...]:
+    """eqn_cases_v: the printed rates dv/dt, as printed and with the upper limit t."""
+    out = []
+    for c in range(1, 7):
+        ex = printed.CASES_V[c]
+        out.append(
+            Check(
+                f"dv/dt case {c} (as printed)",
+                lambda d, ex=ex: sp.diff(ex, t),
+                lambda d, c=c: d.modes[c].vdot.subs(_Fs, F(t)),
+                False,
+            )
+        )
+    for c in range(1, 7):
+        ex = printed.CASES_V[c]
+        out.append(
+            Check(
+                f"dv/dt case {c} (upper limit t)",
+                lambda d, ex=ex: sp.diff(_upper_limit_t(ex), t).subs(F(t), _Fs),
+                lambda d, c=c: d.modes[c].vdot,
+            )
+        )
+    return tuple(out)
+
+
+def _cases_u(d: Derived) -> tuple[Check, ...]:
+    return tuple(
+        Check(
+            f"du/dt case {c}", lambda d, c=c: printed.CASES_UDOT[c], lambda d, c=c: d.modes[c].udot
+        )
+        for c in range(1, 7)
+    )
+
+
+def _u_period(d: Derived) -> tuple[Check, ...]:
+    from .. import gait
+
+    dur = gait.durations()
+    return tuple(
+        Check(
+            f"u(t1+T), line {i + 1}",
+            lambda d, ln=ln: sp.sympify(ln).subs(dur),
+            lambda d: d.gait.u_end,
+        )
+        for i, ln in enumerate(printed.U_PERIOD_LINES)
+    )
+
+
+RECORDS = (
+    Record("fig_model", "Fig. 1: the two-piece worm", "not a formula"),
+    Record(
+        "eqn_dyn",
+        "Newton's equations for the two blocks",
+        "definition",
+        "The model: -f + f_1 = m_1 x1'', f + f_2 = m_2 x2'' (m_i = 1); wormsym.model.newton.",
+    ),
+    Record(
+        "eqn_friction",
+        "Asymmetric Coulomb friction law",
+        "definition",
+        "f_i = -f_fw (x_i' > 0), f_bw (x_i' < 0), f_0 at rest; wormsym.model.friction. "
+        "At rest the friction is static (any value in [-f_fw, f_bw] that holds the block), "
+        "which the simulator implements. The text's 'f_0 > 0 constant' is not a law: f_0 is "
+        "whatever holds the block. Within the paper's forces (F >= f_bw) a block stays at rest "
+        "over an interval only when pushed backward by exactly f_bw, so f_0 = f_bw there.",
+    ),
+    Record(
+        "unlabelled:u_nonnegative",
+        "'u(t) will always be nonnegative' (text after eqn_friction)",
+        "agrees",
+        "Holds for the paper's gait under STEP 4, not as a consequence of asymmetry alone: u is "
+        "increasing on cases 1 and 3 (u' = beta), u(t1) = u1 >= beta (T/2 - T1) > 0 "
+        "(eqn_bound_final_u), and u(t3) = v(t3) > 0 since x1'(t3) = 0; so u > 0 on the period.",
+        "tests/test_register.py::test_gait_moves_forward_and_closes",
+    ),
+    Record("table_example", "Caption label of TABLE I (same table as tbl_cases)", "not a formula"),
+    Record(
+        "tbl_cases",
+        "TABLE I: the eight modes",
+        "definition",
+        "The case numbering of the sign combinations. Derived: u', v' of every case "
+        "(wormsym.model.modes); cases 7 and 8 have both velocities negative, so u < 0, "
+        "contradicting a forward gait (wormsym.model.impossible_cases).",
+        "tests/test_model.py::test_cases_7_8_impossible",
+    ),
+    Record(
+        "eqn_cases_v",
+        "v(t) in cases 1-6",
+        "erratum",
+        "Typo: the integral of |f| is printed from t_i to t_i + T_i, a constant; it must run "
+        "from t_i to t (otherwise v' = +-alpha, not F +- alpha). With upper limit t every "
+        "case agrees with Newton's equations.",
+        "tests/test_model.py::test_modes_by_direct_newton",
+        more_checks=_cases_v,
+    ),
+    Record(
+        "eqn_cases_u",
+        "u(t) in cases 1-6",
+        "agrees",
+        "",
+        "tests/test_model.py::test_modes_by_direct_newton",
+        more_checks=_cases_u,
+    ),
+    Record(
+        "eqn_cases_d",
+        "d(t) = 2 int v + d_i",
+        "erratum",
+        "Typo as in eqn_cases_v: the integral must run from t_i to t, not to t_i + T_i "
+        "(d' = 2v follows from d = x2 - x1 and v = (x2' - x1')/2).",
+        "tests/test_model.py::test_closed_forms_constant_F",
+    ),
+    Record("fig_first_case", "Fig. 2(a): (v, u) plane", "not a formula"),
+    Record("fig_second_case", "Fig. 2(b): (d, v) plane", "not a formula"),
+    Record(
+        "fig_sim",
+        "Fig. 2: a periodic orbit, |f| = 5, (v, u, d)(t1) = (-3, 1, 10), rho = 0.5",
+        "not a formula",
+        "The stated orbit is checked in the reproduction (wormsym reproduce): with v1 = -3 it "
+        "exists for no positive friction; the orbit of this family has v1 = -199/67.",
+        "tests/test_reproduce.py::test_figure2_orbit_is_periodic",
+    ),
+    Record("eqn_actuator", "|f| = F on a period, f(t + T) = f(t)", "definition"),
+    Record(
+        "unlabelled:symmetry",
+        "Third assumption: (v4, u4) = (-v1, u1), (x1', x2')(t4) = (x2', x1')(t1), and the "
+        "display v(t1+T) = v(t1), d(t1+T) = d(t1)",
+        "agrees",
+        "x1' = u - v and x2' = u + v give the swap; with f(t) = -f(t - T/2) the second half "
+        "mirrors the first (v -> -v, u -> u), so v and d return after T. It needs the boundary "
+        "condition v(t4) = -v1 (eqn_I_bound) and u(t4) = u1 (eqn_T2).",
+        "tests/test_register.py::test_gait_moves_forward_and_closes",
+        (
+            Check(
+                "u(t4) - u1 (with the derived T2)", lambda d: 0, lambda d: d.boundary.u_t4_minus_u1
+            ),
+        ),
+    ),
+    Record(
+        "unlabelled:u_period",
+        "The display u(t1+T) = u1 + beta(T1+T3+T4+T6) - f_fw(T2+T5) = ... = u1",
+        "agrees",
+        "Line 2 writes f_f for f_fw (typo). All three lines agree with the composed u(t1+T) "
+        "when T2 takes its derived value (the claim T2 = (1-rho)/(2 rho)(T1+T3)).",
+        "tests/test_gait.py::test_T3_from_sequence",
+        more_checks=_u_period,
+    ),
+    Record(
+        "unlabelled:T2_ratio",
+        "T2 = (1-rho)/(2 rho) (T1 + T3) from u(t1+T) = u(t1)",
+        "agrees",
+        "",
+        "tests/test_gait.py::test_T3_from_sequence",
+        (
+            Check(
+                "T2/(T1+T3)", lambda d: printed.T2_CLAIM_RATIO, lambda d: d.gait.T2_over_T1_plus_T3
+            ),
+        ),
+    ),
+    Record(
+        "eqn_T2",
+        "T2 = (T/2)(1+rho)/(1-rho)",
+        "erratum",
+        "The fraction is inverted: T2 = (T/2)(1-rho)/(1+rho). The printed value exceeds T/2 "
+        "for 0 < rho < 1, so T1 + T2 + T3 = T/2 would force T1 + T3 < 0; the paper's own c2 "
+        "and its claim T2 = (1-rho)/(2 rho) (T1 + T3) use the derived value.",
+        "tests/test_gait.py::test_T2_printed_is_infeasible",
+        (Check("T2", lambda d: printed.T2_PRINTED, lambda d: d.gait.T2, False),),
+    ),
+    Record(
+        "eqn_T3",
+        "T3 = (T/2)(2 rho/(1+rho)) - T1",
+        "agrees",
+        "",
+        "tests/test_gait.py::test_T3_from_sequence",
+        (Check("T3", lambda d: printed.T3_PRINTED, lambda d: d.gait.T3),),
+    ),
+)
