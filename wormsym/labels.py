@@ -25,8 +25,8 @@ ETA_MESSAGE = (
 )
 
 
-#: The conditions on the physical constants, in the order they are checked:
-#: ``(left, relation, right, name)`` — ``left relation right`` must hold, ``right`` a
+#: The conditions on the physical constants in the order they are checked, each
+#: ``(left, relation, right, name)``; ``left relation right`` must hold, ``right`` a
 #: parameter name or a number. One declared source for the numeric evaluators
 #: (:mod:`wormsym.numeric`) and the exported JavaScript (the book's Explore page).
 CONSTANT_RULES: tuple[tuple[str, str, str | int, str], ...] = (
@@ -39,8 +39,9 @@ CONSTANT_RULES: tuple[tuple[str, str, str | int, str], ...] = (
     ("f_u", ">", "f_bw", ETA_MESSAGE),
 )
 
-#: STEP 4, in order: ``(variable, parameters needed, lower-bound formula or None (0),
-#: upper-bound formula, open interval)``; the bound formulas are in the catalogue.
+#: The bounds of STEP 4 in the order they are checked, each ``(variable, parameters
+#: needed, lower-bound formula or None (0), upper-bound formula, open interval)``; the
+#: bound formulas are in the catalogue.
 GAIT_BOUNDS: tuple[tuple[str, tuple[str, ...], str | None, str, bool], ...] = (
     ("T1", ("T", "f_bw", "f_fw", "f_u", "T1"), None, "T1_hi", True),
     ("u1", ("T", "f_bw", "f_fw", "T1", "u1"), "u1_lo", "u1_hi", False),
