@@ -1,32 +1,38 @@
 """``wormsym`` command line: thin wrappers around the package.
 
-Every error the user can cause (a bad number, infeasible parameters) is reported
-as one line on stderr with exit status 2, never as a traceback.
+The error contract (tested by ``tests/test_cli_properties.py``):
+
+- every error the user can cause (a bad number, infeasible parameters, a bad output
+  folder, a usage error) is one line on stderr, ``wormsym <command>: error: ...``,
+  naming the parameter or path and the rule, with exit status 2 -- never a traceback,
+  a usage dump, a silent NaN or a hang;
+- numbers are ASCII decimals or fractions (``9/4``, ``-7/2``, ``2.5e-3``) within the
+  range of a double (zero, or ``2.2e-308 <= |x| <= 1.8e308``);
+- ``--json`` prints finite numbers only (``allow_nan=False``); a value that is not
+  finite is an error naming it;
+- a closed pipe (``wormsym evaluate --json | head -3``) ends quietly, exit 141;
+- a RuntimeWarning is never shown: it is an internal error. An internal error (a bug,
+  not a bad input) is one line ``internal error: ...`` with exit 1
+  (``WORMSYM_TRACEBACK=1`` shows the traceback).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
 import re
 import sys
+import typing
+import warnings
 from collections.abc import Callable, Sequence
 from fractions import Fraction
 
-from .params import GaitParameters, ParameterError
+from .params import GAIT_NAMES, GAIT_PARAMETERS, GaitParameters, ParameterError
 
-GAIT_OPTIONS = ("T", "f_bw", "f_fw", "f_u", "L", "T1", "u1", "v1", "Tmin")
-GAIT_HELP = {
-    "T": "period T > 0",
-    "f_bw": "backward friction f_bw >= f_fw",
-    "f_fw": "forward friction f_fw > 0",
-    "f_u": "upper bound of the actuator force, f_u > f_bw",
-    "L": "excursion limit L = E(T) > 0",
-    "T1": "duration of case 1",
-    "u1": "centre-of-mass velocity u(t1)",
-    "v1": "half relative velocity v(t1)",
-    "Tmin": "time after t2 at which d is minimal",
-}
+GAIT_OPTIONS = GAIT_NAMES  # the one parameter table, wormsym.params.GAIT_PARAMETERS
+GAIT_HELP = {p.name: p.help for p in GAIT_PARAMETERS}
 
 
 def _add_gait_options(p: argparse.ArgumentParser) -> None:
@@ -41,29 +47,115 @@ def _add_gait_options(p: argparse.ArgumentParser) -> None:
         )
 
 
+#: an ASCII decimal (``2``, ``-2.5``, ``.5e-3``) or a fraction of integers (``-7/2``)
+_NUMBER = re.compile(
+    r"\s*[+-]?(?:(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?|\d+\s*/\s*\d+)\s*", re.ASCII
+)
+_WORDS = re.compile(r"\s*[+-]?(?:inf|infinity|nan)\s*", re.ASCII | re.IGNORECASE)
+_MAX_CHARS = 1000  # longer numbers are refused before parsing (no slow bignum work)
+_MAX_EXP = 10_000  # |exponent| beyond this is refused before parsing (10**exp is built)
+_TINY, _HUGE = Fraction(sys.float_info.min), Fraction(sys.float_info.max)
+
+
+def parse_number(option: str, text: str) -> Fraction:
+    """A command-line number as an exact Fraction, or a one-line :class:`ParameterError`.
+
+    ASCII decimals and fractions only (no Unicode digits, no ``_``), finite, and zero or
+    within the range of a double, so that every command (float or exact) can take it.
+    """
+    if not isinstance(text, str) or not text.isascii():
+        raise ParameterError(
+            f"{option} must be written with ASCII digits (a number or a fraction like 9/4), "
+            f"got {text!r}"
+        )
+    if _WORDS.fullmatch(text):
+        raise ParameterError(f"{option} must be finite, got {text.strip()!r}")
+    if len(text) > _MAX_CHARS or not _NUMBER.fullmatch(text):
+        shown = text if len(text) <= 40 else text[:37] + "..."
+        raise ParameterError(
+            f"{option} must be a number or a fraction like 9/4 (ASCII, at most {_MAX_CHARS} "
+            f"characters), got {shown!r}"
+        )
+    mant, _, exp = text.strip().lower().partition("e")
+    rng = "zero or 2.2e-308 <= |x| <= 1.8e308, the range of a double"
+    if exp and abs(int(exp)) > _MAX_EXP and mant.strip("+-0.") != "":
+        raise ParameterError(f"{option} = {text.strip()} is out of range ({rng})")
+    try:
+        x = Fraction(text.replace(" ", ""))
+    except ZeroDivisionError:
+        raise ParameterError(f"{option} = {text.strip()}: division by zero") from None
+    if x != 0 and not _TINY <= abs(x) <= _HUGE:
+        shown = text.strip() if len(text.strip()) <= 40 else text.strip()[:37] + "..."
+        raise ParameterError(f"{option} = {shown} is out of range ({rng})")
+    return x
+
+
+def _option(name: str) -> str:
+    return "--" + name.replace("_", "-")
+
+
 def _gait(ns: argparse.Namespace) -> GaitParameters:
-    return GaitParameters(**{k: getattr(ns, k) for k in GAIT_OPTIONS})
+    return GaitParameters(**{k: parse_number(_option(k), getattr(ns, k)) for k in GAIT_OPTIONS})
+
+
+def _sci(x: Fraction) -> str:
+    """``x`` in scientific notation, also beyond the float range."""
+    from decimal import Context, Decimal
+
+    ctx = Context(prec=15)
+    return format(ctx.divide(Decimal(x.numerator), Decimal(x.denominator)), ".14e")
 
 
 def _fmt(x: object) -> str:
     if isinstance(x, float):
         return f"{x:.15g}"
     if isinstance(x, Fraction):
-        return f"{float(x):.15g}" + ("" if x.denominator == 1 else f"  (= {x})")
+        num = f"{float(x):.15g}" if abs(x) <= _HUGE else _sci(x)
+        exact = f"{x}"
+        return num + ("" if x.denominator == 1 or len(exact) > 60 else f"  (= {exact})")
     return str(x)
 
 
-def _json_value(x: object) -> object:
+def _finite(key: str, x: object, hint: str) -> object:
+    """``x`` as a JSON-safe value, or a :class:`ParameterError` naming ``key``."""
+    if isinstance(x, bool) or x is None or isinstance(x, str):
+        return x
     if isinstance(x, Fraction):
+        if abs(x) > _HUGE:
+            raise ParameterError(
+                f"{key} = {_sci(x)} is beyond the range of a double, so --json cannot print "
+                "it; the table output (without --json) shows it"
+            )
         return float(x)
-    return x
+    if isinstance(x, int):
+        return x
+    if isinstance(x, float):
+        if not math.isfinite(x):
+            raise ParameterError(
+                f"{key} is not finite ({x}) at these parameters: the float computation "
+                f"overflows or is undefined here{hint}"
+            )
+        return x
+    if isinstance(x, dict):
+        return {k: _finite(f"{key}.{k}" if key else k, v, hint) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_finite(f"{key}[{i}]", v, hint) for i, v in enumerate(x)]
+    raise TypeError(f"{key}: unexpected {type(x).__name__} in the output")  # a bug
+
+
+def _print_json(values: dict[str, object], hint: str = "") -> None:
+    """One JSON object of finite numbers (``allow_nan=False``)."""
+    print(json.dumps(_finite("", values, hint), indent=2, allow_nan=False))
 
 
 def cmd_derive(ns: argparse.Namespace) -> int:
     """Run every derivation and print the results and the equation register."""
     from .report import derivation_report
 
-    print(derivation_report(latex=ns.latex))
+    def step(what: str) -> None:  # progress on stderr when the output is watched
+        print(f"wormsym derive: {what}", file=sys.stderr, flush=True)
+
+    print(derivation_report(latex=ns.latex, progress=step if sys.stdout.isatty() else None))
     return 0
 
 
@@ -72,7 +164,7 @@ def _numeric_values(p: GaitParameters, strict: bool) -> dict[str, object]:
     from .labels import unattainable_message
 
     values: dict[str, object] = numeric.evaluate_point(
-        **{k: float(v) for k, v in p.as_dict().items()}
+        **p.as_dict()  # exact inputs: the float path falls back to them where needed
     )
     if strict and not values["L_attainable"]:
         raise ParameterError(
@@ -81,19 +173,61 @@ def _numeric_values(p: GaitParameters, strict: bool) -> dict[str, object]:
     return values
 
 
+def _violated(p: GaitParameters) -> str:
+    """The STEP 4 condition that ``p`` violates ("" if none)."""
+    from .bounds import check_feasible
+    from .exact import exact_values
+
+    try:
+        check_feasible(exact_values(p))
+    except ParameterError as exc:
+        return f"; --no-check skipped the condition that excludes it: {exc}"
+    return ""
+
+
+def _exact_values(p: GaitParameters, check: bool, strict: bool) -> dict[str, object]:
+    """:func:`wormsym.exact.evaluate`; with ``check=False`` an undefined quantity is named."""
+    from .exact import evaluate
+
+    try:
+        return evaluate(p, check=check, strict=strict)  # type: ignore[return-value]
+    except (ValueError, ZeroDivisionError) as exc:
+        if isinstance(exc, ParameterError) or check:
+            raise
+        import sympy as sp
+
+        from .exact import exact_values, formulas
+
+        vals = exact_values(p)
+        bad = {}
+        for name, expr in formulas().items():
+            if not name.startswith("_"):
+                v = sp.sympify(expr).subs(vals)
+                if not v.is_Rational:
+                    bad[name] = v
+        if not bad:
+            raise  # not an undefined formula: a bug, reported as an internal error
+        names = ", ".join(f"{k} = {v}" for k, v in list(bad.items())[:4])
+        more = f" (and {len(bad) - 4} more)" if len(bad) > 4 else ""
+        raise ParameterError(
+            f"undefined at this point: {names}{more} (a division by zero in the formula)"
+            f"{_violated(p)}"
+        ) from None
+
+
 def cmd_evaluate(ns: argparse.Namespace) -> int:
     """Evaluate every derived quantity at one parameter point."""
     p = _gait(ns)
     if ns.exact:
-        from .exact import evaluate
-
-        values = evaluate(p, check=not ns.no_check, strict=ns.strict)
+        values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
     elif ns.no_check:
         raise ParameterError("--no-check needs --exact (the numeric evaluators always check)")
     else:
         values = _numeric_values(p, ns.strict)
+    hint = "" if ns.exact else "; --exact evaluates it exactly"
+    _finite("", values, hint)  # also in the table: no silent NaN or inf
     if ns.json:
-        print(json.dumps({k: _json_value(v) for k, v in values.items()}, indent=2))
+        _print_json(values, hint)
     else:
         width = max(map(len, values))
         for k, v in values.items():
@@ -103,33 +237,39 @@ def cmd_evaluate(ns: argparse.Namespace) -> int:
 
 def cmd_simulate(ns: argparse.Namespace) -> int:
     """Build the gait's force over one period from the derived values and simulate it."""
-    from .design import half_period_arcs, period_force
-    from .exact import evaluate
-    from .simulate import simulate
-    from .simulate.result import summary
+    from .design import simulate_gait
 
     p = _gait(ns)
-    values = evaluate(p, check=not ns.no_check, strict=ns.strict)
-    arcs = half_period_arcs(values, p.as_dict(), kind=ns.design)
-    meets_L = ns.design == "optimal" and bool(values["L_attainable"])
-    if ns.design == "optimal" and not meets_L:
+    rtol = float(parse_number("--rtol", ns.rtol))
+    if not 1e-13 <= rtol <= 1e-3:
+        raise ParameterError(f"--rtol must satisfy 1e-13 <= rtol <= 1e-3, got {ns.rtol}")
+    values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
+    try:
+        run = simulate_gait(p, ns.design, method=ns.method, rtol=rtol, values=values)
+    except ZeroDivisionError:
+        why = _violated(p) if ns.no_check else ""
+        if not why:
+            raise  # at a feasible point: a bug, reported as an internal error
+        raise ParameterError(
+            f"the {ns.design} design's force is undefined at this point (a piece of zero "
+            f"duration: division by zero){why}"
+        ) from None
+    if ns.design == "optimal" and not run.meets_L:
         print(
             f"wormsym simulate: note: L = {float(p.L):.12g} is not attainable "
             f"(E in [{float(values['E_min']):.12g}, {float(values['E_max']):.12g}]); "
             "H and I are constant, so E(T) != L",
             file=sys.stderr,
         )
-    force = period_force(arcs, p.T)
-    y0 = (0.0, 0.0, float(p.u1 - p.v1), float(p.u1 + p.v1))
-    result = simulate((p.f_fw, p.f_bw), force, y0, periods=1, method=ns.method, rtol=ns.rtol)
-    out = summary(result, float(p.T))
-    out["force"] = [{"start": float(a), "end": float(b), "F": float(F)} for a, b, F in arcs]
-    out["design"] = ns.design
-    out["L_attainable"] = bool(values["L_attainable"])
-    out["H_I"] = "meet E(T) = L" if meets_L else "constant"
-    out["P_u"] = out["W"] / (float(p.T) * out["X"])
+    out = run.summary()
+    if out["X"] == 0:
+        raise ParameterError(
+            "P_u = W / (T X) is undefined: the simulated gait does not move (X = 0)"
+            + (_violated(p) if ns.no_check else "")
+        )
+    _finite("", out, "")  # also in the table: no silent NaN or inf
     if ns.json:
-        print(json.dumps(out, indent=2))
+        _print_json(out)
     else:
         for k, v in out.items():
             if k in ("modes", "force"):
@@ -147,17 +287,34 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
 def cmd_export(ns: argparse.Namespace) -> int:
     """Write the formulas as code in one language."""
     from .export import export
+    from .outdir import output_folder
 
-    for path in export(ns.lang, ns.out):
+    out = output_folder(ns.out)
+    try:
+        paths = export(ns.lang, out)
+    except OSError as exc:
+        raise ParameterError(
+            f"--out {ns.out!r}: cannot write {exc.filename or 'a file'} ({exc.strerror or exc})"
+        ) from None
+    for path in paths:
         print(path)
     return 0
 
 
 def cmd_reproduce(ns: argparse.Namespace) -> int:
     """Reproduce the paper's Simulations section: figures and the results table."""
-    from .reproduce import reproduce
+    from .outdir import output_folder
+    from .reproduce import DEFAULT_OUT, reproduce
 
-    for path in reproduce(ns.out):
+    # checked before the computation; only the default's parents are created
+    out = output_folder(DEFAULT_OUT if ns.out is None else ns.out, parents=ns.out is None)
+    try:
+        paths = reproduce(out)
+    except OSError as exc:
+        raise ParameterError(
+            f"--out {str(out)!r}: cannot write {exc.filename or 'a file'} ({exc.strerror or exc})"
+        ) from None
+    for path in paths:
         print(path)
     return 0
 
@@ -177,9 +334,18 @@ def cmd_book(ns: argparse.Namespace) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with usage errors as one line (exit 2) instead of the usage text."""
+
+    def error(self, message: str) -> typing.NoReturn:
+        """Report a usage error as one line and exit 2."""
+        message = " ".join(message.split())
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``wormsym`` command."""
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="wormsym",
         description="Verified, executable analysis of Hyun & Verriest's two-piece worm.",
     )
@@ -215,7 +381,12 @@ def build_parser() -> argparse.ArgumentParser:
         default="exact",
         help="exact event-driven route (default) or solve_ivp",
     )
-    sm.add_argument("--rtol", type=float, default=1e-10, help="solve_ivp tolerance")
+    sm.add_argument(
+        "--rtol",
+        default="1e-10",
+        metavar="X",
+        help="solve_ivp tolerance, 1e-13 <= rtol <= 1e-3 (default %(default)s)",
+    )
     sm.add_argument(
         "--design",
         choices=("optimal", "constant"),
@@ -236,10 +407,14 @@ def build_parser() -> argparse.ArgumentParser:
         required=True,
         choices=("python", "c", "fortran", "julia", "octave", "javascript", "latex", "json"),
     )
-    x.add_argument("--out", required=True, help="output folder (created)")
+    x.add_argument("--out", required=True, help="output folder (created; its parent must exist)")
     x.set_defaults(func=cmd_export)
     r = sub.add_parser("reproduce", help="the paper's Simulations section: figures, results")
-    r.add_argument("--out", default="build/reproduce", help="output folder (default %(default)s)")
+    r.add_argument(
+        "--out",
+        default=None,
+        help="output folder; its parent must exist (default build/reproduce, created)",
+    )
     r.set_defaults(func=cmd_reproduce)
     bk = sub.add_parser("book", help="build the Jupyter Book (HTML; --pdf for the PDF)")
     bk.add_argument("--pdf", action="store_true", help="also build the PDF (needs TeX Live)")
@@ -256,13 +431,24 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _join_negative_values(argv: Sequence[str]) -> list[str]:
-    """``--v1 -7/2`` -> ``--v1=-7/2`` (argparse would take ``-7/2`` for an option)."""
+    """``--v1 -7/2`` -> ``--v1=-7/2`` (argparse would take ``-7/2`` for an option).
+
+    Any value after a long option that starts with one ``-`` (``-7/2``, ``-inf``, ``-1e5``)
+    is joined, so that it reaches the number check and its one-line message; ``-h`` and
+    ``--option`` are left alone.
+    """
     out: list[str] = []
     it = iter(range(len(argv)))
     for i in it:
         a = argv[i]
         nxt = argv[i + 1] if i + 1 < len(argv) else ""
-        if a.startswith("--") and "=" not in a and re.match(r"^-[0-9.]", nxt):
+        if (
+            a.startswith("--")
+            and len(a) > 2
+            and "=" not in a
+            and re.match(r"^-(?!-)", nxt)
+            and nxt not in ("-", "-h")
+        ):
             out.append(f"{a}={nxt}")
             next(it, None)
         else:
@@ -270,17 +456,65 @@ def _join_negative_values(argv: Sequence[str]) -> list[str]:
     return out
 
 
+#: exit status after a closed pipe (128 + SIGPIPE, as a process killed by it)
+EXIT_PIPE = 141
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+def _run(func: Callable[[argparse.Namespace], int], ns: argparse.Namespace) -> int:
+    """Run a command; a RuntimeWarning is raised, not shown (numerics must not warn)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        rc = func(ns)
+    sys.stdout.flush()  # a closed pipe shows here, inside the handlers of main
+    return rc
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``wormsym`` console script."""
+    """Entry point of the ``wormsym`` console script.
+
+    Returns the exit status: 0, 2 for any error the user can cause (one line on stderr),
+    1 for an internal error (one line; ``WORMSYM_TRACEBACK=1`` re-raises it), and
+    :data:`EXIT_PIPE` quietly when stdout is closed early.
+    """
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else list(argv)
-    ns = parser.parse_args(_join_negative_values(argv))
-    func: Callable[[argparse.Namespace], int] = ns.func
     try:
-        return func(ns)
+        ns = parser.parse_args(_join_negative_values(argv))
+    except SystemExit as exc:  # --help (0) or a usage error (2, one line already shown)
+        return exc.code if isinstance(exc.code, int) else 0 if exc.code is None else 2
+    func: Callable[[argparse.Namespace], int] = ns.func
+    name = f"wormsym {ns.command}"
+    try:
+        return _run(func, ns)
     except ParameterError as exc:
-        print(f"wormsym {ns.command}: error: {exc}", file=sys.stderr)
+        print(f"{name}: error: {_one_line(str(exc))}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # the reader left (``| head``): no traceback, and no second error when Python
+        # flushes stdout at exit (the recipe of the ``signal`` module's documentation)
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        except (OSError, ValueError, AttributeError):
+            pass  # stdout is not a file descriptor (in-process callers)
+        return EXIT_PIPE
+    except KeyboardInterrupt:
+        print(f"{name}: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # last resort: a bug, not a bad input -- say so, exit 1
+        if os.environ.get("WORMSYM_TRACEBACK"):
+            raise
+        print(
+            f"{name}: internal error: {type(exc).__name__}: {_one_line(str(exc))[:300]} "
+            "(a bug in wormsym, please report it with the command line; "
+            "WORMSYM_TRACEBACK=1 shows the traceback)",
+            file=sys.stderr,
+        )
+        return 1
 
 
 if __name__ == "__main__":  # pragma: no cover

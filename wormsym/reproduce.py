@@ -311,9 +311,9 @@ def _rows(rep: Reproduction) -> list[dict]:
 def write(rep: Reproduction, out: str | Path) -> list[str]:
     """Write the figures (PNG and SVG), ``results.json`` and ``results.md``."""
     from . import plots
+    from .outdir import output_folder
 
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out, parents=True, what="out")
     paths: list[str] = []
     f2 = rep.fig2
     paths += plots.save(
@@ -379,8 +379,20 @@ def write(rep: Reproduction, out: str | Path) -> list[str]:
     return paths
 
 
-def reproduce(out: str | Path = "build/reproduce", progress: bool | None = None) -> list[str]:
-    """Compute and write everything; return the written paths."""
+#: where ``wormsym reproduce`` writes by default
+DEFAULT_OUT = "build/reproduce"
+
+
+def reproduce(out: str | Path = DEFAULT_OUT, progress: bool | None = None) -> list[str]:
+    """Compute and write everything; return the written paths.
+
+    ``out`` is checked (and created, with its parents) before the computation starts:
+    an empty path or a file is a :class:`~wormsym.params.ParameterError`
+    (:func:`wormsym.outdir.output_folder`).
+    """
+    from .outdir import output_folder
+
+    out = output_folder(out, parents=True, what="out")
     prog = Progress(6, enabled=progress)
     rep = compute(prog)
     paths = write(rep, out)
