@@ -7,4 +7,9 @@ the eight modes), :mod:`~wormsym.gait` (the periodic gait), :mod:`~wormsym.bound
 and :mod:`~wormsym.register` (printed vs derived, for every label of the paper).
 """
 
-__version__ = "0.1.0"
+from importlib.metadata import PackageNotFoundError, version
+
+try:  # the version lives in pyproject.toml alone
+    __version__ = version("wormsym")
+except PackageNotFoundError:  # pragma: no cover (running from a tree that is not installed)
+    __version__ = "unknown"

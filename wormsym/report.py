@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Callable
 
 import sympy as sp
 
@@ -15,12 +16,33 @@ def _fmt(expr: object, latex: bool) -> str:
     return sp.latex(expr) if latex else sp.sstr(expr)
 
 
-def derived_results() -> list[tuple[str, list[tuple[str, object]]]]:
-    """``[(section, [(name, expression), ...]), ...]`` in the paper's order."""
-    m = model.modes()
-    g, b, e = gait.derive(), boundary.derive(), excursion.derive()
-    pf, op, bd = performance.derive(), optimal.derive(), bounds.derive()
-    at, p2 = excursion.attainable(), optimal.problem2()
+#: the derivation steps of ``wormsym derive``, in order: (what, function)
+STEPS: tuple[tuple[str, Callable[[], object]], ...] = (
+    ("the modes (eqn_friction, eqn_dyn)", model.modes),
+    ("the periodic gait (eqn_T2, eqn_T3)", gait.derive),
+    ("STEP 1: boundary conditions", boundary.derive),
+    ("STEP 1: the excursion E(T) and h", excursion.derive),
+    ("STEP 2: performance and work", performance.derive),
+    ("STEP 3 and 5: the optimal G", optimal.derive),
+    ("STEP 4: existence conditions", bounds.derive),
+    ("the attainable excursion [E_min, E_max]", excursion.attainable),
+    ("problem 2 and the friction floor", optimal.problem2),
+)
+
+
+def derived_results(
+    progress: Callable[[str], None] | None = None,
+) -> list[tuple[str, list[tuple[str, object]]]]:
+    """``[(section, [(name, expression), ...]), ...]`` in the paper's order.
+
+    ``progress``, if given, is called with ``"[k/n] what"`` before each derivation step.
+    """
+    done = []
+    for k, (what, fn) in enumerate(STEPS, 1):
+        if progress:
+            progress(f"[{k}/{len(STEPS)}] {what}")
+        done.append(fn())
+    m, g, b, e, pf, op, bd, at, p2 = done
     modes_rows = [
         (
             f"case {c}  (f {'+-'[md.sign_f < 0]}, x1' {'+-'[md.sign_x1 < 0]}, "
@@ -130,15 +152,20 @@ def derived_results() -> list[tuple[str, list[tuple[str, object]]]]:
     ]
 
 
-def derivation_report(latex: bool = False) -> str:
-    """All derived results, then the register as a table with a status count."""
+def derivation_report(latex: bool = False, progress: Callable[[str], None] | None = None) -> str:
+    """All derived results, then the register as a table with a status count.
+
+    ``progress`` (e.g. a stderr writer) hears which derivation step is running.
+    """
     lines = ["wormsym: derived results", "=" * 24, ""]
-    for section, rows in derived_results():
+    for section, rows in derived_results(progress):
         lines.append(section)
         lines.append("-" * len(section))
         for name, expr in rows:
             lines.append(f"  {name}: {_fmt(expr, latex)}")
         lines.append("")
+    if progress:
+        progress("the equation register (printed vs derived)")
     entries = register.entries()
     counts = Counter(en.status for en in entries)
     lines.append("Equation register (printed vs derived)")
