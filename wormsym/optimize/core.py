@@ -440,29 +440,54 @@ def optimize(
             cands.append(pc)
         _progress(progress, f"paper's class sampled ({time.perf_counter() - t0:.2f} s)")
         method.append("the paper's class (sampled, simulated)")
+    if excursion == "at-most" and problem == "speed":
+        # E = L is one of the admissible excursions: its answer is a candidate too
+        try:
+            eq = optimize(
+                problem, T, f_bw, f_fw, f_u, L, "equal", fast, progress, False, budget=0.6 * budget
+            )
+            cands.append(eq.gait)
+            method.append("the answer of E = L")
+        except ParameterError:
+            pass
     good = [g for g in cands if admissible(g, prob)]
     best = None
     for g in good:
         if _better(g, best, prob):
             best = g
     done = problem == "energy" and best is not None and best.P_u <= bound * (1 + 1e-12)
-    if not fast and best is not None and not done:
-        from .search import improve
+    if not done:
+        from .search import default_starts, improve, symmetric_search
 
-        starts = sorted(good, key=lambda g: _value(g, prob), reverse=problem == "speed")[:2]
-        for start in starts:
-            cur = start
-            for _ in range(3):  # rounds while they improve, within the time budget
-                left = budget - (time.perf_counter() - t0)
-                if left < 5:
-                    break
-                imp = improve(cur, prob, progress=progress, budget=min(15.0, left - 2))
-                if imp is None or not admissible(imp, prob) or not _better(imp, cur, prob):
-                    break
-                cur = imp
-            if _better(cur, best, prob):
-                best = cur
-        method.append("local improvement (general piecewise-constant force, exact simulation)")
+        rel = [relay_on_curve(prob, Lt, F) for Lt in targets for F in (prob.f_u, 0.5 * prob.f_u)]
+        starts = default_starts(prob, 0 if fast else 8, relay_gaits=[r for r in rel if r])
+        if fast:
+            starts = starts[:4]
+        left = budget - (time.perf_counter() - t0)
+        found = symmetric_search(
+            prob,
+            starts,
+            progress=progress,
+            budget=min(2.5, left) if fast else 0.6 * left,
+            maxiter=30 if fast else 80,
+        )
+        for g in found:
+            if _better(g, best, prob):
+                best = g
+        method.append("multi-start search over forces with f(t + T/2) = -f(t) (exact events)")
+    if not fast and best is not None and not done:
+        cur = best
+        for _ in range(3):  # general (asymmetric) rounds while they improve, within the budget
+            left = budget - (time.perf_counter() - t0)
+            if left < 3:
+                break
+            imp = improve(cur, prob, progress=progress, budget=min(15.0, left - 1))
+            if imp is None or not admissible(imp, prob) or not _better(imp, cur, prob):
+                break
+            cur = imp
+        if _better(cur, best, prob):
+            best = cur
+        method.append("local improvement without symmetry (general piecewise-constant force)")
     if best is None:
         raise ParameterError(
             f"no admissible gait found for L = {L:.12g} (the relay gaits reach E <= {Lr:.12g}; "

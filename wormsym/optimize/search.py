@@ -17,25 +17,24 @@ import time
 import numpy as np
 from scipy.optimize import minimize, root
 
-from ..simulate import PiecewiseConstant, simulate
-from ..simulate.result import summary
+from ..simulate import PiecewiseConstant
 
-__all__ = ["improve"]
+__all__ = ["improve", "symmetric_search", "default_starts", "lean_period"]
+
+
+def _lean(prob, durs, vals, w0):
+    w1, w2, x1, x2, dmin, dmax, work = lean_period(prob.f_fw, prob.f_bw, durs, vals, *w0)
+    return {
+        "w": (w1 - w0[0], w2 - w0[1]),
+        "drift": x2 - x1,
+        "E": dmax - dmin,
+        "X": (x1 + x2) / 2,
+        "W": work / 2,
+    }
 
 
 def _run(prob, durs, vals, w0):
-    br = np.concatenate([[0.0], np.cumsum(durs)])
-    f = PiecewiseConstant(tuple(br), tuple(vals), periodic=True)
-    r = simulate((prob.f_fw, prob.f_bw), f, (0.0, 0.0, w0[0], w0[1]), periods=1)
-    s = summary(r, float(br[-1]))
-    y1 = r.final_state
-    return {
-        "w": (y1[2] - w0[0], y1[3] - w0[1]),
-        "drift": y1[1] - y1[0],
-        "E": s["E"],
-        "X": s["X"],
-        "W": s["W"],
-    }
+    return _lean(prob, [float(x) for x in durs], [float(x) for x in vals], w0)
 
 
 def improve(gait, prob, progress: bool = False, maxiter: int = 60, budget: float = 40.0):
@@ -148,3 +147,248 @@ def improve(gait, prob, progress: bool = False, maxiter: int = 60, budget: float
     )
     g = measure(g, prob)
     return g if admissible(g, prob) else None
+
+
+def lean_period(f_fw, f_bw, durs, vals, w1, w2):
+    """One period of piecewise-constant force, event to event, floats only (for the search).
+
+    The same rules as :func:`wormsym.simulate.simulate` (``method="exact"``): a moving
+    block feels kinetic friction, a block at rest moves only if its push leaves
+    ``[-f_bw, f_fw]``. Returns ``(w1, w2, x1, x2, d_min, d_max, work)`` at the end, with
+    ``x1 = x2 = 0`` at the start; ``work`` is the actuator's ``int f (x2' - x1') dt``.
+    Tests check it against the exact simulator; every reported gait is re-measured there.
+    """
+    x1 = x2 = 0.0
+    dmin = dmax = 0.0
+    work = 0.0
+    snap = 64 * 2.220446049250313e-16
+    t = 0.0
+    for h, f in zip(durs, vals, strict=True):
+        b = t + h
+        n = 0
+        while t < b:
+            n += 1
+            if n > 64:
+                raise RuntimeError("too many events in one segment")
+            r = []
+            for w, push in ((w1, -f), (w2, f)):
+                if w > 0:
+                    r.append(1)
+                elif w < 0:
+                    r.append(-1)
+                else:
+                    r.append(1 if push > f_fw else (-1 if push < -f_bw else 0))
+            a1 = (-f - f_fw) if r[0] > 0 else ((-f + f_bw) if r[0] < 0 else 0.0)
+            a2 = (f - f_fw) if r[1] > 0 else ((f + f_bw) if r[1] < 0 else 0.0)
+            te, hits = b, []
+            for i, (w, a) in enumerate(((w1, a1), (w2, a2))):
+                if w != 0 and a != 0 and (a > 0) != (w > 0):
+                    tz = t - w / a
+                    if tz < te:
+                        te, hits = tz, [i]
+                    elif tz == te:
+                        hits.append(i)
+            te = max(te, t)
+            if hits and b - te <= snap * max(1.0, abs(b)):
+                te = b
+            dt = te - t
+            dv, da = w2 - w1, a2 - a1
+            d0 = x2 - x1
+            if da != 0:
+                tz = -dv / da
+                if 0 < tz < dt:
+                    dz = d0 + dv * tz + 0.5 * da * tz * tz
+                    dmin, dmax = min(dmin, dz), max(dmax, dz)
+            nx1 = x1 + w1 * dt + 0.5 * a1 * dt * dt
+            nx2 = x2 + w2 * dt + 0.5 * a2 * dt * dt
+            work += f * ((nx2 - x2) - (nx1 - x1))
+            x1, x2 = nx1, nx2
+            w1, w2 = w1 + a1 * dt, w2 + a2 * dt
+            if 0 in hits:
+                w1 = 0.0
+            if 1 in hits:
+                w2 = 0.0
+            d1 = x2 - x1
+            dmin, dmax = min(dmin, d1), max(dmax, d1)
+            t = te
+    return w1, w2, x1, x2, dmin, dmax, work
+
+
+def _sym_force(durs, vals):
+    """The force with ``f(t + T/2) = -f(t)`` from half-period durations and values."""
+    d = np.asarray(durs, float)
+    br = np.concatenate([[0.0], np.cumsum(d), np.sum(d) + np.cumsum(d)])
+    return PiecewiseConstant(tuple(br), tuple(vals) + tuple(-v for v in vals), periodic=True)
+
+
+def _sym_run(prob, durs, vals, w0):
+    d = [float(x) for x in durs] * 2
+    v = [float(x) for x in vals] + [-float(x) for x in vals]
+    return _lean(prob, d, v, w0)
+
+
+def symmetric_search(
+    prob, starts: list, progress: bool = False, budget: float = 30.0, maxiter: int = 80
+):
+    """Multi-start search over forces with ``f(t + T/2) = -f(t)`` (``K`` free half segments).
+
+    Parameters
+    ----------
+    prob : wormsym.optimize.core.Problem
+        The instance.
+    starts : list
+        Initial guesses ``(durations, values, (x1', x2'))`` on the half period.
+    progress : bool
+        Print progress to stderr.
+    budget : float
+        Wall-time budget, seconds.
+    maxiter : int
+        SLSQP iterations per start.
+
+    Returns
+    -------
+    list of Gait
+        The admissible gaits found (measured), best first is not guaranteed.
+    """
+    from .core import Gait, admissible, measure
+
+    t0 = time.perf_counter()
+    T, L = prob.T, prob.L
+    found = []
+    for n_start, (durs0, vals0, w00) in enumerate(starts):
+        if time.perf_counter() - t0 > budget:
+            break
+        K = len(durs0)
+        x0 = np.concatenate([np.asarray(durs0, float) * (T / 2) / np.sum(durs0), vals0, w00])
+        cache: dict = {}
+
+        def ev(x, cache=cache, K=K):
+            key = x.tobytes()
+            if key not in cache:
+                if np.any(x[:K] <= 0):
+                    cache[key] = None
+                else:
+                    try:
+                        cache[key] = _sym_run(prob, x[:K], x[K : 2 * K], x[2 * K :])
+                    except Exception:  # noqa: BLE001 (an infeasible trial point)
+                        cache[key] = None
+            return cache[key]
+
+        def obj(x, ev=ev):
+            if time.perf_counter() - t0 > budget:
+                raise TimeoutError
+            r = ev(x)
+            if r is None or r["X"] <= 0:
+                return 1e3
+            if prob.problem == "energy":
+                return r["W"] / (T * r["X"]) / prob.floor
+            return -r["X"] / T
+
+        def eqs(x, ev=ev):
+            r = ev(x)
+            if r is None:
+                return np.full(3 if prob.excursion == "equal" else 2, 1e3)
+            out = [r["w"][0], r["w"][1]]
+            if prob.excursion == "equal":
+                out.append((r["E"] - L) / L)
+            return np.array(out)
+
+        cons = [
+            {"type": "eq", "fun": eqs},
+            {"type": "eq", "fun": lambda x, K=K: np.sum(x[:K]) - T / 2},
+        ]
+        if prob.excursion == "at-most":
+            cons.append(
+                {"type": "ineq", "fun": lambda x, ev=ev: (L - (ev(x) or {"E": 2 * L})["E"]) / L}
+            )
+        bnds = [(1e-6, T / 2)] * K + [(-prob.f_u, prob.f_u)] * K + [(None, None)] * 2
+        try:
+            res = minimize(
+                obj,
+                x0,
+                method="SLSQP",
+                bounds=bnds,
+                constraints=cons,
+                options={"maxiter": maxiter, "ftol": 1e-12, "eps": 1e-7},
+            )
+        except TimeoutError:
+            break
+        x = res.x.copy()
+        x[K : 2 * K] = np.clip(x[K : 2 * K], -prob.f_u, prob.f_u)
+        x[:K] *= (T / 2) / np.sum(x[:K])
+        free = [2 * K, 2 * K + 1] + (
+            [K + int(np.argmin(np.abs(x[K : 2 * K])))] if prob.excursion == "equal" else []
+        )
+
+        def polish(z, x=x, free=free, ev=ev):
+            y = x.copy()
+            y[free] = z
+            r = ev(y)
+            if r is None:
+                return np.full(len(free), 1e3)
+            out = [r["w"][0], r["w"][1]]
+            if prob.excursion == "equal":
+                out.append(r["E"] - L)
+            return np.array(out)
+
+        sol = root(polish, x[free], method="hybr", options={"xtol": 1e-15})
+        x[free] = sol.x
+        if np.all(np.abs(x[K : 2 * K]) <= prob.f_u) and np.all(x[:K] > 0):
+            segs = [[float(a), float(b)] for a, b in zip(x[:K], x[K : 2 * K], strict=True)]
+            segs = segs + [[a, -b] for a, b in segs]
+            g = measure(
+                Gait(
+                    segs,
+                    (float(x[2 * K]), float(x[2 * K + 1])),
+                    f"symmetric search (K = {K}, start {n_start})",
+                ),
+                prob,
+            )
+            if admissible(g, prob):
+                found.append(g)
+        if progress:
+            v = [(gg.P_u if prob.problem == "energy" else gg.V) for gg in found]
+            best = (max(v) if prob.problem == "speed" else min(v)) if v else None
+            print(
+                f"wormsym optimize: symmetric search start {n_start + 1}/{len(starts)}, "
+                f"{time.perf_counter() - t0:.1f} s, best {best}",
+                file=sys.stderr,
+                flush=True,
+            )
+    return found
+
+
+def default_starts(prob, n_random: int, seed: int = 0, relay_gaits=()):
+    """Initial guesses for :func:`symmetric_search`: structured patterns and random forces.
+
+    The patterns are bang-bang half periods ``[f_u, f_bw, -f_u, -f_bw]``-like (what direct
+    transcription finds) at a few duration splits, the half periods of relay gaits, and
+    ``n_random`` random forces; each gets its periodic orbit (fixed point of the period map)
+    as the initial velocities.
+    """
+    from ..simulate import periodic_orbit
+
+    rng = np.random.default_rng(seed)
+    fu, fb = prob.f_u, prob.f_bw
+    guesses = []
+    for rg in relay_gaits:
+        guesses.append(
+            ([rg.segments[0][0], rg.segments[1][0]], [rg.segments[0][1], rg.segments[1][1]])
+        )
+    for a in (0.25, 0.35, 0.45):
+        guesses.append(([a, 0.15, a, 1 - 2 * a - 0.15 + 0.05], [fu, fb, -fu, -0.1 * fb]))
+        guesses.append(([a, 0.1, 0.9 - a], [fu, fb, -fu]))
+    for _ in range(n_random):
+        K = int(rng.integers(3, 6))
+        guesses.append((list(rng.uniform(0.1, 1, K)), list(rng.uniform(-fu, fu, K))))
+    out = []
+    for durs, vals in guesses:
+        durs = np.asarray(durs, float)
+        durs = durs / durs.sum() * prob.T / 2
+        try:
+            orb = periodic_orbit((prob.f_fw, prob.f_bw), _sym_force(durs, vals), tol=1e-10)
+            w0 = orb.velocities
+        except (RuntimeError, ValueError):
+            continue
+        out.append((list(durs), list(vals), list(w0)))
+    return out
