@@ -12,7 +12,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wormsym.cli import main
-from wormsym.optimize import bounds, optimize, relay, symbolic
+from wormsym.optimize import bounds, optimize, symbolic
+from wormsym.optimize.relay import relay as relay_gait
 from wormsym.params import ParameterError
 from wormsym.simulate import PiecewiseConstant, periodic_orbit, simulate
 from wormsym.simulate.result import summary
@@ -113,7 +114,7 @@ def test_paper_class_value_is_measured_and_not_better_than_the_answer():
 def test_random_parameter_points(T, f_fw, ratio, eta, frac, problem):
     f_bw = f_fw * ratio
     f_u = f_bw * eta
-    Lr = relay.relay(T, f_bw, f_fw, f_u, f_bw).E
+    Lr = relay_gait(T, f_bw, f_fw, f_u, f_bw).E
     res = optimize(problem, T=T, f_bw=f_bw, f_fw=f_fw, f_u=f_u, L=frac * Lr, fast=True, paper=False)
     check_answer(res)
 
@@ -128,7 +129,7 @@ def test_closed_forms_equal_the_numeric_code():
         c, F = rng.uniform(ff * 1.01, fb), rng.uniform(ff * 1.01, fu)
         L = rng.uniform(0.1, 100)
         sub = {T_: T, fb_: fb, ff_: ff, fu_: fu, L_: L, symbolic.c: c, symbolic.F: F}
-        g = relay.relay(T, fb, ff, F, c)
+        g = relay_gait(T, fb, ff, F, c)
         for num, sym in ((g.E, cf.E), (g.X, cf.X), (g.S, cf.S), (g.p, cf.p), (g.q, cf.q)):
             assert math.isclose(num, float(sym.subs(sub)), rel_tol=1e-12)
         assert cf.P_u == ff_ / T_
@@ -150,7 +151,7 @@ def test_closed_forms_equal_the_numeric_code():
 def test_relay_gait_is_exactly_the_closed_form_in_the_simulator():
     T, fb, ff = 10.0, 1.0, 0.1
     for c, F in ((0.3, 2.0), (1.0, 5.0), (0.6, 4.0)):
-        g = relay.relay(T, fb, ff, F, c)
+        g = relay_gait(T, fb, ff, F, c)
         br = np.concatenate([[0.0], np.cumsum([s[0] for s in g.segments])])
         f = PiecewiseConstant(tuple(br), tuple(s[1] for s in g.segments), periodic=True)
         r = simulate((ff, fb), f, (0, 0, *g.state0), periods=1)
@@ -245,3 +246,36 @@ def test_cli_json_and_errors(capsys):
         assert len(err) == 1 and "error" in err[0]
     with pytest.raises(ParameterError):
         optimize("speed", T=10, f_bw=1, f_fw=0.1, f_u=5, L=1e3)
+
+
+def test_random_forces_are_mostly_admissible():
+    """The random-force test is not vacuous: most symmetric forces have a d-periodic orbit."""
+    rng = np.random.default_rng(11)
+    n_ok = 0
+    for _ in range(40):
+        n = int(rng.integers(1, 7))
+        s = random_force_verdict(
+            10.0, 0.1, 1.0, 5.0, rng.uniform(-5, 5, n), rng.uniform(0.05, 1, n)
+        )
+        n_ok += s is not None
+    assert n_ok >= 30
+
+
+def test_lean_period_map_equals_the_exact_simulator():
+    from wormsym.optimize.search import lean_period
+
+    rng = np.random.default_rng(3)
+    for k in range(100):
+        n = int(rng.integers(1, 8))
+        d, v, w = rng.uniform(0.1, 2, n), rng.uniform(-5, 5, n), rng.uniform(-3, 8, 2)
+        if k % 3 == 0:
+            v[rng.integers(n)] = 1.0  # exactly at the static threshold f_bw
+        br = np.concatenate([[0.0], np.cumsum(d)])
+        r = simulate(
+            (0.1, 1.0), PiecewiseConstant(tuple(br), tuple(v)), (0, 0, *w), t_span=(0, br[-1])
+        )
+        s = summary(r)
+        ref = (*r.final_state[2:], *r.final_state[:2], s["d_min"], s["d_max"], r.actuator_work)
+        got = lean_period(0.1, 1.0, list(d), list(v), *w)
+        for a, b in zip(got, ref, strict=True):
+            assert abs(a - b) <= 1e-12 * max(1.0, abs(b))
