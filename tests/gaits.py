@@ -9,6 +9,7 @@ intervals; forces are built from the derived boundary values. What the tests the
 from __future__ import annotations
 
 import functools
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import sympy as sp
@@ -21,10 +22,36 @@ from wormsym.symbols import T1, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
 R = sp.Rational
 
 
+@functools.cache
+def _formulas() -> dict:
+    return exact.formulas()
+
+
+class _Formulas(Mapping):
+    """``name -> Rational`` of :func:`wormsym.exact.formulas` at one point, each
+    evaluated when first asked for (a test reads a few of some fifty). ``xreplace``
+    (symbols -> Rationals) gives what ``subs`` gives, some 40x faster on Min/Max."""
+
+    def __init__(self, vals: dict):
+        self._vals = vals
+        self._done: dict = {}
+
+    def __getitem__(self, name):
+        if name not in self._done:
+            self._done[name] = sp.sympify(_formulas()[name]).xreplace(self._vals)
+        return self._done[name]
+
+    def __iter__(self):
+        return iter(_formulas())
+
+    def __len__(self):
+        return len(_formulas())
+
+
 @dataclass
 class Point:
     vals: dict  # symbol -> Rational
-    nums: dict  # formula name -> Rational
+    nums: Mapping  # formula name -> Rational (evaluated lazily)
 
     def __getitem__(self, k):
         return self.vals[k] if not isinstance(k, str) else self.nums[k]
@@ -44,8 +71,7 @@ def make_point(fbw, rho, eta, period, r1, ru, rv, rt, ell=10) -> Point:
     vals[v1] = lo + rv * (hi - lo)
     lo, hi = iv["Tmin"]
     vals[Tmin] = lo + rt * (hi - lo)
-    nums = {k: sp.sympify(e).subs(vals) for k, e in exact.formulas().items()}
-    return Point(vals, nums)
+    return Point(vals, _Formulas(vals))
 
 
 fractions = st.integers(1, 15).map(lambda k: R(k, 16))

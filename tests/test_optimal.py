@@ -1,12 +1,13 @@
 """STEP 3/5: the bang-bang G against direct integration, random admissible G, and P_u."""
 
+import pytest
 import sympy as sp
 from direct import d_extrema, integral, merged_modes, simulate
-from gaits import gait_segments, initial_velocities, integrals_of_force, points
+from gaits import gait_segments, initial_velocities, integrals_of_force, make_point, points
 from hypothesis import given
 from hypothesis import strategies as st
 
-from wormsym import optimal
+from wormsym import bounds, optimal
 from wormsym.symbols import T1, L, T, Tmin, f_bw, f_fw, f_u
 
 R = sp.Rational
@@ -20,7 +21,7 @@ def _optimal_arcs(p):
 
 
 def _J_of_G(arcs, Tm, T2):
-    """int_0^Tm G - int_Tm^T2 G for G(s) = int_0^s F, F piecewise constant."""
+    """int_0^Tm G - int_Tm^T2 G for G(s) = int_0^s F, F piecewise constant; and G(T2)."""
     s = sp.Symbol("s", real=True)
     G0, Ja, Jb = 0, 0, 0
     for a, b, c in arcs:
@@ -34,6 +35,11 @@ def _J_of_G(arcs, Tm, T2):
                     Jb += val
         G0 += c * (b - a)
     return Ja - Jb, G0
+
+
+def _G_at(arcs, s):
+    """G(s) = int_0^s F for piecewise-constant arcs."""
+    return sum(c * (min(b, s) - a) for a, b, c in arcs if a < s)
 
 
 @given(points)
@@ -67,8 +73,14 @@ def test_bang_bang_beats_random_admissible(p, ks):
     """No admissible piecewise-constant G with the same G(Tmin), G(T2) has a smaller
     int_0^Tmin G - int_Tmin^T2 G than the bang-bang one."""
     Tm, T2 = p[Tmin], p["T2"]
-    J_opt, G_end = _J_of_G(_optimal_arcs(p), Tm, T2)
+    opt_arcs = _optimal_arcs(p)
+    J_opt, G_end = _J_of_G(opt_arcs, Tm, T2)
+    # the bang-bang G meets both constraints (a wrong tau1, tau2 could undercut every
+    # admissible G by violating G(Tmin) = G_mid), and J_opt is the derived J_Ga - J_Gb
     assert G_end == p["G_end"]
+    assert _G_at(opt_arcs, Tm) == p["G_mid"]
+    op = optimal.derive()
+    assert J_opt == (op.J_Ga - op.J_Gb).subs(p.vals)
     fbw, fu = p[f_bw], p[f_u]
     arcs = []
     for (a, b), integ, kk in (
@@ -90,12 +102,58 @@ def test_bang_bang_beats_random_admissible(p, ks):
     assert J_rand >= J_opt
 
 
-def test_P_u_is_convex_quadratic_in_Tmin():
+@given(points)
+def test_P_u_is_convex_quadratic_in_Tmin(p):
+    """P_u (the derived expression, checked against simulations above) is a quadratic
+    in Tmin whose coefficients are P_u_coeffs, read off by exact finite differences of
+    four values of P_u (not from the polynomial), with a > 0 at every drawn point."""
     op = optimal.derive()
-    a, b, c = op.P_u_coeffs
-    assert sp.expand(sp.cancel(op.P_u - (a * Tmin**2 + b * Tmin + c))) == 0
-    # a > 0 wherever X > 0 and f_u > f_bw: check at a few points
-    for vals in (
-        {f_bw: 1, f_fw: R(1, 10), f_u: 5, T: 10, T1: R(1, 3), sp.Symbol("u1", real=True): 5},
-    ):
-        assert a.subs(vals) > 0
+    vals = {k: v for k, v in p.vals.items() if k is not Tmin}
+    P = op.P_u.subs(vals)
+    q = [P.subs(Tmin, x) for x in range(4)]
+    a, b, c = (sp.sympify(k).subs(vals) for k in op.P_u_coeffs)
+    assert q[3] - 3 * q[2] + 3 * q[1] - q[0] == 0  # third difference: degree <= 2
+    assert q[2] - 2 * q[1] + q[0] == 2 * a
+    assert q[1] - q[0] == a + b
+    assert q[0] == c
+    assert a > 0
+
+
+def _check_Tmin_opt(p) -> bool:
+    """Tmin_opt (the reported vertex, clipped) minimises the exact P_u over the feasible
+    Tmin interval: no point of a 64-step rational grid is lower, and an interior vertex
+    is the centre of symmetry of the quadratic, P_u(v - e) = P_u(v + e) exactly.
+    Returns whether the vertex is interior."""
+    op = optimal.derive()
+    vals = {k: v for k, v in p.vals.items() if k is not Tmin}
+    P = sp.Poly(sp.expand(op.P_u.subs(vals)), Tmin)
+    lo, hi = bounds.feasible_intervals(vals)["Tmin"]
+    v = p["Tmin_opt"]
+    assert lo <= v <= hi
+    grid = [lo + (hi - lo) * R(k, 64) for k in range(65)]
+    assert all(P.eval(v) <= P.eval(x) for x in grid)
+    interior = lo < v < hi
+    if interior:
+        e = min(v - lo, hi - v) / 2
+        assert P.eval(v - e) == P.eval(v + e)
+        assert P.eval(v) < P.eval(v + e)
+    return interior
+
+
+@given(points)
+def test_Tmin_opt_minimises_P_u(p):
+    _check_Tmin_opt(p)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        # the paper's constants (f_bw, rho, eta, T) = (1, 1/10, 5, 10)
+        (R(1), R(1, 10), R(5), R(10), R(1, 2), R(1, 5), R(1, 2), R(1, 2)),
+        (R(2), R(1, 4), R(3), R(12), R(1, 4), R(1, 2), R(1, 3), R(1, 8)),
+    ],
+)
+def test_Tmin_opt_interior_vertex(args):
+    """Points where the vertex lies inside the Tmin interval (so that a wrong vertex is
+    not hidden by the clipping)."""
+    assert _check_Tmin_opt(make_point(*args))

@@ -10,10 +10,9 @@ from direct import simulate as simulate_exact_sym
 from gaits import R, gait_segments, initial_velocities, make_point
 from hypothesis import given
 from hypothesis import strategies as st
-from scipy.optimize import linprog
 
-from wormsym import bounds, exact, optimal
-from wormsym.design import half_period_arcs, period_force
+from wormsym import bounds, checks, exact, numeric, optimal
+from wormsym.design import half_period_arcs, period_force, simulate_design
 from wormsym.params import GaitParameters, ParameterError
 from wormsym.second_problem import Constants, P_u_grid, optimal_pair
 from wormsym.simulate import PiecewiseConstant, simulate
@@ -48,7 +47,9 @@ def _fr(x):
 
 
 def _optimal_arcs(p):
-    values = {k: _fr(v) for k, v in p.nums.items()}
+    keys = ("T2", "T3", "H_end", "G_mid", "G_end", "I_end", "tau1", "tau2")
+    keys += ("sigma_H", "sigma_I", "p_H", "p_I", "lambda_L")
+    values = {k: _fr(p[k]) for k in keys}
     values["L_attainable"] = True
     prm = {
         "T": _fr(p[T]),
@@ -96,45 +97,38 @@ def test_complete_optimal_force_exact_route():
     assert sp.simplify(W / (p[T] * X) - p["P_u"]) == 0
 
 
+def _J_direct(edges, F, Tm):
+    """int_0^Tm G - int_Tm^T2 G, G(Tm), G(T2) for G' = F piecewise constant on edges
+    (G is linear on each piece: the trapezoid rule is exact)."""
+    G = np.concatenate([[0.0], np.cumsum(F * np.diff(edges))])
+    pieces = np.diff(edges) * (G[:-1] + G[1:]) / 2
+    k = int(np.argmin(np.abs(edges - Tm)))
+    assert edges[k] == pytest.approx(Tm, abs=1e-12)
+    return pieces[:k].sum() - pieces[k:].sum(), G[k], G[-1]
+
+
 @pytest.mark.parametrize("n", [240, 480])
 def test_lp_reproduces_bang_bang(n):
-    """(b) Case 2 discretised into n segments, solved as an LP with HiGHS."""
+    """(b) wormsym.checks.lp_case2: case 2 discretised into n segments, solved as an LP
+    with HiGHS. Its objective and constraints are recomputed here from the returned F;
+    the LP's optimum cannot be below the continuous one (its forces are admissible) and
+    is within one segment's weight above it; its F is bang-bang at tau1, Tmin + tau2."""
     p = make_point(R(1), R(1, 10), R(5), R(10), R(1, 2), R(1, 5), R(1, 2), R(1, 2))
     Tm, T2 = float(p[Tmin]), float(p["T2"])
     Gm, Ge = float(p["G_mid"]), float(p["G_end"])
     fbw, fu = float(p[f_bw]), float(p[f_u])
-    n1 = max(1, round(n * Tm / T2))
-    n2 = n - n1
-    edges = np.concatenate([np.linspace(0, Tm, n1 + 1), np.linspace(Tm, T2, n2 + 1)[1:]])
-    dt = np.diff(edges)
-
-    # J = int_0^Tm G - int_Tm^T2 G with G(s) = sum_k F_k * overlap(k, s): exact weights
-    # int_a^b G ds = sum_k F_k * w_k(a, b), w_k = int_a^b clip(s - e_k, 0, dt_k) ds
-    def weights(a, b):
-        w = np.zeros(n)
-        for k in range(n):
-            e0, e1 = edges[k], edges[k + 1]
-            # int_a^b clip(s - e0, 0, e1 - e0) ds
-            lo, hi = max(a, e0), min(b, e1)
-            part = 0.0
-            if hi > lo:
-                part += 0.5 * ((hi - e0) ** 2 - (lo - e0) ** 2)
-            if b > max(a, e1):
-                part += (e1 - e0) * (b - max(a, e1))
-            w[k] = part
-        return w
-
-    c = weights(0, Tm) - weights(Tm, T2)
-    A_eq = np.zeros((2, n))
-    A_eq[0, :n1] = dt[:n1]
-    A_eq[1, n1:] = dt[n1:]
-    res = linprog(c, A_eq=A_eq, b_eq=[Gm, Ge - Gm], bounds=[(fbw, fu)] * n, method="highs")
-    assert res.status == 0
+    lp = checks.lp_case2(Tm, T2, Gm, Ge, fbw, fu, n=n)
+    assert lp.status == 0
+    F, edges = lp.F, lp.edges
+    assert len(F) == n and edges[0] == 0 and edges[-1] == pytest.approx(T2, rel=1e-15)
+    assert np.all(F >= fbw - 1e-9) and np.all(F <= fu + 1e-9)
+    J, G_Tm, G_T2 = _J_direct(edges, F, Tm)
+    assert G_Tm == pytest.approx(Gm, rel=1e-9) and G_T2 == pytest.approx(Ge, rel=1e-9)
+    assert lp.J == pytest.approx(J, rel=1e-9, abs=1e-9)
     op = optimal.derive()
     J_opt = float((op.J_Ga - op.J_Gb).subs(p.vals))
-    # the LP optimum is within one segment's weight of the continuous optimum
-    assert abs(res.fun - J_opt) <= (fu - fbw) * T2 * T2 / n
-    F = res.x
+    assert J_opt - 1e-9 <= lp.J <= J_opt + (fu - fbw) * T2 * T2 / n
+    dt = np.diff(edges)
     interior = np.sum((F > fbw + 1e-7) & (F < fu - 1e-7))
     assert interior <= 2  # at most one partial segment per phase: bang-bang
     on = edges[:-1][F > fu - 1e-7]
@@ -186,6 +180,14 @@ def test_attainable_interval_brackets_random_H(ks):
         J += H * h + F * h * h / 2
         H += F * h
     assert H == Hend and lo <= J <= hi
+    # the ends themselves, by direct integration of one f_u arc first or last
+    sH = p["sigma_H"]
+    for arcs, want in (([(sH, fu), (T1v - sH, fbw)], hi), ([(T1v - sH, fbw), (sH, fu)], lo)):
+        J, H = 0, 0
+        for length, F in arcs:
+            J += H * length + F * length * length / 2
+            H += F * length
+        assert H == Hend and J == want
 
 
 def test_problem2_V_claim():
@@ -229,3 +231,31 @@ def test_energy_floor_is_tight_and_respected():
     floor = optimal.problem2().P_u_floor
     p = _attainable_point(R(1), R(1, 10), R(5), R(10), R(1, 2), R(1, 5), R(1, 2), R(1, 2), R(1, 2))
     assert p["P_u"] > floor.subs(p.vals)
+
+
+def test_Tmin_opt_minimises_simulated_P_u():
+    """Brute force on the simulator: the complete optimal force (bang-bang G, H and I
+    meeting E(T) = L) simulated at 41 Tmin inside the feasible interval; the simulated
+    W / (T X) is smallest at the grid point nearest the reported Tmin_opt (exact and
+    float evaluators), and the vertex of a parabola fitted to the simulated values is
+    Tmin_opt."""
+    base = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, T1=4 / 33, u1=2.6, v1=-3.25)
+    lo, hi = float(numeric.Tmin_lo(**base)), float(numeric.Tmin_hi(**base))
+    grid = np.linspace(lo, hi, 43)[1:-1]  # 41 interior points, step (hi - lo) / 42
+    E_lo = max(float(numeric.E_min(**base, Tmin=x)) for x in grid)
+    E_hi = min(float(numeric.E_max(**base, Tmin=x)) for x in grid)
+    assert E_lo < E_hi  # one L attainable on the whole grid
+    L = 0.5 * (E_lo + E_hi)
+    P = []
+    for x in grid:
+        _, r = simulate_design({**base, "L": L, "Tmin": x}, "optimal")
+        s = summary(r, base["T"])
+        np.testing.assert_allclose(s["E"], L, rtol=1e-9)
+        P.append(s["W"] / (base["T"] * s["X"]))
+    P = np.array(P)
+    point = GaitParameters(**base, L=L, Tmin=float(grid[20]))
+    for claimed in (float(exact.evaluate(point)["Tmin_opt"]), float(numeric.Tmin_opt(**base))):
+        assert lo < claimed < hi
+        assert abs(grid[int(np.argmin(P))] - claimed) <= (hi - lo) / 42 / 2 + 1e-12
+        a, b, _ = np.polyfit(grid, P, 2)
+        assert a > 0 and abs(-b / (2 * a) - claimed) < 1e-6 * base["T"]

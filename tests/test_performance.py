@@ -56,12 +56,19 @@ def test_work_by_direct_integration(p):
 
 @given(points)
 def test_energy_balance(p):
-    """Actuator work int f (x2' - x1') = friction dissipation over a period (the kinetic
-    energy returns); the paper's W is half of it."""
+    """Physics: actuator work int f (x2' - x1') = friction dissipation over a period (the
+    kinetic energy returns). Derived: the dissipation on [t1, t4] (dissipation_half, with
+    the integrals J of the force used) is the simulated one, and the paper's W is half
+    the simulated dissipation of the period."""
     _, pcs = _sim(p)
     mech = integral(pcs, lambda q: q.f * (q.w2 - q.w1))
     D = _dissipation(p, pcs)
     assert sp.simplify(mech - D) == 0
-    assert performance.derive().energy_balance == 0
-    W = integral(pcs, lambda q: q.f * (q.w2 - q.w1) / 2)
-    assert sp.simplify(2 * W - D) == 0
+    pf = performance.derive()
+    assert pf.energy_balance == 0
+    half = [q for q in pcs if q.tb <= p[T] / 2]
+    assert half[-1].tb == p[T] / 2
+    j = gait_integrals(p)
+    J = {JH: j["J_H"], JGa: j["J_Ga"], JGb: j["J_Gb"], JI: j["J_I"]}
+    assert sp.simplify(pf.dissipation_half.subs(p.vals).subs(J) - _dissipation(p, half)) == 0
+    assert sp.simplify(pf.W_T.subs(p.vals).subs(J) - D / 2) == 0
