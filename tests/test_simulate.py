@@ -187,3 +187,148 @@ def test_force_validation():
     with pytest.raises(ParameterError, match="n\\+1 breaks"):
         PiecewiseConstant((0, 1), (1.0, 2.0))
     assert isinstance(Friction(0.1, 1), Friction)
+
+
+# -- the ODE route on every gait wormsym builds (issue 10, item 2) -------------------------
+
+#: The README's example point (optimal design, L attainable).
+README_POINT = dict(
+    T=10, f_bw=1, f_fw="1/10", f_u=5, L=28, T1="10/33", u1="15/4", v1="-655/132", Tmin="459/220"
+)
+IVP_TOL = 1e-7
+
+
+def _assert_routes_agree(r_exact, r_ivp, T):
+    """X, V, E, work (signed and positive), dissipation and switch times within 1e-7."""
+    a, b = summary(r_exact, T), summary(r_ivp, T)
+    for k in ("X", "V", "E", "W", "actuator_work", "actuator_work_positive", "dissipation"):
+        assert abs(a[k] - b[k]) <= IVP_TOL * max(1.0, abs(a[k])), (k, a[k], b[k])
+    sa, sb = a["switch_times"], b["switch_times"]
+    assert len(sa) == len(sb), (sa, sb)
+    np.testing.assert_allclose(sb, sa, rtol=0, atol=IVP_TOL)
+    assert [m["case"] for m in a["modes"]] == [m["case"] for m in b["modes"]]
+
+
+@pytest.mark.parametrize("kind", ["optimal", "constant"])
+def test_ivp_matches_exact_at_the_readme_point(kind):
+    from wormsym.design import simulate_design
+
+    _, r1 = simulate_design(README_POINT, kind, method="exact")
+    _, r2 = simulate_design(README_POINT, kind, method="ivp")
+    _assert_routes_agree(r1, r2, 10.0)
+    if kind == "optimal":  # the f_bw arcs: block 1 pushed exactly at -f_bw sticks
+        assert any(p.edge != (0, 0) for p in r2.pieces)
+        assert summary(r2, 10.0)["E"] == pytest.approx(28, abs=IVP_TOL)
+
+
+@given(points, st.sampled_from(["constant", "optimal"]))
+def test_ivp_matches_exact_on_random_gaits(p, kind):
+    """Random feasible points, both designs (bang-bang G: f_bw arcs at the threshold)."""
+    r1, _ = _run(p, kind)
+    r2, _ = _run(p, kind, method="ivp")
+    _assert_routes_agree(r1, r2, float(p[T]))
+
+
+def test_ivp_matches_exact_on_the_inchworm_gait():
+    """F in (f_fw, f_bw]: one block slides, the other is held (here F < f_bw)."""
+    force = PiecewiseConstant((0, 1, 8, 9, 16), (0.8, 0.0, -0.8, 0.0), periodic=True)
+    r1 = simulate((0.1, 1.0), force, (0, 0, 0, 0), periods=3)
+    r2 = simulate((0.1, 1.0), force, (0, 0, 0, 0), periods=3, method="ivp")
+    _assert_routes_agree(r1, r2, 48.0)
+    # and exactly at the backward threshold: F = f_bw holds the pushed-back block
+    # (block 2: +0.9 for 1 s, then -0.1 until it stops at t = 10)
+    force = PiecewiseConstant((0, 1, 10, 11, 20), (1.0, 0.0, -1.0, 0.0), periodic=True)
+    r1 = simulate((0.1, 1.0), force, (0, 0, 0, 0), periods=2)
+    r2 = simulate((0.1, 1.0), force, (0, 0, 0, 0), periods=2, method="ivp")
+    _assert_routes_agree(r1, r2, 40.0)
+    assert all(m["regime"] in ("0+", "00", "+0") for m in r2.modes())
+
+
+@pytest.mark.parametrize("f", [1.0, -1.0, 0.1, -0.1, 0.5])
+def test_ivp_at_a_static_threshold_is_a_stick(f):
+    """The reported hang: a block at rest pushed exactly at +-f_bw or +-f_fw."""
+    force = PiecewiseConstant((0, 1), (f,))
+    r1 = simulate((0.1, 1.0), force, (0, 0, 0, 0), t_span=(0, 1))
+    r2 = simulate((0.1, 1.0), force, (0, 0, 0, 0), t_span=(0, 1), method="ivp")
+    np.testing.assert_allclose(r2.final_state, r1.final_state, atol=IVP_TOL)
+    assert [p.regime for p in r2.pieces] == [p.regime for p in r1.pieces]
+    # a general (non-piecewise) force sitting on the threshold, then leaving it
+    prof = Profile(lambda t: f if t < 0.5 else 2 * f, breakpoints=(0.5,))
+    r3 = simulate((0.1, 1.0), prof, (0, 0, 0, 0), t_span=(0, 1), method="ivp")
+    r4 = simulate(
+        (0.1, 1.0), PiecewiseConstant((0, 0.5, 1), (f, 2 * f)), (0, 0, 0, 0), t_span=(0, 1)
+    )
+    np.testing.assert_allclose(r3.final_state, r4.final_state, atol=IVP_TOL)
+
+
+def test_long_spans_and_overflow_are_refused_before_work():
+    import warnings
+
+    from wormsym.simulate import SimulationError
+
+    periodic = PiecewiseConstant((0, 1, 2), (1.0, -1.0), periodic=True)
+    with pytest.raises(ParameterError, match="at most 1000000"):
+        simulate((0.1, 1.0), periodic, (0, 0, 0, 0), t_span=(0, 1e9))
+    with pytest.raises(ParameterError, match="at most 1000000"):
+        simulate((0.1, 1.0), periodic, (0, 0, 0, 0), t_span=(0, 1e9), method="ivp")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no RuntimeWarning reaches the user
+        for method in ("exact", "ivp"):
+            for big in (1e300, 1e200):
+                huge = PiecewiseConstant((0, 5, 10), (big, -big), periodic=True)
+                with pytest.raises(SimulationError, match="float range"):
+                    simulate((0.1, 1.0), huge, (0, 0, 0, 0), periods=1, method=method)
+
+
+def test_event_budget_scales_and_fails_cleanly(monkeypatch):
+    from wormsym.simulate import SimulationError, ivp
+
+    # the budget grows with the work: 100 segments with a base of 10 events
+    n = 100
+    force = PiecewiseConstant(tuple(np.linspace(0, 20, n + 1)), tuple([1.5, -1.5] * (n // 2)))
+    monkeypatch.setattr(ivp, "EVENT_BASE", 10)
+    r = simulate((0.1, 1.0), force, (0, 0, 0, 0), t_span=(0, 20), method="ivp")
+    assert len(r.pieces) >= n
+    monkeypatch.setattr(ivp, "EVENT_BASE", 3)
+    monkeypatch.setattr(ivp, "EVENTS_PER_SEGMENT", 0)
+    with pytest.raises(SimulationError, match="more than 3 events") as exc:
+        simulate((0.1, 1.0), force, (0, 0, 0, 0), t_span=(0, 20), method="ivp")
+    assert "\n" not in str(exc.value)
+
+
+@pytest.mark.parametrize(
+    "kwargs, msg",
+    [
+        (dict(friction=(True, 1.0)), "f_fw must be a real number, got a bool"),
+        (dict(friction=(0.1, 1j)), "f_bw must be a real number"),
+        (dict(friction=(0.1, None)), "f_bw must be a real number"),
+        (dict(y0=(0, 0, True, 0)), "y0 \\(x1'\\) must be a real number, got a bool"),
+        (dict(y0=(0, 0, 1j, 0)), "y0 \\(x1'\\) must be a real number"),
+        (dict(y0=(None, 0, 0, 0)), "y0 \\(x1\\) must be a real number"),
+        (dict(force=PiecewiseConstant((0, 1), (2.0,)), periods=2, t_span=None), "periodic"),
+        (dict(rtol=True, method="ivp"), "rtol must be a positive number"),
+    ],
+)
+def test_bad_input_names_the_argument(kwargs, msg):
+    args = dict(
+        friction=(0.1, 1.0),
+        force=PiecewiseConstant((0, 1), (2.0,)),
+        y0=(0, 0, 0, 0),
+        t_span=(0.0, 1.0),
+    )
+    args.update(kwargs)
+    with pytest.raises(ParameterError, match=msg):
+        simulate(**args)
+
+
+@pytest.mark.parametrize(
+    "breaks, values, msg",
+    [
+        ((0, True), (1.0,), "force break 1 must be a real number, got a bool"),
+        ((0, 1), (1j,), "force value 0 must be a real number"),
+        ((0, 1), (None,), "force value 0 must be a real number"),
+    ],
+)
+def test_force_entries_are_checked_by_name(breaks, values, msg):
+    with pytest.raises(ParameterError, match=msg):
+        PiecewiseConstant(breaks, values)

@@ -17,9 +17,11 @@ from the derived boundary values (:mod:`wormsym.boundary`):
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import dataclass
 from fractions import Fraction
 
-from .params import ParameterError
+from .params import GAIT_NAMES, GaitParameters, ParameterError
 from .simulate.force import PiecewiseConstant
 
 KINDS = ("constant", "optimal")
@@ -60,6 +62,14 @@ def half_period_arcs(
     fbw, fu = fr["f_bw"], fr["f_u"]
     if unattainable not in ("constant", "nearest"):
         raise ParameterError(f"unattainable must be 'constant' or 'nearest', got {unattainable!r}")
+    for name, x in (("T1", T1), ("T3", T3)):
+        if not x > 0:
+            raise ParameterError(f"the force needs {name} > 0, got {name} = {float(x):.12g}")
+    if kind == "constant" and not 0 < Tm < T2:
+        raise ParameterError(
+            f"the constant design needs 0 < Tmin < T2 (eqn_bound_final_Tmin), got Tmin = "
+            f"{float(Tm):.12g}, T2 = {float(T2):.12g}"
+        )
     attainable = bool(values.get("L_attainable", False))
     meet_L = kind == "optimal" and (attainable or unattainable == "nearest")
     if meet_L:
@@ -108,28 +118,247 @@ def half_period_arcs(
     return [(a, b, F) for _, a, b, F in arcs if b > a]
 
 
-def period_force(arcs, T) -> PiecewiseConstant:
-    """The periodic signed force ``f`` from the half-period arcs (``f(t+T/2) = -f(t)``)."""
+def period_force(arcs, T, exact: bool = False) -> PiecewiseConstant:
+    """The periodic signed force ``f`` from the half-period arcs (``f(t+T/2) = -f(t)``).
+
+    ``exact=True`` keeps the breaks and values as Fractions (for the rational
+    simulator); by default they are floats.
+    """
+    conv = Fraction if exact else float
     Th = Fraction(T) / 2
-    breaks = [float(a) for a, _, _ in arcs] + [float(b + Th) for b in (a for a, _, _ in arcs)]
-    breaks.append(float(2 * Th))
-    values = [float(F) for _, _, F in arcs] + [-float(F) for _, _, F in arcs]
+    starts = [Fraction(a) for a, _, _ in arcs]
+    breaks = [conv(a) for a in starts] + [conv(a + Th) for a in starts] + [conv(2 * Th)]
+    values = [conv(F) for _, _, F in arcs] + [-conv(F) for _, _, F in arcs]
     return PiecewiseConstant(tuple(breaks), tuple(values), periodic=True)
 
 
+#: The README's example point: the paper's constants (``T = 10, f_bw = 1, f_fw = 1/10,
+#: f_u = 5``, as in :data:`wormsym.reproduce.PAPER`) with ``L = 28`` attainable. The
+#: built-in ``paper`` crawler model, the README's ``wormsym simulate`` line, tests
+#: and benchmarks take it from here.
+EXAMPLE_POINT = GaitParameters(
+    T=10, f_bw=1, f_fw="1/10", f_u=5, L=28, T1="10/33", u1="15/4", v1="-655/132", Tmin="459/220"
+)
+
+
+@dataclass(frozen=True)
+class GaitDesign:
+    """The gait's force over one period, built from the derived values.
+
+    Attributes
+    ----------
+    params : GaitParameters
+        The point.
+    kind : str
+        ``"optimal"`` or ``"constant"``.
+    values : dict
+        The derived values with ``L_attainable``.
+    arcs : list
+        ``(start, end, F)`` on ``[0, T/2)``, exact fractions.
+    meets_L : bool
+        Whether H and I were placed so that ``E(T) = L``.
+    """
+
+    params: GaitParameters
+    kind: str
+    values: dict
+    arcs: list
+    meets_L: bool
+
+    @property
+    def force(self) -> PiecewiseConstant:
+        """The periodic signed force over one period (floats)."""
+        return period_force(self.arcs, self.params.T)
+
+    @property
+    def force_exact(self) -> PiecewiseConstant:
+        """The same force with Fraction breaks and values."""
+        return period_force(self.arcs, self.params.T, exact=True)
+
+    @property
+    def y0(self) -> tuple[float, float, float, float]:
+        """``(0, 0, u1 - v1, u1 + v1)``: the state at ``t1 = 0``."""
+        p = self.params
+        return (0.0, 0.0, float(p.u1 - p.v1), float(p.u1 + p.v1))
+
+
+def build_gait(
+    params: GaitParameters | Mapping,
+    kind: str = "optimal",
+    *,
+    exact: bool = True,
+    check: bool = True,
+    strict: bool = False,
+    unattainable: str = "constant",
+    values: dict | None = None,
+) -> GaitDesign:
+    """Evaluate the gait at ``params`` and build its force (the first two pipeline steps).
+
+    Parameters are as in :func:`simulate_gait`.
+    """
+    p = _gait_parameters(params)
+    if values is None:
+        values = evaluate_gait(p, exact=exact, check=check, strict=strict)
+    arcs = half_period_arcs(values, p.as_dict(), kind, unattainable=unattainable)
+    meets_L = kind == "optimal" and (bool(values["L_attainable"]) or unattainable == "nearest")
+    return GaitDesign(p, kind, values, arcs, meets_L)
+
+
+@dataclass(frozen=True)
+class GaitRun:
+    """One pass of the pipeline: evaluate -> build the force -> simulate one period.
+
+    Attributes
+    ----------
+    params : GaitParameters
+        The point.
+    kind : str
+        ``"optimal"`` or ``"constant"``.
+    values : dict
+        The derived values (exact Fractions, or floats of the numeric evaluators as
+        Fractions), with ``L_attainable``.
+    arcs : list
+        ``(start, end, F)`` on ``[0, T/2)``, exact fractions.
+    force : PiecewiseConstant
+        The periodic signed force over one period.
+    y0 : tuple
+        ``(0, d0, u1 - v1, u1 + v1)``.
+    result : wormsym.simulate.SimulationResult
+        One period simulated.
+    meets_L : bool
+        Whether H and I were placed so that ``E(T) = L``.
+    """
+
+    params: GaitParameters
+    kind: str
+    values: dict
+    arcs: list
+    force: PiecewiseConstant
+    y0: tuple
+    result: object
+    meets_L: bool
+
+    def summary(self) -> dict:
+        """What ``wormsym simulate`` prints.
+
+        :func:`wormsym.simulate.result.summary` over one period plus ``force, design,
+        L_attainable, H_I, P_u`` (``P_u = W/(T X)``, ``None`` when ``X = 0``).
+        """
+        from .simulate.result import summary
+
+        T = float(self.params.T)
+        out = summary(self.result, T)  # type: ignore[arg-type]
+        out["force"] = [
+            {"start": float(a), "end": float(b), "F": float(F)} for a, b, F in self.arcs
+        ]
+        out["design"] = self.kind
+        out["L_attainable"] = bool(self.values["L_attainable"])
+        out["H_I"] = "meet E(T) = L" if self.meets_L else "constant"
+        out["P_u"] = out["W"] / (T * out["X"]) if out["X"] != 0 else None
+        return out
+
+
+def _gait_parameters(params: GaitParameters | Mapping) -> GaitParameters:
+    if isinstance(params, GaitParameters):
+        return params
+    return GaitParameters(**{k: params[k] for k in GAIT_NAMES})
+
+
+def evaluate_gait(
+    params: GaitParameters | Mapping, exact: bool = True, check: bool = True, strict: bool = False
+) -> dict:
+    """The derived values at ``params`` as exact Fractions (and ``L_attainable``).
+
+    ``exact=True``: :func:`wormsym.exact.evaluate` (SymPy, rational); ``exact=False``:
+    the generated numeric evaluators (:func:`wormsym.numeric.evaluate_point`, always
+    checked), their floats taken as Fractions.
+    """
+    p = _gait_parameters(params)
+    if exact:
+        from .exact import evaluate
+
+        return dict(evaluate(p, check=check, strict=strict))
+    from . import numeric
+    from .labels import unattainable_message
+
+    if not check:
+        raise ParameterError("check=False needs exact=True (the numeric evaluators always check)")
+    vals = numeric.evaluate_point(**{k: float(v) for k, v in p.as_dict().items()})
+    if strict and not vals["L_attainable"]:
+        raise ParameterError(
+            unattainable_message(float(p.L), vals["E_min"], vals["E_max"])  # type: ignore[arg-type]
+        )
+    return {k: (v if k == "L_attainable" else Fraction(v)) for k, v in vals.items()}
+
+
+def simulate_gait(
+    params: GaitParameters | Mapping,
+    kind: str = "optimal",
+    *,
+    method: str = "exact",
+    rtol: float = 1e-10,
+    exact: bool = True,
+    check: bool = True,
+    strict: bool = False,
+    unattainable: str = "constant",
+    d0: float = 0.0,
+    values: dict | None = None,
+) -> GaitRun:
+    """THE pipeline: evaluate the gait, build its force, simulate one period.
+
+    ``wormsym simulate``, :func:`simulate_design`, the reproduction and the tests all
+    come through here.
+
+    Parameters
+    ----------
+    params : GaitParameters or mapping
+        ``T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin`` (numbers or strings like "9/4").
+    kind : {"optimal", "constant"}
+        The design (module docstring).
+    method : {"exact", "ivp"}
+        Simulator route.
+    rtol : float
+        ``solve_ivp`` tolerance (``method="ivp"``).
+    exact, check, strict
+        As in :func:`evaluate_gait`.
+    unattainable : {"constant", "nearest"}
+        As in :func:`half_period_arcs`.
+    d0 : float
+        ``d(t1)``: block 1 starts at 0, block 2 at ``d0``.
+    values : dict, optional
+        Values already evaluated at ``params`` (then ``exact, check, strict`` are unused).
+    """
+    from .simulate import simulate
+
+    g = build_gait(
+        params,
+        kind,
+        exact=exact,
+        check=check,
+        strict=strict,
+        unattainable=unattainable,
+        values=values,
+    )
+    p = g.params
+    force = g.force
+    y0 = (0.0, float(d0), float(p.u1 - p.v1), float(p.u1 + p.v1))
+    result = simulate((p.f_fw, p.f_bw), force, y0, periods=1, method=method, rtol=rtol)
+    return GaitRun(p, kind, g.values, g.arcs, force, y0, result, g.meets_L)
+
+
 def simulate_design(
-    params: dict,
+    params: GaitParameters | Mapping,
     kind: str = "optimal",
     unattainable: str = "constant",
     d0: float = 0.0,
     method: str = "exact",
 ):
-    """Evaluate the gait at ``params``, build its force and simulate one period.
+    """:func:`simulate_gait` with the numeric evaluators; returns ``(arcs, result)``.
 
     Parameters
     ----------
-    params : dict
-        ``T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin`` (numbers).
+    params : GaitParameters or mapping
+        ``T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin`` (numbers or strings).
     kind, unattainable : str
         As in :func:`half_period_arcs`.
     d0 : float
@@ -144,18 +373,7 @@ def simulate_design(
     result : wormsym.simulate.SimulationResult
         One period from ``x1' = u1 - v1``, ``x2' = u1 + v1``.
     """
-    from . import numeric
-    from .simulate import simulate
-
-    kw = {k: float(params[k]) for k in numeric.PARAMS}
-    values: dict = {
-        k: (v if k == "L_attainable" else Fraction(v))
-        for k, v in numeric.evaluate_point(**kw).items()
-    }
-    prm = {k: Fraction(kw[k]) for k in ("T", "T1", "Tmin", "f_bw", "f_u")}
-    arcs = half_period_arcs(values, prm, kind, unattainable=unattainable)
-    y0 = (0.0, float(d0), kw["u1"] - kw["v1"], kw["u1"] + kw["v1"])
-    result = simulate(
-        (kw["f_fw"], kw["f_bw"]), period_force(arcs, prm["T"]), y0, periods=1, method=method
-    )
-    return arcs, result
+    if not isinstance(params, GaitParameters):
+        params = {k: (float(v) if isinstance(v, float) else v) for k, v in params.items()}
+    run = simulate_gait(params, kind, method=method, exact=False, unattainable=unattainable, d0=d0)
+    return run.arcs, run.result

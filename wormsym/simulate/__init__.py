@@ -11,14 +11,22 @@ Two routes:
     piecewise-constant forces; event to event in closed form (round-off accuracy).
 ``method="ivp"``
     any force; ``scipy.integrate.solve_ivp`` with mode switching at events.
+
+Both routes are written for a chain of ``N >= 2`` blocks with their own masses and
+friction under ``N - 1`` force-controlled actuators
+(:func:`~wormsym.simulate.chain.simulate_chain`,
+:func:`~wormsym.simulate.ivp.integrate_chain`); :func:`simulate` is the worm, the
+``N = 2`` case, with the paper's state ``(x1, x2, x1', x2')``.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 
 from ..params import Friction, ParameterError
-from .common import as_friction, check_span, check_state
+from .chain import Block, ChainResult, Track, simulate_chain
+from .common import SimulationError, as_friction, check_span, check_state
 from .exact import simulate_exact
 from .force import PiecewiseConstant, Profile, as_profile
 from .ivp import simulate_ivp
@@ -26,6 +34,11 @@ from .periodic import PeriodicOrbit, periodic_orbit
 from .result import Piece, SimulationResult
 
 __all__ = [
+    "Block",
+    "ChainResult",
+    "Track",
+    "simulate_chain",
+    "SimulationError",
     "Friction",
     "PiecewiseConstant",
     "Profile",
@@ -77,16 +90,35 @@ def simulate(
     if periods is not None:
         if isinstance(periods, bool) or not isinstance(periods, int) or periods < 1:
             raise ParameterError(f"periods must be a positive integer, got {periods!r}")
-        P = force.period if isinstance(force, PiecewiseConstant) else getattr(force, "period", None)
+        if isinstance(force, PiecewiseConstant):
+            P = force.period if force.periodic else None
+        else:
+            P = getattr(force, "period", None)
         if not P:
-            raise ParameterError("periods needs a periodic force (one with a period)")
+            raise ParameterError(
+                "periods needs a periodic force (PiecewiseConstant(..., periodic=True) or a "
+                "Profile with a period); give t_span instead"
+            )
         start = force.breaks[0] if isinstance(force, PiecewiseConstant) else 0.0
         t_span = (start, start + periods * P)
-    t0, t1 = check_span(*t_span)
+    try:
+        ta, tb = t_span  # type: ignore[misc]
+    except (TypeError, ValueError):
+        raise ParameterError(f"t_span must be a pair (t0, t1), got {t_span!r}") from None
+    t0, t1 = check_span(ta, tb)
     if method == "exact":
-        return simulate_exact(fr, force, y, t0, t1)  # type: ignore[arg-type]
-    if method == "ivp":
-        if not (rtol > 0 and atol > 0):
-            raise ParameterError(f"rtol and atol must be positive, got {rtol}, {atol}")
-        return simulate_ivp(fr, as_profile(force), y, t0, t1, rtol=rtol, atol=atol)
-    raise ParameterError(f"method must be 'exact' or 'ivp', got {method!r}")
+        result = simulate_exact(fr, force, y, t0, t1)  # type: ignore[arg-type]
+    elif method == "ivp":
+        for name, tol in (("rtol", rtol), ("atol", atol)):
+            if isinstance(tol, bool) or not isinstance(tol, int | float) or not tol > 0:
+                raise ParameterError(f"{name} must be a positive number, got {tol!r}")
+        result = simulate_ivp(fr, as_profile(force), y, t0, t1, rtol=rtol, atol=atol)
+    else:
+        raise ParameterError(f"method must be 'exact' or 'ivp', got {method!r}")
+    totals = (result.actuator_work, result.dissipation, result.kinetic_energy_change)
+    if not all(math.isfinite(x) and abs(x) <= 1e300 for x in totals):
+        raise SimulationError(
+            "the work or energy leaves the float range (forces or speeds too large): "
+            "rescale forces or time"
+        )
+    return result

@@ -1,9 +1,10 @@
-"""Exact event-driven simulation for piecewise-constant forces.
+"""Exact event-driven simulation of the two-block worm: the ``N = 2`` chain.
 
-Within a segment of constant force each block's acceleration is constant, so its
-velocity is linear and its position quadratic in time. The simulation advances
-from event to event (segment boundaries, velocity zeros) with closed-form
-expressions only: no time stepping, accurate to round-off.
+The physics and the event logic are those of :mod:`wormsym.simulate.chain` (one code
+path for any number of blocks); this module only runs the chain with two blocks
+and re-expresses its tracks as the worm's :class:`~wormsym.simulate.result.Piece`
+list (both blocks on one time axis, the paper's cases, ``v``-zeros for ``d``'s
+extrema).
 """
 
 from __future__ import annotations
@@ -11,12 +12,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..params import Friction, ParameterError
-from .common import acceleration, friction_power, regime_at_rest, sign, threshold_edge
+from .chain import Block, ChainResult, _positive_part_integral, simulate_chain
+from .common import sign
 from .force import PiecewiseConstant
 from .result import Piece, SimulationResult
-
-MAX_EVENTS = 1_000_000
-SNAP = 64 * 2.220446049250313e-16  #: events this close (relative) to a break coincide
 
 
 def _poly_state(tc: float, y: tuple[float, ...], acc: tuple[float, float]):
@@ -35,14 +34,54 @@ def _poly_state(tc: float, y: tuple[float, ...], acc: tuple[float, float]):
     return state
 
 
-def _positive_part_integral(p0: float, p1: float, dt: float) -> float:
-    """``int max(p, 0)`` for p linear from p0 to p1 over dt."""
-    if p0 >= 0 and p1 >= 0:
-        return 0.5 * (p0 + p1) * dt
-    if p0 <= 0 and p1 <= 0:
-        return 0.0
-    pos, neg = (p0, p1) if p0 > 0 else (p1, p0)
-    return 0.5 * pos * dt * pos / (pos - neg)
+def worm_pieces(res: ChainResult) -> list[Piece]:
+    """The two tracks of an ``N = 2`` chain as pieces on one time axis (floats)."""
+    if res.n != 2:
+        raise ParameterError(f"worm_pieces needs a two-block chain, got N = {res.n}")
+    A, B = res.tracks
+    fr = res.blocks
+    pieces: list[Piece] = []
+    for ta, tb, i, j in res._pair_pieces(0):
+        x1a, w1a = A.at(ta, i)
+        x2a, w2a = B.at(ta, j)
+        x1b, w1b = A.at(tb, i)
+        x2b, w2b = B.at(tb, j)
+        y0 = tuple(float(c) for c in (x1a, x2a, w1a, w2a))
+        y1 = tuple(float(c) for c in (x1b, x2b, w1b, w2b))
+        f = B.fl[j]  # = A.fr[i]: the actuator force on this common piece
+        regime = (A.state[i], B.state[j])
+        acc = (float(A.a[i]), float(B.a[j]))
+        dx1, dx2 = x1b - x1a, x2b - x2a
+        diss = 0.0
+        for s, dx, blk in ((regime[0], dx1, fr[0]), (regime[1], dx2, fr[1])):
+            diss += float(blk.f_fw * dx if s > 0 else (-blk.f_bw * dx if s < 0 else 0))
+        vz: tuple[float, ...] = ()
+        da = B.a[j] - A.a[i]
+        if da != 0:
+            tz = ta + (w1a - w2a) / da
+            if ta <= tz <= tb:
+                vz = (float(tz),)
+        elif w2a == w1a:
+            vz = (float(ta),)
+        pieces.append(
+            Piece(
+                t0=float(ta),
+                t1=float(tb),
+                y0=y0,  # type: ignore[arg-type]
+                y1=y1,  # type: ignore[arg-type]
+                regime=regime,
+                sign_f=sign(f),
+                work=float(f * (dx2 - dx1)),
+                work_positive=float(
+                    _positive_part_integral(f * (w2a - w1a), f * (w2b - w1b), tb - ta)
+                ),
+                dissipation=diss,
+                state=_poly_state(float(ta), y0, acc),
+                v_zeros=vz,
+                edge=(A.edge[i], B.edge[j]),
+            )
+        )
+    return pieces
 
 
 def simulate_exact(
@@ -52,83 +91,30 @@ def simulate_exact(
     t0: float,
     t1: float,
 ) -> SimulationResult:
-    """Integrate the two-block equations exactly on ``[t0, t1]``.
+    """Integrate the two-block equations exactly on ``[t0, t1]`` (floats).
 
     Parameters
     ----------
     fr : Friction
         Friction coefficients and masses.
     force : PiecewiseConstant
-        The signed actuator force.
+        The signed actuator force (``eqn_dyn``: ``-f`` on block 1, ``+f`` on block 2).
     y0 : tuple
         ``(x1, x2, x1', x2')`` at ``t0``.
     t0, t1 : float
         Time span.
+
+    Notes
+    -----
+    This is :func:`wormsym.simulate.chain.simulate_chain` with ``N = 2``, both blocks
+    having friction ``(f_fw, f_bw)`` and masses ``(m1, m2)``, run in floats.
     """
     if not isinstance(force, PiecewiseConstant):
         raise ParameterError(
             "the exact route needs a PiecewiseConstant force; use method='ivp' for others"
         )
-    masses = (fr.m1, fr.m2)
-    y = list(y0)
-    pieces: list[Piece] = []
-    n = 0
-    for a, b, f in force.segments(t0, t1):
-        tc = a
-        while tc < b:
-            n += 1
-            if n > MAX_EVENTS:
-                raise RuntimeError(f"more than {MAX_EVENTS} events: the motion chatters")
-            applied = (-f, f)
-            w = (y[2], y[3])
-            regime = tuple(
-                sign(w[i]) if w[i] != 0 else regime_at_rest(applied[i], fr) for i in (0, 1)
-            )
-            acc = tuple(acceleration(applied[i], regime[i], masses[i], fr) for i in (0, 1))
-            # next velocity zero of a moving block decelerating towards rest
-            te, hits = b, []
-            for i in (0, 1):
-                if w[i] != 0 and acc[i] != 0 and sign(acc[i]) != sign(w[i]):
-                    tz = tc - w[i] / acc[i]
-                    if tz < te:
-                        te, hits = tz, [i]
-                    elif tz == te:
-                        hits.append(i)
-            te = max(te, tc)
-            if hits and b - te <= SNAP * max(1.0, abs(b)):
-                te = b  # a velocity zero at a force break, up to round-off: the same event
-            state = _poly_state(tc, tuple(y), acc)  # type: ignore[arg-type]
-            y_end = [float(c) for c in state(te)]
-            for i in hits:
-                y_end[2 + i] = 0.0
-            dt = te - tc
-            dx1, dx2 = y_end[0] - y[0], y_end[1] - y[1]
-            p0 = f * (w[1] - w[0])
-            p1 = f * (y_end[3] - y_end[2])
-            diss = sum(friction_power(regime[i], fr) * abs(dx) for i, dx in ((0, dx1), (1, dx2)))
-            vz: tuple[float, ...] = ()
-            da = acc[1] - acc[0]
-            if da != 0:
-                tz = tc + (w[0] - w[1]) / da
-                if tc <= tz <= te:
-                    vz = (tz,)
-            elif w[1] == w[0]:
-                vz = (tc,)
-            pieces.append(
-                Piece(
-                    t0=tc,
-                    t1=te,
-                    y0=tuple(y),
-                    y1=tuple(y_end),
-                    regime=regime,  # type: ignore[arg-type]
-                    sign_f=sign(f),
-                    work=f * (dx2 - dx1),
-                    work_positive=_positive_part_integral(p0, p1, dt),
-                    dissipation=diss,
-                    state=state,
-                    v_zeros=vz,
-                    edge=threshold_edge(regime, applied, fr),
-                )
-            )
-            y, tc = y_end, te
-    return SimulationResult(pieces, "exact", {"m1": fr.m1, "m2": fr.m2})
+    blocks = [Block(float(m), float(fr.f_fw), float(fr.f_bw)) for m in (fr.m1, fr.m2)]
+    res = simulate_chain(
+        blocks, [force.as_float()], y0[:2], y0[2:], (float(t0), float(t1)), exact=False
+    )
+    return SimulationResult(worm_pieces(res), "exact", {"m1": fr.m1, "m2": fr.m2, "chain": res})

@@ -7,7 +7,10 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from ..params import ParameterError
+from ..params import Number, ParameterError, as_number
+
+#: Most force segments a simulation may cover (per actuator), checked before any work.
+MAX_SEGMENTS = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -16,42 +19,86 @@ class PiecewiseConstant:
 
     Parameters
     ----------
-    breaks : sequence of float
+    breaks : sequence of numbers
         Increasing times ``b_0 < b_1 < ... < b_n``; the force is ``values[k]`` on
         ``[b_k, b_{k+1})``.
-    values : sequence of float
+    values : sequence of numbers
         ``n`` finite force values (signed: ``f > 0`` pushes the blocks apart).
     periodic : bool, default False
         Repeat with period ``b_n - b_0``; otherwise the force is 0 outside.
+
+    Notes
+    -----
+    Numbers keep their type: ints and :class:`~fractions.Fraction` stay exact (the
+    exact simulator then runs in rational arithmetic), floats stay floats; strings
+    such as ``"9/4"`` are parsed exactly. Bools, complex numbers and ``None`` are
+    rejected with a message naming the entry.
     """
 
-    breaks: tuple[float, ...]
-    values: tuple[float, ...]
+    breaks: tuple[Number, ...]
+    values: tuple[Number, ...]
     periodic: bool = False
 
     def __post_init__(self) -> None:
-        b = tuple(float(x) for x in self.breaks)
-        v = tuple(float(x) for x in self.values)
+        try:
+            b = tuple(as_number(f"force break {i}", x) for i, x in enumerate(self.breaks))
+            v = tuple(as_number(f"force value {i}", x) for i, x in enumerate(self.values))
+        except TypeError:
+            raise ParameterError("force breaks and values must be sequences of numbers") from None
         if len(b) < 2 or len(v) != len(b) - 1:
             raise ParameterError(
                 "a piecewise-constant force needs n+1 breaks and n values "
                 f"(got {len(b)} breaks, {len(v)} values)"
             )
-        if not all(math.isfinite(x) for x in b + v):
-            raise ParameterError("force breaks and values must be finite numbers")
         if any(b1 <= b0 for b0, b1 in zip(b, b[1:], strict=False)):
             raise ParameterError("force breaks must be strictly increasing")
+        if not math.isfinite(float(b[-1] - b[0])):
+            raise ParameterError("the force's span b_n - b_0 must be finite")
+        if not isinstance(self.periodic, bool):
+            raise ParameterError(f"periodic must be a bool, got {self.periodic!r}")
         object.__setattr__(self, "breaks", b)
         object.__setattr__(self, "values", v)
+
+    def as_float(self) -> PiecewiseConstant:
+        """The same force with float breaks and values."""
+        return PiecewiseConstant(
+            tuple(float(x) for x in self.breaks),
+            tuple(float(x) for x in self.values),
+            self.periodic,
+        )
+
+    def count_segments(self, t0: Number, t1: Number) -> int:
+        """An upper bound on ``len(self.segments(t0, t1))``, computed without building it."""
+        n = len(self.values)
+        if not self.periodic:
+            return n + 2
+        periods = (float(t1) - float(t0)) / float(self.period)
+        if not math.isfinite(periods) or periods > 1e15:
+            return MAX_SEGMENTS + 1 + n  # beyond any limit
+        return (math.floor(periods) + 2) * n
+
+    def check_segments(self, t0: Number, t1: Number, name: str = "the force") -> None:
+        """Refuse a span of more than :data:`MAX_SEGMENTS` segments, before any work."""
+        n = self.count_segments(t0, t1)
+        if n > MAX_SEGMENTS:
+            raise ParameterError(
+                f"{name} has about {n:.3g} constant segments on [{float(t0):.6g}, "
+                f"{float(t1):.6g}]; at most {MAX_SEGMENTS} are simulated (shorten the span)"
+            )
 
     @property
     def period(self) -> float:
         """``b_n - b_0``."""
         return self.breaks[-1] - self.breaks[0]
 
-    def segments(self, t0: float, t1: float) -> list[tuple[float, float, float]]:
-        """``[(a, b, value), ...]`` covering ``[t0, t1]`` with constant force on each."""
-        out: list[tuple[float, float, float]] = []
+    def segments(self, t0: Number, t1: Number) -> list[tuple[Number, Number, Number]]:
+        """``[(a, b, value), ...]`` covering ``[t0, t1]`` with constant force on each.
+
+        Raises :class:`~wormsym.params.ParameterError` for more than
+        :data:`MAX_SEGMENTS` segments (checked before the list is built).
+        """
+        self.check_segments(t0, t1)
+        out: list[tuple[Number, Number, Number]] = []
         b0, P = self.breaks[0], self.period
         if self.periodic:
             k = math.floor((t0 - b0) / P)
@@ -66,13 +113,13 @@ class PiecewiseConstant:
                     break
         else:
             if t0 < self.breaks[0]:
-                out.append((t0, min(self.breaks[0], t1), 0.0))
+                out.append((t0, min(self.breaks[0], t1), 0 * self.values[0]))
             for a, b, val in zip(self.breaks, self.breaks[1:], self.values, strict=False):
                 lo, hi = max(a, t0), min(b, t1)
                 if hi > lo:
                     out.append((lo, hi, val))
             if t1 > self.breaks[-1]:
-                out.append((max(self.breaks[-1], t0), t1, 0.0))
+                out.append((max(self.breaks[-1], t0), t1, 0 * self.values[0]))
         return out
 
     def __call__(self, t: float) -> float:
@@ -81,7 +128,7 @@ class PiecewiseConstant:
         if self.periodic:
             t = b0 + (t - b0) % self.period
         elif t < b0 or t >= self.breaks[-1]:
-            return 0.0
+            return 0 * self.values[0]
         k = bisect.bisect_right(self.breaks, t) - 1
         return self.values[min(max(k, 0), len(self.values) - 1)]
 
@@ -132,7 +179,7 @@ def as_profile(force: PiecewiseConstant | Profile | Callable[[float], float]) ->
     if isinstance(force, Profile):
         return force
     if isinstance(force, PiecewiseConstant):
-        pc = force
+        pc = force.as_float()
         return Profile(pc, pc.breaks, pc.period if pc.periodic else None)
     if callable(force):
         return Profile(force)

@@ -1,23 +1,333 @@
-"""The ODE route: ``scipy.integrate.solve_ivp`` with mode switching at events.
+"""The ODE route: ``scipy.integrate.solve_ivp`` with mode switching at events, N blocks.
 
-Each block's friction regime (+1, -1, stuck) is fixed while integrating; terminal
-events stop the integration where a moving block's velocity reaches zero or a
-stuck block's push leaves the static band, so the integrator never crosses a
-discontinuity of ``sign(x')``. Force breakpoints are never crossed either.
+The same physics as :mod:`wormsym.simulate.chain` (block ``i`` gets
+``F_i = f_{i-1}(t) - f_i(t)``), integrated numerically as one coupled system. Each
+block's friction regime (+1, -1, stuck) is fixed while integrating; terminal events
+stop the integration where a moving block's velocity reaches zero or, for a general
+force, where a stuck block's push leaves its static band ``[-f_bw, f_fw]``, so the
+integrator never crosses a discontinuity of ``sign(x')``. Force breakpoints are never
+crossed either.
+
+A push exactly at a static threshold is a stick (the boundary of the sliding case),
+as in the exact route. Between the breaks of piecewise-constant forces a stuck
+block's push is constant, so it needs no event at all; for a general force the
+threshold event is offset by ``THRESHOLD_REL`` (relative) when the push starts
+exactly on it, since an event function that is identically zero fires at every step.
 """
 
 from __future__ import annotations
 
+import math
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..params import Friction
-from .common import acceleration, friction_power, regime_at_rest, sign, threshold_edge
-from .force import Profile
+from ..params import Friction, ParameterError
+from .common import SimulationError, sign
+from .force import MAX_SEGMENTS, PiecewiseConstant, Profile
 from .result import Piece, SimulationResult
 
-MAX_EVENTS = 100_000
+#: Events per force segment and block allowed before a run counts as chattering.
+EVENTS_PER_SEGMENT = 8
+EVENT_BASE = 10_000
 SNAP = 1e-9  #: events this close (relative to the segment) to a break coincide
+TINY = 1e-12  #: an interval shorter than this (relative to |t|+1) is stepped in closed form
+THRESHOLD_REL = 1e-12
+FLOAT_LIMIT = 1e150
+
+
+@dataclass(frozen=True)
+class Stretch:
+    """One integration stretch of the chain, all regimes fixed.
+
+    Attributes
+    ----------
+    t0, t1 : float
+        Start and end.
+    x0, v0, x1, v1 : tuple
+        Positions and velocities of all blocks at the start and the end.
+    state, edge : tuple
+        Per block: ``+1, -1, 0`` (forward, backward, stuck); threshold direction of a
+        stuck block pushed exactly at its static threshold (else 0).
+    force : tuple
+        The actuator forces just after ``t0``.
+    work, work_positive : tuple
+        Per actuator, ``int f_k (x_{k+1}' - x_k') dt`` and its positive part.
+    dissipation : tuple
+        Per block, the friction dissipation.
+    rel_zeros : tuple of tuples
+        Per actuator, times where ``x_{k+1}' = x_k'`` (extrema of ``d_k``).
+    dense : callable
+        ``dense(t) -> array`` of ``(x_0..x_{N-1}, v_0..v_{N-1})``.
+    """
+
+    t0: float
+    t1: float
+    x0: tuple
+    v0: tuple
+    x1: tuple
+    v1: tuple
+    state: tuple
+    edge: tuple
+    force: tuple
+    work: tuple
+    work_positive: tuple
+    dissipation: tuple
+    rel_zeros: tuple
+    dense: object
+
+
+def _rest_state(F: float, ff: float, fb: float) -> int:
+    return 1 if F > ff else (-1 if F < -fb else 0)
+
+
+def integrate_chain(
+    masses: Sequence[float],
+    f_fw: Sequence[float],
+    f_bw: Sequence[float],
+    forces: Sequence[Profile],
+    x0: Sequence[float],
+    v0: Sequence[float],
+    t0: float,
+    t1: float,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    method: str = "DOP853",
+) -> list[Stretch]:
+    """Integrate ``N`` blocks under ``N - 1`` actuator forces with ``solve_ivp``.
+
+    Parameters
+    ----------
+    masses, f_fw, f_bw : sequence of float
+        Per block, rear to front.
+    forces : sequence of Profile
+        The ``N - 1`` signed actuator forces (see :mod:`wormsym.simulate.chain`).
+    x0, v0 : sequence of float
+        Initial positions and velocities.
+    t0, t1 : float
+        Time span.
+    rtol, atol : float
+        ``solve_ivp`` tolerances.
+    method : str
+        A ``solve_ivp`` method (default ``DOP853``).
+
+    Returns
+    -------
+    list of Stretch
+
+    Raises
+    ------
+    SimulationError
+        More events than ``EVENT_BASE + EVENTS_PER_SEGMENT * N * segments`` (the
+        motion chatters), an integrator failure, or a state leaving the float range.
+    ParameterError
+        More than :data:`~wormsym.simulate.force.MAX_SEGMENTS` force segments.
+    """
+    n = len(masses)
+    m = np.asarray(masses, dtype=float)
+    ff = np.asarray(f_fw, dtype=float)
+    fb = np.asarray(f_bw, dtype=float)
+    piecewise = all(isinstance(f.func, PiecewiseConstant) for f in forces)
+    for k, f in enumerate(forces):
+        if f.period:
+            count = (t1 - t0) / f.period * max(len(f.breakpoints), 1)
+            if not math.isfinite(count) or count > MAX_SEGMENTS:
+                raise ParameterError(
+                    f"actuator {k}'s force has about {count:.3g} segments on [{t0:.6g}, "
+                    f"{t1:.6g}]; at most {MAX_SEGMENTS} are simulated (shorten the span)"
+                )
+    cuts = sorted({t0, t1, *(b for f in forces for b in f.breaks_in(t0, t1))})
+    if len(cuts) > MAX_SEGMENTS:
+        raise ParameterError(
+            f"{len(cuts) - 1} force segments on [{t0:.6g}, {t1:.6g}]; at most {MAX_SEGMENTS} "
+            "are simulated (shorten the span)"
+        )
+    max_events = EVENT_BASE + EVENTS_PER_SEGMENT * n * (len(cuts) - 1)
+
+    def fvec(t: float) -> np.ndarray:
+        return np.array([f(t) for f in forces])
+
+    def applied(fv: np.ndarray) -> np.ndarray:
+        F = np.zeros(n)
+        F[1:] += fv
+        F[:-1] -= fv
+        return F
+
+    z = np.concatenate([np.asarray(x0, float), np.asarray(v0, float), np.zeros(3 * n - 2)])
+    iw, iwp, idd = 2 * n, 3 * n - 1, 4 * n - 2
+    out: list[Stretch] = []
+    n_ev = 0
+    for a, b in zip(cuts, cuts[1:], strict=False):
+        tc = a
+        while tc < b:
+            n_ev += 1
+            if n_ev > max_events:
+                raise SimulationError(
+                    f"more than {max_events} events on [{t0:.6g}, {t1:.6g}] "
+                    f"({len(cuts) - 1} force segments, {n} blocks): the motion chatters"
+                )
+            fv_c = fvec(tc + 1e-9 * (b - tc))
+            F_c = applied(fv_c)
+            state = np.array(
+                [
+                    sign(z[n + i]) if z[n + i] != 0 else _rest_state(F_c[i], ff[i], fb[i])
+                    for i in range(n)
+                ]
+            )
+            edge = tuple(
+                0 if state[i] != 0 else (1 if F_c[i] == ff[i] else (-1 if F_c[i] == -fb[i] else 0))
+                for i in range(n)
+            )
+            fric = np.where(state > 0, ff, np.where(state < 0, -fb, 0.0))
+            moving = state != 0
+            fric_mag = np.where(state > 0, ff, np.where(state < 0, fb, 0.0))
+
+            acc_c = np.where(moving, (F_c - fric) / m, 0.0)
+
+            def rhs(t, y, fric=fric, moving=moving, fric_mag=fric_mag, fv_c=fv_c, acc_c=acc_c):
+                if piecewise:  # constant between the cuts: no need to look the force up
+                    fv, acc = fv_c, acc_c
+                else:
+                    fv = fvec(t)
+                    acc = np.where(moving, (applied(fv) - fric) / m, 0.0)
+                p = fv * (y[n + 1 : 2 * n] - y[n : 2 * n - 1])
+                return np.concatenate(
+                    [y[n : 2 * n], acc, p, np.maximum(p, 0.0), fric_mag * np.abs(y[n : 2 * n])]
+                )
+
+            events, kinds = [], []
+            for i in range(n):
+                if state[i] != 0:
+
+                    def ev(t, y, i=i):
+                        return y[n + i]
+
+                    ev.terminal, ev.direction = True, -int(state[i])
+                    events.append(ev)
+                    kinds.append(("stop", i))
+                elif not piecewise:
+                    # a stuck block under a general force: leaving [-f_bw, f_fw] ends it
+                    du = THRESHOLD_REL * (abs(ff[i]) + 1) if F_c[i] == ff[i] else 0.0
+                    dd = THRESHOLD_REL * (abs(fb[i]) + 1) if F_c[i] == -fb[i] else 0.0
+
+                    def up(t, y, i=i, du=du):
+                        return applied(fvec(t))[i] - ff[i] - du
+
+                    up.terminal, up.direction = True, 1
+
+                    def dn(t, y, i=i, dd=dd):
+                        return applied(fvec(t))[i] + fb[i] + dd
+
+                    dn.terminal, dn.direction = True, -1
+                    events += [up, dn]
+                    kinds += [("break", i), ("break", i)]
+            for k in range(n - 1):
+
+                def vz(t, y, k=k):
+                    return y[n + k + 1] - y[n + k]
+
+                vz.terminal = False
+                events.append(vz)
+
+            if b - tc <= TINY * (abs(b) + 1):
+                # too short for solve_ivp ("required step size is less than spacing"):
+                # constant force and regime, closed form
+                dt = b - tc
+                acc = np.where(moving, (F_c - fric) / m, 0.0)
+                zn = z.copy()
+                zn[:n] = z[:n] + z[n : 2 * n] * dt + 0.5 * acc * dt * dt
+                zn[n : 2 * n] = z[n : 2 * n] + acc * dt
+                p = fv_c * (z[n + 1 : 2 * n] - z[n : 2 * n - 1])
+                zn[iw:iwp] += p * dt
+                zn[iwp:idd] += np.maximum(p, 0.0) * dt
+                zn[idd:] += fric_mag * np.abs(z[n : 2 * n]) * dt
+                z0c = z.copy()
+
+                def dense(t, z0c=z0c, acc=acc, tc=tc):
+                    s = np.asarray(t, dtype=float) - tc
+                    xs = z0c[:n, None] + z0c[n : 2 * n, None] * s + 0.5 * acc[:, None] * s * s
+                    vs = z0c[n : 2 * n, None] + acc[:, None] * s
+                    r = np.concatenate([xs, vs])
+                    return r[:, 0] if np.ndim(t) == 0 else r
+
+                te, y_end, stop_idx, tev_rel = b, zn, [], [() for _ in range(n - 1)]
+            else:
+                with warnings.catch_warnings(), np.errstate(over="raise", invalid="raise"):
+                    warnings.simplefilter("error", RuntimeWarning)
+                    try:
+                        sol = solve_ivp(
+                            rhs,
+                            (tc, b),
+                            z,
+                            method=method,
+                            rtol=rtol,
+                            atol=atol,
+                            events=events,
+                            dense_output=True,
+                        )
+                    except (FloatingPointError, RuntimeWarning, OverflowError) as exc:
+                        raise SimulationError(
+                            f"the motion leaves the float range near t = {tc:.6g} ({exc}); "
+                            "rescale forces or time"
+                        ) from None
+                if sol.status == -1:
+                    raise SimulationError(f"solve_ivp failed near t = {tc:.6g}: {sol.message}")
+                te = b
+                stop_idx = []
+                term = sol.t_events[: len(kinds)]
+                for kk, tev in enumerate(term):
+                    for tt in tev:
+                        if tt >= tc:
+                            if tt < te:
+                                te, stop_idx = float(tt), [kk]
+                            elif tt == te:
+                                stop_idx.append(kk)
+                            break
+                if stop_idx and b - te <= SNAP * (b - a):
+                    te = b  # an event at a force break, up to the event tolerance
+                y_end = np.array(sol.sol(te))
+                dense = sol.sol
+                tev_rel = [
+                    tuple(float(tt) for tt in sol.t_events[len(kinds) + k] if tc <= tt <= te)
+                    for k in range(n - 1)
+                ]
+            for kk in stop_idx:
+                if kinds[kk][0] == "stop":
+                    y_end[n + kinds[kk][1]] = 0.0
+            for i in range(n):
+                if state[i] == 0:
+                    y_end[n + i] = 0.0
+            if not np.all(np.isfinite(y_end)) or np.max(np.abs(y_end)) > FLOAT_LIMIT:
+                raise SimulationError(
+                    f"the motion leaves the float range near t = {te:.6g}: rescale forces or time"
+                )
+
+            def dense_xv(t, dense=dense):
+                return np.asarray(dense(t))[: 2 * n]
+
+            out.append(
+                Stretch(
+                    t0=float(tc),
+                    t1=float(te),
+                    x0=tuple(float(c) for c in z[:n]),
+                    v0=tuple(float(c) for c in z[n : 2 * n]),
+                    x1=tuple(float(c) for c in y_end[:n]),
+                    v1=tuple(float(c) for c in y_end[n : 2 * n]),
+                    state=tuple(int(s) for s in state),
+                    edge=edge,
+                    force=tuple(float(c) for c in fv_c),
+                    work=tuple(float(c) for c in y_end[iw:iwp] - z[iw:iwp]),
+                    work_positive=tuple(float(c) for c in y_end[iwp:idd] - z[iwp:idd]),
+                    dissipation=tuple(float(c) for c in y_end[idd:] - z[idd:]),
+                    rel_zeros=tuple(tev_rel),
+                    dense=dense_xv,
+                )
+            )
+            z, tc = y_end, te
+    return out
 
 
 def simulate_ivp(
@@ -31,6 +341,9 @@ def simulate_ivp(
     method: str = "DOP853",
 ) -> SimulationResult:
     """Integrate the two-block equations with ``solve_ivp`` on ``[t0, t1]``.
+
+    The ``N = 2`` case of :func:`integrate_chain` (one actuator, ``-f`` on block 1 and
+    ``+f`` on block 2, ``eqn_dyn``), re-expressed as the worm's pieces.
 
     Parameters
     ----------
@@ -47,109 +360,32 @@ def simulate_ivp(
     method : str
         A ``solve_ivp`` method (default ``DOP853``).
     """
-    masses = (fr.m1, fr.m2)
-    cuts = [t0, *force.breaks_in(t0, t1), t1]
-    y = np.array([*y0, 0.0, 0.0, 0.0])  # + work, positive work, dissipation
-    pieces: list[Piece] = []
-    n = 0
-    for a, b in zip(cuts, cuts[1:], strict=False):
-        tc = a
-        while tc < b:
-            n += 1
-            if n > MAX_EVENTS:
-                raise RuntimeError(f"more than {MAX_EVENTS} events: the motion chatters")
-            f_c = force(tc + 1e-9 * (b - tc))
-            regime = tuple(
-                sign(y[2 + i]) if y[2 + i] != 0 else regime_at_rest((-f_c, f_c)[i], fr)
-                for i in (0, 1)
+    masses = (float(fr.m1), float(fr.m2))
+    ffw, fbw = (float(fr.f_fw),) * 2, (float(fr.f_bw),) * 2
+    stretches = integrate_chain(
+        masses, ffw, fbw, [force], y0[:2], y0[2:], t0, t1, rtol=rtol, atol=atol, method=method
+    )
+    pieces = []
+    for s in stretches:
+
+        def state(t, dense=s.dense):
+            r = dense(t)
+            return (r[0], r[1], r[2], r[3])
+
+        pieces.append(
+            Piece(
+                t0=s.t0,
+                t1=s.t1,
+                y0=(s.x0[0], s.x0[1], s.v0[0], s.v0[1]),
+                y1=(s.x1[0], s.x1[1], s.v1[0], s.v1[1]),
+                regime=(s.state[0], s.state[1]),
+                sign_f=sign(s.force[0]),
+                work=s.work[0],
+                work_positive=s.work_positive[0],
+                dissipation=float(sum(s.dissipation)),
+                state=state,
+                v_zeros=s.rel_zeros[0],
+                edge=(s.edge[0], s.edge[1]),
             )
-
-            def rhs(t, z, regime=regime):
-                f = force(t)
-                acc = [acceleration((-f, f)[i], regime[i], masses[i], fr) for i in (0, 1)]
-                p = f * (z[3] - z[2])
-                diss = sum(friction_power(regime[i], fr) * abs(z[2 + i]) for i in (0, 1))
-                return [z[2], z[3], acc[0], acc[1], p, max(p, 0.0), diss]
-
-            events = []
-            kinds = []
-            for i in (0, 1):
-                if regime[i] != 0:
-
-                    def ev(t, z, i=i):
-                        return z[2 + i]
-
-                    ev.terminal, ev.direction = True, -regime[i]
-                    events.append(ev)
-                    kinds.append(("stop", i))
-                else:
-                    sgn = -1 if i == 0 else 1
-
-                    def up(t, z, s=sgn):
-                        return s * force(t) - fr.f_fw
-
-                    up.terminal, up.direction = True, 1
-
-                    def dn(t, z, s=sgn):
-                        return s * force(t) + fr.f_bw
-
-                    dn.terminal, dn.direction = True, -1
-                    events += [up, dn]
-                    kinds += [("break", i), ("break", i)]
-
-            def vzero(t, z):
-                return z[3] - z[2]
-
-            vzero.terminal = False
-            events.append(vzero)
-            sol = solve_ivp(
-                rhs,
-                (tc, b),
-                y,
-                method=method,
-                rtol=rtol,
-                atol=atol,
-                events=events,
-                dense_output=True,
-            )
-            if sol.status == -1:
-                raise RuntimeError(f"solve_ivp failed: {sol.message}")
-            te = b
-            stop_idx: list[int] = []
-            for k, (tev, _kind) in enumerate(zip(sol.t_events[:-1], kinds, strict=True)):
-                for tt in tev:
-                    if tt >= tc:  # an event at tc itself: a velocity that starts at ~0
-                        if tt < te:
-                            te, stop_idx = float(tt), [k]
-                        elif tt == te:
-                            stop_idx.append(k)
-                        break
-            if stop_idx and b - te <= SNAP * (b - a):
-                te = b  # an event at a force break, up to the event tolerance: the same time
-            y_end = sol.sol(te)
-            for k in stop_idx:
-                if kinds[k][0] == "stop":
-                    y_end[2 + kinds[k][1]] = 0.0
-            for i in (0, 1):
-                if regime[i] == 0:
-                    y_end[2 + i] = 0.0
-            vz = tuple(float(tt) for tt in sol.t_events[-1] if tc <= tt <= te)
-            dense = sol.sol
-            pieces.append(
-                Piece(
-                    t0=tc,
-                    t1=te,
-                    y0=tuple(float(c) for c in y[:4]),  # type: ignore[arg-type]
-                    y1=tuple(float(c) for c in y_end[:4]),  # type: ignore[arg-type]
-                    regime=regime,
-                    sign_f=sign(f_c),  # type: ignore[arg-type]
-                    work=float(y_end[4] - y[4]),
-                    work_positive=float(y_end[5] - y[5]),
-                    dissipation=float(y_end[6] - y[6]),
-                    state=(lambda t, dense=dense: tuple(dense(t)[:4])),
-                    v_zeros=vz,
-                    edge=threshold_edge(regime, (-f_c, f_c), fr),
-                )
-            )
-            y, tc = y_end, te
+        )
     return SimulationResult(pieces, "ivp", {"m1": fr.m1, "m2": fr.m2, "rtol": rtol})

@@ -1,0 +1,596 @@
+"""N blocks on a line under force-controlled actuators: the exact event-driven route.
+
+The physics
+-----------
+Blocks ``0 .. N-1`` sit on a line, rear to front. Block ``i`` has mass ``m_i`` and its
+own asymmetric Coulomb friction (``eqn_friction``): a kinetic force ``f_fw_i``
+against forward sliding (``x_i' > 0``), ``f_bw_i`` against backward sliding, and at
+rest static friction that holds the block while the applied force ``F_i`` lies in
+the band ``[-f_bw_i, f_fw_i]``. A push exactly at an end of the band (``F_i = f_fw_i``
+or ``F_i = -f_bw_i``) does not move a block at rest: static friction reaches its
+kinetic value there, and the motion is the boundary of the sliding case (recorded
+as ``edge``). Actuator ``k`` (``0 .. N-2``) joins blocks ``k`` and ``k + 1`` and pushes
+block ``k + 1`` forward and block ``k`` backward with the signed force ``f_k(t)``::
+
+    F_i(t) = f_{i-1}(t) - f_i(t)        (f_{-1} = f_{N-1} = 0)
+
+so for ``N = 2`` the applied forces are ``(-f, f)``, the paper's ``eqn_dyn``.
+
+Why each block is decided on its own
+------------------------------------
+The actuators are *force-controlled*: ``f_k(t)`` is a given function of time, not
+a constraint between the blocks. So ``F_i(t)`` is known in advance, whatever the
+blocks do, and block ``i`` obeys the scalar equation
+``m_i x_i'' = F_i(t) - friction_i(x_i', F_i(t))`` with no other block in it. When
+several blocks are stuck at once, each one is stuck iff its own ``F_i`` lies in its
+own static band, and its static friction is ``-F_i``: nothing about the other
+blocks enters (unlike rigid or position-controlled links, where stuck blocks form a
+cluster whose friction forces are a complementarity problem). The chain is thus
+``N`` independent one-block problems on a shared clock; the coupling appears only in
+the excursions ``d_k = x_{k+1} - x_k`` and in the actuators' power
+``f_k (x_{k+1}' - x_k')``. :func:`simulate_chain` uses exactly this: each block is
+integrated event to event on the breaks of its two actuators.
+
+Exactness
+---------
+Between events each block's acceleration is constant, so its velocity is linear and
+its position quadratic; the events (force breaks, velocity zeros ``t - v/a``) are
+rational functions of the data. With int / :class:`~fractions.Fraction` inputs every
+number below is a Fraction and the result is exact (no tolerance anywhere); with
+floats it is accurate to round-off (a velocity zero within ``SNAP`` of a break is
+taken at the break).
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+from ..params import Number, ParameterError, as_number
+from .common import SimulationError
+from .force import PiecewiseConstant
+
+SNAP = 64 * 2.220446049250313e-16  #: float route: a velocity zero this close (rel.) to a break
+STATE_NAMES = {1: "forward", -1: "backward", 0: "stuck"}
+#: Largest magnitude a float result may reach (beyond it the energy balance overflows).
+FLOAT_LIMIT = 1e150
+
+
+@dataclass(frozen=True)
+class Block:
+    """One block: its mass and its own asymmetric Coulomb friction.
+
+    Parameters
+    ----------
+    mass : number
+        ``m > 0``.
+    f_fw, f_bw : number
+        Kinetic friction against forward and backward sliding, ``0 < f_fw <= f_bw``
+        (``eqn_friction``); also the ends of the static band ``[-f_bw, f_fw]``.
+    """
+
+    mass: Number
+    f_fw: Number
+    f_bw: Number
+
+    def __post_init__(self) -> None:
+        for name in ("mass", "f_fw", "f_bw"):
+            object.__setattr__(self, name, as_number(name, getattr(self, name)))
+        for name in ("mass", "f_fw", "f_bw"):
+            if not getattr(self, name) > 0:
+                raise ParameterError(f"{name} > 0 is violated: {name} = {getattr(self, name)}")
+        if self.f_fw > self.f_bw:
+            raise ParameterError(
+                f"f_fw <= f_bw is violated (friction must be larger backward): "
+                f"f_fw = {self.f_fw}, f_bw = {self.f_bw}"
+            )
+
+
+@dataclass
+class Track:
+    """The motion of one block, piece by piece (parallel lists, one entry per piece).
+
+    On piece ``j`` (``t0[j] <= t <= t1[j]``) the block has constant acceleration
+    ``a[j]``: ``x(t) = x0[j] + v0[j] s + a[j] s^2 / 2``, ``v = v0[j] + a[j] s`` with
+    ``s = t - t0[j]``; ``x1, v1`` are the values at ``t1`` (``v1 = 0`` exactly where the
+    block comes to rest). ``state`` is ``+1`` (sliding forward), ``-1`` (backward) or
+    ``0`` (stuck); ``edge`` is ``+1`` / ``-1`` for a stuck block pushed exactly at its
+    forward / backward static threshold (else 0). ``fl`` is the force of the actuator
+    behind the block (pushing it forward; 0 for block 0), ``fr`` that of the actuator
+    in front of it (pushing it backward; 0 for the front block), ``F = fl - fr``.
+    """
+
+    t0: list = field(default_factory=list)
+    t1: list = field(default_factory=list)
+    x0: list = field(default_factory=list)
+    v0: list = field(default_factory=list)
+    x1: list = field(default_factory=list)
+    v1: list = field(default_factory=list)
+    a: list = field(default_factory=list)
+    state: list = field(default_factory=list)
+    edge: list = field(default_factory=list)
+    fl: list = field(default_factory=list)
+    fr: list = field(default_factory=list)
+
+    def __len__(self) -> int:
+        return len(self.t0)
+
+    def index(self, t: Number) -> int:
+        """The piece containing ``t`` (the later one at a boundary; the last at the end)."""
+        j = bisect.bisect_right(self.t0, t) - 1
+        return min(max(j, 0), len(self.t0) - 1)
+
+    def at(self, t: Number, j: int | None = None) -> tuple[Number, Number]:
+        """``(x, v)`` at ``t`` (exact on rational data)."""
+        j = self.index(t) if j is None else j
+        if t == self.t1[j]:
+            return self.x1[j], self.v1[j]
+        s = t - self.t0[j]
+        return self.x0[j] + self.v0[j] * s + self.a[j] * s * s / 2, self.v0[j] + self.a[j] * s
+
+
+def _merge_segments(
+    left: list[tuple] | None, right: list[tuple] | None, zero: Number
+) -> Iterator[tuple[Number, Number, Number, Number]]:
+    """``(a, b, fl, fr)`` on the union of the breaks of two actuators (either may be None)."""
+    if left is None:
+        for a, b, f in right:  # type: ignore[union-attr]
+            yield a, b, zero, f
+        return
+    if right is None:
+        for a, b, f in left:
+            yield a, b, f, zero
+        return
+    i = j = 0
+    t = left[0][0]
+    while i < len(left) and j < len(right):
+        la, lb, lf = left[i]
+        ra, rb, rf = right[j]
+        b = min(lb, rb)
+        if b > t:
+            yield t, b, lf, rf
+            t = b
+        if lb <= b:
+            i += 1
+        if rb <= b:
+            j += 1
+
+
+def _block_track(blk: Block, segs: Iterator[tuple], x: Number, v: Number, snap: bool) -> Track:
+    """Integrate one block event to event (see the module docstring for the physics)."""
+    m, ff, fb = blk.mass, blk.f_fw, blk.f_bw
+    tr = Track()
+    T0, T1, X0, V0, X1, V1, A, S, E, FL, FR = (
+        tr.t0,
+        tr.t1,
+        tr.x0,
+        tr.v0,
+        tr.x1,
+        tr.v1,
+        tr.a,
+        tr.state,
+        tr.edge,
+        tr.fl,
+        tr.fr,
+    )
+    zero = 0 * ff
+    for a, b, fl, fr in segs:
+        F = fl - fr
+        t = a
+        while True:
+            if v == 0:
+                # at rest: static friction holds the block unless F leaves [-f_bw, f_fw]
+                if F > ff:
+                    s, acc, edge = 1, (F - ff) / m, 0
+                elif F < -fb:
+                    s, acc, edge = -1, (F + fb) / m, 0
+                else:
+                    s, acc = 0, zero
+                    edge = 1 if F == ff else (-1 if F == -fb else 0)
+                te, stop = b, False  # from rest the velocity grows: no zero on [t, b]
+            else:
+                s = 1 if v > 0 else -1
+                acc = (F - ff) / m if s > 0 else (F + fb) / m
+                edge = 0
+                te, stop = b, False
+                if acc != 0 and (acc > 0) != (s > 0):  # decelerating: rest at t - v/acc
+                    tz = t - v / acc
+                    if snap and abs(tz - b) <= SNAP * max(1.0, abs(b)):
+                        te, stop = b, True  # a zero at the break, up to round-off
+                    elif tz <= b:
+                        te, stop = max(tz, t), True
+            dt = te - t
+            x_end = x + v * dt + acc * dt * dt / 2
+            v_end = zero if stop else v + acc * dt
+            T0.append(t)
+            T1.append(te)
+            X0.append(x)
+            V0.append(v)
+            X1.append(x_end)
+            V1.append(v_end)
+            A.append(acc)
+            S.append(s)
+            E.append(edge)
+            FL.append(fl)
+            FR.append(fr)
+            x, v, t = x_end, v_end, te
+            if t >= b:
+                break
+    return tr
+
+
+def _positive_part_integral(p0: Number, p1: Number, dt: Number) -> Number:
+    """``int max(p, 0)`` for ``p`` linear from ``p0`` to ``p1`` over ``dt`` (exact)."""
+    if p0 >= 0 and p1 >= 0:
+        return (p0 + p1) * dt / 2
+    if p0 <= 0 and p1 <= 0:
+        return 0 * dt
+    pos, neg = (p0, p1) if p0 > 0 else (p1, p0)
+    return pos * dt * pos / (pos - neg) / 2
+
+
+@dataclass
+class ChainResult:
+    """The exact motion of an N-block chain on ``[t0, t1]``.
+
+    Attributes
+    ----------
+    blocks : tuple of Block
+        Rear to front.
+    forces : tuple of PiecewiseConstant
+        The ``N - 1`` actuator forces.
+    tracks : list of Track
+        Per block, its pieces of motion (see :class:`Track`).
+    t_start, t_end : number
+        The span.
+
+    Notes
+    -----
+    Every quantity is computed from the tracks with the arithmetic of the inputs
+    (exact Fractions on rational data). ``d_k = x_{k+1} - x_k``.
+    """
+
+    blocks: tuple[Block, ...]
+    forces: tuple[PiecewiseConstant, ...]
+    tracks: list[Track]
+    t_start: Number
+    t_end: Number
+
+    @property
+    def n(self) -> int:
+        """Number of blocks ``N``."""
+        return len(self.blocks)
+
+    # -- states ----------------------------------------------------------------------
+    def state_at(self, t: Number) -> tuple[list, list]:
+        """``(x, v)``: positions and velocities of all blocks at ``t``."""
+        xv = [tr.at(t) for tr in self.tracks]
+        return [p[0] for p in xv], [p[1] for p in xv]
+
+    @property
+    def initial_state(self) -> tuple[list, list]:
+        """``(x, v)`` at ``t_start``."""
+        return [tr.x0[0] for tr in self.tracks], [tr.v0[0] for tr in self.tracks]
+
+    @property
+    def final_state(self) -> tuple[list, list]:
+        """``(x, v)`` at ``t_end``."""
+        return [tr.x1[-1] for tr in self.tracks], [tr.v1[-1] for tr in self.tracks]
+
+    # -- integrals -------------------------------------------------------------------
+    @property
+    def block_displacement(self) -> list:
+        """``x_i(t_end) - x_i(t_start)`` per block."""
+        return [tr.x1[-1] - tr.x0[0] for tr in self.tracks]
+
+    @property
+    def com_distance(self) -> Number:
+        """``X``: displacement of the mass-weighted centre of mass."""
+        M = sum(b.mass for b in self.blocks)
+        return (
+            sum(b.mass * dx for b, dx in zip(self.blocks, self.block_displacement, strict=True)) / M
+        )
+
+    @property
+    def V(self) -> Number:
+        """``X / (t_end - t_start)``: mean velocity of the centre of mass."""
+        return self.com_distance / (self.t_end - self.t_start)
+
+    @property
+    def actuator_work(self) -> list:
+        """Per actuator ``int f_k (x_{k+1}' - x_k') dt`` (signed, exact).
+
+        Actuator ``k`` pushes block ``k+1`` with ``+f_k`` and block ``k`` with ``-f_k``,
+        each constant on a piece, so its work is a sum of force times displacement.
+        """
+        W = []
+        for k in range(self.n - 1):
+            front, rear = self.tracks[k + 1], self.tracks[k]
+            w = sum(f * (x1 - x0) for f, x0, x1 in zip(front.fl, front.x0, front.x1, strict=True))
+            w -= sum(f * (x1 - x0) for f, x0, x1 in zip(rear.fr, rear.x0, rear.x1, strict=True))
+            W.append(w)
+        return W
+
+    def _pair_pieces(self, k: int) -> Iterator[tuple]:
+        """Pieces common to blocks ``k`` and ``k+1``: ``(ta, tb, j_rear, j_front)``."""
+        A, B = self.tracks[k], self.tracks[k + 1]
+        i = j = 0
+        t = self.t_start
+        while i < len(A) and j < len(B):
+            b = min(A.t1[i], B.t1[j])
+            if b > t:
+                yield t, b, i, j
+                t = b
+            if A.t1[i] <= b:
+                i += 1
+            if B.t1[j] <= b:
+                j += 1
+
+    @property
+    def actuator_work_positive(self) -> list:
+        """Per actuator, the positive part of its power ``f_k (x_{k+1}' - x_k')``, integrated."""
+        out = []
+        for k in range(self.n - 1):
+            A, B = self.tracks[k], self.tracks[k + 1]
+            tot = 0 * self.blocks[0].f_fw
+            for ta, tb, i, j in self._pair_pieces(k):
+                f = B.fl[j]
+                p0 = f * (B.at(ta, j)[1] - A.at(ta, i)[1])
+                p1 = f * (B.at(tb, j)[1] - A.at(tb, i)[1])
+                tot += _positive_part_integral(p0, p1, tb - ta)
+            out.append(tot)
+        return out
+
+    @property
+    def dissipation(self) -> list:
+        """Per block, the energy friction dissipates: ``f_fw`` or ``f_bw`` times the path."""
+        out = []
+        for blk, tr in zip(self.blocks, self.tracks, strict=True):
+            d = 0 * blk.f_fw
+            for s, x0, x1 in zip(tr.state, tr.x0, tr.x1, strict=True):
+                if s > 0:
+                    d += blk.f_fw * (x1 - x0)
+                elif s < 0:
+                    d += blk.f_bw * (x0 - x1)
+            out.append(d)
+        return out
+
+    @property
+    def kinetic_energy_change(self) -> Number:
+        """``KE(t_end) - KE(t_start)``."""
+        (_, va), (_, vb) = self.initial_state, self.final_state
+        return (
+            sum(b.mass * (w1 * w1 - w0 * w0) for b, w0, w1 in zip(self.blocks, va, vb, strict=True))
+            / 2
+        )
+
+    # -- excursions --------------------------------------------------------------------
+    def excursion_extrema(self, k: int) -> dict:
+        """Minimum and maximum of ``d_k`` on the span and where they occur.
+
+        The candidates are the common piece boundaries of blocks ``k, k+1`` and the
+        zeros of ``x_{k+1}' - x_k'`` inside a common piece (exact).
+        Returns ``{"d_min", "t_min", "d_max", "t_max"}``.
+        """
+        A, B = self.tracks[k], self.tracks[k + 1]
+        best_lo = best_hi = None
+        for ta, tb, i, j in self._pair_pieces(k):
+            cands = [ta, tb]
+            dv0 = B.at(ta, j)[1] - A.at(ta, i)[1]
+            da = B.a[j] - A.a[i]
+            if da != 0:
+                tz = ta - dv0 / da
+                if ta < tz < tb:
+                    cands.append(tz)
+            for t in cands:
+                d = B.at(t, j)[0] - A.at(t, i)[0]
+                if best_lo is None or d < best_lo[0]:
+                    best_lo = (d, t)
+                if best_hi is None or d > best_hi[0]:
+                    best_hi = (d, t)
+        assert best_lo is not None and best_hi is not None
+        return {"d_min": best_lo[0], "t_min": best_lo[1], "d_max": best_hi[0], "t_max": best_hi[1]}
+
+    @property
+    def excursion_min(self) -> list:
+        """``min d_k`` on the span, per actuator."""
+        return [self.excursion_extrema(k)["d_min"] for k in range(self.n - 1)]
+
+    @property
+    def excursion_max(self) -> list:
+        """``max d_k`` on the span, per actuator."""
+        return [self.excursion_extrema(k)["d_max"] for k in range(self.n - 1)]
+
+    @property
+    def excursion(self) -> list:
+        """``E_k = max d_k - min d_k`` on the span (the paper's ``E(T)`` for N = 2)."""
+        out = []
+        for k in range(self.n - 1):
+            e = self.excursion_extrema(k)
+            out.append(e["d_max"] - e["d_min"])
+        return out
+
+    @property
+    def period_error(self) -> Number:
+        """Largest change from ``t_start`` to ``t_end`` of any velocity or any ``d_k``."""
+        (xa, va), (xb, vb) = self.initial_state, self.final_state
+        errs = [abs(b - a) for a, b in zip(va, vb, strict=True)]
+        errs += [abs((xb[k + 1] - xb[k]) - (xa[k + 1] - xa[k])) for k in range(self.n - 1)]
+        return max(errs)
+
+    # -- modes -------------------------------------------------------------------------
+    def modes(self, i: int) -> list[dict]:
+        """Block ``i``'s modes: ``[{start, end, state}, ...]``, equal states merged.
+
+        ``state`` is ``"forward"``, ``"backward"`` or ``"stuck"`` (a block stuck at a
+        static threshold is ``"stuck"``: it is at rest). Zero-length pieces are dropped.
+        """
+        tr = self.tracks[i]
+        out: list[dict] = []
+        for t0, t1, s in zip(tr.t0, tr.t1, tr.state, strict=True):
+            if t1 == t0:
+                continue
+            name = STATE_NAMES[s]
+            if out and out[-1]["state"] == name:
+                out[-1]["end"] = t1
+            else:
+                out.append({"start": t0, "end": t1, "state": name})
+        return out
+
+    def check_finite(self) -> None:
+        """Raise :class:`SimulationError` if a float result left the float range."""
+        vals = [*self.final_state[0], *self.final_state[1]]
+        vals += [max(abs(v) for v in tr.v1) for tr in self.tracks]
+        for v in vals:
+            if isinstance(v, float) and not (math.isfinite(v) and abs(v) <= FLOAT_LIMIT):
+                raise SimulationError(
+                    f"the motion leaves the float range (a state reaches {v:.3g}; the energy "
+                    f"balance would overflow beyond {FLOAT_LIMIT:.0e}): rescale forces or time, "
+                    "or give rational inputs"
+                )
+
+
+def _as_blocks(blocks: Sequence[Block | Sequence[Number]]) -> tuple[Block, ...]:
+    out = []
+    for i, b in enumerate(blocks):
+        if isinstance(b, Block):
+            out.append(b)
+            continue
+        try:
+            m, ff, fb = b  # type: ignore[misc]
+        except (TypeError, ValueError):
+            raise ParameterError(
+                f"block {i} must be a Block or a tuple (mass, f_fw, f_bw), got {b!r}"
+            ) from None
+        try:
+            out.append(Block(m, ff, fb))
+        except ParameterError as exc:
+            raise ParameterError(f"block {i}: {exc}") from None
+    if len(out) < 2:
+        raise ParameterError(f"a chain needs N >= 2 blocks, got {len(out)}")
+    return tuple(out)
+
+
+def _as_vector(name: str, values: Sequence[Number], n: int) -> list[Number]:
+    try:
+        vals = list(values)
+    except TypeError:
+        raise ParameterError(f"{name} must be a sequence of {n} numbers, got {values!r}") from None
+    if len(vals) != n:
+        raise ParameterError(f"{name} needs {n} values (one per block), got {len(vals)}")
+    return [as_number(f"{name}[{i}]", v) for i, v in enumerate(vals)]
+
+
+def _is_exact(x: object) -> bool:
+    return isinstance(x, int | Fraction)
+
+
+def simulate_chain(
+    blocks: Sequence[Block | Sequence[Number]],
+    forces: Sequence[PiecewiseConstant],
+    x0: Sequence[Number],
+    v0: Sequence[Number],
+    t_span: tuple[Number, Number],
+    exact: bool | None = None,
+) -> ChainResult:
+    """Simulate ``N`` blocks under ``N - 1`` piecewise-constant actuator forces, exactly.
+
+    Parameters
+    ----------
+    blocks : sequence of Block or (mass, f_fw, f_bw)
+        Rear to front, ``N >= 2``.
+    forces : sequence of PiecewiseConstant
+        ``N - 1`` signed actuator forces; ``f_k > 0`` pushes block ``k+1`` forward and
+        block ``k`` backward (the paper's sign for ``N = 2``, ``eqn_dyn``).
+    x0, v0 : sequence of number
+        Positions and velocities of the ``N`` blocks at ``t_span[0]``.
+    t_span : (t0, t1)
+        Time span, ``t1 > t0``.
+    exact : bool, optional
+        ``True``: rational arithmetic (every input must be an int, a Fraction or a
+        fraction string; floats are refused so that nothing is silently rounded);
+        ``False``: floats; default: exact iff every input is rational.
+
+    Returns
+    -------
+    ChainResult
+        The tracks of all blocks and what is computed from them.
+
+    Raises
+    ------
+    ParameterError
+        Bad input (the message names it), or more than
+        :data:`wormsym.simulate.force.MAX_SEGMENTS` force segments in the span.
+    SimulationError
+        A float result overflows (the message says where).
+
+    Notes
+    -----
+    Each block is integrated on its own (its applied force is known in advance; see
+    the module docstring), so the cost is linear in the number of force segments:
+    about ``2 (N - 1)`` segment lists are walked once each.
+    """
+    blks = _as_blocks(blocks)
+    n = len(blks)
+    fs = list(forces) if not isinstance(forces, PiecewiseConstant) else [forces]
+    if len(fs) != n - 1:
+        raise ParameterError(f"{n} blocks need N - 1 = {n - 1} actuator forces, got {len(fs)}")
+    for k, f in enumerate(fs):
+        if not isinstance(f, PiecewiseConstant):
+            raise ParameterError(
+                f"actuator {k}: the exact route needs a PiecewiseConstant force, got "
+                f"{type(f).__name__} (use the ivp route for other forces)"
+            )
+    xs = _as_vector("x0", x0, n)
+    vs = _as_vector("v0", v0, n)
+    try:
+        ta, tb = t_span
+    except (TypeError, ValueError):
+        raise ParameterError(f"t_span must be a pair (t0, t1), got {t_span!r}") from None
+    ta, tb = as_number("t_span[0]", ta), as_number("t_span[1]", tb)
+    if not tb > ta:
+        raise ParameterError(f"the time span is empty: t1 = {tb} <= t0 = {ta}")
+    numbers = [ta, tb, *xs, *vs]
+    numbers += [getattr(b, a) for b in blks for a in ("mass", "f_fw", "f_bw")]
+    numbers += [x for f in fs for x in (*f.breaks, *f.values)]
+    if exact is None:
+        exact = all(_is_exact(x) for x in numbers)
+    if exact:
+        bad = next((x for x in numbers if not _is_exact(x)), None)
+        if bad is not None:
+            raise ParameterError(
+                f"exact=True needs rational inputs (ints, Fractions, 'p/q' strings); got {bad!r}"
+            )
+
+        def conv(x):
+            return Fraction(x)
+    else:
+
+        def conv(x):
+            return float(x)
+
+    blks = tuple(Block(conv(b.mass), conv(b.f_fw), conv(b.f_bw)) for b in blks)
+    fs = [
+        PiecewiseConstant(
+            tuple(conv(x) for x in f.breaks), tuple(conv(x) for x in f.values), f.periodic
+        )
+        for f in fs
+    ]
+    ta, tb = conv(ta), conv(tb)
+    for k, f in enumerate(fs):
+        f.check_segments(ta, tb, name=f"actuator {k}'s force")
+    segs = [f.segments(ta, tb) for f in fs]
+    zero = conv(0)
+    tracks = []
+    for i, blk in enumerate(blks):
+        left = segs[i - 1] if i > 0 else None
+        right = segs[i] if i < n - 1 else None
+        merged = _merge_segments(left, right, zero)
+        tracks.append(_block_track(blk, merged, conv(xs[i]), conv(vs[i]), snap=not exact))
+    res = ChainResult(blks, tuple(fs), tracks, ta, tb)
+    if not exact:
+        res.check_finite()
+    return res
