@@ -31,7 +31,8 @@ def test_bad_numbers(bad):
         ({"f_bw": -1}, "f_bw > 0"),
         ({"T": 0}, "T > 0"),
         ({"L": -1}, "L > 0"),
-        ({"f_u": "1/2"}, "f_u >= f_bw"),
+        ({"f_u": "1/2"}, "f_u > f_bw"),
+        ({"f_u": 1}, "f_u > f_bw"),
         ({"f_fw": 1}, "f_bw > f_fw"),
     ],
 )
@@ -53,7 +54,6 @@ def test_friction_masses():
         ({"u1": 1}, "eqn_bound_final_u"),
         ({"v1": -1}, "eqn_bound_final_v"),
         ({"Tmin": "0.5"}, "eqn_bound_final_Tmin"),
-        ({"f_u": 1}, "f_u > f_bw"),
     ],
 )
 def test_infeasible_gait_names_bound(change, label):

@@ -13,6 +13,7 @@ STEP 1. Each bound is linear in one gait variable; it is solved for it here.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
 from itertools import product
@@ -21,8 +22,10 @@ import sympy as sp
 
 from . import boundary, gait
 from .calculus import tidy
-from .labels import BOUND_LABEL, ETA_MESSAGE
-from .symbols import T1, T2, T3, Tmin, f_bw, f_fw, f_u, u1, v1
+from .labels import BOUND_LABEL, CONSTANT_RULES, ETA_MESSAGE, GAIT_BOUNDS, show_number
+from .symbols import CODE_NAME, T1, T2, T3, Tmin, f_bw, f_fw, f_u, u1, v1
+
+_SYMBOL = {name: s for s, name in CODE_NAME.items()}
 
 
 def _positive_params() -> dict[sp.Symbol, sp.Expr]:
@@ -159,6 +162,28 @@ def _is_implied_bound(c: sp.Expr, group: list[sp.Expr], lower: bool) -> bool:
 Interval = tuple[sp.Rational, sp.Rational]
 
 
+@cache
+def bound_exprs() -> dict[str, sp.Expr]:
+    """The bound formulas named in :data:`wormsym.labels.GAIT_BOUNDS` (``T1_hi``, ...).
+
+    ``max`` of the lower and ``min`` of the upper bounds of each gait variable; the
+    catalogue exports them under these names.
+    """
+    r = derive()
+    return {
+        "T1_hi": sp.Min(*r.T1_upper),
+        "u1_lo": sp.Max(*r.u1_lower),
+        "u1_hi": sp.Min(*r.u1_upper),
+        "v1_lo": sp.Max(*r.v1_lower),
+        "v1_hi": sp.Min(*r.v1_upper),
+        "Tmin_lo": sp.Max(*r.Tmin_lower),
+        "Tmin_hi": sp.Min(*r.Tmin_upper),
+    }
+
+
+_VAR = {"T1": T1, "u1": u1, "v1": v1, "Tmin": Tmin}
+
+
 def feasible_intervals(values: dict[sp.Symbol, sp.Expr]) -> dict[str, Interval]:
     """Numeric feasible intervals of ``T1``, ``u1``, ``v1``, ``Tmin`` at a parameter point.
 
@@ -173,27 +198,37 @@ def feasible_intervals(values: dict[sp.Symbol, sp.Expr]) -> dict[str, Interval]:
     -------
     dict
         ``{"T1": (lo, hi), "u1": ..., "v1": ..., "Tmin": ...}`` (closed intervals
-        except ``T1``, which is open), for the variables whose predecessors are given.
+        except ``T1``, which is open), for the variables whose predecessors are given
+        (the rows of :data:`wormsym.labels.GAIT_BOUNDS`).
     """
-    r = derive()
-
-    def ev(exprs: tuple[sp.Expr, ...], pick: type) -> sp.Expr:
-        return pick(*(sp.sympify(e).subs(values) for e in exprs))
-
-    out: dict[str, Interval] = {"T1": (sp.Integer(0), ev(r.T1_upper, sp.Min))}
-    if T1 in values:
-        out["u1"] = (ev(r.u1_lower, sp.Max), ev(r.u1_upper, sp.Min))
-        if u1 in values:
-            out["v1"] = (ev(r.v1_lower, sp.Max), ev(r.v1_upper, sp.Min))
-            out["Tmin"] = (ev(r.Tmin_lower, sp.Max), ev(r.Tmin_upper, sp.Min))
+    ex = bound_exprs()
+    out: dict[str, Interval] = {}
+    for var, needs, lo_name, hi_name, _open in GAIT_BOUNDS:
+        if any(_SYMBOL[k] not in values for k in needs if k != var):
+            continue
+        lo = sp.Integer(0) if lo_name is None else sp.sympify(ex[lo_name]).subs(values)
+        out[var] = (lo, sp.sympify(ex[hi_name]).subs(values))
     return out
 
 
-def check_feasible(values: dict[sp.Symbol, sp.Expr]) -> dict[str, Interval]:
+def check_feasible(
+    values: dict[sp.Symbol, sp.Expr], bound: Callable[[str], sp.Expr] | None = None
+) -> dict[str, Interval]:
     """Raise :class:`~wormsym.params.ParameterError` unless the point is feasible.
 
-    The gait variables are checked in the order ``T1, u1, v1, Tmin``; the error
-    names the violated bound (its paper label) and gives the feasible interval.
+    The rules are :data:`wormsym.labels.CONSTANT_RULES` and then
+    :data:`wormsym.labels.GAIT_BOUNDS` (the gait variables in the order ``T1, u1, v1,
+    Tmin``), the same table as :mod:`wormsym.numeric`; the error names the violated
+    bound (its paper label) and gives the feasible interval.
+
+    Parameters
+    ----------
+    values : dict
+        Exact values of all nine primary symbols.
+    bound : callable, optional
+        ``name -> exact value`` of the bound formulas at the point (e.g. compiled
+        rational arithmetic, :mod:`wormsym.exact`); default: substitution into
+        :func:`bound_exprs`.
 
     Returns
     -------
@@ -202,22 +237,32 @@ def check_feasible(values: dict[sp.Symbol, sp.Expr]) -> dict[str, Interval]:
     """
     from .params import ParameterError
 
-    if not values[f_u] > values[f_bw]:
-        raise ParameterError(ETA_MESSAGE)
-    iv = feasible_intervals(values)
-    names = {"T1": T1, "u1": u1, "v1": v1, "Tmin": Tmin}
-    for key in ("T1", "u1", "v1", "Tmin"):
-        iv = feasible_intervals(values)
-        lo, hi = iv[key]
-        x = values[names[key]]
-        ok = (lo < x < hi) if key == "T1" else (lo <= x <= hi)
+    if bound is None:
+        ex = bound_exprs()
+
+        def bound(name: str) -> sp.Expr:
+            return sp.sympify(ex[name]).subs(values)
+
+    ops = {">": lambda a, b: a > b, ">=": lambda a, b: a >= b, "!=": lambda a, b: a != b}
+    for left, rel, right, name in CONSTANT_RULES:
+        a = values[_SYMBOL[left]]
+        b = values[_SYMBOL[right]] if isinstance(right, str) else right
+        if not ops[rel](a, b):
+            raise ParameterError(ETA_MESSAGE if name == ETA_MESSAGE else f"{name} is violated")
+    iv: dict[str, Interval] = {}
+    for var, _needs, lo_name, hi_name, open_ in GAIT_BOUNDS:
+        lo = sp.Integer(0) if lo_name is None else bound(lo_name)
+        hi = bound(hi_name)
+        iv[var] = (lo, hi)
+        x = values[_VAR[var]]
+        ok = (lo < x < hi) if open_ else (lo <= x <= hi)
         if not ok:
             if lo > hi:
-                where = f"the interval is empty ([{float(lo):.12g}, {float(hi):.12g}])"
+                where = f"the interval is empty ([{show_number(lo)}, {show_number(hi)}])"
             else:
-                br = "()" if key == "T1" else "[]"
-                where = f"feasible interval {br[0]}{float(lo):.12g}, {float(hi):.12g}{br[1]}"
+                br = "()" if open_ else "[]"
+                where = f"feasible interval {br[0]}{show_number(lo)}, {show_number(hi)}{br[1]}"
             raise ParameterError(
-                f"{BOUND_LABEL[key]} is violated: {key} = {float(x):.12g}; {where}"
+                f"{BOUND_LABEL[var]} is violated: {var} = {show_number(x)}; {where}"
             )
     return iv

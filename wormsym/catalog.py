@@ -49,9 +49,10 @@ class Formula:
 def catalog() -> tuple[Formula, ...]:
     """All exported formulas, in the paper's order."""
     g, b, e = gait.derive(), boundary.derive(), excursion.derive()
-    pf, op, bd = performance.derive(), optimal.derive(), bounds.derive()
+    pf, op = performance.derive(), optimal.derive()
     at, p2 = excursion.attainable(), optimal.problem2()
-    Tmin_lo, Tmin_hi = sp.Max(*bd.Tmin_lower), sp.Min(*bd.Tmin_upper)
+    bx = bounds.bound_exprs()  # the bounds of STEP 4, by their names in labels.GAIT_BOUNDS
+    Tmin_lo, Tmin_hi = bx["Tmin_lo"], bx["Tmin_hi"]
     rows = [
         ("T2", g.T2, "eqn_T2", "duration of case 2 (and 5)"),
         ("T3", g.T3, "eqn_T3", "duration of case 3 (and 6)"),
@@ -89,11 +90,11 @@ def catalog() -> tuple[Formula, ...]:
         ),
         ("V_max", p2.V_max, "unlabelled:problem2_V", "largest V over all feasible gaits"),
         ("P_u_floor", p2.P_u_floor, "eqn_P_U", "friction floor of P_u (any periodic gait)"),
-        ("T1_hi", sp.Min(*bd.T1_upper), "eqn_bound_final_T1", "upper end of the T1 interval"),
-        ("u1_lo", bd.u1_lower[0], "eqn_bound_final_u", "lower bound of u1"),
-        ("u1_hi", bd.u1_upper[0], "eqn_bound_final_u", "upper bound of u1"),
-        ("v1_lo", sp.Max(*bd.v1_lower), "eqn_bound_final_v", "lower bound of v1"),
-        ("v1_hi", sp.Min(*bd.v1_upper), "eqn_bound_final_v", "upper bound of v1"),
+        ("T1_hi", bx["T1_hi"], "eqn_bound_final_T1", "upper end of the T1 interval"),
+        ("u1_lo", bx["u1_lo"], "eqn_bound_final_u", "lower bound of u1"),
+        ("u1_hi", bx["u1_hi"], "eqn_bound_final_u", "upper bound of u1"),
+        ("v1_lo", bx["v1_lo"], "eqn_bound_final_v", "lower bound of v1"),
+        ("v1_hi", bx["v1_hi"], "eqn_bound_final_v", "upper bound of v1"),
         ("Tmin_lo", Tmin_lo, "eqn_bound_final_Tmin", "lower bound of Tmin"),
         ("Tmin_hi", Tmin_hi, "eqn_bound_final_Tmin", "upper bound of Tmin"),
         (

@@ -1,16 +1,21 @@
 """Exact evaluation of the derived formulas at one parameter point.
 
 Inputs are converted to exact rationals (a float is taken at its exact binary
-value), so every result of ``wormsym evaluate`` is the exact value of the derived
+value), so every result of ``wormsym evaluate --exact`` is the exact value of the derived
 formula, rounded only when printed. The derivations are run once per process
-(cached); generated numeric evaluators are the fast path for sweeps.
+(cached); each catalogue expression is then printed, as it is derived (no ``cancel``,
+Horner form or common subexpressions, unlike the generated evaluators), into Python
+arithmetic on :class:`~fractions.Fraction` and compiled once, so an evaluation takes
+milliseconds. The generated numeric evaluators are the fast path for sweeps.
 """
 
 from __future__ import annotations
 
 from fractions import Fraction
+from functools import cache
 
 import sympy as sp
+from sympy.printing.str import StrPrinter
 
 from . import bounds, gait
 from .catalog import catalog
@@ -34,6 +39,47 @@ def to_rational(x: int | float | Fraction) -> sp.Rational:
 def exact_values(p: GaitParameters) -> dict[sp.Symbol, sp.Rational]:
     """``{symbol: Rational}`` for every parameter of ``p``."""
     return {SYMBOL_OF[k]: to_rational(val) for k, val in p.as_dict().items()}
+
+
+class FractionPrinter(StrPrinter):
+    """Python source in exact rational arithmetic on ``Fraction`` inputs.
+
+    Rationals become ``_F(p, q)``, ``Min``/``Max`` the built-ins; only integer powers.
+    """
+
+    def _print_Rational(self, expr):  # noqa: N802
+        return str(expr.p) if expr.q == 1 else f"_F({expr.p}, {expr.q})"
+
+    def _print_Integer(self, expr):  # noqa: N802
+        return str(expr.p)
+
+    def _print_Pow(self, expr):  # noqa: N802
+        b, n = expr.base, expr.exp
+        if not n.is_Integer:
+            raise NotImplementedError(f"non-integer power {expr}")
+        base = self.parenthesize(b, 1000)
+        return f"{base}**{n}" if n > 0 else f"1/{base}**{-n}"
+
+    def _print_Min(self, expr):  # noqa: N802
+        return "min(" + ", ".join(self._print(a) for a in expr.args) + ")"
+
+    def _print_Max(self, expr):  # noqa: N802
+        return "max(" + ", ".join(self._print(a) for a in expr.args) + ")"
+
+
+@cache
+def _compiled() -> dict[str, object]:
+    """``name -> function(**Fractions)`` for every formula (printed, compiled once)."""
+    pr = FractionPrinter()
+    names = {s: sp.Symbol("_" + CODE_NAME[s]) for s in SYMBOL_OF.values()}
+    out = {}
+    for name, expr in formulas().items():
+        e = sp.sympify(expr).xreplace(names)
+        args = ", ".join(str(names[s]) for s in SYMBOL_OF.values())
+        env: dict[str, object] = {"_F": Fraction}
+        exec(f"def f({args}):\n    return {pr.doprint(e)}\n", env)  # noqa: S102 (our printer)
+        out[name] = env["f"]
+    return out
 
 
 def formulas() -> dict[str, sp.Expr]:
@@ -73,23 +119,29 @@ def evaluate(
     from .params import ParameterError
 
     vals = exact_values(p)
+    args = {str(k): Fraction(int(v.p), int(v.q)) for k, v in vals.items()}
+    args = {"_" + CODE_NAME[s]: args[str(s)] for s in vals}
+    fns = _compiled()
     if check:
-        bounds.check_feasible(vals)
+
+        def bound(name: str) -> sp.Rational:
+            q = Fraction(fns[name](**args))  # type: ignore[operator]
+            return sp.Rational(q.numerator, q.denominator)
+
+        bounds.check_feasible(vals, bound)
     out: dict[str, Fraction | bool] = {}
-    for name, expr in formulas().items():
+    for name, fn in fns.items():
         if name.startswith("_"):
             continue
-        out[name] = _fraction(sp.sympify(expr).subs(vals))
+        try:
+            out[name] = Fraction(fn(**args))  # type: ignore[operator]
+        except ZeroDivisionError:
+            raise ParameterError(
+                f"{name} is undefined at this point: its formula divides by zero "
+                "(an infeasible point? see the STEP 4 conditions)"
+            ) from None
     E_lo, E_hi, Lv = out["E_min"], out["E_max"], vals[L]
     out["L_attainable"] = bool(E_lo <= Lv <= E_hi)  # type: ignore[operator]
     if strict and not out["L_attainable"]:
-        raise ParameterError(unattainable_message(float(Lv), float(E_lo), float(E_hi)))
+        raise ParameterError(unattainable_message(Lv, E_lo, E_hi))
     return out
-
-
-def _fraction(x: sp.Expr) -> Fraction:
-    """An exact Fraction; every formula is rational in rational inputs."""
-    x = sp.sympify(x)
-    if not isinstance(x, sp.Rational):
-        raise ValueError(f"not a rational number: {x}")
-    return Fraction(int(x.p), int(x.q))

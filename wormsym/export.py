@@ -18,10 +18,10 @@ from pathlib import Path
 
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
-from sympy.printing.str import StrPrinter
 from sympy.utilities.codegen import C99CodeGen, FCodeGen, JuliaCodeGen, OctaveCodeGen
 
 from .catalog import Formula, catalog
+from .exact import FractionPrinter as _ExactPrinter
 from .symbols import CODE_NAME, PARAMETERS
 
 LANGUAGES = ("python", "c", "fortran", "julia", "octave", "javascript", "latex", "json")
@@ -171,8 +171,8 @@ def error_model(e: sp.Expr) -> _Err:
         for a, inv in zip(e.args, inverse, strict=True):
             b, n = (error_model(a.base), -int(a.exp)) if inv else (error_model(a), 1)
             base = a.base if inv else a
-            if b.poly and base.is_Number:
-                rel += b.k * _U
+            if b.poly and (base.is_Number or base.is_Symbol):  # M = |base|: gamma_k
+                rel += n * b.k * _U + (2 * n * _U if inv else 0)
             else:
                 rel += n * b.abs_err() / sp.Abs(base) + (2 * n * _U if inv else 0)
             deg += n * b.deg
@@ -185,31 +185,6 @@ def _certified(f: Formula) -> tuple[sp.Expr, sp.Expr, int]:
     e = _code_expr(f)
     m = error_model(e)
     return e, _SAFETY * m.abs_err(), max(m.deg, 1)
-
-
-class _ExactPrinter(StrPrinter):
-    """Python source in exact rational arithmetic: ``Fraction`` constants, ``min``/``max``."""
-
-    def _print_Rational(self, expr):  # noqa: N802
-        if expr.q == 1:
-            return str(expr.p)
-        return f"_F({expr.p}, {expr.q})"
-
-    def _print_Integer(self, expr):  # noqa: N802
-        return str(expr.p)
-
-    def _print_Pow(self, expr):  # noqa: N802
-        b, n = expr.base, expr.exp
-        if not n.is_Integer:
-            raise NotImplementedError(f"non-integer power {expr}")
-        base = self.parenthesize(b, 1000)
-        return f"{base}**{n}" if n > 0 else f"1/{base}**{-n}"
-
-    def _print_Min(self, expr):  # noqa: N802
-        return "min(" + ", ".join(self._print(a) for a in expr.args) + ")"
-
-    def _print_Max(self, expr):  # noqa: N802
-        return "max(" + ", ".join(self._print(a) for a in expr.args) + ")"
 
 
 #: the largest binary exponent, over all inputs, of any value the certified evaluation
@@ -418,6 +393,28 @@ _JS_RUNTIME = r"""
 """
 
 
+def javascript_function(name: str, expr: sp.Expr, doc: str) -> tuple[list[str], list[str]]:
+    """One JavaScript function (indented lines) of ``expr`` and its argument names.
+
+    ``expr`` is in the primary symbols; its arguments are the parameters it depends on,
+    in the CLI order; the body is the compact form with common subexpressions.
+    """
+    from sympy.printing.jscode import JavascriptCodePrinter
+
+    pr = JavascriptCodePrinter({"full_prec": "auto"})
+    f = Formula(name, sp.sympify(expr), "", doc)
+    names = [CODE_NAME[s] for s in f.args]
+    try:
+        code = _code_expr(f)
+    except sp.PolynomialError:  # a Min/Max inside a sum (a printed bound): as it stands
+        code = f.expr.xreplace(_CODE_SYMBOL)
+    reps, (red,) = sp.cse(code, symbols=sp.numbered_symbols("x"))
+    lines = [f"  /** {doc} */", f"  function {name}({', '.join(names)}) {{"]
+    lines += [f"    const {sym} = {pr.doprint(val)};" for sym, val in reps]
+    lines += [f"    return {pr.doprint(red)};", "  }"]
+    return lines, names
+
+
 def javascript_sources() -> dict[str, str]:
     """``{"wormsym.js": ...}``: one JavaScript function per formula (SymPy's printer).
 
@@ -428,11 +425,8 @@ def javascript_sources() -> dict[str, str]:
     ``GAIT_BOUNDS``, ``BOUND_LABEL``, ``SLACK``) with ``violation(p)``, which returns the
     first violated condition and its paper label.
     """
-    from sympy.printing.jscode import JavascriptCodePrinter
-
     from . import labels, numeric
 
-    pr = JavascriptCodePrinter({"full_prec": "auto"})
     forms = catalog()
 
     def js(obj) -> str:
@@ -462,12 +456,7 @@ def javascript_sources() -> dict[str, str]:
     lines.append(f"  const BOUND_LABEL = {js(labels.BOUND_LABEL)};")
     lines.append(f"  const SLACK = {float(getattr(numeric, 'SLACK', 1e-12))!r};")
     for f in forms:
-        args = ", ".join(str(a) for a in _code_args(f))
-        reps, (red,) = sp.cse(_code_expr(f), symbols=sp.numbered_symbols("x"))
-        lines += ["", f"  /** {f.doc} ({f.label}). */", f"  function {f.name}({args}) {{"]
-        for sym, val in reps:
-            lines.append(f"    const {sym} = {pr.doprint(val)};")
-        lines += [f"    return {pr.doprint(red)};", "  }"]
+        lines += ["", *javascript_function(f.name, f.expr, f"{f.doc} ({f.label}).")[0]]
     lines.append("")
     lines.append("  const FORMULAS = {" + ", ".join(f.name for f in forms) + "};")
     lines.append(_JS_RUNTIME.rstrip("\n"))

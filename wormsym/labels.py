@@ -1,5 +1,7 @@
 """Names of the conditions checked on inputs (no SymPy: shared by all layers)."""
 
+from fractions import Fraction
+
 #: the paper's label of each gait variable's bound
 BOUND_LABEL = {
     "T1": "eqn_bound_final_T1 (with the v1 interval non-empty)",
@@ -9,19 +11,20 @@ BOUND_LABEL = {
 }
 
 
-def unattainable_message(L: float, E_min: float, E_max: float) -> str:
-    """The error for ``E(T) = L`` out of reach (``--strict``)."""
+def unattainable_message(L: object, E_min: object, E_max: object) -> str:
+    """The error for ``E(T) = L`` out of reach (``--strict``); any real numbers."""
     return (
-        f"E(T) = L cannot be met (eqn_excursion_compute_final_L): L = {L:.12g}, "
-        f"attainable interval [{E_min:.12g}, {E_max:.12g}] for these (T1, u1, v1, Tmin) "
-        "with the optimal G"
+        f"E(T) = L cannot be met (eqn_excursion_compute_final_L): L = {show_number(L)}, "
+        f"attainable interval [{show_number(E_min)}, {show_number(E_max)}] for these "
+        "(T1, u1, v1, Tmin) with the optimal G"
     )
 
 
 #: the condition of eta > 1
 ETA_MESSAGE = (
-    "f_u > f_bw (eta > 1) is needed: with f_u = f_bw the only admissible force "
-    "is F = f_bw and the switching times tau1, tau2 of STEP 3 are undefined"
+    "f_u > f_bw (eta > 1) is needed: with f_u = f_bw the v1 interval of STEP 4 is empty "
+    "for every T1 > 0 (it needs T1 <= T rho/(1+rho) (eta-1)/(eta+1) = 0), so no gait "
+    "exists; eqn_bound_final_eta's eta >= 1 is necessary, not sufficient"
 )
 
 
@@ -48,3 +51,18 @@ GAIT_BOUNDS: tuple[tuple[str, tuple[str, ...], str | None, str, bool], ...] = (
     ("v1", ("f_bw", "f_fw", "f_u", "T", "T1", "u1", "v1"), "v1_lo", "v1_hi", False),
     ("Tmin", ("T", "f_bw", "f_fw", "f_u", "T1", "u1", "Tmin"), "Tmin_lo", "Tmin_hi", False),
 )
+
+
+def show_number(x: object, digits: int = 12) -> str:
+    """A number (int, float, Fraction, SymPy Rational) for a message, never overflowing."""
+    try:
+        return f"{float(x):.{digits}g}"  # type: ignore[arg-type]
+    except OverflowError:
+        q = Fraction(int(x.p), int(x.q)) if hasattr(x, "q") else Fraction(x)  # type: ignore[arg-type,union-attr]
+        e = len(str(abs(q.numerator))) - len(str(q.denominator))
+        m = q / Fraction(10) ** e
+        while abs(m) >= 10:
+            m, e = m / 10, e + 1
+        while abs(m) < 1:
+            m, e = m * 10, e - 1
+        return f"{float(m):.{min(digits, 6)}g}e{e:+d}"

@@ -11,11 +11,83 @@ from dataclasses import dataclass, fields
 from fractions import Fraction
 from numbers import Real
 
+from .labels import CONSTANT_RULES, ETA_MESSAGE
+
 Number = int | float | Fraction
 
 
 class ParameterError(ValueError):
     """A parameter violates a condition of the model; the message names it."""
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One input of the gait (a row of :data:`GAIT_PARAMETERS`).
+
+    Attributes
+    ----------
+    name : str
+        Name in the API, the CLI (``dest``), exported code and ``numeric``.
+    symbol : str
+        Name of the SymPy symbol in :mod:`wormsym.symbols` (attached there, lazily for
+        SymPy-free callers).
+    option : str
+        The CLI option.
+    help : str
+        The CLI help text.
+    rule : str
+        The condition it must satisfy (the checks are :data:`wormsym.labels.CONSTANT_RULES`
+        and :data:`wormsym.labels.GAIT_BOUNDS`; this is their statement for people).
+    """
+
+    name: str
+    symbol: str
+    option: str
+    help: str
+    rule: str
+
+
+#: The gait parameters, in the order every evaluator, export and CLI command takes them:
+#: the one table from which ``symbols.PARAMETERS``, ``numeric.PARAMS``, the CLI options
+#: and ``second_problem`` are built.
+GAIT_PARAMETERS: tuple[Parameter, ...] = (
+    Parameter("T", "T", "--T", "period T > 0", "T > 0"),
+    Parameter("f_bw", "f_bw", "--f-bw", "backward friction f_bw > f_fw", "f_bw > f_fw"),
+    Parameter("f_fw", "f_fw", "--f-fw", "forward friction f_fw > 0", "f_fw > 0"),
+    Parameter(
+        "f_u",
+        "f_u",
+        "--f-u",
+        "upper bound of the actuator force, f_u > f_bw",
+        "f_u > f_bw (eta > 1; eqn_bound_final_eta prints eta >= 1, but eta = 1 admits no gait)",
+    ),
+    Parameter("L", "L", "--L", "excursion limit L = E(T) > 0", "L > 0"),
+    Parameter("T1", "T1", "--T1", "duration of case 1", "0 < T1 < T1_hi (eqn_bound_final_T1)"),
+    Parameter(
+        "u1",
+        "u1",
+        "--u1",
+        "centre-of-mass velocity u(t1)",
+        "u1_lo <= u1 <= u1_hi (eqn_bound_final_u)",
+    ),
+    Parameter(
+        "v1",
+        "v1",
+        "--v1",
+        "half relative velocity v(t1)",
+        "v1_lo <= v1 <= v1_hi (eqn_bound_final_v)",
+    ),
+    Parameter(
+        "Tmin",
+        "T_min",
+        "--Tmin",
+        "time after t2 at which d is minimal",
+        "Tmin_lo <= Tmin <= Tmin_hi (eqn_bound_final_Tmin)",
+    ),
+)
+
+#: the parameter names, in order
+GAIT_NAMES: tuple[str, ...] = tuple(p.name for p in GAIT_PARAMETERS)
 
 
 def as_number(name: str, value: object) -> Number:
@@ -32,6 +104,8 @@ def as_number(name: str, value: object) -> Number:
         raise ParameterError(f"{name} must be a real number, got a bool ({value!r})")
     if isinstance(value, str):
         text = value.strip()
+        if not text.isascii():
+            raise ParameterError(f"{name} must be written with ASCII digits, got {value!r}")
         try:
             parsed = Fraction(text)
         except (ValueError, ZeroDivisionError):
@@ -52,9 +126,18 @@ def as_number(name: str, value: object) -> Number:
     raise ParameterError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
 
 
+def _show(x: Number) -> str:
+    """A number for a message (a float for huge or long rationals)."""
+    if isinstance(x, Fraction) and x.denominator != 1:
+        return f"{x}" if len(str(x)) <= 24 else f"{float(x):.12g}" if abs(x) < 1e300 else "huge"
+    if isinstance(x, int) and len(str(x)) > 24:
+        return f"{float(x):.12g}" if abs(x) < 10**300 else f"an integer of {len(str(x))} digits"
+    return f"{x}"
+
+
 def _positive(name: str, x: Number) -> None:
     if not x > 0:
-        raise ParameterError(f"{name} > 0 is violated: {name} = {x}")
+        raise ParameterError(f"{name} > 0 is violated: {name} = {_show(x)}")
 
 
 @dataclass(frozen=True)
@@ -100,7 +183,9 @@ class GaitParameters:
     f_bw, f_fw : number
         Backward and forward friction, ``f_bw >= f_fw > 0`` (``eqn_friction``).
     f_u : number
-        Upper bound of the actuator force, ``f_u >= f_bw`` (``eqn_bound_final_eta``).
+        Upper bound of the actuator force, ``f_u > f_bw``. The paper's
+        ``eqn_bound_final_eta`` reads ``eta >= 1``; at ``eta = 1`` the derived ``T1``
+        interval ``0 < T1 <= T rho/(1+rho) (eta-1)/(eta+1)`` is empty, so ``eta > 1``.
     L : number
         Excursion limit ``E(T) = L``, ``L > 0``.
     T1 : number
@@ -112,7 +197,8 @@ class GaitParameters:
 
     Notes
     -----
-    Only the physical constants are checked here; the conditions for a feasible
+    Only the physical constants are checked here (:data:`wormsym.labels.CONSTANT_RULES`,
+    the same rules as :mod:`wormsym.numeric`, decided exactly); the conditions for a feasible
     six-mode gait (``eqn_bound_final_T1``, ``eqn_bound_final_u``,
     ``eqn_bound_final_v``, ``eqn_bound_final_Tmin``) are derived, and checked, by
     :func:`wormsym.bounds.check_feasible`.
@@ -131,20 +217,22 @@ class GaitParameters:
     def __post_init__(self) -> None:
         for fld in fields(self):
             object.__setattr__(self, fld.name, as_number(fld.name, getattr(self, fld.name)))
-        Friction(self.f_fw, self.f_bw)
-        _positive("T", self.T)
-        _positive("L", self.L)
-        if self.f_u < self.f_bw:
-            raise ParameterError(
-                f"f_u >= f_bw (eta >= 1, eqn_bound_final_eta) is violated: "
-                f"f_u = {self.f_u}, f_bw = {self.f_bw}"
-            )
-        if self.f_fw == self.f_bw:
-            raise ParameterError(
-                "f_bw > f_fw is needed for a forward gait (beta > 0); "
-                f"got f_fw = f_bw = {self.f_bw}"
-            )
+        ops = {">": lambda a, b: a > b, ">=": lambda a, b: a >= b, "!=": lambda a, b: a != b}
+        for left, rel, right, name in CONSTANT_RULES:  # exact comparisons
+            a = getattr(self, left)
+            b = getattr(self, right) if isinstance(right, str) else right
+            if not ops[rel](a, b):
+                shown = ", ".join(
+                    f"{k} = {_show(getattr(self, k))}"
+                    for k in ((left, right) if isinstance(right, str) else (left,))
+                )
+                if name == ETA_MESSAGE:
+                    raise ParameterError(f"{ETA_MESSAGE}: {shown}")
+                raise ParameterError(f"{name} is violated: {shown}")
 
     def as_dict(self) -> dict[str, Number]:
         """The parameters as a ``{name: value}`` dict, in CLI order."""
         return {fld.name: getattr(self, fld.name) for fld in fields(self)}
+
+
+assert tuple(f.name for f in fields(GaitParameters)) == GAIT_NAMES  # one order

@@ -27,10 +27,11 @@ import sympy as sp
 from scipy.optimize import minimize_scalar
 
 from . import printed
+from .params import GAIT_NAMES
 from .register import as_primary
-from .symbols import T1, K, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
+from .symbols import PARAMETERS, K
 
-_ARGS = (T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin)
+_ARGS = PARAMETERS  # the one parameter table (wormsym.params.GAIT_PARAMETERS)
 
 
 def paper_bound_exprs() -> tuple[sp.Expr, sp.Expr]:
@@ -103,8 +104,9 @@ class Constants:
     L: float
 
     def args(self, T1v, u1v=0.0, v1v=0.0, Tminv=0.0) -> tuple:
-        """Positional arguments of the generated evaluators."""
-        return (self.T, self.f_bw, self.f_fw, self.f_u, self.L, T1v, u1v, v1v, Tminv)
+        """Positional arguments of the generated evaluators (the parameter table's order)."""
+        given = {"T1": T1v, "u1": u1v, "v1": v1v, "Tmin": Tminv}
+        return tuple(given[k] if k in given else getattr(self, k) for k in GAIT_NAMES)
 
 
 def place(

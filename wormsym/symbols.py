@@ -1,8 +1,10 @@
 """Nomenclature of the paper: every symbol, with its assumptions, in one place.
 
 The primary symbols are the physical constants ``f_fw, f_bw, f_u``, the period ``T``
-and the gait variables ``T1, u1, v1, Tmin``; the paper's dimensionless groups
-``rho, alpha, beta, eta`` are symbols too, with their definitions in
+and the gait variables ``T1, u1, v1, Tmin``; the paper's groups ``rho, eta``
+(dimensionless ratios) and ``alpha, beta`` (forces per unit mass: half the sum and
+half the difference of the friction forces, which the paper's nomenclature calls
+dimensionless; see the register) are symbols too, with their definitions in
 :data:`DEFINITIONS`. Derivations are carried out in the primary symbols; the paper's
 printed formulas (which use the groups) are compared after :func:`to_primary`.
 
@@ -14,6 +16,8 @@ Masses are ``m1 = m2 = 1`` as in the paper ("For convenience, m_i = 1").
 from __future__ import annotations
 
 import sympy as sp
+
+from .params import GAIT_PARAMETERS
 
 # physical constants (nomenclature of the paper)
 f_fw = sp.Symbol("f_fw", positive=True)  #: friction force in forward motion
@@ -71,7 +75,7 @@ JGa = sp.Symbol("J_Ga", real=True)  #: int_{t2}^{t2+Tmin} G dt
 JGb = sp.Symbol("J_Gb", real=True)  #: int_{t2+Tmin}^{t3} G dt
 JI = sp.Symbol("J_I", real=True)  #: int_{t3}^{t4} I dt
 
-#: the paper's dimensionless groups in the primary symbols
+#: the paper's groups (rho, eta dimensionless; alpha, beta forces) in the primary symbols
 DEFINITIONS: dict[sp.Symbol, sp.Expr] = {
     rho: f_fw / f_bw,
     alpha: (f_fw + f_bw) / 2,
@@ -79,11 +83,17 @@ DEFINITIONS: dict[sp.Symbol, sp.Expr] = {
     eta: f_u / f_bw,
 }
 
-#: the gait parameters that every evaluator takes, in CLI order
-PARAMETERS = (T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin)
+#: the gait parameters that every evaluator takes, in CLI order: the symbols of the
+#: rows of :data:`wormsym.params.GAIT_PARAMETERS` (the one parameter table)
+PARAMETERS: tuple[sp.Symbol, ...] = tuple(
+    {s.name: s for s in (T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin)}[p.symbol]
+    for p in GAIT_PARAMETERS
+)
 
 #: parameter symbol -> its name in the CLI, the API and exported code
-CODE_NAME = {s: ("Tmin" if s is Tmin else s.name) for s in PARAMETERS}
+CODE_NAME: dict[sp.Symbol, str] = {
+    s: p.name for s, p in zip(PARAMETERS, GAIT_PARAMETERS, strict=True)
+}
 
 
 def to_primary(expr: sp.Expr) -> sp.Expr:
@@ -92,7 +102,7 @@ def to_primary(expr: sp.Expr) -> sp.Expr:
     Parameters
     ----------
     expr : sympy.Expr
-        An expression that may contain the paper's dimensionless groups.
+        An expression that may contain the paper's groups rho, alpha, beta, eta.
 
     Returns
     -------

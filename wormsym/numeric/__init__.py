@@ -8,124 +8,371 @@ is out of date). This module wraps each with input validation::
     numeric.P_u(T=10, f_bw=1, f_fw=0.1, f_u=5, L=28, T1=T1_grid, u1=..., Tmin=...)
 
 Every function takes keyword arguments named as the CLI options (``T, f_bw, f_fw,
-f_u, L, T1, u1, v1, Tmin``), broadcasts numpy arrays, and needs the parameters its
-formula depends on (``ARGS[name]``); further parameters may be given and are then
-validated too. Validation, in the order of STEP 4: finite numbers; ``f_bw > f_fw > 0``,
-``f_u > f_bw``, ``T > 0``, ``L > 0``; then ``0 < T1 < T1_hi``, ``u1`` in its interval,
-``v1`` in its interval, ``Tmin`` in its interval, each as far as its parameters are
-given (closed bounds get a relative slack of ``1e-12`` for round-off).
+f_u, L, T1, u1, v1, Tmin``; :data:`wormsym.params.GAIT_PARAMETERS`), broadcasts numpy
+arrays, and needs the parameters its formula depends on (``ARGS[name]``); further
+parameters may be given and are then validated too. Inputs are real numbers: floats,
+ints, :class:`fractions.Fraction` (kept exact for the fallback below) or arrays of them;
+``None``, bools, complex numbers and strings are rejected.
+
+Accuracy: certified float, exact fallback
+-----------------------------------------
+Several formulas are ill-conditioned as polynomials: near ``f_u = f_bw`` (``eta -> 1+``)
+the numerators of ``p_H``, ``p_I``, ``lambda_L`` are differences of terms a factor
+``1/(eta - 1)`` or more larger than the result, and at a bound of STEP 4 a quantity
+such as ``sigma_H`` is exactly zero. No single rewriting is well conditioned over the
+whole feasible domain (the cancellation moves with the point), so the evaluators
+*detect* the loss instead of guessing a form: every formula has a generated companion
+``NAME_bound`` that returns, beside the float value, a rigorous bound on its rounding
+error (running error analysis generated from the expression tree: ``gamma_k M`` for
+each polynomial, ``M`` the polynomial on absolute values; relative errors through
+products and quotients; the input's own rounding counted). Where the bound does not
+certify a relative error of ``TOL = 1e-10``, or an input lies outside the exponent range
+in which no intermediate product can overflow or underflow (``SAFE_EXPONENT``), the
+entry is recomputed in exact rational arithmetic (``NAME_exact``, generated from the same
+expression, on :class:`~fractions.Fraction` inputs) and rounded once. So every returned
+value is within ``1e-10`` (relative) of the exact value of the formula at the given
+inputs, and in practice the fast path serves all but the ill-conditioned entries.
+
+Validation, in the order of STEP 4 (:data:`wormsym.labels.CONSTANT_RULES`,
+:data:`wormsym.labels.GAIT_BOUNDS`): finite numbers; ``f_bw > f_fw > 0``, ``T > 0``,
+``L > 0``, ``f_u > f_bw``; then ``0 < T1 < T1_hi``, ``u1``, ``v1``, ``Tmin`` in their
+closed intervals, each as far as its parameters are given. Each comparison is decided
+exactly: by the certified float bound where the margin exceeds the error bound, else in
+exact arithmetic, so a point exactly on a bound is feasible here exactly when it is in
+:func:`wormsym.bounds.check_feasible`.
 
 ``invalid="raise"`` (default) raises :class:`~wormsym.params.ParameterError` naming the
-first violated condition; ``invalid="nan"`` returns NaN where a condition fails.
+first violated condition; ``invalid="nan"`` returns NaN where a condition fails (or an
+input entry is NaN/infinite). A value that exists but does not fit in a float, or a
+formula that divides by zero at the point, is an error naming the quantity (NaN with
+``invalid="nan"``). No floating-point warning reaches the caller.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from fractions import Fraction
+from numbers import Integral, Real
 
 import numpy as np
 
 from ..labels import BOUND_LABEL, CONSTANT_RULES, ETA_MESSAGE, GAIT_BOUNDS
-from ..params import ParameterError
+from ..params import GAIT_NAMES, ParameterError
 from . import formulas as _gen
 
-PARAMS = ("T", "f_bw", "f_fw", "f_u", "L", "T1", "u1", "v1", "Tmin")
+PARAMS: tuple[str, ...] = GAIT_NAMES
 ARGS: dict[str, tuple[str, ...]] = dict(_gen.ARGS)
 LABELS: dict[str, str] = dict(_gen.LABELS)
 NAMES: tuple[str, ...] = tuple(_gen.ARGS)
-SLACK = 1e-12
+#: the relative error that the float path certifies (else it computes exactly)
+TOL = 1e-10
+#: a closed bound of STEP 4 (and ``E_min <= L <= E_max``) holds when violated by at most
+#: this, relative to the larger magnitude of the two sides (a float input on a bound,
+#: e.g. ``lo + 1.0 * (hi - lo)``, lands within rounding of it); the open bound
+#: ``T1 < T1_hi`` and everything else is decided exactly
+FEAS_REL = 1e-12
+_U = 2.0**-53
+_TINY = 2.0**-1000  # a margin for comparisons that costs nothing above underflow
 
 
-def _arrays(kwargs: dict) -> dict[str, np.ndarray]:
-    out = {}
-    for k, val in kwargs.items():
-        if k not in PARAMS:
-            raise TypeError(f"unknown parameter {k!r}; parameters are {', '.join(PARAMS)}")
-        try:
-            a = np.asarray(val, dtype=float)
-        except (TypeError, ValueError):
-            raise ParameterError(f"{k} must be a number or an array of numbers") from None
-        if not np.all(np.isfinite(a)):
-            n = int(np.sum(~np.isfinite(a)))
-            raise ParameterError(f"{k} must be finite ({n} non-finite value(s))")
-        out[k] = a
-    return out
+class _Inputs:
+    """Validated inputs: float arrays, their exact sources, and the non-finite entries."""
+
+    def __init__(self, kwargs: dict, nan_ok: bool) -> None:
+        self.a: dict[str, np.ndarray] = {}
+        self.exact: dict[str, np.ndarray | None] = {}
+        bad = []
+        for k, val in kwargs.items():
+            if k not in PARAMS:
+                raise TypeError(f"unknown parameter {k!r}; parameters are {', '.join(PARAMS)}")
+            f, ex = _convert(k, val)
+            nonfinite = ~np.isfinite(f)
+            if np.any(nonfinite):
+                if not nan_ok:
+                    n = int(np.sum(nonfinite))
+                    raise ParameterError(f"{k} must be finite ({n} non-finite value(s))")
+                bad.append(nonfinite)
+                f = np.where(nonfinite, 1.0, f)  # any finite stand-in: the entry is NaN
+            self.a[k], self.exact[k] = f, ex
+        self.shape = np.broadcast_shapes(*(v.shape for v in self.a.values())) if self.a else ()
+        self.bad = np.zeros(self.shape, dtype=bool)
+        for m in bad:
+            self.bad = self.bad | m
+        self._exp: dict[str, np.ndarray] = {}
+
+    def has(self, *ks: str) -> bool:
+        return all(k in self.a for k in ks)
+
+    def exponent(self, k: str) -> np.ndarray:
+        """``|e|`` with ``x = m 2**e``, ``0.5 <= |m| < 1`` (0 for ``x = 0``)."""
+        if k not in self._exp:
+            self._exp[k] = np.abs(np.frexp(self.a[k])[1])
+        return self._exp[k]
+
+    def fraction(self, k: str, idx: tuple) -> Fraction:
+        """The exact value of parameter ``k`` at the broadcast index ``idx``."""
+        src = self.exact[k]
+        arr = self.a[k] if src is None else src
+        return Fraction(np.broadcast_to(arr, self.shape)[idx])
 
 
-def _describe(mask: np.ndarray, values: dict[str, np.ndarray], keys) -> str:
-    idx = np.argwhere(np.broadcast_to(mask, np.broadcast_shapes(mask.shape))).tolist()
+def _kind_error(k: str, what: str) -> ParameterError:
+    return ParameterError(f"{k} must be a real number, got {what}")
+
+
+def _scalar_exact(k: str, x: object) -> Fraction | None:
+    """``Fraction`` for an exact (int/Fraction) scalar, ``None`` for a float; else raise."""
+    if x is None:
+        raise ParameterError(f"{k} must be a number, got None")
+    if isinstance(x, bool | np.bool_):
+        raise _kind_error(k, f"a bool ({x!r})")
+    if isinstance(x, Fraction):
+        return x
+    if isinstance(x, Integral):
+        return Fraction(int(x))
+    if isinstance(x, float | np.floating):
+        return None
+    if isinstance(x, Real):
+        return Fraction(x)
+    if isinstance(x, complex | np.complexfloating):
+        raise _kind_error(k, f"a complex number ({x!r})")
+    raise ParameterError(f"{k} must be a number or an array of numbers, got {type(x).__name__}")
+
+
+def _to_float(k: str, q: Fraction) -> float:
+    try:
+        f = float(q)
+    except OverflowError:
+        raise ParameterError(
+            f"{k} = {_big(q)} overflows floating point (|{k}| must be below 1.8e308; "
+            "the exact path, evaluate --exact, takes it)"
+        ) from None
+    if f == 0 and q != 0:
+        raise ParameterError(f"{k} = {_big(q)} underflows floating point (|{k}| below 1e-308)")
+    return f
+
+
+def _big(q: Fraction) -> str:
+    """A short decimal form of a rational that may not fit in a float."""
+    if q == 0:
+        return "0"
+    e = len(str(abs(q.numerator))) - len(str(q.denominator))
+    m = q / Fraction(10) ** e
+    while abs(m) >= 10:
+        m, e = m / 10, e + 1
+    while abs(m) < 1:
+        m, e = m * 10, e - 1
+    return f"{float(m):.6g}e{e:+d}"
+
+
+def _convert(k: str, val: object) -> tuple[np.ndarray, np.ndarray | None]:
+    """Float array of one parameter and its exact source (object array) if not float."""
+    if isinstance(val, np.ndarray | list | tuple):
+        arr = np.asarray(val, dtype=object) if not isinstance(val, np.ndarray) else val
+        if arr.dtype.kind == "b":
+            raise _kind_error(k, "an array of bools")
+        if arr.dtype.kind == "c":
+            raise _kind_error(k, "an array of complex numbers")
+        if arr.dtype.kind == "f":
+            return np.asarray(arr, dtype=float), None
+        if arr.dtype.kind in "iuO":
+            flat = [_scalar_exact(k, x) for x in arr.ravel().tolist()]
+            if all(q is None for q in flat):
+                return np.asarray(arr, dtype=float), None
+            ex = np.empty(len(flat), dtype=object)
+            fl = np.empty(len(flat))
+            for i, (x, q) in enumerate(zip(arr.ravel().tolist(), flat, strict=True)):
+                ex[i] = Fraction(x) if q is None and np.isfinite(x) else q
+                fl[i] = float(x) if q is None else _to_float(k, q)
+            return fl.reshape(arr.shape), ex.reshape(arr.shape)
+        raise ParameterError(f"{k} must be a number or an array of numbers")
+    q = _scalar_exact(k, val)
+    if q is None:
+        return np.asarray(float(val)), None  # type: ignore[arg-type]
+    f = _to_float(k, q)
+    return np.asarray(f), (None if Fraction(f) == q else np.asarray(q, dtype=object))
+
+
+def _describe(mask: np.ndarray, inp: _Inputs, keys) -> str:
+    idx = np.argwhere(mask).tolist()
     first = tuple(idx[0]) if idx and mask.ndim else ()
     parts = []
     for k in keys:
-        v = np.broadcast_to(values[k], mask.shape)
+        v = np.broadcast_to(inp.a[k], mask.shape)
         parts.append(f"{k} = {float(v[first]):.12g}")
     where = f" at index {first}" if mask.ndim else ""
     n = int(np.sum(mask))
     return f"{', '.join(parts)}{where} ({n} entr{'y' if n == 1 else 'ies'})"
 
 
-def violations(**kwargs) -> np.ndarray | bool:
-    """``True`` where the given parameters violate a condition (see the module doc)."""
-    return _check(_arrays(kwargs), raise_=False)
+def _fast(name: str, inp: _Inputs) -> tuple[np.ndarray, np.ndarray]:
+    """The float value and its absolute error bound (``inf`` where not guaranteed)."""
+    args = [inp.a[k] for k in ARGS[name]]
+    with np.errstate(all="ignore"):
+        v, e = getattr(_gen, name + "_bound")(*args)
+        v = np.broadcast_to(np.asarray(v, dtype=float), inp.shape)
+        e = np.broadcast_to(np.asarray(e, dtype=float), inp.shape)
+        safe = _gen.SAFE_EXPONENT[name]
+        ok = np.ones(inp.shape, dtype=bool)
+        for k in ARGS[name]:
+            ok = ok & (inp.exponent(k) < safe)
+        e = np.where(ok & np.isfinite(v) & np.isfinite(e), e, np.inf)
+    return v, e
 
 
-def _check(a: dict[str, np.ndarray], raise_: bool) -> np.ndarray:
+def _exact_at(name: str, inp: _Inputs, idx: tuple) -> Fraction | None:
+    """The formula in exact arithmetic at one entry (``None``: it divides by zero)."""
+    try:
+        return Fraction(getattr(_gen, name + "_exact")(*(inp.fraction(k, idx) for k in ARGS[name])))
+    except ZeroDivisionError:
+        return None
+
+
+def _entries(mask: np.ndarray) -> list[tuple]:
+    return [tuple(i) for i in np.argwhere(mask)] if mask.ndim else ([()] if mask else [])
+
+
+def _value(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
+    """The certified value of a formula, exact where the float bound does not certify."""
+    v, e = _fast(name, inp)
+    with np.errstate(all="ignore"):
+        redo = ~(e <= TOL * np.abs(v)) & ~inp.bad
+    out = np.array(v, dtype=float)
+    out[inp.bad] = np.nan
+    for idx in _entries(redo):
+        q = _exact_at(name, inp, idx)
+        where = f" at index {idx}" if idx else ""
+        if q is None:
+            if raise_:
+                raise ParameterError(
+                    f"{name} is undefined{where}: its formula divides by zero at these parameters"
+                )
+            out[idx] = np.nan
+            continue
+        try:
+            out[idx] = float(q)
+        except OverflowError:
+            if raise_:
+                raise ParameterError(
+                    f"{name} = {_big(q)}{where} overflows floating point; "
+                    "the exact path (evaluate --exact) gives it"
+                ) from None
+            out[idx] = np.nan
+    return out
+
+
+def _sign_inputs(inp: _Inputs, left: str, right: str | int) -> np.ndarray:
+    """Exact sign of ``left - right`` (``right`` a parameter or a number)."""
+    x = np.broadcast_to(inp.a[left], inp.shape)
+    y = np.broadcast_to(inp.a[right] if isinstance(right, str) else float(right), inp.shape)
+    s = (x > y).astype(int) - (x < y).astype(int)
+    exact = inp.exact[left] is not None or (isinstance(right, str) and inp.exact[right] is not None)
+    if exact:  # rounding is monotone: only equal floats can hide an exact difference
+        for idx in _entries((s == 0) & ~inp.bad):
+            r = inp.fraction(right, idx) if isinstance(right, str) else Fraction(right)
+            d = inp.fraction(left, idx) - r
+            s[idx] = (d > 0) - (d < 0)
+    return s
+
+
+def _sign_vs(inp: _Inputs, x: np.ndarray, xkey: str, name: str, band: bool = True) -> np.ndarray:
+    """Sign of ``x - formula``, decided exactly; ``0`` within the band of :data:`FEAS_REL`.
+
+    With ``band``, ``|x - bound| <= FEAS_REL max(|x|, |bound|)`` counts as on the bound
+    (``0``); without it only exact equality does. The float value decides where its error
+    bound leaves no doubt, exact arithmetic elsewhere.
+    """
+    v, e = _fast(name, inp)
+    x = np.broadcast_to(x, inp.shape)
+    rel = FEAS_REL if band else 0.0
+    with np.errstate(all="ignore"):
+        d = x - v
+        B = rel * np.maximum(np.abs(x), np.abs(v))
+        margin = 2 * e + 8 * _U * (np.abs(x) + np.abs(v)) + _TINY
+        above, below = d - B > margin, d + B < -margin
+        inside = (np.abs(d) + margin < B) if band else np.zeros(inp.shape, dtype=bool)
+        s = np.where(above, 1, np.where(below, -1, 0))
+        undecided = ~(above | below | inside) & ~inp.bad
+    if np.any(undecided):
+        rel_q = Fraction(rel)
+        for idx in _entries(undecided):
+            q = _exact_at(name, inp, idx)
+            if q is None:
+                s[idx] = 0
+                continue
+            xe = inp.fraction(xkey, idx)
+            dq, Bq = xe - q, rel_q * max(abs(xe), abs(q))
+            s[idx] = 1 if dq > Bq else -1 if dq < -Bq else 0
+    return s
+
+
+def _check(inp: _Inputs, raise_: bool) -> np.ndarray:
     """Where the conditions fail (``raise_=False``), or raise at the first failure."""
-    shape = np.broadcast_shapes(*(v.shape for v in a.values())) if a else ()
-    bad: np.ndarray = np.zeros((), dtype=bool)
+    bad = inp.bad.copy()
 
     def flag(mask, message_fn):
         nonlocal bad
+        mask = mask & ~inp.bad
         if raise_:  # the first violated condition raises; nothing to accumulate
             if np.any(mask):
-                raise ParameterError(message_fn(np.broadcast_to(mask, shape)))
+                raise ParameterError(message_fn(mask))
             return
         bad = bad | mask
 
-    def has(*ks):
-        return all(k in a for k in ks)
-
-    ops = {">": np.greater, ">=": np.greater_equal, "!=": np.not_equal}
+    ok = {">": lambda s: s > 0, ">=": lambda s: s >= 0, "!=": lambda s: s != 0}
     for left, rel, right, name in CONSTANT_RULES:
         ks = (left,) if not isinstance(right, str) else (left, right)
-        if not has(*ks):
+        if not inp.has(*ks):
             continue
-        mask = ~ops[rel](a[left], a[right] if isinstance(right, str) else right)
+        mask = ~ok[rel](_sign_inputs(inp, left, right))
         if name == ETA_MESSAGE:
-            flag(mask, lambda m, ks=ks: f"{ETA_MESSAGE}: {_describe(m, a, ks)}")
+            flag(mask, lambda m, ks=ks: f"{ETA_MESSAGE}: {_describe(m, inp, ks)}")
         else:
-            flag(mask, lambda m, ks=ks, name=name: f"{name} is violated: {_describe(m, a, ks)}")
-    # gait variables, in the order of STEP 4
-    order = GAIT_BOUNDS
-    for var, needs, lo_name, hi_name, open_ in order:
-        if not has(*needs):
+            flag(mask, lambda m, ks=ks, name=name: f"{name} is violated: {_describe(m, inp, ks)}")
+    for var, needs, lo_name, hi_name, open_ in GAIT_BOUNDS:
+        if not inp.has(*needs):
             continue
-        with np.errstate(all="ignore"):
-            hi = _raw(hi_name, a)
-            lo = np.zeros_like(hi) if lo_name is None else _raw(lo_name, a)
-        x = a[var]
-        tol = SLACK * (np.abs(lo) + np.abs(hi) + 1.0)
-        mask = (x <= lo) | (x >= hi) if open_ else (x < lo - tol) | (x > hi + tol)
+        x = inp.a[var]
+        s_hi = _sign_vs(inp, x, var, hi_name, band=not open_)
+        if lo_name is None:
+            s_lo = _sign_inputs(inp, var, 0)
+        else:
+            s_lo = _sign_vs(inp, x, var, lo_name, band=not open_)
+        mask = (s_lo <= 0) | (s_hi >= 0) if open_ else (s_lo < 0) | (s_hi > 0)
 
-        def msg(m, var=var, lo=lo, hi=hi, open_=open_):
+        def msg(m, var=var, lo_name=lo_name, hi_name=hi_name, open_=open_):
             first = tuple(np.argwhere(m)[0]) if m.ndim else ()
-            lo_f = float(np.broadcast_to(lo, m.shape)[first])
-            hi_f = float(np.broadcast_to(hi, m.shape)[first])
+            with np.errstate(all="ignore"):
+                hi_f = float(_fast(hi_name, inp)[0][first])
+                lo_f = 0.0 if lo_name is None else float(_fast(lo_name, inp)[0][first])
             br = "()" if open_ else "[]"
             iv = (
                 f"the interval is empty ([{lo_f:.12g}, {hi_f:.12g}])"
                 if lo_f > hi_f
                 else f"feasible interval {br[0]}{lo_f:.12g}, {hi_f:.12g}{br[1]}"
             )
-            return f"{BOUND_LABEL[var]} is violated: {_describe(m, a, (var,))}; {iv}"
+            return f"{BOUND_LABEL[var]} is violated: {_describe(m, inp, (var,))}; {iv}"
 
         flag(mask, msg)
     return bad
 
 
-def _raw(name: str, a: dict[str, np.ndarray]) -> np.ndarray:
-    fn = getattr(_gen, name)
-    return np.asarray(fn(*(a[k] for k in ARGS[name])), dtype=float)
+def violations(**kwargs) -> np.ndarray | bool:
+    """``True`` where the given parameters violate a condition (see the module doc)."""
+    inp = _Inputs(kwargs, nan_ok=True)
+    out = _check(inp, raise_=False)
+    return out[()] if out.ndim == 0 else out
+
+
+def _finish(val: np.ndarray, bad: np.ndarray) -> np.ndarray:
+    out = np.where(bad, np.nan, val)
+    return out[()] if out.ndim == 0 else out
+
+
+def _mode(invalid: str) -> bool:
+    if invalid not in ("raise", "nan"):
+        raise ValueError(f"invalid must be 'raise' or 'nan', got {invalid!r}")
+    return invalid == "raise"
 
 
 def _make(name: str) -> Callable[..., np.ndarray]:
@@ -137,17 +384,10 @@ def _make(name: str) -> Callable[..., np.ndarray]:
             raise TypeError(
                 f"{name}() needs {', '.join(missing)} (it depends on {', '.join(needs)})"
             )
-        if invalid not in ("raise", "nan"):
-            raise ValueError(f"invalid must be 'raise' or 'nan', got {invalid!r}")
-        a = _arrays(kwargs)
-        bad = _check(a, raise_=invalid == "raise")
-        with np.errstate(divide="ignore", invalid="ignore"):
-            out = _raw(name, a)
-        if invalid == "nan" and np.any(bad):
-            out = np.where(
-                np.broadcast_to(bad, np.broadcast_shapes(out.shape, bad.shape)), np.nan, out
-            )
-        return out[()] if out.ndim == 0 else out
+        raise_ = _mode(invalid)
+        inp = _Inputs(kwargs, nan_ok=not raise_)
+        inp.bad = _check(inp, raise_=raise_)
+        return _finish(_value(name, inp, raise_), inp.bad)
 
     evaluator.__name__ = name
     evaluator.__qualname__ = name
@@ -157,6 +397,7 @@ def _make(name: str) -> Callable[..., np.ndarray]:
         "    Broadcast together. Further parameters are validated if given.\n"
         "invalid : {'raise', 'nan'}\n    What to do where a condition fails.\n\n"
         "Returns\n-------\nnumpy.ndarray or float\n"
+        "    Within ``TOL`` (relative) of the exact value (see the module doc).\n"
     )
     return evaluator
 
@@ -165,16 +406,27 @@ for _name in NAMES:
     globals()[_name] = _make(_name)
 
 
-def _attainable(E_lo, E_hi, L) -> np.ndarray:
-    L = np.asarray(L, dtype=float)
-    return (E_lo <= L) & (L <= E_hi)
+def _attainable(inp: _Inputs) -> np.ndarray:
+    """``E_min <= L <= E_max``, decided exactly."""
+    L = inp.a["L"]
+    out = (_sign_vs(inp, L, "L", "E_min") >= 0) & (_sign_vs(inp, L, "L", "E_max") <= 0)
+    return out & ~inp.bad
 
 
 def L_attainable(*, invalid: str = "raise", **kwargs) -> np.ndarray:
-    """``E_min <= L <= E_max``: whether ``E(T) = L`` can be met (needs all parameters)."""
-    lo = globals()["E_min"](invalid=invalid, **kwargs)
-    hi = globals()["E_max"](invalid=invalid, **kwargs)
-    return _attainable(lo, hi, kwargs["L"])
+    """``E_min <= L <= E_max``: whether ``E(T) = L`` can be met (needs all parameters).
+
+    Decided exactly (a point with ``L`` exactly ``E_max`` is attainable); ``False`` where
+    a condition fails with ``invalid="nan"``.
+    """
+    missing = [k for k in PARAMS if k not in kwargs]
+    if missing:
+        raise TypeError(f"L_attainable() needs {', '.join(missing)}")
+    raise_ = _mode(invalid)
+    inp = _Inputs(kwargs, nan_ok=not raise_)
+    inp.bad = _check(inp, raise_=raise_)
+    out = _attainable(inp)
+    return out[()] if out.ndim == 0 else out
 
 
 def evaluate_all(*, invalid: str = "raise", **kwargs) -> dict[str, np.ndarray]:
@@ -182,23 +434,15 @@ def evaluate_all(*, invalid: str = "raise", **kwargs) -> dict[str, np.ndarray]:
 
     The inputs are validated once; ``L_attainable`` is included.
     """
-    if invalid not in ("raise", "nan"):
-        raise ValueError(f"invalid must be 'raise' or 'nan', got {invalid!r}")
+    raise_ = _mode(invalid)
     missing = [k for k in PARAMS if k not in kwargs]
     if missing:
         raise TypeError(f"evaluate_all() needs {', '.join(missing)}")
-    a = _arrays(kwargs)
-    bad = _check(a, raise_=invalid == "raise")
-    out = {}
-    with np.errstate(divide="ignore", invalid="ignore"):
-        for n in NAMES:
-            val = _raw(n, a)
-            if invalid == "nan" and np.any(bad):
-                val = np.where(
-                    np.broadcast_to(bad, np.broadcast_shapes(val.shape, bad.shape)), np.nan, val
-                )
-            out[n] = val[()] if val.ndim == 0 else val
-    out["L_attainable"] = _attainable(out["E_min"], out["E_max"], a["L"])
+    inp = _Inputs(kwargs, nan_ok=not raise_)
+    inp.bad = _check(inp, raise_=raise_)
+    out = {n: _finish(_value(n, inp, raise_), inp.bad) for n in NAMES}
+    att = _attainable(inp)
+    out["L_attainable"] = att[()] if att.ndim == 0 else att
     return out
 
 
@@ -214,6 +458,8 @@ __all__ = [
     "LABELS",
     "NAMES",
     "PARAMS",
+    "TOL",
+    "FEAS_REL",
     "L_attainable",
     "evaluate_all",
     "evaluate_point",
