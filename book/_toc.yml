@@ -14,6 +14,8 @@ parts:
       - file: derivations/07-simulations
       - file: derivations/08-errata
       - file: derivations/09-export
+      - file: derivations/10-optimality
+      - file: book/explore
   - caption: Reference
     chapters:
       - file: book/cite
