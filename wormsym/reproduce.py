@@ -222,8 +222,9 @@ def _rows(rep: Reproduction) -> list[dict]:
             round(s["t_dmin"], 6),
             abs(s["t_dmin"] - PAPER_T_DMIN) < 5e-3,
             f"d is minimal at t2 + Tmin = T1 + Tmin = {pt['T1']:.4f} + {pt['Tmin']:.4f} (derived "
-            "and simulated). The paper's 2.24 is close to Tmin alone (2.25): it seems to omit T1 "
-            "(time measured from t2).",
+            "and simulated). Not explained: the paper's 2.24 is within 0.01 of Tmin alone "
+            f"({pt['Tmin']:.4f}), but then its maximum would be at Tmin + T/2 = "
+            f"{pt['Tmin'] + PAPER['T'] / 2:.4f}, not at the printed 7.74.",
         )
     )
     rows.append(

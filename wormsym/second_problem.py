@@ -15,6 +15,15 @@ For fixed ``T1``, ``P_u`` is a convex quadratic in ``Tmin`` (STEP 5), so the bes
 ``Tmin`` on each interval where ``E(T) = L`` is attainable is the clipped vertex;
 the best ``T1r`` is then found by a grid search refined with a bounded scalar
 minimisation.
+
+With this placement ``P_u`` depends on neither ``T1`` nor ``v_ratio`` (only the
+attainability of ``E(T) = L`` does). As ``T1 -> 0`` the attainable interval
+``[E_min, E_max]`` shrinks to one value ``E0(Tmin)`` (:func:`small_T1_limit`, closed
+form), and ``P_u`` at ``L = E0(Tmin)`` equals the friction floor ``f_fw/T``. So the
+optimum approaches the floor as ``T1 -> 0`` exactly when ``L`` lies in the range of
+``E0`` over the limiting ``Tmin`` interval (:func:`small_T1_L_range`; with the paper's
+constants and ``u_ratio = 0.2``: ``[21.7729, 26325/968 = 27.1952]``); above it, e.g. at
+``L = 28``, the optimum is ``P_u = 0.011202`` at ``T1r = 0.39``.
 """
 
 from __future__ import annotations
@@ -236,3 +245,117 @@ def optimal_pair(
     )
     Tm, Pu = best_Tmin(c, T1v, u1v, v1v, tlo, thi)
     return OptimalPair(T1r, (Tm - tlo) / (thi - tlo), T1v, Tm, u1v, v1v, Pu)
+
+
+#: the relative positions of ``u1`` and ``v1`` (the Simulations section's u_ratio, v_ratio)
+u_ratio_sym = sp.Symbol("u_ratio", nonnegative=True)
+v_ratio_sym = sp.Symbol("v_ratio", nonnegative=True)
+
+
+@dataclass(frozen=True)
+class SmallT1Limit:
+    """The placement of the Simulations section in the limit ``T1 -> 0`` (derived bounds).
+
+    Attributes
+    ----------
+    E0 : sympy.Expr
+        ``lim E_min = lim E_max`` as ``T1 -> 0`` with ``u1, v1`` placed by ``u_ratio,
+        v_ratio`` (:func:`place`): the attainable interval shrinks to this one value, a
+        quadratic in ``Tmin`` free of ``v_ratio``.
+    E0_coeffs : tuple
+        ``(a, b, c)`` with ``E0 = a Tmin^2 + b Tmin + c``; ``a < 0`` (``f_u > f_bw``).
+    Tmin_peak : sympy.Expr
+        ``-b/(2a) = T (f_bw - f_fw)/(4 f_bw)``, where ``E0`` is largest (the vertex of
+        ``P_u`` in ``Tmin`` too).
+    Tmin_lower, Tmin_upper : tuple
+        The limits of the ``Tmin`` bounds (``eqn_bound_final_Tmin``).
+    P_u : sympy.Expr
+        ``P_u`` (optimal G, ``E(T) = L``) with the placement: free of ``T1`` and ``v_ratio``.
+    P_u_minus_floor_at_E0 : sympy.Expr
+        ``P_u`` at ``L = E0(Tmin)`` minus the friction floor ``f_fw/T``: ``0`` for every
+        ``Tmin``.
+    """
+
+    E0: sp.Expr
+    E0_coeffs: tuple[sp.Expr, sp.Expr, sp.Expr]
+    Tmin_peak: sp.Expr
+    Tmin_lower: tuple[sp.Expr, ...]
+    Tmin_upper: tuple[sp.Expr, ...]
+    P_u: sp.Expr
+    P_u_minus_floor_at_E0: sp.Expr
+
+
+@cache
+def small_T1_limit() -> SmallT1Limit:
+    """Derive the ``T1 -> 0`` limit of the problem-2 placement (see :class:`SmallT1Limit`).
+
+    As ``T1 -> 0`` the placed ``v1`` tends to ``-u1`` (``x2'(t1) -> 0``) and ``I(t3+T3)``
+    to ``f_bw T3``: the ``f_u`` arcs of H and I shrink to nothing, so ``E_min`` and
+    ``E_max`` meet. The gait becomes an inchworm, and ``P_u`` at ``L = E0`` is the floor.
+    """
+    from . import bounds, excursion, optimal
+    from .calculus import tidy
+    from .symbols import T1, L, Tmin, u1, v1
+
+    bd, at = bounds.derive(), excursion.attainable()
+    # the placement of :func:`place` (bounds_kind="derived"), symbolically; for small T1
+    # the binding v1 lower bound is the K = 1 + eta branch (the other tends to
+    # -(eta-1) f_bw T3 - u1 < -u1)
+    u_pl = bd.u1_lower[0] + u_ratio_sym * (bd.u1_upper[0] - bd.u1_lower[0])
+    v_pl = bd.v1_lower[0] + v_ratio_sym * (bd.v1_upper[0] - bd.v1_lower[0])
+
+    def placed(e: sp.Expr) -> sp.Expr:
+        return sp.sympify(e).subs(v1, v_pl).subs(u1, u_pl)
+
+    # E_min and E_max have no T1 in a denominator: the limit is the value at T1 = 0
+    lim = [sp.cancel(sp.together(placed(e).subs(T1, 0))) for e in (at.E_min, at.E_max)]
+    assert sp.cancel(lim[0] - lim[1]) == 0
+    E0 = lim[1]
+    poly = sp.Poly(sp.expand(E0), Tmin)
+    assert poly.degree() == 2 and not E0.has(v_ratio_sym)
+    a, b, c = (tidy(x) for x in poly.all_coeffs())
+    P_u = tidy(placed(optimal.derive().P_u))
+    assert not P_u.has(T1) and not P_u.has(v_ratio_sym)
+    floor = optimal.problem2().P_u_floor
+    return SmallT1Limit(
+        E0=tidy(E0),
+        E0_coeffs=(a, b, c),
+        Tmin_peak=tidy(-b / (2 * a)),
+        Tmin_lower=tuple(tidy(placed(x).subs(T1, 0)) for x in bd.Tmin_lower),
+        Tmin_upper=tuple(tidy(placed(x).subs(T1, 0)) for x in bd.Tmin_upper),
+        P_u=P_u,
+        P_u_minus_floor_at_E0=sp.cancel(P_u.subs(L, E0) - floor),
+    )
+
+
+def small_T1_L_range(c: Constants, u_ratio: float) -> tuple[float, float]:
+    """``[min, max]`` of ``E0(Tmin)`` over the limiting ``Tmin`` interval.
+
+    The lengths ``L`` for which the optimum of ``P_u`` over the placement approaches the
+    friction floor ``f_fw/T`` as ``T1 -> 0`` (for any ``v_ratio``): at ``L = E0(Tmin)``
+    the limit gait meets ``E(T) = L`` with ``P_u`` equal to the floor. Outside this range
+    the small-``T1`` end cannot meet ``E(T) = L``. Exact rational evaluation of the closed
+    form (floats are taken at their exact binary value).
+    """
+    from fractions import Fraction
+
+    from .symbols import T, Tmin, f_bw, f_fw, f_u
+
+    lim = small_T1_limit()
+    vals = {
+        T: c.T,
+        f_bw: c.f_bw,
+        f_fw: c.f_fw,
+        f_u: c.f_u,
+        u_ratio_sym: u_ratio,
+    }
+    vals = {k: sp.Rational(Fraction(v)) for k, v in vals.items()}
+    lo = max(sp.sympify(x).subs(vals) for x in lim.Tmin_lower)
+    hi = min(sp.sympify(x).subs(vals) for x in lim.Tmin_upper)
+    if lo > hi:
+        raise ValueError("the limiting Tmin interval is empty")
+    E0 = sp.sympify(lim.E0).subs(vals)
+    peak = sp.sympify(lim.Tmin_peak).subs(vals)
+    cands = [E0.subs(Tmin, x) for x in (lo, hi)]
+    top = E0.subs(Tmin, peak) if lo <= peak <= hi else max(cands)
+    return float(min(cands)), float(top)
