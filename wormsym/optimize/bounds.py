@@ -12,13 +12,13 @@ Friction is monotone: the friction force ``F(w)`` of a block is ``f_fw`` for ``w
 
 (R) while ``v > 0``: ``v' <= f_u`` and ``v' >= -(f_u + alpha)``; symmetric for ``v < 0``.
 
-*Largest excursion* (:func:`max_excursion`). On a swing of ``d`` (a maximal interval on
-which ``v`` keeps one sign; ``v = 0`` at both ends) of length ``tau``, ``|v|`` rises at
-rate ``<= f_u`` and falls at rate ``<= f_u + alpha``, so its peak ``h`` obeys
-``h/f_u + h/(f_u + alpha) <= tau``, i.e. ``h <= kappa tau`` with
-``1/kappa = 1/f_u + 1/(f_u + alpha)``, and ``d`` moves at most ``2 * h tau / 2 <= kappa tau^2``.
-``E = L`` needs a rising and a falling swing, one of them no longer than ``T/2``:
-``L <= kappa T^2 / 4``.
+*Largest excursion* (:func:`max_excursion`). ``d`` rises by ``L`` from its minimum to its
+maximum and falls by ``L`` back; one of the two stretches, of length ``tau``, is at most
+``T/2`` long. Say it is the rise, from ``t = 0`` to ``t = tau``; ``v = 0`` at both ends (extrema
+of ``d``). By (R), ``v(t) <= f_u t`` (a positive stretch of ``v`` starts from 0 and rises at
+rate ``<= f_u``) and ``v(t) <= (f_u + alpha)(tau - t)``, so
+``L <= int 2 v_+ dt <= 2 int min(f_u t, (f_u + alpha)(tau - t)) dt = kappa tau^2`` with
+``1/kappa = 1/f_u + 1/(f_u + alpha)``: ``L <= kappa T^2 / 4``.
 
 *Speed bound* (:func:`speed_bound`). (i) On a swing with ``|v| > h`` during a time
 ``delta > 0``, ``d`` moves at least ``h^2/f_u + 2 h delta + h^2/(f_u + alpha)``
