@@ -7,7 +7,7 @@ import pytest
 import sympy as sp
 from direct import d_extrema, integral, merged_modes
 from direct import simulate as simulate_exact_sym
-from gaits import R, gait_segments, initial_velocities, make_point
+from gaits import R, gait_segments, initial_velocities, make_point, points
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -259,3 +259,31 @@ def test_Tmin_opt_minimises_simulated_P_u():
         assert abs(grid[int(np.argmin(P))] - claimed) <= (hi - lo) / 42 / 2 + 1e-12
         a, b, _ = np.polyfit(grid, P, 2)
         assert a > 0 and abs(-b / (2 * a) - claimed) < 1e-6 * base["T"]
+
+
+@given(points)
+def test_attainable_ends_by_simulation(p):
+    """E_min and E_max are the excursions of the extreme placements of the f_u arcs of H
+    and I (H's first and I's last give E_min, the reverse E_max), built here from
+    H(t1+T1) and I(t3+T3) with the bang-bang G, and simulated (float route, 1e-9)."""
+    f = {k: _fr(p[k]) for k in ("H_end", "I_end", "T2", "T3", "tau1", "tau2")}
+    fbw, fu, T1v, Tm, Tv = (_fr(p[k]) for k in (f_bw, f_u, T1, Tmin, T))
+    sH = (f["H_end"] - fbw * T1v) / (fu - fbw)
+    sI = (f["I_end"] - fbw * f["T3"]) / (fu - fbw)
+    t2, t3 = T1v, T1v + f["T2"]
+    G = [(t2, t2 + f["tau1"], fbw), (t2 + f["tau1"], t2 + Tm + f["tau2"], fu)]
+    G.append((t2 + Tm + f["tau2"], t3, fbw))
+
+    def one_arc(start, length, sigma, first):
+        if first:
+            return [(start, start + sigma, fu), (start + sigma, start + length, fbw)]
+        return [(start, start + length - sigma, fbw), (start + length - sigma, start + length, fu)]
+
+    y0 = (0.0, 0.0, float(p[u1] - p[v1]), float(p[u1] + p[v1]))
+    for h_first, want in ((True, "E_min"), (False, "E_max")):
+        arcs = one_arc(0, T1v, sH, h_first) + G + one_arc(t3, f["T3"], sI, not h_first)
+        force = period_force([a for a in arcs if a[1] > a[0]], Tv)
+        r = simulate((float(p[f_fw]), float(p[f_bw])), force, y0, periods=1)
+        s = summary(r, float(Tv))
+        assert [m["case"] for m in s["modes"]] == [1, 2, 3, 4, 5, 6]
+        np.testing.assert_allclose(s["E"], float(p[want]), rtol=1e-9)

@@ -1,0 +1,198 @@
+"""Mutation check: plant single errors in the package and confirm the fast tests catch each.
+
+Each mutation is one small textual replacement in one package source file. It is applied to
+a temporary copy of the repository (never to the working tree), and the tests named for it
+are run there with this interpreter, ``PYTHONPATH=<copy>`` and ``-p no:cacheprovider``; the
+script first checks that ``wormsym`` is imported from the copy (the package is installed
+editable from the working tree). The generated evaluators (``wormsym/numeric/formulas.py``)
+are not regenerated and their up-to-date check is not run: a symbolic mutation must be caught
+by a test that checks the result itself. Usage::
+
+    .venv/bin/python bench/mutation.py            # all mutations (about 2 min each on 2 cores)
+    .venv/bin/python bench/mutation.py --list     # the table of mutations
+    .venv/bin/python bench/mutation.py vertex T1-closed  # some, by id
+    .venv/bin/python bench/mutation.py --head     # on the last commit, not the work tree
+
+It prints one line per mutation (caught by which test, or SURVIVED) and exits 1 if any
+mutation survives or no longer applies (its text is not in the source: update the list).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+IGNORE = shutil.ignore_patterns(
+    ".git", ".venv", "_build", ".hypothesis", ".pytest_cache", ".ruff_cache", "__pycache__",
+    "*.egg-info", "build",
+)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Mutation:
+    id: str
+    file: str
+    old: str
+    new: str
+    tests: tuple[str, ...]
+    what: str
+
+
+M = Mutation
+MUTATIONS = (
+    M("vertex", "wormsym/optimal.py",
+      "vertex = tidy(-a1 / (2 * a2))", "vertex = tidy(-a1 / a2)",
+      ("tests/test_optimal.py", "tests/test_optimal_checks.py"),
+      "Tmin_opt = -b/a instead of -b/(2a)"),
+    M("no-Tmin-check", "wormsym/bounds.py",
+      "ok = (lo < x < hi) if open_ else (lo <= x <= hi)",
+      'ok = (lo < x < hi) if open_ else (lo <= x <= hi) or var == "Tmin"',
+      ("tests/test_bounds.py", "tests/test_cli.py", "tests/test_params.py"),
+      "check_feasible skips the Tmin bounds"),
+    M("T1-closed", "wormsym/bounds.py",
+      "ok = (lo < x < hi) if open_ else (lo <= x <= hi)",
+      "ok = (lo < x <= hi) if open_ else (lo <= x <= hi)",
+      ("tests/test_bounds.py", "tests/test_cli.py", "tests/test_params.py"),
+      "off by one: T1 = T1_max (T3 = 0) accepted"),
+    M("period-not-half", "wormsym/gait.py",
+      "sp.Eq(T1 + T2 + T3, T / 2)", "sp.Eq(T1 + T2 + T3, T)",
+      ("tests/test_gait.py",),
+      "T1 + T2 + T3 = T instead of T/2"),
+    M("v-t4-sign", "wormsym/boundary.py",
+      "sp.Eq(v_t4.subs({H1: H_e, G_end: G_e}), -v1)", "sp.Eq(v_t4.subs({H1: H_e, G_end: G_e}), v1)",
+      ("tests/test_boundary.py",),
+      "boundary condition v(t4) = +v1 (sign flip)"),
+    M("G-mid-factor", "wormsym/boundary.py",
+      "G_mid=sp.expand(G_m),", "G_mid=sp.expand(2 * G_m),",
+      ("tests/test_boundary.py",),
+      "G(t2 + Tmin) off by a factor 2"),
+    M("excursion-split", "wormsym/excursion.py",
+      "    tm = p2.start + Tmin\n", "    tm = p2.start + Tmin / 2\n",
+      ("tests/test_excursion.py",),
+      "case 2 split at t2 + Tmin/2 in E(T)"),
+    M("sigma-H", "wormsym/excursion.py",
+      "sH = tidy((b.H_end - f_bw * T1) / (f_u - f_bw))", "sH = tidy((b.H_end - f_bw * T1) / f_u)",
+      ("tests/test_optimal_checks.py",),
+      "length of the f_u arc of H divided by f_u, not f_u - f_bw"),
+    M("E-min-end", "wormsym/excursion.py",
+      "D_min = tidy(JIp.subs(p_arc, T3e - sI) - JHp.subs(p_arc, 0))",
+      "D_min = tidy(JIp.subs(p_arc, T3e - sI) - JHp.subs(p_arc, T1 - sH))",
+      ("tests/test_optimal_checks.py",),
+      "E_min from the wrong placement of the f_u arc of H"),
+    M("X-factor", "wormsym/performance.py",
+      "X = 2 * sum(", "X = sum(",
+      ("tests/test_performance.py",),
+      "X over half a period"),
+    M("dissipation-swap", "wormsym/performance.py",
+      "power = -(fr1 * (p.u - p.v) + fr2 * (p.u + p.v))",
+      "power = -(fr1 * (p.u + p.v) + fr2 * (p.u - p.v))",
+      ("tests/test_performance.py",),
+      "x1' and x2' swapped in the friction power"),
+    M("G-last-arc", "wormsym/optimal.py",
+      "g4 = b.G_mid + f_u * tau2_e + f_bw * (s - Tmin - tau2_e)",
+      "g4 = b.G_mid + f_u * tau2_e + f_u * (s - Tmin - tau2_e)",
+      ("tests/test_optimal.py",),
+      "last arc of the bang-bang G at f_u instead of f_bw"),
+    M("friction-swap", "wormsym/model.py",
+      "return sp.Piecewise((-fw, xdot > 0), (bw, xdot < 0), (static, True))",
+      "return sp.Piecewise((-bw, xdot > 0), (fw, xdot < 0), (static, True))",
+      ("tests/test_model.py",),
+      "f_fw and f_bw swapped in the friction law"),
+    M("sim-accel-swap", "wormsym/simulate/common.py",
+      "return (applied - fr.f_fw) / mass", "return (applied - fr.f_bw) / mass",
+      ("tests/test_optimal_checks.py::test_complete_optimal_force_simulated",
+       "tests/test_simulate.py"),
+      "simulator: forward sliding decelerated by f_bw"),
+    M("sim-threshold", "wormsym/simulate/common.py",
+      "if applied > fr.f_fw:", "if applied >= fr.f_fw:",
+      ("tests/test_simulate.py",),
+      "simulator: a push exactly at f_fw breaks away (off by one)"),
+    M("t-dmax", "wormsym/catalog.py",
+      '("t_dmax", T1 + Tmin + T / 2,', '("t_dmax", T1 + Tmin + T,',
+      ("tests/test_optimal_checks.py", "tests/test_reproduce.py"),
+      "t_dmax a full period after t_dmin"),
+)  # fmt: skip
+
+
+def _copy(dst: Path, head: bool) -> None:
+    if not head:
+        shutil.copytree(ROOT, dst, ignore=IGNORE, symlinks=True)
+        return
+    dst.mkdir(parents=True)
+    archive = subprocess.run(["git", "archive", "HEAD"], cwd=ROOT, capture_output=True, check=True)
+    subprocess.run(["tar", "-x", "-C", str(dst)], input=archive.stdout, check=True)
+
+
+def run_one(m: Mutation, tmp: Path, head: bool = False) -> tuple[str, str, float]:
+    """Apply ``m`` to a fresh copy and run its tests: ``(status, detail, seconds)``."""
+    t0 = time.perf_counter()
+    work = tmp / m.id
+    _copy(work, head)
+    src = work / m.file
+    text = src.read_text()
+    if text.count(m.old) != 1:
+        return "NOT APPLIED", f"{text.count(m.old)} occurrences of the text in {m.file}", 0.0
+    src.write_text(text.replace(m.old, m.new))
+    env = {**os.environ, "PYTHONPATH": str(work), "PYTHONDONTWRITEBYTECODE": "1"}
+    where = subprocess.run(
+        [sys.executable, "-c", "import wormsym; print(wormsym.__file__)"],
+        cwd=work, env=env, capture_output=True, text=True, check=True,
+    ).stdout.strip()  # fmt: skip
+    if not Path(where).resolve().is_relative_to(work.resolve()):
+        raise RuntimeError(f"wormsym imported from {where}, not from the copy {work}")
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", "-rfE",
+           "--deselect", "tests/test_numeric.py::test_generated_module_is_up_to_date",
+           *m.tests]  # fmt: skip
+    r = subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True)
+    out = r.stdout + r.stderr
+    dt = time.perf_counter() - t0
+    shutil.rmtree(work, ignore_errors=True)
+    if r.returncode == 0:
+        return "SURVIVED", "all selected tests pass", dt
+    hits = re.findall(r"^(FAILED|ERROR) (\S+)", out, re.M)
+    if hits:
+        kind, node = hits[0]
+        return "caught", (node if kind == "FAILED" else f"{node} (error)"), dt
+    tail = out.strip().splitlines()[-1:] or ["?"]
+    return "caught", f"pytest exit {r.returncode}: {tail[0][:80]}", dt
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("ids", nargs="*", help="mutation ids (default: all)")
+    ap.add_argument("--list", action="store_true", help="print the mutations and exit")
+    ap.add_argument(
+        "--head", action="store_true", help="copy the last commit (git archive), not the work tree"
+    )
+    args = ap.parse_args(argv)
+    chosen = [m for m in MUTATIONS if not args.ids or m.id in args.ids]
+    unknown = set(args.ids) - {m.id for m in MUTATIONS}
+    if unknown:
+        print(f"unknown mutation id(s): {', '.join(sorted(unknown))}", file=sys.stderr)
+        return 2
+    if args.list:
+        for m in chosen:
+            print(f"{m.id:18} {m.file:28} {m.what}\n{'':18} {m.old!r} -> {m.new!r}")
+        return 0
+    bad = 0
+    with tempfile.TemporaryDirectory(prefix="wormsym-mutation-") as d:
+        print(f"{len(chosen)} mutations, each on a copy under {d}", flush=True)
+        for i, m in enumerate(chosen, 1):
+            status, detail, dt = run_one(m, Path(d), args.head)
+            bad += status != "caught"
+            print(f"[{i}/{len(chosen)}] {m.id:18} {status:11} {detail}  ({dt:.0f} s)", flush=True)
+    print("all mutations caught" if not bad else f"{bad} mutation(s) not caught", flush=True)
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
