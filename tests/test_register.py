@@ -290,3 +290,20 @@ def test_eta_1_admits_no_gait(T1v):
     assert modes[:2] == [(1, T1v), (2, T2v)]
     w1, w2 = _state_at(pcs, Tv / 2)
     assert (w1, w2) != (w2_0, w1_0)
+
+
+@pytest.mark.parametrize("c, closes", [(R(4, 3), True), (R(2), False), (R(3), False)])
+def test_not_every_F_closes_the_gait(c, closes):
+    """A constant F = c on the half period, with (x1', x2')(t1) fixed by Newton from
+    x2'(t2) = 0 and x1'(t3) = 0: the exact simulation runs cases 1, 2, 3 with durations
+    T1, T2, T3, and the half-period mirror (x1', x2')(T/2) = (x2', x1')(0) holds only for
+    c (T3 - T1) = T f_fw/(1+rho) (here c = 4/3)."""
+    Tv, fbw, ffw, T1v = R(10), R(1), R(1, 4), R(1, 4)
+    T2v = Tv / 2 * (fbw - ffw) / (fbw + ffw)
+    T3v = Tv / 2 - T1v - T2v
+    assert (c * (T3v - T1v) == Tv * (ffw / fbw) / (1 + ffw / fbw)) == closes
+    w2_0 = -(c + fbw) * T1v  # case 1: x2'' = F + f_bw
+    w1_0 = (c + ffw) * (T1v + T2v)  # cases 1, 2: x1'' = -F - f_fw
+    pcs = simulate([(0, Tv / 2, c)], ffw, fbw, (w1_0, w2_0))
+    assert merged_modes(pcs) == [(1, T1v), (2, T2v), (3, T3v)]
+    assert (_state_at(pcs, Tv / 2) == (w2_0, w1_0)) == closes

@@ -5,12 +5,13 @@ from __future__ import annotations
 import sympy as sp
 
 from .. import printed
-from ..symbols import F, t
+from ..symbols import T1, T3, F, f_bw, f_fw, t
 from .core import Check, Derived, Record
 
 SECTION = "Modeling"
 
 _Fs = sp.Symbol("F", positive=True)
+_c = sp.Symbol("c", positive=True)  #: a constant actuator magnitude
 
 
 def _upper_limit_t(ex: sp.Expr) -> sp.Expr:
@@ -84,7 +85,11 @@ RECORDS = (
         "At rest the friction is static (any value in [-f_fw, f_bw] that holds the block), "
         "which the simulator implements. The text's 'f_0 > 0 constant' is not a law: f_0 is "
         "whatever holds the block. Within the paper's forces (F >= f_bw) a block stays at rest "
-        "over an interval only when pushed backward by exactly f_bw, so f_0 = f_bw there.",
+        "over an interval only when pushed backward by exactly f_bw, so f_0 = f_bw there. "
+        "The text allows f_bw = f_fw; then beta = 0, the derived T2 is 0 and eqn_bound_final_u "
+        "forces u1 = 0: the six-mode gait needs f_bw > f_fw.",
+        "",
+        (Check("T2 at f_fw = f_bw", lambda d: 0, lambda d: d.gait.T2.subs(f_fw, f_bw)),),
     ),
     Record(
         "unlabelled:u_nonnegative",
@@ -195,5 +200,25 @@ RECORDS = (
         "",
         "tests/test_gait.py::test_T3_from_sequence",
         (Check("T3", lambda d: printed.T3_PRINTED, lambda d: d.gait.T3),),
+    ),
+    Record(
+        "unlabelled:any_F_periodic",
+        "'Hence, for given T and T1, any piecewise continuous F(t) for t in [t1, t1+T/2] can "
+        "generate a periodic motion with period T' (after eqn_T3)",
+        "erratum",
+        "False as stated: x2'(t2) = 0, x1'(t3) = 0 and v(t4) = -v1 (STEP 1) fix u1 + v1 and u1 "
+        "from H(t1+T1) and G(t2+T2) and leave one condition on F alone, I(t3+T3) - H(t1+T1) = "
+        "c3 - c1 = T f_fw/(1+rho). A constant F = c meets it only for c (T3 - T1) = "
+        "T f_fw/(1+rho); for any other F the symmetric six-mode motion with these T1, T2, T3 "
+        "does not close.",
+        "tests/test_register.py::test_not_every_F_closes_the_gait",
+        (
+            Check(
+                "I(t3+T3) - H(t1+T1): any constant F = c (as claimed) vs STEP 1",
+                lambda d: _c * (T3 - T1),
+                lambda d: d.boundary.I_end - d.boundary.H_end,
+                False,
+            ),
+        ),
     ),
 )
