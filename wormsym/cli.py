@@ -35,13 +35,13 @@ GAIT_OPTIONS = GAIT_NAMES  # the one parameter table, wormsym.params.GAIT_PARAME
 GAIT_HELP = {p.name: p.help for p in GAIT_PARAMETERS}
 
 
-def _add_gait_options(p: argparse.ArgumentParser) -> None:
+def _add_gait_options(p: argparse.ArgumentParser, required: bool = True) -> None:
     g = p.add_argument_group("gait parameters (numbers or fractions such as 9/4)")
     for name in GAIT_OPTIONS:
         g.add_argument(
             "--" + name.replace("_", "-"),
             dest=name,
-            required=True,
+            required=required,
             metavar="X",
             help=GAIT_HELP[name],
         )
@@ -239,6 +239,20 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
     """Build the gait's force over one period from the derived values and simulate it."""
     from .design import simulate_gait
 
+    given = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is not None]
+    if ns.model is not None:
+        from .crawler import model_cli_options, run_cli
+
+        model_cli_options(ns, given)
+        print(run_cli(ns.model, ns.periods, ns.json, use_float=ns.float))
+        return 0
+    missing = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is None]
+    if missing:
+        raise ParameterError(
+            f"the gait options {' '.join(missing)} are required (or give --model FILE)"
+        )
+    if ns.periods is not None or ns.float:
+        raise ParameterError("--periods and --float need --model")
     p = _gait(ns)
     rtol = float(parse_number("--rtol", ns.rtol))
     if not 1e-13 <= rtol <= 1e-3:
@@ -254,13 +268,6 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
             f"the {ns.design} design's force is undefined at this point (a piece of zero "
             f"duration: division by zero){why}"
         ) from None
-    if ns.design == "optimal" and not run.meets_L:
-        print(
-            f"wormsym simulate: note: L = {float(p.L):.12g} is not attainable "
-            f"(E in [{float(values['E_min']):.12g}, {float(values['E_max']):.12g}]); "
-            "H and I are constant, so E(T) != L",
-            file=sys.stderr,
-        )
     out = run.summary()
     if out["X"] == 0:
         raise ParameterError(
@@ -281,6 +288,21 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
         print("force on [0, T/2) (F = |f|; f(t + T/2) = -f(t)):")
         for a in out["force"]:
             print(f"  [{a['start']:.12g}, {a['end']:.12g})  F = {a['F']:.12g}")
+    if ns.design == "optimal" and not run.meets_L:  # after the output: an error stays one line
+        print(
+            f"wormsym simulate: note: L = {float(p.L):.12g} is not attainable "
+            f"(E in [{float(values['E_min']):.12g}, {float(values['E_max']):.12g}]); "
+            "H and I are constant, so E(T) != L",
+            file=sys.stderr,
+        )
+    return 0
+
+
+def cmd_models(ns: argparse.Namespace) -> int:
+    """List the built-in crawler models."""
+    from .crawler import models_listing
+
+    print(models_listing())
     return 0
 
 
@@ -373,7 +395,22 @@ def build_parser() -> argparse.ArgumentParser:
     )
     e.set_defaults(func=cmd_evaluate)
     sm = sub.add_parser("simulate", help="simulate one period of the gait's force")
-    _add_gait_options(sm)
+    _add_gait_options(sm, required=False)  # required unless --model (checked in cmd_simulate)
+    sm.add_argument(
+        "--model",
+        metavar="FILE",
+        help="simulate a crawler model instead: a TOML file or a built-in name "
+        "(wormsym models lists them); N blocks, exact",
+    )
+    sm.add_argument(
+        "--periods",
+        metavar="K",
+        help="with --model: simulate K periods and report the last (default: until the "
+        "motion repeats, at most 50)",
+    )
+    sm.add_argument(
+        "--float", action="store_true", help="with --model: float arithmetic (default exact)"
+    )
     sm.add_argument("--json", action="store_true", help="print one JSON object")
     sm.add_argument(
         "--method",
@@ -401,6 +438,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sm.add_argument("--no-check", action="store_true", help="skip the STEP 4 conditions")
     sm.set_defaults(func=cmd_simulate)
+    mo = sub.add_parser("models", help="list the built-in crawler models (for simulate --model)")
+    mo.set_defaults(func=cmd_models)
     x = sub.add_parser("export", help="write the formulas as code (SymPy printers)")
     x.add_argument(
         "--lang",
