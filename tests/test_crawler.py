@@ -1,0 +1,310 @@
+"""Crawler models (TOML, built-ins) and the N-block exact simulator behind them."""
+
+import json
+from fractions import Fraction
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from wormsym import crawler
+from wormsym.cli import main
+from wormsym.params import ParameterError
+from wormsym.simulate import PiecewiseConstant, simulate_chain
+from wormsym.simulate.chain import Block
+from wormsym.simulate.force import as_profile
+from wormsym.simulate.ivp import integrate_chain
+
+R = Fraction
+KEYS = (
+    "X",
+    "V",
+    "block_displacement",
+    "actuator_work",
+    "actuator_work_positive",
+    "dissipation",
+    "excursion_min",
+    "excursion_max",
+    "E",
+    "period_error",
+    "periodic",
+    "modes",
+)
+
+
+def _toml(n, period=6, extra="", block=None, actuators=None):
+    """A valid N-block model file (travelling pulses), with optional edits."""
+    lines = [f'name = "chain-{n}"', f"period = {period}", extra]
+    for i in range(n):
+        b = block(i) if block else f'mass = {1 + i % 3}\nf_fw = "1/10"\nf_bw = "{3 + i % 2}/2"'
+        lines += ["[[block]]", b]
+    acts = actuators if actuators is not None else n - 1
+    for k in range(acts):
+        shift = k % 3
+        segs = [[1, 3], [2, -2], [3, 0]]
+        segs = segs[shift:] + segs[:shift]
+        lines += ["[[actuator]]", f"segments = {json.dumps(segs)}"]
+    return "\n".join(lines) + "\n"
+
+
+def _cli(args, capsys):
+    rc = main(args)
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+@pytest.mark.parametrize("n", range(2, 11))
+def test_schema_files_for_N_2_to_10(n, tmp_path, capsys):
+    f = tmp_path / f"chain{n}.toml"
+    f.write_text(_toml(n))
+    rc, out, err = _cli(["simulate", "--model", str(f), "--periods", "3", "--json"], capsys)
+    assert rc == 0, err
+    rep = json.loads(out)
+    for k in KEYS:
+        assert k in rep
+    assert rep["N"] == n and rep["periods"] == 3 and rep["exact"] is True
+    for k in ("block_displacement", "dissipation", "modes"):
+        assert len(rep[k]) == n
+    for k in ("actuator_work", "actuator_work_positive", "excursion_min", "excursion_max", "E"):
+        assert len(rep[k]) == n - 1
+    assert all(m["state"] in ("forward", "backward", "stuck") for ms in rep["modes"] for m in ms)
+    # the report is the third period: t in [12, 18]; each block's modes tile it
+    for ms in rep["modes"]:
+        assert ms[0]["start"] == 12 and ms[-1]["end"] == 18
+        assert all(a["end"] == b["start"] for a, b in zip(ms, ms[1:], strict=False))
+    # the ODE route on the same chain (independent: solve_ivp, coupled state)
+    m = crawler.read_model(f)
+    exact = crawler.simulate_model(m, periods=1).result
+    st_ = integrate_chain(
+        [float(b.mass) for b in m.blocks],
+        [float(b.f_fw) for b in m.blocks],
+        [float(b.f_bw) for b in m.blocks],
+        [as_profile(fc) for fc in m.forces(exact=False)],
+        [float(x) for x in m.x0],
+        [float(v) for v in m.v0],
+        0.0,
+        float(m.period),
+    )
+    np.testing.assert_allclose(st_[-1].x1, [float(x) for x in exact.final_state[0]], atol=1e-8)
+    np.testing.assert_allclose(st_[-1].v1, [float(v) for v in exact.final_state[1]], atol=1e-8)
+    W = np.sum([s.work for s in st_], axis=0)
+    np.testing.assert_allclose(W, [float(w) for w in exact.actuator_work], atol=1e-8)
+
+
+def test_paper_model_reproduces_wormsym_simulate(capsys):
+    """The built-in paper model and today's `wormsym simulate` at the README's point."""
+    from wormsym import reproduce
+    from wormsym.design import EXAMPLE_POINT
+
+    # the example point uses the paper's constants (one reference: reproduce.PAPER)
+    for k in ("T", "f_bw", "f_fw", "f_u"):
+        assert float(getattr(EXAMPLE_POINT, k)) == reproduce.PAPER[k]
+    flags = []
+    for k in ("T", "f_bw", "f_fw", "f_u", "L", "T1", "u1", "v1", "Tmin"):
+        flags += ["--" + k.replace("_", "-"), str(getattr(EXAMPLE_POINT, k))]
+    rc, out, err = _cli(["simulate", *flags, "--json"], capsys)
+    assert rc == 0, err
+    old = json.loads(out)
+    rc, out, err = _cli(["simulate", "--model", "paper", "--json"], capsys)
+    assert rc == 0, err
+    new = json.loads(out)
+    assert new["N"] == 2 and new["periods"] == 1 and new["periodic"] is True
+    assert new["period_error"] == 0  # exact: the optimal gait closes exactly
+    for k_new, k_old in (("X", "X"), ("V", "V"), ("kinetic_energy_change", None)):
+        if k_old:
+            assert new[k_new] == pytest.approx(old[k_old], rel=1e-12)
+    assert new["E"][0] == pytest.approx(old["E"], rel=1e-12)
+    assert new["E"][0] == 28  # E(T) = L exactly, rational arithmetic
+    assert new["actuator_work"][0] == pytest.approx(old["actuator_work"], rel=1e-12)
+    assert new["actuator_work_positive"][0] == pytest.approx(
+        old["actuator_work_positive"], rel=1e-12
+    )
+    assert sum(new["dissipation"]) == pytest.approx(old["dissipation"], rel=1e-12)
+    assert new["excursion_min"][0] == pytest.approx(old["d_min"], rel=1e-12)
+    assert new["excursion_max"][0] == pytest.approx(old["d_max"], rel=1e-12)
+    # each block's modes switch where the (independent) ODE route's regimes do
+    from wormsym.design import simulate_gait
+
+    ivp = simulate_gait(EXAMPLE_POINT, "optimal", method="ivp").result
+    for i in range(2):
+        names = {1: "forward", -1: "backward", 0: "stuck"}
+        ref = []
+        for p in ivp.pieces:
+            if p.t1 > p.t0 and (not ref or ref[-1][1] != names[p.regime[i]]):
+                ref.append((p.t0, names[p.regime[i]]))
+        got = [(m["start"], m["state"]) for m in new["modes"][i]]
+        assert [g[1] for g in got] == [r[1] for r in ref]
+        np.testing.assert_allclose([g[0] for g in got], [r[0] for r in ref], atol=1e-7)
+
+
+rationals = st.fractions(min_value=-4, max_value=4, max_denominator=6)
+durations = st.fractions(min_value=R(1, 4), max_value=2, max_denominator=4)
+
+
+@st.composite
+def chains(draw):
+    n = draw(st.integers(2, 5))
+    blocks = []
+    for _ in range(n):
+        ff = draw(st.fractions(R(1, 10), 1, max_denominator=10))
+        fb = ff + draw(st.fractions(0, 1, max_denominator=10))
+        blocks.append(Block(draw(st.fractions(R(1, 2), 3, max_denominator=4)), ff, fb))
+    forces = []
+    for _ in range(n - 1):
+        ds = draw(st.lists(durations, min_size=1, max_size=5))
+        vals = draw(st.lists(rationals, min_size=len(ds), max_size=len(ds)))
+        br = [R(0)]
+        for d in ds:
+            br.append(br[-1] + d)
+        forces.append(PiecewiseConstant(tuple(br), tuple(vals), periodic=True))
+    v0 = draw(st.lists(rationals, min_size=n, max_size=n))
+    return blocks, forces, v0
+
+
+@given(chains(), st.fractions(1, 8, max_denominator=3))
+def test_exact_balances_on_rational_chains(chain, span):
+    """Energy: sum of actuator work = sum of dissipation + change of kinetic energy;
+    momentum: the actuators are internal, so sum m_i dv_i = the friction impulse --
+    both as exact rational equalities."""
+    blocks, forces, v0 = chain
+    n = len(blocks)
+    r = simulate_chain(blocks, forces, list(range(n)), v0, (0, span))
+    W, D = r.actuator_work, r.dissipation
+    assert all(isinstance(x, Fraction) for x in (*W, *D))
+    assert sum(W) == sum(D) + r.kinetic_energy_change
+    impulse = 0
+    for b, tr in zip(r.blocks, r.tracks, strict=True):
+        for t0, t1, s, fl, fr in zip(tr.t0, tr.t1, tr.state, tr.fl, tr.fr, strict=True):
+            # friction on the block: -f_fw forward, +f_bw backward, -(applied) when stuck
+            fric = b.f_fw if s > 0 else (-b.f_bw if s < 0 else fl - fr)
+            impulse -= fric * (t1 - t0)
+    (_, va), (_, vb) = r.initial_state, r.final_state
+    dp = sum(b.mass * (w1 - w0) for b, w0, w1 in zip(r.blocks, va, vb, strict=True))
+    assert dp == impulse
+    # per block: dissipation >= 0, a stuck block does not move, velocities never
+    # change sign inside a piece
+    for tr in r.tracks:
+        for s, x0, x1, w0, w1 in zip(tr.state, tr.x0, tr.x1, tr.v0, tr.v1, strict=True):
+            if s == 0:
+                assert x0 == x1 and w0 == w1 == 0
+            else:
+                assert s * w0 >= 0 and s * w1 >= 0
+    assert all(d >= 0 for d in D)
+
+
+def test_stuck_blocks_are_decided_independently():
+    """Three blocks at rest: equal actuator forces leave the middle block with zero net
+    push (stuck) while the end blocks break away -- no coupling through the stuck one."""
+    blocks = [Block(1, R(1, 10), 1)] * 3
+    f = PiecewiseConstant((0, 1), (R(3, 2),))
+    r = simulate_chain(blocks, [f, f], [0, 1, 2], [0, 0, 0], (0, 1))
+    assert [m["state"] for m in r.modes(1)] == ["stuck"]
+    assert r.modes(0)[0]["state"] == "backward"  # -3/2 < -f_bw
+    assert r.modes(2)[0]["state"] == "forward"
+    x, v = r.final_state
+    assert v == [R(-1, 2), 0, R(7, 5)] and x[1] == 1
+    # exactly at a threshold: the rear block pushed with -f_bw stays (a stick)
+    r = simulate_chain(blocks, [PiecewiseConstant((0, 1), (1,)), f], [0, 1, 2], [0, 0, 0], (0, 1))
+    assert r.tracks[0].state == [0] and r.tracks[0].edge == [-1]
+
+
+def _write(tmp_path, text):
+    p = tmp_path / "bad.toml"
+    p.write_text(text)
+    return str(p)
+
+
+BAD_FILES = [
+    ("wrong actuator count", lambda: _toml(3, actuators=1), "3 blocks need N - 1 = 2 actuator"),
+    (
+        "durations",
+        lambda: _toml(2).replace("[[1, 3], [2, -2], [3, 0]]", "[[1, 3], [2, -2], [2, 0]]"),
+        "actuator[0].segments: the durations sum to 5, not to the period 6",
+    ),
+    (
+        "f_fw > f_bw",
+        lambda: _toml(2, block=lambda i: 'mass = 1\nf_fw = 2\nf_bw = "3/2"'),
+        "block[0]: f_fw <= f_bw is violated",
+    ),
+    (
+        "mass",
+        lambda: _toml(2, block=lambda i: f"mass = {-i}\nf_fw = 1\nf_bw = 2"),
+        "block[0].mass must be > 0",
+    ),
+    ("non-finite", lambda: _toml(2, period="inf"), "period must be a finite number"),
+    ("non-finite string", lambda: _toml(2, period='"nan"'), "period must be a finite number"),
+    ("unknown top key", lambda: _toml(2, extra="colour = 3"), "unknown key 'colour'"),
+    (
+        "unknown block key",
+        lambda: _toml(2, block=lambda i: "mass = 1\nf_fw = 1\nf_bw = 2\nradius = 1"),
+        "unknown key block[0].radius",
+    ),
+    ("bool", lambda: _toml(2, period="true"), "period must be a number, got a bool"),
+    ("fraction", lambda: _toml(2, period='"6/0"'), "period must be a number or a fraction"),
+    ("toml syntax", lambda: "period = = 3\n", "is not valid TOML"),
+    ("missing key", lambda: 'name = "x"\nperiod = 1\n', "missing key 'block'"),
+    ("one block", lambda: _toml(1, actuators=1), "a crawler needs N >= 2 blocks, got 1"),
+]
+
+
+@pytest.mark.parametrize("case, text, msg", BAD_FILES, ids=[c[0] for c in BAD_FILES])
+def test_bad_model_files_get_one_line(case, text, msg, tmp_path, capsys):
+    path = _write(tmp_path, text())
+    rc, out, err = _cli(["simulate", "--model", path, "--json"], capsys)
+    assert rc == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith("wormsym simulate: error: ")
+    assert msg in err, err
+
+
+@pytest.mark.parametrize(
+    "args, msg",
+    [
+        (["--model", "no-such-model"], "no such file and no built-in model"),
+        (["--model", "/nonexistent/x.toml"], "does not exist"),
+        (["--model", "inchworm", "--periods", "0"], "--periods must be an integer"),
+        (["--model", "inchworm", "--periods", "2.5"], "--periods must be an integer"),
+        (["--model", "inchworm", "--T", "3"], "--model replaces the gait options"),
+        (["--model", "inchworm", "--method", "ivp"], "does not apply to --model"),
+        (["--T", "10", "--periods", "2"], "are required"),
+    ],
+)
+def test_bad_model_options(args, msg, capsys):
+    rc, out, err = _cli(["simulate", *args], capsys)
+    assert rc == 2 and err.count("\n") == 1 and msg in err, err
+
+
+def test_builtin_models(capsys):
+    rc, out, err = _cli(["models"], capsys)
+    assert rc == 0
+    names = [line.split()[0] for line in out.splitlines()]
+    assert names[0] == "paper" and {"three-piece", "inchworm", "wave-5"} <= set(names)
+    for name in names[1:]:
+        m = crawler.load_model(name)
+        assert m.n >= 2 and len(m.actuators) == m.n - 1
+    # the inchworm: neither block ever slides backward, D/X = 2 f_fw exactly (the floor)
+    run = crawler.simulate_model(crawler.load_model("inchworm"))
+    r = run.result
+    assert run.periodic and run.periods == 1
+    assert all(m["state"] != "backward" for i in range(2) for m in r.modes(i))
+    assert sum(r.dissipation) / r.com_distance == 2 * r.blocks[0].f_fw
+
+
+def test_model_defaults_and_float_mode():
+    m = crawler.parse_model(
+        {
+            "period": "3/2",
+            "block": [{"mass": 1, "f_fw": 0.1, "f_bw": 1}] * 3,
+            "actuator": [{"segments": [[0.5, 2], [1, -2]]}] * 2,
+        }
+    )
+    assert m.x0 == (0, 1, 2) and m.v0 == (0, 0, 0)
+    assert m.blocks[0].f_fw == R(1, 10)  # a TOML float is the decimal it is written as
+    a = crawler.simulate_model(m, periods=2)
+    b = crawler.simulate_model(m, periods=2, exact=False)
+    ra, rb = a.report(), b.report()
+    assert ra["exact"] and not rb["exact"]
+    for k in ("X", "V", "period_error"):
+        assert rb[k] == pytest.approx(ra[k], rel=1e-12, abs=1e-12)
+    with pytest.raises(ParameterError, match="periods must be an integer"):
+        crawler.simulate_model(m, periods=0)
