@@ -279,3 +279,16 @@ def test_lean_period_map_equals_the_exact_simulator():
         got = lean_period(0.1, 1.0, list(d), list(v), *w)
         for a, b in zip(got, ref, strict=True):
             assert abs(a - b) <= 1e-12 * max(1.0, abs(b))
+
+
+def test_three_block_crawler_energy_reaches_its_floor():
+    """Stretch: on the three-piece model the search finds a gait at the N-block floor."""
+    from wormsym.crawler import load_model
+    from wormsym.optimize.chain_search import energy_floor_chain, optimize_crawler
+
+    m = load_model("three-piece")
+    g = optimize_crawler(m, "energy", f_u=5.0, L=4.0, n_random=0, budget=20, progress=False)
+    assert g is not None
+    assert all(abs(e - 4.0) <= 1e-9 * 4.0 for e in g.excursions)
+    assert g.period_error <= 1e-9 and g.d_drift <= 1e-9
+    assert abs(g.P_u - energy_floor_chain(m)) <= 1e-12
