@@ -307,3 +307,13 @@ def test_not_every_F_closes_the_gait(c, closes):
     pcs = simulate([(0, Tv / 2, c)], ffw, fbw, (w1_0, w2_0))
     assert merged_modes(pcs) == [(1, T1v), (2, T2v), (3, T3v)]
     assert (_state_at(pcs, Tv / 2) == (w2_0, w1_0)) == closes
+
+
+def test_F_equal_f_bw_does_not_reverse():
+    """Block 1 at rest, block 2 moving forward: f = f_bw leaves block 1 at rest (static
+    friction holds it), f = f_bw + 1/10 reverses it backward (exact simulation)."""
+    ffw, fbw = R(1, 10), R(1)
+    for f, reverses in ((fbw, False), (fbw + R(1, 10), True)):
+        pcs = simulate([(0, 1, f)], ffw, fbw, (0, R(1)))
+        assert all(q.regime[0] == ("-" if reverses else "0") for q in pcs)
+        assert (pcs[-1].w1.subs(t_sym, 1) < 0) == reverses

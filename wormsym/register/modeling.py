@@ -12,6 +12,15 @@ SECTION = "Modeling"
 
 _Fs = sp.Symbol("F", positive=True)
 _c = sp.Symbol("c", positive=True)  #: a constant actuator magnitude
+_epos, _bpos = sp.symbols("e_pos b_pos", positive=True)
+_Fpos = f_bw.subs(f_bw, f_fw + _bpos) + _epos  # F = f_bw + e with f_bw = f_fw + b
+
+
+def _max_acc(d: Derived) -> sp.Expr:
+    """The largest |x_i''| over cases 1-6 at F = f_bw + e, f_bw = f_fw + b (e, b > 0)."""
+    accs = [a for c in range(1, 7) for a in (d.modes[c].x1dd, d.modes[c].x2dd)]
+    sub = {_Fs: f_bw + _epos}
+    return sp.simplify(sp.Max(*(sp.Abs(a.subs(sub)) for a in accs)).subs(f_bw, f_fw + _bpos))
 
 
 def _upper_limit_t(ex: sp.Expr) -> sp.Expr:
@@ -147,6 +156,35 @@ RECORDS = (
         "tests/test_reproduce.py::test_figure2_orbit_is_periodic",
     ),
     Record("eqn_actuator", "|f| = F on a period, f(t + T) = f(t)", "definition"),
+    Record(
+        "unlabelled:nonlinearity_bound",
+        "'the nonlinearities in eqn_dyn are bounded by max F + f_bw' (after eqn_actuator)",
+        "agrees",
+        "Over the six modes the largest |x_i''| is F + f_bw (block 2 in case 1, block 1 in case "
+        "4), given f_bw >= f_fw and F >= f_bw.",
+        "tests/test_model.py::test_modes_by_direct_newton",
+        (Check("max |x_i''| over cases 1-6", lambda d: _Fpos + _bpos + f_fw, _max_acc),),
+    ),
+    Record(
+        "unlabelled:F_ge_f_bw_reverses",
+        "'If F(t) >= f_bw, the actuator can change the direction of motion of each part' "
+        "(after eqn_actuator)",
+        "erratum",
+        "Stopping needs no bound, and reversing a block at rest forward needs F > f_fw, but "
+        "reversing it backward needs F > f_bw: at F = f_bw exactly the static friction f_bw "
+        "holds it. The optimal design has such arcs (F = f_bw at the start of case 3, where "
+        "x1' = 0): block 1 then stays at rest; its acceleration, 0, is what case 3's formulas "
+        "give at F = f_bw, so the derivations are unaffected.",
+        "tests/test_register.py::test_F_equal_f_bw_does_not_reverse",
+        (
+            Check(
+                "x1'' of block 1 at rest pushed back by F = f_bw: reversing (< 0) vs case 3",
+                lambda d: -sp.Symbol("a", positive=True),
+                lambda d: d.modes[3].x1dd.subs(_Fs, f_bw),
+                False,
+            ),
+        ),
+    ),
     Record(
         "unlabelled:symmetry",
         "Third assumption: (v4, u4) = (-v1, u1), (x1', x2')(t4) = (x2', x1')(t1), and the "
