@@ -30,6 +30,7 @@ def main() -> int:
     ap.add_argument("--starts", type=int, default=100)
     ap.add_argument("--N", type=int, default=40)
     ap.add_argument("--points", type=int, default=len(POINTS))
+    ap.add_argument("--skip", type=int, default=0, help="skip the first points")
     ap.add_argument("--problems", default="speed,energy")
     ap.add_argument("--out", default="bench/casadi_table.md")
     a = ap.parse_args()
@@ -38,7 +39,7 @@ def main() -> int:
         "| wormsym bound | beats bound |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for pt in POINTS[: a.points]:
+    for pt in POINTS[a.skip : a.points]:
         for pb in a.problems.split(","):
             w = optimize(pb, fast=True, paper=False, **pt)
             vals, times, ok = [], [], 0

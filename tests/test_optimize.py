@@ -181,6 +181,7 @@ def random_force_verdict(T, ff, fb, fu, values, fracs):
     assert E <= bounds.max_excursion(T, fb, ff, fu) * (1 + 1e-9)
     if E > 0:
         assert s["V"] <= bounds.speed_bound(E, fb, ff, fu) * (1 + 1e-9)
+        assert s["V"] <= bounds.speed_bound_period(T, fb, ff, fu) * (1 + 1e-9)
     if s["X"] > 1e-9:
         assert s["W"] / (T * s["X"]) >= bounds.energy_floor(T, ff) * (1 - 1e-9)
     return s

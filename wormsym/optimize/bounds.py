@@ -33,6 +33,19 @@ Hence ``meas{u > h} <= T min(1, phi(h)/theta)`` and, integrating over ``h`` (lay
 cake), ``V = mean(u) <= int_0^{sqrt(kappa L)} min(1, phi(h)/theta) dh``. The bound
 increases with ``L``, so it also bounds the variant ``E <= L``.
 
+*Speed bound from the period* (:func:`speed_bound_period`). The momentum ``x1' + x2'``
+returns, so the friction forces integrate to zero: ``int (F1 + F2) dt = 0``. A block
+sliding forward has ``F = f_fw``, any other block ``F >= -f_bw``; so the time ``S`` the two
+blocks together spend not sliding forward is at least ``2 T f_fw / (f_fw + f_bw)``. A
+forward stretch of block ``i`` (of length ``l``, from rest to rest) rises at rate
+``<= f_u - f_fw`` and falls at rate ``<= f_u + f_fw``, so the block moves at most
+``kappa' l^2 / 2`` on it, ``kappa' = (f_u^2 - f_fw^2)/(2 f_u)``; by convexity
+``X <= kappa' (T - s_i)^2 / 2`` for a block that stops (``s_i`` its time not sliding
+forward). One of the blocks has ``s_i >= S/2`` (a block that never stops leaves
+``s_j = S`` to the other), hence ``V = X/T <= kappa' T / (2 (1 + rho)^2)``, ``rho = f_fw/f_bw``,
+for every periodic gait whatever its excursion. The relay gait at full pump and relay
+force reaches ``(1 - rho^2)/(1 - (f_fw/f_u)^2)`` of it.
+
 *Energy floor* (:func:`energy_floor`, :func:`wormsym.optimal.problem2`):
 ``P_u >= f_fw / T``, with equality iff no block slides backward.
 """
@@ -41,7 +54,15 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["kappa", "max_excursion", "speed_bound", "energy_floor", "v_max"]
+__all__ = [
+    "kappa",
+    "max_excursion",
+    "speed_bound",
+    "speed_bound_period",
+    "speed_bound_all",
+    "energy_floor",
+    "v_max",
+]
 
 
 def kappa(f_bw: float, f_fw: float, f_u: float) -> float:
@@ -82,6 +103,20 @@ def speed_bound(L: float, f_bw: float, f_fw: float, f_u: float) -> float:
     theta = f_fw / alpha
     s1 = math.sqrt((1 - theta) / (1 + theta))
     return v_max(L, f_bw, f_fw, f_u) * (s1 + (math.pi / 2 - 2 * math.atan(s1) - 1 + s1) / theta)
+
+
+def speed_bound_period(T: float, f_bw: float, f_fw: float, f_u: float) -> float:
+    """``kappa' T / (2 (1 + rho)^2)`` with ``kappa' = (f_u^2 - f_fw^2)/(2 f_u)``.
+
+    ``V`` of every periodic gait is at most this, whatever its excursion (module docstring).
+    """
+    rho = f_fw / f_bw
+    return (f_u * f_u - f_fw * f_fw) / (2 * f_u) * T / (2 * (1 + rho) ** 2)
+
+
+def speed_bound_all(T: float, L: float, f_bw: float, f_fw: float, f_u: float) -> float:
+    """The certified speed bound: ``min(speed_bound(L), speed_bound_period(T))``."""
+    return min(speed_bound(L, f_bw, f_fw, f_u), speed_bound_period(T, f_bw, f_fw, f_u))
 
 
 def energy_floor(T: float, f_fw: float) -> float:

@@ -92,7 +92,7 @@ class Problem:
         """The certified bound: lower on ``P_u`` (energy), upper on ``V`` (speed)."""
         if self.problem == "energy":
             return self.floor
-        return bounds.speed_bound(self.L, self.f_bw, self.f_fw, self.f_u)
+        return bounds.speed_bound_all(self.T, self.L, self.f_bw, self.f_fw, self.f_u)
 
 
 @dataclass
@@ -499,7 +499,7 @@ def optimize(
     method.append(
         "bound: energy floor f_fw/T (eqn_P_U)"
         if problem == "energy"
-        else "bound: layer-cake speed bound (wormsym.optimize.bounds.speed_bound)"
+        else "bound: min(layer-cake V_B(L), period bound) (wormsym.optimize.bounds)"
     )
     return OptimizeResult(
         prob, best, value, bound, gap, pc, reason, "; ".join(method), time.perf_counter() - t0

@@ -16,7 +16,14 @@ import sympy as sp
 
 from ..symbols import L, T, f_bw, f_fw, f_u
 
-__all__ = ["RelayClosedForm", "relay_closed_form", "speed_bound", "max_excursion", "kappa"]
+__all__ = [
+    "RelayClosedForm",
+    "relay_closed_form",
+    "speed_bound",
+    "speed_bound_period",
+    "max_excursion",
+    "kappa",
+]
 
 c, F, t, h, tau = sp.symbols("c F t h tau", positive=True)
 
@@ -81,6 +88,22 @@ def max_excursion() -> sp.Expr:
     """``kappa T^2/4``: ``d``'s largest move in a swing of length ``T/2`` (``2 * peak * tau/2``)."""
     peak = kappa() * tau
     return sp.factor((2 * peak * tau / 2).subs(tau, T / 2))
+
+
+@cache
+def speed_bound_period() -> sp.Expr:
+    """``kappa' T / (2 (1 + rho)^2)``, the speed bound from the period.
+
+    Forward stretches as triangles, the stop time from the momentum balance
+    (:mod:`wormsym.optimize.bounds`).
+    """
+    l, s_ = sp.symbols("l s", positive=True)
+    a, b = f_u - f_fw, f_u + f_fw
+    peak = sp.solve(sp.Eq(h / a + h / b, l), h)[0]
+    dist = sp.factor(peak * l / 2)  # the triangle's area: the most a forward stretch moves
+    S_min = sp.solve(sp.Eq(f_fw * (2 * T - s_) - f_bw * s_, 0), s_)[0]
+    X = dist.subs(l, T - S_min / 2)
+    return sp.factor(X / T)
 
 
 @cache
