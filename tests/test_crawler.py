@@ -306,5 +306,22 @@ def test_model_defaults_and_float_mode():
     assert ra["exact"] and not rb["exact"]
     for k in ("X", "V", "period_error"):
         assert rb[k] == pytest.approx(ra[k], rel=1e-12, abs=1e-12)
+    # the float route (vectorised pair quantities) against the rational one, N = 5
+    m = crawler.load_model("wave-5")
+    ra = crawler.simulate_model(m, periods=3).report()
+    rb = crawler.simulate_model(m, periods=3, exact=False).report()
+    for k in (
+        "block_displacement",
+        "actuator_work",
+        "actuator_work_positive",
+        "dissipation",
+        "excursion_min",
+        "excursion_max",
+        "E",
+    ):
+        np.testing.assert_allclose(rb[k], ra[k], rtol=1e-11, atol=1e-11)
+    assert [[m_["state"] for m_ in ms] for ms in ra["modes"]] == [
+        [m_["state"] for m_ in ms] for ms in rb["modes"]
+    ]
     with pytest.raises(ParameterError, match="periods must be an integer"):
         crawler.simulate_model(m, periods=0)

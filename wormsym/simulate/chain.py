@@ -159,23 +159,31 @@ def _merge_segments(
             j += 1
 
 
+def _merge_segments_float(
+    left: list[tuple] | None, right: list[tuple] | None, end: float
+) -> Iterator[tuple[float, float, float, float]]:
+    """:func:`_merge_segments` for floats, vectorised with numpy (the same intervals)."""
+    import numpy as np
+
+    parts = [s for s in (left, right) if s is not None]
+    starts = [np.fromiter((seg[0] for seg in p), float, len(p)) for p in parts]
+    grid = np.unique(np.concatenate([*starts, [end]]))
+    ga = grid[:-1]
+    cols = []
+    for p, st in zip(parts, starts, strict=True):
+        vals = np.fromiter((seg[2] for seg in p), float, len(p))
+        cols.append(vals[np.clip(np.searchsorted(st, ga, side="right") - 1, 0, len(p) - 1)])
+    zero = np.zeros(len(ga))
+    fl = cols[0] if left is not None else zero
+    fr = cols[-1] if right is not None else zero
+    return zip(ga.tolist(), grid[1:].tolist(), fl.tolist(), fr.tolist(), strict=True)
+
+
 def _block_track(blk: Block, segs: Iterator[tuple], x: Number, v: Number, snap: bool) -> Track:
     """Integrate one block event to event (see the module docstring for the physics)."""
     m, ff, fb = blk.mass, blk.f_fw, blk.f_bw
-    tr = Track()
-    T0, T1, X0, V0, X1, V1, A, S, E, FL, FR = (
-        tr.t0,
-        tr.t1,
-        tr.x0,
-        tr.v0,
-        tr.x1,
-        tr.v1,
-        tr.a,
-        tr.state,
-        tr.edge,
-        tr.fl,
-        tr.fr,
-    )
+    rows: list[tuple] = []
+    push = rows.append
     zero = 0 * ff
     for a, b, fl, fr in segs:
         F = fl - fr
@@ -205,21 +213,11 @@ def _block_track(blk: Block, segs: Iterator[tuple], x: Number, v: Number, snap: 
             dt = te - t
             x_end = x + v * dt + acc * dt * dt / 2
             v_end = zero if stop else v + acc * dt
-            T0.append(t)
-            T1.append(te)
-            X0.append(x)
-            V0.append(v)
-            X1.append(x_end)
-            V1.append(v_end)
-            A.append(acc)
-            S.append(s)
-            E.append(edge)
-            FL.append(fl)
-            FR.append(fr)
+            push((t, te, x, v, x_end, v_end, acc, s, edge, fl, fr))
             x, v, t = x_end, v_end, te
             if t >= b:
                 break
-    return tr
+    return Track(*map(list, zip(*rows, strict=True)))
 
 
 def _positive_part_integral(p0: Number, p1: Number, dt: Number) -> Number:
@@ -316,31 +314,110 @@ class ChainResult:
 
     def _pair_pieces(self, k: int) -> Iterator[tuple]:
         """Pieces common to blocks ``k`` and ``k+1``: ``(ta, tb, j_rear, j_front)``."""
-        A, B = self.tracks[k], self.tracks[k + 1]
+        A1, B1 = self.tracks[k].t1, self.tracks[k + 1].t1
+        na, nb = len(A1), len(B1)
         i = j = 0
         t = self.t_start
-        while i < len(A) and j < len(B):
-            b = min(A.t1[i], B.t1[j])
+        while i < na and j < nb:
+            a1, b1 = A1[i], B1[j]
+            b = a1 if a1 < b1 else b1
             if b > t:
                 yield t, b, i, j
                 t = b
-            if A.t1[i] <= b:
+            if a1 <= b:
                 i += 1
-            if B.t1[j] <= b:
+            if b1 <= b:
                 j += 1
+
+    def _pair_states(self, k: int) -> Iterator[tuple]:
+        """Per common piece of blocks ``k, k+1``: ``(ta, tb, j_front, xa, va, xb, vb, aa, ab)``.
+
+        ``xa, va`` (``xb, vb``) are ``d_k`` and ``x_{k+1}' - x_k'`` at ``ta`` (``tb``);
+        ``aa, ab`` the two accelerations.
+        """
+        A, B = self.tracks[k], self.tracks[k + 1]
+        At0, At1, Ax0, Av0, Ax1, Av1, Aa = A.t0, A.t1, A.x0, A.v0, A.x1, A.v1, A.a
+        Bt0, Bt1, Bx0, Bv0, Bx1, Bv1, Ba = B.t0, B.t1, B.x0, B.v0, B.x1, B.v1, B.a
+
+        def xv(t0, t1, x0, v0, x1, v1, a, t):
+            if t == t1:
+                return x1, v1
+            s = t - t0
+            return x0 + v0 * s + a * s * s / 2, v0 + a * s
+
+        for ta, tb, i, j in self._pair_pieces(k):
+            ai = (At0[i], At1[i], Ax0[i], Av0[i], Ax1[i], Av1[i], Aa[i])
+            bj = (Bt0[j], Bt1[j], Bx0[j], Bv0[j], Bx1[j], Bv1[j], Ba[j])
+            xa1, va1 = xv(*ai, ta)
+            xa2, va2 = xv(*bj, ta)
+            xb1, vb1 = xv(*ai, tb)
+            xb2, vb2 = xv(*bj, tb)
+            yield ta, tb, j, xa2 - xa1, va2 - va1, xb2 - xb1, vb2 - vb1, Aa[i], Ba[j]
+
+    @property
+    def exact(self) -> bool:
+        """Whether the run is in rational arithmetic."""
+        return isinstance(self.t_start, Fraction)
+
+    def _pair_arrays(self, k: int) -> tuple:
+        """Float runs: :meth:`_pair_states` as numpy arrays.
+
+        Vectorised, the same values to round-off: ``ta, tb, f, d_a, dv_a, d_b, dv_b, dacc``.
+        """
+        import numpy as np
+
+        cache = self.__dict__.setdefault("_pairs", {})
+        if k in cache:
+            return cache[k]
+        A, B = self.tracks[k], self.tracks[k + 1]
+        grid = np.unique(np.concatenate([A.t0, B.t0, [float(self.t_end)]]))
+        ta, tb = grid[:-1], grid[1:]
+        cols = []
+        for tr in (A, B):
+            t0 = np.asarray(tr.t0, dtype=float)
+            j = np.clip(np.searchsorted(t0, ta, side="right") - 1, 0, len(t0) - 1)
+            x0, v0, a = (np.asarray(c, dtype=float)[j] for c in (tr.x0, tr.v0, tr.a))
+            sa, sb = ta - t0[j], tb - t0[j]
+            cols.append(
+                (
+                    x0 + v0 * sa + a * sa * sa / 2,
+                    v0 + a * sa,
+                    x0 + v0 * sb + a * sb * sb / 2,
+                    v0 + a * sb,
+                    a,
+                    j,
+                )
+            )
+        (xa1, va1, xb1, vb1, a1, _), (xa2, va2, xb2, vb2, a2, j2) = cols
+        f = np.asarray(B.fl, dtype=float)[j2]
+        cache[k] = (ta, tb, f, xa2 - xa1, va2 - va1, xb2 - xb1, vb2 - vb1, a2 - a1)
+        return cache[k]
 
     @property
     def actuator_work_positive(self) -> list:
         """Per actuator, the positive part of its power ``f_k (x_{k+1}' - x_k')``, integrated."""
+        if not self.exact:
+            import numpy as np
+
+            out = []
+            for k in range(self.n - 1):
+                ta, tb, f, _, dva, _, dvb, _ = self._pair_arrays(k)
+                p0, p1, dt = f * dva, f * dvb, tb - ta
+                both = (p0 >= 0) & (p1 >= 0)
+                cross = (p0 > 0) != (p1 > 0)
+                pos = np.where(p0 > 0, p0, p1)
+                neg = np.where(p0 > 0, p1, p0)
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    part = np.where(cross & ~both, pos * pos * dt / (pos - neg) / 2, 0.0)
+                out.append(float(np.sum(np.where(both, (p0 + p1) * dt / 2, part))))
+            return out
         out = []
         for k in range(self.n - 1):
-            A, B = self.tracks[k], self.tracks[k + 1]
+            fl = self.tracks[k + 1].fl
             tot = 0 * self.blocks[0].f_fw
-            for ta, tb, i, j in self._pair_pieces(k):
-                f = B.fl[j]
-                p0 = f * (B.at(ta, j)[1] - A.at(ta, i)[1])
-                p1 = f * (B.at(tb, j)[1] - A.at(tb, i)[1])
-                tot += _positive_part_integral(p0, p1, tb - ta)
+            for ta, tb, j, _, dva, _, dvb, _, _ in self._pair_states(k):
+                f = fl[j]
+                tot += _positive_part_integral(f * dva, f * dvb, tb - ta)
             out.append(tot)
         return out
 
@@ -375,24 +452,52 @@ class ChainResult:
         zeros of ``x_{k+1}' - x_k'`` inside a common piece (exact).
         Returns ``{"d_min", "t_min", "d_max", "t_max"}``.
         """
-        A, B = self.tracks[k], self.tracks[k + 1]
-        best_lo = best_hi = None
-        for ta, tb, i, j in self._pair_pieces(k):
-            cands = [ta, tb]
-            dv0 = B.at(ta, j)[1] - A.at(ta, i)[1]
-            da = B.a[j] - A.a[i]
-            if da != 0:
-                tz = ta - dv0 / da
-                if ta < tz < tb:
-                    cands.append(tz)
-            for t in cands:
-                d = B.at(t, j)[0] - A.at(t, i)[0]
-                if best_lo is None or d < best_lo[0]:
-                    best_lo = (d, t)
-                if best_hi is None or d > best_hi[0]:
-                    best_hi = (d, t)
-        assert best_lo is not None and best_hi is not None
-        return {"d_min": best_lo[0], "t_min": best_lo[1], "d_max": best_hi[0], "t_max": best_hi[1]}
+        cache = self.__dict__.setdefault("_extrema", {})
+        if k in cache:
+            return cache[k]
+        if not self.exact:
+            import numpy as np
+
+            ta, tb, _, da_, dva, db_, _, dacc = self._pair_arrays(k)
+            ts = [ta[:1], tb]
+            ds = [da_[:1], db_]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                sz = np.where(dacc != 0, -dva / np.where(dacc != 0, dacc, 1.0), -1.0)
+            inside = (sz > 0) & (sz < tb - ta)
+            if np.any(inside):
+                s_ = sz[inside]
+                ts.append(ta[inside] + s_)
+                ds.append(da_[inside] + dva[inside] * s_ + dacc[inside] * s_ * s_ / 2)
+            tt, dd = np.concatenate(ts), np.concatenate(ds)
+            i, j = int(np.argmin(dd)), int(np.argmax(dd))
+            cache[k] = {
+                "d_min": float(dd[i]),
+                "t_min": float(tt[i]),
+                "d_max": float(dd[j]),
+                "t_max": float(tt[j]),
+            }
+            return cache[k]
+        lo = hi = None
+        t_lo = t_hi = None
+        for ta, tb, _, da_, dva, db_, _, aa, ab in self._pair_states(k):
+            if lo is None:
+                lo = hi = da_
+                t_lo = t_hi = ta
+            if db_ < lo:
+                lo, t_lo = db_, tb
+            if db_ > hi:
+                hi, t_hi = db_, tb
+            dacc = ab - aa
+            if dacc != 0:
+                s = -dva / dacc
+                if 0 < s < tb - ta:  # d' = 0 inside: an extremum of d
+                    dz = da_ + dva * s + dacc * s * s / 2
+                    if dz < lo:
+                        lo, t_lo = dz, ta + s
+                    if dz > hi:
+                        hi, t_hi = dz, ta + s
+        cache[k] = {"d_min": lo, "t_min": t_lo, "d_max": hi, "t_max": t_hi}
+        return cache[k]
 
     @property
     def excursion_min(self) -> list:
@@ -573,12 +678,7 @@ def simulate_chain(
             return float(x)
 
     blks = tuple(Block(conv(b.mass), conv(b.f_fw), conv(b.f_bw)) for b in blks)
-    fs = [
-        PiecewiseConstant(
-            tuple(conv(x) for x in f.breaks), tuple(conv(x) for x in f.values), f.periodic
-        )
-        for f in fs
-    ]
+    fs = [f.converted(conv) for f in fs]
     ta, tb = conv(ta), conv(tb)
     for k, f in enumerate(fs):
         f.check_segments(ta, tb, name=f"actuator {k}'s force")
@@ -588,7 +688,10 @@ def simulate_chain(
     for i, blk in enumerate(blks):
         left = segs[i - 1] if i > 0 else None
         right = segs[i] if i < n - 1 else None
-        merged = _merge_segments(left, right, zero)
+        if exact:
+            merged = _merge_segments(left, right, zero)
+        else:
+            merged = _merge_segments_float(left, right, tb)
         tracks.append(_block_track(blk, merged, conv(xs[i]), conv(vs[i]), snap=not exact))
     res = ChainResult(blks, tuple(fs), tracks, ta, tb)
     if not exact:

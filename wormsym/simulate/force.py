@@ -67,6 +67,21 @@ class PiecewiseConstant:
             self.periodic,
         )
 
+    def converted(self, conv: Callable[[Number], Number]) -> PiecewiseConstant:
+        """The same force with ``conv`` applied to every break and value.
+
+        Already validated: no second check; ``self`` if nothing changes.
+        """
+        b = tuple(conv(x) for x in self.breaks)
+        v = tuple(conv(x) for x in self.values)
+        if all(type(x) is type(y) for x, y in zip(b + v, self.breaks + self.values, strict=True)):
+            return self
+        out = object.__new__(PiecewiseConstant)
+        object.__setattr__(out, "breaks", b)
+        object.__setattr__(out, "values", v)
+        object.__setattr__(out, "periodic", self.periodic)
+        return out
+
     def count_segments(self, t0: Number, t1: Number) -> int:
         """An upper bound on ``len(self.segments(t0, t1))``, computed without building it."""
         n = len(self.values)
