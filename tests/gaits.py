@@ -57,20 +57,26 @@ class Point:
         return self.vals[k] if not isinstance(k, str) else self.nums[k]
 
 
+def _interval(lower, upper, vals):
+    """``[max(lower), min(upper)]`` of derived bounds (wormsym.bounds.derive) at ``vals``;
+    ``xreplace`` instead of ``feasible_intervals``' ``subs``: the same Rationals, fast."""
+    lo = max((sp.sympify(e).xreplace(vals) for e in lower), default=sp.Integer(0))
+    return lo, min(sp.sympify(e).xreplace(vals) for e in upper)
+
+
 @functools.lru_cache(maxsize=256)
 def make_point(fbw, rho, eta, period, r1, ru, rv, rt, ell=10) -> Point:
     """A feasible point from relative positions ``r*`` in (0, 1) of each interval."""
+    b = bounds.derive()
     vals = {f_bw: fbw, f_fw: rho * fbw, f_u: eta * fbw, T: period, L: R(ell)}
-    iv = bounds.feasible_intervals(vals)
-    lo, hi = iv["T1"]
-    vals[T1] = lo + r1 * (hi - lo)
-    lo, hi = bounds.feasible_intervals(vals)["u1"]
-    vals[u1] = lo + ru * (hi - lo)
-    iv = bounds.feasible_intervals(vals)
-    lo, hi = iv["v1"]
-    vals[v1] = lo + rv * (hi - lo)
-    lo, hi = iv["Tmin"]
-    vals[Tmin] = lo + rt * (hi - lo)
+    for var, r, lower, upper in (
+        (T1, r1, (), b.T1_upper),
+        (u1, ru, b.u1_lower, b.u1_upper),
+        (v1, rv, b.v1_lower, b.v1_upper),
+        (Tmin, rt, b.Tmin_lower, b.Tmin_upper),
+    ):
+        lo, hi = _interval(lower, upper, vals)
+        vals[var] = lo + r * (hi - lo)
     return Point(vals, _Formulas(vals))
 
 

@@ -80,6 +80,7 @@ def test_complete_optimal_force_simulated(p):
     np.testing.assert_allclose(s["W"] / (float(p[T]) * s["X"]), float(p["P_u"]), rtol=1e-9)
     assert s["period_error"] < 1e-9 * max(1.0, abs(float(p[u1])) * float(p[T]))
     np.testing.assert_allclose(s["t_dmin"], float(p["t_dmin"]), rtol=1e-9)
+    np.testing.assert_allclose(s["t_dmax"], float(p["t_dmax"]), rtol=1e-9)
 
 
 def test_complete_optimal_force_exact_route():
@@ -90,8 +91,9 @@ def test_complete_optimal_force_exact_route():
     segs = [(a, b, F) for a, b, F in arcs] + [(a + Th, b + Th, -F) for a, b, F in arcs]
     pcs = simulate_exact_sym(segs, p[f_fw], p[f_bw], initial_velocities(p))
     assert [m for m, _ in merged_modes(pcs)] == [1, 2, 3, 4, 5, 6]
-    (_, dlo), (_, dhi) = d_extrema(pcs)
+    (tlo, dlo), (thi, dhi) = d_extrema(pcs)
     assert sp.simplify(dhi - dlo - p[L]) == 0
+    assert (tlo, thi) == (p["t_dmin"], p["t_dmax"])
     W = integral(pcs, lambda q: q.f * (q.w2 - q.w1) / 2)
     X = integral(pcs, lambda q: (q.w1 + q.w2) / 2)
     assert sp.simplify(W / (p[T] * X) - p["P_u"]) == 0
