@@ -317,3 +317,22 @@ def test_F_equal_f_bw_does_not_reverse():
         pcs = simulate([(0, 1, f)], ffw, fbw, (0, R(1)))
         assert all(q.regime[0] == ("-" if reverses else "0") for q in pcs)
         assert (pcs[-1].w1.subs(t_sym, 1) < 0) == reverses
+
+
+@pytest.mark.parametrize(
+    "fbw, v1v, closes",
+    [(R(1, 2), R(-3), False), (R(1), R(-3), False), (R(1, 2), R(-199, 67), True)],
+)
+def test_fig2_parameters_give_no_orbit(fbw, v1v, closes):
+    """|f| = 5, u1 = 1, rho = 1/2: T1 and T from Newton (x2'(t2) = 0, x1'(t3) = 0, u periodic);
+    the exact simulation of one period of the symmetric design returns to its start only
+    for the family's v1 (-199/67 at f_bw = 1/2), not for the printed v1 = -3."""
+    F, u1v, ffw = R(5), R(1), fbw / 2
+    w1_0, w2_0 = u1v - v1v, u1v + v1v
+    T1v = -w2_0 / (F + fbw)  # case 1: x2'' = F + f_bw
+    T2v = (w1_0 - (F + ffw) * T1v) / (F + ffw)  # cases 1, 2: x1'' = -F - f_fw
+    rho = ffw / fbw
+    Tv = 2 * T2v * (1 + rho) / (1 - rho)  # u(t1 + T) = u1 (eqn_T2, derived)
+    pcs = simulate([(0, Tv / 2, F), (Tv / 2, Tv, -F)], ffw, fbw, (w1_0, w2_0))
+    assert merged_modes(pcs)[:2] == [(1, T1v), (2, T2v)]
+    assert (_state_at(pcs, Tv) == (w1_0, w2_0)) == closes

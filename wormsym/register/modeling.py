@@ -16,6 +16,12 @@ _epos, _bpos = sp.symbols("e_pos b_pos", positive=True)
 _Fpos = f_bw.subs(f_bw, f_fw + _bpos) + _epos  # F = f_bw + e with f_bw = f_fw + b
 
 
+def _fig2():
+    from ..examples import figure2_conditions
+
+    return figure2_conditions()
+
+
 def _max_acc(d: Derived) -> sp.Expr:
     """The largest |x_i''| over cases 1-6 at F = f_bw + e, f_bw = f_fw + b (e, b > 0)."""
     accs = [a for c in range(1, 7) for a in (d.modes[c].x1dd, d.modes[c].x2dd)]
@@ -151,9 +157,26 @@ RECORDS = (
         "fig_sim",
         "Fig. 2: a periodic orbit, |f| = 5, (v, u, d)(t1) = (-3, 1, 10), rho = 0.5",
         "not a formula",
-        "The stated orbit is checked in the reproduction (wormsym reproduce): with v1 = -3 it "
-        "exists for no positive friction; the orbit of this family has v1 = -199/67.",
-        "tests/test_reproduce.py::test_figure2_orbit_is_periodic",
+        "Its parameters: see unlabelled:fig2_parameters.",
+    ),
+    Record(
+        "unlabelled:fig2_parameters",
+        "Fig. 2's parameters: |f| = 5 constant, (v(t1), u(t1), d1) = (-3, 1, 10), rho = 0.5",
+        "erratum",
+        "No periodic orbit of the paper's gait has these values for any f_bw > 0 (f_bw and T "
+        "are not given): with a constant force the three boundary conditions of STEP 1 leave a "
+        "residual in f_bw whose only root is f_bw = 0 (wormsym.examples.figure2_conditions). "
+        "With u1 = 1 the orbits form a family v1(f_bw) (v1 = -199/67 at f_bw = 1/2, the one "
+        "wormsym reproduce plots), tending to -3 only as f_bw -> 0.",
+        "tests/test_register.py::test_fig2_parameters_give_no_orbit",
+        (
+            Check(
+                "positive f_bw with an orbit (printed: one exists)",
+                lambda d: 1,
+                lambda d: len(_fig2().positive_roots),
+                False,
+            ),
+        ),
     ),
     Record("eqn_actuator", "|f| = F on a period, f(t + T) = f(t)", "definition"),
     Record(
