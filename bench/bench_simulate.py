@@ -68,6 +68,36 @@ def main() -> None:
             f"{abs(s['actuator_work'] - s['dissipation']):10.2e} {len(r.pieces):7d}"
         )
     print(f"speed ratio ivp/exact: {t_iv / t_ex:.1f}x (goal >= 50x)")
+    ivp_vs_exact()
+
+
+def ivp_vs_exact() -> None:
+    """The ODE route against the exact one on every gait wormsym builds (issue 10)."""
+    from wormsym.design import EXAMPLE_POINT, simulate_design
+    from wormsym.simulate import PiecewiseConstant
+
+    print("ivp vs exact (one period; largest |difference| in X, V, E, work, positive work,")
+    print("dissipation; in switch times), README point:")
+    cases = []
+    for kind in ("optimal", "constant"):
+        _, r1 = simulate_design(EXAMPLE_POINT, kind, method="exact")
+        t = time.perf_counter()
+        _, r2 = simulate_design(EXAMPLE_POINT, kind, method="ivp")
+        cases.append((kind, r1, r2, time.perf_counter() - t, float(EXAMPLE_POINT.T)))
+    inch = PiecewiseConstant((0, 1, 10, 11, 20), (1.0, 0.0, -1.0, 0.0), periodic=True)
+    r1 = simulate((0.1, 1.0), inch, (0, 0, 0, 0), periods=1)
+    t = time.perf_counter()
+    r2 = simulate((0.1, 1.0), inch, (0, 0, 0, 0), periods=1, method="ivp")
+    cases.append(("inchworm (F = f_bw)", r1, r2, time.perf_counter() - t, 20.0))
+    keys = ("X", "V", "E", "W", "actuator_work_positive", "dissipation")
+    for name, r1, r2, dt, T in cases:
+        a, b = summary(r1, T), summary(r2, T)
+        err = max(abs(a[k] - b[k]) for k in keys)
+        sw = max(
+            (abs(x - y) for x, y in zip(a["switch_times"], b["switch_times"], strict=True)),
+            default=0.0,
+        )
+        print(f"  {name:22s} ivp {dt:6.3f} s   values {err:.1e}   switch times {sw:.1e}")
 
 
 if __name__ == "__main__":
