@@ -142,3 +142,128 @@ def test_simulate_piece_out_of_band_is_an_error():
     )
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert "eqn_bound" in r.stderr or "outside [f_bw, f_u]" in r.stderr
+
+
+# -- the error contract on the reproducers of issue 10 (in-process; the property test in
+# -- test_cli_properties.py draws many more)
+
+
+def _run(argv, capsys):
+    rc = main(argv)
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def _one_line_error(rc, out, err, *needles):
+    assert rc == 2, (rc, err)
+    assert out == "" and err.count("\n") == 1 and err.endswith("\n"), err
+    assert ": error: " in err and "Traceback" not in err and "internal error" not in err
+    for n in needles:
+        assert n in err, (n, err)
+
+
+def _with(args, option, value):
+    args = list(args)
+    args[args.index(option) + 1] = value
+    return args
+
+
+@pytest.mark.parametrize(
+    "argv, needles",
+    [
+        (["evaluate", *_with(ARGS, "--L", "1e400")], ("--L", "out of range")),
+        (["evaluate", *_with(ARGS, "--L", "1e400"), "--exact"], ("--L", "out of range")),
+        (["simulate", *_with(SIM, "--L", "1e400")], ("--L", "out of range")),
+        (["evaluate", *_with(ARGS, "--T", "9" * 309)], ("--T", "out of range")),
+        (["evaluate", *_with(ARGS, "--T", "1" * 309)], ("violated",)),
+        (["evaluate", *_with(ARGS, "--u1", "-" + "9" * 400), "--exact"], ("--u1", "range")),
+        (["simulate", *SIM, "--exact"], ("unrecognized arguments: --exact",)),
+        (["evaluate", *_with(ARGS, "--f-u", "1e-400")], ("--f-u", "out of range")),
+        (["evaluate", *_with(ARGS, "--L", "1e999999999")], ("--L", "out of range")),
+        (["evaluate", *_with(ARGS, "--v1", "-inf")], ("--v1", "finite")),
+        (["evaluate", *_with(ARGS, "--T", "١٠")], ("--T", "ASCII")),
+        (["evaluate", *_with(ARGS, "--T", "1_0")], ("--T", "fraction like 9/4")),
+        (["evaluate", *_with(ARGS, "--T", "10/0")], ("--T", "division by zero")),
+        (["evaluate", "--T", "10"], ("required",)),
+        (["evaluate", *ARGS, "--bogus"], ("unrecognized arguments: --bogus",)),
+        (["evaluate", *ARGS[:-1]], ("--Tmin", "expected one argument")),
+        (["evaluate", *ARGS, "--no-check"], ("--no-check needs --exact",)),
+        (["simulate", *SIM, "--rtol", "0"], ("--rtol",)),
+        (["simulate", *SIM, "--rtol", "nan"], ("--rtol", "finite")),
+        (["nonsense"], ("invalid choice",)),
+        ([], ("required",)),
+    ],
+)
+def test_bad_input_is_one_line(argv, needles, capsys):
+    _one_line_error(*_run(argv, capsys), *needles)
+
+
+def test_no_check_names_the_undefined_quantity(capsys):
+    """u1 = 3/55 (outside its interval) makes X = 0, so P_u = W/(T X) has no value."""
+    argv = ["evaluate", *_with(ARGS, "--u1", "3/55"), "--exact", "--no-check", "--json"]
+    _one_line_error(*_run(argv, capsys), "P_u", "undefined")
+
+
+def test_no_check_constant_design_at_Tmin_equal_T2(capsys):
+    argv = ["simulate", *_with(SIM, "--Tmin", "45/11"), "--no-check", "--design", "constant"]
+    _one_line_error(*_run(argv, capsys), "Tmin")
+
+
+@pytest.mark.parametrize("command", ["export", "reproduce"])
+@pytest.mark.parametrize("kind", ["file", "missing parent", "through a file", "empty", "blank"])
+def test_bad_out_folder_is_one_line(command, kind, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "f").write_text("x")
+    out = {
+        "file": "f",
+        "missing parent": "no/such/folder",
+        "through a file": "f/sub",
+        "empty": "",
+        "blank": " ",
+    }[kind]
+    lang = ["--lang", "json"] if command == "export" else []
+    rc, o, err = _run([command, *lang, "--out", out], capsys)
+    _one_line_error(rc, o, err, "--out")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]  # nothing written anywhere
+
+
+def test_json_never_prints_nan_or_infinity(capsys):
+    """f_u = 1e300: a finite JSON object or one clean line, never NaN/Infinity."""
+    argv = ["evaluate", *_with(ARGS, "--f-u", "1e300"), "--json"]
+    rc, out, err = _run(argv, capsys)
+    if rc == 0:
+        json.loads(out, parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
+        assert err == ""
+    else:
+        _one_line_error(rc, out, err)
+
+
+def test_an_internal_error_is_one_line_with_exit_1(capsys, monkeypatch):
+    import wormsym.cli as cli
+
+    def broken(ns):
+        raise ZeroDivisionError("planted")
+
+    monkeypatch.setattr(cli, "cmd_evaluate", broken)
+    monkeypatch.delenv("WORMSYM_TRACEBACK", raising=False)
+    rc, out, err = _run(["evaluate", *ARGS], capsys)
+    assert rc == 1 and err.count("\n") == 1 and "internal error: ZeroDivisionError" in err
+    monkeypatch.setenv("WORMSYM_TRACEBACK", "1")
+    with pytest.raises(ZeroDivisionError):
+        main(["evaluate", *ARGS])
+
+
+def test_a_runtime_warning_never_reaches_the_user(capsys, monkeypatch):
+    import warnings
+
+    import wormsym.cli as cli
+
+    def warns(ns):
+        warnings.warn("overflow encountered in multiply", RuntimeWarning, stacklevel=1)
+        print("a result computed past the warning")
+        return 0
+
+    monkeypatch.setattr(cli, "cmd_evaluate", warns)
+    monkeypatch.delenv("WORMSYM_TRACEBACK", raising=False)
+    rc, out, err = _run(["evaluate", *ARGS], capsys)
+    assert rc == 1 and "internal error: RuntimeWarning" in err and err.count("\n") == 1

@@ -173,46 +173,11 @@ def _numeric_values(p: GaitParameters, strict: bool) -> dict[str, object]:
     return values
 
 
-def _violated(p: GaitParameters) -> str:
-    """The STEP 4 condition that ``p`` violates ("" if none)."""
-    from .bounds import check_feasible
-    from .exact import exact_values
-
-    try:
-        check_feasible(exact_values(p))
-    except ParameterError as exc:
-        return f"; --no-check skipped the condition that excludes it: {exc}"
-    return ""
-
-
 def _exact_values(p: GaitParameters, check: bool, strict: bool) -> dict[str, object]:
-    """:func:`wormsym.exact.evaluate`; with ``check=False`` an undefined quantity is named."""
+    """:func:`wormsym.exact.evaluate` (with ``check=False`` it names an undefined quantity)."""
     from .exact import evaluate
 
-    try:
-        return evaluate(p, check=check, strict=strict)  # type: ignore[return-value]
-    except (ValueError, ZeroDivisionError) as exc:
-        if isinstance(exc, ParameterError) or check:
-            raise
-        import sympy as sp
-
-        from .exact import exact_values, formulas
-
-        vals = exact_values(p)
-        bad = {}
-        for name, expr in formulas().items():
-            if not name.startswith("_"):
-                v = sp.sympify(expr).subs(vals)
-                if not v.is_Rational:
-                    bad[name] = v
-        if not bad:
-            raise  # not an undefined formula: a bug, reported as an internal error
-        names = ", ".join(f"{k} = {v}" for k, v in list(bad.items())[:4])
-        more = f" (and {len(bad) - 4} more)" if len(bad) > 4 else ""
-        raise ParameterError(
-            f"undefined at this point: {names}{more} (a division by zero in the formula)"
-            f"{_violated(p)}"
-        ) from None
+    return evaluate(p, check=check, strict=strict)  # type: ignore[return-value]
 
 
 def cmd_evaluate(ns: argparse.Namespace) -> int:
@@ -258,21 +223,11 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
     if not 1e-13 <= rtol <= 1e-3:
         raise ParameterError(f"--rtol must satisfy 1e-13 <= rtol <= 1e-3, got {ns.rtol}")
     values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
-    try:
-        run = simulate_gait(p, ns.design, method=ns.method, rtol=rtol, values=values)
-    except ZeroDivisionError:
-        why = _violated(p) if ns.no_check else ""
-        if not why:
-            raise  # at a feasible point: a bug, reported as an internal error
-        raise ParameterError(
-            f"the {ns.design} design's force is undefined at this point (a piece of zero "
-            f"duration: division by zero){why}"
-        ) from None
+    run = simulate_gait(p, ns.design, method=ns.method, rtol=rtol, values=values)
     out = run.summary()
     if out["X"] == 0:
         raise ParameterError(
             "P_u = W / (T X) is undefined: the simulated gait does not move (X = 0)"
-            + (_violated(p) if ns.no_check else "")
         )
     _finite("", out, "")  # also in the table: no silent NaN or inf
     if ns.json:
