@@ -475,6 +475,24 @@ def optimize(
             if _better(g, best, prob):
                 best = g
         method.append("multi-start search over forces with f(t + T/2) = -f(t) (exact events)")
+        for _ in range(0 if fast else 2):  # refine: split every half-period segment in two
+            left = budget - (time.perf_counter() - t0)
+            if left < 8 or best is None or not best.source.startswith("symmetric"):
+                break
+            half = best.segments[: len(best.segments) // 2]
+            durs = [x for d, _ in half for x in (d / 2, d / 2)]
+            vals = [x for _, v in half for x in (v, v)]
+            ref = symmetric_search(
+                prob,
+                [(durs, vals, list(best.state0))],
+                progress=progress,
+                budget=0.5 * left,
+                maxiter=150,
+            )
+            if not ref or not _better(ref[0], best, prob):
+                break
+            best = ref[0]
+            best.source = f"symmetric search, refined to {len(durs)} half-period segments"
     if not fast and best is not None and not done:
         cur = best
         for _ in range(3):  # general (asymmetric) rounds while they improve, within the budget
