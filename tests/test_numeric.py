@@ -1,17 +1,22 @@
 """Generated numeric evaluators: up to date, equal to exact evaluation, validated."""
 
+import math
+import re
 import subprocess
 import sys
+import warnings
+from fractions import Fraction as Fr
 from pathlib import Path
 
 import numpy as np
 import pytest
 import sympy as sp
 from gaits import points
-from hypothesis import given
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
 
-from wormsym import catalog, export, numeric
-from wormsym.params import ParameterError
+from wormsym import catalog, exact, export, numeric
+from wormsym.params import GaitParameters, ParameterError
 from wormsym.symbols import CODE_NAME
 
 SHIPPED = Path(numeric.__file__).parent / "formulas.py"
@@ -84,3 +89,210 @@ def test_fast_layers_do_not_import_sympy(module):
 
 def test_numeric_uses_no_sympy_expression_at_call():
     assert all(not isinstance(v, sp.Basic) for v in numeric.evaluate_all(**KW).values())
+
+
+# --- float = exact on every key, across scales, eta -> 1+ and the bounds (issue 10) ---
+
+REL = 1e-9  # the promised agreement (the float path certifies numeric.TOL = 1e-10)
+CLOSED = [(v, f"{v}_{e}") for v in ("u1", "v1", "Tmin") for e in ("lo", "hi")]
+
+
+def _rel_distance(x, b):
+    x, b = Fr(x), Fr(b)
+    scale = max(abs(x), abs(b))
+    return abs(x - b) / scale if scale else Fr(0)
+
+
+def _in_band(kw, pairs):
+    """Some ``x`` within ``numeric.FEAS_REL`` (relative) of its closed bound ``b``."""
+    ex = {k: Fr(v) for k, v in kw.items()}
+    return any(
+        _rel_distance(ex[x], exact.value(b, ex)) <= Fr(numeric.FEAS_REL) for x, b in pairs
+    )
+
+
+@st.composite
+def scaled_points(draw):
+    """A point of the feasible domain (or just outside it) at any scale.
+
+    ``T`` over 1e-9..1e9, the friction scale over 1e-6..1e6 (so ``u1, v1, L`` span far
+    more), ``eta - 1`` in [1e-9, 1e-6] or [1e-6, 10], ``rho`` across (0, 1); each gait
+    variable at either end of its exact interval or inside; ``L`` at ``E_min``,
+    ``E_max`` or between. Inputs exact rationals (points exactly on a bound) or their
+    floats.
+    """
+    T = Fr(10.0 ** draw(st.floats(-9, 9)))
+    fbw = Fr(10.0 ** draw(st.floats(-6, 6)))
+    gap = draw(st.one_of(st.floats(-9, -6), st.floats(-6, 1)))
+    rho = Fr(draw(st.one_of(st.sampled_from([1e-6, 0.5, 1 - 1e-6]), st.floats(1e-3, 0.999))))
+    kw = dict(T=T, f_bw=fbw, f_fw=rho * fbw, f_u=(1 + Fr(10.0**gap)) * fbw, L=Fr(1))
+    kw.update(T1=Fr(0), u1=Fr(0), v1=Fr(0), Tmin=Fr(0))
+    ends = st.one_of(st.sampled_from([0.0, 1.0]), st.floats(0, 1))
+    kw["T1"] = exact.value("T1_hi", kw) * Fr(draw(st.floats(1e-3, 0.999)))
+    for var in ("u1", "v1", "Tmin"):
+        lo, hi = exact.value(f"{var}_lo", kw), exact.value(f"{var}_hi", kw)
+        kw[var] = lo + Fr(draw(ends)) * (hi - lo)
+    lo, hi = exact.value("E_min", kw), exact.value("E_max", kw)
+    kw["L"] = lo + Fr(draw(ends)) * (hi - lo)
+    assume(kw["L"] > 0)
+    out = draw(st.sampled_from([None, None, None, "u1", "v1", "Tmin"]))
+    if out:  # just outside one closed bound
+        lo, hi = exact.value(f"{out}_lo", kw), exact.value(f"{out}_hi", kw)
+        kw[out] = hi + (hi - lo) / 1000 + abs(hi) / 10**6
+    if draw(st.booleans()):
+        kw = {k: float(v) for k, v in kw.items()}
+    return kw
+
+
+def _exact_or_none(kw, check=True):
+    try:
+        return exact.evaluate(GaitParameters(**kw), check=check)
+    except ParameterError:
+        return None
+
+
+@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(scaled_points())
+def test_float_path_equals_exact_path_everywhere(kw):
+    """Every key within 1e-9 (relative; exact zeros exactly), the same feasibility, the
+    same L_attainable — except within FEAS_REL of a closed bound, which the float path
+    counts as on it (and then its values still match the exact formulas there)."""
+    want = _exact_or_none(kw)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            got = numeric.evaluate_point(**kw)
+    except ParameterError:
+        got = None
+    if (want is None) != (got is None):
+        assert got is not None and _in_band(kw, CLOSED), ("feasibility differs", kw)
+        want = _exact_or_none(kw, check=False)
+        if want is None:
+            return
+    if want is None:
+        return
+    for k, w in want.items():
+        if k == "L_attainable":
+            if got[k] != w:
+                assert got[k] and _in_band(kw, [("L", "E_min"), ("L", "E_max")]), kw
+            continue
+        g, w = got[k], float(w)
+        assert math.isfinite(g), (k, g, kw)
+        assert abs(g - w) <= REL * abs(w), (k, g, w, kw)
+
+
+def test_issue_reproducers():
+    """The points of issue 10 where the float path was wrong, or accepted too much."""
+    kw = dict(
+        T=10,
+        f_bw=1,
+        f_fw=Fr(1, 10),
+        f_u=Fr(1001, 1000),
+        L=Fr(3778222158017519, 310224794880000),
+        T1=Fr(5, 22011),
+        u1=Fr(13212003, 5869600),
+        v1=Fr(-3604001, 1600800),
+        Tmin=Fr(39637791, 17617600),
+    )
+    for inputs in (kw, {k: float(v) for k, v in kw.items()}):  # both at their own inputs
+        want = exact.evaluate(GaitParameters(**inputs))
+        got = numeric.evaluate_point(**inputs)
+        for key in ("p_H", "p_I", "lambda_L"):  # p_H was 2.346e-5 for 5.679e-5
+            assert abs(got[key] - float(want[key])) <= 1e-9 * abs(float(want[key])), key
+    small = dict(T=1e-12, f_bw=1, f_fw=0.1, f_u=5, L=2.8e-25, T1=3.0303e-14, u1=3.75e-13)
+    with pytest.raises(ParameterError, match="eqn_bound_final_v"):
+        numeric.evaluate_point(**small, v1=0.0, Tmin=2.0864e-13)
+    with pytest.raises(ParameterError, match="eqn_bound_final_v"):
+        exact.evaluate(GaitParameters(**small, v1=0.0, Tmin=2.0864e-13))
+
+
+def test_points_exactly_on_a_bound_agree():
+    """L exactly E_max, Tmin exactly Tmin_hi, v1 exactly v1_hi: both paths accept."""
+    kw = {k: Fr(v).limit_denominator(10**6) for k, v in KW.items()}
+    kw["v1"] = exact.value("v1_hi", kw)  # sigma_H = 0 there
+    kw["Tmin"] = exact.value("Tmin_hi", kw)
+    kw["L"] = exact.value("E_max", kw)
+    want = exact.evaluate(GaitParameters(**kw))
+    got = numeric.evaluate_point(**kw)
+    assert want["L_attainable"] is True and got["L_attainable"] is True
+    assert want["sigma_H"] == 0 and got["sigma_H"] == 0
+    assert numeric.L_attainable(**{**kw, "L": kw["L"] * (1 + Fr(1, 10**9))}) is np.False_
+
+
+def test_bench_style_sweep_endpoints_are_feasible():
+    """``lo + r (hi - lo)`` at r = 0 and 1 in float lands within rounding of the bounds."""
+    kw = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=28.0, T1=np.linspace(0.05, 0.55, 9))
+    u_lo, u_hi = numeric.u1_lo(**kw), numeric.u1_hi(**kw)
+    for ru in (0.0, 0.3, 1.0):
+        kw["u1"] = u_lo + ru * (u_hi - u_lo)
+        v_lo, v_hi = numeric.v1_lo(**kw), numeric.v1_hi(**kw)
+        lo, hi = numeric.Tmin_lo(**kw), numeric.Tmin_hi(**kw)
+        for r in (0.0, 1.0):
+            v1, Tmin = v_lo + r * (v_hi - v_lo), lo + r * (hi - lo)
+            assert not np.any(numeric.violations(**kw, v1=v1, Tmin=Tmin))
+
+
+# --- bad inputs: a ParameterError naming why, never a NaN, an OverflowError or a warning ---
+
+
+@pytest.mark.parametrize(
+    "value, message",
+    [
+        (10**400, "T = 1e\\+400 overflows floating point"),
+        (None, "T must be a number, got None"),
+        (True, "T must be a real number, got a bool"),
+        (np.bool_(True), "T must be a real number, got a bool"),
+        (10 + 0j, "T must be a real number, got a complex number"),
+        (np.array([1 + 2j]), "complex"),
+        (np.array([True]), "bools"),
+        ("10", "T must be a number"),
+        (Fr(1, 10**400), "underflows"),
+        (math.inf, "T must be finite"),
+    ],
+)
+def test_bad_api_inputs(value, message):
+    with pytest.raises(ParameterError, match=message):
+        numeric.T2(T=value, f_bw=1, f_fw=0.1)
+
+
+def test_nan_entry_gives_nan_at_that_entry_only():
+    T1 = np.array([0.3, np.nan, 0.2])
+    out = numeric.T3(T=10, f_bw=1, f_fw=0.1, f_u=5, T1=T1, invalid="nan")
+    assert np.isnan(out[1]) and np.isfinite(out[[0, 2]]).all()
+    assert out[0] == numeric.T3(T=10, f_bw=1, f_fw=0.1, f_u=5, T1=0.3)
+    with pytest.raises(ParameterError, match="T1 must be finite"):
+        numeric.T3(T=10, f_bw=1, f_fw=0.1, f_u=5, T1=T1)
+
+
+def test_huge_scales_give_finite_values_or_name_the_overflow():
+    """f_u = 1e300: exact fallback, finite values, no RuntimeWarning."""
+    kw = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=1e300)
+    kw["T1"] = 0.5 * float(numeric.T1_hi(**kw))
+    kw["u1"] = float(numeric.u1_lo(**kw) + numeric.u1_hi(**kw)) / 2
+    kw["v1"] = float(numeric.v1_lo(**kw) + numeric.v1_hi(**kw)) / 2
+    kw["Tmin"] = float(numeric.Tmin_lo(**kw) + numeric.Tmin_hi(**kw)) / 2
+    kw["L"] = float(numeric.E_max(**{**kw, "L": 1.0}))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            vals = numeric.evaluate_point(**kw)
+        except ParameterError as exc:
+            assert "overflows floating point" in str(exc) or "undefined" in str(exc)
+        else:
+            assert all(math.isfinite(v) for k, v in vals.items() if k != "L_attainable")
+            want = exact.evaluate(GaitParameters(**kw))
+            for k in ("p_H", "p_I", "E_min", "E_max"):
+                assert abs(vals[k] - float(want[k])) <= REL * abs(float(want[k])), k
+    big = dict(T=1e10, f_bw=1, f_fw=0.1, f_u=1e300)  # V_max = T f_u beta / (4 alpha)
+    with pytest.raises(ParameterError, match=r"V_max = 2\.04545e\+309 overflows floating point"):
+        numeric.V_max(**big)
+    assert np.isnan(numeric.V_max(**big, invalid="nan"))
+
+
+def test_readme_json_key_list_is_the_output():
+    """The README's list of `evaluate --json` keys is exactly what the output has."""
+    readme = (Path(__file__).parents[1] / "README.md").read_text()
+    m = re.search(r"`--json` prints one JSON object with\s+the keys (.*?)\.\s", readme, re.S)
+    assert m, "README: the evaluate --json key list is missing"
+    listed = re.findall(r"`([A-Za-z_0-9]+)`", m.group(1))
+    assert listed == list(numeric.evaluate_point(**KW))

@@ -82,6 +82,25 @@ def _compiled() -> dict[str, object]:
     return out
 
 
+def value(name: str, params: dict[str, Fraction | int]) -> Fraction:
+    """One catalogue formula in exact arithmetic (no feasibility check).
+
+    Parameters
+    ----------
+    name : str
+        A catalogue name (``T1_hi``, ``P_u``, ...).
+    params : dict
+        ``{parameter name: exact number}``; all nine parameters (unused ones may be 0).
+
+    Raises
+    ------
+    ZeroDivisionError
+        Where the formula divides by zero.
+    """
+    fn = _compiled()[name]
+    return Fraction(fn(**{"_" + k: Fraction(v) for k, v in params.items()}))  # type: ignore[operator]
+
+
 def formulas() -> dict[str, sp.Expr]:
     """Every quantity that ``wormsym evaluate`` reports, as a SymPy expression.
 

@@ -34,12 +34,18 @@ value is within ``1e-10`` (relative) of the exact value of the formula at the gi
 inputs, and in practice the fast path serves all but the ill-conditioned entries.
 
 Validation, in the order of STEP 4 (:data:`wormsym.labels.CONSTANT_RULES`,
-:data:`wormsym.labels.GAIT_BOUNDS`): finite numbers; ``f_bw > f_fw > 0``, ``T > 0``,
-``L > 0``, ``f_u > f_bw``; then ``0 < T1 < T1_hi``, ``u1``, ``v1``, ``Tmin`` in their
-closed intervals, each as far as its parameters are given. Each comparison is decided
-exactly: by the certified float bound where the margin exceeds the error bound, else in
-exact arithmetic, so a point exactly on a bound is feasible here exactly when it is in
-:func:`wormsym.bounds.check_feasible`.
+:data:`wormsym.labels.GAIT_BOUNDS`, the rules that :mod:`wormsym.params` and
+:func:`wormsym.bounds.check_feasible` apply too): finite numbers; ``f_bw > f_fw > 0``,
+``T > 0``, ``L > 0``, ``f_u > f_bw``; then ``0 < T1 < T1_hi``, ``u1``, ``v1``, ``Tmin`` in
+their closed intervals, each as far as its parameters are given. Each comparison is
+decided exactly (by the certified float value where its error bound leaves no doubt, else
+in exact arithmetic), with one scale-aware allowance: a closed bound (and
+``E_min <= L <= E_max`` for :func:`L_attainable`) counts as met when missed by at most
+``FEAS_REL = 1e-12`` relative to the larger magnitude of the two sides, because a float
+input placed on a bound (``lo + 1.0 * (hi - lo)``) lands within rounding of it. So the
+float path and :func:`wormsym.bounds.check_feasible` agree on every point except those
+within that band outside a closed bound, which only the float path accepts; a point
+exactly on a bound (rational inputs) is feasible in both.
 
 ``invalid="raise"`` (default) raises :class:`~wormsym.params.ParameterError` naming the
 first violated condition; ``invalid="nan"`` returns NaN where a condition fails (or an
@@ -95,7 +101,7 @@ class _Inputs:
                 f = np.where(nonfinite, 1.0, f)  # any finite stand-in: the entry is NaN
             self.a[k], self.exact[k] = f, ex
         self.shape = np.broadcast_shapes(*(v.shape for v in self.a.values())) if self.a else ()
-        self.bad = np.zeros(self.shape, dtype=bool)
+        self.bad = np.zeros((), dtype=bool)  # broadcasts; full shape only when needed
         for m in bad:
             self.bad = self.bad | m
         self._exp: dict[str, np.ndarray] = {}
@@ -210,10 +216,9 @@ def _fast(name: str, inp: _Inputs) -> tuple[np.ndarray, np.ndarray]:
     args = [inp.a[k] for k in ARGS[name]]
     with np.errstate(all="ignore"):
         v, e = getattr(_gen, name + "_bound")(*args)
-        v = np.broadcast_to(np.asarray(v, dtype=float), inp.shape)
-        e = np.broadcast_to(np.asarray(e, dtype=float), inp.shape)
+        v, e = np.asarray(v, dtype=float), np.asarray(e, dtype=float)
         safe = _gen.SAFE_EXPONENT[name]
-        ok = np.ones(inp.shape, dtype=bool)
+        ok = np.ones((), dtype=bool)
         for k in ARGS[name]:
             ok = ok & (inp.exponent(k) < safe)
         e = np.where(ok & np.isfinite(v) & np.isfinite(e), e, np.inf)
@@ -228,18 +233,22 @@ def _exact_at(name: str, inp: _Inputs, idx: tuple) -> Fraction | None:
         return None
 
 
-def _entries(mask: np.ndarray) -> list[tuple]:
-    return [tuple(i) for i in np.argwhere(mask)] if mask.ndim else ([()] if mask else [])
+def _entries(mask: np.ndarray, shape: tuple) -> list[tuple]:
+    """The indices (in the broadcast shape) where ``mask`` is true."""
+    if not np.any(mask):
+        return []
+    mask = np.broadcast_to(mask, shape)
+    return [tuple(i) for i in np.argwhere(mask)] if mask.ndim else [()]
 
 
 def _value(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
     """The certified value of a formula, exact where the float bound does not certify."""
     v, e = _fast(name, inp)
     with np.errstate(all="ignore"):
-        redo = ~(e <= TOL * np.abs(v)) & ~inp.bad
-    out = np.array(v, dtype=float)
-    out[inp.bad] = np.nan
-    for idx in _entries(redo):
+        redo = ~(np.isfinite(v) & (e <= TOL * np.abs(v))) & ~inp.bad
+    out = np.array(np.broadcast_to(v, inp.shape), dtype=float)
+    out[np.broadcast_to(inp.bad, inp.shape)] = np.nan
+    for idx in _entries(redo, inp.shape):
         q = _exact_at(name, inp, idx)
         where = f" at index {idx}" if idx else ""
         if q is None:
@@ -263,12 +272,15 @@ def _value(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
 
 def _sign_inputs(inp: _Inputs, left: str, right: str | int) -> np.ndarray:
     """Exact sign of ``left - right`` (``right`` a parameter or a number)."""
-    x = np.broadcast_to(inp.a[left], inp.shape)
-    y = np.broadcast_to(inp.a[right] if isinstance(right, str) else float(right), inp.shape)
-    s = (x > y).astype(int) - (x < y).astype(int)
+    x = inp.a[left]
+    y = inp.a[right] if isinstance(right, str) else float(right)
+    s = (x > y).astype(np.int8) - (x < y).astype(np.int8)
     exact = inp.exact[left] is not None or (isinstance(right, str) and inp.exact[right] is not None)
     if exact:  # rounding is monotone: only equal floats can hide an exact difference
-        for idx in _entries((s == 0) & ~inp.bad):
+        todo = _entries((s == 0) & ~inp.bad, inp.shape)
+        if todo:
+            s = np.array(np.broadcast_to(s, inp.shape))
+        for idx in todo:
             r = inp.fraction(right, idx) if isinstance(right, str) else Fraction(right)
             d = inp.fraction(left, idx) - r
             s[idx] = (d > 0) - (d < 0)
@@ -283,19 +295,20 @@ def _sign_vs(inp: _Inputs, x: np.ndarray, xkey: str, name: str, band: bool = Tru
     bound leaves no doubt, exact arithmetic elsewhere.
     """
     v, e = _fast(name, inp)
-    x = np.broadcast_to(x, inp.shape)
     rel = FEAS_REL if band else 0.0
     with np.errstate(all="ignore"):
         d = x - v
         B = rel * np.maximum(np.abs(x), np.abs(v))
         margin = 2 * e + 8 * _U * (np.abs(x) + np.abs(v)) + _TINY
         above, below = d - B > margin, d + B < -margin
-        inside = (np.abs(d) + margin < B) if band else np.zeros(inp.shape, dtype=bool)
-        s = np.where(above, 1, np.where(below, -1, 0))
+        inside = (np.abs(d) + margin < B) if band else np.zeros((), dtype=bool)
+        s = above.astype(np.int8) - below.astype(np.int8)
         undecided = ~(above | below | inside) & ~inp.bad
-    if np.any(undecided):
+    todo = _entries(undecided, inp.shape)
+    if todo:
+        s = np.array(np.broadcast_to(s, inp.shape))
         rel_q = Fraction(rel)
-        for idx in _entries(undecided):
+        for idx in todo:
             q = _exact_at(name, inp, idx)
             if q is None:
                 s[idx] = 0
@@ -315,7 +328,7 @@ def _check(inp: _Inputs, raise_: bool) -> np.ndarray:
         mask = mask & ~inp.bad
         if raise_:  # the first violated condition raises; nothing to accumulate
             if np.any(mask):
-                raise ParameterError(message_fn(mask))
+                raise ParameterError(message_fn(np.broadcast_to(mask, inp.shape)))
             return
         bad = bad | mask
 
@@ -343,8 +356,12 @@ def _check(inp: _Inputs, raise_: bool) -> np.ndarray:
         def msg(m, var=var, lo_name=lo_name, hi_name=hi_name, open_=open_):
             first = tuple(np.argwhere(m)[0]) if m.ndim else ()
             with np.errstate(all="ignore"):
-                hi_f = float(_fast(hi_name, inp)[0][first])
-                lo_f = 0.0 if lo_name is None else float(_fast(lo_name, inp)[0][first])
+                hi_f = float(np.broadcast_to(_fast(hi_name, inp)[0], m.shape)[first])
+                lo_f = (
+                    0.0
+                    if lo_name is None
+                    else float(np.broadcast_to(_fast(lo_name, inp)[0], m.shape)[first])
+                )
             br = "()" if open_ else "[]"
             iv = (
                 f"the interval is empty ([{lo_f:.12g}, {hi_f:.12g}])"
@@ -360,7 +377,7 @@ def _check(inp: _Inputs, raise_: bool) -> np.ndarray:
 def violations(**kwargs) -> np.ndarray | bool:
     """``True`` where the given parameters violate a condition (see the module doc)."""
     inp = _Inputs(kwargs, nan_ok=True)
-    out = _check(inp, raise_=False)
+    out = np.array(np.broadcast_to(_check(inp, raise_=False), inp.shape))
     return out[()] if out.ndim == 0 else out
 
 
@@ -410,7 +427,7 @@ def _attainable(inp: _Inputs) -> np.ndarray:
     """``E_min <= L <= E_max``, decided exactly."""
     L = inp.a["L"]
     out = (_sign_vs(inp, L, "L", "E_min") >= 0) & (_sign_vs(inp, L, "L", "E_max") <= 0)
-    return out & ~inp.bad
+    return np.broadcast_to(out & ~inp.bad, inp.shape)
 
 
 def L_attainable(*, invalid: str = "raise", **kwargs) -> np.ndarray:
