@@ -238,7 +238,15 @@ def test_cli_json_and_errors(capsys):
         "method",
     ):
         assert k in j
-    for bad in (["--L", "100"], ["--L", "-1"], ["--f-fw", "2"], ["--f-u", "1/2"]):
+    for bad in (
+        ["--L", "100"],
+        ["--L", "-1"],
+        ["--f-fw", "2"],
+        ["--f-u", "1/2"],
+        ["--L", "1e400"],
+        ["--T", "abc"],
+        ["--L", "64"],
+    ):
         args = {"--T": "10", "--f-bw": "1", "--f-fw": "1/10", "--f-u": "5", "--L": "30"}
         args[bad[0]] = bad[1]
         argv = ["optimize", "--problem", "speed", "--fast"] + [x for kv in args.items() for x in kv]

@@ -44,7 +44,12 @@ def run(ns: argparse.Namespace) -> int:
     """Run ``wormsym optimize``; ParameterError propagates (the CLI prints one line, exit 2)."""
     from .core import optimize
 
-    vals = {k: float(as_number(k, getattr(ns, k))) for k in CONSTANTS}
+    vals = {}
+    for k in CONSTANTS:
+        try:
+            vals[k] = float(as_number(k, getattr(ns, k)))
+        except OverflowError:
+            raise ParameterError(f"{k} must be finite, got {getattr(ns, k)}") from None
     for k, x in vals.items():
         if not math.isfinite(x):
             raise ParameterError(f"{k} must be finite, got {x}")
