@@ -252,7 +252,8 @@ def test_cli_json_and_errors(capsys):
         argv = ["optimize", "--problem", "speed", "--fast"] + [x for kv in args.items() for x in kv]
         assert main(argv) == 2
         err = capsys.readouterr().err.strip().splitlines()
-        assert len(err) == 1 and "error" in err[0]
+        errors = [e for e in err if "error" in e]  # progress lines may precede a search failure
+        assert len(errors) == 1 and errors[0] == err[-1] and "Traceback" not in "".join(err)
     with pytest.raises(ParameterError):
         optimize("speed", T=10, f_bw=1, f_fw=0.1, f_u=5, L=1e3)
 
