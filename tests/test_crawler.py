@@ -325,3 +325,15 @@ def test_model_defaults_and_float_mode():
     ]
     with pytest.raises(ParameterError, match="periods must be an integer"):
         crawler.simulate_model(m, periods=0)
+
+
+def test_model_layer_and_simulator_import_no_sympy():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, wormsym.crawler, wormsym.simulate; "
+        "wormsym.crawler.simulate_model(wormsym.crawler.load_model('three-piece'), periods=2); "
+        "sys.exit('sympy' in sys.modules)"
+    )
+    assert subprocess.run([sys.executable, "-c", code]).returncode == 0

@@ -14,7 +14,7 @@ from wormsym.design import half_period_arcs, period_force
 from wormsym.params import Friction, ParameterError
 from wormsym.simulate import PiecewiseConstant, Profile, periodic_orbit, simulate
 from wormsym.simulate.result import summary
-from wormsym.symbols import JH, JI, T1, JGa, JGb, T, Tmin, f_bw, f_fw, f_u, u1, v1
+from wormsym.symbols import JH, JI, T1, JGa, JGb, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
 
 REL = 1e-9
 
@@ -28,15 +28,22 @@ def _params(p):
 
 
 def _run(p, kind, method="exact"):
+    """The package's one pipeline (design.simulate_gait) with the point's exact values."""
     from fractions import Fraction
 
+    from wormsym.design import simulate_gait
+    from wormsym.params import GaitParameters
+
     vals = {k: Fraction(int(v.p), int(v.q)) for k, v in _values(p).items()}
+    vals["L_attainable"] = False  # the constant H and I of the derived boundary values
+    names = {"T": T, "f_bw": f_bw, "f_fw": f_fw, "f_u": f_u, "L": L}
+    names.update({"T1": T1, "u1": u1, "v1": v1, "Tmin": Tmin})
+    gp = GaitParameters(**{k: Fraction(int(p[s].p), int(p[s].q)) for k, s in names.items()})
+    run = simulate_gait(gp, kind, method=method, values=vals)
+    # the pipeline's force is the documented one: the arcs, mirrored with f(t + T/2) = -f(t)
     prm = {k: Fraction(int(v.p), int(v.q)) for k, v in _params(p).items()}
-    arcs = half_period_arcs(vals, prm, kind)
-    force = period_force(arcs, prm["T"])
-    y0 = (0.0, 0.0, float(p[u1] - p[v1]), float(p[u1] + p[v1]))
-    r = simulate((float(p[f_fw]), float(p[f_bw])), force, y0, periods=1, method=method)
-    return r, arcs
+    assert run.force == period_force(half_period_arcs(vals, prm, kind), prm["T"])
+    return run.result, run.arcs
 
 
 def _J_from_arcs(p, arcs):

@@ -50,7 +50,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 
 from ..params import Number, ParameterError, as_number
-from .common import SimulationError
+from .common import SimulationError, to_float
 from .force import PiecewiseConstant
 
 SNAP = 64 * 2.220446049250313e-16  #: float route: a velocity zero this close (rel.) to a break
@@ -675,7 +675,7 @@ def simulate_chain(
     else:
 
         def conv(x):
-            return float(x)
+            return to_float("an input", x)
 
     blks = tuple(Block(conv(b.mass), conv(b.f_fw), conv(b.f_bw)) for b in blks)
     fs = [f.converted(conv) for f in fs]

@@ -16,6 +16,17 @@ class SimulationError(ParameterError, RuntimeError):
     """
 
 
+def to_float(name: str, x: object) -> float:
+    """``float(x)``, or a :class:`ParameterError` naming ``name`` beyond the float range."""
+    try:
+        y = float(x)  # type: ignore[arg-type]
+    except OverflowError:
+        y = math.inf
+    if not math.isfinite(y):
+        raise ParameterError(f"{name} = {x!s:.40} is outside the float range of this route")
+    return y
+
+
 def as_friction(friction: Friction | Sequence[float]) -> Friction:
     """A :class:`~wormsym.params.Friction` from itself or ``(f_fw, f_bw[, m1, m2])``."""
     if isinstance(friction, Friction):

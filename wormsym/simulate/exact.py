@@ -13,7 +13,7 @@ import numpy as np
 
 from ..params import Friction, ParameterError
 from .chain import Block, ChainResult, _positive_part_integral, simulate_chain
-from .common import sign
+from .common import sign, to_float
 from .force import PiecewiseConstant
 from .result import Piece, SimulationResult
 
@@ -113,7 +113,8 @@ def simulate_exact(
         raise ParameterError(
             "the exact route needs a PiecewiseConstant force; use method='ivp' for others"
         )
-    blocks = [Block(float(m), float(fr.f_fw), float(fr.f_bw)) for m in (fr.m1, fr.m2)]
+    ff, fb = to_float("f_fw", fr.f_fw), to_float("f_bw", fr.f_bw)
+    blocks = [Block(to_float(n, m), ff, fb) for n, m in (("m1", fr.m1), ("m2", fr.m2))]
     res = simulate_chain(
         blocks, [force.as_float()], y0[:2], y0[2:], (float(t0), float(t1)), exact=False
     )

@@ -60,10 +60,12 @@ class PiecewiseConstant:
         object.__setattr__(self, "values", v)
 
     def as_float(self) -> PiecewiseConstant:
-        """The same force with float breaks and values."""
+        """The same force with float breaks and values (ParameterError beyond the range)."""
+        from .common import to_float
+
         return PiecewiseConstant(
-            tuple(float(x) for x in self.breaks),
-            tuple(float(x) for x in self.values),
+            tuple(to_float(f"force break {i}", x) for i, x in enumerate(self.breaks)),
+            tuple(to_float(f"force value {i}", x) for i, x in enumerate(self.values)),
             self.periodic,
         )
 

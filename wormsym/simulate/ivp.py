@@ -26,7 +26,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..params import Friction, ParameterError
-from .common import SimulationError, sign
+from .common import SimulationError, sign, to_float
 from .force import MAX_SEGMENTS, PiecewiseConstant, Profile
 from .result import Piece, SimulationResult
 
@@ -360,8 +360,8 @@ def simulate_ivp(
     method : str
         A ``solve_ivp`` method (default ``DOP853``).
     """
-    masses = (float(fr.m1), float(fr.m2))
-    ffw, fbw = (float(fr.f_fw),) * 2, (float(fr.f_bw),) * 2
+    masses = (to_float("m1", fr.m1), to_float("m2", fr.m2))
+    ffw, fbw = (to_float("f_fw", fr.f_fw),) * 2, (to_float("f_bw", fr.f_bw),) * 2
     stretches = integrate_chain(
         masses, ffw, fbw, [force], y0[:2], y0[2:], t0, t1, rtol=rtol, atol=atol, method=method
     )
