@@ -302,3 +302,15 @@ def test_three_block_crawler_energy_reaches_its_floor():
     assert all(abs(e - 4.0) <= 1e-9 * 4.0 for e in g.excursions)
     assert g.period_error <= 1e-9 and g.d_drift <= 1e-9
     assert abs(g.P_u - energy_floor_chain(m)) <= 1e-12
+
+
+def test_numeric_optimize_imports_no_sympy():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from wormsym.optimize import optimize; "
+        "optimize('speed', 10, 1, 0.1, 5, 35.0, fast=True); "
+        "assert 'sympy' not in sys.modules, 'sympy imported'"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)

@@ -208,7 +208,8 @@ def paper_class(
     """The best gait of the paper's class at ``prob`` (``E(T) = L``), measured, or None.
 
     Samples the class's four relative parameters ``(T1r, u_ratio, v_ratio, Tminr)``
-    (:func:`wormsym.second_problem.place`), keeps the points where ``E(T) = L`` is
+    (placed as in :func:`wormsym.second_problem.place`, with the generated evaluators of
+    :mod:`wormsym.numeric`), keeps the points where ``E(T) = L`` is
     attainable and the existence conditions hold, and simulates the ``n_sim`` best by the
     derived formula (:mod:`wormsym.design`, bang-bang ``G``, ``H``, ``I`` placed so that
     ``E = L``). The best *measured* admissible gait is returned. A sampled optimum: a
@@ -216,24 +217,31 @@ def paper_class(
     """
     from .. import numeric
     from ..design import half_period_arcs, period_force
-    from ..second_problem import Constants, _fns, _Generated
+    from ..numeric import formulas
+
+    def fn(name):  # a generated evaluator (no validation) called with all nine parameters
+        idx = [numeric.PARAMS.index(a) for a in numeric.ARGS[name]]
+        f = getattr(formulas, name)
+        return lambda *a: f(*(a[i] for i in idx))
 
     L = prob.L if L is None else L
-    c = Constants(prob.T, prob.f_bw, prob.f_fw, prob.f_u, L)
-    fn, g = _fns(), _Generated()
+
+    def args(T1v, u1v=0.0, v1v=0.0, Tminv=0.0):
+        return (prob.T, prob.f_bw, prob.f_fw, prob.f_u, L, T1v, u1v, v1v, Tminv)
+
     rng = np.random.default_rng(seed)
     T1r, Tr, ur, vr = rng.random((4, n_sample)) * (1 - 2e-6) + 1e-6
     with np.errstate(all="ignore"):
-        T1v = T1r * fn["T1_hi_derived"](*c.args(0.0))
-        ulo, uhi = fn["u_lo"](*c.args(T1v)), fn["u_hi"](*c.args(T1v))
+        T1v = T1r * fn("T1_hi")(*args(0.0))
+        ulo, uhi = fn("u1_lo")(*args(T1v)), fn("u1_hi")(*args(T1v))
         u1 = ulo + ur * (uhi - ulo)
-        vlo, vhi = fn["v_lo_derived"](*c.args(T1v, u1)), fn["v_hi"](*c.args(T1v, u1))
+        vlo, vhi = fn("v1_lo")(*args(T1v, u1)), fn("v1_hi")(*args(T1v, u1))
         v1 = vlo + vr * (vhi - vlo)
-        tlo, thi = fn["tm_lo"](*c.args(T1v, u1, v1)), fn["tm_hi"](*c.args(T1v, u1, v1))
+        tlo, thi = fn("Tmin_lo")(*args(T1v, u1, v1)), fn("Tmin_hi")(*args(T1v, u1, v1))
         Tm = tlo + Tr * (thi - tlo)
-        a = c.args(T1v, u1, v1, Tm)
-        El, Eh = fn["E_min"](*a), fn["E_max"](*a)
-        key = g["V"](*a) if prob.problem == "speed" else -g["P_u"](*a)
+        a = args(T1v, u1, v1, Tm)
+        El, Eh = fn("E_min")(*a), fn("E_max")(*a)
+        key = fn("V")(*a) if prob.problem == "speed" else -fn("P_u")(*a)
         bad = numeric.violations(
             T=prob.T,
             f_bw=prob.f_bw,
