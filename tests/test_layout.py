@@ -1,0 +1,282 @@
+"""The package layout: layers, their import rules, no import cycles.
+
+The layer map below is the one the README's "Layout" section describes. It is written by
+``bench/relayout.py`` (the block between the ``LAYERS`` markers), which moves the modules
+into their layer packages; before that move the map lists the flat modules by layer.
+
+* every module of the package belongs to exactly one declared layer, and every declared
+  name exists (the map cannot go stale silently);
+* the import graph of the package, built statically from every ``import`` statement
+  (module level and inside functions; ``if TYPE_CHECKING:`` blocks excluded), has no
+  cycles;
+* ``wormsym.simulate``, ``wormsym.numeric`` and the numeric modules of
+  ``wormsym.optimize`` (and what they stand on) import no SymPy, and the symbolic layers
+  import no matplotlib: each checked in a fresh interpreter, by importing the modules
+  and looking at ``sys.modules``.
+"""
+
+from __future__ import annotations
+
+import ast
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = ROOT / "wormsym"
+
+# --- LAYERS (written by bench/relayout.py) ---
+#: layer -> module names; a name covers the module and, for a package, its submodules
+LAYERS: dict[str, tuple[str, ...]] = {
+    "root": ("wormsym", "wormsym.__main__"),
+    "model": (
+        "wormsym.symbols",
+        "wormsym.params",
+        "wormsym.labels",
+        "wormsym.cases",
+        "wormsym.model",
+        "wormsym.crawler",
+    ),
+    "derive": (
+        "wormsym.calculus",
+        "wormsym.gait",
+        "wormsym.boundary",
+        "wormsym.excursion",
+        "wormsym.performance",
+        "wormsym.optimal",
+        "wormsym.bounds",
+        "wormsym.schedule",
+        "wormsym.extensions",
+    ),
+    "paper": (
+        "wormsym.printed",
+        "wormsym.register",
+        "wormsym.examples",
+        "wormsym.checks",
+        "wormsym.second_problem",
+        "wormsym.reproduce",
+    ),
+    "numeric": ("wormsym.numeric",),
+    "export": ("wormsym.export", "wormsym.catalog", "wormsym.exact"),
+    "simulate": ("wormsym.simulate",),
+    "pipeline": ("wormsym.design",),
+    "optimize": ("wormsym.optimize",),
+    "peers": ("wormsym.peers",),
+    "app": (
+        "wormsym.cli",
+        "wormsym.book",
+        "wormsym.plots",
+        "wormsym.present",
+        "wormsym.report",
+        "wormsym.outdir",
+    ),
+}
+#: import cycles still present in this layout (bench/relayout.py removes them and empties this)
+PENDING_CYCLES: list[list[str]] = [
+    ["wormsym.excursion", "wormsym.optimal", "wormsym.performance"],
+    ["wormsym.optimize.core", "wormsym.optimize.search"],
+    ["wormsym.simulate", "wormsym.simulate.periodic"],
+]
+# --- end LAYERS ---
+
+#: layers that must not load SymPy (the generated evaluators, the physics, the numeric
+#: optimiser) and the modules they stand on
+SYMPY_FREE = ("wormsym.numeric", "wormsym.simulate", "wormsym.optimize", "wormsym.design")
+#: the one symbolic module inside a SymPy-free layer (the optimiser's closed forms)
+SYMPY_ALLOWED = ("wormsym.optimize.symbolic",)
+#: the symbolic layers: no plotting
+NO_MATPLOTLIB = ("model", "derive", "paper", "export")
+
+
+def _modules() -> dict[str, Path]:
+    """Every module of the package: dotted name -> file."""
+    out = {}
+    for p in sorted(PACKAGE.rglob("*.py")):
+        parts = list(p.relative_to(ROOT).with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts.pop()
+        out[".".join(parts)] = p
+    return out
+
+
+MODULES = _modules()
+
+
+def _covers(name: str, module: str) -> bool:
+    return module == name or module.startswith(name + ".")
+
+
+def layer_of(module: str) -> list[str]:
+    """The layers whose most specific declared name covers ``module``."""
+    best: dict[str, int] = {}
+    for layer, names in LAYERS.items():
+        for n in names:
+            if _covers(n, module):
+                best[layer] = max(best.get(layer, -1), n.count("."))
+    if not best:
+        return []
+    top = max(best.values())
+    return sorted(k for k, v in best.items() if v == top)
+
+
+def _type_checking(node: ast.AST) -> bool:
+    t = node.test if isinstance(node, ast.If) else None
+    return (isinstance(t, ast.Name) and t.id == "TYPE_CHECKING") or (
+        isinstance(t, ast.Attribute) and t.attr == "TYPE_CHECKING"
+    )
+
+
+def _imports(tree: ast.AST):
+    """Every import statement, skipping ``if TYPE_CHECKING:`` bodies."""
+    stack = [tree]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, ast.Import | ast.ImportFrom):
+            yield node
+        for child in ast.iter_child_nodes(node):
+            if isinstance(node, ast.If) and _type_checking(node) and child in node.body:
+                continue
+            stack.append(child)
+
+
+def _resolve(name: str) -> str:
+    while name and name not in MODULES:
+        name = name.rpartition(".")[0]
+    return name
+
+
+def import_graph() -> dict[str, set[str]]:
+    """Module -> the package modules it imports (``from p import m`` counts as ``p.m``)."""
+    graph = {}
+    for mod, path in MODULES.items():
+        is_pkg = path.name == "__init__.py"
+        out = set()
+        for node in _imports(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, ast.Import):
+                out |= {_resolve(a.name) for a in node.names if a.name.split(".")[0] == "wormsym"}
+                continue
+            if node.level:
+                base = mod.split(".") if is_pkg else mod.split(".")[:-1]
+                base = base[: len(base) - node.level + 1]
+                src = ".".join(base + ([node.module] if node.module else []))
+            else:
+                src = node.module or ""
+            if src.split(".")[0] != "wormsym":
+                continue
+            for a in node.names:
+                full = f"{src}.{a.name}"
+                out.add(full if full in MODULES else _resolve(src))
+        out.discard(mod)
+        out.discard("")
+        graph[mod] = out
+    return graph
+
+
+def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components with more than one module (Tarjan), sorted."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on: set[str] = set()
+    found = []
+    sys.setrecursionlimit(max(10_000, sys.getrecursionlimit()))
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                found.append(sorted(comp))
+        return None
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return sorted(found)
+
+
+def test_every_module_is_in_exactly_one_layer():
+    where = {m: layer_of(m) for m in MODULES}
+    assert not [m for m, ls in where.items() if not ls], "modules in no layer"
+    assert not {m: ls for m, ls in where.items() if len(ls) > 1}, "modules in two layers"
+
+
+def test_every_declared_name_exists():
+    declared = [n for names in LAYERS.values() for n in names]
+    assert len(declared) == len(set(declared))
+    assert not [n for n in declared if n not in MODULES], "declared, but no such module"
+
+
+def test_the_import_graph_sees_known_edges():
+    """Positive control for the graph: edges that are there by construction."""
+    g = import_graph()
+    simulate_pkg = "wormsym.simulate"
+    assert f"{simulate_pkg}.chain" in g[simulate_pkg]  # the package re-exports the chain
+    assert any(m.endswith(".params") for m in g[f"{simulate_pkg}.force"])  # a relative ..import
+    assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+
+
+def test_no_import_cycles():
+    found = cycles(import_graph())
+    assert found == sorted(sorted(c) for c in PENDING_CYCLES), (
+        f"import cycles: {found}" + (" (PENDING_CYCLES lists the known ones)" * bool(PENDING_CYCLES))
+    )
+
+
+def _loaded(modules: list[str], banned: str) -> list[str]:
+    """Import ``modules`` in a fresh interpreter; which of them bring in ``banned``."""
+    code = (
+        "import importlib, json, sys\n"
+        f"mods = {modules!r}\n"
+        "for m in mods: importlib.import_module(m)\n"
+        f"print(json.dumps({banned!r} in sys.modules))\n"
+    )
+
+    def run(code: str) -> bool:
+        r = subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=300
+        )
+        assert r.returncode == 0, r.stderr[-2000:]
+        return json.loads(r.stdout.strip().splitlines()[-1])
+
+    if not run(code):
+        return []
+    return [m for m in modules if run(code.replace(f"mods = {modules!r}", f"mods = [{m!r}]"))]
+
+
+def test_numeric_simulate_optimize_import_no_sympy():
+    mods = [
+        m
+        for m in MODULES
+        if any(_covers(n, m) for n in SYMPY_FREE) and not any(_covers(n, m) for n in SYMPY_ALLOWED)
+    ]
+    assert "wormsym.simulate" in mods and "wormsym.numeric.formulas" in mods
+    assert _loaded(mods, "sympy") == []
+
+
+def test_symbolic_layers_import_no_matplotlib():
+    mods = [m for m in MODULES if set(layer_of(m)) & set(NO_MATPLOTLIB)]
+    mods += list(SYMPY_ALLOWED)
+    assert _loaded(mods, "matplotlib") == []
+
+
+def test_the_banned_module_check_can_fail():
+    """Positive control: a module that does import the banned one is reported."""
+    assert _loaded(["wormsym.optimize.symbolic"], "sympy") == ["wormsym.optimize.symbolic"]
