@@ -49,4 +49,5 @@ sphinx:
     nitpick_ignore_regex:
       - ["py:.*", "(sympy|numpy|scipy|matplotlib|np|sp)\\..*"]
       - ["py:.*", "(optional|callable|array_like|float|int|str|bool|dict|tuple|list|sequence|number|rational)"]
+      - ["py:.*", "(fractions|collections\\.abc|pathlib)\\..*"]
       - ["py:class", "None\\..*"]

@@ -1,18 +1,28 @@
-"""The built book, checked in a real browser (headless Chromium via Selenium).
+"""The built book, checked in a real browser (headless Chromium via Selenium), and its PDF.
 
 The book is built once per session (``wormsym.book.build``; the execution cache makes a
-rebuild cheap) and served on 127.0.0.1. Every page must load without console errors,
-every equation must be typeset by MathJax (no raw TeX left), every image must load. A
-screenshot of the index page is saved to ``_build/screenshots/index.png``.
+rebuild cheap) and served on 127.0.0.1 to a browser whose network is blocked (every host
+but the loopback resolves to nothing, and a dead proxy catches the rest); every resource a
+page loads must come from the local server. Every page must load without console errors,
+every equation must be typeset by MathJax (no raw TeX left) and fit its container at 1280
+and at 800 px, every image must load, no built page may name an external URL. The Explore
+page is driven like a reader would (sliders, typed values) and its numbers are compared
+with ``wormsym.numeric`` at the placed point (1e-9 relative). The PDF is built with
+``wormsym book --pdf``'s route and read back with pypdf. The chapters' sources are checked
+for collapsed plumbing cells and their one-line headers; ``CITATION.cff`` against the CFF
+1.2.0 rules and ``pyproject.toml``.
 
 Needs the ``book`` extra and Debian's chromium and chromium-driver (``.ci/run`` installs
-them); without them the tests are skipped and say why.
+them) and, for the PDF, TeX Live (``.ci/run`` installs it); without them the tests are
+skipped and say why.
 """
 
 import functools
 import http.server
+import re
 import shutil
 import threading
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -20,17 +30,19 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 DRIVER = shutil.which("chromedriver")
+CHAPTERS = sorted((ROOT / "derivations").glob("*.md"))
 
-pytest.importorskip("jupyter_book", reason="the book extra is not installed")
-selenium = pytest.importorskip("selenium", reason="selenium (book extra) is not installed")
+
+def _need_book():
+    pytest.importorskip("jupyter_book", reason="the book extra is not installed")
 
 
 @pytest.fixture(scope="module")
 def built():
+    _need_book()
     from wormsym.book import build
 
-    paths = build(report=True)
-    return paths
+    return build(report=True)
 
 
 @pytest.fixture(scope="module")
@@ -46,6 +58,8 @@ def server(built):
 
 @pytest.fixture(scope="module")
 def browser(tmp_path_factory):
+    _need_book()
+    pytest.importorskip("selenium", reason="selenium (book extra) is not installed")
     if not (CHROMIUM and DRIVER):
         pytest.skip("chromium and chromium-driver are not installed (.ci/run installs them)")
     from selenium import webdriver
@@ -62,6 +76,11 @@ def browser(tmp_path_factory):
         "--disable-background-networking",
         "--disable-component-update",
         "--disable-sync",
+        "--disable-dev-shm-usage",
+        # the network is blocked: no name resolves but the loopback, and a dead proxy
+        "--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE 127.0.0.1",
+        "--proxy-server=http://127.0.0.1:9",
+        "--proxy-bypass-list=127.0.0.1",
         "--window-size=1280,900",
         f"--user-data-dir={tmp_path_factory.mktemp('chrome')}",
     ):
@@ -79,6 +98,23 @@ def pages(html: Path) -> list[str]:
     return out
 
 
+def _load(browser, url):
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    browser.get(url)
+    WebDriverWait(browser, 30).until(
+        lambda d: d.execute_script("return document.readyState") == "complete"
+    )
+    # MathJax 3: wait until typesetting has finished
+    WebDriverWait(browser, 60).until(
+        lambda d: d.execute_script(
+            "return !window.MathJax || (MathJax.startup && MathJax.startup.promise"
+            " && (window.__wsdone = window.__wsdone || (MathJax.startup.promise.then("
+            "() => window.__wsok = true), true)) && window.__wsok === true)"
+        )
+    )
+
+
 def test_book_outputs_exist(built):
     index, report = built[0], built[1]
     assert index.exists() and report.exists()
@@ -86,24 +122,11 @@ def test_book_outputs_exist(built):
 
 
 def test_every_page_in_the_browser(server, browser):
-    from selenium.webdriver.support.ui import WebDriverWait
-
     base, html = server
     names = pages(html)
-    assert len(names) >= 13
+    assert len(names) >= 14
     for name in names:
-        browser.get(f"{base}/{name}")
-        WebDriverWait(browser, 30).until(
-            lambda d: d.execute_script("return document.readyState") == "complete"
-        )
-        # MathJax 3: wait until typesetting has finished
-        WebDriverWait(browser, 30).until(
-            lambda d: d.execute_script(
-                "return !window.MathJax || (MathJax.startup && MathJax.startup.promise"
-                " && (window.__wsdone = window.__wsdone || (MathJax.startup.promise.then("
-                "() => window.__wsok = true), true)) && window.__wsok === true)"
-            )
-        )
+        _load(browser, f"{base}/{name}")
         untypeset = browser.execute_script(
             "return Array.from(document.querySelectorAll('.math')).filter("
             "e => !e.querySelector('mjx-container')).map(e => e.textContent.slice(0, 60))"
@@ -121,12 +144,61 @@ def test_every_page_in_the_browser(server, browser):
             "i.naturalWidth > 0)).map(i => i.src)"
         )
         assert broken == [], (name, broken)
+        remote = browser.execute_script(
+            "return performance.getEntriesByType('resource').map(e => e.name)"
+            ".filter(u => !u.startsWith(location.origin) && !/^(data|blob):/.test(u))"
+        )
+        assert remote == [], (name, remote)
         errors = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
         assert errors == [], (name, errors)
     browser.get(f"{base}/index.html")
     shots = ROOT / "_build" / "screenshots"
     shots.mkdir(parents=True, exist_ok=True)
     assert browser.save_screenshot(str(shots / "index.png"))
+
+
+_OVERFLOW_JS = """
+const out = [];
+const col = document.querySelector('article.bd-article') || document.querySelector('main');
+const colBox = col.getBoundingClientRect();
+const style = getComputedStyle(col);
+const right = colBox.right - parseFloat(style.paddingRight) + 1;
+for (const m of col.querySelectorAll('.math')) {  // the page's own text, not its menus
+  const box = m.closest('td, th') || m.parentElement;
+  const inner = m.querySelector('mjx-math') || m;
+  const r = inner.getBoundingClientRect();
+  const limit = Math.min(right, box.getBoundingClientRect().right + 1);
+  if (r.width === 0) continue;
+  const display = m.tagName === 'DIV';  // a display formula scrolls when too wide
+  if (r.right > limit || (display && m.scrollWidth > m.clientWidth + 1)) {
+    out.push([m.textContent.slice(0, 50), Math.round(r.width), Math.round(limit - r.left)]);
+  }
+}
+for (const t of document.querySelectorAll('article table')) {
+  const w = t.parentElement;
+  if (t.getBoundingClientRect().right > right || w.scrollWidth > w.clientWidth + 1) {
+    out.push(['table', Math.round(t.scrollWidth), Math.round(w.clientWidth)]);
+  }
+}
+return out;
+"""
+
+
+@pytest.mark.parametrize("width", [1280, 800])
+def test_formulas_and_tables_fit(server, browser, width):
+    """Every typeset formula and every table fits the text column (and its table cell)."""
+    base, html = server
+    browser.set_window_size(width, 900)
+    try:
+        bad = {}
+        for name in pages(html):
+            _load(browser, f"{base}/{name}")
+            over = browser.execute_script(_OVERFLOW_JS)
+            if over:
+                bad[name] = over[:4]
+        assert bad == {}, bad
+    finally:
+        browser.set_window_size(1280, 900)
 
 
 def test_figures_are_in_the_simulations_chapter(server, browser):
@@ -136,8 +208,150 @@ def test_figures_are_in_the_simulations_chapter(server, browser):
     assert n >= 4
 
 
+_URL = re.compile(r"""(?:src|href|content|action|data-[\w-]+)\s*=\s*["']\s*(?:https?:)?//""", re.I)
+
+
+def test_no_external_url_in_built_pages(built):
+    """No built page names an external URL in an attribute or an inline script/style."""
+    html = built[0].parent
+    found = {}
+    for page in html.rglob("*.html"):
+        text = page.read_text(encoding="utf-8")
+        hits = [m.group(0) for m in _URL.finditer(text)]
+        for block in re.findall(r"<(?:script|style)\b[^>]*>(.*?)</(?:script|style)>", text, re.S):
+            hits += re.findall(r"https?://[^\s\"'<>)]+", block)
+        if hits:
+            found[str(page.relative_to(html))] = hits[:3]
+    assert found == {}, found
+
+
+def _explore_state(browser):
+    vals = browser.execute_script(
+        "const o = {}; for (const e of document.querySelectorAll('[id^=ws-out-]'))"
+        " o[e.id.slice(7)] = e.textContent; const q = {};"
+        " for (const e of document.querySelectorAll('[id^=ws-num-]')) q[e.id.slice(7)] ="
+        " Number(e.value); const s = document.getElementById('ws-status');"
+        " const f = document.getElementById('ws-force').getAttribute('data-arcs');"
+        " const m = document.getElementById('ws-map').getAttribute('data-infeasible-cells');"
+        " return {o, q, label: s.getAttribute('data-label'), status: s.textContent,"
+        " arcs: f ? JSON.parse(f) : null, infeasible_cells: Number(m)}"
+    )
+    return vals
+
+
+def _placed(q):
+    from wormsym.second_problem import Constants, place
+
+    c = Constants(
+        T=q["T"], f_bw=q["f_bw"], f_fw=q["rho"] * q["f_bw"], f_u=q["eta"] * q["f_bw"], L=q["L"]
+    )
+    pl = place(c, q["T1r"], q["Tminr"], q["u_ratio"], q["v_ratio"], "paper")
+    point = dict(T=c.T, f_bw=c.f_bw, f_fw=c.f_fw, f_u=c.f_u, L=c.L)
+    point.update({k: float(pl[k]) for k in ("T1", "u1", "v1", "Tmin")})
+    return point
+
+
+def _check_feasible_display(st):
+    import numpy as np
+
+    from wormsym import numeric
+    from wormsym.design import half_period_arcs
+
+    p = _placed(st["q"])
+    for k in ("T1", "u1", "v1", "Tmin"):
+        np.testing.assert_allclose(float(st["o"][k]), p[k], rtol=1e-9, err_msg=k)
+    v = numeric.evaluate_point(**p)
+    for k in ("T2", "T3", "V", "X", "E_min", "E_max", "P_u", "P_u_floor", "P_u_over_floor"):
+        np.testing.assert_allclose(float(st["o"][k]), v[k], rtol=1e-9, err_msg=k)
+    assert st["o"]["L_attainable"] == str(v["L_attainable"]).lower()
+    assert st["label"] == ""
+    from fractions import Fraction
+
+    fr = {k: (x if k == "L_attainable" else Fraction(x)) for k, x in v.items()}
+    want = half_period_arcs(fr, p, kind="optimal", unattainable="nearest")
+    assert len(st["arcs"]) == len(want)
+    for got, (a, b, F) in zip(st["arcs"], want, strict=True):
+        np.testing.assert_allclose(got, [float(a), float(b), float(F)], rtol=1e-9, atol=1e-9)
+    return p
+
+
+def _type(browser, key, value):
+    from selenium.webdriver.common.keys import Keys
+
+    box = browser.find_element("id", f"ws-num-{key}")
+    box.send_keys(Keys.CONTROL, "a")
+    box.send_keys(str(value), Keys.TAB)  # typed over the old value; TAB: a change event
+    browser.execute_script("return new Promise(r => requestAnimationFrame(() => r()))")
+
+
+def test_explore_page(server, browser):
+    """Sliders and typed values against wormsym.numeric at the placed point (1e-9)."""
+    import numpy as np
+    from selenium.webdriver.common.keys import Keys
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    from wormsym import numeric
+    from wormsym.params import ParameterError
+    from wormsym.reproduce import PAPER
+
+    base, _ = server
+    _load(browser, f"{base}/book/explore.html")
+    WebDriverWait(browser, 30).until(
+        lambda d: d.execute_script(
+            "const r = document.getElementById('wormsym-explore');"
+            "return r && Number(r.getAttribute('data-rendered')) >= 1"
+        )
+    )
+    st = _explore_state(browser)
+    assert st["q"]["T"] == PAPER["T"] and st["q"]["L"] == PAPER["L"]
+    _check_feasible_display(st)
+    # the map: the infeasible cells are those numeric rejects on the same grid
+    n = 90
+    g = (np.arange(n) + 0.5) / n
+    q0 = dict(st["q"])
+    bad = sum(
+        bool(np.any(numeric.violations(**_placed(dict(q0, T1r=float(a), Tminr=float(b))))))
+        for a in g
+        for b in g[::15]
+    )
+    assert bad > 0
+    assert abs(st["infeasible_cells"] - bad * 15) <= n, (st["infeasible_cells"], bad * 15)
+    # a slider moved with the keyboard, as a reader would
+    slider = browser.find_element("id", "ws-range-Tminr")
+    slider.click()
+    for _ in range(40):
+        slider.send_keys(Keys.LEFT)
+    browser.execute_script("return new Promise(r => requestAnimationFrame(() => r()))")
+    st2 = _explore_state(browser)
+    assert st2["q"]["Tminr"] != st["q"]["Tminr"]
+    _check_feasible_display(st2)
+    # typed values: an attainable L, then other friction and force ratios
+    p = _placed(st2["q"])
+    v = numeric.evaluate_point(**p)
+    _type(browser, "L", round(0.5 * (v["E_min"] + v["E_max"]), 6))
+    st3 = _explore_state(browser)
+    assert st3["o"]["L_attainable"] == "true"
+    _check_feasible_display(st3)
+    for key, value in (("eta", 3.5), ("rho", 0.25), ("T", 7.5), ("u_ratio", 0.6)):
+        _type(browser, key, value)
+        st4 = _explore_state(browser)
+        assert st4["q"][key] == value
+        _check_feasible_display(st4)
+    # infeasible points show the condition numeric names, with its paper label
+    for key, value in (("T1r", 0.97), ("rho", 1.5), ("eta", 1.0)):
+        _type(browser, key, value)
+        st5 = _explore_state(browser)
+        with pytest.raises(ParameterError) as err:
+            numeric.evaluate_all(**_placed(st5["q"]))
+        assert st5["label"], (key, st5["status"])
+        assert str(err.value).startswith(st5["label"]), (str(err.value), st5["label"])
+        assert st5["o"]["T2"] == "\u2014" and st5["arcs"] is None
+        _type(browser, key, st4["q"][key])  # back to a feasible point
+
+
 def test_a_failing_cell_fails_the_build(tmp_path):
     """The book's own configuration turns a cell error into a failed build."""
+    _need_book()
     from wormsym.book import BuildError, build_html
 
     shutil.copytree(ROOT / "book", tmp_path / "book")
@@ -149,4 +363,145 @@ def test_a_failing_cell_fails_the_build(tmp_path):
         "# Broken\n\n```{code-cell} ipython3\nassert 1 == 2, 'a wrong formula'\n```\n"
     )
     with pytest.raises(BuildError, match="failed"):
-        build_html(tmp_path)
+        build_html(tmp_path, progress=lambda msg: None)
+
+
+def test_chapter_progress_lines():
+    from wormsym.book import chapter_progress
+
+    p = ROOT / "derivations" / "01-model.md"
+    assert chapter_progress(f"{p}: Executing notebook using local CWD [mystnb]", ROOT) == (
+        "executing derivations/01-model ..."
+    )
+    assert chapter_progress(f"{p}: Executed notebook in 12.34 seconds [mystnb]", ROOT) == (
+        "derivations/01-model: executed in 12.3 s"
+    )
+    assert "cached" in chapter_progress(f"{p}: Using cached notebook: ID=3 [mystnb]", ROOT)
+    assert chapter_progress("reading sources... [ 50%] derivations/01-model", ROOT) is None
+
+
+# -- the sources: collapsed plumbing, one-line headers -------------------------------------
+
+_CELL = re.compile(r"```\{code-cell\} ipython3\n(.*?)```", re.S)
+_OPEN_CHAPTERS = {"09-export"}  # how to call the package: the code is the point
+
+
+@pytest.mark.parametrize("chapter", CHAPTERS, ids=[c.stem for c in CHAPTERS])
+def test_chapter_header_and_collapsed_plumbing(chapter):
+    text = chapter.read_text()
+    title = re.search(r"^# .+\n\n(.+)\n", text, re.M)
+    assert title, chapter
+    assert title.group(1).startswith("**Derives**"), (chapter.name, title.group(1)[:60])
+    head = text[title.start() : title.start() + 600]
+    assert "**Checked by**" in head and "tests/test_" in head, chapter.name
+    for cell in _CELL.findall(text):
+        if chapter.stem in _OPEN_CHAPTERS or "assert" in cell:
+            continue  # checks stay open: they are the evidence
+        assert cell.startswith(":tags:") and "hide-input" in cell.split("\n")[0], (
+            chapter.name,
+            cell[:80],
+        )
+
+
+def test_every_toc_chapter_is_checked():
+    toc = (ROOT / "book" / "_toc.yml").read_text()
+    for c in CHAPTERS:
+        assert f"derivations/{c.stem}" in toc, c.name
+
+
+# -- LICENSE, CITATION.cff, the version ------------------------------------------------
+
+_PERSON = {"type": "object", "anyOf": [{"required": ["family-names"]}, {"required": ["name"]}]}
+CFF_SCHEMA = {  # the CFF 1.2.0 rules this file uses (required keys, types, enumerations)
+    "type": "object",
+    "required": ["cff-version", "message", "title", "authors"],
+    "properties": {
+        "cff-version": {"const": "1.2.0"},
+        "message": {"type": "string", "minLength": 1},
+        "title": {"type": "string", "minLength": 1},
+        "type": {"enum": ["software", "dataset"]},
+        "abstract": {"type": "string"},
+        "license": {"type": "string", "pattern": "^[A-Za-z0-9.+-]+$"},
+        "version": {"type": ["string", "number"]},
+        "keywords": {"type": "array", "items": {"type": "string"}},
+        "authors": {"type": "array", "minItems": 1, "items": _PERSON},
+        "references": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "required": ["type", "title", "authors"],
+                "properties": {
+                    "type": {
+                        "enum": ["article", "book", "conference-paper", "generic", "software"]
+                    },
+                    "authors": {"type": "array", "minItems": 1, "items": _PERSON},
+                },
+            },
+        },
+    },
+    "additionalProperties": False,
+}
+
+
+def test_citation_file():
+    yaml = pytest.importorskip("yaml", reason="PyYAML (book extra) is not installed")
+    jsonschema = pytest.importorskip("jsonschema", reason="jsonschema (book extra) missing")
+    from importlib.metadata import version
+
+    cff = yaml.safe_load((ROOT / "CITATION.cff").read_text())
+    jsonschema.validate(cff, CFF_SCHEMA)
+    with pytest.raises(jsonschema.ValidationError):  # the check can fail
+        jsonschema.validate({**cff, "cff-version": "1.1.0"}, CFF_SCHEMA)
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert cff["license"] == project["license"]["text"] == "MIT"
+    assert (ROOT / "LICENSE").read_text().startswith("MIT License\n")
+    assert "version" not in cff  # the version lives in pyproject.toml alone
+    import wormsym
+
+    assert wormsym.__version__ == version("wormsym") == project["version"]
+    from wormsym.book import cite_markdown
+
+    text = cite_markdown()
+    assert cff["title"] in text and f"version {project['version']}" in text
+    for ref in cff["references"]:
+        assert ref["authors"][0]["family-names"] in text
+
+
+def test_changelog_names_this_release():
+    text = (ROOT / "CHANGELOG.md").read_text()
+    assert "## 0.1.0" in text and "issue 13" in text
+
+
+def test_cite_page_is_generated(built):
+    page = (built[0].parent / "book" / "cite.html").read_text()
+    from wormsym.book import citation
+
+    text = re.sub(r"<[^>]+>", "", page)
+    assert citation()["title"] in text and "@software{wormsym," in text
+
+
+# -- the PDF ---------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def pdf(built):
+    if not (shutil.which("latexmk") and shutil.which("pdflatex")):
+        pytest.skip("TeX Live is not installed (README: apt-get install texlive-...; .ci/run)")
+    pypdf = pytest.importorskip("pypdf", reason="pypdf (test extra) is not installed")
+    from wormsym.book import build_html
+
+    out = build_html(builder="pdflatex") / "wormsym.pdf"
+    return pypdf.PdfReader(str(out))
+
+
+def test_pdf(pdf):
+    text = "\n".join(page.extract_text() or "" for page in pdf.pages)
+    assert len(pdf.pages) >= 30, len(pdf.pages)
+    flat = " ".join(text.split())
+    for chapter in CHAPTERS:
+        title = re.search(r"^# (.+)$", chapter.read_text(), re.M).group(1)
+        title = re.sub(r"\$[^$]*\$", "", title).split(":")[0].strip()
+        assert " ".join(title.split()) in flat, title
+    for raw in ("\\frac", "\\left", "\\begin{", "\\mathtt", "$$"):
+        assert raw not in text, raw
+    assert not re.search(r"\$[^$\n]{1,80}\$", text), re.search(r"\$[^$\n]{1,80}\$", text)

@@ -23,8 +23,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "wormsym"
 
@@ -235,9 +233,8 @@ def test_the_import_graph_sees_known_edges():
 
 def test_no_import_cycles():
     found = cycles(import_graph())
-    assert found == sorted(sorted(c) for c in PENDING_CYCLES), (
-        f"import cycles: {found}" + (" (PENDING_CYCLES lists the known ones)" * bool(PENDING_CYCLES))
-    )
+    known = sorted(sorted(c) for c in PENDING_CYCLES)
+    assert found == known, f"import cycles: {found}; listed as known: {known}"
 
 
 def _loaded(modules: list[str], banned: str) -> list[str]:

@@ -20,28 +20,36 @@ from .cases import CASE_SIGNS  # TABLE I (tbl_cases): the paper's numbering
 from .symbols import F, alpha, beta, f_0, f_bw, f_fw, s, t, to_primary
 
 
-def friction(xdot: sp.Expr) -> sp.Piecewise:
+def friction(
+    xdot: sp.Expr, fw: sp.Expr = f_fw, bw: sp.Expr = f_bw, static: sp.Expr = f_0
+) -> sp.Piecewise:
     """The asymmetric Coulomb friction law ``eqn_friction`` on one block.
 
     Parameters
     ----------
     xdot : sympy.Expr
         The block's velocity.
+    fw, bw, static : sympy.Expr, optional
+        The block's own ``f_fw``, ``f_bw`` and value at rest (default: the paper's
+        shared ``f_fw, f_bw, f_0``).
 
     Returns
     -------
     sympy.Piecewise
-        ``-f_fw`` if ``xdot > 0``, ``f_bw`` if ``xdot < 0``, ``f_0`` at rest.
+        ``-fw`` if ``xdot > 0``, ``bw`` if ``xdot < 0``, ``static`` at rest.
     """
-    return sp.Piecewise((-f_fw, xdot > 0), (f_bw, xdot < 0), (f_0, True))
+    return sp.Piecewise((-fw, xdot > 0), (bw, xdot < 0), (static, True))
 
 
-def newton(force: sp.Expr, fr1: sp.Expr, fr2: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
-    """Newton's equations ``eqn_dyn`` for unit masses: ``(x1'', x2'')``.
+def newton(
+    force: sp.Expr, fr1: sp.Expr, fr2: sp.Expr, m1: sp.Expr = 1, m2: sp.Expr = 1
+) -> tuple[sp.Expr, sp.Expr]:
+    """Newton's equations ``eqn_dyn``: ``(x1'', x2'')``.
 
-    ``-f + f_1 = m_1 x1''`` and ``f + f_2 = m_2 x2''`` with ``m_1 = m_2 = 1``.
+    ``-f + f_1 = m_1 x1''`` and ``f + f_2 = m_2 x2''``; the paper's ``m_1 = m_2 = 1``
+    by default.
     """
-    return -force + fr1, force + fr2
+    return (-force + fr1) / m1, (force + fr2) / m2
 
 
 @dataclass(frozen=True)
@@ -196,3 +204,104 @@ def closed_form(case: int) -> ClosedForm:
     u_c = sp.expand(ui + sp.integrate(m.udot, (s, ti, t)))
     d_c = sp.expand(di + 2 * sp.integrate(v_c.subs(t, s), (s, ti, t)))
     return ClosedForm(case, v_gen, u_gen, d_gen, v_c, u_c, d_c)
+
+
+# --- one block of mass m with its own friction pair (the N-block generalisation) ---
+
+#: the applied force on a block (sum of the actuator forces acting on it)
+applied_force = sp.Symbol("a", real=True)
+#: start time, position and velocity of a closed form
+t_start, x_start, v_start = sp.symbols("t_0 x_0 v_0", real=True)
+
+#: block states: sliding forward, sliding backward, stuck (static friction)
+FORWARD, BACKWARD, STUCK = 1, -1, 0
+
+
+@dataclass(frozen=True)
+class BlockMode:
+    """One block of mass ``m`` in one state, under a constant applied force ``a``.
+
+    Derived from Newton's law ``m x'' = a + f_i`` and the friction law
+    ``eqn_friction`` with the block's own ``(f_fw, f_bw)``; the two-block modes of
+    ``tbl_cases`` are pairs of these (see :func:`modes_general`).
+
+    Attributes
+    ----------
+    state : int
+        ``FORWARD`` (+1), ``BACKWARD`` (-1) or ``STUCK`` (0).
+    friction : sympy.Expr
+        The friction force on the block (``-f_fw``, ``f_bw``; ``-a`` when stuck).
+    acceleration : sympy.Expr
+        ``x''``.
+    v, x : sympy.Expr
+        Velocity and position at time ``t`` from ``(x_0, v_0)`` at ``t_0``.
+    dissipation_rate : sympy.Expr
+        ``-f_i x'`` (power dissipated by friction), as a function of ``t``.
+    start_condition : sympy.Relational or bool
+        The condition on ``a`` for a block *at rest* to enter this state
+        (breaks away forward if ``a > f_fw``, backward if ``a < -f_bw``, sticks
+        if ``-f_bw <= a <= f_fw``).
+    """
+
+    state: int
+    friction: sp.Expr
+    acceleration: sp.Expr
+    v: sp.Expr
+    x: sp.Expr
+    dissipation_rate: sp.Expr
+    start_condition: sp.Basic
+
+
+def block_mode(
+    state: int,
+    m: sp.Expr = 1,
+    fw: sp.Expr = f_fw,
+    bw: sp.Expr = f_bw,
+    a: sp.Expr = applied_force,
+) -> BlockMode:
+    """The closed form of one block of mass ``m`` with friction ``(fw, bw)`` in ``state``.
+
+    The velocity sign of the state is substituted into :func:`friction`; the
+    acceleration is integrated from ``(t_0, x_0, v_0)`` (constant ``a``).
+    """
+    if state not in (FORWARD, BACKWARD, STUCK):
+        raise ValueError(f"state must be +1, -1 or 0, got {state!r}")
+    w = sp.Symbol("w", positive=True)
+    if state == STUCK:
+        fr = -a
+        cond = sp.And(a >= -bw, a <= fw)
+    else:
+        fr = friction(state * w, fw, bw).subs(w, 1)
+        cond = (a > fw) if state == FORWARD else (a < -bw)
+    acc = sp.cancel((a + fr) / m)
+    v = v_start + acc * (t - t_start) if state != STUCK else sp.Integer(0)
+    x = x_start + sp.integrate(v.subs(t, s), (s, t_start, t))
+    return BlockMode(state, fr, acc, sp.expand(v), sp.expand(x), sp.expand(-fr * v), cond)
+
+
+@cache
+def modes_general(
+    m1: sp.Expr = 1,
+    m2: sp.Expr = 1,
+    fw1: sp.Expr = f_fw,
+    bw1: sp.Expr = f_bw,
+    fw2: sp.Expr = f_fw,
+    bw2: sp.Expr = f_bw,
+    Fval: sp.Expr | None = None,
+) -> dict[int, Mode]:
+    """The eight cases of ``tbl_cases`` for masses ``m1, m2`` and per-block friction.
+
+    Block 1 feels ``-f``, block 2 ``+f`` (``eqn_dyn``); each block's acceleration is
+    :func:`block_mode` with its own mass and friction. ``udot, vdot`` keep the
+    paper's kinematic definitions ``(x1''+x2'')/2`` and ``(x2''-x1'')/2``; with the
+    defaults this is :func:`modes` exactly.
+    """
+    Fval = sp.Symbol("F", positive=True) if Fval is None else Fval
+    out = {}
+    for case, (sf, s1, s2) in CASE_SIGNS.items():
+        a1 = block_mode(s1, m1, fw1, bw1).acceleration.subs(applied_force, -sf * Fval)
+        a2 = block_mode(s2, m2, fw2, bw2).acceleration.subs(applied_force, sf * Fval)
+        out[case] = Mode(
+            case, sf, s1, s2, a1, a2, sp.expand((a1 + a2) / 2), sp.expand((a2 - a1) / 2)
+        )
+    return out

@@ -1,11 +1,22 @@
 """Sphinx glue for the wormsym book.
 
-In this Jupyter Book 1 stack (Sphinx 7.4, sphinx-thebe 0.3, sphinx-togglebutton) the
-inline configuration scripts of sphinx-thebe and sphinx-togglebutton are registered
-twice (once with ``filename=None``, once with ``filename=""``), and the duplicated
-``const THEBE_JS_URL`` is a JavaScript SyntaxError on every page. This extension drops
-such duplicates from each page's script list.
+* In this Jupyter Book 1 stack (Sphinx 7.4, sphinx-thebe 0.3, sphinx-togglebutton) the
+  inline configuration scripts of sphinx-thebe and sphinx-togglebutton are registered
+  twice (once with ``filename=None``, once with ``filename=""``); the duplicates are
+  dropped from each page's script list.
+* The book is offline: sphinx-thebe's configuration script (it names a CDN URL) and its
+  loader are dropped, and the theme's links to external sites are removed (see
+  :func:`_offline`); ``tests/test_book.py`` greps every built page for external URLs.
+* The Explore page's generated scripts (``wormsym.book.write_explore_static``) are
+  written in a thread while the chapters execute, into a folder that is added to
+  ``html_static_path`` with ``book/_static`` (the page's own script and the CSS).
 """
+
+import re
+import threading
+from pathlib import Path
+
+_EXTERNAL = re.compile(r"https?://", re.I)
 
 
 def _dedupe_scripts(app, pagename, templatename, context, doctree):
@@ -15,16 +26,89 @@ def _dedupe_scripts(app, pagename, templatename, context, doctree):
     seen, out = set(), []
     for js in files:
         attrs = getattr(js, "attributes", {}) or {}
-        key = (getattr(js, "filename", None) or "",
-               tuple(sorted((k, str(v)) for k, v in attrs.items())))
+        body = str(attrs.get("body", ""))
+        name = getattr(js, "filename", None) or ""
+        if "thebe" in name.lower() or "THEBE" in body or _EXTERNAL.search(name + body):
+            continue  # sphinx-thebe: a kernel launcher from a CDN, not for an offline book
+        key = (name, tuple(sorted((k, str(v)) for k, v in attrs.items())))
         if key in seen:
             continue
         seen.add(key)
         out.append(js)
     context["script_files"] = out
+    css = context.get("css_files")
+    if css:
+        context["css_files"] = [
+            c for c in css if not _EXTERNAL.search(getattr(c, "filename", "") or "")
+            and "thebe" not in (getattr(c, "filename", "") or "").lower()
+        ]
+
+
+_ANCHOR = re.compile(r"<a\b[^>]*\bhref=\"https?://[^\"]*\"[^>]*>(.*?)</a>", re.S | re.I)
+
+
+def _offline(app, exception):
+    """Remove the theme's external links (footer credits, theme metadata) from the pages."""
+    if exception is not None or app.builder.format != "html":
+        return
+    for page in Path(app.outdir).rglob("*.html"):
+        text = page.read_text(encoding="utf-8")
+        new = _ANCHOR.sub(r"<span>\1</span>", text)
+        new = re.sub(r'\s(?:xmlns|content)="https?://[^"]*"', "", new)
+        if new != text:
+            page.write_text(new, encoding="utf-8")
+
+
+_generator: dict = {}
+
+
+def _config_inited(app, config):
+    srcdir = Path(app.srcdir)
+    gen = srcdir / "_build" / ".wormsym_static"
+    gen.mkdir(parents=True, exist_ok=True)
+    config.html_static_path = [
+        *list(config.html_static_path or []),
+        str(srcdir / "book" / "_static"),
+        str(gen),
+    ]
+
+
+def _builder_inited(app):
+    app.add_css_file("wormsym.css")
+    toc = Path(getattr(app.config, "external_toc_path", "") or "")
+    wants = app.builder.format == "html" and toc.is_file() and "book/explore" in toc.read_text()
+    if not wants:
+        return
+
+    def run():
+        try:
+            from wormsym.book import write_explore_static
+
+            write_explore_static(Path(app.srcdir))
+        except Exception as exc:  # reported when the pages are collected
+            _generator["error"] = exc
+
+    t = threading.Thread(target=run, name="wormsym-explore-js", daemon=True)
+    t.start()
+    _generator["thread"] = t
+
+
+def _join_generator(app, env=None):
+    """Wait for the Explore page's scripts (before Sphinx copies the static files)."""
+    t = _generator.pop("thread", None)
+    if t is not None:
+        t.join()
+        if "error" in _generator:
+            err = _generator["error"]
+            raise RuntimeError(f"the Explore page's scripts were not generated: {err}")
+    return []
 
 
 def setup(app):
-    """Register the page-context hook (runs after the extensions that add scripts)."""
+    """Register the hooks (the page hook runs after the extensions that add scripts)."""
+    app.connect("config-inited", _config_inited)
+    app.connect("builder-inited", _builder_inited)
+    app.connect("env-updated", _join_generator)
     app.connect("html-page-context", _dedupe_scripts, priority=900)
+    app.connect("build-finished", _offline)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -187,7 +187,16 @@ def integrate_chain(
 
             acc_c = np.where(moving, (F_c - fric) / m, 0.0)
 
-            def rhs(t, y, fric=fric, moving=moving, fric_mag=fric_mag, fv_c=fv_c, acc_c=acc_c):
+            def rhs(
+                t,
+                y,
+                fric=fric,
+                moving=moving,
+                fric_mag=fric_mag,
+                fv_c=fv_c,
+                acc_c=acc_c,
+                state=state,
+            ):
                 if piecewise:  # constant between the cuts: no need to look the force up
                     fv, acc = fv_c, acc_c
                 else:
@@ -195,7 +204,9 @@ def integrate_chain(
                     acc = np.where(moving, (applied(fv) - fric) / m, 0.0)
                 p = fv * (y[n + 1 : 2 * n] - y[n : 2 * n - 1])
                 return np.concatenate(
-                    [y[n : 2 * n], acc, p, np.maximum(p, 0.0), fric_mag * np.abs(y[n : 2 * n])]
+                    # |v_i| = state_i v_i while the regime holds: a smooth integrand (|v|
+                    # would kink where a block stops, inside the solver's last step)
+                    [y[n : 2 * n], acc, p, np.maximum(p, 0.0), fric_mag * state * y[n : 2 * n]]
                 )
 
             events, kinds = [], []
@@ -224,13 +235,25 @@ def integrate_chain(
                     dn.terminal, dn.direction = True, -1
                     events += [up, dn]
                     kinds += [("break", i), ("break", i)]
+            n_term = len(kinds)
             for k in range(n - 1):
 
                 def vz(t, y, k=k):
                     return y[n + k + 1] - y[n + k]
 
-                vz.terminal = False
-                events.append(vz)
+                if piecewise:
+                    # x_{k+1}' - x_k' is linear here: a zero ahead only if it is approaching
+                    # zero (never registered when it is 0 and stays 0). Ending the stretch
+                    # there keeps the sign of the power f_k (x_{k+1}' - x_k') fixed on it.
+                    dv = z[n + k + 1] - z[n + k]
+                    if dv * (acc_c[k + 1] - acc_c[k]) < 0:
+                        vz.terminal = True
+                        events.insert(n_term, vz)
+                        kinds.insert(n_term, ("vz", k))
+                        n_term += 1
+                else:
+                    vz.terminal = False
+                    events.append(vz)
 
             if b - tc <= TINY * (abs(b) + 1):
                 # too short for solve_ivp ("required step size is less than spacing"):
@@ -243,7 +266,7 @@ def integrate_chain(
                 p = fv_c * (z[n + 1 : 2 * n] - z[n : 2 * n - 1])
                 zn[iw:iwp] += p * dt
                 zn[iwp:idd] += np.maximum(p, 0.0) * dt
-                zn[idd:] += fric_mag * np.abs(z[n : 2 * n]) * dt
+                zn[idd:] += fric_mag * state * z[n : 2 * n] * dt
                 z0c = z.copy()
 
                 def dense(t, z0c=z0c, acc=acc, tc=tc):
@@ -290,10 +313,14 @@ def integrate_chain(
                     te = b  # an event at a force break, up to the event tolerance
                 y_end = np.array(sol.sol(te))
                 dense = sol.sol
-                tev_rel = [
-                    tuple(float(tt) for tt in sol.t_events[len(kinds) + k] if tc <= tt <= te)
-                    for k in range(n - 1)
-                ]
+                if piecewise:
+                    hit = {kinds[kk][1] for kk in stop_idx if kinds[kk][0] == "vz"}
+                    tev_rel = [(float(te),) if k in hit else () for k in range(n - 1)]
+                else:
+                    tev_rel = [
+                        tuple(float(tt) for tt in sol.t_events[len(kinds) + k] if tc <= tt <= te)
+                        for k in range(n - 1)
+                    ]
             for kk in stop_idx:
                 if kinds[kk][0] == "stop":
                     y_end[n + kinds[kk][1]] = 0.0
@@ -320,7 +347,14 @@ def integrate_chain(
                     edge=edge,
                     force=tuple(float(c) for c in fv_c),
                     work=tuple(float(c) for c in y_end[iw:iwp] - z[iw:iwp]),
-                    work_positive=tuple(float(c) for c in y_end[iwp:idd] - z[iwp:idd]),
+                    # piecewise forces: the power keeps its sign on a stretch (see the vz
+                    # events), so its positive part integrates to max(work, 0)
+                    work_positive=tuple(
+                        float(max(w, 0.0)) if piecewise else float(wp)
+                        for w, wp in zip(
+                            y_end[iw:iwp] - z[iw:iwp], y_end[iwp:idd] - z[iwp:idd], strict=True
+                        )
+                    ),
                     dissipation=tuple(float(c) for c in y_end[idd:] - z[idd:]),
                     rel_zeros=tuple(tev_rel),
                     dense=dense_xv,
