@@ -179,8 +179,10 @@ def _convert(k: str, val: object) -> tuple[np.ndarray, np.ndarray | None]:
             raise _kind_error(k, "an array of bools")
         if arr.dtype.kind == "c":
             raise _kind_error(k, "an array of complex numbers")
-        if arr.dtype.kind == "f":
-            return np.asarray(arr, dtype=float), None
+        if arr.dtype.kind == "f" or (
+            arr.dtype.kind in "iu" and (arr.size == 0 or np.abs(arr).max() < 2**53)
+        ):
+            return np.asarray(arr, dtype=float), None  # exact in float
         if arr.dtype.kind in "iuO":
             flat = [_scalar_exact(k, x) for x in arr.ravel().tolist()]
             if all(q is None for q in flat):
