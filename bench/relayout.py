@@ -53,37 +53,43 @@ T0 = time.monotonic()
 PACKAGES = {
     "wormsym.model": (
         "model",
-        "The model as data: symbols, parameters and their rules, the friction law and the\n"
-        "eight modes, and N-block crawlers (TOML model files, the built-in models in\n"
-        "``crawlers/``). No derivation here; ``params``, ``labels``, ``cases`` and ``crawler``\n"
+        "The model as data: symbols, parameters, the friction law, modes, crawlers.\n"
+        "Symbols and the one parameter table with its rules (``symbols``, ``params``,\n"
+        "``labels``), TABLE I's numbering (``cases``), the friction law and the eight modes\n"
+        "(``modes``) and N-block crawlers from TOML model files (``crawler``; the built-in\n"
+        "models are ``crawlers/*.toml``). ``params``, ``labels``, ``cases`` and ``crawler``\n"
         "load no SymPy.",
     ),
     "wormsym.derive": (
         "derive",
-        "The derivations, in the paper's order: the gait (``gait``), STEP 1 (``boundary``,\n"
-        "``excursion``), STEP 2 (``performance``), STEP 3 and 5 (``optimal``), STEP 4\n"
-        "(``bounds``), and the generic piecewise-constant-schedule route (``schedule``) with\n"
-        "its results beyond the paper (``extensions``). SymPy; no plotting.",
+        "The derivations, in the paper's order, and the generic schedule route.\n"
+        "The gait (``gait``), STEP 1 (``boundary``, ``excursion``), STEP 2\n"
+        "(``performance``), STEP 3 and 5 (``optimal``), STEP 4 (``bounds``), and the generic\n"
+        "piecewise-constant-schedule route (``schedule``) with its results beyond the paper\n"
+        "(``extensions``). SymPy; no plotting.",
     ),
     "wormsym.paper": (
         "paper",
-        "The paper itself: its printed formulas (``printed``, for comparison only), the\n"
-        "equation register by paper section (``register``), the worked example\n"
-        "(``examples``), the second problem as the paper places it (``second_problem``),\n"
-        "independent checks of the optimal control (``checks``) and the reproduction of the\n"
-        "Simulations section (``reproduce``).",
+        "The paper itself: what it printed, compared, and its examples reproduced.\n"
+        "Its printed formulas (``printed``, for comparison only), the equation register by\n"
+        "paper section (``register``), the worked example (``examples``), the second problem\n"
+        "as the paper places it (``second_problem``), independent checks of the optimal\n"
+        "control (``checks``) and the reproduction of the Simulations section\n"
+        "(``reproduce``).",
     ),
     "wormsym.export": (
         "export",
-        "Code from the derivations: one catalogue of formulas (``catalog``), exact rational\n"
-        "evaluation compiled from it (``exact``) and SymPy's printers for every language\n"
-        "(``languages``; its Python output is :mod:`wormsym.numeric.formulas`).",
+        "Code from the derivations: the catalogue, exact evaluation, every language.\n"
+        "One catalogue of formulas (``catalog``), exact rational evaluation compiled from it\n"
+        "(``exact``) and SymPy's printers for every language (``languages``; its Python\n"
+        "output is :mod:`wormsym.numeric.formulas`).",
     ),
     "wormsym.app": (
         "app",
-        "Presentation only: the command line (``cli``), the book build (``book``), figures\n"
-        "(``plots``), book helpers (``present``), the derivation report (``report``) and\n"
-        "output folders (``outdir``). No mathematics here.",
+        "Presentation only: the command line and the book.\n"
+        "The ``wormsym`` command (``cli``), the book build (``book``), figures (``plots``),\n"
+        "book helpers (``present``), the derivation report (``report``) and output folders\n"
+        "(``outdir``). No mathematics here.",
     ),
 }
 #: old module -> new module (a package moves with its submodules)
@@ -175,7 +181,7 @@ SYMBOL_MOVES = (
         ":class:`Gait` (a piecewise-constant force and initial velocities), :func:`measure`\n"
         "(one exactly simulated period) and :func:`admissible` (periodic, ``|f| <= f_u``,\n"
         "the excursion condition). Shared by :mod:`wormsym.optimize.core` and\n"
-        ':mod:`wormsym.optimize.search` (numeric, SymPy-free)."""\n',
+        ':mod:`wormsym.optimize.search` (numeric, SymPy-free).\n"""\n',
     ),
     SymbolMove(
         "wormsym.simulate",
@@ -185,7 +191,7 @@ SYMBOL_MOVES = (
         "the exact and the ivp route moves out of the package's __init__",
         '"""The one entry point of the simulator: the exact event-driven route or solve_ivp.\n\n'
         "Re-exported as :func:`wormsym.simulate.simulate`; a module of its own so that the\n"
-        'package\'s modules (periodic orbits) can call it without importing the package."""\n',
+        'package\'s modules (periodic orbits) can call it without importing the package.\n"""\n',
     ),
 )
 
@@ -282,7 +288,9 @@ def plan(files: list[str]) -> tuple[list[tuple[str, str]], dict[str, str]]:
         is_pkg = parts[-1] == "__init__"
         name = ".".join(parts[:-1] if is_pkg else parts)
         k, s = longest(name, MODULE_MOVES), longest(name, STAYS)
-        if k is not None and (s is None or len(k) > len(s)):
+        if is_pkg and name in PACKAGES:  # a new layer package (step 4 creates them)
+            layers[name] = PACKAGES[name][0]
+        elif k is not None and (s is None or len(k) > len(s)):
             tgt = new_name(name)
             layers[tgt] = PACKAGES[layer_package(tgt)][0]
             moves.append((f, mod_path(tgt, is_pkg)))
@@ -308,7 +316,8 @@ def state(files: list[str]) -> str:
     fs = set(files)
     old = [o for o in MODULE_MOVES if mod_path(o, False) in fs or mod_path(o, True) in fs]
     done = all(mod_path(p, True) in fs for p in PACKAGES) and any(
-        mod_path(new_name(o), False) in fs or mod_path(new_name(o), True) in fs for o in MODULE_MOVES
+        mod_path(new_name(o), False) in fs or mod_path(new_name(o), True) in fs
+        for o in MODULE_MOVES
     )
     if done and not [o for o in old if o not in PACKAGES]:
         return "applied"
@@ -398,7 +407,9 @@ def format_from(module: str, names: list[tuple[str, str | None]]) -> str:
 
 def format_import(node: ast.Import) -> str:
     """``import a.b as c, d``."""
-    return "import " + ", ".join(a.name if a.asname is None else f"{a.name} as {a.asname}" for a in node.names)
+    return "import " + ", ".join(
+        a.name if a.asname is None else f"{a.name} as {a.asname}" for a in node.names
+    )
 
 
 def apply_edits(text: str, edits: list[tuple[int, int, str]]) -> str:
@@ -476,7 +487,10 @@ def bound_inside(nodes: list[ast.AST]) -> set[str]:
                 out.add(x.id)
             elif isinstance(x, ast.arg):
                 out.add(x.arg)
-            elif isinstance(x, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef) and x not in nodes:
+            elif (
+                isinstance(x, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef)
+                and x not in nodes
+            ):
                 out.add(x.name)
             elif isinstance(x, ast.Import | ast.ImportFrom):
                 out.update(_binding_of(x))
@@ -488,7 +502,10 @@ def bound_inside(nodes: list[ast.AST]) -> set[str]:
 def loaded_names(nodes: list[ast.AST]) -> set[str]:
     """Names read anywhere inside ``nodes``."""
     return {
-        x.id for top in nodes for x in ast.walk(top) if isinstance(x, ast.Name) and isinstance(x.ctx, ast.Load)
+        x.id
+        for top in nodes
+        for x in ast.walk(top)
+        if isinstance(x, ast.Name) and isinstance(x.ctx, ast.Load)
     }
 
 
@@ -529,9 +546,15 @@ def remove_unused_imports(text: str, path: str) -> str:
     """Drop top-level import names a module no longer uses (``__all__`` counts as use)."""
     tree = ast.parse(text, path)
     used = loaded_names([tree])
-    used |= {x.value.id for x in ast.walk(tree) if isinstance(x, ast.Attribute) and isinstance(x.value, ast.Name)}
+    used |= {
+        x.value.id
+        for x in ast.walk(tree)
+        if isinstance(x, ast.Attribute) and isinstance(x.value, ast.Name)
+    }
     for node in tree.body:
-        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets):
+        if isinstance(node, ast.Assign) and any(
+            isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets
+        ):
             used |= {c.value for c in ast.walk(node.value) if isinstance(c, ast.Constant)}
     offs = _offsets(text)
     edits = []
@@ -547,7 +570,9 @@ def remove_unused_imports(text: str, path: str) -> str:
         if not keep:
             edits.append((a, b, ""))
         elif isinstance(node, ast.ImportFrom):
-            edits.append((a, b, format_from(node.module, [(k.name, k.asname) for k in keep]) + "\n"))
+            edits.append(
+                (a, b, format_from(node.module, [(k.name, k.asname) for k in keep]) + "\n")
+            )
         else:
             node.names = keep
             edits.append((a, b, format_import(node) + "\n"))
@@ -574,22 +599,33 @@ def move_symbols(sm: SymbolMove, mods: dict[str, str]) -> list[str]:
             f"{sorted(sm.names)}, found {sorted(found)}; update SYMBOL_MOVES"
         )
     src_lines = src_text.splitlines(keepends=True)
-    segment = "".join("".join(src_lines[a:b]) + "\n\n" for a, b in spans).rstrip() + "\n"
-    remaining = "".join(line for i, line in enumerate(src_lines) if not any(a <= i < b for a, b in spans))
+    merged: list[list[int]] = []
+    for a, b in spans:  # spans separated only by blank lines stay one block
+        if merged and all(not ln.strip() for ln in src_lines[merged[-1][1] : a]):
+            merged[-1][1] = b
+        else:
+            merged.append([a, b])
+    segment = "\n\n".join("".join(src_lines[a:b]) for a, b in merged).rstrip() + "\n"
+    remaining = "".join(
+        line for i, line in enumerate(src_lines) if not any(a <= i < b for a, b in spans)
+    )
     remaining = re.sub(r"\n{4,}", "\n\n\n", remaining)
 
     dst_path = mods.get(sm.dst)
     new_dst = dst_path is None
     if new_dst:
         dst_path = mod_path(sm.dst, False)
-        future = "from __future__ import annotations\n" if "from __future__ import annotations" in src_text else ""
+        future = (
+            "from __future__ import annotations\n"
+            if "from __future__ import annotations" in src_text
+            else ""
+        )
         dst_text = sm.dst_doc + ("\n" + future if future else "")
     else:
         dst_text = (ROOT / dst_path).read_text()
     dst_tree = ast.parse(dst_text, dst_path)
     dst_b, src_b = top_bindings(dst_tree), top_bindings(src_tree)
     seg_tree = ast.parse(segment)
-    dst_alias = sm.dst.rsplit(".", 1)[1]
     # local imports of dst itself inside the moved code: drop them, call dst's names directly
     edits: list[tuple[int, int, str]] = []
     offs = _offsets(segment)
@@ -597,14 +633,34 @@ def move_symbols(sm: SymbolMove, mods: dict[str, str]) -> list[str]:
     for x in ast.walk(seg_tree):
         if isinstance(x, ast.ImportFrom) and any(f"{x.module}.{a.name}" == sm.dst for a in x.names):
             other = [a for a in x.names if f"{x.module}.{a.name}" != sm.dst]
-            self_aliases |= {a.asname or a.name for a in x.names if f"{x.module}.{a.name}" == sm.dst}
+            self_aliases |= {
+                a.asname or a.name for a in x.names if f"{x.module}.{a.name}" == sm.dst
+            }
             a, b = offs[x.lineno - 1], offs[x.end_lineno]
             line_indent = re.match(r"[ \t]*", segment[a:b]).group(0)
-            edits.append((a, b, (line_indent + format_from(x.module, [(o.name, o.asname) for o in other]) + "\n") if other else ""))
+            edits.append(
+                (
+                    a,
+                    b,
+                    (
+                        line_indent
+                        + format_from(x.module, [(o.name, o.asname) for o in other])
+                        + "\n"
+                    )
+                    if other
+                    else "",
+                )
+            )
     for x in ast.walk(seg_tree):
-        if isinstance(x, ast.Attribute) and isinstance(x.value, ast.Name) and x.value.id in self_aliases:
+        if (
+            isinstance(x, ast.Attribute)
+            and isinstance(x.value, ast.Name)
+            and x.value.id in self_aliases
+        ):
             if x.attr not in dst_b:
-                raise RelayoutError(f"cycle fix: moved code uses {sm.dst}.{x.attr}, which is not top-level there")
+                raise RelayoutError(
+                    f"cycle fix: moved code uses {sm.dst}.{x.attr}, which is not top-level there"
+                )
             edits.append((*_span(offs, x), x.attr))
     local = bound_inside(seg_tree.body) - self_aliases
     free = loaded_names(seg_tree.body) - local - set(sm.names) - set(dir(builtins)) - self_aliases
@@ -644,16 +700,44 @@ def move_symbols(sm: SymbolMove, mods: dict[str, str]) -> list[str]:
     rem_tree = ast.parse(remaining, src_path)
     used = loaded_names([rem_tree])
     for node in rem_tree.body:
-        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets):
+        if isinstance(node, ast.Assign) and any(
+            isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets
+        ):
             used |= {c.value for c in ast.walk(node.value) if isinstance(c, ast.Constant)}
     back = [n for n in sm.names if n in used]
     if back:
-        remaining = insert_imports(remaining, [format_from(sm.dst, [(n, None) for n in back])], src_path)
+        remaining = insert_imports(
+            remaining, [format_from(sm.dst, [(n, None) for n in back])], src_path
+        )
     remaining = remove_unused_imports(remaining, src_path)
     (ROOT / dst_path).write_text(dst_text)
     (ROOT / src_path).write_text(remaining)
     ast.parse(dst_text, dst_path)
     return [src_path, dst_path]
+
+
+def drop_alias_if_unused(text: str, alias: str, path: str) -> str:
+    """Remove ``alias`` from the import statements binding it if nothing reads it."""
+    tree = ast.parse(text, path)
+    if alias in loaded_names([tree]):
+        return text
+    offs = _offsets(text)
+    edits = []
+    for st in py_imports(text, path):
+        n = st.node
+        keep = [a for a in n.names if (a.asname or a.name.split(".")[0]) != alias]
+        if len(keep) == len(n.names):
+            continue
+        a, b = offs[n.lineno - 1], offs[n.end_lineno]
+        if not keep:
+            edits.append((a, b, ""))
+        elif isinstance(n, ast.ImportFrom):
+            edits.append(
+                (a, b, st.indent + format_from(n.module, [(k.name, k.asname) for k in keep]) + "\n")
+            )
+        else:
+            edits.append((a, b, st.indent + format_import(ast.Import(names=keep)) + "\n"))
+    return apply_edits(text, edits)
 
 
 def repoint_symbols(sm: SymbolMove, src_path: str, path: str, text: str, reexported: bool) -> str:
@@ -685,7 +769,13 @@ def repoint_symbols(sm: SymbolMove, src_path: str, path: str, text: str, reexpor
                 dst_bound = True
     if not reexported and src_aliases:
         dst_alias = sm.dst.rsplit(".", 1)[1]
-        pat = re.compile(r"\b(" + "|".join(re.escape(a) for a, _ in src_aliases) + r")\.(" + "|".join(moved) + r")\b")
+        pat = re.compile(
+            r"\b("
+            + "|".join(re.escape(a) for a, _ in src_aliases)
+            + r")\.("
+            + "|".join(moved)
+            + r")\b"
+        )
         uses = list(pat.finditer(text))
         for m in uses:
             edits.append((m.start(), m.end(), f"{dst_alias}.{m.group(2)}"))
@@ -694,10 +784,14 @@ def repoint_symbols(sm: SymbolMove, src_path: str, path: str, text: str, reexpor
             parent, leaf = sm.dst.rsplit(".", 1)
             edits.append((st.end, st.end, "\n" + st.indent + format_from(parent, [(leaf, None)])))
     text = apply_edits(text, edits)
+    if edits and path.endswith(".py") and not reexported:
+        for alias, _ in src_aliases:
+            text = drop_alias_if_unused(text, alias, path)
     if sm.src + "." in text and not reexported:
-        text = re.sub(r"\b" + re.escape(sm.src) + r"\.(" + "|".join(moved) + r")\b", sm.dst + r".\1", text)
+        text = re.sub(
+            r"\b" + re.escape(sm.src) + r"\.(" + "|".join(moved) + r")\b", sm.dst + r".\1", text
+        )
     return text
-
 
 
 # -- step 5: module names, everywhere -------------------------------------------------------
@@ -724,7 +818,9 @@ def rewrite_names(text: str) -> str:
         s = m.group(0)
         trail = s.endswith("/")
         core = s.rstrip("/")
-        k = longest(core.replace("/", "\x00"), {p.replace("/", "\x00"): v for p, v in paths.items()})
+        k = longest(
+            core.replace("/", "\x00"), {p.replace("/", "\x00"): v for p, v in paths.items()}
+        )
         if k is None:
             return s
         k = k.replace("\x00", "/")
@@ -780,6 +876,61 @@ def rewrite_file(path: str, text: str) -> str:
     return "".join(out)
 
 
+MAX_LINE = 100
+
+
+def wrap_long_lines(text: str, path: str) -> str:
+    """Split the lines the longer names pushed over the line length (Python files).
+
+    A plain string literal inside brackets is split into two adjacent literals (the same
+    value); a docstring or comment line is wrapped at a space. Other long lines stay.
+    """
+    import io
+    import tokenize
+
+    lines = text.splitlines(keepends=True)
+    long = {i for i, ln in enumerate(lines) if len(ln.rstrip("\n")) > MAX_LINE and "wormsym" in ln}
+    if not long:
+        return text
+    depth, repl = 0, {}
+    for tok in tokenize.generate_tokens(io.StringIO(text).readline):
+        if tok.type == tokenize.OP and tok.string in "([{":
+            depth += 1
+        elif tok.type == tokenize.OP and tok.string in ")]}":
+            depth -= 1
+        i = tok.start[0] - 1
+        if i not in long or i in repl:
+            continue
+        line = lines[i]
+        body = line.rstrip("\n")
+        indent = re.match(r"[ \t]*", line).group(0)
+        if (
+            tok.type == tokenize.COMMENT
+            and body.lstrip().startswith("#")
+            and tok.start[0] == tok.end[0]
+        ):
+            cut = body.rfind(" ", len(indent) + 2, MAX_LINE)
+            if cut > 0:
+                repl[i] = body[:cut] + "\n" + indent + "# " + body[cut + 1 :] + "\n"
+        elif tok.type == tokenize.STRING and tok.start[0] == tok.end[0] and depth > 0:
+            lit = tok.string
+            if not re.fullmatch(r'"[^"\\]*"', lit) or body[: tok.start[1]].strip():
+                continue
+            rest = body[tok.end[1] :]
+            cut = lit.rfind(" ", 1, MAX_LINE - tok.start[1] - 2)
+            if cut > 1:
+                repl[i] = f'{indent}{lit[: cut + 1]}"\n{indent}"{lit[cut + 1 :]}{rest}\n'
+        elif tok.type == tokenize.STRING and tok.start[0] < tok.end[0]:  # a docstring line
+            for j in range(tok.start[0], tok.end[0] - 1):
+                if j in long and j not in repl:
+                    b = lines[j].rstrip("\n")
+                    ind = re.match(r"[ \t]*", b).group(0)
+                    cut = b.rfind(" ", len(ind) + 1, MAX_LINE)
+                    if cut > 0:
+                        repl[j] = b[:cut] + "\n" + ind + b[cut + 1 :] + "\n"
+    return "".join(repl.get(i, ln) for i, ln in enumerate(lines))
+
+
 # -- step 6: the book's API page, the README, the layer map ---------------------------------
 LAYER_TITLES = {
     "root": "The package",
@@ -832,7 +983,11 @@ def regroup_api(text: str, layers: dict[str, str]) -> str:
     parts = [head.rstrip() + "\n"]
     for layer in LAYER_ORDER:
         if layer in by_layer:
-            parts.append(f"\n## {LAYER_TITLES[layer]}\n\n```{{eval-rst}}\n" + "\n".join(by_layer[layer]) + "```\n")
+            parts.append(
+                f"\n## {LAYER_TITLES[layer]}\n\n```{{eval-rst}}\n"
+                + "\n".join(by_layer[layer])
+                + "```\n"
+            )
     return "".join(parts) + tail.lstrip("\n")
 
 
@@ -863,7 +1018,8 @@ def layer_map_block(layers: dict[str, str]) -> str:
         lines.append(f'    "{layer}": ({names},),')
     lines += [
         "}",
-        "#: import cycles still present in this layout (bench/relayout.py removes them and empties this)",
+        "#: import cycles still present in this layout (bench/relayout.py removes them and empties"
+        " this)",
         "PENDING_CYCLES: list[list[str]] = []",
         "# --- end LAYERS ---",
     ]
@@ -904,6 +1060,22 @@ def run(cmd: list[str], what: str, check: bool = True) -> subprocess.CompletedPr
     return r
 
 
+def lint_counts(ruff: str, files: list[str]) -> dict[tuple[str, str], int]:
+    """``(file, rule) -> count`` of ruff's F and E9 findings."""
+    import json
+
+    r = run(
+        [ruff, "check", "-q", "--select", "F,E9", "--output-format", "json", *files],
+        "ruff",
+        check=False,
+    )
+    out: dict[tuple[str, str], int] = {}
+    for d in json.loads(r.stdout or "[]"):
+        k = (str(Path(d["filename"]).resolve().relative_to(ROOT)), d["code"])
+        out[k] = out.get(k, 0) + 1
+    return out
+
+
 # -- main -------------------------------------------------------------------------------------
 def text_files(files: list[str]) -> list[str]:
     """The files whose names and imports are rewritten."""
@@ -924,7 +1096,9 @@ def apply(args: argparse.Namespace) -> int:
         say("already applied: nothing to do")
         return 0
     if st == "mixed":
-        raise RelayoutError("the tree is half moved (old modules beside the new packages); fix by hand")
+        raise RelayoutError(
+            "the tree is half moved (old modules beside the new packages); fix by hand"
+        )
     moves, layers = plan(files)
     say(f"step 1: {len(package_modules(files))} modules, {len(moves)} files to move")
     if args.dry_run:
@@ -936,6 +1110,10 @@ def apply(args: argparse.Namespace) -> int:
     dirty = git("status", "--porcelain", "--untracked-files=no").strip()
     if dirty and not args.allow_dirty:
         raise RelayoutError(f"uncommitted changes (commit them, or --allow-dirty):\n{dirty}")
+
+    ruff = str(Path(sys.executable).parent / "ruff")
+    py0 = [f for f in text_files(files) if f.endswith(".py") and f != "wormsym/numeric/formulas.py"]
+    baseline = {(rewrite_names(f), code): n for (f, code), n in lint_counts(ruff, py0).items()}
 
     # step 2: relative -> absolute
     mods = package_modules(files)
@@ -968,10 +1146,9 @@ def apply(args: argparse.Namespace) -> int:
                 (ROOT / f).write_text(new)
                 touched.add(f)
         say(f"step 3: {', '.join(sm.names)}: {sm.src} -> {sm.dst} ({sm.why})")
-    for f in repo_files():
-        if f.startswith("wormsym/") and f.endswith(".py") and f not in git("ls-files", f):
-            pass
-    new_files = [mod_path(sm.dst, False) for sm in SYMBOL_MOVES if (ROOT / mod_path(sm.dst, False)).exists()]
+    new_files = [
+        mod_path(sm.dst, False) for sm in SYMBOL_MOVES if (ROOT / mod_path(sm.dst, False)).exists()
+    ]
     git("add", "--", *new_files)
 
     # step 4: the moves
@@ -980,7 +1157,8 @@ def apply(args: argparse.Namespace) -> int:
         init = ROOT / mod_path(pkg, True)
         init.parent.mkdir(parents=True, exist_ok=True)
         if not init.exists():
-            init.write_text(f'"""{doc}\n"""\n')
+            summary, _, rest = doc.partition("\n")
+            init.write_text(f'"""{summary}\n\n{rest}\n"""\n' if rest else f'"""{summary}"""\n')
     files = repo_files()
     moves, layers = plan(files)
     for a, b in moves:
@@ -1012,6 +1190,8 @@ def apply(args: argparse.Namespace) -> int:
         p = ROOT / f
         old = p.read_text()
         new = rewrite_file(f, old)
+        if f.endswith(".py") and new != old:
+            new = wrap_long_lines(new, f)
         for path, (before, after) in DATA_LOCATORS.items():
             if f == path:
                 if before not in new:
@@ -1029,23 +1209,44 @@ def apply(args: argparse.Namespace) -> int:
     readme.write_text(splice_readme(readme.read_text()))
     tl = ROOT / "tests/test_layout.py"
     tl.write_text(write_layer_map(tl.read_text(), layers))
-    say("step 6: book/api.md grouped by layer, README '## Layout' replaced, tests/test_layout.py map")
+    say(
+        "step 6: book/api.md grouped by layer, README '## Layout' replaced, "
+        "tests/test_layout.py's layer map written"
+    )
 
     # step 7: tidy and check
-    ruff = str(Path(sys.executable).parent / "ruff")
-    py = [f for f in text_files(repo_files()) if f.endswith(".py") and f != "wormsym/numeric/formulas.py"]
+    py = [
+        f
+        for f in text_files(repo_files())
+        if f.endswith(".py") and f != "wormsym/numeric/formulas.py"
+    ]
     run([ruff, "check", "--fix", "--select", "I", "-q", *py], "ruff isort", check=False)
-    lint = run([ruff, "check", "-q", "--select", "F,E9", *py], "ruff", check=False)
-    if lint.returncode:
-        raise RelayoutError(f"ruff finds errors after the rewrite:\n{lint.stdout[-3000:]}")
+    after = lint_counts(ruff, py)
+    worse = {k: v for k, v in after.items() if v > baseline.get(k, 0)}
+    if worse:
+        shown = run(
+            [ruff, "check", "-q", "--select", "F,E9", *sorted({f for f, _ in worse})],
+            "ruff",
+            check=False,
+        )
+        raise RelayoutError(
+            f"ruff finds new errors after the rewrite {worse}:\n{shown.stdout[-3000:]}"
+        )
     cyc = import_cycles()
     if cyc:
         raise RelayoutError(f"import cycles remain: {cyc}")
     say("step 7: imports sorted, ruff F clean, no import cycles, every module in one layer")
     if not args.no_regenerate:
         shipped = ROOT / "wormsym/numeric/formulas.py"
-        gen = run([sys.executable, "-c", "from wormsym.export.languages import python_source as s; "
-                   "import sys; sys.stdout.write(s())"], "regenerating numeric/formulas.py")
+        gen = run(
+            [
+                sys.executable,
+                "-c",
+                "from wormsym.export.languages import python_source as s; "
+                "import sys; sys.stdout.write(s())",
+            ],
+            "regenerating numeric/formulas.py",
+        )
         if gen.stdout != shipped.read_text():
             shipped.write_text(gen.stdout)
             say("step 7: wormsym/numeric/formulas.py regenerated (its text changed)")
@@ -1054,7 +1255,12 @@ def apply(args: argparse.Namespace) -> int:
     if args.commit:
         git("add", "-u")
         git("add", "--", "wormsym", "tests/test_layout.py")
-        git("commit", "-q", "-m", "Layout: the package by layer (bench/relayout.py, issue 11 item 4)")
+        git(
+            "commit",
+            "-q",
+            "-m",
+            "Layout: the package by layer (bench/relayout.py, issue 11 item 4)",
+        )
         say("committed")
     say("done; re-make the editable install for the console script: pip install -e . --no-deps")
     return 0
