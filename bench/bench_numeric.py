@@ -5,6 +5,13 @@
 2. Per point: ``wormsym.numeric.P_u`` vs SymPy ``subs``/``evalf`` of the derived
    expression on a sample of points. Goal: >= 1e4x faster per point.
 3. ``wormsym evaluate`` cold start as a whole process. Goal: < 1 s.
+4. The certified path near ``f_u = f_bw`` (``eta = 1 + 1e-7``): how many entries of a
+   100 x 100 grid the float error bound cannot certify (they are recomputed exactly),
+   and the time per entry. Informational (no goal).
+
+Since issue 10 ``wormsym.numeric`` certifies every value (a generated running error
+bound beside each float, exact rational fallback where it does not certify 1e-10) and
+decides every bound exactly; ratio 1 measures that price against uncertified numpy.
 
 Run: python bench/bench_numeric.py
 """
@@ -146,5 +153,24 @@ def main() -> None:
     print(f"   {med:.0f} ms (goal < 1000 ms); bare python: {tb * 1e3:.0f} ms")
 
 
+def bench_near_eta_one() -> None:
+    """Section 4: the share of exactly recomputed entries where eta -> 1+."""
+    c = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=1.0 + 1e-7, L=1.0)
+    n = 100
+    T1 = (np.linspace(0.05, 0.95, n) * numeric.T1_hi(**c))[:, None]
+    u1 = 0.5 * (numeric.u1_lo(**c, T1=T1) + numeric.u1_hi(**c, T1=T1))
+    lo = numeric.Tmin_lo(**c, T1=T1, u1=u1)
+    hi = numeric.Tmin_hi(**c, T1=T1, u1=u1)
+    Tmin = lo + np.linspace(0, 1, n)[None, :] * (hi - lo)
+    kw = dict(**c, T1=T1, u1=u1, Tmin=Tmin)
+    inp = numeric._Inputs(kw, nan_ok=False)
+    v, e = numeric._fast("P_u", inp)
+    share = float(np.mean(~(e <= numeric.TOL * np.abs(v))))
+    t = timeit(lambda: numeric.P_u(**kw, invalid="nan"), repeat=3)
+    print("4. P_u near eta = 1 + 1e-7 on a 100x100 grid")
+    print(f"   entries recomputed exactly: {share:.1%}; {t / n / n * 1e6:.1f} us/entry")
+
+
 if __name__ == "__main__":
     main()
+    bench_near_eta_one()

@@ -17,21 +17,28 @@ ints, :class:`fractions.Fraction` (kept exact for the fallback below) or arrays 
 Accuracy: certified float, exact fallback
 -----------------------------------------
 Several formulas are ill-conditioned as polynomials: near ``f_u = f_bw`` (``eta -> 1+``)
-the numerators of ``p_H``, ``p_I``, ``lambda_L`` are differences of terms a factor
-``1/(eta - 1)`` or more larger than the result, and at a bound of STEP 4 a quantity
-such as ``sigma_H`` is exactly zero. No single rewriting is well conditioned over the
-whole feasible domain (the cancellation moves with the point), so the evaluators
-*detect* the loss instead of guessing a form: every formula has a generated companion
-``NAME_bound`` that returns, beside the float value, a rigorous bound on its rounding
-error (running error analysis generated from the expression tree: ``gamma_k M`` for
-each polynomial, ``M`` the polynomial on absolute values; relative errors through
-products and quotients; the input's own rounding counted). Where the bound does not
-certify a relative error of ``TOL = 1e-10``, or an input lies outside the exponent range
-in which no intermediate product can overflow or underflow (``SAFE_EXPONENT``), the
-entry is recomputed in exact rational arithmetic (``NAME_exact``, generated from the same
-expression, on :class:`~fractions.Fraction` inputs) and rounded once. So every returned
-value is within ``1e-10`` (relative) of the exact value of the formula at the given
-inputs, and in practice the fast path serves all but the ill-conditioned entries.
+the polynomials of ``p_H``, ``p_I``, ``lambda_L``, ``tau1``, ``tau2`` cancel (the
+earlier evaluators had ``p_H`` off by up to 5000x and ``tau2`` by 2300 %), and at a
+bound of STEP 4 a quantity such as ``sigma_H`` is exactly zero. The loss near ``eta =
+1`` is in the data, not in the form: the feasible ``Tmin`` interval ``[gamma, gamma
+eta]`` shrinks like ``eta - 1``, so e.g. ``tau1``'s numerator ``G(t2+Tmin) - f_u Tmin``
+is a difference of inputs that agree to ``eta - 1`` wherever the point is feasible, and
+no expression in the float inputs keeps those digits (a rewriting around the gap ``f_u -
+f_bw`` was tried: it certified no more entries of ``P_u``, ``E_min``, ``tau1`` at ``eta
+- 1 = 1e-7`` and few more of ``p_H``). So the evaluators *detect* the loss and compute
+such entries exactly: every formula has a generated companion ``NAME_bound`` that
+returns, beside the float value, a rigorous bound on its rounding error (running error
+analysis generated from the expression tree: ``gamma_k M`` for each polynomial, ``M``
+the polynomial on absolute values; relative errors through products and quotients; the
+input's own rounding counted). Where the bound does not certify a relative error of
+``TOL = 1e-10``, or an input lies outside the exponent range in which no intermediate
+product can overflow or underflow (``SAFE_EXPONENT``), the entry is recomputed in exact
+rational arithmetic (``NAME_exact``, generated from the same expression, on
+:class:`~fractions.Fraction` inputs) and rounded once. So every returned value is within
+``1e-10`` (relative) of the exact value of the formula at the given inputs. The price:
+at moderate ``eta`` the fast path certifies nearly every entry, but near ``eta = 1``
+(``eta - 1 = 1e-7``) every entry of ``P_u`` is computed exactly, about 1.7 ms each
+(``bench/bench_numeric.py``, section 4).
 
 Validation, in the order of STEP 4 (:data:`wormsym.labels.CONSTANT_RULES`,
 :data:`wormsym.labels.GAIT_BOUNDS`, the rules that :mod:`wormsym.params` and
