@@ -1,5 +1,6 @@
 """STEP 4: the existence conditions, and the two erratum findings, by direct checks."""
 
+import pytest
 import sympy as sp
 from direct import merged_modes, simulate, t
 from gaits import Point, R, initial_velocities
@@ -125,3 +126,46 @@ def test_T1_printed_interval_not_sufficient():
     assert ok_H != sp.EmptySet and ok_I != sp.EmptySet
     assert ok_H.intersect(ok_I) == sp.EmptySet
     assert 0 < vals[T1] < T1max
+
+
+@pytest.mark.parametrize("var", ["T1", "u1", "v1", "Tmin"])
+@pytest.mark.parametrize("side", ["lo", "hi"])
+def test_check_feasible_enforces_every_bound(var, side):
+    """Each row of labels.GAIT_BOUNDS is checked: just past either end of each interval
+    (computed here by exact substitution, not by check_feasible) is an error naming it;
+    exactly on a closed end is not."""
+    from fractions import Fraction
+
+    from wormsym.labels import BOUND_LABEL, GAIT_BOUNDS
+    from wormsym.symbols import CODE_NAME
+
+    sym = {n: s for s, n in CODE_NAME.items()}
+    vals = {
+        sym[k]: sp.Rational(Fraction(v).limit_denominator(10**6))
+        for k, v in dict(
+            T=10,
+            f_bw=1,
+            f_fw=0.1,
+            f_u=5,
+            L=28,
+            T1=10 / 33,
+            u1=15 / 4,
+            v1=-655 / 132,
+            Tmin=459 / 220,
+        ).items()
+    }
+    row = next(r for r in GAIT_BOUNDS if r[0] == var)
+    _, _, lo_name, hi_name, open_ = row
+    name = lo_name if side == "lo" else hi_name
+    ex = bounds.bound_exprs()
+    end = sp.Integer(0) if name is None else sp.sympify(ex[name]).subs(vals)
+    step = sp.Rational(1, 10**9) * (1 if side == "hi" else -1)
+    with pytest.raises(ParameterError, match=BOUND_LABEL[var].split(" ")[0]):
+        bounds.check_feasible({**vals, sym[var]: end + step})
+    if not open_:
+        on = {**vals, sym[var]: end}
+        later = [r[0] for r in GAIT_BOUNDS][[r[0] for r in GAIT_BOUNDS].index(var) + 1 :]
+        try:
+            bounds.check_feasible(on)
+        except ParameterError as exc:  # only a later variable's interval may move
+            assert any(BOUND_LABEL[v].split(" ")[0] in str(exc) for v in later), exc
