@@ -104,9 +104,16 @@ def _join_generator(app, env=None):
     return []
 
 
+def _no_type_in_data_comments(app, what, name, obj, options, lines):
+    """``#: words, more words: text`` is prose: keep napoleon from reading a type in it."""
+    if what in ("data", "attribute") and lines and ": " in lines[0]:
+        lines[0] = lines[0].replace(": ", " \u2014 ", 1)
+
+
 def setup(app):
     """Register the hooks (the page hook runs after the extensions that add scripts)."""
     app.connect("config-inited", _config_inited)
+    app.connect("autodoc-process-docstring", _no_type_in_data_comments, priority=100)
     app.connect("builder-inited", _builder_inited)
     app.connect("env-updated", _join_generator)
     app.connect("html-page-context", _dedupe_scripts, priority=900)
