@@ -339,3 +339,28 @@ def test_bad_input_names_the_argument(kwargs, msg):
 def test_force_entries_are_checked_by_name(breaks, values, msg):
     with pytest.raises(ParameterError, match=msg):
         PiecewiseConstant(breaks, values)
+
+
+threshold_segments = st.lists(
+    st.tuples(
+        st.floats(0.05, 2.0),
+        st.one_of(st.sampled_from([0.25, -0.25, 1.5, -1.5, 0.0]), st.floats(-3.0, 3.0)),
+    ),
+    min_size=1,
+    max_size=9,
+)
+
+
+@given(threshold_segments, st.sampled_from([0.0, 1.3, -0.7]), st.booleans())
+def test_exact_and_ivp_agree_on_threshold_forces(segs, w, periodic):
+    """Forces exactly at +-f_fw, +-f_bw (and 0) mixed with others: the ODE route matches
+    the exact one in states, work, positive work and dissipation (1e-7)."""
+    fr = (0.25, 1.5)
+    breaks = np.concatenate([[0.0], np.cumsum([d for d, _ in segs])])
+    force = PiecewiseConstant(tuple(breaks), tuple(v for _, v in segs), periodic=periodic)
+    kw = dict(periods=2) if periodic else dict(t_span=(0.0, float(breaks[-1])))
+    r1 = simulate(fr, force, (0, 0, w, 0.0), **kw)
+    r2 = simulate(fr, force, (0, 0, w, 0.0), method="ivp", **kw)
+    np.testing.assert_allclose(r2.final_state, r1.final_state, atol=IVP_TOL)
+    for k in ("actuator_work", "actuator_work_positive", "dissipation"):
+        assert abs(getattr(r1, k) - getattr(r2, k)) <= IVP_TOL, k

@@ -245,8 +245,9 @@ def integrate_chain(
                     # x_{k+1}' - x_k' is linear here: a zero ahead only if it is approaching
                     # zero (never registered when it is 0 and stays 0). Ending the stretch
                     # there keeps the sign of the power f_k (x_{k+1}' - x_k') fixed on it.
-                    dv = z[n + k + 1] - z[n + k]
-                    if dv * (acc_c[k + 1] - acc_c[k]) < 0:
+                    dv, da = z[n + k + 1] - z[n + k], acc_c[k + 1] - acc_c[k]
+                    tz = tc - dv / da if dv * da < 0 else np.inf
+                    if tc + TINY * (abs(tc) + 1) < tz < b:
                         vz.terminal = True
                         events.insert(n_term, vz)
                         kinds.insert(n_term, ("vz", k))
