@@ -51,3 +51,6 @@ sphinx:
       - ["py:.*", "(optional|callable|array_like|float|int|str|bool|dict|tuple|list|sequence|number|rational)"]
       - ["py:.*", "(fractions|collections\\.abc|pathlib)\\..*"]
       - ["py:class", "None\\..*"]
+      # names that docstrings reach through a re-export or that are plain data without a
+      # doc comment (the targets exist under their defining module)
+      - ["py:.*", "wormsym\\.(simulate\\.SimulationResult|reproduce\\.PAPER|second_problem)"]
