@@ -265,7 +265,7 @@ def gait_args(draw, scales: bool = True, bad_rate: int = 2):
 # -- evaluate -----------------------------------------------------------------------------
 
 
-@fast(60)
+@fast(100)
 @given(gait_args(), st.booleans(), st.booleans())
 @example(
     (
@@ -368,7 +368,7 @@ def _bad(bad, argv):
     return bad
 
 
-@slow(8)
+@slow(15)
 @given(gait_args(bad_rate=3), st.booleans(), st.booleans())
 @example(
     (
@@ -455,7 +455,7 @@ def test_no_check_outside_the_conditions(argv, command):
 # -- simulate -----------------------------------------------------------------------------
 
 
-@slow(8)
+@slow(12)
 @given(
     gait_args(bad_rate=3),
     st.sampled_from(["exact", "ivp"]),
@@ -489,23 +489,31 @@ def _out(tmp: Path, kind: str) -> str:
     }[kind]
 
 
-@slow(6)
-@given(
-    st.sampled_from(["python", "c", "fortran", "julia", "octave", "javascript", "latex", "json"]),
-    st.sampled_from([*OUT_KINDS, *OUT_KINDS[2:]]),  # a valid folder in about 1 of 6
-)
-def test_export_out(tmp_path_factory, lang, kind):
+LANGS = ("python", "c", "fortran", "julia", "octave", "javascript", "latex", "json")
+BAD_OUT = [k for k in OUT_KINDS if k not in ("new", "existing folder")]
+
+
+@fast(12)
+@given(st.sampled_from(LANGS), st.sampled_from(BAD_OUT))
+def test_export_bad_out_is_one_line_before_any_work(tmp_path_factory, lang, kind):
+    tmp = tmp_path_factory.mktemp("export")
+    cwd_before = sorted(os.listdir())
+    rc, _, seconds = check_contract(["export", "--lang", lang, "--out", _out(tmp, kind)], False)
+    assert rc == 2 and seconds < 5, "the folder must be checked before the code generation"
+    assert sorted(os.listdir()) == cwd_before, "export wrote into the current folder"
+
+
+@slow(1)  # one sampled language per run: a valid export takes seconds (all: test_export.py)
+@given(st.sampled_from(LANGS), st.sampled_from(["new", "existing folder"]))
+def test_export_writes_a_sampled_language(tmp_path_factory, lang, kind):
     tmp = tmp_path_factory.mktemp("export")
     out = _out(tmp, kind)
-    cwd_before = sorted(os.listdir())
-    check_contract(["export", "--lang", lang, "--out", out], json_out=False)
-    assert sorted(os.listdir()) == cwd_before, "export wrote into the current folder"
-    if kind in ("new", "existing folder"):
-        assert any(Path(out).iterdir())
+    rc, _, _ = check_contract(["export", "--lang", lang, "--out", out], json_out=False)
+    assert rc == 0 and any(Path(out).iterdir())
 
 
 @fast(10)
-@given(st.sampled_from([k for k in OUT_KINDS if k not in ("new", "existing folder")]))
+@given(st.sampled_from(BAD_OUT))
 def test_reproduce_bad_out_is_one_line_before_any_work(tmp_path_factory, kind):
     """Bad folders fail at once (the valid runs are in test_reproduce.py)."""
     tmp = tmp_path_factory.mktemp("reproduce")
