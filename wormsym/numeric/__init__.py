@@ -305,14 +305,25 @@ def _sign_vs(inp: _Inputs, x: np.ndarray, xkey: str, name: str, band: bool = Tru
     """
     v, e = _fast(name, inp)
     rel = FEAS_REL if band else 0.0
-    with np.errstate(all="ignore"):
-        d = x - v
-        B = rel * np.maximum(np.abs(x), np.abs(v))
-        margin = 2 * e + 8 * _U * (np.abs(x) + np.abs(v)) + _TINY
-        above, below = d - B > margin, d + B < -margin
-        inside = (np.abs(d) + margin < B) if band else np.zeros((), dtype=bool)
-        s = above.astype(np.int8) - below.astype(np.int8)
-        undecided = ~(above | below | inside) & ~inp.bad
+    with np.errstate(all="ignore"):  # in place where possible: full grids are large
+        d = np.subtract(x, v)
+        av = np.abs(v)
+        ax = np.abs(x)
+        m = np.add(ax, av)
+        m *= 8 * _U
+        m += 2 * e + _TINY
+        ad = np.abs(d)
+        if band:
+            B = np.maximum(ax, av)
+            B *= rel
+            far = np.greater(ad, B + m)
+            undecided = ~(far | np.less(ad, B - m))
+        else:
+            far = np.greater(ad, m)
+            undecided = ~far
+        s = np.array(far, dtype=np.int8)
+        np.negative(s, out=s, where=np.asarray(d < 0))
+        undecided = undecided & ~inp.bad
     todo = _entries(undecided, inp.shape)
     if todo:
         s = np.array(np.broadcast_to(s, inp.shape))
