@@ -134,11 +134,11 @@ def _sum_lines(expr: sp.Expr, first: float, budget: float) -> list[str] | None:
         else:
             piece = " + " + tex
         pw = width(piece)
-        if pw > budget:
+        if pw > budget - first - 1.0:  # continuation rows start at the "=" column
             return None
         if cur and cur_w + pw > room:
             lines.append(cur)
-            cur, cur_w, room = piece, pw, budget - 1.0
+            cur, cur_w, room = piece, pw, budget - first - 1.0
         else:
             cur, cur_w = cur + piece, cur_w + pw
     lines.append(cur)
@@ -192,7 +192,11 @@ def _shared(expr: sp.Expr) -> sp.Expr | None:
 
 
 def layout(
-    lhs: str, expr: sp.Expr, budget: float = DISPLAY_WIDTH, _names: list | None = None
+    lhs: str,
+    expr: sp.Expr,
+    budget: float = DISPLAY_WIDTH,
+    _names: list | None = None,
+    _col: float = 0.0,
 ) -> list[tuple[str, str]]:
     """Rows ``(left, right)`` of an aligned display of ``lhs = expr`` that fit ``budget``.
 
@@ -203,7 +207,8 @@ def layout(
     taken = [] if _names is None else _names  # names used anywhere in this display
     top = sp.sympify(expr)
     rows: list[tuple[str, str]] = []
-    lw = width(lhs) + 1.0
+    # the aligned left column is as wide as its widest entry ("where A_k" included)
+    lw = max(width(lhs), width(r"\text{where } A_{9}"), _col) + 1.0
     for _ in range(8):
         tex = _latex(top)
         if lw + width(tex) <= budget:
@@ -236,7 +241,7 @@ def layout(
     else:
         rows = [(lhs, _latex(top))]
     for sym, sub in named:
-        sub_rows = layout(_latex(sym), sub, budget, taken)
+        sub_rows = layout(_latex(sym), sub, budget, taken, lw - 1.0)
         rows += sub_rows
     return rows
 
