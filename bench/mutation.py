@@ -8,7 +8,7 @@ editable from the working tree). The generated evaluators (``wormsym/numeric/for
 are not regenerated and their up-to-date check is not run: a symbolic mutation must be caught
 by a test that checks the result itself. Usage::
 
-    .venv/bin/python bench/mutation.py            # all mutations (about 2 min each on 2 cores)
+    .venv/bin/python bench/mutation.py            # all mutations (0.2-5 min each on 2 shared cores)
     .venv/bin/python bench/mutation.py --list     # the table of mutations
     .venv/bin/python bench/mutation.py vertex T1-closed  # some, by id
     .venv/bin/python bench/mutation.py --head     # on the last commit, not the work tree
@@ -160,10 +160,11 @@ def run_one(m: Mutation, tmp: Path, head: bool = False) -> tuple[str, str, float
     shutil.rmtree(work, ignore_errors=True)
     if r.returncode == 0:
         return "SURVIVED", "all selected tests pass", dt
-    hits = re.findall(r"^(FAILED|ERROR) (\S+)", out, re.M)
+    hits = re.findall(r"^(FAILED|ERROR) (\S+)(?: - (.*))?$", out, re.M)
     if hits:
-        kind, node = hits[0]
-        return "caught", (node if kind == "FAILED" else f"{node} (error)"), dt
+        kind, node, why = hits[0]
+        why = f" [{why[:70]}]" if why else ""
+        return "caught", (node if kind == "FAILED" else f"{node} (error)") + why, dt
     tail = out.strip().splitlines()[-1:] or ["?"]
     return "caught", f"pytest exit {r.returncode}: {tail[0][:80]}", dt
 
