@@ -337,3 +337,27 @@ def test_model_layer_and_simulator_import_no_sympy():
         "sys.exit('sympy' in sys.modules)"
     )
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0
+
+
+def test_work_and_range_are_bounded(tmp_path, capsys):
+    # a huge state: refused with one line (exact: cannot be reported; float: overflow)
+    p = tmp_path / "huge.toml"
+    p.write_text(
+        'period = 1\n[[block]]\nmass = "1/1' + "0" * 300 + '"\nf_fw = 1\nf_bw = 2\n'
+        '[[block]]\nmass = 1\nf_fw = 1\nf_bw = 2\n[[actuator]]\nsegments = [[1, "1e200"]]\n'
+    )
+    for extra in ([], ["--float"]):
+        rc, out, err = _cli(["simulate", "--model", str(p), "--periods", "1", *extra], capsys)
+        assert rc == 2 and err.count("\n") == 1 and "float range" in err, err
+    # more segment-periods than the simulator takes: refused before any work
+    m = crawler.parse_model(
+        {
+            "period": 1,
+            "block": [{"mass": 1, "f_fw": 1, "f_bw": 2}] * 2,
+            "actuator": [{"segments": [[R(1, 2000), 1]] * 2000}],
+        }
+    )
+    with pytest.raises(ParameterError, match="at most 1000000"):
+        crawler.simulate_model(m, periods=1000)
+    rc, out, err = _cli(["simulate", "--model", "inchworm", "--periods", "1001"], capsys)
+    assert rc == 2 and "[1, 1000]" in err

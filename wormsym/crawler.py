@@ -49,6 +49,8 @@ from .simulate.force import PiecewiseConstant
 MODEL_DIR = Path(__file__).parent / "models"
 #: At most this many periods when waiting for the motion to repeat.
 MAX_PERIODS = 50
+#: The most periods one may ask for (about 10 ms each for a small model; bounded time).
+MAX_PERIODS_ASKED = 1000
 #: ``periodic`` on float data: ``period_error <= PERIODIC_REL * (1 + max |v| + max |d|)``.
 PERIODIC_REL = 1e-10
 
@@ -460,14 +462,26 @@ def simulate_model(
     CrawlerRun
     """
     if periods is not None and (
-        isinstance(periods, bool) or not isinstance(periods, int) or not 1 <= periods <= 10_000
+        isinstance(periods, bool)
+        or not isinstance(periods, int)
+        or not 1 <= periods <= MAX_PERIODS_ASKED
     ):
-        raise ParameterError(f"periods must be an integer in [1, 10000], got {periods!r}")
+        raise ParameterError(
+            f"periods must be an integer in [1, {MAX_PERIODS_ASKED}], got {periods!r}"
+        )
+    from .simulate.force import MAX_SEGMENTS
+
+    limit = periods if periods is not None else max_periods
+    work = limit * sum(len(a.segments) for a in model.actuators)
+    if work > MAX_SEGMENTS:
+        raise ParameterError(
+            f"{limit} periods of {model.name!r} are {work} actuator segments; at most "
+            f"{MAX_SEGMENTS} are simulated (fewer periods)"
+        )
     conv = Fraction if exact else float
     forces = model.forces(exact)
     x, v = [conv(c) for c in model.x0], [conv(c) for c in model.v0]
     T = conv(model.period)
-    limit = periods if periods is not None else max_periods
     res = None
     periodic = False
     for k in range(limit):
@@ -526,7 +540,24 @@ def run_cli(model: str, periods: int | None, as_json: bool, use_float: bool = Fa
     import json
 
     run = simulate_model(load_model(model), periods=periods, exact=not use_float)
-    rep = run.report()
+    try:
+        rep = run.report()
+    except OverflowError:
+        raise ParameterError(
+            "a result of the simulation exceeds the float range and cannot be reported "
+            "(rescale the model's masses, forces or period)"
+        ) from None
+    bad = [k for k, v in rep.items() if isinstance(v, float) and not math.isfinite(v)]
+    bad += [
+        k
+        for k, v in rep.items()
+        if isinstance(v, list) and any(isinstance(x, float) and not math.isfinite(x) for x in v)
+    ]
+    if bad:
+        raise ParameterError(
+            f"{', '.join(bad)} exceed the float range and cannot be reported (rescale the "
+            "model's masses, forces or period)"
+        )
     if as_json:
         return json.dumps(rep, indent=2, allow_nan=False)
     return format_report(rep)
@@ -553,6 +584,8 @@ def model_cli_options(ns, gait_options: Sequence[str]) -> None:
             raise ParameterError(f"{flag} does not apply to --model (the exact N-block route)")
     if ns.periods is not None:
         text = str(ns.periods).strip()
-        if not text.isascii() or not text.isdigit() or not 1 <= int(text) <= 10_000:
-            raise ParameterError(f"--periods must be an integer in [1, 10000], got {ns.periods!r}")
+        if not text.isascii() or not text.isdigit() or not 1 <= int(text) <= MAX_PERIODS_ASKED:
+            raise ParameterError(
+                f"--periods must be an integer in [1, {MAX_PERIODS_ASKED}], got {ns.periods!r}"
+            )
         ns.periods = int(text)
