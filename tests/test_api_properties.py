@@ -333,3 +333,37 @@ def test_simulate_finite_or_parameter_error(friction, fdata, y0, span, method):
     assert all(map(math.isfinite, result.final_state)), result.final_state
     for pc in result.pieces:
         assert all(map(math.isfinite, (pc.t0, pc.t1, pc.work, pc.dissipation, *pc.y0, *pc.y1)))
+
+
+# -- reproducers found by the properties above (owner: wormsym.numeric / wormsym.params) ---
+
+PAPER = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=32.261, T1=1 / 3, u1=5.0, v1=-7.0, Tmin=2.0)
+NEEDED = {k: PAPER[k] for k in numeric.ARGS["X"]}  # X needs T, f_bw, f_fw, T1, u1 (no f_u)
+
+REPRODUCERS = {
+    "X with only its parameters": (lambda: numeric.X(**NEEDED), "raise"),
+    "G_end with only its parameters": (
+        lambda: numeric.G_end(**{k: PAPER[k] for k in numeric.ARGS["G_end"]}),
+        "raise",
+    ),
+    "arrays that do not broadcast": (
+        lambda: numeric.T2(T=[10.0, 5.0], f_bw=1.0, f_fw=[0.1, 0.2, 0.3]),
+        "raise",
+    ),
+    "an empty array next to a required one": (
+        lambda: numeric.p_I(**{**PAPER, "Tmin": []}),
+        "raise",
+    ),
+    "overflow in c2 with invalid='nan' is NaN although violations() flags nothing": (
+        lambda: numeric.c2(T=12.0, f_bw=1e-30, f_fw=2.5e-31, u1=1e308, invalid="nan"),
+        "nan",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(REPRODUCERS))
+def test_numeric_reproducers(case):
+    call, invalid = REPRODUCERS[case]
+    value, err = outcome(call)
+    if err is None:
+        assert all_finite(value), f"{case}: {value!r}"

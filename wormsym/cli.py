@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import numbers
 import os
 import re
 import sys
@@ -120,6 +121,8 @@ def _finite(key: str, x: object, hint: str) -> object:
     """``x`` as a JSON-safe value, or a :class:`ParameterError` naming ``key``."""
     if isinstance(x, bool) or x is None or isinstance(x, str):
         return x
+    if type(x).__name__ == "bool_":  # numpy's bool
+        return bool(x)
     if isinstance(x, Fraction):
         if abs(x) > _HUGE:
             raise ParameterError(
@@ -127,9 +130,10 @@ def _finite(key: str, x: object, hint: str) -> object:
                 "it; the table output (without --json) shows it"
             )
         return float(x)
-    if isinstance(x, int):
-        return x
-    if isinstance(x, float):
+    if isinstance(x, numbers.Integral):
+        return int(x)
+    if isinstance(x, numbers.Real):
+        x = float(x)
         if not math.isfinite(x):
             raise ParameterError(
                 f"{key} is not finite ({x}) at these parameters: the float computation "
