@@ -92,6 +92,16 @@ PACKAGES = {
         "(``outdir``). No mathematics here.",
     ),
 }
+#: the paragraph of wormsym/__init__.py's docstring that names the layers
+PACKAGE_DOC = """\
+Layers (the README's *Layout*): :mod:`wormsym.model` (symbols, parameters, the friction
+law and modes, crawler models), :mod:`wormsym.derive` (the paper's steps in its order and
+the generic schedule route), :mod:`wormsym.paper` (printed forms, the register, examples,
+the reproduction), :mod:`wormsym.export` and :mod:`wormsym.numeric` (code generated from
+the derivations), :mod:`wormsym.simulate` (the physics, no SymPy), :mod:`wormsym.design`
+(evaluate, build, simulate), :mod:`wormsym.optimize`, :mod:`wormsym.peers` and
+:mod:`wormsym.app` (command line and book).
+"""
 #: old module -> new module (a package moves with its submodules)
 MODULE_MOVES = {
     "wormsym.symbols": "wormsym.model.symbols",
@@ -799,34 +809,51 @@ _DOTTED = re.compile(r"(?<![\w./-])wormsym((?:\.\w+)+)")
 _PATH = re.compile(r"(?<![\w./-])wormsym((?:/[\w.-]+)+/?)")
 
 
+#: the old modules that are packages (filled before the move; a module's name without
+#: ``.py`` is not rewritten as a path)
+OLD_PACKAGES: set[str] = {"wormsym.register"}
+
+
 def _old_paths() -> dict[str, str]:
     """Old file/folder path -> new, for the path rewrite (``wormsym/model.py``...)."""
     out = dict(DATA_MOVES)
     for old, new in MODULE_MOVES.items():
         o, n = old.replace(".", "/"), new.replace(".", "/")
         out[o + ".py"] = n + ".py"
-        out[o] = n  # a package folder, or a module named without .py
+        if old in OLD_PACKAGES:  # a package folder
+            out[o] = n
     return out
+
+
+_ESCAPED = re.compile(r"wormsym(\\{1,2}\.)(?:\(([^()]*)\)|([\w\\.]*\w))")
+
+
+def _escaped(m: re.Match) -> str:
+    """``wormsym\\.(a\\.B|c)`` (a regular expression in a config) with new names."""
+    sep = m.group(1)
+
+    def one(name: str) -> str:
+        return new_name("wormsym." + name.replace(sep, "."))[len("wormsym.") :].replace(".", sep)
+
+    if m.group(2) is not None:
+        return f"wormsym{sep}(" + "|".join(one(a) for a in m.group(2).split("|")) + ")"
+    return f"wormsym{sep}" + one(m.group(3))
 
 
 def rewrite_names(text: str) -> str:
     """Old dotted module names and paths -> new, in one pass (never twice)."""
+    text = _ESCAPED.sub(_escaped, text)
     text = _DOTTED.sub(lambda m: new_name(m.group(0)), text)
     paths = _old_paths()
 
     def path(m: re.Match) -> str:
         s = m.group(0)
-        trail = s.endswith("/")
         core = s.rstrip("/")
-        k = longest(
-            core.replace("/", "\x00"), {p.replace("/", "\x00"): v for p, v in paths.items()}
-        )
-        if k is None:
+        keys = [k for k in paths if core == k or core.startswith(k + "/")]
+        if not keys:
             return s
-        k = k.replace("\x00", "/")
-        if core != k and not core.startswith(k + "/"):
-            return s
-        return paths[k] + core[len(k) :] + ("/" if trail else "")
+        k = max(keys, key=len)
+        return paths[k] + s[len(k) :]
 
     return _PATH.sub(path, text)
 
@@ -931,6 +958,30 @@ def wrap_long_lines(text: str, path: str) -> str:
     return "".join(repl.get(i, ln) for i, ln in enumerate(lines))
 
 
+_FILE_UP = re.compile(r"Path\(__file__\)(\.resolve\(\))?((?:\.parent)+|\.parents\[(\d+)\])")
+
+
+def fix_file_paths(text: str, old: str, new: str) -> str:
+    """``Path(__file__)...parent`` chains that reach the repository: one more per level.
+
+    A chain that stays inside the package (a module's own data) cannot be moved blindly:
+    unless :data:`DATA_LOCATORS` handles the file, that is an error.
+    """
+    old_dirs, new_dirs = old.count("/"), new.count("/")
+
+    def up(m: re.Match) -> str:
+        n = int(m.group(3)) + 1 if m.group(3) is not None else m.group(2).count(".parent")
+        if n <= old_dirs:
+            if new in DATA_LOCATORS:
+                return m.group(0)
+            raise RelayoutError(f"{old}: {m.group(0)} points inside the package; place it by hand")
+        k = n + new_dirs - old_dirs
+        chain = f".parents[{k - 1}]" if m.group(3) is not None else ".parent" * k
+        return f"Path(__file__){m.group(1) or ''}{chain}"
+
+    return _FILE_UP.sub(up, text)
+
+
 # -- step 6: the book's API page, the README, the layer map ---------------------------------
 LAYER_TITLES = {
     "root": "The package",
@@ -978,6 +1029,10 @@ def regroup_api(text: str, layers: dict[str, str]) -> str:
         "and exported code, the simulator, the pipeline, the optimiser and the command line.",
     )
     by_layer: dict[str, list[str]] = {}
+    listed = {name for name, _ in entries}
+    for pkg, (layer, _) in PACKAGES.items():  # each section opens with its package's docstring
+        if pkg not in listed:
+            by_layer.setdefault(layer, []).append(f".. automodule:: {pkg}\n")
     for name, block in entries:
         by_layer.setdefault(layer_of(name, layers), []).append(block)
     parts = [head.rstrip() + "\n"]
@@ -1014,8 +1069,8 @@ def layer_map_block(layers: dict[str, str]) -> str:
         "LAYERS: dict[str, tuple[str, ...]] = {",
     ]
     for layer in LAYER_ORDER:
-        names = ", ".join(f'"{n}"' for n in by[layer])
-        lines.append(f'    "{layer}": ({names},),')
+        names = ", ".join(f'"{n}"' for n in by[layer]) + ("," if len(by[layer]) == 1 else "")
+        lines.append(f'    "{layer}": ({names}),')
     lines += [
         "}",
         "#: import cycles still present in this layout (bench/relayout.py removes them and empties"
@@ -1100,6 +1155,8 @@ def apply(args: argparse.Namespace) -> int:
             "the tree is half moved (old modules beside the new packages); fix by hand"
         )
     moves, layers = plan(files)
+    OLD_PACKAGES.clear()
+    OLD_PACKAGES.update(o for o in MODULE_MOVES if mod_path(o, True) in set(files))
     say(f"step 1: {len(package_modules(files))} modules, {len(moves)} files to move")
     if args.dry_run:
         for a, b in moves:
@@ -1186,10 +1243,13 @@ def apply(args: argparse.Namespace) -> int:
     # step 5: names everywhere
     n = 0
     files = repo_files()
+    moved_from = {b: a for a, b in moves}
     for f in text_files(files):
         p = ROOT / f
         old = p.read_text()
         new = rewrite_file(f, old)
+        if f in moved_from and f.endswith(".py"):
+            new = fix_file_paths(new, moved_from[f], f)
         if f.endswith(".py") and new != old:
             new = wrap_long_lines(new, f)
         for path, (before, after) in DATA_LOCATORS.items():
@@ -1205,6 +1265,11 @@ def apply(args: argparse.Namespace) -> int:
     # step 6: API page, README, layer map
     api = ROOT / "book/api.md"
     api.write_text(regroup_api(api.read_text(), layers))
+    init = ROOT / "wormsym/__init__.py"
+    it = init.read_text()
+    m = re.search(r"\nModules follow the paper:.*?\n\"\"\"", it, re.S)
+    if m is not None:
+        init.write_text(it[: m.start()] + "\n" + PACKAGE_DOC + '"""' + it[m.end() :])
     readme = ROOT / "README.md"
     readme.write_text(splice_readme(readme.read_text()))
     tl = ROOT / "tests/test_layout.py"

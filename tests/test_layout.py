@@ -82,7 +82,16 @@ PENDING_CYCLES: list[list[str]] = [
 
 #: layers that must not load SymPy (the generated evaluators, the physics, the numeric
 #: optimiser) and the modules they stand on
-SYMPY_FREE = ("wormsym.numeric", "wormsym.simulate", "wormsym.optimize", "wormsym.design")
+SYMPY_FREE = (
+    "wormsym.numeric",
+    "wormsym.simulate",
+    "wormsym.optimize",
+    "wormsym.design",
+    "wormsym.params",
+    "wormsym.labels",
+    "wormsym.cases",
+    "wormsym.crawler",
+)
 #: the one symbolic module inside a SymPy-free layer (the optimiser's closed forms)
 SYMPY_ALLOWED = ("wormsym.optimize.symbolic",)
 #: the symbolic layers: no plotting
@@ -104,7 +113,8 @@ MODULES = _modules()
 
 
 def _covers(name: str, module: str) -> bool:
-    return module == name or module.startswith(name + ".")
+    """``name`` is ``module`` or a package above it (the root package covers only itself)."""
+    return module == name or (name != "wormsym" and module.startswith(name + "."))
 
 
 def layer_of(module: str) -> list[str]:
@@ -214,6 +224,11 @@ def test_every_module_is_in_exactly_one_layer():
     where = {m: layer_of(m) for m in MODULES}
     assert not [m for m, ls in where.items() if not ls], "modules in no layer"
     assert not {m: ls for m, ls in where.items() if len(ls) > 1}, "modules in two layers"
+
+
+def test_a_module_outside_the_map_is_in_no_layer():
+    """Positive control: the root package does not cover its submodules."""
+    assert layer_of("wormsym.nowhere") == [] and layer_of("wormsym") == ["root"]
 
 
 def test_every_declared_name_exists():
