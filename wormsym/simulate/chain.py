@@ -39,6 +39,21 @@ rational functions of the data. With int / :class:`~fractions.Fraction` inputs e
 number below is a Fraction and the result is exact (no tolerance anywhere); with
 floats it is accurate to round-off (a velocity zero within ``SNAP`` of a break is
 taken at the break).
+
+Examples
+--------
+>>> from fractions import Fraction as Fr
+>>> from wormsym.simulate import Block, PiecewiseConstant, simulate_chain
+>>> worm = [Block(1, Fr(1, 10), 1)] * 2          # the paper's worm: N = 2, unit masses
+>>> f = PiecewiseConstant((0, 1, 10, 11, 20), (Fr(4, 5), 0, Fr(-4, 5), 0), periodic=True)
+>>> r = simulate_chain(worm, [f], x0=[0, 0], v0=[0, 0], t_span=(0, 20))
+>>> r.com_distance, r.actuator_work, r.dissipation   # exact Fractions
+(Fraction(14, 5), [Fraction(14, 25)], [Fraction(7, 25), Fraction(7, 25)])
+>>> [m["state"] for m in r.modes(1)]
+['forward', 'stuck']
+
+The float route is the same call with float inputs (or ``exact=False``); the ODE
+route for the same chain is :func:`wormsym.simulate.ivp.integrate_chain`.
 """
 
 from __future__ import annotations
