@@ -1,4 +1,9 @@
-"""What both routes share: inputs, the friction rule at rest, validation."""
+"""What both routes share: input validation, the simulation error, ``sign``.
+
+The friction law itself (static band, kinetic forces) is written once per route:
+:func:`wormsym.simulate.chain._block_track` (exact) and
+:func:`wormsym.simulate.ivp.integrate_chain` (ODE).
+"""
 
 from __future__ import annotations
 
@@ -70,40 +75,6 @@ def check_span(t0: float, t1: float) -> tuple[float, float]:
     if not t1 > t0:
         raise ParameterError(f"the time span is empty: t1 = {t1} <= t0 = {t0}")
     return t0, t1
-
-
-def regime_at_rest(applied: float, fr: Friction) -> int:
-    """Static friction: a block at rest moves only if the push leaves ``[-f_bw, f_fw]``.
-
-    Returns ``+1`` (breaks away forward), ``-1`` (backward) or ``0`` (sticks).
-    """
-    if applied > fr.f_fw:
-        return 1
-    if applied < -fr.f_bw:
-        return -1
-    return 0
-
-
-def threshold_edge(regime, applied, fr: Friction) -> tuple[int, int]:
-    """For stuck blocks pushed exactly at a static threshold, its direction (else 0)."""
-    out = []
-    for r, a in zip(regime, applied, strict=True):
-        out.append(0 if r != 0 else (1 if a == fr.f_fw else (-1 if a == -fr.f_bw else 0)))
-    return (out[0], out[1])
-
-
-def acceleration(applied: float, regime: int, mass: float, fr: Friction) -> float:
-    """``x''`` of a block under the applied force and the friction of its regime."""
-    if regime > 0:
-        return (applied - fr.f_fw) / mass
-    if regime < 0:
-        return (applied + fr.f_bw) / mass
-    return 0.0
-
-
-def friction_power(regime: int, fr: Friction) -> float:
-    """Magnitude of the kinetic friction force of a regime (0 when stuck)."""
-    return fr.f_fw if regime > 0 else (fr.f_bw if regime < 0 else 0.0)
 
 
 def sign(x: float) -> int:
