@@ -18,7 +18,7 @@ What it does, in order (each step prints one line):
 4. ``git mv``\\ s the modules into ``wormsym/model``, ``derive``, ``paper``, ``export``,
    ``app`` (new packages with their docstrings) and the built-in crawler models;
 5. rewrites every import and every ``wormsym.<old>`` name and ``wormsym/<old>`` path in the
-   repository's ``*.py, *.md, *.toml, *.yml, *.yaml, *.cfg, *.txt, *.cff`` files and
+   repository's ``*.py, *.md, *.toml, *.yml, *.yaml, *.cfg, *.txt, *.cff, *.ipynb`` files and
    ``.ci/run`` (the package, tests, bench, notebooks, book configuration, README, the
    console script in pyproject.toml) -- not CHANGELOG.md (history) nor this script;
 6. regroups ``book/api.md`` by layer, splices ``bench/relayout_README_layout.md`` over the
@@ -28,9 +28,14 @@ What it does, in order (each step prints one line):
    ``wormsym/numeric/formulas.py`` (``wormsym export --lang python``) if its text changed.
 
 It is idempotent: on an applied tree it says so and exits 0; a half-applied tree (some old
-modules and some new ones) is an error. It commits nothing unless ``--commit``; an
-editable install must be re-made for the ``wormsym`` console script
-(``pip install -e . --no-deps``; ``python -m wormsym`` works at once).
+modules and some new ones) is an error, and an error after step 1 prints how to go back to
+the last commit. It commits nothing unless ``--commit``. Afterwards: re-make the editable
+install for the ``wormsym`` console script (``.venv/bin/pip install -e . --no-deps``;
+``python -m wormsym`` works at once), run ``ruff check wormsym tests bench`` and the suite.
+
+Rehearsal (never on the working checkout): copy the repository without ``.venv`` and
+``_build``, commit everything in the copy, run this script there with the copy first on
+``PYTHONPATH``, and run the tests there.
 """
 
 from __future__ import annotations
@@ -210,6 +215,10 @@ SUFFIXES = {".py", ".md", ".toml", ".yml", ".yaml", ".cfg", ".txt", ".cff", ".ip
 EXTRA_FILES = {".ci/run"}
 SKIP = {"CHANGELOG.md", "bench/relayout.py", "bench/relayout_README_layout.md"}
 SKIP_DIRS = ("_build/", ".venv/", "book/_build/")
+
+
+#: set once the script starts changing files (an error after that says how to go back)
+STARTED: list[bool] = []
 
 
 class RelayoutError(Exception):
@@ -1173,6 +1182,7 @@ def apply(args: argparse.Namespace) -> int:
     baseline = {(rewrite_names(f), code): n for (f, code), n in lint_counts(ruff, py0).items()}
 
     # step 2: relative -> absolute
+    STARTED.append(True)
     mods = package_modules(files)
     n = 0
     for name, path in mods.items():
@@ -1348,6 +1358,12 @@ def main(argv: list[str] | None = None) -> int:
         return apply(args)
     except RelayoutError as exc:
         print(f"relayout: error: {exc}", file=sys.stderr)
+        if STARTED:
+            print(
+                "relayout: the tree is partly rewritten; back to the last commit with "
+                "`git reset -q --hard HEAD && git clean -fdq wormsym`, fix, run again",
+                file=sys.stderr,
+            )
         return 2
 
 
