@@ -497,11 +497,18 @@ def pdf(built):
 def test_pdf(pdf):
     text = "\n".join(page.extract_text() or "" for page in pdf.pages)
     assert len(pdf.pages) >= 30, len(pdf.pages)
-    flat = " ".join(text.split())
+    def norm(s):  # letters and digits only: PDF text has typographic quotes and hyphens
+        return re.sub(r"[^a-z0-9]", "", s.lower())
+
+    flat = norm(text)
     for chapter in CHAPTERS:
         title = re.search(r"^# (.+)$", chapter.read_text(), re.M).group(1)
         title = re.sub(r"\$[^$]*\$", "", title).split(":")[0].strip()
-        assert " ".join(title.split()) in flat, title
+        assert norm(title) in flat, title
+    # raw TeX outside code: the collapsed cells' code is printed in the PDF, and its TeX
+    # sits inside Python string literals (a quote on the same line)
+    prose = [ln for ln in text.splitlines() if '"' not in ln and "'" not in ln]
     for raw in ("\\frac", "\\left", "\\begin{", "\\mathtt", "$$"):
-        assert raw not in text, raw
-    assert not re.search(r"\$[^$\n]{1,80}\$", text), re.search(r"\$[^$\n]{1,80}\$", text)
+        assert not [ln for ln in prose if raw in ln], raw
+    leftover = [ln for ln in prose if re.search(r"\$[^$]{1,80}\$", ln)]
+    assert leftover == [], leftover[:3]
