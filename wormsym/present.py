@@ -17,7 +17,7 @@ import sympy as sp
 #: widths (in em of the rendered formula) that fit the text column at 800 px, the
 #: narrowest the book is checked at (``tests/test_book.py``), and a table cell
 DISPLAY_WIDTH = 26.0
-CELL_WIDTH = 8.0
+CELL_WIDTH = 11.0
 
 _GLYPH = {  # approximate advance widths in em (Computer Modern / MathJax TeX fonts)
     "default": 0.52,
@@ -197,6 +197,7 @@ def layout(
     budget: float = DISPLAY_WIDTH,
     _names: list | None = None,
     _col: float = 0.0,
+    where: bool = True,
 ) -> list[tuple[str, str]]:
     """Rows ``(left, right)`` of an aligned display of ``lhs = expr`` that fit ``budget``.
 
@@ -208,7 +209,8 @@ def layout(
     top = sp.sympify(expr)
     rows: list[tuple[str, str]] = []
     # the aligned left column is as wide as its widest entry ("where A_k" included)
-    lw = max(width(lhs), width(r"\text{where } A_{9}"), _col) + 1.0
+    label = r"\text{where } A_{9}" if where else "A_{9}"
+    lw = max(width(lhs), width(label), _col) + 1.0
     for _ in range(8):
         tex = _latex(top)
         if lw + width(tex) <= budget:
@@ -241,7 +243,7 @@ def layout(
     else:
         rows = [(lhs, _latex(top))]
     for sym, sub in named:
-        sub_rows = layout(_latex(sym), sub, budget, taken, lw - 1.0)
+        sub_rows = layout(_latex(sym), sub, budget, taken, lw - 1.0, where)
         rows += sub_rows
     return rows
 
@@ -293,7 +295,7 @@ def math(expr: sp.Expr, budget: float = CELL_WIDTH) -> str:
     tex = _latex(expr)
     if width(tex) <= budget:
         return f"${tex}$"
-    rows = layout("", expr, budget)
+    rows = layout("", expr, budget, where=False)
     body = []
     for left, right in rows:
         right = right.replace(r"\quad ", "", 1)
