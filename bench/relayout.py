@@ -735,6 +735,39 @@ def move_symbols(sm: SymbolMove, mods: dict[str, str]) -> list[str]:
     return [src_path, dst_path]
 
 
+def follow_moved_text(sm: SymbolMove, path: str, text: str) -> str:
+    """Calls ``f(..., "<src file>", "<source text>", ...)`` (bench/mutation.py's entries)
+    whose source text moved with the definitions now name the file it moved to."""
+    if not path.endswith(".py"):
+        return text
+    src_file, dst_file = mod_path(sm.src, False), mod_path(sm.dst, False)
+    srcs = {}
+    for f, m in ((src_file, sm.src), (mod_path(sm.src, True), sm.src), (dst_file, sm.dst)):
+        if (ROOT / f).exists():
+            srcs[m] = (f, (ROOT / f).read_text())
+    if sm.src not in srcs or sm.dst not in srcs:
+        return text
+    src_path, src_text = srcs[sm.src]
+    dst_text = srcs[sm.dst][1]
+    offs = _offsets(text)
+    edits = []
+    for call in ast.walk(ast.parse(text, path)):
+        if not isinstance(call, ast.Call):
+            continue
+        args = call.args
+        for a, b in zip(args, args[1:], strict=False):
+            if (
+                isinstance(a, ast.Constant)
+                and a.value == src_path
+                and isinstance(b, ast.Constant)
+                and isinstance(b.value, str)
+                and b.value not in src_text
+                and b.value in dst_text
+            ):
+                edits.append((*_span(offs, a), repr(dst_file).replace("'", '"')))
+    return apply_edits(text, edits)
+
+
 def drop_alias_if_unused(text: str, alias: str, path: str) -> str:
     """Remove ``alias`` from the import statements binding it if nothing reads it."""
     tree = ast.parse(text, path)
@@ -1125,11 +1158,11 @@ def run(cmd: list[str], what: str, check: bool = True) -> subprocess.CompletedPr
 
 
 def lint_counts(ruff: str, files: list[str]) -> dict[tuple[str, str], int]:
-    """``(file, rule) -> count`` of ruff's F and E9 findings."""
+    """``(file, rule) -> count`` of ruff's F, E9 and E501 findings."""
     import json
 
     r = run(
-        [ruff, "check", "-q", "--select", "F,E9", "--output-format", "json", *files],
+        [ruff, "check", "-q", "--select", "F,E9,E501", "--output-format", "json", *files],
         "ruff",
         check=False,
     )
@@ -1206,9 +1239,10 @@ def apply(args: argparse.Namespace) -> int:
             if f == mod_path(sm.dst, False):
                 continue
             t = (ROOT / f).read_text()
-            if sm.src not in t and sm.src.rsplit(".", 1)[1] not in t:
+            if sm.src not in t and sm.src.rsplit(".", 1)[1] not in t and src_path not in t:
                 continue
             new = repoint_symbols(sm, src_path, f, t, reexported)
+            new = follow_moved_text(sm, f, new)
             if new != t:
                 (ROOT / f).write_text(new)
                 touched.add(f)
@@ -1298,6 +1332,10 @@ def apply(args: argparse.Namespace) -> int:
     run([ruff, "check", "--fix", "--select", "I", "-q", *py], "ruff isort", check=False)
     after = lint_counts(ruff, py)
     worse = {k: v for k, v in after.items() if v > baseline.get(k, 0)}
+    longer = sorted(f for (f, code) in worse if code == "E501")
+    worse = {k: v for k, v in worse.items() if k[1] != "E501"}
+    if longer:
+        say(f"step 7: lines the longer names made too long (E501), wrap by hand: {longer}")
     if worse:
         shown = run(
             [ruff, "check", "-q", "--select", "F,E9", *sorted({f for f, _ in worse})],
