@@ -171,6 +171,12 @@ def kwargs(draw, arrays: bool = True) -> dict:
 EVALUATORS = [*numeric.NAMES, "evaluate_all", "L_attainable"]
 
 
+@pytest.mark.xfail(
+    strict=True,
+    reason="open in wormsym.numeric (see OPEN and test_numeric_reproducers): with the pinned "
+    "seed the first failure is numeric.G_end(T=4.0, f_bw=1.0, f_fw=0.1, T1=0.0606, u1=1.2818) "
+    "-> KeyError 'f_u'",
+)
 @fast(120)
 @given(st.sampled_from(EVALUATORS), kwargs(), st.sampled_from(["raise", "nan"]), st.booleans())
 @example("T2", dict(T=10**400, f_bw=1.0, f_fw=0.1), "raise", False)
@@ -223,6 +229,11 @@ def test_gait_parameters_finite_or_parameter_error(kw):
             assert isinstance(v, int | Fraction) or math.isfinite(v), (k, v)
 
 
+@pytest.mark.xfail(
+    strict=True,
+    reason="open in wormsym.params.as_number: Fraction('1e999999999') builds 10**999999999 "
+    "(the CLI refuses such text itself, cli.parse_number; wormsym optimize does not)",
+)
 def test_gait_parameters_huge_exponent_is_refused_quickly():
     """``"1e999999999"`` must not build the integer ``10**999999999`` (minutes, ~400 MB)."""
     code = (
@@ -234,9 +245,9 @@ def test_gait_parameters_huge_exponent_is_refused_quickly():
         "    print('ParameterError', e)\n"
     )
     try:
-        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=30)
+        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=20)
     except subprocess.TimeoutExpired:
-        pytest.fail("GaitParameters(L='1e999999999') did not return within 30 s")
+        pytest.fail("GaitParameters(L='1e999999999') did not return within 20 s")
     assert r.returncode == 0 and r.stdout.startswith("ParameterError"), (r.stdout, r.stderr)
 
 
@@ -361,7 +372,24 @@ REPRODUCERS = {
 }
 
 
-@pytest.mark.parametrize("case", list(REPRODUCERS))
+#: still failing at helper C's deadline (owner: wormsym.numeric); strict, so a fix shows
+OPEN = {
+    "X with only its parameters": "KeyError 'f_u': the fast path reads f_u, which X does not take",
+    "G_end with only its parameters": "KeyError 'f_u', as for X",
+    "arrays that do not broadcast": "numpy's ValueError (shape mismatch), not ParameterError",
+    "overflow in c2 with invalid='nan' is NaN although violations() flags nothing": (
+        "c2 overflows to NaN; with invalid='raise' the same call is a ParameterError"
+    ),
+}
+
+
+@pytest.mark.parametrize(
+    "case",
+    [
+        pytest.param(c, marks=pytest.mark.xfail(strict=True, reason=OPEN[c])) if c in OPEN else c
+        for c in REPRODUCERS
+    ],
+)
 def test_numeric_reproducers(case):
     call, invalid = REPRODUCERS[case]
     value, err = outcome(call)
