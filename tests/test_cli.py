@@ -134,14 +134,13 @@ def test_simulate_json(capsys, method):
     assert d["t_dmin"] == pytest.approx(10 / 33 + 459 / 220, rel=1e-9)
 
 
-def test_simulate_piece_out_of_band_is_an_error():
+def test_simulate_piece_out_of_band_is_an_error(capsys):
     args = list(SIM)
     args[args.index("--f-u") + 1] = "2"
-    r = subprocess.run(
-        [sys.executable, "-m", "wormsym", "simulate", *args], capture_output=True, text=True
-    )
-    assert r.returncode == 2 and "Traceback" not in r.stderr
-    assert "eqn_bound" in r.stderr or "outside [f_bw, f_u]" in r.stderr
+    rc = main(["simulate", *args])  # in-process: a subprocess re-runs the derivations
+    err = capsys.readouterr().err
+    assert rc == 2 and "Traceback" not in err and err.count("\n") == 1
+    assert "eqn_bound" in err or "outside [f_bw, f_u]" in err
 
 
 # -- the error contract on the reproducers of issue 10 (in-process; the property test in
