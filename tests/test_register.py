@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 import sympy as sp
-from direct import integral, merged_modes, simulate
+from direct import d_extrema, integral, merged_modes, simulate
 from gaits import make_point, simulated_gait
 
 from wormsym import gait, optimal, printed, register
@@ -336,3 +336,43 @@ def test_fig2_parameters_give_no_orbit(fbw, v1v, closes):
     pcs = simulate([(0, Tv / 2, F), (Tv / 2, Tv, -F)], ffw, fbw, (w1_0, w2_0))
     assert merged_modes(pcs)[:2] == [(1, T1v), (2, T2v)]
     assert (_state_at(pcs, Tv) == (w1_0, w2_0)) == closes
+
+
+def test_unattainable_L_work_is_no_gaits_work():
+    """unlabelled:STEP5_attainability: at a STEP 4 feasible point with L below E_min the
+    formula's W_{T,T1} (under E(T) = L) is negative and its P_u below 0, hence below the
+    friction floor f_fw/T: the work of a period of any gait is half its dissipation
+    (>= 0). An admissible gait of the class at that point (H, I, G linear, each with the
+    boundary values the derivation demands) simulated exactly: it closes, runs modes
+    1-6, dissipates, its P_u is above the floor and its excursion is not L.
+    (E_min, E_max bound the excursion with the optimal G; this G is not optimal.)"""
+    from gaits import Point, _Formulas, _interval, gait_segments, initial_velocities
+
+    from wormsym import bounds
+    from wormsym.symbols import L as L_SYM
+
+    vals = {T: R(10), f_bw: R(1), f_fw: R(1, 10), f_u: R(5), L_SYM: R(20)}
+    vals.update({T1: R(1, 3), u1: R(5), v1: R(-6), Tmin: R(2)})
+    b = bounds.derive()  # the point is inside every STEP 4 interval
+    for var, lower, upper in (
+        (T1, (), b.T1_upper),
+        (u1, b.u1_lower, b.u1_upper),
+        (v1, b.v1_lower, b.v1_upper),
+        (Tmin, b.Tmin_lower, b.Tmin_upper),
+    ):
+        lo, hi = _interval(lower, upper, vals)
+        assert lo <= vals[var] <= hi and (var != T1 or lo < vals[var] < hi), var
+    p = Point(vals, _Formulas(vals))
+    floor = vals[f_fw] / vals[T]
+    assert p["E_min"] > vals[L_SYM] and p["W_T"] < 0 and p["P_u"] < 0 < floor
+    segs = gait_segments(p)
+    pcs = simulate(segs, p[f_fw], p[f_bw], initial_velocities(p))
+    assert [m for m, _ in merged_modes(pcs)] == [1, 2, 3, 4, 5, 6]
+    last = pcs[-1]
+    assert sp.simplify(last.w1.subs(t_sym, last.tb) - (vals[u1] - vals[v1])) == 0
+    W = integral(pcs, lambda q: q.f * (q.w2 - q.w1) / 2)
+    X = integral(pcs, lambda q: (q.w1 + q.w2) / 2)
+    assert sp.simplify(2 * W - _dissipation(p, pcs)) == 0 and W > 0
+    assert W / (vals[T] * X) >= floor
+    (_, dlo), (_, dhi) = d_extrema(pcs)
+    assert dhi - dlo != vals[L_SYM]  # and no H, I with the optimal G reach L (E_min > L)

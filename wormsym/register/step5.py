@@ -36,7 +36,12 @@ RECORDS = (
         "'F and I' is a typo for 'H and I'. The step states no condition, but admissible H and "
         "I meet E(T) = L only for L in [E_min, E_max] (wormsym.excursion.attainable, in closed "
         "form); the paper's own simulation (L = 32.261, u_ratio = 0.2, v_ratio = 0.5) is "
-        "outside it.",
+        "outside it. Outside it the formula P_u (W_{T,T1} under E(T) = L, over T X) is the "
+        "value of no gait: it falls below the friction floor f_fw/T of every periodic gait, "
+        "even below 0 (T = 10, f_bw = 1, f_fw = 1/10, f_u = 5, L = 20, T1 = 1/3, u1 = 5, "
+        "v1 = -6, Tmin = 2: W_T < 0, P_u = -0.0087; "
+        "tests/test_register.py::test_unattainable_L_work_is_no_gaits_work). Inside it "
+        "P_u is the simulated P_u (tests/test_design.py).",
         "tests/test_optimal_checks.py::test_attainable_interval_brackets_random_H",
     ),
     Record(
