@@ -34,7 +34,7 @@ from functools import cache
 
 import sympy as sp
 
-from . import schedule as S
+from . import schedule as S  # noqa: N812
 from .symbols import T1, T, Tmax, Tmin, u1, v1
 
 #: the masses and friction pairs of the two blocks
@@ -50,13 +50,13 @@ D2b, D3, D5b, D6 = sp.symbols("D2b D3 D5b D6", positive=True)
 PARAMETERS = (m1, m2, f_fw1, f_bw1, f_fw2, f_bw2, T, T1, T4, Tmin, Tmax, u1, v1)
 
 
-def _assumption() -> S.Assumption:
+def _assumption(pins=()) -> S.Assumption:
     Fw, Bw = S.FORWARD, S.BACKWARD
     # block 1: forward in cases 1, 2, backward in 3, 4, forward in 5, 6
     b1 = ((Fw,),) * 3 + ((Bw,),) * 2 + ((Fw,),) * 3
     # block 2: backward in case 1, forward in 2-5, backward in 6
     b2 = ((Bw,),) + ((Fw,),) * 6 + ((Bw,),)
-    return S.Assumption((b1, b2), ((S.Site(2), S.Site(6)),))
+    return S.Assumption((b1, b2), ((S.Site(2), S.Site(6)),), pins)
 
 
 @dataclass(frozen=True)
@@ -121,38 +121,42 @@ def derive() -> UnequalGait:
     durs = (T1, Tmin, D2b, D3, T4, Tmax, D5b, D6)
     lev = (F1, F2a, F2b, F3, -F4, -F5a, -F5b, -F6)
     w0 = initial_velocities()
-    d = S.derive(blocks, S.Schedule(durs, (lev,)), _assumption(), x0=(0, 0), v0=w0)
+    wh = initial_velocities(u=u1, v=-v1)  # the design's velocities at T/2
+    pins = ((0, 4, wh[0]), (1, 4, wh[1]))
+    d = S.derive(blocks, S.Schedule(durs, (lev,)), _assumption(pins), x0=(0, 0), v0=w0)
     iv1, iv2 = d.intervals
     cons = {name.split(":")[0]: e for name, e in d.constraints}
-    M = m1 + m2
-
-    def at_start(j):  # velocities of the two blocks at the start of piece j
-        return iv1[j].v0, iv2[j].v0
-
-    w1h, w2h = at_start(4)  # at T/2
     per = {name.split(":")[0]: e for name, e in d.periodicity}
     sub = {D6: T / 2 - T4 - Tmax - D5b, D3: T / 2 - T1 - Tmin - D2b}
 
     def eq(e):
         return sp.sympify(e).subs(sub)
 
+    def dprime(j):  # d' at the start of piece j
+        return iv2[j].v0 - iv1[j].v0
+
+    pin1, pin2 = cons["block 0, piece 4"], cons["block 1, piece 4"]
+    c2, c3 = cons["block 1, piece 1, forward"], cons["block 0, piece 3, backward"]
+    c5, c6 = cons["block 0, piece 5, forward"], cons["block 1, piece 7, backward"]
     w1e, w2e = iv1[-1].v(T), iv2[-1].v(T)  # at T (before periodicity)
     sol = S.solve_chain(
         [
-            (eq(cons["block 1, piece 1, forward"]), F1),  # x2'(t2) = 0
-            (eq((m1 * w1h + m2 * w2h) / M - u1), D2b),  # u(T/2) = u1
-            (eq(at_start(2)[1] - at_start(2)[0]), F2a),  # d'(t2 + Tmin) = 0
-            (eq(cons["block 0, piece 3, backward"]), F2b),  # x1'(t3) = 0
-            (eq((w2h - w1h) / 2 + v1), F3),  # v(T/2) = -v1
-            (eq(cons["block 0, piece 5, forward"]), F4),  # x1'(t5) = 0
-            (eq(m1 * (w1e - w0[0]) + m2 * (w2e - w0[1])), D5b),  # momentum periodic
-            (eq(at_start(6)[1] - at_start(6)[0]), F5a),  # d'(t5 + Tmax) = 0
-            (eq(cons["block 1, piece 7, backward"]), F5b),  # x2'(t6) = 0
+            (eq(c2), F1),  # x2'(t2) = 0
+            (eq(dprime(2)), F2a),  # d'(t2 + Tmin) = 0
+            # u(T/2) = u1: momentum, with the rests at t2, t3 added back (F-free)
+            (eq(m1 * pin1 + m2 * pin2 + m1 * c3 + m2 * c2), D2b),
+            (eq(c3), F2b),  # x1'(t3) = 0
+            (eq(pin1), F3),  # v(T/2) = -v1
+            (eq(c5), F4),  # x1'(t5) = 0
+            (eq(dprime(6)), F5a),  # d'(t5 + Tmax) = 0
+            # momentum periodic, with the rests at t5, t6 added back
+            (eq(m1 * (w1e - w0[0]) + m2 * (w2e - w0[1]) + m1 * c5 + m2 * c6), D5b),
+            (eq(c6), F5b),  # x2'(t6) = 0
             (eq(per["block 0"]), F6),  # x1'(T) = x1'(0)
         ]
     )
     full = {**sol, **{k: sp.cancel(v.subs(sol)) for k, v in sub.items()}}
-    dd = d.subs(full)
+    dd = d.subs(full)  # X, W, E as sums of the route's closed forms (not cancelled)
     T2e = sp.factor(Tmin + full[D2b])
     T3e = full[D3]
     T5e = sp.factor(Tmax + full[D5b])
@@ -160,9 +164,9 @@ def derive() -> UnequalGait:
     H_end = full[F1] * T1
     G_end = sp.cancel(full[F2a] * Tmin + full[F2b] * full[D2b])
     I_end = sp.cancel(full[F3] * T3e)
-    X = sp.cancel(dd.X)
-    W = sp.cancel(dd.work_total)
-    E = sp.cancel(dd.excursions[0].E)
+    X = dd.X
+    W = dd.work_total
+    E = dd.excursions[0].E
     return UnequalGait(
         T2=T2e,
         T3=T3e,
@@ -172,13 +176,13 @@ def derive() -> UnequalGait:
         c1=sp.factor(H_end + f_bw2 * T1),
         c2=sp.factor(G_end - (f_bw2 - f_fw1) * T1),
         c3=sp.factor(I_end + f_bw2 * T1),
-        X=sp.factor(X),
-        V=sp.factor(X / T),
+        X=X,
+        V=X / T,
         W=W,
         W_paper=W / 2,
-        dissipation=tuple(sp.cancel(e) for e in dd.dissipation),
+        dissipation=dd.dissipation,
         E=E,
-        P_u=sp.cancel(W / 2 / (T * X)),
+        P_u=W / 2 / (T * X),
         derivation=dd,
     )
 
@@ -200,8 +204,6 @@ def design(values: dict) -> tuple[list[tuple], tuple]:
     """
     g = derive()
     sub = {k: sp.nsimplify(v) for k, v in values.items()}
-    dd = g.derivation.subs(sub)
-    durs = [sp.nsimplify(e) for e in dd.schedule.durations]
     durs = [sp.sympify(e).subs(sub) for e in g.derivation.schedule.durations]
     levels = [sp.sympify(e).subs(sub) for e in g.derivation.schedule.levels[0]]
     w0 = tuple(sp.sympify(e).subs(sub) for e in initial_velocities())

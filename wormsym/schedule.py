@@ -37,9 +37,8 @@ from fractions import Fraction
 
 import sympy as sp
 
-from .model import BACKWARD, FORWARD, STUCK, applied_force, block_mode, t_start, v_start, x_start
+from .model import BACKWARD, FORWARD, STUCK, applied_force, block_mode
 from .params import ParameterError
-from .symbols import t
 
 __all__ = [
     "Block",
@@ -146,10 +145,15 @@ class Assumption:
         inside the piece, after which the block sticks or reverses.
     extrema : tuple
         ``extrema[k] = (site of min d_k, site of max d_k)``.
+    pins : tuple
+        ``(block, piece, w)``: a design condition "the velocity of ``block`` at the
+        start of ``piece`` is ``w``"; the route records ``v - w`` as a constraint and
+        continues from ``w`` (so that later closed forms stay short).
     """
 
     modes: tuple[tuple[tuple[int, ...], ...], ...]
     extrema: tuple[tuple[Site, Site], ...] = ()
+    pins: tuple[tuple[int, int, sp.Expr], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -210,6 +214,9 @@ class Derivation:
     excursions: tuple[Excursion, ...]
     x0: tuple[sp.Expr, ...] = field(default=())
     v0: tuple[sp.Expr, ...] = field(default=())
+    #: substitutions made by :meth:`subs`, applied to ``conditions`` only when they
+    #: are evaluated (substituting into relations makes SymPy try to decide them)
+    pending: tuple[tuple[tuple[sp.Symbol, sp.Expr], ...], ...] = field(default=())
 
     @property
     def work_total(self) -> sp.Expr:
@@ -224,6 +231,10 @@ class Derivation:
 
         return replace(
             self,
+            schedule=Schedule(
+                tuple(sb(e) for e in self.schedule.durations),
+                tuple(tuple(sb(e) for e in row) for row in self.schedule.levels),
+            ),
             intervals=tuple(
                 tuple(
                     replace(
@@ -240,16 +251,102 @@ class Derivation:
             ),
             events=tuple((b, j, sb(e)) for b, j, e in self.events),
             constraints=tuple((n, sb(e)) for n, e in self.constraints),
-            conditions=tuple((n, sb(e)) for n, e in self.conditions),
+            pending=self.pending + (tuple(dict(mapping).items()),),
             periodicity=tuple((n, sb(e)) for n, e in self.periodicity),
             displacement=tuple(sb(e) for e in self.displacement),
             X=sb(self.X),
             V=sb(self.V),
             work=tuple(sb(e) for e in self.work),
             dissipation=tuple(sb(e) for e in self.dissipation),
-            excursions=tuple(Excursion(*(sb(getattr(e, f)) for f in _EXC)) for e in self.excursions),
+            excursions=tuple(
+                Excursion(*(sb(getattr(e, f)) for f in _EXC)) for e in self.excursions
+            ),
             x0=tuple(sb(e) for e in self.x0),
             v0=tuple(sb(e) for e in self.v0),
+        )
+
+    def simplified(self, simplify=sp.cancel) -> Derivation:
+        """The same results rebuilt from simplified velocities (for short closed forms).
+
+        Every interval's start velocity, end velocity and duration are simplified
+        one by one (small expressions), and positions are rebuilt by the exact
+        trapezoid rule ``dx = (v_start + v_end) tau / 2`` (constant acceleration);
+        ``X``, the work, the dissipation and the excursions are then summed from these.
+        """
+        n = len(self.blocks)
+        rows = []
+        for b in range(n):
+            x = sp.sympify(self.x0[b])
+            row = []
+            for iv in self.intervals[b]:
+                start, end = simplify(iv.start), simplify(iv.end)
+                v0 = simplify(iv.v0)
+                acc = simplify(iv.acceleration)
+                row.append(Interval(iv.piece, start, end, iv.state, x, v0, acc))
+                x = simplify(x + (v0 + simplify(iv.v(iv.end))) * (end - start) / 2)
+            rows.append(tuple(row))
+
+        def x_end(b):
+            iv = rows[b][-1]
+            return iv.x0 + (iv.v0 + simplify(iv.v(iv.end))) * (iv.end - iv.start) / 2
+
+        disp = tuple(simplify(x_end(b) - self.x0[b]) for b in range(n))
+        M = sp.Add(*(blk.mass for blk in self.blocks))
+        X = simplify(
+            sp.Add(*(blk.mass * dx for blk, dx in zip(self.blocks, disp, strict=True))) / M
+        )
+
+        def dx(iv):
+            return (iv.v0 + simplify(iv.v(iv.end))) * (iv.end - iv.start) / 2
+
+        def piece_disp(b, j):
+            return sp.Add(*(dx(iv) for iv in rows[b] if iv.piece == j))
+
+        npc = len(self.schedule.durations)
+        work = tuple(
+            simplify(
+                sp.Add(
+                    *(
+                        self.schedule.levels[k][j] * (piece_disp(k + 1, j) - piece_disp(k, j))
+                        for j in range(npc)
+                    )
+                )
+            )
+            for k in range(n - 1)
+        )
+        diss = []
+        for b, blk in enumerate(self.blocks):
+            tot = sp.Integer(0)
+            for iv in rows[b]:
+                if iv.state == FORWARD:
+                    tot += blk.f_fw * dx(iv)
+                elif iv.state == BACKWARD:
+                    tot -= blk.f_bw * dx(iv)
+            diss.append(simplify(tot))
+        exc = []
+        for k, (smin, smax) in enumerate(self.assumption.extrema):
+            vals = []
+            for site in (smin, smax):
+                r = [iv for iv in rows[k] if iv.piece == site.piece][site.rear]
+                f = [iv for iv in rows[k + 1] if iv.piece == site.piece][site.front]
+                tz, _, _ = _critical(r, f)
+                tz = simplify(tz)
+
+                def x_at(iv, time):
+                    return iv.x0 + (iv.v0 + simplify(iv.v(time))) * (time - iv.start) / 2
+
+                vals.append((tz, simplify(x_at(f, tz) - x_at(r, tz))))
+            (tmn, dmn), (tmx, dmx) = vals
+            exc.append(Excursion(tmn, dmn, tmx, dmx, simplify(dmx - dmn)))
+        return replace(
+            self,
+            intervals=tuple(rows),
+            displacement=disp,
+            X=X,
+            V=simplify(X / self.schedule.period),
+            work=work,
+            dissipation=tuple(diss),
+            excursions=tuple(exc),
         )
 
     def residuals_vanish(self, values: Mapping | None = None) -> bool:
@@ -262,9 +359,12 @@ class Derivation:
 
     def failed_conditions(self, values: Mapping) -> list[str]:
         """The descriptions of the conditions that fail at ``values`` (exact)."""
+        vals = {sp.sympify(k): sp.sympify(v) for k, v in dict(values).items()}
+        for mapping in reversed(self.pending):  # compose: later mappings act first
+            vals = {**{k: sp.sympify(e).subs(vals) for k, e in mapping}, **vals}
         bad = []
         for name, rel in self.conditions:
-            val = sp.sympify(rel).subs(values)
+            val = sp.sympify(rel).subs(vals)
             val = _decide(val)
             if val is not True:
                 bad.append(name)
@@ -344,15 +444,17 @@ def derive(
     if len(schedule.levels) != n - 1:
         raise ParameterError(f"N = {n} blocks need {n - 1} actuators, got {len(schedule.levels)}")
     if len(assumption.modes) != n:
-        raise ParameterError(f"the assumption has modes for {len(assumption.modes)} blocks, not {n}")
+        raise ParameterError(
+            f"the assumption has modes for {len(assumption.modes)} blocks, not {n}"
+        )
     npc = len(schedule.durations)
     x0 = tuple(sp.sympify(v) for v in (x0 if x0 is not None else range(n)))
     v0 = tuple(
-        sp.sympify(v)
-        for v in (v0 if v0 is not None else sp.symbols(f"v0_1:{n + 1}", real=True))
+        sp.sympify(v) for v in (v0 if v0 is not None else sp.symbols(f"v0_1:{n + 1}", real=True))
     )
     starts = schedule.starts
     T = schedule.period
+    pins = {(b, j): sp.sympify(w) for b, j, w in assumption.pins}
     intervals, events, constraints, conditions, periodicity = [], [], [], [], []
     for b, blk in enumerate(blocks):
         rows = assumption.modes[b]
@@ -366,6 +468,10 @@ def derive(
                 raise ParameterError(f"block {b}, piece {j}: one or two states, got {states}")
             a = schedule.applied(b, j, n)
             tc, end = starts[j], starts[j] + schedule.durations[j]
+            if (b, j) in pins:
+                w = pins[(b, j)]
+                constraints.append((f"block {b}, piece {j}: pinned velocity", v - w))
+                v = w
             for i, st in enumerate(states):
                 if st not in (FORWARD, BACKWARD, STUCK):
                     raise ParameterError(f"block {b}, piece {j}: unknown state {st!r}")
@@ -412,6 +518,7 @@ def derive(
     X = sp.Add(*(blk.mass * dx for blk, dx in zip(blocks, disp, strict=True))) / M
     for k in range(n - 1):
         periodicity.append((f"excursion {k}: d after one period", disp[k + 1] - disp[k]))
+
     # work of actuator k: sum over pieces of f_kj (dx_{k+1} - dx_k) on that piece
     def piece_disp(b: int, j: int) -> sp.Expr:
         row = [iv for iv in intervals_t[b] if iv.piece == j]
