@@ -266,3 +266,23 @@ def test_a_runtime_warning_never_reaches_the_user(capsys, monkeypatch):
     monkeypatch.delenv("WORMSYM_TRACEBACK", raising=False)
     rc, out, err = _run(["evaluate", *ARGS], capsys)
     assert rc == 1 and "internal error: RuntimeWarning" in err and err.count("\n") == 1
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="open in wormsym.design.GaitRun.summary (owner B): P_u = W / (T * X) with T * X "
+    "underflowing to 0 at tiny scales raises ZeroDivisionError (internal error, exit 1)",
+)
+def test_simulate_at_tiny_scales_is_a_result_or_one_line(capsys):
+    """The README point with t -> 1e-100 t, f -> 1e-30 f (v ~ 1e-130, x ~ 1e-230)."""
+    argv = [
+        "simulate", "--T", "1e-99", "--f-bw", "1e-30", "--f-fw", "1e-31",
+        "--f-u", "5.0000000000000004e-30", "--L", "1e-229", "--T1", "3.0303030303030305e-101",
+        "--u1", "3.7500000000000005e-130", "--v1", "-4.962121212121213e-130",
+        "--Tmin", "2.0863636363636364e-100", "--json",
+    ]  # fmt: skip
+    rc, out, err = _run(argv, capsys)
+    if rc == 0:
+        json.loads(out, parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
+    else:
+        _one_line_error(rc, out, err)
