@@ -129,3 +129,15 @@ def test_infer_finds_the_paper_modes_at_a_point():
     A, w = S.infer(blk, S.Schedule(durs, (lev,)), v0=(pt[u1] - pt[v1], pt[u1] + pt[v1]))
     assert A.modes == d.assumption.modes
     assert d.conditions_hold(pt), d.failed_conditions(pt)
+
+
+def test_generic_route_is_independent_of_the_paper_derivation():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, wormsym.schedule, wormsym.extensions; "
+        "bad = [m for m in ('wormsym.gait', 'wormsym.boundary', 'wormsym.excursion', "
+        "'wormsym.performance') if m in sys.modules]; print(bad); assert not bad"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
