@@ -27,6 +27,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, Phase, event, example, given, settings
 from hypothesis import strategies as st
+from hypothesis.errors import InvalidArgument
 
 from wormsym import numeric
 from wormsym.params import GaitParameters, ParameterError
@@ -75,7 +76,8 @@ def outcome(call):
             return call(), None
         except ParameterError as exc:
             assert str(exc).strip() and "\n" not in str(exc).strip(), repr(exc)
-            event("ParameterError")
+            with contextlib.suppress(InvalidArgument):  # outside a hypothesis test
+                event("ParameterError")
             return None, exc
 
 
@@ -171,12 +173,6 @@ def kwargs(draw, arrays: bool = True) -> dict:
 EVALUATORS = [*numeric.NAMES, "evaluate_all", "L_attainable"]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="open in wormsym.numeric (see OPEN and test_numeric_reproducers): with the pinned "
-    "seed the first failure is numeric.G_end(T=4.0, f_bw=1.0, f_fw=0.1, T1=0.0606, u1=1.2818) "
-    "-> KeyError 'f_u'",
-)
 @fast(120)
 @given(st.sampled_from(EVALUATORS), kwargs(), st.sampled_from(["raise", "nan"]), st.booleans())
 @example("T2", dict(T=10**400, f_bw=1.0, f_fw=0.1), "raise", False)
@@ -373,14 +369,7 @@ REPRODUCERS = {
 
 
 #: still failing at helper C's deadline (owner: wormsym.numeric); strict, so a fix shows
-OPEN = {
-    "X with only its parameters": "KeyError 'f_u': the fast path reads f_u, which X does not take",
-    "G_end with only its parameters": "KeyError 'f_u', as for X",
-    "arrays that do not broadcast": "numpy's ValueError (shape mismatch), not ParameterError",
-    "overflow in c2 with invalid='nan' is NaN although violations() flags nothing": (
-        "c2 overflows to NaN; with invalid='raise' the same call is a ParameterError"
-    ),
-}
+OPEN: dict[str, str] = {}
 
 
 @pytest.mark.parametrize(

@@ -286,7 +286,10 @@ def test_huge_scales_give_finite_values_or_name_the_overflow():
     big = dict(T=1e10, f_bw=1, f_fw=0.1, f_u=1e300)  # V_max = T f_u beta / (4 alpha)
     with pytest.raises(ParameterError, match=r"V_max = 2\.04545e\+309 overflows floating point"):
         numeric.V_max(**big)
-    assert np.isnan(numeric.V_max(**big, invalid="nan"))
+    # invalid="nan" too: NaN marks only what violations() flags, and an overflow is not that
+    assert not numeric.violations(**big)
+    with pytest.raises(ParameterError, match=r"V_max = 2\.04545e\+309 overflows floating point"):
+        numeric.V_max(**big, invalid="nan")
 
 
 def test_readme_json_key_list_is_the_output():

@@ -56,13 +56,16 @@ exactly on a bound (rational inputs) is feasible in both.
 
 ``invalid="raise"`` (default) raises :class:`~wormsym.params.ParameterError` naming the
 first violated condition; ``invalid="nan"`` returns NaN where a condition fails (or an
-input entry is NaN/infinite). A value that exists but does not fit in a float, or a
-formula that divides by zero at the point, is an error naming the quantity (NaN with
-``invalid="nan"``). No floating-point warning reaches the caller.
+input entry is NaN/infinite), i.e. exactly where :func:`violations` is true. A value
+that exists but does not fit in a float, or a formula that divides by zero at the point,
+is a :class:`~wormsym.params.ParameterError` naming the quantity in both modes (it is no
+violated condition, so a NaN there would be one that :func:`violations` cannot explain).
+No floating-point warning reaches the caller.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from fractions import Fraction
 from numbers import Integral, Real
@@ -107,7 +110,13 @@ class _Inputs:
                 bad.append(nonfinite)
                 f = np.where(nonfinite, 1.0, f)  # any finite stand-in: the entry is NaN
             self.a[k], self.exact[k] = f, ex
-        self.shape = np.broadcast_shapes(*(v.shape for v in self.a.values())) if self.a else ()
+        try:
+            self.shape = np.broadcast_shapes(*(v.shape for v in self.a.values()))
+        except ValueError:
+            shapes = ", ".join(f"{k} {v.shape}" for k, v in self.a.items() if v.shape)
+            raise ParameterError(
+                f"the parameter arrays must broadcast together (numpy rules); shapes: {shapes}"
+            ) from None
         self.bad = np.zeros((), dtype=bool)  # broadcasts; full shape only when needed
         for m in bad:
             self.bad = self.bad | m
@@ -260,22 +269,19 @@ def _value(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
     for idx in _entries(redo, inp.shape):
         q = _exact_at(name, inp, idx)
         where = f" at index {idx}" if idx else ""
+        # raised with invalid="nan" too: NaN marks exactly what violations() flags (a
+        # violated condition or a non-finite input), and neither of these is one
         if q is None:
-            if raise_:
-                raise ParameterError(
-                    f"{name} is undefined{where}: its formula divides by zero at these parameters"
-                )
-            out[idx] = np.nan
-            continue
+            raise ParameterError(
+                f"{name} is undefined{where}: its formula divides by zero at these parameters"
+            )
         try:
             out[idx] = float(q)
         except OverflowError:
-            if raise_:
-                raise ParameterError(
-                    f"{name} = {_big(q)}{where} overflows floating point; "
-                    "the exact path (evaluate --exact) gives it"
-                ) from None
-            out[idx] = np.nan
+            raise ParameterError(
+                f"{name} = {_big(q)}{where} overflows floating point; "
+                "the exact path (evaluate --exact) gives it"
+            ) from None
     return out
 
 
@@ -362,25 +368,37 @@ def _check(inp: _Inputs, raise_: bool) -> np.ndarray:
             flag(mask, lambda m, ks=ks: f"{ETA_MESSAGE}: {_describe(m, inp, ks)}")
         else:
             flag(mask, lambda m, ks=ks, name=name: f"{name} is violated: {_describe(m, inp, ks)}")
-    for var, needs, lo_name, hi_name, open_ in GAIT_BOUNDS:
-        if not inp.has(*needs):
+    for var, _needs, lo_name, hi_name, open_ in GAIT_BOUNDS:
+        # each end is checked as far as its own formula's parameters are given (the rule's
+        # ``needs`` may omit those of one end: u1_hi needs f_u, u1_lo does not)
+        has_hi = inp.has(var, *ARGS[hi_name])
+        has_lo = inp.has(var) if lo_name is None else inp.has(var, *ARGS[lo_name])
+        if not (has_hi or has_lo):
             continue
         x = inp.a[var]
-        s_hi = _sign_vs(inp, x, var, hi_name, band=not open_)
-        if lo_name is None:
+        s_hi = _sign_vs(inp, x, var, hi_name, band=not open_) if has_hi else np.int8(-1)
+        if not has_lo:
+            s_lo = np.int8(1)
+        elif lo_name is None:
             s_lo = _sign_inputs(inp, var, 0)
         else:
             s_lo = _sign_vs(inp, x, var, lo_name, band=not open_)
         mask = (s_lo <= 0) | (s_hi >= 0) if open_ else (s_lo < 0) | (s_hi > 0)
 
-        def msg(m, var=var, lo_name=lo_name, hi_name=hi_name, open_=open_):
+        def msg(m, var=var, lo_name=lo_name, hi_name=hi_name, open_=open_, hh=has_hi, hl=has_lo):
             first = tuple(np.argwhere(m)[0]) if m.ndim else ()
             with np.errstate(all="ignore"):
-                hi_f = float(np.broadcast_to(_fast(hi_name, inp)[0], m.shape)[first])
+                hi_f = (
+                    float(np.broadcast_to(_fast(hi_name, inp)[0], m.shape)[first])
+                    if hh
+                    else math.inf
+                )
                 lo_f = (
                     0.0
                     if lo_name is None
                     else float(np.broadcast_to(_fast(lo_name, inp)[0], m.shape)[first])
+                    if hl
+                    else -math.inf
                 )
             br = "()" if open_ else "[]"
             iv = (
