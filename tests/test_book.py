@@ -149,7 +149,11 @@ def test_every_page_in_the_browser(server, browser):
             ".filter(u => !u.startsWith(location.origin) && !/^(data|blob):/.test(u))"
         )
         assert remote == [], (name, remote)
-        errors = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+        errors = [  # Chromium may ask for /favicon.ico on its own (no page names it)
+            e
+            for e in browser.get_log("browser")
+            if e["level"] == "SEVERE" and not e["message"].split()[0].endswith("/favicon.ico")
+        ]
         assert errors == [], (name, errors)
     browser.get(f"{base}/index.html")
     shots = ROOT / "_build" / "screenshots"
@@ -497,6 +501,7 @@ def pdf(built):
 def test_pdf(pdf):
     text = "\n".join(page.extract_text() or "" for page in pdf.pages)
     assert len(pdf.pages) >= 30, len(pdf.pages)
+
     def norm(s):  # letters and digits only: PDF text has typographic quotes and hyphens
         return re.sub(r"[^a-z0-9]", "", s.lower())
 

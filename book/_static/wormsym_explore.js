@@ -146,7 +146,9 @@
     text(band, X(v.E_max), 66, "E_max " + v.E_max.toPrecision(4), {"text-anchor": "middle"});
     band.appendChild(svg("line", {id: "ws-band-L", x1: X(L), x2: X(L), y1: 14, y2: 58,
                                    stroke: "#d62728", "stroke-width": 3}));
-    text(band, X(L) + 4, 14, "L = " + L.toPrecision(5), {fill: "#d62728"});
+    const right = X(L) > 440;  // keep the label inside the plot
+    text(band, X(L) + (right ? -6 : 4), 14, "L = " + L.toPrecision(5),
+         {fill: "#d62728", "text-anchor": right ? "end" : "start"});
   }
   function drawForce(p, a) {
     clear(force);
