@@ -225,11 +225,6 @@ def test_gait_parameters_finite_or_parameter_error(kw):
             assert isinstance(v, int | Fraction) or math.isfinite(v), (k, v)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="open in wormsym.params.as_number: Fraction('1e999999999') builds 10**999999999 "
-    "(the CLI refuses such text itself, cli.parse_number; wormsym optimize does not)",
-)
 def test_gait_parameters_huge_exponent_is_refused_quickly():
     """``"1e999999999"`` must not build the integer ``10**999999999`` (minutes, ~400 MB)."""
     code = (

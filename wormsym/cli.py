@@ -30,7 +30,14 @@ import warnings
 from collections.abc import Callable, Sequence
 from fractions import Fraction
 
-from .params import GAIT_NAMES, GAIT_PARAMETERS, GaitParameters, ParameterError
+from .params import (
+    DOUBLE_HUGE,
+    GAIT_NAMES,
+    GAIT_PARAMETERS,
+    GaitParameters,
+    ParameterError,
+    parse_number,
+)
 
 GAIT_OPTIONS = GAIT_NAMES  # the one parameter table, wormsym.params.GAIT_PARAMETERS
 GAIT_HELP = {p.name: p.help for p in GAIT_PARAMETERS}
@@ -48,47 +55,7 @@ def _add_gait_options(p: argparse.ArgumentParser, required: bool = True) -> None
         )
 
 
-#: an ASCII decimal (``2``, ``-2.5``, ``.5e-3``) or a fraction of integers (``-7/2``)
-_NUMBER = re.compile(
-    r"\s*[+-]?(?:(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?|\d+\s*/\s*\d+)\s*", re.ASCII
-)
-_WORDS = re.compile(r"\s*[+-]?(?:inf|infinity|nan)\s*", re.ASCII | re.IGNORECASE)
-_MAX_CHARS = 1000  # longer numbers are refused before parsing (no slow bignum work)
-_MAX_EXP = 10_000  # |exponent| beyond this is refused before parsing (10**exp is built)
-_TINY, _HUGE = Fraction(sys.float_info.min), Fraction(sys.float_info.max)
-
-
-def parse_number(option: str, text: str) -> Fraction:
-    """A command-line number as an exact Fraction, or a one-line :class:`ParameterError`.
-
-    ASCII decimals and fractions only (no Unicode digits, no ``_``), finite, and zero or
-    within the range of a double, so that every command (float or exact) can take it.
-    """
-    if not isinstance(text, str) or not text.isascii():
-        raise ParameterError(
-            f"{option} must be written with ASCII digits (a number or a fraction like 9/4), "
-            f"got {text!r}"
-        )
-    if _WORDS.fullmatch(text):
-        raise ParameterError(f"{option} must be finite, got {text.strip()!r}")
-    if len(text) > _MAX_CHARS or not _NUMBER.fullmatch(text):
-        shown = text if len(text) <= 40 else text[:37] + "..."
-        raise ParameterError(
-            f"{option} must be a number or a fraction like 9/4 (ASCII, at most {_MAX_CHARS} "
-            f"characters), got {shown!r}"
-        )
-    mant, _, exp = text.strip().lower().partition("e")
-    rng = "zero or 2.2e-308 <= |x| <= 1.8e308, the range of a double"
-    if exp and abs(int(exp)) > _MAX_EXP and mant.strip("+-0.") != "":
-        raise ParameterError(f"{option} = {text.strip()} is out of range ({rng})")
-    try:
-        x = Fraction(text.replace(" ", ""))
-    except ZeroDivisionError:
-        raise ParameterError(f"{option} = {text.strip()}: division by zero") from None
-    if x != 0 and not _TINY <= abs(x) <= _HUGE:
-        shown = text.strip() if len(text.strip()) <= 40 else text.strip()[:37] + "..."
-        raise ParameterError(f"{option} = {shown} is out of range ({rng})")
-    return x
+_HUGE = DOUBLE_HUGE  # numbers: the one parser, wormsym.params.parse_number
 
 
 def _option(name: str) -> str:

@@ -7,6 +7,8 @@ condition with the paper's symbols, so that a user (or the CLI) can act on it.
 from __future__ import annotations
 
 import math
+import re
+import sys
 from dataclasses import dataclass, fields
 from fractions import Fraction
 from numbers import Real
@@ -90,10 +92,64 @@ GAIT_PARAMETERS: tuple[Parameter, ...] = (
 GAIT_NAMES: tuple[str, ...] = tuple(p.name for p in GAIT_PARAMETERS)
 
 
+#: an ASCII decimal (``2``, ``-2.5``, ``.5e-3``) or a fraction of integers (``-7/2``)
+_NUMBER = re.compile(
+    r"\s*[+-]?(?:(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?|\d+\s*/\s*\d+)\s*", re.ASCII
+)
+_WORDS = re.compile(r"\s*[+-]?(?:inf|infinity|nan)\s*", re.ASCII | re.IGNORECASE)
+MAX_CHARS = 1000  # longer numbers are refused before parsing (no slow bignum work)
+MAX_EXP = 10_000  # |exponent| beyond this is refused before parsing (10**exp is built)
+DOUBLE_TINY, DOUBLE_HUGE = Fraction(sys.float_info.min), Fraction(sys.float_info.max)
+
+
+def parse_number(name: str, text: str, *, double_range: bool = True) -> Fraction:
+    """A written number as an exact Fraction, or a one-line :class:`ParameterError`.
+
+    The one parser of numbers given as text (the CLI's options and :func:`as_number`'s
+    strings). ASCII decimals and fractions only (``9/4``, ``-7/2``, ``2.5e-3``; no Unicode
+    digits, no ``_``), finite, at most :data:`MAX_CHARS` characters, and a decimal exponent
+    of at most :data:`MAX_EXP` in magnitude (refused before ``10**exp`` is built, so that
+    ``"1e999999999"`` is an error at once, not minutes of bignum work). With
+    ``double_range`` the value must also be zero or within the range of a double
+    (``2.2e-308 <= |x| <= 1.8e308``), so that every command, float or exact, can take it.
+    """
+    if not isinstance(text, str) or not text.isascii():
+        raise ParameterError(
+            f"{name} must be written with ASCII digits (a number or a fraction like 9/4), "
+            f"got {text!r}"
+        )
+    if _WORDS.fullmatch(text):
+        raise ParameterError(f"{name} must be finite, got {text.strip()!r}")
+    if len(text) > MAX_CHARS or not _NUMBER.fullmatch(text):
+        shown = text if len(text) <= 40 else text[:37] + "..."
+        raise ParameterError(
+            f"{name} must be a number or a fraction like 9/4 (ASCII, at most {MAX_CHARS} "
+            f"characters), got {shown!r}"
+        )
+    mant, _, exp = text.strip().lower().partition("e")
+    rng = "zero or 2.2e-308 <= |x| <= 1.8e308, the range of a double"
+    if exp and abs(int(exp)) > MAX_EXP and mant.strip("+-0.") != "":
+        why = rng if double_range else f"a decimal exponent of at most {MAX_EXP}"
+        raise ParameterError(f"{name} = {text.strip()} is out of range ({why})")
+    try:
+        x = Fraction(text.replace(" ", ""))
+    except ZeroDivisionError:
+        raise ParameterError(
+            f"{name} = {text.strip()}: division by zero ({name} must be a fraction with a "
+            "nonzero denominator)"
+        ) from None
+    if double_range and x != 0 and not DOUBLE_TINY <= abs(x) <= DOUBLE_HUGE:
+        shown = text.strip() if len(text.strip()) <= 40 else text.strip()[:37] + "..."
+        raise ParameterError(f"{name} = {shown} is out of range ({rng})")
+    return x
+
+
 def as_number(name: str, value: object) -> Number:
     """Return ``value`` as a finite real number (int, float or Fraction).
 
-    Strings such as ``"9/4"``, ``"2.5"`` or ``"3"`` are parsed exactly.
+    Strings such as ``"9/4"``, ``"2.5"`` or ``"3"`` are parsed exactly, by
+    :func:`parse_number` (without its double-range condition: an exact value may exceed
+    a double, as an int may).
 
     Raises
     ------
@@ -103,19 +159,7 @@ def as_number(name: str, value: object) -> Number:
     if isinstance(value, bool):
         raise ParameterError(f"{name} must be a real number, got a bool ({value!r})")
     if isinstance(value, str):
-        text = value.strip()
-        if not text.isascii():
-            raise ParameterError(f"{name} must be written with ASCII digits, got {value!r}")
-        try:
-            parsed = Fraction(text)
-        except (ValueError, ZeroDivisionError):
-            try:
-                parsed = float(text)
-            except ValueError:
-                raise ParameterError(
-                    f"{name} must be a number or a fraction like 9/4, got {value!r}"
-                ) from None
-        value = parsed
+        value = parse_number(name, value, double_range=False)
     if isinstance(value, Fraction | int):
         return value
     if isinstance(value, Real):
