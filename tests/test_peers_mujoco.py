@@ -1,0 +1,62 @@
+"""MuJoCo's two-piece worm (:mod:`wormsym.peers.mujoco_worm`) against the exact simulator.
+
+MuJoCo is approximate (soft friction constraint, one-step lag of the asymmetric bound), so
+the checks are what it does get right at its default setting, with stated tolerances, and
+the measurement code's invariants against the exact route (independent of MuJoCo).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+mujoco = pytest.importorskip("mujoco", reason="MuJoCo is an optional peer (pip install '.[peers]')")
+
+from wormsym.peers.mujoco_worm import DEFAULT, Setting, compare, model_xml, reference, run  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def ref():
+    return reference(2)
+
+
+def test_reference_is_periodic_and_has_stuck_phases(ref):
+    # the exact route: the same X and work every period, one stuck phase per block
+    assert np.allclose(ref.X, ref.X[0], rtol=1e-12)
+    assert np.allclose(ref.W, ref.W[0], rtol=1e-12)
+    assert all(len(s) == 1 and s[0][1] > s[0][0] for s in ref.stuck)
+
+
+def test_model_is_two_unit_masses_without_gravity():
+    m = mujoco.MjModel.from_xml_string(model_xml(DEFAULT))
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    M = np.zeros((m.nv, m.nv))
+    mujoco.mj_fullM(m, d, M)
+    assert np.allclose(M, np.eye(2))
+    assert np.allclose(m.opt.gravity, 0) and m.opt.timestep == 0.002
+
+
+def test_default_setting_against_exact(ref):
+    r = run(DEFAULT, 2, ref.stuck)
+    c = compare(r, ref)
+    # what MuJoCo gets right at its defaults: X (and V = X/T) within 1 %, work within 3 %
+    assert c["X_rel"] < 1e-2
+    assert c["W_rel"] < 3e-2
+    # the soft friction constraint creeps where the exact route is stuck (measured: ~3e-4)
+    assert c["creep"] > 1e-6
+    # the measurement's invariants: X is the mean of the block displacements over a period
+    assert r.X.shape == (2,) and r.creep.shape == (2, 2)
+    assert np.isclose(r.X[-1] * 2, r.y_end[-1][0] + r.y_end[-1][1] - r.y_end[0][0] - r.y_end[0][1])
+
+
+def test_stiff_friction_creeps_less(ref):
+    stiff = Setting("stiff", 1e-3, solreffriction="0.002 1", solimpfriction="0.9999 0.9999 0.001")
+    c0 = compare(run(DEFAULT, 1, ref.stuck), ref)
+    c1 = compare(run(stiff, 1, ref.stuck), ref)
+    assert c1["creep"] < c0["creep"] and c1["X_rel"] < c0["X_rel"]
+
+
+def test_timestep_must_divide_period(ref):
+    with pytest.raises(ValueError, match="divide the period"):
+        run(Setting("bad", 0.003), 1, ref.stuck)

@@ -1,0 +1,320 @@
+"""The paper's two-piece worm in MuJoCo, measured against the exact simulator.
+
+What a roboticist would build instead of :mod:`wormsym.simulate`: two bodies of unit mass
+on slide joints along ``x`` (no gravity, no contact geometry), the dry friction as the
+joints' ``frictionloss``, the actuator force as ``data.qfrc_applied`` (``+f`` on block 2,
+``-f`` on block 1, the paper's sign of ``eqn_dyn``).
+
+The asymmetry. MuJoCo's ``frictionloss`` is symmetric: one bound ``|F| <= f`` in both
+directions. The paper's law ``eqn_friction`` resists forward sliding with ``f_fw`` and
+backward sliding with ``f_bw``. It is represented here by rewriting
+``model.dof_frictionloss[i]`` before every step from block ``i``'s velocity at the start of
+the step: ``f_fw`` if the block moves forward, ``f_bw`` if it moves backward, and, at rest
+(``|v| <= v_eps``), the bound on the side the net applied force pushes toward (``f_fw`` for
+a forward push, ``f_bw`` for a backward one: the static threshold in that direction). The
+trade-off: the bound lags by one step (a block whose velocity changes sign inside a step
+gets the other side's bound for that step), and the choice at rest rests on the sign of
+a soft constraint's small residual velocity; the bound itself is still MuJoCo's soft
+(regularised) friction constraint, so a block that should be stuck creeps.
+
+The force is piecewise constant with breaks that do not fall on the time grid; each step
+applies the force's mean over the step (so every step receives the exact impulse of the
+force; sampling ``f(t)`` at the step start would add a first-order error at each break).
+Work per period is ``sum_steps f_step * (dx2 - dx1)`` over the discrete trajectory.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = [
+    "DEFAULT",
+    "TIGHT",
+    "MujocoRun",
+    "Reference",
+    "Setting",
+    "compare",
+    "model_xml",
+    "reference",
+    "run",
+]
+
+
+@dataclass(frozen=True)
+class Setting:
+    """MuJoCo options for one run (``None`` keeps MuJoCo's default).
+
+    Attributes
+    ----------
+    name : str
+        Label in the table.
+    timestep : float
+        ``option/timestep`` (MuJoCo's default 0.002).
+    solver : str or None
+        ``"Newton"``, ``"CG"`` or ``"PGS"`` (default Newton).
+    iterations : int or None
+        ``option/iterations`` (default 100).
+    tolerance : float or None
+        ``option/tolerance`` (default 1e-8).
+    noslip_iterations : int or None
+        ``option/noslip_iterations`` (default 0).
+    solreffriction, solimpfriction : str or None
+        The joints' friction-loss constraint softness (defaults ``"0.02 1"`` and
+        ``"0.9 0.95 0.001 0.5 2"``): a stiffer constraint creeps less.
+    """
+
+    name: str
+    timestep: float = 0.002
+    solver: str | None = None
+    iterations: int | None = None
+    tolerance: float | None = None
+    noslip_iterations: int | None = None
+    solreffriction: str | None = None
+    solimpfriction: str | None = None
+
+    def option_attributes(self) -> str:
+        """The ``<option>`` attributes of this setting."""
+        parts = [f'timestep="{self.timestep!r}"', 'gravity="0 0 0"']
+        if self.solver is not None:
+            parts.append(f'solver="{self.solver}"')
+        if self.iterations is not None:
+            parts.append(f'iterations="{self.iterations}"')
+        if self.tolerance is not None:
+            parts.append(f'tolerance="{self.tolerance!r}"')
+        if self.noslip_iterations is not None:
+            parts.append(f'noslip_iterations="{self.noslip_iterations}"')
+        return " ".join(parts)
+
+
+#: MuJoCo's defaults (timestep 0.002, Newton, 100 iterations, tolerance 1e-8, no noslip).
+DEFAULT = Setting("default")
+#: The tightest setting run here: timestep 1e-5, Newton, tolerance 1e-12, 1000 iterations,
+#: and a stiff friction-loss constraint (``solreffriction`` time constant 2 timesteps,
+#: ``solimpfriction`` 0.9999). (``noslip_iterations`` at MuJoCo's default softness makes
+#: X worse, not better: bench/mujoco_table.md.)
+TIGHT = Setting("tight", 1e-5, "Newton", 1000, 1e-12, None, "0.00002 1", "0.9999 0.9999 0.001")
+
+
+def model_xml(setting: Setting, f_bw: float = 1.0) -> str:
+    """MJCF of the worm: two unit masses on x-slide joints, no gravity, no contacts."""
+    soft = ""
+    if setting.solreffriction is not None:
+        soft += f' solreffriction="{setting.solreffriction}"'
+    if setting.solimpfriction is not None:
+        soft += f' solimpfriction="{setting.solimpfriction}"'
+    bodies = []
+    for i in (1, 2):
+        bodies.append(
+            f'<body name="block{i}">'
+            f'<joint name="x{i}" type="slide" axis="1 0 0" frictionloss="{f_bw!r}"{soft}/>'
+            '<inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>'
+            '<geom type="sphere" size="0.1" contype="0" conaffinity="0"/>'
+            "</body>"
+        )
+    return (
+        f'<mujoco model="two-piece worm"><option {setting.option_attributes()}/>'
+        f"<worldbody>{''.join(bodies)}</worldbody></mujoco>"
+    )
+
+
+@dataclass(frozen=True)
+class Reference:
+    """The exact simulator's values over ``periods`` periods of the gait.
+
+    Attributes
+    ----------
+    T : float
+        The period.
+    X, W : numpy.ndarray
+        Per period: centre-of-mass displacement and actuator work.
+    y_end : numpy.ndarray
+        ``(x1, x2, x1', x2')`` at the end of each period.
+    stuck : tuple
+        Per block, the ``(start, end)`` intervals of the first period where it is stuck.
+    """
+
+    T: float
+    X: np.ndarray
+    W: np.ndarray
+    y_end: np.ndarray
+    stuck: tuple[tuple[tuple[float, float], ...], tuple[tuple[float, float], ...]]
+
+
+def _gait(params=None):
+    from ..design import EXAMPLE_POINT, build_gait
+
+    p = EXAMPLE_POINT if params is None else params
+    return build_gait(p, "optimal", exact=False)
+
+
+def reference(periods: int, params=None) -> Reference:
+    """Simulate the optimal gait exactly (event to event) over ``periods`` periods."""
+    from ..simulate import simulate
+
+    g = _gait(params)
+    p = g.params
+    T = float(p.T)
+    X, W, ends = [], [], []
+    y = g.y0
+    stuck: tuple = ((), ())
+    for k in range(periods):
+        r = simulate((p.f_fw, p.f_bw), g.force, y, t_span=(k * T, (k + 1) * T))
+        y1 = r.final_state
+        X.append(((y1[0] + y1[1]) - (y[0] + y[1])) / 2)
+        W.append(r.actuator_work)
+        ends.append(y1)
+        if k == 0:
+            stuck = tuple(_stuck_intervals(r.pieces, i) for i in (0, 1))
+        y = tuple(float(v) for v in y1)
+    return Reference(T, np.array(X), np.array(W), np.array(ends, dtype=float), stuck)
+
+
+def _stuck_intervals(pieces, i: int) -> tuple[tuple[float, float], ...]:
+    out: list[list[float]] = []
+    for pc in pieces:
+        if pc.regime[i] == 0:  # stuck (also at a static threshold, ``edge``)
+            if out and abs(out[-1][1] - pc.t0) < 1e-12:
+                out[-1][1] = float(pc.t1)
+            elif pc.t1 > pc.t0:
+                out.append([float(pc.t0), float(pc.t1)])
+    return tuple((a, b) for a, b in out)
+
+
+@dataclass(frozen=True)
+class MujocoRun:
+    """MuJoCo over ``periods`` periods at one setting.
+
+    Attributes
+    ----------
+    setting : Setting
+        The options.
+    X, W : numpy.ndarray
+        Per period: centre-of-mass displacement and actuator work.
+    creep : numpy.ndarray
+        ``(periods, 2)``: per period and block, ``|x_i(b) - x_i(a)|`` summed over the
+        intervals ``[a, b]`` where the exact route has block ``i`` stuck.
+    y_end : numpy.ndarray
+        ``(x1, x2, x1', x2')`` at the end of each period.
+    seconds_per_period : float
+        Wall time of the stepping loop per period.
+    steps_per_period : int
+        ``T / timestep``.
+    """
+
+    setting: Setting
+    X: np.ndarray
+    W: np.ndarray
+    creep: np.ndarray
+    y_end: np.ndarray
+    seconds_per_period: float
+    steps_per_period: int
+    extra: dict = field(default_factory=dict)
+
+
+def run(
+    setting: Setting,
+    periods: int,
+    stuck: tuple,
+    params=None,
+    v_eps: float = 1e-12,
+    progress: bool = False,
+) -> MujocoRun:
+    """Step MuJoCo through ``periods`` periods of the optimal gait.
+
+    Parameters
+    ----------
+    setting : Setting
+        MuJoCo options.
+    periods : int
+        Number of periods (from the periodic initial state ``(0, 0, u1 - v1, u1 + v1)``).
+    stuck : tuple
+        :attr:`Reference.stuck` (the intervals where the creep is measured).
+    params : GaitParameters, optional
+        The point (default :data:`wormsym.design.EXAMPLE_POINT`).
+    v_eps : float
+        ``|v| <= v_eps`` counts as at rest (the bound then follows the push).
+    progress : bool
+        Print one line per period.
+    """
+    import mujoco
+
+    g = _gait(params)
+    p = g.params
+    T, f_fw, f_bw = float(p.T), float(p.f_fw), float(p.f_bw)
+    h = setting.timestep
+    n = int(round(T / h))
+    if abs(n * h - T) > 1e-9 * T:
+        raise ValueError(f"the timestep must divide the period T = {T}, got {h}")
+    model = mujoco.MjModel.from_xml_string(model_xml(setting, f_bw))
+    data = mujoco.MjData(model)
+    # the per-step mean force: cumulative integral of f, piecewise linear in t
+    force = g.force
+    br = np.array(force.breaks, dtype=float)
+    vals = np.array(force.values, dtype=float)
+    cum = np.concatenate([[0.0], np.cumsum(vals * np.diff(br))])
+    grid = br[0] + h * np.arange(n + 1)
+    fstep = np.diff(np.interp(grid, br, cum)) / h
+    data.qpos[:] = g.y0[:2]
+    data.qvel[:] = g.y0[2:]
+    mujoco.mj_forward(model, data)
+    qpos = np.empty((periods * n + 1, 2))
+    qpos[0] = data.qpos
+    fr = model.dof_frictionloss
+    qfrc = data.qfrc_applied
+    vel = data.qvel
+    work = np.zeros(periods)
+    ends = []
+    t_start = time.perf_counter()
+    for k in range(periods):
+        for j in range(n):
+            f = fstep[j]
+            for i, push in ((0, -f), (1, f)):
+                v = vel[i]
+                if v > v_eps:
+                    fr[i] = f_fw
+                elif v < -v_eps:
+                    fr[i] = f_bw
+                else:
+                    fr[i] = f_fw if push > 0 else f_bw
+            qfrc[0] = -f
+            qfrc[1] = f
+            mujoco.mj_step(model, data)
+            qpos[k * n + j + 1] = data.qpos
+        seg = qpos[k * n : (k + 1) * n + 1]
+        work[k] = float(np.dot(fstep, np.diff(seg[:, 1]) - np.diff(seg[:, 0])))
+        ends.append((data.qpos[0], data.qpos[1], data.qvel[0], data.qvel[1]))
+        if progress:
+            print(f"  {setting.name}: period {k + 1}/{periods}", flush=True)
+    seconds = (time.perf_counter() - t_start) / periods
+    X = np.array([(qpos[(k + 1) * n].sum() - qpos[k * n].sum()) / 2 for k in range(periods)])
+    creep = np.zeros((periods, 2))
+    for k in range(periods):
+        for i in (0, 1):
+            for a, b in stuck[i]:
+                ia, ib = k * n + int(round(a / h)), k * n + int(round(b / h))
+                creep[k, i] += abs(qpos[ib, i] - qpos[ia, i])
+    return MujocoRun(setting, X, work, creep, np.array(ends), seconds, n)
+
+
+def compare(run_: MujocoRun, ref: Reference) -> dict:
+    """Per-period errors of a MuJoCo run against the exact reference (worst period).
+
+    Returns ``X_rel`` (relative error of X, equal to that of ``V = X/T``), ``V_abs``,
+    ``W_rel``, ``creep`` (worst per-period creep over both blocks), ``state_err``
+    (largest ``|y - y_exact|`` at a period end; it accumulates), ``seconds_per_period``.
+    """
+    K = len(run_.X)
+    X_ref, W_ref = ref.X[:K], ref.W[:K]
+    return {
+        "X_rel": float(np.max(np.abs(run_.X - X_ref) / np.abs(X_ref))),
+        "V_abs": float(np.max(np.abs(run_.X - X_ref)) / ref.T),
+        "W_rel": float(np.max(np.abs(run_.W - W_ref) / np.abs(W_ref))),
+        "creep": float(np.max(run_.creep)),
+        "creep_per_block": [float(v) for v in run_.creep.max(axis=0)],
+        "state_err": float(np.max(np.abs(run_.y_end - ref.y_end[:K]))),
+        "seconds_per_period": run_.seconds_per_period,
+        "steps_per_period": run_.steps_per_period,
+    }
