@@ -268,11 +268,6 @@ def test_a_runtime_warning_never_reaches_the_user(capsys, monkeypatch):
     assert rc == 1 and "internal error: RuntimeWarning" in err and err.count("\n") == 1
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="open in wormsym.design.GaitRun.summary (owner B): P_u = W / (T * X) with T * X "
-    "underflowing to 0 at tiny scales raises ZeroDivisionError (internal error, exit 1)",
-)
 def test_simulate_at_tiny_scales_is_a_result_or_one_line(capsys):
     """The README point with t -> 1e-100 t, f -> 1e-30 f (v ~ 1e-130, x ~ 1e-230)."""
     argv = [

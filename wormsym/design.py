@@ -21,10 +21,21 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 
-from .params import GAIT_NAMES, GaitParameters, ParameterError
+from .params import GAIT_NAMES, GaitParameters, Number, ParameterError
 from .simulate.force import PiecewiseConstant
 
 KINDS = ("constant", "optimal")
+
+
+def _snap(x: Fraction, lo: Fraction, hi: Fraction, scale: Fraction) -> Fraction:
+    """``x`` moved onto ``[lo, hi]`` if outside by at most ``1e-9 scale``.
+
+    The float evaluators certify each value to 1e-10 relative (:data:`wormsym.numeric.TOL`);
+    a difference of such values can miss an end by a few of those. Exact values of
+    correct formulas are never outside.
+    """
+    tol = Fraction(1, 10**9) * scale
+    return lo if lo - tol <= x < lo else hi if hi < x <= hi + tol else x
 
 
 def half_period_arcs(
@@ -76,6 +87,10 @@ def half_period_arcs(
         sH, sI = values["sigma_H"], values["sigma_I"]
         if attainable:
             pH, pI = values["p_H"], values["p_I"]
+            # exactly 0 <= sigma <= T1 (T3) and 0 <= p <= T1 - sigma_H (T3 - sigma_I) here;
+            # float-evaluated values at an end (L = E_min or E_max) miss by rounding
+            sH, sI = _snap(sH, 0, T1, fr["T"]), _snap(sI, 0, T3, fr["T"])
+            pH, pI = _snap(pH, 0, T1 - sH, fr["T"]), _snap(pI, 0, T3 - sI, fr["T"])
         else:  # the nearest end of [E_min, E_max]: lambda clipped to [0, 1]
             lam = min(max(Fraction(values["lambda_L"]), Fraction(0)), Fraction(1))
             pH, pI = lam * (T1 - sH), (1 - lam) * (T3 - sI)
@@ -126,6 +141,13 @@ def period_force(arcs, T, exact: bool = False) -> PiecewiseConstant:
     """
     conv = Fraction if exact else float
     Th = Fraction(T) / 2
+    if not exact:  # an arc shorter than the float spacing at its ends has no float extent
+        ends = [Fraction(a) for a, _, _ in arcs[1:]] + [Th]
+        arcs = [
+            arc
+            for arc, b in zip(arcs, ends, strict=True)
+            if conv(Fraction(arc[0])) < conv(b) and conv(Fraction(arc[0]) + Th) < conv(b + Th)
+        ]
     starts = [Fraction(a) for a, _, _ in arcs]
     breaks = [conv(a) for a in starts] + [conv(a + Th) for a in starts] + [conv(2 * Th)]
     values = [conv(F) for _, _, F in arcs] + [-conv(F) for _, _, F in arcs]
@@ -254,8 +276,25 @@ class GaitRun:
         out["design"] = self.kind
         out["L_attainable"] = bool(self.values["L_attainable"])
         out["H_I"] = "meet E(T) = L" if self.meets_L else "constant"
-        out["P_u"] = out["W"] / (T * out["X"]) if out["X"] != 0 else None
+        out["P_u"] = _power(out["W"], self.params.T, out["X"])
         return out
+
+
+def _power(W: float, T: Number, X: float) -> float | None:
+    """``P_u = W / (T X)`` from floats, in exact arithmetic (``T X`` may underflow).
+
+    ``None`` when ``X = 0``; a :class:`ParameterError` when the quotient exceeds a double.
+    """
+    if X == 0:
+        return None
+    q = Fraction(W) / (Fraction(T) * Fraction(X))
+    try:
+        return float(q)
+    except OverflowError:
+        raise ParameterError(
+            f"P_u = W/(T X) overflows floating point (W = {W:.6g}, T = {float(T):.6g}, "
+            f"X = {X:.6g})"
+        ) from None
 
 
 def _gait_parameters(params: GaitParameters | Mapping) -> GaitParameters:
