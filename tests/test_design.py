@@ -52,7 +52,7 @@ def _place(T, fb, ff, fu, r1, ru, rv, rt, rl):
     ru=ratios,
     rv=ratios,
     rt=ratios,
-    rl=ratios,
+    rl=st.sampled_from([0.0, 1.0]) | ratios,
 )
 def test_accepted_points_P_u_is_simulated_and_above_floor(T, fb, rho, eta, r1, ru, rv, rt, rl):
     """At a point the package accepts with L attainable: the package's P_u is at least
@@ -75,8 +75,9 @@ def test_accepted_points_P_u_is_simulated_and_above_floor(T, fb, rho, eta, r1, r
     assert s["P_u"] == pytest.approx(vals["P_u"], rel=1e-9)
     assert s["E"] == pytest.approx(q["L"], rel=1e-9)
     assert s["period_error"] <= 1e-9 * max(1.0, abs(q["u1"]) + abs(q["v1"]))
-    modes = [(m["case"], m["regime"]) for m in s["modes"]]
-    assert modes == [(1, "+-"), (2, "++"), (3, "0+"), (4, "-+"), (5, "++"), (6, "+0")]
+    # the cases of TABLE I (a block held exactly at its threshold, as by an f_bw arc at
+    # the start of case 3 or 6, moves as in the case: zero velocity, zero acceleration)
+    assert [m["case"] for m in s["modes"]] == [1, 2, 3, 4, 5, 6]
     t2, t3, Th = q["T1"], q["T1"] + vals["T2"], T / 2
     np.testing.assert_allclose(s["switch_times"], [t2, t3, Th, Th + t2, Th + t3], rtol=1e-9)
 
