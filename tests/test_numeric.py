@@ -146,7 +146,7 @@ def scaled_points(draw):
 
 def _exact_or_none(kw, check=True):
     try:
-        return exact.evaluate(GaitParameters(**kw), check=check)
+        return exact.evaluate(GaitParameters(**kw), check=check, derived=True)
     except ParameterError:
         return None
 
@@ -195,7 +195,7 @@ def test_issue_reproducers():
         Tmin=Fr(39637791, 17617600),
     )
     for inputs in (kw, {k: float(v) for k, v in kw.items()}):  # both at their own inputs
-        want = exact.evaluate(GaitParameters(**inputs))
+        want = exact.evaluate(GaitParameters(**inputs), derived=True)
         got = numeric.evaluate_point(**inputs)
         for key in ("p_H", "p_I", "lambda_L"):  # p_H was 2.346e-5 for 5.679e-5
             assert abs(got[key] - float(want[key])) <= 1e-9 * abs(float(want[key])), key
@@ -212,7 +212,7 @@ def test_points_exactly_on_a_bound_agree():
     kw["v1"] = exact.value("v1_hi", kw)  # sigma_H = 0 there
     kw["Tmin"] = exact.value("Tmin_hi", kw)
     kw["L"] = exact.value("E_max", kw)
-    want = exact.evaluate(GaitParameters(**kw))
+    want = exact.evaluate(GaitParameters(**kw), derived=True)
     got = numeric.evaluate_point(**kw)
     assert want["L_attainable"] is True and got["L_attainable"] is True
     assert want["sigma_H"] == 0 and got["sigma_H"] == 0
@@ -280,7 +280,7 @@ def test_huge_scales_give_finite_values_or_name_the_overflow():
             assert "overflows floating point" in str(exc) or "undefined" in str(exc)
         else:
             assert all(math.isfinite(v) for k, v in vals.items() if k != "L_attainable")
-            want = exact.evaluate(GaitParameters(**kw))
+            want = exact.evaluate(GaitParameters(**kw), derived=True)
             for k in ("p_H", "p_I", "E_min", "E_max"):
                 assert abs(vals[k] - float(want[k])) <= REL * abs(float(want[k])), k
     big = dict(T=1e10, f_bw=1, f_fw=0.1, f_u=1e300)  # V_max = T f_u beta / (4 alpha)
@@ -300,3 +300,20 @@ def test_readme_json_key_list_is_the_output():
     assert m, "README: the evaluate --json key list is missing"
     listed = re.findall(r"`([A-Za-z_0-9]+)`", m.group(1))
     assert listed == list(numeric.evaluate_point(**KW))
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(scaled_points())
+def test_generated_exact_route_equals_the_derived_one(kw):
+    """``exact.evaluate`` (the generated ``NAME_exact`` code, no derivation) gives exactly
+    the values of the catalogue expressions as derived and compiled (``derived=True``),
+    the same names, and the same feasibility verdict."""
+    p = GaitParameters(**kw)
+    try:
+        want = exact.evaluate(p, derived=True)
+    except ParameterError as exc:
+        with pytest.raises(ParameterError) as got:
+            exact.evaluate(p)
+        assert str(got.value) == str(exc)
+        return
+    assert exact.evaluate(p) == want

@@ -364,3 +364,20 @@ def test_exact_and_ivp_agree_on_threshold_forces(segs, w, periodic):
     np.testing.assert_allclose(r2.final_state, r1.final_state, atol=IVP_TOL)
     for k in ("actuator_work", "actuator_work_positive", "dissipation"):
         assert abs(getattr(r1, k) - getattr(r2, k)) <= IVP_TOL, k
+
+
+def test_ivp_integrates_across_breaks_where_the_force_does_not_change():
+    """A periodic force whose value does not change at its period boundaries (issue 10's
+    slow case: 7764 periods of 1e-3) is no discontinuity there: the ODE route integrates
+    across, so it has the exact route's few pieces (not one per period) and its values."""
+    force = PiecewiseConstant((0, 0.001), (0.0643237023454084,), periodic=True)
+    y0, span = (3.0, -2.518, -7.6e-37, -1e-05), (0, 7.764)
+    r1 = simulate((1.0, 2.0), force, y0, t_span=span)
+    r2 = simulate((1.0, 2.0), force, y0, t_span=span, method="ivp")
+    assert len(r2.pieces) <= 5, len(r2.pieces)
+    ts = np.linspace(*span, 23)
+    a, b = r1.sample(ts), r2.sample(ts)
+    for k in ("x1", "x2", "x1dot", "x2dot"):
+        np.testing.assert_allclose(a[k], b[k], atol=1e-8)
+    np.testing.assert_allclose(r1.actuator_work, r2.actuator_work, atol=1e-8)
+    # where the value does change, the break is kept (the test above: >= 100 pieces)

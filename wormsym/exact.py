@@ -82,6 +82,23 @@ def _compiled() -> dict[str, object]:
     return out
 
 
+def _generated() -> dict[str, object]:
+    """``name -> function(**Fractions)``: the generated ``NAME_exact`` evaluators.
+
+    :mod:`wormsym.numeric.formulas` holds, for every catalogue formula, its exact
+    rational evaluator generated from the same derivation (a test fails when that file is
+    out of date, another that its names are the catalogue's); importing it costs no
+    derivation, so a fresh process (``wormsym simulate``) evaluates in milliseconds
+    instead of deriving everything first (about 30 s).
+    """
+    from .numeric import formulas as gen
+
+    def wrap(fn, args):
+        return lambda **kw: fn(*(kw["_" + a] for a in args))
+
+    return {name: wrap(getattr(gen, name + "_exact"), args) for name, args in gen.ARGS.items()}
+
+
 def value(name: str, params: dict[str, Fraction | int]) -> Fraction:
     """One catalogue formula in exact arithmetic (no feasibility check).
 
@@ -113,7 +130,7 @@ def formulas() -> dict[str, sp.Expr]:
 
 
 def evaluate(
-    p: GaitParameters, check: bool = True, strict: bool = False
+    p: GaitParameters, check: bool = True, strict: bool = False, derived: bool = False
 ) -> dict[str, Fraction | bool]:
     """Evaluate every derived quantity exactly at ``p``.
 
@@ -127,6 +144,11 @@ def evaluate(
         :class:`~wormsym.params.ParameterError` naming the violated bound.
     strict : bool, default False
         Also raise if ``L`` is outside the attainable interval ``[E_min, E_max]``.
+    derived : bool, default False
+        ``False``: the generated exact evaluators (:func:`_generated`, no derivation in
+        this process); ``True``: the catalogue expressions as derived, printed and
+        compiled here (runs the derivations once per process; an independent check of
+        the generated code). Both are exact; they agree wherever both are defined.
 
     Returns
     -------
@@ -140,7 +162,7 @@ def evaluate(
     vals = exact_values(p)
     args = {str(k): Fraction(int(v.p), int(v.q)) for k, v in vals.items()}
     args = {"_" + CODE_NAME[s]: args[str(s)] for s in vals}
-    fns = _compiled()
+    fns = _compiled() if derived else _generated()
     if check:
 
         def bound(name: str) -> sp.Rational:

@@ -150,6 +150,15 @@ def integrate_chain(
     def fvec(t: float) -> np.ndarray:
         return np.array([f(t) for f in forces])
 
+    if piecewise and len(cuts) > 2:
+        # a break where no force changes value (e.g. a period boundary of a periodic
+        # force) is no discontinuity: integrate across it (one solve_ivp call per stretch
+        # instead of one per period: thousands of tiny calls made the route slow)
+        mids = [fvec(0.5 * (a + b)) for a, b in zip(cuts, cuts[1:], strict=False)]
+        keep = [cuts[0]]
+        keep += [c for c, u, w in zip(cuts[1:-1], mids, mids[1:], strict=False) if np.any(u != w)]
+        cuts = [*keep, cuts[-1]]
+
     def applied(fv: np.ndarray) -> np.ndarray:
         F = np.zeros(n)
         F[1:] += fv
