@@ -169,3 +169,31 @@ def test_check_feasible_enforces_every_bound(var, side):
             bounds.check_feasible(on)
         except ParameterError as exc:  # only a later variable's interval may move
             assert any(BOUND_LABEL[v].split(" ")[0] in str(exc) for v in later), exc
+
+
+def test_T1_open_end_is_rejected():
+    """``T1 < T1_hi`` is strict (eqn_bound_final_T1), and must be: at ``T1 = T1_hi`` the
+    v1 interval is one point, and there the mean forces that cases 1 and 4 need are
+    exactly ``f_bw`` and ``f_u`` (exact substitution, ``_piece_means``), the ends of the
+    admissible band: the only admissible force on those pieces is that constant, so no
+    profile is left to optimise (the design's ``p_H`` divides by zero there). Killed
+    mutation: ``lo < x <= hi`` for the open bound (bench/mutation.py T1-closed)."""
+    ex = bounds.bound_exprs()
+
+    def at(name, vals):
+        return sp.sympify(ex[name]).subs(vals)
+
+    vals = dict(BASE)
+    vals[T1] = at("T1_hi", vals)
+    vals[u1] = (at("u1_lo", vals) + at("u1_hi", vals)) / 2
+    assert at("v1_lo", vals) == at("v1_hi", vals)
+    vals[v1] = at("v1_lo", vals)
+    vals[Tmin] = (at("Tmin_lo", vals) + at("Tmin_hi", vals)) / 2
+    p = _point(vals)
+    means = _piece_means(p)
+    assert (means[0], means[3]) == (BASE[f_bw], BASE[f_u])
+    assert p["T3"] > 0  # not a T3 = 0 degeneracy: the force band is what closes
+    with pytest.raises(ParameterError, match="eqn_bound_final_T1"):
+        bounds.check_feasible(vals)
+    vals[T1] = vals[T1] - R(1, 10**9)  # just inside, the same point is feasible
+    bounds.check_feasible(vals)
