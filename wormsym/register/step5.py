@@ -40,7 +40,7 @@ RECORDS = (
         "value of no gait: it falls below the friction floor f_fw/T of every periodic gait, "
         "even below 0 (T = 10, f_bw = 1, f_fw = 1/10, f_u = 5, L = 20, T1 = 1/3, u1 = 5, "
         "v1 = -6, Tmin = 2: W_T < 0, P_u = -0.0087; "
-        "tests/test_register.py::test_unattainable_L_work_is_no_gaits_work). Inside it "
+        "test_unattainable_L_work_is_no_gaits_work in tests/test_register.py). Inside it "
         "P_u is the simulated P_u (tests/test_design.py).",
         "tests/test_optimal_checks.py::test_attainable_interval_brackets_random_H",
     ),
