@@ -308,7 +308,7 @@ def evaluate_gait(
 ) -> dict:
     """The derived values at ``params`` as exact Fractions (and ``L_attainable``).
 
-    ``exact=True``: :func:`wormsym.exact.evaluate` (SymPy, rational); ``exact=False``:
+    ``exact=True``: :func:`wormsym.exact.evaluate` (exact rationals); ``exact=False``:
     the generated numeric evaluators (:func:`wormsym.numeric.evaluate_point`, always
     checked), their floats taken as Fractions.
     """

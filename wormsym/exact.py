@@ -2,11 +2,15 @@
 
 Inputs are converted to exact rationals (a float is taken at its exact binary
 value), so every result of ``wormsym evaluate --exact`` is the exact value of the derived
-formula, rounded only when printed. The derivations are run once per process
-(cached); each catalogue expression is then printed, as it is derived (no ``cancel``,
-Horner form or common subexpressions, unlike the generated evaluators), into Python
-arithmetic on :class:`~fractions.Fraction` and compiled once, so an evaluation takes
-milliseconds. The generated numeric evaluators are the fast path for sweeps.
+formula, rounded only when printed. :func:`evaluate` uses, by default, the exact rational
+evaluators generated from the derivation into :mod:`wormsym.numeric.formulas`
+(``NAME_exact``), so a fresh process evaluates in milliseconds without deriving
+anything. With ``derived=True`` (and for :func:`value`) the derivations are run once per
+process (cached; about 30 s); each catalogue expression is then printed, as it is derived
+(no ``cancel``, Horner form or common subexpressions, unlike the generated evaluators),
+into Python arithmetic on :class:`~fractions.Fraction` and compiled once: the independent
+check of the generated code (``tests/test_numeric.py``). The generated float evaluators
+are the fast path for sweeps.
 """
 
 from __future__ import annotations
