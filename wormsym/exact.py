@@ -149,7 +149,7 @@ def evaluate(
     strict : bool, default False
         Also raise if ``L`` is outside the attainable interval ``[E_min, E_max]``.
     derived : bool, default False
-        ``False``: the generated exact evaluators (:func:`_generated`, no derivation in
+        ``False``: the generated exact evaluators (``_generated``, no derivation in
         this process); ``True``: the catalogue expressions as derived, printed and
         compiled here (runs the derivations once per process; an independent check of
         the generated code). Both are exact; they agree wherever both are defined.

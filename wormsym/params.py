@@ -107,8 +107,8 @@ def parse_number(name: str, text: str, *, double_range: bool = True) -> Fraction
 
     The one parser of numbers given as text (the CLI's options and :func:`as_number`'s
     strings). ASCII decimals and fractions only (``9/4``, ``-7/2``, ``2.5e-3``; no Unicode
-    digits, no ``_``), finite, at most :data:`MAX_CHARS` characters, and a decimal exponent
-    of at most :data:`MAX_EXP` in magnitude (refused before ``10**exp`` is built, so that
+    digits, no ``_``), finite, at most ``MAX_CHARS`` characters, and a decimal exponent
+    of at most ``MAX_EXP`` in magnitude (refused before ``10**exp`` is built, so that
     ``"1e999999999"`` is an error at once, not minutes of bignum work). With
     ``double_range`` the value must also be zero or within the range of a double
     (``2.2e-308 <= |x| <= 1.8e308``), so that every command, float or exact, can take it.
