@@ -15,6 +15,7 @@ parts:
       - file: derivations/08-errata
       - file: derivations/09-export
       - file: derivations/10-optimality
+      - file: derivations/11-beyond-two-pieces
       - file: book/explore
   - caption: Reference
     chapters:
