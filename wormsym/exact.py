@@ -5,7 +5,7 @@ value), so every result of ``wormsym evaluate --exact`` is the exact value of th
 formula, rounded only when printed. :func:`evaluate` uses, by default, the exact rational
 evaluators generated from the derivation into :mod:`wormsym.numeric.formulas`
 (``NAME_exact``), so a fresh process evaluates in milliseconds without deriving
-anything. With ``derived=True`` (and for :func:`value`) the derivations are run once per
+anything. With ``derived=True`` (and for ``value``) the derivations are run once per
 process (cached; about 30 s); each catalogue expression is then printed, as it is derived
 (no ``cancel``, Horner form or common subexpressions, unlike the generated evaluators),
 into Python arithmetic on :class:`~fractions.Fraction` and compiled once: the independent
