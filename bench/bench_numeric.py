@@ -82,7 +82,8 @@ def main() -> None:
 
     import sympy as sp
 
-    from wormsym import optimal, symbols
+    from wormsym.derive import optimal
+    from wormsym.model import symbols
 
     S = symbols
     expr = optimal.derive().P_u

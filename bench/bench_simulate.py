@@ -15,8 +15,8 @@ import statistics
 import time
 
 from wormsym.design import half_period_arcs, period_force
-from wormsym.exact import evaluate
-from wormsym.params import GaitParameters
+from wormsym.export.exact import evaluate
+from wormsym.model.params import GaitParameters
 from wormsym.simulate import simulate
 from wormsym.simulate.result import summary
 

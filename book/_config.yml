@@ -53,4 +53,4 @@ sphinx:
       - ["py:class", "None\\..*"]
       # names that docstrings reach through a re-export or that are plain data without a
       # doc comment (the targets exist under their defining module)
-      - ["py:.*", "wormsym\\.(simulate\\.SimulationResult|reproduce\\.PAPER|second_problem)"]
+      - ["py:.*", "wormsym\\.(simulate\\.SimulationResult|paper\\.reproduce\\.PAPER|paper\\.second_problem)"]

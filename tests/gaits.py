@@ -16,8 +16,9 @@ import sympy as sp
 from direct import t
 from hypothesis import strategies as st
 
-from wormsym import bounds, exact
-from wormsym.symbols import T1, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
+from wormsym.derive import bounds
+from wormsym.export import exact
+from wormsym.model.symbols import T1, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
 
 R = sp.Rational
 
@@ -28,7 +29,7 @@ def _formulas() -> dict:
 
 
 class _Formulas(Mapping):
-    """``name -> Rational`` of :func:`wormsym.exact.formulas` at one point, each
+    """``name -> Rational`` of :func:`wormsym.export.exact.formulas` at one point, each
     evaluated when first asked for (a test reads a few of some fifty). ``xreplace``
     (symbols -> Rationals) gives what ``subs`` gives, some 40x faster on Min/Max."""
 
@@ -58,7 +59,7 @@ class Point:
 
 
 def _interval(lower, upper, vals):
-    """``[max(lower), min(upper)]`` of derived bounds (wormsym.bounds.derive) at ``vals``;
+    """``[max(lower), min(upper)]`` of derived bounds (wormsym.derive.bounds.derive) at ``vals``;
     ``xreplace`` instead of ``feasible_intervals``' ``subs``: the same Rationals, fast."""
     lo = max((sp.sympify(e).xreplace(vals) for e in lower), default=sp.Integer(0))
     return lo, min(sp.sympify(e).xreplace(vals) for e in upper)

@@ -1,10 +1,10 @@
 """Property test of the Python API's error contract.
 
-Every call of a public evaluator, of :class:`wormsym.params.GaitParameters` and of
+Every call of a public evaluator, of :class:`wormsym.model.params.GaitParameters` and of
 :func:`wormsym.simulate.simulate` on drawn arguments -- feasible points across scales
 and bad values (NaN, inf, huge ints and floats, subnormals, bools, None, complex,
 strings, Unicode digits, arrays with one bad entry) -- either returns finite values or
-raises :class:`~wormsym.params.ParameterError`: never another exception type, never a
+raises :class:`~wormsym.model.params.ParameterError`: never another exception type, never a
 warning (``warnings.simplefilter("error")``), never longer than :data:`TIMEOUT` seconds
 (a SIGALRM guard; hypothesis' deadline is off, as in the suite's profile).
 
@@ -30,7 +30,7 @@ from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
 
 from wormsym import numeric
-from wormsym.params import GaitParameters, ParameterError
+from wormsym.model.params import GaitParameters, ParameterError
 from wormsym.simulate import PiecewiseConstant, simulate
 
 TIMEOUT = float(os.environ.get("WORMSYM_PROPERTY_TIMEOUT", "120"))
@@ -228,7 +228,7 @@ def test_gait_parameters_finite_or_parameter_error(kw):
 def test_gait_parameters_huge_exponent_is_refused_quickly():
     """``"1e999999999"`` must not build the integer ``10**999999999`` (minutes, ~400 MB)."""
     code = (
-        "from wormsym.params import GaitParameters, ParameterError\n"
+        "from wormsym.model.params import GaitParameters, ParameterError\n"
         "try:\n"
         "    GaitParameters(T=10, f_bw=1, f_fw=0.1, f_u=5, L='1e999999999', T1=0.3, u1=5,"
         " v1=-7, Tmin=2)\n"
@@ -337,7 +337,7 @@ def test_simulate_finite_or_parameter_error(friction, fdata, y0, span, method):
         assert all(map(math.isfinite, (pc.t0, pc.t1, pc.work, pc.dissipation, *pc.y0, *pc.y1)))
 
 
-# -- reproducers found by the properties above (owner: wormsym.numeric / wormsym.params) ---
+# -- reproducers found by the properties above (owner: wormsym.numeric / wormsym.model.params) ---
 
 PAPER = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=32.261, T1=1 / 3, u1=5.0, v1=-7.0, Tmin=2.0)
 NEEDED = {k: PAPER[k] for k in numeric.ARGS["X"]}  # X needs T, f_bw, f_fw, T1, u1 (no f_u)

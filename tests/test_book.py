@@ -1,6 +1,6 @@
 """The built book, checked in a real browser (headless Chromium via Selenium), and its PDF.
 
-The book is built once per session (``wormsym.book.build``; the execution cache makes a
+The book is built once per session (``wormsym.app.book.build``; the execution cache makes a
 rebuild cheap) and served on 127.0.0.1 to a browser whose network is blocked (every host
 but the loopback resolves to nothing, and a dead proxy catches the rest); every resource a
 page loads must come from the local server. Every page must load without console errors,
@@ -40,7 +40,7 @@ def _need_book():
 @pytest.fixture(scope="module")
 def built():
     _need_book()
-    from wormsym.book import build
+    from wormsym.app.book import build
 
     return build(report=True)
 
@@ -244,7 +244,7 @@ def _explore_state(browser):
 
 
 def _placed(q):
-    from wormsym.second_problem import Constants, place
+    from wormsym.paper.second_problem import Constants, place
 
     c = Constants(
         T=q["T"], f_bw=q["f_bw"], f_fw=q["rho"] * q["f_bw"], f_u=q["eta"] * q["f_bw"], L=q["L"]
@@ -295,8 +295,8 @@ def test_explore_page(server, browser):
     from selenium.webdriver.support.ui import WebDriverWait
 
     from wormsym import numeric
-    from wormsym.params import ParameterError
-    from wormsym.reproduce import PAPER
+    from wormsym.model.params import ParameterError
+    from wormsym.paper.reproduce import PAPER
 
     base, _ = server
     _load(browser, f"{base}/book/explore.html")
@@ -356,7 +356,7 @@ def test_explore_page(server, browser):
 def test_a_failing_cell_fails_the_build(tmp_path):
     """The book's own configuration turns a cell error into a failed build."""
     _need_book()
-    from wormsym.book import BuildError, build_html
+    from wormsym.app.book import BuildError, build_html
 
     shutil.copytree(ROOT / "book", tmp_path / "book")
     (tmp_path / "wormsym").mkdir()  # the package hash needs the folder
@@ -371,7 +371,7 @@ def test_a_failing_cell_fails_the_build(tmp_path):
 
 
 def test_chapter_progress_lines():
-    from wormsym.book import chapter_progress
+    from wormsym.app.book import chapter_progress
 
     p = ROOT / "derivations" / "01-model.md"
     assert chapter_progress(f"{p}: Executing notebook using local CWD [mystnb]", ROOT) == (
@@ -463,7 +463,7 @@ def test_citation_file():
     import wormsym
 
     assert wormsym.__version__ == version("wormsym") == project["version"]
-    from wormsym.book import cite_markdown
+    from wormsym.app.book import cite_markdown
 
     text = cite_markdown()
     assert cff["title"] in text and f"version {project['version']}" in text
@@ -478,7 +478,7 @@ def test_changelog_names_this_release():
 
 def test_cite_page_is_generated(built):
     page = (built[0].parent / "book" / "cite.html").read_text()
-    from wormsym.book import citation
+    from wormsym.app.book import citation
 
     text = re.sub(r"<[^>]+>", "", page)
     assert citation()["title"] in text and "@software{wormsym," in text
@@ -492,7 +492,7 @@ def pdf(built):
     if not (shutil.which("latexmk") and shutil.which("pdflatex")):
         pytest.skip("TeX Live is not installed (README: apt-get install texlive-...; .ci/run)")
     pypdf = pytest.importorskip("pypdf", reason="pypdf (test extra) is not installed")
-    from wormsym.book import build_html
+    from wormsym.app.book import build_html
 
     out = build_html(builder="pdflatex") / "wormsym.pdf"
     return pypdf.PdfReader(str(out))

@@ -5,8 +5,8 @@ from direct import t
 from gaits import points, simulated_gait
 from hypothesis import given
 
-from wormsym import boundary
-from wormsym.symbols import T1, Tmin, v1
+from wormsym.derive import boundary
+from wormsym.model.symbols import T1, Tmin, v1
 
 
 def _at(pcs, time, attr):

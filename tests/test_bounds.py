@@ -7,10 +7,12 @@ from gaits import Point, R, initial_velocities
 from hypothesis import given
 from hypothesis import strategies as st
 
-from wormsym import bounds, exact, printed
-from wormsym.params import ParameterError
-from wormsym.register import as_primary
-from wormsym.symbols import T1, K, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
+from wormsym.derive import bounds
+from wormsym.export import exact
+from wormsym.model.params import ParameterError
+from wormsym.model.symbols import T1, K, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
+from wormsym.paper import printed
+from wormsym.paper.register import as_primary
 
 BASE = {f_bw: R(1), f_fw: R(1, 10), f_u: R(5), T: R(10), L: R(10)}
 
@@ -136,8 +138,8 @@ def test_check_feasible_enforces_every_bound(var, side):
     exactly on a closed end is not."""
     from fractions import Fraction
 
-    from wormsym.labels import BOUND_LABEL, GAIT_BOUNDS
-    from wormsym.symbols import CODE_NAME
+    from wormsym.model.labels import BOUND_LABEL, GAIT_BOUNDS
+    from wormsym.model.symbols import CODE_NAME
 
     sym = {n: s for s, n in CODE_NAME.items()}
     vals = {

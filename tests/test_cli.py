@@ -6,7 +6,7 @@ import sys
 
 import pytest
 
-from wormsym.cli import main
+from wormsym.app.cli import main
 
 ARGS = [
     "--T",
@@ -238,7 +238,7 @@ def test_json_never_prints_nan_or_infinity(capsys):
 
 
 def test_an_internal_error_is_one_line_with_exit_1(capsys, monkeypatch):
-    import wormsym.cli as cli
+    import wormsym.app.cli as cli
 
     def broken(ns):
         raise ZeroDivisionError("planted")
@@ -255,7 +255,7 @@ def test_an_internal_error_is_one_line_with_exit_1(capsys, monkeypatch):
 def test_a_runtime_warning_never_reaches_the_user(capsys, monkeypatch):
     import warnings
 
-    import wormsym.cli as cli
+    import wormsym.app.cli as cli
 
     def warns(ns):
         warnings.warn("overflow encountered in multiply", RuntimeWarning, stacklevel=1)

@@ -11,7 +11,7 @@ Every run of ``wormsym`` on a drawn argument set must end in one of two ways:
 never a traceback, an internal error (exit 1), a warning, or a run longer than
 :data:`TIMEOUT` seconds (a SIGALRM guard; hypothesis' own deadline is off, as in the
 suite's profile, because the exact routes take seconds per example on a loaded machine).
-The CLI runs in-process through :func:`wormsym.cli.main` (fast); the closed pipe, which
+The CLI runs in-process through :func:`wormsym.app.cli.main` (fast); the closed pipe, which
 needs a real file descriptor, runs in a subprocess.
 
 Argument sets: feasible points of the gait drawn across time and force scales
@@ -41,7 +41,7 @@ from hypothesis import HealthCheck, Phase, event, example, given, settings
 from hypothesis import strategies as st
 
 from wormsym import numeric
-from wormsym.cli import main
+from wormsym.app.cli import main
 
 #: seconds one CLI run may take before it counts as a hang (generous: the exact route
 #: takes a few seconds per point, several times that on a loaded 2-core machine)
@@ -86,7 +86,7 @@ def _alarm(seconds: float):
 @pytest.fixture(scope="module", autouse=True)
 def _warm():
     """Run the derivations once outside the per-run guard (cached per process)."""
-    from wormsym import exact
+    from wormsym.export import exact
 
     exact.formulas()
 

@@ -8,9 +8,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from wormsym import crawler
-from wormsym.cli import main
-from wormsym.params import ParameterError
+from wormsym.app.cli import main
+from wormsym.model import crawler
+from wormsym.model.params import ParameterError
 from wormsym.simulate import PiecewiseConstant, simulate_chain
 from wormsym.simulate.chain import Block
 from wormsym.simulate.force import as_profile
@@ -94,8 +94,8 @@ def test_schema_files_for_N_2_to_10(n, tmp_path, capsys):
 
 def test_paper_model_reproduces_wormsym_simulate(capsys):
     """The built-in paper model and today's `wormsym simulate` at the README's point."""
-    from wormsym import reproduce
     from wormsym.design import EXAMPLE_POINT
+    from wormsym.paper import reproduce
 
     # the example point uses the paper's constants (one reference: reproduce.PAPER)
     for k in ("T", "f_bw", "f_fw", "f_u"):
@@ -332,8 +332,9 @@ def test_model_layer_and_simulator_import_no_sympy():
     import sys
 
     code = (
-        "import sys, wormsym.crawler, wormsym.simulate; "
-        "wormsym.crawler.simulate_model(wormsym.crawler.load_model('three-piece'), periods=2); "
+        "import sys, wormsym.model.crawler, wormsym.simulate; "
+        "wormsym.model.crawler.simulate_model(wormsym.model.crawler.load_model('three-piece'), "
+        "periods=2); "
         "sys.exit('sympy' in sys.modules)"
     )
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0

@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 
 from wormsym import numeric
 from wormsym.design import simulate_gait
-from wormsym.params import ParameterError
+from wormsym.model.params import ParameterError
 
 #: relative positions strictly inside each interval (a point on a closed bound is
 #: feasible, but the float band of 1e-12 there is not what is tested here)

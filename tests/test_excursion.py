@@ -13,8 +13,9 @@ from gaits import (
 )
 from hypothesis import given
 
-from wormsym import excursion, printed
-from wormsym.symbols import JH, JI, T1, JGa, JGb, L, T, Tmin, f_bw, f_fw
+from wormsym.derive import excursion
+from wormsym.model.symbols import JH, JI, T1, JGa, JGb, L, T, Tmin, f_bw, f_fw
+from wormsym.paper import printed
 
 R = sp.Rational
 
@@ -51,7 +52,7 @@ def test_h_printed_integrand_fails():
     (_, dlo), (_, dhi) = d_extrema(pcs)
     J = _J(p, segs)
     structure = printed.E_STRUCTURE.subs(J)
-    from wormsym.register import as_primary
+    from wormsym.paper.register import as_primary
 
     h_printed = as_primary(printed.H_FUNCTION).subs(p.vals)
     h_derived = excursion.derive().h.subs(p.vals)

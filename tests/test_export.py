@@ -18,7 +18,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wormsym import catalog, export, numeric
+from wormsym import numeric
+from wormsym.export import catalog
+from wormsym.export import languages as export
 
 RNG = np.random.default_rng(20261213)
 
@@ -166,7 +168,7 @@ def test_javascript_under_node(exported):
 
 def test_javascript_conditions_match_numeric(exported):
     """Each input condition, broken on purpose: JS names the condition numeric raises."""
-    from wormsym.params import ParameterError
+    from wormsym.model.params import ParameterError
 
     base = POINTS[0]
     cases = [
@@ -221,7 +223,7 @@ def test_latex_document(exported):
 def test_json_records_round_trip(exported):
     recs = json.loads((exported / "json" / "wormsym_formulas.json").read_text())
     assert [r["name"] for r in recs] == [f.name for f in catalog.catalog()]
-    from wormsym.register import STATUSES
+    from wormsym.paper.register import STATUSES
 
     for r, f in zip(recs, catalog.catalog(), strict=True):
         expr = sp.sympify(eval(r["srepr"], sp.__dict__.copy()))  # noqa: S307 (our own srepr)

@@ -10,9 +10,9 @@ import sympy as sp
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from wormsym import extensions as ext
-from wormsym import gait
-from wormsym.symbols import T1, T, Tmax, Tmin, f_bw, f_fw, u1, v1
+from wormsym.derive import extensions as ext
+from wormsym.derive import gait
+from wormsym.model.symbols import T1, T, Tmax, Tmin, f_bw, f_fw, u1, v1
 
 R = sp.Rational
 

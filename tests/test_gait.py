@@ -6,8 +6,9 @@ from gaits import initial_velocities, points, simulated_gait
 from hypothesis import given
 from hypothesis import strategies as st
 
-from wormsym import gait, printed
-from wormsym.symbols import T1, T, f_bw, f_fw, rho, to_primary
+from wormsym.derive import gait
+from wormsym.model.symbols import T1, T, f_bw, f_fw, rho, to_primary
+from wormsym.paper import printed
 
 R = sp.Rational
 

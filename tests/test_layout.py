@@ -30,54 +30,19 @@ PACKAGE = ROOT / "wormsym"
 #: layer -> module names; a name covers the module and, for a package, its submodules
 LAYERS: dict[str, tuple[str, ...]] = {
     "root": ("wormsym", "wormsym.__main__"),
-    "model": (
-        "wormsym.symbols",
-        "wormsym.params",
-        "wormsym.labels",
-        "wormsym.cases",
-        "wormsym.model",
-        "wormsym.crawler",
-    ),
-    "derive": (
-        "wormsym.calculus",
-        "wormsym.gait",
-        "wormsym.boundary",
-        "wormsym.excursion",
-        "wormsym.performance",
-        "wormsym.optimal",
-        "wormsym.bounds",
-        "wormsym.schedule",
-        "wormsym.extensions",
-    ),
-    "paper": (
-        "wormsym.printed",
-        "wormsym.register",
-        "wormsym.examples",
-        "wormsym.checks",
-        "wormsym.second_problem",
-        "wormsym.reproduce",
-    ),
+    "model": ("wormsym.model",),
+    "derive": ("wormsym.derive",),
+    "paper": ("wormsym.paper",),
     "numeric": ("wormsym.numeric",),
-    "export": ("wormsym.export", "wormsym.catalog", "wormsym.exact"),
+    "export": ("wormsym.export",),
     "simulate": ("wormsym.simulate",),
     "pipeline": ("wormsym.design",),
     "optimize": ("wormsym.optimize",),
     "peers": ("wormsym.peers",),
-    "app": (
-        "wormsym.cli",
-        "wormsym.book",
-        "wormsym.plots",
-        "wormsym.present",
-        "wormsym.report",
-        "wormsym.outdir",
-    ),
+    "app": ("wormsym.app",),
 }
 #: import cycles still present in this layout (bench/relayout.py removes them and empties this)
-PENDING_CYCLES: list[list[str]] = [
-    ["wormsym.excursion", "wormsym.optimal", "wormsym.performance"],
-    ["wormsym.optimize.core", "wormsym.optimize.search"],
-    ["wormsym.simulate", "wormsym.simulate.periodic"],
-]
+PENDING_CYCLES: list[list[str]] = []
 # --- end LAYERS ---
 
 #: layers that must not load SymPy (the generated evaluators, the physics, the numeric
@@ -87,10 +52,10 @@ SYMPY_FREE = (
     "wormsym.simulate",
     "wormsym.optimize",
     "wormsym.design",
-    "wormsym.params",
-    "wormsym.labels",
-    "wormsym.cases",
-    "wormsym.crawler",
+    "wormsym.model.params",
+    "wormsym.model.labels",
+    "wormsym.model.cases",
+    "wormsym.model.crawler",
 )
 #: the one symbolic module inside a SymPy-free layer (the optimiser's closed forms)
 SYMPY_ALLOWED = ("wormsym.optimize.symbolic",)

@@ -5,8 +5,8 @@ from direct import mode_of, simulate, t
 from hypothesis import given
 from hypothesis import strategies as st
 
-from wormsym import model
-from wormsym.symbols import F, f_bw, f_fw
+from wormsym.model import modes as model
+from wormsym.model.symbols import F, f_bw, f_fw
 
 R = sp.Rational
 FW, BW = R(1, 4), R(1)

@@ -15,9 +15,11 @@ from gaits import points
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from wormsym import catalog, exact, export, numeric
-from wormsym.params import GaitParameters, ParameterError
-from wormsym.symbols import CODE_NAME
+from wormsym import numeric
+from wormsym.export import catalog, exact
+from wormsym.export import languages as export
+from wormsym.model.params import GaitParameters, ParameterError
+from wormsym.model.symbols import CODE_NAME
 
 SHIPPED = Path(numeric.__file__).parent / "formulas.py"
 KW = dict(T=10, f_bw=1, f_fw=0.1, f_u=5, L=28, T1=10 / 33, u1=15 / 4, v1=-655 / 132, Tmin=459 / 220)
@@ -81,7 +83,7 @@ def test_L_attainable():
     assert not numeric.L_attainable(**{**KW, "L": 25.0})
 
 
-@pytest.mark.parametrize("module", ["wormsym.numeric", "wormsym.simulate", "wormsym.cli"])
+@pytest.mark.parametrize("module", ["wormsym.numeric", "wormsym.simulate", "wormsym.app.cli"])
 def test_fast_layers_do_not_import_sympy(module):
     code = f"import sys, {module}; assert 'sympy' not in sys.modules, 'sympy imported'"
     subprocess.run([sys.executable, "-c", code], check=True)

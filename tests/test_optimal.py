@@ -7,8 +7,8 @@ from gaits import gait_segments, initial_velocities, integrals_of_force, make_po
 from hypothesis import given
 from hypothesis import strategies as st
 
-from wormsym import bounds, optimal
-from wormsym.symbols import T1, L, T, Tmin, f_bw, f_fw, f_u
+from wormsym.derive import bounds, optimal
+from wormsym.model.symbols import T1, L, T, Tmin, f_bw, f_fw, f_u
 
 R = sp.Rational
 

@@ -11,13 +11,16 @@ from gaits import R, gait_segments, initial_velocities, make_point, points
 from hypothesis import given
 from hypothesis import strategies as st
 
-from wormsym import bounds, checks, exact, numeric, optimal
+from wormsym import numeric
+from wormsym.derive import bounds, optimal
 from wormsym.design import half_period_arcs, period_force, simulate_design
-from wormsym.params import GaitParameters, ParameterError
-from wormsym.second_problem import Constants, P_u_grid, optimal_pair
+from wormsym.export import exact
+from wormsym.model.params import GaitParameters, ParameterError
+from wormsym.model.symbols import T1, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
+from wormsym.paper import checks
+from wormsym.paper.second_problem import Constants, P_u_grid, optimal_pair
 from wormsym.simulate import PiecewiseConstant, simulate
 from wormsym.simulate.result import summary
-from wormsym.symbols import T1, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
 
 fractions = st.integers(1, 15).map(lambda k: R(k, 16))
 
@@ -111,7 +114,7 @@ def _J_direct(edges, F, Tm):
 
 @pytest.mark.parametrize("n", [240, 480])
 def test_lp_reproduces_bang_bang(n):
-    """(b) wormsym.checks.lp_case2: case 2 discretised into n segments, solved as an LP
+    """(b) wormsym.paper.checks.lp_case2: case 2 discretised into n segments, solved as an LP
     with HiGHS. Its objective and constraints are recomputed here from the returned F;
     the LP's optimum cannot be below the continuous one (its forces are admissible) and
     is within one segment's weight above it; its F is bang-bang at tau1, Tmin + tau2."""
@@ -164,7 +167,7 @@ def test_attainable_interval_brackets_random_H(ks):
     """Random admissible piecewise-constant H with the derived H(t1+T1): J_H lies in
     [J_H(f_u arc last), J_H(f_u arc first)]."""
     p = make_point(R(1), R(1, 4), R(3), R(10), R(1, 2), R(1, 4), R(1, 2), R(1, 2))
-    from wormsym.excursion import attainable, p_arc
+    from wormsym.derive.optimal import attainable, p_arc
 
     at = attainable()
     lo = at.J_H_of_p.subs(p.vals).subs(p_arc, p[T1] - p["sigma_H"])

@@ -11,17 +11,17 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wormsym.cli import main
+from wormsym.app.cli import main
+from wormsym.model.params import ParameterError
+from wormsym.model.symbols import L as L_
+from wormsym.model.symbols import T as T_
+from wormsym.model.symbols import f_bw as fb_
+from wormsym.model.symbols import f_fw as ff_
+from wormsym.model.symbols import f_u as fu_
 from wormsym.optimize import bounds, optimize, symbolic
 from wormsym.optimize.relay import relay as relay_gait
-from wormsym.params import ParameterError
 from wormsym.simulate import PiecewiseConstant, periodic_orbit, simulate
 from wormsym.simulate.result import summary
-from wormsym.symbols import L as L_
-from wormsym.symbols import T as T_
-from wormsym.symbols import f_bw as fb_
-from wormsym.symbols import f_fw as ff_
-from wormsym.symbols import f_u as fu_
 
 PAPER = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0)
 LS = (15.0, 25.0, 35.0, 45.0, 55.0)  # spanning the paper class's band [12.2, 62.4]
@@ -293,7 +293,7 @@ def test_lean_period_map_equals_the_exact_simulator():
 
 def test_three_block_crawler_energy_reaches_its_floor():
     """Stretch: on the three-piece model the search finds a gait at the N-block floor."""
-    from wormsym.crawler import load_model
+    from wormsym.model.crawler import load_model
     from wormsym.optimize.chain_search import energy_floor_chain, optimize_crawler
 
     m = load_model("three-piece")

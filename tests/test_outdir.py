@@ -4,8 +4,8 @@ import os
 
 import pytest
 
-from wormsym.outdir import output_folder
-from wormsym.params import ParameterError
+from wormsym.app.outdir import output_folder
+from wormsym.model.params import ParameterError
 
 
 def test_new_and_existing_folders_are_accepted(tmp_path):

@@ -5,8 +5,9 @@ from fractions import Fraction
 
 import pytest
 
-from wormsym import bounds, exact
-from wormsym.params import Friction, GaitParameters, ParameterError, as_number
+from wormsym.derive import bounds
+from wormsym.export import exact
+from wormsym.model.params import Friction, GaitParameters, ParameterError, as_number
 
 GOOD = dict(T=10, f_bw=1, f_fw="1/10", f_u=5, L=10, T1="1/3", u1=5, v1=-7, Tmin=2)
 

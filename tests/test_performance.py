@@ -5,8 +5,8 @@ from direct import d_extrema, integral
 from gaits import gait_integrals, points, simulated_gait
 from hypothesis import given
 
-from wormsym import performance
-from wormsym.symbols import JH, JI, JGa, JGb, L, T, f_bw, f_fw
+from wormsym.derive import performance
+from wormsym.model.symbols import JH, JI, JGa, JGb, L, T, f_bw, f_fw
 
 
 def _sim(p):

@@ -10,9 +10,24 @@ import sympy as sp
 from direct import d_extrema, integral, merged_modes, simulate
 from gaits import make_point, simulated_gait
 
-from wormsym import gait, optimal, printed, register
-from wormsym.symbols import DEFINITIONS, T1, T, Tmin, alpha, beta, eta, f_bw, f_fw, f_u, rho, u1, v1
-from wormsym.symbols import t as t_sym
+from wormsym.derive import gait, optimal
+from wormsym.model.symbols import (
+    DEFINITIONS,
+    T1,
+    T,
+    Tmin,
+    alpha,
+    beta,
+    eta,
+    f_bw,
+    f_fw,
+    f_u,
+    rho,
+    u1,
+    v1,
+)
+from wormsym.model.symbols import t as t_sym
+from wormsym.paper import printed, register
 
 ROOT = Path(__file__).resolve().parent.parent
 R = sp.Rational
@@ -348,8 +363,8 @@ def test_unattainable_L_work_is_no_gaits_work():
     (E_min, E_max bound the excursion with the optimal G; this G is not optimal.)"""
     from gaits import Point, _Formulas, _interval, gait_segments, initial_velocities
 
-    from wormsym import bounds
-    from wormsym.symbols import L as L_SYM
+    from wormsym.derive import bounds
+    from wormsym.model.symbols import L as L_SYM
 
     vals = {T: R(10), f_bw: R(1), f_fw: R(1, 10), f_u: R(5), L_SYM: R(20)}
     vals.update({T1: R(1, 3), u1: R(5), v1: R(-6), Tmin: R(2)})

@@ -3,7 +3,7 @@
 import io
 import sys
 
-from wormsym import cli, report
+from wormsym.app import cli, report
 
 
 def test_derivation_report_names_each_step():

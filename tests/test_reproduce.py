@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
-from wormsym import numeric, reproduce
-from wormsym.cli import main
+from wormsym import numeric
+from wormsym.app.cli import main
 from wormsym.design import simulate_design
+from wormsym.paper import reproduce
 from wormsym.simulate.result import summary
 
 

@@ -1,4 +1,4 @@
-"""The generic schedule route (wormsym.schedule) against the paper-specific derivation.
+"""The generic schedule route (wormsym.derive.schedule) against the paper-specific derivation.
 
 Use 1: the paper's constant-piece gait, put through the generic route (which does
 not import gait/boundary/excursion/performance), gives T2, T3, c1..c3, X, V, the
@@ -9,9 +9,10 @@ import functools
 
 import sympy as sp
 
-from wormsym import boundary, excursion, gait, model, performance
-from wormsym import schedule as S  # noqa: N812
-from wormsym.symbols import JH, JI, T1, JGa, JGb, T, Tmin, f_bw, f_fw, u1, v1
+from wormsym.derive import boundary, excursion, gait, performance
+from wormsym.derive import schedule as S  # noqa: N812
+from wormsym.model import modes as model
+from wormsym.model.symbols import JH, JI, T1, JGa, JGb, T, Tmin, f_bw, f_fw, u1, v1
 
 F1, F2a, F2b, F3, D2b, D3 = sp.symbols("F1 F2a F2b F3 D2b D3")
 
@@ -136,8 +137,9 @@ def test_generic_route_is_independent_of_the_paper_derivation():
     import sys
 
     code = (
-        "import sys, wormsym.schedule, wormsym.extensions; "
-        "bad = [m for m in ('wormsym.gait', 'wormsym.boundary', 'wormsym.excursion', "
-        "'wormsym.performance') if m in sys.modules]; print(bad); assert not bad"
+        "import sys, wormsym.derive.schedule, wormsym.derive.extensions; "
+        "bad = [m for m in ('wormsym.derive.gait', 'wormsym.derive.boundary', "
+        "'wormsym.derive.excursion', "
+        "'wormsym.derive.performance') if m in sys.modules]; print(bad); assert not bad"
     )
     subprocess.run([sys.executable, "-c", code], check=True)

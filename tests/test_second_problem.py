@@ -5,9 +5,15 @@ from fractions import Fraction
 import pytest
 import sympy as sp
 
-from wormsym import optimal
+from wormsym.derive import optimal
 from wormsym.design import simulate_design
-from wormsym.second_problem import Constants, optimal_pair, place, small_T1_L_range, small_T1_limit
+from wormsym.paper.second_problem import (
+    Constants,
+    optimal_pair,
+    place,
+    small_T1_L_range,
+    small_T1_limit,
+)
 from wormsym.simulate.result import summary
 
 PAPER = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0)
@@ -19,7 +25,7 @@ def test_small_T1_limit_closed_form():
     is free of v_ratio, and P_u at L = E0 equals the friction floor for every Tmin."""
     lim = small_T1_limit()
     assert sp.cancel(lim.Tmin_peak - optimal.derive().Tmin_vertex) == 0
-    from wormsym.symbols import f_bw, f_u
+    from wormsym.model.symbols import f_bw, f_u
 
     a = lim.E0_coeffs[0].subs(f_u, f_bw + sp.Symbol("e", positive=True))
     assert sp.cancel(a).is_negative

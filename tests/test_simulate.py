@@ -9,12 +9,12 @@ from gaits import integrals_of_force, points
 from hypothesis import given
 from hypothesis import strategies as st
 
-from wormsym import excursion, performance
+from wormsym.derive import excursion, performance
 from wormsym.design import half_period_arcs, period_force
-from wormsym.params import Friction, ParameterError
+from wormsym.model.params import Friction, ParameterError
+from wormsym.model.symbols import JH, JI, T1, JGa, JGb, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
 from wormsym.simulate import PiecewiseConstant, Profile, periodic_orbit, simulate
 from wormsym.simulate.result import summary
-from wormsym.symbols import JH, JI, T1, JGa, JGb, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
 
 REL = 1e-9
 
@@ -32,7 +32,7 @@ def _run(p, kind, method="exact"):
     from fractions import Fraction
 
     from wormsym.design import simulate_gait
-    from wormsym.params import GaitParameters
+    from wormsym.model.params import GaitParameters
 
     vals = {k: Fraction(int(v.p), int(v.q)) for k, v in _values(p).items()}
     vals["L_attainable"] = False  # the constant H and I of the derived boundary values

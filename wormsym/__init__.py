@@ -1,10 +1,12 @@
 """wormsym: the analysis of Hyun & Verriest's two-piece worm as verified mathematics.
 
-Modules follow the paper: :mod:`~wormsym.model` (friction law, Newton's equations,
-the eight modes), :mod:`~wormsym.gait` (the periodic gait), :mod:`~wormsym.boundary`
-(STEP 1), :mod:`~wormsym.excursion` (E(T) and h), :mod:`~wormsym.performance`
-(STEP 2), :mod:`~wormsym.optimal` (STEP 3 and 5), :mod:`~wormsym.bounds` (STEP 4)
-and :mod:`~wormsym.register` (printed vs derived, for every label of the paper).
+Layers (the README's *Layout*): :mod:`wormsym.model` (symbols, parameters, the friction
+law and modes, crawler models), :mod:`wormsym.derive` (the paper's steps in its order and
+the generic schedule route), :mod:`wormsym.paper` (printed forms, the register, examples,
+the reproduction), :mod:`wormsym.export` and :mod:`wormsym.numeric` (code generated from
+the derivations), :mod:`wormsym.simulate` (the physics, no SymPy), :mod:`wormsym.design`
+(evaluate, build, simulate), :mod:`wormsym.optimize`, :mod:`wormsym.peers` and
+:mod:`wormsym.app` (command line and book).
 """
 
 from importlib.metadata import PackageNotFoundError, version

@@ -2,6 +2,6 @@
 
 import sys
 
-from .cli import main
+from wormsym.app.cli import main
 
 sys.exit(main())

@@ -2,7 +2,7 @@
 
 One period of ``f(t)`` (``t1 = 0``): cases 1-3 with ``f = +F`` on ``[0, T/2)``, and
 ``f(t) = -f(t - T/2)`` on ``[T/2, T)`` (the symmetric design). The magnitudes come
-from the derived boundary values (:mod:`wormsym.boundary`):
+from the derived boundary values (:mod:`wormsym.derive.boundary`):
 
 ``"constant"``
     ``F = H(t1+T1)/T1`` on case 1, ``F = I(t3+T3)/T3`` on case 3, and on case 2 the
@@ -11,7 +11,7 @@ from the derived boundary values (:mod:`wormsym.boundary`):
 ``"optimal"``
     the bang-bang ``G`` of ``eqn_optimal_G`` on case 2; when ``L`` is attainable, H and
     I each have one ``f_u`` arc (length ``sigma_H``/``sigma_I``, start ``p_H``/``p_I``,
-    :func:`wormsym.excursion.attainable`) placed so that ``E(T) = L``; otherwise the
+    :func:`wormsym.derive.optimal.attainable`) placed so that ``E(T) = L``; otherwise the
     constant H and I above (and ``E(T) != L``).
 """
 
@@ -21,8 +21,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 
-from .params import GAIT_NAMES, GaitParameters, Number, ParameterError
-from .simulate.force import PiecewiseConstant
+from wormsym.model.params import GAIT_NAMES, GaitParameters, Number, ParameterError
+from wormsym.simulate.force import PiecewiseConstant
 
 KINDS = ("constant", "optimal")
 
@@ -49,7 +49,7 @@ def half_period_arcs(
     Parameters
     ----------
     values : dict
-        The output of :func:`wormsym.exact.evaluate` (``T2, T3, H_end, G_mid, G_end,
+        The output of :func:`wormsym.export.exact.evaluate` (``T2, T3, H_end, G_mid, G_end,
         I_end, tau1, tau2``).
     params : dict
         ``T, T1, Tmin, f_bw, f_u`` (Fractions or numbers).
@@ -155,7 +155,7 @@ def period_force(arcs, T, exact: bool = False) -> PiecewiseConstant:
 
 
 #: The README's example point: the paper's constants (``T = 10, f_bw = 1, f_fw = 1/10,
-#: f_u = 5``, as in :data:`wormsym.reproduce.PAPER`) with ``L = 28`` attainable. The
+#: f_u = 5``, as in :data:`wormsym.paper.reproduce.PAPER`) with ``L = 28`` attainable. The
 #: built-in ``paper`` crawler model, the README's ``wormsym simulate`` line, tests
 #: and benchmarks take it from here.
 EXAMPLE_POINT = GaitParameters(
@@ -266,7 +266,7 @@ class GaitRun:
         :func:`wormsym.simulate.result.summary` over one period plus ``force, design,
         L_attainable, H_I, P_u`` (``P_u = W/(T X)``, ``None`` when ``X = 0``).
         """
-        from .simulate.result import summary
+        from wormsym.simulate.result import summary
 
         T = float(self.params.T)
         out = summary(self.result, T)  # type: ignore[arg-type]
@@ -308,17 +308,17 @@ def evaluate_gait(
 ) -> dict:
     """The derived values at ``params`` as exact Fractions (and ``L_attainable``).
 
-    ``exact=True``: :func:`wormsym.exact.evaluate` (exact rationals); ``exact=False``:
+    ``exact=True``: :func:`wormsym.export.exact.evaluate` (exact rationals); ``exact=False``:
     the generated numeric evaluators (:func:`wormsym.numeric.evaluate_point`, always
     checked), their floats taken as Fractions.
     """
     p = _gait_parameters(params)
     if exact:
-        from .exact import evaluate
+        from wormsym.export.exact import evaluate
 
         return dict(evaluate(p, check=check, strict=strict))
-    from . import numeric
-    from .labels import unattainable_message
+    from wormsym import numeric
+    from wormsym.model.labels import unattainable_message
 
     if not check:
         raise ParameterError("check=False needs exact=True (the numeric evaluators always check)")
@@ -367,7 +367,7 @@ def simulate_gait(
     values : dict, optional
         Values already evaluated at ``params`` (then ``exact, check, strict`` are unused).
     """
-    from .simulate import simulate
+    from wormsym.simulate import simulate
 
     g = build_gait(
         params,

@@ -7,7 +7,7 @@
 * The book is offline: sphinx-thebe's configuration script (it names a CDN URL) and its
   loader are dropped, and the theme's links to external sites are removed (see
   :func:`_offline`); ``tests/test_book.py`` greps every built page for external URLs.
-* The Explore page's generated scripts (``wormsym.book.write_explore_static``) are
+* The Explore page's generated scripts (``wormsym.app.book.write_explore_static``) are
   written in a thread while the chapters execute, into a folder that is added to
   ``html_static_path`` with ``book/_static`` (the page's own script and the CSS).
 """
@@ -82,7 +82,7 @@ def _builder_inited(app):
 
     def run():
         try:
-            from wormsym.book import write_explore_static
+            from wormsym.app.book import write_explore_static
 
             write_explore_static(Path(app.srcdir))
         except Exception as exc:  # reported when the pages are collected

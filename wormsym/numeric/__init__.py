@@ -8,7 +8,7 @@ is out of date). This module wraps each with input validation::
     numeric.P_u(T=10, f_bw=1, f_fw=0.1, f_u=5, L=28, T1=T1_grid, u1=..., Tmin=...)
 
 Every function takes keyword arguments named as the CLI options (``T, f_bw, f_fw,
-f_u, L, T1, u1, v1, Tmin``; :data:`wormsym.params.GAIT_PARAMETERS`), broadcasts numpy
+f_u, L, T1, u1, v1, Tmin``; :data:`wormsym.model.params.GAIT_PARAMETERS`), broadcasts numpy
 arrays, and needs the parameters its formula depends on (``ARGS[name]``); further
 parameters may be given and are then validated too. Inputs are real numbers: floats,
 ints, :class:`fractions.Fraction` (kept exact for the fallback below) or arrays of them;
@@ -40,9 +40,9 @@ at moderate ``eta`` the fast path certifies nearly every entry, but near ``eta =
 (``eta - 1 = 1e-7``) every entry of ``P_u`` is computed exactly, about 1.7 ms each
 (``bench/bench_numeric.py``, section 4).
 
-Validation, in the order of STEP 4 (:data:`wormsym.labels.CONSTANT_RULES`,
-:data:`wormsym.labels.GAIT_BOUNDS`, the rules that :mod:`wormsym.params` and
-:func:`wormsym.bounds.check_feasible` apply too): finite numbers; ``f_bw > f_fw > 0``,
+Validation, in the order of STEP 4 (:data:`wormsym.model.labels.CONSTANT_RULES`,
+:data:`wormsym.model.labels.GAIT_BOUNDS`, the rules that :mod:`wormsym.model.params` and
+:func:`wormsym.derive.bounds.check_feasible` apply too): finite numbers; ``f_bw > f_fw > 0``,
 ``T > 0``, ``L > 0``, ``f_u > f_bw``; then ``0 < T1 < T1_hi``, ``u1``, ``v1``, ``Tmin`` in
 their closed intervals, each as far as its parameters are given. Each comparison is
 decided exactly (by the certified float value where its error bound leaves no doubt, else
@@ -50,15 +50,15 @@ in exact arithmetic), with one scale-aware allowance: a closed bound (and
 ``E_min <= L <= E_max`` for :func:`L_attainable`) counts as met when missed by at most
 ``FEAS_REL = 1e-12`` relative to the larger magnitude of the two sides, because a float
 input placed on a bound (``lo + 1.0 * (hi - lo)``) lands within rounding of it. So the
-float path and :func:`wormsym.bounds.check_feasible` agree on every point except those
+float path and :func:`wormsym.derive.bounds.check_feasible` agree on every point except those
 within that band outside a closed bound, which only the float path accepts; a point
 exactly on a bound (rational inputs) is feasible in both.
 
-``invalid="raise"`` (default) raises :class:`~wormsym.params.ParameterError` naming the
+``invalid="raise"`` (default) raises :class:`~wormsym.model.params.ParameterError` naming the
 first violated condition; ``invalid="nan"`` returns NaN where a condition fails (or an
 input entry is NaN/infinite), i.e. exactly where :func:`violations` is true. A value
 that exists but does not fit in a float, or a formula that divides by zero at the point,
-is a :class:`~wormsym.params.ParameterError` naming the quantity in both modes (it is no
+is a :class:`~wormsym.model.params.ParameterError` naming the quantity in both modes (it is no
 violated condition, so a NaN there would be one that :func:`violations` cannot explain).
 No floating-point warning reaches the caller.
 """
@@ -72,9 +72,9 @@ from numbers import Integral, Real
 
 import numpy as np
 
-from ..labels import BOUND_LABEL, CONSTANT_RULES, ETA_MESSAGE, GAIT_BOUNDS
-from ..params import GAIT_NAMES, ParameterError
-from . import formulas as _gen
+from wormsym.model.labels import BOUND_LABEL, CONSTANT_RULES, ETA_MESSAGE, GAIT_BOUNDS
+from wormsym.model.params import GAIT_NAMES, ParameterError
+from wormsym.numeric import formulas as _gen
 
 PARAMS: tuple[str, ...] = GAIT_NAMES
 ARGS: dict[str, tuple[str, ...]] = dict(_gen.ARGS)

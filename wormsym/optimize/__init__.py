@@ -7,9 +7,10 @@ book chapter "How good is the paper's gait?"). The numeric modules import no Sym
 closed forms are derived in :mod:`wormsym.optimize.symbolic`.
 """
 
-from .bounds import energy_floor, kappa, max_excursion, speed_bound, v_max
-from .core import Gait, OptimizeResult, Problem, admissible, measure, optimize, paper_class
-from .relay import RelayGait, relay
+from wormsym.optimize.bounds import energy_floor, kappa, max_excursion, speed_bound, v_max
+from wormsym.optimize.core import OptimizeResult, optimize, paper_class
+from wormsym.optimize.problem import Gait, Problem, admissible, measure
+from wormsym.optimize.relay import RelayGait, relay
 
 __all__ = [
     "Gait",

@@ -46,7 +46,7 @@ forward). One of the blocks has ``s_i >= S/2`` (a block that never stops leaves
 for every periodic gait whatever its excursion. The relay gait at full pump and relay
 force reaches ``(1 - rho^2)/(1 - (f_fw/f_u)^2)`` of it.
 
-*Energy floor* (:func:`energy_floor`, :func:`wormsym.optimal.problem2`):
+*Energy floor* (:func:`energy_floor`, :func:`wormsym.derive.optimal.problem2`):
 ``P_u >= f_fw / T``, with equality iff no block slides backward.
 """
 

@@ -1,7 +1,7 @@
 """Stretch: the speed and energy searches on an N-block crawler (no certificate).
 
 The crawler's blocks (masses, friction) and period come from a model
-(:mod:`wormsym.crawler`); the ``N - 1`` actuators get ``K`` common segments of free
+(:mod:`wormsym.model.crawler`); the ``N - 1`` actuators get ``K`` common segments of free
 durations and free forces ``|f_k| <= f_u``, and the ``N`` initial velocities are free.
 Constraints, evaluated by the exact chain simulator (:func:`wormsym.simulate.chain.simulate_chain`,
 floats): periodic velocities, every ``d_k = x_{k+1} - x_k`` periodic, every actuator's
@@ -21,8 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize, root
 
-from ..simulate.chain import simulate_chain
-from ..simulate.force import PiecewiseConstant
+from wormsym.simulate.chain import simulate_chain
+from wormsym.simulate.force import PiecewiseConstant
 
 __all__ = ["ChainGait", "energy_floor_chain", "optimize_crawler"]
 
@@ -94,7 +94,7 @@ def optimize_crawler(
 
     Parameters
     ----------
-    model : wormsym.crawler.Crawler
+    model : wormsym.model.crawler.Crawler
         Blocks and period (its own actuator schedules are ignored).
     problem : {"speed", "energy"}
         Maximise ``V`` or minimise ``P_u``.

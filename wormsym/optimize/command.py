@@ -1,4 +1,4 @@
-"""``wormsym optimize``: the parser and the command (``wormsym.cli`` registers them)."""
+"""``wormsym optimize``: the parser and the command (``wormsym.app.cli`` registers them)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import argparse
 import json
 import math
 
-from ..params import ParameterError, as_number
+from wormsym.model.params import ParameterError, as_number
 
 CONSTANTS = {
     "T": "period T > 0",
@@ -42,7 +42,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 def run(ns: argparse.Namespace) -> int:
     """Run ``wormsym optimize``; ParameterError propagates (the CLI prints one line, exit 2)."""
-    from .core import optimize
+    from wormsym.optimize.core import optimize
 
     vals = {}
     for k in CONSTANTS:

@@ -12,7 +12,7 @@ One period, ``t = 0`` the start of a stroke of block 2 (block 1 at rest, ``x2' =
 
 Periodicity (``s`` returns) and ``p + q = T/2`` fix ``S = (T/2)(F + f_fw)(c - f_fw)/(c + f_fw)``.
 No block slides backward, so ``P_u`` equals the floor ``f_fw/T`` exactly
-(:func:`wormsym.optimal.problem2`). The closed forms below are derived with SymPy in
+(:func:`wormsym.derive.optimal.problem2`). The closed forms below are derived with SymPy in
 :mod:`wormsym.optimize.symbolic` (a test checks these numeric forms against them and
 against the exact simulator).
 """

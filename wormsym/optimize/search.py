@@ -17,7 +17,7 @@ import time
 import numpy as np
 from scipy.optimize import minimize, root
 
-from ..simulate import PiecewiseConstant
+from wormsym.simulate import PiecewiseConstant
 
 __all__ = ["improve", "symmetric_search", "default_starts", "lean_period"]
 
@@ -53,7 +53,7 @@ def improve(gait, prob, progress: bool = False, maxiter: int = 60, budget: float
     budget : float
         Wall-time budget in seconds.
     """
-    from .core import Gait, admissible, measure
+    from wormsym.optimize.problem import Gait, admissible, measure
 
     t0 = time.perf_counter()
     N = len(gait.segments)
@@ -250,7 +250,7 @@ def symmetric_search(
     list of Gait
         The admissible gaits found (measured), best first is not guaranteed.
     """
-    from .core import Gait, admissible, measure
+    from wormsym.optimize.problem import Gait, admissible, measure
 
     t0 = time.perf_counter()
     T, L = prob.T, prob.L
@@ -366,7 +366,7 @@ def default_starts(prob, n_random: int, seed: int = 0, relay_gaits=()):
     ``n_random`` random forces; each gets its periodic orbit (fixed point of the period map)
     as the initial velocities.
     """
-    from ..simulate import periodic_orbit
+    from wormsym.simulate import periodic_orbit
 
     rng = np.random.default_rng(seed)
     fu, fb = prob.f_u, prob.f_bw

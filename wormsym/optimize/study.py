@@ -11,8 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..simulate import simulate
-from .core import Gait, OptimizeResult, optimize
+from wormsym.optimize.core import OptimizeResult, optimize
+from wormsym.optimize.problem import Gait
+from wormsym.simulate import simulate
 
 __all__ = ["Row", "sweep", "figure_gaits", "figure_sweep", "REGIME_COLORS"]
 
@@ -47,7 +48,7 @@ class Row:
 
 def sweep(points: list[dict], problem: str, fast: bool = True) -> list[Row]:
     """``optimize`` at each point (``T, f_bw, f_fw, f_u, L``); errors become rows too."""
-    from ..params import ParameterError
+    from wormsym.model.params import ParameterError
 
     rows = []
     for p in points:

@@ -14,7 +14,7 @@ from functools import cache
 
 import sympy as sp
 
-from ..symbols import L, T, f_bw, f_fw, f_u
+from wormsym.model.symbols import L, T, f_bw, f_fw, f_u
 
 __all__ = [
     "RelayClosedForm",

@@ -144,7 +144,7 @@ class Reference:
 
 
 def _gait(params=None):
-    from ..design import EXAMPLE_POINT, build_gait
+    from wormsym.design import EXAMPLE_POINT, build_gait
 
     p = EXAMPLE_POINT if params is None else params
     return build_gait(p, "optimal", exact=False)
@@ -152,7 +152,7 @@ def _gait(params=None):
 
 def reference(periods: int, params=None) -> Reference:
     """Simulate the optimal gait exactly (event to event) over ``periods`` periods."""
-    from ..simulate import simulate
+    from wormsym.simulate import simulate
 
     g = _gait(params)
     p = g.params

@@ -64,9 +64,9 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-from ..params import Number, ParameterError, as_number
-from .common import SimulationError, to_float
-from .force import PiecewiseConstant
+from wormsym.model.params import Number, ParameterError, as_number
+from wormsym.simulate.common import SimulationError, to_float
+from wormsym.simulate.force import PiecewiseConstant
 
 SNAP = 64 * 2.220446049250313e-16  #: float route: a velocity zero this close (rel.) to a break
 STATE_NAMES = {1: "forward", -1: "backward", 0: "stuck"}

@@ -10,13 +10,13 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from ..params import Friction, ParameterError, as_number
+from wormsym.model.params import Friction, ParameterError, as_number
 
 
 class SimulationError(ParameterError, RuntimeError):
     """A simulation that cannot finish (too many events, overflow, integrator failure).
 
-    It is a :class:`~wormsym.params.ParameterError` (so the CLI reports it as one line,
+    It is a :class:`~wormsym.model.params.ParameterError` (so the CLI reports it as one line,
     exit 2: the inputs ask for what cannot be computed) and a :class:`RuntimeError`.
     """
 
@@ -33,7 +33,7 @@ def to_float(name: str, x: object) -> float:
 
 
 def as_friction(friction: Friction | Sequence[float]) -> Friction:
-    """A :class:`~wormsym.params.Friction` from itself or ``(f_fw, f_bw[, m1, m2])``."""
+    """A :class:`~wormsym.model.params.Friction` from itself or ``(f_fw, f_bw[, m1, m2])``."""
     if isinstance(friction, Friction):
         return friction
     try:

@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..params import Friction, ParameterError
-from .chain import Block, ChainResult, _positive_part_integral, simulate_chain
-from .common import sign, to_float
-from .force import PiecewiseConstant
-from .result import Piece, SimulationResult
+from wormsym.model.params import Friction, ParameterError
+from wormsym.simulate.chain import Block, ChainResult, _positive_part_integral, simulate_chain
+from wormsym.simulate.common import sign, to_float
+from wormsym.simulate.force import PiecewiseConstant
+from wormsym.simulate.result import Piece, SimulationResult
 
 
 def _poly_state(tc: float, y: tuple[float, ...], acc: tuple[float, float]):

@@ -7,7 +7,7 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from ..params import Number, ParameterError, as_number
+from wormsym.model.params import Number, ParameterError, as_number
 
 #: Most force segments a simulation may cover (per actuator), checked before any work.
 MAX_SEGMENTS = 1_000_000
@@ -61,7 +61,7 @@ class PiecewiseConstant:
 
     def as_float(self) -> PiecewiseConstant:
         """The same force with float breaks and values (ParameterError beyond the range)."""
-        from .common import to_float
+        from wormsym.simulate.common import to_float
 
         return PiecewiseConstant(
             tuple(to_float(f"force break {i}", x) for i, x in enumerate(self.breaks)),
@@ -111,7 +111,7 @@ class PiecewiseConstant:
     def segments(self, t0: Number, t1: Number) -> list[tuple[Number, Number, Number]]:
         """``[(a, b, value), ...]`` covering ``[t0, t1]`` with constant force on each.
 
-        Raises :class:`~wormsym.params.ParameterError` for more than
+        Raises :class:`~wormsym.model.params.ParameterError` for more than
         :data:`MAX_SEGMENTS` segments (checked before the list is built).
         """
         self.check_segments(t0, t1)

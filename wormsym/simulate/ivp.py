@@ -25,10 +25,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..params import Friction, ParameterError
-from .common import SimulationError, sign, to_float
-from .force import MAX_SEGMENTS, PiecewiseConstant, Profile
-from .result import Piece, SimulationResult
+from wormsym.model.params import Friction, ParameterError
+from wormsym.simulate.common import SimulationError, sign, to_float
+from wormsym.simulate.force import MAX_SEGMENTS, PiecewiseConstant, Profile
+from wormsym.simulate.result import Piece, SimulationResult
 
 #: Events per force segment and block allowed before a run counts as chattering.
 EVENTS_PER_SEGMENT = 8

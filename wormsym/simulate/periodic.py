@@ -8,8 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import root
 
-from ..params import Friction, ParameterError
-from .result import SimulationResult
+from wormsym.model.params import Friction, ParameterError
+from wormsym.simulate.result import SimulationResult
 
 
 @dataclass(frozen=True)
@@ -75,7 +75,7 @@ def periodic_orbit(
     RuntimeError
         If no fixed point is found to ``tol``.
     """
-    from . import simulate
+    from wormsym.simulate.run import simulate
 
     P = getattr(force, "period", None)
     if not P or not getattr(force, "periodic", True):

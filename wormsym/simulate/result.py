@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..cases import case_of
+from wormsym.model.cases import case_of
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,489 @@
+"""``wormsym`` command line: thin wrappers around the package.
+
+The error contract (tested by ``tests/test_cli_properties.py``):
+
+- every error the user can cause (a bad number, infeasible parameters, a bad output
+  folder, a usage error) is one line on stderr, ``wormsym <command>: error: ...``,
+  naming the parameter or path and the rule, with exit status 2 -- never a traceback,
+  a usage dump, a silent NaN or a hang;
+- numbers are ASCII decimals or fractions (``9/4``, ``-7/2``, ``2.5e-3``) within the
+  range of a double (zero, or ``2.2e-308 <= |x| <= 1.8e308``);
+- ``--json`` prints finite numbers only (``allow_nan=False``); a value that is not
+  finite is an error naming it;
+- a closed pipe (``wormsym evaluate --json | head -3``) ends quietly, exit 141;
+- a RuntimeWarning is never shown: it is an internal error. An internal error (a bug,
+  not a bad input) is one line ``internal error: ...`` with exit 1
+  (``WORMSYM_TRACEBACK=1`` shows the traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import numbers
+import os
+import re
+import sys
+import typing
+import warnings
+from collections.abc import Callable, Sequence
+from fractions import Fraction
+
+from wormsym.model.params import (
+    DOUBLE_HUGE,
+    GAIT_NAMES,
+    GAIT_PARAMETERS,
+    GaitParameters,
+    ParameterError,
+    parse_number,
+)
+
+GAIT_OPTIONS = GAIT_NAMES  # the one parameter table, wormsym.model.params.GAIT_PARAMETERS
+GAIT_HELP = {p.name: p.help for p in GAIT_PARAMETERS}
+
+
+def _add_gait_options(p: argparse.ArgumentParser, required: bool = True) -> None:
+    g = p.add_argument_group("gait parameters (numbers or fractions such as 9/4)")
+    for name in GAIT_OPTIONS:
+        g.add_argument(
+            "--" + name.replace("_", "-"),
+            dest=name,
+            required=required,
+            metavar="X",
+            help=GAIT_HELP[name],
+        )
+
+
+_HUGE = DOUBLE_HUGE  # numbers: the one parser, wormsym.model.params.parse_number
+
+
+def _option(name: str) -> str:
+    return "--" + name.replace("_", "-")
+
+
+def _gait(ns: argparse.Namespace) -> GaitParameters:
+    return GaitParameters(**{k: parse_number(_option(k), getattr(ns, k)) for k in GAIT_OPTIONS})
+
+
+def _sci(x: Fraction) -> str:
+    """``x`` in scientific notation, also beyond the float range."""
+    from decimal import Context, Decimal
+
+    ctx = Context(prec=15)
+    return format(ctx.divide(Decimal(x.numerator), Decimal(x.denominator)), ".14e")
+
+
+def _fmt(x: object) -> str:
+    if isinstance(x, float):
+        return f"{x:.15g}"
+    if isinstance(x, Fraction):
+        num = f"{float(x):.15g}" if abs(x) <= _HUGE else _sci(x)
+        exact = f"{x}"
+        return num + ("" if x.denominator == 1 or len(exact) > 60 else f"  (= {exact})")
+    return str(x)
+
+
+def _finite(key: str, x: object, hint: str) -> object:
+    """``x`` as a JSON-safe value, or a :class:`ParameterError` naming ``key``."""
+    if isinstance(x, bool) or x is None or isinstance(x, str):
+        return x
+    if type(x).__name__ == "bool_":  # numpy's bool
+        return bool(x)
+    if isinstance(x, Fraction):
+        if abs(x) > _HUGE:
+            raise ParameterError(
+                f"{key} = {_sci(x)} is beyond the range of a double, so --json cannot print "
+                "it; the table output (without --json) shows it"
+            )
+        return float(x)
+    if isinstance(x, numbers.Integral):
+        return int(x)
+    if isinstance(x, numbers.Real):
+        x = float(x)
+        if not math.isfinite(x):
+            raise ParameterError(
+                f"{key} is not finite ({x}) at these parameters: the float computation "
+                f"overflows or is undefined here{hint}"
+            )
+        return x
+    if isinstance(x, dict):
+        return {k: _finite(f"{key}.{k}" if key else k, v, hint) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_finite(f"{key}[{i}]", v, hint) for i, v in enumerate(x)]
+    raise TypeError(f"{key}: unexpected {type(x).__name__} in the output")  # a bug
+
+
+def _print_json(values: dict[str, object], hint: str = "") -> None:
+    """One JSON object of finite numbers (``allow_nan=False``)."""
+    print(json.dumps(_finite("", values, hint), indent=2, allow_nan=False))
+
+
+def cmd_derive(ns: argparse.Namespace) -> int:
+    """Run every derivation and print the results and the equation register."""
+    from wormsym.app.report import derivation_report
+
+    def step(what: str) -> None:  # progress on stderr when the output is watched
+        print(f"wormsym derive: {what}", file=sys.stderr, flush=True)
+
+    print(derivation_report(latex=ns.latex, progress=step if sys.stdout.isatty() else None))
+    return 0
+
+
+def _numeric_values(p: GaitParameters, strict: bool) -> dict[str, object]:
+    from wormsym import numeric
+    from wormsym.model.labels import unattainable_message
+
+    values: dict[str, object] = numeric.evaluate_point(
+        **p.as_dict()  # exact inputs: the float path falls back to them where needed
+    )
+    if strict and not values["L_attainable"]:
+        raise ParameterError(
+            unattainable_message(float(p.L), values["E_min"], values["E_max"])  # type: ignore[arg-type]
+        )
+    return values
+
+
+def _exact_values(p: GaitParameters, check: bool, strict: bool) -> dict[str, object]:
+    """:func:`wormsym.export.exact.evaluate`.
+
+    With ``check=False`` it names an undefined quantity.
+    """
+    from wormsym.export.exact import evaluate
+
+    return evaluate(p, check=check, strict=strict)  # type: ignore[return-value]
+
+
+def cmd_evaluate(ns: argparse.Namespace) -> int:
+    """Evaluate every derived quantity at one parameter point."""
+    p = _gait(ns)
+    if ns.exact:
+        values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
+    elif ns.no_check:
+        raise ParameterError("--no-check needs --exact (the numeric evaluators always check)")
+    else:
+        values = _numeric_values(p, ns.strict)
+    hint = "" if ns.exact else "; --exact evaluates it exactly"
+    _finite("", values, hint)  # also in the table: no silent NaN or inf
+    if ns.json:
+        _print_json(values, hint)
+    else:
+        width = max(map(len, values))
+        for k, v in values.items():
+            print(f"{k:{width}s}  {_fmt(v)}")
+    return 0
+
+
+def cmd_simulate(ns: argparse.Namespace) -> int:
+    """Build the gait's force over one period from the derived values and simulate it."""
+    from wormsym.design import simulate_gait
+
+    given = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is not None]
+    if ns.model is not None:
+        from wormsym.model.crawler import model_cli_options, run_cli
+
+        model_cli_options(ns, given)
+        print(run_cli(ns.model, ns.periods, ns.json, use_float=ns.float))
+        return 0
+    missing = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is None]
+    if missing:
+        raise ParameterError(
+            f"the gait options {' '.join(missing)} are required (or give --model FILE)"
+        )
+    if ns.periods is not None or ns.float:
+        raise ParameterError("--periods and --float need --model")
+    p = _gait(ns)
+    rtol = float(parse_number("--rtol", ns.rtol))
+    if not 1e-13 <= rtol <= 1e-3:
+        raise ParameterError(f"--rtol must satisfy 1e-13 <= rtol <= 1e-3, got {ns.rtol}")
+    values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
+    run = simulate_gait(p, ns.design, method=ns.method, rtol=rtol, values=values)
+    out = run.summary()
+    if out["X"] == 0:
+        raise ParameterError(
+            "P_u = W / (T X) is undefined: the simulated gait does not move (X = 0)"
+        )
+    _finite("", out, "")  # also in the table: no silent NaN or inf
+    if ns.json:
+        _print_json(out)
+    else:
+        for k, v in out.items():
+            if k in ("modes", "force"):
+                continue
+            print(f"{k:24s} {v}")
+        print("modes (case, start, end):")
+        for m in out["modes"]:
+            print(f"  {m['case']!s:5s} {m['start']:.12g}  {m['end']:.12g}")
+        print("force on [0, T/2) (F = |f|; f(t + T/2) = -f(t)):")
+        for a in out["force"]:
+            print(f"  [{a['start']:.12g}, {a['end']:.12g})  F = {a['F']:.12g}")
+    if ns.design == "optimal" and not run.meets_L:  # after the output: an error stays one line
+        print(
+            f"wormsym simulate: note: L = {float(p.L):.12g} is not attainable "
+            f"(E in [{float(values['E_min']):.12g}, {float(values['E_max']):.12g}]); "
+            "H and I are constant, so E(T) != L",
+            file=sys.stderr,
+        )
+    return 0
+
+
+def cmd_models(ns: argparse.Namespace) -> int:
+    """List the built-in crawler models."""
+    from wormsym.model.crawler import models_listing
+
+    print(models_listing())
+    return 0
+
+
+def cmd_export(ns: argparse.Namespace) -> int:
+    """Write the formulas as code in one language."""
+    from wormsym.app.outdir import output_folder
+    from wormsym.export.languages import export
+
+    out = output_folder(ns.out)
+    try:
+        paths = export(ns.lang, out)
+    except OSError as exc:
+        raise ParameterError(
+            f"--out {ns.out!r}: cannot write {exc.filename or 'a file'} ({exc.strerror or exc})"
+        ) from None
+    for path in paths:
+        print(path)
+    return 0
+
+
+def cmd_reproduce(ns: argparse.Namespace) -> int:
+    """Reproduce the paper's Simulations section: figures and the results table."""
+    from wormsym.app.outdir import output_folder
+    from wormsym.paper.reproduce import DEFAULT_OUT, reproduce
+
+    # checked before the computation; only the default's parents are created
+    out = output_folder(DEFAULT_OUT if ns.out is None else ns.out, parents=ns.out is None)
+    try:
+        paths = reproduce(out)
+    except OSError as exc:
+        raise ParameterError(
+            f"--out {str(out)!r}: cannot write {exc.filename or 'a file'} ({exc.strerror or exc})"
+        ) from None
+    for path in paths:
+        print(path)
+    return 0
+
+
+def cmd_book(ns: argparse.Namespace) -> int:
+    """Build the Jupyter Book and the reproduction report; print where to open them."""
+    from wormsym.app.book import BuildError, build
+
+    try:
+        paths = build(pdf=ns.pdf, report=not ns.no_report)
+    except BuildError as exc:
+        print(f"wormsym book: error: {exc}", file=sys.stderr)
+        return 1
+    print(f"book: open {paths[0]}")
+    for p in paths[1:]:
+        print(f"also: {p}")
+    return 0
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, with usage errors as one line (exit 2) instead of the usage text."""
+
+    def error(self, message: str) -> typing.NoReturn:
+        """Report a usage error as one line and exit 2."""
+        message = " ".join(message.split())
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``wormsym`` command."""
+    p = _Parser(
+        prog="wormsym",
+        description="Verified, executable analysis of Hyun & Verriest's two-piece worm.",
+    )
+    sub = p.add_subparsers(dest="command", required=True)
+    d = sub.add_parser("derive", help="run the derivations; print results and the register")
+    d.add_argument("--latex", action="store_true", help="print formulas as LaTeX")
+    d.set_defaults(func=cmd_derive)
+    e = sub.add_parser("evaluate", help="evaluate every derived quantity at one point")
+    _add_gait_options(e)
+    e.add_argument("--json", action="store_true", help="print one JSON object")
+    e.add_argument(
+        "--exact",
+        action="store_true",
+        help="exact rational evaluation with SymPy (slower start); default: generated numpy",
+    )
+    e.add_argument(
+        "--strict",
+        action="store_true",
+        help="an unattainable L (E(T) = L impossible) is an error",
+    )
+    e.add_argument(
+        "--no-check",
+        action="store_true",
+        help="with --exact: skip the existence conditions of STEP 4 (results may be meaningless)",
+    )
+    e.set_defaults(func=cmd_evaluate)
+    sm = sub.add_parser("simulate", help="simulate one period of the gait's force")
+    _add_gait_options(sm, required=False)  # required unless --model (checked in cmd_simulate)
+    sm.add_argument(
+        "--model",
+        metavar="FILE",
+        help="simulate a crawler model instead: a TOML file or a built-in name "
+        "(wormsym models lists them); N blocks, exact",
+    )
+    sm.add_argument(
+        "--periods",
+        metavar="K",
+        help="with --model: simulate K periods and report the last (default: until the "
+        "motion repeats, at most 50)",
+    )
+    sm.add_argument(
+        "--float", action="store_true", help="with --model: float arithmetic (default exact)"
+    )
+    sm.add_argument("--json", action="store_true", help="print one JSON object")
+    sm.add_argument(
+        "--method",
+        choices=("exact", "ivp"),
+        default="exact",
+        help="exact event-driven route (default) or solve_ivp",
+    )
+    sm.add_argument(
+        "--rtol",
+        default="1e-10",
+        metavar="X",
+        help="solve_ivp tolerance, 1e-13 <= rtol <= 1e-3 (default %(default)s)",
+    )
+    sm.add_argument(
+        "--design",
+        choices=("optimal", "constant"),
+        default="optimal",
+        help="optimal (default): bang-bang G, and H, I meeting E(T) = L when L is "
+        "attainable; constant: constant pieces",
+    )
+    sm.add_argument(
+        "--strict",
+        action="store_true",
+        help="an unattainable L (E(T) = L impossible) is an error",
+    )
+    sm.add_argument("--no-check", action="store_true", help="skip the STEP 4 conditions")
+    sm.set_defaults(func=cmd_simulate)
+    mo = sub.add_parser("models", help="list the built-in crawler models (for simulate --model)")
+    mo.set_defaults(func=cmd_models)
+    x = sub.add_parser("export", help="write the formulas as code (SymPy printers)")
+    x.add_argument(
+        "--lang",
+        required=True,
+        choices=("python", "c", "fortran", "julia", "octave", "javascript", "latex", "json"),
+    )
+    x.add_argument("--out", required=True, help="output folder (created; its parent must exist)")
+    x.set_defaults(func=cmd_export)
+    r = sub.add_parser("reproduce", help="the paper's Simulations section: figures, results")
+    r.add_argument(
+        "--out",
+        default=None,
+        help="output folder; its parent must exist (default build/reproduce, created)",
+    )
+    r.set_defaults(func=cmd_reproduce)
+    bk = sub.add_parser("book", help="build the Jupyter Book (HTML; --pdf for the PDF)")
+    bk.add_argument("--pdf", action="store_true", help="also build the PDF (needs TeX Live)")
+    bk.add_argument(
+        "--no-report",
+        action="store_true",
+        help="skip the standalone HTML report of the reproduction",
+    )
+    bk.set_defaults(func=cmd_book)
+    from wormsym.optimize.command import add_parser as add_optimize
+
+    add_optimize(sub)
+    return p
+
+
+def _join_negative_values(argv: Sequence[str]) -> list[str]:
+    """``--v1 -7/2`` -> ``--v1=-7/2`` (argparse would take ``-7/2`` for an option).
+
+    Any value after a long option that starts with one ``-`` (``-7/2``, ``-inf``, ``-1e5``)
+    is joined, so that it reaches the number check and its one-line message; ``-h`` and
+    ``--option`` are left alone.
+    """
+    out: list[str] = []
+    it = iter(range(len(argv)))
+    for i in it:
+        a = argv[i]
+        nxt = argv[i + 1] if i + 1 < len(argv) else ""
+        if (
+            a.startswith("--")
+            and len(a) > 2
+            and "=" not in a
+            and re.match(r"^-(?!-)", nxt)
+            and nxt not in ("-", "-h")
+        ):
+            out.append(f"{a}={nxt}")
+            next(it, None)
+        else:
+            out.append(a)
+    return out
+
+
+#: exit status after a closed pipe (128 + SIGPIPE, as a process killed by it)
+EXIT_PIPE = 141
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+def _run(func: Callable[[argparse.Namespace], int], ns: argparse.Namespace) -> int:
+    """Run a command; a RuntimeWarning is raised, not shown (numerics must not warn)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        rc = func(ns)
+    sys.stdout.flush()  # a closed pipe shows here, inside the handlers of main
+    return rc
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``wormsym`` console script.
+
+    Returns the exit status: 0, 2 for any error the user can cause (one line on stderr),
+    1 for an internal error (one line; ``WORMSYM_TRACEBACK=1`` re-raises it), and
+    :data:`EXIT_PIPE` quietly when stdout is closed early.
+    """
+    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    try:
+        ns = parser.parse_args(_join_negative_values(argv))
+    except SystemExit as exc:  # --help (0) or a usage error (2, one line already shown)
+        return exc.code if isinstance(exc.code, int) else 0 if exc.code is None else 2
+    func: Callable[[argparse.Namespace], int] = ns.func
+    name = f"wormsym {ns.command}"
+    try:
+        return _run(func, ns)
+    except ParameterError as exc:
+        print(f"{name}: error: {_one_line(str(exc))}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:
+        # the reader left (``| head``): no traceback, and no second error when Python
+        # flushes stdout at exit (the recipe of the ``signal`` module's documentation)
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        except (OSError, ValueError, AttributeError):
+            pass  # stdout is not a file descriptor (in-process callers)
+        return EXIT_PIPE
+    except KeyboardInterrupt:
+        print(f"{name}: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # last resort: a bug, not a bad input -- say so, exit 1
+        if os.environ.get("WORMSYM_TRACEBACK"):
+            raise
+        print(
+            f"{name}: internal error: {type(exc).__name__}: {_one_line(str(exc))[:300]} "
+            "(a bug in wormsym, please report it with the command line; "
+            "WORMSYM_TRACEBACK=1 shows the traceback)",
+            file=sys.stderr,
+        )
+        return 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,192 @@
+"""Exact evaluation of the derived formulas at one parameter point.
+
+Inputs are converted to exact rationals (a float is taken at its exact binary
+value), so every result of ``wormsym evaluate --exact`` is the exact value of the derived
+formula, rounded only when printed. :func:`evaluate` uses, by default, the exact rational
+evaluators generated from the derivation into :mod:`wormsym.numeric.formulas`
+(``NAME_exact``), so a fresh process evaluates in milliseconds without deriving
+anything. With ``derived=True`` (and for ``value``) the derivations are run once per
+process (cached; about 30 s); each catalogue expression is then printed, as it is derived
+(no ``cancel``, Horner form or common subexpressions, unlike the generated evaluators),
+into Python arithmetic on :class:`~fractions.Fraction` and compiled once: the independent
+check of the generated code (``tests/test_numeric.py``). The generated float evaluators
+are the fast path for sweeps.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from functools import cache
+
+import sympy as sp
+from sympy.printing.str import StrPrinter
+
+from wormsym.derive import bounds, gait
+from wormsym.export.catalog import catalog
+from wormsym.model.params import GaitParameters
+from wormsym.model.symbols import CODE_NAME, T3, L
+
+#: CLI/API name -> primary symbol
+SYMBOL_OF = {name: s for s, name in CODE_NAME.items()}
+
+
+def to_rational(x: int | float | Fraction) -> sp.Rational:
+    """An exact SymPy rational for an int, a Fraction or a (finite) float."""
+    if isinstance(x, Fraction):
+        return sp.Rational(x.numerator, x.denominator)
+    if isinstance(x, int):
+        return sp.Integer(x)
+    n, d = float(x).as_integer_ratio()
+    return sp.Rational(n, d)
+
+
+def exact_values(p: GaitParameters) -> dict[sp.Symbol, sp.Rational]:
+    """``{symbol: Rational}`` for every parameter of ``p``."""
+    return {SYMBOL_OF[k]: to_rational(val) for k, val in p.as_dict().items()}
+
+
+class FractionPrinter(StrPrinter):
+    """Python source in exact rational arithmetic on ``Fraction`` inputs.
+
+    Rationals become ``_F(p, q)``, ``Min``/``Max`` the built-ins; only integer powers.
+    """
+
+    def _print_Rational(self, expr):  # noqa: N802
+        return str(expr.p) if expr.q == 1 else f"_F({expr.p}, {expr.q})"
+
+    def _print_Integer(self, expr):  # noqa: N802
+        return str(expr.p)
+
+    def _print_Pow(self, expr):  # noqa: N802
+        b, n = expr.base, expr.exp
+        if not n.is_Integer:
+            raise NotImplementedError(f"non-integer power {expr}")
+        base = self.parenthesize(b, 1000)
+        return f"{base}**{n}" if n > 0 else f"1/{base}**{-n}"
+
+    def _print_Min(self, expr):  # noqa: N802
+        return "min(" + ", ".join(self._print(a) for a in expr.args) + ")"
+
+    def _print_Max(self, expr):  # noqa: N802
+        return "max(" + ", ".join(self._print(a) for a in expr.args) + ")"
+
+
+@cache
+def _compiled() -> dict[str, object]:
+    """``name -> function(**Fractions)`` for every formula (printed, compiled once)."""
+    pr = FractionPrinter()
+    names = {s: sp.Symbol("_" + CODE_NAME[s]) for s in SYMBOL_OF.values()}
+    out = {}
+    for name, expr in formulas().items():
+        e = sp.sympify(expr).xreplace(names)
+        args = ", ".join(str(names[s]) for s in SYMBOL_OF.values())
+        env: dict[str, object] = {"_F": Fraction}
+        exec(f"def f({args}):\n    return {pr.doprint(e)}\n", env)  # noqa: S102 (our printer)
+        out[name] = env["f"]
+    return out
+
+
+def _generated() -> dict[str, object]:
+    """``name -> function(**Fractions)``: the generated ``NAME_exact`` evaluators.
+
+    :mod:`wormsym.numeric.formulas` holds, for every catalogue formula, its exact
+    rational evaluator generated from the same derivation (a test fails when that file is
+    out of date, another that its names are the catalogue's); importing it costs no
+    derivation, so a fresh process (``wormsym simulate``) evaluates in milliseconds
+    instead of deriving everything first (about 30 s).
+    """
+    from wormsym.numeric import formulas as gen
+
+    def wrap(fn, args):
+        return lambda **kw: fn(*(kw["_" + a] for a in args))
+
+    return {name: wrap(getattr(gen, name + "_exact"), args) for name, args in gen.ARGS.items()}
+
+
+def value(name: str, params: dict[str, Fraction | int]) -> Fraction:
+    """One catalogue formula in exact arithmetic (no feasibility check).
+
+    Parameters
+    ----------
+    name : str
+        A catalogue name (``T1_hi``, ``P_u``, ...).
+    params : dict
+        ``{parameter name: exact number}``; all nine parameters (unused ones may be 0).
+
+    Raises
+    ------
+    ZeroDivisionError
+        Where the formula divides by zero.
+    """
+    fn = _compiled()[name]
+    return Fraction(fn(**{"_" + k: Fraction(v) for k, v in params.items()}))  # type: ignore[operator]
+
+
+def formulas() -> dict[str, sp.Expr]:
+    """Every quantity that ``wormsym evaluate`` reports, as a SymPy expression.
+
+    The catalogue :func:`wormsym.export.catalog.catalog` (names, paper labels, meanings),
+    plus ``_T3`` (private: ``T3`` with the derived durations inserted).
+    """
+    out = {f.name: f.expr for f in catalog()}
+    out["_T3"] = gait.durations()[T3]
+    return out
+
+
+def evaluate(
+    p: GaitParameters, check: bool = True, strict: bool = False, derived: bool = False
+) -> dict[str, Fraction | bool]:
+    """Evaluate every derived quantity exactly at ``p``.
+
+    Parameters
+    ----------
+    p : GaitParameters
+        The parameter point.
+    check : bool, default True
+        Check the existence conditions of STEP 4 first
+        (:func:`wormsym.derive.bounds.check_feasible`); an infeasible point raises
+        :class:`~wormsym.model.params.ParameterError` naming the violated bound.
+    strict : bool, default False
+        Also raise if ``L`` is outside the attainable interval ``[E_min, E_max]``.
+    derived : bool, default False
+        ``False``: the generated exact evaluators (``_generated``, no derivation in
+        this process); ``True``: the catalogue expressions as derived, printed and
+        compiled here (runs the derivations once per process; an independent check of
+        the generated code). Both are exact; they agree wherever both are defined.
+
+    Returns
+    -------
+    dict
+        ``name -> Fraction`` for every formula of the catalogue, and ``L_attainable``
+        (a bool: ``E_min <= L <= E_max``).
+    """
+    from wormsym.model.labels import unattainable_message
+    from wormsym.model.params import ParameterError
+
+    vals = exact_values(p)
+    args = {str(k): Fraction(int(v.p), int(v.q)) for k, v in vals.items()}
+    args = {"_" + CODE_NAME[s]: args[str(s)] for s in vals}
+    fns = _compiled() if derived else _generated()
+    if check:
+
+        def bound(name: str) -> sp.Rational:
+            q = Fraction(fns[name](**args))  # type: ignore[operator]
+            return sp.Rational(q.numerator, q.denominator)
+
+        bounds.check_feasible(vals, bound)
+    out: dict[str, Fraction | bool] = {}
+    for name, fn in fns.items():
+        if name.startswith("_"):
+            continue
+        try:
+            out[name] = Fraction(fn(**args))  # type: ignore[operator]
+        except ZeroDivisionError:
+            raise ParameterError(
+                f"{name} is undefined at this point: its formula divides by zero "
+                "(an infeasible point? see the STEP 4 conditions)"
+            ) from None
+    E_lo, E_hi, Lv = out["E_min"], out["E_max"], vals[L]
+    out["L_attainable"] = bool(E_lo <= Lv <= E_hi)  # type: ignore[operator]
+    if strict and not out["L_attainable"]:
+        raise ParameterError(unattainable_message(Lv, E_lo, E_hi))
+    return out

@@ -1,0 +1,591 @@
+"""Dry-friction crawlers as data: N blocks, their masses and friction, actuator schedules.
+
+A crawler is ``N >= 2`` blocks on a line, rear to front; block ``i`` has mass ``m_i``
+and its own asymmetric Coulomb friction ``0 < f_fw_i <= f_bw_i`` (static friction at
+rest, ``eqn_friction``). ``N - 1`` force-controlled actuators: actuator ``k`` pushes
+block ``k+1`` forward and block ``k`` backward with ``f_k(t)`` (the paper's sign for
+``N = 2``, ``eqn_dyn``), one period of a piecewise-constant force each. The physics
+is :mod:`wormsym.simulate.chain` (exact, rational on rational data); this module is
+the model layer: the :class:`Crawler` dataclass, TOML model files, the built-in
+models and the report of a simulated period.
+
+Model files (TOML, read with :mod:`tomllib`)::
+
+    name = "three-piece"
+    period = 6                   # T; numbers may be fractions written as strings: "9/4"
+    [[block]]                    # one table per block, rear to front
+    mass = 1
+    f_fw = "1/10"
+    f_bw = 1
+    [[actuator]]                 # N - 1 tables; actuator k joins block k and block k+1
+    segments = [[1, 3], [2, -1], [3, 0]]   # [duration, force]; durations sum to the period
+    [initial]                    # optional; default: every block at rest, x_i = i - 1
+    x = [0, 1, 2]
+    v = [0, 0, 0]
+
+Optional keys: ``description`` (top level). Numbers are ints, fraction or decimal
+strings (``"9/4"``, ``"2.5"``) or TOML floats (taken as the decimal they are written
+as, ``0.1 = 1/10``), so a model file is always rational and its simulation exact.
+Every rule broken gives one :class:`~wormsym.model.params.ParameterError` naming the key.
+
+This module imports no SymPy; only building the built-in ``paper`` model evaluates
+the paper's derived gait (:func:`wormsym.design.evaluate_gait`, which does).
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import cache
+from pathlib import Path
+
+from wormsym.model.params import ParameterError
+from wormsym.simulate.chain import Block, ChainResult, simulate_chain
+from wormsym.simulate.force import PiecewiseConstant
+
+MODEL_DIR = Path(__file__).parent / "crawlers"
+#: At most this many periods when waiting for the motion to repeat.
+MAX_PERIODS = 50
+#: The most periods one may ask for (about 10 ms each for a small model; bounded time).
+MAX_PERIODS_ASKED = 1000
+#: ``periodic`` on float data: ``period_error <= PERIODIC_REL * (1 + max |v| + max |d|)``.
+PERIODIC_REL = 1e-10
+
+TOP_KEYS = ("name", "period", "description", "block", "actuator", "initial")
+BLOCK_KEYS = ("mass", "f_fw", "f_bw")
+ACTUATOR_KEYS = ("segments",)
+INITIAL_KEYS = ("x", "v")
+
+
+def _number(key: str, value: object) -> Fraction:
+    """A model-file number as an exact Fraction (one-line error naming ``key``)."""
+    if isinstance(value, bool):
+        raise ParameterError(f"{key} must be a number, got a bool ({value!r})")
+    if isinstance(value, int):
+        return Fraction(value)
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise ParameterError(f"{key} must be a finite number, got {value!r}")
+        return Fraction(repr(value))
+    if isinstance(value, Fraction):
+        return value
+    if isinstance(value, str):
+        text = value.strip()
+        try:
+            return Fraction(text)
+        except (ValueError, ZeroDivisionError):
+            low = text.lower().lstrip("+-")
+            if low in ("inf", "infinity", "nan"):
+                raise ParameterError(f"{key} must be a finite number, got {value!r}") from None
+            raise ParameterError(
+                f'{key} must be a number or a fraction like "9/4", got {value!r}'
+            ) from None
+    raise ParameterError(f"{key} must be a number, got {type(value).__name__} {value!r}")
+
+
+@dataclass(frozen=True)
+class Actuator:
+    """One period of a piecewise-constant actuator force.
+
+    Parameters
+    ----------
+    segments : sequence of (duration, force)
+        In order from ``t = 0``; durations ``> 0``.
+    """
+
+    segments: tuple[tuple[Fraction, Fraction], ...]
+
+    def force(self, exact: bool = True) -> PiecewiseConstant:
+        """The periodic force ``f_k(t)``, breaks from ``t = 0``."""
+        conv = Fraction if exact else float
+        breaks = [Fraction(0)]
+        for d, _ in self.segments:
+            breaks.append(breaks[-1] + d)
+        return PiecewiseConstant(
+            tuple(conv(b) for b in breaks),
+            tuple(conv(f) for _, f in self.segments),
+            periodic=True,
+        )
+
+    @property
+    def duration(self) -> Fraction:
+        """Sum of the segment durations."""
+        return sum((d for d, _ in self.segments), Fraction(0))
+
+
+@dataclass(frozen=True)
+class Crawler:
+    """A dry-friction crawler: blocks, actuators, period, initial state.
+
+    Parameters
+    ----------
+    name : str
+        A short name.
+    period : Fraction
+        ``T``; every actuator's durations sum to it.
+    blocks : tuple of Block
+        ``N >= 2`` blocks, rear to front.
+    actuators : tuple of Actuator
+        ``N - 1``; actuator ``k`` joins blocks ``k`` and ``k+1``.
+    x0, v0 : tuple of Fraction
+        Initial positions and velocities (default ``x_i = i``, at rest).
+    description : str
+        Free text.
+    """
+
+    name: str
+    period: Fraction
+    blocks: tuple[Block, ...]
+    actuators: tuple[Actuator, ...]
+    x0: tuple[Fraction, ...]
+    v0: tuple[Fraction, ...]
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        n = len(self.blocks)
+        if n < 2:
+            raise ParameterError(f"block: a crawler needs N >= 2 blocks, got {n}")
+        if not self.period > 0:
+            raise ParameterError(f"period must be > 0, got {self.period}")
+        if len(self.actuators) != n - 1:
+            raise ParameterError(
+                f"actuator: {n} blocks need N - 1 = {n - 1} actuator tables, got "
+                f"{len(self.actuators)}"
+            )
+        for k, act in enumerate(self.actuators):
+            if not act.segments:
+                raise ParameterError(f"actuator[{k}].segments must not be empty")
+            for j, (d, _) in enumerate(act.segments):
+                if not d > 0:
+                    raise ParameterError(
+                        f"actuator[{k}].segments[{j}]: durations must be > 0, got {d}"
+                    )
+            if act.duration != self.period:
+                raise ParameterError(
+                    f"actuator[{k}].segments: the durations sum to {act.duration}, not to the "
+                    f"period {self.period}"
+                )
+        for key, vec in (("initial.x", self.x0), ("initial.v", self.v0)):
+            if len(vec) != n:
+                raise ParameterError(f"{key} needs {n} values (one per block), got {len(vec)}")
+
+    @property
+    def n(self) -> int:
+        """Number of blocks ``N``."""
+        return len(self.blocks)
+
+    def forces(self, exact: bool = True) -> list[PiecewiseConstant]:
+        """The ``N - 1`` periodic actuator forces."""
+        return [a.force(exact) for a in self.actuators]
+
+
+def _table(where: str, value: object, keys: Sequence[str]) -> Mapping:
+    if not isinstance(value, Mapping):
+        raise ParameterError(f"{where} must be a table, got {type(value).__name__}")
+    for key in value:
+        if key not in keys:
+            raise ParameterError(
+                f"unknown key {where}.{key} (allowed: {', '.join(keys)})"
+                if where
+                else f"unknown key {key!r} (allowed: {', '.join(keys)})"
+            )
+    return value
+
+
+def _tables(where: str, value: object) -> list:
+    if not isinstance(value, list) or not value:
+        raise ParameterError(f"{where} must be one or more [[{where}]] tables")
+    return value
+
+
+def _vector(key: str, value: object) -> tuple[Fraction, ...]:
+    if not isinstance(value, list):
+        raise ParameterError(f"{key} must be a list of numbers, got {type(value).__name__}")
+    return tuple(_number(f"{key}[{i}]", x) for i, x in enumerate(value))
+
+
+def parse_model(data: Mapping, source: str = "model") -> Crawler:
+    """A :class:`Crawler` from the contents of a model file (a TOML mapping).
+
+    Raises
+    ------
+    ParameterError
+        One line naming the key and the rule (see the module docstring).
+    """
+    _table("", data, TOP_KEYS)
+    for key in ("period", "block", "actuator"):
+        if key not in data:
+            raise ParameterError(f"missing key {key!r} (a model needs period, block, actuator)")
+    name = data.get("name", Path(source).stem)
+    if not isinstance(name, str):
+        raise ParameterError(f"name must be a string, got {type(name).__name__}")
+    desc = data.get("description", "")
+    if not isinstance(desc, str):
+        raise ParameterError(f"description must be a string, got {type(desc).__name__}")
+    period = _number("period", data["period"])
+    blocks = []
+    for i, b in enumerate(_tables("block", data["block"])):
+        where = f"block[{i}]"
+        _table(where, b, BLOCK_KEYS)
+        for key in BLOCK_KEYS:
+            if key not in b:
+                raise ParameterError(f"{where}.{key} is missing (a block needs mass, f_fw, f_bw)")
+        m, ff, fb = (_number(f"{where}.{k}", b[k]) for k in BLOCK_KEYS)
+        if not m > 0:
+            raise ParameterError(f"{where}.mass must be > 0, got {m}")
+        for key, val in (("f_fw", ff), ("f_bw", fb)):
+            if not val > 0:
+                raise ParameterError(f"{where}.{key} must be > 0, got {val}")
+        if ff > fb:
+            raise ParameterError(
+                f"{where}: f_fw <= f_bw is violated (f_fw = {ff}, f_bw = {fb}; friction "
+                "must be at least as large backward)"
+            )
+        blocks.append(Block(m, ff, fb))
+    acts = []
+    for k, a in enumerate(_tables("actuator", data["actuator"])):
+        where = f"actuator[{k}]"
+        _table(where, a, ACTUATOR_KEYS)
+        if "segments" not in a:
+            raise ParameterError(f"{where}.segments is missing")
+        segs = a["segments"]
+        if not isinstance(segs, list) or not segs:
+            raise ParameterError(f"{where}.segments must be a non-empty list of [duration, force]")
+        out = []
+        for j, s in enumerate(segs):
+            if not isinstance(s, list) or len(s) != 2:
+                raise ParameterError(f"{where}.segments[{j}] must be a pair [duration, force]")
+            out.append(
+                (
+                    _number(f"{where}.segments[{j}][0]", s[0]),
+                    _number(f"{where}.segments[{j}][1]", s[1]),
+                )
+            )
+        acts.append(Actuator(tuple(out)))
+    n = len(blocks)
+    x0: tuple[Fraction, ...] = tuple(Fraction(i) for i in range(n))
+    v0: tuple[Fraction, ...] = (Fraction(0),) * n
+    if "initial" in data:
+        ini = _table("initial", data["initial"], INITIAL_KEYS)
+        if "x" in ini:
+            x0 = _vector("initial.x", ini["x"])
+        if "v" in ini:
+            v0 = _vector("initial.v", ini["v"])
+    return Crawler(name, period, tuple(blocks), tuple(acts), x0, v0, desc)
+
+
+def read_model(path: str | Path) -> Crawler:
+    """Read a model file (errors name the file)."""
+    p = Path(path)
+    try:
+        with p.open("rb") as fh:
+            data = tomllib.load(fh)
+    except FileNotFoundError:
+        raise ParameterError(f"model file {str(p)!r} does not exist") from None
+    except IsADirectoryError:
+        raise ParameterError(f"model file {str(p)!r} is a directory") from None
+    except OSError as exc:
+        raise ParameterError(f"model file {str(p)!r} cannot be read: {exc.strerror}") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise ParameterError(f"model file {str(p)!r} is not valid TOML: {msg}") from None
+    try:
+        return parse_model(data, source=str(p))
+    except ParameterError as exc:
+        raise ParameterError(f"{p.name}: {exc}") from None
+
+
+# -- built-in models ------------------------------------------------------------------
+
+
+def paper_model() -> Crawler:
+    """The paper's worm at the README's example point, with its optimal force.
+
+    Two unit masses with the paper's friction; one actuator with one period of the
+    optimal design (bang-bang G; H and I placed so that ``E(T) = L``) at
+    :data:`wormsym.design.EXAMPLE_POINT`, built by the package's one pipeline
+    (:func:`wormsym.design.build_gait`, exact values); the blocks start at
+    ``x = (0, 0)`` with ``x1' = u1 - v1``, ``x2' = u1 + v1``. This is the model that
+    ``wormsym simulate`` with the README's flags simulates.
+    """
+    return _paper_model()
+
+
+@cache
+def _paper_model() -> Crawler:
+    from wormsym.design import EXAMPLE_POINT, build_gait
+
+    p = EXAMPLE_POINT
+    g = build_gait(p, "optimal")
+    f = g.force_exact
+    segs = tuple(
+        (Fraction(b1) - Fraction(b0), Fraction(v))
+        for b0, b1, v in zip(f.breaks, f.breaks[1:], f.values, strict=False)
+    )
+    blk = Block(Fraction(1), Fraction(p.f_fw), Fraction(p.f_bw))
+    u1, v1 = Fraction(p.u1), Fraction(p.v1)
+    return Crawler(
+        name="paper",
+        period=Fraction(p.T),
+        blocks=(blk, blk),
+        actuators=(Actuator(segs),),
+        x0=(Fraction(0), Fraction(0)),
+        v0=(u1 - v1, u1 + v1),
+        description="Hyun & Verriest's two-piece worm, optimal force at the README's example "
+        "point (T = 10, f_bw = 1, f_fw = 1/10, f_u = 5, L = 28)",
+    )
+
+
+def builtin_models() -> dict[str, str]:
+    """``name -> description`` of the built-in models (the paper's worm first)."""
+    out = {
+        "paper": "Hyun & Verriest's two-piece worm with the optimal force at the README's "
+        "example point"
+    }
+    for path in sorted(MODEL_DIR.glob("*.toml")):
+        m = read_model(path)
+        out[path.stem] = m.description or m.name
+    return out
+
+
+def load_model(source: str | Path) -> Crawler:
+    """A model from a file path or a built-in name (``wormsym models`` lists them)."""
+    s = str(source)
+    if s == "paper":
+        return paper_model()
+    builtin = MODEL_DIR / f"{s}.toml"
+    if "/" not in s and not s.endswith(".toml") and builtin.is_file():
+        return read_model(builtin)
+    p = Path(s)
+    if not p.exists() and "/" not in s and not s.endswith(".toml"):
+        raise ParameterError(
+            f"--model {s!r}: no such file and no built-in model of that name "
+            f"(built-ins: {', '.join(builtin_models())})"
+        )
+    return read_model(p)
+
+
+# -- simulation and report -------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class CrawlerRun:
+    """The reported period of a crawler's simulation.
+
+    Attributes
+    ----------
+    model : Crawler
+        The model.
+    result : ChainResult
+        The last simulated period, ``[(K-1) T, K T]``.
+    periods : int
+        ``K``, the number of periods simulated.
+    periodic : bool
+        ``period_error`` at round-off (exactly 0 on rational data).
+    """
+
+    model: Crawler
+    result: ChainResult
+    periods: int
+    periodic: bool
+
+    def report(self) -> dict:
+        """The JSON-ready summary of the reported period (floats; see :func:`report_keys`)."""
+        r = self.result
+        ext = [r.excursion_extrema(k) for k in range(r.n - 1)]
+
+        def fl(x):
+            return [float(v) for v in x]
+
+        return {
+            "model": self.model.name,
+            "N": r.n,
+            "period": float(self.model.period),
+            "periods": self.periods,
+            "t_start": float(r.t_start),
+            "t_end": float(r.t_end),
+            "exact": isinstance(r.t_start, Fraction),
+            "X": float(r.com_distance),
+            "V": float(r.V),
+            "block_displacement": fl(r.block_displacement),
+            "actuator_work": fl(r.actuator_work),
+            "actuator_work_positive": fl(r.actuator_work_positive),
+            "dissipation": fl(r.dissipation),
+            "kinetic_energy_change": float(r.kinetic_energy_change),
+            "excursion_min": [float(e["d_min"]) for e in ext],
+            "excursion_max": [float(e["d_max"]) for e in ext],
+            "E": [float(e["d_max"] - e["d_min"]) for e in ext],
+            "period_error": float(r.period_error),
+            "periodic": self.periodic,
+            "modes": [
+                [
+                    {"start": float(m["start"]), "end": float(m["end"]), "state": m["state"]}
+                    for m in r.modes(i)
+                ]
+                for i in range(r.n)
+            ],
+        }
+
+
+def _is_periodic(r: ChainResult) -> bool:
+    err = r.period_error
+    if isinstance(err, Fraction):
+        return err == 0
+    x, v = r.initial_state
+    scale = 1 + max(abs(w) for w in v) + max(abs(x[k + 1] - x[k]) for k in range(r.n - 1))
+    return float(err) <= PERIODIC_REL * float(scale)
+
+
+def simulate_model(
+    model: Crawler, periods: int | None = None, exact: bool = True, max_periods: int = MAX_PERIODS
+) -> CrawlerRun:
+    """Simulate a crawler period by period and return the last period.
+
+    Parameters
+    ----------
+    model : Crawler
+        The crawler.
+    periods : int, optional
+        Simulate exactly this many periods. Default: until the velocities and the
+        excursions repeat after a period (``periodic``), at most ``max_periods``.
+    exact : bool, default True
+        Rational arithmetic (a model is always rational); ``False``: floats (faster
+        for long schedules).
+    max_periods : int
+        The limit without ``periods``.
+
+    Returns
+    -------
+    CrawlerRun
+    """
+    if periods is not None and (
+        isinstance(periods, bool)
+        or not isinstance(periods, int)
+        or not 1 <= periods <= MAX_PERIODS_ASKED
+    ):
+        raise ParameterError(
+            f"periods must be an integer in [1, {MAX_PERIODS_ASKED}], got {periods!r}"
+        )
+    from wormsym.simulate.force import MAX_SEGMENTS
+
+    limit = periods if periods is not None else max_periods
+    work = limit * sum(len(a.segments) for a in model.actuators)
+    if work > MAX_SEGMENTS:
+        raise ParameterError(
+            f"{limit} periods of {model.name!r} are {work} actuator segments; at most "
+            f"{MAX_SEGMENTS} are simulated (fewer periods)"
+        )
+    conv = Fraction if exact else float
+    forces = model.forces(exact)
+    x, v = [conv(c) for c in model.x0], [conv(c) for c in model.v0]
+    T = conv(model.period)
+    res = None
+    periodic = False
+    for k in range(limit):
+        res = simulate_chain(model.blocks, forces, x, v, (k * T, (k + 1) * T), exact=exact)
+        x, v = res.final_state
+        periodic = _is_periodic(res)
+        if periods is None and periodic:
+            break
+    assert res is not None
+    return CrawlerRun(model, res, k + 1, periodic)
+
+
+def report_keys() -> tuple[str, ...]:
+    """The keys of :meth:`CrawlerRun.report`, in order."""
+    return (
+        "model",
+        "N",
+        "period",
+        "periods",
+        "t_start",
+        "t_end",
+        "exact",
+        "X",
+        "V",
+        "block_displacement",
+        "actuator_work",
+        "actuator_work_positive",
+        "dissipation",
+        "kinetic_energy_change",
+        "excursion_min",
+        "excursion_max",
+        "E",
+        "period_error",
+        "periodic",
+        "modes",
+    )
+
+
+def format_report(rep: Mapping) -> str:
+    """The report as text lines (``wormsym simulate --model`` without ``--json``)."""
+    lines = []
+    for k, val in rep.items():
+        if k == "modes":
+            continue
+        lines.append(f"{k:24s} {val}")
+    lines.append("modes per block (state, start, end):")
+    for i, ms in enumerate(rep["modes"]):
+        lines.append(f"  block {i}:")
+        for m in ms:
+            lines.append(f"    {m['state']:9s} {m['start']:.12g}  {m['end']:.12g}")
+    return "\n".join(lines)
+
+
+def run_cli(model: str, periods: int | None, as_json: bool, use_float: bool = False) -> str:
+    """What ``wormsym simulate --model`` prints (the CLI only prints this)."""
+    import json
+
+    run = simulate_model(load_model(model), periods=periods, exact=not use_float)
+    try:
+        rep = run.report()
+    except OverflowError:
+        raise ParameterError(
+            "a result of the simulation exceeds the float range and cannot be reported "
+            "(rescale the model's masses, forces or period)"
+        ) from None
+    bad = [k for k, v in rep.items() if isinstance(v, float) and not math.isfinite(v)]
+    bad += [
+        k
+        for k, v in rep.items()
+        if isinstance(v, list) and any(isinstance(x, float) and not math.isfinite(x) for x in v)
+    ]
+    if bad:
+        raise ParameterError(
+            f"{', '.join(bad)} exceed the float range and cannot be reported (rescale the "
+            "model's masses, forces or period)"
+        )
+    if as_json:
+        return json.dumps(rep, indent=2, allow_nan=False)
+    return format_report(rep)
+
+
+def models_listing() -> str:
+    """What ``wormsym models`` prints: one built-in model per line."""
+    items = builtin_models()
+    width = max(map(len, items))
+    return "\n".join(f"{k:{width}s}  {v}" for k, v in items.items())
+
+
+def model_cli_options(ns, gait_options: Sequence[str]) -> None:
+    """Check the ``wormsym simulate --model`` options; ``ns.periods`` becomes an int."""
+    if gait_options:
+        raise ParameterError(f"--model replaces the gait options; drop {' '.join(gait_options)}")
+    for flag, bad in (
+        ("--method ivp", ns.method != "exact"),
+        ("--design", ns.design != "optimal"),
+        ("--strict", ns.strict),
+        ("--no-check", ns.no_check),
+    ):
+        if bad:
+            raise ParameterError(f"{flag} does not apply to --model (the exact N-block route)")
+    if ns.periods is not None:
+        text = str(ns.periods).strip()
+        if not text.isascii() or not text.isdigit() or not 1 <= int(text) <= MAX_PERIODS_ASKED:
+            raise ParameterError(
+                f"--periods must be an integer in [1, {MAX_PERIODS_ASKED}], got {ns.periods!r}"
+            )
+        ns.periods = int(text)

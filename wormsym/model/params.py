@@ -1,0 +1,282 @@
+"""Validated numeric parameters of the worm and of its gait.
+
+Every check raises :class:`ParameterError`, whose message names the violated
+condition with the paper's symbols, so that a user (or the CLI) can act on it.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import sys
+from dataclasses import dataclass, fields
+from fractions import Fraction
+from numbers import Real
+
+from wormsym.model.labels import CONSTANT_RULES, ETA_MESSAGE
+
+Number = int | float | Fraction
+
+
+class ParameterError(ValueError):
+    """A parameter violates a condition of the model; the message names it."""
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One input of the gait (a row of :data:`GAIT_PARAMETERS`).
+
+    Attributes
+    ----------
+    name : str
+        Name in the API, the CLI (``dest``), exported code and ``numeric``.
+    symbol : str
+        Name of the SymPy symbol in :mod:`wormsym.model.symbols` (attached there, lazily for
+        SymPy-free callers).
+    option : str
+        The CLI option.
+    help : str
+        The CLI help text.
+    rule : str
+        The condition it must satisfy (the checks are :data:`wormsym.model.labels.CONSTANT_RULES`
+        and :data:`wormsym.model.labels.GAIT_BOUNDS`; this is their statement for people).
+    """
+
+    name: str
+    symbol: str
+    option: str
+    help: str
+    rule: str
+
+
+#: The gait parameters, in the order every evaluator, export and CLI command takes them:
+#: the one table from which ``symbols.PARAMETERS``, ``numeric.PARAMS``, the CLI options
+#: and ``second_problem`` are built.
+GAIT_PARAMETERS: tuple[Parameter, ...] = (
+    Parameter("T", "T", "--T", "period T > 0", "T > 0"),
+    Parameter("f_bw", "f_bw", "--f-bw", "backward friction f_bw > f_fw", "f_bw > f_fw"),
+    Parameter("f_fw", "f_fw", "--f-fw", "forward friction f_fw > 0", "f_fw > 0"),
+    Parameter(
+        "f_u",
+        "f_u",
+        "--f-u",
+        "upper bound of the actuator force, f_u > f_bw",
+        "f_u > f_bw (eta > 1; eqn_bound_final_eta prints eta >= 1, but eta = 1 admits no gait)",
+    ),
+    Parameter("L", "L", "--L", "excursion limit L = E(T) > 0", "L > 0"),
+    Parameter("T1", "T1", "--T1", "duration of case 1", "0 < T1 < T1_hi (eqn_bound_final_T1)"),
+    Parameter(
+        "u1",
+        "u1",
+        "--u1",
+        "centre-of-mass velocity u(t1)",
+        "u1_lo <= u1 <= u1_hi (eqn_bound_final_u)",
+    ),
+    Parameter(
+        "v1",
+        "v1",
+        "--v1",
+        "half relative velocity v(t1)",
+        "v1_lo <= v1 <= v1_hi (eqn_bound_final_v)",
+    ),
+    Parameter(
+        "Tmin",
+        "T_min",
+        "--Tmin",
+        "time after t2 at which d is minimal",
+        "Tmin_lo <= Tmin <= Tmin_hi (eqn_bound_final_Tmin)",
+    ),
+)
+
+#: the parameter names, in order
+GAIT_NAMES: tuple[str, ...] = tuple(p.name for p in GAIT_PARAMETERS)
+
+
+#: an ASCII decimal (``2``, ``-2.5``, ``.5e-3``) or a fraction of integers (``-7/2``)
+_NUMBER = re.compile(
+    r"\s*[+-]?(?:(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?|\d+\s*/\s*\d+)\s*", re.ASCII
+)
+_WORDS = re.compile(r"\s*[+-]?(?:inf|infinity|nan)\s*", re.ASCII | re.IGNORECASE)
+MAX_CHARS = 1000  # longer numbers are refused before parsing (no slow bignum work)
+MAX_EXP = 10_000  # |exponent| beyond this is refused before parsing (10**exp is built)
+DOUBLE_TINY, DOUBLE_HUGE = Fraction(sys.float_info.min), Fraction(sys.float_info.max)
+
+
+def parse_number(name: str, text: str, *, double_range: bool = True) -> Fraction:
+    """A written number as an exact Fraction, or a one-line :class:`ParameterError`.
+
+    The one parser of numbers given as text (the CLI's options and :func:`as_number`'s
+    strings). ASCII decimals and fractions only (``9/4``, ``-7/2``, ``2.5e-3``; no Unicode
+    digits, no ``_``), finite, at most ``MAX_CHARS`` characters, and a decimal exponent
+    of at most ``MAX_EXP`` in magnitude (refused before ``10**exp`` is built, so that
+    ``"1e999999999"`` is an error at once, not minutes of bignum work). With
+    ``double_range`` the value must also be zero or within the range of a double
+    (``2.2e-308 <= |x| <= 1.8e308``), so that every command, float or exact, can take it.
+    """
+    if not isinstance(text, str) or not text.isascii():
+        raise ParameterError(
+            f"{name} must be written with ASCII digits (a number or a fraction like 9/4), "
+            f"got {text!r}"
+        )
+    if _WORDS.fullmatch(text):
+        raise ParameterError(f"{name} must be finite, got {text.strip()!r}")
+    if len(text) > MAX_CHARS or not _NUMBER.fullmatch(text):
+        shown = text if len(text) <= 40 else text[:37] + "..."
+        raise ParameterError(
+            f"{name} must be a number or a fraction like 9/4 (ASCII, at most {MAX_CHARS} "
+            f"characters), got {shown!r}"
+        )
+    mant, _, exp = text.strip().lower().partition("e")
+    rng = "zero or 2.2e-308 <= |x| <= 1.8e308, the range of a double"
+    if exp and abs(int(exp)) > MAX_EXP and mant.strip("+-0.") != "":
+        why = rng if double_range else f"a decimal exponent of at most {MAX_EXP}"
+        raise ParameterError(f"{name} = {text.strip()} is out of range ({why})")
+    try:
+        x = Fraction(text.replace(" ", ""))
+    except ZeroDivisionError:
+        raise ParameterError(
+            f"{name} = {text.strip()}: division by zero ({name} must be a fraction with a "
+            "nonzero denominator)"
+        ) from None
+    if double_range and x != 0 and not DOUBLE_TINY <= abs(x) <= DOUBLE_HUGE:
+        shown = text.strip() if len(text.strip()) <= 40 else text.strip()[:37] + "..."
+        raise ParameterError(f"{name} = {shown} is out of range ({rng})")
+    return x
+
+
+def as_number(name: str, value: object) -> Number:
+    """Return ``value`` as a finite real number (int, float or Fraction).
+
+    Strings such as ``"9/4"``, ``"2.5"`` or ``"3"`` are parsed exactly, by
+    :func:`parse_number` (without its double-range condition: an exact value may exceed
+    a double, as an int may).
+
+    Raises
+    ------
+    ParameterError
+        If the value is not a real number, or not finite.
+    """
+    if isinstance(value, bool):
+        raise ParameterError(f"{name} must be a real number, got a bool ({value!r})")
+    if isinstance(value, str):
+        value = parse_number(name, value, double_range=False)
+    if isinstance(value, Fraction | int):
+        return value
+    if isinstance(value, Real):
+        x = float(value)
+        if not math.isfinite(x):
+            raise ParameterError(f"{name} must be finite, got {value!r}")
+        return x
+    raise ParameterError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
+
+
+def _show(x: Number) -> str:
+    """A number for a message (a float for huge or long rationals)."""
+    if isinstance(x, Fraction) and x.denominator != 1:
+        return f"{x}" if len(str(x)) <= 24 else f"{float(x):.12g}" if abs(x) < 1e300 else "huge"
+    if isinstance(x, int) and len(str(x)) > 24:
+        return f"{float(x):.12g}" if abs(x) < 10**300 else f"an integer of {len(str(x))} digits"
+    return f"{x}"
+
+
+def _positive(name: str, x: Number) -> None:
+    if not x > 0:
+        raise ParameterError(f"{name} > 0 is violated: {name} = {_show(x)}")
+
+
+@dataclass(frozen=True)
+class Friction:
+    """The worm's physical constants (unit masses, as in the paper).
+
+    Parameters
+    ----------
+    f_fw, f_bw : number
+        Coulomb friction in forward and backward motion (``eqn_friction``);
+        ``f_bw >= f_fw > 0``.
+    m1, m2 : number, optional
+        Block masses, default 1 (the paper's normalisation ``m_i = 1``).
+    """
+
+    f_fw: Number
+    f_bw: Number
+    m1: Number = 1
+    m2: Number = 1
+
+    def __post_init__(self) -> None:
+        for fld in fields(self):
+            object.__setattr__(self, fld.name, as_number(fld.name, getattr(self, fld.name)))
+        _positive("f_fw", self.f_fw)
+        _positive("f_bw", self.f_bw)
+        _positive("m1", self.m1)
+        _positive("m2", self.m2)
+        if self.f_fw > self.f_bw:
+            raise ParameterError(
+                f"f_bw >= f_fw is violated (friction must be larger backward): "
+                f"f_fw = {self.f_fw}, f_bw = {self.f_bw}"
+            )
+
+
+@dataclass(frozen=True)
+class GaitParameters:
+    """All inputs of the paper's first optimisation problem.
+
+    Parameters
+    ----------
+    T : number
+        Period, ``T > 0``.
+    f_bw, f_fw : number
+        Backward and forward friction, ``f_bw >= f_fw > 0`` (``eqn_friction``).
+    f_u : number
+        Upper bound of the actuator force, ``f_u > f_bw``. The paper's
+        ``eqn_bound_final_eta`` reads ``eta >= 1``; at ``eta = 1`` the derived ``T1``
+        interval ``0 < T1 <= T rho/(1+rho) (eta-1)/(eta+1)`` is empty, so ``eta > 1``.
+    L : number
+        Excursion limit ``E(T) = L``, ``L > 0``.
+    T1 : number
+        Duration of case 1, ``0 < T1 < T rho/(1+rho)`` (``eqn_bound_final_T1``).
+    u1, v1 : number
+        Centre-of-mass and half relative velocity at ``t1``.
+    Tmin : number
+        Time after ``t2`` at which ``d`` is minimal, ``0 < Tmin < T2``.
+
+    Notes
+    -----
+    Only the physical constants are checked here (:data:`wormsym.model.labels.CONSTANT_RULES`,
+    the same rules as :mod:`wormsym.numeric`, decided exactly); the conditions for a feasible
+    six-mode gait (``eqn_bound_final_T1``, ``eqn_bound_final_u``,
+    ``eqn_bound_final_v``, ``eqn_bound_final_Tmin``) are derived, and checked, by
+    :func:`wormsym.derive.bounds.check_feasible`.
+    """
+
+    T: Number
+    f_bw: Number
+    f_fw: Number
+    f_u: Number
+    L: Number
+    T1: Number
+    u1: Number
+    v1: Number
+    Tmin: Number
+
+    def __post_init__(self) -> None:
+        for fld in fields(self):
+            object.__setattr__(self, fld.name, as_number(fld.name, getattr(self, fld.name)))
+        ops = {">": lambda a, b: a > b, ">=": lambda a, b: a >= b, "!=": lambda a, b: a != b}
+        for left, rel, right, name in CONSTANT_RULES:  # exact comparisons
+            a = getattr(self, left)
+            b = getattr(self, right) if isinstance(right, str) else right
+            if not ops[rel](a, b):
+                shown = ", ".join(
+                    f"{k} = {_show(getattr(self, k))}"
+                    for k in ((left, right) if isinstance(right, str) else (left,))
+                )
+                if name == ETA_MESSAGE:
+                    raise ParameterError(f"{ETA_MESSAGE}: {shown}")
+                raise ParameterError(f"{name} is violated: {shown}")
+
+    def as_dict(self) -> dict[str, Number]:
+        """The parameters as a ``{name: value}`` dict, in CLI order."""
+        return {fld.name: getattr(self, fld.name) for fld in fields(self)}
+
+
+assert tuple(f.name for f in fields(GaitParameters)) == GAIT_NAMES  # one order

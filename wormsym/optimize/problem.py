@@ -1,0 +1,144 @@
+"""The optimisation problem, a candidate gait and its exact measurement.
+
+:class:`Problem` (energy or speed, the excursion variant and the constants),
+:class:`Gait` (a piecewise-constant force and initial velocities), :func:`measure`
+(one exactly simulated period) and :func:`admissible` (periodic, ``|f| <= f_u``,
+the excursion condition). Shared by :mod:`wormsym.optimize.core` and
+:mod:`wormsym.optimize.search` (numeric, SymPy-free).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from wormsym.model.params import ParameterError
+from wormsym.optimize import bounds
+from wormsym.simulate import PiecewiseConstant, simulate
+from wormsym.simulate.result import summary
+
+PROBLEMS = ("energy", "speed")
+EXCURSIONS = ("equal", "at-most")
+REL_E = 1e-9
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One instance: problem, excursion variant and the physical constants.
+
+    Raises
+    ------
+    ParameterError
+        If a constant violates ``T > 0, f_bw > f_fw > 0, f_u >= f_bw, L > 0``, or
+        ``E = L`` is asked beyond the largest excursion any gait reaches
+        (:func:`wormsym.optimize.bounds.max_excursion`).
+    """
+
+    problem: str
+    excursion: str
+    T: float
+    f_bw: float
+    f_fw: float
+    f_u: float
+    L: float
+
+    def __post_init__(self) -> None:
+        if self.problem not in PROBLEMS:
+            raise ParameterError(f"problem must be one of {PROBLEMS}, got {self.problem!r}")
+        if self.excursion not in EXCURSIONS:
+            raise ParameterError(f"excursion must be one of {EXCURSIONS}, got {self.excursion!r}")
+        for k in ("T", "f_bw", "f_fw", "f_u", "L"):
+            x = float(getattr(self, k))
+            if not math.isfinite(x):
+                raise ParameterError(f"{k} must be finite, got {x}")
+            object.__setattr__(self, k, x)
+        for k in ("T", "f_fw", "L"):
+            if not getattr(self, k) > 0:
+                raise ParameterError(f"{k} > 0 is violated: {k} = {getattr(self, k)}")
+        if not self.f_bw > self.f_fw:
+            raise ParameterError(
+                f"f_bw > f_fw is violated (a forward gait needs beta > 0): "
+                f"f_fw = {self.f_fw}, f_bw = {self.f_bw}"
+            )
+        if not self.f_u >= self.f_bw:
+            raise ParameterError(f"f_u >= f_bw is violated: f_u = {self.f_u}, f_bw = {self.f_bw}")
+        Emax = bounds.max_excursion(self.T, self.f_bw, self.f_fw, self.f_u)
+        if self.excursion == "equal" and self.L > Emax:
+            raise ParameterError(
+                f"E(T) = L is infeasible: L = {self.L:.12g} exceeds kappa T^2/4 = {Emax:.12g}, "
+                "the largest excursion of any periodic gait with |f| <= f_u"
+            )
+
+    @property
+    def floor(self) -> float:
+        """``f_fw / T``."""
+        return bounds.energy_floor(self.T, self.f_fw)
+
+    def bound(self) -> float:
+        """The certified bound: lower on ``P_u`` (energy), upper on ``V`` (speed)."""
+        if self.problem == "energy":
+            return self.floor
+        return bounds.speed_bound_all(self.T, self.L, self.f_bw, self.f_fw, self.f_u)
+
+
+@dataclass
+class Gait:
+    """A candidate gait and its exactly simulated performance.
+
+    Attributes
+    ----------
+    segments : list
+        ``[[duration, force], ...]`` over one period from ``t = 0``.
+    state0 : tuple
+        ``(x1', x2')`` at ``t = 0`` (``x1 = x2 = 0``).
+    source : str
+        Where it comes from.
+    E, X, V, P_u, period_error, d_drift, max_force : float
+        Measured on one exactly simulated period.
+    """
+
+    segments: list
+    state0: tuple[float, float]
+    source: str
+    E: float = float("nan")
+    X: float = float("nan")
+    V: float = float("nan")
+    P_u: float = float("nan")
+    period_error: float = float("nan")
+    d_drift: float = float("nan")
+    max_force: float = float("nan")
+    modes: list = field(default_factory=list)
+
+    def force(self) -> PiecewiseConstant:
+        """The periodic force."""
+        br = np.concatenate([[0.0], np.cumsum([s[0] for s in self.segments])])
+        return PiecewiseConstant(tuple(br), tuple(float(s[1]) for s in self.segments), True)
+
+
+def measure(gait: Gait, prob: Problem) -> Gait:
+    """Simulate one period exactly from ``gait.state0`` and record what it achieves."""
+    r = simulate(
+        (prob.f_fw, prob.f_bw), gait.force(), (0.0, 0.0, *gait.state0), periods=1, method="exact"
+    )
+    s = summary(r, prob.T)
+    y0, y1 = r.pieces[0].y0, r.final_state
+    gait.E, gait.X, gait.V = s["E"], s["X"], s["V"]
+    gait.P_u = s["W"] / (prob.T * s["X"]) if s["X"] > 0 else float("inf")
+    gait.period_error = max(abs(y1[2] - y0[2]), abs(y1[3] - y0[3]))
+    gait.d_drift = abs((y1[1] - y1[0]) - (y0[1] - y0[0]))
+    gait.max_force = max(abs(v) for _, v in gait.segments)
+    gait.modes = s["modes"]
+    return gait
+
+
+def admissible(g: Gait, prob: Problem, L: float | None = None) -> bool:
+    """Periodic (velocities and ``d``, 1e-9), ``|f| <= f_u``, excursion condition met."""
+    L = prob.L if L is None else L
+    scale = max(1.0, abs(g.state0[0]), abs(g.state0[1]))
+    ok = g.period_error <= 1e-9 * scale and g.d_drift <= 1e-9 * max(1.0, g.E)
+    ok = ok and g.max_force <= prob.f_u * (1 + 1e-12) and g.X > 0
+    if prob.excursion == "equal":
+        return ok and abs(g.E - L) <= REL_E * L
+    return ok and g.E <= L * (1 + REL_E)
