@@ -47,7 +47,7 @@ CONSTANT_RULES: tuple[tuple[str, str, str | int, str], ...] = (
 #: bound formulas are in the catalogue.
 GAIT_BOUNDS: tuple[tuple[str, tuple[str, ...], str | None, str, bool], ...] = (
     ("T1", ("T", "f_bw", "f_fw", "f_u", "T1"), None, "T1_hi", True),
-    ("u1", ("T", "f_bw", "f_fw", "T1", "u1"), "u1_lo", "u1_hi", False),
+    ("u1", ("T", "f_bw", "f_fw", "f_u", "T1", "u1"), "u1_lo", "u1_hi", False),
     ("v1", ("f_bw", "f_fw", "f_u", "T", "T1", "u1", "v1"), "v1_lo", "v1_hi", False),
     ("Tmin", ("T", "f_bw", "f_fw", "f_u", "T1", "u1", "Tmin"), "Tmin_lo", "Tmin_hi", False),
 )

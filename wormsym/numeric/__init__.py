@@ -369,8 +369,8 @@ def _check(inp: _Inputs, raise_: bool) -> np.ndarray:
         else:
             flag(mask, lambda m, ks=ks, name=name: f"{name} is violated: {_describe(m, inp, ks)}")
     for var, _needs, lo_name, hi_name, open_ in GAIT_BOUNDS:
-        # each end is checked as far as its own formula's parameters are given (the rule's
-        # ``needs`` may omit those of one end: u1_hi needs f_u, u1_lo does not)
+        # each end is checked as far as its own formula's parameters are given (u1_hi needs
+        # f_u, u1_lo does not: X(T, f_bw, f_fw, T1, u1) still checks u1 >= u1_lo)
         has_hi = inp.has(var, *ARGS[hi_name])
         has_lo = inp.has(var) if lo_name is None else inp.has(var, *ARGS[lo_name])
         if not (has_hi or has_lo):
