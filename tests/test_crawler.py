@@ -265,7 +265,8 @@ def test_bad_model_files_get_one_line(case, text, msg, tmp_path, capsys):
         (["--model", "inchworm", "--periods", "0"], "--periods must be an integer"),
         (["--model", "inchworm", "--periods", "2.5"], "--periods must be an integer"),
         (["--model", "inchworm", "--T", "3"], "--model replaces the gait options"),
-        (["--model", "inchworm", "--method", "ivp"], "does not apply to --model"),
+        (["--model", "inchworm", "--design", "constant"], "does not apply to --model"),
+        (["--model", "inchworm", "--strict"], "does not apply to --model"),
         (["--T", "10", "--periods", "2"], "are required"),
     ],
 )
@@ -347,7 +348,7 @@ def test_work_and_range_are_bounded(tmp_path, capsys):
         'period = 1\n[[block]]\nmass = "1/1' + "0" * 300 + '"\nf_fw = 1\nf_bw = 2\n'
         '[[block]]\nmass = 1\nf_fw = 1\nf_bw = 2\n[[actuator]]\nsegments = [[1, "1e200"]]\n'
     )
-    for extra in ([], ["--float"]):
+    for extra in ([], ["--float"], ["--method", "ivp"]):
         rc, out, err = _cli(["simulate", "--model", str(p), "--periods", "1", *extra], capsys)
         assert rc == 2 and err.count("\n") == 1 and "float range" in err, err
     # more segment-periods than the simulator takes: refused before any work
@@ -362,3 +363,148 @@ def test_work_and_range_are_bounded(tmp_path, capsys):
         crawler.simulate_model(m, periods=1000)
     rc, out, err = _cli(["simulate", "--model", "inchworm", "--periods", "1001"], capsys)
     assert rc == 2 and "[1, 1000]" in err
+
+
+# -- the ODE route (`simulate --model --method ivp`) against the exact route --------------
+
+#: ivp (rtol 1e-10) vs exact: |ivp - exact| <= IVP_TOL (1 + |exact|) on every reported number
+IVP_TOL = 1e-7
+IVP_KEYS = (
+    "X",
+    "V",
+    "block_displacement",
+    "actuator_work",
+    "actuator_work_positive",
+    "dissipation",
+    "excursion_min",
+    "excursion_max",
+    "E",
+)
+
+
+def _n4_unequal():
+    """N = 4, unequal masses and friction, three actuators with unrelated schedules
+    with zero-mean forces (drawn once from a fixed seed, as rationals)."""
+    rng = np.random.default_rng(20261214)
+    blocks = []
+    for _ in range(4):
+        ff = R(int(rng.integers(1, 5)), 10)
+        blocks.append(
+            {
+                "mass": str(R(int(rng.integers(2, 12)), 4)),
+                "f_fw": str(ff),
+                "f_bw": str(ff + R(int(rng.integers(0, 9)), 10)),
+            }
+        )
+    acts = []
+    for _ in range(3):
+        cuts = sorted(rng.choice(np.arange(1, 24), size=3, replace=False).tolist())
+        ds = [b - a for a, b in zip([0, *cuts], [*cuts, 24], strict=True)]
+        fs = [R(int(rng.integers(-8, 9)), 5) for _ in ds]
+        mean = sum(f * d for f, d in zip(fs, ds, strict=True)) / 24
+        fs = [f - mean for f in fs]  # no net push: the excursions stay bounded
+        segs = [[str(R(d, 4)), str(f)] for d, f in zip(ds, fs, strict=True)]
+        acts.append({"segments": segs})
+    return crawler.parse_model(
+        {"name": "n4", "period": 6, "block": blocks, "actuator": acts}, source="n4"
+    )
+
+
+def _close(a, b, what):
+    np.testing.assert_allclose(
+        np.asarray(a, float), np.asarray(b, float), rtol=IVP_TOL, atol=IVP_TOL, err_msg=what
+    )
+
+
+@pytest.mark.parametrize("name", ["paper", "inchworm", "three-piece", "wave-5", "n4"])
+def test_ivp_route_reports_what_the_exact_route_reports(name):
+    m = _n4_unequal() if name == "n4" else crawler.load_model(name)
+    periods = None if name in ("paper", "inchworm") else 4
+    ex = crawler.simulate_model(m, periods=periods)
+    iv = crawler.simulate_model(m, periods=periods, method="ivp", rtol=1e-10)
+    a, b = ex.report(), iv.report()
+    assert tuple(b) == tuple(a) == crawler.report_keys()
+    assert a["method"] == "exact" and a["exact"] is True
+    assert b["method"] == "ivp" and b["exact"] is False
+    assert b["periods"] == a["periods"] and b["periodic"] == a["periodic"]
+    assert b["t_start"] == a["t_start"] and b["t_end"] == a["t_end"]
+    for k in IVP_KEYS:
+        _close(b[k], a[k], k)
+    # the energy balance of the ODE route on its own (its integrals are separate states)
+    assert sum(b["actuator_work"]) == pytest.approx(
+        sum(b["dissipation"]) + b["kinetic_energy_change"], rel=IVP_TOL, abs=IVP_TOL
+    )
+    # each block: the same sequence of states, switching at the same times
+    for i, (ma, mb) in enumerate(zip(a["modes"], b["modes"], strict=True)):
+        assert [x["state"] for x in mb] == [x["state"] for x in ma], f"block {i}"
+        _close([x["start"] for x in mb], [x["start"] for x in ma], f"block {i} starts")
+        _close([x["end"] for x in mb], [x["end"] for x in ma], f"block {i} ends")
+    if name == "n4":  # the model is no trivial one: several switches per block, all states
+        assert len({x["state"] for ms in a["modes"] for x in ms}) == 3
+        assert sum(len(ms) for ms in a["modes"]) >= 12
+    # where the extrema are: the same times
+    for k in range(m.n - 1):
+        ea, eb = ex.result.excursion_extrema(k), iv.result.excursion_extrema(k)
+        for key in ("d_min", "d_max"):
+            assert eb[key] == pytest.approx(float(ea[key]), rel=IVP_TOL, abs=IVP_TOL)
+
+
+def test_ivp_route_periodicity_band_and_bad_arguments():
+    m = crawler.load_model("inchworm")
+    # a loose tolerance still closes the orbit after one period: the band is 100 rtol
+    run = crawler.simulate_model(m, method="ivp", rtol=1e-6)
+    assert run.periodic and run.periods == 1 and run.method == "ivp"
+    assert 0 < run.result.period_error  # not exactly periodic (the integrator's error)
+    assert crawler.simulate_model(m, exact=False).method == "float"
+    with pytest.raises(ParameterError, match="method must be 'exact' or 'ivp'"):
+        crawler.simulate_model(m, method="rk4")
+    for bad in (0, -1e-8, float("nan"), True, "1e-8"):
+        with pytest.raises(ParameterError, match="rtol must be a positive number"):
+            crawler.simulate_model(m, method="ivp", rtol=bad)
+    # the ODE route's own budget (about 2 ms per segment): refused before any work
+    long = crawler.parse_model(
+        {
+            "period": 1,
+            "block": [{"mass": 1, "f_fw": 1, "f_bw": 2}] * 2,
+            "actuator": [{"segments": [[R(1, 500), (-1) ** j] for j in range(500)]}],
+        }
+    )
+    with pytest.raises(ParameterError, match="the ODE route simulates at most 20000"):
+        crawler.simulate_model(long, periods=41, method="ivp")
+
+
+def test_cli_model_method_ivp(capsys):
+    rc, out, err = _cli(["simulate", "--model", "inchworm", "--method", "ivp", "--json"], capsys)
+    assert rc == 0, err
+    rep = json.loads(out)
+    assert rep["method"] == "ivp" and rep["exact"] is False and rep["N"] == 2
+    assert list(rep) == list(crawler.report_keys())
+    # the inchworm's closed form: block 1 slides 4/5 push for 1 s against f_fw = 1/10 --
+    # a = 7/10, then decelerates at 1/10: travel 7/20 + 49/20 = 2.8 per block per period
+    assert rep["block_displacement"] == pytest.approx([2.8, 2.8], rel=1e-9)
+    rc, out, err = _cli(
+        ["simulate", "--model", "inchworm", "--method", "ivp", "--rtol", "1e-8"], capsys
+    )
+    assert rc == 0 and "method                   ivp" in out
+    rc, out, err = _cli(["simulate", "--model", "inchworm", "--json"], capsys)
+    assert json.loads(out)["method"] == "exact"
+    rc, out, err = _cli(["simulate", "--model", "inchworm", "--float", "--json"], capsys)
+    assert json.loads(out)["method"] == "float"
+
+
+@pytest.mark.parametrize(
+    "args, msg",
+    [
+        (["--method", "ivp", "--float"], "--float does not apply to --method ivp"),
+        (["--method", "ivp", "--rtol", "1e-2"], "--rtol must satisfy 1e-13 <= rtol <= 1e-3"),
+        (["--method", "ivp", "--rtol", "0"], "--rtol must satisfy 1e-13 <= rtol <= 1e-3"),
+        (["--method", "ivp", "--rtol", "abc"], "--rtol"),
+        (["--method", "ivp", "--rtol", "nan"], "--rtol"),
+        (["--rtol", "1"], "--rtol must satisfy"),  # checked on the exact route as well
+        (["--method", "ivp", "--no-check"], "--no-check does not apply to --model"),
+    ],
+)
+def test_cli_model_method_ivp_bad_options(args, msg, capsys):
+    rc, out, err = _cli(["simulate", "--model", "inchworm", *args], capsys)
+    assert rc == 2 and out == "" and err.count("\n") == 1, err
+    assert err.startswith("wormsym simulate: error: ") and msg in err, err

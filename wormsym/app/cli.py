@@ -174,6 +174,14 @@ def cmd_evaluate(ns: argparse.Namespace) -> int:
     return 0
 
 
+def _rtol(ns: argparse.Namespace) -> float:
+    """``--rtol`` as a float in ``[1e-13, 1e-3]`` (both routes of ``simulate``)."""
+    rtol = float(parse_number("--rtol", ns.rtol))
+    if not 1e-13 <= rtol <= 1e-3:
+        raise ParameterError(f"--rtol must satisfy 1e-13 <= rtol <= 1e-3, got {ns.rtol}")
+    return rtol
+
+
 def cmd_simulate(ns: argparse.Namespace) -> int:
     """Build the gait's force over one period from the derived values and simulate it."""
     from wormsym.design import simulate_gait
@@ -183,7 +191,8 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
         from wormsym.model.crawler import model_cli_options, run_cli
 
         model_cli_options(ns, given)
-        print(run_cli(ns.model, ns.periods, ns.json, use_float=ns.float))
+        rtol = _rtol(ns)
+        print(run_cli(ns.model, ns.periods, ns.json, ns.float, method=ns.method, rtol=rtol))
         return 0
     missing = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is None]
     if missing:
@@ -193,9 +202,7 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
     if ns.periods is not None or ns.float:
         raise ParameterError("--periods and --float need --model")
     p = _gait(ns)
-    rtol = float(parse_number("--rtol", ns.rtol))
-    if not 1e-13 <= rtol <= 1e-3:
-        raise ParameterError(f"--rtol must satisfy 1e-13 <= rtol <= 1e-3, got {ns.rtol}")
+    rtol = _rtol(ns)
     values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
     run = simulate_gait(p, ns.design, method=ns.method, rtol=rtol, values=values)
     out = run.summary()
@@ -329,7 +336,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--model",
         metavar="FILE",
         help="simulate a crawler model instead: a TOML file or a built-in name "
-        "(wormsym models lists them); N blocks, exact",
+        "(wormsym models lists them); N blocks, exact unless --float or --method ivp",
     )
     sm.add_argument(
         "--periods",
@@ -338,20 +345,25 @@ def build_parser() -> argparse.ArgumentParser:
         "motion repeats, at most 50)",
     )
     sm.add_argument(
-        "--float", action="store_true", help="with --model: float arithmetic (default exact)"
+        "--float",
+        action="store_true",
+        help="with --model: the event route in float arithmetic (default exact; not with "
+        "--method ivp)",
     )
     sm.add_argument("--json", action="store_true", help="print one JSON object")
     sm.add_argument(
         "--method",
         choices=("exact", "ivp"),
         default="exact",
-        help="exact event-driven route (default) or solve_ivp",
+        help="exact event-driven route (default) or solve_ivp with mode switching (also "
+        "with --model: the same report keys, for comparing the routes)",
     )
     sm.add_argument(
         "--rtol",
         default="1e-10",
         metavar="X",
-        help="solve_ivp tolerance, 1e-13 <= rtol <= 1e-3 (default %(default)s)",
+        help="solve_ivp tolerance, 1e-13 <= rtol <= 1e-3 (default %(default)s); with "
+        "--model --method ivp, periodic means period_error <= max(1e-10, 100 rtol) x scale",
     )
     sm.add_argument(
         "--design",

@@ -41,18 +41,31 @@ from dataclasses import dataclass
 from fractions import Fraction
 from functools import cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from wormsym.model.params import ParameterError
 from wormsym.simulate.chain import Block, ChainResult, simulate_chain
+from wormsym.simulate.common import check_tolerance
 from wormsym.simulate.force import PiecewiseConstant
+
+if TYPE_CHECKING:
+    from wormsym.simulate.ivp import IvpChainResult
 
 MODEL_DIR = Path(__file__).parent / "crawlers"
 #: At most this many periods when waiting for the motion to repeat.
 MAX_PERIODS = 50
 #: The most periods one may ask for (about 10 ms each for a small model; bounded time).
 MAX_PERIODS_ASKED = 1000
-#: ``periodic`` on float data: ``period_error <= PERIODIC_REL * (1 + max |v| + max |d|)``.
+#: ``periodic`` on float data: ``period_error <= PERIODIC_REL * (1 + max |v| + max |d|)``
+#: (the ODE route: ``max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)`` instead of ``PERIODIC_REL``).
 PERIODIC_REL = 1e-10
+#: The ODE route's periodicity band, in units of its ``rtol``.
+IVP_PERIODIC_RTOL = 100
+#: The ODE route's budget of actuator segments (periods x segments per period): about
+#: 1-2 ms each (measured on the built-ins), so a run stays under a minute.
+IVP_MAX_SEGMENTS = 20_000
+#: The routes of :func:`simulate_model` (``method``).
+METHODS = ("exact", "ivp")
 
 TOP_KEYS = ("name", "period", "description", "block", "actuator", "initial")
 BLOCK_KEYS = ("mass", "f_fw", "f_bw")
@@ -379,18 +392,22 @@ class CrawlerRun:
     ----------
     model : Crawler
         The model.
-    result : ChainResult
-        The last simulated period, ``[(K-1) T, K T]``.
+    result : ChainResult or IvpChainResult
+        The last simulated period, ``[(K-1) T, K T]`` (the same properties either way).
     periods : int
         ``K``, the number of periods simulated.
     periodic : bool
-        ``period_error`` at round-off (exactly 0 on rational data).
+        ``period_error`` at round-off (exactly 0 on rational data; within the
+        tolerance band of :func:`simulate_model` for the ODE route).
+    method : str
+        ``"exact"`` (rational), ``"float"`` (float events) or ``"ivp"`` (``solve_ivp``).
     """
 
     model: Crawler
-    result: ChainResult
+    result: ChainResult | IvpChainResult
     periods: int
     periodic: bool
+    method: str = "exact"
 
     def report(self) -> dict:
         """The JSON-ready summary of the reported period (floats; see :func:`report_keys`)."""
@@ -408,6 +425,7 @@ class CrawlerRun:
             "t_start": float(r.t_start),
             "t_end": float(r.t_end),
             "exact": isinstance(r.t_start, Fraction),
+            "method": self.method,
             "X": float(r.com_distance),
             "V": float(r.V),
             "block_displacement": fl(r.block_displacement),
@@ -430,17 +448,23 @@ class CrawlerRun:
         }
 
 
-def _is_periodic(r: ChainResult) -> bool:
+def _is_periodic(r: ChainResult | IvpChainResult, rel: float = PERIODIC_REL) -> bool:
+    """``period_error == 0`` (rational) or ``<= rel * (1 + max |v| + max |d_k|)`` at the start."""
     err = r.period_error
     if isinstance(err, Fraction):
         return err == 0
     x, v = r.initial_state
     scale = 1 + max(abs(w) for w in v) + max(abs(x[k + 1] - x[k]) for k in range(r.n - 1))
-    return float(err) <= PERIODIC_REL * float(scale)
+    return float(err) <= rel * float(scale)
 
 
 def simulate_model(
-    model: Crawler, periods: int | None = None, exact: bool = True, max_periods: int = MAX_PERIODS
+    model: Crawler,
+    periods: int | None = None,
+    exact: bool = True,
+    max_periods: int = MAX_PERIODS,
+    method: str = "exact",
+    rtol: float = 1e-10,
 ) -> CrawlerRun:
     """Simulate a crawler period by period and return the last period.
 
@@ -452,15 +476,34 @@ def simulate_model(
         Simulate exactly this many periods. Default: until the velocities and the
         excursions repeat after a period (``periodic``), at most ``max_periods``.
     exact : bool, default True
-        Rational arithmetic (a model is always rational); ``False``: floats (faster
-        for long schedules).
+        With ``method="exact"``: rational arithmetic (a model is always rational);
+        ``False``: floats (the same event route, faster for long schedules). Ignored
+        by ``method="ivp"``.
     max_periods : int
         The limit without ``periods``.
+    method : {"exact", "ivp"}
+        ``"exact"``: the event-driven route (:func:`~wormsym.simulate.chain.simulate_chain`);
+        ``"ivp"``: ``solve_ivp`` with mode switching
+        (:func:`~wormsym.simulate.ivp.simulate_chain_ivp`, DOP853, ``atol = 1e-12``).
+    rtol : float
+        The ODE route's relative tolerance (a positive number).
 
     Returns
     -------
     CrawlerRun
+        ``method`` is ``"exact"``, ``"float"`` or ``"ivp"``.
+
+    Notes
+    -----
+    ``periodic`` means ``period_error == 0`` on rational data and
+    ``period_error <= rel * (1 + max_i |v_i| + max_k |d_k|)`` (at the period's start)
+    otherwise, with ``rel = PERIODIC_REL`` (1e-10) for floats and
+    ``rel = max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)`` (``100 rtol``) for the ODE
+    route, whose states carry the integrator's error.
     """
+    if method not in METHODS:
+        raise ParameterError(f"method must be 'exact' or 'ivp', got {method!r}")
+    rtol = check_tolerance("rtol", rtol)
     if periods is not None and (
         isinstance(periods, bool)
         or not isinstance(periods, int)
@@ -478,6 +521,28 @@ def simulate_model(
             f"{limit} periods of {model.name!r} are {work} actuator segments; at most "
             f"{MAX_SEGMENTS} are simulated (fewer periods)"
         )
+    if method == "ivp" and work > IVP_MAX_SEGMENTS:
+        raise ParameterError(
+            f"{limit} periods of {model.name!r} are {work} actuator segments; the ODE route "
+            f"simulates at most {IVP_MAX_SEGMENTS} (about 2 ms each; fewer periods, or the "
+            "exact route)"
+        )
+    if method == "ivp":
+        from wormsym.simulate.ivp import simulate_chain_ivp  # scipy: only when asked
+
+        exact = False
+        rel = max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)
+        name = "ivp"
+
+        def step(x, v, ta, tb):
+            return simulate_chain_ivp(model.blocks, forces, x, v, (ta, tb), rtol=rtol)
+    else:
+        rel = PERIODIC_REL
+        name = "exact" if exact else "float"
+
+        def step(x, v, ta, tb):
+            return simulate_chain(model.blocks, forces, x, v, (ta, tb), exact=exact)
+
     conv = Fraction if exact else float
     forces = model.forces(exact)
     x, v = [conv(c) for c in model.x0], [conv(c) for c in model.v0]
@@ -485,13 +550,13 @@ def simulate_model(
     res = None
     periodic = False
     for k in range(limit):
-        res = simulate_chain(model.blocks, forces, x, v, (k * T, (k + 1) * T), exact=exact)
+        res = step(x, v, k * T, (k + 1) * T)
         x, v = res.final_state
-        periodic = _is_periodic(res)
+        periodic = _is_periodic(res, rel)
         if periods is None and periodic:
             break
     assert res is not None
-    return CrawlerRun(model, res, k + 1, periodic)
+    return CrawlerRun(model, res, k + 1, periodic, name)
 
 
 def report_keys() -> tuple[str, ...]:
@@ -504,6 +569,7 @@ def report_keys() -> tuple[str, ...]:
         "t_start",
         "t_end",
         "exact",
+        "method",
         "X",
         "V",
         "block_displacement",
@@ -535,11 +601,20 @@ def format_report(rep: Mapping) -> str:
     return "\n".join(lines)
 
 
-def run_cli(model: str, periods: int | None, as_json: bool, use_float: bool = False) -> str:
+def run_cli(
+    model: str,
+    periods: int | None,
+    as_json: bool,
+    use_float: bool = False,
+    method: str = "exact",
+    rtol: float = 1e-10,
+) -> str:
     """What ``wormsym simulate --model`` prints (the CLI only prints this)."""
     import json
 
-    run = simulate_model(load_model(model), periods=periods, exact=not use_float)
+    run = simulate_model(
+        load_model(model), periods=periods, exact=not use_float, method=method, rtol=rtol
+    )
     try:
         rep = run.report()
     except OverflowError:
@@ -575,13 +650,14 @@ def model_cli_options(ns, gait_options: Sequence[str]) -> None:
     if gait_options:
         raise ParameterError(f"--model replaces the gait options; drop {' '.join(gait_options)}")
     for flag, bad in (
-        ("--method ivp", ns.method != "exact"),
         ("--design", ns.design != "optimal"),
         ("--strict", ns.strict),
         ("--no-check", ns.no_check),
     ):
         if bad:
-            raise ParameterError(f"{flag} does not apply to --model (the exact N-block route)")
+            raise ParameterError(f"{flag} does not apply to --model (the N-block routes)")
+    if ns.float and ns.method == "ivp":
+        raise ParameterError("--float does not apply to --method ivp (the ODE route is in floats)")
     if ns.periods is not None:
         text = str(ns.periods).strip()
         if not text.isascii() or not text.isdigit() or not 1 <= int(text) <= MAX_PERIODS_ASKED:

@@ -65,7 +65,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 
 from wormsym.model.params import Number, ParameterError, as_number
-from wormsym.simulate.common import SimulationError, to_float
+from wormsym.simulate.common import ChainQuantities, SimulationError, to_float
 from wormsym.simulate.force import PiecewiseConstant
 
 SNAP = 64 * 2.220446049250313e-16  #: float route: a velocity zero this close (rel.) to a break
@@ -246,7 +246,7 @@ def _positive_part_integral(p0: Number, p1: Number, dt: Number) -> Number:
 
 
 @dataclass
-class ChainResult:
+class ChainResult(ChainQuantities):
     """The exact motion of an N-block chain on ``[t0, t1]``.
 
     Attributes
@@ -263,7 +263,9 @@ class ChainResult:
     Notes
     -----
     Every quantity is computed from the tracks with the arithmetic of the inputs
-    (exact Fractions on rational data). ``d_k = x_{k+1} - x_k``.
+    (exact Fractions on rational data). ``d_k = x_{k+1} - x_k``. ``X``, ``V``, the
+    kinetic energy change, ``E_k`` and ``period_error`` come from
+    :class:`~wormsym.simulate.common.ChainQuantities` (shared with the ODE route).
     """
 
     blocks: tuple[Block, ...]
@@ -271,11 +273,6 @@ class ChainResult:
     tracks: list[Track]
     t_start: Number
     t_end: Number
-
-    @property
-    def n(self) -> int:
-        """Number of blocks ``N``."""
-        return len(self.blocks)
 
     # -- states ----------------------------------------------------------------------
     def state_at(self, t: Number) -> tuple[list, list]:
@@ -298,19 +295,6 @@ class ChainResult:
     def block_displacement(self) -> list:
         """``x_i(t_end) - x_i(t_start)`` per block."""
         return [tr.x1[-1] - tr.x0[0] for tr in self.tracks]
-
-    @property
-    def com_distance(self) -> Number:
-        """``X``: displacement of the mass-weighted centre of mass."""
-        M = sum(b.mass for b in self.blocks)
-        return (
-            sum(b.mass * dx for b, dx in zip(self.blocks, self.block_displacement, strict=True)) / M
-        )
-
-    @property
-    def V(self) -> Number:
-        """``X / (t_end - t_start)``: mean velocity of the centre of mass."""
-        return self.com_distance / (self.t_end - self.t_start)
 
     @property
     def actuator_work(self) -> list:
@@ -450,15 +434,6 @@ class ChainResult:
             out.append(d)
         return out
 
-    @property
-    def kinetic_energy_change(self) -> Number:
-        """``KE(t_end) - KE(t_start)``."""
-        (_, va), (_, vb) = self.initial_state, self.final_state
-        return (
-            sum(b.mass * (w1 * w1 - w0 * w0) for b, w0, w1 in zip(self.blocks, va, vb, strict=True))
-            / 2
-        )
-
     # -- excursions --------------------------------------------------------------------
     def excursion_extrema(self, k: int) -> dict:
         """Minimum and maximum of ``d_k`` on the span and where they occur.
@@ -513,33 +488,6 @@ class ChainResult:
                         hi, t_hi = dz, ta + s
         cache[k] = {"d_min": lo, "t_min": t_lo, "d_max": hi, "t_max": t_hi}
         return cache[k]
-
-    @property
-    def excursion_min(self) -> list:
-        """``min d_k`` on the span, per actuator."""
-        return [self.excursion_extrema(k)["d_min"] for k in range(self.n - 1)]
-
-    @property
-    def excursion_max(self) -> list:
-        """``max d_k`` on the span, per actuator."""
-        return [self.excursion_extrema(k)["d_max"] for k in range(self.n - 1)]
-
-    @property
-    def excursion(self) -> list:
-        """``E_k = max d_k - min d_k`` on the span (the paper's ``E(T)`` for N = 2)."""
-        out = []
-        for k in range(self.n - 1):
-            e = self.excursion_extrema(k)
-            out.append(e["d_max"] - e["d_min"])
-        return out
-
-    @property
-    def period_error(self) -> Number:
-        """Largest change from ``t_start`` to ``t_end`` of any velocity or any ``d_k``."""
-        (xa, va), (xb, vb) = self.initial_state, self.final_state
-        errs = [abs(b - a) for a, b in zip(va, vb, strict=True)]
-        errs += [abs((xb[k + 1] - xb[k]) - (xa[k + 1] - xa[k])) for k in range(self.n - 1)]
-        return max(errs)
 
     # -- modes -------------------------------------------------------------------------
     def modes(self, i: int) -> list[dict]:

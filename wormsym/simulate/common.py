@@ -1,4 +1,7 @@
-"""What both routes share: input validation, the simulation error, ``sign``.
+"""What both routes share: input validation, the simulation error, chain quantities.
+
+:class:`ChainQuantities` holds what an N-block result computes from its end states
+and its excursion extrema (``X``, ``V``, ``E_k``, ``period_error``), for both routes.
 
 The friction law itself (static band, kinetic forces) is written once per route:
 :func:`wormsym.simulate.chain._block_track` (exact) and
@@ -10,7 +13,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from wormsym.model.params import Friction, ParameterError, as_number
+from wormsym.model.params import Friction, Number, ParameterError, as_number
 
 
 class SimulationError(ParameterError, RuntimeError):
@@ -80,3 +83,86 @@ def check_span(t0: float, t1: float) -> tuple[float, float]:
 def sign(x: float) -> int:
     """``-1, 0, +1``."""
     return int(x > 0) - int(x < 0)
+
+
+def check_tolerance(name: str, tol: object) -> float:
+    """A ``solve_ivp`` tolerance: a positive finite int or float (bools refused), by name."""
+    if (
+        isinstance(tol, bool)
+        or not isinstance(tol, int | float)
+        or not (math.isfinite(tol) and tol > 0)
+    ):
+        raise ParameterError(f"{name} must be a positive number, got {tol!r}")
+    return float(tol)
+
+
+class ChainQuantities:
+    """What an N-block result computes from its end states and excursion extrema.
+
+    Shared by :class:`wormsym.simulate.chain.ChainResult` (exact / float events) and
+    :class:`wormsym.simulate.ivp.IvpChainResult` (``solve_ivp``), so both routes
+    define ``X``, ``V``, the kinetic energy change, ``E_k`` and ``period_error`` in one
+    place. A subclass provides ``blocks`` (rear to front, each with ``mass``),
+    ``t_start``, ``t_end``, ``initial_state`` and ``final_state`` (each ``(x, v)``: two
+    lists of ``N`` numbers, block 0 first), ``block_displacement`` (a list of ``N``)
+    and ``excursion_extrema(k)`` (a dict with ``d_min``, ``d_max``); the arithmetic is
+    that of those numbers (exact Fractions stay exact).
+    """
+
+    blocks: Sequence
+    t_start: Number
+    t_end: Number
+
+    @property
+    def n(self) -> int:
+        """Number of blocks ``N``."""
+        return len(self.blocks)
+
+    @property
+    def com_distance(self) -> Number:
+        """``X``: displacement of the mass-weighted centre of mass."""
+        blocks = self.blocks
+        M = sum(b.mass for b in blocks)
+        disp = self.block_displacement
+        return sum(b.mass * dx for b, dx in zip(blocks, disp, strict=True)) / M
+
+    @property
+    def V(self) -> Number:
+        """``X / (t_end - t_start)``: mean velocity of the centre of mass."""
+        return self.com_distance / (self.t_end - self.t_start)
+
+    @property
+    def kinetic_energy_change(self) -> Number:
+        """``KE(t_end) - KE(t_start)``."""
+        (_, va), (_, vb) = self.initial_state, self.final_state
+        blocks = self.blocks
+        return (
+            sum(b.mass * (w1 * w1 - w0 * w0) for b, w0, w1 in zip(blocks, va, vb, strict=True)) / 2
+        )
+
+    @property
+    def excursion_min(self) -> list:
+        """``min d_k`` on the span, per actuator."""
+        return [self.excursion_extrema(k)["d_min"] for k in range(self.n - 1)]
+
+    @property
+    def excursion_max(self) -> list:
+        """``max d_k`` on the span, per actuator."""
+        return [self.excursion_extrema(k)["d_max"] for k in range(self.n - 1)]
+
+    @property
+    def excursion(self) -> list:
+        """``E_k = max d_k - min d_k`` on the span (the paper's ``E(T)`` for N = 2)."""
+        out = []
+        for k in range(self.n - 1):
+            e = self.excursion_extrema(k)
+            out.append(e["d_max"] - e["d_min"])
+        return out
+
+    @property
+    def period_error(self) -> Number:
+        """Largest change from ``t_start`` to ``t_end`` of any velocity or any ``d_k``."""
+        (xa, va), (xb, vb) = self.initial_state, self.final_state
+        errs = [abs(b - a) for a, b in zip(va, vb, strict=True)]
+        errs += [abs((xb[k + 1] - xb[k]) - (xa[k + 1] - xa[k])) for k in range(self.n - 1)]
+        return max(errs)

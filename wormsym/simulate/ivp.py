@@ -13,10 +13,16 @@ as in the exact route. Between the breaks of piecewise-constant forces a stuck
 block's push is constant, so it needs no event at all; for a general force the
 threshold event is offset by ``THRESHOLD_REL`` (relative) when the push starts
 exactly on it, since an event function that is identically zero fires at every step.
+
+:func:`simulate_chain_ivp` wraps :func:`integrate_chain` with the inputs of
+:func:`wormsym.simulate.chain.simulate_chain` and returns an :class:`IvpChainResult`,
+which has the properties of :class:`~wormsym.simulate.chain.ChainResult` (the crawler
+report of ``wormsym simulate --model --method ivp``).
 """
 
 from __future__ import annotations
 
+import bisect
 import math
 import warnings
 from collections.abc import Sequence
@@ -26,8 +32,16 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from wormsym.model.params import Friction, ParameterError
-from wormsym.simulate.common import SimulationError, sign, to_float
-from wormsym.simulate.force import MAX_SEGMENTS, PiecewiseConstant, Profile
+from wormsym.simulate.chain import STATE_NAMES, Block, _as_blocks, _as_vector
+from wormsym.simulate.common import (
+    ChainQuantities,
+    SimulationError,
+    check_span,
+    check_tolerance,
+    sign,
+    to_float,
+)
+from wormsym.simulate.force import MAX_SEGMENTS, PiecewiseConstant, Profile, as_profile
 from wormsym.simulate.result import Piece, SimulationResult
 
 #: Events per force segment and block allowed before a run counts as chattering.
@@ -126,6 +140,31 @@ def integrate_chain(
     ParameterError
         More than :data:`~wormsym.simulate.force.MAX_SEGMENTS` force segments.
     """
+    with warnings.catch_warnings(), np.errstate(over="raise", invalid="raise", divide="raise"):
+        warnings.simplefilter("error", RuntimeWarning)
+        try:
+            return _integrate_chain(masses, f_fw, f_bw, forces, x0, v0, t0, t1, rtol, atol, method)
+        except (FloatingPointError, RuntimeWarning, OverflowError) as exc:
+            raise SimulationError(
+                f"the motion leaves the float range on [{t0:.6g}, {t1:.6g}] ({exc}); "
+                "rescale forces, masses or time"
+            ) from None
+
+
+def _integrate_chain(
+    masses: Sequence[float],
+    f_fw: Sequence[float],
+    f_bw: Sequence[float],
+    forces: Sequence[Profile],
+    x0: Sequence[float],
+    v0: Sequence[float],
+    t0: float,
+    t1: float,
+    rtol: float,
+    atol: float,
+    method: str,
+) -> list[Stretch]:
+    """:func:`integrate_chain` without its float-range guard."""
     n = len(masses)
     m = np.asarray(masses, dtype=float)
     ff = np.asarray(f_fw, dtype=float)
@@ -372,6 +411,222 @@ def integrate_chain(
             )
             z, tc = y_end, te
     return out
+
+
+@dataclass
+class IvpChainResult(ChainQuantities):
+    """The ODE route's motion of an N-block chain on ``[t_start, t_end]`` (floats).
+
+    The counterpart of :class:`wormsym.simulate.chain.ChainResult` with the same
+    property names and meanings (what :class:`wormsym.model.crawler.CrawlerRun` reports),
+    computed from the stretches of :func:`integrate_chain` instead of closed-form tracks.
+
+    Attributes
+    ----------
+    blocks : tuple of Block
+        Rear to front, with float mass and friction.
+    forces : tuple of Profile
+        The ``N - 1`` actuator forces.
+    stretches : list of Stretch
+        In time order, tiling ``[t_start, t_end]`` (each: all regimes fixed).
+    rtol : float
+        The ``solve_ivp`` relative tolerance of the run.
+
+    Notes
+    -----
+    Array layouts: ``initial_state`` / ``final_state`` are ``(x, v)``, two lists of
+    ``N`` floats (block 0, the rear, first); ``block_displacement`` and
+    ``dissipation`` are lists of ``N`` (per block); ``actuator_work``,
+    ``actuator_work_positive``, ``excursion_min`` / ``excursion_max`` /
+    ``excursion`` are lists of ``N - 1`` (per actuator ``k``, joining blocks ``k``
+    and ``k + 1``; ``d_k = x_{k+1} - x_k``). Work, positive work and dissipation
+    are the integrals ``solve_ivp`` carried as extra state components, summed over
+    the stretches.
+    """
+
+    blocks: tuple[Block, ...]
+    forces: tuple[Profile, ...]
+    stretches: list[Stretch]
+    rtol: float = 1e-10
+
+    @property
+    def t_start(self) -> float:
+        """Start of the span."""
+        return self.stretches[0].t0
+
+    @property
+    def t_end(self) -> float:
+        """End of the span."""
+        return self.stretches[-1].t1
+
+    @property
+    def exact(self) -> bool:
+        """Always ``False``: the ODE route is in floats."""
+        return False
+
+    # -- states ----------------------------------------------------------------------
+    def state_at(self, t: float) -> tuple[list[float], list[float]]:
+        """``(x, v)`` at ``t`` from the dense output of the stretch containing it."""
+        ends = [s.t1 for s in self.stretches]
+        j = min(bisect.bisect_left(ends, t), len(ends) - 1)
+        s = self.stretches[j]
+        if t == s.t1:
+            return list(s.x1), list(s.v1)
+        r = np.asarray(s.dense(t), dtype=float)
+        return [float(c) for c in r[: self.n]], [float(c) for c in r[self.n :]]
+
+    @property
+    def initial_state(self) -> tuple[list[float], list[float]]:
+        """``(x, v)`` at ``t_start``."""
+        s = self.stretches[0]
+        return list(s.x0), list(s.v0)
+
+    @property
+    def final_state(self) -> tuple[list[float], list[float]]:
+        """``(x, v)`` at ``t_end``."""
+        s = self.stretches[-1]
+        return list(s.x1), list(s.v1)
+
+    # -- integrals -------------------------------------------------------------------
+    @property
+    def block_displacement(self) -> list[float]:
+        """``x_i(t_end) - x_i(t_start)`` per block."""
+        (xa, _), (xb, _) = self.initial_state, self.final_state
+        return [b - a for a, b in zip(xa, xb, strict=True)]
+
+    def _summed(self, attr: str) -> list[float]:
+        return [float(c) for c in np.sum([getattr(s, attr) for s in self.stretches], axis=0)]
+
+    @property
+    def actuator_work(self) -> list[float]:
+        """Per actuator ``int f_k (x_{k+1}' - x_k') dt`` (signed)."""
+        return self._summed("work")
+
+    @property
+    def actuator_work_positive(self) -> list[float]:
+        """Per actuator, the positive part of its power ``f_k (x_{k+1}' - x_k')``, integrated."""
+        return self._summed("work_positive")
+
+    @property
+    def dissipation(self) -> list[float]:
+        """Per block, the energy friction dissipates (``f_fw`` or ``f_bw`` times the path)."""
+        return self._summed("dissipation")
+
+    # -- excursions --------------------------------------------------------------------
+    def excursion_extrema(self, k: int) -> dict:
+        """Minimum and maximum of ``d_k`` on the span and where they occur.
+
+        The candidates are the stretch ends (every event of every block) and the zeros
+        of ``d_k' = x_{k+1}' - x_k'`` found by the integrator (``rel_zeros``), evaluated
+        with the dense output. Returns ``{"d_min", "t_min", "d_max", "t_max"}`` (floats).
+        """
+        cache = self.__dict__.setdefault("_extrema", {})
+        if k in cache:
+            return cache[k]
+        s0 = self.stretches[0]
+        ts, ds = [s0.t0], [s0.x0[k + 1] - s0.x0[k]]
+        for s in self.stretches:
+            for tz in s.rel_zeros[k]:
+                if s.t0 < tz < s.t1:
+                    x = np.asarray(s.dense(tz), dtype=float)
+                    ts.append(float(tz))
+                    ds.append(float(x[k + 1] - x[k]))
+            ts.append(s.t1)
+            ds.append(s.x1[k + 1] - s.x1[k])
+        i, j = int(np.argmin(ds)), int(np.argmax(ds))
+        cache[k] = {"d_min": ds[i], "t_min": ts[i], "d_max": ds[j], "t_max": ts[j]}
+        return cache[k]
+
+    # -- modes -------------------------------------------------------------------------
+    def modes(self, i: int) -> list[dict]:
+        """Block ``i``'s modes: ``[{start, end, state}, ...]``, equal states merged.
+
+        Consecutive stretches with the same regime of block ``i`` are one mode; the
+        names are :data:`wormsym.simulate.chain.STATE_NAMES` (a block stuck at a
+        static threshold is ``"stuck"``). Zero-length stretches are dropped.
+        """
+        out: list[dict] = []
+        for s in self.stretches:
+            if s.t1 == s.t0:
+                continue
+            name = STATE_NAMES[s.state[i]]
+            if out and out[-1]["state"] == name:
+                out[-1]["end"] = s.t1
+            else:
+                out.append({"start": s.t0, "end": s.t1, "state": name})
+        return out
+
+
+def simulate_chain_ivp(
+    blocks: Sequence[Block | Sequence[float]],
+    forces: Sequence[PiecewiseConstant | Profile],
+    x0: Sequence[float],
+    v0: Sequence[float],
+    t_span: tuple[float, float],
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    method: str = "DOP853",
+) -> IvpChainResult:
+    """:func:`wormsym.simulate.chain.simulate_chain`'s chain, by :func:`integrate_chain`.
+
+    Parameters
+    ----------
+    blocks : sequence of Block or (mass, f_fw, f_bw)
+        Rear to front, ``N >= 2`` (converted to floats).
+    forces : sequence of PiecewiseConstant or Profile
+        The ``N - 1`` signed actuator forces (any force the ODE route takes).
+    x0, v0 : sequence of float
+        Positions and velocities of the ``N`` blocks at ``t_span[0]``.
+    t_span : (t0, t1)
+        Time span, ``t1 > t0``.
+    rtol, atol : float
+        ``solve_ivp`` tolerances (positive).
+    method : str
+        A ``solve_ivp`` method (default ``DOP853``).
+
+    Returns
+    -------
+    IvpChainResult
+
+    Raises
+    ------
+    ParameterError
+        Bad input (the message names it).
+    SimulationError
+        The integration cannot finish (see :func:`integrate_chain`).
+    """
+    blks = _as_blocks(blocks)
+    n = len(blks)
+    fs = [forces] if isinstance(forces, PiecewiseConstant | Profile) else list(forces)
+    if len(fs) != n - 1:
+        raise ParameterError(f"{n} blocks need N - 1 = {n - 1} actuator forces, got {len(fs)}")
+    profiles = tuple(as_profile(f) for f in fs)
+    xs = [to_float(f"x0[{i}]", x) for i, x in enumerate(_as_vector("x0", x0, n))]
+    vs = [to_float(f"v0[{i}]", v) for i, v in enumerate(_as_vector("v0", v0, n))]
+    try:
+        ta, tb = t_span
+    except (TypeError, ValueError):
+        raise ParameterError(f"t_span must be a pair (t0, t1), got {t_span!r}") from None
+    t0, t1 = check_span(ta, tb)
+    rtol, atol = check_tolerance("rtol", rtol), check_tolerance("atol", atol)
+    fblocks = tuple(
+        Block(to_float("mass", b.mass), to_float("f_fw", b.f_fw), to_float("f_bw", b.f_bw))
+        for b in blks
+    )
+    stretches = integrate_chain(
+        [b.mass for b in fblocks],
+        [b.f_fw for b in fblocks],
+        [b.f_bw for b in fblocks],
+        profiles,
+        xs,
+        vs,
+        t0,
+        t1,
+        rtol=rtol,
+        atol=atol,
+        method=method,
+    )
+    return IvpChainResult(fblocks, profiles, stretches, rtol)
 
 
 def simulate_ivp(
