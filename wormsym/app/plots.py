@@ -142,6 +142,71 @@ def figure5(sample: dict, title: str):
     return fig
 
 
+def mass_ratio_figure(ratio, X, W, X_sim, W_sim, valid, T: float):
+    """V and work per distance of the unequal gait against ``m2/m1``; ``valid`` shaded.
+
+    ``ratio, X, W, X_sim, W_sim`` are arrays of one length (closed forms and simulation);
+    ``valid`` is a boolean array (where the derivation's conditions hold); ``T`` the period.
+    """
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
+    r = np.asarray(ratio)
+    ok = np.asarray(valid, dtype=bool)
+    ax[0].plot(r, np.asarray(X) / T, "-", label="closed form (where derived)")
+    ax[0].plot(r, np.asarray(X_sim) / T, "o", ms=3, label="exact simulation")
+    ax[1].plot(r, np.asarray(W) / np.asarray(X), "-", label="closed form")
+    ax[1].plot(r, np.asarray(W_sim) / np.asarray(X_sim), "o", ms=3, label="exact simulation")
+    for a, lab in zip(ax, ("V", "work per distance W/X"), strict=True):
+        if ok.any():
+            a.axvspan(r[ok].min(), r[ok].max(), color="0.92", zorder=0)
+        a.set_xlabel("m2/m1")
+        a.set_ylabel(lab)
+        a.legend(fontsize=8)
+    _style(*ax)
+    fig.tight_layout()
+    return fig
+
+
+def wave_figure(n, V, V_sim, wpd, wpd_sim, wpd_positive):
+    """V and work per distance of the block wave against ``N`` (closed forms, simulation).
+
+    All arguments are arrays over ``n``; ``wpd_positive`` is the simulated positive
+    actuator work per distance.
+    """
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
+    ax[0].plot(n, V, "-", label="generic route (closed form)")
+    ax[0].plot(n, V_sim, "o", label="exact simulation")
+    ax[1].plot(n, wpd, "-", label="W/X, closed form")
+    ax[1].plot(n, wpd_sim, "o", label="W/X, exact simulation")
+    ax[1].plot(n, wpd_positive, "s--", ms=4, label="positive actuator work / X (simulation)")
+    for a, lab in zip(ax, ("V", "work per distance"), strict=True):
+        a.set_xlabel("N (blocks)")
+        a.set_ylabel(lab)
+        a.set_xticks(list(n))
+        a.legend(fontsize=8)
+    _style(*ax)
+    fig.tight_layout()
+    return fig
+
+
+def excursions_figure(t, d, lows, highs):
+    """Excursions ``d_k(t)`` over one period (rows of ``d``) with closed-form extremes.
+
+    ``t``: sample times; ``d``: array ``(N - 1, len(t))``; ``lows, highs``: the derived
+    ``min d_k`` and ``max d_k`` (dashed lines).
+    """
+    fig, ax = plt.subplots(figsize=FIGSIZE)
+    for k, row in enumerate(np.atleast_2d(d)):
+        (line,) = ax.plot(t, row, label=f"d_{k} (exact simulation)")
+        ax.axhline(lows[k], ls="--", lw=0.8, color=line.get_color())
+        ax.axhline(highs[k], ls="--", lw=0.8, color=line.get_color())
+    ax.set_xlabel("t")
+    ax.set_ylabel("d_k = x_(k+1) - x_k")
+    ax.legend(fontsize=8, title="dashed: min d_k and min d_k + E_k (derived)", title_fontsize=8)
+    _style(ax)
+    fig.tight_layout()
+    return fig
+
+
 def save(fig, path_stem) -> list[str]:
     """Save as PNG and SVG (deterministic metadata); return the paths."""
     out = []

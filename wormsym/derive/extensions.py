@@ -258,3 +258,103 @@ def entries() -> tuple[Extension, ...]:
         ("ext:P_u_unequal", "power per distance P_u", g.P_u, "eqn_P_U"),
     ]
     return tuple(Extension(lab, ti, fo, gen, _EVIDENCE) for lab, ti, fo, gen in rows)
+
+
+# -- the mass-ratio sweep (book chapter "Beyond two pieces") -------------------------
+
+#: the sweep's point: m1 = 1, both blocks with the paper's friction, T = 10,
+#: T1 = T4 = 1/3, Tmin = Tmax = 2, u1 = 3, v1 = -4 (m2 varies); in PARAMETERS order
+SWEEP_POINT = (1, None, "1/10", 1, "1/10", 1, 10, "1/3", "1/3", 2, 2, 3, -4)
+
+
+@dataclass(frozen=True)
+class SweepRow:
+    """The unequal gait at one mass ratio: closed forms (floats) against simulation.
+
+    Attributes
+    ----------
+    ratio : float
+        ``m2 / m1``.
+    conditions_hold : bool
+        The derivation's conditions hold (slack 1e-9): only then are the closed forms
+        the gait's values.
+    X, W, E : float
+        Closed forms (``W`` is the actuator's work per period, :attr:`UnequalGait.W`).
+    X_sim, W_sim : float
+        The exact event-driven route (floats) under the design's force.
+    period_error : float
+        The simulation's ``period_error`` (velocities and excursion after a period).
+    """
+
+    ratio: float
+    conditions_hold: bool
+    X: float
+    W: float
+    E: float
+    X_sim: float
+    W_sim: float
+    period_error: float
+
+    @property
+    def relative_error(self) -> float:
+        """``|X_sim - X| / X + |W_sim - W| / W``."""
+        return abs(self.X_sim - self.X) / abs(self.X) + abs(self.W_sim - self.W) / abs(self.W)
+
+
+def mass_ratio_sweep(ratios, point=SWEEP_POINT, slack: float = 1e-9) -> tuple[SweepRow, ...]:
+    """The gait of :func:`derive` at ``point`` for every ``m2 / m1`` in ``ratios``.
+
+    Parameters
+    ----------
+    ratios : iterable of float
+        Values of ``m2`` (``m1 = 1`` at the default point).
+    point : sequence
+        Values of :data:`PARAMETERS` with ``None`` at ``m2``.
+    slack : float
+        Slack of the float condition check
+        (:meth:`~wormsym.derive.schedule.Derivation.condition_evaluator`).
+
+    Returns
+    -------
+    tuple of SweepRow
+    """
+    from fractions import Fraction
+
+    from wormsym.simulate.chain import simulate_chain
+    from wormsym.simulate.force import PiecewiseConstant
+
+    g = derive()
+    dv = g.derivation
+    closed = sp.lambdify(PARAMETERS, [g.X, g.W, g.E], cse=True)
+    force = sp.lambdify(
+        PARAMETERS,
+        [*dv.schedule.durations, *dv.schedule.levels[0], *initial_velocities()],
+        cse=True,
+    )
+    failed = dv.condition_evaluator(PARAMETERS, slack)
+    npc = len(dv.schedule.durations)
+    rows = []
+    for r in ratios:
+        pt = [float(Fraction(str(v))) if v is not None else float(r) for v in point]
+        X, W, E = (float(v) for v in closed(*pt))
+        fv = [float(v) for v in force(*pt)]
+        durs, levs, w0 = fv[:npc], fv[npc : 2 * npc], fv[2 * npc :]
+        br = [0.0]
+        for dd in durs:
+            br.append(br[-1] + dd)
+        f = PiecewiseConstant(tuple(br), tuple(levs), periodic=True)
+        blocks = [(pt[0], pt[2], pt[3]), (pt[1], pt[4], pt[5])]
+        res = simulate_chain(blocks, [f], [0.0, 0.0], w0, (0.0, pt[6]), exact=False)
+        rows.append(
+            SweepRow(
+                ratio=float(r),
+                conditions_hold=not failed(*pt),
+                X=X,
+                W=W,
+                E=E,
+                X_sim=float(res.com_distance),
+                W_sim=float(res.actuator_work[0]),
+                period_error=float(res.period_error),
+            )
+        )
+    return tuple(rows)

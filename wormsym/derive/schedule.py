@@ -31,7 +31,7 @@ This module does not use the paper's gait derivation (``gait``, ``boundary``,
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 
@@ -373,6 +373,78 @@ class Derivation:
     def conditions_hold(self, values: Mapping) -> bool:
         """Whether every condition holds at ``values``."""
         return not self.failed_conditions(values)
+
+    def condition_evaluator(
+        self, parameters: Sequence[sp.Symbol], slack: float = 1e-9
+    ) -> Callable[..., list[str]]:
+        """A float evaluator of the conditions: ``f(*values) -> failed descriptions``.
+
+        Every relation ``a >= b`` (or ``>``, ``<=``, ``<``) is evaluated as
+        ``a - b >= -slack`` (resp. ``b - a >= -slack``): several conditions of a design
+        hold with equality, which round-off would flip, so strict and non-strict
+        relations are not told apart here. Use :meth:`failed_conditions` for an exact
+        decision. The pending substitutions of :meth:`subs` are applied first.
+
+        Parameters
+        ----------
+        parameters : sequence of Symbol
+            The order of the evaluator's arguments; every free symbol of the
+            conditions (after the substitutions) must be among them.
+        slack : float
+            The absolute slack.
+
+        Raises
+        ------
+        ParameterError
+            If a condition is not a Boolean of inequalities, or has a free symbol not
+            in ``parameters``.
+        """
+        exprs: list[sp.Expr] = []
+
+        def tree(rel):
+            if rel in (sp.true, True):
+                return ("const", True)
+            if rel in (sp.false, False):
+                return ("const", False)
+            if isinstance(rel, sp.GreaterThan | sp.StrictGreaterThan):
+                exprs.append(rel.lhs - rel.rhs)
+                return ("ge", len(exprs) - 1)
+            if isinstance(rel, sp.LessThan | sp.StrictLessThan):
+                exprs.append(rel.rhs - rel.lhs)
+                return ("ge", len(exprs) - 1)
+            if isinstance(rel, sp.And | sp.Or):
+                return (type(rel).__name__.lower(), [tree(a) for a in rel.args])
+            if isinstance(rel, sp.Not):
+                return ("not", tree(rel.args[0]))
+            raise ParameterError(f"condition {rel} is not a Boolean of inequalities")
+
+        trees = [(name, tree(sp.sympify(rel))) for name, rel in self.conditions]
+        for mapping in self.pending:
+            exprs = [sp.sympify(e).subs(dict(mapping)) for e in exprs]
+        params = tuple(parameters)
+        extra = set().union(*(e.free_symbols for e in exprs)) - set(params) if exprs else set()
+        if extra:
+            names = ", ".join(sorted(map(str, extra)))
+            raise ParameterError(f"the conditions depend on {names}, not among the parameters")
+        fn = sp.lambdify(params, exprs, cse=True)
+
+        def holds(node, vals):
+            kind, arg = node
+            if kind == "const":
+                return arg
+            if kind == "ge":
+                return bool(vals[arg] >= -slack)
+            if kind == "and":
+                return all(holds(a, vals) for a in arg)
+            if kind == "or":
+                return any(holds(a, vals) for a in arg)
+            return not holds(arg, vals)
+
+        def evaluate(*values: float) -> list[str]:
+            vals = fn(*values) if exprs else []
+            return [name for name, node in trees if not holds(node, vals)]
+
+        return evaluate
 
 
 _EXC = ("t_min", "d_min", "t_max", "d_max", "E")

@@ -1,0 +1,255 @@
+"""The block wave of N identical blocks, derived by the generic schedule route.
+
+The gait is :func:`wormsym.model.waves.block_wave` (its docstring states and justifies
+it): on slot ``s`` of length ``tau`` block ``s`` is pushed with ``A`` and the others are
+held with ``A / (N - 1)``; the actuator levels come from
+:func:`wormsym.model.waves.block_wave_levels`, called here with SymPy symbols, so the
+model and the derivation share one definition of the gait.
+
+Route. :func:`wormsym.derive.schedule.infer` finds, at a rational point, the sequence
+of modes per block and slot and the sites of every excursion's extremes;
+:func:`wormsym.derive.schedule.derive` then derives, with symbolic ``m, f_fw, f_bw, A,
+tau``, the event times, the closed forms of ``X``, ``V``, the work of every actuator and
+every excursion ``E_k``, and the conditions under which that mode sequence is the
+motion. The periodic initial velocities are solved from the periodicity residuals
+(each is linear in its own unknown, since every block comes to rest once per period).
+Nothing here uses the two-block derivation or the simulator; :func:`compare` checks
+the closed forms against the exact simulation of the same model.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import cache
+
+import sympy as sp
+
+from wormsym.derive import schedule as S  # noqa: N812
+from wormsym.model.params import ParameterError
+from wormsym.model.waves import PAPER_FRICTION, block_wave, block_wave_levels
+
+__all__ = ["PARAMETERS", "WavePoint", "WaveDerivation", "derive", "compare", "WaveCheck"]
+
+#: block mass, friction pair, push ``A`` and slot length ``tau`` (period ``N tau``)
+m, f_fw, f_bw, A, tau = sp.symbols("m f_fw f_bw A tau", positive=True)
+PARAMETERS = (m, f_fw, f_bw, A, tau)
+
+
+@dataclass(frozen=True)
+class WavePoint:
+    """A rational point of the block wave (the defaults: the paper's unit blocks)."""
+
+    mass: Fraction = Fraction(1)
+    f_fw: Fraction = PAPER_FRICTION[0]
+    f_bw: Fraction = PAPER_FRICTION[1]
+    push: Fraction = Fraction(7, 10)
+    slot: Fraction = Fraction(1)
+
+    def values(self) -> dict[sp.Symbol, sp.Rational]:
+        """``{symbol: Rational}`` for :data:`PARAMETERS`."""
+        vals = (self.mass, self.f_fw, self.f_bw, self.push, self.slot)
+        return {s: sp.Rational(Fraction(v)) for s, v in zip(PARAMETERS, vals, strict=True)}
+
+
+@dataclass(frozen=True)
+class WaveDerivation:
+    """The block wave of ``n`` blocks in closed form (valid where ``conditions`` hold).
+
+    Attributes
+    ----------
+    n : int
+        ``N``.
+    point : WavePoint
+        Where the mode sequence was inferred (the closed forms hold on the region of
+        parameters where the same sequence occurs).
+    derivation : wormsym.derive.schedule.Derivation
+        The generic derivation, periodic velocities substituted, simplified.
+    X, V : sympy.Expr
+        Centre-of-mass distance per period and average velocity ``X / (N tau)``.
+    work : tuple of sympy.Expr
+        The work of each of the ``N - 1`` actuators per period (signed).
+    W : sympy.Expr
+        Their sum.
+    work_per_distance : sympy.Expr
+        ``W / X``, cancelled.
+    E : tuple of sympy.Expr
+        ``E_k = max d_k - min d_k`` per actuator.
+    """
+
+    n: int
+    point: WavePoint
+    derivation: S.Derivation
+    X: sp.Expr
+    V: sp.Expr
+    work: tuple[sp.Expr, ...]
+    W: sp.Expr
+    work_per_distance: sp.Expr
+    E: tuple[sp.Expr, ...]
+
+    def failed_conditions(self, point: WavePoint | None = None) -> list[str]:
+        """The conditions of the mode sequence that fail at ``point`` (exact)."""
+        return self.derivation.failed_conditions((point or self.point).values())
+
+    def at(self, point: WavePoint | None = None) -> dict[str, object]:
+        """Exact values at ``point``: ``X, V, W, work_per_distance, work, E`` (Rationals).
+
+        Raises
+        ------
+        ParameterError
+            If the derivation's conditions fail there (the closed forms are then not
+            the motion's values).
+        """
+        pt = point or self.point
+        bad = self.failed_conditions(pt)
+        if bad:
+            raise ParameterError(
+                f"the block wave's mode sequence of N = {self.n} does not occur at {pt}: {bad[0]}"
+            )
+        vals = pt.values()
+
+        def ev(e):
+            return sp.nsimplify(sp.cancel(sp.sympify(e).subs(vals)))
+
+        return {
+            "X": ev(self.X),
+            "V": ev(self.V),
+            "W": ev(self.W),
+            "work_per_distance": ev(self.work_per_distance),
+            "work": tuple(ev(w) for w in self.work),
+            "E": tuple(ev(e) for e in self.E),
+        }
+
+
+def _numeric(n: int, pt: WavePoint):
+    vals = pt.values()
+    blocks = tuple(S.Block(vals[m], vals[f_fw], vals[f_bw]) for _ in range(n))
+    sched = S.Schedule((vals[tau],) * n, block_wave_levels(n, vals[A]))
+    return blocks, sched
+
+
+@cache
+def derive(n: int, point: WavePoint | None = None) -> WaveDerivation:
+    """Derive the block wave of ``n`` identical blocks (module docstring).
+
+    Parameters
+    ----------
+    n : int
+        ``N >= 2``.
+    point : WavePoint, optional
+        Where the mode sequence is inferred (default :class:`WavePoint()`).
+
+    Raises
+    ------
+    ParameterError
+        If ``n`` is not an integer ``>= 2``, or the motion at ``point`` is not periodic.
+    """
+    pt = point or WavePoint()
+    assumption, _ = S.infer(*_numeric(n, pt))
+    blocks = tuple(S.Block(m, f_fw, f_bw) for _ in range(n))
+    sched = S.Schedule((tau,) * n, block_wave_levels(n, A))
+    d = S.derive(blocks, sched, assumption, x0=range(n))
+    per = dict(d.periodicity)
+    sol = S.solve_chain([(per[f"block {b}: velocity after one period"], d.v0[b]) for b in range(n)])
+    dd = d.subs(sol).simplified(sp.factor)
+    for name, e in dd.constraints + dd.periodicity:
+        if sp.cancel(sp.together(e)) != 0:
+            # it vanishes at the point (infer found the motion there) but not identically:
+            # e.g. a block comes to rest exactly at a slot boundary
+            raise ParameterError(
+                f"the block wave of N = {n} is degenerate at {pt} ({name} holds only on a "
+                "surface through this point): derive at a nearby point"
+            )
+    X = sp.factor(dd.X)
+    W = sp.factor(dd.work_total)
+    return WaveDerivation(
+        n=n,
+        point=pt,
+        derivation=dd,
+        X=X,
+        V=sp.factor(X / (n * tau)),
+        work=tuple(sp.factor(w) for w in dd.work),
+        W=W,
+        work_per_distance=sp.factor(sp.cancel(W / X)),
+        E=tuple(sp.factor(e.E) for e in dd.excursions),
+    )
+
+
+@dataclass(frozen=True)
+class WaveCheck:
+    """Closed forms against exact simulation at one point (all entries exact).
+
+    ``closed`` and ``simulated`` are dicts with ``X, W, work, E`` (``work`` and ``E``
+    tuples); ``equal`` is computed from them; ``periodic`` and ``period_error`` are the
+    simulation's; ``periods`` is how many periods it ran before the motion repeated;
+    ``work_positive`` is the simulated positive work of every actuator (no closed form)
+    and ``d_min`` the simulated minimum of every ``d_k`` (with ``E``, the range).
+    """
+
+    n: int
+    point: WavePoint
+    closed: dict
+    simulated: dict
+    periodic: bool
+    period_error: Fraction
+    periods: int
+    work_positive: tuple[Fraction, ...] = ()
+    d_min: tuple[Fraction, ...] = ()
+    result: object = None  #: the simulated period (a ChainResult)
+
+    @property
+    def bands(self) -> tuple[tuple[Fraction, Fraction], ...]:
+        """Per ``d_k``: ``(simulated min, simulated min + derived E_k)``.
+
+        The derivation fixes ``x_i(0) = i`` on the periodic orbit and the simulation
+        starts from rest, so the two ``d_k`` differ by a constant; their ranges compare.
+        """
+        return tuple(
+            (lo, lo + Fraction(str(e))) for lo, e in zip(self.d_min, self.closed["E"], strict=True)
+        )
+
+    @property
+    def equal(self) -> bool:
+        """Every closed-form value equals the simulated one exactly."""
+        return all(
+            tuple(sp.Rational(v) for v in _tup(self.closed[k]))
+            == tuple(sp.Rational(v) for v in _tup(self.simulated[k]))
+            for k in ("X", "W", "work", "E")
+        )
+
+
+def _tup(v):
+    return v if isinstance(v, tuple) else (v,)
+
+
+def compare(n: int, point: WavePoint | None = None) -> WaveCheck:
+    """The closed forms of :func:`derive` against the exact simulation of the same model.
+
+    The model is :func:`wormsym.model.waves.block_wave` at ``point``, simulated in rational
+    arithmetic (:func:`wormsym.model.crawler.simulate_model`) until the motion repeats.
+    """
+    from wormsym.model.crawler import simulate_model
+
+    pt = point or WavePoint()
+    closed = derive(n, pt).at(pt)
+    run = simulate_model(block_wave(n, pt.push, pt.slot, pt.mass, pt.f_fw, pt.f_bw))
+    r = run.result
+    ext = [r.excursion_extrema(k) for k in range(n - 1)]
+    sim = {
+        "X": r.com_distance,
+        "W": sum(r.actuator_work, Fraction(0)),
+        "work": tuple(r.actuator_work),
+        "E": tuple(e["d_max"] - e["d_min"] for e in ext),
+    }
+    return WaveCheck(
+        n,
+        pt,
+        closed,
+        sim,
+        run.periodic,
+        r.period_error,
+        run.periods,
+        tuple(r.actuator_work_positive),
+        tuple(e["d_min"] for e in ext),
+        r,
+    )
