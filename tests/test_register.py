@@ -73,6 +73,23 @@ def test_entry_status_is_backed(entry):
         assert re.search(rf"^def {name}\(", text, re.M), entry.evidence
 
 
+def test_extensions_are_registered_apart_from_the_errata():
+    """Results beyond the paper: status extension, a paper label or none, real evidence."""
+    ext = register.extensions()
+    labels = [e.label for e in ext]
+    assert len(labels) == len(set(labels)) and all(lab.startswith("ext:") for lab in labels)
+    assert not set(labels) & {e.label for e in register.entries()}
+    assert {"ext:X_unequal", "ext:E_unequal", "ext:wave3_X", "ext:wave3_E0"} <= set(labels)
+    for e in ext:
+        assert e.status == "extension" and e.status not in register.STATUSES
+        assert e.generalises == "" or e.generalises in register.PAPER_LABELS, e.label
+        assert isinstance(e.formula, sp.Expr) and e.formula.free_symbols, e.label
+        for ref in e.evidence.split(";"):
+            path, _, name = ref.strip().partition("::")
+            text = (ROOT / path).read_text()
+            assert re.search(rf"^def {name}\(", text, re.M), (e.label, ref)
+
+
 def test_register_table_lists_every_label_of_the_paper():
     """The table's label column, against the labels parsed from the paper's source."""
     source_labels = register.paper_labels(_paper_source())

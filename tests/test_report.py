@@ -11,9 +11,15 @@ def test_derivation_report_names_each_step():
     text = report.derivation_report(progress=seen.append)
     n = len(report.STEPS)
     assert seen[:n] == [f"[{k}/{n}] {what}" for k, (what, _) in enumerate(report.STEPS, 1)]
-    assert seen[n:] == ["the equation register (printed vs derived)"]
+    assert seen[n:] == [
+        "the equation register (printed vs derived)",
+        "extensions (beyond the paper)",
+    ]
     for section, _ in report.derived_results():
         assert section in text
+    assert "Extensions (beyond the paper" in text
+    for label in ("ext:X_unequal", "ext:wave3_X", "ext:wave3_E1"):
+        assert f"  {label}: " in text
 
 
 class _Tty(io.StringIO):

@@ -301,3 +301,15 @@ def math(expr: sp.Expr, budget: float = CELL_WIDTH) -> str:
         right = right.replace(r"\quad ", "", 1)
         body.append(f"{left} &= {right}" if left else f"&{right}")
     return "$\\begin{aligned}" + r" \\ ".join(body) + "\\end{aligned}$"
+
+
+def math_brief(expr: sp.Expr, max_ops: int = 60) -> str:
+    """:func:`math` of ``expr`` if it has at most ``max_ops`` operations, else its size.
+
+    For tables that list formulas of very different lengths: a closed form of thousands
+    of operations is named by its size (``sympy.count_ops``) instead of being set.
+    """
+    ops = sp.count_ops(expr)
+    if ops <= max_ops:
+        return math(expr)
+    return f"({ops} operations; too long to set here)"

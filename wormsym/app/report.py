@@ -175,4 +175,14 @@ def derivation_report(latex: bool = False, progress: Callable[[str], None] | Non
     lines.append(register.table())
     lines.append("")
     lines.append(", ".join(f"{counts[s]} {s}" for s in register.STATUSES))
+    if progress:
+        progress("extensions (beyond the paper)")
+    ext = register.extensions()
+    lines.append("")
+    lines.append("Extensions (beyond the paper; status extension, not errata)")
+    lines.append("-" * 59)
+    for e in ext:
+        gen = f" (reduces to {e.generalises})" if e.generalises else ""
+        lines.append(f"  {e.label}: {e.title}{gen}")
+    lines.append(f"{len(ext)} extensions")
     return "\n".join(lines)

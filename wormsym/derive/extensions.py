@@ -221,7 +221,8 @@ class Extension:
     title : str
     formula : sympy.Expr
     generalises : str
-        The paper's label (reduces to it at ``m1 = m2 = 1``, equal friction).
+        The paper's label it reduces to (here at ``m1 = m2 = 1``, equal friction), or
+        ``""`` for a result with no counterpart in the paper.
     evidence : str
         The tests that check it (exact simulation, reduction to the paper).
     """

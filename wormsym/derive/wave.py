@@ -29,7 +29,15 @@ from wormsym.derive import schedule as S  # noqa: N812
 from wormsym.model.params import ParameterError
 from wormsym.model.waves import PAPER_FRICTION, block_wave, block_wave_levels
 
-__all__ = ["PARAMETERS", "WavePoint", "WaveDerivation", "derive", "compare", "WaveCheck"]
+__all__ = [
+    "PARAMETERS",
+    "WavePoint",
+    "WaveDerivation",
+    "derive",
+    "compare",
+    "WaveCheck",
+    "entries",
+]
 
 #: block mass, friction pair, push ``A`` and slot length ``tau`` (period ``N tau``)
 m, f_fw, f_bw, A, tau = sp.symbols("m f_fw f_bw A tau", positive=True)
@@ -253,3 +261,30 @@ def compare(n: int, point: WavePoint | None = None) -> WaveCheck:
         tuple(e["d_min"] for e in ext),
         r,
     )
+
+
+_EVIDENCE = (
+    "tests/test_wave.py::test_closed_forms_by_hand_and_by_simulation; "
+    "tests/test_wave.py::test_three_blocks_at_random_points_in_the_region"
+)
+
+
+def entries(n: int = 3) -> tuple:
+    """The extension records of the block wave of ``n`` blocks (status ``extension``).
+
+    No paper counterpart (``generalises = ""``): the paper has two blocks and no wave.
+    """
+    from wormsym.derive.extensions import Extension
+
+    d = derive(n)
+    rows = [
+        (f"ext:wave{n}_X", f"block wave, N = {n}: centre-of-mass distance per period", d.X),
+        (f"ext:wave{n}_V", f"block wave, N = {n}: average velocity", d.V),
+        (f"ext:wave{n}_W", f"block wave, N = {n}: work of the actuators per period", d.W),
+        (f"ext:wave{n}_W_per_X", f"block wave, N = {n}: work per distance", d.work_per_distance),
+        *(
+            (f"ext:wave{n}_E{k}", f"block wave, N = {n}: excursion E_{k}", e)
+            for k, e in enumerate(d.E)
+        ),
+    ]
+    return tuple(Extension(lab, ti, fo, "", _EVIDENCE) for lab, ti, fo in rows)

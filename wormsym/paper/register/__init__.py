@@ -20,6 +20,11 @@ durations inserted (the paper's later formulas use the correct ``T2``; its print
 ``eqn_T2`` is a separate erratum). Displays and conditions without a label in the
 source are registered under ``unlabelled:...`` keys.
 
+Extensions. Results beyond the paper (two unequal blocks, the block wave of N blocks)
+are not entries of the paper's register: :func:`extensions` lists them with status
+``extension`` (each with the paper label it reduces to, if any, and its evidence), so that
+nothing derived beyond the paper is mistaken for an erratum.
+
 Layout: one module per paper section holds the records (data and prose only:
 :mod:`~wormsym.paper.register.notation`, :mod:`~wormsym.paper.register.modeling`,
 :mod:`~wormsym.paper.register.indices`, :mod:`~wormsym.paper.register.step1` ...
@@ -84,6 +89,22 @@ def by_label() -> dict[str, Entry]:
     return {en.label: en for en in entries()}
 
 
+@cache
+def extensions() -> tuple:
+    """The extension records (status ``extension``): unequal blocks, then the block wave.
+
+    Returns
+    -------
+    tuple of wormsym.derive.extensions.Extension
+        From :func:`wormsym.derive.extensions.entries` and
+        :func:`wormsym.derive.wave.entries`.
+    """
+    from wormsym.derive import extensions as ext
+    from wormsym.derive import wave
+
+    return ext.entries() + wave.entries()
+
+
 def counts() -> dict[str, int]:
     """``{status: number of entries}`` for every status, in :data:`STATUSES` order."""
     c = Counter(e.status for e in entries())
@@ -96,6 +117,7 @@ def table(width: int = 100) -> str:
 
 
 __all__ = [
+    "extensions",
     "PAPER_LABELS",
     "SECTIONS",
     "STATUSES",
