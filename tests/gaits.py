@@ -11,9 +11,12 @@ from __future__ import annotations
 import functools
 from collections.abc import Mapping
 from dataclasses import dataclass
+from fractions import Fraction
+from fractions import Fraction as Fr
 
 import sympy as sp
 from direct import t
+from hypothesis import assume
 from hypothesis import strategies as st
 
 from wormsym.derive import bounds
@@ -206,3 +209,46 @@ def gait_integrals(p: Point):
     if k not in _INTEGRALS:
         _INTEGRALS[k] = integrals_of_force(p, simulated_gait(p)[0])
     return _INTEGRALS[k]
+
+
+def _attainable_point(fbw, rho, eta, period, r1, ru, rv, rt, rl):
+    p0 = make_point(fbw, rho, eta, period, r1, ru, rv, rt)
+    lo, hi = p0["E_min"], p0["E_max"]
+    return make_point(fbw, rho, eta, period, r1, ru, rv, rt, ell=lo + rl * (hi - lo))
+
+
+def _fr(x):
+    return Fraction(int(x.p), int(x.q))
+
+
+@st.composite
+def scaled_points(draw):
+    """A point of the feasible domain (or just outside it) at any scale.
+
+    ``T`` over 1e-9..1e9, the friction scale over 1e-6..1e6 (so ``u1, v1, L`` span far
+    more), ``eta - 1`` in [1e-9, 1e-6] or [1e-6, 10], ``rho`` across (0, 1); each gait
+    variable at either end of its exact interval or inside; ``L`` at ``E_min``,
+    ``E_max`` or between. Inputs exact rationals (points exactly on a bound) or their
+    floats.
+    """
+    T = Fr(10.0 ** draw(st.floats(-9, 9)))
+    fbw = Fr(10.0 ** draw(st.floats(-6, 6)))
+    gap = draw(st.one_of(st.floats(-9, -6), st.floats(-6, 1)))
+    rho = Fr(draw(st.one_of(st.sampled_from([1e-6, 0.5, 1 - 1e-6]), st.floats(1e-3, 0.999))))
+    kw = dict(T=T, f_bw=fbw, f_fw=rho * fbw, f_u=(1 + Fr(10.0**gap)) * fbw, L=Fr(1))
+    kw.update(T1=Fr(0), u1=Fr(0), v1=Fr(0), Tmin=Fr(0))
+    ends = st.one_of(st.sampled_from([0.0, 1.0]), st.floats(0, 1))
+    kw["T1"] = exact.value("T1_hi", kw) * Fr(draw(st.floats(1e-3, 0.999)))
+    for var in ("u1", "v1", "Tmin"):
+        lo, hi = exact.value(f"{var}_lo", kw), exact.value(f"{var}_hi", kw)
+        kw[var] = lo + Fr(draw(ends)) * (hi - lo)
+    lo, hi = exact.value("E_min", kw), exact.value("E_max", kw)
+    kw["L"] = lo + Fr(draw(ends)) * (hi - lo)
+    assume(kw["L"] > 0)
+    out = draw(st.sampled_from([None, None, None, "u1", "v1", "Tmin"]))
+    if out:  # just outside one closed bound
+        lo, hi = exact.value(f"{out}_lo", kw), exact.value(f"{out}_hi", kw)
+        kw[out] = hi + (hi - lo) / 1000 + abs(hi) / 10**6
+    if draw(st.booleans()):
+        kw = {k: float(v) for k, v in kw.items()}
+    return kw

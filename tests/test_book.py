@@ -370,20 +370,6 @@ def test_a_failing_cell_fails_the_build(tmp_path):
         build_html(tmp_path, progress=lambda msg: None)
 
 
-def test_chapter_progress_lines():
-    from wormsym.app.book import chapter_progress
-
-    p = ROOT / "derivations" / "01-model.md"
-    assert chapter_progress(f"{p}: Executing notebook using local CWD [mystnb]", ROOT) == (
-        "executing derivations/01-model ..."
-    )
-    assert chapter_progress(f"{p}: Executed notebook in 12.34 seconds [mystnb]", ROOT) == (
-        "derivations/01-model: executed in 12.3 s"
-    )
-    assert "cached" in chapter_progress(f"{p}: Using cached notebook: ID=3 [mystnb]", ROOT)
-    assert chapter_progress("reading sources... [ 50%] derivations/01-model", ROOT) is None
-
-
 # -- the sources: collapsed plumbing, one-line headers -------------------------------------
 
 _CELL = re.compile(r"```\{code-cell\} ipython3\n(.*?)```", re.S)
@@ -397,7 +383,9 @@ def test_chapter_header_and_collapsed_plumbing(chapter):
     assert title, chapter
     assert title.group(1).startswith("**Derives**"), (chapter.name, title.group(1)[:60])
     head = text[title.start() : title.start() + 600]
-    assert "**Checked by**" in head and "tests/test_" in head, chapter.name
+    named = re.findall(r"tests/(?:\w+/)?test_\w+\.py", head)
+    assert "**Checked by**" in head and named, chapter.name
+    assert all((ROOT / ref).is_file() for ref in named), (chapter.name, named)
     for cell in _CELL.findall(text):
         if chapter.stem in _OPEN_CHAPTERS or "assert" in cell:
             continue  # checks stay open: they are the evidence

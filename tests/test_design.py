@@ -15,12 +15,26 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+import sympy as sp
+from direct import d_extrema, integral, merged_modes
+from direct import simulate as simulate_exact_sym
+from gaits import (
+    R,
+    _attainable_point,
+    _fr,
+    initial_velocities,
+    points,
+)
 from hypothesis import given
 from hypothesis import strategies as st
 
 from wormsym import numeric
-from wormsym.design import simulate_gait
-from wormsym.model.params import ParameterError
+from wormsym.design import half_period_arcs, period_force, simulate_design, simulate_gait
+from wormsym.export import exact
+from wormsym.model.params import GaitParameters, ParameterError
+from wormsym.model.symbols import T1, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
+from wormsym.simulate import simulate
+from wormsym.simulate.result import summary
 
 #: relative positions strictly inside each interval (a point on a closed bound is
 #: feasible, but the float band of 1e-12 there is not what is tested here)
@@ -110,3 +124,129 @@ def test_unattainable_P_u_undercuts():
     assert not run.meets_L and s["E"] > float(REPRO["L"])
     assert s["W"] > 0  # the work of a simulated period: its dissipation
     assert s["P_u"] >= float(REPRO["f_fw"] / REPRO["T"])
+
+
+fractions = st.integers(1, 15).map(lambda k: R(k, 16))
+
+
+attainable_points = st.builds(
+    _attainable_point,
+    fbw=st.sampled_from([R(1), R(2)]),
+    rho=st.sampled_from([R(1, 10), R(1, 4), R(1, 2)]),
+    eta=st.sampled_from([R(2), R(5)]),
+    period=st.sampled_from([R(4), R(10)]),
+    r1=fractions,
+    ru=fractions,
+    rv=fractions,
+    rt=fractions,
+    rl=fractions,
+)
+
+
+def _optimal_arcs(p):
+    keys = ("T2", "T3", "H_end", "G_mid", "G_end", "I_end", "tau1", "tau2")
+    keys += ("sigma_H", "sigma_I", "p_H", "p_I", "lambda_L")
+    values = {k: _fr(p[k]) for k in keys}
+    values["L_attainable"] = True
+    prm = {
+        "T": _fr(p[T]),
+        "T1": _fr(p[T1]),
+        "Tmin": _fr(p[Tmin]),
+        "f_bw": _fr(p[f_bw]),
+        "f_u": _fr(p[f_u]),
+    }
+    return half_period_arcs(values, prm, "optimal")
+
+
+@given(attainable_points)
+def test_complete_optimal_force_simulated(p):
+    """(a) The complete optimal force: periodic orbit, E(T) = L, the mode sequence and
+    switch times of the design, P_u as the formula says (float simulator, 1e-9)."""
+    arcs = _optimal_arcs(p)
+    force = period_force(arcs, _fr(p[T]))
+    y0 = (0.0, 0.0, float(p[u1] - p[v1]), float(p[u1] + p[v1]))
+    r = simulate((float(p[f_fw]), float(p[f_bw])), force, y0, periods=1)
+    s = summary(r, float(p[T]))
+    assert [m["case"] for m in s["modes"]] == [1, 2, 3, 4, 5, 6]
+    t2, T2 = float(p[T1]), float(p["T2"])
+    Th = float(p[T]) / 2
+    np.testing.assert_allclose(
+        s["switch_times"], [t2, t2 + T2, Th, Th + t2, Th + t2 + T2], rtol=1e-9
+    )
+    np.testing.assert_allclose(s["E"], float(p[L]), rtol=1e-9)
+    np.testing.assert_allclose(s["W"] / (float(p[T]) * s["X"]), float(p["P_u"]), rtol=1e-9)
+    assert s["period_error"] < 1e-9 * max(1.0, abs(float(p[u1])) * float(p[T]))
+    np.testing.assert_allclose(s["t_dmin"], float(p["t_dmin"]), rtol=1e-9)
+    np.testing.assert_allclose(s["t_dmax"], float(p["t_dmax"]), rtol=1e-9)
+
+
+def test_complete_optimal_force_exact_route():
+    """The same with exact rational arithmetic: E(T) = L exactly."""
+    p = _attainable_point(R(1), R(1, 10), R(5), R(10), R(1, 2), R(1, 5), R(1, 2), R(1, 2), R(1, 3))
+    arcs = [(sp.Rational(a), sp.Rational(b), sp.Rational(F)) for a, b, F in _optimal_arcs(p)]
+    Th = p[T] / 2
+    segs = [(a, b, F) for a, b, F in arcs] + [(a + Th, b + Th, -F) for a, b, F in arcs]
+    pcs = simulate_exact_sym(segs, p[f_fw], p[f_bw], initial_velocities(p))
+    assert [m for m, _ in merged_modes(pcs)] == [1, 2, 3, 4, 5, 6]
+    (tlo, dlo), (thi, dhi) = d_extrema(pcs)
+    assert sp.simplify(dhi - dlo - p[L]) == 0
+    assert (tlo, thi) == (p["t_dmin"], p["t_dmax"])
+    W = integral(pcs, lambda q: q.f * (q.w2 - q.w1) / 2)
+    X = integral(pcs, lambda q: (q.w1 + q.w2) / 2)
+    assert sp.simplify(W / (p[T] * X) - p["P_u"]) == 0
+
+
+def test_Tmin_opt_minimises_simulated_P_u():
+    """Brute force on the simulator: the complete optimal force (bang-bang G, H and I
+    meeting E(T) = L) simulated at 41 Tmin inside the feasible interval; the simulated
+    W / (T X) is smallest at the grid point nearest the reported Tmin_opt (exact and
+    float evaluators), and the vertex of a parabola fitted to the simulated values is
+    Tmin_opt."""
+    base = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, T1=4 / 33, u1=2.6, v1=-3.25)
+    lo, hi = float(numeric.Tmin_lo(**base)), float(numeric.Tmin_hi(**base))
+    grid = np.linspace(lo, hi, 43)[1:-1]  # 41 interior points, step (hi - lo) / 42
+    E_lo = max(float(numeric.E_min(**base, Tmin=x)) for x in grid)
+    E_hi = min(float(numeric.E_max(**base, Tmin=x)) for x in grid)
+    assert E_lo < E_hi  # one L attainable on the whole grid
+    L = 0.5 * (E_lo + E_hi)
+    P = []
+    for x in grid:
+        _, r = simulate_design({**base, "L": L, "Tmin": x}, "optimal")
+        s = summary(r, base["T"])
+        np.testing.assert_allclose(s["E"], L, rtol=1e-9)
+        P.append(s["W"] / (base["T"] * s["X"]))
+    P = np.array(P)
+    point = GaitParameters(**base, L=L, Tmin=float(grid[20]))
+    for claimed in (float(exact.evaluate(point)["Tmin_opt"]), float(numeric.Tmin_opt(**base))):
+        assert lo < claimed < hi
+        assert abs(grid[int(np.argmin(P))] - claimed) <= (hi - lo) / 42 / 2 + 1e-12
+        a, b, _ = np.polyfit(grid, P, 2)
+        assert a > 0 and abs(-b / (2 * a) - claimed) < 1e-6 * base["T"]
+
+
+@given(points)
+def test_attainable_ends_by_simulation(p):
+    """E_min and E_max are the excursions of the extreme placements of the f_u arcs of H
+    and I (H's first and I's last give E_min, the reverse E_max), built here from
+    H(t1+T1) and I(t3+T3) with the bang-bang G, and simulated (float route, 1e-9)."""
+    f = {k: _fr(p[k]) for k in ("H_end", "I_end", "T2", "T3", "tau1", "tau2")}
+    fbw, fu, T1v, Tm, Tv = (_fr(p[k]) for k in (f_bw, f_u, T1, Tmin, T))
+    sH = (f["H_end"] - fbw * T1v) / (fu - fbw)
+    sI = (f["I_end"] - fbw * f["T3"]) / (fu - fbw)
+    t2, t3 = T1v, T1v + f["T2"]
+    G = [(t2, t2 + f["tau1"], fbw), (t2 + f["tau1"], t2 + Tm + f["tau2"], fu)]
+    G.append((t2 + Tm + f["tau2"], t3, fbw))
+
+    def one_arc(start, length, sigma, first):
+        if first:
+            return [(start, start + sigma, fu), (start + sigma, start + length, fbw)]
+        return [(start, start + length - sigma, fbw), (start + length - sigma, start + length, fu)]
+
+    y0 = (0.0, 0.0, float(p[u1] - p[v1]), float(p[u1] + p[v1]))
+    for h_first, want in ((True, "E_min"), (False, "E_max")):
+        arcs = one_arc(0, T1v, sH, h_first) + G + one_arc(t3, f["T3"], sI, not h_first)
+        force = period_force([a for a in arcs if a[1] > a[0]], Tv)
+        r = simulate((float(p[f_fw]), float(p[f_bw])), force, y0, periods=1)
+        s = summary(r, float(Tv))
+        assert [m["case"] for m in s["modes"]] == [1, 2, 3, 4, 5, 6]
+        np.testing.assert_allclose(s["E"], float(p[want]), rtol=1e-9)

@@ -7,6 +7,7 @@ import sys
 import pytest
 
 from wormsym.app.cli import main
+from wormsym.model import crawler
 
 ARGS = [
     "--T",
@@ -281,3 +282,64 @@ def test_simulate_at_tiny_scales_is_a_result_or_one_line(capsys):
         json.loads(out, parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
     else:
         _one_line_error(rc, out, err)
+
+
+def _cli(args, capsys):
+    rc = main(args)
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+@pytest.mark.parametrize(
+    "args, msg",
+    [
+        (["--model", "no-such-model"], "no such file and no built-in model"),
+        (["--model", "/nonexistent/x.toml"], "does not exist"),
+        (["--model", "inchworm", "--periods", "0"], "--periods must be an integer"),
+        (["--model", "inchworm", "--periods", "2.5"], "--periods must be an integer"),
+        (["--model", "inchworm", "--T", "3"], "--model replaces the gait options"),
+        (["--model", "inchworm", "--design", "constant"], "does not apply to --model"),
+        (["--model", "inchworm", "--strict"], "does not apply to --model"),
+        (["--T", "10", "--periods", "2"], "are required"),
+    ],
+)
+def test_bad_model_options(args, msg, capsys):
+    rc, out, err = _cli(["simulate", *args], capsys)
+    assert rc == 2 and err.count("\n") == 1 and msg in err, err
+
+
+def test_cli_model_method_ivp(capsys):
+    rc, out, err = _cli(["simulate", "--model", "inchworm", "--method", "ivp", "--json"], capsys)
+    assert rc == 0, err
+    rep = json.loads(out)
+    assert rep["method"] == "ivp" and rep["exact"] is False and rep["N"] == 2
+    assert list(rep) == list(crawler.report_keys())
+    # the inchworm's closed form: block 1 slides 4/5 push for 1 s against f_fw = 1/10 --
+    # a = 7/10, then decelerates at 1/10: travel 7/20 + 49/20 = 2.8 per block per period
+    assert rep["block_displacement"] == pytest.approx([2.8, 2.8], rel=1e-9)
+    rc, out, err = _cli(
+        ["simulate", "--model", "inchworm", "--method", "ivp", "--rtol", "1e-8"], capsys
+    )
+    assert rc == 0 and "method                   ivp" in out
+    rc, out, err = _cli(["simulate", "--model", "inchworm", "--json"], capsys)
+    assert json.loads(out)["method"] == "exact"
+    rc, out, err = _cli(["simulate", "--model", "inchworm", "--float", "--json"], capsys)
+    assert json.loads(out)["method"] == "float"
+
+
+@pytest.mark.parametrize(
+    "args, msg",
+    [
+        (["--method", "ivp", "--float"], "--float does not apply to --method ivp"),
+        (["--method", "ivp", "--rtol", "1e-2"], "--rtol must satisfy 1e-13 <= rtol <= 1e-3"),
+        (["--method", "ivp", "--rtol", "0"], "--rtol must satisfy 1e-13 <= rtol <= 1e-3"),
+        (["--method", "ivp", "--rtol", "abc"], "--rtol"),
+        (["--method", "ivp", "--rtol", "nan"], "--rtol"),
+        (["--rtol", "1"], "--rtol must satisfy"),  # checked on the exact route as well
+        (["--method", "ivp", "--no-check"], "--no-check does not apply to --model"),
+    ],
+)
+def test_cli_model_method_ivp_bad_options(args, msg, capsys):
+    rc, out, err = _cli(["simulate", "--model", "inchworm", *args], capsys)
+    assert rc == 2 and out == "" and err.count("\n") == 1, err
+    assert err.startswith("wormsym simulate: error: ") and msg in err, err

@@ -503,7 +503,7 @@ def test_export_bad_out_is_one_line_before_any_work(tmp_path_factory, lang, kind
     assert sorted(os.listdir()) == cwd_before, "export wrote into the current folder"
 
 
-@slow(1)  # one sampled language per run: a valid export takes seconds (all: test_export.py)
+@slow(1)  # one sampled language per run: a valid export takes seconds (all: export/test_languages)
 @given(st.sampled_from(LANGS), st.sampled_from(["new", "existing folder"]))
 def test_export_writes_a_sampled_language(tmp_path_factory, lang, kind):
     tmp = tmp_path_factory.mktemp("export")
@@ -515,7 +515,7 @@ def test_export_writes_a_sampled_language(tmp_path_factory, lang, kind):
 @fast(10)
 @given(st.sampled_from(BAD_OUT))
 def test_reproduce_bad_out_is_one_line_before_any_work(tmp_path_factory, kind):
-    """Bad folders fail at once (the valid runs are in test_reproduce.py)."""
+    """Bad folders fail at once (the valid runs are in paper/test_reproduce.py)."""
     tmp = tmp_path_factory.mktemp("reproduce")
     rc, _, seconds = check_contract(["reproduce", "--out", _out(tmp, kind)], json_out=False)
     assert rc == 2 and seconds < 5, "the folder must be checked before the computation"

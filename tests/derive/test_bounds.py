@@ -1,5 +1,7 @@
 """STEP 4: the existence conditions, and the two erratum findings, by direct checks."""
 
+from fractions import Fraction
+
 import pytest
 import sympy as sp
 from direct import merged_modes, simulate, t
@@ -9,7 +11,7 @@ from hypothesis import strategies as st
 
 from wormsym.derive import bounds
 from wormsym.export import exact
-from wormsym.model.params import ParameterError
+from wormsym.model.params import GaitParameters, ParameterError
 from wormsym.model.symbols import T1, K, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
 from wormsym.paper import printed
 from wormsym.paper.register import as_primary
@@ -136,7 +138,6 @@ def test_check_feasible_enforces_every_bound(var, side):
     """Each row of labels.GAIT_BOUNDS is checked: just past either end of each interval
     (computed here by exact substitution, not by check_feasible) is an error naming it;
     exactly on a closed end is not."""
-    from fractions import Fraction
 
     from wormsym.model.labels import BOUND_LABEL, GAIT_BOUNDS
     from wormsym.model.symbols import CODE_NAME
@@ -201,13 +202,10 @@ def test_T1_open_end_is_rejected():
     bounds.check_feasible(vals)
 
 
-def test_gait_bounds_rows_name_every_parameter_of_their_formulas():
-    """Each row's ``needs`` of labels.GAIT_BOUNDS is exactly the variable and the
-    parameters of its two bound formulas (from the catalogue), so that
-    ``bounds.feasible_intervals`` never substitutes a point missing one of them."""
-    from wormsym.model.labels import GAIT_BOUNDS
-    from wormsym.numeric import ARGS
+GOOD = dict(T=10, f_bw=1, f_fw="1/10", f_u=5, L=10, T1="1/3", u1=5, v1=-7, Tmin=2)
 
-    for var, needs, lo_name, hi_name, _open in GAIT_BOUNDS:
-        want = {var, *ARGS[hi_name], *(ARGS[lo_name] if lo_name else ())}
-        assert set(needs) == want, (var, sorted(want - set(needs)), sorted(set(needs) - want))
+
+def test_feasible_point_passes():
+    vals = exact.exact_values(GaitParameters(**GOOD))
+    iv = bounds.check_feasible(vals)
+    assert set(iv) == {"T1", "u1", "v1", "Tmin"}

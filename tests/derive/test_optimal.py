@@ -3,12 +3,21 @@
 import pytest
 import sympy as sp
 from direct import d_extrema, integral, merged_modes, simulate
-from gaits import gait_segments, initial_velocities, integrals_of_force, make_point, points
+from direct import simulate as simulate_exact_sym
+from gaits import (
+    gait_segments,
+    initial_velocities,
+    integrals_of_force,
+    make_point,
+    points,
+)
 from hypothesis import given
 from hypothesis import strategies as st
 
 from wormsym.derive import bounds, optimal
-from wormsym.model.symbols import T1, L, T, Tmin, f_bw, f_fw, f_u
+from wormsym.export import exact
+from wormsym.model.params import GaitParameters, ParameterError
+from wormsym.model.symbols import T1, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
 
 R = sp.Rational
 
@@ -157,3 +166,63 @@ def test_Tmin_opt_interior_vertex(args):
     """Points where the vertex lies inside the Tmin interval (so that a wrong vertex is
     not hidden by the clipping)."""
     assert _check_Tmin_opt(make_point(*args))
+
+
+@given(st.lists(st.integers(0, 16), min_size=6, max_size=6))
+def test_attainable_interval_brackets_random_H(ks):
+    """Random admissible piecewise-constant H with the derived H(t1+T1): J_H lies in
+    [J_H(f_u arc last), J_H(f_u arc first)]."""
+    p = make_point(R(1), R(1, 4), R(3), R(10), R(1, 2), R(1, 4), R(1, 2), R(1, 2))
+    from wormsym.derive.optimal import attainable, p_arc
+
+    at = attainable()
+    lo = at.J_H_of_p.subs(p.vals).subs(p_arc, p[T1] - p["sigma_H"])
+    hi = at.J_H_of_p.subs(p.vals).subs(p_arc, 0)
+    fbw, fu, T1v, Hend = p[f_bw], p[f_u], p[T1], p["H_end"]
+    mean = Hend / T1v
+    dev = [R(k - 8, 8) for k in ks]
+    dev = [d - sum(dev) / 6 for d in dev]
+    scale = min(mean - fbw, fu - mean) / max(max(abs(d) for d in dev), R(1))
+    Fs = [mean + scale * d for d in dev]
+    assert all(fbw <= F <= fu for F in Fs)
+    h = T1v / 6
+    J, H = 0, 0
+    for F in Fs:
+        J += H * h + F * h * h / 2
+        H += F * h
+    assert H == Hend and lo <= J <= hi
+    # the ends themselves, by direct integration of one f_u arc first or last
+    sH = p["sigma_H"]
+    for arcs, want in (([(sH, fu), (T1v - sH, fbw)], hi), ([(T1v - sH, fbw), (sH, fu)], lo)):
+        J, H = 0, 0
+        for length, F in arcs:
+            J += H * length + F * length * length / 2
+            H += F * length
+        assert H == Hend and J == want
+
+
+def test_problem2_V_claim():
+    """V increases with T1 at fixed u1, but T1 = T rho/(1+rho) is infeasible; over the
+    feasible set V <= T beta f_u/(4 alpha), reached for every feasible T1 (simulated)."""
+    p2 = optimal.problem2()
+    vals = {f_bw: R(1), f_fw: R(1, 10), f_u: R(5), T: R(10)}
+    with pytest.raises(ParameterError, match="eqn_bound_final_T1"):
+        exact.evaluate(
+            GaitParameters(T=10, f_bw=1, f_fw="1/10", f_u=5, L=10, T1="10/11", u1=5, v1=-10, Tmin=2)
+        )
+    V_max = float(p2.V_max.subs(vals))
+    for T1r in (R(1, 4), R(3, 4)):
+        v = dict(vals)
+        v[T1] = bounds.feasible_intervals(v)["T1"][1] * T1r
+        v[u1] = bounds.feasible_intervals(v)["u1"][1]
+        iv = bounds.feasible_intervals(v)
+        v[v1] = sum(iv["v1"]) / 2
+        v[Tmin] = iv["Tmin"][0]
+        assert iv["Tmin"][0] == iv["Tmin"][1]  # u1 at its upper bound pins Tmin
+        v[L] = 10
+        pt = make_point(R(1), R(1, 10), R(5), R(10), T1r, R(1), R(1, 2), R(0))
+        segs = gait_segments(pt)
+        pcs = simulate_exact_sym(segs, pt[f_fw], pt[f_bw], initial_velocities(pt))
+        X = integral(pcs, lambda q: (q.w1 + q.w2) / 2)
+        assert X / pt[T] == p2.V_max.subs(vals)
+    assert V_max == pytest.approx(10 * 5 * 0.45 / (4 * 0.55), rel=1e-15)

@@ -5,8 +5,6 @@ from fractions import Fraction
 
 import pytest
 
-from wormsym.derive import bounds
-from wormsym.export import exact
 from wormsym.model.params import Friction, GaitParameters, ParameterError, as_number
 
 GOOD = dict(T=10, f_bw=1, f_fw="1/10", f_u=5, L=10, T1="1/3", u1=5, v1=-7, Tmin=2)
@@ -45,25 +43,3 @@ def test_physical_constants(change, message):
 def test_friction_masses():
     with pytest.raises(ParameterError, match="m1 > 0"):
         Friction(f_fw=0.1, f_bw=1, m1=0)
-
-
-@pytest.mark.parametrize(
-    "change, label",
-    [
-        ({"T1": 1}, "eqn_bound_final_T1"),
-        ({"T1": "0.7"}, "eqn_bound_final_T1"),
-        ({"u1": 1}, "eqn_bound_final_u"),
-        ({"v1": -1}, "eqn_bound_final_v"),
-        ({"Tmin": "0.5"}, "eqn_bound_final_Tmin"),
-    ],
-)
-def test_infeasible_gait_names_bound(change, label):
-    p = GaitParameters(**{**GOOD, **change})
-    with pytest.raises(ParameterError, match=label):
-        exact.evaluate(p)
-
-
-def test_feasible_point_passes():
-    vals = exact.exact_values(GaitParameters(**GOOD))
-    iv = bounds.check_feasible(vals)
-    assert set(iv) == {"T1", "u1", "v1", "Tmin"}

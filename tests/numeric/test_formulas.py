@@ -11,9 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import sympy as sp
-from gaits import points
-from hypothesis import HealthCheck, assume, given, settings
-from hypothesis import strategies as st
+from gaits import points, scaled_points
+from hypothesis import HealthCheck, given, settings
 
 from wormsym import numeric
 from wormsym.export import catalog, exact
@@ -108,42 +107,7 @@ def _rel_distance(x, b):
 def _in_band(kw, pairs):
     """Some ``x`` within ``numeric.FEAS_REL`` (relative) of its closed bound ``b``."""
     ex = {k: Fr(v) for k, v in kw.items()}
-    return any(
-        _rel_distance(ex[x], exact.value(b, ex)) <= Fr(numeric.FEAS_REL) for x, b in pairs
-    )
-
-
-@st.composite
-def scaled_points(draw):
-    """A point of the feasible domain (or just outside it) at any scale.
-
-    ``T`` over 1e-9..1e9, the friction scale over 1e-6..1e6 (so ``u1, v1, L`` span far
-    more), ``eta - 1`` in [1e-9, 1e-6] or [1e-6, 10], ``rho`` across (0, 1); each gait
-    variable at either end of its exact interval or inside; ``L`` at ``E_min``,
-    ``E_max`` or between. Inputs exact rationals (points exactly on a bound) or their
-    floats.
-    """
-    T = Fr(10.0 ** draw(st.floats(-9, 9)))
-    fbw = Fr(10.0 ** draw(st.floats(-6, 6)))
-    gap = draw(st.one_of(st.floats(-9, -6), st.floats(-6, 1)))
-    rho = Fr(draw(st.one_of(st.sampled_from([1e-6, 0.5, 1 - 1e-6]), st.floats(1e-3, 0.999))))
-    kw = dict(T=T, f_bw=fbw, f_fw=rho * fbw, f_u=(1 + Fr(10.0**gap)) * fbw, L=Fr(1))
-    kw.update(T1=Fr(0), u1=Fr(0), v1=Fr(0), Tmin=Fr(0))
-    ends = st.one_of(st.sampled_from([0.0, 1.0]), st.floats(0, 1))
-    kw["T1"] = exact.value("T1_hi", kw) * Fr(draw(st.floats(1e-3, 0.999)))
-    for var in ("u1", "v1", "Tmin"):
-        lo, hi = exact.value(f"{var}_lo", kw), exact.value(f"{var}_hi", kw)
-        kw[var] = lo + Fr(draw(ends)) * (hi - lo)
-    lo, hi = exact.value("E_min", kw), exact.value("E_max", kw)
-    kw["L"] = lo + Fr(draw(ends)) * (hi - lo)
-    assume(kw["L"] > 0)
-    out = draw(st.sampled_from([None, None, None, "u1", "v1", "Tmin"]))
-    if out:  # just outside one closed bound
-        lo, hi = exact.value(f"{out}_lo", kw), exact.value(f"{out}_hi", kw)
-        kw[out] = hi + (hi - lo) / 1000 + abs(hi) / 10**6
-    if draw(st.booleans()):
-        kw = {k: float(v) for k, v in kw.items()}
-    return kw
+    return any(_rel_distance(ex[x], exact.value(b, ex)) <= Fr(numeric.FEAS_REL) for x, b in pairs)
 
 
 def _exact_or_none(kw, check=True):
@@ -296,26 +260,9 @@ def test_huge_scales_give_finite_values_or_name_the_overflow():
 
 def test_readme_json_key_list_is_the_output():
     """The README's list of `evaluate --json` keys is exactly what the output has."""
-    readme = (Path(__file__).parents[1] / "README.md").read_text()
+    readme = (Path(__file__).parents[2] / "README.md").read_text()
     intro = r"`--json`\s+prints\s+one\s+JSON\s+object\s+with\s+the\s+keys\s"
     m = re.search(intro + r"(.*?)\.\s", readme, re.S)
     assert m, "README: the evaluate --json key list is missing"
     listed = re.findall(r"`([A-Za-z_0-9]+)`", m.group(1))
     assert listed == list(numeric.evaluate_point(**KW))
-
-
-@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(scaled_points())
-def test_generated_exact_route_equals_the_derived_one(kw):
-    """``exact.evaluate`` (the generated ``NAME_exact`` code, no derivation) gives exactly
-    the values of the catalogue expressions as derived and compiled (``derived=True``),
-    the same names, and the same feasibility verdict."""
-    p = GaitParameters(**kw)
-    try:
-        want = exact.evaluate(p, derived=True)
-    except ParameterError as exc:
-        with pytest.raises(ParameterError) as got:
-            exact.evaluate(p)
-        assert str(got.value) == str(exc)
-        return
-    assert exact.evaluate(p) == want

@@ -2,18 +2,26 @@
 
 from fractions import Fraction
 
+import numpy as np
 import pytest
 import sympy as sp
+from gaits import (
+    R,
+    _attainable_point,
+)
 
 from wormsym.derive import optimal
 from wormsym.design import simulate_design
+from wormsym.model.symbols import f_bw, f_u
 from wormsym.paper.second_problem import (
     Constants,
+    P_u_grid,
     optimal_pair,
     place,
     small_T1_L_range,
     small_T1_limit,
 )
+from wormsym.simulate import PiecewiseConstant, simulate
 from wormsym.simulate.result import summary
 
 PAPER = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0)
@@ -25,7 +33,6 @@ def test_small_T1_limit_closed_form():
     is free of v_ratio, and P_u at L = E0 equals the friction floor for every Tmin."""
     lim = small_T1_limit()
     assert sp.cancel(lim.Tmin_peak - optimal.derive().Tmin_vertex) == 0
-    from wormsym.model.symbols import f_bw, f_u
 
     a = lim.E0_coeffs[0].subs(f_u, f_bw + sp.Symbol("e", positive=True))
     assert sp.cancel(a).is_negative
@@ -62,3 +69,39 @@ def test_floor_reached_only_inside_the_range():
     outside = optimal_pair(Constants(**PAPER, L=28.0), 0.2, 0.5)
     assert 28.0 > hi and outside.T1r > 0.3
     assert outside.P_u == pytest.approx(0.011202, abs=5e-7)
+
+
+def test_brute_force_P_u_minimum():
+    """(c) P_u over a fine grid of feasible (T1r, Tminr): its minimum is where
+    optimal_pair (the closed-form Tmin per T1, refined in T1) says."""
+    c = Constants(10.0, 1.0, 0.1, 5.0, 26.0)
+    opt = optimal_pair(c, 0.2, 0.5)
+    n = 601
+    T1r = np.linspace(0, 1, n) * 0.998 + 0.001  # T1 > 0: the interval is open
+    Tminr = np.linspace(0, 1, n)
+    g = P_u_grid(c, T1r[:, None], Tminr[None, :], 0.2, 0.5)
+    P = np.where(g["attainable"], g["P_u"], np.inf)
+    i, j = np.unravel_index(np.argmin(P), P.shape)
+    assert P[i, j] >= opt.P_u - 1e-12  # nothing on the grid beats the optimum
+    assert P[i, j] - opt.P_u < 1e-3 * opt.P_u
+    # both put the minimum at the small-T1 end, where P_u tends to the friction floor
+    # f_fw/T (the gait becomes an inchworm: u1 + v1 -> 0, no block slides backward);
+    # the valley is flat (P_u - floor ~ 0.004 T1r^2), so locations agree to ~1e-2
+    assert T1r[i] < 0.02 and opt.T1r < 0.02
+    assert opt.P_u == pytest.approx(0.1 / 10, rel=1e-9)
+
+
+def test_energy_floor_is_tight_and_respected():
+    """An inchworm gait (F in (f_fw, f_bw]) reaches D/X = 2 f_fw; the paper's optimal
+    gaits stay above it."""
+    fr = (0.1, 1.0)
+    # f = 0.8 (block 2 slides, block 1 sticks), then 0 until block 2 stops, mirrored
+    # block 2: accelerates at 0.7 for 1 s (v = 0.7), decelerates at 0.1 for 7 s
+    force = PiecewiseConstant((0, 1, 8, 9, 16), (0.8, 0.0, -0.8, 0.0), periodic=True)
+    r = simulate(fr, force, (0, 0, 0, 0), periods=3)
+    D, X = r.dissipation, r.com_distance
+    assert D / X == pytest.approx(2 * 0.1, rel=1e-12)
+    assert all(m["regime"] in ("0+", "00", "+0") for m in r.modes())
+    floor = optimal.problem2().P_u_floor
+    p = _attainable_point(R(1), R(1, 10), R(5), R(10), R(1, 2), R(1, 5), R(1, 2), R(1, 2), R(1, 2))
+    assert p["P_u"] > floor.subs(p.vals)

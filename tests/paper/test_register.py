@@ -29,7 +29,7 @@ from wormsym.model.symbols import (
 from wormsym.model.symbols import t as t_sym
 from wormsym.paper import printed, register
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 R = sp.Rational
 
 

@@ -1,0 +1,53 @@
+"""wormsym.optimize.problem: problem instances, and a gait measured on one period.
+
+The gait is the inchworm: ``f = 0.8`` for 1 s, 0 for 7 s, then mirrored, with
+``f_fw = 0.1, f_bw = 1``. By hand: the pushed block accelerates at 0.7 for 1 s, then
+decelerates at 0.1 to rest at 8 s (travel 0.35 + 2.45 = 2.8) while the other is held
+(its push 0.8 is inside the static band); the second half moves the other block the
+same way. So X = E = 2.8 per period, nothing slides backward, the work is the forward
+dissipation 0.1 (2.8 + 2.8), and P_u = W / (T X) with W half the work is the floor
+f_fw / T.
+"""
+
+import pytest
+
+from wormsym.model.params import ParameterError
+from wormsym.optimize.problem import Gait, Problem, admissible, measure
+
+INCHWORM = [[1.0, 0.8], [7.0, 0.0], [1.0, -0.8], [7.0, 0.0]]
+
+
+def test_inchworm_measured_by_hand():
+    prob = Problem("energy", "equal", T=16, f_bw=1.0, f_fw=0.1, f_u=5.0, L=2.8)
+    g = measure(Gait([list(s) for s in INCHWORM], (0.0, 0.0), "hand"), prob)
+    assert g.X == pytest.approx(2.8, rel=1e-12)
+    assert g.E == pytest.approx(2.8, rel=1e-12)
+    assert g.V == pytest.approx(2.8 / 16, rel=1e-12)
+    assert g.P_u == pytest.approx(0.1 / 16, rel=1e-12)
+    assert prob.floor == pytest.approx(0.1 / 16, rel=1e-15)
+    assert g.max_force == 0.8 and g.period_error < 1e-12 and g.d_drift < 1e-12
+    assert admissible(g, prob)
+    assert not admissible(g, prob, L=2.0)  # E = L is required
+    at_most = Problem("energy", "at-most", T=16, f_bw=1.0, f_fw=0.1, f_u=5.0, L=3.0)
+    assert admissible(g, at_most)
+    # started with x1' = 0.3 the velocities do not return: not a periodic gait
+    off = measure(Gait([list(s) for s in INCHWORM], (0.3, 0.0), "off"), prob)
+    assert off.period_error == pytest.approx(0.3, rel=1e-12) and not admissible(off, prob)
+
+
+@pytest.mark.parametrize(
+    "kwargs, msg",
+    [
+        (dict(problem="time"), "problem must be one of"),
+        (dict(excursion="some"), "excursion must be one of"),
+        (dict(T=0), "T > 0 is violated"),
+        (dict(f_fw=2.0), "f_bw > f_fw is violated"),
+        (dict(f_u=0.5), "f_u >= f_bw is violated"),
+        (dict(L=float("nan")), "L must be finite"),
+        (dict(L=1e6), "E\\(T\\) = L is infeasible"),
+    ],
+)
+def test_bad_problems_name_the_condition(kwargs, msg):
+    args = dict(problem="energy", excursion="equal", T=10, f_bw=1.0, f_fw=0.1, f_u=5.0, L=20)
+    with pytest.raises(ParameterError, match=msg):
+        Problem(**{**args, **kwargs})
