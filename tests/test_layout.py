@@ -12,7 +12,11 @@ into their layer packages; before that move the map lists the flat modules by la
 * ``wormsym.simulate``, ``wormsym.numeric`` and the numeric modules of
   ``wormsym.optimize`` (and what they stand on) import no SymPy, and the symbolic layers
   import no matplotlib: each checked in a fresh interpreter, by importing the modules
-  and looking at ``sys.modules``.
+  and looking at ``sys.modules``;
+* the tests mirror the modules: every module ``wormsym/<layer>/<module>.py`` has its
+  test module ``tests/<layer>/test_<module>.py`` (root modules: ``tests/test_<module>.py``),
+  and every test module is named after a module or is one of the few listed in
+  ``CROSS_CUTTING`` (about the whole package).
 """
 
 from __future__ import annotations
@@ -257,3 +261,83 @@ def test_symbolic_layers_import_no_matplotlib():
 def test_the_banned_module_check_can_fail():
     """Positive control: a module that does import the banned one is reported."""
     assert _loaded(["wormsym.optimize.symbolic"], "sympy") == ["wormsym.optimize.symbolic"]
+
+
+# -- the tests mirror the modules ---------------------------------------------------------
+
+TESTS = ROOT / "tests"
+#: packages whose submodules are data (the register's sections): the package has one test
+#: module, named after it; its submodules have none of their own
+DATA_PACKAGES = ("wormsym.paper.register",)
+#: test modules about the whole package, named after no module (each with its reason)
+CROSS_CUTTING = {
+    "test_layout.py": "the layers, the import rules, this mirror rule",
+    "test_book.py": "the built book: every chapter, page and figure",
+    "test_api_properties.py": "properties of the public API across modules",
+    "app/test_cli_properties.py": "properties of every CLI command (wormsym.app.cli)",
+}
+
+
+def mirror_of(module: str) -> Path:
+    """``tests/<layer>/test_<module>.py`` for ``wormsym.<layer>.<module>``; a root
+    module's test is ``tests/test_<module>.py`` (``__main__``: ``tests/test_main.py``)."""
+    parts = module.split(".")[1:]
+    name = parts[-1].strip("_")
+    return TESTS.joinpath(*parts[:-1], f"test_{name}.py")
+
+
+def _needs_tests() -> list[str]:
+    """Every module but the package ``__init__`` files and the data packages' submodules
+    (a data package itself needs one)."""
+    out = []
+    for mod, path in MODULES.items():
+        if any(mod.startswith(p + ".") for p in DATA_PACKAGES):
+            continue
+        if path.name == "__init__.py" and mod not in DATA_PACKAGES:
+            continue
+        out.append(mod)
+    return out
+
+
+def test_the_mirror_rule_maps_known_names():
+    """Positive control: the map on names whose test files are known."""
+    assert mirror_of("wormsym.simulate.chain") == TESTS / "simulate" / "test_chain.py"
+    assert mirror_of("wormsym.design") == TESTS / "test_design.py"
+    assert mirror_of("wormsym.__main__") == TESTS / "test_main.py"
+    assert mirror_of("wormsym.paper.register") == TESTS / "paper" / "test_register.py"
+    needs = _needs_tests()
+    assert "wormsym.model.modes" in needs and "wormsym.paper.register" in needs
+    assert "wormsym.simulate" not in needs and "wormsym.paper.register.step1" not in needs
+
+
+def test_every_module_has_its_test_module():
+    missing = [
+        f"{m}: no {mirror_of(m).relative_to(ROOT)}"
+        for m in _needs_tests()
+        if not mirror_of(m).is_file()
+    ]
+    assert not missing, "modules without their test module:\n" + "\n".join(missing)
+
+
+def test_every_test_module_names_a_module():
+    named = {mirror_of(m) for m in _needs_tests()}
+    stray = [
+        str(p.relative_to(ROOT))
+        for p in sorted(TESTS.rglob("test_*.py"))
+        if p not in named and p.relative_to(TESTS).as_posix() not in CROSS_CUTTING
+    ]
+    assert not stray, (
+        "test modules named after no module (move them, or list them in CROSS_CUTTING):\n"
+        + "\n".join(stray)
+    )
+    assert all((TESTS / f).is_file() for f in CROSS_CUTTING), "CROSS_CUTTING lists a lost file"
+
+
+def test_every_test_directory_is_a_package_of_the_layer():
+    """Test directories are the layers' (``tests/<layer>/``), each a package, so that
+    equal basenames in two layers (``test_bounds.py``) are distinct modules."""
+    for d in sorted(
+        p for p in TESTS.iterdir() if p.is_dir() and not p.name.startswith((".", "__"))
+    ):
+        assert (PACKAGE / d.name / "__init__.py").is_file(), f"tests/{d.name}: no such layer"
+        assert (d / "__init__.py").is_file(), f"tests/{d.name}/__init__.py is missing"
