@@ -13,8 +13,8 @@ import numpy as np
 
 from wormsym.optimize import optimize
 
-sys.path.insert(0, "tests")
-from test_optimize import random_force_verdict  # noqa: E402
+sys.path.insert(0, "tests/optimize")
+from test_bounds import random_force_verdict  # noqa: E402
 
 
 def main() -> int:

@@ -1,6 +1,6 @@
 """``wormsym`` command line: thin wrappers around the package.
 
-The error contract (tested by ``tests/test_cli_properties.py``):
+The error contract (tested by ``tests/app/test_cli_properties.py``):
 
 - every error the user can cause (a bad number, infeasible parameters, a bad output
   folder, a usage error) is one line on stderr, ``wormsym <command>: error: ...``,

@@ -236,8 +236,8 @@ class Extension:
 
 
 _EVIDENCE = (
-    "tests/test_extensions.py::test_unequal_gait_against_exact_simulation; "
-    "tests/test_extensions.py::test_reduces_to_the_paper"
+    "tests/derive/test_extensions.py::test_unequal_gait_against_exact_simulation; "
+    "tests/derive/test_extensions.py::test_reduces_to_the_paper"
 )
 
 

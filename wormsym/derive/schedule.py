@@ -26,7 +26,7 @@ exact integration of each block; the symbolic results are then valid wherever
 
 This module does not use the paper's gait derivation (``gait``, ``boundary``,
 ``excursion``, ``performance``): it is an independent second route to its results
-(``tests/test_schedule.py``).
+(``tests/derive/test_schedule.py``).
 """
 
 from __future__ import annotations

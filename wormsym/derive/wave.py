@@ -264,8 +264,8 @@ def compare(n: int, point: WavePoint | None = None) -> WaveCheck:
 
 
 _EVIDENCE = (
-    "tests/test_wave.py::test_closed_forms_by_hand_and_by_simulation; "
-    "tests/test_wave.py::test_three_blocks_at_random_points_in_the_region"
+    "tests/derive/test_wave.py::test_closed_forms_by_hand_and_by_simulation; "
+    "tests/derive/test_wave.py::test_three_blocks_at_random_points_in_the_region"
 )
 
 

@@ -9,7 +9,7 @@ anything. With ``derived=True`` (and for ``value``) the derivations are run once
 process (cached; about 30 s); each catalogue expression is then printed, as it is derived
 (no ``cancel``, Horner form or common subexpressions, unlike the generated evaluators),
 into Python arithmetic on :class:`~fractions.Fraction` and compiled once: the independent
-check of the generated code (``tests/test_numeric.py``). The generated float evaluators
+check of the generated code (``tests/export/test_exact.py``). The generated float evaluators
 are the fast path for sweeps.
 """
 

@@ -17,7 +17,7 @@ RECORDS = (
         "of int F v cancel. P must use the signed f: P = (1/T) int f v = W_{T,T1}/T, as "
         "eqn_work (W_T = 2 W_{T/2}) does. f v is half the actuator's mechanical power "
         "f (x2' - x1') = 2 f v; so this P is half the average power the text names.",
-        "tests/test_register.py::test_P_with_abs_f_vanishes_over_a_period",
+        "tests/paper/test_register.py::test_P_with_abs_f_vanishes_over_a_period",
         (
             Check(
                 "T P: int over the period of F v (as printed) vs of f v",
@@ -42,7 +42,7 @@ RECORDS = (
         "With the derived T2, T/2 - T2 = T rho/(1+rho): the condition T3 >= 0 (with the printed "
         "eqn_T2 the interval would be empty). Its ends are degenerate (no case 1, no case 3) and "
         "it is necessary, not sufficient: see eqn_bound_final_T1.",
-        "tests/test_gait.py::test_T3_from_sequence",
+        "tests/derive/test_gait.py::test_T3_from_sequence",
         (Check("T/2 - T2", lambda d: printed.T1_PICK[1], lambda d: d.gait.T1_max),),
     ),
 )

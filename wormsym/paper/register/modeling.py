@@ -113,7 +113,7 @@ RECORDS = (
         "Holds for the paper's gait under STEP 4, not as a consequence of asymmetry alone: u is "
         "increasing on cases 1 and 3 (u' = beta), u(t1) = u1 >= beta (T/2 - T1) > 0 "
         "(eqn_bound_final_u), and u(t3) = v(t3) > 0 since x1'(t3) = 0; so u > 0 on the period.",
-        "tests/test_register.py::test_gait_moves_forward_and_closes",
+        "tests/paper/test_register.py::test_gait_moves_forward_and_closes",
     ),
     Record("table_example", "Caption label of TABLE I (same table as tbl_cases)", "not a formula"),
     Record(
@@ -123,7 +123,7 @@ RECORDS = (
         "The case numbering of the sign combinations. Derived: u', v' of every case "
         "(wormsym.model.modes.modes); cases 7 and 8 have both velocities negative, so u < 0, "
         "contradicting a forward gait (wormsym.model.modes.impossible_cases).",
-        "tests/test_model.py::test_cases_7_8_impossible",
+        "tests/model/test_modes.py::test_cases_7_8_impossible",
     ),
     Record(
         "eqn_cases_v",
@@ -132,7 +132,7 @@ RECORDS = (
         "Typo: the integral of |f| is printed from t_i to t_i + T_i, a constant; it must run "
         "from t_i to t (otherwise v' = +-alpha, not F +- alpha). With upper limit t every "
         "case agrees with Newton's equations.",
-        "tests/test_model.py::test_modes_by_direct_newton",
+        "tests/model/test_modes.py::test_modes_by_direct_newton",
         more_checks=_cases_v,
     ),
     Record(
@@ -140,7 +140,7 @@ RECORDS = (
         "u(t) in cases 1-6",
         "agrees",
         "",
-        "tests/test_model.py::test_modes_by_direct_newton",
+        "tests/model/test_modes.py::test_modes_by_direct_newton",
         more_checks=_cases_u,
     ),
     Record(
@@ -149,7 +149,7 @@ RECORDS = (
         "erratum",
         "Typo as in eqn_cases_v: the integral must run from t_i to t, not to t_i + T_i "
         "(d' = 2v follows from d = x2 - x1 and v = (x2' - x1')/2).",
-        "tests/test_model.py::test_closed_forms_constant_F",
+        "tests/model/test_modes.py::test_closed_forms_constant_F",
     ),
     Record("fig_first_case", "Fig. 2(a): (v, u) plane", "not a formula"),
     Record("fig_second_case", "Fig. 2(b): (d, v) plane", "not a formula"),
@@ -168,7 +168,7 @@ RECORDS = (
         "residual in f_bw whose only root is f_bw = 0 (wormsym.paper.examples.figure2_conditions). "
         "With u1 = 1 the orbits form a family v1(f_bw) (v1 = -199/67 at f_bw = 1/2, the one "
         "wormsym reproduce plots), tending to -3 only as f_bw -> 0.",
-        "tests/test_register.py::test_fig2_parameters_give_no_orbit",
+        "tests/paper/test_register.py::test_fig2_parameters_give_no_orbit",
         (
             Check(
                 "positive f_bw with an orbit (printed: one exists)",
@@ -185,7 +185,7 @@ RECORDS = (
         "agrees",
         "Over the six modes the largest |x_i''| is F + f_bw (block 2 in case 1, block 1 in case "
         "4), given f_bw >= f_fw and F >= f_bw.",
-        "tests/test_model.py::test_modes_by_direct_newton",
+        "tests/model/test_modes.py::test_modes_by_direct_newton",
         (Check("max |x_i''| over cases 1-6", lambda d: _Fpos + _bpos + f_fw, _max_acc),),
     ),
     Record(
@@ -198,7 +198,7 @@ RECORDS = (
         "holds it. The optimal design has such arcs (F = f_bw at the start of case 3, where "
         "x1' = 0): block 1 then stays at rest; its acceleration, 0, is what case 3's formulas "
         "give at F = f_bw, so the derivations are unaffected.",
-        "tests/test_register.py::test_F_equal_f_bw_does_not_reverse",
+        "tests/paper/test_register.py::test_F_equal_f_bw_does_not_reverse",
         (
             Check(
                 "x1'' of block 1 at rest pushed back by F = f_bw: reversing (< 0) vs case 3",
@@ -216,7 +216,7 @@ RECORDS = (
         "x1' = u - v and x2' = u + v give the swap; with f(t) = -f(t - T/2) the second half "
         "mirrors the first (v -> -v, u -> u), so v and d return after T. It needs the boundary "
         "condition v(t4) = -v1 (eqn_I_bound) and u(t4) = u1 (eqn_T2).",
-        "tests/test_register.py::test_gait_moves_forward_and_closes",
+        "tests/paper/test_register.py::test_gait_moves_forward_and_closes",
         (
             Check(
                 "u(t4) - u1 (with the derived T2)", lambda d: 0, lambda d: d.boundary.u_t4_minus_u1
@@ -229,7 +229,7 @@ RECORDS = (
         "agrees",
         "Line 2 writes f_f for f_fw (typo). All three lines agree with the composed u(t1+T) "
         "when T2 takes its derived value (the claim T2 = (1-rho)/(2 rho)(T1+T3)).",
-        "tests/test_gait.py::test_T3_from_sequence",
+        "tests/derive/test_gait.py::test_T3_from_sequence",
         more_checks=_u_period,
     ),
     Record(
@@ -237,7 +237,7 @@ RECORDS = (
         "T2 = (1-rho)/(2 rho) (T1 + T3) from u(t1+T) = u(t1)",
         "agrees",
         "",
-        "tests/test_gait.py::test_T3_from_sequence",
+        "tests/derive/test_gait.py::test_T3_from_sequence",
         (
             Check(
                 "T2/(T1+T3)", lambda d: printed.T2_CLAIM_RATIO, lambda d: d.gait.T2_over_T1_plus_T3
@@ -251,7 +251,7 @@ RECORDS = (
         "The fraction is inverted: T2 = (T/2)(1-rho)/(1+rho). The printed value exceeds T/2 "
         "for 0 < rho < 1, so T1 + T2 + T3 = T/2 would force T1 + T3 < 0; the paper's own c2 "
         "and its claim T2 = (1-rho)/(2 rho) (T1 + T3) use the derived value.",
-        "tests/test_gait.py::test_T2_printed_is_infeasible",
+        "tests/derive/test_gait.py::test_T2_printed_is_infeasible",
         (Check("T2", lambda d: printed.T2_PRINTED, lambda d: d.gait.T2, False),),
     ),
     Record(
@@ -259,7 +259,7 @@ RECORDS = (
         "T3 = (T/2)(2 rho/(1+rho)) - T1",
         "agrees",
         "",
-        "tests/test_gait.py::test_T3_from_sequence",
+        "tests/derive/test_gait.py::test_T3_from_sequence",
         (Check("T3", lambda d: printed.T3_PRINTED, lambda d: d.gait.T3),),
     ),
     Record(
@@ -272,7 +272,7 @@ RECORDS = (
         "c3 - c1 = T f_fw/(1+rho). A constant F = c meets it only for c (T3 - T1) = "
         "T f_fw/(1+rho); for any other F the symmetric six-mode motion with these T1, T2, T3 "
         "does not close.",
-        "tests/test_register.py::test_not_every_F_closes_the_gait",
+        "tests/paper/test_register.py::test_not_every_F_closes_the_gait",
         (
             Check(
                 "I(t3+T3) - H(t1+T1): any constant F = c (as claimed) vs STEP 1",

@@ -29,7 +29,7 @@ RECORDS = (
         "The definitions agree, the word does not: alpha and beta are forces (per unit mass, "
         "m_i = 1), homogeneous of degree 1 in the forces, not dimensionless; e.g. u1 + beta T1 in "
         "eqn_V_final adds beta T1 to a velocity. Only rho and eta are dimensionless.",
-        "tests/test_register.py::test_alpha_beta_are_forces",
+        "tests/paper/test_register.py::test_alpha_beta_are_forces",
         (
             Check(
                 "alpha: degree in the forces (printed: dimensionless)",

@@ -8,7 +8,7 @@ from wormsym.paper.register.core import Check, Record
 
 SECTION = "STEP 1"
 
-_BOUNDARY = "tests/test_boundary.py::test_boundary_by_direct_integration"
+_BOUNDARY = "tests/derive/test_boundary.py::test_boundary_by_direct_integration"
 
 RECORDS = (
     Record("eqn_H", "H(t) = int_{t1}^t F", "definition"),
@@ -98,7 +98,7 @@ RECORDS = (
         "d is minimal at t2+Tmin and maximal at t5+Tmax, Tmax = Tmin, by the signs of v "
         "(v < 0 in case 1, v' = F > 0 in case 2, v > 0 in case 3) and v(t + T/2) = -v(t); "
         "Tmin lies strictly inside (0, T2) (v(t2) = -u(t2) < 0 < v(t3) = u(t3)).",
-        "tests/test_excursion.py::test_excursion_by_direct_integration",
+        "tests/derive/test_excursion.py::test_excursion_by_direct_integration",
     ),
     Record(
         "eqn_excursion_compute_final",
@@ -110,7 +110,7 @@ RECORDS = (
         "= 0 and u(t2) = u1 + beta T1 (the paper's own W2 uses -(beta T1 + u1)). h computed "
         "from the printed integrands therefore differs from the derived h by "
         "(alpha - beta) T1 (2 Tmin - T2) = f_fw T1 (2 Tmin - T2). The paper never prints h.",
-        "tests/test_excursion.py::test_h_printed_integrand_fails",
+        "tests/derive/test_excursion.py::test_h_printed_integrand_fails",
         (
             Check(
                 "E(T) structure",
@@ -130,7 +130,7 @@ RECORDS = (
         "int I - int H = L/2 - h + int_a G - int_b G",
         "agrees",
         "With h as derived.",
-        "tests/test_excursion.py::test_excursion_by_direct_integration",
+        "tests/derive/test_excursion.py::test_excursion_by_direct_integration",
         (
             Check(
                 "J_I - J_H",

@@ -8,7 +8,7 @@ from wormsym.paper.register.core import Check, Derived, Record
 
 SECTION = "STEP 2"
 
-_WORK = "tests/test_performance.py::test_work_by_direct_integration"
+_WORK = "tests/derive/test_performance.py::test_work_by_direct_integration"
 
 
 def _wsub(d: Derived) -> dict:
@@ -37,7 +37,7 @@ RECORDS = (
         "X = T(u1 + beta T1 - T f_fw beta/(4 alpha)) and V = X/T",
         "agrees",
         "The display before it, X = int u = 2 int_{t1}^{t4} u, uses u(t + T/2) = u(t).",
-        "tests/test_performance.py::test_X_by_direct_integration",
+        "tests/derive/test_performance.py::test_X_by_direct_integration",
         (
             Check("V", lambda d: printed.V, lambda d: d.performance.V),
             Check("X", lambda d: printed.X, lambda d: d.performance.X),
@@ -51,7 +51,7 @@ RECORDS = (
         "for the signed f v (for F v the halves cancel, see eqn_X_P). The paper's work is half "
         "the actuator's mechanical work; it equals half the energy friction dissipates "
         "(checked symbolically and by exact simulation).",
-        "tests/test_performance.py::test_energy_balance",
+        "tests/derive/test_performance.py::test_energy_balance",
     ),
     Record(
         "unlabelled:substitution",
@@ -62,7 +62,7 @@ RECORDS = (
         "I are printed as G(0)..G(t1+T1) and I(0)..I(t1+T1): they must be G(t2)..G(t2+T2) and "
         "I(t3)..I(t3+T3) (G(t1+T1) = G(t2) = 0, so the printed G limits give -G(0)^2/2 "
         "with G(0) outside G's domain). H's limits are right with t1 = 0.",
-        "tests/test_register.py::test_substitution_limits",
+        "tests/paper/test_register.py::test_substitution_limits",
         more_checks=_limits,
     ),
     Record(

@@ -10,7 +10,7 @@ from wormsym.paper.register.core import Check, Derived, Record
 
 SECTION = "STEP 3"
 
-_TAU = "tests/test_optimal.py::test_tau_by_direct_integration"
+_TAU = "tests/derive/test_optimal.py::test_tau_by_direct_integration"
 
 
 def _at_tau(expr: sp.Expr, d: Derived) -> sp.Expr:
@@ -33,7 +33,7 @@ RECORDS = (
         "H^2 = G - lambda2 F is the Hamiltonian of min int G with G' = -F; the actual second "
         "phase is min -int G with G' = F (Hamiltonian -G + lambda F, lambda' = +1). Both lead "
         "to F = f_u then f_bw on [t2+Tmin, t3], so eqn_optimal_G is unaffected.",
-        "tests/test_optimal.py::test_bang_bang_beats_random_admissible",
+        "tests/derive/test_optimal.py::test_bang_bang_beats_random_admissible",
         (
             Check(
                 "lambda1' (H^1)",
@@ -76,7 +76,7 @@ RECORDS = (
         "(printed), but tau1 >= 0 needs also Tmin >= gamma = (beta T1 + u1)/f_u. Below gamma even "
         "F = f_u on the whole of [t2, t2+Tmin] leaves v(t2+Tmin) < 0: no admissible G. STEP 4 "
         "(eqn_bound_final_Tmin) has both sides.",
-        "tests/test_register.py::test_tau1_condition_needs_its_lower_side",
+        "tests/paper/test_register.py::test_tau1_condition_needs_its_lower_side",
         (
             Check(
                 "G(t2+Tmin), line 2 (bang-bang)",
@@ -114,7 +114,7 @@ RECORDS = (
         "Line 1 integrates F over the wrong interval: int_{t2}^{t2+Tmin} F is G(t2+Tmin) itself, "
         "so the line reads 2 G(t2+Tmin); it must be int_{t2+Tmin}^{t2+T2} F + G(t2+Tmin). "
         "Lines 2 and 3 agree (line 2 integrates the right interval).",
-        "tests/test_register.py::test_G_end_display_integrates_the_second_phase",
+        "tests/paper/test_register.py::test_G_end_display_integrates_the_second_phase",
         (
             Check(
                 "G(t2+T2), line 1",
@@ -140,7 +140,7 @@ RECORDS = (
         "The condition also lacks its lower side: tau2 >= 0 iff Tmin >= T2 (1 + rho) - gamma "
         "eta; below it even F = f_bw on [t2+Tmin, ...] stops block 1 before t2 + T2. STEP 4 "
         "(eqn_bound_final_Tmin) has both sides.",
-        "tests/test_register.py::test_tau2_condition_needs_its_lower_side",
+        "tests/paper/test_register.py::test_tau2_condition_needs_its_lower_side",
         (
             Check("tau2", lambda d: printed.TAU2, lambda d: d.optimal.tau2),
             Check("tau2, line 2", lambda d: printed.TAU2_LINE2, lambda d: d.optimal.tau2, False),

@@ -65,7 +65,7 @@ RECORDS = (
         "The eight bounds of the display before eqn_bound_final_u, with the boundary values of "
         "STEP 1. They are necessary and (a constant F reaches any value in range) sufficient; "
         "the text calls them necessary.",
-        "tests/test_bounds.py::test_bounds_by_sampling",
+        "tests/derive/test_bounds.py::test_bounds_by_sampling",
         more_checks=_force_bounds,
     ),
     Record(
@@ -73,7 +73,7 @@ RECORDS = (
         "beta(T(eta+rho)/(2(1+rho)) - T1) >= u1 >= beta(T/2 - T1)",
         "agrees",
         "",
-        "tests/test_bounds.py::test_bounds_by_sampling",
+        "tests/derive/test_bounds.py::test_bounds_by_sampling",
         (
             Check("u1 lower", lambda d: printed.U1_BOUNDS[0], lambda d: d.bounds.u1_lower[0]),
             Check("u1 upper", lambda d: printed.U1_BOUNDS[1], lambda d: d.bounds.u1_upper[0]),
@@ -86,7 +86,7 @@ RECORDS = (
         "The upper bound and the 1+eta branch of K agree; the second branch of K has a "
         "spurious -1: I(t3+T3) <= f_u T3 gives v1 >= -(eta-1) f_bw T3 - u1, i.e. "
         "K = min{1+eta, (eta-1)T3/T1}. The printed bound wrongly excludes feasible gaits.",
-        "tests/test_bounds.py::test_v1_bound_printed_excludes_feasible_gait",
+        "tests/derive/test_bounds.py::test_v1_bound_printed_excludes_feasible_gait",
         (
             Check("v1 upper", lambda d: printed.V1_BOUNDS[1], lambda d: d.bounds.v1_upper[0]),
             Check(
@@ -108,7 +108,7 @@ RECORDS = (
         "agrees",
         "gamma = (beta T1 + u1)/f_u as printed. These are the two sides of tau1 and of tau2 in "
         "[0, ...], of which STEP 3's text states only the upper ones.",
-        "tests/test_bounds.py::test_bounds_by_sampling",
+        "tests/derive/test_bounds.py::test_bounds_by_sampling",
         more_checks=_tmin,
     ),
     Record(
@@ -118,7 +118,7 @@ RECORDS = (
         "Necessary (T3 > 0) but not sufficient, contrary to the text after it: the v1 "
         "interval is empty unless also T1 <= T rho/(1+rho) (eta-1)/(eta+1) (with the "
         "printed K: (eta-1)/(eta+2)).",
-        "tests/test_bounds.py::test_T1_printed_interval_not_sufficient",
+        "tests/derive/test_bounds.py::test_T1_printed_interval_not_sufficient",
         (
             Check(
                 "T1 upper (T3 > 0)", lambda d: printed.T1_BOUNDS[1], lambda d: d.bounds.T1_upper[0]
@@ -140,7 +140,7 @@ RECORDS = (
         "T f_fw/(1+rho) = f_bw (T1 + T3), i.e. T1 = 0; accordingly the derived T1 interval "
         "(0, T rho/(1+rho) (eta-1)/(eta+1)) is empty at eta = 1. The condition is eta > 1 "
         "(tau1 and tau2 also divide by f_u - f_bw).",
-        "tests/test_register.py::test_eta_1_admits_no_gait",
+        "tests/paper/test_register.py::test_eta_1_admits_no_gait",
         (
             Check("eta lower", lambda d: printed.ETA_LOWER, lambda d: sp.Integer(1)),
             Check(

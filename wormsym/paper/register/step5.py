@@ -19,7 +19,7 @@ RECORDS = (
         "Tmin = T(f_bw - f_fw)/(4 f_bw). The best Tmin is the vertex clipped to the part of "
         "the Tmin interval (eqn_bound_final_Tmin) where E(T) = L is attainable "
         "(wormsym.paper.second_problem.best_Tmin).",
-        "tests/test_optimal.py::test_P_u_is_convex_quadratic_in_Tmin",
+        "tests/derive/test_optimal.py::test_P_u_is_convex_quadratic_in_Tmin",
         (
             Check(
                 "degree of P_u in Tmin",
@@ -41,9 +41,9 @@ RECORDS = (
         "value of no gait: it falls below the friction floor f_fw/T of every periodic gait, "
         "even below 0 (T = 10, f_bw = 1, f_fw = 1/10, f_u = 5, L = 20, T1 = 1/3, u1 = 5, "
         "v1 = -6, Tmin = 2: W_T < 0, P_u = -0.0087; "
-        "test_unattainable_L_work_is_no_gaits_work in tests/test_register.py). Inside it "
+        "test_unattainable_L_work_is_no_gaits_work in tests/paper/test_register.py). Inside it "
         "P_u is the simulated P_u (tests/test_design.py).",
-        "tests/test_optimal_checks.py::test_attainable_interval_brackets_random_H",
+        "tests/derive/test_optimal.py::test_attainable_interval_brackets_random_H",
     ),
     Record(
         "unlabelled:problem2_V",
@@ -54,7 +54,7 @@ RECORDS = (
         "eqn_bound_final_u, and V at the upper bound of u1 is T beta f_u/(4 alpha) for every "
         "T1: the maximum of V is reached along that edge for every feasible T1, not at a "
         "particular T1.",
-        "tests/test_optimal_checks.py::test_problem2_V_claim",
+        "tests/derive/test_optimal.py::test_problem2_V_claim",
         (
             Check(
                 "claimed maximiser T1 vs the largest feasible T1",
@@ -70,7 +70,7 @@ RECORDS = (
         "Discussion: all admissible H, I meeting eqn_excursion_compute_final_L give the same power",
         "agrees",
         "W_{T,T1} under E(T) = L contains no integral of H or I.",
-        "tests/test_optimal_checks.py::test_complete_optimal_force_simulated",
+        "tests/test_design.py::test_complete_optimal_force_simulated",
         (
             Check(
                 "d W_T_L / d J_H + d W_T_L / d J_I",
@@ -85,7 +85,7 @@ RECORDS = (
         "agrees",
         "The co-states are linear with rates -1 and +1 (never zero), so each vanishes at most "
         "once: one switch per phase.",
-        "tests/test_optimal_checks.py::test_lp_reproduces_bang_bang",
+        "tests/paper/test_checks.py::test_lp_reproduces_bang_bang",
         (
             Check("|lambda1'|", lambda d: 1, lambda d: sp.Abs(d.optimal.lambda1_rate)),
             Check("|lambda2'|", lambda d: 1, lambda d: sp.Abs(d.optimal.lambda2_rate)),
