@@ -6,6 +6,7 @@ for each block (below; no wormsym derivation), never from the closed forms.
 
 from fractions import Fraction
 
+import pytest
 import sympy as sp
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
@@ -84,7 +85,7 @@ def _simulate(segments, masses, frictions, w0):
         t += dur
     M = masses[0] + masses[1]
     X = (masses[0] * x[0] + masses[1] * x[1]) / M
-    return X, work, max(d_samples) - min(d_samples), w
+    return X, work, max(d_samples) - min(d_samples), w, x
 
 
 @settings(max_examples=2)
@@ -113,7 +114,7 @@ def test_unequal_gait_against_exact_simulation(mass1, mass2, fw2, bw2):
     }
     assume(g.derivation.conditions_hold(pt))
     segs, w0 = ext.design(pt)
-    X, W, E, w_end = _simulate(
+    X, W, E, w_end, _ = _simulate(
         segs,
         (Fraction(str(mass1)), Fraction(str(mass2))),
         ((Fraction(1, 10), Fraction(1)), (Fraction(str(fw2)), Fraction(str(bw2)))),
@@ -123,3 +124,44 @@ def test_unequal_gait_against_exact_simulation(mass1, mass2, fw2, bw2):
     assert sp.nsimplify(g.X.subs(pt)) == sp.Rational(X.numerator, X.denominator)
     assert sp.nsimplify(g.W.subs(pt)) == sp.Rational(W.numerator, W.denominator)
     assert sp.nsimplify(g.E.subs(pt)) == sp.Rational(E.numerator, E.denominator)
+
+
+def _point(mass2, tmax=2):
+    return [1, mass2, R(1, 10), 1, R(1, 10), 1, 10, R(1, 3), R(1, 3), 2, tmax, 3, -4]
+
+
+@pytest.mark.parametrize("mass2", [R(9, 10), R(3, 2)])
+def test_periodic_tmax_repeats_d_exactly(mass2):
+    """T_max traded for "no drift": both blocks advance equally (independent integrator)."""
+    tm = ext.periodic_tmax_exact(_point(mass2))
+    assert tm.is_Rational
+    assert abs(float(tm) - ext.periodic_tmax([float(v) for v in _point(mass2)])) < 1e-9
+    pt = dict(zip(ext.PARAMETERS, _point(mass2, tm), strict=True))
+    assert ext.derive().derivation.conditions_hold(pt)
+    segs, w0 = ext.design(pt)
+    X, W, E, w_end, x = _simulate(
+        segs,
+        (Fraction(1), Fraction(str(mass2))),
+        ((Fraction(1, 10), Fraction(1)), (Fraction(1, 10), Fraction(1))),
+        [Fraction(str(v)) for v in w0],
+    )
+    assert w_end == [Fraction(str(v)) for v in w0]  # velocities repeat
+    assert x[0] == x[1] and x[0] > 0  # from x = (0, 0): equal advance, d repeats
+    # and the closed forms still give the motion's values
+    assert sp.nsimplify(ext.derive().X.subs(pt)) == sp.Rational(X.numerator, X.denominator)
+    r = ext.simulate_design_exact(_point(mass2, tm))
+    assert r.period_error == 0
+
+
+def test_mass_ratio_sweep_with_and_without_periodic_d():
+    plain = ext.mass_ratio_sweep([0.8, 1.3, 2.0])
+    tuned = ext.mass_ratio_sweep([0.8, 1.3, 2.0], periodic_d=True)
+    assert [r.conditions_hold for r in plain] == [True, True, False]
+    for r in plain[:2]:
+        assert r.relative_error < 1e-12 and r.period_error > 0.1  # as designed: d drifts
+    for r in tuned[:2]:
+        assert r.tuned and r.conditions_hold
+        assert r.period_error < 1e-12 and r.relative_error < 1e-12
+    assert not tuned[2].tuned and tuned[2].Tmax == 2.0  # none found: the point's T_max kept
+    with pytest.raises(ext.ParameterError, match="no T_max in"):
+        ext.periodic_tmax([float(v) for v in _point(2)])

@@ -7,11 +7,13 @@ work W_T and E(T) identical (``cancel`` to 0) to the paper-specific derivation.
 
 import functools
 
+import pytest
 import sympy as sp
 
 from wormsym.derive import boundary, excursion, gait, performance
 from wormsym.derive import schedule as S  # noqa: N812
 from wormsym.model import modes as model
+from wormsym.model.params import ParameterError
 from wormsym.model.symbols import JH, JI, T1, JGa, JGb, T, Tmin, f_bw, f_fw, u1, v1
 
 F1, F2a, F2b, F3, D2b, D3 = sp.symbols("F1 F2a F2b F3 D2b D3")
@@ -143,3 +145,19 @@ def test_generic_route_is_independent_of_the_paper_derivation():
         "'wormsym.derive.performance') if m in sys.modules]; print(bad); assert not bad"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_float_condition_evaluator_agrees_with_the_exact_decision():
+    from fractions import Fraction
+
+    from wormsym.derive import wave
+
+    d = wave.derive(3)
+    ev = d.derivation.condition_evaluator(wave.PARAMETERS)
+    for push in (Fraction(7, 10), Fraction(3), Fraction(11, 10), Fraction(1, 5)):
+        pt = wave.WavePoint(push=push)
+        floats = [float(v) for v in pt.values().values()]
+        assert set(ev(*floats)) == set(d.failed_conditions(pt)), push
+    assert ev(*[float(v) for v in wave.WavePoint(push=Fraction(3)).values().values()])
+    with pytest.raises(ParameterError, match="not among the parameters"):
+        d.derivation.condition_evaluator(wave.PARAMETERS[:-1])

@@ -35,6 +35,7 @@ from functools import cache
 import sympy as sp
 
 from wormsym.derive import schedule as S  # noqa: N812
+from wormsym.model.params import ParameterError
 from wormsym.model.symbols import T1, T, Tmax, Tmin, u1, v1
 
 #: the masses and friction pairs of the two blocks
@@ -276,6 +277,9 @@ class SweepRow:
     ----------
     ratio : float
         ``m2 / m1``.
+    Tmax : float
+        The second half's ``T_max`` used (the point's, or the one that makes ``d``
+        periodic, :func:`periodic_tmax`).
     conditions_hold : bool
         The derivation's conditions hold (slack 1e-9): only then are the closed forms
         the gait's values.
@@ -285,9 +289,13 @@ class SweepRow:
         The exact event-driven route (floats) under the design's force.
     period_error : float
         The simulation's ``period_error`` (velocities and excursion after a period).
+    tuned : bool
+        ``T_max`` was tuned for a periodic ``d`` (``periodic_d`` and a solution found;
+        where none exists the point's ``T_max`` is kept and this is ``False``).
     """
 
     ratio: float
+    Tmax: float
     conditions_hold: bool
     X: float
     W: float
@@ -295,6 +303,7 @@ class SweepRow:
     X_sim: float
     W_sim: float
     period_error: float
+    tuned: bool = False
 
     @property
     def relative_error(self) -> float:
@@ -302,7 +311,164 @@ class SweepRow:
         return abs(self.X_sim - self.X) / abs(self.X) + abs(self.W_sim - self.W) / abs(self.W)
 
 
-def mass_ratio_sweep(ratios, point=SWEEP_POINT, slack: float = 1e-9) -> tuple[SweepRow, ...]:
+@cache
+def _evaluators(slack: float):
+    """Float evaluators of the gait: closed forms, force, conditions, drift of ``d``."""
+    g = derive()
+    dv = g.derivation
+    closed = sp.lambdify(PARAMETERS, [g.X, g.W, g.E], cse=True)
+    force = sp.lambdify(
+        PARAMETERS,
+        [*dv.schedule.durations, *dv.schedule.levels[0], *initial_velocities()],
+        cse=True,
+    )
+    drift = sp.lambdify(PARAMETERS, dv.displacement[1] - dv.displacement[0], cse=True)
+    return closed, force, dv.condition_evaluator(PARAMETERS, slack), drift
+
+
+_TMAX = PARAMETERS.index(Tmax)
+
+
+def periodic_tmax(
+    values, bracket: tuple[float, float] = (0.25, 6.0), grid: int = 96, slack: float = 1e-9
+) -> float:
+    """The ``T_max`` at which both blocks advance equally, so that ``d`` is periodic.
+
+    The design conditions repeat both velocities after a period, but with unequal
+    blocks they move unequal distances and ``d`` drifts by ``x2(T) - x1(T)`` (the
+    closed form of the route, ``displacement[1] - displacement[0]``). Here the second
+    half's extremum time ``T_max`` is traded for the condition "no drift": a sign change
+    of the drift on a grid of ``bracket`` where the derivation's conditions hold, then
+    bisection to the float resolution.
+
+    Parameters
+    ----------
+    values : sequence of float
+        Values of :data:`PARAMETERS` (the entry of ``T_max`` is ignored).
+    bracket : (float, float)
+        The search interval for ``T_max``.
+    grid : int
+        Grid points for the sign change.
+    slack : float
+        Slack of the condition check.
+
+    Raises
+    ------
+    ParameterError
+        If the drift has no sign change on the grid where the conditions hold.
+    """
+    _, _, failed, drift = _evaluators(slack)
+    pt = [float(v) for v in values]
+
+    def f(tm: float) -> float:
+        pt[_TMAX] = tm
+        return float(drift(*pt))
+
+    def ok(tm: float) -> bool:
+        pt[_TMAX] = tm
+        return not failed(*pt)
+
+    lo, hi = bracket
+    xs = [lo + (hi - lo) * k / (grid - 1) for k in range(grid)]
+    for a, b in zip(xs, xs[1:], strict=False):
+        fa, fb = f(a), f(b)
+        if fa * fb <= 0 and ok(a) and ok(b):
+            for _ in range(200):
+                mid = 0.5 * (a + b)
+                if mid in (a, b):
+                    break
+                fm = f(mid)
+                if fa * fm <= 0:
+                    b, fb = mid, fm
+                else:
+                    a, fa = mid, fm
+            return a if abs(fa) <= abs(fb) else b
+    raise ParameterError(
+        f"no T_max in [{lo}, {hi}] makes d periodic where the gait's conditions hold"
+    )
+
+
+def periodic_tmax_exact(values) -> sp.Rational:
+    """The exact ``T_max`` of :func:`periodic_tmax` at a rational point.
+
+    With every other parameter rational, the drift ``x2(T) - x1(T)`` of the route is a
+    polynomial of degree one in ``T_max`` (checked here, not assumed), so its root is
+    rational and the design's force is rational: an exact simulation then repeats ``d``
+    exactly (``period_error == 0``).
+
+    Parameters
+    ----------
+    values : sequence
+        Rational values of :data:`PARAMETERS` (numbers or ``"p/q"`` strings); the entry
+        of ``T_max`` is ignored.
+
+    Raises
+    ------
+    ParameterError
+        If the drift is not of degree one in ``T_max`` at this point.
+    """
+    vals = {k: sp.Rational(str(v)) for k, v in zip(PARAMETERS, values, strict=True) if k != Tmax}
+    drift = derive().derivation.displacement
+    num, den = sp.fraction(sp.cancel(sp.together((drift[1] - drift[0]).subs(vals))))
+    poly = sp.Poly(num, Tmax)
+    if poly.degree() != 1 or den.has(Tmax):
+        raise ParameterError(
+            f"the drift of d is not of degree one in T_max at this point (degree "
+            f"{poly.degree()}): no closed-form periodic T_max"
+        )
+    c1, c0 = poly.all_coeffs()
+    return sp.Rational(-c0 / c1)
+
+
+def _simulate(pt, force, npc):
+    from wormsym.simulate.chain import simulate_chain
+    from wormsym.simulate.force import PiecewiseConstant
+
+    fv = [float(v) for v in force(*pt)]
+    durs, levs, w0 = fv[:npc], fv[npc : 2 * npc], fv[2 * npc :]
+    br = [0.0]
+    for dd in durs:
+        br.append(br[-1] + dd)
+    f = PiecewiseConstant(tuple(br), tuple(levs), periodic=True)
+    blocks = [(pt[0], pt[2], pt[3]), (pt[1], pt[4], pt[5])]
+    return simulate_chain(blocks, [f], [0.0, 0.0], w0, (0.0, pt[6]), exact=False)
+
+
+def simulate_design_exact(values):
+    """One period of the design at a rational point, simulated in rational arithmetic.
+
+    Parameters
+    ----------
+    values : sequence
+        Rational values of :data:`PARAMETERS` (numbers or ``"p/q"`` strings).
+
+    Returns
+    -------
+    wormsym.simulate.chain.ChainResult
+        On ``[0, T]`` from ``x = (0, 0)`` and the design's initial velocities.
+    """
+    from fractions import Fraction
+
+    from wormsym.simulate.chain import simulate_chain
+    from wormsym.simulate.force import PiecewiseConstant
+
+    vals = {k: sp.Rational(str(v)) for k, v in zip(PARAMETERS, values, strict=True)}
+    segs, w0 = design(vals)
+    br = [Fraction(0)]
+    for d, _ in segs:
+        br.append(br[-1] + Fraction(str(d)))
+    f = PiecewiseConstant(tuple(br), tuple(Fraction(str(v)) for _, v in segs), periodic=True)
+    fr = [Fraction(str(vals[k])) for k in (m1, f_fw1, f_bw1, m2, f_fw2, f_bw2)]
+    blocks = [tuple(fr[:3]), tuple(fr[3:])]
+    zero = Fraction(0)
+    return simulate_chain(
+        blocks, [f], [zero, zero], [Fraction(str(w)) for w in w0], (zero, Fraction(str(vals[T])))
+    )
+
+
+def mass_ratio_sweep(
+    ratios, point=SWEEP_POINT, slack: float = 1e-9, periodic_d: bool = False
+) -> tuple[SweepRow, ...]:
     """The gait of :func:`derive` at ``point`` for every ``m2 / m1`` in ``ratios``.
 
     Parameters
@@ -314,6 +480,8 @@ def mass_ratio_sweep(ratios, point=SWEEP_POINT, slack: float = 1e-9) -> tuple[Sw
     slack : float
         Slack of the float condition check
         (:meth:`~wormsym.derive.schedule.Derivation.condition_evaluator`).
+    periodic_d : bool
+        Replace the point's ``T_max`` by :func:`periodic_tmax` at every ratio.
 
     Returns
     -------
@@ -321,34 +489,23 @@ def mass_ratio_sweep(ratios, point=SWEEP_POINT, slack: float = 1e-9) -> tuple[Sw
     """
     from fractions import Fraction
 
-    from wormsym.simulate.chain import simulate_chain
-    from wormsym.simulate.force import PiecewiseConstant
-
-    g = derive()
-    dv = g.derivation
-    closed = sp.lambdify(PARAMETERS, [g.X, g.W, g.E], cse=True)
-    force = sp.lambdify(
-        PARAMETERS,
-        [*dv.schedule.durations, *dv.schedule.levels[0], *initial_velocities()],
-        cse=True,
-    )
-    failed = dv.condition_evaluator(PARAMETERS, slack)
-    npc = len(dv.schedule.durations)
+    closed, force, failed, _ = _evaluators(slack)
+    npc = len(derive().derivation.schedule.durations)
     rows = []
     for r in ratios:
         pt = [float(Fraction(str(v))) if v is not None else float(r) for v in point]
+        tuned = False
+        if periodic_d:
+            try:
+                pt[_TMAX], tuned = periodic_tmax(pt, slack=slack), True
+            except ParameterError:
+                pass  # no periodic-d T_max at this ratio: the row says so (tuned False)
         X, W, E = (float(v) for v in closed(*pt))
-        fv = [float(v) for v in force(*pt)]
-        durs, levs, w0 = fv[:npc], fv[npc : 2 * npc], fv[2 * npc :]
-        br = [0.0]
-        for dd in durs:
-            br.append(br[-1] + dd)
-        f = PiecewiseConstant(tuple(br), tuple(levs), periodic=True)
-        blocks = [(pt[0], pt[2], pt[3]), (pt[1], pt[4], pt[5])]
-        res = simulate_chain(blocks, [f], [0.0, 0.0], w0, (0.0, pt[6]), exact=False)
+        res = _simulate(pt, force, npc)
         rows.append(
             SweepRow(
                 ratio=float(r),
+                Tmax=pt[_TMAX],
                 conditions_hold=not failed(*pt),
                 X=X,
                 W=W,
@@ -356,6 +513,7 @@ def mass_ratio_sweep(ratios, point=SWEEP_POINT, slack: float = 1e-9) -> tuple[Sw
                 X_sim=float(res.com_distance),
                 W_sim=float(res.actuator_work[0]),
                 period_error=float(res.period_error),
+                tuned=tuned,
             )
         )
     return tuple(rows)
