@@ -78,7 +78,7 @@ class Schedule:
     ----------
     durations : tuple
         Durations of the pieces; the period is their sum.
-    levels : tuple of tuples
+    levels : tuple of tuple
         ``levels[k][j]``: the force of actuator ``k`` on piece ``j``.
     """
 

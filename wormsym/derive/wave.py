@@ -39,8 +39,8 @@ __all__ = [
     "entries",
 ]
 
-#: block mass, friction pair, push ``A`` and slot length ``tau`` (period ``N tau``)
 m, f_fw, f_bw, A, tau = sp.symbols("m f_fw f_bw A tau", positive=True)
+#: block mass, friction pair, push ``A`` and slot length ``tau`` (period ``N tau``)
 PARAMETERS = (m, f_fw, f_bw, A, tau)
 
 

@@ -9,7 +9,7 @@ is :mod:`wormsym.simulate.chain` (exact, rational on rational data); this module
 the model layer: the :class:`Crawler` dataclass, TOML model files, the built-in
 models and the report of a simulated period.
 
-Model files (TOML, read with :mod:`tomllib`)::
+Model files (TOML, read with ``tomllib``)::
 
     name = "three-piece"
     period = 6                   # T; numbers may be fractions written as strings: "9/4"

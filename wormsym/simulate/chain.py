@@ -265,7 +265,7 @@ class ChainResult(ChainQuantities):
     Every quantity is computed from the tracks with the arithmetic of the inputs
     (exact Fractions on rational data). ``d_k = x_{k+1} - x_k``. ``X``, ``V``, the
     kinetic energy change, ``E_k`` and ``period_error`` come from
-    :class:`~wormsym.simulate.common.ChainQuantities` (shared with the ODE route).
+    ``wormsym.simulate.common.ChainQuantities`` (shared with the ODE route).
     """
 
     blocks: tuple[Block, ...]
@@ -422,7 +422,7 @@ class ChainResult(ChainQuantities):
 
     @property
     def dissipation(self) -> list:
-        """Per block, the energy friction dissipates: ``f_fw`` or ``f_bw`` times the path."""
+        """The energy friction dissipates, per block (``f_fw`` or ``f_bw`` times the path)."""
         out = []
         for blk, tr in zip(self.blocks, self.tracks, strict=True):
             d = 0 * blk.f_fw
@@ -509,7 +509,7 @@ class ChainResult(ChainQuantities):
         return out
 
     def check_finite(self) -> None:
-        """Raise :class:`SimulationError` if a float result left the float range."""
+        """Raise :class:`~wormsym.simulate.SimulationError` if a float result overflowed."""
         vals = [*self.final_state[0], *self.final_state[1]]
         vals += [max(abs(v) for v in tr.v1) for tr in self.tracks]
         for v in vals:

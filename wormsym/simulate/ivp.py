@@ -72,7 +72,7 @@ class Stretch:
         Per actuator, ``int f_k (x_{k+1}' - x_k') dt`` and its positive part.
     dissipation : tuple
         Per block, the friction dissipation.
-    rel_zeros : tuple of tuples
+    rel_zeros : tuple of tuple
         Per actuator, times where ``x_{k+1}' = x_k'`` (extrema of ``d_k``).
     dense : callable
         ``dense(t) -> array`` of ``(x_0..x_{N-1}, v_0..v_{N-1})``.
@@ -423,11 +423,11 @@ class IvpChainResult(ChainQuantities):
 
     Attributes
     ----------
-    blocks : tuple of Block
+    blocks : tuple of wormsym.simulate.chain.Block
         Rear to front, with float mass and friction.
-    forces : tuple of Profile
+    forces : tuple of wormsym.simulate.force.PiecewiseConstant
         The ``N - 1`` actuator forces.
-    stretches : list of Stretch
+    stretches : list of wormsym.simulate.ivp.Stretch
         In time order, tiling ``[t_start, t_end]`` (each: all regimes fixed).
     rtol : float
         The ``solve_ivp`` relative tolerance of the run.
@@ -542,7 +542,7 @@ class IvpChainResult(ChainQuantities):
         """Block ``i``'s modes: ``[{start, end, state}, ...]``, equal states merged.
 
         Consecutive stretches with the same regime of block ``i`` are one mode; the
-        names are :data:`wormsym.simulate.chain.STATE_NAMES` (a block stuck at a
+        names are ``wormsym.simulate.chain.STATE_NAMES`` (a block stuck at a
         static threshold is ``"stuck"``). Zero-length stretches are dropped.
         """
         out: list[dict] = []
