@@ -60,6 +60,7 @@ SYMPY_FREE = (
     "wormsym.model.labels",
     "wormsym.model.cases",
     "wormsym.model.crawler",
+    "wormsym.model.waves",
 )
 #: the one symbolic module inside a SymPy-free layer (the optimiser's closed forms)
 SYMPY_ALLOWED = ("wormsym.optimize.symbolic",)
