@@ -27,3 +27,33 @@ def test_force_figure_is_labelled():
     (ax,) = fig.axes
     assert ax.get_xlabel() == "t" and ax.get_title() == "force"
     assert [x.get_text() for x in ax.texts] == ["t2"]
+
+
+def test_mass_ratio_figure_shows_closed_forms_only_where_valid():
+    r = np.array([0.5, 1.0, 1.5, 2.0])
+    X, W = np.array([4.0, 5.0, 6.0, 7.0]), np.array([1.0, 1.0, 1.5, 2.0])
+    valid = [False, True, True, False]
+    fig = plots.mass_ratio_figure(r, X, W, X + 0.1, W, valid, T=2.0)
+    left, right = fig.axes
+    closed, sim = left.lines
+    y = closed.get_ydata()
+    assert np.isnan(y[0]) and np.isnan(y[3]) and y[1] == 2.5 and y[2] == 3.0  # X / T
+    np.testing.assert_allclose(sim.get_ydata(), (X + 0.1) / 2.0)
+    np.testing.assert_allclose(right.lines[0].get_ydata()[1:3], [0.2, 0.25])  # W / X
+    assert left.get_xlabel() == "m2/m1" and right.get_ylabel() == "work per distance W/X"
+
+
+def test_wave_and_excursion_figures():
+    n = np.array([2, 3, 4])
+    fig = plots.wave_figure(
+        n, [0.3, 0.2, 0.1], [0.3, 0.2, 0.1], [0.2, 0.3, 0.4], [0.2, 0.3, 0.4], [0.5, 0.7, 0.9]
+    )
+    assert [len(a.lines) for a in fig.axes] == [2, 3]
+    assert list(fig.axes[0].get_xticks()) == [2, 3, 4]
+    t = np.linspace(0, 1, 5)
+    d = np.vstack([np.sin(t), np.cos(t)])
+    fig = plots.excursions_figure(t, d, [0.0, 0.5], [0.9, 1.0])
+    (ax,) = fig.axes
+    assert len(ax.lines) == 2 + 4  # two excursions, a min and a max line each
+    flat = [ln.get_ydata()[0] for ln in ax.lines if len(set(ln.get_ydata())) == 1]
+    assert sorted(flat) == [0.0, 0.5, 0.9, 1.0]

@@ -151,9 +151,12 @@ def mass_ratio_figure(ratio, X, W, X_sim, W_sim, valid, T: float):
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
     r = np.asarray(ratio)
     ok = np.asarray(valid, dtype=bool)
-    ax[0].plot(r, np.asarray(X) / T, "-", label="closed form (where derived)")
+    # the closed forms are the gait's values only where the conditions hold: gaps elsewhere
+    Xc = np.where(ok, np.asarray(X, dtype=float), np.nan)
+    Wc = np.where(ok, np.asarray(W, dtype=float), np.nan)
+    ax[0].plot(r, Xc / T, "-", label="closed form (where its conditions hold)")
     ax[0].plot(r, np.asarray(X_sim) / T, "o", ms=3, label="exact simulation")
-    ax[1].plot(r, np.asarray(W) / np.asarray(X), "-", label="closed form")
+    ax[1].plot(r, Wc / Xc, "-", label="closed form")
     ax[1].plot(r, np.asarray(W_sim) / np.asarray(X_sim), "o", ms=3, label="exact simulation")
     for a, lab in zip(ax, ("V", "work per distance W/X"), strict=True):
         if ok.any():
