@@ -19,8 +19,15 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize, root
 
+from wormsym.optimize.slsqp import (
+    Layout,
+    LocalProblem,
+    PolishOptions,
+    SlsqpOptions,
+    multi_start,
+    polish,
+)
 from wormsym.simulate.chain import simulate_chain
 from wormsym.simulate.force import PiecewiseConstant
 
@@ -137,75 +144,41 @@ def optimize_crawler(
     t0 = time.perf_counter()
     best = eg if problem == "speed" else None  # an admissible gait is a speed candidate too
     nv = N - 1
-    for s_i, (durs0, F0, v) in enumerate(starts):
-        if time.perf_counter() - t0 > budget:
-            break
+    # x = [d_1 .. d_K, F[0, :], .., F[N - 2, :], v_1 .. v_N] (forces row-major (N - 1, K))
+    layout = Layout(K, nv * K, N, T, f_u)
+    lp = LocalProblem(
+        layout=layout,
+        run=lambda durs, forces, v0: _run(blocks, durs, forces.reshape(nv, K), v0),
+        value=(
+            (lambda r: -r["X"] / T)
+            if problem == "speed"
+            else (lambda r: 100 * r["W"] / (T * r["X"]))
+        ),
+        residuals=lambda r: r["dv"] + r["dd"] + [(e - L) / L for e in r["E"]],
+        n_eq=N + 2 * nv,
+        polish_residuals=lambda r: r["dv"] + r["dd"] + [e - L for e in r["E"]],
+        slsqp=SlsqpOptions(150, ftol=1e-13, eps=1e-8),
+        polish=PolishOptions("lm", xtol=1e-15, ftol=1e-15),
+    )
+
+    def setup(start):
+        durs0, F0, v = start
         if durs0 is None:
             durs0 = np.full(K, T / K)
             v = np.zeros(N)
             for _ in range(30):  # let the velocities settle to the start's periodic orbit
                 r = _run(blocks, durs0, F0, v)
                 v = np.asarray(v) + np.asarray(r["dv"])
-        x0 = np.concatenate([durs0, F0.ravel(), v])
-        cache: dict = {}
+        return lp, np.concatenate([durs0, F0.ravel(), v])
 
-        def ev(x, cache=cache):
-            key = x.tobytes()
-            if key not in cache:
-                try:
-                    cache[key] = (
-                        None
-                        if np.any(x[:K] <= 0)
-                        else _run(blocks, x[:K], x[K : K + nv * K].reshape(nv, K), x[K + nv * K :])
-                    )
-                except Exception:  # noqa: BLE001 (an infeasible trial point)
-                    cache[key] = None
-            return cache[key]
-
-        def obj(x, ev=ev):
-            if time.perf_counter() - t0 > budget:
-                raise TimeoutError
-            r = ev(x)
-            if r is None or r["X"] <= 0:
-                return 1e3
-            return -r["X"] / T if problem == "speed" else 100 * r["W"] / (T * r["X"])
-
-        def eqs(x, ev=ev):
-            r = ev(x)
-            if r is None:
-                return np.full(N + 2 * nv, 1e3)
-            return np.array(r["dv"] + r["dd"] + [(e - L) / L for e in r["E"]])
-
-        cons = [{"type": "eq", "fun": eqs}, {"type": "eq", "fun": lambda x: np.sum(x[:K]) - T}]
-        bnds = [(1e-6, T)] * K + [(-f_u, f_u)] * (nv * K) + [(None, None)] * N
-        try:
-            res = minimize(
-                obj,
-                x0,
-                method="SLSQP",
-                bounds=bnds,
-                constraints=cons,
-                options={"maxiter": 150, "ftol": 1e-13, "eps": 1e-8},
-            )
-        except TimeoutError:
-            break
-        x = res.x.copy()
+    for trial in multi_start(starts, setup, t0, budget):
+        ev, x = trial.ev, trial.x
         # Newton polish of the 3N - 2 equations in the velocities and 2 forces per actuator
-        free = list(range(K + nv * K, K + nv * K + N))
+        free = list(range(layout.vel_start, layout.vel_start + N))
         free += [K + k * K + j for k in range(nv) for j in range(2)][: 2 * N - 2]
-
-        def polish(z, x=x, free=free, ev=ev):
-            y = x.copy()
-            y[free] = z
-            r = ev(y)
-            if r is None:
-                return np.full(len(free), 1e3)
-            return np.array(r["dv"] + r["dd"] + [e - L for e in r["E"]])
-
-        sol = root(polish, x[free], method="lm", options={"xtol": 1e-15, "ftol": 1e-15})
         y = x.copy()
-        y[free] = sol.x
-        if np.all(np.abs(y[K : K + nv * K]) <= f_u):
+        y[free] = polish(ev, x, free)
+        if layout.forces_within(y):
             x = y
         r = ev(x)
         if r is None:
@@ -228,8 +201,9 @@ def optimize_crawler(
         )
         if progress:
             print(
-                f"wormsym optimize (crawler): start {s_i + 1}/{len(starts)}: V = {g.V:.6g}, "
-                f"P_u = {g.P_u:.6g}, admissible = {ok}, {time.perf_counter() - t0:.1f} s",
+                f"wormsym optimize (crawler): start {trial.index + 1}/{len(starts)}: "
+                f"V = {g.V:.6g}, P_u = {g.P_u:.6g}, admissible = {ok}, "
+                f"{time.perf_counter() - t0:.1f} s",
                 file=sys.stderr,
                 flush=True,
             )

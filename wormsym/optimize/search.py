@@ -15,8 +15,17 @@ import sys
 import time
 
 import numpy as np
-from scipy.optimize import minimize, root
 
+from wormsym.optimize.slsqp import (
+    Evaluator,
+    Layout,
+    LocalProblem,
+    PolishOptions,
+    SlsqpOptions,
+    minimize_slsqp,
+    multi_start,
+    polish,
+)
 from wormsym.simulate import PiecewiseConstant
 
 __all__ = ["improve", "symmetric_search", "default_starts", "lean_period"]
@@ -37,8 +46,53 @@ def _run(prob, durs, vals, w0):
     return _lean(prob, [float(x) for x in durs], [float(x) for x in vals], w0)
 
 
+def _objective(prob):
+    """The SLSQP objective of a two-block result ``r`` (``r["X"] > 0``).
+
+    ``P_u / floor`` (energy) or ``-V`` (speed).
+    """
+    T = prob.T
+
+    def value(r):
+        return r["W"] / (T * r["X"]) / prob.floor if prob.problem == "energy" else -r["X"] / T
+
+    return value
+
+
+def _local_problem(prob, layout: Layout, run, drift: bool, maxiter: int, xtol: float):
+    """The two-block :class:`~wormsym.optimize.slsqp.LocalProblem` of ``prob``.
+
+    The equalities are the periodic velocities ``r["w"]`` (two), the periodic ``d``
+    (``r["drift"]``, if ``drift``: a symmetric force has it by construction) and, for
+    ``E = L``, the excursion (scaled by ``L`` for SLSQP); for ``E <= L`` an inequality.
+    """
+    L = prob.L
+    equal = prob.excursion == "equal"
+
+    def equations(r, scale):
+        out = [r["w"][0], r["w"][1]] + ([r["drift"]] if drift else [])
+        if equal:
+            out.append((r["E"] - L) / L if scale else r["E"] - L)
+        return out
+
+    return LocalProblem(
+        layout=layout,
+        run=run,
+        value=_objective(prob),
+        residuals=lambda r: equations(r, True),
+        n_eq=2 + drift + equal,
+        polish_residuals=lambda r: equations(r, False),
+        slsqp=SlsqpOptions(maxiter),
+        polish=PolishOptions("hybr", xtol),
+        slack=None if equal else (lambda r: (L - (r or {"E": 2 * L})["E"]) / L),
+    )
+
+
 def improve(gait, prob, progress: bool = False, maxiter: int = 60, budget: float = 40.0):
     """A better admissible gait near ``gait``, or None.
+
+    The unknowns are ``x = [d_1 .. d_N, f_1 .. f_N, x1'(0), x2'(0)]`` (the ``N``
+    segments' durations and forces, then the velocities); see :mod:`wormsym.optimize.slsqp`.
 
     Parameters
     ----------
@@ -58,86 +112,33 @@ def improve(gait, prob, progress: bool = False, maxiter: int = 60, budget: float
     t0 = time.perf_counter()
     N = len(gait.segments)
     x0 = np.array([s[0] for s in gait.segments] + [s[1] for s in gait.segments] + list(gait.state0))
-    T, L = prob.T, prob.L
-    cache: dict = {}
-
-    def ev(x):
-        key = x.tobytes()
-        if key not in cache:
-            durs, vals, w0 = x[:N], x[N : 2 * N], x[2 * N :]
-            if np.any(durs <= 0):
-                cache[key] = None
-            else:
-                try:
-                    cache[key] = _run(prob, durs, vals, w0)
-                except Exception:  # noqa: BLE001 (an infeasible trial point)
-                    cache[key] = None
-        return cache[key]
-
-    def obj(x):
-        if time.perf_counter() - t0 > budget:
-            raise TimeoutError
-        r = ev(x)
-        if r is None or r["X"] <= 0:
-            return 1e3
-        return r["W"] / (T * r["X"]) / prob.floor if prob.problem == "energy" else -r["X"] / T
-
-    def eqs(x):
-        r = ev(x)
-        if r is None:
-            return np.full(4 if prob.excursion == "equal" else 3, 1e3)
-        out = [r["w"][0], r["w"][1], r["drift"]]
-        if prob.excursion == "equal":
-            out.append((r["E"] - L) / L)
-        return np.array(out)
-
-    cons = [
-        {"type": "eq", "fun": eqs},
-        {"type": "eq", "fun": lambda x: np.sum(x[:N]) - T},
-    ]
-    if prob.excursion == "at-most":
-        cons.append({"type": "ineq", "fun": lambda x: (L - (ev(x) or {"E": 2 * L})["E"]) / L})
-    bnds = [(1e-6, T)] * N + [(-prob.f_u, prob.f_u)] * N + [(None, None)] * 2
-    try:
-        res = minimize(
-            obj,
-            x0,
-            method="SLSQP",
-            bounds=bnds,
-            constraints=cons,
-            options={"maxiter": maxiter, "ftol": 1e-12, "eps": 1e-7},
+    layout = Layout(N, N, 2, prob.T, prob.f_u)
+    ev = Evaluator(
+        _local_problem(
+            prob,
+            layout,
+            lambda durs, vals, w0: _run(prob, durs, vals, w0),
+            drift=True,
+            maxiter=maxiter,
+            xtol=1e-14,
         )
-        x = res.x
-    except TimeoutError:
+    )
+    x = minimize_slsqp(ev, x0, t0, budget)
+    if x is None:
         return None
     if progress:
         print(
             f"wormsym optimize: local search {time.perf_counter() - t0:.1f} s, "
-            f"{len(cache)} simulations",
+            f"{len(ev)} simulations",
             file=sys.stderr,
             flush=True,
         )
     # Newton polish: velocities, the first force and the first/last durations
-    x = x.copy()
-    x[N : 2 * N] = np.clip(x[N : 2 * N], -prob.f_u, prob.f_u)
-    x[:N] *= T / np.sum(x[:N])
+    x = layout.project(x)
     free = [2 * N, 2 * N + 1, N]
     if prob.excursion == "equal":
         free.append(N + 1)
-
-    def polish(z):
-        y = x.copy()
-        y[free] = z
-        r = ev(y)
-        if r is None:
-            return np.full(len(free), 1e3)
-        out = [r["w"][0], r["w"][1], r["drift"]]
-        if prob.excursion == "equal":
-            out.append(r["E"] - L)
-        return np.array(out)
-
-    sol = root(polish, x[free], method="hybr", options={"xtol": 1e-14})
-    x[free] = sol.x
+    x[free] = polish(ev, x, free)
     if np.any(np.abs(x[N : 2 * N]) > prob.f_u) or np.any(x[:N] <= 0):
         return None
     g = Gait(
@@ -232,6 +233,9 @@ def symmetric_search(
 ):
     """Multi-start search over forces with ``f(t + T/2) = -f(t)`` (``K`` free half segments).
 
+    Per start the unknowns are ``x = [d_1 .. d_K, f_1 .. f_K, x1'(0), x2'(0)]`` on the
+    half period (durations summing to ``T / 2``); see :mod:`wormsym.optimize.slsqp`.
+
     Parameters
     ----------
     prob : wormsym.optimize.core.Problem
@@ -253,86 +257,33 @@ def symmetric_search(
     from wormsym.optimize.problem import Gait, admissible, measure
 
     t0 = time.perf_counter()
-    T, L = prob.T, prob.L
-    found = []
-    for n_start, (durs0, vals0, w00) in enumerate(starts):
-        if time.perf_counter() - t0 > budget:
-            break
+    T = prob.T
+
+    def setup(start):
+        durs0, vals0, w00 = start
         K = len(durs0)
         x0 = np.concatenate([np.asarray(durs0, float) * (T / 2) / np.sum(durs0), vals0, w00])
-        cache: dict = {}
+        return (
+            _local_problem(
+                prob,
+                Layout(K, K, 2, T / 2, prob.f_u),
+                lambda durs, vals, w0: _sym_run(prob, durs, vals, w0),
+                drift=False,
+                maxiter=maxiter,
+                xtol=1e-15,
+            ),
+            x0,
+        )
 
-        def ev(x, cache=cache, K=K):
-            key = x.tobytes()
-            if key not in cache:
-                if np.any(x[:K] <= 0):
-                    cache[key] = None
-                else:
-                    try:
-                        cache[key] = _sym_run(prob, x[:K], x[K : 2 * K], x[2 * K :])
-                    except Exception:  # noqa: BLE001 (an infeasible trial point)
-                        cache[key] = None
-            return cache[key]
-
-        def obj(x, ev=ev):
-            if time.perf_counter() - t0 > budget:
-                raise TimeoutError
-            r = ev(x)
-            if r is None or r["X"] <= 0:
-                return 1e3
-            if prob.problem == "energy":
-                return r["W"] / (T * r["X"]) / prob.floor
-            return -r["X"] / T
-
-        def eqs(x, ev=ev):
-            r = ev(x)
-            if r is None:
-                return np.full(3 if prob.excursion == "equal" else 2, 1e3)
-            out = [r["w"][0], r["w"][1]]
-            if prob.excursion == "equal":
-                out.append((r["E"] - L) / L)
-            return np.array(out)
-
-        cons = [
-            {"type": "eq", "fun": eqs},
-            {"type": "eq", "fun": lambda x, K=K: np.sum(x[:K]) - T / 2},
-        ]
-        if prob.excursion == "at-most":
-            cons.append(
-                {"type": "ineq", "fun": lambda x, ev=ev: (L - (ev(x) or {"E": 2 * L})["E"]) / L}
-            )
-        bnds = [(1e-6, T / 2)] * K + [(-prob.f_u, prob.f_u)] * K + [(None, None)] * 2
-        try:
-            res = minimize(
-                obj,
-                x0,
-                method="SLSQP",
-                bounds=bnds,
-                constraints=cons,
-                options={"maxiter": maxiter, "ftol": 1e-12, "eps": 1e-7},
-            )
-        except TimeoutError:
-            break
-        x = res.x.copy()
-        x[K : 2 * K] = np.clip(x[K : 2 * K], -prob.f_u, prob.f_u)
-        x[:K] *= (T / 2) / np.sum(x[:K])
+    found = []
+    for trial in multi_start(starts, setup, t0, budget):
+        n_start, layout = trial.index, trial.ev.problem.layout
+        K = layout.n_dur
+        x = layout.project(trial.x)
         free = [2 * K, 2 * K + 1] + (
             [K + int(np.argmin(np.abs(x[K : 2 * K])))] if prob.excursion == "equal" else []
         )
-
-        def polish(z, x=x, free=free, ev=ev):
-            y = x.copy()
-            y[free] = z
-            r = ev(y)
-            if r is None:
-                return np.full(len(free), 1e3)
-            out = [r["w"][0], r["w"][1]]
-            if prob.excursion == "equal":
-                out.append(r["E"] - L)
-            return np.array(out)
-
-        sol = root(polish, x[free], method="hybr", options={"xtol": 1e-15})
-        x[free] = sol.x
+        x[free] = polish(trial.ev, x, free)
         if np.all(np.abs(x[K : 2 * K]) <= prob.f_u) and np.all(x[:K] > 0):
             segs = [[float(a), float(b)] for a, b in zip(x[:K], x[K : 2 * K], strict=True)]
             segs = segs + [[a, -b] for a, b in segs]
