@@ -250,3 +250,133 @@ def test_attainable_ends_by_simulation(p):
         s = summary(r, float(Tv))
         assert [m["case"] for m in s["modes"]] == [1, 2, 3, 4, 5, 6]
         np.testing.assert_allclose(s["E"], float(p[want]), rtol=1e-9)
+
+
+# --- a degenerate attainable band (E_min = E_max) --------------------------------------
+#
+# sigma_H = -(2 T1 f_bw + u1 + v1)/(f_u - f_bw) and sigma_I = -(u1 + v1)/(f_u - f_bw) (the
+# f_u arcs of H and I). On the feasible set v1 <= v1_hi = -2 T1 f_bw - u1, so u1 + v1 < 0:
+# sigma_I = 0 never happens. sigma_I = T3 is v1 = -(f_u - f_bw) T3 - u1 (a v1_lo term);
+# sigma_H = T1 is v1 = -T1 (f_bw + f_u) - u1 (the other v1_lo term); sigma_H = 0 is
+# v1 = v1_hi. Both sigma_I = T3 and sigma_H = T1 hold where the two v1_lo terms meet:
+# T1 (f_bw + f_u) = (f_u - f_bw) T3, i.e. T1 = (f_u - f_bw) T f_fw / (2 f_u (f_bw + f_fw)),
+# below T1_hi = (f_u - f_bw) T f_fw / ((f_bw + f_fw)(f_bw + f_u)): feasible. sigma_H = 0
+# with sigma_I = T3 needs v1_hi = v1_lo, i.e. T1 = T1_hi, which the open bound refuses.
+# With T = 10, f_bw = 2, f_fw = 1, f_u = 4: T1 = 2*10*1/(2*4*3) = 5/6, v1 = -5 - u1; u1 = 3
+# and Tmin = 1 lie inside [25/12, 15/4] and [41/48, 59/48]. H and I are then f_u on all
+# of case 1 and case 3 (whatever lambda), and the excursion of that force is the one
+# value of the band: L = 5627/144, checked below by the exact simulator (tests/direct.py).
+DEGENERATE = dict(
+    T=Fraction(10),
+    f_bw=Fraction(2),
+    f_fw=Fraction(1),
+    f_u=Fraction(4),
+    L=Fraction(5627, 144),
+    T1=Fraction(5, 6),
+    u1=Fraction(3),
+    v1=Fraction(-8),
+    Tmin=Fraction(1),
+)
+
+
+def _exact_excursion(run_arcs, q):
+    """``(E, modes)`` of the force built from ``run_arcs``, simulated in exact arithmetic."""
+    arcs = [(sp.Rational(a), sp.Rational(b), sp.Rational(F)) for a, b, F in run_arcs]
+    Th = sp.Rational(q["T"]) / 2
+    segs = arcs + [(a + Th, b + Th, -F) for a, b, F in arcs]
+    w0 = (sp.Rational(q["u1"] - q["v1"]), sp.Rational(q["u1"] + q["v1"]))
+    pcs = simulate_exact_sym(segs, sp.Rational(q["f_fw"]), sp.Rational(q["f_bw"]), w0)
+    (_, dlo), (_, dhi) = d_extrema(pcs)
+    return sp.nsimplify(dhi - dlo), [m for m, _ in merged_modes(pcs)]
+
+
+def test_degenerate_band_point_is_accepted_and_meets_L_exactly():
+    """E_min = E_max = L: accepted by every route, p_H = p_I = 0 (the arcs at the start
+    of their pieces), and the built force simulated exactly has E(T) = L exactly."""
+    q = DEGENERATE
+    k = q["f_u"] - q["f_bw"]
+    assert q["T1"] == k * q["T"] * q["f_fw"] / (2 * q["f_u"] * (q["f_bw"] + q["f_fw"]))
+    assert q["v1"] == -q["T1"] * (q["f_bw"] + q["f_u"]) - q["u1"]
+    num = numeric.evaluate_point(**q)
+    ex = exact.evaluate(GaitParameters(**q))
+    der = exact.evaluate(GaitParameters(**q), derived=True, strict=True)
+    for vals in (num, ex, der):
+        assert vals["L_attainable"] is True
+        assert (vals["p_H"], vals["p_I"], vals["lambda_L"]) == (0, 0, 0)
+    assert ex["sigma_H"] == q["T1"] and ex["sigma_I"] == ex["T3"]
+    run = simulate_gait(q, "optimal")
+    assert run.meets_L
+    # case 1 and case 3 are f_u throughout (the f_u arcs fill their pieces)
+    T3 = q["T"] / 2 - q["T1"] - Fraction(5, 3)  # T2 = T (f_bw - f_fw)/(2 (f_bw + f_fw))
+    assert run.arcs[0] == (0, q["T1"], q["f_u"])
+    assert run.arcs[-1] == (q["T"] / 2 - T3, q["T"] / 2, q["f_u"])
+    E, modes = _exact_excursion(run.arcs, q)
+    assert modes == [1, 2, 3, 4, 5, 6]
+    assert E == sp.Rational(5627, 144)  # = L, exactly
+    # the float evaluators (inputs rounded: the band has a width of rounding, lambda_L is
+    # far outside [0, 1] and clipped by the design): the force is within rounding of it
+    run = simulate_gait(q, "optimal", exact=False)
+    E, modes = _exact_excursion(run.arcs, q)
+    assert modes == [1, 2, 3, 4, 5, 6]
+    assert abs(E - sp.Rational(5627, 144)) < sp.Rational(1, 10**12) * 40
+    s = summary(run.result, float(q["T"]))
+    np.testing.assert_allclose(s["E"], float(q["L"]), rtol=1e-12)
+
+
+def test_degenerate_band_float_inputs_give_finite_arcs():
+    """The same point in floats (not exactly degenerate after rounding): finite p_H, p_I;
+    the band has a width of rounding and L is within FEAS_REL of it, so lambda_L (and
+    the formula p_H = lambda_L (T1 - sigma_H)) is far outside its range; the design clips
+    lambda_L to [0, 1] and the simulated excursion is L."""
+    q = {k: float(v) for k, v in DEGENERATE.items()}
+    vals = numeric.evaluate_point(**q)
+    assert vals["L_attainable"]
+    for key in ("p_H", "p_I", "lambda_L"):
+        assert np.isfinite(vals[key]), key
+    assert abs(vals["lambda_L"]) > 1e6  # the extrapolation the design must not take
+    _, r = simulate_design(q, "optimal")
+    np.testing.assert_allclose(summary(r, q["T"])["E"], q["L"], rtol=1e-9)
+
+
+def test_degenerate_band_neighbour_unchanged():
+    """v1 moved 1/10 inside its interval: the band has width, p_H and p_I are the
+    derivation's (unguarded) quotients, and the exact simulation meets L exactly."""
+    from wormsym.derive.optimal import attainable
+    from wormsym.export.exact import exact_values
+
+    q = dict(DEGENERATE, v1=Fraction(-79, 10))
+    e = exact.evaluate(GaitParameters(**q))
+    assert e["E_min"] < e["E_max"]
+    q["L"] = (e["E_min"] + e["E_max"]) / 2
+    e = exact.evaluate(GaitParameters(**q))
+    at = attainable()
+    sub = exact_values(GaitParameters(**q))
+    for key, expr in (("p_H", at.p_H), ("p_I", at.p_I), ("lambda_L", at.lam)):
+        want = sp.Rational(expr.xreplace(sub))
+        assert e[key] == Fraction(int(want.p), int(want.q)), key
+    assert e["lambda_L"] == Fraction(1, 2)
+    run = simulate_gait(q, "optimal")
+    E, modes = _exact_excursion(run.arcs, q)
+    assert modes == [1, 2, 3, 4, 5, 6]
+    assert E == sp.Rational(q["L"].numerator, q["L"].denominator)
+
+
+def test_degenerate_band_other_end_is_refused_by_the_T1_bound():
+    """sigma_H = 0 with sigma_I = T3 needs v1_lo = v1_hi, i.e. T1 = T1_hi (comment above):
+    the open bound of eqn_bound_final_T1 refuses it, in both routes, with that label."""
+    from wormsym.model.labels import BOUND_LABEL
+
+    q = dict(DEGENERATE)
+    k = q["f_u"] - q["f_bw"]
+    q["T1"] = k * q["T"] * q["f_fw"] / ((q["f_bw"] + q["f_fw"]) * (q["f_bw"] + q["f_u"]))
+    q["v1"] = -2 * q["T1"] * q["f_bw"] - q["u1"]  # v1_hi: sigma_H = 0
+    assert q["T1"] == Fraction(10, 9)
+    T3 = (q["T"] * q["f_fw"] - q["T1"] * (q["f_bw"] + q["f_fw"])) / (q["f_bw"] + q["f_fw"])
+    assert -(q["u1"] + q["v1"]) / k == T3  # sigma_I = T3: the band would be one value
+    want = f"{BOUND_LABEL['T1']} is violated"
+    with pytest.raises(ParameterError) as err:
+        exact.evaluate(GaitParameters(**q))
+    assert str(err.value).startswith(want), str(err.value)
+    with pytest.raises(ParameterError) as err:
+        numeric.evaluate_point(**q)
+    assert str(err.value).startswith(want), str(err.value)

@@ -86,14 +86,17 @@ def half_period_arcs(
     if meet_L:
         sH, sI = values["sigma_H"], values["sigma_I"]
         if attainable:
-            pH, pI = values["p_H"], values["p_I"]
-            # exactly 0 <= sigma <= T1 (T3) and 0 <= p <= T1 - sigma_H (T3 - sigma_I) here;
-            # float-evaluated values at an end (L = E_min or E_max) miss by rounding
+            # exactly 0 <= sigma <= T1 (T3) here; float-evaluated values at an end miss
+            # by rounding
             sH, sI = _snap(sH, 0, T1, fr["T"]), _snap(sI, 0, T3, fr["T"])
-            pH, pI = _snap(pH, 0, T1 - sH, fr["T"]), _snap(pI, 0, T3 - sI, fr["T"])
-        else:  # the nearest end of [E_min, E_max]: lambda clipped to [0, 1]
-            lam = min(max(Fraction(values["lambda_L"]), Fraction(0)), Fraction(1))
-            pH, pI = lam * (T1 - sH), (1 - lam) * (T3 - sI)
+        # p_H = lambda (T1 - sigma_H), p_I = (1 - lambda)(T3 - sigma_I) with lambda_L
+        # clipped to [0, 1]: exactly the p_H, p_I of the catalogue where L is in the band
+        # (lambda_L in [0, 1]); the nearest end otherwise. Attainable counts L within
+        # numeric.FEAS_REL of the band, where lambda_L = (L - E_min)/(E_max - E_min) can be
+        # far outside [0, 1] when the band is narrow (float inputs near E_min = E_max:
+        # lambda_L = 1e17, p_H = 11 > T1): clipped, the force's E is within that band of L
+        lam = min(max(Fraction(values["lambda_L"]), Fraction(0)), Fraction(1))
+        pH, pI = lam * (T1 - sH), (1 - lam) * (T3 - sI)
         arcs = [
             ("case 1 (H), f_bw arc", 0, pH, fbw),
             ("case 1 (H), f_u arc", pH, pH + sH, fu),
@@ -292,8 +295,7 @@ def _power(W: float, T: Number, X: float) -> float | None:
         return float(q)
     except OverflowError:
         raise ParameterError(
-            f"P_u = W/(T X) overflows floating point (W = {W:.6g}, T = {float(T):.6g}, "
-            f"X = {X:.6g})"
+            f"P_u = W/(T X) overflows floating point (W = {W:.6g}, T = {float(T):.6g}, X = {X:.6g})"
         ) from None
 
 

@@ -38,3 +38,23 @@ def test_relations_between_rows():
     for key in ("P_u", "E_min", "E_max"):
         a, b, k = (c[f"{key}_{p}"].expr for p in "abc")
         assert sp.cancel(a * Tmin**2 + b * Tmin + k - c[key].expr) == 0, key
+
+
+def test_band_guard_is_the_band_width():
+    """band_width(at) = -2 (f_bw + f_fw)(f_u - f_bw)^2 D, D = sigma_H (T1 - sigma_H) +
+    sigma_I (T3 - sigma_I) (hand-derived: E_max - E_min = 2 (f_u - f_bw) D), and p_H,
+    p_I, lambda_L are guarded by it (0 where it vanishes) and the derivation elsewhere."""
+    from wormsym.derive import gait, optimal
+    from wormsym.export.catalog import band_width
+    from wormsym.model.symbols import T3, f_bw, f_fw, f_u
+
+    at = optimal.attainable()
+    T3e = gait.durations()[T3]
+    D = at.sigma_H * (T1 - at.sigma_H) + at.sigma_I * (T3e - at.sigma_I)
+    assert sp.cancel(band_width(at) + 2 * (f_bw + f_fw) * (f_u - f_bw) ** 2 * D) == 0
+    assert sp.cancel(at.E_max - at.E_min - 2 * (f_u - f_bw) * D) == 0
+    c = _by_name()
+    for key, raw in (("p_H", at.p_H), ("p_I", at.p_I), ("lambda_L", at.lam)):
+        (zero, cond), (main, true) = c[key].expr.args
+        assert zero == 0 and true == sp.true and main == raw
+        assert sp.cancel(cond.lhs - band_width(at)) == 0 and cond.rhs == 0

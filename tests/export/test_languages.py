@@ -17,6 +17,7 @@ import subprocess
 import numpy as np
 import pytest
 import sympy as sp
+from sympy.functions.elementary.piecewise import ExprCondPair
 
 from wormsym import numeric
 from wormsym.export import catalog
@@ -226,7 +227,9 @@ def test_json_records_round_trip(exported):
     from wormsym.paper.register import STATUSES
 
     for r, f in zip(recs, catalog.catalog(), strict=True):
-        expr = sp.sympify(eval(r["srepr"], sp.__dict__.copy()))  # noqa: S307 (our own srepr)
+        # ExprCondPair: the pieces of a Piecewise (the band guard of p_H, p_I, lambda_L)
+        ns = dict(sp.__dict__, ExprCondPair=ExprCondPair)
+        expr = sp.sympify(eval(r["srepr"], ns))  # noqa: S307 (our own srepr)
         assert sp.srepr(expr) == r["srepr"]
         assert [str(s) for s in sorted(expr.free_symbols, key=str)] == sorted(r["arguments"])
         assert r["status"] in STATUSES
@@ -236,3 +239,81 @@ def test_json_records_round_trip(exported):
 def test_unknown_language():
     with pytest.raises(ValueError, match="unknown language"):
         export.sources("cobol")
+
+
+def _placed_points(T):
+    """Points on each STEP 4 bound moved by relative offsets +-1e-13, +-1e-11 (exact).
+
+    The base is rational (``T``, f_bw = 2, f_fw = 1, f_u = 4, L = 20); the variables
+    before the one placed are at exact midpoints of their intervals, the bound's value
+    ``b`` is the exact rational (generated ``NAME_exact``), the variable is ``b + s d |b|``
+    with ``d = 10**-13`` or ``10**-11`` as a Fraction and ``s = +-1``, and the later
+    variables are at the exact midpoints of their intervals there. Each point comes with
+    what the rule of :mod:`wormsym.numeric` says (closed bound: met within ``FEAS_REL =
+    1e-12`` relative; open ``T1 < T1_hi``: exact): ``(point, variable, violated)``.
+    """
+    from fractions import Fraction
+
+    from wormsym.model.labels import GAIT_BOUNDS
+    from wormsym.numeric import formulas as gen
+
+    def ex(name, q):
+        return Fraction(getattr(gen, name + "_exact")(*(q[a] for a in gen.ARGS[name])))
+
+    def mid(var, q):
+        lo_name, hi_name = {v: (lo, hi) for v, _, lo, hi, _ in GAIT_BOUNDS}[var]
+        lo = Fraction(0) if lo_name is None else ex(lo_name, q)
+        return (lo + ex(hi_name, q)) / 2
+
+    base = dict(T=Fraction(T), f_bw=Fraction(2), f_fw=Fraction(1), f_u=Fraction(4), L=Fraction(20))
+    order = [v for v, *_ in GAIT_BOUNDS]
+    out = []
+    for var, _, lo_name, hi_name, open_ in GAIT_BOUNDS:
+        for end, name in (("lo", lo_name), ("hi", hi_name)):
+            if name is None:  # T1 > 0: a bound at 0 has no relative offset
+                continue
+            for d in (Fraction(1, 10**13), Fraction(1, 10**11)):
+                for outside in (False, True):
+                    q = dict(base)
+                    for v in order[: order.index(var)]:
+                        q[v] = mid(v, q)
+                    b = ex(name, q)
+                    s = (1 if outside else -1) * (1 if end == "hi" else -1)
+                    q[var] = b + s * d * abs(b)
+                    for v in order[order.index(var) + 1 :]:
+                        q[v] = mid(v, q)
+                    violated = outside and (open_ or d > Fraction(numeric.FEAS_REL))
+                    out.append(({k: float(x) for k, x in q.items()}, var, violated))
+    return out
+
+
+@pytest.mark.parametrize("T", ["10", "1/1000"])
+def test_javascript_violation_band_is_numerics(exported, T):
+    """violation(p) of the export and numeric agree at +-1e-13 and +-1e-11 (relative) of
+    every bound: the same band (FEAS_REL, closed bounds), the open T1 bound exact, the
+    same first violated label; both agree with the rule itself. At T = 1/1000 the bounds
+    are about 1e-3: the former slack 1e-12 (|lo| + |hi| + 1) accepted 1e-11 outside."""
+    from wormsym.model.labels import BOUND_LABEL
+    from wormsym.model.params import ParameterError
+
+    cases = _placed_points(T)
+    assert len(cases) == 7 * 4  # six closed ends and T1_hi, two offsets, in and out
+    res = _node(
+        exported / "javascript",
+        'const w = require("./wormsym.js");\n'
+        f"const pts = {json.dumps([c for c, _, _ in cases])};\n"
+        "console.log(JSON.stringify({feas: w.FEAS_REL, slack: w.SLACK,"
+        " v: pts.map((p) => w.violation(p))}));\n",
+    )
+    assert res["feas"] == res["slack"] == numeric.FEAS_REL == 1e-12
+    for (kw, var, violated), got in zip(cases, res["v"], strict=True):
+        try:
+            numeric.evaluate_all(**kw)
+            num = None
+        except ParameterError as err:
+            num = str(err)
+        assert (num is not None) == violated, (var, kw, num)
+        assert (got is not None) == violated, (var, kw, got)
+        if violated:
+            assert got["variable"] == var
+            assert num.startswith(BOUND_LABEL[var]) and num.startswith(got["label"])

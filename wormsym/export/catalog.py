@@ -45,6 +45,34 @@ class Formula:
         return tuple(s for s in PARAMETERS if s in free)
 
 
+def band_width(at: optimal.AttainableResult) -> sp.Expr:
+    """The polynomial ``Q = (E_max - E_min) (f_bw + f_fw)(f_bw - f_u)``.
+
+    ``E_max - E_min = 2 (f_u - f_bw) D`` with ``D = sigma_H (T1 - sigma_H) + sigma_I (T3 -
+    sigma_I)``, so ``Q = -2 (f_bw + f_fw)(f_u - f_bw)^2 D`` (``tests/export/test_catalog.py``).
+    On the feasible set each term of ``D`` is ``>= 0``, so ``Q = 0`` exactly when each
+    ``f_u`` arc of H and I is empty or fills its piece: the attainable band is one value.
+    """
+    num, _den = sp.fraction(sp.cancel(sp.together(at.E_max - at.E_min)))
+    return sp.expand(num)
+
+
+def band_guard(expr: sp.Expr, at: optimal.AttainableResult) -> sp.Expr:
+    """``expr`` where the band ``[E_min, E_max]`` has width, ``0`` where it is one value.
+
+    ``lambda_L``, ``p_H`` and ``p_I`` divide by ``E_max - E_min``; where it is zero
+    (``sigma_H`` in ``{0, T1}`` and ``sigma_I`` in ``{0, T3}``) the quotient is ``0/0``
+    but no choice matters: ``p_H = lambda (T1 - sigma_H)`` and ``p_I = (1 - lambda)(T3 -
+    sigma_I)`` with ``T1 - sigma_H = 0`` or ``sigma_H = 0`` (an empty arc, any start),
+    and likewise for I, give the same force for every ``lambda``, whose excursion is
+    ``E_min = E_max``. The defined choice there: ``lambda_L = 0`` and both arcs at the
+    start of their piece (``p_H = p_I = 0``). This guard is in the catalogue, so the
+    exact (:mod:`wormsym.export.exact`), float (:mod:`wormsym.numeric`) and exported
+    evaluators all take it.
+    """
+    return sp.Piecewise((sp.Integer(0), sp.Eq(band_width(at), 0)), (expr, True))
+
+
 @cache
 def catalog() -> tuple[Formula, ...]:
     """All exported formulas, in the paper's order."""
@@ -53,6 +81,7 @@ def catalog() -> tuple[Formula, ...]:
     at, p2 = optimal.attainable(), optimal.problem2()
     bx = bounds.bound_exprs()  # the bounds of STEP 4, by their names in labels.GAIT_BOUNDS
     Tmin_lo, Tmin_hi = bx["Tmin_lo"], bx["Tmin_hi"]
+    p_H, p_I, lam = (band_guard(x, at) for x in (at.p_H, at.p_I, at.lam))
     rows = [
         ("T2", g.T2, "eqn_T2", "duration of case 2 (and 5)"),
         ("T3", g.T3, "eqn_T3", "duration of case 3 (and 6)"),
@@ -80,11 +109,11 @@ def catalog() -> tuple[Formula, ...]:
         ("E_max", at.E_max, "eqn_excursion_compute_final_L", "largest E(T) with admissible H, I"),
         ("sigma_H", at.sigma_H, "eqn_excursion_compute_final_L", "length of the f_u arc of H"),
         ("sigma_I", at.sigma_I, "eqn_excursion_compute_final_L", "length of the f_u arc of I"),
-        ("p_H", at.p_H, "eqn_excursion_compute_final_L", "start of the f_u arc of H for E = L"),
-        ("p_I", at.p_I, "eqn_excursion_compute_final_L", "start of the f_u arc of I for E = L"),
+        ("p_H", p_H, "eqn_excursion_compute_final_L", "start of the f_u arc of H for E = L"),
+        ("p_I", p_I, "eqn_excursion_compute_final_L", "start of the f_u arc of I for E = L"),
         (
             "lambda_L",
-            at.lam,
+            lam,
             "eqn_excursion_compute_final_L",
             "position in [0, 1] of E = L between E_min (0) and E_max (1)",
         ),

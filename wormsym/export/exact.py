@@ -48,8 +48,22 @@ def exact_values(p: GaitParameters) -> dict[sp.Symbol, sp.Rational]:
 class FractionPrinter(StrPrinter):
     """Python source in exact rational arithmetic on ``Fraction`` inputs.
 
-    Rationals become ``_F(p, q)``, ``Min``/``Max`` the built-ins; only integer powers.
+    Rationals become ``_F(p, q)``, ``Min``/``Max`` the built-ins, a ``Piecewise`` (the
+    guard :func:`wormsym.export.catalog.band_guard`) a conditional expression that
+    evaluates only the branch taken; only integer powers.
     """
+
+    def _print_Piecewise(self, expr):  # noqa: N802
+        out = None
+        for val, cond in reversed(expr.args):
+            v = self._print(val)
+            out = v if cond is sp.true else f"({v} if {self._print(cond)} else {out})"
+        if out is None or expr.args[-1][1] is not sp.true:
+            raise NotImplementedError(f"a Piecewise without a final True branch: {expr}")
+        return out
+
+    def _print_Equality(self, expr):  # noqa: N802
+        return f"({self._print(expr.lhs)}) == ({self._print(expr.rhs)})"
 
     def _print_Rational(self, expr):  # noqa: N802
         return str(expr.p) if expr.q == 1 else f"_F({expr.p}, {expr.q})"

@@ -59,9 +59,23 @@ def compact(expr: sp.Expr) -> sp.Expr:
     expr = sp.sympify(expr)
     if isinstance(expr, sp.Min | sp.Max):
         return expr.func(*(compact(a) for a in expr.args))
+    if isinstance(expr, sp.Piecewise):  # a guard (catalog.band_guard): compact each part
+        return sp.Piecewise(
+            *(
+                (compact(e), c if c is sp.true else sp.Eq(compact(_zero_lhs(c)), 0))
+                for e, c in expr.args
+            )
+        )
     gens = [sp.Symbol(n, real=True) for n in _SWEEP]
     num, den = sp.fraction(sp.cancel(sp.together(expr)))
     return _horner(num, gens) / _horner(den, gens)
+
+
+def _zero_lhs(cond) -> sp.Expr:
+    """``a - b`` of a condition ``Eq(a, b)`` (the only conditions the catalogue uses)."""
+    if not isinstance(cond, sp.Equality):
+        raise NotImplementedError(f"only Eq(...) conditions are exported, got {cond}")
+    return cond.lhs - cond.rhs
 
 
 def _code_expr(f: Formula) -> sp.Expr:
@@ -147,6 +161,21 @@ def error_model(e: sp.Expr) -> _Err:
     if isinstance(e, sp.Min | sp.Max):
         parts = [error_model(a) for a in e.args]
         return _Err(err=sp.Max(*(p.abs_err() for p in parts)), deg=max(p.deg for p in parts))
+    if isinstance(e, sp.Piecewise):
+        # Piecewise((a, Eq(q, 0)), ..., (z, True)): the float test q == 0 can be wrong only
+        # where |fl(q)| <= its error bound; there the bound is inf (the caller recomputes
+        # exactly), elsewhere the branch taken is the exact one and its bound holds
+        args, deg = [], 0
+        for val, cond in e.args:
+            m = error_model(val)
+            deg = max(deg, m.deg)
+            if cond is not sp.true:
+                q = _zero_lhs(cond)
+                mq = error_model(q)
+                deg = max(deg, mq.deg)
+                args.append((sp.oo, sp.Abs(q) <= mq.abs_err()))
+            args.append((m.abs_err(), cond))
+        return _Err(err=sp.Piecewise(*args), deg=deg)
     if isinstance(e, sp.Pow) and e.exp.is_Integer and e.exp > 0:
         b, n = error_model(e.base), int(e.exp)
         if b.poly:
@@ -191,6 +220,29 @@ def _certified(f: Formula) -> tuple[sp.Expr, sp.Expr, int]:
 #: forms; with ``|x|`` in ``[2**-E, 2**E]`` (or 0) and ``E * degree <= _EXP_BUDGET`` no
 #: product overflows or underflows, so the bounds hold
 _EXP_BUDGET = 900
+
+
+def _exact_body(value: sp.Expr, xp: _ExactPrinter) -> list[str]:
+    """The lines of a ``NAME_exact`` body: common subexpressions, then ``return``.
+
+    A ``Piecewise`` (a guard) becomes ``if`` statements, each branch with its own common
+    subexpressions, so that nothing of a branch (a division by the guarded quantity) is
+    evaluated where its condition fails.
+    """
+    if not isinstance(value, sp.Piecewise):
+        reps, (red,) = sp.cse(value, symbols=sp.numbered_symbols("x"))
+        return [f"    {s} = {xp.doprint(v)}" for s, v in reps] + [f"    return {xp.doprint(red)}"]
+    lines: list[str] = []
+    for i, (val, cond) in enumerate(value.args):
+        names = sp.numbered_symbols(f"x{i}_")
+        if cond is sp.true:
+            reps, (red,) = sp.cse(val, symbols=names)
+            lines += [f"    {s} = {xp.doprint(v)}" for s, v in reps]
+            return lines + [f"    return {xp.doprint(red)}"]
+        reps, (q,) = sp.cse(_zero_lhs(cond), symbols=names)
+        lines += [f"    {s} = {xp.doprint(v)}" for s, v in reps]
+        lines += [f"    if {xp.doprint(q)} == 0:", f"        return {xp.doprint(val)}"]
+    raise NotImplementedError("a Piecewise without a final True branch")
 
 
 def python_source() -> str:
@@ -242,10 +294,8 @@ def python_source() -> str:
         body += [f"    {a} = numpy.abs({a.name[2:]})" for a in used]
         body += [f"    {s} = {pr.doprint(v)}" for s, v in reps]
         body += [f"    return {pr.doprint(red)}, {pr.doprint(err)}", ""]
-        reps, (red,) = sp.cse(value, symbols=sp.numbered_symbols("x"))
         body += ["", f"def {f.name}_exact({args}):", f'    """{f.name}, exact."""']
-        body += [f"    {s} = {xp.doprint(v)}" for s, v in reps]
-        body += [f"    return {xp.doprint(red)}", ""]
+        body += _exact_body(value, xp) + [""]
     lines += ["#: the input exponent range of each NAME_bound", "SAFE_EXPONENT = {"]
     lines += [f"    {n!r}: {e}," for n, e in safe.items()]
     lines += ["}", ""]
@@ -344,6 +394,14 @@ def json_source() -> str:
 _JS_RUNTIME = r"""
   const OPS = {">": (a, b) => a > b, ">=": (a, b) => a >= b, "!=": (a, b) => a !== b};
 
+  /**
+   * a < b beyond the band of wormsym.numeric (FEAS_REL): a closed bound counts as met
+   * when missed by at most FEAS_REL times the larger magnitude of the two sides.
+   */
+  function below(a, b) {
+    return b - a > FEAS_REL * Math.max(Math.abs(a), Math.abs(b));
+  }
+
   /** Evaluate one formula at p, an object {T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin}. */
   function evaluate(name, p) {
     return FORMULAS[name](...ARGS[name].map((k) => p[k]));
@@ -353,14 +411,16 @@ _JS_RUNTIME = r"""
   function evaluateAll(p) {
     const out = {};
     for (const name of NAMES) out[name] = evaluate(name, p);
-    out.L_attainable = out.E_min <= p.L && p.L <= out.E_max;
+    out.L_attainable = !below(p.L, out.E_min) && !below(out.E_max, p.L);
     return out;
   }
 
   /**
    * The first input condition that p violates, or null. The checks and their order are
-   * those of wormsym.numeric: finite numbers, CONSTANT_RULES, then STEP 4 (GAIT_BOUNDS,
-   * closed bounds with the relative slack SLACK). Returns {variable, label, lo, hi,
+   * those of wormsym.numeric: finite numbers, CONSTANT_RULES (exact), then STEP 4
+   * (GAIT_BOUNDS: an open bound exact, a closed one with the relative band FEAS_REL of
+   * below(); numeric decides the same rule in exact arithmetic, this in floats, so the
+   * two can differ only within rounding of the band's edge). Returns {variable, label, lo, hi,
    * open, message}; lo and hi are the feasible interval for a STEP 4 bound.
    */
   function violation(p) {
@@ -379,8 +439,7 @@ _JS_RUNTIME = r"""
       const hi = evaluate(hiName, p);
       const lo = loName === null ? 0 : evaluate(loName, p);
       const x = p[v];
-      const tol = SLACK * (Math.abs(lo) + Math.abs(hi) + 1);
-      const bad = open ? x <= lo || x >= hi : x < lo - tol || x > hi + tol;
+      const bad = open ? x <= lo || x >= hi : below(x, lo) || below(hi, x);
       if (bad) {
         const iv = lo > hi ? "the interval is empty" : "feasible interval";
         return {variable: v, label: BOUND_LABEL[v], lo, hi, open,
@@ -422,7 +481,9 @@ def javascript_sources() -> dict[str, str]:
     module for Node.js (``require("./wormsym.js")``). Beside the functions it carries
     ``ARGS``, ``LABELS``, ``DOCS``, ``evaluate(name, p)``, ``evaluateAll(p)`` and the
     input conditions of :mod:`wormsym.numeric` as data (``CONSTANT_RULES``,
-    ``GAIT_BOUNDS``, ``BOUND_LABEL``, ``SLACK``) with ``violation(p)``, which returns the
+    ``GAIT_BOUNDS``, ``BOUND_LABEL`` from :mod:`wormsym.model.labels`, and
+    ``FEAS_REL``, the band of :data:`wormsym.numeric.FEAS_REL`; ``SLACK`` is the same
+    number under its former name) with ``violation(p)``, which returns the
     first violated condition and its paper label.
     """
     from wormsym import numeric
@@ -455,7 +516,8 @@ def javascript_sources() -> dict[str, str]:
     lines.append(f"  const CONSTANT_RULES = {js([list(r) for r in labels.CONSTANT_RULES])};")
     lines.append(f"  const GAIT_BOUNDS = {js([list(r) for r in labels.GAIT_BOUNDS])};")
     lines.append(f"  const BOUND_LABEL = {js(labels.BOUND_LABEL)};")
-    lines.append(f"  const SLACK = {float(getattr(numeric, 'SLACK', 1e-12))!r};")
+    lines.append(f"  const FEAS_REL = {float(numeric.FEAS_REL)!r};")
+    lines.append("  const SLACK = FEAS_REL;")
     for f in forms:
         lines += ["", *javascript_function(f.name, f.expr, f"{f.doc} ({f.label}).")[0]]
     lines.append("")
@@ -464,7 +526,7 @@ def javascript_sources() -> dict[str, str]:
     lines += [
         "",
         "  return {PARAMS, ARGS, LABELS, DOCS, NAMES, FORMULAS, CONSTANT_RULES, GAIT_BOUNDS,",
-        "          BOUND_LABEL, SLACK, evaluate, evaluateAll, violation};",
+        "          BOUND_LABEL, FEAS_REL, SLACK, evaluate, evaluateAll, violation};",
         "});",
     ]
     return {"wormsym.js": "\n".join(lines) + "\n"}
