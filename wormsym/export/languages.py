@@ -482,7 +482,7 @@ def javascript_sources() -> dict[str, str]:
     ``ARGS``, ``LABELS``, ``DOCS``, ``evaluate(name, p)``, ``evaluateAll(p)`` and the
     input conditions of :mod:`wormsym.numeric` as data (``CONSTANT_RULES``,
     ``GAIT_BOUNDS``, ``BOUND_LABEL`` from :mod:`wormsym.model.labels`, and
-    ``FEAS_REL``, the band of :data:`wormsym.numeric.FEAS_REL`; ``SLACK`` is the same
+    ``FEAS_REL``, the band of ``wormsym.numeric.FEAS_REL``; ``SLACK`` is the same
     number under its former name) with ``violation(p)``, which returns the
     first violated condition and its paper label.
     """
