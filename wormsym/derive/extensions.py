@@ -420,18 +420,38 @@ def periodic_tmax_exact(values) -> sp.Rational:
     return sp.Rational(-c0 / c1)
 
 
-def _simulate(pt, force, npc):
-    from wormsym.simulate.chain import simulate_chain
-    from wormsym.simulate.force import PiecewiseConstant
+def _one_period(blocks, durations, levels, w0, period, exact: bool):
+    """One period of the one-actuator force from ``x = (0, 0)``, velocities ``w0``.
 
+    ``blocks``: two ``(mass, f_fw, f_bw)``; ``durations``, ``levels``: the pieces; numbers
+    are converted to Fractions (exactly, floats included) and the simulation runs in
+    rationals (``exact``) or floats.
+    """
+    from fractions import Fraction
+
+    from wormsym.model.crawler import Actuator
+    from wormsym.simulate.chain import simulate_chain
+
+    conv = Fraction if exact else float
+
+    def fr(x):
+        return Fraction(str(x)) if exact else Fraction(float(x))
+
+    force = Actuator(tuple((fr(d), fr(v)) for d, v in zip(durations, levels, strict=True)))
+    return simulate_chain(
+        [tuple(conv(fr(x)) for x in b) for b in blocks],
+        [force.force(exact)],
+        [conv(0), conv(0)],
+        [conv(fr(w)) for w in w0],
+        (conv(0), conv(fr(period))),
+        exact=exact,
+    )
+
+
+def _simulate(pt, force, npc):
     fv = [float(v) for v in force(*pt)]
-    durs, levs, w0 = fv[:npc], fv[npc : 2 * npc], fv[2 * npc :]
-    br = [0.0]
-    for dd in durs:
-        br.append(br[-1] + dd)
-    f = PiecewiseConstant(tuple(br), tuple(levs), periodic=True)
     blocks = [(pt[0], pt[2], pt[3]), (pt[1], pt[4], pt[5])]
-    return simulate_chain(blocks, [f], [0.0, 0.0], w0, (0.0, pt[6]), exact=False)
+    return _one_period(blocks, fv[:npc], fv[npc : 2 * npc], fv[2 * npc :], pt[6], exact=False)
 
 
 def simulate_design_exact(values):
@@ -447,23 +467,11 @@ def simulate_design_exact(values):
     wormsym.simulate.chain.ChainResult
         On ``[0, T]`` from ``x = (0, 0)`` and the design's initial velocities.
     """
-    from fractions import Fraction
-
-    from wormsym.simulate.chain import simulate_chain
-    from wormsym.simulate.force import PiecewiseConstant
-
     vals = {k: sp.Rational(str(v)) for k, v in zip(PARAMETERS, values, strict=True)}
     segs, w0 = design(vals)
-    br = [Fraction(0)]
-    for d, _ in segs:
-        br.append(br[-1] + Fraction(str(d)))
-    f = PiecewiseConstant(tuple(br), tuple(Fraction(str(v)) for _, v in segs), periodic=True)
-    fr = [Fraction(str(vals[k])) for k in (m1, f_fw1, f_bw1, m2, f_fw2, f_bw2)]
-    blocks = [tuple(fr[:3]), tuple(fr[3:])]
-    zero = Fraction(0)
-    return simulate_chain(
-        blocks, [f], [zero, zero], [Fraction(str(w)) for w in w0], (zero, Fraction(str(vals[T])))
-    )
+    blocks = [(vals[m1], vals[f_fw1], vals[f_bw1]), (vals[m2], vals[f_fw2], vals[f_bw2])]
+    durs, levs = zip(*segs, strict=True)
+    return _one_period(blocks, durs, levs, w0, vals[T], exact=True)
 
 
 def mass_ratio_sweep(

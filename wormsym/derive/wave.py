@@ -26,6 +26,7 @@ from functools import cache
 import sympy as sp
 
 from wormsym.derive import schedule as S  # noqa: N812
+from wormsym.derive.extensions import Extension
 from wormsym.model.params import ParameterError
 from wormsym.model.waves import PAPER_FRICTION, block_wave, block_wave_levels
 
@@ -269,13 +270,11 @@ _EVIDENCE = (
 )
 
 
-def entries(n: int = 3) -> tuple:
+def entries(n: int = 3) -> tuple[Extension, ...]:
     """The extension records of the block wave of ``n`` blocks (status ``extension``).
 
     No paper counterpart (``generalises = ""``): the paper has two blocks and no wave.
     """
-    from wormsym.derive.extensions import Extension
-
     d = derive(n)
     rows = [
         (f"ext:wave{n}_X", f"block wave, N = {n}: centre-of-mass distance per period", d.X),

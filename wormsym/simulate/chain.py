@@ -292,11 +292,6 @@ class ChainResult(ChainQuantities):
 
     # -- integrals -------------------------------------------------------------------
     @property
-    def block_displacement(self) -> list:
-        """``x_i(t_end) - x_i(t_start)`` per block."""
-        return [tr.x1[-1] - tr.x0[0] for tr in self.tracks]
-
-    @property
     def actuator_work(self) -> list:
         """Per actuator ``int f_k (x_{k+1}' - x_k') dt`` (signed, exact).
 

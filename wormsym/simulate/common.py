@@ -104,9 +104,9 @@ class ChainQuantities:
     define ``X``, ``V``, the kinetic energy change, ``E_k`` and ``period_error`` in one
     place. A subclass provides ``blocks`` (rear to front, each with ``mass``),
     ``t_start``, ``t_end``, ``initial_state`` and ``final_state`` (each ``(x, v)``: two
-    lists of ``N`` numbers, block 0 first), ``block_displacement`` (a list of ``N``)
-    and ``excursion_extrema(k)`` (a dict with ``d_min``, ``d_max``); the arithmetic is
-    that of those numbers (exact Fractions stay exact).
+    lists of ``N`` numbers, block 0 first) and ``excursion_extrema(k)`` (a dict with
+    ``d_min``, ``d_max``); the arithmetic is that of those numbers (exact Fractions stay
+    exact).
     """
 
     blocks: Sequence
@@ -117,6 +117,12 @@ class ChainQuantities:
     def n(self) -> int:
         """Number of blocks ``N``."""
         return len(self.blocks)
+
+    @property
+    def block_displacement(self) -> list:
+        """``x_i(t_end) - x_i(t_start)`` per block (a list of ``N``)."""
+        (xa, _), (xb, _) = self.initial_state, self.final_state
+        return [b - a for a, b in zip(xa, xb, strict=True)]
 
     @property
     def com_distance(self) -> Number:

@@ -488,12 +488,6 @@ class IvpChainResult(ChainQuantities):
         return list(s.x1), list(s.v1)
 
     # -- integrals -------------------------------------------------------------------
-    @property
-    def block_displacement(self) -> list[float]:
-        """``x_i(t_end) - x_i(t_start)`` per block."""
-        (xa, _), (xb, _) = self.initial_state, self.final_state
-        return [b - a for a, b in zip(xa, xb, strict=True)]
-
     def _summed(self, attr: str) -> list[float]:
         return [float(c) for c in np.sum([getattr(s, attr) for s in self.stretches], axis=0)]
 
