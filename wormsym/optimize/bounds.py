@@ -62,6 +62,7 @@ __all__ = [
     "speed_bound_all",
     "energy_floor",
     "v_max",
+    "velocity_bound",
 ]
 
 
@@ -122,3 +123,16 @@ def speed_bound_all(T: float, L: float, f_bw: float, f_fw: float, f_u: float) ->
 def energy_floor(T: float, f_fw: float) -> float:
     """``f_fw / T``: ``P_u`` of every periodic gait is at least this (``eqn_P_U``)."""
     return f_fw / T
+
+
+def velocity_bound(T: float, L: float, f_bw: float, f_fw: float, f_u: float) -> float:
+    """``2 sqrt(kappa L) + f_bw T``: no block of a periodic gait with ``E <= L`` is faster.
+
+    Proof: some block is not sliding forward at some time ``t*`` (else ``u' = -f_fw`` all
+    period and ``u`` does not return); there ``u <= |v| <= sqrt(kappa L)`` (:func:`v_max`),
+    and ``u' <= f_bw`` (every friction force is ``>= -f_bw``), so
+    ``u <= sqrt(kappa L) + f_bw T`` all period. Likewise some block is not sliding backward
+    at some time (else ``u' = f_bw`` all period), so ``u >= -sqrt(kappa L) - f_fw T``. Hence
+    ``|x_i'| = |u +- v| <= 2 sqrt(kappa L) + f_bw T``.
+    """
+    return 2 * v_max(L, f_bw, f_fw, f_u) + f_bw * T

@@ -20,9 +20,21 @@ CONSTANTS = {
 def add_parser(sub) -> argparse.ArgumentParser:
     """Add the ``optimize`` subcommand to ``sub`` (an argparse subparsers object)."""
     o = sub.add_parser(
-        "optimize", help="global optimum over all periodic forces: a gait and a certified bound"
+        "optimize",
+        help="search periodic forces for the best gait; report it beside a proved bound",
+        description=(
+            "Search the T-periodic forces |f| <= f_u (m = 1, 2, ... strokes per period) for the "
+            "gait of least P_u (energy) or greatest V (speed), simulate it exactly, and report it "
+            "beside a bound proved for every admissible force. status is 'optimal' only where "
+            "the gap to the bound is closed (<= 1e-9); otherwise 'best_found'."
+        ),
     )
-    o.add_argument("--problem", choices=("energy", "speed"), required=True)
+    o.add_argument(
+        "--problem",
+        choices=("energy", "speed"),
+        required=True,
+        help="energy: minimise P_u; speed: maximise V",
+    )
     o.add_argument(
         "--excursion",
         choices=("equal", "at-most"),
@@ -33,7 +45,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
         o.add_argument(
             "--" + name.replace("_", "-"), dest=name, required=True, metavar="X", help=text
         )
-    o.add_argument("--fast", action="store_true", help="no local search (< 5 s; certified)")
+    o.add_argument(
+        "--fast", action="store_true", help="no local search (< 5 s; the bound is the same)"
+    )
     o.add_argument("--json", action="store_true", help="print one JSON object")
     o.add_argument("--quiet", action="store_true", help="no progress on stderr")
     o.set_defaults(func=run)
@@ -64,6 +78,7 @@ def run(ns: argparse.Namespace) -> int:
     if ns.json:
         print(json.dumps(out, indent=2))
         return 0
+    print(res.words)
     for k, v in out.items():
         if k == "segments":
             continue

@@ -1,9 +1,12 @@
-"""Global optima of the energy and speed problems over all periodic forces, with bounds.
+"""The energy and speed problems searched over periodic forces, beside proved bounds.
 
 Every answer is a pair: a gait (piecewise-constant force over one period and the
 velocities at ``t = 0``) whose value is *measured* by the exact simulator, and a bound
-that holds for every admissible periodic force (:mod:`wormsym.optimize.bounds`). The
-gait is the best of these candidates, each simulated exactly:
+that holds for every admissible periodic force (:mod:`wormsym.optimize.bounds`); the word
+"optimal" (``status``) is used only where the two meet. The search runs in fixed units
+(:class:`Scale`) over ``m = 1, 2, ...`` strokes per period (a gait of period ``T/m`` tiled ``m``
+times, then improved with the strokes free to differ); each stroke is the best of these
+candidates, each simulated exactly:
 
 * relay gaits (:mod:`wormsym.optimize.relay`; no backward sliding, so ``P_u`` equals the
   floor), on the curve ``E = L`` of their two parameters;
@@ -15,6 +18,7 @@ gait is the best of these candidates, each simulated exactly:
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from dataclasses import dataclass
@@ -24,10 +28,23 @@ from scipy.optimize import brentq
 
 from wormsym.model.params import ParameterError
 from wormsym.optimize import bounds
-from wormsym.optimize.problem import Gait, Problem, admissible, measure
+from wormsym.optimize.problem import Gait, Problem, admissible, measure, verify
 from wormsym.optimize.relay import relay
 
-__all__ = ["Problem", "Gait", "OptimizeResult", "optimize", "measure", "paper_class"]
+__all__ = [
+    "Problem",
+    "Gait",
+    "OptimizeResult",
+    "OPTIMAL_GAP",
+    "Scale",
+    "backward_sliding",
+    "check_scales",
+    "optimize",
+    "measure",
+    "paper_class",
+    "stroke_counts",
+    "tile",
+]
 
 
 def _value(g: Gait, prob: Problem) -> float:
@@ -60,7 +77,7 @@ def relay_on_curve(prob: Problem, L: float, F: float):
     lo = ff * (1 + 1e-12)
     if g(fb) < 0 or g(lo) > 0:
         return None
-    c = fb if g(fb) == 0 else brentq(g, lo, fb, xtol=1e-15, rtol=1e-15, maxiter=200)
+    c = fb if g(fb) == 0 else brentq(g, lo, fb, xtol=1e-15 * ff, rtol=1e-15, maxiter=200)
     return relay(T, fb, ff, F, c)
 
 
@@ -168,180 +185,183 @@ def paper_class(
     return best
 
 
-# -- the driver ----------------------------------------------------------------------------
-@dataclass
-class OptimizeResult:
-    """An answer: the best measured gait, the certified bound and their gap.
+# -- scales -------------------------------------------------------------------------------
+#: the relative gap at or below which an answer is called optimal (a closed form or a
+#: matched bound); above it the answer is the best gait found
+OPTIMAL_GAP = 1e-9
+#: f_fw / f_bw below this: a gliding start (both blocks forward all period) loses less
+#: velocity per period than double precision resolves
+MIN_RHO = 1e-9
+#: L / (kappa T^2 / 4) below this: the excursion is below the resolution of the search
+MIN_L_FRACTION = 1e-12
+#: the magnitudes of a reported gait (durations, forces, velocities, positions) stay in this
+#: range; the gait is re-simulated at the caller's scale where they stay in _VERIFY_RANGE
+_REPORT_RANGE = (1e-290, 1e290)
+_VERIFY_RANGE = (1e-100, 1e100)
+
+
+#: the period of the search's units: its tolerances and starts were tuned at T = 10,
+#: f_bw = 1 (the paper's constants), so every instance is mapped there
+SEARCH_T = 10.0
+
+
+@dataclass(frozen=True)
+class Scale:
+    """The search's units: time in units of ``T / SEARCH_T``, force in units of ``f_bw``.
+
+    With unit masses the dynamics are invariant under ``t -> a s``, ``f -> b phi``,
+    ``x -> b a^2 xi`` (velocities scale by ``b a``): the search runs at ``T = SEARCH_T``,
+    ``f_bw = 1``, ``f_fw = rho``, ``f_u = eta``, ``L / (b a^2)`` and the answer is scaled
+    back (``V`` by ``b a``, ``P_u`` by ``b / a``). At the paper's constants it is the
+    identity.
 
     Attributes
     ----------
-    problem : Problem
-    gait : Gait
-        Its ``segments``/``state0`` simulate exactly to ``value``.
-    value : float
-        ``P_u`` (energy) or ``V`` (speed) of ``gait``, measured.
-    bound : float
-        Lower bound on ``P_u`` / upper bound on ``V`` over every admissible force.
-    gap : float
-        ``|value - bound| / |bound|``.
-    paper_class : Gait or None
-        The best sampled gait of the paper's class at the same parameters.
-    paper_class_reason : str
-        Why ``paper_class`` is None, if it is.
-    method : str
-        How the gait and the bound were obtained.
-    seconds : float
-        Wall time.
+    a : float
+        The time unit, ``T / SEARCH_T``.
+    b : float
+        The force unit, ``f_bw``.
     """
 
-    problem: Problem
-    gait: Gait
-    value: float
-    bound: float
-    gap: float
-    paper_class: Gait | None
-    paper_class_reason: str
-    method: str
-    seconds: float
+    a: float
+    b: float
 
-    def as_json(self) -> dict:
-        """The keys of ``wormsym optimize --json``."""
-        g = self.gait
-        pc = self.paper_class
-        return {
-            "problem": self.problem.problem,
-            "excursion": self.problem.excursion,
-            "value": self.value,
-            "bound": self.bound,
-            "gap": self.gap,
-            "segments": [[float(a), float(b)] for a, b in g.segments],
-            "x1_dot0": g.state0[0],
-            "x2_dot0": g.state0[1],
-            "E": g.E,
-            "X": g.X,
-            "V": g.V,
-            "P_u": g.P_u,
-            "paper_class_value": None if pc is None else _value(pc, self.problem),
-            "paper_class_reason": self.paper_class_reason,
-            "source": g.source,
-            "method": self.method,
-            "seconds": self.seconds,
-        }
+    @classmethod
+    def of(cls, prob: Problem) -> Scale:
+        """The units of ``prob``."""
+        return cls(prob.T / SEARCH_T, prob.f_bw)
 
+    def problem(self, prob: Problem) -> Problem:
+        """``prob`` in the search's units."""
+        return Problem(
+            prob.problem,
+            prob.excursion,
+            prob.T / self.a,
+            prob.f_bw / self.b,
+            prob.f_fw / self.b,
+            prob.f_u / self.b,
+            prob.L / (self.b * self.a * self.a),
+        )
 
-def _progress(on: bool, msg: str) -> None:
-    if on:
-        print(f"wormsym optimize: {msg}", file=sys.stderr, flush=True)
+    def gait_back(self, g: Gait) -> Gait:
+        """A gait in the search's units at the caller's scale (not yet measured)."""
+        if self.a == 1.0 and self.b == 1.0:
+            return Gait([list(s) for s in g.segments], g.state0, g.source, strokes=g.strokes)
+        w = self.b * self.a
+        return Gait(
+            [[d * self.a, v * self.b] for d, v in g.segments],
+            (g.state0[0] * w, g.state0[1] * w),
+            g.source,
+            strokes=g.strokes,
+        )
+
+    def value(self, prob: Problem, x: float) -> float:
+        """A ``P_u`` or ``V`` in the search's units at the caller's scale."""
+        return x * self.b / self.a if prob.problem == "energy" else x * self.b * self.a
 
 
-def optimize(
-    problem: str,
-    T: float,
-    f_bw: float,
-    f_fw: float,
-    f_u: float,
-    L: float,
-    excursion: str = "equal",
-    fast: bool = False,
-    progress: bool = False,
-    paper: bool = True,
-    budget: float = 50.0,
-) -> OptimizeResult:
-    """Solve the energy or speed problem over all ``T``-periodic forces ``|f| <= f_u``.
-
-    Parameters
-    ----------
-    problem : {"energy", "speed"}
-        Minimise ``P_u`` or maximise ``V``.
-    T, f_bw, f_fw, f_u, L : float
-        Period, friction, actuator bound, excursion.
-    excursion : {"equal", "at-most"}
-        ``E(T) = L`` or ``E(T) <= L``.
-    fast : bool
-        Skip the local improvement (still certified: the bound does not depend on it).
-    progress : bool
-        Print progress to stderr.
-    paper : bool
-        Also compute the paper's class optimum (``paper_class``).
-    budget : float
-        Wall-time budget of the local search, seconds.
-
-    Returns
-    -------
-    OptimizeResult
+def check_scales(prob: Problem) -> None:
+    """Refuse the instances where the search is numerically meaningless.
 
     Raises
     ------
     ParameterError
-        Bad constants, ``L`` beyond every gait's reach, or no admissible gait found.
+        ``f_fw / f_bw < MIN_RHO``; ``L`` below ``MIN_L_FRACTION`` of the largest excursion;
+        ``f_u / f_bw > 1e9``; a reported magnitude outside ``_REPORT_RANGE``.
+    """
+    rho = prob.f_fw / prob.f_bw
+    if not rho >= MIN_RHO:
+        raise ParameterError(
+            f"f_fw/f_bw >= {MIN_RHO:g} is violated (f_fw/f_bw = {rho:.3g}): a gliding start "
+            "loses less velocity per period than double precision resolves"
+        )
+    eta = prob.f_u / prob.f_bw
+    if not eta <= 1e9:
+        raise ParameterError(f"f_u/f_bw <= 1e9 is violated (f_u/f_bw = {eta:.3g})")
+    frac = prob.L / bounds.max_excursion(prob.T, prob.f_bw, prob.f_fw, prob.f_u)
+    if not frac >= MIN_L_FRACTION:
+        raise ParameterError(
+            f"L >= {MIN_L_FRACTION:g} kappa T^2/4 is violated (L/(kappa T^2/4) = {frac:.3g}): "
+            "the excursion is below the resolution of the search"
+        )
+    lo, hi = _REPORT_RANGE
+    for name, x in (
+        ("T", prob.T),
+        ("f_bw", prob.f_bw),
+        ("f_u", prob.f_u),
+        ("f_bw T (velocities)", prob.f_bw * prob.T),
+        ("f_bw T^2 (positions)", prob.f_bw * prob.T * prob.T),
+        ("f_fw/T (P_u)", prob.f_fw / prob.T),
+    ):
+        if not lo <= x <= hi:
+            raise ParameterError(
+                f"{name} = {x:.3g} is outside [{lo:g}, {hi:g}]: the gait's numbers would not "
+                "fit in a double; solve the nondimensional problem (T = 1, f_bw = 1, "
+                "f_fw = f_fw/f_bw, f_u = f_u/f_bw, L = L/(f_bw T^2)) and scale back"
+            )
+
+
+# -- one stroke per period: the candidates of the earlier rounds ---------------------------
+def _single(
+    prob: Problem, fast: bool, progress: bool, paper: bool, budget: float, tag: str = ""
+) -> tuple[Gait | None, Gait | None, str | None, list[str]]:
+    """The best gait of period ``prob.T`` found (one stroke), the paper's class, notes.
+
+    Candidates: relay gaits, the paper's class, the multi-start search over forces with
+    ``f(t + T/2) = -f(t)``, and local improvement without symmetry (unless ``fast``).
     """
     t0 = time.perf_counter()
-    prob = Problem(problem, excursion, T, f_bw, f_fw, f_u, L)
-    bound = prob.bound()
+    T, f_u, L, excursion, problem = prob.T, prob.f_u, prob.L, prob.excursion, prob.problem
     Lr = relay_max_excursion(prob)
     cands: list[Gait] = []
     method = []
-    # relay gaits: E = L directly, or E = min(L, their reach) for the variant E <= L
     targets = [L] if excursion == "equal" else sorted({min(L, Lr)})
     for Lt in targets:
         if Lt <= Lr * (1 + 1e-12):
-            n = 1 if problem == "energy" else (8 if fast else 24)
-            Fs = [f_u] if problem == "energy" else None
-            if Fs:
+            if problem == "energy":
                 rg = relay_on_curve(prob, Lt, f_u)
                 if rg is not None:
-                    cands.append(
-                        measure(
-                            Gait(
-                                rg.segments,
-                                rg.state0,
-                                f"relay gait (c = {rg.c:.6g}, F = {rg.F:.6g})",
-                            ),
-                            prob,
-                        )
-                    )
+                    g = Gait(rg.segments, rg.state0, f"relay gait (c = {rg.c:.6g}, F = {rg.F:.6g})")
+                    cands.append(measure(g, prob))
             else:
-                cands += relay_candidates(prob, Lt, n)
-    _progress(progress, f"{len(cands)} relay gait(s) simulated ({time.perf_counter() - t0:.2f} s)")
+                cands += relay_candidates(prob, Lt, 8 if fast else 24)
+    _progress(progress, f"{tag}{len(cands)} relay gait(s) ({time.perf_counter() - t0:.2f} s)")
     method.append("relay gaits (no backward sliding, closed form)")
-    pc, reason = None, ""
-    if paper or not cands or problem == "speed":
+    pc, reason = None, None
+    if paper:
         try:
             pc = paper_class(prob, n_sample=1500 if fast else 6000, n_sim=4 if fast else 16)
         except Exception as exc:  # noqa: BLE001 (the class's evaluators may refuse a point)
             pc, reason = None, f"the paper's class could not be evaluated: {exc}"
-        reason = reason or (
-            ""
-            if pc is not None
-            else (
+        if pc is None and reason is None:
+            reason = (
                 "no sampled point of the paper's class reaches E(T) = L "
                 "(L outside its attainable band)"
             )
-        )
         if pc is not None:
             cands.append(pc)
-        _progress(progress, f"paper's class sampled ({time.perf_counter() - t0:.2f} s)")
+        _progress(progress, f"{tag}paper's class sampled ({time.perf_counter() - t0:.2f} s)")
         method.append("the paper's class (sampled, simulated)")
-    if excursion == "at-most" and problem == "speed":
+    if (
+        excursion == "at-most"
+        and problem == "speed"
+        and L <= bounds.max_excursion(T, prob.f_bw, prob.f_fw, f_u)
+    ):
         # E = L is one of the admissible excursions: its answer is a candidate too
-        try:
-            eq = optimize(
-                problem, T, f_bw, f_fw, f_u, L, "equal", fast, progress, False, budget=0.6 * budget
-            )
-            cands.append(eq.gait)
+        sub = Problem(problem, "equal", T, prob.f_bw, prob.f_fw, f_u, L)
+        eq, _, _, _ = _single(sub, fast, progress, False, 0.6 * budget, tag)
+        if eq is not None:
+            cands.append(measure(eq, prob))
             method.append("the answer of E = L")
-        except ParameterError:
-            pass
-    good = [g for g in cands if admissible(g, prob)]
     best = None
-    for g in good:
-        if _better(g, best, prob):
+    for g in cands:
+        if admissible(g, prob) and _better(g, best, prob):
             best = g
-    done = problem == "energy" and best is not None and best.P_u <= bound * (1 + 1e-12)
+    done = problem == "energy" and best is not None and best.P_u <= prob.floor * (1 + 1e-12)
     if not done:
         from wormsym.optimize.search import default_starts, improve, symmetric_search
 
-        rel = [relay_on_curve(prob, Lt, F) for Lt in targets for F in (prob.f_u, 0.5 * prob.f_u)]
+        rel = [relay_on_curve(prob, Lt, F) for Lt in targets for F in (f_u, 0.5 * f_u)]
         starts = default_starts(prob, 0 if fast else 8, relay_gaits=[r for r in rel if r])
         if fast:
             starts = starts[:4]
@@ -350,7 +370,7 @@ def optimize(
             prob,
             starts,
             progress=progress,
-            budget=min(2.5, left) if fast else 0.6 * left,
+            budget=max(0.2, 0.8 * left if fast else 0.6 * left),
             maxiter=30 if fast else 80,
         )
         for g in found:
@@ -359,7 +379,7 @@ def optimize(
         method.append("multi-start search over forces with f(t + T/2) = -f(t) (exact events)")
         for _ in range(0 if fast else 2):  # refine: split every half-period segment in two
             left = budget - (time.perf_counter() - t0)
-            if left < 8 or best is None or not best.source.startswith("symmetric"):
+            if left < 0.15 * budget or best is None or not best.source.startswith("symmetric"):
                 break
             half = best.segments[: len(best.segments) // 2]
             durs = [x for d, _ in half for x in (d / 2, d / 2)]
@@ -375,32 +395,320 @@ def optimize(
                 break
             best = ref[0]
             best.source = f"symmetric search, refined to {len(durs)} half-period segments"
-    if not fast and best is not None and not done:
-        cur = best
-        for _ in range(3):  # general (asymmetric) rounds while they improve, within the budget
-            left = budget - (time.perf_counter() - t0)
-            if left < 3:
-                break
-            imp = improve(cur, prob, progress=progress, budget=min(15.0, left - 1))
-            if imp is None or not admissible(imp, prob) or not _better(imp, cur, prob):
-                break
-            cur = imp
-        if _better(cur, best, prob):
-            best = cur
-        method.append("local improvement without symmetry (general piecewise-constant force)")
+        if not fast and best is not None:
+            cur = best
+            for _ in range(3):  # general (asymmetric) rounds while they improve
+                left = budget - (time.perf_counter() - t0)
+                if left < 0.05 * budget:
+                    break
+                imp = improve(cur, prob, progress=progress, budget=min(15.0, left))
+                if imp is None or not admissible(imp, prob) or not _better(imp, cur, prob):
+                    break
+                cur = imp
+            if _better(cur, best, prob):
+                best = cur
+            method.append("local improvement without symmetry (general piecewise-constant force)")
+    return best, pc, reason, method
+
+
+def tile(g: Gait, m: int) -> Gait:
+    """The gait of period ``m T'`` that repeats ``g`` (period ``T'``) ``m`` times."""
+    return Gait(
+        [list(s) for s in g.segments] * m,
+        g.state0,
+        g.source if m == 1 else f"{m} strokes per period, each: {g.source}",
+        strokes=m * g.strokes,
+    )
+
+
+def stroke_counts(prob: Problem, limit: int = 12) -> list[int]:
+    """The stroke counts ``m`` searched: ``1 .. m_max``.
+
+    ``E = L``: every ``m`` with ``kappa (T/m)^2 / 4 >= L`` (a gait of period ``T/m`` can
+    reach ``L`` only then, :func:`wormsym.optimize.bounds.max_excursion`). ``E <= L``:
+    those and two more (strokes with a smaller excursion), at most ``limit``.
+    """
+    E1 = bounds.max_excursion(prob.T, prob.f_bw, prob.f_fw, prob.f_u)
+    m_eq = max(1, int(math.floor(math.sqrt(E1 / prob.L))))
+    while m_eq > 1 and E1 / (m_eq * m_eq) < prob.L:  # floor of a rounded root
+        m_eq -= 1
+    m_max = m_eq if prob.excursion == "equal" else m_eq + 2
+    return list(range(1, min(m_max, limit) + 1))
+
+
+def _search(
+    prob: Problem, fast: bool, progress: bool, paper: bool, budget: float
+) -> tuple[Gait | None, Gait | None, str | None, list[str]]:
+    """The best gait over every stroke count (``prob`` in search units), class, notes."""
+    t0 = time.perf_counter()
+    ms = stroke_counts(prob)
+    if prob.problem == "energy":
+        ms = ms[:1] if prob.L <= relay_max_excursion(prob) * (1 + 1e-12) else ms
+    share = (0.8 if not fast else 1.0) * budget / len(ms)
+    best, pc, reason, method = None, None, None, []
+    for m in ms:
+        sub = (
+            Problem(
+                prob.problem, prob.excursion, prob.T / m, prob.f_bw, prob.f_fw, prob.f_u, prob.L
+            )
+            if m > 1
+            else prob
+        )
+        tag = f"{m} stroke(s): " if len(ms) > 1 else ""
+        try:
+            g, pc_m, reason_m, meth = _single(sub, fast, progress, paper and m == 1, share, tag)
+        except ParameterError:
+            continue
+        if m == 1:
+            pc, reason, method = pc_m, reason_m, meth
+        if g is None:
+            continue
+        g = measure(tile(g, m), prob)
+        if admissible(g, prob) and _better(g, best, prob):
+            best = g
+        _progress(progress, f"{tag}best {_value(g, prob):.10g} ({time.perf_counter() - t0:.1f} s)")
+    if len(ms) > 1:
+        method.append(
+            f"gaits of period T/m tiled m times, m = 1..{ms[-1]} (kappa (T/m)^2/4 >= L for E = L)"
+        )
+    if not fast and best is not None and best.strokes > 1:
+        from wormsym.optimize.search import improve
+
+        left = budget - (time.perf_counter() - t0)
+        if left > 1.0:
+            imp = improve(best, prob, progress=progress, budget=left)
+            if imp is not None and admissible(imp, prob) and _better(imp, best, prob):
+                imp.strokes = best.strokes
+                imp.source = f"local improvement (strokes free to differ) of: {best.source}"
+                best = imp
+            method.append("local improvement of the tiled gait without symmetry")
+    return best, pc, reason, method
+
+
+# -- the driver ----------------------------------------------------------------------------
+@dataclass
+class OptimizeResult:
+    """An answer: the best measured gait, the proved bound, their gap and its status.
+
+    Attributes
+    ----------
+    problem : Problem
+        As asked (the caller's units).
+    gait : Gait
+        Its ``segments``/``state0`` simulate exactly to ``value``.
+    value : float
+        ``P_u`` (energy) or ``V`` (speed) of ``gait``, measured.
+    bound : float
+        Proved lower bound on ``P_u`` / upper bound on ``V`` over every admissible force.
+    gap : float
+        ``(bound - value) / bound`` (speed) or ``(value - bound) / bound`` (energy), >= 0.
+    status : {"optimal", "best_found"}
+        ``"optimal"`` only where ``gap <= OPTIMAL_GAP`` (the value meets the bound);
+        otherwise the gait is the best found, within ``gap`` of the bound.
+    paper_class : Gait or None
+        The best sampled gait of the paper's class at the same parameters.
+    paper_class_reason : str or None
+        Why ``paper_class`` is None, if it is.
+    method : str
+        How the gait and the bound were obtained.
+    seconds : float
+        Wall time.
+    """
+
+    problem: Problem
+    gait: Gait
+    value: float
+    bound: float
+    gap: float
+    status: str
+    paper_class: Gait | None
+    paper_class_reason: str | None
+    method: str
+    seconds: float
+
+    def as_json(self) -> dict:
+        """The keys of ``wormsym optimize --json``."""
+        g = self.gait
+        pc = self.paper_class
+        return {
+            "problem": self.problem.problem,
+            "excursion": self.problem.excursion,
+            "status": self.status,
+            "value": self.value,
+            "bound": self.bound,
+            "gap": self.gap,
+            "strokes": g.strokes,
+            "segments": [[float(a), float(b)] for a, b in g.segments],
+            "x1_dot0": g.state0[0],
+            "x2_dot0": g.state0[1],
+            "E": g.E,
+            "X": g.X,
+            "V": g.V,
+            "P_u": g.P_u,
+            "paper_class_value": None if pc is None else _value(pc, self.problem),
+            "paper_class_reason": self.paper_class_reason,
+            "source": g.source,
+            "method": self.method,
+            "seconds": self.seconds,
+        }
+
+    @property
+    def words(self) -> str:
+        """The verdict in words: optimal, or the best found within the gap."""
+        if self.status == "optimal":
+            return "optimal: the value meets the proved bound (gap <= 1e-9)"
+        return f"best gait found, within {100 * self.gap:.3g} % of a proved bound"
+
+
+def _progress(on: bool, msg: str) -> None:
+    if on:
+        print(f"wormsym optimize: {msg}", file=sys.stderr, flush=True)
+
+
+def backward_sliding(g: Gait) -> bool:
+    """Some block slides backward for a positive time (``g`` measured)."""
+    return any("-" in m["regime"] and m["end"] > m["start"] for m in g.modes)
+
+
+def _back(sc: Scale, gs: Gait, prob: Problem, at_scale: bool) -> Gait:
+    """``gs`` (measured in the search's units) at the caller's scale, measured there.
+
+    Where the caller's magnitudes leave ``_VERIFY_RANGE`` the measured values are scaled
+    instead (the motion scales exactly).
+    """
+    g = sc.gait_back(gs)
+    if at_scale:
+        return measure(g, prob)
+    w = sc.b * sc.a
+    g.E, g.X = gs.E * w * sc.a, gs.X * w * sc.a
+    g.V, g.P_u = gs.V * w, gs.P_u * sc.b / sc.a
+    g.period_error, g.d_drift = gs.period_error * w, gs.d_drift * w * sc.a
+    g.max_force, g.modes = gs.max_force * sc.b, gs.modes
+    return g
+
+
+def optimize(
+    problem: str,
+    T: float,
+    f_bw: float,
+    f_fw: float,
+    f_u: float,
+    L: float,
+    excursion: str = "equal",
+    fast: bool = False,
+    progress: bool = False,
+    paper: bool = True,
+    budget: float = 50.0,
+) -> OptimizeResult:
+    """Search the energy or speed problem over ``T``-periodic forces ``|f| <= f_u``.
+
+    The search runs in fixed units (:class:`Scale`) over gaits with ``m`` strokes
+    per period for every admissible ``m`` (:func:`stroke_counts`), each stroke from the
+    candidates of :func:`_single`; the answer is re-simulated exactly over three periods
+    at the caller's scale and compared with the proved bound. ``status`` is
+    ``"optimal"`` only where the gap is closed.
+
+    Parameters
+    ----------
+    problem : {"energy", "speed"}
+        Minimise ``P_u`` or maximise ``V``.
+    T, f_bw, f_fw, f_u, L : float
+        Period, friction, actuator bound, excursion.
+    excursion : {"equal", "at-most"}
+        ``E(T) = L`` or ``E(T) <= L``.
+    fast : bool
+        Skip the local improvement (the bound does not depend on it).
+    progress : bool
+        Print progress to stderr.
+    paper : bool
+        Also compute the paper's class optimum (``paper_class``).
+    budget : float
+        Wall-time budget of the search, seconds.
+
+    Returns
+    -------
+    OptimizeResult
+
+    Raises
+    ------
+    ParameterError
+        Bad constants, scales where the search is meaningless (:func:`check_scales`),
+        ``L`` beyond every gait's reach, or no admissible gait found.
+    RuntimeError
+        A gait beyond its own proved bound, or one that is not periodic when re-simulated
+        (a bug: never returned as a result).
+    """
+    t0 = time.perf_counter()
+    lo, hi = _VERIFY_RANGE
+    prob = Problem(problem, excursion, T, f_bw, f_fw, f_u, L)
+    check_scales(prob)
+    sc = Scale.of(prob)
+    sp = sc.problem(prob)
+    best, pc, reason, method = _search(sp, fast, progress, paper, budget)
     if best is None:
+        Lr = relay_max_excursion(prob)
         raise ParameterError(
             f"no admissible gait found for L = {L:.12g} (the relay gaits reach E <= {Lr:.12g}; "
             f"no gait reaches more than kappa T^2/4 = "
             f"{bounds.max_excursion(T, f_bw, f_fw, f_u):.12g})"
         )
-    value = _value(best, prob)
-    gap = abs(value - bound) / abs(bound)
+    err = verify(best, sp, periods=3)
+    tol = 1e-9 * max(1.0, bounds.velocity_bound(sp.T, sp.L, sp.f_bw, sp.f_fw, sp.f_u))
+    if not err <= tol:
+        raise RuntimeError(
+            f"the gait found is not periodic over 3 periods (state error {err:.3g} > {tol:.3g} "
+            f"in the search's units T = {SEARCH_T:g}, f_bw = 1)"
+        )
+    value = sc.value(prob, _value(best, sp))
+    at_scale = all(lo <= x <= hi for x in (prob.T, prob.f_bw, prob.f_bw * prob.T**2))
+    if pc is not None:
+        pc = _back(sc, pc, prob, at_scale)
+    g = _back(sc, best, prob, at_scale)
+    if at_scale:
+        if not math.isclose(_value(g, prob), value, rel_tol=1e-8):
+            raise RuntimeError(
+                f"the gait's value {_value(g, prob):.12g} at the caller's scale differs from "
+                f"{value:.12g} in the search's units"
+            )
+        method.append("re-simulated exactly over 3 periods (search units) and at scale")
+    else:
+        method.append(
+            f"measured in the search's units (T = {SEARCH_T:g}, f_bw = 1; the motion scales "
+            "exactly), re-simulated over 3 periods"
+        )
+    bound = prob.bound()
+    if problem == "energy":
+        # W is a small difference of large work terms: it is measured to about
+        # eps (f_u / f_fw) (1 + E/X) relative, which the floor check allows
+        tol = 1e-9 + 64 * 2.220446049250313e-16 * (f_u / f_fw) * (1 + best.E / best.X)
+        if not value >= bound * (1 - tol):
+            raise RuntimeError(
+                f"P_u = {value:.12g} is below the proved floor f_fw/T = {bound:.12g}"
+            )
+        if not backward_sliding(best):
+            # eqn_P_U: P_u = f_fw/T exactly when no block slides backward
+            value = bound
+            method.append("P_u = f_fw/T exactly: no block slides backward (eqn_P_U, equality)")
+        gap = max(0.0, (value - bound) / bound)
+    else:
+        if not value <= bound * (1 + 1e-9):
+            raise RuntimeError(f"V = {value:.12g} exceeds the proved bound {bound:.12g}")
+        gap = max(0.0, (bound - value) / bound)
+    status = "optimal" if gap <= OPTIMAL_GAP else "best_found"
     method.append(
         "bound: energy floor f_fw/T (eqn_P_U)"
         if problem == "energy"
         else "bound: min(layer-cake V_B(L), period bound) (wormsym.optimize.bounds)"
     )
     return OptimizeResult(
-        prob, best, value, bound, gap, pc, reason, "; ".join(method), time.perf_counter() - t0
+        prob,
+        g,
+        value,
+        bound,
+        gap,
+        status,
+        pc,
+        reason,
+        "; ".join(method),
+        time.perf_counter() - t0,
     )

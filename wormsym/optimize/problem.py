@@ -95,6 +95,9 @@ class Gait:
         ``(x1', x2')`` at ``t = 0`` (``x1 = x2 = 0``).
     source : str
         Where it comes from.
+    strokes : int
+        ``m`` when the force repeats ``m`` times per period (a gait of period ``T/m``
+        tiled), else 1.
     E, X, V, P_u, period_error, d_drift, max_force : float
         Measured on one exactly simulated period.
     """
@@ -110,6 +113,7 @@ class Gait:
     d_drift: float = float("nan")
     max_force: float = float("nan")
     modes: list = field(default_factory=list)
+    strokes: int = 1
 
     def force(self) -> PiecewiseConstant:
         """The periodic force."""
@@ -133,12 +137,50 @@ def measure(gait: Gait, prob: Problem) -> Gait:
     return gait
 
 
+def anchored(g: Gait) -> bool:
+    """Some block is not sliding forward for a positive time (``g`` measured).
+
+    Necessary for periodic velocities: with both blocks sliding forward all period,
+    ``u' = -f_fw`` and ``u`` drops by ``f_fw T`` (a gliding start, not a gait).
+    """
+    return any(m["regime"] != "++" and m["end"] > m["start"] for m in g.modes)
+
+
 def admissible(g: Gait, prob: Problem, L: float | None = None) -> bool:
-    """Periodic (velocities and ``d``, 1e-9), ``|f| <= f_u``, excursion condition met."""
+    """Periodic (velocities and ``d``, 1e-9), ``|f| <= f_u``, excursion condition met.
+
+    Periodicity is judged on the scale the problem fixes, not the gait's own velocity:
+    the start velocities must lie within the proved
+    :func:`~wormsym.optimize.bounds.velocity_bound` and some block must be anchored
+    (:func:`anchored`), so a gliding start that loses ``f_fw T`` per period is never
+    accepted however fast it moves.
+    """
     L = prob.L if L is None else L
+    wmax = bounds.velocity_bound(prob.T, L * (1 + REL_E), prob.f_bw, prob.f_fw, prob.f_u)
+    if not max(abs(g.state0[0]), abs(g.state0[1])) <= wmax:
+        return False
+    if g.modes and not anchored(g):
+        return False
     scale = max(1.0, abs(g.state0[0]), abs(g.state0[1]))
     ok = g.period_error <= 1e-9 * scale and g.d_drift <= 1e-9 * max(1.0, g.E)
     ok = ok and g.max_force <= prob.f_u * (1 + 1e-12) and g.X > 0
     if prob.excursion == "equal":
         return ok and abs(g.E - L) <= REL_E * L
     return ok and g.E <= L * (1 + REL_E)
+
+
+def verify(g: Gait, prob: Problem, periods: int = 3) -> float:
+    """The largest state error after each of ``periods`` exactly simulated periods.
+
+    ``max_k |(x1', x2', d)(k T) - (x1', x2', d)(0)|`` over ``k = 1 .. periods``; a
+    periodic gait gives round-off.
+    """
+    r = simulate(
+        (prob.f_fw, prob.f_bw), g.force(), (0.0, 0.0, *g.state0), periods=periods, method="exact"
+    )
+    t = np.minimum(np.arange(periods + 1) * prob.T + r.t0, r.t1)
+    s = r.sample(t)
+    err = 0.0
+    for k in ("d", "v", "u"):
+        err = max(err, float(np.max(np.abs(s[k][1:] - s[k][0]))))
+    return err
