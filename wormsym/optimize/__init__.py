@@ -3,9 +3,10 @@
 ``optimize(problem, T, f_bw, f_fw, f_u, L, excursion="equal")`` returns the best gait found
 (measured by the exact simulator, over ``m = 1, 2, ...`` strokes per period) and a bound
 valid for every admissible ``T``-periodic force ``|f| <= f_u``; its ``status`` is
-``"optimal"`` only where the gap between them is closed, else ``"best_found"``
-(bounds: :mod:`wormsym.optimize.bounds`, proofs in its docstring and in the book chapter "How good is the paper's gait?"). The numeric modules import no SymPy; the
-closed forms are derived in :mod:`wormsym.optimize.symbolic`.
+``"optimal"`` only where the gap between them is closed, else ``"best_found"``. The bounds
+are in :mod:`wormsym.optimize.bounds`, proved in its docstring and in the book chapter
+"How good is the paper's gait?". The numeric modules import no SymPy; the closed forms are
+derived in :mod:`wormsym.optimize.symbolic`.
 """
 
 from wormsym.optimize.bounds import energy_floor, kappa, max_excursion, speed_bound, v_max
