@@ -1,4 +1,11 @@
-"""wormsym.optimize.bounds: the certified bounds against random periodic forces."""
+"""wormsym.optimize.bounds: the proved bounds against random periodic forces.
+
+Admissible forces judged at their own excursion: half-wave symmetric forces (``d``
+returns by symmetry) and forces of 2-5 such strokes per period (several d-swings per
+period). Random forces without any symmetry almost never have a periodic orbit with
+``d`` periodic (a scan of a free level found none in 12 tries); the non-symmetric gaits
+checked against the bounds are the local search's (every ``optimize`` answer is).
+"""
 
 from __future__ import annotations
 
@@ -12,12 +19,19 @@ from wormsym.simulate.result import summary
 
 
 # -- the bounds against random admissible periodic forces -----------------------------------
-def random_force_verdict(T, ff, fb, fu, values, fracs):
-    """A random symmetric force ``f(t + T/2) = -f(t)`` (so ``d`` returns), its periodic
-    orbit, and its value against the bounds at its *own* excursion. None if no orbit."""
-    d = np.array(fracs) / np.sum(fracs) * T / 2
-    br = np.concatenate([[0.0], np.cumsum(d), T / 2 + np.cumsum(d)])
-    vals = tuple(values) + tuple(-v for v in values)
+def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1):
+    """A random force of period ``T``, its periodic orbit, and its value against the bounds
+    at its *own* excursion. None if no orbit.
+
+    The force repeats ``strokes`` times a stroke of length ``T/strokes`` that is half-wave
+    symmetric (``f(t + T/(2 strokes)) = -f(t)``, so ``d`` returns); with ``strokes > 1`` it
+    has several d-swings per period and is judged against the bounds of period ``T``.
+    """
+    d = np.array(fracs) / np.sum(fracs) * T / (2 * strokes)
+    half = np.concatenate([np.cumsum(d), T / (2 * strokes) + np.cumsum(d)])
+    br = np.concatenate([[0.0]] + [k * T / strokes + half for k in range(strokes)])
+    br[-1] = T
+    vals = (tuple(values) + tuple(-v for v in values)) * strokes
     force = PiecewiseConstant(tuple(br), vals, periodic=True)
     try:
         orb = periodic_orbit((ff, fb), force, tol=1e-12)
@@ -33,6 +47,9 @@ def random_force_verdict(T, ff, fb, fu, values, fracs):
         assert s["V"] <= bounds.speed_bound_period(T, fb, ff, fu) * (1 + 1e-9)
     if s["X"] > 1e-9:
         assert s["W"] / (T * s["X"]) >= bounds.energy_floor(T, ff) * (1 - 1e-9)
+    w = np.abs(orb.result.sample(np.linspace(0, T, 401))["x1dot"]).max()
+    w = max(w, np.abs(orb.result.sample(np.linspace(0, T, 401))["x2dot"]).max())
+    assert w <= bounds.velocity_bound(T, max(E, 1e-300), fb, ff, fu) * (1 + 1e-9)
     return s
 
 
@@ -49,6 +66,20 @@ def test_bounds_hold_for_random_periodic_forces(data, n):
     random_force_verdict(10.0, 0.1, 1.0, fu, values, fracs)
 
 
+@given(
+    data=st.data(),
+    n=st.integers(1, 5),
+    strokes=st.integers(2, 5),
+)
+@settings(max_examples=80)
+def test_bounds_hold_for_random_multi_stroke_forces(data, n, strokes):
+    """2-5 strokes per period (several d-swings): no such force beats a bound of period T."""
+    fu = 5.0
+    values = data.draw(st.lists(st.floats(-fu, fu), min_size=n, max_size=n))
+    fracs = data.draw(st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n))
+    random_force_verdict(10.0, 0.1, 1.0, fu, values, fracs, strokes)
+
+
 def test_random_forces_are_mostly_admissible():
     """The random-force test is not vacuous: most symmetric forces have a d-periodic orbit."""
     rng = np.random.default_rng(11)
@@ -60,3 +91,16 @@ def test_random_forces_are_mostly_admissible():
         )
         n_ok += s is not None
     assert n_ok >= 30
+
+
+def test_multi_stroke_forces_are_mostly_admissible():
+    """Not vacuous either: most multi-stroke forces have a d-periodic orbit."""
+    rng = np.random.default_rng(12)
+    n_ok = 0
+    for k in range(30):
+        n = int(rng.integers(1, 6))
+        s = random_force_verdict(
+            10.0, 0.1, 1.0, 5.0, rng.uniform(-5, 5, n), rng.uniform(0.05, 1, n), 2 + k % 4
+        )
+        n_ok += s is not None
+    assert n_ok >= 20

@@ -186,6 +186,9 @@ def paper_class(
 
 
 # -- scales -------------------------------------------------------------------------------
+#: wall-time cap of the fast search, seconds: it is bounded by its start and iteration
+#: counts and deterministic below this
+FAST_BUDGET = 60.0
 #: the relative gap at or below which an answer is called optimal (a closed form or a
 #: matched bound); above it the answer is the best gait found
 OPTIMAL_GAP = 1e-9
@@ -311,7 +314,7 @@ def _single(
     ``f(t + T/2) = -f(t)``, and local improvement without symmetry (unless ``fast``).
     """
     t0 = time.perf_counter()
-    T, f_u, L, excursion, problem = prob.T, prob.f_u, prob.L, prob.excursion, prob.problem
+    f_u, L, excursion, problem = prob.f_u, prob.L, prob.excursion, prob.problem
     Lr = relay_max_excursion(prob)
     cands: list[Gait] = []
     method = []
@@ -342,17 +345,6 @@ def _single(
             cands.append(pc)
         _progress(progress, f"{tag}paper's class sampled ({time.perf_counter() - t0:.2f} s)")
         method.append("the paper's class (sampled, simulated)")
-    if (
-        excursion == "at-most"
-        and problem == "speed"
-        and L <= bounds.max_excursion(T, prob.f_bw, prob.f_fw, f_u)
-    ):
-        # E = L is one of the admissible excursions: its answer is a candidate too
-        sub = Problem(problem, "equal", T, prob.f_bw, prob.f_fw, f_u, L)
-        eq, _, _, _ = _single(sub, fast, progress, False, 0.6 * budget, tag)
-        if eq is not None:
-            cands.append(measure(eq, prob))
-            method.append("the answer of E = L")
     best = None
     for g in cands:
         if admissible(g, prob) and _better(g, best, prob):
@@ -437,11 +429,27 @@ def stroke_counts(prob: Problem, limit: int = 12) -> list[int]:
 
 
 def _search(
-    prob: Problem, fast: bool, progress: bool, paper: bool, budget: float
+    prob: Problem,
+    fast: bool,
+    progress: bool,
+    paper: bool,
+    budget: float,
+    beyond_equal: bool = False,
 ) -> tuple[Gait | None, Gait | None, str | None, list[str]]:
-    """The best gait over every stroke count (``prob`` in search units), class, notes."""
+    """The best gait over every stroke count (``prob`` in search units), class, notes.
+
+    ``beyond_equal`` (``E <= L`` after ``E = L`` was searched): only ``m = 1`` and the
+    counts from the last one that ``E = L`` admits, whose strokes may need ``E < L``.
+    """
     t0 = time.perf_counter()
     ms = stroke_counts(prob)
+    if beyond_equal:
+        m_eq = len(
+            stroke_counts(
+                Problem(prob.problem, "equal", prob.T, prob.f_bw, prob.f_fw, prob.f_u, prob.L)
+            )
+        )
+        ms = [m for m in ms if m == 1 or m >= m_eq]
     if prob.problem == "energy":
         ms = ms[:1] if prob.L <= relay_max_excursion(prob) * (1 + 1e-12) else ms
     share = (0.8 if not fast else 1.0) * budget / len(ms)
@@ -644,7 +652,25 @@ def optimize(
     check_scales(prob)
     sc = Scale.of(prob)
     sp = sc.problem(prob)
-    best, pc, reason, method = _search(sp, fast, progress, paper, budget)
+    if fast:
+        budget = FAST_BUDGET  # a safety cap only: the fast search is bounded by its counts
+    if (
+        excursion == "at-most"
+        and problem == "speed"
+        and sp.L <= bounds.max_excursion(sp.T, sp.f_bw, sp.f_fw, sp.f_u)
+    ):
+        # E = L is admissible too: the answer is never worse than that of E = L (the same
+        # computation as ``optimize(..., excursion="equal")``)
+        eq = Problem(problem, "equal", sp.T, sp.f_bw, sp.f_fw, sp.f_u, sp.L)
+        b_eq, pc, reason, method = _search(eq, fast, progress, paper, budget / 2)
+        best, _, _, m_am = _search(sp, fast, progress, False, budget / 2, beyond_equal=True)
+        if b_eq is not None:
+            b_eq = measure(b_eq, sp)
+            if best is None or (admissible(b_eq, sp) and _better(b_eq, best, sp)):
+                best = b_eq
+        method = method + [x for x in m_am if x not in method] + ["the answer of E = L"]
+    else:
+        best, pc, reason, method = _search(sp, fast, progress, paper, budget)
     if best is None:
         Lr = relay_max_excursion(prob)
         raise ParameterError(
