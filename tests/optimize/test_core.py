@@ -47,14 +47,25 @@ def check_answer(res):
     assert max(abs(x[1]) for x in j["segments"]) <= p.f_u
     P_u = s["W"] / (p.T * s["X"])
     val = P_u if p.problem == "energy" else s["V"]
-    assert math.isclose(val, j["value"], rel_tol=1e-9)
+    backward = any("-" in m["regime"] and m["end"] > m["start"] for m in s["modes"])
+    if p.problem == "energy" and not backward:
+        # eqn_P_U: no block slides backward, so P_u is the floor exactly; the measured W is
+        # a small difference of large terms (about eps f_u/f_fw relative)
+        assert j["value"] == j["bound"] and j["status"] == "optimal"
+        assert math.isclose(val, j["value"], rel_tol=1e-9 + 1e-13 * p.f_u / p.f_fw)
+    else:
+        assert math.isclose(val, j["value"], rel_tol=1e-9)
     if p.problem == "energy":
         assert j["value"] >= j["bound"] * (1 - 1e-9)
     else:
         assert j["value"] <= j["bound"]
+    signed = (j["value"] - j["bound"]) if p.problem == "energy" else (j["bound"] - j["value"])
+    # a value a measurement error past the bound counts as on it (gap 0, never negative)
     assert j["gap"] >= 0 and math.isclose(
-        j["gap"], abs(j["value"] - j["bound"]) / j["bound"], rel_tol=1e-9, abs_tol=1e-12
+        j["gap"], max(0.0, signed) / j["bound"], rel_tol=1e-9, abs_tol=1e-12
     )
+    assert j["status"] == ("optimal" if j["gap"] <= 1e-9 else "best_found")
+    assert sum(1 for _ in j["segments"]) % j["strokes"] == 0
     return j
 
 
@@ -81,9 +92,107 @@ def symbolic_relay_max():
     return float(cf.E.subs(sub))
 
 
+def test_status_follows_the_gap():
+    en = optimize("energy", L=35.0, fast=True, paper=False, **PAPER).as_json()
+    assert en["status"] == "optimal" and en["gap"] == 0.0  # the relay gait at the floor
+    sp = optimize("speed", L=35.0, fast=True, paper=False, **PAPER)
+    assert sp.status == "best_found" and sp.gap > 1e-3
+    assert "within" in sp.words and "optimal" not in sp.words
+
+
+def _relay_tiled(T, fb, ff, fu, L, m):
+    """The relay gait of period T/m with E = L (c by bisection), tiled m times, simulated."""
+    lo, hi = ff * (1 + 1e-9), fb
+    if relay_gait(T / m, fb, ff, fu, hi).E < L:
+        return None
+    for _ in range(200):
+        c = (lo + hi) / 2
+        lo, hi = (c, hi) if relay_gait(T / m, fb, ff, fu, c).E < L else (lo, c)
+    rg = relay_gait(T / m, fb, ff, fu, (lo + hi) / 2)
+    durs = [d for d, _ in rg.segments] * m
+    br = np.concatenate([[0.0], np.cumsum(durs)])
+    force = PiecewiseConstant(tuple(br), tuple(v for _, v in rg.segments) * m, periodic=True)
+    r = simulate((ff, fb), force, (0, 0, *rg.state0), periods=1)
+    return summary(r, T)
+
+
+@pytest.mark.parametrize("L", [5.0, 10.0, 15.0])
+def test_several_strokes_per_period_are_searched(L):
+    """The gaits of period T/2 the symmetric class missed: the answer beats them all."""
+    res = optimize("speed", L=L, fast=True, paper=False, **PAPER)
+    check_answer(res)
+    assert res.gait.strokes >= 2
+    for m in (2, 3):
+        s = _relay_tiled(PAPER["T"], PAPER["f_bw"], PAPER["f_fw"], PAPER["f_u"], L, m)
+        if s is not None:
+            assert abs(s["E"] - L) <= 1e-9 * L
+            assert res.value >= s["V"] * (1 - 1e-12)
+
+
+def test_at_most_is_never_worse_than_equal_and_grows_with_L():
+    am = {}
+    for L in (10.0, 20.0):
+        eq = optimize("speed", L=L, fast=True, paper=False, **PAPER)
+        am[L] = optimize("speed", L=L, excursion="at-most", fast=True, paper=False, **PAPER)
+        check_answer(am[L])
+        assert am[L].value >= eq.value
+    assert am[20.0].value >= am[10.0].value
+
+
+@pytest.mark.parametrize("problem", ["speed", "energy"])
+@pytest.mark.parametrize("excursion", ["equal", "at-most"])
+def test_gliding_start_is_not_a_gait(problem, excursion):
+    """Issue reproducer: f_fw = 1e-8 once returned V = 6.7e7 (bound 10.9), a gliding start."""
+    res = optimize(
+        problem, T=10, f_bw=1, f_fw=1e-8, f_u=5, L=45, excursion=excursion, fast=True, paper=False
+    )
+    j = check_answer(res)
+    w = max(abs(j["x1_dot0"]), abs(j["x2_dot0"]))
+    assert w <= 2 * math.sqrt(res.problem.L * 5) + 10
+
+
+@pytest.mark.slow
+@given(
+    log_rho=st.floats(-9, math.log10(0.999)),
+    log_T=st.floats(-6, 6),
+    log_fb=st.floats(-6, 6),
+    eta=st.floats(1.05, 20.0),
+    frac=st.floats(0.02, 0.95),
+    problem=st.sampled_from(["energy", "speed"]),
+    excursion=st.sampled_from(["equal", "at-most"]),
+)
+@settings(max_examples=12, deadline=None)
+def test_random_scales_give_a_checked_answer_or_a_clean_refusal(
+    log_rho, log_T, log_fb, eta, frac, problem, excursion
+):
+    from wormsym.model.params import ParameterError
+    from wormsym.optimize import bounds
+
+    T, f_bw = 10.0**log_T, 10.0**log_fb
+    f_fw, f_u = f_bw * 10.0**log_rho, f_bw * eta
+    L = frac * bounds.max_excursion(T, f_bw, f_fw, f_u)
+    try:
+        res = optimize(
+            problem,
+            T=T,
+            f_bw=f_bw,
+            f_fw=f_fw,
+            f_u=f_u,
+            L=L,
+            excursion=excursion,
+            fast=True,
+            paper=False,
+        )
+    except ParameterError as exc:
+        msg = str(exc)
+        assert "\n" not in msg and len(msg) < 400
+        return
+    check_answer(res)
+
+
 def test_local_search_improves_on_speed_and_keeps_the_certificate():
     fast = optimize("speed", L=45.0, fast=True, paper=False, **PAPER)
-    full = optimize("speed", L=45.0, paper=False, budget=8.0, **PAPER)
+    full = optimize("speed", L=45.0, paper=False, budget=12.0, **PAPER)
     check_answer(full)
     assert full.value >= fast.value
 

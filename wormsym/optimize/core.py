@@ -690,8 +690,13 @@ def optimize(
     if pc is not None:
         pc = _back(sc, pc, prob, at_scale)
     g = _back(sc, best, prob, at_scale)
+    # P_u's W is a small difference of large work terms: measured to about
+    # eps (f_u / f_fw) (1 + E/X) relative; V to round-off
+    rtol = 1e-8
+    if problem == "energy":
+        rtol += 64 * 2.220446049250313e-16 * (f_u / f_fw) * (1 + best.E / best.X)
     if at_scale:
-        if not math.isclose(_value(g, prob), value, rel_tol=1e-8):
+        if not math.isclose(_value(g, prob), value, rel_tol=rtol):
             raise RuntimeError(
                 f"the gait's value {_value(g, prob):.12g} at the caller's scale differs from "
                 f"{value:.12g} in the search's units"
@@ -704,10 +709,7 @@ def optimize(
         )
     bound = prob.bound()
     if problem == "energy":
-        # W is a small difference of large work terms: it is measured to about
-        # eps (f_u / f_fw) (1 + E/X) relative, which the floor check allows
-        tol = 1e-9 + 64 * 2.220446049250313e-16 * (f_u / f_fw) * (1 + best.E / best.X)
-        if not value >= bound * (1 - tol):
+        if not value >= bound * (1 - rtol):
             raise RuntimeError(
                 f"P_u = {value:.12g} is below the proved floor f_fw/T = {bound:.12g}"
             )

@@ -103,7 +103,8 @@ class SimulationResult:
     def sample(self, t: np.ndarray | float) -> dict[str, np.ndarray]:
         """States at times ``t``: ``x1, x2, x1dot, x2dot, u, v, d``."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        if np.any(t < self.t0 - 1e-12) or np.any(t > self.t1 + 1e-12):
+        tol = 1e-12 * max(1.0, abs(self.t0), abs(self.t1))  # relative: large spans round
+        if np.any(t < self.t0 - tol) or np.any(t > self.t1 + tol):
             raise ValueError(f"sample times must lie in [{self.t0}, {self.t1}]")
         out = np.empty((4, t.size))
         starts = np.array([p.t0 for p in self.pieces])
