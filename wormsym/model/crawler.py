@@ -401,6 +401,12 @@ class CrawlerRun:
         tolerance band of :func:`simulate_model` for the ODE route).
     method : str
         ``"exact"`` (rational), ``"float"`` (float events) or ``"ivp"`` (``solve_ivp``).
+    history : tuple
+        Every simulated period's result, in order (``history[-1] is result``).
+    lowest : tuple
+        Per actuator ``k``, the least ``d_k`` over all simulated periods.
+    drift : tuple of int
+        The actuators whose ``d_k`` drifts (:func:`drifting`).
     """
 
     model: Crawler
@@ -408,6 +414,44 @@ class CrawlerRun:
     periods: int
     periodic: bool
     method: str = "exact"
+    history: tuple = ()
+    lowest: tuple = ()
+    drift: tuple = ()
+
+    @property
+    def crossing(self) -> tuple[int, ...]:
+        """The actuators ``k`` whose excursion ``d_k`` went below 0 in a simulated period.
+
+        The blocks are points on a line, rear to front: ``d_k < 0`` means blocks ``k``
+        and ``k + 1`` passed through each other.
+        """
+        return tuple(k for k, d in enumerate(self.lowest) if d < 0)
+
+    def warnings(self) -> list[str]:
+        """One line per problem of the motion: blocks passing through each other, drift."""
+        out = []
+        if self.crossing:
+            parts = ", ".join(
+                f"d_{k} = x_{k + 1} - x_{k} reaches {float(self.lowest[k]):.6g}"
+                for k in self.crossing
+            )
+            out.append(
+                f"blocks pass through each other ({parts}; the blocks are points in rear-to-front "
+                "order: start them further apart with [initial] x, or change the forces)"
+            )
+        if self.drift:
+            (xa, _), (xb, _) = self.result.initial_state, self.result.final_state
+            parts = ", ".join(
+                f"d_{k} {'grows' if (xb[k + 1] - xb[k]) > (xa[k + 1] - xa[k]) else 'shrinks'} "
+                f"by {float(abs((xb[k + 1] - xb[k]) - (xa[k + 1] - xa[k]))):.6g}"
+                for k in self.drift
+            )
+            out.append(
+                f"the blocks drift apart period after period ({parts} in period "
+                f"{self.periods}, no less than in the period before: the motion has no "
+                "periodic gait)"
+            )
+        return out
 
     def report(self) -> dict:
         """The JSON-ready summary of the reported period (floats; see :func:`report_keys`)."""
@@ -438,6 +482,8 @@ class CrawlerRun:
             "E": [float(e["d_max"] - e["d_min"]) for e in ext],
             "period_error": float(r.period_error),
             "periodic": self.periodic,
+            "crossing": list(self.crossing),
+            "drift": list(self.drift),
             "modes": [
                 [
                     {"start": float(m["start"]), "end": float(m["end"]), "state": m["state"]}
@@ -549,14 +595,46 @@ def simulate_model(
     T = conv(model.period)
     res = None
     periodic = False
+    history = []
+    lowest: list = []
     for k in range(limit):
         res = step(x, v, k * T, (k + 1) * T)
+        history.append(res)
+        low = [res.excursion_extrema(j)["d_min"] for j in range(model.n - 1)]
+        lowest = low if not lowest else [min(a, b) for a, b in zip(lowest, low, strict=True)]
         x, v = res.final_state
         periodic = _is_periodic(res, rel)
         if periods is None and periodic:
             break
     assert res is not None
-    return CrawlerRun(model, res, k + 1, periodic, name)
+    drift = () if periodic else drifting(history, rel)
+    return CrawlerRun(model, res, k + 1, periodic, name, tuple(history), tuple(lowest), drift)
+
+
+def drifting(history: Sequence[ChainResult | IvpChainResult], rel: float = PERIODIC_REL) -> tuple:
+    """The actuators ``k`` whose excursion ``d_k`` drifts, period after period.
+
+    ``d_k`` drifts when its change over each of the last two periods has the same sign
+    and does not shrink (``|delta_K| >= |delta_(K-1)|``, up to ``rel`` times the scale
+    ``1 + max |v| + max |d|`` on float data; exactly on rational data). A transient that
+    settles shrinks its changes; a drift repeats them. Fewer than two periods: ``()``.
+    """
+    if len(history) < 2:
+        return ()
+    a, b = history[-2], history[-1]
+    (xa, _), (xm, _) = a.initial_state, a.final_state
+    (xb, vb) = b.final_state
+    n = len(xa)
+    exact = isinstance(xa[0], Fraction)
+    scale = 1 + max(abs(w) for w in vb) + max(abs(xb[k + 1] - xb[k]) for k in range(n - 1))
+    tol = 0 if exact else rel * float(scale)
+    out = []
+    for k in range(n - 1):
+        d0, d1, d2 = (x[k + 1] - x[k] for x in (xa, xm, xb))
+        first, second = d1 - d0, d2 - d1
+        if abs(second) > tol and first * second > 0 and abs(second) >= abs(first) - tol:
+            out.append(k)
+    return tuple(out)
 
 
 def report_keys() -> tuple[str, ...]:
@@ -582,6 +660,8 @@ def report_keys() -> tuple[str, ...]:
         "E",
         "period_error",
         "periodic",
+        "crossing",
+        "drift",
         "modes",
     )
 
@@ -610,11 +690,16 @@ def run_cli(
     rtol: float = 1e-10,
 ) -> str:
     """What ``wormsym simulate --model`` prints (the CLI only prints this)."""
-    import json
-
     run = simulate_model(
         load_model(model), periods=periods, exact=not use_float, method=method, rtol=rtol
     )
+    return render_run(run, as_json)
+
+
+def render_run(run: CrawlerRun, as_json: bool) -> str:
+    """The report of ``run`` as ``wormsym simulate --model`` prints it (JSON or text)."""
+    import json
+
     try:
         rep = run.report()
     except OverflowError:
