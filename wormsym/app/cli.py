@@ -184,15 +184,23 @@ def _rtol(ns: argparse.Namespace) -> float:
 
 def cmd_simulate(ns: argparse.Namespace) -> int:
     """Build the gait's force over one period from the derived values and simulate it."""
+    from wormsym.app import motion
     from wormsym.design import simulate_gait
 
     given = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is not None]
+    dt = motion.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
     if ns.model is not None:
-        from wormsym.model.crawler import model_cli_options, run_cli
+        from wormsym.model import crawler
 
-        model_cli_options(ns, given)
+        crawler.model_cli_options(ns, given)
         rtol = _rtol(ns)
-        print(run_cli(ns.model, ns.periods, ns.json, ns.float, method=ns.method, rtol=rtol))
+        mrun = crawler.simulate_model(
+            crawler.load_model(ns.model), ns.periods, not ns.float, method=ns.method, rtol=rtol
+        )
+        print(crawler.render_run(mrun, ns.json))
+        for line in mrun.warnings():
+            print(f"wormsym simulate: warning: {line}", file=sys.stderr)
+        motion.write_motion_outputs(ns, lambda: motion.from_crawler_run(mrun), dt)
         return 0
     missing = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is None]
     if missing:
@@ -224,6 +232,7 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
         print("force on [0, T/2) (F = |f|; f(t + T/2) = -f(t)):")
         for a in out["force"]:
             print(f"  [{a['start']:.12g}, {a['end']:.12g})  F = {a['F']:.12g}")
+    motion.write_motion_outputs(ns, lambda: motion.from_gait_run(run), dt)
     if ns.design == "optimal" and not run.meets_L:  # after the output: an error stays one line
         print(
             f"wormsym simulate: note: L = {float(p.L):.12g} is not attainable "
@@ -378,6 +387,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="an unattainable L (E(T) = L impossible) is an error",
     )
     sm.add_argument("--no-check", action="store_true", help="skip the STEP 4 conditions")
+    from wormsym.app.motion import add_motion_options
+
+    add_motion_options(sm)  # --plot, --positions, --animate, --trajectory, --dt
     sm.set_defaults(func=cmd_simulate)
     mo = sub.add_parser("models", help="list the built-in crawler models (for simulate --model)")
     mo.set_defaults(func=cmd_models)

@@ -1,0 +1,171 @@
+"""wormsym.app.drawing: ``simulate --plot`` and ``simulate --animate`` on both paths."""
+
+import re
+
+import numpy as np
+import pytest
+
+from wormsym.app import drawing, motion
+from wormsym.app.cli import main
+from wormsym.model import crawler
+
+TWO_BLOCK = [
+    "--T", "10", "--f-bw", "1", "--f-fw", "1/10", "--f-u", "5", "--L", "28",
+    "--T1", "1/3", "--u1", "5", "--v1", "-7", "--Tmin", "2",
+]  # fmt: skip
+MAGIC = {"png": b"\x89PNG\r\n\x1a\n", "pdf": b"%PDF-", "svg": b"<?xml"}
+
+
+def _stick_from_artists(fig, n):
+    """Per block, the (start, end) of every shaded stick rectangle in the figure."""
+    out = {}
+    for ax in fig.axes:
+        for coll in ax.collections:
+            gid = coll.get_gid() or ""
+            if gid.startswith("stick-"):
+                ivs = []
+                for path in coll.get_paths():
+                    xs = path.vertices[:, 0]
+                    ivs.append((float(xs.min()), float(xs.max())))
+                out[int(gid.split("-")[1])] = sorted(ivs)
+    assert sorted(out) == list(range(n))
+    return out
+
+
+def _simulators_stick(run, i):
+    """Block i's stuck modes straight from the simulator, merged where they touch."""
+    ivs = []
+    for r in run.history:
+        for m in r.modes(i):
+            if m["state"] != "stuck":
+                continue
+            a, b = float(m["start"]), float(m["end"])
+            if ivs and ivs[-1][1] == a:
+                ivs[-1] = (ivs[-1][0], b)
+            else:
+                ivs.append((a, b))
+    return ivs
+
+
+@pytest.mark.parametrize("name, periods", [("three-piece", 3), ("wave-5", None), ("inchworm", 2)])
+def test_stick_shading_is_the_simulators_stick_intervals(name, periods):
+    run = crawler.simulate_model(crawler.load_model(name), periods=periods)
+    fig = drawing.plot_motion(motion.from_crawler_run(run))
+    got = _stick_from_artists(fig, run.result.n)
+    some = False
+    for i in range(run.result.n):
+        want = _simulators_stick(run, i)
+        some |= bool(want)
+        assert len(got[i]) == len(want)
+        np.testing.assert_allclose(got[i], want, rtol=0, atol=1e-12)
+    assert some  # the check saw stick intervals
+    # the excursion marks: the report's extremes, at their times
+    rep = run.report()
+    for k in range(run.result.n - 1):
+        (line,) = [a for ax in fig.axes for a in ax.lines if a.get_gid() == f"E-{k}"]
+        e = run.result.excursion_extrema(k)
+        np.testing.assert_allclose(line.get_xdata(), [float(e["t_min"]), float(e["t_max"])])
+        np.testing.assert_allclose(
+            line.get_ydata(), [rep["excursion_min"][k], rep["excursion_max"][k]]
+        )
+    texts = [t.get_text() for ax in fig.axes for t in ax.texts]
+    assert [t for t in texts if t.startswith("E_0 = ")] == [f"E_0 = {rep['E'][0]:.6g}"]
+
+
+def test_the_figure_has_labels_and_says_units_once():
+    run = crawler.simulate_model(crawler.load_model("inchworm"))
+    fig = drawing.plot_motion(motion.from_crawler_run(run), positions="absolute")
+    assert all(ax.get_ylabel() for ax in fig.axes)
+    assert fig.axes[-1].get_xlabel() == "time t"
+    texts = [t.get_text() for t in fig.texts] + [t.get_text() for a in fig.axes for t in a.texts]
+    assert sum("nondimensional units" in t for t in texts) == 1
+    with pytest.raises(ValueError, match="positions"):
+        drawing.plot_motion(motion.from_crawler_run(run), positions="polar")
+
+
+@pytest.mark.parametrize("fmt", ["png", "svg", "pdf"])
+def test_plot_files_have_their_format_on_both_paths(fmt, tmp_path, capsys):
+    for args in (["--model", "wave-5"], TWO_BLOCK, ["--model", "inchworm", "--method", "ivp"]):
+        out = tmp_path / f"motion.{fmt}"
+        assert main(["simulate", *args, "--plot", str(out)]) == 0, capsys.readouterr().err
+        data = out.read_bytes()
+        assert data.startswith(MAGIC[fmt]), data[:20]
+        if fmt == "svg":
+            assert b"<svg" in data and b'id="stick-0"' in data
+        out.unlink()
+    capsys.readouterr()
+
+
+def test_the_two_block_plot_shades_the_pieces_stick_intervals():
+    """The two-block route's pieces (the designs' gaits slide throughout; the inchworm
+    force through the same two-block simulator makes each block stick in turn)."""
+    from wormsym.design import EXAMPLE_POINT, GaitRun, simulate_gait
+    from wormsym.simulate import PiecewiseConstant, simulate
+
+    f = PiecewiseConstant((0, 1, 10, 11, 20), (0.8, 0, -0.8, 0), periodic=True)
+    y0 = (0.0, 0.0, 0.0, 0.0)
+    res = simulate((0.1, 1.0), f, y0, periods=1)
+    p = EXAMPLE_POINT.__class__(**{**EXAMPLE_POINT.as_dict(), "T": 20})
+    runs = [GaitRun(p, "inchworm force", {}, [], f, y0, res, False)]
+    runs.append(simulate_gait(EXAMPLE_POINT, "optimal"))
+    seen = 0
+    for run in runs:
+        fig = drawing.plot_motion(motion.from_gait_run(run))
+        got = _stick_from_artists(fig, 2)
+        for i in (0, 1):
+            want = []
+            for pc in run.result.pieces:
+                if pc.regime[i] == 0 and pc.t1 > pc.t0:
+                    if want and abs(want[-1][1] - pc.t0) < 1e-12:
+                        want[-1] = (want[-1][0], pc.t1)
+                    else:
+                        want.append((pc.t0, pc.t1))
+            np.testing.assert_allclose(got[i], want, rtol=0, atol=1e-12)
+            seen += len(want)
+    assert seen >= 2  # the inchworm force: each block sticks
+
+
+@pytest.fixture
+def few_frames(monkeypatch):
+    monkeypatch.setattr(drawing, "FRAMES_PER_PERIOD", 6)
+
+
+def test_html_animation_is_offline_and_has_frames(tmp_path, capsys, few_frames):
+    out = tmp_path / "a.html"
+    rc = main(["simulate", "--model", "three-piece", "--periods", "2", "--animate", str(out)])
+    assert rc == 0, capsys.readouterr().err
+    page = out.read_text()
+    assert not re.search(r"https?://", page)  # no CDN, no script or stylesheet from the net
+    assert "<script" in page and "fa fa-" not in page
+    frames = re.findall(r"data:image/png;base64,", page)
+    assert len(frames) == 12
+
+
+def test_gif_animation_has_frames_on_both_paths(tmp_path, capsys, few_frames):
+    from PIL import Image
+
+    for args in (TWO_BLOCK, ["--model", "inchworm"]):
+        out = tmp_path / "a.gif"
+        assert main(["simulate", *args, "--animate", str(out)]) == 0, capsys.readouterr().err
+        with Image.open(out) as im:
+            assert im.format == "GIF" and im.n_frames == 6
+        out.unlink()
+
+
+def test_mp4_without_ffmpeg_is_one_line(tmp_path, capsys, monkeypatch):
+    import shutil
+
+    monkeypatch.setattr(shutil, "which", lambda name, *a, **k: None)
+    rc = main(["simulate", "--model", "inchworm", "--animate", str(tmp_path / "a.mp4")])
+    out, err = capsys.readouterr()
+    assert rc == 2 and out == "" and err.count("\n") == 1 and "ffmpeg" in err
+
+
+def test_offline_html_replaces_the_cdn_icons():
+    page = (
+        '<link rel="stylesheet"\nhref="https://maxcdn.bootstrapcdn.com/font-awesome/4.4.0/'
+        'css/font-awesome.min.css">\n<button><i class="fa fa-play"></i></button>'
+        '<button><i class="fa fa-play fa-flip-horizontal"></i></button>'
+    )
+    out = drawing.offline_html(page)
+    assert "http" not in out and "&#x25B6;" in out and "&#x25C0;" in out

@@ -1,0 +1,534 @@
+"""A simulated motion as plain arrays, for pictures and tables; output files, written safely.
+
+:class:`Motion` is what ``wormsym simulate --plot / --animate / --trajectory`` draw and
+write: the simulated span of either route of ``simulate`` -- the two-block designs
+(:class:`wormsym.design.GaitRun`) and the N-block models
+(:class:`wormsym.model.crawler.CrawlerRun`, every simulated period) -- as event times,
+a state sampler, the actuator forces, each block's stick intervals and each
+excursion's extremes over the reported period. Everything comes from the simulator's
+own pieces of motion; nothing is recomputed. No matplotlib here (see
+:mod:`wormsym.app.drawing`).
+
+Output files (:func:`check_output`, :func:`write_atomic`): the suffix picks the format,
+the parent folder must exist, and an existing path must be a regular file; a symbolic
+link is refused (never written through). A file is written to a temporary file in the
+same folder and moved into place with :func:`os.replace`, so a reader never sees half a
+file.
+"""
+
+from __future__ import annotations
+
+import bisect
+import csv
+import importlib.util
+import math
+import os
+import tempfile
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from wormsym.model.params import ParameterError
+
+#: the formats of each output option, by suffix
+PLOT_FORMATS = ("png", "svg", "pdf")
+ANIMATION_FORMATS = ("html", "gif", "mp4")
+TRAJECTORY_FORMATS = ("csv", "parquet")
+#: ``--dt`` resampling: at most this many rows
+MAX_ROWS = 1_000_000
+
+
+@dataclass(frozen=True)
+class Motion:
+    """A simulated motion of ``N`` blocks on ``[t_start, t_end]`` (floats).
+
+    Attributes
+    ----------
+    title : str
+        What was simulated (a model name, or the two-block design and its point).
+    masses : tuple of float
+        Per block, rear to front.
+    events : numpy.ndarray
+        Every event time, increasing, from ``t_start`` to ``t_end`` (force breaks,
+        velocity zeros, break-aways, period ends).
+    sampler : callable
+        ``sampler(t) -> (x, v)``: arrays ``(N, len(t))`` of positions and velocities.
+    force_at : callable
+        ``force_at(t) -> f``: array ``(N - 1, len(t))`` of the signed actuator forces
+        (right-continuous: the value just after ``t``).
+    stick : tuple
+        Per block, the ``(start, end)`` intervals where it is stuck (at rest, held by
+        static friction), merged across events and periods.
+    excursions : tuple of dict
+        Per actuator ``k``, over the reported period: ``d_min, t_min, d_max, t_max, E``.
+    period : float
+        ``T``.
+    report_start : float
+        Start of the reported period (its end is ``t_end``).
+    """
+
+    title: str
+    masses: tuple[float, ...]
+    events: np.ndarray
+    sampler: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+    force_at: Callable[[np.ndarray], np.ndarray]
+    stick: tuple[tuple[tuple[float, float], ...], ...]
+    excursions: tuple[dict, ...]
+    period: float
+    report_start: float
+
+    @property
+    def n(self) -> int:
+        """Number of blocks ``N``."""
+        return len(self.masses)
+
+    @property
+    def t_start(self) -> float:
+        """Start of the simulated span."""
+        return float(self.events[0])
+
+    @property
+    def t_end(self) -> float:
+        """End of the simulated span."""
+        return float(self.events[-1])
+
+    @property
+    def periods(self) -> int:
+        """Number of simulated periods."""
+        return max(1, round((self.t_end - self.t_start) / self.period))
+
+    def stuck_at(self, t: np.ndarray) -> np.ndarray:
+        """Booleans ``(N, len(t))``: block ``i`` stuck just after ``t`` (at ``t_end``: before).
+
+        ``a <= t < b`` for a stick interval ``[a, b]``; the end of the span counts with the
+        piece that ends there.
+        """
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        out = np.zeros((self.n, t.size), dtype=bool)
+        for i, ivs in enumerate(self.stick):
+            for a, b in ivs:
+                out[i] |= (t >= a) & ((t < b) | ((t == b) & (b == self.t_end)))
+        return out
+
+    def com(self, x: np.ndarray) -> np.ndarray:
+        """The centre of mass of positions ``x`` (``(N, m)``), mass-weighted."""
+        m = np.asarray(self.masses, dtype=float)[:, None]
+        return (m * x).sum(axis=0) / m.sum()
+
+    def curve_times(self, per_piece: int = 12, at_most: int = 6000) -> np.ndarray:
+        """Times to draw smooth curves: every event and points between them.
+
+        Positions are quadratic between events: ``per_piece`` points each suffice.
+        """
+        grid = np.linspace(self.t_start, self.t_end, max(2, min(at_most, 400 * self.periods)))
+        ev = self.events
+        if len(ev) * per_piece <= at_most:
+            s = np.linspace(0.0, 1.0, per_piece + 1)[:-1]
+            fine = (ev[:-1, None] + np.diff(ev)[:, None] * s[None, :]).ravel()
+            grid = np.union1d(grid, fine)
+        return np.union1d(grid, ev)
+
+
+# -- building a Motion from the simulators' results ------------------------------------
+
+
+def _merge(intervals: Sequence[tuple[float, float]]) -> tuple[tuple[float, float], ...]:
+    out: list[list[float]] = []
+    for a, b in intervals:
+        if b <= a:
+            continue
+        if out and a <= out[-1][1]:
+            out[-1][1] = max(out[-1][1], b)
+        else:
+            out.append([a, b])
+    return tuple((a, b) for a, b in out)
+
+
+def _force_sampler(forces: Sequence) -> Callable[[np.ndarray], np.ndarray]:
+    """``f(t)`` of periodic or finite piecewise-constant forces, vectorised (floats)."""
+    data = []
+    for f in forces:
+        br = np.array([float(b) for b in f.breaks])
+        vals = np.array([float(v) for v in f.values])
+        data.append((br, vals, bool(f.periodic)))
+
+    def at(t: np.ndarray) -> np.ndarray:
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        out = np.zeros((len(data), t.size))
+        for k, (br, vals, periodic) in enumerate(data):
+            tt = t
+            if periodic:
+                P = br[-1] - br[0]
+                q = np.floor((t - br[0]) / P)
+                tt = t - q * P
+                tt = np.where(tt >= br[-1], tt - P, tt)  # round-off at a period end
+            j = np.clip(np.searchsorted(br, tt, side="right") - 1, 0, len(vals) - 1)
+            inside = periodic | ((tt >= br[0]) & (tt < br[-1]))
+            out[k] = np.where(inside, vals[j], 0.0)
+        return out
+
+    return at
+
+
+def _track_sampler(tracks_per_block: list[list]) -> Callable:
+    """``(x, v)`` at ``t`` from the exact route's tracks (closed form per piece)."""
+    cols = []
+    for tracks in tracks_per_block:
+        t0 = np.concatenate([np.asarray([float(c) for c in tr.t0]) for tr in tracks])
+        x0 = np.concatenate([np.asarray([float(c) for c in tr.x0]) for tr in tracks])
+        v0 = np.concatenate([np.asarray([float(c) for c in tr.v0]) for tr in tracks])
+        a = np.concatenate([np.asarray([float(c) for c in tr.a]) for tr in tracks])
+        cols.append((t0, x0, v0, a))
+
+    def sample(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        xs, vs = np.empty((len(cols), t.size)), np.empty((len(cols), t.size))
+        for i, (t0, x0, v0, a) in enumerate(cols):
+            j = np.clip(np.searchsorted(t0, t, side="right") - 1, 0, len(t0) - 1)
+            s = t - t0[j]
+            xs[i] = x0[j] + v0[j] * s + a[j] * s * s / 2
+            vs[i] = v0[j] + a[j] * s
+        return xs, vs
+
+    return sample
+
+
+def _stretch_sampler(results: Sequence) -> Callable:
+    """``(x, v)`` at ``t`` from the ODE route's dense output."""
+    ends = [float(r.t_end) for r in results]
+
+    def sample(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        n = results[0].n
+        xs, vs = np.empty((n, t.size)), np.empty((n, t.size))
+        for c, tc in enumerate(t):
+            r = results[min(bisect.bisect_left(ends, tc), len(results) - 1)]
+            x, v = r.state_at(float(min(max(tc, r.t_start), r.t_end)))
+            xs[:, c], vs[:, c] = x, v
+        return xs, vs
+
+    return sample
+
+
+def from_crawler_run(run) -> Motion:
+    """The motion of every simulated period of a :class:`~wormsym.model.crawler.CrawlerRun`."""
+    history = list(run.history) or [run.result]
+    n = run.result.n
+    if run.method == "ivp":
+        events = {float(s.t0) for r in history for s in r.stretches}
+        sampler = _stretch_sampler(history)
+    else:
+        events = {float(t) for r in history for tr in r.tracks for t in tr.t0}
+        sampler = _track_sampler([[r.tracks[i] for r in history] for i in range(n)])
+    events.add(float(history[-1].t_end))
+    stick = []
+    for i in range(n):
+        ivs = [
+            (float(m["start"]), float(m["end"]))
+            for r in history
+            for m in r.modes(i)
+            if m["state"] == "stuck"
+        ]
+        stick.append(_merge(ivs))
+    r = run.result
+    ext = []
+    for k in range(n - 1):
+        e = r.excursion_extrema(k)
+        d_min, d_max = float(e["d_min"]), float(e["d_max"])
+        ext.append(
+            {
+                "d_min": d_min,
+                "t_min": float(e["t_min"]),
+                "d_max": d_max,
+                "t_max": float(e["t_max"]),
+                "E": float(e["d_max"] - e["d_min"]),
+            }
+        )
+    m = run.model
+    return Motion(
+        title=f"model {m.name!r} ({n} blocks, {run.method} route, "
+        + ("1 period)" if run.periods == 1 else f"{run.periods} periods; the last reported)"),
+        masses=tuple(float(b.mass) for b in m.blocks),
+        events=np.array(sorted(events)),
+        sampler=sampler,
+        force_at=_force_sampler(m.forces(exact=False)),
+        stick=tuple(stick),
+        excursions=tuple(ext),
+        period=float(m.period),
+        report_start=float(r.t_start),
+    )
+
+
+def from_gait_run(run) -> Motion:
+    """The motion of a two-block :class:`~wormsym.design.GaitRun` (one period)."""
+    res = run.result
+    stick = []
+    for i in (0, 1):
+        stick.append(_merge([(float(p.t0), float(p.t1)) for p in res.pieces if p.regime[i] == 0]))
+    T = float(run.params.T)
+    ext = res.d_extrema(res.t0, res.t0 + T)
+
+    def sample(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        s = res.sample(np.clip(np.atleast_1d(np.asarray(t, dtype=float)), res.t0, res.t1))
+        return np.vstack([s["x1"], s["x2"]]), np.vstack([s["x1dot"], s["x2dot"]])
+
+    p = run.params
+    return Motion(
+        title=f"two-block worm, {run.kind} design ({res.method} route), T = {float(p.T):g}, "
+        f"L = {float(p.L):g}, f_fw = {float(p.f_fw):g}, f_bw = {float(p.f_bw):g}",
+        masses=(1.0, 1.0),
+        events=np.unique(np.asarray(res.event_times, dtype=float)),
+        sampler=sample,
+        force_at=_force_sampler([run.force]),
+        stick=tuple(stick),
+        excursions=(
+            {
+                "d_min": ext["d_min"],
+                "t_min": ext["t_dmin"],
+                "d_max": ext["d_max"],
+                "t_max": ext["t_dmax"],
+                "E": ext["d_max"] - ext["d_min"],
+            },
+        ),
+        period=T,
+        report_start=float(res.t0),
+    )
+
+
+# -- the trajectory table -----------------------------------------------------------------
+
+
+def trajectory_times(motion: Motion, dt: float | None = None) -> np.ndarray:
+    """The rows' times: every event, or ``t_start + j dt`` up to ``t_end`` with ``dt``."""
+    if dt is None:
+        return motion.events
+    count = math.floor((motion.t_end - motion.t_start) / dt * (1 + 1e-12)) + 1
+    if count > MAX_ROWS:
+        raise ParameterError(
+            f"--dt {dt:g} gives {count} rows over [{motion.t_start:g}, {motion.t_end:g}]; at "
+            f"most {MAX_ROWS} (a larger --dt)"
+        )
+    return motion.t_start + dt * np.arange(count)
+
+
+def trajectory_columns(motion: Motion, dt: float | None = None) -> dict[str, np.ndarray]:
+    """The trajectory table as columns: ``t``, ``x_i``, ``v_i``, ``f_k``, ``stuck_i``.
+
+    Block ``i`` is 0-based, rear to front; ``f_k`` is actuator ``k``'s signed force just
+    after ``t`` (it joins blocks ``k`` and ``k + 1``); ``stuck_i`` is 1 where block ``i``
+    is stuck just after ``t``.
+    """
+    t = trajectory_times(motion, dt)
+    x, v = motion.sampler(t)
+    f = motion.force_at(t)
+    stuck = motion.stuck_at(t)
+    cols: dict[str, np.ndarray] = {"t": t}
+    cols |= {f"x_{i}": x[i] for i in range(motion.n)}
+    cols |= {f"v_{i}": v[i] for i in range(motion.n)}
+    cols |= {f"f_{k}": f[k] for k in range(motion.n - 1)}
+    cols |= {f"stuck_{i}": stuck[i].astype(int) for i in range(motion.n)}
+    return cols
+
+
+def write_trajectory(motion: Motion, path: str | os.PathLike[str], dt: float | None = None) -> Path:
+    """Write the trajectory table as CSV or Parquet (by suffix), atomically."""
+    cols = trajectory_columns(motion, dt)
+    fmt = Path(path).suffix.lower().lstrip(".")
+
+    def write_csv(tmp: str) -> None:
+        with open(tmp, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(cols)
+            ints = {k for k in cols if k.startswith("stuck_")}
+            for row in zip(*(c.tolist() for c in cols.values()), strict=True):
+                w.writerow(
+                    [
+                        str(int(v)) if k in ints else repr(float(v))
+                        for k, v in zip(cols, row, strict=True)
+                    ]
+                )
+
+    def write_parquet(tmp: str) -> None:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        pq.write_table(pa.table({k: pa.array(c) for k, c in cols.items()}), tmp)
+
+    return write_atomic(path, write_csv if fmt == "csv" else write_parquet)
+
+
+# -- output files -------------------------------------------------------------------------
+
+
+def check_output(path: str, option: str, formats: Sequence[str]) -> str:
+    """Check an output file before any work; return its format (the suffix, lower case).
+
+    Raises
+    ------
+    ParameterError
+        An unknown suffix, a missing parent folder, an existing folder or a symbolic link
+        at the path, a parquet file without pyarrow, an MP4 without ffmpeg.
+    """
+    text = os.fspath(path)
+    if not text.strip() or "\0" in text:
+        raise ParameterError(f"{option} must name a file, got {text!r}")
+    p = Path(text)
+    fmt = p.suffix.lower().lstrip(".")
+    if fmt not in formats:
+        raise ParameterError(
+            f"{option} {text!r}: the suffix picks the format, one of "
+            f"{', '.join('.' + f for f in formats)} (got {p.suffix or 'none'!r})"
+        )
+    if p.is_symlink():
+        raise ParameterError(f"{option} {text!r} is a symbolic link; not written through it")
+    if p.exists() and not p.is_file():
+        raise ParameterError(f"{option} {text!r} exists and is not a regular file")
+    parent = p.parent
+    if not parent.is_dir():
+        raise ParameterError(
+            f"{option} {text!r}: the folder {str(parent)!r} does not exist (create it first)"
+        )
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise ParameterError(f"{option} {text!r}: the folder {str(parent)!r} is not writable")
+    if fmt == "parquet" and importlib.util.find_spec("pyarrow") is None:
+        raise ParameterError(
+            f"{option} {text!r}: Parquet needs pyarrow, which is not installed (pip install "
+            "pyarrow, or write .csv)"
+        )
+    if fmt == "mp4":
+        import shutil
+
+        if shutil.which("ffmpeg") is None:
+            raise ParameterError(
+                f"{option} {text!r}: MP4 needs ffmpeg, which is not on PATH (write .html or "
+                ".gif instead)"
+            )
+    return fmt
+
+
+def write_atomic(path: str | os.PathLike[str], write: Callable[[str], object]) -> Path:
+    """Call ``write(tmp)`` on a temporary file beside ``path``, then move it into place.
+
+    The temporary file keeps ``path``'s suffix (writers that pick a format by suffix see
+    the right one). A symbolic link at ``path`` is refused, never written through; on any
+    error the temporary file is removed and ``path`` is left as it was.
+    """
+    p = Path(path)
+    if p.is_symlink():
+        raise ParameterError(f"{str(p)!r} is a symbolic link; not written through it")
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=p.suffix, dir=p.parent)
+    os.close(fd)
+    mask = os.umask(0)
+    os.umask(mask)
+    try:
+        write(tmp)
+        os.chmod(tmp, 0o666 & ~mask)  # as an ordinary new file (mkstemp's is 0600)
+        os.replace(tmp, p)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    return p
+
+
+# -- the command line's options (``wormsym simulate``) ---------------------------------------
+
+
+def add_motion_options(parser) -> None:
+    """Add ``--plot``, ``--positions``, ``--animate``, ``--trajectory``, ``--dt`` to a verb."""
+    g = parser.add_argument_group("pictures and tables of the motion")
+    g.add_argument(
+        "--plot",
+        metavar="FILE",
+        help="draw the simulated motion (positions, velocities, forces, excursions with their "
+        "extremes and E, stick intervals) to FILE: .png, .svg or .pdf",
+    )
+    g.add_argument(
+        "--positions",
+        choices=("relative", "absolute"),
+        default="relative",
+        help="with --plot: positions relative to the centre of mass (default) or absolute",
+    )
+    g.add_argument(
+        "--animate",
+        metavar="FILE",
+        help="animate the crawler to FILE: .html (self-contained JavaScript, plays offline), "
+        ".gif, or .mp4 (needs ffmpeg)",
+    )
+    g.add_argument(
+        "--trajectory",
+        metavar="FILE",
+        help="write the motion as rows (t, x_i, v_i, f_k, stuck_i) at every event to FILE: "
+        ".csv, or .parquet (needs pyarrow)",
+    )
+    g.add_argument(
+        "--dt",
+        metavar="X",
+        help="with --trajectory: rows at t0, t0 + dt, ... instead of at the events",
+    )
+
+
+def check_motion_options(ns) -> float | None:
+    """Check the output options before any work (one-line errors); return ``dt`` or None."""
+    from wormsym.model.params import parse_number
+
+    outs = [
+        (o, getattr(ns, a))
+        for o, a in (("--plot", "plot"), ("--animate", "animate"), ("--trajectory", "trajectory"))
+    ]
+    given = [(o, p) for o, p in outs if p is not None]
+    seen: dict[str, str] = {}
+    for opt, path in given:
+        key = os.path.realpath(path)
+        if key in seen:
+            raise ParameterError(f"{seen[key]} and {opt} name the same file {path!r}")
+        seen[key] = opt
+    formats = {
+        "--plot": PLOT_FORMATS,
+        "--animate": ANIMATION_FORMATS,
+        "--trajectory": TRAJECTORY_FORMATS,
+    }
+    for opt, path in given:
+        check_output(path, opt, formats[opt])
+    if ns.positions != "relative" and ns.plot is None:
+        raise ParameterError("--positions needs --plot")
+    if ns.dt is None:
+        return None
+    if ns.trajectory is None:
+        raise ParameterError("--dt needs --trajectory")
+    dt = float(parse_number("--dt", ns.dt))
+    if not dt > 0:
+        raise ParameterError(f"--dt must be > 0, got {ns.dt}")
+    return dt
+
+
+def write_motion_outputs(ns, motion: Callable[[], Motion], dt: float | None) -> list[Path]:
+    """Write what ``--plot``, ``--animate`` and ``--trajectory`` ask for; return the paths.
+
+    ``motion`` builds the :class:`Motion` (only when an output is asked for); matplotlib
+    is imported only for ``--plot`` and ``--animate``.
+    """
+    if ns.plot is None and ns.animate is None and ns.trajectory is None:
+        return []
+    m = motion()
+    out = []
+    try:
+        if ns.trajectory is not None:
+            out.append(write_trajectory(m, ns.trajectory, dt))
+        if ns.plot is not None or ns.animate is not None:
+            from wormsym.app import drawing
+
+            if ns.plot is not None:
+                fig = drawing.plot_motion(m, ns.positions)
+                out.append(write_atomic(ns.plot, lambda tmp: drawing.save_figure(fig, tmp)))
+            if ns.animate is not None:
+                out.append(write_atomic(ns.animate, lambda tmp: drawing.animate_motion(m, tmp)))
+    except OSError as exc:
+        raise ParameterError(
+            f"cannot write {exc.filename or 'an output file'} ({exc.strerror or exc})"
+        ) from None
+    return out
