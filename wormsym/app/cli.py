@@ -244,7 +244,12 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
 
 
 def cmd_models(ns: argparse.Namespace) -> int:
-    """List the built-in crawler models."""
+    """List the built-in crawler models (``--schema``: the model files' JSON Schema)."""
+    if ns.schema:
+        from wormsym.model.schema import model_schema
+
+        print(json.dumps(model_schema(), indent=2))
+        return 0
     from wormsym.model.crawler import models_listing
 
     print(models_listing())
@@ -392,6 +397,11 @@ def build_parser() -> argparse.ArgumentParser:
     add_motion_options(sm)  # --plot, --positions, --animate, --trajectory, --dt
     sm.set_defaults(func=cmd_simulate)
     mo = sub.add_parser("models", help="list the built-in crawler models (for simulate --model)")
+    mo.add_argument(
+        "--schema",
+        action="store_true",
+        help="print the JSON Schema of the model file format instead (for editors)",
+    )
     mo.set_defaults(func=cmd_models)
     x = sub.add_parser("export", help="write the formulas as code (SymPy printers)")
     x.add_argument(

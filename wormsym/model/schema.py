@@ -1,0 +1,143 @@
+"""The JSON Schema of crawler model files (``wormsym models --schema``).
+
+The model file format is the one :func:`wormsym.model.crawler.parse_model` reads (see
+:mod:`wormsym.model.crawler`): TOML with ``name``, ``period``, ``description``, one
+``[[block]]`` table per block (``mass``, ``f_fw``, ``f_bw``), one ``[[actuator]]`` per
+pair of neighbours (``segments``: ``[duration, force]`` pairs) and an optional
+``[initial]`` table (``x``, ``v``). An editor that validates TOML against a JSON Schema
+(for example with a ``#:schema`` comment or a schema association) checks a model as it
+is typed.
+
+What a JSON Schema cannot say is listed in the schema's ``description`` and in
+:data:`BEYOND_SCHEMA`: rules that relate two values (``f_fw <= f_bw``, the durations of
+each actuator summing to the period, ``N - 1`` actuators for ``N`` blocks, one initial
+value per block) and a TOML ``nan``. The loader checks those; everything the schema
+accepts is then either a model or one of those messages.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import TYPE_CHECKING
+
+from wormsym.model.crawler import ACTUATOR_KEYS, BLOCK_KEYS, INITIAL_KEYS, TOP_KEYS
+
+if TYPE_CHECKING:
+    from wormsym.model.crawler import Crawler
+
+#: the largest finite double (a TOML ``inf`` is beyond it)
+_MAX = 1.7976931348623157e308
+#: a number written as a string: an integer, a fraction ``p/q`` (``q != 0``) or a decimal
+NUMBER_PATTERN = r"^\s*[+-]?(\d+/0*[1-9]\d*|(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?)\s*$"
+#: the same, positive (a non-zero digit before anything but zeros and the point)
+POSITIVE_PATTERN = r"^\s*\+?(?=[0.]*[1-9])(\d+/0*[1-9]\d*|(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?)\s*$"
+#: the loader's rules that a JSON Schema cannot express
+BEYOND_SCHEMA = (
+    "f_fw <= f_bw in every block",
+    "each actuator's durations sum to the period",
+    "N - 1 actuator tables for N blocks",
+    "initial.x and initial.v have one value per block",
+    "a TOML nan is not a number",
+)
+
+
+def _number(positive: bool = False) -> dict:
+    if positive:
+        return {
+            "anyOf": [
+                {"type": "number", "exclusiveMinimum": 0, "maximum": _MAX},
+                {"type": "string", "pattern": POSITIVE_PATTERN},
+            ]
+        }
+    return {
+        "anyOf": [
+            {"type": "number", "minimum": -_MAX, "maximum": _MAX},
+            {"type": "string", "pattern": NUMBER_PATTERN},
+        ]
+    }
+
+
+def model_schema() -> dict:
+    """The JSON Schema (draft 2020-12) of a model file, as a dict."""
+    block = {
+        "type": "object",
+        "description": "one block, rear to front: its mass and its asymmetric Coulomb "
+        "friction (kinetic f_fw against forward sliding, f_bw against backward; "
+        "0 < f_fw <= f_bw)",
+        "properties": {
+            "mass": {**_number(True), "description": "m > 0"},
+            "f_fw": {**_number(True), "description": "friction against forward sliding, > 0"},
+            "f_bw": {
+                **_number(True),
+                "description": "friction against backward sliding, >= f_fw",
+            },
+        },
+        "required": list(BLOCK_KEYS),
+        "additionalProperties": False,
+    }
+    segment = {
+        "type": "array",
+        "description": "[duration > 0, signed force] (force > 0 pushes the two blocks apart)",
+        "prefixItems": [_number(True), _number()],
+        "minItems": 2,
+        "maxItems": 2,
+    }
+    actuator = {
+        "type": "object",
+        "description": "actuator k joins blocks k and k + 1: one period of a piecewise-constant "
+        "force from t = 0; the durations sum to the period",
+        "properties": {"segments": {"type": "array", "items": segment, "minItems": 1}},
+        "required": list(ACTUATOR_KEYS),
+        "additionalProperties": False,
+    }
+    vector = {"type": "array", "items": _number(), "minItems": 2}
+    props = {
+        "name": {"type": "string", "description": "a short name (default: the file's stem)"},
+        "period": {**_number(True), "description": "the period T > 0"},
+        "description": {"type": "string"},
+        "block": {"type": "array", "items": block, "minItems": 2},
+        "actuator": {"type": "array", "items": actuator, "minItems": 1},
+        "initial": {
+            "type": "object",
+            "description": "the state at t = 0 (default: x_i = i, every block at rest)",
+            "properties": {"x": vector, "v": vector},
+            "additionalProperties": False,
+        },
+    }
+    assert tuple(props) == TOP_KEYS and tuple(props["initial"]["properties"]) == INITIAL_KEYS
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": "wormsym crawler model",
+        "description": "A dry-friction crawler of N >= 2 blocks on a line (TOML, read by "
+        "wormsym.model.crawler). Numbers are integers, decimals, or strings holding an "
+        'integer, a decimal or a fraction ("9/4"); they are read exactly. Checked by the '
+        "loader, not by this schema: " + "; ".join(BEYOND_SCHEMA) + ".",
+        "type": "object",
+        "properties": props,
+        "required": ["period", "block", "actuator"],
+        "additionalProperties": False,
+    }
+
+
+def _text(x: Fraction) -> int | str:
+    return int(x) if x.denominator == 1 else str(x)
+
+
+def as_mapping(model: Crawler) -> dict:
+    """A model as the contents of its model file (exact: fractions as strings).
+
+    ``parse_model(as_mapping(m))`` is ``m`` again.
+    """
+    return {
+        "name": model.name,
+        "period": _text(Fraction(model.period)),
+        "description": model.description,
+        "block": [{k: _text(Fraction(getattr(b, k))) for k in BLOCK_KEYS} for b in model.blocks],
+        "actuator": [
+            {"segments": [[_text(d), _text(f)] for d, f in a.segments]} for a in model.actuators
+        ],
+        "initial": {
+            "x": [_text(Fraction(c)) for c in model.x0],
+            "v": [_text(Fraction(c)) for c in model.v0],
+        },
+    }
