@@ -60,3 +60,67 @@ def test_stiff_friction_creeps_less(ref):
 def test_timestep_must_divide_period(ref):
     with pytest.raises(ValueError, match="divide the period"):
         run(Setting("bad", 0.003), 1, ref.stuck)
+
+
+# -- export-model --mjcf: crawler models in MuJoCo -------------------------------------------
+
+
+@pytest.mark.parametrize("name", ["inchworm", "paper", "wave-5"])
+def test_exported_model_loads_and_runs_one_period(name, tmp_path, capsys):
+    from wormsym.app.cli import main
+    from wormsym.model import crawler
+    from wormsym.peers.mujoco_worm import drive_chain
+
+    out = tmp_path / f"{name}.xml"
+    assert main(["export-model", "--model", name, "--mjcf", str(out)]) == 0
+    assert capsys.readouterr().out.strip() == str(out)
+    m = crawler.load_model(name)
+    mj = mujoco.MjModel.from_xml_path(str(out))
+    assert mj.nbody == m.n + 1 and mj.nv == m.n and np.allclose(mj.opt.gravity, 0)
+    assert np.allclose(mj.body_mass[1:], [float(b.mass) for b in m.blocks])
+    assert np.allclose(mj.dof_frictionloss, [float(b.f_bw) for b in m.blocks])
+    d = mujoco.MjData(mj)
+    mujoco.mj_resetDataKeyframe(mj, d, mj.key("initial").id)
+    assert np.allclose(d.qpos, [float(x) for x in m.x0])
+    assert np.allclose(d.qvel, [float(v) for v in m.v0])
+    q = drive_chain(mj, d, m, periods=1)
+    assert q.shape == (int(round(float(m.period) / mj.opt.timestep)) + 1, m.n)
+    # one period against the exact simulator: MuJoCo's soft, symmetric-bound friction
+    # (rewritten each step) lands within 1 % of every block's displacement and of X
+    exact = crawler.simulate_model(m, periods=1).result
+    disp = q[-1] - q[0]
+    want = np.array([float(c) for c in exact.block_displacement])
+    np.testing.assert_allclose(disp, want, rtol=1e-2, atol=1e-2 * np.abs(want).max())
+    w = np.array([float(b.mass) for b in m.blocks])
+    X = float(w @ disp / w.sum())
+    assert X == pytest.approx(float(exact.com_distance), rel=1e-2)
+
+
+def test_exported_model_keeps_the_chapter_11_worm(tmp_path):
+    from wormsym.model import crawler
+    from wormsym.peers.mujoco_worm import EXPORT_NOTE, crawler_xml
+
+    xml = crawler_xml(crawler.load_model("paper"), DEFAULT)
+    assert xml.startswith(f"<!-- {EXPORT_NOTE} -->") and "symmetric" in EXPORT_NOTE
+    # the same bodies and options as the comparison's worm (model_xml), plus a keyframe
+    body = model_xml(DEFAULT).split("<worldbody>")[1].split("</worldbody>")[0]
+    assert body in xml and '<key name="initial"' in xml
+
+
+def test_export_model_errors_are_one_line(tmp_path, capsys):
+    from wormsym.app.cli import main
+
+    target = tmp_path / "t.xml"
+    target.write_text("keep")
+    (tmp_path / "l.xml").symlink_to(target)
+    for args, needle in (
+        (["--model", "inchworm", "--mjcf", str(tmp_path / "m.json")], ".xml"),
+        (["--model", "inchworm", "--mjcf", str(tmp_path / "no" / "m.xml")], "does not exist"),
+        (["--model", "inchworm", "--mjcf", str(tmp_path / "l.xml")], "symbolic link"),
+        (["--model", "nosuch", "--mjcf", str(tmp_path / "m.xml")], "no built-in model"),
+    ):
+        rc = main(["export-model", *args])
+        out, err = capsys.readouterr()
+        assert rc == 2 and out == "" and err.count("\n") == 1 and needle in err, err
+        assert err.startswith("wormsym export-model: error: ")
+    assert target.read_text() == "keep"

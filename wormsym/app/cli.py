@@ -256,6 +256,27 @@ def cmd_models(ns: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_export_model(ns: argparse.Namespace) -> int:
+    """Write a crawler model for another tool (``--mjcf``: MuJoCo's XML)."""
+    from wormsym.app.motion import check_output, write_atomic
+    from wormsym.model.crawler import load_model
+    from wormsym.peers import mujoco_worm
+
+    check_output(ns.mjcf, "--mjcf", ("xml",))
+    setting = {"default": mujoco_worm.DEFAULT, "tight": mujoco_worm.TIGHT}[ns.setting]
+    xml = mujoco_worm.crawler_xml(load_model(ns.model), setting)
+
+    def write(tmp: str) -> None:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(xml)
+
+    try:
+        print(write_atomic(ns.mjcf, write))
+    except OSError as exc:
+        raise ParameterError(f"--mjcf {ns.mjcf!r}: cannot write ({exc.strerror or exc})") from None
+    return 0
+
+
 def cmd_export(ns: argparse.Namespace) -> int:
     """Write the formulas as code in one language."""
     from wormsym.app.outdir import output_folder
@@ -411,6 +432,19 @@ def build_parser() -> argparse.ArgumentParser:
     )
     x.add_argument("--out", required=True, help="output folder (created; its parent must exist)")
     x.set_defaults(func=cmd_export)
+    xm = sub.add_parser(
+        "export-model", help="write a crawler model for MuJoCo (--mjcf), as chapter 11 builds it"
+    )
+    xm.add_argument("--model", required=True, metavar="FILE", help="a model file or built-in name")
+    xm.add_argument("--mjcf", required=True, metavar="OUT.xml", help="write MuJoCo's MJCF here")
+    xm.add_argument(
+        "--setting",
+        choices=("default", "tight"),
+        default="default",
+        help="MuJoCo options of chapter 11: default (timestep 0.002) or tight (1e-5, stiff "
+        "friction constraint)",
+    )
+    xm.set_defaults(func=cmd_export_model)
     r = sub.add_parser("reproduce", help="the paper's Simulations section: figures, results")
     r.add_argument(
         "--out",

@@ -26,6 +26,7 @@ Work per period is ``sum_steps f_step * (dx2 - dx1)`` over the discrete trajecto
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -37,7 +38,10 @@ __all__ = [
     "Reference",
     "Setting",
     "compare",
+    "crawler_xml",
+    "drive_chain",
     "model_xml",
+    "step_mean_force",
     "reference",
     "run",
 ]
@@ -98,26 +102,146 @@ DEFAULT = Setting("default")
 TIGHT = Setting("tight", 1e-5, "Newton", 1000, 1e-12, None, "0.00002 1", "0.9999 0.9999 0.001")
 
 
-def model_xml(setting: Setting, f_bw: float = 1.0) -> str:
-    """MJCF of the worm: two unit masses on x-slide joints, no gravity, no contacts."""
+def _xml_number(x: float) -> str:
+    x = float(x)
+    return str(int(x)) if x.is_integer() and abs(x) < 1e15 else repr(x)
+
+
+def model_xml(
+    setting: Setting,
+    f_bw: float | Sequence[float] = 1.0,
+    masses: Sequence[float] = (1.0, 1.0),
+    name: str = "two-piece worm",
+    initial: tuple[Sequence[float], Sequence[float]] | None = None,
+) -> str:
+    """MJCF of the worm: masses on x-slide joints, no gravity, no contacts.
+
+    Parameters
+    ----------
+    setting : Setting
+        The ``<option>`` and the friction constraint's softness.
+    f_bw : float or sequence of float
+        Each joint's ``frictionloss`` (one value for all blocks, or one per block): the
+        larger, backward, bound; :func:`run` and :func:`drive_chain` rewrite it every step.
+    masses : sequence of float
+        One body per block, rear to front (default the paper's two unit masses).
+    name : str
+        The ``<mujoco model>`` name.
+    initial : (x, v), optional
+        A keyframe ``initial`` with these positions and velocities.
+    """
+    n = len(masses)
+    bounds = [float(f_bw)] * n if isinstance(f_bw, int | float) else [float(b) for b in f_bw]
+    if len(bounds) != n:
+        raise ValueError(f"f_bw needs one value per block ({n}), got {len(bounds)}")
     soft = ""
     if setting.solreffriction is not None:
         soft += f' solreffriction="{setting.solreffriction}"'
     if setting.solimpfriction is not None:
         soft += f' solimpfriction="{setting.solimpfriction}"'
     bodies = []
-    for i in (1, 2):
+    for i, (m, fb) in enumerate(zip(masses, bounds, strict=True), start=1):
         bodies.append(
             f'<body name="block{i}">'
-            f'<joint name="x{i}" type="slide" axis="1 0 0" frictionloss="{f_bw!r}"{soft}/>'
-            '<inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/>'
+            f'<joint name="x{i}" type="slide" axis="1 0 0" frictionloss="{fb!r}"{soft}/>'
+            f'<inertial pos="0 0 0" mass="{_xml_number(m)}" diaginertia="1 1 1"/>'
             '<geom type="sphere" size="0.1" contype="0" conaffinity="0"/>'
             "</body>"
         )
+    key = ""
+    if initial is not None:
+        x, v = initial
+        key = (
+            f'<keyframe><key name="initial" qpos="{" ".join(repr(float(c)) for c in x)}" '
+            f'qvel="{" ".join(repr(float(c)) for c in v)}"/></keyframe>'
+        )
     return (
-        f'<mujoco model="two-piece worm"><option {setting.option_attributes()}/>'
-        f"<worldbody>{''.join(bodies)}</worldbody></mujoco>"
+        f'<mujoco model="{name}"><option {setting.option_attributes()}/>'
+        f"<worldbody>{''.join(bodies)}</worldbody>{key}</mujoco>"
     )
+
+
+#: what an exported model says about itself (an XML comment at its top)
+EXPORT_NOTE = (
+    "Exported by wormsym export-model: one body per block on an x-slide joint, no gravity, "
+    "no contacts. Dry friction is the joints' frictionloss, which MuJoCo makes symmetric "
+    "(one bound |F| <= frictionloss both ways) and soft (a regularised constraint: a block "
+    "that should be stuck creeps). frictionloss here is each block's backward bound f_bw; "
+    "the asymmetric law (f_fw forward, f_bw backward) needs the bound rewritten every step "
+    "from the block's velocity (wormsym.peers.mujoco_worm.drive_chain). The actuators are "
+    "not MJCF actuators: actuator k applies +f_k to block k+1 and -f_k to block k through "
+    "qfrc_applied, each step the force's mean over the step."
+)
+
+
+def crawler_xml(model, setting: Setting = DEFAULT) -> str:
+    """MJCF of an N-block crawler model (:class:`wormsym.model.crawler.Crawler`).
+
+    The chapter-11 worm's builder (:func:`model_xml`) with the model's masses, each
+    block's ``f_bw`` as its ``frictionloss``, and its initial state as the keyframe
+    ``initial``; an XML comment (:data:`EXPORT_NOTE`) says how to drive it.
+    """
+    xml = model_xml(
+        setting,
+        [float(b.f_bw) for b in model.blocks],
+        [float(b.mass) for b in model.blocks],
+        name=model.name.replace('"', "'").replace("<", "(").replace("&", "and"),
+        initial=(model.x0, model.v0),
+    )
+    return f"<!-- {EXPORT_NOTE} -->\n{xml}\n"
+
+
+def step_mean_force(force, h: float, n: int) -> np.ndarray:
+    """The mean of a piecewise-constant ``force`` over each of ``n`` steps of length ``h``.
+
+    Every step then receives the force's exact impulse (sampling ``f`` at the step start
+    would add a first-order error at each break that falls inside a step).
+    """
+    br = np.array(force.breaks, dtype=float)
+    vals = np.array(force.values, dtype=float)
+    cum = np.concatenate([[0.0], np.cumsum(vals * np.diff(br))])
+    grid = br[0] + h * np.arange(n + 1)
+    return np.diff(np.interp(grid, br, cum)) / h
+
+
+def drive_chain(mj_model, data, model, periods: int = 1, v_eps: float = 1e-12) -> np.ndarray:
+    """Step an exported crawler (:func:`crawler_xml`) through ``periods`` periods.
+
+    As :func:`run` drives the worm: each step applies ``F_i = f_{i-1} - f_i`` (the
+    actuators' mean forces over the step) through ``qfrc_applied``, and sets each block's
+    ``frictionloss`` to ``f_fw`` while it moves forward, ``f_bw`` backward, and at rest
+    the bound on the side its push points to. ``data`` starts where it is (reset it to
+    the keyframe ``initial`` first). Returns ``qpos`` at every step, ``(steps + 1, N)``.
+    """
+    import mujoco
+
+    h = float(mj_model.opt.timestep)
+    T = float(model.period)
+    n = int(round(T / h))
+    if abs(n * h - T) > 1e-9 * T:
+        raise ValueError(f"the timestep must divide the period T = {T}, got {h}")
+    N = model.n
+    f = np.array([step_mean_force(a.force(exact=False), h, n) for a in model.actuators])
+    applied = np.zeros((N, n))
+    applied[1:] += f
+    applied[:-1] -= f
+    ff = [float(b.f_fw) for b in model.blocks]
+    fb = [float(b.f_bw) for b in model.blocks]
+    fr, qfrc, vel = mj_model.dof_frictionloss, data.qfrc_applied, data.qvel
+    out = np.empty((periods * n + 1, N))
+    out[0] = data.qpos
+    for k in range(periods):
+        for j in range(n):
+            for i in range(N):
+                push = applied[i, j]
+                v = vel[i]
+                fr[i] = (
+                    ff[i] if v > v_eps else fb[i] if v < -v_eps else (ff[i] if push > 0 else fb[i])
+                )
+                qfrc[i] = push
+            mujoco.mj_step(mj_model, data)
+            out[k * n + j + 1] = data.qpos
+    return out
 
 
 @dataclass(frozen=True)
@@ -251,12 +375,7 @@ def run(
     model = mujoco.MjModel.from_xml_string(model_xml(setting, f_bw))
     data = mujoco.MjData(model)
     # the per-step mean force: cumulative integral of f, piecewise linear in t
-    force = g.force
-    br = np.array(force.breaks, dtype=float)
-    vals = np.array(force.values, dtype=float)
-    cum = np.concatenate([[0.0], np.cumsum(vals * np.diff(br))])
-    grid = br[0] + h * np.arange(n + 1)
-    fstep = np.diff(np.interp(grid, br, cum)) / h
+    fstep = step_mean_force(g.force, h, n)
     data.qpos[:] = g.y0[:2]
     data.qvel[:] = g.y0[2:]
     mujoco.mj_forward(model, data)
