@@ -238,6 +238,9 @@ def test_crossing_and_drift_are_said_on_stderr_and_flagged_in_the_json(tmp_path,
     assert rc == 0 and rep["periodic"] and rep["crossing"] == [0] and rep["drift"] == []
     assert rep["excursion_min"] == [pytest.approx(-1.8)]
     assert err.count("\n") == 1 and "pass through each other" in err
+    # the paper's worm starts both blocks at 0 and d < 0 for part of the period: said too
+    rc, out, err = _cli(["simulate", "--model", "paper", "--json"], capsys)
+    assert rc == 0 and json.loads(out)["crossing"] == [0] and "d_0" in err
     # neither: no warning
     rc, out, err = _cli(["simulate", "--model", "inchworm", "--json"], capsys)
     rep = json.loads(out)
@@ -259,12 +262,17 @@ def test_a_settling_transient_is_not_drift():
 
 def test_simulate_without_pictures_does_not_import_matplotlib(tmp_path):
     out = str(tmp_path / "t.csv")
-    code = (
-        "import sys\n"
-        "from wormsym.app.cli import main\n"
-        f"rc = main(['simulate', '--model', 'inchworm', '--trajectory', {out!r}])\n"
-        "print(rc, 'matplotlib' in sys.modules)\n"
-    )
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
-    assert r.stdout.split()[-2:] == ["0", "False"], r.stderr
+    for args, want in (
+        (["--model", "inchworm", "--trajectory", out], "False"),
+        (TWO_BLOCK, "False"),
+        (["--model", "inchworm", "--plot", str(tmp_path / "p.png")], "True"),  # control
+    ):
+        code = (
+            "import sys\n"
+            "from wormsym.app.cli import main\n"
+            f"rc = main(['simulate', *{args!r}])\n"
+            "print(rc, 'matplotlib' in sys.modules)\n"
+        )
+        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+        assert r.stdout.split()[-2:] == ["0", want], r.stderr
