@@ -117,15 +117,16 @@ def plot_motion(motion: Motion, positions: str = "relative") -> Figure:
             (xe, e["d_min"]),
             arrowprops={"arrowstyle": "<->", "color": c, "lw": 1},
         )
-        ax_d.annotate(
+        ax_d.text(  # one line per excursion, stacked at the lower right
+            0.995,
+            0.03 + 0.075 * (len(motion.excursions) - 1 - k),
             f"E_{k} = {e['E']:.6g}",
-            (xe, (e["d_min"] + e["d_max"]) / 2),
-            xytext=(-4, 0),
-            textcoords="offset points",
+            transform=ax_d.transAxes,
             ha="right",
-            va="center",
+            va="bottom",
             fontsize=8,
             color=c,
+            bbox={"fc": "white", "ec": "none", "alpha": 0.7, "pad": 1},
         )
     ax_d.set_ylabel("excursion d_k\n(dots: min, max)")
     if motion.report_start > motion.t_start:
@@ -133,11 +134,11 @@ def plot_motion(motion: Motion, positions: str = "relative") -> Figure:
             ax.axvline(motion.report_start, color="0.5", lw=0.8, ls="--")
         ax_d.annotate(
             "reported period",
-            (motion.report_start, 1.0),
+            (motion.report_start, 0.0),
             xycoords=("data", "axes fraction"),
-            xytext=(3, -3),
+            xytext=(3, 3),
             textcoords="offset points",
-            va="top",
+            va="bottom",
             fontsize=8,
             color="0.35",
         )
