@@ -238,6 +238,10 @@ def test_crossing_and_drift_are_said_on_stderr_and_flagged_in_the_json(tmp_path,
     assert rc == 0 and rep["periodic"] and rep["crossing"] == [0] and rep["drift"] == []
     assert rep["excursion_min"] == [pytest.approx(-1.8)]
     assert err.count("\n") == 1 and "pass through each other" in err
+    # one period of a motion that does not repeat: drift cannot be told (null), no warning
+    rc, out, err = _cli(["simulate", "--model", "three-piece", "--periods", "1", "--json"], capsys)
+    rep = json.loads(out)
+    assert rc == 0 and rep["drift"] is None and not rep["periodic"] and "drift" not in err
     # the paper's worm starts both blocks at 0 and d < 0 for part of the period: said too
     rc, out, err = _cli(["simulate", "--model", "paper", "--json"], capsys)
     assert rc == 0 and json.loads(out)["crossing"] == [0] and "d_0" in err

@@ -405,8 +405,9 @@ class CrawlerRun:
         Every simulated period's result, in order (``history[-1] is result``).
     lowest : tuple
         Per actuator ``k``, the least ``d_k`` over all simulated periods.
-    drift : tuple of int
-        The actuators whose ``d_k`` drifts (:func:`drifting`).
+    drift : tuple of int or None
+        The actuators whose ``d_k`` drifts (:func:`drifting`); ``None`` when it cannot be
+        told: one period simulated and the motion not periodic.
     """
 
     model: Crawler
@@ -416,7 +417,7 @@ class CrawlerRun:
     method: str = "exact"
     history: tuple = ()
     lowest: tuple = ()
-    drift: tuple = ()
+    drift: tuple | None = ()
 
     @property
     def crossing(self) -> tuple[int, ...]:
@@ -483,7 +484,7 @@ class CrawlerRun:
             "period_error": float(r.period_error),
             "periodic": self.periodic,
             "crossing": list(self.crossing),
-            "drift": list(self.drift),
+            "drift": None if self.drift is None else list(self.drift),
             "modes": [
                 [
                     {"start": float(m["start"]), "end": float(m["end"]), "state": m["state"]}
@@ -607,7 +608,7 @@ def simulate_model(
         if periods is None and periodic:
             break
     assert res is not None
-    drift = () if periodic else drifting(history, rel)
+    drift = () if periodic else None if len(history) < 2 else drifting(history, rel)
     return CrawlerRun(model, res, k + 1, periodic, name, tuple(history), tuple(lowest), drift)
 
 
