@@ -184,15 +184,23 @@ def _rtol(ns: argparse.Namespace) -> float:
 
 def cmd_simulate(ns: argparse.Namespace) -> int:
     """Build the gait's force over one period from the derived values and simulate it."""
+    from wormsym.app import motion
     from wormsym.design import simulate_gait
 
     given = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is not None]
+    dt = motion.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
     if ns.model is not None:
-        from wormsym.model.crawler import model_cli_options, run_cli
+        from wormsym.model import crawler
 
-        model_cli_options(ns, given)
+        crawler.model_cli_options(ns, given)
         rtol = _rtol(ns)
-        print(run_cli(ns.model, ns.periods, ns.json, ns.float, method=ns.method, rtol=rtol))
+        mrun = crawler.simulate_model(
+            crawler.load_model(ns.model), ns.periods, not ns.float, method=ns.method, rtol=rtol
+        )
+        print(crawler.render_run(mrun, ns.json))
+        for line in mrun.warnings():
+            print(f"wormsym simulate: warning: {line}", file=sys.stderr)
+        motion.write_motion_outputs(ns, lambda: motion.from_crawler_run(mrun), dt)
         return 0
     missing = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is None]
     if missing:
@@ -224,6 +232,7 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
         print("force on [0, T/2) (F = |f|; f(t + T/2) = -f(t)):")
         for a in out["force"]:
             print(f"  [{a['start']:.12g}, {a['end']:.12g})  F = {a['F']:.12g}")
+    motion.write_motion_outputs(ns, lambda: motion.from_gait_run(run), dt)
     if ns.design == "optimal" and not run.meets_L:  # after the output: an error stays one line
         print(
             f"wormsym simulate: note: L = {float(p.L):.12g} is not attainable "
@@ -235,10 +244,36 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
 
 
 def cmd_models(ns: argparse.Namespace) -> int:
-    """List the built-in crawler models."""
+    """List the built-in crawler models (``--schema``: the model files' JSON Schema)."""
+    if ns.schema:
+        from wormsym.model.schema import model_schema
+
+        print(json.dumps(model_schema(), indent=2))
+        return 0
     from wormsym.model.crawler import models_listing
 
     print(models_listing())
+    return 0
+
+
+def cmd_export_model(ns: argparse.Namespace) -> int:
+    """Write a crawler model for another tool (``--mjcf``: MuJoCo's XML)."""
+    from wormsym.app.motion import check_output, write_atomic
+    from wormsym.model.crawler import load_model
+    from wormsym.peers import mujoco_worm
+
+    check_output(ns.mjcf, "--mjcf", ("xml",))
+    setting = {"default": mujoco_worm.DEFAULT, "tight": mujoco_worm.TIGHT}[ns.setting]
+    xml = mujoco_worm.crawler_xml(load_model(ns.model), setting)
+
+    def write(tmp: str) -> None:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(xml)
+
+    try:
+        print(write_atomic(ns.mjcf, write))
+    except OSError as exc:
+        raise ParameterError(f"--mjcf {ns.mjcf!r}: cannot write ({exc.strerror or exc})") from None
     return 0
 
 
@@ -378,8 +413,16 @@ def build_parser() -> argparse.ArgumentParser:
         help="an unattainable L (E(T) = L impossible) is an error",
     )
     sm.add_argument("--no-check", action="store_true", help="skip the STEP 4 conditions")
+    from wormsym.app.motion import add_motion_options
+
+    add_motion_options(sm)  # --plot, --positions, --animate, --trajectory, --dt
     sm.set_defaults(func=cmd_simulate)
     mo = sub.add_parser("models", help="list the built-in crawler models (for simulate --model)")
+    mo.add_argument(
+        "--schema",
+        action="store_true",
+        help="print the JSON Schema of the model file format instead (for editors)",
+    )
     mo.set_defaults(func=cmd_models)
     x = sub.add_parser("export", help="write the formulas as code (SymPy printers)")
     x.add_argument(
@@ -389,6 +432,19 @@ def build_parser() -> argparse.ArgumentParser:
     )
     x.add_argument("--out", required=True, help="output folder (created; its parent must exist)")
     x.set_defaults(func=cmd_export)
+    xm = sub.add_parser(
+        "export-model", help="write a crawler model for MuJoCo (--mjcf), as chapter 11 builds it"
+    )
+    xm.add_argument("--model", required=True, metavar="FILE", help="a model file or built-in name")
+    xm.add_argument("--mjcf", required=True, metavar="OUT.xml", help="write MuJoCo's MJCF here")
+    xm.add_argument(
+        "--setting",
+        choices=("default", "tight"),
+        default="default",
+        help="MuJoCo options of chapter 11: default (timestep 0.002) or tight (1e-5, stiff "
+        "friction constraint)",
+    )
+    xm.set_defaults(func=cmd_export_model)
     r = sub.add_parser("reproduce", help="the paper's Simulations section: figures, results")
     r.add_argument(
         "--out",
