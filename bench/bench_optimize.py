@@ -1,6 +1,11 @@
 """Time of ``wormsym optimize`` at the paper's parameters, and 1000 random forces vs the bounds.
 
 Usage: ``.venv/bin/python bench/bench_optimize.py [--forces 1000]``
+
+``--grid FILE.csv``: the speed problem (both variants, ``--fast``) at the paper's constants
+for ``L = 2.5, 5, ..., 65``, one row per point (value, bound, gap, status, strokes, E,
+seconds); chapter 10 plots the committed ``bench/speed_gaps.csv``. ``--full`` runs the grid
+without ``--fast``.
 """
 
 from __future__ import annotations
@@ -20,8 +25,12 @@ from test_bounds import random_force_verdict  # noqa: E402
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--forces", type=int, default=1000)
+    ap.add_argument("--grid", help="write the speed grid to this CSV and stop")
+    ap.add_argument("--full", action="store_true", help="the grid without --fast")
     a = ap.parse_args()
     P = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0)
+    if a.grid:
+        return grid(a.grid, P, not a.full)
     for fast in (True, False):
         for pb in ("energy", "speed"):
             for L in (30.0, 45.0, 62.0):
@@ -51,6 +60,32 @@ def main() -> int:
                 flush=True,
             )
     print(f"bounds held for all {n_ok} admissible random forces of {a.forces}")
+    return 0
+
+
+def grid(path: str, P: dict, fast: bool) -> int:
+    import csv
+
+    from wormsym.model.params import ParameterError
+
+    cols = ["L", "excursion", "value", "bound", "gap", "status", "strokes", "E", "seconds"]
+    rows = []
+    for exc in ("equal", "at-most"):
+        for k in range(1, 27):
+            L = 2.5 * k
+            try:
+                r = optimize("speed", L=L, excursion=exc, fast=fast, paper=False, **P)
+                j = r.as_json()
+                row = [L, exc, j["value"], j["bound"], j["gap"], j["status"], j["strokes"],
+                       j["E"], round(r.seconds, 2)]
+            except ParameterError as exc_:
+                row = [L, exc, "", "", "", f"none: {exc_}", "", "", ""]
+            rows.append(row)
+            print(",".join(str(x) for x in row), flush=True)
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(cols)
+        w.writerows(rows)
     return 0
 
 

@@ -15,7 +15,16 @@ from wormsym.optimize.core import OptimizeResult, optimize
 from wormsym.optimize.problem import Gait
 from wormsym.simulate import simulate
 
-__all__ = ["Row", "sweep", "figure_gaits", "figure_sweep", "REGIME_COLORS"]
+__all__ = [
+    "Row",
+    "GapRow",
+    "sweep",
+    "read_gaps",
+    "figure_gaits",
+    "figure_sweep",
+    "figure_gaps",
+    "REGIME_COLORS",
+]
 
 
 @dataclass(frozen=True)
@@ -29,12 +38,12 @@ class Row:
 
     @property
     def value(self) -> float:
-        """The global gait's measured value (nan if none)."""
+        """The best gait found: its measured value (nan if none)."""
         return self.result.value if self.result else float("nan")
 
     @property
     def bound(self) -> float:
-        """The certified bound (nan if the point is infeasible)."""
+        """The proved bound (nan if the point is infeasible)."""
         return self.result.bound if self.result else float("nan")
 
     @property
@@ -116,19 +125,94 @@ def figure_gaits(gaits: list[tuple[str, Gait]], f_fw: float, f_bw: float, T: flo
 
 
 def figure_sweep(x, rows_by_problem: dict, xlabel: str):
-    """Paper's class, global gait and bound against ``x``, one panel per problem."""
+    """Paper's class, best gait found and proved bound against ``x``, one panel per problem."""
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, len(rows_by_problem), figsize=(5.2 * len(rows_by_problem), 3.6))
     axes = np.atleast_1d(axes)
     for ax, (problem, rows) in zip(axes, rows_by_problem.items(), strict=True):
         ax.plot(x, [r.paper for r in rows], "o-", label="paper's class (sampled)")
-        ax.plot(x, [r.value for r in rows], "s-", label="global gait (measured)")
-        ax.plot(x, [r.bound for r in rows], "k--", label="certified bound")
+        ax.plot(x, [r.value for r in rows], "s-", label="best gait found (measured)")
+        ax.plot(x, [r.bound for r in rows], "k--", label="proved bound")
         ax.set_xlabel(xlabel)
         ax.set_ylabel("P_u" if problem == "energy" else "V")
         ax.set_title(problem)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+@dataclass(frozen=True)
+class GapRow:
+    """One row of ``bench/speed_gaps.csv`` (written by ``bench/bench_optimize.py --grid``).
+
+    ``value``, ``bound``, ``gap`` and ``E`` are nan and ``strokes`` 0 where no gait was
+    found (``status`` then says why).
+    """
+
+    L: float
+    excursion: str
+    value: float
+    bound: float
+    gap: float
+    status: str
+    strokes: int
+    E: float
+
+
+def read_gaps(path) -> list[GapRow]:
+    """The rows of a speed-gap CSV (columns as :class:`GapRow`, then ``seconds``)."""
+    import csv
+
+    def num(x: str) -> float:
+        return float(x) if x else float("nan")
+
+    with open(path, newline="") as fh:
+        return [
+            GapRow(
+                float(r["L"]),
+                r["excursion"],
+                num(r["value"]),
+                num(r["bound"]),
+                num(r["gap"]),
+                r["status"],
+                int(r["strokes"]) if r["strokes"] else 0,
+                num(r["E"]),
+            )
+            for r in csv.DictReader(fh)
+        ]
+
+
+def figure_gaps(rows: list[GapRow]):
+    """Best speed found and proved bound against ``L`` (left), the gap in % (right)."""
+    import matplotlib.pyplot as plt
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9.0, 3.6))
+    for exc, mk in (("equal", "o-"), ("at-most", "s--")):
+        rs = [r for r in rows if r.excursion == exc]
+        a1.plot(
+            [r.L for r in rs],
+            [r.value for r in rs],
+            mk,
+            ms=3,
+            label=f"best found, E {'=' if exc == 'equal' else '<='} L",
+        )
+        a2.plot(
+            [r.L for r in rs],
+            [100 * r.gap for r in rs],
+            mk,
+            ms=3,
+            label=f"E {'=' if exc == 'equal' else '<='} L",
+        )
+    rs = [r for r in rows if r.excursion == "at-most"]
+    a1.plot([r.L for r in rs], [r.bound for r in rs], "k:", label="proved bound")
+    a1.set_xlabel("L (nondimensional)")
+    a1.set_ylabel("V (nondimensional)")
+    a2.set_xlabel("L (nondimensional)")
+    a2.set_ylabel("gap to the bound (%)")
+    for a in (a1, a2):
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=8)
     fig.tight_layout()
     return fig
