@@ -49,6 +49,16 @@ class Mutation:
 
 M = Mutation
 MUTATIONS = (
+    M("speed-bound-period-tight", "wormsym/optimize/bounds.py",
+      "T / (2 * (1 + rho) ** 2)", "T / (2 * (1 + rho) ** 3)",
+      ("tests/optimize/test_core.py::test_paper_parameters",
+       "tests/optimize/test_bounds.py"),
+      "over-tight period bound V_T (a factor 1/(1 + rho) too small)"),
+    M("speed-bound-layer-tight", "wormsym/optimize/bounds.py",
+      "return v_max(L, f_bw, f_fw, f_u) * (s1 +", "return 0.85 * v_max(L, f_bw, f_fw, f_u) * (s1 +",
+      ("tests/optimize/test_core.py::test_several_strokes_per_period_are_searched",
+       "tests/optimize/test_bounds.py"),
+      "over-tight layer-cake bound V_B (15 % too small)"),
     M("vertex", "wormsym/derive/optimal.py",
       "vertex = tidy(-a1 / (2 * a2))", "vertex = tidy(-a1 / a2)",
       ("tests/derive/test_optimal.py::test_Tmin_opt_interior_vertex",

@@ -67,3 +67,51 @@ def test_cli_json_and_errors(capsys):
         assert len(errors) == 1 and errors[0] == err[-1] and "Traceback" not in "".join(err)
     with pytest.raises(ParameterError):
         optimize("speed", T=10, f_bw=1, f_fw=0.1, f_u=5, L=1e3)
+
+
+def test_words_follow_the_status(capsys):
+    """'global optimum' and 'certified' are never said of a search (issue: the words).
+
+    The CLI's help, the README, chapter 10 and the optimize modules' docstrings may say
+    "optimal" only of a status or of a closed gap; the speed answers are best gaits found.
+    """
+    import re
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    assert main(["optimize", "--help"]) == 0
+    texts = {"optimize --help": capsys.readouterr().out}
+    texts["README.md"] = (root / "README.md").read_text()
+    texts["chapter 10"] = (root / "derivations" / "10-optimality.md").read_text()
+    for f in sorted((root / "wormsym" / "optimize").glob("*.py")):
+        texts[f.name] = f.read_text()
+    bad = re.compile(r"global optim|certified (bound|answer|optim|gait)|global (gait|answer)", re.I)
+    for name, text in texts.items():
+        hits = [m.group(0) for m in bad.finditer(text)]
+        assert not hits, f"{name}: {hits}"
+    assert "best_found" in texts["optimize --help"] and "optimal" in texts["optimize --help"]
+
+
+def test_text_output_says_best_found_with_the_gap(capsys):
+    rc = main(
+        [
+            "optimize",
+            "--problem",
+            "speed",
+            "--T",
+            "10",
+            "--f-bw",
+            "1",
+            "--f-fw",
+            "1/10",
+            "--f-u",
+            "5",
+            "--L",
+            "30",
+            "--fast",
+            "--quiet",
+        ]
+    )
+    assert rc == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert first.startswith("best gait found, within ") and first.endswith("% of a proved bound")

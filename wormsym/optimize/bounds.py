@@ -116,7 +116,7 @@ def speed_bound_period(T: float, f_bw: float, f_fw: float, f_u: float) -> float:
 
 
 def speed_bound_all(T: float, L: float, f_bw: float, f_fw: float, f_u: float) -> float:
-    """The certified speed bound: ``min(speed_bound(L), speed_bound_period(T))``."""
+    """The proved speed bound: ``min(speed_bound(L), speed_bound_period(T))``."""
     return min(speed_bound(L, f_bw, f_fw, f_u), speed_bound_period(T, f_bw, f_fw, f_u))
 
 

@@ -77,7 +77,7 @@ class Problem:
         return bounds.energy_floor(self.T, self.f_fw)
 
     def bound(self) -> float:
-        """The certified bound: lower on ``P_u`` (energy), upper on ``V`` (speed)."""
+        """The proved bound: lower on ``P_u`` (energy), upper on ``V`` (speed)."""
         if self.problem == "energy":
             return self.floor
         return bounds.speed_bound_all(self.T, self.L, self.f_bw, self.f_fw, self.f_u)
