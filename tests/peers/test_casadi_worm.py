@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from wormsym.optimize import bounds
@@ -26,3 +27,19 @@ def test_energy_solution_respects_the_floor():
     if r.success:
         # the transcription's dissipation is f_fw h sum w+ + f_bw h sum w-, >= 2 f_fw X
         assert r.value >= bounds.energy_floor(P["T"], P["f_fw"]) * (1 - 1e-6)
+
+
+def test_a_given_guess_is_used_and_its_shape_checked():
+    r = solve("speed", L=45.0, N=20, seed=0, **P)
+    assert r.velocities is None or r.velocities.shape == (2, 21)
+    if r.success:
+        # restarted from its own solution (another seed's random guess ignored), IPOPT stays
+        d = np.concatenate([[0.0], np.cumsum(r.velocities[1, 1:] - r.velocities[0, 1:]) * 0.5])
+        again = solve("speed", L=45.0, N=20, seed=7, f0=r.forces, w0=r.velocities, d0=d, **P)
+        assert again.success
+        assert again.value == pytest.approx(r.value, rel=1e-3)
+        assert again.value <= bounds.speed_bound_all(
+            P["T"], again.E, P["f_bw"], P["f_fw"], P["f_u"]
+        )
+    with pytest.raises(ValueError, match="f0 must have shape"):
+        solve("speed", L=45.0, N=20, f0=np.zeros(19), **P)

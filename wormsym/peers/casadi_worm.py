@@ -7,7 +7,8 @@ problem (Stewart-Trinkle time stepping): ``w_i = w_i^+ - w_i^-`` with ``w^+, w^-
 friction force ``F_i`` in ``[-f_bw, f_fw]``, ``(f_fw - F_i) w_i^+ <= eps`` and
 ``(F_i + f_bw) w_i^- <= eps`` (relaxed complementarity, ``eps`` driven to ``1e-9`` by a
 short homotopy). Periodic velocities, periodic ``d``, ``max d - min d = L`` (or ``<= L``),
-``|f| <= f_u``. IPOPT (bundled with CasADi) from random initial guesses: a local method.
+``|f| <= f_u``. IPOPT (bundled with CasADi) from random initial guesses, or from a given one
+(``f0``, ``w0``, ``d0``: e.g. a known gait resampled onto the grid): a local method.
 
 The returned force is also simulated exactly (:func:`wormsym.simulate.periodic_orbit`) and
 judged at its own excursion.
@@ -41,6 +42,8 @@ class CasadiSolve:
         Wall time of the solve.
     status : str
         IPOPT's return status.
+    velocities : numpy.ndarray or None
+        The ``(2, N + 1)`` block velocities at the grid points (None if IPOPT failed).
     """
 
     success: bool
@@ -49,6 +52,7 @@ class CasadiSolve:
     E: float
     seconds: float
     status: str
+    velocities: np.ndarray | None = None
 
 
 def solve(
@@ -62,8 +66,11 @@ def solve(
     N: int = 40,
     seed: int = 0,
     max_iter: int = 600,
+    f0: np.ndarray | None = None,
+    w0: np.ndarray | None = None,
+    d0: np.ndarray | None = None,
 ) -> CasadiSolve:
-    """Solve one instance from a random initial guess (``seed``).
+    """Solve one instance from a random initial guess (``seed``) or a given one.
 
     Parameters
     ----------
@@ -86,10 +93,29 @@ def solve(
         uniform in ``[-2, 8]``).
     max_iter : int
         IPOPT iterations per homotopy step.
+    f0 : numpy.ndarray, optional
+        The initial guess of the ``N`` interval forces (instead of the random one).
+    w0 : numpy.ndarray, optional
+        The initial guess of the ``(2, N + 1)`` grid velocities (instead of the random one).
+    d0 : numpy.ndarray, optional
+        The initial guess of the ``N + 1`` grid values of ``d`` (instead of zeros); its
+        range also sets the guesses of ``min d`` and ``max d``.
+
+    Raises
+    ------
+    ValueError
+        If a given guess has the wrong shape.
     """
     import casadi as ca
 
     rng = np.random.default_rng(seed)
+    guess = {}
+    for name, x, shape in (("f0", f0, (N,)), ("w0", w0, (2, N + 1)), ("d0", d0, (N + 1,))):
+        if x is not None:
+            x = np.asarray(x, dtype=float)
+            if x.shape != shape:
+                raise ValueError(f"{name} must have shape {shape}, got {x.shape}")
+            guess[name] = x
     h = T / N
     opti = ca.Opti()
     f = opti.variable(N)
@@ -129,15 +155,22 @@ def solve(
         opti.subject_to(X >= 1e-3)
         obj = D / (2 * T * X)
     opti.minimize(obj)
-    f0 = rng.uniform(-f_u, f_u, N)
-    w0 = rng.uniform(-2, 8, (2, N + 1))
-    opti.set_initial(f, f0)
-    opti.set_initial(wp, np.maximum(w0, 0))
-    opti.set_initial(wm, np.maximum(-w0, 0))
-    opti.set_initial(Fr, np.where(w0[:, 1:] > 0, f_fw, -f_bw))
-    opti.set_initial(d, np.zeros(N + 1))
-    opti.set_initial(dmin, -L / 2)
-    opti.set_initial(dmax, L / 2)
+    fg = rng.uniform(-f_u, f_u, N)  # drawn always: a seed's random guess does not change
+    wg = rng.uniform(-2, 8, (2, N + 1))
+    fg = np.clip(guess.get("f0", fg), -f_u, f_u)
+    wg = guess.get("w0", wg)
+    dg = guess.get("d0", np.zeros(N + 1))
+    opti.set_initial(f, fg)
+    opti.set_initial(wp, np.maximum(wg, 0))
+    opti.set_initial(wm, np.maximum(-wg, 0))
+    opti.set_initial(Fr, np.where(wg[:, 1:] > 0, f_fw, -f_bw))
+    opti.set_initial(d, dg)
+    if "d0" in guess:
+        opti.set_initial(dmin, float(dg.min()))
+        opti.set_initial(dmax, float(dg.max()))
+    else:
+        opti.set_initial(dmin, -L / 2)
+        opti.set_initial(dmax, L / 2)
     opti.solver(
         "ipopt",
         {"print_time": False},
@@ -168,4 +201,5 @@ def solve(
         float(sol.value(dmax - dmin)),
         dt,
         status,
+        np.asarray(sol.value(w)),
     )
