@@ -58,12 +58,92 @@ def test_evaluate_table(capsys):
     assert "4.09090909090909" in out
 
 
+#: the point of ARGS with u1, v1, Tmin moved so that L = 32.261 is attainable (E_min < L < E_max)
+ARGS_ATTAINABLE = [
+    *ARGS[:12],
+    "--u1",
+    "17/4",
+    "--v1",
+    "-11/2",
+    "--Tmin",
+    "9/4",
+]
+NO_GAIT_KEYS = ("W_T", "P_u", "p_H", "p_I", "lambda_L", "P_u_over_floor")
+NO_GAIT = "(no gait: L outside [E_min, E_max])"
+
+
+def _band(args):
+    """``(L, E_min, E_max)`` at ``args`` by the exact route (not the float CLI path)."""
+    from fractions import Fraction
+
+    from wormsym.export import exact
+    from wormsym.model.params import GaitParameters
+
+    kw = {args[i][2:].replace("-", "_"): Fraction(args[i + 1]) for i in range(0, len(args), 2)}
+    v = exact.evaluate(GaitParameters(**kw))
+    return kw["L"], v["E_min"], v["E_max"]
+
+
+@pytest.mark.parametrize("exact", [False, True])
+def test_unattainable_L_is_marked_and_warned(capsys, exact):
+    L, lo, hi = _band(ARGS)
+    assert not lo <= L <= hi  # the paper's L = 32.261 is outside the band here
+    assert main(["evaluate", *ARGS, *(["--exact"] if exact else [])]) == 0
+    out, err = capsys.readouterr()
+    assert err.count("\n") == 1 and err.startswith("wormsym evaluate: warning: L = 32.261 ")
+    assert "[E_min, E_max]" in err and "--strict" in err
+    for key in NO_GAIT_KEYS:
+        assert key in err
+    rows = {line.split()[0]: line for line in out.splitlines()}
+    assert rows["L_attainable"].split()[1] == "False"
+    for key, line in rows.items():
+        assert line.endswith(NO_GAIT) == (key in NO_GAIT_KEYS), line
+    # the marked value itself is unchanged: P_u as the formula gives it, below the floor
+    assert float(rows["P_u"].split()[1]) == pytest.approx(0.00494179457720589, rel=1e-12)
+
+
+def test_unattainable_L_json_has_warnings_and_the_same_values(capsys):
+    from wormsym import numeric
+
+    assert main(["evaluate", *ARGS, "--json"]) == 0
+    out, err = capsys.readouterr()
+    d = json.loads(out)
+    assert err.startswith("wormsym evaluate: warning: ") and err.count("\n") == 1
+    assert d.pop("warnings") == [err.removeprefix("wormsym evaluate: warning: ").strip()]
+    kw = {ARGS[i][2:].replace("-", "_"): ARGS[i + 1] for i in range(0, len(ARGS), 2)}
+    from fractions import Fraction
+
+    want = numeric.evaluate_point(**{k: Fraction(v) for k, v in kw.items()})
+    assert d == want  # every existing key and value as before
+
+
+def test_attainable_L_has_no_warning_and_no_mark(capsys):
+    L, lo, hi = _band(ARGS_ATTAINABLE)
+    assert lo < L < hi
+    assert main(["evaluate", *ARGS_ATTAINABLE]) == 0
+    out, err = capsys.readouterr()
+    assert err == "" and "no gait" not in out
+    assert main(["evaluate", *ARGS_ATTAINABLE, "--json"]) == 0
+    out, err = capsys.readouterr()
+    d = json.loads(out)
+    assert err == "" and d["warnings"] == [] and d["L_attainable"] is True
+    # P_u of a gait is never below the friction floor f_fw / T = 0.01
+    assert d["P_u"] >= 0.01
+
+
+def test_strict_unattainable_is_still_an_error(capsys):
+    assert main(["evaluate", *ARGS, "--strict"]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and "cannot be met" in err
+
+
 def test_evaluate_numeric_equals_exact(capsys):
     assert main(["evaluate", *ARGS, "--json", "--exact"]) == 0
     ex = json.loads(capsys.readouterr().out)
     assert main(["evaluate", *ARGS, "--json"]) == 0
     nu = json.loads(capsys.readouterr().out)
     assert ex.keys() == nu.keys()
+    assert len(ex.pop("warnings")) == len(nu.pop("warnings")) == 1  # L = 32.261 unattainable
     for k in ex:
         assert nu[k] == pytest.approx(ex[k], rel=1e-12, abs=1e-12), k
 
@@ -232,8 +312,9 @@ def test_json_never_prints_nan_or_infinity(capsys):
     argv = ["evaluate", *_with(ARGS, "--f-u", "1e300"), "--json"]
     rc, out, err = _run(argv, capsys)
     if rc == 0:
-        json.loads(out, parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
-        assert err == ""
+        d = json.loads(out, parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
+        # nothing on stderr but the warning of an unattainable L
+        assert err == "".join(f"wormsym evaluate: warning: {w}\n" for w in d["warnings"])
     else:
         _one_line_error(rc, out, err)
 

@@ -4,7 +4,7 @@ Every run of ``wormsym`` on a drawn argument set must end in one of two ways:
 
 - exit 0, stdout one parseable JSON object whose every number is finite (parsed with
   hooks that reject ``NaN``, ``Infinity`` and numbers beyond the float range), stderr
-  empty or ``note:`` lines only;
+  empty or ``note:`` and ``warning:`` lines only;
 - exit 2, stdout empty, stderr exactly one line ``wormsym <command>: error: ...``
   (naming the bad option when only one option was made bad);
 
@@ -131,7 +131,9 @@ def check_contract(argv: list[str], json_out: bool = True, bad_option: str | Non
     command = next((a for a in argv if not a.startswith("-")), "")
     if rc == 0:
         for line in err.splitlines():
-            assert line.startswith(f"wormsym {command}: note: "), where
+            assert line.startswith(
+                (f"wormsym {command}: note: ", f"wormsym {command}: warning: ")
+            ), where
         if not json_out:
             return rc, None, seconds
         data = json.loads(out, parse_constant=_reject_constant, parse_float=_finite_float)
@@ -577,7 +579,9 @@ def test_help_exits_zero(capsys):
 
 # -- closed pipes (real file descriptors: a subprocess) --------------------------------------
 
-POINT = "--T 10 --f-bw 1 --f-fw 1/10 --f-u 5 --L 32.261 --T1 1/3 --u1 5 --v1 -7 --Tmin 2".split()
+#: an attainable point (no warning on stderr)
+POINT = "--T 10 --f-bw 1 --f-fw 1/10 --f-u 5 --L 32.261 --T1 1/3 --u1 17/4 --v1 -11/2 --Tmin 9/4"
+POINT = POINT.split()
 
 
 def test_closed_pipe_ends_quietly():

@@ -165,13 +165,43 @@ def cmd_evaluate(ns: argparse.Namespace) -> int:
         values = _numeric_values(p, ns.strict)
     hint = "" if ns.exact else "; --exact evaluates it exactly"
     _finite("", values, hint)  # also in the table: no silent NaN or inf
+    warned = _unattainable_warnings(p, values)
     if ns.json:
-        _print_json(values, hint)
+        _print_json({**values, "warnings": warned}, hint)
     else:
-        width = max(map(len, values))
-        for k, v in values.items():
-            print(f"{k:{width}s}  {_fmt(v)}")
+        print(evaluate_table(values))
+    if warned:
+        sys.stdout.flush()  # the output first; a closed pipe ends here, quietly
+    for w in warned:
+        print(f"wormsym evaluate: warning: {w}", file=sys.stderr)
     return 0
+
+
+def _unattainable_warnings(p: GaitParameters, values: dict[str, object]) -> list[str]:
+    """The warnings of an evaluation: one if ``L`` is not attainable, else none."""
+    from wormsym.model.labels import unattainable_warning
+
+    if values.get("L_attainable", True):
+        return []
+    return [unattainable_warning(p.L, values["E_min"], values["E_max"])]
+
+
+def evaluate_table(values: dict[str, object]) -> str:
+    """The human-readable table of ``wormsym evaluate``: one ``name  value`` per line.
+
+    Where ``L`` is not attainable (``L_attainable`` false) the quantities of the gait with
+    E(T) = L (:data:`wormsym.model.labels.NEED_ATTAINABLE_L`) are marked as values of no
+    gait.
+    """
+    from wormsym.model.labels import NEED_ATTAINABLE_L, NO_GAIT
+
+    width = max(map(len, values))
+    no_gait = values.get("L_attainable") is False
+    lines = []
+    for k, v in values.items():
+        mark = f"  ({NO_GAIT})" if no_gait and k in NEED_ATTAINABLE_L else ""
+        lines.append(f"{k:{width}s}  {_fmt(v)}{mark}")
+    return "\n".join(lines)
 
 
 def _rtol(ns: argparse.Namespace) -> float:

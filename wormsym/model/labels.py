@@ -20,6 +20,25 @@ def unattainable_message(L: object, E_min: object, E_max: object) -> str:
     )
 
 
+#: the quantities of the optimal G with E(T) = L (STEP 5): the values of a gait only where
+#: L is attainable, ``E_min <= L <= E_max`` (eqn_excursion_compute_final_L); elsewhere the
+#: formulas still evaluate, to numbers of no gait
+NEED_ATTAINABLE_L: tuple[str, ...] = ("W_T", "P_u", "p_H", "p_I", "lambda_L", "P_u_over_floor")
+
+#: how such a value is marked where L is not attainable
+NO_GAIT = "no gait: L outside [E_min, E_max]"
+
+
+def unattainable_warning(L: object, E_min: object, E_max: object) -> str:
+    """The warning for an unattainable ``L`` (without ``--strict``); any real numbers."""
+    return (
+        f"L = {show_number(L)} is outside the attainable interval [E_min, E_max] = "
+        f"[{show_number(E_min)}, {show_number(E_max)}] (eqn_excursion_compute_final_L): "
+        f"no gait of this (T1, u1, v1, Tmin) has E(T) = L, so {', '.join(NEED_ATTAINABLE_L)} "
+        "are values of no gait (--strict makes this an error)"
+    )
+
+
 #: the condition of eta > 1
 ETA_MESSAGE = (
     "f_u > f_bw (eta > 1) is needed: with f_u = f_bw the v1 interval of STEP 4 is empty "
