@@ -54,6 +54,109 @@ def _compare(name, got, want):
     np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * (1 + abs(want)), err_msg=name)
 
 
+def _condition_table():
+    """The label of each violation code 1, 2, ... as the exports document it, built here
+    from the one declared source of the conditions (not from the exporter)."""
+    from wormsym.model import labels
+
+    return (
+        [f"{k} must be finite" for k in numeric.PARAMS]
+        + [name for *_, name in labels.CONSTANT_RULES]
+        + [labels.BOUND_LABEL[v] for v, *_ in labels.GAIT_BOUNDS]
+    )
+
+
+def expected(kw):
+    """``(violation code, attainable)`` at ``kw`` by wormsym.numeric (exact decisions).
+
+    The code is that of the first condition numeric raises for (its message starts with
+    the condition's label); attainable is ``numeric.L_attainable`` where feasible.
+    """
+    from wormsym.model.params import ParameterError
+
+    try:
+        numeric.evaluate_all(**kw)
+    except ParameterError as err:
+        table = _condition_table()
+        codes = [c for c, lab in enumerate(table, start=1) if str(err).startswith(lab)]
+        assert len(codes) == 1, (str(err), codes)
+        return codes[0], False
+    return 0, bool(numeric.L_attainable(**kw))
+
+
+def _with_L(kw, L):
+    return {k: (L if k == "L" else v) for k, v in kw.items()}
+
+
+def condition_points():
+    """Feasible points with L inside, at the edge of and outside [E_min, E_max], and
+    points that break each input condition (non-finite inputs, each rule, each bound,
+    and points within +-1e-13 and +-1e-11 relative of every bound)."""
+    pts = []
+    for kw in POINTS[:6]:
+        lo, hi = float(numeric.E_min(**kw)), float(numeric.E_max(**kw))
+        for L in (
+            (lo + hi) / 2,
+            hi * (1 + 1e-13),  # within the band: attainable
+            hi * (1 + 1e-6) + 1e-9,
+            lo * (1 - 1e-6) - 1e-9,
+            hi + 5.0,
+        ):
+            if L > 0:
+                pts.append(_with_L(kw, L))
+    base = POINTS[0]
+    for k in numeric.PARAMS:
+        for bad in (float("nan"), float("inf"), -float("inf")):
+            pts.append(dict(base, **{k: bad}))
+    pts += [
+        dict(base, f_fw=-0.1),
+        dict(base, f_fw=0.0),
+        dict(base, f_bw=-1.0),
+        dict(base, f_bw=base["f_fw"] / 2),
+        dict(base, f_bw=base["f_fw"]),
+        dict(base, T=-1.0),
+        dict(base, T=0.0),
+        dict(base, L=0.0),
+        dict(base, L=-3.0),
+        dict(base, f_u=base["f_bw"]),
+        dict(base, f_u=0.5 * base["f_bw"]),
+        dict(base, T1=0.0),
+        dict(base, T1=-0.1),
+        dict(base, T1=1.5 * float(numeric.T1_hi(**base))),
+    ]
+    for var, lo, hi in (("u1", "u1_lo", "u1_hi"), ("v1", "v1_lo", "v1_hi")):
+        lo_v, hi_v = getattr(numeric, lo)(**base), getattr(numeric, hi)(**base)
+        pts += [
+            dict(base, **{var: float(hi_v + 0.5 * (hi_v - lo_v) + 1e-3)}),
+            dict(base, **{var: float(lo_v - 0.5 * (hi_v - lo_v) - 1e-3)}),
+        ]
+    tl, th = numeric.Tmin_lo(**base), numeric.Tmin_hi(**base)
+    pts += [dict(base, Tmin=float(th + 0.5 * (th - tl) + 1e-3)), dict(base, Tmin=float(tl) / 2)]
+    for T in ("10", "1/1000"):
+        pts += [kw for kw, _, _ in _placed_points(T)]
+    pts = [{k: float(p[k]) for k in numeric.PARAMS} for p in pts]  # the CLI order
+    return pts, [expected(p) for p in pts]
+
+
+@pytest.fixture(scope="module")
+def conditions():
+    pts, want = condition_points()
+    codes = {c for c, _ in want}
+    assert codes == set(range(len(_condition_table()) + 1)), "every code is exercised"
+    assert sum(a for _, a in want) >= 6 and sum(c == 0 and not a for c, a in want) >= 6
+    return pts, want
+
+
+def _check_conditions(lang, pts, want, codes, attainable, labels=None):
+    """Compare an export's violation codes and attainable flags with numeric's."""
+    table = ["feasible: no condition is violated", *_condition_table()]
+    for i, (kw, (code, att)) in enumerate(zip(pts, want, strict=True)):
+        assert codes[i] == code, (lang, kw, codes[i], code)
+        assert bool(attainable[i]) == att, (lang, kw, attainable[i], att)
+        if labels is not None:
+            assert labels[i] == table[code], (lang, labels[i], table[code])
+
+
 @pytest.fixture(scope="module")
 def exported(tmp_path_factory):
     root = tmp_path_factory.mktemp("export")
@@ -62,17 +165,24 @@ def exported(tmp_path_factory):
     return root
 
 
-def test_c_through_ctypes(exported):
+@pytest.fixture(scope="module")
+def c_lib(exported):
     if not shutil.which("gcc"):
         pytest.skip("gcc not installed")
     d = exported / "c"
     lib = d / "libwormsym.so"
     subprocess.run(
-        ["gcc", "-O2", "-shared", "-fPIC", "-o", str(lib), str(d / "wormsym.c"), "-lm"],
+        ["gcc", "-std=c99", "-Wall", "-Werror", "-O2", "-shared", "-fPIC", "-o", str(lib)]
+        + [str(d / "wormsym.c"), "-lm"],
         check=True,
         cwd=d,
     )
-    so = ctypes.CDLL(str(lib))
+    return ctypes.CDLL(str(lib))
+
+
+def test_c_through_ctypes(exported, c_lib):
+    so = c_lib
+    d = exported / "c"
     assert "#ifndef" in (d / "wormsym.h").read_text()
     for f in catalog.catalog():
         fn = getattr(so, "wormsym_" + f.name)
@@ -83,7 +193,32 @@ def test_c_through_ctypes(exported):
             _compare(f.name, fn(*args), getattr(numeric, f.name)(**kw))
 
 
-def test_fortran_through_ctypes(exported):
+def _nine(kw, conv=float):
+    return [conv(kw[k]) for k in numeric.PARAMS]
+
+
+def test_c_conditions(conditions, c_lib):
+    """wormsym_violation, _violation_label, _feasible, _attainable against numeric."""
+    pts, want = conditions
+    fns = {}
+    for name, res in (("violation", ctypes.c_int), ("feasible", ctypes.c_int)):
+        fns[name] = getattr(c_lib, "wormsym_" + name)
+        fns[name].restype, fns[name].argtypes = res, [ctypes.c_double] * 9
+    fns["attainable"] = c_lib.wormsym_attainable
+    fns["attainable"].restype, fns["attainable"].argtypes = ctypes.c_int, [ctypes.c_double] * 9
+    label = c_lib.wormsym_violation_label
+    label.restype, label.argtypes = ctypes.c_char_p, [ctypes.c_int]
+    codes = [fns["violation"](*_nine(kw)) for kw in pts]
+    feas = [fns["feasible"](*_nine(kw)) for kw in pts]
+    att = [fns["attainable"](*_nine(kw)) for kw in pts]
+    labels = [label(c).decode() for c in codes]
+    _check_conditions("c", pts, want, codes, att, labels)
+    assert feas == [int(c == 0) for c in codes]
+    assert label(-1) == label(len(_condition_table()) + 1) == b"unknown code"
+
+
+@pytest.fixture(scope="module")
+def fortran_lib(exported):
     if not shutil.which("gfortran"):
         pytest.skip("gfortran not installed (.ci/run installs it)")
     d = exported / "fortran"
@@ -102,7 +237,44 @@ def test_fortran_through_ctypes(exported):
         check=True,
         cwd=d,
     )
-    so = ctypes.CDLL(str(lib))
+    return ctypes.CDLL(str(lib))
+
+
+def test_fortran_interfaces_compile(exported, fortran_lib):
+    """A program that includes wormsym.h (the interfaces) and calls the new functions."""
+    d = exported / "fortran"
+    (d / "prog.f90").write_text(
+        "program p\nimplicit none\ninclude 'wormsym.h'\n"
+        "print *, wormsym_violation(10d0, 1d0, 0.1d0, 5d0, 28d0, 0.3d0, 3.75d0, -5d0, 2d0)\n"
+        "print *, wormsym_feasible(10d0, 1d0, 0.1d0, 5d0, 28d0, 0.3d0, 3.75d0, -5d0, 2d0)\n"
+        "print *, wormsym_attainable(10d0, 1d0, 0.1d0, 5d0, 28d0, 0.3d0, 3.75d0, -5d0, 2d0)\n"
+        "end program\n"
+    )
+    subprocess.run(
+        ["gfortran", "-fsyntax-only", "-ffree-line-length-none", "prog.f90"], check=True, cwd=d
+    )
+
+
+def test_fortran_conditions(conditions, fortran_lib):
+    """wormsym_violation, _feasible, _attainable (integer functions) against numeric."""
+    pts, want = conditions
+    fns = {}
+    for name in ("violation", "feasible", "attainable"):
+        fns[name] = getattr(fortran_lib, f"wormsym_{name}_")
+        fns[name].restype = ctypes.c_int
+        fns[name].argtypes = [ctypes.POINTER(ctypes.c_double)] * 9
+
+    def call(name, kw):
+        return fns[name](*(ctypes.byref(ctypes.c_double(x)) for x in _nine(kw)))
+
+    codes = [call("violation", kw) for kw in pts]
+    att = [call("attainable", kw) for kw in pts]
+    _check_conditions("fortran", pts, want, codes, att)
+    assert [call("feasible", kw) for kw in pts] == [int(c == 0) for c in codes]
+
+
+def test_fortran_through_ctypes(exported, fortran_lib):
+    so = fortran_lib
     for f in catalog.catalog():
         fn = getattr(so, "wormsym_" + f.name.lower() + "_")  # gfortran name mangling
         fn.restype = ctypes.c_double
@@ -138,6 +310,100 @@ def test_octave_files_run(exported):
     assert seen == len(catalog.catalog()) * len(POINTS)
 
 
+def _octave_number(x):
+    return {"nan": "NaN", "inf": "Inf", "-inf": "-Inf"}.get(repr(x), repr(x))
+
+
+def test_octave_conditions(exported, conditions):
+    """wormsym_violation ([code, label]), _feasible, _attainable against numeric, point by
+    point and once element-wise on arrays of all the points."""
+    octave = shutil.which("octave-cli") or shutil.which("octave")
+    if not octave:
+        pytest.skip("octave not installed (.ci/run installs it)")
+    pts, want = conditions
+    d = exported / "octave"
+    lines = []
+    for i, kw in enumerate(pts):
+        args = ", ".join(_octave_number(x) for x in _nine(kw))
+        lines += [
+            f"[c, lab] = wormsym_violation({args});",
+            f'printf("%d %d %d %d %s\\n", {i}, c, wormsym_feasible({args}), '
+            f"wormsym_attainable({args}), lab);",
+        ]
+    cols = {k: "[" + " ".join(_octave_number(kw[k]) for kw in pts) + "]" for k in numeric.PARAMS}
+    arr = ", ".join(cols[k] for k in numeric.PARAMS)
+    lines += [
+        f"[c, lab] = wormsym_violation({arr});",
+        f"a = wormsym_attainable({arr});",
+        'printf("array %s\\n", num2str([c; a](:)\'));',
+    ]
+    (d / "run_conditions.m").write_text("\n".join(lines) + "\n")
+    out = subprocess.run(
+        [octave, "--no-gui", "--quiet", "--no-window-system", "run_conditions.m"],
+        cwd=d,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.splitlines()
+    rows = [line.split(" ", 4) for line in out if not line.startswith("array ")]
+    assert [int(r[0]) for r in rows] == list(range(len(pts)))
+    codes = [int(r[1]) for r in rows]
+    _check_conditions("octave", pts, want, codes, [int(r[3]) for r in rows], [r[4] for r in rows])
+    assert [int(r[2]) for r in rows] == [int(c == 0) for c in codes]
+    (array,) = [line.split()[1:] for line in out if line.startswith("array ")]
+    assert [int(x) for x in array] == [v for c, a in want for v in (c, int(a))]
+
+
+def test_python_conditions(conditions):
+    """violation, feasible, attainable of the generated module (wormsym/numeric/formulas.py,
+    the Python export) against numeric's exact decisions."""
+    from wormsym.numeric import formulas as gen
+
+    pts, want = conditions
+    codes = [gen.violation(*_nine(kw)) for kw in pts]
+    att = [gen.attainable(*_nine(kw)) for kw in pts]
+    labels = [gen.VIOLATION_LABELS[c] for c in codes]
+    _check_conditions("python", pts, want, codes, att, labels)
+    assert [gen.feasible(*_nine(kw)) for kw in pts] == [c == 0 for c in codes]
+    assert gen.FEAS_REL == numeric.FEAS_REL
+
+
+def test_headers_state_the_domain(exported):
+    """Each export's header states the validity domain and the code table; each formula
+    has a comment or docstring with its meaning, paper label and inputs."""
+    files = {
+        "c": ["wormsym.h", "wormsym.c"],
+        "fortran": ["wormsym.f90", "wormsym.h"],
+        "julia": ["wormsym.jl"],
+        "javascript": ["wormsym.js"],
+        "octave": ["wormsym_violation.m"],
+        "python": ["formulas.py"],
+    }
+    for lang, names in files.items():
+        for name in names:
+            text = (exported / lang / name).read_text()
+            assert "Validity domain" in text and "eqn_excursion_compute_final_L" in text, name
+            flat = " ".join(text.split())
+            for code, label in enumerate(_condition_table(), start=1):
+                assert f"{code} {label[:30]}" in flat, (lang, name, code)
+    for f in catalog.catalog():
+        args = ", ".join(numeric.ARGS[f.name])
+        doc = f"{f.name}: {f.doc} (paper: {f.label}). Inputs: {args}. Valid where"
+        for lang, name in (
+            ("c", "wormsym.h"),
+            ("julia", "wormsym.jl"),
+            ("javascript", "wormsym.js"),
+        ):
+            flat = " ".join(
+                re.sub(r"^\s*(//|\*)", "", x)
+                for x in (exported / lang / name).read_text().splitlines()
+            )
+            assert doc in " ".join(flat.split()), (lang, f.name)
+        m = (exported / "octave" / f"wormsym_{f.name}.m").read_text().splitlines()
+        assert m[1].startswith("  % ")  # the help text follows the function line
+        assert doc in " ".join(" ".join(re.sub(r"^\s*%", "", x) for x in m).split()), f.name
+
+
 def _node(d, script):
     node = shutil.which("node")
     if not node:
@@ -165,6 +431,26 @@ def test_javascript_under_node(exported):
         for kw, got in zip(POINTS, res[f.name], strict=True):
             _compare(f.name, got, getattr(numeric, f.name)(**kw))
     assert res["__violations"] == [None] * len(POINTS)
+
+
+def test_javascript_feasible_and_attainable(exported, conditions):
+    """violation (its code and label), feasible and attainable against numeric."""
+    pts, want = conditions
+    res = _node(
+        exported / "javascript",
+        'const w = require("./wormsym.js");\n'
+        f"const pts = {json.dumps(pts)};\n"  # NaN, Infinity: JavaScript literals
+        "console.log(JSON.stringify(pts.map((p) => {\n"
+        "  const v = w.violation(p);\n"
+        "  return [v === null ? 0 : v.code, v === null ? null : v.label, w.feasible(p),"
+        " w.attainable(p)];\n"
+        "})));\n",
+    )
+    codes = [r[0] for r in res]
+    table = ["feasible: no condition is violated", *_condition_table()]
+    labels = [table[0] if r[1] is None else r[1] for r in res]
+    _check_conditions("javascript", pts, want, codes, [r[3] for r in res], labels)
+    assert [r[2] for r in res] == [c == 0 for c in codes]
 
 
 def test_javascript_conditions_match_numeric(exported):
@@ -206,8 +492,9 @@ def test_julia_structure_only(exported):
     """Julia cannot be installed here (not in the reachable registries): structure only."""
     text = (exported / "julia" / "wormsym.jl").read_text()
     names = re.findall(r"^function (wormsym_\w+)\(([^)]*)\)", text, re.M)
-    assert [n for n, _ in names] == ["wormsym_" + f.name for f in catalog.catalog()]
-    for (_, args), f in zip(names, catalog.catalog(), strict=True):
+    extra = ["violation", "violation_label", "feasible", "attainable"]
+    assert [n for n, _ in names] == ["wormsym_" + n for n in [*numeric.NAMES, *extra]]
+    for (_, args), f in zip(names, catalog.catalog(), strict=False):
         assert [a.strip() for a in args.split(",")] == list(numeric.ARGS[f.name])
     assert len(re.findall(r"^end$", text, re.M)) == len(names)
 

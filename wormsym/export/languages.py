@@ -14,6 +14,8 @@ Every function takes the parameters its formula depends on, named as the CLI opt
 from __future__ import annotations
 
 import json
+import re
+import textwrap
 from pathlib import Path
 
 import sympy as sp
@@ -264,7 +266,12 @@ def python_source() -> str:
         "``NAME_bound`` (the same value and a rigorous bound on its absolute rounding error,",
         "valid for inputs with ``|x|`` in ``[2**-E, 2**E]`` or 0, ``E = SAFE_EXPONENT[NAME]``)",
         "and ``NAME_exact`` (exact rational arithmetic on ``fractions.Fraction`` inputs).",
-        'Validation and the choice between them live in :mod:`wormsym.numeric`."""',
+        "Validation and the choice between them live in :mod:`wormsym.numeric`; for use",
+        "without it, ``violation``, ``feasible`` and ``attainable`` (scalar floats) decide",
+        "the input conditions.",
+        "",
+        *domain_text(),
+        '"""',
         "",
         "from fractions import Fraction as _F",
         "",
@@ -285,7 +292,7 @@ def python_source() -> str:
         value, bound, deg = _certified(f)
         safe[f.name] = _EXP_BUDGET // deg
         reps, (red,) = sp.cse(value, symbols=sp.numbered_symbols("x"))
-        body += ["", f"def {f.name}({args}):", f'    """{f.doc} ({f.label})."""']
+        body += ["", f"def {f.name}({args}):", f'    """{_py_doc(f)}"""']
         body += [f"    {s} = {pr.doprint(v)}" for s, v in reps]
         body += [f"    return {pr.doprint(red)}", ""]
         reps, (red, err) = sp.cse([value, bound], symbols=sp.numbered_symbols("x"))
@@ -299,7 +306,531 @@ def python_source() -> str:
     lines += ["#: the input exponent range of each NAME_bound", "SAFE_EXPONENT = {"]
     lines += [f"    {n!r}: {e}," for n, e in safe.items()]
     lines += ["}", ""]
-    return "\n".join(lines + body).rstrip() + "\n"
+    return "\n".join(lines + body + _python_conditions()).rstrip() + "\n"
+
+
+def _py_doc(f: Formula) -> str:
+    """The docstring of a generated Python function: :func:`function_doc`, wrapped."""
+    text = f"{f.doc} ({f.label}). Inputs: " + function_doc(f).split(". Inputs: ", 1)[1]
+    return "\n    ".join(_wrap(text, 84))
+
+
+# -- input conditions and attainability, in every language ----------------------------------
+#
+# Each language gets, beside the formulas, ``violation`` (the code of the first input
+# condition violated, 0 if none), ``feasible`` (violation = 0) and ``attainable``
+# (feasible and E_min <= L <= E_max). The conditions, their order and the band are those
+# of :mod:`wormsym.numeric` (one declared source, :mod:`wormsym.model.labels`); the
+# exports decide them in floats, numeric in exact arithmetic, so the two can differ only
+# within rounding of a band's edge.
+
+
+def _param_names() -> list[str]:
+    return [CODE_NAME[s] for s in PARAMETERS]
+
+
+def _feas_rel() -> float:
+    from wormsym import numeric
+
+    return float(numeric.FEAS_REL)
+
+
+def violation_codes() -> list[tuple[int, str]]:
+    """``(code, label)`` of every input condition, in the order the exports check them.
+
+    Code 0 is "no condition violated"; then one code per parameter (it must be finite),
+    one per rule of :data:`wormsym.model.labels.CONSTANT_RULES` and one per bound of STEP
+    4 (:data:`wormsym.model.labels.GAIT_BOUNDS`, labelled by ``BOUND_LABEL``). The label
+    is the start of the message that :mod:`wormsym.numeric` raises for that condition.
+    """
+    from wormsym.model import labels
+
+    rows = [f"{k} must be finite" for k in _param_names()]
+    rows += [name for *_, name in labels.CONSTANT_RULES]
+    rows += [labels.BOUND_LABEL[v] for v, *_ in labels.GAIT_BOUNDS]
+    return [(0, "feasible: no condition is violated")] + list(enumerate(rows, start=1))
+
+
+def _checks() -> list[tuple]:
+    """The input checks in the order of :func:`violation_codes`.
+
+    Each is ``("finite", k)``, ``("rule", left, rel, right)`` or ``("bound", var, lo, hi,
+    open)``, with ``lo`` and ``hi`` ``(formula name, its arguments)`` (``lo`` None: 0).
+    """
+    from wormsym.model import labels
+
+    forms = {f.name: f for f in catalog()}
+
+    def call(name):
+        return None if name is None else (name, [CODE_NAME[s] for s in forms[name].args])
+
+    out: list[tuple] = [("finite", k) for k in _param_names()]
+    out += [("rule", left, rel, right) for left, rel, right, _ in labels.CONSTANT_RULES]
+    out += [("bound", v, call(lo), call(hi), op) for v, _, lo, hi, op in labels.GAIT_BOUNDS]
+    return out
+
+
+def _args_of(name: str) -> list[str]:
+    return [CODE_NAME[s] for s in {f.name: f for f in catalog()}[name].args]
+
+
+def domain_text() -> list[str]:
+    """The validity domain of the exported functions, as plain lines (for each header)."""
+    from wormsym.model.labels import NEED_ATTAINABLE_L
+
+    rel = _feas_rel()
+    lines = [
+        "Inputs: T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin (the CLI options; unit masses,",
+        "t1 = 0); each function takes the ones its formula depends on, in this order.",
+        "Validity domain: a formula is the derived quantity where the inputs satisfy the",
+        "existence conditions of STEP 4, i.e. where violation(...) = 0 (feasible):",
+        "finite inputs; f_bw > f_fw > 0, T > 0, L > 0, f_u > f_bw (eta > 1,",
+        "eqn_bound_final_eta); 0 < T1 < T1_hi (eqn_bound_final_T1), u1_lo <= u1 <= u1_hi",
+        "(eqn_bound_final_u), v1_lo <= v1 <= v1_hi (eqn_bound_final_v as derived),",
+        "Tmin_lo <= Tmin <= Tmin_hi (eqn_bound_final_Tmin). A closed bound counts as met",
+        f"when missed by at most FEAS_REL = {rel!r} times the larger magnitude of the two",
+        "sides (the rule of wormsym.numeric, which decides it exactly; these functions",
+        "decide it in floating point). Elsewhere the formulas still return numbers that",
+        "mean nothing.",
+        f"{', '.join(NEED_ATTAINABLE_L)} are for the optimal G with E(T) = L",
+        "(STEP 5): they are values of a gait only where also attainable(...) holds,",
+        "E_min <= L <= E_max (eqn_excursion_compute_final_L, same band); elsewhere they are",
+        "numbers of no gait (P_u can fall below the floor f_fw/T, even below 0).",
+        "violation(...) returns the code of the first violated condition (0: none):",
+    ]
+    for code, label in violation_codes():
+        lines += textwrap.wrap(
+            f"{code:2d}  {label}", 80, initial_indent="  ", subsequent_indent="      "
+        )
+    return lines
+
+
+def function_doc(f: Formula) -> str:
+    """One line: a formula's meaning, paper label, inputs and validity domain."""
+    from wormsym.model.labels import NEED_ATTAINABLE_L
+
+    where = "feasible and attainable" if f.name in NEED_ATTAINABLE_L else "feasible"
+    args = ", ".join(CODE_NAME[s] for s in f.args)
+    return f"{f.name}: {f.doc} (paper: {f.label}). Inputs: {args}. Valid where {where}."
+
+
+VIOLATION_DOC = (
+    "violation: the code of the first violated input condition, 0 if none (STEP 4 "
+    "existence conditions, eqn_bound_final_*; codes in the header). Inputs: T, f_bw, "
+    "f_fw, f_u, L, T1, u1, v1, Tmin. Valid for any real inputs."
+)
+FEASIBLE_DOC = (
+    "feasible: true (1) where violation(...) = 0, i.e. the formulas are the derived "
+    "quantities. Inputs: all nine. Valid for any real inputs."
+)
+ATTAINABLE_DOC = (
+    "attainable: true (1) where the point is feasible and E_min <= L <= E_max "
+    "(eqn_excursion_compute_final_L): E(T) = L can be met, so W_T, P_u, p_H, p_I, "
+    "lambda_L, P_u_over_floor describe a gait. Inputs: all nine. Valid for any real inputs."
+)
+
+
+def _wrap(text: str, width: int = 88) -> list[str]:
+    return textwrap.wrap(text, width, break_on_hyphens=False, break_long_words=False) or [""]
+
+
+def _comment(lines: list[str], mark: str) -> list[str]:
+    return [f"{mark} {x}".rstrip() for x in lines]
+
+
+def _function_docs() -> dict[str, str]:
+    return {"wormsym_" + f.name: function_doc(f) for f in catalog()}
+
+
+def _annotate(text: str, pattern: str, docs: dict[str, str], mark: str) -> str:
+    """``text`` with the doc of each function as comment lines above its first line.
+
+    ``pattern`` matches a line that starts a function (or declares it), its group 1 the
+    function's name.
+    """
+    out = []
+    for line in text.splitlines():
+        m = re.match(pattern, line)
+        if m and m.group(1) in docs:
+            out += _comment(_wrap(docs[m.group(1)], 86), mark)
+        out.append(line)
+    return "\n".join(out) + "\n"
+
+
+def _nine() -> str:
+    return ", ".join(_param_names())
+
+
+# C -----------------------------------------------------------------------------------------
+
+
+def _c_conditions() -> tuple[list[str], list[str]]:
+    """``(header lines, source lines)`` of violation, feasible, attainable in C99."""
+    rel = _feas_rel()
+    sig = ", ".join(f"double {k}" for k in _param_names())
+    codes = violation_codes()
+    h = [
+        f"#define WORMSYM_FEAS_REL {rel!r}",
+        f"#define WORMSYM_VIOLATION_CODES {len(codes)}",
+        *_comment(_wrap(VIOLATION_DOC, 86), "//"),
+        f"int wormsym_violation({sig});",
+        "// violation_label: the label of a violation code (the start of wormsym.numeric's",
+        '// message), "unknown code" outside 0..WORMSYM_VIOLATION_CODES-1.',
+        "const char *wormsym_violation_label(int code);",
+        *_comment(_wrap(FEASIBLE_DOC, 86), "//"),
+        f"int wormsym_feasible({sig});",
+        *_comment(_wrap(ATTAINABLE_DOC, 86), "//"),
+        f"int wormsym_attainable({sig});",
+    ]
+    s = [
+        "// a < b beyond the band FEAS_REL (relative to the larger magnitude)",
+        "static int wormsym_below_(double a, double b) {",
+        "   return b - a > WORMSYM_FEAS_REL * fmax(fabs(a), fabs(b));",
+        "}",
+        *_comment(_wrap(VIOLATION_DOC, 86), "//"),
+        f"int wormsym_violation({sig}) {{",
+        "   double lo, hi;",
+    ]
+    ops = {">": ">", ">=": ">=", "!=": "!="}
+    for code, chk in enumerate(_checks(), start=1):
+        if chk[0] == "finite":
+            s.append(f"   if (!isfinite({chk[1]})) return {code};")
+        elif chk[0] == "rule":
+            _, left, rel_op, right = chk
+            s.append(f"   if (!({left} {ops[rel_op]} {right})) return {code};")
+        else:
+            _, var, lo, hi, open_ = chk
+            s.append(
+                "   lo = 0;" if lo is None else f"   lo = wormsym_{lo[0]}({', '.join(lo[1])});"
+            )
+            s.append(f"   hi = wormsym_{hi[0]}({', '.join(hi[1])});")
+            if open_:
+                s.append(f"   if ({var} <= lo || {var} >= hi) return {code};")
+            else:
+                s.append(
+                    f"   if (wormsym_below_({var}, lo) || wormsym_below_(hi, {var})) return {code};"
+                )
+    s += ["   return 0;", "}"]
+    s += [
+        "const char *wormsym_violation_label(int code) {",
+        "   static const char *const labels[] = {",
+        *[f"      {json.dumps(label)}," for _, label in codes],
+        "   };",
+        '   if (code < 0 || code >= WORMSYM_VIOLATION_CODES) return "unknown code";',
+        "   return labels[code];",
+        "}",
+        f"int wormsym_feasible({sig}) {{",
+        f"   return wormsym_violation({_nine()}) == 0;",
+        "}",
+        f"int wormsym_attainable({sig}) {{",
+        f"   if (wormsym_violation({_nine()}) != 0) return 0;",
+        f"   double lo = wormsym_E_min({', '.join(_args_of('E_min'))});",
+        f"   double hi = wormsym_E_max({', '.join(_args_of('E_max'))});",
+        "   return !wormsym_below_(L, lo) && !wormsym_below_(hi, L);",
+        "}",
+    ]
+    return h, s
+
+
+# Fortran -----------------------------------------------------------------------------------
+
+
+def _f_decl(names: list[str]) -> list[str]:
+    return [f"REAL*8, intent(in) :: {k}" for k in names]
+
+
+def _fortran_conditions() -> tuple[list[str], list[str]]:
+    """``(interface lines, source lines)`` of violation, feasible, attainable in F2003."""
+    rel = f"{_feas_rel():.0e}".replace("e", "d")  # 1d-12
+    nine = _nine()
+    checks = _checks()
+    called = sorted(
+        {c[k][0] for c in checks if c[0] == "bound" for k in (2, 3) if c[k] is not None}
+    )
+    src = [
+        *_comment(_wrap(VIOLATION_DOC, 86), "!"),
+        f"integer function wormsym_violation({nine})",
+        "use, intrinsic :: ieee_arithmetic, only: ieee_is_finite",
+        "implicit none",
+        *_f_decl(_param_names()),
+        f"REAL*8, external :: {', '.join('wormsym_' + n for n in called)}",
+        f"REAL*8, parameter :: FEAS_REL = {rel}",
+        "REAL*8 :: lo, hi",
+        "wormsym_violation = 0",
+    ]
+    ops = {">": ">", ">=": ">=", "!=": "/="}
+
+    def fail(cond: str, code: int) -> list[str]:
+        return [f"if ({cond}) then", f"   wormsym_violation = {code}", "   return", "end if"]
+
+    for code, chk in enumerate(checks, start=1):
+        if chk[0] == "finite":
+            src += fail(f".not. ieee_is_finite({chk[1]})", code)
+        elif chk[0] == "rule":
+            _, left, rel_op, right = chk
+            r = f"{right}.0d0" if isinstance(right, int) else right
+            src += fail(f".not. ({left} {ops[rel_op]} {r})", code)
+        else:
+            _, var, lo, hi, open_ = chk
+            src.append("lo = 0.0d0" if lo is None else f"lo = wormsym_{lo[0]}({', '.join(lo[1])})")
+            src.append(f"hi = wormsym_{hi[0]}({', '.join(hi[1])})")
+            if open_:
+                src += fail(f"{var} <= lo .or. {var} >= hi", code)
+            else:
+                src += fail(
+                    f"lo - {var} > FEAS_REL*max(abs({var}), abs(lo)) .or. &\n"
+                    f"    {var} - hi > FEAS_REL*max(abs({var}), abs(hi))",
+                    code,
+                )
+    src.append("end function")
+    src += [
+        *_comment(_wrap(FEASIBLE_DOC, 86), "!"),
+        f"integer function wormsym_feasible({nine})",
+        "implicit none",
+        *_f_decl(_param_names()),
+        "integer, external :: wormsym_violation",
+        "wormsym_feasible = 0",
+        f"if (wormsym_violation({nine}) == 0) wormsym_feasible = 1",
+        "end function",
+        *_comment(_wrap(ATTAINABLE_DOC, 86), "!"),
+        f"integer function wormsym_attainable({nine})",
+        "implicit none",
+        *_f_decl(_param_names()),
+        "integer, external :: wormsym_violation",
+        "REAL*8, external :: wormsym_E_min, wormsym_E_max",
+        f"REAL*8, parameter :: FEAS_REL = {rel}",
+        "REAL*8 :: lo, hi",
+        "wormsym_attainable = 0",
+        f"if (wormsym_violation({nine}) /= 0) return",
+        f"lo = wormsym_E_min({', '.join(_args_of('E_min'))})",
+        f"hi = wormsym_E_max({', '.join(_args_of('E_max'))})",
+        "if (lo - L > FEAS_REL*max(abs(L), abs(lo))) return",
+        "if (L - hi > FEAS_REL*max(abs(L), abs(hi))) return",
+        "wormsym_attainable = 1",
+        "end function",
+    ]
+    iface: list[str] = []
+    for name in ("violation", "feasible", "attainable"):
+        iface += [
+            "interface",
+            f"integer function wormsym_{name}({nine})",
+            "implicit none",
+            *_f_decl(_param_names()),
+            "end function",
+            "end interface",
+        ]
+    return iface, src
+
+
+# Octave ------------------------------------------------------------------------------------
+
+
+def _m_str(s: str) -> str:
+    return "'" + s.replace("'", "''") + "'"
+
+
+def _octave_conditions() -> dict[str, str]:
+    """``{file: text}``: wormsym_violation.m, wormsym_feasible.m, wormsym_attainable.m."""
+    rel = repr(_feas_rel())
+    params = _param_names()
+    nine = _nine()
+    codes = violation_codes()
+    body = [
+        f"function [code, label] = wormsym_violation({nine})",
+        *_comment(_wrap(VIOLATION_DOC, 86), "  %"),
+        "  % Element-wise: the inputs are scalars or arrays of one size (broadcasting);",
+        "  % label is a string for a scalar code, else a cell array of code's size.",
+        *_comment(domain_text(), "  %"),
+        f"  FEAS_REL = {rel};",
+        f"  code = zeros(size({' + '.join(params)}));",
+        *[f"  {k} = {k} + code;" for k in params],
+        "  below = @(a, b) b - a > FEAS_REL .* max(abs(a), abs(b));",
+    ]
+    ops = {">": ">", ">=": ">=", "!=": "~="}
+    for code, chk in enumerate(_checks(), start=1):
+        if chk[0] == "finite":
+            body.append(f"  code(code == 0 & ~isfinite({chk[1]})) = {code};")
+        elif chk[0] == "rule":
+            _, left, rel_op, right = chk
+            body.append(f"  code(code == 0 & ~({left} {ops[rel_op]} {right})) = {code};")
+        else:
+            _, var, lo, hi, open_ = chk
+            body.append(
+                "  lo = 0;" if lo is None else f"  lo = wormsym_{lo[0]}({', '.join(lo[1])});"
+            )
+            body.append(f"  hi = wormsym_{hi[0]}({', '.join(hi[1])});")
+            bad = f"{var} <= lo | {var} >= hi" if open_ else f"below({var}, lo) | below(hi, {var})"
+            body.append(f"  code(code == 0 & ({bad})) = {code};")
+    body += [
+        "  labels = {" + ", ".join(_m_str(lab) for _, lab in codes) + "};",
+        "  if isscalar(code)",
+        "    label = labels{code + 1};",
+        "  else",
+        "    label = reshape(labels(code + 1), size(code));",
+        "  end",
+        "end",
+    ]
+    feas = [
+        f"function ok = wormsym_feasible({nine})",
+        *_comment(_wrap(FEASIBLE_DOC, 86), "  %"),
+        f"  ok = wormsym_violation({nine}) == 0;",
+        "end",
+    ]
+    att = [
+        f"function ok = wormsym_attainable({nine})",
+        *_comment(_wrap(ATTAINABLE_DOC, 86), "  %"),
+        f"  FEAS_REL = {rel};",
+        f"  ok = wormsym_violation({nine}) == 0;",
+        f"  lo = wormsym_E_min({', '.join(_args_of('E_min'))});",
+        f"  hi = wormsym_E_max({', '.join(_args_of('E_max'))});",
+        "  ok = ok & ~(lo - L > FEAS_REL .* max(abs(L), abs(lo))) ...",
+        "         & ~(L - hi > FEAS_REL .* max(abs(L), abs(hi)));",
+        "end",
+    ]
+    return {
+        "wormsym_violation.m": "\n".join(body) + "\n",
+        "wormsym_feasible.m": "\n".join(feas) + "\n",
+        "wormsym_attainable.m": "\n".join(att) + "\n",
+    }
+
+
+# Julia -------------------------------------------------------------------------------------
+
+
+def _julia_conditions() -> list[str]:
+    """violation, violation_label, feasible, attainable in Julia (scalar inputs)."""
+    rel = repr(_feas_rel())
+    nine = _nine()
+    codes = violation_codes()
+    out = [
+        f"const WORMSYM_FEAS_REL = {rel}",
+        "const WORMSYM_VIOLATION_LABELS = [",
+        *[f"    {json.dumps(lab)}," for _, lab in codes],
+        "]",
+        "",
+        '"""',
+        *_wrap(VIOLATION_DOC, 86),
+        '"""',
+        f"function wormsym_violation({nine})",
+        "    below(a, b) = b - a > WORMSYM_FEAS_REL * max(abs(a), abs(b))",
+    ]
+    ops = {">": ">", ">=": ">=", "!=": "!="}
+    for code, chk in enumerate(_checks(), start=1):
+        if chk[0] == "finite":
+            out.append(f"    isfinite({chk[1]}) || return {code}")
+        elif chk[0] == "rule":
+            _, left, rel_op, right = chk
+            out.append(f"    {left} {ops[rel_op]} {right} || return {code}")
+        else:
+            _, var, lo, hi, open_ = chk
+            out.append(
+                "    lo = 0.0" if lo is None else f"    lo = wormsym_{lo[0]}({', '.join(lo[1])})"
+            )
+            out.append(f"    hi = wormsym_{hi[0]}({', '.join(hi[1])})")
+            bad = (
+                f"{var} <= lo || {var} >= hi" if open_ else f"below({var}, lo) || below(hi, {var})"
+            )
+            out.append(f"    ({bad}) && return {code}")
+    out += [
+        "    return 0",
+        "end",
+        "",
+        '"""The label of a violation code (the start of wormsym.numeric\'s message)."""',
+        "function wormsym_violation_label(code)",
+        "    return WORMSYM_VIOLATION_LABELS[code + 1]",
+        "end",
+        "",
+        '"""',
+        *_wrap(FEASIBLE_DOC, 86),
+        '"""',
+        f"function wormsym_feasible({nine})",
+        f"    return wormsym_violation({nine}) == 0",
+        "end",
+        "",
+        '"""',
+        *_wrap(ATTAINABLE_DOC, 86),
+        '"""',
+        f"function wormsym_attainable({nine})",
+        f"    wormsym_violation({nine}) == 0 || return false",
+        f"    lo = wormsym_E_min({', '.join(_args_of('E_min'))})",
+        f"    hi = wormsym_E_max({', '.join(_args_of('E_max'))})",
+        "    below(a, b) = b - a > WORMSYM_FEAS_REL * max(abs(a), abs(b))",
+        "    return !below(L, lo) && !below(hi, L)",
+        "end",
+    ]
+    return out
+
+
+# Python ------------------------------------------------------------------------------------
+
+
+def _python_conditions() -> list[str]:
+    """violation, feasible, attainable for the generated module (scalar float inputs)."""
+    rel = repr(_feas_rel())
+    nine = _nine()
+    codes = violation_codes()
+    out = [
+        "",
+        "#: the band of a closed bound (wormsym.numeric.FEAS_REL)",
+        f"FEAS_REL = {rel}",
+        "#: the label of each violation code (the start of wormsym.numeric's message)",
+        "VIOLATION_LABELS = (",
+        *[f"    {lab!r}," for _, lab in codes],
+        ")",
+        "",
+        "",
+        "def _below(a, b):",
+        '    """a < b beyond the band FEAS_REL (relative to the larger magnitude)."""',
+        "    return b - a > FEAS_REL * max(abs(a), abs(b))",
+        "",
+        "",
+        f"def violation({nine}):",
+        '    """' + "\n    ".join(_wrap(VIOLATION_DOC, 84)),
+        "",
+        "    Scalar inputs, decided in floating point; wormsym.numeric.violations decides the",
+        '    same rule exactly (they can differ only within rounding of a band\'s edge)."""',
+        f"    {nine} = (numpy.float64(x) for x in ({nine}))",
+        '    with numpy.errstate(all="ignore"):',
+    ]
+    ops = {">": ">", ">=": ">=", "!=": "!="}
+    for code, chk in enumerate(_checks(), start=1):
+        if chk[0] == "finite":
+            out += [f"        if not numpy.isfinite({chk[1]}):", f"            return {code}"]
+        elif chk[0] == "rule":
+            _, left, rel_op, right = chk
+            out += [f"        if not {left} {ops[rel_op]} {right}:", f"            return {code}"]
+        else:
+            _, var, lo, hi, open_ = chk
+            out.append(
+                "        lo = 0.0" if lo is None else f"        lo = {lo[0]}({', '.join(lo[1])})"
+            )
+            out.append(f"        hi = {hi[0]}({', '.join(hi[1])})")
+            bad = (
+                f"{var} <= lo or {var} >= hi"
+                if open_
+                else f"_below({var}, lo) or _below(hi, {var})"
+            )
+            out += [f"        if {bad}:", f"            return {code}"]
+    out += [
+        "    return 0",
+        "",
+        "",
+        f"def feasible({nine}):",
+        '    """' + "\n    ".join(_wrap(FEASIBLE_DOC, 84)) + '"""',
+        f"    return violation({nine}) == 0",
+        "",
+        "",
+        f"def attainable({nine}):",
+        '    """' + "\n    ".join(_wrap(ATTAINABLE_DOC, 84)) + '"""',
+        f"    if violation({nine}) != 0:",
+        "        return False",
+        '    with numpy.errstate(all="ignore"):',
+        f"        lo = float(E_min({', '.join(_args_of('E_min'))}))",
+        f"        hi = float(E_max({', '.join(_args_of('E_max'))}))",
+        "    L = float(L)",
+        "    return not _below(L, lo) and not _below(hi, L)",
+    ]
+    return out
 
 
 def _routines(gen, prefix: str = "wormsym_"):
@@ -318,27 +849,90 @@ def _one_file(gen_class) -> dict[str, str]:
     return dict(files)
 
 
+def _banner(lang: str, mark: str) -> list[str]:
+    """The generated header: what made the file, and the domain of its functions."""
+    return _comment(
+        [
+            f"Generated by `wormsym export --lang {lang}` from the derivations "
+            f"(SymPy {sp.__version__}). Do not edit.",
+            "",
+            *domain_text(),
+        ],
+        mark,
+    )
+
+
 def c_sources() -> dict[str, str]:
-    """``{"wormsym.h": ..., "wormsym.c": ...}``: one C99 function per formula."""
-    return _one_file(C99CodeGen)
+    """``{"wormsym.h": ..., "wormsym.c": ...}``: one C99 function per formula.
+
+    Beside them ``wormsym_violation`` (the code of the first violated input condition, 0
+    if none), ``wormsym_violation_label``, ``wormsym_feasible`` and ``wormsym_attainable``
+    (:func:`violation_codes`, :func:`domain_text`); each function has a comment stating
+    its meaning, paper label, inputs and validity domain.
+    """
+    files = _one_file(C99CodeGen)
+    docs = _function_docs()
+    h_new, c_new = _c_conditions()
+    head = "\n".join(_banner("c", "//")) + "\n"
+    hdr = _annotate(files["wormsym.h"], r"^double (wormsym_\w+)\(", docs, "//")
+    end = hdr.rindex("#endif")
+    hdr = head + hdr[:end] + "\n".join(h_new) + "\n" + hdr[end:]
+    src = _annotate(files["wormsym.c"], r"^double (wormsym_\w+)\(", docs, "//")
+    return {"wormsym.h": hdr, "wormsym.c": head + src + "\n".join(c_new) + "\n"}
 
 
 def fortran_sources() -> dict[str, str]:
-    """``{"wormsym.f90": ..., "wormsym.h": ...}``: one F95 function per formula."""
-    return _one_file(FCodeGen)
+    """``{"wormsym.f90": ..., "wormsym.h": ...}``: one F95 function per formula.
+
+    Beside them the integer functions ``wormsym_violation`` (code of the first violated
+    input condition, 0 if none), ``wormsym_feasible`` and ``wormsym_attainable`` (1 or
+    0; Fortran 2003 for ``ieee_is_finite``), with interfaces in ``wormsym.h``.
+    """
+    files = _one_file(FCodeGen)
+    docs = _function_docs()
+    iface, src = _fortran_conditions()
+    head = "\n".join(_banner("fortran", "!")) + "\n"
+    pattern = r"^REAL\*8 function (wormsym_\w+)\("
+    f90 = head + _annotate(files["wormsym.f90"], pattern, docs, "!") + "\n".join(src) + "\n"
+    h = head + files["wormsym.h"].rstrip("\n") + "\n" + "\n".join(iface) + "\n"
+    return {"wormsym.f90": f90, "wormsym.h": h}
 
 
 def julia_sources() -> dict[str, str]:
-    """``{"wormsym.jl": ...}``: one Julia function per formula."""
-    return _one_file(JuliaCodeGen)
+    """``{"wormsym.jl": ...}``: one Julia function per formula (with a docstring).
+
+    Beside them ``wormsym_violation``, ``wormsym_violation_label``, ``wormsym_feasible``
+    and ``wormsym_attainable`` (scalar inputs).
+    """
+    ((name, text),) = _one_file(JuliaCodeGen).items()
+    out = []
+    docs = _function_docs()
+    for line in text.splitlines():
+        m = re.match(r"^function (wormsym_\w+)\(", line)
+        if m and m.group(1) in docs:
+            out += ['"""', *_wrap(docs[m.group(1)], 86), '"""']
+        out.append(line)
+    body = "\n".join([*_banner("julia", "#"), "", *out, "", *_julia_conditions()])
+    return {name: body + "\n"}
 
 
 def octave_sources() -> dict[str, str]:
-    """``{"wormsym_<name>.m": ...}``: one Octave function file per formula."""
+    """``{"wormsym_<name>.m": ...}``: one Octave function file per formula.
+
+    Each has a help comment (meaning, paper label, inputs, validity domain); beside them
+    ``wormsym_violation.m`` (``[code, label]``, element-wise), ``wormsym_feasible.m`` and
+    ``wormsym_attainable.m``.
+    """
     gen = OctaveCodeGen(project="wormsym")
+    docs = _function_docs()
     out: dict[str, str] = {}
     for r in _routines(gen):
-        out.update(dict(gen.write([r], r.name, to_files=False, header=False, empty=False)))
+        for fname, text in gen.write([r], r.name, to_files=False, header=False, empty=False):
+            first, rest = text.split("\n", 1)
+            help_ = _comment(_wrap(docs[r.name], 86), "  %")
+            help_ += ["  % See wormsym_feasible, wormsym_attainable and wormsym_violation."]
+            out[fname] = "\n".join([first, *help_, rest])
+    out.update(_octave_conditions())
     return out
 
 
@@ -420,34 +1014,57 @@ _JS_RUNTIME = r"""
    * those of wormsym.numeric: finite numbers, CONSTANT_RULES (exact), then STEP 4
    * (GAIT_BOUNDS: an open bound exact, a closed one with the relative band FEAS_REL of
    * below(); numeric decides the same rule in exact arithmetic, this in floats, so the
-   * two can differ only within rounding of the band's edge). Returns {variable, label, lo, hi,
-   * open, message}; lo and hi are the feasible interval for a STEP 4 bound.
+   * two can differ only within rounding of the band's edge). Returns {code, variable, label,
+   * lo, hi, open, message}; code is that of the header's table (as violation() in the other
+   * exported languages), lo and hi are the feasible interval for a STEP 4 bound.
    */
   function violation(p) {
+    let code = 0;
     for (const k of PARAMS) {
+      code += 1;
       if (typeof p[k] !== "number" || !Number.isFinite(p[k])) {
-        return {variable: k, label: k + " must be finite", message: k + " must be finite"};
+        return {code, variable: k, label: k + " must be finite", message: k + " must be finite"};
       }
     }
     for (const [left, rel, right, name] of CONSTANT_RULES) {
+      code += 1;
       const b = typeof right === "string" ? p[right] : right;
       if (!OPS[rel](p[left], b)) {
-        return {variable: left, label: name, message: name + " is violated"};
+        return {code, variable: left, label: name, message: name + " is violated"};
       }
     }
     for (const [v, , loName, hiName, open] of GAIT_BOUNDS) {
+      code += 1;
       const hi = evaluate(hiName, p);
       const lo = loName === null ? 0 : evaluate(loName, p);
       const x = p[v];
       const bad = open ? x <= lo || x >= hi : below(x, lo) || below(hi, x);
       if (bad) {
         const iv = lo > hi ? "the interval is empty" : "feasible interval";
-        return {variable: v, label: BOUND_LABEL[v], lo, hi, open,
+        return {code, variable: v, label: BOUND_LABEL[v], lo, hi, open,
                 message: BOUND_LABEL[v] + " is violated: " + v + " = " + x + "; " + iv +
                   " " + (open ? "(" : "[") + lo + ", " + hi + (open ? ")" : "]")};
       }
     }
     return null;
+  }
+
+  /**
+   * feasible: true where violation(p) is null, i.e. the formulas are the derived
+   * quantities. Inputs: p = {T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin}. Any values.
+   */
+  function feasible(p) {
+    return violation(p) === null;
+  }
+
+  /**
+   * attainable: true where p is feasible and E_min <= L <= E_max (within the band of
+   * below(); eqn_excursion_compute_final_L): E(T) = L can be met, so W_T, P_u, p_H, p_I,
+   * lambda_L, P_u_over_floor describe a gait. Inputs: p as for feasible. Any values.
+   */
+  function attainable(p) {
+    if (violation(p) !== null) return false;
+    return !below(p.L, evaluate("E_min", p)) && !below(evaluate("E_max", p), p.L);
   }
 """
 
@@ -468,7 +1085,11 @@ def javascript_function(name: str, expr: sp.Expr, doc: str) -> tuple[list[str], 
     except sp.PolynomialError:  # a Min/Max inside a sum (a printed bound): as it stands
         code = f.expr.xreplace(_CODE_SYMBOL)
     reps, (red,) = sp.cse(code, symbols=sp.numbered_symbols("x"))
-    lines = [f"  /** {doc} */", f"  function {name}({', '.join(names)}) {{"]
+    text = _wrap(doc, 84)
+    lines = (
+        [f"  /** {doc} */"] if len(text) == 1 else ["  /**", *[f"   * {x}" for x in text], "   */"]
+    )
+    lines.append(f"  function {name}({', '.join(names)}) {{")
     lines += [f"    const {sym} = {pr.doprint(val)};" for sym, val in reps]
     lines += [f"    return {pr.doprint(red)};", "  }"]
     return lines, names
@@ -495,9 +1116,10 @@ def javascript_sources() -> dict[str, str]:
         return json.dumps(obj)
 
     lines = [
-        "// Generated by `wormsym export --lang javascript` from the derivations. Do not edit.",
-        f"// SymPy {sp.__version__}; every function takes the parameters its formula depends",
-        "// on, named as the CLI options, in the order of ARGS[name].",
+        *_banner("javascript", "//"),
+        "// Every formula function takes the parameters its formula depends on, in the",
+        "// order of ARGS[name]; evaluate(name, p), violation(p), feasible(p), attainable(p)",
+        "// take an object p = {T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin}.",
         "(function (root, factory) {",
         "  const api = factory();",
         '  if (typeof module === "object" && module.exports) module.exports = api;',
@@ -519,14 +1141,15 @@ def javascript_sources() -> dict[str, str]:
     lines.append(f"  const FEAS_REL = {float(numeric.FEAS_REL)!r};")
     lines.append("  const SLACK = FEAS_REL;")
     for f in forms:
-        lines += ["", *javascript_function(f.name, f.expr, f"{f.doc} ({f.label}).")[0]]
+        lines += ["", *javascript_function(f.name, f.expr, function_doc(f))[0]]
     lines.append("")
     lines.append("  const FORMULAS = {" + ", ".join(f.name for f in forms) + "};")
     lines.append(_JS_RUNTIME.rstrip("\n"))
     lines += [
         "",
         "  return {PARAMS, ARGS, LABELS, DOCS, NAMES, FORMULAS, CONSTANT_RULES, GAIT_BOUNDS,",
-        "          BOUND_LABEL, FEAS_REL, SLACK, evaluate, evaluateAll, violation};",
+        "          BOUND_LABEL, FEAS_REL, SLACK, evaluate, evaluateAll, violation, feasible,",
+        "          attainable};",
         "});",
     ]
     return {"wormsym.js": "\n".join(lines) + "\n"}

@@ -5,7 +5,52 @@ Each formula has three functions: ``NAME`` (vectorised, numpy broadcasting),
 ``NAME_bound`` (the same value and a rigorous bound on its absolute rounding error,
 valid for inputs with ``|x|`` in ``[2**-E, 2**E]`` or 0, ``E = SAFE_EXPONENT[NAME]``)
 and ``NAME_exact`` (exact rational arithmetic on ``fractions.Fraction`` inputs).
-Validation and the choice between them live in :mod:`wormsym.numeric`."""
+Validation and the choice between them live in :mod:`wormsym.numeric`; for use
+without it, ``violation``, ``feasible`` and ``attainable`` (scalar floats) decide
+the input conditions.
+
+Inputs: T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin (the CLI options; unit masses,
+t1 = 0); each function takes the ones its formula depends on, in this order.
+Validity domain: a formula is the derived quantity where the inputs satisfy the
+existence conditions of STEP 4, i.e. where violation(...) = 0 (feasible):
+finite inputs; f_bw > f_fw > 0, T > 0, L > 0, f_u > f_bw (eta > 1,
+eqn_bound_final_eta); 0 < T1 < T1_hi (eqn_bound_final_T1), u1_lo <= u1 <= u1_hi
+(eqn_bound_final_u), v1_lo <= v1 <= v1_hi (eqn_bound_final_v as derived),
+Tmin_lo <= Tmin <= Tmin_hi (eqn_bound_final_Tmin). A closed bound counts as met
+when missed by at most FEAS_REL = 1e-12 times the larger magnitude of the two
+sides (the rule of wormsym.numeric, which decides it exactly; these functions
+decide it in floating point). Elsewhere the formulas still return numbers that
+mean nothing.
+W_T, P_u, p_H, p_I, lambda_L, P_u_over_floor are for the optimal G with E(T) = L
+(STEP 5): they are values of a gait only where also attainable(...) holds,
+E_min <= L <= E_max (eqn_excursion_compute_final_L, same band); elsewhere they are
+numbers of no gait (P_u can fall below the floor f_fw/T, even below 0).
+violation(...) returns the code of the first violated condition (0: none):
+   0  feasible: no condition is violated
+   1  T must be finite
+   2  f_bw must be finite
+   3  f_fw must be finite
+   4  f_u must be finite
+   5  L must be finite
+   6  T1 must be finite
+   7  u1 must be finite
+   8  v1 must be finite
+   9  Tmin must be finite
+  10  f_fw > 0
+  11  f_bw > 0
+  12  f_bw >= f_fw
+  13  f_bw > f_fw (beta > 0)
+  14  T > 0
+  15  L > 0
+  16  f_u > f_bw (eta > 1) is needed: with f_u = f_bw the v1 interval of STEP 4
+      is empty for every T1 > 0 (it needs T1 <= T rho/(1+rho) (eta-1)/(eta+1) =
+      0), so no gait exists; eqn_bound_final_eta's eta >= 1 is necessary, not
+      sufficient
+  17  eqn_bound_final_T1 (with the v1 interval non-empty)
+  18  eqn_bound_final_u
+  19  eqn_bound_final_v (as derived; see the register)
+  20  eqn_bound_final_Tmin
+"""
 
 from fractions import Fraction as _F
 
@@ -222,7 +267,7 @@ SAFE_EXPONENT = {
 
 
 def T2(T, f_bw, f_fw):
-    """duration of case 2 (and 5) (eqn_T2)."""
+    """duration of case 2 (and 5) (eqn_T2). Inputs: T, f_bw, f_fw. Valid where feasible."""
     return (1/2)*T*(f_bw - f_fw)/(f_bw + f_fw)
 
 
@@ -242,7 +287,8 @@ def T2_exact(T, f_bw, f_fw):
 
 
 def T3(T, f_bw, f_fw, T1):
-    """duration of case 3 (and 6) (eqn_T3)."""
+    """duration of case 3 (and 6) (eqn_T3). Inputs: T, f_bw, f_fw, T1. Valid where
+    feasible."""
     x0 = f_bw + f_fw
     return (T*f_fw - T1*x0)/x0
 
@@ -267,7 +313,8 @@ def T3_exact(T, f_bw, f_fw, T1):
 
 
 def c1(u1, v1):
-    """constant of H(t1+T1) = -f_bw T1 + c1 (eqn_H_bound_final)."""
+    """constant of H(t1+T1) = -f_bw T1 + c1 (eqn_H_bound_final). Inputs: u1, v1. Valid
+    where feasible."""
     return -u1 - v1
 
 
@@ -284,7 +331,8 @@ def c1_exact(u1, v1):
 
 
 def c2(T, f_bw, f_fw, u1):
-    """constant of G(t2+T2) = 2 beta T1 + c2 (eqn_G_bound_final)."""
+    """constant of G(t2+T2) = 2 beta T1 + c2 (eqn_G_bound_final). Inputs: T, f_bw, f_fw,
+    u1. Valid where feasible."""
     x0 = f_bw + f_fw
     return (1/2)*(-T*f_fw*(f_bw - f_fw) + 4*u1*x0)/x0
 
@@ -309,7 +357,8 @@ def c2_exact(T, f_bw, f_fw, u1):
 
 
 def c3(T, f_bw, f_fw, u1, v1):
-    """constant of I(t3+T3) = -f_bw T1 + c3 (eqn_I_bound_final)."""
+    """constant of I(t3+T3) = -f_bw T1 + c3 (eqn_I_bound_final). Inputs: T, f_bw, f_fw, u1,
+    v1. Valid where feasible."""
     x0 = f_bw + f_fw
     x1 = -x0
     return (T*f_bw*f_fw + u1*x1 + v1*x1)/x0
@@ -339,7 +388,8 @@ def c3_exact(T, f_bw, f_fw, u1, v1):
 
 
 def H_end(f_bw, T1, u1, v1):
-    """H(t1+T1) = int of F over case 1 (eqn_H_bound_final)."""
+    """H(t1+T1) = int of F over case 1 (eqn_H_bound_final). Inputs: f_bw, T1, u1, v1. Valid
+    where feasible."""
     return -T1*f_bw - u1 - v1
 
 
@@ -358,7 +408,8 @@ def H_end_exact(f_bw, T1, u1, v1):
 
 
 def G_end(T, f_bw, f_fw, T1, u1):
-    """G(t2+T2) = int of F over case 2 (eqn_G_bound_final)."""
+    """G(t2+T2) = int of F over case 2 (eqn_G_bound_final). Inputs: T, f_bw, f_fw, T1, u1.
+    Valid where feasible."""
     x0 = f_bw + f_fw
     x1 = f_bw - f_fw
     return (1/2)*(-T*f_fw*x1 + 2*T1*x0*x1 + 4*u1*x0)/x0
@@ -387,7 +438,8 @@ def G_end_exact(T, f_bw, f_fw, T1, u1):
 
 
 def G_mid(f_bw, f_fw, T1, u1):
-    """G(t2+Tmin): the internal point (eqn_G_internal)."""
+    """G(t2+Tmin): the internal point (eqn_G_internal). Inputs: f_bw, f_fw, T1, u1. Valid
+    where feasible."""
     return (1/2)*T1*(f_bw - f_fw) + u1
 
 
@@ -406,7 +458,8 @@ def G_mid_exact(f_bw, f_fw, T1, u1):
 
 
 def I_end(T, f_bw, f_fw, T1, u1, v1):
-    """I(t3+T3) = int of F over case 3 (eqn_I_bound_final)."""
+    """I(t3+T3) = int of F over case 3 (eqn_I_bound_final). Inputs: T, f_bw, f_fw, T1, u1,
+    v1. Valid where feasible."""
     x0 = f_bw + f_fw
     x1 = -x0
     return (T*f_bw*f_fw - T1*f_bw*x0 + u1*x1 + v1*x1)/x0
@@ -438,7 +491,8 @@ def I_end_exact(T, f_bw, f_fw, T1, u1, v1):
 
 
 def h(T, f_bw, f_fw, T1, u1, v1, Tmin):
-    """h(T1, u1, v1, Tmin) of E(T) (eqn_excursion_compute_final)."""
+    """h(T1, u1, v1, Tmin) of E(T) (eqn_excursion_compute_final). Inputs: T, f_bw, f_fw,
+    T1, u1, v1, Tmin. Valid where feasible."""
     x0 = f_bw + f_fw
     x1 = x0**2
     x2 = T*x0
@@ -490,7 +544,8 @@ def h_exact(T, f_bw, f_fw, T1, u1, v1, Tmin):
 
 
 def X(T, f_bw, f_fw, T1, u1):
-    """distance of the centre of mass in one period (eqn_V_final)."""
+    """distance of the centre of mass in one period (eqn_V_final). Inputs: T, f_bw, f_fw,
+    T1, u1. Valid where feasible."""
     x0 = f_bw + f_fw
     x1 = T*x0
     x2 = f_bw - f_fw
@@ -522,7 +577,7 @@ def X_exact(T, f_bw, f_fw, T1, u1):
 
 
 def V(T, f_bw, f_fw, T1, u1):
-    """average velocity (eqn_V_final)."""
+    """average velocity (eqn_V_final). Inputs: T, f_bw, f_fw, T1, u1. Valid where feasible."""
     x0 = f_bw + f_fw
     x1 = f_bw - f_fw
     return (1/4)*(-T*f_fw*x1 + 2*T1*x0*x1 + 4*u1*x0)/x0
@@ -551,7 +606,8 @@ def V_exact(T, f_bw, f_fw, T1, u1):
 
 
 def W1_const(f_bw, f_fw, T1, u1, v1):
-    """integral-free part of W1 (eqn_work)."""
+    """integral-free part of W1 (eqn_work). Inputs: f_bw, f_fw, T1, u1, v1. Valid where
+    feasible."""
     return T1*(-1/2*T1*f_bw*f_fw + (1/2)*u1*(f_bw - f_fw) - 1/2*v1*(f_bw + f_fw)) + (1/2)*u1**2 - 1/2*v1**2
 
 
@@ -572,7 +628,8 @@ def W1_const_exact(f_bw, f_fw, T1, u1, v1):
 
 
 def W2_const(T, f_bw, f_fw, T1, u1):
-    """W2 (it has no integral part) (eqn_work)."""
+    """W2 (it has no integral part) (eqn_work). Inputs: T, f_bw, f_fw, T1, u1. Valid where
+    feasible."""
     x0 = f_bw + f_fw
     x1 = f_bw - f_fw
     x2 = T*f_fw*x0
@@ -609,7 +666,8 @@ def W2_const_exact(T, f_bw, f_fw, T1, u1):
 
 
 def W3_const(T, f_bw, f_fw, T1, u1, v1):
-    """integral-free part of W3 (eqn_work)."""
+    """integral-free part of W3 (eqn_work). Inputs: T, f_bw, f_fw, T1, u1, v1. Valid where
+    feasible."""
     x0 = f_bw + f_fw
     x1 = x0**2
     x2 = f_bw**2
@@ -657,7 +715,8 @@ def W3_const_exact(T, f_bw, f_fw, T1, u1, v1):
 
 
 def W_const(T, f_bw, f_fw, T1, u1, v1):
-    """W_const(T1, T, u1, v1) (eqn_work_final_L)."""
+    """W_const(T1, T, u1, v1) (eqn_work_final_L). Inputs: T, f_bw, f_fw, T1, u1, v1. Valid
+    where feasible."""
     x0 = f_bw + f_fw
     x1 = 3*f_bw - f_fw
     x2 = 4*x0**2
@@ -696,7 +755,8 @@ def W_const_exact(T, f_bw, f_fw, T1, u1, v1):
 
 
 def tau1(f_bw, f_fw, f_u, T1, u1, Tmin):
-    """length of the first f_bw arc of the optimal G (unlabelled:tau1)."""
+    """length of the first f_bw arc of the optimal G (unlabelled:tau1). Inputs: f_bw, f_fw,
+    f_u, T1, u1, Tmin. Valid where feasible."""
     return (1/2)*(T1*(f_bw - f_fw) - 2*Tmin*f_u + 2*u1)/(f_bw - f_u)
 
 
@@ -720,7 +780,8 @@ def tau1_exact(f_bw, f_fw, f_u, T1, u1, Tmin):
 
 
 def tau2(T, f_bw, f_fw, f_u, T1, u1, Tmin):
-    """length of the f_u arc after t2 + Tmin (unlabelled:tau2)."""
+    """length of the f_u arc after t2 + Tmin (unlabelled:tau2). Inputs: T, f_bw, f_fw, f_u,
+    T1, u1, Tmin. Valid where feasible."""
     x0 = f_bw - f_fw
     return (1/2)*(T*x0 - T1*x0 - 2*Tmin*f_bw - 2*u1)/(f_bw - f_u)
 
@@ -752,7 +813,8 @@ def tau2_exact(T, f_bw, f_fw, f_u, T1, u1, Tmin):
 
 
 def W_T(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
-    """W_{T,T1} for the optimal G with E(T) = L (eqn_work_final_L)."""
+    """W_{T,T1} for the optimal G with E(T) = L (eqn_work_final_L). Inputs: T, f_bw, f_fw,
+    f_u, L, T1, u1, Tmin. Valid where feasible and attainable."""
     x0 = f_bw + f_fw
     x1 = f_bw - f_u
     x2 = x0**2
@@ -816,7 +878,8 @@ def W_T_exact(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
 
 
 def P_u(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
-    """power per unit distance, optimal G, E(T) = L (eqn_P_U)."""
+    """power per unit distance, optimal G, E(T) = L (eqn_P_U). Inputs: T, f_bw, f_fw, f_u,
+    L, T1, u1, Tmin. Valid where feasible and attainable."""
     x0 = f_bw - f_u
     x1 = 8*u1
     x2 = T**2
@@ -897,7 +960,8 @@ def P_u_exact(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
 
 
 def t_dmin(T1, Tmin):
-    """time of minimum d (t1 = 0) (eqn_excursion_compute)."""
+    """time of minimum d (t1 = 0) (eqn_excursion_compute). Inputs: T1, Tmin. Valid where
+    feasible."""
     return T1 + Tmin
 
 
@@ -914,7 +978,8 @@ def t_dmin_exact(T1, Tmin):
 
 
 def t_dmax(T, T1, Tmin):
-    """time of maximum d (t1 = 0) (eqn_excursion_compute)."""
+    """time of maximum d (t1 = 0) (eqn_excursion_compute). Inputs: T, T1, Tmin. Valid where
+    feasible."""
     return (1/2)*T + T1 + Tmin
 
 
@@ -932,7 +997,8 @@ def t_dmax_exact(T, T1, Tmin):
 
 
 def E_min(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin):
-    """least E(T) with admissible H, I (eqn_excursion_compute_final_L)."""
+    """least E(T) with admissible H, I (eqn_excursion_compute_final_L). Inputs: T, f_bw,
+    f_fw, f_u, T1, u1, v1, Tmin. Valid where feasible."""
     x0 = f_bw + f_fw
     x1 = -f_u
     x2 = f_bw - f_fw
@@ -994,7 +1060,8 @@ def E_min_exact(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin):
 
 
 def E_max(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin):
-    """largest E(T) with admissible H, I (eqn_excursion_compute_final_L)."""
+    """largest E(T) with admissible H, I (eqn_excursion_compute_final_L). Inputs: T, f_bw,
+    f_fw, f_u, T1, u1, v1, Tmin. Valid where feasible."""
     x0 = f_bw + f_fw
     x1 = -f_u
     x2 = f_bw + x1
@@ -1066,7 +1133,8 @@ def E_max_exact(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin):
 
 
 def sigma_H(f_bw, f_u, T1, u1, v1):
-    """length of the f_u arc of H (eqn_excursion_compute_final_L)."""
+    """length of the f_u arc of H (eqn_excursion_compute_final_L). Inputs: f_bw, f_u, T1,
+    u1, v1. Valid where feasible."""
     return (2*T1*f_bw + u1 + v1)/(f_bw - f_u)
 
 
@@ -1089,7 +1157,8 @@ def sigma_H_exact(f_bw, f_u, T1, u1, v1):
 
 
 def sigma_I(f_bw, f_u, u1, v1):
-    """length of the f_u arc of I (eqn_excursion_compute_final_L)."""
+    """length of the f_u arc of I (eqn_excursion_compute_final_L). Inputs: f_bw, f_u, u1,
+    v1. Valid where feasible."""
     return (u1 + v1)/(f_bw - f_u)
 
 
@@ -1111,7 +1180,8 @@ def sigma_I_exact(f_bw, f_u, u1, v1):
 
 
 def p_H(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
-    """start of the f_u arc of H for E = L (eqn_excursion_compute_final_L)."""
+    """start of the f_u arc of H for E = L (eqn_excursion_compute_final_L). Inputs: T,
+    f_bw, f_fw, f_u, L, T1, u1, v1, Tmin. Valid where feasible and attainable."""
     x0 = f_bw + f_fw
     x1 = -f_u
     x2 = f_bw + x1
@@ -1299,7 +1369,8 @@ def p_H_exact(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
 
 
 def p_I(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
-    """start of the f_u arc of I for E = L (eqn_excursion_compute_final_L)."""
+    """start of the f_u arc of I for E = L (eqn_excursion_compute_final_L). Inputs: T,
+    f_bw, f_fw, f_u, L, T1, u1, v1, Tmin. Valid where feasible and attainable."""
     x0 = f_bw + f_fw
     x1 = 2*T
     x2 = -f_u
@@ -1570,7 +1641,9 @@ def p_I_exact(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
 
 
 def lambda_L(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
-    """position in [0, 1] of E = L between E_min (0) and E_max (1) (eqn_excursion_compute_final_L)."""
+    """position in [0, 1] of E = L between E_min (0) and E_max (1)
+    (eqn_excursion_compute_final_L). Inputs: T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin.
+    Valid where feasible and attainable."""
     x0 = f_bw + f_fw
     x1 = 2*f_fw
     x2 = -f_u
@@ -1689,7 +1762,8 @@ def lambda_L_exact(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
 
 
 def V_max(T, f_bw, f_fw, f_u):
-    """largest V over all feasible gaits (unlabelled:problem2_V)."""
+    """largest V over all feasible gaits (unlabelled:problem2_V). Inputs: T, f_bw, f_fw,
+    f_u. Valid where feasible."""
     return (1/4)*T*f_u*(f_bw - f_fw)/(f_bw + f_fw)
 
 
@@ -1709,7 +1783,8 @@ def V_max_exact(T, f_bw, f_fw, f_u):
 
 
 def P_u_floor(T, f_fw):
-    """friction floor of P_u (any periodic gait) (eqn_P_U)."""
+    """friction floor of P_u (any periodic gait) (eqn_P_U). Inputs: T, f_fw. Valid where
+    feasible."""
     return f_fw/T
 
 
@@ -1725,7 +1800,8 @@ def P_u_floor_exact(T, f_fw):
 
 
 def T1_hi(T, f_bw, f_fw, f_u):
-    """upper end of the T1 interval (eqn_bound_final_T1)."""
+    """upper end of the T1 interval (eqn_bound_final_T1). Inputs: T, f_bw, f_fw, f_u. Valid
+    where feasible."""
     x0 = T*f_fw/(f_bw + f_fw)
     return numpy.minimum(x0, -x0*(f_bw - f_u)/(f_bw + f_u))
 
@@ -1752,7 +1828,8 @@ def T1_hi_exact(T, f_bw, f_fw, f_u):
 
 
 def u1_lo(T, f_bw, f_fw, T1):
-    """lower bound of u1 (eqn_bound_final_u)."""
+    """lower bound of u1 (eqn_bound_final_u). Inputs: T, f_bw, f_fw, T1. Valid where
+    feasible."""
     x0 = f_bw - f_fw
     return (1/4)*T*x0 - 1/2*T1*x0
 
@@ -1775,7 +1852,8 @@ def u1_lo_exact(T, f_bw, f_fw, T1):
 
 
 def u1_hi(T, f_bw, f_fw, f_u, T1):
-    """upper bound of u1 (eqn_bound_final_u)."""
+    """upper bound of u1 (eqn_bound_final_u). Inputs: T, f_bw, f_fw, f_u, T1. Valid where
+    feasible."""
     x0 = f_bw + f_fw
     x1 = f_bw - f_fw
     return (1/4)*(T*x1*(f_fw + f_u) - 2*T1*x0*x1)/x0
@@ -1804,7 +1882,8 @@ def u1_hi_exact(T, f_bw, f_fw, f_u, T1):
 
 
 def v1_lo(T, f_bw, f_fw, f_u, T1, u1):
-    """lower bound of v1 (eqn_bound_final_v)."""
+    """lower bound of v1 (eqn_bound_final_v). Inputs: T, f_bw, f_fw, f_u, T1, u1. Valid
+    where feasible."""
     x0 = f_bw + f_fw
     x1 = f_bw - f_u
     return numpy.maximum(T1*(-f_bw - f_u) - u1, (T*f_fw*x1 - T1*x0*x1 - u1*x0)/x0)
@@ -1838,7 +1917,7 @@ def v1_lo_exact(T, f_bw, f_fw, f_u, T1, u1):
 
 
 def v1_hi(f_bw, T1, u1):
-    """upper bound of v1 (eqn_bound_final_v)."""
+    """upper bound of v1 (eqn_bound_final_v). Inputs: f_bw, T1, u1. Valid where feasible."""
     return -2*T1*f_bw - u1
 
 
@@ -1856,7 +1935,8 @@ def v1_hi_exact(f_bw, T1, u1):
 
 
 def Tmin_lo(T, f_bw, f_fw, f_u, T1, u1):
-    """lower bound of Tmin (eqn_bound_final_Tmin)."""
+    """lower bound of Tmin (eqn_bound_final_Tmin). Inputs: T, f_bw, f_fw, f_u, T1, u1.
+    Valid where feasible."""
     x0 = 2*u1
     x1 = f_bw - f_fw
     return numpy.maximum((1/2)*(T1*x1 + x0)/f_u, (1/2)*(T*x1 - T1*x1 - x0)/f_bw)
@@ -1889,7 +1969,8 @@ def Tmin_lo_exact(T, f_bw, f_fw, f_u, T1, u1):
 
 
 def Tmin_hi(T, f_bw, f_fw, f_u, T1, u1):
-    """upper bound of Tmin (eqn_bound_final_Tmin)."""
+    """upper bound of Tmin (eqn_bound_final_Tmin). Inputs: T, f_bw, f_fw, f_u, T1, u1.
+    Valid where feasible."""
     x0 = 2*u1
     x1 = f_bw - f_fw
     x2 = T1*x1
@@ -1927,7 +2008,8 @@ def Tmin_hi_exact(T, f_bw, f_fw, f_u, T1, u1):
 
 
 def Tmin_opt(T, f_bw, f_fw, f_u, T1, u1):
-    """vertex of P_u(Tmin) clipped to the Tmin bounds (unlabelled:STEP5_quadratic)."""
+    """vertex of P_u(Tmin) clipped to the Tmin bounds (unlabelled:STEP5_quadratic). Inputs:
+    T, f_bw, f_fw, f_u, T1, u1. Valid where feasible."""
     x0 = f_bw**(-1.0)
     x1 = 2*u1
     x2 = f_bw - f_fw
@@ -1982,7 +2064,8 @@ def Tmin_opt_exact(T, f_bw, f_fw, f_u, T1, u1):
 
 
 def P_u_over_floor(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
-    """P_u / P_u_floor (eqn_P_U)."""
+    """P_u / P_u_floor (eqn_P_U). Inputs: T, f_bw, f_fw, f_u, L, T1, u1, Tmin. Valid where
+    feasible and attainable."""
     x0 = f_bw - f_u
     x1 = f_bw + f_fw
     x2 = T*x1
@@ -2067,7 +2150,8 @@ def P_u_over_floor_exact(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
 
 
 def P_u_a(T, f_bw, f_fw, f_u, T1, u1):
-    """coefficient a of P_u = a Tmin^2 + b Tmin + c (unlabelled:STEP5_quadratic)."""
+    """coefficient a of P_u = a Tmin^2 + b Tmin + c (unlabelled:STEP5_quadratic). Inputs:
+    T, f_bw, f_fw, f_u, T1, u1. Valid where feasible."""
     x0 = f_bw + f_fw
     x1 = f_bw - f_u
     x2 = T**2*x0
@@ -2108,7 +2192,8 @@ def P_u_a_exact(T, f_bw, f_fw, f_u, T1, u1):
 
 
 def P_u_b(T, f_bw, f_fw, f_u, T1, u1):
-    """coefficient b of P_u = a Tmin^2 + b Tmin + c (unlabelled:STEP5_quadratic)."""
+    """coefficient b of P_u = a Tmin^2 + b Tmin + c (unlabelled:STEP5_quadratic). Inputs:
+    T, f_bw, f_fw, f_u, T1, u1. Valid where feasible."""
     x0 = f_bw - f_fw
     x1 = f_bw + f_fw
     x2 = f_bw - f_u
@@ -2151,7 +2236,8 @@ def P_u_b_exact(T, f_bw, f_fw, f_u, T1, u1):
 
 
 def P_u_c(T, f_bw, f_fw, f_u, L, T1, u1):
-    """coefficient c of P_u = a Tmin^2 + b Tmin + c (unlabelled:STEP5_quadratic)."""
+    """coefficient c of P_u = a Tmin^2 + b Tmin + c (unlabelled:STEP5_quadratic). Inputs:
+    T, f_bw, f_fw, f_u, L, T1, u1. Valid where feasible."""
     x0 = f_bw - f_u
     x1 = 8*u1
     x2 = T**2
@@ -2223,7 +2309,8 @@ def P_u_c_exact(T, f_bw, f_fw, f_u, L, T1, u1):
 
 
 def E_min_a(f_bw, f_u):
-    """coefficient a of E_min = a Tmin^2 + b Tmin + c (eqn_excursion_compute_final_L)."""
+    """coefficient a of E_min = a Tmin^2 + b Tmin + c (eqn_excursion_compute_final_L).
+    Inputs: f_bw, f_u. Valid where feasible."""
     return 2*f_bw*f_u/(f_bw - f_u)
 
 
@@ -2242,7 +2329,8 @@ def E_min_a_exact(f_bw, f_u):
 
 
 def E_min_b(T, f_bw, f_fw, f_u):
-    """coefficient b of E_min = a Tmin^2 + b Tmin + c (eqn_excursion_compute_final_L)."""
+    """coefficient b of E_min = a Tmin^2 + b Tmin + c (eqn_excursion_compute_final_L).
+    Inputs: T, f_bw, f_fw, f_u. Valid where feasible."""
     return -T*f_u*(f_bw - f_fw)/(f_bw - f_u)
 
 
@@ -2264,7 +2352,8 @@ def E_min_b_exact(T, f_bw, f_fw, f_u):
 
 
 def E_min_c(T, f_bw, f_fw, f_u, T1, u1, v1):
-    """coefficient c of E_min = a Tmin^2 + b Tmin + c (eqn_excursion_compute_final_L)."""
+    """coefficient c of E_min = a Tmin^2 + b Tmin + c (eqn_excursion_compute_final_L).
+    Inputs: T, f_bw, f_fw, f_u, T1, u1, v1. Valid where feasible."""
     x0 = f_bw + f_fw
     x1 = -f_u
     x2 = f_bw - f_fw
@@ -2318,7 +2407,8 @@ def E_min_c_exact(T, f_bw, f_fw, f_u, T1, u1, v1):
 
 
 def E_max_a(f_bw, f_u):
-    """coefficient a of E_max = a Tmin^2 + b Tmin + c (eqn_excursion_compute_final_L)."""
+    """coefficient a of E_max = a Tmin^2 + b Tmin + c (eqn_excursion_compute_final_L).
+    Inputs: f_bw, f_u. Valid where feasible."""
     return 2*f_bw*f_u/(f_bw - f_u)
 
 
@@ -2337,7 +2427,8 @@ def E_max_a_exact(f_bw, f_u):
 
 
 def E_max_b(T, f_bw, f_fw, f_u):
-    """coefficient b of E_max = a Tmin^2 + b Tmin + c (eqn_excursion_compute_final_L)."""
+    """coefficient b of E_max = a Tmin^2 + b Tmin + c (eqn_excursion_compute_final_L).
+    Inputs: T, f_bw, f_fw, f_u. Valid where feasible."""
     return -T*f_u*(f_bw - f_fw)/(f_bw - f_u)
 
 
@@ -2359,7 +2450,8 @@ def E_max_b_exact(T, f_bw, f_fw, f_u):
 
 
 def E_max_c(T, f_bw, f_fw, f_u, T1, u1, v1):
-    """coefficient c of E_max = a Tmin^2 + b Tmin + c (eqn_excursion_compute_final_L)."""
+    """coefficient c of E_max = a Tmin^2 + b Tmin + c (eqn_excursion_compute_final_L).
+    Inputs: T, f_bw, f_fw, f_u, T1, u1, v1. Valid where feasible."""
     x0 = f_bw + f_fw
     x1 = -f_u
     x2 = f_bw + x1
@@ -2422,3 +2514,116 @@ def E_max_c_exact(T, f_bw, f_fw, f_u, T1, u1, v1):
     x9 = T*x4
     x10 = 2*x0
     return ((T)**2*x4*(x5 - x6) + T1*(T1*x10*(5*(f_bw)**2 - 2*f_bw*f_fw + 4*x5 + x6) + f_bw*x8 + 8*u1*x0*(3*f_bw + x3) + x10*x9*(f_fw + x1)) + u1*(u1*x7 + x8 - 4*x9*(f_fw + f_u)) + v1*(-8*T*f_fw*x2 + 8*v1*x0))/(4*x0*x2)
+
+
+#: the band of a closed bound (wormsym.numeric.FEAS_REL)
+FEAS_REL = 1e-12
+#: the label of each violation code (the start of wormsym.numeric's message)
+VIOLATION_LABELS = (
+    'feasible: no condition is violated',
+    'T must be finite',
+    'f_bw must be finite',
+    'f_fw must be finite',
+    'f_u must be finite',
+    'L must be finite',
+    'T1 must be finite',
+    'u1 must be finite',
+    'v1 must be finite',
+    'Tmin must be finite',
+    'f_fw > 0',
+    'f_bw > 0',
+    'f_bw >= f_fw',
+    'f_bw > f_fw (beta > 0)',
+    'T > 0',
+    'L > 0',
+    "f_u > f_bw (eta > 1) is needed: with f_u = f_bw the v1 interval of STEP 4 is empty for every T1 > 0 (it needs T1 <= T rho/(1+rho) (eta-1)/(eta+1) = 0), so no gait exists; eqn_bound_final_eta's eta >= 1 is necessary, not sufficient",
+    'eqn_bound_final_T1 (with the v1 interval non-empty)',
+    'eqn_bound_final_u',
+    'eqn_bound_final_v (as derived; see the register)',
+    'eqn_bound_final_Tmin',
+)
+
+
+def _below(a, b):
+    """a < b beyond the band FEAS_REL (relative to the larger magnitude)."""
+    return b - a > FEAS_REL * max(abs(a), abs(b))
+
+
+def violation(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
+    """violation: the code of the first violated input condition, 0 if none (STEP 4
+    existence conditions, eqn_bound_final_*; codes in the header). Inputs: T, f_bw,
+    f_fw, f_u, L, T1, u1, v1, Tmin. Valid for any real inputs.
+
+    Scalar inputs, decided in floating point; wormsym.numeric.violations decides the
+    same rule exactly (they can differ only within rounding of a band's edge)."""
+    T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin = (numpy.float64(x) for x in (T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin))
+    with numpy.errstate(all="ignore"):
+        if not numpy.isfinite(T):
+            return 1
+        if not numpy.isfinite(f_bw):
+            return 2
+        if not numpy.isfinite(f_fw):
+            return 3
+        if not numpy.isfinite(f_u):
+            return 4
+        if not numpy.isfinite(L):
+            return 5
+        if not numpy.isfinite(T1):
+            return 6
+        if not numpy.isfinite(u1):
+            return 7
+        if not numpy.isfinite(v1):
+            return 8
+        if not numpy.isfinite(Tmin):
+            return 9
+        if not f_fw > 0:
+            return 10
+        if not f_bw > 0:
+            return 11
+        if not f_bw >= f_fw:
+            return 12
+        if not f_bw != f_fw:
+            return 13
+        if not T > 0:
+            return 14
+        if not L > 0:
+            return 15
+        if not f_u > f_bw:
+            return 16
+        lo = 0.0
+        hi = T1_hi(T, f_bw, f_fw, f_u)
+        if T1 <= lo or T1 >= hi:
+            return 17
+        lo = u1_lo(T, f_bw, f_fw, T1)
+        hi = u1_hi(T, f_bw, f_fw, f_u, T1)
+        if _below(u1, lo) or _below(hi, u1):
+            return 18
+        lo = v1_lo(T, f_bw, f_fw, f_u, T1, u1)
+        hi = v1_hi(f_bw, T1, u1)
+        if _below(v1, lo) or _below(hi, v1):
+            return 19
+        lo = Tmin_lo(T, f_bw, f_fw, f_u, T1, u1)
+        hi = Tmin_hi(T, f_bw, f_fw, f_u, T1, u1)
+        if _below(Tmin, lo) or _below(hi, Tmin):
+            return 20
+    return 0
+
+
+def feasible(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
+    """feasible: true (1) where violation(...) = 0, i.e. the formulas are the derived
+    quantities. Inputs: all nine. Valid for any real inputs."""
+    return violation(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin) == 0
+
+
+def attainable(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
+    """attainable: true (1) where the point is feasible and E_min <= L <= E_max
+    (eqn_excursion_compute_final_L): E(T) = L can be met, so W_T, P_u, p_H, p_I,
+    lambda_L, P_u_over_floor describe a gait. Inputs: all nine. Valid for any real
+    inputs."""
+    if violation(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin) != 0:
+        return False
+    with numpy.errstate(all="ignore"):
+        lo = float(E_min(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin))
+        hi = float(E_max(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin))
+    L = float(L)
+    return not _below(L, lo) and not _below(hi, L)
