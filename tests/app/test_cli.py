@@ -37,6 +37,32 @@ def test_derive_prints_results_and_register(capsys):
     assert "T2 (eqn_T2): T*(f_bw - f_fw)/(2*(f_bw + f_fw))" in out
     assert "eqn_bound_final_v" in out and "erratum" in out
     assert "h(T1, u1, v1, Tmin)" in out
+    # the bound on T1 that T3 > 0 gives, named as such (not "T1 < (T3 > 0)")
+    assert "T1_max (T3 > 0 needs T1 < T1_max; eqn_bound_final_T1): T*f_fw/(f_bw + f_fw)" in out
+    assert "T1 < (T3 > 0)" not in out
+    _no_tracker_words(out)
+
+
+def _no_tracker_words(text):
+    """What the user reads names no tracker item ("issue 11") and no TODO."""
+    import re
+
+    assert not re.search(r"\bissues?\b|\btodo\b", text, re.I), re.findall(
+        r".{0,40}(?:issue|todo).{0,40}", text, re.I
+    )
+
+
+def test_models_listing_has_no_tracker_text(capsys):
+    assert main(["models"]) == 0
+    out = capsys.readouterr().out
+    assert "three-piece" in out and "paper" in out
+    _no_tracker_words(out)
+
+
+@pytest.mark.parametrize("command", ["evaluate", "simulate", "models", "export", "optimize"])
+def test_help_has_no_tracker_text(capsys, command):
+    assert main([command, "--help"]) == 0
+    _no_tracker_words(capsys.readouterr().out)
 
 
 def test_evaluate_json_keys(capsys):

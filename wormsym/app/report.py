@@ -67,7 +67,7 @@ def derived_results(
                 ("T2/(T1+T3)", g.T2_over_T1_plus_T3),
                 ("T2 (eqn_T2)", g.T2),
                 ("T3 (eqn_T3)", g.T3),
-                ("T1 < (T3 > 0)", g.T1_max),
+                ("T1_max (T3 > 0 needs T1 < T1_max; eqn_bound_final_T1)", g.T1_max),
             ],
         ),
         (
