@@ -10,6 +10,43 @@ from wormsym.app.cli import main
 from wormsym.model.params import ParameterError
 from wormsym.optimize import optimize
 
+ENERGY = ["optimize", "--problem", "energy", "--T", "10", "--f-bw", "1", "--f-fw", "1/10"]
+ENERGY += ["--f-u", "5", "--L", "45", "--fast", "--quiet"]
+
+
+def test_forces_are_printed_at_the_solve_precision():
+    from wormsym.optimize.command import BANG_REL, PRINT_REL, force_text, segment_text
+
+    assert BANG_REL <= 1e-4 and PRINT_REL <= BANG_REL
+    # bang levels: within BANG_REL f_u of +-f_u the level itself, as given
+    assert force_text(4.99999759148, 5.0) == "5"
+    assert force_text(-4.9999999992, 5.0) == "-5"
+    assert force_text(0.25 * (1 - 1e-7), 0.25) == "0.25"
+    # not a bang level: 2e-5 f_u inside the bound
+    assert force_text(4.9999, 5.0) == "4.9999"
+    # other forces to 1e-6 f_u (5e-6 here: six decimals), no noise digits
+    assert force_text(1.00000149375, 5.0) == "1.000001"
+    assert force_text(0.000686598791664, 5.0) == "0.000687"
+    assert force_text(-1.4e-7, 5.0) == "0"
+    assert force_text(3e-9, 1e-3) == "0.000000003"  # the resolution scales with f_u
+    assert segment_text(1.67353138877, 4.99999759148, T=10.0, f_u=5.0) == "1.67353  5"
+
+
+def test_text_output_rows(capsys):
+    """Forces at the solve's precision, bang levels exact, no empty paper_class_reason."""
+    assert main(ENERGY) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert not any(line.startswith("paper_class_reason") and not line.split()[1:] for line in out)
+    rows = out[out.index("force over one period ([duration, force]):") + 1 :]
+    forces = [r.split()[1] for r in rows]
+    assert {f for f in forces if f.lstrip("-") == "5"}, forces  # the relay gait's hand-over
+    for f in forces:
+        assert f.lstrip("-") == "5" or len(f.split(".")[-1]) <= 6, f
+    assert main([*ENERGY, "--json"]) == 0
+    j = json.loads(capsys.readouterr().out)
+    assert j["paper_class_reason"] is None or j["paper_class_reason"].strip()
+    assert (j["paper_class_value"] is None) == (j["paper_class_reason"] is not None)
+
 
 def test_cli_json_and_errors(capsys):
     rc = main(

@@ -65,10 +65,54 @@ def run(ns: argparse.Namespace) -> int:
         print(json.dumps(out, indent=2))
         return 0
     for k, v in out.items():
-        if k == "segments":
+        if k == "segments" or (k == "paper_class_reason" and v is None):
             continue
-        print(f"{k:20s} {v}")
+        print(f"{k:20s} {show_value(v)}")
     print("force over one period ([duration, force]):")
     for d, f in out["segments"]:
-        print(f"  {d:.12g}  {f:.12g}")
+        print(f"  {segment_text(d, f, T=vals['T'], f_u=vals['f_u'])}")
     return 0
+
+
+#: a force within ``BANG_REL * f_u`` of ``+-f_u`` is a bang level and is printed as ``+-f_u``
+#: exactly: the local search (SLSQP: objective tolerance 1e-12, gradient step 1e-7) stops a
+#: force that belongs on its bound a few ``1e-7 f_u`` inside it (``--json`` keeps the numbers
+#: the simulation used)
+BANG_REL = 1e-5
+#: the resolution of a printed force (relative to ``f_u``) and duration (relative to ``T``):
+#: about the square root of SLSQP's objective tolerance, what a flat optimum fixes them to
+PRINT_REL = 1e-6
+
+
+def _fixed(x: float, resolution: float) -> str:
+    """``x`` in fixed point to the decimals that ``resolution`` supports, no trailing zeros."""
+    decimals = max(0, math.ceil(-math.log10(resolution)))
+    text = f"{x:.{decimals}f}"
+    if "." in text:
+        text = text.rstrip("0").rstrip(".")
+    return "0" if text in ("-0", "") else text
+
+
+def force_text(f: float, f_u: float) -> str:
+    """A force of the printed gait, as text.
+
+    ``+-f_u`` exactly on a bang level (:data:`BANG_REL`), else to the resolution
+    :data:`PRINT_REL` ``* f_u``.
+    """
+    if abs(abs(f) - f_u) <= BANG_REL * f_u:
+        return f"{math.copysign(f_u, f):.15g}"
+    return _fixed(f, PRINT_REL * f_u)
+
+
+def segment_text(duration: float, force: float, T: float, f_u: float) -> str:
+    """One ``[duration, force]`` row of the text output (:func:`force_text`)."""
+    return f"{_fixed(duration, PRINT_REL * T)}  {force_text(force, f_u)}"
+
+
+def show_value(v: object) -> str:
+    """A scalar of the text output: floats to 12 significant digits, None as ``none``."""
+    if v is None:
+        return "none"
+    if isinstance(v, float):
+        return f"{v:.12g}"
+    return str(v)

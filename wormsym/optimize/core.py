@@ -222,7 +222,7 @@ class OptimizeResult:
             "V": g.V,
             "P_u": g.P_u,
             "paper_class_value": None if pc is None else _value(pc, self.problem),
-            "paper_class_reason": self.paper_class_reason,
+            "paper_class_reason": self.paper_class_reason or None,  # a reason, or null
             "source": g.source,
             "method": self.method,
             "seconds": self.seconds,
