@@ -270,7 +270,7 @@ def python_source() -> str:
         "without it, ``violation``, ``feasible`` and ``attainable`` (scalar floats) decide",
         "the input conditions.",
         "",
-        *domain_text(),
+        *domain_text(rst=True),
         '"""',
         "",
         "from fractions import Fraction as _F",
@@ -374,8 +374,12 @@ def _args_of(name: str) -> list[str]:
     return [CODE_NAME[s] for s in {f.name: f for f in catalog()}[name].args]
 
 
-def domain_text() -> list[str]:
-    """The validity domain of the exported functions, as plain lines (for each header)."""
+def domain_text(rst: bool = False) -> list[str]:
+    """The validity domain of the exported functions, as plain lines (for each header).
+
+    With ``rst`` the code table is a reStructuredText literal block (the Python module's
+    docstring is part of the API page).
+    """
     from wormsym.model.labels import NEED_ATTAINABLE_L
 
     rel = _feas_rel()
@@ -396,7 +400,9 @@ def domain_text() -> list[str]:
         "(STEP 5): they are values of a gait only where also attainable(...) holds,",
         "E_min <= L <= E_max (eqn_excursion_compute_final_L, same band); elsewhere they are",
         "numbers of no gait (P_u can fall below the floor f_fw/T, even below 0).",
-        "violation(...) returns the code of the first violated condition (0: none):",
+        "violation(...) returns the code of the first violated condition (0: none):"
+        + (":" if rst else ""),
+        *([""] if rst else []),
     ]
     for code, label in violation_codes():
         lines += textwrap.wrap(

@@ -25,7 +25,8 @@ W_T, P_u, p_H, p_I, lambda_L, P_u_over_floor are for the optimal G with E(T) = L
 (STEP 5): they are values of a gait only where also attainable(...) holds,
 E_min <= L <= E_max (eqn_excursion_compute_final_L, same band); elsewhere they are
 numbers of no gait (P_u can fall below the floor f_fw/T, even below 0).
-violation(...) returns the code of the first violated condition (0: none):
+violation(...) returns the code of the first violated condition (0: none)::
+
    0  feasible: no condition is violated
    1  T must be finite
    2  f_bw must be finite
