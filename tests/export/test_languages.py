@@ -604,3 +604,40 @@ def test_javascript_violation_band_is_numerics(exported, T):
         if violated:
             assert got["variable"] == var
             assert num.startswith(BOUND_LABEL[var]) and num.startswith(got["label"])
+
+
+#: a point where the attainable band is one value (E_min = E_max; README): the guarded
+#: p_H, p_I, lambda_L are 0 there (catalog.band_guard), their unguarded formulas 0/0
+DEGENERATE = dict(T=10.0, f_bw=2.0, f_fw=1.0, f_u=4.0, L=5627 / 144, T1=5 / 6, u1=3.0, v1=-8.0)
+DEGENERATE["Tmin"] = 1.0
+GUARDED = ("p_H", "p_I", "lambda_L")
+
+
+def test_guarded_formulas_at_a_degenerate_band(exported, c_lib):
+    """C and Octave return numeric's values (0) where the band is one value, not NaN."""
+    from fractions import Fraction
+
+    exact = {k: Fraction(v).limit_denominator(1000) for k, v in DEGENERATE.items()}
+    want = {n: float(getattr(numeric, n)(**exact)) for n in GUARDED}
+    assert want == {n: 0.0 for n in GUARDED}
+    for n in GUARDED:
+        fn = getattr(c_lib, "wormsym_" + n)
+        fn.restype, fn.argtypes = ctypes.c_double, [ctypes.c_double] * 9
+        assert fn(*_nine(exact)) == want[n], n
+    octave = shutil.which("octave-cli") or shutil.which("octave")
+    if not octave:
+        pytest.skip("octave not installed (.ci/run installs it): C checked, Octave not")
+    d = exported / "octave"
+    args = ", ".join(repr(float(x)) for x in _nine(exact))
+    (d / "run_degenerate.m").write_text(
+        "".join(f'printf("%s %.17g\\n", "{n}", wormsym_{n}({args}));\n' for n in GUARDED)
+    )
+    out = subprocess.run(
+        [octave, "--no-gui", "--quiet", "--no-window-system", "run_degenerate.m"],
+        cwd=d,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    got = {name: float(v) for name, v in (line.split() for line in out.splitlines())}
+    assert got == want

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
+from sympy.printing.octave import OctaveCodePrinter
 from sympy.utilities.codegen import C99CodeGen, FCodeGen, JuliaCodeGen, OctaveCodeGen
 
 from wormsym.export.catalog import Formula, catalog
@@ -922,6 +923,23 @@ def julia_sources() -> dict[str, str]:
     return {name: body + "\n"}
 
 
+class _OctavePrinter(OctaveCodePrinter):
+    """Octave printer whose inline ``Piecewise`` selects with ``merge``.
+
+    SymPy's ``(c).*(a) + (~c).*(b)`` turns into NaN where the branch not taken is NaN
+    (the band guard of ``p_H``, ``p_I``, ``lambda_L``: ``0/0`` where the band is one
+    value); ``merge(c, a, b)`` takes ``a`` there, element-wise.
+    """
+
+    def _print_Piecewise(self, expr):  # noqa: N802
+        if expr.args[-1].cond != sp.true:
+            return super()._print_Piecewise(expr)
+        out = self._print(expr.args[-1].expr)
+        for e, c in reversed(expr.args[:-1]):
+            out = f"merge({self._print(c)}, {self._print(e)}, {out})"
+        return out
+
+
 def octave_sources() -> dict[str, str]:
     """``{"wormsym_<name>.m": ...}``: one Octave function file per formula.
 
@@ -929,7 +947,7 @@ def octave_sources() -> dict[str, str]:
     ``wormsym_violation.m`` (``[code, label]``, element-wise), ``wormsym_feasible.m`` and
     ``wormsym_attainable.m``.
     """
-    gen = OctaveCodeGen(project="wormsym")
+    gen = OctaveCodeGen(project="wormsym", printer=_OctavePrinter())
     docs = _function_docs()
     out: dict[str, str] = {}
     for r in _routines(gen):
