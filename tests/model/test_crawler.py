@@ -166,7 +166,7 @@ BAD_FILES = [
         "unknown key block[0].radius",
     ),
     ("bool", lambda: _toml(2, period="true"), "period must be a number, got a bool"),
-    ("fraction", lambda: _toml(2, period='"6/0"'), "period must be a number or a fraction"),
+    ("fraction", lambda: _toml(2, period='"6/0"'), "period = 6/0: division by zero"),
     ("toml syntax", lambda: "period = = 3\n", "is not valid TOML"),
     ("missing key", lambda: 'name = "x"\nperiod = 1\n', "missing key 'block'"),
     ("one block", lambda: _toml(1, actuators=1), "a crawler needs N >= 2 blocks, got 1"),

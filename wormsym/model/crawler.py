@@ -35,6 +35,10 @@ the paper's derived gait (:func:`wormsym.design.evaluate_gait`, which does).
 from __future__ import annotations
 
 import math
+import os
+import re
+import stat
+import sys
 import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -43,7 +47,7 @@ from functools import cache
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from wormsym.model.params import ParameterError
+from wormsym.model.params import DOUBLE_HUGE, DOUBLE_TINY, ParameterError, parse_number, shorten
 from wormsym.simulate.chain import Block, ChainResult, simulate_chain
 from wormsym.simulate.common import check_tolerance
 from wormsym.simulate.force import PiecewiseConstant
@@ -67,36 +71,71 @@ IVP_MAX_SEGMENTS = 20_000
 #: The routes of :func:`simulate_model` (``method``).
 METHODS = ("exact", "ivp")
 
+#: A model file is a regular file of at most this many bytes (read without blocking).
+MAX_FILE_BYTES = 64 * 2**20
+#: The deepest nesting of arrays and inline tables the schema uses
+#: (``actuator = [{segments = [[d, f]]}]``); deeper files are refused before parsing.
+MAX_DEPTH = 3
+#: At most this many actuator segments in one model (all actuators together).
+MAX_SEGMENTS = 100_000
+#: At most this many blocks in one model.
+MAX_BLOCKS = 10_000
+#: At most this many arrays and tables in a model file, counted before parsing (every
+#: segment is one array; every ``[[block]]`` and ``[[actuator]]`` header two).
+MAX_BRACKETS = MAX_SEGMENTS + 4 * MAX_BLOCKS + 1000
+
 TOP_KEYS = ("name", "period", "description", "block", "actuator", "initial")
 BLOCK_KEYS = ("mass", "f_fw", "f_bw")
 ACTUATOR_KEYS = ("segments",)
 INITIAL_KEYS = ("x", "v")
 
 
+class _TomlFloat(str):
+    """A TOML float kept as the text it is written as (``tomllib``'s ``parse_float``)."""
+
+
 def _number(key: str, value: object) -> Fraction:
-    """A model-file number as an exact Fraction (one-line error naming ``key``)."""
+    """A model-file number as an exact Fraction (one-line error naming ``key``).
+
+    The CLI's rules (:func:`wormsym.model.params.parse_number`): strings are ASCII
+    decimals or fractions (no Unicode digits, no ``_``) of at most 1000 characters and a
+    bounded exponent, and every number is zero or within the range of a double
+    (``period = 1e-400`` underflows and is refused, instead of becoming 0). TOML floats
+    are the decimal they are written as (``0.1 = 1/10``).
+    """
     if isinstance(value, bool):
         raise ParameterError(f"{key} must be a number, got a bool ({value!r})")
+    if isinstance(value, _TomlFloat):  # TOML's own syntax allows 1_000.5; the text decides
+        low = value.lower().lstrip("+-")
+        if low in ("inf", "nan"):
+            raise ParameterError(f"{key} must be a finite number, got {str(value)!r}")
+        return parse_number(key, value.replace("_", ""))
+    if isinstance(value, str):
+        low = value.strip().lower().lstrip("+-")
+        if low in ("inf", "infinity", "nan"):
+            raise ParameterError(f"{key} must be a finite number, got {shorten(repr(value))}")
+        return parse_number(key, value)
     if isinstance(value, int):
+        if abs(value) > DOUBLE_HUGE:
+            raise ParameterError(
+                f"{key} = {shorten(value)} is out of range (overflow: zero or 2.2e-308 <= |x| <= "
+                "1.8e308, the range of a double)"
+            )
         return Fraction(value)
     if isinstance(value, float):
         if not math.isfinite(value):
             raise ParameterError(f"{key} must be a finite number, got {value!r}")
-        return Fraction(repr(value))
-    if isinstance(value, Fraction):
-        return value
-    if isinstance(value, str):
-        text = value.strip()
-        try:
-            return Fraction(text)
-        except (ValueError, ZeroDivisionError):
-            low = text.lower().lstrip("+-")
-            if low in ("inf", "infinity", "nan"):
-                raise ParameterError(f"{key} must be a finite number, got {value!r}") from None
+        return parse_number(key, repr(value))
+    if isinstance(value, Fraction):  # from Python callers
+        if value != 0 and not DOUBLE_TINY <= abs(value) <= DOUBLE_HUGE:
             raise ParameterError(
-                f'{key} must be a number or a fraction like "9/4", got {value!r}'
-            ) from None
-    raise ParameterError(f"{key} must be a number, got {type(value).__name__} {value!r}")
+                f"{key} = {shorten(value)} is out of range (zero or 2.2e-308 <= |x| <= 1.8e308, "
+                "the range of a double)"
+            )
+        return value
+    raise ParameterError(
+        f"{key} must be a number, got {type(value).__name__} {shorten(repr(value))}"
+    )
 
 
 @dataclass(frozen=True)
@@ -162,7 +201,7 @@ class Crawler:
         if n < 2:
             raise ParameterError(f"block: a crawler needs N >= 2 blocks, got {n}")
         if not self.period > 0:
-            raise ParameterError(f"period must be > 0, got {self.period}")
+            raise ParameterError(f"period must be > 0, got {shorten(self.period)}")
         if len(self.actuators) != n - 1:
             raise ParameterError(
                 f"actuator: {n} blocks need N - 1 = {n - 1} actuator tables, got "
@@ -174,12 +213,12 @@ class Crawler:
             for j, (d, _) in enumerate(act.segments):
                 if not d > 0:
                     raise ParameterError(
-                        f"actuator[{k}].segments[{j}]: durations must be > 0, got {d}"
+                        f"actuator[{k}].segments[{j}]: durations must be > 0, got {shorten(d)}"
                     )
             if act.duration != self.period:
                 raise ParameterError(
-                    f"actuator[{k}].segments: the durations sum to {act.duration}, not to the "
-                    f"period {self.period}"
+                    f"actuator[{k}].segments: the durations sum to {shorten(act.duration)}, "
+                    f"not to the period {shorten(self.period)}"
                 )
         for key, vec in (("initial.x", self.x0), ("initial.v", self.v0)):
             if len(vec) != n:
@@ -201,9 +240,9 @@ def _table(where: str, value: object, keys: Sequence[str]) -> Mapping:
     for key in value:
         if key not in keys:
             raise ParameterError(
-                f"unknown key {where}.{key} (allowed: {', '.join(keys)})"
+                f"unknown key {where}.{shorten(key)} (allowed: {', '.join(keys)})"
                 if where
-                else f"unknown key {key!r} (allowed: {', '.join(keys)})"
+                else f"unknown key {shorten(repr(key))} (allowed: {', '.join(keys)})"
             )
     return value
 
@@ -239,8 +278,22 @@ def parse_model(data: Mapping, source: str = "model") -> Crawler:
     if not isinstance(desc, str):
         raise ParameterError(f"description must be a string, got {type(desc).__name__}")
     period = _number("period", data["period"])
+    block_tables = _tables("block", data["block"])
+    if len(block_tables) > MAX_BLOCKS:
+        raise ParameterError(f"block: at most {MAX_BLOCKS} blocks, got {len(block_tables)}")
+    act_tables = _tables("actuator", data["actuator"])
+    total = sum(
+        len(a["segments"])
+        for a in act_tables
+        if isinstance(a, Mapping) and isinstance(a.get("segments"), list)
+    )
+    if total > MAX_SEGMENTS:
+        raise ParameterError(
+            f"actuator: at most {MAX_SEGMENTS} segments in all, got {total} (checked before "
+            "any number is read)"
+        )
     blocks = []
-    for i, b in enumerate(_tables("block", data["block"])):
+    for i, b in enumerate(block_tables):
         where = f"block[{i}]"
         _table(where, b, BLOCK_KEYS)
         for key in BLOCK_KEYS:
@@ -248,18 +301,18 @@ def parse_model(data: Mapping, source: str = "model") -> Crawler:
                 raise ParameterError(f"{where}.{key} is missing (a block needs mass, f_fw, f_bw)")
         m, ff, fb = (_number(f"{where}.{k}", b[k]) for k in BLOCK_KEYS)
         if not m > 0:
-            raise ParameterError(f"{where}.mass must be > 0, got {m}")
+            raise ParameterError(f"{where}.mass must be > 0, got {shorten(m)}")
         for key, val in (("f_fw", ff), ("f_bw", fb)):
             if not val > 0:
-                raise ParameterError(f"{where}.{key} must be > 0, got {val}")
+                raise ParameterError(f"{where}.{key} must be > 0, got {shorten(val)}")
         if ff > fb:
             raise ParameterError(
-                f"{where}: f_fw <= f_bw is violated (f_fw = {ff}, f_bw = {fb}; friction "
-                "must be at least as large backward)"
+                f"{where}: f_fw <= f_bw is violated (f_fw = {shorten(ff)}, f_bw = {shorten(fb)}; "
+                "friction must be at least as large backward)"
             )
         blocks.append(Block(m, ff, fb))
     acts = []
-    for k, a in enumerate(_tables("actuator", data["actuator"])):
+    for k, a in enumerate(act_tables):
         where = f"actuator[{k}]"
         _table(where, a, ACTUATOR_KEYS)
         if "segments" not in a:
@@ -290,25 +343,131 @@ def parse_model(data: Mapping, source: str = "model") -> Crawler:
     return Crawler(name, period, tuple(blocks), tuple(acts), x0, v0, desc)
 
 
-def read_model(path: str | Path) -> Crawler:
-    """Read a model file (errors name the file)."""
-    p = Path(path)
+#: what the prescan skips (strings, comments) and counts (brackets)
+_SCAN = re.compile(
+    r'"""(?:[^\\]|\\.)*?"""'  # multi-line basic string
+    r"|'''.*?'''"  # multi-line literal string
+    r'|"(?:[^"\\\n]|\\.)*"'  # basic string
+    r"|'[^'\n]*'"  # literal string
+    r"|#[^\n]*"  # comment
+    r"|[\[\]{}]",
+    re.DOTALL,
+)
+
+
+def _prescan(text: str, where: str) -> None:
+    """Refuse deep nesting and huge counts before ``tomllib`` builds anything.
+
+    At most :data:`MAX_DEPTH` levels of arrays and inline tables (``tomllib`` recurses
+    per level) and :data:`MAX_BRACKETS` of them in all (a huge segment count would
+    become millions of objects). Strings and comments are skipped; the scan is linear
+    and stops at the first excess.
+    """
+    depth = count = 0
+    for m in _SCAN.finditer(text):
+        c = m.group()
+        if c in "[{":
+            depth += 1
+            count += 1
+            if depth > MAX_DEPTH:
+                line = text.count("\n", 0, m.start()) + 1
+                raise ParameterError(
+                    f"{where}: arrays or inline tables nested more than {MAX_DEPTH} deep "
+                    f"(line {line}; the schema nests at most {MAX_DEPTH}: "
+                    "actuator = [{segments = [[d, f]]}])"
+                )
+            if count > MAX_BRACKETS:
+                raise ParameterError(
+                    f"{where}: more than {MAX_BRACKETS} arrays and tables (a model has at most "
+                    f"{MAX_SEGMENTS} actuator segments and {MAX_BLOCKS} blocks)"
+                )
+        elif c in "]}":
+            depth = max(depth - 1, 0)
+
+
+def _read_text(p: Path, where: str) -> str:
+    """The file's text: a regular file of at most :data:`MAX_FILE_BYTES`, UTF-8.
+
+    ``os.stat`` before ``open`` (a FIFO, a device or a folder is refused without opening
+    it, so nothing blocks), then a non-blocking open checked again with ``fstat``.
+    """
     try:
-        with p.open("rb") as fh:
-            data = tomllib.load(fh)
+        st = os.stat(p)
     except FileNotFoundError:
-        raise ParameterError(f"model file {str(p)!r} does not exist") from None
-    except IsADirectoryError:
-        raise ParameterError(f"model file {str(p)!r} is a directory") from None
+        raise ParameterError(f"{where} does not exist") from None
     except OSError as exc:
-        raise ParameterError(f"model file {str(p)!r} cannot be read: {exc.strerror}") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise ParameterError(f"{where} cannot be read: {exc.strerror or exc}") from None
+    kinds = (
+        (stat.S_ISDIR, "a directory"),
+        (stat.S_ISFIFO, "a FIFO (named pipe)"),
+        (stat.S_ISCHR, "a character device"),
+        (stat.S_ISBLK, "a block device"),
+        (stat.S_ISSOCK, "a socket"),
+    )
+    for test, kind in kinds:
+        if test(st.st_mode):
+            raise ParameterError(f"{where} is {kind}, not a regular file")
+    if not stat.S_ISREG(st.st_mode):
+        raise ParameterError(f"{where} is not a regular file")
+    if st.st_size > MAX_FILE_BYTES:
+        raise ParameterError(
+            f"{where} has {st.st_size} bytes; a model file has at most {MAX_FILE_BYTES} "
+            f"({MAX_FILE_BYTES // 2**20} MiB)"
+        )
+    try:
+        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
+    except OSError as exc:
+        raise ParameterError(f"{where} cannot be read: {exc.strerror or exc}") from None
+    try:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):  # replaced between stat and open
+            raise ParameterError(f"{where} is not a regular file")
+        with os.fdopen(fd, "rb", closefd=False) as fh:
+            raw = fh.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise ParameterError(f"{where} cannot be read: {exc.strerror or exc}") from None
+    finally:
+        os.close(fd)
+    if len(raw) > MAX_FILE_BYTES:
+        raise ParameterError(
+            f"{where} has more than {MAX_FILE_BYTES} bytes ({MAX_FILE_BYTES // 2**20} MiB), "
+            "the most a model file may have"
+        )
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ParameterError(f"{where} is not valid TOML: not UTF-8 (byte {exc.start})") from None
+
+
+def read_model(path: str | Path) -> Crawler:
+    """Read a model file (errors name the file, one line each).
+
+    Bounded work before any arithmetic: a regular file of at most
+    :data:`MAX_FILE_BYTES`, nesting of at most :data:`MAX_DEPTH`, at most
+    :data:`MAX_BRACKETS` arrays and tables, then ``tomllib`` with every float kept as
+    its text, and numbers by the CLI's rules (:func:`_number`).
+    """
+    p = Path(path)
+    where = f"model file {shorten(repr(str(p)), 80)}"
+    text = _read_text(p, where)
+    _prescan(text, where)
+    try:
+        data = tomllib.loads(text, parse_float=_TomlFloat)
+    except tomllib.TOMLDecodeError as exc:
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise ParameterError(f"model file {str(p)!r} is not valid TOML: {msg}") from None
+        raise ParameterError(f"{where} is not valid TOML: {shorten(msg, 100)}") from None
+    except ValueError as exc:  # an integer beyond Python's int-string limit (4300 digits)
+        if "digits" not in str(exc):
+            raise ParameterError(f"{where} is not valid TOML: {shorten(exc, 100)}") from None
+        raise ParameterError(
+            f"{where}: an integer is too long to convert (more than "
+            f"{sys.get_int_max_str_digits()} digits); numbers have at most 1000 characters"
+        ) from None
+    except RecursionError:  # the prescan bounds nesting; this is the last guard
+        raise ParameterError(f"{where}: arrays or tables nested too deep") from None
     try:
         return parse_model(data, source=str(p))
     except ParameterError as exc:
-        raise ParameterError(f"{p.name}: {exc}") from None
+        raise ParameterError(f"{shorten(p.name, 60)}: {exc}") from None
 
 
 # -- built-in models ------------------------------------------------------------------
@@ -369,13 +528,21 @@ def load_model(source: str | Path) -> Crawler:
     s = str(source)
     if s == "paper":
         return paper_model()
-    builtin = MODEL_DIR / f"{s}.toml"
-    if "/" not in s and not s.endswith(".toml") and builtin.is_file():
-        return read_model(builtin)
+    if "\0" in s:
+        raise ParameterError(f"--model {shorten(repr(s))} must not contain a NUL character")
+    plain = "/" not in s and not s.endswith(".toml")
+    if plain and s in {p.stem for p in MODEL_DIR.glob("*.toml")}:
+        return read_model(MODEL_DIR / f"{s}.toml")
     p = Path(s)
-    if not p.exists() and "/" not in s and not s.endswith(".toml"):
+    try:
+        exists = p.exists()
+    except OSError as exc:  # ENAMETOOLONG, ELOOP ...
         raise ParameterError(
-            f"--model {s!r}: no such file and no built-in model of that name "
+            f"--model {shorten(repr(s))}: {exc.strerror or exc} (the path cannot be used)"
+        ) from None
+    if not exists and plain:
+        raise ParameterError(
+            f"--model {shorten(repr(s))}: no such file and no built-in model of that name "
             f"(built-ins: {', '.join(builtin_models())})"
         )
     return read_model(p)
@@ -502,7 +669,7 @@ def simulate_model(
     route, whose states carry the integrator's error.
     """
     if method not in METHODS:
-        raise ParameterError(f"method must be 'exact' or 'ivp', got {method!r}")
+        raise ParameterError(f"method must be 'exact' or 'ivp', got {shorten(repr(method))}")
     rtol = check_tolerance("rtol", rtol)
     if periods is not None and (
         isinstance(periods, bool)
@@ -510,7 +677,7 @@ def simulate_model(
         or not 1 <= periods <= MAX_PERIODS_ASKED
     ):
         raise ParameterError(
-            f"periods must be an integer in [1, {MAX_PERIODS_ASKED}], got {periods!r}"
+            f"periods must be an integer in [1, {MAX_PERIODS_ASKED}], got {shorten(repr(periods))}"
         )
     from wormsym.simulate.force import MAX_SEGMENTS
 
@@ -518,14 +685,14 @@ def simulate_model(
     work = limit * sum(len(a.segments) for a in model.actuators)
     if work > MAX_SEGMENTS:
         raise ParameterError(
-            f"{limit} periods of {model.name!r} are {work} actuator segments; at most "
+            f"{limit} periods of {shorten(repr(model.name))} are {work} actuator segments; at most "
             f"{MAX_SEGMENTS} are simulated (fewer periods)"
         )
     if method == "ivp" and work > IVP_MAX_SEGMENTS:
         raise ParameterError(
-            f"{limit} periods of {model.name!r} are {work} actuator segments; the ODE route "
-            f"simulates at most {IVP_MAX_SEGMENTS} (about 2 ms each; fewer periods, or the "
-            "exact route)"
+            f"{limit} periods of {shorten(repr(model.name))} are {work} actuator segments; "
+            f"the ODE route simulates at most {IVP_MAX_SEGMENTS} (about 2 ms each; fewer "
+            "periods, or the exact route)"
         )
     if method == "ivp":
         from wormsym.simulate.ivp import simulate_chain_ivp  # scipy: only when asked
@@ -660,8 +827,10 @@ def model_cli_options(ns, gait_options: Sequence[str]) -> None:
         raise ParameterError("--float does not apply to --method ivp (the ODE route is in floats)")
     if ns.periods is not None:
         text = str(ns.periods).strip()
-        if not text.isascii() or not text.isdigit() or not 1 <= int(text) <= MAX_PERIODS_ASKED:
+        ok = text.isascii() and text.isdigit() and len(text) <= 6
+        if not ok or not 1 <= int(text) <= MAX_PERIODS_ASKED:
             raise ParameterError(
-                f"--periods must be an integer in [1, {MAX_PERIODS_ASKED}], got {ns.periods!r}"
+                f"--periods must be an integer in [1, {MAX_PERIODS_ASKED}], got "
+                f"{shorten(repr(ns.periods))}"
             )
         ns.periods = int(text)

@@ -102,45 +102,63 @@ MAX_EXP = 10_000  # |exponent| beyond this is refused before parsing (10**exp is
 DOUBLE_TINY, DOUBLE_HUGE = Fraction(sys.float_info.min), Fraction(sys.float_info.max)
 
 
+def shorten(text: object, width: int = 40) -> str:
+    """``text`` (or its ``str``) for an error message: at most ``width`` characters.
+
+    The one helper that keeps error lines short: a long value (a 5,000-digit number, a
+    huge list, a long path) is cut in the middle, ``"12345...67890 (5000 characters)"``.
+    """
+    if isinstance(text, int) and not isinstance(text, bool) and text.bit_length() > 3000:
+        return f"an integer of about {int(text.bit_length() * 0.30103)} digits"
+    s = text if isinstance(text, str) else str(text)
+    s = " ".join(s.split()) if "\n" in s or "\r" in s else s
+    if len(s) <= width:
+        return s
+    keep = max(width - 24, 8)
+    return f"{s[: keep // 2 + keep % 2]}...{s[len(s) - keep // 2 :]} ({len(s)} characters)"
+
+
 def parse_number(name: str, text: str, *, double_range: bool = True) -> Fraction:
     """A written number as an exact Fraction, or a one-line :class:`ParameterError`.
 
-    The one parser of numbers given as text (the CLI's options and :func:`as_number`'s
-    strings). ASCII decimals and fractions only (``9/4``, ``-7/2``, ``2.5e-3``; no Unicode
-    digits, no ``_``), finite, at most ``MAX_CHARS`` characters, and a decimal exponent
-    of at most ``MAX_EXP`` in magnitude (refused before ``10**exp`` is built, so that
-    ``"1e999999999"`` is an error at once, not minutes of bignum work). With
-    ``double_range`` the value must also be zero or within the range of a double
-    (``2.2e-308 <= |x| <= 1.8e308``), so that every command, float or exact, can take it.
+    The one parser of numbers given as text (the CLI's options, :func:`as_number`'s
+    strings and the numbers of model files, :mod:`wormsym.model.crawler`). ASCII decimals
+    and fractions only (``9/4``, ``-7/2``, ``2.5e-3``; no Unicode digits, no ``_``),
+    finite, at most ``MAX_CHARS`` characters, and a decimal exponent of at most ``MAX_EXP``
+    in magnitude (refused before ``10**exp`` is built, so that ``"1e999999999"`` is an
+    error at once, not minutes of bignum work). With ``double_range`` the value must also
+    be zero or within the range of a double (``2.2e-308 <= |x| <= 1.8e308``), so that
+    every command, float or exact, can take it; the message says whether it overflows or
+    underflows. Offending values are shown shortened (:func:`shorten`).
     """
     if not isinstance(text, str) or not text.isascii():
         raise ParameterError(
             f"{name} must be written with ASCII digits (a number or a fraction like 9/4), "
-            f"got {text!r}"
+            f"got {shorten(repr(text))}"
         )
     if _WORDS.fullmatch(text):
         raise ParameterError(f"{name} must be finite, got {text.strip()!r}")
     if len(text) > MAX_CHARS or not _NUMBER.fullmatch(text):
-        shown = text if len(text) <= 40 else text[:37] + "..."
         raise ParameterError(
             f"{name} must be a number or a fraction like 9/4 (ASCII, at most {MAX_CHARS} "
-            f"characters), got {shown!r}"
+            f"characters), got {shorten(repr(text))}"
         )
     mant, _, exp = text.strip().lower().partition("e")
     rng = "zero or 2.2e-308 <= |x| <= 1.8e308, the range of a double"
     if exp and abs(int(exp)) > MAX_EXP and mant.strip("+-0.") != "":
-        why = rng if double_range else f"a decimal exponent of at most {MAX_EXP}"
-        raise ParameterError(f"{name} = {text.strip()} is out of range ({why})")
+        flow = "overflow" if int(exp) > 0 else "underflow"
+        why = f"{flow}: {rng}" if double_range else f"a decimal exponent of at most {MAX_EXP}"
+        raise ParameterError(f"{name} = {shorten(text.strip())} is out of range ({why})")
     try:
         x = Fraction(text.replace(" ", ""))
     except ZeroDivisionError:
         raise ParameterError(
-            f"{name} = {text.strip()}: division by zero ({name} must be a fraction with a "
-            "nonzero denominator)"
+            f"{name} = {shorten(text.strip())}: division by zero ({name} must be a fraction "
+            "with a nonzero denominator)"
         ) from None
     if double_range and x != 0 and not DOUBLE_TINY <= abs(x) <= DOUBLE_HUGE:
-        shown = text.strip() if len(text.strip()) <= 40 else text.strip()[:37] + "..."
-        raise ParameterError(f"{name} = {shown} is out of range ({rng})")
+        flow = "overflow" if abs(x) > DOUBLE_HUGE else "underflow"
+        raise ParameterError(f"{name} = {shorten(text.strip())} is out of range ({flow}: {rng})")
     return x
 
 
@@ -167,7 +185,9 @@ def as_number(name: str, value: object) -> Number:
         if not math.isfinite(x):
             raise ParameterError(f"{name} must be finite, got {value!r}")
         return x
-    raise ParameterError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
+    raise ParameterError(
+        f"{name} must be a real number, got {type(value).__name__} {shorten(repr(value))}"
+    )
 
 
 def _show(x: Number) -> str:
