@@ -116,17 +116,21 @@ def write_explore_static(root: Path = ROOT) -> Path:
     """Write :func:`explore_sources` to ``_build/.wormsym_static`` unless up to date.
 
     The folder is one of the book's ``html_static_path`` entries (``book/_ext``); it is
-    regenerated when the package changed (the same hash as the execution cache).
+    regenerated when the package changed (the same hash as the execution cache). The
+    scripts and the stamp are renamed in together (:class:`wormsym.app.outdir.OutputTransaction`).
     """
     out = root / "_build" / ".wormsym_static"
     stamp = out / ".package-hash"
     now = _package_hash(ROOT)
     if stamp.exists() and stamp.read_text() == now:
         return out
+    from wormsym.app.outdir import OutputTransaction
+
     out.mkdir(parents=True, exist_ok=True)
-    for name, text in explore_sources().items():
-        (out / name).write_text(text)
-    stamp.write_text(now)
+    with OutputTransaction(out, "the book's static folder") as tx:  # all or nothing
+        for name, text in explore_sources().items():
+            tx.write_text(name, text)
+        tx.write_text(stamp.name, now)
     return out
 
 

@@ -1,18 +1,34 @@
-"""Output folders of ``wormsym export`` and ``wormsym reproduce``, checked before any work.
+"""Output folders of the verbs that write files, checked before any work, written safely.
 
-One rule for both: the output is a folder. An empty name, an existing file, a path
-through a file, or a missing parent folder (unless ``parents=True``) is a
-:class:`~wormsym.model.params.ParameterError` naming the path, so the CLI reports it as one
-line (exit 2) instead of a traceback, and nothing is written into the current folder
-by accident.
+One rule for all: the output is a folder. An empty name, an existing file, a path
+through a file, a path the system cannot use (too long), or a missing parent folder
+(unless ``parents=True``) is a :class:`~wormsym.model.params.ParameterError` naming the
+path, so the CLI reports it as one line (exit 2) instead of a traceback, and nothing is
+written into the current folder by accident (:func:`output_folder`).
+
+Writing is all-or-nothing (:class:`OutputTransaction`, :func:`staged_outputs`): every
+output is written to a temporary file in the target folder and renamed into place only
+when all of them were written and every target was checked. A target that is a symbolic
+link pointing outside the folder is refused (the link is never followed, and nothing is
+written); a link pointing inside the folder is replaced by the file (what it points to
+is untouched). A target that is a folder, another special file or a read-only file is
+refused. A failed command leaves the old outputs as they were; files that are not
+outputs are never touched.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
+import stat
+import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
-from wormsym.model.params import ParameterError
+from wormsym.model.params import ParameterError, shorten
+
+#: temporary files of an :class:`OutputTransaction` start with this (hidden, in the folder)
+TEMP_PREFIX = ".wormsym-tmp-"
 
 
 def output_folder(out: str | os.PathLike[str], parents: bool = False, what: str = "--out") -> Path:
@@ -40,27 +56,254 @@ def output_folder(out: str | os.PathLike[str], parents: bool = False, what: str 
     if not isinstance(text, str) or not text.strip():
         raise ParameterError(f"{what} must name a folder, got an empty path {text!r}")
     if "\0" in text:
-        raise ParameterError(f"{what} must not contain a NUL character, got {text!r}")
+        raise ParameterError(f"{what} must not contain a NUL character, got {shorten(repr(text))}")
+    try:
+        return _output_folder(text, parents, what)
+    except OSError as exc:  # ENAMETOOLONG, ELOOP, EACCES from a stat on the way
+        raise ParameterError(
+            f"{what} {shorten(repr(text))}: {exc.strerror or exc} (the path cannot be used)"
+        ) from None
+
+
+def _output_folder(text: str, parents: bool, what: str) -> Path:
+    shown = shorten(repr(text))
     path = Path(text)
     if path.exists() and not path.is_dir():
-        raise ParameterError(f"{what} {text!r} exists and is not a folder")
+        raise ParameterError(f"{what} {shown} exists and is not a folder")
     if not path.exists():
         for anc in path.parents:  # the nearest existing ancestor must be a folder
             if anc.exists():
                 if not anc.is_dir():
-                    raise ParameterError(f"{what} {text!r}: {str(anc)!r} is a file, not a folder")
+                    raise ParameterError(
+                        f"{what} {shown}: {shorten(repr(str(anc)))} is a file, not a folder"
+                    )
                 break
         if not parents and not path.parent.is_dir():
             raise ParameterError(
-                f"{what} {text!r}: the parent folder {str(path.parent)!r} does not exist "
-                "(create it first)"
+                f"{what} {shown}: the parent folder {shorten(repr(str(path.parent)))} does not "
+                "exist (create it first)"
             )
     try:
         path.mkdir(parents=parents, exist_ok=True)
     except OSError as exc:
         raise ParameterError(
-            f"{what} {text!r}: cannot create the folder ({exc.strerror or exc})"
+            f"{what} {shown}: cannot create the folder ({exc.strerror or exc})"
         ) from None
     if not os.access(path, os.W_OK | os.X_OK):
-        raise ParameterError(f"{what} {text!r}: the folder is not writable")
+        raise ParameterError(f"{what} {shown}: the folder is not writable")
     return path
+
+
+class OutputTransaction:
+    """The outputs of one command, staged in their folder and renamed in all at once.
+
+    Parameters
+    ----------
+    folder : str or path-like
+        An existing folder (see :func:`output_folder`).
+    what : str
+        How messages name the folder (the CLI option).
+
+    Notes
+    -----
+    Use it as a context manager (or :func:`staged_outputs`): the outputs are committed
+    when the block ends normally and discarded when it raises (also on Ctrl-C)::
+
+        with OutputTransaction(folder, "--out") as tx:
+            tx.write_text("results.json", text)
+            fig.savefig(tx.path("figure.png"), format="png")
+        tx.paths  # the final paths, in order
+
+    Each output is a temporary file ``.wormsym-tmp-*`` in ``folder``; :meth:`commit`
+    checks every target first (a symbolic link pointing outside the folder, a folder, a
+    special file or a read-only file is refused with one line and nothing is renamed),
+    then renames each temporary file onto its name; should a rename still fail, the
+    ones done are undone from hard-link backups of the old files. Files of the folder
+    that are not outputs are never touched.
+    """
+
+    def __init__(self, folder: str | os.PathLike[str], what: str = "--out") -> None:
+        self.folder = Path(folder)
+        self.what = what
+        self._staged: dict[str, Path] = {}
+        self.paths: list[Path] = []
+        self._done = False
+
+    # -- staging --------------------------------------------------------------------
+
+    def path(self, name: str) -> Path:
+        """A temporary file to write the output ``name`` to (it exists, empty).
+
+        Write it by path (for writers such as ``savefig``); its suffix is the one of
+        ``name``, so that writers that infer a format from it still can.
+        """
+        if self._done:
+            raise RuntimeError("the transaction is already committed or aborted")
+        if not name or name in (".", "..") or "/" in name or os.sep in name or "\0" in name:
+            raise ValueError(f"an output name must be a plain file name, got {name!r}")
+        if name in self._staged:
+            raise ValueError(f"output {name!r} is staged twice")
+        try:
+            fd, tmp = tempfile.mkstemp(
+                prefix=TEMP_PREFIX, suffix="-" + name, dir=self.folder
+            )  # O_EXCL: never follows a planted link
+        except OSError as exc:
+            raise self._error(f"cannot create a temporary file ({exc.strerror or exc})") from None
+        os.close(fd)
+        self._staged[name] = Path(tmp)
+        self.paths.append(self.folder / name)
+        return Path(tmp)
+
+    def write_bytes(self, name: str, data: bytes) -> Path:
+        """Stage ``data`` as the output ``name``; return its final path."""
+        tmp = self.path(name)
+        try:
+            with open(tmp, "wb") as fh:
+                fh.write(data)
+                fh.flush()
+                os.fsync(fh.fileno())
+        except OSError as exc:
+            raise self._error(f"cannot write {name} ({exc.strerror or exc})") from None
+        return self.folder / name
+
+    def write_text(self, name: str, text: str, encoding: str = "utf-8") -> Path:
+        """Stage ``text`` as the output ``name``; return its final path."""
+        return self.write_bytes(name, text.encode(encoding))
+
+    # -- commit and abort -------------------------------------------------------------
+
+    def _error(self, message: str) -> ParameterError:
+        return ParameterError(f"{self.what} {shorten(repr(str(self.folder)))}: {message}")
+
+    def _check(self, name: str) -> None:
+        """Refuse a target that must not be replaced (before anything is renamed)."""
+        target = self.folder / name
+        try:
+            st = os.lstat(target)
+        except FileNotFoundError:
+            return
+        if stat.S_ISLNK(st.st_mode):
+            dest = os.path.realpath(target)
+            inside = os.path.commonpath([dest, os.path.realpath(self.folder)])
+            if inside != os.path.realpath(self.folder):
+                raise self._error(
+                    f"{name} is a symbolic link to {shorten(repr(dest), 60)}, outside the "
+                    "folder: refused, nothing written (the link is not followed; remove it)"
+                )
+            return  # a link within the folder: replaced by the file
+        if stat.S_ISDIR(st.st_mode):
+            raise self._error(f"{name} is a folder where a file must go: nothing written")
+        if not stat.S_ISREG(st.st_mode):
+            raise self._error(f"{name} is a special file, not a regular file: nothing written")
+        if not os.access(target, os.W_OK):
+            raise self._error(f"{name} is read-only: nothing written (it is kept as it is)")
+
+    def commit(self) -> list[Path]:
+        """Check every target, then rename every staged file into place; return the paths.
+
+        Raises
+        ------
+        ParameterError
+            A target is refused (nothing renamed) or a rename failed (the ones done are
+            undone); the temporary files are removed either way.
+        """
+        if self._done:
+            return self.paths
+        try:
+            for name in self._staged:
+                self._check(name)
+            self._rename_all()
+        finally:
+            self.abort()  # removes what is left (nothing after success)
+        return self.paths
+
+    def _rename_all(self) -> None:
+        mode = 0o666 & ~_umask()
+        backups: dict[str, Path | None] = {}
+        done: list[str] = []
+        try:
+            for name, tmp in self._staged.items():
+                target = self.folder / name
+                os.chmod(tmp, mode)
+                backups[name] = self._backup(target)
+                os.replace(tmp, target)
+                done.append(name)
+        except OSError as exc:
+            for name in reversed(done):  # undo: the old outputs come back
+                target, bak = self.folder / name, backups.get(name)
+                with contextlib.suppress(OSError):
+                    if bak is not None:
+                        os.replace(bak, target)
+                    else:
+                        os.unlink(target)
+            failed = next((n for n in self._staged if n not in done), "a file")
+            raise self._error(
+                f"cannot write {failed} ({exc.strerror or exc}): nothing written"
+            ) from None
+        finally:
+            for bak in backups.values():
+                if bak is not None:
+                    with contextlib.suppress(OSError):
+                        os.unlink(bak)
+        self._staged.clear()
+
+    def _backup(self, target: Path) -> Path | None:
+        """A hard link to the old regular file at ``target`` (None if there is none)."""
+        try:
+            st = os.lstat(target)
+        except FileNotFoundError:
+            return None
+        if not stat.S_ISREG(st.st_mode):
+            return None
+        for _ in range(100):
+            bak = self.folder / f"{TEMP_PREFIX}old-{os.urandom(6).hex()}-{target.name}"
+            try:
+                os.link(target, bak, follow_symlinks=False)
+                return bak
+            except FileExistsError:
+                continue
+            except OSError:
+                return None  # no hard links here: the rename is still atomic per file
+        return None
+
+    def abort(self) -> None:
+        """Remove every staged temporary file; the folder is as it was."""
+        for tmp in self._staged.values():
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+        self._staged.clear()
+        self._done = True
+
+    def __enter__(self) -> OutputTransaction:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.commit()
+        else:
+            self.abort()
+
+
+@contextlib.contextmanager
+def staged_outputs(
+    out: str | os.PathLike[str], parents: bool = False, what: str = "--out"
+) -> Iterator[OutputTransaction]:
+    """:func:`output_folder`, then an :class:`OutputTransaction` on it (a context manager).
+
+    The one way a verb writes its files (``export``, ``reproduce``, the book's generated
+    scripts; ``--plot``, ``--animate`` and ``sweep`` outputs to come)::
+
+        with staged_outputs(ns.out) as tx:
+            for name, text in files.items():
+                tx.write_text(name, text)
+        for path in tx.paths:
+            print(path)
+    """
+    with OutputTransaction(output_folder(out, parents=parents, what=what), what) as tx:
+        yield tx
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask

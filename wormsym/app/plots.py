@@ -6,6 +6,8 @@ Each function returns a :class:`matplotlib.figure.Figure` (shown inline in a not
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import matplotlib.pyplot as plt
 import numpy as np
 
@@ -210,14 +212,19 @@ def excursions_figure(t, d, lows, highs):
     return fig
 
 
-def save(fig, path_stem) -> list[str]:
-    """Save as PNG and SVG (deterministic metadata); return the paths."""
+def save(fig, path_stem, tx=None) -> list[str]:
+    """Save as PNG and SVG (deterministic metadata); return the paths.
+
+    With ``tx`` (a :class:`wormsym.app.outdir.OutputTransaction`), ``path_stem`` is a
+    name in its folder and the files are staged in it (renamed in when it commits).
+    """
     out = []
     for ext in ("png", "svg"):
         p = f"{path_stem}.{ext}"
         meta = {"Software": None} if ext == "png" else {"Date": None}
+        dest = p if tx is None else tx.path(f"{Path(path_stem).name}.{ext}")
         with plt.rc_context({"svg.hashsalt": "wormsym"}):
-            fig.savefig(p, metadata=meta)
-        out.append(p)
+            fig.savefig(dest, format=ext, metadata=meta)
+        out.append(p if tx is None else str(tx.folder / f"{Path(path_stem).name}.{ext}"))
     plt.close(fig)
     return out

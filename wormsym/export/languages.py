@@ -553,14 +553,21 @@ def sources(lang: str) -> dict[str, str]:
     raise ValueError(f"unknown language {lang!r}; choose from {', '.join(LANGUAGES)}")
 
 
-def export(lang: str, out: str | Path) -> list[Path]:
-    """Write the files of ``lang`` into the folder ``out`` (created); return their paths."""
+def export(lang: str, out: str | Path, what: str = "out") -> list[Path]:
+    """Write the files of ``lang`` into the folder ``out`` (created); return their paths.
+
+    All or nothing (:class:`wormsym.app.outdir.OutputTransaction`): the files are written
+    next to their targets and renamed into place together; a target that is a symbolic
+    link pointing outside ``out``, a folder or a read-only file is a
+    :class:`~wormsym.model.params.ParameterError` (``what`` names ``out`` in it) and
+    nothing is written.
+    """
+    from wormsym.app.outdir import OutputTransaction
+
     files = sources(lang)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    paths = []
-    for name, text in files.items():
-        p = out / name
-        p.write_text(text)
-        paths.append(p)
-    return paths
+    with OutputTransaction(out, what) as tx:
+        for name, text in files.items():
+            tx.write_text(name, text)
+    return tx.paths

@@ -309,12 +309,23 @@ def _rows(rep: Reproduction) -> list[dict]:
     return rows
 
 
-def write(rep: Reproduction, out: str | Path) -> list[str]:
-    """Write the figures (PNG and SVG), ``results.json`` and ``results.md``."""
-    from wormsym.app import plots
-    from wormsym.app.outdir import output_folder
+def write(rep: Reproduction, out: str | Path, what: str = "out") -> list[str]:
+    """Write the figures (PNG and SVG), ``results.json`` and ``results.md``.
 
-    out = output_folder(out, parents=True, what="out")
+    All or nothing (:func:`wormsym.app.outdir.staged_outputs`): the files are renamed
+    into ``out`` together once all are written; ``what`` names ``out`` in errors.
+    """
+    from wormsym.app.outdir import staged_outputs
+
+    with staged_outputs(out, parents=True, what=what) as tx:
+        paths = _write_all(rep, tx)
+    return paths
+
+
+def _write_all(rep: Reproduction, tx) -> list[str]:
+    from wormsym.app import plots
+
+    out = tx.folder
     paths: list[str] = []
     f2 = rep.fig2
     paths += plots.save(
@@ -324,7 +335,8 @@ def write(rep: Reproduction, out: str | Path) -> list[str]:
             f"Fig. 2: |f| = 5, rho = 0.5, f_bw = {FIG2['f_bw']}, u1 = 1, "
             f"v1 = {f2['family']['v1']:.4f}, T = {f2['family']['T']:.4f} (simulated)",
         ),
-        out / "figure2",
+        "figure2",
+        tx=tx,
     )
     f3 = rep.fig3
     paths += plots.save(
@@ -343,7 +355,8 @@ def write(rep: Reproduction, out: str | Path) -> list[str]:
                 else "(dotted: where L is attainable)"
             ),
         ),
-        out / "figure3",
+        "figure3",
+        tx=tx,
     )
     f4 = rep.fig4
     T = f4["point"]["T"]
@@ -357,13 +370,15 @@ def write(rep: Reproduction, out: str | Path) -> list[str]:
             marks,
             "Fig. 4: the optimal force (bang-bang G; H, I at the nearest attainable E)",
         ),
-        out / "figure4",
+        "figure4",
+        tx=tx,
     )
     paths += plots.save(
         plots.figure5(rep.fig5["sample"], "Fig. 5: x1, x2 and the centre of mass (simulated)"),
-        out / "figure5",
+        "figure5",
+        tx=tx,
     )
-    (out / "results.json").write_text(json.dumps(rep.rows, indent=2) + "\n")
+    tx.write_text("results.json", json.dumps(rep.rows, indent=2) + "\n")
     md = [
         "# Paper vs wormsym: the Simulations section",
         "",
@@ -375,7 +390,7 @@ def write(rep: Reproduction, out: str | Path) -> list[str]:
             f"| {r['quantity']} | {r['paper']} | {r['wormsym']} | {r['agrees']} | "
             f"{r['explanation']} |"
         )
-    (out / "results.md").write_text("\n".join(md) + "\n")
+    tx.write_text("results.md", "\n".join(md) + "\n")
     paths += [str(out / "results.json"), str(out / "results.md")]
     return paths
 
@@ -384,7 +399,9 @@ def write(rep: Reproduction, out: str | Path) -> list[str]:
 DEFAULT_OUT = "build/reproduce"
 
 
-def reproduce(out: str | Path = DEFAULT_OUT, progress: bool | None = None) -> list[str]:
+def reproduce(
+    out: str | Path = DEFAULT_OUT, progress: bool | None = None, what: str = "out"
+) -> list[str]:
     """Compute and write everything; return the written paths.
 
     ``out`` is checked (and created, with its parents) before the computation starts:
@@ -393,9 +410,9 @@ def reproduce(out: str | Path = DEFAULT_OUT, progress: bool | None = None) -> li
     """
     from wormsym.app.outdir import output_folder
 
-    out = output_folder(out, parents=True, what="out")
+    out = output_folder(out, parents=True, what=what)
     prog = Progress(6, enabled=progress)
     rep = compute(prog)
-    paths = write(rep, out)
+    paths = write(rep, out, what)
     prog.step("figures written")
     return paths
