@@ -249,7 +249,7 @@ def cmd_export(ns: argparse.Namespace) -> int:
 
     out = output_folder(ns.out)
     try:
-        paths = export(ns.lang, out)
+        paths = export(ns.lang, out, what="--out")
     except OSError as exc:
         raise ParameterError(
             f"--out {ns.out!r}: cannot write {exc.filename or 'a file'} ({exc.strerror or exc})"
@@ -267,7 +267,7 @@ def cmd_reproduce(ns: argparse.Namespace) -> int:
     # checked before the computation; only the default's parents are created
     out = output_folder(DEFAULT_OUT if ns.out is None else ns.out, parents=ns.out is None)
     try:
-        paths = reproduce(out)
+        paths = reproduce(out, what="--out")
     except OSError as exc:
         raise ParameterError(
             f"--out {str(out)!r}: cannot write {exc.filename or 'a file'} ({exc.strerror or exc})"
@@ -438,61 +438,144 @@ def _join_negative_values(argv: Sequence[str]) -> list[str]:
 
 #: exit status after a closed pipe (128 + SIGPIPE, as a process killed by it)
 EXIT_PIPE = 141
+#: exit status after Ctrl-C (128 + SIGINT, as a process killed by it)
+EXIT_INTERRUPT = 130
 
 
 def _one_line(text: str) -> str:
     return " ".join(str(text).split())
 
 
+class _OutputError(Exception):
+    """Standard output is closed or cannot take the output (a full disk): one line, exit 2."""
+
+
+class _Stdout:
+    """``sys.stdout`` while a command runs.
+
+    A failed write (a full disk, ``/dev/full``) becomes :class:`_OutputError`; a closed
+    pipe stays :class:`BrokenPipeError`.
+    """
+
+    def __init__(self, raw: typing.TextIO) -> None:
+        self._raw = raw
+
+    def _guard(self, call: Callable[[], object]) -> object:
+        try:
+            return call()
+        except BrokenPipeError:
+            raise
+        except OSError as exc:
+            raise _OutputError(
+                f"cannot write to standard output ({exc.strerror or exc}); the output is incomplete"
+            ) from None
+
+    def write(self, text: str) -> object:
+        return self._guard(lambda: self._raw.write(text))
+
+    def flush(self) -> object:
+        return self._guard(self._raw.flush)
+
+    def __getattr__(self, attr: str) -> object:
+        return getattr(self._raw, attr)
+
+
+def _say(line: str) -> None:
+    """One line on stderr (nothing if stderr is closed or broken)."""
+    err = sys.stderr
+    if err is None:
+        return
+    try:
+        print(line, file=err, flush=True)
+    except (OSError, ValueError):
+        pass
+
+
+def _silence_stdout() -> None:
+    """Point file descriptor 1 at ``/dev/null`` (Python's flush at exit adds no error)."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass  # stdout is not a file descriptor (in-process callers)
+
+
 def _run(func: Callable[[argparse.Namespace], int], ns: argparse.Namespace) -> int:
-    """Run a command; a RuntimeWarning is raised, not shown (numerics must not warn)."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", RuntimeWarning)
-        rc = func(ns)
-    sys.stdout.flush()  # a closed pipe shows here, inside the handlers of main
+    """Run a command; a RuntimeWarning is raised, not shown (numerics must not warn).
+
+    A closed stdout (``>&-``) is refused before any work; a write to stdout that fails
+    (``> /dev/full``) is :class:`_OutputError`.
+    """
+    raw = sys.stdout
+    if raw is None:
+        raise _OutputError(
+            "standard output is closed (>&-), so nothing could be printed; redirect it "
+            "to a file or to /dev/null instead"
+        )
+    sys.stdout = _Stdout(raw)  # type: ignore[assignment]
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", RuntimeWarning)
+            rc = func(ns)
+        sys.stdout.flush()  # a closed pipe or a full disk shows here, inside main's handlers
+    finally:
+        sys.stdout = raw
     return rc
+
+
+def _command_line(argv: Sequence[str] | None) -> str:
+    """The command as typed (quoted for a shell, shortened), for the internal-error line."""
+    import shlex
+
+    from wormsym.model.params import shorten
+
+    return shorten(shlex.join(["wormsym", *(argv or [])]), 200)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``wormsym`` console script.
 
-    Returns the exit status: 0, 2 for any error the user can cause (one line on stderr),
-    1 for an internal error (one line; ``WORMSYM_TRACEBACK=1`` re-raises it), and
-    :data:`EXIT_PIPE` quietly when stdout is closed early.
+    Returns the exit status: 0; 2 for any error the user can cause (one line on stderr;
+    also a closed or full standard output); 1 for an internal error (one line naming the
+    command to reproduce it; ``WORMSYM_TRACEBACK=1`` re-raises it); :data:`EXIT_PIPE`
+    quietly when stdout is closed early by its reader; :data:`EXIT_INTERRUPT` after
+    Ctrl-C at any moment (the handler is in place before the parser is built).
     """
-    parser = build_parser()
-    argv = sys.argv[1:] if argv is None else list(argv)
+    name = "wormsym"
+    args: list[str] | None = None
     try:
-        ns = parser.parse_args(_join_negative_values(argv))
-    except SystemExit as exc:  # --help (0) or a usage error (2, one line already shown)
-        return exc.code if isinstance(exc.code, int) else 0 if exc.code is None else 2
-    func: Callable[[argparse.Namespace], int] = ns.func
-    name = f"wormsym {ns.command}"
-    try:
+        args = sys.argv[1:] if argv is None else list(argv)
+        parser = build_parser()
+        try:
+            ns = parser.parse_args(_join_negative_values(args))
+        except SystemExit as exc:  # --help (0) or a usage error (2, one line already shown)
+            return exc.code if isinstance(exc.code, int) else 0 if exc.code is None else 2
+        func: Callable[[argparse.Namespace], int] = ns.func
+        name = f"wormsym {ns.command}"
         return _run(func, ns)
     except ParameterError as exc:
-        print(f"{name}: error: {_one_line(str(exc))}", file=sys.stderr)
+        _say(f"{name}: error: {_one_line(str(exc))}")
+        return 2
+    except _OutputError as exc:
+        _silence_stdout()
+        _say(f"{name}: error: {exc}")
         return 2
     except BrokenPipeError:
         # the reader left (``| head``): no traceback, and no second error when Python
         # flushes stdout at exit (the recipe of the ``signal`` module's documentation)
-        try:
-            devnull = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(devnull, sys.stdout.fileno())
-        except (OSError, ValueError, AttributeError):
-            pass  # stdout is not a file descriptor (in-process callers)
+        _silence_stdout()
         return EXIT_PIPE
     except KeyboardInterrupt:
-        print(f"{name}: interrupted", file=sys.stderr)
-        return 130
+        _say(f"{name}: interrupted")
+        return EXIT_INTERRUPT
     except Exception as exc:  # last resort: a bug, not a bad input -- say so, exit 1
         if os.environ.get("WORMSYM_TRACEBACK"):
             raise
-        print(
+        _say(
             f"{name}: internal error: {type(exc).__name__}: {_one_line(str(exc))[:300]} "
-            "(a bug in wormsym, please report it with the command line; "
-            "WORMSYM_TRACEBACK=1 shows the traceback)",
-            file=sys.stderr,
+            f"(a bug in wormsym; to reproduce it: {_command_line(args)}; please report it "
+            "with that command; WORMSYM_TRACEBACK=1 shows the traceback)"
         )
         return 1
 

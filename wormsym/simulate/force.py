@@ -7,7 +7,7 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from wormsym.model.params import Number, ParameterError, as_number
+from wormsym.model.params import Number, ParameterError, as_number, shorten
 
 #: Most force segments a simulation may cover (per actuator), checked before any work.
 MAX_SEGMENTS = 1_000_000
@@ -50,8 +50,17 @@ class PiecewiseConstant:
                 "a piecewise-constant force needs n+1 breaks and n values "
                 f"(got {len(b)} breaks, {len(v)} values)"
             )
-        if any(b1 <= b0 for b0, b1 in zip(b, b[1:], strict=False)):
-            raise ParameterError("force breaks must be strictly increasing")
+        bad = next((i for i in range(1, len(b)) if not b[i] > b[i - 1]), None)
+        if bad is not None:
+            why = (
+                " (a segment shorter than a double resolves at this time scale)"
+                if isinstance(b[bad], float) and b[bad] == b[bad - 1] and b[bad] != 0
+                else ""
+            )
+            raise ParameterError(
+                f"force breaks must be strictly increasing: break {bad} = {shorten(b[bad])} "
+                f"is not after break {bad - 1} = {shorten(b[bad - 1])}{why}"
+            )
         if not math.isfinite(float(b[-1] - b[0])):
             raise ParameterError("the force's span b_n - b_0 must be finite")
         if not isinstance(self.periodic, bool):
