@@ -9,9 +9,21 @@ the derivations), :mod:`wormsym.simulate` (the physics, no SymPy), :mod:`wormsym
 :mod:`wormsym.app` (command line and book).
 """
 
-from importlib.metadata import PackageNotFoundError, version
 
-try:  # the version lives in pyproject.toml alone
-    __version__ = version("wormsym")
-except PackageNotFoundError:  # pragma: no cover (running from a tree that is not installed)
-    __version__ = "unknown"
+def __getattr__(name: str) -> str:
+    """``wormsym.__version__``, read on first use (the version lives in pyproject.toml alone).
+
+    Lazily, so that importing the package imports nothing: the command line's Ctrl-C
+    handler is then in place before any slow import (``importlib.metadata`` takes tens of
+    milliseconds).
+    """
+    if name != "__version__":
+        raise AttributeError(f"module 'wormsym' has no attribute {name!r}")
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        found = version("wormsym")
+    except PackageNotFoundError:  # pragma: no cover (a tree that is not installed)
+        found = "unknown"
+    globals()["__version__"] = found
+    return found

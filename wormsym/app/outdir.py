@@ -195,7 +195,7 @@ class OutputTransaction:
             raise self._error(f"{name} is a folder where a file must go: nothing written")
         if not stat.S_ISREG(st.st_mode):
             raise self._error(f"{name} is a special file, not a regular file: nothing written")
-        if not os.access(target, os.W_OK):
+        if not st.st_mode & 0o222 or not os.access(target, os.W_OK):  # (root ignores modes)
             raise self._error(f"{name} is read-only: nothing written (it is kept as it is)")
 
     def commit(self) -> list[Path]:
