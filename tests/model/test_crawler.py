@@ -1,7 +1,12 @@
 """wormsym.model.crawler: crawler models (TOML, built-ins) and their simulation."""
 
 import json
+import os
+import subprocess
+import sys
+import time
 from fractions import Fraction
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -378,3 +383,268 @@ def test_ivp_route_periodicity_band_and_bad_arguments():
     )
     with pytest.raises(ParameterError, match="the ODE route simulates at most 20000"):
         crawler.simulate_model(long, periods=41, method="ivp")
+
+
+# -- model files: bounded work before any arithmetic (issue 18) ---------------------------
+
+
+def _one_line_error(rc, out, err, needle=""):
+    assert rc == 2 and out == "", err
+    assert err.count("\n") == 1 and err.startswith("wormsym simulate: error: "), err
+    assert len(err) <= 200, err  # the offending value (and the path) shortened
+    assert needle in err, err
+
+
+NUMBER_CASES = [
+    ('"1e-400"', "period = 1e-400 is out of range (underflow"),
+    ("1e-400", "period = 1e-400 is out of range (underflow"),  # a TOML float: not 0
+    ("5e-324", "period = 5e-324 is out of range (underflow"),  # subnormal, as the CLI
+    ('"1e999999999"', "(overflow"),
+    ("1e999999999", "(overflow"),  # a TOML float: its text decides, not inf
+    ('"1_000"', "got '1_000'"),  # no _ in number strings (TOML's own 1_000 is TOML)
+    ('"\u0661\u0662"', "ASCII digits"),  # Arabic-Indic digits
+    ('"\uff11"', "ASCII digits"),  # a fullwidth 1
+    ("9" * 400, "is out of range (overflow"),  # an int beyond a double
+    ("9" * 5000, "an integer is too long to convert"),  # beyond Python's int-string limit
+    ('"' + "9" * 5000 + '"', "(5002 characters)"),
+    ("[" + "9, " * 3000 + "]", "period must be a number, got list"),
+    ("nan", "period must be a finite number"),
+]
+
+
+@pytest.mark.parametrize("text, needle", NUMBER_CASES, ids=[c[1][:30] for c in NUMBER_CASES])
+def test_model_numbers_follow_the_cli_rules(text, needle, tmp_path, capsys):
+    path = _write(tmp_path, _toml(2, period=text))
+    t0 = time.perf_counter()
+    rc, out, err = _cli(["simulate", "--model", path], capsys)
+    assert time.perf_counter() - t0 < 5
+    _one_line_error(rc, out, err, needle)
+
+
+def test_model_numbers_in_range_are_exact():
+    m = crawler.parse_model(
+        {
+            "period": "3e-300",  # tiny but a double: accepted, exact
+            "block": [{"mass": 1, "f_fw": "1e300", "f_bw": 2e300}] * 2,
+            "actuator": [{"segments": [["1e-300", 1], ["2e-300", 0]]}],
+        }
+    )
+    assert m.period == R(3, 10**300) and m.blocks[0].f_bw == R(2 * 10**300)
+    with pytest.raises(
+        ParameterError,
+        match=r"initial\.x\[0\] = 1/10.*\(312 characters\) is out of range \(underflow",
+    ):
+        crawler.parse_model(
+            {
+                "period": 1,
+                "block": [{"mass": 1, "f_fw": 1, "f_bw": 1}] * 2,
+                "actuator": [{"segments": [[1, 1]]}],
+                "initial": {"x": [R(1, 10**309), 0]},
+            }
+        )
+
+
+def _run_model(path, timeout=60):
+    """``wormsym simulate --model path`` in a child process (a hang fails, not blocks)."""
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).parents[2])}
+    p = subprocess.run(
+        [sys.executable, "-m", "wormsym", "simulate", "--model", str(path)],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env=env,
+    )
+    return p.returncode, p.stdout, p.stderr
+
+
+@pytest.mark.parametrize(
+    "make, needle",
+    [
+        (lambda t: (os.mkfifo(t / "fifo.toml"), t / "fifo.toml")[1], "is a FIFO (named pipe)"),
+        (lambda t: Path("/dev/zero"), "is a character device, not a regular file"),
+        (lambda t: t, "is a directory, not a regular file"),
+        (lambda t: t / "missing.toml", "does not exist"),
+    ],
+    ids=["fifo", "dev-zero", "directory", "missing"],
+)
+def test_special_files_are_refused_without_blocking(make, needle, tmp_path):
+    path = make(tmp_path)
+    if not path.exists() and needle != "does not exist":
+        pytest.skip(f"{path} is not available here")
+    rc, out, err = _run_model(path)
+    _one_line_error(rc, out, err, needle)
+
+
+def test_files_over_the_size_limit_are_refused_unread(tmp_path, capsys):
+    big = tmp_path / "big.toml"
+    with big.open("wb") as fh:  # sparse: nothing is written or read
+        fh.truncate(crawler.MAX_FILE_BYTES + 1)
+    rc, out, err = _cli(["simulate", "--model", str(big)], capsys)
+    _one_line_error(rc, out, err, f"a model file has at most {crawler.MAX_FILE_BYTES}")
+    bad = tmp_path / "latin1.toml"
+    bad.write_bytes(b'name = "\xe9"\n')
+    rc, out, err = _cli(["simulate", "--model", str(bad)], capsys)
+    _one_line_error(rc, out, err, "not UTF-8")
+
+
+def test_nesting_and_counts_are_bounded_before_parsing(tmp_path, capsys):
+    deep = "[" * 500 + "1" + "]" * 500
+    for text in (_toml(2, period=deep), "x = " + "{a = " * 500 + "1" + "}" * 500 + "\n"):
+        t0 = time.perf_counter()
+        rc, out, err = _cli(["simulate", "--model", _write(tmp_path, text)], capsys)
+        assert time.perf_counter() - t0 < 5
+        _one_line_error(rc, out, err, "nested more than 4 deep (line ")
+    # the schema's own depth (4) and brackets inside strings and comments are fine
+    text = (
+        'name = "[[[[[{{{{"\ndescription = """]]]]\n[[[["""\nperiod = 6  # [[[[[[\n'
+        "block = [{mass = 1, f_fw = 1, f_bw = 2}, {mass = 1, f_fw = 1, f_bw = 2}]\n"
+        "actuator = [{segments = [[1, 3], [2, -2], [3, 0]]}]\n"
+    )
+    rc, out, err = _cli(["simulate", "--model", _write(tmp_path, text), "--json"], capsys)
+    assert rc == 0, err
+    assert json.loads(out)["model"] == "[[[[[{{{{"
+    # a huge segment count: refused by the prescan, before tomllib builds the lists
+    n = crawler.MAX_BRACKETS + 1
+    text = _toml(2).replace("[[1, 3], [2, -2], [3, 0]]", "[" + "[1, 1], " * n + "]")
+    t0 = time.perf_counter()
+    rc, out, err = _cli(["simulate", "--model", _write(tmp_path, text)], capsys)
+    assert time.perf_counter() - t0 < 5
+    _one_line_error(rc, out, err, f"more than {crawler.MAX_BRACKETS} arrays and tables")
+    # and counted before any number is read (the segments here are not even numbers)
+    segs = [["x", "y"]] * (crawler.MAX_SEGMENTS + 1)
+    with pytest.raises(ParameterError, match=f"at most {crawler.MAX_SEGMENTS} segments in all"):
+        crawler.parse_model(
+            {
+                "period": 1,
+                "block": [{"mass": 1, "f_fw": 1, "f_bw": 1}] * 2,
+                "actuator": [{"segments": segs}],
+            }
+        )
+    with pytest.raises(ParameterError, match=f"at most {crawler.MAX_BLOCKS} blocks"):
+        crawler.parse_model(
+            {"period": 1, "block": [{}] * (crawler.MAX_BLOCKS + 1), "actuator": [{}]}
+        )
+
+
+def test_long_model_paths_and_names_get_one_short_line(tmp_path, capsys):
+    rc, out, err = _cli(["simulate", "--model", "a" * 5000], capsys)
+    _one_line_error(rc, out, err, "File name too long")
+    rc, out, err = _cli(["simulate", "--model", str(tmp_path / ("b" * 5000 + ".toml"))], capsys)
+    _one_line_error(rc, out, err, "File name too long")
+    long_key = "k" * 3000
+    rc, out, err = _cli(
+        ["simulate", "--model", _write(tmp_path, _toml(2, extra=f"{long_key} = 1"))], capsys
+    )
+    _one_line_error(rc, out, err, "unknown key 'kkkk")
+    rc, out, err = _cli(["simulate", "--model", "inchworm", "--periods", "9" * 5000], capsys)
+    _one_line_error(rc, out, err, "--periods must be an integer in [1, 1000]")
+
+
+# -- a property: any model file is a result or one line, exit 2, within a time budget --------
+
+
+def _toml_value(v):
+    """A TOML value's text (inline): ints, floats kept as written, strings, lists, tables."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, _Raw):
+        return v.text
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, str):
+        return json.dumps(v, ensure_ascii=False)  # a TOML basic string (JSON escapes are TOML's)
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + "}"
+    raise TypeError(v)
+
+
+class _Raw:
+    """Text written into the file as it is (a TOML float such as ``1e-400``)."""
+
+    def __init__(self, text):
+        self.text = text
+
+    def __repr__(self):
+        return self.text
+
+
+def _nested(depth, inner):
+    return inner if depth == 0 else [_nested(depth - 1, inner)]
+
+
+def _model_values():
+    from hypothesis import strategies as st
+
+    exps = st.sampled_from([-100000, -400, -324, -308, -1, 0, 1, 300, 308, 309, 400, 99999])
+    floats = st.builds(lambda m, e: _Raw(f"{m}e{e}"), st.integers(1, 99), exps)
+    huge_ints = st.integers(0, 4400).map(lambda n: _Raw("9" * max(n, 1)))
+    words = st.sampled_from(["inf", "-inf", "nan"]).map(_Raw)
+    texts = st.one_of(
+        st.sampled_from(["9/4", "-7/2", "1/0", "1_000", "\u0661", "1e-400", "1e99999", " 2 "]),
+        st.text(max_size=30),
+        st.integers(0, 3000).map(lambda n: "1" * n),
+    )
+    scalars = st.one_of(
+        st.integers(-(10**20), 10**20), floats, huge_ints, words, texts, st.booleans()
+    )
+    good = st.sampled_from([1, 2, 3, _Raw("0.5"), "1/2", "3/2", _Raw("1e-3"), "2.5e1"])
+    # mostly valid numbers, so that later keys are reached too
+    return st.one_of(good, good, good, good, scalars, scalars, st.lists(scalars, max_size=5))
+
+
+def _model_file(draw):
+    from hypothesis import strategies as st
+
+    val = _model_values()
+    n = draw(st.sampled_from([2, 3, 2, 1]))  # (hypothesis favours the first choices)
+    period = draw(st.one_of(st.just(6), st.just(6), val))
+    if draw(st.sampled_from([False] * 9 + [True])):  # deep nesting, now and then
+        period = _nested(draw(st.integers(1, 600)), period)
+    blocks = [
+        {
+            k: draw(st.one_of(st.just(d), val))
+            for k, d in (("mass", 1), ("f_fw", _Raw("0.1")), ("f_bw", 1))
+            if draw(st.sampled_from([True] * 9 + [False]))  # sometimes a key is missing
+        }
+        for _ in range(n)
+    ]
+    segs = draw(
+        st.one_of(
+            st.just([[1, 3], [2, -2], [3, 0]]),
+            st.just([[6, 1]]),
+            st.lists(st.lists(val, max_size=3), max_size=4),
+            val,
+        )
+    )
+    lines = [f"period = {_toml_value(period)}"]
+    for b in blocks:
+        lines += ["[[block]]", *(f"{k} = {_toml_value(x)}" for k, x in b.items())]
+    for _ in range(max(n - 1 + draw(st.sampled_from([0, 0, 0, 1, -1])), 0)):
+        lines += ["[[actuator]]", f"segments = {_toml_value(segs)}"]
+    if draw(st.booleans()):
+        lines += ["[initial]", f"x = {_toml_value(draw(st.lists(val, max_size=3)))}"]
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.slow
+def test_any_model_file_is_a_result_or_one_line(tmp_path_factory, capsys):
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    @settings(max_examples=150, deadline=None)
+    @given(st.data())
+    def check(data):
+        text = _model_file(data.draw)
+        path = tmp_path_factory.mktemp("m") / "drawn.toml"
+        path.write_text(text)
+        t0 = time.perf_counter()
+        rc, out, err = _cli(["simulate", "--model", str(path), "--periods", "1"], capsys)
+        assert time.perf_counter() - t0 < 10, text[:300]
+        if rc == 0:
+            assert err == "" and out
+        else:
+            _one_line_error(rc, out, err)
+
+    check()

@@ -75,7 +75,7 @@ METHODS = ("exact", "ivp")
 MAX_FILE_BYTES = 64 * 2**20
 #: The deepest nesting of arrays and inline tables the schema uses
 #: (``actuator = [{segments = [[d, f]]}]``); deeper files are refused before parsing.
-MAX_DEPTH = 3
+MAX_DEPTH = 4
 #: At most this many actuator segments in one model (all actuators together).
 MAX_SEGMENTS = 100_000
 #: At most this many blocks in one model.
@@ -128,9 +128,10 @@ def _number(key: str, value: object) -> Fraction:
         return parse_number(key, repr(value))
     if isinstance(value, Fraction):  # from Python callers
         if value != 0 and not DOUBLE_TINY <= abs(value) <= DOUBLE_HUGE:
+            flow = "overflow" if abs(value) > DOUBLE_HUGE else "underflow"
             raise ParameterError(
-                f"{key} = {shorten(value)} is out of range (zero or 2.2e-308 <= |x| <= 1.8e308, "
-                "the range of a double)"
+                f"{key} = {shorten(value)} is out of range ({flow}: zero or 2.2e-308 <= |x| "
+                "<= 1.8e308, the range of a double)"
             )
         return value
     raise ParameterError(
@@ -373,8 +374,7 @@ def _prescan(text: str, where: str) -> None:
                 line = text.count("\n", 0, m.start()) + 1
                 raise ParameterError(
                     f"{where}: arrays or inline tables nested more than {MAX_DEPTH} deep "
-                    f"(line {line}; the schema nests at most {MAX_DEPTH}: "
-                    "actuator = [{segments = [[d, f]]}])"
+                    f"(line {line}), deeper than the schema uses"
                 )
             if count > MAX_BRACKETS:
                 raise ParameterError(
@@ -447,7 +447,7 @@ def read_model(path: str | Path) -> Crawler:
     its text, and numbers by the CLI's rules (:func:`_number`).
     """
     p = Path(path)
-    where = f"model file {shorten(repr(str(p)), 80)}"
+    where = f"model file {shorten(repr(str(p)), 60)}"
     text = _read_text(p, where)
     _prescan(text, where)
     try:
