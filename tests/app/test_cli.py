@@ -1,8 +1,10 @@
 """The command line: derive, evaluate, and clean errors (exit 2, no traceback)."""
 
 import json
+import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -248,6 +250,9 @@ def test_an_internal_error_is_one_line_with_exit_1(capsys, monkeypatch):
     monkeypatch.delenv("WORMSYM_TRACEBACK", raising=False)
     rc, out, err = _run(["evaluate", *ARGS], capsys)
     assert rc == 1 and err.count("\n") == 1 and "internal error: ZeroDivisionError" in err
+    assert "to reproduce it: wormsym evaluate --T 10 --f-bw 1 --f-fw 1/10" in err  # the command
+    rc, out, err = _run(["evaluate", *ARGS[:-2], "--Tmin", "a b'c"], capsys)
+    assert rc == 1 and "--Tmin 'a b'\"'\"'c'" in err  # quoted for a shell
     monkeypatch.setenv("WORMSYM_TRACEBACK", "1")
     with pytest.raises(ZeroDivisionError):
         main(["evaluate", *ARGS])
@@ -343,3 +348,100 @@ def test_cli_model_method_ivp_bad_options(args, msg, capsys):
     rc, out, err = _cli(["simulate", "--model", "inchworm", *args], capsys)
     assert rc == 2 and out == "" and err.count("\n") == 1, err
     assert err.startswith("wormsym simulate: error: ") and msg in err, err
+
+
+# -- clean edges: interrupts, closed or full stdout, unusable paths (issue 18) ---------------
+
+
+def _child(args, **kw):
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).parents[2])}
+    env.pop("WORMSYM_TRACEBACK", None)
+    kw = {"stdout": subprocess.PIPE, "stderr": subprocess.PIPE, **kw}
+    return subprocess.run(
+        [sys.executable, "-m", "wormsym", *args], text=True, env=env, timeout=120, **kw
+    )
+
+
+def test_closed_stdout_is_one_line_before_any_work(capsys, monkeypatch):
+    # >&- : fd 1 closed in the child, so Python starts with sys.stdout = None
+    r = _child(["models"], preexec_fn=lambda: os.close(1))
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.count("\n") == 1 and r.stderr.startswith("wormsym models: error: ")
+    assert "standard output is closed" in r.stderr
+    monkeypatch.setattr(sys, "stdout", None)
+    calls = []
+    monkeypatch.setattr(crawler, "models_listing", lambda: calls.append(1) or "x")
+    assert main(["models"]) == 2
+    assert calls == []  # refused before the command ran
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="no /dev/full here")
+def test_full_stdout_is_one_line_exit_2():
+    with open("/dev/full", "w") as full:
+        r = _child(["models"], stdout=full, stderr=subprocess.PIPE)
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.count("\n") == 1, r.stderr  # no "Exception ignored" at exit
+    assert r.stderr.startswith("wormsym models: error: cannot write to standard output")
+    assert "No space left on device" in r.stderr
+
+
+def test_unusable_paths_are_one_line(tmp_path, capsys):
+    for argv in (
+        ["export", "--lang", "json", "--out", "a" * 5000],
+        ["export", "--lang", "json", "--out", str(tmp_path / ("b" * 300))],
+        ["reproduce", "--out", str(tmp_path / ("c" * 300) / "d")],
+        ["simulate", "--model", "m" * 5000],
+        ["simulate", "--model", str(tmp_path / ("m" * 300) / "x.toml")],
+    ):
+        rc, out, err = _run(argv, capsys)
+        assert rc == 2 and out == "" and err.count("\n") == 1, err
+        assert "File name too long" in err and len(err) < 200, err
+    assert os.listdir(tmp_path) == []
+
+
+def test_an_interrupt_before_the_parser_is_built_is_one_line(capsys, monkeypatch):
+    import wormsym.app.cli as cli
+
+    def interrupted():
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "build_parser", interrupted)
+    rc, out, err = _run(["derive"], capsys)
+    assert (rc, out, err) == (130, "", "wormsym: interrupted\n")
+
+
+@pytest.mark.slow
+def test_ctrl_c_at_any_moment_is_one_line_exit_130():
+    """SIGINT from the start of the child to well into the command: never a traceback.
+
+    The status is 130, or death by SIGINT (-2 here; a shell shows 130 too), which CPython
+    chooses at exit when an interrupt hit an extension module's import: then the one
+    line is printed all the same. Before the interpreter runs any wormsym code (its own
+    start-up, ``site``) Python itself reports the interrupt; that case has no wormsym
+    frame and is allowed.
+    """
+    import signal
+    import time
+
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).parents[2])}
+    seen = set()
+    for delay in (0.0, 0.02, 0.05, 0.08, 0.12, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0, 1.5):
+        child = subprocess.Popen(
+            [sys.executable, "-m", "wormsym", "derive"],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=env,
+        )
+        time.sleep(delay)
+        child.send_signal(signal.SIGINT)
+        out, err = child.communicate(timeout=120)
+        rc = child.returncode
+        if "Traceback" in err:
+            assert "wormsym" not in err, (delay, err)  # Python's start-up, not ours
+            continue
+        assert rc in (130, -signal.SIGINT), (delay, rc, err)
+        assert err in ("", "wormsym: interrupted\n", "wormsym derive: interrupted\n"), err
+        if err:
+            seen.add(err)
+    assert seen  # the handler did answer (not every delay fell before Python's start)

@@ -1,5 +1,7 @@
 """The reproduction of the Simulations section: figure data checked against the simulator."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -101,3 +103,22 @@ def test_cli_reproduce_is_deterministic(tmp_path):
         assert (a / f"{name}.png").stat().st_size > 10_000
         assert (a / f"{name}.svg").read_text().startswith("<?xml")
     assert (a / "results.md").read_text().startswith("# Paper vs wormsym")
+
+
+def test_write_is_all_or_nothing_and_stays_in_out(rep, tmp_path):
+    from wormsym.model.params import ParameterError
+
+    out, outside = tmp_path / "out", tmp_path / "outside"
+    outside.mkdir()
+    (outside / "victim").write_text("precious")
+    first = reproduce.write(rep, out)
+    assert [p.rsplit("/", 1)[1] for p in first][-2:] == ["results.json", "results.md"]
+    assert sorted(os.listdir(out)) == sorted(p.rsplit("/", 1)[1] for p in first)
+    (out / "results.md").write_text("old table")
+    (out / "figure5.svg").unlink()
+    (out / "figure5.svg").symlink_to(outside / "victim")  # a later output: planted link
+    with pytest.raises(ParameterError, match="figure5.svg is a symbolic link .* refused"):
+        reproduce.write(rep, out, what="--out")
+    assert (outside / "victim").read_text() == "precious"
+    assert (out / "results.md").read_text() == "old table"  # the earlier outputs are kept
+    assert sorted(os.listdir(out)) == sorted(p.rsplit("/", 1)[1] for p in first)
