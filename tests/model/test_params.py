@@ -5,7 +5,14 @@ from fractions import Fraction
 
 import pytest
 
-from wormsym.model.params import Friction, GaitParameters, ParameterError, as_number
+from wormsym.model.params import (
+    Friction,
+    GaitParameters,
+    ParameterError,
+    as_number,
+    parse_number,
+    shorten,
+)
 
 GOOD = dict(T=10, f_bw=1, f_fw="1/10", f_u=5, L=10, T1="1/3", u1=5, v1=-7, Tmin=2)
 
@@ -43,3 +50,32 @@ def test_physical_constants(change, message):
 def test_friction_masses():
     with pytest.raises(ParameterError, match="m1 > 0"):
         Friction(f_fw=0.1, f_bw=1, m1=0)
+
+
+def test_shorten_keeps_messages_short():
+    assert shorten("abc") == "abc"
+    long = "1" * 20 + "x" + "2" * 4979
+    s = shorten(long)
+    assert len(s) <= 40 and s.startswith("1111") and s.endswith("2222 (5000 characters)")
+    assert shorten("a\nb  c") == "a b c"  # one line, always
+    assert shorten("x\n" * 30) == "x x x x ... x x x x (59 characters)"
+    assert shorten(10**5000) == "an integer of about 5000 digits"  # no int-string limit error
+    assert shorten(list(range(10**4)), 60).endswith("characters)")
+
+
+@pytest.mark.parametrize(
+    "text, needle",
+    [
+        ("1e-400", "= 1e-400 is out of range (underflow: zero or 2.2e-308"),
+        ("1e400", "= 1e400 is out of range (overflow"),
+        ("1e-999999999", "(underflow"),
+        ("1e999999999", "(overflow"),
+        ("1_000", "must be a number or a fraction like 9/4"),
+        ("\u0661", "ASCII digits"),
+        ("9" * 5000, "(5002 characters)"),
+    ],
+)
+def test_parse_number_names_the_rule_with_a_short_value(text, needle):
+    with pytest.raises(ParameterError) as exc:
+        parse_number("--x", text)
+    assert needle in str(exc.value) and len(str(exc.value)) < 150

@@ -11,8 +11,10 @@ from wormsym.simulate import PiecewiseConstant
 def test_force_validation():
     with pytest.raises(ParameterError, match="finite"):
         PiecewiseConstant((0, 1), (math.inf,))
-    with pytest.raises(ParameterError, match="increasing"):
+    with pytest.raises(ParameterError, match="increasing: break 2 = 1 is not after break 1 = 1$"):
         PiecewiseConstant((0, 1, 1), (1.0, 2.0))
+    with pytest.raises(ParameterError, match="shorter than a double resolves at this time scale"):
+        PiecewiseConstant((0.0, 5.0, 5.0 + 1e-300, 10.0), (1.0, 2.0, 3.0))
     with pytest.raises(ParameterError, match="n\\+1 breaks"):
         PiecewiseConstant((0, 1), (1.0, 2.0))
     assert isinstance(Friction(0.1, 1), Friction)

@@ -106,7 +106,9 @@ def shorten(text: object, width: int = 40) -> str:
     """``text`` (or its ``str``) for an error message: at most ``width`` characters.
 
     The one helper that keeps error lines short: a long value (a 5,000-digit number, a
-    huge list, a long path) is cut in the middle, ``"12345...67890 (5000 characters)"``.
+    huge list, a long path) is cut in the middle, ``"12345...67890 (5000 characters)"``;
+    text with line breaks is put on one line first; an int too long for ``str`` is
+    described by its size.
     """
     if isinstance(text, int) and not isinstance(text, bool) and text.bit_length() > 3000:
         return f"an integer of about {int(text.bit_length() * 0.30103)} digits"
