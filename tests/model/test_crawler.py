@@ -510,6 +510,15 @@ def test_nesting_and_counts_are_bounded_before_parsing(tmp_path, capsys):
     rc, out, err = _cli(["simulate", "--model", _write(tmp_path, text)], capsys)
     assert time.perf_counter() - t0 < 5
     _one_line_error(rc, out, err, f"more than {crawler.MAX_BRACKETS} arrays and tables")
+    # many keys or one long array: refused by the same count
+    for text in (
+        "".join(f"k{i} = 1\n" for i in range(crawler.MAX_VALUES + 1)),
+        "x = [" + "1, " * (crawler.MAX_VALUES + 1) + "]\n",
+    ):
+        t0 = time.perf_counter()
+        rc, out, err = _cli(["simulate", "--model", _write(tmp_path, text)], capsys)
+        assert time.perf_counter() - t0 < 5
+        _one_line_error(rc, out, err, f"more than {crawler.MAX_VALUES} keys and values")
     # and counted before any number is read (the segments here are not even numbers)
     segs = [["x", "y"]] * (crawler.MAX_SEGMENTS + 1)
     with pytest.raises(ParameterError, match=f"at most {crawler.MAX_SEGMENTS} segments in all"):
@@ -648,3 +657,7 @@ def test_any_model_file_is_a_result_or_one_line(tmp_path_factory, capsys):
             _one_line_error(rc, out, err)
 
     check()
+    import resource
+
+    # the memory budget: the peak of this whole process stays far below a runaway parse
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss < 3 * 2**20  # KiB

@@ -83,6 +83,10 @@ MAX_BLOCKS = 10_000
 #: At most this many arrays and tables in a model file, counted before parsing (every
 #: segment is one array; every ``[[block]]`` and ``[[actuator]]`` header two).
 MAX_BRACKETS = MAX_SEGMENTS + 4 * MAX_BLOCKS + 1000
+#: At most this many keys and values (``=`` and ``,``) in a model file, counted before
+#: parsing (two per segment, a few per block), so that 64 MiB of ``k = 1`` lines or of
+#: one long array is refused instead of parsed into millions of objects.
+MAX_VALUES = 2 * MAX_SEGMENTS + 10 * MAX_BLOCKS + 1000
 
 TOP_KEYS = ("name", "period", "description", "block", "actuator", "initial")
 BLOCK_KEYS = ("mass", "f_fw", "f_bw")
@@ -351,7 +355,7 @@ _SCAN = re.compile(
     r'|"(?:[^"\\\n]|\\.)*"'  # basic string
     r"|'[^'\n]*'"  # literal string
     r"|#[^\n]*"  # comment
-    r"|[\[\]{}]",
+    r"|[\[\]{},=]",
     re.DOTALL,
 )
 
@@ -360,14 +364,21 @@ def _prescan(text: str, where: str) -> None:
     """Refuse deep nesting and huge counts before ``tomllib`` builds anything.
 
     At most :data:`MAX_DEPTH` levels of arrays and inline tables (``tomllib`` recurses
-    per level) and :data:`MAX_BRACKETS` of them in all (a huge segment count would
-    become millions of objects). Strings and comments are skipped; the scan is linear
-    and stops at the first excess.
+    per level), :data:`MAX_BRACKETS` of them and :data:`MAX_VALUES` keys and values in
+    all (a huge segment count would become millions of objects). Strings and comments
+    are skipped; the scan is linear and stops at the first excess.
     """
-    depth = count = 0
+    depth = count = values = 0
     for m in _SCAN.finditer(text):
         c = m.group()
-        if c in "[{":
+        if c in ",=":
+            values += 1
+            if values > MAX_VALUES:
+                raise ParameterError(
+                    f"{where}: more than {MAX_VALUES} keys and values (a model has at most "
+                    f"{MAX_SEGMENTS} actuator segments and {MAX_BLOCKS} blocks)"
+                )
+        elif c in "[{":
             depth += 1
             count += 1
             if depth > MAX_DEPTH:
@@ -443,8 +454,9 @@ def read_model(path: str | Path) -> Crawler:
 
     Bounded work before any arithmetic: a regular file of at most
     :data:`MAX_FILE_BYTES`, nesting of at most :data:`MAX_DEPTH`, at most
-    :data:`MAX_BRACKETS` arrays and tables, then ``tomllib`` with every float kept as
-    its text, and numbers by the CLI's rules (:func:`_number`).
+    :data:`MAX_BRACKETS` arrays and tables and :data:`MAX_VALUES` keys and values, then
+    ``tomllib`` with every float kept as its text, and numbers by the CLI's rules
+    (:func:`_number`).
     """
     p = Path(path)
     where = f"model file {shorten(repr(str(p)), 60)}"
