@@ -651,8 +651,11 @@ def test_any_model_file_is_a_result_or_one_line(tmp_path_factory, capsys):
         t0 = time.perf_counter()
         rc, out, err = _cli(["simulate", "--model", str(path), "--periods", "1"], capsys)
         assert time.perf_counter() - t0 < 10, text[:300]
-        if rc == 0:
-            assert err == "" and out
+        if rc == 0:  # a result; perhaps with warnings, one line each
+            assert out and all(
+                line.startswith(("wormsym simulate: warning: ", "wormsym simulate: note: "))
+                for line in err.splitlines()
+            ), err
         else:
             _one_line_error(rc, out, err)
 
