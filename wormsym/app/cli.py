@@ -11,9 +11,11 @@ The error contract (tested by ``tests/app/test_cli_properties.py``):
 - ``--json`` prints finite numbers only (``allow_nan=False``); a value that is not
   finite is an error naming it;
 - a closed pipe (``wormsym evaluate --json | head -3``) ends quietly, exit 141;
+- a closed stdout (``>&-``, refused before any work) or a full one (``> /dev/full``) is
+  one line, exit 2; Ctrl-C at any moment is one line ``interrupted``, exit 130;
 - a RuntimeWarning is never shown: it is an internal error. An internal error (a bug,
-  not a bad input) is one line ``internal error: ...`` with exit 1
-  (``WORMSYM_TRACEBACK=1`` shows the traceback).
+  not a bad input) is one line ``internal error: ...`` naming the command to reproduce
+  it, with exit 1 (``WORMSYM_TRACEBACK=1`` shows the traceback).
 """
 
 from __future__ import annotations
