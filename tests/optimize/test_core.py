@@ -232,3 +232,15 @@ def test_numeric_optimize_imports_no_sympy():
         "assert 'sympy' not in sys.modules, 'sympy imported'"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+@pytest.mark.parametrize("fb", [1e-200, 1e150])
+def test_extreme_force_scales_scale_the_answer_exactly(fb):
+    """Forces near 1e-200 once gave a bound of 0 (underflow) and 'V exceeds the bound'."""
+    ref = optimize("speed", L=30.0, fast=True, paper=False, **PAPER)
+    res = optimize(
+        "speed", T=10.0, f_bw=fb, f_fw=0.1 * fb, f_u=5 * fb, L=30.0 * fb, fast=True, paper=False
+    )
+    assert math.isclose(res.value, ref.value * fb, rel_tol=1e-12)
+    assert math.isclose(res.bound, ref.bound * fb, rel_tol=1e-12)
+    assert res.status == ref.status and math.isclose(res.gap, ref.gap, rel_tol=1e-9)

@@ -707,7 +707,7 @@ def optimize(
             f"measured in the search's units (T = {SEARCH_T:g}, f_bw = 1; the motion scales "
             "exactly), re-simulated over 3 periods"
         )
-    bound = prob.bound()
+    bound = sc.value(prob, sp.bound())  # the bounds scale exactly (and never underflow)
     if problem == "energy":
         if not value >= bound * (1 - rtol):
             raise RuntimeError(
