@@ -234,9 +234,12 @@ def test_numeric_optimize_imports_no_sympy():
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
-@pytest.mark.parametrize("fb", [1e-200, 1e150])
+@pytest.mark.parametrize("fb", [2.0**-660, 2.0**500])
 def test_extreme_force_scales_scale_the_answer_exactly(fb):
-    """Forces near 1e-200 once gave a bound of 0 (underflow) and 'V exceeds the bound'."""
+    """Forces near 1e-200 once gave a bound of 0 (underflow) and 'V exceeds the bound'.
+
+    A power of two keeps every scaled input exact, so the search is the same one.
+    """
     ref = optimize("speed", L=30.0, fast=True, paper=False, **PAPER)
     res = optimize(
         "speed", T=10.0, f_bw=fb, f_fw=0.1 * fb, f_u=5 * fb, L=30.0 * fb, fast=True, paper=False
