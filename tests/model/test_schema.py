@@ -89,6 +89,9 @@ def test_the_model_file_error_cases(case, text, msg):
         ("inf", False, False),
         ("nan", False, False),
         ("", False, False),
+        ("\u0661\u0662", False, False),  # Arabic-Indic digits: the loader takes ASCII only
+        ("1_000", False, False),
+        ("1" * 1001, False, False),  # longer than the loader's 1000 characters
     ],
 )
 def test_number_strings_agree_with_the_loader(text, ok, positive):

@@ -28,9 +28,14 @@ if TYPE_CHECKING:
 #: the largest finite double (a TOML ``inf`` is beyond it)
 _MAX = 1.7976931348623157e308
 #: a number written as a string: an integer, a fraction ``p/q`` (``q != 0``) or a decimal
-NUMBER_PATTERN = r"^\s*[+-]?(\d+/0*[1-9]\d*|(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?)\s*$"
+NUMBER_PATTERN = (
+    r"^\s*[+-]?([0-9]+/0*[1-9][0-9]*|([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?)\s*$"
+)
 #: the same, positive (a non-zero digit before anything but zeros and the point)
-POSITIVE_PATTERN = r"^\s*\+?(?=[0.]*[1-9])(\d+/0*[1-9]\d*|(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?)\s*$"
+POSITIVE_PATTERN = (
+    r"^\s*\+?(?=[0.]*[1-9])"
+    r"([0-9]+/0*[1-9][0-9]*|([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?)\s*$"
+)
 #: the loader's rules that a JSON Schema cannot express
 BEYOND_SCHEMA = (
     "f_fw <= f_bw in every block",
@@ -38,6 +43,8 @@ BEYOND_SCHEMA = (
     "N - 1 actuator tables for N blocks",
     "initial.x and initial.v have one value per block",
     "a TOML nan is not a number",
+    "a number string's value lies in the range of a double (zero or 2.2e-308 to 1.8e308)",
+    "the file is a regular file of at most 64 MiB, nested at most 4 deep",
 )
 
 
@@ -46,13 +53,13 @@ def _number(positive: bool = False) -> dict:
         return {
             "anyOf": [
                 {"type": "number", "exclusiveMinimum": 0, "maximum": _MAX},
-                {"type": "string", "pattern": POSITIVE_PATTERN},
+                {"type": "string", "pattern": POSITIVE_PATTERN, "maxLength": 1000},
             ]
         }
     return {
         "anyOf": [
             {"type": "number", "minimum": -_MAX, "maximum": _MAX},
-            {"type": "string", "pattern": NUMBER_PATTERN},
+            {"type": "string", "pattern": NUMBER_PATTERN, "maxLength": 1000},
         ]
     }
 
