@@ -310,16 +310,16 @@ def evaluate_gait(
 ) -> dict:
     """The derived values at ``params`` as exact Fractions (and ``L_attainable``).
 
-    ``exact=True``: :func:`wormsym.export.exact.evaluate` (exact rationals); ``exact=False``:
+    ``exact=True``: :func:`wormsym.numeric.evaluate_exact` (exact rationals, the generated
+    evaluators, as :func:`wormsym.export.exact.evaluate`); ``exact=False``:
     the generated numeric evaluators (:func:`wormsym.numeric.evaluate_point`, always
     checked), their floats taken as Fractions.
     """
     p = _gait_parameters(params)
-    if exact:
-        from wormsym.export.exact import evaluate
-
-        return dict(evaluate(p, check=check, strict=strict))
     from wormsym import numeric
+
+    if exact:
+        return numeric.evaluate_exact(p.as_dict(), check=check, strict=strict)
     from wormsym.model.labels import unattainable_message
 
     if not check:

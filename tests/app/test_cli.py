@@ -573,3 +573,61 @@ def test_ctrl_c_at_any_moment_is_one_line_exit_130():
         if err:
             seen.add(err)
     assert seen  # the handler did answer (not every delay fell before Python's start)
+
+
+#: modules that only the verbs needing them may load (issue 19: a 0.3 s cold start)
+HEAVY = ("sympy", "scipy.optimize", "matplotlib", "casadi", "mujoco")
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["evaluate", *ARGS],
+        ["evaluate", "--json", *ARGS],
+        ["evaluate", "--exact", *ARGS],
+        ["simulate", *ARGS],
+        ["simulate", "--model", "inchworm", "--json"],
+        ["simulate", "--model", "three-piece", "--float"],
+        ["models"],
+        ["--help"],
+    ],
+    ids=lambda a: " ".join(a[:3]) if a[0] != "evaluate" else " ".join(a[:2]),
+)
+def test_light_verbs_import_no_heavy_module(argv):
+    """The light verbs run in a fresh interpreter without SymPy, scipy.optimize,
+    matplotlib, CasADi or MuJoCo in ``sys.modules`` (each is imported by the verbs that
+    use it); the verb succeeds, so the check is of a real run."""
+    code = (
+        "import contextlib, io, json, sys\n"
+        "from wormsym.app.cli import main\n"
+        "out, err = io.StringIO(), io.StringIO()\n"
+        "with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):\n"
+        "    try:\n"
+        "        rc = main(json.loads(sys.argv[1]))\n"
+        "    except SystemExit as exc:\n"
+        "        rc = exc.code\n"
+        f"print(json.dumps([rc, [m for m in {HEAVY!r} if m in sys.modules]]))\n"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", code, json.dumps(argv)], capture_output=True, text=True
+    )
+    assert r.returncode == 0, r.stderr
+    rc, loaded = json.loads(r.stdout.splitlines()[-1])
+    assert rc == 0
+    assert loaded == [], f"{' '.join(argv[:3])} imported {loaded}"
+
+
+def test_heavy_verbs_still_reach_their_modules():
+    """The check above can fail: ``wormsym optimize``'s module, imported as the verb
+    does, brings in scipy.optimize (so the lazy package import is what keeps the others
+    light, not a missing dependency)."""
+    code = (
+        "import sys\n"
+        "import wormsym.optimize\n"
+        "assert 'scipy.optimize' not in sys.modules\n"
+        "wormsym.optimize.optimize\n"
+        "print('scipy.optimize' in sys.modules)\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "True"

@@ -266,3 +266,44 @@ def test_readme_json_key_list_is_the_output():
     assert m, "README: the evaluate --json key list is missing"
     listed = re.findall(r"`([A-Za-z_0-9]+)`", m.group(1))
     assert listed == list(numeric.evaluate_point(**KW))
+
+
+EXACT_GOOD = dict(T=10, f_bw=1, f_fw=Fr(1, 10), f_u=5, L=10, T1=Fr(1, 3), u1=5, v1=-7, Tmin=2)
+
+
+@pytest.mark.parametrize(
+    "change",
+    [{"T1": 1}, {"u1": 1}, {"v1": -1}, {"Tmin": Fr(1, 2)}, {"f_u": 1}, {"f_fw": 0}, {"L": -1}],
+)
+def test_evaluate_exact_checks_as_the_derivation(change):
+    """``numeric.evaluate_exact`` (no SymPy: the generated bound evaluators) rejects an
+    infeasible point with the message of :func:`wormsym.derive.bounds.check_feasible`
+    substituting into the derived bound expressions."""
+    from wormsym.derive import bounds
+
+    kw = {**EXACT_GOOD, **change}
+    vals = {
+        exact.SYMBOL_OF[k]: sp.Rational(Fr(v).numerator, Fr(v).denominator) for k, v in kw.items()
+    }
+    with pytest.raises(ParameterError) as want:
+        bounds.check_feasible(vals)
+    with pytest.raises(ParameterError) as got:
+        numeric.evaluate_exact(kw)
+    assert str(got.value) == str(want.value)
+
+
+def test_evaluate_exact_is_exact_and_near_the_float_path():
+    """Fractions (a float input taken at its binary value), within TOL of the certified
+    float path, the same keys; ``strict`` raises for an unattainable L."""
+    got = numeric.evaluate_exact(KW)
+    flt = numeric.evaluate_point(**KW)
+    assert list(got) == list(flt)
+    for k, v in got.items():
+        if k == "L_attainable":
+            assert v is flt[k]
+            continue
+        assert isinstance(v, Fr)
+        assert abs(float(v) - flt[k]) <= numeric.TOL * abs(float(v)), k
+    assert got["P_u"] == exact.value("P_u", {k: Fr(v) for k, v in KW.items()})
+    with pytest.raises(ParameterError, match="eqn_excursion_compute_final_L"):
+        numeric.evaluate_exact({**KW, "L": 25.0}, strict=True)

@@ -147,13 +147,13 @@ def _numeric_values(p: GaitParameters, strict: bool) -> dict[str, object]:
 
 
 def _exact_values(p: GaitParameters, check: bool, strict: bool) -> dict[str, object]:
-    """:func:`wormsym.export.exact.evaluate`.
+    """:func:`wormsym.numeric.evaluate_exact` (no SymPy: a light start).
 
     With ``check=False`` it names an undefined quantity.
     """
-    from wormsym.export.exact import evaluate
+    from wormsym.numeric import evaluate_exact
 
-    return evaluate(p, check=check, strict=strict)  # type: ignore[return-value]
+    return evaluate_exact(p.as_dict(), check=check, strict=strict)  # type: ignore[return-value]
 
 
 def cmd_evaluate(ns: argparse.Namespace) -> int:
@@ -384,7 +384,7 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument(
         "--exact",
         action="store_true",
-        help="exact rational evaluation with SymPy (slower start); default: generated numpy",
+        help="exact rational evaluation (the generated Fraction evaluators); default: numpy",
     )
     e.add_argument(
         "--strict",

@@ -21,10 +21,10 @@ from functools import cache
 import sympy as sp
 from sympy.printing.str import StrPrinter
 
-from wormsym.derive import bounds, gait
+from wormsym.derive import gait
 from wormsym.export.catalog import catalog
 from wormsym.model.params import GaitParameters
-from wormsym.model.symbols import CODE_NAME, T3, L
+from wormsym.model.symbols import CODE_NAME, T3
 
 #: CLI/API name -> primary symbol
 SYMBOL_OF = {name: s for s, name in CODE_NAME.items()}
@@ -100,23 +100,6 @@ def _compiled() -> dict[str, object]:
     return out
 
 
-def _generated() -> dict[str, object]:
-    """``name -> function(**Fractions)``: the generated ``NAME_exact`` evaluators.
-
-    :mod:`wormsym.numeric.formulas` holds, for every catalogue formula, its exact
-    rational evaluator generated from the same derivation (a test fails when that file is
-    out of date, another that its names are the catalogue's); importing it costs no
-    derivation, so a fresh process (``wormsym simulate``) evaluates in milliseconds
-    instead of deriving everything first (about 30 s).
-    """
-    from wormsym.numeric import formulas as gen
-
-    def wrap(fn, args):
-        return lambda **kw: fn(*(kw["_" + a] for a in args))
-
-    return {name: wrap(getattr(gen, name + "_exact"), args) for name, args in gen.ARGS.items()}
-
-
 def value(name: str, params: dict[str, Fraction | int]) -> Fraction:
     """One catalogue formula in exact arithmetic (no feasibility check).
 
@@ -163,10 +146,12 @@ def evaluate(
     strict : bool, default False
         Also raise if ``L`` is outside the attainable interval ``[E_min, E_max]``.
     derived : bool, default False
-        ``False``: the generated exact evaluators (``_generated``, no derivation in
-        this process); ``True``: the catalogue expressions as derived, printed and
-        compiled here (runs the derivations once per process; an independent check of
-        the generated code). Both are exact; they agree wherever both are defined.
+        ``False``: the generated exact evaluators (``NAME_exact`` of
+        :mod:`wormsym.numeric.formulas`, no derivation in this process, no SymPy:
+        :func:`wormsym.numeric.evaluate_exact`); ``True``: the catalogue expressions as
+        derived, printed and compiled here (runs the derivations once per process; an
+        independent check of the generated code). Both are exact; they agree wherever
+        both are defined.
 
     Returns
     -------
@@ -174,33 +159,6 @@ def evaluate(
         ``name -> Fraction`` for every formula of the catalogue, and ``L_attainable``
         (a bool: ``E_min <= L <= E_max``).
     """
-    from wormsym.model.labels import unattainable_message
-    from wormsym.model.params import ParameterError
+    from wormsym.numeric import evaluate_exact
 
-    vals = exact_values(p)
-    args = {str(k): Fraction(int(v.p), int(v.q)) for k, v in vals.items()}
-    args = {"_" + CODE_NAME[s]: args[str(s)] for s in vals}
-    fns = _compiled() if derived else _generated()
-    if check:
-
-        def bound(name: str) -> sp.Rational:
-            q = Fraction(fns[name](**args))  # type: ignore[operator]
-            return sp.Rational(q.numerator, q.denominator)
-
-        bounds.check_feasible(vals, bound)
-    out: dict[str, Fraction | bool] = {}
-    for name, fn in fns.items():
-        if name.startswith("_"):
-            continue
-        try:
-            out[name] = Fraction(fn(**args))  # type: ignore[operator]
-        except ZeroDivisionError:
-            raise ParameterError(
-                f"{name} is undefined at this point: its formula divides by zero "
-                "(an infeasible point? see the STEP 4 conditions)"
-            ) from None
-    E_lo, E_hi, Lv = out["E_min"], out["E_max"], vals[L]
-    out["L_attainable"] = bool(E_lo <= Lv <= E_hi)  # type: ignore[operator]
-    if strict and not out["L_attainable"]:
-        raise ParameterError(unattainable_message(Lv, E_lo, E_hi))
-    return out
+    return evaluate_exact(p.as_dict(), check, strict, _compiled() if derived else None)

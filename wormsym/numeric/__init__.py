@@ -66,13 +66,20 @@ No floating-point warning reaches the caller.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from fractions import Fraction
 from numbers import Integral, Real
 
 import numpy as np
 
-from wormsym.model.labels import BOUND_LABEL, CONSTANT_RULES, ETA_MESSAGE, GAIT_BOUNDS
+from wormsym.model.labels import (
+    BOUND_LABEL,
+    CONSTANT_RULES,
+    ETA_MESSAGE,
+    GAIT_BOUNDS,
+    check_point,
+    unattainable_message,
+)
 from wormsym.model.params import GAIT_NAMES, ParameterError
 from wormsym.numeric import formulas as _gen
 
@@ -508,6 +515,80 @@ def evaluate_point(**kwargs) -> dict[str, float | bool]:
     }
 
 
+#: ``name -> function(**{"_" + parameter: Fraction})``: an exact evaluator per formula
+ExactFunctions = Mapping[str, Callable[..., object]]
+
+
+def _exact_functions() -> dict[str, Callable[..., object]]:
+    """The generated ``NAME_exact`` evaluators, called with ``_``-prefixed keywords."""
+
+    def wrap(fn: Callable[..., object], args: tuple[str, ...]) -> Callable[..., object]:
+        return lambda **kw: fn(*(kw["_" + a] for a in args))
+
+    return {name: wrap(getattr(_gen, name + "_exact"), a) for name, a in _gen.ARGS.items()}
+
+
+def evaluate_exact(
+    params: Mapping[str, int | float | Fraction],
+    check: bool = True,
+    strict: bool = False,
+    functions: ExactFunctions | None = None,
+) -> dict[str, Fraction | bool]:
+    """Every formula at one point in exact rational arithmetic (no SymPy, milliseconds).
+
+    Inputs are taken at their exact values (a float at its binary value), so each result
+    is the exact value of the derived formula; ``wormsym evaluate --exact`` and ``wormsym
+    simulate`` run here (:func:`wormsym.export.exact.evaluate` too).
+
+    Parameters
+    ----------
+    params : Mapping
+        ``{parameter name: int, float or Fraction}`` for all nine parameters.
+    check : bool, default True
+        Check the existence conditions of STEP 4 first, exactly
+        (:func:`wormsym.model.labels.check_point`, as
+        :func:`wormsym.derive.bounds.check_feasible`); an infeasible point raises
+        :class:`~wormsym.model.params.ParameterError` naming the violated bound.
+    strict : bool, default False
+        Also raise if ``L`` is outside the attainable interval ``[E_min, E_max]``.
+    functions : Mapping, optional
+        ``name -> function(**{"_" + parameter: Fraction})`` for every formula; default
+        the generated ``NAME_exact`` evaluators of :mod:`wormsym.numeric.formulas`.
+
+    Returns
+    -------
+    dict
+        ``name -> Fraction`` for every formula, and ``L_attainable`` (a bool).
+
+    Raises
+    ------
+    ParameterError
+        An infeasible point (with ``check``), a formula dividing by zero, or (with
+        ``strict``) an unattainable ``L``.
+    """
+    exact = {k: Fraction(v) for k, v in params.items()}
+    args = {"_" + k: exact[k] for k in PARAMS}
+    fns = _exact_functions() if functions is None else functions
+    if check:
+        check_point(exact, lambda name: Fraction(fns[name](**args)))  # type: ignore[arg-type]
+    out: dict[str, Fraction | bool] = {}
+    for name, fn in fns.items():
+        if name.startswith("_"):
+            continue
+        try:
+            out[name] = Fraction(fn(**args))  # type: ignore[arg-type]
+        except ZeroDivisionError:
+            raise ParameterError(
+                f"{name} is undefined at this point: its formula divides by zero "
+                "(an infeasible point? see the STEP 4 conditions)"
+            ) from None
+    E_lo, E_hi, Lv = out["E_min"], out["E_max"], exact["L"]
+    out["L_attainable"] = bool(E_lo <= Lv <= E_hi)  # type: ignore[operator]
+    if strict and not out["L_attainable"]:
+        raise ParameterError(unattainable_message(Lv, E_lo, E_hi))
+    return out
+
+
 __all__ = [
     "ARGS",
     "LABELS",
@@ -517,6 +598,7 @@ __all__ = [
     "FEAS_REL",
     "L_attainable",
     "evaluate_all",
+    "evaluate_exact",
     "evaluate_point",
     "violations",
     *NAMES,

@@ -9,10 +9,45 @@ are in :mod:`wormsym.optimize.bounds`, proved in its docstring and in the book c
 derived in :mod:`wormsym.optimize.symbolic`.
 """
 
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING
+
 from wormsym.optimize.bounds import energy_floor, kappa, max_excursion, speed_bound, v_max
-from wormsym.optimize.core import OptimizeResult, optimize, paper_class
-from wormsym.optimize.problem import Gait, Problem, admissible, measure
-from wormsym.optimize.relay import RelayGait, relay
+from wormsym.optimize.relay import RelayGait, relay  # both light (the standard library)
+
+if TYPE_CHECKING:  # the names below load on first use (PEP 562): ``wormsym optimize``'s
+    # parser (:mod:`wormsym.optimize.command`) is built by every CLI start, and
+    # :mod:`wormsym.optimize.core` pulls in ``scipy.optimize`` (~0.6 s)
+    from wormsym.optimize.core import OptimizeResult, optimize, paper_class
+    from wormsym.optimize.problem import Gait, Problem, admissible, measure
+
+_LAZY = {
+    "OptimizeResult": "core",
+    "optimize": "core",
+    "paper_class": "core",
+    "Gait": "problem",
+    "Problem": "problem",
+    "admissible": "problem",
+    "measure": "problem",
+}
+
+
+def __getattr__(name: str) -> object:
+    """Import the public names on first use (PEP 562), so the package itself is light."""
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    """The public names, loaded or not."""
+    return sorted(set(globals()) | set(_LAZY))
+
 
 __all__ = [
     "Gait",

@@ -29,7 +29,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from wormsym.model.params import Friction, ParameterError
 from wormsym.simulate.chain import STATE_NAMES, Block, _as_blocks, _as_vector
@@ -165,6 +164,8 @@ def _integrate_chain(
     method: str,
 ) -> list[Stretch]:
     """:func:`integrate_chain` without its float-range guard."""
+    from scipy.integrate import solve_ivp  # here: the exact route's start stays light
+
     n = len(masses)
     m = np.asarray(masses, dtype=float)
     ff = np.asarray(f_fw, dtype=float)

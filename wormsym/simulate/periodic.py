@@ -6,7 +6,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import root
 
 from wormsym.model.params import Friction, ParameterError
 from wormsym.simulate.result import SimulationResult
@@ -98,6 +97,8 @@ def periodic_orbit(
         if res <= tol * max(1.0, float(np.max(np.abs(w)))):
             break
     if res > tol * max(1.0, float(np.max(np.abs(w)))):
+        from scipy.optimize import root  # here: scipy.optimize costs ~0.5 s to import
+
         sol = root(lambda z: pmap(z)[0] - z, w, method="hybr", tol=tol)
         w = sol.x
         it += sol.nfev
