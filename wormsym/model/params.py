@@ -9,11 +9,19 @@ from __future__ import annotations
 import math
 import re
 import sys
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, fields
 from fractions import Fraction
 from numbers import Real
+from typing import Any
 
-from wormsym.model.labels import CONSTANT_RULES, ETA_MESSAGE
+from wormsym.model.labels import (
+    BOUND_LABEL,
+    CONSTANT_RULES,
+    ETA_MESSAGE,
+    GAIT_BOUNDS,
+    show_number,
+)
 
 Number = int | float | Fraction
 
@@ -302,3 +310,55 @@ class GaitParameters:
 
 
 assert tuple(f.name for f in fields(GaitParameters)) == GAIT_NAMES  # one order
+
+
+def check_point(
+    values: Mapping[str, Any], bound: Callable[[str], Any], zero: Any = 0
+) -> dict[str, tuple[Any, Any]]:
+    """Raise :class:`~wormsym.model.params.ParameterError` unless an exact point is feasible.
+
+    The rules are :data:`~wormsym.model.labels.CONSTANT_RULES` and then
+    :data:`~wormsym.model.labels.GAIT_BOUNDS` (the gait variables
+    in the order ``T1, u1, v1, Tmin``); the error names the violated rule or bound (its
+    paper label) and gives the feasible interval. Exact numbers of any type that compares
+    exactly (:class:`~fractions.Fraction`, SymPy rationals):
+    :func:`wormsym.derive.bounds.check_feasible` and :func:`wormsym.numeric.evaluate_exact`
+    both check here.
+
+    Parameters
+    ----------
+    values : Mapping
+        ``{parameter name: exact value}`` for all nine parameters.
+    bound : callable
+        ``name -> exact value`` of the bound formulas of the ``GAIT_BOUNDS`` at the point.
+    zero : number, default 0
+        The lower bound of ``T1``, in the type of the returned intervals.
+
+    Returns
+    -------
+    dict
+        ``variable -> (lower bound, upper bound)`` for ``T1, u1, v1, Tmin``.
+    """
+    ops = {">": lambda a, b: a > b, ">=": lambda a, b: a >= b, "!=": lambda a, b: a != b}
+    for left, rel, right, name in CONSTANT_RULES:
+        a = values[left]
+        b = values[right] if isinstance(right, str) else right
+        if not ops[rel](a, b):
+            raise ParameterError(ETA_MESSAGE if name == ETA_MESSAGE else f"{name} is violated")
+    iv: dict[str, tuple[Any, Any]] = {}
+    for var, _needs, lo_name, hi_name, open_ in GAIT_BOUNDS:
+        lo = zero if lo_name is None else bound(lo_name)
+        hi = bound(hi_name)
+        iv[var] = (lo, hi)
+        x = values[var]
+        ok = (lo < x < hi) if open_ else (lo <= x <= hi)
+        if not ok:
+            if lo > hi:
+                where = f"the interval is empty ([{show_number(lo)}, {show_number(hi)}])"
+            else:
+                br = "()" if open_ else "[]"
+                where = f"feasible interval {br[0]}{show_number(lo)}, {show_number(hi)}{br[1]}"
+            raise ParameterError(
+                f"{BOUND_LABEL[var]} is violated: {var} = {show_number(x)}; {where}"
+            )
+    return iv

@@ -77,10 +77,9 @@ from wormsym.model.labels import (
     CONSTANT_RULES,
     ETA_MESSAGE,
     GAIT_BOUNDS,
-    check_point,
     unattainable_message,
 )
-from wormsym.model.params import GAIT_NAMES, ParameterError
+from wormsym.model.params import GAIT_NAMES, ParameterError, check_point
 from wormsym.numeric import formulas as _gen
 
 PARAMS: tuple[str, ...] = GAIT_NAMES
@@ -546,7 +545,7 @@ def evaluate_exact(
         ``{parameter name: int, float or Fraction}`` for all nine parameters.
     check : bool, default True
         Check the existence conditions of STEP 4 first, exactly
-        (:func:`wormsym.model.labels.check_point`, as
+        (:func:`wormsym.model.params.check_point`, as
         :func:`wormsym.derive.bounds.check_feasible`); an infeasible point raises
         :class:`~wormsym.model.params.ParameterError` naming the violated bound.
     strict : bool, default False
