@@ -21,8 +21,9 @@ from itertools import product
 import sympy as sp
 
 from wormsym.derive import boundary, gait
-from wormsym.derive.calculus import tidy
-from wormsym.model.labels import BOUND_LABEL, CONSTANT_RULES, ETA_MESSAGE, GAIT_BOUNDS, show_number
+from wormsym.derive.calculus import linear_root, tidy
+from wormsym.model.labels import GAIT_BOUNDS
+from wormsym.model.params import check_point
 from wormsym.model.symbols import CODE_NAME, T1, T2, T3, Tmin, f_bw, f_fw, f_u, u1, v1
 
 _SYMBOL = {name: s for s, name in CODE_NAME.items()}
@@ -46,8 +47,7 @@ def _sign(expr: sp.Expr) -> int:
 def solve_linear(margin: sp.Expr, var: sp.Symbol) -> tuple[str, sp.Expr]:
     """Solve ``margin >= 0`` (linear in ``var``) as ``('>=', r)`` or ``('<=', r)``."""
     coeff = sp.diff(margin, var)
-    x = sp.Symbol("x", real=True)  # no positivity: the root may be 0 or negative
-    root = tidy(sp.solve(margin.subs(var, x), x)[0])
+    root = tidy(linear_root(margin, var))  # the root may be 0 or negative
     return (">=" if _sign(coeff) > 0 else "<=", root)
 
 
@@ -181,9 +181,6 @@ def bound_exprs() -> dict[str, sp.Expr]:
     }
 
 
-_VAR = {"T1": T1, "u1": u1, "v1": v1, "Tmin": Tmin}
-
-
 def feasible_intervals(values: dict[sp.Symbol, sp.Expr]) -> dict[str, Interval]:
     """Numeric feasible intervals of ``T1``, ``u1``, ``v1``, ``Tmin`` at a parameter point.
 
@@ -235,34 +232,11 @@ def check_feasible(
     dict
         The feasible intervals (see :func:`feasible_intervals`).
     """
-    from wormsym.model.params import ParameterError
-
     if bound is None:
         ex = bound_exprs()
 
         def bound(name: str) -> sp.Expr:
             return sp.sympify(ex[name]).subs(values)
 
-    ops = {">": lambda a, b: a > b, ">=": lambda a, b: a >= b, "!=": lambda a, b: a != b}
-    for left, rel, right, name in CONSTANT_RULES:
-        a = values[_SYMBOL[left]]
-        b = values[_SYMBOL[right]] if isinstance(right, str) else right
-        if not ops[rel](a, b):
-            raise ParameterError(ETA_MESSAGE if name == ETA_MESSAGE else f"{name} is violated")
-    iv: dict[str, Interval] = {}
-    for var, _needs, lo_name, hi_name, open_ in GAIT_BOUNDS:
-        lo = sp.Integer(0) if lo_name is None else bound(lo_name)
-        hi = bound(hi_name)
-        iv[var] = (lo, hi)
-        x = values[_VAR[var]]
-        ok = (lo < x < hi) if open_ else (lo <= x <= hi)
-        if not ok:
-            if lo > hi:
-                where = f"the interval is empty ([{show_number(lo)}, {show_number(hi)}])"
-            else:
-                br = "()" if open_ else "[]"
-                where = f"feasible interval {br[0]}{show_number(lo)}, {show_number(hi)}{br[1]}"
-            raise ParameterError(
-                f"{BOUND_LABEL[var]} is violated: {var} = {show_number(x)}; {where}"
-            )
-    return iv
+    named = {CODE_NAME[k]: v for k, v in values.items()}
+    return check_point(named, bound, zero=sp.Integer(0))

@@ -26,12 +26,47 @@ def tidy(expr: sp.Expr) -> sp.Expr:
     the integrals ``J_H, J_Ga, J_Gb, J_I``; each coefficient, divided by the common
     denominator, is factored (``cancel``/``collect``/``factor``, no ``simplify``).
     """
-    expr = sp.cancel(sp.together(sp.sympify(expr)))
+    given = sp.sympify(expr)
+    expr = sp.cancel(given)
     num, den = sp.fraction(expr)
     if den.free_symbols & set(_TIDY_VARS):
-        return sp.factor(expr)
+        # the factorisation is unique, so factor the expression as given: a product of
+        # factored pieces (``lambda_L (T1 - sigma_H)``) is factored piece by piece, not
+        # re-factored from its expansion (seconds for p_H and p_I)
+        return sp.factor(given)
     parts = sp.collect(sp.expand(num), list(_TIDY_VARS), evaluate=False)
     return sp.Add(*(mono * sp.factor(coeff / den) for mono, coeff in parts.items()))
+
+
+def linear_root(expr: sp.Expr, x: sp.Symbol) -> sp.Expr:
+    """The root of ``expr = 0``, a rational expression whose numerator is linear in ``x``.
+
+    ``-c0 / c1`` from the numerator's coefficients (what ``sp.solve`` returns, without
+    its simplification of the whole expression).
+
+    Raises
+    ------
+    ValueError
+        If the numerator is not of degree 1 in ``x``, or the denominator has ``x`` (the
+        root might make it vanish).
+    """
+    num, den = sp.fraction(sp.together(sp.sympify(expr)))
+    if den.has(x):
+        raise ValueError(f"the denominator has {x}: {den}")
+    poly = sp.Poly(sp.expand(num), x)
+    if poly.degree() != 1:
+        raise ValueError(f"not linear in {x}: {num}")
+    c1, c0 = poly.all_coeffs()
+    return -c0 / c1
+
+
+def poly_integral(expr: sp.Expr, x: sp.Symbol, a: sp.Expr, b: sp.Expr) -> sp.Expr:
+    """``int_a^b expr dx`` for ``expr`` polynomial in ``x``: the antiderivative's difference.
+
+    The same value as ``sp.integrate(expr, (x, a, b))`` without its general machinery.
+    """
+    prim = sp.Poly(sp.expand(expr), x).integrate().as_expr()
+    return prim.xreplace({x: sp.sympify(b)}) - prim.xreplace({x: sp.sympify(a)})
 
 
 def _poly_in(expr: sp.Expr, fn_t: sp.Expr) -> sp.Poly:

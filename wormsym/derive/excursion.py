@@ -13,7 +13,7 @@ from functools import cache
 import sympy as sp
 
 from wormsym.derive import boundary, gait
-from wormsym.derive.calculus import integrate_piece, tidy
+from wormsym.derive.calculus import integrate_piece, linear_root, tidy
 from wormsym.model.symbols import H1, JH, JI, G_end, JGa, JGb, L, Tmin
 
 #: ``int_{t3}^{t4} I dt - int_{t1}^{t2} H dt`` (the combination fixed by ``E = L``)
@@ -70,7 +70,7 @@ def derive() -> ExcursionResult:
     E = sp.expand(2 * (-(i1 + i2a) + (i2b + i3)))
     h = sp.expand((E - 2 * (JI - JH) + 2 * (JGa - JGb)) / 2)
     assert not h.has(JI, JH, JGa, JGb), h
-    dih = sp.solve(sp.Eq(E.subs(JI, D_IH + JH), L), D_IH)[0]
+    dih = linear_root(E.subs(JI, D_IH + JH) - L, D_IH)  # E is linear in J_I
     return ExcursionResult(
         v_t2=bc.v_t2,
         v_t3=bc.v_t3,

@@ -18,7 +18,7 @@ from functools import cache
 import sympy as sp
 
 from wormsym.derive import boundary, excursion, gait, performance
-from wormsym.derive.calculus import tidy
+from wormsym.derive.calculus import linear_root, poly_integral, tidy
 from wormsym.derive.excursion import D_IH
 from wormsym.model.symbols import JH, JI, T2, JGa, JGb, T, Tmin, f_bw, f_u, tau1, tau2
 
@@ -86,8 +86,8 @@ def _range_in_Tmin(expr: sp.Expr, upper: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
     """``Tmin`` interval on which ``0 <= expr <= upper``; ``expr - upper`` linear in Tmin."""
     slope = sp.cancel(sp.diff(expr - upper, Tmin))
     slope0 = sp.cancel(sp.diff(expr, Tmin))
-    a = sp.solve(expr, Tmin)[0]
-    b = sp.solve(expr - upper, Tmin)[0]
+    a = linear_root(expr, Tmin)
+    b = linear_root(expr - upper, Tmin)
     # with f_u > f_bw: expr increases in Tmin; expr - upper increases in Tmin
     assert sp.ask(sp.Q.positive(slope0.subs(f_u, f_bw + sp.Symbol("e", positive=True))))
     assert sp.ask(sp.Q.positive(slope.subs(f_u, f_bw + sp.Symbol("e", positive=True))))
@@ -108,9 +108,9 @@ def derive() -> OptimalResult:
     dur = gait.durations()
     T2e = dur[T2]
     # phase 1: lambda1 = tau1 - s > 0 first -> f_bw on [0, tau1], f_u on [tau1, Tmin]
-    tau1_e = sp.solve(sp.Eq(f_bw * tau1 + f_u * (Tmin - tau1), b.G_mid), tau1)[0]
+    tau1_e = linear_root(f_bw * tau1 + f_u * (Tmin - tau1) - b.G_mid, tau1)
     # phase 2: lambda2 = s - (Tmin + tau2) < 0 first -> f_u on [Tmin, Tmin+tau2]
-    tau2_e = sp.solve(sp.Eq(f_u * tau2 + f_bw * (T2e - Tmin - tau2), b.G_end - b.G_mid), tau2)[0]
+    tau2_e = linear_root(f_u * tau2 + f_bw * (T2e - Tmin - tau2) - (b.G_end - b.G_mid), tau2)
     tau1_e, tau2_e = tidy(tau1_e), tidy(tau2_e)
     r1 = _range_in_Tmin(tau1_e, Tmin)
     r2 = _range_in_Tmin(tau2_e, T2e - Tmin)
@@ -125,8 +125,8 @@ def derive() -> OptimalResult:
     g2 = f_bw * tau1_e + f_u * (s - tau1_e)
     g3 = b.G_mid + f_u * (s - Tmin)
     g4 = b.G_mid + f_u * tau2_e + f_bw * (s - Tmin - tau2_e)
-    JGa_e = sp.integrate(g1, (s, 0, tau1_e)) + sp.integrate(g2, (s, tau1_e, Tmin))
-    JGb_e = sp.integrate(g3, (s, Tmin, Tmin + tau2_e)) + sp.integrate(g4, (s, Tmin + tau2_e, T2e))
+    JGa_e = poly_integral(g1, s, 0, tau1_e) + poly_integral(g2, s, tau1_e, Tmin)
+    JGb_e = poly_integral(g3, s, Tmin, Tmin + tau2_e) + poly_integral(g4, s, Tmin + tau2_e, T2e)
     JGa_e, JGb_e = tidy(JGa_e), tidy(JGb_e)
     perf = performance.derive()
     W_T = tidy(perf.W_T_L.subs({JGa: JGa_e, JGb: JGb_e}))
@@ -268,9 +268,9 @@ def _J_one_arc(length: sp.Expr, sigma: sp.Expr, p: sp.Expr) -> sp.Expr:
     x2 = f_bw * s + k * (s - p)
     x3 = f_bw * s + k * sigma
     return sp.expand(
-        sp.integrate(x1, (s, 0, p))
-        + sp.integrate(x2, (s, p, p + sigma))
-        + sp.integrate(x3, (s, p + sigma, length))
+        poly_integral(x1, s, 0, p)
+        + poly_integral(x2, s, p, p + sigma)
+        + poly_integral(x3, s, p + sigma, length)
     )
 
 
@@ -300,7 +300,9 @@ def attainable() -> AttainableResult:
     pH, pI = lam * (T1 - sH), (1 - lam) * (T3e - sI)
     D_lam = JIp.subs(p_arc, pI) - JHp.subs(p_arc, pH)
     D_need = e.D_IH.subs({JGa: op.J_Ga, JGb: op.J_Gb})
-    lam_e = tidy(sp.solve(sp.Eq(D_lam, D_need), lam)[0])
+    # D_lam is linear in lam (J is linear in the arc's position): one root, taken from
+    # the coefficients (sp.solve simplified the large expression: ~40 % of derive's time)
+    lam_e = tidy(linear_root(D_lam - D_need, lam))
     return AttainableResult(
         sigma_H=sH,
         sigma_I=sI,

@@ -225,9 +225,10 @@ class Derivation:
 
     def subs(self, mapping: Mapping) -> Derivation:
         """Every expression with ``mapping`` substituted (e.g. solved unknowns)."""
+        simultaneous = _is_simultaneous(mapping)
 
         def sb(e):
-            return sp.sympify(e).subs(mapping)
+            return substitute(e, mapping, simultaneous)
 
         return replace(
             self,
@@ -769,6 +770,41 @@ def infer(
     return Assumption(tuple(rows), tuple(extrema)), tuple(vel)
 
 
+def _is_simultaneous(mapping: Mapping) -> bool:
+    """Symbols as keys and no key in a value: ``subs`` and ``xreplace`` then agree."""
+    keys = set(mapping)
+    return all(isinstance(k, sp.Symbol) for k in keys) and not any(
+        sp.sympify(v).free_symbols & keys for v in mapping.values()
+    )
+
+
+def substitute(expr: sp.Expr, mapping: Mapping, simultaneous: bool | None = None) -> sp.Expr:
+    """``expr.subs(mapping)``, as ``xreplace`` where that is the same substitution.
+
+    With symbols as keys and no key in a value, the sequential ``subs`` and the
+    simultaneous ``xreplace`` give the same expression (both rebuild each node with its
+    new arguments), but ``subs`` compares every rebuilt node with the old one
+    structurally (``Basic.is_same``), quadratic in the size of the expression: on the
+    large closed forms of the extensions that was most of ``wormsym derive``'s time.
+
+    Parameters
+    ----------
+    expr : sympy.Expr
+        The expression (sympified).
+    mapping : Mapping
+        ``{old: new}``.
+    simultaneous : bool, optional
+        The result of :func:`_is_simultaneous` for ``mapping`` if known (computed once
+        for many expressions).
+    """
+    e = sp.sympify(expr)
+    if simultaneous is None:
+        simultaneous = _is_simultaneous(mapping)
+    if simultaneous:
+        return e.xreplace({k: sp.sympify(v) for k, v in mapping.items()})
+    return e.subs(mapping)
+
+
 def solve_chain(steps: Sequence[tuple[sp.Expr, sp.Symbol]]) -> dict[sp.Symbol, sp.Expr]:
     """Solve equations one unknown at a time, each linear in its unknown.
 
@@ -783,7 +819,7 @@ def solve_chain(steps: Sequence[tuple[sp.Expr, sp.Symbol]]) -> dict[sp.Symbol, s
     """
     sol: dict[sp.Symbol, sp.Expr] = {}
     for expr, x in steps:
-        num = sp.numer(sp.together(sp.sympify(expr).subs(sol)))
+        num = sp.numer(sp.together(substitute(expr, sol)))
         poly = sp.Poly(sp.expand(num), x)
         if poly.degree() != 1:
             raise ParameterError(f"the equation for {x} is not linear in it: {num}")
