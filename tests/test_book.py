@@ -115,12 +115,14 @@ def _load(browser, url):
     )
 
 
+@pytest.mark.slow
 def test_book_outputs_exist(built):
     index, report = built[0], built[1]
     assert index.exists() and report.exists()
     assert report.stat().st_size > 100_000  # the executed report embeds its figures
 
 
+@pytest.mark.slow
 def test_every_page_in_the_browser(server, browser):
     base, html = server
     names = pages(html)
@@ -188,6 +190,7 @@ return out;
 """
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("width", [1280, 800])
 def test_formulas_and_tables_fit(server, browser, width):
     """Every typeset formula and every table fits the text column (and its table cell)."""
@@ -205,6 +208,7 @@ def test_formulas_and_tables_fit(server, browser, width):
         browser.set_window_size(1280, 900)
 
 
+@pytest.mark.slow
 def test_figures_are_in_the_simulations_chapter(server, browser):
     base, _ = server
     browser.get(f"{base}/derivations/07-simulations.html")
@@ -215,6 +219,7 @@ def test_figures_are_in_the_simulations_chapter(server, browser):
 _URL = re.compile(r"""(?:src|href|content|action|data-[\w-]+)\s*=\s*["']\s*(?:https?:)?//""", re.I)
 
 
+@pytest.mark.slow
 def test_no_external_url_in_built_pages(built):
     """No built page names an external URL in an attribute or an inline script/style."""
     html = built[0].parent
@@ -288,6 +293,7 @@ def _type(browser, key, value):
     browser.execute_script("return new Promise(r => requestAnimationFrame(() => r()))")
 
 
+@pytest.mark.slow
 def test_explore_page(server, browser):
     """Sliders and typed values against wormsym.numeric at the placed point (1e-9)."""
     import numpy as np
@@ -353,6 +359,7 @@ def test_explore_page(server, browser):
         _type(browser, key, st4["q"][key])  # back to a feasible point
 
 
+@pytest.mark.slow
 def test_a_failing_cell_fails_the_build(tmp_path):
     """The book's own configuration turns a cell error into a failed build."""
     _need_book()
@@ -464,6 +471,7 @@ def test_changelog_names_this_release():
     assert "## 0.1.0" in text and "issue 13" in text
 
 
+@pytest.mark.slow
 def test_cite_page_is_generated(built):
     page = (built[0].parent / "book" / "cite.html").read_text()
     from wormsym.app.book import citation
@@ -486,6 +494,7 @@ def pdf(built):
     return pypdf.PdfReader(str(out))
 
 
+@pytest.mark.slow
 def test_pdf(pdf):
     text = "\n".join(page.extract_text() or "" for page in pdf.pages)
     assert len(pdf.pages) >= 30, len(pdf.pages)

@@ -158,6 +158,7 @@ def _optimal_arcs(p):
     return half_period_arcs(values, prm, "optimal")
 
 
+@pytest.mark.slow
 @given(attainable_points)
 def test_complete_optimal_force_simulated(p):
     """(a) The complete optimal force: periodic orbit, E(T) = L, the mode sequence and

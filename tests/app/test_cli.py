@@ -33,6 +33,7 @@ ARGS = [
 ]
 
 
+@pytest.mark.slow
 def test_derive_prints_results_and_register(capsys):
     assert main(["derive"]) == 0
     out = capsys.readouterr().out

@@ -505,6 +505,7 @@ def test_export_bad_out_is_one_line_before_any_work(tmp_path_factory, lang, kind
     assert sorted(os.listdir()) == cwd_before, "export wrote into the current folder"
 
 
+@pytest.mark.slow
 @slow(1)  # one sampled language per run: a valid export takes seconds (all: export/test_languages)
 @given(st.sampled_from(LANGS), st.sampled_from(["new", "existing folder"]))
 def test_export_writes_a_sampled_language(tmp_path_factory, lang, kind):

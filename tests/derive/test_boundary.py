@@ -1,5 +1,6 @@
 """STEP 1 boundary conditions against the exact simulation."""
 
+import pytest
 import sympy as sp
 from direct import t
 from gaits import points, simulated_gait
@@ -16,6 +17,7 @@ def _at(pcs, time, attr):
     raise AssertionError(time)
 
 
+@pytest.mark.slow
 @given(points)
 def test_boundary_by_direct_integration(p):
     """With the derived H, G, I end values the physics gives x2'(t2) = 0, x1'(t3) = 0,

@@ -44,6 +44,7 @@ def _constant_gait(p):
 fr = st.integers(-4, 20).map(lambda k: R(k, 16))
 
 
+@pytest.mark.slow
 @given(fr, fr, fr, fr)
 def test_bounds_by_sampling(r1, ru, rv, rt):
     """Over a box that reaches outside the feasible set: check_feasible accepts a point

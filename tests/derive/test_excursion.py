@@ -1,5 +1,6 @@
 """E(T) and h against the exact simulation."""
 
+import pytest
 import sympy as sp
 from direct import d_extrema, simulate
 from gaits import (
@@ -25,6 +26,7 @@ def _J(p, segs=None):
     return {JH: j["J_H"], JGa: j["J_Ga"], JGb: j["J_Gb"], JI: j["J_I"]}
 
 
+@pytest.mark.slow
 @given(points)
 def test_excursion_by_direct_integration(p):
     """E = max d - min d of the simulated period equals the derived E(T); the extrema

@@ -88,6 +88,7 @@ def _simulate(segments, masses, frictions, w0):
     return X, work, max(d_samples) - min(d_samples), w, x
 
 
+@pytest.mark.slow
 @settings(max_examples=2)
 @given(
     st.sampled_from([R(9, 10), R(1), R(6, 5)]),
@@ -130,6 +131,7 @@ def _point(mass2, tmax=2):
     return [1, mass2, R(1, 10), 1, R(1, 10), 1, 10, R(1, 3), R(1, 3), 2, tmax, 3, -4]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mass2", [R(9, 10), R(3, 2)])
 def test_periodic_tmax_repeats_d_exactly(mass2):
     """T_max traded for "no drift": both blocks advance equally (independent integrator)."""
@@ -153,6 +155,7 @@ def test_periodic_tmax_repeats_d_exactly(mass2):
     assert r.period_error == 0
 
 
+@pytest.mark.slow
 def test_mass_ratio_sweep_with_and_without_periodic_d():
     plain = ext.mass_ratio_sweep([0.8, 1.3, 2.0])
     tuned = ext.mass_ratio_sweep([0.8, 1.3, 2.0], periodic_d=True)

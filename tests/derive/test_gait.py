@@ -1,5 +1,6 @@
 """Periodic gait: T2, T3 against an exact simulation of the two-block equations."""
 
+import pytest
 import sympy as sp
 from direct import merged_modes, t
 from gaits import initial_velocities, points, simulated_gait
@@ -13,6 +14,7 @@ from wormsym.paper import printed
 R = sp.Rational
 
 
+@pytest.mark.slow
 @given(points)
 def test_T3_from_sequence(p):
     """The simulated modes are 1..6 with durations T1, T2, T3, T1, T2, T3, and periodic."""

@@ -51,6 +51,7 @@ def _G_at(arcs, s):
     return sum(c * (min(b, s) - a) for a, b, c in arcs if a < s)
 
 
+@pytest.mark.slow
 @given(points)
 def test_tau_by_direct_integration(p):
     """The bang-bang F of eqn_optimal_G (as derived) drives the physics through the
@@ -149,6 +150,7 @@ def _check_Tmin_opt(p) -> bool:
     return interior
 
 
+@pytest.mark.slow
 @given(points)
 def test_Tmin_opt_minimises_P_u(p):
     _check_Tmin_opt(p)

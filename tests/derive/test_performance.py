@@ -1,5 +1,6 @@
 """STEP 2: X, V, the work and the energy balance against the exact simulation."""
 
+import pytest
 import sympy as sp
 from direct import d_extrema, integral
 from gaits import gait_integrals, points, simulated_gait
@@ -37,6 +38,7 @@ def test_X_by_direct_integration(p):
     assert pf.V.subs(p.vals) == X / p[T]
 
 
+@pytest.mark.slow
 @given(points)
 def test_work_by_direct_integration(p):
     """The paper's W = int f v dt over a period equals the derived W_{T,T1} (with the
@@ -54,6 +56,7 @@ def test_work_by_direct_integration(p):
     assert sp.simplify(pf.W_T_L.subs(vals).subs(J) - W) == 0
 
 
+@pytest.mark.slow
 @given(points)
 def test_energy_balance(p):
     """Physics: actuator work int f (x2' - x1') = friction dissipation over a period (the

@@ -107,6 +107,7 @@ def test_work_identical():
     assert zero(d.work_total - sum(d.dissipation))
 
 
+@pytest.mark.slow
 def test_excursion_identical():
     d, s = paper_gait()
     e = excursion.derive()
@@ -121,6 +122,7 @@ def test_block_mode_mass_m_reduces_to_paper_modes():
         assert sp.expand(g[c].vdot - m[c].vdot) == 0
 
 
+@pytest.mark.slow
 def test_infer_finds_the_paper_modes_at_a_point():
     d, s = paper_gait()
     R = sp.Rational

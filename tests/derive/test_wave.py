@@ -26,7 +26,7 @@ def zero(e):
     return sp.cancel(sp.together(e)) == 0
 
 
-@pytest.mark.parametrize("n", range(2, 7))
+@pytest.mark.parametrize("n", [2, 3, *(pytest.param(n, marks=pytest.mark.slow) for n in (4, 5, 6))])
 def test_closed_forms_by_hand_and_by_simulation(n):
     d = wave.derive(n)
     a = A / (n - 1)
@@ -41,6 +41,7 @@ def test_closed_forms_by_hand_and_by_simulation(n):
     assert c.closed["X"] > 0 and c.closed["E"][0] > 0
 
 
+@pytest.mark.slow
 @given(
     push=st.fractions(F(1, 2), F(9, 10), max_denominator=50),
     slot=st.fractions(F(1, 2), F(2), max_denominator=16),

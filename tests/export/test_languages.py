@@ -180,6 +180,7 @@ def c_lib(exported):
     return ctypes.CDLL(str(lib))
 
 
+@pytest.mark.slow
 def test_c_through_ctypes(exported, c_lib):
     so = c_lib
     d = exported / "c"
@@ -197,6 +198,7 @@ def _nine(kw, conv=float):
     return [conv(kw[k]) for k in numeric.PARAMS]
 
 
+@pytest.mark.slow
 def test_c_conditions(conditions, c_lib):
     """wormsym_violation, _violation_label, _feasible, _attainable against numeric."""
     pts, want = conditions
@@ -240,6 +242,7 @@ def fortran_lib(exported):
     return ctypes.CDLL(str(lib))
 
 
+@pytest.mark.slow
 def test_fortran_interfaces_compile(exported, fortran_lib):
     """A program that includes wormsym.h (the interfaces) and calls the new functions."""
     d = exported / "fortran"
@@ -255,6 +258,7 @@ def test_fortran_interfaces_compile(exported, fortran_lib):
     )
 
 
+@pytest.mark.slow
 def test_fortran_conditions(conditions, fortran_lib):
     """wormsym_violation, _feasible, _attainable (integer functions) against numeric."""
     pts, want = conditions
@@ -273,6 +277,7 @@ def test_fortran_conditions(conditions, fortran_lib):
     assert [call("feasible", kw) for kw in pts] == [int(c == 0) for c in codes]
 
 
+@pytest.mark.slow
 def test_fortran_through_ctypes(exported, fortran_lib):
     so = fortran_lib
     for f in catalog.catalog():
@@ -284,6 +289,7 @@ def test_fortran_through_ctypes(exported, fortran_lib):
             _compare(f.name, fn(*args), getattr(numeric, f.name)(**kw))
 
 
+@pytest.mark.slow
 def test_octave_files_run(exported):
     octave = shutil.which("octave-cli") or shutil.which("octave")
     if not octave:
@@ -314,6 +320,7 @@ def _octave_number(x):
     return {"nan": "NaN", "inf": "Inf", "-inf": "-Inf"}.get(repr(x), repr(x))
 
 
+@pytest.mark.slow
 def test_octave_conditions(exported, conditions):
     """wormsym_violation ([code, label]), _feasible, _attainable against numeric, point by
     point and once element-wise on arrays of all the points."""
@@ -368,6 +375,7 @@ def test_python_conditions(conditions):
     assert gen.FEAS_REL == numeric.FEAS_REL
 
 
+@pytest.mark.slow
 def test_headers_state_the_domain(exported):
     """Each export's header states the validity domain and the code table; each formula
     has a comment or docstring with its meaning, paper label and inputs."""
@@ -413,6 +421,7 @@ def _node(d, script):
     return json.loads(out.stdout)
 
 
+@pytest.mark.slow
 def test_javascript_under_node(exported):
     d = exported / "javascript"
     pts = json.dumps(POINTS)
@@ -433,6 +442,7 @@ def test_javascript_under_node(exported):
     assert res["__violations"] == [None] * len(POINTS)
 
 
+@pytest.mark.slow
 def test_javascript_feasible_and_attainable(exported, conditions):
     """violation (its code and label), feasible and attainable against numeric."""
     pts, want = conditions
@@ -453,6 +463,7 @@ def test_javascript_feasible_and_attainable(exported, conditions):
     assert [r[2] for r in res] == [c == 0 for c in codes]
 
 
+@pytest.mark.slow
 def test_javascript_conditions_match_numeric(exported):
     """Each input condition, broken on purpose: JS names the condition numeric raises."""
     from wormsym.model.params import ParameterError
@@ -488,6 +499,7 @@ def test_javascript_conditions_match_numeric(exported):
         assert str(err.value).startswith(got["label"]), (str(err.value), got["label"])
 
 
+@pytest.mark.slow
 def test_julia_structure_only(exported):
     """Julia cannot be installed here (not in the reachable registries): structure only."""
     text = (exported / "julia" / "wormsym.jl").read_text()
@@ -499,6 +511,7 @@ def test_julia_structure_only(exported):
     assert len(re.findall(r"^end$", text, re.M)) == len(names)
 
 
+@pytest.mark.slow
 def test_latex_document(exported):
     text = (exported / "latex" / "wormsym_formulas.tex").read_text()
     assert text.count(r"\begin{dmath*}") == text.count(r"\end{dmath*}") == len(catalog.catalog())
@@ -508,6 +521,7 @@ def test_latex_document(exported):
     assert r"\begin{document}" in text and r"\end{document}" in text
 
 
+@pytest.mark.slow
 def test_json_records_round_trip(exported):
     recs = json.loads((exported / "json" / "wormsym_formulas.json").read_text())
     assert [r["name"] for r in recs] == [f.name for f in catalog.catalog()]
@@ -574,6 +588,7 @@ def _placed_points(T):
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("T", ["10", "1/1000"])
 def test_javascript_violation_band_is_numerics(exported, T):
     """violation(p) of the export and numeric agree at +-1e-13 and +-1e-11 (relative) of
@@ -613,6 +628,7 @@ DEGENERATE["Tmin"] = 1.0
 GUARDED = ("p_H", "p_I", "lambda_L")
 
 
+@pytest.mark.slow
 def test_guarded_formulas_at_a_degenerate_band(exported, c_lib):
     """C and Octave return numeric's values (0) where the band is one value, not NaN."""
     from fractions import Fraction

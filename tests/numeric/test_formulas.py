@@ -34,6 +34,7 @@ def test_every_catalogue_formula_has_an_evaluator():
     assert set(numeric.NAMES) == {f.name for f in catalog.catalog()}
 
 
+@pytest.mark.slow
 @given(points)
 def test_numeric_equals_exact_rational_evaluation(p):
     kw = {CODE_NAME[s]: float(v) for s, v in p.vals.items()}

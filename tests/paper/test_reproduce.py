@@ -94,6 +94,7 @@ def test_results_table(rep):
         assert r["explanation"]
 
 
+@pytest.mark.slow
 def test_cli_reproduce_is_deterministic(tmp_path):
     a, b = tmp_path / "a", tmp_path / "b"
     assert main(["reproduce", "--out", str(a)]) == 0

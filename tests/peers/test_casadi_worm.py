@@ -7,6 +7,8 @@ import pytest
 
 from wormsym.optimize import bounds
 
+pytestmark = pytest.mark.slow  # a peer (CasADi/MuJoCo): pytest -m "not slow" skips it
+
 casadi = pytest.importorskip("casadi", reason="casadi is missing (install the peers extra)")
 
 from wormsym.peers.casadi_worm import solve  # noqa: E402

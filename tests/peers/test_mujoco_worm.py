@@ -10,6 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+pytestmark = pytest.mark.slow  # a peer (CasADi/MuJoCo): pytest -m "not slow" skips it
+
 mujoco = pytest.importorskip("mujoco", reason="MuJoCo is an optional peer (pip install '.[peers]')")
 
 from wormsym.peers.mujoco_worm import DEFAULT, Setting, compare, model_xml, reference, run  # noqa: E402

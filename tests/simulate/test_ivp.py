@@ -79,6 +79,7 @@ def test_ivp_matches_exact_at_the_readme_point(kind):
         assert summary(r2, 10.0)["E"] == pytest.approx(28, abs=IVP_TOL)
 
 
+@pytest.mark.slow
 @given(points, st.sampled_from(["constant", "optimal"]))
 def test_ivp_matches_exact_on_random_gaits(p, kind):
     """Random feasible points, both designs (bang-bang G: f_bw arcs at the threshold)."""
