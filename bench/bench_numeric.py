@@ -1,7 +1,12 @@
 """Benchmarks of the generated evaluators (ratios measured in one run).
 
 1. P_u on a 1000 x 1000 grid of (T1, Tmin): ``wormsym.numeric.P_u`` (validation
-   included) vs hand-written numpy of the same formula. Goal: <= 1.5x.
+   included) vs hand-written numpy of the same formula. Goal: <= 2x (issue 19). Not met
+   yet: the certified path costs the generated ``P_u_bound`` kernel (the value and its
+   error bound: about 3.5x the hand formula alone) plus the exact STEP 4 checks of
+   ``Tmin`` against its two bounds on the full grid; the coarse first tier (bounds from
+   the inputs' largest magnitudes, per-entry bounds only where that does not certify)
+   took it from about 8.5x to about 5x.
 2. Per point: ``wormsym.numeric.P_u`` vs SymPy ``subs``/``evalf`` of the derived
    expression on a sample of points. Goal: >= 1e4x faster per point.
 3. ``wormsym evaluate`` cold start as a whole process. Goal: < 1 s.
@@ -56,6 +61,23 @@ def timeit(fn, repeat=7):
     return statistics.median(ts)
 
 
+def pu_grid(n: int = 1000) -> dict:
+    """The section-1 grid: keyword arguments of ``numeric.P_u`` (T1 x Tmin, feasible)."""
+    T1 = (np.linspace(0.05, 0.95, n) * numeric.T1_hi(**C))[:, None]
+    u1 = 7.0
+    lo = numeric.Tmin_lo(**C, T1=T1, u1=u1)
+    hi = numeric.Tmin_hi(**C, T1=T1, u1=u1)
+    Tmin = lo + np.linspace(0, 1, n)[None, :] * (hi - lo)
+    return dict(**C, T1=T1, u1=u1, Tmin=Tmin)
+
+
+def pu_ratio(n: int = 1000, repeat: int = 7) -> tuple[float, float]:
+    """``(certified numeric.P_u, hand-written numpy)`` median seconds on the grid."""
+    kw = pu_grid(n)
+    np.testing.assert_allclose(numeric.P_u(**kw), hand_P_u(**kw), rtol=1e-12)
+    return timeit(lambda: numeric.P_u(**kw), repeat), timeit(lambda: hand_P_u(**kw), repeat)
+
+
 def main() -> None:
     n = 1000
     T1 = (np.linspace(0.05, 0.95, n) * numeric.T1_hi(**C))[:, None]
@@ -76,7 +98,7 @@ def main() -> None:
     print(f"   generated kernel, no validation: {t_gen_nocheck * 1e3:8.2f} ms")
     print(f"   hand-written numpy:              {t_hand * 1e3:8.2f} ms")
     print(
-        f"   ratio validated/hand = {t_gen / t_hand:.2f}x (goal <= 1.5x); "
+        f"   ratio validated/hand = {t_gen / t_hand:.2f}x (goal <= 2x); "
         f"kernel/hand = {t_gen_nocheck / t_hand:.2f}x"
     )
 

@@ -308,3 +308,41 @@ def test_evaluate_exact_is_exact_and_near_the_float_path():
     assert got["P_u"] == exact.value("P_u", {k: Fr(v) for k, v in KW.items()})
     with pytest.raises(ParameterError, match="eqn_excursion_compute_final_L"):
         numeric.evaluate_exact({**KW, "L": 25.0}, strict=True)
+
+
+def test_two_tiers_agree_with_the_entries_on_large_grids():
+    """On grids above ``_COARSE_MIN`` entries (the coarse first tier runs), values are
+    within TOL of the exact formula also where the coarse bound cannot certify (near
+    ``eta = 1``: second tier and exact fallback), and the bound checks decide as the
+    per-entry path does on small slices, including entries exactly on and just beyond a
+    bound."""
+    assert numeric._COARSE_MIN <= 64 * 64
+    base = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=28.0)
+    for c in (base, {**base, "f_u": 1.0 + 1e-7}):
+        n = 64
+        T1 = (np.linspace(0.05, 0.95, n) * numeric.T1_hi(**c))[:, None]
+        u1 = 0.5 * (numeric.u1_lo(**c, T1=T1) + numeric.u1_hi(**c, T1=T1))
+        lo, hi = numeric.Tmin_lo(**c, T1=T1, u1=u1), numeric.Tmin_hi(**c, T1=T1, u1=u1)
+        r = np.linspace(-0.01, 1.01, n)[None, :]
+        r[0, 1], r[0, -2] = 0.0, 1.0  # exactly on the bounds (within rounding)
+        Tmin = lo + r * (hi - lo)
+        kw = dict(**c, T1=T1, u1=u1, Tmin=Tmin)
+        bad = numeric.violations(**kw)
+        assert bad.any() and not bad.all()
+        for i in range(0, n, 9):  # small slices: the per-entry path
+            assert np.array_equal(
+                bad[i], numeric.violations(**{**kw, "T1": T1[i], "u1": u1[i], "Tmin": Tmin[i]})
+            )
+        got = numeric.P_u(**kw, invalid="nan")
+        assert np.array_equal(np.isnan(got), bad)
+        for i, j in [(0, 1), (5, 30), (63, 62), (31, 2), (17, 47)]:
+            if bad[i, j]:
+                continue
+            point = {
+                **{k: Fr(v) for k, v in c.items()},
+                "T1": Fr(T1[i, 0]),
+                "u1": Fr(u1[i, 0]),
+                "Tmin": Fr(Tmin[i, j]),
+            }
+            want = exact.value("P_u", {**point, "v1": 0})
+            assert abs(Fr(got[i, j]) - want) <= Fr(numeric.TOL) * abs(want), (c, i, j)

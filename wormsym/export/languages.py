@@ -248,6 +248,16 @@ def _exact_body(value: sp.Expr, xp: _ExactPrinter) -> list[str]:
     raise NotImplementedError("a Piecewise without a final True branch")
 
 
+#: the docstring of every generated ``NAME_bound``
+_BOUND_DOC = (
+    "The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default "
+    "``|x|``).\n\n    The bound only grows with each ``A_x`` (the error model's "
+    "polynomials on absolute values), so\n    ``A = {x: max |x|}`` gives a valid, coarser "
+    "bound at the price of a few array operations\n    (the first tier of "
+    ":mod:`wormsym.numeric`)."
+)
+
+
 def python_source() -> str:
     """The numpy module of evaluators (text).
 
@@ -296,12 +306,21 @@ def python_source() -> str:
         body += ["", f"def {f.name}({args}):", f'    """{_py_doc(f)}"""']
         body += [f"    {s} = {pr.doprint(v)}" for s, v in reps]
         body += [f"    return {pr.doprint(red)}", ""]
+        # the bound's |value| is the computed value's (not a second evaluation of it)
+        absv = sp.Symbol("abs_value")
+        bound = bound.xreplace({sp.Abs(value): absv})
         reps, (red, err) = sp.cse([value, bound], symbols=sp.numbered_symbols("x"))
-        used = sorted(bound.free_symbols - value.free_symbols, key=str)
-        body += ["", f"def {f.name}_bound({args}):", f'    """{f.name} and its error bound."""']
-        body += [f"    {a} = numpy.abs({a.name[2:]})" for a in used]
+        used = sorted(bound.free_symbols - value.free_symbols - {absv}, key=str)
+        body += ["", f"def {f.name}_bound({args}, A=None):", f'    """{_BOUND_DOC}"""']
+        body += [
+            f"    {a} = numpy.abs({a.name[2:]}) if A is None else A[{a.name[2:]!r}]" for a in used
+        ]
         body += [f"    {s} = {pr.doprint(v)}" for s, v in reps]
-        body += [f"    return {pr.doprint(red)}, {pr.doprint(err)}", ""]
+        if err.has(absv):
+            body += [f"    value = {pr.doprint(red)}", f"    {absv} = abs(value)"]
+            body += [f"    return value, {pr.doprint(err)}", ""]
+        else:
+            body += [f"    return {pr.doprint(red)}, {pr.doprint(err)}", ""]
         body += ["", f"def {f.name}_exact({args}):", f'    """{f.name}, exact."""']
         body += _exact_body(value, xp) + [""]
     lines += ["#: the input exponent range of each NAME_bound", "SAFE_EXPONENT = {"]

@@ -95,6 +95,8 @@ TOL = 1e-10
 FEAS_REL = 1e-12
 _U = 2.0**-53
 _TINY = 2.0**-1000  # a margin for comparisons that costs nothing above underflow
+#: below this many entries the coarse first tier is skipped (it saves nothing there)
+_COARSE_MIN = 4096
 
 
 class _Inputs:
@@ -127,6 +129,66 @@ class _Inputs:
         for m in bad:
             self.bad = self.bad | m
         self._exp: dict[str, np.ndarray] = {}
+        self._range: dict[str, tuple[float, int]] = {}
+        #: for a subset (:meth:`subset`): the flat indices into the parent's shape
+        self.origin: tuple[np.ndarray, tuple] | None = None
+
+    def subset(self, flat: np.ndarray) -> _Inputs:
+        """The entries at the flat indices ``flat`` of the broadcast shape, as 1-D inputs.
+
+        The second tier of the certified evaluation runs on such a subset: the few entries
+        that the coarse bound (:func:`_fast` with ``coarse=True``) does not decide.
+        """
+        idx = np.unravel_index(flat, self.shape)  # no copy of the broadcast arrays
+
+        def pick(v: np.ndarray) -> np.ndarray:
+            return np.broadcast_to(v, self.shape)[idx]
+
+        sub = object.__new__(_Inputs)
+        sub.a = {k: pick(v) for k, v in self.a.items()}
+        sub.exact = {k: None if v is None else pick(v) for k, v in self.exact.items()}
+        sub.shape = (len(flat),)
+        sub.bad = pick(self.bad)
+        sub._exp, sub._range = {}, {}
+        sub.origin = (flat, self.shape)
+        return sub
+
+    def where(self, idx: tuple) -> tuple:
+        """``idx`` as an index of the caller's arrays (a subset maps back to its parent)."""
+        if self.origin is None:
+            return idx
+        flat, shape = self.origin
+        return tuple(int(i) for i in np.unravel_index(int(flat[idx[0]]), shape))
+
+    def magnitude(self, k: str) -> tuple[float, int]:
+        """``(max |x|, the largest |binary exponent| of a nonzero entry)`` of parameter ``k``."""
+        if k not in self._range:
+            a = np.abs(self.a[k])
+            top = float(np.max(a)) if a.size else 0.0
+            low = float(np.min(a, where=a > 0, initial=np.inf)) if a.size else np.inf
+            e = max(
+                abs(int(np.frexp(top)[1])) if top > 0 else 0,
+                abs(int(np.frexp(low)[1])) if math.isfinite(low) else 0,
+            )
+            self._range[k] = (top, e)
+        return self._range[k]
+
+    def coarse(self, name: str) -> dict[str, float] | None:
+        """``{k: max |x_k|}`` for the coarse bound of ``name``, or ``None``.
+
+        ``None`` where it cannot apply: an input outside the exponent range that
+        ``SAFE_EXPONENT`` guards, or too few entries for the two tiers to pay.
+        """
+        if int(np.prod(self.shape)) < _COARSE_MIN:
+            return None
+        safe = _gen.SAFE_EXPONENT[name]
+        out = {}
+        for k in ARGS[name]:
+            top, e = self.magnitude(k)
+            if e >= safe:
+                return None
+            out[k] = top
+        return out
 
     def has(self, *ks: str) -> bool:
         return all(k in self.a for k in ks)
@@ -235,12 +297,22 @@ def _describe(mask: np.ndarray, inp: _Inputs, keys) -> str:
     return f"{', '.join(parts)}{where} ({n} entr{'y' if n == 1 else 'ies'})"
 
 
-def _fast(name: str, inp: _Inputs) -> tuple[np.ndarray, np.ndarray]:
-    """The float value and its absolute error bound (``inf`` where not guaranteed)."""
+def _fast(
+    name: str, inp: _Inputs, coarse: dict[str, float] | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """The float value and its absolute error bound (``inf`` where not guaranteed).
+
+    With ``coarse`` (:meth:`_Inputs.coarse`: every input within the exponent range, and
+    its largest magnitude) the bound is computed from those magnitudes instead of each
+    entry's: valid (the bound grows with each ``|x|``), coarser, and a few array
+    operations instead of the full error expression.
+    """
     args = [inp.a[k] for k in ARGS[name]]
     with np.errstate(all="ignore"):
-        v, e = getattr(_gen, name + "_bound")(*args)
+        v, e = getattr(_gen, name + "_bound")(*args, A=coarse)
         v, e = np.asarray(v, dtype=float), np.asarray(e, dtype=float)
+        if coarse is not None:  # every input is in the exponent range (checked)
+            return v, np.where(np.isfinite(v) & np.isfinite(e), e, np.inf)
         safe = _gen.SAFE_EXPONENT[name]
         ok = np.ones((), dtype=bool)
         for k in ARGS[name]:
@@ -266,7 +338,28 @@ def _entries(mask: np.ndarray, shape: tuple) -> list[tuple]:
 
 
 def _value(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
-    """The certified value of a formula, exact where the float bound does not certify."""
+    """The certified value of a formula, exact where the float bound does not certify.
+
+    Two tiers: the coarse bound (:func:`_fast` with the inputs' largest magnitudes)
+    certifies most entries at the cost of a few array operations; the others get the
+    entry's own running error bound, and exact arithmetic where that does not certify.
+    """
+    coarse = inp.coarse(name)
+    if coarse is None:
+        return _value_entries(name, inp, raise_)
+    v, e = _fast(name, inp, coarse)
+    with np.errstate(all="ignore"):
+        redo = ~(np.isfinite(v) & (e <= TOL * np.abs(v))) & ~inp.bad
+    out = np.array(np.broadcast_to(v, inp.shape), dtype=float)
+    out[np.broadcast_to(inp.bad, inp.shape)] = np.nan
+    if np.any(redo):
+        flat = np.flatnonzero(np.broadcast_to(redo, inp.shape))
+        out.ravel()[flat] = _value_entries(name, inp.subset(flat), raise_)
+    return out
+
+
+def _value_entries(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
+    """:func:`_value` with each entry's own error bound (the second tier)."""
     v, e = _fast(name, inp)
     with np.errstate(all="ignore"):
         redo = ~(np.isfinite(v) & (e <= TOL * np.abs(v))) & ~inp.bad
@@ -274,7 +367,8 @@ def _value(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
     out[np.broadcast_to(inp.bad, inp.shape)] = np.nan
     for idx in _entries(redo, inp.shape):
         q = _exact_at(name, inp, idx)
-        where = f" at index {idx}" if idx else ""
+        at = inp.where(idx)
+        where = f" at index {at}" if at else ""
         # raised with invalid="nan" too: NaN marks exactly what violations() flags (a
         # violated condition or a non-finite input), and neither of these is one
         if q is None:
@@ -314,7 +408,53 @@ def _sign_vs(inp: _Inputs, x: np.ndarray, xkey: str, name: str, band: bool = Tru
     With ``band``, ``|x - bound| <= FEAS_REL max(|x|, |bound|)`` counts as on the bound
     (``0``); without it only exact equality does. The float value decides where its error
     bound leaves no doubt, exact arithmetic elsewhere.
+
+    Two tiers, as :func:`_value`: one margin for all entries from the largest magnitudes
+    (``|x|``, ``|bound|`` and the coarse error bound) decides the entries far from the
+    bound or well inside the band in a few array operations; the rest are decided by
+    :func:`_sign_entries` (each entry's own margin, then exact arithmetic).
     """
+    coarse = inp.coarse(name)
+    if coarse is None or np.ndim(x) == 0:
+        return _sign_entries(inp, x, xkey, name, band)
+    v, e = _fast(name, inp, coarse)
+    with np.errstate(all="ignore"):
+        top_x = inp.magnitude(xkey)[0]
+        known = np.isfinite(e)  # (e is inf where v is not finite): decided per entry
+        av = np.abs(v)
+        top_v = float(np.max(av, where=known, initial=0.0))
+        top_e = float(np.max(e, where=known, initial=0.0))
+        m = 8 * _U * (top_x + top_v) + 2 * top_e + _TINY  # >= every entry's margin
+        d = np.subtract(x, v)
+        ad = np.abs(d)
+        if band:
+            low = float(np.min(av, where=known, initial=np.inf)) if np.any(known) else 0.0
+            B_top = FEAS_REL * max(top_x, top_v)
+            B_low = FEAS_REL * low  # <= FEAS_REL max(|x|, |bound|) at every entry
+            far = np.greater(ad, B_top + m)
+            inside = np.less(ad, B_low - m) if B_low > m else np.zeros((), dtype=bool)
+            undecided = ~(far | inside)
+        else:
+            far = np.greater(ad, m)
+            undecided = ~far
+        undecided = (undecided | ~known) & ~inp.bad
+        far &= known
+        s = np.array(far, dtype=np.int8)
+        np.negative(s, out=s, where=np.asarray(d < 0))
+    if not math.isfinite(m):  # no usable margin: every entry on its own
+        return _sign_entries(inp, x, xkey, name, band)
+    if np.any(undecided):
+        flat = np.flatnonzero(np.broadcast_to(undecided, inp.shape))
+        sub = inp.subset(flat)
+        s = np.array(np.broadcast_to(s, inp.shape))
+        s.ravel()[flat] = _sign_entries(sub, sub.a[xkey], xkey, name, band)
+    return s
+
+
+def _sign_entries(
+    inp: _Inputs, x: np.ndarray, xkey: str, name: str, band: bool = True
+) -> np.ndarray:
+    """:func:`_sign_vs` with each entry's own margin (the second tier)."""
     v, e = _fast(name, inp)
     rel = FEAS_REL if band else 0.0
     with np.errstate(all="ignore"):  # in place where possible: full grids are large

@@ -272,10 +272,14 @@ def T2(T, f_bw, f_fw):
     return (1/2)*T*(f_bw - f_fw)/(f_bw + f_fw)
 
 
-def T2_bound(T, f_bw, f_fw):
-    """T2 and its error bound."""
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
+def T2_bound(T, f_bw, f_fw, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
     x0 = f_bw - f_fw
     x1 = f_bw + f_fw
     x2 = T*x0/x1
@@ -294,17 +298,21 @@ def T3(T, f_bw, f_fw, T1):
     return (T*f_fw - T1*x0)/x0
 
 
-def T3_bound(T, f_bw, f_fw, T1):
-    """T3 and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
+def T3_bound(T, f_bw, f_fw, T1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
     x0 = f_bw + f_fw
-    x1 = x0**(-1.0)
-    x2 = T*f_fw
-    x3 = -T1*x0 + x2
-    return x1*x3, 2*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (6.6613381477509442e-16*A_T*A_f_fw + 6.6613381477509442e-16*A_T1*(A_f_bw + A_f_fw))/abs(x3) + 6.66133814775094e-16)*abs(x1*(T1*x0 - x2))
+    x1 = T*f_fw - T1*x0
+    value = x1/x0
+    abs_value = abs(value)
+    return value, 2*abs_value*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (6.6613381477509442e-16*A_T*A_f_fw + 6.6613381477509442e-16*A_T1*(A_f_bw + A_f_fw))/abs(x1) + 6.66133814775094e-16)
 
 
 def T3_exact(T, f_bw, f_fw, T1):
@@ -319,10 +327,14 @@ def c1(u1, v1):
     return -u1 - v1
 
 
-def c1_bound(u1, v1):
-    """c1 and its error bound."""
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def c1_bound(u1, v1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     return -u1 - v1, 6.6613381477509412e-16*A_u1 + 6.6613381477509412e-16*A_v1
 
 
@@ -338,12 +350,16 @@ def c2(T, f_bw, f_fw, u1):
     return (1/2)*(-T*f_fw*(f_bw - f_fw) + 4*u1*x0)/x0
 
 
-def c2_bound(T, f_bw, f_fw, u1):
-    """c2 and its error bound."""
-    A_T = numpy.abs(T)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_u1 = numpy.abs(u1)
+def c2_bound(T, f_bw, f_fw, u1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw + f_fw
     x1 = x0**(-1.0)
     x2 = T*f_fw*(f_bw - f_fw) - 4*u1*x0
@@ -365,20 +381,24 @@ def c3(T, f_bw, f_fw, u1, v1):
     return (T*f_bw*f_fw + u1*x1 + v1*x1)/x0
 
 
-def c3_bound(T, f_bw, f_fw, u1, v1):
-    """c3 and its error bound."""
-    A_T = numpy.abs(T)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def c3_bound(T, f_bw, f_fw, u1, v1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
-    x1 = x0**(-1.0)
-    x2 = T*f_bw*f_fw
-    x3 = -x0
-    x4 = u1*x0 + v1*x0 - x2
-    x5 = 7.7715611723761017e-16*A_f_bw + 7.7715611723761017e-16*A_f_fw
-    return x1*(u1*x3 + v1*x3 + x2), 2*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (7.7715611723761017e-16*A_T*A_f_bw*A_f_fw + A_u1*x5 + A_v1*x5)/abs(x4) + 6.66133814775094e-16)*abs(x1*x4)
+    x1 = T*f_bw*f_fw
+    x2 = -x0
+    x3 = 7.7715611723761017e-16*A_f_bw + 7.7715611723761017e-16*A_f_fw
+    value = (u1*x2 + v1*x2 + x1)/x0
+    abs_value = abs(value)
+    return value, 2*abs_value*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (7.7715611723761017e-16*A_T*A_f_bw*A_f_fw + A_u1*x3 + A_v1*x3)/abs(u1*x0 + v1*x0 - x1) + 6.66133814775094e-16)
 
 
 def c3_exact(T, f_bw, f_fw, u1, v1):
@@ -394,12 +414,16 @@ def H_end(f_bw, T1, u1, v1):
     return -T1*f_bw - u1 - v1
 
 
-def H_end_bound(f_bw, T1, u1, v1):
-    """H_end and its error bound."""
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def H_end_bound(f_bw, T1, u1, v1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     return -T1*f_bw - u1 - v1, 1.3322676295501888e-15*A_T1*A_f_bw + 1.3322676295501888e-15*A_u1 + 1.3322676295501888e-15*A_v1
 
 
@@ -416,13 +440,17 @@ def G_end(T, f_bw, f_fw, T1, u1):
     return (1/2)*(-T*f_fw*x1 + 2*T1*x0*x1 + 4*u1*x0)/x0
 
 
-def G_end_bound(T, f_bw, f_fw, T1, u1):
-    """G_end and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_u1 = numpy.abs(u1)
+def G_end_bound(T, f_bw, f_fw, T1, u1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw + f_fw
     x1 = f_bw - f_fw
     x2 = -T*f_fw*x1 + 2*T1*x0*x1 + 4*u1*x0
@@ -444,12 +472,16 @@ def G_mid(f_bw, f_fw, T1, u1):
     return (1/2)*T1*(f_bw - f_fw) + u1
 
 
-def G_mid_bound(f_bw, f_fw, T1, u1):
-    """G_mid and its error bound."""
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_u1 = numpy.abs(u1)
+def G_mid_bound(f_bw, f_fw, T1, u1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     return (1/2)*T1*(f_bw - f_fw) + u1, 7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_u1
 
 
@@ -466,22 +498,26 @@ def I_end(T, f_bw, f_fw, T1, u1, v1):
     return (T*f_bw*f_fw - T1*f_bw*x0 + u1*x1 + v1*x1)/x0
 
 
-def I_end_bound(T, f_bw, f_fw, T1, u1, v1):
-    """I_end and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def I_end_bound(T, f_bw, f_fw, T1, u1, v1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
-    x1 = x0**(-1.0)
-    x2 = T*f_bw*f_fw
-    x3 = T1*f_bw*x0
-    x4 = -x0
-    x5 = u1*x0 + v1*x0 - x2 + x3
-    x6 = 1.1102230246251577e-15*A_f_bw + 1.1102230246251577e-15*A_f_fw
-    return x1*(u1*x4 + v1*x4 + x2 - x3), 2*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.1102230246251577e-15*A_T*A_f_bw*A_f_fw + A_T1*A_f_bw*x6 + A_u1*x6 + A_v1*x6)/abs(x5) + 6.66133814775094e-16)*abs(x1*x5)
+    x1 = T*f_bw*f_fw
+    x2 = T1*f_bw*x0
+    x3 = -x0
+    x4 = 1.1102230246251577e-15*A_f_bw + 1.1102230246251577e-15*A_f_fw
+    value = (u1*x3 + v1*x3 + x1 - x2)/x0
+    abs_value = abs(value)
+    return value, 2*abs_value*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.1102230246251577e-15*A_T*A_f_bw*A_f_fw + A_T1*A_f_bw*x4 + A_u1*x4 + A_v1*x4)/abs(u1*x0 + v1*x0 - x1 + x2) + 6.66133814775094e-16)
 
 
 def I_end_exact(T, f_bw, f_fw, T1, u1, v1):
@@ -504,15 +540,19 @@ def h(T, f_bw, f_fw, T1, u1, v1, Tmin):
     return (1/4)*(-T**2*x3*(3*f_bw + x4) + T1*(-f_bw*x6 - u1*x5 - v1*x5 - x2*(f_bw**2 - 8*f_bw*f_fw + 3*x3)) + Tmin*(8*u1*x1 + x6*(f_bw + x4)) - 2*u1*x2*(f_bw - 3*f_fw))/x1
 
 
-def h_bound(T, f_bw, f_fw, T1, u1, v1, Tmin):
-    """h and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_Tmin = numpy.abs(Tmin)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def h_bound(T, f_bw, f_fw, T1, u1, v1, Tmin, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_Tmin = numpy.abs(Tmin) if A is None else A['Tmin']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = x0**2
     x2 = x1**(-1.0)
@@ -553,13 +593,17 @@ def X(T, f_bw, f_fw, T1, u1):
     return (1/4)*(-T**2*f_fw*x2 + 2*T1*x1*x2 + 4*u1*x1)/x0
 
 
-def X_bound(T, f_bw, f_fw, T1, u1):
-    """X and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_u1 = numpy.abs(u1)
+def X_bound(T, f_bw, f_fw, T1, u1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw + f_fw
     x1 = T*x0
     x2 = f_bw - f_fw
@@ -584,13 +628,17 @@ def V(T, f_bw, f_fw, T1, u1):
     return (1/4)*(-T*f_fw*x1 + 2*T1*x0*x1 + 4*u1*x0)/x0
 
 
-def V_bound(T, f_bw, f_fw, T1, u1):
-    """V and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_u1 = numpy.abs(u1)
+def V_bound(T, f_bw, f_fw, T1, u1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw + f_fw
     x1 = f_bw - f_fw
     x2 = -T*f_fw*x1 + 2*T1*x0*x1 + 4*u1*x0
@@ -612,13 +660,17 @@ def W1_const(f_bw, f_fw, T1, u1, v1):
     return T1*(-1/2*T1*f_bw*f_fw + (1/2)*u1*(f_bw - f_fw) - 1/2*v1*(f_bw + f_fw)) + (1/2)*u1**2 - 1/2*v1**2
 
 
-def W1_const_bound(f_bw, f_fw, T1, u1, v1):
-    """W1_const and its error bound."""
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def W1_const_bound(f_bw, f_fw, T1, u1, v1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = (1/2)*A_f_bw + (1/2)*A_f_fw
     return T1*(-1/2*T1*f_bw*f_fw + (1/2)*u1*(f_bw - f_fw) - 1/2*v1*(f_bw + f_fw)) + (1/2)*u1**2 - 1/2*v1**2, 2.6645352591003792e-15*A_T1*((1/2)*A_T1*A_f_bw*A_f_fw + A_u1*x0 + A_v1*x0) + 1.3322676295501896e-15*A_u1**2 + 1.3322676295501896e-15*A_v1**2
 
@@ -638,13 +690,17 @@ def W2_const(T, f_bw, f_fw, T1, u1):
     return (1/8)*(T**2*f_fw**2*x3 - 2*T1*x2*x3 - 4*u1*x1*x2)/x0**2
 
 
-def W2_const_bound(T, f_bw, f_fw, T1, u1):
-    """W2_const and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_u1 = numpy.abs(u1)
+def W2_const_bound(T, f_bw, f_fw, T1, u1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw + f_fw
     x1 = x0**(-2.0)
     x2 = f_bw - f_fw
@@ -677,14 +733,18 @@ def W3_const(T, f_bw, f_fw, T1, u1, v1):
     return (1/2)*(-T**2*f_fw**2*x2 + T1*(2*T*f_fw*x0*x2 - T1*x1*x2 - x3*x4) + u1*(T*f_fw*x0*x4 - x3) + v1**2*x1)/x1
 
 
-def W3_const_bound(T, f_bw, f_fw, T1, u1, v1):
-    """W3_const and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def W3_const_bound(T, f_bw, f_fw, T1, u1, v1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = x0**2
     x2 = x1**(-1.0)
@@ -724,14 +784,18 @@ def W_const(T, f_bw, f_fw, T1, u1, v1):
     return (1/8)*(-T**2*f_fw**2*x1 + 4*T*f_fw*u1*x0 + T1*(2*T*f_fw*x0*x1 - T1*f_bw*x2 - u1*x2 - v1*x2))/x0
 
 
-def W_const_bound(T, f_bw, f_fw, T1, u1, v1):
-    """W_const and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def W_const_bound(T, f_bw, f_fw, T1, u1, v1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = x0**(-1.0)
     x2 = 4*T*f_fw*u1*x0
@@ -761,14 +825,18 @@ def tau1(f_bw, f_fw, f_u, T1, u1, Tmin):
     return (1/2)*(T1*(f_bw - f_fw) - 2*Tmin*f_u + 2*u1)/(f_bw - f_u)
 
 
-def tau1_bound(f_bw, f_fw, f_u, T1, u1, Tmin):
-    """tau1 and its error bound."""
-    A_T1 = numpy.abs(T1)
-    A_Tmin = numpy.abs(Tmin)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
+def tau1_bound(f_bw, f_fw, f_u, T1, u1, Tmin, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_Tmin = numpy.abs(Tmin) if A is None else A['Tmin']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw - f_u
     x1 = T1*(f_bw - f_fw) - 2*Tmin*f_u + 2*u1
     x2 = x1/x0
@@ -787,15 +855,19 @@ def tau2(T, f_bw, f_fw, f_u, T1, u1, Tmin):
     return (1/2)*(T*x0 - T1*x0 - 2*Tmin*f_bw - 2*u1)/(f_bw - f_u)
 
 
-def tau2_bound(T, f_bw, f_fw, f_u, T1, u1, Tmin):
-    """tau2 and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_Tmin = numpy.abs(Tmin)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
+def tau2_bound(T, f_bw, f_fw, f_u, T1, u1, Tmin, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_Tmin = numpy.abs(Tmin) if A is None else A['Tmin']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw - f_u
     x1 = x0**(-1.0)
     x2 = 2*u1
@@ -829,16 +901,20 @@ def W_T(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
     return (1/8)*(L*x1*x3 - T**2*x5*(f_fw**2 + 2*f_fw*f_u + x6) + T1*(2*T*x0*x5*x9 - 2*T1*x2*x5 - x4*x8) + Tmin*(T*f_u*x3*x4 - Tmin*x6*x7) + u1*(4*T*x0*x4*x9 - x8))/(x0*x1)
 
 
-def W_T_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
-    """W_T and its error bound."""
-    A_L = numpy.abs(L)
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_Tmin = numpy.abs(Tmin)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
+def W_T_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_L = numpy.abs(L) if A is None else A['L']
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_Tmin = numpy.abs(Tmin) if A is None else A['Tmin']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw - f_fw
     x1 = f_bw + f_fw
     x2 = x1**2
@@ -898,16 +974,20 @@ def P_u(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
     return (L*x0*x9 + T1*(2*T*x10*x13*x3 - 2*T1*x10*x8 - x12*x6) + Tmin*(T*f_u*x6*x9 - 8*Tmin*x11*x8) + u1*(4*T*x13*x3*x6 - x12) - x10*x2*(f_fw**2 + f_u*x5 + x11))/(-T**3*x5*x7 + 4*T1*x4*x7 + x0*x1*x4)
 
 
-def P_u_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
-    """P_u and its error bound."""
-    A_L = numpy.abs(L)
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_Tmin = numpy.abs(Tmin)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
+def P_u_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_L = numpy.abs(L) if A is None else A['L']
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_Tmin = numpy.abs(Tmin) if A is None else A['Tmin']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw - f_u
     x1 = 8*u1
     x2 = T**2
@@ -917,28 +997,27 @@ def P_u_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
     x6 = f_bw - f_fw
     x7 = x0*x6
     x8 = -T**3*x5*x7 + 4*T1*x4*x7 + x0*x1*x4
-    x9 = x8**(-1.0)
-    x10 = x3**2
-    x11 = x1*x10
-    x12 = x6**2
-    x13 = f_fw + f_u
-    x14 = -2*T*x12*x13*x3 + 2*T1*x10*x12 + x11*x6
-    x15 = f_bw*f_u
-    x16 = 4*x10
-    x17 = L*x0*x16 + Tmin*(T*f_u*x16*x6 - 8*Tmin*x10*x15) + u1*(4*T*x13*x3*x6 - x11) - x12*x2*(f_fw**2 + f_u*x5 + x15)
-    x18 = -T1*x14 + x17
-    x19 = A_T**2
-    x20 = A_f_bw + A_f_u
-    x21 = A_f_bw + A_f_fw
-    x22 = x20*x21
-    x23 = x21**2
-    x24 = x19*x23
-    x25 = A_f_bw*A_f_u
-    x26 = x21**3
-    x27 = A_T*x26
-    x28 = 8*A_u1
-    x29 = A_f_fw + A_f_u
-    return x18*x9, 2*((4.4408920985006364e-15*A_T**3*A_f_fw*x22 + 8.8817841970012728e-15*A_T1*x20*x24 + 1.7763568394002546e-14*A_u1*x19*x22)/abs(x8) + (1.1546319456101661e-14*A_L*x20*x23 + 2.8865798640254153e-15*A_T1*(2*A_T1*x21**4 + x26*x28 + 2*x27*x29) + 2.8865798640254153e-15*A_Tmin*(8*A_Tmin*x23*x25 + 4*A_f_u*x27) + 2.8865798640254153e-15*A_u1*(4*A_T*x23*x29 + x23*x28) + 2.8865798640254153e-15*x24*(A_f_fw**2 + 2*A_f_fw*A_f_u + x25))/abs(x18) + 6.66133814775094e-16)*abs(x9*(T1*x14 - x17))
+    x9 = x3**2
+    x10 = 4*x9
+    x11 = x6**2
+    x12 = f_bw*f_u
+    x13 = x1*x9
+    x14 = f_fw + f_u
+    x15 = L*x0*x10 + T1*(2*T*x11*x14*x3 - 2*T1*x11*x9 - x13*x6) + Tmin*(T*f_u*x10*x6 - 8*Tmin*x12*x9) + u1*(4*T*x14*x3*x6 - x13) - x11*x2*(f_fw**2 + f_u*x5 + x12)
+    x16 = A_T**2
+    x17 = A_f_bw + A_f_u
+    x18 = A_f_bw + A_f_fw
+    x19 = x17*x18
+    x20 = x18**2
+    x21 = x16*x20
+    x22 = A_f_bw*A_f_u
+    x23 = x18**3
+    x24 = A_T*x23
+    x25 = 8*A_u1
+    x26 = A_f_fw + A_f_u
+    value = x15/x8
+    abs_value = abs(value)
+    return value, 2*abs_value*((4.4408920985006364e-15*A_T**3*A_f_fw*x19 + 8.8817841970012728e-15*A_T1*x17*x21 + 1.7763568394002546e-14*A_u1*x16*x19)/abs(x8) + (1.1546319456101661e-14*A_L*x17*x20 + 2.8865798640254153e-15*A_T1*(2*A_T1*x18**4 + x23*x25 + 2*x24*x26) + 2.8865798640254153e-15*A_Tmin*(8*A_Tmin*x20*x22 + 4*A_f_u*x24) + 2.8865798640254153e-15*A_u1*(4*A_T*x20*x26 + x20*x25) + 2.8865798640254153e-15*x21*(A_f_fw**2 + 2*A_f_fw*A_f_u + x22))/abs(x15) + 6.66133814775094e-16)
 
 
 def P_u_exact(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
@@ -966,10 +1045,14 @@ def t_dmin(T1, Tmin):
     return T1 + Tmin
 
 
-def t_dmin_bound(T1, Tmin):
-    """t_dmin and its error bound."""
-    A_T1 = numpy.abs(T1)
-    A_Tmin = numpy.abs(Tmin)
+def t_dmin_bound(T1, Tmin, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_Tmin = numpy.abs(Tmin) if A is None else A['Tmin']
     return T1 + Tmin, 4.4408920985006271e-16*A_T1 + 4.4408920985006271e-16*A_Tmin
 
 
@@ -984,11 +1067,15 @@ def t_dmax(T, T1, Tmin):
     return (1/2)*T + T1 + Tmin
 
 
-def t_dmax_bound(T, T1, Tmin):
-    """t_dmax and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_Tmin = numpy.abs(Tmin)
+def t_dmax_bound(T, T1, Tmin, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_Tmin = numpy.abs(Tmin) if A is None else A['Tmin']
     return (1/2)*T + T1 + Tmin, 4.4408920985006281e-16*A_T + 8.8817841970012563e-16*A_T1 + 8.8817841970012563e-16*A_Tmin
 
 
@@ -1011,16 +1098,20 @@ def E_min(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin):
     return (1/4)*(T**2*x2*(x3 + x4) + T1*(2*T*x0*x2*x6 - 2*T1*x0*(3*f_bw**2 + 2*f_bw*f_fw + 4*x3 + x4) - f_bw*x5 - 8*u1*x0**2) + Tmin*(-T*f_u*x2*x7 + 8*Tmin*f_bw*f_u*x0) + u1*(T*x6*x7 - x5) - 8*v1**2*x0)/(x0*(f_bw + x1))
 
 
-def E_min_bound(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin):
-    """E_min and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_Tmin = numpy.abs(Tmin)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def E_min_bound(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_Tmin = numpy.abs(Tmin) if A is None else A['Tmin']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = 8*v1**2*x0
     x2 = f_bw - f_fw
@@ -1078,16 +1169,20 @@ def E_max(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin):
     return (1/4)*(T**2*x4*(x5 - x6) + T1*(T1*x11*(5*f_bw**2 - 2*f_bw*f_fw + 4*x5 + x6) + f_bw*x10 + 8*u1*x0*(3*f_bw + x3) + x11*x7*(f_fw + x1)) + Tmin*(8*Tmin*f_bw*f_u*x0 - f_u*x0*x8) + u1*(u1*x9 + x10 - x8*(f_fw + f_u)) + v1*(-8*T*f_fw*x2 + 8*v1*x0))/(x0*x2)
 
 
-def E_max_bound(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin):
-    """E_max and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_Tmin = numpy.abs(Tmin)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def E_max_bound(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_Tmin = numpy.abs(Tmin) if A is None else A['Tmin']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = -f_fw
     x2 = f_bw + x1
@@ -1139,17 +1234,22 @@ def sigma_H(f_bw, f_u, T1, u1, v1):
     return (2*T1*f_bw + u1 + v1)/(f_bw - f_u)
 
 
-def sigma_H_bound(f_bw, f_u, T1, u1, v1):
-    """sigma_H and its error bound."""
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def sigma_H_bound(f_bw, f_u, T1, u1, v1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw - f_u
     x1 = 2*T1*f_bw + u1 + v1
-    x2 = x1/x0
-    return x2, 2*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + (1.3322676295501888e-15*A_T1*A_f_bw + 6.6613381477509442e-16*A_u1 + 6.6613381477509442e-16*A_v1)/abs(x1) + 6.66133814775094e-16)*abs(x2)
+    value = x1/x0
+    abs_value = abs(value)
+    return value, 2*abs_value*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + (1.3322676295501888e-15*A_T1*A_f_bw + 6.6613381477509442e-16*A_u1 + 6.6613381477509442e-16*A_v1)/abs(x1) + 6.66133814775094e-16)
 
 
 def sigma_H_exact(f_bw, f_u, T1, u1, v1):
@@ -1163,16 +1263,21 @@ def sigma_I(f_bw, f_u, u1, v1):
     return (u1 + v1)/(f_bw - f_u)
 
 
-def sigma_I_bound(f_bw, f_u, u1, v1):
-    """sigma_I and its error bound."""
-    A_f_bw = numpy.abs(f_bw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def sigma_I_bound(f_bw, f_u, u1, v1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = u1 + v1
     x1 = f_bw - f_u
-    x2 = x0/x1
-    return x2, 2*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x1) + (2.2204460492503136e-16*A_u1 + 2.2204460492503136e-16*A_v1)/abs(x0) + 6.66133814775094e-16)*abs(x2)
+    value = x0/x1
+    abs_value = abs(value)
+    return value, 2*abs_value*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x1) + (2.2204460492503136e-16*A_u1 + 2.2204460492503136e-16*A_v1)/abs(x0) + 6.66133814775094e-16)
 
 
 def sigma_I_exact(f_bw, f_u, u1, v1):
@@ -1224,17 +1329,21 @@ def p_H(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
     return numpy.select([numpy.equal(T1*(f_bw*x13 + f_bw*x8 + x10*x9) + u1*(-x4 + x6 + x8) + v1*(4*v1*x0 - x4), 0),True], [0,(T1*(T1*(2*T*x0*x11*x22*x27 - x12*x33*(4*x23 + 3*x35 + x37) - 2*x15*(4*f_fw*f_u + x24 + x31 + 7*x35 + 6*x36) - 2*x7*(12*x23 + 11*x35 + x37)) + u1*(2*T*x0*x27*(x21 + x32 + x34) - x0**2*x9 - x8*(5*f_bw + f_fw + x34)) + v1*(x22*x28*x33 - x8*(f_u + x32)) - x11*x19 + x11*x26) + Tmin*(Tmin*(x0*x12*x31 + x15*x31 + x23*x8) - v1*x30*x5 - x13*x30 - x30*x6) + u1*(u1*(x29 - 16*x7) + v1*(x29 - 24*x7) - x19 + x26) + v1*(-8*v1**2*x0 - x19 + x20*x22*x25))/(T1*(f_bw*x18 + u1*x10*x17 + x10*x12*x16) + u1*(-x14 + x15*x16 + x18) + v1*(16*v1*x0*x2 - x14))], default=numpy.nan)
 
 
-def p_H_bound(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
-    """p_H and its error bound."""
-    A_L = numpy.abs(L)
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_Tmin = numpy.abs(Tmin)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def p_H_bound(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_L = numpy.abs(L) if A is None else A['L']
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_Tmin = numpy.abs(Tmin) if A is None else A['Tmin']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = -f_u
     x2 = f_bw + x1
@@ -1431,17 +1540,21 @@ def p_I(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
     return numpy.select([numpy.equal(T1*(f_bw*u1*x9 + f_bw*x8 + x10*x6) + u1*(u1*x6 - x5 + x8) + v1*(4*v1*x0 - x5), 0),True], [0,(T**3*x21*x24*x4 + T1*(T1*(2*T*x0*x3*(x22*x44 + x31*x44 + 2*x41 + x47 - 2*x50) - 2*x14*(f_u*x44 + x23 + 17*x31 - x38 - 6*x54) - 2*x16*(x52 - x53 + x55) - 2*x39*(5*x31 + x53 + x55)) + u1*(2*T*x0*(-f_bw*x51 + f_fw*x51 + f_fw*x52 + 5*x30 + 3*x42 + x48 - 6*x50) - 8*x14*(5*f_bw - x49) - x28*(7*f_bw - x49)) + v1*(x0*x1*(11*f_fw*x31 + x45 + x47 + x48) - x28*(x2 + x43)) - x0*x37*(f_fw*x46 + x22 - 3*x23) + x19*x25) + Tmin*(T1*x26*x33 + Tmin*(8*T*f_bw*f_fw*f_u*x0*x3 - x14*x38 - x22*x28 - x38*x39) + x14*x34 + x16*x34 - x35*x37*x6) - f_fw*x19*x20 + u1*(u1*(4*T*x0*(f_fw*x40 + x24 - 5*x35) - x15 - x17) + v1*(-24*x16 + x20*(7*f_bw*f_fw + x24 - 7*x35)) + x27 - x36*(x23*x43 - 4*x30 + x35*x40 - x41 + x42 - x45)) + v1*(v1*(16*T*x0*x4 - x28) + x27 - x29*(f_bw**3*f_u - 17*f_bw*x30 + f_fw**4 + 7*x23*x31 + 8*x23*x32)))/(T1*(32*f_bw*x14*x3 + f_bw*x18 + 16*x10*x11*x3) + u1*(-x13 + x15*x3 + x18) + v1*(16*v1*x11*x3 - x13))], default=numpy.nan)
 
 
-def p_I_bound(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
-    """p_I and its error bound."""
-    A_L = numpy.abs(L)
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_Tmin = numpy.abs(Tmin)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def p_I_bound(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_L = numpy.abs(L) if A is None else A['L']
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_Tmin = numpy.abs(Tmin) if A is None else A['Tmin']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = 2*T
     x2 = -f_u
@@ -1669,17 +1782,21 @@ def lambda_L(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
     return numpy.select([numpy.equal(T1*(T1*x11*x6 + f_bw*x8 + 8*x10) + u1*(u1*x6 - x5 + x8) + v1*(4*v1*x0 - x5), 0),True], [0,(L*x3*x6 - T**2*x17*(x18 + x19) + T1*(16*f_bw*x7 + 8*u1*x0**2 - 2*x0*x17*x20 + 2*x15*(3*f_bw**2 + f_bw*x1 + 4*x18 + x19)) + Tmin*(T*f_u*x17*x6 - Tmin*x16*x18) + u1*(-x12 - x20*x6) + v1**2*x16)/(T1*(f_bw*x14 + 32*x10 + 16*x11*x15) + u1*(-x13 + x14 + 16*x9) + v1*(-x12 - x13))], default=numpy.nan)
 
 
-def lambda_L_bound(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
-    """lambda_L and its error bound."""
-    A_L = numpy.abs(L)
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_Tmin = numpy.abs(Tmin)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def lambda_L_bound(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_L = numpy.abs(L) if A is None else A['L']
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_Tmin = numpy.abs(Tmin) if A is None else A['Tmin']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = 2*f_fw
     x2 = -f_u
@@ -1768,10 +1885,14 @@ def V_max(T, f_bw, f_fw, f_u):
     return (1/4)*T*f_u*(f_bw - f_fw)/(f_bw + f_fw)
 
 
-def V_max_bound(T, f_bw, f_fw, f_u):
-    """V_max and its error bound."""
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
+def V_max_bound(T, f_bw, f_fw, f_u, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
     x0 = f_bw - f_fw
     x1 = f_bw + f_fw
     x2 = T*f_u*x0/x1
@@ -1789,10 +1910,15 @@ def P_u_floor(T, f_fw):
     return f_fw/T
 
 
-def P_u_floor_bound(T, f_fw):
-    """P_u_floor and its error bound."""
-    x0 = f_fw/T
-    return x0, 1.77635683940025e-15*abs(x0)
+def P_u_floor_bound(T, f_fw, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    value = f_fw/T
+    abs_value = abs(value)
+    return value, 1.77635683940025e-15*abs_value
 
 
 def P_u_floor_exact(T, f_fw):
@@ -1807,11 +1933,15 @@ def T1_hi(T, f_bw, f_fw, f_u):
     return numpy.minimum(x0, -x0*(f_bw - f_u)/(f_bw + f_u))
 
 
-def T1_hi_bound(T, f_bw, f_fw, f_u):
-    """T1_hi and its error bound."""
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
+def T1_hi_bound(T, f_bw, f_fw, f_u, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
     x0 = f_bw + f_fw
     x1 = T*f_fw/x0
     x2 = f_bw + f_u
@@ -1835,12 +1965,16 @@ def u1_lo(T, f_bw, f_fw, T1):
     return (1/4)*T*x0 - 1/2*T1*x0
 
 
-def u1_lo_bound(T, f_bw, f_fw, T1):
-    """u1_lo and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
+def u1_lo_bound(T, f_bw, f_fw, T1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
     x0 = f_bw - f_fw
     x1 = A_f_bw + A_f_fw
     return (1/4)*T*x0 - 1/2*T1*x0, 3.8857805861880508e-16*A_T*x1 + 7.7715611723761017e-16*A_T1*x1
@@ -1860,13 +1994,17 @@ def u1_hi(T, f_bw, f_fw, f_u, T1):
     return (1/4)*(T*x1*(f_fw + f_u) - 2*T1*x0*x1)/x0
 
 
-def u1_hi_bound(T, f_bw, f_fw, f_u, T1):
-    """u1_hi and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
+def u1_hi_bound(T, f_bw, f_fw, f_u, T1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
     x0 = f_bw + f_fw
     x1 = f_bw - f_fw
     x2 = T*x1*(f_fw + f_u) - 2*T1*x0*x1
@@ -1890,14 +2028,18 @@ def v1_lo(T, f_bw, f_fw, f_u, T1, u1):
     return numpy.maximum(T1*(-f_bw - f_u) - u1, (T*f_fw*x1 - T1*x0*x1 - u1*x0)/x0)
 
 
-def v1_lo_bound(T, f_bw, f_fw, f_u, T1, u1):
-    """v1_lo and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
+def v1_lo_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw + f_fw
     x1 = x0**(-1.0)
     x2 = f_bw - f_u
@@ -1922,11 +2064,15 @@ def v1_hi(f_bw, T1, u1):
     return -2*T1*f_bw - u1
 
 
-def v1_hi_bound(f_bw, T1, u1):
-    """v1_hi and its error bound."""
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_u1 = numpy.abs(u1)
+def v1_hi_bound(f_bw, T1, u1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     return -2*T1*f_bw - u1, 2.2204460492503143e-15*A_T1*A_f_bw + 1.1102230246251571e-15*A_u1
 
 
@@ -1943,13 +2089,17 @@ def Tmin_lo(T, f_bw, f_fw, f_u, T1, u1):
     return numpy.maximum((1/2)*(T1*x1 + x0)/f_u, (1/2)*(T*x1 - T1*x1 - x0)/f_bw)
 
 
-def Tmin_lo_bound(T, f_bw, f_fw, f_u, T1, u1):
-    """Tmin_lo and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_u1 = numpy.abs(u1)
+def Tmin_lo_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = 2*u1
     x1 = f_bw - f_fw
     x2 = T1*x1 + x0
@@ -1979,14 +2129,18 @@ def Tmin_hi(T, f_bw, f_fw, f_u, T1, u1):
     return numpy.minimum((1/2)*(x0 + x2)/f_bw, (1/2)*(T*x1*(f_fw + f_u) - x0*x3 - x2*x3)/(f_u*x3))
 
 
-def Tmin_hi_bound(T, f_bw, f_fw, f_u, T1, u1):
-    """Tmin_hi and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
+def Tmin_hi_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = 2*u1
     x1 = f_bw - f_fw
     x2 = T1*x1
@@ -2022,14 +2176,18 @@ def Tmin_opt(T, f_bw, f_fw, f_u, T1, u1):
     return numpy.minimum(numpy.minimum(x0*x4, numpy.maximum(numpy.maximum(x4*x5, (1/4)*x0*x7), (1/2)*x0*(-T1*x2 - x1 + x7))), (1/2)*x5*(T*x2*(f_fw + f_u) - x1*x6 - x3*x6)/x6)
 
 
-def Tmin_opt_bound(T, f_bw, f_fw, f_u, T1, u1):
-    """Tmin_opt and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
+def Tmin_opt_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw**(-1.0)
     x1 = 2*u1
     x2 = f_bw - f_fw
@@ -2085,16 +2243,20 @@ def P_u_over_floor(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
     return (L*x0*x9 + T1*(2*T*x1*x10*x14 - 2*T1*x10*x8 - x13*x6) + Tmin*(T*f_u*x6*x9 - Tmin*x11*x12) + u1*(-x13 + 4*x14*x2*x6) - x10*x4*(2*f_fw*f_u + x11 + x5))/(4*T1*x3*x7 + 8*u1*x0*x3 - 2*x4*x5*x7)
 
 
-def P_u_over_floor_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
-    """P_u_over_floor and its error bound."""
-    A_L = numpy.abs(L)
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_Tmin = numpy.abs(Tmin)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
+def P_u_over_floor_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_L = numpy.abs(L) if A is None else A['L']
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_Tmin = numpy.abs(Tmin) if A is None else A['Tmin']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw - f_u
     x1 = f_bw + f_fw
     x2 = T*x1
@@ -2104,30 +2266,29 @@ def P_u_over_floor_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
     x6 = f_bw - f_fw
     x7 = x0*x6
     x8 = 4*T1*x3*x7 + 8*u1*x0*x3 - 2*x4*x5*x7
-    x9 = x8**(-1.0)
-    x10 = x1**2
-    x11 = 8*x10
-    x12 = u1*x11
-    x13 = x6**2
-    x14 = f_fw + f_u
-    x15 = -2*T*x1*x13*x14 + 2*T1*x10*x13 + x12*x6
-    x16 = f_bw*f_u
-    x17 = 4*x10
-    x18 = L*x0*x17 + Tmin*(T*f_u*x17*x6 - Tmin*x11*x16) + u1*(-x12 + 4*x14*x2*x6) - x13*x4*(2*f_fw*f_u + x16 + x5)
-    x19 = -T1*x15 + x18
-    x20 = A_f_bw + A_f_u
-    x21 = A_f_bw + A_f_fw
-    x22 = x20*x21
-    x23 = x21**2
-    x24 = A_T*x23
-    x25 = A_T**2
-    x26 = A_f_fw**2
-    x27 = A_f_bw*A_f_u
-    x28 = x21**3
-    x29 = A_T*x28
-    x30 = 8*A_u1
-    x31 = A_f_fw + A_f_u
-    return x19*x9, 2*((1.7763568394002546e-14*A_T*A_f_fw*A_u1*x22 + 8.8817841970012728e-15*A_T1*A_f_fw*x20*x24 + 4.4408920985006364e-15*x22*x25*x26)/abs(x8) + (1.1546319456101661e-14*A_L*x20*x23 + 2.8865798640254153e-15*A_T1*(2*A_T1*x21**4 + x28*x30 + 2*x29*x31) + 2.8865798640254153e-15*A_Tmin*(8*A_Tmin*x23*x27 + 4*A_f_u*x29) + 2.8865798640254153e-15*A_u1*(x23*x30 + 4*x24*x31) + 2.8865798640254153e-15*x23*x25*(2*A_f_fw*A_f_u + x26 + x27))/abs(x19) + 6.66133814775094e-16)*abs(x9*(T1*x15 - x18))
+    x9 = x1**2
+    x10 = 4*x9
+    x11 = x6**2
+    x12 = f_bw*f_u
+    x13 = 8*x9
+    x14 = u1*x13
+    x15 = f_fw + f_u
+    x16 = L*x0*x10 + T1*(2*T*x1*x11*x15 - 2*T1*x11*x9 - x14*x6) + Tmin*(T*f_u*x10*x6 - Tmin*x12*x13) + u1*(-x14 + 4*x15*x2*x6) - x11*x4*(2*f_fw*f_u + x12 + x5)
+    x17 = A_f_bw + A_f_u
+    x18 = A_f_bw + A_f_fw
+    x19 = x17*x18
+    x20 = x18**2
+    x21 = A_T*x20
+    x22 = A_T**2
+    x23 = A_f_fw**2
+    x24 = A_f_bw*A_f_u
+    x25 = x18**3
+    x26 = A_T*x25
+    x27 = 8*A_u1
+    x28 = A_f_fw + A_f_u
+    value = x16/x8
+    abs_value = abs(value)
+    return value, 2*abs_value*((1.7763568394002546e-14*A_T*A_f_fw*A_u1*x19 + 8.8817841970012728e-15*A_T1*A_f_fw*x17*x21 + 4.4408920985006364e-15*x19*x22*x23)/abs(x8) + (1.1546319456101661e-14*A_L*x17*x20 + 2.8865798640254153e-15*A_T1*(2*A_T1*x18**4 + x25*x27 + 2*x26*x28) + 2.8865798640254153e-15*A_Tmin*(8*A_Tmin*x20*x24 + 4*A_f_u*x26) + 2.8865798640254153e-15*A_u1*(x20*x27 + 4*x21*x28) + 2.8865798640254153e-15*x20*x22*(2*A_f_fw*A_f_u + x23 + x24))/abs(x16) + 6.66133814775094e-16)
 
 
 def P_u_over_floor_exact(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
@@ -2160,14 +2321,18 @@ def P_u_a(T, f_bw, f_fw, f_u, T1, u1):
     return -4*f_bw*f_u*x0**2/(-T**3*f_fw*x3 + 2*T1*x2*x3 + 4*u1*x1*x2)
 
 
-def P_u_a_bound(T, f_bw, f_fw, f_u, T1, u1):
-    """P_u_a and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
+def P_u_a_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw + f_fw
     x1 = x0**2
     x2 = f_bw - f_u
@@ -2203,14 +2368,18 @@ def P_u_b(T, f_bw, f_fw, f_u, T1, u1):
     return 2*f_u*x0*x1**2/(-T**2*f_fw*x4 + 2*T1*x3*x4 + 4*u1*x2*x3)
 
 
-def P_u_b_bound(T, f_bw, f_fw, f_u, T1, u1):
-    """P_u_b and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
+def P_u_b_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw + f_fw
     x1 = x0**2
     x2 = f_bw - f_fw
@@ -2254,15 +2423,19 @@ def P_u_c(T, f_bw, f_fw, f_u, L, T1, u1):
     return (L*x7*x8 + T1*(2*T*x11*x3*x9 - 2*T1*x8*x9 - x10*x5) + u1*(4*T*x11*x3*x5 - x10) - x2*x9*(f_bw*f_u + f_fw**2 + f_u*x6))/(-T**3*x0*x5*x6 + T1*x4*x5*x7 + x0*x1*x4)
 
 
-def P_u_c_bound(T, f_bw, f_fw, f_u, L, T1, u1):
-    """P_u_c and its error bound."""
-    A_L = numpy.abs(L)
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
+def P_u_c_bound(T, f_bw, f_fw, f_u, L, T1, u1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_L = numpy.abs(L) if A is None else A['L']
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw - f_u
     x1 = 8*u1
     x2 = T**2
@@ -2272,24 +2445,23 @@ def P_u_c_bound(T, f_bw, f_fw, f_u, L, T1, u1):
     x6 = 2*f_fw
     x7 = 4*x0
     x8 = -T**3*x0*x5*x6 + T1*x4*x5*x7 + x0*x1*x4
-    x9 = x8**(-1.0)
-    x10 = x3**2
-    x11 = x1*x10
-    x12 = x5**2
-    x13 = f_fw + f_u
-    x14 = -2*T*x12*x13*x3 + 2*T1*x10*x12 + x11*x5
-    x15 = L*x10*x7 + u1*(4*T*x13*x3*x5 - x11) - x12*x2*(f_bw*f_u + f_fw**2 + f_u*x6)
-    x16 = -T1*x14 + x15
-    x17 = A_T**2
-    x18 = A_f_bw + A_f_u
-    x19 = A_f_bw + A_f_fw
-    x20 = x18*x19
-    x21 = x19**2
-    x22 = x17*x21
-    x23 = 8*A_u1
-    x24 = A_T*(A_f_fw + A_f_u)
-    x25 = x19**3
-    return x16*x9, 2*((4.4408920985006364e-15*A_T**3*A_f_fw*x20 + 8.8817841970012728e-15*A_T1*x18*x22 + 1.7763568394002546e-14*A_u1*x17*x20)/abs(x8) + (1.1102230246251597e-14*A_L*x18*x21 + 2.7755575615628992e-15*A_T1*(2*A_T1*x19**4 + x23*x25 + 2*x24*x25) + 2.7755575615628992e-15*A_u1*(x21*x23 + 4*x21*x24) + 2.7755575615628992e-15*x22*(A_f_bw*A_f_u + A_f_fw**2 + 2*A_f_fw*A_f_u))/abs(x16) + 6.66133814775094e-16)*abs(x9*(T1*x14 - x15))
+    x9 = x3**2
+    x10 = x5**2
+    x11 = x1*x9
+    x12 = f_fw + f_u
+    x13 = L*x7*x9 + T1*(2*T*x10*x12*x3 - 2*T1*x10*x9 - x11*x5) + u1*(4*T*x12*x3*x5 - x11) - x10*x2*(f_bw*f_u + f_fw**2 + f_u*x6)
+    x14 = A_T**2
+    x15 = A_f_bw + A_f_u
+    x16 = A_f_bw + A_f_fw
+    x17 = x15*x16
+    x18 = x16**2
+    x19 = x14*x18
+    x20 = 8*A_u1
+    x21 = A_T*(A_f_fw + A_f_u)
+    x22 = x16**3
+    value = x13/x8
+    abs_value = abs(value)
+    return value, 2*abs_value*((4.4408920985006364e-15*A_T**3*A_f_fw*x17 + 8.8817841970012728e-15*A_T1*x15*x19 + 1.7763568394002546e-14*A_u1*x14*x17)/abs(x8) + (1.1102230246251597e-14*A_L*x15*x18 + 2.7755575615628992e-15*A_T1*(2*A_T1*x16**4 + x20*x22 + 2*x21*x22) + 2.7755575615628992e-15*A_u1*(x18*x20 + 4*x18*x21) + 2.7755575615628992e-15*x19*(A_f_bw*A_f_u + A_f_fw**2 + 2*A_f_fw*A_f_u))/abs(x13) + 6.66133814775094e-16)
 
 
 def P_u_c_exact(T, f_bw, f_fw, f_u, L, T1, u1):
@@ -2315,10 +2487,14 @@ def E_min_a(f_bw, f_u):
     return 2*f_bw*f_u/(f_bw - f_u)
 
 
-def E_min_a_bound(f_bw, f_u):
-    """E_min_a and its error bound."""
-    A_f_bw = numpy.abs(f_bw)
-    A_f_u = numpy.abs(f_u)
+def E_min_a_bound(f_bw, f_u, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
     x0 = f_bw - f_u
     x1 = f_bw*f_u/x0
     return 2*x1, 4*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + 1.33226762955019e-15)*abs(x1)
@@ -2335,16 +2511,21 @@ def E_min_b(T, f_bw, f_fw, f_u):
     return -T*f_u*(f_bw - f_fw)/(f_bw - f_u)
 
 
-def E_min_b_bound(T, f_bw, f_fw, f_u):
-    """E_min_b and its error bound."""
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
+def E_min_b_bound(T, f_bw, f_fw, f_u, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
     x0 = f_bw - f_fw
     x1 = f_bw - f_u
-    x2 = T*f_u*x0/x1
-    x3 = 3.3306690738754706e-16*A_f_bw
-    return -x2, 2*((3.3306690738754706e-16*A_f_fw + x3)/abs(x0) + (3.3306690738754706e-16*A_f_u + x3)/abs(x1) + 1.55431223447522e-15)*abs(x2)
+    x2 = 3.3306690738754706e-16*A_f_bw
+    value = -T*f_u*x0/x1
+    abs_value = abs(value)
+    return value, 2*abs_value*((3.3306690738754706e-16*A_f_fw + x2)/abs(x0) + (3.3306690738754706e-16*A_f_u + x2)/abs(x1) + 1.55431223447522e-15)
 
 
 def E_min_b_exact(T, f_bw, f_fw, f_u):
@@ -2365,15 +2546,19 @@ def E_min_c(T, f_bw, f_fw, f_u, T1, u1, v1):
     return (1/4)*(T**2*x2*(x3 + x4) + T1*(2*T*x0*x2*x6 - 2*T1*x0*(3*f_bw**2 + 2*f_bw*f_fw + 4*x3 + x4) - f_bw*x5 - 8*u1*x0**2) + u1*(4*T*x0*x6 - x5) - 8*v1**2*x0)/(x0*(f_bw + x1))
 
 
-def E_min_c_bound(T, f_bw, f_fw, f_u, T1, u1, v1):
-    """E_min_c and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def E_min_c_bound(T, f_bw, f_fw, f_u, T1, u1, v1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = 16*v1*x0
     x2 = f_bw - f_fw
@@ -2413,10 +2598,14 @@ def E_max_a(f_bw, f_u):
     return 2*f_bw*f_u/(f_bw - f_u)
 
 
-def E_max_a_bound(f_bw, f_u):
-    """E_max_a and its error bound."""
-    A_f_bw = numpy.abs(f_bw)
-    A_f_u = numpy.abs(f_u)
+def E_max_a_bound(f_bw, f_u, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
     x0 = f_bw - f_u
     x1 = f_bw*f_u/x0
     return 2*x1, 4*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + 1.33226762955019e-15)*abs(x1)
@@ -2433,16 +2622,21 @@ def E_max_b(T, f_bw, f_fw, f_u):
     return -T*f_u*(f_bw - f_fw)/(f_bw - f_u)
 
 
-def E_max_b_bound(T, f_bw, f_fw, f_u):
-    """E_max_b and its error bound."""
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
+def E_max_b_bound(T, f_bw, f_fw, f_u, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
     x0 = f_bw - f_fw
     x1 = f_bw - f_u
-    x2 = T*f_u*x0/x1
-    x3 = 3.3306690738754706e-16*A_f_bw
-    return -x2, 2*((3.3306690738754706e-16*A_f_fw + x3)/abs(x0) + (3.3306690738754706e-16*A_f_u + x3)/abs(x1) + 1.55431223447522e-15)*abs(x2)
+    x2 = 3.3306690738754706e-16*A_f_bw
+    value = -T*f_u*x0/x1
+    abs_value = abs(value)
+    return value, 2*abs_value*((3.3306690738754706e-16*A_f_fw + x2)/abs(x0) + (3.3306690738754706e-16*A_f_u + x2)/abs(x1) + 1.55431223447522e-15)
 
 
 def E_max_b_exact(T, f_bw, f_fw, f_u):
@@ -2467,15 +2661,19 @@ def E_max_c(T, f_bw, f_fw, f_u, T1, u1, v1):
     return (1/4)*(T**2*x4*(x5 - x6) + T1*(T1*x10*(5*f_bw**2 - 2*f_bw*f_fw + 4*x5 + x6) + f_bw*x8 + 8*u1*x0*(3*f_bw + x3) + x10*x9*(f_fw + x1)) + u1*(u1*x7 + x8 - 4*x9*(f_fw + f_u)) + v1*(-8*T*f_fw*x2 + 8*v1*x0))/(x0*x2)
 
 
-def E_max_c_bound(T, f_bw, f_fw, f_u, T1, u1, v1):
-    """E_max_c and its error bound."""
-    A_T = numpy.abs(T)
-    A_T1 = numpy.abs(T1)
-    A_f_bw = numpy.abs(f_bw)
-    A_f_fw = numpy.abs(f_fw)
-    A_f_u = numpy.abs(f_u)
-    A_u1 = numpy.abs(u1)
-    A_v1 = numpy.abs(v1)
+def E_max_c_bound(T, f_bw, f_fw, f_u, T1, u1, v1, A=None):
+    """The value and its error bound; ``A``: upper bounds of the inputs' ``|x|`` (default ``|x|``).
+
+    The bound only grows with each ``A_x`` (the error model's polynomials on absolute values), so
+    ``A = {x: max |x|}`` gives a valid, coarser bound at the price of a few array operations
+    (the first tier of :mod:`wormsym.numeric`)."""
+    A_T = numpy.abs(T) if A is None else A['T']
+    A_T1 = numpy.abs(T1) if A is None else A['T1']
+    A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
+    A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
+    A_f_u = numpy.abs(f_u) if A is None else A['f_u']
+    A_u1 = numpy.abs(u1) if A is None else A['u1']
+    A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = -f_u
     x2 = f_bw + x1

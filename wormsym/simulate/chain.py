@@ -182,7 +182,8 @@ def _merge_segments_float(
 
     parts = [s for s in (left, right) if s is not None]
     starts = [np.fromiter((seg[0] for seg in p), float, len(p)) for p in parts]
-    grid = np.unique(np.concatenate([*starts, [end]]))
+    grid = np.sort(np.concatenate([*starts, [end]]))  # np.unique, without importing
+    grid = grid[np.concatenate(([True], grid[1:] != grid[:-1]))]  # numpy.ma (~12 ms)
     ga = grid[:-1]
     cols = []
     for p, st in zip(parts, starts, strict=True):

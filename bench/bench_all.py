@@ -1,0 +1,97 @@
+"""Every figure of issue 19 with its goal beside it, in one run.
+
+1. cold start of the light verbs (``bench_startup``): median of whole processes, < 0.3 s;
+2. certified ``numeric.P_u`` vs hand-written numpy on 10^6 points (``bench_numeric``),
+   <= 2x;
+3. ``wormsym derive``: CPU seconds of one whole process, < 10 s;
+4. ``wormsym reproduce``: CPU seconds of one whole process (no slower than 7 s);
+5. with ``--suite``: ``pytest -m "not slow"``, wall and CPU seconds and the test count,
+   < 90 s (minutes on a loaded machine: off by default).
+
+The README's performance table is printed at the end (``--table``: only the table) so
+that its numbers come from here. On a shared machine every figure moves with the load:
+say so beside them.
+
+Run: python bench/bench_all.py [--suite] [--table]
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+import bench_numeric  # noqa: E402
+import bench_startup  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _child_cpu(cmd: list[str], **kw) -> tuple[float, float, subprocess.CompletedProcess]:
+    """``(wall s, CPU s of the children, result)`` of one command."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t = time.perf_counter()
+    r = subprocess.run(cmd, capture_output=True, text=True, env=bench_startup._env(), **kw)
+    wall = time.perf_counter() - t
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu, r
+
+
+def figures(suite: bool = False) -> list[tuple[str, str, str]]:
+    """``[(figure, measured, goal), ...]``."""
+    out = []
+    for label, t, goal in bench_startup.rows(7):
+        out.append((f"cold start: {label}", f"{t:.3f} s", f"< {goal:.1f} s" if goal else ""))
+    t_gen, t_hand = bench_numeric.pu_ratio()
+    out.append(
+        (
+            "certified P_u / hand numpy, 10^6 points",
+            f"{t_gen / t_hand:.2f}x ({t_gen * 1e3:.0f} / {t_hand * 1e3:.0f} ms)",
+            "<= 2x",
+        )
+    )
+    wall, cpu, r = _child_cpu([sys.executable, "-m", "wormsym", "derive"])
+    assert r.returncode == 0, r.stderr
+    out.append(("wormsym derive", f"{cpu:.1f} s CPU ({wall:.1f} s wall)", "< 10 s"))
+    with tempfile.TemporaryDirectory() as tmp:
+        out_dir = os.path.join(tmp, "reproduce")
+        wall, cpu, r = _child_cpu([sys.executable, "-m", "wormsym", "reproduce", "--out", out_dir])
+    assert r.returncode == 0, r.stderr
+    out.append(("wormsym reproduce", f"{cpu:.1f} s CPU ({wall:.1f} s wall)", "<= 7 s"))
+    if suite:
+        cmd = [sys.executable, "-m", "pytest", "-q", "-m", "not slow", "-p", "no:cacheprovider"]
+        wall, cpu, r = _child_cpu(cmd, cwd=ROOT)
+        m = re.search(r"(\d+) passed", r.stdout)
+        n = m.group(1) if m else "?"
+        out.append(
+            (f'pytest -m "not slow" ({n} tests)', f"{wall:.0f} s wall, {cpu:.0f} s CPU", "< 90 s")
+        )
+    return out
+
+
+def table(rows: list[tuple[str, str, str]]) -> str:
+    """The README's performance table (Markdown)."""
+    lines = ["| figure | measured | goal |", "|---|---|---|"]
+    lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
+    return "\n".join(lines)
+
+
+def main() -> None:
+    rows = figures(suite="--suite" in sys.argv)
+    if "--table" not in sys.argv:
+        for a, b, c in rows:
+            print(f"{a:48s} {b:34s} {c}")
+        print()
+    print(table(rows))
+
+
+if __name__ == "__main__":
+    main()
