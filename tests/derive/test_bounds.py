@@ -67,6 +67,7 @@ def test_bounds_by_sampling(r1, ru, rv, rt):
     assert derived_ok == direct_ok
 
 
+@pytest.mark.slow
 def test_feasible_constant_gait_closes():
     """A point inside the derived bounds: constant forces give the gait exactly."""
     vals = dict(BASE)
@@ -81,6 +82,7 @@ def test_feasible_constant_gait_closes():
     assert [m for m, _ in merged_modes(pcs)] == [1, 2, 3, 4, 5, 6]
 
 
+@pytest.mark.slow
 def test_v1_bound_printed_excludes_feasible_gait():
     """A v1 below the paper's lower bound (with K = (eta-1)T3/T1 - 1) but above the
     derived one gives an admissible force and an exact periodic gait."""

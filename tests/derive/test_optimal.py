@@ -78,6 +78,7 @@ def test_tau_by_direct_integration(p):
     assert sp.simplify(op.P_u.subs(vals) - W / (p[T] * X)) == 0
 
 
+@pytest.mark.slow
 @given(points, st.lists(st.integers(-8, 8), min_size=8, max_size=8))
 def test_bang_bang_beats_random_admissible(p, ks):
     """No admissible piecewise-constant G with the same G(Tmin), G(T2) has a smaller
@@ -203,6 +204,7 @@ def test_attainable_interval_brackets_random_H(ks):
         assert H == Hend and J == want
 
 
+@pytest.mark.slow
 def test_problem2_V_claim():
     """V increases with T1 at fixed u1, but T1 = T rho/(1+rho) is infeasible; over the
     feasible set V <= T beta f_u/(4 alpha), reached for every feasible T1 (simulated)."""

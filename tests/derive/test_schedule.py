@@ -98,6 +98,7 @@ def test_X_V_identical():
     assert zero(d.V - p.V)
 
 
+@pytest.mark.slow
 def test_work_identical():
     """The paper's W_T (half the mechanical work) with the constant pieces' J_H, J_I."""
     d, s = paper_gait()
@@ -149,6 +150,7 @@ def test_generic_route_is_independent_of_the_paper_derivation():
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
+@pytest.mark.slow
 def test_float_condition_evaluator_agrees_with_the_exact_decision():
     from fractions import Fraction
 

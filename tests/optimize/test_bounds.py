@@ -10,6 +10,7 @@ checked against the bounds are the local search's (every ``optimize`` answer is)
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -53,6 +54,7 @@ def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1):
     return s
 
 
+@pytest.mark.slow
 @given(
     data=st.data(),
     n=st.integers(1, 6),

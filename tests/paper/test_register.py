@@ -186,6 +186,7 @@ def test_gait_moves_forward_and_closes(p):
     assert sp.simplify((last.x2 - last.x1).subs(t_sym, last.tb) - d0) == 0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("p", POINTS, ids=["p1", "p2"])
 def test_P_with_abs_f_vanishes_over_a_period(p):
     """int |f| v over a period of the paper's gait is exactly 0; int f v is half the

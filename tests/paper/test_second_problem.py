@@ -28,6 +28,7 @@ PAPER = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0)
 FLOOR = 0.1 / 10
 
 
+@pytest.mark.slow
 def test_small_T1_limit_closed_form():
     """E0 is concave in Tmin with its peak at the vertex of P_u (a second route: STEP 5),
     is free of v_ratio, and P_u at L = E0 equals the friction floor for every Tmin."""
