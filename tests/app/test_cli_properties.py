@@ -267,6 +267,7 @@ def gait_args(draw, scales: bool = True, bad_rate: int = 2):
 # -- evaluate -----------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 @fast(100)
 @given(gait_args(), st.booleans(), st.booleans())
 @example(

@@ -83,6 +83,7 @@ def test_the_figure_has_labels_and_says_units_once():
         drawing.plot_motion(motion.from_crawler_run(run), positions="polar")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("fmt", ["png", "svg", "pdf"])
 def test_plot_files_have_their_format_on_both_paths(fmt, tmp_path, capsys):
     for args in (["--model", "wave-5"], TWO_BLOCK, ["--model", "inchworm", "--method", "ivp"]):
@@ -141,6 +142,7 @@ def test_html_animation_is_offline_and_has_frames(tmp_path, capsys, few_frames):
     assert len(frames) == 12
 
 
+@pytest.mark.slow
 def test_gif_animation_has_frames_on_both_paths(tmp_path, capsys, few_frames):
     from PIL import Image
 

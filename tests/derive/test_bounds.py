@@ -177,6 +177,7 @@ def test_check_feasible_enforces_every_bound(var, side):
             assert any(BOUND_LABEL[v].split(" ")[0] in str(exc) for v in later), exc
 
 
+@pytest.mark.slow
 def test_T1_open_end_is_rejected():
     """``T1 < T1_hi`` is strict (eqn_bound_final_T1), and must be: at ``T1 = T1_hi`` the
     v1 interval is one point, and there the mean forces that cases 1 and 4 need are

@@ -68,6 +68,7 @@ def test_outside_the_region_is_refused():
         d.at(far)
 
 
+@pytest.mark.slow
 def test_degenerate_point_is_refused():
     # N = 6, A = 1/2: a pushed block stops exactly at a slot boundary
     with pytest.raises(ParameterError, match="degenerate"):

@@ -69,6 +69,7 @@ def check_answer(res):
     return j
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("problem", ["energy", "speed"])
 @pytest.mark.parametrize("excursion", ["equal", "at-most"])
 @pytest.mark.parametrize("L", LS)
@@ -129,6 +130,7 @@ def test_several_strokes_per_period_are_searched(L):
             assert res.value >= s["V"] * (1 - 1e-12)
 
 
+@pytest.mark.slow
 def test_at_most_is_never_worse_than_equal_and_grows_with_L():
     am = {}
     for L in (10.0, 20.0):
@@ -206,6 +208,7 @@ def test_paper_class_value_is_measured_and_not_better_than_the_answer():
     assert res.paper_class is not None and res.value <= res.paper_class.P_u
 
 
+@pytest.mark.slow
 @given(
     T=st.floats(2.0, 20.0),
     f_fw=st.floats(0.05, 0.5),

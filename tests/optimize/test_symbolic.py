@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 import sympy as sp
 
 from wormsym.model.symbols import L as L_
@@ -16,6 +17,7 @@ from wormsym.optimize import bounds, symbolic
 from wormsym.optimize.relay import relay as relay_gait
 
 
+@pytest.mark.slow
 def test_closed_forms_equal_the_numeric_code():
     cf = symbolic.relay_closed_form()
     rng = np.random.default_rng(1)
