@@ -71,8 +71,10 @@ def figures(suite: bool = False) -> list[tuple[str, str, str]]:
         wall, cpu, r = _child_cpu(cmd, cwd=ROOT)
         m = re.search(r"(\d+) passed", r.stdout)
         n = m.group(1) if m else "?"
+        failed = re.search(r"(\d+) failed", r.stdout)
+        what = f"{n} tests" + (f", {failed.group(1)} FAILED" if failed else "")
         out.append(
-            (f'pytest -m "not slow" ({n} tests)', f"{wall:.0f} s wall, {cpu:.0f} s CPU", "< 90 s")
+            (f'pytest -m "not slow" ({what})', f"{wall:.0f} s wall, {cpu:.0f} s CPU", "< 90 s")
         )
     return out
 
