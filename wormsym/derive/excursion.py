@@ -82,5 +82,3 @@ def derive() -> ExcursionResult:
         h=tidy(h),
         D_IH=tidy(dih),
     )
-
-
