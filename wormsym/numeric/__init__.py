@@ -311,8 +311,9 @@ def _fast(
     with np.errstate(all="ignore"):
         v, e = getattr(_gen, name + "_bound")(*args, A=coarse)
         v, e = np.asarray(v, dtype=float), np.asarray(e, dtype=float)
-        if coarse is not None:  # every input is in the exponent range (checked)
-            return v, np.where(np.isfinite(v) & np.isfinite(e), e, np.inf)
+        if coarse is not None:  # every input is in the exponent range (checked); the
+            v, e = np.broadcast_arrays(v, e)  # views; e may be the smaller (scalar A)
+            return v, e  # callers treat a non-finite v or e as not certified
         safe = _gen.SAFE_EXPONENT[name]
         ok = np.ones((), dtype=bool)
         for k in ARGS[name]:
@@ -349,9 +350,17 @@ def _value(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
         return _value_entries(name, inp, raise_)
     v, e = _fast(name, inp, coarse)
     with np.errstate(all="ignore"):
-        redo = ~(np.isfinite(v) & (e <= TOL * np.abs(v))) & ~inp.bad
-    out = np.array(np.broadcast_to(v, inp.shape), dtype=float)
-    out[np.broadcast_to(inp.bad, inp.shape)] = np.nan
+        redo = ~(np.isfinite(v) & (e <= TOL * np.abs(v)))  # also where e is NaN or inf
+    some_bad = bool(np.any(inp.bad))
+    if some_bad:
+        redo &= ~inp.bad
+    # v is the kernel's own full-shape array where the inputs span the shape: no copy (but
+    # never an input's array, which a formula equal to one parameter would return)
+    own = v.shape == inp.shape and v.flags.writeable and v.dtype == float
+    own = own and not any(np.may_share_memory(v, a) for a in inp.a.values())  # not an input
+    out = v if own else np.array(np.broadcast_to(v, inp.shape), dtype=float)
+    if some_bad:
+        out[np.broadcast_to(inp.bad, inp.shape)] = np.nan
     if np.any(redo):
         flat = np.flatnonzero(np.broadcast_to(redo, inp.shape))
         out.ravel()[flat] = _value_entries(name, inp.subset(flat), raise_)
@@ -420,27 +429,24 @@ def _sign_vs(inp: _Inputs, x: np.ndarray, xkey: str, name: str, band: bool = Tru
     v, e = _fast(name, inp, coarse)
     with np.errstate(all="ignore"):
         top_x = inp.magnitude(xkey)[0]
-        known = np.isfinite(e)  # (e is inf where v is not finite): decided per entry
+        known = np.isfinite(e) & np.isfinite(v)  # the others: decided per entry
         av = np.abs(v)
         top_v = float(np.max(av, where=known, initial=0.0))
         top_e = float(np.max(e, where=known, initial=0.0))
         m = 8 * _U * (top_x + top_v) + 2 * top_e + _TINY  # >= every entry's margin
         d = np.subtract(x, v)
         ad = np.abs(d)
-        if band:
-            low = float(np.min(av, where=known, initial=np.inf)) if np.any(known) else 0.0
-            B_top = FEAS_REL * max(top_x, top_v)
-            B_low = FEAS_REL * low  # <= FEAS_REL max(|x|, |bound|) at every entry
-            far = np.greater(ad, B_top + m)
-            inside = np.less(ad, B_low - m) if B_low > m else np.zeros((), dtype=bool)
-            undecided = ~(far | inside)
-        else:
-            far = np.greater(ad, m)
-            undecided = ~far
-        undecided = (undecided | ~known) & ~inp.bad
-        far &= known
-        s = np.array(far, dtype=np.int8)
-        np.negative(s, out=s, where=np.asarray(d < 0))
+        # far from the bound (beyond the band): the sign of d; all else (within about
+        # FEAS_REL of the bound: the endpoints of a sweep, rare otherwise) per entry
+        far = np.greater(ad, FEAS_REL * max(top_x, top_v) + m if band else m)
+        undecided = ~far
+        if not known.all():
+            undecided |= ~known
+            far &= known
+        if np.any(inp.bad):
+            undecided &= ~inp.bad
+        s = far.view(np.int8)  # a fresh bool array: 0/1, then -1 where d < 0
+        np.negative(s, out=s, where=np.signbit(d))
     if not math.isfinite(m):  # no usable margin: every entry on its own
         return _sign_entries(inp, x, xkey, name, band)
     if np.any(undecided):
