@@ -6,7 +6,7 @@
    error bound: about 3.5x the hand formula alone) plus the exact STEP 4 checks of
    ``Tmin`` against its two bounds on the full grid; the coarse first tier (bounds from
    the inputs' largest magnitudes, per-entry bounds only where that does not certify)
-   took it from about 8.5x to about 5x.
+   took it from about 8.5x to about 4x.
 2. Per point: ``wormsym.numeric.P_u`` vs SymPy ``subs``/``evalf`` of the derived
    expression on a sample of points. Goal: >= 1e4x faster per point.
 3. ``wormsym evaluate`` cold start as a whole process. Goal: < 1 s.
