@@ -106,6 +106,7 @@ def test_cli_reproduce_is_deterministic(tmp_path):
     assert (a / "results.md").read_text().startswith("# Paper vs wormsym")
 
 
+@pytest.mark.slow
 def test_write_is_all_or_nothing_and_stays_in_out(rep, tmp_path):
     from wormsym.model.params import ParameterError
 
