@@ -29,6 +29,7 @@ def _dissipation(p, pcs):
     return integral(pcs, power)
 
 
+@pytest.mark.slow
 @given(points)
 def test_X_by_direct_integration(p):
     _, pcs = _sim(p)

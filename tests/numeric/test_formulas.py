@@ -24,6 +24,7 @@ SHIPPED = Path(numeric.__file__).parent / "formulas.py"
 KW = dict(T=10, f_bw=1, f_fw=0.1, f_u=5, L=28, T1=10 / 33, u1=15 / 4, v1=-655 / 132, Tmin=459 / 220)
 
 
+@pytest.mark.slow  # 15 s: regenerates every formula (CI runs it; so does `wormsym export`)
 def test_generated_module_is_up_to_date():
     """Fails when the derivations changed and `wormsym export --lang python --out
     wormsym/numeric` was not re-run."""
