@@ -220,6 +220,26 @@ def test_outputs_refuse_symlinks_and_replace_files_atomically(tmp_path, capsys):
         motion.write_atomic(link, lambda tmp: None)
 
 
+def test_outputs_of_one_command_are_all_or_nothing(tmp_path, capsys, monkeypatch):
+    """--trajectory and --plot written, --animate fails: no output moves, old files stay."""
+    from wormsym.app import drawing
+
+    traj, plot, anim = tmp_path / "t.csv", tmp_path / "p.png", tmp_path / "a.gif"
+    traj.write_text("old trajectory\n")
+    plot.write_bytes(b"old plot")
+
+    def broken(m, tmp):
+        Path(tmp).write_bytes(b"half")
+        raise OSError(28, "No space left on device", str(anim))
+
+    monkeypatch.setattr(drawing, "animate_motion", broken)
+    args = ["simulate", "--model", "inchworm", "--trajectory", str(traj), "--plot", str(plot)]
+    rc, out, err = _cli([*args, "--animate", str(anim)], capsys)
+    assert rc == 2 and "No space left on device" in err
+    assert traj.read_text() == "old trajectory\n" and plot.read_bytes() == b"old plot"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["p.png", "t.csv"]  # no temporaries
+
+
 def test_crossing_and_drift_are_said_on_stderr_and_flagged_in_the_json(tmp_path, capsys):
     # the built-in three-piece model does both (issue 22: "in silence" before)
     rc, out, err = _cli(["simulate", "--model", "three-piece", "--json"], capsys)

@@ -332,8 +332,16 @@ def trajectory_columns(motion: Motion, dt: float | None = None) -> dict[str, np.
     return cols
 
 
-def write_trajectory(motion: Motion, path: str | os.PathLike[str], dt: float | None = None) -> Path:
-    """Write the trajectory table as CSV or Parquet (by suffix), atomically."""
+def write_trajectory(
+    motion: Motion,
+    path: str | os.PathLike[str],
+    dt: float | None = None,
+    stage: StagedFiles | None = None,
+) -> Path:
+    """Write the trajectory table as CSV or Parquet (by suffix), atomically.
+
+    With ``stage`` the file is only staged (moved into place by ``stage.commit()``).
+    """
     cols = trajectory_columns(motion, dt)
     fmt = Path(path).suffix.lower().lstrip(".")
 
@@ -356,7 +364,10 @@ def write_trajectory(motion: Motion, path: str | os.PathLike[str], dt: float | N
 
         pq.write_table(pa.table({k: pa.array(c) for k, c in cols.items()}), tmp)
 
-    return write_atomic(path, write_csv if fmt == "csv" else write_parquet)
+    writer = write_csv if fmt == "csv" else write_parquet
+    if stage is not None:
+        return stage.add(path, writer)
+    return write_atomic(path, writer)
 
 
 # -- output files -------------------------------------------------------------------------
@@ -408,31 +419,67 @@ def check_output(path: str, option: str, formats: Sequence[str]) -> str:
     return fmt
 
 
+class StagedFiles:
+    """Outputs written to temporary files beside their targets, moved in together.
+
+    :meth:`add` writes one output to a temporary file in its target's folder (keeping the
+    suffix, so writers that pick a format by suffix see the right one; a symbolic link at
+    the target is refused, never written through); :meth:`commit` renames every staged file
+    into place once all are written; on any error before that, :meth:`abort` removes the
+    temporary files and every target is left as it was.
+    """
+
+    def __init__(self) -> None:
+        self.items: list[tuple[str, Path]] = []
+        mask = os.umask(0)
+        os.umask(mask)
+        self._mode = 0o666 & ~mask  # as an ordinary new file (mkstemp's is 0600)
+
+    def add(self, path: str | os.PathLike[str], write: Callable[[str], object]) -> Path:
+        """Stage ``path``: call ``write(tmp)`` on a temporary file beside it."""
+        p = Path(path)
+        if p.is_symlink():
+            raise ParameterError(f"{str(p)!r} is a symbolic link; not written through it")
+        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=p.suffix, dir=p.parent)
+        os.close(fd)
+        self.items.append((tmp, p))
+        write(tmp)
+        os.chmod(tmp, self._mode)
+        return p
+
+    def commit(self) -> list[Path]:
+        """Move every staged file into place; return the targets."""
+        for tmp, p in self.items:
+            os.replace(tmp, p)
+        done = [p for _, p in self.items]
+        self.items = []
+        return done
+
+    def abort(self) -> None:
+        """Remove the temporary files that are left."""
+        for tmp, _ in self.items:
+            try:
+                os.unlink(tmp)
+            except FileNotFoundError:
+                pass
+        self.items = []
+
+    def __enter__(self) -> StagedFiles:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        self.abort()
+
+
 def write_atomic(path: str | os.PathLike[str], write: Callable[[str], object]) -> Path:
     """Call ``write(tmp)`` on a temporary file beside ``path``, then move it into place.
 
-    The temporary file keeps ``path``'s suffix (writers that pick a format by suffix see
-    the right one). A symbolic link at ``path`` is refused, never written through; on any
-    error the temporary file is removed and ``path`` is left as it was.
+    One :class:`StagedFiles` output: a symbolic link at ``path`` is refused, never written
+    through; on any error the temporary file is removed and ``path`` is left as it was.
     """
-    p = Path(path)
-    if p.is_symlink():
-        raise ParameterError(f"{str(p)!r} is a symbolic link; not written through it")
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=p.suffix, dir=p.parent)
-    os.close(fd)
-    mask = os.umask(0)
-    os.umask(mask)
-    try:
-        write(tmp)
-        os.chmod(tmp, 0o666 & ~mask)  # as an ordinary new file (mkstemp's is 0600)
-        os.replace(tmp, p)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    return p
+    with StagedFiles() as st:
+        st.add(path, write)
+        return st.commit()[0]
 
 
 # -- the command line's options (``wormsym simulate``) ---------------------------------------
@@ -515,18 +562,19 @@ def write_motion_outputs(ns, motion: Callable[[], Motion], dt: float | None) -> 
     if ns.plot is None and ns.animate is None and ns.trajectory is None:
         return []
     m = motion()
-    out = []
     try:
-        if ns.trajectory is not None:
-            out.append(write_trajectory(m, ns.trajectory, dt))
-        if ns.plot is not None or ns.animate is not None:
-            from wormsym.app import drawing
+        with StagedFiles() as st:  # all or nothing: every output is written before any moves
+            if ns.trajectory is not None:
+                write_trajectory(m, ns.trajectory, dt, stage=st)
+            if ns.plot is not None or ns.animate is not None:
+                from wormsym.app import drawing
 
-            if ns.plot is not None:
-                fig = drawing.plot_motion(m, ns.positions)
-                out.append(write_atomic(ns.plot, lambda tmp: drawing.save_figure(fig, tmp)))
-            if ns.animate is not None:
-                out.append(write_atomic(ns.animate, lambda tmp: drawing.animate_motion(m, tmp)))
+                if ns.plot is not None:
+                    fig = drawing.plot_motion(m, ns.positions)
+                    st.add(ns.plot, lambda tmp: drawing.save_figure(fig, tmp))
+                if ns.animate is not None:
+                    st.add(ns.animate, lambda tmp: drawing.animate_motion(m, tmp))
+            out = st.commit()
     except OSError as exc:
         raise ParameterError(
             f"cannot write {exc.filename or 'an output file'} ({exc.strerror or exc})"
