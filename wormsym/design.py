@@ -310,7 +310,7 @@ def evaluate_gait(
 ) -> dict:
     """The derived values at ``params`` as exact Fractions (and ``L_attainable``).
 
-    ``exact=True``: :func:`wormsym.numeric.evaluate_exact` (exact rationals, the generated
+    ``exact=True``: ``wormsym.numeric.evaluate_exact`` (exact rationals, the generated
     evaluators, as :func:`wormsym.export.exact.evaluate`); ``exact=False``:
     the generated numeric evaluators (:func:`wormsym.numeric.evaluate_point`, always
     checked), their floats taken as Fractions.

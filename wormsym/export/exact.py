@@ -148,7 +148,7 @@ def evaluate(
     derived : bool, default False
         ``False``: the generated exact evaluators (``NAME_exact`` of
         :mod:`wormsym.numeric.formulas`, no derivation in this process, no SymPy:
-        :func:`wormsym.numeric.evaluate_exact`); ``True``: the catalogue expressions as
+        ``wormsym.numeric.evaluate_exact``); ``True``: the catalogue expressions as
         derived, printed and compiled here (runs the derivations once per process; an
         independent check of the generated code). Both are exact; they agree wherever
         both are defined.

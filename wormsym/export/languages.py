@@ -1222,7 +1222,7 @@ def sources(lang: str) -> dict[str, str]:
 def export(lang: str, out: str | Path, what: str = "out") -> list[Path]:
     """Write the files of ``lang`` into the folder ``out`` (created); return their paths.
 
-    All or nothing (:class:`wormsym.app.outdir.OutputTransaction`): the files are written
+    All or nothing (``wormsym.app.outdir.OutputTransaction``): the files are written
     next to their targets and renamed into place together; a target that is a symbolic
     link pointing outside ``out``, a folder or a read-only file is a
     :class:`~wormsym.model.params.ParameterError` (``what`` names ``out`` in it) and

@@ -363,8 +363,8 @@ _SCAN = re.compile(
 def _prescan(text: str, where: str) -> None:
     """Refuse deep nesting and huge counts before ``tomllib`` builds anything.
 
-    At most :data:`MAX_DEPTH` levels of arrays and inline tables (``tomllib`` recurses
-    per level), :data:`MAX_BRACKETS` of them and :data:`MAX_VALUES` keys and values in
+    At most ``MAX_DEPTH`` levels of arrays and inline tables (``tomllib`` recurses
+    per level), ``MAX_BRACKETS`` of them and ``MAX_VALUES`` keys and values in
     all (a huge segment count would become millions of objects). Strings and comments
     are skipped; the scan is linear and stops at the first excess.
     """
@@ -397,7 +397,7 @@ def _prescan(text: str, where: str) -> None:
 
 
 def _read_text(p: Path, where: str) -> str:
-    """The file's text: a regular file of at most :data:`MAX_FILE_BYTES`, UTF-8.
+    """The file's text: a regular file of at most ``MAX_FILE_BYTES``, UTF-8.
 
     ``os.stat`` before ``open`` (a FIFO, a device or a folder is refused without opening
     it, so nothing blocks), then a non-blocking open checked again with ``fstat``.
@@ -453,10 +453,10 @@ def read_model(path: str | Path) -> Crawler:
     """Read a model file (errors name the file, one line each).
 
     Bounded work before any arithmetic: a regular file of at most
-    :data:`MAX_FILE_BYTES`, nesting of at most :data:`MAX_DEPTH`, at most
-    :data:`MAX_BRACKETS` arrays and tables and :data:`MAX_VALUES` keys and values, then
+    ``MAX_FILE_BYTES``, nesting of at most ``MAX_DEPTH``, at most
+    ``MAX_BRACKETS`` arrays and tables and ``MAX_VALUES`` keys and values, then
     ``tomllib`` with every float kept as its text, and numbers by the CLI's rules
-    (:func:`_number`).
+    (``_number``).
     """
     p = Path(path)
     where = f"model file {shorten(repr(str(p)), 60)}"
@@ -585,7 +585,7 @@ class CrawlerRun:
     lowest : tuple
         Per actuator ``k``, the least ``d_k`` over all simulated periods.
     drift : tuple of int or None
-        The actuators whose ``d_k`` drifts (:func:`drifting`); ``None`` when it cannot be
+        The actuators whose ``d_k`` drifts (``drifting``); ``None`` when it cannot be
         told: one period simulated and the motion not periodic.
     """
 

@@ -322,7 +322,7 @@ def check_point(
     in the order ``T1, u1, v1, Tmin``); the error names the violated rule or bound (its
     paper label) and gives the feasible interval. Exact numbers of any type that compares
     exactly (:class:`~fractions.Fraction`, SymPy rationals):
-    :func:`wormsym.derive.bounds.check_feasible` and :func:`wormsym.numeric.evaluate_exact`
+    :func:`wormsym.derive.bounds.check_feasible` and ``wormsym.numeric.evaluate_exact``
     both check here.
 
     Parameters
