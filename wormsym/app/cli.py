@@ -156,8 +156,11 @@ def _exact_values(p: GaitParameters, check: bool, strict: bool) -> dict[str, obj
     return evaluate_exact(p.as_dict(), check=check, strict=strict)  # type: ignore[return-value]
 
 
-def cmd_evaluate(ns: argparse.Namespace) -> int:
-    """Evaluate every derived quantity at one parameter point."""
+def evaluate_values(ns: argparse.Namespace) -> tuple[dict[str, object], list[str], str]:
+    """``wormsym evaluate``'s computation: the values, the warnings and the non-finite hint.
+
+    The one code path of ``cmd_evaluate`` and ``wormsym sweep evaluate``.
+    """
     p = _gait(ns)
     if ns.exact:
         values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
@@ -167,9 +170,24 @@ def cmd_evaluate(ns: argparse.Namespace) -> int:
         values = _numeric_values(p, ns.strict)
     hint = "" if ns.exact else "; --exact evaluates it exactly"
     _finite("", values, hint)  # also in the table: no silent NaN or inf
-    warned = _unattainable_warnings(p, values)
+    return values, _unattainable_warnings(p, values), hint
+
+
+def evaluate_json(ns: argparse.Namespace) -> dict[str, object]:
+    """The object ``wormsym evaluate --json`` prints (finite numbers only)."""
+    values, warned, hint = evaluate_values(ns)
+    return _evaluate_object(values, warned, hint)
+
+
+def _evaluate_object(values: dict[str, object], warned: list[str], hint: str) -> dict:
+    return _finite("", {**values, "warnings": warned}, hint)  # type: ignore[return-value]
+
+
+def cmd_evaluate(ns: argparse.Namespace) -> int:
+    """Evaluate every derived quantity at one parameter point."""
+    values, warned, hint = evaluate_values(ns)
     if ns.json:
-        _print_json({**values, "warnings": warned}, hint)
+        print(json.dumps(_evaluate_object(values, warned, hint), indent=2, allow_nan=False))
     else:
         print(evaluate_table(values))
     if warned:
@@ -214,26 +232,14 @@ def _rtol(ns: argparse.Namespace) -> float:
     return rtol
 
 
-def cmd_simulate(ns: argparse.Namespace) -> int:
-    """Build the gait's force over one period from the derived values and simulate it."""
-    from wormsym.app import motion
+def simulate_gait_run(ns: argparse.Namespace) -> tuple[GaitParameters, dict, object, dict]:
+    """``wormsym simulate``'s two-block computation: (point, values, run, summary).
+
+    The summary is the object ``simulate --json`` prints; the one code path of
+    ``cmd_simulate`` and ``wormsym sweep simulate``.
+    """
     from wormsym.design import simulate_gait
 
-    given = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is not None]
-    dt = motion.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
-    if ns.model is not None:
-        from wormsym.model import crawler
-
-        crawler.model_cli_options(ns, given)
-        rtol = _rtol(ns)
-        mrun = crawler.simulate_model(
-            crawler.load_model(ns.model), ns.periods, not ns.float, method=ns.method, rtol=rtol
-        )
-        print(crawler.render_run(mrun, ns.json))
-        for line in mrun.warnings():
-            print(f"wormsym simulate: warning: {line}", file=sys.stderr)
-        motion.write_motion_outputs(ns, lambda: motion.from_crawler_run(mrun), dt)
-        return 0
     missing = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is None]
     if missing:
         raise ParameterError(
@@ -251,6 +257,34 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
             "P_u = W / (T X) is undefined: the simulated gait does not move (X = 0)"
         )
     _finite("", out, "")  # also in the table: no silent NaN or inf
+    return p, values, run, out
+
+
+def simulate_json(ns: argparse.Namespace) -> dict[str, object]:
+    """The object ``wormsym simulate --json`` prints (the two-block designs)."""
+    return _finite("", simulate_gait_run(ns)[3], "")  # type: ignore[return-value]
+
+
+def cmd_simulate(ns: argparse.Namespace) -> int:
+    """Build the gait's force over one period from the derived values and simulate it."""
+    from wormsym.app import motion
+
+    given = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is not None]
+    dt = motion.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
+    if ns.model is not None:
+        from wormsym.model import crawler
+
+        crawler.model_cli_options(ns, given)
+        rtol = _rtol(ns)
+        mrun = crawler.simulate_model(
+            crawler.load_model(ns.model), ns.periods, not ns.float, method=ns.method, rtol=rtol
+        )
+        print(crawler.render_run(mrun, ns.json))
+        for line in mrun.warnings():
+            print(f"wormsym simulate: warning: {line}", file=sys.stderr)
+        motion.write_motion_outputs(ns, lambda: motion.from_crawler_run(mrun), dt)
+        return 0
+    p, values, run, out = simulate_gait_run(ns)
     if ns.json:
         _print_json(out)
     else:
@@ -357,6 +391,49 @@ def cmd_book(ns: argparse.Namespace) -> int:
     for p in paths[1:]:
         print(f"also: {p}")
     return 0
+
+
+def cmd_sweep(ns: argparse.Namespace) -> int:
+    """Run a verb over a grid or a list of points (:mod:`wormsym.app.sweep`, loaded here)."""
+    from wormsym.app.sweep import run
+
+    return run(ns)
+
+
+#: the verbs ``wormsym sweep`` runs
+SWEEP_VERBS = ("evaluate", "simulate", "optimize")
+
+
+def add_sweep_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``wormsym sweep`` itself (the verb's options follow the verb)."""
+    p.add_argument("--out", metavar="FILE", help="the table: FILE.csv, or FILE.parquet (pyarrow)")
+    p.add_argument(
+        "--points",
+        metavar="FILE.csv",
+        help="run these points (one a row; columns = option names, such as L or f_bw) "
+        "instead of the grid of the ranges and lists",
+    )
+    p.add_argument(
+        "--workers",
+        metavar="N",
+        help="local processes (default: the number of cores; 1 runs in this process)",
+    )
+    p.add_argument(
+        "--dask", action="store_true", help="with --workers N: a Dask LocalCluster of N workers"
+    )
+    p.add_argument("--dask-local", metavar="N", help="a Dask LocalCluster of N workers")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask cluster's scheduler")
+    p.add_argument(
+        "--plot",
+        metavar="FILE",
+        help="draw the map (.png, .svg, .pdf): a heat map for two swept options, lines for one",
+    )
+    p.add_argument(
+        "--plot-value",
+        metavar="KEY",
+        help="the --json key drawn (default: P_u for evaluate, V for simulate, value for optimize)",
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -495,6 +572,20 @@ def build_parser() -> argparse.ArgumentParser:
     from wormsym.optimize.command import add_parser as add_optimize
 
     add_optimize(sub)
+    sw = sub.add_parser(
+        "sweep",
+        help="run evaluate, simulate or optimize over a grid of points, into a table",
+        description="wormsym sweep VERB [VERB's options] --out FILE: any numeric option of the "
+        "verb takes a range (--L 5:65:2.5, stop included) or a list (--L 10,15,28), and the "
+        "sweep runs their grid (or --points FILE.csv), one row per point: its inputs, every "
+        "--json key (lists and objects as JSON text), status (ok or error) and error. Points "
+        "already in --out are skipped (resumable; the file is rewritten atomically after "
+        "each batch).",
+    )
+    sw.add_argument("verb", choices=SWEEP_VERBS, help="the verb to run at every point")
+    sw.add_argument("verb_args", nargs=argparse.REMAINDER, help="the verb's options")
+    add_sweep_options(sw)
+    sw.set_defaults(func=cmd_sweep)
     return p
 
 

@@ -5,8 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from typing import TYPE_CHECKING
 
 from wormsym.model.params import ParameterError, as_number
+
+if TYPE_CHECKING:
+    from wormsym.optimize.core import OptimizeResult
 
 CONSTANTS = {
     "T": "period T > 0",
@@ -54,8 +58,11 @@ def add_parser(sub) -> argparse.ArgumentParser:
     return o
 
 
-def run(ns: argparse.Namespace) -> int:
-    """Run ``wormsym optimize``; ParameterError propagates (the CLI prints one line, exit 2)."""
+def optimize_result(ns: argparse.Namespace) -> tuple[OptimizeResult, dict[str, float]]:
+    """``wormsym optimize``'s computation: the result and the constants as floats.
+
+    The one code path of :func:`run` and ``wormsym sweep optimize``.
+    """
     from wormsym.optimize.core import optimize
 
     vals = {}
@@ -74,6 +81,17 @@ def run(ns: argparse.Namespace) -> int:
         progress=not ns.quiet and not ns.json,
         **vals,
     )
+    return res, vals
+
+
+def optimize_json(ns: argparse.Namespace) -> dict:
+    """The object ``wormsym optimize --json`` prints."""
+    return optimize_result(ns)[0].as_json()
+
+
+def run(ns: argparse.Namespace) -> int:
+    """Run ``wormsym optimize``; ParameterError propagates (the CLI prints one line, exit 2)."""
+    res, vals = optimize_result(ns)
     out = res.as_json()
     if ns.json:
         print(json.dumps(out, indent=2))
