@@ -393,11 +393,31 @@ def cmd_book(ns: argparse.Namespace) -> int:
     return 0
 
 
+def sweep_verb(name: str):
+    """The :class:`wormsym.app.sweep.Verb` of ``name``.
+
+    This CLI's parser and the verb's ``--json`` function (:func:`evaluate_json`,
+    :func:`simulate_json`, ``optimize_json``).
+    """
+    from wormsym.app.sweep import Verb
+    from wormsym.optimize.command import optimize_json
+
+    json_of = {"evaluate": evaluate_json, "simulate": simulate_json, "optimize": optimize_json}
+    return Verb(name, build_parser, json_of[name])
+
+
 def cmd_sweep(ns: argparse.Namespace) -> int:
-    """Run a verb over a grid or a list of points (:mod:`wormsym.app.sweep`, loaded here)."""
+    """Run a verb over a grid or a list of points (:mod:`wormsym.app.sweep`, loaded here).
+
+    The sweep's own options may follow the verb: they are parsed out of its arguments here,
+    and the rest are the verb's.
+    """
     from wormsym.app.sweep import run
 
-    return run(ns)
+    inner = _Parser(prog="wormsym sweep", allow_abbrev=False)
+    add_sweep_options(inner)
+    ns, rest = inner.parse_known_args(ns.verb_args, namespace=ns)
+    return run(ns, sweep_verb(ns.verb), rest)
 
 
 #: the verbs ``wormsym sweep`` runs

@@ -4,10 +4,11 @@ Any numeric option of ``evaluate``, ``simulate`` (the two-block designs) or ``op
 takes a range ``START:STOP:STEP`` (the stop included, within a relative tolerance) or a
 list ``A,B,C``; the sweep runs the grid of them (the first option outermost), or the rows
 of ``--points FILE.csv``. Every point runs the verb's ``--json`` computation in-process
-(:func:`wormsym.app.cli.evaluate_json`, :func:`wormsym.app.cli.simulate_json`,
-:func:`wormsym.optimize.command.optimize_json`: the CLI's own code path) and becomes one
-row: its inputs, every ``--json`` key (lists and objects as JSON text; a key that is also
-an input or ``status``/``error`` is prefixed with the verb, ``optimize_status``), ``status``
+(a :class:`Verb`: the CLI's parser and its own function, ``wormsym.app.cli.evaluate_json``,
+``simulate_json`` or ``wormsym.optimize.command.optimize_json``, so the command line and
+the sweep share one code path; this module does not import the CLI) and becomes one row:
+its inputs, every ``--json`` key (lists and objects as JSON text; a key that is also an
+input or ``status``/``error`` is prefixed with the verb, ``optimize_status``), ``status``
 (``ok`` or ``error``) and ``error`` (the one-line message). One bad point never stops the
 sweep.
 
@@ -37,7 +38,6 @@ from dataclasses import dataclass
 from fractions import Fraction
 from functools import cache
 
-from wormsym.app import cli
 from wormsym.model.params import GAIT_NAMES, ParameterError, parse_number
 from wormsym.optimize.command import CONSTANTS
 
@@ -67,7 +67,9 @@ PLOT_VALUE = {"evaluate": "P_u", "simulate": "V", "optimize": "value"}
 #: the columns of the sweep itself, after the verb's keys
 STATUS, ERROR = "status", "error"
 #: a range's stop is included when the step count misses an integer by at most this
-RANGE_RTOL = 1e-9
+RANGE_RTOL = Fraction(1, 10**9)
+#: seconds at most between two writes of the table while points complete
+MAX_UNSAVED = 30.0
 #: at most this many points in a grid (a typo such as 0:1e6:1e-3 is refused before any work)
 MAX_POINTS = 10_000_000
 
@@ -106,7 +108,7 @@ def parse_values(option: str, spec: str) -> list[Fraction]:
         parts = text.split(":")
         if len(parts) != 3:
             raise ParameterError(f"{option} {spec!r}: a range is START:STOP:STEP")
-        start, stop, step = (parse_number(option, s, double_range=False) for s in parts)
+        start, stop, step = (parse_number(option, s) for s in parts)
         if step == 0 or (stop - start) * step < 0:
             raise ParameterError(
                 f"{option} {spec!r}: the step must be nonzero and lead from START to STOP"
@@ -154,40 +156,58 @@ def input_key(name: str, text: str) -> str:
 class Plan:
     """A parsed sweep: the verb, its input columns, the points and the swept options."""
 
-    verb: str
+    verb: Verb
     columns: tuple[str, ...]
     points: list[Point]
     swept: tuple[str, ...]
 
 
+@dataclass(frozen=True)
+class Verb:
+    """A verb a sweep runs: its name, the CLI's parser builder and its ``--json`` function.
+
+    Both callables are module-level functions, so a :class:`Verb` pickles by reference to
+    the processes and Dask workers that run the points.
+    """
+
+    name: str
+    build_parser: Callable[[], argparse.ArgumentParser]
+    json: Callable[[argparse.Namespace], dict]
+
+
 @cache
-def verb_parser(verb: str) -> argparse.ArgumentParser:
-    """The argument parser of ``wormsym VERB`` (the CLI's own)."""
-    parser = cli.build_parser()
-    for action in parser._actions:
+def _subparser(build: Callable[[], argparse.ArgumentParser], name: str) -> argparse.ArgumentParser:
+    for action in build()._actions:
         if isinstance(action, argparse._SubParsersAction):
-            return action.choices[verb]
-    raise LookupError(verb)  # pragma: no cover
+            return action.choices[name]
+    raise LookupError(name)  # pragma: no cover
 
 
-def _options(verb: str) -> dict[str, argparse.Action]:
+def verb_parser(verb: Verb) -> argparse.ArgumentParser:
+    """The argument parser of ``wormsym VERB`` (the CLI's own; built once per process)."""
+    return _subparser(verb.build_parser, verb.name)
+
+
+def _options(verb: Verb) -> dict[str, argparse.Action]:
     """Option string -> action of the verb."""
     return {s: a for a in verb_parser(verb)._actions for s in a.option_strings}
 
 
-def _tokens(verb: str, args: Sequence[str]) -> list[tuple[argparse.Action, str, str | None]]:
+def _tokens(verb: Verb, args: Sequence[str]) -> list[tuple[argparse.Action, str, str | None]]:
     """The verb's options as (action, option, value or None for a flag)."""
     acts = _options(verb)
     out = []
     it = iter(args)
     for a in it:
         opt, eq, val = a.partition("=")
-        if opt in REFUSED[verb]:
-            raise ParameterError(f"{opt} is not swept (sweep {verb} runs the two-block path)")
+        if opt in REFUSED[verb.name]:
+            raise ParameterError(f"{opt} is not swept (sweep {verb.name} runs the two-block path)")
         if opt in ("-h", "--help", "--json"):
             continue  # every point runs --json
         if opt not in acts:
-            raise ParameterError(f"{verb} has no option {opt!r} (see wormsym {verb} --help)")
+            raise ParameterError(
+                f"{verb.name} has no option {opt!r} (see wormsym {verb.name} --help)"
+            )
         act = acts[opt]
         if act.nargs == 0:
             if eq:
@@ -229,7 +249,7 @@ def _read_points_file(path: str, verb: str) -> tuple[list[str], list[list[str]]]
     return names, rows[1:]
 
 
-def plan(verb: str, args: Sequence[str], points_file: str | None = None) -> Plan:
+def plan(verb: Verb, args: Sequence[str], points_file: str | None = None) -> Plan:
     """Parse the verb's options (ranges, lists) into the points of the sweep.
 
     Raises
@@ -238,7 +258,7 @@ def plan(verb: str, args: Sequence[str], points_file: str | None = None) -> Plan
         A bad range or list, an option the verb does not have or the sweep does not take,
         a bad ``--points`` file, or options the verb itself refuses.
     """
-    numeric = NUMERIC[verb]
+    numeric = NUMERIC[verb.name]
     given: dict[str, tuple[str, list[str]]] = {}  # dest -> (option, values as text)
     flags: dict[str, tuple[str, str | None]] = {}
     for act, opt, val in _tokens(verb, args):
@@ -251,7 +271,7 @@ def plan(verb: str, args: Sequence[str], points_file: str | None = None) -> Plan
     file_cols: list[str] = []
     file_rows: list[list[str]] = []
     if points_file is not None:
-        file_cols, file_rows = _read_points_file(points_file, verb)
+        file_cols, file_rows = _read_points_file(points_file, verb.name)
         for n in file_cols:
             if n in given:
                 raise ParameterError(
@@ -315,7 +335,7 @@ def _col(points: Sequence[Point], name: str) -> list[str]:
 # -- one point ------------------------------------------------------------------------------
 
 
-def _parse(verb: str, argv: Sequence[str]) -> argparse.Namespace:
+def _parse(verb: Verb, argv: Sequence[str]) -> argparse.Namespace:
     """The verb's namespace for ``argv``; a usage error is a :class:`ParameterError`."""
     err = io.StringIO()
     try:
@@ -323,22 +343,10 @@ def _parse(verb: str, argv: Sequence[str]) -> argparse.Namespace:
             return verb_parser(verb).parse_args(list(argv))
     except SystemExit:
         msg = err.getvalue().strip().split("error: ", 1)[-1]
-        raise ParameterError(msg.split(" (see ")[0] or f"bad options for {verb}") from None
+        raise ParameterError(msg.split(" (see ")[0] or f"bad options for {verb.name}") from None
 
 
-def verb_json(verb: str, ns: argparse.Namespace) -> dict:
-    """The object ``wormsym VERB --json`` prints, for a parsed namespace."""
-    if verb == "evaluate":
-        return cli.evaluate_json(ns)
-    if verb == "simulate":
-        return cli.simulate_json(ns)
-    from wormsym.optimize.command import optimize_json
-
-    ns.quiet = True
-    return optimize_json(ns)
-
-
-def run_point(verb: str, argv: Sequence[str]) -> dict[str, object]:
+def run_point(verb: Verb, argv: Sequence[str]) -> dict[str, object]:
     """Run one point in this process: ``{"status": "ok", "json": {...}}`` or the error.
 
     A RuntimeWarning is an error, as in the CLI; any exception but an interrupt becomes
@@ -347,23 +355,21 @@ def run_point(verb: str, argv: Sequence[str]) -> dict[str, object]:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error", RuntimeWarning)
-            out = verb_json(verb, _parse(verb, argv))
+            out = verb.json(_parse(verb, argv))
         json.dumps(out, allow_nan=False)  # finite, as --json prints it
         return {STATUS: "ok", "json": out}
     except ParameterError as exc:
         return {STATUS: ERROR, ERROR: " ".join(str(exc).split())}
     except Exception as exc:
-        return {
-            STATUS: ERROR,
-            ERROR: f"internal error: {type(exc).__name__}: " + " ".join(str(exc).split())[:300],
-        }
+        text = " ".join(str(exc).split())[:300]
+        return {STATUS: ERROR, ERROR: f"internal error: {type(exc).__name__}: {text}"}
 
 
 def row_of(plan_: Plan, p: Point, result: dict[str, object]) -> dict[str, object]:
     """The table row of a point: inputs, the ``--json`` keys (encoded), status, error."""
     row: dict[str, object] = dict(p.inputs)
     for k, v in (result.get("json") or {}).items():  # type: ignore[union-attr]
-        name = f"{plan_.verb}_{k}" if k in row or k in (STATUS, ERROR) else k
+        name = f"{plan_.verb.name}_{k}" if k in row or k in (STATUS, ERROR) else k
         row[name] = json.dumps(v, allow_nan=False) if isinstance(v, list | dict) else v
     row[STATUS] = result[STATUS]
     row[ERROR] = result.get(ERROR)
@@ -463,7 +469,7 @@ def write_table(path: str, fmt: str, plan_: Plan, rows: Sequence[dict]) -> None:
     from wormsym.app.motion import write_atomic
 
     cols = _columns(plan_.columns, rows)
-    numeric = set(NUMERIC[plan_.verb])
+    numeric = set(NUMERIC[plan_.verb.name])
 
     def write(tmp: str) -> None:
         if fmt == "parquet":
@@ -487,8 +493,8 @@ def write_table(path: str, fmt: str, plan_: Plan, rows: Sequence[dict]) -> None:
 
 # -- running the points ---------------------------------------------------------------------
 
-Task = tuple[int, str, tuple[str, ...]]
-PointFn = Callable[[str, Sequence[str]], dict]
+Task = tuple[int, Verb, tuple[str, ...]]
+PointFn = Callable[[Verb, Sequence[str]], dict]
 
 
 def _died(what: str) -> dict[str, object]:
@@ -548,19 +554,32 @@ def run_dask(
     Each task is retried twice if its worker dies.
     """
     import logging
+    import signal
 
     from dask.distributed import Client, LocalCluster, as_completed
 
     cluster = None
     if address is None:
-        cluster = LocalCluster(
-            n_workers=n,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-        )
-    client = Client(cluster if cluster is not None else address)
+        # the workers ignore Ctrl-C (this process closes them): started with SIGINT ignored
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        try:
+            cluster = LocalCluster(
+                n_workers=n,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+            )
+        finally:
+            signal.signal(signal.SIGINT, previous)
+    try:
+        client = Client(cluster if cluster is not None else address, timeout="10s")
+    except (OSError, TimeoutError) as exc:
+        if cluster is not None:
+            cluster.close()
+        raise ParameterError(
+            f"--scheduler {address!r}: cannot connect ({' '.join(str(exc).split())[:200]})"
+        ) from None
     try:
         futs = {}
         for i, verb, argv in tasks:
@@ -572,9 +591,11 @@ def run_dask(
                 r = _died(f"the Dask task failed: {type(exc).__name__}: {exc}"[:300])
             yield futs[f], r
     finally:
-        client.close()
+        with contextlib.suppress(Exception):
+            client.close()
         if cluster is not None:
-            cluster.close()
+            with contextlib.suppress(Exception):
+                cluster.close()
 
 
 class Progress:
@@ -661,15 +682,18 @@ def sweep(
     fn : callable, optional
         The function of one point (default :func:`run_point`; picklable for the pools).
     batch : int, optional
-        Rows between two writes (default: about 1/20 of the points, 1 to 100); the file is
-        also written at least every 10 s while points complete, and when the sweep stops.
+        Rows between two writes (default: about 1/20 of the points, 1 to 100), and no
+        more often than ten times the last write took (so rewriting a large table costs at
+        most a tenth of the time); the file is also written at least every
+        :data:`MAX_UNSAVED` seconds while points complete, and when the sweep stops, also
+        on Ctrl-C.
 
     Returns
     -------
     dict
         ``points``, ``skipped`` (already in ``out``), ``run``, ``ok``, ``error``.
     """
-    fn = run_point if fn is None else fn
+    fn = run_point if fn is None else fn  # looked up here: a test may replace it
     fmt = out.rsplit(".", 1)[-1].lower()
     old_rows: list[dict] = []
     if os.path.exists(out):
@@ -718,20 +742,29 @@ def sweep(
         runner = run_dask(tasks, fn, scheduler, None if scheduler else n)
     batch = batch or min(100, max(1, len(tasks) // 20))
     progress = Progress(len(tasks), quiet)
-    written, last = 0, time.monotonic()
+    written, last, cost = 0, time.monotonic(), 0.0
+
+    def flush() -> None:
+        nonlocal written, last, cost
+        t = time.monotonic()
+        write_table(out, fmt, plan_, rows())
+        written, last = len(results), time.monotonic()
+        cost = last - t
+
     try:
         for i, r in runner:
             if i in results:  # never counted twice
                 continue
             results[i] = row_of(plan_, plan_.points[i], r)
             progress.update()
-            if len(results) - written >= batch or time.monotonic() - last > 10:
-                write_table(out, fmt, plan_, rows())
-                written, last = len(results), time.monotonic()
+            since = time.monotonic() - last
+            # a batch, but no more than a tenth of the time rewriting the file
+            if (len(results) - written >= batch and since >= 10 * cost) or since > MAX_UNSAVED:
+                flush()
     finally:
         progress.close()
         if len(results) > written or not os.path.exists(out):
-            write_table(out, fmt, plan_, rows())
+            flush()
     ok = sum(1 for r in results.values() if r[STATUS] == "ok")
     return {
         "points": len(plan_.points),
@@ -752,7 +785,7 @@ def plot_map(path: str, plan_: Plan, out: str, value: str) -> None:
     keys = {p.key for p in plan_.points}
     rows = [r for r in rows if tuple(input_key(c, r[c]) for c in plan_.columns) in keys]
     if rows and value not in rows[0]:
-        raise ParameterError(f"--plot-value {value!r} is not a key of {plan_.verb} --json")
+        raise ParameterError(f"--plot-value {value!r} is not a key of {plan_.verb.name} --json")
 
     def num(v: object) -> float:
         if isinstance(v, bool) or not isinstance(v, int | float):
@@ -789,7 +822,7 @@ def plot_map(path: str, plan_: Plan, out: str, value: str) -> None:
         fig.colorbar(mesh, ax=ax, label=value)
         ax.set_xlabel(f"{xn} (nondimensional)")
         ax.set_ylabel(f"{yn} (nondimensional)")
-    ax.set_title(f"wormsym sweep {plan_.verb}: {value} (blank: no value at that point)")
+    ax.set_title(f"wormsym sweep {plan_.verb.name}: {value} (blank: no value at that point)")
 
     def write(tmp: str) -> None:
         fig.savefig(tmp, format=path.rsplit(".", 1)[-1].lower())
@@ -803,13 +836,13 @@ def plot_map(path: str, plan_: Plan, out: str, value: str) -> None:
 # -- the command ----------------------------------------------------------------------------
 
 
-def run(ns: argparse.Namespace) -> int:
-    """Run ``wormsym sweep``; ParameterError propagates (one line, exit 2)."""
+def run(ns: argparse.Namespace, verb: Verb, verb_args: Sequence[str]) -> int:
+    """Run ``wormsym sweep``; ParameterError propagates (one line, exit 2).
+
+    ``ns`` holds the sweep's own options (parsed by the CLI), ``verb_args`` the verb's.
+    """
     from wormsym.app.motion import check_output
 
-    inner = cli._Parser(prog=PROG, allow_abbrev=False)
-    cli.add_sweep_options(inner)
-    ns, verb_args = inner.parse_known_args(ns.verb_args, namespace=ns)
     if ns.out is None:
         raise ParameterError("--out FILE is required (.csv or .parquet)")
     fmt = check_output(ns.out, "--out", ("csv", "parquet"))
@@ -832,8 +865,8 @@ def run(ns: argparse.Namespace) -> int:
             )
         backend = "dask"
         workers = dask_local or workers
-    p = plan(ns.verb, verb_args, ns.points)
-    value = ns.plot_value or PLOT_VALUE[ns.verb]
+    p = plan(verb, verb_args, ns.points)
+    value = ns.plot_value or PLOT_VALUE[verb.name]
     if ns.plot is not None:
         check_output(ns.plot, "--plot", ("png", "svg", "pdf"))
         if os.path.realpath(ns.plot) == os.path.realpath(ns.out):

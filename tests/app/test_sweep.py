@@ -1,0 +1,346 @@
+import csv
+import json
+import os
+import subprocess
+import sys
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+
+from wormsym.app import sweep
+from wormsym.app.cli import main, sweep_verb
+from wormsym.model.params import ParameterError
+
+#: the README's point, with L and Tmin swept: 5 x 4 = 20 points, all gaits
+FIXED = [
+    "--T", "10", "--f-bw", "1", "--f-fw", "1/10", "--f-u", "5",
+    "--T1", "1/3", "--u1", "17/4", "--v1=-11/2",
+]  # fmt: skip
+EVALUATE = sweep_verb("evaluate")
+GRID = ["--L", "31:33:0.5", "--Tmin", "2,2.1,2.2,9/4"]
+
+
+def _sweep(tmp_path, name, *extra, argv=None):
+    out = tmp_path / name
+    rc = main(["sweep", "evaluate", *(argv or [*FIXED, *GRID]), "--out", str(out), "--quiet",
+               *extra])  # fmt: skip
+    assert rc == 0
+    return out
+
+
+def _rows(path):
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+# -- grid parsing ---------------------------------------------------------------------------
+
+
+def test_a_range_includes_its_stop():
+    v = sweep.parse_values("--L", "5:65:2.5")
+    assert len(v) == 25 and v[0] == 5 and v[-1] == 65 and v[1] - v[0] == Fraction(5, 2)
+    assert sweep.parse_values("--x", "0:1:0.1")[-1] == 1
+    assert sweep.parse_values("--x", "1/3:1:1/3") == [Fraction(1, 3), Fraction(2, 3), 1]
+    assert sweep.parse_values("--x", "3:1:-1") == [3, 2, 1]
+    assert sweep.parse_values("--x", "2:2:1") == [2]
+
+
+def test_a_range_meets_its_stop_within_the_relative_tolerance():
+    over = sweep.parse_values("--x", "0:0.30000000001:0.1")
+    under = sweep.parse_values("--x", "0:0.29999999999:0.1")
+    assert len(over) == len(under) == 4
+    assert over[-1] == Fraction("0.30000000001") and under[-1] == Fraction("0.29999999999")
+    assert len(sweep.parse_values("--x", "0:0.2999:0.1")) == 3  # far from it: not included
+
+
+def test_lists_and_single_values():
+    assert sweep.parse_values("--L", "10,15,28") == [10, 15, 28]
+    assert sweep.parse_values("--v1", "-11/2") == [Fraction(-11, 2)]
+    assert [sweep.number_text(x) for x in (Fraction(15, 2), Fraction(1, 3), Fraction(-1, 8))] == [
+        "7.5",
+        "1/3",
+        "-0.125",
+    ]
+
+
+@pytest.mark.parametrize(
+    "spec", ["1:2", "1:2:0", "2:1:1", "1:2:3:4", "a,b", "1,,2", "inf", "1:1e400:1", "0:1e9:1e-3"]
+)
+def test_bad_specs_are_refused(spec):
+    with pytest.raises(ParameterError):
+        sweep.parse_values("--L", spec)
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["--L", "1:2"], "START:STOP:STEP"),
+        (["--L", "1,x"], "--L"),
+        (["--model", "inchworm"], "not swept"),
+        (["--nope", "1"], "no option"),
+        (["--L", "1", "--L", "2"], "twice"),
+    ],
+)
+def test_bad_sweeps_are_one_line_exit_2(tmp_path, capsys, args, words):
+    verb = "simulate" if "--model" in args else "evaluate"
+    rc = main(["sweep", verb, *FIXED, "--Tmin", "2", *args, "--out", str(tmp_path / "o.csv")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1, err
+    assert err.startswith("wormsym sweep: error: ") and words in err, err
+    assert not (tmp_path / "o.csv").exists()
+
+
+def test_sweep_options_are_checked_before_any_work(tmp_path, capsys):
+    base = ["sweep", "evaluate", *FIXED, *GRID]
+    for extra, words in [
+        ([], "--out FILE is required"),
+        (["--out", str(tmp_path / "o.txt")], "suffix"),
+        (["--out", str(tmp_path / "o.csv"), "--workers", "0"], "--workers"),
+        (["--out", str(tmp_path / "o.csv"), "--dask"], "--dask needs --workers"),
+        (
+            ["--out", str(tmp_path / "o.csv"), "--plot", str(tmp_path / "p.png"), "--T", "1,2"],
+            "one or two swept",
+        ),  # fmt: skip
+    ]:
+        argv = base if "--T" not in extra else ["sweep", "evaluate", *FIXED[2:], *GRID]
+        rc = main([*argv, *extra])
+        err = capsys.readouterr().err
+        assert rc == 2 and words in err and err.count("\n") == 1, (extra, err)
+    assert not list(tmp_path.iterdir())
+
+
+def test_parquet_without_pyarrow_is_one_line(tmp_path, capsys, monkeypatch):
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda n, *a: None if n == "pyarrow" else real(n, *a)
+    )
+    rc = main(["sweep", "evaluate", *FIXED, *GRID, "--out", str(tmp_path / "o.parquet")])
+    err = capsys.readouterr().err
+    assert rc == 2 and "pyarrow" in err and err.count("\n") == 1
+
+
+# -- the table ------------------------------------------------------------------------------
+
+
+def test_one_row_per_point_with_every_json_key(tmp_path, capsys):
+    out = _sweep(tmp_path, "s.csv", "--workers", "1")
+    rows = _rows(out)
+    assert len(rows) == 20 and all(r["status"] == "ok" and r["error"] == "" for r in rows)
+    assert [r["L"] for r in rows[:5]] == ["31", "31", "31", "31", "31.5"]  # grid order
+    assert [r["Tmin"] for r in rows[:4]] == ["2", "2.1", "2.2", "2.25"]
+    one = [*FIXED, "--L", rows[5]["L"], "--Tmin", rows[5]["Tmin"], "--json"]
+    capsys.readouterr()
+    assert main(["evaluate", *one]) == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert set(obj) <= set(rows[5])
+    for k, v in obj.items():  # the cell is the --json value (lists and objects as JSON)
+        cell = rows[5][k]
+        if isinstance(v, bool):
+            assert cell == str(v).lower()
+        elif isinstance(v, list | dict):
+            assert json.loads(cell) == v
+        else:
+            assert float(cell) == pytest.approx(v, rel=0, abs=0)
+
+
+def test_a_bad_point_gets_an_error_row(tmp_path):
+    argv = [*FIXED[:6], "--f-u", "1/2,5", *FIXED[8:], "--L", "32.261", "--Tmin", "9/4"]
+    rows = _rows(_sweep(tmp_path, "s.csv", "--workers", "1", argv=argv))
+    assert [r["status"] for r in rows] == ["error", "ok"]
+    assert "f_u" in rows[0]["error"] and "\n" not in rows[0]["error"]
+    assert rows[0]["P_u"] == "" and rows[1]["P_u"] != ""
+
+
+def test_serial_equals_two_processes(tmp_path):
+    serial = _sweep(tmp_path, "serial.csv", "--workers", "1")
+    procs = _sweep(tmp_path, "procs.csv", "--workers", "2")
+    assert _rows(serial) == _rows(procs)
+    assert serial.read_bytes() == procs.read_bytes()
+
+
+def test_resume_skips_the_points_already_there(tmp_path, monkeypatch):
+    full = _sweep(tmp_path, "fresh.csv", "--workers", "1")
+    rows = _rows(full)
+    half = tmp_path / "half.csv"
+    half.write_text("L,Tmin\n" + "".join(f"{r['L']},{r['Tmin']}\n" for r in rows[:10]))
+    out = _sweep(tmp_path, "out.csv", "--workers", "1", "--points", str(half),
+                 argv=[*FIXED])  # fmt: skip
+    assert _rows(out) == rows[:10]
+    # a marker in a row already there: kept, so that row is not computed again
+    text = out.read_text().replace(rows[0]["P_u"], "12345", 1)
+    out.write_text(text)
+    calls = []
+    real = sweep.run_point
+    monkeypatch.setattr(sweep, "run_point", lambda v, a: calls.append(a) or real(v, a))
+    _sweep(tmp_path, "out.csv", "--workers", "1")
+    assert len(calls) == 10
+    again = _rows(out)
+    assert again[0]["P_u"] == "12345" and again[1:] == rows[1:]
+    calls.clear()
+    _sweep(tmp_path, "out.csv", "--workers", "1")
+    assert calls == []
+
+
+def test_an_other_sweep_in_out_is_refused(tmp_path, capsys):
+    out = _sweep(tmp_path, "s.csv", "--workers", "1")
+    before = out.read_bytes()
+    argv = ["sweep", "evaluate", *FIXED[2:], "--T", "10", *GRID, "--exact", "--out", str(out)]
+    assert main(argv) == 2
+    assert "holds a sweep over" in capsys.readouterr().err
+    assert out.read_bytes() == before
+
+
+def _interrupting_point(verb, argv):
+    if "--L=32" in argv and "--Tmin=2.2" in argv:
+        raise KeyboardInterrupt
+    return sweep.run_point(verb, argv)
+
+
+def test_an_interrupted_sweep_leaves_a_valid_file_that_resumes_to_the_same_table(tmp_path):
+    fresh = _sweep(tmp_path, "fresh.csv", "--workers", "1")
+    p = sweep.plan(EVALUATE, [*FIXED, *GRID])
+    out = tmp_path / "out.csv"
+    with pytest.raises(KeyboardInterrupt):
+        sweep.sweep(p, str(out), backend="serial", fn=_interrupting_point, batch=100)
+    part = _rows(out)
+    assert len(part) == 10 and part == _rows(fresh)[:10]  # the rows done before Ctrl-C
+    assert not [f for f in tmp_path.iterdir() if f.name.startswith(".")]  # no temporary file
+    counts = sweep.sweep(p, str(out), backend="serial")
+    assert counts["skipped"] == 10 and counts["run"] == 10
+    assert out.read_bytes() == fresh.read_bytes()
+
+
+def test_parquet_table_resumes(tmp_path):
+    pytest.importorskip("pyarrow", reason="pyarrow is not installed (pip install pyarrow)")
+    import pyarrow.parquet as pq
+
+    out = _sweep(tmp_path, "s.parquet", "--workers", "1")
+    t = pq.read_table(out)
+    assert t.num_rows == 20 and str(t.schema.field("L").type) == "double"
+    assert t.column("status").to_pylist() == ["ok"] * 20
+    counts = sweep.sweep(sweep.plan(EVALUATE, [*FIXED, *GRID]), str(out), backend="serial")
+    assert counts["skipped"] == 20 and pq.read_table(out).equals(t)
+
+
+# -- a process that dies --------------------------------------------------------------------
+
+
+def dying_point(verb, argv):
+    """Kill the process on L = 32, Tmin = 2.1 the first time (a marker file says so)."""
+    marker = Path(os.environ["WORMSYM_TEST_MARKER"])
+    if "--L=32" in argv and "--Tmin=2.1" in argv and not marker.exists():
+        marker.write_text("died")
+        os._exit(3)
+    return sweep.run_point(verb, argv)
+
+
+def always_dying_point(verb, argv):
+    if "--L=32" in argv and "--Tmin=2.1" in argv:
+        os._exit(3)
+    return sweep.run_point(verb, argv)
+
+
+def test_a_killed_worker_loses_no_row(tmp_path, monkeypatch):
+    serial = _sweep(tmp_path, "serial.csv", "--workers", "1")
+    marker = tmp_path / "marker"
+    monkeypatch.setenv("WORMSYM_TEST_MARKER", str(marker))
+    p = sweep.plan(EVALUATE, [*FIXED, *GRID])
+    out = tmp_path / "procs.csv"
+    counts = sweep.sweep(p, str(out), backend="processes", workers=2, fn=dying_point)
+    assert marker.read_text() == "died"  # the worker did die
+    assert counts == {"points": 20, "skipped": 0, "run": 20, "ok": 20, "error": 0}
+    assert out.read_bytes() == serial.read_bytes()
+    # a point that kills its process every time: an error row, every other row complete
+    out2 = tmp_path / "procs2.csv"
+    sweep.sweep(p, str(out2), backend="processes", workers=2, fn=always_dying_point)
+    rows = _rows(out2)
+    bad = [r for r in rows if r["status"] == "error"]
+    assert len(rows) == 20 and len(bad) == 1 and "died" in bad[0]["error"]
+    assert [r for r in rows if r["status"] == "ok"] == [
+        r for r in _rows(serial) if (r["L"], r["Tmin"]) != ("32", "2.1")
+    ]
+
+
+# -- Dask -----------------------------------------------------------------------------------
+
+
+@pytest.mark.slow
+def test_dask_local_cluster_equals_serial(tmp_path, monkeypatch):
+    pytest.importorskip(
+        "distributed", reason="dask.distributed is not installed (pip install 'wormsym[cluster]')"
+    )
+    serial = _sweep(tmp_path, "serial.csv", "--workers", "1")
+    dask = _sweep(tmp_path, "dask.csv", "--dask-local", "2")
+    assert dask.read_bytes() == serial.read_bytes()
+    # a Dask worker that dies: the task is retried, no row lost or doubled
+    marker = tmp_path / "marker"
+    monkeypatch.setenv("WORMSYM_TEST_MARKER", str(marker))
+    out = tmp_path / "dask2.csv"
+    p = sweep.plan(EVALUATE, [*FIXED, *GRID])
+    counts = sweep.sweep(p, str(out), backend="dask", workers=2, fn=dying_point)
+    assert marker.exists() and counts["ok"] == 20
+    assert out.read_bytes() == serial.read_bytes()
+
+
+@pytest.mark.slow
+def test_dask_scheduler_address(tmp_path):
+    pytest.importorskip(
+        "distributed", reason="dask.distributed is not installed (pip install 'wormsym[cluster]')"
+    )
+    from dask.distributed import LocalCluster
+
+    serial = _sweep(tmp_path, "serial.csv", "--workers", "1")
+    with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster:
+        out = _sweep(tmp_path, "dask.csv", "--scheduler", cluster.scheduler_address)
+    assert out.read_bytes() == serial.read_bytes()
+
+
+# -- the map, the other verbs, the light start -----------------------------------------------
+
+
+def test_plot_lines_and_heat_map(tmp_path):
+    pytest.importorskip("matplotlib")
+    one = tmp_path / "one.png"
+    _sweep(tmp_path, "one.csv", "--workers", "1", "--plot", str(one),
+           argv=[*FIXED, "--L", "31:33:0.5", "--Tmin", "9/4"])  # fmt: skip
+    two = tmp_path / "two.svg"
+    _sweep(tmp_path, "two.csv", "--workers", "1", "--plot", str(two), "--plot-value", "E_min")
+    assert one.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert b"<svg" in two.read_bytes()[:1000]
+
+
+def test_simulate_sweep(tmp_path):
+    argv = [*FIXED, "--L", "32.261", "--Tmin", "2,9/4", "--design", "optimal"]
+    out = tmp_path / "sim.csv"
+    assert main(["sweep", "simulate", *argv, "--out", str(out), "--quiet", "--workers", "1"]) == 0
+    rows = _rows(out)
+    assert [r["status"] for r in rows] == ["ok", "ok"] and rows[0]["design"] == "optimal"
+    assert json.loads(rows[0]["modes"]) and float(rows[0]["V"]) > 0
+
+
+def test_optimize_sweep(tmp_path):
+    argv = ["--problem", "energy", "--fast", "--T", "10", "--f-bw", "1", "--f-fw", "0.1",
+            "--f-u", "5", "--L", "20,0"]  # fmt: skip
+    out = tmp_path / "opt.csv"
+    assert main(["sweep", "optimize", *argv, "--out", str(out), "--quiet", "--workers", "1"]) == 0
+    rows = _rows(out)
+    assert [r["status"] for r in rows] == ["ok", "error"] and "L" in rows[1]["error"]
+    assert rows[0]["optimize_status"] in ("optimal", "best_found")  # the verb's own status
+    assert float(rows[0]["value"]) >= float(rows[0]["bound"]) * (1 - 1e-9)
+
+
+def test_evaluate_does_not_import_the_sweep():
+    argv = ["evaluate", *FIXED, "--L", "32.261", "--Tmin", "9/4"]
+    code = (
+        "import contextlib, io, sys\n"
+        "from wormsym.app.cli import main, sweep_verb\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        f"    rc = main({argv!r})\n"
+        "print(rc, 'wormsym.app.sweep' in sys.modules, 'concurrent.futures' in sys.modules)\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split() == ["0", "False", "False"]
