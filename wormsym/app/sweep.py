@@ -507,31 +507,44 @@ def run_serial(tasks: Sequence[Task], fn: PointFn) -> Iterator[tuple[int, dict]]
         yield i, fn(verb, argv)
 
 
-def run_processes(tasks: Sequence[Task], fn: PointFn, n: int) -> Iterator[tuple[int, dict]]:
-    """The points on ``n`` local processes.
+def run_chunk(fn: PointFn, verb: Verb, argvs: Sequence[Sequence[str]]) -> list[dict]:
+    """Several points in one task (fewer round trips to the pool for fast points)."""
+    return [fn(verb, argv) for argv in argvs]
+
+
+def run_processes(
+    tasks: Sequence[Task], fn: PointFn, n: int, chunk: int | None = None
+) -> Iterator[tuple[int, dict]]:
+    """The points on ``n`` local processes, ``chunk`` points a task.
 
     The points lost with a broken pool run again, one at a time in a fresh process (a point
-    that kills its process also then gets an error row).
+    that kills its process also then gets an error row). The default ``chunk`` gives each
+    process at least 8 tasks, of at most 16 points.
     """
     import concurrent.futures as cf
     from concurrent.futures.process import BrokenProcessPool
 
+    chunk = chunk or max(1, min(16, len(tasks) // (8 * n)))
     lost: list[Task] = []
     ex = cf.ProcessPoolExecutor(max_workers=n)
     try:
-        futs = {ex.submit(fn, verb, argv): (i, verb, argv) for i, verb, argv in tasks}
+        futs = {}
+        for k in range(0, len(tasks), chunk):
+            part = list(tasks[k : k + chunk])
+            futs[ex.submit(run_chunk, fn, part[0][1], [t[2] for t in part])] = part
         for f in cf.as_completed(futs):
             try:
-                r = f.result()
+                rs = f.result()
             except BrokenProcessPool:
-                lost.append(futs[f])
+                lost.extend(futs[f])
                 continue
-            yield futs[f][0], r
+            for t, r in zip(futs[f], rs, strict=True):
+                yield t[0], r
     finally:
         ex.shutdown(wait=True, cancel_futures=True)
     ex = None
     try:
-        for i, verb, argv in sorted(lost):
+        for i, verb, argv in sorted(lost, key=lambda t: t[0]):
             if ex is None:
                 ex = cf.ProcessPoolExecutor(max_workers=1)
             try:
@@ -551,7 +564,8 @@ def run_dask(
 ) -> Iterator[tuple[int, dict]]:
     """The points on a Dask cluster (``address``), or on a LocalCluster of ``n`` workers.
 
-    Each task is retried twice if its worker dies.
+    Each task (up to 16 points, at least 8 tasks a worker) is retried twice if its
+    worker dies.
     """
     import logging
     import signal
@@ -581,15 +595,22 @@ def run_dask(
             f"--scheduler {address!r}: cannot connect ({' '.join(str(exc).split())[:200]})"
         ) from None
     try:
+        workers = n or len(client.scheduler_info().get("workers", {})) or 1
+        chunk = max(1, min(16, len(tasks) // (8 * workers)))
         futs = {}
-        for i, verb, argv in tasks:
-            futs[client.submit(fn, verb, list(argv), retries=2, pure=False)] = i
+        for k in range(0, len(tasks), chunk):
+            part = list(tasks[k : k + chunk])
+            args = (fn, part[0][1], [list(t[2]) for t in part])
+            futs[client.submit(run_chunk, *args, retries=2, pure=False)] = part
         for f in as_completed(list(futs)):
             try:
-                r = f.result()
+                rs = f.result()
             except Exception as exc:  # the worker died more often than retried
-                r = _died(f"the Dask task failed: {type(exc).__name__}: {exc}"[:300])
-            yield futs[f], r
+                rs = [_died(f"the Dask task failed: {type(exc).__name__}: {exc}"[:300])] * len(
+                    futs[f]
+                )
+            for t, r in zip(futs[f], rs, strict=True):
+                yield t[0], r
     finally:
         with contextlib.suppress(Exception):
             client.close()
