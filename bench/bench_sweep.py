@@ -4,7 +4,8 @@ Two sweeps: an ``evaluate`` grid (the README's point, ``L`` x ``Tmin``, N points
 small ``optimize --problem energy --fast`` sweep over ``L``. Each runs serial (in this
 process), on 2 local processes and on a Dask LocalCluster of 2 workers (skipped, saying
 so, where dask.distributed is missing), into a fresh CSV; the wall time includes starting
-the pool or the cluster, as a user sees it. The three tables are checked equal (the
+the pool or the cluster, as a user sees it (one point is run first, untimed, so that
+every backend starts with the modules imported). The three tables are checked equal (the
 ``optimize`` ``seconds`` column aside, a timing). On a shared machine the rates move with
 the load: say so beside the figures.
 
@@ -29,7 +30,7 @@ EVALUATE = [
 ]  # fmt: skip
 OPTIMIZE = [
     "--problem", "energy", "--fast", "--T", "10", "--f-bw", "1", "--f-fw", "0.1",
-    "--f-u", "5", "--L", "10:45:5",
+    "--f-u", "5", "--L", "10:45:2.5",
 ]  # fmt: skip
 
 
@@ -46,6 +47,7 @@ def bench(label: str, verb: str, args: list[str]) -> None:
         backends.append(("Dask, 2 workers", "dask", 2))
     else:
         print("  (Dask skipped: dask.distributed is not installed)", file=sys.stderr)
+    sweep.run_point(plan.verb, plan.points[0].argv)  # imports and caches: not timed
     tables = []
     with tempfile.TemporaryDirectory() as tmp:
         for name, backend, workers in backends:
