@@ -344,3 +344,35 @@ def test_evaluate_does_not_import_the_sweep():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert r.stdout.split() == ["0", "False", "False"]
+
+
+def test_progress_with_eta_on_stderr_and_quiet(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "tqdm", None)  # the fallback: a line every N points
+    argv = ["sweep", "evaluate", *FIXED, *GRID, "--workers", "1"]
+    assert main([*argv, "--out", str(tmp_path / "a.csv")]) == 0
+    cap = capsys.readouterr()
+    assert cap.out.strip() == str(tmp_path / "a.csv")
+    lines = cap.err.strip().splitlines()
+    assert "20/20 points" in lines[-2] and "ETA" in lines[-2]
+    assert (
+        lines[-1]
+        == f"wormsym sweep: 20 points: 20 run (20 ok, 0 error), 0 already in {tmp_path / 'a.csv'}"
+    )
+    assert main([*argv, "--out", str(tmp_path / "b.csv"), "--quiet"]) == 0
+    assert capsys.readouterr().err == ""
+
+
+def test_a_bad_points_file_is_one_line(tmp_path, capsys):
+    bad = tmp_path / "p.csv"
+    for text, words in [
+        ("L,nope\n1,2\n", "'nope' is not a numeric option"),
+        ("L,Tmin\n30\n", "row 2"),
+        ("L,Tmin\n30,x\n", "--Tmin"),
+    ]:
+        bad.write_text(text)
+        rc = main(
+            ["sweep", "evaluate", *FIXED, "--points", str(bad), "--out", str(tmp_path / "o.csv")]
+        )
+        err = capsys.readouterr().err
+        assert rc == 2 and words in err and err.count("\n") == 1, (text, err)
+    assert not (tmp_path / "o.csv").exists()

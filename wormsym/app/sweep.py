@@ -806,7 +806,10 @@ def plot_map(path: str, plan_: Plan, out: str, value: str) -> None:
     keys = {p.key for p in plan_.points}
     rows = [r for r in rows if tuple(input_key(c, r[c]) for c in plan_.columns) in keys]
     if rows and value not in rows[0]:
-        raise ParameterError(f"--plot-value {value!r} is not a key of {plan_.verb.name} --json")
+        raise ParameterError(
+            f"--plot-value {value!r} is not a key of {plan_.verb.name} --json (the table "
+            "is written; draw another key with --plot-value)"
+        )
 
     def num(v: object) -> float:
         if isinstance(v, bool) or not isinstance(v, int | float):
