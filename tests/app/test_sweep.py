@@ -191,6 +191,14 @@ def test_an_other_sweep_in_out_is_refused(tmp_path, capsys):
     assert main(argv) == 2
     assert "holds a sweep over" in capsys.readouterr().err
     assert out.read_bytes() == before
+    # the other way round: a sweep with --exact in --out, this one without
+    exact = tmp_path / "exact.csv"
+    assert (
+        main(["sweep", "evaluate", *FIXED, *GRID, "--exact", "--quiet", "--out", str(exact)]) == 0
+    )
+    capsys.readouterr()
+    assert main(["sweep", "evaluate", *FIXED, *GRID, "--out", str(exact)]) == 2
+    assert "holds a sweep over" in capsys.readouterr().err
 
 
 def _interrupting_point(verb, argv):

@@ -725,7 +725,8 @@ def sweep(
                 f"--out {out!r} exists but is not a sweep table ({type(exc).__name__}: "
                 f"{' '.join(str(exc).split())[:200]}); choose another --out or remove it"
             ) from None
-        have = [c for c in cols if c not in (STATUS, ERROR)][: len(plan_.columns)]
+        dests = {a.dest for a in verb_parser(plan_.verb)._actions if a.option_strings}
+        have = list(itertools.takewhile(lambda c: c in dests, cols))  # the file's inputs
         if old_rows and (tuple(have) != plan_.columns or STATUS not in cols):
             raise ParameterError(
                 f"--out {out!r} holds a sweep over ({', '.join(have)}), not over "
