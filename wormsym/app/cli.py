@@ -41,6 +41,9 @@ from wormsym.model.params import (
     parse_number,
 )
 
+if typing.TYPE_CHECKING:
+    from wormsym.app.sweep import Verb
+
 GAIT_OPTIONS = GAIT_NAMES  # the one parameter table, wormsym.model.params.GAIT_PARAMETERS
 GAIT_HELP = {p.name: p.help for p in GAIT_PARAMETERS}
 
@@ -393,7 +396,7 @@ def cmd_book(ns: argparse.Namespace) -> int:
     return 0
 
 
-def sweep_verb(name: str):
+def sweep_verb(name: str) -> Verb:
     """The :class:`wormsym.app.sweep.Verb` of ``name``.
 
     This CLI's parser and the verb's ``--json`` function (:func:`evaluate_json`,
