@@ -384,3 +384,11 @@ def test_a_bad_points_file_is_one_line(tmp_path, capsys):
         err = capsys.readouterr().err
         assert rc == 2 and words in err and err.count("\n") == 1, (text, err)
     assert not (tmp_path / "o.csv").exists()
+
+
+def test_chunks_keep_every_worker_busy_and_optimize_points_alone():
+    tasks = [(i, EVALUATE, ("--json",)) for i in range(1000)]
+    assert sweep._chunk(tasks, 2) == 16 and sweep._chunk(tasks[:40], 2) == 2
+    assert sweep._chunk(tasks[:3], 2) == 1 and sweep._chunk([], 2) == 1
+    opt = [(i, sweep_verb("optimize"), ("--json",)) for i in range(1000)]
+    assert sweep._chunk(opt, 2) == 1

@@ -62,6 +62,9 @@ REFUSED: dict[str, tuple[str, ...]] = {
     ),
     "optimize": (),
 }
+#: at most this many points in one task of a pool (fast verbs; an ``optimize`` point takes
+#: seconds, so one a task: Ctrl-C and a dead worker then cost one point)
+CHUNK = {"evaluate": 16, "simulate": 16, "optimize": 1}
 #: the ``--json`` key drawn by ``--plot`` unless ``--plot-value`` names another
 PLOT_VALUE = {"evaluate": "P_u", "simulate": "V", "optimize": "value"}
 #: the columns of the sweep itself, after the verb's keys
@@ -507,6 +510,13 @@ def run_serial(tasks: Sequence[Task], fn: PointFn) -> Iterator[tuple[int, dict]]
         yield i, fn(verb, argv)
 
 
+def _chunk(tasks: Sequence[Task], workers: int) -> int:
+    """Points a task: at least 8 tasks a worker, at most :data:`CHUNK` of the verb."""
+    if not tasks:
+        return 1
+    return max(1, min(CHUNK.get(tasks[0][1].name, 1), len(tasks) // (8 * workers)))
+
+
 def run_chunk(fn: PointFn, verb: Verb, argvs: Sequence[Sequence[str]]) -> list[dict]:
     """Several points in one task (fewer round trips to the pool for fast points)."""
     return [fn(verb, argv) for argv in argvs]
@@ -519,12 +529,12 @@ def run_processes(
 
     The points lost with a broken pool run again, one at a time in a fresh process (a point
     that kills its process also then gets an error row). The default ``chunk`` gives each
-    process at least 8 tasks, of at most 16 points.
+    process at least 8 tasks, of at most :data:`CHUNK` points.
     """
     import concurrent.futures as cf
     from concurrent.futures.process import BrokenProcessPool
 
-    chunk = chunk or max(1, min(16, len(tasks) // (8 * n)))
+    chunk = chunk or _chunk(tasks, n)
     lost: list[Task] = []
     ex = cf.ProcessPoolExecutor(max_workers=n)
     try:
@@ -564,7 +574,7 @@ def run_dask(
 ) -> Iterator[tuple[int, dict]]:
     """The points on a Dask cluster (``address``), or on a LocalCluster of ``n`` workers.
 
-    Each task (up to 16 points, at least 8 tasks a worker) is retried twice if its
+    Each task (up to :data:`CHUNK` points, at least 8 tasks a worker) is retried twice if its
     worker dies.
     """
     import logging
@@ -596,7 +606,7 @@ def run_dask(
         ) from None
     try:
         workers = n or len(client.scheduler_info().get("workers", {})) or 1
-        chunk = max(1, min(16, len(tasks) // (8 * workers)))
+        chunk = _chunk(tasks, workers)
         futs = {}
         for k in range(0, len(tasks), chunk):
             part = list(tasks[k : k + chunk])
