@@ -468,12 +468,26 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
+class _Version(argparse.Action):
+    """``--version``: the installed package's version, read only when asked for."""
+
+    def __init__(self, option_strings: list[str], dest: str, **kwargs) -> None:
+        super().__init__(option_strings, dest, nargs=0, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:  # noqa: D102
+        import wormsym
+
+        print(f"wormsym {wormsym.__version__}")
+        parser.exit(0)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``wormsym`` command."""
     p = _Parser(
         prog="wormsym",
         description="Verified, executable analysis of Hyun & Verriest's two-piece worm.",
     )
+    p.add_argument("--version", action=_Version, help="print the version and exit")
     sub = p.add_subparsers(dest="command", required=True)
     d = sub.add_parser("derive", help="run the derivations; print results and the register")
     d.add_argument("--latex", action="store_true", help="print formulas as LaTeX")
