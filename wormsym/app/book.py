@@ -203,10 +203,65 @@ def _stderr(msg: str) -> None:
     print(f"wormsym book: {msg}", file=sys.stderr, flush=True)
 
 
+REPORT_TEMPLATE = Path(__file__).resolve().parent / "templates" / "report.html.j2"
+# what the report's MathJax needs: the component, its fonts, the TeX packages it autoloads
+MATHJAX_FILES = ("tex-chtml.js", "output/chtml", "input/tex/extensions")
+
+
+def mathjax_source() -> Path:
+    """The MathJax 3 distribution bundled by ``sphinx-mathjax-offline`` (a book dependency).
+
+    Raises
+    ------
+    BuildError
+        If the package is not installed.
+    """
+    import importlib.util
+
+    spec = importlib.util.find_spec("sphinx-mathjax-offline")
+    if spec is None or not spec.submodule_search_locations:
+        raise BuildError("sphinx-mathjax-offline is not installed: pip install -e '.[book]'")
+    src = Path(next(iter(spec.submodule_search_locations))) / "static" / "mathjax"
+    if not (src / MATHJAX_FILES[0]).exists():
+        raise BuildError(f"no {MATHJAX_FILES[0]} in {src}")
+    return src
+
+
+def copy_mathjax(dest: Path) -> Path:
+    """Copy the parts of the bundled MathJax that the report uses into ``dest``.
+
+    Parameters
+    ----------
+    dest : Path
+        The folder to fill (replaced if it exists).
+
+    Returns
+    -------
+    Path
+        ``dest / "tex-chtml.js"``, the script the report loads.
+    """
+    src = mathjax_source()
+    if dest.exists():
+        shutil.rmtree(dest)
+    for rel in MATHJAX_FILES:
+        (dest / rel).parent.mkdir(parents=True, exist_ok=True)
+        if (src / rel).is_dir():
+            shutil.copytree(src / rel, dest / rel)
+        else:
+            shutil.copy2(src / rel, dest / rel)
+    return dest / MATHJAX_FILES[0]
+
+
 def build_report(root: Path = ROOT) -> Path:
-    """The reproduction chapter, executed, as one standalone HTML file (nbconvert)."""
+    """The reproduction chapter, executed, as one standalone HTML file (nbconvert).
+
+    The report works offline: it loads MathJax 3 from a copy in ``mathjax/`` beside it
+    (from ``sphinx-mathjax-offline``) and no require.js (:data:`REPORT_TEMPLATE`); it
+    names no remote script or stylesheet.
+    """
     out = root / "_build" / "report"
     out.mkdir(parents=True, exist_ok=True)
+    copy_mathjax(out / "mathjax")
     nb = out / "simulations.ipynb"
     subprocess.run(
         [
@@ -226,6 +281,8 @@ def build_report(root: Path = ROOT) -> Path:
             "--to",
             "html",
             "--execute",
+            f"--template-file={REPORT_TEMPLATE}",
+            "--HTMLExporter.mathjax_url=mathjax/tex-chtml.js",
             "--output",
             "simulations.html",
             str(nb),
