@@ -80,9 +80,7 @@ def test_report_names_no_remote_script_or_stylesheet(report):
 @pytest.mark.slow
 def test_report_typesets_its_math_offline(report, browser):  # noqa: F811 (the fixture)
     """Headless Chromium, network blocked: MathJax runs from the copy, no raw TeX is left."""
-    handler = functools.partial(
-        http.server.SimpleHTTPRequestHandler, directory=str(report.parent)
-    )
+    handler = functools.partial(http.server.SimpleHTTPRequestHandler, directory=str(report.parent))
     httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
     threading.Thread(target=httpd.serve_forever, daemon=True).start()
     try:

@@ -198,11 +198,13 @@ def layout(
     _names: list | None = None,
     _col: float = 0.0,
     where: bool = True,
+    first: int = 1,
 ) -> list[tuple[str, str]]:
     """Rows ``(left, right)`` of an aligned display of ``lhs = expr`` that fit ``budget``.
 
     Each row is set as ``left &= right`` (continuation rows have an empty ``left``).
-    The first row is ``lhs`` itself; rows of named sub-expressions follow.
+    The first row is ``lhs`` itself; rows of named sub-expressions follow, numbered
+    ``A_{first}, A_{first + 1}, ...`` in the order they are listed.
     """
     named: list[tuple[sp.Symbol, sp.Expr]] = []
     taken = [] if _names is None else _names  # names used anywhere in this display
@@ -245,14 +247,42 @@ def layout(
     for sym, sub in named:
         sub_rows = layout(_latex(sym), sub, budget, taken, lw - 1.0, where)
         rows += sub_rows
-    return rows
+    return _renumber(rows, first) if _names is None else rows
+
+
+_NAME = re.compile(r"A_\{(\d+)\}")
+
+
+def _renumber(rows: list[tuple[str, str]], first: int = 1) -> list[tuple[str, str]]:
+    """Rows whose names ``A_k`` run ``first, first + 1, ...`` in the order they are defined."""
+    order = [int(m[1]) for left, _ in rows if (m := _NAME.fullmatch(left))]
+    new = {old: first + k for k, old in enumerate(order)}
+
+    def sub(text: str) -> str:
+        return _NAME.sub(lambda m: f"A_{{{new.get(int(m[1]), int(m[1]))}}}", text)
+
+    return [(sub(left), sub(right)) for left, right in rows]
+
+
+def names_used(tex: str) -> int:
+    """How many sub-expression names ``A_k`` a display defines (or uses)."""
+    return len(set(_NAME.findall(tex)))
 
 
 _RELATION = re.compile(r"(<|>|\\geq|\\leq|\\ge\b|\\le\b)")
 
 
-def display_latex(lhs: str, rhs: sp.Expr, label: str | None = None, budget: float = DISPLAY_WIDTH):
-    """The LaTeX of ``lhs = rhs`` (with the paper label as a tag), fitted to ``budget``."""
+def display_latex(
+    lhs: str,
+    rhs: sp.Expr,
+    label: str | None = None,
+    budget: float = DISPLAY_WIDTH,
+    first: int = 1,
+):
+    """The LaTeX of ``lhs = rhs`` (with the paper label as a tag), fitted to ``budget``.
+
+    Named sub-expressions are ``A_{first}, A_{first + 1}, ...`` (:func:`layout`).
+    """
     # \mathtt with escaped underscores and explicit spaces: valid in MathJax and in LaTeX
     lab = (label or "").replace("_", r"\_").replace(" ", r"\ ")
     tag = rf"\mathtt{{({lab})}}" if label else ""
@@ -261,7 +291,7 @@ def display_latex(lhs: str, rhs: sp.Expr, label: str | None = None, budget: floa
     one = f"{lhs} {rel} {_latex(rhs)}"
     if width(one) + (width(tag) + 2 if tag else 0) <= budget:
         return one + (rf"\qquad {tag}" if tag else "")
-    rows = layout(lhs, rhs, budget)
+    rows = layout(lhs, rhs, budget, first=first)
     body = []
     for k, (left, right) in enumerate(rows):
         where = r"\text{where } " if left and k > 0 and "where" not in " ".join(body) else ""
@@ -272,22 +302,96 @@ def display_latex(lhs: str, rhs: sp.Expr, label: str | None = None, budget: floa
     return r"\begin{aligned}" + r" \\ ".join(body) + r"\end{aligned}"
 
 
+#: the next sub-expression name of :func:`eq`: names are not reused within a session (a
+#: chapter), so ``A_k`` means one thing on a whole page
+_NEXT = [1]
+
+
 def eq(lhs: str | sp.Expr, rhs: sp.Expr, label: str | None = None):
-    """Display ``lhs = rhs`` as typeset math, split to fit the text column if needed."""
+    """Display ``lhs = rhs`` as typeset math, split to fit the text column if needed.
+
+    Sub-expression names continue from the previous display (``A_1, A_2`` here, ``A_3``
+    next), so that no name means two things in one chapter.
+    """
     from IPython.display import Math, display
 
     left = lhs if isinstance(lhs, str) else sp.latex(lhs)
-    display(Math(display_latex(left, rhs, label)))
+    tex = display_latex(left, rhs, label, first=_NEXT[0])
+    _NEXT[0] += names_used(tex)
+    display(Math(tex))
 
 
-def markdown_table(header: Sequence[str], rows: Iterable[Sequence[object]]):
-    """Display a Markdown table (cells are converted with ``str``)."""
-    from IPython.display import Markdown, display
+#: significant digits of a float in a table
+TABLE_DIGITS = 6
 
+
+def cell(value: object) -> str:
+    """One table cell as text a reader expects, not a Python literal.
+
+    Parameters
+    ----------
+    value : object
+        ``True``/``False`` (also NumPy's) become ``yes``/``no``; ``None`` and NaN ``—``;
+        other floats keep :data:`TABLE_DIGITS` significant digits (``6.11111``, ``1e-12``),
+        infinities are ``∞``/``−∞``; a SymPy expression is set as math (:func:`math`); a
+        list or tuple is ``[a, b]`` of its formatted items; anything else is ``str``.
+
+    Returns
+    -------
+    str
+        The cell's Markdown (``|`` escaped).
+    """
+    import numpy as np
+
+    if value is None:
+        text = "—"
+    elif isinstance(value, bool | np.bool_):
+        text = "yes" if value else "no"
+    elif isinstance(value, int | np.integer):
+        text = str(int(value))
+    elif isinstance(value, float | np.floating):
+        x = float(value)
+        if x != x:
+            text = "—"
+        elif x in (float("inf"), float("-inf")):
+            text = "∞" if x > 0 else "−∞"
+        else:
+            text = f"{x:.{TABLE_DIGITS}g}"
+    elif isinstance(value, sp.Expr):
+        text = math(value)
+    elif isinstance(value, list | tuple):
+        text = "[" + ", ".join(cell(v) for v in value) + "]"
+    else:
+        text = str(value)
+    return text.replace("|", "\\|")
+
+
+def markdown_table_text(header: Sequence[str], rows: Iterable[Sequence[object]]) -> str:
+    """A Markdown table; every cell formatted by :func:`cell`.
+
+    Parameters
+    ----------
+    header : sequence of str
+        The column titles.
+    rows : iterable of sequences
+        The rows, one value per column.
+
+    Returns
+    -------
+    str
+        The table's Markdown.
+    """
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for r in rows:
-        lines.append("| " + " | ".join(str(c).replace("|", "\\|") for c in r) + " |")
-    display(Markdown("\n".join(lines)))
+        lines.append("| " + " | ".join(cell(c) for c in r) + " |")
+    return "\n".join(lines)
+
+
+def markdown_table(header: Sequence[str], rows: Iterable[Sequence[object]]) -> None:
+    """Display :func:`markdown_table_text` (in a notebook)."""
+    from IPython.display import Markdown, display
+
+    display(Markdown(markdown_table_text(header, rows)))
 
 
 def math(expr: sp.Expr, budget: float = CELL_WIDTH) -> str:

@@ -173,6 +173,10 @@ def _printed_T2() -> float:
     return float(to_primary(printed.T2_PRINTED).subs(vals))
 
 
+#: the columns of the paper-vs-wormsym table
+COLUMNS = ("quantity", "paper", "wormsym", "agrees", "explanation")
+
+
 def _row(quantity, paper, ours, agrees, explanation) -> dict:
     return {
         "quantity": quantity,
@@ -301,7 +305,7 @@ def _rows(rep: Reproduction) -> list[dict]:
             False,
             "Ambiguity/infeasible setting: the paper gives no f_bw or T. With constant |f| the "
             "mode sequence is forced to 1-6 and the three boundary conditions leave the residual "
-            f"{rep.fig2['residual']} for v1 = -3, u1 = 1: zero only at f_bw = 0 (no friction). "
+            f"`{rep.fig2['residual']}` for v1 = -3, u1 = 1: zero only at f_bw = 0 (no friction). "
             "The orbits that exist have v1 = 3 (f_bw^2 - 50)/(f_bw^2 + 50) -> -3 as f_bw -> 0; "
             f"figure 2 shows f_bw = {FIG2['f_bw']} (T = {fam['T']:.6f}, T1 = {fam['T1']:.6f}).",
         )
@@ -324,6 +328,7 @@ def write(rep: Reproduction, out: str | Path, what: str = "out") -> list[str]:
 
 def _write_all(rep: Reproduction, tx) -> list[str]:
     from wormsym.app import plots
+    from wormsym.app.present import cell
 
     out = tx.folder
     paths: list[str] = []
@@ -382,14 +387,11 @@ def _write_all(rep: Reproduction, tx) -> list[str]:
     md = [
         "# Paper vs wormsym: the Simulations section",
         "",
-        "| quantity | paper | wormsym | agrees | explanation |",
-        "|---|---|---|---|---|",
+        "| " + " | ".join(COLUMNS) + " |",
+        "|" + "---|" * len(COLUMNS),
     ]
     for r in rep.rows:
-        md.append(
-            f"| {r['quantity']} | {r['paper']} | {r['wormsym']} | {r['agrees']} | "
-            f"{r['explanation']} |"
-        )
+        md.append("| " + " | ".join(cell(r[k]) for k in COLUMNS) + " |")
     tx.write_text("results.md", "\n".join(md) + "\n")
     paths += [str(out / "results.json"), str(out / "results.md")]
     return paths
