@@ -57,3 +57,82 @@ def test_wave_and_excursion_figures():
     assert len(ax.lines) == 2 + 4  # two excursions, a min and a max line each
     flat = [ln.get_ydata()[0] for ln in ax.lines if len(set(ln.get_ydata())) == 1]
     assert sorted(flat) == [0.0, 0.5, 0.9, 1.0]
+
+
+def _all_figures():
+    """One figure of every plotting function of wormsym.app.plots and wormsym.optimize.study."""
+    from wormsym.optimize.problem import Gait
+    from wormsym.optimize.study import GapRow, Row, figure_gaits, figure_gaps, figure_sweep
+
+    t = np.linspace(0.0, 4.0, 9)
+    sample = {"t": t, "v": np.sin(t), "u": np.cos(t), "d": 2 + np.sin(t)}
+    sample |= {"x1": t, "x2": t + 2 + np.sin(t)}
+    modes = np.array([1, 1, 2, 3, 4, 5, 6, 6, 6])
+    g = np.linspace(0.1, 0.9, 5)
+    P = np.outer(g, g)
+    feasible = P < 0.5
+    rho = np.linspace(0.1, 0.8, 8)
+    u = np.linspace(1.0, 2.0, 11)
+    inch = Gait([[1.0, 0.8], [7.0, 0.0], [1.0, -0.8], [7.0, 0.0]], (0.0, 0.0), "inchworm")
+    rows = [Row({}, "energy", None, "x"), Row({}, "energy", None, "y")]
+    gaps = [
+        GapRow(L, e, 0.3, 0.35, 0.1, "ok", 4, L) for L in (10, 20) for e in ("equal", "at-most")
+    ]
+    n = np.array([2, 3, 4])
+    return {
+        "figure2": plots.figure2(sample, modes, "Fig. 2"),
+        "figure3": plots.figure3(g, g, P, P > 0.2, 0.5, (0.36, 0.56), feasible, "Fig. 3"),
+        "figure4": _fig(),
+        "figure5": plots.figure5(sample, "Fig. 5"),
+        "mass_ratio": plots.mass_ratio_figure(u, u + 3, u, u + 3, u, u < 1.5, T=2.0),
+        "wave": plots.wave_figure(n, n * 0.1, n * 0.1, n * 0.2, n * 0.2, n * 0.3),
+        "excursions": plots.excursions_figure(t, np.vstack([np.sin(t)]), [-1.0], [1.0]),
+        "t2": plots.t2_figure(
+            rho,
+            5 * (1 - rho) / (1 + rho),
+            5 * (1 - rho) / (1 + rho),
+            5 * (1 + rho) / (1 - rho),
+            T=10.0,
+        ),
+        "energy": plots.energy_figure(t, t**2, t, ends=t[::2]),
+        "v1_bounds": plots.v1_bounds_figure(u, -u, u, -0.5 * u, (1.5, -0.6)),
+        "gaits": figure_gaits([("a", inch), ("b", inch), ("c", inch)], 0.1, 1.0, 16.0),
+        "sweep": figure_sweep([1, 2], {"energy": rows, "speed": rows}, "L"),
+        "gaps": figure_gaps(gaps),
+    }
+
+
+def test_every_figure_explains_itself_and_fits_the_column():
+    """Labelled axes, the nondimensional note once, at most MAX_WIDTH wide, no legend on data."""
+    import matplotlib.pyplot as plt
+
+    for name, fig in _all_figures().items():
+        axes = [a for a in fig.axes if not hasattr(a, "_colorbar")]  # colour bars: their label
+        assert axes, name
+        for ax in axes:
+            assert ax.get_xlabel() or ax.get_shared_x_axes().get_siblings(ax) != [ax], name
+            assert ax.get_ylabel(), (name, ax.get_title())
+        # x labels may be shared down a column; every column's bottom axes has one
+        assert all(a.get_xlabel() for a in axes if a.get_subplotspec().is_last_row()), name
+        notes = [x.get_text() for x in fig.texts if x.get_text() == plots.NOTE]
+        assert notes == [plots.NOTE], name
+        assert fig.get_figwidth() <= plots.MAX_WIDTH + 1e-9, name
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        for ax in axes:
+            leg = ax.get_legend()
+            if leg is not None:  # a legend beside or below its axes, not over the data
+                box, area = leg.get_window_extent(renderer), ax.get_window_extent(renderer)
+                assert not box.overlaps(area), (name, "legend over the data")
+        plt.close(fig)
+
+
+def test_regime_codes_are_explained_and_legible():
+    from wormsym.optimize.study import REGIME_KEY
+
+    fig = _all_figures()["gaits"]
+    (leg,) = fig.legends
+    assert leg.get_title().get_text() == REGIME_KEY
+    assert "+ forward" in REGIME_KEY and "- backward" in REGIME_KEY and "0 stuck" in REGIME_KEY
+    assert min(t.get_fontsize() for t in leg.get_texts()) >= 8  # ~11 px at 100 dpi, not 5
+    assert fig.get_figwidth() * fig.dpi <= 760  # shown at >= 90 % in a ~700 px column

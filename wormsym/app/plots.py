@@ -1,7 +1,10 @@
 """Figures of the reproduction, in one style. Plotting only: data come from the caller.
 
 Each function returns a :class:`matplotlib.figure.Figure` (shown inline in a notebook);
-:func:`save` writes it as PNG and SVG with deterministic metadata.
+:func:`save` writes it as PNG and SVG with deterministic metadata. Every axis is labelled;
+the model is nondimensional, which each figure says once (:func:`nondimensional`).
+Figures are at most :data:`MAX_WIDTH` inches wide, so that the book's ~700 px column shows
+them at (nearly) full size, and legends sit beside or below the data, not on it.
 """
 
 from __future__ import annotations
@@ -21,7 +24,36 @@ MODE_COLORS = {
     None: "#7f7f7f",
 }
 FIGSIZE = (6.4, 4.2)
-DPI = 110
+DPI = 100
+#: the widest figure (inches, at :data:`DPI`): the book's text column is about 700 px
+MAX_WIDTH = 7.2
+#: the note every figure carries once: the model has no units
+NOTE = "nondimensional units"
+
+
+def nondimensional(fig, legend_below: bool = False):
+    """Lay ``fig`` out and add the note :data:`NOTE` once, at its bottom right corner.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (its axes labelled by the caller).
+    legend_below : bool
+        Leave room at the bottom for a figure legend (``fig.legend(loc="lower center")``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``fig``.
+    """
+    fig.tight_layout(rect=(0, 0.12 if legend_below else 0.04, 1, 1))
+    fig.text(0.995, 0.005, NOTE, ha="right", va="bottom", fontsize=7.5, color="0.35")
+    return fig
+
+
+def _outside(ax, ncol: int = 1, **kw) -> None:
+    """The legend of ``ax`` below it, off the data."""
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=ncol, fontsize=7.5, **kw)
 
 
 def _style(*axes) -> None:
@@ -31,16 +63,97 @@ def _style(*axes) -> None:
             ax.spines[side].set_visible(False)
 
 
-def _modes_legend(ax) -> None:
-    handles = [
-        plt.Line2D([], [], color=MODE_COLORS[c], lw=2, label=f"case {c}") for c in range(1, 7)
-    ]
-    ax.legend(handles=handles, loc="best", ncol=2, fontsize=8)
+def t2_figure(rho, measured, derived, printed, T: float):
+    """Case-2 duration against ``rho``: simulated, derived and printed ``T2`` (chapter 2).
+
+    The printed formula exceeds ``T/2`` and grows without bound as ``rho -> 1``: the y axis
+    stops above ``T/2`` and the curve's way out is marked. ``rho, measured, derived,
+    printed`` are arrays of one length.
+    """
+    rho, printed = np.asarray(rho, dtype=float), np.asarray(printed, dtype=float)
+    top = 1.25 * T
+    fig, ax = plt.subplots(figsize=(6.4, 3.6), dpi=DPI)
+    ax.plot(rho, measured, "o", label="simulated case-2 duration")
+    ax.plot(rho, derived, "k-", label="derived T2")
+    ax.plot(rho, printed, "r--", label="printed eqn_T2 (leaves the plot)")
+    ax.axhline(T / 2, color="gray", lw=1, ls="-.", label=f"T/2 = {T / 2:g} (half period)")
+    ax.text(rho[0], T / 2, "  T/2", va="bottom", ha="left", fontsize=8, color="0.35")
+    out = printed > top
+    if out.any():
+        k = int(np.argmax(out))  # the curve leaves between samples k - 1 and k
+        x_out = float(np.interp(top, printed[k - 1 : k + 1], rho[k - 1 : k + 1])) if k else rho[0]
+        ax.annotate(
+            f"printed T2 off scale:\n{printed[-1]:.3g} at rho = {rho[-1]:g}",
+            xy=(x_out, top),
+            xytext=(0.6, 0.62),
+            textcoords="axes fraction",
+            fontsize=8,
+            color="r",
+            arrowprops={"arrowstyle": "->", "color": "r"},
+        )
+    ax.set_ylim(0, top)
+    ax.set_xlabel("rho = f_fw / f_bw")
+    ax.set_ylabel("duration of case 2, T2")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), fontsize=8)
+    _style(ax)
+    return nondimensional(fig)
+
+
+def energy_figure(t, work, dissipation, ends=None):
+    """Cumulative actuator work and friction dissipation over one period (chapter 4).
+
+    ``t, work, dissipation`` are arrays of one length (continuous curves, sampled densely
+    by the caller); ``ends``: the times of the simulation's events (ticks on the axis).
+    """
+    fig, ax = plt.subplots(figsize=(6.4, 3.4), dpi=DPI)
+    ax.plot(t, work, color="tab:blue", label="actuator work  ∫ f (x2' - x1') dt")
+    ax.plot(t, dissipation, color="tab:orange", label="friction dissipation")
+    if ends is not None:
+        ax.plot(ends, np.zeros_like(ends), "|", color="0.4", ms=8, label="events (piece ends)")
+    ax.set_xlabel("t")
+    ax.set_ylabel("energy since t = 0")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), fontsize=8)
+    _style(ax)
+    return nondimensional(fig)
+
+
+def v1_bounds_figure(u, v_lo, v_hi, v_lo_printed, point):
+    """The feasible ``(u1, v1)`` region, the printed lower bound and a gait (chapter 6).
+
+    Left: the region, as the paper draws it; right: the same measured from the derived
+    lower bound (``v1 - v1_lo``), where the printed bound and the point between the two
+    bounds are apart. ``u, v_lo, v_hi, v_lo_printed`` are arrays over ``u1``; ``point``
+    is ``(u1, v1)``.
+    """
+    u, v_lo, v_hi = (np.asarray(x, dtype=float) for x in (u, v_lo, v_hi))
+    v_lo_printed = np.asarray(v_lo_printed, dtype=float)
+    pu, pv = point
+    fig, (a, b) = plt.subplots(1, 2, figsize=(MAX_WIDTH, 3.9), dpi=DPI)
+    a.fill_between(u, v_lo, v_hi, alpha=0.3, label="feasible (derived)")
+    a.plot(u, v_lo_printed, "r--", label="printed lower bound of v1")
+    a.plot(pu, pv, "k*", ms=10, label="simulated gait")
+    a.set_xlabel("u1")
+    a.set_ylabel("v1")
+    a.set_title("(a) the region", fontsize=9)
+    lo_at = float(np.interp(pu, u, v_lo))
+    b.axhline(0, color="tab:blue", lw=1.5, label="derived lower bound (0)")
+    b.plot(u, v_lo_printed - v_lo, "r--", label="printed lower bound")
+    b.plot(pu, pv - lo_at, "k*", ms=10, label="simulated gait")
+    b.fill_between(
+        u, 0, v_lo_printed - v_lo, color="r", alpha=0.08, lw=0, label="feasible, excluded by print"
+    )
+    b.set_xlabel("u1")
+    b.set_ylabel("v1 - derived lower bound")
+    b.set_title("(b) zoom: measured from the derived bound", fontsize=9)
+    _outside(a)
+    _outside(b)
+    _style(a, b)
+    return nondimensional(fig)
 
 
 def figure2(sample: dict, modes: np.ndarray, title: str):
     """(v, u) and (d, v) projections of a periodic orbit, coloured by mode."""
-    fig, (a, b) = plt.subplots(1, 2, figsize=(9.6, 4.2), dpi=DPI)
+    fig, (a, b) = plt.subplots(1, 2, figsize=(MAX_WIDTH, 4.4), dpi=DPI)
     for c in range(1, 7):
         m = modes == c
         a.plot(
@@ -62,16 +175,18 @@ def figure2(sample: dict, modes: np.ndarray, title: str):
     b.axhline(0, color="k", lw=0.8, ls="--")
     a.set_xlabel("v = (x2' - x1')/2")
     a.set_ylabel("u = (x1' + x2')/2")
-    a.set_title("(a) (v, u) plane")
+    a.set_title("(a) (v, u) plane", fontsize=9)
     b.set_xlabel("d = x2 - x1")
     b.set_ylabel("v")
-    b.set_title("(b) (d, v) plane; v = 0 dashed")
-    _modes_legend(b)
-    a.legend(loc="lower right", fontsize=8)
+    b.set_title("(b) (d, v) plane; v = 0 dashed", fontsize=9)
+    handles = [
+        plt.Line2D([], [], color=MODE_COLORS[c], lw=2, label=f"case {c}") for c in range(1, 7)
+    ]
+    _outside(b, ncol=3, handles=handles)
+    _outside(a, ncol=1)
     _style(a, b)
     fig.suptitle(title, fontsize=9)
-    fig.tight_layout()
-    return fig
+    return nondimensional(fig)
 
 
 def figure3(T1r, Tminr, P_u, attainable, line_Tminr, paper_point, feasible, title: str):
@@ -79,7 +194,7 @@ def figure3(T1r, Tminr, P_u, attainable, line_Tminr, paper_point, feasible, titl
 
     Attainability of L is outlined, the infeasible region (STEP 4) hatched.
     """
-    fig, ax = plt.subplots(figsize=FIGSIZE, dpi=DPI)
+    fig, ax = plt.subplots(figsize=(6.4, 5.4), dpi=DPI)
     pc = ax.pcolormesh(T1r, Tminr, P_u.T, shading="auto", cmap="viridis")
     fig.colorbar(pc, ax=ax, label="P_u (optimal G, E(T) = L)")
     ax.plot(
@@ -105,9 +220,8 @@ def figure3(T1r, Tminr, P_u, attainable, line_Tminr, paper_point, feasible, titl
     ax.set_xlabel("T1r (relative position of T1 in its interval)")
     ax.set_ylabel("Tminr (relative position of Tmin in its interval)")
     ax.set_title(title, fontsize=9)
-    ax.legend(loc="upper right", fontsize=8)
-    fig.tight_layout()
-    return fig
+    _outside(ax)
+    return nondimensional(fig)
 
 
 def figure4(t: np.ndarray, f: np.ndarray, marks: dict, title: str):
@@ -121,10 +235,8 @@ def figure4(t: np.ndarray, f: np.ndarray, marks: dict, title: str):
     ax.set_xlabel("t")
     ax.set_ylabel("actuator force f")
     ax.set_title(title, fontsize=9)
-    ax.legend(loc="lower left", fontsize=8)
     _style(ax)
-    fig.tight_layout()
-    return fig
+    return nondimensional(fig)
 
 
 def figure5(sample: dict, title: str):
@@ -138,10 +250,9 @@ def figure5(sample: dict, title: str):
     ax.set_xlabel("t")
     ax.set_ylabel("position")
     ax.set_title(title, fontsize=9)
-    ax.legend(loc="upper left", fontsize=8)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), fontsize=8)
     _style(ax)
-    fig.tight_layout()
-    return fig
+    return nondimensional(fig)
 
 
 def mass_ratio_figure(ratio, X, W, X_sim, W_sim, valid, T: float):
@@ -150,7 +261,7 @@ def mass_ratio_figure(ratio, X, W, X_sim, W_sim, valid, T: float):
     ``ratio, X, W, X_sim, W_sim`` are arrays of one length (closed forms and simulation);
     ``valid`` is a boolean array (where the derivation's conditions hold); ``T`` the period.
     """
-    fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
+    fig, ax = plt.subplots(1, 2, figsize=(MAX_WIDTH, 3.8), dpi=DPI)
     r = np.asarray(ratio)
     ok = np.asarray(valid, dtype=bool)
     # the closed forms are the gait's values only where the conditions hold: gaps elsewhere
@@ -165,10 +276,9 @@ def mass_ratio_figure(ratio, X, W, X_sim, W_sim, valid, T: float):
             a.axvspan(r[ok].min(), r[ok].max(), color="0.92", zorder=0)
         a.set_xlabel("m2/m1")
         a.set_ylabel(lab)
-        a.legend(fontsize=8)
+        _outside(a)
     _style(*ax)
-    fig.tight_layout()
-    return fig
+    return nondimensional(fig)
 
 
 def wave_figure(n, V, V_sim, wpd, wpd_sim, wpd_positive):
@@ -177,7 +287,7 @@ def wave_figure(n, V, V_sim, wpd, wpd_sim, wpd_positive):
     All arguments are arrays over ``n``; ``wpd_positive`` is the simulated positive
     actuator work per distance.
     """
-    fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
+    fig, ax = plt.subplots(1, 2, figsize=(MAX_WIDTH, 4.0), dpi=DPI)
     ax[0].plot(n, V, "-", label="generic route (closed form)")
     ax[0].plot(n, V_sim, "o", label="exact simulation")
     ax[1].plot(n, wpd, "-", label="W/X, closed form")
@@ -187,10 +297,9 @@ def wave_figure(n, V, V_sim, wpd, wpd_sim, wpd_positive):
         a.set_xlabel("N (blocks)")
         a.set_ylabel(lab)
         a.set_xticks(list(n))
-        a.legend(fontsize=8)
+        _outside(a)
     _style(*ax)
-    fig.tight_layout()
-    return fig
+    return nondimensional(fig)
 
 
 def excursions_figure(t, d, lows, highs):
@@ -199,17 +308,16 @@ def excursions_figure(t, d, lows, highs):
     ``t``: sample times; ``d``: array ``(N - 1, len(t))``; ``lows, highs``: the derived
     ``min d_k`` and ``max d_k`` (dashed lines).
     """
-    fig, ax = plt.subplots(figsize=FIGSIZE)
+    fig, ax = plt.subplots(figsize=FIGSIZE, dpi=DPI)
     for k, row in enumerate(np.atleast_2d(d)):
         (line,) = ax.plot(t, row, label=f"d_{k} (exact simulation)")
         ax.axhline(lows[k], ls="--", lw=0.8, color=line.get_color())
         ax.axhline(highs[k], ls="--", lw=0.8, color=line.get_color())
     ax.set_xlabel("t")
     ax.set_ylabel("d_k = x_(k+1) - x_k")
-    ax.legend(fontsize=8, title="dashed: min d_k and min d_k + E_k (derived)", title_fontsize=8)
+    _outside(ax, ncol=2, title="dashed: min d_k and min d_k + E_k (derived)", title_fontsize=8)
     _style(ax)
-    fig.tight_layout()
-    return fig
+    return nondimensional(fig)
 
 
 def save(fig, path_stem, tx=None) -> list[str]:

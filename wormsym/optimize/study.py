@@ -24,6 +24,7 @@ __all__ = [
     "figure_sweep",
     "figure_gaps",
     "REGIME_COLORS",
+    "REGIME_KEY",
 ]
 
 
@@ -87,19 +88,29 @@ def _trace(g: Gait, f_fw: float, f_bw: float, T: float):
     return t, r.sample(t), r.modes()
 
 
+#: how the regime codes read (the legend's title)
+REGIME_KEY = "regime (block 1, block 2): + forward, - backward, 0 stuck"
+
+
 def figure_gaits(gaits: list[tuple[str, Gait]], f_fw: float, f_bw: float, T: float):
     """Force, ``d(t) - d(0)`` and regime timeline of each gait, one column per gait.
 
-    Regimes are block 1 then block 2: ``+`` forward, ``-`` backward, ``0`` stuck.
+    Regimes are block 1 then block 2: ``+`` forward, ``-`` backward, ``0`` stuck (the
+    legend's title, :data:`REGIME_KEY`, says so). At most three gaits fit the book's
+    column (:data:`wormsym.app.plots.MAX_WIDTH`).
     """
     import matplotlib.pyplot as plt
 
+    from wormsym.app.plots import DPI, MAX_WIDTH, nondimensional
+
+    n = len(gaits)
     fig, axes = plt.subplots(
         3,
-        len(gaits),
-        figsize=(4.2 * len(gaits), 6.0),
+        n,
+        figsize=(min(MAX_WIDTH, 2.6 * n + 0.6), 6.6),
+        dpi=DPI,
         sharex=True,
-        gridspec_kw={"height_ratios": [2, 2, 0.7]},
+        gridspec_kw={"height_ratios": [2, 2, 0.6]},
         squeeze=False,
     )
     for k, (title, g) in enumerate(gaits):
@@ -107,40 +118,56 @@ def figure_gaits(gaits: list[tuple[str, Gait]], f_fw: float, f_bw: float, T: flo
         ax = axes[0][k]
         force = g.force()
         ax.step(t, [force(x) for x in t], where="post")
-        ax.set_ylabel("f(t)")
-        ax.set_title(title, fontsize=9)
+        ax.set_ylabel("force f(t)")
+        ax.set_title(title, fontsize=8)
         axes[1][k].plot(t, s["d"] - s["d"][0])
         axes[1][k].set_ylabel("d(t) - d(0)")
         ax3 = axes[2][k]
         for m in modes:
             ax3.axvspan(m["start"], m["end"], color=REGIME_COLORS.get(m["regime"], "#cccccc"))
         ax3.set_yticks([])
+        ax3.set_ylabel("regime")
         ax3.set_xlabel("t")
         for a in axes[:, k]:
             a.grid(True, alpha=0.3)
-    handles = [plt.Line2D([], [], color=c, lw=6, label=r) for r, c in REGIME_COLORS.items()]
-    fig.legend(handles=handles, loc="lower center", ncol=9, fontsize=8)
-    fig.tight_layout(rect=(0, 0.06, 1, 1))
-    return fig
+            a.tick_params(labelsize=8)
+            a.yaxis.label.set_size(8)
+            a.xaxis.label.set_size(8)
+    handles = [plt.Line2D([], [], color=c, lw=8, label=r) for r, c in REGIME_COLORS.items()]
+    fig.legend(
+        handles=handles,
+        loc="lower center",
+        ncol=9,
+        fontsize=9,
+        title=REGIME_KEY,
+        title_fontsize=9,
+        handlelength=1.6,
+        columnspacing=1.0,
+        bbox_to_anchor=(0.5, 0.025),
+    )
+    return nondimensional(fig, legend_below=True)
 
 
 def figure_sweep(x, rows_by_problem: dict, xlabel: str):
     """Paper's class, best gait found and proved bound against ``x``, one panel per problem."""
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(rows_by_problem), figsize=(5.2 * len(rows_by_problem), 3.6))
+    from wormsym.app.plots import DPI, MAX_WIDTH, nondimensional
+
+    n = len(rows_by_problem)
+    fig, axes = plt.subplots(1, n, figsize=(min(MAX_WIDTH, 3.6 * n), 3.6), dpi=DPI)
     axes = np.atleast_1d(axes)
     for ax, (problem, rows) in zip(axes, rows_by_problem.items(), strict=True):
         ax.plot(x, [r.paper for r in rows], "o-", label="paper's class (sampled)")
         ax.plot(x, [r.value for r in rows], "s-", label="best gait found (measured)")
         ax.plot(x, [r.bound for r in rows], "k--", label="proved bound")
         ax.set_xlabel(xlabel)
-        ax.set_ylabel("P_u" if problem == "energy" else "V")
-        ax.set_title(problem)
+        ax.set_ylabel("P_u (work per time and distance)" if problem == "energy" else "speed V")
+        ax.set_title(problem, fontsize=9)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
-    fig.tight_layout()
-    return fig
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, bbox_to_anchor=(0.5, 0.03))
+    return nondimensional(fig, legend_below=True)
 
 
 @dataclass(frozen=True)
@@ -188,7 +215,9 @@ def figure_gaps(rows: list[GapRow]):
     """Best speed found and proved bound against ``L`` (left), the gap in % (right)."""
     import matplotlib.pyplot as plt
 
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9.0, 3.6))
+    from wormsym.app.plots import DPI, MAX_WIDTH, nondimensional
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(MAX_WIDTH, 3.8), dpi=DPI)
     for exc, mk in (("equal", "o-"), ("at-most", "s--")):
         rs = [r for r in rows if r.excursion == exc]
         a1.plot(
@@ -207,12 +236,11 @@ def figure_gaps(rows: list[GapRow]):
         )
     rs = [r for r in rows if r.excursion == "at-most"]
     a1.plot([r.L for r in rs], [r.bound for r in rs], "k:", label="proved bound")
-    a1.set_xlabel("L (nondimensional)")
-    a1.set_ylabel("V (nondimensional)")
-    a2.set_xlabel("L (nondimensional)")
+    a1.set_xlabel("L (excursion window)")
+    a1.set_ylabel("speed V")
+    a2.set_xlabel("L (excursion window)")
     a2.set_ylabel("gap to the bound (%)")
     for a in (a1, a2):
         a.grid(True, alpha=0.3)
-        a.legend(fontsize=8)
-    fig.tight_layout()
-    return fig
+        a.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7.5)
+    return nondimensional(fig)
