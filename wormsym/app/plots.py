@@ -194,7 +194,7 @@ def figure3(T1r, Tminr, P_u, attainable, line_Tminr, paper_point, feasible, titl
 
     Attainability of L is outlined, the infeasible region (STEP 4) hatched.
     """
-    fig, ax = plt.subplots(figsize=(6.4, 5.4), dpi=DPI)
+    fig, ax = plt.subplots(figsize=(6.4, 5.0), dpi=DPI)
     pc = ax.pcolormesh(T1r, Tminr, P_u.T, shading="auto", cmap="viridis")
     fig.colorbar(pc, ax=ax, label="P_u (optimal G, E(T) = L)")
     ax.plot(
@@ -220,7 +220,7 @@ def figure3(T1r, Tminr, P_u, attainable, line_Tminr, paper_point, feasible, titl
     ax.set_xlabel("T1r (relative position of T1 in its interval)")
     ax.set_ylabel("Tminr (relative position of Tmin in its interval)")
     ax.set_title(title, fontsize=9)
-    _outside(ax)
+    _outside(ax, facecolor="0.75")  # grey: the white line of minima shows in the legend
     return nondimensional(fig)
 
 
