@@ -20,6 +20,7 @@ __all__ = [
     "GapRow",
     "sweep",
     "read_gaps",
+    "bench_table",
     "figure_gaits",
     "figure_sweep",
     "figure_gaps",
@@ -244,3 +245,26 @@ def figure_gaps(rows: list[GapRow]):
         a.grid(True, alpha=0.3)
         a.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7.5)
     return nondimensional(fig)
+
+
+def bench_table(path, columns: list[str] | None = None) -> tuple[list[str], list[list[str]]]:
+    """The first Markdown table of a bench file: ``(header, rows)``, optionally some columns.
+
+    Cells keep their text, except that a parenthesised note after a value is dropped where
+    ``columns`` are chosen (``"5.08 (E = 15, drift 3e-11)"`` -> ``"5.08"``), so that a table
+    written for a terminal fits a book column.
+    """
+    import re
+
+    lines = [ln.strip() for ln in open(path).read().splitlines()]
+    start = next(i for i, ln in enumerate(lines) if ln.startswith("|"))
+    block = []
+    for ln in lines[start:]:
+        if not ln.startswith("|"):
+            break
+        block.append([c.strip() for c in ln.strip("|").split("|")])
+    header, rows = block[0], [r for r in block[2:]]
+    if columns is None:
+        return header, rows
+    idx = [header.index(c) for c in columns]
+    return columns, [[re.sub(r"\s*\(.*\)$", "", r[i]) for i in idx] for r in rows]
