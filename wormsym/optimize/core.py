@@ -187,7 +187,7 @@ def paper_class(
 
 # -- scales -------------------------------------------------------------------------------
 #: wall-time cap of the fast search, seconds: it is bounded by its start and iteration
-#: counts and deterministic below this
+#: counts (on a loaded machine its inner time caps can still cut a start short)
 FAST_BUDGET = 60.0
 #: the relative gap at or below which an answer is called optimal (a closed form or a
 #: matched bound); above it the answer is the best gait found
@@ -653,7 +653,7 @@ def optimize(
     sc = Scale.of(prob)
     sp = sc.problem(prob)
     if fast:
-        budget = FAST_BUDGET  # a safety cap only: the fast search is bounded by its counts
+        budget = FAST_BUDGET  # a safety cap: the fast search is bounded by its counts
     if (
         excursion == "at-most"
         and problem == "speed"
