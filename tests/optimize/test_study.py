@@ -31,6 +31,8 @@ def test_bench_table_reads_the_first_table_and_drops_notes(tmp_path):
     from wormsym.optimize import study
 
     p = tmp_path / "t.md"
-    p.write_text("title\n\n| a | b | c |\n|---|---|---|\n| 1 | 5.08 (E = 15) | x |\n\ntext\n| z |\n")
+    p.write_text(
+        "title\n\n| a | b | c |\n|---|---|---|\n| 1 | 5.08 (E = 15) | x |\n\ntext\n| z |\n"
+    )
     assert study.bench_table(p) == (["a", "b", "c"], [["1", "5.08 (E = 15)", "x"]])
     assert study.bench_table(p, ["c", "b"]) == (["c", "b"], [["x", "5.08"]])
