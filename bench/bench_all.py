@@ -53,7 +53,7 @@ def figures(suite: bool = False) -> list[tuple[str, str, str]]:
     t_gen, t_hand = bench_numeric.pu_ratio()
     out.append(
         (
-            "certified P_u / hand numpy, 10^6 points",
+            "error-bounded P_u (1e-10 or exact) / hand numpy, 10^6 points",
             f"{t_gen / t_hand:.2f}x ({t_gen * 1e3:.0f} / {t_hand * 1e3:.0f} ms)",
             "<= 2x",
         )

@@ -48,8 +48,8 @@ def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1):
         assert s["V"] <= bounds.speed_bound_period(T, fb, ff, fu) * (1 + 1e-9)
     if s["X"] > 1e-9:
         assert s["W"] / (T * s["X"]) >= bounds.energy_floor(T, ff) * (1 - 1e-9)
-    w = np.abs(orb.result.sample(np.linspace(0, T, 401))["x1dot"]).max()
-    w = max(w, np.abs(orb.result.sample(np.linspace(0, T, 401))["x2dot"]).max())
+    smp = orb.result.sample(np.linspace(0, T, 401))
+    w = max(np.abs(smp["x1dot"]).max(), np.abs(smp["x2dot"]).max())
     assert w <= bounds.velocity_bound(T, max(E, 1e-300), fb, ff, fu) * (1 + 1e-9)
     return s
 

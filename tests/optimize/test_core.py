@@ -65,7 +65,7 @@ def check_answer(res):
         j["gap"], max(0.0, signed) / j["bound"], rel_tol=1e-9, abs_tol=1e-12
     )
     assert j["status"] == ("optimal" if j["gap"] <= 1e-9 else "best_found")
-    assert sum(1 for _ in j["segments"]) % j["strokes"] == 0
+    assert len(j["segments"]) % j["strokes"] == 0
     return j
 
 

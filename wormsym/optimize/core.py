@@ -248,8 +248,6 @@ class Scale:
 
     def gait_back(self, g: Gait) -> Gait:
         """A gait in the search's units at the caller's scale (not yet measured)."""
-        if self.a == 1.0 and self.b == 1.0:
-            return Gait([list(s) for s in g.segments], g.state0, g.source, strokes=g.strokes)
         w = self.b * self.a
         return Gait(
             [[d * self.a, v * self.b] for d, v in g.segments],
@@ -664,8 +662,7 @@ def optimize(
         eq = Problem(problem, "equal", sp.T, sp.f_bw, sp.f_fw, sp.f_u, sp.L)
         b_eq, pc, reason, method = _search(eq, fast, progress, paper, budget / 2)
         best, _, _, m_am = _search(sp, fast, progress, False, budget / 2, beyond_equal=True)
-        if b_eq is not None:
-            b_eq = measure(b_eq, sp)
+        if b_eq is not None:  # measured at the same units; E = L satisfies E <= L
             if best is None or (admissible(b_eq, sp) and _better(b_eq, best, sp)):
                 best = b_eq
         method = method + [x for x in m_am if x not in method] + ["the answer of E = L"]
