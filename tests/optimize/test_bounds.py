@@ -20,6 +20,19 @@ from wormsym.simulate.result import summary
 
 
 # -- the bounds against random admissible periodic forces -----------------------------------
+def check_impulse_identity(result, T, ff, V):
+    """``int rho = f_fw T`` and ``int u rho / (f_fw T) = V`` on one periodic orbit."""
+    ps = [p for p in result.pieces if p.t1 > p.t0]
+    t0 = [p.t0 for p in ps]
+    t1 = [p.t1 for p in ps]
+    u0 = [(p.y0[2] + p.y0[3]) / 2 for p in ps]
+    u1 = [(p.y1[2] + p.y1[3]) / 2 for p in ps]
+    total, weighted = bounds.impulse_mean(t0, t1, u0, u1, ff)
+    scale = max(1.0, abs(V), max(abs(np.array(u0))))
+    assert total == pytest.approx(ff * T, rel=1e-9, abs=1e-9 * scale)
+    assert weighted == pytest.approx(V, rel=1e-8, abs=1e-8 * scale)
+
+
 def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1):
     """A random force of period ``T``, its periodic orbit, and its value against the bounds
     at its *own* excursion. None if no orbit.
@@ -46,6 +59,8 @@ def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1):
     if E > 0:
         assert s["V"] <= bounds.speed_bound(E, fb, ff, fu) * (1 + 1e-9)
         assert s["V"] <= bounds.speed_bound_period(T, fb, ff, fu) * (1 + 1e-9)
+        assert s["V"] <= bounds.speed_bound_swings(T, E, fb, ff, fu) * (1 + 1e-9)
+    check_impulse_identity(orb.result, T, ff, s["V"])
     if s["X"] > 1e-9:
         assert s["W"] / (T * s["X"]) >= bounds.energy_floor(T, ff) * (1 - 1e-9)
     smp = orb.result.sample(np.linspace(0, T, 401))
@@ -106,3 +121,45 @@ def test_multi_stroke_forces_are_mostly_admissible():
         )
         n_ok += s is not None
     assert n_ok >= 20
+
+
+# -- the bound with whole swings ---------------------------------------------------------
+@pytest.mark.parametrize("L", [0.5, 2.5, 10.0, 17.5, 30.0, 60.0])
+def test_swings_bound_is_between_its_sums_and_below_the_layer_cake(L):
+    """An upper Riemann sum: above a finer sum, both within the stated slack, never above
+    V_B (its real-n relaxation), and strictly below it where few swings fit."""
+    T, fb, ff, fu = 10.0, 1.0, 0.1, 5.0
+    coarse = bounds.speed_bound_swings(T, L, fb, ff, fu, n_grid=1 << 12)
+    fine = bounds.speed_bound_swings(T, L, fb, ff, fu, n_grid=1 << 17)
+    slack = bounds.v_max(L, fb, ff, fu) / (1 << 12)
+    assert fine <= coarse <= fine + slack
+    assert coarse <= bounds.speed_bound(L, fb, ff, fu)
+    if 17.5 <= L <= 30:  # one or two swings per period: the integer count binds
+        assert fine < 0.99 * bounds.speed_bound(L, fb, ff, fu)
+
+
+def test_swings_bound_by_direct_quadrature():
+    """Independent of the Riemann sum: the integrand written directly (a loop over every
+    integer n) and integrated by the trapezoid rule on a fine grid."""
+    T, fb, ff, fu, L = 10.0, 1.0, 0.1, 5.0, 20.0
+    alpha = (ff + fb) / 2
+    k = 1 / (1 / fu + 1 / (fu + alpha))
+    theta = ff / alpha
+    h = np.linspace(1e-9, np.sqrt(k * L), 200001)
+    X = (L - h**2 / k) / (2 * h)
+    M = np.max([np.minimum(n * X, T - n * h / k) for n in range(0, 40)], axis=0)
+    y = np.minimum(T, np.maximum(M, 0) / theta)
+    direct = float(np.sum((y[1:] + y[:-1]) / 2 * np.diff(h)) / T)
+    assert bounds.speed_bound_swings(T, L, fb, ff, fu) == pytest.approx(direct, rel=2e-4)
+
+
+@given(
+    L=st.floats(0.1, 65.0),
+    dL=st.floats(0.0, 10.0),
+)
+@settings(max_examples=60, deadline=None)
+def test_swings_bound_increases_with_L(L, dL):
+    """Monotone in L, so it also bounds the variant E <= L."""
+    a = bounds.speed_bound_swings(10.0, L, 1.0, 0.1, 5.0)
+    b = bounds.speed_bound_swings(10.0, L + dL, 1.0, 0.1, 5.0)
+    assert b >= a * (1 - 1e-4)

@@ -46,6 +46,30 @@ forward). One of the blocks has ``s_i >= S/2`` (a block that never stops leaves
 for every periodic gait whatever its excursion. The relay gait at full pump and relay
 force reaches ``(1 - rho^2)/(1 - (f_fw/f_u)^2)`` of it.
 
+*Speed bound with whole swings* (:func:`speed_bound_swings`). Step (i) above spreads the
+time with ``|v| > h`` over a real number of swings. The swings are whole: each lobe (a
+maximal interval where ``v`` keeps its sign; ``d`` moves monotonically on it, by at most
+``L``) on which ``|v|`` exceeds ``h`` holds ``|v| > h`` for a time
+``delta <= X(h) = (L - h^2/kappa) / (2 h)`` and lasts at least ``delta + c(h)``,
+``c(h) = h/kappa`` (its rise from 0 to ``h`` and fall back, disjoint from that time). With
+``n`` such lobes, ``meas{|v| > h} <= min(n X, T - n c)``, hence
+``meas{|v| > h} <= M(h) = max over integers n >= 0 of min(n X(h), T - n c(h))``. The real
+maximum over ``n`` is ``T phi(h)``, so ``M <= T phi`` and this bound is never above
+:func:`speed_bound`. Step (ii) gives ``V <= (1/T) int_0^{sqrt(kappa L)} min(T, M(h)/theta) dh``.
+For each ``n``, ``min(n X, T - n c)`` does not increase with ``h`` (``X`` falls, ``c`` rises),
+so the integrand does not increase either: its left Riemann sum is an upper bound, and the
+function returns that sum (with ``n_grid`` cells; the right sum, a lower estimate of the
+integral, is within ``T sqrt(kappa L) / n_grid`` of it). It increases with ``L``, so it also
+bounds ``E <= L``.
+
+*Impulse identity* (:func:`impulse_mean`). Let ``rho = u' + f_fw`` (``>= 0``: every friction
+force is ``<= f_fw``; ``rho = 0`` while both blocks slide forward, ``rho <= alpha`` while
+``u > 0``). Over a period, ``int rho dt = f_fw T`` (momentum) and, from ``(u^2)' = 2 u u'``,
+``int u rho dt = f_fw int u dt``: the speed is the impulse-weighted mean of ``u``,
+``V = int u rho dt / (f_fw T)`` (more generally ``int g(u) rho = f_fw int g(u)`` for every
+``g``). The impulse is delivered only where a block does not slide forward, and there
+``|v| >= u``: a fast gait must take its impulse at high ``u``, with ``|v|`` as high.
+
 *Energy floor* (:func:`energy_floor`, :func:`wormsym.derive.optimal.problem2`):
 ``P_u >= f_fw / T``, with equality iff no block slides backward.
 """
@@ -60,6 +84,8 @@ __all__ = [
     "speed_bound",
     "speed_bound_period",
     "speed_bound_all",
+    "speed_bound_swings",
+    "impulse_mean",
     "energy_floor",
     "v_max",
     "velocity_bound",
@@ -115,9 +141,92 @@ def speed_bound_period(T: float, f_bw: float, f_fw: float, f_u: float) -> float:
     return (f_u * f_u - f_fw * f_fw) / (2 * f_u) * T / (2 * (1 + rho) ** 2)
 
 
+def speed_bound_swings(
+    T: float, L: float, f_bw: float, f_fw: float, f_u: float, n_grid: int = 1 << 15
+) -> float:
+    """Upper bound on ``V`` for every periodic gait with ``E(T) <= L``, its swings whole.
+
+    The layer-cake bound with an integer number of swings per period (module docstring):
+    ``(1/T) int_0^{sqrt(kappa L)} min(T, M(h)/theta) dh`` with
+    ``M(h) = max_n min(n X(h), T - n h/kappa)``, ``X(h) = (L - h^2/kappa)/(2 h)``, returned as
+    the left Riemann sum of its non-increasing integrand on ``n_grid`` cells (an upper bound).
+
+    Parameters
+    ----------
+    T, L : float
+        Period and excursion bound.
+    f_bw, f_fw, f_u : float
+        Friction coefficients and the actuator bound.
+    n_grid : int
+        Cells of the Riemann sum; the sum exceeds the integral by at most
+        ``T sqrt(kappa L) / n_grid / T``.
+
+    Returns
+    -------
+    float
+        Never above :func:`speed_bound` (the real-``n`` relaxation).
+    """
+    import numpy as np
+
+    k = kappa(f_bw, f_fw, f_u)
+    theta = f_fw / ((f_fw + f_bw) / 2)
+    hm = math.sqrt(k * L)
+    h = np.arange(n_grid) * (hm / n_grid)  # left ends of the cells
+    hs = np.where(h > 0, h, 1.0)
+    X = (L - h * h / k) / (2 * hs)  # (h = 0 is set apart below)
+    c = h / k
+    n_star = 2 * T * h / (L + h * h / k)  # the real maximiser T / (X + c)
+    best = np.zeros_like(h)
+    for n in (np.floor(n_star), np.floor(n_star) + 1):
+        n = np.maximum(n, 1.0)
+        best = np.maximum(best, np.minimum(n * X, T - n * c))
+    best = np.where(h == 0, T, best)  # M(0) = T (a lobe of any length)
+    integrand = np.minimum(T, np.maximum(best, 0.0) / theta)
+    value = float(integrand.sum() * (hm / n_grid) / T)
+    return min(value, speed_bound(L, f_bw, f_fw, f_u))
+
+
 def speed_bound_all(T: float, L: float, f_bw: float, f_fw: float, f_u: float) -> float:
-    """The proved speed bound: ``min(speed_bound(L), speed_bound_period(T))``."""
-    return min(speed_bound(L, f_bw, f_fw, f_u), speed_bound_period(T, f_bw, f_fw, f_u))
+    """The proved speed bound: the least of the three speed bounds.
+
+    :func:`speed_bound`, :func:`speed_bound_swings` and :func:`speed_bound_period`.
+    """
+    return min(
+        speed_bound(L, f_bw, f_fw, f_u),
+        speed_bound_swings(T, L, f_bw, f_fw, f_u),
+        speed_bound_period(T, f_bw, f_fw, f_u),
+    )
+
+
+def impulse_mean(t0, t1, u0, u1, f_fw: float) -> tuple[float, float]:
+    """``(int rho dt, int u rho dt / (f_fw T))`` of a motion whose ``u`` is linear on pieces.
+
+    ``rho = u' + f_fw`` (module docstring, *impulse identity*): on a periodic motion the
+    first is ``f_fw T`` and the second is the mean speed ``V``.
+
+    Parameters
+    ----------
+    t0, t1 : array_like
+        Start and end of each piece (``u`` linear on each: piecewise-constant forces).
+    u0, u1 : array_like
+        ``u = (x1' + x2')/2`` at the start and the end of each piece.
+    f_fw : float
+        Forward friction.
+
+    Returns
+    -------
+    tuple of float
+    """
+    import numpy as np
+
+    t0, t1, u0, u1 = (np.asarray(a, dtype=float) for a in (t0, t1, u0, u1))
+    dt = t1 - t0
+    keep = dt > 0
+    rho = (u1[keep] - u0[keep]) / dt[keep] + f_fw
+    total = float(np.sum(rho * dt[keep]))
+    T = float(np.sum(dt))
+    weighted = float(np.sum(rho * (u0[keep] + u1[keep]) / 2 * dt[keep]))
+    return total, weighted / (f_fw * T)
 
 
 def energy_floor(T: float, f_fw: float) -> float:

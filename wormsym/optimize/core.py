@@ -723,7 +723,8 @@ def optimize(
     method.append(
         "bound: energy floor f_fw/T (eqn_P_U)"
         if problem == "energy"
-        else "bound: min(layer-cake V_B(L), period bound) (wormsym.optimize.bounds)"
+        else "bound: min(layer-cake V_B(L), whole-swing V_S(L, T), period bound V_T) "
+        "(wormsym.optimize.bounds)"
     )
     return OptimizeResult(
         prob,
