@@ -14,17 +14,25 @@ f_bw = 1), 9 actuators, each with 10^4 piecewise-constant force segments per per
   to the whole period by the number of force segments (its cost is per segment).
   Its final state over that window is compared with the exact route's.
 * the rational route (Fractions) on the same chain with fewer segments, for scale.
+* ``--model-file PATH``: write the model file of the same case instead (10 blocks, 9
+  actuators of ``--segments`` segments, every number a fraction string such as
+  ``"1/1000"``), the input of ``wormsym simulate --model PATH --periods 1 --json``;
+  ``--time-cli`` then also times that whole command (wall, a fresh process) on the
+  default route and, with ``--exact-too``, on ``--exact``.
 
 Times are CPU times of this process (``time.process_time``; the machine is shared, so
 wall times vary with the load); the wall time of the exact route is printed too.
 
 Run: python bench/bench_crawler.py [--repeat 3] [--segments 10000] [--ivp-fraction 0.01]
+     python bench/bench_crawler.py --model-file /tmp/big.toml [--time-cli [--exact-too]]
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
+import subprocess
+import sys
 import time
 from fractions import Fraction
 
@@ -62,13 +70,79 @@ def make_case(segments: int, seed: int = 1, exact: bool = False):
     return blocks, forces
 
 
+def model_text(segments: int = 10_000, seed: int = 1) -> str:
+    """The TOML model file of the big case, every number written as a fraction.
+
+    10 blocks (masses 1, 3/2, 2, ...; ``f_fw = "1/10"``, ``f_bw = 1``), 9 actuators of
+    ``segments`` segments each (an even number; period 10). The durations come in pairs
+    summing to ``2/1000`` (``1/2000 + 3/2000``, ``3/2000 + 1/2000`` or ``1/1000 + 1/1000``,
+    drawn at random), so every actuator fills the period exactly while the actuators'
+    breaks do not coincide; the levels are quarters in [-3, 3] (``"-7/4"``).
+
+    Parameters
+    ----------
+    segments : int
+        Segments per actuator (even); the period is 10 whatever their number.
+    seed : int
+        The random seed.
+
+    Returns
+    -------
+    str
+        The file's text.
+    """
+    if segments % 2:
+        raise ValueError("segments must be even (durations come in pairs)")
+    rng = np.random.default_rng(seed)
+    unit = Fraction(10, segments)  # the mean duration: 1/1000 for 10^4 segments
+    pairs = ((unit / 2, 3 * unit / 2), (3 * unit / 2, unit / 2), (unit, unit))
+    lines = [
+        'name = "big-10"',
+        f'description = "10 blocks, 9 actuators x {segments} segments (bench/bench_crawler.py)"',
+        "period = 10",
+    ]
+    for i in range(N):
+        lines += ["[[block]]", f'mass = "{1 + Fraction(i % 3, 2)}"', 'f_fw = "1/10"', "f_bw = 1"]
+    for _ in range(N - 1):
+        choice = rng.integers(0, 3, segments // 2)
+        levels = rng.integers(-12, 13, segments)
+        segs = []
+        for j, c in enumerate(choice):
+            for h, d in enumerate(pairs[c]):
+                segs.append(f'["{d}", "{Fraction(int(levels[2 * j + h]), 4)}"]')
+        lines += ["[[actuator]]", "segments = [" + ", ".join(segs) + "]"]
+    return "\n".join(lines) + "\n"
+
+
+def time_cli(path: str, extra: list[str]) -> float:
+    """Wall seconds of ``wormsym simulate --model PATH --periods 1 --json`` (a fresh process)."""
+    cmd = [sys.executable, "-m", "wormsym", "simulate", "--model", path, "--periods", "1"]
+    t = time.perf_counter()
+    subprocess.run([*cmd, "--json", *extra], check=True, stdout=subprocess.DEVNULL)
+    return time.perf_counter() - t
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--segments", type=int, default=10_000)
     ap.add_argument("--ivp-fraction", type=float, default=0.01)
+    ap.add_argument("--model-file", metavar="PATH", help="write the big model file and stop")
+    ap.add_argument("--time-cli", action="store_true", help="with --model-file: time the CLI")
+    ap.add_argument("--exact-too", action="store_true", help="with --time-cli: also --exact")
     args = ap.parse_args()
     S = args.segments
+    if args.model_file:
+        with open(args.model_file, "w", encoding="utf-8") as fh:
+            fh.write(model_text(S))
+        print(f"wrote {args.model_file}: {N} blocks, {N - 1} x {S} segments", flush=True)
+        if args.time_cli:
+            t = time_cli(args.model_file, [])
+            print(f"simulate --model --periods 1 --json (default route): {t:.2f} s wall (goal < 3 s)")
+            if args.exact_too:
+                t = time_cli(args.model_file, ["--exact"])
+                print(f"simulate --model --periods 1 --json --exact: {t:.2f} s wall")
+        return
     print(f"N = {N} blocks, {N - 1} actuators x {S} segments per period, T = {T}", flush=True)
     blocks, forces = make_case(S)
     fblocks = [Block(float(b.mass), float(b.f_fw), float(b.f_bw)) for b in blocks]

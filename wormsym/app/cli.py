@@ -250,6 +250,8 @@ def simulate_gait_run(ns: argparse.Namespace) -> tuple[GaitParameters, dict, obj
         )
     if ns.periods is not None or ns.float:
         raise ParameterError("--periods and --float need --model")
+    if ns.exact and ns.method == "ivp":
+        raise ParameterError("--exact does not apply to --method ivp (the ODE route is in floats)")
     p = _gait(ns)
     rtol = _rtol(ns)
     values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
@@ -280,7 +282,7 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
         crawler.model_cli_options(ns, given)
         rtol = _rtol(ns)
         mrun = crawler.simulate_model(
-            crawler.load_model(ns.model), ns.periods, not ns.float, method=ns.method, rtol=rtol
+            crawler.load_model(ns.model), ns.periods, ns.exact, method=ns.method, rtol=rtol
         )
         print(crawler.render_run(mrun, ns.json))
         for line in mrun.warnings():
@@ -517,7 +519,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--model",
         metavar="FILE",
         help="simulate a crawler model instead: a TOML file or a built-in name "
-        "(wormsym models lists them); N blocks, exact unless --float or --method ivp",
+        "(wormsym models lists them); N blocks, by default on the event route in "
+        "double precision (round-off accuracy; the JSON states the route, its accuracy and "
+        "the energy balance residual), --exact for rational arithmetic",
     )
     sm.add_argument(
         "--periods",
@@ -526,18 +530,26 @@ def build_parser() -> argparse.ArgumentParser:
         "motion repeats, at most 50)",
     )
     sm.add_argument(
+        "--exact",
+        action="store_true",
+        help="with --model: the event route in rational arithmetic (a model file is always "
+        "rational: work, dissipation and kinetic energy balance exactly; slower for long "
+        "schedules); the two-block simulation is always exact; not with --method ivp",
+    )
+    sm.add_argument(
         "--float",
         action="store_true",
-        help="with --model: the event route in float arithmetic (default exact; not with "
-        "--method ivp)",
+        help="with --model: the event route in double precision, now the default (kept "
+        "for old scripts; deprecated); not with --exact or --method ivp",
     )
     sm.add_argument("--json", action="store_true", help="print one JSON object")
     sm.add_argument(
         "--method",
         choices=("exact", "ivp"),
         default="exact",
-        help="exact event-driven route (default) or solve_ivp with mode switching (also "
-        "with --model: the same report keys, for comparing the routes)",
+        help="event-driven route (default; exact for the two-block gait, double precision "
+        "with --model unless --exact) or solve_ivp with mode switching (also with --model: "
+        "the same report keys, for comparing the routes)",
     )
     sm.add_argument(
         "--rtol",

@@ -43,7 +43,7 @@ import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from functools import cache
+from functools import cache, cached_property
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -156,21 +156,35 @@ class Actuator:
     segments: tuple[tuple[Fraction, Fraction], ...]
 
     def force(self, exact: bool = True) -> PiecewiseConstant:
-        """The periodic force ``f_k(t)``, breaks from ``t = 0``."""
-        conv = Fraction if exact else float
-        breaks = [Fraction(0)]
-        for d, _ in self.segments:
-            breaks.append(breaks[-1] + d)
-        return PiecewiseConstant(
-            tuple(conv(b) for b in breaks),
-            tuple(conv(f) for _, f in self.segments),
-            periodic=True,
-        )
+        """The periodic force ``f_k(t)``, breaks from ``t = 0``.
+
+        The breaks are the exact partial sums of the durations; with ``exact=False``
+        each is then rounded to the nearest float (one rounding, no accumulated error).
+        """
+        den, nums = self._breaks
+        if exact:
+            breaks: tuple = tuple(Fraction(n, den) for n in nums)
+            values: tuple = tuple(f for _, f in self.segments)
+        else:
+            breaks = tuple(n / den for n in nums)  # int / int: correctly rounded
+            values = tuple(float(f) for _, f in self.segments)
+        return PiecewiseConstant(breaks, values, periodic=True)
+
+    @cached_property
+    def _breaks(self) -> tuple[int, tuple[int, ...]]:
+        """``(q, (n_0, ..., n_m))``: the breaks are ``n_j / q`` exactly (integer sums)."""
+        durations = [d if isinstance(d, int | Fraction) else Fraction(d) for d, _ in self.segments]
+        den = math.lcm(*(d.denominator for d in durations)) if durations else 1
+        nums = [0]
+        for d in durations:
+            nums.append(nums[-1] + d.numerator * (den // d.denominator))
+        return den, tuple(nums)
 
     @property
     def duration(self) -> Fraction:
         """Sum of the segment durations."""
-        return sum((d for d, _ in self.segments), Fraction(0))
+        den, nums = self._breaks
+        return Fraction(nums[-1], den)
 
 
 @dataclass(frozen=True)
@@ -316,6 +330,20 @@ def parse_model(data: Mapping, source: str = "model") -> Crawler:
                 "friction must be at least as large backward)"
             )
         blocks.append(Block(m, ff, fb))
+    seen: dict[tuple[type, object], Fraction] = {}
+
+    def num(key: str, value: object) -> Fraction:
+        # a schedule repeats its few distinct numbers: each text is parsed once (the
+        # value depends on the text alone; an error is raised at its first occurrence)
+        k = (type(value), value)
+        try:
+            return seen[k]
+        except KeyError:
+            x = seen[k] = _number(key, value)
+            return x
+        except TypeError:  # unhashable: a list or table where a number belongs
+            return _number(key, value)
+
     acts = []
     for k, a in enumerate(act_tables):
         where = f"actuator[{k}]"
@@ -330,10 +358,7 @@ def parse_model(data: Mapping, source: str = "model") -> Crawler:
             if not isinstance(s, list) or len(s) != 2:
                 raise ParameterError(f"{where}.segments[{j}] must be a pair [duration, force]")
             out.append(
-                (
-                    _number(f"{where}.segments[{j}][0]", s[0]),
-                    _number(f"{where}.segments[{j}][1]", s[1]),
-                )
+                (num(f"{where}.segments[{j}][0]", s[0]), num(f"{where}.segments[{j}][1]", s[1]))
             )
         acts.append(Actuator(tuple(out)))
     n = len(blocks)
@@ -650,6 +675,7 @@ class CrawlerRun:
             "t_end": float(r.t_end),
             "exact": isinstance(r.t_start, Fraction),
             "method": self.method,
+            **route_accuracy(self),
             "X": float(r.com_distance),
             "V": float(r.V),
             "block_displacement": fl(r.block_displacement),
@@ -672,6 +698,48 @@ class CrawlerRun:
                 for i in range(r.n)
             ],
         }
+
+
+#: ``route`` of the report, per ``CrawlerRun.method``
+ROUTES = {
+    "exact": "event-driven, rational arithmetic",
+    "float": "event-driven, double-precision arithmetic",
+    "ivp": "solve_ivp (DOP853) with mode switching",
+}
+
+
+def route_accuracy(run: CrawlerRun) -> dict[str, object]:
+    """The report's ``route``, ``accuracy`` and ``energy_balance_residual``.
+
+    The residual is ``sum W - sum D - dKE`` of the reported period, computed in the
+    route's own arithmetic (exactly 0 on the rational route) and reported as a float.
+    """
+    r = run.result
+    residual = sum(r.actuator_work) - sum(r.dissipation) - r.kinetic_energy_change
+    scale = float(sum(abs(w) for w in r.actuator_work) + sum(abs(d) for d in r.dissipation))
+    rel = f"{float(abs(residual)) / scale:.1e} of sum |W| + sum |D|" if scale else "no work"
+    if run.method == "exact":
+        text = (
+            "exact: every event time and state is a rational number; work, dissipation "
+            f"and kinetic energy balance exactly (residual {residual})"
+        )
+    elif run.method == "float":
+        text = (
+            "round-off: event times and states in doubles, a velocity zero within "
+            "64 ulp of a force break taken at the break; energy balance residual "
+            f"{float(residual):.1e} ({rel}); --exact for the rational route"
+        )
+    else:
+        tol = getattr(r, "rtol", None)
+        text = (
+            f"integrator tolerance: states to about rtol = {tol:g} (atol 1e-12); energy "
+            f"balance residual {float(residual):.1e} ({rel})"
+        )
+    return {
+        "route": ROUTES[run.method],
+        "accuracy": text,
+        "energy_balance_residual": float(residual),
+    }
 
 
 def _is_periodic(r: ChainResult | IvpChainResult, rel: float = PERIODIC_REL) -> bool:
@@ -828,6 +896,9 @@ def report_keys() -> tuple[str, ...]:
         "t_end",
         "exact",
         "method",
+        "route",
+        "accuracy",
+        "energy_balance_residual",
         "X",
         "V",
         "block_displacement",
@@ -865,14 +936,12 @@ def run_cli(
     model: str,
     periods: int | None,
     as_json: bool,
-    use_float: bool = False,
+    exact: bool = False,
     method: str = "exact",
     rtol: float = 1e-10,
 ) -> str:
-    """What ``wormsym simulate --model`` prints (the CLI only prints this)."""
-    run = simulate_model(
-        load_model(model), periods=periods, exact=not use_float, method=method, rtol=rtol
-    )
+    """What ``wormsym simulate --model`` prints (default: the float event route)."""
+    run = simulate_model(load_model(model), periods=periods, exact=exact, method=method, rtol=rtol)
     return render_run(run, as_json)
 
 
@@ -923,6 +992,10 @@ def model_cli_options(ns, gait_options: Sequence[str]) -> None:
             raise ParameterError(f"{flag} does not apply to --model (the N-block routes)")
     if ns.float and ns.method == "ivp":
         raise ParameterError("--float does not apply to --method ivp (the ODE route is in floats)")
+    if ns.exact and ns.method == "ivp":
+        raise ParameterError("--exact does not apply to --method ivp (the ODE route is in floats)")
+    if ns.exact and ns.float:
+        raise ParameterError("--exact and --float exclude each other (--float is the default)")
     if ns.periods is not None:
         text = str(ns.periods).strip()
         ok = text.isascii() and text.isdigit() and len(text) <= 6

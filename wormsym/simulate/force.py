@@ -6,11 +6,20 @@ import bisect
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from fractions import Fraction
 
 from wormsym.model.params import Number, ParameterError, as_number, shorten
 
 #: Most force segments a simulation may cover (per actuator), checked before any work.
 MAX_SEGMENTS = 1_000_000
+
+
+def _plain(xs: tuple) -> bool:
+    """Every entry a finite float, an int (not a bool) or a Fraction: ``as_number`` keeps it."""
+    kinds = set(map(type, xs))
+    if not kinds <= {float, int, Fraction}:
+        return False
+    return float not in kinds or all(map(math.isfinite, (x for x in xs if type(x) is float)))
 
 
 @dataclass(frozen=True)
@@ -41,8 +50,11 @@ class PiecewiseConstant:
 
     def __post_init__(self) -> None:
         try:
-            b = tuple(as_number(f"force break {i}", x) for i, x in enumerate(self.breaks))
-            v = tuple(as_number(f"force value {i}", x) for i, x in enumerate(self.values))
+            b, v = tuple(self.breaks), tuple(self.values)
+            # fast path (long schedules): finite floats, ints and Fractions are kept as they are
+            if not (_plain(b) and _plain(v)):
+                b = tuple(as_number(f"force break {i}", x) for i, x in enumerate(b))
+                v = tuple(as_number(f"force value {i}", x) for i, x in enumerate(v))
         except TypeError:
             raise ParameterError("force breaks and values must be sequences of numbers") from None
         if len(b) < 2 or len(v) != len(b) - 1:
