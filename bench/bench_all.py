@@ -3,9 +3,12 @@
 1. cold start of the light verbs (``bench_startup``): median of whole processes, < 0.3 s;
 2. certified ``numeric.P_u`` vs hand-written numpy on 10^6 points (``bench_numeric``),
    <= 2x;
-3. ``wormsym derive``: CPU seconds of one whole process, < 10 s;
-4. ``wormsym reproduce``: CPU seconds of one whole process (no slower than 7 s);
-5. with ``--suite``: ``pytest -m "not slow"``, wall and CPU seconds and the test count,
+3. ``wormsym simulate --model FILE --periods 1 --json`` on the 10-block model of
+   ``bench_crawler`` (9 actuators x 10^4 segments written as fractions), the default
+   (float event) route: wall seconds of the whole command, median of 3, < 3 s;
+4. ``wormsym derive``: CPU seconds of one whole process, < 10 s;
+5. ``wormsym reproduce``: CPU seconds of one whole process (no slower than 7 s);
+6. with ``--suite``: ``pytest -m "not slow"``, wall and CPU seconds and the test count,
    < 90 s (minutes on a loaded machine: off by default).
 
 The README's performance table is printed at the end (``--table``: only the table) so
@@ -28,6 +31,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
+import bench_crawler  # noqa: E402
 import bench_numeric  # noqa: E402
 import bench_startup  # noqa: E402
 
@@ -56,6 +60,20 @@ def figures(suite: bool = False) -> list[tuple[str, str, str]]:
             "error-bounded P_u (1e-10 or exact) / hand numpy, 10^6 points",
             f"{t_gen / t_hand:.2f}x ({t_gen * 1e3:.0f} / {t_hand * 1e3:.0f} ms)",
             "<= 2x",
+        )
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        model = os.path.join(tmp, "big-10.toml")
+        Path(model).write_text(bench_crawler.model_text(10_000), encoding="utf-8")
+        cmd = [sys.executable, "-m", "wormsym", "simulate", "--model", model, "--periods", "1"]
+        runs = [_child_cpu([*cmd, "--json"]) for _ in range(3)]
+    assert all(r.returncode == 0 for _, _, r in runs), runs[0][2].stderr
+    walls = sorted(w for w, _, _ in runs)
+    out.append(
+        (
+            "simulate --model (10 blocks, 9 x 10^4 segments), default route",
+            f"{walls[1]:.2f} s wall (CPU {sorted(c for _, c, _ in runs)[1]:.2f} s)",
+            "< 3 s",
         )
     )
     wall, cpu, r = _child_cpu([sys.executable, "-m", "wormsym", "derive"])

@@ -286,7 +286,8 @@ def _with(args, option, value):
         (["evaluate", *_with(ARGS, "--T", "9" * 309)], ("--T", "out of range")),
         (["evaluate", *_with(ARGS, "--T", "1" * 309)], ("violated",)),
         (["evaluate", *_with(ARGS, "--u1", "-" + "9" * 400), "--exact"], ("--u1", "range")),
-        (["simulate", *SIM, "--exact"], ("unrecognized arguments: --exact",)),
+        (["simulate", *SIM, "--exact", "--method", "ivp"], ("--exact does not apply",)),
+        (["simulate", *SIM, "--float"], ("--float need --model",)),
         (["evaluate", *_with(ARGS, "--f-u", "1e-400")], ("--f-u", "out of range")),
         (["evaluate", *_with(ARGS, "--L", "1e999999999")], ("--L", "out of range")),
         (["evaluate", *_with(ARGS, "--v1", "-inf")], ("--v1", "finite")),
@@ -434,16 +435,36 @@ def test_cli_model_method_ivp(capsys):
         ["simulate", "--model", "inchworm", "--method", "ivp", "--rtol", "1e-8"], capsys
     )
     assert rc == 0 and "method                   ivp" in out
+    # the default route: float events (the old --float, kept, selects the same)
     rc, out, err = _cli(["simulate", "--model", "inchworm", "--json"], capsys)
-    assert json.loads(out)["method"] == "exact"
+    default = json.loads(out)
+    assert default["method"] == "float" and default["exact"] is False
+    assert default["route"] == "event-driven, double-precision arithmetic"
+    assert default["accuracy"].startswith("round-off")
     rc, out, err = _cli(["simulate", "--model", "inchworm", "--float", "--json"], capsys)
-    assert json.loads(out)["method"] == "float"
+    assert json.loads(out) == default
+    rc, out, err = _cli(["simulate", "--model", "inchworm", "--exact", "--json"], capsys)
+    exact = json.loads(out)
+    assert exact["method"] == "exact" and exact["exact"] is True
+    assert exact["route"] == "event-driven, rational arithmetic"
+    assert exact["accuracy"].startswith("exact") and exact["energy_balance_residual"] == 0
+    assert exact["block_displacement"] == [2.8, 2.8]  # 14/5 per block, the closed form above
+    assert default["block_displacement"] == pytest.approx([2.8, 2.8], rel=1e-14)
+
+
+def test_cli_two_block_exact_is_the_default(capsys):
+    # the two-block simulation is rational either way: --exact changes nothing
+    rc, out, err = _cli(["simulate", *SIM, "--json"], capsys)
+    rc2, out2, err2 = _cli(["simulate", *SIM, "--exact", "--json"], capsys)
+    assert rc == rc2 == 0 and out == out2
 
 
 @pytest.mark.parametrize(
     "args, msg",
     [
         (["--method", "ivp", "--float"], "--float does not apply to --method ivp"),
+        (["--method", "ivp", "--exact"], "--exact does not apply to --method ivp"),
+        (["--exact", "--float"], "--exact and --float exclude each other"),
         (["--method", "ivp", "--rtol", "1e-2"], "--rtol must satisfy 1e-13 <= rtol <= 1e-3"),
         (["--method", "ivp", "--rtol", "0"], "--rtol must satisfy 1e-13 <= rtol <= 1e-3"),
         (["--method", "ivp", "--rtol", "abc"], "--rtol"),
@@ -589,6 +610,7 @@ HEAVY = ("sympy", "scipy.optimize", "matplotlib", "casadi", "mujoco")
         ["simulate", *ARGS],
         ["simulate", "--model", "inchworm", "--json"],
         ["simulate", "--model", "three-piece", "--float"],
+        ["simulate", "--model", "three-piece", "--exact"],
         ["models"],
         ["--help"],
     ],

@@ -64,7 +64,8 @@ def test_schema_files_for_N_2_to_10(n, tmp_path, capsys):
     rep = json.loads(out)
     for k in KEYS:
         assert k in rep
-    assert rep["N"] == n and rep["periods"] == 3 and rep["exact"] is True
+    assert rep["N"] == n and rep["periods"] == 3
+    assert rep["exact"] is False and rep["method"] == "float"  # the default route: doubles
     for k in ("block_displacement", "dissipation", "modes"):
         assert len(rep[k]) == n
     for k in ("actuator_work", "actuator_work_positive", "excursion_min", "excursion_max", "E"):
@@ -107,7 +108,7 @@ def test_paper_model_reproduces_wormsym_simulate(capsys):
     rc, out, err = _cli(["simulate", *flags, "--json"], capsys)
     assert rc == 0, err
     old = json.loads(out)
-    rc, out, err = _cli(["simulate", "--model", "paper", "--json"], capsys)
+    rc, out, err = _cli(["simulate", "--model", "paper", "--exact", "--json"], capsys)
     assert rc == 0, err
     new = json.loads(out)
     assert new["N"] == 2 and new["periods"] == 1 and new["periodic"] is True
@@ -664,3 +665,76 @@ def test_any_model_file_is_a_result_or_one_line(tmp_path_factory, capsys):
 
     # the memory budget: the peak of this whole process stays far below a runaway parse
     assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss < 3 * 2**20  # KiB
+
+
+def _long_model_text(n: int = 4, segments: int = 300, seed: int = 3) -> str:
+    """``n`` blocks, ``n - 1`` actuators of ``segments`` fraction-written segments each."""
+    import random
+
+    rnd = random.Random(seed)
+    lines = ["period = 3"]
+    for i in range(n):
+        lines += ["[[block]]", f'mass = "{1 + R(i % 3, 2)}"', 'f_fw = "1/10"', "f_bw = 1"]
+    unit = R(3, segments)
+    for _ in range(n - 1):
+        segs = []
+        for _ in range(segments // 2):
+            pair = rnd.choice([(unit / 2, 3 * unit / 2), (3 * unit / 2, unit / 2), (unit, unit)])
+            segs += [f'["{d}", "{R(rnd.randint(-12, 12), 4)}"]' for d in pair]
+        lines += ["[[actuator]]", "segments = [" + ", ".join(segs) + "]"]
+    return "\n".join(lines) + "\n"
+
+
+def test_exact_route_balances_energy_exactly_and_float_default_agrees(tmp_path, capsys):
+    path = tmp_path / "long.toml"
+    path.write_text(_long_model_text())
+    m = crawler.read_model(path)
+    # the breaks are the exact partial sums of the durations (rounded once for floats)
+    for act in m.actuators:
+        sums = [R(0)]
+        for d, _ in act.segments:
+            sums.append(sums[-1] + d)
+        assert act.force(exact=True).breaks == tuple(sums)
+        assert act.force(exact=False).breaks == tuple(float(s) for s in sums)
+        assert sums[-1] == 3
+    r = crawler.simulate_model(m, periods=1, exact=True).result
+    W, D, dKE = sum(r.actuator_work), sum(r.dissipation), r.kinetic_energy_change
+    assert all(isinstance(x, Fraction) for x in (W, D, dKE))
+    assert W == D + dKE and W != 0  # exactly, in rational arithmetic
+    rc, out, err = _cli(
+        ["simulate", "--model", str(path), "--periods", "1", "--exact", "--json"], capsys
+    )
+    assert rc == 0, err
+    ex = json.loads(out)
+    assert ex["exact"] is True and ex["energy_balance_residual"] == 0
+    assert ex["actuator_work"] == [float(w) for w in r.actuator_work]
+    rc, out, err = _cli(["simulate", "--model", str(path), "--periods", "1", "--json"], capsys)
+    assert rc == 0, err
+    fl = json.loads(out)
+    assert fl["method"] == "float" and fl["exact"] is False
+    scale = float(sum(abs(w) for w in r.actuator_work) + D)
+    assert abs(fl["energy_balance_residual"]) <= 1e-12 * scale
+    assert f"{abs(fl['energy_balance_residual']):.1e}" in fl["accuracy"]
+    for k in ("block_displacement", "actuator_work", "dissipation", "excursion_min", "E"):
+        np.testing.assert_allclose(fl[k], ex[k], rtol=1e-10, atol=1e-10)
+    assert [[x["state"] for x in ms] for ms in fl["modes"]] == [
+        [x["state"] for x in ms] for ms in ex["modes"]
+    ]
+
+
+def test_repeated_numbers_are_checked_where_they_first_occur():
+    # a number written many times is parsed once; a bad one still names its first place
+    segs = [["1/4", 1]] * 3 + [["1/4", "1e400"]] + [["1/4", "1e400"]]
+    data = {
+        "period": 1,
+        "block": [{"mass": 1, "f_fw": 1, "f_bw": 2}] * 2,
+        "actuator": [{"segments": segs[:4]}],
+    }
+    with pytest.raises(ParameterError, match=r"actuator\[0\]\.segments\[3\]\[1\] = 1e400"):
+        crawler.parse_model(data)
+    data["actuator"] = [{"segments": [["1/4", 1], ["1/4", [1]], ["1/4", 1], ["1/4", 1]]}]
+    with pytest.raises(ParameterError, match=r"segments\[1\]\[1\] must be a number"):
+        crawler.parse_model(data)
+    data["actuator"] = [{"segments": [["1/4", 1], [0.25, True], ["1/4", 1], ["1/4", 1]]}]
+    with pytest.raises(ParameterError, match=r"segments\[1\]\[1\] must be a number, got a bool"):
+        crawler.parse_model(data)
