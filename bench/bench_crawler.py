@@ -138,7 +138,7 @@ def main() -> None:
         print(f"wrote {args.model_file}: {N} blocks, {N - 1} x {S} segments", flush=True)
         if args.time_cli:
             t = time_cli(args.model_file, [])
-            print(f"simulate --model --periods 1 --json (default route): {t:.2f} s wall (goal < 3 s)")
+            print(f"simulate --model --periods 1 --json (default route): {t:.2f} s wall (< 3 s)")
             if args.exact_too:
                 t = time_cli(args.model_file, ["--exact"])
                 print(f"simulate --model --periods 1 --json --exact: {t:.2f} s wall")
