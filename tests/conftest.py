@@ -3,6 +3,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
+import pytest  # noqa: E402
 from hypothesis import HealthCheck, Phase, settings  # noqa: E402
 
 # exact symbolic simulations are slow per example: few examples, no deadline
@@ -18,3 +19,49 @@ settings.register_profile(
     print_blob=True,
 )
 settings.load_profile("wormsym")
+
+
+#: test modules whose tests run on one pytest-xdist worker, in collection order (module
+#: path -> group). The book's tests share one build in ``_build``: two workers building it
+#: at once would overwrite each other; the other modules build expensive module fixtures
+#: (compiled languages, the reproduction) once and draw shared random points in order.
+#: (xdist's own ``xdist_group`` marks rename node ids, which pytest 9 no longer allows.)
+XDIST_GROUPS = {
+    "tests/test_book.py": "book",
+    "tests/app/test_book.py": "book",
+    "tests/export/test_languages.py": "languages",
+    "tests/paper/test_reproduce.py": "reproduce",
+}
+
+
+def _group(nodeid: str) -> str | None:
+    return XDIST_GROUPS.get(nodeid.split("::", 1)[0])
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_xdist_make_scheduler(config, log):
+    """``pytest -n N`` (``--dist load`` or ``loadgroup``): the groups above, the rest one by one."""
+    if config.getvalue("dist") not in ("load", "loadgroup"):
+        return None
+    from xdist.scheduler import LoadGroupScheduling
+
+    class Grouped(LoadGroupScheduling):
+        def _split_scope(self, nodeid: str) -> str:
+            return _group(nodeid) or super()._split_scope(nodeid)
+
+    return Grouped(config, log)
+
+
+def pytest_collection_modifyitems(session, config, items):
+    """Under xdist: the grouped tests first, the book's first (the longest unit of work).
+
+    Every worker reorders the same collection the same way, so the workers agree.
+    """
+    import os
+
+    if not os.environ.get("PYTEST_XDIST_WORKER"):
+        return
+    rank = {"book": 0}
+    items.sort(
+        key=lambda item: rank.get(_group(item.nodeid) or "", 1 if _group(item.nodeid) else 2)
+    )
