@@ -109,3 +109,178 @@ def test_report_typesets_its_math_offline(report, browser):  # noqa: F811 (the f
         assert fonts, "MathJax's fonts were not loaded from the copy"
     finally:
         httpd.shutdown()
+
+
+# -- the book's execution: the toc's notebooks, chapters executed ahead, the report's key --
+
+
+def test_notebook_sources_are_the_toc_documents_with_a_jupytext_header():
+    pytest.importorskip("myst_nb", reason="the book extra is not installed")
+    from wormsym.app.book import notebook_sources
+
+    toc = (ROOT / "book" / "_toc.yml").read_text()
+    names = re.findall(r"^\s*(?:root|- file):\s*(\S+)\s*$", toc, re.M)
+    want = [
+        ROOT / f"{n}.md"
+        for n in names
+        if (ROOT / f"{n}.md").read_text().startswith("---\njupytext:")
+    ]
+    got = notebook_sources()
+    assert got == want
+    assert ROOT / "derivations" / "10-optimality.md" in got
+    assert ROOT / "book" / "api.md" not in got  # a plain page: nothing to execute
+
+
+def _fake_report_root(tmp_path):
+    root = tmp_path / "repo"
+    (root / "wormsym" / "sub").mkdir(parents=True)
+    (root / "wormsym" / "a.py").write_text("A = 1\n")
+    (root / "wormsym" / "sub" / "data.toml").write_text("x = 1\n")
+    (root / "derivations").mkdir()
+    (root / "derivations" / "07-simulations.md").write_text("# chapter\n")
+    return root
+
+
+def _fake_tools(monkeypatch, fail=None):
+    """Record the report's tool runs; write their outputs as the tools would."""
+    from wormsym.app import book
+
+    calls = []
+
+    class Done:
+        def __init__(self, rc):
+            self.returncode, self.stderr = rc, "boom" if rc else ""
+
+    def run(cmd, **kw):
+        calls.append(Path(cmd[0]).name)
+        if "--execute" in cmd:
+            if fail and fail():
+                return Done(1)
+            nb = Path(cmd[-1])
+            (nb.parent / "simulations.html").write_text(f"<html>{len(calls)}</html>")
+        return Done(0)
+
+    def mathjax(dest):
+        dest.mkdir(parents=True, exist_ok=True)
+        (dest / "tex-chtml.js").write_text("//")
+        return dest / "tex-chtml.js"
+
+    monkeypatch.setattr(book.subprocess, "run", run)
+    monkeypatch.setattr(book, "_tool", lambda name: f"/bin/{name}")
+    monkeypatch.setattr(book, "copy_mathjax", mathjax)
+    return calls
+
+
+def test_report_is_executed_again_only_when_an_input_changed(tmp_path, monkeypatch):
+    from wormsym.app import book
+
+    root = _fake_report_root(tmp_path)
+    calls = _fake_tools(monkeypatch)
+    out = book.build_report(root)
+    assert calls == ["jupytext", "jupyter-nbconvert"] and out.read_text() == "<html>2</html>"
+    stamp = root / "_build" / "report" / "simulations.inputs-sha256"
+    assert re.fullmatch(r"[0-9a-f]{64}\n", stamp.read_text())  # text, beside the report
+    assert book.report_is_current(root)
+    book.build_report(root)
+    assert len(calls) == 2  # nothing changed: not executed again
+    for change in (
+        lambda: (root / "derivations" / "07-simulations.md").write_text("# changed\n"),
+        lambda: (root / "wormsym" / "a.py").write_text("A = 2\n"),
+        lambda: (root / "wormsym" / "sub" / "data.toml").write_text("x = 2\n"),
+        lambda: (root / "wormsym" / "b.py").write_text(""),  # a new module
+        lambda: (root / "_build" / "report" / "simulations.html").unlink(),
+        lambda: (root / "_build" / "report" / "mathjax" / "tex-chtml.js").unlink(),
+    ):
+        change()
+        assert not book.report_is_current(root)
+        n = len(calls)
+        book.build_report(root)
+        assert len(calls) == n + 2 and book.report_is_current(root)
+    # caches of the package do not count
+    (root / "wormsym" / "__pycache__").mkdir()
+    (root / "wormsym" / "__pycache__" / "a.cpython-311.pyc").write_bytes(b"\0")
+    assert book.report_is_current(root)
+    # force executes anyway
+    n = len(calls)
+    book.build_report(root, force=True)
+    assert len(calls) == n + 2
+
+
+def test_a_failed_report_leaves_no_stamp(tmp_path, monkeypatch):
+    from wormsym.app import book
+
+    root = _fake_report_root(tmp_path)
+    failing = [True]
+    calls = _fake_tools(monkeypatch, fail=lambda: failing[0])
+    with pytest.raises(book.BuildError, match="nbconvert failed"):
+        book.build_report(root)
+    assert not (root / "_build" / "report" / "simulations.inputs-sha256").exists()
+    assert not book.report_is_current(root)
+    failing[0] = False
+    book.build_report(root)
+    assert book.report_is_current(root) and calls.count("jupyter-nbconvert") == 2
+    # a later failure removes the stamp first: the old report is not taken for current
+    (root / "wormsym" / "a.py").write_text("A = 3\n")
+    failing[0] = True
+    with pytest.raises(book.BuildError):
+        book.build_report(root)
+    assert not book.report_is_current(root)
+
+
+CHAPTER = (
+    "---\njupytext:\n  text_representation:\n    extension: .md\n    format_name: myst\n"
+    "kernelspec:\n  display_name: Python 3\n  language: python\n  name: python3\n---\n"
+    "# {title}\n\nSome $x$ math.\n\n```{{code-cell}} ipython3\n{code}\n```\n"
+)
+
+
+@pytest.mark.slow
+def test_chapters_are_executed_ahead_into_the_books_cache(tmp_path):
+    pytest.importorskip("jupyter_cache", reason="the book extra is not installed")
+    from jupyter_cache import get_cache
+    from myst_nb.core.read import read_myst_markdown_notebook
+    from myst_parser.config.main import MdParserConfig
+
+    from wormsym.app.book import pre_execute
+
+    root = tmp_path
+    (root / "book").mkdir()
+    (root / "book" / "_config.yml").write_text(
+        "parse:\n  myst_enable_extensions: [dollarmath, amsmath, colon_fence]\n"
+        "execute:\n  timeout: 60\n"
+    )
+    (root / "book" / "_toc.yml").write_text(
+        "format: jb-book\nroot: book/intro\nparts:\n  - caption: c\n    chapters:\n"
+        "      - file: book/a\n      - file: book/b\n"
+        "      - file: book/bad\n      - file: book/plain\n"
+    )
+    (root / "book" / "intro.md").write_text("# intro\n")
+    (root / "book" / "plain.md").write_text("# plain\n")
+    texts = {
+        "a": CHAPTER.format(title="A", code="print(6 * 7)"),
+        "b": CHAPTER.format(title="B", code="import os\nprint(os.path.basename(os.getcwd()))"),
+        "bad": CHAPTER.format(title="Bad", code="assert 1 == 2, 'a wrong formula'"),
+    }
+    for name, text in texts.items():
+        (root / "book" / f"{name}.md").write_text(text)
+    seen = []
+    done = pre_execute(root, jobs=2, progress=seen.append)
+    assert sorted(done) == ["book/a", "book/b", "book/bad"]
+    assert any("book/bad: failed" in line for line in seen), seen
+    cache = get_cache(str(root / "_build" / ".jupyter_cache"))
+    config = MdParserConfig(enable_extensions={"dollarmath", "amsmath", "colon_fence"})
+
+    def outputs(name):
+        path = root / "book" / f"{name}.md"
+        nb = read_myst_markdown_notebook(
+            path.read_text(), config=config, add_source_map=True, path=path
+        )
+        _, merged = cache.merge_match_into_notebook(nb)  # myst-nb's lookup: KeyError if absent
+        return "".join(o.get("text", "") for c in merged.cells for o in c.get("outputs", []))
+
+    assert outputs("a") == "42\n"
+    assert outputs("b") == "book\n"  # executed in the chapter's folder, as myst-nb does
+    with pytest.raises(KeyError):
+        outputs("bad")  # left out: the build executes it again and reports the error
+    # cached chapters are not executed again; the failed one is
+    assert sorted(pre_execute(root, jobs=2, progress=seen.append)) == ["book/bad"]

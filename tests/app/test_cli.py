@@ -299,6 +299,8 @@ def _with(args, option, value):
         (["evaluate", *ARGS[:-1]], ("--Tmin", "expected one argument")),
         (["evaluate", *ARGS, "--no-check"], ("--no-check needs --exact",)),
         (["simulate", *SIM, "--rtol", "0"], ("--rtol",)),
+        (["book", "--jobs", "0"], ("--jobs must be an integer in [1, 16]",)),
+        (["book", "--jobs", "2.5"], ("--jobs must be an integer",)),
         (["simulate", *SIM, "--rtol", "nan"], ("--rtol", "finite")),
         (["nonsense"], ("invalid choice",)),
         ([], ("required",)),

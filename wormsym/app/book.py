@@ -5,6 +5,14 @@ The book's sources are ``book/`` (configuration, front matter, API reference) an
 repository root with Jupyter Book 1, ``-W -n --keep-going``, so that any cell error or
 warning fails the build. Execution is cached (jupyter-cache): a rebuild with nothing
 changed re-executes nothing.
+
+Jupyter Book 1 executes the chapters one after another, inside Sphinx's read phase. So
+:func:`build_html` first executes the chapters that the cache lacks itself, ``jobs`` at a
+time (each in its own kernel, read exactly as myst-nb reads them), and stores them in the
+same cache; Jupyter Book then renders every chapter from the cache. A chapter that fails
+there is left out of the cache, so the build executes it again and reports its error as
+before. The standalone report (:func:`build_report`) is executed again only when what it
+reads changed: a hash of its inputs is stored as text beside it.
 """
 
 from __future__ import annotations
@@ -15,10 +23,14 @@ import shutil
 import subprocess
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent.parent
+#: chapters executed at once before Jupyter Book renders them (``wormsym book --jobs``)
+JOBS = 2
+#: the most ``--jobs`` takes (each job is a kernel)
+MAX_JOBS = 16
 
 
 class BuildError(RuntimeError):
@@ -134,16 +146,189 @@ def write_explore_static(root: Path = ROOT) -> Path:
     return out
 
 
+def _book_config(root: Path) -> dict:
+    import yaml
+
+    return yaml.safe_load((root / "book" / "_config.yml").read_text()) or {}
+
+
+def notebook_sources(root: Path = ROOT) -> list[Path]:
+    """The documents of the table of contents that are MyST notebooks, in its order.
+
+    A document is a notebook when it starts with a jupytext header (myst-nb's own test,
+    ``myst_nb.core.read.is_myst_markdown_notebook``); the others are plain pages.
+    """
+    import yaml
+    from myst_nb.core.read import is_myst_markdown_notebook
+
+    toc = yaml.safe_load((root / "book" / "_toc.yml").read_text()) or {}
+    files = [toc.get("root")]
+
+    def walk(entries: Sequence) -> None:
+        for e in entries or ():
+            if isinstance(e, dict):
+                files.append(e.get("file"))
+                for key in ("chapters", "sections", "parts"):
+                    walk(e.get(key, ()))
+
+    walk(toc.get("parts", ()))
+    walk(toc.get("chapters", ()))
+    out = []
+    for f in files:
+        if not f:
+            continue
+        p = root / (f if f.endswith((".md", ".ipynb")) else f + ".md")
+        if p.suffix == ".md" and p.is_file() and is_myst_markdown_notebook(p.read_text()):
+            out.append(p)
+    return out
+
+
+def _read_notebook(path: Path, extensions: Sequence[str]):
+    """``path`` as myst-nb reads a MyST notebook (so that the cache keys agree)."""
+    from myst_nb.core.read import read_myst_markdown_notebook
+    from myst_parser.config.main import MdParserConfig
+
+    config = MdParserConfig(enable_extensions=set(extensions))
+    return read_myst_markdown_notebook(
+        path.read_text(), config=config, add_source_map=True, path=path
+    )
+
+
+def _execute_chapter(
+    path: str, extensions: Sequence[str], timeout: int
+) -> tuple[str, str | None, float, str]:
+    """Execute one chapter in its folder: ``(path, notebook JSON or None, seconds, error)``.
+
+    Run in a worker process of :func:`pre_execute` (one kernel each), as myst-nb runs it
+    (``jupyter_cache.executors.utils.single_nb_execution``, errors not allowed).
+    """
+    import nbformat
+    from jupyter_cache.executors.utils import single_nb_execution
+
+    nb = _read_notebook(Path(path), extensions)
+    res = single_nb_execution(
+        nb, cwd=str(Path(path).parent), allow_errors=False, timeout=timeout, meta_override=True
+    )
+    if res.err is not None:
+        return path, None, res.time, f"{type(res.err).__name__}"
+    return path, nbformat.writes(nb), res.time, ""
+
+
+def pre_execute(
+    root: Path = ROOT, jobs: int = JOBS, progress: Callable[[str], None] | None = None
+) -> dict[str, float]:
+    """Execute the chapters missing from the execution cache, ``jobs`` at a time.
+
+    Each executed chapter is stored in ``_build/.jupyter_cache`` as myst-nb stores the
+    chapters it executes, so that Jupyter Book then uses the cached outputs. A chapter
+    that fails is not stored (the build executes it again and reports the error).
+
+    Returns
+    -------
+    dict
+        ``{chapter: seconds}`` of the chapters executed here (failed ones included).
+    """
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    import nbformat
+    from jupyter_cache import get_cache
+    from jupyter_cache.base import CacheBundleIn
+
+    say = progress or _stderr
+    conf = _book_config(root)
+    ext = list((conf.get("parse") or {}).get("myst_enable_extensions") or ())
+    timeout = int((conf.get("execute") or {}).get("timeout", 30))
+    cache = get_cache(str(root / "_build" / ".jupyter_cache"))
+    todo = []
+    for p in notebook_sources(root):
+        try:
+            cache.match_cache_notebook(_read_notebook(p, ext))
+        except KeyError:
+            todo.append(p)
+    if not todo:
+        return {}
+    name = {str(p): p.relative_to(root).with_suffix("").as_posix() for p in todo}
+    # the longest first (the last build's times, else the longest source)
+    timings = _read_timings(root)
+    todo.sort(key=lambda p: (-timings.get(name[str(p)], 0.0), -p.stat().st_size))
+    t0 = time.perf_counter()
+    say(f"executing {len(todo)} chapter(s), {jobs} at a time ...")
+    done: dict[str, float] = {}
+    ctx = multiprocessing.get_context("spawn")  # no database handle or thread is forked
+    with ProcessPoolExecutor(max_workers=min(jobs, len(todo)), mp_context=ctx) as pool:
+        futures = [pool.submit(_execute_chapter, str(p), ext, timeout) for p in todo]
+        for fut in as_completed(futures):
+            path, text, secs, err = fut.result()
+            done[name[path]] = secs
+            if text is None:
+                say(f"{name[path]}: failed ({err}) after {secs:.1f} s; the build runs it again")
+                continue
+            stage = cache.add_nb_to_project(
+                path, read_data={"type": "plugin", "name": "myst_nb_md"}
+            )
+            cache.cache_notebook_bundle(
+                CacheBundleIn(
+                    nbformat.reads(text, as_version=4),
+                    stage.uri,
+                    data={"execution_seconds": secs},
+                ),
+                check_validity=False,
+                overwrite=True,
+            )
+            say(f"{name[path]}: executed in {secs:.1f} s")
+    wall = time.perf_counter() - t0
+    say(
+        f"chapters executed in {wall:.1f} s ({sum(done.values()):.1f} s of execution, "
+        f"{jobs} at a time)"
+    )
+    _write_timings(root, {**timings, **done})
+    return done
+
+
+def _timings_path(root: Path) -> Path:
+    return root / "_build" / ".wormsym-chapter-seconds.json"
+
+
+def _read_timings(root: Path) -> dict[str, float]:
+    import json
+
+    try:
+        data = json.loads(_timings_path(root).read_text())
+    except (OSError, ValueError):
+        return {}
+    if not isinstance(data, dict):
+        return {}
+    return {str(k): float(v) for k, v in data.items() if isinstance(v, int | float)}
+
+
+def _write_timings(root: Path, timings: dict[str, float]) -> None:
+    import json
+
+    p = _timings_path(root)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    p.write_text(json.dumps({k: round(v, 2) for k, v in sorted(timings.items())}, indent=1))
+
+
 def build_html(
-    root: Path = ROOT, builder: str = "html", progress: Callable[[str], None] | None = None
+    root: Path = ROOT,
+    builder: str = "html",
+    progress: Callable[[str], None] | None = None,
+    jobs: int = JOBS,
 ) -> Path:
     """Build the book; return the output folder (``_build/html`` or ``_build/latex``).
 
     ``progress`` receives one line per event: each chapter as it starts executing and
     how long it took (or that its cached outputs were used), and the total time; by
-    default these go to stderr.
+    default these go to stderr. With ``jobs > 1`` the chapters missing from the cache
+    are executed first, ``jobs`` at a time (:func:`pre_execute`); ``jobs = 1`` leaves
+    the execution to Jupyter Book (one after another).
     """
     invalidate_stale_cache(root)
+    say = progress or _stderr
+    t0 = time.perf_counter()
+    if jobs > 1:
+        pre_execute(root, jobs, say)
     cmd = [
         _tool("jupyter-book"),
         "build",
@@ -158,8 +343,6 @@ def build_html(
         "--builder",
         builder,
     ]
-    say = progress or _stderr
-    t0 = time.perf_counter()
     say(f"building the book ({builder}) from {root}")
     proc = subprocess.Popen(
         cmd, cwd=root, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1
@@ -252,15 +435,82 @@ def copy_mathjax(dest: Path) -> Path:
     return dest / MATHJAX_FILES[0]
 
 
-def build_report(root: Path = ROOT) -> Path:
+#: the chapter the standalone report executes
+REPORT_CHAPTER = Path("derivations") / "07-simulations.md"
+#: distributions whose version can change the report's outputs
+REPORT_DISTRIBUTIONS = (
+    "numpy",
+    "scipy",
+    "sympy",
+    "matplotlib",
+    "nbconvert",
+    "nbformat",
+    "jupytext",
+    "ipykernel",
+    "sphinx-mathjax-offline",
+)
+
+
+def report_inputs_hash(root: Path = ROOT) -> str:
+    """SHA-256 of everything the standalone report reads.
+
+    The chapter's source, every file of the package (sources and data, not caches), the
+    report's template, the Python version and the versions of
+    :data:`REPORT_DISTRIBUTIONS`. Nothing else enters the chapter: it imports the
+    package and writes nothing it reads back.
+    """
+    from importlib import metadata
+
+    h = hashlib.sha256()
+
+    def put(label: str, data: bytes) -> None:
+        h.update(f"{label}\0{len(data)}\0".encode())
+        h.update(data)
+
+    put(REPORT_CHAPTER.as_posix(), (root / REPORT_CHAPTER).read_bytes())
+    put("template", REPORT_TEMPLATE.read_bytes())
+    for p in sorted((root / "wormsym").rglob("*")):
+        if p.is_file() and "__pycache__" not in p.parts and p.suffix not in (".pyc", ".pyo"):
+            put(p.relative_to(root).as_posix(), p.read_bytes())
+    put("python", sys.version.encode())
+    for dist in REPORT_DISTRIBUTIONS:
+        try:
+            version = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            version = "-"
+        put(dist, version.encode())
+    return h.hexdigest()
+
+
+def report_is_current(root: Path = ROOT) -> bool:
+    """Whether ``_build/report`` holds the report of today's inputs (:func:`report_inputs_hash`)."""
+    out = root / "_build" / "report"
+    stamp = out / "simulations.inputs-sha256"
+    if not (
+        stamp.is_file()
+        and (out / "simulations.html").is_file()
+        and (out / "mathjax" / MATHJAX_FILES[0]).is_file()
+    ):
+        return False
+    return stamp.read_text().strip() == report_inputs_hash(root)
+
+
+def build_report(root: Path = ROOT, force: bool = False) -> Path:
     """The reproduction chapter, executed, as one standalone HTML file (nbconvert).
 
     The report works offline: it loads MathJax 3 from a copy in ``mathjax/`` beside it
     (from ``sphinx-mathjax-offline``) and no require.js (:data:`REPORT_TEMPLATE`); it
-    names no remote script or stylesheet.
+    names no remote script or stylesheet. It is executed again only when its inputs
+    changed (or ``force``): ``simulations.inputs-sha256`` beside it holds
+    :func:`report_inputs_hash` of the inputs it was made from, written last.
     """
     out = root / "_build" / "report"
+    if not force and report_is_current(root):
+        return out / "simulations.html"
+    digest = report_inputs_hash(root)
     out.mkdir(parents=True, exist_ok=True)
+    stamp = out / "simulations.inputs-sha256"
+    stamp.unlink(missing_ok=True)  # a failed run below leaves no stale stamp
     copy_mathjax(out / "mathjax")
     nb = out / "simulations.ipynb"
     subprocess.run(
@@ -270,7 +520,7 @@ def build_report(root: Path = ROOT) -> Path:
             "ipynb",
             "--output",
             str(nb),
-            str(root / "derivations" / "07-simulations.md"),
+            str(root / REPORT_CHAPTER),
         ],
         check=True,
         capture_output=True,
@@ -293,6 +543,7 @@ def build_report(root: Path = ROOT) -> Path:
     )
     if res.returncode != 0:
         raise BuildError(f"nbconvert failed:\n{res.stderr[-4000:]}")
+    stamp.write_text(digest + "\n")
     return out / "simulations.html"
 
 
@@ -301,15 +552,41 @@ def build(
     report: bool = True,
     root: Path = ROOT,
     progress: Callable[[str], None] | None = None,
+    jobs: int = JOBS,
 ) -> list[Path]:
-    """Build HTML (and the report, and the PDF if asked); return the main outputs."""
+    """Build HTML (and the report, and the PDF if asked); return the main outputs.
+
+    ``jobs``: chapters executed at once (:func:`build_html`). A report that must be
+    executed again runs beside the book's build (its own kernel, its own folder), so that
+    it fills the time in which the build keeps fewer than ``jobs`` processes busy.
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
     say = progress or _stderr
-    out = [build_html(root, progress=say) / "index.html"]
-    if report:
-        t0 = time.perf_counter()
-        say("executing the standalone report (derivations/07-simulations) ...")
-        out.append(build_report(root))
-        say(f"report: executed in {time.perf_counter() - t0:.1f} s")
+    pending = None
+    pool = ThreadPoolExecutor(max_workers=1)
+    try:
+        if report:
+            if report_is_current(root):
+                say("report: its inputs are unchanged, not re-executed")
+            else:
+                name = REPORT_CHAPTER.with_suffix("").as_posix()
+                say(f"executing the standalone report ({name}) beside the build ...")
+                t_report = time.perf_counter()
+
+                def run_report() -> Path:
+                    path = build_report(root, force=True)
+                    say(f"report: executed in {time.perf_counter() - t_report:.1f} s")
+                    return path
+
+                pending = pool.submit(run_report)
+        out = [build_html(root, progress=say, jobs=jobs) / "index.html"]
+        if report:
+            out.append(
+                pending.result() if pending else root / "_build" / "report" / "simulations.html"
+            )
+    finally:
+        pool.shutdown(wait=True)
     if pdf:
         latex = build_html(root, builder="pdflatex", progress=say)
         out.append(latex / "wormsym.pdf")

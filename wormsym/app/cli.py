@@ -385,10 +385,17 @@ def cmd_reproduce(ns: argparse.Namespace) -> int:
 
 def cmd_book(ns: argparse.Namespace) -> int:
     """Build the Jupyter Book and the reproduction report; print where to open them."""
-    from wormsym.app.book import BuildError, build
+    from wormsym.app.book import MAX_JOBS, BuildError, build
 
+    text = str(ns.jobs).strip()
+    if not (text.isascii() and text.isdigit() and 1 <= int(text) <= MAX_JOBS):
+        from wormsym.model.params import shorten
+
+        raise ParameterError(
+            f"--jobs must be an integer in [1, {MAX_JOBS}], got {shorten(repr(ns.jobs))}"
+        )
     try:
-        paths = build(pdf=ns.pdf, report=not ns.no_report)
+        paths = build(pdf=ns.pdf, report=not ns.no_report, jobs=int(text))
     except BuildError as exc:
         print(f"wormsym book: error: {exc}", file=sys.stderr)
         return 1
@@ -615,7 +622,15 @@ def build_parser() -> argparse.ArgumentParser:
     bk.add_argument(
         "--no-report",
         action="store_true",
-        help="skip the standalone HTML report of the reproduction",
+        help="skip the standalone HTML report of the reproduction (it is executed again only "
+        "when the chapter, the package or the tools changed)",
+    )
+    bk.add_argument(
+        "--jobs",
+        default="2",
+        metavar="N",
+        help="chapters executed at once, each in its own kernel, before Jupyter Book renders "
+        "them from its cache (default %(default)s; 1: one after another, inside the build)",
     )
     bk.set_defaults(func=cmd_book)
     from wormsym.optimize.command import add_parser as add_optimize
