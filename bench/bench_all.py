@@ -8,8 +8,9 @@
    (float event) route: wall seconds of the whole command, median of 3, < 3 s;
 4. ``wormsym derive``: CPU seconds of one whole process, < 10 s;
 5. ``wormsym reproduce``: CPU seconds of one whole process (no slower than 7 s);
-6. with ``--suite``: ``pytest -m "not slow"``, wall and CPU seconds and the test count,
-   < 90 s (minutes on a loaded machine: off by default).
+6. with ``--suite``: ``pytest -m "not slow"`` (on 2 processes, ``-n 2``, when pytest-xdist
+   is installed), wall and CPU seconds and the test count, < 90 s (minutes on a loaded
+   machine: off by default).
 
 The README's performance table is printed at the end (``--table``: only the table) so
 that its numbers come from here. On a shared machine every figure moves with the load:
@@ -86,13 +87,21 @@ def figures(suite: bool = False) -> list[tuple[str, str, str]]:
     out.append(("wormsym reproduce", f"{cpu:.1f} s CPU ({wall:.1f} s wall)", "<= 7 s"))
     if suite:
         cmd = [sys.executable, "-m", "pytest", "-q", "-m", "not slow", "-p", "no:cacheprovider"]
+        import importlib.util
+
+        if importlib.util.find_spec("xdist"):
+            cmd += ["-n", "2"]
         wall, cpu, r = _child_cpu(cmd, cwd=ROOT)
         m = re.search(r"(\d+) passed", r.stdout)
         n = m.group(1) if m else "?"
         failed = re.search(r"(\d+) failed", r.stdout)
         what = f"{n} tests" + (f", {failed.group(1)} FAILED" if failed else "")
         out.append(
-            (f'pytest -m "not slow" ({what})', f"{wall:.0f} s wall, {cpu:.0f} s CPU", "< 90 s")
+            (
+                f'pytest {"-n 2 " if "-n" in cmd else ""}-m "not slow" ({what})',
+                f"{wall:.0f} s wall, {cpu:.0f} s CPU",
+                "< 90 s",
+            )
         )
     return out
 

@@ -18,10 +18,12 @@ reads changed: a hash of its inputs is stored as text beside it.
 from __future__ import annotations
 
 import hashlib
+import os
 import re
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -206,9 +208,21 @@ def _execute_chapter(
     from jupyter_cache.executors.utils import single_nb_execution
 
     nb = _read_notebook(Path(path), extensions)
-    res = single_nb_execution(
-        nb, cwd=str(Path(path).parent), allow_errors=False, timeout=timeout, meta_override=True
-    )
+    # the kernel's own stderr (start-up warnings) goes to a log, as in Jupyter Book's build
+    with tempfile.TemporaryFile() as log:
+        saved = os.dup(2)
+        os.dup2(log.fileno(), 2)
+        try:
+            res = single_nb_execution(
+                nb,
+                cwd=str(Path(path).parent),
+                allow_errors=False,
+                timeout=timeout,
+                meta_override=True,
+            )
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
     if res.err is not None:
         return path, None, res.time, f"{type(res.err).__name__}"
     return path, nbformat.writes(nb), res.time, ""
