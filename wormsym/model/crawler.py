@@ -25,8 +25,11 @@ Model files (TOML, read with ``tomllib``)::
 
 Optional keys: ``description`` (top level). Numbers are ints, fraction or decimal
 strings (``"9/4"``, ``"2.5"``) or TOML floats (taken as the decimal they are written
-as, ``0.1 = 1/10``), so a model file is always rational and its simulation exact.
-Every rule broken gives one :class:`~wormsym.model.params.ParameterError` naming the key.
+as, ``0.1 = 1/10``), so a model file is always rational and its simulation can be exact
+(:func:`simulate_model` with ``exact=True``, ``wormsym simulate --model FILE --exact``;
+the command's default is the same event route in floats, accurate to round-off, which
+the report's ``route`` and ``accuracy`` say). Every rule broken gives one
+:class:`~wormsym.model.params.ParameterError` naming the key.
 
 This module imports no SymPy; only building the built-in ``paper`` model evaluates
 the paper's derived gait (:func:`wormsym.design.evaluate_gait`, which does).
