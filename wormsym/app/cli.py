@@ -250,6 +250,8 @@ def simulate_gait_run(ns: argparse.Namespace) -> tuple[GaitParameters, dict, obj
         )
     if ns.periods is not None or ns.float:
         raise ParameterError("--periods and --float need --model")
+    if ns.exact and ns.method == "ivp":
+        raise ParameterError("--exact does not apply to --method ivp (the ODE route is in floats)")
     p = _gait(ns)
     rtol = _rtol(ns)
     values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
@@ -280,7 +282,7 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
         crawler.model_cli_options(ns, given)
         rtol = _rtol(ns)
         mrun = crawler.simulate_model(
-            crawler.load_model(ns.model), ns.periods, not ns.float, method=ns.method, rtol=rtol
+            crawler.load_model(ns.model), ns.periods, ns.exact, method=ns.method, rtol=rtol
         )
         print(crawler.render_run(mrun, ns.json))
         for line in mrun.warnings():
@@ -383,10 +385,17 @@ def cmd_reproduce(ns: argparse.Namespace) -> int:
 
 def cmd_book(ns: argparse.Namespace) -> int:
     """Build the Jupyter Book and the reproduction report; print where to open them."""
-    from wormsym.app.book import BuildError, build
+    from wormsym.app.book import MAX_JOBS, BuildError, build
 
+    text = str(ns.jobs).strip()
+    if not (text.isascii() and text.isdigit() and 1 <= int(text) <= MAX_JOBS):
+        from wormsym.model.params import shorten
+
+        raise ParameterError(
+            f"--jobs must be an integer in [1, {MAX_JOBS}], got {shorten(repr(ns.jobs))}"
+        )
     try:
-        paths = build(pdf=ns.pdf, report=not ns.no_report)
+        paths = build(pdf=ns.pdf, report=not ns.no_report, jobs=int(text))
     except BuildError as exc:
         print(f"wormsym book: error: {exc}", file=sys.stderr)
         return 1
@@ -517,7 +526,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--model",
         metavar="FILE",
         help="simulate a crawler model instead: a TOML file or a built-in name "
-        "(wormsym models lists them); N blocks, exact unless --float or --method ivp",
+        "(wormsym models lists them); N blocks, by default on the event route in "
+        "double precision (round-off accuracy; the JSON states the route, its accuracy and "
+        "the energy balance residual), --exact for rational arithmetic",
     )
     sm.add_argument(
         "--periods",
@@ -526,18 +537,26 @@ def build_parser() -> argparse.ArgumentParser:
         "motion repeats, at most 50)",
     )
     sm.add_argument(
+        "--exact",
+        action="store_true",
+        help="with --model: the event route in rational arithmetic (a model file is always "
+        "rational: work, dissipation and kinetic energy balance exactly; slower for long "
+        "schedules); the two-block simulation is always exact; not with --method ivp",
+    )
+    sm.add_argument(
         "--float",
         action="store_true",
-        help="with --model: the event route in float arithmetic (default exact; not with "
-        "--method ivp)",
+        help="with --model: the event route in double precision, now the default (kept "
+        "for old scripts; deprecated); not with --exact or --method ivp",
     )
     sm.add_argument("--json", action="store_true", help="print one JSON object")
     sm.add_argument(
         "--method",
         choices=("exact", "ivp"),
         default="exact",
-        help="exact event-driven route (default) or solve_ivp with mode switching (also "
-        "with --model: the same report keys, for comparing the routes)",
+        help="event-driven route (default; exact for the two-block gait, double precision "
+        "with --model unless --exact) or solve_ivp with mode switching (also with --model: "
+        "the same report keys, for comparing the routes)",
     )
     sm.add_argument(
         "--rtol",
@@ -603,7 +622,15 @@ def build_parser() -> argparse.ArgumentParser:
     bk.add_argument(
         "--no-report",
         action="store_true",
-        help="skip the standalone HTML report of the reproduction",
+        help="skip the standalone HTML report of the reproduction (it is executed again only "
+        "when the chapter, the package or the tools changed)",
+    )
+    bk.add_argument(
+        "--jobs",
+        default="2",
+        metavar="N",
+        help="chapters executed at once, each in its own kernel, before Jupyter Book renders "
+        "them from its cache (default %(default)s; 1: one after another, inside the build)",
     )
     bk.set_defaults(func=cmd_book)
     from wormsym.optimize.command import add_parser as add_optimize
