@@ -1,15 +1,20 @@
-"""Stretch: the speed and energy searches on an N-block crawler (no certificate).
+"""The speed and energy searches on an N-block crawler, and their exactly verified answer.
 
 The crawler's blocks (masses, friction) and period come from a model
 (:mod:`wormsym.model.crawler`); the ``N - 1`` actuators get ``K`` common segments of free
-durations and free forces ``|f_k| <= f_u``, and the ``N`` initial velocities are free.
-Constraints, evaluated by the exact chain simulator (:func:`wormsym.simulate.chain.simulate_chain`,
-floats): periodic velocities, every ``d_k = x_{k+1} - x_k`` periodic, every actuator's
-excursion ``E_k = L``. SLSQP from a few starts (a travelling wave and random forces). The
-result is a feasible gait, measured. The energy floor generalises with the same proof
-(block ``i`` slides forward ``a_i``, backward ``b_i``, ``a_i - b_i = X``):
-``P_u = sum_k W_k / (2 T X) >= sum_i f_fw_i / (2 T)`` (:func:`energy_floor_chain`), with
-equality iff no block slides backward; the speed bound is proved for two blocks only.
+durations and free forces ``|f_k| <= f_u,k`` (one bound per actuator), and the ``N``
+initial velocities are free. Constraints, evaluated by the float chain simulator
+(:func:`wormsym.simulate.chain.simulate_chain`): periodic velocities, every
+``d_k = x_{k+1} - x_k`` periodic, every actuator's excursion ``E_k = L_k``. SLSQP from a
+few starts (a travelling wave and random forces), :func:`optimize_crawler`.
+
+:func:`solve_crawler` is ``wormsym optimize --model``: it re-simulates the best gait found
+in exact rational arithmetic (the float durations, forces and velocities taken as the
+rationals they are), measures it there, and compares it with a proved bound where there
+is one: the energy floor :func:`energy_floor_chain` (any crawler), and for a two-block
+crawler of unit masses and common friction the paper's speed bound
+(:mod:`wormsym.optimize.bounds`). The speed of a crawler of more blocks has no proved
+bound here: ``bound`` is None with the reason.
 """
 
 from __future__ import annotations
@@ -31,11 +36,62 @@ from wormsym.optimize.slsqp import (
 from wormsym.simulate.chain import simulate_chain
 from wormsym.simulate.force import PiecewiseConstant
 
-__all__ = ["ChainGait", "energy_floor_chain", "optimize_crawler"]
+__all__ = [
+    "ChainGait",
+    "CrawlerOptimum",
+    "energy_floor_chain",
+    "optimize_crawler",
+    "solve_crawler",
+]
+
+#: ``status`` is ``"optimal"`` only where the measured value meets a proved bound to this
+#: relative gap
+OPTIMAL_GAP = 1e-9
+#: admissible: periodic velocities and excursions, ``E_k = L_k``, to this relative tolerance
+ADMISSIBLE_REL = 1e-9
 
 
 def energy_floor_chain(model) -> float:
-    """``sum_i f_fw_i / (2 T)``: no periodic gait of the crawler has a smaller ``P_u``."""
+    """``sum_i f_fw_i / (2 T)``: no periodic gait of the crawler has a smaller ``P_u``.
+
+    Parameters
+    ----------
+    model : wormsym.model.crawler.Crawler
+        Its blocks' forward friction and its period ``T``.
+
+    Returns
+    -------
+    float
+        The floor, ``sum_i f_fw_i / (2 T)``; for two blocks of one friction, the paper's
+        ``f_fw / T``.
+
+    Notes
+    -----
+    ``P_u = sum_k A_k / (2 T X)``, the two-block normalisation (``W = A / 2``,
+    ``P_u = W / (T X)``), with ``A_k = int_0^T f_k d_k' dt`` actuator ``k``'s signed work
+    and ``X > 0`` the distance the centre of mass travels in a period.
+
+    Proof. Take any gait with periodic velocities, ``v_i(T) = v_i(0)``, and periodic
+    excursions, ``d_k(T) = d_k(0)``.
+
+    1. Every block travels the same distance: ``x_i(T) - x_i(0) = x_0(T) - x_0(0) +
+       sum_{k < i} (d_k(T) - d_k(0)) = X``.
+    2. Actuator ``k`` pushes block ``k + 1`` with ``+f_k`` and block ``k`` with ``-f_k``,
+       so ``sum_k f_k d_k' = sum_i v_i (f_{i-1} - f_i) = sum_i v_i (m_i v_i' - phi_i)``
+       (``f_{-1} = f_{N-1} = 0``; ``phi_i`` the friction force on block ``i``).
+       Integrated over the period, ``sum_k A_k = Delta K - sum_i int v_i phi_i dt``, and
+       the kinetic energy change ``Delta K`` is 0 (periodic velocities).
+    3. Coulomb friction: ``phi_i = -f_fw_i`` while ``v_i > 0``, ``+f_bw_i`` while
+       ``v_i < 0``; a block at rest does no work. So ``-int v_i phi_i dt = f_fw_i a_i +
+       f_bw_i b_i`` with ``a_i, b_i >= 0`` the distances block ``i`` slides forward and
+       backward, and ``a_i - b_i = X`` (step 1).
+    4. Hence ``sum_k A_k = X sum_i f_fw_i + sum_i (f_fw_i + f_bw_i) b_i >= X sum_i f_fw_i``,
+       and dividing by ``2 T X > 0``: ``P_u >= sum_i f_fw_i / (2 T)``, with equality iff
+       no block slides backward (every ``b_i = 0``).
+
+    The masses, the force bounds, the excursion condition and the number of segments play
+    no part: the floor holds for every periodic gait that moves forward.
+    """
     return float(sum(b.f_fw for b in model.blocks)) / (2 * float(model.period))
 
 
@@ -86,18 +142,35 @@ def _run(blocks, durs, F, v0):
     }
 
 
+def _per_actuator(name: str, value, count: int) -> np.ndarray:
+    """One positive finite float per actuator: a number for all, or ``count`` of them."""
+    vals = np.atleast_1d(np.asarray(value, dtype=float))
+    if vals.size == 1:
+        vals = np.full(count, float(vals[0]))
+    if vals.shape != (count,):
+        raise ValueError(f"{name} needs 1 or {count} values (one per actuator), got {vals.size}")
+    if not np.all(np.isfinite(vals)) or not np.all(vals > 0):
+        raise ValueError(f"{name} must be finite and > 0, got {vals.tolist()}")
+    return vals
+
+
+def _say(progress: bool, msg: str) -> None:
+    if progress:
+        print(f"wormsym optimize --model: {msg}", file=sys.stderr, flush=True)
+
+
 def optimize_crawler(
     model,
     problem: str,
-    f_u: float,
-    L: float,
+    f_u,
+    L,
     K: int = 4,
     n_random: int = 3,
     seed: int = 0,
     budget: float = 60.0,
     progress: bool = True,
 ) -> ChainGait | None:
-    """Search an N-block crawler's best periodic gait with every excursion ``E_k = L``.
+    """Search an N-block crawler's best periodic gait with every excursion ``E_k = L_k``.
 
     Parameters
     ----------
@@ -105,10 +178,10 @@ def optimize_crawler(
         Blocks and period (its own actuator schedules are ignored).
     problem : {"speed", "energy"}
         Maximise ``V`` or minimise ``P_u``.
-    f_u : float
-        Actuator bound.
-    L : float
-        Excursion of every actuator.
+    f_u : float or sequence of float
+        Actuator bound ``|f_k| <= f_u,k``: one for every actuator, or one per actuator.
+    L : float or sequence of float
+        Excursion of every actuator, or one per actuator.
     K : int
         Segments per period (shared breaks).
     n_random : int
@@ -118,58 +191,73 @@ def optimize_crawler(
     budget : float
         Wall-time budget, seconds.
     progress : bool
-        Print progress to stderr.
+        Print one line per start to stderr: its value where it is admissible, else
+        ``infeasible`` and why.
 
     Returns
     -------
     ChainGait or None
-        The best admissible gait found (periodic to 1e-9, excursions ``L`` to 1e-9 relative).
+        The best admissible gait found (periodic to 1e-9, excursions ``L_k`` to 1e-9
+        relative), measured in floats; None if no start gave one.
     """
     blocks = model.blocks
     N, T = len(blocks), float(model.period)
+    nv = N - 1
+    fu = _per_actuator("f_u", f_u, nv)
+    Ls = _per_actuator("L", L, nv)
     rng = np.random.default_rng(seed)
     starts: list = []
     eg = None
     if problem == "speed":  # start from the energy search's admissible gait
-        eg = optimize_crawler(model, "energy", f_u, L, K, n_random, seed, budget / 3, progress)
+        eg = optimize_crawler(model, "energy", fu, Ls, K, n_random, seed, budget / 3, progress)
         if eg is not None:
-            starts.append((np.asarray(eg.durations), np.asarray(eg.forces), np.asarray(eg.v0)))
-    wave = np.zeros((N - 1, K))
-    for k in range(N - 1):  # actuator k extends, then contracts, a quarter period later
-        wave[k, (k) % K] = 0.8 * f_u
-        wave[k, (k + K // 2) % K] = -0.8 * f_u
+            starts.append(
+                (np.asarray(eg.durations), np.asarray(eg.forces) / fu[:, None], np.asarray(eg.v0))
+            )
+    # the forces are searched as fractions u of their bounds: f_k = f_u,k u_k, |u_k| <= 1
+    wave = np.zeros((nv, K))
+    for k in range(nv):  # actuator k extends, then contracts, a quarter period later
+        wave[k, (k) % K] = 0.8
+        wave[k, (k + K // 2) % K] = -0.8
     starts.append((None, wave, None))
     for _ in range(n_random):
-        starts.append((None, rng.uniform(-f_u, f_u, (N - 1, K)), None))
+        starts.append((None, rng.uniform(-1.0, 1.0, (nv, K)), None))
     t0 = time.perf_counter()
     best = eg if problem == "speed" else None  # an admissible gait is a speed candidate too
-    nv = N - 1
-    # x = [d_1 .. d_K, F[0, :], .., F[N - 2, :], v_1 .. v_N] (forces row-major (N - 1, K))
-    layout = Layout(K, nv * K, N, T, f_u)
+
+    def run(durs, u, v0):
+        return _run(blocks, durs, u.reshape(nv, K) * fu[:, None], v0)
+
+    # x = [d_1 .. d_K, u[0, :], .., u[N - 2, :], v_1 .. v_N] (fractions row-major (N - 1, K))
+    layout = Layout(K, nv * K, N, T, 1.0)
     lp = LocalProblem(
         layout=layout,
-        run=lambda durs, forces, v0: _run(blocks, durs, forces.reshape(nv, K), v0),
+        run=run,
         value=(
             (lambda r: -r["X"] / T)
             if problem == "speed"
             else (lambda r: 100 * r["W"] / (T * r["X"]))
         ),
-        residuals=lambda r: r["dv"] + r["dd"] + [(e - L) / L for e in r["E"]],
+        residuals=lambda r: (
+            r["dv"] + r["dd"] + [(e - x) / x for e, x in zip(r["E"], Ls, strict=True)]
+        ),
         n_eq=N + 2 * nv,
-        polish_residuals=lambda r: r["dv"] + r["dd"] + [e - L for e in r["E"]],
+        polish_residuals=lambda r: (
+            r["dv"] + r["dd"] + [e - x for e, x in zip(r["E"], Ls, strict=True)]
+        ),
         slsqp=SlsqpOptions(150, ftol=1e-13, eps=1e-8),
         polish=PolishOptions("lm", xtol=1e-15, ftol=1e-15),
     )
 
     def setup(start):
-        durs0, F0, v = start
+        durs0, U0, v = start
         if durs0 is None:
             durs0 = np.full(K, T / K)
             v = np.zeros(N)
             for _ in range(30):  # let the velocities settle to the start's periodic orbit
-                r = _run(blocks, durs0, F0, v)
+                r = run(durs0, U0, v)
                 v = np.asarray(v) + np.asarray(r["dv"])
-        return lp, np.concatenate([durs0, F0.ravel(), v])
+        return lp, np.concatenate([durs0, U0.ravel(), v])
 
     for trial in multi_start(starts, setup, t0, budget):
         ev, x = trial.ev, trial.x
@@ -181,11 +269,15 @@ def optimize_crawler(
         if layout.forces_within(y):
             x = y
         r = ev(x)
+        head = f"{problem} start {trial.index + 1}/{len(starts)}"
+        took = f"{time.perf_counter() - t0:.1f} s"
         if r is None:
+            _say(progress, f"{head}: infeasible (the simulation failed), {took}")
             continue
+        F = (x[K : K + nv * K].reshape(nv, K) * fu[:, None]).tolist()
         g = ChainGait(
             list(x[:K]),
-            x[K : K + nv * K].reshape(nv, K).tolist(),
+            F,
             list(x[K + nv * K :]),
             r["X"] / T,
             r["W"] / (T * r["X"]) if r["X"] > 0 else float("inf"),
@@ -193,20 +285,307 @@ def optimize_crawler(
             max(abs(a) for a in r["dv"]),
             max(abs(a) for a in r["dd"]),
         )
-        ok = (
-            g.period_error < 1e-9 * max(1, max(map(abs, g.v0)))
-            and g.d_drift < 1e-9 * L
-            and all(abs(e - L) <= 1e-9 * L for e in g.excursions)
-            and g.V > 0
-        )
-        if progress:
-            print(
-                f"wormsym optimize (crawler): start {trial.index + 1}/{len(starts)}: "
-                f"V = {g.V:.6g}, P_u = {g.P_u:.6g}, admissible = {ok}, "
-                f"{time.perf_counter() - t0:.1f} s",
-                file=sys.stderr,
-                flush=True,
-            )
-        if ok and (best is None or (g.V > best.V if problem == "speed" else g.P_u < best.P_u)):
+        why = _inadmissible(g, Ls)
+        if why:
+            _say(progress, f"{head}: infeasible ({why}), {took}")
+            continue
+        _say(progress, f"{head}: admissible, V = {g.V:.6g}, P_u = {g.P_u:.6g}, {took}")
+        if best is None or (g.V > best.V if problem == "speed" else g.P_u < best.P_u):
             best = g
     return best
+
+
+def _inadmissible(g: ChainGait, Ls) -> str:
+    """Why ``g`` is not an admissible gait ("" if it is)."""
+    why = []
+    if not g.V > 0:
+        why.append("does not move forward")
+    if not g.period_error < ADMISSIBLE_REL * max(1, max(map(abs, g.v0))):
+        why.append("velocities not periodic")
+    if not g.d_drift < ADMISSIBLE_REL * min(Ls):
+        why.append("excursions not periodic")
+    if not all(abs(e - x) <= ADMISSIBLE_REL * x for e, x in zip(g.excursions, Ls, strict=True)):
+        why.append("E_k != L_k")
+    return ", ".join(why)
+
+
+@dataclass(frozen=True)
+class CrawlerOptimum:
+    """The answer of :func:`solve_crawler`: the gait, measured exactly, beside its bound.
+
+    Attributes
+    ----------
+    model : wormsym.model.crawler.Crawler
+        The crawler asked about.
+    gait_model : wormsym.model.crawler.Crawler
+        The same blocks driven by the gait found (rational segments, initial velocities).
+    run : wormsym.model.crawler.CrawlerRun
+        ``gait_model`` simulated exactly over ``periods`` periods.
+    problem : str
+        ``"energy"`` or ``"speed"``.
+    f_u, L : tuple of float
+        Per actuator, the force bound and the excursion asked.
+    value : float
+        ``P_u`` (energy) or ``V`` (speed) of the first exactly simulated period.
+    bound : float or None
+        A proved lower bound on ``P_u`` / upper bound on ``V`` (None: none is proved).
+    bound_reason : str or None
+        Why ``bound`` is None, if it is.
+    gap : float or None
+        ``(value - bound) / bound`` (energy) or ``(bound - value) / bound`` (speed).
+    status : {"optimal", "best_found"}
+        ``"optimal"`` only where ``gap <= OPTIMAL_GAP``.
+    segments : int
+        ``K``, the segments per period searched.
+    starts : int
+        The starts tried.
+    seconds : float
+        Wall time.
+    """
+
+    model: object
+    gait_model: object
+    run: object
+    problem: str
+    f_u: tuple
+    L: tuple
+    value: float
+    bound: float | None
+    bound_reason: str | None
+    gap: float | None
+    status: str
+    segments: int
+    starts: int
+    seconds: float
+
+    def as_json(self) -> dict:
+        """The keys of ``wormsym optimize --model FILE --json`` (floats)."""
+        r = self.run.history[0]
+        n = r.n
+        T = self.gait_model.period
+        ext = [r.excursion_extrema(k) for k in range(n - 1)]
+        work = r.actuator_work
+        (x0, v0), (x1, v1) = r.initial_state, r.final_state
+        acts = []
+        for k, a in enumerate(self.gait_model.actuators):
+            acts.append(
+                {
+                    "actuator": k,
+                    "blocks": [k, k + 1],
+                    "f_u": self.f_u[k],
+                    "L": self.L[k],
+                    "E": float(ext[k]["d_max"] - ext[k]["d_min"]),
+                    "W": float(work[k] / 2),
+                    "segments": [[float(d), float(f)] for d, f in a.segments],
+                }
+            )
+        X = r.com_distance
+        return {
+            "model": self.model.name,
+            "N": n,
+            "problem": self.problem,
+            "excursion": "equal",
+            "status": self.status,
+            "value": self.value,
+            "bound": self.bound,
+            "bound_reason": self.bound_reason,
+            "gap": self.gap,
+            "T": float(T),
+            "segments_per_period": self.segments,
+            "actuators": acts,
+            "v0": [float(v) for v in self.gait_model.v0],
+            "X": float(X),
+            "V": float(X / T),
+            "P_u": float(sum(work) / (2 * T * X)),
+            "period_error": float(max(abs(b - a) for a, b in zip(v0, v1, strict=True))),
+            "d_drift": float(
+                max(abs((x1[k + 1] - x1[k]) - (x0[k + 1] - x0[k])) for k in range(n - 1))
+            ),
+            "exact": True,
+            "starts": self.starts,
+            "method": (
+                f"SLSQP from {self.starts} starts over {self.segments} common segments per "
+                "period, Newton polish (floats); re-simulated exactly (rational arithmetic) over "
+                f"{self.run.periods} periods"
+            ),
+            "seconds": self.seconds,
+        }
+
+
+def gait_as_model(model, gait: ChainGait, name: str | None = None):
+    """The crawler ``model`` driven by ``gait``: rational segments and initial velocities.
+
+    Every float is taken as the rational it is; the last duration is ``T`` minus the
+    others (exactly), so that the durations sum to the period. Blocks start at
+    ``x_i = i`` as in the search.
+    """
+    from fractions import Fraction
+
+    from wormsym.model.crawler import Actuator, Crawler
+    from wormsym.model.params import ParameterError
+
+    T = Fraction(model.period)
+    durs = [Fraction(d) for d in gait.durations[:-1]]
+    durs.append(T - sum(durs, Fraction(0)))
+    if not durs[-1] > 0:
+        raise ParameterError("the gait found has a last segment of no duration")
+    acts = tuple(
+        Actuator(tuple((d, Fraction(f)) for d, f in zip(durs, row, strict=True)))
+        for row in gait.forces
+    )
+    return Crawler(
+        name=name or f"{model.name} (optimised)",
+        period=T,
+        blocks=tuple(model.blocks),
+        actuators=acts,
+        x0=tuple(Fraction(i) for i in range(model.n)),
+        v0=tuple(Fraction(v) for v in gait.v0),
+        description=f"the gait found for {model.name}",
+    )
+
+
+def _speed_bound(model, f_u, L) -> tuple[float | None, str | None]:
+    """The proved speed bound of a two-block crawler of the paper's kind, or (None, why)."""
+    from wormsym.model.params import ParameterError
+
+    b = model.blocks
+    if (
+        len(b) != 2
+        or any(x.mass != 1 for x in b)
+        or b[0].f_fw != b[1].f_fw
+        or (b[0].f_bw != b[1].f_bw)
+    ):
+        return None, (
+            "no upper bound on V is proved for this crawler: the proved speed bound "
+            "(wormsym.optimize.bounds) is for two unit-mass blocks of one friction"
+        )
+    from wormsym.optimize.problem import Problem
+
+    try:
+        prob = Problem(
+            "speed", "equal", float(model.period), float(b[0].f_bw), float(b[0].f_fw), f_u, L
+        )
+        return float(prob.bound()), None
+    except ParameterError as exc:
+        return None, f"the two-block speed bound does not apply: {exc}"
+
+
+def solve_crawler(
+    model,
+    problem: str,
+    f_u,
+    L,
+    K: int = 4,
+    n_random: int = 3,
+    seed: int = 0,
+    budget: float = 60.0,
+    periods: int = 3,
+    progress: bool = False,
+) -> CrawlerOptimum:
+    """``wormsym optimize --model``: search, re-simulate exactly, compare with the bound.
+
+    Parameters
+    ----------
+    model : wormsym.model.crawler.Crawler
+        Blocks and period.
+    problem : {"energy", "speed"}
+        Minimise ``P_u`` or maximise ``V``.
+    f_u, L : float or sequence of float
+        Per actuator (or one for all): the force bound and the excursion ``E_k = L_k``.
+    K, n_random, seed, budget, progress
+        As :func:`optimize_crawler`.
+    periods : int
+        Periods of the exact re-simulation (the value is the first's; the rest show the
+        gait repeats).
+
+    Returns
+    -------
+    CrawlerOptimum
+
+    Raises
+    ------
+    ParameterError
+        Bad bounds or excursions, or no admissible gait found (within the budget), or
+        the gait found fails the admissibility checks when re-simulated exactly.
+    RuntimeError
+        An energy below the proved floor (a bug: never returned as a result).
+    """
+    from fractions import Fraction
+
+    from wormsym.model.crawler import simulate_model
+    from wormsym.model.params import ParameterError
+
+    if problem not in ("energy", "speed"):
+        raise ParameterError(f"problem must be 'energy' or 'speed', got {problem!r}")
+    t0 = time.perf_counter()
+    nv = model.n - 1
+    try:
+        fu = _per_actuator("f_u", f_u, nv)
+        Ls = _per_actuator("L", L, nv)
+    except ValueError as exc:
+        raise ParameterError(str(exc)) from None
+    starts = n_random + 1 + (1 if problem == "speed" else 0)
+    g = optimize_crawler(model, problem, fu, Ls, K, n_random, seed, budget, progress)
+    if g is None:
+        raise ParameterError(
+            f"no admissible gait found for {model.name!r} with L = {_list(Ls)} and f_u = "
+            f"{_list(fu)} in {budget:g} s ({starts} starts, {K} segments per period): try "
+            "more --starts, more --segments, a larger --budget, or another L"
+        )
+    gm = gait_as_model(model, g)
+    run = simulate_model(gm, periods=periods, exact=True)
+    r = run.history[0]
+    T = gm.period
+    (x0, v0), (x1, v1) = r.initial_state, r.final_state
+    ext = [r.excursion_extrema(k) for k in range(nv)]
+    X = r.com_distance
+    exact = ChainGait(
+        [float(d) for d, _ in gm.actuators[0].segments],
+        [[float(f) for _, f in a.segments] for a in gm.actuators],
+        [float(v) for v in gm.v0],
+        float(X / T),
+        float(sum(r.actuator_work) / (2 * T * X)) if X > 0 else float("inf"),
+        [float(e["d_max"] - e["d_min"]) for e in ext],
+        float(max(abs(b - a) for a, b in zip(v0, v1, strict=True))),
+        float(max(abs((x1[k + 1] - x1[k]) - (x0[k + 1] - x0[k])) for k in range(nv))),
+    )
+    why = _inadmissible(exact, Ls)
+    if why:
+        raise ParameterError(
+            f"the best gait found is not admissible when re-simulated exactly ({why}): try "
+            "another --seed or more --starts"
+        )
+    if problem == "energy":
+        P = sum(r.actuator_work) / (2 * T * X)  # exact
+        floor = sum((Fraction(b.f_fw) for b in model.blocks), Fraction(0)) / (2 * T)
+        if P < floor * (1 - Fraction(1, 10**6)):
+            raise RuntimeError(f"P_u = {float(P):.12g} is below the proved floor {float(floor)}")
+        value, bound, reason = float(P), float(floor), None
+        gap = float(max(Fraction(0), (P - floor) / floor))
+    else:
+        value = float(X / T)
+        bound, reason = _speed_bound(model, float(fu[0]), float(Ls[0]))
+        gap = None if bound is None else max(0.0, (bound - value) / bound)
+        if bound is not None and value > bound * (1 + 1e-9):
+            raise RuntimeError(f"V = {value:.12g} exceeds the proved bound {bound:.12g}")
+    status = "optimal" if gap is not None and gap <= OPTIMAL_GAP else "best_found"
+    return CrawlerOptimum(
+        model,
+        gm,
+        run,
+        problem,
+        tuple(float(x) for x in fu),
+        tuple(float(x) for x in Ls),
+        value,
+        bound,
+        reason,
+        gap,
+        status,
+        K,
+        starts,
+        time.perf_counter() - t0,
+    )
+
+
+def _list(vals) -> str:
+    return ", ".join(f"{float(v):g}" for v in vals)
