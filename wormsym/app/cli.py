@@ -312,6 +312,18 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_optimize(ns: argparse.Namespace) -> int:
+    """``wormsym optimize``: the search (``wormsym.optimize.command``), then its pictures."""
+    from wormsym.app import motion
+    from wormsym.optimize import command
+
+    dt = motion.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
+    res = command.compute(ns)
+    command.show(ns, res)
+    motion.write_optimize_outputs(ns, res, dt)
+    return 0
+
+
 def cmd_models(ns: argparse.Namespace) -> int:
     """List the built-in crawler models (``--schema``: the model files' JSON Schema)."""
     if ns.schema:
@@ -608,7 +620,9 @@ def build_parser() -> argparse.ArgumentParser:
     bk.set_defaults(func=cmd_book)
     from wormsym.optimize.command import add_parser as add_optimize
 
-    add_optimize(sub)
+    op = add_optimize(sub)
+    add_motion_options(op)  # the returned gait's pictures and table (the paper's beside it)
+    op.set_defaults(func=cmd_optimize)
     sw = sub.add_parser(
         "sweep",
         help="run evaluate, simulate or optimize over a grid of points, into a table",

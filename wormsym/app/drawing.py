@@ -9,12 +9,15 @@ The writers write to the path they are given; the command line gives them a temp
 file beside the output (:func:`wormsym.app.motion.write_atomic`).
 
 Artists the tests read back carry a ``gid``: ``stick-<i>`` (block ``i``'s stick
-intervals, one rectangle per interval), ``E-<k>`` (excursion ``k``'s extremes).
+intervals, one rectangle per interval), ``E-<k>`` (excursion ``k``'s extremes); in the
+side-by-side figure of :func:`plot_motions` (``optimize --plot``: the returned gait and
+the paper's class gait) column ``c > 0`` prefixes them with ``c<c>:``.
 """
 
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -69,16 +72,56 @@ def plot_motion(motion: Motion, positions: str = "relative") -> Figure:
     matplotlib.figure.Figure
         Five panels sharing the time axis.
     """
+    return plot_motions([("", motion)], positions)
+
+
+def plot_motions(motions: Sequence[tuple[str, Motion]], positions: str = "relative") -> Figure:
+    """Motions side by side, one column each, in the panels of :func:`plot_motion`.
+
+    Parameters
+    ----------
+    motions : sequence of (str, Motion)
+        A column heading (``""`` for none) and the motion. The artists of column ``c > 0``
+        carry the gids of :func:`plot_motion` prefixed with ``"c<c>:"`` (``c1:stick-0``).
+    positions : {"relative", "absolute"}
+        Positions relative to the centre of mass (default) or as simulated.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Five rows of panels; the rows share their value axes (the columns compare).
+    """
     if positions not in ("relative", "absolute"):
         raise ValueError(f"positions must be 'relative' or 'absolute', got {positions!r}")
+    if not motions:
+        raise ValueError("no motion to draw")
+    cols = len(motions)
+    n = max(m.n for _, m in motions)
+    fig = _new_figure((8.0 if cols == 1 else 6.0 * cols, 11.0), 100)
+    axes = fig.subplots(
+        5,
+        cols,
+        sharex="col",
+        sharey="row",
+        squeeze=False,
+        gridspec_kw={"height_ratios": [3, 3, 2.4, 3, 0.4 + 0.35 * n]},
+    )
+    for c, (heading, motion) in enumerate(motions):
+        _draw_column(list(axes[:, c]), motion, positions, "" if c == 0 else f"c{c}:", c == 0)
+        if heading:
+            axes[0, c].set_title(heading, fontsize=9)
+    fig.suptitle(motions[0][1].title, fontsize=9)  # the other columns: their headings
+    fig.text(0.5, 0.005, UNITS, ha="center", va="bottom", fontsize=8, style="italic")
+    fig.tight_layout(rect=(0, 0.02, 1, 0.98))
+    return fig
+
+
+def _draw_column(axes: list, motion: Motion, positions: str, gid: str, labels: bool) -> None:
+    """The five panels of one motion on ``axes``; ``gid`` prefixes the artists' gids."""
     n = motion.n
     t = motion.curve_times()
     x, v = motion.sampler(t)
     xc = motion.com(x)
-    fig = _new_figure((8.0, 11.0), 100)
-    axes = fig.subplots(
-        5, 1, sharex=True, gridspec_kw={"height_ratios": [3, 3, 2.4, 3, 0.4 + 0.35 * n]}
-    )
     ax_x, ax_v, ax_f, ax_d, ax_s = axes
     for i in range(n):
         lab = f"block {i}"
@@ -87,11 +130,15 @@ def plot_motion(motion: Motion, positions: str = "relative") -> Figure:
         ax_v.plot(t, v[i], color=_colour(i), lw=1.2, label=lab)
     if positions == "absolute":
         ax_x.plot(t, xc, color="k", ls="--", lw=1, label="centre of mass")
-        ax_x.set_ylabel("position x_i")
-    else:
-        ax_x.set_ylabel("x_i - x_c\n(x_c: centre of mass)")
+    if labels:
+        ax_x.set_ylabel(
+            "position x_i" if positions == "absolute" else "x_i - x_c\n(x_c: centre of mass)"
+        )
+        ax_v.set_ylabel("velocity x_i'")
+        ax_f.set_ylabel("actuator force f_k\n(> 0 pushes apart)")
+        ax_d.set_ylabel("excursion d_k\n(dots: min, max)")
+        ax_s.set_ylabel("stuck", rotation=0, ha="right", va="center")
     ax_v.axhline(0, color="k", lw=0.6)
-    ax_v.set_ylabel("velocity x_i'")
     ev = motion.events
     f = motion.force_at(ev)
     f[:, -1] = f[:, -2]  # the end of the span: the last piece's value (not the next period's)
@@ -100,7 +147,6 @@ def plot_motion(motion: Motion, positions: str = "relative") -> Figure:
             ev, f[k], where="post", color=_colour(k), lw=1.3, label=f"f_{k} (blocks {k}, {k + 1})"
         )
     ax_f.axhline(0, color="k", lw=0.6)
-    ax_f.set_ylabel("actuator force f_k\n(> 0 pushes apart)")
     for k, e in enumerate(motion.excursions):
         c = _colour(k)
         ax_d.plot(t, x[k + 1] - x[k], color=c, lw=1.3, label=f"d_{k} = x_{k + 1} - x_{k}")
@@ -109,7 +155,7 @@ def plot_motion(motion: Motion, positions: str = "relative") -> Figure:
         (mk,) = ax_d.plot(
             [e["t_min"], e["t_max"]], [e["d_min"], e["d_max"]], "o", color=c, ms=5, mec="k"
         )
-        mk.set_gid(f"E-{k}")
+        mk.set_gid(f"{gid}E-{k}")
         xe = b - (0.02 + 0.05 * k) * (b - motion.t_start)
         ax_d.annotate(
             "",
@@ -128,7 +174,6 @@ def plot_motion(motion: Motion, positions: str = "relative") -> Figure:
             color=c,
             bbox={"fc": "white", "ec": "none", "alpha": 0.7, "pad": 1},
         )
-    ax_d.set_ylabel("excursion d_k\n(dots: min, max)")
     if motion.report_start > motion.t_start:
         for ax in (ax_x, ax_v, ax_f, ax_d):
             ax.axvline(motion.report_start, color="0.5", lw=0.8, ls="--")
@@ -147,10 +192,9 @@ def plot_motion(motion: Motion, positions: str = "relative") -> Figure:
         coll = ax_s.broken_barh(
             [(a, b - a) for a, b in ivs], (i - 0.4, 0.8), facecolors=_colour(i), alpha=0.7
         )
-        coll.set_gid(f"stick-{i}")
+        coll.set_gid(f"{gid}stick-{i}")
     ax_s.set_yticks(range(n), [f"block {i}" for i in range(n)], fontsize=8)
     ax_s.set_ylim(-0.6, n - 0.4)
-    ax_s.set_ylabel("stuck", rotation=0, ha="right", va="center")
     ax_s.set_xlabel("time t")
     ax_s.set_xlim(motion.t_start, motion.t_end)
     for ax in (ax_x, ax_v, ax_f, ax_d):
@@ -159,10 +203,6 @@ def plot_motion(motion: Motion, positions: str = "relative") -> Figure:
     for ax in axes:
         for side in ("top", "right"):
             ax.spines[side].set_visible(False)
-    fig.suptitle(motion.title, fontsize=9)
-    fig.text(0.5, 0.005, UNITS, ha="center", va="bottom", fontsize=8, style="italic")
-    fig.tight_layout(rect=(0, 0.02, 1, 0.98))
-    return fig
 
 
 def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:

@@ -25,7 +25,7 @@ import math
 import os
 import tempfile
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -263,25 +263,37 @@ def from_crawler_run(run) -> Motion:
 
 def from_gait_run(run) -> Motion:
     """The motion of a two-block :class:`~wormsym.design.GaitRun` (one period)."""
-    res = run.result
+    p = run.params
+    return from_simulation(
+        run.result,
+        run.force,
+        float(p.T),
+        f"two-block worm, {run.kind} design ({run.result.method} route), T = {float(p.T):g}, "
+        f"L = {float(p.L):g}, f_fw = {float(p.f_fw):g}, f_bw = {float(p.f_bw):g}",
+    )
+
+
+def from_simulation(res, force, T: float, title: str) -> Motion:
+    """The motion of a two-block :class:`~wormsym.simulate.SimulationResult` under ``force``.
+
+    The reported period (excursion extremes) is the last one simulated.
+    """
     stick = []
     for i in (0, 1):
         stick.append(_merge([(float(p.t0), float(p.t1)) for p in res.pieces if p.regime[i] == 0]))
-    T = float(run.params.T)
-    ext = res.d_extrema(res.t0, res.t0 + T)
+    start = float(res.t1) - T if float(res.t1) - float(res.t0) > T * (1 + 1e-9) else res.t0
+    ext = res.d_extrema(start, start + T)
 
     def sample(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         s = res.sample(np.clip(np.atleast_1d(np.asarray(t, dtype=float)), res.t0, res.t1))
         return np.vstack([s["x1"], s["x2"]]), np.vstack([s["x1dot"], s["x2dot"]])
 
-    p = run.params
     return Motion(
-        title=f"two-block worm, {run.kind} design ({res.method} route), T = {float(p.T):g}, "
-        f"L = {float(p.L):g}, f_fw = {float(p.f_fw):g}, f_bw = {float(p.f_bw):g}",
+        title=title,
         masses=(1.0, 1.0),
         events=np.unique(np.asarray(res.event_times, dtype=float)),
         sampler=sample,
-        force_at=_force_sampler([run.force]),
+        force_at=_force_sampler([force]),
         stick=tuple(stick),
         excursions=(
             {
@@ -293,8 +305,89 @@ def from_gait_run(run) -> Motion:
             },
         ),
         period=T,
-        report_start=float(res.t0),
+        report_start=float(start),
     )
+
+
+#: ``optimize --plot``: periods of the returned gait drawn (the verification's count)
+OPTIMIZE_PERIODS = 3
+
+
+def from_optimize_gait(gait, problem, title: str, periods: int = OPTIMIZE_PERIODS) -> Motion:
+    """A two-block gait of ``wormsym optimize`` simulated exactly over ``periods`` periods.
+
+    ``gait`` is a ``wormsym.optimize.problem.Gait`` (its ``segments`` and ``state0``),
+    ``problem`` the ``Problem`` whose friction it moves under; the reported period is the
+    last one.
+    """
+    from wormsym.simulate import simulate
+
+    force = gait.force()
+    res = simulate((problem.f_fw, problem.f_bw), force, (0.0, 0.0, *gait.state0), periods=periods)
+    return from_simulation(res, force, float(problem.T), title)
+
+
+def optimize_motions(res) -> list[tuple[str, Motion]]:
+    """The motions ``optimize --plot`` draws, headed: the returned gait, then the paper's.
+
+    ``res`` is an ``OptimizeResult`` (two blocks: the returned gait, and the best gait of
+    the paper's class where there is one) or a ``CrawlerOptimum`` (``--model``: its exact
+    re-simulation, every period).
+    """
+    if hasattr(res, "run"):  # the N-block answer
+        m = from_crawler_run(res.run)
+        name = res.model.name
+        head = f"{res.problem} gait found for {name!r} ({res.status})"
+        return [(head, replace(m, title=f"optimize --model {name}: {m.title}"))]
+    p = res.problem
+    what = "P_u" if p.problem == "energy" else "V"
+    point = f"T = {p.T:g}, L = {p.L:g}, f_fw = {p.f_fw:g}, f_bw = {p.f_bw:g}, f_u = {p.f_u:g}"
+    out = [
+        (
+            f"returned gait ({res.status}): {what} = {res.value:.6g}",
+            from_optimize_gait(res.gait, p, f"optimize --problem {p.problem}: {point}"),
+        )
+    ]
+    if res.paper_class is not None:
+        pc = res.paper_class
+        value = pc.P_u if p.problem == "energy" else pc.V
+        out.append(
+            (
+                f"paper's class gait: {what} = {value:.6g}",
+                from_optimize_gait(pc, p, "the paper's class (symmetric six-mode gait)"),
+            )
+        )
+    return out
+
+
+def write_optimize_outputs(ns, res, dt: float | None) -> list[Path]:
+    """``optimize --plot / --animate / --trajectory``: the returned gait (and the paper's).
+
+    The figure puts the paper's class gait beside the returned one where there is one;
+    the animation and the trajectory are the returned gait's.
+    """
+    if ns.plot is None and ns.animate is None and ns.trajectory is None:
+        return []
+    motions = optimize_motions(res)
+    m = motions[0][1]
+    try:
+        with StagedFiles() as st:
+            if ns.trajectory is not None:
+                write_trajectory(m, ns.trajectory, dt, stage=st)
+            if ns.plot is not None or ns.animate is not None:
+                from wormsym.app import drawing
+
+                if ns.plot is not None:
+                    fig = drawing.plot_motions(motions, ns.positions)
+                    st.add(ns.plot, lambda tmp: drawing.save_figure(fig, tmp))
+                if ns.animate is not None:
+                    st.add(ns.animate, lambda tmp: drawing.animate_motion(m, tmp))
+            out = st.commit()
+    except OSError as exc:
+        raise ParameterError(
+            f"cannot write {exc.filename or 'an output file'} ({exc.strerror or exc})"
+        ) from None
+    return out
 
 
 # -- the trajectory table -----------------------------------------------------------------

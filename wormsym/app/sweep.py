@@ -60,7 +60,17 @@ REFUSED: dict[str, tuple[str, ...]] = {
         "--dt",
         "--positions",
     ),
-    "optimize": (),
+    "optimize": (
+        "--model",
+        "--segments",
+        "--starts",
+        "--seed",
+        "--budget",
+        "--animate",
+        "--trajectory",
+        "--dt",
+        "--positions",
+    ),
 }
 #: at most this many points in one task of a pool (fast verbs; an ``optimize`` point takes
 #: seconds, so one a task: Ctrl-C and a dead worker then cost one point)

@@ -393,6 +393,7 @@ class CrawlerOptimum:
             "T": float(T),
             "segments_per_period": self.segments,
             "actuators": acts,
+            "x0": [float(x) for x in self.gait_model.x0],
             "v0": [float(v) for v in self.gait_model.v0],
             "X": float(X),
             "V": float(X / T),
@@ -401,6 +402,7 @@ class CrawlerOptimum:
             "d_drift": float(
                 max(abs((x1[k + 1] - x1[k]) - (x0[k + 1] - x0[k])) for k in range(n - 1))
             ),
+            "crossing": list(self.run.crossing),
             "exact": True,
             "starts": self.starts,
             "method": (
@@ -417,7 +419,7 @@ def gait_as_model(model, gait: ChainGait, name: str | None = None):
 
     Every float is taken as the rational it is; the last duration is ``T`` minus the
     others (exactly), so that the durations sum to the period. Blocks start at
-    ``x_i = i`` as in the search.
+    ``x_i = i`` as in the search (:func:`spaced` moves them apart).
     """
     from fractions import Fraction
 
@@ -442,6 +444,33 @@ def gait_as_model(model, gait: ChainGait, name: str | None = None):
         v0=tuple(Fraction(v) for v in gait.v0),
         description=f"the gait found for {model.name}",
     )
+
+
+def _gap(model):
+    """The least gap kept between neighbours: the model's least initial spacing, else 1."""
+    from fractions import Fraction
+
+    gaps = [Fraction(b) - Fraction(a) for a, b in zip(model.x0, model.x0[1:], strict=False)]
+    least = min(gaps)
+    return least if least > 0 else Fraction(1)
+
+
+def spaced(gm, period, gap):
+    """``gm`` with its blocks spaced so that every ``d_k`` stays ``>= gap`` over ``period``.
+
+    The blocks are points on a line and their motion does not depend on where they start,
+    only on their velocities: shifting the initial positions moves each ``d_k(t)`` by a
+    constant. ``period`` is ``gm`` simulated (exactly) over one period; actuator ``k``'s
+    least excursion there becomes ``gap`` (so that no blocks pass through each other).
+    """
+    from dataclasses import replace
+
+    x0 = [gm.x0[0]]
+    for k in range(gm.n - 1):
+        d0 = gm.x0[k + 1] - gm.x0[k]
+        d_min = period.excursion_extrema(k)["d_min"]
+        x0.append(x0[-1] + d0 - d_min + gap)
+    return replace(gm, x0=tuple(x0))
 
 
 def _speed_bound(model, f_u, L) -> tuple[float | None, str | None]:
@@ -533,6 +562,7 @@ def solve_crawler(
             "more --starts, more --segments, a larger --budget, or another L"
         )
     gm = gait_as_model(model, g)
+    gm = spaced(gm, simulate_model(gm, periods=1, exact=True).result, _gap(model))
     run = simulate_model(gm, periods=periods, exact=True)
     r = run.history[0]
     T = gm.period

@@ -21,6 +21,19 @@ CONSTANTS = {
 }
 
 
+#: the options of the two-block path that a model file replaces
+MODEL_REPLACES = ("T", "f_bw", "f_fw")
+#: ``--model`` search settings: (option, default, text)
+MODEL_SETTINGS = {
+    "segments": ("4", "with --model: K common force segments per period (default 4)"),
+    "starts": ("3", "with --model: random starts besides the travelling wave (default 3)"),
+    "seed": ("0", "with --model: seed of the random starts (default 0)"),
+    "budget": ("60", "with --model: wall-time budget of the search, seconds (default 60)"),
+}
+#: ``--model --fast``: the travelling-wave start only, within this budget (seconds)
+MODEL_FAST_BUDGET = 20.0
+
+
 def add_parser(sub) -> argparse.ArgumentParser:
     """Add the ``optimize`` subcommand to ``sub`` (an argparse subparsers object)."""
     o = sub.add_parser(
@@ -30,7 +43,10 @@ def add_parser(sub) -> argparse.ArgumentParser:
             "Search the T-periodic forces |f| <= f_u (m = 1, 2, ... strokes per period) for the "
             "gait of least P_u (energy) or greatest V (speed), simulate it exactly, and report it "
             "beside a bound proved for every admissible force. status is 'optimal' only where "
-            "the gap to the bound is closed (<= 1e-9); otherwise 'best_found'."
+            "the gap to the bound is closed (<= 1e-9); otherwise 'best_found'. With --model "
+            "FILE: an N-block crawler (its blocks, friction and period from the file), every "
+            "excursion E_k = L_k, forces |f_k| <= f_u,k; the bound is the proved energy floor "
+            "sum_i f_fw_i / (2 T), or null with the reason."
         ),
     )
     o.add_argument(
@@ -46,11 +62,29 @@ def add_parser(sub) -> argparse.ArgumentParser:
         help="E(T) = L (default) or E(T) <= L",
     )
     for name, text in CONSTANTS.items():
-        o.add_argument(
-            "--" + name.replace("_", "-"), dest=name, required=True, metavar="X", help=text
-        )
+        extra = ""
+        if name == "f_u":
+            extra = (
+                "; with --model one for all actuators or a list X,Y,... (default: each "
+                "actuator's largest |force| in the file)"
+            )
+        elif name == "L":
+            extra = "; with --model one for all actuators or a list X,Y,..."
+        elif name in MODEL_REPLACES:
+            extra = " (not with --model: from the file)"
+        o.add_argument("--" + name.replace("_", "-"), dest=name, metavar="X", help=text + extra)
     o.add_argument(
-        "--fast", action="store_true", help="no local search (< 5 s; the bound is the same)"
+        "--model",
+        metavar="FILE",
+        help="optimise an N-block crawler instead: a TOML model file or a built-in name "
+        "(wormsym models lists them); its own forces are ignored",
+    )
+    for name, (_default, text) in MODEL_SETTINGS.items():
+        o.add_argument("--" + name, metavar="N", default=None, help=text)
+    o.add_argument(
+        "--fast",
+        action="store_true",
+        help="no local search (< 5 s; the bound is the same); with --model: one start only",
     )
     o.add_argument("--json", action="store_true", help="print one JSON object")
     o.add_argument("--quiet", action="store_true", help="no progress on stderr")
@@ -58,13 +92,27 @@ def add_parser(sub) -> argparse.ArgumentParser:
     return o
 
 
+def _missing(ns: argparse.Namespace, names) -> list[str]:
+    return ["--" + k.replace("_", "-") for k in names if getattr(ns, k, None) is None]
+
+
 def optimize_result(ns: argparse.Namespace) -> tuple[OptimizeResult, dict[str, float]]:
-    """``wormsym optimize``'s computation: the result and the constants as floats.
+    """``wormsym optimize``'s two-block computation: the result and the constants as floats.
 
     The one code path of :func:`run` and ``wormsym sweep optimize``.
     """
     from wormsym.optimize.core import optimize
 
+    if getattr(ns, "model", None) is not None:
+        raise ParameterError("--model is the N-block path (optimize_model)")
+    given = ["--" + k for k in MODEL_SETTINGS if getattr(ns, k, None) is not None]
+    if given:
+        raise ParameterError(f"{' '.join(given)} need --model (the N-block search)")
+    missing = _missing(ns, CONSTANTS)
+    if missing:
+        raise ParameterError(
+            f"the constants {' '.join(missing)} are required (or give --model FILE)"
+        )
     vals = {}
     for k in CONSTANTS:
         try:
@@ -84,26 +132,144 @@ def optimize_result(ns: argparse.Namespace) -> tuple[OptimizeResult, dict[str, f
     return res, vals
 
 
+def _floats(option: str, text: str, count: int) -> list[float]:
+    """``X`` or ``X,Y,...`` (``count`` of them): positive finite numbers."""
+    from wormsym.model.params import parse_number
+
+    parts = [t.strip() for t in str(text).split(",")]
+    if len(parts) not in (1, count):
+        raise ParameterError(
+            f"{option} takes one value or {count} (one per actuator), got {len(parts)}"
+        )
+    out = []
+    for t in parts:
+        x = float(parse_number(option, t))
+        if not (math.isfinite(x) and x > 0):
+            raise ParameterError(f"{option} must be > 0, got {t}")
+        out.append(x)
+    return out * count if len(out) == 1 else out
+
+
+def _setting(ns: argparse.Namespace, name: str, lo: float, hi: float, integer: bool) -> float:
+    from wormsym.model.params import parse_number
+
+    text = getattr(ns, name)
+    if text is None:
+        text = MODEL_SETTINGS[name][0]
+    x = parse_number("--" + name, str(text))
+    if integer and x.denominator != 1:
+        raise ParameterError(f"--{name} must be an integer, got {text}")
+    if not lo <= x <= hi:
+        raise ParameterError(f"--{name} must be in [{lo:g}, {hi:g}], got {text}")
+    return int(x) if integer else float(x)
+
+
+def optimize_model(ns: argparse.Namespace):
+    """``wormsym optimize --model FILE``: the N-block search, re-simulated exactly.
+
+    Returns
+    -------
+    wormsym.optimize.chain_search.CrawlerOptimum
+    """
+    from wormsym.model.crawler import load_model
+    from wormsym.optimize.chain_search import solve_crawler
+
+    wrong = ["--" + k.replace("_", "-") for k in MODEL_REPLACES if getattr(ns, k) is not None]
+    if wrong:
+        raise ParameterError(f"--model gives the period and the friction; drop {' '.join(wrong)}")
+    if ns.excursion != "equal":
+        raise ParameterError("--model searches E_k = L_k only (drop --excursion at-most)")
+    if ns.L is None:
+        raise ParameterError("--model needs --L X (or one per actuator: --L X,Y,...)")
+    model = load_model(ns.model)
+    nv = model.n - 1
+    L = _floats("--L", ns.L, nv)
+    if ns.f_u is None:
+        f_u = [float(max(abs(f) for _, f in a.segments)) for a in model.actuators]
+        zero = [k for k, x in enumerate(f_u) if not x > 0]
+        if zero:
+            raise ParameterError(
+                f"actuator {zero[0]} of {model.name!r} has no force in the file to take its "
+                "bound from; give --f-u X"
+            )
+    else:
+        f_u = _floats("--f-u", ns.f_u, nv)
+    K = _setting(ns, "segments", 2, 40, True)
+    starts = _setting(ns, "starts", 0, 100, True)
+    seed = _setting(ns, "seed", 0, 2**32 - 1, True)
+    budget = _setting(ns, "budget", 0.1, 86400, False)
+    if ns.fast:
+        starts, budget = 0, min(budget, MODEL_FAST_BUDGET)
+    return solve_crawler(
+        model,
+        ns.problem,
+        f_u,
+        L,
+        K=K,
+        n_random=starts,
+        seed=seed,
+        budget=budget,
+        progress=not ns.quiet and not ns.json,
+    )
+
+
 def optimize_json(ns: argparse.Namespace) -> dict:
     """The object ``wormsym optimize --json`` prints."""
+    if getattr(ns, "model", None) is not None:
+        return optimize_model(ns).as_json()
     return optimize_result(ns)[0].as_json()
 
 
-def run(ns: argparse.Namespace) -> int:
-    """Run ``wormsym optimize``; ParameterError propagates (the CLI prints one line, exit 2)."""
-    res, vals = optimize_result(ns)
+def compute(ns: argparse.Namespace):
+    """The result of ``wormsym optimize`` (``--model``: the N-block search's).
+
+    An ``OptimizeResult``, or with ``--model`` a ``CrawlerOptimum``.
+    """
+    if ns.model is not None:
+        return optimize_model(ns)
+    return optimize_result(ns)[0]
+
+
+def show(ns: argparse.Namespace, res) -> None:
+    """Print the result of :func:`compute` (text, or ``--json``)."""
     out = res.as_json()
     if ns.json:
         print(json.dumps(out, indent=2))
-        return 0
+        return
+    if ns.model is not None:
+        if res.status == "optimal":
+            print("optimal: the value meets the proved bound (gap <= 1e-9)")
+        elif res.bound is None:
+            print(f"best gait found (no proved bound: {res.bound_reason})")
+        else:
+            print(f"best gait found, within {100 * res.gap:.3g} % of a proved bound")
+        for k, v in out.items():
+            if k == "actuators" or (k == "bound_reason" and v is None):
+                continue
+            print(f"{k:20s} {show_value(v)}")
+        T = out["T"]
+        for a in out["actuators"]:
+            print(
+                f"actuator {a['actuator']} (blocks {a['blocks'][0]}, {a['blocks'][1]}): "
+                f"E = {a['E']:.12g}, L = {a['L']:.12g}, f_u = {a['f_u']:.12g}, W = {a['W']:.12g}"
+            )
+            for d, f in a["segments"]:
+                print(f"  {segment_text(d, f, T=T, f_u=a['f_u'])}")
+        return
     print(res.words)
     for k, v in out.items():
         if k == "segments" or (k == "paper_class_reason" and v is None):
             continue
         print(f"{k:20s} {show_value(v)}")
     print("force over one period ([duration, force]):")
+    p = res.problem
     for d, f in out["segments"]:
-        print(f"  {segment_text(d, f, T=vals['T'], f_u=vals['f_u'])}")
+        print(f"  {segment_text(d, f, T=p.T, f_u=p.f_u)}")
+
+
+def run(ns: argparse.Namespace) -> int:
+    """Run ``wormsym optimize``; ParameterError propagates (the CLI prints one line, exit 2)."""
+    show(ns, compute(ns))
     return 0
 
 
