@@ -171,3 +171,112 @@ def test_offline_html_replaces_the_cdn_icons():
     )
     out = drawing.offline_html(page)
     assert "http" not in out and "&#x25B6;" in out and "&#x25C0;" in out
+
+
+# -- optimize --plot / --animate ------------------------------------------------------------
+
+OPT_ENERGY = ["optimize", "--problem", "energy", "--T", "10", "--f-bw", "1", "--f-fw", "1/10"]
+OPT_ENERGY += ["--f-u", "5", "--L", "45", "--fast", "--quiet"]
+
+
+def _columns_stick(fig, prefix, n):
+    """Per block, the stick rectangles of one column (gid ``<prefix>stick-<i>``)."""
+    out = {}
+    for ax in fig.axes:
+        for coll in ax.collections:
+            gid = coll.get_gid() or ""
+            if gid.startswith(prefix + "stick-"):
+                i = int(gid.rsplit("-", 1)[1])
+                out[i] = sorted(
+                    (float(p.vertices[:, 0].min()), float(p.vertices[:, 0].max()))
+                    for p in coll.get_paths()
+                )
+    assert sorted(out) == list(range(n)), out
+    return out
+
+
+def _two_block_stick(segments, state0, f_fw, f_bw, periods):
+    """Each block's stuck pieces of a gait, simulated here from its segments alone."""
+    from wormsym.simulate import PiecewiseConstant, simulate
+
+    br = np.concatenate([[0.0], np.cumsum([d for d, _ in segments])])
+    f = PiecewiseConstant(tuple(br), tuple(float(v) for _, v in segments), True)
+    res = simulate((f_fw, f_bw), f, (0.0, 0.0, *state0), periods=periods)
+    assert res.t1 == pytest.approx(periods * br[-1])
+    want = {0: [], 1: []}
+    for pc in res.pieces:
+        for i in (0, 1):
+            if pc.regime[i] == 0 and pc.t1 > pc.t0:
+                w = want[i]
+                if w and abs(w[-1][1] - pc.t0) < 1e-12:
+                    w[-1] = (w[-1][0], pc.t1)
+                else:
+                    w.append((pc.t0, pc.t1))
+    return want
+
+
+def test_optimize_plot_puts_the_paper_class_beside_and_shades_the_simulators_sticks():
+    from wormsym.optimize import optimize
+
+    res = optimize("energy", T=10, f_bw=1, f_fw=0.1, f_u=5, L=45, fast=True)
+    assert res.paper_class is not None  # this point has a paper's class gait
+    heads = motion.optimize_motions(res)
+    assert [h.split(":")[0] for h, _ in heads] == ["returned gait (optimal)", "paper's class gait"]
+    fig = drawing.plot_motions(heads)
+    assert fig.get_size_inches()[0] == 12  # two columns
+    seen = 0
+    for prefix, g in (("", res.gait), ("c1-", res.paper_class)):
+        got = _columns_stick(fig, prefix, 2)
+        want = _two_block_stick(g.segments, g.state0, 0.1, 1.0, motion.OPTIMIZE_PERIODS)
+        for i in (0, 1):
+            assert len(got[i]) == len(want[i])
+            np.testing.assert_allclose(got[i], want[i], rtol=0, atol=1e-9)
+            seen += len(want[i])
+    assert seen >= 4
+    # the returned gait's excursion marks: E = L on the reported (last) period
+    texts = [t.get_text() for ax in fig.axes for t in ax.texts]
+    assert texts.count("E_0 = 45") == 2
+
+
+def test_optimize_model_plot_shades_the_exact_runs_sticks():
+    from wormsym.model.crawler import load_model
+    from wormsym.optimize.chain_search import solve_crawler
+
+    res = solve_crawler(load_model("three-piece"), "energy", 3, 4, n_random=0, budget=20)
+    [(head, m)] = motion.optimize_motions(res)
+    assert "three-piece" in head and res.run.periods == motion.OPTIMIZE_PERIODS
+    fig = drawing.plot_motions([(head, m)])
+    got = _stick_from_artists(fig, 3)
+    for i in range(3):
+        want = _simulators_stick(res.run, i)
+        assert len(got[i]) == len(want)
+        np.testing.assert_allclose(got[i], want, rtol=0, atol=1e-12)
+    assert any(got.values())
+
+
+@pytest.mark.slow
+def test_optimize_writes_plot_and_animation_files(tmp_path, capsys, few_frames):
+    from PIL import Image
+
+    svg, html = tmp_path / "o.svg", tmp_path / "o.html"
+    assert main([*OPT_ENERGY, "--plot", str(svg), "--animate", str(html)]) == 0
+    capsys.readouterr()
+    data = svg.read_bytes()
+    assert data.startswith(MAGIC["svg"]) and b'id="stick-0"' in data and b'id="c1-stick-1"' in data
+    page = html.read_text()
+    assert not re.search(r"https?://", page) and len(re.findall(r"data:image/png;base64,", page))
+    png, gif = tmp_path / "m.png", tmp_path / "m.gif"
+    argv = ["optimize", "--model", "three-piece", "--problem", "energy", "--L", "4", "--fast"]
+    assert main([*argv, "--quiet", "--plot", str(png), "--animate", str(gif)]) == 0
+    assert png.read_bytes().startswith(MAGIC["png"])
+    with Image.open(gif) as im:
+        assert im.format == "GIF" and im.n_frames == 6 * motion.OPTIMIZE_PERIODS
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.gif", "m.png", "o.html", "o.svg"]
+
+
+def test_optimize_output_errors_come_before_the_search(tmp_path, capsys):
+    rc = main([*OPT_ENERGY, "--plot", str(tmp_path / "no-such-dir" / "o.png")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "does not exist" in err
+    rc = main([*OPT_ENERGY, "--animate", str(tmp_path / "o.txt")])
+    assert rc == 2 and "suffix picks the format" in capsys.readouterr().err

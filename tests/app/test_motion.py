@@ -300,3 +300,23 @@ def test_simulate_without_pictures_does_not_import_matplotlib(tmp_path):
         )
         r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
         assert r.stdout.split()[-2:] == ["0", want], r.stderr
+
+
+def test_optimize_trajectory_is_the_returned_gait_over_its_periods(tmp_path, capsys):
+    """optimize --trajectory: rows at the events of the returned gait, 3 periods, E = L."""
+    out = tmp_path / "opt.csv"
+    argv = ["optimize", "--model", "three-piece", "--problem", "energy", "--L", "4", "--fast"]
+    assert main([*argv, "--json", "--trajectory", str(out)]) == 0
+    j = json.loads(capsys.readouterr().out)
+    with open(out, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    t = [float(r["t"]) for r in rows]
+    assert t[0] == 0 and t[-1] == pytest.approx(3 * j["T"], abs=1e-12)
+    for k in range(2):
+        d = [float(r[f"x_{k + 1}"]) - float(r[f"x_{k}"]) for r in rows]
+        assert min(d) > 0  # no blocks pass through each other
+        # every segment break of the gait is an event row
+        br = np.cumsum([s[0] for s in j["actuators"][k]["segments"]])
+        assert all(np.min(np.abs(np.array(t) - b)) < 1e-9 for b in br)
+        forces = {round(float(r[f"f_{k}"]), 9) for r in rows}
+        assert forces <= {round(f, 9) for _, f in j["actuators"][k]["segments"]}

@@ -392,3 +392,9 @@ def test_chunks_keep_every_worker_busy_and_optimize_points_alone():
     assert sweep._chunk(tasks[:3], 2) == 1 and sweep._chunk([], 2) == 1
     opt = [(i, sweep_verb("optimize"), ("--json",)) for i in range(1000)]
     assert sweep._chunk(opt, 2) == 1
+
+
+def test_sweep_optimize_refuses_the_model_path(tmp_path, capsys):
+    rc = main(["sweep", "optimize", "--model", "three-piece", "--out", str(tmp_path / "s.csv")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "--model is not swept" in err

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 
 def test_three_block_crawler_energy_reaches_its_floor():
     """Stretch: on the three-piece model the search finds a gait at the N-block floor."""
@@ -14,3 +16,132 @@ def test_three_block_crawler_energy_reaches_its_floor():
     assert all(abs(e - 4.0) <= 1e-9 * 4.0 for e in g.excursions)
     assert g.period_error <= 1e-9 and g.d_drift <= 1e-9
     assert abs(g.P_u - energy_floor_chain(m)) <= 1e-12
+
+
+def _backward_distance(r, i):
+    """How far block i slides backward over the period (from its modes and exact states)."""
+    total = 0
+    for m in r.modes(i):
+        if m["state"] == "backward":
+            (xa, _), (xb, _) = r.state_at(m["start"]), r.state_at(m["end"])
+            total += xa[i] - xb[i]
+    return total
+
+
+def test_the_energy_floors_identity_holds_exactly_on_a_periodic_model():
+    """The proof's step 4: sum_k A_k = X sum f_fw + sum (f_fw + f_bw) b_i, in exact arithmetic.
+
+    wave-5 is periodic in every excursion; inchworm too. No tolerance: Fractions.
+    """
+    from fractions import Fraction
+
+    from wormsym.model.crawler import load_model, simulate_model
+
+    for name in ("wave-5", "inchworm"):
+        m = load_model(name)
+        run = simulate_model(m)
+        r = run.result
+        assert run.periodic and r.period_error == 0
+        X = r.com_distance
+        assert all(d == X for d in r.block_displacement)  # step 1
+        b = [_backward_distance(r, i) for i in range(r.n)]
+        assert all(x >= 0 for x in b)
+        rhs = X * sum(Fraction(bl.f_fw) for bl in m.blocks) + sum(
+            (Fraction(bl.f_fw) + Fraction(bl.f_bw)) * bi for bl, bi in zip(m.blocks, b, strict=True)
+        )
+        assert sum(r.actuator_work) == rhs
+        T = Fraction(m.period)
+        floor = sum(Fraction(bl.f_fw) for bl in m.blocks) / (2 * T)
+        assert sum(r.actuator_work) / (2 * T * X) >= floor
+
+
+def test_the_floor_is_the_sum_of_forward_frictions_over_2T():
+    from wormsym.model.crawler import load_model
+    from wormsym.optimize.chain_search import energy_floor_chain
+
+    # three-piece: f_fw = 1/10, 1/10, 1/5 and T = 6 -> (2/5) / 12 = 1/30
+    assert energy_floor_chain(load_model("three-piece")) == 1 / 30
+    # the paper's worm: two blocks of f_fw = 1/10, T = 10 -> the paper's f_fw / T = 1/100
+    assert energy_floor_chain(load_model("paper")) == 0.01
+
+
+def test_solve_crawler_meets_the_floor_and_is_verified_exactly():
+    from fractions import Fraction
+
+    from wormsym.model.crawler import load_model
+    from wormsym.optimize.chain_search import solve_crawler
+    from wormsym.simulate.chain import simulate_chain
+
+    m = load_model("three-piece")
+    res = solve_crawler(m, "energy", [3, 2.5], 4, n_random=0, budget=20)
+    j = res.as_json()
+    assert j["status"] == "optimal" and j["bound"] == 1 / 30 and j["bound_reason"] is None
+    assert abs(j["value"] - 1 / 30) <= 1e-9 / 30 and j["gap"] <= 1e-9
+    assert [a["f_u"] for a in j["actuators"]] == [3, 2.5]
+    for a in j["actuators"]:
+        assert max(abs(f) for _, f in a["segments"]) <= a["f_u"]
+        assert set(a) >= {"segments", "E", "L", "f_u", "W", "blocks"}
+    # re-simulate the printed gait independently, in Fractions, from the JSON alone
+    T = Fraction(6)
+    forces = []
+    for a in j["actuators"]:
+        durs = [Fraction(d) for d, _ in a["segments"]]
+        br = [Fraction(0)]
+        for d in durs:
+            br.append(br[-1] + d)
+        assert br[-1] == T  # the durations sum to the period exactly
+        from wormsym.simulate.force import PiecewiseConstant
+
+        forces.append(
+            PiecewiseConstant(tuple(br), tuple(Fraction(f) for _, f in a["segments"]), True)
+        )
+    x0 = [Fraction(x) for x in j["x0"]]
+    v0 = [Fraction(v) for v in j["v0"]]
+    r = simulate_chain(m.blocks, forces, x0, v0, (Fraction(0), T), exact=True)
+    for k in range(2):
+        e = r.excursion_extrema(k)
+        assert abs(float(e["d_max"] - e["d_min"]) - 4) <= 4e-9
+        assert e["d_min"] > 0  # spaced: no blocks pass through each other
+    assert float(sum(r.actuator_work) / (2 * T * r.com_distance)) == j["P_u"]
+    assert j["crossing"] == []
+
+
+@pytest.mark.slow
+def test_speed_has_no_bound_for_three_blocks_and_the_paper_bound_for_two():
+    from wormsym.model.crawler import load_model
+    from wormsym.optimize.bounds import speed_bound_all
+    from wormsym.optimize.chain_search import solve_crawler
+
+    res = solve_crawler(load_model("three-piece"), "speed", 3, 4, n_random=0, budget=6)
+    assert res.bound is None and res.gap is None and res.status == "best_found"
+    assert "no upper bound on V is proved" in res.bound_reason
+    assert res.value > 0
+    res = solve_crawler(load_model("paper"), "speed", 5, 30, n_random=0, budget=6)
+    assert res.bound == speed_bound_all(10, 30, 1, 0.1, 5)
+    assert res.bound_reason is None and res.value <= res.bound
+    assert res.status == ("optimal" if res.gap <= 1e-9 else "best_found")
+
+
+def test_progress_says_infeasible_instead_of_numbers(capsys):
+    """A start that fails is 'infeasible', never 'V = -96053.3, P_u = inf'."""
+    from wormsym.model.crawler import load_model
+    from wormsym.optimize.chain_search import optimize_crawler
+
+    # L far beyond what f_u = 0.8 reaches in T = 20: every start fails
+    g = optimize_crawler(load_model("inchworm"), "energy", 0.8, 1e4, n_random=1, budget=10)
+    assert g is None
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err and all("infeasible" in line for line in err), err
+    assert not any("V =" in line or "P_u =" in line or "inf," in line for line in err), err
+
+
+def test_bounds_per_actuator_are_checked():
+    from wormsym.model.crawler import load_model
+    from wormsym.model.params import ParameterError
+    from wormsym.optimize.chain_search import solve_crawler
+
+    m = load_model("three-piece")
+    with pytest.raises(ParameterError, match="one per actuator"):
+        solve_crawler(m, "energy", [1, 2, 3], 4)
+    with pytest.raises(ParameterError, match="> 0"):
+        solve_crawler(m, "energy", 3, [4, -1])

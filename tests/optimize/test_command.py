@@ -152,3 +152,74 @@ def test_text_output_says_best_found_with_the_gap(capsys):
     assert rc == 0
     first = capsys.readouterr().out.splitlines()[0]
     assert first.startswith("best gait found, within ") and first.endswith("% of a proved bound")
+
+
+MODEL = ["optimize", "--model", "three-piece", "--problem", "energy", "--L", "4", "--fast"]
+
+
+def test_model_json_per_actuator_and_status(capsys):
+    assert main([*MODEL, "--json", "--f-u", "3,2.5"]) == 0
+    cap = capsys.readouterr()
+    assert cap.err == ""  # --json: no progress
+    j = json.loads(cap.out)
+    assert j["model"] == "three-piece" and j["N"] == 3 and j["exact"] is True
+    assert j["status"] == "optimal" and j["bound"] == 1 / 30 and j["bound_reason"] is None
+    assert [a["f_u"] for a in j["actuators"]] == [3.0, 2.5]
+    assert [a["L"] for a in j["actuators"]] == [4.0, 4.0]
+    for a in j["actuators"]:
+        assert abs(a["E"] - 4) <= 4e-9
+    # the bounds default to each actuator's largest |force| in the file (3 and 3)
+    assert main([*MODEL, "--json"]) == 0
+    assert [a["f_u"] for a in json.loads(capsys.readouterr().out)["actuators"]] == [3.0, 3.0]
+
+
+def test_model_progress_on_stderr_and_quiet(capsys):
+    assert main(MODEL) == 0
+    cap = capsys.readouterr()
+    lines = cap.err.strip().splitlines()
+    assert lines and all(
+        ln.startswith("wormsym optimize --model: energy start 1/1: ") for ln in lines
+    )
+    assert "admissible" in lines[-1]
+    assert cap.out.startswith("optimal: ")
+    assert "actuator 1 (blocks 1, 2): E = 4" in cap.out
+    assert main([*MODEL, "--quiet"]) == 0
+    assert capsys.readouterr().err == ""
+
+
+def test_model_without_a_bound_says_why(capsys):
+    argv = ["optimize", "--model", "three-piece", "--problem", "speed", "--L", "4", "--fast"]
+    assert main([*argv, "--json", "--budget", "3"]) == 0
+    j = json.loads(capsys.readouterr().out)
+    assert j["bound"] is None and j["gap"] is None and j["status"] == "best_found"
+    assert j["bound_reason"].startswith("no upper bound on V is proved")
+
+
+@pytest.mark.parametrize(
+    "extra, needle",
+    [
+        (["--T", "3"], "drop --T"),
+        (["--f-fw", "1/10", "--f-bw", "1"], "drop --f-bw --f-fw"),
+        (["--L", "4,5,6"], "one value or 2 (one per actuator)"),
+        (["--f-u", "-1"], "--f-u must be > 0"),
+        (["--segments", "1"], "--segments must be in [2, 40]"),
+        (["--starts", "2.5"], "--starts must be an integer"),
+        (["--excursion", "at-most"], "E_k = L_k only"),
+        (["--model", "no-such-model"], "no such file"),
+    ],
+)
+def test_model_bad_input_is_one_line(extra, needle, capsys):
+    assert main([*MODEL, *extra]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and needle in err, err
+    assert err.startswith("wormsym optimize: error: ")
+
+
+def test_model_options_need_model_and_constants_need_no_model(capsys):
+    assert main([*ENERGY, "--segments", "3"]) == 2
+    assert "--segments needs --model" in capsys.readouterr().err
+    assert main(["optimize", "--problem", "energy", "--L", "4"]) == 2
+    err = capsys.readouterr().err
+    assert "--T --f-bw --f-fw --f-u are required (or give --model FILE)" in err
+    assert main(["optimize", "--model", "three-piece", "--problem", "energy"]) == 2
+    assert "--model needs --L" in capsys.readouterr().err

@@ -11,7 +11,7 @@ file beside the output (:func:`wormsym.app.motion.write_atomic`).
 Artists the tests read back carry a ``gid``: ``stick-<i>`` (block ``i``'s stick
 intervals, one rectangle per interval), ``E-<k>`` (excursion ``k``'s extremes); in the
 side-by-side figure of :func:`plot_motions` (``optimize --plot``: the returned gait and
-the paper's class gait) column ``c > 0`` prefixes them with ``c<c>:``.
+the paper's class gait) column ``c > 0`` prefixes them with ``c<c>-``.
 """
 
 from __future__ import annotations
@@ -82,7 +82,7 @@ def plot_motions(motions: Sequence[tuple[str, Motion]], positions: str = "relati
     ----------
     motions : sequence of (str, Motion)
         A column heading (``""`` for none) and the motion. The artists of column ``c > 0``
-        carry the gids of :func:`plot_motion` prefixed with ``"c<c>:"`` (``c1:stick-0``).
+        carry the gids of :func:`plot_motion` prefixed with ``"c<c>-"`` (``c1-stick-0``).
     positions : {"relative", "absolute"}
         Positions relative to the centre of mass (default) or as simulated.
 
@@ -107,7 +107,7 @@ def plot_motions(motions: Sequence[tuple[str, Motion]], positions: str = "relati
         gridspec_kw={"height_ratios": [3, 3, 2.4, 3, 0.4 + 0.35 * n]},
     )
     for c, (heading, motion) in enumerate(motions):
-        _draw_column(list(axes[:, c]), motion, positions, "" if c == 0 else f"c{c}:", c == 0)
+        _draw_column(list(axes[:, c]), motion, positions, "" if c == 0 else f"c{c}-", c == 0)
         if heading:
             axes[0, c].set_title(heading, fontsize=9)
     fig.suptitle(motions[0][1].title, fontsize=9)  # the other columns: their headings

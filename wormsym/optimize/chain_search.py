@@ -558,7 +558,8 @@ def solve_crawler(
     if g is None:
         raise ParameterError(
             f"no admissible gait found for {model.name!r} with L = {_list(Ls)} and f_u = "
-            f"{_list(fu)} in {budget:g} s ({starts} starts, {K} segments per period): try "
+            f"{_list(fu)} in {budget:g} s ({starts} start{'s' if starts > 1 else ''}, {K} segments "
+            "per period): try "
             "more --starts, more --segments, a larger --budget, or another L"
         )
     gm = gait_as_model(model, g)

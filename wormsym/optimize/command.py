@@ -107,7 +107,8 @@ def optimize_result(ns: argparse.Namespace) -> tuple[OptimizeResult, dict[str, f
         raise ParameterError("--model is the N-block path (optimize_model)")
     given = ["--" + k for k in MODEL_SETTINGS if getattr(ns, k, None) is not None]
     if given:
-        raise ParameterError(f"{' '.join(given)} need --model (the N-block search)")
+        verb = "needs" if len(given) == 1 else "need"
+        raise ParameterError(f"{' '.join(given)} {verb} --model (the N-block search)")
     missing = _missing(ns, CONSTANTS)
     if missing:
         raise ParameterError(
