@@ -112,11 +112,11 @@ def test_speed_has_no_bound_for_three_blocks_and_the_paper_bound_for_two():
     from wormsym.optimize.bounds import speed_bound_all
     from wormsym.optimize.chain_search import solve_crawler
 
-    res = solve_crawler(load_model("three-piece"), "speed", 3, 4, n_random=0, budget=6)
+    res = solve_crawler(load_model("three-piece"), "speed", 3, 4, n_random=0, budget=60)
     assert res.bound is None and res.gap is None and res.status == "best_found"
     assert "no upper bound on V is proved" in res.bound_reason
     assert res.value > 0
-    res = solve_crawler(load_model("paper"), "speed", 5, 30, n_random=0, budget=6)
+    res = solve_crawler(load_model("paper"), "speed", 5, 30, n_random=0, budget=60)
     assert res.bound == speed_bound_all(10, 30, 1, 0.1, 5)
     assert res.bound_reason is None and res.value <= res.bound
     assert res.status == ("optimal" if res.gap <= 1e-9 else "best_found")

@@ -189,7 +189,7 @@ def test_model_progress_on_stderr_and_quiet(capsys):
 
 def test_model_without_a_bound_says_why(capsys):
     argv = ["optimize", "--model", "three-piece", "--problem", "speed", "--L", "4", "--fast"]
-    assert main([*argv, "--json", "--budget", "3"]) == 0
+    assert main([*argv, "--json"]) == 0  # --fast: two starts, bounded by their count
     j = json.loads(capsys.readouterr().out)
     assert j["bound"] is None and j["gap"] is None and j["status"] == "best_found"
     assert j["bound_reason"].startswith("no upper bound on V is proved")
