@@ -17,6 +17,9 @@ parts:
       - file: derivations/10-optimality
       - file: derivations/11-beyond-two-pieces
       - file: book/explore
+  - caption: Using wormsym
+    chapters:
+      - file: book/using
   - caption: Reference
     chapters:
       - file: book/cite
