@@ -128,7 +128,7 @@ def test_progress_says_infeasible_instead_of_numbers(capsys):
     from wormsym.optimize.chain_search import optimize_crawler
 
     # L far beyond what f_u = 0.8 reaches in T = 20: every start fails
-    g = optimize_crawler(load_model("inchworm"), "energy", 0.8, 1e4, n_random=1, budget=10)
+    g = optimize_crawler(load_model("inchworm"), "energy", 0.8, 1e4, n_random=1, budget=120)
     assert g is None
     err = capsys.readouterr().err.strip().splitlines()
     assert err and all("infeasible" in line for line in err), err

@@ -259,8 +259,14 @@ def optimize_crawler(
                 v = np.asarray(v) + np.asarray(r["dv"])
         return lp, np.concatenate([durs0, U0.ravel(), v])
 
+    done = 0
     for trial in multi_start(starts, setup, t0, budget):
+        done = trial.index + 1
         ev, x = trial.ev, trial.x
+        # SLSQP meets sum(durations) = T only to its tolerance (about 1e-8): the gait is
+        # measured over the period T itself, so scale the durations to it before the polish
+        x = x.copy()
+        x[:K] *= T / np.sum(x[:K])
         # Newton polish of the 3N - 2 equations in the velocities and 2 forces per actuator
         free = list(range(layout.vel_start, layout.vel_start + N))
         free += [K + k * K + j for k in range(nv) for j in range(2)][: 2 * N - 2]
@@ -292,6 +298,12 @@ def optimize_crawler(
         _say(progress, f"{head}: admissible, V = {g.V:.6g}, P_u = {g.P_u:.6g}, {took}")
         if best is None or (g.V > best.V if problem == "speed" else g.P_u < best.P_u):
             best = g
+    if done < len(starts):
+        _say(
+            progress,
+            f"{problem}: the time budget ({budget:.3g} s) ran out after {done} of "
+            f"{len(starts)} starts",
+        )
     return best
 
 
