@@ -16,6 +16,21 @@ def test_three_block_crawler_energy_reaches_its_floor():
     assert all(abs(e - 4.0) <= 1e-9 * 4.0 for e in g.excursions)
     assert g.period_error <= 1e-9 and g.d_drift <= 1e-9
     assert abs(g.P_u - energy_floor_chain(m)) <= 1e-12
+    # measured over the period itself (SLSQP alone meets the sum only to about 1e-8)
+    assert abs(sum(g.durations) - 6) <= 1e-13
+
+
+@pytest.mark.slow
+def test_a_speed_gait_with_sticking_blocks_verifies_exactly():
+    """The inchworm's speed gait (each block sticks in turn) passes the exact checks."""
+    from wormsym.model.crawler import load_model
+    from wormsym.optimize.chain_search import solve_crawler
+
+    res = solve_crawler(load_model("inchworm"), "speed", 0.8, 4, n_random=0, budget=120)
+    j = res.as_json()
+    assert j["period_error"] <= 1e-9 and j["d_drift"] <= 1e-9 * 4
+    assert abs(j["actuators"][0]["E"] - 4) <= 4e-9 and j["V"] > 0
+    assert j["bound"] is None and "f_u >= f_bw" in j["bound_reason"]
 
 
 def _backward_distance(r, i):
@@ -128,7 +143,7 @@ def test_progress_says_infeasible_instead_of_numbers(capsys):
     from wormsym.optimize.chain_search import optimize_crawler
 
     # L far beyond what f_u = 0.8 reaches in T = 20: every start fails
-    g = optimize_crawler(load_model("inchworm"), "energy", 0.8, 1e4, n_random=1, budget=120)
+    g = optimize_crawler(load_model("inchworm"), "energy", 0.8, 1e4, n_random=0, budget=120)
     assert g is None
     err = capsys.readouterr().err.strip().splitlines()
     assert err and all("infeasible" in line for line in err), err

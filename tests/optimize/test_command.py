@@ -187,6 +187,7 @@ def test_model_progress_on_stderr_and_quiet(capsys):
     assert capsys.readouterr().err == ""
 
 
+@pytest.mark.slow
 def test_model_without_a_bound_says_why(capsys):
     argv = ["optimize", "--model", "three-piece", "--problem", "speed", "--L", "4", "--fast"]
     assert main([*argv, "--json"]) == 0  # --fast: two starts, bounded by their count
