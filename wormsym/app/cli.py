@@ -621,7 +621,11 @@ def build_parser() -> argparse.ArgumentParser:
     from wormsym.optimize.command import add_parser as add_optimize
 
     op = add_optimize(sub)
-    add_motion_options(op)  # the returned gait's pictures and table (the paper's beside it)
+    add_motion_options(  # the returned gait's pictures and table (the paper's beside it)
+        op,
+        plot_help="; the returned gait over its 3 verified periods, the best gait of the "
+        "paper's class beside it where there is one",
+    )
     op.set_defaults(func=cmd_optimize)
     sw = sub.add_parser(
         "sweep",

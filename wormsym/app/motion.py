@@ -578,14 +578,17 @@ def write_atomic(path: str | os.PathLike[str], write: Callable[[str], object]) -
 # -- the command line's options (``wormsym simulate``) ---------------------------------------
 
 
-def add_motion_options(parser) -> None:
-    """Add ``--plot``, ``--positions``, ``--animate``, ``--trajectory``, ``--dt`` to a verb."""
+def add_motion_options(parser, plot_help: str = "") -> None:
+    """Add ``--plot``, ``--positions``, ``--animate``, ``--trajectory``, ``--dt`` to a verb.
+
+    ``plot_help`` is added to the help of ``--plot`` (what the verb draws besides).
+    """
     g = parser.add_argument_group("pictures and tables of the motion")
     g.add_argument(
         "--plot",
         metavar="FILE",
         help="draw the simulated motion (positions, velocities, forces, excursions with their "
-        "extremes and E, stick intervals) to FILE: .png, .svg or .pdf",
+        "extremes and E, stick intervals) to FILE: .png, .svg or .pdf" + plot_help,
     )
     g.add_argument(
         "--positions",

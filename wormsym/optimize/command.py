@@ -71,7 +71,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
         elif name == "L":
             extra = "; with --model one for all actuators or a list X,Y,..."
         elif name in MODEL_REPLACES:
-            extra = " (not with --model: from the file)"
+            extra = " (with --model: from the file instead)"
         o.add_argument("--" + name.replace("_", "-"), dest=name, metavar="X", help=text + extra)
     o.add_argument(
         "--model",
