@@ -358,6 +358,11 @@ def test_the_using_pages_two_animations_play_offline(tmp_path):
     errors = [o for c in nb["cells"] for o in c.get("outputs", []) if o["output_type"] == "error"]
     streams = [o for c in nb["cells"] for o in c.get("outputs", []) if o.get("name") == "stderr"]
     assert not errors and not streams, (errors, streams)
+    pictures = [
+        o for c in nb["cells"] for o in c.get("outputs", []) if "image/png" in o.get("data", {})
+    ]
+    # simulate --plot, optimize --plot, the sweep's map, MuJoCo against wormsym, --model
+    assert len(pictures) == 5
     anims = [
         "".join(o["data"]["text/html"])
         for c in nb["cells"]
