@@ -5,7 +5,9 @@ write: the simulated span of either route of ``simulate`` -- the two-block desig
 (:class:`wormsym.design.GaitRun`) and the N-block models
 (:class:`wormsym.model.crawler.CrawlerRun`, every simulated period) -- as event times,
 a state sampler, the actuator forces, each block's stick intervals and each
-excursion's extremes over the reported period. Everything comes from the simulator's
+excursion's extremes over the reported period; ``wormsym optimize --plot / --animate /
+--trajectory`` draw the returned gait the same way (:func:`optimize_motions`: three exactly
+simulated periods, the paper's class gait beside it). Everything comes from the simulator's
 own pieces of motion; nothing is recomputed. No matplotlib here (see
 :mod:`wormsym.app.drawing`).
 
