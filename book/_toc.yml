@@ -17,6 +17,15 @@ parts:
       - file: derivations/10-optimality
       - file: derivations/11-beyond-two-pieces
       - file: book/explore
+  - caption: Using wormsym
+    chapters:
+      - file: book/guide/evaluate
+      - file: book/guide/crawlers
+      - file: book/guide/optimize
+      - file: book/guide/export
+      - file: book/guide/sweeps-and-engines
+      - file: book/guide/building
+      - file: book/guide/reference
   - caption: Reference
     chapters:
       - file: book/cite
