@@ -458,23 +458,23 @@ def test_cli_model_method_ivp_bad_options(args, msg, capsys):
     assert err.startswith("wormsym simulate: error: ") and msg in err, err
 
 
-def test_readme_evaluate_example_is_the_output(capsys):
-    """The README's `evaluate` example is attainable, and its printed lines are the output."""
+def test_guide_evaluate_example_is_the_output(capsys):
+    """The evaluate guide's example is attainable, and its printed lines are the output."""
     import re
     from pathlib import Path
 
-    readme = (Path(__file__).parents[2] / "README.md").read_text()
+    readme = (Path(__file__).parents[2] / "book" / "guide" / "evaluate.md").read_text()
     cmd = re.search(r"wormsym evaluate (--T .*?) \[--json\]", readme, re.S).group(1)
     argv = cmd.replace("\\\n", " ").split()
     assert argv == ARGS_ATTAINABLE
-    shown = re.search(r"the gait exists, and `evaluate` prints\n\n```\n(.*?)```", readme, re.S)
+    shown = re.search(r"the gait exists, and `evaluate` prints\n\n```text\n(.*?)```", readme, re.S)
     assert main(["evaluate", *argv]) == 0
     out, err = capsys.readouterr()
     assert err == ""
     lines = [x for x in shown.group(1).splitlines() if x != "..."]
     assert len(lines) >= 10 and all(x in out.splitlines() for x in lines), lines
-    # and the unattainable variant's warning, as the README shows it (one line there)
-    warned = re.search(r"says so on stderr,\n\n```\n(.*?)```", readme, re.S).group(1)
+    # and the unattainable variant's warning, as the guide shows it (one line there)
+    warned = re.search(r"says so on stderr,\n\n```text\n(.*?)```", readme, re.S).group(1)
     assert main(["evaluate", *ARGS]) == 0
     assert capsys.readouterr().err.split() == warned.split()
 

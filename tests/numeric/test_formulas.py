@@ -260,12 +260,12 @@ def test_huge_scales_give_finite_values_or_name_the_overflow():
         numeric.V_max(**big, invalid="nan")
 
 
-def test_readme_json_key_list_is_the_output():
-    """The README's list of `evaluate --json` keys is exactly what the output has."""
-    readme = (Path(__file__).parents[2] / "README.md").read_text()
+def test_guide_json_key_list_is_the_output():
+    """The evaluate guide's list of `evaluate --json` keys is exactly what the output has."""
+    readme = (Path(__file__).parents[2] / "book" / "guide" / "evaluate.md").read_text()
     intro = r"`--json`\s+prints\s+one\s+JSON\s+object\s+with\s+the\s+keys\s"
     m = re.search(intro + r"(.*?)\.\s", readme, re.S)
-    assert m, "README: the evaluate --json key list is missing"
+    assert m, "book/guide/evaluate.md: the evaluate --json key list is missing"
     listed = re.findall(r"`([A-Za-z_0-9]+)`", m.group(1))
     assert listed == list(numeric.evaluate_point(**KW))
 

@@ -109,8 +109,9 @@ def test_cli_json_and_errors(capsys):
 def test_words_follow_the_status(capsys):
     """'global optimum' and 'certified' are never said of a search (issue: the words).
 
-    The CLI's help, the README, chapter 10 and the optimize modules' docstrings may say
-    "optimal" only of a status or of a closed gap; the speed answers are best gaits found.
+    The CLI's help, the README, the book's guides, chapter 10 and the optimize modules'
+    docstrings may say "optimal" only of a status or of a closed gap; the speed answers are
+    best gaits found.
     """
     import re
     from pathlib import Path
@@ -119,6 +120,9 @@ def test_words_follow_the_status(capsys):
     assert main(["optimize", "--help"]) == 0
     texts = {"optimize --help": capsys.readouterr().out}
     texts["README.md"] = (root / "README.md").read_text()
+    for f in sorted((root / "book" / "guide").glob("*.md")):
+        texts[f"book/guide/{f.name}"] = f.read_text()
+    assert "book/guide/optimize.md" in texts
     texts["chapter 10"] = (root / "derivations" / "10-optimality.md").read_text()
     for f in sorted((root / "wormsym" / "optimize").glob("*.py")):
         texts[f.name] = f.read_text()

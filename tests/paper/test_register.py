@@ -98,23 +98,25 @@ def test_register_table_lists_every_label_of_the_paper():
     assert [lb for lb in column if not lb.startswith("unlabelled:")] == source_labels
 
 
-def _readme_findings() -> str:
-    text = (ROOT / "README.md").read_text()
+def _guide_findings() -> str:
+    """The Findings section of the reference guide (``book/guide/reference.md``)."""
+    text = (ROOT / "book" / "guide" / "reference.md").read_text()
     start = text.index("## Findings")
-    return text[start : text.index("\n## ", start + 1)]
+    end = text.find("\n## ", start + 1)
+    return text[start : end if end >= 0 else len(text)]
 
 
-def test_readme_findings_table_is_the_registers_errata():
-    """Every erratum of the register, and nothing else, is a row of the README's table;
-    the counts the README states are the register's."""
-    sec = _readme_findings()
+def test_guide_findings_table_is_the_registers_errata():
+    """Every erratum of the register, and nothing else, is a row of the reference guide's
+    table; the counts the guide states are the register's."""
+    sec = _guide_findings()
     rows = [ln for ln in sec.splitlines() if ln.startswith("| `")]
     labels = [lb for ln in rows for lb in re.findall(r"`([^`]+)`", ln.split("|")[1])]
     errata = [e.label for e in register.entries() if e.status == "erratum"]
     assert labels == errata
     n = register.counts()
     stated = re.search(r"(\d+) entries: (\d+) agree, (\d+) errata, (\d+) definitions", sec)
-    assert stated, "the README's Findings section states the register's counts"
+    assert stated, "the guide's Findings section states the register's counts"
     assert tuple(int(x) for x in stated.groups()) == (
         len(register.entries()),
         n["agrees"],
