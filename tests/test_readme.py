@@ -191,21 +191,48 @@ def test_readme_has_five_examples():
     assert len(_examples()) == 5
 
 
-def _shown_in(shown: str, lines: list[str]) -> bool:
-    """A shown line is a line of the output; ending in `` ...``, the start of one."""
-    if shown.endswith(" ..."):
-        return any(ln.startswith(shown[:-4]) for ln in lines)
-    return shown in lines
+def _line_matches(shown: str, line: str) -> bool:
+    """A shown line is the output's line; ending in `` ...``, the start of it."""
+    return line.startswith(shown[:-4]) if shown.endswith(" ...") else line == shown
+
+
+def missing_runs(shown: list[str], out: list[str]) -> list[list[str]]:
+    """The runs of ``shown`` (split at ``...`` lines) that are not consecutive lines of
+    ``out``, each after the one before."""
+    runs, run = [], []
+    for ln in [*shown, "..."]:
+        if ln == "...":
+            runs += [run] if run else []
+            run = []
+        else:
+            run.append(ln)
+    missing, at = [], 0
+    for run in runs:
+        for k in range(at, len(out) - len(run) + 1):
+            if all(_line_matches(s, o) for s, o in zip(run, out[k : k + len(run)], strict=True)):
+                at = k + len(run)
+                break
+        else:
+            missing.append(run)
+    return missing
 
 
 @pytest.mark.parametrize("argv,shown", _examples(), ids=[" ".join(a[:2]) for a, _ in _examples()])
 def test_readme_example_is_the_output(argv, shown, capsys):
+    """Each example's shown lines are the output's, in order; ``...`` marks a cut."""
     assert main(argv) == 0
     out = capsys.readouterr().out.splitlines()
-    kept = [ln for ln in shown if ln != "..."]
-    assert len(kept) >= 4, shown
-    missing = [ln for ln in kept if not _shown_in(ln, out)]
-    assert missing == [], (argv, missing)
+    assert len([ln for ln in shown if ln != "..."]) >= 4, shown
+    assert missing_runs(shown, out) == [], argv
+
+
+def test_trimmed_output_check_can_fail():
+    out = ["a 1", "b 2", "c 3", "d 4"]
+    assert missing_runs(["a 1", "b 2", "...", "d 4"], out) == []
+    assert missing_runs(["a ...", "...", "c 3", "d 4"], out) == []
+    assert missing_runs(["a 1", "c 3"], out) == [["a 1", "c 3"]]  # a cut not marked
+    assert missing_runs(["c 3", "...", "a 1"], out) == [["a 1"]]  # out of order
+    assert missing_runs(["b 3"], out) == [["b 3"]]
 
 
 def test_readme_performance_table_names_its_bench():
