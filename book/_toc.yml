@@ -19,7 +19,14 @@ parts:
       - file: book/explore
   - caption: Using wormsym
     chapters:
+      - file: book/guide/evaluate
+      - file: book/guide/crawlers
+      - file: book/guide/optimize
+      - file: book/guide/export
+      - file: book/guide/sweeps-and-engines
       - file: book/using
+      - file: book/guide/building
+      - file: book/guide/reference
   - caption: Reference
     chapters:
       - file: book/cite
