@@ -32,7 +32,7 @@ import numpy as np
 
 from wormsym.simulate import PiecewiseConstant, simulate_chain
 from wormsym.simulate.chain import Block
-from wormsym.simulate.force import as_profile
+from wormsym.model.force import as_profile
 from wormsym.simulate.ivp import integrate_chain
 
 N, T = 10, 10.0

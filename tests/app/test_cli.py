@@ -10,6 +10,7 @@ import pytest
 
 from wormsym.app.cli import main
 from wormsym.model import crawler
+from wormsym.simulate import crawler as runner
 
 ARGS = [
     "--T",
@@ -426,7 +427,7 @@ def test_cli_model_method_ivp(capsys):
     assert rc == 0, err
     rep = json.loads(out)
     assert rep["method"] == "ivp" and rep["exact"] is False and rep["N"] == 2
-    assert list(rep) == list(crawler.report_keys())
+    assert list(rep) == list(runner.report_keys())
     # the inchworm's closed form: block 1 slides 4/5 push for 1 s against f_fw = 1/10 --
     # a = 7/10, then decelerates at 1/10: travel 7/20 + 49/20 = 2.8 per block per period
     assert rep["block_displacement"] == pytest.approx([2.8, 2.8], rel=1e-9)

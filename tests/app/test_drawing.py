@@ -8,6 +8,7 @@ import pytest
 from wormsym.app import drawing, motion
 from wormsym.app.cli import main
 from wormsym.model import crawler
+from wormsym.simulate import crawler as runner
 
 TWO_BLOCK = [
     "--T", "10", "--f-bw", "1", "--f-fw", "1/10", "--f-u", "5", "--L", "28",
@@ -49,7 +50,7 @@ def _simulators_stick(run, i):
 
 @pytest.mark.parametrize("name, periods", [("three-piece", 3), ("wave-5", None), ("inchworm", 2)])
 def test_stick_shading_is_the_simulators_stick_intervals(name, periods):
-    run = crawler.simulate_model(crawler.load_model(name), periods=periods)
+    run = runner.simulate_model(crawler.load_model(name), periods=periods)
     fig = drawing.plot_motion(motion.from_crawler_run(run))
     got = _stick_from_artists(fig, run.result.n)
     some = False
@@ -73,7 +74,7 @@ def test_stick_shading_is_the_simulators_stick_intervals(name, periods):
 
 
 def test_the_figure_has_labels_and_says_units_once():
-    run = crawler.simulate_model(crawler.load_model("inchworm"))
+    run = runner.simulate_model(crawler.load_model("inchworm"))
     fig = drawing.plot_motion(motion.from_crawler_run(run), positions="absolute")
     assert all(ax.get_ylabel() for ax in fig.axes)
     assert fig.axes[-1].get_xlabel() == "time t"

@@ -16,6 +16,7 @@ from wormsym.app import motion
 from wormsym.app.cli import main
 from wormsym.model import crawler
 from wormsym.model.params import ParameterError
+from wormsym.simulate import crawler as runner
 
 ROOT = Path(__file__).resolve().parents[2]
 TWO_BLOCK = [
@@ -52,7 +53,7 @@ def _rows(path):
 
 
 def test_motion_of_a_model_is_the_simulators_every_period():
-    run = crawler.simulate_model(crawler.load_model("three-piece"), periods=3)
+    run = runner.simulate_model(crawler.load_model("three-piece"), periods=3)
     m = motion.from_crawler_run(run)
     assert m.n == 3 and m.periods == 3 and m.t_start == 0 and m.t_end == 18
     assert m.report_start == 12
@@ -105,7 +106,7 @@ def test_trajectory_rows_at_every_event(tmp_path, capsys):
     assert rc == 0, err
     head, rows = _rows(out)
     assert head == ["t", "x_0", "x_1", "v_0", "v_1", "f_0", "stuck_0", "stuck_1"]
-    run = crawler.simulate_model(crawler.load_model("inchworm"))
+    run = runner.simulate_model(crawler.load_model("inchworm"))
     r = run.result
     events = sorted({float(t) for tr in r.tracks for t in tr.t0} | {float(r.t_end)})
     np.testing.assert_array_equal(rows[:, 0], events)
@@ -274,14 +275,14 @@ def test_crossing_and_drift_are_said_on_stderr_and_flagged_in_the_json(tmp_path,
 def test_a_settling_transient_is_not_drift():
     m = crawler.load_model("inchworm")
     m = crawler.Crawler(m.name, m.period, m.blocks, m.actuators, m.x0, (0, Fraction(1, 2)))
-    run = crawler.simulate_model(m, periods=2)
+    run = runner.simulate_model(m, periods=2)
     (xa, _), (xb, _) = run.history[0].initial_state, run.history[0].final_state
     assert (xb[1] - xb[0]) != (xa[1] - xa[0])  # the first period changes d_0 ...
-    assert crawler.drifting(run.history) == ()  # ... the second does not: no drift
+    assert runner.drifting(run.history) == ()  # ... the second does not: no drift
     # the same rule flags a repeated change (three-piece: d_0 grows each period)
-    run = crawler.simulate_model(crawler.load_model("three-piece"), periods=6)
-    assert crawler.drifting(run.history) == (0, 1)
-    assert crawler.drifting(run.history[:1]) == ()  # one period: nothing to compare
+    run = runner.simulate_model(crawler.load_model("three-piece"), periods=6)
+    assert runner.drifting(run.history) == (0, 1)
+    assert runner.drifting(run.history[:1]) == ()  # one period: nothing to compare
 
 
 def test_simulate_without_pictures_does_not_import_matplotlib(tmp_path):

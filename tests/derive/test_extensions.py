@@ -151,20 +151,3 @@ def test_periodic_tmax_repeats_d_exactly(mass2):
     assert x[0] == x[1] and x[0] > 0  # from x = (0, 0): equal advance, d repeats
     # and the closed forms still give the motion's values
     assert sp.nsimplify(ext.derive().X.subs(pt)) == sp.Rational(X.numerator, X.denominator)
-    r = ext.simulate_design_exact(_point(mass2, tm))
-    assert r.period_error == 0
-
-
-@pytest.mark.slow
-def test_mass_ratio_sweep_with_and_without_periodic_d():
-    plain = ext.mass_ratio_sweep([0.8, 1.3, 2.0])
-    tuned = ext.mass_ratio_sweep([0.8, 1.3, 2.0], periodic_d=True)
-    assert [r.conditions_hold for r in plain] == [True, True, False]
-    for r in plain[:2]:
-        assert r.relative_error < 1e-12 and r.period_error > 0.1  # as designed: d drifts
-    for r in tuned[:2]:
-        assert r.tuned and r.conditions_hold
-        assert r.period_error < 1e-12 and r.relative_error < 1e-12
-    assert not tuned[2].tuned and tuned[2].Tmax == 2.0  # none found: the point's T_max kept
-    with pytest.raises(ext.ParameterError, match="no T_max in"):
-        ext.periodic_tmax([float(v) for v in _point(2)])

@@ -12,8 +12,6 @@ from fractions import Fraction
 
 import pytest
 import sympy as sp
-from hypothesis import given
-from hypothesis import strategies as st
 
 from wormsym.derive import wave
 from wormsym.model.params import ParameterError
@@ -27,7 +25,7 @@ def zero(e):
 
 
 @pytest.mark.parametrize("n", [2, 3, *(pytest.param(n, marks=pytest.mark.slow) for n in (4, 5, 6))])
-def test_closed_forms_by_hand_and_by_simulation(n):
+def test_closed_forms_by_hand(n):
     d = wave.derive(n)
     a = A / (n - 1)
     assert zero(d.X - (A - f_fw) * tau**2 / (2 * m) * (A + a) / (a + f_fw))
@@ -35,29 +33,6 @@ def test_closed_forms_by_hand_and_by_simulation(n):
     assert zero(d.work_per_distance - n * f_fw)
     assert len(d.E) == n - 1 and all(zero(e - d.E[0]) for e in d.E)  # shifted motions
     assert not d.failed_conditions()
-    c = wave.compare(n)
-    assert c.periodic and c.period_error == 0
-    assert c.equal, (c.closed, c.simulated)
-    assert c.closed["X"] > 0 and c.closed["E"][0] > 0
-
-
-@pytest.mark.slow
-@given(
-    push=st.fractions(F(1, 2), F(9, 10), max_denominator=50),
-    slot=st.fractions(F(1, 2), F(2), max_denominator=16),
-    mass=st.fractions(F(1, 2), F(2), max_denominator=16),
-    ff=st.fractions(F(1, 20), F(3, 20), max_denominator=40),
-)
-def test_three_blocks_at_random_points_in_the_region(push, slot, mass, ff):
-    """Wherever the derivation's conditions hold, closed forms = exact simulation."""
-    pt = wave.WavePoint(mass=mass, f_fw=ff, f_bw=F(1), push=push, slot=slot)
-    d = wave.derive(3)
-    if d.failed_conditions(pt):
-        with pytest.raises(ParameterError, match="does not occur"):
-            d.at(pt)
-        return
-    c = wave.compare(3, pt)
-    assert c.periodic and c.equal, (pt, c.closed, c.simulated)
 
 
 def test_outside_the_region_is_refused():

@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 
 from wormsym.model import crawler, waves
 from wormsym.model.params import ParameterError
+from wormsym.simulate import crawler as runner
 
 F = Fraction
 
@@ -38,7 +39,7 @@ def test_block_forces_are_one_profile_shifted(n):
 
 @pytest.mark.parametrize("n", range(2, 7))
 def test_block_wave_is_periodic_with_equal_excursions(n):
-    run = crawler.simulate_model(waves.block_wave(n))
+    run = runner.simulate_model(waves.block_wave(n))
     r = run.result
     assert run.periodic and r.period_error == 0  # exact arithmetic
     disp = r.block_displacement
@@ -64,7 +65,7 @@ def test_block_wave_energy_floor_on_random_points(n, ff, ratio, push_rel, slot, 
     if push <= ff:
         push = ff * F(11, 10)
         fb = max(fb, push / (n - 1))
-    run = crawler.simulate_model(waves.block_wave(n, push, slot, mass, ff, fb))
+    run = runner.simulate_model(waves.block_wave(n, push, slot, mass, ff, fb))
     r = run.result
     assert run.periodic and r.period_error == 0
     assert r.com_distance > 0
@@ -72,7 +73,7 @@ def test_block_wave_energy_floor_on_random_points(n, ff, ratio, push_rel, slot, 
 
 
 def test_push_below_forward_friction_moves_nothing():
-    r = crawler.simulate_model(waves.block_wave(3, push=F(1, 10))).result
+    r = runner.simulate_model(waves.block_wave(3, push=F(1, 10))).result
     assert r.com_distance == 0 and all(w == 0 for w in r.actuator_work)
 
 
@@ -88,7 +89,7 @@ def test_actuator_wave_moves_blocks_unequally(n):
     prof = [v for _, v in m.actuators[0].segments]
     for k, a in enumerate(m.actuators):
         assert [v for _, v in a.segments] == [prof[(s - k) % 4] for s in range(4)]
-    r = crawler.simulate_model(m, periods=3).result
+    r = runner.simulate_model(m, periods=3).result
     disp = r.block_displacement
     assert len(set(disp)) > 1  # unequal distances
     assert r.period_error > 0

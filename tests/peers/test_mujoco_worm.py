@@ -72,6 +72,7 @@ def test_exported_model_loads_and_runs_one_period(name, tmp_path, capsys):
     from wormsym.app.cli import main
     from wormsym.model import crawler
     from wormsym.peers.mujoco_worm import drive_chain
+    from wormsym.simulate import crawler as runner
 
     out = tmp_path / f"{name}.xml"
     assert main(["export-model", "--model", name, "--mjcf", str(out)]) == 0
@@ -89,7 +90,7 @@ def test_exported_model_loads_and_runs_one_period(name, tmp_path, capsys):
     assert q.shape == (int(round(float(m.period) / mj.opt.timestep)) + 1, m.n)
     # one period against the exact simulator: MuJoCo's soft, symmetric-bound friction
     # (rewritten each step) lands within 1 % of every block's displacement and of X
-    exact = crawler.simulate_model(m, periods=1).result
+    exact = runner.simulate_model(m, periods=1).result
     disp = q[-1] - q[0]
     want = np.array([float(c) for c in exact.block_displacement])
     np.testing.assert_allclose(disp, want, rtol=1e-2, atol=1e-2 * np.abs(want).max())

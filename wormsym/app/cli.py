@@ -276,13 +276,14 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
     dt = motion.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
     if ns.model is not None:
         from wormsym.model import crawler
+        from wormsym.simulate import crawler as runner
 
         crawler.model_cli_options(ns, given)
         rtol = _rtol(ns)
-        mrun = crawler.simulate_model(
+        mrun = runner.simulate_model(
             crawler.load_model(ns.model), ns.periods, not ns.float, method=ns.method, rtol=rtol
         )
-        print(crawler.render_run(mrun, ns.json))
+        print(runner.render_run(mrun, ns.json))
         for line in mrun.warnings():
             print(f"wormsym simulate: warning: {line}", file=sys.stderr)
         motion.write_motion_outputs(ns, lambda: motion.from_crawler_run(mrun), dt)

@@ -3,7 +3,7 @@
 :class:`Motion` is what ``wormsym simulate --plot / --animate / --trajectory`` draw and
 write: the simulated span of either route of ``simulate`` -- the two-block designs
 (:class:`wormsym.design.GaitRun`) and the N-block models
-(:class:`wormsym.model.crawler.CrawlerRun`, every simulated period) -- as event times,
+(:class:`wormsym.simulate.crawler.CrawlerRun`, every simulated period) -- as event times,
 a state sampler, the actuator forces, each block's stick intervals and each
 excursion's extremes over the reported period. Everything comes from the simulator's
 own pieces of motion; nothing is recomputed. No matplotlib here (see
@@ -213,7 +213,7 @@ def _stretch_sampler(results: Sequence) -> Callable:
 
 
 def from_crawler_run(run) -> Motion:
-    """The motion of every simulated period of a :class:`~wormsym.model.crawler.CrawlerRun`."""
+    """The motion of every simulated period of a :class:`~wormsym.simulate.crawler.CrawlerRun`."""
     history = list(run.history) or [run.result]
     n = run.result.n
     if run.method == "ivp":

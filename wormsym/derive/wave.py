@@ -13,8 +13,9 @@ tau``, the event times, the closed forms of ``X``, ``V``, the work of every actu
 every excursion ``E_k``, and the conditions under which that mode sequence is the
 motion. The periodic initial velocities are solved from the periodicity residuals
 (each is linear in its own unknown, since every block comes to rest once per period).
-Nothing here uses the two-block derivation or the simulator; :func:`compare` checks
-the closed forms against the exact simulation of the same model.
+Nothing here uses the two-block derivation or the simulator;
+``wormsym.paper.beyond.compare_wave`` checks the closed forms against the exact
+simulation of the same model.
 """
 
 from __future__ import annotations
@@ -28,15 +29,13 @@ import sympy as sp
 from wormsym.derive import schedule as S  # noqa: N812
 from wormsym.derive.extensions import Extension
 from wormsym.model.params import ParameterError
-from wormsym.model.waves import PAPER_FRICTION, block_wave, block_wave_levels
+from wormsym.model.waves import PAPER_FRICTION, block_wave_levels
 
 __all__ = [
     "PARAMETERS",
     "WavePoint",
     "WaveDerivation",
     "derive",
-    "compare",
-    "WaveCheck",
     "entries",
 ]
 
@@ -184,89 +183,9 @@ def derive(n: int, point: WavePoint | None = None) -> WaveDerivation:
     )
 
 
-@dataclass(frozen=True)
-class WaveCheck:
-    """Closed forms against exact simulation at one point (all entries exact).
-
-    ``closed`` and ``simulated`` are dicts with ``X, W, work, E`` (``work`` and ``E``
-    tuples); ``equal`` is computed from them; ``periodic`` and ``period_error`` are the
-    simulation's; ``periods`` is how many periods it ran before the motion repeated;
-    ``work_positive`` is the simulated positive work of every actuator (no closed form)
-    and ``d_min`` the simulated minimum of every ``d_k`` (with ``E``, the range).
-    """
-
-    n: int
-    point: WavePoint
-    closed: dict
-    simulated: dict
-    periodic: bool
-    period_error: Fraction
-    periods: int
-    work_positive: tuple[Fraction, ...] = ()
-    d_min: tuple[Fraction, ...] = ()
-    result: object = None  #: the simulated period (a ChainResult)
-
-    @property
-    def bands(self) -> tuple[tuple[Fraction, Fraction], ...]:
-        """Per ``d_k``: ``(simulated min, simulated min + derived E_k)``.
-
-        The derivation fixes ``x_i(0) = i`` on the periodic orbit and the simulation
-        starts from rest, so the two ``d_k`` differ by a constant; their ranges compare.
-        """
-        return tuple(
-            (lo, lo + Fraction(str(e))) for lo, e in zip(self.d_min, self.closed["E"], strict=True)
-        )
-
-    @property
-    def equal(self) -> bool:
-        """Every closed-form value equals the simulated one exactly."""
-        return all(
-            tuple(sp.Rational(v) for v in _tup(self.closed[k]))
-            == tuple(sp.Rational(v) for v in _tup(self.simulated[k]))
-            for k in ("X", "W", "work", "E")
-        )
-
-
-def _tup(v):
-    return v if isinstance(v, tuple) else (v,)
-
-
-def compare(n: int, point: WavePoint | None = None) -> WaveCheck:
-    """The closed forms of :func:`derive` against the exact simulation of the same model.
-
-    The model is :func:`wormsym.model.waves.block_wave` at ``point``, simulated in rational
-    arithmetic (:func:`wormsym.model.crawler.simulate_model`) until the motion repeats.
-    """
-    from wormsym.model.crawler import simulate_model
-
-    pt = point or WavePoint()
-    closed = derive(n, pt).at(pt)
-    run = simulate_model(block_wave(n, pt.push, pt.slot, pt.mass, pt.f_fw, pt.f_bw))
-    r = run.result
-    ext = [r.excursion_extrema(k) for k in range(n - 1)]
-    sim = {
-        "X": r.com_distance,
-        "W": sum(r.actuator_work, Fraction(0)),
-        "work": tuple(r.actuator_work),
-        "E": tuple(e["d_max"] - e["d_min"] for e in ext),
-    }
-    return WaveCheck(
-        n,
-        pt,
-        closed,
-        sim,
-        run.periodic,
-        r.period_error,
-        run.periods,
-        tuple(r.actuator_work_positive),
-        tuple(e["d_min"] for e in ext),
-        r,
-    )
-
-
 _EVIDENCE = (
-    "tests/derive/test_wave.py::test_closed_forms_by_hand_and_by_simulation; "
-    "tests/derive/test_wave.py::test_three_blocks_at_random_points_in_the_region"
+    "tests/paper/test_beyond.py::test_wave_closed_forms_against_exact_simulation; "
+    "tests/paper/test_beyond.py::test_three_blocks_at_random_points_in_the_region"
 )
 
 

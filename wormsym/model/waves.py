@@ -44,9 +44,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from fractions import Fraction
 
-from wormsym.model.crawler import Actuator, Crawler, _number
+from wormsym.model.crawler import Actuator, Block, Crawler, _number
 from wormsym.model.params import ParameterError
-from wormsym.simulate.chain import Block
 
 __all__ = ["block_wave_levels", "block_wave", "actuator_wave", "PAPER_FRICTION"]
 

@@ -29,7 +29,7 @@ from wormsym.optimize.slsqp import (
     polish,
 )
 from wormsym.simulate.chain import simulate_chain
-from wormsym.simulate.force import PiecewiseConstant
+from wormsym.model.force import PiecewiseConstant
 
 __all__ = ["ChainGait", "energy_floor_chain", "optimize_crawler"]
 

@@ -21,10 +21,10 @@ friction under ``N - 1`` force-controlled actuators
 
 from __future__ import annotations
 
+from wormsym.model.force import PiecewiseConstant, Profile
 from wormsym.model.params import Friction
 from wormsym.simulate.chain import Block, ChainResult, Track, simulate_chain
 from wormsym.simulate.common import SimulationError
-from wormsym.simulate.force import PiecewiseConstant, Profile
 from wormsym.simulate.periodic import PeriodicOrbit, periodic_orbit
 from wormsym.simulate.result import Piece, SimulationResult
 from wormsym.simulate.run import simulate

@@ -64,44 +64,15 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 
+from wormsym.model.crawler import Block
+from wormsym.model.force import PiecewiseConstant
 from wormsym.model.params import Number, ParameterError, as_number
 from wormsym.simulate.common import ChainQuantities, SimulationError, to_float
-from wormsym.simulate.force import PiecewiseConstant
 
 SNAP = 64 * 2.220446049250313e-16  #: float route: a velocity zero this close (rel.) to a break
 STATE_NAMES = {1: "forward", -1: "backward", 0: "stuck"}
 #: Largest magnitude a float result may reach (beyond it the energy balance overflows).
 FLOAT_LIMIT = 1e150
-
-
-@dataclass(frozen=True)
-class Block:
-    """One block: its mass and its own asymmetric Coulomb friction.
-
-    Parameters
-    ----------
-    mass : number
-        ``m > 0``.
-    f_fw, f_bw : number
-        Kinetic friction against forward and backward sliding, ``0 < f_fw <= f_bw``
-        (``eqn_friction``); also the ends of the static band ``[-f_bw, f_fw]``.
-    """
-
-    mass: Number
-    f_fw: Number
-    f_bw: Number
-
-    def __post_init__(self) -> None:
-        for name in ("mass", "f_fw", "f_bw"):
-            object.__setattr__(self, name, as_number(name, getattr(self, name)))
-        for name in ("mass", "f_fw", "f_bw"):
-            if not getattr(self, name) > 0:
-                raise ParameterError(f"{name} > 0 is violated: {name} = {getattr(self, name)}")
-        if self.f_fw > self.f_bw:
-            raise ParameterError(
-                f"f_fw <= f_bw is violated (friction must be larger backward): "
-                f"f_fw = {self.f_fw}, f_bw = {self.f_bw}"
-            )
 
 
 @dataclass
@@ -587,7 +558,7 @@ def simulate_chain(
     ------
     ParameterError
         Bad input (the message names it), or more than
-        :data:`wormsym.simulate.force.MAX_SEGMENTS` force segments in the span.
+        :data:`wormsym.model.force.MAX_SEGMENTS` force segments in the span.
     SimulationError
         A float result overflows (the message says where).
 

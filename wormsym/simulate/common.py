@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+from wormsym.model.force import to_float  # noqa: F401 (re-exported: the routes use it)
 from wormsym.model.params import Friction, Number, ParameterError, as_number
 
 
@@ -22,17 +23,6 @@ class SimulationError(ParameterError, RuntimeError):
     It is a :class:`~wormsym.model.params.ParameterError` (so the CLI reports it as one line,
     exit 2: the inputs ask for what cannot be computed) and a :class:`RuntimeError`.
     """
-
-
-def to_float(name: str, x: object) -> float:
-    """``float(x)``, or a :class:`ParameterError` naming ``name`` beyond the float range."""
-    try:
-        y = float(x)  # type: ignore[arg-type]
-    except OverflowError:
-        y = math.inf
-    if not math.isfinite(y):
-        raise ParameterError(f"{name} = {x!s:.40} is outside the float range of this route")
-    return y
 
 
 def as_friction(friction: Friction | Sequence[float]) -> Friction:

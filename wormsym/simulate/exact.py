@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from wormsym.model.force import PiecewiseConstant
 from wormsym.model.params import Friction, ParameterError
 from wormsym.simulate.chain import Block, ChainResult, _positive_part_integral, simulate_chain
 from wormsym.simulate.common import sign, to_float
-from wormsym.simulate.force import PiecewiseConstant
 from wormsym.simulate.result import Piece, SimulationResult
 
 

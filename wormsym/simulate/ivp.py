@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wormsym.model.force import MAX_SEGMENTS, PiecewiseConstant, Profile, as_profile
 from wormsym.model.params import Friction, ParameterError
 from wormsym.simulate.chain import STATE_NAMES, Block, _as_blocks, _as_vector
 from wormsym.simulate.common import (
@@ -40,7 +41,6 @@ from wormsym.simulate.common import (
     sign,
     to_float,
 )
-from wormsym.simulate.force import MAX_SEGMENTS, PiecewiseConstant, Profile, as_profile
 from wormsym.simulate.result import Piece, SimulationResult
 
 #: Events per force segment and block allowed before a run counts as chattering.
@@ -137,7 +137,7 @@ def integrate_chain(
         More events than ``EVENT_BASE + EVENTS_PER_SEGMENT * N * segments`` (the
         motion chatters), an integrator failure, or a state leaving the float range.
     ParameterError
-        More than :data:`~wormsym.simulate.force.MAX_SEGMENTS` force segments.
+        More than :data:`~wormsym.model.force.MAX_SEGMENTS` force segments.
     """
     with warnings.catch_warnings(), np.errstate(over="raise", invalid="raise", divide="raise"):
         warnings.simplefilter("error", RuntimeWarning)
@@ -419,14 +419,14 @@ class IvpChainResult(ChainQuantities):
     """The ODE route's motion of an N-block chain on ``[t_start, t_end]`` (floats).
 
     The counterpart of :class:`wormsym.simulate.chain.ChainResult` with the same
-    property names and meanings (what :class:`wormsym.model.crawler.CrawlerRun` reports),
+    property names and meanings (what :class:`wormsym.simulate.crawler.CrawlerRun` reports),
     computed from the stretches of :func:`integrate_chain` instead of closed-form tracks.
 
     Attributes
     ----------
-    blocks : tuple of wormsym.simulate.chain.Block
+    blocks : tuple of wormsym.model.crawler.Block
         Rear to front, with float mass and friction.
-    forces : tuple of wormsym.simulate.force.PiecewiseConstant
+    forces : tuple of wormsym.model.force.PiecewiseConstant
         The ``N - 1`` actuator forces.
     stretches : list of wormsym.simulate.ivp.Stretch
         In time order, tiling ``[t_start, t_end]`` (each: all regimes fixed).

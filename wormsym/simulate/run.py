@@ -9,10 +9,10 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 
+from wormsym.model.force import PiecewiseConstant, Profile, as_profile
 from wormsym.model.params import Friction, ParameterError
 from wormsym.simulate.common import SimulationError, as_friction, check_span, check_state
 from wormsym.simulate.exact import simulate_exact
-from wormsym.simulate.force import PiecewiseConstant, Profile, as_profile
 from wormsym.simulate.ivp import simulate_ivp
 from wormsym.simulate.result import SimulationResult
 

@@ -1,11 +1,11 @@
-"""wormsym.simulate.force: force profiles and their validation."""
+"""wormsym.model.force: force profiles and their validation."""
 
 import math
 
 import pytest
 
+from wormsym.model.force import PiecewiseConstant
 from wormsym.model.params import Friction, ParameterError
-from wormsym.simulate import PiecewiseConstant
 
 
 def test_force_validation():

@@ -1,4 +1,8 @@
-"""Actuator force profiles ``f(t)`` for the simulator (signed, as in ``eqn_dyn``)."""
+"""Actuator force profiles ``f(t)``, the simulator's input (signed, as in ``eqn_dyn``).
+
+Data of the model layer: :mod:`wormsym.simulate` takes these profiles (and re-exports
+:class:`PiecewiseConstant` and :class:`Profile`).
+"""
 
 from __future__ import annotations
 
@@ -11,6 +15,17 @@ from wormsym.model.params import Number, ParameterError, as_number, shorten
 
 #: Most force segments a simulation may cover (per actuator), checked before any work.
 MAX_SEGMENTS = 1_000_000
+
+
+def to_float(name: str, x: object) -> float:
+    """``float(x)``, or a :class:`ParameterError` naming ``name`` beyond the float range."""
+    try:
+        y = float(x)  # type: ignore[arg-type]
+    except OverflowError:
+        y = math.inf
+    if not math.isfinite(y):
+        raise ParameterError(f"{name} = {x!s:.40} is outside the float range of this route")
+    return y
 
 
 @dataclass(frozen=True)
@@ -70,8 +85,6 @@ class PiecewiseConstant:
 
     def as_float(self) -> PiecewiseConstant:
         """The same force with float breaks and values (ParameterError beyond the range)."""
-        from wormsym.simulate.common import to_float
-
         return PiecewiseConstant(
             tuple(to_float(f"force break {i}", x) for i, x in enumerate(self.breaks)),
             tuple(to_float(f"force value {i}", x) for i, x in enumerate(self.values)),
