@@ -31,6 +31,7 @@ import time
 import numpy as np
 
 from wormsym import numeric
+from wormsym.numeric import validate
 
 C = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=28.0)
 
@@ -186,8 +187,8 @@ def bench_near_eta_one() -> None:
     hi = numeric.Tmin_hi(**c, T1=T1, u1=u1)
     Tmin = lo + np.linspace(0, 1, n)[None, :] * (hi - lo)
     kw = dict(**c, T1=T1, u1=u1, Tmin=Tmin)
-    inp = numeric._Inputs(kw, nan_ok=False)
-    v, e = numeric._fast("P_u", inp)
+    inp = validate._Inputs(kw, nan_ok=False)
+    v, e = validate._fast("P_u", inp)
     share = float(np.mean(~(e <= numeric.TOL * np.abs(v))))
     t = timeit(lambda: numeric.P_u(**kw, invalid="nan"), repeat=3)
     print("4. P_u near eta = 1 + 1e-7 on a 100x100 grid")

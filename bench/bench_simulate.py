@@ -15,8 +15,8 @@ import statistics
 import time
 
 from wormsym.design import half_period_arcs, period_force
-from wormsym.export.exact import evaluate
 from wormsym.model.params import GaitParameters
+from wormsym.numeric import evaluate_exact
 from wormsym.simulate import simulate
 from wormsym.simulate.result import summary
 
@@ -38,7 +38,7 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=21)
     args = ap.parse_args()
     p = GaitParameters(**POINT)
-    vals = evaluate(p)
+    vals = evaluate_exact(p.as_dict())
     arcs = half_period_arcs(vals, p.as_dict(), kind="optimal")
     force = period_force(arcs, p.T)
     y0 = (0.0, 0.0, float(p.u1 - p.v1), float(p.u1 + p.v1))

@@ -218,7 +218,8 @@ def test_Tmin_opt_minimises_simulated_P_u():
         P.append(s["W"] / (base["T"] * s["X"]))
     P = np.array(P)
     point = GaitParameters(**base, L=L, Tmin=float(grid[20]))
-    for claimed in (float(exact.evaluate(point)["Tmin_opt"]), float(numeric.Tmin_opt(**base))):
+    claims = (numeric.evaluate_exact(point.as_dict())["Tmin_opt"], numeric.Tmin_opt(**base))
+    for claimed in map(float, claims):
         assert lo < claimed < hi
         assert abs(grid[int(np.argmin(P))] - claimed) <= (hi - lo) / 42 / 2 + 1e-12
         a, b, _ = np.polyfit(grid, P, 2)
@@ -299,8 +300,8 @@ def test_degenerate_band_point_is_accepted_and_meets_L_exactly():
     assert q["T1"] == k * q["T"] * q["f_fw"] / (2 * q["f_u"] * (q["f_bw"] + q["f_fw"]))
     assert q["v1"] == -q["T1"] * (q["f_bw"] + q["f_u"]) - q["u1"]
     num = numeric.evaluate_point(**q)
-    ex = exact.evaluate(GaitParameters(**q))
-    der = exact.evaluate(GaitParameters(**q), derived=True, strict=True)
+    ex = numeric.evaluate_exact(GaitParameters(**q).as_dict())
+    der = exact.evaluate(GaitParameters(**q), strict=True)
     for vals in (num, ex, der):
         assert vals["L_attainable"] is True
         assert (vals["p_H"], vals["p_I"], vals["lambda_L"]) == (0, 0, 0)
@@ -346,10 +347,10 @@ def test_degenerate_band_neighbour_unchanged():
     from wormsym.export.exact import exact_values
 
     q = dict(DEGENERATE, v1=Fraction(-79, 10))
-    e = exact.evaluate(GaitParameters(**q))
+    e = numeric.evaluate_exact(GaitParameters(**q).as_dict())
     assert e["E_min"] < e["E_max"]
     q["L"] = (e["E_min"] + e["E_max"]) / 2
-    e = exact.evaluate(GaitParameters(**q))
+    e = numeric.evaluate_exact(GaitParameters(**q).as_dict())
     at = attainable()
     sub = exact_values(GaitParameters(**q))
     for key, expr in (("p_H", at.p_H), ("p_I", at.p_I), ("lambda_L", at.lam)):
@@ -376,7 +377,7 @@ def test_degenerate_band_other_end_is_refused_by_the_T1_bound():
     assert -(q["u1"] + q["v1"]) / k == T3  # sigma_I = T3: the band would be one value
     want = f"{BOUND_LABEL['T1']} is violated"
     with pytest.raises(ParameterError) as err:
-        exact.evaluate(GaitParameters(**q))
+        numeric.evaluate_exact(GaitParameters(**q).as_dict())
     assert str(err.value).startswith(want), str(err.value)
     with pytest.raises(ParameterError) as err:
         numeric.evaluate_point(**q)

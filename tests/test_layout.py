@@ -1,11 +1,13 @@
 """The package layout: layers, their import rules, no import cycles.
 
-The layer map below is the one the README's "Layout" section describes. It is written by
-``bench/relayout.py`` (the block between the ``LAYERS`` markers), which moves the modules
-into their layer packages; before that move the map lists the flat modules by layer.
+The layer map and the direction below are the ones ARCHITECTURE.md describes (written
+down once, here, as data; a test checks that ARCHITECTURE.md names the same order).
 
 * every module of the package belongs to exactly one declared layer, and every declared
   name exists (the map cannot go stale silently);
+* imports point one way: no module imports a module of a sibling layer or of a higher
+  one (:data:`LAYER_ORDER`), at module level, inside a function or under
+  ``if TYPE_CHECKING:``, absolute or relative; a failure names both files;
 * the import graph of the package, built statically from every ``import`` statement
   (module level and inside functions; ``if TYPE_CHECKING:`` blocks excluded), has no
   cycles;
@@ -30,24 +32,45 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "wormsym"
 
-# --- LAYERS (written by bench/relayout.py) ---
 #: layer -> module names; a name covers the module and, for a package, its submodules
 LAYERS: dict[str, tuple[str, ...]] = {
-    "root": ("wormsym", "wormsym.__main__"),
+    "root": ("wormsym",),
     "model": ("wormsym.model",),
+    "simulate": ("wormsym.simulate",),
     "derive": ("wormsym.derive",),
-    "paper": ("wormsym.paper",),
     "numeric": ("wormsym.numeric",),
     "export": ("wormsym.export",),
-    "simulate": ("wormsym.simulate",),
     "pipeline": ("wormsym.design",),
+    "paper": ("wormsym.paper",),
     "optimize": ("wormsym.optimize",),
     "peers": ("wormsym.peers",),
     "app": ("wormsym.app",),
+    "entry": ("wormsym.__main__",),
 }
-#: import cycles still present in this layout (bench/relayout.py removes them and empties this)
+#: the direction, lowest first: a module imports only its own layer and the layers of
+#: lower ranks (never a sibling of its rank, never a higher rank). The ranks are those of
+#: ARCHITECTURE.md: model -> simulate / derive -> numeric / export -> pipeline ->
+#: paper / optimize / peers -> app. ``root`` (the package itself: ``__version__``, no
+#: imports) is below everything; ``entry`` (``python -m wormsym``) above the app it runs.
+#: ``pipeline`` is ``wormsym.design``, the one module that joins the generated numeric
+#: evaluators with the simulator (evaluate, build, simulate a gait): above both its
+#: sources, below the paper, the optimiser and the peers that call it.
+LAYER_ORDER: tuple[tuple[str, ...], ...] = (
+    ("root",),
+    ("model",),
+    ("simulate", "derive"),
+    ("numeric", "export"),
+    ("pipeline",),
+    ("paper", "optimize", "peers"),
+    ("app",),
+    ("entry",),
+)
+#: imports against the direction still present: (importer, imported) -> why it stays.
+#: Empty: no real inversion is left (``wormsym.optimize.command``, CLI code that belongs
+#: in the app, imports only the model and is no inversion).
+ALLOWED_INVERSIONS: dict[tuple[str, str], str] = {}
+#: import cycles still present in this layout
 PENDING_CYCLES: list[list[str]] = []
-# --- end LAYERS ---
 
 #: layers that must not load SymPy (the generated evaluators, the physics, the numeric
 #: optimiser) and the modules they stand on
@@ -107,15 +130,20 @@ def _type_checking(node: ast.AST) -> bool:
     )
 
 
-def _imports(tree: ast.AST):
-    """Every import statement, skipping ``if TYPE_CHECKING:`` bodies."""
+def _imports(tree: ast.AST, type_checking: bool = False):
+    """Every import statement; ``if TYPE_CHECKING:`` bodies only with ``type_checking``."""
     stack = [tree]
     while stack:
         node = stack.pop()
         if isinstance(node, ast.Import | ast.ImportFrom):
             yield node
         for child in ast.iter_child_nodes(node):
-            if isinstance(node, ast.If) and _type_checking(node) and child in node.body:
+            if (
+                not type_checking
+                and isinstance(node, ast.If)
+                and _type_checking(node)
+                and child in node.body
+            ):
                 continue
             stack.append(child)
 
@@ -126,13 +154,16 @@ def _resolve(name: str) -> str:
     return name
 
 
-def import_graph() -> dict[str, set[str]]:
-    """Module -> the package modules it imports (``from p import m`` counts as ``p.m``)."""
+def import_graph(type_checking: bool = False) -> dict[str, set[str]]:
+    """Module -> the package modules it imports (``from p import m`` counts as ``p.m``).
+
+    ``type_checking``: count the imports under ``if TYPE_CHECKING:`` too.
+    """
     graph = {}
     for mod, path in MODULES.items():
         is_pkg = path.name == "__init__.py"
         out = set()
-        for node in _imports(ast.parse(path.read_text(), str(path))):
+        for node in _imports(ast.parse(path.read_text(), str(path)), type_checking):
             if isinstance(node, ast.Import):
                 out |= {_resolve(a.name) for a in node.names if a.name.split(".")[0] == "wormsym"}
                 continue
@@ -190,6 +221,30 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
     return sorted(found)
 
 
+def rank_of(layer: str) -> int:
+    """The position of ``layer`` in :data:`LAYER_ORDER` (lowest first)."""
+    (rank,) = [i for i, group in enumerate(LAYER_ORDER) if layer in group]
+    return rank
+
+
+def inversions(graph: dict[str, set[str]]) -> list[tuple[str, str, str, str]]:
+    """``(importer, imported, importer's layer, imported's layer)`` for every edge of
+    ``graph`` that points to a sibling or higher layer, sorted."""
+    out = []
+    for a, targets in graph.items():
+        (la,) = layer_of(a)
+        for b in targets:
+            (lb,) = layer_of(b)
+            if la != lb and rank_of(lb) >= rank_of(la):
+                out.append((a, b, la, lb))
+    return sorted(out)
+
+
+def _file(module: str) -> str:
+    path = MODULES.get(module)
+    return str(path.relative_to(ROOT)) if path else f"({module})"
+
+
 def test_every_module_is_in_exactly_one_layer():
     where = {m: layer_of(m) for m in MODULES}
     assert not [m for m, ls in where.items() if not ls], "modules in no layer"
@@ -212,8 +267,57 @@ def test_the_import_graph_sees_known_edges():
     g = import_graph()
     simulate_pkg = "wormsym.simulate"
     assert f"{simulate_pkg}.chain" in g[simulate_pkg]  # the package re-exports the chain
-    assert any(m.endswith(".params") for m in g[f"{simulate_pkg}.force"])  # a relative ..import
+    assert "wormsym.model.params" in g["wormsym.model.force"]
+    assert "wormsym.simulate.crawler" in g["wormsym.paper.beyond"]  # `from p import m`
     assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+
+
+def test_the_order_lists_every_layer_once():
+    ranked = [layer for group in LAYER_ORDER for layer in group]
+    assert sorted(ranked) == sorted(LAYERS) and len(ranked) == len(set(ranked))
+
+
+def test_the_direction_check_can_fail():
+    """Positive control: upward, sibling and (in a fake package) relative imports are
+    reported; downward ones and imports within a layer are not."""
+    fake = {
+        "wormsym.model.crawler": {"wormsym.simulate.chain", "wormsym.model.params"},
+        "wormsym.derive.wave": {"wormsym.simulate.crawler", "wormsym.model.waves"},
+        "wormsym.export.exact": {"wormsym.numeric.formulas"},
+        "wormsym.app.cli": {"wormsym.paper.reproduce", "wormsym.model.crawler"},
+        "wormsym.paper.reproduce": {"wormsym.app.plots"},
+        "wormsym.__main__": {"wormsym.app.cli"},
+    }
+    got = {(a, b) for a, b, _, _ in inversions(fake)}
+    assert got == {
+        ("wormsym.model.crawler", "wormsym.simulate.chain"),  # up
+        ("wormsym.derive.wave", "wormsym.simulate.crawler"),  # sibling
+        ("wormsym.export.exact", "wormsym.numeric.formulas"),  # sibling
+        ("wormsym.paper.reproduce", "wormsym.app.plots"),  # up
+    }
+    # the graph resolves relative imports and sees imports inside functions
+    src = "from ..simulate import chain\n\ndef f():\n    from wormsym.app import plots\n"
+    nodes = list(_imports(ast.parse(src)))
+    assert [n.level for n in nodes if isinstance(n, ast.ImportFrom)] == [2, 0] or [
+        n.level for n in nodes if isinstance(n, ast.ImportFrom)
+    ] == [0, 2]
+    src = "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from wormsym.app import cli\n"
+    assert len(list(_imports(ast.parse(src)))) == 1
+    assert len(list(_imports(ast.parse(src), type_checking=True))) == 2
+
+
+def test_imports_point_one_way():
+    """No module imports a sibling or a higher layer (module level, in functions, under
+    ``TYPE_CHECKING``, absolute or relative), except the listed, pending ones."""
+    found = inversions(import_graph(type_checking=True))
+    bad = [
+        f"{_file(a)} ({la}) imports {b} in {_file(b)} ({lb})"
+        for a, b, la, lb in found
+        if (a, b) not in ALLOWED_INVERSIONS
+    ]
+    assert not bad, "imports against the layer order:\n" + "\n".join(bad)
+    stale = sorted(set(ALLOWED_INVERSIONS) - {(a, b) for a, b, _, _ in found})
+    assert not stale, f"allowed inversions that are gone (remove them): {stale}"
 
 
 def test_no_import_cycles():

@@ -106,11 +106,11 @@ def _band(args):
     """``(L, E_min, E_max)`` at ``args`` by the exact route (not the float CLI path)."""
     from fractions import Fraction
 
-    from wormsym.export import exact
     from wormsym.model.params import GaitParameters
+    from wormsym.numeric import evaluate_exact
 
     kw = {args[i][2:].replace("-", "_"): Fraction(args[i + 1]) for i in range(0, len(args), 2)}
-    v = exact.evaluate(GaitParameters(**kw))
+    v = evaluate_exact(GaitParameters(**kw).as_dict())
     return kw["L"], v["E_min"], v["E_max"]
 
 

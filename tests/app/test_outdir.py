@@ -146,7 +146,8 @@ def test_export_never_writes_outside_out_and_keeps_old_outputs(
     plant, needle, tmp_path, capsys, monkeypatch
 ):
     # the real sources take half a minute (SymPy); the writing is what is tested here
-    monkeypatch.setattr(languages, "sources", lambda lang: {"wormsym.c": "c", "wormsym.h": "h"})
+    files = {"wormsym.c": "c", "wormsym.h": "h"}
+    monkeypatch.setattr(languages, "sources", lambda lang, status=None: files)
     out, outside = tmp_path / "out", tmp_path / "outside"
     outside.mkdir()
     (outside / "victim.h").write_text("precious")
@@ -167,7 +168,8 @@ def test_export_never_writes_outside_out_and_keeps_old_outputs(
 
 
 def test_a_link_within_out_is_replaced_not_followed(tmp_path, capsys, monkeypatch):
-    monkeypatch.setattr(languages, "sources", lambda lang: {"wormsym_formulas.json": "{}"})
+    files = {"wormsym_formulas.json": "{}"}
+    monkeypatch.setattr(languages, "sources", lambda lang, status=None: files)
     out = tmp_path / "out"
     out.mkdir()
     (out / "mine.json").write_text("mine")

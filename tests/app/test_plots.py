@@ -60,9 +60,10 @@ def test_wave_and_excursion_figures():
 
 
 def _all_figures():
-    """One figure of every plotting function of wormsym.app.plots and wormsym.optimize.study."""
+    """One figure of every plotting function of wormsym.app.plots."""
+    from wormsym.app.plots import figure_gaits, figure_gaps, figure_sweep
     from wormsym.optimize.problem import Gait
-    from wormsym.optimize.study import GapRow, Row, figure_gaits, figure_gaps, figure_sweep
+    from wormsym.optimize.study import GapRow, Row
 
     t = np.linspace(0.0, 4.0, 9)
     sample = {"t": t, "v": np.sin(t), "u": np.cos(t), "d": 2 + np.sin(t)}
@@ -128,7 +129,7 @@ def test_every_figure_explains_itself_and_fits_the_column():
 
 
 def test_regime_codes_are_explained_and_legible():
-    from wormsym.optimize.study import REGIME_KEY
+    from wormsym.app.plots import REGIME_KEY
 
     fig = _all_figures()["gaits"]
     (leg,) = fig.legends
@@ -136,3 +137,17 @@ def test_regime_codes_are_explained_and_legible():
     assert "+ forward" in REGIME_KEY and "- backward" in REGIME_KEY and "0 stuck" in REGIME_KEY
     assert min(t.get_fontsize() for t in leg.get_texts()) >= 8  # ~11 px at 100 dpi, not 5
     assert fig.get_figwidth() * fig.dpi <= 760  # shown at >= 90 % in a ~700 px column
+
+
+def test_study_figures_have_one_panel_per_problem_and_gait():
+    from wormsym.app.plots import figure_gaits, figure_sweep
+    from wormsym.optimize.problem import Gait
+    from wormsym.optimize.study import Row
+
+    rows = [Row({}, "energy", None, "x"), Row({}, "energy", None, "y")]
+    fig = figure_sweep([1, 2], {"energy": rows, "speed": rows}, "L")
+    assert len(fig.axes) == 2
+    assert [ax.get_title() for ax in fig.axes] == ["energy", "speed"]
+    inch = Gait([[1.0, 0.8], [7.0, 0.0], [1.0, -0.8], [7.0, 0.0]], (0.0, 0.0), "inchworm")
+    fig = figure_gaits([("a", inch), ("b", inch)], 0.1, 1.0, 16.0)
+    assert len(fig.axes) >= 2

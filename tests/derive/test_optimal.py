@@ -15,9 +15,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from wormsym.derive import bounds, optimal
-from wormsym.export import exact
 from wormsym.model.params import GaitParameters, ParameterError
 from wormsym.model.symbols import T1, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
+from wormsym.numeric import evaluate_exact
 
 R = sp.Rational
 
@@ -211,8 +211,10 @@ def test_problem2_V_claim():
     p2 = optimal.problem2()
     vals = {f_bw: R(1), f_fw: R(1, 10), f_u: R(5), T: R(10)}
     with pytest.raises(ParameterError, match="eqn_bound_final_T1"):
-        exact.evaluate(
-            GaitParameters(T=10, f_bw=1, f_fw="1/10", f_u=5, L=10, T1="10/11", u1=5, v1=-10, Tmin=2)
+        evaluate_exact(
+            GaitParameters(
+                T=10, f_bw=1, f_fw="1/10", f_u=5, L=10, T1="10/11", u1=5, v1=-10, Tmin=2
+            ).as_dict()
         )
     V_max = float(p2.V_max.subs(vals))
     for T1r in (R(1, 4), R(3, 4)):

@@ -20,6 +20,7 @@ import sympy as sp
 from sympy.functions.elementary.piecewise import ExprCondPair
 
 from wormsym import numeric
+from wormsym.app.outdir import write_export
 from wormsym.export import catalog
 from wormsym.export import languages as export
 
@@ -161,7 +162,7 @@ def _check_conditions(lang, pts, want, codes, attainable, labels=None):
 def exported(tmp_path_factory):
     root = tmp_path_factory.mktemp("export")
     for lang in export.LANGUAGES:
-        export.export(lang, root / lang)
+        write_export(lang, root / lang)
     return root
 
 

@@ -19,6 +19,7 @@ from wormsym.export import catalog, exact
 from wormsym.export import languages as export
 from wormsym.model.params import GaitParameters, ParameterError
 from wormsym.model.symbols import CODE_NAME
+from wormsym.numeric import validate
 
 SHIPPED = Path(numeric.__file__).parent / "formulas.py"
 KW = dict(T=10, f_bw=1, f_fw=0.1, f_u=5, L=28, T1=10 / 33, u1=15 / 4, v1=-655 / 132, Tmin=459 / 220)
@@ -114,7 +115,7 @@ def _in_band(kw, pairs):
 
 def _exact_or_none(kw, check=True):
     try:
-        return exact.evaluate(GaitParameters(**kw), check=check, derived=True)
+        return exact.evaluate(GaitParameters(**kw), check=check)
     except ParameterError:
         return None
 
@@ -163,7 +164,7 @@ def test_issue_reproducers():
         Tmin=Fr(39637791, 17617600),
     )
     for inputs in (kw, {k: float(v) for k, v in kw.items()}):  # both at their own inputs
-        want = exact.evaluate(GaitParameters(**inputs), derived=True)
+        want = exact.evaluate(GaitParameters(**inputs))
         got = numeric.evaluate_point(**inputs)
         for key in ("p_H", "p_I", "lambda_L"):  # p_H was 2.346e-5 for 5.679e-5
             assert abs(got[key] - float(want[key])) <= 1e-9 * abs(float(want[key])), key
@@ -171,7 +172,7 @@ def test_issue_reproducers():
     with pytest.raises(ParameterError, match="eqn_bound_final_v"):
         numeric.evaluate_point(**small, v1=0.0, Tmin=2.0864e-13)
     with pytest.raises(ParameterError, match="eqn_bound_final_v"):
-        exact.evaluate(GaitParameters(**small, v1=0.0, Tmin=2.0864e-13))
+        numeric.evaluate_exact(GaitParameters(**small, v1=0.0, Tmin=2.0864e-13).as_dict())
 
 
 def test_points_exactly_on_a_bound_agree():
@@ -180,7 +181,7 @@ def test_points_exactly_on_a_bound_agree():
     kw["v1"] = exact.value("v1_hi", kw)  # sigma_H = 0 there
     kw["Tmin"] = exact.value("Tmin_hi", kw)
     kw["L"] = exact.value("E_max", kw)
-    want = exact.evaluate(GaitParameters(**kw), derived=True)
+    want = exact.evaluate(GaitParameters(**kw))
     got = numeric.evaluate_point(**kw)
     assert want["L_attainable"] is True and got["L_attainable"] is True
     assert want["sigma_H"] == 0 and got["sigma_H"] == 0
@@ -248,7 +249,7 @@ def test_huge_scales_give_finite_values_or_name_the_overflow():
             assert "overflows floating point" in str(exc) or "undefined" in str(exc)
         else:
             assert all(math.isfinite(v) for k, v in vals.items() if k != "L_attainable")
-            want = exact.evaluate(GaitParameters(**kw), derived=True)
+            want = exact.evaluate(GaitParameters(**kw))
             for k in ("p_H", "p_I", "E_min", "E_max"):
                 assert abs(vals[k] - float(want[k])) <= REL * abs(float(want[k])), k
     big = dict(T=1e10, f_bw=1, f_fw=0.1, f_u=1e300)  # V_max = T f_u beta / (4 alpha)
@@ -317,7 +318,7 @@ def test_two_tiers_agree_with_the_entries_on_large_grids():
     ``eta = 1``: second tier and exact fallback), and the bound checks decide as the
     per-entry path does on small slices, including entries exactly on and just beyond a
     bound."""
-    assert numeric._COARSE_MIN <= 64 * 64
+    assert validate._COARSE_MIN <= 64 * 64
     base = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=28.0)
     for c in (base, {**base, "f_u": 1.0 + 1e-7}):
         n = 64

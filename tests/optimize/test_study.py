@@ -1,13 +1,11 @@
-"""wormsym.optimize.study: sweep rows and the chapter's figures."""
+"""wormsym.optimize.study: sweep rows, gait traces and the benches' tables."""
 
 import math
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-
-from wormsym.optimize.problem import Gait  # noqa: E402
-from wormsym.optimize.study import Row, figure_gaits, figure_sweep, sweep  # noqa: E402
+from wormsym.optimize.problem import Gait
+from wormsym.optimize.study import gait_trace, sweep
 
 
 def test_an_infeasible_point_is_a_row_with_its_error():
@@ -17,14 +15,15 @@ def test_an_infeasible_point_is_a_row_with_its_error():
     assert all(math.isnan(x) for x in (rows[0].value, rows[0].bound, rows[0].paper))
 
 
-def test_figures_have_one_panel_per_problem_and_gait():
-    rows = [Row({}, "energy", None, "x"), Row({}, "energy", None, "y")]
-    fig = figure_sweep([1, 2], {"energy": rows, "speed": rows}, "L")
-    assert len(fig.axes) == 2
-    assert [ax.get_title() for ax in fig.axes] == ["energy", "speed"]
+def test_gait_trace_is_one_simulated_period():
+    """What the trace is: 801 times on [0, T], the sampled ``d``, modes covering [0, T]."""
     inch = Gait([[1.0, 0.8], [7.0, 0.0], [1.0, -0.8], [7.0, 0.0]], (0.0, 0.0), "inchworm")
-    fig = figure_gaits([("a", inch), ("b", inch)], 0.1, 1.0, 16.0)
-    assert len(fig.axes) >= 2
+    t, s, modes = gait_trace(inch, 0.1, 1.0, 16.0)
+    assert len(t) == 801 and t[0] == 0.0 and t[-1] == 16.0
+    assert len(s["d"]) == 801
+    assert modes[0]["start"] == 0.0 and modes[-1]["end"] == 16.0
+    assert all(a["end"] == b["start"] for a, b in zip(modes, modes[1:], strict=False))
+    assert np.all(np.isfinite(s["d"])) and s["d"][0] == 0.0  # from x = (0, 0)
 
 
 def test_bench_table_reads_the_first_table_and_drops_notes(tmp_path):

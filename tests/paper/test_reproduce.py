@@ -1,12 +1,9 @@
 """The reproduction of the Simulations section: figure data checked against the simulator."""
 
-import os
-
 import numpy as np
 import pytest
 
 from wormsym import numeric
-from wormsym.app.cli import main
 from wormsym.design import simulate_design
 from wormsym.paper import reproduce
 from wormsym.simulate.result import summary
@@ -92,35 +89,3 @@ def test_results_table(rep):
     assert q["maximum excursion time t_dmax"]["agrees"] is False
     for r in rep.rows:
         assert r["explanation"]
-
-
-@pytest.mark.slow
-def test_cli_reproduce_is_deterministic(tmp_path):
-    a, b = tmp_path / "a", tmp_path / "b"
-    assert main(["reproduce", "--out", str(a)]) == 0
-    assert main(["reproduce", "--out", str(b)]) == 0
-    assert (a / "results.json").read_bytes() == (b / "results.json").read_bytes()
-    for name in ("figure2", "figure3", "figure4", "figure5"):
-        assert (a / f"{name}.png").stat().st_size > 10_000
-        assert (a / f"{name}.svg").read_text().startswith("<?xml")
-    assert (a / "results.md").read_text().startswith("# Paper vs wormsym")
-
-
-@pytest.mark.slow
-def test_write_is_all_or_nothing_and_stays_in_out(rep, tmp_path):
-    from wormsym.model.params import ParameterError
-
-    out, outside = tmp_path / "out", tmp_path / "outside"
-    outside.mkdir()
-    (outside / "victim").write_text("precious")
-    first = reproduce.write(rep, out)
-    assert [p.rsplit("/", 1)[1] for p in first][-2:] == ["results.json", "results.md"]
-    assert sorted(os.listdir(out)) == sorted(p.rsplit("/", 1)[1] for p in first)
-    (out / "results.md").write_text("old table")
-    (out / "figure5.svg").unlink()
-    (out / "figure5.svg").symlink_to(outside / "victim")  # a later output: planted link
-    with pytest.raises(ParameterError, match="figure5.svg is a symbolic link .* refused"):
-        reproduce.write(rep, out, what="--out")
-    assert (outside / "victim").read_text() == "precious"
-    assert (out / "results.md").read_text() == "old table"  # the earlier outputs are kept
-    assert sorted(os.listdir(out)) == sorted(p.rsplit("/", 1)[1] for p in first)

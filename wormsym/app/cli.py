@@ -349,12 +349,11 @@ def cmd_export_model(ns: argparse.Namespace) -> int:
 
 def cmd_export(ns: argparse.Namespace) -> int:
     """Write the formulas as code in one language."""
-    from wormsym.app.outdir import output_folder
-    from wormsym.export.languages import export
+    from wormsym.app.outdir import output_folder, write_export
 
     out = output_folder(ns.out)
     try:
-        paths = export(ns.lang, out, what="--out")
+        paths = write_export(ns.lang, out, what="--out")
     except OSError as exc:
         raise ParameterError(
             f"--out {ns.out!r}: cannot write {exc.filename or 'a file'} ({exc.strerror or exc})"
@@ -367,7 +366,7 @@ def cmd_export(ns: argparse.Namespace) -> int:
 def cmd_reproduce(ns: argparse.Namespace) -> int:
     """Reproduce the paper's Simulations section: figures and the results table."""
     from wormsym.app.outdir import output_folder
-    from wormsym.paper.reproduce import DEFAULT_OUT, reproduce
+    from wormsym.app.reproduce import DEFAULT_OUT, reproduce
 
     # checked before the computation; only the default's parents are created
     out = output_folder(DEFAULT_OUT if ns.out is None else ns.out, parents=ns.out is None)

@@ -307,3 +307,33 @@ def _umask() -> int:
     mask = os.umask(0o022)
     os.umask(mask)
     return mask
+
+
+def register_status(label: str) -> str:
+    """The status of a paper label in the register (``"not registered"`` if absent)."""
+    from wormsym.paper.register import by_label
+
+    e = by_label().get(label)
+    return e.status if e else "not registered"
+
+
+def write_export(lang: str, out: str | Path, what: str = "out") -> list[Path]:
+    """Write the files of ``wormsym export --lang LANG`` into the folder ``out``.
+
+    The texts are :func:`wormsym.export.languages.sources` (the LaTeX and JSON documents
+    with each formula's :func:`register_status`); ``out`` is created. All or nothing
+    (:class:`OutputTransaction`): the files are written next to their targets and
+    renamed into place together; a target that is a symbolic link pointing outside
+    ``out``, a folder or a read-only file is a
+    :class:`~wormsym.model.params.ParameterError` (``what`` names ``out`` in it) and
+    nothing is written. Returns the written paths.
+    """
+    from wormsym.export.languages import sources
+
+    files = sources(lang, status=register_status)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    with OutputTransaction(out, what) as tx:
+        for name, text in files.items():
+            tx.write_text(name, text)
+    return tx.paths

@@ -2,10 +2,11 @@
 
 Inputs are converted to exact rationals (a float is taken at its exact binary
 value), so every result of ``wormsym evaluate --exact`` is the exact value of the derived
-formula, rounded only when printed. :func:`evaluate` uses, by default, the exact rational
+formula, rounded only when printed. ``wormsym evaluate --exact`` runs the exact rational
 evaluators generated from the derivation into :mod:`wormsym.numeric.formulas`
-(``NAME_exact``), so a fresh process evaluates in milliseconds without deriving
-anything. With ``derived=True`` (and for ``value``) the derivations are run once per
+(``NAME_exact``, ``wormsym.numeric.evaluate_exact``), so a fresh process evaluates in
+milliseconds without deriving anything. This module is the generator's side and reads
+none of its output: :func:`evaluate` and :func:`value` run the derivations once per
 process (cached; about 30 s); each catalogue expression is then printed, as it is derived
 (no ``cancel``, Horner form or common subexpressions, unlike the generated evaluators),
 into Python arithmetic on :class:`~fractions.Fraction` and compiled once: the independent
@@ -23,7 +24,7 @@ from sympy.printing.str import StrPrinter
 
 from wormsym.derive import gait
 from wormsym.export.catalog import catalog
-from wormsym.model.params import GaitParameters
+from wormsym.model.params import GaitParameters, evaluate_formulas
 from wormsym.model.symbols import CODE_NAME, T3
 
 #: CLI/API name -> primary symbol
@@ -131,9 +132,16 @@ def formulas() -> dict[str, sp.Expr]:
 
 
 def evaluate(
-    p: GaitParameters, check: bool = True, strict: bool = False, derived: bool = False
+    p: GaitParameters, check: bool = True, strict: bool = False
 ) -> dict[str, Fraction | bool]:
-    """Evaluate every derived quantity exactly at ``p``.
+    """Evaluate every derived quantity exactly at ``p``, from the derivation itself.
+
+    The catalogue expressions as derived, printed and compiled here (the derivations run
+    once per process, about 30 s): the independent check of the generated exact
+    evaluators, ``wormsym.numeric.evaluate_exact``, which ``wormsym evaluate --exact``
+    and ``wormsym simulate`` use (milliseconds, no SymPy). Both are exact; they agree
+    wherever both are defined (``tests/export/test_exact.py``). The rules (the check,
+    ``L_attainable``, ``strict``) are :func:`wormsym.model.params.evaluate_formulas`.
 
     Parameters
     ----------
@@ -145,13 +153,6 @@ def evaluate(
         :class:`~wormsym.model.params.ParameterError` naming the violated bound.
     strict : bool, default False
         Also raise if ``L`` is outside the attainable interval ``[E_min, E_max]``.
-    derived : bool, default False
-        ``False``: the generated exact evaluators (``NAME_exact`` of
-        :mod:`wormsym.numeric.formulas`, no derivation in this process, no SymPy:
-        ``wormsym.numeric.evaluate_exact``); ``True``: the catalogue expressions as
-        derived, printed and compiled here (runs the derivations once per process; an
-        independent check of the generated code). Both are exact; they agree wherever
-        both are defined.
 
     Returns
     -------
@@ -159,6 +160,4 @@ def evaluate(
         ``name -> Fraction`` for every formula of the catalogue, and ``L_attainable``
         (a bool: ``E_min <= L <= E_max``).
     """
-    from wormsym.numeric import evaluate_exact
-
-    return evaluate_exact(p.as_dict(), check, strict, _compiled() if derived else None)
+    return evaluate_formulas(p.as_dict(), _compiled(), check, strict)

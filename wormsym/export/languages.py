@@ -16,7 +16,7 @@ from __future__ import annotations
 import json
 import re
 import textwrap
-from pathlib import Path
+from collections.abc import Callable
 
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
@@ -329,6 +329,76 @@ def python_source() -> str:
     return "\n".join(lines + body + _python_conditions()).rstrip() + "\n"
 
 
+def evaluators_source() -> str:
+    """The module of the public numeric evaluators (text): ``wormsym/numeric/evaluators.py``.
+
+    One explicit function per formula, with its parameters in its signature and its
+    docstring, each a thin wrapper of ``wormsym.numeric.validate.call`` (validation,
+    certified value); :mod:`wormsym.numeric` re-exports them. Written by ``wormsym export
+    --lang python`` beside ``formulas.py``.
+    """
+    forms = catalog()
+    lines = [
+        '"""The public evaluators of :mod:`wormsym.numeric`, one function per formula.',
+        "",
+        HEADER,
+        "Each function validates its inputs and returns the certified value",
+        "(``wormsym.numeric.validate.call``); see :mod:`wormsym.numeric` for the rules.",
+        '"""',
+        "",
+        "from __future__ import annotations",
+        "",
+        "from typing import TYPE_CHECKING",
+        "",
+        "from wormsym.numeric.validate import NEEDED, call",
+        "",
+        "if TYPE_CHECKING:",
+        "    from numpy.typing import ArrayLike, NDArray",
+        "",
+        "__all__ = [",
+        *(f'    "{f.name}",' for f in forms),
+        "]",
+    ]
+    for f in forms:
+        args = [CODE_NAME[s] for s in f.args]
+        needs = ", ".join(args)
+        text = _wrap(f"{f.doc[:1].upper()}{f.doc[1:]}.", 88)
+        pairs = [f'"{a}": {a}' for a in args]
+        lines += [
+            "",
+            "",
+            f"def {f.name}(",
+            "    *,",
+            *(f"    {a}: ArrayLike = NEEDED," for a in args),
+            '    invalid: str = "raise",',
+            "    **more: ArrayLike,",
+            ") -> NDArray | float:",
+            f'    """Evaluate ``{f.name}`` (paper: ``{f.label}``).',
+            "",
+            *(f"    {t}" for t in text),
+            "",
+            "    Parameters",
+            "    ----------",
+            f"    {needs} : float or array_like",
+            "        The parameters the formula depends on, broadcast together (numpy rules).",
+            "    invalid : {'raise', 'nan'}",
+            "        What to do where a condition fails.",
+            "    **more : float or array_like",
+            "        Further parameters (of ``wormsym.numeric.PARAMS``), validated if given.",
+            "",
+            "    Returns",
+            "    -------",
+            "    numpy.ndarray or float",
+            "        Within ``TOL`` (relative) of the exact value (see :mod:`wormsym.numeric`).",
+            '    """',
+            "    given = {" + ", ".join(pairs) + "}"
+            if len(args) <= 4
+            else "    given = {" + "".join(f"\n        {p}," for p in pairs) + "\n    }",
+            f'    return call("{f.name}", invalid, given | more if more else given)',
+        ]
+    return "\n".join(lines) + "\n"
+
+
 def _py_doc(f: Formula) -> str:
     """The docstring of a generated Python function: :func:`function_doc`, wrapped."""
     text = f"{f.doc} ({f.label}). Inputs: " + function_doc(f).split(". Inputs: ", 1)[1]
@@ -350,9 +420,9 @@ def _param_names() -> list[str]:
 
 
 def _feas_rel() -> float:
-    from wormsym import numeric
+    from wormsym.model.labels import FEAS_REL
 
-    return float(numeric.FEAS_REL)
+    return float(FEAS_REL)
 
 
 def violation_codes() -> list[tuple[int, str]]:
@@ -979,15 +1049,21 @@ def octave_sources() -> dict[str, str]:
     return out
 
 
-def _status(label: str) -> str:
-    from wormsym.paper.register import by_label
-
-    e = by_label().get(label)
-    return e.status if e else "not registered"
+#: a paper label -> its status in the register (``wormsym.paper.register``, a higher layer:
+#: the caller passes it, ``wormsym.app.outdir.write_export`` does)
+StatusOf = Callable[[str], str]
 
 
-def latex_source() -> str:
-    """A LaTeX document of all exported results with their paper labels."""
+def _unregistered(label: str) -> str:
+    return "not registered"
+
+
+def latex_source(status: StatusOf | None = None) -> str:
+    """A LaTeX document of all exported results with their paper labels.
+
+    ``status``: a paper label -> its register status (default: ``"not registered"``).
+    """
+    _status = status or _unregistered
     parts = [
         r"\documentclass{article}",
         r"\usepackage{amsmath,breqn}",
@@ -1011,8 +1087,9 @@ def latex_source() -> str:
     return "\n".join(parts) + "\n"
 
 
-def json_source() -> str:
-    """A JSON list with one record per formula."""
+def json_source(status: StatusOf | None = None) -> str:
+    """A JSON list with one record per formula (``status`` as for :func:`latex_source`)."""
+    _status = status or _unregistered
     rec = [
         {
             "name": f.name,
@@ -1150,7 +1227,6 @@ def javascript_sources() -> dict[str, str]:
     number under its former name) with ``violation(p)``, which returns the
     first violated condition and its paper label.
     """
-    from wormsym import numeric
     from wormsym.model import labels
 
     forms = catalog()
@@ -1181,7 +1257,7 @@ def javascript_sources() -> dict[str, str]:
     lines.append(f"  const CONSTANT_RULES = {js([list(r) for r in labels.CONSTANT_RULES])};")
     lines.append(f"  const GAIT_BOUNDS = {js([list(r) for r in labels.GAIT_BOUNDS])};")
     lines.append(f"  const BOUND_LABEL = {js(labels.BOUND_LABEL)};")
-    lines.append(f"  const FEAS_REL = {float(numeric.FEAS_REL)!r};")
+    lines.append(f"  const FEAS_REL = {float(labels.FEAS_REL)!r};")
     lines.append("  const SLACK = FEAS_REL;")
     for f in forms:
         lines += ["", *javascript_function(f.name, f.expr, function_doc(f))[0]]
@@ -1198,10 +1274,14 @@ def javascript_sources() -> dict[str, str]:
     return {"wormsym.js": "\n".join(lines) + "\n"}
 
 
-def sources(lang: str) -> dict[str, str]:
-    """``{file name: text}`` for one language."""
+def sources(lang: str, status: StatusOf | None = None) -> dict[str, str]:
+    """``{file name: text}`` for one language.
+
+    ``status``: a paper label -> its register status, for the LaTeX and JSON documents
+    (:func:`latex_source`).
+    """
     if lang == "python":
-        return {"formulas.py": python_source()}
+        return {"formulas.py": python_source(), "evaluators.py": evaluators_source()}
     if lang == "c":
         return c_sources()
     if lang == "fortran":
@@ -1213,27 +1293,7 @@ def sources(lang: str) -> dict[str, str]:
     if lang == "javascript":
         return javascript_sources()
     if lang == "latex":
-        return {"wormsym_formulas.tex": latex_source()}
+        return {"wormsym_formulas.tex": latex_source(status)}
     if lang == "json":
-        return {"wormsym_formulas.json": json_source()}
+        return {"wormsym_formulas.json": json_source(status)}
     raise ValueError(f"unknown language {lang!r}; choose from {', '.join(LANGUAGES)}")
-
-
-def export(lang: str, out: str | Path, what: str = "out") -> list[Path]:
-    """Write the files of ``lang`` into the folder ``out`` (created); return their paths.
-
-    All or nothing (``wormsym.app.outdir.OutputTransaction``): the files are written
-    next to their targets and renamed into place together; a target that is a symbolic
-    link pointing outside ``out``, a folder or a read-only file is a
-    :class:`~wormsym.model.params.ParameterError` (``what`` names ``out`` in it) and
-    nothing is written.
-    """
-    from wormsym.app.outdir import OutputTransaction
-
-    files = sources(lang)
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    with OutputTransaction(out, what) as tx:
-        for name, text in files.items():
-            tx.write_text(name, text)
-    return tx.paths

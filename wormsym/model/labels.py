@@ -39,6 +39,13 @@ def unattainable_warning(L: object, E_min: object, E_max: object) -> str:
     )
 
 
+#: a closed bound of STEP 4 (and ``E_min <= L <= E_max``) holds when violated by at most
+#: this, relative to the larger magnitude of the two sides (a float input on a bound,
+#: e.g. ``lo + 1.0 * (hi - lo)``, lands within rounding of it); the open bound
+#: ``T1 < T1_hi`` and everything else is decided exactly. The one declared value: the
+#: numeric evaluators (``wormsym.numeric.FEAS_REL``) and every export use it.
+FEAS_REL = 1e-12
+
 #: the condition of eta > 1
 ETA_MESSAGE = (
     "f_u > f_bw (eta > 1) is needed: with f_u = f_bw the v1 interval of STEP 4 is empty "

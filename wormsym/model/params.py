@@ -21,6 +21,7 @@ from wormsym.model.labels import (
     ETA_MESSAGE,
     GAIT_BOUNDS,
     show_number,
+    unattainable_message,
 )
 
 Number = int | float | Fraction
@@ -362,3 +363,62 @@ def check_point(
                 f"{BOUND_LABEL[var]} is violated: {var} = {show_number(x)}; {where}"
             )
     return iv
+
+
+def evaluate_formulas(
+    params: Mapping[str, int | float | Fraction],
+    functions: Mapping[str, Callable[..., object]],
+    check: bool = True,
+    strict: bool = False,
+) -> dict[str, Fraction | bool]:
+    """Every formula of ``functions`` at one point in exact rational arithmetic.
+
+    The rules of exact evaluation, shared by the generated evaluators
+    (``wormsym.numeric.evaluate_exact``) and the derived ones
+    (``wormsym.export.exact.evaluate``), which each pass their own ``functions``.
+
+    Parameters
+    ----------
+    params : Mapping
+        ``{parameter name: int, float or Fraction}`` for all nine parameters; taken at
+        their exact values (a float at its binary value).
+    functions : Mapping
+        ``name -> function(**{"_" + parameter: Fraction})`` for every formula (names
+        starting with ``_`` are used by the check only); ``E_min`` and ``E_max`` among
+        them.
+    check : bool, default True
+        Check the existence conditions of STEP 4 first (:func:`check_point`).
+    strict : bool, default False
+        Also raise if ``L`` is outside the attainable interval ``[E_min, E_max]``.
+
+    Returns
+    -------
+    dict
+        ``name -> Fraction`` for every public formula, and ``L_attainable`` (a bool).
+
+    Raises
+    ------
+    ParameterError
+        An infeasible point (with ``check``), a formula dividing by zero, or (with
+        ``strict``) an unattainable ``L``.
+    """
+    exact = {k: Fraction(v) for k, v in params.items()}
+    args = {"_" + k: exact[k] for k in GAIT_NAMES}
+    if check:
+        check_point(exact, lambda name: Fraction(functions[name](**args)))  # type: ignore[arg-type]
+    out: dict[str, Fraction | bool] = {}
+    for name, fn in functions.items():
+        if name.startswith("_"):
+            continue
+        try:
+            out[name] = Fraction(fn(**args))  # type: ignore[arg-type]
+        except ZeroDivisionError:
+            raise ParameterError(
+                f"{name} is undefined at this point: its formula divides by zero "
+                "(an infeasible point? see the STEP 4 conditions)"
+            ) from None
+    E_lo, E_hi, Lv = out["E_min"], out["E_max"], exact["L"]
+    out["L_attainable"] = bool(E_lo <= Lv <= E_hi)  # type: ignore[operator]
+    if strict and not out["L_attainable"]:
+        raise ParameterError(unattainable_message(Lv, E_lo, E_hi))
+    return out

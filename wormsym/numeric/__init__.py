@@ -1,8 +1,11 @@
 """Fast, vectorised evaluators of every derived formula (numpy only, no SymPy).
 
-The functions are generated from the derivations into :mod:`wormsym.numeric.formulas`
-(``wormsym export --lang python --out wormsym/numeric``; a test fails when that file
-is out of date). This module wraps each with input validation::
+The kernels are generated from the derivations into :mod:`wormsym.numeric.formulas`
+and the public functions, one per formula with its parameters in its signature, into
+:mod:`wormsym.numeric.evaluators` (``wormsym export --lang python --out
+wormsym/numeric``; a test fails when either file is out of date); each validates its
+inputs and certifies its value (:mod:`wormsym.numeric.validate`). This module
+re-exports them::
 
     from wormsym import numeric
     numeric.P_u(T=10, f_bw=1, f_fw=0.1, f_u=5, L=28, T1=T1_grid, u1=..., Tmin=...)
@@ -65,559 +68,79 @@ No floating-point warning reaches the caller.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Mapping
 from fractions import Fraction
-from numbers import Integral, Real
 
 import numpy as np
 
-from wormsym.model.labels import (
-    BOUND_LABEL,
-    CONSTANT_RULES,
-    ETA_MESSAGE,
-    GAIT_BOUNDS,
-    unattainable_message,
-)
-from wormsym.model.params import GAIT_NAMES, ParameterError, check_point
+from wormsym.model.params import evaluate_formulas
 from wormsym.numeric import formulas as _gen
-
-PARAMS: tuple[str, ...] = GAIT_NAMES
-ARGS: dict[str, tuple[str, ...]] = dict(_gen.ARGS)
-LABELS: dict[str, str] = dict(_gen.LABELS)
-NAMES: tuple[str, ...] = tuple(_gen.ARGS)
-#: the relative error that the float path certifies (else it computes exactly)
-TOL = 1e-10
-#: a closed bound of STEP 4 (and ``E_min <= L <= E_max``) holds when violated by at most
-#: this, relative to the larger magnitude of the two sides (a float input on a bound,
-#: e.g. ``lo + 1.0 * (hi - lo)``, lands within rounding of it); the open bound
-#: ``T1 < T1_hi`` and everything else is decided exactly
-FEAS_REL = 1e-12
-_U = 2.0**-53
-_TINY = 2.0**-1000  # a margin for comparisons that costs nothing above underflow
-#: below this many entries the coarse first tier is skipped (it saves nothing there)
-_COARSE_MIN = 4096
-
-
-class _Inputs:
-    """Validated inputs: float arrays, their exact sources, and the non-finite entries."""
-
-    def __init__(self, kwargs: dict, nan_ok: bool) -> None:
-        self.a: dict[str, np.ndarray] = {}
-        self.exact: dict[str, np.ndarray | None] = {}
-        bad = []
-        for k, val in kwargs.items():
-            if k not in PARAMS:
-                raise TypeError(f"unknown parameter {k!r}; parameters are {', '.join(PARAMS)}")
-            f, ex = _convert(k, val)
-            nonfinite = ~np.isfinite(f)
-            if np.any(nonfinite):
-                if not nan_ok:
-                    n = int(np.sum(nonfinite))
-                    raise ParameterError(f"{k} must be finite ({n} non-finite value(s))")
-                bad.append(nonfinite)
-                f = np.where(nonfinite, 1.0, f)  # any finite stand-in: the entry is NaN
-            self.a[k], self.exact[k] = f, ex
-        try:
-            self.shape = np.broadcast_shapes(*(v.shape for v in self.a.values()))
-        except ValueError:
-            shapes = ", ".join(f"{k} {v.shape}" for k, v in self.a.items() if v.shape)
-            raise ParameterError(
-                f"the parameter arrays must broadcast together (numpy rules); shapes: {shapes}"
-            ) from None
-        self.bad = np.zeros((), dtype=bool)  # broadcasts; full shape only when needed
-        for m in bad:
-            self.bad = self.bad | m
-        self._exp: dict[str, np.ndarray] = {}
-        self._range: dict[str, tuple[float, int]] = {}
-        #: for a subset (:meth:`subset`): the flat indices into the parent's shape
-        self.origin: tuple[np.ndarray, tuple] | None = None
-
-    def subset(self, flat: np.ndarray) -> _Inputs:
-        """The entries at the flat indices ``flat`` of the broadcast shape, as 1-D inputs.
-
-        The second tier of the certified evaluation runs on such a subset: the few entries
-        that the coarse bound (:func:`_fast` with ``coarse=True``) does not decide.
-        """
-        idx = np.unravel_index(flat, self.shape)  # no copy of the broadcast arrays
-
-        def pick(v: np.ndarray) -> np.ndarray:
-            return np.broadcast_to(v, self.shape)[idx]
-
-        sub = object.__new__(_Inputs)
-        sub.a = {k: pick(v) for k, v in self.a.items()}
-        sub.exact = {k: None if v is None else pick(v) for k, v in self.exact.items()}
-        sub.shape = (len(flat),)
-        sub.bad = pick(self.bad)
-        sub._exp, sub._range = {}, {}
-        sub.origin = (flat, self.shape)
-        return sub
-
-    def where(self, idx: tuple) -> tuple:
-        """``idx`` as an index of the caller's arrays (a subset maps back to its parent)."""
-        if self.origin is None:
-            return idx
-        flat, shape = self.origin
-        return tuple(int(i) for i in np.unravel_index(int(flat[idx[0]]), shape))
-
-    def magnitude(self, k: str) -> tuple[float, int]:
-        """``(max |x|, the largest |binary exponent| of a nonzero entry)`` of parameter ``k``."""
-        if k not in self._range:
-            a = np.abs(self.a[k])
-            top = float(np.max(a)) if a.size else 0.0
-            low = float(np.min(a, where=a > 0, initial=np.inf)) if a.size else np.inf
-            e = max(
-                abs(int(np.frexp(top)[1])) if top > 0 else 0,
-                abs(int(np.frexp(low)[1])) if math.isfinite(low) else 0,
-            )
-            self._range[k] = (top, e)
-        return self._range[k]
-
-    def coarse(self, name: str) -> dict[str, float] | None:
-        """``{k: max |x_k|}`` for the coarse bound of ``name``, or ``None``.
-
-        ``None`` where it cannot apply: an input outside the exponent range that
-        ``SAFE_EXPONENT`` guards, or too few entries for the two tiers to pay.
-        """
-        if int(np.prod(self.shape)) < _COARSE_MIN:
-            return None
-        safe = _gen.SAFE_EXPONENT[name]
-        out = {}
-        for k in ARGS[name]:
-            top, e = self.magnitude(k)
-            if e >= safe:
-                return None
-            out[k] = top
-        return out
-
-    def has(self, *ks: str) -> bool:
-        return all(k in self.a for k in ks)
-
-    def exponent(self, k: str) -> np.ndarray:
-        """``|e|`` with ``x = m 2**e``, ``0.5 <= |m| < 1`` (0 for ``x = 0``)."""
-        if k not in self._exp:
-            self._exp[k] = np.abs(np.frexp(self.a[k])[1])
-        return self._exp[k]
-
-    def fraction(self, k: str, idx: tuple) -> Fraction:
-        """The exact value of parameter ``k`` at the broadcast index ``idx``."""
-        src = self.exact[k]
-        arr = self.a[k] if src is None else src
-        return Fraction(np.broadcast_to(arr, self.shape)[idx])
-
-
-def _kind_error(k: str, what: str) -> ParameterError:
-    return ParameterError(f"{k} must be a real number, got {what}")
-
-
-def _scalar_exact(k: str, x: object) -> Fraction | None:
-    """``Fraction`` for an exact (int/Fraction) scalar, ``None`` for a float; else raise."""
-    if x is None:
-        raise ParameterError(f"{k} must be a number, got None")
-    if isinstance(x, bool | np.bool_):
-        raise _kind_error(k, f"a bool ({x!r})")
-    if isinstance(x, Fraction):
-        return x
-    if isinstance(x, Integral):
-        return Fraction(int(x))
-    if isinstance(x, float | np.floating):
-        return None
-    if isinstance(x, Real):
-        return Fraction(x)
-    if isinstance(x, complex | np.complexfloating):
-        raise _kind_error(k, f"a complex number ({x!r})")
-    raise ParameterError(f"{k} must be a number or an array of numbers, got {type(x).__name__}")
-
-
-def _to_float(k: str, q: Fraction) -> float:
-    try:
-        f = float(q)
-    except OverflowError:
-        raise ParameterError(
-            f"{k} = {_big(q)} overflows floating point (|{k}| must be below 1.8e308; "
-            "the exact path, evaluate --exact, takes it)"
-        ) from None
-    if f == 0 and q != 0:
-        raise ParameterError(f"{k} = {_big(q)} underflows floating point (|{k}| below 1e-308)")
-    return f
-
-
-def _big(q: Fraction) -> str:
-    """A short decimal form of a rational that may not fit in a float."""
-    if q == 0:
-        return "0"
-    e = len(str(abs(q.numerator))) - len(str(q.denominator))
-    m = q / Fraction(10) ** e
-    while abs(m) >= 10:
-        m, e = m / 10, e + 1
-    while abs(m) < 1:
-        m, e = m * 10, e - 1
-    return f"{float(m):.6g}e{e:+d}"
-
-
-def _convert(k: str, val: object) -> tuple[np.ndarray, np.ndarray | None]:
-    """Float array of one parameter and its exact source (object array) if not float."""
-    if isinstance(val, np.ndarray | list | tuple):
-        arr = np.asarray(val, dtype=object) if not isinstance(val, np.ndarray) else val
-        if arr.dtype.kind == "b":
-            raise _kind_error(k, "an array of bools")
-        if arr.dtype.kind == "c":
-            raise _kind_error(k, "an array of complex numbers")
-        if arr.dtype.kind == "f" or (
-            arr.dtype.kind in "iu" and (arr.size == 0 or np.abs(arr).max() < 2**53)
-        ):
-            return np.asarray(arr, dtype=float), None  # exact in float
-        if arr.dtype.kind in "iuO":
-            flat = [_scalar_exact(k, x) for x in arr.ravel().tolist()]
-            if all(q is None for q in flat):
-                return np.asarray(arr, dtype=float), None
-            ex = np.empty(len(flat), dtype=object)
-            fl = np.empty(len(flat))
-            for i, (x, q) in enumerate(zip(arr.ravel().tolist(), flat, strict=True)):
-                ex[i] = Fraction(x) if q is None and np.isfinite(x) else q
-                fl[i] = float(x) if q is None else _to_float(k, q)
-            return fl.reshape(arr.shape), ex.reshape(arr.shape)
-        raise ParameterError(f"{k} must be a number or an array of numbers")
-    q = _scalar_exact(k, val)
-    if q is None:
-        return np.asarray(float(val)), None  # type: ignore[arg-type]
-    f = _to_float(k, q)
-    return np.asarray(f), (None if Fraction(f) == q else np.asarray(q, dtype=object))
-
-
-def _describe(mask: np.ndarray, inp: _Inputs, keys) -> str:
-    idx = np.argwhere(mask).tolist()
-    first = tuple(idx[0]) if idx and mask.ndim else ()
-    parts = []
-    for k in keys:
-        v = np.broadcast_to(inp.a[k], mask.shape)
-        parts.append(f"{k} = {float(v[first]):.12g}")
-    where = f" at index {first}" if mask.ndim else ""
-    n = int(np.sum(mask))
-    return f"{', '.join(parts)}{where} ({n} entr{'y' if n == 1 else 'ies'})"
-
-
-def _fast(
-    name: str, inp: _Inputs, coarse: dict[str, float] | None = None
-) -> tuple[np.ndarray, np.ndarray]:
-    """The float value and its absolute error bound (``inf`` where not guaranteed).
-
-    With ``coarse`` (:meth:`_Inputs.coarse`: every input within the exponent range, and
-    its largest magnitude) the bound is computed from those magnitudes instead of each
-    entry's: valid (the bound grows with each ``|x|``), coarser, and a few array
-    operations instead of the full error expression.
-    """
-    args = [inp.a[k] for k in ARGS[name]]
-    with np.errstate(all="ignore"):
-        v, e = getattr(_gen, name + "_bound")(*args, A=coarse)
-        v, e = np.asarray(v, dtype=float), np.asarray(e, dtype=float)
-        if coarse is not None:  # every input is in the exponent range (checked); the
-            v, e = np.broadcast_arrays(v, e)  # views; e may be the smaller (scalar A)
-            return v, e  # callers treat a non-finite v or e as not certified
-        safe = _gen.SAFE_EXPONENT[name]
-        ok = np.ones((), dtype=bool)
-        for k in ARGS[name]:
-            ok = ok & (inp.exponent(k) < safe)
-        e = np.where(ok & np.isfinite(v) & np.isfinite(e), e, np.inf)
-    return v, e
-
-
-def _exact_at(name: str, inp: _Inputs, idx: tuple) -> Fraction | None:
-    """The formula in exact arithmetic at one entry (``None``: it divides by zero)."""
-    try:
-        return Fraction(getattr(_gen, name + "_exact")(*(inp.fraction(k, idx) for k in ARGS[name])))
-    except ZeroDivisionError:
-        return None
-
-
-def _entries(mask: np.ndarray, shape: tuple) -> list[tuple]:
-    """The indices (in the broadcast shape) where ``mask`` is true."""
-    if not np.any(mask):
-        return []
-    mask = np.broadcast_to(mask, shape)
-    return [tuple(i) for i in np.argwhere(mask)] if mask.ndim else [()]
-
-
-def _value(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
-    """The certified value of a formula, exact where the float bound does not certify.
-
-    Two tiers: the coarse bound (:func:`_fast` with the inputs' largest magnitudes)
-    certifies most entries at the cost of a few array operations; the others get the
-    entry's own running error bound, and exact arithmetic where that does not certify.
-    """
-    coarse = inp.coarse(name)
-    if coarse is None:
-        return _value_entries(name, inp, raise_)
-    v, e = _fast(name, inp, coarse)
-    with np.errstate(all="ignore"):
-        redo = ~(np.isfinite(v) & (e <= TOL * np.abs(v)))  # also where e is NaN or inf
-    some_bad = bool(np.any(inp.bad))
-    if some_bad:
-        redo &= ~inp.bad
-    # v is the kernel's own full-shape array where the inputs span the shape: no copy (but
-    # never an input's array, which a formula equal to one parameter would return)
-    own = v.shape == inp.shape and v.flags.writeable and v.dtype == float
-    own = own and not any(np.may_share_memory(v, a) for a in inp.a.values())  # not an input
-    out = v if own else np.array(np.broadcast_to(v, inp.shape), dtype=float)
-    if some_bad:
-        out[np.broadcast_to(inp.bad, inp.shape)] = np.nan
-    if np.any(redo):
-        flat = np.flatnonzero(np.broadcast_to(redo, inp.shape))
-        out.ravel()[flat] = _value_entries(name, inp.subset(flat), raise_)
-    return out
-
-
-def _value_entries(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
-    """:func:`_value` with each entry's own error bound (the second tier)."""
-    v, e = _fast(name, inp)
-    with np.errstate(all="ignore"):
-        redo = ~(np.isfinite(v) & (e <= TOL * np.abs(v))) & ~inp.bad
-    out = np.array(np.broadcast_to(v, inp.shape), dtype=float)
-    out[np.broadcast_to(inp.bad, inp.shape)] = np.nan
-    for idx in _entries(redo, inp.shape):
-        q = _exact_at(name, inp, idx)
-        at = inp.where(idx)
-        where = f" at index {at}" if at else ""
-        # raised with invalid="nan" too: NaN marks exactly what violations() flags (a
-        # violated condition or a non-finite input), and neither of these is one
-        if q is None:
-            raise ParameterError(
-                f"{name} is undefined{where}: its formula divides by zero at these parameters"
-            )
-        try:
-            out[idx] = float(q)
-        except OverflowError:
-            raise ParameterError(
-                f"{name} = {_big(q)}{where} overflows floating point; "
-                "the exact path (evaluate --exact) gives it"
-            ) from None
-    return out
-
-
-def _sign_inputs(inp: _Inputs, left: str, right: str | int) -> np.ndarray:
-    """Exact sign of ``left - right`` (``right`` a parameter or a number)."""
-    x = inp.a[left]
-    y = inp.a[right] if isinstance(right, str) else float(right)
-    s = (x > y).astype(np.int8) - (x < y).astype(np.int8)
-    exact = inp.exact[left] is not None or (isinstance(right, str) and inp.exact[right] is not None)
-    if exact:  # rounding is monotone: only equal floats can hide an exact difference
-        todo = _entries((s == 0) & ~inp.bad, inp.shape)
-        if todo:
-            s = np.array(np.broadcast_to(s, inp.shape))
-        for idx in todo:
-            r = inp.fraction(right, idx) if isinstance(right, str) else Fraction(right)
-            d = inp.fraction(left, idx) - r
-            s[idx] = (d > 0) - (d < 0)
-    return s
-
-
-def _sign_vs(inp: _Inputs, x: np.ndarray, xkey: str, name: str, band: bool = True) -> np.ndarray:
-    """Sign of ``x - formula``, decided exactly; ``0`` within the band of :data:`FEAS_REL`.
-
-    With ``band``, ``|x - bound| <= FEAS_REL max(|x|, |bound|)`` counts as on the bound
-    (``0``); without it only exact equality does. The float value decides where its error
-    bound leaves no doubt, exact arithmetic elsewhere.
-
-    Two tiers, as :func:`_value`: one margin for all entries from the largest magnitudes
-    (``|x|``, ``|bound|`` and the coarse error bound) decides the entries far from the
-    bound or well inside the band in a few array operations; the rest are decided by
-    :func:`_sign_entries` (each entry's own margin, then exact arithmetic).
-    """
-    coarse = inp.coarse(name)
-    if coarse is None or np.ndim(x) == 0:
-        return _sign_entries(inp, x, xkey, name, band)
-    v, e = _fast(name, inp, coarse)
-    with np.errstate(all="ignore"):
-        top_x = inp.magnitude(xkey)[0]
-        known = np.isfinite(e) & np.isfinite(v)  # the others: decided per entry
-        av = np.abs(v)
-        top_v = float(np.max(av, where=known, initial=0.0))
-        top_e = float(np.max(e, where=known, initial=0.0))
-        m = 8 * _U * (top_x + top_v) + 2 * top_e + _TINY  # >= every entry's margin
-        d = np.subtract(x, v)
-        ad = np.abs(d)
-        # far from the bound (beyond the band): the sign of d; all else (within about
-        # FEAS_REL of the bound: the endpoints of a sweep, rare otherwise) per entry
-        far = np.greater(ad, FEAS_REL * max(top_x, top_v) + m if band else m)
-        undecided = ~far
-        if not known.all():
-            undecided |= ~known
-            far &= known
-        if np.any(inp.bad):
-            undecided &= ~inp.bad
-        s = far.view(np.int8)  # a fresh bool array: 0/1, then -1 where d < 0
-        np.negative(s, out=s, where=np.signbit(d))
-    if not math.isfinite(m):  # no usable margin: every entry on its own
-        return _sign_entries(inp, x, xkey, name, band)
-    if np.any(undecided):
-        flat = np.flatnonzero(np.broadcast_to(undecided, inp.shape))
-        sub = inp.subset(flat)
-        s = np.array(np.broadcast_to(s, inp.shape))
-        s.ravel()[flat] = _sign_entries(sub, sub.a[xkey], xkey, name, band)
-    return s
-
-
-def _sign_entries(
-    inp: _Inputs, x: np.ndarray, xkey: str, name: str, band: bool = True
-) -> np.ndarray:
-    """:func:`_sign_vs` with each entry's own margin (the second tier)."""
-    v, e = _fast(name, inp)
-    rel = FEAS_REL if band else 0.0
-    with np.errstate(all="ignore"):  # in place where possible: full grids are large
-        d = np.subtract(x, v)
-        av = np.abs(v)
-        ax = np.abs(x)
-        m = np.add(ax, av)
-        m *= 8 * _U
-        m += 2 * e + _TINY
-        ad = np.abs(d)
-        if band:
-            B = np.maximum(ax, av)
-            B *= rel
-            far = np.greater(ad, B + m)
-            undecided = ~(far | np.less(ad, B - m))
-        else:
-            far = np.greater(ad, m)
-            undecided = ~far
-        s = np.array(far, dtype=np.int8)
-        np.negative(s, out=s, where=np.asarray(d < 0))
-        undecided = undecided & ~inp.bad
-    todo = _entries(undecided, inp.shape)
-    if todo:
-        s = np.array(np.broadcast_to(s, inp.shape))
-        rel_q = Fraction(rel)
-        for idx in todo:
-            q = _exact_at(name, inp, idx)
-            if q is None:
-                s[idx] = 0
-                continue
-            xe = inp.fraction(xkey, idx)
-            dq, Bq = xe - q, rel_q * max(abs(xe), abs(q))
-            s[idx] = 1 if dq > Bq else -1 if dq < -Bq else 0
-    return s
-
-
-def _check(inp: _Inputs, raise_: bool) -> np.ndarray:
-    """Where the conditions fail (``raise_=False``), or raise at the first failure."""
-    bad = inp.bad.copy()
-
-    def flag(mask, message_fn):
-        nonlocal bad
-        mask = mask & ~inp.bad
-        if raise_:  # the first violated condition raises; nothing to accumulate
-            if np.any(mask):
-                raise ParameterError(message_fn(np.broadcast_to(mask, inp.shape)))
-            return
-        bad = bad | mask
-
-    ok = {">": lambda s: s > 0, ">=": lambda s: s >= 0, "!=": lambda s: s != 0}
-    for left, rel, right, name in CONSTANT_RULES:
-        ks = (left,) if not isinstance(right, str) else (left, right)
-        if not inp.has(*ks):
-            continue
-        mask = ~ok[rel](_sign_inputs(inp, left, right))
-        if name == ETA_MESSAGE:
-            flag(mask, lambda m, ks=ks: f"{ETA_MESSAGE}: {_describe(m, inp, ks)}")
-        else:
-            flag(mask, lambda m, ks=ks, name=name: f"{name} is violated: {_describe(m, inp, ks)}")
-    for var, _needs, lo_name, hi_name, open_ in GAIT_BOUNDS:
-        # each end is checked as far as its own formula's parameters are given (u1_hi needs
-        # f_u, u1_lo does not: X(T, f_bw, f_fw, T1, u1) still checks u1 >= u1_lo)
-        has_hi = inp.has(var, *ARGS[hi_name])
-        has_lo = inp.has(var) if lo_name is None else inp.has(var, *ARGS[lo_name])
-        if not (has_hi or has_lo):
-            continue
-        x = inp.a[var]
-        s_hi = _sign_vs(inp, x, var, hi_name, band=not open_) if has_hi else np.int8(-1)
-        if not has_lo:
-            s_lo = np.int8(1)
-        elif lo_name is None:
-            s_lo = _sign_inputs(inp, var, 0)
-        else:
-            s_lo = _sign_vs(inp, x, var, lo_name, band=not open_)
-        mask = (s_lo <= 0) | (s_hi >= 0) if open_ else (s_lo < 0) | (s_hi > 0)
-
-        def msg(m, var=var, lo_name=lo_name, hi_name=hi_name, open_=open_, hh=has_hi, hl=has_lo):
-            first = tuple(np.argwhere(m)[0]) if m.ndim else ()
-            with np.errstate(all="ignore"):
-                hi_f = (
-                    float(np.broadcast_to(_fast(hi_name, inp)[0], m.shape)[first])
-                    if hh
-                    else math.inf
-                )
-                lo_f = (
-                    0.0
-                    if lo_name is None
-                    else float(np.broadcast_to(_fast(lo_name, inp)[0], m.shape)[first])
-                    if hl
-                    else -math.inf
-                )
-            br = "()" if open_ else "[]"
-            iv = (
-                f"the interval is empty ([{lo_f:.12g}, {hi_f:.12g}])"
-                if lo_f > hi_f
-                else f"feasible interval {br[0]}{lo_f:.12g}, {hi_f:.12g}{br[1]}"
-            )
-            return f"{BOUND_LABEL[var]} is violated: {_describe(m, inp, (var,))}; {iv}"
-
-        flag(mask, msg)
-    return bad
-
-
-def violations(**kwargs) -> np.ndarray | bool:
-    """``True`` where the given parameters violate a condition (see the module doc)."""
-    inp = _Inputs(kwargs, nan_ok=True)
-    out = np.array(np.broadcast_to(_check(inp, raise_=False), inp.shape))
-    return out[()] if out.ndim == 0 else out
-
-
-def _finish(val: np.ndarray, bad: np.ndarray) -> np.ndarray:
-    out = np.where(bad, np.nan, val)
-    return out[()] if out.ndim == 0 else out
-
-
-def _mode(invalid: str) -> bool:
-    if invalid not in ("raise", "nan"):
-        raise ValueError(f"invalid must be 'raise' or 'nan', got {invalid!r}")
-    return invalid == "raise"
-
-
-def _make(name: str) -> Callable[..., np.ndarray]:
-    needs = ARGS[name]
-
-    def evaluator(*, invalid: str = "raise", **kwargs) -> np.ndarray:
-        missing = [k for k in needs if k not in kwargs]
-        if missing:
-            raise TypeError(
-                f"{name}() needs {', '.join(missing)} (it depends on {', '.join(needs)})"
-            )
-        raise_ = _mode(invalid)
-        inp = _Inputs(kwargs, nan_ok=not raise_)
-        inp.bad = _check(inp, raise_=raise_)
-        return _finish(_value(name, inp, raise_), inp.bad)
-
-    evaluator.__name__ = name
-    evaluator.__qualname__ = name
-    evaluator.__doc__ = (
-        f"{_gen.DOCS[name]} (paper: ``{LABELS[name]}``).\n\n"
-        f"Parameters\n----------\n{', '.join(needs)} : float or array_like\n"
-        "    Broadcast together. Further parameters are validated if given.\n"
-        "invalid : {'raise', 'nan'}\n    What to do where a condition fails.\n\n"
-        "Returns\n-------\nnumpy.ndarray or float\n"
-        "    Within ``TOL`` (relative) of the exact value (see the module doc).\n"
-    )
-    return evaluator
-
-
-for _name in NAMES:
-    globals()[_name] = _make(_name)
-
-
-def _attainable(inp: _Inputs) -> np.ndarray:
-    """``E_min <= L <= E_max``, decided exactly."""
-    L = inp.a["L"]
-    out = (_sign_vs(inp, L, "L", "E_min") >= 0) & (_sign_vs(inp, L, "L", "E_max") <= 0)
-    return np.broadcast_to(out & ~inp.bad, inp.shape)
+from wormsym.numeric.evaluators import (
+    T2,
+    T3,
+    W_T,
+    E_max,
+    E_max_a,
+    E_max_b,
+    E_max_c,
+    E_min,
+    E_min_a,
+    E_min_b,
+    E_min_c,
+    G_end,
+    G_mid,
+    H_end,
+    I_end,
+    P_u,
+    P_u_a,
+    P_u_b,
+    P_u_c,
+    P_u_floor,
+    P_u_over_floor,
+    T1_hi,
+    Tmin_hi,
+    Tmin_lo,
+    Tmin_opt,
+    V,
+    V_max,
+    W1_const,
+    W2_const,
+    W3_const,
+    W_const,
+    X,
+    c1,
+    c2,
+    c3,
+    h,
+    lambda_L,
+    p_H,
+    p_I,
+    sigma_H,
+    sigma_I,
+    t_dmax,
+    t_dmin,
+    tau1,
+    tau2,
+    u1_hi,
+    u1_lo,
+    v1_hi,
+    v1_lo,
+)
+from wormsym.numeric.validate import (
+    ARGS,
+    FEAS_REL,
+    LABELS,
+    NAMES,
+    PARAMS,
+    TOL,
+    _attainable,
+    _check,
+    _finish,
+    _Inputs,
+    _mode,
+    _value,
+    violations,
+)
 
 
 def L_attainable(*, invalid: str = "raise", **kwargs) -> np.ndarray:
@@ -711,27 +234,8 @@ def evaluate_exact(
         An infeasible point (with ``check``), a formula dividing by zero, or (with
         ``strict``) an unattainable ``L``.
     """
-    exact = {k: Fraction(v) for k, v in params.items()}
-    args = {"_" + k: exact[k] for k in PARAMS}
     fns = _exact_functions() if functions is None else functions
-    if check:
-        check_point(exact, lambda name: Fraction(fns[name](**args)))  # type: ignore[arg-type]
-    out: dict[str, Fraction | bool] = {}
-    for name, fn in fns.items():
-        if name.startswith("_"):
-            continue
-        try:
-            out[name] = Fraction(fn(**args))  # type: ignore[arg-type]
-        except ZeroDivisionError:
-            raise ParameterError(
-                f"{name} is undefined at this point: its formula divides by zero "
-                "(an infeasible point? see the STEP 4 conditions)"
-            ) from None
-    E_lo, E_hi, Lv = out["E_min"], out["E_max"], exact["L"]
-    out["L_attainable"] = bool(E_lo <= Lv <= E_hi)  # type: ignore[operator]
-    if strict and not out["L_attainable"]:
-        raise ParameterError(unattainable_message(Lv, E_lo, E_hi))
-    return out
+    return evaluate_formulas(params, fns, check, strict)
 
 
 __all__ = [
@@ -746,5 +250,53 @@ __all__ = [
     "evaluate_exact",
     "evaluate_point",
     "violations",
-    *NAMES,
+    "T2",
+    "T3",
+    "c1",
+    "c2",
+    "c3",
+    "H_end",
+    "G_end",
+    "G_mid",
+    "I_end",
+    "h",
+    "X",
+    "V",
+    "W1_const",
+    "W2_const",
+    "W3_const",
+    "W_const",
+    "tau1",
+    "tau2",
+    "W_T",
+    "P_u",
+    "t_dmin",
+    "t_dmax",
+    "E_min",
+    "E_max",
+    "sigma_H",
+    "sigma_I",
+    "p_H",
+    "p_I",
+    "lambda_L",
+    "V_max",
+    "P_u_floor",
+    "T1_hi",
+    "u1_lo",
+    "u1_hi",
+    "v1_lo",
+    "v1_hi",
+    "Tmin_lo",
+    "Tmin_hi",
+    "Tmin_opt",
+    "P_u_over_floor",
+    "P_u_a",
+    "P_u_b",
+    "P_u_c",
+    "E_min_a",
+    "E_min_b",
+    "E_min_c",
+    "E_max_a",
+    "E_max_b",
+    "E_max_c",
 ]

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wormsym.model.force import PiecewiseConstant
 from wormsym.optimize.slsqp import (
     Layout,
     LocalProblem,
@@ -29,7 +30,6 @@ from wormsym.optimize.slsqp import (
     polish,
 )
 from wormsym.simulate.chain import simulate_chain
-from wormsym.model.force import PiecewiseConstant
 
 __all__ = ["ChainGait", "energy_floor_chain", "optimize_crawler"]
 

@@ -1,8 +1,9 @@
-"""Data and figures of the chapter "How good is the paper's gait?" (no logic in the notebook).
+"""Data of the chapter "How good is the paper's gait?" (no logic in the notebook).
 
 :func:`sweep` runs :func:`wormsym.optimize.optimize` over a list of points and returns one
-row per point; :func:`figure_gaits` draws the force, ``d(t)`` and the mode timeline of two
-gaits side by side.
+row per point; :func:`gait_trace` simulates one period of a gait; :func:`read_gaps` and
+:func:`bench_table` read the benches' tables. The figures are drawn in the app layer
+(``wormsym.app.plots.figure_gaits``, ``figure_sweep``, ``figure_gaps``).
 """
 
 from __future__ import annotations
@@ -21,11 +22,7 @@ __all__ = [
     "sweep",
     "read_gaps",
     "bench_table",
-    "figure_gaits",
-    "figure_sweep",
-    "figure_gaps",
-    "REGIME_COLORS",
-    "REGIME_KEY",
+    "gait_trace",
 ]
 
 
@@ -70,105 +67,16 @@ def sweep(points: list[dict], problem: str, fast: bool = True) -> list[Row]:
     return rows
 
 
-REGIME_COLORS = {
-    "++": "#2ca02c",
-    "-+": "#d62728",
-    "+-": "#ff7f0e",
-    "0+": "#1f77b4",
-    "+0": "#17becf",
-    "00": "#7f7f7f",
-    "-0": "#9467bd",
-    "0-": "#8c564b",
-    "--": "#000000",
-}
+def gait_trace(g: Gait, f_fw: float, f_bw: float, T: float) -> tuple:
+    """One simulated period of ``g``: ``(t, sample, modes)`` on 801 times in ``[0, T]``.
 
-
-def _trace(g: Gait, f_fw: float, f_bw: float, T: float):
+    The data of the chapter's gait figure (``wormsym.app.plots.figure_gaits``): the
+    exact simulation's sample (:meth:`~wormsym.simulate.result.SimulationResult.sample`)
+    and its modes (:meth:`~wormsym.simulate.result.SimulationResult.modes`).
+    """
     r = simulate((f_fw, f_bw), g.force(), (0.0, 0.0, *g.state0), periods=1)
     t = np.linspace(0, T, 801)
     return t, r.sample(t), r.modes()
-
-
-#: how the regime codes read (the legend's title)
-REGIME_KEY = "regime (block 1, block 2): + forward, - backward, 0 stuck"
-
-
-def figure_gaits(gaits: list[tuple[str, Gait]], f_fw: float, f_bw: float, T: float):
-    """Force, ``d(t) - d(0)`` and regime timeline of each gait, one column per gait.
-
-    Regimes are block 1 then block 2: ``+`` forward, ``-`` backward, ``0`` stuck (the
-    legend's title, :data:`REGIME_KEY`, says so). At most three gaits fit the book's
-    column (:data:`wormsym.app.plots.MAX_WIDTH`).
-    """
-    import matplotlib.pyplot as plt
-
-    from wormsym.app.plots import DPI, MAX_WIDTH, nondimensional
-
-    n = len(gaits)
-    fig, axes = plt.subplots(
-        3,
-        n,
-        figsize=(min(MAX_WIDTH, 2.6 * n + 0.6), 6.6),
-        dpi=DPI,
-        sharex=True,
-        gridspec_kw={"height_ratios": [2, 2, 0.6]},
-        squeeze=False,
-    )
-    for k, (title, g) in enumerate(gaits):
-        t, s, modes = _trace(g, f_fw, f_bw, T)
-        ax = axes[0][k]
-        force = g.force()
-        ax.step(t, [force(x) for x in t], where="post")
-        ax.set_ylabel("force f(t)")
-        ax.set_title(title, fontsize=8)
-        axes[1][k].plot(t, s["d"] - s["d"][0])
-        axes[1][k].set_ylabel("d(t) - d(0)")
-        ax3 = axes[2][k]
-        for m in modes:
-            ax3.axvspan(m["start"], m["end"], color=REGIME_COLORS.get(m["regime"], "#cccccc"))
-        ax3.set_yticks([])
-        ax3.set_ylabel("regime")
-        ax3.set_xlabel("t")
-        for a in axes[:, k]:
-            a.grid(True, alpha=0.3)
-            a.tick_params(labelsize=8)
-            a.yaxis.label.set_size(8)
-            a.xaxis.label.set_size(8)
-    handles = [plt.Line2D([], [], color=c, lw=8, label=r) for r, c in REGIME_COLORS.items()]
-    fig.legend(
-        handles=handles,
-        loc="lower center",
-        ncol=9,
-        fontsize=9,
-        title=REGIME_KEY,
-        title_fontsize=9,
-        handlelength=1.6,
-        columnspacing=1.0,
-        bbox_to_anchor=(0.5, 0.025),
-    )
-    return nondimensional(fig, legend_below=True)
-
-
-def figure_sweep(x, rows_by_problem: dict, xlabel: str):
-    """Paper's class, best gait found and proved bound against ``x``, one panel per problem."""
-    import matplotlib.pyplot as plt
-
-    from wormsym.app.plots import DPI, MAX_WIDTH, nondimensional
-
-    n = len(rows_by_problem)
-    fig, axes = plt.subplots(1, n, figsize=(min(MAX_WIDTH, 3.6 * n), 3.6), dpi=DPI)
-    axes = np.atleast_1d(axes)
-    for ax, (problem, rows) in zip(axes, rows_by_problem.items(), strict=True):
-        ax.plot(x, [r.paper for r in rows], "o-", label="paper's class (sampled)")
-        ax.plot(x, [r.value for r in rows], "s-", label="best gait found (measured)")
-        ax.plot(x, [r.bound for r in rows], "k--", label="proved bound")
-        ax.set_xlabel(xlabel)
-        ax.set_ylabel("P_u (work per time and distance)" if problem == "energy" else "speed V")
-        ax.set_title(problem, fontsize=9)
-        ax.grid(True, alpha=0.3)
-    handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, bbox_to_anchor=(0.5, 0.03))
-    return nondimensional(fig, legend_below=True)
 
 
 @dataclass(frozen=True)
@@ -210,41 +118,6 @@ def read_gaps(path) -> list[GapRow]:
             )
             for r in csv.DictReader(fh)
         ]
-
-
-def figure_gaps(rows: list[GapRow]):
-    """Best speed found and proved bound against ``L`` (left), the gap in % (right)."""
-    import matplotlib.pyplot as plt
-
-    from wormsym.app.plots import DPI, MAX_WIDTH, nondimensional
-
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(MAX_WIDTH, 3.8), dpi=DPI)
-    for exc, mk in (("equal", "o-"), ("at-most", "s--")):
-        rs = [r for r in rows if r.excursion == exc]
-        a1.plot(
-            [r.L for r in rs],
-            [r.value for r in rs],
-            mk,
-            ms=3,
-            label=f"best found, E {'=' if exc == 'equal' else '<='} L",
-        )
-        a2.plot(
-            [r.L for r in rs],
-            [100 * r.gap for r in rs],
-            mk,
-            ms=3,
-            label=f"E {'=' if exc == 'equal' else '<='} L",
-        )
-    rs = [r for r in rows if r.excursion == "at-most"]
-    a1.plot([r.L for r in rs], [r.bound for r in rs], "k:", label="proved bound")
-    a1.set_xlabel("L (excursion window)")
-    a1.set_ylabel("speed V")
-    a2.set_xlabel("L (excursion window)")
-    a2.set_ylabel("gap to the bound (%)")
-    for a in (a1, a2):
-        a.grid(True, alpha=0.3)
-        a.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7.5)
-    return nondimensional(fig)
 
 
 def bench_table(path, columns: list[str] | None = None) -> tuple[list[str], list[list[str]]]:
