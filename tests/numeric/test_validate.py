@@ -36,7 +36,7 @@ def test_violations_and_the_nan_mode():
     assert math.isnan(validate.call("X", "nan", bad))
     with pytest.raises(ParameterError, match="f_bw >= f_fw is violated"):
         validate.call("X", "raise", bad)
-    arr = validate.violations(T=10, f_bw=1, f_fw=np.array([0.1, 2.0]), T1=0.3, u1=1.0)
+    arr = validate.violations(T=10, f_bw=1, f_fw=np.array([0.1, 2.0]))
     assert arr.tolist() == [False, True]
     with pytest.raises(ValueError, match="invalid must be"):
         validate.call("X", "skip", bad)
