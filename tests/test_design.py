@@ -382,3 +382,20 @@ def test_degenerate_band_other_end_is_refused_by_the_T1_bound():
     with pytest.raises(ParameterError) as err:
         numeric.evaluate_point(**q)
     assert str(err.value).startswith(want), str(err.value)
+
+
+def test_paper_model_file_is_up_to_date():
+    """The built-in ``paper`` model file is the pipeline's text (regenerate with
+    ``design.write_paper_model()``), and it is the optimal gait it says it is: the force
+    over one period is the one :func:`build_gait` builds, exactly."""
+    from wormsym.design import EXAMPLE_POINT, PAPER_MODEL_FILE, build_gait, paper_model_source
+    from wormsym.model.crawler import MODEL_DIR, paper_model
+
+    assert (MODEL_DIR / PAPER_MODEL_FILE).read_text() == paper_model_source()
+    m = paper_model()
+    f = build_gait(EXAMPLE_POINT, "optimal").force_exact
+    (act,) = m.actuators
+    assert [v for _, v in act.segments] == [Fraction(v) for v in f.values]
+    assert sum(d for d, _ in act.segments) == m.period == Fraction(EXAMPLE_POINT.T)
+    u1, v1 = Fraction(EXAMPLE_POINT.u1), Fraction(EXAMPLE_POINT.v1)
+    assert m.v0 == (u1 - v1, u1 + v1) and m.x0 == (0, 0)

@@ -377,6 +377,7 @@ DATA_PACKAGES = ("wormsym.paper.register",)
 #: test modules about the whole package, named after no module (each with its reason)
 CROSS_CUTTING = {
     "test_layout.py": "the layers, the import rules, this mirror rule",
+    "test_guides.py": "ARCHITECTURE.md and CONTRIBUTING.md name what exists",
     "test_book.py": "the built book: every chapter, page and figure",
     "test_api_properties.py": "properties of the public API across modules",
     "app/test_cli_properties.py": "properties of every CLI command (wormsym.app.cli)",
