@@ -50,8 +50,8 @@ def half_period_arcs(
     Parameters
     ----------
     values : dict
-        The output of :func:`wormsym.export.exact.evaluate` (``T2, T3, H_end, G_mid, G_end,
-        I_end, tau1, tau2``).
+        The output of :func:`wormsym.numeric.evaluate_exact` (``T2, T3, H_end, G_mid, G_end,
+        I_end, tau1, tau2``; :func:`wormsym.export.exact.evaluate` gives the same values).
     params : dict
         ``T, T1, Tmin, f_bw, f_u`` (Fractions or numbers).
     kind : {"constant", "optimal"}
@@ -312,7 +312,8 @@ def evaluate_gait(
     """The derived values at ``params`` as exact Fractions (and ``L_attainable``).
 
     ``exact=True``: ``wormsym.numeric.evaluate_exact`` (exact rationals, the generated
-    evaluators, as :func:`wormsym.export.exact.evaluate`); ``exact=False``:
+    evaluators; :func:`wormsym.export.exact.evaluate` is the same from the derivation);
+    ``exact=False``:
     the generated numeric evaluators (:func:`wormsym.numeric.evaluate_point`, always
     checked), their floats taken as Fractions.
     """

@@ -206,7 +206,8 @@ def evaluate_exact(
 
     Inputs are taken at their exact values (a float at its binary value), so each result
     is the exact value of the derived formula; ``wormsym evaluate --exact`` and ``wormsym
-    simulate`` run here (:func:`wormsym.export.exact.evaluate` too).
+    simulate`` run here (:func:`wormsym.export.exact.evaluate` computes the same from the
+    derivation, the independent check).
 
     Parameters
     ----------

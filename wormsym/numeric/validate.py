@@ -2,9 +2,9 @@
 
 Every public evaluator of :mod:`wormsym.numeric` (the generated wrappers of
 :mod:`wormsym.numeric.evaluators`, ``L_attainable``, ``evaluate_all``) goes through
-:func:`call` or the helpers here: the inputs are converted and checked (:class:`_Inputs`),
-the conditions of STEP 4 are decided exactly (:func:`violations`), and each formula's
-value is certified to :data:`TOL` by its generated error bound, with the exact
+:func:`call` or the helpers here: the inputs are converted and checked (``_Inputs``),
+the conditions of STEP 4 are decided exactly (``violations``), and each formula's
+value is certified to ``TOL`` by its generated error bound, with the exact
 rational fallback where the bound does not certify (see :mod:`wormsym.numeric`).
 """
 
