@@ -80,6 +80,7 @@ SYMPY_FREE = (
     "wormsym.optimize",
     "wormsym.design",
     "wormsym.model.params",
+    "wormsym.model.force",
     "wormsym.model.labels",
     "wormsym.model.cases",
     "wormsym.model.crawler",
