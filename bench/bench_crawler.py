@@ -30,9 +30,9 @@ from fractions import Fraction
 
 import numpy as np
 
+from wormsym.model.crawler import Block
 from wormsym.model.force import as_profile
 from wormsym.simulate import PiecewiseConstant, simulate_chain
-from wormsym.simulate.chain import Block
 from wormsym.simulate.ivp import integrate_chain
 
 N, T = 10, 10.0

@@ -5,8 +5,8 @@ from fractions import Fraction
 from hypothesis import given
 from hypothesis import strategies as st
 
+from wormsym.model.crawler import Block
 from wormsym.simulate import PiecewiseConstant, simulate_chain
-from wormsym.simulate.chain import Block
 
 R = Fraction
 
