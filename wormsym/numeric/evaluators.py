@@ -82,7 +82,7 @@ def T2(
     Parameters
     ----------
     T, f_bw, f_fw : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -113,7 +113,7 @@ def T3(
     Parameters
     ----------
     T, f_bw, f_fw, T1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -142,7 +142,7 @@ def c1(
     Parameters
     ----------
     u1, v1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -173,7 +173,7 @@ def c2(
     Parameters
     ----------
     T, f_bw, f_fw, u1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -205,7 +205,7 @@ def c3(
     Parameters
     ----------
     T, f_bw, f_fw, u1, v1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -242,7 +242,7 @@ def H_end(
     Parameters
     ----------
     f_bw, T1, u1, v1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -274,7 +274,7 @@ def G_end(
     Parameters
     ----------
     T, f_bw, f_fw, T1, u1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -311,7 +311,7 @@ def G_mid(
     Parameters
     ----------
     f_bw, f_fw, T1, u1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -344,7 +344,7 @@ def I_end(
     Parameters
     ----------
     T, f_bw, f_fw, T1, u1, v1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -385,7 +385,7 @@ def h(
     Parameters
     ----------
     T, f_bw, f_fw, T1, u1, v1, Tmin : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -425,7 +425,7 @@ def X(
     Parameters
     ----------
     T, f_bw, f_fw, T1, u1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -463,7 +463,7 @@ def V(
     Parameters
     ----------
     T, f_bw, f_fw, T1, u1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -501,7 +501,7 @@ def W1_const(
     Parameters
     ----------
     f_bw, f_fw, T1, u1, v1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -539,7 +539,7 @@ def W2_const(
     Parameters
     ----------
     T, f_bw, f_fw, T1, u1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -578,7 +578,7 @@ def W3_const(
     Parameters
     ----------
     T, f_bw, f_fw, T1, u1, v1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -618,7 +618,7 @@ def W_const(
     Parameters
     ----------
     T, f_bw, f_fw, T1, u1, v1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -658,7 +658,7 @@ def tau1(
     Parameters
     ----------
     f_bw, f_fw, f_u, T1, u1, Tmin : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -699,7 +699,7 @@ def tau2(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, T1, u1, Tmin : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -742,7 +742,7 @@ def W_T(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, L, T1, u1, Tmin : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -786,7 +786,7 @@ def P_u(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, L, T1, u1, Tmin : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -824,7 +824,7 @@ def t_dmin(
     Parameters
     ----------
     T1, Tmin : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -854,7 +854,7 @@ def t_dmax(
     Parameters
     ----------
     T, T1, Tmin : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -889,7 +889,7 @@ def E_min(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, T1, u1, v1, Tmin : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -933,7 +933,7 @@ def E_max(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, T1, u1, v1, Tmin : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -974,7 +974,7 @@ def sigma_H(
     Parameters
     ----------
     f_bw, f_u, T1, u1, v1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1011,7 +1011,7 @@ def sigma_I(
     Parameters
     ----------
     f_bw, f_u, u1, v1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1047,7 +1047,7 @@ def p_H(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1093,7 +1093,7 @@ def p_I(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1139,7 +1139,7 @@ def lambda_L(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1180,7 +1180,7 @@ def V_max(
     Parameters
     ----------
     T, f_bw, f_fw, f_u : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1209,7 +1209,7 @@ def P_u_floor(
     Parameters
     ----------
     T, f_fw : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1240,7 +1240,7 @@ def T1_hi(
     Parameters
     ----------
     T, f_bw, f_fw, f_u : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1271,7 +1271,7 @@ def u1_lo(
     Parameters
     ----------
     T, f_bw, f_fw, T1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1303,7 +1303,7 @@ def u1_hi(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, T1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1342,7 +1342,7 @@ def v1_lo(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, T1, u1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1379,7 +1379,7 @@ def v1_hi(
     Parameters
     ----------
     f_bw, T1, u1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1412,7 +1412,7 @@ def Tmin_lo(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, T1, u1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1452,7 +1452,7 @@ def Tmin_hi(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, T1, u1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1492,7 +1492,7 @@ def Tmin_opt(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, T1, u1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1534,7 +1534,7 @@ def P_u_over_floor(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, L, T1, u1, Tmin : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1576,7 +1576,7 @@ def P_u_a(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, T1, u1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1616,7 +1616,7 @@ def P_u_b(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, T1, u1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1657,7 +1657,7 @@ def P_u_c(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, L, T1, u1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1694,7 +1694,7 @@ def E_min_a(
     Parameters
     ----------
     f_bw, f_u : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1725,7 +1725,7 @@ def E_min_b(
     Parameters
     ----------
     T, f_bw, f_fw, f_u : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1759,7 +1759,7 @@ def E_min_c(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, T1, u1, v1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1796,7 +1796,7 @@ def E_max_a(
     Parameters
     ----------
     f_bw, f_u : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1827,7 +1827,7 @@ def E_max_b(
     Parameters
     ----------
     T, f_bw, f_fw, f_u : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
@@ -1861,7 +1861,7 @@ def E_max_c(
     Parameters
     ----------
     T, f_bw, f_fw, f_u, T1, u1, v1 : float or array_like
-        Broadcast together. Further parameters are validated if given.
+        The parameters the formula depends on, broadcast together (numpy rules).
     invalid : {'raise', 'nan'}
         What to do where a condition fails.
     **more : float or array_like
