@@ -1,7 +1,7 @@
 """Actuator force profiles ``f(t)``, the simulator's input (signed, as in ``eqn_dyn``).
 
 Data of the model layer: :mod:`wormsym.simulate` takes these profiles (and re-exports
-:class:`PiecewiseConstant` and :class:`Profile`).
+:class:`PiecewiseConstant` and ``Profile``).
 """
 
 from __future__ import annotations

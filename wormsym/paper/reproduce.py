@@ -10,7 +10,7 @@ than the derived one, so every placed point is feasible); ``Tmin = Tmin_lo + Tmi
 (Tmin_hi - Tmin_lo)`` with ``eqn_bound_final_Tmin``.
 
 Everything numeric comes from the package (generated evaluators, the simulator); this
-module only assembles it and returns data (:func:`compute`); ``wormsym reproduce``
+module only assembles it and returns data (``compute``); ``wormsym reproduce``
 (``wormsym.app.reproduce``) draws the figures and writes the files.
 """
 

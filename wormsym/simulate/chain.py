@@ -223,7 +223,7 @@ class ChainResult(ChainQuantities):
 
     Attributes
     ----------
-    blocks : tuple of Block
+    blocks : tuple of wormsym.model.crawler.Block
         Rear to front.
     forces : tuple of PiecewiseConstant
         The ``N - 1`` actuator forces.
@@ -535,7 +535,7 @@ def simulate_chain(
 
     Parameters
     ----------
-    blocks : sequence of Block or (mass, f_fw, f_bw)
+    blocks : sequence of wormsym.model.crawler.Block or (mass, f_fw, f_bw)
         Rear to front, ``N >= 2``.
     forces : sequence of PiecewiseConstant
         ``N - 1`` signed actuator forces; ``f_k > 0`` pushes block ``k+1`` forward and

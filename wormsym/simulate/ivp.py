@@ -566,7 +566,7 @@ def simulate_chain_ivp(
 
     Parameters
     ----------
-    blocks : sequence of Block or (mass, f_fw, f_bw)
+    blocks : sequence of wormsym.model.crawler.Block or (mass, f_fw, f_bw)
         Rear to front, ``N >= 2`` (converted to floats).
     forces : sequence of PiecewiseConstant or Profile
         The ``N - 1`` signed actuator forces (any force the ODE route takes).
