@@ -50,7 +50,8 @@ def test_the_energy_floors_identity_holds_exactly_on_a_periodic_model():
     """
     from fractions import Fraction
 
-    from wormsym.model.crawler import load_model, simulate_model
+    from wormsym.model.crawler import load_model
+    from wormsym.simulate.crawler import simulate_model
 
     for name in ("wave-5", "inchworm"):
         m = load_model(name)
@@ -105,7 +106,7 @@ def test_solve_crawler_meets_the_floor_and_is_verified_exactly():
         for d in durs:
             br.append(br[-1] + d)
         assert br[-1] == T  # the durations sum to the period exactly
-        from wormsym.simulate.force import PiecewiseConstant
+        from wormsym.model.force import PiecewiseConstant
 
         forces.append(
             PiecewiseConstant(tuple(br), tuple(Fraction(f) for _, f in a["segments"]), True)

@@ -278,13 +278,14 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
     dt = motion.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
     if ns.model is not None:
         from wormsym.model import crawler
+        from wormsym.simulate import crawler as runner
 
         crawler.model_cli_options(ns, given)
         rtol = _rtol(ns)
-        mrun = crawler.simulate_model(
+        mrun = runner.simulate_model(
             crawler.load_model(ns.model), ns.periods, ns.exact, method=ns.method, rtol=rtol
         )
-        print(crawler.render_run(mrun, ns.json))
+        print(runner.render_run(mrun, ns.json))
         for line in mrun.warnings():
             print(f"wormsym simulate: warning: {line}", file=sys.stderr)
         motion.write_motion_outputs(ns, lambda: motion.from_crawler_run(mrun), dt)
@@ -362,12 +363,11 @@ def cmd_export_model(ns: argparse.Namespace) -> int:
 
 def cmd_export(ns: argparse.Namespace) -> int:
     """Write the formulas as code in one language."""
-    from wormsym.app.outdir import output_folder
-    from wormsym.export.languages import export
+    from wormsym.app.outdir import output_folder, write_export
 
     out = output_folder(ns.out)
     try:
-        paths = export(ns.lang, out, what="--out")
+        paths = write_export(ns.lang, out, what="--out")
     except OSError as exc:
         raise ParameterError(
             f"--out {ns.out!r}: cannot write {exc.filename or 'a file'} ({exc.strerror or exc})"
@@ -380,7 +380,7 @@ def cmd_export(ns: argparse.Namespace) -> int:
 def cmd_reproduce(ns: argparse.Namespace) -> int:
     """Reproduce the paper's Simulations section: figures and the results table."""
     from wormsym.app.outdir import output_folder
-    from wormsym.paper.reproduce import DEFAULT_OUT, reproduce
+    from wormsym.app.reproduce import DEFAULT_OUT, reproduce
 
     # checked before the computation; only the default's parents are created
     out = output_folder(DEFAULT_OUT if ns.out is None else ns.out, parents=ns.out is None)

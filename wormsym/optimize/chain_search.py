@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wormsym.model.force import PiecewiseConstant
 from wormsym.optimize.slsqp import (
     Layout,
     LocalProblem,
@@ -34,7 +35,6 @@ from wormsym.optimize.slsqp import (
     polish,
 )
 from wormsym.simulate.chain import simulate_chain
-from wormsym.simulate.force import PiecewiseConstant
 
 __all__ = [
     "ChainGait",
@@ -331,7 +331,7 @@ class CrawlerOptimum:
         The crawler asked about.
     gait_model : wormsym.model.crawler.Crawler
         The same blocks driven by the gait found (rational segments, initial velocities).
-    run : wormsym.model.crawler.CrawlerRun
+    run : wormsym.simulate.crawler.CrawlerRun
         ``gait_model`` simulated exactly over ``periods`` periods.
     problem : str
         ``"energy"`` or ``"speed"``.
@@ -553,8 +553,8 @@ def solve_crawler(
     """
     from fractions import Fraction
 
-    from wormsym.model.crawler import simulate_model
     from wormsym.model.params import ParameterError
+    from wormsym.simulate.crawler import simulate_model
 
     if problem not in ("energy", "speed"):
         raise ParameterError(f"problem must be 'energy' or 'speed', got {problem!r}")
