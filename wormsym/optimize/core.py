@@ -43,6 +43,7 @@ __all__ = [
     "measure",
     "paper_class",
     "stroke_counts",
+    "lobe_counts",
     "tile",
 ]
 
@@ -477,6 +478,11 @@ def _search(
         method.append(
             f"gaits of period T/m tiled m times, m = 1..{ms[-1]} (kappa (T/m)^2/4 >= L for E = L)"
         )
+    if prob.problem == "speed":
+        best = _lobe_candidates(prob, fast, progress, best, t0)
+        method.append(
+            "relay-type lobe gaits with unequal lobes (closed forms, wormsym.optimize.lobes)"
+        )
     if not fast and best is not None and best.strokes > 1:
         from wormsym.optimize.search import improve
 
@@ -489,6 +495,51 @@ def _search(
                 best = imp
             method.append("local improvement of the tiled gait without symmetry")
     return best, pc, reason, method
+
+
+def lobe_counts(prob: Problem) -> list[int]:
+    """Lobe pairs per period searched by :func:`_lobe_candidates`.
+
+    Around the largest count ``m_eq`` of equal strokes that reach ``L``: ``m_eq - 1 .. m_eq + 1``
+    (``+ 2`` for ``E <= L``); unequal lobes can reach ``L`` with one pair more than equal ones.
+    """
+    E1 = bounds.max_excursion(prob.T, prob.f_bw, prob.f_fw, prob.f_u)
+    m_eq = max(1, int(math.floor(math.sqrt(E1 / prob.L))))
+    top = m_eq + (2 if prob.excursion == "at-most" else 1)
+    return list(range(max(1, m_eq - 1), min(top, 12) + 1))
+
+
+def _lobe_candidates(
+    prob: Problem, fast: bool, progress: bool, best: Gait | None, t0: float
+) -> Gait | None:
+    """The best of ``best`` and the lobe gaits (:mod:`wormsym.optimize.lobes`), measured."""
+    from wormsym.optimize import lobes
+
+    for m in lobe_counts(prob):
+        found = lobes.search(
+            prob.T, prob.L, prob.f_bw, prob.f_fw, prob.f_u, m, prob.excursion == "equal",
+            n_starts=2 if fast else 6,
+        )  # fmt: skip
+        for lg in found[:2]:
+            segs, st = lobes.to_segments(lg, prob.f_u, prob.f_bw)
+            durs = sorted(round(lb.duration / prob.T, 4) for lb in lg.lobes)
+            g = Gait(
+                segs, st,
+                f"lobe gait: {2 * m} relay-type lobes (lengths/T {durs}), f = +-f_u and f_bw",
+                strokes=m,
+            )  # fmt: skip
+            try:
+                g = measure(g, prob)
+            except ParameterError:
+                continue
+            if admissible(g, prob) and _better(g, best, prob):
+                best = g
+        _progress(
+            progress,
+            f"{m} lobe pair(s): best {_value(best, prob) if best else float('nan'):.10g} "
+            f"({time.perf_counter() - t0:.1f} s)",
+        )
+    return best
 
 
 # -- the driver ----------------------------------------------------------------------------

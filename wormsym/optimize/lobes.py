@@ -1,0 +1,314 @@
+"""Relay-type gaits built lobe by lobe: unequal strokes in closed form (numeric, SymPy-free).
+
+A *lobe* is a maximal stretch where ``v = (x2' - x1')/2`` keeps its sign; on it ``d`` moves
+monotonically. The best gaits found are made of one kind of lobe (the stroke of the relay
+gait, :mod:`wormsym.optimize.relay`), entered with both blocks sliding forward at ``u = u0``
+and ``v = 0``. For a positive lobe (the rear block is block 1; a negative lobe is its mirror):
+
+1. ``f = +F`` (a bang arc when ``F = f_u``): block 1 decelerates at ``F + f_fw`` until it
+   stops, after ``t1 = u0/(F + f_fw)``; there ``u = v = v1 = F u0/(F + f_fw)``;
+2. ``f = c <= f_bw`` for a time ``s``: static friction holds block 1 (at the edge of sticking
+   when ``c = f_bw``), block 2 is pumped, ``u = v`` rise at ``(c - f_fw)/2`` to ``v2``;
+3. ``f = -F`` for ``t3 = v2/F``: block 1 is pulled forward off rest, ``v`` falls to 0 while
+   both blocks slide forward (``u' = -f_fw``);
+4. a coast ``f = 0`` for a time ``t_c``: both blocks slide forward, ``v = 0``, ``u' = -f_fw``.
+
+Every quantity of a lobe is a closed form in ``(u0, s, t_c)`` (:func:`lobe`); a gait is a
+cyclic sequence of ``2 m`` lobes of alternating sign with ``u`` periodic, durations summing to
+``T`` and ``d``'s partial sums spanning the excursion. The lobes need not be equal: this
+family contains the relay gait (``m = 1``, equal lobes), its ``m``-fold tilings, and
+unequal splits. :func:`search` maximises the mean speed over it; every answer is converted to
+a piecewise-constant force (:func:`to_gait`) and measured by the exact simulator by the
+caller. Unit masses throughout.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Lobe", "lobe", "LobeGait", "evaluate", "search", "to_segments"]
+
+
+@dataclass(frozen=True)
+class Lobe:
+    """One lobe in closed form (positive orientation).
+
+    Attributes
+    ----------
+    u0, u_out : float
+        ``u`` at entry and exit (``v = 0`` at both).
+    durations : tuple
+        ``(t1, s, t3, t_c)``: the four arcs.
+    e : float
+        ``|d|``'s monotone move over the lobe.
+    area_u : float
+        ``int u dt`` over the lobe (the centre of mass's advance).
+    """
+
+    u0: float
+    u_out: float
+    durations: tuple[float, float, float, float]
+    e: float
+    area_u: float
+
+    @property
+    def duration(self) -> float:
+        """The lobe's length."""
+        return float(sum(self.durations))
+
+
+def lobe(u0: float, s: float, tc: float, F: float, c: float, f_fw: float) -> Lobe:
+    """The lobe entered at ``u = u0, v = 0`` with hold ``s``, coast ``tc`` (module docstring).
+
+    Parameters
+    ----------
+    u0 : float
+        ``u`` at entry, ``> 0``.
+    s, tc : float
+        Hold and coast times, ``>= 0``.
+    F, c : float
+        Bang level and hold force, ``f_fw < c <= f_bw`` (the caller's constraint), ``F > f_fw``.
+    f_fw : float
+        Forward friction.
+
+    Returns
+    -------
+    Lobe
+    """
+    t1 = u0 / (F + f_fw)
+    v1 = F * t1  # = u at the stop of block 1
+    a = (c - f_fw) / 2
+    v2 = v1 + a * s
+    t3 = v2 / F
+    u3 = v2 - f_fw * t3
+    u_out = u3 - f_fw * tc
+    e = F * t1 * t1 + 2 * (v1 * s + a * s * s / 2) + v2 * v2 / F
+    area = (
+        u0 * t1 - f_fw * t1 * t1 / 2
+        + v1 * s + a * s * s / 2
+        + v2 * t3 - f_fw * t3 * t3 / 2
+        + u3 * tc - f_fw * tc * tc / 2
+    )  # fmt: skip
+    return Lobe(u0, u_out, (t1, s, t3, tc), e, area)
+
+
+@dataclass(frozen=True)
+class LobeGait:
+    """A cyclic sequence of lobes (alternating sign, the first positive) and its value.
+
+    Attributes
+    ----------
+    lobes : tuple of Lobe
+    V : float
+        Mean speed ``sum(area_u) / T``.
+    E : float
+        Range of ``d`` over the period (from the partial sums of the signed moves).
+    u_gap, d_gap, T_gap : float
+        Residuals of the closure conditions: ``u`` periodic, ``d`` returns, durations sum to T.
+    """
+
+    lobes: tuple[Lobe, ...]
+    V: float
+    E: float
+    u_gap: float
+    d_gap: float
+    T_gap: float
+
+
+def evaluate(x: np.ndarray, m: int, T: float, F: float, c: float, f_fw: float) -> LobeGait:
+    """The gait of ``2 m`` lobes with parameters ``x = (u0, s_1, tc_1, ..., s_2m, tc_2m)``.
+
+    Each lobe is entered at the previous lobe's exit ``u``; the residuals say how far the
+    sequence is from closing (they are constraints of :func:`search`).
+    """
+    u = float(x[0])
+    lobes = []
+    for j in range(2 * m):
+        lb = lobe(u, float(x[1 + 2 * j]), float(x[2 + 2 * j]), F, c, f_fw)
+        lobes.append(lb)
+        u = lb.u_out
+    d = np.cumsum([(lb.e if j % 2 == 0 else -lb.e) for j, lb in enumerate(lobes)])
+    pts = np.concatenate([[0.0], d])
+    tot = sum(lb.duration for lb in lobes)
+    return LobeGait(
+        tuple(lobes),
+        sum(lb.area_u for lb in lobes) / T,
+        float(pts.max() - pts.min()),
+        u - float(x[0]),
+        float(d[-1]),
+        tot - T,
+    )
+
+
+def to_segments(g: LobeGait, F: float, c: float) -> tuple[list[list[float]], tuple[float, float]]:
+    """``([[duration, force], ...], (x1', x2') at t = 0)`` of a lobe gait.
+
+    Arcs shorter than ``1e-12`` of the period are merged into the one before, equal
+    consecutive forces joined; the first lobe is positive (block 1 is the rear block).
+    """
+    total = sum(lb.duration for lb in g.lobes)
+    segs: list[list[float]] = []
+    for j, lb in enumerate(g.lobes):
+        sg = 1.0 if j % 2 == 0 else -1.0
+        for dur, f in zip(lb.durations, (F, c, -F, 0.0), strict=True):
+            if dur <= 1e-12 * total:  # an arc that vanished: its time joins the last one
+                if segs:
+                    segs[-1][0] += float(dur)
+                continue
+            if segs and segs[-1][1] == sg * f:
+                segs[-1][0] += float(dur)
+            else:
+                segs.append([float(dur), sg * f])
+    u0 = g.lobes[0].u0
+    return segs, (u0, u0)
+
+
+def _pairs(k: int) -> list[tuple[int, int]]:
+    return [(i, j) for i in range(k) for j in range(i + 1, k)]
+
+
+def _batch(X: np.ndarray, m: int, T: float, F: float, c: float, f_fw: float):
+    """:func:`evaluate` on the rows of ``X`` at once: ``(V, u_gap, d_gap, T_gap, moves)``."""
+    u = X[:, 0].copy()
+    a = (c - f_fw) / 2
+    area = np.zeros(len(X))
+    tot = np.zeros(len(X))
+    moves = np.empty((len(X), 2 * m))
+    for j in range(2 * m):
+        s, tc = X[:, 1 + 2 * j], X[:, 2 + 2 * j]
+        t1 = u / (F + f_fw)
+        v1 = F * t1
+        v2 = v1 + a * s
+        t3 = v2 / F
+        u3 = v2 - f_fw * t3
+        moves[:, j] = F * t1 * t1 + 2 * (v1 * s + a * s * s / 2) + v2 * v2 / F
+        area += (
+            u * t1 - f_fw * t1 * t1 / 2 + v1 * s + a * s * s / 2
+            + v2 * t3 - f_fw * t3 * t3 / 2 + u3 * tc - f_fw * tc * tc / 2
+        )  # fmt: skip
+        tot += t1 + s + t3 + tc
+        u = u3 - f_fw * tc
+    signs = np.where(np.arange(2 * m) % 2, -1.0, 1.0)
+    return area / T, u - X[:, 0], moves @ signs, tot - T, moves
+
+
+def search(
+    T: float,
+    L: float,
+    f_bw: float,
+    f_fw: float,
+    f_u: float,
+    m: int,
+    equal: bool,
+    n_starts: int = 4,
+    seed: int = 0,
+    maxiter: int = 200,
+) -> list[LobeGait]:
+    """Lobe gaits of ``2 m`` lobes maximising ``V`` with ``E = L`` (or ``E <= L``).
+
+    SLSQP on the closed forms (``F = f_u``, ``c = f_bw``; gradients by forward differences
+    of the vectorised closed forms). The excursion is written smoothly: every pair of the
+    partial sums ``P_i`` of the signed moves differs by at most ``L``; for ``E = L`` one
+    lobe's move equals ``L`` (tried for each lobe of the first pair; the others follow by
+    rotating the cycle). Starts: the equal split, then random unequal splits. Returns the
+    closed sequences found (residuals ``<= 1e-9`` relative), best first.
+
+    Parameters
+    ----------
+    T, L, f_bw, f_fw, f_u : float
+        Period, excursion, friction and actuator bound.
+    m : int
+        Lobe pairs per period.
+    equal : bool
+        ``E = L`` (else ``E <= L``).
+    n_starts : int
+        Starts per equality choice (the first is the equal split).
+    seed : int
+        Random seed of the other starts.
+    maxiter : int
+        SLSQP iterations per start.
+
+    Returns
+    -------
+    list of LobeGait
+    """
+    from scipy.optimize import minimize
+
+    F, c = f_u, f_bw
+    rng = np.random.default_rng(seed)
+    k = 2 * m
+    n = 1 + 2 * k
+    scale_u = math.sqrt(f_u * L)
+    pi, pj = (np.array(z, dtype=int) for z in zip(*_pairs(k), strict=True)) if k > 1 else (
+        np.zeros(0, dtype=int), np.zeros(0, dtype=int))  # fmt: skip
+    lower = np.tril(np.ones((k, k)), -1)  # P_i = sum of the signed moves before lobe i
+    cache: dict[bytes, tuple] = {}
+
+    def parts(x, lob):
+        key = x.tobytes()
+        if key not in cache:
+            if len(cache) > 64:
+                cache.clear()
+            h = 1e-7 * np.maximum(1.0, np.abs(x))
+            X = np.vstack([x, x + np.diag(h)])
+            V, ug, dg, tg, moves = _batch(X, m, T, F, c, f_fw)
+            signs = np.where(np.arange(k) % 2, -1.0, 1.0)
+            P = (moves * signs) @ lower.T
+            diff = P[:, pj] - P[:, pi]
+            ineq = np.hstack([(L - diff) / L, (L + diff) / L])
+            eq = np.column_stack([ug / scale_u, dg / L, tg / T])
+            objv = -V / scale_u
+            cache[key] = (objv, eq, ineq, moves)
+        objv, eq, ineq, moves = cache[key]
+        h = 1e-7 * np.maximum(1.0, np.abs(x))
+        if lob is not None:
+            eq = np.column_stack([eq, (moves[:, lob] - L) / L])
+        return (
+            objv[0], (objv[1:] - objv[0]) / h,
+            eq[0], ((eq[1:] - eq[0]) / h[:, None]).T,
+            ineq[0], ((ineq[1:] - ineq[0]) / h[:, None]).T,
+        )  # fmt: skip
+
+    bnds = [(1e-6, 4 * scale_u + f_bw * T)] + [(0.0, T)] * (2 * k)
+    out = []
+    for lob in [0, 1] if equal else [None]:
+        cons = [
+            {"type": "eq", "fun": lambda x, lob=lob: parts(x, lob)[2],
+             "jac": lambda x, lob=lob: parts(x, lob)[3]},
+        ]  # fmt: skip
+        if len(pi):
+            cons.append(
+                {"type": "ineq", "fun": lambda x, lob=lob: parts(x, lob)[4],
+                 "jac": lambda x, lob=lob: parts(x, lob)[5]}
+            )  # fmt: skip
+        for st in range(n_starts):
+            x0 = np.empty(n)
+            w = np.ones(k) if st == 0 else rng.uniform(0.4, 1.6, k)
+            x0[0] = 0.6 * scale_u * (1 if st == 0 else rng.uniform(0.6, 1.3))
+            share = w / w.sum() * T
+            for j in range(k):
+                x0[1 + 2 * j] = 0.15 * share[j]
+                x0[2 + 2 * j] = 0.25 * share[j]
+            try:
+                res = minimize(
+                    lambda x, lob=lob: parts(x, lob)[0], x0,
+                    jac=lambda x, lob=lob: parts(x, lob)[1], method="SLSQP", bounds=bnds,
+                    constraints=cons, options={"maxiter": maxiter, "ftol": 1e-14},
+                )  # fmt: skip
+            except (ValueError, ArithmeticError):
+                continue
+            g = evaluate(res.x, m, T, F, c, f_fw)
+            ok = (
+                abs(g.u_gap) <= 1e-9 * scale_u
+                and abs(g.d_gap) <= 1e-9 * L
+                and abs(g.T_gap) <= 1e-9 * T
+                and (abs(g.E - L) <= 1e-9 * L if equal else g.E <= L * (1 + 1e-9))
+                and all(lb.u_out > 0 and min(lb.durations) >= 0 for lb in g.lobes)
+            )
+            if ok:
+                out.append(g)
+    out.sort(key=lambda g: -g.V)
+    return out
