@@ -45,3 +45,24 @@ def test_closed_forms_equal_the_numeric_code():
     # at c = f_bw, F = f_u the relay's V is T beta f_u / (4 alpha), the paper's V_max
     V = sp.factor((cf.X / T_).subs({symbolic.c: fb_, symbolic.F: fu_}))
     assert sp.simplify(V - T_ * (fb_ - ff_) * fu_ / (4 * (fb_ + ff_))) == 0
+
+
+def test_lobe_closed_form_is_the_numeric_lobe():
+    """The SymPy derivation from the block equations equals wormsym.optimize.lobes.lobe."""
+    import numpy as np
+    import sympy as sp
+
+    from wormsym.optimize import lobes
+
+    cf = symbolic.lobe_closed_form()
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        u0, s, tc = rng.uniform(0.5, 10), rng.uniform(0, 2), rng.uniform(0, 2)
+        F, fb, ff = rng.uniform(2, 8), rng.uniform(0.5, 2), rng.uniform(0.01, 0.3)
+        c = rng.uniform(ff, fb)
+        sub = {symbolic.u0_: u0, symbolic.s_h: s, symbolic.tc_: tc, symbolic.F: F,
+               symbolic.c: c, symbolic.f_fw: ff}  # fmt: skip
+        lb = lobes.lobe(u0, s, tc, F, c, ff)
+        for expr, val in ((cf.t1, lb.durations[0]), (cf.t3, lb.durations[2]),
+                          (cf.u_out, lb.u_out), (cf.e, lb.e), (cf.area, lb.area_u)):  # fmt: skip
+            assert float(sp.N(expr.subs(sub), 30)) == pytest.approx(val, rel=1e-12, abs=1e-12)

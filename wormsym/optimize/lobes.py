@@ -143,11 +143,15 @@ def evaluate(x: np.ndarray, m: int, T: float, F: float, c: float, f_fw: float) -
     )
 
 
-def to_segments(g: LobeGait, F: float, c: float) -> tuple[list[list[float]], tuple[float, float]]:
+def to_segments(
+    g: LobeGait, F: float, c: float, T: float | None = None
+) -> tuple[list[list[float]], tuple[float, float]]:
     """``([[duration, force], ...], (x1', x2') at t = 0)`` of a lobe gait.
 
     Arcs shorter than ``1e-12`` of the period are merged into the one before, equal
-    consecutive forces joined; the first lobe is positive (block 1 is the rear block).
+    consecutive forces joined; the first lobe is positive (block 1 is the rear block). With
+    ``T`` the durations are scaled to sum to ``T`` (the search closes the period to 1e-9
+    only), the last one taking the rounding.
     """
     total = sum(lb.duration for lb in g.lobes)
     segs: list[list[float]] = []
@@ -162,6 +166,11 @@ def to_segments(g: LobeGait, F: float, c: float) -> tuple[list[list[float]], tup
                 segs[-1][0] += float(dur)
             else:
                 segs.append([float(dur), sg * f])
+    if T is not None:
+        k = T / sum(d for d, _ in segs)
+        for sg in segs:
+            sg[0] *= k
+        segs[-1][0] = T - sum(d for d, _ in segs[:-1])
     u0 = g.lobes[0].u0
     return segs, (u0, u0)
 
@@ -206,6 +215,7 @@ def search(
     n_starts: int = 4,
     seed: int = 0,
     maxiter: int = 200,
+    eq_lobes: tuple[int, ...] = (0, 1),
 ) -> list[LobeGait]:
     """Lobe gaits of ``2 m`` lobes maximising ``V`` with ``E = L`` (or ``E <= L``).
 
@@ -230,6 +240,8 @@ def search(
         Random seed of the other starts.
     maxiter : int
         SLSQP iterations per start.
+    eq_lobes : tuple of int
+        For ``E = L``: the lobes tried as the one whose move equals ``L``.
 
     Returns
     -------
@@ -274,7 +286,7 @@ def search(
 
     bnds = [(1e-6, 4 * scale_u + f_bw * T)] + [(0.0, T)] * (2 * k)
     out = []
-    for lob in [0, 1] if equal else [None]:
+    for lob in eq_lobes if equal else (None,):
         cons = [
             {"type": "eq", "fun": lambda x, lob=lob: parts(x, lob)[2],
              "jac": lambda x, lob=lob: parts(x, lob)[3]},

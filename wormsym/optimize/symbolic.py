@@ -3,6 +3,8 @@
 * :func:`relay_closed_form`: the relay gait (no backward sliding) from Newton's equations
   piece by piece: periodicity, ``p + q = T/2``, the excursion ``E``, the distance ``X`` and
   ``P_u = f_fw / T`` (the dissipation is ``f_fw`` times the distance both blocks slide).
+* :func:`lobe_closed_form`: one relay-type lobe (:mod:`wormsym.optimize.lobes`) from the
+  block equations arc by arc: the stop of the rear block, the hold, the hand-over, the coast.
 * :func:`speed_bound`: the layer-cake integral of :mod:`wormsym.optimize.bounds`.
 * :func:`max_excursion`: the bang-bang swing of ``|v|``.
 """
@@ -19,6 +21,8 @@ from wormsym.model.symbols import L, T, f_bw, f_fw, f_u
 __all__ = [
     "RelayClosedForm",
     "relay_closed_form",
+    "LobeClosedForm",
+    "lobe_closed_form",
     "speed_bound",
     "speed_bound_period",
     "max_excursion",
@@ -74,6 +78,70 @@ def relay_closed_form() -> RelayClosedForm:
     D = f_fw * 2 * X  # both blocks slide forward only, each the distance X
     P_u = sp.cancel(D / 2 / (T * X))
     return RelayClosedForm(S, s, p, q, E, X, P_u)
+
+
+@dataclass(frozen=True)
+class LobeClosedForm:
+    """One lobe in closed form: symbols ``u0`` (entry), ``s`` (hold), ``tc`` (coast), ``F``, ``c``.
+
+    Attributes
+    ----------
+    t1, t3 : sp.Expr
+        Lengths of the bang arcs (the rear block's stop; the hand-over).
+    u_out, e, area : sp.Expr
+        ``u`` at exit, the move of ``d`` and ``int u dt`` over the lobe.
+    """
+
+    t1: sp.Expr
+    t3: sp.Expr
+    u_out: sp.Expr
+    e: sp.Expr
+    area: sp.Expr
+
+
+u0_, s_h, tc_ = sp.symbols("u0 s t_c", positive=True)
+
+
+@cache
+def lobe_closed_form() -> LobeClosedForm:
+    """Derive a positive lobe from ``x1'' = -f - F1``, ``x2'' = f - F2`` (unit masses).
+
+    Entry: both blocks at ``x' = u0``. Arc 1, ``f = F``: both slide forward
+    (``F1 = F2 = f_fw``) until block 1 stops. Arc 2, ``f = c <= f_bw``: block 1 at rest (its
+    push ``-c`` lies in the static band ``[-f_bw, f_fw]``), block 2 ``x2'' = c - f_fw``.
+    Arc 3, ``f = -F``: block 1 leaves rest forward (``x1'' = F - f_fw > 0``), block 2 slows
+    until the velocities meet. Arc 4, ``f = 0`` for ``tc``: both glide at ``-f_fw``.
+    """
+    w1, w2 = u0_, u0_
+    area = sp.Integer(0)
+    e = sp.Integer(0)
+
+    def arc(w1, w2, a1, a2, dur):
+        w1t, w2t = w1 + a1 * t, w2 + a2 * t
+        return (
+            w1t.subs(t, dur),
+            w2t.subs(t, dur),
+            sp.integrate((w1t + w2t) / 2, (t, 0, dur)),
+            sp.integrate(w2t - w1t, (t, 0, dur)),
+        )
+
+    t1 = sp.solve(sp.Eq(w1 + (-F - f_fw) * t, 0), t)[0]
+    w1, w2, a_, e_ = arc(w1, w2, -F - f_fw, F - f_fw, t1)
+    area, e = area + a_, e + e_
+    w1, w2, a_, e_ = arc(w1, w2, 0, c - f_fw, s_h)
+    area, e = area + a_, e + e_
+    t3 = sp.solve(sp.Eq(w1 + (F - f_fw) * t, w2 + (-F - f_fw) * t), t)[0]
+    w1, w2, a_, e_ = arc(w1, w2, F - f_fw, -F - f_fw, t3)
+    area, e = area + a_, e + e_
+    w1, w2, a_, e_ = arc(w1, w2, -f_fw, -f_fw, tc_)
+    area, e = area + a_, e + e_
+    return LobeClosedForm(
+        sp.factor(t1),
+        sp.factor(t3),
+        sp.factor(sp.expand((w1 + w2) / 2)),
+        sp.factor(sp.expand(e)),
+        sp.expand(area),
+    )
 
 
 @cache
