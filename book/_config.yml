@@ -44,6 +44,28 @@ sphinx:
     napoleon_use_param: false
     napoleon_use_rtype: false
     nb_output_stderr: error
+    # the PDF (wormsym book --pdf): A4, 2 cm side margins; every line, table and formula
+    # stays in the text block (tests/test_book.py::test_pdf_stays_in_the_text_block)
+    latex_elements:
+      papersize: a4paper
+      pointsize: 10pt
+      sphinxsetup: "hmargin={2cm,2cm}, vmargin={2.5cm,2.5cm}"
+      # tables in a smaller font with columns at least 40 pt wide; identifiers break after
+      # an underscore, inline code also after a colon; paragraphs may stretch to avoid
+      # running into the margin
+      preamble: |
+        \usepackage{etoolbox}
+        \AtBeginEnvironment{tabulary}{\footnotesize}
+        \AtBeginEnvironment{longtable}{\footnotesize}
+        \AtBeginEnvironment{tabular}{\footnotesize}
+        \setlength{\tymin}{40pt}
+        \setlength{\emergencystretch}{3em}
+        \makeatletter
+        \DeclareRobustCommand{\_}{\ifmmode\nfss@text{\textunderscore}\else\textunderscore\fi\allowbreak}
+        \renewcommand*\sphinxbreaksafteractivelist{\do\.\do\,\do\;\do\?\do\!\do\/\do\:}
+        \makeatother
+        \AtBeginDocument{\ifdefined\pdfstringdefDisableCommands\pdfstringdefDisableCommands{\def\_{\textunderscore}}\fi}
+      printindex: "\\footnotesize\\raggedright\\printindex"
     nb_render_markdown_format: myst
     suppress_warnings: ["mystnb.unknown_mime_type"]
     nitpick_ignore_regex:

@@ -2,12 +2,72 @@
 // Every number shown comes from the generated modules wormsym.js (the catalogue, the input
 // conditions) and wormsym_explore_data.js (the paper's placement bounds and the paper's
 // parameters); this file only places the gait variables, lays out and draws.
+//
+// The first part (wormsymExploreCore: place, firstViolation, arcs) is pure and also runs
+// under Node.js (module.exports), where tests/app/test_book.py compares it with
+// wormsym.paper.second_problem.place and wormsym.design.half_period_arcs on random points.
+(function (root) {
+  "use strict";
+  const GAIT = ["T1", "u1", "v1", "Tmin"];
+
+  // --- the paper's placement of the gait variables (as wormsym.paper.second_problem.place
+  //     with bounds_kind "paper"); W: the wormsym.js module, D: wormsymExplore ------------
+  function place(W, D, r) {
+    const p = {T: r.T, f_bw: r.f_bw, f_fw: r.rho * r.f_bw, f_u: r.eta * r.f_bw, L: r.L,
+               T1: 0, u1: 0, v1: 0, Tmin: 0};
+    p.T1 = r.T1r * D.evaluate("T1_hi_paper", p);
+    const ulo = W.evaluate("u1_lo", p), uhi = W.evaluate("u1_hi", p);
+    p.u1 = ulo + r.u_ratio * (uhi - ulo);
+    const vlo = D.evaluate("v1_lo_paper", p), vhi = W.evaluate("v1_hi", p);
+    p.v1 = vlo + r.v_ratio * (vhi - vlo);
+    const tlo = W.evaluate("Tmin_lo", p), thi = W.evaluate("Tmin_hi", p);
+    p.Tmin = tlo + r.Tminr * (thi - tlo);
+    return p;
+  }
+
+  // --- the first violated condition at the placed point p, or null. The constants are
+  //     checked before the placement's values: at T = 0 the placement divides by zero,
+  //     and the violated condition is T > 0, not "v1 must be finite" -------------------
+  function firstViolation(W, p) {
+    const c = Object.assign({}, p, {T1: 1, u1: 1, v1: 1, Tmin: 1});
+    const bad = W.violation(c);
+    if (bad && !GAIT.includes(bad.variable)) return bad;
+    return W.violation(p);
+  }
+
+  // --- the optimal force (as wormsym.design.half_period_arcs, kind "optimal",
+  //     unattainable "nearest"): [start, end, F] on [0, T/2), or null where an arc has
+  //     negative length; v: W.evaluateAll(p) -----------------------------------------
+  function arcs(p, v) {
+    const t2 = p.T1, t3 = p.T1 + v.T2, fbw = p.f_bw, fu = p.f_u;
+    const lam = Math.min(Math.max(v.lambda_L, 0), 1);
+    const pH = lam * (p.T1 - v.sigma_H), pI = (1 - lam) * (v.T3 - v.sigma_I);
+    const a = [
+      [0, pH, fbw], [pH, pH + v.sigma_H, fu], [pH + v.sigma_H, t2, fbw],
+      [t2, t2 + v.tau1, fbw], [t2 + v.tau1, t2 + p.Tmin + v.tau2, fu],
+      [t2 + p.Tmin + v.tau2, t3, fbw],
+      [t3, t3 + pI, fbw], [t3 + pI, t3 + pI + v.sigma_I, fu], [t3 + pI + v.sigma_I, t3 + v.T3, fbw],
+    ];
+    // in floats pI + sigma_I can exceed T3 by a rounding (exactly T3 in Python's
+    // fractions): a length within EPS of 0 is 0, a more negative one has no design
+    const eps = 1e-12 * p.T;
+    if (a.some(([s, e]) => e - s < -eps)) return null;
+    return a.filter(([s, e]) => e - s > eps);
+  }
+
+  const core = {place, firstViolation, arcs};
+  if (typeof module === "object" && module.exports) module.exports = core;
+  root.wormsymExploreCore = core;
+})(typeof globalThis !== "undefined" ? globalThis : this);
+
 (function () {
   "use strict";
+  if (typeof document === "undefined") return;  // under Node.js: the core only
   const W = window.wormsym;
   const D = window.wormsymExplore;
+  const C = window.wormsymExploreCore;
   const root = document.getElementById("wormsym-explore");
-  if (!root || !W || !D) return;
+  if (!root || !W || !D || !C) return;
 
   const CONTROLS = [
     ["T", "T (period)", 0.5, 30, 0.01],
@@ -34,7 +94,10 @@
     if (text !== undefined) e.textContent = text;
     return e;
   };
-  const fmt = (x) => (typeof x === "boolean" ? String(x) : Number.isFinite(x) ? x.toPrecision(12) : "\u2014");
+  // ten significant digits (trailing zeros dropped); no gait or no number: a dash
+  const fmt = (x) => (typeof x === "boolean" ? (x ? "yes" : "no")
+    : Number.isFinite(x) ? String(Number(x.toPrecision(10))) : "\u2014");
+  const short = (x) => String(Number(x.toPrecision(6)));
   const SVGNS = "http://www.w3.org/2000/svg";
   const svg = (tag, attrs) => {
     const e = document.createElementNS(SVGNS, tag);
@@ -86,45 +149,17 @@
   root.appendChild(forceNote);
   root.appendChild(el("h3", {}, "P_u over (T1r, Tminr)"));
   const mapBox = el("div", {class: "ws-map"});
-  const canvas = el("canvas", {id: "ws-map", width: 360, height: 360});
+  // the plot: 360 x 360 cells' area at (MX, MY), axes below and left, colour bar right
+  const MX = 56, MY = 12, MS = 360;
+  const canvas = el("canvas", {id: "ws-map", width: MX + MS + 110, height: MY + MS + 52,
+                               "aria-label": "P_u over T1r (horizontal) and Tminr (vertical)"});
   mapBox.appendChild(canvas);
   root.appendChild(mapBox);
   const mapNote = el("p", {id: "ws-map-note", class: "ws-note"});
   root.appendChild(mapNote);
 
-  // --- the paper's placement of the gait variables (as wormsym.second_problem.place) ---
-  function place(r) {
-    const p = {T: r.T, f_bw: r.f_bw, f_fw: r.rho * r.f_bw, f_u: r.eta * r.f_bw, L: r.L,
-               T1: 0, u1: 0, v1: 0, Tmin: 0};
-    p.T1 = r.T1r * D.evaluate("T1_hi_paper", p);
-    const ulo = W.evaluate("u1_lo", p), uhi = W.evaluate("u1_hi", p);
-    p.u1 = ulo + r.u_ratio * (uhi - ulo);
-    const vlo = D.evaluate("v1_lo_paper", p), vhi = W.evaluate("v1_hi", p);
-    p.v1 = vlo + r.v_ratio * (vhi - vlo);
-    const tlo = W.evaluate("Tmin_lo", p), thi = W.evaluate("Tmin_hi", p);
-    p.Tmin = tlo + r.Tminr * (thi - tlo);
-    return p;
-  }
-
-  // --- the optimal force (as wormsym.design.half_period_arcs, kind "optimal",
-  //     unattainable "nearest"): [start, end, F] on [0, T/2) ---------------------------
-  function arcs(p, v) {
-    const t2 = p.T1, t3 = p.T1 + v.T2, fbw = p.f_bw, fu = p.f_u;
-    let pH = v.p_H, pI = v.p_I;
-    if (!v.L_attainable) {
-      const lam = Math.min(Math.max(v.lambda_L, 0), 1);
-      pH = lam * (p.T1 - v.sigma_H);
-      pI = (1 - lam) * (v.T3 - v.sigma_I);
-    }
-    const a = [
-      [0, pH, fbw], [pH, pH + v.sigma_H, fu], [pH + v.sigma_H, t2, fbw],
-      [t2, t2 + v.tau1, fbw], [t2 + v.tau1, t2 + p.Tmin + v.tau2, fu],
-      [t2 + p.Tmin + v.tau2, t3, fbw],
-      [t3, t3 + pI, fbw], [t3 + pI, t3 + pI + v.sigma_I, fu], [t3 + pI + v.sigma_I, t3 + v.T3, fbw],
-    ];
-    if (a.some(([s, e]) => e < s)) return null;
-    return a.filter(([s, e]) => e > s);
-  }
+  const place = (r) => C.place(W, D, r);
+  const arcs = C.arcs;
 
   // --- drawing -----------------------------------------------------------------------
   function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); }
@@ -184,7 +219,7 @@
   }
   const N = 90;
   function drawMap(r) {
-    const ctx = canvas.getContext("2d"), S = canvas.width / N;
+    const ctx = canvas.getContext("2d"), S = MS / N;
     const cells = [];
     let lo = Infinity, hi = -Infinity, nbad = 0;
     for (let i = 0; i < N; i++) {
@@ -198,33 +233,66 @@
         cells.push([i, j, bad, Pu, ok]);
       }
     }
+    const any = lo <= hi;  // at least one feasible cell with a finite P_u
+    const X = (s) => MX + s * MS, Y = (s) => MY + (1 - s) * MS;  // s in [0, 1]
     ctx.fillStyle = "#fff";
     ctx.fillRect(0, 0, canvas.width, canvas.height);
     for (const [i, j, bad, Pu, ok] of cells) {
-      const x = i * S, y = canvas.height - (j + 1) * S;
       if (bad || !Number.isFinite(Pu)) continue;
       const c = color((Pu - lo) / (hi - lo || 1));
       ctx.fillStyle = "rgba(" + c.join(",") + "," + (ok ? 1 : 0.45) + ")";
-      ctx.fillRect(x, y, S + 0.5, S + 0.5);
+      ctx.fillRect(MX + i * S, MY + MS - (j + 1) * S, S + 0.5, S + 0.5);
     }
     ctx.save();
     ctx.beginPath();
-    for (const [i, j, bad] of cells) if (bad) ctx.rect(i * S, canvas.height - (j + 1) * S, S + 0.5, S + 0.5);
+    for (const [i, j, bad] of cells) if (bad) ctx.rect(MX + i * S, MY + MS - (j + 1) * S, S + 0.5, S + 0.5);
     ctx.clip();
     ctx.strokeStyle = "#555";
     ctx.lineWidth = 1;
-    for (let k = -canvas.height; k < canvas.width; k += 8) {
-      ctx.beginPath(); ctx.moveTo(k, canvas.height); ctx.lineTo(k + canvas.height, 0); ctx.stroke();
+    for (let k = -MS; k < MS; k += 8) {
+      ctx.beginPath(); ctx.moveTo(MX + k, MY + MS); ctx.lineTo(MX + k + MS, MY); ctx.stroke();
     }
     ctx.restore();
-    const cx = r.T1r * canvas.width, cy = canvas.height * (1 - r.Tminr);
+    // axes: frame, ticks at 0, 0.25, ..., 1, labels
+    ctx.strokeStyle = "#333"; ctx.lineWidth = 1; ctx.strokeRect(MX, MY, MS, MS);
+    ctx.fillStyle = "#222"; ctx.font = "12px sans-serif";
+    for (const s of [0, 0.25, 0.5, 0.75, 1]) {
+      ctx.beginPath(); ctx.moveTo(X(s), MY + MS); ctx.lineTo(X(s), MY + MS + 5); ctx.stroke();
+      ctx.beginPath(); ctx.moveTo(MX - 5, Y(s)); ctx.lineTo(MX, Y(s)); ctx.stroke();
+      ctx.textAlign = "center"; ctx.textBaseline = "top"; ctx.fillText(String(s), X(s), MY + MS + 7);
+      ctx.textAlign = "right"; ctx.textBaseline = "middle"; ctx.fillText(String(s), MX - 7, Y(s));
+    }
+    ctx.textAlign = "center"; ctx.textBaseline = "top";
+    ctx.fillText("T1r (T1 in its printed interval)", MX + MS / 2, MY + MS + 26);
+    ctx.save(); ctx.translate(14, MY + MS / 2); ctx.rotate(-Math.PI / 2);
+    ctx.textBaseline = "middle"; ctx.fillText("Tminr (Tmin in its interval)", 0, 0); ctx.restore();
+    // the colour bar: P_u from lo (bottom) to hi (top)
+    const bx = MX + MS + 22, bw = 16;
+    if (any) {
+      for (let k = 0; k < MS; k++) {
+        ctx.fillStyle = "rgb(" + color(1 - k / (MS - 1)).join(",") + ")";
+        ctx.fillRect(bx, MY + k, bw, 1.5);
+      }
+      ctx.strokeRect(bx, MY, bw, MS);
+      ctx.fillStyle = "#222"; ctx.textAlign = "left"; ctx.textBaseline = "middle";
+      for (const s of [0, 0.5, 1]) {
+        ctx.beginPath(); ctx.moveTo(bx + bw, Y(s)); ctx.lineTo(bx + bw + 4, Y(s)); ctx.stroke();
+        ctx.fillText(short(lo + s * (hi - lo)), bx + bw + 6, Y(s));
+      }
+    }
+    ctx.fillStyle = "#222"; ctx.textAlign = "left"; ctx.textBaseline = "top";
+    ctx.fillText("P_u", bx, MY + MS + 7);
+    const cx = X(r.T1r), cy = Y(r.Tminr);
     ctx.beginPath(); ctx.arc(cx, cy, 6, 0, 2 * Math.PI);
     ctx.fillStyle = "#fff"; ctx.fill(); ctx.strokeStyle = "#d62728"; ctx.lineWidth = 2; ctx.stroke();
     canvas.setAttribute("data-infeasible-cells", String(nbad));
-    mapNote.textContent = "Horizontal: T1r from 0 to 1; vertical: Tminr from 0 (bottom) to 1. " +
-      "Colour: P_u from " + lo.toPrecision(5) + " (dark) to " + hi.toPrecision(5) +
-      " (yellow); faded where L is not attainable; hatched: no feasible gait (STEP 4, " +
-      nbad + " of " + N * N + " cells). The red circle is the current point.";
+    canvas.setAttribute("data-pu-range", any ? JSON.stringify([lo, hi]) : "");
+    const hatch = "hatched: no feasible gait (STEP 4, " + nbad + " of " + N * N + " cells)";
+    mapNote.textContent = (any
+      ? "Colour: P_u from " + short(lo) + " (dark) to " + short(hi) + " (yellow); faded where L " +
+        "is not attainable; " + hatch + "."
+      : "No cell of the map is feasible at these constants (" + hatch + ").") +
+      " The red circle is the current point.";
   }
 
   let pending = false;
@@ -233,25 +301,34 @@
     pending = true;
     window.requestAnimationFrame(() => { pending = false; render(); });
   }
+  // the violated condition, said once: its label, and for a STEP 4 bound where the
+  // variable lies and its feasible interval (six digits)
+  function violationText(bad, p) {
+    if (bad.lo === undefined) return "Violated: " + bad.label + ".";
+    const x = short(p[bad.variable]);
+    const iv = bad.lo > bad.hi ? "the interval is empty"
+      : "feasible " + (bad.open ? "(" : "[") + short(bad.lo) + ", " + short(bad.hi) + (bad.open ? ")" : "]");
+    return "Violated: " + bad.label + ": " + bad.variable + " = " + x + "; " + iv + ".";
+  }
   function render() {
     const p = place(q);
-    const bad = W.violation(p);
+    const bad = C.firstViolation(W, p);
     const v = bad ? null : W.evaluateAll(p);
     for (const [key] of OUT) {
       const td = document.getElementById("ws-out-" + key);
-      const x = key in p && ["T1", "u1", "v1", "Tmin"].includes(key) ? p[key] : v ? v[key] : NaN;
+      const x = ["T1", "u1", "v1", "Tmin"].includes(key) ? p[key] : v ? v[key] : NaN;
       td.textContent = fmt(x);
     }
     status.className = "ws-status " + (bad ? "ws-bad" : "ws-ok");
     status.setAttribute("data-label", bad ? bad.label : "");
-    status.textContent = bad ? "Violated: " + bad.label + ". " + bad.message
+    status.textContent = bad ? violationText(bad, p)
       : "Feasible: every existence condition of STEP 4 holds." +
         (v.L_attainable ? "" : " L is outside [E_min, E_max]: E(T) = L cannot be met, " +
           "so P_u is the formula's value, not a realised gait.");
     drawBand(v, p.L);
     const a = v ? arcs(p, v) : null;
     drawForce(p, a);
-    forceNote.textContent = !v ? "No gait: a condition is violated." : !a
+    forceNote.textContent = !v ? "No gait, so no force." : !a
       ? "The bang-bang design has an arc of negative length here."
       : v.L_attainable ? "Bang-bang G on case 2; H and I with one f_u arc each, placed so that E(T) = L."
         : "L is not attainable: H and I of the nearest attainable excursion (as in Fig. 4).";

@@ -109,3 +109,119 @@ def test_report_typesets_its_math_offline(report, browser):  # noqa: F811 (the f
         assert fonts, "MathJax's fonts were not loaded from the copy"
     finally:
         httpd.shutdown()
+
+
+# -- the Explore page's own JavaScript under Node.js ---------------------------------------
+
+EXPLORE_JS = ROOT / "book" / "_static" / "wormsym_explore.js"
+
+
+def _explore_under_node(tmp_path, points):
+    """Run the page's core (place, firstViolation, arcs) under Node.js at ``points``."""
+    import json
+    import shutil
+    import subprocess
+
+    node = shutil.which("node")
+    if not node:
+        pytest.skip("node (Node.js) is not installed: the Explore page's script is not run")
+    from wormsym.app.book import explore_sources
+
+    for name, text in explore_sources().items():
+        (tmp_path / name).write_text(text)
+    shutil.copy(EXPLORE_JS, tmp_path / EXPLORE_JS.name)
+    (tmp_path / "run.js").write_text(
+        'const W = require("./wormsym.js");\n'
+        'require("./wormsym_explore_data.js");\n'
+        "const D = globalThis.wormsymExplore;\n"
+        'const C = require("./wormsym_explore.js");\n'
+        f"const pts = {json.dumps(points)};\n"
+        "console.log(JSON.stringify(pts.map((r) => {\n"
+        "  const p = C.place(W, D, r);\n"
+        "  const bad = C.firstViolation(W, p);\n"
+        "  const v = bad ? null : W.evaluateAll(p);\n"
+        "  return {p, label: bad ? bad.label : null, arcs: v ? C.arcs(p, v) : null};\n"
+        "})));\n"
+    )
+    out = subprocess.run(
+        [node, "run.js"], cwd=tmp_path, capture_output=True, text=True, check=True, timeout=120
+    )
+    return json.loads(out.stdout)
+
+
+def _random_sliders(n, seed=21):
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    pts = []
+    for _ in range(n):
+        pts.append(
+            {
+                "T": float(rng.uniform(1, 20)),
+                "f_bw": float(rng.uniform(0.2, 3)),
+                "rho": float(rng.uniform(0.05, 0.9)),
+                "eta": float(rng.uniform(1.5, 10)),
+                "L": float(rng.uniform(1, 60)),
+                **{k: float(rng.uniform(0.02, 0.98)) for k in ("T1r", "Tminr", "u_ratio")},
+                "v_ratio": float(rng.uniform(0.02, 0.98)),
+            }
+        )
+    return pts
+
+
+@pytest.mark.slow
+def test_explore_placement_and_force_match_python_under_node(tmp_path):
+    """The page's hand-written placement and force construction against
+    ``second_problem.place`` (the paper's bounds) and ``design.half_period_arcs``
+    (``kind="optimal"``, ``unattainable="nearest"``) at random slider positions."""
+    from fractions import Fraction
+
+    import numpy as np
+
+    from wormsym import numeric
+    from wormsym.design import half_period_arcs
+    from wormsym.model.params import ParameterError
+    from wormsym.paper.second_problem import Constants, place
+
+    pts = _random_sliders(200)
+    res = _explore_under_node(tmp_path, pts)
+    assert len(res) == len(pts)
+    compared = placed = rejected = 0
+    for r, got in zip(pts, res, strict=True):
+        c = Constants(T=r["T"], f_bw=r["f_bw"], f_fw=r["rho"] * r["f_bw"],
+                      f_u=r["eta"] * r["f_bw"], L=r["L"])
+        pl = place(c, r["T1r"], r["Tminr"], r["u_ratio"], r["v_ratio"], "paper")
+        p = dict(T=c.T, f_bw=c.f_bw, f_fw=c.f_fw, f_u=c.f_u, L=c.L)
+        p.update({k: float(pl[k]) for k in ("T1", "u1", "v1", "Tmin")})
+        for k in ("T1", "u1", "v1", "Tmin"):
+            np.testing.assert_allclose(got["p"][k], p[k], rtol=1e-12, atol=1e-14, err_msg=k)
+        placed += 1
+        if bool(numeric.violations(**p)):
+            assert got["label"] is not None and got["arcs"] is None, (r, got)
+            rejected += 1
+            continue
+        assert got["label"] is None, (r, got["label"])
+        v = numeric.evaluate_point(**p)
+        fr = {k: (x if k == "L_attainable" else Fraction(x)) for k, x in v.items()}
+        try:
+            want = half_period_arcs(fr, p, kind="optimal", unattainable="nearest")
+        except ParameterError as err:
+            if "negative length" in str(err):
+                assert got["arcs"] is None, (r, str(err))
+            continue  # a force outside [f_bw, f_u]: the page draws it, Python refuses
+        assert got["arcs"] is not None and len(got["arcs"]) == len(want), (r, got["arcs"])
+        for a, (s, e, F) in zip(got["arcs"], want, strict=True):
+            np.testing.assert_allclose(a, [float(s), float(e), float(F)], rtol=1e-9, atol=1e-9)
+        compared += 1
+    assert placed == len(pts) and rejected > 0 and compared >= 20, (compared, rejected)
+
+
+@pytest.mark.slow
+def test_explore_names_the_violated_constant_before_the_placement(tmp_path):
+    """At T = 0 (or eta = 1) the placement has no finite value; the page names the
+    violated condition on the constants (the generated table: ``T > 0``, ``f_u > f_bw``)."""
+    base = _random_sliders(1)[0]
+    res = _explore_under_node(tmp_path, [dict(base, T=0.0), dict(base, eta=1.0), base])
+    assert res[0]["label"] == "T > 0", res[0]
+    assert res[1]["label"].startswith("f_u > f_bw"), res[1]
+    assert res[0]["arcs"] is None and res[1]["arcs"] is None
