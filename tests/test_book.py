@@ -8,7 +8,10 @@ every equation must be typeset by MathJax (no raw TeX left) and fit its containe
 and at 800 px, every image must load, no built page may name an external URL. The Explore
 page is driven like a reader would (sliders, typed values) and its numbers are compared
 with ``wormsym.numeric`` at the placed point (1e-9 relative). The PDF is built with
-``wormsym book --pdf``'s route and read back with pypdf. The chapters' sources are checked
+``wormsym book --pdf``'s route and read back: no word, text run, ink or LaTeX box crosses the
+text block on any page (pdftotext, pypdf, pdftoppm, the LaTeX log). The reader's check walks
+every page at 1280 and 800 px for raw TeX, Python literals in tables, overflowing tables,
+shrunken images and tracker words. The chapters' sources are checked
 for collapsed plumbing cells and their one-line headers; ``CITATION.cff`` against the CFF
 1.2.0 rules and ``pyproject.toml``.
 
@@ -272,7 +275,7 @@ def _check_feasible_display(st):
     v = numeric.evaluate_point(**p)
     for k in ("T2", "T3", "V", "X", "E_min", "E_max", "P_u", "P_u_floor", "P_u_over_floor"):
         np.testing.assert_allclose(float(st["o"][k]), v[k], rtol=1e-9, err_msg=k)
-    assert st["o"]["L_attainable"] == str(v["L_attainable"]).lower()
+    assert st["o"]["L_attainable"] == ("yes" if v["L_attainable"] else "no")
     assert st["label"] == ""
     from fractions import Fraction
 
@@ -340,7 +343,7 @@ def test_explore_page(server, browser):
     v = numeric.evaluate_point(**p)
     _type(browser, "L", round(0.5 * (v["E_min"] + v["E_max"]), 6))
     st3 = _explore_state(browser)
-    assert st3["o"]["L_attainable"] == "true"
+    assert st3["o"]["L_attainable"] == "yes"
     _check_feasible_display(st3)
     for key, value in (("eta", 3.5), ("rho", 0.25), ("T", 7.5), ("u_ratio", 0.6)):
         _type(browser, key, value)
@@ -514,3 +517,271 @@ def test_pdf(pdf):
         assert not [ln for ln in prose if raw in ln], raw
     leftover = [ln for ln in prose if re.search(r"\$[^$]{1,80}\$", ln)]
     assert leftover == [], leftover[:3]
+
+
+# -- the PDF's pages: nothing past the text block ------------------------------------------
+
+_PAPER_PT = {"a4paper": (595.276, 841.89), "letterpaper": (612.0, 792.0)}
+_UNIT_PT = {"cm": 72 / 2.54, "mm": 72 / 25.4, "in": 72.0, "pt": 72 / 72.27, "bp": 1.0}
+
+
+def pdf_geometry() -> tuple[float, float, float]:
+    """Page width and the text block's left and right edges (pt), from ``book/_config.yml``
+    (``latex_elements``: ``papersize`` and ``sphinxsetup``'s ``hmargin``)."""
+    yaml = pytest.importorskip("yaml", reason="PyYAML (book extra) is not installed")
+    cfg = yaml.safe_load((ROOT / "book" / "_config.yml").read_text())
+    le = cfg["sphinx"]["config"]["latex_elements"]
+    width = _PAPER_PT[le["papersize"]][0]
+    unit = r"([\d.]+)(cm|mm|in|pt|bp)"
+    m = re.search(rf"hmargin=\{{{unit},{unit}\}}", le["sphinxsetup"])
+    left = float(m[1]) * _UNIT_PT[m[2]]
+    right = width - float(m[3]) * _UNIT_PT[m[4]]
+    return width, left, right
+
+
+_WORD = re.compile(
+    r'<word xMin="([\d.]+)" yMin="[\d.]+" xMax="([\d.]+)" yMax="[\d.]+">(.*?)</word>'
+)
+
+
+def words_outside(pdf_path: Path, left: float, right: float, tol: float = 1.0) -> list:
+    """``(page, word, xMin, xMax)`` of every word (``pdftotext -bbox``) that starts left of
+    ``left`` or ends right of ``right`` (pt, with ``tol``). pdftotext drops words wholly off
+    the page: :func:`runs_outside` finds those."""
+    import subprocess
+
+    out = subprocess.run(
+        ["pdftotext", "-bbox", str(pdf_path), "-"], capture_output=True, text=True, check=True
+    ).stdout
+    bad = []
+    for k, page in enumerate(out.split("<page ")[1:], start=1):
+        for m in _WORD.finditer(page):
+            x0, x1 = float(m[1]), float(m[2])
+            if x0 < left - tol or x1 > right + tol:
+                bad.append((k, m[3][:40], round(x0, 1), round(x1, 1)))
+    return bad
+
+
+def runs_outside(pdf_path: Path, left: float, right: float, tol: float = 1.0) -> list:
+    """``(page, text, x)`` of every text run (pypdf, on or off the page) that starts left of
+    ``left`` or right of ``right`` (pt, with ``tol``)."""
+    import pypdf
+
+    bad = []
+    for k, page in enumerate(pypdf.PdfReader(str(pdf_path)).pages, start=1):
+
+        def visit(text, cm, tm, font, size, k=k):
+            x = tm[4] * cm[0] + tm[5] * cm[2] + cm[4]
+            if text.strip() and (x < left - tol or x > right + tol):
+                bad.append((k, text.strip()[:40], round(x, 1)))
+
+        page.extract_text(visitor_text=visit)
+    return bad
+
+
+def inked_margins(pdf_path: Path, width: float, left: float, right: float, dpi: int = 40) -> list:
+    """Pages (``pdftoppm``, grey) with a dark pixel in a side margin, 3 pt clear of the
+    text block: ``(page, column in pt)`` of the first one found on each such page."""
+    import subprocess
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        subprocess.run(
+            ["pdftoppm", "-gray", "-r", str(dpi), str(pdf_path), f"{d}/p"],
+            check=True,
+            capture_output=True,
+        )
+        bad = []
+        for f in sorted(Path(d).glob("p-*.pgm")):
+            data = f.read_bytes()
+            head = re.match(rb"P5\s+(\d+)\s+(\d+)\s+(\d+)\s", data)
+            w, h = int(head[1]), int(head[2])
+            px = data[head.end() :]
+            scale = w / width
+            cols = [c for c in range(w) if (c + 1) / scale < left - 3 or c / scale > right + 3]
+            for c in cols:
+                if min(px[r * w + c] for r in range(h)) < 128:
+                    bad.append((int(f.stem.split("-")[1]), round(c / scale, 1)))
+                    break
+        return bad
+
+
+def overfull_boxes(log: Path, limit: float = 1.0) -> list[str]:
+    """The LaTeX log's ``Overfull \\hbox`` reports wider than ``limit`` pt (a line, or a
+    table cell, that runs into its neighbour or the margin)."""
+    text = log.read_text(errors="replace")
+    return [
+        m[0]
+        for m in re.finditer(r"Overfull \\hbox \(([\d.]+)pt too wide\)[^\n]*\n[^\n]*", text)
+        if float(m[1]) > limit
+    ]
+
+
+def _need_pdf_tools():
+    for tool in ("pdftotext", "pdftoppm", "pdflatex"):
+        if not shutil.which(tool):
+            pytest.skip(f"{tool} is not installed (poppler-utils, TeX Live; .ci/run)")
+
+
+@pytest.mark.slow
+def test_the_page_checks_can_fail(tmp_path):
+    """A table wider than the text block (its last column off the page) is flagged by
+    every check; a page that fits is not."""
+    import subprocess
+
+    _need_pdf_tools()
+    width, left, right = pdf_geometry()
+    margin = (width - right) / _UNIT_PT["pt"]
+    body = {
+        "fits": r"A short table: \begin{tabular}{ll} a & b \\ \end{tabular}",
+        "wide": r"\noindent\begin{tabular}{lllll} evidence & "
+        + r"\texttt{tests/paper/test\_register.py::test\_fig2\_parameters\_give\_no\_orbit} & "
+        + r"\texttt{tests/derive/test\_optimal.py::test\_attainable\_interval} & "
+        + r"cut & off \\ \end{tabular}",
+    }
+    found = {}
+    for name, text in body.items():
+        (tmp_path / f"{name}.tex").write_text(
+            "\\documentclass[a4paper,10pt]{article}\n"
+            f"\\usepackage[hmargin={{{left / _UNIT_PT['pt']:.2f}pt,{margin:.2f}pt}}]{{geometry}}\n"
+            "\\pagestyle{empty}\\begin{document}\n" + text + "\n\\end{document}\n"
+        )
+        subprocess.run(
+            ["pdflatex", "-interaction=nonstopmode", f"{name}.tex"],
+            cwd=tmp_path,
+            capture_output=True,
+            check=False,
+        )
+        pdf_path = tmp_path / f"{name}.pdf"
+        found[name] = (
+            words_outside(pdf_path, left, right),
+            runs_outside(pdf_path, left, right),
+            inked_margins(pdf_path, width, left, right),
+            overfull_boxes(tmp_path / f"{name}.log"),
+        )
+    assert found["fits"] == ([], [], [], []), found["fits"]
+    words, runs, ink, boxes = found["wide"]
+    assert words and ink and boxes, (words, ink, boxes)  # the column that crosses the edge
+    assert "cut off" in " ".join(r[1] for r in runs), runs  # the text beyond the page
+
+
+@pytest.mark.slow
+def test_pdf_stays_in_the_text_block(pdf):
+    """Every page of the built PDF: no word starts or ends outside the text block
+    (``pdftotext -bbox``), no text run starts outside it, on the page or off it (pypdf),
+    no ink in the side margins (``pdftoppm``), and the LaTeX log
+    reports no line or table cell wider than its box. The paper size is the configured one."""
+    _need_pdf_tools()
+    path = Path(pdf.stream.name)
+    width, left, right = pdf_geometry()
+    assert abs(float(pdf.pages[0].mediabox.width) - width) < 0.5
+    assert words_outside(path, left, right) == []
+    assert runs_outside(path, left, right) == []
+    assert inked_margins(path, width, left, right) == []
+    assert overfull_boxes(path.with_suffix(".log")) == []
+
+
+@pytest.mark.slow
+def test_pdf_explore_chapter_points_to_the_html_book(pdf):
+    text = " ".join(" ".join(page.extract_text() or "" for page in pdf.pages).split())
+    assert "the sliders, the live values and the plots of this page run in a web browser" in (
+        text.lower()
+    )
+    assert "Move a slider" not in text
+
+
+# -- the reader's check: every page as a reader sees it --------------------------------
+
+_READER_JS = r"""
+const out = {tex: [], literals: [], overflow: [], images: [], words: []};
+const main = document.querySelector('article.bd-article') || document.querySelector('main')
+  || document.body;
+const visible = (root) => {
+  const k = root.cloneNode(true);
+  k.querySelectorAll('pre, code, mjx-container, script, style, .highlight, kbd, samp')
+    .forEach(e => e.remove());
+  return k;
+};
+// raw TeX left in the prose (outside code and typeset math)
+document.body.appendChild(Object.assign(document.createElement('div'), {id: '__ws_probe'}));
+const probe = document.getElementById('__ws_probe');
+probe.style.cssText = 'position:absolute;left:-99999px;top:0;width:800px';
+probe.appendChild(visible(main));
+const prose = probe.innerText;
+probe.remove();
+for (const raw of ['\\frac', '\\left', '\\right', '\\begin{', '\\end{', '\\mathrm',
+                   '\\displaystyle', '\\text{', '$$']) {
+  if (prose.includes(raw)) out.tex.push(raw);
+}
+const dollars = prose.match(/\$[^$\n]{1,80}\$/g);
+if (dollars) out.tex.push(...dollars.slice(0, 3));
+// Python literals in table cells (code in a cell is code, not a value)
+const sig = (s) => s.replace(/e.*$/i, '').replace(/[-.]/g, '').replace(/^0+/, '').length;
+for (const cell of main.querySelectorAll('td, th')) {
+  const k = cell.cloneNode(true);
+  k.querySelectorAll('code, pre, mjx-container, script').forEach(e => e.remove());
+  const t = k.textContent.trim();
+  if (/^(True|False|None|nan|inf|-inf)$/.test(t)) out.literals.push(t);
+  for (const num of t.match(/-?\d+\.\d+(?:e[-+]?\d+)?/gi) || []) {
+    if (sig(num) > 10) out.literals.push(num);
+  }
+}
+// tables and their cells: content wider than the box, unless a scrolling container
+// (overflow-x auto or scroll) holds the table
+const col = main.getBoundingClientRect();
+const scrolls = (e) => {
+  for (let p = e.parentElement; p && p !== document.body; p = p.parentElement) {
+    const o = getComputedStyle(p).overflowX;
+    if (o === 'auto' || o === 'scroll') return true;
+  }
+  return false;
+};
+for (const t of main.querySelectorAll('table')) {
+  if (scrolls(t)) continue;
+  const box = t.parentElement;
+  const r = t.getBoundingClientRect();
+  if (r.right > col.right + 1 || box.scrollWidth > box.clientWidth + 1) {
+    out.overflow.push(['table', Math.round(r.width), Math.round(box.clientWidth)]);
+  }
+  for (const c of t.querySelectorAll('td, th')) {
+    if (c.scrollWidth > c.clientWidth + 1) {
+      out.overflow.push(['cell', c.textContent.trim().slice(0, 40), c.scrollWidth, c.clientWidth]);
+    }
+  }
+}
+// images shown below 60 % of their natural width
+for (const img of main.querySelectorAll('img')) {
+  const w = img.getBoundingClientRect().width;
+  if (img.naturalWidth > 0 && w > 0 && w < 0.6 * img.naturalWidth) {
+    out.images.push([img.getAttribute('src').split('/').pop().slice(0, 30), Math.round(w),
+                     img.naturalWidth]);
+  }
+}
+// tracker words anywhere a reader sees (menus and headers included)
+const all = document.body.innerText;
+for (const m of all.match(/\b(issues?|TODO)\b/gi) || []) out.words.push(m);
+return out;
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("width", [1280, 800])
+def test_readers_check(server, browser, width):
+    """Every built page at ``width`` px, as a reader sees it: no raw TeX in the prose,
+    no Python literal (``True``, ``None``, a float of more than 10 significant digits) in
+    a table cell, no table or cell whose content overflows its box (a table inside a
+    scrolling container is allowed), no image shown below 60 % of its natural width, and
+    no "issue" or "TODO" anywhere in the visible text."""
+    base, html = server
+    browser.set_window_size(width, 900)
+    try:
+        bad = {}
+        for name in pages(html):
+            _load(browser, f"{base}/{name}")
+            found = browser.execute_script(_READER_JS)
+            found = {k: v[:4] for k, v in found.items() if v}
+            if found:
+                bad[name] = found
+        assert bad == {}, bad
+    finally:
+        browser.set_window_size(1280, 900)

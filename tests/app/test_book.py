@@ -188,8 +188,9 @@ def test_explore_placement_and_force_match_python_under_node(tmp_path):
     assert len(res) == len(pts)
     compared = placed = rejected = 0
     for r, got in zip(pts, res, strict=True):
-        c = Constants(T=r["T"], f_bw=r["f_bw"], f_fw=r["rho"] * r["f_bw"],
-                      f_u=r["eta"] * r["f_bw"], L=r["L"])
+        c = Constants(
+            T=r["T"], f_bw=r["f_bw"], f_fw=r["rho"] * r["f_bw"], f_u=r["eta"] * r["f_bw"], L=r["L"]
+        )
         pl = place(c, r["T1r"], r["Tminr"], r["u_ratio"], r["v_ratio"], "paper")
         p = dict(T=c.T, f_bw=c.f_bw, f_fw=c.f_fw, f_u=c.f_u, L=c.L)
         p.update({k: float(pl[k]) for k in ("T1", "u1", "v1", "Tmin")})
