@@ -672,7 +672,7 @@ def test_pdf_stays_in_the_text_block(pdf):
     no ink in the side margins (``pdftoppm``), and the LaTeX log
     reports no line or table cell wider than its box. The paper size is the configured one."""
     _need_pdf_tools()
-    path = Path(pdf.stream.name)
+    path = ROOT / "_build" / "latex" / "wormsym.pdf"  # the fixture's file
     width, left, right = pdf_geometry()
     assert abs(float(pdf.pages[0].mediabox.width) - width) < 0.5
     assert words_outside(path, left, right) == []
@@ -785,3 +785,31 @@ def test_readers_check(server, browser, width):
         assert bad == {}, bad
     finally:
         browser.set_window_size(1280, 900)
+
+
+_DEFECTS = """<!DOCTYPE html><html><body><main><article class="bd-article" style="width:600px">
+<p>Raw TeX: $T_{1r} = 0.36$ and \\frac{a}{b} left in the prose; the issue tracker.</p>
+<table><tr><td>True</td><td>6.111111111111112</td><td>0.25</td></tr></table>
+<div style="width:200px"><table><tr><td>a_very_long_identifier_without_any_break_in_it_at_all_x
+</td></tr></table></div>
+<div style="width:200px;overflow-x:auto"><table><tr><td>a_very_long_identifier_without_any_
+break_in_it_at_all_but_scrolling</td></tr></table></div>
+<img style="width:300px" src="data:image/svg+xml,%3Csvg xmlns='http://www.w3.org/2000/svg'
+ width='1000' height='10'%3E%3C/svg%3E">
+</article></main></body></html>"""
+
+
+@pytest.mark.slow
+def test_readers_check_can_fail(browser, tmp_path):
+    """The reader's check on a page with one defect of each kind finds each of them, and
+    passes over the table in a scrolling container and the 0.25 cell."""
+    (tmp_path / "defects.html").write_text(_DEFECTS)
+    browser.get((tmp_path / "defects.html").as_uri())
+    found = browser.execute_script(_READER_JS)
+    assert set(found["tex"]) >= {"\\frac", "$T_{1r} = 0.36$"}, found["tex"]
+    assert found["literals"] == ["True", "6.111111111111112"], found["literals"]
+    # the narrow box's table, not the one in the scrolling container
+    assert [o[0] for o in found["overflow"]].count("table") == 1, found["overflow"]
+    assert "scrolling" not in str(found["overflow"])
+    assert found["images"] and found["images"][0][1:] == [300, 1000], found["images"]
+    assert found["words"] == ["issue"], found["words"]

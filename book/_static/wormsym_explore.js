@@ -241,11 +241,11 @@
       if (bad || !Number.isFinite(Pu)) continue;
       const c = color((Pu - lo) / (hi - lo || 1));
       ctx.fillStyle = "rgba(" + c.join(",") + "," + (ok ? 1 : 0.45) + ")";
-      ctx.fillRect(MX + i * S, MY + MS - (j + 1) * S, S + 0.5, S + 0.5);
+      ctx.fillRect(MX + i * S, MY + MS - (j + 1) * S, S, S);  // whole pixels: S = 4
     }
     ctx.save();
     ctx.beginPath();
-    for (const [i, j, bad] of cells) if (bad) ctx.rect(MX + i * S, MY + MS - (j + 1) * S, S + 0.5, S + 0.5);
+    for (const [i, j, bad] of cells) if (bad) ctx.rect(MX + i * S, MY + MS - (j + 1) * S, S, S);
     ctx.clip();
     ctx.strokeStyle = "#555";
     ctx.lineWidth = 1;
@@ -291,7 +291,7 @@
     mapNote.textContent = (any
       ? "Colour: P_u from " + short(lo) + " (dark) to " + short(hi) + " (yellow); faded where L " +
         "is not attainable; " + hatch + "."
-      : "No cell of the map is feasible at these constants (" + hatch + ").") +
+      : "No cell of the map is feasible at these constants: all " + N * N + " are hatched.") +
       " The red circle is the current point.";
   }
 
