@@ -300,9 +300,10 @@ def symmetric_search(
         if progress:
             v = [(gg.P_u if prob.problem == "energy" else gg.V) for gg in found]
             best = (max(v) if prob.problem == "speed" else min(v)) if v else None
+            shown = "no admissible gait yet" if best is None else f"best {best:.10g}"
             print(
                 f"wormsym optimize: symmetric search start {n_start + 1}/{len(starts)}, "
-                f"{time.perf_counter() - t0:.1f} s, best {best}",
+                f"{time.perf_counter() - t0:.1f} s, {shown}",
                 file=sys.stderr,
                 flush=True,
             )
