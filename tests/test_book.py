@@ -471,7 +471,9 @@ def test_citation_file():
 
 def test_changelog_names_this_release():
     text = (ROOT / "CHANGELOG.md").read_text()
-    assert "## 0.1.0" in text and "issue 13" in text
+    assert "## 0.1.0" in text and "### The book for its readers" in text
+    assert "## Unreleased (0.2.0)" in text
+    assert not re.search(r"\bissues? \d", text, re.I)  # no tracker wording
 
 
 @pytest.mark.slow

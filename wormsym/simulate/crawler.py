@@ -366,12 +366,22 @@ def report_keys() -> tuple[str, ...]:
 
 
 def format_report(rep: Mapping) -> str:
-    """The report as text lines (``wormsym simulate --model`` without ``--json``)."""
+    """The report as text lines (``wormsym simulate --model`` without ``--json``).
+
+    Floats are shown to 12 significant digits; ``--json`` carries them in full.
+    """
+    def show(val: object) -> str:  # floats at 12 significant digits (the JSON keeps all)
+        if isinstance(val, float):
+            return f"{val:.12g}"
+        if isinstance(val, list | tuple):
+            return "[" + ", ".join(show(v) for v in val) + "]"
+        return str(val)
+
     lines = []
     for k, val in rep.items():
         if k == "modes":
             continue
-        lines.append(f"{k:24s} {val}")
+        lines.append(f"{k:24s} {show(val)}")
     lines.append("modes per block (state, start, end):")
     for i, ms in enumerate(rep["modes"]):
         lines.append(f"  block {i}:")
