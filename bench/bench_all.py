@@ -1,4 +1,4 @@
-"""Every figure of issue 19 with its goal beside it, in one run.
+"""Every speed figure of the project with its goal beside it, in one run.
 
 1. cold start of the light verbs (``bench_startup``): median of whole processes, < 0.3 s;
 2. certified ``numeric.P_u`` vs hand-written numpy on 10^6 points (``bench_numeric``),
