@@ -27,10 +27,10 @@ Model files (TOML, read with ``tomllib``)::
 Optional keys: ``description`` (top level). Numbers are ints, fraction or decimal
 strings (``"9/4"``, ``"2.5"``) or TOML floats (taken as the decimal they are written
 as, ``0.1 = 1/10``), so a model file is always rational and its simulation can be exact
-(:func:`simulate_model` with ``exact=True``, ``wormsym simulate --model FILE --exact``;
-the command's default is the same event route in floats, accurate to round-off, which
-the report's ``route`` and ``accuracy`` say). Every rule broken gives one
-:class:`~wormsym.model.params.ParameterError` naming the key.
+(:func:`wormsym.simulate.crawler.simulate_model` with ``exact=True``,
+``wormsym simulate --model FILE --exact``; the command's default is the same event route
+in floats, accurate to round-off, which the report's ``route`` and ``accuracy`` say).
+Every rule broken gives one :class:`~wormsym.model.params.ParameterError` naming the key.
 
 This module imports no SymPy and nothing above the model layer: the built-in ``paper``
 model is a data file that the pipeline generates (``wormsym.design.paper_model_source``).

@@ -13,7 +13,7 @@ candidates, each simulated exactly:
 * the paper's class (the symmetric six-mode gait, :mod:`wormsym.design`), sampled over
   its four relative parameters where ``E(T) = L`` is attainable;
 * local improvement of the best one by a general piecewise-constant force
-  (:mod:`wormsym.optimize.search`), unless ``fast``.
+  (``wormsym.optimize.search``), unless ``fast``.
 """
 
 from __future__ import annotations
@@ -498,7 +498,7 @@ def _search(
 
 
 def lobe_counts(prob: Problem) -> list[int]:
-    """Lobe pairs per period searched by :func:`_lobe_candidates`.
+    """Lobe pairs per period searched by ``_lobe_candidates``.
 
     Around the largest count ``m_eq`` of equal strokes that reach ``L``: ``m_eq - 1 .. m_eq + 1``
     (``+ 2`` for ``E <= L``); unequal lobes can reach ``L`` with one pair more than equal ones.
@@ -563,7 +563,7 @@ class OptimizeResult:
         Proved lower bound on ``P_u`` / upper bound on ``V`` over every admissible force.
     gap : float
         ``(bound - value) / bound`` (speed) or ``(value - bound) / bound`` (energy), >= 0.
-    status : {"optimal", "best_found"}
+    status : str
         ``"optimal"`` only where ``gap <= OPTIMAL_GAP`` (the value meets the bound);
         otherwise the gait is the best found, within ``gap`` of the bound.
     paper_class : Gait or None
@@ -615,7 +615,7 @@ class OptimizeResult:
 
     @property
     def words(self) -> str:
-        """The verdict in words: optimal, or the best found within the gap."""
+        """The verdict in words (optimal, or the best found within the gap)."""
         if self.status == "optimal":
             return "optimal: the value meets the proved bound (gap <= 1e-9)"
         return f"best gait found, within {100 * self.gap:.3g} % of a proved bound"
@@ -665,7 +665,7 @@ def optimize(
 
     The search runs in fixed units (:class:`Scale`) over gaits with ``m`` strokes
     per period for every admissible ``m`` (:func:`stroke_counts`), each stroke from the
-    candidates of :func:`_single`; the answer is re-simulated exactly over three periods
+    candidates of ``_single``; the answer is re-simulated exactly over three periods
     at the caller's scale and compared with the proved bound. ``status`` is
     ``"optimal"`` only where the gap is closed.
 
@@ -693,7 +693,7 @@ def optimize(
     Raises
     ------
     ParameterError
-        Bad constants, scales where the search is meaningless (:func:`check_scales`),
+        Bad constants, scales where the search is meaningless (``check_scales``),
         ``L`` beyond every gait's reach, or no admissible gait found.
     RuntimeError
         A gait beyond its own proved bound, or one that is not periodic when re-simulated

@@ -18,7 +18,7 @@ cyclic sequence of ``2 m`` lobes of alternating sign with ``u`` periodic, durati
 ``T`` and ``d``'s partial sums spanning the excursion. The lobes need not be equal: this
 family contains the relay gait (``m = 1``, equal lobes), its ``m``-fold tilings, and
 unequal splits. :func:`search` maximises the mean speed over it; every answer is converted to
-a piecewise-constant force (:func:`to_gait`) and measured by the exact simulator by the
+a piecewise-constant force (:func:`to_segments`) and measured by the exact simulator by the
 caller. Unit masses throughout.
 """
 

@@ -4,7 +4,7 @@
 :class:`Gait` (a piecewise-constant force and initial velocities), :func:`measure`
 (one exactly simulated period) and :func:`admissible` (periodic, ``|f| <= f_u``,
 the excursion condition). Shared by :mod:`wormsym.optimize.core` and
-:mod:`wormsym.optimize.search` (numeric, SymPy-free).
+``wormsym.optimize.search`` (numeric, SymPy-free).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Closed forms of :mod:`wormsym.optimize`, derived with SymPy (tests compare the numeric code).
+"""Closed forms of ``wormsym.optimize``, derived with SymPy (tests compare the numeric code).
 
 * :func:`relay_closed_form`: the relay gait (no backward sliding) from Newton's equations
   piece by piece: periodicity, ``p + q = T/2``, the excursion ``E``, the distance ``X`` and
