@@ -96,7 +96,7 @@ def browser(tmp_path_factory):
 
 def pages(html: Path) -> list[str]:
     out = ["index.html"]
-    for sub in ("book", "derivations"):
+    for sub in ("book", "book/guide", "derivations"):
         out += sorted(f"{sub}/{p.name}" for p in (html / sub).glob("*.html"))
     return out
 
@@ -815,3 +815,51 @@ def test_readers_check_can_fail(browser, tmp_path):
     assert "scrolling" not in str(found["overflow"])
     assert found["images"] and found["images"][0][1:] == [300, 1000], found["images"]
     assert found["words"] == ["issue"], found["words"]
+
+
+@pytest.mark.slow
+def test_using_page_animations_play_offline(server, browser):
+    """The "Using wormsym" page as built: five pictures, no error or stderr output, and two
+    embedded animations (the paper's optimal gait, the best speed gait) whose frames all
+    decode and advance with the network blocked, nothing fetched but the local site."""
+    import time
+
+    base, html = server
+    assert (html / "book" / "using.html").exists()
+    _load(browser, f"{base}/book/using.html")
+    n_img = browser.execute_script(
+        "return [...document.querySelectorAll('main img')]"
+        ".filter(i => i.naturalWidth > 0).length"
+    )
+    assert n_img >= 5  # simulate --plot, optimize --plot, the sweep map, MuJoCo, --model
+    assert browser.execute_script(
+        "return document.querySelectorAll('.output.stderr, .output.traceback').length"
+    ) == 0
+    names = browser.execute_script(
+        "return Object.keys(window).filter(k => /^anim[0-9a-f]{32}$/.test(k))"
+    )
+    assert len(names) == 2, names
+    for name in names:
+        n = browser.execute_script(f"return {name}.frames.length")
+        assert n >= 20
+        loaded = browser.execute_script(
+            f"return {name}.frames.filter(f => f.complete && f.naturalWidth > 0).length"
+        )
+        assert loaded == n  # every frame decodes (embedded data, nothing fetched)
+        browser.execute_script(f"{name}.play_animation()")
+        seen = set()
+        for _ in range(12):
+            seen.add(browser.execute_script(f"return {name}.current_frame"))
+            time.sleep(0.15)
+        browser.execute_script(f"{name}.pause_animation()")
+        assert len(seen) >= 4, seen  # the frames advance
+        src = browser.execute_script(
+            f"return document.getElementById({name}.img_id).src.slice(0, 22)"
+        )
+        assert src == "data:image/png;base64,"
+    urls = browser.execute_script(
+        "return performance.getEntriesByType('resource').map(e => e.name)"
+    )
+    assert all(u.startswith((base, "data:")) for u in urls), [
+        u for u in urls if not u.startswith((base, "data:"))
+    ]

@@ -1,12 +1,7 @@
 """wormsym.app.drawing: ``simulate --plot`` and ``simulate --animate`` on both paths."""
 
-import json
-import os
 import re
 import shutil
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -162,7 +157,6 @@ def test_gif_animation_has_frames_on_both_paths(tmp_path, capsys, few_frames):
 
 
 def test_mp4_without_ffmpeg_is_one_line(tmp_path, capsys, monkeypatch):
-    import shutil
 
     monkeypatch.setattr(shutil, "which", lambda name, *a, **k: None)
     rc = main(["simulate", "--model", "inchworm", "--animate", str(tmp_path / "a.mp4")])
@@ -230,7 +224,7 @@ def test_optimize_plot_puts_the_paper_class_beside_and_shades_the_simulators_sti
     heads = motion.optimize_motions(res)
     assert [h.split(":")[0] for h, _ in heads] == ["returned gait (optimal)", "paper's class gait"]
     fig = drawing.plot_motions(heads)
-    assert fig.get_size_inches()[0] == 12  # two columns
+    assert fig.get_size_inches()[0] == pytest.approx(9.6)  # two columns, <= 9.6 in
     seen = 0
     for prefix, g in (("", res.gait), ("c1-", res.paper_class)):
         got = _columns_stick(fig, prefix, 2)
@@ -289,129 +283,5 @@ def test_optimize_output_errors_come_before_the_search(tmp_path, capsys):
     assert rc == 2 and "suffix picks the format" in capsys.readouterr().err
 
 
-# -- the book's two animations, played offline in headless Chromium --------------------------
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def _executed_using_page(tmp_path):
-    """Execute book/using.md alone (jupytext --execute) and return the notebook."""
-    pytest.importorskip("jupytext", reason="jupytext (book extra) is not installed")
-    pytest.importorskip("nbclient", reason="nbclient (book extra) is not installed")
-    here = Path(sys.executable).parent / "jupytext"
-    exe = str(here) if here.exists() else shutil.which("jupytext")
-    if exe is None:
-        pytest.skip("the jupytext command is not installed (book extra)")
-    out = tmp_path / "using.ipynb"
-    proc = subprocess.run(
-        [exe, "--to", "ipynb", "--execute", "using.md", "-o", str(out)],
-        cwd=ROOT / "book",
-        env={**os.environ, "PYTHONPATH": str(ROOT)},
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    return json.loads(out.read_text())
-
-
-def _chromium(tmp_path):
-    pytest.importorskip("selenium", reason="selenium (book extra) is not installed")
-    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
-    driver = shutil.which("chromedriver")
-    if not (chromium and driver):
-        pytest.skip("chromium and chromium-driver are not installed (.ci/run installs them)")
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
-
-    opts = webdriver.ChromeOptions()
-    opts.binary_location = chromium
-    for flag in (
-        "--headless=new",
-        "--no-sandbox",
-        "--disable-gpu",
-        "--disable-quic",
-        "--no-first-run",
-        "--disable-background-networking",
-        "--disable-component-update",
-        "--disable-sync",
-        "--disable-dev-shm-usage",
-        # the network is blocked: no name resolves but the loopback, and a dead proxy
-        "--host-resolver-rules=MAP * ~NOTFOUND , EXCLUDE 127.0.0.1",
-        "--proxy-server=http://127.0.0.1:9",
-        "--proxy-bypass-list=127.0.0.1",
-        "--window-size=1000,800",
-        f"--user-data-dir={tmp_path / 'chrome'}",
-    ):
-        opts.add_argument(flag)
-    return webdriver.Chrome(service=Service(driver), options=opts)
-
-
-@pytest.mark.slow
-def test_the_using_pages_two_animations_play_offline(tmp_path):
-    """Execute the book page, take its embedded animations, play them with the net blocked."""
-    import functools
-    import http.server
-    import threading
-    import time
-
-    nb = _executed_using_page(tmp_path)
-    errors = [o for c in nb["cells"] for o in c.get("outputs", []) if o["output_type"] == "error"]
-    streams = [o for c in nb["cells"] for o in c.get("outputs", []) if o.get("name") == "stderr"]
-    assert not errors and not streams, (errors, streams)
-    pictures = [
-        o for c in nb["cells"] for o in c.get("outputs", []) if "image/png" in o.get("data", {})
-    ]
-    # simulate --plot, optimize --plot, the sweep's map, MuJoCo against wormsym, --model
-    assert len(pictures) == 5
-    anims = [
-        "".join(o["data"]["text/html"])
-        for c in nb["cells"]
-        for o in c.get("outputs", [])
-        if "text/html" in o.get("data", {})
-        and "Animation.prototype" in "".join(o["data"]["text/html"])
-    ]
-    assert len(anims) == 2  # the paper's optimal gait and the best speed gait
-    site = tmp_path / "site"
-    site.mkdir()
-    for i, a in enumerate(anims):
-        assert not re.search(r"https?://", a)
-        (site / f"anim{i}.html").write_text(
-            f"<!DOCTYPE html><html><head><meta charset='utf-8'></head><body>{a}</body></html>"
-        )
-    handler = functools.partial(http.server.SimpleHTTPRequestHandler, directory=str(site))
-    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    threading.Thread(target=httpd.serve_forever, daemon=True).start()
-    base = f"http://127.0.0.1:{httpd.server_address[1]}"
-    drv = _chromium(tmp_path)
-    try:
-        for i in range(2):
-            drv.get(f"{base}/anim{i}.html")
-            time.sleep(0.5)
-            name = drv.execute_script(
-                "return Object.keys(window).filter(k => /^anim[0-9a-f]{32}$/.test(k))[0]"
-            )
-            assert name, "the player object was not created"
-            n = drv.execute_script(f"return {name}.frames.length")
-            assert n >= 20
-            loaded = drv.execute_script(
-                f"return {name}.frames.filter(f => f.complete && f.naturalWidth > 0).length"
-            )
-            assert loaded == n  # every frame decodes (embedded data, nothing fetched)
-            drv.execute_script(f"{name}.play_animation()")
-            seen = set()
-            for _ in range(12):
-                seen.add(drv.execute_script(f"return {name}.current_frame"))
-                time.sleep(0.15)
-            assert len(seen) >= 4, seen  # the frames advance
-            src = drv.execute_script(
-                f"return document.getElementById({name}.img_id).src.slice(0, 22)"
-            )
-            assert src == "data:image/png;base64,"
-            urls = drv.execute_script(
-                "return performance.getEntriesByType('resource').map(e => e.name)"
-            )
-            assert all(u.startswith((base, "data:")) for u in urls), urls
-    finally:
-        drv.quit()
-        httpd.shutdown()
+# -- the book's two animations: tests/test_book.py::test_using_page_animations_play_offline
+#    plays them in the built book (the build executes the page once)

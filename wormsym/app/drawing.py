@@ -97,7 +97,7 @@ def plot_motions(motions: Sequence[tuple[str, Motion]], positions: str = "relati
         raise ValueError("no motion to draw")
     cols = len(motions)
     n = max(m.n for _, m in motions)
-    fig = _new_figure((8.0 if cols == 1 else 6.0 * cols, 11.0), 100)
+    fig = _new_figure((8.0 if cols == 1 else 4.8 * cols, 11.0), 100)  # <= 9.6 in for two
     axes = fig.subplots(
         5,
         cols,
