@@ -1,7 +1,7 @@
 """Every speed figure of the project with its goal beside it, in one run.
 
 1. cold start of the light verbs (``bench_startup``): median of whole processes, < 0.3 s;
-2. certified ``numeric.P_u`` vs hand-written numpy on 10^6 points (``bench_numeric``),
+2. error-bounded ``numeric.P_u`` vs hand-written numpy on 10^6 points (``bench_numeric``),
    <= 2x;
 3. ``wormsym simulate --model FILE --periods 1 --json`` on the 10-block model of
    ``bench_crawler`` (9 actuators x 10^4 segments written as fractions), the default

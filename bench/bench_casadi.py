@@ -3,8 +3,8 @@
 Usage: ``.venv/bin/python bench/bench_casadi.py [--starts 100] [--N 40] [--out FILE]``
 
 For each point and problem: ``--starts`` random initial guesses; success rate, best and
-median values, time per solve, wormsym's certified answer (value and bound, fast mode), and
-whether any local solution beats the certified bound (it must not).
+median values, time per solve, wormsym's answer (value and bound, fast mode), and
+whether any local solution beats the proved bound (it must not).
 """
 
 from __future__ import annotations

@@ -2,21 +2,21 @@
 
 1. P_u on a 1000 x 1000 grid of (T1, Tmin): ``wormsym.numeric.P_u`` (validation
    included) vs hand-written numpy of the same formula. Goal: <= 2x (issue 19). Not met
-   yet: the certified path costs the generated ``P_u_bound`` kernel (the value and its
+   yet: the error-bounded path costs the generated ``P_u_bound`` kernel (the value and its
    error bound: about 3.5x the hand formula alone) plus the exact STEP 4 checks of
    ``Tmin`` against its two bounds on the full grid; the coarse first tier (bounds from
-   the inputs' largest magnitudes, per-entry bounds only where that does not certify)
+   the inputs' largest magnitudes, per-entry bounds only where that does not guarantee)
    took it from about 8.5x to about 4x.
 2. Per point: ``wormsym.numeric.P_u`` vs SymPy ``subs``/``evalf`` of the derived
    expression on a sample of points. Goal: >= 1e4x faster per point.
 3. ``wormsym evaluate`` cold start as a whole process. Goal: < 1 s.
-4. The certified path near ``f_u = f_bw`` (``eta = 1 + 1e-7``): how many entries of a
-   100 x 100 grid the float error bound cannot certify (they are recomputed exactly),
+4. The error-bounded path near ``f_u = f_bw`` (``eta = 1 + 1e-7``): how many entries of a
+   100 x 100 grid the float error bound cannot guarantee (they are recomputed exactly),
    and the time per entry. Informational (no goal).
 
-Since issue 10 ``wormsym.numeric`` certifies every value (a generated running error
-bound beside each float, exact rational fallback where it does not certify 1e-10) and
-decides every bound exactly; ratio 1 measures that price against uncertified numpy.
+``wormsym.numeric`` guarantees every value to 1e-10 (a generated running error
+bound beside each float, exact rational fallback where it does not guarantee 1e-10) and
+decides every bound exactly; ratio 1 measures that price against plain numpy.
 
 Run: python bench/bench_numeric.py
 """
@@ -73,7 +73,7 @@ def pu_grid(n: int = 1000) -> dict:
 
 
 def pu_ratio(n: int = 1000, repeat: int = 7) -> tuple[float, float]:
-    """``(certified numeric.P_u, hand-written numpy)`` median seconds on the grid."""
+    """``(error-bounded numeric.P_u, hand-written numpy)`` median seconds on the grid."""
     kw = pu_grid(n)
     np.testing.assert_allclose(numeric.P_u(**kw), hand_P_u(**kw), rtol=1e-12)
     return timeit(lambda: numeric.P_u(**kw), repeat), timeit(lambda: hand_P_u(**kw), repeat)

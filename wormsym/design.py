@@ -31,7 +31,7 @@ KINDS = ("constant", "optimal")
 def _snap(x: Fraction, lo: Fraction, hi: Fraction, scale: Fraction) -> Fraction:
     """``x`` moved onto ``[lo, hi]`` if outside by at most ``1e-9 scale``.
 
-    The float evaluators certify each value to 1e-10 relative (:data:`wormsym.numeric.TOL`);
+    The float evaluators guarantee each value to 1e-10 relative (:data:`wormsym.numeric.TOL`);
     a difference of such values can miss an end by a few of those. Exact values of
     correct formulas are never outside.
     """

@@ -97,7 +97,7 @@ def test_numeric_uses_no_sympy_expression_at_call():
 
 # --- float = exact on every key, across scales, eta -> 1+ and the bounds (issue 10) ---
 
-REL = 1e-9  # the promised agreement (the float path certifies numeric.TOL = 1e-10)
+REL = 1e-9  # the promised agreement (the float path guarantees numeric.TOL = 1e-10)
 CLOSED = [(v, f"{v}_{e}") for v in ("u1", "v1", "Tmin") for e in ("lo", "hi")]
 
 
@@ -296,7 +296,7 @@ def test_evaluate_exact_checks_as_the_derivation(change):
 
 
 def test_evaluate_exact_is_exact_and_near_the_float_path():
-    """Fractions (a float input taken at its binary value), within TOL of the certified
+    """Fractions (a float input taken at its binary value), within TOL of the error-bounded
     float path, the same keys; ``strict`` raises for an unattainable L."""
     got = numeric.evaluate_exact(KW)
     flt = numeric.evaluate_point(**KW)
@@ -314,7 +314,7 @@ def test_evaluate_exact_is_exact_and_near_the_float_path():
 
 def test_two_tiers_agree_with_the_entries_on_large_grids():
     """On grids above ``_COARSE_MIN`` entries (the coarse first tier runs), values are
-    within TOL of the exact formula also where the coarse bound cannot certify (near
+    within TOL of the exact formula also where the coarse bound cannot guarantee (near
     ``eta = 1``: second tier and exact fallback), and the bound checks decide as the
     per-entry path does on small slices, including entries exactly on and just beyond a
     bound."""

@@ -1,4 +1,4 @@
-"""wormsym.numeric.validate: input validation and the certified value behind numeric."""
+"""wormsym.numeric.validate: input validation and the error-bounded value behind numeric."""
 
 import math
 from fractions import Fraction
@@ -14,7 +14,7 @@ from wormsym.numeric import validate
 KW = dict(T=10, f_bw=1, f_fw=Fraction(1, 10), f_u=5, L=28, T1=Fraction(10, 33))
 
 
-def test_call_certifies_the_value_of_a_simple_formula():
+def test_call_bounds_the_value_of_a_simple_formula():
     # X = T u1 + T T1 d / 2 - T^2 f_fw d / (4 s) with d = f_bw - f_fw, s = f_bw + f_fw
     u1 = Fraction(15, 4)
     d, s = 1 - Fraction(1, 10), 1 + Fraction(1, 10)

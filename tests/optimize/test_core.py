@@ -193,7 +193,7 @@ def test_random_scales_give_a_checked_answer_or_a_clean_refusal(
 
 
 @pytest.mark.slow
-def test_local_search_improves_on_speed_and_keeps_the_certificate():
+def test_local_search_improves_on_speed_and_keeps_the_bound():
     fast = optimize("speed", L=45.0, fast=True, paper=False, **PAPER)
     full = optimize("speed", L=45.0, paper=False, budget=12.0, **PAPER)
     check_answer(full)

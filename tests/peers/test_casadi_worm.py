@@ -17,7 +17,7 @@ P = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0)
 
 
 @pytest.mark.parametrize("seed", [0, 1])
-def test_speed_solutions_respect_the_certified_bound(seed):
+def test_speed_solutions_respect_the_proved_bound(seed):
     r = solve("speed", L=45.0, N=30, seed=seed, **P)
     if r.success:
         assert r.value <= bounds.speed_bound_all(P["T"], r.E, P["f_bw"], P["f_fw"], P["f_u"])

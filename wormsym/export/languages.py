@@ -109,7 +109,7 @@ class _Printer(NumPyPrinter):
 #: unit roundoff of IEEE double precision (round to nearest)
 _U = 2.0**-53
 #: the generated error bounds are multiplied by this (covers second-order terms and the
-#: rounding of the bound's own evaluation, both far below 1 % where a bound certifies)
+#: rounding of the bound's own evaluation, both far below 1 % where a bound guarantees)
 _SAFETY = 2
 
 
@@ -212,14 +212,14 @@ def error_model(e: sp.Expr) -> _Err:
     raise NotImplementedError(f"no error model for {type(e).__name__}: {e}")
 
 
-def _certified(f: Formula) -> tuple[sp.Expr, sp.Expr, int]:
+def _value_and_bound(f: Formula) -> tuple[sp.Expr, sp.Expr, int]:
     """``(value, absolute error bound, degree)`` of a formula's generated code."""
     e = _code_expr(f)
     m = error_model(e)
     return e, _SAFETY * m.abs_err(), max(m.deg, 1)
 
 
-#: the largest binary exponent, over all inputs, of any value the certified evaluation
+#: the largest binary exponent, over all inputs, of any value the error-bounded evaluation
 #: forms; with ``|x|`` in ``[2**-E, 2**E]`` (or 0) and ``E * degree <= _EXP_BUDGET`` no
 #: product overflows or underflows, so the bounds hold
 _EXP_BUDGET = 900
@@ -264,7 +264,7 @@ def python_source() -> str:
     Three functions per formula: ``NAME`` (the value), ``NAME_bound`` (the value and a
     rigorous bound on its absolute rounding error, :func:`error_model`) and
     ``NAME_exact`` (exact rational arithmetic on ``Fraction`` inputs, the fallback of
-    :mod:`wormsym.numeric` where the bound does not certify the value).
+    :mod:`wormsym.numeric` where the bound does not guarantee the value).
     """
     pr = _Printer({"fully_qualified_modules": True})
     xp = _ExactPrinter()
@@ -300,7 +300,7 @@ def python_source() -> str:
     safe: dict[str, int] = {}
     for f in forms:
         args = ", ".join(str(a) for a in _code_args(f))
-        value, bound, deg = _certified(f)
+        value, bound, deg = _value_and_bound(f)
         safe[f.name] = _EXP_BUDGET // deg
         reps, (red,) = sp.cse(value, symbols=sp.numbered_symbols("x"))
         body += ["", f"def {f.name}({args}):", f'    """{_py_doc(f)}"""']
@@ -334,7 +334,7 @@ def evaluators_source() -> str:
 
     One explicit function per formula, with its parameters in its signature and its
     docstring, each a thin wrapper of ``wormsym.numeric.validate.call`` (validation,
-    certified value); :mod:`wormsym.numeric` re-exports them. Written by ``wormsym export
+    error-bounded value); :mod:`wormsym.numeric` re-exports them. Written by ``wormsym export
     --lang python`` beside ``formulas.py``.
     """
     forms = catalog()
@@ -342,7 +342,7 @@ def evaluators_source() -> str:
         '"""The public evaluators of :mod:`wormsym.numeric`, one function per formula.',
         "",
         HEADER,
-        "Each function validates its inputs and returns the certified value",
+        "Each function validates its inputs and returns the error-bounded value",
         "(``wormsym.numeric.validate.call``); see :mod:`wormsym.numeric` for the rules.",
         '"""',
         "",

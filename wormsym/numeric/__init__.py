@@ -4,7 +4,7 @@ The kernels are generated from the derivations into :mod:`wormsym.numeric.formul
 and the public functions, one per formula with its parameters in its signature, into
 :mod:`wormsym.numeric.evaluators` (``wormsym export --lang python --out
 wormsym/numeric``; a test fails when either file is out of date); each validates its
-inputs and certifies its value (:mod:`wormsym.numeric.validate`). This module
+inputs and guarantees its value (:mod:`wormsym.numeric.validate`). This module
 re-exports them::
 
     from wormsym import numeric
@@ -17,7 +17,7 @@ parameters may be given and are then validated too. Inputs are real numbers: flo
 ints, :class:`fractions.Fraction` (kept exact for the fallback below) or arrays of them;
 ``None``, bools, complex numbers and strings are rejected.
 
-Accuracy: certified float, exact fallback
+Accuracy: error-bounded float, exact fallback
 -----------------------------------------
 Several formulas are ill-conditioned as polynomials: near ``f_u = f_bw`` (``eta -> 1+``)
 the polynomials of ``p_H``, ``p_I``, ``lambda_L``, ``tau1``, ``tau2`` cancel (the
@@ -27,19 +27,19 @@ bound of STEP 4 a quantity such as ``sigma_H`` is exactly zero. The loss near ``
 eta]`` shrinks like ``eta - 1``, so e.g. ``tau1``'s numerator ``G(t2+Tmin) - f_u Tmin``
 is a difference of inputs that agree to ``eta - 1`` wherever the point is feasible, and
 no expression in the float inputs keeps those digits (a rewriting around the gap ``f_u -
-f_bw`` was tried: it certified no more entries of ``P_u``, ``E_min``, ``tau1`` at ``eta
+f_bw`` was tried: it settled no more entries of ``P_u``, ``E_min``, ``tau1`` at ``eta
 - 1 = 1e-7`` and few more of ``p_H``). So the evaluators *detect* the loss and compute
 such entries exactly: every formula has a generated companion ``NAME_bound`` that
 returns, beside the float value, a rigorous bound on its rounding error (running error
 analysis generated from the expression tree: ``gamma_k M`` for each polynomial, ``M``
 the polynomial on absolute values; relative errors through products and quotients; the
-input's own rounding counted). Where the bound does not certify a relative error of
+input's own rounding counted). Where the bound does not guarantee a relative error of
 ``TOL = 1e-10``, or an input lies outside the exponent range in which no intermediate
 product can overflow or underflow (``SAFE_EXPONENT``), the entry is recomputed in exact
 rational arithmetic (``NAME_exact``, generated from the same expression, on
 :class:`~fractions.Fraction` inputs) and rounded once. So every returned value is within
 ``1e-10`` (relative) of the exact value of the formula at the given inputs. The price:
-at moderate ``eta`` the fast path certifies nearly every entry, but near ``eta = 1``
+at moderate ``eta`` the fast path guarantees nearly every entry, but near ``eta = 1``
 (``eta - 1 = 1e-7``) every entry of ``P_u`` is computed exactly, about 1.7 ms each
 (``bench/bench_numeric.py``, section 4).
 
@@ -48,7 +48,7 @@ Validation, in the order of STEP 4 (:data:`wormsym.model.labels.CONSTANT_RULES`,
 :func:`wormsym.derive.bounds.check_feasible` apply too): finite numbers; ``f_bw > f_fw > 0``,
 ``T > 0``, ``L > 0``, ``f_u > f_bw``; then ``0 < T1 < T1_hi``, ``u1``, ``v1``, ``Tmin`` in
 their closed intervals, each as far as its parameters are given. Each comparison is
-decided exactly (by the certified float value where its error bound leaves no doubt, else
+decided exactly (by the error-bounded float value where its error bound leaves no doubt, else
 in exact arithmetic), with one scale-aware allowance: a closed bound (and
 ``E_min <= L <= E_max`` for :func:`L_attainable`) counts as met when missed by at most
 ``FEAS_REL = 1e-12`` relative to the larger magnitude of the two sides, because a float

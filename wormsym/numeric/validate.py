@@ -1,11 +1,11 @@
-"""The input validation and the certified evaluation behind :mod:`wormsym.numeric`.
+"""The input validation and the error-bounded evaluation behind :mod:`wormsym.numeric`.
 
 Every public evaluator of :mod:`wormsym.numeric` (the generated wrappers of
 :mod:`wormsym.numeric.evaluators`, ``L_attainable``, ``evaluate_all``) goes through
 :func:`call` or the helpers here: the inputs are converted and checked (``_Inputs``),
 the conditions of STEP 4 are decided exactly (``violations``), and each formula's
-value is certified to ``TOL`` by its generated error bound, with the exact
-rational fallback where the bound does not certify (see :mod:`wormsym.numeric`).
+value is held to ``TOL`` by its generated error bound, with the exact
+rational fallback where the bound does not guarantee (see :mod:`wormsym.numeric`).
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ PARAMS: tuple[str, ...] = GAIT_NAMES
 ARGS: dict[str, tuple[str, ...]] = dict(_gen.ARGS)
 LABELS: dict[str, str] = dict(_gen.LABELS)
 NAMES: tuple[str, ...] = tuple(_gen.ARGS)
-#: the relative error that the float path certifies (else it computes exactly)
+#: the relative error that the float path guarantees (else it computes exactly)
 TOL = 1e-10
 #: a closed bound of STEP 4 (and ``E_min <= L <= E_max``) holds when violated by at most
 #: this, relative to the larger magnitude of the two sides (a float input on a bound,
@@ -75,7 +75,7 @@ class _Inputs:
     def subset(self, flat: np.ndarray) -> _Inputs:
         """The entries at the flat indices ``flat`` of the broadcast shape, as 1-D inputs.
 
-        The second tier of the certified evaluation runs on such a subset: the few entries
+        The second tier of the error-bounded evaluation runs on such a subset: the few entries
         that the coarse bound (:func:`_fast` with ``coarse=True``) does not decide.
         """
         idx = np.unravel_index(flat, self.shape)  # no copy of the broadcast arrays
@@ -252,7 +252,7 @@ def _fast(
         v, e = np.asarray(v, dtype=float), np.asarray(e, dtype=float)
         if coarse is not None:  # every input is in the exponent range (checked); the
             v, e = np.broadcast_arrays(v, e)  # views; e may be the smaller (scalar A)
-            return v, e  # callers treat a non-finite v or e as not certified
+            return v, e  # callers treat a non-finite v or e as not within its bound
         safe = _gen.SAFE_EXPONENT[name]
         ok = np.ones((), dtype=bool)
         for k in ARGS[name]:
@@ -278,11 +278,11 @@ def _entries(mask: np.ndarray, shape: tuple) -> list[tuple]:
 
 
 def _value(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
-    """The certified value of a formula, exact where the float bound does not certify.
+    """The error-bounded value of a formula, exact where the float bound does not guarantee.
 
     Two tiers: the coarse bound (:func:`_fast` with the inputs' largest magnitudes)
-    certifies most entries at the cost of a few array operations; the others get the
-    entry's own running error bound, and exact arithmetic where that does not certify.
+    guarantees most entries at the cost of a few array operations; the others get the
+    entry's own running error bound, and exact arithmetic where that does not guarantee.
     """
     coarse = inp.coarse(name)
     if coarse is None:
@@ -526,7 +526,7 @@ NEEDED = type("Needed", (), {"__repr__": lambda self: "NEEDED", "__slots__": ()}
 
 
 def call(name: str, invalid: str, kwargs: dict) -> np.ndarray:
-    """Formula ``name`` at the parameters ``kwargs``, validated and certified.
+    """Formula ``name`` at the parameters ``kwargs``, validated and error-bounded.
 
     The body of every generated evaluator (:mod:`wormsym.numeric.evaluators`): entries
     equal to :data:`NEEDED` are parameters not given; each one the formula depends on
