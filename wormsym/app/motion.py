@@ -368,28 +368,7 @@ def write_optimize_outputs(ns, res, dt: float | None) -> list[Path]:
     The figure puts the paper's class gait beside the returned one where there is one;
     the animation and the trajectory are the returned gait's.
     """
-    if ns.plot is None and ns.animate is None and ns.trajectory is None:
-        return []
-    motions = optimize_motions(res)
-    m = motions[0][1]
-    try:
-        with StagedFiles() as st:
-            if ns.trajectory is not None:
-                write_trajectory(m, ns.trajectory, dt, stage=st)
-            if ns.plot is not None or ns.animate is not None:
-                from wormsym.app import drawing
-
-                if ns.plot is not None:
-                    fig = drawing.plot_motions(motions, ns.positions)
-                    st.add(ns.plot, lambda tmp: drawing.save_figure(fig, tmp))
-                if ns.animate is not None:
-                    st.add(ns.animate, lambda tmp: drawing.animate_motion(m, tmp))
-            out = st.commit()
-    except OSError as exc:
-        raise ParameterError(
-            f"cannot write {exc.filename or 'an output file'} ({exc.strerror or exc})"
-        ) from None
-    return out
+    return write_motion_outputs(ns, lambda: optimize_motions(res), dt)
 
 
 # -- the trajectory table -----------------------------------------------------------------
@@ -651,15 +630,20 @@ def check_motion_options(ns) -> float | None:
     return dt
 
 
-def write_motion_outputs(ns, motion: Callable[[], Motion], dt: float | None) -> list[Path]:
+def write_motion_outputs(
+    ns, motion: Callable[[], Motion | list[tuple[str, Motion]]], dt: float | None
+) -> list[Path]:
     """Write what ``--plot``, ``--animate`` and ``--trajectory`` ask for; return the paths.
 
-    ``motion`` builds the :class:`Motion` (only when an output is asked for); matplotlib
-    is imported only for ``--plot`` and ``--animate``.
+    ``motion`` builds the :class:`Motion`, or the figure's columns ``[(heading, Motion),
+    ...]`` (only when an output is asked for); the animation and the trajectory are of the
+    first. matplotlib is imported only for ``--plot`` and ``--animate``.
     """
     if ns.plot is None and ns.animate is None and ns.trajectory is None:
         return []
-    m = motion()
+    built = motion()
+    columns = built if isinstance(built, list) else [("", built)]
+    m = columns[0][1]
     try:
         with StagedFiles() as st:  # all or nothing: every output is written before any moves
             if ns.trajectory is not None:
@@ -668,7 +652,7 @@ def write_motion_outputs(ns, motion: Callable[[], Motion], dt: float | None) -> 
                 from wormsym.app import drawing
 
                 if ns.plot is not None:
-                    fig = drawing.plot_motion(m, ns.positions)
+                    fig = drawing.plot_motions(columns, ns.positions)
                     st.add(ns.plot, lambda tmp: drawing.save_figure(fig, tmp))
                 if ns.animate is not None:
                     st.add(ns.animate, lambda tmp: drawing.animate_motion(m, tmp))
