@@ -31,10 +31,12 @@ PAGES = [README, *sorted(GUIDE.glob("*.md"))]
 IDS = [p.relative_to(ROOT).as_posix() for p in PAGES]
 #: folders the pages name as outputs (written by a command, not in the repository)
 OUTPUTS = ("build/", "_build/", "/tmp/", ".venv/")
-#: a repository path: under one of the tracked top-level folders, or a top-level file
+#: a repository path: under one of the tracked top-level folders, a top-level file, or a
+#: chapter file
 PATH = re.compile(
     r"^(?:wormsym|tests|bench|derivations|book|\.ci)/[\w./*-]+(?:::\w+)?$"
     r"|^[A-Z][A-Z_]+\.(?:md|cff)$|^(?:LICENSE|pyproject\.toml)$"
+    r"|^\d\d-[\w-]+\.md$"  # a chapter, by its file name in derivations/
 )
 FENCE = re.compile(r"^```([^\n]*)\n(.*?)^```", re.M | re.S)
 
@@ -67,6 +69,8 @@ def missing_paths(text: str) -> list[str]:
         if "<" in tok or tok.startswith(OUTPUTS) or not PATH.match(tok):
             continue
         path, _, test = tok.partition("::")
+        if "/" not in path and not (ROOT / path).exists():  # a chapter, named from derivations/
+            path = f"derivations/{path}"
         if "*" in path:
             found = bool(list(ROOT.glob(path)))
         else:
@@ -127,6 +131,8 @@ def unknown_names(text: str) -> list[str]:
     for name in sorted(set(re.findall(r"(?<![/\w.-])wormsym(?:\.\w+)+", text))):
         parts = name.split(".")
         if parts[-1] in ("pdf", "tex", "html"):  # a file, such as _build/latex/wormsym.pdf
+            continue
+        if any(p.isupper() and len(p) > 1 for p in parts[1:]):  # a placeholder: NAME
             continue
         for k in range(len(parts), 0, -1):
             try:
