@@ -60,6 +60,24 @@ class Lobe:
         return float(sum(self.durations))
 
 
+def _arcs(u0, s, tc, F: float, c: float, f_fw: float):
+    """``(t1, t3, u_out, e, area)`` of lobes entered at ``u0`` (floats or arrays alike)."""
+    t1 = u0 / (F + f_fw)
+    v1 = F * t1  # = u at the stop of block 1
+    a = (c - f_fw) / 2
+    v2 = v1 + a * s
+    t3 = v2 / F
+    u3 = v2 - f_fw * t3
+    e = F * t1 * t1 + 2 * (v1 * s + a * s * s / 2) + v2 * v2 / F
+    area = (
+        u0 * t1 - f_fw * t1 * t1 / 2
+        + v1 * s + a * s * s / 2
+        + v2 * t3 - f_fw * t3 * t3 / 2
+        + u3 * tc - f_fw * tc * tc / 2
+    )  # fmt: skip
+    return t1, t3, u3 - f_fw * tc, e, area
+
+
 def lobe(u0: float, s: float, tc: float, F: float, c: float, f_fw: float) -> Lobe:
     """The lobe entered at ``u = u0, v = 0`` with hold ``s``, coast ``tc`` (module docstring).
 
@@ -78,20 +96,7 @@ def lobe(u0: float, s: float, tc: float, F: float, c: float, f_fw: float) -> Lob
     -------
     Lobe
     """
-    t1 = u0 / (F + f_fw)
-    v1 = F * t1  # = u at the stop of block 1
-    a = (c - f_fw) / 2
-    v2 = v1 + a * s
-    t3 = v2 / F
-    u3 = v2 - f_fw * t3
-    u_out = u3 - f_fw * tc
-    e = F * t1 * t1 + 2 * (v1 * s + a * s * s / 2) + v2 * v2 / F
-    area = (
-        u0 * t1 - f_fw * t1 * t1 / 2
-        + v1 * s + a * s * s / 2
-        + v2 * t3 - f_fw * t3 * t3 / 2
-        + u3 * tc - f_fw * tc * tc / 2
-    )  # fmt: skip
+    t1, t3, u_out, e, area = _arcs(u0, s, tc, F, c, f_fw)
     return Lobe(u0, u_out, (t1, s, t3, tc), e, area)
 
 
@@ -182,24 +187,15 @@ def _pairs(k: int) -> list[tuple[int, int]]:
 def _batch(X: np.ndarray, m: int, T: float, F: float, c: float, f_fw: float):
     """:func:`evaluate` on the rows of ``X`` at once: ``(V, u_gap, d_gap, T_gap, moves)``."""
     u = X[:, 0].copy()
-    a = (c - f_fw) / 2
     area = np.zeros(len(X))
     tot = np.zeros(len(X))
     moves = np.empty((len(X), 2 * m))
     for j in range(2 * m):
         s, tc = X[:, 1 + 2 * j], X[:, 2 + 2 * j]
-        t1 = u / (F + f_fw)
-        v1 = F * t1
-        v2 = v1 + a * s
-        t3 = v2 / F
-        u3 = v2 - f_fw * t3
-        moves[:, j] = F * t1 * t1 + 2 * (v1 * s + a * s * s / 2) + v2 * v2 / F
-        area += (
-            u * t1 - f_fw * t1 * t1 / 2 + v1 * s + a * s * s / 2
-            + v2 * t3 - f_fw * t3 * t3 / 2 + u3 * tc - f_fw * tc * tc / 2
-        )  # fmt: skip
+        t1, t3, u_out, moves[:, j], a_j = _arcs(u, s, tc, F, c, f_fw)
+        area += a_j
         tot += t1 + s + t3 + tc
-        u = u3 - f_fw * tc
+        u = u_out
     signs = np.where(np.arange(2 * m) % 2, -1.0, 1.0)
     return area / T, u - X[:, 0], moves @ signs, tot - T, moves
 
@@ -254,8 +250,7 @@ def search(
     k = 2 * m
     n = 1 + 2 * k
     scale_u = math.sqrt(f_u * L)
-    pi, pj = (np.array(z, dtype=int) for z in zip(*_pairs(k), strict=True)) if k > 1 else (
-        np.zeros(0, dtype=int), np.zeros(0, dtype=int))  # fmt: skip
+    pi, pj = (np.array(z, dtype=int) for z in zip(*_pairs(k), strict=True))  # k >= 2
     lower = np.tril(np.ones((k, k)), -1)  # P_i = sum of the signed moves before lobe i
     cache: dict[bytes, tuple] = {}
 
@@ -291,11 +286,10 @@ def search(
             {"type": "eq", "fun": lambda x, lob=lob: parts(x, lob)[2],
              "jac": lambda x, lob=lob: parts(x, lob)[3]},
         ]  # fmt: skip
-        if len(pi):
-            cons.append(
-                {"type": "ineq", "fun": lambda x, lob=lob: parts(x, lob)[4],
-                 "jac": lambda x, lob=lob: parts(x, lob)[5]}
-            )  # fmt: skip
+        cons.append(
+            {"type": "ineq", "fun": lambda x, lob=lob: parts(x, lob)[4],
+             "jac": lambda x, lob=lob: parts(x, lob)[5]}
+        )  # fmt: skip
         for st in range(n_starts):
             x0 = np.empty(n)
             w = np.ones(k) if st == 0 else rng.uniform(0.4, 1.6, k)
