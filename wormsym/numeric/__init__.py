@@ -18,7 +18,7 @@ ints, :class:`fractions.Fraction` (kept exact for the fallback below) or arrays 
 ``None``, bools, complex numbers and strings are rejected.
 
 Accuracy: error-bounded float, exact fallback
------------------------------------------
+---------------------------------------------
 Several formulas are ill-conditioned as polynomials: near ``f_u = f_bw`` (``eta -> 1+``)
 the polynomials of ``p_H``, ``p_I``, ``lambda_L``, ``tau1``, ``tau2`` cancel (the
 earlier evaluators had ``p_H`` off by up to 5000x and ``tau2`` by 2300 %), and at a
