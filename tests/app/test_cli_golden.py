@@ -25,7 +25,19 @@ from wormsym.app.cli import main
 GOLDEN = Path(__file__).with_name("golden")
 PAPER = ["--T", "10", "--f-bw", "1", "--f-fw", "1/10", "--f-u", "5"]
 POINT = [*PAPER, "--L", "32.261", "--T1", "1/3", "--u1", "17/4", "--v1", "-11/2", "--Tmin", "9/4"]
-SIM = [*PAPER, "--L", "28", "--T1", "10/33", "--u1", "15/4", "--v1", "-655/132", "--Tmin", "459/220"]
+SIM = [
+    *PAPER,
+    "--L",
+    "28",
+    "--T1",
+    "10/33",
+    "--u1",
+    "15/4",
+    "--v1",
+    "-655/132",
+    "--Tmin",
+    "459/220",
+]
 WALL_TIME_KEYS = {"seconds"}
 
 #: name -> (argv, is the output JSON)
