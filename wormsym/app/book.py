@@ -90,11 +90,11 @@ def explore_sources() -> dict[str, str]:
     t1_hi, v_lo = second_problem.paper_bound_exprs()
     P = reproduce.PAPER
     defaults = {
-        "T": P["T"],
-        "f_bw": P["f_bw"],
-        "rho": P["f_fw"] / P["f_bw"],
-        "eta": P["f_u"] / P["f_bw"],
-        "L": P["L"],
+        "T": P.T,
+        "f_bw": P.f_bw,
+        "rho": P.rho,
+        "eta": P.eta,
+        "L": P.L,
         "T1r": reproduce.PAPER_T1R,
         "Tminr": reproduce.PAPER_TMINR,
         "u_ratio": reproduce.U_RATIO,

@@ -2,6 +2,14 @@
 
 Every check raises :class:`ParameterError`, whose message names the violated
 condition with the paper's symbols, so that a user (or the CLI) can act on it.
+
+The five physical constants ``T, f_bw, f_fw, f_u, L`` travel as one typed value,
+:class:`Constants`, through every layer (the optimiser's :class:`~wormsym.optimize.problem.Problem`,
+the paper's second problem, the reproduction's :data:`wormsym.paper.reproduce.PAPER`);
+:class:`GaitParameters` adds the paper's gait variables ``T1, u1, v1, Tmin`` and its
+stricter rule ``f_u > f_bw``. The modes of the optimiser and of the simulator are
+:data:`Objective`, :data:`Excursion` and :data:`Route`, with their values in
+:data:`OBJECTIVES`, :data:`EXCURSIONS` and :data:`ROUTES`.
 """
 
 from __future__ import annotations
@@ -11,9 +19,10 @@ import re
 import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, fields
+from dataclasses import replace as _replace
 from fractions import Fraction
 from numbers import Real
-from typing import Any
+from typing import Any, Literal, get_args
 
 from wormsym.model.labels import (
     BOUND_LABEL,
@@ -25,6 +34,21 @@ from wormsym.model.labels import (
 )
 
 Number = int | float | Fraction
+
+#: what the optimiser minimises or maximises: ``P_u`` (energy) or ``V`` (speed)
+Objective = Literal["energy", "speed"]
+#: the excursion condition of a gait: ``E(T) = L`` (equal) or ``E(T) <= L`` (at-most)
+Excursion = Literal["equal", "at-most"]
+#: the simulator's routes (``CrawlerRun.method``): event-driven in rational arithmetic,
+#: event-driven in doubles, or ``solve_ivp``
+Route = Literal["exact", "float", "ivp"]
+
+#: the values of :data:`Objective`, in order (the CLI's ``--problem`` choices)
+OBJECTIVES: tuple[Objective, ...] = get_args(Objective)
+#: the values of :data:`Excursion`, in order (the CLI's ``--excursion`` choices)
+EXCURSIONS: tuple[Excursion, ...] = get_args(Excursion)
+#: the values of :data:`Route`, in order
+ROUTES: tuple[Route, ...] = get_args(Route)
 
 
 class ParameterError(ValueError):
@@ -69,8 +93,10 @@ GAIT_PARAMETERS: tuple[Parameter, ...] = (
         "f_u",
         "f_u",
         "--f-u",
-        "upper bound of the actuator force, f_u > f_bw",
-        "f_u > f_bw (eta > 1; eqn_bound_final_eta prints eta >= 1, but eta = 1 admits no gait)",
+        "upper bound of the actuator force, f_u > f_bw (the paper's gait; any gait: f_u >= f_bw)",
+        "f_u > f_bw for the paper's six-mode gait (eta > 1; eqn_bound_final_eta prints "
+        "eta >= 1, but eta = 1 admits no such gait); any gait (Constants, wormsym optimize) "
+        "needs only f_u >= f_bw",
     ),
     Parameter("L", "L", "--L", "excursion limit L = E(T) > 0", "L > 0"),
     Parameter("T1", "T1", "--T1", "duration of case 1", "0 < T1 < T1_hi (eqn_bound_final_T1)"),
@@ -247,6 +273,129 @@ class Friction:
             )
 
 
+def _ratio(a: Number, b: Number) -> Number:
+    """``a / b``, exact (a Fraction) when both are exact, else a float."""
+    if isinstance(a, int | Fraction) and isinstance(b, int | Fraction):
+        return Fraction(a) / Fraction(b)
+    return a / b
+
+
+#: the physical constants, in the parameter table's order (the first five of
+#: :data:`GAIT_NAMES`)
+CONSTANT_NAMES: tuple[str, ...] = ("T", "f_bw", "f_fw", "f_u", "L")
+
+
+@dataclass(frozen=True)
+class Constants:
+    """The five physical constants of the worm and its task: ``T, f_bw, f_fw, f_u, L``.
+
+    The one typed form of the constants in every layer: :class:`GaitParameters` holds them
+    (:attr:`GaitParameters.constants`), the optimiser's
+    :class:`~wormsym.optimize.problem.Problem` and the paper's second problem
+    (:mod:`wormsym.paper.second_problem`) take them, and the paper's own values are
+    :data:`wormsym.paper.reproduce.PAPER`.
+
+    Numbers keep their type (:func:`as_number`): an int or a
+    :class:`~fractions.Fraction` stays exact, a float stays a float; strings such as
+    ``"1/10"`` are parsed exactly. Checked on construction, in this order; each violation
+    is one :class:`ParameterError` naming the condition: every value finite, ``T > 0``,
+    ``f_fw > 0``, ``L > 0``, ``f_bw > f_fw`` (``beta > 0``: friction larger backward,
+    ``eqn_friction``), ``f_u >= f_bw``.
+
+    Parameters
+    ----------
+    T : number
+        Period, ``T > 0``.
+    f_bw, f_fw : number
+        Backward and forward friction, ``f_bw > f_fw > 0`` (``eqn_friction``).
+    f_u : number
+        Upper bound of the actuator force, ``f_u >= f_bw``.
+    L : number
+        Excursion limit (``E(T) = L`` or ``E(T) <= L``), ``L > 0``.
+
+    Notes
+    -----
+    ``f_u >= f_bw`` is the rule of *any* gait (the optimiser's, :mod:`wormsym.optimize`):
+    at ``f_u = f_bw`` a gait still moves (a relay gait pumping at ``f_bw``). The paper's
+    six-mode gait needs more, ``f_u > f_bw`` (``eta > 1``): at ``eta = 1`` its ``T1``
+    interval of ``eqn_bound_final_T1`` is empty. :class:`GaitParameters` checks that
+    stricter rule (:data:`wormsym.model.labels.CONSTANT_RULES`) on top, so the constants of
+    a :class:`GaitParameters` are always valid :class:`Constants`, not conversely.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> c = Constants(T=10, f_bw=1, f_fw=Fraction(1, 10), f_u=5, L=28)
+    >>> c.rho, c.eta
+    (Fraction(1, 10), Fraction(5, 1))
+    >>> c.replace(L=30).as_floats()
+    Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=30.0)
+    """
+
+    T: Number
+    f_bw: Number
+    f_fw: Number
+    f_u: Number
+    L: Number
+
+    def __post_init__(self) -> None:
+        for fld in fields(self):
+            object.__setattr__(self, fld.name, as_number(fld.name, getattr(self, fld.name)))
+        _positive("T", self.T)
+        _positive("f_fw", self.f_fw)
+        _positive("L", self.L)
+        if not self.f_bw > self.f_fw:
+            raise ParameterError(
+                f"f_bw > f_fw is violated (a forward gait needs beta > 0): "
+                f"f_fw = {_show(self.f_fw)}, f_bw = {_show(self.f_bw)}"
+            )
+        if not self.f_u >= self.f_bw:
+            raise ParameterError(
+                f"f_u >= f_bw is violated: f_u = {_show(self.f_u)}, f_bw = {_show(self.f_bw)}"
+            )
+
+    @property
+    def rho(self) -> Number:
+        """``rho = f_fw / f_bw`` (exact for exact constants), in ``(0, 1)``."""
+        return _ratio(self.f_fw, self.f_bw)
+
+    @property
+    def eta(self) -> Number:
+        """``eta = f_u / f_bw`` (exact for exact constants), ``>= 1``."""
+        return _ratio(self.f_u, self.f_bw)
+
+    def astuple(self) -> tuple[Number, Number, Number, Number, Number]:
+        """``(T, f_bw, f_fw, f_u, L)``: the parameter table's order (:data:`GAIT_NAMES`)."""
+        return (self.T, self.f_bw, self.f_fw, self.f_u, self.L)
+
+    def as_floats(self) -> Constants:
+        """The same constants as floats (checked again: a tiny exact value may round to 0).
+
+        Raises
+        ------
+        ParameterError
+            A value beyond the range of a double, or one that rounds to violate a rule.
+        """
+        if all(type(x) is float for x in self.astuple()):
+            return self
+        out = {}
+        for name, x in zip(CONSTANT_NAMES, self.astuple(), strict=True):
+            try:
+                out[name] = float(x)
+            except OverflowError:
+                raise ParameterError(
+                    f"{name} must fit in a double (|{name}| <= 1.8e308), got {_show(x)}"
+                ) from None
+        return Constants(**out)
+
+    def replace(self, **changes: object) -> Constants:
+        """A copy with some constants changed (:func:`dataclasses.replace`), checked again."""
+        return _replace(self, **changes)
+
+
+assert tuple(f.name for f in fields(Constants)) == CONSTANT_NAMES  # one order
+
+
 @dataclass(frozen=True)
 class GaitParameters:
     """All inputs of the paper's first optimisation problem.
@@ -261,6 +410,7 @@ class GaitParameters:
         Upper bound of the actuator force, ``f_u > f_bw``. The paper's
         ``eqn_bound_final_eta`` reads ``eta >= 1``; at ``eta = 1`` the derived ``T1``
         interval ``0 < T1 <= T rho/(1+rho) (eta-1)/(eta+1)`` is empty, so ``eta > 1``.
+        (Stricter than :class:`Constants`, whose ``f_u >= f_bw`` is the rule of any gait.)
     L : number
         Excursion limit ``E(T) = L``, ``L > 0``.
     T1 : number
@@ -269,6 +419,10 @@ class GaitParameters:
         Centre-of-mass and half relative velocity at ``t1``.
     Tmin : number
         Time after ``t2`` at which ``d`` is minimal, ``0 < Tmin < T2``.
+
+    The nine fields keep the parameter table's order (:data:`GAIT_NAMES`), the order every
+    evaluator takes; the first five are :attr:`constants`, and :meth:`from_constants`
+    builds the point from a :class:`Constants` and the four gait variables.
 
     Notes
     -----
@@ -309,8 +463,27 @@ class GaitParameters:
         """The parameters as a ``{name: value}`` dict, in CLI order."""
         return {fld.name: getattr(self, fld.name) for fld in fields(self)}
 
+    @property
+    def constants(self) -> Constants:
+        """The physical constants ``T, f_bw, f_fw, f_u, L`` (valid: these rules are stricter)."""
+        return Constants(self.T, self.f_bw, self.f_fw, self.f_u, self.L)
+
+    @classmethod
+    def from_constants(
+        cls, c: Constants, T1: Number, u1: Number, v1: Number, Tmin: Number
+    ) -> GaitParameters:
+        """The point of constants ``c`` and gait variables ``T1, u1, v1, Tmin``.
+
+        Raises
+        ------
+        ParameterError
+            If ``c`` violates the six-mode gait's stricter rules (``f_u > f_bw``).
+        """
+        return cls(*c.astuple(), T1=T1, u1=u1, v1=v1, Tmin=Tmin)
+
 
 assert tuple(f.name for f in fields(GaitParameters)) == GAIT_NAMES  # one order
+assert GAIT_NAMES[: len(CONSTANT_NAMES)] == CONSTANT_NAMES
 
 
 def check_point(

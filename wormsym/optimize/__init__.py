@@ -1,6 +1,8 @@
 """Is the paper's gait optimal? Searches over periodic forces, beside proved bounds.
 
-``optimize(problem, T, f_bw, f_fw, f_u, L, excursion="equal")`` returns the best gait found
+``optimize(Problem("speed", "equal", Constants(T=10, f_bw=1, f_fw=0.1, f_u=5, L=35)))``
+(a :class:`~wormsym.optimize.problem.Problem`: the objective, the excursion condition and
+the :class:`~wormsym.model.params.Constants`) returns the best gait found
 (measured by the exact simulator, over ``m = 1, 2, ...`` strokes per period) and a bound
 valid for every admissible ``T``-periodic force ``|f| <= f_u``; its ``status`` is
 ``"optimal"`` only where the gap between them is closed, else ``"best_found"``. The bounds
@@ -14,6 +16,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING
 
+from wormsym.model.params import Constants  # the constants' one type, re-exported
 from wormsym.optimize.bounds import energy_floor, kappa, max_excursion, speed_bound, v_max
 from wormsym.optimize.relay import RelayGait, relay  # both light (the standard library)
 
@@ -50,6 +53,7 @@ def __dir__() -> list[str]:
 
 
 __all__ = [
+    "Constants",
     "Gait",
     "OptimizeResult",
     "Problem",

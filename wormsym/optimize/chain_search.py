@@ -487,7 +487,8 @@ def spaced(gm, period, gap):
 
 def _speed_bound(model, f_u, L) -> tuple[float | None, str | None]:
     """The proved speed bound of a two-block crawler of the paper's kind, or (None, why)."""
-    from wormsym.model.params import ParameterError
+    from wormsym.model.params import Constants, ParameterError
+    from wormsym.optimize.problem import Problem
 
     b = model.blocks
     if (
@@ -500,12 +501,9 @@ def _speed_bound(model, f_u, L) -> tuple[float | None, str | None]:
             "no upper bound on V is proved for this crawler: the proved speed bound "
             "(wormsym.optimize.bounds) is for two unit-mass blocks of one friction"
         )
-    from wormsym.optimize.problem import Problem
-
     try:
-        prob = Problem(
-            "speed", "equal", float(model.period), float(b[0].f_bw), float(b[0].f_fw), f_u, L
-        )
+        c = Constants(float(model.period), float(b[0].f_bw), float(b[0].f_fw), f_u, L)
+        prob = Problem("speed", "equal", c)
         return float(prob.bound()), None
     except ParameterError as exc:
         return None, f"the two-block speed bound does not apply: {exc}"

@@ -101,7 +101,9 @@ def optimize_result(ns: argparse.Namespace) -> tuple[OptimizeResult, dict[str, f
 
     The one code path of :func:`run` and ``wormsym sweep optimize``.
     """
+    from wormsym.model.params import Constants
     from wormsym.optimize.core import optimize
+    from wormsym.optimize.problem import Problem
 
     if getattr(ns, "model", None) is not None:
         raise ParameterError("--model is the N-block path (optimize_model)")
@@ -124,11 +126,9 @@ def optimize_result(ns: argparse.Namespace) -> tuple[OptimizeResult, dict[str, f
         if not math.isfinite(x):
             raise ParameterError(f"{k} must be finite, got {x}")
     res = optimize(
-        ns.problem,
-        excursion=ns.excursion,
+        Problem(ns.problem, ns.excursion, Constants(**vals)),
         fast=ns.fast,
         progress=not ns.quiet and not ns.json,
-        **vals,
     )
     return res, vals
 

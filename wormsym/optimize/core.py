@@ -180,7 +180,7 @@ def paper_class(
         ]
         w0 = (float(u1[j] - v1[j]), float(u1[j] + v1[j]))
         gt = measure(Gait(segs, w0, "paper's class (symmetric six-mode gait)"), prob)
-        sub = Problem(prob.problem, "equal", prob.T, prob.f_bw, prob.f_fw, prob.f_u, L)
+        sub = prob.replace(excursion="equal", L=L)
         if admissible(gt, sub) and _better(gt, best, prob):
             best = gt
     return best
@@ -237,14 +237,12 @@ class Scale:
 
     def problem(self, prob: Problem) -> Problem:
         """``prob`` in the search's units."""
-        return Problem(
-            prob.problem,
-            prob.excursion,
-            prob.T / self.a,
-            prob.f_bw / self.b,
-            prob.f_fw / self.b,
-            prob.f_u / self.b,
-            prob.L / (self.b * self.a * self.a),
+        return prob.replace(
+            T=prob.T / self.a,
+            f_bw=prob.f_bw / self.b,
+            f_fw=prob.f_fw / self.b,
+            f_u=prob.f_u / self.b,
+            L=prob.L / (self.b * self.a * self.a),
         )
 
     def gait_back(self, g: Gait) -> Gait:
@@ -443,24 +441,14 @@ def _search(
     t0 = time.perf_counter()
     ms = stroke_counts(prob)
     if beyond_equal:
-        m_eq = len(
-            stroke_counts(
-                Problem(prob.problem, "equal", prob.T, prob.f_bw, prob.f_fw, prob.f_u, prob.L)
-            )
-        )
+        m_eq = len(stroke_counts(prob.replace(excursion="equal")))
         ms = [m for m in ms if m == 1 or m >= m_eq]
     if prob.problem == "energy":
         ms = ms[:1] if prob.L <= relay_max_excursion(prob) * (1 + 1e-12) else ms
     share = (0.8 if not fast else 1.0) * budget / len(ms)
     best, pc, reason, method = None, None, None, []
     for m in ms:
-        sub = (
-            Problem(
-                prob.problem, prob.excursion, prob.T / m, prob.f_bw, prob.f_fw, prob.f_u, prob.L
-            )
-            if m > 1
-            else prob
-        )
+        sub = prob.replace(T=prob.T / m) if m > 1 else prob
         tag = f"{m} stroke(s): " if len(ms) > 1 else ""
         try:
             g, pc_m, reason_m, meth = _single(sub, fast, progress, paper and m == 1, share, tag)
@@ -649,13 +637,8 @@ def _back(sc: Scale, gs: Gait, prob: Problem, at_scale: bool) -> Gait:
 
 
 def optimize(
-    problem: str,
-    T: float,
-    f_bw: float,
-    f_fw: float,
-    f_u: float,
-    L: float,
-    excursion: str = "equal",
+    problem: Problem,
+    *,
     fast: bool = False,
     progress: bool = False,
     paper: bool = True,
@@ -671,12 +654,11 @@ def optimize(
 
     Parameters
     ----------
-    problem : {"energy", "speed"}
-        Minimise ``P_u`` or maximise ``V``.
-    T, f_bw, f_fw, f_u, L : float
-        Period, friction, actuator bound, excursion.
-    excursion : {"equal", "at-most"}
-        ``E(T) = L`` or ``E(T) <= L``.
+    problem : Problem
+        The objective (minimise ``P_u`` or maximise ``V``), the excursion condition
+        (``E(T) = L`` or ``E(T) <= L``) and the constants ``T, f_bw, f_fw, f_u, L``
+        (:class:`~wormsym.model.params.Constants`), e.g.
+        ``Problem("speed", "equal", Constants(T=10, f_bw=1, f_fw=0.1, f_u=5, L=35))``.
     fast : bool
         Skip the local improvement (the bound does not depend on it).
     progress : bool
@@ -692,8 +674,10 @@ def optimize(
 
     Raises
     ------
+    TypeError
+        ``problem`` is not a :class:`~wormsym.optimize.problem.Problem`.
     ParameterError
-        Bad constants, scales where the search is meaningless (``check_scales``),
+        Scales where the search is meaningless (``check_scales``),
         ``L`` beyond every gait's reach, or no admissible gait found.
     RuntimeError
         A gait beyond its own proved bound, or one that is not periodic when re-simulated
@@ -701,7 +685,14 @@ def optimize(
     """
     t0 = time.perf_counter()
     lo, hi = _VERIFY_RANGE
-    prob = Problem(problem, excursion, T, f_bw, f_fw, f_u, L)
+    if not isinstance(problem, Problem):
+        raise TypeError(
+            "optimize takes a wormsym.optimize.problem.Problem (the objective, the excursion "
+            f"and the Constants), got {type(problem).__name__}"
+        )
+    prob = problem
+    T, f_bw, f_fw, f_u, L = prob.constants.astuple()
+    excursion, objective = prob.excursion, prob.problem
     check_scales(prob)
     sc = Scale.of(prob)
     sp = sc.problem(prob)
@@ -709,12 +700,12 @@ def optimize(
         budget = FAST_BUDGET  # a safety cap: the fast search is bounded by its counts
     if (
         excursion == "at-most"
-        and problem == "speed"
+        and objective == "speed"
         and sp.L <= bounds.max_excursion(sp.T, sp.f_bw, sp.f_fw, sp.f_u)
     ):
         # E = L is admissible too: the answer is never worse than that of E = L (the same
-        # computation as ``optimize(..., excursion="equal")``)
-        eq = Problem(problem, "equal", sp.T, sp.f_bw, sp.f_fw, sp.f_u, sp.L)
+        # computation as for ``excursion="equal"``)
+        eq = sp.replace(excursion="equal")
         b_eq, pc, reason, method = _search(eq, fast, progress, paper, budget / 2)
         best, _, _, m_am = _search(sp, fast, progress, False, budget / 2, beyond_equal=True)
         if b_eq is not None:  # measured at the same units; E = L satisfies E <= L
@@ -745,7 +736,7 @@ def optimize(
     # P_u's W is a small difference of large work terms: measured to about
     # eps (f_u / f_fw) (1 + E/X) relative; V to round-off
     rtol = 1e-8
-    if problem == "energy":
+    if objective == "energy":
         rtol += 64 * 2.220446049250313e-16 * (f_u / f_fw) * (1 + best.E / best.X)
     if at_scale:
         if not math.isclose(_value(g, prob), value, rel_tol=rtol):
@@ -760,7 +751,7 @@ def optimize(
             "exactly), re-simulated over 3 periods"
         )
     bound = sc.value(prob, sp.bound())  # the bounds scale exactly (and never underflow)
-    if problem == "energy":
+    if objective == "energy":
         if not value >= bound * (1 - rtol):
             raise RuntimeError(
                 f"P_u = {value:.12g} is below the proved floor f_fw/T = {bound:.12g}"
@@ -777,7 +768,7 @@ def optimize(
     status = "optimal" if gap <= OPTIMAL_GAP else "best_found"
     method.append(
         "bound: energy floor f_fw/T (eqn_P_U)"
-        if problem == "energy"
+        if objective == "energy"
         else "bound: min(layer-cake V_B(L), whole-swing V_S(L, T), period bound V_T) "
         "(wormsym.optimize.bounds)"
     )

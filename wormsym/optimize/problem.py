@@ -9,67 +9,103 @@ the excursion condition). Shared by :mod:`wormsym.optimize.core` and
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from wormsym.model.params import ParameterError
+from wormsym.model.params import (
+    EXCURSIONS,
+    OBJECTIVES,
+    Constants,
+    Excursion,
+    Objective,
+    ParameterError,
+)
 from wormsym.optimize import bounds
 from wormsym.simulate import PiecewiseConstant, simulate
 from wormsym.simulate.result import summary
 
-PROBLEMS = ("energy", "speed")
-EXCURSIONS = ("equal", "at-most")
+#: the problems (:data:`wormsym.model.params.Objective`): the CLI's ``--problem`` choices
+PROBLEMS: tuple[Objective, ...] = OBJECTIVES
 REL_E = 1e-9
 
 
 @dataclass(frozen=True)
 class Problem:
-    """One instance: problem, excursion variant and the physical constants.
+    """One instance: the problem, its excursion variant and the physical constants.
+
+    Parameters
+    ----------
+    problem : {"energy", "speed"}
+        :data:`~wormsym.model.params.Objective`: minimise ``P_u`` or maximise ``V``.
+    excursion : {"equal", "at-most"}
+        :data:`~wormsym.model.params.Excursion`: ``E(T) = L`` or ``E(T) <= L``.
+    constants : Constants
+        ``T, f_bw, f_fw, f_u, L`` (:class:`~wormsym.model.params.Constants`, which checks
+        ``T > 0, f_bw > f_fw > 0, f_u >= f_bw, L > 0``: the rules of any gait); held as
+        floats, the numbers of the search. Read them as ``prob.T``, ``prob.f_bw``, ...
 
     Raises
     ------
     ParameterError
-        If a constant violates ``T > 0, f_bw > f_fw > 0, f_u >= f_bw, L > 0``, or
-        ``E = L`` is asked beyond the largest excursion any gait reaches
+        An unknown problem or excursion, constants that are not
+        :class:`~wormsym.model.params.Constants` (or beyond a double), or ``E = L`` asked
+        beyond the largest excursion any gait reaches
         (:func:`wormsym.optimize.bounds.max_excursion`).
     """
 
-    problem: str
-    excursion: str
-    T: float
-    f_bw: float
-    f_fw: float
-    f_u: float
-    L: float
+    problem: Objective
+    excursion: Excursion
+    constants: Constants
 
     def __post_init__(self) -> None:
         if self.problem not in PROBLEMS:
             raise ParameterError(f"problem must be one of {PROBLEMS}, got {self.problem!r}")
         if self.excursion not in EXCURSIONS:
             raise ParameterError(f"excursion must be one of {EXCURSIONS}, got {self.excursion!r}")
-        for k in ("T", "f_bw", "f_fw", "f_u", "L"):
-            x = float(getattr(self, k))
-            if not math.isfinite(x):
-                raise ParameterError(f"{k} must be finite, got {x}")
-            object.__setattr__(self, k, x)
-        for k in ("T", "f_fw", "L"):
-            if not getattr(self, k) > 0:
-                raise ParameterError(f"{k} > 0 is violated: {k} = {getattr(self, k)}")
-        if not self.f_bw > self.f_fw:
+        if not isinstance(self.constants, Constants):
             raise ParameterError(
-                f"f_bw > f_fw is violated (a forward gait needs beta > 0): "
-                f"f_fw = {self.f_fw}, f_bw = {self.f_bw}"
+                "constants must be a wormsym.model.params.Constants, got "
+                f"{type(self.constants).__name__}"
             )
-        if not self.f_u >= self.f_bw:
-            raise ParameterError(f"f_u >= f_bw is violated: f_u = {self.f_u}, f_bw = {self.f_bw}")
+        object.__setattr__(self, "constants", self.constants.as_floats())
         Emax = bounds.max_excursion(self.T, self.f_bw, self.f_fw, self.f_u)
         if self.excursion == "equal" and self.L > Emax:
             raise ParameterError(
                 f"E(T) = L is infeasible: L = {self.L:.12g} exceeds kappa T^2/4 = {Emax:.12g}, "
                 "the largest excursion of any periodic gait with |f| <= f_u"
             )
+
+    @property
+    def T(self) -> float:
+        """The period ``T`` (of :attr:`constants`)."""
+        return self.constants.T  # type: ignore[return-value]
+
+    @property
+    def f_bw(self) -> float:
+        """The backward friction ``f_bw``."""
+        return self.constants.f_bw  # type: ignore[return-value]
+
+    @property
+    def f_fw(self) -> float:
+        """The forward friction ``f_fw``."""
+        return self.constants.f_fw  # type: ignore[return-value]
+
+    @property
+    def f_u(self) -> float:
+        """The actuator bound ``f_u``."""
+        return self.constants.f_u  # type: ignore[return-value]
+
+    @property
+    def L(self) -> float:
+        """The excursion limit ``L``."""
+        return self.constants.L  # type: ignore[return-value]
+
+    def replace(self, **changes: object) -> Problem:
+        """A copy with ``problem``, ``excursion`` or some constants (``T=``, ``L=``...) changed."""
+        kw = {k: changes.pop(k) for k in ("problem", "excursion") if k in changes}
+        c = self.constants.replace(**changes) if changes else self.constants
+        return Problem(kw.get("problem", self.problem), kw.get("excursion", self.excursion), c)
 
     @property
     def floor(self) -> float:

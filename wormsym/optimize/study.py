@@ -12,8 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wormsym.model.params import Constants, Objective
 from wormsym.optimize.core import OptimizeResult, optimize
-from wormsym.optimize.problem import Gait
+from wormsym.optimize.problem import Gait, Problem
 from wormsym.simulate import simulate
 
 __all__ = [
@@ -28,10 +29,10 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Row:
-    """One point of a sweep."""
+    """One point of a sweep: its constants, the problem, the result or the error."""
 
-    params: dict
-    problem: str
+    constants: Constants
+    problem: Objective
     result: OptimizeResult | None
     error: str
 
@@ -54,16 +55,16 @@ class Row:
         return pc.P_u if self.problem == "energy" else pc.V
 
 
-def sweep(points: list[dict], problem: str, fast: bool = True) -> list[Row]:
-    """``optimize`` at each point (``T, f_bw, f_fw, f_u, L``); errors become rows too."""
+def sweep(points: list[Constants], problem: Objective, fast: bool = True) -> list[Row]:
+    """``optimize`` (``E(T) = L``) at each point's constants; errors become rows too."""
     from wormsym.model.params import ParameterError
 
     rows = []
-    for p in points:
+    for c in points:
         try:
-            rows.append(Row(p, problem, optimize(problem, fast=fast, **p), ""))
+            rows.append(Row(c, problem, optimize(Problem(problem, "equal", c), fast=fast), ""))
         except ParameterError as exc:
-            rows.append(Row(p, problem, None, str(exc)))
+            rows.append(Row(c, problem, None, str(exc)))
     return rows
 
 

@@ -17,18 +17,20 @@ module only assembles it and returns data (``compute``); ``wormsym reproduce``
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from fractions import Fraction
 
 import numpy as np
 
 from wormsym import numeric
 from wormsym.design import period_force, simulate_design
-from wormsym.paper.second_problem import Constants, P_u_grid, place
+from wormsym.model.params import Constants
+from wormsym.paper.second_problem import P_u_grid, place
 from wormsym.simulate import PiecewiseConstant, simulate
 from wormsym.simulate.result import summary
 
-PAPER = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=32.261)
+#: the Simulations section's constants (floats, as the paper prints them)
+PAPER = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=32.261)
 D1 = 40.0
 U_RATIO, V_RATIO = 0.2, 0.5
 PAPER_T1R, PAPER_TMINR = 0.363635, 0.563214
@@ -66,16 +68,14 @@ class Reproduction:
 
 
 def _point(T1r: float, Tminr: float) -> dict[str, float]:
-    c = Constants(**PAPER)
-    pl = place(c, T1r, Tminr, U_RATIO, V_RATIO, "paper")
-    return {**PAPER, **{k: float(np.asarray(pl[k])) for k in ("T1", "u1", "v1", "Tmin")}}
+    pl = place(PAPER, T1r, Tminr, U_RATIO, V_RATIO, "paper")
+    return {**asdict(PAPER), **{k: float(np.asarray(pl[k])) for k in ("T1", "u1", "v1", "Tmin")}}
 
 
 def optimum_Tminr(T1r: float) -> float:
     """The ``Tminr`` of the vertex of ``P_u(Tmin)`` (STEP 5) at a given ``T1r``."""
-    c = Constants(**PAPER)
-    pl = place(c, T1r, 0.0, U_RATIO, V_RATIO, "paper")
-    kw = {**PAPER, "T1": float(pl["T1"]), "u1": float(pl["u1"])}
+    pl = place(PAPER, T1r, 0.0, U_RATIO, V_RATIO, "paper")
+    kw = {**asdict(PAPER), "T1": float(pl["T1"]), "u1": float(pl["u1"])}
     lo, hi = float(numeric.Tmin_lo(**kw)), float(numeric.Tmin_hi(**kw))
     return (float(numeric.Tmin_opt(**kw)) - lo) / (hi - lo)
 
@@ -111,7 +111,7 @@ def compute(progress: Progress | None = None) -> Reproduction:
     }
     prog.step("figure 2: the constant-force orbit")
     # -- Figure 3 ---------------------------------------------------------------------
-    c = Constants(**PAPER)
+    c = PAPER
     T1r = np.linspace(0.0025, 0.9975, 200)
     Tminr = np.linspace(0.0, 1.0, 201)
     g = P_u_grid(c, T1r[:, None], Tminr[None, :], U_RATIO, V_RATIO, "paper")
@@ -127,12 +127,10 @@ def compute(progress: Progress | None = None) -> Reproduction:
         "line_Tminr": line,
         "grid_min": (float(T1r[k[0]]), float(Tminr[k[1]]), float(g["P_u"][k])),
     }
-    bad = numeric.violations(**PAPER, T1=g["T1"], u1=g["u1"], v1=g["v1"], Tmin=g["Tmin"])
+    bad = numeric.violations(**asdict(PAPER), T1=g["T1"], u1=g["u1"], v1=g["v1"], Tmin=g["Tmin"])
     rep.fig3["feasible"] = np.broadcast_to(~np.asarray(bad), g["P_u"].shape)
     rep.fig3["v1_lo"], rep.fig3["v1_hi"] = g["v1_lo"], g["v1_hi"]
-    T1_hi = float(
-        numeric.T1_hi(T=PAPER["T"], f_bw=PAPER["f_bw"], f_fw=PAPER["f_fw"], f_u=PAPER["f_u"])
-    )
+    T1_hi = float(numeric.T1_hi(T=PAPER.T, f_bw=PAPER.f_bw, f_fw=PAPER.f_fw, f_u=PAPER.f_u))
     T1_paper = float(place(c, 1.0, 0.0, U_RATIO, V_RATIO, "paper")["T1"])  # printed bound
     rep.fig3["T1r_feasible_max"] = T1_hi / T1_paper
     prog.step("figure 3: P_u over (T1r, Tminr)")
@@ -168,7 +166,7 @@ def _printed_T2() -> float:
     from wormsym.model.symbols import T, f_bw, f_fw, to_primary
     from wormsym.paper import printed
 
-    vals = {T: PAPER["T"], f_bw: PAPER["f_bw"], f_fw: PAPER["f_fw"]}
+    vals = {T: PAPER.T, f_bw: PAPER.f_bw, f_fw: PAPER.f_fw}
     return float(to_primary(printed.T2_PRINTED).subs(vals))
 
 
@@ -227,7 +225,7 @@ def _rows(rep: Reproduction) -> list[dict]:
             f"d is minimal at t2 + Tmin = T1 + Tmin = {pt['T1']:.4f} + {pt['Tmin']:.4f} (derived "
             "and simulated). Not explained: the paper's 2.24 is within 0.01 of Tmin alone "
             f"({pt['Tmin']:.4f}), but then its maximum would be at Tmin + T/2 = "
-            f"{pt['Tmin'] + PAPER['T'] / 2:.4f}, not at the printed 7.74.",
+            f"{pt['Tmin'] + PAPER.T / 2:.4f}, not at the printed 7.74.",
         )
     )
     rows.append(
@@ -244,7 +242,7 @@ def _rows(rep: Reproduction) -> list[dict]:
     rows.append(
         _row(
             "L = E(T) met at the optimum",
-            PAPER["L"],
+            PAPER.L,
             [round(v["E_min"], 6), round(v["E_max"], 6)],
             bool(v["L_attainable"]),
             "Infeasible setting: with u_ratio = 0.2 and v_ratio = 0.5, admissible H and I reach "

@@ -35,7 +35,7 @@ import numpy as np
 import sympy as sp
 from scipy.optimize import minimize_scalar
 
-from wormsym.model.params import GAIT_NAMES
+from wormsym.model.params import Constants
 from wormsym.model.symbols import PARAMETERS, K
 from wormsym.paper import printed
 from wormsym.paper.register import as_primary
@@ -102,20 +102,16 @@ def _fns() -> dict:
     return out
 
 
-@dataclass(frozen=True)
-class Constants:
-    """The physical constants of a sweep: ``T, f_bw, f_fw, f_u, L``."""
+def gait_args(
+    c: Constants, T1: object, u1: object = 0.0, v1: object = 0.0, Tmin: object = 0.0
+) -> tuple:
+    """Positional arguments of the generated evaluators (the parameter table's order).
 
-    T: float
-    f_bw: float
-    f_fw: float
-    f_u: float
-    L: float
-
-    def args(self, T1v, u1v=0.0, v1v=0.0, Tminv=0.0) -> tuple:
-        """Positional arguments of the generated evaluators (the parameter table's order)."""
-        given = {"T1": T1v, "u1": u1v, "v1": v1v, "Tmin": Tminv}
-        return tuple(given[k] if k in given else getattr(self, k) for k in GAIT_NAMES)
+    ``(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin)``, the constants ``c`` as floats (the
+    evaluators here are numpy functions) and the gait variables as given (floats or
+    arrays).
+    """
+    return (*c.as_floats().astuple(), T1, u1, v1, Tmin)
 
 
 def place(
@@ -131,13 +127,13 @@ def place(
         raise ValueError(f"bounds_kind must be 'derived' or 'paper', got {bounds_kind!r}")
     fn = _fns()
     T1r, Tminr = np.broadcast_arrays(np.asarray(T1r, float), np.asarray(Tminr, float))
-    T1v = T1r * fn[f"T1_hi_{bounds_kind}"](*c.args(0.0))
-    u_lo, u_hi = fn["u_lo"](*c.args(T1v)), fn["u_hi"](*c.args(T1v))
+    T1v = T1r * fn[f"T1_hi_{bounds_kind}"](*gait_args(c, 0.0))
+    u_lo, u_hi = fn["u_lo"](*gait_args(c, T1v)), fn["u_hi"](*gait_args(c, T1v))
     u1v = u_lo + u_ratio * (u_hi - u_lo)
-    v_lo = fn[f"v_lo_{bounds_kind}"](*c.args(T1v, u1v))
-    v_hi = fn["v_hi"](*c.args(T1v, u1v))
+    v_lo = fn[f"v_lo_{bounds_kind}"](*gait_args(c, T1v, u1v))
+    v_hi = fn["v_hi"](*gait_args(c, T1v, u1v))
     v1v = v_lo + v_ratio * (v_hi - v_lo)
-    tlo, thi = fn["tm_lo"](*c.args(T1v, u1v, v1v)), fn["tm_hi"](*c.args(T1v, u1v, v1v))
+    tlo, thi = fn["tm_lo"](*gait_args(c, T1v, u1v, v1v)), fn["tm_hi"](*gait_args(c, T1v, u1v, v1v))
     Tm = tlo + Tminr * (thi - tlo)
     return {
         "T1": T1v,
@@ -157,14 +153,14 @@ def P_u_grid(c: Constants, T1r, Tminr, u_ratio, v_ratio, bounds_kind="derived") 
     """``P_u`` (optimal G, ``E = L``) and the attainability of ``L`` on a grid."""
     fn = _fns()
     pl = place(c, T1r, Tminr, u_ratio, v_ratio, bounds_kind)
-    a = c.args(pl["T1"], pl["u1"], pl["v1"], pl["Tmin"])
+    a = gait_args(c, pl["T1"], pl["u1"], pl["v1"], pl["Tmin"])
     E_lo, E_hi = fn["E_min"](*a), fn["E_max"](*a)
     return {
         **pl,
         "P_u": fn["P_u"](*a),
         "E_min": E_lo,
         "E_max": E_hi,
-        "attainable": (E_lo <= c.L) & (c.L <= E_hi),
+        "attainable": (E_lo <= float(c.L)) & (float(c.L) <= E_hi),
     }
 
 
@@ -174,11 +170,11 @@ def best_Tmin(c: Constants, T1v: float, u1v: float, v1v: float, lo: float, hi: f
     Returns ``(Tmin, P_u)`` or ``(nan, inf)`` if ``L`` is attainable nowhere.
     """
     fn = _fns()
-    a = c.args(T1v, u1v, v1v, 0.0)
+    a = gait_args(c, T1v, u1v, v1v, 0.0)
     cuts = [lo, hi]
     for key in ("E_min_coeffs", "E_max_coeffs"):
         co = [float(f(*a)) for f in fn[key]]
-        co[-1] -= c.L
+        co[-1] -= float(c.L)
         for r in np.roots(co) if any(co[:-1]) else []:
             if abs(r.imag) < 1e-12 and lo < r.real < hi:
                 cuts.append(float(r.real))
@@ -188,8 +184,8 @@ def best_Tmin(c: Constants, T1v: float, u1v: float, v1v: float, lo: float, hi: f
     best = (float("nan"), float("inf"))
     for x0, x1 in zip(cuts, cuts[1:], strict=False):
         mid = 0.5 * (x0 + x1)
-        am = c.args(T1v, u1v, v1v, mid)
-        if not fn["E_min"](*am) <= c.L <= fn["E_max"](*am):
+        am = gait_args(c, T1v, u1v, v1v, mid)
+        if not fn["E_min"](*am) <= float(c.L) <= fn["E_max"](*am):
             continue
         x = min(max(vertex, x0), x1)
         val = float(np.polyval(pc, x))

@@ -17,7 +17,8 @@ from typing import TYPE_CHECKING
 
 from wormsym.model.crawler import MAX_PERIODS_ASKED, Crawler, load_model
 from wormsym.model.force import MAX_SEGMENTS
-from wormsym.model.params import ParameterError, shorten
+from wormsym.model.params import ROUTES as ROUTE_NAMES
+from wormsym.model.params import ParameterError, Route, shorten
 from wormsym.simulate.chain import ChainResult, simulate_chain
 from wormsym.simulate.common import check_tolerance
 
@@ -68,7 +69,7 @@ class CrawlerRun:
     result: ChainResult | IvpChainResult
     periods: int
     periodic: bool
-    method: str = "exact"
+    method: Route = "exact"
     history: tuple = ()
     lowest: tuple = ()
     drift: tuple | None = ()
@@ -156,6 +157,7 @@ ROUTES = {
     "float": "event-driven, double-precision arithmetic",
     "ivp": "solve_ivp (DOP853) with mode switching",
 }
+assert tuple(ROUTES) == ROUTE_NAMES  # one list of routes: wormsym.model.params.Route
 
 
 def route_accuracy(run: CrawlerRun) -> dict[str, object]:
@@ -370,6 +372,7 @@ def format_report(rep: Mapping) -> str:
 
     Floats are shown to 12 significant digits; ``--json`` carries them in full.
     """
+
     def show(val: object) -> str:  # floats at 12 significant digits (the JSON keeps all)
         if isinstance(val, float):
             return f"{val:.12g}"
