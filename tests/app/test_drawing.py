@@ -217,9 +217,10 @@ def _two_block_stick(segments, state0, f_fw, f_bw, periods):
 
 
 def test_optimize_plot_puts_the_paper_class_beside_and_shades_the_simulators_sticks():
-    from wormsym.optimize import optimize
+    from wormsym.optimize import Constants, Problem, optimize
 
-    res = optimize("energy", T=10, f_bw=1, f_fw=0.1, f_u=5, L=45, fast=True)
+    c = Constants(T=10, f_bw=1, f_fw=0.1, f_u=5, L=45)
+    res = optimize(Problem("energy", "equal", c), fast=True)
     assert res.paper_class is not None  # this point has a paper's class gait
     heads = motion.optimize_motions(res)
     assert [h.split(":")[0] for h, _ in heads] == ["returned gait (optimal)", "paper's class gait"]

@@ -4,8 +4,14 @@ import math
 from fractions import Fraction
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from wormsym.model.params import (
+    CONSTANT_NAMES,
+    GAIT_NAMES,
+    GAIT_PARAMETERS,
+    Constants,
     Friction,
     GaitParameters,
     ParameterError,
@@ -108,3 +114,112 @@ def test_check_point_rules_bounds_and_intervals():
         check_point({**good, "T1": 2}, hi.__getitem__)  # open: the end is out
     with pytest.raises(ParameterError, match=r"eqn_bound_final_Tmin.*the interval is empty"):
         check_point(good, {**hi, "Tmin_lo": 6}.__getitem__)
+
+
+# -- Constants: the five physical constants, one typed value -------------------------------
+PAPER_EXACT = dict(T=10, f_bw=1, f_fw=Fraction(1, 10), f_u=5, L=28)
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"T": 0}, "T > 0 is violated: T = 0"),
+        ({"T": -1.5}, "T > 0 is violated: T = -1.5"),
+        ({"f_fw": 0}, "f_fw > 0 is violated: f_fw = 0"),
+        ({"L": Fraction(-1, 2)}, "L > 0 is violated: L = -1/2"),
+        (
+            {"f_fw": 1},
+            "f_bw > f_fw is violated (a forward gait needs beta > 0): f_fw = 1, f_bw = 1",
+        ),
+        ({"f_fw": 2.0}, "f_bw > f_fw is violated (a forward gait needs beta > 0): f_fw = 2.0"),
+        ({"f_u": Fraction(1, 2)}, "f_u >= f_bw is violated: f_u = 1/2, f_bw = 1"),
+        ({"L": math.nan}, "L must be finite, got nan"),
+        ({"T": math.inf}, "T must be finite, got inf"),
+        ({"f_u": "abc"}, "f_u must be a number or a fraction like 9/4"),
+        ({"f_bw": True}, "f_bw must be a real number, got a bool"),
+    ],
+)
+def test_constants_each_rule_gives_its_one_line_error(change, message):
+    with pytest.raises(ParameterError) as exc:
+        Constants(**{**PAPER_EXACT, **change})
+    text = str(exc.value)
+    assert text.startswith(message) and "\n" not in text and len(text) < 150
+
+
+def test_constants_admit_f_u_equal_f_bw_but_the_six_mode_gait_does_not():
+    """Any gait needs only f_u >= f_bw (it still moves); the paper's gait needs eta > 1."""
+    from wormsym.model.labels import ETA_MESSAGE
+
+    c = Constants(**{**PAPER_EXACT, "f_u": 1})
+    assert c.eta == 1
+    with pytest.raises(ParameterError) as exc:
+        GaitParameters.from_constants(c, T1="1/3", u1=5, v1=-7, Tmin=2)
+    assert str(exc.value).startswith(ETA_MESSAGE)
+    # the table's row says both rules
+    (row,) = [p for p in GAIT_PARAMETERS if p.name == "f_u"]
+    assert "f_u > f_bw" in row.rule and "f_u >= f_bw" in row.rule
+    assert "f_u > f_bw" in row.help and "f_u >= f_bw" in row.help
+
+
+def test_constants_keep_exact_numbers_exact_and_floats_float():
+    c = Constants(T=10, f_bw="1", f_fw="1/10", f_u=5, L=Fraction(57, 2))
+    assert c.astuple() == (10, 1, Fraction(1, 10), 5, Fraction(57, 2))
+    assert type(c.T) is int and type(c.f_fw) is Fraction
+    assert c.rho == Fraction(1, 10) and c.eta == Fraction(5) and type(c.eta) is Fraction
+    f = c.as_floats()
+    assert f.astuple() == (10.0, 1.0, 0.1, 5.0, 28.5) and all(type(x) is float for x in f.astuple())
+    assert f.as_floats() is f  # already floats
+    assert type(f.rho) is float and f.rho == 0.1
+    assert c.replace(L=3).L == 3 and c.replace(L=3).T == 10  # a copy, checked again
+    with pytest.raises(ParameterError, match="L > 0"):
+        c.replace(L=0)
+    with pytest.raises(ParameterError, match="T must fit in a double"):
+        c.replace(T=10**400).as_floats()
+    with pytest.raises(ParameterError, match="T > 0"):  # 1e-400 rounds to 0.0
+        c.replace(T=Fraction(1, 10**400)).as_floats()
+    with pytest.raises(AttributeError):
+        c.T = 3  # type: ignore[misc]  # frozen
+
+
+def test_gait_parameters_hold_constants_in_the_table_order():
+    g = GaitParameters(**GOOD)
+    assert g.constants == Constants(10, 1, Fraction(1, 10), 5, 10)
+    assert GaitParameters.from_constants(g.constants, "1/3", 5, -7, 2) == g
+    assert tuple(g.as_dict()) == GAIT_NAMES and GAIT_NAMES[:5] == CONSTANT_NAMES
+
+
+def test_mode_literals_and_their_values():
+    from typing import get_args
+
+    from wormsym.model.params import EXCURSIONS, OBJECTIVES, ROUTES, Excursion, Objective, Route
+
+    assert OBJECTIVES == ("energy", "speed") == get_args(Objective)
+    assert EXCURSIONS == ("equal", "at-most") == get_args(Excursion)
+    assert ROUTES == ("exact", "float", "ivp") == get_args(Route)
+
+
+_POS = st.floats(1e-6, 1e6, allow_nan=False)
+_EXACT = st.fractions(Fraction(1, 10**6), Fraction(10**6), max_denominator=10**6)
+
+
+@st.composite
+def _admissible(draw, number):
+    """``(T, f_bw, f_fw, f_u, L)`` with ``T, f_fw, L > 0``, ``f_bw > f_fw``, ``f_u >= f_bw``."""
+    T, f_fw, L, extra_bw, extra_u = (draw(number) for _ in range(5))
+    f_bw = f_fw + extra_bw
+    f_u = f_bw + (draw(st.sampled_from([0, 1])) * extra_u)  # f_u = f_bw half the time
+    return T, f_bw, f_fw, f_u, L
+
+
+@given(_admissible(_POS) | _admissible(_EXACT))
+@settings(max_examples=200)
+def test_any_admissible_tuple_constructs(values):
+    T, f_bw, f_fw, f_u, L = values
+    if not f_bw > f_fw:  # a float sum can round back onto f_fw: then it is refused
+        with pytest.raises(ParameterError, match="f_bw > f_fw"):
+            Constants(*values)
+        return
+    c = Constants(*values)
+    assert c.astuple() == values
+    assert all(type(a) is type(b) for a, b in zip(c.astuple(), values, strict=True))
+    assert c.eta >= 1 and 0 < c.rho < 1

@@ -8,7 +8,7 @@ import pytest
 
 from wormsym.app.cli import main
 from wormsym.model.params import ParameterError
-from wormsym.optimize import optimize
+from wormsym.optimize import Constants, Problem, optimize
 
 ENERGY = ["optimize", "--problem", "energy", "--T", "10", "--f-bw", "1", "--f-fw", "1/10"]
 ENERGY += ["--f-u", "5", "--L", "45", "--fast", "--quiet"]
@@ -103,7 +103,7 @@ def test_cli_json_and_errors(capsys):
         errors = [e for e in err if "error" in e]  # progress lines may precede a search failure
         assert len(errors) == 1 and errors[0] == err[-1] and "Traceback" not in "".join(err)
     with pytest.raises(ParameterError):
-        optimize("speed", T=10, f_bw=1, f_fw=0.1, f_u=5, L=1e3)
+        optimize(Problem("speed", "equal", Constants(T=10, f_bw=1, f_fw=0.1, f_u=5, L=1e3)))
 
 
 def test_words_follow_the_status(capsys):

@@ -9,15 +9,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from wormsym.model.params import Constants
 from wormsym.model.symbols import T as T_
 from wormsym.model.symbols import f_bw as fb_
 from wormsym.model.symbols import f_fw as ff_
-from wormsym.optimize import optimize, symbolic
+from wormsym.optimize import Problem, optimize, symbolic
 from wormsym.optimize.relay import relay as relay_gait
 from wormsym.simulate import PiecewiseConstant, simulate
 from wormsym.simulate.result import summary
 
-PAPER = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0)
+PAPER = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=35.0)  # L: set per test
 LS = (15.0, 25.0, 35.0, 45.0, 55.0)  # spanning the paper class's band [12.2, 62.4]
 
 
@@ -74,7 +75,7 @@ def check_answer(res):
 @pytest.mark.parametrize("excursion", ["equal", "at-most"])
 @pytest.mark.parametrize("L", LS)
 def test_paper_parameters(problem, excursion, L):
-    res = optimize(problem, L=L, excursion=excursion, fast=True, paper=False, **PAPER)
+    res = optimize(Problem(problem, excursion, PAPER.replace(L=L)), fast=True, paper=False)
     j = check_answer(res)
     if problem == "energy" and L <= symbolic_relay_max():
         # the closed form: a relay gait meets E = L and P_u equals the floor f_fw / T
@@ -84,19 +85,19 @@ def test_paper_parameters(problem, excursion, L):
 def symbolic_relay_max():
     cf = symbolic.relay_closed_form()
     sub = {
-        T_: PAPER["T"],
-        fb_: PAPER["f_bw"],
-        ff_: PAPER["f_fw"],
-        symbolic.c: PAPER["f_bw"],
-        symbolic.F: PAPER["f_u"],
+        T_: PAPER.T,
+        fb_: PAPER.f_bw,
+        ff_: PAPER.f_fw,
+        symbolic.c: PAPER.f_bw,
+        symbolic.F: PAPER.f_u,
     }
     return float(cf.E.subs(sub))
 
 
 def test_status_follows_the_gap():
-    en = optimize("energy", L=35.0, fast=True, paper=False, **PAPER).as_json()
+    en = optimize(Problem("energy", "equal", PAPER), fast=True, paper=False).as_json()
     assert en["status"] == "optimal" and en["gap"] == 0.0  # the relay gait at the floor
-    sp = optimize("speed", L=35.0, fast=True, paper=False, **PAPER)
+    sp = optimize(Problem("speed", "equal", PAPER), fast=True, paper=False)
     assert sp.status == "best_found" and sp.gap > 1e-3
     assert "within" in sp.words and "optimal" not in sp.words
 
@@ -120,11 +121,11 @@ def _relay_tiled(T, fb, ff, fu, L, m):
 @pytest.mark.parametrize("L", [5.0, 10.0, 15.0])
 def test_several_strokes_per_period_are_searched(L):
     """The gaits of period T/2 the symmetric class missed: the answer beats them all."""
-    res = optimize("speed", L=L, fast=True, paper=False, **PAPER)
+    res = optimize(Problem("speed", "equal", PAPER.replace(L=L)), fast=True, paper=False)
     check_answer(res)
     assert res.gait.strokes >= 2
     for m in (2, 3):
-        s = _relay_tiled(PAPER["T"], PAPER["f_bw"], PAPER["f_fw"], PAPER["f_u"], L, m)
+        s = _relay_tiled(PAPER.T, PAPER.f_bw, PAPER.f_fw, PAPER.f_u, L, m)
         if s is not None:
             assert abs(s["E"] - L) <= 1e-9 * L
             assert res.value >= s["V"] * (1 - 1e-12)
@@ -134,8 +135,9 @@ def test_several_strokes_per_period_are_searched(L):
 def test_at_most_is_never_worse_than_equal_and_grows_with_L():
     am = {}
     for L in (10.0, 20.0):
-        eq = optimize("speed", L=L, fast=True, paper=False, **PAPER)
-        am[L] = optimize("speed", L=L, excursion="at-most", fast=True, paper=False, **PAPER)
+        c = PAPER.replace(L=L)
+        eq = optimize(Problem("speed", "equal", c), fast=True, paper=False)
+        am[L] = optimize(Problem("speed", "at-most", c), fast=True, paper=False)
         check_answer(am[L])
         assert am[L].value >= eq.value
     assert am[20.0].value >= am[10.0].value
@@ -145,9 +147,8 @@ def test_at_most_is_never_worse_than_equal_and_grows_with_L():
 @pytest.mark.parametrize("excursion", ["equal", "at-most"])
 def test_gliding_start_is_not_a_gait(problem, excursion):
     """Issue reproducer: f_fw = 1e-8 once returned V = 6.7e7 (bound 10.9), a gliding start."""
-    res = optimize(
-        problem, T=10, f_bw=1, f_fw=1e-8, f_u=5, L=45, excursion=excursion, fast=True, paper=False
-    )
+    c = Constants(T=10, f_bw=1, f_fw=1e-8, f_u=5, L=45)
+    res = optimize(Problem(problem, excursion, c), fast=True, paper=False)
     j = check_answer(res)
     w = max(abs(j["x1_dot0"]), abs(j["x2_dot0"]))
     assert w <= 2 * math.sqrt(res.problem.L * 5) + 10
@@ -175,15 +176,7 @@ def test_random_scales_give_a_checked_answer_or_a_clean_refusal(
     L = frac * bounds.max_excursion(T, f_bw, f_fw, f_u)
     try:
         res = optimize(
-            problem,
-            T=T,
-            f_bw=f_bw,
-            f_fw=f_fw,
-            f_u=f_u,
-            L=L,
-            excursion=excursion,
-            fast=True,
-            paper=False,
+            Problem(problem, excursion, Constants(T, f_bw, f_fw, f_u, L)), fast=True, paper=False
         )
     except ParameterError as exc:
         msg = str(exc)
@@ -194,17 +187,18 @@ def test_random_scales_give_a_checked_answer_or_a_clean_refusal(
 
 @pytest.mark.slow
 def test_local_search_improves_on_speed_and_keeps_the_bound():
-    fast = optimize("speed", L=45.0, fast=True, paper=False, **PAPER)
-    full = optimize("speed", L=45.0, paper=False, budget=12.0, **PAPER)
+    prob = Problem("speed", "equal", PAPER.replace(L=45.0))
+    fast = optimize(prob, fast=True, paper=False)
+    full = optimize(prob, paper=False, budget=12.0)
     check_answer(full)
     assert full.value >= fast.value
 
 
 def test_paper_class_value_is_measured_and_not_better_than_the_answer():
-    res = optimize("speed", L=35.0, fast=True, **PAPER)
+    res = optimize(Problem("speed", "equal", PAPER), fast=True)
     pc = res.paper_class
     assert pc is not None and res.value >= pc.V
-    res = optimize("energy", L=35.0, fast=True, **PAPER)
+    res = optimize(Problem("energy", "equal", PAPER), fast=True)
     assert res.paper_class is not None and res.value <= res.paper_class.P_u
 
 
@@ -222,7 +216,8 @@ def test_random_parameter_points(T, f_fw, ratio, eta, frac, problem):
     f_bw = f_fw * ratio
     f_u = f_bw * eta
     Lr = relay_gait(T, f_bw, f_fw, f_u, f_bw).E
-    res = optimize(problem, T=T, f_bw=f_bw, f_fw=f_fw, f_u=f_u, L=frac * Lr, fast=True, paper=False)
+    c = Constants(T=T, f_bw=f_bw, f_fw=f_fw, f_u=f_u, L=frac * Lr)
+    res = optimize(Problem(problem, "equal", c), fast=True, paper=False)
     check_answer(res)
 
 
@@ -231,8 +226,8 @@ def test_numeric_optimize_imports_no_sympy():
     import sys
 
     code = (
-        "import sys; from wormsym.optimize import optimize; "
-        "optimize('speed', 10, 1, 0.1, 5, 35.0, fast=True); "
+        "import sys; from wormsym.optimize import Constants, Problem, optimize; "
+        "optimize(Problem('speed', 'equal', Constants(10, 1, 0.1, 5, 35.0)), fast=True); "
         "assert 'sympy' not in sys.modules, 'sympy imported'"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
@@ -244,10 +239,17 @@ def test_extreme_force_scales_scale_the_answer_exactly(fb):
 
     A power of two keeps every scaled input exact, so the search is the same one.
     """
-    ref = optimize("speed", L=30.0, fast=True, paper=False, **PAPER)
-    res = optimize(
-        "speed", T=10.0, f_bw=fb, f_fw=0.1 * fb, f_u=5 * fb, L=30.0 * fb, fast=True, paper=False
-    )
+    ref = optimize(Problem("speed", "equal", PAPER.replace(L=30.0)), fast=True, paper=False)
+    c = Constants(T=10.0, f_bw=fb, f_fw=0.1 * fb, f_u=5 * fb, L=30.0 * fb)
+    res = optimize(Problem("speed", "equal", c), fast=True, paper=False)
     assert math.isclose(res.value, ref.value * fb, rel_tol=1e-12)
     assert math.isclose(res.bound, ref.bound * fb, rel_tol=1e-12)
     assert res.status == ref.status and math.isclose(res.gap, ref.gap, rel_tol=1e-9)
+
+
+def test_optimize_takes_a_problem_and_keywords_only():
+    """The old loose-argument call is refused with a TypeError, not run on garbage."""
+    with pytest.raises(TypeError, match="positional"):
+        optimize("speed", 10, 1, 0.1, 5, 35.0)  # type: ignore[call-arg]
+    with pytest.raises(TypeError, match="Problem"):
+        optimize("speed")  # type: ignore[arg-type]

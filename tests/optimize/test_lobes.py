@@ -7,6 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from wormsym.model.params import Constants
 from wormsym.optimize import lobes
 from wormsym.optimize.problem import Gait, Problem, admissible, measure
 from wormsym.simulate import PiecewiseConstant, simulate
@@ -58,7 +59,7 @@ def test_closed_forms_match_the_exact_simulation(u0, s, tc):
 def test_search_returns_closed_gaits_the_simulator_confirms(L, m, equal):
     gs = lobes.search(T, L, FB, FF, FU, m, equal, n_starts=3)
     assert gs, "no closed lobe gait found"
-    prob = Problem("speed", "equal" if equal else "at-most", T, FB, FF, FU, L)
+    prob = Problem("speed", "equal" if equal else "at-most", Constants(T, FB, FF, FU, L))
     for lg in gs[:2]:
         segs, st0 = lobes.to_segments(lg, FU, FB)
         g = measure(Gait(segs, st0, "lobes"), prob)

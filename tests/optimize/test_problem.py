@@ -11,14 +11,14 @@ f_fw / T.
 
 import pytest
 
-from wormsym.model.params import ParameterError
-from wormsym.optimize.problem import Gait, Problem, admissible, measure
+from wormsym.model.params import Constants, ParameterError
+from wormsym.optimize.problem import EXCURSIONS, PROBLEMS, Gait, Problem, admissible, measure
 
 INCHWORM = [[1.0, 0.8], [7.0, 0.0], [1.0, -0.8], [7.0, 0.0]]
 
 
 def test_inchworm_measured_by_hand():
-    prob = Problem("energy", "equal", T=16, f_bw=1.0, f_fw=0.1, f_u=5.0, L=2.8)
+    prob = Problem("energy", "equal", Constants(T=16, f_bw=1.0, f_fw=0.1, f_u=5.0, L=2.8))
     g = measure(Gait([list(s) for s in INCHWORM], (0.0, 0.0), "hand"), prob)
     assert g.X == pytest.approx(2.8, rel=1e-12)
     assert g.E == pytest.approx(2.8, rel=1e-12)
@@ -28,7 +28,8 @@ def test_inchworm_measured_by_hand():
     assert g.max_force == 0.8 and g.period_error < 1e-12 and g.d_drift < 1e-12
     assert admissible(g, prob)
     assert not admissible(g, prob, L=2.0)  # E = L is required
-    at_most = Problem("energy", "at-most", T=16, f_bw=1.0, f_fw=0.1, f_u=5.0, L=3.0)
+    at_most = prob.replace(excursion="at-most", L=3.0)
+    assert (at_most.excursion, at_most.L, at_most.T) == ("at-most", 3.0, 16.0)
     assert admissible(g, at_most)
     # started with x1' = 0.3 the velocities do not return: not a periodic gait
     off = measure(Gait([list(s) for s in INCHWORM], (0.3, 0.0), "off"), prob)
@@ -45,9 +46,34 @@ def test_inchworm_measured_by_hand():
         (dict(f_u=0.5), "f_u >= f_bw is violated"),
         (dict(L=float("nan")), "L must be finite"),
         (dict(L=1e6), "E\\(T\\) = L is infeasible"),
+        (dict(T=10**400), "T must fit in a double"),
     ],
 )
 def test_bad_problems_name_the_condition(kwargs, msg):
-    args = dict(problem="energy", excursion="equal", T=10, f_bw=1.0, f_fw=0.1, f_u=5.0, L=20)
-    with pytest.raises(ParameterError, match=msg):
-        Problem(**{**args, **kwargs})
+    args = dict(problem="energy", excursion="equal")
+    consts = dict(T=10, f_bw=1.0, f_fw=0.1, f_u=5.0, L=20)
+    for k in list(kwargs):
+        (args if k in args else consts)[k] = kwargs[k]
+    with pytest.raises(ParameterError, match=msg) as err:
+        Problem(args["problem"], args["excursion"], Constants(**consts))
+    assert "\n" not in str(err.value)
+
+
+def test_constants_are_held_as_floats_and_read_through():
+    """Exact constants are the search's floats; ``T``... read them; E = L at the limit."""
+    from fractions import Fraction
+
+    c = Constants(T=10, f_bw=1, f_fw=Fraction(1, 10), f_u=5, L=25)
+    prob = Problem("speed", "equal", c)
+    assert prob.constants == Constants(10.0, 1.0, 0.1, 5.0, 25.0)
+    assert all(type(x) is float for x in prob.constants.astuple())
+    assert (prob.T, prob.f_bw, prob.f_fw, prob.f_u, prob.L) == (10.0, 1.0, 0.1, 5.0, 25.0)
+    # kappa T^2/4, kappa = 1/(1/f_u + 1/(f_u + alpha)), alpha = (f_fw + f_bw)/2 = 0.55
+    Emax = 100 / 4 / (1 / 5 + 1 / 5.55)
+    assert Problem("speed", "equal", c.replace(L=Emax * (1 - 1e-9))).L < Emax
+    assert Problem("speed", "at-most", c.replace(L=1e3)).L == 1e3  # E <= L: any L
+    with pytest.raises(ParameterError, match="infeasible"):
+        Problem("speed", "equal", c.replace(L=Emax * (1 + 1e-9)))
+    with pytest.raises(ParameterError, match="must be a wormsym.model.params.Constants"):
+        Problem("speed", "equal", (10, 1, 0.1, 5, 25))  # type: ignore[arg-type]
+    assert PROBLEMS == ("energy", "speed") and EXCURSIONS == ("equal", "at-most")

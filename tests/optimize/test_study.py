@@ -4,14 +4,16 @@ import math
 
 import numpy as np
 
+from wormsym.model.params import Constants
 from wormsym.optimize.problem import Gait
 from wormsym.optimize.study import gait_trace, sweep
 
 
 def test_an_infeasible_point_is_a_row_with_its_error():
-    rows = sweep([dict(T=10, f_bw=1.0, f_fw=2.0, f_u=5.0, L=20)], "energy")
-    assert len(rows) == 1 and rows[0].result is None
-    assert "f_bw > f_fw" in rows[0].error
+    c = Constants(T=10, f_bw=1.0, f_fw=0.1, f_u=5.0, L=1e3)  # beyond kappa T^2/4 = 65.8
+    rows = sweep([c], "energy")
+    assert len(rows) == 1 and rows[0].result is None and rows[0].constants == c
+    assert "E(T) = L is infeasible" in rows[0].error
     assert all(math.isnan(x) for x in (rows[0].value, rows[0].bound, rows[0].paper))
 
 
