@@ -252,13 +252,17 @@ def _explore_state(browser):
 
 
 def _placed(q):
-    from wormsym.paper.second_problem import Constants, place
+    from wormsym.model.params import Constants, ParameterError
+    from wormsym.paper.second_problem import place
 
-    c = Constants(
+    point = dict(
         T=q["T"], f_bw=q["f_bw"], f_fw=q["rho"] * q["f_bw"], f_u=q["eta"] * q["f_bw"], L=q["L"]
     )
+    try:
+        c = Constants(**point)
+    except ParameterError:  # constants no gait has (rho > 1): numeric refuses them first
+        return {**point, "T1": q["T1r"], "u1": 0.0, "v1": 0.0, "Tmin": 0.0}
     pl = place(c, q["T1r"], q["Tminr"], q["u_ratio"], q["v_ratio"], "paper")
-    point = dict(T=c.T, f_bw=c.f_bw, f_fw=c.f_fw, f_u=c.f_u, L=c.L)
     point.update({k: float(pl[k]) for k in ("T1", "u1", "v1", "Tmin")})
     return point
 
@@ -316,7 +320,7 @@ def test_explore_page(server, browser):
         )
     )
     st = _explore_state(browser)
-    assert st["q"]["T"] == PAPER["T"] and st["q"]["L"] == PAPER["L"]
+    assert st["q"]["T"] == PAPER.T and st["q"]["L"] == PAPER.L
     _check_feasible_display(st)
     # the map: the infeasible cells are those numeric rejects on the same grid
     n = 90

@@ -355,8 +355,8 @@ def test_explore_placement_and_force_match_python_under_node(tmp_path):
 
     from wormsym import numeric
     from wormsym.design import half_period_arcs
-    from wormsym.model.params import ParameterError
-    from wormsym.paper.second_problem import Constants, place
+    from wormsym.model.params import Constants, ParameterError
+    from wormsym.paper.second_problem import place
 
     pts = _random_sliders(200)
     res = _explore_under_node(tmp_path, pts)

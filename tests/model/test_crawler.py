@@ -102,7 +102,7 @@ def test_paper_model_reproduces_wormsym_simulate(capsys):
 
     # the example point uses the paper's constants (one reference: reproduce.PAPER)
     for k in ("T", "f_bw", "f_fw", "f_u"):
-        assert float(getattr(EXAMPLE_POINT, k)) == reproduce.PAPER[k]
+        assert float(getattr(EXAMPLE_POINT, k)) == getattr(reproduce.PAPER, k)
     flags = []
     for k in ("T", "f_bw", "f_fw", "f_u", "L", "T1", "u1", "v1", "Tmin"):
         flags += ["--" + k.replace("_", "-"), str(getattr(EXAMPLE_POINT, k))]

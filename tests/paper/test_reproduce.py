@@ -89,3 +89,13 @@ def test_results_table(rep):
     assert q["maximum excursion time t_dmax"]["agrees"] is False
     for r in rep.rows:
         assert r["explanation"]
+
+
+def test_paper_constants_are_one_constants_value():
+    """The Simulations section's constants (T = 10, f_bw = 1, f_fw = 0.1, f_u = 5,
+    L = 32.261, as printed) as one :class:`~wormsym.model.params.Constants`."""
+    from wormsym.model.params import Constants
+
+    assert isinstance(reproduce.PAPER, Constants)
+    assert reproduce.PAPER.astuple() == (10.0, 1.0, 0.1, 5.0, 32.261)
+    assert reproduce.PAPER.rho == 0.1 and reproduce.PAPER.eta == 5.0

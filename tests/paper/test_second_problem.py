@@ -12,10 +12,11 @@ from gaits import (
 
 from wormsym.derive import optimal
 from wormsym.design import simulate_design
+from wormsym.model.params import Constants, GaitParameters
 from wormsym.model.symbols import f_bw, f_u
 from wormsym.paper.second_problem import (
-    Constants,
     P_u_grid,
+    gait_args,
     optimal_pair,
     place,
     small_T1_L_range,
@@ -24,7 +25,7 @@ from wormsym.paper.second_problem import (
 from wormsym.simulate import PiecewiseConstant, simulate
 from wormsym.simulate.result import summary
 
-PAPER = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0)
+PAPER = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=28.0)
 FLOOR = 0.1 / 10
 
 
@@ -47,27 +48,27 @@ def test_small_T1_limit_closed_form():
 def test_small_T1_limit_by_simulation(T1r):
     """The simulated optimal gait at small T1 (H and I at either end of the attainable
     interval): its excursion tends to E0 and its P_u = W/(T X) to the floor f_fw/T."""
-    c = Constants(**PAPER, L=28.0)
-    pl = place(c, T1r, 0.0, 0.2, 0.5)
+    pl = place(PAPER, T1r, 0.0, 0.2, 0.5)
     E0 = 26325 / 968  # E0 at Tmin = 9/4 (its peak), from the closed form above
     T1v = float(pl["T1"])
     for L_far in (40.0, 1.0):  # beyond E_max, below E_min: the nearest end is used
-        kw = dict(PAPER, L=L_far, T1=T1v, u1=float(pl["u1"]), v1=float(pl["v1"]), Tmin=2.25)
+        c = PAPER.replace(L=L_far)
+        kw = GaitParameters.from_constants(c, T1v, float(pl["u1"]), float(pl["v1"]), Tmin=2.25)
         _, r = simulate_design(kw, "optimal", unattainable="nearest")
-        s = summary(r, PAPER["T"])
+        s = summary(r, PAPER.T)
         assert s["period_error"] < 1e-12
         assert -1e-9 < s["E"] - E0 < 10 * T1v
-        P_u = s["W"] / (PAPER["T"] * s["X"])
+        P_u = s["W"] / (PAPER.T * s["X"])
         assert -1e-12 < P_u - FLOOR < 0.02 * T1v
 
 
 def test_floor_reached_only_inside_the_range():
     """Inside [E0_min, E0_max] the optimum of P_u sits at the small-T1 end on the floor;
     above it (L = 28) the optimum is at T1r ~ 0.39 with P_u = 0.011202 > floor."""
-    lo, hi = small_T1_L_range(Constants(**PAPER, L=28.0), 0.2)
-    inside = optimal_pair(Constants(**PAPER, L=hi - 0.01), 0.2, 0.5)
+    lo, hi = small_T1_L_range(PAPER, 0.2)
+    inside = optimal_pair(PAPER.replace(L=hi - 0.01), 0.2, 0.5)
     assert inside.T1r < 1e-3 and inside.P_u == pytest.approx(FLOOR, rel=1e-9)
-    outside = optimal_pair(Constants(**PAPER, L=28.0), 0.2, 0.5)
+    outside = optimal_pair(PAPER, 0.2, 0.5)
     assert 28.0 > hi and outside.T1r > 0.3
     assert outside.P_u == pytest.approx(0.011202, abs=5e-7)
 
@@ -106,3 +107,13 @@ def test_energy_floor_is_tight_and_respected():
     floor = optimal.problem2().P_u_floor
     p = _attainable_point(R(1), R(1, 10), R(5), R(10), R(1, 2), R(1, 5), R(1, 2), R(1, 2), R(1, 2))
     assert p["P_u"] > floor.subs(p.vals)
+
+
+def test_gait_args_are_the_parameter_table_order_in_floats():
+    """The evaluators' positional order (T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin); exact
+    constants are passed as floats, the gait variables as given."""
+    exact = Constants(10, 1, Fraction(1, 10), 5, 28)
+    a = gait_args(exact, 0.5, 2.0, -3.0, np.array([1.0, 2.0]))
+    assert a[:5] == (10.0, 1.0, 0.1, 5.0, 28.0) and all(type(x) is float for x in a[:5])
+    assert a[5:8] == (0.5, 2.0, -3.0) and a[8].tolist() == [1.0, 2.0]
+    assert gait_args(exact, 0.5) == (10.0, 1.0, 0.1, 5.0, 28.0, 0.5, 0.0, 0.0, 0.0)
