@@ -15,7 +15,7 @@ import sys
 import time
 from pathlib import Path
 
-from wormsym.optimize import optimize
+from wormsym.optimize import Constants, Problem, optimize
 from wormsym.peers.casadi_worm import solve
 
 POINTS = [
@@ -26,7 +26,7 @@ POINTS = [
 
 
 def _row(pt, pb, vals, times, n, ok):
-    w = optimize(pb, fast=True, paper=False, **pt)
+    w = optimize(Problem(pb, "equal", Constants(**pt)), fast=True, paper=False)
     best = (max(vals) if pb == "speed" else min(vals)) if vals else float("nan")
     med = statistics.median(vals) if vals else float("nan")
     if pb == "speed":

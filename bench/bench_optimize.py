@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from wormsym.optimize import optimize
+from wormsym.optimize import Constants, Problem, optimize
 
 sys.path.insert(0, "tests/optimize")
 from test_bounds import random_force_verdict  # noqa: E402
@@ -28,14 +28,14 @@ def main() -> int:
     ap.add_argument("--grid", help="write the speed grid to this CSV and stop")
     ap.add_argument("--full", action="store_true", help="the grid without --fast")
     a = ap.parse_args()
-    P = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0)
+    P = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=30.0)  # L: set per run
     if a.grid:
         return grid(a.grid, P, not a.full)
     for fast in (True, False):
         for pb in ("energy", "speed"):
             for L in (30.0, 45.0, 62.0):
                 t = time.perf_counter()
-                r = optimize(pb, L=L, fast=fast, **P)
+                r = optimize(Problem(pb, "equal", P.replace(L=L)), fast=fast)
                 dt = time.perf_counter() - t
                 pcv = r.as_json()["paper_class_value"]
                 print(
@@ -63,7 +63,7 @@ def main() -> int:
     return 0
 
 
-def grid(path: str, P: dict, fast: bool) -> int:
+def grid(path: str, P: Constants, fast: bool) -> int:
     import csv
 
     from wormsym.model.params import ParameterError
@@ -74,7 +74,7 @@ def grid(path: str, P: dict, fast: bool) -> int:
         for k in range(1, 27):
             L = 2.5 * k
             try:
-                r = optimize("speed", L=L, excursion=exc, fast=fast, paper=False, **P)
+                r = optimize(Problem("speed", exc, P.replace(L=L)), fast=fast, paper=False)
                 j = r.as_json()
                 row = [L, exc, j["value"], j["bound"], j["gap"], j["status"], j["strokes"],
                        j["E"], round(r.seconds, 2)]

@@ -34,6 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wormsym.model.params import Constants
 from wormsym.optimize import bounds, optimize
 from wormsym.optimize.core import _single, stroke_counts, tile
 from wormsym.optimize.problem import Gait, Problem
@@ -243,7 +244,7 @@ def resample(g: Gait, N: int, T: float):
 def best_stroke(T: float, L: float) -> Gait | None:
     """wormsym's best one-stroke gait of period T with E = L (fast), or None."""
     try:
-        sub = Problem("speed", "equal", T, PT["f_bw"], PT["f_fw"], PT["f_u"], L)
+        sub = Problem("speed", "equal", Constants(T, PT["f_bw"], PT["f_fw"], PT["f_u"], L))
         g, *_ = _single(sub, True, False, False, 5.0)
     except Exception:  # noqa: BLE001 (an infeasible sub-problem is simply no seed)
         return None
@@ -257,7 +258,7 @@ def concat(gaits: list[Gait]) -> Gait:
 
 def structural_seeds(res, L: float) -> list[tuple[str, Gait]]:
     T = PT["T"]
-    prob = Problem("speed", "equal", T, PT["f_bw"], PT["f_fw"], PT["f_u"], L)
+    prob = Problem("speed", "equal", Constants(T, PT["f_bw"], PT["f_fw"], PT["f_u"], L))
     ms = stroke_counts(prob)
     m = res.gait.strokes
     out = [(f"wormsym's gait (m = {m})", res.gait)]
@@ -333,7 +334,7 @@ def upsample(r, N: int):
 def run_L(L: float, N: int, n_random: int, n_refine: int, rows: list, details: list) -> None:
     T, f_u = PT["T"], PT["f_u"]
     c0 = time.process_time()
-    res = optimize("speed", L=L, excursion="equal", fast=False, paper=False, **PT)
+    res = optimize(Problem("speed", "equal", Constants(**PT, L=L)), fast=False, paper=False)
     log(f"L = {L:g}: wormsym V = {res.value:.10g}, bound {res.bound:.10g}, m = {res.gait.strokes}")
     starts = []  # (label, f0, w0, d0, seed)
     calib = {}
