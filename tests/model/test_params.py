@@ -223,3 +223,33 @@ def test_any_admissible_tuple_constructs(values):
     assert c.astuple() == values
     assert all(type(a) is type(b) for a, b in zip(c.astuple(), values, strict=True))
     assert c.eta >= 1 and 0 < c.rho < 1
+
+
+_ANY = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.integers(-(10**400), 10**400),
+    st.fractions(),
+    st.text(max_size=12),
+    st.none(),
+    st.booleans(),
+    st.complex_numbers(),
+    st.lists(st.integers(), max_size=2),
+)
+
+
+@given(st.tuples(_ANY, _ANY, _ANY, _ANY, _ANY))
+@settings(max_examples=300)
+def test_constants_construct_or_raise_one_line_parameter_errors(values):
+    """Whatever the five values, Constants is built or refuses with a one-line ParameterError."""
+    try:
+        c = Constants(*values)
+    except ParameterError as exc:
+        assert "\n" not in str(exc) and len(str(exc)) < 200
+        return
+    assert c.T > 0 and c.f_fw > 0 and c.L > 0 and c.f_bw > c.f_fw and c.f_u >= c.f_bw
+    try:
+        f = c.as_floats()
+    except ParameterError as exc:
+        assert "\n" not in str(exc)
+        return
+    assert all(math.isfinite(x) for x in f.astuple())

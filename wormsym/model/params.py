@@ -228,11 +228,18 @@ def as_number(name: str, value: object) -> Number:
 
 
 def _show(x: Number) -> str:
-    """A number for a message (a float for huge or long rationals)."""
-    if isinstance(x, Fraction) and x.denominator != 1:
-        return f"{x}" if len(str(x)) <= 24 else f"{float(x):.12g}" if abs(x) < 1e300 else "huge"
-    if isinstance(x, int) and len(str(x)) > 24:
-        return f"{float(x):.12g}" if abs(x) < 10**300 else f"an integer of {len(str(x))} digits"
+    """A number for a message (a float for huge or long rationals; never all the digits)."""
+    if isinstance(x, Fraction) and x.denominator == 1:
+        x = x.numerator
+    if isinstance(x, Fraction):
+        short = max(x.numerator.bit_length(), x.denominator.bit_length()) < 200
+        if short and len(str(x)) <= 24:
+            return f"{x}"
+        return f"{float(x):.12g}" if abs(x) < 1e300 else "huge"
+    if isinstance(x, int) and not isinstance(x, bool) and x.bit_length() > 80:
+        if x.bit_length() < 997:  # |x| < 10**300: a float shows it
+            return f"{float(x):.12g}"
+        return f"an integer of about {int(x.bit_length() * 0.30103)} digits"
     return f"{x}"
 
 
@@ -290,7 +297,7 @@ class Constants:
     """The five physical constants of the worm and its task: ``T, f_bw, f_fw, f_u, L``.
 
     The one typed form of the constants in every layer: :class:`GaitParameters` holds them
-    (:attr:`GaitParameters.constants`), the optimiser's
+    (``GaitParameters.constants``), the optimiser's
     :class:`~wormsym.optimize.problem.Problem` and the paper's second problem
     (:mod:`wormsym.paper.second_problem`) take them, and the paper's own values are
     :data:`wormsym.paper.reproduce.PAPER`.
@@ -389,7 +396,7 @@ class Constants:
         return Constants(**out)
 
     def replace(self, **changes: object) -> Constants:
-        """A copy with some constants changed (:func:`dataclasses.replace`), checked again."""
+        """A copy with some constants changed (``dataclasses.replace``), checked again."""
         return _replace(self, **changes)
 
 
@@ -421,7 +428,7 @@ class GaitParameters:
         Time after ``t2`` at which ``d`` is minimal, ``0 < Tmin < T2``.
 
     The nine fields keep the parameter table's order (:data:`GAIT_NAMES`), the order every
-    evaluator takes; the first five are :attr:`constants`, and :meth:`from_constants`
+    evaluator takes; the first five are ``constants``, and ``from_constants``
     builds the point from a :class:`Constants` and the four gait variables.
 
     Notes

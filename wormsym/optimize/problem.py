@@ -78,7 +78,7 @@ class Problem:
 
     @property
     def T(self) -> float:
-        """The period ``T`` (of :attr:`constants`)."""
+        """The period ``T`` (of ``constants``)."""
         return self.constants.T  # type: ignore[return-value]
 
     @property
