@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wormsym.model.force import PiecewiseConstant
+from wormsym.model.params import Objective
 from wormsym.optimize.slsqp import (
     Layout,
     LocalProblem,
@@ -511,7 +512,7 @@ def _speed_bound(model, f_u, L) -> tuple[float | None, str | None]:
 
 def solve_crawler(
     model,
-    problem: str,
+    problem: Objective,
     f_u,
     L,
     K: int = 4,
@@ -551,10 +552,10 @@ def solve_crawler(
     """
     from fractions import Fraction
 
-    from wormsym.model.params import ParameterError
+    from wormsym.model.params import OBJECTIVES, ParameterError
     from wormsym.simulate.crawler import simulate_model
 
-    if problem not in ("energy", "speed"):
+    if problem not in OBJECTIVES:
         raise ParameterError(f"problem must be 'energy' or 'speed', got {problem!r}")
     t0 = time.perf_counter()
     nv = model.n - 1
