@@ -74,6 +74,6 @@ def test_constants_are_held_as_floats_and_read_through():
     assert Problem("speed", "at-most", c.replace(L=1e3)).L == 1e3  # E <= L: any L
     with pytest.raises(ParameterError, match="infeasible"):
         Problem("speed", "equal", c.replace(L=Emax * (1 + 1e-9)))
-    with pytest.raises(ParameterError, match="must be a wormsym.model.params.Constants"):
+    with pytest.raises(TypeError, match="must be a wormsym.model.params.Constants"):
         Problem("speed", "equal", (10, 1, 0.1, 5, 25))  # type: ignore[arg-type]
     assert PROBLEMS == ("energy", "speed") and EXCURSIONS == ("equal", "at-most")

@@ -48,10 +48,11 @@ class Problem:
     Raises
     ------
     ParameterError
-        An unknown problem or excursion, constants that are not
-        :class:`~wormsym.model.params.Constants` (or beyond a double), or ``E = L`` asked
+        An unknown problem or excursion, constants beyond a double, or ``E = L`` asked
         beyond the largest excursion any gait reaches
         (:func:`wormsym.optimize.bounds.max_excursion`).
+    TypeError
+        ``constants`` is not a :class:`~wormsym.model.params.Constants`.
     """
 
     problem: Objective
@@ -64,7 +65,7 @@ class Problem:
         if self.excursion not in EXCURSIONS:
             raise ParameterError(f"excursion must be one of {EXCURSIONS}, got {self.excursion!r}")
         if not isinstance(self.constants, Constants):
-            raise ParameterError(
+            raise TypeError(
                 "constants must be a wormsym.model.params.Constants, got "
                 f"{type(self.constants).__name__}"
             )
