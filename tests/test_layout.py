@@ -66,7 +66,7 @@ LAYER_ORDER: tuple[tuple[str, ...], ...] = (
     ("entry",),
 )
 #: imports against the direction still present: (importer, imported) -> why it stays.
-#: Empty: no real inversion is left (``wormsym.optimize.command``, CLI code that belongs
+#: Empty: no real inversion is left (``wormsym.app.optimize_verb``, CLI code that belongs
 #: in the app, imports only the model and is no inversion).
 ALLOWED_INVERSIONS: dict[tuple[str, str], str] = {}
 #: import cycles still present in this layout
@@ -382,6 +382,7 @@ CROSS_CUTTING = {
     "test_book.py": "the built book: every chapter, page and figure",
     "test_api_properties.py": "properties of the public API across modules",
     "app/test_cli_properties.py": "properties of every CLI command (wormsym.app.cli)",
+    "app/test_cli_golden.py": "every verb's output at fixed inputs, against a record",
     "test_readme.py": "README.md and book/guide/ name what exists; the examples are real",
 }
 

@@ -316,9 +316,9 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
 
 
 def cmd_optimize(ns: argparse.Namespace) -> int:
-    """``wormsym optimize``: the search (``wormsym.optimize.command``), then its pictures."""
+    """``wormsym optimize``: the search (``wormsym.app.optimize_verb``), then its pictures."""
     from wormsym.app import motion
-    from wormsym.optimize import command
+    from wormsym.app import optimize_verb as command
 
     dt = motion.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
     res = command.compute(ns)
@@ -423,8 +423,8 @@ def sweep_verb(name: str) -> Verb:
     This CLI's parser and the verb's ``--json`` function (:func:`evaluate_json`,
     :func:`simulate_json`, ``optimize_json``).
     """
+    from wormsym.app.optimize_verb import optimize_json
     from wormsym.app.sweep import Verb
-    from wormsym.optimize.command import optimize_json
 
     json_of = {"evaluate": evaluate_json, "simulate": simulate_json, "optimize": optimize_json}
     return Verb(name, build_parser, json_of[name])
@@ -645,7 +645,7 @@ def build_parser() -> argparse.ArgumentParser:
         "them from its cache (default %(default)s; 1: one after another, inside the build)",
     )
     bk.set_defaults(func=cmd_book)
-    from wormsym.optimize.command import add_parser as add_optimize
+    from wormsym.app.optimize_verb import add_parser as add_optimize
 
     op = add_optimize(sub)
     add_motion_options(  # the returned gait's pictures and table (the paper's beside it)

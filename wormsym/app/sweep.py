@@ -5,7 +5,7 @@ takes a range ``START:STOP:STEP`` (the stop included, within a relative toleranc
 list ``A,B,C``; the sweep runs the grid of them (the first option outermost), or the rows
 of ``--points FILE.csv``. Every point runs the verb's ``--json`` computation in-process
 (a :class:`Verb`: the CLI's parser and its own function, ``wormsym.app.cli.evaluate_json``,
-``simulate_json`` or ``wormsym.optimize.command.optimize_json``, so the command line and
+``simulate_json`` or ``wormsym.app.optimize_verb.optimize_json``, so the command line and
 the sweep share one code path; this module does not import the CLI) and becomes one row:
 its inputs, every ``--json`` key (lists and objects as JSON text; a key that is also an
 input or ``status``/``error`` is prefixed with the verb, ``optimize_status``), ``status``
@@ -38,8 +38,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 from functools import cache
 
+from wormsym.app.optimize_verb import CONSTANTS
 from wormsym.model.params import GAIT_NAMES, ParameterError, parse_number
-from wormsym.optimize.command import CONSTANTS
 
 PROG = "wormsym sweep"
 #: the options of each verb that take a range or a list

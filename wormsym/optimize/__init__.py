@@ -17,8 +17,8 @@ from typing import TYPE_CHECKING
 from wormsym.optimize.bounds import energy_floor, kappa, max_excursion, speed_bound, v_max
 from wormsym.optimize.relay import RelayGait, relay  # both light (the standard library)
 
-if TYPE_CHECKING:  # the names below load on first use (PEP 562): ``wormsym optimize``'s
-    # parser (:mod:`wormsym.optimize.command`) is built by every CLI start, and
+if TYPE_CHECKING:  # the names below load on first use (PEP 562): the package is light
+    # for its callers (``wormsym.app.optimize_verb``, the CLI's ``optimize`` verb), and
     # :mod:`wormsym.optimize.core` pulls in ``scipy.optimize`` (~0.6 s)
     from wormsym.optimize.core import OptimizeResult, optimize, paper_class
     from wormsym.optimize.problem import Gait, Problem, admissible, measure

@@ -1,4 +1,4 @@
-"""``wormsym optimize``: the parser and the command (``wormsym.app.cli`` registers them)."""
+"""``wormsym optimize``: the parser and the command (:mod:`wormsym.app.cli` registers them)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""wormsym.optimize.command: ``wormsym optimize`` -- JSON output and one-line errors."""
+"""wormsym.app.optimize_verb: ``wormsym optimize`` -- JSON output and one-line errors."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ ENERGY += ["--f-u", "5", "--L", "45", "--fast", "--quiet"]
 
 
 def test_forces_are_printed_at_the_solve_precision():
-    from wormsym.optimize.command import BANG_REL, PRINT_REL, force_text, segment_text
+    from wormsym.app.optimize_verb import BANG_REL, PRINT_REL, force_text, segment_text
 
     assert BANG_REL <= 1e-4 and PRINT_REL <= BANG_REL
     # bang levels: within BANG_REL f_u of +-f_u the level itself, as given
@@ -126,6 +126,7 @@ def test_words_follow_the_status(capsys):
     texts["chapter 10"] = (root / "derivations" / "10-optimality.md").read_text()
     for f in sorted((root / "wormsym" / "optimize").glob("*.py")):
         texts[f.name] = f.read_text()
+    texts["optimize_verb.py"] = (root / "wormsym" / "app" / "optimize_verb.py").read_text()
     bad = re.compile(r"global optim|certified (bound|answer|optim|gait)|global (gait|answer)", re.I)
     for name, text in texts.items():
         hits = [m.group(0) for m in bad.finditer(text)]
