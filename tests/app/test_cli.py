@@ -221,9 +221,9 @@ SIM = [
 ]
 
 
-@pytest.mark.parametrize("method", ["exact", "ivp"])
-def test_simulate_json(capsys, method):
-    assert main(["simulate", *SIM, "--json", "--method", method]) == 0
+@pytest.mark.parametrize("route", ["exact", "ivp"])
+def test_simulate_json(capsys, route):
+    assert main(["simulate", *SIM, "--json", "--route", route]) == 0
     d = json.loads(capsys.readouterr().out)
     for k in (
         "E",
@@ -287,8 +287,9 @@ def _with(args, option, value):
         (["evaluate", *_with(ARGS, "--T", "9" * 309)], ("--T", "out of range")),
         (["evaluate", *_with(ARGS, "--T", "1" * 309)], ("violated",)),
         (["evaluate", *_with(ARGS, "--u1", "-" + "9" * 400), "--exact"], ("--u1", "range")),
-        (["simulate", *SIM, "--exact", "--method", "ivp"], ("--exact does not apply",)),
-        (["simulate", *SIM, "--float"], ("--float need --model",)),
+        (["simulate", *SIM, "--exact", "--route", "ivp"], ("contradicts --route exact",)),
+        (["simulate", *SIM, "--route", "float"], ("--route float needs --model",)),
+        (["simulate", *SIM, "--periods", "2"], ("--periods needs --model",)),
         (["evaluate", *_with(ARGS, "--f-u", "1e-400")], ("--f-u", "out of range")),
         (["evaluate", *_with(ARGS, "--L", "1e999999999")], ("--L", "out of range")),
         (["evaluate", *_with(ARGS, "--v1", "-inf")], ("--v1", "finite")),
@@ -425,8 +426,8 @@ def test_bad_model_options(args, msg, capsys):
     assert rc == 2 and err.count("\n") == 1 and msg in err, err
 
 
-def test_cli_model_method_ivp(capsys):
-    rc, out, err = _cli(["simulate", "--model", "inchworm", "--method", "ivp", "--json"], capsys)
+def test_cli_model_route_ivp(capsys):
+    rc, out, err = _cli(["simulate", "--model", "inchworm", "--route", "ivp", "--json"], capsys)
     assert rc == 0, err
     rep = json.loads(out)
     assert rep["method"] == "ivp" and rep["exact"] is False and rep["N"] == 2
@@ -435,19 +436,21 @@ def test_cli_model_method_ivp(capsys):
     # a = 7/10, then decelerates at 1/10: travel 7/20 + 49/20 = 2.8 per block per period
     assert rep["block_displacement"] == pytest.approx([2.8, 2.8], rel=1e-9)
     rc, out, err = _cli(
-        ["simulate", "--model", "inchworm", "--method", "ivp", "--rtol", "1e-8"], capsys
+        ["simulate", "--model", "inchworm", "--route", "ivp", "--rtol", "1e-8"], capsys
     )
     assert rc == 0 and "method                   ivp" in out
-    # the default route: float events (the old --float, kept, selects the same)
+    # the default route with --model: float events (--route float selects the same)
     rc, out, err = _cli(["simulate", "--model", "inchworm", "--json"], capsys)
     default = json.loads(out)
     assert default["method"] == "float" and default["exact"] is False
     assert default["route"] == "event-driven, double-precision arithmetic"
     assert default["accuracy"].startswith("round-off")
-    rc, out, err = _cli(["simulate", "--model", "inchworm", "--float", "--json"], capsys)
+    rc, out, err = _cli(["simulate", "--model", "inchworm", "--route", "float", "--json"], capsys)
     assert json.loads(out) == default
     rc, out, err = _cli(["simulate", "--model", "inchworm", "--exact", "--json"], capsys)
     exact = json.loads(out)
+    rc, out, err = _cli(["simulate", "--model", "inchworm", "--route", "exact", "--json"], capsys)
+    assert json.loads(out) == exact  # --exact is --route exact
     assert exact["method"] == "exact" and exact["exact"] is True
     assert exact["route"] == "event-driven, rational arithmetic"
     assert exact["accuracy"].startswith("exact") and exact["energy_balance_residual"] == 0
@@ -456,27 +459,29 @@ def test_cli_model_method_ivp(capsys):
 
 
 def test_cli_two_block_exact_is_the_default(capsys):
-    # the two-block simulation is rational either way: --exact changes nothing
+    # the two-block simulation's default route is exact: --exact and --route exact change nothing
     rc, out, err = _cli(["simulate", *SIM, "--json"], capsys)
     rc2, out2, err2 = _cli(["simulate", *SIM, "--exact", "--json"], capsys)
-    assert rc == rc2 == 0 and out == out2
+    rc3, out3, err3 = _cli(["simulate", *SIM, "--route", "exact", "--json"], capsys)
+    assert rc == rc2 == rc3 == 0 and out == out2 == out3
 
 
 @pytest.mark.parametrize(
     "args, msg",
     [
-        (["--method", "ivp", "--float"], "--float does not apply to --method ivp"),
-        (["--method", "ivp", "--exact"], "--exact does not apply to --method ivp"),
-        (["--exact", "--float"], "--exact and --float exclude each other"),
-        (["--method", "ivp", "--rtol", "1e-2"], "--rtol must satisfy 1e-13 <= rtol <= 1e-3"),
-        (["--method", "ivp", "--rtol", "0"], "--rtol must satisfy 1e-13 <= rtol <= 1e-3"),
-        (["--method", "ivp", "--rtol", "abc"], "--rtol"),
-        (["--method", "ivp", "--rtol", "nan"], "--rtol"),
+        (["--route", "ivp", "--exact"], "--exact contradicts --route ivp"),
+        (["--exact", "--route", "float"], "--route float contradicts --route exact"),
+        (["--route", "ivp", "--route", "float"], "--route float contradicts --route ivp"),
+        (["--route", "euler"], "argument --route: invalid choice: 'euler'"),
+        (["--route", "ivp", "--rtol", "1e-2"], "--rtol must satisfy 1e-13 <= rtol <= 1e-3"),
+        (["--route", "ivp", "--rtol", "0"], "--rtol must satisfy 1e-13 <= rtol <= 1e-3"),
+        (["--route", "ivp", "--rtol", "abc"], "--rtol"),
+        (["--route", "ivp", "--rtol", "nan"], "--rtol"),
         (["--rtol", "1"], "--rtol must satisfy"),  # checked on the exact route as well
-        (["--method", "ivp", "--no-check"], "--no-check does not apply to --model"),
+        (["--route", "ivp", "--no-check"], "--no-check does not apply to --model"),
     ],
 )
-def test_cli_model_method_ivp_bad_options(args, msg, capsys):
+def test_cli_model_route_bad_options(args, msg, capsys):
     rc, out, err = _cli(["simulate", "--model", "inchworm", *args], capsys)
     assert rc == 2 and out == "" and err.count("\n") == 1, err
     assert err.startswith("wormsym simulate: error: ") and msg in err, err
@@ -612,7 +617,7 @@ HEAVY = ("sympy", "scipy.optimize", "matplotlib", "casadi", "mujoco")
         ["evaluate", "--exact", *ARGS],
         ["simulate", *ARGS],
         ["simulate", "--model", "inchworm", "--json"],
-        ["simulate", "--model", "three-piece", "--float"],
+        ["simulate", "--model", "three-piece", "--route", "float"],
         ["simulate", "--model", "three-piece", "--exact"],
         ["models"],
         ["--help"],

@@ -48,7 +48,7 @@ CASES: dict[str, tuple[list[str], bool]] = {
     "simulate": (["simulate", *SIM], False),
     "simulate_json": (["simulate", *SIM, "--json"], True),
     "simulate_constant_json": (["simulate", *SIM, "--design", "constant", "--json"], True),
-    "simulate_ivp_json": (["simulate", *SIM, "--method", "ivp", "--json"], True),
+    "simulate_ivp_json": (["simulate", *SIM, "--route", "ivp", "--json"], True),
     "simulate_model_inchworm_json": (["simulate", "--model", "inchworm", "--json"], True),
     "simulate_model_paper_exact_json": (
         ["simulate", "--model", "paper", "--exact", "--json"],
@@ -56,7 +56,7 @@ CASES: dict[str, tuple[list[str], bool]] = {
     ),
     "simulate_model_wave5_json": (["simulate", "--model", "wave-5", "--json"], True),
     "simulate_model_three_ivp_json": (
-        ["simulate", "--model", "three-piece", "--method", "ivp", "--periods", "2", "--json"],
+        ["simulate", "--model", "three-piece", "--route", "ivp", "--periods", "2", "--json"],
         True,
     ),
     "models": (["models"], False),

@@ -28,6 +28,7 @@ import io
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -130,10 +131,10 @@ def check_contract(argv: list[str], json_out: bool = True, bad_option: str | Non
     assert "Traceback" not in err, where
     command = next((a for a in argv if not a.startswith("-")), "")
     if rc == 0:
-        for line in err.splitlines():
+        for line in err.splitlines():  # notes, warnings and progress lines ([k/n] step)
             assert line.startswith(
                 (f"wormsym {command}: note: ", f"wormsym {command}: warning: ")
-            ), where
+            ) or re.match(rf"wormsym {command}: \[\d+/\d+\] \S", line), where
         if not json_out:
             return rc, None, seconds
         data = json.loads(out, parse_constant=_reject_constant, parse_float=_finite_float)
@@ -467,7 +468,7 @@ def test_no_check_outside_the_conditions(argv, command):
 )
 def test_simulate(args, method, design, rtol):
     argv, bad = args
-    extra = ["--json", "--method", method, "--design", design]
+    extra = ["--json", "--route", method, "--design", design]
     if rtol is not None:
         extra += ["--rtol", rtol]
     check_contract(["simulate", *argv, *extra], bad_option=_bad(bad, argv))
@@ -538,8 +539,9 @@ TOKENS = [
     "--f-bw",
     "--L",
     "--v1",
-    "--method",
+    "--route",
     "ivp",
+    "--method",
     "--design",
     "--rtol",
     "--out",

@@ -88,7 +88,7 @@ def test_the_figure_has_labels_and_says_units_once():
 @pytest.mark.slow
 @pytest.mark.parametrize("fmt", ["png", "svg", "pdf"])
 def test_plot_files_have_their_format_on_both_paths(fmt, tmp_path, capsys):
-    for args in (["--model", "wave-5"], TWO_BLOCK, ["--model", "inchworm", "--method", "ivp"]):
+    for args in (["--model", "wave-5"], TWO_BLOCK, ["--model", "inchworm", "--route", "ivp"]):
         out = tmp_path / f"motion.{fmt}"
         assert main(["simulate", *args, "--plot", str(out)]) == 0, capsys.readouterr().err
         data = out.read_bytes()

@@ -225,7 +225,7 @@ def test_work_and_range_are_bounded(tmp_path, capsys):
         'period = 1\n[[block]]\nmass = "1/1' + "0" * 300 + '"\nf_fw = 1\nf_bw = 2\n'
         '[[block]]\nmass = 1\nf_fw = 1\nf_bw = 2\n[[actuator]]\nsegments = [[1, "1e200"]]\n'
     )
-    for extra in ([], ["--float"], ["--method", "ivp"]):
+    for extra in ([], ["--route", "float"], ["--route", "ivp"]):
         rc, out, err = _cli(["simulate", "--model", str(p), "--periods", "1", *extra], capsys)
         assert rc == 2 and err.count("\n") == 1 and "float range" in err, err
     # more segment-periods than the simulator takes: refused before any work

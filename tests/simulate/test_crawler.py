@@ -49,7 +49,7 @@ def test_model_defaults_and_float_mode():
         runner.simulate_model(m, periods=0)
 
 
-# -- the ODE route (`simulate --model --method ivp`) against the exact route --------------
+# -- the ODE route (`simulate --model --route ivp`) against the exact route --------------
 
 #: ivp (rtol 1e-10) vs exact: |ivp - exact| <= IVP_TOL (1 + |exact|) on every reported number
 IVP_TOL = 1e-7

@@ -124,14 +124,28 @@ def _print_json(values: dict[str, object], hint: str = "") -> None:
     print(json.dumps(_finite("", values, hint), indent=2, allow_nan=False))
 
 
+def _progress(ns: argparse.Namespace) -> Callable[[str], None] | None:
+    """One line per step on stderr, ``wormsym VERB: [k/n] what``; None with ``--quiet``.
+
+    Standard output is untouched (the results, or the ``--json`` object, stay alone there).
+    """
+    if ns.quiet:
+        return None
+
+    def say(what: str) -> None:
+        _say(f"wormsym {ns.command}: {what}")
+
+    return say
+
+
 def cmd_derive(ns: argparse.Namespace) -> int:
     """Run every derivation and print the results and the equation register."""
-    from wormsym.app.report import derivation_report
+    from wormsym.app import report
 
-    def step(what: str) -> None:  # progress on stderr when the output is watched
-        print(f"wormsym derive: {what}", file=sys.stderr, flush=True)
-
-    print(derivation_report(latex=ns.latex, progress=step if sys.stdout.isatty() else None))
+    if ns.json:
+        _print_json(report.derivation_data(progress=_progress(ns)))
+        return 0
+    print(report.derivation_report(latex=ns.latex, progress=_progress(ns)))
     return 0
 
 
@@ -165,13 +179,16 @@ def evaluate_values(ns: argparse.Namespace) -> tuple[dict[str, object], list[str
     The one code path of ``cmd_evaluate`` and ``wormsym sweep evaluate``.
     """
     p = _gait(ns)
-    if ns.exact:
+    exact = (ns.route or "float") == "exact"
+    if exact:
         values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
     elif ns.no_check:
-        raise ParameterError("--no-check needs --exact (the numeric evaluators always check)")
+        raise ParameterError(
+            "--no-check needs --exact (--route exact; the numeric evaluators always check)"
+        )
     else:
         values = _numeric_values(p, ns.strict)
-    hint = "" if ns.exact else "; --exact evaluates it exactly"
+    hint = "" if exact else "; --exact evaluates it exactly"
     _finite("", values, hint)  # also in the table: no silent NaN or inf
     return values, _unattainable_warnings(p, values), hint
 
@@ -248,14 +265,17 @@ def simulate_gait_run(ns: argparse.Namespace) -> tuple[GaitParameters, dict, obj
         raise ParameterError(
             f"the gait options {' '.join(missing)} are required (or give --model FILE)"
         )
-    if ns.periods is not None or ns.float:
-        raise ParameterError("--periods and --float need --model")
-    if ns.exact and ns.method == "ivp":
-        raise ParameterError("--exact does not apply to --method ivp (the ODE route is in floats)")
+    if ns.periods is not None:
+        raise ParameterError("--periods needs --model")
+    route = ns.route or "exact"
+    if route == "float":
+        raise ParameterError(
+            "--route float needs --model (the two-block simulation has the routes exact and ivp)"
+        )
     p = _gait(ns)
     rtol = _rtol(ns)
     values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
-    run = simulate_gait(p, ns.design, method=ns.method, rtol=rtol, values=values)
+    run = simulate_gait(p, ns.design, method=route, rtol=rtol, values=values)
     out = run.summary()
     if out["X"] == 0:
         raise ParameterError(
@@ -282,8 +302,13 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
 
         crawler.model_cli_options(ns, given)
         rtol = _rtol(ns)
+        route = ns.route or "float"
         mrun = runner.simulate_model(
-            crawler.load_model(ns.model), ns.periods, ns.exact, method=ns.method, rtol=rtol
+            crawler.load_model(ns.model),
+            ns.periods,
+            route == "exact",
+            method="ivp" if route == "ivp" else "exact",
+            rtol=rtol,
         )
         print(runner.render_run(mrun, ns.json))
         for line in mrun.warnings():
@@ -328,16 +353,57 @@ def cmd_optimize(ns: argparse.Namespace) -> int:
 
 
 def cmd_models(ns: argparse.Namespace) -> int:
-    """List the built-in crawler models (``--schema``: the model files' JSON Schema)."""
+    """List the built-in crawler models.
+
+    ``--schema``: the model files' JSON Schema; ``--show NAME``: one model's TOML file, as
+    it is; ``--json``: :func:`models_json`.
+    """
     if ns.schema:
         from wormsym.model.schema import model_schema
 
         print(json.dumps(model_schema(), indent=2))
         return 0
-    from wormsym.model.crawler import models_listing
+    from wormsym.model import crawler
 
-    print(models_listing())
+    if ns.show is not None:
+        path = crawler.builtin_path(ns.show)
+        if path is None:
+            from wormsym.model.params import shorten
+
+            raise ParameterError(
+                f"--show {shorten(repr(ns.show))} is not a built-in model; the built-in models "
+                f"are {', '.join(crawler.builtin_models())}"
+            )
+        sys.stdout.write(path.read_text(encoding="utf-8"))
+        return 0
+    if ns.json:
+        _print_json({"models": models_json()})
+        return 0
+    print(crawler.models_listing())
     return 0
+
+
+def models_json() -> list[dict[str, object]]:
+    """The list ``models`` of ``wormsym models --json``.
+
+    One object per built-in model: its name, description, numbers of blocks and
+    actuators, and period.
+    """
+    from wormsym.model.crawler import builtin_models, load_model
+
+    out: list[dict[str, object]] = []
+    for name, description in builtin_models().items():
+        m = load_model(name)
+        out.append(
+            {
+                "name": name,
+                "description": description,
+                "blocks": len(m.blocks),
+                "actuators": len(m.actuators),
+                "period": float(m.period),
+            }
+        )
+    return out
 
 
 def cmd_export_model(ns: argparse.Namespace) -> int:
@@ -355,9 +421,13 @@ def cmd_export_model(ns: argparse.Namespace) -> int:
             fh.write(xml)
 
     try:
-        print(write_atomic(ns.mjcf, write))
+        path = write_atomic(ns.mjcf, write)
     except OSError as exc:
         raise ParameterError(f"--mjcf {ns.mjcf!r}: cannot write ({exc.strerror or exc})") from None
+    if ns.json:
+        _print_json({"model": ns.model, "setting": ns.setting, "mjcf": str(path)})
+    else:
+        print(path)
     return 0
 
 
@@ -367,11 +437,14 @@ def cmd_export(ns: argparse.Namespace) -> int:
 
     out = output_folder(ns.out)
     try:
-        paths = write_export(ns.lang, out, what="--out")
+        paths = write_export(ns.lang, out, what="--out", progress=_progress(ns))
     except OSError as exc:
         raise ParameterError(
             f"--out {ns.out!r}: cannot write {exc.filename or 'a file'} ({exc.strerror or exc})"
         ) from None
+    if ns.json:
+        _print_json({"lang": ns.lang, "out": str(out), "files": [str(p) for p in paths]})
+        return 0
     for path in paths:
         print(path)
     return 0
@@ -380,16 +453,19 @@ def cmd_export(ns: argparse.Namespace) -> int:
 def cmd_reproduce(ns: argparse.Namespace) -> int:
     """Reproduce the paper's Simulations section: figures and the results table."""
     from wormsym.app.outdir import output_folder
-    from wormsym.app.reproduce import DEFAULT_OUT, reproduce
+    from wormsym.app.reproduce import DEFAULT_OUT, run
 
     # checked before the computation; only the default's parents are created
     out = output_folder(DEFAULT_OUT if ns.out is None else ns.out, parents=ns.out is None)
     try:
-        paths = reproduce(out, what="--out")
+        rep, paths = run(out, what="--out")
     except OSError as exc:
         raise ParameterError(
             f"--out {str(out)!r}: cannot write {exc.filename or 'a file'} ({exc.strerror or exc})"
         ) from None
+    if ns.json:  # the files, and the table they hold (results.json)
+        _print_json({"out": str(out), "files": list(paths), "results": rep.rows})
+        return 0
     for path in paths:
         print(path)
     return 0
@@ -489,6 +565,34 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
+class _Help(argparse.HelpFormatter):
+    """Help text: paragraphs wrapped to the terminal, indented lines (examples) as written."""
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        import textwrap
+
+        out: list[str] = []
+        para: list[str] = []
+
+        def flush() -> None:
+            if para:
+                out.append(textwrap.fill(" ".join(para), width, initial_indent=indent,
+                                         subsequent_indent=indent))  # fmt: skip
+                para.clear()
+
+        for line in text.splitlines():
+            if not line.strip():
+                flush()
+                out.append("")
+            elif line.startswith("  "):
+                flush()
+                out.append(indent + line)
+            else:
+                para.append(line.strip())
+        flush()
+        return "\n".join(out)
+
+
 class _Version(argparse.Action):
     """``--version``: the installed package's version, read only when asked for."""
 
@@ -502,24 +606,119 @@ class _Version(argparse.Action):
         parser.exit(0)
 
 
+class _Route(argparse.Action):
+    """``--route R`` and its shorthand ``--exact`` (``--route exact``): one ``dest``.
+
+    Both write ``route``; a second, different route on one command line is a usage error,
+    so the command line holds one route, as one flag would.
+    """
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:  # noqa: D102
+        value = self.const if self.nargs == 0 else values
+        before = getattr(namespace, self.dest, None)
+        if before is not None and before != value:
+            given = option_string if self.nargs == 0 else f"{option_string} {value}"
+            parser.error(
+                f"{given} contradicts --route {before} (--exact is --route exact; give one route)"
+            )
+        setattr(namespace, self.dest, value)
+
+
+class _Replaced(argparse.Action):
+    """A removed option: using it is one line naming its replacement, exit 2.
+
+    Hidden from ``--help``; it stores nothing.
+    """
+
+    def __init__(self, option_strings: list[str], dest: str, replacement: str, **kwargs) -> None:
+        kwargs.setdefault("nargs", 0)
+        super().__init__(
+            option_strings, argparse.SUPPRESS, default=argparse.SUPPRESS,
+            help=argparse.SUPPRESS, **kwargs,
+        )  # fmt: skip
+        self.replacement = replacement
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:  # noqa: D102
+        parser.exit(
+            2, f"{parser.prog}: error: {option_string} was replaced by {self.replacement}\n"
+        )
+
+
+def _verb(sub, name: str, summary: str, examples: Sequence[str], details: str = ""):
+    """Add the verb ``name`` to ``sub``, with the help that explains it.
+
+    ``summary`` is one line (the verb's line in ``wormsym --help`` and the first of
+    ``wormsym NAME --help``), ``details`` the rest of the description, and ``examples``
+    real commands shown under ``example:`` (each runs as shown; ``tests/app/test_cli.py``
+    runs them).
+    """
+    description = summary[0].upper() + summary[1:] + "." + (f"\n\n{details}" if details else "")
+    epilog = "example:\n" + "\n".join(f"  {e}" for e in examples)
+    return sub.add_parser(
+        name, help=summary, description=description, epilog=epilog, formatter_class=_Help
+    )
+
+
+#: the README's point where L = 32.261 is attainable (the evaluate guide's example)
+_EXAMPLE_POINT = (
+    "--T 10 --f-bw 1 --f-fw 1/10 --f-u 5 --L 32.261 --T1 1/3 --u1 17/4 --v1 -11/2 --Tmin 9/4"
+)
+#: the README's simulate point
+_EXAMPLE_SIM = (
+    "--T 10 --f-bw 1 --f-fw 1/10 --f-u 5 --L 28 --T1 10/33 --u1 15/4 --v1 -655/132 --Tmin 459/220"
+)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``wormsym`` command."""
     p = _Parser(
         prog="wormsym",
         description="Verified, executable analysis of Hyun & Verriest's two-piece worm.",
+        epilog="wormsym VERB --help explains a verb, with an example.",
     )
     p.add_argument("--version", action=_Version, help="print the version and exit")
-    sub = p.add_subparsers(dest="command", required=True)
-    d = sub.add_parser("derive", help="run the derivations; print results and the register")
+    sub = p.add_subparsers(dest="command", required=True, metavar="VERB", help="one of:")
+    d = _verb(
+        sub,
+        "derive",
+        "run the derivations; print results and the register",
+        ["wormsym derive --latex --quiet", "wormsym derive --json"],
+        "Every derived result of the paper (SymPy), then the equation register: each labelled "
+        "result with its status (agrees, erratum, ...). Progress on stderr, one line a step.",
+    )
     d.add_argument("--latex", action="store_true", help="print formulas as LaTeX")
+    d.add_argument(
+        "--json",
+        action="store_true",
+        help="print one JSON object: results (section -> name -> sympy and latex text), "
+        "register, register_counts, extensions",
+    )
+    d.add_argument("--quiet", action="store_true", help="no progress on stderr")
     d.set_defaults(func=cmd_derive)
-    e = sub.add_parser("evaluate", help="evaluate every derived quantity at one point")
+    e = _verb(
+        sub,
+        "evaluate",
+        "evaluate every derived quantity at one point",
+        [f"wormsym evaluate {_EXAMPLE_POINT}", f"wormsym evaluate {_EXAMPLE_POINT} --exact"],
+        "The generated evaluators (no SymPy: a light start) at one gait point, in floats with "
+        "an error bound or in exact rational arithmetic.",
+    )
     _add_gait_options(e)
     e.add_argument("--json", action="store_true", help="print one JSON object")
     e.add_argument(
+        "--route",
+        action=_Route,
+        choices=("float", "exact"),
+        help="float (default): the numpy evaluators, checked against an error bound; exact: "
+        "rational arithmetic (the generated Fraction evaluators)",
+    )
+    e.add_argument(
         "--exact",
-        action="store_true",
-        help="exact rational evaluation (the generated Fraction evaluators); default: numpy",
+        action=_Route,
+        nargs=0,
+        const="exact",
+        dest="route",
+        help="shorthand for --route exact",
     )
     e.add_argument(
         "--strict",
@@ -532,7 +731,19 @@ def build_parser() -> argparse.ArgumentParser:
         help="with --exact: skip the existence conditions of STEP 4 (results may be meaningless)",
     )
     e.set_defaults(func=cmd_evaluate)
-    sm = sub.add_parser("simulate", help="simulate one period of the gait's force")
+    sm = _verb(
+        sub,
+        "simulate",
+        "simulate one period of the gait's force",
+        [
+            f"wormsym simulate {_EXAMPLE_SIM}",
+            f"wormsym simulate {_EXAMPLE_SIM} --route ivp --json",
+            "wormsym simulate --model inchworm --route exact",
+        ],
+        "The two-block gait: its force built from the derived values, simulated over one "
+        "period and compared with them. With --model: an N-block crawler model, period by "
+        "period until its motion repeats.",
+    )
     _add_gait_options(sm, required=False)  # required unless --model (checked in cmd_simulate)
     sm.add_argument(
         "--model",
@@ -549,33 +760,34 @@ def build_parser() -> argparse.ArgumentParser:
         "motion repeats, at most 50)",
     )
     sm.add_argument(
-        "--exact",
-        action="store_true",
-        help="with --model: the event route in rational arithmetic (a model file is always "
-        "rational: work, dissipation and kinetic energy balance exactly; slower for long "
-        "schedules); the two-block simulation is always exact; not with --method ivp",
+        "--route",
+        action=_Route,
+        choices=("exact", "float", "ivp"),
+        help="exact: the event-driven route in rational arithmetic (the default for the "
+        "two-block gait; with --model work, dissipation and kinetic energy balance exactly, "
+        "slower for long schedules); float: the same event route in double precision (the "
+        "default with --model, and only there); ivp: solve_ivp with mode switching (the same "
+        "report keys, for comparing the routes; --rtol)",
     )
     sm.add_argument(
-        "--float",
-        action="store_true",
-        help="with --model: the event route in double precision, now the default (kept "
-        "for old scripts; deprecated); not with --exact or --method ivp",
+        "--exact",
+        action=_Route,
+        nargs=0,
+        const="exact",
+        dest="route",
+        help="shorthand for --route exact",
+    )
+    sm.add_argument("--float", action=_Replaced, replacement="--route (e.g. --route float)")
+    sm.add_argument(
+        "--method", action=_Replaced, replacement="--route (e.g. --route ivp)", nargs="?"
     )
     sm.add_argument("--json", action="store_true", help="print one JSON object")
-    sm.add_argument(
-        "--method",
-        choices=("exact", "ivp"),
-        default="exact",
-        help="event-driven route (default; exact for the two-block gait, double precision "
-        "with --model unless --exact) or solve_ivp with mode switching (also with --model: "
-        "the same report keys, for comparing the routes)",
-    )
     sm.add_argument(
         "--rtol",
         default="1e-10",
         metavar="X",
         help="solve_ivp tolerance, 1e-13 <= rtol <= 1e-3 (default %(default)s); with "
-        "--model --method ivp, periodic means period_error <= max(1e-10, 100 rtol) x scale",
+        "--model --route ivp, periodic means period_error <= max(1e-10, 100 rtol) x scale",
     )
     sm.add_argument(
         "--design",
@@ -594,23 +806,60 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_motion_options(sm)  # --plot, --positions, --animate, --trajectory, --dt
     sm.set_defaults(func=cmd_simulate)
-    mo = sub.add_parser("models", help="list the built-in crawler models (for simulate --model)")
-    mo.add_argument(
+    mo = _verb(
+        sub,
+        "models",
+        "list the built-in crawler models (for simulate --model)",
+        ["wormsym models", "wormsym models --show inchworm"],
+        "One line per model: its name (for --model) and description. A model file of your own "
+        "starts from a copy of one (--show) and is checked against the schema (--schema).",
+    )
+    what = mo.add_mutually_exclusive_group()
+    what.add_argument(
         "--schema",
         action="store_true",
         help="print the JSON Schema of the model file format instead (for editors)",
     )
+    what.add_argument(
+        "--show",
+        metavar="NAME",
+        help="print the TOML file of the built-in model NAME (a start for a model of your own)",
+    )
+    what.add_argument(
+        "--json",
+        action="store_true",
+        help="print one JSON object: models, a list of {name, description, blocks, "
+        "actuators, period}",
+    )
     mo.set_defaults(func=cmd_models)
-    x = sub.add_parser("export", help="write the formulas as code (SymPy printers)")
+    x = _verb(
+        sub,
+        "export",
+        "write the formulas as code (SymPy printers)",
+        ["wormsym export --lang c --out build/c", "wormsym export --lang python --out build/py"],
+        "Every formula of the catalogue, printed into one language's files in the folder "
+        "--out (all or nothing). Progress on stderr, one line a step.",
+    )
     x.add_argument(
         "--lang",
         required=True,
         choices=("python", "c", "fortran", "julia", "octave", "javascript", "latex", "json"),
+        help="the language of the files (latex and json: documents with each formula's "
+        "paper label and register status)",
     )
     x.add_argument("--out", required=True, help="output folder (created; its parent must exist)")
+    x.add_argument(
+        "--json", action="store_true", help="print one JSON object: lang, out, files (written)"
+    )
+    x.add_argument("--quiet", action="store_true", help="no progress on stderr")
     x.set_defaults(func=cmd_export)
-    xm = sub.add_parser(
-        "export-model", help="write a crawler model for MuJoCo (--mjcf), as chapter 11 builds it"
+    xm = _verb(
+        sub,
+        "export-model",
+        "write a crawler model for MuJoCo (--mjcf), as chapter 11 builds it",
+        ["wormsym export-model --model inchworm --mjcf inchworm.xml"],
+        "The model's blocks on slide joints, its friction as frictionloss; prints the path "
+        "written.",
     )
     xm.add_argument("--model", required=True, metavar="FILE", help="a model file or built-in name")
     xm.add_argument("--mjcf", required=True, metavar="OUT.xml", help="write MuJoCo's MJCF here")
@@ -621,15 +870,37 @@ def build_parser() -> argparse.ArgumentParser:
         help="MuJoCo options of chapter 11: default (timestep 0.002) or tight (1e-5, stiff "
         "friction constraint)",
     )
+    xm.add_argument(
+        "--json", action="store_true", help="print one JSON object: model, setting, mjcf"
+    )
     xm.set_defaults(func=cmd_export_model)
-    r = sub.add_parser("reproduce", help="the paper's Simulations section: figures, results")
+    r = _verb(
+        sub,
+        "reproduce",
+        "the paper's Simulations section: figures, results",
+        ["wormsym reproduce --out build/reproduce"],
+        "Figures 2-5 (PNG and SVG) and the paper-vs-wormsym table (results.json, results.md) "
+        "in one folder; prints the paths written.",
+    )
     r.add_argument(
         "--out",
         default=None,
         help="output folder; its parent must exist (default build/reproduce, created)",
     )
+    r.add_argument(
+        "--json",
+        action="store_true",
+        help="print one JSON object: out, files (written), results (the rows of results.json)",
+    )
     r.set_defaults(func=cmd_reproduce)
-    bk = sub.add_parser("book", help="build the Jupyter Book (HTML; --pdf for the PDF)")
+    bk = _verb(
+        sub,
+        "book",
+        "build the Jupyter Book (HTML; --pdf for the PDF)",
+        ["wormsym book --jobs 2"],
+        "Executes every chapter (derivations/*.md) and renders the book into _build/html; "
+        "prints where to open it.",
+    )
     bk.add_argument("--pdf", action="store_true", help="also build the PDF (needs TeX Live)")
     bk.add_argument(
         "--no-report",
@@ -645,19 +916,27 @@ def build_parser() -> argparse.ArgumentParser:
         "them from its cache (default %(default)s; 1: one after another, inside the build)",
     )
     bk.set_defaults(func=cmd_book)
-    from wormsym.app.optimize_verb import add_parser as add_optimize
+    from wormsym.app import optimize_verb
 
-    op = add_optimize(sub)
+    op = _verb(
+        sub, "optimize", optimize_verb.SUMMARY, optimize_verb.EXAMPLES, optimize_verb.DETAILS
+    )
+    optimize_verb.add_options(op)
     add_motion_options(  # the returned gait's pictures and table (the paper's beside it)
         op,
         plot_help="; the returned gait over its 3 verified periods, the best gait of the "
         "paper's class beside it where there is one",
     )
     op.set_defaults(func=cmd_optimize)
-    sw = sub.add_parser(
+    sw = _verb(
+        sub,
         "sweep",
-        help="run evaluate, simulate or optimize over a grid of points, into a table",
-        description="wormsym sweep VERB [VERB's options] --out FILE: any numeric option of the "
+        "run evaluate, simulate or optimize over a grid of points, into a table",
+        [
+            "wormsym sweep evaluate --T 10 --f-bw 1 --f-fw 1/10 --f-u 5 --L 31:33:0.5 "
+            "--T1 1/3 --u1 17/4 --v1 -11/2 --Tmin 2,2.1,2.2 --out map.csv"
+        ],
+        "wormsym sweep VERB [VERB's options] --out FILE: any numeric option of the "
         "verb takes a range (--L 5:65:2.5, stop included) or a list (--L 10,15,28), and the "
         "sweep runs their grid (or --points FILE.csv), one row per point: its inputs, every "
         "--json key (lists and objects as JSON text), status (ok or error) and error. Points "

@@ -7,18 +7,16 @@ import json
 import math
 from typing import TYPE_CHECKING
 
-from wormsym.model.params import ParameterError, as_number
+from wormsym.model.params import GAIT_PARAMETERS, ParameterError, as_number
 
 if TYPE_CHECKING:
     from wormsym.optimize.core import OptimizeResult
 
-CONSTANTS = {
-    "T": "period T > 0",
-    "f_bw": "backward friction f_bw > f_fw",
-    "f_fw": "forward friction f_fw > 0",
-    "f_u": "actuator bound f_u >= f_bw",
-    "L": "excursion L > 0",
-}
+#: the constants of the two-block search: the first five rows of the one parameter table,
+#: :data:`wormsym.model.params.GAIT_PARAMETERS` (``T, f_bw, f_fw, f_u, L``)
+CONSTANT_PARAMETERS = GAIT_PARAMETERS[:5]
+#: their names (the options' ``dest``), in the table's order
+CONSTANTS: tuple[str, ...] = tuple(p.name for p in CONSTANT_PARAMETERS)
 
 
 #: the options of the two-block path that a model file replaces
@@ -34,21 +32,31 @@ MODEL_SETTINGS = {
 MODEL_FAST_BUDGET = 20.0
 
 
-def add_parser(sub) -> argparse.ArgumentParser:
-    """Add the ``optimize`` subcommand to ``sub`` (an argparse subparsers object)."""
-    o = sub.add_parser(
-        "optimize",
-        help="search periodic forces for the best gait; report it beside a proved bound",
-        description=(
-            "Search the T-periodic forces |f| <= f_u (m = 1, 2, ... strokes per period) for the "
-            "gait of least P_u (energy) or greatest V (speed), simulate it exactly, and report it "
-            "beside a bound proved for every admissible force. status is 'optimal' only where "
-            "the gap to the bound is closed (<= 1e-9); otherwise 'best_found'. With --model "
-            "FILE: an N-block crawler (its blocks, friction and period from the file), every "
-            "excursion E_k = L_k, forces |f_k| <= f_u,k; the bound is the proved energy floor "
-            "sum_i f_fw_i / (2 T), or null with the reason."
-        ),
-    )
+#: the verb's line in ``wormsym --help`` and the first line of ``wormsym optimize --help``
+SUMMARY = "search periodic forces for the best gait; report it beside a proved bound"
+#: the rest of the verb's description
+DETAILS = (
+    "Search the T-periodic forces |f| <= f_u (m = 1, 2, ... strokes per period) for the "
+    "gait of least P_u (energy) or greatest V (speed), simulate it exactly, and report it "
+    "beside a bound proved for every admissible force. status is 'optimal' only where "
+    "the gap to the bound is closed (<= 1e-9); otherwise 'best_found'. With --model "
+    "FILE: an N-block crawler (its blocks, friction and period from the file), every "
+    "excursion E_k = L_k, forces |f_k| <= f_u,k; the bound is the proved energy floor "
+    "sum_i f_fw_i / (2 T), or null with the reason."
+)
+#: commands shown under ``example:`` in the verb's help (each runs as shown)
+EXAMPLES = (
+    "wormsym optimize --problem energy --T 10 --f-bw 1 --f-fw 1/10 --f-u 5 --L 45 --fast",
+    "wormsym optimize --model inchworm --problem energy --L 1 --fast --json",
+)
+
+
+def add_options(o: argparse.ArgumentParser) -> argparse.ArgumentParser:
+    """Add the options of ``wormsym optimize`` to its parser ``o``.
+
+    :mod:`wormsym.app.cli` registers the verb; the constants' options are the first rows of
+    :data:`wormsym.model.params.GAIT_PARAMETERS` (:data:`CONSTANT_PARAMETERS`).
+    """
     o.add_argument(
         "--problem",
         choices=("energy", "speed"),
@@ -61,7 +69,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
         default="equal",
         help="E(T) = L (default) or E(T) <= L",
     )
-    for name, text in CONSTANTS.items():
+    for param in CONSTANT_PARAMETERS:
+        name, text = param.name, param.help
         extra = ""
         if name == "f_u":
             extra = (
@@ -72,7 +81,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
             extra = "; with --model one for all actuators or a list X,Y,..."
         elif name in MODEL_REPLACES:
             extra = " (with --model: from the file instead)"
-        o.add_argument("--" + name.replace("_", "-"), dest=name, metavar="X", help=text + extra)
+        o.add_argument(param.option, dest=name, metavar="X", help=text + extra)
     o.add_argument(
         "--model",
         metavar="FILE",

@@ -22,7 +22,7 @@ import contextlib
 import os
 import stat
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from wormsym.model.params import ParameterError, shorten
@@ -317,7 +317,9 @@ def register_status(label: str) -> str:
     return e.status if e else "not registered"
 
 
-def write_export(lang: str, out: str | Path, what: str = "out") -> list[Path]:
+def write_export(
+    lang: str, out: str | Path, what: str = "out", progress: Callable[[str], None] | None = None
+) -> list[Path]:
     """Write the files of ``wormsym export --lang LANG`` into the folder ``out``.
 
     The texts are :func:`wormsym.export.languages.sources` (the LaTeX and JSON documents
@@ -327,10 +329,27 @@ def write_export(lang: str, out: str | Path, what: str = "out") -> list[Path]:
     ``out``, a folder or a read-only file is a
     :class:`~wormsym.model.params.ParameterError` (``what`` names ``out`` in it) and
     nothing is written. Returns the written paths.
+
+    ``progress``, if given, hears ``"[k/n] what"`` before each step: the derivations
+    (:data:`wormsym.app.report.STEPS`, cached for the catalogue), the catalogue, the
+    printing, the writing.
     """
+    from wormsym.app.report import STEPS, run_derivations
+    from wormsym.export.catalog import catalog
     from wormsym.export.languages import sources
 
+    n = len(STEPS) + 3
+
+    def step(k: int, text: str) -> None:
+        if progress:
+            progress(f"[{k}/{n}] {text}")
+
+    run_derivations(progress, n)
+    step(n - 2, "the catalogue of formulas")
+    catalog()
+    step(n - 1, f"printing the formulas as {lang}")
     files = sources(lang, status=register_status)
+    step(n, f"writing {len(files)} file{'s' * (len(files) != 1)} into {out}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     with OutputTransaction(out, what) as tx:

@@ -32,19 +32,34 @@ STEPS: tuple[tuple[str, Callable[[], object]], ...] = (
 )
 
 
-def derived_results(
-    progress: Callable[[str], None] | None = None,
-) -> list[tuple[str, list[tuple[str, object]]]]:
-    """``[(section, [(name, expression), ...]), ...]`` in the paper's order.
+#: what ``wormsym derive`` does after :data:`STEPS` (the last steps of its progress)
+REGISTER_STEPS = ("the equation register (printed vs derived)", "extensions (beyond the paper)")
 
-    ``progress``, if given, is called with ``"[k/n] what"`` before each derivation step.
+
+def run_derivations(progress: Callable[[str], None] | None = None, total: int = 0) -> list:
+    """Run :data:`STEPS` in order and return their results.
+
+    ``progress``, if given, is called with ``"[k/n] what"`` before each step, ``n`` being
+    ``total`` (the steps of a longer task, these first) or ``len(STEPS)``. Each step is
+    cached, so a later caller of the derivations (the catalogue, the register) reuses them.
     """
+    n = total or len(STEPS)
     done = []
     for k, (what, fn) in enumerate(STEPS, 1):
         if progress:
-            progress(f"[{k}/{len(STEPS)}] {what}")
+            progress(f"[{k}/{n}] {what}")
         done.append(fn())
-    m, g, b, e, pf, op, bd, at, p2 = done
+    return done
+
+
+def derived_results(
+    progress: Callable[[str], None] | None = None, total: int = 0
+) -> list[tuple[str, list[tuple[str, object]]]]:
+    """``[(section, [(name, expression), ...]), ...]`` in the paper's order.
+
+    ``progress`` and ``total`` as in :func:`run_derivations`.
+    """
+    m, g, b, e, pf, op, bd, at, p2 = run_derivations(progress, total)
     modes_rows = [
         (
             f"case {c}  (f {'+-'[md.sign_f < 0]}, x1' {'+-'[md.sign_x1 < 0]}, "
@@ -154,30 +169,86 @@ def derived_results(
     ]
 
 
+def _everything(progress: Callable[[str], None] | None) -> tuple[list, tuple, tuple]:
+    """The derived results, the register's entries and the extensions, with progress.
+
+    ``progress`` hears ``"[k/n] what"`` before each of the ``n`` steps (:data:`STEPS`, then
+    :data:`REGISTER_STEPS`).
+    """
+    n = len(STEPS) + len(REGISTER_STEPS)
+    results = derived_results(progress, n)
+    done = []
+    steps = zip(REGISTER_STEPS, (register.entries, register.extensions), strict=True)
+    for k, (what, fn) in enumerate(steps, len(STEPS) + 1):
+        if progress:
+            progress(f"[{k}/{n}] {what}")
+        done.append(fn())
+    return results, done[0], done[1]
+
+
+def derivation_data(progress: Callable[[str], None] | None = None) -> dict[str, object]:
+    """What ``wormsym derive --json`` prints: the report's content as data.
+
+    Returns
+    -------
+    dict
+        ``results``: ``{section: {name: {"sympy": text, "latex": text}}}`` in the paper's
+        order (the texts of ``wormsym derive`` and ``wormsym derive --latex``);
+        ``register``: one object per entry (``label, title, status, section, note,
+        evidence``); ``register_counts``: ``{status: number}``; ``extensions``: one object
+        per extension (``label, title, generalises, sympy, latex``).
+    """
+    results, entries, ext = _everything(progress)
+    counts = Counter(en.status for en in entries)
+    return {
+        "results": {
+            section: {name: {"sympy": _fmt(x, False), "latex": _fmt(x, True)} for name, x in rows}
+            for section, rows in results
+        },
+        "register": [
+            {
+                "label": en.label,
+                "title": en.title,
+                "status": en.status,
+                "section": en.section,
+                "note": en.note,
+                "evidence": en.evidence,
+            }
+            for en in entries
+        ],
+        "register_counts": {s: counts[s] for s in register.STATUSES},
+        "extensions": [
+            {
+                "label": x.label,
+                "title": x.title,
+                "generalises": x.generalises,
+                "sympy": _fmt(x.formula, False),
+                "latex": _fmt(x.formula, True),
+            }
+            for x in ext
+        ],
+    }
+
+
 def derivation_report(latex: bool = False, progress: Callable[[str], None] | None = None) -> str:
     """All derived results, then the register as a table with a status count.
 
-    ``progress`` (e.g. a stderr writer) hears which derivation step is running.
+    ``progress`` (e.g. a stderr writer) hears ``"[k/n] what"`` before each step.
     """
+    results, entries, ext = _everything(progress)
     lines = ["wormsym: derived results", "=" * 24, ""]
-    for section, rows in derived_results(progress):
+    for section, rows in results:
         lines.append(section)
         lines.append("-" * len(section))
         for name, expr in rows:
             lines.append(f"  {name}: {_fmt(expr, latex)}")
         lines.append("")
-    if progress:
-        progress("the equation register (printed vs derived)")
-    entries = register.entries()
     counts = Counter(en.status for en in entries)
     lines.append("Equation register (printed vs derived)")
     lines.append("-" * 38)
     lines.append(register.table())
     lines.append("")
     lines.append(", ".join(f"{counts[s]} {s}" for s in register.STATUSES))
-    if progress:
-        progress("extensions (beyond the paper)")
-    ext = register.extensions()
     lines.append("")
     lines.append("Extensions (beyond the paper; status extension, not errata)")
     lines.append("-" * 59)

@@ -102,10 +102,10 @@ def _write_all(rep: R.Reproduction, tx) -> list[str]:
 DEFAULT_OUT = "build/reproduce"
 
 
-def reproduce(
+def run(
     out: str | Path = DEFAULT_OUT, progress: bool | None = None, what: str = "out"
-) -> list[str]:
-    """Compute and write everything; return the written paths.
+) -> tuple[R.Reproduction, list[str]]:
+    """Compute and write everything; return the data and the written paths.
 
     ``out`` is checked (and created, with its parents) before the computation starts:
     an empty path or a file is a :class:`~wormsym.model.params.ParameterError`
@@ -116,4 +116,11 @@ def reproduce(
     rep = R.compute(prog)
     paths = write(rep, out, what)
     prog.step("figures written")
-    return paths
+    return rep, paths
+
+
+def reproduce(
+    out: str | Path = DEFAULT_OUT, progress: bool | None = None, what: str = "out"
+) -> list[str]:
+    """:func:`run`, returning the written paths only."""
+    return run(out, progress, what)[1]

@@ -54,7 +54,6 @@ REFUSED: dict[str, tuple[str, ...]] = {
     "simulate": (
         "--model",
         "--periods",
-        "--float",
         "--animate",
         "--trajectory",
         "--dt",
@@ -72,6 +71,8 @@ REFUSED: dict[str, tuple[str, ...]] = {
         "--positions",
     ),
 }
+#: option values of the verb that a sweep does not take: (verb, option) -> values
+REFUSED_VALUES: dict[tuple[str, str], tuple[str, ...]] = {("simulate", "--route"): ("float",)}
 #: at most this many points in one task of a pool (fast verbs; an ``optimize`` point takes
 #: seconds, so one a task: Ctrl-C and a dead worker then cost one point)
 CHUNK = {"evaluate": 16, "simulate": 16, "optimize": 1}
@@ -231,8 +232,21 @@ def _tokens(verb: Verb, args: Sequence[str]) -> list[tuple[argparse.Action, str,
             val = next(it, None)
             if val is None:
                 raise ParameterError(f"{opt} needs a value")
+        if val in REFUSED_VALUES.get((verb.name, opt), ()):
+            raise ParameterError(
+                f"{opt} {val} is not swept (sweep {verb.name} runs the two-block path)"
+            )
         out.append((act, opt, val))
     return out
+
+
+def _flag_text(act: argparse.Action) -> str:
+    """The input column's value of a flag: ``true``, or the value it stands for.
+
+    ``--exact`` is ``--route exact``: the column ``route`` holds ``exact`` either way.
+    """
+    const = getattr(act, "const", None)
+    return const if isinstance(const, str) else "true"
 
 
 def _read_points_file(path: str, verb: str) -> tuple[list[str], list[list[str]]]:
@@ -280,7 +294,7 @@ def plan(verb: Verb, args: Sequence[str], points_file: str | None = None) -> Pla
         if act.dest in numeric:
             given[act.dest] = (opt, [number_text(v) for v in parse_values(opt, val or "")])
         else:
-            flags[act.dest] = (opt, val)
+            flags[act.dest] = (opt, val, _flag_text(act) if val is None else val)
     file_cols: list[str] = []
     file_rows: list[list[str]] = []
     if points_file is not None:
@@ -293,10 +307,10 @@ def plan(verb: Verb, args: Sequence[str], points_file: str | None = None) -> Pla
         for opt, vals in given.values():
             if len(vals) > 1:
                 raise ParameterError(f"{opt}: a range or list with --points (give one value)")
-    order = [a.dest for a in verb_parser(verb)._actions if a.option_strings]
+    order = list(dict.fromkeys(a.dest for a in verb_parser(verb)._actions if a.option_strings))
     opt_of = {a.dest: a.option_strings[-1] for a in verb_parser(verb)._actions if a.option_strings}
     cols = tuple(d for d in order if d in given or d in flags or d in file_cols)
-    fixed_flags = [(d, o, v) for d, (o, v) in flags.items()]
+    fixed_flags = [(d, o, v, text) for d, (o, v, text) in flags.items()]
 
     def point(numbers: dict[str, str]) -> Point:
         inputs, argv = [], []
@@ -305,8 +319,8 @@ def plan(verb: Verb, args: Sequence[str], points_file: str | None = None) -> Pla
                 inputs.append((d, numbers[d]))
                 argv.append(f"{opt_of[d]}={numbers[d]}")
             else:
-                _, o, v = next(f for f in fixed_flags if f[0] == d)
-                inputs.append((d, "true" if v is None else v))
+                _, o, v, text = next(f for f in fixed_flags if f[0] == d)
+                inputs.append((d, text))
                 argv.append(o if v is None else f"{o}={v}")
         return Point(tuple(inputs), (*argv, "--json"))
 

@@ -569,6 +569,16 @@ def builtin_models() -> dict[str, str]:
     return out
 
 
+def builtin_path(name: str) -> Path | None:
+    """The TOML file of the built-in model ``name`` (``wormsym models --show``), or None."""
+    if name == "paper":
+        return MODEL_DIR / PAPER_FILE
+    if "/" in name or name.endswith(".toml"):
+        return None
+    stems = {p.stem for p in MODEL_DIR.glob("*.toml") if p.name != PAPER_FILE}
+    return MODEL_DIR / f"{name}.toml" if name in stems else None
+
+
 def load_model(source: str | Path) -> Crawler:
     """A model from a file path or a built-in name (``wormsym models`` lists them)."""
     s = str(source)
@@ -577,8 +587,9 @@ def load_model(source: str | Path) -> Crawler:
     if "\0" in s:
         raise ParameterError(f"--model {shorten(repr(s))} must not contain a NUL character")
     plain = "/" not in s and not s.endswith(".toml")
-    if plain and s in {p.stem for p in MODEL_DIR.glob("*.toml") if p.name != PAPER_FILE}:
-        return read_model(MODEL_DIR / f"{s}.toml")
+    builtin = builtin_path(s) if plain else None
+    if builtin is not None:
+        return read_model(builtin)
     p = Path(s)
     try:
         exists = p.exists()
@@ -612,12 +623,6 @@ def model_cli_options(ns, gait_options: Sequence[str]) -> None:
     ):
         if bad:
             raise ParameterError(f"{flag} does not apply to --model (the N-block routes)")
-    if ns.float and ns.method == "ivp":
-        raise ParameterError("--float does not apply to --method ivp (the ODE route is in floats)")
-    if ns.exact and ns.method == "ivp":
-        raise ParameterError("--exact does not apply to --method ivp (the ODE route is in floats)")
-    if ns.exact and ns.float:
-        raise ParameterError("--exact and --float exclude each other (--float is the default)")
     if ns.periods is not None:
         text = str(ns.periods).strip()
         ok = text.isascii() and text.isdigit() and len(text) <= 6

@@ -17,7 +17,7 @@ exactly on it, since an event function that is identically zero fires at every s
 :func:`simulate_chain_ivp` wraps :func:`integrate_chain` with the inputs of
 :func:`wormsym.simulate.chain.simulate_chain` and returns an :class:`IvpChainResult`,
 which has the properties of :class:`~wormsym.simulate.chain.ChainResult` (the crawler
-report of ``wormsym simulate --model --method ivp``).
+report of ``wormsym simulate --model --route ivp``).
 """
 
 from __future__ import annotations
