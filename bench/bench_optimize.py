@@ -76,17 +76,8 @@ def grid(path: str, P: dict, fast: bool) -> int:
             try:
                 r = optimize("speed", L=L, excursion=exc, fast=fast, paper=False, **P)
                 j = r.as_json()
-                row = [
-                    L,
-                    exc,
-                    j["value"],
-                    j["bound"],
-                    j["gap"],
-                    j["status"],
-                    j["strokes"],
-                    j["E"],
-                    round(r.seconds, 2),
-                ]
+                row = [L, exc, j["value"], j["bound"], j["gap"], j["status"], j["strokes"],
+                       j["E"], round(r.seconds, 2)]
             except ParameterError as exc_:
                 row = [L, exc, "", "", "", f"none: {exc_}", "", "", ""]
             rows.append(row)

@@ -828,15 +828,13 @@ def test_using_page_animations_play_offline(server, browser):
     assert (html / "book" / "using.html").exists()
     _load(browser, f"{base}/book/using.html")
     n_img = browser.execute_script(
-        "return [...document.querySelectorAll('main img')].filter(i => i.naturalWidth > 0).length"
+        "return [...document.querySelectorAll('main img')]"
+        ".filter(i => i.naturalWidth > 0).length"
     )
     assert n_img >= 5  # simulate --plot, optimize --plot, the sweep map, MuJoCo, --model
-    assert (
-        browser.execute_script(
-            "return document.querySelectorAll('.output.stderr, .output.traceback').length"
-        )
-        == 0
-    )
+    assert browser.execute_script(
+        "return document.querySelectorAll('.output.stderr, .output.traceback').length"
+    ) == 0
     names = browser.execute_script(
         "return Object.keys(window).filter(k => /^anim[0-9a-f]{32}$/.test(k))"
     )

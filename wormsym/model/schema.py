@@ -28,7 +28,9 @@ if TYPE_CHECKING:
 #: the largest finite double (a TOML ``inf`` is beyond it)
 _MAX = 1.7976931348623157e308
 #: a number written as a string: an integer, a fraction ``p/q`` (``q != 0``) or a decimal
-NUMBER_PATTERN = r"^\s*[+-]?([0-9]+/0*[1-9][0-9]*|([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?)\s*$"
+NUMBER_PATTERN = (
+    r"^\s*[+-]?([0-9]+/0*[1-9][0-9]*|([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?)\s*$"
+)
 #: the same, positive (a non-zero digit before anything but zeros and the point)
 POSITIVE_PATTERN = (
     r"^\s*\+?(?=[0.]*[1-9])"

@@ -44,3 +44,5 @@ __all__ = [
     "simulate",
     "periodic_orbit",
 ]
+
+

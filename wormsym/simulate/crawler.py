@@ -370,7 +370,6 @@ def format_report(rep: Mapping) -> str:
 
     Floats are shown to 12 significant digits; ``--json`` carries them in full.
     """
-
     def show(val: object) -> str:  # floats at 12 significant digits (the JSON keeps all)
         if isinstance(val, float):
             return f"{val:.12g}"
