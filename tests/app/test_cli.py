@@ -578,6 +578,7 @@ def test_ctrl_c_at_any_moment_is_one_line_exit_130():
     start-up, ``site``) Python itself reports the interrupt; that case has no wormsym
     frame and is allowed.
     """
+    import re
     import signal
     import time
 
@@ -599,6 +600,8 @@ def test_ctrl_c_at_any_moment_is_one_line_exit_130():
             assert "wormsym" not in err, (delay, err)  # Python's start-up, not ours
             continue
         assert rc in (130, -signal.SIGINT), (delay, rc, err)
+        progress = re.compile(r"wormsym derive: \[\d+/\d+\] .*\n")  # one line a step
+        err = progress.sub("", err)
         assert err in ("", "wormsym: interrupted\n", "wormsym derive: interrupted\n"), err
         if err:
             seen.add(err)
@@ -669,3 +672,302 @@ def test_version_is_the_installed_metadata(capsys):
 
     assert main(["--version"]) == 0
     assert capsys.readouterr().out.strip() == f"wormsym {version('wormsym')}"
+
+
+# -- help that explains itself ---------------------------------------------------------------
+
+
+def _verbs():
+    """``{name: sub-parser}`` of every verb."""
+    import argparse
+
+    from wormsym.app.cli import build_parser
+
+    (sub,) = [a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction)]
+    return dict(sub.choices)
+
+
+def _examples(parser):
+    """The commands under ``example:`` in a verb's help (as argv lists, without ``wormsym``)."""
+    import shlex
+
+    lines = (parser.epilog or "").splitlines()
+    assert lines and lines[0] == "example:", parser.prog
+    from wormsym.app.cli import _join_negative_values
+
+    cmds = [shlex.split(line) for line in lines[1:]]
+    assert cmds and all(c[0] == "wormsym" for c in cmds), lines
+    return [_join_negative_values(c[1:]) for c in cmds]  # as main reads them (--v1 -11/2)
+
+
+VERBS = (
+    "derive", "evaluate", "simulate", "models", "export", "export-model", "reproduce", "book",
+    "optimize", "sweep",
+)  # fmt: skip
+
+
+def test_the_verbs_are_these():
+    assert tuple(_verbs()) == VERBS
+
+
+def test_every_option_of_every_verb_has_help():
+    """Every action but -h has help text; the removed flags are hidden (and only they)."""
+    import argparse
+
+    from wormsym.app.cli import build_parser
+
+    parsers = {"wormsym": build_parser(), **_verbs()}
+    hidden = []
+    for name, parser in parsers.items():
+        for a in parser._actions:
+            if isinstance(a, argparse._HelpAction):
+                continue
+            if a.help == argparse.SUPPRESS:
+                hidden.append(f"{name} {a.option_strings[0]}")
+                continue
+            assert isinstance(a.help, str) and a.help.strip(), (
+                f"{name}: {a.option_strings or a.dest}"
+            )
+    assert hidden == ["simulate --float", "simulate --method"]
+
+
+@pytest.mark.parametrize("verb", VERBS)
+def test_every_verb_has_a_description_and_an_example(verb, capsys):
+    assert main([verb, "--help"]) == 0
+    out = capsys.readouterr().out
+    parser = _verbs()[verb]
+    first = parser.description.split("\n")[0]
+    assert "\n" not in first and first.endswith(".") and len(first) <= 100
+    assert first in out.replace("\n", " ") or first in out
+    assert "\nexample:\n  wormsym " + verb in out  # the examples as written, not re-wrapped
+    for argv in _examples(parser):
+        assert argv[0] == verb
+        parser.parse_args(argv[1:])  # every example parses (the slow verbs are run elsewhere)
+
+
+#: examples that run in a second or two (derive, export, reproduce and book take minutes)
+FAST_EXAMPLES = ("evaluate", "simulate", "models", "export-model", "optimize", "sweep")
+
+
+@pytest.mark.parametrize("verb", FAST_EXAMPLES)
+def test_the_examples_run(verb, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    for argv in _examples(_verbs()[verb]):
+        if verb == "sweep":
+            argv = [*argv, "--workers", "1", "--quiet"]  # in this process (the same table)
+        if verb == "optimize":
+            argv = [*argv, "--quiet"]
+        assert main(argv) == 0, capsys.readouterr().err
+        out = capsys.readouterr().out
+        assert out.strip(), argv
+
+
+def test_models_help_describes_the_verb(capsys):
+    assert main(["models", "--help"]) == 0
+    out = capsys.readouterr().out
+    assert "List the built-in crawler models (for simulate --model)." in out
+    assert "--show NAME" in out and "--schema" in out and "--json" in out
+
+
+# -- models --show and --json ------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", ["paper", "inchworm", "three-piece", "wave-5"])
+def test_models_show_prints_the_file_as_it_is(name, capsys):
+    root = Path(__file__).parents[2] / "wormsym" / "model" / "crawlers"
+    assert main(["models", "--show", name]) == 0
+    assert capsys.readouterr().out == (root / f"{name}.toml").read_text()
+
+
+@pytest.mark.parametrize("name", ["nope", "inchworm.toml", "../paper", "", "paper.toml"])
+def test_models_show_of_an_unknown_name_is_one_line(name, capsys):
+    rc, out, err = _run(["models", "--show", name], capsys)
+    _one_line_error(rc, out, err, "wormsym models: error: --show")
+    assert "paper, inchworm, three-piece, wave-5" in err
+
+
+def test_models_json_lists_every_builtin_model(capsys):
+    assert main(["models", "--json"]) == 0
+    models = json.loads(capsys.readouterr().out)["models"]
+    listed = [ln.split()[0] for ln in crawler.models_listing().splitlines()]
+    assert [m["name"] for m in models] == listed
+    by_name = {m["name"]: m for m in models}
+    # from the files, read here by hand: the inchworm has 2 blocks, wave-5 five
+    assert by_name["inchworm"]["blocks"] == 2 and by_name["inchworm"]["actuators"] == 1
+    assert by_name["wave-5"]["blocks"] == 5 and by_name["wave-5"]["actuators"] == 4
+    assert by_name["three-piece"]["blocks"] == 3 and by_name["three-piece"]["period"] == 6
+    assert all(m["description"] for m in models)
+
+
+def test_models_options_exclude_each_other(capsys):
+    _one_line_error(*_run(["models", "--show", "inchworm", "--json"], capsys), "not allowed")
+
+
+# -- one route flag ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "argv, flag, example",
+    [
+        (["simulate", *SIM, "--method", "ivp"], "--method", "--route ivp"),
+        (["simulate", *SIM, "--method=exact"], "--method", "--route ivp"),
+        (["simulate", *SIM, "--method"], "--method", "--route ivp"),
+        (["simulate", "--model", "inchworm", "--float"], "--float", "--route float"),
+        (
+            ["sweep", "simulate", *SIM, "--method", "ivp", "--out", "x.csv"],
+            "--method",
+            "--route ivp",
+        ),
+    ],
+)
+def test_removed_route_flags_name_their_replacement(argv, flag, example, capsys):
+    rc, out, err = _run(argv, capsys)
+    verb = argv[0]
+    assert (rc, out) == (2, "")
+    assert err == f"wormsym {verb}: error: {flag} was replaced by --route (e.g. {example})\n"
+
+
+def test_evaluate_route_float_is_the_default_and_exact_its_shorthand(capsys):
+    assert main(["evaluate", *ARGS, "--json"]) == 0
+    default = capsys.readouterr().out
+    assert main(["evaluate", *ARGS, "--json", "--route", "float"]) == 0
+    assert capsys.readouterr().out == default
+    assert main(["evaluate", *ARGS, "--json", "--exact"]) == 0
+    exact = capsys.readouterr().out
+    assert main(["evaluate", *ARGS, "--json", "--route", "exact"]) == 0
+    assert capsys.readouterr().out == exact != default
+    _one_line_error(
+        *_run(["evaluate", *ARGS, "--route", "float", "--exact"], capsys),
+        "--exact contradicts --route float",
+    )
+    _one_line_error(*_run(["evaluate", *ARGS, "--route", "ivp"], capsys), "invalid choice")
+    _one_line_error(*_run(["evaluate", *ARGS, "--method", "ivp"], capsys), "--method")
+
+
+def test_sweep_takes_the_route_as_one_column(tmp_path, monkeypatch, capsys):
+    """``--exact`` and ``--route exact`` are one input (the column ``route``), as one flag."""
+    point = ["--T", "10", "--f-bw", "1", "--f-fw", "1/10", "--f-u", "5", "--L", "32.261"]
+    point += ["--T1", "1/3", "--u1", "17/4", "--v1=-11/2", "--Tmin", "2,9/4"]
+    tables = []
+    for route in (["--exact"], ["--route", "exact"]):
+        out = tmp_path / f"{len(route)}.csv"
+        argv = ["sweep", "evaluate", *point, *route, "--workers", "1", "--quiet", "--out", str(out)]
+        assert main(argv) == 0, capsys.readouterr().err
+        assert capsys.readouterr().out == f"{out}\n"
+        tables.append(out.read_text())
+    assert tables[0] == tables[1]
+    header = tables[0].splitlines()[0].split(",")
+    assert "route" in header and "exact" not in header
+    assert {row.split(",")[header.index("route")] for row in tables[0].splitlines()[1:]} == {
+        "exact"
+    }
+    monkeypatch.chdir(tmp_path)
+    argv = ["sweep", "evaluate", *point, "--exact", "--route", "exact", "--out", "x.csv"]
+    _one_line_error(*_run(argv, capsys), "given twice")
+    argv = ["sweep", "simulate", *SIM, "--route", "float", "--out", "x.csv"]
+    _one_line_error(*_run(argv, capsys), "--route float is not swept")
+
+
+# -- every verb: an unknown flag is one line ---------------------------------------------------
+
+
+@pytest.mark.parametrize("verb", VERBS)
+def test_an_unknown_flag_is_one_line_for_every_verb(verb, capsys):
+    """With the verb's own example (all its required options), plus a flag it lacks."""
+    argv = _examples(_verbs()[verb])[0]
+    if verb == "sweep":  # the sweep hands the verb's options to the verb
+        rc, out, err = _run([*argv, "--no-such-flag"], capsys)
+        _one_line_error(rc, out, err, "wormsym sweep: error: ", "--no-such-flag")
+        return
+    rc, out, err = _run([*argv, "--no-such-flag"], capsys)
+    _one_line_error(rc, out, err, f"wormsym {verb}: error: ", "unrecognized arguments")
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["export", "--lang", "cobol", "--out", "x"],
+        ["simulate", "--model", "inchworm", "--route", "rk4"],
+        ["optimize", "--problem", "fun"],
+        ["export-model", "--model", "inchworm", "--mjcf", "x.xml", "--setting", "loose"],
+        ["sweep", "derive"],
+    ],
+)
+def test_a_bad_choice_is_one_line(argv, capsys):
+    _one_line_error(*_run(argv, capsys), f"wormsym {argv[0]}: error: ", "invalid choice")
+
+
+# -- progress on stderr (derive, export) -------------------------------------------------------
+
+
+def test_export_progress_is_one_line_a_step_and_quiet_silences_it(tmp_path, capsys, monkeypatch):
+    """Stubbed derivations (the real export takes tens of seconds: the golden test runs it)."""
+    from wormsym.app import report
+    from wormsym.export import catalog, languages
+
+    calls = []
+    monkeypatch.setattr(report, "STEPS", (("step a", lambda: calls.append("a")),
+                                          ("step b", lambda: calls.append("b"))))  # fmt: skip
+    monkeypatch.setattr(catalog, "catalog", lambda: calls.append("catalog"))
+    monkeypatch.setattr(languages, "sources", lambda lang, status: {"f.txt": "x\n"})
+    out = tmp_path / "out"
+    assert main(["export", "--lang", "c", "--out", str(out)]) == 0
+    cap = capsys.readouterr()
+    assert cap.out == f"{out / 'f.txt'}\n"  # stdout as without progress
+    assert cap.err.splitlines() == [
+        "wormsym export: [1/5] step a",
+        "wormsym export: [2/5] step b",
+        "wormsym export: [3/5] the catalogue of formulas",
+        "wormsym export: [4/5] printing the formulas as c",
+        f"wormsym export: [5/5] writing 1 file into {out}",
+    ]
+    assert calls == ["a", "b", "catalog"]
+    assert main(["export", "--lang", "c", "--out", str(out), "--quiet"]) == 0
+    cap = capsys.readouterr()
+    assert cap.err == "" and cap.out == f"{out / 'f.txt'}\n"
+    assert main(["export", "--lang", "c", "--out", str(out), "--json", "--quiet"]) == 0
+    cap = capsys.readouterr()
+    assert json.loads(cap.out) == {"lang": "c", "out": str(out), "files": [str(out / "f.txt")]}
+
+
+def test_export_model_json(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["export-model", "--model", "inchworm", "--mjcf", "w.xml", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d == {"model": "inchworm", "setting": "default", "mjcf": "w.xml"}
+    assert "<mujoco" in (tmp_path / "w.xml").read_text()
+    assert main(["export-model", "--model", "inchworm", "--mjcf", "v.xml"]) == 0
+    assert capsys.readouterr().out == "v.xml\n"
+
+
+@pytest.mark.slow
+def test_derive_json_is_the_report_as_data(capsys):
+    """Every row of the text report is in the JSON, with its SymPy and its LaTeX text."""
+    assert main(["derive", "--quiet"]) == 0
+    text = capsys.readouterr()
+    assert text.err == ""
+    assert main(["derive", "--latex", "--quiet"]) == 0
+    latex = capsys.readouterr().out
+    assert main(["derive", "--json"]) == 0
+    cap = capsys.readouterr()
+    d = json.loads(cap.out)
+    assert list(d) == ["results", "register", "register_counts", "extensions"]
+    for section, rows in d["results"].items():
+        assert f"\n{section}\n{'-' * len(section)}\n" in text.out
+        for name, forms in rows.items():
+            assert f"\n  {name}: {forms['sympy']}\n" in text.out
+            assert f"\n  {name}: {forms['latex']}\n" in latex
+    assert (
+        d["results"]["Periodic gait"]["T2 (eqn_T2)"]["sympy"] == "T*(f_bw - f_fw)/(2*(f_bw + f_fw))"
+    )
+    counts = ", ".join(f"{n} {s}" for s, n in d["register_counts"].items())
+    assert f"\n{counts}\n" in text.out
+    assert sum(d["register_counts"].values()) == len(d["register"])
+    assert {e["label"] for e in d["register"]} >= {"eqn_T2", "eqn_bound_final_v"}
+    assert f"\n{len(d['extensions'])} extensions" in text.out
+    # progress: one line a step on stderr, the register and the extensions last
+    lines = cap.err.splitlines()
+    n = len(lines)
+    assert n >= 3 and all(ln.startswith(f"wormsym derive: [{k}/{n}] ") for k, ln in
+                          enumerate(lines, 1))  # fmt: skip
+    assert lines[-2].endswith("the equation register (printed vs derived)")

@@ -61,6 +61,12 @@ CASES: dict[str, tuple[list[str], bool]] = {
     ),
     "models": (["models"], False),
     "models_schema": (["models", "--schema"], True),
+    "models_json": (["models", "--json"], True),
+    "models_show_inchworm": (["models", "--show", "inchworm"], False),
+    "export_model_inchworm_json": (
+        ["export-model", "--model", "inchworm", "--mjcf", "inchworm.xml", "--json"],
+        True,
+    ),
     "optimize_energy_json": (
         ["optimize", "--problem", "energy", *PAPER, "--L", "45", "--fast", "--quiet", "--json"],
         True,
@@ -109,8 +115,9 @@ def _check(name: str, got: str) -> None:
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_verb_output_matches_the_record(name, capsys):
+def test_verb_output_matches_the_record(name, capsys, tmp_path, monkeypatch):
     argv, is_json = CASES[name]
+    monkeypatch.chdir(tmp_path)  # a verb that writes a file writes it here (relative paths)
     assert main(argv) == 0
     _check(name, _normal(capsys.readouterr().out, is_json))
 
@@ -134,3 +141,26 @@ def test_derive_output_matches_the_record(capsys):
     """``derive``: every derived result and the register, as text."""
     assert main(["derive"]) == 0
     _check("derive", capsys.readouterr().out)
+
+
+@pytest.mark.slow
+def test_export_json_output_matches_the_record(tmp_path, monkeypatch, capsys):
+    """``export --lang json --json``: the files written, as data (relative paths)."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["export", "--lang", "json", "--out", "out", "--json", "--quiet"]) == 0
+    _check("export_json", _normal(capsys.readouterr().out, True))
+
+
+@pytest.mark.slow
+def test_derive_json_output_matches_the_record(capsys):
+    """``derive --json``: every derived result (SymPy and LaTeX text) and the register."""
+    assert main(["derive", "--json", "--quiet"]) == 0
+    _check("derive_json", _normal(capsys.readouterr().out, True))
+
+
+@pytest.mark.slow
+def test_reproduce_json_output_matches_the_record(tmp_path, monkeypatch, capsys):
+    """``reproduce --json``: the files written and the results table (relative paths)."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["reproduce", "--out", "out", "--json"]) == 0
+    _check("reproduce_json", _normal(capsys.readouterr().out, True))

@@ -1,7 +1,6 @@
 """``wormsym derive``'s report: every derivation step, and its progress lines."""
 
-import io
-import sys
+import json
 
 from wormsym.app import cli, report
 
@@ -9,12 +8,12 @@ from wormsym.app import cli, report
 def test_derivation_report_names_each_step():
     seen = []
     text = report.derivation_report(progress=seen.append)
-    n = len(report.STEPS)
-    assert seen[:n] == [f"[{k}/{n}] {what}" for k, (what, _) in enumerate(report.STEPS, 1)]
-    assert seen[n:] == [
+    steps = [what for what, _ in report.STEPS] + [
         "the equation register (printed vs derived)",
         "extensions (beyond the paper)",
     ]
+    n = len(steps)
+    assert seen == [f"[{k}/{n}] {what}" for k, what in enumerate(steps, 1)]
     for section, _ in report.derived_results():
         assert section in text
     assert "Extensions (beyond the paper" in text
@@ -22,21 +21,30 @@ def test_derivation_report_names_each_step():
         assert f"  {label}: " in text
 
 
-class _Tty(io.StringIO):
-    def isatty(self):
-        return True
-
-
-def test_derive_shows_progress_on_a_terminal_only(monkeypatch, capsys):
+def test_derive_shows_progress_on_stderr_unless_quiet(monkeypatch, capsys):
     def fake(latex=False, progress=None):
         if progress:
-            progress("[1/9] a step")
+            progress("[1/11] a step")
         return "the report"
 
     monkeypatch.setattr(report, "derivation_report", fake)
-    assert cli.main(["derive"]) == 0  # captured stdout is not a terminal: no progress
+    assert cli.main(["derive"]) == 0  # stdout a file or a pipe: progress all the same
+    out = capsys.readouterr()
+    assert out.out == "the report\n" and out.err == "wormsym derive: [1/11] a step\n"
+    assert cli.main(["derive", "--quiet"]) == 0
     out = capsys.readouterr()
     assert out.out == "the report\n" and out.err == ""
-    monkeypatch.setattr(sys, "stdout", _Tty())
-    assert cli.main(["derive"]) == 0
-    assert capsys.readouterr().err == "wormsym derive: [1/9] a step\n"
+
+
+def test_derive_json_has_progress_too_and_quiet_silences_it(monkeypatch, capsys):
+    def fake(progress=None):
+        if progress:
+            progress("[1/11] a step")
+        return {"results": {}, "register": [], "register_counts": {}, "extensions": []}
+
+    monkeypatch.setattr(report, "derivation_data", fake)
+    assert cli.main(["derive", "--json"]) == 0
+    out = capsys.readouterr()
+    assert json.loads(out.out) == fake() and out.err == "wormsym derive: [1/11] a step\n"
+    assert cli.main(["derive", "--json", "--quiet"]) == 0
+    assert capsys.readouterr().err == ""

@@ -557,12 +557,26 @@ def add_sweep_options(p: argparse.ArgumentParser) -> None:
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse, with usage errors as one line (exit 2) instead of the usage text."""
+    """argparse, with usage errors as one line (exit 2) instead of the usage text.
+
+    An unknown option is reported by the verb it was given to (``wormsym simulate: error:
+    unrecognized arguments: --x``), not by the top-level parser that collects it.
+    """
 
     def error(self, message: str) -> typing.NoReturn:
         """Report a usage error as one line and exit 2."""
         message = " ".join(message.split())
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+    def parse_args(self, args=None, namespace=None):  # noqa: D102
+        ns, extra = self.parse_known_args(args, namespace)
+        if extra:
+            parser: argparse.ArgumentParser = self
+            for a in self._actions:
+                if isinstance(a, argparse._SubParsersAction):
+                    parser = a.choices.get(getattr(ns, a.dest, None), self)
+            parser.error(f"unrecognized arguments: {' '.join(extra)}")
+        return ns
 
 
 class _Help(argparse.HelpFormatter):
