@@ -88,7 +88,8 @@ def _subparsers(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentP
 
 
 def _options(parser: argparse.ArgumentParser) -> set[str]:
-    return {o for a in parser._actions for o in a.option_strings}
+    """The options a page may show: not the hidden ones (a removed flag, ``--method``)."""
+    return {o for a in parser._actions if a.help != argparse.SUPPRESS for o in a.option_strings}
 
 
 COMMAND = re.compile(r"^(?:\$ )?(?:\S*/)?wormsym (--[\w-]+|[a-z][\w-]*)(.*)$")
@@ -294,6 +295,8 @@ def test_the_checks_can_fail():
     assert tracker_words(text) == ["issue"]
     good = "`wormsym/model/crawlers/*.toml`, `wormsym sweep evaluate --L 1:2:1 --workers 2`"
     assert missing_paths(good) == [] and unknown_commands(good) == []
+    removed = "`wormsym simulate --model inchworm --method ivp`"  # replaced by --route
+    assert unknown_commands(removed) == [f"{removed[1:-1]} (unknown: --method)"]
 
 
 # -- the guides: what they copy is the original, and the book lists them ---------------
