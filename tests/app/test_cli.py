@@ -928,6 +928,15 @@ def test_export_progress_is_one_line_a_step_and_quiet_silences_it(tmp_path, caps
     assert main(["export", "--lang", "c", "--out", str(out), "--json", "--quiet"]) == 0
     cap = capsys.readouterr()
     assert json.loads(cap.out) == {"lang": "c", "out": str(out), "files": [str(out / "f.txt")]}
+    # an error while writing: the steps so far, then the one error line (exit 2)
+    (out / "f.txt").chmod(0o444)
+    assert main(["export", "--lang", "c", "--out", str(out)]) == 2
+    cap = capsys.readouterr()
+    *steps, error = cap.err.splitlines()
+    assert cap.out == "" and len(steps) == 5 and all(" [" in s for s in steps)
+    assert error.startswith("wormsym export: error: --out ") and "read-only" in error
+    assert main(["export", "--lang", "c", "--out", str(out), "--quiet"]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
 
 
 def test_export_model_json(tmp_path, monkeypatch, capsys):

@@ -151,7 +151,7 @@ def test_export_never_writes_outside_out_and_keeps_old_outputs(
     out, outside = tmp_path / "out", tmp_path / "outside"
     outside.mkdir()
     (outside / "victim.h").write_text("precious")
-    assert main(["export", "--lang", "c", "--out", str(out)]) == 0
+    assert main(["export", "--lang", "c", "--out", str(out), "--quiet"]) == 0
     capsys.readouterr()
     (out / "wormsym.c").write_text("old c output")  # the old outputs, to be kept
     (out / "notes.txt").write_text("unrelated")
@@ -159,7 +159,7 @@ def test_export_never_writes_outside_out_and_keeps_old_outputs(
         (out / "wormsym.h").unlink()
     plant(out, outside)
     before = _snapshot(out, outside)
-    assert main(["export", "--lang", "c", "--out", str(out)]) == 2
+    assert main(["export", "--lang", "c", "--out", str(out), "--quiet"]) == 2
     captured = capsys.readouterr()
     assert captured.out == "" and captured.err.count("\n") == 1, captured.err
     assert captured.err.startswith("wormsym export: error: --out ") and needle in captured.err
@@ -174,7 +174,7 @@ def test_a_link_within_out_is_replaced_not_followed(tmp_path, capsys, monkeypatc
     out.mkdir()
     (out / "mine.json").write_text("mine")
     (out / "wormsym_formulas.json").symlink_to("mine.json")
-    assert main(["export", "--lang", "json", "--out", str(out)]) == 0
+    assert main(["export", "--lang", "json", "--out", str(out), "--quiet"]) == 0
     target = out / "wormsym_formulas.json"
     assert not target.is_symlink() and target.read_text() == "{}"
     assert (out / "mine.json").read_text() == "mine"

@@ -344,9 +344,10 @@ def write_export(
         if progress:
             progress(f"[{k}/{n}] {text}")
 
-    run_derivations(progress, n)
-    step(n - 2, "the catalogue of formulas")
-    catalog()
+    if progress:  # the steps one by one; without progress ``sources`` runs them (cached)
+        run_derivations(progress, n)
+        step(n - 2, "the catalogue of formulas")
+        catalog()
     step(n - 1, f"printing the formulas as {lang}")
     files = sources(lang, status=register_status)
     step(n, f"writing {len(files)} file{'s' * (len(files) != 1)} into {out}")
