@@ -30,4 +30,15 @@ parts:
   - caption: Reference
     chapters:
       - file: book/cite
-      - file: book/api
+      - file: book/api/index
+        sections:
+          - file: book/api/model
+          - file: book/api/simulate
+          - file: book/api/derive
+          - file: book/api/numeric
+          - file: book/api/export
+          - file: book/api/design
+          - file: book/api/paper
+          - file: book/api/optimize
+          - file: book/api/peers
+          - file: book/api/app

@@ -411,6 +411,45 @@ def test_every_toc_chapter_is_checked():
         assert f"derivations/{c.stem}" in toc, c.name
 
 
+#: API page of each package directory (``wormsym/<dir>``); root modules are named here
+API_PAGES = {"design": "design", "__init__": None, "__main__": None}
+
+
+def test_every_public_module_is_on_its_layers_api_page():
+    """Each module of ``wormsym`` is documented once, on the API page of its layer."""
+    pages = {
+        p.stem: set(re.findall(r"^\.\. automodule:: (\S+)$", p.read_text(), re.M))
+        for p in (ROOT / "book" / "api").glob("*.md")
+        if p.stem != "index"
+    }
+    index = (ROOT / "book" / "api" / "index.md").read_text()
+    toc = (ROOT / "book" / "_toc.yml").read_text()
+    for stem in pages:
+        assert f"{{doc}}`{stem}`" in index, f"book/api/index.md does not link {stem}"
+        assert f"- file: book/api/{stem}\n" in toc, f"book/api/{stem}.md is not in the toc"
+    seen: dict[str, str] = {}
+    for page, mods in pages.items():
+        for m in mods:
+            assert m not in seen, f"{m} is on two API pages: {seen[m]} and {page}"
+            seen[m] = page
+    for path in sorted((ROOT / "wormsym").rglob("*.py")):
+        rel = path.relative_to(ROOT / "wormsym").with_suffix("")
+        if rel.parts[0] in API_PAGES:  # a root module
+            page = API_PAGES[rel.parts[0]]
+            if page is None:
+                continue
+        else:
+            page = rel.parts[0]
+        parts = ["wormsym", *rel.parts]
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        if any(x.startswith("_") for x in parts):
+            continue
+        name = ".".join(parts)
+        assert name in seen, f"{name} is on no API page (book/api/{page}.md)"
+        assert seen[name] == page, f"{name} is on book/api/{seen[name]}.md, not {page}.md"
+
+
 # -- LICENSE, CITATION.cff, the version ------------------------------------------------
 
 _PERSON = {"type": "object", "anyOf": [{"required": ["family-names"]}, {"required": ["name"]}]}

@@ -382,6 +382,7 @@ CROSS_CUTTING = {
     "test_book.py": "the built book: every chapter, page and figure",
     "test_api_properties.py": "properties of the public API across modules",
     "app/test_cli_properties.py": "properties of every CLI command (wormsym.app.cli)",
+    "app/test_cli_golden.py": "every verb's output at fixed inputs against its record",
     "test_readme.py": "README.md and book/guide/ name what exists; the examples are real",
 }
 

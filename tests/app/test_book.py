@@ -128,7 +128,7 @@ def test_notebook_sources_are_the_toc_documents_with_a_jupytext_header():
     got = notebook_sources()
     assert got == want
     assert ROOT / "derivations" / "10-optimality.md" in got
-    assert ROOT / "book" / "api.md" not in got  # a plain page: nothing to execute
+    assert ROOT / "book" / "api" / "index.md" not in got  # a plain page: nothing to execute
 
 
 def _fake_report_root(tmp_path):

@@ -400,6 +400,7 @@ def _stderr(msg: str) -> None:
     print(f"wormsym book: {msg}", file=sys.stderr, flush=True)
 
 
+#: the nbconvert template of the standalone report (offline MathJax, no require.js)
 REPORT_TEMPLATE = Path(__file__).resolve().parent / "templates" / "report.html.j2"
 # what the report's MathJax needs: the component, its fonts, the TeX packages it autoloads
 MATHJAX_FILES = ("tex-chtml.js", "output/chtml", "input/tex/extensions")

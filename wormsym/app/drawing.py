@@ -29,9 +29,11 @@ if TYPE_CHECKING:
     from wormsym.app.motion import Motion
 
 UNITS = "all quantities in nondimensional units (those of the model: masses, forces, times)"
-#: animation: frames per second, frames per period and the frame budget
+#: animation: frames per second
 FPS = 15
+#: animation: frames drawn per period of the motion
 FRAMES_PER_PERIOD = 40
+#: animation: the frame budget of one animation
 MAX_FRAMES = 100
 #: the JavaScript player's button icons (matplotlib's template loads them from a CDN)
 ICONS = {

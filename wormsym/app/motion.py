@@ -14,7 +14,7 @@ own pieces of motion; nothing is recomputed. No matplotlib here (see
 Output files (:func:`check_output`, :func:`write_atomic`): the suffix picks the format,
 the parent folder must exist, and an existing path must be a regular file; a symbolic
 link is refused (never written through). A file is written to a temporary file in the
-same folder and moved into place with :func:`os.replace`, so a reader never sees half a
+same folder and moved into place with ``os.replace``, so a reader never sees half a
 file.
 """
 

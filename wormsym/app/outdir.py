@@ -32,7 +32,7 @@ TEMP_PREFIX = ".wormsym-tmp-"
 
 
 def output_folder(out: str | os.PathLike[str], parents: bool = False, what: str = "--out") -> Path:
-    """Check ``out`` as an output folder and create it; return it as a :class:`Path`.
+    """Check ``out`` as an output folder and create it; return it as a :class:`pathlib.Path`.
 
     Parameters
     ----------

@@ -24,6 +24,7 @@ MODE_COLORS = {
     None: "#7f7f7f",
 }
 FIGSIZE = (6.4, 4.2)
+#: the resolution of raster figures, dots per inch
 DPI = 100
 #: the widest figure (inches, at :data:`DPI`): the book's text column is about 700 px
 MAX_WIDTH = 7.2

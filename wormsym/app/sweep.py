@@ -13,7 +13,7 @@ input or ``status``/``error`` is prefixed with the verb, ``optimize_status``), `
 sweep.
 
 The table (``.csv``, or ``.parquet`` with pyarrow) is rewritten atomically (a temporary
-file beside it, then :func:`os.replace`) after each batch, in the order of the grid; rows
+file beside it, then ``os.replace``) after each batch, in the order of the grid; rows
 are keyed by their inputs, so a rerun skips the points already there (an interrupted sweep
 resumes to the same table), and the serial run, local processes and Dask write the same
 rows. A process that dies takes no row with it: with local processes, the points lost with
@@ -83,7 +83,7 @@ STATUS, ERROR = "status", "error"
 RANGE_RTOL = Fraction(1, 10**9)
 #: seconds at most between two writes of the table while points complete
 MAX_UNSAVED = 30.0
-#: at most this many points in a grid (a typo such as 0:1e6:1e-3 is refused before any work)
+#: at most this many points in a grid (a typo such as ``0:1e6:1e-3`` is refused before any work)
 MAX_POINTS = 10_000_000
 
 
@@ -153,7 +153,7 @@ class Point:
 
     @property
     def key(self) -> tuple[str, ...]:
-        """The inputs, canonical: numbers as the nearest double (:func:`input_key`)."""
+        """The inputs in canonical form (numbers as the nearest double, :func:`input_key`)."""
         return tuple(input_key(k, v) for k, v in self.inputs)
 
 

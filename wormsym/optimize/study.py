@@ -1,6 +1,6 @@
 """Data of the chapter "How good is the paper's gait?" (no logic in the notebook).
 
-:func:`sweep` runs :func:`wormsym.optimize.optimize` over a list of points and returns one
+:func:`sweep` runs :func:`wormsym.optimize.core.optimize` over a list of points and returns one
 row per point; :func:`gait_trace` simulates one period of a gait; :func:`read_gaps` and
 :func:`bench_table` read the benches' tables. The figures are drawn in the app layer
 (``wormsym.app.plots.figure_gaits``, ``figure_sweep``, ``figure_gaps``).
@@ -37,7 +37,7 @@ class Row:
 
     @property
     def value(self) -> float:
-        """The best gait found: its measured value (nan if none)."""
+        """The measured value of the best gait found (nan if none)."""
         return self.result.value if self.result else float("nan")
 
     @property

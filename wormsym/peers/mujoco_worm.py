@@ -33,6 +33,7 @@ import numpy as np
 
 __all__ = [
     "DEFAULT",
+    "EXPORT_NOTE",
     "TIGHT",
     "MujocoRun",
     "Reference",

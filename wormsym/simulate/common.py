@@ -4,7 +4,7 @@
 and its excursion extrema (``X``, ``V``, ``E_k``, ``period_error``), for both routes.
 
 The friction law itself (static band, kinetic forces) is written once per route:
-:func:`wormsym.simulate.chain._block_track` (exact) and
+``wormsym.simulate.chain._block_track`` (exact) and
 :func:`wormsym.simulate.ivp.integrate_chain` (ODE).
 """
 
