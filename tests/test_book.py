@@ -125,41 +125,67 @@ def test_book_outputs_exist(built):
     assert report.stat().st_size > 100_000  # the executed report embeds its figures
 
 
-@pytest.mark.slow
-def test_every_page_in_the_browser(server, browser):
+#: the widths every page is read at (the first is the browser's own window)
+WIDTHS = (1280, 800)
+
+_PAGE_JS = {
+    "untypeset": "return Array.from(document.querySelectorAll('.math')).filter("
+    "e => !e.querySelector('mjx-container')).map(e => e.textContent.slice(0, 60))",
+    "body": "const c = document.querySelector('main') || document.body;"
+    "const k = c.cloneNode(true); k.querySelectorAll('pre, code, mjx-container, "
+    "script, style, .highlight').forEach(e => e.remove()); return k.innerText",
+    "broken": "return Array.from(document.images).filter(i => !(i.complete && "
+    "i.naturalWidth > 0)).map(i => i.src)",
+    "remote": "return performance.getEntriesByType('resource').map(e => e.name)"
+    ".filter(u => !u.startsWith(location.origin) && !/^(data|blob):/.test(u))",
+}
+
+
+@pytest.fixture(scope="module")
+def walk(server, browser):
+    """Every built page loaded once per width in :data:`WIDTHS`, with what each check
+    reads from it: ``{(width, page): {"page": {...}, "errors": [...], "overflow": [...],
+    "reader": {...}}}``. One walk serves the page, fit and reader checks below (a walk of
+    every page takes about 25 s)."""
     base, html = server
     names = pages(html)
+    out = {}
+    try:
+        for width in WIDTHS:
+            browser.set_window_size(width, 900)
+            for name in names:
+                _load(browser, f"{base}/{name}")
+                out[width, name] = {
+                    "page": {k: browser.execute_script(js) for k, js in _PAGE_JS.items()},
+                    "errors": [  # Chromium may ask for /favicon.ico on its own
+                        e
+                        for e in browser.get_log("browser")
+                        if e["level"] == "SEVERE"
+                        and not e["message"].split()[0].endswith("/favicon.ico")
+                    ],
+                    "overflow": browser.execute_script(_OVERFLOW_JS),
+                    "reader": browser.execute_script(_READER_JS),
+                }
+    finally:
+        browser.set_window_size(1280, 900)
+    return names, out
+
+
+@pytest.mark.slow
+def test_every_page_in_the_browser(server, browser, walk):
+    """Every page at every width: typeset math, no raw TeX in the prose, every image
+    loaded, no resource from another origin, no console error."""
+    base, _ = server
+    names, seen = walk
     assert len(names) >= 14
-    for name in names:
-        _load(browser, f"{base}/{name}")
-        untypeset = browser.execute_script(
-            "return Array.from(document.querySelectorAll('.math')).filter("
-            "e => !e.querySelector('mjx-container')).map(e => e.textContent.slice(0, 60))"
-        )
-        assert untypeset == [], (name, untypeset[:3])
-        body = browser.execute_script(
-            "const c = document.querySelector('main') || document.body;"
-            "const k = c.cloneNode(true); k.querySelectorAll('pre, code, mjx-container, "
-            "script, style, .highlight').forEach(e => e.remove()); return k.innerText"
-        )
+    for (width, name), rec in seen.items():
+        page = rec["page"]
+        assert page["untypeset"] == [], (width, name, page["untypeset"][:3])
         for raw in ("\\frac", "\\left", "\\begin{", "$$"):
-            assert raw not in body, (name, raw)
-        broken = browser.execute_script(
-            "return Array.from(document.images).filter(i => !(i.complete && "
-            "i.naturalWidth > 0)).map(i => i.src)"
-        )
-        assert broken == [], (name, broken)
-        remote = browser.execute_script(
-            "return performance.getEntriesByType('resource').map(e => e.name)"
-            ".filter(u => !u.startsWith(location.origin) && !/^(data|blob):/.test(u))"
-        )
-        assert remote == [], (name, remote)
-        errors = [  # Chromium may ask for /favicon.ico on its own (no page names it)
-            e
-            for e in browser.get_log("browser")
-            if e["level"] == "SEVERE" and not e["message"].split()[0].endswith("/favicon.ico")
-        ]
-        assert errors == [], (name, errors)
+            assert raw not in page["body"], (width, name, raw)
+        assert page["broken"] == [], (width, name, page["broken"])
+        assert page["remote"] == [], (width, name, page["remote"])
+        assert rec["errors"] == [], (width, name, rec["errors"])
     browser.get(f"{base}/index.html")
     shots = ROOT / "_build" / "screenshots"
     shots.mkdir(parents=True, exist_ok=True)
@@ -194,21 +220,12 @@ return out;
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("width", [1280, 800])
-def test_formulas_and_tables_fit(server, browser, width):
+@pytest.mark.parametrize("width", WIDTHS)
+def test_formulas_and_tables_fit(walk, width):
     """Every typeset formula and every table fits the text column (and its table cell)."""
-    base, html = server
-    browser.set_window_size(width, 900)
-    try:
-        bad = {}
-        for name in pages(html):
-            _load(browser, f"{base}/{name}")
-            over = browser.execute_script(_OVERFLOW_JS)
-            if over:
-                bad[name] = over[:4]
-        assert bad == {}, bad
-    finally:
-        browser.set_window_size(1280, 900)
+    names, seen = walk
+    bad = {n: seen[width, n]["overflow"][:4] for n in names if seen[width, n]["overflow"]}
+    assert bad == {}, bad
 
 
 @pytest.mark.slow
@@ -806,26 +823,20 @@ return out;
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("width", [1280, 800])
-def test_readers_check(server, browser, width):
+@pytest.mark.parametrize("width", WIDTHS)
+def test_readers_check(walk, width):
     """Every built page at ``width`` px, as a reader sees it: no raw TeX in the prose,
     no Python literal (``True``, ``None``, a float of more than 10 significant digits) in
     a table cell, no table or cell whose content overflows its box (a table inside a
     scrolling container is allowed), no image shown below 60 % of its natural width, and
     no "issue" or "TODO" anywhere in the visible text."""
-    base, html = server
-    browser.set_window_size(width, 900)
-    try:
-        bad = {}
-        for name in pages(html):
-            _load(browser, f"{base}/{name}")
-            found = browser.execute_script(_READER_JS)
-            found = {k: v[:4] for k, v in found.items() if v}
-            if found:
-                bad[name] = found
-        assert bad == {}, bad
-    finally:
-        browser.set_window_size(1280, 900)
+    names, seen = walk
+    bad = {}
+    for name in names:
+        found = {k: v[:4] for k, v in seen[width, name]["reader"].items() if v}
+        if found:
+            bad[name] = found
+    assert bad == {}, bad
 
 
 _DEFECTS = """<!DOCTYPE html><html><body><main><article class="bd-article" style="width:600px">
