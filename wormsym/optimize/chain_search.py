@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wormsym.model.force import PiecewiseConstant
+from wormsym.optimize.necessary import not_applicable
 from wormsym.optimize.slsqp import (
     Layout,
     LocalProblem,
@@ -422,6 +423,9 @@ class CrawlerOptimum:
                 "period, Newton polish (floats); re-simulated exactly (rational arithmetic) over "
                 f"{self.run.periods} periods"
             ),
+            "necessary_conditions": not_applicable(
+                "the first-order check covers the two-block worm only (not --model)"
+            ).as_json(),
             "seconds": self.seconds,
         }
 

@@ -245,9 +245,10 @@ def show(ns: argparse.Namespace, res) -> None:
         else:
             print(f"best gait found, within {100 * res.gap:.3g} % of a proved bound")
         for k, v in out.items():
-            if k == "actuators" or (k == "bound_reason" and v is None):
+            if k in ("actuators", "necessary_conditions") or (k == "bound_reason" and v is None):
                 continue
             print(f"{k:20s} {show_value(v)}")
+        print(f"necessary conditions: not checked ({out['necessary_conditions']['reason']})")
         T = out["T"]
         for a in out["actuators"]:
             print(
@@ -259,9 +260,11 @@ def show(ns: argparse.Namespace, res) -> None:
         return
     print(res.words)
     for k, v in out.items():
-        if k == "segments" or (k == "paper_class_reason" and v is None):
+        if k in ("segments", "necessary_conditions") or (k == "paper_class_reason" and v is None):
             continue
         print(f"{k:20s} {show_value(v)}")
+    if res.necessary is not None:
+        print(res.necessary.words)
     print("force over one period ([duration, force]):")
     p = res.problem
     for d, f in out["segments"]:

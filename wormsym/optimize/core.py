@@ -27,7 +27,8 @@ import numpy as np
 from scipy.optimize import brentq
 
 from wormsym.model.params import ParameterError
-from wormsym.optimize import bounds
+from wormsym.optimize import bounds, necessary
+from wormsym.optimize.necessary import NecessaryConditions
 from wormsym.optimize.problem import Gait, Problem, admissible, measure, verify
 from wormsym.optimize.relay import relay
 
@@ -574,6 +575,8 @@ class OptimizeResult:
         How the gait and the bound were obtained.
     seconds : float
         Wall time.
+    necessary : NecessaryConditions or None
+        The first-order check of the gait (:mod:`wormsym.optimize.necessary`).
     """
 
     problem: Problem
@@ -586,6 +589,7 @@ class OptimizeResult:
     paper_class_reason: str | None
     method: str
     seconds: float
+    necessary: NecessaryConditions | None = None
 
     def as_json(self) -> dict:
         """The keys of ``wormsym optimize --json``."""
@@ -610,6 +614,7 @@ class OptimizeResult:
             "paper_class_reason": self.paper_class_reason,
             "source": g.source,
             "method": self.method,
+            "necessary_conditions": None if self.necessary is None else self.necessary.as_json(),
             "seconds": self.seconds,
         }
 
@@ -781,15 +786,9 @@ def optimize(
         else "bound: min(layer-cake V_B(L), whole-swing V_S(L, T), period bound V_T) "
         "(wormsym.optimize.bounds)"
     )
+    # the first-order check in the search's units (d value / d L scaled back)
+    nc = necessary.check(best, sp).scaled(sc.value(prob, 1.0) / (sc.b * sc.a * sc.a))
     return OptimizeResult(
-        prob,
-        g,
-        value,
-        bound,
-        gap,
-        status,
-        pc,
-        reason,
-        "; ".join(method),
-        time.perf_counter() - t0,
-    )
+        prob, g, value, bound, gap, status, pc, reason, "; ".join(method),
+        time.perf_counter() - t0, nc,
+    )  # fmt: skip

@@ -46,14 +46,22 @@ pass.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from wormsym.optimize.problem import Gait, Problem, measure
 from wormsym.optimize.search import lean_period
 
-__all__ = ["NecessaryConditions", "STEP", "TOL", "KINK_TOL", "check", "perturbed"]
+__all__ = [
+    "NecessaryConditions",
+    "STEP",
+    "TOL",
+    "KINK_TOL",
+    "check",
+    "not_applicable",
+    "perturbed",
+]
 
 #: finite-difference step, relative to the variable's unit
 STEP = 1e-6
@@ -100,11 +108,12 @@ class NecessaryConditions:
 
     def as_json(self) -> dict:
         """The ``necessary_conditions`` object of ``wormsym optimize --json``."""
-        return {
+        v, m = self.max_violation, self.excursion_multiplier
+        return {  # the figures to the digits the finite differences support
             "checked": self.checked,
             "holds": self.holds,
-            "max_violation": self.max_violation,
-            "excursion_multiplier": self.excursion_multiplier,
+            "max_violation": None if v is None else float(f"{v:.2g}"),
+            "excursion_multiplier": None if m is None else float(f"{m:.6g}"),
             "segments": self.segments,
             "variables": self.variables,
             "step": STEP,
@@ -112,6 +121,15 @@ class NecessaryConditions:
             "method": self.method,
             "reason": self.reason,
         }
+
+    def scaled(self, per_L: float) -> NecessaryConditions:
+        """The same check with ``excursion_multiplier`` multiplied by ``per_L``.
+
+        The check is run in the search's units (:class:`wormsym.optimize.core.Scale`); every
+        residual is dimensionless, the multiplier ``d value / d L`` is not.
+        """
+        m = self.excursion_multiplier
+        return replace(self, excursion_multiplier=None if m is None else m * per_L)
 
     @property
     def words(self) -> str:
@@ -129,6 +147,11 @@ METHOD = (
     "first-order KKT of the arc-by-arc parametrisation (forces, free durations, start "
     "velocities; event-anchored durations), central differences, NNLS multipliers"
 )
+
+
+def not_applicable(reason: str, segments: int = 0) -> NecessaryConditions:
+    """A check that does not apply, with its ``reason`` (never a silent pass)."""
+    return NecessaryConditions(False, None, None, None, segments, 0, METHOD, reason)
 
 
 @dataclass(frozen=True)
@@ -242,7 +265,7 @@ def check(gait: Gait, prob: Problem) -> NecessaryConditions:
     N = len(gait.segments)
 
     def refuse(reason: str, nv: int = 0) -> NecessaryConditions:
-        return NecessaryConditions(False, None, None, None, N, nv, METHOD, reason)
+        return replace(not_applicable(reason, N), variables=nv)
 
     st = _structure(gait, prob)
     # the variables: (kind, index, unit, bound side: +1 upper, -1 lower, 0 free)
@@ -352,6 +375,8 @@ def check(gait: Gait, prob: Problem) -> NecessaryConditions:
     exc_mult = float(sum(mult[n_eq : n_eq + len(pairs)]))  # d value / d L
     if prob.problem == "energy":
         exc_mult = -exc_mult  # the objective was -P_u
+    if abs(exc_mult) * prob.L <= TOL * scale_v:  # an elasticity below the tolerance: 0
+        exc_mult = 0.0
     holds = viol <= TOL
     reason = None if holds else f"no multipliers fit: scaled residual {viol:.3g} > {TOL:g}"
     return NecessaryConditions(
