@@ -86,8 +86,9 @@ SYMPY_FREE = (
     "wormsym.model.crawler",
     "wormsym.model.waves",
 )
-#: the one symbolic module inside a SymPy-free layer (the optimiser's closed forms)
-SYMPY_ALLOWED = ("wormsym.optimize.symbolic",)
+#: the symbolic modules inside a SymPy-free layer (the optimiser's closed forms and
+#: Pontryagin's conditions)
+SYMPY_ALLOWED = ("wormsym.optimize.symbolic", "wormsym.optimize.pontryagin")
 #: the symbolic layers: no plotting
 NO_MATPLOTLIB = ("model", "derive", "paper", "export")
 

@@ -303,7 +303,7 @@ def lobe_jacobian() -> sp.Matrix:
 
     lc = sy.lobe_closed_form()
     outs = sp.Matrix([lc.t1, lc.t3, lc.u_out, lc.e, lc.area])
-    return outs.jacobian([sy.u0_, sy.s_h, sy.tc_, sy.F, sy.c]).applyfunc(sp.factor)
+    return outs.jacobian([sy.u0_, sy.s_h, sy.tc_, sy.F, sy.c])
 
 
 def switching_gradient(result, breaks, c_d: float = 0.0) -> list[float]:
