@@ -55,8 +55,10 @@ def test_singular_arcs_edges_and_the_boundary():
     assert ba.order == 2 and ba.derivatives == (pm.w2 - pm.w1, 2 * pm.f)
     assert ba.control == 0 and ba.p3_rate == pm.nu
     arcs = pm.lobe_order()
-    assert [a[1] for a in arcs] == ["(+1, +1)", "event", "(0, +1)", "(+1, +1)",
-                                    "(+1, +1), boundary"]  # fmt: skip
+    assert [a[1] for a in arcs] == ["(1, 1)", "event", "(0, 1)", "(1, 1)", "(1, 1)"]
+    assert arcs[0][2] == (p2 - p1 >= 0) and arcs[0][3] == -2 * p3
+    assert arcs[2][2] == ec["condition"] and arcs[2][3] == -p3 - sp.Rational(1, 2)
+    assert arcs[4][2] == sp.Eq(pm.f, 0) and arcs[4][3] == pm.nu
 
 
 @pytest.mark.slow

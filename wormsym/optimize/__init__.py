@@ -5,8 +5,11 @@
 valid for every admissible ``T``-periodic force ``|f| <= f_u``; its ``status`` is
 ``"optimal"`` only where the gap between them is closed, else ``"best_found"``. The bounds
 are in :mod:`wormsym.optimize.bounds`, proved in its docstring and in the book chapter
-"How good is the paper's gait?". The numeric modules import no SymPy; the closed forms are
-derived in :mod:`wormsym.optimize.symbolic`.
+"How good is the paper's gait?". The returned gait's first-order necessary conditions (KKT
+of its arc parametrisation, ``OptimizeResult.necessary``) are checked by
+:mod:`wormsym.optimize.necessary`. The numeric modules import no SymPy; the closed forms are
+derived in :mod:`wormsym.optimize.symbolic` and Pontryagin's conditions, mode by mode, in
+:mod:`wormsym.optimize.pontryagin`.
 """
 
 from __future__ import annotations

@@ -242,10 +242,11 @@ def boundary_arc() -> BoundaryArc:
     return BoundaryArc(order, (S1, S2), ctrl, -sp.diff(H_nu, d))
 
 
-def lobe_order() -> list[tuple[str, str, str]]:
+def lobe_order() -> list[tuple[str, str, sp.Basic, sp.Basic]]:
     """The arcs of a positive lobe and what each needs (speed problem, ``p0 = 1``).
 
-    ``[(arc, mode, condition)]``, from :func:`switching_rates`, :func:`stop_jump`,
+    ``[(arc, mode, condition, rate)]``: the condition on the costates and the rate of the
+    quantity it constrains, from :func:`switching_rates`, :func:`stop_jump`,
     :func:`edge_corner` and :func:`boundary_arc`. Between two contacts ``p3`` is constant;
     block 2 slides forward on the whole lobe, so ``p2`` is *one* affine function over arcs
     1-3 (slope ``-(1/2 + p3)`` in both modes it crosses). ``sigma`` is affine on each
@@ -254,17 +255,16 @@ def lobe_order() -> list[tuple[str, str, str]]:
     and 3 are not linked through the hold: the conditions below are consistent with the
     lobe, they do not force it.
     """
-    rate_pp = switching_rates()[(1, 1)][1]
-    hold = mode_conditions((0, 1))
+    sigma, rate_pp = (x.subs(p0, 1) for x in switching_rates()[(1, 1)])
+    hold = mode_conditions((0, 1)).costate[p2].subs(p0, 1)
+    ba = boundary_arc()
     return [
-        ("1: f = +f_u until block 1 stops", "(+1, +1)", f"sigma >= 0, sigma' = {rate_pp}"),
-        ("stop of block 1", "event", f"p1 = {stop_jump(0)} just before"),
-        ("2: hold f = f_bw", "(0, +1)", f"corner: {edge_corner()['condition']}, "
-         f"p2' = {hold.costate[p2]}"),
-        ("3: f = -f_u until v = 0", "(+1, +1)", f"sigma <= 0, sigma' = {rate_pp}"),
-        ("4: coast f = 0 on d = min d + L", "(+1, +1), boundary",
-         f"f = {boundary_arc().control}, p3' = {boundary_arc().p3_rate}"),
-    ]  # fmt: skip
+        ("1: +f_u to the stop", "(1, 1)", sigma >= 0, rate_pp),
+        ("stop of block 1", "event", sp.Eq(p1, stop_jump(0)), sp.Integer(0)),
+        ("2: hold at f_bw", "(0, 1)", edge_corner()["condition"], hold),
+        ("3: -f_u until v = 0", "(1, 1)", sigma <= 0, rate_pp),
+        ("4: coast on the bound", "(1, 1)", sp.Eq(f, ba.control), ba.p3_rate),
+    ]
 
 
 @cache
