@@ -36,7 +36,7 @@ value. It is a necessary condition only: it can refute, never prove, optimality.
 
 **Numerics.** Central differences with step ``STEP`` times the variable's unit, one-sided
 into the feasible side at a bound; the values are those of the event-to-event stepping
-:func:`wormsym.optimize.search.lean_period` (the exact simulator's rules, and the
+``wormsym.optimize.search.lean_period`` (the exact simulator's rules, and the
 nominal gait is checked against :func:`wormsym.optimize.problem.measure`). A variable whose
 one-sided differences disagree by more than ``KINK_TOL`` is a switching coincidence the
 check does not anchor: the check then reports ``checked: false`` with the reason, never a
