@@ -88,7 +88,7 @@ def test_fails_on_a_bang_level_off_its_bound():
     nc = necessary.check(measure(Gait(rg.segments, rg.state0, "relay"), prob), prob)
     assert nc.checked and nc.holds is False
     assert nc.max_violation > 100 * necessary.TOL
-    assert "no multipliers fit" in nc.reason
+    assert "no multipliers fit" in nc.reason and nc.excursion_multiplier is None
 
 
 def test_fails_on_a_hold_lowered_off_the_edge(speed20):

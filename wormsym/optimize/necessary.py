@@ -86,7 +86,8 @@ class NecessaryConditions:
     max_violation : float or None
         The largest scaled KKT residual.
     excursion_multiplier : float or None
-        ``d value / d L`` from the excursion multipliers (0 when ``E <= L`` is inactive).
+        ``d value / d L`` from the excursion multipliers (0 when ``E <= L`` is inactive;
+        None where the check does not apply or fails).
     segments : int
         Segments of the gait.
     variables : int
@@ -379,6 +380,8 @@ def check(gait: Gait, prob: Problem) -> NecessaryConditions:
         exc_mult = 0.0
     holds = viol <= TOL
     reason = None if holds else f"no multipliers fit: scaled residual {viol:.3g} > {TOL:g}"
-    return NecessaryConditions(
-        True, holds, viol, exc_mult if active else 0.0, N, len(var), METHOD, reason
-    )
+    if not holds:  # no multipliers: the best fit's would mean nothing
+        exc_mult = None
+    elif not active:
+        exc_mult = 0.0
+    return NecessaryConditions(True, holds, viol, exc_mult, N, len(var), METHOD, reason)
