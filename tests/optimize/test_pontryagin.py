@@ -128,3 +128,19 @@ def test_switching_integral_exact_in_one_mode():
     g = pm.switching_gradient(r, br, 0.5)
     # int_0^1 (2 - t) dt = 3/2, int_1^2 (2 - t) dt = 1/2
     assert np.allclose(g, [1.5, 0.5], rtol=1e-12)
+
+
+@pytest.mark.slow
+def test_equal_lobe_sensitivity_is_the_checks_multiplier():
+    """At ``E <= L``, ``L = 20`` the answer is two equal lobes: the closed-form ``dV/dL``
+    (envelope theorem) equals the multiplier the first-order check fits numerically."""
+    from wormsym.optimize import optimize
+
+    r = optimize("speed", L=20.0, excursion="at-most", fast=True, paper=False,
+                 T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0)  # fmt: skip
+    assert "[0.5, 0.5]" in r.gait.source
+    g = r.gait
+    closed = pm.equal_lobe_multiplier(g.segments, g.state0, g.strokes, 10.0, 0.1)
+    assert abs(closed - r.necessary.excursion_multiplier) <= 1e-5 * closed
+    with pytest.raises(ValueError):
+        pm.equal_lobe_multiplier(g.segments[1:], g.state0, g.strokes, 10.0, 0.1)

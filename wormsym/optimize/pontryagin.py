@@ -36,6 +36,9 @@ what follows from them:
   (:func:`wormsym.optimize.symbolic.lobe_closed_form`), and :func:`lobe_jacobian`, the
   lobe's closed form differentiated (the finite problem that
   :mod:`wormsym.optimize.necessary` checks numerically).
+* :func:`equal_lobe_sensitivity`: for ``2 m`` equal lobes (closed by ``u`` periodic, the
+  period and ``e = L``) the sensitivity ``dV/dL`` in closed form, the excursion multiplier
+  of the check where that gait is the answer (:func:`equal_lobe_multiplier` at a gait).
 * :func:`switching_gradient`: the adjoint gradient ``dJ/df_k = int_k sigma dt`` of
   ``J = X + c d(T)`` along a simulated motion, from the derived expressions (tests compare
   it with finite differences of the exact simulator).
@@ -71,6 +74,8 @@ __all__ = [
     "lobe_order",
     "force_levels",
     "lobe_jacobian",
+    "equal_lobe_sensitivity",
+    "equal_lobe_multiplier",
     "switching_gradient",
 ]
 
@@ -304,6 +309,51 @@ def lobe_jacobian() -> sp.Matrix:
     lc = sy.lobe_closed_form()
     outs = sp.Matrix([lc.t1, lc.t3, lc.u_out, lc.e, lc.area])
     return outs.jacobian([sy.u0_, sy.s_h, sy.tc_, sy.F, sy.c])
+
+
+@cache
+def equal_lobe_sensitivity() -> sp.Expr:
+    """``dV/dL`` along the gait of ``2 m`` equal lobes, in closed form (symbols ``m``, ``T``).
+
+    The lobe's parameters ``x = (u0, s, t_c)`` are fixed by three closure conditions,
+    ``g(x) = (u_out - u0, 2 m D - T, e - L) = 0`` (``u`` periodic, the lengths ``D`` filling
+    the period, the move equal to ``L``), so ``dx/dL = J_g^{-1} (0, 0, 1)`` and
+    ``dV/dL = grad V . dx/dL`` with ``V = 2 m area / T``, from :func:`lobe_jacobian`.
+    Where this gait is the optimum and stays so as ``L`` moves, it is the excursion
+    multiplier the first-order check reports (the envelope theorem).
+    """
+    from wormsym.model.symbols import T
+
+    m = sp.Symbol("m", positive=True, integer=True)
+    J = lobe_jacobian()[:, :3]  # rows t1, t3, u_out, e, area; columns u0, s, t_c
+    dD = J[0, :] + J[1, :] + sp.Matrix([[0, 1, 1]])
+    Jg = sp.Matrix.vstack(J[2, :] - sp.Matrix([[1, 0, 0]]), 2 * m * dD, J[3, :])
+    dx = Jg.LUsolve(sp.Matrix([0, 0, 1]))
+    grad_V = 2 * m * J[4, :] / T
+    return (grad_V * dx)[0, 0]
+
+
+def equal_lobe_multiplier(segments, state0, strokes: int, T: float, f_fw: float) -> float:
+    """:func:`equal_lobe_sensitivity` at a gait of equal lobes (its first lobe read off).
+
+    ``segments`` start with the lobe's four arcs ``[t1, F], [s, c], [t3, -F], [t_c, 0]``
+    (:func:`wormsym.optimize.lobes.to_segments`) and ``state0`` is ``(u0, u0)``.
+
+    Raises
+    ------
+    ValueError
+        If the segments do not start with such a lobe.
+    """
+    from wormsym.model.symbols import T as T_
+    from wormsym.model.symbols import f_fw as f_fw_
+    from wormsym.optimize import symbolic as sy
+
+    (_, F), (s, c), (_, F3), (tc, z) = segments[:4]
+    if not (F > 0 and F3 == -F and 0 < c < F and z == 0 and state0[0] == state0[1]):
+        raise ValueError("the gait does not start with a lobe [F, c, -F, 0]")
+    m = sp.Symbol("m", positive=True, integer=True)
+    sub = {sy.u0_: state0[0], sy.s_h: s, sy.tc_: tc, sy.F: F, sy.c: c, f_fw_: f_fw, T_: T}
+    return float(equal_lobe_sensitivity().subs(sub).subs(m, strokes))
 
 
 def switching_gradient(result, breaks, c_d: float = 0.0) -> list[float]:
