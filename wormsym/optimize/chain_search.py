@@ -424,7 +424,7 @@ class CrawlerOptimum:
                 f"{self.run.periods} periods"
             ),
             "necessary_conditions": not_applicable(
-                "the first-order check covers the two-block worm only (not --model)"
+                "the first-order check covers the two-block worm only, not --model crawlers"
             ).as_json(),
             "seconds": self.seconds,
         }
