@@ -219,7 +219,8 @@ def search(
     of the vectorised closed forms). The excursion is written smoothly: every pair of the
     partial sums ``P_i`` of the signed moves differs by at most ``L``; for ``E = L`` one
     lobe's move equals ``L`` (tried for each lobe of the first pair; the others follow by
-    rotating the cycle). Starts: the equal split, then random unequal splits. Returns the
+    rotating the cycle), and the ``E <= L`` formulation with only its ``E = L`` results
+    kept. Starts: the equal split, then random unequal splits. Returns the
     closed sequences found (residuals ``<= 1e-9`` relative), best first.
 
     Parameters
@@ -281,7 +282,10 @@ def search(
 
     bnds = [(1e-6, 4 * scale_u + f_bw * T)] + [(0.0, T)] * (2 * k)
     out = []
-    for lob in eq_lobes if equal else (None,):
+    # E = L: one lobe's move pinned to L (each of ``eq_lobes``), and also the E <= L
+    # formulation, whose optimum usually meets L (V grows with L) and which SLSQP reaches
+    # from starts where the pinned one stalls; only sequences with E = L are kept
+    for lob in (*eq_lobes, None) if equal else (None,):
         cons = [
             {"type": "eq", "fun": lambda x, lob=lob: parts(x, lob)[2],
              "jac": lambda x, lob=lob: parts(x, lob)[3]},
