@@ -94,3 +94,18 @@ def test_to_segments_merges_vanished_arcs():
     assert all(d > 0 for d, _ in segs)
     assert all(a[1] != b[1] for a, b in zip(segs, segs[1:], strict=False))
     assert sum(d for d, _ in segs) == pytest.approx(sum(lb.duration for lb in g.lobes))
+
+
+@pytest.mark.parametrize("L", [5.0, 20.0])
+def test_equal_search_keeps_every_gait_the_at_most_search_finds_with_E_equal_L(L):
+    """A lobe gait with ``E = L`` found by the ``E <= L`` search is admissible for ``E = L``:
+    the ``E = L`` search (same starts) returns one at least as fast. At ``L = 5`` the
+    pinned-lobe formulation alone stalled below the 6-lobe gait (V 2.8529 against 2.8576)."""
+    m = 3 if L == 5.0 else 1
+    am = [
+        g for g in lobes.search(T, L, FB, FF, FU, m, False, n_starts=2) if abs(g.E - L) <= 1e-9 * L
+    ]
+    eq = lobes.search(T, L, FB, FF, FU, m, True, n_starts=2, eq_lobes=(0,))
+    assert am, "the E <= L search meets L at this point"
+    assert eq and eq[0].V >= am[0].V * (1 - 1e-12)
+    assert all(abs(g.E - L) <= 1e-9 * L for g in eq)
