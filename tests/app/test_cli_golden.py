@@ -16,6 +16,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 from pathlib import Path
 
 import pytest
@@ -88,7 +89,13 @@ CASES: dict[str, tuple[list[str], bool]] = {
 }
 
 
+#: a round-off figure quoted inside a text (``4.9e-17``): its digits are the machine's
+_ROUND_OFF = re.compile(r"\b\d(?:\.\d+)?e-(?:1[3-9]|[2-9]\d)\b")
+
+
 def _round(x: object) -> object:
+    if isinstance(x, str):
+        return _ROUND_OFF.sub("<round-off>", x)
     if isinstance(x, float):
         return float(f"{x:.12g}")
     if isinstance(x, list):
