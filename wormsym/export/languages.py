@@ -258,6 +258,156 @@ _BOUND_DOC = (
 )
 
 
+def _power_of_two(c: sp.Rational) -> bool:
+    """``c = 2**k`` for an integer ``k``: multiplying by it is exact (no over/underflow)."""
+    p, q = int(c.p), int(c.q)
+    return p > 0 and p & (p - 1) == 0 and q & (q - 1) == 0
+
+
+class _NoScalar(Exception):
+    """The bound has a form :func:`_scalarise` does not bound monotonically."""
+
+
+def _scalarise(e: sp.Expr, up: bool, span: Callable[[sp.Expr], tuple]) -> sp.Expr:
+    """A bound of ``e`` over all entries: the largest (``up``) or the least value.
+
+    ``e`` is an error bound as :func:`error_model` writes it, with the coarse tier's
+    scalars ``A_x`` (upper bounds of ``|x|``) and ``Abs(q)`` of computed arrays ``q``.
+    Every such bound is built from non-negative numbers, ``A_x``, ``Abs(q)``, ``+``,
+    ``*``, integer powers, ``Max`` and ``Min``, so it is monotone in each ``A_x`` and
+    ``Abs(q)``: increasing where the node sits under an even number of negative powers,
+    decreasing under an odd number. An upper bound over the entries therefore puts
+    ``max |q|`` where the polarity is up and ``min |q|`` where it is down (``span(q)``:
+    the two scalars' symbols). An ``A_x`` in a down position, a negative number, a raw
+    input or anything else (a ``Piecewise``) raises :class:`_NoScalar`.
+    """
+    if e.is_Number:
+        if e.is_negative or not e.is_finite:
+            raise _NoScalar(e)
+        return e
+    if isinstance(e, sp.Symbol):
+        if up and e.name.startswith("A_"):
+            return e
+        raise _NoScalar(e)
+    if isinstance(e, sp.Abs):
+        lo, hi = span(e.args[0])
+        return hi if up else lo
+    if isinstance(e, sp.Add | sp.Mul | sp.Max | sp.Min):
+        return e.func(*(_scalarise(a, up, span) for a in e.args))
+    if isinstance(e, sp.Pow) and e.exp.is_Integer:
+        return _scalarise(e.base, up if e.exp > 0 else not up, span) ** e.exp
+    raise _NoScalar(e)
+
+
+#: a slack on ``|q|`` where ``q`` is the value up to an exact dyadic factor ``c``: the
+#: two are computed from the same subexpressions and differ by at most a few roundings,
+#: far fewer than the ``2**11`` that ``(1 + u)**(2 * 2**11) < 1 + 2**-40`` covers
+_DYADIC_SLACK = 1 + sp.Rational(1, 2**40)
+
+#: the helper every generated ``NAME_coarse`` uses (part of the generated module)
+_SPAN_SOURCE = [
+    "",
+    "def _span(q):",
+    '    """``(min |q|, max |q|)`` over the entries of ``q`` (exact: no rounding); NaN if any',
+    '    entry is NaN, so that every comparison with them fails."""',
+    "    q = numpy.asarray(q, dtype=float)",
+    "    lo, hi = numpy.float64(q.min()), numpy.float64(q.max())",
+    "    if lo > 0:",
+    "        return lo, hi",
+    "    if hi < 0:",
+    "        return -hi, -lo",
+    "    if lo <= hi:  # not NaN: the entries span 0",
+    "        return numpy.float64(0.0), numpy.maximum(-lo, hi)",
+    "    return numpy.float64(numpy.nan), numpy.float64(numpy.nan)",
+    "",
+]
+
+#: the docstring of every generated ``NAME_coarse``
+_COARSE_DOC = (
+    "The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such "
+    "bound).\n\n    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. "
+    "``R`` is that bound's\n    largest ratio to ``|value|`` over all entries, from "
+    "exact reductions (``_span``) put into\n    it monotonically; only ``R``'s own "
+    "rounding (a few dozen operations on positive scalars)\n    is left to the caller."
+)
+
+
+def _coarse_function(
+    name: str, args: str, reps: list, red: sp.Expr, err: sp.Expr, absv: sp.Symbol, pr
+) -> list[str]:
+    """The lines of ``NAME_coarse`` (none where the bound has no monotone scalar form).
+
+    ``NAME_coarse(..., A)`` returns the value, computed exactly as ``NAME_bound`` computes
+    it (the same common subexpressions, so the same bits), and one scalar ``R`` with
+    ``e_i <= R |v_i|`` for every entry ``i``, where ``e_i`` is the error bound
+    ``NAME_bound(..., A=A)`` would give there: the bound, with each ``Abs(q)`` of an
+    array replaced by ``q``'s largest or least magnitude (:func:`_scalarise`), is at least
+    every entry's bound. Where the bound is ``|value| R(...)`` (the quotients: the common
+    case) ``R`` is bounded directly; otherwise the bound over the entries is divided by
+    the least ``|value|``. ``R = inf`` where some value is not finite. The value and the
+    few subexpressions inside ``Abs`` are the only arrays it forms (plus exact min/max
+    reductions): the error bound's own array operations are gone.
+    """
+    if err.has(sp.Piecewise):  # a guard: each entry's branch has its own bound
+        return []
+    defs = dict(reps)
+    V = sp.Symbol("value")
+
+    def outside(e: sp.Expr) -> sp.Expr:  # the bound with A-side subexpressions inlined
+        if isinstance(e, sp.Abs):
+            return e
+        if isinstance(e, sp.Symbol):
+            return outside(defs[e]) if e in defs else (sp.Abs(V) if e == absv else e)
+        if not e.args:
+            return e
+        return e.func(*(outside(a) for a in e.args))
+
+    bound = outside(err)
+    # Abs(q) with value = c q, c dyadic: |q| <= |value| / |c| (1 + 2**-40)
+    for a in sorted(bound.atoms(sp.Abs), key=str):
+        if a.args[0] == V:
+            continue
+        c = sp.cancel(red / a.args[0])
+        if c.is_Rational and c != 0 and _power_of_two(abs(c)):
+            bound = bound.xreplace({a: sp.Abs(V) * _DYADIC_SLACK / abs(c)})
+    spans: dict[sp.Expr, tuple[sp.Symbol, sp.Symbol]] = {}
+
+    def span(q: sp.Expr) -> tuple[sp.Symbol, sp.Symbol]:
+        if q not in spans:
+            i = len(spans)
+            spans[q] = (sp.Symbol(f"lo{i}"), sp.Symbol(f"hi{i}"))
+        return spans[q]
+
+    span(V)
+    lo_v = spans[V][0]
+    try:
+        factors = sp.Mul.make_args(bound)
+        if sp.Abs(V) in factors:
+            rel = _scalarise(bound / sp.Abs(V), True, span)
+        else:
+            rel = _scalarise(bound, True, span) / lo_v
+    except _NoScalar:
+        return []
+    need = set().union(*(q.free_symbols for q in spans if q != V), red.free_symbols)
+    used = []
+    for s, v in reversed(reps):
+        if s in need:
+            need |= v.free_symbols
+            used.append((s, v))
+    free = rel.free_symbols.union(*(v.free_symbols for _, v in used))
+    A_used = sorted((s for s in free if s.name.startswith("A_")), key=str)
+    out = ["", f"def {name}_coarse({args}, A):", f'    """{_COARSE_DOC}"""']
+    out += [f"    {a} = A[{a.name[2:]!r}]" for a in A_used]
+    out += [f"    {s} = {pr.doprint(v)}" for s, v in reversed(used)]
+    out += [f"    value = {pr.doprint(red)}"]
+    for q, (lo, hi) in spans.items():
+        out += [f"    {lo}, {hi} = _span({'value' if q == V else pr.doprint(q)})"]
+    out += [f"    if not {spans[V][1]} < numpy.inf:  # a value is NaN or infinite"]
+    out += ["        return value, numpy.inf"]
+    out += [f"    return value, {pr.doprint(rel)}", ""]
+    return out
+
+
 def python_source() -> str:
     """The numpy module of evaluators (text).
 
@@ -296,6 +446,7 @@ def python_source() -> str:
     lines += ["}", "", "DOCS = {"]
     lines += [f"    {f.name!r}: {f.doc!r}," for f in forms]
     lines += ["}", ""]
+    lines += _SPAN_SOURCE
     body: list[str] = []
     safe: dict[str, int] = {}
     for f in forms:
@@ -321,6 +472,7 @@ def python_source() -> str:
             body += [f"    return value, {pr.doprint(err)}", ""]
         else:
             body += [f"    return {pr.doprint(red)}, {pr.doprint(err)}", ""]
+        body += _coarse_function(f.name, args, reps, red, err, absv, pr)
         body += ["", f"def {f.name}_exact({args}):", f'    """{f.name}, exact."""']
         body += _exact_body(value, xp) + [""]
     lines += ["#: the input exponent range of each NAME_bound", "SAFE_EXPONENT = {"]

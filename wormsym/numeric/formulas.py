@@ -213,6 +213,20 @@ DOCS = {
     'E_max_c': 'coefficient c of E_max = a Tmin^2 + b Tmin + c',
 }
 
+
+def _span(q):
+    """``(min |q|, max |q|)`` over the entries of ``q`` (exact: no rounding); NaN if any
+    entry is NaN, so that every comparison with them fails."""
+    q = numpy.asarray(q, dtype=float)
+    lo, hi = numpy.float64(q.min()), numpy.float64(q.max())
+    if lo > 0:
+        return lo, hi
+    if hi < 0:
+        return -hi, -lo
+    if lo <= hi:  # not NaN: the entries span 0
+        return numpy.float64(0.0), numpy.maximum(-lo, hi)
+    return numpy.float64(numpy.nan), numpy.float64(numpy.nan)
+
 #: the input exponent range of each NAME_bound
 SAFE_EXPONENT = {
     'T2': 300,
@@ -286,6 +300,27 @@ def T2_bound(T, f_bw, f_fw, A=None):
     return (1/2)*x2, ((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x1) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/abs(x0) + 1.22124532708767e-15)*abs(x2)
 
 
+def T2_coarse(T, f_bw, f_fw, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    x0 = f_bw - f_fw
+    x1 = f_bw + f_fw
+    x2 = T*x0/x1
+    value = (1/2)*x2
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x1)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 2.44249065417757e-15 + (1099511627777/549755813888)*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo2 + (1099511627777/549755813888)*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1
+
+
 def T2_exact(T, f_bw, f_fw):
     """T2, exact."""
     return T*(f_bw - f_fw)/(2*(f_bw + f_fw))
@@ -315,6 +350,28 @@ def T3_bound(T, f_bw, f_fw, T1, A=None):
     return value, 2*abs_value*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (6.6613381477509442e-16*A_T*A_f_fw + 6.6613381477509442e-16*A_T1*(A_f_bw + A_f_fw))/abs(x1) + 6.66133814775094e-16)
 
 
+def T3_coarse(T, f_bw, f_fw, T1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    x0 = f_bw + f_fw
+    x1 = T*f_fw - T1*x0
+    value = x1/x0
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x1)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.33226762955019e-15 + 2*(6.6613381477509442e-16*A_T*A_f_fw + 6.6613381477509442e-16*A_T1*(A_f_bw + A_f_fw))/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
+
+
 def T3_exact(T, f_bw, f_fw, T1):
     """T3, exact."""
     x0 = f_bw + f_fw
@@ -336,6 +393,22 @@ def c1_bound(u1, v1, A=None):
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     A_v1 = numpy.abs(v1) if A is None else A['v1']
     return -u1 - v1, 6.6613381477509412e-16*A_u1 + 6.6613381477509412e-16*A_v1
+
+
+def c1_coarse(u1, v1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    value = -u1 - v1
+    lo0, hi0 = _span(value)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (6.6613381477509412e-16*A_u1 + 6.6613381477509412e-16*A_v1)/lo0
 
 
 def c1_exact(u1, v1):
@@ -365,6 +438,29 @@ def c2_bound(T, f_bw, f_fw, u1, A=None):
     x2 = T*f_fw*(f_bw - f_fw) - 4*u1*x0
     x3 = A_f_bw + A_f_fw
     return -1/2*x1*x2, ((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (9.9920072216264187e-16*A_T*A_f_fw*x3 + 3.9968028886505675e-15*A_u1*x3)/abs(x2) + 8.88178419700125e-16)*abs(x1*x2)
+
+
+def c2_coarse(T, f_bw, f_fw, u1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_u1 = A['u1']
+    x0 = f_bw + f_fw
+    x1 = x0**(-1.0)
+    x2 = T*f_fw*(f_bw - f_fw) - 4*u1*x0
+    value = -1/2*x1*x2
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x2)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.77635683940187e-15 + (1099511627777/549755813888)*(9.9920072216264187e-16*A_T*A_f_fw*(A_f_bw + A_f_fw) + 3.9968028886505675e-15*A_u1*(A_f_bw + A_f_fw))/lo2 + (1099511627777/549755813888)*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def c2_exact(T, f_bw, f_fw, u1):
@@ -401,6 +497,30 @@ def c3_bound(T, f_bw, f_fw, u1, v1, A=None):
     return value, 2*abs_value*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (7.7715611723761017e-16*A_T*A_f_bw*A_f_fw + A_u1*x3 + A_v1*x3)/abs(u1*x0 + v1*x0 - x1) + 6.66133814775094e-16)
 
 
+def c3_coarse(T, f_bw, f_fw, u1, v1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    x0 = f_bw + f_fw
+    x1 = T*f_bw*f_fw
+    x2 = -x0
+    value = (u1*x2 + v1*x2 + x1)/x0
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(u1*x0 + v1*x0 - x1)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.33226762955019e-15 + 2*(7.7715611723761017e-16*A_T*A_f_bw*A_f_fw + A_u1*(7.7715611723761017e-16*A_f_bw + 7.7715611723761017e-16*A_f_fw) + A_v1*(7.7715611723761017e-16*A_f_bw + 7.7715611723761017e-16*A_f_fw))/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
+
+
 def c3_exact(T, f_bw, f_fw, u1, v1):
     """c3, exact."""
     x0 = f_bw + f_fw
@@ -425,6 +545,24 @@ def H_end_bound(f_bw, T1, u1, v1, A=None):
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     A_v1 = numpy.abs(v1) if A is None else A['v1']
     return -T1*f_bw - u1 - v1, 1.3322676295501888e-15*A_T1*A_f_bw + 1.3322676295501888e-15*A_u1 + 1.3322676295501888e-15*A_v1
+
+
+def H_end_coarse(f_bw, T1, u1, v1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    value = -T1*f_bw - u1 - v1
+    lo0, hi0 = _span(value)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (1.3322676295501888e-15*A_T1*A_f_bw + 1.3322676295501888e-15*A_u1 + 1.3322676295501888e-15*A_v1)/lo0
 
 
 def H_end_exact(f_bw, T1, u1, v1):
@@ -459,6 +597,31 @@ def G_end_bound(T, f_bw, f_fw, T1, u1, A=None):
     return (1/2)*x3, ((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.2212453270876738e-15*A_T*A_f_fw*x4 + 2.4424906541753475e-15*A_T1*x4**2 + 4.8849813083506951e-15*A_u1*x4)/abs(x2) + 8.88178419700125e-16)*abs(x3)
 
 
+def G_end_coarse(T, f_bw, f_fw, T1, u1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_u1 = A['u1']
+    x0 = f_bw + f_fw
+    x1 = f_bw - f_fw
+    x2 = -T*f_fw*x1 + 2*T1*x0*x1 + 4*u1*x0
+    x3 = x2/x0
+    value = (1/2)*x3
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x2)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.77635683940187e-15 + (1099511627777/549755813888)*(1.2212453270876738e-15*A_T*A_f_fw*(A_f_bw + A_f_fw) + 2.4424906541753475e-15*A_T1*(A_f_bw + A_f_fw)**2 + 4.8849813083506951e-15*A_u1*(A_f_bw + A_f_fw))/lo2 + (1099511627777/549755813888)*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
+
+
 def G_end_exact(T, f_bw, f_fw, T1, u1):
     """G_end, exact."""
     x0 = f_bw + f_fw
@@ -483,6 +646,24 @@ def G_mid_bound(f_bw, f_fw, T1, u1, A=None):
     A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     return (1/2)*T1*(f_bw - f_fw) + u1, 7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_u1
+
+
+def G_mid_coarse(f_bw, f_fw, T1, u1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_u1 = A['u1']
+    value = (1/2)*T1*(f_bw - f_fw) + u1
+    lo0, hi0 = _span(value)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_u1)/lo0
 
 
 def G_mid_exact(f_bw, f_fw, T1, u1):
@@ -518,6 +699,32 @@ def I_end_bound(T, f_bw, f_fw, T1, u1, v1, A=None):
     value = (u1*x3 + v1*x3 + x1 - x2)/x0
     abs_value = abs(value)
     return value, 2*abs_value*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.1102230246251577e-15*A_T*A_f_bw*A_f_fw + A_T1*A_f_bw*x4 + A_u1*x4 + A_v1*x4)/abs(u1*x0 + v1*x0 - x1 + x2) + 6.66133814775094e-16)
+
+
+def I_end_coarse(T, f_bw, f_fw, T1, u1, v1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    x0 = f_bw + f_fw
+    x1 = T*f_bw*f_fw
+    x2 = T1*f_bw*x0
+    x3 = -x0
+    value = (u1*x3 + v1*x3 + x1 - x2)/x0
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(u1*x0 + v1*x0 - x1 + x2)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.33226762955019e-15 + 2*(1.1102230246251577e-15*A_T*A_f_bw*A_f_fw + A_T1*A_f_bw*(1.1102230246251577e-15*A_f_bw + 1.1102230246251577e-15*A_f_fw) + A_u1*(1.1102230246251577e-15*A_f_bw + 1.1102230246251577e-15*A_f_fw) + A_v1*(1.1102230246251577e-15*A_f_bw + 1.1102230246251577e-15*A_f_fw))/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def I_end_exact(T, f_bw, f_fw, T1, u1, v1):
@@ -572,6 +779,41 @@ def h_bound(T, f_bw, f_fw, T1, u1, v1, Tmin, A=None):
     return (1/4)*x2*(-T1*x7 - x9), (1/2)*((4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/abs(x0) + (2.3314683517128343e-15*A_T**2*x13*(3*A_f_bw + A_f_fw) + 2.3314683517128343e-15*A_T1*(A_T1*A_f_bw*x15 + A_u1*x15 + A_v1*x15 + x12*(A_f_bw**2 + 8*A_f_bw*A_f_fw + 3*x13)) + 2.3314683517128343e-15*A_Tmin*(4*A_T1*x11**3 + 8*A_u1*x14) + 4.6629367034256685e-15*A_u1*x12*(A_f_bw + 3*A_f_fw))/abs(x10) + 1.11022302462516e-15)*abs(x10*x2)
 
 
+def h_coarse(T, f_bw, f_fw, T1, u1, v1, Tmin, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_Tmin = A['Tmin']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    x0 = f_bw + f_fw
+    x1 = x0**2
+    x2 = x1**(-1.0)
+    x3 = 4*x1
+    x4 = T1*x3
+    x5 = f_fw**2
+    x6 = T*x0
+    x7 = f_bw*x4 + u1*x3 + v1*x3 + x6*(f_bw**2 - 8*f_bw*f_fw + 3*x5)
+    x8 = -f_fw
+    x9 = T**2*x5*(3*f_bw + x8) - Tmin*(8*u1*x1 + x4*(f_bw + x8)) + 2*u1*x6*(f_bw - 3*f_fw)
+    x10 = T1*x7 + x9
+    value = (1/4)*x2*(-T1*x7 - x9)
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x10)
+    lo3, hi3 = _span(x10*x2)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (1/2)*hi3*(1.11022302462516e-15 + (2.3314683517128343e-15*A_T**2*A_f_fw**2*(3*A_f_bw + A_f_fw) + 4.6629367034256685e-15*A_T*A_u1*(A_f_bw + A_f_fw)*(A_f_bw + 3*A_f_fw) + 2.3314683517128343e-15*A_T1*(A_T*(A_f_bw + A_f_fw)*(A_f_bw**2 + 8*A_f_bw*A_f_fw + 3*A_f_fw**2) + 4*A_T1*A_f_bw*(A_f_bw + A_f_fw)**2 + 4*A_u1*(A_f_bw + A_f_fw)**2 + 4*A_v1*(A_f_bw + A_f_fw)**2) + 2.3314683517128343e-15*A_Tmin*(4*A_T1*(A_f_bw + A_f_fw)**3 + 8*A_u1*(A_f_bw + A_f_fw)**2))/lo2 + (4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/lo1)/lo0
+
+
 def h_exact(T, f_bw, f_fw, T1, u1, v1, Tmin):
     """h, exact."""
     x0 = f_bw + f_fw
@@ -613,6 +855,32 @@ def X_bound(T, f_bw, f_fw, T1, u1, A=None):
     return (1/4)*x4, (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.4432899320127057e-15*A_T**2*A_f_fw*x5 + 2.8865798640254113e-15*A_T*A_T1*x5**2 + 5.7731597280508227e-15*A_T*A_u1*x5)/abs(x3) + 8.88178419700125e-16)*abs(x4)
 
 
+def X_coarse(T, f_bw, f_fw, T1, u1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_u1 = A['u1']
+    x0 = f_bw + f_fw
+    x1 = T*x0
+    x2 = f_bw - f_fw
+    x3 = -T**2*f_fw*x2 + 2*T1*x1*x2 + 4*u1*x1
+    x4 = x3/x0
+    value = (1/4)*x4
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x3)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.77635683940187e-15 + (1099511627777/549755813888)*(1.4432899320127057e-15*A_T**2*A_f_fw*(A_f_bw + A_f_fw) + 2.8865798640254113e-15*A_T*A_T1*(A_f_bw + A_f_fw)**2 + 5.7731597280508227e-15*A_T*A_u1*(A_f_bw + A_f_fw))/lo2 + (1099511627777/549755813888)*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
+
+
 def X_exact(T, f_bw, f_fw, T1, u1):
     """X, exact."""
     x0 = f_bw + f_fw
@@ -647,6 +915,31 @@ def V_bound(T, f_bw, f_fw, T1, u1, A=None):
     return (1/4)*x3, (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.2212453270876738e-15*A_T*A_f_fw*x4 + 2.4424906541753475e-15*A_T1*x4**2 + 4.8849813083506951e-15*A_u1*x4)/abs(x2) + 8.88178419700125e-16)*abs(x3)
 
 
+def V_coarse(T, f_bw, f_fw, T1, u1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_u1 = A['u1']
+    x0 = f_bw + f_fw
+    x1 = f_bw - f_fw
+    x2 = -T*f_fw*x1 + 2*T1*x0*x1 + 4*u1*x0
+    x3 = x2/x0
+    value = (1/4)*x3
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x2)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.77635683940187e-15 + (1099511627777/549755813888)*(1.2212453270876738e-15*A_T*A_f_fw*(A_f_bw + A_f_fw) + 2.4424906541753475e-15*A_T1*(A_f_bw + A_f_fw)**2 + 4.8849813083506951e-15*A_u1*(A_f_bw + A_f_fw))/lo2 + (1099511627777/549755813888)*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
+
+
 def V_exact(T, f_bw, f_fw, T1, u1):
     """V, exact."""
     x0 = f_bw + f_fw
@@ -673,6 +966,25 @@ def W1_const_bound(f_bw, f_fw, T1, u1, v1, A=None):
     A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = (1/2)*A_f_bw + (1/2)*A_f_fw
     return T1*(-1/2*T1*f_bw*f_fw + (1/2)*u1*(f_bw - f_fw) - 1/2*v1*(f_bw + f_fw)) + (1/2)*u1**2 - 1/2*v1**2, 2.6645352591003792e-15*A_T1*((1/2)*A_T1*A_f_bw*A_f_fw + A_u1*x0 + A_v1*x0) + 1.3322676295501896e-15*A_u1**2 + 1.3322676295501896e-15*A_v1**2
+
+
+def W1_const_coarse(f_bw, f_fw, T1, u1, v1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    value = T1*(-1/2*T1*f_bw*f_fw + (1/2)*u1*(f_bw - f_fw) - 1/2*v1*(f_bw + f_fw)) + (1/2)*u1**2 - 1/2*v1**2
+    lo0, hi0 = _span(value)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (2.6645352591003792e-15*A_T1*((1/2)*A_T1*A_f_bw*A_f_fw + A_u1*((1/2)*A_f_bw + (1/2)*A_f_fw) + A_v1*((1/2)*A_f_bw + (1/2)*A_f_fw)) + 1.3322676295501896e-15*A_u1**2 + 1.3322676295501896e-15*A_v1**2)/lo0
 
 
 def W1_const_exact(f_bw, f_fw, T1, u1, v1):
@@ -711,6 +1023,33 @@ def W2_const_bound(T, f_bw, f_fw, T1, u1, A=None):
     x7 = A_T*A_f_fw
     x8 = x6**2
     return -1/8*x1*x5, (1/4)*((4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/abs(x0) + (2.2204460492503182e-15*A_T**2*A_f_fw**2*x8 + 4.4408920985006364e-15*A_T1*x6**3*x7 + 8.8817841970012728e-15*A_u1*x7*x8)/abs(x5) + 1.11022302462516e-15)*abs(x1*x5)
+
+
+def W2_const_coarse(T, f_bw, f_fw, T1, u1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_u1 = A['u1']
+    x0 = f_bw + f_fw
+    x1 = x0**(-2.0)
+    x2 = f_bw - f_fw
+    x3 = T*f_fw*x0
+    x4 = x2**2
+    x5 = -T**2*f_fw**2*x4 + 2*T1*x3*x4 + 4*u1*x2*x3
+    value = -1/8*x1*x5
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x5)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 2.22044604925233e-15 + (1099511627777/549755813888)*(2.2204460492503182e-15*A_T**2*A_f_fw**2*(A_f_bw + A_f_fw)**2 + 4.4408920985006364e-15*A_T*A_T1*A_f_fw*(A_f_bw + A_f_fw)**3 + 8.8817841970012728e-15*A_T*A_f_fw*A_u1*(A_f_bw + A_f_fw)**2)/lo2 + (1099511627777/549755813888)*(4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/lo1
 
 
 def W2_const_exact(T, f_bw, f_fw, T1, u1):
@@ -765,6 +1104,40 @@ def W3_const_bound(T, f_bw, f_fw, T1, u1, v1, A=None):
     return (1/2)*x2*(-T1*x9 + x3 - x5 + x8), ((4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/abs(x0) + (2.3314683517128343e-15*A_T**2*A_f_fw**2*x13 + 2.3314683517128343e-15*A_T1*(A_T1*x12*x13 + 2*x13*x16 + x14*x15) + 2.3314683517128343e-15*A_u1*(x14 + x15*x16) + 2.3314683517128343e-15*A_v1**2*x12)/abs(x10) + 1.11022302462516e-15)*abs(x10*x2)
 
 
+def W3_const_coarse(T, f_bw, f_fw, T1, u1, v1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    x0 = f_bw + f_fw
+    x1 = x0**2
+    x2 = x1**(-1.0)
+    x3 = v1**2*x1
+    x4 = f_bw**2
+    x5 = T**2*f_fw**2*x4
+    x6 = u1*x1
+    x7 = 2*f_bw
+    x8 = u1*(T*f_fw*x0*x7 - x6)
+    x9 = -2*T*f_fw*x0*x4 + T1*x1*x4 + x6*x7
+    x10 = T1*x9 - x3 + x5 - x8
+    value = (1/2)*x2*(-T1*x9 + x3 - x5 + x8)
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x10)
+    lo3, hi3 = _span(x10*x2)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, hi3*(1.11022302462516e-15 + (2.3314683517128343e-15*A_T**2*A_f_bw**2*A_f_fw**2 + 2.3314683517128343e-15*A_T1*(2*A_T*A_f_bw**2*A_f_fw*(A_f_bw + A_f_fw) + A_T1*A_f_bw**2*(A_f_bw + A_f_fw)**2 + 2*A_f_bw*A_u1*(A_f_bw + A_f_fw)**2) + 2.3314683517128343e-15*A_u1*(2*A_T*A_f_bw*A_f_fw*(A_f_bw + A_f_fw) + A_u1*(A_f_bw + A_f_fw)**2) + 2.3314683517128343e-15*A_v1**2*(A_f_bw + A_f_fw)**2)/lo2 + (4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/lo1)/lo0
+
+
 def W3_const_exact(T, f_bw, f_fw, T1, u1, v1):
     """W3_const, exact."""
     x0 = f_bw + f_fw
@@ -811,6 +1184,37 @@ def W_const_bound(T, f_bw, f_fw, T1, u1, v1, A=None):
     return (1/8)*x1*(-T1*x6 + x2 - x4), (1/4)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.9984014443252857e-15*A_T**2*A_f_fw**2*x10 + 1.9984014443252857e-15*A_T1*(A_T1*A_f_bw*x11 + A_u1*x11 + A_v1*x11 + 2*x10*x9) + 7.9936057773011429e-15*A_u1*x9)/abs(x7) + 8.88178419700125e-16)*abs(x1*x7)
 
 
+def W_const_coarse(T, f_bw, f_fw, T1, u1, v1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    x0 = f_bw + f_fw
+    x1 = x0**(-1.0)
+    x2 = 4*T*f_fw*u1*x0
+    x3 = 3*f_bw - f_fw
+    x4 = T**2*f_fw**2*x3
+    x5 = 4*x0**2
+    x6 = -2*T*f_fw*x0*x3 + T1*f_bw*x5 + u1*x5 + v1*x5
+    x7 = T1*x6 - x2 + x4
+    value = (1/8)*x1*(-T1*x6 + x2 - x4)
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x7)
+    lo3, hi3 = _span(x1*x7)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (1/4)*hi3*(8.88178419700125e-16 + (1.9984014443252857e-15*A_T**2*A_f_fw**2*(3*A_f_bw + A_f_fw) + 7.9936057773011429e-15*A_T*A_f_fw*A_u1*(A_f_bw + A_f_fw) + 1.9984014443252857e-15*A_T1*(2*A_T*A_f_fw*(A_f_bw + A_f_fw)*(3*A_f_bw + A_f_fw) + 4*A_T1*A_f_bw*(A_f_bw + A_f_fw)**2 + 4*A_u1*(A_f_bw + A_f_fw)**2 + 4*A_v1*(A_f_bw + A_f_fw)**2))/lo2 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1)/lo0
+
+
 def W_const_exact(T, f_bw, f_fw, T1, u1, v1):
     """W_const, exact."""
     x0 = f_bw + f_fw
@@ -841,6 +1245,31 @@ def tau1_bound(f_bw, f_fw, f_u, T1, u1, Tmin, A=None):
     x1 = T1*(f_bw - f_fw) - 2*Tmin*f_u + 2*u1
     x2 = x1/x0
     return (1/2)*x2, ((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + (7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_Tmin*A_f_u + 1.5543122344752203e-15*A_u1)/abs(x1) + 8.88178419700125e-16)*abs(x2)
+
+
+def tau1_coarse(f_bw, f_fw, f_u, T1, u1, Tmin, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T1 = A['T1']
+    A_Tmin = A['Tmin']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    x0 = f_bw - f_u
+    x1 = T1*(f_bw - f_fw) - 2*Tmin*f_u + 2*u1
+    x2 = x1/x0
+    value = (1/2)*x2
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x1)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.77635683940187e-15 + (1099511627777/549755813888)*(7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_Tmin*A_f_u + 1.5543122344752203e-15*A_u1)/lo2 + (1099511627777/549755813888)*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo1
 
 
 def tau1_exact(f_bw, f_fw, f_u, T1, u1, Tmin):
@@ -877,6 +1306,37 @@ def tau2_bound(T, f_bw, f_fw, f_u, T1, u1, Tmin, A=None):
     x6 = T1*x4 + x2 + x3 - x5
     x7 = 8.8817841970012602e-16*A_f_bw + 8.8817841970012602e-16*A_f_fw
     return (1/2)*x1*(-T1*x4 - x2 - x3 + x5), ((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + (A_T*x7 + A_T1*x7 + 1.776356839400252e-15*A_Tmin*A_f_bw + 1.776356839400252e-15*A_u1)/abs(x6) + 8.88178419700125e-16)*abs(x1*x6)
+
+
+def tau2_coarse(T, f_bw, f_fw, f_u, T1, u1, Tmin, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_Tmin = A['Tmin']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    x0 = f_bw - f_u
+    x1 = x0**(-1.0)
+    x2 = 2*u1
+    x3 = 2*Tmin*f_bw
+    x4 = f_bw - f_fw
+    x5 = T*x4
+    x6 = T1*x4 + x2 + x3 - x5
+    value = (1/2)*x1*(-T1*x4 - x2 - x3 + x5)
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x6)
+    lo3, hi3 = _span(x1*x6)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, hi3*(8.88178419700125e-16 + (A_T*(8.8817841970012602e-16*A_f_bw + 8.8817841970012602e-16*A_f_fw) + A_T1*(8.8817841970012602e-16*A_f_bw + 8.8817841970012602e-16*A_f_fw) + 1.776356839400252e-15*A_Tmin*A_f_bw + 1.776356839400252e-15*A_u1)/lo2 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo1)/lo0
 
 
 def tau2_exact(T, f_bw, f_fw, f_u, T1, u1, Tmin):
@@ -937,6 +1397,46 @@ def W_T_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A=None):
     x19 = 8*A_u1
     x20 = A_f_fw + A_f_u
     return (1/8)*x12*x13, (1/4)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x1) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x10) + (1.1546319456101661e-14*A_L*x15*(A_f_bw + A_f_u) + 2.8865798640254153e-15*A_T**2*x15*(A_f_fw**2 + 2*A_f_fw*A_f_u + x16) + 2.8865798640254153e-15*A_T1*(2*A_T1*x14**4 + x17*x19 + 2*x18*x20) + 2.8865798640254153e-15*A_Tmin*(8*A_Tmin*x15*x16 + 4*A_f_u*x18) + 2.8865798640254153e-15*A_u1*(4*A_T*x15*x20 + x15*x19))/abs(x12) + 1.33226762955019e-15)*abs(x13*(T1*x7 - x11))
+
+
+def W_T_coarse(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_L = A['L']
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_Tmin = A['Tmin']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    x0 = f_bw - f_fw
+    x1 = f_bw + f_fw
+    x2 = x1**2
+    x3 = 8*x2
+    x4 = u1*x3
+    x5 = x0**2
+    x6 = f_fw + f_u
+    x7 = -2*T*x1*x5*x6 + 2*T1*x2*x5 + x0*x4
+    x8 = f_bw*f_u
+    x9 = 4*x2
+    x10 = f_bw - f_u
+    x11 = L*x10*x9 - T**2*x5*(f_fw**2 + 2*f_fw*f_u + x8) + Tmin*(T*f_u*x0*x9 - Tmin*x3*x8) + u1*(4*T*x0*x1*x6 - x4)
+    x12 = -T1*x7 + x11
+    x13 = 1/(x1*x10)
+    value = (1/8)*x12*x13
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x1)
+    lo2, hi2 = _span(x10)
+    lo3, hi3 = _span(x12)
+    lo4, hi4 = _span(x13*(T1*x7 - x11))
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (1/4)*hi4*(1.33226762955019e-15 + (1.1546319456101661e-14*A_L*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 2.8865798640254153e-15*A_T**2*(A_f_bw + A_f_fw)**2*(A_f_bw*A_f_u + A_f_fw**2 + 2*A_f_fw*A_f_u) + 2.8865798640254153e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**3*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)**4 + 8*A_u1*(A_f_bw + A_f_fw)**3) + 2.8865798640254153e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**3 + 8*A_Tmin*A_f_bw*A_f_u*(A_f_bw + A_f_fw)**2) + 2.8865798640254153e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 8*A_u1*(A_f_bw + A_f_fw)**2))/lo3 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1)/lo0
 
 
 def W_T_exact(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
@@ -1020,6 +1520,46 @@ def P_u_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A=None):
     return value, 2*abs_value*((4.4408920985006364e-15*A_T**3*A_f_fw*x19 + 8.8817841970012728e-15*A_T1*x17*x21 + 1.7763568394002546e-14*A_u1*x16*x19)/abs(x8) + (1.1546319456101661e-14*A_L*x17*x20 + 2.8865798640254153e-15*A_T1*(2*A_T1*x18**4 + x23*x25 + 2*x24*x26) + 2.8865798640254153e-15*A_Tmin*(8*A_Tmin*x20*x22 + 4*A_f_u*x24) + 2.8865798640254153e-15*A_u1*(4*A_T*x20*x26 + x20*x25) + 2.8865798640254153e-15*x21*(A_f_fw**2 + 2*A_f_fw*A_f_u + x22))/abs(x15) + 6.66133814775094e-16)
 
 
+def P_u_coarse(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_L = A['L']
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_Tmin = A['Tmin']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    x0 = f_bw - f_u
+    x1 = 8*u1
+    x2 = T**2
+    x3 = f_bw + f_fw
+    x4 = x2*x3
+    x5 = 2*f_fw
+    x6 = f_bw - f_fw
+    x7 = x0*x6
+    x8 = -T**3*x5*x7 + 4*T1*x4*x7 + x0*x1*x4
+    x9 = x3**2
+    x10 = 4*x9
+    x11 = x6**2
+    x12 = f_bw*f_u
+    x13 = x1*x9
+    x14 = f_fw + f_u
+    x15 = L*x0*x10 + T1*(2*T*x11*x14*x3 - 2*T1*x11*x9 - x13*x6) + Tmin*(T*f_u*x10*x6 - 8*Tmin*x12*x9) + u1*(4*T*x14*x3*x6 - x13) - x11*x2*(f_fw**2 + f_u*x5 + x12)
+    value = x15/x8
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x15)
+    lo2, hi2 = _span(x8)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.33226762955019e-15 + 2*(4.4408920985006364e-15*A_T**3*A_f_fw*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + 8.8817841970012728e-15*A_T**2*A_T1*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 1.7763568394002546e-14*A_T**2*A_u1*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u))/lo2 + 2*(1.1546319456101661e-14*A_L*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 2.8865798640254153e-15*A_T**2*(A_f_bw + A_f_fw)**2*(A_f_bw*A_f_u + A_f_fw**2 + 2*A_f_fw*A_f_u) + 2.8865798640254153e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**3*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)**4 + 8*A_u1*(A_f_bw + A_f_fw)**3) + 2.8865798640254153e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**3 + 8*A_Tmin*A_f_bw*A_f_u*(A_f_bw + A_f_fw)**2) + 2.8865798640254153e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 8*A_u1*(A_f_bw + A_f_fw)**2))/lo1
+
+
 def P_u_exact(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
     """P_u, exact."""
     x0 = f_bw - f_u
@@ -1056,6 +1596,22 @@ def t_dmin_bound(T1, Tmin, A=None):
     return T1 + Tmin, 4.4408920985006271e-16*A_T1 + 4.4408920985006271e-16*A_Tmin
 
 
+def t_dmin_coarse(T1, Tmin, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T1 = A['T1']
+    A_Tmin = A['Tmin']
+    value = T1 + Tmin
+    lo0, hi0 = _span(value)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (4.4408920985006271e-16*A_T1 + 4.4408920985006271e-16*A_Tmin)/lo0
+
+
 def t_dmin_exact(T1, Tmin):
     """t_dmin, exact."""
     return T1 + Tmin
@@ -1077,6 +1633,23 @@ def t_dmax_bound(T, T1, Tmin, A=None):
     A_T1 = numpy.abs(T1) if A is None else A['T1']
     A_Tmin = numpy.abs(Tmin) if A is None else A['Tmin']
     return (1/2)*T + T1 + Tmin, 4.4408920985006281e-16*A_T + 8.8817841970012563e-16*A_T1 + 8.8817841970012563e-16*A_Tmin
+
+
+def t_dmax_coarse(T, T1, Tmin, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_Tmin = A['Tmin']
+    value = (1/2)*T + T1 + Tmin
+    lo0, hi0 = _span(value)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (4.4408920985006281e-16*A_T + 8.8817841970012563e-16*A_T1 + 8.8817841970012563e-16*A_Tmin)/lo0
 
 
 def t_dmax_exact(T, T1, Tmin):
@@ -1136,6 +1709,48 @@ def E_min_bound(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin, A=None):
     x21 = x16**2
     x22 = A_T*x21
     return (1/4)*x14*(-T1*x12 - Tmin*x11 - x1 + x10 + x5), (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x13) + (2.5535129566378667e-15*A_T**2*x16*(x17 + x18) + 2.5535129566378667e-15*A_T1*(2*A_T1*x16*(3*A_f_bw**2 + 2*A_f_bw*A_f_fw + x17 + 4*x18) + A_f_bw*x19 + 8*A_u1*x21 + 2*x20*x22) + 2.5535129566378667e-15*A_Tmin*(8*A_Tmin*x16*x18 + 4*A_f_u*x22) + 2.5535129566378667e-15*A_u1*(4*A_T*x16*x20 + x19) + 2.0428103653102934e-14*A_v1**2*x16)/abs(x15) + 1.33226762955019e-15)*abs(x14*x15)
+
+
+def E_min_coarse(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_Tmin = A['Tmin']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    x0 = f_bw + f_fw
+    x1 = 8*v1**2*x0
+    x2 = f_bw - f_fw
+    x3 = f_bw*f_u
+    x4 = -f_fw**2
+    x5 = T**2*x2*(x3 + x4)
+    x6 = 16*v1*x0
+    x7 = -f_u
+    x8 = f_fw + x7
+    x9 = 4*x0
+    x10 = u1*(T*x8*x9 - x6)
+    x11 = T*f_u*x2*x9 - 8*Tmin*f_bw*f_u*x0
+    x12 = -2*T*x0*x2*x8 + 2*T1*x0*(3*f_bw**2 + 2*f_bw*f_fw + 4*x3 + x4) + f_bw*x6 + 8*u1*x0**2
+    x13 = f_bw + x7
+    x14 = 1/(x0*x13)
+    x15 = T1*x12 + Tmin*x11 + x1 - x10 - x5
+    value = (1/4)*x14*(-T1*x12 - Tmin*x11 - x1 + x10 + x5)
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x13)
+    lo3, hi3 = _span(x15)
+    lo4, hi4 = _span(x14*x15)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (1/2)*hi4*(1.33226762955019e-15 + (2.5535129566378667e-15*A_T**2*(A_f_bw + A_f_fw)*(A_f_bw*A_f_u + A_f_fw**2) + 2.5535129566378667e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)*(3*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u + A_f_fw**2) + 16*A_f_bw*A_v1*(A_f_bw + A_f_fw) + 8*A_u1*(A_f_bw + A_f_fw)**2) + 2.5535129566378667e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**2 + 8*A_Tmin*A_f_bw*A_f_u*(A_f_bw + A_f_fw)) + 2.5535129566378667e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + 16*A_v1*(A_f_bw + A_f_fw)) + 2.0428103653102934e-14*A_v1**2*(A_f_bw + A_f_fw))/lo3 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1)/lo0
 
 
 def E_min_exact(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin):
@@ -1211,6 +1826,49 @@ def E_max_bound(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin, A=None):
     return (1/4)*x15*x16, (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x7) + (2.5535129566378667e-15*A_T**2*x17*(x18 + x19) + 2.5535129566378667e-15*A_T1*(2*A_T1*x17*(5*A_f_bw**2 + 2*A_f_bw*A_f_fw + x18 + 4*x19) + A_f_bw*x23 + A_u1*x20*(3*A_f_bw + A_f_fw) + 2*x21*x24) + 2.5535129566378667e-15*A_Tmin*(A_Tmin*x19*x20 + 4*A_f_u*x21) + 2.5535129566378667e-15*A_u1*(4*A_T*x17*x24 + A_u1*x22 + x23) + 2.5535129566378667e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_u) + A_v1*x20))/abs(x15) + 1.33226762955019e-15)*abs(x16*(Tmin*x5 + v1*x8 - x14))
 
 
+def E_max_coarse(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_Tmin = A['Tmin']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    x0 = f_bw + f_fw
+    x1 = -f_fw
+    x2 = f_bw + x1
+    x3 = T*x2
+    x4 = 4*x3
+    x5 = -8*Tmin*f_bw*f_u*x0 + f_u*x0*x4
+    x6 = -f_u
+    x7 = f_bw + x6
+    x8 = 8*T*f_fw*x7 - 8*v1*x0
+    x9 = 16*x0
+    x10 = v1*x9
+    x11 = 2*x0
+    x12 = f_fw**2
+    x13 = f_bw*f_u
+    x14 = T**2*x2*(-x12 + x13) + T1*(T1*x11*(5*f_bw**2 - 2*f_bw*f_fw + x12 + 4*x13) + f_bw*x10 + 8*u1*x0*(3*f_bw + x1) + x11*x3*(f_fw + x6)) + u1*(u1*x9 + x10 - x4*(f_fw + f_u))
+    x15 = -Tmin*x5 - v1*x8 + x14
+    x16 = 1/(x0*x7)
+    value = (1/4)*x15*x16
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x15)
+    lo3, hi3 = _span(x7)
+    lo4, hi4 = _span(x16*(Tmin*x5 + v1*x8 - x14))
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (1/2)*hi4*(1.33226762955019e-15 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo3 + (2.5535129566378667e-15*A_T**2*(A_f_bw + A_f_fw)*(A_f_bw*A_f_u + A_f_fw**2) + 2.5535129566378667e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)*(5*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u + A_f_fw**2) + A_f_bw*A_v1*(16*A_f_bw + 16*A_f_fw) + A_u1*(3*A_f_bw + A_f_fw)*(8*A_f_bw + 8*A_f_fw)) + 2.5535129566378667e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**2 + A_Tmin*A_f_bw*A_f_u*(8*A_f_bw + 8*A_f_fw)) + 2.5535129566378667e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + A_u1*(16*A_f_bw + 16*A_f_fw) + A_v1*(16*A_f_bw + 16*A_f_fw)) + 2.5535129566378667e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_u) + A_v1*(8*A_f_bw + 8*A_f_fw)))/lo2 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1)/lo0
+
+
 def E_max_exact(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin):
     """E_max, exact."""
     x0 = f_bw + f_fw
@@ -1252,6 +1910,29 @@ def sigma_H_bound(f_bw, f_u, T1, u1, v1, A=None):
     return value, 2*abs_value*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + (1.3322676295501888e-15*A_T1*A_f_bw + 6.6613381477509442e-16*A_u1 + 6.6613381477509442e-16*A_v1)/abs(x1) + 6.66133814775094e-16)
 
 
+def sigma_H_coarse(f_bw, f_u, T1, u1, v1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    x0 = f_bw - f_u
+    x1 = 2*T1*f_bw + u1 + v1
+    value = x1/x0
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x1)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.33226762955019e-15 + 2*(1.3322676295501888e-15*A_T1*A_f_bw + 6.6613381477509442e-16*A_u1 + 6.6613381477509442e-16*A_v1)/lo2 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo1
+
+
 def sigma_H_exact(f_bw, f_u, T1, u1, v1):
     """sigma_H, exact."""
     return (2*T1*f_bw + u1 + v1)/(f_bw - f_u)
@@ -1278,6 +1959,28 @@ def sigma_I_bound(f_bw, f_u, u1, v1, A=None):
     value = x0/x1
     abs_value = abs(value)
     return value, 2*abs_value*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x1) + (2.2204460492503136e-16*A_u1 + 2.2204460492503136e-16*A_v1)/abs(x0) + 6.66133814775094e-16)
+
+
+def sigma_I_coarse(f_bw, f_u, u1, v1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_f_bw = A['f_bw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    x0 = u1 + v1
+    x1 = f_bw - f_u
+    value = x0/x1
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x1)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.33226762955019e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + 2*(2.2204460492503136e-16*A_u1 + 2.2204460492503136e-16*A_v1)/lo1
 
 
 def sigma_I_exact(f_bw, f_u, u1, v1):
@@ -1899,6 +2602,27 @@ def V_max_bound(T, f_bw, f_fw, f_u, A=None):
     return (1/4)*x2, (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x1) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/abs(x0) + 1.55431223447522e-15)*abs(x2)
 
 
+def V_max_coarse(T, f_bw, f_fw, f_u, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    x0 = f_bw - f_fw
+    x1 = f_bw + f_fw
+    x2 = T*f_u*x0/x1
+    value = (1/4)*x2
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x1)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 3.10862446895327e-15 + (1099511627777/549755813888)*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo2 + (1099511627777/549755813888)*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1
+
+
 def V_max_exact(T, f_bw, f_fw, f_u):
     """V_max, exact."""
     return T*f_u*(f_bw - f_fw)/(4*(f_bw + f_fw))
@@ -1919,6 +2643,20 @@ def P_u_floor_bound(T, f_fw, A=None):
     value = f_fw/T
     abs_value = abs(value)
     return value, 1.77635683940025e-15*abs_value
+
+
+def P_u_floor_coarse(T, f_fw, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    value = f_fw/T
+    lo0, hi0 = _span(value)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.77635683940025e-15
 
 
 def P_u_floor_exact(T, f_fw):
@@ -1952,6 +2690,33 @@ def T1_hi_bound(T, f_bw, f_fw, f_u, A=None):
     return numpy.minimum(x1, -x4), 2*numpy.maximum((x6 + 1.11022302462516e-15)*abs(x1), (x6 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x3) + (2.2204460492503136e-16*A_f_u + x5)/abs(x2) + 1.99840144432528e-15)*abs(x4))
 
 
+def T1_hi_coarse(T, f_bw, f_fw, f_u, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    x0 = f_bw + f_fw
+    x1 = T*f_fw/x0
+    x2 = f_bw + f_u
+    x3 = f_bw - f_u
+    x4 = x1*x3/x2
+    value = numpy.minimum(x1, -x4)
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x1)
+    lo3, hi3 = _span(x2)
+    lo4, hi4 = _span(x3)
+    lo5, hi5 = _span(x4)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 2*numpy.maximum(hi2*(1.11022302462516e-15 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1), hi5*(1.99840144432528e-15 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo4 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_u)/lo3 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1))/lo0
+
+
 def T1_hi_exact(T, f_bw, f_fw, f_u):
     """T1_hi, exact."""
     x0 = T*f_fw/(f_bw + f_fw)
@@ -1978,6 +2743,25 @@ def u1_lo_bound(T, f_bw, f_fw, T1, A=None):
     x0 = f_bw - f_fw
     x1 = A_f_bw + A_f_fw
     return (1/4)*T*x0 - 1/2*T1*x0, 3.8857805861880508e-16*A_T*x1 + 7.7715611723761017e-16*A_T1*x1
+
+
+def u1_lo_coarse(T, f_bw, f_fw, T1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    x0 = f_bw - f_fw
+    value = (1/4)*T*x0 - 1/2*T1*x0
+    lo0, hi0 = _span(value)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (3.8857805861880508e-16*A_T*(A_f_bw + A_f_fw) + 7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw))/lo0
 
 
 def u1_lo_exact(T, f_bw, f_fw, T1):
@@ -2011,6 +2795,31 @@ def u1_hi_bound(T, f_bw, f_fw, f_u, T1, A=None):
     x3 = x2/x0
     x4 = A_f_bw + A_f_fw
     return (1/4)*x3, (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.1102230246251577e-15*A_T*x4*(A_f_fw + A_f_u) + 2.2204460492503154e-15*A_T1*x4**2)/abs(x2) + 8.88178419700125e-16)*abs(x3)
+
+
+def u1_hi_coarse(T, f_bw, f_fw, f_u, T1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    x0 = f_bw + f_fw
+    x1 = f_bw - f_fw
+    x2 = T*x1*(f_fw + f_u) - 2*T1*x0*x1
+    x3 = x2/x0
+    value = (1/4)*x3
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x2)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.77635683940187e-15 + (1099511627777/549755813888)*(1.1102230246251577e-15*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + 2.2204460492503154e-15*A_T1*(A_f_bw + A_f_fw)**2)/lo2 + (1099511627777/549755813888)*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def u1_hi_exact(T, f_bw, f_fw, f_u, T1):
@@ -2052,6 +2861,35 @@ def v1_lo_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
     return numpy.maximum(x1*(-u1*x0 + x3 - x4), T1*(-f_bw - f_u) - u1), 2*numpy.maximum(6.6613381477509442e-16*A_u1 + 6.6613381477509442e-16*x6, ((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.2212453270876738e-15*A_T*A_f_fw*x5 + A_u1*x8 + x6*x8)/abs(x7) + 6.66133814775094e-16)*abs(x1*x7))
 
 
+def v1_lo_coarse(T, f_bw, f_fw, f_u, T1, u1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    x0 = f_bw + f_fw
+    x1 = x0**(-1.0)
+    x2 = f_bw - f_u
+    x3 = T*f_fw*x2
+    x4 = T1*x0*x2
+    x7 = u1*x0 - x3 + x4
+    value = numpy.maximum(x1*(-u1*x0 + x3 - x4), T1*(-f_bw - f_u) - u1)
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x7)
+    lo3, hi3 = _span(x1*x7)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 2*numpy.maximum(6.6613381477509442e-16*A_T1*(A_f_bw + A_f_u) + 6.6613381477509442e-16*A_u1, hi3*(6.66133814775094e-16 + (1.2212453270876738e-15*A_T*A_f_fw*(A_f_bw + A_f_u) + A_T1*(1.2212453270876738e-15*A_f_bw + 1.2212453270876738e-15*A_f_fw)*(A_f_bw + A_f_u) + A_u1*(1.2212453270876738e-15*A_f_bw + 1.2212453270876738e-15*A_f_fw))/lo2 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1))/lo0
+
+
 def v1_lo_exact(T, f_bw, f_fw, f_u, T1, u1):
     """v1_lo, exact."""
     x0 = f_bw + f_fw
@@ -2074,6 +2912,23 @@ def v1_hi_bound(f_bw, T1, u1, A=None):
     A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     return -2*T1*f_bw - u1, 2.2204460492503143e-15*A_T1*A_f_bw + 1.1102230246251571e-15*A_u1
+
+
+def v1_hi_coarse(f_bw, T1, u1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_u1 = A['u1']
+    value = -2*T1*f_bw - u1
+    lo0, hi0 = _span(value)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (2.2204460492503143e-15*A_T1*A_f_bw + 1.1102230246251571e-15*A_u1)/lo0
 
 
 def v1_hi_exact(f_bw, T1, u1):
@@ -2110,6 +2965,36 @@ def Tmin_lo_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
     x7 = A_T1*x6
     x8 = x2 - x5
     return numpy.maximum((1/2)*x3, (1/2)*x4*(-T1*x1 - x0 + x5)), 2*numpy.maximum((1/2)*((1.3322676295501888e-15*A_u1 + 6.6613381477509442e-16*x7)/abs(x2) + 9.99200722162641e-16)*abs(x3), (1/2)*((7.7715611723761017e-16*A_T*x6 + 1.5543122344752203e-15*A_u1 + 7.7715611723761017e-16*x7)/abs(x8) + 9.99200722162641e-16)*abs(x4*x8))
+
+
+def Tmin_lo_coarse(T, f_bw, f_fw, f_u, T1, u1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_u1 = A['u1']
+    x0 = 2*u1
+    x1 = f_bw - f_fw
+    x2 = T1*x1 + x0
+    x3 = x2/f_u
+    x4 = f_bw**(-1.0)
+    x5 = T*x1
+    x8 = x2 - x5
+    value = numpy.maximum((1/2)*x3, (1/2)*x4*(-T1*x1 - x0 + x5))
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x2)
+    lo2, hi2 = _span(x3)
+    lo3, hi3 = _span(x8)
+    lo4, hi4 = _span(x4*x8)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 2*numpy.maximum((1/2)*hi2*(9.99200722162641e-16 + (6.6613381477509442e-16*A_T1*(A_f_bw + A_f_fw) + 1.3322676295501888e-15*A_u1)/lo1), (1/2)*hi4*(9.99200722162641e-16 + (7.7715611723761017e-16*A_T*(A_f_bw + A_f_fw) + 7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_u1)/lo3))/lo0
 
 
 def Tmin_lo_exact(T, f_bw, f_fw, f_u, T1, u1):
@@ -2151,6 +3036,39 @@ def Tmin_hi_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
     x7 = 1/(f_u*x5)
     x8 = A_f_bw + A_f_fw
     return numpy.minimum((1/2)*x4, -1/2*x6*x7), 2*numpy.maximum((1/2)*((6.6613381477509442e-16*A_T1*x8 + 1.3322676295501888e-15*A_u1)/abs(x3) + 9.99200722162641e-16)*abs(x4), (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x5) + (1.2212453270876738e-15*A_T*x8*(A_f_fw + A_f_u) + 1.2212453270876738e-15*A_T1*x8**2 + 2.4424906541753475e-15*A_u1*x8)/abs(x6) + 1.4432899320127e-15)*abs(x6*x7))
+
+
+def Tmin_hi_coarse(T, f_bw, f_fw, f_u, T1, u1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    x0 = 2*u1
+    x1 = f_bw - f_fw
+    x2 = T1*x1
+    x3 = x0 + x2
+    x4 = x3/f_bw
+    x5 = f_bw + f_fw
+    x6 = -T*x1*(f_fw + f_u) + x0*x5 + x2*x5
+    x7 = 1/(f_u*x5)
+    value = numpy.minimum((1/2)*x4, -1/2*x6*x7)
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x3)
+    lo2, hi2 = _span(x4)
+    lo3, hi3 = _span(x5)
+    lo4, hi4 = _span(x6)
+    lo5, hi5 = _span(x6*x7)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 2*numpy.maximum((1/2)*hi2*(9.99200722162641e-16 + (6.6613381477509442e-16*A_T1*(A_f_bw + A_f_fw) + 1.3322676295501888e-15*A_u1)/lo1), (1/2)*hi5*(1.4432899320127e-15 + (1.2212453270876738e-15*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + 1.2212453270876738e-15*A_T1*(A_f_bw + A_f_fw)**2 + 2.4424906541753475e-15*A_u1*(A_f_bw + A_f_fw))/lo4 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo3))/lo0
 
 
 def Tmin_hi_exact(T, f_bw, f_fw, f_u, T1, u1):
@@ -2207,6 +3125,50 @@ def Tmin_opt_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
     x16 = -x10 + x4
     x17 = A_T*x13
     return numpy.minimum(numpy.minimum((1/2)*x5, -1/2*x7*x9), numpy.maximum(numpy.maximum((1/4)*x11, (1/2)*x12), (1/2)*x0*(-T1*x2 - x1 + x10))), 2*numpy.maximum(numpy.maximum(numpy.maximum(numpy.maximum(x15*abs(x12), x15*abs(x5)), (1/4)*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/abs(x2) + 1.33226762955019e-15)*abs(x11)), (1/2)*((1.5543122344752203e-15*A_u1 + 7.7715611723761017e-16*x14 + 7.7715611723761017e-16*x17)/abs(x16) + 9.99200722162641e-16)*abs(x0*x16)), (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x6) + (1.2212453270876738e-15*A_T1*x13**2 + 2.4424906541753475e-15*A_u1*x13 + 1.2212453270876738e-15*x17*(A_f_fw + A_f_u))/abs(x7) + 1.4432899320127e-15)*abs(x7*x9))
+
+
+def Tmin_opt_coarse(T, f_bw, f_fw, f_u, T1, u1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    x0 = f_bw**(-1.0)
+    x1 = 2*u1
+    x2 = f_bw - f_fw
+    x3 = T1*x2
+    x4 = x1 + x3
+    x5 = x0*x4
+    x6 = f_bw + f_fw
+    x7 = -T*x2*(f_fw + f_u) + x1*x6 + x3*x6
+    x8 = f_u**(-1.0)
+    x9 = x8/x6
+    x10 = T*x2
+    x11 = x0*x10
+    x12 = x4*x8
+    x16 = -x10 + x4
+    value = numpy.minimum(numpy.minimum((1/2)*x5, -1/2*x7*x9), numpy.maximum(numpy.maximum((1/4)*x11, (1/2)*x12), (1/2)*x0*(-T1*x2 - x1 + x10)))
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x2)
+    lo2, hi2 = _span(x11)
+    lo3, hi3 = _span(x4)
+    lo4, hi4 = _span(x12)
+    lo5, hi5 = _span(x5)
+    lo6, hi6 = _span(x16)
+    lo7, hi7 = _span(x0*x16)
+    lo8, hi8 = _span(x6)
+    lo9, hi9 = _span(x7)
+    lo10, hi10 = _span(x7*x9)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 2*numpy.maximum(numpy.maximum(numpy.maximum(numpy.maximum((1/4)*hi2*(1.33226762955019e-15 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1), hi4*(4.9960036108132e-16 + (1/2)*(6.6613381477509442e-16*A_T1*(A_f_bw + A_f_fw) + 1.3322676295501888e-15*A_u1)/lo3)), hi5*(4.9960036108132e-16 + (1/2)*(6.6613381477509442e-16*A_T1*(A_f_bw + A_f_fw) + 1.3322676295501888e-15*A_u1)/lo3)), (1/2)*hi7*(9.99200722162641e-16 + (7.7715611723761017e-16*A_T*(A_f_bw + A_f_fw) + 7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_u1)/lo6)), (1/2)*hi10*(1.4432899320127e-15 + (1.2212453270876738e-15*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + 1.2212453270876738e-15*A_T1*(A_f_bw + A_f_fw)**2 + 2.4424906541753475e-15*A_u1*(A_f_bw + A_f_fw))/lo9 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo8))/lo0
 
 
 def Tmin_opt_exact(T, f_bw, f_fw, f_u, T1, u1):
@@ -2289,6 +3251,47 @@ def P_u_over_floor_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A=None):
     value = x16/x8
     abs_value = abs(value)
     return value, 2*abs_value*((1.7763568394002546e-14*A_T*A_f_fw*A_u1*x19 + 8.8817841970012728e-15*A_T1*A_f_fw*x17*x21 + 4.4408920985006364e-15*x19*x22*x23)/abs(x8) + (1.1546319456101661e-14*A_L*x17*x20 + 2.8865798640254153e-15*A_T1*(2*A_T1*x18**4 + x25*x27 + 2*x26*x28) + 2.8865798640254153e-15*A_Tmin*(8*A_Tmin*x20*x24 + 4*A_f_u*x26) + 2.8865798640254153e-15*A_u1*(x20*x27 + 4*x21*x28) + 2.8865798640254153e-15*x20*x22*(2*A_f_fw*A_f_u + x23 + x24))/abs(x16) + 6.66133814775094e-16)
+
+
+def P_u_over_floor_coarse(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_L = A['L']
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_Tmin = A['Tmin']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    x0 = f_bw - f_u
+    x1 = f_bw + f_fw
+    x2 = T*x1
+    x3 = f_fw*x2
+    x4 = T**2
+    x5 = f_fw**2
+    x6 = f_bw - f_fw
+    x7 = x0*x6
+    x8 = 4*T1*x3*x7 + 8*u1*x0*x3 - 2*x4*x5*x7
+    x9 = x1**2
+    x10 = 4*x9
+    x11 = x6**2
+    x12 = f_bw*f_u
+    x13 = 8*x9
+    x14 = u1*x13
+    x15 = f_fw + f_u
+    x16 = L*x0*x10 + T1*(2*T*x1*x11*x15 - 2*T1*x11*x9 - x14*x6) + Tmin*(T*f_u*x10*x6 - Tmin*x12*x13) + u1*(-x14 + 4*x15*x2*x6) - x11*x4*(2*f_fw*f_u + x12 + x5)
+    value = x16/x8
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x16)
+    lo2, hi2 = _span(x8)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.33226762955019e-15 + 2*(4.4408920985006364e-15*A_T**2*A_f_fw**2*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + 8.8817841970012728e-15*A_T*A_T1*A_f_fw*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 1.7763568394002546e-14*A_T*A_f_fw*A_u1*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u))/lo2 + 2*(1.1546319456101661e-14*A_L*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 2.8865798640254153e-15*A_T**2*(A_f_bw + A_f_fw)**2*(A_f_bw*A_f_u + A_f_fw**2 + 2*A_f_fw*A_f_u) + 2.8865798640254153e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**3*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)**4 + 8*A_u1*(A_f_bw + A_f_fw)**3) + 2.8865798640254153e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**3 + 8*A_Tmin*A_f_bw*A_f_u*(A_f_bw + A_f_fw)**2) + 2.8865798640254153e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 8*A_u1*(A_f_bw + A_f_fw)**2))/lo1
 
 
 def P_u_over_floor_exact(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
@@ -2464,6 +3467,43 @@ def P_u_c_bound(T, f_bw, f_fw, f_u, L, T1, u1, A=None):
     return value, 2*abs_value*((4.4408920985006364e-15*A_T**3*A_f_fw*x17 + 8.8817841970012728e-15*A_T1*x15*x19 + 1.7763568394002546e-14*A_u1*x14*x17)/abs(x8) + (1.1102230246251597e-14*A_L*x15*x18 + 2.7755575615628992e-15*A_T1*(2*A_T1*x16**4 + x20*x22 + 2*x21*x22) + 2.7755575615628992e-15*A_u1*(x18*x20 + 4*x18*x21) + 2.7755575615628992e-15*x19*(A_f_bw*A_f_u + A_f_fw**2 + 2*A_f_fw*A_f_u))/abs(x13) + 6.66133814775094e-16)
 
 
+def P_u_c_coarse(T, f_bw, f_fw, f_u, L, T1, u1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_L = A['L']
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    x0 = f_bw - f_u
+    x1 = 8*u1
+    x2 = T**2
+    x3 = f_bw + f_fw
+    x4 = x2*x3
+    x5 = f_bw - f_fw
+    x6 = 2*f_fw
+    x7 = 4*x0
+    x8 = -T**3*x0*x5*x6 + T1*x4*x5*x7 + x0*x1*x4
+    x9 = x3**2
+    x10 = x5**2
+    x11 = x1*x9
+    x12 = f_fw + f_u
+    x13 = L*x7*x9 + T1*(2*T*x10*x12*x3 - 2*T1*x10*x9 - x11*x5) + u1*(4*T*x12*x3*x5 - x11) - x10*x2*(f_bw*f_u + f_fw**2 + f_u*x6)
+    value = x13/x8
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x13)
+    lo2, hi2 = _span(x8)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 1.33226762955019e-15 + 2*(4.4408920985006364e-15*A_T**3*A_f_fw*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + 8.8817841970012728e-15*A_T**2*A_T1*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 1.7763568394002546e-14*A_T**2*A_u1*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u))/lo2 + 2*(1.1102230246251597e-14*A_L*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 2.7755575615628992e-15*A_T**2*(A_f_bw + A_f_fw)**2*(A_f_bw*A_f_u + A_f_fw**2 + 2*A_f_fw*A_f_u) + 2.7755575615628992e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**3*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)**4 + 8*A_u1*(A_f_bw + A_f_fw)**3) + 2.7755575615628992e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 8*A_u1*(A_f_bw + A_f_fw)**2))/lo1
+
+
 def P_u_c_exact(T, f_bw, f_fw, f_u, L, T1, u1):
     """P_u_c, exact."""
     x0 = f_bw - f_u
@@ -2500,6 +3540,25 @@ def E_min_a_bound(f_bw, f_u, A=None):
     return 2*x1, 4*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + 1.33226762955019e-15)*abs(x1)
 
 
+def E_min_a_coarse(f_bw, f_u, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_f_bw = A['f_bw']
+    A_f_u = A['f_u']
+    x0 = f_bw - f_u
+    x1 = f_bw*f_u/x0
+    value = 2*x1
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 2.6645352591028e-15 + (1099511627777/549755813888)*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo1
+
+
 def E_min_a_exact(f_bw, f_u):
     """E_min_a, exact."""
     return 2*f_bw*f_u/(f_bw - f_u)
@@ -2526,6 +3585,27 @@ def E_min_b_bound(T, f_bw, f_fw, f_u, A=None):
     value = -T*f_u*x0/x1
     abs_value = abs(value)
     return value, 2*abs_value*((3.3306690738754706e-16*A_f_fw + x2)/abs(x0) + (3.3306690738754706e-16*A_f_u + x2)/abs(x1) + 1.55431223447522e-15)
+
+
+def E_min_b_coarse(T, f_bw, f_fw, f_u, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    x0 = f_bw - f_fw
+    x1 = f_bw - f_u
+    value = -T*f_u*x0/x1
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x1)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 3.10862446895044e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1
 
 
 def E_min_b_exact(T, f_bw, f_fw, f_u):
@@ -2580,6 +3660,43 @@ def E_min_c_bound(T, f_bw, f_fw, f_u, T1, u1, v1, A=None):
     return (1/4)*x11*x9, (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x10) + (2.4424906541753503e-15*A_T**2*x12*(x13 + x14) + 2.4424906541753503e-15*A_T1*(2*A_T1*x12*(3*A_f_bw**2 + 2*A_f_bw*A_f_fw + x13 + 4*x14) + A_f_bw*x15 + 8*A_u1*x17 + 2*x16*x17) + 2.4424906541753503e-15*A_u1*(4*x12*x16 + x15) + 1.9539925233402802e-14*A_v1**2*x12)/abs(x9) + 1.33226762955019e-15)*abs(x11*(T1*x7 - x8))
 
 
+def E_min_c_coarse(T, f_bw, f_fw, f_u, T1, u1, v1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    x0 = f_bw + f_fw
+    x1 = 16*v1*x0
+    x2 = f_bw - f_fw
+    x3 = -f_u
+    x4 = f_fw + x3
+    x5 = f_bw*f_u
+    x6 = -f_fw**2
+    x7 = -2*T*x0*x2*x4 + 2*T1*x0*(3*f_bw**2 + 2*f_bw*f_fw + 4*x5 + x6) + f_bw*x1 + 8*u1*x0**2
+    x8 = T**2*x2*(x5 + x6) + u1*(4*T*x0*x4 - x1) - 8*v1**2*x0
+    x9 = -T1*x7 + x8
+    x10 = f_bw + x3
+    x11 = 1/(x0*x10)
+    value = (1/4)*x11*x9
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x10)
+    lo3, hi3 = _span(x9)
+    lo4, hi4 = _span(x11*(T1*x7 - x8))
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (1/2)*hi4*(1.33226762955019e-15 + (2.4424906541753503e-15*A_T**2*(A_f_bw + A_f_fw)*(A_f_bw*A_f_u + A_f_fw**2) + 2.4424906541753503e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)*(3*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u + A_f_fw**2) + 16*A_f_bw*A_v1*(A_f_bw + A_f_fw) + 8*A_u1*(A_f_bw + A_f_fw)**2) + 2.4424906541753503e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + 16*A_v1*(A_f_bw + A_f_fw)) + 1.9539925233402802e-14*A_v1**2*(A_f_bw + A_f_fw))/lo3 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1)/lo0
+
+
 def E_min_c_exact(T, f_bw, f_fw, f_u, T1, u1, v1):
     """E_min_c, exact."""
     x0 = f_bw + f_fw
@@ -2611,6 +3728,25 @@ def E_max_a_bound(f_bw, f_u, A=None):
     return 2*x1, 4*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + 1.33226762955019e-15)*abs(x1)
 
 
+def E_max_a_coarse(f_bw, f_u, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_f_bw = A['f_bw']
+    A_f_u = A['f_u']
+    x0 = f_bw - f_u
+    x1 = f_bw*f_u/x0
+    value = 2*x1
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 2.6645352591028e-15 + (1099511627777/549755813888)*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo1
+
+
 def E_max_a_exact(f_bw, f_u):
     """E_max_a, exact."""
     return 2*f_bw*f_u/(f_bw - f_u)
@@ -2637,6 +3773,27 @@ def E_max_b_bound(T, f_bw, f_fw, f_u, A=None):
     value = -T*f_u*x0/x1
     abs_value = abs(value)
     return value, 2*abs_value*((3.3306690738754706e-16*A_f_fw + x2)/abs(x0) + (3.3306690738754706e-16*A_f_u + x2)/abs(x1) + 1.55431223447522e-15)
+
+
+def E_max_b_coarse(T, f_bw, f_fw, f_u, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    x0 = f_bw - f_fw
+    x1 = f_bw - f_u
+    value = -T*f_u*x0/x1
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x1)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, 3.10862446895044e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1
 
 
 def E_max_b_exact(T, f_bw, f_fw, f_u):
@@ -2697,6 +3854,46 @@ def E_max_c_bound(T, f_bw, f_fw, f_u, T1, u1, v1, A=None):
     x20 = A_v1*x19
     x21 = A_T*(A_f_fw + A_f_u)
     return (1/4)*x13*x14, (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x2) + (2.4424906541753503e-15*A_T**2*x15*(x16 + x17) + 2.4424906541753503e-15*A_T1*(2*A_T1*x15*(5*A_f_bw**2 + 2*A_f_bw*A_f_fw + x16 + 4*x17) + A_f_bw*x20 + A_u1*x18*(3*A_f_bw + A_f_fw) + 2*x15**2*x21) + 2.4424906541753503e-15*A_u1*(A_u1*x19 + 4*x15*x21 + x20) + 2.4424906541753503e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_u) + A_v1*x18))/abs(x13) + 1.33226762955019e-15)*abs(x14*(v1*x3 - x12))
+
+
+def E_max_c_coarse(T, f_bw, f_fw, f_u, T1, u1, v1, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    x0 = f_bw + f_fw
+    x1 = -f_u
+    x2 = f_bw + x1
+    x3 = 8*T*f_fw*x2 - 8*v1*x0
+    x4 = 16*x0
+    x5 = v1*x4
+    x6 = -f_fw
+    x7 = 2*x0
+    x8 = f_bw + x6
+    x9 = T*x8
+    x10 = f_fw**2
+    x11 = f_bw*f_u
+    x12 = T**2*x8*(-x10 + x11) + T1*(T1*x7*(5*f_bw**2 - 2*f_bw*f_fw + x10 + 4*x11) + f_bw*x5 + 8*u1*x0*(3*f_bw + x6) + x7*x9*(f_fw + x1)) + u1*(u1*x4 + x5 - 4*x9*(f_fw + f_u))
+    x13 = -v1*x3 + x12
+    x14 = 1/(x0*x2)
+    value = (1/4)*x13*x14
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x0)
+    lo2, hi2 = _span(x13)
+    lo3, hi3 = _span(x2)
+    lo4, hi4 = _span(x14*(v1*x3 - x12))
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, (1/2)*hi4*(1.33226762955019e-15 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo3 + (2.4424906541753503e-15*A_T**2*(A_f_bw + A_f_fw)*(A_f_bw*A_f_u + A_f_fw**2) + 2.4424906541753503e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)*(5*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u + A_f_fw**2) + A_f_bw*A_v1*(16*A_f_bw + 16*A_f_fw) + A_u1*(3*A_f_bw + A_f_fw)*(8*A_f_bw + 8*A_f_fw)) + 2.4424906541753503e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + A_u1*(16*A_f_bw + 16*A_f_fw) + A_v1*(16*A_f_bw + 16*A_f_fw)) + 2.4424906541753503e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_u) + A_v1*(8*A_f_bw + 8*A_f_fw)))/lo2 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1)/lo0
 
 
 def E_max_c_exact(T, f_bw, f_fw, f_u, T1, u1, v1):

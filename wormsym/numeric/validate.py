@@ -36,6 +36,11 @@ _U = 2.0**-53
 _TINY = 2.0**-1000  # a margin for comparisons that costs nothing above underflow
 #: below this many entries the coarse first tier is skipped (it saves nothing there)
 _COARSE_MIN = 4096
+#: the generated ``NAME_coarse`` ratio ``R`` guarantees every entry when ``fl(R)`` is at
+#: most this: ``R`` is a sum of products and quotients of positive scalars, fewer than
+#: ``2**20`` operations, each rounding by at most ``u``, so ``fl(R) >= R (1 - 2**-33)``
+#: and ``fl(R) <= TOL (1 - 2**-30)`` gives ``R < TOL``
+_R_MAX = TOL * (1 - 2.0**-30)
 
 
 class _Inputs:
@@ -102,9 +107,13 @@ class _Inputs:
     def magnitude(self, k: str) -> tuple[float, int]:
         """``(max |x|, the largest |binary exponent| of a nonzero entry)`` of parameter ``k``."""
         if k not in self._range:
-            a = np.abs(self.a[k])
-            top = float(np.max(a)) if a.size else 0.0
-            low = float(np.min(a, where=a > 0, initial=np.inf)) if a.size else np.inf
+            a = self.a[k]
+            least, top = _abs_range(a)
+            if least > 0 or top == 0:  # no zero entry: the least |x| is the least nonzero
+                low = least if least > 0 else np.inf
+            else:
+                aa = np.abs(a)
+                low = float(np.min(aa, where=aa > 0, initial=np.inf))
             e = max(
                 abs(int(np.frexp(top)[1])) if top > 0 else 0,
                 abs(int(np.frexp(low)[1])) if math.isfinite(low) else 0,
@@ -143,6 +152,23 @@ class _Inputs:
         src = self.exact[k]
         arr = self.a[k] if src is None else src
         return Fraction(np.broadcast_to(arr, self.shape)[idx])
+
+
+def _abs_range(a: np.ndarray) -> tuple[float, float]:
+    """``(min |a|, max |a|)`` over the entries (``(0, 0)`` if none), exact, from two reductions.
+
+    No ``abs`` array: ``min a`` and ``max a`` give both where ``a`` has one sign, and
+    ``max(-min a, max a)`` and ``0`` where it spans zero (the inputs here are finite).
+    """
+    a = np.asarray(a)
+    if a.size == 0:
+        return 0.0, 0.0
+    lo, hi = float(np.min(a)), float(np.max(a))
+    if lo > 0:
+        return lo, hi
+    if hi < 0:
+        return -hi, -lo
+    return 0.0, max(-lo, hi)
 
 
 def _kind_error(k: str, what: str) -> ParameterError:
@@ -287,23 +313,39 @@ def _value(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
     coarse = inp.coarse(name)
     if coarse is None:
         return _value_entries(name, inp, raise_)
+    some_bad = bool(np.any(inp.bad))
+    whole = getattr(_gen, name + "_coarse", None)
+    if whole is not None:  # tier 0: one scalar R with e_i <= R |v_i| for every entry
+        with np.errstate(all="ignore"):
+            v, R = whole(*(inp.a[k] for k in ARGS[name]), A=coarse)
+        if R <= _R_MAX:  # False for NaN; R = inf where a value is not finite
+            out = _own(np.asarray(v, dtype=float), inp)
+            if some_bad:
+                out[np.broadcast_to(inp.bad, inp.shape)] = np.nan
+            return out
     v, e = _fast(name, inp, coarse)
     with np.errstate(all="ignore"):
         redo = ~(np.isfinite(v) & (e <= TOL * np.abs(v)))  # also where e is NaN or inf
-    some_bad = bool(np.any(inp.bad))
     if some_bad:
         redo &= ~inp.bad
-    # v is the kernel's own full-shape array where the inputs span the shape: no copy (but
-    # never an input's array, which a formula equal to one parameter would return)
-    own = v.shape == inp.shape and v.flags.writeable and v.dtype == float
-    own = own and not any(np.may_share_memory(v, a) for a in inp.a.values())  # not an input
-    out = v if own else np.array(np.broadcast_to(v, inp.shape), dtype=float)
+    out = _own(v, inp)
     if some_bad:
         out[np.broadcast_to(inp.bad, inp.shape)] = np.nan
     if np.any(redo):
         flat = np.flatnonzero(np.broadcast_to(redo, inp.shape))
         out.ravel()[flat] = _value_entries(name, inp.subset(flat), raise_)
     return out
+
+
+def _own(v: np.ndarray, inp: _Inputs) -> np.ndarray:
+    """``v`` in the full shape as an array the caller may write: ``v`` itself if it is one.
+
+    ``v`` is the kernel's own full-shape array where the inputs span the shape: no copy
+    (but never an input's array, which a formula equal to one parameter would return).
+    """
+    own = v.shape == inp.shape and v.flags.writeable and v.dtype == float
+    own = own and not any(np.may_share_memory(v, a) for a in inp.a.values())  # not an input
+    return v if own else np.array(np.broadcast_to(v, inp.shape), dtype=float)
 
 
 def _value_entries(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
@@ -467,14 +509,18 @@ def _check(inp: _Inputs, raise_: bool) -> np.ndarray:
         if not (has_hi or has_lo):
             continue
         x = inp.a[var]
-        s_hi = _sign_vs(inp, x, var, hi_name, band=not open_) if has_hi else np.int8(-1)
-        if not has_lo:
-            s_lo = np.int8(1)
-        elif lo_name is None:
-            s_lo = _sign_inputs(inp, var, 0)
-        else:
-            s_lo = _sign_vs(inp, x, var, lo_name, band=not open_)
-        mask = (s_lo <= 0) | (s_hi >= 0) if open_ else (s_lo < 0) | (s_hi > 0)
+        closed = has_hi and has_lo and lo_name is not None and not open_
+        inside = _surely_inside(inp, x, var, lo_name, hi_name) if closed else None
+        if inside is None:
+            mask = _outside(inp, var, lo_name, hi_name, open_, has_lo, has_hi)
+        elif inside.all():  # the common case: every entry well within its interval
+            continue
+        else:  # the rest (on a bound, beyond it or too close to tell) as before
+            flat = np.flatnonzero(~inside)
+            mask = np.zeros(inp.shape, dtype=bool)
+            mask.ravel()[flat] = _outside(
+                inp.subset(flat), var, lo_name, hi_name, open_, has_lo, has_hi
+            )
 
         def msg(m, var=var, lo_name=lo_name, hi_name=hi_name, open_=open_, hh=has_hi, hl=has_lo):
             first = tuple(np.argwhere(m)[0]) if m.ndim else ()
@@ -503,6 +549,62 @@ def _check(inp: _Inputs, raise_: bool) -> np.ndarray:
     return bad
 
 
+def _outside(
+    inp: _Inputs, var: str, lo_name: str | None, hi_name: str, open_: bool, has_lo, has_hi
+) -> np.ndarray:
+    """Where ``var`` is outside its interval of STEP 4, decided exactly (:func:`_sign_vs`)."""
+    x = inp.a[var]
+    s_hi = _sign_vs(inp, x, var, hi_name, band=not open_) if has_hi else np.int8(-1)
+    if not has_lo:
+        s_lo = np.int8(1)
+    elif lo_name is None:
+        s_lo = _sign_inputs(inp, var, 0)
+    else:
+        s_lo = _sign_vs(inp, x, var, lo_name, band=not open_)
+    return (s_lo <= 0) | (s_hi >= 0) if open_ else (s_lo < 0) | (s_hi > 0)
+
+
+def _surely_inside(
+    inp: _Inputs, x: np.ndarray, var: str, lo_name: str, hi_name: str
+) -> np.ndarray | None:
+    """Entries of ``x`` certainly within ``[lo - band, hi + band]`` (closed bounds), or ``None``.
+
+    A filter in front of :func:`_outside` for large grids (``x`` spanning the broadcast
+    shape, which is what makes the check cost): a ``True`` entry satisfies both bounds
+    (with :data:`FEAS_REL`'s band); a ``False`` one is decided by :func:`_outside`. Each
+    bound ``b`` comes from its generated ``NAME_coarse`` with the ratio ``R``: every
+    entry's ``|fl(b) - b| <= R |fl(b)| <= R max |fl(b)| = E``. With ``beta = FEAS_REL min
+    |x|`` (the least band of any entry), ``x - fl(b) >= E - beta`` gives ``x - b >=
+    -beta``: not below the lower bound's band (and the mirror image for the upper bound).
+    The test is one comparison per entry against ``fl(fl(b) + c)`` with ``c`` enlarged by
+    ``8 u (max |fl(b)| + |c|)``, which covers the rounding of that sum and of ``c``'s
+    own few scalar operations.
+    """
+    if np.shape(x) != inp.shape or np.size(x) < _COARSE_MIN:
+        return None  # a small x: the check costs little as it is
+    beta = FEAS_REL * _abs_range(x)[0]
+    tests = []
+    for name, side in ((lo_name, 1.0), (hi_name, -1.0)):
+        whole = getattr(_gen, name + "_coarse", None)
+        coarse = inp.coarse(name)
+        if whole is None or coarse is None:
+            return None
+        with np.errstate(all="ignore"):
+            v, R = whole(*(inp.a[k] for k in ARGS[name]), A=coarse)
+            top_v = _abs_range(v)[1]
+            E = float(R) * top_v * (1 + 2.0**-30)  # R's own rounding (see _R_MAX)
+            c = E - beta
+            c += 8 * _U * (top_v + abs(c)) + _TINY
+        if not math.isfinite(c):
+            return None
+        tests.append((v, side * c))
+    (v_lo, c_lo), (v_hi, c_hi) = tests
+    with np.errstate(all="ignore"):
+        ok = np.greater_equal(x, v_lo + c_lo)  # x - b_lo >= -beta
+        ok &= np.less_equal(x, v_hi + c_hi)  # b_hi - x >= -beta (c_hi = -c)
+    return ok
+
+
 def violations(**kwargs) -> np.ndarray | bool:
     """``True`` where the given parameters violate a condition (see the module doc)."""
     inp = _Inputs(kwargs, nan_ok=True)
@@ -511,7 +613,8 @@ def violations(**kwargs) -> np.ndarray | bool:
 
 
 def _finish(val: np.ndarray, bad: np.ndarray) -> np.ndarray:
-    out = np.where(bad, np.nan, val)
+    """NaN where ``bad``; ``val`` (a fresh array, :func:`_value`) itself where nothing is."""
+    out = np.where(bad, np.nan, val) if np.any(bad) else val
     return out[()] if out.ndim == 0 else out
 
 
