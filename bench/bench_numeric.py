@@ -1,12 +1,16 @@
 """Benchmarks of the generated evaluators (ratios measured in one run).
 
-1. P_u on a 1000 x 1000 grid of (T1, Tmin): ``wormsym.numeric.P_u`` (validation
-   included) vs hand-written numpy of the same formula. Goal: <= 2x (issue 19). Not met
-   yet: the error-bounded path costs the generated ``P_u_bound`` kernel (the value and its
-   error bound: about 3.5x the hand formula alone) plus the exact STEP 4 checks of
-   ``Tmin`` against its two bounds on the full grid; the coarse first tier (bounds from
-   the inputs' largest magnitudes, per-entry bounds only where that does not guarantee)
-   took it from about 8.5x to about 4x.
+1. On a 1000 x 1000 grid of (T1, Tmin): each covered formula's error-bounded
+   ``wormsym.numeric.NAME`` (validation included) vs hand-written numpy of the same formula
+   (``HAND``), with the parts of the guaranteed path: the STEP 4 checks (``_check``) and
+   the guaranteed value (``_value``: which tier settled it and how many entries were
+   computed exactly). Goal: <= 2x for ``P_u``; a formula above 2x is named with its
+   dominant part. Ratios move with the load: run it a few times, compare medians.
+   What made the difference (about 4x before): the error bound is no longer an array.
+   The generated ``NAME_coarse`` returns the value and one scalar ``R`` with ``e_i <= R
+   |v_i|`` for every entry (exact ``min``/``max`` reductions of the few subexpressions the
+   bound divides by, put into the bound monotonically), so the guarantee costs a few
+   reductions; the STEP 4 bounds are pre-filtered with one comparison per entry.
 2. Per point: ``wormsym.numeric.P_u`` vs SymPy ``subs``/``evalf`` of the derived
    expression on a sample of points. Goal: >= 1e4x faster per point.
 3. ``wormsym evaluate`` cold start as a whole process. Goal: < 1 s.
@@ -53,6 +57,33 @@ def hand_P_u(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
     return W / (T * X)
 
 
+def hand_W_T(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
+    """W_T: the numerator of :func:`hand_P_u` (typed in by hand, the baseline)."""
+    s, d, k = f_bw + f_fw, f_bw - f_fw, f_bw - f_u
+    return (
+        L * s / 2
+        - T * T * d * d * (f_bw * f_u + f_fw * f_fw + 2 * f_fw * f_u) / (8 * s * k)
+        + T * T1 * d * d * (f_fw + f_u) / (4 * k)
+        + T * Tmin * f_u * d * s / (2 * k)
+        - T1 * T1 * d * d * s / (4 * k)
+        - Tmin * Tmin * f_bw * f_u * s / k
+        - u1 * u1 * s / k
+        + u1 * d * (T * f_fw + T * f_u - 2 * T1 * f_bw - 2 * T1 * f_fw) / (2 * k)
+    )
+
+
+#: the formulas of section 1 and their hand-written baselines (each takes its ARGS)
+HAND = {
+    "P_u": hand_P_u,
+    "W_T": hand_W_T,
+    "P_u_over_floor": lambda T, f_bw, f_fw, f_u, L, T1, u1, Tmin: (
+        hand_P_u(T, f_bw, f_fw, f_u, L, T1, u1, Tmin) * T / f_fw
+    ),
+    "t_dmin": lambda T1, Tmin: T1 + Tmin,
+    "t_dmax": lambda T, T1, Tmin: T1 + Tmin + T / 2,
+}
+
+
 def timeit(fn, repeat=7):
     ts = []
     for _ in range(repeat):
@@ -79,6 +110,63 @@ def pu_ratio(n: int = 1000, repeat: int = 7) -> tuple[float, float]:
     return timeit(lambda: numeric.P_u(**kw), repeat), timeit(lambda: hand_P_u(**kw), repeat)
 
 
+def _tier(name: str, kw: dict) -> str:
+    """Which tier settled ``name`` on ``kw`` (0: one scalar ratio; 1: coarse; 2: entries)."""
+    inp = validate._Inputs({k: kw[k] for k in validate.ARGS[name]}, nan_ok=False)
+    coarse = inp.coarse(name)
+    if coarse is None:
+        return "2 (entries)"
+    whole = getattr(numeric.formulas, name + "_coarse", None)
+    if whole is not None:
+        with np.errstate(all="ignore"):
+            _, R = whole(*(inp.a[k] for k in validate.ARGS[name]), A=coarse)
+        if R <= validate._R_MAX:
+            return "0 (scalar R)"
+    v, e = validate._fast(name, inp, coarse)
+    with np.errstate(all="ignore"):
+        n = int(np.sum(~(np.isfinite(v) & (e <= numeric.TOL * np.abs(v)))))
+    return f"1 (coarse; {n} entries per entry)"
+
+
+def formula_rows(n: int = 1000, repeat: int = 7) -> list[dict]:
+    """Section 1: per formula of :data:`HAND`, the median seconds of each part."""
+    grid = pu_grid(n)
+    rows = []
+    for name, hand in HAND.items():
+        kw = {k: grid[k] for k in validate.ARGS[name]}
+        np.testing.assert_allclose(getattr(numeric, name)(**kw), hand(**kw), rtol=1e-12)
+        inp = validate._Inputs(kw, nan_ok=False)
+        inp.bad = validate._check(inp, raise_=True)
+        rows.append(
+            dict(
+                name=name,
+                total=timeit(lambda name=name, kw=kw: getattr(numeric, name)(**kw), repeat),
+                hand=timeit(lambda hand=hand, kw=kw: hand(**kw), repeat),
+                check=timeit(
+                    lambda kw=kw: validate._check(validate._Inputs(kw, False), True), repeat
+                ),
+                value=timeit(lambda name=name, inp=inp: validate._value(name, inp, True), repeat),
+                tier=_tier(name, kw),
+            )
+        )
+    return rows
+
+
+def why(row: dict) -> str:
+    """The dominant part of a formula's guaranteed path, for a ratio above 2x."""
+    parts = {
+        "the exact STEP 4 checks (_check)": row["check"],
+        f"the guaranteed value (_value, tier {row['tier']})": row["value"],
+    }
+    part, t = max(parts.items(), key=lambda kv: kv[1])
+    return (
+        f"{part} take {t * 1e3:.2f} ms of {row['total'] * 1e3:.2f} ms; the hand formula is "
+        f"{row['hand'] * 1e3:.2f} ms, so the fixed costs of the guarantee (input "
+        "conversion, a few min/max reductions, one comparison per entry and bound) weigh "
+        "more than the formula's own few array operations"
+    )
+
+
 def main() -> None:
     n = 1000
     T1 = (np.linspace(0.05, 0.95, n) * numeric.T1_hi(**C))[:, None]
@@ -86,21 +174,30 @@ def main() -> None:
     lo = numeric.Tmin_lo(**C, T1=T1, u1=u1)
     hi = numeric.Tmin_hi(**C, T1=T1, u1=u1)
     Tmin = lo + np.linspace(0, 1, n)[None, :] * (hi - lo)
-    a = numeric.P_u(**C, T1=T1, u1=u1, Tmin=Tmin)
-    b = hand_P_u(**C, T1=T1, u1=u1, Tmin=Tmin)
-    np.testing.assert_allclose(a, b, rtol=1e-12)
-    t_gen = timeit(lambda: numeric.P_u(**C, T1=T1, u1=u1, Tmin=Tmin))
-    t_hand = timeit(lambda: hand_P_u(**C, T1=T1, u1=u1, Tmin=Tmin))
+    rows = formula_rows(n)
+    t_gen = next(r["total"] for r in rows if r["name"] == "P_u")
     t_gen_nocheck = timeit(
         lambda: numeric.formulas.P_u(C["T"], C["f_bw"], C["f_fw"], C["f_u"], C["L"], T1, u1, Tmin)
     )
-    print(f"1. P_u on a {n}x{n} grid (median of 7)")
-    print(f"   wormsym.numeric.P_u (validated): {t_gen * 1e3:8.2f} ms")
-    print(f"   generated kernel, no validation: {t_gen_nocheck * 1e3:8.2f} ms")
-    print(f"   hand-written numpy:              {t_hand * 1e3:8.2f} ms")
+    print(f"1. on a {n}x{n} grid of (T1, Tmin), median of 7, ms (goal: P_u <= 2x)")
     print(
-        f"   ratio validated/hand = {t_gen / t_hand:.2f}x (goal <= 2x); "
-        f"kernel/hand = {t_gen_nocheck / t_hand:.2f}x"
+        f"   {'formula':16s} {'numeric':>8s} {'hand':>8s} {'ratio':>6s} {'check':>8s} "
+        f"{'value':>8s}  tier"
+    )
+    for r in rows:
+        print(
+            f"   {r['name']:16s} {r['total'] * 1e3:8.2f} {r['hand'] * 1e3:8.2f} "
+            f"{r['total'] / r['hand']:5.2f}x {r['check'] * 1e3:8.2f} {r['value'] * 1e3:8.2f}"
+            f"  {r['tier']}"
+        )
+    for r in rows:
+        if r["total"] / r["hand"] > 2:
+            print(f"   {r['name']} is above 2x ({r['total'] / r['hand']:.2f}x): {why(r)}")
+    p = next(r for r in rows if r["name"] == "P_u")
+    print(
+        f"   P_u: generated kernel alone (no validation) {t_gen_nocheck * 1e3:.2f} ms = "
+        f"{t_gen_nocheck / p['hand']:.2f}x hand; ratio validated/hand = "
+        f"{p['total'] / p['hand']:.2f}x (goal <= 2x)"
     )
 
     import sympy as sp

@@ -106,6 +106,57 @@ class _Printer(NumPyPrinter):
         return self._fold("minimum", expr)
 
 
+#: how far a variable is expected to vary in a sweep (the Horner order of :func:`compact`):
+#: ``Tmin`` the most, the constants ``T, f_bw, f_fw, f_u`` not at all
+_RANK = {n: len(_SWEEP) - i for i, n in enumerate(_SWEEP)}
+
+
+def _ranks(reps: list) -> dict[sp.Symbol, int]:
+    """The rank (:data:`_RANK`) of each input, its ``A_`` bound and each common subexpression."""
+    rank: dict[sp.Symbol, int] = {}
+    for n, r in _RANK.items():
+        rank[sp.Symbol(n, real=True)] = rank[sp.Symbol("A_" + n, nonnegative=True)] = r
+    for s, v in reps:
+        rank[s] = max((rank.get(x, 0) for x in v.free_symbols), default=0)
+    return rank
+
+
+def _ordered(e: sp.Expr, rank: dict[sp.Symbol, int]) -> sp.Expr:
+    """``e`` unevaluated, each sum's terms and each product's factors in increasing rank.
+
+    The constant factors of a product are grouped in front. Python evaluates left to
+    right, so ``8*x12*x8*Tmin`` makes one array where ``8*Tmin*x12*x8`` makes three,
+    and ``c0 + c1 + T1*a + Tmin*b`` adds the constants before the arrays. Printed with
+    ``order="none"``. The error model (:func:`error_model`) counts one rounding per
+    operation of a sum or product whatever the order or grouping in which it is
+    evaluated (``gamma_{n-1}`` for ``n`` terms, ``n - 1`` roundings for ``n`` factors),
+    so the bounds hold for the reordered code as for the canonical one.
+    """
+
+    def rk(x: sp.Expr) -> int:
+        return max((rank.get(s, 0) for s in x.free_symbols), default=0)
+
+    if not e.args or isinstance(e, sp.Number):
+        return e
+    if isinstance(e, sp.Add):
+        args = sorted((_ordered(a, rank) for a in e.args), key=rk)
+        return sp.Add(*args, evaluate=False)
+    if isinstance(e, sp.Mul):
+        args = [_ordered(a, rank) for a in e.args]
+        const = [a for a in args if rk(a) == 0]
+        rest = sorted((a for a in args if rk(a) > 0), key=rk)
+        if len(const) > 1 and rest:
+            const = [sp.Mul(*const, evaluate=False)]
+        return sp.Mul(*const, *rest, evaluate=False)
+    if isinstance(e, sp.Pow):
+        return sp.Pow(_ordered(e.base, rank), e.exp, evaluate=False)
+    if isinstance(e, sp.Piecewise):
+        return sp.Piecewise(*((_ordered(v, rank), c) for v, c in e.args), evaluate=False)
+    if isinstance(e, sp.Min | sp.Max | sp.Abs):
+        return e.func(*(_ordered(a, rank) for a in e.args), evaluate=False)
+    return e
+
+
 #: unit roundoff of IEEE double precision (round to nearest)
 _U = 2.0**-53
 #: the generated error bounds are multiplied by this (covers second-order terms and the
@@ -258,13 +309,39 @@ _BOUND_DOC = (
 )
 
 
-def _power_of_two(c: sp.Rational) -> bool:
-    """``c = 2**k`` for an integer ``k``: multiplying by it is exact (no over/underflow)."""
-    p, q = int(c.p), int(c.q)
-    return p > 0 and p & (p - 1) == 0 and q & (q - 1) == 0
+def _abs_of_value(bound: sp.Expr, value: sp.Expr, absv: sp.Symbol) -> sp.Expr:
+    """``bound`` with each ``Abs(q)``, ``q = value / c`` for a rational ``c``, as ``absv / |c|``.
+
+    SymPy writes ``Abs(c q)`` as ``|c| Abs(q)``, so the ``|value|`` of a quotient's
+    relative bound often reaches the code as ``Abs(q)``: a second evaluation of the value
+    (without its constant), and no visible factor ``|value|`` for the coarse tier's ratio.
+    ``c`` is found at one rational point and proved by expanding ``value - c q`` to 0;
+    ``|q| = |value| / |c|`` exactly, and the computed ``|value|`` stands for it as the
+    computed ``|e|`` stands for ``|e|`` everywhere in the model (second order, in
+    ``_SAFETY``).
+    """
+    if value.has(sp.Min, sp.Max, sp.Piecewise):
+        return bound
+    free = sorted(value.free_symbols, key=str)
+    points = [
+        {x: sp.Integer(7 + 3 * i + k) / (2 * i + 5 + 3 * k) for i, x in enumerate(free)}
+        for k in (0, 1)
+    ]
+    v = [value.xreplace(p) for p in points]
+    for a in sorted(bound.atoms(sp.Abs), key=str):
+        q = a.args[0]
+        if not q.free_symbols <= value.free_symbols or q.has(sp.Min, sp.Max, sp.Piecewise):
+            continue
+        r = [q.xreplace(p) for p in points]
+        if not all(x.is_Rational and x != 0 for x in (*v, *r)):
+            continue
+        c = v[0] / r[0]
+        if c == v[1] / r[1] and sp.expand(sp.fraction(sp.together(value - c * q))[0]) == 0:
+            bound = bound.xreplace({a: absv / abs(c)})
+    return bound
 
 
-class _NoScalar(Exception):
+class _NoScalarError(Exception):
     """The bound has a form :func:`_scalarise` does not bound monotonically."""
 
 
@@ -279,16 +356,16 @@ def _scalarise(e: sp.Expr, up: bool, span: Callable[[sp.Expr], tuple]) -> sp.Exp
     decreasing under an odd number. An upper bound over the entries therefore puts
     ``max |q|`` where the polarity is up and ``min |q|`` where it is down (``span(q)``:
     the two scalars' symbols). An ``A_x`` in a down position, a negative number, a raw
-    input or anything else (a ``Piecewise``) raises :class:`_NoScalar`.
+    input or anything else (a ``Piecewise``) raises :class:`_NoScalarError`.
     """
     if e.is_Number:
         if e.is_negative or not e.is_finite:
-            raise _NoScalar(e)
+            raise _NoScalarError(e)
         return e
     if isinstance(e, sp.Symbol):
         if up and e.name.startswith("A_"):
             return e
-        raise _NoScalar(e)
+        raise _NoScalarError(e)
     if isinstance(e, sp.Abs):
         lo, hi = span(e.args[0])
         return hi if up else lo
@@ -296,13 +373,8 @@ def _scalarise(e: sp.Expr, up: bool, span: Callable[[sp.Expr], tuple]) -> sp.Exp
         return e.func(*(_scalarise(a, up, span) for a in e.args))
     if isinstance(e, sp.Pow) and e.exp.is_Integer:
         return _scalarise(e.base, up if e.exp > 0 else not up, span) ** e.exp
-    raise _NoScalar(e)
+    raise _NoScalarError(e)
 
-
-#: a slack on ``|q|`` where ``q`` is the value up to an exact dyadic factor ``c``: the
-#: two are computed from the same subexpressions and differ by at most a few roundings,
-#: far fewer than the ``2**11`` that ``(1 + u)**(2 * 2**11) < 1 + 2**-40`` covers
-_DYADIC_SLACK = 1 + sp.Rational(1, 2**40)
 
 #: the helper every generated ``NAME_coarse`` uses (part of the generated module)
 _SPAN_SOURCE = [
@@ -333,7 +405,13 @@ _COARSE_DOC = (
 
 
 def _coarse_function(
-    name: str, args: str, reps: list, red: sp.Expr, err: sp.Expr, absv: sp.Symbol, pr
+    name: str,
+    args: str,
+    reps: list,
+    red: sp.Expr,
+    err: sp.Expr,
+    absv: sp.Symbol,
+    po: Callable[[sp.Expr], str],
 ) -> list[str]:
     """The lines of ``NAME_coarse`` (none where the bound has no monotone scalar form).
 
@@ -363,13 +441,6 @@ def _coarse_function(
         return e.func(*(outside(a) for a in e.args))
 
     bound = outside(err)
-    # Abs(q) with value = c q, c dyadic: |q| <= |value| / |c| (1 + 2**-40)
-    for a in sorted(bound.atoms(sp.Abs), key=str):
-        if a.args[0] == V:
-            continue
-        c = sp.cancel(red / a.args[0])
-        if c.is_Rational and c != 0 and _power_of_two(abs(c)):
-            bound = bound.xreplace({a: sp.Abs(V) * _DYADIC_SLACK / abs(c)})
     spans: dict[sp.Expr, tuple[sp.Symbol, sp.Symbol]] = {}
 
     def span(q: sp.Expr) -> tuple[sp.Symbol, sp.Symbol]:
@@ -386,7 +457,7 @@ def _coarse_function(
             rel = _scalarise(bound / sp.Abs(V), True, span)
         else:
             rel = _scalarise(bound, True, span) / lo_v
-    except _NoScalar:
+    except _NoScalarError:
         return []
     need = set().union(*(q.free_symbols for q in spans if q != V), red.free_symbols)
     used = []
@@ -398,13 +469,13 @@ def _coarse_function(
     A_used = sorted((s for s in free if s.name.startswith("A_")), key=str)
     out = ["", f"def {name}_coarse({args}, A):", f'    """{_COARSE_DOC}"""']
     out += [f"    {a} = A[{a.name[2:]!r}]" for a in A_used]
-    out += [f"    {s} = {pr.doprint(v)}" for s, v in reversed(used)]
-    out += [f"    value = {pr.doprint(red)}"]
+    out += [f"    {s} = {po(v)}" for s, v in reversed(used)]
+    out += [f"    value = {po(red)}"]
     for q, (lo, hi) in spans.items():
-        out += [f"    {lo}, {hi} = _span({'value' if q == V else pr.doprint(q)})"]
+        out += [f"    {lo}, {hi} = _span({'value' if q == V else po(q)})"]
     out += [f"    if not {spans[V][1]} < numpy.inf:  # a value is NaN or infinite"]
     out += ["        return value, numpy.inf"]
-    out += [f"    return value, {pr.doprint(rel)}", ""]
+    out += [f"    return value, {po(rel)}", ""]
     return out
 
 
@@ -417,6 +488,7 @@ def python_source() -> str:
     :mod:`wormsym.numeric` where the bound does not guarantee the value).
     """
     pr = _Printer({"fully_qualified_modules": True})
+    pn = _Printer({"fully_qualified_modules": True, "order": "none"})  # for _ordered
     xp = _ExactPrinter()
     forms = catalog()
     lines = [
@@ -459,20 +531,25 @@ def python_source() -> str:
         body += [f"    return {pr.doprint(red)}", ""]
         # the bound's |value| is the computed value's (not a second evaluation of it)
         absv = sp.Symbol("abs_value")
-        bound = bound.xreplace({sp.Abs(value): absv})
+        bound = _abs_of_value(bound.xreplace({sp.Abs(value): absv}), value, absv)
         reps, (red, err) = sp.cse([value, bound], symbols=sp.numbered_symbols("x"))
         used = sorted(bound.free_symbols - value.free_symbols - {absv}, key=str)
+        rank = _ranks(reps) | {absv: max(_RANK.values())}
+
+        def po(e: sp.Expr, rank: dict = rank) -> str:  # arrays last (see _ordered)
+            return pn.doprint(_ordered(e, rank))
+
         body += ["", f"def {f.name}_bound({args}, A=None):", f'    """{_BOUND_DOC}"""']
         body += [
             f"    {a} = numpy.abs({a.name[2:]}) if A is None else A[{a.name[2:]!r}]" for a in used
         ]
-        body += [f"    {s} = {pr.doprint(v)}" for s, v in reps]
+        body += [f"    {s} = {po(v)}" for s, v in reps]
         if err.has(absv):
-            body += [f"    value = {pr.doprint(red)}", f"    {absv} = abs(value)"]
-            body += [f"    return value, {pr.doprint(err)}", ""]
+            body += [f"    value = {po(red)}", f"    {absv} = abs(value)"]
+            body += [f"    return value, {po(err)}", ""]
         else:
-            body += [f"    return {pr.doprint(red)}, {pr.doprint(err)}", ""]
-        body += _coarse_function(f.name, args, reps, red, err, absv, pr)
+            body += [f"    return {po(red)}, {po(err)}", ""]
+        body += _coarse_function(f.name, args, reps, red, err, absv, po)
         body += ["", f"def {f.name}_exact({args}):", f'    """{f.name}, exact."""']
         body += _exact_body(value, xp) + [""]
     lines += ["#: the input exponent range of each NAME_bound", "SAFE_EXPONENT = {"]
