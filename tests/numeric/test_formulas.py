@@ -348,3 +348,58 @@ def test_two_tiers_agree_with_the_entries_on_large_grids():
             }
             want = exact.value("P_u", {**point, "v1": 0})
             assert abs(Fr(got[i, j]) - want) <= Fr(numeric.TOL) * abs(want), (c, i, j)
+
+
+def _grid(c: dict, n: int = 64) -> dict:
+    """A feasible ``n x n`` grid of (T1, Tmin) at constants ``c``, ``u1`` and ``v1`` mid-range."""
+    T1 = (np.linspace(0.05, 0.95, n) * numeric.T1_hi(**c))[:, None]
+    u1 = 0.5 * (numeric.u1_lo(**c, T1=T1) + numeric.u1_hi(**c, T1=T1))
+    v1 = 0.5 * (numeric.v1_lo(**c, T1=T1, u1=u1) + numeric.v1_hi(**c, T1=T1, u1=u1))
+    lo, hi = numeric.Tmin_lo(**c, T1=T1, u1=u1), numeric.Tmin_hi(**c, T1=T1, u1=u1)
+    Tmin = lo + np.linspace(0, 1, n)[None, :] * (hi - lo)
+    return dict(**c, T1=T1, u1=u1, v1=v1, Tmin=Tmin)
+
+
+BASE = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=28.0)
+
+
+@pytest.mark.parametrize("c", [BASE, {**BASE, "f_u": 1.0 + 1e-7}], ids=["eta5", "eta1"])
+def test_coarse_ratio_bounds_every_entry_and_keeps_the_value(c):
+    """``NAME_coarse``'s one scalar ``R`` is at least every entry's ``e_i / |v_i|`` of
+    ``NAME_bound`` with the same ``A`` (so ``R <= TOL`` guarantees what the per-entry
+    bound guarantees), its value has the same bits, and the tier runs: at ``eta = 5``
+    it settles ``P_u``, near ``eta = 1`` (cancellation) it must not."""
+    kw = {k: np.broadcast_to(v, (64, 64)) for k, v in _grid(c).items()}  # every formula
+    names = [n for n in numeric.NAMES if hasattr(numeric.formulas, n + "_coarse")]
+    assert {"P_u", "W_T", "E_min", "tau1", "Tmin_lo", "Tmin_hi"} <= set(names)
+    settled = set()
+    for name in names:
+        inp = validate._Inputs({k: kw[k] for k in numeric.ARGS[name]}, nan_ok=False)
+        A = inp.coarse(name)
+        assert A is not None, name
+        args = [inp.a[k] for k in numeric.ARGS[name]]
+        with np.errstate(all="ignore"):
+            v0, R = getattr(numeric.formulas, name + "_coarse")(*args, A=A)
+            v1, e = getattr(numeric.formulas, name + "_bound")(*args, A=A)
+            v0, v1, e = np.broadcast_arrays(v0, v1, e)
+            assert np.array_equal(v0, v1, equal_nan=True), name
+            if math.isfinite(R):
+                assert np.all(e <= R * np.abs(v0) * (1 + 1e-12)), name
+        if R <= validate._R_MAX:
+            settled.add(name)
+    if c is BASE:
+        assert {"P_u", "W_T", "Tmin_lo", "Tmin_hi"} <= settled
+    else:
+        assert "P_u" not in settled
+
+
+def test_the_scalar_tier_values_are_within_tol_of_the_exact_formulas():
+    """Every formula on a 64 x 64 grid (the tiers for large grids) against its exact value
+    from the derivation (:func:`wormsym.export.exact.value`) at a few entries."""
+    kw = _grid(BASE)
+    full = {k: np.broadcast_to(v, (64, 64)) for k, v in kw.items()}
+    for name in numeric.NAMES:
+        got = np.broadcast_to(getattr(numeric, name)(**kw), (64, 64))
+        for i, j in [(0, 0), (5, 63), (63, 62), (31, 2), (17, 47)]:
+            want = exact.value(name, {k: Fr(float(v[i, j])) for k, v in full.items()})
+            assert abs(Fr(float(got[i, j])) - want) <= Fr(numeric.TOL) * abs(want), (name, i, j)

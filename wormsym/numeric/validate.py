@@ -74,6 +74,7 @@ class _Inputs:
             self.bad = self.bad | m
         self._exp: dict[str, np.ndarray] = {}
         self._range: dict[str, tuple[float, int]] = {}
+        self._abs: dict[str, tuple[float, float]] = {}
         #: for a subset (:meth:`subset`): the flat indices into the parent's shape
         self.origin: tuple[np.ndarray, tuple] | None = None
 
@@ -93,7 +94,7 @@ class _Inputs:
         sub.exact = {k: None if v is None else pick(v) for k, v in self.exact.items()}
         sub.shape = (len(flat),)
         sub.bad = pick(self.bad)
-        sub._exp, sub._range = {}, {}
+        sub._exp, sub._range, sub._abs = {}, {}, {}
         sub.origin = (flat, self.shape)
         return sub
 
@@ -104,11 +105,17 @@ class _Inputs:
         flat, shape = self.origin
         return tuple(int(i) for i in np.unravel_index(int(flat[idx[0]]), shape))
 
+    def abs_range(self, k: str) -> tuple[float, float]:
+        """``(min |x|, max |x|)`` of parameter ``k`` (:func:`_abs_range`, computed once)."""
+        if k not in self._abs:
+            self._abs[k] = _abs_range(self.a[k])
+        return self._abs[k]
+
     def magnitude(self, k: str) -> tuple[float, int]:
         """``(max |x|, the largest |binary exponent| of a nonzero entry)`` of parameter ``k``."""
         if k not in self._range:
             a = self.a[k]
-            least, top = _abs_range(a)
+            least, top = self.abs_range(k)
             if least > 0 or top == 0:  # no zero entry: the least |x| is the least nonzero
                 low = least if least > 0 else np.inf
             else:
@@ -582,7 +589,7 @@ def _surely_inside(
     """
     if np.shape(x) != inp.shape or np.size(x) < _COARSE_MIN:
         return None  # a small x: the check costs little as it is
-    beta = FEAS_REL * _abs_range(x)[0]
+    beta = FEAS_REL * inp.abs_range(var)[0]
     tests = []
     for name, side in ((lo_name, 1.0), (hi_name, -1.0)):
         whole = getattr(_gen, name + "_coarse", None)
