@@ -482,10 +482,31 @@ def _coarse_function(
 def python_source() -> str:
     """The numpy module of evaluators (text).
 
-    Three functions per formula: ``NAME`` (the value), ``NAME_bound`` (the value and a
-    rigorous bound on its absolute rounding error, :func:`error_model`) and
-    ``NAME_exact`` (exact rational arithmetic on ``Fraction`` inputs, the fallback of
+    Up to four functions per formula: ``NAME`` (the value), ``NAME_bound`` (the value
+    and a rigorous bound on its absolute rounding error, :func:`error_model`),
+    ``NAME_coarse`` (the same value and one scalar ratio ``R`` bounding every entry's
+    error relative to its value, ``_coarse_function``; not for the guarded formulas
+    and the few bounds ``_scalarise`` cannot put in monotone form) and ``NAME_exact``
+    (exact rational arithmetic on ``Fraction`` inputs, the fallback of
     :mod:`wormsym.numeric` where the bound does not guarantee the value).
+
+    The error model. IEEE 754 double precision, round to nearest, no fused operations:
+    each ``+ - * /`` of the printed code is rounded once, with relative error at most
+    ``u = 2**-53``; an integer power ``x**n`` counts ``n`` roundings; a float input is
+    exact, a rational input counts one rounding of its own. Inputs with ``|x|`` in
+    ``[2**-E, 2**E]`` or 0 (``E = SAFE_EXPONENT[NAME]``, from the largest degree any
+    product forms) keep every intermediate normal: no overflow or underflow, so the
+    bound of each operation holds. A polynomial node ``p`` (``+ - *``, positive powers)
+    has ``|fl(p) - p| <= gamma_k M`` (``M``: ``p`` on absolute values, ``k``: the most
+    roundings a monomial collects, which does not depend on the order in which a sum or
+    product is evaluated, so the printer may put scalars first, ``_ordered``);
+    products and quotients add relative errors; ``Min``/``Max`` take the larger; a guard
+    ``Piecewise`` is ``inf`` where its float test could be wrong. The bound is
+    multiplied by ``_SAFETY = 2``, which covers the second-order terms (a computed
+    ``|e|`` standing for the exact one) and the rounding of the bound's own evaluation.
+    ``NAME_coarse``'s ``R`` is formed from exact reductions (``min``/``max``); its own
+    rounding is left to the caller (:mod:`wormsym.numeric.validate` compares it with
+    ``TOL (1 - 2**-30)``).
     """
     pr = _Printer({"fully_qualified_modules": True})
     pn = _Printer({"fully_qualified_modules": True, "order": "none"})  # for _ordered
@@ -498,7 +519,11 @@ def python_source() -> str:
         "Each formula has three functions: ``NAME`` (vectorised, numpy broadcasting),",
         "``NAME_bound`` (the same value and a rigorous bound on its absolute rounding error,",
         "valid for inputs with ``|x|`` in ``[2**-E, 2**E]`` or 0, ``E = SAFE_EXPONENT[NAME]``)",
-        "and ``NAME_exact`` (exact rational arithmetic on ``fractions.Fraction`` inputs).",
+        "and ``NAME_exact`` (exact rational arithmetic on ``fractions.Fraction`` inputs);",
+        "most also ``NAME_coarse`` (the value and one scalar ``R`` with every entry's error",
+        "bound at most ``R |value|``, given upper bounds ``A`` of the inputs' ``|x|``). The",
+        "error model (IEEE double, each operation rounded once, the bound's own rounding) is",
+        "in the docstring of ``wormsym.export.languages.python_source``.",
         "Validation and the choice between them live in :mod:`wormsym.numeric`; for use",
         "without it, ``violation``, ``feasible`` and ``attainable`` (scalar floats) decide",
         "the input conditions.",

@@ -40,8 +40,27 @@ rational arithmetic (``NAME_exact``, generated from the same expression, on
 :class:`~fractions.Fraction` inputs) and rounded once. So every returned value is within
 ``1e-10`` (relative) of the exact value of the formula at the given inputs. The price:
 at moderate ``eta`` the fast path guarantees nearly every entry, but near ``eta = 1``
-(``eta - 1 = 1e-7``) every entry of ``P_u`` is computed exactly, about 1.7 ms each
+(``eta - 1 = 1e-7``) every entry of ``P_u`` is computed exactly, about 1 ms each
 (``bench/bench_numeric.py``, section 4).
+
+The error model (stated in full in :func:`wormsym.export.languages.python_source`):
+IEEE double precision, round to nearest, each operation of the generated code rounded
+once (relative error at most ``u = 2**-53``), no overflow or underflow within
+``SAFE_EXPONENT``, the bound doubled for its second-order terms and its own rounding.
+On large arrays (from 4096 entries) the guarantee is decided in tiers, each of which
+only passes entries that the per-entry bound would pass too. First ``NAME_coarse``: the
+value and one scalar ``R`` such that every entry's bound is at most ``R |value|`` (the
+bound with the inputs' largest magnitudes, and with the exact ``min``/``max`` over the
+array of each quantity it divides by or multiplies with, put in where the bound is
+monotone); ``fl(R) <= TOL (1 - 2**-30)``, which covers ``R``'s own rounding, guarantees
+every entry at the price of a few reductions (on the bench grid of 10^6 points ``P_u``
+costs about 1.1-1.7x the hand-written formula instead of about 4x). Otherwise the bound
+with the inputs' largest magnitudes at each entry, then each entry's own running bound,
+then the exact recomputation.
+
+The bounds of STEP 4 are filtered the same way: an entry of a large grid that lies,
+with both bounds' errors (from their ``R``) and the band's least width counted, inside
+its interval needs one comparison per bound; the rest are decided as before.
 
 Validation, in the order of STEP 4 (:data:`wormsym.model.labels.CONSTANT_RULES`,
 :data:`wormsym.model.labels.GAIT_BOUNDS`, the rules that :mod:`wormsym.model.params` and

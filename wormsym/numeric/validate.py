@@ -6,6 +6,13 @@ Every public evaluator of :mod:`wormsym.numeric` (the generated wrappers of
 the conditions of STEP 4 are decided exactly (``violations``), and each formula's
 value is held to ``TOL`` by its generated error bound, with the exact
 rational fallback where the bound does not guarantee (see :mod:`wormsym.numeric`).
+
+On large arrays the decision is tiered (``_value``): the generated ``NAME_coarse``
+gives one scalar ``R`` with every entry's error at most ``R |value|``, and ``fl(R) <=
+_R_MAX`` guarantees all entries at once; otherwise the coarse bound (the inputs' largest
+magnitudes) per entry, then each entry's own bound, then exact arithmetic. The bounds of
+STEP 4 get a filter of the same kind (``_surely_inside``) before the exact decision
+(``_outside``).
 """
 
 from __future__ import annotations
@@ -313,9 +320,13 @@ def _entries(mask: np.ndarray, shape: tuple) -> list[tuple]:
 def _value(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
     """The error-bounded value of a formula, exact where the float bound does not guarantee.
 
-    Two tiers: the coarse bound (:func:`_fast` with the inputs' largest magnitudes)
-    guarantees most entries at the cost of a few array operations; the others get the
-    entry's own running error bound, and exact arithmetic where that does not guarantee.
+    On large arrays, first the generated ``NAME_coarse``: one scalar ``R`` with every
+    entry's bound (with the inputs' largest magnitudes) at most ``R |value|``, from exact
+    reductions; ``fl(R) <= _R_MAX`` guarantees every entry with no error array at all.
+    Where it does not (cancellation somewhere, a value crossing zero), two tiers: the
+    coarse bound (:func:`_fast` with the inputs' largest magnitudes) per entry guarantees
+    most entries at the cost of a few array operations; the others get the entry's own
+    running error bound, and exact arithmetic where that does not guarantee.
     """
     coarse = inp.coarse(name)
     if coarse is None:
