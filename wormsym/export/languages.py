@@ -106,57 +106,6 @@ class _Printer(NumPyPrinter):
         return self._fold("minimum", expr)
 
 
-#: how far a variable is expected to vary in a sweep (the Horner order of :func:`compact`):
-#: ``Tmin`` the most, the constants ``T, f_bw, f_fw, f_u`` not at all
-_RANK = {n: len(_SWEEP) - i for i, n in enumerate(_SWEEP)}
-
-
-def _ranks(reps: list) -> dict[sp.Symbol, int]:
-    """The rank (:data:`_RANK`) of each input, its ``A_`` bound and each common subexpression."""
-    rank: dict[sp.Symbol, int] = {}
-    for n, r in _RANK.items():
-        rank[sp.Symbol(n, real=True)] = rank[sp.Symbol("A_" + n, nonnegative=True)] = r
-    for s, v in reps:
-        rank[s] = max((rank.get(x, 0) for x in v.free_symbols), default=0)
-    return rank
-
-
-def _ordered(e: sp.Expr, rank: dict[sp.Symbol, int]) -> sp.Expr:
-    """``e`` unevaluated, each sum's terms and each product's factors in increasing rank.
-
-    The constant factors of a product are grouped in front. Python evaluates left to
-    right, so ``8*x12*x8*Tmin`` makes one array where ``8*Tmin*x12*x8`` makes three,
-    and ``c0 + c1 + T1*a + Tmin*b`` adds the constants before the arrays. Printed with
-    ``order="none"``. The error model (:func:`error_model`) counts one rounding per
-    operation of a sum or product whatever the order or grouping in which it is
-    evaluated (``gamma_{n-1}`` for ``n`` terms, ``n - 1`` roundings for ``n`` factors),
-    so the bounds hold for the reordered code as for the canonical one.
-    """
-
-    def rk(x: sp.Expr) -> int:
-        return max((rank.get(s, 0) for s in x.free_symbols), default=0)
-
-    if not e.args or isinstance(e, sp.Number):
-        return e
-    if isinstance(e, sp.Add):
-        args = sorted((_ordered(a, rank) for a in e.args), key=rk)
-        return sp.Add(*args, evaluate=False)
-    if isinstance(e, sp.Mul):
-        args = [_ordered(a, rank) for a in e.args]
-        const = [a for a in args if rk(a) == 0]
-        rest = sorted((a for a in args if rk(a) > 0), key=rk)
-        if len(const) > 1 and rest:
-            const = [sp.Mul(*const, evaluate=False)]
-        return sp.Mul(*const, *rest, evaluate=False)
-    if isinstance(e, sp.Pow):
-        return sp.Pow(_ordered(e.base, rank), e.exp, evaluate=False)
-    if isinstance(e, sp.Piecewise):
-        return sp.Piecewise(*((_ordered(v, rank), c) for v, c in e.args), evaluate=False)
-    if isinstance(e, sp.Min | sp.Max | sp.Abs):
-        return e.func(*(_ordered(a, rank) for a in e.args), evaluate=False)
-    return e
-
-
 #: unit roundoff of IEEE double precision (round to nearest)
 _U = 2.0**-53
 #: the generated error bounds are multiplied by this (covers second-order terms and the
@@ -309,36 +258,34 @@ _BOUND_DOC = (
 )
 
 
-def _abs_of_value(bound: sp.Expr, value: sp.Expr, absv: sp.Symbol) -> sp.Expr:
-    """``bound`` with each ``Abs(q)``, ``q = value / c`` for a rational ``c``, as ``absv / |c|``.
+def _ratio_to_value(q: sp.Expr, value: sp.Expr) -> sp.Rational | None:
+    """The rational ``c`` with ``value = c q`` identically, or ``None``.
 
     SymPy writes ``Abs(c q)`` as ``|c| Abs(q)``, so the ``|value|`` of a quotient's
-    relative bound often reaches the code as ``Abs(q)``: a second evaluation of the value
-    (without its constant), and no visible factor ``|value|`` for the coarse tier's ratio.
-    ``c`` is found at one rational point and proved by expanding ``value - c q`` to 0;
-    ``|q| = |value| / |c|`` exactly, and the computed ``|value|`` stands for it as the
-    computed ``|e|`` stands for ``|e|`` everywhere in the model (second order, in
-    ``_SAFETY``).
+    relative bound often reaches the code as ``Abs(q)``; ``NAME_coarse`` writes it as
+    ``|value| / |c|`` to keep the bound's factor ``|value|`` (its ratio ``R`` then needs no
+    least ``|value|``). ``c`` is found at two rational points and proved by expanding
+    ``value - c q`` to 0, so ``|q| = |value| / |c|`` exactly; the computed ``|value|``
+    stands for it as the computed ``|e|`` stands for ``|e|`` everywhere in the model
+    (second order, in ``_SAFETY``).
     """
-    if value.has(sp.Min, sp.Max, sp.Piecewise):
-        return bound
+    if value.has(sp.Min, sp.Max, sp.Piecewise) or q.has(sp.Min, sp.Max, sp.Piecewise):
+        return None
+    if not q.free_symbols <= value.free_symbols:
+        return None
     free = sorted(value.free_symbols, key=str)
     points = [
         {x: sp.Integer(7 + 3 * i + k) / (2 * i + 5 + 3 * k) for i, x in enumerate(free)}
         for k in (0, 1)
     ]
     v = [value.xreplace(p) for p in points]
-    for a in sorted(bound.atoms(sp.Abs), key=str):
-        q = a.args[0]
-        if not q.free_symbols <= value.free_symbols or q.has(sp.Min, sp.Max, sp.Piecewise):
-            continue
-        r = [q.xreplace(p) for p in points]
-        if not all(x.is_Rational and x != 0 for x in (*v, *r)):
-            continue
-        c = v[0] / r[0]
-        if c == v[1] / r[1] and sp.expand(sp.fraction(sp.together(value - c * q))[0]) == 0:
-            bound = bound.xreplace({a: absv / abs(c)})
-    return bound
+    r = [q.xreplace(p) for p in points]
+    if not all(x.is_Rational and x != 0 for x in (*v, *r)):
+        return None
+    c = v[0] / r[0]
+    if c != v[1] / r[1] or sp.expand(sp.fraction(sp.together(value - c * q))[0]) != 0:
+        return None
+    return c
 
 
 class _NoScalarError(Exception):
@@ -411,6 +358,7 @@ def _coarse_function(
     red: sp.Expr,
     err: sp.Expr,
     absv: sp.Symbol,
+    value: sp.Expr,
     po: Callable[[sp.Expr], str],
 ) -> list[str]:
     """The lines of ``NAME_coarse`` (none where the bound has no monotone scalar form).
@@ -441,6 +389,16 @@ def _coarse_function(
         return e.func(*(outside(a) for a in e.args))
 
     bound = outside(err)
+
+    def full(e: sp.Expr) -> sp.Expr:  # a subexpression with the common ones put back
+        for sym, v in reversed(reps):
+            e = e.xreplace({sym: v})
+        return e
+
+    for a in sorted(bound.atoms(sp.Abs), key=str):  # |value / c| = |value| / |c|
+        c = _ratio_to_value(full(a.args[0]), value) if a.args[0] != V else None
+        if c is not None:
+            bound = bound.xreplace({a: sp.Abs(V) / abs(c)})
     spans: dict[sp.Expr, tuple[sp.Symbol, sp.Symbol]] = {}
 
     def span(q: sp.Expr) -> tuple[sp.Symbol, sp.Symbol]:
@@ -498,8 +456,7 @@ def python_source() -> str:
     product forms) keep every intermediate normal: no overflow or underflow, so the
     bound of each operation holds. A polynomial node ``p`` (``+ - *``, positive powers)
     has ``|fl(p) - p| <= gamma_k M`` (``M``: ``p`` on absolute values, ``k``: the most
-    roundings a monomial collects, which does not depend on the order in which a sum or
-    product is evaluated, so the printer may put scalars first, ``_ordered``);
+    roundings a monomial collects);
     products and quotients add relative errors; ``Min``/``Max`` take the larger; a guard
     ``Piecewise`` is ``inf`` where its float test could be wrong. The bound is
     multiplied by ``_SAFETY = 2``, which covers the second-order terms (a computed
@@ -509,7 +466,6 @@ def python_source() -> str:
     ``TOL (1 - 2**-30)``).
     """
     pr = _Printer({"fully_qualified_modules": True})
-    pn = _Printer({"fully_qualified_modules": True, "order": "none"})  # for _ordered
     xp = _ExactPrinter()
     forms = catalog()
     lines = [
@@ -556,25 +512,20 @@ def python_source() -> str:
         body += [f"    return {pr.doprint(red)}", ""]
         # the bound's |value| is the computed value's (not a second evaluation of it)
         absv = sp.Symbol("abs_value")
-        bound = _abs_of_value(bound.xreplace({sp.Abs(value): absv}), value, absv)
+        bound = bound.xreplace({sp.Abs(value): absv})
         reps, (red, err) = sp.cse([value, bound], symbols=sp.numbered_symbols("x"))
         used = sorted(bound.free_symbols - value.free_symbols - {absv}, key=str)
-        rank = _ranks(reps) | {absv: max(_RANK.values())}
-
-        def po(e: sp.Expr, rank: dict = rank) -> str:  # arrays last (see _ordered)
-            return pn.doprint(_ordered(e, rank))
-
         body += ["", f"def {f.name}_bound({args}, A=None):", f'    """{_BOUND_DOC}"""']
         body += [
             f"    {a} = numpy.abs({a.name[2:]}) if A is None else A[{a.name[2:]!r}]" for a in used
         ]
-        body += [f"    {s} = {po(v)}" for s, v in reps]
+        body += [f"    {s} = {pr.doprint(v)}" for s, v in reps]
         if err.has(absv):
-            body += [f"    value = {po(red)}", f"    {absv} = abs(value)"]
-            body += [f"    return value, {po(err)}", ""]
+            body += [f"    value = {pr.doprint(red)}", f"    {absv} = abs(value)"]
+            body += [f"    return value, {pr.doprint(err)}", ""]
         else:
-            body += [f"    return {po(red)}, {po(err)}", ""]
-        body += _coarse_function(f.name, args, reps, red, err, absv, po)
+            body += [f"    return {pr.doprint(red)}, {pr.doprint(err)}", ""]
+        body += _coarse_function(f.name, args, reps, red, err, absv, value, pr.doprint)
         body += ["", f"def {f.name}_exact({args}):", f'    """{f.name}, exact."""']
         body += _exact_body(value, xp) + [""]
     lines += ["#: the input exponent range of each NAME_bound", "SAFE_EXPONENT = {"]

@@ -300,9 +300,8 @@ def T2_bound(T, f_bw, f_fw, A=None):
     A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
     x0 = f_bw - f_fw
     x1 = f_bw + f_fw
-    value = (1/2)*x0*T/x1
-    abs_value = abs(value)
-    return value, (2*(1.22124532708767e-15 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/abs(x0) + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x1)))*abs_value
+    x2 = T*x0/x1
+    return (1/2)*x2, ((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x1) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/abs(x0) + 1.22124532708767e-15)*abs(x2)
 
 
 def T2_coarse(T, f_bw, f_fw, A):
@@ -316,13 +315,14 @@ def T2_coarse(T, f_bw, f_fw, A):
     A_f_fw = A['f_fw']
     x0 = f_bw - f_fw
     x1 = f_bw + f_fw
-    value = (1/2)*x0*T/x1
+    x2 = T*x0/x1
+    value = (1/2)*x2
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
     lo2, hi2 = _span(x1)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 2.44249065417534e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo2
+    return value, 2.44249065417534e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo2 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1
 
 
 def T2_exact(T, f_bw, f_fw):
@@ -348,10 +348,10 @@ def T3_bound(T, f_bw, f_fw, T1, A=None):
     A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
     A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
     x0 = f_bw + f_fw
-    x1 = T*f_fw + (-x0)*T1
+    x1 = T*f_fw - T1*x0
     value = x1/x0
     abs_value = abs(value)
-    return value, 2*(6.66133814775094e-16 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (6.6613381477509442e-16*A_T*A_f_fw + (6.6613381477509442e-16*(A_f_bw + A_f_fw))*A_T1)/abs(x1))*abs_value
+    return value, 2*abs_value*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (6.6613381477509442e-16*A_T*A_f_fw + 6.6613381477509442e-16*A_T1*(A_f_bw + A_f_fw))/abs(x1) + 6.66133814775094e-16)
 
 
 def T3_coarse(T, f_bw, f_fw, T1, A):
@@ -366,14 +366,14 @@ def T3_coarse(T, f_bw, f_fw, T1, A):
     A_f_bw = A['f_bw']
     A_f_fw = A['f_fw']
     x0 = f_bw + f_fw
-    x1 = T*f_fw + (-x0)*T1
+    x1 = T*f_fw - T1*x0
     value = x1/x0
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
     lo2, hi2 = _span(x1)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.33226762955019e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + (2/lo2)*(6.6613381477509442e-16*A_T*A_f_fw + (6.6613381477509442e-16*(A_f_bw + A_f_fw))*A_T1)
+    return value, 1.33226762955019e-15 + 2*(6.6613381477509442e-16*A_T*A_f_fw + 6.6613381477509442e-16*A_T1*(A_f_bw + A_f_fw))/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def T3_exact(T, f_bw, f_fw, T1):
@@ -396,7 +396,7 @@ def c1_bound(u1, v1, A=None):
     (the first tier of :mod:`wormsym.numeric`)."""
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     A_v1 = numpy.abs(v1) if A is None else A['v1']
-    return -v1 - u1, 6.6613381477509412e-16*A_v1 + 6.6613381477509412e-16*A_u1
+    return -u1 - v1, 6.6613381477509412e-16*A_u1 + 6.6613381477509412e-16*A_v1
 
 
 def c1_coarse(u1, v1, A):
@@ -408,11 +408,11 @@ def c1_coarse(u1, v1, A):
     is left to the caller."""
     A_u1 = A['u1']
     A_v1 = A['v1']
-    value = -v1 - u1
+    value = -u1 - v1
     lo0, hi0 = _span(value)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, (6.6613381477509412e-16*A_v1 + 6.6613381477509412e-16*A_u1)/lo0
+    return value, (6.6613381477509412e-16*A_u1 + 6.6613381477509412e-16*A_v1)/lo0
 
 
 def c1_exact(u1, v1):
@@ -438,11 +438,10 @@ def c2_bound(T, f_bw, f_fw, u1, A=None):
     A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw + f_fw
-    x1 = T*f_fw*(f_bw - f_fw) + (-4*x0)*u1
-    x2 = A_f_bw + A_f_fw
-    value = (-(1/2)/x0)*x1
-    abs_value = abs(value)
-    return value, 2*(8.88178419700125e-16 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (9.9920072216264187e-16*x2*A_T*A_f_fw + (3.9968028886505675e-15*x2)*A_u1)/abs(x1))*abs_value
+    x1 = x0**(-1.0)
+    x2 = T*f_fw*(f_bw - f_fw) - 4*u1*x0
+    x3 = A_f_bw + A_f_fw
+    return -1/2*x1*x2, ((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (9.9920072216264187e-16*A_T*A_f_fw*x3 + 3.9968028886505675e-15*A_u1*x3)/abs(x2) + 8.88178419700125e-16)*abs(x1*x2)
 
 
 def c2_coarse(T, f_bw, f_fw, u1, A):
@@ -457,14 +456,15 @@ def c2_coarse(T, f_bw, f_fw, u1, A):
     A_f_fw = A['f_fw']
     A_u1 = A['u1']
     x0 = f_bw + f_fw
-    x1 = T*f_fw*(f_bw - f_fw) + (-4*x0)*u1
-    value = (-(1/2)/x0)*x1
+    x1 = x0**(-1.0)
+    x2 = T*f_fw*(f_bw - f_fw) - 4*u1*x0
+    value = -1/2*x1*x2
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
-    lo2, hi2 = _span(x1)
+    lo2, hi2 = _span(x2)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.77635683940025e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + (2/lo2)*(9.9920072216264187e-16*A_T*A_f_fw*(A_f_bw + A_f_fw) + (3.9968028886505675e-15*(A_f_bw + A_f_fw))*A_u1)
+    return value, 1.77635683940025e-15 + 2*(9.9920072216264187e-16*A_T*A_f_fw*(A_f_bw + A_f_fw) + 3.9968028886505675e-15*A_u1*(A_f_bw + A_f_fw))/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def c2_exact(T, f_bw, f_fw, u1):
@@ -496,9 +496,9 @@ def c3_bound(T, f_bw, f_fw, u1, v1, A=None):
     x1 = T*f_bw*f_fw
     x2 = -x0
     x3 = 7.7715611723761017e-16*A_f_bw + 7.7715611723761017e-16*A_f_fw
-    value = (x1 + x2*v1 + x2*u1)/x0
+    value = (u1*x2 + v1*x2 + x1)/x0
     abs_value = abs(value)
-    return value, 2*(6.66133814775094e-16 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (7.7715611723761017e-16*A_T*A_f_bw*A_f_fw + x3*A_v1 + x3*A_u1)/abs(-x1 + x0*v1 + x0*u1))*abs_value
+    return value, 2*abs_value*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (7.7715611723761017e-16*A_T*A_f_bw*A_f_fw + A_u1*x3 + A_v1*x3)/abs(u1*x0 + v1*x0 - x1) + 6.66133814775094e-16)
 
 
 def c3_coarse(T, f_bw, f_fw, u1, v1, A):
@@ -516,13 +516,13 @@ def c3_coarse(T, f_bw, f_fw, u1, v1, A):
     x0 = f_bw + f_fw
     x1 = T*f_bw*f_fw
     x2 = -x0
-    value = (x1 + x2*v1 + x2*u1)/x0
+    value = (u1*x2 + v1*x2 + x1)/x0
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
-    lo2, hi2 = _span(-x1 + x0*v1 + x0*u1)
+    lo2, hi2 = _span(u1*x0 + v1*x0 - x1)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.33226762955019e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + (2/lo2)*(7.7715611723761017e-16*A_T*A_f_bw*A_f_fw + (7.7715611723761017e-16*A_f_bw + 7.7715611723761017e-16*A_f_fw)*A_v1 + (7.7715611723761017e-16*A_f_bw + 7.7715611723761017e-16*A_f_fw)*A_u1)
+    return value, 1.33226762955019e-15 + 2*(7.7715611723761017e-16*A_T*A_f_bw*A_f_fw + A_u1*(7.7715611723761017e-16*A_f_bw + 7.7715611723761017e-16*A_f_fw) + A_v1*(7.7715611723761017e-16*A_f_bw + 7.7715611723761017e-16*A_f_fw))/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def c3_exact(T, f_bw, f_fw, u1, v1):
@@ -548,7 +548,7 @@ def H_end_bound(f_bw, T1, u1, v1, A=None):
     A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     A_v1 = numpy.abs(v1) if A is None else A['v1']
-    return -v1 - u1 + (-f_bw)*T1, 1.3322676295501888e-15*A_v1 + 1.3322676295501888e-15*A_u1 + (1.3322676295501888e-15*A_f_bw)*A_T1
+    return -T1*f_bw - u1 - v1, 1.3322676295501888e-15*A_T1*A_f_bw + 1.3322676295501888e-15*A_u1 + 1.3322676295501888e-15*A_v1
 
 
 def H_end_coarse(f_bw, T1, u1, v1, A):
@@ -562,11 +562,11 @@ def H_end_coarse(f_bw, T1, u1, v1, A):
     A_f_bw = A['f_bw']
     A_u1 = A['u1']
     A_v1 = A['v1']
-    value = -v1 - u1 + (-f_bw)*T1
+    value = -T1*f_bw - u1 - v1
     lo0, hi0 = _span(value)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, (1.3322676295501888e-15*A_v1 + 1.3322676295501888e-15*A_u1 + (1.3322676295501888e-15*A_f_bw)*A_T1)/lo0
+    return value, (1.3322676295501888e-15*A_T1*A_f_bw + 1.3322676295501888e-15*A_u1 + 1.3322676295501888e-15*A_v1)/lo0
 
 
 def H_end_exact(f_bw, T1, u1, v1):
@@ -595,11 +595,10 @@ def G_end_bound(T, f_bw, f_fw, T1, u1, A=None):
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw + f_fw
     x1 = f_bw - f_fw
-    x2 = -x1*T*f_fw + (4*x0)*u1 + (2*x0*x1)*T1
-    x3 = A_f_bw + A_f_fw
-    value = ((1/2)/x0)*x2
-    abs_value = abs(value)
-    return value, 2*(8.88178419700125e-16 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.2212453270876738e-15*x3*A_T*A_f_fw + (4.8849813083506951e-15*x3)*A_u1 + (2.4424906541753475e-15*x3**2)*A_T1)/abs(x2))*abs_value
+    x2 = -T*f_fw*x1 + 2*T1*x0*x1 + 4*u1*x0
+    x3 = x2/x0
+    x4 = A_f_bw + A_f_fw
+    return (1/2)*x3, ((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.2212453270876738e-15*A_T*A_f_fw*x4 + 2.4424906541753475e-15*A_T1*x4**2 + 4.8849813083506951e-15*A_u1*x4)/abs(x2) + 8.88178419700125e-16)*abs(x3)
 
 
 def G_end_coarse(T, f_bw, f_fw, T1, u1, A):
@@ -616,14 +615,15 @@ def G_end_coarse(T, f_bw, f_fw, T1, u1, A):
     A_u1 = A['u1']
     x0 = f_bw + f_fw
     x1 = f_bw - f_fw
-    x2 = -x1*T*f_fw + (4*x0)*u1 + (2*x0*x1)*T1
-    value = ((1/2)/x0)*x2
+    x2 = -T*f_fw*x1 + 2*T1*x0*x1 + 4*u1*x0
+    x3 = x2/x0
+    value = (1/2)*x3
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
     lo2, hi2 = _span(x2)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.77635683940025e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + (2/lo2)*(1.2212453270876738e-15*A_T*A_f_fw*(A_f_bw + A_f_fw) + (4.8849813083506951e-15*(A_f_bw + A_f_fw))*A_u1 + (2.4424906541753475e-15*(A_f_bw + A_f_fw)**2)*A_T1)
+    return value, 1.77635683940025e-15 + 2*(1.2212453270876738e-15*A_T*A_f_fw*(A_f_bw + A_f_fw) + 2.4424906541753475e-15*A_T1*(A_f_bw + A_f_fw)**2 + 4.8849813083506951e-15*A_u1*(A_f_bw + A_f_fw))/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def G_end_exact(T, f_bw, f_fw, T1, u1):
@@ -649,7 +649,7 @@ def G_mid_bound(f_bw, f_fw, T1, u1, A=None):
     A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
     A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
     A_u1 = numpy.abs(u1) if A is None else A['u1']
-    return u1 + ((1/2)*(f_bw - f_fw))*T1, 1.5543122344752203e-15*A_u1 + (7.7715611723761017e-16*(A_f_bw + A_f_fw))*A_T1
+    return (1/2)*T1*(f_bw - f_fw) + u1, 7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_u1
 
 
 def G_mid_coarse(f_bw, f_fw, T1, u1, A):
@@ -663,11 +663,11 @@ def G_mid_coarse(f_bw, f_fw, T1, u1, A):
     A_f_bw = A['f_bw']
     A_f_fw = A['f_fw']
     A_u1 = A['u1']
-    value = u1 + ((1/2)*(f_bw - f_fw))*T1
+    value = (1/2)*T1*(f_bw - f_fw) + u1
     lo0, hi0 = _span(value)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, (1.5543122344752203e-15*A_u1 + (7.7715611723761017e-16*(A_f_bw + A_f_fw))*A_T1)/lo0
+    return value, (7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_u1)/lo0
 
 
 def G_mid_exact(f_bw, f_fw, T1, u1):
@@ -697,12 +697,12 @@ def I_end_bound(T, f_bw, f_fw, T1, u1, v1, A=None):
     A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = T*f_bw*f_fw
-    x2 = (x0*f_bw)*T1
+    x2 = T1*f_bw*x0
     x3 = -x0
     x4 = 1.1102230246251577e-15*A_f_bw + 1.1102230246251577e-15*A_f_fw
-    value = (x1 + x3*v1 + x3*u1 - x2)/x0
+    value = (u1*x3 + v1*x3 + x1 - x2)/x0
     abs_value = abs(value)
-    return value, 2*(6.66133814775094e-16 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.1102230246251577e-15*A_T*A_f_bw*A_f_fw + x4*A_v1 + x4*A_u1 + (x4*A_f_bw)*A_T1)/abs(-x1 + x0*v1 + x0*u1 + x2))*abs_value
+    return value, 2*abs_value*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.1102230246251577e-15*A_T*A_f_bw*A_f_fw + A_T1*A_f_bw*x4 + A_u1*x4 + A_v1*x4)/abs(u1*x0 + v1*x0 - x1 + x2) + 6.66133814775094e-16)
 
 
 def I_end_coarse(T, f_bw, f_fw, T1, u1, v1, A):
@@ -720,15 +720,15 @@ def I_end_coarse(T, f_bw, f_fw, T1, u1, v1, A):
     A_v1 = A['v1']
     x0 = f_bw + f_fw
     x1 = T*f_bw*f_fw
-    x2 = (x0*f_bw)*T1
+    x2 = T1*f_bw*x0
     x3 = -x0
-    value = (x1 + x3*v1 + x3*u1 - x2)/x0
+    value = (u1*x3 + v1*x3 + x1 - x2)/x0
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
-    lo2, hi2 = _span(-x1 + x0*v1 + x0*u1 + x2)
+    lo2, hi2 = _span(u1*x0 + v1*x0 - x1 + x2)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.33226762955019e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + (2/lo2)*(1.1102230246251577e-15*A_T*A_f_bw*A_f_fw + (1.1102230246251577e-15*A_f_bw + 1.1102230246251577e-15*A_f_fw)*A_v1 + (1.1102230246251577e-15*A_f_bw + 1.1102230246251577e-15*A_f_fw)*A_u1 + (A_f_bw*(1.1102230246251577e-15*A_f_bw + 1.1102230246251577e-15*A_f_fw))*A_T1)
+    return value, 1.33226762955019e-15 + 2*(1.1102230246251577e-15*A_T*A_f_bw*A_f_fw + A_T1*A_f_bw*(1.1102230246251577e-15*A_f_bw + 1.1102230246251577e-15*A_f_fw) + A_u1*(1.1102230246251577e-15*A_f_bw + 1.1102230246251577e-15*A_f_fw) + A_v1*(1.1102230246251577e-15*A_f_bw + 1.1102230246251577e-15*A_f_fw))/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def I_end_exact(T, f_bw, f_fw, T1, u1, v1):
@@ -766,21 +766,21 @@ def h_bound(T, f_bw, f_fw, T1, u1, v1, Tmin, A=None):
     A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = x0**2
-    x2 = 4*x1
-    x3 = x2*T1
-    x4 = f_fw**2
-    x5 = x0*T
-    x6 = x5*(f_bw**2 + 3*x4 - 8*f_bw*f_fw) + x2*v1 + x2*u1 + f_bw*x3
-    x7 = -f_fw
-    x8 = x4*T**2*(x7 + 3*f_bw) + (2*x5*(f_bw - 3*f_fw))*u1 - ((8*x1)*u1 + (x7 + f_bw)*x3)*Tmin
-    x9 = A_f_bw + A_f_fw
-    x10 = x9*A_T
-    x11 = A_f_fw**2
-    x12 = x9**2
-    x13 = 4*x12
-    value = ((1/4)/x1)*(-x6*T1 - x8)
-    abs_value = abs(value)
-    return value, 2*abs_value*(1.11022302462516e-15 + (4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/abs(x0) + (2.3314683517128343e-15*x11*A_T**2*(A_f_fw + 3*A_f_bw) + (4.6629367034256685e-15*x10*(A_f_bw + 3*A_f_fw))*A_u1 + 2.3314683517128343e-15*A_T1*(x10*(A_f_bw**2 + 3*x11 + 8*A_f_bw*A_f_fw) + x13*A_v1 + x13*A_u1 + (x13*A_f_bw)*A_T1) + 2.3314683517128343e-15*((8*x12)*A_u1 + (4*x9**3)*A_T1)*A_Tmin)/abs(x6*T1 + x8))
+    x2 = x1**(-1.0)
+    x3 = 4*x1
+    x4 = T1*x3
+    x5 = f_fw**2
+    x6 = T*x0
+    x7 = f_bw*x4 + u1*x3 + v1*x3 + x6*(f_bw**2 - 8*f_bw*f_fw + 3*x5)
+    x8 = -f_fw
+    x9 = T**2*x5*(3*f_bw + x8) - Tmin*(8*u1*x1 + x4*(f_bw + x8)) + 2*u1*x6*(f_bw - 3*f_fw)
+    x10 = T1*x7 + x9
+    x11 = A_f_bw + A_f_fw
+    x12 = A_T*x11
+    x13 = A_f_fw**2
+    x14 = x11**2
+    x15 = 4*x14
+    return (1/4)*x2*(-T1*x7 - x9), (1/2)*((4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/abs(x0) + (2.3314683517128343e-15*A_T**2*x13*(3*A_f_bw + A_f_fw) + 2.3314683517128343e-15*A_T1*(A_T1*A_f_bw*x15 + A_u1*x15 + A_v1*x15 + x12*(A_f_bw**2 + 8*A_f_bw*A_f_fw + 3*x13)) + 2.3314683517128343e-15*A_Tmin*(4*A_T1*x11**3 + 8*A_u1*x14) + 4.6629367034256685e-15*A_u1*x12*(A_f_bw + 3*A_f_fw))/abs(x10) + 1.11022302462516e-15)*abs(x10*x2)
 
 
 def h_coarse(T, f_bw, f_fw, T1, u1, v1, Tmin, A):
@@ -799,20 +799,22 @@ def h_coarse(T, f_bw, f_fw, T1, u1, v1, Tmin, A):
     A_v1 = A['v1']
     x0 = f_bw + f_fw
     x1 = x0**2
-    x2 = 4*x1
-    x3 = x2*T1
-    x4 = f_fw**2
-    x5 = x0*T
-    x6 = x5*(f_bw**2 + 3*x4 - 8*f_bw*f_fw) + x2*v1 + x2*u1 + f_bw*x3
-    x7 = -f_fw
-    x8 = x4*T**2*(x7 + 3*f_bw) + (2*x5*(f_bw - 3*f_fw))*u1 - ((8*x1)*u1 + (x7 + f_bw)*x3)*Tmin
-    value = ((1/4)/x1)*(-x6*T1 - x8)
+    x2 = x1**(-1.0)
+    x3 = 4*x1
+    x4 = T1*x3
+    x5 = f_fw**2
+    x6 = T*x0
+    x7 = f_bw*x4 + u1*x3 + v1*x3 + x6*(f_bw**2 - 8*f_bw*f_fw + 3*x5)
+    x8 = -f_fw
+    x9 = T**2*x5*(3*f_bw + x8) - Tmin*(8*u1*x1 + x4*(f_bw + x8)) + 2*u1*x6*(f_bw - 3*f_fw)
+    x10 = T1*x7 + x9
+    value = (1/4)*x2*(-T1*x7 - x9)
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
-    lo2, hi2 = _span(x6*T1 + x8)
+    lo2, hi2 = _span(x10)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 2.22044604925031e-15 + 2*(4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/lo1 + (2/lo2)*(2.3314683517128343e-15*A_T**2*A_f_fw**2*(A_f_fw + 3*A_f_bw) + (4.6629367034256685e-15*A_T*(A_f_bw + A_f_fw)*(A_f_bw + 3*A_f_fw))*A_u1 + 2.3314683517128343e-15*A_T1*(A_T*(A_f_bw + A_f_fw)*(A_f_bw**2 + 3*A_f_fw**2 + 8*A_f_bw*A_f_fw) + (4*(A_f_bw + A_f_fw)**2)*A_v1 + (4*(A_f_bw + A_f_fw)**2)*A_u1 + (4*A_f_bw*(A_f_bw + A_f_fw)**2)*A_T1) + 2.3314683517128343e-15*((8*(A_f_bw + A_f_fw)**2)*A_u1 + (4*(A_f_bw + A_f_fw)**3)*A_T1)*A_Tmin)
+    return value, 2.22044604925031e-15 + 2*(2.3314683517128343e-15*A_T**2*A_f_fw**2*(3*A_f_bw + A_f_fw) + 4.6629367034256685e-15*A_T*A_u1*(A_f_bw + A_f_fw)*(A_f_bw + 3*A_f_fw) + 2.3314683517128343e-15*A_T1*(A_T*(A_f_bw + A_f_fw)*(A_f_bw**2 + 8*A_f_bw*A_f_fw + 3*A_f_fw**2) + 4*A_T1*A_f_bw*(A_f_bw + A_f_fw)**2 + 4*A_u1*(A_f_bw + A_f_fw)**2 + 4*A_v1*(A_f_bw + A_f_fw)**2) + 2.3314683517128343e-15*A_Tmin*(4*A_T1*(A_f_bw + A_f_fw)**3 + 8*A_u1*(A_f_bw + A_f_fw)**2))/lo2 + 2*(4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/lo1
 
 
 def h_exact(T, f_bw, f_fw, T1, u1, v1, Tmin):
@@ -848,13 +850,12 @@ def X_bound(T, f_bw, f_fw, T1, u1, A=None):
     A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw + f_fw
-    x1 = x0*T
+    x1 = T*x0
     x2 = f_bw - f_fw
-    x3 = -x2*f_fw*T**2 + (4*x1)*u1 + (2*x1*x2)*T1
-    x4 = A_f_bw + A_f_fw
-    value = ((1/4)/x0)*x3
-    abs_value = abs(value)
-    return value, 2*(8.88178419700125e-16 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.4432899320127057e-15*x4*A_f_fw*A_T**2 + (5.7731597280508227e-15*x4*A_T)*A_u1 + (2.8865798640254113e-15*A_T*x4**2)*A_T1)/abs(x3))*abs_value
+    x3 = -T**2*f_fw*x2 + 2*T1*x1*x2 + 4*u1*x1
+    x4 = x3/x0
+    x5 = A_f_bw + A_f_fw
+    return (1/4)*x4, (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.4432899320127057e-15*A_T**2*A_f_fw*x5 + 2.8865798640254113e-15*A_T*A_T1*x5**2 + 5.7731597280508227e-15*A_T*A_u1*x5)/abs(x3) + 8.88178419700125e-16)*abs(x4)
 
 
 def X_coarse(T, f_bw, f_fw, T1, u1, A):
@@ -870,16 +871,17 @@ def X_coarse(T, f_bw, f_fw, T1, u1, A):
     A_f_fw = A['f_fw']
     A_u1 = A['u1']
     x0 = f_bw + f_fw
-    x1 = x0*T
+    x1 = T*x0
     x2 = f_bw - f_fw
-    x3 = -x2*f_fw*T**2 + (4*x1)*u1 + (2*x1*x2)*T1
-    value = ((1/4)/x0)*x3
+    x3 = -T**2*f_fw*x2 + 2*T1*x1*x2 + 4*u1*x1
+    x4 = x3/x0
+    value = (1/4)*x4
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
     lo2, hi2 = _span(x3)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.77635683940025e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + (2/lo2)*(1.4432899320127057e-15*A_f_fw*A_T**2*(A_f_bw + A_f_fw) + (5.7731597280508227e-15*A_T*(A_f_bw + A_f_fw))*A_u1 + (2.8865798640254113e-15*A_T*(A_f_bw + A_f_fw)**2)*A_T1)
+    return value, 1.77635683940025e-15 + 2*(1.4432899320127057e-15*A_T**2*A_f_fw*(A_f_bw + A_f_fw) + 2.8865798640254113e-15*A_T*A_T1*(A_f_bw + A_f_fw)**2 + 5.7731597280508227e-15*A_T*A_u1*(A_f_bw + A_f_fw))/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def X_exact(T, f_bw, f_fw, T1, u1):
@@ -910,11 +912,10 @@ def V_bound(T, f_bw, f_fw, T1, u1, A=None):
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw + f_fw
     x1 = f_bw - f_fw
-    x2 = -x1*T*f_fw + (4*x0)*u1 + (2*x0*x1)*T1
-    x3 = A_f_bw + A_f_fw
-    value = ((1/4)/x0)*x2
-    abs_value = abs(value)
-    return value, 2*(8.88178419700125e-16 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.2212453270876738e-15*x3*A_T*A_f_fw + (4.8849813083506951e-15*x3)*A_u1 + (2.4424906541753475e-15*x3**2)*A_T1)/abs(x2))*abs_value
+    x2 = -T*f_fw*x1 + 2*T1*x0*x1 + 4*u1*x0
+    x3 = x2/x0
+    x4 = A_f_bw + A_f_fw
+    return (1/4)*x3, (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.2212453270876738e-15*A_T*A_f_fw*x4 + 2.4424906541753475e-15*A_T1*x4**2 + 4.8849813083506951e-15*A_u1*x4)/abs(x2) + 8.88178419700125e-16)*abs(x3)
 
 
 def V_coarse(T, f_bw, f_fw, T1, u1, A):
@@ -931,14 +932,15 @@ def V_coarse(T, f_bw, f_fw, T1, u1, A):
     A_u1 = A['u1']
     x0 = f_bw + f_fw
     x1 = f_bw - f_fw
-    x2 = -x1*T*f_fw + (4*x0)*u1 + (2*x0*x1)*T1
-    value = ((1/4)/x0)*x2
+    x2 = -T*f_fw*x1 + 2*T1*x0*x1 + 4*u1*x0
+    x3 = x2/x0
+    value = (1/4)*x3
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
     lo2, hi2 = _span(x2)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.77635683940025e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + (2/lo2)*(1.2212453270876738e-15*A_T*A_f_fw*(A_f_bw + A_f_fw) + (4.8849813083506951e-15*(A_f_bw + A_f_fw))*A_u1 + (2.4424906541753475e-15*(A_f_bw + A_f_fw)**2)*A_T1)
+    return value, 1.77635683940025e-15 + 2*(1.2212453270876738e-15*A_T*A_f_fw*(A_f_bw + A_f_fw) + 2.4424906541753475e-15*A_T1*(A_f_bw + A_f_fw)**2 + 4.8849813083506951e-15*A_u1*(A_f_bw + A_f_fw))/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def V_exact(T, f_bw, f_fw, T1, u1):
@@ -966,7 +968,7 @@ def W1_const_bound(f_bw, f_fw, T1, u1, v1, A=None):
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = (1/2)*A_f_bw + (1/2)*A_f_fw
-    return -1/2*v1**2 + (1/2)*u1**2 + T1*((-1/2*(f_bw + f_fw))*v1 + ((1/2)*(f_bw - f_fw))*u1 + (-1/2*f_bw*f_fw)*T1), 1.3322676295501896e-15*A_v1**2 + 1.3322676295501896e-15*A_u1**2 + 2.6645352591003792e-15*A_T1*(x0*A_v1 + x0*A_u1 + ((1/2)*A_f_bw*A_f_fw)*A_T1)
+    return T1*(-1/2*T1*f_bw*f_fw + (1/2)*u1*(f_bw - f_fw) - 1/2*v1*(f_bw + f_fw)) + (1/2)*u1**2 - 1/2*v1**2, 2.6645352591003792e-15*A_T1*((1/2)*A_T1*A_f_bw*A_f_fw + A_u1*x0 + A_v1*x0) + 1.3322676295501896e-15*A_u1**2 + 1.3322676295501896e-15*A_v1**2
 
 
 def W1_const_coarse(f_bw, f_fw, T1, u1, v1, A):
@@ -981,11 +983,11 @@ def W1_const_coarse(f_bw, f_fw, T1, u1, v1, A):
     A_f_fw = A['f_fw']
     A_u1 = A['u1']
     A_v1 = A['v1']
-    value = -1/2*v1**2 + (1/2)*u1**2 + T1*((-1/2*(f_bw + f_fw))*v1 + ((1/2)*(f_bw - f_fw))*u1 + (-1/2*f_bw*f_fw)*T1)
+    value = T1*(-1/2*T1*f_bw*f_fw + (1/2)*u1*(f_bw - f_fw) - 1/2*v1*(f_bw + f_fw)) + (1/2)*u1**2 - 1/2*v1**2
     lo0, hi0 = _span(value)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, (1.3322676295501896e-15*A_v1**2 + 1.3322676295501896e-15*A_u1**2 + 2.6645352591003792e-15*A_T1*(((1/2)*A_f_bw + (1/2)*A_f_fw)*A_v1 + ((1/2)*A_f_bw + (1/2)*A_f_fw)*A_u1 + ((1/2)*A_f_bw*A_f_fw)*A_T1))/lo0
+    return value, (2.6645352591003792e-15*A_T1*((1/2)*A_T1*A_f_bw*A_f_fw + A_u1*((1/2)*A_f_bw + (1/2)*A_f_fw) + A_v1*((1/2)*A_f_bw + (1/2)*A_f_fw)) + 1.3322676295501896e-15*A_u1**2 + 1.3322676295501896e-15*A_v1**2)/lo0
 
 
 def W1_const_exact(f_bw, f_fw, T1, u1, v1):
@@ -1015,16 +1017,15 @@ def W2_const_bound(T, f_bw, f_fw, T1, u1, A=None):
     A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw + f_fw
-    x1 = f_bw - f_fw
-    x2 = x0*T*f_fw
-    x3 = x1**2
-    x4 = -x3*T**2*f_fw**2 + (4*x1*x2)*u1 + (2*x2*x3)*T1
-    x5 = A_f_bw + A_f_fw
-    x6 = A_T*A_f_fw
-    x7 = x5**2
-    value = (-(1/8)/x0**2)*x4
-    abs_value = abs(value)
-    return value, 2*(1.11022302462516e-15 + (4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/abs(x0) + (2.2204460492503182e-15*x7*A_T**2*A_f_fw**2 + (8.8817841970012728e-15*x6*x7)*A_u1 + (4.4408920985006364e-15*x6*x5**3)*A_T1)/abs(x4))*abs_value
+    x1 = x0**(-2.0)
+    x2 = f_bw - f_fw
+    x3 = T*f_fw*x0
+    x4 = x2**2
+    x5 = -T**2*f_fw**2*x4 + 2*T1*x3*x4 + 4*u1*x2*x3
+    x6 = A_f_bw + A_f_fw
+    x7 = A_T*A_f_fw
+    x8 = x6**2
+    return -1/8*x1*x5, (1/4)*((4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/abs(x0) + (2.2204460492503182e-15*A_T**2*A_f_fw**2*x8 + 4.4408920985006364e-15*A_T1*x6**3*x7 + 8.8817841970012728e-15*A_u1*x7*x8)/abs(x5) + 1.11022302462516e-15)*abs(x1*x5)
 
 
 def W2_const_coarse(T, f_bw, f_fw, T1, u1, A):
@@ -1040,17 +1041,18 @@ def W2_const_coarse(T, f_bw, f_fw, T1, u1, A):
     A_f_fw = A['f_fw']
     A_u1 = A['u1']
     x0 = f_bw + f_fw
-    x1 = f_bw - f_fw
-    x2 = x0*T*f_fw
-    x3 = x1**2
-    x4 = -x3*T**2*f_fw**2 + (4*x1*x2)*u1 + (2*x2*x3)*T1
-    value = (-(1/8)/x0**2)*x4
+    x1 = x0**(-2.0)
+    x2 = f_bw - f_fw
+    x3 = T*f_fw*x0
+    x4 = x2**2
+    x5 = -T**2*f_fw**2*x4 + 2*T1*x3*x4 + 4*u1*x2*x3
+    value = -1/8*x1*x5
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
-    lo2, hi2 = _span(x4)
+    lo2, hi2 = _span(x5)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 2.22044604925031e-15 + 2*(4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/lo1 + (2/lo2)*(2.2204460492503182e-15*A_T**2*A_f_fw**2*(A_f_bw + A_f_fw)**2 + (8.8817841970012728e-15*A_T*A_f_fw*(A_f_bw + A_f_fw)**2)*A_u1 + (4.4408920985006364e-15*A_T*A_f_fw*(A_f_bw + A_f_fw)**3)*A_T1)
+    return value, 2.22044604925031e-15 + 2*(2.2204460492503182e-15*A_T**2*A_f_fw**2*(A_f_bw + A_f_fw)**2 + 4.4408920985006364e-15*A_T*A_T1*A_f_fw*(A_f_bw + A_f_fw)**3 + 8.8817841970012728e-15*A_T*A_f_fw*A_u1*(A_f_bw + A_f_fw)**2)/lo2 + 2*(4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/lo1
 
 
 def W2_const_exact(T, f_bw, f_fw, T1, u1):
@@ -1087,22 +1089,22 @@ def W3_const_bound(T, f_bw, f_fw, T1, u1, v1, A=None):
     A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = x0**2
-    x2 = x1*v1**2
-    x3 = f_bw**2
-    x4 = x3*T**2*f_fw**2
-    x5 = x1*u1
-    x6 = 2*f_bw
-    x7 = u1*(x0*x6*T*f_fw - x5)
-    x8 = -2*x0*x3*T*f_fw + x6*x5 + (x1*x3)*T1
-    x9 = A_f_bw + A_f_fw
-    x10 = x9**2
-    x11 = A_f_bw**2
-    x12 = x10*A_u1
-    x13 = 2*A_f_bw
-    x14 = x9*A_T*A_f_fw
-    value = ((1/2)/x1)*(-x4 + x2 + x7 - x8*T1)
-    abs_value = abs(value)
-    return value, 2*(1.11022302462516e-15 + (4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/abs(x0) + (2.3314683517128343e-15*x11*A_T**2*A_f_fw**2 + (2.3314683517128343e-15*x10)*A_v1**2 + 2.3314683517128343e-15*A_u1*(x13*x14 + x12) + 2.3314683517128343e-15*A_T1*(2*x11*x14 + x13*x12 + (x10*x11)*A_T1))/abs(x4 - x2 - x7 + x8*T1))*abs_value
+    x2 = x1**(-1.0)
+    x3 = v1**2*x1
+    x4 = f_bw**2
+    x5 = T**2*f_fw**2*x4
+    x6 = u1*x1
+    x7 = 2*f_bw
+    x8 = u1*(T*f_fw*x0*x7 - x6)
+    x9 = -2*T*f_fw*x0*x4 + T1*x1*x4 + x6*x7
+    x10 = T1*x9 - x3 + x5 - x8
+    x11 = A_f_bw + A_f_fw
+    x12 = x11**2
+    x13 = A_f_bw**2
+    x14 = A_u1*x12
+    x15 = 2*A_f_bw
+    x16 = A_T*A_f_fw*x11
+    return (1/2)*x2*(-T1*x9 + x3 - x5 + x8), ((4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/abs(x0) + (2.3314683517128343e-15*A_T**2*A_f_fw**2*x13 + 2.3314683517128343e-15*A_T1*(A_T1*x12*x13 + 2*x13*x16 + x14*x15) + 2.3314683517128343e-15*A_u1*(x14 + x15*x16) + 2.3314683517128343e-15*A_v1**2*x12)/abs(x10) + 1.11022302462516e-15)*abs(x10*x2)
 
 
 def W3_const_coarse(T, f_bw, f_fw, T1, u1, v1, A):
@@ -1120,20 +1122,22 @@ def W3_const_coarse(T, f_bw, f_fw, T1, u1, v1, A):
     A_v1 = A['v1']
     x0 = f_bw + f_fw
     x1 = x0**2
-    x2 = x1*v1**2
-    x3 = f_bw**2
-    x4 = x3*T**2*f_fw**2
-    x5 = x1*u1
-    x6 = 2*f_bw
-    x7 = u1*(x0*x6*T*f_fw - x5)
-    x8 = -2*x0*x3*T*f_fw + x6*x5 + (x1*x3)*T1
-    value = ((1/2)/x1)*(-x4 + x2 + x7 - x8*T1)
+    x2 = x1**(-1.0)
+    x3 = v1**2*x1
+    x4 = f_bw**2
+    x5 = T**2*f_fw**2*x4
+    x6 = u1*x1
+    x7 = 2*f_bw
+    x8 = u1*(T*f_fw*x0*x7 - x6)
+    x9 = -2*T*f_fw*x0*x4 + T1*x1*x4 + x6*x7
+    x10 = T1*x9 - x3 + x5 - x8
+    value = (1/2)*x2*(-T1*x9 + x3 - x5 + x8)
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
-    lo2, hi2 = _span(x4 - x2 - x7 + x8*T1)
+    lo2, hi2 = _span(x10)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 2.22044604925031e-15 + 2*(4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/lo1 + (2/lo2)*(2.3314683517128343e-15*A_T**2*A_f_bw**2*A_f_fw**2 + (2.3314683517128343e-15*(A_f_bw + A_f_fw)**2)*A_v1**2 + 2.3314683517128343e-15*A_u1*(2*A_T*A_f_bw*A_f_fw*(A_f_bw + A_f_fw) + (A_f_bw + A_f_fw)**2*A_u1) + 2.3314683517128343e-15*A_T1*(2*A_T*A_f_fw*A_f_bw**2*(A_f_bw + A_f_fw) + (2*A_f_bw*(A_f_bw + A_f_fw)**2)*A_u1 + (A_f_bw**2*(A_f_bw + A_f_fw)**2)*A_T1))
+    return value, 2.22044604925031e-15 + 2*(2.3314683517128343e-15*A_T**2*A_f_bw**2*A_f_fw**2 + 2.3314683517128343e-15*A_T1*(2*A_T*A_f_bw**2*A_f_fw*(A_f_bw + A_f_fw) + A_T1*A_f_bw**2*(A_f_bw + A_f_fw)**2 + 2*A_f_bw*A_u1*(A_f_bw + A_f_fw)**2) + 2.3314683517128343e-15*A_u1*(2*A_T*A_f_bw*A_f_fw*(A_f_bw + A_f_fw) + A_u1*(A_f_bw + A_f_fw)**2) + 2.3314683517128343e-15*A_v1**2*(A_f_bw + A_f_fw)**2)/lo2 + 2*(4.4408920985006271e-16*A_f_bw + 4.4408920985006271e-16*A_f_fw)/lo1
 
 
 def W3_const_exact(T, f_bw, f_fw, T1, u1, v1):
@@ -1168,18 +1172,18 @@ def W_const_bound(T, f_bw, f_fw, T1, u1, v1, A=None):
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
-    x1 = (4*x0*T*f_fw)*u1
-    x2 = -f_fw + 3*f_bw
-    x3 = x2*T**2*f_fw**2
-    x4 = 4*x0**2
-    x5 = -2*x0*x2*T*f_fw + x4*v1 + x4*u1 + (x4*f_bw)*T1
-    x6 = A_f_bw + A_f_fw
-    x7 = x6*A_T*A_f_fw
-    x8 = A_f_fw + 3*A_f_bw
-    x9 = 4*x6**2
-    value = ((1/8)/x0)*(-x3 + x1 - x5*T1)
-    abs_value = abs(value)
-    return value, 2*(8.88178419700125e-16 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.9984014443252857e-15*x8*A_T**2*A_f_fw**2 + (7.9936057773011429e-15*x7)*A_u1 + 1.9984014443252857e-15*A_T1*(2*x7*x8 + x9*A_v1 + x9*A_u1 + (x9*A_f_bw)*A_T1))/abs(x3 - x1 + x5*T1))*abs_value
+    x1 = x0**(-1.0)
+    x2 = 4*T*f_fw*u1*x0
+    x3 = 3*f_bw - f_fw
+    x4 = T**2*f_fw**2*x3
+    x5 = 4*x0**2
+    x6 = -2*T*f_fw*x0*x3 + T1*f_bw*x5 + u1*x5 + v1*x5
+    x7 = T1*x6 - x2 + x4
+    x8 = A_f_bw + A_f_fw
+    x9 = A_T*A_f_fw*x8
+    x10 = 3*A_f_bw + A_f_fw
+    x11 = 4*x8**2
+    return (1/8)*x1*(-T1*x6 + x2 - x4), (1/4)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.9984014443252857e-15*A_T**2*A_f_fw**2*x10 + 1.9984014443252857e-15*A_T1*(A_T1*A_f_bw*x11 + A_u1*x11 + A_v1*x11 + 2*x10*x9) + 7.9936057773011429e-15*A_u1*x9)/abs(x7) + 8.88178419700125e-16)*abs(x1*x7)
 
 
 def W_const_coarse(T, f_bw, f_fw, T1, u1, v1, A):
@@ -1196,18 +1200,20 @@ def W_const_coarse(T, f_bw, f_fw, T1, u1, v1, A):
     A_u1 = A['u1']
     A_v1 = A['v1']
     x0 = f_bw + f_fw
-    x1 = (4*x0*T*f_fw)*u1
-    x2 = -f_fw + 3*f_bw
-    x3 = x2*T**2*f_fw**2
-    x4 = 4*x0**2
-    x5 = -2*x0*x2*T*f_fw + x4*v1 + x4*u1 + (x4*f_bw)*T1
-    value = ((1/8)/x0)*(-x3 + x1 - x5*T1)
+    x1 = x0**(-1.0)
+    x2 = 4*T*f_fw*u1*x0
+    x3 = 3*f_bw - f_fw
+    x4 = T**2*f_fw**2*x3
+    x5 = 4*x0**2
+    x6 = -2*T*f_fw*x0*x3 + T1*f_bw*x5 + u1*x5 + v1*x5
+    x7 = T1*x6 - x2 + x4
+    value = (1/8)*x1*(-T1*x6 + x2 - x4)
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
-    lo2, hi2 = _span(x3 - x1 + x5*T1)
+    lo2, hi2 = _span(x7)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.77635683940025e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + (2/lo2)*(1.9984014443252857e-15*A_T**2*A_f_fw**2*(A_f_fw + 3*A_f_bw) + (7.9936057773011429e-15*A_T*A_f_fw*(A_f_bw + A_f_fw))*A_u1 + 1.9984014443252857e-15*A_T1*(2*A_T*A_f_fw*(A_f_bw + A_f_fw)*(A_f_fw + 3*A_f_bw) + (4*(A_f_bw + A_f_fw)**2)*A_v1 + (4*(A_f_bw + A_f_fw)**2)*A_u1 + (4*A_f_bw*(A_f_bw + A_f_fw)**2)*A_T1))
+    return value, 1.77635683940025e-15 + 2*(1.9984014443252857e-15*A_T**2*A_f_fw**2*(3*A_f_bw + A_f_fw) + 7.9936057773011429e-15*A_T*A_f_fw*A_u1*(A_f_bw + A_f_fw) + 1.9984014443252857e-15*A_T1*(2*A_T*A_f_fw*(A_f_bw + A_f_fw)*(3*A_f_bw + A_f_fw) + 4*A_T1*A_f_bw*(A_f_bw + A_f_fw)**2 + 4*A_u1*(A_f_bw + A_f_fw)**2 + 4*A_v1*(A_f_bw + A_f_fw)**2))/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def W_const_exact(T, f_bw, f_fw, T1, u1, v1):
@@ -1237,10 +1243,9 @@ def tau1_bound(f_bw, f_fw, f_u, T1, u1, Tmin, A=None):
     A_f_u = numpy.abs(f_u) if A is None else A['f_u']
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw - f_u
-    x1 = 2*u1 + (f_bw - f_fw)*T1 + (-2*f_u)*Tmin
-    value = ((1/2)/x0)*x1
-    abs_value = abs(value)
-    return value, 2*abs_value*(8.88178419700125e-16 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + (1.5543122344752203e-15*A_u1 + (7.7715611723761017e-16*(A_f_bw + A_f_fw))*A_T1 + (1.5543122344752203e-15*A_f_u)*A_Tmin)/abs(x1))
+    x1 = T1*(f_bw - f_fw) - 2*Tmin*f_u + 2*u1
+    x2 = x1/x0
+    return (1/2)*x2, ((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + (7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_Tmin*A_f_u + 1.5543122344752203e-15*A_u1)/abs(x1) + 8.88178419700125e-16)*abs(x2)
 
 
 def tau1_coarse(f_bw, f_fw, f_u, T1, u1, Tmin, A):
@@ -1257,14 +1262,15 @@ def tau1_coarse(f_bw, f_fw, f_u, T1, u1, Tmin, A):
     A_f_u = A['f_u']
     A_u1 = A['u1']
     x0 = f_bw - f_u
-    x1 = 2*u1 + (f_bw - f_fw)*T1 + (-2*f_u)*Tmin
-    value = ((1/2)/x0)*x1
+    x1 = T1*(f_bw - f_fw) - 2*Tmin*f_u + 2*u1
+    x2 = x1/x0
+    value = (1/2)*x2
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
     lo2, hi2 = _span(x1)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.77635683940025e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo1 + (2/lo2)*(1.5543122344752203e-15*A_u1 + (7.7715611723761017e-16*(A_f_bw + A_f_fw))*A_T1 + (1.5543122344752203e-15*A_f_u)*A_Tmin)
+    return value, 1.77635683940025e-15 + 2*(7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_Tmin*A_f_u + 1.5543122344752203e-15*A_u1)/lo2 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo1
 
 
 def tau1_exact(f_bw, f_fw, f_u, T1, u1, Tmin):
@@ -1293,14 +1299,14 @@ def tau2_bound(T, f_bw, f_fw, f_u, T1, u1, Tmin, A=None):
     A_f_u = numpy.abs(f_u) if A is None else A['f_u']
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw - f_u
-    x1 = 2*u1
-    x2 = (2*f_bw)*Tmin
-    x3 = f_bw - f_fw
-    x4 = x3*T
-    x5 = 8.8817841970012602e-16*A_f_bw + 8.8817841970012602e-16*A_f_fw
-    value = ((1/2)/x0)*(x4 - x1 + (-x3)*T1 - x2)
-    abs_value = abs(value)
-    return value, 2*abs_value*(8.88178419700125e-16 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + (x5*A_T + 1.776356839400252e-15*A_u1 + x5*A_T1 + (1.776356839400252e-15*A_f_bw)*A_Tmin)/abs(-x4 + x1 + x3*T1 + x2))
+    x1 = x0**(-1.0)
+    x2 = 2*u1
+    x3 = 2*Tmin*f_bw
+    x4 = f_bw - f_fw
+    x5 = T*x4
+    x6 = T1*x4 + x2 + x3 - x5
+    x7 = 8.8817841970012602e-16*A_f_bw + 8.8817841970012602e-16*A_f_fw
+    return (1/2)*x1*(-T1*x4 - x2 - x3 + x5), ((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + (A_T*x7 + A_T1*x7 + 1.776356839400252e-15*A_Tmin*A_f_bw + 1.776356839400252e-15*A_u1)/abs(x6) + 8.88178419700125e-16)*abs(x1*x6)
 
 
 def tau2_coarse(T, f_bw, f_fw, f_u, T1, u1, Tmin, A):
@@ -1318,17 +1324,19 @@ def tau2_coarse(T, f_bw, f_fw, f_u, T1, u1, Tmin, A):
     A_f_u = A['f_u']
     A_u1 = A['u1']
     x0 = f_bw - f_u
-    x1 = 2*u1
-    x2 = (2*f_bw)*Tmin
-    x3 = f_bw - f_fw
-    x4 = x3*T
-    value = ((1/2)/x0)*(x4 - x1 + (-x3)*T1 - x2)
+    x1 = x0**(-1.0)
+    x2 = 2*u1
+    x3 = 2*Tmin*f_bw
+    x4 = f_bw - f_fw
+    x5 = T*x4
+    x6 = T1*x4 + x2 + x3 - x5
+    value = (1/2)*x1*(-T1*x4 - x2 - x3 + x5)
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
-    lo2, hi2 = _span(-x4 + x1 + x3*T1 + x2)
+    lo2, hi2 = _span(x6)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.77635683940025e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo1 + (2/lo2)*(A_T*(8.8817841970012602e-16*A_f_bw + 8.8817841970012602e-16*A_f_fw) + 1.776356839400252e-15*A_u1 + (8.8817841970012602e-16*A_f_bw + 8.8817841970012602e-16*A_f_fw)*A_T1 + (1.776356839400252e-15*A_f_bw)*A_Tmin)
+    return value, 1.77635683940025e-15 + 2*(A_T*(8.8817841970012602e-16*A_f_bw + 8.8817841970012602e-16*A_f_fw) + A_T1*(8.8817841970012602e-16*A_f_bw + 8.8817841970012602e-16*A_f_fw) + 1.776356839400252e-15*A_Tmin*A_f_bw + 1.776356839400252e-15*A_u1)/lo2 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo1
 
 
 def tau2_exact(T, f_bw, f_fw, f_u, T1, u1, Tmin):
@@ -1367,27 +1375,28 @@ def W_T_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A=None):
     A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
     A_f_u = numpy.abs(f_u) if A is None else A['f_u']
     A_u1 = numpy.abs(u1) if A is None else A['u1']
-    x0 = f_bw + f_fw
-    x1 = f_bw - f_u
-    x2 = x0**2
-    x3 = 4*x2
-    x4 = f_bw - f_fw
-    x5 = x4**2
-    x6 = f_bw*f_u
-    x7 = 8*x2
-    x8 = x7*u1
-    x9 = f_fw + f_u
-    x10 = -x5*T**2*(x6 + f_fw**2 + 2*f_fw*f_u) + (x1*x3)*L + u1*(4*x0*x4*x9*T - x8) + T1*(2*x0*x5*x9*T + (-x4)*x8 + (-2*x2*x5)*T1) + Tmin*(x3*x4*T*f_u + (-x6*x7)*Tmin)
-    x11 = A_f_bw + A_f_fw
-    x12 = x11**2
-    x13 = A_f_bw*A_f_u
-    x14 = x11**3
-    x15 = x14*A_T
-    x16 = 8*A_u1
-    x17 = A_f_fw + A_f_u
-    value = ((1/8)/(x0*x1))*x10
-    abs_value = abs(value)
-    return value, 2*abs_value*(1.33226762955019e-15 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x1) + (2.8865798640254153e-15*x12*A_T**2*(x13 + A_f_fw**2 + 2*A_f_fw*A_f_u) + (1.1546319456101661e-14*x12*(A_f_bw + A_f_u))*A_L + 2.8865798640254153e-15*A_u1*(4*x12*x17*A_T + x12*x16) + 2.8865798640254153e-15*A_T1*(2*x15*x17 + x14*x16 + (2*x11**4)*A_T1) + 2.8865798640254153e-15*A_Tmin*(4*x15*A_f_u + (8*x12*x13)*A_Tmin))/abs(x10))
+    x0 = f_bw - f_fw
+    x1 = f_bw + f_fw
+    x2 = x1**2
+    x3 = 8*x2
+    x4 = u1*x3
+    x5 = x0**2
+    x6 = f_fw + f_u
+    x7 = -2*T*x1*x5*x6 + 2*T1*x2*x5 + x0*x4
+    x8 = f_bw*f_u
+    x9 = 4*x2
+    x10 = f_bw - f_u
+    x11 = L*x10*x9 - T**2*x5*(f_fw**2 + 2*f_fw*f_u + x8) + Tmin*(T*f_u*x0*x9 - Tmin*x3*x8) + u1*(4*T*x0*x1*x6 - x4)
+    x12 = -T1*x7 + x11
+    x13 = 1/(x1*x10)
+    x14 = A_f_bw + A_f_fw
+    x15 = x14**2
+    x16 = A_f_bw*A_f_u
+    x17 = x14**3
+    x18 = A_T*x17
+    x19 = 8*A_u1
+    x20 = A_f_fw + A_f_u
+    return (1/8)*x12*x13, (1/4)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x1) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x10) + (1.1546319456101661e-14*A_L*x15*(A_f_bw + A_f_u) + 2.8865798640254153e-15*A_T**2*x15*(A_f_fw**2 + 2*A_f_fw*A_f_u + x16) + 2.8865798640254153e-15*A_T1*(2*A_T1*x14**4 + x17*x19 + 2*x18*x20) + 2.8865798640254153e-15*A_Tmin*(8*A_Tmin*x15*x16 + 4*A_f_u*x18) + 2.8865798640254153e-15*A_u1*(4*A_T*x15*x20 + x15*x19))/abs(x12) + 1.33226762955019e-15)*abs(x13*(T1*x7 - x11))
 
 
 def W_T_coarse(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A):
@@ -1405,25 +1414,28 @@ def W_T_coarse(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A):
     A_f_fw = A['f_fw']
     A_f_u = A['f_u']
     A_u1 = A['u1']
-    x0 = f_bw + f_fw
-    x1 = f_bw - f_u
-    x2 = x0**2
-    x3 = 4*x2
-    x4 = f_bw - f_fw
-    x5 = x4**2
-    x6 = f_bw*f_u
-    x7 = 8*x2
-    x8 = x7*u1
-    x9 = f_fw + f_u
-    x10 = -x5*T**2*(x6 + f_fw**2 + 2*f_fw*f_u) + (x1*x3)*L + u1*(4*x0*x4*x9*T - x8) + T1*(2*x0*x5*x9*T + (-x4)*x8 + (-2*x2*x5)*T1) + Tmin*(x3*x4*T*f_u + (-x6*x7)*Tmin)
-    value = ((1/8)/(x0*x1))*x10
+    x0 = f_bw - f_fw
+    x1 = f_bw + f_fw
+    x2 = x1**2
+    x3 = 8*x2
+    x4 = u1*x3
+    x5 = x0**2
+    x6 = f_fw + f_u
+    x7 = -2*T*x1*x5*x6 + 2*T1*x2*x5 + x0*x4
+    x8 = f_bw*f_u
+    x9 = 4*x2
+    x10 = f_bw - f_u
+    x11 = L*x10*x9 - T**2*x5*(f_fw**2 + 2*f_fw*f_u + x8) + Tmin*(T*f_u*x0*x9 - Tmin*x3*x8) + u1*(4*T*x0*x1*x6 - x4)
+    x12 = -T1*x7 + x11
+    x13 = 1/(x1*x10)
+    value = (1/8)*x12*x13
     lo0, hi0 = _span(value)
-    lo1, hi1 = _span(x0)
-    lo2, hi2 = _span(x1)
-    lo3, hi3 = _span(x10)
+    lo1, hi1 = _span(x1)
+    lo2, hi2 = _span(x10)
+    lo3, hi3 = _span(x12)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 2.66453525910038e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + (2/lo3)*(2.8865798640254153e-15*A_T**2*(A_f_bw + A_f_fw)**2*(A_f_fw**2 + A_f_bw*A_f_u + 2*A_f_fw*A_f_u) + (1.1546319456101661e-14*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u))*A_L + 2.8865798640254153e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + (8*(A_f_bw + A_f_fw)**2)*A_u1) + 2.8865798640254153e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**3*(A_f_fw + A_f_u) + (8*(A_f_bw + A_f_fw)**3)*A_u1 + (2*(A_f_bw + A_f_fw)**4)*A_T1) + 2.8865798640254153e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**3 + (8*A_f_bw*A_f_u*(A_f_bw + A_f_fw)**2)*A_Tmin))
+    return value, 2.66453525910038e-15 + 2*(1.1546319456101661e-14*A_L*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 2.8865798640254153e-15*A_T**2*(A_f_bw + A_f_fw)**2*(A_f_bw*A_f_u + A_f_fw**2 + 2*A_f_fw*A_f_u) + 2.8865798640254153e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**3*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)**4 + 8*A_u1*(A_f_bw + A_f_fw)**3) + 2.8865798640254153e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**3 + 8*A_Tmin*A_f_bw*A_f_u*(A_f_bw + A_f_fw)**2) + 2.8865798640254153e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 8*A_u1*(A_f_bw + A_f_fw)**2))/lo3 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def W_T_exact(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
@@ -1483,14 +1495,14 @@ def P_u_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A=None):
     x5 = 2*f_fw
     x6 = f_bw - f_fw
     x7 = x0*x6
-    x8 = -x5*x7*T**3 + (x0*x4)*x1 + (4*x4*x7)*T1
+    x8 = -T**3*x5*x7 + 4*T1*x4*x7 + x0*x1*x4
     x9 = x3**2
     x10 = 4*x9
     x11 = x6**2
     x12 = f_bw*f_u
-    x13 = x9*x1
+    x13 = x1*x9
     x14 = f_fw + f_u
-    x15 = -x11*x2*(x12 + f_fw**2 + x5*f_u) + (x0*x10)*L + u1*(4*x14*x3*x6*T - x13) + T1*(2*x11*x14*x3*T + (-x6)*x13 + (-2*x11*x9)*T1) + Tmin*(x10*x6*T*f_u + (-8*x12*x9)*Tmin)
+    x15 = L*x0*x10 + T1*(2*T*x11*x14*x3 - 2*T1*x11*x9 - x13*x6) + Tmin*(T*f_u*x10*x6 - 8*Tmin*x12*x9) + u1*(4*T*x14*x3*x6 - x13) - x11*x2*(f_fw**2 + f_u*x5 + x12)
     x16 = A_T**2
     x17 = A_f_bw + A_f_u
     x18 = A_f_bw + A_f_fw
@@ -1499,12 +1511,12 @@ def P_u_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A=None):
     x21 = x16*x20
     x22 = A_f_bw*A_f_u
     x23 = x18**3
-    x24 = x23*A_T
+    x24 = A_T*x23
     x25 = 8*A_u1
     x26 = A_f_fw + A_f_u
     value = x15/x8
     abs_value = abs(value)
-    return value, 2*abs_value*(6.66133814775094e-16 + (4.4408920985006364e-15*x19*A_f_fw*A_T**3 + (1.7763568394002546e-14*x16*x19)*A_u1 + (8.8817841970012728e-15*x17*x21)*A_T1)/abs(x8) + (2.8865798640254153e-15*x21*(x22 + A_f_fw**2 + 2*A_f_fw*A_f_u) + (1.1546319456101661e-14*x17*x20)*A_L + 2.8865798640254153e-15*A_u1*(4*x20*x26*A_T + x20*x25) + 2.8865798640254153e-15*A_T1*(2*x24*x26 + x23*x25 + (2*x18**4)*A_T1) + 2.8865798640254153e-15*A_Tmin*(4*x24*A_f_u + (8*x20*x22)*A_Tmin))/abs(x15))
+    return value, 2*abs_value*((4.4408920985006364e-15*A_T**3*A_f_fw*x19 + 8.8817841970012728e-15*A_T1*x17*x21 + 1.7763568394002546e-14*A_u1*x16*x19)/abs(x8) + (1.1546319456101661e-14*A_L*x17*x20 + 2.8865798640254153e-15*A_T1*(2*A_T1*x18**4 + x23*x25 + 2*x24*x26) + 2.8865798640254153e-15*A_Tmin*(8*A_Tmin*x20*x22 + 4*A_f_u*x24) + 2.8865798640254153e-15*A_u1*(4*A_T*x20*x26 + x20*x25) + 2.8865798640254153e-15*x21*(A_f_fw**2 + 2*A_f_fw*A_f_u + x22))/abs(x15) + 6.66133814775094e-16)
 
 
 def P_u_coarse(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A):
@@ -1530,21 +1542,21 @@ def P_u_coarse(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A):
     x5 = 2*f_fw
     x6 = f_bw - f_fw
     x7 = x0*x6
-    x8 = -x5*x7*T**3 + (x0*x4)*x1 + (4*x4*x7)*T1
+    x8 = -T**3*x5*x7 + 4*T1*x4*x7 + x0*x1*x4
     x9 = x3**2
     x10 = 4*x9
     x11 = x6**2
     x12 = f_bw*f_u
-    x13 = x9*x1
+    x13 = x1*x9
     x14 = f_fw + f_u
-    x15 = -x11*x2*(x12 + f_fw**2 + x5*f_u) + (x0*x10)*L + u1*(4*x14*x3*x6*T - x13) + T1*(2*x11*x14*x3*T + (-x6)*x13 + (-2*x11*x9)*T1) + Tmin*(x10*x6*T*f_u + (-8*x12*x9)*Tmin)
+    x15 = L*x0*x10 + T1*(2*T*x11*x14*x3 - 2*T1*x11*x9 - x13*x6) + Tmin*(T*f_u*x10*x6 - 8*Tmin*x12*x9) + u1*(4*T*x14*x3*x6 - x13) - x11*x2*(f_fw**2 + f_u*x5 + x12)
     value = x15/x8
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x15)
     lo2, hi2 = _span(x8)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.33226762955019e-15 + (2/lo2)*(4.4408920985006364e-15*A_f_fw*A_T**3*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + (1.7763568394002546e-14*A_T**2*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u))*A_u1 + (8.8817841970012728e-15*A_T**2*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u))*A_T1) + (2/lo1)*(2.8865798640254153e-15*A_T**2*(A_f_bw + A_f_fw)**2*(A_f_fw**2 + A_f_bw*A_f_u + 2*A_f_fw*A_f_u) + (1.1546319456101661e-14*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u))*A_L + 2.8865798640254153e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + (8*(A_f_bw + A_f_fw)**2)*A_u1) + 2.8865798640254153e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**3*(A_f_fw + A_f_u) + (8*(A_f_bw + A_f_fw)**3)*A_u1 + (2*(A_f_bw + A_f_fw)**4)*A_T1) + 2.8865798640254153e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**3 + (8*A_f_bw*A_f_u*(A_f_bw + A_f_fw)**2)*A_Tmin))
+    return value, 1.33226762955019e-15 + 2*(4.4408920985006364e-15*A_T**3*A_f_fw*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + 8.8817841970012728e-15*A_T**2*A_T1*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 1.7763568394002546e-14*A_T**2*A_u1*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u))/lo2 + 2*(1.1546319456101661e-14*A_L*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 2.8865798640254153e-15*A_T**2*(A_f_bw + A_f_fw)**2*(A_f_bw*A_f_u + A_f_fw**2 + 2*A_f_fw*A_f_u) + 2.8865798640254153e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**3*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)**4 + 8*A_u1*(A_f_bw + A_f_fw)**3) + 2.8865798640254153e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**3 + 8*A_Tmin*A_f_bw*A_f_u*(A_f_bw + A_f_fw)**2) + 2.8865798640254153e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 8*A_u1*(A_f_bw + A_f_fw)**2))/lo1
 
 
 def P_u_exact(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
@@ -1673,29 +1685,29 @@ def E_min_bound(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin, A=None):
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
-    x1 = -f_u
-    x2 = x1 + f_bw
-    x3 = (8*x0)*v1**2
-    x4 = f_bw - f_fw
-    x5 = f_bw*f_u
-    x6 = -f_fw**2
-    x7 = x4*T**2*(x5 + x6)
-    x8 = (16*x0)*v1
-    x9 = x1 + f_fw
-    x10 = 4*x0
-    x11 = (x10*x9*T - x8)*u1
-    x12 = x10*x4*T*f_u + (-8*x0*f_bw*f_u)*Tmin
-    x13 = -2*x0*x4*x9*T + f_bw*x8 + (8*x0**2)*u1 + (2*x0*(x6 + 3*f_bw**2 + 4*x5 + 2*f_bw*f_fw))*T1
-    x14 = A_f_bw + A_f_fw
-    x15 = A_f_fw**2
-    x16 = A_f_bw*A_f_u
-    x17 = (16*x14)*A_v1
-    x18 = A_f_fw + A_f_u
-    x19 = x14**2
-    x20 = x19*A_T
-    value = ((1/4)/(x0*x2))*(x7 - x3 + x11 - x13*T1 - x12*Tmin)
-    abs_value = abs(value)
-    return value, 2*abs_value*(1.33226762955019e-15 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x2) + (2.5535129566378667e-15*x14*A_T**2*(x15 + x16) + (2.0428103653102934e-14*x14)*A_v1**2 + 2.5535129566378667e-15*(4*x14*x18*A_T + x17)*A_u1 + 2.5535129566378667e-15*A_T1*(2*x18*x20 + A_f_bw*x17 + (8*x19)*A_u1 + (2*x14*(x15 + 3*A_f_bw**2 + 4*x16 + 2*A_f_bw*A_f_fw))*A_T1) + 2.5535129566378667e-15*A_Tmin*(4*x20*A_f_u + (8*x14*x16)*A_Tmin))/abs(-x7 + x3 - x11 + x13*T1 + x12*Tmin))
+    x1 = 8*v1**2*x0
+    x2 = f_bw - f_fw
+    x3 = f_bw*f_u
+    x4 = -f_fw**2
+    x5 = T**2*x2*(x3 + x4)
+    x6 = 16*v1*x0
+    x7 = -f_u
+    x8 = f_fw + x7
+    x9 = 4*x0
+    x10 = u1*(T*x8*x9 - x6)
+    x11 = T*f_u*x2*x9 - 8*Tmin*f_bw*f_u*x0
+    x12 = -2*T*x0*x2*x8 + 2*T1*x0*(3*f_bw**2 + 2*f_bw*f_fw + 4*x3 + x4) + f_bw*x6 + 8*u1*x0**2
+    x13 = f_bw + x7
+    x14 = 1/(x0*x13)
+    x15 = T1*x12 + Tmin*x11 + x1 - x10 - x5
+    x16 = A_f_bw + A_f_fw
+    x17 = A_f_fw**2
+    x18 = A_f_bw*A_f_u
+    x19 = 16*A_v1*x16
+    x20 = A_f_fw + A_f_u
+    x21 = x16**2
+    x22 = A_T*x21
+    return (1/4)*x14*(-T1*x12 - Tmin*x11 - x1 + x10 + x5), (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x13) + (2.5535129566378667e-15*A_T**2*x16*(x17 + x18) + 2.5535129566378667e-15*A_T1*(2*A_T1*x16*(3*A_f_bw**2 + 2*A_f_bw*A_f_fw + x17 + 4*x18) + A_f_bw*x19 + 8*A_u1*x21 + 2*x20*x22) + 2.5535129566378667e-15*A_Tmin*(8*A_Tmin*x16*x18 + 4*A_f_u*x22) + 2.5535129566378667e-15*A_u1*(4*A_T*x16*x20 + x19) + 2.0428103653102934e-14*A_v1**2*x16)/abs(x15) + 1.33226762955019e-15)*abs(x14*x15)
 
 
 def E_min_coarse(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin, A):
@@ -1714,27 +1726,29 @@ def E_min_coarse(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin, A):
     A_u1 = A['u1']
     A_v1 = A['v1']
     x0 = f_bw + f_fw
-    x1 = -f_u
-    x2 = x1 + f_bw
-    x3 = (8*x0)*v1**2
-    x4 = f_bw - f_fw
-    x5 = f_bw*f_u
-    x6 = -f_fw**2
-    x7 = x4*T**2*(x5 + x6)
-    x8 = (16*x0)*v1
-    x9 = x1 + f_fw
-    x10 = 4*x0
-    x11 = (x10*x9*T - x8)*u1
-    x12 = x10*x4*T*f_u + (-8*x0*f_bw*f_u)*Tmin
-    x13 = -2*x0*x4*x9*T + f_bw*x8 + (8*x0**2)*u1 + (2*x0*(x6 + 3*f_bw**2 + 4*x5 + 2*f_bw*f_fw))*T1
-    value = ((1/4)/(x0*x2))*(x7 - x3 + x11 - x13*T1 - x12*Tmin)
+    x1 = 8*v1**2*x0
+    x2 = f_bw - f_fw
+    x3 = f_bw*f_u
+    x4 = -f_fw**2
+    x5 = T**2*x2*(x3 + x4)
+    x6 = 16*v1*x0
+    x7 = -f_u
+    x8 = f_fw + x7
+    x9 = 4*x0
+    x10 = u1*(T*x8*x9 - x6)
+    x11 = T*f_u*x2*x9 - 8*Tmin*f_bw*f_u*x0
+    x12 = -2*T*x0*x2*x8 + 2*T1*x0*(3*f_bw**2 + 2*f_bw*f_fw + 4*x3 + x4) + f_bw*x6 + 8*u1*x0**2
+    x13 = f_bw + x7
+    x14 = 1/(x0*x13)
+    x15 = T1*x12 + Tmin*x11 + x1 - x10 - x5
+    value = (1/4)*x14*(-T1*x12 - Tmin*x11 - x1 + x10 + x5)
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
-    lo2, hi2 = _span(x2)
-    lo3, hi3 = _span(-x7 + x3 - x11 + x13*T1 + x12*Tmin)
+    lo2, hi2 = _span(x13)
+    lo3, hi3 = _span(x15)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 2.66453525910038e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + (2/lo3)*(2.5535129566378667e-15*A_T**2*(A_f_bw + A_f_fw)*(A_f_fw**2 + A_f_bw*A_f_u) + (2.0428103653102934e-14*(A_f_bw + A_f_fw))*A_v1**2 + 2.5535129566378667e-15*(4*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + (16*(A_f_bw + A_f_fw))*A_v1)*A_u1 + 2.5535129566378667e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + (16*A_f_bw*(A_f_bw + A_f_fw))*A_v1 + (8*(A_f_bw + A_f_fw)**2)*A_u1 + (2*(A_f_bw + A_f_fw)*(A_f_fw**2 + 3*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u))*A_T1) + 2.5535129566378667e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**2 + (8*A_f_bw*A_f_u*(A_f_bw + A_f_fw))*A_Tmin))
+    return value, 2.66453525910038e-15 + 2*(2.5535129566378667e-15*A_T**2*(A_f_bw + A_f_fw)*(A_f_bw*A_f_u + A_f_fw**2) + 2.5535129566378667e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)*(3*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u + A_f_fw**2) + 16*A_f_bw*A_v1*(A_f_bw + A_f_fw) + 8*A_u1*(A_f_bw + A_f_fw)**2) + 2.5535129566378667e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**2 + 8*A_Tmin*A_f_bw*A_f_u*(A_f_bw + A_f_fw)) + 2.5535129566378667e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + 16*A_v1*(A_f_bw + A_f_fw)) + 2.0428103653102934e-14*A_v1**2*(A_f_bw + A_f_fw))/lo3 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def E_min_exact(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin):
@@ -1783,29 +1797,31 @@ def E_max_bound(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin, A=None):
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
-    x1 = -f_u
-    x2 = x1 + f_bw
-    x3 = -f_fw
-    x4 = x3 + f_bw
-    x5 = f_bw*f_u
-    x6 = f_fw**2
-    x7 = x4*T
-    x8 = 4*x7
+    x1 = -f_fw
+    x2 = f_bw + x1
+    x3 = T*x2
+    x4 = 4*x3
+    x5 = -8*Tmin*f_bw*f_u*x0 + f_u*x0*x4
+    x6 = -f_u
+    x7 = f_bw + x6
+    x8 = 8*T*f_fw*x7 - 8*v1*x0
     x9 = 16*x0
-    x10 = x9*v1
+    x10 = v1*x9
     x11 = 2*x0
-    x12 = x4*T**2*(x5 - x6) + v1*(-8*x2*T*f_fw + (8*x0)*v1) + u1*(-x8*(f_fw + f_u) + x10 + x9*u1) + T1*(x11*x7*(x1 + f_fw) + f_bw*x10 + (8*x0*(x3 + 3*f_bw))*u1 + (x11*(x6 + 4*x5 + 5*f_bw**2 - 2*f_bw*f_fw))*T1) + Tmin*(-x0*x8*f_u + (8*x0*f_bw*f_u)*Tmin)
-    x13 = A_f_bw + A_f_fw
-    x14 = A_f_fw**2
-    x15 = A_f_bw*A_f_u
-    x16 = 8*x13
-    x17 = A_T*x13**2
-    x18 = 16*x13
-    x19 = x18*A_v1
-    x20 = A_f_fw + A_f_u
-    value = ((1/4)/(x0*x2))*x12
-    abs_value = abs(value)
-    return value, 2*abs_value*(1.33226762955019e-15 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x2) + (2.5535129566378667e-15*x13*A_T**2*(x14 + x15) + 2.5535129566378667e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_u) + x16*A_v1) + 2.5535129566378667e-15*A_u1*(4*x13*x20*A_T + x19 + x18*A_u1) + 2.5535129566378667e-15*A_T1*(2*x17*x20 + A_f_bw*x19 + (x16*(A_f_fw + 3*A_f_bw))*A_u1 + (2*x13*(x14 + 4*x15 + 5*A_f_bw**2 + 2*A_f_bw*A_f_fw))*A_T1) + 2.5535129566378667e-15*A_Tmin*(4*x17*A_f_u + (x15*x16)*A_Tmin))/abs(x12))
+    x12 = f_fw**2
+    x13 = f_bw*f_u
+    x14 = T**2*x2*(-x12 + x13) + T1*(T1*x11*(5*f_bw**2 - 2*f_bw*f_fw + x12 + 4*x13) + f_bw*x10 + 8*u1*x0*(3*f_bw + x1) + x11*x3*(f_fw + x6)) + u1*(u1*x9 + x10 - x4*(f_fw + f_u))
+    x15 = -Tmin*x5 - v1*x8 + x14
+    x16 = 1/(x0*x7)
+    x17 = A_f_bw + A_f_fw
+    x18 = A_f_fw**2
+    x19 = A_f_bw*A_f_u
+    x20 = 8*x17
+    x21 = A_T*x17**2
+    x22 = 16*x17
+    x23 = A_v1*x22
+    x24 = A_f_fw + A_f_u
+    return (1/4)*x15*x16, (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x7) + (2.5535129566378667e-15*A_T**2*x17*(x18 + x19) + 2.5535129566378667e-15*A_T1*(2*A_T1*x17*(5*A_f_bw**2 + 2*A_f_bw*A_f_fw + x18 + 4*x19) + A_f_bw*x23 + A_u1*x20*(3*A_f_bw + A_f_fw) + 2*x21*x24) + 2.5535129566378667e-15*A_Tmin*(A_Tmin*x19*x20 + 4*A_f_u*x21) + 2.5535129566378667e-15*A_u1*(4*A_T*x17*x24 + A_u1*x22 + x23) + 2.5535129566378667e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_u) + A_v1*x20))/abs(x15) + 1.33226762955019e-15)*abs(x16*(Tmin*x5 + v1*x8 - x14))
 
 
 def E_max_coarse(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin, A):
@@ -1824,26 +1840,30 @@ def E_max_coarse(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin, A):
     A_u1 = A['u1']
     A_v1 = A['v1']
     x0 = f_bw + f_fw
-    x1 = -f_u
-    x2 = x1 + f_bw
-    x3 = -f_fw
-    x4 = x3 + f_bw
-    x5 = f_bw*f_u
-    x6 = f_fw**2
-    x7 = x4*T
-    x8 = 4*x7
+    x1 = -f_fw
+    x2 = f_bw + x1
+    x3 = T*x2
+    x4 = 4*x3
+    x5 = -8*Tmin*f_bw*f_u*x0 + f_u*x0*x4
+    x6 = -f_u
+    x7 = f_bw + x6
+    x8 = 8*T*f_fw*x7 - 8*v1*x0
     x9 = 16*x0
-    x10 = x9*v1
+    x10 = v1*x9
     x11 = 2*x0
-    x12 = x4*T**2*(x5 - x6) + v1*(-8*x2*T*f_fw + (8*x0)*v1) + u1*(-x8*(f_fw + f_u) + x10 + x9*u1) + T1*(x11*x7*(x1 + f_fw) + f_bw*x10 + (8*x0*(x3 + 3*f_bw))*u1 + (x11*(x6 + 4*x5 + 5*f_bw**2 - 2*f_bw*f_fw))*T1) + Tmin*(-x0*x8*f_u + (8*x0*f_bw*f_u)*Tmin)
-    value = ((1/4)/(x0*x2))*x12
+    x12 = f_fw**2
+    x13 = f_bw*f_u
+    x14 = T**2*x2*(-x12 + x13) + T1*(T1*x11*(5*f_bw**2 - 2*f_bw*f_fw + x12 + 4*x13) + f_bw*x10 + 8*u1*x0*(3*f_bw + x1) + x11*x3*(f_fw + x6)) + u1*(u1*x9 + x10 - x4*(f_fw + f_u))
+    x15 = -Tmin*x5 - v1*x8 + x14
+    x16 = 1/(x0*x7)
+    value = (1/4)*x15*x16
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
-    lo2, hi2 = _span(x12)
-    lo3, hi3 = _span(x2)
+    lo2, hi2 = _span(x15)
+    lo3, hi3 = _span(x7)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 2.66453525910038e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo3 + (2/lo2)*(2.5535129566378667e-15*A_T**2*(A_f_bw + A_f_fw)*(A_f_fw**2 + A_f_bw*A_f_u) + 2.5535129566378667e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_u) + (8*A_f_bw + 8*A_f_fw)*A_v1) + 2.5535129566378667e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + (16*A_f_bw + 16*A_f_fw)*A_v1 + (16*A_f_bw + 16*A_f_fw)*A_u1) + 2.5535129566378667e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + (A_f_bw*(16*A_f_bw + 16*A_f_fw))*A_v1 + ((A_f_fw + 3*A_f_bw)*(8*A_f_bw + 8*A_f_fw))*A_u1 + (2*(A_f_bw + A_f_fw)*(A_f_fw**2 + 5*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u))*A_T1) + 2.5535129566378667e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**2 + (A_f_bw*A_f_u*(8*A_f_bw + 8*A_f_fw))*A_Tmin))
+    return value, 2.66453525910038e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo3 + 2*(2.5535129566378667e-15*A_T**2*(A_f_bw + A_f_fw)*(A_f_bw*A_f_u + A_f_fw**2) + 2.5535129566378667e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)*(5*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u + A_f_fw**2) + A_f_bw*A_v1*(16*A_f_bw + 16*A_f_fw) + A_u1*(3*A_f_bw + A_f_fw)*(8*A_f_bw + 8*A_f_fw)) + 2.5535129566378667e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**2 + A_Tmin*A_f_bw*A_f_u*(8*A_f_bw + 8*A_f_fw)) + 2.5535129566378667e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + A_u1*(16*A_f_bw + 16*A_f_fw) + A_v1*(16*A_f_bw + 16*A_f_fw)) + 2.5535129566378667e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_u) + A_v1*(8*A_f_bw + 8*A_f_fw)))/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def E_max_exact(T, f_bw, f_fw, f_u, T1, u1, v1, Tmin):
@@ -1881,10 +1901,10 @@ def sigma_H_bound(f_bw, f_u, T1, u1, v1, A=None):
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw - f_u
-    x1 = v1 + u1 + (2*f_bw)*T1
+    x1 = 2*T1*f_bw + u1 + v1
     value = x1/x0
     abs_value = abs(value)
-    return value, 2*(6.66133814775094e-16 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + (6.6613381477509442e-16*A_v1 + 6.6613381477509442e-16*A_u1 + (1.3322676295501888e-15*A_f_bw)*A_T1)/abs(x1))*abs_value
+    return value, 2*abs_value*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + (1.3322676295501888e-15*A_T1*A_f_bw + 6.6613381477509442e-16*A_u1 + 6.6613381477509442e-16*A_v1)/abs(x1) + 6.66133814775094e-16)
 
 
 def sigma_H_coarse(f_bw, f_u, T1, u1, v1, A):
@@ -1900,14 +1920,14 @@ def sigma_H_coarse(f_bw, f_u, T1, u1, v1, A):
     A_u1 = A['u1']
     A_v1 = A['v1']
     x0 = f_bw - f_u
-    x1 = v1 + u1 + (2*f_bw)*T1
+    x1 = 2*T1*f_bw + u1 + v1
     value = x1/x0
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
     lo2, hi2 = _span(x1)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.33226762955019e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo1 + (2/lo2)*(6.6613381477509442e-16*A_v1 + 6.6613381477509442e-16*A_u1 + (1.3322676295501888e-15*A_f_bw)*A_T1)
+    return value, 1.33226762955019e-15 + 2*(1.3322676295501888e-15*A_T1*A_f_bw + 6.6613381477509442e-16*A_u1 + 6.6613381477509442e-16*A_v1)/lo2 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo1
 
 
 def sigma_H_exact(f_bw, f_u, T1, u1, v1):
@@ -1931,11 +1951,11 @@ def sigma_I_bound(f_bw, f_u, u1, v1, A=None):
     A_f_u = numpy.abs(f_u) if A is None else A['f_u']
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     A_v1 = numpy.abs(v1) if A is None else A['v1']
-    x0 = v1 + u1
+    x0 = u1 + v1
     x1 = f_bw - f_u
     value = x0/x1
     abs_value = abs(value)
-    return value, 2*(6.66133814775094e-16 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x1) + (2.2204460492503136e-16*A_v1 + 2.2204460492503136e-16*A_u1)/abs(x0))*abs_value
+    return value, 2*abs_value*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x1) + (2.2204460492503136e-16*A_u1 + 2.2204460492503136e-16*A_v1)/abs(x0) + 6.66133814775094e-16)
 
 
 def sigma_I_coarse(f_bw, f_u, u1, v1, A):
@@ -1949,7 +1969,7 @@ def sigma_I_coarse(f_bw, f_u, u1, v1, A):
     A_f_u = A['f_u']
     A_u1 = A['u1']
     A_v1 = A['v1']
-    x0 = v1 + u1
+    x0 = u1 + v1
     x1 = f_bw - f_u
     value = x0/x1
     lo0, hi0 = _span(value)
@@ -1957,7 +1977,7 @@ def sigma_I_coarse(f_bw, f_u, u1, v1, A):
     lo2, hi2 = _span(x1)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.33226762955019e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + (2/lo1)*(2.2204460492503136e-16*A_v1 + 2.2204460492503136e-16*A_u1)
+    return value, 1.33226762955019e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + 2*(2.2204460492503136e-16*A_u1 + 2.2204460492503136e-16*A_v1)/lo1
 
 
 def sigma_I_exact(f_bw, f_u, u1, v1):
@@ -2026,83 +2046,83 @@ def p_H_bound(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin, A=None):
     A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = -f_u
-    x2 = x1 + f_bw
+    x2 = f_bw + x1
     x3 = T*f_fw
     x4 = 2*x2*x3
     x5 = 4*x0
-    x6 = x5*u1
-    x7 = x0*v1
+    x6 = u1*x5
+    x7 = v1*x0
     x8 = 8*x7
     x9 = 8*u1
-    x10 = x0*f_bw
+    x10 = f_bw*x0
     x11 = f_bw + f_u
-    x12 = x11*T1
-    x13 = x5*x12
-    x14 = v1*(-x4 + (4*x0)*v1) + u1*(-x4 + x8 + x6) + T1*(f_bw*x8 + x10*x9 + f_bw*x13)
+    x12 = T1*x11
+    x13 = x12*x5
+    x14 = T1*(f_bw*x13 + f_bw*x8 + x10*x9) + u1*(-x4 + x6 + x8) + v1*(4*v1*x0 - x4)
     x15 = numpy.equal(x14, 0)
-    x16 = 8*x3*x2**2
-    x17 = x16 + (-16*x0*x2)*v1
+    x16 = 8*x2**2*x3
+    x17 = -16*v1*x0*x2 + x16
     x18 = 32*x2
     x19 = x18*x7
     x20 = 16*x2
-    x21 = x0*u1
-    x22 = u1*(-x16 + x19 + x20*x21) + T1*(f_bw*x19 + (x10*x18)*u1 + (x10*x20)*x12)
-    x23 = -x17*v1 + x22
-    x24 = (x2*x5)*L
+    x21 = u1*x0
+    x22 = T1*(f_bw*x19 + u1*x10*x18 + x10*x12*x20) + u1*(-x16 + x19 + x20*x21)
+    x23 = -v1*x17 + x22
+    x24 = L*x2*x5
     x25 = T**2
     x26 = -f_fw
-    x27 = x26 + f_bw
+    x27 = f_bw + x26
     x28 = f_bw*f_u
     x29 = -f_fw**2
     x30 = x28 + x29
-    x31 = -x25*x27*x30 + x24 + (8*x0)*v1**2
+    x31 = 8*v1**2*x0 + x24 - x25*x27*x30
     x32 = x25*x27*x30
-    x33 = x1 + f_fw
-    x34 = x33*T
+    x33 = f_fw + x1
+    x34 = T*x33
     x35 = x34*x5
-    x36 = u1*(x32 - x24 + v1*(x35 - 24*x7) + (x35 - 16*x7)*u1)
-    x37 = x27*T*f_u
+    x36 = u1*(u1*(x35 - 16*x7) + v1*(x35 - 24*x7) - x24 + x32)
+    x37 = T*f_u*x27
     x38 = 8*x28
-    x39 = (x37*x5)*v1 + x37*x6 + x37*x13 - (x28*x8 + x38*x21 + (x0*x38)*x12)*Tmin
+    x39 = -Tmin*(x0*x12*x38 + x21*x38 + x28*x8) + v1*x37*x5 + x13*x37 + x37*x6
     x40 = x11*x24
     x41 = x11*x32
     x42 = 3*f_bw
     x43 = 2*x0
-    x44 = v1*(x27*x34*x43 + (-(x42 + f_u))*x8)
+    x44 = v1*(x27*x34*x43 - x8*(f_u + x42))
     x45 = 2*f_u
-    x46 = -2*x0*x33*T*(x26 + x42 + x45) + (x45 + f_fw + 5*f_bw)*x8 + x0**2*x9
+    x46 = -2*T*x0*x33*(x26 + x42 + x45) + x0**2*x9 + x8*(5*f_bw + f_fw + x45)
     x47 = f_bw**2
     x48 = f_bw*f_fw
     x49 = x29 + 2*x48
-    x50 = -2*x0*x11*x27*x33*T + (2*(x49 + 11*x47 + 12*x28))*x7 + (2*(x29 + x38 + 6*x48 + 7*x47 + 4*f_fw*f_u))*x21 + (x43*(x49 + 3*x47 + 4*x28))*x12
+    x50 = -2*T*x0*x11*x27*x33 + x12*x43*(4*x28 + 3*x47 + x49) + 2*x21*(4*f_fw*f_u + x29 + x38 + 7*x47 + 6*x48) + 2*x7*(12*x28 + 11*x47 + x49)
     x51 = A_f_bw + A_f_fw
     x52 = 4*x51
     x53 = A_T*A_f_fw
     x54 = A_f_bw + A_f_u
     x55 = 2*x54
     x56 = x53*x55
-    x57 = x51*A_v1
+    x57 = A_v1*x51
     x58 = 8*x57
     x59 = 8*A_u1
-    x60 = x51*A_f_bw
-    x61 = x54*A_T1
-    x62 = x31*v1 - x36 + T1*(-x41 + x40 - x44 + x46*u1 + x50*T1) + x39*Tmin
+    x60 = A_f_bw*x51
+    x61 = A_T1*x54
+    x62 = T1*(T1*x50 + u1*x46 + x40 - x41 - x44) + Tmin*x39 + v1*x31 - x36
     x63 = x54**2
     x64 = 8*x53*x63
     x65 = 16*x57
-    x66 = x51*A_u1
+    x66 = A_u1*x51
     x67 = 32*x54
-    x68 = x67*x57
+    x68 = x57*x67
     x69 = A_f_fw**2
     x70 = A_f_bw*A_f_u
-    x71 = x51*A_T**2*(x69 + x70)
-    x72 = x52*A_L
-    x73 = x71 + x54*x72
+    x71 = A_T**2*x51*(x69 + x70)
+    x72 = A_L*x52
+    x73 = x54*x72 + x71
     x74 = A_T*(A_f_fw + A_f_u)
     x75 = x52*x74
     x76 = x51**2
     x77 = 4*A_f_u
-    x78 = x76*x77*A_T
+    x78 = A_T*x76*x77
     x79 = 8*x70
     x80 = x74*x76
     x81 = 3*A_f_bw
@@ -2110,7 +2130,7 @@ def p_H_bound(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin, A=None):
     x83 = A_f_bw**2
     x84 = A_f_bw*A_f_fw
     x85 = x69 + 2*x84
-    return numpy.select([x15,True], [0,(-x31*v1 + x36 + T1*(x41 - x40 + x44 - x46*u1 - x50*T1) - x39*Tmin)/x23], default=numpy.nan), 2*numpy.select([numpy.less_equal(abs(x14), 1.7763568394002536e-15*A_T1*(x58*A_f_bw + x59*x60 + x52*x61*A_f_bw) + 1.7763568394002536e-15*A_u1*(x56 + x58 + x52*A_u1) + 1.7763568394002536e-15*A_v1*(x56 + x52*A_v1)),x15,True], [numpy.inf,0,(6.66133814775094e-16 + (2.2204460492503182e-15*A_v1*(x64 + x54*x65) + 2.2204460492503182e-15*A_u1*(x64 + x68 + (16*x54)*x66) + 2.2204460492503182e-15*A_T1*(A_f_bw*x68 + (x60*x67)*A_u1 + (16*x60*x63)*A_T1))/abs(x23) + (3.4416913763379971e-15*A_v1*(x73 + (8*x51)*A_v1**2) + 3.4416913763379971e-15*A_u1*(x73 + A_v1*(x75 + 24*x57) + (x75 + x65)*A_u1) + 3.4416913763379971e-15*A_T1*(x54*x71 + x63*x72 + A_v1*(2*x80 + (x81 + A_f_u)*x58) + A_u1*(2*x51*x74*(x81 + x82) + (x82 + 5*A_f_bw)*x58 + x76*x59) + A_T1*(x55*x80 + (2*(x85 + 11*x83 + 12*x70))*x57 + (2*(x69 + x79 + 6*x84 + 7*x83 + x77*A_f_fw))*x66 + (x51*x55*(x85 + 3*x83 + 4*x70))*A_T1)) + 3.4416913763379971e-15*A_Tmin*(x78*A_v1 + x78*A_u1 + x78*x61 + (x70*x58 + x79*x66 + (x51*x79)*x61)*A_Tmin))/abs(x62))*abs(x62/(x17*v1 - x22))], default=numpy.nan)
+    return numpy.select([x15,True], [0,(T1*(-T1*x50 - u1*x46 - x40 + x41 + x44) - Tmin*x39 - v1*x31 + x36)/x23], default=numpy.nan), 2*numpy.select([numpy.less_equal(abs(x14), 1.7763568394002536e-15*A_T1*(A_f_bw*x52*x61 + A_f_bw*x58 + x59*x60) + 1.7763568394002536e-15*A_u1*(A_u1*x52 + x56 + x58) + 1.7763568394002536e-15*A_v1*(A_v1*x52 + x56)),x15,True], [numpy.inf,0,((2.2204460492503182e-15*A_T1*(16*A_T1*x60*x63 + A_f_bw*x68 + A_u1*x60*x67) + 2.2204460492503182e-15*A_u1*(16*x54*x66 + x64 + x68) + 2.2204460492503182e-15*A_v1*(x54*x65 + x64))/abs(x23) + (3.4416913763379971e-15*A_T1*(A_T1*(A_T1*x51*x55*(4*x70 + 3*x83 + x85) + x55*x80 + 2*x57*(12*x70 + 11*x83 + x85) + 2*x66*(A_f_fw*x77 + x69 + x79 + 7*x83 + 6*x84)) + A_u1*(2*x51*x74*(x81 + x82) + x58*(5*A_f_bw + x82) + x59*x76) + A_v1*(x58*(A_f_u + x81) + 2*x80) + x54*x71 + x63*x72) + 3.4416913763379971e-15*A_Tmin*(A_Tmin*(x51*x61*x79 + x58*x70 + x66*x79) + A_u1*x78 + A_v1*x78 + x61*x78) + 3.4416913763379971e-15*A_u1*(A_u1*(x65 + x75) + A_v1*(24*x57 + x75) + x73) + 3.4416913763379971e-15*A_v1*(8*A_v1**2*x51 + x73))/abs(x62) + 6.66133814775094e-16)*abs(x62/(v1*x17 - x22))], default=numpy.nan)
 
 
 def p_H_exact(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
@@ -2238,30 +2258,30 @@ def p_I_bound(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin, A=None):
     x0 = f_bw + f_fw
     x1 = 2*T
     x2 = -f_u
-    x3 = x2 + f_bw
-    x4 = x3*f_fw
+    x3 = f_bw + x2
+    x4 = f_fw*x3
     x5 = x1*x4
     x6 = 4*x0
     x7 = 8*v1
     x8 = x0*x7
     x9 = 8*x0
-    x10 = (f_bw*(f_bw + f_u))*T1
-    x11 = v1*(-x5 + (4*x0)*v1) + u1*(-x5 + x8 + x6*u1) + T1*(f_bw*x8 + (x9*f_bw)*u1 + x6*x10)
+    x10 = T1*f_bw*(f_bw + f_u)
+    x11 = T1*(f_bw*u1*x9 + f_bw*x8 + x10*x6) + u1*(u1*x6 - x5 + x8) + v1*(4*v1*x0 - x5)
     x12 = numpy.equal(x11, 0)
     x13 = x0**2
     x14 = x3**2
-    x15 = x14*x9*T*f_fw
-    x16 = x15 + (-16*x13*x3)*v1
-    x17 = x13*u1
-    x18 = x13*v1
+    x15 = T*f_fw*x14*x9
+    x16 = -16*v1*x13*x3 + x15
+    x17 = u1*x13
+    x18 = v1*x13
     x19 = 32*x18
-    x20 = x3*x19
+    x20 = x19*x3
     x21 = 16*x17
-    x22 = u1*(-x15 + x20 + x3*x21) + T1*(f_bw*x20 + (32*x3*f_bw)*x17 + (16*x13*x3)*x10)
-    x23 = -x16*v1 + x22
-    x24 = x14*L
+    x22 = T1*(32*f_bw*x17*x3 + f_bw*x20 + 16*x10*x13*x3) + u1*(-x15 + x20 + x21*x3)
+    x23 = -v1*x16 + x22
+    x24 = L*x14
     x25 = 4*x13
-    x26 = x25*x24
+    x26 = x24*x25
     x27 = f_bw*f_u
     x28 = 2*f_u
     x29 = f_fw**2
@@ -2269,105 +2289,105 @@ def p_I_bound(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin, A=None):
     x31 = f_bw - f_fw
     x32 = x30*x31
     x33 = x3*x32
-    x34 = x0*x33*(x27 - 3*x29 + x28*f_fw)
+    x34 = x0*x33*(f_fw*x28 + x27 - 3*x29)
     x35 = 3*f_bw
     x36 = x13*x7
     x37 = f_u**2
     x38 = 4*f_fw
     x39 = x37*x38
     x40 = f_bw**2
-    x41 = x40*f_u
-    x42 = x29*f_u
+    x41 = f_u*x40
+    x42 = f_u*x29
     x43 = x41 - x42
     x44 = f_fw**3
-    x45 = x44 - 16*x27*f_fw
-    x46 = v1*(x0*x1*(x39 + x43 + x45 + 11*x40*f_fw) + (-(x2 + x35))*x36)
-    x47 = x28 + f_fw
-    x48 = x29*f_bw
+    x45 = -16*f_fw*x27 + x44
+    x46 = v1*(x0*x1*(11*f_fw*x40 + x39 + x43 + x45) - x36*(x2 + x35))
+    x47 = f_fw + x28
+    x48 = f_bw*x29
     x49 = 2*x37
     x50 = 13*x40
-    x51 = -2*x0*T*(x45 - 6*x48 + 3*x41 + 5*x42 + x49*f_fw + x50*f_fw - x49*f_bw) + (-x47 + 7*f_bw)*x36 + (8*(-x47 + 5*f_bw))*x17
+    x51 = -2*T*x0*(-f_bw*x49 + f_fw*x49 + f_fw*x50 + 3*x41 + 5*x42 + x45 - 6*x48) + 8*x17*(5*f_bw - x47) + x36*(7*f_bw - x47)
     x52 = 4*x27
     x53 = f_bw*f_fw
     x54 = x29 - 2*x53
     x55 = 8*x27
-    x56 = (x13*x3)*T1
-    x57 = -2*x0*x3*T*(x43 - 2*x48 + 2*x44 + x27*x38 + x38*x40) + (2*(x50 + x54 - x52))*x18 + (2*(x29 - x55 - 6*x53 + 17*x40 + x38*f_u))*x17 + (2*(x52 + x54 + 5*x40))*x56
-    x58 = -8*x0*x3*T*f_bw*f_fw*f_u + x27*x36 + x55*x17 + x55*x56
-    x59 = x31*T*f_u
+    x56 = T1*x13*x3
+    x57 = -2*T*x0*x3*(x27*x38 + x38*x40 + x43 + 2*x44 - 2*x48) + 2*x17*(f_u*x38 + x29 + 17*x40 - 6*x53 - x55) + 2*x18*(x50 - x52 + x54) + 2*x56*(5*x40 + x52 + x54)
+    x58 = -8*T*f_bw*f_fw*f_u*x0*x3 + x17*x55 + x27*x36 + x55*x56
+    x59 = T*f_u*x31
     x60 = 4*x59
     x61 = f_fw*f_u
     x62 = x25*x3
-    x63 = -x33*x6*x61 + x60*x18 + x60*x17 + (x59*x62)*T1
+    x63 = T1*x59*x62 + x17*x60 + x18*x60 - x33*x6*x61
     x64 = 5*f_bw
     x65 = x27 - x29
-    x66 = -4*x0*T*(x65 - 5*x61 + x64*f_fw) + x19 + x21
-    x67 = x62*L
-    x68 = x6*T
-    x69 = -x32*(x41 - x39 - x44 - 4*x42 + x29*x35 + x61*x64) + x67 + v1*(x68*(x65 - 7*x61 + 7*f_bw*f_fw) - 24*x18)
-    x70 = x31*x4*x65*T**3 + (-x68*f_fw)*x24 + v1*(-x30*(f_fw**4 + f_u*f_bw**3 - 17*x42*f_bw + 7*x29*x40 + 8*x29*x37) + x67 + v1*(16*x0*x4*T - x36))
-    x71 = x70 + u1*(x69 - x66*u1) + T1*(-x34 + x26 + x46 - x51*u1 - x57*T1) + Tmin*(x63 - x58*Tmin)
+    x66 = -4*T*x0*(f_fw*x64 - 5*x61 + x65) + x19 + x21
+    x67 = L*x62
+    x68 = T*x6
+    x69 = v1*(-24*x18 + x68*(7*f_bw*f_fw - 7*x61 + x65)) - x32*(x29*x35 - x39 + x41 - 4*x42 - x44 + x61*x64) + x67
+    x70 = T**3*x31*x4*x65 - f_fw*x24*x68 + v1*(v1*(16*T*x0*x4 - x36) - x30*(f_bw**3*f_u - 17*f_bw*x42 + f_fw**4 + 8*x29*x37 + 7*x29*x40) + x67)
+    x71 = T1*(-T1*x57 - u1*x51 + x26 - x34 + x46) + Tmin*(-Tmin*x58 + x63) + u1*(-u1*x66 + x69) + x70
     x72 = A_f_bw + A_f_fw
     x73 = 4*x72
     x74 = 2*A_f_fw
     x75 = A_f_bw + A_f_u
-    x76 = x75*A_T
+    x76 = A_T*x75
     x77 = x74*x76
     x78 = 8*A_v1
     x79 = x72*x78
     x80 = 8*A_u1
-    x81 = A_f_bw*A_T1
+    x81 = A_T1*A_f_bw
     x82 = x72**2
     x83 = 16*x82
     x84 = x75**2
-    x85 = x72*A_T
-    x86 = x85*A_f_fw
+    x85 = A_T*x72
+    x86 = A_f_fw*x85
     x87 = 8*x84*x86
-    x88 = x83*A_u1
-    x89 = x82*A_v1
+    x88 = A_u1*x83
+    x89 = A_v1*x82
     x90 = 32*x89
     x91 = x75*x90
-    x92 = x82*A_u1
-    x93 = x84*A_L
+    x92 = A_u1*x82
+    x93 = A_L*x84
     x94 = A_f_fw**2
     x95 = A_f_bw*A_f_u
     x96 = x94 + x95
     x97 = 4*x82
-    x98 = (x75*x97)*A_L
-    x99 = x82*x78
+    x98 = A_L*x75*x97
+    x99 = x78*x82
     x100 = 16*A_f_fw
     x101 = x72*x76
     x102 = A_T**2
-    x103 = x94*A_f_u
+    x103 = A_f_u*x94
     x104 = A_f_bw**2
     x105 = A_f_u**2
     x106 = 4*A_f_u*x72**3
-    x107 = x106*A_T
+    x107 = A_T*x106
     x108 = 4*A_f_fw
-    x109 = x108*A_f_u
+    x109 = A_f_u*x108
     x110 = x75*x82
     x111 = x102*x110
     x112 = 8*x95
-    x113 = x110*A_T1
+    x113 = A_T1*x110
     x114 = 7*A_f_bw
     x115 = A_f_fw*A_f_u
-    x116 = x73*A_T
-    x117 = x104*A_f_u
+    x116 = A_T*x73
+    x117 = A_f_u*x104
     x118 = 3*A_f_bw
     x119 = 5*A_f_bw
-    x120 = x119*A_f_fw
+    x120 = A_f_fw*x119
     x121 = A_f_fw**3
-    x122 = x121 + x105*x108
+    x122 = x105*x108 + x121
     x123 = 2*A_f_u
     x124 = x100*x95
     x125 = x103 + x117
     x126 = 2*x85
-    x127 = x123 + A_f_fw
+    x127 = A_f_fw + x123
     x128 = 2*A_f_bw
     x129 = 13*x104
     x130 = A_f_bw*A_f_fw
-    x131 = x94 + 2*x130 + 4*x95
-    return numpy.select([x12,True], [0,x71/x23], default=numpy.nan), 2*numpy.select([numpy.less_equal(abs(x11), 1.7763568394002536e-15*A_T1*(x79*A_f_bw + x72*x80*A_f_bw + x73*x75*x81) + 1.7763568394002536e-15*A_u1*(x77 + x79 + x73*A_u1) + 1.7763568394002536e-15*A_v1*(x77 + x73*A_v1)),x12,True], [numpy.inf,0,(6.66133814775094e-16 + (2.6645352591003828e-15*A_v1*(x87 + (x75*x83)*A_v1) + 2.6645352591003828e-15*A_u1*(x87 + x91 + x75*x88) + 2.6645352591003828e-15*A_T1*(A_f_bw*x91 + (32*x75*A_f_bw)*x92 + (x83*x84)*x81))/abs(x23) + (4.218847493575613e-15*x72*x75*x96*A_f_fw*A_T**3 + (1.6875389974302452e-14*x86)*x93 + 4.218847493575613e-15*A_v1*(x102*(A_f_fw**4 + A_f_u*A_f_bw**3 + 7*x104*x94 + 8*x105*x94 + 17*x103*A_f_bw) + x98 + A_v1*(x100*x101 + x99)) + 4.218847493575613e-15*A_u1*(x102*x72*(x117 + x122 + 4*x103 + x118*x94 + x120*A_f_u) + x98 + A_v1*(x116*(x96 + 7*x115 + x114*A_f_fw) + 24*x89) + A_u1*(x116*(x120 + x96 + 5*x115) + x90 + x88)) + 4.218847493575613e-15*A_T1*(x111*(x95 + 3*x94 + x123*A_f_fw) + x97*x93 + A_v1*(x126*(x122 + x124 + x125 + 11*x104*A_f_fw) + (x118 + A_f_u)*x99) + A_u1*(x126*(x121 + x124 + 3*x117 + 5*x103 + x105*x128 + x105*x74 + x129*A_f_fw + 6*x94*A_f_bw) + (x114 + x127)*x99 + (x82*(x119 + x127))*x80) + A_T1*(2*x101*(x125 + 2*x121 + x104*x108 + x108*x95 + x128*x94) + (2*(x129 + x131))*x89 + (2*(x109 + x112 + x94 + 6*x130 + 17*x104))*x92 + (2*(x131 + 5*x104))*x113)) + 4.218847493575613e-15*A_Tmin*(x109*x111 + x107*A_v1 + x107*A_u1 + (x106*x76)*A_T1 + (x101*x112*A_f_fw + x95*x99 + x112*x92 + x112*x113)*A_Tmin))/abs(x71))*abs((-x70 + u1*(-x69 + x66*u1) + T1*(x34 - x26 - x46 + x51*u1 + x57*T1) + Tmin*(-x63 + x58*Tmin))/(x16*v1 - x22))], default=numpy.nan)
+    x131 = 2*x130 + x94 + 4*x95
+    return numpy.select([x12,True], [0,x71/x23], default=numpy.nan), 2*numpy.select([numpy.less_equal(abs(x11), 1.7763568394002536e-15*A_T1*(A_f_bw*x72*x80 + A_f_bw*x79 + x73*x75*x81) + 1.7763568394002536e-15*A_u1*(A_u1*x73 + x77 + x79) + 1.7763568394002536e-15*A_v1*(A_v1*x73 + x77)),x12,True], [numpy.inf,0,((2.6645352591003828e-15*A_T1*(32*A_f_bw*x75*x92 + A_f_bw*x91 + x81*x83*x84) + 2.6645352591003828e-15*A_u1*(x75*x88 + x87 + x91) + 2.6645352591003828e-15*A_v1*(A_v1*x75*x83 + x87))/abs(x23) + (4.218847493575613e-15*A_T**3*A_f_fw*x72*x75*x96 + 4.218847493575613e-15*A_T1*(A_T1*(2*x101*(x104*x108 + x108*x95 + 2*x121 + x125 + x128*x94) + 2*x113*(5*x104 + x131) + 2*x89*(x129 + x131) + 2*x92*(17*x104 + x109 + x112 + 6*x130 + x94)) + A_u1*(x126*(6*A_f_bw*x94 + A_f_fw*x129 + 5*x103 + x105*x128 + x105*x74 + 3*x117 + x121 + x124) + x80*x82*(x119 + x127) + x99*(x114 + x127)) + A_v1*(x126*(11*A_f_fw*x104 + x122 + x124 + x125) + x99*(A_f_u + x118)) + x111*(A_f_fw*x123 + 3*x94 + x95) + x93*x97) + 4.218847493575613e-15*A_Tmin*(A_T1*x106*x76 + A_Tmin*(A_f_fw*x101*x112 + x112*x113 + x112*x92 + x95*x99) + A_u1*x107 + A_v1*x107 + x109*x111) + 4.218847493575613e-15*A_u1*(A_u1*(x116*(5*x115 + x120 + x96) + x88 + x90) + A_v1*(x116*(A_f_fw*x114 + 7*x115 + x96) + 24*x89) + x102*x72*(A_f_u*x120 + 4*x103 + x117 + x118*x94 + x122) + x98) + 4.218847493575613e-15*A_v1*(A_v1*(x100*x101 + x99) + x102*(A_f_bw**3*A_f_u + 17*A_f_bw*x103 + A_f_fw**4 + 7*x104*x94 + 8*x105*x94) + x98) + 1.6875389974302452e-14*x86*x93)/abs(x71) + 6.66133814775094e-16)*abs((T1*(T1*x57 + u1*x51 - x26 + x34 - x46) + Tmin*(Tmin*x58 - x63) + u1*(u1*x66 - x69) - x70)/(v1*x16 - x22))], default=numpy.nan)
 
 
 def p_I_exact(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
@@ -2480,56 +2500,56 @@ def lambda_L_bound(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin, A=None):
     x0 = f_bw + f_fw
     x1 = 2*f_fw
     x2 = -f_u
-    x3 = x2 + f_bw
-    x4 = x3*T
+    x3 = f_bw + x2
+    x4 = T*x3
     x5 = x1*x4
     x6 = 4*x0
-    x7 = x0*v1
+    x7 = v1*x0
     x8 = 8*x7
-    x9 = x0*u1
+    x9 = u1*x0
     x10 = f_bw*x9
     x11 = f_bw*(f_bw + f_u)
-    x12 = v1*(-x5 + (4*x0)*v1) + u1*(-x5 + x8 + x6*u1) + T1*(f_bw*x8 + 8*x10 + (x11*x6)*T1)
+    x12 = T1*(T1*x11*x6 + f_bw*x8 + 8*x10) + u1*(u1*x6 - x5 + x8) + v1*(4*v1*x0 - x5)
     x13 = numpy.equal(x12, 0)
-    x14 = (-16*x0)*v1
-    x15 = 8*x4*f_fw
-    x16 = x15 + x14
+    x14 = -16*v1*x0
+    x15 = 8*f_fw*x4
+    x16 = x14 + x15
     x17 = 32*x7
-    x18 = x0*T1
-    x19 = u1*(-x15 + x17 + 16*x9) + T1*(f_bw*x17 + 32*x10 + (16*x11)*x18)
-    x20 = -x16*v1 + x19
-    x21 = T*(x2 + f_fw)
-    x22 = x21*x6 + x14
+    x18 = T1*x0
+    x19 = T1*(f_bw*x17 + 32*x10 + 16*x11*x18) + u1*(-x15 + x17 + 16*x9)
+    x20 = -v1*x16 + x19
+    x21 = T*(f_fw + x2)
+    x22 = x14 + x21*x6
     x23 = f_bw - f_fw
     x24 = f_bw*f_u
     x25 = -f_fw**2
     x26 = 8*x0
-    x27 = -x23*T**2*(x24 + x25) + (x3*x6)*L + x26*v1**2 + T1*(-2*x0*x21*x23 + (16*f_bw)*x7 + (8*x0**2)*u1 + (2*(x25 + 3*f_bw**2 + 4*x24 + x1*f_bw))*x18) + Tmin*(x23*x6*T*f_u + (-x24*x26)*Tmin)
-    x28 = -x22*u1 + x27
+    x27 = L*x3*x6 - T**2*x23*(x24 + x25) + T1*(16*f_bw*x7 + 8*u1*x0**2 - 2*x0*x21*x23 + 2*x18*(3*f_bw**2 + f_bw*x1 + 4*x24 + x25)) + Tmin*(T*f_u*x23*x6 - Tmin*x24*x26) + v1**2*x26
+    x28 = -u1*x22 + x27
     x29 = A_f_bw + A_f_fw
     x30 = 4*x29
     x31 = 2*A_f_fw
     x32 = A_f_bw + A_f_u
-    x33 = x32*A_T
+    x33 = A_T*x32
     x34 = x31*x33
     x35 = 1.7763568394002536e-15*A_v1
-    x36 = x29*A_v1
+    x36 = A_v1*x29
     x37 = 8*x36
     x38 = 1.7763568394002536e-15*A_u1
-    x39 = x29*A_u1
+    x39 = A_u1*x29
     x40 = A_f_bw*x39
-    x41 = x32*A_f_bw
+    x41 = A_f_bw*x32
     x42 = 1.7763568394002536e-15*A_T1
     x43 = 16*x36
-    x44 = 8*x33*A_f_fw
+    x44 = 8*A_f_fw*x33
     x45 = 32*x36
-    x46 = x29*A_T1
+    x46 = A_T1*x29
     x47 = A_f_fw**2
     x48 = A_f_bw*A_f_u
     x49 = A_f_fw + A_f_u
     x50 = x29**2
-    x51 = x50*A_T
-    return numpy.select([x13,True], [0,x28/x20], default=numpy.nan), 2*numpy.select([numpy.less_equal(abs(x12), x35*(x34 + x30*A_v1) + x38*(x34 + x37 + x30*A_u1) + x42*(8*x40 + x37*A_f_bw + x30*x41*A_T1)),x13,True], [numpy.inf,0,(6.66133814775094e-16 + (x35*(x44 + x43) + x38*(x44 + x45 + 16*x39) + x42*(A_f_bw*x45 + 32*x40 + (16*x41)*x46))/abs(x20) + (2.6645352591003828e-15*x29*A_T**2*(x47 + x48) + (1.0658141036401531e-14*x29*x32)*A_L + (2.1316282072803062e-14*x29)*A_v1**2 + 2.6645352591003828e-15*(x30*x49*A_T + x43)*A_u1 + 2.6645352591003828e-15*A_T1*(2*x49*x51 + A_f_bw*x43 + (8*x50)*A_u1 + (2*(x47 + 3*A_f_bw**2 + 4*x48 + x31*A_f_bw))*x46) + 2.6645352591003828e-15*A_Tmin*(4*x51*A_f_u + (8*x29*x48)*A_Tmin))/abs(x28))*abs((x22*u1 - x27)/(x16*v1 - x19))], default=numpy.nan)
+    x51 = A_T*x50
+    return numpy.select([x13,True], [0,x28/x20], default=numpy.nan), 2*numpy.select([numpy.less_equal(abs(x12), x35*(A_v1*x30 + x34) + x38*(A_u1*x30 + x34 + x37) + x42*(A_T1*x30*x41 + A_f_bw*x37 + 8*x40)),x13,True], [numpy.inf,0,((x35*(x43 + x44) + x38*(16*x39 + x44 + x45) + x42*(A_f_bw*x45 + 32*x40 + 16*x41*x46))/abs(x20) + (1.0658141036401531e-14*A_L*x29*x32 + 2.6645352591003828e-15*A_T**2*x29*(x47 + x48) + 2.6645352591003828e-15*A_T1*(A_f_bw*x43 + 8*A_u1*x50 + 2*x46*(3*A_f_bw**2 + A_f_bw*x31 + x47 + 4*x48) + 2*x49*x51) + 2.6645352591003828e-15*A_Tmin*(8*A_Tmin*x29*x48 + 4*A_f_u*x51) + 2.6645352591003828e-15*A_u1*(A_T*x30*x49 + x43) + 2.1316282072803062e-14*A_v1**2*x29)/abs(x28) + 6.66133814775094e-16)*abs((u1*x22 - x27)/(v1*x16 - x19))], default=numpy.nan)
 
 
 def lambda_L_exact(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
@@ -2575,9 +2595,8 @@ def V_max_bound(T, f_bw, f_fw, f_u, A=None):
     A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
     x0 = f_bw - f_fw
     x1 = f_bw + f_fw
-    value = (1/4)*x0*T*f_u/x1
-    abs_value = abs(value)
-    return value, (2*(1.55431223447522e-15 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/abs(x0) + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x1)))*abs_value
+    x2 = T*f_u*x0/x1
+    return (1/4)*x2, (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x1) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/abs(x0) + 1.55431223447522e-15)*abs(x2)
 
 
 def V_max_coarse(T, f_bw, f_fw, f_u, A):
@@ -2591,13 +2610,14 @@ def V_max_coarse(T, f_bw, f_fw, f_u, A):
     A_f_fw = A['f_fw']
     x0 = f_bw - f_fw
     x1 = f_bw + f_fw
-    value = (1/4)*x0*T*f_u/x1
+    x2 = T*f_u*x0/x1
+    value = (1/4)*x2
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
     lo2, hi2 = _span(x1)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 3.10862446895044e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo2
+    return value, 3.10862446895044e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo2 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1
 
 
 def V_max_exact(T, f_bw, f_fw, f_u):
@@ -2663,8 +2683,8 @@ def T1_hi_bound(T, f_bw, f_fw, f_u, A=None):
     x3 = f_bw - f_u
     x4 = x1*x3/x2
     x5 = 2.2204460492503136e-16*A_f_bw
-    x6 = (x5 + 2.2204460492503136e-16*A_f_fw)/abs(x0)
-    return numpy.minimum(x1, -x4), 2*numpy.maximum((1.11022302462516e-15 + x6)*abs(x1), (1.99840144432528e-15 + x6 + (x5 + 2.2204460492503136e-16*A_f_u)/abs(x2) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x3))*abs(x4))
+    x6 = (2.2204460492503136e-16*A_f_fw + x5)/abs(x0)
+    return numpy.minimum(x1, -x4), 2*numpy.maximum((x6 + 1.11022302462516e-15)*abs(x1), (x6 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x3) + (2.2204460492503136e-16*A_f_u + x5)/abs(x2) + 1.99840144432528e-15)*abs(x4))
 
 
 def T1_hi_coarse(T, f_bw, f_fw, f_u, A):
@@ -2691,7 +2711,7 @@ def T1_hi_coarse(T, f_bw, f_fw, f_u, A):
     lo5, hi5 = _span(x4)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 2*numpy.maximum(hi2*(1.11022302462516e-15 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1), hi5*(1.99840144432528e-15 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_u)/lo3 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo4))/lo0
+    return value, 2*numpy.maximum(hi2*(1.11022302462516e-15 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1), hi5*(1.99840144432528e-15 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo4 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_u)/lo3 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1))/lo0
 
 
 def T1_hi_exact(T, f_bw, f_fw, f_u):
@@ -2719,7 +2739,7 @@ def u1_lo_bound(T, f_bw, f_fw, T1, A=None):
     A_f_fw = numpy.abs(f_fw) if A is None else A['f_fw']
     x0 = f_bw - f_fw
     x1 = A_f_bw + A_f_fw
-    return (1/4)*x0*T + (-1/2*x0)*T1, 3.8857805861880508e-16*x1*A_T + (7.7715611723761017e-16*x1)*A_T1
+    return (1/4)*T*x0 - 1/2*T1*x0, 3.8857805861880508e-16*A_T*x1 + 7.7715611723761017e-16*A_T1*x1
 
 
 def u1_lo_coarse(T, f_bw, f_fw, T1, A):
@@ -2734,11 +2754,11 @@ def u1_lo_coarse(T, f_bw, f_fw, T1, A):
     A_f_bw = A['f_bw']
     A_f_fw = A['f_fw']
     x0 = f_bw - f_fw
-    value = (1/4)*x0*T + (-1/2*x0)*T1
+    value = (1/4)*T*x0 - 1/2*T1*x0
     lo0, hi0 = _span(value)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, (3.8857805861880508e-16*A_T*(A_f_bw + A_f_fw) + (7.7715611723761017e-16*(A_f_bw + A_f_fw))*A_T1)/lo0
+    return value, (3.8857805861880508e-16*A_T*(A_f_bw + A_f_fw) + 7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw))/lo0
 
 
 def u1_lo_exact(T, f_bw, f_fw, T1):
@@ -2768,11 +2788,10 @@ def u1_hi_bound(T, f_bw, f_fw, f_u, T1, A=None):
     A_f_u = numpy.abs(f_u) if A is None else A['f_u']
     x0 = f_bw + f_fw
     x1 = f_bw - f_fw
-    x2 = x1*T*(f_fw + f_u) + (-2*x0*x1)*T1
-    x3 = A_f_bw + A_f_fw
-    value = ((1/4)/x0)*x2
-    abs_value = abs(value)
-    return value, 2*(8.88178419700125e-16 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.1102230246251577e-15*x3*A_T*(A_f_fw + A_f_u) + (2.2204460492503154e-15*x3**2)*A_T1)/abs(x2))*abs_value
+    x2 = T*x1*(f_fw + f_u) - 2*T1*x0*x1
+    x3 = x2/x0
+    x4 = A_f_bw + A_f_fw
+    return (1/4)*x3, (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.1102230246251577e-15*A_T*x4*(A_f_fw + A_f_u) + 2.2204460492503154e-15*A_T1*x4**2)/abs(x2) + 8.88178419700125e-16)*abs(x3)
 
 
 def u1_hi_coarse(T, f_bw, f_fw, f_u, T1, A):
@@ -2789,14 +2808,15 @@ def u1_hi_coarse(T, f_bw, f_fw, f_u, T1, A):
     A_f_u = A['f_u']
     x0 = f_bw + f_fw
     x1 = f_bw - f_fw
-    x2 = x1*T*(f_fw + f_u) + (-2*x0*x1)*T1
-    value = ((1/4)/x0)*x2
+    x2 = T*x1*(f_fw + f_u) - 2*T1*x0*x1
+    x3 = x2/x0
+    value = (1/4)*x3
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
     lo2, hi2 = _span(x2)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.77635683940025e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + (2/lo2)*(1.1102230246251577e-15*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + (2.2204460492503154e-15*(A_f_bw + A_f_fw)**2)*A_T1)
+    return value, 1.77635683940025e-15 + 2*(1.1102230246251577e-15*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + 2.2204460492503154e-15*A_T1*(A_f_bw + A_f_fw)**2)/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def u1_hi_exact(T, f_bw, f_fw, f_u, T1):
@@ -2829,13 +2849,13 @@ def v1_lo_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
     x0 = f_bw + f_fw
     x1 = x0**(-1.0)
     x2 = f_bw - f_u
-    x3 = x2*T*f_fw
-    x4 = (x0*x2)*T1
+    x3 = T*f_fw*x2
+    x4 = T1*x0*x2
     x5 = A_f_bw + A_f_u
-    x6 = x5*A_T1
-    x7 = -x3 + x0*u1 + x4
+    x6 = A_T1*x5
+    x7 = u1*x0 - x3 + x4
     x8 = 1.2212453270876738e-15*A_f_bw + 1.2212453270876738e-15*A_f_fw
-    return numpy.maximum(x1*(x3 + (-x0)*u1 - x4), -u1 + (-f_bw - f_u)*T1), 2*numpy.maximum(6.6613381477509442e-16*A_u1 + 6.6613381477509442e-16*x6, (6.66133814775094e-16 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.2212453270876738e-15*x5*A_T*A_f_fw + x8*A_u1 + x8*x6)/abs(x7))*abs(x1*x7))
+    return numpy.maximum(x1*(-u1*x0 + x3 - x4), T1*(-f_bw - f_u) - u1), 2*numpy.maximum(6.6613381477509442e-16*A_u1 + 6.6613381477509442e-16*x6, ((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (1.2212453270876738e-15*A_T*A_f_fw*x5 + A_u1*x8 + x6*x8)/abs(x7) + 6.66133814775094e-16)*abs(x1*x7))
 
 
 def v1_lo_coarse(T, f_bw, f_fw, f_u, T1, u1, A):
@@ -2854,17 +2874,17 @@ def v1_lo_coarse(T, f_bw, f_fw, f_u, T1, u1, A):
     x0 = f_bw + f_fw
     x1 = x0**(-1.0)
     x2 = f_bw - f_u
-    x3 = x2*T*f_fw
-    x4 = (x0*x2)*T1
-    x7 = -x3 + x0*u1 + x4
-    value = numpy.maximum(x1*(x3 + (-x0)*u1 - x4), -u1 + (-f_bw - f_u)*T1)
+    x3 = T*f_fw*x2
+    x4 = T1*x0*x2
+    x7 = u1*x0 - x3 + x4
+    value = numpy.maximum(x1*(-u1*x0 + x3 - x4), T1*(-f_bw - f_u) - u1)
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
     lo2, hi2 = _span(x7)
     lo3, hi3 = _span(x1*x7)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, (2/lo0)*numpy.maximum(6.6613381477509442e-16*A_u1 + (6.6613381477509442e-16*(A_f_bw + A_f_u))*A_T1, hi3*(6.66133814775094e-16 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + (1.2212453270876738e-15*A_T*A_f_fw*(A_f_bw + A_f_u) + (1.2212453270876738e-15*A_f_bw + 1.2212453270876738e-15*A_f_fw)*A_u1 + ((A_f_bw + A_f_u)*(1.2212453270876738e-15*A_f_bw + 1.2212453270876738e-15*A_f_fw))*A_T1)/lo2))
+    return value, 2*numpy.maximum(6.6613381477509442e-16*A_T1*(A_f_bw + A_f_u) + 6.6613381477509442e-16*A_u1, hi3*(6.66133814775094e-16 + (1.2212453270876738e-15*A_T*A_f_fw*(A_f_bw + A_f_u) + A_T1*(1.2212453270876738e-15*A_f_bw + 1.2212453270876738e-15*A_f_fw)*(A_f_bw + A_f_u) + A_u1*(1.2212453270876738e-15*A_f_bw + 1.2212453270876738e-15*A_f_fw))/lo2 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1))/lo0
 
 
 def v1_lo_exact(T, f_bw, f_fw, f_u, T1, u1):
@@ -2888,7 +2908,7 @@ def v1_hi_bound(f_bw, T1, u1, A=None):
     A_T1 = numpy.abs(T1) if A is None else A['T1']
     A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
     A_u1 = numpy.abs(u1) if A is None else A['u1']
-    return -u1 + (-2*f_bw)*T1, 1.1102230246251571e-15*A_u1 + (2.2204460492503143e-15*A_f_bw)*A_T1
+    return -2*T1*f_bw - u1, 2.2204460492503143e-15*A_T1*A_f_bw + 1.1102230246251571e-15*A_u1
 
 
 def v1_hi_coarse(f_bw, T1, u1, A):
@@ -2901,11 +2921,11 @@ def v1_hi_coarse(f_bw, T1, u1, A):
     A_T1 = A['T1']
     A_f_bw = A['f_bw']
     A_u1 = A['u1']
-    value = -u1 + (-2*f_bw)*T1
+    value = -2*T1*f_bw - u1
     lo0, hi0 = _span(value)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, (1.1102230246251571e-15*A_u1 + (2.2204460492503143e-15*A_f_bw)*A_T1)/lo0
+    return value, (2.2204460492503143e-15*A_T1*A_f_bw + 1.1102230246251571e-15*A_u1)/lo0
 
 
 def v1_hi_exact(f_bw, T1, u1):
@@ -2934,14 +2954,14 @@ def Tmin_lo_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = 2*u1
     x1 = f_bw - f_fw
-    x2 = x0 + x1*T1
+    x2 = T1*x1 + x0
     x3 = x2/f_u
     x4 = f_bw**(-1.0)
-    x5 = x1*T
+    x5 = T*x1
     x6 = A_f_bw + A_f_fw
-    x7 = x6*A_T1
-    x8 = -x5 + x2
-    return numpy.maximum((1/2)*x3, ((1/2)*x4)*(x5 - x0 + (-x1)*T1)), 2*numpy.maximum((1/2)*(9.99200722162641e-16 + (1.3322676295501888e-15*A_u1 + 6.6613381477509442e-16*x7)/abs(x2))*abs(x3), (1/2)*(9.99200722162641e-16 + (7.7715611723761017e-16*x6*A_T + 1.5543122344752203e-15*A_u1 + 7.7715611723761017e-16*x7)/abs(x8))*abs(x4*x8))
+    x7 = A_T1*x6
+    x8 = x2 - x5
+    return numpy.maximum((1/2)*x3, (1/2)*x4*(-T1*x1 - x0 + x5)), 2*numpy.maximum((1/2)*((1.3322676295501888e-15*A_u1 + 6.6613381477509442e-16*x7)/abs(x2) + 9.99200722162641e-16)*abs(x3), (1/2)*((7.7715611723761017e-16*A_T*x6 + 1.5543122344752203e-15*A_u1 + 7.7715611723761017e-16*x7)/abs(x8) + 9.99200722162641e-16)*abs(x4*x8))
 
 
 def Tmin_lo_coarse(T, f_bw, f_fw, f_u, T1, u1, A):
@@ -2958,12 +2978,12 @@ def Tmin_lo_coarse(T, f_bw, f_fw, f_u, T1, u1, A):
     A_u1 = A['u1']
     x0 = 2*u1
     x1 = f_bw - f_fw
-    x2 = x0 + x1*T1
+    x2 = T1*x1 + x0
     x3 = x2/f_u
     x4 = f_bw**(-1.0)
-    x5 = x1*T
-    x8 = -x5 + x2
-    value = numpy.maximum((1/2)*x3, ((1/2)*x4)*(x5 - x0 + (-x1)*T1))
+    x5 = T*x1
+    x8 = x2 - x5
+    value = numpy.maximum((1/2)*x3, (1/2)*x4*(-T1*x1 - x0 + x5))
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x2)
     lo2, hi2 = _span(x3)
@@ -2971,7 +2991,7 @@ def Tmin_lo_coarse(T, f_bw, f_fw, f_u, T1, u1, A):
     lo4, hi4 = _span(x4*x8)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, (2/lo0)*numpy.maximum(((1/2)*hi2)*(9.99200722162641e-16 + (1.3322676295501888e-15*A_u1 + (6.6613381477509442e-16*(A_f_bw + A_f_fw))*A_T1)/lo1), ((1/2)*hi4)*(9.99200722162641e-16 + (7.7715611723761017e-16*A_T*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_u1 + (7.7715611723761017e-16*(A_f_bw + A_f_fw))*A_T1)/lo3))
+    return value, 2*numpy.maximum((1/2)*hi2*(9.99200722162641e-16 + (6.6613381477509442e-16*A_T1*(A_f_bw + A_f_fw) + 1.3322676295501888e-15*A_u1)/lo1), (1/2)*hi4*(9.99200722162641e-16 + (7.7715611723761017e-16*A_T*(A_f_bw + A_f_fw) + 7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_u1)/lo3))/lo0
 
 
 def Tmin_lo_exact(T, f_bw, f_fw, f_u, T1, u1):
@@ -3005,14 +3025,14 @@ def Tmin_hi_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = 2*u1
     x1 = f_bw - f_fw
-    x2 = x1*T1
+    x2 = T1*x1
     x3 = x0 + x2
     x4 = x3/f_bw
     x5 = f_bw + f_fw
-    x6 = -x1*T*(f_fw + f_u) + x5*x0 + x5*x2
-    x7 = 1/(x5*f_u)
+    x6 = -T*x1*(f_fw + f_u) + x0*x5 + x2*x5
+    x7 = 1/(f_u*x5)
     x8 = A_f_bw + A_f_fw
-    return numpy.minimum((1/2)*x4, (-1/2*x7)*x6), 2*numpy.maximum((1/2)*(9.99200722162641e-16 + (1.3322676295501888e-15*A_u1 + (6.6613381477509442e-16*x8)*A_T1)/abs(x3))*abs(x4), (1/2)*(1.4432899320127e-15 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x5) + (1.2212453270876738e-15*x8*A_T*(A_f_fw + A_f_u) + (2.4424906541753475e-15*x8)*A_u1 + (1.2212453270876738e-15*x8**2)*A_T1)/abs(x6))*abs(x7*x6))
+    return numpy.minimum((1/2)*x4, -1/2*x6*x7), 2*numpy.maximum((1/2)*((6.6613381477509442e-16*A_T1*x8 + 1.3322676295501888e-15*A_u1)/abs(x3) + 9.99200722162641e-16)*abs(x4), (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x5) + (1.2212453270876738e-15*A_T*x8*(A_f_fw + A_f_u) + 1.2212453270876738e-15*A_T1*x8**2 + 2.4424906541753475e-15*A_u1*x8)/abs(x6) + 1.4432899320127e-15)*abs(x6*x7))
 
 
 def Tmin_hi_coarse(T, f_bw, f_fw, f_u, T1, u1, A):
@@ -3030,22 +3050,22 @@ def Tmin_hi_coarse(T, f_bw, f_fw, f_u, T1, u1, A):
     A_u1 = A['u1']
     x0 = 2*u1
     x1 = f_bw - f_fw
-    x2 = x1*T1
+    x2 = T1*x1
     x3 = x0 + x2
     x4 = x3/f_bw
     x5 = f_bw + f_fw
-    x6 = -x1*T*(f_fw + f_u) + x5*x0 + x5*x2
-    x7 = 1/(x5*f_u)
-    value = numpy.minimum((1/2)*x4, (-1/2*x7)*x6)
+    x6 = -T*x1*(f_fw + f_u) + x0*x5 + x2*x5
+    x7 = 1/(f_u*x5)
+    value = numpy.minimum((1/2)*x4, -1/2*x6*x7)
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x3)
     lo2, hi2 = _span(x4)
     lo3, hi3 = _span(x5)
     lo4, hi4 = _span(x6)
-    lo5, hi5 = _span(x7*x6)
+    lo5, hi5 = _span(x6*x7)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, (2/lo0)*numpy.maximum(((1/2)*hi2)*(9.99200722162641e-16 + (1.3322676295501888e-15*A_u1 + (6.6613381477509442e-16*(A_f_bw + A_f_fw))*A_T1)/lo1), ((1/2)*hi5)*(1.4432899320127e-15 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo3 + (1.2212453270876738e-15*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + (2.4424906541753475e-15*(A_f_bw + A_f_fw))*A_u1 + (1.2212453270876738e-15*(A_f_bw + A_f_fw)**2)*A_T1)/lo4))
+    return value, 2*numpy.maximum((1/2)*hi2*(9.99200722162641e-16 + (6.6613381477509442e-16*A_T1*(A_f_bw + A_f_fw) + 1.3322676295501888e-15*A_u1)/lo1), (1/2)*hi5*(1.4432899320127e-15 + (1.2212453270876738e-15*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + 1.2212453270876738e-15*A_T1*(A_f_bw + A_f_fw)**2 + 2.4424906541753475e-15*A_u1*(A_f_bw + A_f_fw))/lo4 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo3))/lo0
 
 
 def Tmin_hi_exact(T, f_bw, f_fw, f_u, T1, u1):
@@ -3086,22 +3106,22 @@ def Tmin_opt_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
     x0 = f_bw**(-1.0)
     x1 = 2*u1
     x2 = f_bw - f_fw
-    x3 = x2*T1
+    x3 = T1*x2
     x4 = x1 + x3
     x5 = x0*x4
     x6 = f_bw + f_fw
-    x7 = -x2*T*(f_fw + f_u) + x6*x1 + x6*x3
+    x7 = -T*x2*(f_fw + f_u) + x1*x6 + x3*x6
     x8 = f_u**(-1.0)
     x9 = x8/x6
-    x10 = x2*T
+    x10 = T*x2
     x11 = x0*x10
-    x12 = x8*x4
+    x12 = x4*x8
     x13 = A_f_bw + A_f_fw
-    x14 = x13*A_T1
-    x15 = 4.9960036108132e-16 + (1/2)*(1.3322676295501888e-15*A_u1 + 6.6613381477509442e-16*x14)/abs(x4)
+    x14 = A_T1*x13
+    x15 = (1/2)*(1.3322676295501888e-15*A_u1 + 6.6613381477509442e-16*x14)/abs(x4) + 4.9960036108132e-16
     x16 = -x10 + x4
-    x17 = x13*A_T
-    return numpy.minimum(numpy.minimum((1/2)*x5, (-1/2*x9)*x7), numpy.maximum(numpy.maximum((1/4)*x11, (1/2)*x12), ((1/2)*x0)*(x10 - x1 + (-x2)*T1))), 2*numpy.maximum(numpy.maximum(numpy.maximum(numpy.maximum(x15*abs(x12), x15*abs(x5)), (1/4)*(1.33226762955019e-15 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/abs(x2))*abs(x11)), (1/2)*(9.99200722162641e-16 + (7.7715611723761017e-16*x17 + 1.5543122344752203e-15*A_u1 + 7.7715611723761017e-16*x14)/abs(x16))*abs(x0*x16)), (1/2)*(1.4432899320127e-15 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x6) + (1.2212453270876738e-15*x17*(A_f_fw + A_f_u) + (2.4424906541753475e-15*x13)*A_u1 + (1.2212453270876738e-15*x13**2)*A_T1)/abs(x7))*abs(x9*x7))
+    x17 = A_T*x13
+    return numpy.minimum(numpy.minimum((1/2)*x5, -1/2*x7*x9), numpy.maximum(numpy.maximum((1/4)*x11, (1/2)*x12), (1/2)*x0*(-T1*x2 - x1 + x10))), 2*numpy.maximum(numpy.maximum(numpy.maximum(numpy.maximum(x15*abs(x12), x15*abs(x5)), (1/4)*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/abs(x2) + 1.33226762955019e-15)*abs(x11)), (1/2)*((1.5543122344752203e-15*A_u1 + 7.7715611723761017e-16*x14 + 7.7715611723761017e-16*x17)/abs(x16) + 9.99200722162641e-16)*abs(x0*x16)), (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x6) + (1.2212453270876738e-15*A_T1*x13**2 + 2.4424906541753475e-15*A_u1*x13 + 1.2212453270876738e-15*x17*(A_f_fw + A_f_u))/abs(x7) + 1.4432899320127e-15)*abs(x7*x9))
 
 
 def Tmin_opt_coarse(T, f_bw, f_fw, f_u, T1, u1, A):
@@ -3120,18 +3140,18 @@ def Tmin_opt_coarse(T, f_bw, f_fw, f_u, T1, u1, A):
     x0 = f_bw**(-1.0)
     x1 = 2*u1
     x2 = f_bw - f_fw
-    x3 = x2*T1
+    x3 = T1*x2
     x4 = x1 + x3
     x5 = x0*x4
     x6 = f_bw + f_fw
-    x7 = -x2*T*(f_fw + f_u) + x6*x1 + x6*x3
+    x7 = -T*x2*(f_fw + f_u) + x1*x6 + x3*x6
     x8 = f_u**(-1.0)
     x9 = x8/x6
-    x10 = x2*T
+    x10 = T*x2
     x11 = x0*x10
-    x12 = x8*x4
+    x12 = x4*x8
     x16 = -x10 + x4
-    value = numpy.minimum(numpy.minimum((1/2)*x5, (-1/2*x9)*x7), numpy.maximum(numpy.maximum((1/4)*x11, (1/2)*x12), ((1/2)*x0)*(x10 - x1 + (-x2)*T1)))
+    value = numpy.minimum(numpy.minimum((1/2)*x5, -1/2*x7*x9), numpy.maximum(numpy.maximum((1/4)*x11, (1/2)*x12), (1/2)*x0*(-T1*x2 - x1 + x10)))
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x2)
     lo2, hi2 = _span(x11)
@@ -3142,10 +3162,10 @@ def Tmin_opt_coarse(T, f_bw, f_fw, f_u, T1, u1, A):
     lo7, hi7 = _span(x0*x16)
     lo8, hi8 = _span(x6)
     lo9, hi9 = _span(x7)
-    lo10, hi10 = _span(x9*x7)
+    lo10, hi10 = _span(x7*x9)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, (2/lo0)*numpy.maximum(numpy.maximum(numpy.maximum(numpy.maximum((1/4)*hi2*(1.33226762955019e-15 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1), hi4*(4.9960036108132e-16 + ((1/2)/lo3)*(1.3322676295501888e-15*A_u1 + (6.6613381477509442e-16*(A_f_bw + A_f_fw))*A_T1))), hi5*(4.9960036108132e-16 + ((1/2)/lo3)*(1.3322676295501888e-15*A_u1 + (6.6613381477509442e-16*(A_f_bw + A_f_fw))*A_T1))), ((1/2)*hi7)*(9.99200722162641e-16 + (7.7715611723761017e-16*A_T*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_u1 + (7.7715611723761017e-16*(A_f_bw + A_f_fw))*A_T1)/lo6)), ((1/2)*hi10)*(1.4432899320127e-15 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo8 + (1.2212453270876738e-15*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + (2.4424906541753475e-15*(A_f_bw + A_f_fw))*A_u1 + (1.2212453270876738e-15*(A_f_bw + A_f_fw)**2)*A_T1)/lo9))
+    return value, 2*numpy.maximum(numpy.maximum(numpy.maximum(numpy.maximum((1/4)*hi2*(1.33226762955019e-15 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1), hi4*(4.9960036108132e-16 + (1/2)*(6.6613381477509442e-16*A_T1*(A_f_bw + A_f_fw) + 1.3322676295501888e-15*A_u1)/lo3)), hi5*(4.9960036108132e-16 + (1/2)*(6.6613381477509442e-16*A_T1*(A_f_bw + A_f_fw) + 1.3322676295501888e-15*A_u1)/lo3)), (1/2)*hi7*(9.99200722162641e-16 + (7.7715611723761017e-16*A_T*(A_f_bw + A_f_fw) + 7.7715611723761017e-16*A_T1*(A_f_bw + A_f_fw) + 1.5543122344752203e-15*A_u1)/lo6)), (1/2)*hi10*(1.4432899320127e-15 + (1.2212453270876738e-15*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + 1.2212453270876738e-15*A_T1*(A_f_bw + A_f_fw)**2 + 2.4424906541753475e-15*A_u1*(A_f_bw + A_f_fw))/lo9 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo8))/lo0
 
 
 def Tmin_opt_exact(T, f_bw, f_fw, f_u, T1, u1):
@@ -3198,36 +3218,36 @@ def P_u_over_floor_bound(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A=None):
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     x0 = f_bw - f_u
     x1 = f_bw + f_fw
-    x2 = x1*T
-    x3 = x2*f_fw
+    x2 = T*x1
+    x3 = f_fw*x2
     x4 = T**2
     x5 = f_fw**2
     x6 = f_bw - f_fw
     x7 = x0*x6
-    x8 = -2*x4*x5*x7 + (8*x0*x3)*u1 + (4*x3*x7)*T1
+    x8 = 4*T1*x3*x7 + 8*u1*x0*x3 - 2*x4*x5*x7
     x9 = x1**2
     x10 = 4*x9
     x11 = x6**2
     x12 = f_bw*f_u
     x13 = 8*x9
-    x14 = x13*u1
+    x14 = u1*x13
     x15 = f_fw + f_u
-    x16 = -x11*x4*(x12 + x5 + 2*f_fw*f_u) + (x0*x10)*L + u1*(4*x15*x2*x6 - x14) + T1*(2*x1*x11*x15*T + (-x6)*x14 + (-2*x11*x9)*T1) + Tmin*(x10*x6*T*f_u + (-x12*x13)*Tmin)
+    x16 = L*x0*x10 + T1*(2*T*x1*x11*x15 - 2*T1*x11*x9 - x14*x6) + Tmin*(T*f_u*x10*x6 - Tmin*x12*x13) + u1*(-x14 + 4*x15*x2*x6) - x11*x4*(2*f_fw*f_u + x12 + x5)
     x17 = A_f_bw + A_f_u
     x18 = A_f_bw + A_f_fw
     x19 = x17*x18
     x20 = x18**2
-    x21 = x20*A_T
+    x21 = A_T*x20
     x22 = A_T**2
     x23 = A_f_fw**2
     x24 = A_f_bw*A_f_u
     x25 = x18**3
-    x26 = x25*A_T
+    x26 = A_T*x25
     x27 = 8*A_u1
     x28 = A_f_fw + A_f_u
     value = x16/x8
     abs_value = abs(value)
-    return value, 2*abs_value*(6.66133814775094e-16 + (4.4408920985006364e-15*x19*x22*x23 + (1.7763568394002546e-14*x19*A_T*A_f_fw)*A_u1 + (8.8817841970012728e-15*x17*x21*A_f_fw)*A_T1)/abs(x8) + (2.8865798640254153e-15*x20*x22*(x23 + x24 + 2*A_f_fw*A_f_u) + (1.1546319456101661e-14*x17*x20)*A_L + 2.8865798640254153e-15*A_u1*(4*x21*x28 + x20*x27) + 2.8865798640254153e-15*A_T1*(2*x26*x28 + x25*x27 + (2*x18**4)*A_T1) + 2.8865798640254153e-15*A_Tmin*(4*x26*A_f_u + (8*x20*x24)*A_Tmin))/abs(x16))
+    return value, 2*abs_value*((1.7763568394002546e-14*A_T*A_f_fw*A_u1*x19 + 8.8817841970012728e-15*A_T1*A_f_fw*x17*x21 + 4.4408920985006364e-15*x19*x22*x23)/abs(x8) + (1.1546319456101661e-14*A_L*x17*x20 + 2.8865798640254153e-15*A_T1*(2*A_T1*x18**4 + x25*x27 + 2*x26*x28) + 2.8865798640254153e-15*A_Tmin*(8*A_Tmin*x20*x24 + 4*A_f_u*x26) + 2.8865798640254153e-15*A_u1*(x20*x27 + 4*x21*x28) + 2.8865798640254153e-15*x20*x22*(2*A_f_fw*A_f_u + x23 + x24))/abs(x16) + 6.66133814775094e-16)
 
 
 def P_u_over_floor_coarse(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A):
@@ -3247,28 +3267,28 @@ def P_u_over_floor_coarse(T, f_bw, f_fw, f_u, L, T1, u1, Tmin, A):
     A_u1 = A['u1']
     x0 = f_bw - f_u
     x1 = f_bw + f_fw
-    x2 = x1*T
-    x3 = x2*f_fw
+    x2 = T*x1
+    x3 = f_fw*x2
     x4 = T**2
     x5 = f_fw**2
     x6 = f_bw - f_fw
     x7 = x0*x6
-    x8 = -2*x4*x5*x7 + (8*x0*x3)*u1 + (4*x3*x7)*T1
+    x8 = 4*T1*x3*x7 + 8*u1*x0*x3 - 2*x4*x5*x7
     x9 = x1**2
     x10 = 4*x9
     x11 = x6**2
     x12 = f_bw*f_u
     x13 = 8*x9
-    x14 = x13*u1
+    x14 = u1*x13
     x15 = f_fw + f_u
-    x16 = -x11*x4*(x12 + x5 + 2*f_fw*f_u) + (x0*x10)*L + u1*(4*x15*x2*x6 - x14) + T1*(2*x1*x11*x15*T + (-x6)*x14 + (-2*x11*x9)*T1) + Tmin*(x10*x6*T*f_u + (-x12*x13)*Tmin)
+    x16 = L*x0*x10 + T1*(2*T*x1*x11*x15 - 2*T1*x11*x9 - x14*x6) + Tmin*(T*f_u*x10*x6 - Tmin*x12*x13) + u1*(-x14 + 4*x15*x2*x6) - x11*x4*(2*f_fw*f_u + x12 + x5)
     value = x16/x8
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x16)
     lo2, hi2 = _span(x8)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.33226762955019e-15 + (2/lo2)*(4.4408920985006364e-15*A_T**2*A_f_fw**2*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + (1.7763568394002546e-14*A_T*A_f_fw*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u))*A_u1 + (8.8817841970012728e-15*A_T*A_f_fw*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u))*A_T1) + (2/lo1)*(2.8865798640254153e-15*A_T**2*(A_f_bw + A_f_fw)**2*(A_f_fw**2 + A_f_bw*A_f_u + 2*A_f_fw*A_f_u) + (1.1546319456101661e-14*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u))*A_L + 2.8865798640254153e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + (8*(A_f_bw + A_f_fw)**2)*A_u1) + 2.8865798640254153e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**3*(A_f_fw + A_f_u) + (8*(A_f_bw + A_f_fw)**3)*A_u1 + (2*(A_f_bw + A_f_fw)**4)*A_T1) + 2.8865798640254153e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**3 + (8*A_f_bw*A_f_u*(A_f_bw + A_f_fw)**2)*A_Tmin))
+    return value, 1.33226762955019e-15 + 2*(4.4408920985006364e-15*A_T**2*A_f_fw**2*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + 8.8817841970012728e-15*A_T*A_T1*A_f_fw*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 1.7763568394002546e-14*A_T*A_f_fw*A_u1*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u))/lo2 + 2*(1.1546319456101661e-14*A_L*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 2.8865798640254153e-15*A_T**2*(A_f_bw + A_f_fw)**2*(A_f_bw*A_f_u + A_f_fw**2 + 2*A_f_fw*A_f_u) + 2.8865798640254153e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**3*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)**4 + 8*A_u1*(A_f_bw + A_f_fw)**3) + 2.8865798640254153e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**3 + 8*A_Tmin*A_f_bw*A_f_u*(A_f_bw + A_f_fw)**2) + 2.8865798640254153e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 8*A_u1*(A_f_bw + A_f_fw)**2))/lo1
 
 
 def P_u_over_floor_exact(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
@@ -3316,16 +3336,16 @@ def P_u_a_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
     x0 = f_bw + f_fw
     x1 = x0**2
     x2 = f_bw - f_u
-    x3 = x0*T**2
+    x3 = T**2*x0
     x4 = x2*(f_bw - f_fw)
-    x5 = -x4*f_fw*T**3 + (4*x2*x3)*u1 + (2*x3*x4)*T1
-    x6 = (f_bw*f_u)/x5
+    x5 = -T**3*f_fw*x4 + 2*T1*x3*x4 + 4*u1*x2*x3
+    x6 = f_bw*f_u/x5
     x7 = A_f_bw + A_f_fw
     x8 = x7**2
     x9 = A_T**2
     x10 = A_f_bw + A_f_u
     x11 = x10*x7
-    return (-4*x1)*x6, (8*x1)*(1.55431223447522e-15 + 6.6613381477509442e-16*x8/x1 + (2.2204460492503182e-15*x11*A_f_fw*A_T**3 + (8.8817841970012728e-15*x11*x9)*A_u1 + (4.4408920985006364e-15*x10*x8*x9)*A_T1)/abs(x5))*abs(x6)
+    return -4*x1*x6, 8*x1*((2.2204460492503182e-15*A_T**3*A_f_fw*x11 + 4.4408920985006364e-15*A_T1*x10*x8*x9 + 8.8817841970012728e-15*A_u1*x11*x9)/abs(x5) + 1.55431223447522e-15 + 6.6613381477509442e-16*x8/x1)*abs(x6)
 
 
 def P_u_a_exact(T, f_bw, f_fw, f_u, T1, u1):
@@ -3364,15 +3384,15 @@ def P_u_b_bound(T, f_bw, f_fw, f_u, T1, u1, A=None):
     x1 = x0**2
     x2 = f_bw - f_fw
     x3 = f_bw - f_u
-    x4 = x0*T
+    x4 = T*x0
     x5 = x2*x3
-    x6 = -x5*f_fw*T**2 + (4*x3*x4)*u1 + (2*x4*x5)*T1
-    x7 = (x2*f_u)/x6
+    x6 = -T**2*f_fw*x5 + 2*T1*x4*x5 + 4*u1*x3*x4
+    x7 = f_u*x2/x6
     x8 = A_f_bw + A_f_fw
     x9 = x8**2
     x10 = A_f_bw + A_f_u
     x11 = x10*x8
-    return (2*x1)*x7, (4*x1)*(1.4432899320127e-15 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/abs(x2) + 6.6613381477509442e-16*x9/x1 + (1.8873791418627697e-15*x11*A_f_fw*A_T**2 + (7.5495165674510787e-15*x11*A_T)*A_u1 + (3.7747582837255393e-15*x10*x9*A_T)*A_T1)/abs(x6))*abs(x7)
+    return 2*x1*x7, 4*x1*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/abs(x2) + (1.8873791418627697e-15*A_T**2*A_f_fw*x11 + 3.7747582837255393e-15*A_T*A_T1*x10*x9 + 7.5495165674510787e-15*A_T*A_u1*x11)/abs(x6) + 1.4432899320127e-15 + 6.6613381477509442e-16*x9/x1)*abs(x7)
 
 
 def P_u_b_exact(T, f_bw, f_fw, f_u, T1, u1):
@@ -3424,12 +3444,12 @@ def P_u_c_bound(T, f_bw, f_fw, f_u, L, T1, u1, A=None):
     x5 = f_bw - f_fw
     x6 = 2*f_fw
     x7 = 4*x0
-    x8 = -x0*x5*x6*T**3 + (x0*x4)*x1 + (x4*x5*x7)*T1
+    x8 = -T**3*x0*x5*x6 + T1*x4*x5*x7 + x0*x1*x4
     x9 = x3**2
     x10 = x5**2
-    x11 = x9*x1
+    x11 = x1*x9
     x12 = f_fw + f_u
-    x13 = -x10*x2*(f_fw**2 + x6*f_u + f_bw*f_u) + (x7*x9)*L + u1*(4*x12*x3*x5*T - x11) + T1*(2*x10*x12*x3*T + (-x5)*x11 + (-2*x10*x9)*T1)
+    x13 = L*x7*x9 + T1*(2*T*x10*x12*x3 - 2*T1*x10*x9 - x11*x5) + u1*(4*T*x12*x3*x5 - x11) - x10*x2*(f_bw*f_u + f_fw**2 + f_u*x6)
     x14 = A_T**2
     x15 = A_f_bw + A_f_u
     x16 = A_f_bw + A_f_fw
@@ -3441,7 +3461,7 @@ def P_u_c_bound(T, f_bw, f_fw, f_u, L, T1, u1, A=None):
     x22 = x16**3
     value = x13/x8
     abs_value = abs(value)
-    return value, 2*(6.66133814775094e-16 + (2.7755575615628992e-15*x19*(A_f_fw**2 + A_f_bw*A_f_u + 2*A_f_fw*A_f_u) + (1.1102230246251597e-14*x15*x18)*A_L + 2.7755575615628992e-15*A_u1*(4*x18*x21 + x18*x20) + 2.7755575615628992e-15*A_T1*(2*x21*x22 + x22*x20 + (2*x16**4)*A_T1))/abs(x13) + (4.4408920985006364e-15*x17*A_f_fw*A_T**3 + (1.7763568394002546e-14*x14*x17)*A_u1 + (8.8817841970012728e-15*x15*x19)*A_T1)/abs(x8))*abs_value
+    return value, 2*abs_value*((4.4408920985006364e-15*A_T**3*A_f_fw*x17 + 8.8817841970012728e-15*A_T1*x15*x19 + 1.7763568394002546e-14*A_u1*x14*x17)/abs(x8) + (1.1102230246251597e-14*A_L*x15*x18 + 2.7755575615628992e-15*A_T1*(2*A_T1*x16**4 + x20*x22 + 2*x21*x22) + 2.7755575615628992e-15*A_u1*(x18*x20 + 4*x18*x21) + 2.7755575615628992e-15*x19*(A_f_bw*A_f_u + A_f_fw**2 + 2*A_f_fw*A_f_u))/abs(x13) + 6.66133814775094e-16)
 
 
 def P_u_c_coarse(T, f_bw, f_fw, f_u, L, T1, u1, A):
@@ -3466,19 +3486,19 @@ def P_u_c_coarse(T, f_bw, f_fw, f_u, L, T1, u1, A):
     x5 = f_bw - f_fw
     x6 = 2*f_fw
     x7 = 4*x0
-    x8 = -x0*x5*x6*T**3 + (x0*x4)*x1 + (x4*x5*x7)*T1
+    x8 = -T**3*x0*x5*x6 + T1*x4*x5*x7 + x0*x1*x4
     x9 = x3**2
     x10 = x5**2
-    x11 = x9*x1
+    x11 = x1*x9
     x12 = f_fw + f_u
-    x13 = -x10*x2*(f_fw**2 + x6*f_u + f_bw*f_u) + (x7*x9)*L + u1*(4*x12*x3*x5*T - x11) + T1*(2*x10*x12*x3*T + (-x5)*x11 + (-2*x10*x9)*T1)
+    x13 = L*x7*x9 + T1*(2*T*x10*x12*x3 - 2*T1*x10*x9 - x11*x5) + u1*(4*T*x12*x3*x5 - x11) - x10*x2*(f_bw*f_u + f_fw**2 + f_u*x6)
     value = x13/x8
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x13)
     lo2, hi2 = _span(x8)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 1.33226762955019e-15 + (2/lo1)*(2.7755575615628992e-15*A_T**2*(A_f_bw + A_f_fw)**2*(A_f_fw**2 + A_f_bw*A_f_u + 2*A_f_fw*A_f_u) + (1.1102230246251597e-14*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u))*A_L + 2.7755575615628992e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + (8*(A_f_bw + A_f_fw)**2)*A_u1) + 2.7755575615628992e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**3*(A_f_fw + A_f_u) + (8*(A_f_bw + A_f_fw)**3)*A_u1 + (2*(A_f_bw + A_f_fw)**4)*A_T1)) + (2/lo2)*(4.4408920985006364e-15*A_f_fw*A_T**3*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + (1.7763568394002546e-14*A_T**2*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u))*A_u1 + (8.8817841970012728e-15*A_T**2*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u))*A_T1)
+    return value, 1.33226762955019e-15 + 2*(4.4408920985006364e-15*A_T**3*A_f_fw*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + 8.8817841970012728e-15*A_T**2*A_T1*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 1.7763568394002546e-14*A_T**2*A_u1*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u))/lo2 + 2*(1.1102230246251597e-14*A_L*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 2.7755575615628992e-15*A_T**2*(A_f_bw + A_f_fw)**2*(A_f_bw*A_f_u + A_f_fw**2 + 2*A_f_fw*A_f_u) + 2.7755575615628992e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**3*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)**4 + 8*A_u1*(A_f_bw + A_f_fw)**3) + 2.7755575615628992e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 8*A_u1*(A_f_bw + A_f_fw)**2))/lo1
 
 
 def P_u_c_exact(T, f_bw, f_fw, f_u, L, T1, u1):
@@ -3513,9 +3533,8 @@ def E_min_a_bound(f_bw, f_u, A=None):
     A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
     A_f_u = numpy.abs(f_u) if A is None else A['f_u']
     x0 = f_bw - f_u
-    value = 2*f_bw*f_u/x0
-    abs_value = abs(value)
-    return value, (2*(1.33226762955019e-15 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0)))*abs_value
+    x1 = f_bw*f_u/x0
+    return 2*x1, 4*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + 1.33226762955019e-15)*abs(x1)
 
 
 def E_min_a_coarse(f_bw, f_u, A):
@@ -3528,7 +3547,8 @@ def E_min_a_coarse(f_bw, f_u, A):
     A_f_bw = A['f_bw']
     A_f_u = A['f_u']
     x0 = f_bw - f_u
-    value = 2*f_bw*f_u/x0
+    x1 = f_bw*f_u/x0
+    value = 2*x1
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
@@ -3559,9 +3579,9 @@ def E_min_b_bound(T, f_bw, f_fw, f_u, A=None):
     x0 = f_bw - f_fw
     x1 = f_bw - f_u
     x2 = 3.3306690738754706e-16*A_f_bw
-    value = -x0*T*f_u/x1
+    value = -T*f_u*x0/x1
     abs_value = abs(value)
-    return value, (2*(1.55431223447522e-15 + (x2 + 3.3306690738754706e-16*A_f_fw)/abs(x0) + (x2 + 3.3306690738754706e-16*A_f_u)/abs(x1)))*abs_value
+    return value, 2*abs_value*((3.3306690738754706e-16*A_f_fw + x2)/abs(x0) + (3.3306690738754706e-16*A_f_u + x2)/abs(x1) + 1.55431223447522e-15)
 
 
 def E_min_b_coarse(T, f_bw, f_fw, f_u, A):
@@ -3576,13 +3596,13 @@ def E_min_b_coarse(T, f_bw, f_fw, f_u, A):
     A_f_u = A['f_u']
     x0 = f_bw - f_fw
     x1 = f_bw - f_u
-    value = -x0*T*f_u/x1
+    value = -T*f_u*x0/x1
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
     lo2, hi2 = _span(x1)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 3.10862446895044e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2
+    return value, 3.10862446895044e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1
 
 
 def E_min_b_exact(T, f_bw, f_fw, f_u):
@@ -3617,23 +3637,24 @@ def E_min_c_bound(T, f_bw, f_fw, f_u, T1, u1, v1, A=None):
     A_u1 = numpy.abs(u1) if A is None else A['u1']
     A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
-    x1 = -f_u
-    x2 = x1 + f_bw
-    x3 = f_bw - f_fw
-    x4 = f_bw*f_u
-    x5 = -f_fw**2
-    x6 = (16*x0)*v1
-    x7 = x1 + f_fw
-    x8 = x3*T**2*(x4 + x5) + (-8*x0)*v1**2 + (4*x0*x7*T - x6)*u1 + T1*(2*x0*x3*x7*T + (-f_bw)*x6 + (-8*x0**2)*u1 + (-2*x0*(x5 + 3*f_bw**2 + 4*x4 + 2*f_bw*f_fw))*T1)
-    x9 = A_f_bw + A_f_fw
-    x10 = A_f_fw**2
-    x11 = A_f_bw*A_f_u
-    x12 = (16*x9)*A_v1
-    x13 = A_T*(A_f_fw + A_f_u)
-    x14 = x9**2
-    value = ((1/4)/(x0*x2))*x8
-    abs_value = abs(value)
-    return value, 2*(1.33226762955019e-15 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x2) + (2.4424906541753503e-15*x9*A_T**2*(x10 + x11) + (1.9539925233402802e-14*x9)*A_v1**2 + 2.4424906541753503e-15*(4*x13*x9 + x12)*A_u1 + 2.4424906541753503e-15*A_T1*(2*x13*x14 + A_f_bw*x12 + (8*x14)*A_u1 + (2*x9*(x10 + 3*A_f_bw**2 + 4*x11 + 2*A_f_bw*A_f_fw))*A_T1))/abs(x8))*abs_value
+    x1 = 16*v1*x0
+    x2 = f_bw - f_fw
+    x3 = -f_u
+    x4 = f_fw + x3
+    x5 = f_bw*f_u
+    x6 = -f_fw**2
+    x7 = -2*T*x0*x2*x4 + 2*T1*x0*(3*f_bw**2 + 2*f_bw*f_fw + 4*x5 + x6) + f_bw*x1 + 8*u1*x0**2
+    x8 = T**2*x2*(x5 + x6) + u1*(4*T*x0*x4 - x1) - 8*v1**2*x0
+    x9 = -T1*x7 + x8
+    x10 = f_bw + x3
+    x11 = 1/(x0*x10)
+    x12 = A_f_bw + A_f_fw
+    x13 = A_f_fw**2
+    x14 = A_f_bw*A_f_u
+    x15 = 16*A_v1*x12
+    x16 = A_T*(A_f_fw + A_f_u)
+    x17 = x12**2
+    return (1/4)*x11*x9, (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x10) + (2.4424906541753503e-15*A_T**2*x12*(x13 + x14) + 2.4424906541753503e-15*A_T1*(2*A_T1*x12*(3*A_f_bw**2 + 2*A_f_bw*A_f_fw + x13 + 4*x14) + A_f_bw*x15 + 8*A_u1*x17 + 2*x16*x17) + 2.4424906541753503e-15*A_u1*(4*x12*x16 + x15) + 1.9539925233402802e-14*A_v1**2*x12)/abs(x9) + 1.33226762955019e-15)*abs(x11*(T1*x7 - x8))
 
 
 def E_min_c_coarse(T, f_bw, f_fw, f_u, T1, u1, v1, A):
@@ -3651,22 +3672,25 @@ def E_min_c_coarse(T, f_bw, f_fw, f_u, T1, u1, v1, A):
     A_u1 = A['u1']
     A_v1 = A['v1']
     x0 = f_bw + f_fw
-    x1 = -f_u
-    x2 = x1 + f_bw
-    x3 = f_bw - f_fw
-    x4 = f_bw*f_u
-    x5 = -f_fw**2
-    x6 = (16*x0)*v1
-    x7 = x1 + f_fw
-    x8 = x3*T**2*(x4 + x5) + (-8*x0)*v1**2 + (4*x0*x7*T - x6)*u1 + T1*(2*x0*x3*x7*T + (-f_bw)*x6 + (-8*x0**2)*u1 + (-2*x0*(x5 + 3*f_bw**2 + 4*x4 + 2*f_bw*f_fw))*T1)
-    value = ((1/4)/(x0*x2))*x8
+    x1 = 16*v1*x0
+    x2 = f_bw - f_fw
+    x3 = -f_u
+    x4 = f_fw + x3
+    x5 = f_bw*f_u
+    x6 = -f_fw**2
+    x7 = -2*T*x0*x2*x4 + 2*T1*x0*(3*f_bw**2 + 2*f_bw*f_fw + 4*x5 + x6) + f_bw*x1 + 8*u1*x0**2
+    x8 = T**2*x2*(x5 + x6) + u1*(4*T*x0*x4 - x1) - 8*v1**2*x0
+    x9 = -T1*x7 + x8
+    x10 = f_bw + x3
+    x11 = 1/(x0*x10)
+    value = (1/4)*x11*x9
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
-    lo2, hi2 = _span(x2)
-    lo3, hi3 = _span(x8)
+    lo2, hi2 = _span(x10)
+    lo3, hi3 = _span(x9)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 2.66453525910038e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + (2/lo3)*(2.4424906541753503e-15*A_T**2*(A_f_bw + A_f_fw)*(A_f_fw**2 + A_f_bw*A_f_u) + (1.9539925233402802e-14*(A_f_bw + A_f_fw))*A_v1**2 + 2.4424906541753503e-15*(4*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + (16*(A_f_bw + A_f_fw))*A_v1)*A_u1 + 2.4424906541753503e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + (16*A_f_bw*(A_f_bw + A_f_fw))*A_v1 + (8*(A_f_bw + A_f_fw)**2)*A_u1 + (2*(A_f_bw + A_f_fw)*(A_f_fw**2 + 3*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u))*A_T1))
+    return value, 2.66453525910038e-15 + 2*(2.4424906541753503e-15*A_T**2*(A_f_bw + A_f_fw)*(A_f_bw*A_f_u + A_f_fw**2) + 2.4424906541753503e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)*(3*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u + A_f_fw**2) + 16*A_f_bw*A_v1*(A_f_bw + A_f_fw) + 8*A_u1*(A_f_bw + A_f_fw)**2) + 2.4424906541753503e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + 16*A_v1*(A_f_bw + A_f_fw)) + 1.9539925233402802e-14*A_v1**2*(A_f_bw + A_f_fw))/lo3 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def E_min_c_exact(T, f_bw, f_fw, f_u, T1, u1, v1):
@@ -3696,9 +3720,8 @@ def E_max_a_bound(f_bw, f_u, A=None):
     A_f_bw = numpy.abs(f_bw) if A is None else A['f_bw']
     A_f_u = numpy.abs(f_u) if A is None else A['f_u']
     x0 = f_bw - f_u
-    value = 2*f_bw*f_u/x0
-    abs_value = abs(value)
-    return value, (2*(1.33226762955019e-15 + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0)))*abs_value
+    x1 = f_bw*f_u/x0
+    return 2*x1, 4*((3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x0) + 1.33226762955019e-15)*abs(x1)
 
 
 def E_max_a_coarse(f_bw, f_u, A):
@@ -3711,7 +3734,8 @@ def E_max_a_coarse(f_bw, f_u, A):
     A_f_bw = A['f_bw']
     A_f_u = A['f_u']
     x0 = f_bw - f_u
-    value = 2*f_bw*f_u/x0
+    x1 = f_bw*f_u/x0
+    value = 2*x1
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
@@ -3742,9 +3766,9 @@ def E_max_b_bound(T, f_bw, f_fw, f_u, A=None):
     x0 = f_bw - f_fw
     x1 = f_bw - f_u
     x2 = 3.3306690738754706e-16*A_f_bw
-    value = -x0*T*f_u/x1
+    value = -T*f_u*x0/x1
     abs_value = abs(value)
-    return value, (2*(1.55431223447522e-15 + (x2 + 3.3306690738754706e-16*A_f_fw)/abs(x0) + (x2 + 3.3306690738754706e-16*A_f_u)/abs(x1)))*abs_value
+    return value, 2*abs_value*((3.3306690738754706e-16*A_f_fw + x2)/abs(x0) + (3.3306690738754706e-16*A_f_u + x2)/abs(x1) + 1.55431223447522e-15)
 
 
 def E_max_b_coarse(T, f_bw, f_fw, f_u, A):
@@ -3759,13 +3783,13 @@ def E_max_b_coarse(T, f_bw, f_fw, f_u, A):
     A_f_u = A['f_u']
     x0 = f_bw - f_fw
     x1 = f_bw - f_u
-    value = -x0*T*f_u/x1
+    value = -T*f_u*x0/x1
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
     lo2, hi2 = _span(x1)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 3.10862446895044e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2
+    return value, 3.10862446895044e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo2 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_fw)/lo1
 
 
 def E_max_b_exact(T, f_bw, f_fw, f_u):
@@ -3805,26 +3829,27 @@ def E_max_c_bound(T, f_bw, f_fw, f_u, T1, u1, v1, A=None):
     A_v1 = numpy.abs(v1) if A is None else A['v1']
     x0 = f_bw + f_fw
     x1 = -f_u
-    x2 = x1 + f_bw
-    x3 = -f_fw
-    x4 = x3 + f_bw
-    x5 = f_bw*f_u
-    x6 = f_fw**2
-    x7 = 16*x0
-    x8 = x7*v1
-    x9 = x4*T
-    x10 = 2*x0
-    x11 = x4*T**2*(x5 - x6) + v1*(-8*x2*T*f_fw + (8*x0)*v1) + u1*(-4*x9*(f_fw + f_u) + x8 + x7*u1) + T1*(x10*x9*(x1 + f_fw) + f_bw*x8 + (8*x0*(x3 + 3*f_bw))*u1 + (x10*(x6 + 4*x5 + 5*f_bw**2 - 2*f_bw*f_fw))*T1)
-    x12 = A_f_bw + A_f_fw
-    x13 = A_f_fw**2
-    x14 = A_f_bw*A_f_u
-    x15 = 8*x12
-    x16 = 16*x12
-    x17 = x16*A_v1
-    x18 = A_T*(A_f_fw + A_f_u)
-    value = ((1/4)/(x0*x2))*x11
-    abs_value = abs(value)
-    return value, 2*(1.33226762955019e-15 + (2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x2) + (2.4424906541753503e-15*x12*A_T**2*(x13 + x14) + 2.4424906541753503e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_u) + x15*A_v1) + 2.4424906541753503e-15*A_u1*(4*x12*x18 + x17 + x16*A_u1) + 2.4424906541753503e-15*A_T1*(2*x18*x12**2 + A_f_bw*x17 + (x15*(A_f_fw + 3*A_f_bw))*A_u1 + (2*x12*(x13 + 4*x14 + 5*A_f_bw**2 + 2*A_f_bw*A_f_fw))*A_T1))/abs(x11))*abs_value
+    x2 = f_bw + x1
+    x3 = 8*T*f_fw*x2 - 8*v1*x0
+    x4 = 16*x0
+    x5 = v1*x4
+    x6 = -f_fw
+    x7 = 2*x0
+    x8 = f_bw + x6
+    x9 = T*x8
+    x10 = f_fw**2
+    x11 = f_bw*f_u
+    x12 = T**2*x8*(-x10 + x11) + T1*(T1*x7*(5*f_bw**2 - 2*f_bw*f_fw + x10 + 4*x11) + f_bw*x5 + 8*u1*x0*(3*f_bw + x6) + x7*x9*(f_fw + x1)) + u1*(u1*x4 + x5 - 4*x9*(f_fw + f_u))
+    x13 = -v1*x3 + x12
+    x14 = 1/(x0*x2)
+    x15 = A_f_bw + A_f_fw
+    x16 = A_f_fw**2
+    x17 = A_f_bw*A_f_u
+    x18 = 8*x15
+    x19 = 16*x15
+    x20 = A_v1*x19
+    x21 = A_T*(A_f_fw + A_f_u)
+    return (1/4)*x13*x14, (1/2)*((2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/abs(x0) + (3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/abs(x2) + (2.4424906541753503e-15*A_T**2*x15*(x16 + x17) + 2.4424906541753503e-15*A_T1*(2*A_T1*x15*(5*A_f_bw**2 + 2*A_f_bw*A_f_fw + x16 + 4*x17) + A_f_bw*x20 + A_u1*x18*(3*A_f_bw + A_f_fw) + 2*x15**2*x21) + 2.4424906541753503e-15*A_u1*(A_u1*x19 + 4*x15*x21 + x20) + 2.4424906541753503e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_u) + A_v1*x18))/abs(x13) + 1.33226762955019e-15)*abs(x14*(v1*x3 - x12))
 
 
 def E_max_c_coarse(T, f_bw, f_fw, f_u, T1, u1, v1, A):
@@ -3843,24 +3868,27 @@ def E_max_c_coarse(T, f_bw, f_fw, f_u, T1, u1, v1, A):
     A_v1 = A['v1']
     x0 = f_bw + f_fw
     x1 = -f_u
-    x2 = x1 + f_bw
-    x3 = -f_fw
-    x4 = x3 + f_bw
-    x5 = f_bw*f_u
-    x6 = f_fw**2
-    x7 = 16*x0
-    x8 = x7*v1
-    x9 = x4*T
-    x10 = 2*x0
-    x11 = x4*T**2*(x5 - x6) + v1*(-8*x2*T*f_fw + (8*x0)*v1) + u1*(-4*x9*(f_fw + f_u) + x8 + x7*u1) + T1*(x10*x9*(x1 + f_fw) + f_bw*x8 + (8*x0*(x3 + 3*f_bw))*u1 + (x10*(x6 + 4*x5 + 5*f_bw**2 - 2*f_bw*f_fw))*T1)
-    value = ((1/4)/(x0*x2))*x11
+    x2 = f_bw + x1
+    x3 = 8*T*f_fw*x2 - 8*v1*x0
+    x4 = 16*x0
+    x5 = v1*x4
+    x6 = -f_fw
+    x7 = 2*x0
+    x8 = f_bw + x6
+    x9 = T*x8
+    x10 = f_fw**2
+    x11 = f_bw*f_u
+    x12 = T**2*x8*(-x10 + x11) + T1*(T1*x7*(5*f_bw**2 - 2*f_bw*f_fw + x10 + 4*x11) + f_bw*x5 + 8*u1*x0*(3*f_bw + x6) + x7*x9*(f_fw + x1)) + u1*(u1*x4 + x5 - 4*x9*(f_fw + f_u))
+    x13 = -v1*x3 + x12
+    x14 = 1/(x0*x2)
+    value = (1/4)*x13*x14
     lo0, hi0 = _span(value)
     lo1, hi1 = _span(x0)
-    lo2, hi2 = _span(x11)
+    lo2, hi2 = _span(x13)
     lo3, hi3 = _span(x2)
     if not hi0 < numpy.inf:  # a value is NaN or infinite
         return value, numpy.inf
-    return value, 2.66453525910038e-15 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo3 + (2/lo2)*(2.4424906541753503e-15*A_T**2*(A_f_bw + A_f_fw)*(A_f_fw**2 + A_f_bw*A_f_u) + 2.4424906541753503e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_u) + (8*A_f_bw + 8*A_f_fw)*A_v1) + 2.4424906541753503e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + (16*A_f_bw + 16*A_f_fw)*A_v1 + (16*A_f_bw + 16*A_f_fw)*A_u1) + 2.4424906541753503e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + (A_f_bw*(16*A_f_bw + 16*A_f_fw))*A_v1 + ((A_f_fw + 3*A_f_bw)*(8*A_f_bw + 8*A_f_fw))*A_u1 + (2*(A_f_bw + A_f_fw)*(A_f_fw**2 + 5*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u))*A_T1))
+    return value, 2.66453525910038e-15 + 2*(3.3306690738754706e-16*A_f_bw + 3.3306690738754706e-16*A_f_u)/lo3 + 2*(2.4424906541753503e-15*A_T**2*(A_f_bw + A_f_fw)*(A_f_bw*A_f_u + A_f_fw**2) + 2.4424906541753503e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)*(5*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u + A_f_fw**2) + A_f_bw*A_v1*(16*A_f_bw + 16*A_f_fw) + A_u1*(3*A_f_bw + A_f_fw)*(8*A_f_bw + 8*A_f_fw)) + 2.4424906541753503e-15*A_u1*(4*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u) + A_u1*(16*A_f_bw + 16*A_f_fw) + A_v1*(16*A_f_bw + 16*A_f_fw)) + 2.4424906541753503e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_u) + A_v1*(8*A_f_bw + 8*A_f_fw)))/lo2 + 2*(2.2204460492503136e-16*A_f_bw + 2.2204460492503136e-16*A_f_fw)/lo1
 
 
 def E_max_c_exact(T, f_bw, f_fw, f_u, T1, u1, v1):
