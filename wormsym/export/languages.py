@@ -424,6 +424,7 @@ def _coarse_function(
             need |= v.free_symbols
             used.append((s, v))
     free = rel.free_symbols.union(*(v.free_symbols for _, v in used))
+    free |= set().union(*(q.free_symbols for q in spans))
     A_used = sorted((s for s in free if s.name.startswith("A_")), key=str)
     out = ["", f"def {name}_coarse({args}, A):", f'    """{_COARSE_DOC}"""']
     out += [f"    {a} = A[{a.name[2:]!r}]" for a in A_used]
