@@ -5,7 +5,9 @@
    (``HAND``), with the parts of the guaranteed path: the STEP 4 checks (``_check``) and
    the guaranteed value (``_value``: which tier settled it and how many entries were
    computed exactly). Goal: <= 2x for ``P_u``; a formula above 2x is named with its
-   dominant part. Ratios move with the load: run it a few times, compare medians.
+   dominant part. The ratio is the median of the ratios of calls made in turn
+   (``interleaved``), which a shared machine's load moves far less than two medians
+   taken one after the other; still, run it a few times and compare.
    What made the difference (about 4x before): the error bound is no longer an array.
    The generated ``NAME_coarse`` returns the value and one scalar ``R`` with ``e_i <= R
    |v_i|`` for every entry (exact ``min``/``max`` reductions of the few subexpressions the
@@ -93,6 +95,24 @@ def timeit(fn, repeat=7):
     return statistics.median(ts)
 
 
+def interleaved(*fns, repeat: int = 15) -> list[list[float]]:
+    """Seconds of each call of ``fns``, called in turn ``repeat`` times.
+
+    On a shared machine the load moves within a second; timing two functions one after
+    the other (7 of one, then 7 of the other) puts a burst into one of them only, while
+    in turn both see it: the ratio of their medians is then stable to a few per cent.
+    """
+    for fn in fns:
+        fn()  # warm: first-call costs (imports, caches) are no part of the figure
+    ts: list[list[float]] = [[] for _ in fns]
+    for _ in range(repeat):
+        for fn, out in zip(fns, ts, strict=True):
+            t = time.perf_counter()
+            fn()
+            out.append(time.perf_counter() - t)
+    return ts
+
+
 def pu_grid(n: int = 1000) -> dict:
     """The section-1 grid: keyword arguments of ``numeric.P_u`` (T1 x Tmin, feasible)."""
     T1 = (np.linspace(0.05, 0.95, n) * numeric.T1_hi(**C))[:, None]
@@ -107,7 +127,8 @@ def pu_ratio(n: int = 1000, repeat: int = 7) -> tuple[float, float]:
     """``(error-bounded numeric.P_u, hand-written numpy)`` median seconds on the grid."""
     kw = pu_grid(n)
     np.testing.assert_allclose(numeric.P_u(**kw), hand_P_u(**kw), rtol=1e-12)
-    return timeit(lambda: numeric.P_u(**kw), repeat), timeit(lambda: hand_P_u(**kw), repeat)
+    a, b = interleaved(lambda: numeric.P_u(**kw), lambda: hand_P_u(**kw), repeat=repeat)
+    return statistics.median(a), statistics.median(b)
 
 
 def _tier(name: str, kw: dict) -> str:
@@ -128,24 +149,41 @@ def _tier(name: str, kw: dict) -> str:
     return f"1 (coarse; {n} entries per entry)"
 
 
-def formula_rows(n: int = 1000, repeat: int = 7) -> list[dict]:
-    """Section 1: per formula of :data:`HAND`, the median seconds of each part."""
+def formula_rows(n: int = 1000, repeat: int = 15) -> list[dict]:
+    """Section 1: per formula of :data:`HAND`, the median seconds of each part.
+
+    The four parts are timed in turn (:func:`interleaved`); ``check`` includes the input
+    conversion, ``value`` is the guaranteed value on converted, checked inputs.
+    """
     grid = pu_grid(n)
     rows = []
     for name, hand in HAND.items():
         kw = {k: grid[k] for k in validate.ARGS[name]}
         np.testing.assert_allclose(getattr(numeric, name)(**kw), hand(**kw), rtol=1e-12)
-        inp = validate._Inputs(kw, nan_ok=False)
-        inp.bad = validate._check(inp, raise_=True)
+
+        def value(name=name, kw=kw):
+            inp = validate._Inputs(kw, nan_ok=False)
+            inp.bad = validate._check(inp, raise_=True)
+            t = time.perf_counter()
+            validate._value(name, inp, True)
+            return time.perf_counter() - t
+
+        ts = interleaved(
+            lambda name=name, kw=kw: getattr(numeric, name)(**kw),
+            lambda hand=hand, kw=kw: hand(**kw),
+            lambda kw=kw: validate._check(validate._Inputs(kw, False), True),
+            repeat=repeat,
+        )
+        vals = [value() for _ in range(repeat)]
+        total, hand_t, check = (statistics.median(t) for t in ts)
         rows.append(
             dict(
                 name=name,
-                total=timeit(lambda name=name, kw=kw: getattr(numeric, name)(**kw), repeat),
-                hand=timeit(lambda hand=hand, kw=kw: hand(**kw), repeat),
-                check=timeit(
-                    lambda kw=kw: validate._check(validate._Inputs(kw, False), True), repeat
-                ),
-                value=timeit(lambda name=name, inp=inp: validate._value(name, inp, True), repeat),
+                total=total,
+                hand=hand_t,
+                check=check,
+                value=statistics.median(vals),
+                ratio=statistics.median(a / b for a, b in zip(ts[0], ts[1], strict=True)),
                 tier=_tier(name, kw),
             )
         )
@@ -179,7 +217,7 @@ def main() -> None:
     t_gen_nocheck = timeit(
         lambda: numeric.formulas.P_u(C["T"], C["f_bw"], C["f_fw"], C["f_u"], C["L"], T1, u1, Tmin)
     )
-    print(f"1. on a {n}x{n} grid of (T1, Tmin), median of 7, ms (goal: P_u <= 2x)")
+    print(f"1. on a {n}x{n} grid of (T1, Tmin), medians of 15 in turn, ms (goal: P_u <= 2x)")
     print(
         f"   {'formula':16s} {'numeric':>8s} {'hand':>8s} {'ratio':>6s} {'check':>8s} "
         f"{'value':>8s}  tier"
@@ -187,17 +225,17 @@ def main() -> None:
     for r in rows:
         print(
             f"   {r['name']:16s} {r['total'] * 1e3:8.2f} {r['hand'] * 1e3:8.2f} "
-            f"{r['total'] / r['hand']:5.2f}x {r['check'] * 1e3:8.2f} {r['value'] * 1e3:8.2f}"
+            f"{r['ratio']:5.2f}x {r['check'] * 1e3:8.2f} {r['value'] * 1e3:8.2f}"
             f"  {r['tier']}"
         )
     for r in rows:
-        if r["total"] / r["hand"] > 2:
-            print(f"   {r['name']} is above 2x ({r['total'] / r['hand']:.2f}x): {why(r)}")
+        if r["ratio"] > 2:
+            print(f"   {r['name']} is above 2x ({r['ratio']:.2f}x): {why(r)}")
     p = next(r for r in rows if r["name"] == "P_u")
     print(
         f"   P_u: generated kernel alone (no validation) {t_gen_nocheck * 1e3:.2f} ms = "
         f"{t_gen_nocheck / p['hand']:.2f}x hand; ratio validated/hand = "
-        f"{p['total'] / p['hand']:.2f}x (goal <= 2x)"
+        f"{p['ratio']:.2f}x (goal <= 2x)"
     )
 
     import sympy as sp
