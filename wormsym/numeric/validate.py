@@ -56,11 +56,18 @@ class _Inputs:
     def __init__(self, kwargs: dict, nan_ok: bool) -> None:
         self.a: dict[str, np.ndarray] = {}
         self.exact: dict[str, np.ndarray | None] = {}
+        self._abs: dict[str, tuple[float, float]] = {}
         bad = []
         for k, val in kwargs.items():
             if k not in PARAMS:
                 raise TypeError(f"unknown parameter {k!r}; parameters are {', '.join(PARAMS)}")
             f, ex = _convert(k, val)
+            if f.size >= _COARSE_MIN:  # min and max decide finiteness (NaN and inf show)
+                lo, hi = float(np.min(f)), float(np.max(f))
+                if math.isfinite(lo) and math.isfinite(hi):
+                    self.a[k], self.exact[k] = f, ex
+                    self._abs[k] = _abs_span(lo, hi)  # for magnitude(): no second pass
+                    continue
             nonfinite = ~np.isfinite(f)
             if np.any(nonfinite):
                 if not nan_ok:
@@ -81,7 +88,6 @@ class _Inputs:
             self.bad = self.bad | m
         self._exp: dict[str, np.ndarray] = {}
         self._range: dict[str, tuple[float, int]] = {}
-        self._abs: dict[str, tuple[float, float]] = {}
         #: for a subset (:meth:`subset`): the flat indices into the parent's shape
         self.origin: tuple[np.ndarray, tuple] | None = None
 
@@ -177,7 +183,11 @@ def _abs_range(a: np.ndarray) -> tuple[float, float]:
     a = np.asarray(a)
     if a.size == 0:
         return 0.0, 0.0
-    lo, hi = float(np.min(a)), float(np.max(a))
+    return _abs_span(float(np.min(a)), float(np.max(a)))
+
+
+def _abs_span(lo: float, hi: float) -> tuple[float, float]:
+    """``(min |x|, max |x|)`` of entries whose least is ``lo`` and largest ``hi``."""
     if lo > 0:
         return lo, hi
     if hi < 0:
