@@ -44,3 +44,16 @@ def test_violations_and_the_nan_mode():
 
 def test_the_band_is_the_one_declared_value():
     assert validate.FEAS_REL == FEAS_REL == 1e-12
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_a_non_finite_entry_of_a_large_grid_is_found(bad):
+    """Above the coarse tier's size finiteness is read off min and max: one NaN or
+    infinite entry among 10^4 still raises, or is the only NaN with ``invalid="nan"``."""
+    T1 = np.linspace(0.1, 0.5, 10_000)
+    T1[1234] = bad
+    kw = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0)
+    with pytest.raises(ParameterError, match="T1 must be finite"):
+        validate.call("T3", "raise", {**kw, "T1": T1})
+    out = validate.call("T3", "nan", {**kw, "T1": T1})
+    assert np.flatnonzero(np.isnan(out)).tolist() == [1234]
