@@ -371,7 +371,7 @@ def test_coarse_ratio_bounds_every_entry_and_keeps_the_value(c):
     it settles ``P_u``, near ``eta = 1`` (cancellation) it must not."""
     kw = {k: np.broadcast_to(v, (64, 64)) for k, v in _grid(c).items()}  # every formula
     names = [n for n in numeric.NAMES if hasattr(numeric.formulas, n + "_coarse")]
-    assert {"P_u", "W_T", "E_min", "tau1", "Tmin_lo", "Tmin_hi"} <= set(names)
+    assert {"P_u", "W_T", "E_min", "tau1", "Tmin_lo", "Tmin_hi", "p_H", "lambda_L"} <= set(names)
     settled = set()
     for name in names:
         inp = validate._Inputs({k: kw[k] for k in numeric.ARGS[name]}, nan_ok=False)
@@ -388,7 +388,7 @@ def test_coarse_ratio_bounds_every_entry_and_keeps_the_value(c):
         if R <= validate._R_MAX:
             settled.add(name)
     if c is BASE:
-        assert {"P_u", "W_T", "Tmin_lo", "Tmin_hi"} <= settled
+        assert {"P_u", "W_T", "Tmin_lo", "Tmin_hi", "p_H", "p_I", "lambda_L"} <= settled
     else:
         assert "P_u" not in settled
 
@@ -403,3 +403,16 @@ def test_the_scalar_tier_values_are_within_tol_of_the_exact_formulas():
         for i, j in [(0, 0), (5, 63), (63, 62), (31, 2), (17, 47)]:
             want = exact.value(name, {k: Fr(float(v[i, j])) for k, v in full.items()})
             assert abs(Fr(float(got[i, j])) - want) <= Fr(numeric.TOL) * abs(want), (name, i, j)
+
+
+def test_a_guard_on_a_large_grid_takes_its_branch_as_at_one_point():
+    """Where the band ``[E_min, E_max]`` is one value the guard gives ``p_H = p_I =
+    lambda_L = 0`` (the guide's example point); on a grid of 4096 copies of it (large
+    enough for the scalar tier, which must not take the main branch there) every entry is
+    what the point gives."""
+    point = dict(T=10, f_bw=2, f_fw=1, f_u=4, L=Fr(5627, 144), T1=Fr(5, 6), u1=3, v1=-8)
+    grid = {**point, "Tmin": np.full(4096, 1.0)}
+    for name in ("p_H", "p_I", "lambda_L"):
+        one = getattr(numeric, name)(**point, Tmin=1)
+        assert one == 0, name
+        assert np.array_equal(getattr(numeric, name)(**grid), np.full(4096, one)), name

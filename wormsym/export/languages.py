@@ -258,6 +258,36 @@ _BOUND_DOC = (
 )
 
 
+#: a guard's scalar bound ``B`` is enlarged by this before ``min |q| > B`` is tested: it
+#: covers ``B``'s own rounding (a positive expression of fewer than ``2**20`` operations)
+_SLACK = 1 + sp.Rational(1, 2**30)
+
+
+def _guard(pw: sp.Piecewise, full: Callable[[sp.Expr], sp.Expr]) -> tuple | None:
+    """``(q, B, E)`` of a guard's error bound, or ``None`` for any other ``Piecewise``.
+
+    The bound (:func:`error_model`) is ``Piecewise((oo, |q| <= B), (.., Eq(q, 0)), (E,
+    True))``. Where ``|fl(q)| > B`` (``B`` bounds ``|fl(q) - q|``) neither ``q`` nor ``fl(q)`` is 0:
+    the float test takes the main branch, which is the exact one, and the bound is ``E``.
+    So ``min |fl(q)| > max B`` over the entries puts every entry there. ``full`` puts the
+    common subexpressions back, to check that each middle condition tests this ``q``.
+    """
+    args = pw.args
+    if len(args) < 2 or args[-1].cond is not sp.true or args[0].expr is not sp.oo:
+        return None
+    first = args[0].cond
+    if not (isinstance(first, sp.LessThan) and isinstance(first.lhs, sp.Abs)):
+        return None
+    q, B = first.lhs.args[0], first.rhs
+    fq = sp.expand(full(q))
+    for _, cond in args[1:-1]:
+        c = full(cond)
+        if not isinstance(c, sp.Equality) or sp.expand(c.lhs - c.rhs - fq) != 0:
+            if not isinstance(c, sp.Equality) or sp.expand(c.lhs - c.rhs + fq) != 0:
+                return None
+    return q, B, args[-1].expr
+
+
 def _ratio_to_value(q: sp.Expr, value: sp.Expr) -> sp.Rational | None:
     """The rational ``c`` with ``value = c q`` identically, or ``None``.
 
@@ -374,10 +404,23 @@ def _coarse_function(
     few subexpressions inside ``Abs`` are the only arrays it forms (plus exact min/max
     reductions): the error bound's own array operations are gone.
     """
-    if err.has(sp.Piecewise):  # a guard: each entry's branch has its own bound
-        return []
     defs = dict(reps)
     V = sp.Symbol("value")
+
+    def full(e: sp.Expr) -> sp.Expr:  # a subexpression with the common ones put back
+        for sym, v in reversed(reps):
+            e = e.xreplace({sym: v})
+        return e
+
+    guards = []  # (q, B): the main branch holds at every entry where min |q| > max B
+    for pw in sorted(err.atoms(sp.Piecewise), key=str):
+        g = _guard(pw, full)
+        if g is None:
+            return []
+        guards.append(g[:2])
+        err = err.xreplace({pw: g[2]})
+    if isinstance(value, sp.Piecewise):  # a guard (catalog.band_guard): its main branch
+        value = value.args[-1].expr
 
     def outside(e: sp.Expr) -> sp.Expr:  # the bound with A-side subexpressions inlined
         if isinstance(e, sp.Abs):
@@ -389,12 +432,6 @@ def _coarse_function(
         return e.func(*(outside(a) for a in e.args))
 
     bound = outside(err)
-
-    def full(e: sp.Expr) -> sp.Expr:  # a subexpression with the common ones put back
-        for sym, v in reversed(reps):
-            e = e.xreplace({sym: v})
-        return e
-
     for a in sorted(bound.atoms(sp.Abs), key=str):  # |value / c| = |value| / |c|
         c = _ratio_to_value(full(a.args[0]), value) if a.args[0] != V else None
         if c is not None:
@@ -415,8 +452,15 @@ def _coarse_function(
             rel = _scalarise(bound / sp.Abs(V), True, span)
         else:
             rel = _scalarise(bound, True, span) / lo_v
+        # fl(B) >= B (1 - 2**-33) (as for R, see numeric.validate._R_MAX): B (1 + 2**-30)
+        held = [
+            sp.StrictGreaterThan(span(q)[0], _scalarise(outside(B), True, span) * _SLACK)
+            for q, B in guards
+        ]
     except _NoScalarError:
         return []
+    if held:
+        rel = sp.Piecewise((rel, sp.And(*held)), (sp.oo, True))
     need = set().union(*(q.free_symbols for q in spans if q != V), red.free_symbols)
     used = []
     for s, v in reversed(reps):

@@ -2133,6 +2133,84 @@ def p_H_bound(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin, A=None):
     return numpy.select([x15,True], [0,(T1*(-T1*x50 - u1*x46 - x40 + x41 + x44) - Tmin*x39 - v1*x31 + x36)/x23], default=numpy.nan), 2*numpy.select([numpy.less_equal(abs(x14), 1.7763568394002536e-15*A_T1*(A_f_bw*x52*x61 + A_f_bw*x58 + x59*x60) + 1.7763568394002536e-15*A_u1*(A_u1*x52 + x56 + x58) + 1.7763568394002536e-15*A_v1*(A_v1*x52 + x56)),x15,True], [numpy.inf,0,((2.2204460492503182e-15*A_T1*(16*A_T1*x60*x63 + A_f_bw*x68 + A_u1*x60*x67) + 2.2204460492503182e-15*A_u1*(16*x54*x66 + x64 + x68) + 2.2204460492503182e-15*A_v1*(x54*x65 + x64))/abs(x23) + (3.4416913763379971e-15*A_T1*(A_T1*(A_T1*x51*x55*(4*x70 + 3*x83 + x85) + x55*x80 + 2*x57*(12*x70 + 11*x83 + x85) + 2*x66*(A_f_fw*x77 + x69 + x79 + 7*x83 + 6*x84)) + A_u1*(2*x51*x74*(x81 + x82) + x58*(5*A_f_bw + x82) + x59*x76) + A_v1*(x58*(A_f_u + x81) + 2*x80) + x54*x71 + x63*x72) + 3.4416913763379971e-15*A_Tmin*(A_Tmin*(x51*x61*x79 + x58*x70 + x66*x79) + A_u1*x78 + A_v1*x78 + x61*x78) + 3.4416913763379971e-15*A_u1*(A_u1*(x65 + x75) + A_v1*(24*x57 + x75) + x73) + 3.4416913763379971e-15*A_v1*(8*A_v1**2*x51 + x73))/abs(x62) + 6.66133814775094e-16)*abs(x62/(v1*x17 - x22))], default=numpy.nan)
 
 
+def p_H_coarse(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_L = A['L']
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_Tmin = A['Tmin']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    x0 = f_bw + f_fw
+    x1 = -f_u
+    x2 = f_bw + x1
+    x3 = T*f_fw
+    x4 = 2*x2*x3
+    x5 = 4*x0
+    x6 = u1*x5
+    x7 = v1*x0
+    x8 = 8*x7
+    x9 = 8*u1
+    x10 = f_bw*x0
+    x11 = f_bw + f_u
+    x12 = T1*x11
+    x13 = x12*x5
+    x14 = T1*(f_bw*x13 + f_bw*x8 + x10*x9) + u1*(-x4 + x6 + x8) + v1*(4*v1*x0 - x4)
+    x15 = numpy.equal(x14, 0)
+    x16 = 8*x2**2*x3
+    x17 = -16*v1*x0*x2 + x16
+    x18 = 32*x2
+    x19 = x18*x7
+    x20 = 16*x2
+    x21 = u1*x0
+    x22 = T1*(f_bw*x19 + u1*x10*x18 + x10*x12*x20) + u1*(-x16 + x19 + x20*x21)
+    x23 = -v1*x17 + x22
+    x24 = L*x2*x5
+    x25 = T**2
+    x26 = -f_fw
+    x27 = f_bw + x26
+    x28 = f_bw*f_u
+    x29 = -f_fw**2
+    x30 = x28 + x29
+    x31 = 8*v1**2*x0 + x24 - x25*x27*x30
+    x32 = x25*x27*x30
+    x33 = f_fw + x1
+    x34 = T*x33
+    x35 = x34*x5
+    x36 = u1*(u1*(x35 - 16*x7) + v1*(x35 - 24*x7) - x24 + x32)
+    x37 = T*f_u*x27
+    x38 = 8*x28
+    x39 = -Tmin*(x0*x12*x38 + x21*x38 + x28*x8) + v1*x37*x5 + x13*x37 + x37*x6
+    x40 = x11*x24
+    x41 = x11*x32
+    x42 = 3*f_bw
+    x43 = 2*x0
+    x44 = v1*(x27*x34*x43 - x8*(f_u + x42))
+    x45 = 2*f_u
+    x46 = -2*T*x0*x33*(x26 + x42 + x45) + x0**2*x9 + x8*(5*f_bw + f_fw + x45)
+    x47 = f_bw**2
+    x48 = f_bw*f_fw
+    x49 = x29 + 2*x48
+    x50 = -2*T*x0*x11*x27*x33 + x12*x43*(4*x28 + 3*x47 + x49) + 2*x21*(4*f_fw*f_u + x29 + x38 + 7*x47 + 6*x48) + 2*x7*(12*x28 + 11*x47 + x49)
+    x62 = T1*(T1*x50 + u1*x46 + x40 - x41 - x44) + Tmin*x39 + v1*x31 - x36
+    value = numpy.select([x15,True], [0,(T1*(-T1*x50 - u1*x46 - x40 + x41 + x44) - Tmin*x39 - v1*x31 + x36)/x23], default=numpy.nan)
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x23)
+    lo2, hi2 = _span(x62)
+    lo3, hi3 = _span(x14)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, numpy.select([numpy.greater(lo3, 1.7763568410546148e-15*A_T1*(A_T1*A_f_bw*(A_f_bw + A_f_u)*(4*A_f_bw + 4*A_f_fw) + 8*A_f_bw*A_u1*(A_f_bw + A_f_fw) + 8*A_f_bw*A_v1*(A_f_bw + A_f_fw)) + 1.7763568410546148e-15*A_u1*(A_T*A_f_fw*(2*A_f_bw + 2*A_f_u) + A_u1*(4*A_f_bw + 4*A_f_fw) + 8*A_v1*(A_f_bw + A_f_fw)) + 1.7763568410546148e-15*A_v1*(A_T*A_f_fw*(2*A_f_bw + 2*A_f_u) + A_v1*(4*A_f_bw + 4*A_f_fw))),True], [1.33226762955019e-15 + 2*(3.4416913763379971e-15*A_T1*(A_L*(A_f_bw + A_f_u)**2*(4*A_f_bw + 4*A_f_fw) + A_T**2*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u)*(A_f_bw*A_f_u + A_f_fw**2) + A_T1*(A_T*(A_f_bw + A_f_fw)**2*(2*A_f_bw + 2*A_f_u)*(A_f_fw + A_f_u) + A_T1*(A_f_bw + A_f_fw)*(2*A_f_bw + 2*A_f_u)*(3*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u + A_f_fw**2) + 2*A_u1*(A_f_bw + A_f_fw)*(7*A_f_bw**2 + 6*A_f_bw*A_f_fw + 8*A_f_bw*A_f_u + A_f_fw**2 + 4*A_f_fw*A_f_u) + 2*A_v1*(A_f_bw + A_f_fw)*(11*A_f_bw**2 + 2*A_f_bw*A_f_fw + 12*A_f_bw*A_f_u + A_f_fw**2)) + A_u1*(2*A_T*(A_f_bw + A_f_fw)*(A_f_fw + A_f_u)*(3*A_f_bw + A_f_fw + 2*A_f_u) + 8*A_u1*(A_f_bw + A_f_fw)**2 + 8*A_v1*(A_f_bw + A_f_fw)*(5*A_f_bw + A_f_fw + 2*A_f_u)) + A_v1*(2*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 8*A_v1*(A_f_bw + A_f_fw)*(3*A_f_bw + A_f_u))) + 3.4416913763379971e-15*A_Tmin*(4*A_T*A_T1*A_f_u*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 4*A_T*A_f_u*A_u1*(A_f_bw + A_f_fw)**2 + 4*A_T*A_f_u*A_v1*(A_f_bw + A_f_fw)**2 + A_Tmin*(8*A_T1*A_f_bw*A_f_u*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + 8*A_f_bw*A_f_u*A_u1*(A_f_bw + A_f_fw) + 8*A_f_bw*A_f_u*A_v1*(A_f_bw + A_f_fw))) + 3.4416913763379971e-15*A_u1*(A_L*(A_f_bw + A_f_u)*(4*A_f_bw + 4*A_f_fw) + A_T**2*(A_f_bw + A_f_fw)*(A_f_bw*A_f_u + A_f_fw**2) + A_u1*(A_T*(4*A_f_bw + 4*A_f_fw)*(A_f_fw + A_f_u) + 16*A_v1*(A_f_bw + A_f_fw)) + A_v1*(A_T*(4*A_f_bw + 4*A_f_fw)*(A_f_fw + A_f_u) + 24*A_v1*(A_f_bw + A_f_fw))) + 3.4416913763379971e-15*A_v1*(A_L*(A_f_bw + A_f_u)*(4*A_f_bw + 4*A_f_fw) + A_T**2*(A_f_bw + A_f_fw)*(A_f_bw*A_f_u + A_f_fw**2) + 8*A_v1**2*(A_f_bw + A_f_fw)))/lo2 + 2*(2.2204460492503182e-15*A_T1*(16*A_T1*A_f_bw*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u)**2 + A_f_bw*A_u1*(A_f_bw + A_f_fw)*(32*A_f_bw + 32*A_f_u) + A_f_bw*A_v1*(A_f_bw + A_f_fw)*(32*A_f_bw + 32*A_f_u)) + 2.2204460492503182e-15*A_u1*(8*A_T*A_f_fw*(A_f_bw + A_f_u)**2 + 16*A_u1*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + A_v1*(A_f_bw + A_f_fw)*(32*A_f_bw + 32*A_f_u)) + 2.2204460492503182e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_u)**2 + 16*A_v1*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u)))/lo1,numpy.inf], default=numpy.nan)
+
+
 def p_H_exact(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
     """p_H, exact."""
     x0_0 = f_bw + f_fw
@@ -2390,6 +2468,104 @@ def p_I_bound(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin, A=None):
     return numpy.select([x12,True], [0,x71/x23], default=numpy.nan), 2*numpy.select([numpy.less_equal(abs(x11), 1.7763568394002536e-15*A_T1*(A_f_bw*x72*x80 + A_f_bw*x79 + x73*x75*x81) + 1.7763568394002536e-15*A_u1*(A_u1*x73 + x77 + x79) + 1.7763568394002536e-15*A_v1*(A_v1*x73 + x77)),x12,True], [numpy.inf,0,((2.6645352591003828e-15*A_T1*(32*A_f_bw*x75*x92 + A_f_bw*x91 + x81*x83*x84) + 2.6645352591003828e-15*A_u1*(x75*x88 + x87 + x91) + 2.6645352591003828e-15*A_v1*(A_v1*x75*x83 + x87))/abs(x23) + (4.218847493575613e-15*A_T**3*A_f_fw*x72*x75*x96 + 4.218847493575613e-15*A_T1*(A_T1*(2*x101*(x104*x108 + x108*x95 + 2*x121 + x125 + x128*x94) + 2*x113*(5*x104 + x131) + 2*x89*(x129 + x131) + 2*x92*(17*x104 + x109 + x112 + 6*x130 + x94)) + A_u1*(x126*(6*A_f_bw*x94 + A_f_fw*x129 + 5*x103 + x105*x128 + x105*x74 + 3*x117 + x121 + x124) + x80*x82*(x119 + x127) + x99*(x114 + x127)) + A_v1*(x126*(11*A_f_fw*x104 + x122 + x124 + x125) + x99*(A_f_u + x118)) + x111*(A_f_fw*x123 + 3*x94 + x95) + x93*x97) + 4.218847493575613e-15*A_Tmin*(A_T1*x106*x76 + A_Tmin*(A_f_fw*x101*x112 + x112*x113 + x112*x92 + x95*x99) + A_u1*x107 + A_v1*x107 + x109*x111) + 4.218847493575613e-15*A_u1*(A_u1*(x116*(5*x115 + x120 + x96) + x88 + x90) + A_v1*(x116*(A_f_fw*x114 + 7*x115 + x96) + 24*x89) + x102*x72*(A_f_u*x120 + 4*x103 + x117 + x118*x94 + x122) + x98) + 4.218847493575613e-15*A_v1*(A_v1*(x100*x101 + x99) + x102*(A_f_bw**3*A_f_u + 17*A_f_bw*x103 + A_f_fw**4 + 7*x104*x94 + 8*x105*x94) + x98) + 1.6875389974302452e-14*x86*x93)/abs(x71) + 6.66133814775094e-16)*abs((T1*(T1*x57 + u1*x51 - x26 + x34 - x46) + Tmin*(Tmin*x58 - x63) + u1*(u1*x66 - x69) - x70)/(v1*x16 - x22))], default=numpy.nan)
 
 
+def p_I_coarse(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_L = A['L']
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_Tmin = A['Tmin']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    x0 = f_bw + f_fw
+    x1 = 2*T
+    x2 = -f_u
+    x3 = f_bw + x2
+    x4 = f_fw*x3
+    x5 = x1*x4
+    x6 = 4*x0
+    x7 = 8*v1
+    x8 = x0*x7
+    x9 = 8*x0
+    x10 = T1*f_bw*(f_bw + f_u)
+    x11 = T1*(f_bw*u1*x9 + f_bw*x8 + x10*x6) + u1*(u1*x6 - x5 + x8) + v1*(4*v1*x0 - x5)
+    x12 = numpy.equal(x11, 0)
+    x13 = x0**2
+    x14 = x3**2
+    x15 = T*f_fw*x14*x9
+    x16 = -16*v1*x13*x3 + x15
+    x17 = u1*x13
+    x18 = v1*x13
+    x19 = 32*x18
+    x20 = x19*x3
+    x21 = 16*x17
+    x22 = T1*(32*f_bw*x17*x3 + f_bw*x20 + 16*x10*x13*x3) + u1*(-x15 + x20 + x21*x3)
+    x23 = -v1*x16 + x22
+    x24 = L*x14
+    x25 = 4*x13
+    x26 = x24*x25
+    x27 = f_bw*f_u
+    x28 = 2*f_u
+    x29 = f_fw**2
+    x30 = T**2
+    x31 = f_bw - f_fw
+    x32 = x30*x31
+    x33 = x3*x32
+    x34 = x0*x33*(f_fw*x28 + x27 - 3*x29)
+    x35 = 3*f_bw
+    x36 = x13*x7
+    x37 = f_u**2
+    x38 = 4*f_fw
+    x39 = x37*x38
+    x40 = f_bw**2
+    x41 = f_u*x40
+    x42 = f_u*x29
+    x43 = x41 - x42
+    x44 = f_fw**3
+    x45 = -16*f_fw*x27 + x44
+    x46 = v1*(x0*x1*(11*f_fw*x40 + x39 + x43 + x45) - x36*(x2 + x35))
+    x47 = f_fw + x28
+    x48 = f_bw*x29
+    x49 = 2*x37
+    x50 = 13*x40
+    x51 = -2*T*x0*(-f_bw*x49 + f_fw*x49 + f_fw*x50 + 3*x41 + 5*x42 + x45 - 6*x48) + 8*x17*(5*f_bw - x47) + x36*(7*f_bw - x47)
+    x52 = 4*x27
+    x53 = f_bw*f_fw
+    x54 = x29 - 2*x53
+    x55 = 8*x27
+    x56 = T1*x13*x3
+    x57 = -2*T*x0*x3*(x27*x38 + x38*x40 + x43 + 2*x44 - 2*x48) + 2*x17*(f_u*x38 + x29 + 17*x40 - 6*x53 - x55) + 2*x18*(x50 - x52 + x54) + 2*x56*(5*x40 + x52 + x54)
+    x58 = -8*T*f_bw*f_fw*f_u*x0*x3 + x17*x55 + x27*x36 + x55*x56
+    x59 = T*f_u*x31
+    x60 = 4*x59
+    x61 = f_fw*f_u
+    x62 = x25*x3
+    x63 = T1*x59*x62 + x17*x60 + x18*x60 - x33*x6*x61
+    x64 = 5*f_bw
+    x65 = x27 - x29
+    x66 = -4*T*x0*(f_fw*x64 - 5*x61 + x65) + x19 + x21
+    x67 = L*x62
+    x68 = T*x6
+    x69 = v1*(-24*x18 + x68*(7*f_bw*f_fw - 7*x61 + x65)) - x32*(x29*x35 - x39 + x41 - 4*x42 - x44 + x61*x64) + x67
+    x70 = T**3*x31*x4*x65 - f_fw*x24*x68 + v1*(v1*(16*T*x0*x4 - x36) - x30*(f_bw**3*f_u - 17*f_bw*x42 + f_fw**4 + 8*x29*x37 + 7*x29*x40) + x67)
+    x71 = T1*(-T1*x57 - u1*x51 + x26 - x34 + x46) + Tmin*(-Tmin*x58 + x63) + u1*(-u1*x66 + x69) + x70
+    value = numpy.select([x12,True], [0,x71/x23], default=numpy.nan)
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x23)
+    lo2, hi2 = _span(x71)
+    lo3, hi3 = _span(x11)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, numpy.select([numpy.greater(lo3, 1.7763568410546148e-15*A_T1*(A_T1*A_f_bw*(A_f_bw + A_f_u)*(4*A_f_bw + 4*A_f_fw) + 8*A_f_bw*A_u1*(A_f_bw + A_f_fw) + 8*A_f_bw*A_v1*(A_f_bw + A_f_fw)) + 1.7763568410546148e-15*A_u1*(2*A_T*A_f_fw*(A_f_bw + A_f_u) + A_u1*(4*A_f_bw + 4*A_f_fw) + 8*A_v1*(A_f_bw + A_f_fw)) + 1.7763568410546148e-15*A_v1*(2*A_T*A_f_fw*(A_f_bw + A_f_u) + A_v1*(4*A_f_bw + 4*A_f_fw))),True], [1.33226762955019e-15 + 2*(1.6875389974302452e-14*A_L*A_T*A_f_fw*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u)**2 + 4.218847493575613e-15*A_T**3*A_f_fw*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u)*(A_f_bw*A_f_u + A_f_fw**2) + 4.218847493575613e-15*A_T1*(4*A_L*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u)**2 + A_T**2*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u)*(A_f_bw*A_f_u + 3*A_f_fw**2 + 2*A_f_fw*A_f_u) + A_T1*(2*A_T*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u)*(4*A_f_bw**2*A_f_fw + A_f_bw**2*A_f_u + 2*A_f_bw*A_f_fw**2 + 4*A_f_bw*A_f_fw*A_f_u + 2*A_f_fw**3 + A_f_fw**2*A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u)*(5*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u + A_f_fw**2) + 2*A_u1*(A_f_bw + A_f_fw)**2*(17*A_f_bw**2 + 6*A_f_bw*A_f_fw + 8*A_f_bw*A_f_u + A_f_fw**2 + 4*A_f_fw*A_f_u) + 2*A_v1*(A_f_bw + A_f_fw)**2*(13*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u + A_f_fw**2)) + A_u1*(2*A_T*(A_f_bw + A_f_fw)*(13*A_f_bw**2*A_f_fw + 3*A_f_bw**2*A_f_u + 6*A_f_bw*A_f_fw**2 + 16*A_f_bw*A_f_fw*A_f_u + 2*A_f_bw*A_f_u**2 + A_f_fw**3 + 5*A_f_fw**2*A_f_u + 2*A_f_fw*A_f_u**2) + 8*A_u1*(A_f_bw + A_f_fw)**2*(5*A_f_bw + A_f_fw + 2*A_f_u) + 8*A_v1*(A_f_bw + A_f_fw)**2*(7*A_f_bw + A_f_fw + 2*A_f_u)) + A_v1*(2*A_T*(A_f_bw + A_f_fw)*(11*A_f_bw**2*A_f_fw + A_f_bw**2*A_f_u + 16*A_f_bw*A_f_fw*A_f_u + A_f_fw**3 + A_f_fw**2*A_f_u + 4*A_f_fw*A_f_u**2) + 8*A_v1*(A_f_bw + A_f_fw)**2*(3*A_f_bw + A_f_u))) + 4.218847493575613e-15*A_Tmin*(4*A_T**2*A_f_fw*A_f_u*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 4*A_T*A_T1*A_f_u*(A_f_bw + A_f_fw)**3*(A_f_bw + A_f_u) + 4*A_T*A_f_u*A_u1*(A_f_bw + A_f_fw)**3 + 4*A_T*A_f_u*A_v1*(A_f_bw + A_f_fw)**3 + A_Tmin*(8*A_T*A_f_bw*A_f_fw*A_f_u*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + 8*A_T1*A_f_bw*A_f_u*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 8*A_f_bw*A_f_u*A_u1*(A_f_bw + A_f_fw)**2 + 8*A_f_bw*A_f_u*A_v1*(A_f_bw + A_f_fw)**2)) + 4.218847493575613e-15*A_u1*(4*A_L*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + A_T**2*(A_f_bw + A_f_fw)*(A_f_bw**2*A_f_u + 3*A_f_bw*A_f_fw**2 + 5*A_f_bw*A_f_fw*A_f_u + A_f_fw**3 + 4*A_f_fw**2*A_f_u + 4*A_f_fw*A_f_u**2) + A_u1*(A_T*(4*A_f_bw + 4*A_f_fw)*(5*A_f_bw*A_f_fw + A_f_bw*A_f_u + A_f_fw**2 + 5*A_f_fw*A_f_u) + 16*A_u1*(A_f_bw + A_f_fw)**2 + 32*A_v1*(A_f_bw + A_f_fw)**2) + A_v1*(A_T*(4*A_f_bw + 4*A_f_fw)*(7*A_f_bw*A_f_fw + A_f_bw*A_f_u + A_f_fw**2 + 7*A_f_fw*A_f_u) + 24*A_v1*(A_f_bw + A_f_fw)**2)) + 4.218847493575613e-15*A_v1*(4*A_L*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + A_T**2*(A_f_bw**3*A_f_u + 7*A_f_bw**2*A_f_fw**2 + 17*A_f_bw*A_f_fw**2*A_f_u + A_f_fw**4 + 8*A_f_fw**2*A_f_u**2) + A_v1*(16*A_T*A_f_fw*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + 8*A_v1*(A_f_bw + A_f_fw)**2)))/lo2 + 2*(2.6645352591003828e-15*A_T1*(16*A_T1*A_f_bw*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u)**2 + 32*A_f_bw*A_u1*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 32*A_f_bw*A_v1*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u)) + 2.6645352591003828e-15*A_u1*(8*A_T*A_f_fw*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u)**2 + 16*A_u1*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u) + 32*A_v1*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u)) + 2.6645352591003828e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u)**2 + 16*A_v1*(A_f_bw + A_f_fw)**2*(A_f_bw + A_f_u)))/lo1,numpy.inf], default=numpy.nan)
+
+
 def p_I_exact(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
     """p_I, exact."""
     x0_0 = f_bw + f_fw
@@ -2550,6 +2726,61 @@ def lambda_L_bound(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin, A=None):
     x50 = x29**2
     x51 = A_T*x50
     return numpy.select([x13,True], [0,x28/x20], default=numpy.nan), 2*numpy.select([numpy.less_equal(abs(x12), x35*(A_v1*x30 + x34) + x38*(A_u1*x30 + x34 + x37) + x42*(A_T1*x30*x41 + A_f_bw*x37 + 8*x40)),x13,True], [numpy.inf,0,((x35*(x43 + x44) + x38*(16*x39 + x44 + x45) + x42*(A_f_bw*x45 + 32*x40 + 16*x41*x46))/abs(x20) + (1.0658141036401531e-14*A_L*x29*x32 + 2.6645352591003828e-15*A_T**2*x29*(x47 + x48) + 2.6645352591003828e-15*A_T1*(A_f_bw*x43 + 8*A_u1*x50 + 2*x46*(3*A_f_bw**2 + A_f_bw*x31 + x47 + 4*x48) + 2*x49*x51) + 2.6645352591003828e-15*A_Tmin*(8*A_Tmin*x29*x48 + 4*A_f_u*x51) + 2.6645352591003828e-15*A_u1*(A_T*x30*x49 + x43) + 2.1316282072803062e-14*A_v1**2*x29)/abs(x28) + 6.66133814775094e-16)*abs((u1*x22 - x27)/(v1*x16 - x19))], default=numpy.nan)
+
+
+def lambda_L_coarse(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin, A):
+    """The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such bound).
+
+    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. ``R`` is that bound's
+    largest ratio to ``|value|`` over all entries, from exact reductions (``_span``) put into
+    it monotonically; only ``R``'s own rounding (a few dozen operations on positive scalars)
+    is left to the caller."""
+    A_L = A['L']
+    A_T = A['T']
+    A_T1 = A['T1']
+    A_Tmin = A['Tmin']
+    A_f_bw = A['f_bw']
+    A_f_fw = A['f_fw']
+    A_f_u = A['f_u']
+    A_u1 = A['u1']
+    A_v1 = A['v1']
+    x0 = f_bw + f_fw
+    x1 = 2*f_fw
+    x2 = -f_u
+    x3 = f_bw + x2
+    x4 = T*x3
+    x5 = x1*x4
+    x6 = 4*x0
+    x7 = v1*x0
+    x8 = 8*x7
+    x9 = u1*x0
+    x10 = f_bw*x9
+    x11 = f_bw*(f_bw + f_u)
+    x12 = T1*(T1*x11*x6 + f_bw*x8 + 8*x10) + u1*(u1*x6 - x5 + x8) + v1*(4*v1*x0 - x5)
+    x13 = numpy.equal(x12, 0)
+    x14 = -16*v1*x0
+    x15 = 8*f_fw*x4
+    x16 = x14 + x15
+    x17 = 32*x7
+    x18 = T1*x0
+    x19 = T1*(f_bw*x17 + 32*x10 + 16*x11*x18) + u1*(-x15 + x17 + 16*x9)
+    x20 = -v1*x16 + x19
+    x21 = T*(f_fw + x2)
+    x22 = x14 + x21*x6
+    x23 = f_bw - f_fw
+    x24 = f_bw*f_u
+    x25 = -f_fw**2
+    x26 = 8*x0
+    x27 = L*x3*x6 - T**2*x23*(x24 + x25) + T1*(16*f_bw*x7 + 8*u1*x0**2 - 2*x0*x21*x23 + 2*x18*(3*f_bw**2 + f_bw*x1 + 4*x24 + x25)) + Tmin*(T*f_u*x23*x6 - Tmin*x24*x26) + v1**2*x26
+    x28 = -u1*x22 + x27
+    value = numpy.select([x13,True], [0,x28/x20], default=numpy.nan)
+    lo0, hi0 = _span(value)
+    lo1, hi1 = _span(x20)
+    lo2, hi2 = _span(x28)
+    lo3, hi3 = _span(x12)
+    if not hi0 < numpy.inf:  # a value is NaN or infinite
+        return value, numpy.inf
+    return value, numpy.select([numpy.greater(lo3, 1.7763568410546148e-15*A_T1*(A_T1*A_f_bw*(A_f_bw + A_f_u)*(4*A_f_bw + 4*A_f_fw) + 8*A_f_bw*A_u1*(A_f_bw + A_f_fw) + 8*A_f_bw*A_v1*(A_f_bw + A_f_fw)) + 1.7763568410546148e-15*A_u1*(2*A_T*A_f_fw*(A_f_bw + A_f_u) + A_u1*(4*A_f_bw + 4*A_f_fw) + 8*A_v1*(A_f_bw + A_f_fw)) + 1.7763568410546148e-15*A_v1*(2*A_T*A_f_fw*(A_f_bw + A_f_u) + A_v1*(4*A_f_bw + 4*A_f_fw))),True], [1.33226762955019e-15 + 2*(1.0658141036401531e-14*A_L*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + 2.6645352591003828e-15*A_T**2*(A_f_bw + A_f_fw)*(A_f_bw*A_f_u + A_f_fw**2) + 2.6645352591003828e-15*A_T1*(2*A_T*(A_f_bw + A_f_fw)**2*(A_f_fw + A_f_u) + 2*A_T1*(A_f_bw + A_f_fw)*(3*A_f_bw**2 + 2*A_f_bw*A_f_fw + 4*A_f_bw*A_f_u + A_f_fw**2) + 16*A_f_bw*A_v1*(A_f_bw + A_f_fw) + 8*A_u1*(A_f_bw + A_f_fw)**2) + 2.6645352591003828e-15*A_Tmin*(4*A_T*A_f_u*(A_f_bw + A_f_fw)**2 + 8*A_Tmin*A_f_bw*A_f_u*(A_f_bw + A_f_fw)) + 2.6645352591003828e-15*A_u1*(A_T*(4*A_f_bw + 4*A_f_fw)*(A_f_fw + A_f_u) + 16*A_v1*(A_f_bw + A_f_fw)) + 2.1316282072803062e-14*A_v1**2*(A_f_bw + A_f_fw))/lo2 + 2*(1.7763568394002536e-15*A_T1*(16*A_T1*A_f_bw*(A_f_bw + A_f_fw)*(A_f_bw + A_f_u) + 32*A_f_bw*A_u1*(A_f_bw + A_f_fw) + 32*A_f_bw*A_v1*(A_f_bw + A_f_fw)) + 1.7763568394002536e-15*A_u1*(8*A_T*A_f_fw*(A_f_bw + A_f_u) + 16*A_u1*(A_f_bw + A_f_fw) + 32*A_v1*(A_f_bw + A_f_fw)) + 1.7763568394002536e-15*A_v1*(8*A_T*A_f_fw*(A_f_bw + A_f_u) + 16*A_v1*(A_f_bw + A_f_fw)))/lo1,numpy.inf], default=numpy.nan)
 
 
 def lambda_L_exact(T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin):
