@@ -402,7 +402,9 @@ def _coarse_function(
     case) ``R`` is bounded directly; otherwise the bound over the entries is divided by
     the least ``|value|``. ``R = inf`` where some value is not finite. The value and the
     few subexpressions inside ``Abs`` are the only arrays it forms (plus exact min/max
-    reductions): the error bound's own array operations are gone.
+    reductions): the error bound's own array operations are gone. A guard (``_guard``)
+    adds the condition that every entry takes the main branch: ``min |q| > max B``, with
+    ``R = inf`` where it fails.
     """
     defs = dict(reps)
     V = sp.Symbol("value")
@@ -488,8 +490,8 @@ def python_source() -> str:
     Up to four functions per formula: ``NAME`` (the value), ``NAME_bound`` (the value
     and a rigorous bound on its absolute rounding error, :func:`error_model`),
     ``NAME_coarse`` (the same value and one scalar ratio ``R`` bounding every entry's
-    error relative to its value, ``_coarse_function``; not for the guarded formulas
-    and the few bounds ``_scalarise`` cannot put in monotone form) and ``NAME_exact``
+    error relative to its value, ``_coarse_function``; not for the few bounds
+    ``_scalarise`` cannot put in monotone form) and ``NAME_exact``
     (exact rational arithmetic on ``Fraction`` inputs, the fallback of
     :mod:`wormsym.numeric` where the bound does not guarantee the value).
 
