@@ -54,7 +54,7 @@ bound with the inputs' largest magnitudes, and with the exact ``min``/``max`` ov
 array of each quantity it divides by or multiplies with, put in where the bound is
 monotone); ``fl(R) <= TOL (1 - 2**-30)``, which covers ``R``'s own rounding, guarantees
 every entry at the price of a few reductions (on the bench grid of 10^6 points ``P_u``
-costs about 1.1-1.7x the hand-written formula instead of about 4x). Otherwise the bound
+costs about 1.2-1.3x the hand-written formula instead of about 4x). Otherwise the bound
 with the inputs' largest magnitudes at each entry, then each entry's own running bound,
 then the exact recomputation.
 
