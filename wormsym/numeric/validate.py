@@ -6,6 +6,13 @@ Every public evaluator of :mod:`wormsym.numeric` (the generated wrappers of
 the conditions of STEP 4 are decided exactly (``violations``), and each formula's
 value is held to ``TOL`` by its generated error bound, with the exact
 rational fallback where the bound does not guarantee (see :mod:`wormsym.numeric`).
+
+On large arrays the decision is tiered (``_value``): the generated ``NAME_coarse``
+gives one scalar ``R`` with every entry's error at most ``R |value|``, and ``fl(R) <=
+_R_MAX`` guarantees all entries at once; otherwise the coarse bound (the inputs' largest
+magnitudes) per entry, then each entry's own bound, then exact arithmetic. The bounds of
+STEP 4 get a filter of the same kind (``_surely_inside``) before the exact decision
+(``_outside``).
 """
 
 from __future__ import annotations
@@ -36,6 +43,11 @@ _U = 2.0**-53
 _TINY = 2.0**-1000  # a margin for comparisons that costs nothing above underflow
 #: below this many entries the coarse first tier is skipped (it saves nothing there)
 _COARSE_MIN = 4096
+#: the generated ``NAME_coarse`` ratio ``R`` guarantees every entry when ``fl(R)`` is at
+#: most this: ``R`` is a sum of products and quotients of positive scalars, fewer than
+#: ``2**20`` operations, each rounding by at most ``u``, so ``fl(R) >= R (1 - 2**-33)``
+#: and ``fl(R) <= TOL (1 - 2**-30)`` gives ``R < TOL``
+_R_MAX = TOL * (1 - 2.0**-30)
 
 
 class _Inputs:
@@ -44,11 +56,18 @@ class _Inputs:
     def __init__(self, kwargs: dict, nan_ok: bool) -> None:
         self.a: dict[str, np.ndarray] = {}
         self.exact: dict[str, np.ndarray | None] = {}
+        self._abs: dict[str, tuple[float, float]] = {}
         bad = []
         for k, val in kwargs.items():
             if k not in PARAMS:
                 raise TypeError(f"unknown parameter {k!r}; parameters are {', '.join(PARAMS)}")
             f, ex = _convert(k, val)
+            if f.size >= _COARSE_MIN:  # min and max decide finiteness (NaN and inf show)
+                lo, hi = float(np.min(f)), float(np.max(f))
+                if math.isfinite(lo) and math.isfinite(hi):
+                    self.a[k], self.exact[k] = f, ex
+                    self._abs[k] = _abs_span(lo, hi)  # for magnitude(): no second pass
+                    continue
             nonfinite = ~np.isfinite(f)
             if np.any(nonfinite):
                 if not nan_ok:
@@ -88,7 +107,7 @@ class _Inputs:
         sub.exact = {k: None if v is None else pick(v) for k, v in self.exact.items()}
         sub.shape = (len(flat),)
         sub.bad = pick(self.bad)
-        sub._exp, sub._range = {}, {}
+        sub._exp, sub._range, sub._abs = {}, {}, {}
         sub.origin = (flat, self.shape)
         return sub
 
@@ -99,12 +118,22 @@ class _Inputs:
         flat, shape = self.origin
         return tuple(int(i) for i in np.unravel_index(int(flat[idx[0]]), shape))
 
+    def abs_range(self, k: str) -> tuple[float, float]:
+        """``(min |x|, max |x|)`` of parameter ``k`` (:func:`_abs_range`, computed once)."""
+        if k not in self._abs:
+            self._abs[k] = _abs_range(self.a[k])
+        return self._abs[k]
+
     def magnitude(self, k: str) -> tuple[float, int]:
         """``(max |x|, the largest |binary exponent| of a nonzero entry)`` of parameter ``k``."""
         if k not in self._range:
-            a = np.abs(self.a[k])
-            top = float(np.max(a)) if a.size else 0.0
-            low = float(np.min(a, where=a > 0, initial=np.inf)) if a.size else np.inf
+            a = self.a[k]
+            least, top = self.abs_range(k)
+            if least > 0 or top == 0:  # no zero entry: the least |x| is the least nonzero
+                low = least if least > 0 else np.inf
+            else:
+                aa = np.abs(a)
+                low = float(np.min(aa, where=aa > 0, initial=np.inf))
             e = max(
                 abs(int(np.frexp(top)[1])) if top > 0 else 0,
                 abs(int(np.frexp(low)[1])) if math.isfinite(low) else 0,
@@ -143,6 +172,27 @@ class _Inputs:
         src = self.exact[k]
         arr = self.a[k] if src is None else src
         return Fraction(np.broadcast_to(arr, self.shape)[idx])
+
+
+def _abs_range(a: np.ndarray) -> tuple[float, float]:
+    """``(min |a|, max |a|)`` over the entries (``(0, 0)`` if none), exact, from two reductions.
+
+    No ``abs`` array: ``min a`` and ``max a`` give both where ``a`` has one sign, and
+    ``max(-min a, max a)`` and ``0`` where it spans zero (the inputs here are finite).
+    """
+    a = np.asarray(a)
+    if a.size == 0:
+        return 0.0, 0.0
+    return _abs_span(float(np.min(a)), float(np.max(a)))
+
+
+def _abs_span(lo: float, hi: float) -> tuple[float, float]:
+    """``(min |x|, max |x|)`` of entries whose least is ``lo`` and largest ``hi``."""
+    if lo > 0:
+        return lo, hi
+    if hi < 0:
+        return -hi, -lo
+    return 0.0, max(-lo, hi)
 
 
 def _kind_error(k: str, what: str) -> ParameterError:
@@ -280,30 +330,50 @@ def _entries(mask: np.ndarray, shape: tuple) -> list[tuple]:
 def _value(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
     """The error-bounded value of a formula, exact where the float bound does not guarantee.
 
-    Two tiers: the coarse bound (:func:`_fast` with the inputs' largest magnitudes)
-    guarantees most entries at the cost of a few array operations; the others get the
-    entry's own running error bound, and exact arithmetic where that does not guarantee.
+    On large arrays, first the generated ``NAME_coarse``: one scalar ``R`` with every
+    entry's bound (with the inputs' largest magnitudes) at most ``R |value|``, from exact
+    reductions; ``fl(R) <= _R_MAX`` guarantees every entry with no error array at all.
+    Where it does not (cancellation somewhere, a value crossing zero), two tiers: the
+    coarse bound (:func:`_fast` with the inputs' largest magnitudes) per entry guarantees
+    most entries at the cost of a few array operations; the others get the entry's own
+    running error bound, and exact arithmetic where that does not guarantee.
     """
     coarse = inp.coarse(name)
     if coarse is None:
         return _value_entries(name, inp, raise_)
+    some_bad = bool(np.any(inp.bad))
+    whole = getattr(_gen, name + "_coarse", None)
+    if whole is not None:  # tier 0: one scalar R with e_i <= R |v_i| for every entry
+        with np.errstate(all="ignore"):
+            v, R = whole(*(inp.a[k] for k in ARGS[name]), A=coarse)
+        if R <= _R_MAX:  # False for NaN; R = inf where a value is not finite
+            out = _own(np.asarray(v, dtype=float), inp)
+            if some_bad:
+                out[np.broadcast_to(inp.bad, inp.shape)] = np.nan
+            return out
     v, e = _fast(name, inp, coarse)
     with np.errstate(all="ignore"):
         redo = ~(np.isfinite(v) & (e <= TOL * np.abs(v)))  # also where e is NaN or inf
-    some_bad = bool(np.any(inp.bad))
     if some_bad:
         redo &= ~inp.bad
-    # v is the kernel's own full-shape array where the inputs span the shape: no copy (but
-    # never an input's array, which a formula equal to one parameter would return)
-    own = v.shape == inp.shape and v.flags.writeable and v.dtype == float
-    own = own and not any(np.may_share_memory(v, a) for a in inp.a.values())  # not an input
-    out = v if own else np.array(np.broadcast_to(v, inp.shape), dtype=float)
+    out = _own(v, inp)
     if some_bad:
         out[np.broadcast_to(inp.bad, inp.shape)] = np.nan
     if np.any(redo):
         flat = np.flatnonzero(np.broadcast_to(redo, inp.shape))
         out.ravel()[flat] = _value_entries(name, inp.subset(flat), raise_)
     return out
+
+
+def _own(v: np.ndarray, inp: _Inputs) -> np.ndarray:
+    """``v`` in the full shape as an array the caller may write: ``v`` itself if it is one.
+
+    ``v`` is the kernel's own full-shape array where the inputs span the shape: no copy
+    (but never an input's array, which a formula equal to one parameter would return).
+    """
+    own = v.shape == inp.shape and v.flags.writeable and v.dtype == float
+    own = own and not any(np.may_share_memory(v, a) for a in inp.a.values())  # not an input
+    return v if own else np.array(np.broadcast_to(v, inp.shape), dtype=float)
 
 
 def _value_entries(name: str, inp: _Inputs, raise_: bool) -> np.ndarray:
@@ -467,14 +537,18 @@ def _check(inp: _Inputs, raise_: bool) -> np.ndarray:
         if not (has_hi or has_lo):
             continue
         x = inp.a[var]
-        s_hi = _sign_vs(inp, x, var, hi_name, band=not open_) if has_hi else np.int8(-1)
-        if not has_lo:
-            s_lo = np.int8(1)
-        elif lo_name is None:
-            s_lo = _sign_inputs(inp, var, 0)
-        else:
-            s_lo = _sign_vs(inp, x, var, lo_name, band=not open_)
-        mask = (s_lo <= 0) | (s_hi >= 0) if open_ else (s_lo < 0) | (s_hi > 0)
+        closed = has_hi and has_lo and lo_name is not None and not open_
+        inside = _surely_inside(inp, x, var, lo_name, hi_name) if closed else None
+        if inside is None:
+            mask = _outside(inp, var, lo_name, hi_name, open_, has_lo, has_hi)
+        elif inside.all():  # the common case: every entry well within its interval
+            continue
+        else:  # the rest (on a bound, beyond it or too close to tell) as before
+            flat = np.flatnonzero(~inside)
+            mask = np.zeros(inp.shape, dtype=bool)
+            mask.ravel()[flat] = _outside(
+                inp.subset(flat), var, lo_name, hi_name, open_, has_lo, has_hi
+            )
 
         def msg(m, var=var, lo_name=lo_name, hi_name=hi_name, open_=open_, hh=has_hi, hl=has_lo):
             first = tuple(np.argwhere(m)[0]) if m.ndim else ()
@@ -503,6 +577,62 @@ def _check(inp: _Inputs, raise_: bool) -> np.ndarray:
     return bad
 
 
+def _outside(
+    inp: _Inputs, var: str, lo_name: str | None, hi_name: str, open_: bool, has_lo, has_hi
+) -> np.ndarray:
+    """Where ``var`` is outside its interval of STEP 4, decided exactly (:func:`_sign_vs`)."""
+    x = inp.a[var]
+    s_hi = _sign_vs(inp, x, var, hi_name, band=not open_) if has_hi else np.int8(-1)
+    if not has_lo:
+        s_lo = np.int8(1)
+    elif lo_name is None:
+        s_lo = _sign_inputs(inp, var, 0)
+    else:
+        s_lo = _sign_vs(inp, x, var, lo_name, band=not open_)
+    return (s_lo <= 0) | (s_hi >= 0) if open_ else (s_lo < 0) | (s_hi > 0)
+
+
+def _surely_inside(
+    inp: _Inputs, x: np.ndarray, var: str, lo_name: str, hi_name: str
+) -> np.ndarray | None:
+    """Entries of ``x`` certainly within ``[lo - band, hi + band]`` (closed bounds), or ``None``.
+
+    A filter in front of :func:`_outside` for large grids (``x`` spanning the broadcast
+    shape, which is what makes the check cost): a ``True`` entry satisfies both bounds
+    (with :data:`FEAS_REL`'s band); a ``False`` one is decided by :func:`_outside`. Each
+    bound ``b`` comes from its generated ``NAME_coarse`` with the ratio ``R``: every
+    entry's ``|fl(b) - b| <= R |fl(b)| <= R max |fl(b)| = E``. With ``beta = FEAS_REL min
+    |x|`` (the least band of any entry), ``x - fl(b) >= E - beta`` gives ``x - b >=
+    -beta``: not below the lower bound's band (and the mirror image for the upper bound).
+    The test is one comparison per entry against ``fl(fl(b) + c)`` with ``c`` enlarged by
+    ``8 u (max |fl(b)| + |c|)``, which covers the rounding of that sum and of ``c``'s
+    own few scalar operations.
+    """
+    if np.shape(x) != inp.shape or np.size(x) < _COARSE_MIN:
+        return None  # a small x: the check costs little as it is
+    beta = FEAS_REL * inp.abs_range(var)[0]
+    tests = []
+    for name, side in ((lo_name, 1.0), (hi_name, -1.0)):
+        whole = getattr(_gen, name + "_coarse", None)
+        coarse = inp.coarse(name)
+        if whole is None or coarse is None:
+            return None
+        with np.errstate(all="ignore"):
+            v, R = whole(*(inp.a[k] for k in ARGS[name]), A=coarse)
+            top_v = _abs_range(v)[1]
+            E = float(R) * top_v * (1 + 2.0**-30)  # R's own rounding (see _R_MAX)
+            c = E - beta
+            c += 8 * _U * (top_v + abs(c)) + _TINY
+        if not math.isfinite(c):
+            return None
+        tests.append((v, side * c))
+    (v_lo, c_lo), (v_hi, c_hi) = tests
+    with np.errstate(all="ignore"):
+        ok = np.greater_equal(x, v_lo + c_lo)  # x - b_lo >= -beta
+        ok &= np.less_equal(x, v_hi + c_hi)  # b_hi - x >= -beta (c_hi = -c)
+    return ok
+
+
 def violations(**kwargs) -> np.ndarray | bool:
     """``True`` where the given parameters violate a condition (see the module doc)."""
     inp = _Inputs(kwargs, nan_ok=True)
@@ -511,7 +641,8 @@ def violations(**kwargs) -> np.ndarray | bool:
 
 
 def _finish(val: np.ndarray, bad: np.ndarray) -> np.ndarray:
-    out = np.where(bad, np.nan, val)
+    """NaN where ``bad``; ``val`` (a fresh array, :func:`_value`) itself where nothing is."""
+    out = np.where(bad, np.nan, val) if np.any(bad) else val
     return out[()] if out.ndim == 0 else out
 
 
