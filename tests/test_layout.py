@@ -66,7 +66,7 @@ LAYER_ORDER: tuple[tuple[str, ...], ...] = (
     ("entry",),
 )
 #: imports against the direction still present: (importer, imported) -> why it stays.
-#: Empty: no real inversion is left (``wormsym.optimize.command``, CLI code that belongs
+#: Empty: no real inversion is left (``wormsym.app.optimize_verb``, CLI code that belongs
 #: in the app, imports only the model and is no inversion).
 ALLOWED_INVERSIONS: dict[tuple[str, str], str] = {}
 #: import cycles still present in this layout
@@ -86,8 +86,9 @@ SYMPY_FREE = (
     "wormsym.model.crawler",
     "wormsym.model.waves",
 )
-#: the one symbolic module inside a SymPy-free layer (the optimiser's closed forms)
-SYMPY_ALLOWED = ("wormsym.optimize.symbolic",)
+#: the symbolic modules inside a SymPy-free layer (the optimiser's closed forms and
+#: Pontryagin's conditions)
+SYMPY_ALLOWED = ("wormsym.optimize.symbolic", "wormsym.optimize.pontryagin")
 #: the symbolic layers: no plotting
 NO_MATPLOTLIB = ("model", "derive", "paper", "export")
 
@@ -382,6 +383,7 @@ CROSS_CUTTING = {
     "test_book.py": "the built book: every chapter, page and figure",
     "test_api_properties.py": "properties of the public API across modules",
     "app/test_cli_properties.py": "properties of every CLI command (wormsym.app.cli)",
+    "app/test_cli_golden.py": "every verb's output at fixed inputs against its record",
     "test_readme.py": "README.md and book/guide/ name what exists; the examples are real",
 }
 

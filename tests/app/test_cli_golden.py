@@ -16,6 +16,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 from pathlib import Path
 
 import pytest
@@ -48,7 +49,7 @@ CASES: dict[str, tuple[list[str], bool]] = {
     "simulate": (["simulate", *SIM], False),
     "simulate_json": (["simulate", *SIM, "--json"], True),
     "simulate_constant_json": (["simulate", *SIM, "--design", "constant", "--json"], True),
-    "simulate_ivp_json": (["simulate", *SIM, "--method", "ivp", "--json"], True),
+    "simulate_ivp_json": (["simulate", *SIM, "--route", "ivp", "--json"], True),
     "simulate_model_inchworm_json": (["simulate", "--model", "inchworm", "--json"], True),
     "simulate_model_paper_exact_json": (
         ["simulate", "--model", "paper", "--exact", "--json"],
@@ -56,11 +57,17 @@ CASES: dict[str, tuple[list[str], bool]] = {
     ),
     "simulate_model_wave5_json": (["simulate", "--model", "wave-5", "--json"], True),
     "simulate_model_three_ivp_json": (
-        ["simulate", "--model", "three-piece", "--method", "ivp", "--periods", "2", "--json"],
+        ["simulate", "--model", "three-piece", "--route", "ivp", "--periods", "2", "--json"],
         True,
     ),
     "models": (["models"], False),
     "models_schema": (["models", "--schema"], True),
+    "models_json": (["models", "--json"], True),
+    "models_show_inchworm": (["models", "--show", "inchworm"], False),
+    "export_model_inchworm_json": (
+        ["export-model", "--model", "inchworm", "--mjcf", "inchworm.xml", "--json"],
+        True,
+    ),
     "optimize_energy_json": (
         ["optimize", "--problem", "energy", *PAPER, "--L", "45", "--fast", "--quiet", "--json"],
         True,
@@ -82,7 +89,13 @@ CASES: dict[str, tuple[list[str], bool]] = {
 }
 
 
+#: a round-off figure quoted inside a text (``4.9e-17``): its digits are the machine's
+_ROUND_OFF = re.compile(r"\b\d(?:\.\d+)?e-(?:1[3-9]|[2-9]\d)\b")
+
+
 def _round(x: object) -> object:
+    if isinstance(x, str):
+        return _ROUND_OFF.sub("<round-off>", x)
     if isinstance(x, float):
         return float(f"{x:.12g}")
     if isinstance(x, list):
@@ -109,8 +122,9 @@ def _check(name: str, got: str) -> None:
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_verb_output_matches_the_record(name, capsys):
+def test_verb_output_matches_the_record(name, capsys, tmp_path, monkeypatch):
     argv, is_json = CASES[name]
+    monkeypatch.chdir(tmp_path)  # a verb that writes a file writes it here (relative paths)
     assert main(argv) == 0
     _check(name, _normal(capsys.readouterr().out, is_json))
 
@@ -134,3 +148,26 @@ def test_derive_output_matches_the_record(capsys):
     """``derive``: every derived result and the register, as text."""
     assert main(["derive"]) == 0
     _check("derive", capsys.readouterr().out)
+
+
+@pytest.mark.slow
+def test_export_json_output_matches_the_record(tmp_path, monkeypatch, capsys):
+    """``export --lang json --json``: the files written, as data (relative paths)."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["export", "--lang", "json", "--out", "out", "--json", "--quiet"]) == 0
+    _check("export_json", _normal(capsys.readouterr().out, True))
+
+
+@pytest.mark.slow
+def test_derive_json_output_matches_the_record(capsys):
+    """``derive --json``: every derived result (SymPy and LaTeX text) and the register."""
+    assert main(["derive", "--json", "--quiet"]) == 0
+    _check("derive_json", _normal(capsys.readouterr().out, True))
+
+
+@pytest.mark.slow
+def test_reproduce_json_output_matches_the_record(tmp_path, monkeypatch, capsys):
+    """``reproduce --json``: the files written and the results table (relative paths)."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["reproduce", "--out", "out", "--json"]) == 0
+    _check("reproduce_json", _normal(capsys.readouterr().out, True))

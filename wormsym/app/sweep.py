@@ -5,7 +5,7 @@ takes a range ``START:STOP:STEP`` (the stop included, within a relative toleranc
 list ``A,B,C``; the sweep runs the grid of them (the first option outermost), or the rows
 of ``--points FILE.csv``. Every point runs the verb's ``--json`` computation in-process
 (a :class:`Verb`: the CLI's parser and its own function, ``wormsym.app.cli.evaluate_json``,
-``simulate_json`` or ``wormsym.optimize.command.optimize_json``, so the command line and
+``simulate_json`` or ``wormsym.app.optimize_verb.optimize_json``, so the command line and
 the sweep share one code path; this module does not import the CLI) and becomes one row:
 its inputs, every ``--json`` key (lists and objects as JSON text; a key that is also an
 input or ``status``/``error`` is prefixed with the verb, ``optimize_status``), ``status``
@@ -13,7 +13,7 @@ input or ``status``/``error`` is prefixed with the verb, ``optimize_status``), `
 sweep.
 
 The table (``.csv``, or ``.parquet`` with pyarrow) is rewritten atomically (a temporary
-file beside it, then :func:`os.replace`) after each batch, in the order of the grid; rows
+file beside it, then ``os.replace``) after each batch, in the order of the grid; rows
 are keyed by their inputs, so a rerun skips the points already there (an interrupted sweep
 resumes to the same table), and the serial run, local processes and Dask write the same
 rows. A process that dies takes no row with it: with local processes, the points lost with
@@ -38,8 +38,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 from functools import cache
 
+from wormsym.app.optimize_verb import CONSTANTS
 from wormsym.model.params import GAIT_NAMES, ParameterError, parse_number
-from wormsym.optimize.command import CONSTANTS
 
 PROG = "wormsym sweep"
 #: the options of each verb that take a range or a list
@@ -54,7 +54,6 @@ REFUSED: dict[str, tuple[str, ...]] = {
     "simulate": (
         "--model",
         "--periods",
-        "--float",
         "--animate",
         "--trajectory",
         "--dt",
@@ -72,6 +71,8 @@ REFUSED: dict[str, tuple[str, ...]] = {
         "--positions",
     ),
 }
+#: option values of the verb that a sweep does not take: (verb, option) -> values
+REFUSED_VALUES: dict[tuple[str, str], tuple[str, ...]] = {("simulate", "--route"): ("float",)}
 #: at most this many points in one task of a pool (fast verbs; an ``optimize`` point takes
 #: seconds, so one a task: Ctrl-C and a dead worker then cost one point)
 CHUNK = {"evaluate": 16, "simulate": 16, "optimize": 1}
@@ -83,7 +84,7 @@ STATUS, ERROR = "status", "error"
 RANGE_RTOL = Fraction(1, 10**9)
 #: seconds at most between two writes of the table while points complete
 MAX_UNSAVED = 30.0
-#: at most this many points in a grid (a typo such as 0:1e6:1e-3 is refused before any work)
+#: at most this many points in a grid (a typo such as ``0:1e6:1e-3`` is refused before any work)
 MAX_POINTS = 10_000_000
 
 
@@ -153,7 +154,7 @@ class Point:
 
     @property
     def key(self) -> tuple[str, ...]:
-        """The inputs, canonical: numbers as the nearest double (:func:`input_key`)."""
+        """The inputs in canonical form (numbers as the nearest double, :func:`input_key`)."""
         return tuple(input_key(k, v) for k, v in self.inputs)
 
 
@@ -231,8 +232,21 @@ def _tokens(verb: Verb, args: Sequence[str]) -> list[tuple[argparse.Action, str,
             val = next(it, None)
             if val is None:
                 raise ParameterError(f"{opt} needs a value")
+        if val in REFUSED_VALUES.get((verb.name, opt), ()):
+            raise ParameterError(
+                f"{opt} {val} is not swept (sweep {verb.name} runs the two-block path)"
+            )
         out.append((act, opt, val))
     return out
+
+
+def _flag_text(act: argparse.Action) -> str:
+    """The input column's value of a flag: ``true``, or the value it stands for.
+
+    ``--exact`` is ``--route exact``: the column ``route`` holds ``exact`` either way.
+    """
+    const = getattr(act, "const", None)
+    return const if isinstance(const, str) else "true"
 
 
 def _read_points_file(path: str, verb: str) -> tuple[list[str], list[list[str]]]:
@@ -280,7 +294,7 @@ def plan(verb: Verb, args: Sequence[str], points_file: str | None = None) -> Pla
         if act.dest in numeric:
             given[act.dest] = (opt, [number_text(v) for v in parse_values(opt, val or "")])
         else:
-            flags[act.dest] = (opt, val)
+            flags[act.dest] = (opt, val, _flag_text(act) if val is None else val)
     file_cols: list[str] = []
     file_rows: list[list[str]] = []
     if points_file is not None:
@@ -293,10 +307,10 @@ def plan(verb: Verb, args: Sequence[str], points_file: str | None = None) -> Pla
         for opt, vals in given.values():
             if len(vals) > 1:
                 raise ParameterError(f"{opt}: a range or list with --points (give one value)")
-    order = [a.dest for a in verb_parser(verb)._actions if a.option_strings]
+    order = list(dict.fromkeys(a.dest for a in verb_parser(verb)._actions if a.option_strings))
     opt_of = {a.dest: a.option_strings[-1] for a in verb_parser(verb)._actions if a.option_strings}
     cols = tuple(d for d in order if d in given or d in flags or d in file_cols)
-    fixed_flags = [(d, o, v) for d, (o, v) in flags.items()]
+    fixed_flags = [(d, o, v, text) for d, (o, v, text) in flags.items()]
 
     def point(numbers: dict[str, str]) -> Point:
         inputs, argv = [], []
@@ -305,8 +319,8 @@ def plan(verb: Verb, args: Sequence[str], points_file: str | None = None) -> Pla
                 inputs.append((d, numbers[d]))
                 argv.append(f"{opt_of[d]}={numbers[d]}")
             else:
-                _, o, v = next(f for f in fixed_flags if f[0] == d)
-                inputs.append((d, "true" if v is None else v))
+                _, o, v, text = next(f for f in fixed_flags if f[0] == d)
+                inputs.append((d, text))
                 argv.append(o if v is None else f"{o}={v}")
         return Point(tuple(inputs), (*argv, "--json"))
 

@@ -258,13 +258,259 @@ _BOUND_DOC = (
 )
 
 
+#: a guard's scalar bound ``B`` is enlarged by this before ``min |q| > B`` is tested: it
+#: covers ``B``'s own rounding (a positive expression of fewer than ``2**20`` operations)
+_SLACK = 1 + sp.Rational(1, 2**30)
+
+
+def _guard(pw: sp.Piecewise, full: Callable[[sp.Expr], sp.Expr]) -> tuple | None:
+    """``(q, B, E)`` of a guard's error bound, or ``None`` for any other ``Piecewise``.
+
+    The bound (:func:`error_model`) is ``Piecewise((oo, |q| <= B), (.., Eq(q, 0)), (E,
+    True))``. Where ``|fl(q)| > B`` (``B`` bounds ``|fl(q) - q|``) neither ``q`` nor ``fl(q)`` is 0:
+    the float test takes the main branch, which is the exact one, and the bound is ``E``.
+    So ``min |fl(q)| > max B`` over the entries puts every entry there. ``full`` puts the
+    common subexpressions back, to check that each middle condition tests this ``q``.
+    """
+    args = pw.args
+    if len(args) < 2 or args[-1].cond is not sp.true or args[0].expr is not sp.oo:
+        return None
+    first = args[0].cond
+    if not (isinstance(first, sp.LessThan) and isinstance(first.lhs, sp.Abs)):
+        return None
+    q, B = first.lhs.args[0], first.rhs
+    fq = sp.expand(full(q))
+    for _, cond in args[1:-1]:
+        c = full(cond)
+        if not isinstance(c, sp.Equality) or sp.expand(c.lhs - c.rhs - fq) != 0:
+            if not isinstance(c, sp.Equality) or sp.expand(c.lhs - c.rhs + fq) != 0:
+                return None
+    return q, B, args[-1].expr
+
+
+def _ratio_to_value(q: sp.Expr, value: sp.Expr) -> sp.Rational | None:
+    """The rational ``c`` with ``value = c q`` identically, or ``None``.
+
+    SymPy writes ``Abs(c q)`` as ``|c| Abs(q)``, so the ``|value|`` of a quotient's
+    relative bound often reaches the code as ``Abs(q)``; ``NAME_coarse`` writes it as
+    ``|value| / |c|`` to keep the bound's factor ``|value|`` (its ratio ``R`` then needs no
+    least ``|value|``). ``c`` is found at two rational points and proved by expanding
+    ``value - c q`` to 0, so ``|q| = |value| / |c|`` exactly; the computed ``|value|``
+    stands for it as the computed ``|e|`` stands for ``|e|`` everywhere in the model
+    (second order, in ``_SAFETY``).
+    """
+    if value.has(sp.Min, sp.Max, sp.Piecewise) or q.has(sp.Min, sp.Max, sp.Piecewise):
+        return None
+    if not q.free_symbols <= value.free_symbols:
+        return None
+    free = sorted(value.free_symbols, key=str)
+    points = [
+        {x: sp.Integer(7 + 3 * i + k) / (2 * i + 5 + 3 * k) for i, x in enumerate(free)}
+        for k in (0, 1)
+    ]
+    v = [value.xreplace(p) for p in points]
+    r = [q.xreplace(p) for p in points]
+    if not all(x.is_Rational and x != 0 for x in (*v, *r)):
+        return None
+    c = v[0] / r[0]
+    if c != v[1] / r[1] or sp.expand(sp.fraction(sp.together(value - c * q))[0]) != 0:
+        return None
+    return c
+
+
+class _NoScalarError(Exception):
+    """The bound has a form :func:`_scalarise` does not bound monotonically."""
+
+
+def _scalarise(e: sp.Expr, up: bool, span: Callable[[sp.Expr], tuple]) -> sp.Expr:
+    """A bound of ``e`` over all entries: the largest (``up``) or the least value.
+
+    ``e`` is an error bound as :func:`error_model` writes it, with the coarse tier's
+    scalars ``A_x`` (upper bounds of ``|x|``) and ``Abs(q)`` of computed arrays ``q``.
+    Every such bound is built from non-negative numbers, ``A_x``, ``Abs(q)``, ``+``,
+    ``*``, integer powers, ``Max`` and ``Min``, so it is monotone in each ``A_x`` and
+    ``Abs(q)``: increasing where the node sits under an even number of negative powers,
+    decreasing under an odd number. An upper bound over the entries therefore puts
+    ``max |q|`` where the polarity is up and ``min |q|`` where it is down (``span(q)``:
+    the two scalars' symbols). An ``A_x`` in a down position, a negative number, a raw
+    input or anything else (a ``Piecewise``) raises :class:`_NoScalarError`.
+    """
+    if e.is_Number:
+        if e.is_negative or not e.is_finite:
+            raise _NoScalarError(e)
+        return e
+    if isinstance(e, sp.Symbol):
+        if up and e.name.startswith("A_"):
+            return e
+        raise _NoScalarError(e)
+    if isinstance(e, sp.Abs):
+        lo, hi = span(e.args[0])
+        return hi if up else lo
+    if isinstance(e, sp.Add | sp.Mul | sp.Max | sp.Min):
+        return e.func(*(_scalarise(a, up, span) for a in e.args))
+    if isinstance(e, sp.Pow) and e.exp.is_Integer:
+        return _scalarise(e.base, up if e.exp > 0 else not up, span) ** e.exp
+    raise _NoScalarError(e)
+
+
+#: the helper every generated ``NAME_coarse`` uses (part of the generated module)
+_SPAN_SOURCE = [
+    "",
+    "def _span(q):",
+    '    """``(min |q|, max |q|)`` over the entries of ``q`` (exact: no rounding); NaN if any',
+    '    entry is NaN, so that every comparison with them fails."""',
+    "    q = numpy.asarray(q, dtype=float)",
+    "    lo, hi = numpy.float64(q.min()), numpy.float64(q.max())",
+    "    if lo > 0:",
+    "        return lo, hi",
+    "    if hi < 0:",
+    "        return -hi, -lo",
+    "    if lo <= hi:  # not NaN: the entries span 0",
+    "        return numpy.float64(0.0), numpy.maximum(-lo, hi)",
+    "    return numpy.float64(numpy.nan), numpy.float64(numpy.nan)",
+    "",
+]
+
+#: the docstring of every generated ``NAME_coarse``
+_COARSE_DOC = (
+    "The value and ``R``: every entry's error is at most ``R |value|`` (``inf``: no such "
+    "bound).\n\n    ``A``: upper bounds of the inputs' ``|x|``, as for ``NAME_bound``. "
+    "``R`` is that bound's\n    largest ratio to ``|value|`` over all entries, from "
+    "exact reductions (``_span``) put into\n    it monotonically; only ``R``'s own "
+    "rounding (a few dozen operations on positive scalars)\n    is left to the caller."
+)
+
+
+def _coarse_function(
+    name: str,
+    args: str,
+    reps: list,
+    red: sp.Expr,
+    err: sp.Expr,
+    absv: sp.Symbol,
+    value: sp.Expr,
+    po: Callable[[sp.Expr], str],
+) -> list[str]:
+    """The lines of ``NAME_coarse`` (none where the bound has no monotone scalar form).
+
+    ``NAME_coarse(..., A)`` returns the value, computed exactly as ``NAME_bound`` computes
+    it (the same common subexpressions, so the same bits), and one scalar ``R`` with
+    ``e_i <= R |v_i|`` for every entry ``i``, where ``e_i`` is the error bound
+    ``NAME_bound(..., A=A)`` would give there: the bound, with each ``Abs(q)`` of an
+    array replaced by ``q``'s largest or least magnitude (:func:`_scalarise`), is at least
+    every entry's bound. Where the bound is ``|value| R(...)`` (the quotients: the common
+    case) ``R`` is bounded directly; otherwise the bound over the entries is divided by
+    the least ``|value|``. ``R = inf`` where some value is not finite. The value and the
+    few subexpressions inside ``Abs`` are the only arrays it forms (plus exact min/max
+    reductions): the error bound's own array operations are gone. A guard (``_guard``)
+    adds the condition that every entry takes the main branch: ``min |q| > max B``, with
+    ``R = inf`` where it fails.
+    """
+    defs = dict(reps)
+    V = sp.Symbol("value")
+
+    def full(e: sp.Expr) -> sp.Expr:  # a subexpression with the common ones put back
+        for sym, v in reversed(reps):
+            e = e.xreplace({sym: v})
+        return e
+
+    guards = []  # (q, B): the main branch holds at every entry where min |q| > max B
+    for pw in sorted(err.atoms(sp.Piecewise), key=str):
+        g = _guard(pw, full)
+        if g is None:
+            return []
+        guards.append(g[:2])
+        err = err.xreplace({pw: g[2]})
+    if isinstance(value, sp.Piecewise):  # a guard (catalog.band_guard): its main branch
+        value = value.args[-1].expr
+
+    def outside(e: sp.Expr) -> sp.Expr:  # the bound with A-side subexpressions inlined
+        if isinstance(e, sp.Abs):
+            return e
+        if isinstance(e, sp.Symbol):
+            return outside(defs[e]) if e in defs else (sp.Abs(V) if e == absv else e)
+        if not e.args:
+            return e
+        return e.func(*(outside(a) for a in e.args))
+
+    bound = outside(err)
+    for a in sorted(bound.atoms(sp.Abs), key=str):  # |value / c| = |value| / |c|
+        c = _ratio_to_value(full(a.args[0]), value) if a.args[0] != V else None
+        if c is not None:
+            bound = bound.xreplace({a: sp.Abs(V) / abs(c)})
+    spans: dict[sp.Expr, tuple[sp.Symbol, sp.Symbol]] = {}
+
+    def span(q: sp.Expr) -> tuple[sp.Symbol, sp.Symbol]:
+        if q not in spans:
+            i = len(spans)
+            spans[q] = (sp.Symbol(f"lo{i}"), sp.Symbol(f"hi{i}"))
+        return spans[q]
+
+    span(V)
+    lo_v = spans[V][0]
+    try:
+        factors = sp.Mul.make_args(bound)
+        if sp.Abs(V) in factors:
+            rel = _scalarise(bound / sp.Abs(V), True, span)
+        else:
+            rel = _scalarise(bound, True, span) / lo_v
+        # fl(B) >= B (1 - 2**-33) (as for R, see numeric.validate._R_MAX): B (1 + 2**-30)
+        held = [
+            sp.StrictGreaterThan(span(q)[0], _scalarise(outside(B), True, span) * _SLACK)
+            for q, B in guards
+        ]
+    except _NoScalarError:
+        return []
+    if held:
+        rel = sp.Piecewise((rel, sp.And(*held)), (sp.oo, True))
+    need = set().union(*(q.free_symbols for q in spans if q != V), red.free_symbols)
+    used = []
+    for s, v in reversed(reps):
+        if s in need:
+            need |= v.free_symbols
+            used.append((s, v))
+    free = rel.free_symbols.union(*(v.free_symbols for _, v in used))
+    free |= set().union(*(q.free_symbols for q in spans))
+    A_used = sorted((s for s in free if s.name.startswith("A_")), key=str)
+    out = ["", f"def {name}_coarse({args}, A):", f'    """{_COARSE_DOC}"""']
+    out += [f"    {a} = A[{a.name[2:]!r}]" for a in A_used]
+    out += [f"    {s} = {po(v)}" for s, v in reversed(used)]
+    out += [f"    value = {po(red)}"]
+    for q, (lo, hi) in spans.items():
+        out += [f"    {lo}, {hi} = _span({'value' if q == V else po(q)})"]
+    out += [f"    if not {spans[V][1]} < numpy.inf:  # a value is NaN or infinite"]
+    out += ["        return value, numpy.inf"]
+    out += [f"    return value, {po(rel)}", ""]
+    return out
+
+
 def python_source() -> str:
     """The numpy module of evaluators (text).
 
-    Three functions per formula: ``NAME`` (the value), ``NAME_bound`` (the value and a
-    rigorous bound on its absolute rounding error, :func:`error_model`) and
-    ``NAME_exact`` (exact rational arithmetic on ``Fraction`` inputs, the fallback of
+    Up to four functions per formula: ``NAME`` (the value), ``NAME_bound`` (the value
+    and a rigorous bound on its absolute rounding error, :func:`error_model`),
+    ``NAME_coarse`` (the same value and one scalar ratio ``R`` bounding every entry's
+    error relative to its value, ``_coarse_function``; not for the few bounds
+    ``_scalarise`` cannot put in monotone form) and ``NAME_exact``
+    (exact rational arithmetic on ``Fraction`` inputs, the fallback of
     :mod:`wormsym.numeric` where the bound does not guarantee the value).
+
+    The error model. IEEE 754 double precision, round to nearest, no fused operations:
+    each ``+ - * /`` of the printed code is rounded once, with relative error at most
+    ``u = 2**-53``; an integer power ``x**n`` counts ``n`` roundings; a float input is
+    exact, a rational input counts one rounding of its own. Inputs with ``|x|`` in
+    ``[2**-E, 2**E]`` or 0 (``E = SAFE_EXPONENT[NAME]``, from the largest degree any
+    product forms) keep every intermediate normal: no overflow or underflow, so the
+    bound of each operation holds. A polynomial node ``p`` (``+ - *``, positive powers)
+    has ``|fl(p) - p| <= gamma_k M`` (``M``: ``p`` on absolute values, ``k``: the most
+    roundings a monomial collects);
+    products and quotients add relative errors; ``Min``/``Max`` take the larger; a guard
+    ``Piecewise`` is ``inf`` where its float test could be wrong. The bound is
+    multiplied by ``_SAFETY = 2``, which covers the second-order terms (a computed
+    ``|e|`` standing for the exact one) and the rounding of the bound's own evaluation.
+    ``NAME_coarse``'s ``R`` is formed from exact reductions (``min``/``max``); its own
+    rounding is left to the caller (:mod:`wormsym.numeric.validate` compares it with
+    ``TOL (1 - 2**-30)``).
     """
     pr = _Printer({"fully_qualified_modules": True})
     xp = _ExactPrinter()
@@ -276,7 +522,11 @@ def python_source() -> str:
         "Each formula has three functions: ``NAME`` (vectorised, numpy broadcasting),",
         "``NAME_bound`` (the same value and a rigorous bound on its absolute rounding error,",
         "valid for inputs with ``|x|`` in ``[2**-E, 2**E]`` or 0, ``E = SAFE_EXPONENT[NAME]``)",
-        "and ``NAME_exact`` (exact rational arithmetic on ``fractions.Fraction`` inputs).",
+        "and ``NAME_exact`` (exact rational arithmetic on ``fractions.Fraction`` inputs);",
+        "most also ``NAME_coarse`` (the value and one scalar ``R`` with every entry's error",
+        "bound at most ``R |value|``, given upper bounds ``A`` of the inputs' ``|x|``). The",
+        "error model (IEEE double, each operation rounded once, the bound's own rounding) is",
+        "in the docstring of ``wormsym.export.languages.python_source``.",
         "Validation and the choice between them live in :mod:`wormsym.numeric`; for use",
         "without it, ``violation``, ``feasible`` and ``attainable`` (scalar floats) decide",
         "the input conditions.",
@@ -296,6 +546,7 @@ def python_source() -> str:
     lines += ["}", "", "DOCS = {"]
     lines += [f"    {f.name!r}: {f.doc!r}," for f in forms]
     lines += ["}", ""]
+    lines += _SPAN_SOURCE
     body: list[str] = []
     safe: dict[str, int] = {}
     for f in forms:
@@ -321,6 +572,7 @@ def python_source() -> str:
             body += [f"    return value, {pr.doprint(err)}", ""]
         else:
             body += [f"    return {pr.doprint(red)}, {pr.doprint(err)}", ""]
+        body += _coarse_function(f.name, args, reps, red, err, absv, value, pr.doprint)
         body += ["", f"def {f.name}_exact({args}):", f'    """{f.name}, exact."""']
         body += _exact_body(value, xp) + [""]
     lines += ["#: the input exponent range of each NAME_bound", "SAFE_EXPONENT = {"]

@@ -7,8 +7,11 @@ the :class:`~wormsym.model.params.Constants`) returns the best gait found
 valid for every admissible ``T``-periodic force ``|f| <= f_u``; its ``status`` is
 ``"optimal"`` only where the gap between them is closed, else ``"best_found"``. The bounds
 are in :mod:`wormsym.optimize.bounds`, proved in its docstring and in the book chapter
-"How good is the paper's gait?". The numeric modules import no SymPy; the closed forms are
-derived in :mod:`wormsym.optimize.symbolic`.
+"How good is the paper's gait?". The returned gait's first-order necessary conditions (KKT
+of its arc parametrisation, ``OptimizeResult.necessary``) are checked by
+:mod:`wormsym.optimize.necessary`. The numeric modules import no SymPy; the closed forms are
+derived in :mod:`wormsym.optimize.symbolic` and Pontryagin's conditions, mode by mode, in
+:mod:`wormsym.optimize.pontryagin`.
 """
 
 from __future__ import annotations
@@ -20,8 +23,8 @@ from wormsym.model.params import Constants  # the constants' one type, re-export
 from wormsym.optimize.bounds import energy_floor, kappa, max_excursion, speed_bound, v_max
 from wormsym.optimize.relay import RelayGait, relay  # both light (the standard library)
 
-if TYPE_CHECKING:  # the names below load on first use (PEP 562): ``wormsym optimize``'s
-    # parser (:mod:`wormsym.optimize.command`) is built by every CLI start, and
+if TYPE_CHECKING:  # the names below load on first use (PEP 562): the package is light
+    # for its callers (``wormsym.app.optimize_verb``, the CLI's ``optimize`` verb), and
     # :mod:`wormsym.optimize.core` pulls in ``scipy.optimize`` (~0.6 s)
     from wormsym.optimize.core import OptimizeResult, optimize, paper_class
     from wormsym.optimize.problem import Gait, Problem, admissible, measure

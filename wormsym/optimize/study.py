@@ -1,6 +1,6 @@
 """Data of the chapter "How good is the paper's gait?" (no logic in the notebook).
 
-:func:`sweep` runs :func:`wormsym.optimize.optimize` over a list of points and returns one
+:func:`sweep` runs :func:`wormsym.optimize.core.optimize` over a list of points and returns one
 row per point; :func:`gait_trace` simulates one period of a gait; :func:`read_gaps` and
 :func:`bench_table` read the benches' tables. The figures are drawn in the app layer
 (``wormsym.app.plots.figure_gaits``, ``figure_sweep``, ``figure_gaps``).
@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wormsym.model.params import Constants, Objective
+from wormsym.model.params import Constants, Excursion, Objective
 from wormsym.optimize.core import OptimizeResult, optimize
 from wormsym.optimize.problem import Gait, Problem
 from wormsym.simulate import simulate
@@ -38,7 +38,7 @@ class Row:
 
     @property
     def value(self) -> float:
-        """The best gait found: its measured value (nan if none)."""
+        """The measured value of the best gait found (nan if none)."""
         return self.result.value if self.result else float("nan")
 
     @property
@@ -55,14 +55,25 @@ class Row:
         return pc.P_u if self.problem == "energy" else pc.V
 
 
-def sweep(points: list[Constants], problem: Objective, fast: bool = True) -> list[Row]:
-    """``optimize`` (``E(T) = L``) at each point's constants; errors become rows too."""
+def sweep(
+    points: list[Constants],
+    problem: Objective,
+    fast: bool = True,
+    excursion: Excursion = "equal",
+    paper: bool = True,
+) -> list[Row]:
+    """``optimize`` at each point's constants; errors become rows too.
+
+    ``excursion`` and ``paper`` are those of :class:`~wormsym.optimize.problem.Problem`
+    and :func:`~wormsym.optimize.core.optimize` (``paper=False``: no paper's class).
+    """
     from wormsym.model.params import ParameterError
 
     rows = []
     for c in points:
         try:
-            rows.append(Row(c, problem, optimize(Problem(problem, "equal", c), fast=fast), ""))
+            res = optimize(Problem(problem, excursion, c), fast=fast, paper=paper)
+            rows.append(Row(c, problem, res, ""))
         except ParameterError as exc:
             rows.append(Row(c, problem, None, str(exc)))
     return rows
