@@ -8,7 +8,9 @@
    (float event) route: wall seconds of the whole command, median of 3, < 3 s;
 4. ``wormsym derive``: CPU seconds of one whole process, < 10 s;
 5. ``wormsym reproduce``: CPU seconds of one whole process (no slower than 7 s);
-6. with ``--suite``: ``pytest -m "not slow"`` (on 2 processes, ``-n 2``, when pytest-xdist
+6. ``wormsym optimize`` at the paper's constants, energy and speed at ``L = 30, 45, 62``:
+   the slowest whole command with ``--fast`` (< 5 s) and without (< 60 s);
+7. with ``--suite``: ``pytest -m "not slow"`` (on 2 processes, ``-n 2``, when pytest-xdist
    is installed), wall and CPU seconds and the test count, < 90 s (minutes on a loaded
    machine: off by default).
 
@@ -85,6 +87,23 @@ def figures(suite: bool = False) -> list[tuple[str, str, str]]:
         wall, cpu, r = _child_cpu([sys.executable, "-m", "wormsym", "reproduce", "--out", out_dir])
     assert r.returncode == 0, r.stderr
     out.append(("wormsym reproduce", f"{cpu:.1f} s CPU ({wall:.1f} s wall)", "<= 7 s"))
+    paper = ["--T", "10", "--f-bw", "1", "--f-fw", "1/10", "--f-u", "5", "--quiet", "--json"]
+    for mode, flags, goal in (("--fast", ["--fast"], "< 5 s"), ("full", [], "< 60 s")):
+        walls = {}
+        for pb in ("energy", "speed"):
+            for L in ("30", "45", "62"):
+                cmd = [sys.executable, "-m", "wormsym", "optimize", "--problem", pb, "--L", L]
+                wall, _, r = _child_cpu([*cmd, *paper, *flags])
+                assert r.returncode == 0, r.stderr
+                walls[pb, L] = wall
+        (pb, L), worst = max(walls.items(), key=lambda kv: kv[1])
+        out.append(
+            (
+                f"optimize {mode}: slowest of energy/speed at L = 30, 45, 62",
+                f"{worst:.1f} s wall ({pb}, L = {L})",
+                goal,
+            )
+        )
     if suite:
         cmd = [sys.executable, "-m", "pytest", "-q", "-m", "not slow", "-p", "no:cacheprovider"]
         import importlib.util
