@@ -54,6 +54,13 @@ def check_answer(res):
         # a small difference of large terms (about eps f_u/f_fw relative)
         assert j["value"] == j["bound"] and j["status"] == "optimal"
         assert math.isclose(val, j["value"], rel_tol=1e-9 + 1e-13 * p.f_u / p.f_fw)
+    elif p.problem == "energy":
+        # W = sum f_k Delta_k is a difference of work terms of size f_u X, and P_u = W/(T X)
+        # is near f_fw/T: round-off of about eps (f_u / f_fw) (1 + E/X) relative in each of
+        # two independent measurements (at rho = 3.6e-8 that is 6e-9, not 1e-9)
+        eps = 2.220446049250313e-16
+        rtol = 1e-9 + 64 * eps * (p.f_u / p.f_fw) * (1 + s["E"] / s["X"])
+        assert math.isclose(val, j["value"], rel_tol=rtol)
     else:
         assert math.isclose(val, j["value"], rel_tol=1e-9)
     if p.problem == "energy":
@@ -66,7 +73,14 @@ def check_answer(res):
         j["gap"], max(0.0, signed) / j["bound"], rel_tol=1e-9, abs_tol=1e-12
     )
     assert j["status"] == ("optimal" if j["gap"] <= 1e-9 else "best_found")
-    assert len(j["segments"]) % j["strokes"] == 0
+    k, n = j["strokes"], len(j["segments"])
+    if j["source"].startswith(f"{k} strokes per period, each:"):  # tiled: segments repeat
+        assert n % k == 0
+        block = j["segments"][: n // k]
+        for i in range(k):
+            seg = j["segments"][i * (n // k) : (i + 1) * (n // k)]
+            for (d0, f0), (d1, f1) in zip(block, seg, strict=True):
+                assert abs(d0 - d1) <= 1e-9 * p.T and abs(f0 - f1) <= 1e-9 * p.f_u
     return j
 
 

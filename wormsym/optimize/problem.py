@@ -133,8 +133,9 @@ class Gait:
     source : str
         Where it comes from.
     strokes : int
-        ``m`` when the force repeats ``m`` times per period (a gait of period ``T/m``
-        tiled), else 1.
+        Strokes (swings of ``d`` out and back) per period: ``m`` for a gait of period
+        ``T/m`` tiled ``m`` times (its segments repeat ``m`` times), ``m`` for a lobe gait
+        of ``m`` lobe pairs (unequal lobes: its segments need not repeat), else 1.
     E, X, V, P_u, period_error, d_drift, max_force : float
         Measured on one exactly simulated period.
     """
