@@ -2,6 +2,9 @@
 
 * :func:`tidy` puts a result in a readable normal form (``collect`` over the gait
   variables with factored coefficients; no blanket ``simplify``).
+* :func:`cancel` is ``sympy.cancel`` (the same expression) computed by polynomial
+  arithmetic on the expression tree, and :func:`fraction_polys` gives the reduced
+  numerator and denominator as polynomials: seconds faster on the large closed forms.
 * :func:`integrate_piece` integrates a polynomial in ``t`` and ``fn(t)`` over a
   case, naming ``int fn dt`` by a symbol.
 * :func:`integrate_against_derivative` computes ``int fn'(t) p(t) dt`` for a
@@ -13,10 +16,92 @@
 from __future__ import annotations
 
 import sympy as sp
+from sympy.polys.domains import QQ
+from sympy.polys.polyutils import _sort_gens
+from sympy.polys.rings import PolyElement, PolyRing
 
 from wormsym.model.symbols import JH, JI, T1, JGa, JGb, L, Tmin, t, u1, v1
 
 _TIDY_VARS = (JH, JGa, JGb, JI, L, u1, v1, T1, Tmin)
+
+
+class _NotRational(Exception):
+    """A node that is not a rational function of symbols (a function, a root, a float)."""
+
+
+def _pair(e: sp.Basic, R: PolyRing, memo: dict) -> tuple[PolyElement, PolyElement]:
+    """``(numerator, denominator)`` of ``e`` in ``R``, not reduced (one gcd per sum)."""
+    got = memo.get(e)
+    if got is not None:
+        return got
+    if e.is_Symbol or e.is_Rational:
+        out = (R(e), R.one)
+    elif e.is_Add:
+        n, d = R.zero, R.one
+        for a in e.args:
+            an, ad = _pair(a, R, memo)
+            if ad == d:
+                n = n + an
+            else:  # over the least common multiple of the denominators
+                g = d.gcd(ad)
+                adq, dq = ad.exquo(g), d.exquo(g)
+                n, d = n * adq + an * dq, d * adq
+        out = (n, d)
+    elif e.is_Mul:
+        n, d = R.one, R.one
+        for a in e.args:
+            an, ad = _pair(a, R, memo)
+            n, d = n * an, d * ad
+        out = (n, d)
+    elif e.is_Pow and e.exp.is_Integer:
+        bn, bd = _pair(e.base, R, memo)
+        k = int(e.exp)
+        if k < 0 and not bn:
+            raise _NotRational(e)  # 1/0
+        out = (bn**k, bd**k) if k >= 0 else (bd**-k, bn**-k)
+    else:
+        raise _NotRational(e)
+    memo[e] = out
+    return out
+
+
+def fraction_polys(expr: sp.Expr) -> tuple[PolyElement, PolyElement] | None:
+    """The reduced ``(numerator, denominator)`` of a rational expression, as polynomials.
+
+    Polynomials over ``QQ`` in the expression's symbols, ordered as ``sympy.cancel``
+    orders them, normalised as it normalises them (``PolyElement.cancel``: coprime, the
+    denominator's leading coefficient positive), so that
+    ``p.as_expr() / q.as_expr()`` is ``sympy.cancel(expr)``. The expression tree is
+    evaluated bottom-up in polynomial arithmetic (each shared sub-expression once), where
+    ``sympy.cancel`` first expands the whole tree into one numerator and denominator.
+
+    Returns ``None`` when ``expr`` is not a rational function of symbols with rational
+    coefficients (a function, a radical, a float), or has no symbol.
+    """
+    e = sp.sympify(expr)
+    syms = e.free_symbols
+    if not syms or not all(isinstance(s, sp.Symbol) for s in syms):
+        return None
+    R = PolyRing(_sort_gens(list(syms)), QQ)
+    try:
+        n, d = _pair(e, R, {})
+    except _NotRational:
+        return None
+    if not d:
+        return None
+    return n.cancel(d)
+
+
+def cancel(expr: sp.Expr) -> sp.Expr:
+    """``sympy.cancel(expr)``, the same expression, by :func:`fraction_polys`.
+
+    Falls back to ``sympy.cancel`` where :func:`fraction_polys` does not apply.
+    """
+    pq = fraction_polys(expr)
+    if pq is None:
+        return sp.cancel(expr)
+    p, q = pq
+    return p.as_expr() / q.as_expr()
 
 
 def tidy(expr: sp.Expr) -> sp.Expr:
@@ -27,8 +112,8 @@ def tidy(expr: sp.Expr) -> sp.Expr:
     denominator, is factored (``cancel``/``collect``/``factor``, no ``simplify``).
     """
     given = sp.sympify(expr)
-    expr = sp.cancel(given)
-    num, den = sp.fraction(expr)
+    pq = fraction_polys(given)
+    num, den = sp.fraction(sp.cancel(given)) if pq is None else (p.as_expr() for p in pq)
     if den.free_symbols & set(_TIDY_VARS):
         # the factorisation is unique, so factor the expression as given: a product of
         # factored pieces (``lambda_L (T1 - sigma_H)``) is factored piece by piece, not
