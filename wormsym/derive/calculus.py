@@ -15,6 +15,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
+
 import sympy as sp
 from sympy.polys.domains import QQ
 from sympy.polys.polyutils import _sort_gens
@@ -25,21 +27,28 @@ from wormsym.model.symbols import JH, JI, T1, JGa, JGb, L, Tmin, t, u1, v1
 _TIDY_VARS = (JH, JGa, JGb, JI, L, u1, v1, T1, Tmin)
 
 
-class _NotRational(Exception):
+class _NotRationalError(Exception):
     """A node that is not a rational function of symbols (a function, a root, a float)."""
 
 
-def _pair(e: sp.Basic, R: PolyRing, memo: dict) -> tuple[PolyElement, PolyElement]:
-    """``(numerator, denominator)`` of ``e`` in ``R``, not reduced (one gcd per sum)."""
+def _pair(
+    e: sp.Basic, R: PolyRing, memo: dict, env: Mapping[sp.Symbol, sp.Expr]
+) -> tuple[PolyElement, PolyElement]:
+    """``(numerator, denominator)`` of ``e`` in ``R``, not reduced (one gcd per sum).
+
+    A symbol of ``env`` stands for its value there (itself evaluated with ``env``).
+    """
     got = memo.get(e)
     if got is not None:
         return got
-    if e.is_Symbol or e.is_Rational:
+    if e.is_Symbol and e in env:
+        out = _pair(sp.sympify(env[e]), R, memo, env)
+    elif e.is_Symbol or e.is_Rational:
         out = (R(e), R.one)
     elif e.is_Add:
         n, d = R.zero, R.one
         for a in e.args:
-            an, ad = _pair(a, R, memo)
+            an, ad = _pair(a, R, memo, env)
             if ad == d:
                 n = n + an
             else:  # over the least common multiple of the denominators
@@ -50,46 +59,92 @@ def _pair(e: sp.Basic, R: PolyRing, memo: dict) -> tuple[PolyElement, PolyElemen
     elif e.is_Mul:
         n, d = R.one, R.one
         for a in e.args:
-            an, ad = _pair(a, R, memo)
+            an, ad = _pair(a, R, memo, env)
             n, d = n * an, d * ad
         out = (n, d)
     elif e.is_Pow and e.exp.is_Integer:
-        bn, bd = _pair(e.base, R, memo)
+        bn, bd = _pair(e.base, R, memo, env)
         k = int(e.exp)
         if k < 0 and not bn:
-            raise _NotRational(e)  # 1/0
+            raise _NotRationalError(e)  # 1/0
         out = (bn**k, bd**k) if k >= 0 else (bd**-k, bn**-k)
     else:
-        raise _NotRational(e)
+        raise _NotRationalError(e)
     memo[e] = out
     return out
 
 
-def fraction_polys(expr: sp.Expr) -> tuple[PolyElement, PolyElement] | None:
+def ring_of(exprs: Iterable[sp.Expr]) -> PolyRing | None:
+    """The polynomial ring over ``QQ`` in the symbols of ``exprs``, in ``sympy.cancel``'s order.
+
+    ``None`` if there is no symbol or a free symbol is not a plain symbol.
+    """
+    syms: set = set()
+    for e in exprs:
+        syms |= sp.sympify(e).free_symbols
+    if not syms or not all(isinstance(s, sp.Symbol) for s in syms):
+        return None
+    return PolyRing(_sort_gens(list(syms)), QQ)
+
+
+def fraction_polys(
+    expr: sp.Expr,
+    env: Mapping[sp.Symbol, sp.Expr] | None = None,
+    ring: PolyRing | None = None,
+) -> tuple[PolyElement, PolyElement] | None:
     """The reduced ``(numerator, denominator)`` of a rational expression, as polynomials.
 
-    Polynomials over ``QQ`` in the expression's symbols, ordered as ``sympy.cancel``
-    orders them, normalised as it normalises them (``PolyElement.cancel``: coprime, the
-    denominator's leading coefficient positive), so that
-    ``p.as_expr() / q.as_expr()`` is ``sympy.cancel(expr)``. The expression tree is
+    Polynomials over ``QQ`` in the expression's symbols (or in ``ring``), ordered as
+    ``sympy.cancel`` orders them, normalised as it normalises them
+    (``PolyElement.cancel``: coprime, the denominator's leading coefficient positive), so
+    that ``p.as_expr() / q.as_expr()`` is ``sympy.cancel(expr)``. The expression tree is
     evaluated bottom-up in polynomial arithmetic (each shared sub-expression once), where
     ``sympy.cancel`` first expands the whole tree into one numerator and denominator.
 
-    Returns ``None`` when ``expr`` is not a rational function of symbols with rational
-    coefficients (a function, a radical, a float), or has no symbol.
+    Parameters
+    ----------
+    expr : sympy.Expr
+        The expression.
+    env : Mapping, optional
+        ``{symbol: value}`` substituted during the evaluation, sequentially as
+        ``expr.subs(env)`` does (a value may hold a later key, not an earlier one).
+    ring : PolyRing, optional
+        A ring from :func:`ring_of` holding every symbol met (the default: the symbols
+        of ``expr`` and of ``env``'s values).
+
+    Returns
+    -------
+    tuple of PolyElement or None
+        ``None`` when ``expr`` is not a rational function of symbols with rational
+        coefficients (a function, a radical, a float), or has no symbol.
     """
     e = sp.sympify(expr)
-    syms = e.free_symbols
-    if not syms or not all(isinstance(s, sp.Symbol) for s in syms):
+    env = env or {}
+    R = ring or ring_of([e, *env.values()])
+    if R is None:
         return None
-    R = PolyRing(_sort_gens(list(syms)), QQ)
     try:
-        n, d = _pair(e, R, {})
-    except _NotRational:
+        n, d = _pair(e, R, {}, env)
+    except (_NotRationalError, ValueError):  # ValueError: a symbol not in the ring
         return None
     if not d:
         return None
     return n.cancel(d)
+
+
+def linear_coefficients(p: PolyElement, x: sp.Symbol) -> tuple[PolyElement, PolyElement]:
+    """``(c1, c0)`` with ``p = c1 x + c0``, polynomials free of ``x``.
+
+    Raises
+    ------
+    ValueError
+        If ``p`` is not of degree 1 in ``x``.
+    """
+    R = p.ring
+    if x not in R.symbols or p.degree(R.symbols.index(x)) != 1:
+        raise ValueError(f"not linear in {x}: {p.as_expr()}")
+    gx = R(x)
+    return p.coeff_wrt(gx, 1), p.coeff_wrt(gx, 0)
 
 
 def cancel(expr: sp.Expr) -> sp.Expr:
@@ -126,8 +181,8 @@ def tidy(expr: sp.Expr) -> sp.Expr:
 def linear_root(expr: sp.Expr, x: sp.Symbol) -> sp.Expr:
     """The root of ``expr = 0``, a rational expression whose numerator is linear in ``x``.
 
-    ``-c0 / c1`` from the numerator's coefficients (what ``sp.solve`` returns, without
-    its simplification of the whole expression).
+    ``-c0 / c1`` from the coefficients of the reduced numerator (:func:`fraction_polys`;
+    what ``sp.solve`` returns, without its simplification of the whole expression).
 
     Raises
     ------
@@ -135,6 +190,13 @@ def linear_root(expr: sp.Expr, x: sp.Symbol) -> sp.Expr:
         If the numerator is not of degree 1 in ``x``, or the denominator has ``x`` (the
         root might make it vanish).
     """
+    pq = fraction_polys(expr)
+    if pq is not None:
+        p, q = pq
+        if x in q.ring.symbols and q.degree(q.ring.symbols.index(x)) > 0:
+            raise ValueError(f"the denominator has {x}: {q.as_expr()}")
+        c1, c0 = linear_coefficients(p, x)
+        return -c0.as_expr() / c1.as_expr()
     num, den = sp.fraction(sp.together(sp.sympify(expr)))
     if den.has(x):
         raise ValueError(f"the denominator has {x}: {den}")

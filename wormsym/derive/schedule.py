@@ -37,6 +37,7 @@ from fractions import Fraction
 
 import sympy as sp
 
+from wormsym.derive.calculus import fraction_polys, linear_coefficients, ring_of
 from wormsym.model.modes import BACKWARD, FORWARD, STUCK, applied_force, block_mode
 from wormsym.model.params import ParameterError
 
@@ -818,7 +819,22 @@ def solve_chain(steps: Sequence[tuple[sp.Expr, sp.Symbol]]) -> dict[sp.Symbol, s
         If an equation is not linear in its unknown (after substitution).
     """
     sol: dict[sp.Symbol, sp.Expr] = {}
+    R = ring_of([*(e for e, _ in steps), *(x for _, x in steps)])
     for expr, x in steps:
+        # the substituted equation's reduced numerator, by polynomial arithmetic on the
+        # tree (the substituted tree itself is never built); its root in the form
+        # ``sp.cancel`` gives (the pair is reduced and normalised as there)
+        pq = fraction_polys(expr, sol, R) if R is not None else None
+        if pq is not None:
+            try:
+                c1, c0 = linear_coefficients(pq[0], x)
+            except ValueError:
+                raise ParameterError(
+                    f"the equation for {x} is not linear in it: {pq[0].as_expr()}"
+                ) from None
+            p, q = (-c0).cancel(c1)
+            sol[x] = p.as_expr() / q.as_expr()
+            continue
         num = sp.numer(sp.together(substitute(expr, sol)))
         poly = sp.Poly(sp.expand(num), x)
         if poly.degree() != 1:
