@@ -147,14 +147,14 @@ def linear_coefficients(p: PolyElement, x: sp.Symbol) -> tuple[PolyElement, Poly
     return p.coeff_wrt(gx, 1), p.coeff_wrt(gx, 0)
 
 
-def cancel(expr: sp.Expr) -> sp.Expr:
-    """``sympy.cancel(expr)``, the same expression, by :func:`fraction_polys`.
+def cancel(expr: sp.Expr, env: Mapping[sp.Symbol, sp.Expr] | None = None) -> sp.Expr:
+    """``sympy.cancel(expr.subs(env))``, the same expression, by :func:`fraction_polys`.
 
     Falls back to ``sympy.cancel`` where :func:`fraction_polys` does not apply.
     """
-    pq = fraction_polys(expr)
+    pq = fraction_polys(expr, env)
     if pq is None:
-        return sp.cancel(expr)
+        return sp.cancel(sp.sympify(expr).subs(env) if env else expr)
     p, q = pq
     return p.as_expr() / q.as_expr()
 

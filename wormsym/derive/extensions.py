@@ -35,6 +35,7 @@ from functools import cache
 import sympy as sp
 
 from wormsym.derive import schedule as S  # noqa: N812
+from wormsym.derive.calculus import cancel
 from wormsym.model.params import ParameterError
 from wormsym.model.symbols import T1, T, Tmax, Tmin, u1, v1
 
@@ -156,15 +157,15 @@ def derive() -> UnequalGait:
             (eq(per["block 0"]), F6),  # x1'(T) = x1'(0)
         ]
     )
-    full = {**sol, **{k: sp.cancel(v.subs(sol)) for k, v in sub.items()}}
+    full = {**sol, **{k: cancel(v, sol) for k, v in sub.items()}}
     dd = d.subs(full)  # X, W, E as sums of the route's closed forms (not cancelled)
     T2e = sp.factor(Tmin + full[D2b])
     T3e = full[D3]
     T5e = sp.factor(Tmax + full[D5b])
     T6e = full[D6]
     H_end = full[F1] * T1
-    G_end = sp.cancel(full[F2a] * Tmin + full[F2b] * full[D2b])
-    I_end = sp.cancel(full[F3] * T3e)
+    G_end = cancel(full[F2a] * Tmin + full[F2b] * full[D2b])
+    I_end = cancel(full[F3] * T3e)
     X = dd.X
     W = dd.work_total
     E = dd.excursions[0].E

@@ -34,6 +34,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
+from functools import cache
 
 import sympy as sp
 
@@ -480,8 +481,13 @@ def _decide(rel: sp.Basic) -> bool | sp.Basic:
 _NAME = {FORWARD: "forward", BACKWARD: "backward", STUCK: "stuck"}
 
 
+@cache
+def _block_mode(state: int, mass: sp.Expr, f_fw: sp.Expr, f_bw: sp.Expr):
+    return block_mode(state, mass, f_fw, f_bw)  # pure: once per block and state
+
+
 def _mode(b: Block, state: int, a: sp.Expr):
-    bm = block_mode(state, b.mass, b.f_fw, b.f_bw)
+    bm = _block_mode(state, b.mass, b.f_fw, b.f_bw)
     return bm.acceleration.subs(applied_force, a), bm.start_condition.subs(applied_force, a)
 
 
