@@ -174,7 +174,8 @@ def tidy(expr: sp.Expr) -> sp.Expr:
         # factored pieces (``lambda_L (T1 - sigma_H)``) is factored piece by piece, not
         # re-factored from its expansion (seconds for p_H and p_I)
         return sp.factor(given)
-    parts = sp.collect(sp.expand(num), list(_TIDY_VARS), evaluate=False)
+    num = sp.expand(num) if pq is None else num  # a polynomial's as_expr is expanded
+    parts = sp.collect(num, list(_TIDY_VARS), evaluate=False)
     return sp.Add(*(mono * sp.factor(coeff / den) for mono, coeff in parts.items()))
 
 

@@ -12,6 +12,7 @@ from functools import cache
 
 import sympy as sp
 
+from wormsym.derive.calculus import linear_root
 from wormsym.model.modes import modes
 from wormsym.model.symbols import T1, T2, T3, T4, T5, T6, T, u1
 
@@ -50,7 +51,7 @@ class GaitResult:
 
 @cache
 def derive() -> GaitResult:
-    """Derive ``T2`` and ``T3`` with :func:`sympy.solve` (``eqn_T2``, ``eqn_T3``)."""
+    """Derive ``T2`` and ``T3`` from ``u(T/2) = u1`` (``eqn_T2``, ``eqn_T3``), linear in each."""
     m = modes()
     Fs = sp.Symbol("F", positive=True)
     mirror_ok = all(
@@ -63,12 +64,13 @@ def derive() -> GaitResult:
     u_end = u1 + sum(m[k].udot * durations[k] for k in SEQUENCE)
     u_end = sp.expand(u_end.subs({T4: T1, T5: T2, T6: T3}))
     S = sp.Symbol("S", positive=True)  # T1 + T3
-    ratio = sp.solve(sp.Eq(u_end.subs(T3, S - T1), u1), T2)[0] / S
-    sol = sp.solve([sp.Eq(u_end, u1), sp.Eq(T1 + T2 + T3, T / 2)], [T2, T3], dict=True)
-    assert len(sol) == 1
-    T2e = sp.factor(sol[0][T2])
-    T3e = sp.factor(sol[0][T3])
-    T1_max = sp.factor(sp.solve(sp.Eq(T3e, 0), T1)[0])
+    # u_end is linear in T2 and T3: each root from the coefficients (linear_root raises
+    # unless the equation is of degree one in its unknown, so the solution is unique)
+    ratio = linear_root(u_end.subs(T3, S - T1) - u1, T2) / S
+    T2_sol = linear_root(u_end.subs(T3, T / 2 - T1 - T2) - u1, T2)
+    T2e = sp.factor(T2_sol)
+    T3e = sp.factor(T / 2 - T1 - T2_sol)
+    T1_max = sp.factor(linear_root(T3e, T1))
     return GaitResult(mirror_ok, u_end, sp.factor(ratio), T2e, T3e, T1_max)
 
 
