@@ -18,6 +18,7 @@ from functools import cache
 import sympy as sp
 
 from wormsym.derive import gait
+from wormsym.derive.calculus import linear_root
 from wormsym.model.modes import closed_form
 from wormsym.model.symbols import (
     H1,
@@ -156,9 +157,9 @@ def derive() -> BoundaryResult:
     x2dot_t2 = sp.expand(p1.at_end(p1.u + p1.v))
     x1dot_t3 = sp.expand(p2.at_end(p2.u - p2.v))
     v_t4 = sp.expand(p3.at_end(p3.v))
-    H_e = sp.solve(x2dot_t2, H1)[0]
-    G_e = sp.solve(x1dot_t3.subs(H1, H_e), G_end)[0]
-    I_e = sp.solve(sp.Eq(v_t4.subs({H1: H_e, G_end: G_e}), -v1), I3)[0]
+    H_e = linear_root(x2dot_t2, H1)
+    G_e = linear_root(x1dot_t3.subs(H1, H_e), G_end)
+    I_e = linear_root(v_t4.subs({H1: H_e, G_end: G_e}) + v1, I3)
     H_e, G_e, I_e = (sp.expand(e.subs(dur)) for e in (H_e, G_e, I_e))
     c1 = sp.factor(H_e + f_bw * T1)
     c2 = sp.expand(sp.cancel(G_e - 2 * to_primary(beta) * T1))
@@ -167,7 +168,7 @@ def derive() -> BoundaryResult:
         assert not sp.cancel(c).has(T1), c
     # internal point: v(t2 + Tmin) = 0 on case 2
     v_mid = p2.v.subs({H1: H_e}).subs(t, p2.start + Tmin)
-    G_m = sp.solve(v_mid.subs(G(p2.start + Tmin), G_mid), G_mid)[0]
+    G_m = linear_root(v_mid.subs(G(p2.start + Tmin), G_mid), G_mid)
     u_t4 = p3.at_end(p3.u)
     bc = {H1: H_e, G_end: G_e, I3: I_e}
     v_t2 = sp.expand(p1.at_end(p1.v).subs(bc))
