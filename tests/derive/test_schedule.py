@@ -165,3 +165,18 @@ def test_float_condition_evaluator_agrees_with_the_exact_decision():
     assert ev(*[float(v) for v in wave.WavePoint(push=Fraction(3)).values().values()])
     with pytest.raises(ParameterError, match="not among the parameters"):
         d.derivation.condition_evaluator(wave.PARAMETERS[:-1])
+
+
+def test_solve_chain_is_triangular_and_checks_linearity():
+    a, b, c = sp.symbols("a b c", real=True)
+    # a's equation holds the later unknown b: b's solution is substituted into it
+    sol = S.solve_chain([(2 * a - b - 1, a), (b * (c + 1) - c, b)])
+    assert sol[b] == c / (c + 1)
+    a_full = sp.cancel(sol[a].subs(b, sol[b]))
+    assert a_full == sp.cancel((1 + c / (c + 1)) / 2)
+    # the roots are in sympy.cancel's normal form
+    assert all(sp.srepr(v) == sp.srepr(sp.cancel(v)) for v in sol.values())
+    with pytest.raises(ParameterError, match="not linear"):
+        S.solve_chain([(a**2 - c, a)])
+    with pytest.raises(ParameterError, match="not linear"):
+        S.solve_chain([(a - 1, a), (a + c, b)])  # b does not appear once a is inserted
