@@ -19,6 +19,7 @@ from pathlib import Path
 import sympy as sp
 
 from wormsym.derive import boundary, bounds, excursion, gait, optimal, performance
+from wormsym.derive.calculus import cancel, fraction_polys
 from wormsym.model import modes as model
 from wormsym.model.symbols import T2, T3, to_primary
 
@@ -42,8 +43,17 @@ class Comparison:
 
     @property
     def difference(self) -> sp.Expr:
-        """``printed - derived`` in the primary symbols, cancelled."""
-        return sp.cancel(sp.together(as_primary(self.printed) - as_primary(self.derived)))
+        """``printed - derived`` in the primary symbols, cancelled.
+
+        The reduced fraction (``wormsym.derive.calculus.cancel``, the expression
+        ``sympy.cancel`` gives), so that it is ``0`` exactly when the two are identical
+        rational functions.
+        """
+        diff = as_primary(self.printed) - as_primary(self.derived)
+        pq = fraction_polys(diff)
+        if pq is None:  # not a rational function of symbols
+            return sp.cancel(sp.together(diff))
+        return pq[0].as_expr() / pq[1].as_expr()
 
     @property
     def equal(self) -> bool:
@@ -179,8 +189,8 @@ def force_degree(expr: sp.Expr) -> sp.Expr:
 
     k = sp.Symbol("k", positive=True)
     e = to_primary(expr)
-    ratio = sp.cancel(e.subs({f_fw: k * f_fw, f_bw: k * f_bw, f_u: k * f_u}, simultaneous=True) / e)
-    n = sp.Symbol("n")
-    sol = sp.solve(sp.Eq(ratio, k**n), n)
-    assert len(sol) == 1 and not ratio.free_symbols - {k}, ratio
-    return sp.Integer(sol[0])
+    ratio = cancel(e.subs({f_fw: k * f_fw, f_bw: k * f_bw, f_u: k * f_u}, simultaneous=True) / e)
+    # homogeneous of degree n: the cancelled ratio is k**n (1 for n = 0), nothing else
+    base, n = ratio.as_base_exp()
+    assert not ratio.free_symbols - {k} and (ratio == 1 or (base == k and n.is_Integer)), ratio
+    return sp.Integer(0) if ratio == 1 else sp.Integer(n)

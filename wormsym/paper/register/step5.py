@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sympy as sp
 
+from wormsym.derive.calculus import cancel
 from wormsym.model.symbols import JH, JI, T1, Tmin
 from wormsym.paper import printed
 from wormsym.paper.register.core import Check, Record
@@ -24,7 +25,7 @@ RECORDS = (
             Check(
                 "degree of P_u in Tmin",
                 lambda d: 2,
-                lambda d: sp.Poly(sp.cancel(d.optimal.P_u), Tmin).degree(),
+                lambda d: sp.Poly(cancel(d.optimal.P_u), Tmin).degree(),
             ),
         ),
     ),
