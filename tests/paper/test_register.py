@@ -171,6 +171,18 @@ def test_alpha_beta_are_forces():
     assert all(sp.expand(qb.w1 - k * qa.w1) == 0 for qa, qb in zip(a, b, strict=True))
 
 
+def test_force_degree_is_the_degree_of_homogeneity():
+    from wormsym.paper.register.core import force_degree
+
+    # by hand: a ratio of forces, a force, a force squared over a force, a force x time
+    cases = ((f_fw / f_bw, 0), (f_u, 1), (f_u**2 / (f_bw - f_fw), 1), (f_fw**2 * T1, 2))
+    for e, n in cases:
+        assert force_degree(e) == n, e
+    assert force_degree(alpha) == force_degree(beta) == 1
+    with pytest.raises(AssertionError):
+        force_degree(f_fw + 1)  # not homogeneous
+
+
 @pytest.mark.parametrize("p", POINTS, ids=["p1", "p2"])
 def test_gait_moves_forward_and_closes(p):
     """u > 0 over the whole period, and (x1', x2', d) return after T (exact simulation)."""
