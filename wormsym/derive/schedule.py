@@ -277,6 +277,7 @@ class Derivation:
         ``X``, the work, the dissipation and the excursions are then summed from these.
         """
         n = len(self.blocks)
+        simplify = cache(simplify)  # the same velocity is met several times (pure)
         rows = []
         for b in range(n):
             x = sp.sympify(self.x0[b])

@@ -27,6 +27,7 @@ from functools import cache
 import sympy as sp
 
 from wormsym.derive import schedule as S  # noqa: N812
+from wormsym.derive.calculus import cancel
 from wormsym.derive.extensions import Extension
 from wormsym.model.params import ParameterError
 from wormsym.model.waves import PAPER_FRICTION, block_wave_levels
@@ -161,7 +162,7 @@ def derive(n: int, point: WavePoint | None = None) -> WaveDerivation:
     sol = S.solve_chain([(per[f"block {b}: velocity after one period"], d.v0[b]) for b in range(n)])
     dd = d.subs(sol).simplified(sp.factor)
     for name, e in dd.constraints + dd.periodicity:
-        if sp.cancel(sp.together(e)) != 0:
+        if cancel(e) != 0:  # the reduced fraction: zero iff identically zero
             # it vanishes at the point (infer found the motion there) but not identically:
             # e.g. a block comes to rest exactly at a slot boundary
             raise ParameterError(
@@ -178,7 +179,7 @@ def derive(n: int, point: WavePoint | None = None) -> WaveDerivation:
         V=sp.factor(X / (n * tau)),
         work=tuple(sp.factor(w) for w in dd.work),
         W=W,
-        work_per_distance=sp.factor(sp.cancel(W / X)),
+        work_per_distance=sp.factor(cancel(W / X)),
         E=tuple(sp.factor(e.E) for e in dd.excursions),
     )
 
