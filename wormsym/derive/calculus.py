@@ -16,6 +16,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
+from functools import cache
 
 import sympy as sp
 from sympy.polys.domains import QQ
@@ -159,12 +160,19 @@ def cancel(expr: sp.Expr, env: Mapping[sp.Symbol, sp.Expr] | None = None) -> sp.
     return p.as_expr() / q.as_expr()
 
 
+@cache
+def _factor(expr: sp.Expr) -> sp.Expr:
+    return sp.factor(expr)  # pure: a coefficient met again is factored once
+
+
+@cache
 def tidy(expr: sp.Expr) -> sp.Expr:
     """A readable normal form of a rational expression.
 
     The numerator is collected over the gait variables ``u1, v1, T1, Tmin, L`` and
     the integrals ``J_H, J_Ga, J_Gb, J_I``; each coefficient, divided by the common
     denominator, is factored (``cancel``/``collect``/``factor``, no ``simplify``).
+    Pure, and memoised (the same expression is met again across the derivations).
     """
     given = sp.sympify(expr)
     pq = fraction_polys(given)
@@ -176,7 +184,7 @@ def tidy(expr: sp.Expr) -> sp.Expr:
         return sp.factor(given)
     num = sp.expand(num) if pq is None else num  # a polynomial's as_expr is expanded
     parts = sp.collect(num, list(_TIDY_VARS), evaluate=False)
-    return sp.Add(*(mono * sp.factor(coeff / den) for mono, coeff in parts.items()))
+    return sp.Add(*(mono * _factor(coeff / den) for mono, coeff in parts.items()))
 
 
 def linear_root(expr: sp.Expr, x: sp.Symbol) -> sp.Expr:
