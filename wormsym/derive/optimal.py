@@ -18,7 +18,7 @@ from functools import cache
 import sympy as sp
 
 from wormsym.derive import boundary, excursion, gait, performance
-from wormsym.derive.calculus import linear_root, poly_integral, tidy
+from wormsym.derive.calculus import cancel, linear_root, poly_integral, tidy
 from wormsym.derive.excursion import D_IH
 from wormsym.model.symbols import JH, JI, T2, JGa, JGb, T, Tmin, f_bw, f_u, tau1, tau2
 
@@ -293,7 +293,7 @@ def attainable() -> AttainableResult:
     e = excursion.derive()
     op = derive()
     E_of_D = e.E.subs(JI, D_IH + JH).subs({JGa: op.J_Ga, JGb: op.J_Gb})
-    assert not sp.expand(E_of_D).has(JH)
+    assert not cancel(E_of_D).has(JH)  # the reduced fraction: free of J_H identically
     E_min = tidy(E_of_D.subs(D_IH, D_min))
     E_max = tidy(E_of_D.subs(D_IH, D_max))
     lam = sp.Symbol("lambda", real=True)
