@@ -44,14 +44,21 @@ def _pair(
         return got
     if e.is_Symbol and e in env:
         out = _pair(sp.sympify(env[e]), R, memo, env)
-    elif e.is_Symbol or e.is_Rational:
-        out = (R(e), R.one)
+    elif e.is_Symbol:
+        out = (R.gens[R.symbols.index(e)] if e in R.symbols else R(e), R.one)
+    elif e.is_Rational:
+        out = (R.ground_new(R.domain.from_sympy(e)), R.one)
     elif e.is_Add:
-        n, d = R.zero, R.one
+        by_den: dict[PolyElement, PolyElement] = {}  # the terms over each denominator
         for a in e.args:
             an, ad = _pair(a, R, memo, env)
-            if ad == d:
-                n = n + an
+            by_den[ad] = by_den[ad] + an if ad in by_den else an
+        n, d = R.zero, R.one
+        for ad, an in by_den.items():
+            if ad == 1:
+                n = n + an * d
+            elif d == 1:
+                n, d = n * ad + an, ad
             else:  # over the least common multiple of the denominators
                 g = d.gcd(ad)
                 adq, dq = ad.exquo(g), d.exquo(g)
