@@ -18,7 +18,7 @@ from functools import cache
 import sympy as sp
 
 from wormsym.derive import boundary, excursion, gait, performance
-from wormsym.derive.calculus import cancel, linear_root, poly_integral, tidy
+from wormsym.derive.calculus import cancel, fraction_polys, linear_root, poly_integral, tidy
 from wormsym.derive.excursion import D_IH
 from wormsym.model.symbols import JH, JI, T2, JGa, JGb, T, Tmin, f_bw, f_u, tau1, tau2
 
@@ -131,9 +131,11 @@ def derive() -> OptimalResult:
     perf = performance.derive()
     W_T = tidy(perf.W_T_L.subs({JGa: JGa_e, JGb: JGb_e}))
     P_u = tidy(W_T / (T * perf.X))
-    poly = sp.Poly(sp.expand(sp.cancel(P_u)), Tmin)
-    assert poly.degree() == 2, poly.degree()
-    a2, a1, a0 = (tidy(c) for c in poly.all_coeffs())
+    # the reduced fraction: a numerator quadratic in Tmin over a denominator free of it
+    num, den = fraction_polys(P_u)
+    x = num.ring(Tmin)
+    assert den.degree(x) == 0 and num.degree(x) == 2, (den.degree(x), num.degree(x))
+    a2, a1, a0 = (tidy(num.coeff_wrt(x, k).as_expr() / den.as_expr()) for k in (2, 1, 0))
     vertex = tidy(-a1 / (2 * a2))
     return OptimalResult(
         hamiltonian1=ham1,

@@ -4,12 +4,21 @@ from __future__ import annotations
 
 import sympy as sp
 
-from wormsym.derive.calculus import cancel
+from wormsym.derive.calculus import fraction_polys
 from wormsym.model.symbols import JH, JI, T1, Tmin
 from wormsym.paper import printed
 from wormsym.paper.register.core import Check, Record
 
 SECTION = "STEP 5 and problem 2"
+
+
+def _degree_in_Tmin(expr: sp.Expr) -> int:
+    """The degree in ``Tmin`` of a rational expression whose reduced denominator is free of it."""
+    num, den = fraction_polys(expr)
+    x = num.ring(Tmin)
+    assert den.degree(x) == 0, den.as_expr()
+    return num.degree(x)
+
 
 RECORDS = (
     Record(
@@ -25,7 +34,7 @@ RECORDS = (
             Check(
                 "degree of P_u in Tmin",
                 lambda d: 2,
-                lambda d: sp.Poly(cancel(d.optimal.P_u), Tmin).degree(),
+                lambda d: _degree_in_Tmin(d.optimal.P_u),
             ),
         ),
     ),
