@@ -88,6 +88,9 @@ def test_fraction_polys_is_reduced_and_declines_what_is_not_rational():
     for e in (sp.sqrt(_X) + 1, sp.Float(0.5) * _X, H(t) + t, _X / (_Y - _Y), sp.Integer(3)):
         assert fraction_polys(e) is None
     assert cancel(sp.sqrt(_X) / sp.sqrt(_X) + _X) == _X + 1  # the fallback
+    twin = sp.Symbol("x", positive=True)  # another symbol named x: no ring order for it
+    assert fraction_polys(_X - twin) is None
+    assert cancel((_X - twin) / (twin - _X)) == -1
 
 
 def test_fraction_polys_substitutes_sequentially():

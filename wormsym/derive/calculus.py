@@ -85,13 +85,16 @@ def _pair(
 def ring_of(exprs: Iterable[sp.Expr]) -> PolyRing | None:
     """The polynomial ring over ``QQ`` in the symbols of ``exprs``, in ``sympy.cancel``'s order.
 
-    ``None`` if there is no symbol or a free symbol is not a plain symbol.
+    ``None`` if there is no symbol, a free symbol is not a plain symbol, or two
+    symbols share a name.
     """
     syms: set = set()
     for e in exprs:
         syms |= sp.sympify(e).free_symbols
     if not syms or not all(isinstance(s, sp.Symbol) for s in syms):
         return None
+    if len({s.name for s in syms}) < len(syms):
+        return None  # two symbols of one name: the order (and so the signs) would be a tie
     return PolyRing(_sort_gens(list(syms)), QQ)
 
 
