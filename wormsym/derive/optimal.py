@@ -18,7 +18,7 @@ from functools import cache
 import sympy as sp
 
 from wormsym.derive import boundary, excursion, gait, performance
-from wormsym.derive.calculus import linear_root, poly_integral, tidy
+from wormsym.derive.calculus import cancel, fraction_polys, linear_root, poly_integral, tidy
 from wormsym.derive.excursion import D_IH
 from wormsym.model.symbols import JH, JI, T2, JGa, JGb, T, Tmin, f_bw, f_u, tau1, tau2
 
@@ -131,9 +131,11 @@ def derive() -> OptimalResult:
     perf = performance.derive()
     W_T = tidy(perf.W_T_L.subs({JGa: JGa_e, JGb: JGb_e}))
     P_u = tidy(W_T / (T * perf.X))
-    poly = sp.Poly(sp.expand(sp.cancel(P_u)), Tmin)
-    assert poly.degree() == 2, poly.degree()
-    a2, a1, a0 = (tidy(c) for c in poly.all_coeffs())
+    # the reduced fraction: a numerator quadratic in Tmin over a denominator free of it
+    num, den = fraction_polys(P_u)
+    x = num.ring(Tmin)
+    assert den.degree(x) == 0 and num.degree(x) == 2, (den.degree(x), num.degree(x))
+    a2, a1, a0 = (tidy(num.coeff_wrt(x, k).as_expr() / den.as_expr()) for k in (2, 1, 0))
     vertex = tidy(-a1 / (2 * a2))
     return OptimalResult(
         hamiltonian1=ham1,
@@ -293,7 +295,7 @@ def attainable() -> AttainableResult:
     e = excursion.derive()
     op = derive()
     E_of_D = e.E.subs(JI, D_IH + JH).subs({JGa: op.J_Ga, JGb: op.J_Gb})
-    assert not sp.expand(E_of_D).has(JH)
+    assert not cancel(E_of_D).has(JH)  # the reduced fraction: free of J_H identically
     E_min = tidy(E_of_D.subs(D_IH, D_min))
     E_max = tidy(E_of_D.subs(D_IH, D_max))
     lam = sp.Symbol("lambda", real=True)

@@ -34,9 +34,11 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
+from functools import cache
 
 import sympy as sp
 
+from wormsym.derive.calculus import fraction_polys, linear_coefficients, ring_of
 from wormsym.model.modes import BACKWARD, FORWARD, STUCK, applied_force, block_mode
 from wormsym.model.params import ParameterError
 
@@ -275,6 +277,7 @@ class Derivation:
         ``X``, the work, the dissipation and the excursions are then summed from these.
         """
         n = len(self.blocks)
+        simplify = cache(simplify)  # the same velocity is met several times (pure)
         rows = []
         for b in range(n):
             x = sp.sympify(self.x0[b])
@@ -479,8 +482,13 @@ def _decide(rel: sp.Basic) -> bool | sp.Basic:
 _NAME = {FORWARD: "forward", BACKWARD: "backward", STUCK: "stuck"}
 
 
+@cache
+def _block_mode(state: int, mass: sp.Expr, f_fw: sp.Expr, f_bw: sp.Expr):
+    return block_mode(state, mass, f_fw, f_bw)  # pure: once per block and state
+
+
 def _mode(b: Block, state: int, a: sp.Expr):
-    bm = block_mode(state, b.mass, b.f_fw, b.f_bw)
+    bm = _block_mode(state, b.mass, b.f_fw, b.f_bw)
     return bm.acceleration.subs(applied_force, a), bm.start_condition.subs(applied_force, a)
 
 
@@ -818,7 +826,22 @@ def solve_chain(steps: Sequence[tuple[sp.Expr, sp.Symbol]]) -> dict[sp.Symbol, s
         If an equation is not linear in its unknown (after substitution).
     """
     sol: dict[sp.Symbol, sp.Expr] = {}
+    R = ring_of([*(e for e, _ in steps), *(x for _, x in steps)])
     for expr, x in steps:
+        # the substituted equation's reduced numerator, by polynomial arithmetic on the
+        # tree (the substituted tree itself is never built); its root in the form
+        # ``sp.cancel`` gives (the pair is reduced and normalised as there)
+        pq = fraction_polys(expr, sol, R) if R is not None else None
+        if pq is not None:
+            try:
+                c1, c0 = linear_coefficients(pq[0], x)
+            except ValueError:
+                raise ParameterError(
+                    f"the equation for {x} is not linear in it: {pq[0].as_expr()}"
+                ) from None
+            p, q = (-c0).cancel(c1)
+            sol[x] = p.as_expr() / q.as_expr()
+            continue
         num = sp.numer(sp.together(substitute(expr, sol)))
         poly = sp.Poly(sp.expand(num), x)
         if poly.degree() != 1:
