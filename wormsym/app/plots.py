@@ -196,7 +196,7 @@ def figure3(T1r, Tminr, P_u, attainable, line_Tminr, paper_point, feasible, titl
     Attainability of L is outlined, the infeasible region (STEP 4) hatched.
     """
     fig, ax = plt.subplots(figsize=(6.4, 5.0), dpi=DPI)
-    pc = ax.pcolormesh(T1r, Tminr, P_u.T, shading="auto", cmap="viridis")
+    pc = ax.pcolormesh(T1r, Tminr, P_u.T, shading="auto", cmap="viridis", rasterized=True)
     fig.colorbar(pc, ax=ax, label="P_u (optimal G, E(T) = L)")
     ax.plot(
         T1r,

@@ -33,7 +33,6 @@ from functools import cache
 
 import numpy as np
 import sympy as sp
-from scipy.optimize import minimize_scalar
 
 from wormsym.model.params import Constants
 from wormsym.model.symbols import PARAMETERS, K
@@ -231,6 +230,8 @@ def optimal_pair(
         raise ValueError("E(T) = L is attainable for no T1 in the range: L is out of reach")
     k = int(np.argmin(vals))
     lo, hi = grid[max(k - 1, 0)] - 0.5 / n_grid, grid[min(k + 1, n_grid - 1)] + 0.5 / n_grid
+    from scipy.optimize import minimize_scalar  # ~0.5 s of import: only where it is used
+
     res = minimize_scalar(
         f, bounds=(max(lo, 1e-12), min(hi, 1 - 1e-12)), method="bounded", options={"xatol": 1e-12}
     )
