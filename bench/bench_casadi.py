@@ -132,7 +132,7 @@ def main() -> int:
             vals, times, ok = [], [], 0
             best_sol = None
             for s in range(a.starts):
-                r = solve(pb, N=a.N, seed=s, **pt)
+                r = solve(pb, Constants(**pt), N=a.N, seed=s)
                 times.append(r.seconds)
                 if r.success:
                     ok += 1

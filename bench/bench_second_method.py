@@ -296,7 +296,7 @@ def fmt(e: dict | None) -> str:
 def attempt(L, N, label, f0, w0, d0, seed, details) -> dict:
     """One IPOPT solve, its force simulated exactly, raw and projected onto E = L."""
     T, f_u = PT["T"], PT["f_u"]
-    r = solve("speed", L=L, excursion="equal", N=N, seed=seed, f0=f0, w0=w0, d0=d0, **PT)
+    r = solve("speed", Constants(**PT, L=L), excursion="equal", N=N, seed=seed, f0=f0, w0=w0, d0=d0)
     rec = dict(label=label, N=N, sol=r, raw=None, pr=None, fpr=None, loud=[])
     if r.success:
         rec["raw"] = raw = exact(r.forces, T, r.velocities[:, 0])

@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wormsym.model.params import EXCURSIONS, OBJECTIVES, Constants, Excursion, Objective
+
 __all__ = ["CasadiSolve", "solve"]
 
 
@@ -56,13 +58,9 @@ class CasadiSolve:
 
 
 def solve(
-    problem: str,
-    T: float,
-    f_bw: float,
-    f_fw: float,
-    f_u: float,
-    L: float,
-    excursion: str = "equal",
+    problem: Objective,
+    constants: Constants,
+    excursion: Excursion = "equal",
     N: int = 40,
     seed: int = 0,
     max_iter: int = 600,
@@ -76,14 +74,8 @@ def solve(
     ----------
     problem : {"energy", "speed"}
         Minimise ``P_u`` or maximise ``V``.
-    T : float
-        Period.
-    f_bw, f_fw : float
-        Friction.
-    f_u : float
-        Actuator bound.
-    L : float
-        Excursion.
+    constants : Constants
+        ``T, f_bw, f_fw, f_u, L`` (:class:`wormsym.model.params.Constants`; used as floats).
     excursion : {"equal", "at-most"}
         ``E = L`` or ``E <= L``.
     N : int
@@ -104,9 +96,17 @@ def solve(
     Raises
     ------
     ValueError
-        If a given guess has the wrong shape.
+        If a given guess has the wrong shape, or ``problem``/``excursion`` is unknown.
     """
     import casadi as ca
+
+    if problem not in OBJECTIVES or excursion not in EXCURSIONS:
+        raise ValueError(
+            f"problem must be one of {OBJECTIVES} and excursion one of {EXCURSIONS}, "
+            f"got {problem!r}, {excursion!r}"
+        )
+    c = constants.as_floats()
+    T, f_bw, f_fw, f_u, L = c.T, c.f_bw, c.f_fw, c.f_u, c.L
 
     rng = np.random.default_rng(seed)
     guess = {}
