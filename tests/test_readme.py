@@ -349,3 +349,22 @@ def test_guide_pages_are_plain_markdown():
         assert "{code-cell}" not in text and not text.startswith("---"), p.name
         # dollarmath is on: a bare dollar would start a formula
         assert "$" not in FENCE.sub("", text), p.name
+
+
+def test_readme_speed_gaps_are_the_committed_table():
+    """The README's range of speed gaps is that of ``bench/speed_gaps.csv``."""
+    import csv
+
+    text = " ".join(README.read_text().split())
+    m = re.search(
+        r"within ([0-9.]+) % to ([0-9.]+) % of the proved bound, at most 2 % only "
+        r"for `L >= ([0-9.]+)`",
+        text,
+    )
+    assert m, "the README states the speed gaps"
+    with (ROOT / "bench" / "speed_gaps.csv").open() as f:
+        rows = [r for r in csv.DictReader(f) if r["gap"]]
+    gaps = [float(r["gap"]) for r in rows]
+    assert float(m.group(1)) == round(100 * min(gaps), 1)
+    assert float(m.group(2)) == round(100 * max(gaps), 1)
+    assert float(m.group(3)) == min(float(r["L"]) for r in rows if float(r["gap"]) <= 0.02)
