@@ -333,8 +333,9 @@ def cell(value: object) -> str:
     value : object
         ``True``/``False`` (also NumPy's) become ``yes``/``no``; ``None`` and NaN ``—``;
         other floats keep :data:`TABLE_DIGITS` significant digits (``6.11111``, ``1e-12``),
-        infinities are ``∞`` and ``-∞`` (a true minus sign, U+2212); a SymPy expression is set as math (:func:`math`); a
-        list or tuple is ``[a, b]`` of its formatted items; anything else is ``str``.
+        infinities are ``∞`` and ``-∞`` (a true minus sign, U+2212); a SymPy expression is
+        set as math (:func:`math`); a list or tuple is ``[a, b]`` of its formatted items;
+        anything else is ``str``.
 
     Returns
     -------
