@@ -13,6 +13,7 @@ Every function takes the parameters its formula depends on, named as the CLI opt
 
 from __future__ import annotations
 
+import functools
 import json
 import re
 import textwrap
@@ -82,7 +83,12 @@ def _zero_lhs(cond) -> sp.Expr:
 
 
 def _code_expr(f: Formula) -> sp.Expr:
-    return compact(sp.sympify(f.expr).xreplace(_CODE_SYMBOL))
+    return _compact_code(sp.sympify(f.expr))
+
+
+@functools.cache  # every language prints the same compacted expression (~0.1-0.3 s each)
+def _compact_code(expr: sp.Expr) -> sp.Expr:
+    return compact(expr.xreplace(_CODE_SYMBOL))
 
 
 def _code_args(f: Formula) -> list[sp.Symbol]:
@@ -484,6 +490,7 @@ def _coarse_function(
     return out
 
 
+@functools.cache  # a pure function of the package's source: once per process
 def python_source() -> str:
     """The numpy module of evaluators (text).
 
@@ -581,6 +588,7 @@ def python_source() -> str:
     return "\n".join(lines + body + _python_conditions()).rstrip() + "\n"
 
 
+@functools.cache  # a pure function of the package's source: once per process
 def evaluators_source() -> str:
     """The module of the public numeric evaluators (text): ``wormsym/numeric/evaluators.py``.
 
