@@ -573,8 +573,16 @@ def test_pdf(pdf):
         title = re.sub(r"\$[^$]*\$", "", title).split(":")[0].strip()
         assert norm(title) in flat, title
     # raw TeX outside code: the collapsed cells' code is printed in the PDF, and its TeX
-    # sits inside Python string literals (a quote on the same line)
-    prose = [ln for ln in text.splitlines() if '"' not in ln and "'" not in ln]
+    # sits inside Python string literals (a quote on the same line). The API reference
+    # comes last and quotes TeX in its docstrings' inline code (the table printer reads
+    # ``\\frac``), printed without quotes: the check stops where the reference starts.
+    pages = [page.extract_text() or "" for page in pdf.pages]
+    mark = norm("One page per layer of the package")  # the API reference's first words
+    api = next((i for i, pg in enumerate(pages) if mark in norm(pg)), None)
+    assert api is not None, "the PDF has the API reference"
+    prose = [
+        ln for ln in "\n".join(pages[:api]).splitlines() if '"' not in ln and "'" not in ln
+    ]
     for raw in ("\\frac", "\\left", "\\begin{", "\\mathtt", "$$"):
         assert not [ln for ln in prose if raw in ln], raw
     leftover = [ln for ln in prose if re.search(r"\$[^$]{1,80}\$", ln)]
