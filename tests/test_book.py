@@ -471,6 +471,33 @@ def test_every_public_module_is_on_its_layers_api_page():
         assert seen[name] == page, f"{name} is on book/api/{seen[name]}.md, not {page}.md"
 
 
+#: import name -> distribution, where they differ (the rest are their own distribution)
+_DIST_OF = {"IPython": "ipykernel"}
+
+
+def test_every_module_the_book_imports_is_installed_by_its_extra():
+    """The Quickstart's first line installs ``.[book]`` and executes every page: each module
+    a page's code imports is the standard library's, wormsym's, a core dependency or the
+    book extra's (a page importing a peer the extra lacks fails on a fresh machine)."""
+    import sys
+
+    meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    reqs = meta["dependencies"] + meta["optional-dependencies"]["book"]
+    have = {re.match(r"[A-Za-z0-9_.-]+", r).group(0).lower() for r in reqs}
+    toc = (ROOT / "book" / "_toc.yml").read_text()
+    names = re.findall(r"^\s*(?:root|- file):\s*(\S+)\s*$", toc, re.M)
+    missing = {}
+    for n in names:
+        text = (ROOT / f"{n}.md").read_text()
+        for cell in re.findall(r"^```\{code-cell\}[^\n]*\n(.*?)^```", text, re.M | re.S):
+            for mod in re.findall(r"^\s*(?:import|from)\s+([A-Za-z_]\w*)", cell, re.M):
+                if mod in sys.stdlib_module_names or mod == "wormsym":
+                    continue
+                if _DIST_OF.get(mod, mod).lower() not in have:
+                    missing.setdefault(n, set()).add(mod)
+    assert missing == {}, missing
+
+
 # -- LICENSE, CITATION.cff, the version ------------------------------------------------
 
 _PERSON = {"type": "object", "anyOf": [{"required": ["family-names"]}, {"required": ["name"]}]}
