@@ -44,19 +44,9 @@ C = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=28.0)
 
 def hand_P_u(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):
     """P_u = W_T / (T X), typed in by hand from `wormsym derive` (the baseline)."""
-    s, d, k = f_bw + f_fw, f_bw - f_fw, f_bw - f_u
-    W = (
-        L * s / 2
-        - T * T * d * d * (f_bw * f_u + f_fw * f_fw + 2 * f_fw * f_u) / (8 * s * k)
-        + T * T1 * d * d * (f_fw + f_u) / (4 * k)
-        + T * Tmin * f_u * d * s / (2 * k)
-        - T1 * T1 * d * d * s / (4 * k)
-        - Tmin * Tmin * f_bw * f_u * s / k
-        - u1 * u1 * s / k
-        + u1 * d * (T * f_fw + T * f_u - 2 * T1 * f_bw - 2 * T1 * f_fw) / (2 * k)
-    )
+    s, d = f_bw + f_fw, f_bw - f_fw
     X = T * u1 + T * T1 * d / 2 - T * T * f_fw * d / (4 * s)
-    return W / (T * X)
+    return hand_W_T(T, f_bw, f_fw, f_u, L, T1, u1, Tmin) / (T * X)
 
 
 def hand_W_T(T, f_bw, f_fw, f_u, L, T1, u1, Tmin):

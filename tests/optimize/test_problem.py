@@ -11,8 +11,8 @@ f_fw / T.
 
 import pytest
 
-from wormsym.model.params import Constants, ParameterError
-from wormsym.optimize.problem import EXCURSIONS, PROBLEMS, Gait, Problem, admissible, measure
+from wormsym.model.params import EXCURSIONS, OBJECTIVES, Constants, ParameterError
+from wormsym.optimize.problem import Gait, Problem, admissible, measure
 
 INCHWORM = [[1.0, 0.8], [7.0, 0.0], [1.0, -0.8], [7.0, 0.0]]
 
@@ -76,4 +76,4 @@ def test_constants_are_held_as_floats_and_read_through():
         Problem("speed", "equal", c.replace(L=Emax * (1 + 1e-9)))
     with pytest.raises(TypeError, match="must be a wormsym.model.params.Constants"):
         Problem("speed", "equal", (10, 1, 0.1, 5, 25))  # type: ignore[arg-type]
-    assert PROBLEMS == ("energy", "speed") and EXCURSIONS == ("equal", "at-most")
+    assert OBJECTIVES == ("energy", "speed") and EXCURSIONS == ("equal", "at-most")

@@ -25,8 +25,6 @@ from wormsym.optimize import bounds
 from wormsym.simulate import PiecewiseConstant, simulate
 from wormsym.simulate.result import summary
 
-#: the problems (:data:`wormsym.model.params.Objective`): the CLI's ``--problem`` choices
-PROBLEMS: tuple[Objective, ...] = OBJECTIVES
 REL_E = 1e-9
 
 
@@ -60,8 +58,8 @@ class Problem:
     constants: Constants
 
     def __post_init__(self) -> None:
-        if self.problem not in PROBLEMS:
-            raise ParameterError(f"problem must be one of {PROBLEMS}, got {self.problem!r}")
+        if self.problem not in OBJECTIVES:
+            raise ParameterError(f"problem must be one of {OBJECTIVES}, got {self.problem!r}")
         if self.excursion not in EXCURSIONS:
             raise ParameterError(f"excursion must be one of {EXCURSIONS}, got {self.excursion!r}")
         if not isinstance(self.constants, Constants):
