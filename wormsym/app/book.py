@@ -335,16 +335,21 @@ def build_html(
     ``progress`` receives one line per event: each chapter as it starts executing and
     how long it took (or that its cached outputs were used), and the total time; by
     default these go to stderr. With ``jobs > 1`` the chapters missing from the cache
-    are executed first, ``jobs`` at a time (:func:`pre_execute`); ``jobs = 1`` leaves
-    the execution to Jupyter Book (one after another).
+    are executed first, ``jobs`` at a time (:func:`pre_execute`), and Sphinx then reads
+    and writes the pages in ``jobs`` processes (``wormsym.app._jupyter_book``); ``jobs = 1``
+    leaves the execution to Jupyter Book (one after another).
     """
     invalidate_stale_cache(root)
     say = progress or _stderr
     t0 = time.perf_counter()
     if jobs > 1:
         pre_execute(root, jobs, say)
+    _tool("jupyter-book")  # installed (the book extra)
     cmd = [
-        _tool("jupyter-book"),
+        sys.executable,
+        "-m",
+        "wormsym.app._jupyter_book",
+        str(jobs),  # Sphinx reads and writes the pages in parallel too
         "build",
         str(root),
         "--config",

@@ -35,6 +35,8 @@ FPS = 15
 FRAMES_PER_PERIOD = 40
 #: animation: the frame budget of one animation
 MAX_FRAMES = 100
+#: animation: dots per inch of its frames
+ANIMATION_DPI = 72
 #: the JavaScript player's button icons (matplotlib's template loads them from a CDN)
 ICONS = {
     "fa-minus": "&minus;",
@@ -249,11 +251,52 @@ def offline_html(text: str) -> str:
     return re.sub(r'<i class="fa ([^"]*)"></i>', icon, text)
 
 
+class _BlittedFrames:
+    """The figure as matplotlib's animation writers see it, each frame drawn by blitting.
+
+    The writers grab a frame with ``fig.savefig(sink, format=..., dpi=...)``, a full draw
+    (ticks, labels, colour bar: about 0.1 s a frame). Here the static part is drawn once
+    (:meth:`background`) and each frame restores it and draws only the moving artists;
+    ``savefig`` then writes that buffer as the writer asks (``rgba`` raw, or ``png``).
+    Everything else is the figure's own.
+    """
+
+    def __init__(self, fig: Figure, moving: Sequence) -> None:
+        self._fig, self._moving = fig, list(moving)
+        self._canvas = fig.canvas
+        for a in self._moving:
+            a.set_animated(True)  # left out of the full draw below
+        self._canvas.draw()
+        self._background = self._canvas.copy_from_bbox(fig.bbox)
+
+    def __getattr__(self, name: str):
+        return getattr(self._fig, name)
+
+    def render(self) -> None:
+        """Draw the current frame: the stored background, then the moving artists."""
+        self._canvas.restore_region(self._background)
+        for a in self._moving:
+            self._fig.draw_artist(a)
+
+    def savefig(self, sink, format: str | None = None, dpi: float | None = None, **kw) -> None:
+        """Write the rendered frame to ``sink`` as ``rgba`` bytes or a PNG image."""
+        rgba = np.asarray(self._canvas.buffer_rgba())
+        if format == "rgba":
+            sink.write(rgba.tobytes())
+        elif format == "png":
+            from PIL import Image
+
+            Image.fromarray(rgba).save(sink, format="png")
+        else:  # a format the writers here do not ask for: the figure's own, drawn whole
+            self._fig.savefig(sink, format=format, dpi=dpi, **kw)
+
+
 def animate_motion(motion: Motion, path: str | os.PathLike[str]) -> Path:
     """Write an animation of the crawler: HTML (JavaScript, offline), GIF or MP4 by suffix.
 
     Blocks are boxes on a line (grey and marked "stuck" while static friction holds
-    them), each actuator a spring coloured by its force, with a time bar below.
+    them), each actuator a spring coloured by its force, with a time bar below. The
+    axes are drawn once and each frame only the moving artists (``_BlittedFrames``).
     """
     from matplotlib import animation, cm, colormaps, colors
     from matplotlib.patches import Rectangle
@@ -271,7 +314,7 @@ def animate_motion(motion: Motion, path: str | os.PathLike[str]) -> Path:
     norm = colors.Normalize(-fmax, fmax)
     cmap = colormaps["coolwarm"]
 
-    fig = _new_figure((7.2, 3.0), 80)
+    fig = _new_figure((7.2, 3.0), ANIMATION_DPI)
     ax = fig.add_axes((0.05, 0.42, 0.78, 0.46))
     ax_t = fig.add_axes((0.05, 0.19, 0.78, 0.06))
     ax_c = fig.add_axes((0.86, 0.42, 0.025, 0.46))
@@ -324,9 +367,11 @@ def animate_motion(motion: Motion, path: str | os.PathLike[str]) -> Path:
         writer = animation.PillowWriter(fps=FPS)
     else:
         writer = animation.FFMpegWriter(fps=FPS)
-    with writer.saving(fig, os.fspath(path), dpi=72):  # one draw per frame
+    frames = _BlittedFrames(fig, draw(0))
+    with writer.saving(frames, os.fspath(path), dpi=ANIMATION_DPI):
         for j in range(len(times)):
             draw(j)
+            frames.render()
             writer.grab_frame()
     if fmt == "html":
         page = Path(path).read_text(encoding="utf-8")

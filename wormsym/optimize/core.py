@@ -41,6 +41,9 @@ __all__ = [
     "backward_sliding",
     "check_scales",
     "optimize",
+    "search",
+    "conclude",
+    "Searched",
     "measure",
     "paper_class",
     "stroke_counts",
@@ -641,6 +644,82 @@ def _back(sc: Scale, gs: Gait, prob: Problem, at_scale: bool) -> Gait:
     return g
 
 
+@dataclass(frozen=True)
+class Searched:
+    """What :func:`search` found, in the search's units (:class:`Scale`).
+
+    :func:`conclude` turns it into the answer: it measures the gait again, at the caller's
+    scale too, computes the proved bound and the first-order check. So a ``Searched``
+    kept from an earlier run (``wormsym.app.stored``) gives the answer a live run gives.
+
+    Attributes
+    ----------
+    best : Gait or None
+        The best admissible gait found (measured in the search's units), None if none.
+    paper_class : Gait or None
+        The best sampled gait of the paper's class (search units), if asked and found.
+    paper_class_reason : str or None
+        Why ``paper_class`` is None, if it is.
+    method : tuple of str
+        How the gait was found (the start of ``OptimizeResult.method``).
+    """
+
+    best: Gait | None
+    paper_class: Gait | None
+    paper_class_reason: str | None
+    method: tuple[str, ...]
+
+
+def _checked(problem: Problem) -> Problem:
+    if not isinstance(problem, Problem):
+        raise TypeError(
+            "optimize takes a wormsym.optimize.problem.Problem (the objective, the excursion "
+            f"and the Constants), got {type(problem).__name__}"
+        )
+    check_scales(problem)
+    return problem
+
+
+def search(
+    problem: Problem,
+    *,
+    fast: bool = False,
+    progress: bool = False,
+    paper: bool = True,
+    budget: float = 50.0,
+) -> Searched:
+    """The search of :func:`optimize` alone (its arguments): the gaits, not yet the answer.
+
+    Raises
+    ------
+    TypeError, ParameterError
+        As :func:`optimize` (``check_scales``; ``L`` beyond every gait's reach).
+    """
+    prob = _checked(problem)
+    excursion, objective = prob.excursion, prob.problem
+    sc = Scale.of(prob)
+    sp = sc.problem(prob)
+    if fast:
+        budget = FAST_BUDGET  # a safety cap: the fast search is bounded by its counts
+    if (
+        excursion == "at-most"
+        and objective == "speed"
+        and sp.L <= bounds.max_excursion(sp.T, sp.f_bw, sp.f_fw, sp.f_u)
+    ):
+        # E = L is admissible too: the answer is never worse than that of E = L (the same
+        # computation as for ``excursion="equal"``)
+        eq = sp.replace(excursion="equal")
+        b_eq, pc, reason, method = _search(eq, fast, progress, paper, budget / 2)
+        best, _, _, m_am = _search(sp, fast, progress, False, budget / 2, beyond_equal=True)
+        if b_eq is not None:  # measured at the same units; E = L satisfies E <= L
+            if best is None or (admissible(b_eq, sp) and _better(b_eq, best, sp)):
+                best = b_eq
+        method = method + [x for x in m_am if x not in method] + ["the answer of E = L"]
+    else:
+        best, pc, reason, method = _search(sp, fast, progress, paper, budget)
+    return Searched(best, pc, reason, tuple(method))
+
+
 def optimize(
     problem: Problem,
     *,
@@ -689,36 +768,43 @@ def optimize(
         (a bug: never returned as a result).
     """
     t0 = time.perf_counter()
+    found = search(problem, fast=fast, progress=progress, paper=paper, budget=budget)
+    return conclude(problem, found, started=t0)
+
+
+def conclude(problem: Problem, found: Searched, *, started: float | None = None) -> OptimizeResult:
+    """The answer of :func:`optimize` from its search's outcome ``found``.
+
+    The gait is re-simulated exactly over three periods and measured at the caller's
+    scale, its value compared with the proved bound (``status``), and its first-order
+    conditions checked; nothing of the answer is taken from ``found`` but the gaits'
+    forces and start velocities and the notes on how they were found.
+
+    Parameters
+    ----------
+    problem : Problem
+        As given to :func:`search`.
+    found : Searched
+        Its outcome.
+    started : float, optional
+        ``time.perf_counter()`` when the search started (``seconds`` counts from it).
+
+    Raises
+    ------
+    ParameterError
+        No admissible gait was found.
+    RuntimeError
+        A gait beyond its own proved bound, or one that is not periodic when re-simulated.
+    """
+    t0 = time.perf_counter() if started is None else started
     lo, hi = _VERIFY_RANGE
-    if not isinstance(problem, Problem):
-        raise TypeError(
-            "optimize takes a wormsym.optimize.problem.Problem (the objective, the excursion "
-            f"and the Constants), got {type(problem).__name__}"
-        )
-    prob = problem
+    prob = _checked(problem)
     T, f_bw, f_fw, f_u, L = prob.constants.astuple()
-    excursion, objective = prob.excursion, prob.problem
-    check_scales(prob)
+    objective = prob.problem
     sc = Scale.of(prob)
     sp = sc.problem(prob)
-    if fast:
-        budget = FAST_BUDGET  # a safety cap: the fast search is bounded by its counts
-    if (
-        excursion == "at-most"
-        and objective == "speed"
-        and sp.L <= bounds.max_excursion(sp.T, sp.f_bw, sp.f_fw, sp.f_u)
-    ):
-        # E = L is admissible too: the answer is never worse than that of E = L (the same
-        # computation as for ``excursion="equal"``)
-        eq = sp.replace(excursion="equal")
-        b_eq, pc, reason, method = _search(eq, fast, progress, paper, budget / 2)
-        best, _, _, m_am = _search(sp, fast, progress, False, budget / 2, beyond_equal=True)
-        if b_eq is not None:  # measured at the same units; E = L satisfies E <= L
-            if best is None or (admissible(b_eq, sp) and _better(b_eq, best, sp)):
-                best = b_eq
-        method = method + [x for x in m_am if x not in method] + ["the answer of E = L"]
-    else:
-        best, pc, reason, method = _search(sp, fast, progress, paper, budget)
+    best, pc, reason = found.best, found.paper_class, found.paper_class_reason
+    method = list(found.method)
     if best is None:
         Lr = relay_max_excursion(prob)
         raise ParameterError(

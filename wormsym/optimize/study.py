@@ -8,6 +8,7 @@ row per point; :func:`gait_trace` simulates one period of a gait; :func:`read_ga
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,18 +62,21 @@ def sweep(
     fast: bool = True,
     excursion: Excursion = "equal",
     paper: bool = True,
+    solve: Callable[..., OptimizeResult] = optimize,
 ) -> list[Row]:
     """``optimize`` at each point's constants; errors become rows too.
 
     ``excursion`` and ``paper`` are those of :class:`~wormsym.optimize.problem.Problem`
     and :func:`~wormsym.optimize.core.optimize` (``paper=False``: no paper's class).
+    ``solve`` is called as ``optimize`` is (the book passes
+    :meth:`wormsym.app.stored.Store.optimize`, which reads the search from a file).
     """
     from wormsym.model.params import ParameterError
 
     rows = []
     for c in points:
         try:
-            res = optimize(Problem(problem, excursion, c), fast=fast, paper=paper)
+            res = solve(Problem(problem, excursion, c), fast=fast, paper=paper)
             rows.append(Row(c, problem, res, ""))
         except ParameterError as exc:
             rows.append(Row(c, problem, None, str(exc)))
