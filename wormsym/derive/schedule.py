@@ -365,10 +365,12 @@ class Derivation:
         """The descriptions of the conditions that fail at ``values`` (exact)."""
         vals = {sp.sympify(k): sp.sympify(v) for k, v in dict(values).items()}
         for mapping in reversed(self.pending):  # compose: later mappings act first
-            vals = {**{k: sp.sympify(e).subs(vals) for k, e in mapping}, **vals}
+            now = _is_simultaneous(vals)
+            vals = {**{k: substitute(sp.sympify(e), vals, now) for k, e in mapping}, **vals}
+        simultaneous = _is_simultaneous(vals)
         bad = []
         for name, rel in self.conditions:
-            val = sp.sympify(rel).subs(vals)
+            val = substitute(sp.sympify(rel), vals, simultaneous)
             val = _decide(val)
             if val is not True:
                 bad.append(name)
@@ -424,7 +426,9 @@ class Derivation:
 
         trees = [(name, tree(sp.sympify(rel))) for name, rel in self.conditions]
         for mapping in self.pending:
-            exprs = [sp.sympify(e).subs(dict(mapping)) for e in exprs]
+            m = dict(mapping)
+            simultaneous = _is_simultaneous(m)
+            exprs = [substitute(sp.sympify(e), m, simultaneous) for e in exprs]
         params = tuple(parameters)
         extra = set().union(*(e.free_symbols for e in exprs)) - set(params) if exprs else set()
         if extra:
