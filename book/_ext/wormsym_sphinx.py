@@ -118,12 +118,4 @@ def setup(app):
     app.connect("env-updated", _join_generator)
     app.connect("html-page-context", _dedupe_scripts, priority=900)
     app.connect("build-finished", _offline)
-    # Two extensions declare nothing, which makes Sphinx read and write serially; both are
-    # safe in parallel. sphinx-multitoc-numbering (always loaded by sphinx-external-toc)
-    # only replaces TocTreeCollector.assign_section_numbers, which Sphinx calls in the main
-    # process after the read; sphinx-mathjax-offline only copies files at build-finished.
-    for name in ("sphinx_multitoc_numbering", "sphinx-mathjax-offline"):
-        ext = app.extensions.get(name)
-        if ext is not None:
-            ext.parallel_read_safe = ext.parallel_write_safe = True
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -59,9 +59,9 @@ def test_copied_mathjax_is_complete(tmp_path):
 @pytest.fixture(scope="module")
 def report():
     pytest.importorskip("jupyter_book", reason="the book extra is not installed")
-    from wormsym.app.book import build_report
+    from wormsym.app.book import build
 
-    return build_report()
+    return build(report=True)[1]  # as `wormsym book` makes it: from the book's execution
 
 
 @pytest.mark.slow
@@ -153,11 +153,12 @@ def _fake_tools(monkeypatch, fail=None):
 
     def run(cmd, **kw):
         calls.append(Path(cmd[0]).name)
-        if "--execute" in cmd:
+        if Path(cmd[0]).name == "jupyter-nbconvert":
             if fail and fail():
                 return Done(1)
             nb = Path(cmd[-1])
-            (nb.parent / "simulations.html").write_text(f"<html>{len(calls)}</html>")
+            executes = "--execute" in cmd
+            (nb.parent / "simulations.html").write_text(f"<html>{len(calls)}{executes}</html>")
         return Done(0)
 
     def mathjax(dest):
@@ -177,7 +178,7 @@ def test_report_is_executed_again_only_when_an_input_changed(tmp_path, monkeypat
     root = _fake_report_root(tmp_path)
     calls = _fake_tools(monkeypatch)
     out = book.build_report(root)
-    assert calls == ["jupytext", "jupyter-nbconvert"] and out.read_text() == "<html>2</html>"
+    assert calls == ["jupytext", "jupyter-nbconvert"] and out.read_text() == "<html>2True</html>"
     stamp = root / "_build" / "report" / "simulations.inputs-sha256"
     assert re.fullmatch(r"[0-9a-f]{64}\n", stamp.read_text())  # text, beside the report
     assert book.report_is_current(root)
@@ -204,6 +205,40 @@ def test_report_is_executed_again_only_when_an_input_changed(tmp_path, monkeypat
     n = len(calls)
     book.build_report(root, force=True)
     assert len(calls) == n + 2
+
+
+def test_a_report_from_an_executed_chapter_is_converted_not_executed(tmp_path, monkeypatch):
+    import nbformat
+
+    from wormsym.app import book
+
+    root = _fake_report_root(tmp_path)
+    calls = _fake_tools(monkeypatch)
+    nb = nbformat.v4.new_notebook(
+        cells=[nbformat.v4.new_code_cell("1 + 1", outputs=[nbformat.v4.new_output(
+            "execute_result", {"text/plain": "2"}, execution_count=1)])]
+    )
+    out = book.build_report(root, executed=nb)
+    assert calls == ["jupyter-nbconvert"] and out.read_text() == "<html>1False</html>"
+    written = nbformat.reads(
+        (root / "_build" / "report" / "simulations.ipynb").read_text(), as_version=4
+    )
+    assert written.cells[0].outputs[0]["data"]["text/plain"] == "2"
+    assert book.report_is_current(root)
+
+
+def test_executed_chapter_is_none_without_the_books_execution(tmp_path):
+    pytest.importorskip("jupyter_cache", reason="the book extra is not installed")
+    from wormsym.app import book
+
+    root = _fake_report_root(tmp_path)
+    (root / "book").mkdir(exist_ok=True)
+    (root / "book" / "_config.yml").write_text("parse:\n  myst_enable_extensions: []\n")
+    assert book.executed_chapter(book.REPORT_CHAPTER, root) is None  # no cache at all
+    from jupyter_cache import get_cache
+
+    get_cache(str(root / "_build" / ".jupyter_cache"))  # an empty cache
+    assert book.executed_chapter(book.REPORT_CHAPTER, root) is None
 
 
 def test_a_failed_report_leaves_no_stamp(tmp_path, monkeypatch):

@@ -11,8 +11,9 @@ Jupyter Book 1 executes the chapters one after another, inside Sphinx's read pha
 time (each in its own kernel, read exactly as myst-nb reads them), and stores them in the
 same cache; Jupyter Book then renders every chapter from the cache. A chapter that fails
 there is left out of the cache, so the build executes it again and reports its error as
-before. The standalone report (:func:`build_report`) is executed again only when what it
-reads changed: a hash of its inputs is stored as text beside it.
+before. The standalone report (:func:`build_report`) is made again only when what it
+reads changed: a hash of its inputs is stored as text beside it. :func:`build` makes it
+from the book's own execution of its chapter (the cache), so the chapter runs once.
 """
 
 from __future__ import annotations
@@ -335,21 +336,18 @@ def build_html(
     ``progress`` receives one line per event: each chapter as it starts executing and
     how long it took (or that its cached outputs were used), and the total time; by
     default these go to stderr. With ``jobs > 1`` the chapters missing from the cache
-    are executed first, ``jobs`` at a time (:func:`pre_execute`), and Sphinx then reads
-    and writes the pages in ``jobs`` processes (``wormsym.app._jupyter_book``); ``jobs = 1``
-    leaves the execution to Jupyter Book (one after another).
+    are executed first, ``jobs`` at a time (:func:`pre_execute`); ``jobs = 1`` leaves
+    the execution to Jupyter Book (one after another). Sphinx then reads and writes the
+    pages in one process: its parallel mode forks the multi-threaded build process, and
+    a forked reader was seen to hang for good.
     """
     invalidate_stale_cache(root)
     say = progress or _stderr
     t0 = time.perf_counter()
     if jobs > 1:
         pre_execute(root, jobs, say)
-    _tool("jupyter-book")  # installed (the book extra)
     cmd = [
-        sys.executable,
-        "-m",
-        "wormsym.app._jupyter_book",
-        str(jobs),  # Sphinx reads and writes the pages in parallel too
+        _tool("jupyter-book"),
         "build",
         str(root),
         "--config",
@@ -515,14 +513,41 @@ def report_is_current(root: Path = ROOT) -> bool:
     return stamp.read_text().strip() == report_inputs_hash(root)
 
 
-def build_report(root: Path = ROOT, force: bool = False) -> Path:
+def executed_chapter(chapter: Path, root: Path = ROOT):
+    """``chapter`` with the outputs of its execution in the book's cache, or None.
+
+    The notebook as myst-nb reads it (``_read_notebook``), merged with the cached
+    outputs of the same code (``_build/.jupyter_cache``, as :func:`build_html` leaves it);
+    None if the cache has no execution of that code.
+    """
+    from jupyter_cache import get_cache
+
+    conf = _book_config(root)
+    ext = list((conf.get("parse") or {}).get("myst_enable_extensions") or ())
+    folder = root / "_build" / ".jupyter_cache"
+    if not folder.is_dir():
+        return None
+    try:
+        _, nb = get_cache(str(folder)).merge_match_into_notebook(
+            _read_notebook(root / chapter, ext)
+        )
+    except KeyError:
+        return None
+    return nb
+
+
+def build_report(root: Path = ROOT, force: bool = False, executed=None) -> Path:
     """The reproduction chapter, executed, as one standalone HTML file (nbconvert).
 
     The report works offline: it loads MathJax 3 from a copy in ``mathjax/`` beside it
     (from ``sphinx-mathjax-offline``) and no require.js (:data:`REPORT_TEMPLATE`); it
-    names no remote script or stylesheet. It is executed again only when its inputs
+    names no remote script or stylesheet. It is made again only when its inputs
     changed (or ``force``): ``simulations.inputs-sha256`` beside it holds
     :func:`report_inputs_hash` of the inputs it was made from, written last.
+
+    ``executed``: the chapter already executed (an ``nbformat`` notebook, e.g. from
+    :func:`executed_chapter`), converted as it is; without it the chapter is converted
+    (jupytext) and executed by nbconvert.
     """
     out = root / "_build" / "report"
     if not force and report_is_current(root):
@@ -533,24 +558,29 @@ def build_report(root: Path = ROOT, force: bool = False) -> Path:
     stamp.unlink(missing_ok=True)  # a failed run below leaves no stale stamp
     copy_mathjax(out / "mathjax")
     nb = out / "simulations.ipynb"
-    subprocess.run(
-        [
-            _tool("jupytext"),
-            "--to",
-            "ipynb",
-            "--output",
-            str(nb),
-            str(root / REPORT_CHAPTER),
-        ],
-        check=True,
-        capture_output=True,
-    )
+    if executed is None:
+        subprocess.run(
+            [
+                _tool("jupytext"),
+                "--to",
+                "ipynb",
+                "--output",
+                str(nb),
+                str(root / REPORT_CHAPTER),
+            ],
+            check=True,
+            capture_output=True,
+        )
+    else:
+        import nbformat
+
+        nb.write_text(nbformat.writes(executed), encoding="utf-8")
     res = subprocess.run(
         [
             _tool("jupyter-nbconvert"),
             "--to",
             "html",
-            "--execute",
+            *(["--execute"] if executed is None else []),
             f"--template-file={REPORT_TEMPLATE}",
             "--HTMLExporter.mathjax_url=mathjax/tex-chtml.js",
             "--output",
@@ -576,37 +606,25 @@ def build(
 ) -> list[Path]:
     """Build HTML (and the report, and the PDF if asked); return the main outputs.
 
-    ``jobs``: chapters executed at once (:func:`build_html`). A report that must be
-    executed again runs beside the book's build (its own kernel, its own folder), so that
-    it fills the time in which the build keeps fewer than ``jobs`` processes busy.
+    ``jobs``: chapters executed at once (:func:`build_html`). A report that must be made
+    again is made after the book, from the book's execution of its chapter
+    (:func:`executed_chapter`), so the chapter is executed once; only if the cache does
+    not have it is the report executed on its own.
     """
-    from concurrent.futures import ThreadPoolExecutor
-
     say = progress or _stderr
-    pending = None
-    pool = ThreadPoolExecutor(max_workers=1)
-    try:
-        if report:
-            if report_is_current(root):
-                say("report: its inputs are unchanged, not re-executed")
-            else:
-                name = REPORT_CHAPTER.with_suffix("").as_posix()
-                say(f"executing the standalone report ({name}) beside the build ...")
-                t_report = time.perf_counter()
-
-                def run_report() -> Path:
-                    path = build_report(root, force=True)
-                    say(f"report: executed in {time.perf_counter() - t_report:.1f} s")
-                    return path
-
-                pending = pool.submit(run_report)
-        out = [build_html(root, progress=say, jobs=jobs) / "index.html"]
-        if report:
-            out.append(
-                pending.result() if pending else root / "_build" / "report" / "simulations.html"
-            )
-    finally:
-        pool.shutdown(wait=True)
+    current = report and report_is_current(root)
+    if current:
+        say("report: its inputs are unchanged, not made again")
+    out = [build_html(root, progress=say, jobs=jobs) / "index.html"]
+    if report:
+        if current:
+            out.append(root / "_build" / "report" / "simulations.html")
+        else:
+            t_report = time.perf_counter()
+            nb = executed_chapter(REPORT_CHAPTER, root)
+            out.append(build_report(root, force=True, executed=nb))
+            how = "from the book's execution of its chapter" if nb is not None else "executed"
+            say(f"report: made {how} in {time.perf_counter() - t_report:.1f} s")
     if pdf:
         latex = build_html(root, builder="pdflatex", progress=say)
         out.append(latex / "wormsym.pdf")
