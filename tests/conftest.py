@@ -34,6 +34,18 @@ XDIST_GROUPS = {
 }
 
 
+def pytest_configure(config):
+    """Byte-compile the package once, before any worker or subprocess imports it.
+
+    With ``PYTHONDONTWRITEBYTECODE`` set (as on some machines), every pytest worker and
+    every ``python -m wormsym`` the tests start would compile the package again.
+    """
+    if not hasattr(config, "workerinput"):  # the controller (or a run without xdist)
+        import compileall
+
+        compileall.compile_dir(str(Path(__file__).resolve().parents[1] / "wormsym"), quiet=2)
+
+
 def _group(nodeid: str) -> str | None:
     return XDIST_GROUPS.get(nodeid.split("::", 1)[0])
 

@@ -436,3 +436,15 @@ def test_explore_names_the_violated_constant_before_the_placement(tmp_path):
     assert res[0]["label"] == "T > 0", res[0]
     assert res[1]["label"].startswith("f_u > f_bw"), res[1]
     assert res[0]["arcs"] is None and res[1]["arcs"] is None
+
+
+def test_compile_package_writes_the_bytecode_once_for_every_kernel(tmp_path, monkeypatch):
+    from wormsym.app import book
+
+    monkeypatch.setenv("PYTHONDONTWRITEBYTECODE", "1")  # the kernels would write nothing
+    (tmp_path / "wormsym" / "sub").mkdir(parents=True)
+    (tmp_path / "wormsym" / "sub" / "a.py").write_text("A = 1\n")
+    assert book.compile_package(tmp_path)
+    assert list((tmp_path / "wormsym" / "sub" / "__pycache__").glob("a.*.pyc"))
+    (tmp_path / "wormsym" / "bad.py").write_text("def (:\n")
+    assert not book.compile_package(tmp_path)  # reported, not raised

@@ -56,6 +56,19 @@ def _package_hash(root: Path) -> str:
     return h.hexdigest()
 
 
+def compile_package(root: Path = ROOT) -> bool:
+    """Byte-compile the package in place (``__pycache__``), once for every kernel.
+
+    Each chapter runs in its own kernel, which imports ``wormsym`` from its source
+    folder; where ``PYTHONDONTWRITEBYTECODE`` is set (as on some machines) none of them
+    writes what it compiled, and every kernel compiled the package again. Returns whether
+    every module compiled (a read-only folder is no error: the kernels then compile).
+    """
+    import compileall
+
+    return bool(compileall.compile_dir(str(root / "wormsym"), quiet=2))
+
+
 def invalidate_stale_cache(root: Path = ROOT) -> bool:
     """Drop the execution cache when the package changed since it was filled.
 
@@ -342,6 +355,7 @@ def build_html(
     a forked reader was seen to hang for good.
     """
     invalidate_stale_cache(root)
+    compile_package(root)
     say = progress or _stderr
     t0 = time.perf_counter()
     if jobs > 1:
