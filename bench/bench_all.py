@@ -12,13 +12,20 @@
    the slowest whole command with ``--fast`` (< 5 s) and without (< 60 s);
 7. with ``--suite``: ``pytest -m "not slow"`` (on 2 processes, ``-n 2``, when pytest-xdist
    is installed), wall and CPU seconds and the test count, < 90 s (minutes on a loaded
-   machine: off by default).
+   machine: off by default);
+8. with ``--quickstart``: the README's Quickstart line 1 (a new virtual environment, pip,
+   ``wormsym book``) on a clean clone of the last commit, wall seconds, < 3 min;
+9. with ``--ci``: ``.ci/run`` on a clean clone of the last commit (the README's test
+   command and ruff; the Debian tools as this machine has them), wall seconds of the whole
+   run and of the tests, <= 8 min.
+
+The clones get ``../shared`` beside them when the repository has one (the paper's source).
 
 The README's performance table is printed at the end (``--table``: only the table) so
 that its numbers come from here. On a shared machine every figure moves with the load:
 say so beside them.
 
-Run: python bench/bench_all.py [--suite] [--table]
+Run: python bench/bench_all.py [--suite] [--quickstart] [--ci] [--table]
 """
 
 from __future__ import annotations
@@ -52,7 +59,57 @@ def _child_cpu(cmd: list[str], **kw) -> tuple[float, float, subprocess.Completed
     return wall, cpu, r
 
 
-def figures(suite: bool = False) -> list[tuple[str, str, str]]:
+def _clone(tmp: str) -> Path:
+    """A clean clone of the last commit in ``tmp/main`` (with ``../shared`` if there is one)."""
+    dest = Path(tmp) / "main"
+    subprocess.run(["git", "clone", "-q", str(ROOT), str(dest)], check=True)
+    shared = ROOT.parent / "shared"
+    if shared.exists():
+        (Path(tmp) / "shared").symlink_to(shared.resolve())
+    return dest
+
+
+def quickstart_line(n: int) -> str:
+    """Line ``n`` (1 or 2) of the README's Quickstart block (as ``.ci/run`` reads it)."""
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    block = text.split("## Quickstart", 1)[1].split("```", 2)[1]
+    return block.splitlines()[n]
+
+
+def _fmt_min(secs: float) -> str:
+    return f"{int(secs // 60)} min {secs % 60:04.1f} s"
+
+
+def quickstart_figure() -> tuple[str, str, str]:
+    """The Quickstart's first line on a clean clone: wall time of the whole line."""
+    with tempfile.TemporaryDirectory() as tmp:
+        repo = _clone(tmp)
+        t = time.perf_counter()
+        r = subprocess.run(["bash", "-c", quickstart_line(1)], cwd=repo, capture_output=True,
+                           text=True)  # fmt: skip
+        wall = time.perf_counter() - t
+    assert r.returncode == 0, r.stderr[-3000:]
+    return ("Quickstart line 1 (venv, pip, wormsym book) on a clean clone", _fmt_min(wall),
+            "< 3 min")  # fmt: skip
+
+
+def ci_figures() -> list[tuple[str, str, str]]:
+    """``.ci/run`` on a clean clone: the whole run and the tests' own time."""
+    with tempfile.TemporaryDirectory() as tmp:
+        repo = _clone(tmp)
+        t = time.perf_counter()
+        r = subprocess.run(["bash", ".ci/run"], cwd=repo, capture_output=True, text=True)
+        wall = time.perf_counter() - t
+    assert r.returncode == 0, (r.stdout + r.stderr)[-3000:]
+    m = re.search(r"(\d+) passed.* in ([\d.]+)s", r.stdout)
+    tests = f"{m.group(1)} tests in {_fmt_min(float(m.group(2)))}" if m else "?"
+    return [(".ci/run on a clean clone (pip, the whole suite on 2 processes, ruff)",
+             f"{_fmt_min(wall)} ({tests})", "<= 8 min")]  # fmt: skip
+
+
+def figures(
+    suite: bool = False, quickstart: bool = False, ci: bool = False
+) -> list[tuple[str, str, str]]:
     """``[(figure, measured, goal), ...]``."""
     out = []
     for label, t, goal in bench_startup.rows(7):
@@ -122,6 +179,10 @@ def figures(suite: bool = False) -> list[tuple[str, str, str]]:
                 "< 90 s",
             )
         )
+    if quickstart:
+        out.append(quickstart_figure())
+    if ci:
+        out += ci_figures()
     return out
 
 
@@ -133,7 +194,11 @@ def table(rows: list[tuple[str, str, str]]) -> str:
 
 
 def main() -> None:
-    rows = figures(suite="--suite" in sys.argv)
+    rows = figures(
+        suite="--suite" in sys.argv,
+        quickstart="--quickstart" in sys.argv,
+        ci="--ci" in sys.argv,
+    )
     if "--table" not in sys.argv:
         for a, b, c in rows:
             print(f"{a:48s} {b:34s} {c}")

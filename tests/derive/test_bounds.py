@@ -20,7 +20,8 @@ BASE = {f_bw: R(1), f_fw: R(1, 10), f_u: R(5), T: R(10), L: R(10)}
 
 
 def _point(vals):
-    nums = {k: sp.sympify(e).subs(vals) for k, e in exact.formulas().items()}
+    # numbers for symbols: xreplace is subs in one pass (subs re-compares every node)
+    nums = {k: sp.sympify(e).xreplace(vals) for k, e in exact.formulas().items()}
     return Point(vals, nums)
 
 

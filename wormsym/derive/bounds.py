@@ -22,6 +22,7 @@ import sympy as sp
 
 from wormsym.derive import boundary, gait
 from wormsym.derive.calculus import linear_root, tidy
+from wormsym.derive.schedule import substitute
 from wormsym.model.labels import GAIT_BOUNDS
 from wormsym.model.params import check_point
 from wormsym.model.symbols import CODE_NAME, T1, T2, T3, Tmin, f_bw, f_fw, f_u, u1, v1
@@ -203,9 +204,14 @@ def feasible_intervals(values: dict[sp.Symbol, sp.Expr]) -> dict[str, Interval]:
     for var, needs, lo_name, hi_name, _open in GAIT_BOUNDS:
         if any(_SYMBOL[k] not in values for k in needs if k != var):
             continue
-        lo = sp.Integer(0) if lo_name is None else sp.sympify(ex[lo_name]).subs(values)
-        out[var] = (lo, sp.sympify(ex[hi_name]).subs(values))
+        lo = sp.Integer(0) if lo_name is None else _at(ex[lo_name], values)
+        out[var] = (lo, _at(ex[hi_name], values))
     return out
+
+
+def _at(expr: sp.Expr, values: dict) -> sp.Expr:
+    """``expr.subs(values)``: one pass of ``xreplace`` where that is the same substitution."""
+    return substitute(expr, values)
 
 
 def check_feasible(
@@ -236,7 +242,7 @@ def check_feasible(
         ex = bound_exprs()
 
         def bound(name: str) -> sp.Expr:
-            return sp.sympify(ex[name]).subs(values)
+            return _at(ex[name], values)
 
     named = {CODE_NAME[k]: v for k, v in values.items()}
     return check_point(named, bound, zero=sp.Integer(0))
