@@ -586,9 +586,16 @@ def pdf(built):
     return pypdf.PdfReader(str(out))
 
 
+@pytest.fixture(scope="module")
+def pdf_pages(pdf):
+    """Each page's text (pypdf's extraction, a few seconds a pass: done once)."""
+    return [page.extract_text() or "" for page in pdf.pages]
+
+
 @pytest.mark.slow
-def test_pdf(pdf):
-    text = "\n".join(page.extract_text() or "" for page in pdf.pages)
+def test_pdf(pdf, pdf_pages):
+    pages = pdf_pages
+    text = "\n".join(pages)
     assert len(pdf.pages) >= 30, len(pdf.pages)
 
     def norm(s):  # letters and digits only: PDF text has typographic quotes and hyphens
@@ -603,7 +610,6 @@ def test_pdf(pdf):
     # sits inside Python string literals (a quote on the same line). The API reference
     # comes last and quotes TeX in its docstrings' inline code (the table printer reads
     # ``\\frac``), printed without quotes: the check stops where the reference starts.
-    pages = [page.extract_text() or "" for page in pdf.pages]
     mark = norm("One page per layer of the package")  # the API reference's first words
     api = next((i for i, pg in enumerate(pages) if mark in norm(pg)), None)
     assert api is not None, "the PDF has the API reference"
@@ -779,8 +785,8 @@ def test_pdf_stays_in_the_text_block(pdf):
 
 
 @pytest.mark.slow
-def test_pdf_explore_chapter_points_to_the_html_book(pdf):
-    text = " ".join(" ".join(page.extract_text() or "" for page in pdf.pages).split())
+def test_pdf_explore_chapter_points_to_the_html_book(pdf_pages):
+    text = " ".join(" ".join(pdf_pages).split())
     assert "the sliders, the live values and the plots of this page run in a web browser" in (
         text.lower()
     )
