@@ -685,3 +685,17 @@ def test_ratio_to_value_is_proved_not_guessed():
     assert export._ratio_to_value((2 * x + 2 * y) / (4 * x**2) * x, value) == 1
     assert export._ratio_to_value((x + 2 * y) / x, value) is None  # not proportional
     assert export._ratio_to_value(x, value) is None
+
+
+@pytest.mark.slow
+def test_c_sources_of_some_formulas_are_the_whole_files_functions(exported):
+    whole = (exported / "c" / "wormsym.c").read_text()
+    some = export.c_sources(["T2", "P_u"])["wormsym.c"]
+
+    def function(src, head):
+        start = src.index(head)
+        return src[start : src.index("\n}", start) + 2]
+
+    for head in ("double wormsym_T2(", "double wormsym_P_u(", "int wormsym_attainable("):
+        assert function(some, head) == function(whole, head), head
+    assert "double wormsym_T3(" in whole and "double wormsym_T3(" not in some

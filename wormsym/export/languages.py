@@ -17,7 +17,7 @@ import functools
 import json
 import re
 import textwrap
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
@@ -1189,19 +1189,21 @@ def _python_conditions() -> list[str]:
     return out
 
 
-def _routines(gen, prefix: str = "wormsym_"):
+def _routines(gen, prefix: str = "wormsym_", names: Sequence[str] | None = None):
     return [
         gen.routine(
             prefix + f.name, _code_expr(f), argument_sequence=_code_args(f), global_vars=None
         )
         for f in catalog()
+        if names is None or f.name in names
     ]
 
 
-def _one_file(gen_class) -> dict[str, str]:
-    """All formulas through one SymPy code generator, as one file (plus header)."""
+def _one_file(gen_class, names: Sequence[str] | None = None) -> dict[str, str]:
+    """The formulas ``names`` (default all) through one SymPy code generator, as one file."""
     gen = gen_class(project="wormsym")
-    files = gen.write(_routines(gen), "wormsym", to_files=False, header=False, empty=False)
+    files = gen.write(_routines(gen, names=names), "wormsym", to_files=False, header=False,
+                      empty=False)  # fmt: skip
     return dict(files)
 
 
@@ -1218,15 +1220,16 @@ def _banner(lang: str, mark: str) -> list[str]:
     )
 
 
-def c_sources() -> dict[str, str]:
+def c_sources(names: Sequence[str] | None = None) -> dict[str, str]:
     """``{"wormsym.h": ..., "wormsym.c": ...}``: one C99 function per formula.
 
     Beside them ``wormsym_violation`` (the code of the first violated input condition, 0
     if none), ``wormsym_violation_label``, ``wormsym_feasible`` and ``wormsym_attainable``
     (:func:`violation_codes`, :func:`domain_text`); each function has a comment stating
-    its meaning, paper label, inputs and validity domain.
+    its meaning, paper label, inputs and validity domain. ``names``: only these formulas'
+    functions (each the same text as in the whole file; the condition functions always).
     """
-    files = _one_file(C99CodeGen)
+    files = _one_file(C99CodeGen, names)
     docs = _function_docs()
     h_new, c_new = _c_conditions()
     head = "\n".join(_banner("c", "//")) + "\n"
