@@ -286,3 +286,31 @@ def test_optimize_output_errors_come_before_the_search(tmp_path, capsys):
 
 # -- the book's two animations: tests/test_book.py::test_using_page_animations_play_offline
 #    plays them in the built book (the build executes the page once)
+
+
+def test_blitted_frames_hold_the_moving_artists_in_every_frame_format():
+    import io
+
+    import pytest
+    from PIL import Image
+
+    from wormsym.app.drawing import _BlittedFrames, _new_figure
+
+    fig = _new_figure((2.0, 1.0), 50)
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    (moving,) = ax.plot([0, 1], [0.5, 0.5], color="red", lw=8)
+    frames = _BlittedFrames(fig, [moving])
+    frames.render()
+    for fmt in ("png", "jpeg", "tiff"):
+        buf = io.BytesIO()
+        frames.savefig(buf, format=fmt)
+        im = Image.open(io.BytesIO(buf.getvalue())).convert("RGB")
+        r, g, b = im.getpixel((50, 25))  # the moving line, drawn over the background
+        assert r > 200 and g < 80 and b < 80, (fmt, (r, g, b))
+    raw = io.BytesIO()
+    frames.savefig(raw, format="rgba")
+    assert len(raw.getvalue()) == 100 * 50 * 4
+    with pytest.raises(ValueError, match="not 'svg'"):
+        frames.savefig(io.BytesIO(), format="svg")

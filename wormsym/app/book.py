@@ -168,6 +168,11 @@ def _book_config(root: Path) -> dict:
     return yaml.safe_load((root / "book" / "_config.yml").read_text()) or {}
 
 
+def _myst_extensions(conf: dict) -> list[str]:
+    """The MyST extensions the book enables (``parse.myst_enable_extensions``)."""
+    return list((conf.get("parse") or {}).get("myst_enable_extensions") or ())
+
+
 def notebook_sources(root: Path = ROOT) -> list[Path]:
     """The documents of the table of contents that are MyST notebooks, in its order.
 
@@ -265,7 +270,7 @@ def pre_execute(
 
     say = progress or _stderr
     conf = _book_config(root)
-    ext = list((conf.get("parse") or {}).get("myst_enable_extensions") or ())
+    ext = _myst_extensions(conf)
     timeout = int((conf.get("execute") or {}).get("timeout", 30))
     cache = get_cache(str(root / "_build" / ".jupyter_cache"))
     todo = []
@@ -536,8 +541,7 @@ def executed_chapter(chapter: Path, root: Path = ROOT):
     """
     from jupyter_cache import get_cache
 
-    conf = _book_config(root)
-    ext = list((conf.get("parse") or {}).get("myst_enable_extensions") or ())
+    ext = _myst_extensions(_book_config(root))
     folder = root / "_build" / ".jupyter_cache"
     if not folder.is_dir():
         return None

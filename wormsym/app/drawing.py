@@ -279,16 +279,24 @@ class _BlittedFrames:
             self._fig.draw_artist(a)
 
     def savefig(self, sink, format: str | None = None, dpi: float | None = None, **kw) -> None:
-        """Write the rendered frame to ``sink`` as ``rgba`` bytes or a PNG image."""
+        """Write the rendered frame to ``sink``: ``rgba`` bytes, or a PNG, JPEG or TIFF image.
+
+        Raises
+        ------
+        ValueError
+            Another format (e.g. ``svg`` from ``rcParams["animation.frame_format"]``): a
+            whole draw would leave the moving artists out.
+        """
         rgba = np.asarray(self._canvas.buffer_rgba())
         if format == "rgba":
             sink.write(rgba.tobytes())
-        elif format == "png":
-            from PIL import Image
+            return
+        if format not in ("png", "jpeg", "tiff"):
+            raise ValueError(f"animation frames are rgba, png, jpeg or tiff, not {format!r}")
+        from PIL import Image
 
-            Image.fromarray(rgba).save(sink, format="png")
-        else:  # a format the writers here do not ask for: the figure's own, drawn whole
-            self._fig.savefig(sink, format=format, dpi=dpi, **kw)
+        im = Image.fromarray(rgba)
+        (im.convert("RGB") if format == "jpeg" else im).save(sink, format=format)
 
 
 def animate_motion(motion: Motion, path: str | os.PathLike[str]) -> Path:

@@ -33,8 +33,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from wormsym.model.params import ParameterError
-from wormsym.optimize.core import OptimizeResult, Searched, conclude, search
-from wormsym.optimize.problem import Gait, Problem
+from wormsym.optimize.core import OptimizeResult, Scale, Searched, conclude, search
+from wormsym.optimize.problem import Gait, Problem, measure
 
 __all__ = [
     "FORMAT",
@@ -102,8 +102,6 @@ def _gait_out(g: Gait | None) -> dict | None:
 
 
 def _gait_in(d: dict | None, sp: Problem) -> Gait | None:
-    from wormsym.optimize.problem import measure
-
     if d is None:
         return None
     g = Gait(
@@ -200,13 +198,8 @@ class Store:
                 self.reused += 1
                 return res
         t0 = time.perf_counter()
-        try:
+        try:  # a failure (no admissible gait, L out of reach) is stored too
             found = search(problem, fast=fast, paper=paper, budget=budget)
-        except ParameterError as exc:
-            self._add(key, {"error": str(exc)})
-            self.searched += 1
-            raise
-        try:
             res = conclude(problem, found, started=t0)
         except ParameterError as exc:
             self._add(key, {"error": str(exc)})
@@ -232,8 +225,6 @@ class Store:
         return res
 
     def _conclude(self, problem: Problem, e: dict) -> OptimizeResult | None:
-        from wormsym.optimize.core import Scale
-
         if "error" in e:
             raise ParameterError(str(e["error"]))
         sp = Scale.of(problem).problem(problem)

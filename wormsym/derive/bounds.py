@@ -204,14 +204,9 @@ def feasible_intervals(values: dict[sp.Symbol, sp.Expr]) -> dict[str, Interval]:
     for var, needs, lo_name, hi_name, _open in GAIT_BOUNDS:
         if any(_SYMBOL[k] not in values for k in needs if k != var):
             continue
-        lo = sp.Integer(0) if lo_name is None else _at(ex[lo_name], values)
-        out[var] = (lo, _at(ex[hi_name], values))
+        lo = sp.Integer(0) if lo_name is None else substitute(ex[lo_name], values)
+        out[var] = (lo, substitute(ex[hi_name], values))
     return out
-
-
-def _at(expr: sp.Expr, values: dict) -> sp.Expr:
-    """``expr.subs(values)``: one pass of ``xreplace`` where that is the same substitution."""
-    return substitute(expr, values)
 
 
 def check_feasible(
@@ -242,7 +237,7 @@ def check_feasible(
         ex = bound_exprs()
 
         def bound(name: str) -> sp.Expr:
-            return _at(ex[name], values)
+            return substitute(ex[name], values)
 
     named = {CODE_NAME[k]: v for k, v in values.items()}
     return check_point(named, bound, zero=sp.Integer(0))
