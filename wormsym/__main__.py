@@ -1,12 +1,27 @@
-"""``python -m wormsym``."""
+"""``python -m wormsym`` and the ``wormsym`` console script."""
 
 import sys
 
-try:  # Ctrl-C while the command line module loads: one line, exit 130, as in main
-    from wormsym.app.cli import main
-except KeyboardInterrupt:
-    if sys.stderr is not None:
-        print("wormsym: interrupted", file=sys.stderr)
-    sys.exit(130)
 
-sys.exit(main())
+def run() -> int:
+    """Run the command line; Ctrl-C while its module loads is one line, exit 130, as in main.
+
+    The console script's entry point: its import of :mod:`wormsym.app.cli` is guarded as
+    ``python -m wormsym``'s is, and an interrupt Python swallows during that import (in
+    ``importlib``'s module-lock callback) is delivered again.
+    """
+    try:
+        from wormsym.app.interrupt import redelivered
+
+        with redelivered():
+            from wormsym.app.cli import main
+
+            return main()  # main answers Ctrl-C itself; this catches one that comes late
+    except KeyboardInterrupt:
+        if sys.stderr is not None:
+            print("wormsym: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(run())

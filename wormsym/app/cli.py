@@ -32,6 +32,7 @@ import warnings
 from collections.abc import Callable, Sequence
 from fractions import Fraction
 
+from wormsym.app.interrupt import redelivered
 from wormsym.model.params import (
     DOUBLE_HUGE,
     GAIT_NAMES,
@@ -1095,8 +1096,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     also a closed or full standard output); 1 for an internal error (one line naming the
     command to reproduce it; ``WORMSYM_TRACEBACK=1`` re-raises it); :data:`EXIT_PIPE`
     quietly when stdout is closed early by its reader; :data:`EXIT_INTERRUPT` after
-    Ctrl-C at any moment (the handler is in place before the parser is built).
+    Ctrl-C at any moment (the handler is in place before the parser is built; an
+    interrupt Python would swallow is delivered again, :mod:`wormsym.app.interrupt`).
     """
+    with redelivered():
+        return _main(argv)
+
+
+def _main(argv: Sequence[str] | None) -> int:
     name = "wormsym"
     args: list[str] | None = None
     try:
