@@ -13,13 +13,14 @@
 7. with ``--suite``: ``pytest -m "not slow"`` (on 2 processes, ``-n 2``, when pytest-xdist
    is installed), wall and CPU seconds and the test count, < 90 s (minutes on a loaded
    machine: off by default);
-8. with ``--quickstart``: the README's Quickstart line 1 (a new virtual environment, pip,
+8. with ``--quickstart``: the README's Quickstart line 1 (a new virtual environment, uv,
    ``wormsym book``) on a clean clone of the last commit, wall seconds, < 3 min;
 9. with ``--ci``: ``.ci/run`` on a clean clone of the last commit (the README's test
    command and ruff; the Debian tools as this machine has them), wall seconds of the whole
    run and of the tests, <= 8 min.
 
-The clones get ``../shared`` beside them when the repository has one (the paper's source).
+The clones get ``../shared`` beside them when the repository has one (the paper's source),
+and uv an empty cache (``UV_CACHE_DIR``), as on a fresh machine.
 
 The README's performance table is printed at the end (``--table``: only the table) so
 that its numbers come from here. On a shared machine every figure moves with the load:
@@ -76,6 +77,11 @@ def quickstart_line(n: int) -> str:
     return block.splitlines()[n]
 
 
+def _fresh_env(tmp: str) -> dict[str, str]:
+    """The environment of a fresh machine's install: uv's cache empty (pip keeps none here)."""
+    return {**os.environ, "UV_CACHE_DIR": str(Path(tmp) / "uv-cache")}
+
+
 def _fmt_min(secs: float) -> str:
     return f"{int(secs // 60)} min {secs % 60:04.1f} s"
 
@@ -86,10 +92,10 @@ def quickstart_figure() -> tuple[str, str, str]:
         repo = _clone(tmp)
         t = time.perf_counter()
         r = subprocess.run(["bash", "-c", quickstart_line(1)], cwd=repo, capture_output=True,
-                           text=True)  # fmt: skip
+                           text=True, env=_fresh_env(tmp))  # fmt: skip
         wall = time.perf_counter() - t
     assert r.returncode == 0, r.stderr[-3000:]
-    return ("Quickstart line 1 (venv, pip, wormsym book) on a clean clone", _fmt_min(wall),
+    return ("Quickstart line 1 (venv, uv, wormsym book) on a clean clone", _fmt_min(wall),
             "< 3 min")  # fmt: skip
 
 
@@ -98,12 +104,13 @@ def ci_figures() -> list[tuple[str, str, str]]:
     with tempfile.TemporaryDirectory() as tmp:
         repo = _clone(tmp)
         t = time.perf_counter()
-        r = subprocess.run(["bash", ".ci/run"], cwd=repo, capture_output=True, text=True)
+        r = subprocess.run(["bash", ".ci/run"], cwd=repo, capture_output=True, text=True,
+                           env=_fresh_env(tmp))  # fmt: skip
         wall = time.perf_counter() - t
     assert r.returncode == 0, (r.stdout + r.stderr)[-3000:]
     m = re.search(r"(\d+) passed.* in ([\d.]+)s", r.stdout)
     tests = f"{m.group(1)} tests in {_fmt_min(float(m.group(2)))}" if m else "?"
-    return [(".ci/run on a clean clone (pip, the whole suite on 2 processes, ruff)",
+    return [(".ci/run on a clean clone (uv, the whole suite on 2 processes, ruff)",
              f"{_fmt_min(wall)} ({tests})", "<= 8 min")]  # fmt: skip
 
 

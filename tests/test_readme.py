@@ -174,7 +174,11 @@ def _quickstart() -> list[str]:
 def test_quickstart_is_two_command_lines():
     lines = _quickstart()
     assert len(lines) == 2, lines
-    assert all(ln.startswith("python3 -m venv .venv && .venv/bin/pip install") for ln in lines)
+    setup = (
+        "python3 -m venv .venv && .venv/bin/pip install -q uv && "
+        ".venv/bin/uv pip install -q --compile-bytecode -e '.["
+    )
+    assert all(ln.startswith(setup) for ln in lines), lines
     assert "wormsym book" in lines[0] and "-m pytest" in lines[1]  # .ci/run runs line 2
 
 
