@@ -14,7 +14,8 @@ import pytest
 ROOT = Path(__file__).parents[2]
 
 #: a KeyboardInterrupt raised where Python cannot propagate it (a ``__del__``), then
-#: ordinary work for up to 5 s; prints how the block ended
+#: ordinary work for up to 0.5 s (the second delivery comes after 10 ms); prints how the
+#: block ended
 CHILD = textwrap.dedent(
     """
     import sys, time
@@ -26,7 +27,7 @@ CHILD = textwrap.dedent(
 
     def work():
         Swallowed()
-        for _ in range(500):
+        for _ in range(50):
             time.sleep(0.01)
 
     try:
