@@ -215,8 +215,14 @@ def test_a_report_from_an_executed_chapter_is_converted_not_executed(tmp_path, m
     root = _fake_report_root(tmp_path)
     calls = _fake_tools(monkeypatch)
     nb = nbformat.v4.new_notebook(
-        cells=[nbformat.v4.new_code_cell("1 + 1", outputs=[nbformat.v4.new_output(
-            "execute_result", {"text/plain": "2"}, execution_count=1)])]
+        cells=[
+            nbformat.v4.new_code_cell(
+                "1 + 1",
+                outputs=[
+                    nbformat.v4.new_output("execute_result", {"text/plain": "2"}, execution_count=1)
+                ],
+            )
+        ]
     )
     out = book.build_report(root, executed=nb)
     assert calls == ["jupyter-nbconvert"] and out.read_text() == "<html>1False</html>"
@@ -319,6 +325,77 @@ def test_chapters_are_executed_ahead_into_the_books_cache(tmp_path):
         outputs("bad")  # left out: the build executes it again and reports the error
     # cached chapters are not executed again; the failed one is
     assert sorted(pre_execute(root, jobs=2, progress=seen.append)) == ["book/bad"]
+
+
+@pytest.mark.slow
+def test_one_kernel_runs_chapter_after_chapter_and_each_starts_clean(tmp_path):
+    """One job: one kernel for every chapter (its process id is the same), yet a chapter
+    sees no name of the one before, runs in its own folder with no figure open, and its
+    execution counts start at 1; after a failed chapter the next one gets a new kernel."""
+    pytest.importorskip("jupyter_cache", reason="the book extra is not installed")
+    from jupyter_cache import get_cache
+    from myst_nb.core.read import read_myst_markdown_notebook
+    from myst_parser.config.main import MdParserConfig
+
+    from wormsym.app.book import pre_execute
+
+    root = tmp_path
+    for d in ("book", "derivations"):
+        (root / d).mkdir()
+    (root / "book" / "_config.yml").write_text(
+        "parse:\n  myst_enable_extensions: [dollarmath]\nexecute:\n  timeout: 60\n"
+    )
+    chapters = ["derivations/a", "book/b", "derivations/bad", "book/c"]
+    (root / "book" / "_toc.yml").write_text(
+        "format: jb-book\nroot: book/intro\nparts:\n  - caption: c\n    chapters:\n"
+        + "".join(f"      - file: {c}\n" for c in chapters)
+    )
+    (root / "book" / "intro.md").write_text("# intro\n")
+    report = (
+        "import os, sys\n"
+        "print(os.getpid(), 'secret' in globals(), os.path.basename(os.getcwd()), "
+        "len(sys.modules['matplotlib.pyplot'].get_fignums()))"
+    )
+    texts = {
+        "derivations/a": "import matplotlib\nmatplotlib.use('agg')\n"
+        "import matplotlib.pyplot as plt\nplt.figure()\nsecret = 42\n" + report,
+        "book/b": report,
+        "derivations/bad": "secret = 1\nassert 1 == 2, 'a wrong formula'",
+        "book/c": "import matplotlib.pyplot\n" + report,
+    }
+    for name, code in texts.items():
+        (root / f"{name}.md").write_text(CHAPTER.format(title=name, code=code))
+    # the order a, bad, c, b: the last build's times, longest first
+    (root / "_build").mkdir()
+    (root / "_build" / ".wormsym-chapter-seconds.json").write_text(
+        '{"derivations/a": 4, "derivations/bad": 3, "book/c": 2, "book/b": 1}'
+    )
+    seen = []
+    done = pre_execute(root, jobs=1, progress=seen.append)
+    order = [line.split(":")[0] for line in seen if ": executed in" in line or ": failed" in line]
+    assert order == ["derivations/a", "derivations/bad", "book/c", "book/b"], seen
+    assert sorted(done) == sorted(chapters)
+    cache = get_cache(str(root / "_build" / ".jupyter_cache"))
+    config = MdParserConfig(enable_extensions={"dollarmath"})
+
+    def cell(name):
+        path = root / f"{name}.md"
+        nb = read_myst_markdown_notebook(
+            path.read_text(), config=config, add_source_map=True, path=path
+        )
+        _, merged = cache.merge_match_into_notebook(nb)
+        assert [c.source for c in merged.cells] == [c.source for c in nb.cells]  # no prelude
+        (code,) = [c for c in merged.cells if c.cell_type == "code"]
+        return code.execution_count, "".join(o.get("text", "") for o in code.outputs).split()
+
+    count_a, (pid_a, *seen_a) = cell("derivations/a")
+    count_b, (pid_b, *seen_b) = cell("book/b")
+    count_c, (pid_c, *seen_c) = cell("book/c")
+    assert seen_a == ["True", "derivations", "1"]
+    assert seen_b == ["False", "book", "0"] and seen_c == ["False", "book", "0"]
+    assert count_a == count_b == count_c == 1
+    # the failure between a and c took its kernel down; c and b share the next one
+    assert pid_c == pid_b != pid_a
 
 
 # -- the Explore page's own JavaScript under Node.js ---------------------------------------

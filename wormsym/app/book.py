@@ -8,8 +8,9 @@ changed re-executes nothing.
 
 Jupyter Book 1 executes the chapters one after another, inside Sphinx's read phase. So
 :func:`build_html` first executes the chapters that the cache lacks itself, ``jobs`` at a
-time (each in its own kernel, read exactly as myst-nb reads them), and stores them in the
-same cache; Jupyter Book then renders every chapter from the cache. A chapter that fails
+time (read exactly as myst-nb reads them; each job's kernel runs one chapter after
+another, its namespace reset between them, ``_execute_chapter``), and stores them in
+the same cache; Jupyter Book then renders every chapter from the cache. A chapter that fails
 there is left out of the cache, so the build executes it again and reports its error as
 before. The standalone report (:func:`build_report`) is made again only when what it
 reads changed: a hash of its inputs is stored as text beside it. :func:`build` makes it
@@ -215,36 +216,97 @@ def _read_notebook(path: Path, extensions: Sequence[str]):
     )
 
 
+#: this worker process's notebook client: its kernel runs one chapter after another
+#: (:func:`_execute_chapter`); shut down when the worker exits (:func:`_worker_start`)
+_CLIENT = None
+
+#: run in the kernel before each chapter after its first: a fresh namespace and history
+#: (execution counts from 1, as in a new kernel), the chapter's folder, no open figure
+_PRELUDE = (
+    "get_ipython().reset(new_session=True, aggressive=False)\n"
+    "import os as _os\n"
+    "_os.chdir({cwd!r})\n"
+    "del _os\n"
+    "import sys as _sys\n"
+    "if 'matplotlib.pyplot' in _sys.modules:\n"
+    "    _sys.modules['matplotlib.pyplot'].close('all')\n"
+    "del _sys\n"
+)
+
+
+def _drop_client() -> None:
+    """Shut this worker's kernel down (after a failed chapter, and at the worker's exit)."""
+    global _CLIENT
+    client, _CLIENT = _CLIENT, None
+    if client is not None:
+        try:
+            client._cleanup_kernel()  # nbclient's own shutdown: the kernel and its channels
+        except Exception:  # noqa: BLE001 (a dead kernel is already gone)
+            pass
+
+
+def _worker_start() -> None:
+    """Initializer of :func:`pre_execute`'s workers: their kernel is shut down at exit.
+
+    A multiprocessing worker runs ``multiprocessing.util``'s finalizers when it exits (not
+    ``atexit``), so the kernel is registered there.
+    """
+    from multiprocessing import util
+
+    util.Finalize(None, _drop_client, exitpriority=10)
+
+
 def _execute_chapter(
     path: str, extensions: Sequence[str], timeout: int
 ) -> tuple[str, str | None, float, str]:
     """Execute one chapter in its folder: ``(path, notebook JSON or None, seconds, error)``.
 
-    Run in a worker process of :func:`pre_execute` (one kernel each), as myst-nb runs it
-    (``jupyter_cache.executors.utils.single_nb_execution``, errors not allowed).
+    Run in a worker process of :func:`pre_execute`, as myst-nb runs it
+    (``jupyter_cache.executors.utils.single_nb_execution``: nbclient, errors not allowed,
+    the notebook's own ``execution`` metadata honoured), except that the worker's kernel
+    is kept from one chapter to the next: before each later chapter, :data:`_PRELUDE`
+    resets its namespace and history, moves it to the chapter's folder and closes every
+    figure, so a chapter sees none of another's names and its execution counts start at
+    1. What stays is what a chapter cannot see but through the package: imported modules
+    and the package's memoised derivations, which are the same in every chapter. A chapter
+    that fails takes its kernel down with it; the next one starts a new kernel.
     """
+    global _CLIENT
     import nbformat
-    from jupyter_cache.executors.utils import single_nb_execution
+    from nbclient import NotebookClient
 
     nb = _read_notebook(Path(path), extensions)
+    meta = nb.metadata.get("execution", {})
+    timeout = meta.get("timeout", timeout)
+    allow_errors = meta.get("allow_errors", False)
+    cwd = str(Path(path).resolve().parent)
+    t0 = time.perf_counter()
     # the kernel's own stderr (start-up warnings) goes to a log, as in Jupyter Book's build
     with tempfile.TemporaryFile() as log:
         saved = os.dup(2)
         os.dup2(log.fileno(), 2)
         try:
-            res = single_nb_execution(
-                nb,
-                cwd=str(Path(path).parent),
-                allow_errors=False,
-                timeout=timeout,
-                meta_override=True,
-            )
+            if _CLIENT is None:
+                _CLIENT = NotebookClient(
+                    nb, timeout=timeout, allow_errors=allow_errors, record_timing=False
+                )
+                _CLIENT.execute(cwd=cwd, cleanup_kc=False)
+            else:
+                _CLIENT.timeout, _CLIENT.allow_errors = timeout, allow_errors
+                # the prelude runs as the only cell of a notebook of its own (nbclient puts
+                # an executed cell back into its client's notebook at its index)
+                prelude = nbformat.v4.new_code_cell(_PRELUDE.format(cwd=cwd))
+                _CLIENT.nb = nbformat.v4.new_notebook(cells=[prelude])
+                _CLIENT.execute_cell(prelude, 0, store_history=False)
+                _CLIENT.nb = nb
+                _CLIENT.execute(cleanup_kc=False)
+        except Exception as err:  # noqa: BLE001 (reported as the chapter's failure)
+            _drop_client()
+            return path, None, time.perf_counter() - t0, f"{type(err).__name__}"
         finally:
             os.dup2(saved, 2)
             os.close(saved)
-    if res.err is not None:
-        return path, None, res.time, f"{type(res.err).__name__}"
-    return path, nbformat.writes(nb), res.time, ""
+    return path, nbformat.writes(nb), time.perf_counter() - t0, ""
 
 
 def pre_execute(
@@ -289,7 +351,9 @@ def pre_execute(
     say(f"executing {len(todo)} chapter(s), {jobs} at a time ...")
     done: dict[str, float] = {}
     ctx = multiprocessing.get_context("spawn")  # no database handle or thread is forked
-    with ProcessPoolExecutor(max_workers=min(jobs, len(todo)), mp_context=ctx) as pool:
+    with ProcessPoolExecutor(
+        max_workers=min(jobs, len(todo)), mp_context=ctx, initializer=_worker_start
+    ) as pool:
         futures = [pool.submit(_execute_chapter, str(p), ext, timeout) for p in todo]
         for fut in as_completed(futures):
             path, text, secs, err = fut.result()
