@@ -330,8 +330,9 @@ def test_chapters_are_executed_ahead_into_the_books_cache(tmp_path):
 @pytest.mark.slow
 def test_one_kernel_runs_chapter_after_chapter_and_each_starts_clean(tmp_path):
     """One job: one kernel for every chapter (its process id is the same), yet a chapter
-    sees no name of the one before, runs in its own folder with no figure open, and its
-    execution counts start at 1; after a failed chapter the next one gets a new kernel."""
+    sees no name of the one before, runs in its own folder with no figure open and the
+    kernel's own matplotlib backend, and its execution counts start at 1; after a failed
+    chapter the next one gets a new kernel."""
     pytest.importorskip("jupyter_cache", reason="the book extra is not installed")
     from jupyter_cache import get_cache
     from myst_nb.core.read import read_myst_markdown_notebook
@@ -340,7 +341,7 @@ def test_one_kernel_runs_chapter_after_chapter_and_each_starts_clean(tmp_path):
     from wormsym.app.book import pre_execute
 
     root = tmp_path
-    for d in ("book", "derivations"):
+    for d in ("book", "derivations", "_build"):
         (root / d).mkdir()
     (root / "book" / "_config.yml").write_text(
         "parse:\n  myst_enable_extensions: [dollarmath]\nexecute:\n  timeout: 60\n"
@@ -352,21 +353,22 @@ def test_one_kernel_runs_chapter_after_chapter_and_each_starts_clean(tmp_path):
     )
     (root / "book" / "intro.md").write_text("# intro\n")
     report = (
-        "import os, sys\n"
+        "import os, sys, matplotlib\n"
+        "plt = sys.modules.get('matplotlib.pyplot')\n"
         "print(os.getpid(), 'secret' in globals(), os.path.basename(os.getcwd()), "
-        "len(sys.modules['matplotlib.pyplot'].get_fignums()))"
+        "len(plt.get_fignums()) if plt else 0, matplotlib.get_backend())\n"
     )
     texts = {
-        "derivations/a": "import matplotlib\nmatplotlib.use('agg')\n"
-        "import matplotlib.pyplot as plt\nplt.figure()\nsecret = 42\n" + report,
-        "book/b": report,
+        "derivations/a": report + "secret = 42",
         "derivations/bad": "secret = 1\nassert 1 == 2, 'a wrong formula'",
-        "book/c": "import matplotlib.pyplot\n" + report,
+        # c leaves a name, a figure, another backend and another folder behind
+        "book/c": report + "import matplotlib.pyplot as plt\nplt.figure()\n"
+        "matplotlib.use('agg')\nplt.figure()\nsecret = 42\nos.chdir('/')",
+        "book/b": report,
     }
     for name, code in texts.items():
         (root / f"{name}.md").write_text(CHAPTER.format(title=name, code=code))
     # the order a, bad, c, b: the last build's times, longest first
-    (root / "_build").mkdir()
     (root / "_build" / ".wormsym-chapter-seconds.json").write_text(
         '{"derivations/a": 4, "derivations/bad": 3, "book/c": 2, "book/b": 1}'
     )
@@ -386,16 +388,19 @@ def test_one_kernel_runs_chapter_after_chapter_and_each_starts_clean(tmp_path):
         _, merged = cache.merge_match_into_notebook(nb)
         assert [c.source for c in merged.cells] == [c.source for c in nb.cells]  # no prelude
         (code,) = [c for c in merged.cells if c.cell_type == "code"]
-        return code.execution_count, "".join(o.get("text", "") for o in code.outputs).split()
+        out = "".join(o.get("text", "") for o in code.outputs if o.get("name") == "stdout")
+        return code.execution_count, out.split()
 
     count_a, (pid_a, *seen_a) = cell("derivations/a")
-    count_b, (pid_b, *seen_b) = cell("book/b")
     count_c, (pid_c, *seen_c) = cell("book/c")
-    assert seen_a == ["True", "derivations", "1"]
-    assert seen_b == ["False", "book", "0"] and seen_c == ["False", "book", "0"]
+    count_b, (pid_b, *seen_b) = cell("book/b")
+    backend = seen_a[-1]
+    assert "inline" in backend  # the kernel's own
+    assert seen_a == ["False", "derivations", "0", backend]
+    assert seen_c == ["False", "book", "0", backend]  # a new kernel after the failure
+    assert seen_b == ["False", "book", "0", backend]  # c's kernel, c's traces gone
     assert count_a == count_b == count_c == 1
-    # the failure between a and c took its kernel down; c and b share the next one
-    assert pid_c == pid_b != pid_a
+    assert pid_c == pid_b != pid_a  # the failure took its kernel down; c and b share one
 
 
 # -- the Explore page's own JavaScript under Node.js ---------------------------------------

@@ -320,6 +320,25 @@ def test_plot_lines_and_heat_map(tmp_path):
     assert b"<svg" in two.read_bytes()[:1000]
 
 
+def test_plot_leaves_the_callers_backend_and_pyplot_alone(tmp_path):
+    """A sweep's map is drawn on its own Agg canvas: a notebook's inline backend (here
+    ``svg``) survives it, and pyplot is not imported (it once switched to Agg for good, so
+    a notebook that ran a sweep showed no figure after it)."""
+    pytest.importorskip("matplotlib")
+    code = (
+        "import sys, matplotlib; matplotlib.use('svg')\n"
+        "from wormsym.app.cli import main\n"
+        f"argv = {[*FIXED, '--L', '31:33:1', '--Tmin', '9/4']!r}\n"
+        f"rc = main(['sweep', 'evaluate', *argv, '--out', {str(tmp_path / 'o.csv')!r}, "
+        f"'--quiet', '--workers', '1', '--plot', {str(tmp_path / 'o.png')!r}])\n"
+        "print(rc, matplotlib.get_backend(), 'matplotlib.pyplot' in sys.modules)\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=120, cwd=Path(__file__).parents[2])  # fmt: skip
+    assert r.stdout.split()[-3:] == ["0", "svg", "False"], r.stderr[-2000:]
+    assert (tmp_path / "o.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
 def test_simulate_sweep(tmp_path):
     argv = [*FIXED, "--L", "32.261", "--Tmin", "2,9/4", "--design", "optimal"]
     out = tmp_path / "sim.csv"

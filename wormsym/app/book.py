@@ -221,16 +221,20 @@ def _read_notebook(path: Path, extensions: Sequence[str]):
 _CLIENT = None
 
 #: run in the kernel before each chapter after its first: a fresh namespace and history
-#: (execution counts from 1, as in a new kernel), the chapter's folder, no open figure
+#: (execution counts from 1, as in a new kernel), the chapter's folder, no open figure and
+#: the kernel's own matplotlib backend (``MPLBACKEND``, the inline one) if pyplot is loaded
 _PRELUDE = (
     "get_ipython().reset(new_session=True, aggressive=False)\n"
-    "import os as _os\n"
+    "import os as _os, sys as _sys\n"
     "_os.chdir({cwd!r})\n"
-    "del _os\n"
-    "import sys as _sys\n"
     "if 'matplotlib.pyplot' in _sys.modules:\n"
-    "    _sys.modules['matplotlib.pyplot'].close('all')\n"
-    "del _sys\n"
+    "    _plt = _sys.modules['matplotlib.pyplot']\n"
+    "    _plt.close('all')\n"
+    "    _backend = _os.environ.get('MPLBACKEND')\n"
+    "    if _backend and _plt.get_backend() != _backend:\n"
+    "        _plt.switch_backend(_backend)\n"
+    "    del _plt, _backend\n"
+    "del _os, _sys\n"
 )
 
 
@@ -264,12 +268,13 @@ def _execute_chapter(
     Run in a worker process of :func:`pre_execute`, as myst-nb runs it
     (``jupyter_cache.executors.utils.single_nb_execution``: nbclient, errors not allowed,
     the notebook's own ``execution`` metadata honoured), except that the worker's kernel
-    is kept from one chapter to the next: before each later chapter, :data:`_PRELUDE`
-    resets its namespace and history, moves it to the chapter's folder and closes every
-    figure, so a chapter sees none of another's names and its execution counts start at
-    1. What stays is what a chapter cannot see but through the package: imported modules
-    and the package's memoised derivations, which are the same in every chapter. A chapter
-    that fails takes its kernel down with it; the next one starts a new kernel.
+    is kept from one chapter to the next: before each later chapter, ``_PRELUDE``
+    resets its namespace and history, moves it to the chapter's folder, closes every
+    figure and restores the kernel's matplotlib backend, so a chapter sees none of
+    another's names and its execution counts start at 1. What stays is what a chapter
+    cannot see but through the package: imported modules and the package's memoised
+    derivations, which are the same in every chapter. A chapter that fails takes its
+    kernel down with it; the next one starts a new kernel.
     """
     global _CLIENT
     import nbformat

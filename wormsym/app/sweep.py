@@ -851,15 +851,17 @@ def plot_map(path: str, plan_: Plan, out: str, value: str) -> None:
             return math.nan
         return float(v)
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    # a Figure on the Agg canvas, not pyplot: the caller's backend (a notebook's inline
+    # one) is left as it is
     import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
     from wormsym.app.motion import write_atomic
 
-    fig, ax = plt.subplots(figsize=(6.4, 4.8), layout="constrained")
+    fig = Figure(figsize=(6.4, 4.8), layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
     if len(plan_.swept) == 1:
         x = plan_.swept[0]
         xs = [float(parse_number(x, r[x])) for r in rows]
@@ -886,10 +888,7 @@ def plot_map(path: str, plan_: Plan, out: str, value: str) -> None:
     def write(tmp: str) -> None:
         fig.savefig(tmp, format=path.rsplit(".", 1)[-1].lower())
 
-    try:
-        write_atomic(path, write)
-    finally:
-        plt.close(fig)
+    write_atomic(path, write)
 
 
 # -- the command ----------------------------------------------------------------------------
