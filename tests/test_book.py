@@ -24,6 +24,8 @@ import functools
 import http.server
 import re
 import shutil
+import subprocess
+import sys
 import threading
 import tomllib
 from pathlib import Path
@@ -473,6 +475,71 @@ def test_every_public_module_is_on_its_layers_api_page():
 
 #: import name -> distribution, where they differ (the rest are their own distribution)
 _DIST_OF = {"IPython": "ipykernel"}
+
+
+#: run in a child: Sphinx's source analysis of every wormsym module, before and after
+#: ``definitions_on_demand`` (book/_ext/wormsym_sphinx.py)
+_ON_DEMAND = """
+import sys
+from pathlib import Path
+sys.path.insert(0, str(Path('book/_ext').resolve()))
+from sphinx.pycode import ModuleAnalyzer
+import wormsym_sphinx
+sources = sorted(Path('wormsym').rglob('*.py'))
+def analyse():
+    out = []
+    for p in sources:
+        a = ModuleAnalyzer.for_string(p.read_text(), p.stem, str(p))
+        a.analyze()
+        lazy = a.tags is None
+        out.append((a.find_attr_docs(), a.annotations, a.finals, a.tagorder, lazy,
+                    a.find_tags()))
+    return out
+before = analyse()
+assert wormsym_sphinx.definitions_on_demand() and wormsym_sphinx.definitions_on_demand()
+after = analyse()
+assert not any(b[4] for b in before) and all(a[4] for a in after)
+assert [b[:4] + b[5:] for b in before] == [a[:4] + a[5:] for a in after]
+assert sum(len(b[5]) for b in before) > 500 and sum(len(b[0]) for b in before) > 100
+print('same', len(sources))
+"""
+
+
+@pytest.mark.slow
+def test_definitions_on_demand_keep_sphinxs_analysis():
+    """The book's Sphinx extension defers the definitions' places: every wormsym module's
+    comments, annotations, order and (when asked) definitions are the same as before."""
+    pytest.importorskip("sphinx", reason="the book extra is not installed")
+    r = subprocess.run([sys.executable, "-c", _ON_DEMAND], capture_output=True, text=True,
+                       timeout=300, cwd=ROOT)  # fmt: skip
+    assert r.returncode == 0 and r.stdout.startswith("same "), r.stderr[-3000:]
+
+
+def _extension():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "wormsym_sphinx_under_test", ROOT / "book" / "_ext" / "wormsym_sphinx.py"
+    )
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_the_explore_generators_failure_is_one_error_with_its_last_line():
+    """The Explore page's scripts come from a child process (not a thread beside autodoc's
+    imports); its failure stops the build with the child's last line and status."""
+    ext = _extension()
+    ext._generator["process"] = subprocess.Popen(
+        [sys.executable, "-c", "import sys; print('a traceback', file=sys.stderr); "
+         "sys.exit('ValueError: no exported scripts')"],
+        stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    with pytest.raises(RuntimeError, match=r"not generated \(exit 1\): ValueError: no export"):
+        ext._join_generator(None)
+    ext._generator["process"] = subprocess.Popen([sys.executable, "-c", "pass"],
+                                                 stderr=subprocess.PIPE, text=True)  # fmt: skip
+    assert ext._join_generator(None) == [] and "process" not in ext._generator
 
 
 def test_every_module_the_book_imports_is_installed_by_its_extra():

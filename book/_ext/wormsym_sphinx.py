@@ -7,13 +7,19 @@
 * The book is offline: sphinx-thebe's configuration script (it names a CDN URL) and its
   loader are dropped, and the theme's links to external sites are removed (see
   :func:`_offline`); ``tests/test_book.py`` greps every built page for external URLs.
+* autodoc's source analysis finds the ``#:`` comments of every module it documents, and
+  with them the place of every definition, by tokenizing the module in pure Python; the
+  book never asks for those places (no ``viewcode``, no ``literalinclude :pyobject:``),
+  so they are found only when asked for (:func:`definitions_on_demand`), the same way:
+  about a third of the API pages' reading time.
 * The Explore page's generated scripts (``wormsym.app.book.write_explore_static``) are
-  written in a thread while the chapters execute, into a folder that is added to
+  written by a child process while Sphinx reads the pages, into a folder that is added to
   ``html_static_path`` with ``book/_static`` (the page's own script and the CSS).
 """
 
 import re
-import threading
+import subprocess
+import sys
 from pathlib import Path
 
 _EXTERNAL = re.compile(r"https?://", re.I)
@@ -80,27 +86,33 @@ def _builder_inited(app):
     if not wants:
         return
 
-    def run():
-        try:
-            from wormsym.app.book import write_explore_static
-
-            write_explore_static(Path(app.srcdir))
-        except Exception as exc:  # reported when the pages are collected
-            _generator["error"] = exc
-
-    t = threading.Thread(target=run, name="wormsym-explore-js", daemon=True)
-    t.start()
-    _generator["thread"] = t
+    # a child process, not a thread: a thread importing SymPy and wormsym beside the
+    # build's own imports (autodoc) was seen to fail ("SymPy now depends on mpmath"), as
+    # two threads importing one package can see it half initialised
+    code = (
+        "import sys; from pathlib import Path; "
+        "from wormsym.app.book import write_explore_static; "
+        "write_explore_static(Path(sys.argv[1]))"
+    )
+    _generator["process"] = subprocess.Popen(
+        [sys.executable, "-c", code, str(app.srcdir)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def _join_generator(app, env=None):
     """Wait for the Explore page's scripts (before Sphinx copies the static files)."""
-    t = _generator.pop("thread", None)
-    if t is not None:
-        t.join()
-        if "error" in _generator:
-            err = _generator["error"]
-            raise RuntimeError(f"the Explore page's scripts were not generated: {err}")
+    proc = _generator.pop("process", None)
+    if proc is not None:
+        _, err = proc.communicate()
+        if proc.returncode != 0:
+            last = (err.strip().splitlines() or ["no message"])[-1]
+            raise RuntimeError(
+                f"the Explore page's scripts were not generated (exit {proc.returncode}): "
+                f"{last}"
+            )
     return []
 
 
@@ -110,8 +122,51 @@ def _no_type_in_data_comments(app, what, name, obj, options, lines):
         lines[0] = lines[0].replace(": ", " \u2014 ", 1)
 
 
+def definitions_on_demand() -> bool:
+    """Find definitions' places in a module's source only when ``find_tags`` asks.
+
+    ``sphinx.pycode.ModuleAnalyzer.analyze`` runs ``Parser.parse``: the ``#:`` comments
+    and annotations (from the AST), then every definition's lines (``DefinitionFinder``,
+    a pure-Python pass over the module's tokens), which only ``find_tags`` returns. After
+    this, ``parse`` leaves the definitions out and ``find_tags`` makes them, with Sphinx's
+    own ``Parser.parse_definition``, the first time it is called. Returns whether the
+    change is in place (False where this Sphinx lacks the methods it relies on).
+    """
+    try:
+        from sphinx.pycode import ModuleAnalyzer
+        from sphinx.pycode.parser import Parser
+    except ImportError:
+        return False
+    if getattr(Parser, "_wormsym_on_demand", False):
+        return True
+    needed = (Parser, ("parse", "parse_comments", "parse_definition")), (
+        ModuleAnalyzer,
+        ("analyze", "find_tags"),
+    )
+    if not all(callable(getattr(cls, n, None)) for cls, names in needed for n in names):
+        return False
+
+    def parse(self) -> None:
+        self.parse_comments()
+        self.definitions = None  # made by find_tags when asked
+
+    def find_tags(self):
+        self.analyze()
+        if self.tags is None:
+            parser = Parser(self.code)
+            parser.parse_definition()
+            self.tags = parser.definitions
+        return self.tags
+
+    Parser.parse = parse
+    ModuleAnalyzer.find_tags = find_tags
+    Parser._wormsym_on_demand = True
+    return True
+
+
 def setup(app):
     """Register the hooks (the page hook runs after the extensions that add scripts)."""
+    definitions_on_demand()
     app.connect("config-inited", _config_inited)
     app.connect("autodoc-process-docstring", _no_type_in_data_comments, priority=100)
     app.connect("builder-inited", _builder_inited)

@@ -60,9 +60,10 @@ def _package_hash(root: Path) -> str:
 def compile_package(root: Path = ROOT) -> bool:
     """Byte-compile the package in place (``__pycache__``), once for every kernel.
 
-    Each chapter runs in its own kernel, which imports ``wormsym`` from its source
-    folder; where ``PYTHONDONTWRITEBYTECODE`` is set (as on some machines) none of them
-    writes what it compiled, and every kernel compiled the package again. Returns whether
+    Each job's kernel imports ``wormsym`` from its source folder (as does each chapter
+    that Jupyter Book executes itself); where ``PYTHONDONTWRITEBYTECODE`` is set (as on
+    some machines) none of them writes what it compiled, and every kernel compiled the
+    package again. Returns whether
     every module compiled (a read-only folder is no error: the kernels then compile).
     """
     import compileall

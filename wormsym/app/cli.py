@@ -928,8 +928,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--jobs",
         default="2",
         metavar="N",
-        help="chapters executed at once, each in its own kernel, before Jupyter Book renders "
-        "them from its cache (default %(default)s; 1: one after another, inside the build)",
+        help="chapters executed at once, one kernel each running chapter after chapter "
+        "(its namespace reset between them), before Jupyter Book renders them from its "
+        "cache (default %(default)s; 1: one after another, inside the build)",
     )
     bk.set_defaults(func=cmd_book)
     from wormsym.app import optimize_verb
