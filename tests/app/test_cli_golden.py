@@ -121,7 +121,14 @@ def _check(name: str, got: str) -> None:
     assert got == want, f"wormsym output changed for {name!r} (record {path})"
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
+#: records whose command takes seconds: in the full suite only (``-m slow``)
+SLOW_CASES = {"optimize_speed_at_most_json"}
+
+
+@pytest.mark.parametrize(
+    "name",
+    [pytest.param(n, marks=pytest.mark.slow) if n in SLOW_CASES else n for n in sorted(CASES)],
+)
 def test_verb_output_matches_the_record(name, capsys, tmp_path, monkeypatch):
     argv, is_json = CASES[name]
     monkeypatch.chdir(tmp_path)  # a verb that writes a file writes it here (relative paths)

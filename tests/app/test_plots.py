@@ -103,6 +103,7 @@ def _all_figures():
     }
 
 
+@pytest.mark.slow
 def test_every_figure_explains_itself_and_fits_the_column():
     """Labelled axes, the nondimensional note once, at most MAX_WIDTH wide, no legend on data."""
     import matplotlib.pyplot as plt

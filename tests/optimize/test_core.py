@@ -132,6 +132,7 @@ def _relay_tiled(T, fb, ff, fu, L, m):
     return summary(r, T)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("L", [5.0, 10.0, 15.0])
 def test_several_strokes_per_period_are_searched(L):
     """The gaits of period T/2 the symmetric class missed: the answer beats them all."""
@@ -157,6 +158,7 @@ def test_at_most_is_never_worse_than_equal_and_grows_with_L():
     assert am[20.0].value >= am[10.0].value
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("problem", ["speed", "energy"])
 @pytest.mark.parametrize("excursion", ["equal", "at-most"])
 def test_gliding_start_is_not_a_gait(problem, excursion):

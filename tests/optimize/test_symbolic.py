@@ -47,6 +47,7 @@ def test_closed_forms_equal_the_numeric_code():
     assert sp.simplify(V - T_ * (fb_ - ff_) * fu_ / (4 * (fb_ + ff_))) == 0
 
 
+@pytest.mark.slow
 def test_lobe_closed_form_is_the_numeric_lobe():
     """The SymPy derivation from the block equations equals wormsym.optimize.lobes.lobe."""
     import numpy as np

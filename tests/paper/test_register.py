@@ -2,6 +2,7 @@
 evidence of the second audit (each test settles a finding by an independent route:
 exact simulation with ``tests/direct.py``, or a derivation from first principles)."""
 
+import functools
 import re
 from pathlib import Path
 
@@ -55,8 +56,23 @@ def test_every_label_has_one_entry():
     assert all(x.startswith("unlabelled:") for x in extra)
 
 
-@pytest.mark.parametrize("entry", register.entries(), ids=lambda e: e.label)
-def test_entry_status_is_backed(entry):
+#: the register's labels, read from its records: collecting the tests derives nothing
+#: (each pytest worker would otherwise run the whole derivation while collecting)
+LABELS = [rec.label for mod in register.SECTIONS for rec in mod.RECORDS]
+
+
+@functools.cache
+def _entries() -> dict:
+    return register.by_label()
+
+
+def test_the_parametrised_labels_are_the_registers():
+    assert LABELS == [e.label for e in register.entries()] and len(set(LABELS)) == len(LABELS)
+
+
+@pytest.mark.parametrize("label", LABELS)
+def test_entry_status_is_backed(label):
+    entry = _entries()[label]
     assert entry.status in register.STATUSES
     for c in entry.comparisons:
         assert c.equal == c.expect_equal, (c.what, c.difference)

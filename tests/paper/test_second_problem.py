@@ -62,6 +62,7 @@ def test_small_T1_limit_by_simulation(T1r):
         assert -1e-12 < P_u - FLOOR < 0.02 * T1v
 
 
+@pytest.mark.slow
 def test_floor_reached_only_inside_the_range():
     """Inside [E0_min, E0_max] the optimum of P_u sits at the small-T1 end on the floor;
     above it (L = 28) the optimum is at T1r ~ 0.39 with P_u = 0.011202 > floor."""
