@@ -109,7 +109,7 @@ class SimulationResult:
         out = np.empty((4, t.size))
         starts = np.array([p.t0 for p in self.pieces])
         idx = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(self.pieces) - 1)
-        for k in np.unique(idx):
+        for k in sorted(set(idx.tolist())):  # np.unique imports numpy.ma (~12 ms)
             sel = idx == k
             out[:, sel] = np.asarray(self.pieces[k].state(t[sel]), dtype=float)
         x1, x2, w1, w2 = out
