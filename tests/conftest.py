@@ -41,9 +41,9 @@ def pytest_configure(config):
     every ``python -m wormsym`` the tests start would compile the package again.
     """
     if not hasattr(config, "workerinput"):  # the controller (or a run without xdist)
-        import compileall
+        from wormsym.app.book import compile_package  # what the book build does
 
-        compileall.compile_dir(str(Path(__file__).resolve().parents[1] / "wormsym"), quiet=2)
+        compile_package()
 
 
 def _group(nodeid: str) -> str | None:

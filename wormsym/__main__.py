@@ -20,7 +20,7 @@ def run() -> int:
     except KeyboardInterrupt:
         if sys.stderr is not None:
             print("wormsym: interrupted", file=sys.stderr)
-        return 130
+        return 130  # wormsym.app.interrupt.EXIT_INTERRUPT (perhaps not imported yet)
 
 
 if __name__ == "__main__":

@@ -139,11 +139,8 @@ def definitions_on_demand() -> bool:
         return False
     if getattr(Parser, "_wormsym_on_demand", False):
         return True
-    needed = (Parser, ("parse", "parse_comments", "parse_definition")), (
-        ModuleAnalyzer,
-        ("analyze", "find_tags"),
-    )
-    if not all(callable(getattr(cls, n, None)) for cls, names in needed for n in names):
+    needed = {Parser: ("parse_comments", "parse_definition"), ModuleAnalyzer: ("analyze",)}
+    if not all(callable(getattr(cls, n, None)) for cls, names in needed.items() for n in names):
         return False
 
     def parse(self) -> None:

@@ -699,3 +699,8 @@ def test_c_sources_of_some_formulas_are_the_whole_files_functions(exported):
     for head in ("double wormsym_T2(", "double wormsym_P_u(", "int wormsym_attainable("):
         assert function(some, head) == function(whole, head), head
     assert "double wormsym_T3(" in whole and "double wormsym_T3(" not in some
+
+
+def test_c_sources_refuses_a_name_that_is_no_formula():
+    with pytest.raises(ValueError, match="no formula named 'T9'"):
+        export.c_sources(["T2", "T9"])

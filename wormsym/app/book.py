@@ -63,8 +63,8 @@ def compile_package(root: Path = ROOT) -> bool:
     Each job's kernel imports ``wormsym`` from its source folder (as does each chapter
     that Jupyter Book executes itself); where ``PYTHONDONTWRITEBYTECODE`` is set (as on
     some machines) none of them writes what it compiled, and every kernel compiled the
-    package again. Returns whether
-    every module compiled (a read-only folder is no error: the kernels then compile).
+    package again. Returns whether every module compiled (a read-only folder is no error:
+    the kernels then compile).
     """
     import compileall
 

@@ -32,7 +32,7 @@ import warnings
 from collections.abc import Callable, Sequence
 from fractions import Fraction
 
-from wormsym.app.interrupt import redelivered
+from wormsym.app.interrupt import EXIT_INTERRUPT, redelivered
 from wormsym.model.params import (
     DOUBLE_HUGE,
     GAIT_NAMES,
@@ -995,8 +995,6 @@ def _join_negative_values(argv: Sequence[str]) -> list[str]:
 
 #: exit status after a closed pipe (128 + SIGPIPE, as a process killed by it)
 EXIT_PIPE = 141
-#: exit status after Ctrl-C (128 + SIGINT, as a process killed by it)
-EXIT_INTERRUPT = 130
 
 
 def _one_line(text: str) -> str:

@@ -27,6 +27,9 @@ if TYPE_CHECKING:
     from collections.abc import Callable
     from types import TracebackType
 
+#: exit status after Ctrl-C (128 + SIGINT, as a process killed by it): the command line's
+#: and the entry point's (which cannot import the command line before its guard)
+EXIT_INTERRUPT = 130
 #: seconds between a swallowed interrupt and its second delivery
 DELAY = 0.01
 

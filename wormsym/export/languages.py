@@ -1227,8 +1227,13 @@ def c_sources(names: Sequence[str] | None = None) -> dict[str, str]:
     if none), ``wormsym_violation_label``, ``wormsym_feasible`` and ``wormsym_attainable``
     (:func:`violation_codes`, :func:`domain_text`); each function has a comment stating
     its meaning, paper label, inputs and validity domain. ``names``: only these formulas'
-    functions (each the same text as in the whole file; the condition functions always).
+    functions (each the same text as in the whole file; the condition functions always);
+    a name that is no formula of the catalogue raises ``ValueError``.
     """
+    if names is not None:
+        unknown = sorted(set(names) - {f.name for f in catalog()})
+        if unknown:
+            raise ValueError(f"c_sources: no formula named {', '.join(map(repr, unknown))}")
     files = _one_file(C99CodeGen, names)
     docs = _function_docs()
     h_new, c_new = _c_conditions()
