@@ -1094,9 +1094,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns the exit status: 0; 2 for any error the user can cause (one line on stderr;
     also a closed or full standard output); 1 for an internal error (one line naming the
     command to reproduce it; ``WORMSYM_TRACEBACK=1`` re-raises it); :data:`EXIT_PIPE`
-    quietly when stdout is closed early by its reader; :data:`EXIT_INTERRUPT` after
-    Ctrl-C at any moment (the handler is in place before the parser is built; an
-    interrupt Python would swallow is delivered again, :mod:`wormsym.app.interrupt`).
+    quietly when stdout is closed early by its reader;
+    :data:`~wormsym.app.interrupt.EXIT_INTERRUPT` after Ctrl-C at any moment (the handler
+    is in place before the parser is built; an interrupt Python would swallow is
+    delivered again, :mod:`wormsym.app.interrupt`).
     """
     with redelivered():
         return _main(argv)
