@@ -695,8 +695,9 @@ def _examples(parser):
     assert lines and lines[0] == "example:", parser.prog
     from wormsym.app.cli import _join_negative_values
 
-    cmds = [shlex.split(line) for line in lines[1:]]
+    cmds = [shlex.split(line) for line in lines[1:] if line.startswith("  ")]
     assert cmds and all(c[0] == "wormsym" for c in cmds), lines
+    assert lines[-1].startswith("exit status: 0 done, 1 a bug, 2 bad input, 3 no"), lines
     return [_join_negative_values(c[1:]) for c in cmds]  # as main reads them (--v1 -11/2)
 
 

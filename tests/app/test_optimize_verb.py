@@ -93,14 +93,16 @@ def test_cli_json_and_errors(capsys):
         ["--f-u", "1/2"],
         ["--L", "1e400"],
         ["--T", "abc"],
-        ["--L", "64"],
+        ["--L", "64"],  # within the proved limit 65.76, beyond every gait found: exit 3
     ):
         args = {"--T": "10", "--f-bw": "1", "--f-fw": "1/10", "--f-u": "5", "--L": "30"}
         args[bad[0]] = bad[1]
         argv = ["optimize", "--problem", "speed", "--fast"] + [x for kv in args.items() for x in kv]
-        assert main(argv) == 2
+        found_none = bad == ["--L", "64"]
+        assert main(argv) == (3 if found_none else 2)
         err = capsys.readouterr().err.strip().splitlines()
-        errors = [e for e in err if "error" in e]  # progress lines may precede a search failure
+        word = "no gait:" if found_none else "error:"
+        errors = [e for e in err if word in e]  # progress lines may precede a search failure
         assert len(errors) == 1 and errors[0] == err[-1] and "Traceback" not in "".join(err)
     with pytest.raises(ParameterError):
         optimize(Problem("speed", "equal", Constants(T=10, f_bw=1, f_fw=0.1, f_u=5, L=1e3)))

@@ -12,7 +12,9 @@ The error contract (tested by ``tests/app/test_cli_properties.py``):
   finite is an error naming it;
 - a closed pipe (``wormsym evaluate --json | head -3``) ends quietly, exit 141;
 - a closed stdout (``>&-``, refused before any work) or a full one (``> /dev/full``) is
-  one line, exit 2; Ctrl-C at any moment is one line ``interrupted``, exit 130;
+  one line, exit 2; Ctrl-C at any moment is one line ``interrupted``, exit 130, and
+  SIGTERM one line ``terminated``, exit 143; valid input for which no admissible gait
+  was found is one line, exit 3 (:data:`EXIT_NO_GAIT`);
 - a RuntimeWarning is never shown: it is an internal error. An internal error (a bug,
   not a bad input) is one line ``internal error: ...`` naming the command to reproduce
   it, with exit 1 (``WORMSYM_TRACEBACK=1`` shows the traceback).
@@ -32,13 +34,14 @@ import warnings
 from collections.abc import Callable, Sequence
 from fractions import Fraction
 
-from wormsym.app.interrupt import EXIT_INTERRUPT, redelivered
+from wormsym.app.interrupt import EXIT_INTERRUPT, EXIT_TERMINATED, Terminated, redelivered
 from wormsym.model.params import (
     DOUBLE_HUGE,
     GAIT_NAMES,
     GAIT_PARAMETERS,
     ROUTES,
     GaitParameters,
+    NoGaitFound,
     ParameterError,
     parse_number,
 )
@@ -669,11 +672,17 @@ def _verb(sub, name: str, summary: str, examples: Sequence[str], details: str = 
     runs them).
     """
     description = summary[0].upper() + summary[1:] + "." + (f"\n\n{details}" if details else "")
-    epilog = "example:\n" + "\n".join(f"  {e}" for e in examples)
+    epilog = "example:\n" + "\n".join(f"  {e}" for e in examples) + "\n\n" + _EXIT_LINE
     return sub.add_parser(
         name, help=summary, description=description, epilog=epilog, formatter_class=_Help
     )
 
+
+#: the exit statuses in one line, under every verb's example (``wormsym --help`` explains them)
+_EXIT_LINE = (
+    "exit status: 0 done, 1 a bug, 2 bad input, 3 no admissible gait found, 130 interrupted, "
+    "141 output closed, 143 terminated (wormsym --help)"
+)
 
 #: the README's point where L = 32.261 is attainable (the evaluate guide's example)
 _EXAMPLE_POINT = (
@@ -690,7 +699,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = _Parser(
         prog="wormsym",
         description="Verified, executable analysis of Hyun & Verriest's two-piece worm.",
-        epilog="wormsym VERB --help explains a verb, with an example.",
+        epilog="wormsym VERB --help explains a verb, with an example.\n\nexit status:\n"
+        + "\n".join(f"  {code:<4d}{meaning}" for code, meaning in EXIT_CODES),
+        formatter_class=_Help,
     )
     p.add_argument("--version", action=_Version, help="print the version and exit")
     sub = p.add_subparsers(dest="command", required=True, metavar="VERB", help="one of:")
@@ -995,6 +1006,20 @@ def _join_negative_values(argv: Sequence[str]) -> list[str]:
 
 #: exit status after a closed pipe (128 + SIGPIPE, as a process killed by it)
 EXIT_PIPE = 141
+#: exit status of a bad input: an argument that violates a stated condition
+EXIT_USAGE = 2
+#: exit status when the input is valid but no admissible gait was found (``optimize``)
+EXIT_NO_GAIT = 3
+#: every exit status of the command line, with its meaning (``wormsym --help`` lists them)
+EXIT_CODES = (
+    (0, "the result was printed"),
+    (1, "an internal error: a bug in wormsym (the line names the command to report)"),
+    (EXIT_USAGE, "bad input: an argument violates a condition, named in the one line"),
+    (EXIT_NO_GAIT, "valid input, but optimize found no admissible gait"),
+    (EXIT_INTERRUPT, "interrupted (Ctrl-C, SIGINT)"),
+    (EXIT_PIPE, "standard output was closed by its reader (| head)"),
+    (EXIT_TERMINATED, "terminated (SIGTERM)"),
+)
 
 
 def _one_line(text: str) -> str:
@@ -1116,9 +1141,12 @@ def _main(argv: Sequence[str] | None) -> int:
         func: Callable[[argparse.Namespace], int] = ns.func
         name = f"wormsym {ns.command}"
         return _run(func, ns)
+    except NoGaitFound as exc:
+        _say(f"{name}: no gait: {_one_line(str(exc))}")
+        return EXIT_NO_GAIT
     except ParameterError as exc:
         _say(f"{name}: error: {_one_line(str(exc))}")
-        return 2
+        return EXIT_USAGE
     except _OutputError as exc:
         _silence_stdout()
         _say(f"{name}: error: {exc}")
@@ -1128,7 +1156,10 @@ def _main(argv: Sequence[str] | None) -> int:
         # flushes stdout at exit (the recipe of the ``signal`` module's documentation)
         _silence_stdout()
         return EXIT_PIPE
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM (Terminated)
+        if isinstance(exc, Terminated):
+            _say(f"{name}: terminated")
+            return EXIT_TERMINATED
         _say(f"{name}: interrupted")
         return EXIT_INTERRUPT
     except Exception as exc:  # last resort: a bug, not a bad input -- say so, exit 1

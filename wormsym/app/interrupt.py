@@ -1,4 +1,13 @@
-"""Ctrl-C that Python would swallow is delivered again.
+"""Ctrl-C and SIGTERM end a command at any moment; one that Python swallows comes again.
+
+SIGTERM (``kill PID``, a scheduler's time limit) is raised in the main thread as
+:class:`Terminated`, a :class:`KeyboardInterrupt`: every ``except KeyboardInterrupt`` and
+``finally`` of the package (a sweep cancelling its running points and saving its rows, a
+book build stopping its kernels, a transaction rolling back its files) runs for it as for
+Ctrl-C, and the command line ends with one line ``terminated`` and
+:data:`EXIT_TERMINATED` (143) instead of ``interrupted`` and :data:`EXIT_INTERRUPT` (130).
+Without the handler Python dies on SIGTERM at once, without a word, leaving its child
+processes and temporary files behind.
 
 Python raises :class:`KeyboardInterrupt` in whatever Python code runs when SIGINT arrives.
 When that code is a weakref callback (``importlib``'s module-lock callback runs on every
@@ -11,13 +20,14 @@ thread again 10 ms later from a helper thread, by when the main thread runs ordi
 and the interrupt propagates to the command line's handler. Every other unraisable
 exception still reaches the hook that was in place before.
 
-The module imports only built-in modules (``_thread``, ``sys``, ``time``): it loads before
+The module imports only built-in modules (``_signal``, ``_thread``, ``sys``, ``time``): it loads before
 the command line's guard is in place, so it must cost nothing at start-up, and it must
 import nothing while an interrupt is being handled.
 """
 
 from __future__ import annotations
 
+import _signal
 import _thread
 import sys
 import time
@@ -30,14 +40,27 @@ if TYPE_CHECKING:
 #: exit status after Ctrl-C (128 + SIGINT, as a process killed by it): the command line's
 #: and the entry point's (which cannot import the command line before its guard)
 EXIT_INTERRUPT = 130
+#: exit status after SIGTERM (128 + SIGTERM, as a process killed by it)
+EXIT_TERMINATED = 143
 #: seconds between a swallowed interrupt and its second delivery
 DELAY = 0.01
 
 
-def _interrupt_main_later() -> None:
+class Terminated(KeyboardInterrupt):
+    """SIGTERM arrived: raised in the main thread by the handler :func:`redelivered` installs.
+
+    A :class:`KeyboardInterrupt`, so that every clean-up written for Ctrl-C runs for it.
+    """
+
+
+def _on_sigterm(signum: int, frame: object) -> None:
+    raise Terminated()
+
+
+def _interrupt_main_later(signum: int) -> None:
     def later() -> None:
         time.sleep(DELAY)
-        _thread.interrupt_main()  # SIGINT
+        _thread.interrupt_main(signum)
 
     _thread.start_new_thread(later, ())
 
@@ -52,24 +75,35 @@ class _Redeliver:
         try:
             kind = getattr(unraisable, "exc_type", None)
             if isinstance(kind, type) and issubclass(kind, KeyboardInterrupt):
-                _interrupt_main_later()
+                _interrupt_main_later(_signum(kind))
                 return
             self.previous(unraisable)
-        except KeyboardInterrupt:  # a second Ctrl-C inside this hook: it would be lost too
-            _interrupt_main_later()
+        except KeyboardInterrupt as exc:  # a second signal inside this hook: lost too
+            _interrupt_main_later(_signum(type(exc)))
+
+
+def _signum(kind: type) -> int:
+    return _signal.SIGTERM if issubclass(kind, Terminated) else _signal.SIGINT
 
 
 class redelivered:  # noqa: N801 (used as a function: ``with redelivered():``)
-    """Within the block, a :class:`KeyboardInterrupt` Python swallows is delivered again.
+    """Within the block SIGTERM raises :class:`Terminated`; a swallowed interrupt comes again.
 
-    The previous ``sys.unraisablehook`` is restored on leaving; it still receives every
-    other unraisable exception. (A class, not ``contextlib.contextmanager``: ``contextlib``
-    is not loaded yet when the entry point needs this.)
+    The previous ``sys.unraisablehook`` and SIGTERM handler are restored on leaving; the
+    hook still receives every other unraisable exception. Outside the main thread (where
+    no signal handler can be set) only the hook is installed. (A class, not
+    ``contextlib.contextmanager``: ``contextlib`` is not loaded yet when the entry point
+    needs this.)
     """
 
     def __enter__(self) -> None:
         self._previous = sys.unraisablehook
         sys.unraisablehook = _Redeliver(self._previous)
+        self._sigterm: object = None
+        try:
+            self._sigterm = _signal.signal(_signal.SIGTERM, _on_sigterm)
+        except ValueError:  # not the main thread
+            pass
 
     def __exit__(
         self,
@@ -78,3 +112,5 @@ class redelivered:  # noqa: N801 (used as a function: ``with redelivered():``)
         traceback: TracebackType | None,
     ) -> None:
         sys.unraisablehook = self._previous
+        if self._sigterm is not None:
+            _signal.signal(_signal.SIGTERM, self._sigterm)

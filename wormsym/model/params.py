@@ -55,6 +55,14 @@ class ParameterError(ValueError):
     """A parameter violates a condition of the model; the message names it."""
 
 
+class NoGaitFound(ParameterError):
+    """The input meets every stated condition, but the search found no admissible gait.
+
+    A :class:`ParameterError` (one line naming what was tried), told apart on the command
+    line by its exit status: 3, not the 2 of an input that violates a condition.
+    """
+
+
 @dataclass(frozen=True)
 class Parameter:
     """One input of the gait (a row of :data:`GAIT_PARAMETERS`).
