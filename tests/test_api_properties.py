@@ -6,7 +6,8 @@ and bad values (NaN, inf, huge ints and floats, subnormals, bools, None, complex
 strings, Unicode digits, arrays with one bad entry) -- either returns finite values or
 raises :class:`~wormsym.model.params.ParameterError`: never another exception type, never a
 warning (``warnings.simplefilter("error")``), never longer than :data:`TIMEOUT` seconds
-(a SIGALRM guard; hypothesis' deadline is off, as in the suite's profile).
+of CPU time (``tests.guard.cpu_guard``: load does not trip it; hypothesis' deadline is off,
+as in the suite's profile).
 
 With ``invalid="nan"`` an evaluator returns NaN exactly where
 :func:`wormsym.numeric.violations` flags the input, and finite values elsewhere.
@@ -17,7 +18,6 @@ from __future__ import annotations
 import contextlib
 import math
 import os
-import signal
 import subprocess
 import sys
 import warnings
@@ -29,6 +29,7 @@ from hypothesis import HealthCheck, Phase, event, example, given, settings
 from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
 
+from tests.guard import cpu_guard
 from wormsym import numeric
 from wormsym.model.params import GaitParameters, ParameterError
 from wormsym.simulate import PiecewiseConstant, simulate
@@ -47,26 +48,12 @@ def fast(n: int) -> settings:
     )
 
 
-class Hang(BaseException):
-    """A call exceeded :data:`TIMEOUT` (a BaseException: no API layer may catch it)."""
-
-
 @contextlib.contextmanager
 def guarded():
-    """Warnings are errors; a call longer than :data:`TIMEOUT` raises :class:`Hang`."""
-
-    def fire(signum, frame):
-        raise Hang(f"no result after {TIMEOUT:g} s")
-
-    old = signal.signal(signal.SIGALRM, fire)
-    signal.setitimer(signal.ITIMER_REAL, TIMEOUT)
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("error")
-            yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
+    """Warnings are errors; a call over :data:`TIMEOUT` CPU seconds raises ``Hang``."""
+    with cpu_guard(TIMEOUT, "an API call"), warnings.catch_warnings():
+        warnings.simplefilter("error")
+        yield
 
 
 def outcome(call):

@@ -9,8 +9,9 @@ Every run of ``wormsym`` on a drawn argument set must end in one of two ways:
   (naming the bad option when only one option was made bad);
 
 never a traceback, an internal error (exit 1), a warning, or a run longer than
-:data:`TIMEOUT` seconds (a SIGALRM guard; hypothesis' own deadline is off, as in the
-suite's profile, because the exact routes take seconds per example on a loaded machine).
+:data:`TIMEOUT` seconds of CPU time (``tests.guard.cpu_guard``: load does not trip it;
+hypothesis' own deadline is off, as in the suite's profile, because the exact routes take
+seconds per example on a loaded machine).
 The CLI runs in-process through :func:`wormsym.app.cli.main` (fast); the closed pipe, which
 needs a real file descriptor, runs in a subprocess.
 
@@ -29,7 +30,6 @@ import json
 import math
 import os
 import re
-import signal
 import subprocess
 import sys
 import time
@@ -41,11 +41,12 @@ import pytest
 from hypothesis import HealthCheck, Phase, event, example, given, settings
 from hypothesis import strategies as st
 
+from tests.guard import cpu_guard
 from wormsym import numeric
 from wormsym.app.cli import main
 
-#: seconds one CLI run may take before it counts as a hang (generous: the exact route
-#: takes a few seconds per point, several times that on a loaded 2-core machine)
+#: CPU seconds one CLI run may take before it counts as a hang (the exact route takes a
+#: few seconds per point; CPU time, so a loaded machine does not trip it)
 TIMEOUT = float(os.environ.get("WORMSYM_PROPERTY_TIMEOUT", "120"))
 
 GAIT = ("T", "f_bw", "f_fw", "f_u", "L", "T1", "u1", "v1", "Tmin")
@@ -66,22 +67,6 @@ def slow(n: int) -> settings:
     return settings(max_examples=n)
 
 
-class Hang(BaseException):
-    """A CLI run exceeded :data:`TIMEOUT` (a BaseException: the CLI must not catch it)."""
-
-
-@contextlib.contextmanager
-def _alarm(seconds: float):
-    def fire(signum, frame):
-        raise Hang(f"no result after {seconds:g} s")
-
-    old = signal.signal(signal.SIGALRM, fire)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -114,7 +99,7 @@ def run_cli(argv: list[str]):
         warnings.catch_warnings(record=True) as rec,
         contextlib.redirect_stdout(out),
         contextlib.redirect_stderr(err),
-        _alarm(TIMEOUT),
+        cpu_guard(TIMEOUT, "a CLI run"),
     ):
         warnings.simplefilter("always")
         rc = main(argv)
@@ -597,7 +582,7 @@ def test_closed_pipe_ends_quietly():
     )
     proc.stdout.close()
     err = proc.stderr.read().decode()
-    rc = proc.wait(timeout=TIMEOUT)
+    rc = proc.wait(timeout=10 * TIMEOUT)  # a hang guard only
     assert err == "" and rc == 141, (rc, err)
 
 

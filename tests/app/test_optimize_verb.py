@@ -167,8 +167,12 @@ MODEL = ["optimize", "--model", "three-piece", "--problem", "energy", "--L", "4"
 def test_model_json_per_actuator_and_status(capsys):
     assert main([*MODEL, "--json", "--f-u", "3,2.5"]) == 0
     cap = capsys.readouterr()
-    assert cap.err == ""  # --json: no progress
+    # --json: progress still on stderr (standard output holds the object alone)
+    assert cap.err and all(e.startswith("wormsym optimize") for e in cap.err.splitlines())
     j = json.loads(cap.out)
+    assert main([*MODEL, "--json", "--f-u", "3,2.5", "--quiet"]) == 0
+    quiet = capsys.readouterr()
+    assert quiet.err == "" and json.loads(quiet.out) == j
     assert j["model"] == "three-piece" and j["N"] == 3 and j["exact"] is True
     assert j["status"] == "optimal" and j["bound"] == 1 / 30 and j["bound_reason"] is None
     assert [a["f_u"] for a in j["actuators"]] == [3.0, 2.5]

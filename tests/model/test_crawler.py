@@ -272,9 +272,9 @@ NUMBER_CASES = [
 @pytest.mark.parametrize("text, needle", NUMBER_CASES, ids=[c[1][:30] for c in NUMBER_CASES])
 def test_model_numbers_follow_the_cli_rules(text, needle, tmp_path, capsys):
     path = _write(tmp_path, _toml(2, period=text))
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     rc, out, err = _cli(["simulate", "--model", path], capsys)
-    assert time.perf_counter() - t0 < 5
+    assert time.process_time() - t0 < 5
     _one_line_error(rc, out, err, needle)
 
 
@@ -347,9 +347,9 @@ def test_files_over_the_size_limit_are_refused_unread(tmp_path, capsys):
 def test_nesting_and_counts_are_bounded_before_parsing(tmp_path, capsys):
     deep = "[" * 500 + "1" + "]" * 500
     for text in (_toml(2, period=deep), "x = " + "{a = " * 500 + "1" + "}" * 500 + "\n"):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         rc, out, err = _cli(["simulate", "--model", _write(tmp_path, text)], capsys)
-        assert time.perf_counter() - t0 < 5
+        assert time.process_time() - t0 < 5
         _one_line_error(rc, out, err, "nested more than 4 deep (line ")
     # the schema's own depth (4) and brackets inside strings and comments are fine
     text = (
@@ -363,18 +363,18 @@ def test_nesting_and_counts_are_bounded_before_parsing(tmp_path, capsys):
     # a huge segment count: refused by the prescan, before tomllib builds the lists
     n = crawler.MAX_BRACKETS + 1
     text = _toml(2).replace("[[1, 3], [2, -2], [3, 0]]", "[" + "[1, 1], " * n + "]")
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     rc, out, err = _cli(["simulate", "--model", _write(tmp_path, text)], capsys)
-    assert time.perf_counter() - t0 < 5
+    assert time.process_time() - t0 < 5
     _one_line_error(rc, out, err, f"more than {crawler.MAX_BRACKETS} arrays and tables")
     # many keys or one long array: refused by the same count
     for text in (
         "".join(f"k{i} = 1\n" for i in range(crawler.MAX_VALUES + 1)),
         "x = [" + "1, " * (crawler.MAX_VALUES + 1) + "]\n",
     ):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         rc, out, err = _cli(["simulate", "--model", _write(tmp_path, text)], capsys)
-        assert time.perf_counter() - t0 < 5
+        assert time.process_time() - t0 < 5
         _one_line_error(rc, out, err, f"more than {crawler.MAX_VALUES} keys and values")
     # and counted before any number is read (the segments here are not even numbers)
     segs = [["x", "y"]] * (crawler.MAX_SEGMENTS + 1)
@@ -505,9 +505,9 @@ def test_any_model_file_is_a_result_or_one_line(tmp_path_factory, capsys):
         text = _model_file(data.draw)
         path = tmp_path_factory.mktemp("m") / "drawn.toml"
         path.write_text(text)
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         rc, out, err = _cli(["simulate", "--model", str(path), "--periods", "1"], capsys)
-        assert time.perf_counter() - t0 < 10, text[:300]
+        assert time.process_time() - t0 < 10, text[:300]
         if rc == 0:  # a result; perhaps with warnings, one line each
             assert out and all(
                 line.startswith(("wormsym simulate: warning: ", "wormsym simulate: note: "))

@@ -30,6 +30,8 @@ import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+from wormsym.app.interrupt import end_children
+
 ROOT = Path(__file__).resolve().parent.parent.parent
 #: chapters executed at once before Jupyter Book renders them (``wormsym book --jobs``)
 JOBS = 2
@@ -357,9 +359,10 @@ def pre_execute(
     say(f"executing {len(todo)} chapter(s), {jobs} at a time ...")
     done: dict[str, float] = {}
     ctx = multiprocessing.get_context("spawn")  # no database handle or thread is forked
-    with ProcessPoolExecutor(
+    pool = ProcessPoolExecutor(
         max_workers=min(jobs, len(todo)), mp_context=ctx, initializer=_worker_start
-    ) as pool:
+    )
+    try:
         futures = [pool.submit(_execute_chapter, str(p), ext, timeout) for p in todo]
         for fut in as_completed(futures):
             path, text, secs, err = fut.result()
@@ -380,6 +383,11 @@ def pre_execute(
                 overwrite=True,
             )
             say(f"{name[path]}: executed in {secs:.1f} s")
+    except BaseException:  # Ctrl-C, SIGTERM: end the running chapters, do not await them
+        end_children()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
     wall = time.perf_counter() - t0
     say(
         f"chapters executed in {wall:.1f} s ({sum(done.values()):.1f} s of execution, "

@@ -34,14 +34,20 @@ import warnings
 from collections.abc import Callable, Sequence
 from fractions import Fraction
 
-from wormsym.app.interrupt import EXIT_INTERRUPT, EXIT_TERMINATED, Terminated, redelivered
+from wormsym.app.interrupt import (
+    EXIT_INTERRUPT,
+    EXIT_TERMINATED,
+    Terminated,
+    end_children,
+    redelivered,
+)
 from wormsym.model.params import (
     DOUBLE_HUGE,
     GAIT_NAMES,
     GAIT_PARAMETERS,
     ROUTES,
     GaitParameters,
-    NoGaitFound,
+    NoGaitFoundError,
     ParameterError,
     parse_number,
 )
@@ -478,7 +484,13 @@ def cmd_reproduce(ns: argparse.Namespace) -> int:
 
 def cmd_book(ns: argparse.Namespace) -> int:
     """Build the Jupyter Book and the reproduction report; print where to open them."""
-    from wormsym.app.book import MAX_JOBS, BuildError, build
+    from wormsym.app import extras
+
+    extras.require("book", "wormsym book")
+    try:
+        from wormsym.app.book import MAX_JOBS, BuildError, build
+    except ModuleNotFoundError as exc:  # a package the extra brings in, removed since
+        raise extras.missing_module(exc, "book", "wormsym book") from exc
 
     text = str(ns.jobs).strip()
     if not (text.isascii() and text.isdigit() and 1 <= int(text) <= MAX_JOBS):
@@ -489,6 +501,8 @@ def cmd_book(ns: argparse.Namespace) -> int:
         )
     try:
         paths = build(pdf=ns.pdf, report=not ns.no_report, jobs=int(text))
+    except ModuleNotFoundError as exc:
+        raise extras.missing_module(exc, "book", "wormsym book") from exc
     except BuildError as exc:
         print(f"wormsym book: error: {exc}", file=sys.stderr)
         return 1
@@ -1141,7 +1155,7 @@ def _main(argv: Sequence[str] | None) -> int:
         func: Callable[[argparse.Namespace], int] = ns.func
         name = f"wormsym {ns.command}"
         return _run(func, ns)
-    except NoGaitFound as exc:
+    except NoGaitFoundError as exc:
         _say(f"{name}: no gait: {_one_line(str(exc))}")
         return EXIT_NO_GAIT
     except ParameterError as exc:
@@ -1157,6 +1171,7 @@ def _main(argv: Sequence[str] | None) -> int:
         _silence_stdout()
         return EXIT_PIPE
     except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM (Terminated)
+        end_children()  # no worker, kernel or tool outlives the command
         if isinstance(exc, Terminated):
             _say(f"{name}: terminated")
             return EXIT_TERMINATED

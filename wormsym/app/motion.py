@@ -32,7 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
-from wormsym.model.params import ParameterError
+from wormsym.app.outdir import TEMP_PREFIX, check_name, check_writable, temp_tail
+from wormsym.model.params import ParameterError, shorten
 
 #: the formats of each output option, by suffix
 PLOT_FORMATS = ("png", "svg", "pdf")
@@ -466,7 +467,13 @@ def check_output(path: str, option: str, formats: Sequence[str]) -> str:
             f"{option} {text!r}: the suffix picks the format, one of "
             f"{', '.join('.' + f for f in formats)} (got {p.suffix or 'none'!r})"
         )
-    if p.is_symlink():
+    shown = shorten(repr(text))
+    check_name(p.name, option, shown)  # before any stat: a long name raises ENAMETOOLONG
+    try:
+        link = p.is_symlink()
+    except OSError as exc:  # ELOOP on the way, a path too long
+        raise ParameterError(f"{option} {shown}: {exc.strerror or exc}") from None
+    if link:
         raise ParameterError(f"{option} {text!r} is a symbolic link; not written through it")
     if p.exists() and not p.is_file():
         raise ParameterError(f"{option} {text!r} exists and is not a regular file")
@@ -477,6 +484,7 @@ def check_output(path: str, option: str, formats: Sequence[str]) -> str:
         )
     if not os.access(parent, os.W_OK | os.X_OK):
         raise ParameterError(f"{option} {text!r}: the folder {str(parent)!r} is not writable")
+    check_writable(parent, option, shown, p.name)
     if fmt == "parquet" and importlib.util.find_spec("pyarrow") is None:
         raise ParameterError(
             f"{option} {text!r}: Parquet needs pyarrow, which is not installed (pip install "
@@ -514,7 +522,7 @@ class StagedFiles:
         p = Path(path)
         if p.is_symlink():
             raise ParameterError(f"{str(p)!r} is a symbolic link; not written through it")
-        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=p.suffix, dir=p.parent)
+        fd, tmp = tempfile.mkstemp(prefix=TEMP_PREFIX, suffix="-" + temp_tail(p.name), dir=p.parent)
         os.close(fd)
         self.items.append((tmp, p))
         write(tmp)

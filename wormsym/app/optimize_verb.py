@@ -101,7 +101,15 @@ def add_options(o: argparse.ArgumentParser) -> argparse.ArgumentParser:
         action="store_true",
         help="no local search (< 5 s; the bound is the same); with --model: one start only",
     )
-    o.add_argument("--json", action="store_true", help="print one JSON object")
+    o.add_argument(
+        "--json",
+        action="store_true",
+        help="print one JSON object (progress still goes to stderr; --quiet silences it). "
+        "status: 'optimal' or 'best_found'; value: the gait's P_u or V; bound: the proved "
+        "bound (null with bound_reason where none is proved); gap: relative to the bound, "
+        "|value - bound| / |bound| (0 when optimal); wormsym optimize --json-schema "
+        "describes every key",
+    )
     o.add_argument("--quiet", action="store_true", help="no progress on stderr")
     o.set_defaults(func=run)
     return o
@@ -111,10 +119,13 @@ def _missing(ns: argparse.Namespace, names) -> list[str]:
     return ["--" + k.replace("_", "-") for k in names if getattr(ns, k, None) is None]
 
 
-def optimize_result(ns: argparse.Namespace) -> tuple[OptimizeResult, dict[str, float]]:
+def optimize_result(
+    ns: argparse.Namespace, progress: bool = True
+) -> tuple[OptimizeResult, dict[str, float]]:
     """``wormsym optimize``'s two-block computation: the result and the constants as floats.
 
-    The one code path of :func:`run` and ``wormsym sweep optimize``.
+    The one code path of :func:`run` and ``wormsym sweep optimize``. Progress goes to
+    stderr unless ``--quiet`` or ``progress=False`` (a sweep's point).
     """
     from wormsym.model.params import Constants
     from wormsym.optimize.core import optimize
@@ -143,7 +154,7 @@ def optimize_result(ns: argparse.Namespace) -> tuple[OptimizeResult, dict[str, f
     res = optimize(
         Problem(ns.problem, ns.excursion, Constants(**vals)),
         fast=ns.fast,
-        progress=not ns.quiet and not ns.json,
+        progress=progress and not ns.quiet,
     )
     return res, vals
 
@@ -180,8 +191,10 @@ def _setting(ns: argparse.Namespace, name: str, lo: float, hi: float, integer: b
     return int(x) if integer else float(x)
 
 
-def optimize_model(ns: argparse.Namespace):
+def optimize_model(ns: argparse.Namespace, progress: bool = True):
     """``wormsym optimize --model FILE``: the N-block search, re-simulated exactly.
+
+    Progress goes to stderr unless ``--quiet`` or ``progress=False``.
 
     Returns
     -------
@@ -225,15 +238,15 @@ def optimize_model(ns: argparse.Namespace):
         n_random=starts,
         seed=seed,
         budget=budget,
-        progress=not ns.quiet and not ns.json,
+        progress=progress and not ns.quiet,
     )
 
 
 def optimize_json(ns: argparse.Namespace) -> dict:
-    """The object ``wormsym optimize --json`` prints."""
+    """The object ``wormsym optimize --json`` prints, without progress (a sweep's point)."""
     if getattr(ns, "model", None) is not None:
-        return optimize_model(ns).as_json()
-    return optimize_result(ns)[0].as_json()
+        return optimize_model(ns, progress=False).as_json()
+    return optimize_result(ns, progress=False)[0].as_json()
 
 
 def compute(ns: argparse.Namespace):

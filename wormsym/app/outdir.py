@@ -29,6 +29,55 @@ from wormsym.model.params import ParameterError, shorten
 
 #: temporary files of an :class:`OutputTransaction` start with this (hidden, in the folder)
 TEMP_PREFIX = ".wormsym-tmp-"
+#: the longest file name, in bytes, that wormsym writes (POSIX ``NAME_MAX`` of Linux's
+#: file systems); a temporary file's name is kept within it too
+NAME_MAX = 255
+#: the longest path, in bytes (Linux's ``PATH_MAX`` less the terminating NUL)
+PATH_MAX = 4095
+
+
+def check_name(name: str, what: str, shown: str) -> None:
+    """Refuse a file name longer than :data:`NAME_MAX` bytes (one line naming the limit)."""
+    size = len(os.fsencode(name))
+    if size > NAME_MAX:
+        raise ParameterError(f"{what} {shown}: the file name has {size} bytes; at most {NAME_MAX}")
+
+
+def check_writable(folder: Path, what: str, shown: str, name: str = "") -> None:
+    """Check, before any work, that the file ``name`` can be created in ``folder``.
+
+    Tried, not inferred from permission bits (which say yes to root on a read-only file
+    system or in ``/proc``): a temporary file is created in ``folder`` and removed again.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        An existing folder.
+    what, shown : str
+        How messages name the option and the path.
+    name : str, optional
+        The file's name: at most :data:`NAME_MAX` bytes, and the whole path at most
+        :data:`PATH_MAX`.
+
+    Raises
+    ------
+    ParameterError
+        A name or path too long, or a folder where no file can be created.
+    """
+    if name:
+        check_name(name, what, shown)
+        whole = len(os.fsencode(os.path.abspath(folder / name)))
+        if whole > PATH_MAX:
+            raise ParameterError(f"{what} {shown}: the path has {whole} bytes; at most {PATH_MAX}")
+    try:
+        fd, probe = tempfile.mkstemp(prefix=TEMP_PREFIX, suffix="-probe", dir=folder)
+    except OSError as exc:
+        raise ParameterError(
+            f"{what} {shown}: cannot create a file in the folder {shorten(repr(str(folder)))} "
+            f"({exc.strerror or exc})"
+        ) from None
+    os.close(fd)
+    os.unlink(probe)
 
 
 def output_folder(out: str | os.PathLike[str], parents: bool = False, what: str = "--out") -> Path:
@@ -91,7 +140,19 @@ def _output_folder(text: str, parents: bool, what: str) -> Path:
         ) from None
     if not os.access(path, os.W_OK | os.X_OK):
         raise ParameterError(f"{what} {shown}: the folder is not writable")
+    check_writable(path, what, shown)
     return path
+
+
+def temp_tail(name: str) -> str:
+    """The end of ``name`` that a temporary file's name keeps (its suffix included).
+
+    Short enough that the temporary name (``TEMP_PREFIX``, 8 random characters, ``-``)
+    stays within :data:`NAME_MAX` for every name :func:`check_writable` accepts.
+    """
+    keep = NAME_MAX - len(TEMP_PREFIX) - 8 - 1
+    data = os.fsencode(name)
+    return name if len(data) <= keep else os.fsdecode(data[-keep:]).lstrip("\ufffd")
 
 
 class OutputTransaction:
@@ -145,7 +206,7 @@ class OutputTransaction:
             raise ValueError(f"output {name!r} is staged twice")
         try:
             fd, tmp = tempfile.mkstemp(
-                prefix=TEMP_PREFIX, suffix="-" + name, dir=self.folder
+                prefix=TEMP_PREFIX, suffix="-" + temp_tail(name), dir=self.folder
             )  # O_EXCL: never follows a planted link
         except OSError as exc:
             raise self._error(f"cannot create a temporary file ({exc.strerror or exc})") from None

@@ -586,6 +586,11 @@ def load_model(source: str | Path) -> Crawler:
         return paper_model()
     if "\0" in s:
         raise ParameterError(f"--model {shorten(repr(s))} must not contain a NUL character")
+    if s.endswith(("/", os.sep)):  # Path() would drop the slash and read the file
+        raise ParameterError(
+            f"--model {shorten(repr(s))} ends with '/', which names a folder; a model is a "
+            "TOML file (drop the trailing slash) or a built-in name"
+        )
     plain = "/" not in s and not s.endswith(".toml")
     builtin = builtin_path(s) if plain else None
     if builtin is not None:

@@ -55,7 +55,7 @@ class ParameterError(ValueError):
     """A parameter violates a condition of the model; the message names it."""
 
 
-class NoGaitFound(ParameterError):
+class NoGaitFoundError(ParameterError):
     """The input meets every stated condition, but the search found no admissible gait.
 
     A :class:`ParameterError` (one line naming what was tried), told apart on the command

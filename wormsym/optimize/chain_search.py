@@ -556,7 +556,7 @@ def solve_crawler(
     """
     from fractions import Fraction
 
-    from wormsym.model.params import OBJECTIVES, NoGaitFound, ParameterError
+    from wormsym.model.params import OBJECTIVES, NoGaitFoundError, ParameterError
     from wormsym.simulate.crawler import simulate_model
 
     if problem not in OBJECTIVES:
@@ -571,7 +571,7 @@ def solve_crawler(
     starts = n_random + 1 + (1 if problem == "speed" else 0)
     g = optimize_crawler(model, problem, fu, Ls, K, n_random, seed, budget, progress)
     if g is None:
-        raise NoGaitFound(
+        raise NoGaitFoundError(
             f"no admissible gait found for {model.name!r} with L = {_list(Ls)} and f_u = "
             f"{_list(fu)} in {budget:g} s ({starts} start{'s' if starts > 1 else ''}, {K} segments "
             "per period): try "
@@ -597,7 +597,7 @@ def solve_crawler(
     )
     why = _inadmissible(exact, Ls)
     if why:
-        raise NoGaitFound(
+        raise NoGaitFoundError(
             f"the best gait found is not admissible when re-simulated exactly ({why}): try "
             "another --seed or more --starts"
         )

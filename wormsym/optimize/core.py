@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from wormsym.model.params import NoGaitFound, ParameterError
+from wormsym.model.params import NoGaitFoundError, ParameterError
 from wormsym.optimize import bounds, necessary
 from wormsym.optimize.necessary import NecessaryConditions
 from wormsym.optimize.problem import Gait, Problem, admissible, measure, verify
@@ -807,7 +807,7 @@ def conclude(problem: Problem, found: Searched, *, started: float | None = None)
     method = list(found.method)
     if best is None:
         Lr = relay_max_excursion(prob)
-        raise NoGaitFound(
+        raise NoGaitFoundError(
             f"no admissible gait found for L = {L:.12g} (the relay gaits reach E <= {Lr:.12g}; "
             f"no gait reaches more than kappa T^2/4 = "
             f"{bounds.max_excursion(T, f_bw, f_fw, f_u):.12g})"
