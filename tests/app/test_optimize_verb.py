@@ -172,7 +172,8 @@ def test_model_json_per_actuator_and_status(capsys):
     j = json.loads(cap.out)
     assert main([*MODEL, "--json", "--f-u", "3,2.5", "--quiet"]) == 0
     quiet = capsys.readouterr()
-    assert quiet.err == "" and json.loads(quiet.out) == j
+    again = json.loads(quiet.out)
+    assert quiet.err == "" and {**again, "seconds": 0} == {**j, "seconds": 0}
     assert j["model"] == "three-piece" and j["N"] == 3 and j["exact"] is True
     assert j["status"] == "optimal" and j["bound"] == 1 / 30 and j["bound_reason"] is None
     assert [a["f_u"] for a in j["actuators"]] == [3.0, 2.5]
