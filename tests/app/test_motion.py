@@ -321,3 +321,166 @@ def test_optimize_trajectory_is_the_returned_gait_over_its_periods(tmp_path, cap
         assert all(np.min(np.abs(np.array(t) - b)) < 1e-9 for b in br)
         forces = {round(float(r[f"f_{k}"]), 9) for r in rows}
         assert forces <= {round(f, 9) for _, f in j["actuators"][k]["segments"]}
+
+
+# -- what a row means: f_k and stuck_i hold from the row to the next (issue: trajectory rows) --
+
+#: two blocks whose force breaks are tenths (not doubles): 4.1 = T + 1/10 is a break
+TENTHS = """
+name = "tenths"
+period = 4
+[[block]]
+mass = 1
+f_fw = "1/10"
+f_bw = 1
+[[block]]
+mass = 1
+f_fw = "1/10"
+f_bw = 1
+[[actuator]]
+segments = [["1/10", 0], ["1/10", "4/5"], ["18/10", 0], ["1/10", "-4/5"], ["19/10", 0]]
+"""
+
+
+def _dict_rows(path):
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _file_work(rows, t_from=-np.inf, t_to=np.inf):
+    """Each actuator's work from a trajectory file, as a user integrates it.
+
+    ``f_k`` holds from a row to the next, so the work on ``[t_row, t_next]`` is
+    ``f_k (d_k(t_next) - d_k(t_row))`` with ``d_k = x_{k+1} - x_k`` (the package's sign:
+    ``actuator_work = int f_k (x_{k+1}' - x_k') dt``); rows with ``t_from <= t <= t_to``.
+    """
+    rows = [r for r in rows if t_from <= float(r["t"]) <= t_to]
+    n = sum(1 for c in rows[0] if c.startswith("x_"))
+    work = []
+    for k in range(n - 1):
+        d = [float(r[f"x_{k + 1}"]) - float(r[f"x_{k}"]) for r in rows]
+        f = [float(r[f"f_{k}"]) for r in rows]
+        work.append(sum(f[j] * (d[j + 1] - d[j]) for j in range(len(rows) - 1)))
+    return work
+
+
+@pytest.mark.parametrize("route", ["float", "exact", "ivp"])
+@pytest.mark.parametrize("name, periods", [("paper", 6), ("paper", 20), ("tenths", 6)])
+def test_work_integrated_from_the_file_is_the_reported_work(name, periods, route, tmp_path, capsys):
+    """Two-block models over many periods: the file's rows give the reported work to 1e-9."""
+    model = name
+    if name == "tenths":
+        model = str(tmp_path / "tenths.toml")
+        Path(model).write_text(TENTHS)
+    out = tmp_path / "t.csv"
+    args = ["simulate", "--model", model, "--periods", str(periods), "--route", route]
+    rc, text, err = _cli([*args, "--json", "--trajectory", str(out)], capsys)
+    assert rc == 0, err
+    rep = json.loads(text)
+    rows = _dict_rows(out)
+    # the reported period (the last) from its rows, as the JSON gives it
+    got = _file_work(rows, rep["t_start"], rep["t_end"])
+    assert got == pytest.approx(rep["actuator_work"], rel=1e-9, abs=1e-12)
+    # every simulated period: the file against the simulator's every period's work
+    run = runner.simulate_model(
+        crawler.load_model(model),
+        periods=periods,
+        exact=route == "exact",
+        method="ivp" if route == "ivp" else "exact",
+    )
+    total = [float(sum(r.actuator_work[k] for r in run.history)) for k in range(run.result.n - 1)]
+    assert _file_work(rows) == pytest.approx(total, rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("route", ["exact", "ivp"])
+def test_work_from_the_two_block_simulate_file(route, tmp_path, capsys):
+    out = tmp_path / "t.csv"
+    rc, text, err = _cli(
+        ["simulate", *TWO_BLOCK, "--route", route, "--json", "--trajectory", str(out)], capsys
+    )
+    assert rc == 0, err
+    want = json.loads(text)["actuator_work"]
+    assert _file_work(_dict_rows(out)) == pytest.approx([want], rel=1e-9)
+
+
+def test_work_from_the_optimize_file(tmp_path, capsys):
+    """optimize --problem energy --trajectory: 3 periods of the returned gait (44.08 was 35.31)."""
+    from wormsym.simulate import PiecewiseConstant, simulate
+
+    out = tmp_path / "e.csv"
+    argv = ["optimize", "--problem", "energy", "--T", "10", "--f-bw", "1", "--f-fw", "1/10"]
+    argv += ["--f-u", "5", "--L", "45", "--fast", "--quiet", "--json", "--trajectory", str(out)]
+    rc, text, err = _cli(argv, capsys)
+    assert rc == 0, err
+    j = json.loads(text)
+    seg = j["segments"]
+    force = PiecewiseConstant(
+        np.concatenate([[0.0], np.cumsum([s[0] for s in seg])]).tolist(),
+        [s[1] for s in seg],
+        periodic=True,
+    )
+    res = simulate((0.1, 1.0), force, (0.0, 0.0, j["x1_dot0"], j["x2_dot0"]), periods=3)
+    rows = _dict_rows(out)
+    assert float(rows[-1]["t"]) == pytest.approx(30.0, abs=1e-12)
+    assert _file_work(rows) == pytest.approx([res.actuator_work], rel=1e-9)
+
+
+def _pieces(run, k: int, i: int):
+    """The simulator's pieces of every period: (starts, actuator k's force), (starts, block
+    i stuck), each on its own pieces."""
+    if run.method == "ivp":
+        ss = [s for r in run.history for s in r.stretches]
+        t0 = np.array([s.t0 for s in ss])
+        return (t0, np.array([s.force[k] for s in ss])), (t0, [s.state[i] == 0 for s in ss])
+    front = [r.tracks[k + 1] for r in run.history]  # actuator k pushes block k + 1 (fl)
+    own = [r.tracks[i] for r in run.history]
+    t0 = np.array([float(t) for tr in front for t in tr.t0])
+    s0 = np.array([float(t) for tr in own for t in tr.t0])
+    return (t0, [c for tr in front for c in tr.fl]), (s0, [s == 0 for tr in own for s in tr.state])
+
+
+def _holding(t0, vals, t, t_end):
+    """The value of the piece holding just after ``t`` (plain loop; at ``t_end``: before)."""
+    out = []
+    for s in t:
+        s = min(s, np.nextafter(t_end, -np.inf))
+        out.append(vals[max(m for m in range(len(t0)) if t0[m] <= s)])
+    return np.array(out)
+
+
+@pytest.mark.parametrize("route", ["float", "exact", "ivp"])
+@pytest.mark.parametrize("dt", [None, "1/10", "1/20"])
+def test_rows_carry_the_force_and_stick_from_the_row_to_the_next(route, dt, tmp_path, capsys):
+    """f_k and stuck_i of a row (event or --dt) are the simulator's on (t, next row)."""
+    model = tmp_path / "tenths.toml"
+    model.write_text(TENTHS)
+    out = tmp_path / "t.csv"
+    args = ["simulate", "--model", str(model), "--periods", "5", "--route", route]
+    rc, _, err = _cli([*args, "--trajectory", str(out), *(["--dt", dt] if dt else [])], capsys)
+    assert rc == 0, err
+    rows = _dict_rows(out)
+    t = np.array([float(r["t"]) for r in rows])
+    run = runner.simulate_model(
+        crawler.load_model(str(model)),
+        periods=5,
+        exact=route == "exact",
+        method="ivp" if route == "ivp" else "exact",
+    )
+    t_end = 5 * 4.0
+    for i in (0, 1):
+        (t0, f), (s0, stuck) = _pieces(run, 0, i)
+        got = np.array([float(r["f_0"]) for r in rows])
+        np.testing.assert_array_equal(got, _holding(t0, f, t, t_end).astype(float))
+        got = np.array([int(r[f"stuck_{i}"]) for r in rows])
+        np.testing.assert_array_equal(got, _holding(s0, stuck, t, t_end).astype(int))
+    # at every force break (after the first period too) the row carries the segment that
+    # starts there: breaks at j T + (0, 1/10, 2/10, 2, 21/10), forces 0, 4/5, 0, -4/5, 0
+    starts = {0: 0.0, 1: 0.8, 2: 0.0, 20: -0.8, 21: 0.0}
+    seen = 0
+    for r in rows[:-1]:
+        tenths = float(r["t"]) * 10
+        j = round(tenths)
+        if abs(tenths - j) < 1e-9 and j % 40 in starts:
+            assert float(r["f_0"]) == starts[j % 40], r["t"]
+            seen += 1
+    assert seen >= 5 * len(starts) - 1

@@ -53,16 +53,21 @@ class Motion:
     masses : tuple of float
         Per block, rear to front.
     events : numpy.ndarray
-        Every event time, increasing, from ``t_start`` to ``t_end`` (force breaks,
-        velocity zeros, break-aways, period ends).
+        Every event time, strictly increasing, from ``t_start`` to ``t_end`` (force
+        breaks, velocity zeros, break-aways, period ends): the doubles of the
+        simulator's own piece boundaries.
     sampler : callable
         ``sampler(t) -> (x, v)``: arrays ``(N, len(t))`` of positions and velocities.
-    force_at : callable
-        ``force_at(t) -> f``: array ``(N - 1, len(t))`` of the signed actuator forces
-        (right-continuous: the value just after ``t``).
+    forces : numpy.ndarray
+        ``(N - 1, len(events) - 1)``: actuator ``k``'s signed force on the event interval
+        ``[events[j], events[j + 1])``, the force of the simulator's piece there (taken
+        from the piece, never recomputed from the schedule at a time).
+    stuck : numpy.ndarray
+        ``(N, len(events) - 1)`` booleans: block ``i`` stuck (at rest, held by static
+        friction; at a static threshold too) on that interval, from the simulator's piece.
     stick : tuple
-        Per block, the ``(start, end)`` intervals where it is stuck (at rest, held by
-        static friction), merged across events and periods.
+        Per block, the ``(start, end)`` intervals where it is stuck, merged across events
+        and periods (for drawing).
     excursions : tuple of dict
         Per actuator ``k``, over the reported period: ``d_min, t_min, d_max, t_max, E``.
     period : float
@@ -75,7 +80,8 @@ class Motion:
     masses: tuple[float, ...]
     events: np.ndarray
     sampler: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
-    force_at: Callable[[np.ndarray], np.ndarray]
+    forces: np.ndarray
+    stuck: np.ndarray
     stick: tuple[tuple[tuple[float, float], ...], ...]
     excursions: tuple[dict, ...]
     period: float
@@ -101,18 +107,32 @@ class Motion:
         """Number of simulated periods."""
         return max(1, round((self.t_end - self.t_start) / self.period))
 
+    def interval(self, t: np.ndarray) -> np.ndarray:
+        """Per time, the index ``j`` of the event interval holding just after it.
+
+        ``events[j] <= t < events[j + 1]``, the times compared as doubles (a time equal to an
+        event's double is at that event, and gets the interval that starts there); at and
+        after ``t_end`` the last interval (the span has nothing after its end), before
+        ``t_start`` the first.
+        """
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        j = np.searchsorted(self.events, t, side="right") - 1
+        return np.clip(j, 0, len(self.events) - 2)
+
+    def force_at(self, t: np.ndarray) -> np.ndarray:
+        """``(N - 1, len(t))``: the signed actuator forces just after ``t`` (at ``t_end``: before).
+
+        Right-continuous: the force of the simulator's piece on ``[t, t + dt)`` (see
+        :meth:`interval`), the force that holds from ``t`` to the next event.
+        """
+        return self.forces[:, self.interval(t)]
+
     def stuck_at(self, t: np.ndarray) -> np.ndarray:
         """Booleans ``(N, len(t))``: block ``i`` stuck just after ``t`` (at ``t_end``: before).
 
-        ``a <= t < b`` for a stick interval ``[a, b]``; the end of the span counts with the
-        piece that ends there.
+        The state of the simulator's piece on ``[t, t + dt)`` (see :meth:`interval`).
         """
-        t = np.atleast_1d(np.asarray(t, dtype=float))
-        out = np.zeros((self.n, t.size), dtype=bool)
-        for i, ivs in enumerate(self.stick):
-            for a, b in ivs:
-                out[i] |= (t >= a) & ((t < b) | ((t == b) & (b == self.t_end)))
-        return out
+        return self.stuck[:, self.interval(t)]
 
     def com(self, x: np.ndarray) -> np.ndarray:
         """The centre of mass of positions ``x`` (``(N, m)``), mass-weighted."""
@@ -148,30 +168,17 @@ def _merge(intervals: Sequence[tuple[float, float]]) -> tuple[tuple[float, float
     return tuple((a, b) for a, b in out)
 
 
-def _force_sampler(forces: Sequence) -> Callable[[np.ndarray], np.ndarray]:
-    """``f(t)`` of periodic or finite piecewise-constant forces, vectorised (floats)."""
-    data = []
-    for f in forces:
-        br = np.array([float(b) for b in f.breaks])
-        vals = np.array([float(v) for v in f.values])
-        data.append((br, vals, bool(f.periodic)))
+def _on_intervals(events: np.ndarray, starts: Sequence[float], values: Sequence) -> np.ndarray:
+    """Per event interval ``[events[j], events[j + 1])``, the value of the piece holding there.
 
-    def at(t: np.ndarray) -> np.ndarray:
-        t = np.atleast_1d(np.asarray(t, dtype=float))
-        out = np.zeros((len(data), t.size))
-        for k, (br, vals, periodic) in enumerate(data):
-            tt = t
-            if periodic:
-                P = br[-1] - br[0]
-                q = np.floor((t - br[0]) / P)
-                tt = t - q * P
-                tt = np.where(tt >= br[-1], tt - P, tt)  # round-off at a period end
-            j = np.clip(np.searchsorted(br, tt, side="right") - 1, 0, len(vals) - 1)
-            inside = periodic | ((tt >= br[0]) & (tt < br[-1]))
-            out[k] = np.where(inside, vals[j], 0.0)
-        return out
-
-    return at
+    ``starts`` are the pieces' start times (non-decreasing, the doubles of the simulator's
+    own times, so each equals an event exactly), ``values`` the pieces' values. Of pieces
+    that start at the same double (a zero-length piece and its successor) the last one
+    holds on the interval.
+    """
+    st = np.asarray(starts, dtype=float)
+    j = np.searchsorted(st, events[:-1], side="right") - 1
+    return np.asarray(values)[np.clip(j, 0, len(st) - 1)]
 
 
 def _track_sampler(tracks_per_block: list[list]) -> Callable:
@@ -219,12 +226,27 @@ def from_crawler_run(run) -> Motion:
     history = list(run.history) or [run.result]
     n = run.result.n
     if run.method == "ivp":
-        events = {float(s.t0) for r in history for s in r.stretches}
+        times = {float(s.t0) for r in history for s in r.stretches}
         sampler = _stretch_sampler(history)
     else:
-        events = {float(t) for r in history for tr in r.tracks for t in tr.t0}
+        times = {float(t) for r in history for tr in r.tracks for t in tr.t0}
         sampler = _track_sampler([[r.tracks[i] for r in history] for i in range(n)])
-    events.add(float(history[-1].t_end))
+    times.add(float(history[-1].t_end))
+    events = np.array(sorted(times))
+    if run.method == "ivp":  # one stretch: every block's regime and every force fixed
+        ss = [s for r in history for s in r.stretches]
+        starts = [float(s.t0) for s in ss]
+        forces = _on_intervals(events, starts, [[float(c) for c in s.force] for s in ss]).T
+        stuck = _on_intervals(events, starts, [[c == 0 for c in s.state] for s in ss]).T
+    else:  # per block, its own pieces: actuator k's force is fl of block k + 1's pieces
+        tracks = [[r.tracks[i] for r in history] for i in range(n)]
+
+        def per_block(i: int, values: Callable) -> np.ndarray:
+            starts = [float(t) for tr in tracks[i] for t in tr.t0]
+            return _on_intervals(events, starts, [v for tr in tracks[i] for v in values(tr)])
+
+        forces = np.array([per_block(k + 1, lambda tr: map(float, tr.fl)) for k in range(n - 1)])
+        stuck = np.array([per_block(i, lambda tr: (s == 0 for s in tr.state)) for i in range(n)])
     stick = []
     for i in range(n):
         ivs = [
@@ -253,9 +275,10 @@ def from_crawler_run(run) -> Motion:
         title=f"model {m.name!r} ({n} blocks, {run.method} route, "
         + ("1 period)" if run.periods == 1 else f"{run.periods} periods; the last reported)"),
         masses=tuple(float(b.mass) for b in m.blocks),
-        events=np.array(sorted(events)),
+        events=events,
         sampler=sampler,
-        force_at=_force_sampler(m.forces(exact=False)),
+        forces=forces.reshape(n - 1, len(events) - 1).astype(float),
+        stuck=stuck.reshape(n, len(events) - 1).astype(bool),
         stick=tuple(stick),
         excursions=tuple(ext),
         period=float(m.period),
@@ -268,18 +291,23 @@ def from_gait_run(run) -> Motion:
     p = run.params
     return from_simulation(
         run.result,
-        run.force,
         float(p.T),
         f"two-block worm, {run.kind} design ({run.result.method} route), T = {float(p.T):g}, "
         f"L = {float(p.L):g}, f_fw = {float(p.f_fw):g}, f_bw = {float(p.f_bw):g}",
     )
 
 
-def from_simulation(res, force, T: float, title: str) -> Motion:
-    """The motion of a two-block :class:`~wormsym.simulate.SimulationResult` under ``force``.
+def from_simulation(res, T: float, title: str) -> Motion:
+    """The motion of a two-block :class:`~wormsym.simulate.SimulationResult`.
 
-    The reported period (excursion extremes) is the last one simulated.
+    The reported period (excursion extremes) is the last one simulated; the force and
+    the stuck flags on each event interval are those of the result's pieces
+    (:attr:`~wormsym.simulate.result.Piece.force`, ``regime``).
     """
+    events = np.unique(np.asarray(res.event_times, dtype=float))
+    starts = [float(p.t0) for p in res.pieces]
+    forces = _on_intervals(events, starts, [float(p.force) for p in res.pieces])
+    stuck = _on_intervals(events, starts, [[r == 0 for r in p.regime] for p in res.pieces])
     stick = []
     for i in (0, 1):
         stick.append(_merge([(float(p.t0), float(p.t1)) for p in res.pieces if p.regime[i] == 0]))
@@ -293,9 +321,10 @@ def from_simulation(res, force, T: float, title: str) -> Motion:
     return Motion(
         title=title,
         masses=(1.0, 1.0),
-        events=np.unique(np.asarray(res.event_times, dtype=float)),
+        events=events,
         sampler=sample,
-        force_at=_force_sampler([force]),
+        forces=forces.reshape(1, len(events) - 1),
+        stuck=stuck.T.reshape(2, len(events) - 1).astype(bool),
         stick=tuple(stick),
         excursions=(
             {
@@ -326,7 +355,7 @@ def from_optimize_gait(gait, problem, title: str, periods: int = OPTIMIZE_PERIOD
 
     force = gait.force()
     res = simulate((problem.f_fw, problem.f_bw), force, (0.0, 0.0, *gait.state0), periods=periods)
-    return from_simulation(res, force, float(problem.T), title)
+    return from_simulation(res, float(problem.T), title)
 
 
 def optimize_motions(res) -> list[tuple[str, Motion]]:

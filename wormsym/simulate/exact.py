@@ -79,6 +79,7 @@ def worm_pieces(res: ChainResult) -> list[Piece]:
                 state=_poly_state(float(ta), y0, acc),
                 v_zeros=vz,
                 edge=(A.edge[i], B.edge[j]),
+                force=float(f),
             )
         )
     return pieces

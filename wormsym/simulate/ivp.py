@@ -680,6 +680,7 @@ def simulate_ivp(
                 state=state,
                 v_zeros=s.rel_zeros[0],
                 edge=(s.edge[0], s.edge[1]),
+                force=float(s.force[0]),
             )
         )
     return SimulationResult(pieces, "ivp", {"m1": fr.m1, "m2": fr.m2, "rtol": rtol})

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -36,6 +37,10 @@ class Piece:
         forward, ``-f_bw`` backward) the direction of that threshold, else 0: the
         static friction then equals the kinetic one, and the motion is the boundary
         of the sliding case (e.g. case 3 with ``x1' = 0`` under ``F = f_bw``).
+    force : float
+        The signed actuator force on the piece (constant for a piecewise-constant force:
+        a piece never spans a force break; for a general force on the ODE route, its value
+        just after ``t0``); ``nan`` where the builder of the piece did not give it.
     """
 
     t0: float
@@ -50,6 +55,7 @@ class Piece:
     state: Callable[[np.ndarray | float], tuple]
     v_zeros: tuple[float, ...] = ()
     edge: tuple[int, int] = (0, 0)
+    force: float = math.nan
 
     @property
     def case(self) -> int | None:
