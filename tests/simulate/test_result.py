@@ -55,3 +55,21 @@ def test_piece_case_follows_table_one_and_edges():
     assert piece((0, 1), -1).case is None
     # stuck exactly at the backward threshold: the boundary of the sliding case
     assert piece((0, 1), -1, edge=(-1, 0)).case == 4
+
+
+@pytest.mark.parametrize("method", ["exact", "ivp"])
+def test_pieces_carry_their_force(method):
+    """Piece.force: the force on the piece (the schedule's at its middle, every period)."""
+    import math
+
+    f = PiecewiseConstant((0, 0.1, 1.1, 2.1, 3.1, 4), (0.0, 0.8, 0.0, -0.8, 0.0), periodic=True)
+    res = simulate((0.1, 1.0), f, (0, 0, 0, 0), periods=6, method=method)
+    assert len(res.pieces) > 6 * 5
+    for p in res.pieces:
+        if p.t1 > p.t0:
+            assert p.force == f((p.t0 + p.t1) / 2), (p.t0, p.t1)
+    # the work on a piece is its force times the change of d = x2 - x1
+    work = sum(p.force * ((p.y1[1] - p.y1[0]) - (p.y0[1] - p.y0[0])) for p in res.pieces)
+    assert work == pytest.approx(res.actuator_work, rel=1e-12)
+    z = (0.0, 0.0, 0.0, 0.0)
+    assert math.isnan(Piece(0.0, 1.0, z, z, (0, 0), 0, 0.0, 0.0, 0.0, lambda t: z).force)

@@ -404,7 +404,25 @@ def write_optimize_outputs(ns, res, dt: float | None) -> list[Path]:
 
 
 def trajectory_times(motion: Motion, dt: float | None = None) -> np.ndarray:
-    """The rows' times: every event, or ``t_start + j dt`` up to ``t_end`` with ``dt``."""
+    """The rows' times: every event, or ``t_start + j dt`` up to ``t_end`` with ``dt``.
+
+    Parameters
+    ----------
+    motion : Motion
+        The motion.
+    dt : float, optional
+        The step of the rows (``None``: a row at every event).
+
+    Returns
+    -------
+    numpy.ndarray
+        Increasing times in ``[t_start, t_end]``.
+
+    Raises
+    ------
+    ParameterError
+        More than :data:`MAX_ROWS` rows.
+    """
     if dt is None:
         return motion.events
     count = math.floor((motion.t_end - motion.t_start) / dt * (1 + 1e-12)) + 1
@@ -419,9 +437,34 @@ def trajectory_times(motion: Motion, dt: float | None = None) -> np.ndarray:
 def trajectory_columns(motion: Motion, dt: float | None = None) -> dict[str, np.ndarray]:
     """The trajectory table as columns: ``t``, ``x_i``, ``v_i``, ``f_k``, ``stuck_i``.
 
-    Block ``i`` is 0-based, rear to front; ``f_k`` is actuator ``k``'s signed force just
-    after ``t`` (it joins blocks ``k`` and ``k + 1``); ``stuck_i`` is 1 where block ``i``
-    is stuck just after ``t``.
+    Parameters
+    ----------
+    motion : Motion
+        The motion.
+    dt : float, optional
+        Rows at ``t_start + j dt`` instead of at every event.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        One array per column, in the file's order.
+
+    Notes
+    -----
+    What a row means: block ``i`` is 0-based, rear to front; ``x_i``, ``v_i`` are the
+    state at ``t`` (continuous); ``f_k`` (actuator ``k``, joining blocks ``k`` and
+    ``k + 1``, signed: ``> 0`` pushes them apart) and ``stuck_i`` (1 where block ``i`` is
+    held by static friction) are the values that hold just after ``t``, i.e. on the
+    simulator's piece that starts at or contains ``t`` -- with event rows, from that row to
+    the next. Both are taken from the simulator's pieces (:attr:`Motion.forces`,
+    :attr:`Motion.stuck`), never recomputed from the schedule at ``t``, so a row at a force
+    break carries the force after the break in every period. The last row (``t_end``) has
+    nothing after it in the span: it carries the last piece's values (the left limits).
+    With event rows, the actuator's work is then exactly
+    ``sum_rows f_k(row) (d_k(next) - d_k(row))`` with ``d_k = x_{k+1} - x_k``, the
+    ``actuator_work`` the simulator reports. With ``dt`` the same definition holds at each
+    ``t_start + j dt``: the piece holding on ``[t, t + epsilon)``, the times compared as
+    doubles with the events' doubles (a row on an event's double is at that event).
     """
     t = trajectory_times(motion, dt)
     x, v = motion.sampler(t)
@@ -616,12 +659,14 @@ def add_motion_options(parser, plot_help: str = "") -> None:
         "--trajectory",
         metavar="FILE",
         help="write the motion as rows (t, x_i, v_i, f_k, stuck_i) at every event to FILE: "
-        ".csv, or .parquet (needs pyarrow)",
+        ".csv, or .parquet (needs pyarrow); f_k and stuck_i hold from the row to the next "
+        "(the values just after t; the last row: just before the end)",
     )
     g.add_argument(
         "--dt",
         metavar="X",
-        help="with --trajectory: rows at t0, t0 + dt, ... instead of at the events",
+        help="with --trajectory: rows at t0, t0 + dt, ... instead of at the events (f_k and "
+        "stuck_i just after each row's t)",
     )
 
 
