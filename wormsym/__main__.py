@@ -6,7 +6,9 @@ import sys
 def run() -> int:
     """Run the command line; Ctrl-C while its module loads is one line, exit 130, as in main.
 
-    SIGTERM after the guard is in place is one line, exit 143.
+    SIGTERM after the guard is in place is one line, exit 143. A signal that comes once
+    the command has ended, while the interpreter shuts down, ends the process at once with
+    the command's own status (:func:`wormsym.app.interrupt.settled`).
 
     The console script's entry point: its import of :mod:`wormsym.app.cli` is guarded as
     ``python -m wormsym``'s is, and an interrupt Python swallows during that import (in
@@ -18,14 +20,38 @@ def run() -> int:
         with redelivered():
             from wormsym.app.cli import main
 
-            return main()  # main answers Ctrl-C itself; this catches one that comes late
+            rc = main()  # main answers Ctrl-C itself; this catches one that comes late
     except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM once the guard is in place
         term = type(exc).__name__ == "Terminated"  # wormsym.app.interrupt.Terminated
         if sys.stderr is not None:
             print(f"wormsym: {'terminated' if term else 'interrupted'}", file=sys.stderr)
         # wormsym.app.interrupt.EXIT_TERMINATED / EXIT_INTERRUPT (perhaps not imported yet)
-        return 143 if term else 130
+        rc = 143 if term else 130
+    return rc
+
+
+def console() -> None:
+    """The ``wormsym`` console script and ``python -m wormsym``: :func:`run`, then exit.
+
+    Once the command has ended, a SIGINT or SIGTERM while the process exits ends it at
+    once with the command's own status, never with the signal's default action (which
+    Python restores while it shuts down) or a traceback from a finalizer: the exit
+    functions run under that guard (:func:`wormsym.app.interrupt.settled`), then the
+    process exits without the rest of the interpreter's teardown, which has nothing left
+    to write.
+    """
+    rc = run()
+    interrupt = sys.modules.get("wormsym.app.interrupt")
+    if interrupt is None:  # the guard never loaded (an interrupt before it)
+        sys.exit(rc)
+    interrupt.settled(rc)
+    import atexit
+    import os
+
+    atexit._run_exitfuncs()
+    interrupt.settled(rc)  # flush what the exit functions wrote
+    os._exit(rc)
 
 
 if __name__ == "__main__":
-    sys.exit(run())
+    console()

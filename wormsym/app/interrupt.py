@@ -86,6 +86,34 @@ def _signum(kind: type) -> int:
     return _signal.SIGTERM if issubclass(kind, Terminated) else _signal.SIGINT
 
 
+def settled(status: int) -> None:
+    """The command has ended with ``status``: a later SIGINT or SIGTERM exits with it at once.
+
+    Called by the entry point after the command line returned, for the interpreter's
+    shutdown (atexit handlers, matplotlib's and multiprocessing's finalizers), which can
+    take a moment: without it a signal then would kill the process with the signal's
+    default action (or print a traceback from a finalizer), misreporting a command whose
+    results are complete. Standard output and error are flushed first.
+    """
+    import os
+
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            if stream is not None:
+                stream.flush()
+        except (OSError, ValueError):
+            pass
+
+    def leave(signum: int, frame: object) -> None:
+        os._exit(status)
+
+    try:
+        _signal.signal(_signal.SIGINT, leave)
+        _signal.signal(_signal.SIGTERM, leave)
+    except ValueError:  # not the main thread
+        pass
+
+
 def descendants(pid: int | None = None) -> list[int]:
     """The process ids below ``pid`` (default: this process), children before grandchildren.
 
@@ -125,11 +153,13 @@ def end_children(grace: float = 0.5) -> list[int]:
     Called when a command is interrupted, so that no worker (a sweep's or the book's
     process pool, a Jupyter kernel, Sphinx) outlives it: the whole tree is collected
     first (a kernel's parent is a pool worker, which dies first), then signalled.
-    Returns the process ids that were signalled.
+    multiprocessing's resource tracker is left alone: it ends by itself when this process
+    exits, and it removes the semaphores of the workers ended here. Returns the process
+    ids that were signalled.
     """
     import os
 
-    tree = descendants()
+    tree = [p for p in descendants() if not _tracker(p)]
     for pid in tree:
         try:
             os.kill(pid, _signal.SIGTERM)
@@ -149,6 +179,15 @@ def end_children(grace: float = 0.5) -> list[int]:
             pass
     _reap(tree)
     return tree
+
+
+def _tracker(pid: int) -> bool:
+    """Whether ``pid`` is a multiprocessing resource tracker (by its command line)."""
+    try:
+        with open(f"/proc/{pid}/cmdline", "rb") as fh:
+            return b"multiprocessing.resource_tracker" in fh.read()
+    except OSError:
+        return False
 
 
 def _running(pid: int) -> bool:
