@@ -189,7 +189,7 @@ def test_an_other_sweep_in_out_is_refused(tmp_path, capsys):
     before = out.read_bytes()
     argv = ["sweep", "evaluate", *FIXED[2:], "--T", "10", *GRID, "--exact", "--out", str(out)]
     assert main(argv) == 2
-    assert "holds a sweep over" in capsys.readouterr().err
+    assert "was made with no --route, not --route exact" in capsys.readouterr().err
     assert out.read_bytes() == before
     # the other way round: a sweep with --exact in --out, this one without
     exact = tmp_path / "exact.csv"
@@ -198,7 +198,7 @@ def test_an_other_sweep_in_out_is_refused(tmp_path, capsys):
     )
     capsys.readouterr()
     assert main(["sweep", "evaluate", *FIXED, *GRID, "--out", str(exact)]) == 2
-    assert "holds a sweep over" in capsys.readouterr().err
+    assert "was made with --route exact, not no --route" in capsys.readouterr().err
 
 
 def _interrupting_point(verb, argv):
@@ -406,11 +406,9 @@ def test_a_bad_points_file_is_one_line(tmp_path, capsys):
 
 
 def test_chunks_keep_every_worker_busy_and_optimize_points_alone():
-    tasks = [(i, EVALUATE, ("--json",)) for i in range(1000)]
-    assert sweep._chunk(tasks, 2) == 16 and sweep._chunk(tasks[:40], 2) == 2
-    assert sweep._chunk(tasks[:3], 2) == 1 and sweep._chunk([], 2) == 1
-    opt = [(i, sweep_verb("optimize"), ("--json",)) for i in range(1000)]
-    assert sweep._chunk(opt, 2) == 1
+    assert sweep._chunk(1000, "evaluate", 2) == 16 and sweep._chunk(40, "evaluate", 2) == 2
+    assert sweep._chunk(3, "evaluate", 2) == 1 and sweep._chunk(0, "evaluate", 2) == 1
+    assert sweep._chunk(1000, "optimize", 2) == 1
 
 
 def test_sweep_optimize_refuses_the_model_path(tmp_path, capsys):

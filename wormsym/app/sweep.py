@@ -30,10 +30,11 @@ import itertools
 import json
 import math
 import os
+import stat
 import sys
 import time
 import warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import cache
@@ -86,6 +87,18 @@ RANGE_RTOL = Fraction(1, 10**9)
 MAX_UNSAVED = 30.0
 #: at most this many points in a grid (a typo such as ``0:1e6:1e-3`` is refused before any work)
 MAX_POINTS = 10_000_000
+#: seconds a connection to ``--scheduler`` may take before the sweep gives up (exit 2)
+CONNECT_TIMEOUT = 10.0
+#: the schemes of a Dask scheduler's address (``HOST:PORT`` alone is ``tcp://``)
+SCHEMES = ("tcp", "tls", "ws", "wss")
+#: at most this many tasks in flight a worker (the rest are generated as they are needed)
+IN_FLIGHT = 4
+#: the sidecar of a CSV table: its identity (a Parquet table keeps it in its schema metadata)
+SIDECAR = ".sweep.json"
+#: the key of a Parquet table's identity in its schema metadata
+META_KEY = b"wormsym.sweep"
+#: the identity format (a table of another format is refused)
+IDENTITY_FORMAT = "wormsym-sweep/1"
 
 
 # -- the points ---------------------------------------------------------------------------
@@ -109,8 +122,51 @@ def number_text(x: Fraction) -> str:
     return ("-" if x < 0 else "") + text
 
 
-def parse_values(option: str, spec: str) -> list[Fraction]:
+class ValueRange(Sequence[Fraction]):
+    """The values ``start + k * step`` of a range, made on demand.
+
+    A range of 10**6 values costs nothing until its values are used; the last one is the
+    stop when within the tolerance of it. Equal to a list of the same values.
+    """
+
+    def __init__(self, start: Fraction, step: Fraction, n: int, stop: Fraction | None) -> None:
+        self.start, self.step, self.n, self.stop = start, step, n, stop
+
+    def __len__(self) -> int:
+        return self.n + 1
+
+    def __getitem__(self, k):  # type: ignore[override]
+        if isinstance(k, slice):
+            return [self[i] for i in range(*k.indices(len(self)))]
+        if k < 0:
+            k += len(self)
+        if not 0 <= k <= self.n:
+            raise IndexError(k)
+        if k == self.n and self.stop is not None:
+            return self.stop
+        return self.start + k * self.step
+
+    def __iter__(self) -> Iterator[Fraction]:
+        return (self[k] for k in range(self.n + 1))
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Sequence):
+            return len(other) == len(self) and all(a == b for a, b in zip(self, other, strict=True))
+        return NotImplemented
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def near(self, x: Fraction) -> list[int]:
+        """The indices of the values next to ``x`` (at most three)."""
+        k = math.floor((x - self.start) / self.step)
+        return [i for i in (k - 1, k, k + 1, k + 2) if 0 <= i <= self.n]
+
+
+def parse_values(option: str, spec: str) -> Sequence[Fraction]:
     """The values of one option: ``START:STOP:STEP`` (stop included), ``A,B,...`` or one.
+
+    A range is a :class:`ValueRange`: its values are made as they are used, so a range of
+    a million values is checked (its ends and the values next to zero) at once.
 
     Raises
     ------
@@ -131,18 +187,37 @@ def parse_values(option: str, spec: str) -> list[Fraction]:
         n = math.floor(q + RANGE_RTOL * max(1, abs(q)))
         if n + 1 > MAX_POINTS:
             raise ParameterError(f"{option} {spec!r}: {n + 1} values, more than {MAX_POINTS}")
-        out = [start + k * step for k in range(n + 1)]
-        if n > 0 and abs(out[-1] - stop) <= RANGE_RTOL * abs(step):
-            out[-1] = stop  # within the tolerance of the stop: the stop itself
-        values = out
+        last = start + n * step
+        snap = stop if n > 0 and abs(last - stop) <= RANGE_RTOL * abs(step) else None
+        values: Sequence[Fraction] = ValueRange(start, step, n, snap)
+        # the ends and the values next to zero stand for all (the values are monotonic)
+        check = {0, n, *values.near(Fraction(0))}  # type: ignore[attr-defined]
     else:
         items = text.split(",")
         if any(not s.strip() for s in items):
             raise ParameterError(f"{option} {spec!r}: an empty item in the list")
         values = [parse_number(option, s) for s in items]
-    for v in values:  # every value as the verb will read it (the range of a double)
-        parse_number(option, number_text(v))
+        check = set(range(len(values)))
+    for k in sorted(check):  # every value as the verb will read it (the range of a double)
+        parse_number(option, number_text(values[k]))
     return values
+
+
+def _distinct_as_doubles(values: Sequence[Fraction]) -> bool:
+    """Whether no two values are the same double."""
+    if isinstance(values, ValueRange):
+        top = max(abs(float(values[0])), abs(float(values[-1])))
+        if abs(values.step) > 4 * math.ulp(top):  # a step of several ulps: distinct
+            return True
+        prev = None
+        for v in values:  # a step of an ulp or less (monotonic: neighbours suffice)
+            x = float(v)
+            if x == prev:
+                return False
+            prev = x
+        return True
+    keys = [float(v) for v in values]
+    return len(set(keys)) == len(keys)
 
 
 @dataclass(frozen=True)
@@ -168,12 +243,86 @@ def input_key(name: str, text: str) -> str:
 
 @dataclass
 class Plan:
-    """A parsed sweep: the verb, its input columns, the points and the swept options."""
+    """A parsed sweep: the verb, its input columns, the points and the swept options.
+
+    ``points`` is a :class:`Grid` (made on demand) or the list of ``--points``' rows;
+    ``grid`` names the options given as a range or a list (or as columns of ``--points``),
+    ``swept`` those that take more than one value; ``first`` is the verb's namespace at the
+    first point; ``index_of`` maps a row's input key to its point's index (None: not a
+    point of this sweep).
+    """
 
     verb: Verb
     columns: tuple[str, ...]
-    points: list[Point]
+    points: Sequence[Point]
     swept: tuple[str, ...]
+    grid: tuple[str, ...] = ()
+    first: argparse.Namespace | None = None
+    index_of: Callable[[tuple[str, ...]], int | None] = lambda key: None
+
+
+class Grid(Sequence[Point]):
+    """The points of a grid, made as they are used (the first option outermost).
+
+    A grid of 10**6 points costs nothing before its first point runs.
+    """
+
+    def __init__(
+        self,
+        names: Sequence[str],
+        lists: Sequence[Sequence[Fraction]],
+        make: Callable[[dict[str, Fraction]], Point],
+    ) -> None:
+        self.names, self.lists, self.make = tuple(names), tuple(lists), make
+        self.n = math.prod(len(v) for v in self.lists)
+
+    def __len__(self) -> int:
+        return self.n
+
+    def __getitem__(self, i):  # type: ignore[override]
+        if isinstance(i, slice):
+            return [self[k] for k in range(*i.indices(self.n))]
+        if i < 0:
+            i += self.n
+        if not 0 <= i < self.n:
+            raise IndexError(i)
+        vals = []
+        for v in reversed(self.lists):
+            i, d = divmod(i, len(v))
+            vals.append(v[d])
+        return self.make(dict(zip(self.names, reversed(vals), strict=True)))
+
+    def __iter__(self) -> Iterator[Point]:
+        if self.n == 0:
+            return
+        idx = [0] * len(self.lists)
+        current = [v[0] for v in self.lists]
+        while True:
+            yield self.make(dict(zip(self.names, current, strict=True)))
+            j = len(idx) - 1
+            while j >= 0:
+                idx[j] += 1
+                if idx[j] < len(self.lists[j]):
+                    current[j] = self.lists[j][idx[j]]
+                    break
+                idx[j] = 0
+                current[j] = self.lists[j][0]
+                j -= 1
+            if j < 0:
+                return
+
+    def axis_index(self, j: int, key: str) -> int | None:
+        """The index of the value of option ``j`` whose key is ``key`` (None: none)."""
+        values = self.lists[j]
+        try:
+            x = Fraction(float(key))
+        except (ValueError, OverflowError):
+            return None
+        ks = values.near(x) if isinstance(values, ValueRange) else range(len(values))
+        for k in ks:
+            if repr(float(values[k])) == key:
+                return k
+        return None
 
 
 @dataclass(frozen=True)
@@ -249,11 +398,46 @@ def _flag_text(act: argparse.Action) -> str:
     return const if isinstance(const, str) else "true"
 
 
-def _read_points_file(path: str, verb: str) -> tuple[list[str], list[list[str]]]:
-    """The columns (option dests) and rows of ``--points FILE.csv``."""
+def _open_regular(path: str, option: str):
+    """Open ``path`` for reading as text: a regular file only, never blocking.
+
+    A FIFO, a device or a folder is refused before anything is read (the file is opened
+    with ``O_NONBLOCK``, so a FIFO without a writer cannot block, then checked).
+    """
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            rows = list(csv.reader(fh))
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except OSError as exc:
+        raise ParameterError(f"{option} {path!r}: cannot read ({exc.strerror or exc})") from None
+    mode = os.fstat(fd).st_mode
+    if not stat.S_ISREG(mode):
+        os.close(fd)
+        kind = (
+            "a folder"
+            if stat.S_ISDIR(mode)
+            else "a FIFO"
+            if stat.S_ISFIFO(mode)
+            else "a device"
+            if stat.S_ISCHR(mode) or stat.S_ISBLK(mode)
+            else "a socket"
+            if stat.S_ISSOCK(mode)
+            else "not a regular file"
+        )
+        raise ParameterError(f"{option} {path!r} is {kind}; give a regular file")
+    if hasattr(os, "set_blocking"):
+        os.set_blocking(fd, True)
+    return open(fd, newline="", encoding="utf-8")
+
+
+def _read_points_file(path: str, verb: str) -> tuple[list[str], list[list[str]]]:
+    """The columns (option dests) and rows of ``--points FILE.csv`` (a regular file)."""
+    fh = _open_regular(path, "--points")
+    try:
+        with fh:
+            rows = []
+            for r in csv.reader(fh):
+                rows.append(r)
+                if len(rows) > MAX_POINTS + 1:
+                    raise ParameterError(f"--points {path!r}: more than {MAX_POINTS} rows")
     except OSError as exc:
         raise ParameterError(f"--points {path!r}: cannot read ({exc.strerror or exc})") from None
     except (UnicodeDecodeError, csv.Error) as exc:
@@ -279,6 +463,9 @@ def _read_points_file(path: str, verb: str) -> tuple[list[str], list[list[str]]]
 def plan(verb: Verb, args: Sequence[str], points_file: str | None = None) -> Plan:
     """Parse the verb's options (ranges, lists) into the points of the sweep.
 
+    The points of a grid are made as they are used (:class:`Grid`): planning a grid of
+    10**6 points takes no longer than one of ten.
+
     Raises
     ------
     ParameterError
@@ -286,13 +473,14 @@ def plan(verb: Verb, args: Sequence[str], points_file: str | None = None) -> Pla
         a bad ``--points`` file, or options the verb itself refuses.
     """
     numeric = NUMERIC[verb.name]
-    given: dict[str, tuple[str, list[str]]] = {}  # dest -> (option, values as text)
-    flags: dict[str, tuple[str, str | None]] = {}
+    given: dict[str, tuple[str, Sequence[Fraction], bool]] = {}  # dest -> (option, values, grid)
+    flags: dict[str, tuple[str, str | None, str]] = {}
     for act, opt, val in _tokens(verb, args):
         if act.dest in given or act.dest in flags:
             raise ParameterError(f"{opt} is given twice")
         if act.dest in numeric:
-            given[act.dest] = (opt, [number_text(v) for v in parse_values(opt, val or "")])
+            spec = val or ""
+            given[act.dest] = (opt, parse_values(opt, spec), ":" in spec or "," in spec)
         else:
             flags[act.dest] = (opt, val, _flag_text(act) if val is None else val)
     file_cols: list[str] = []
@@ -304,13 +492,14 @@ def plan(verb: Verb, args: Sequence[str], points_file: str | None = None) -> Pla
                 raise ParameterError(
                     f"{given[n][0]} is given both as an option and as a column of --points"
                 )
-        for opt, vals in given.values():
+        for opt, vals, _ in given.values():
             if len(vals) > 1:
                 raise ParameterError(f"{opt}: a range or list with --points (give one value)")
     order = list(dict.fromkeys(a.dest for a in verb_parser(verb)._actions if a.option_strings))
     opt_of = {a.dest: a.option_strings[-1] for a in verb_parser(verb)._actions if a.option_strings}
     cols = tuple(d for d in order if d in given or d in flags or d in file_cols)
-    fixed_flags = [(d, o, v, text) for d, (o, v, text) in flags.items()]
+    fixed_argv = {d: (o if v is None else f"{o}={v}") for d, (o, v, _) in flags.items()}
+    fixed_text = {d: text for d, (_, _, text) in flags.items()}
 
     def point(numbers: dict[str, str]) -> Point:
         inputs, argv = [], []
@@ -319,40 +508,63 @@ def plan(verb: Verb, args: Sequence[str], points_file: str | None = None) -> Pla
                 inputs.append((d, numbers[d]))
                 argv.append(f"{opt_of[d]}={numbers[d]}")
             else:
-                _, o, v, text = next(f for f in fixed_flags if f[0] == d)
-                inputs.append((d, text))
-                argv.append(o if v is None else f"{o}={v}")
+                inputs.append((d, fixed_text[d]))
+                argv.append(fixed_argv[d])
         return Point(tuple(inputs), (*argv, "--json"))
 
+    points: Sequence[Point]
     if points_file is not None:
-        fixed = {d: vals[0] for d, (_, vals) in given.items()}
-        points = []
+        fixed = {d: number_text(vals[0]) for d, (_, vals, _) in given.items()}
+        plist = []
         for r in file_rows:
             row = dict(fixed)
             for n, c in zip(file_cols, r, strict=True):
                 row[n] = number_text(parse_number(opt_of[n], c.strip()))
-            points.append(point(row))
+            plist.append(point(row))
+        keys = [p.key for p in plist]
+        if len(set(keys)) != len(keys):
+            raise ParameterError("a point appears twice (equal inputs as doubles)")
+        where = {k: i for i, k in enumerate(keys)}
         swept = tuple(
-            d
-            for d in cols
-            if d in file_cols and len({input_key(d, p) for p in _col(points, d)}) > 1
+            d for d in cols if d in file_cols and len({input_key(d, p) for p in _col(plist, d)}) > 1
         )
+        points, grid, index_of = plist, tuple(file_cols), where.get
     else:
         names = [d for d in cols if d in given]
         lists = [given[d][1] for d in names]
         n = math.prod(len(v) for v in lists)
         if n > MAX_POINTS:
             raise ParameterError(f"the grid has {n} points, more than {MAX_POINTS}")
-        points = [
-            point(dict(zip(names, combo, strict=True))) for combo in itertools.product(*lists)
-        ]
+        for d, v in zip(names, lists, strict=True):
+            if not _distinct_as_doubles(v):
+                raise ParameterError(
+                    f"{given[d][0]}: a value appears twice (equal as doubles), so a point would"
+                )
+        g = Grid(names, lists, lambda nums: point({d: number_text(x) for d, x in nums.items()}))
+        axis = {d: j for j, d in enumerate(names)}
+        strides = [math.prod(len(v) for v in lists[j + 1 :]) for j in range(len(lists))]
+        fixed_keys = {d: input_key(d, fixed_text[d]) for d in fixed_text}
+
+        def index_of(key: tuple[str, ...]) -> int | None:
+            i = 0
+            for d, k in zip(cols, key, strict=True):
+                if d in axis:
+                    j = axis[d]
+                    kk = g.axis_index(j, k)
+                    if kk is None:
+                        return None
+                    i += kk * strides[j]
+                elif fixed_keys[d] != k:
+                    return None
+            return i
+
+        points = g
         swept = tuple(d for d in names if len(given[d][1]) > 1)
-    if points:  # the verb's own usage errors (a missing required option) before any work
-        _parse(verb, points[0].argv)
-    keys = [p.key for p in points]
-    if len(set(keys)) != len(keys):
-        raise ParameterError("a point appears twice (equal inputs as doubles)")
-    return Plan(verb, cols, points, swept)
+        grid = tuple(d for d in names if given[d][2])
+    first = None
+    if len(points):  # the verb's own usage errors (a missing required option) before any work
+        first = _parse(verb, points[0].argv)
+    return Plan(verb, cols, points, swept, grid, first, index_of)
 
 
 def _col(points: Sequence[Point], name: str) -> list[str]:
@@ -401,6 +613,135 @@ def row_of(plan_: Plan, p: Point, result: dict[str, object]) -> dict[str, object
     row[STATUS] = result[STATUS]
     row[ERROR] = result.get(ERROR)
     return row
+
+
+# -- the table's identity ---------------------------------------------------------------------
+
+
+def _version() -> str:
+    import wormsym
+
+    return str(wormsym.__version__)
+
+
+def _norm(dest: str, value: object, numeric: Sequence[str]) -> object:
+    """A namespace value in canonical, JSON-able form (numbers as the nearest double)."""
+    if value is None or isinstance(value, bool):
+        return value
+    if isinstance(value, int | float | Fraction):
+        return repr(float(value))
+    if isinstance(value, str):
+        return input_key(dest, value) if dest in numeric else value
+    if isinstance(value, list | tuple):
+        return [_norm(dest, v, numeric) for v in value]
+    return str(value)
+
+
+def identity(plan_: Plan) -> dict[str, object]:
+    """What makes the table: verb, route, constants, the other options, grid, version.
+
+    The verb's namespace at the first point, without the options the grid varies (their
+    values may change from one run to the next: the rows of both grids are kept), in
+    canonical form: ``--exact`` and ``--route exact`` are one route, ``1/10`` and ``0.1``
+    one number, and an option left at its default is that default.
+    """
+    verb = plan_.verb
+    numeric = NUMERIC[verb.name]
+    refused = {a.dest for o, a in _options(verb).items() if o in REFUSED[verb.name]}
+    constants: dict[str, object] = {}
+    options: dict[str, object] = {}
+    route = None
+    if plan_.first is not None:
+        ns = vars(plan_.first)
+        for a in verb_parser(verb)._actions:
+            d = a.dest
+            if not a.option_strings or d in ("help", "json") or d in refused:
+                continue
+            if d in plan_.grid or d not in ns:
+                continue
+            v = _norm(d, ns[d], numeric)
+            if d == "route":
+                route = v
+            elif d in CONSTANTS:
+                constants[d] = v
+            else:
+                options[d] = v
+    return {
+        "format": IDENTITY_FORMAT,
+        "verb": verb.name,
+        "wormsym": _version(),
+        "route": route,
+        "constants": constants,
+        "options": options,
+        "grid": list(plan_.grid),
+        "columns": list(plan_.columns),
+    }
+
+
+def read_identity(path: str, fmt: str) -> dict | None:
+    """The identity of an existing table (None: it has none, an older version made it)."""
+    if fmt == "parquet":
+        import pyarrow.parquet as pq
+
+        meta = pq.read_schema(path).metadata or {}
+        text = meta.get(META_KEY)
+        if text is None:
+            return None
+    else:
+        side = path + SIDECAR
+        if not os.path.exists(side):
+            return None
+        with _open_regular(side, "--out") as fh:
+            text = fh.read(1 << 20)
+    try:
+        ident = json.loads(text)
+    except (ValueError, UnicodeDecodeError):
+        return {}
+    return ident if isinstance(ident, dict) else {}
+
+
+def _option_text(verb: Verb, dest: str, value: object) -> str:
+    opts = [a.option_strings[-1] for a in verb_parser(verb)._actions if a.dest == dest]
+    opt = opts[0] if opts else f"--{dest}"
+    if value is True:
+        return opt
+    if value is False or value is None:
+        return f"no {opt}"
+    if isinstance(value, list):
+        return f"{opt} {' '.join(map(str, value))}"
+    return f"{opt} {value}"
+
+
+def identity_difference(verb: Verb, old: dict | None, new: dict) -> str | None:
+    """The first difference between two identities, as ``was made X, not Y``; None: equal."""
+    if old is None:
+        return "was made by an older wormsym (it has no sweep identity)"
+    if old.get("format") != new["format"]:
+        return f"is not a {new['format']} table (its identity is {old.get('format')!r})"
+    if old.get("verb") != new["verb"]:
+        return f"was made by {old.get('verb')!r}, not {new['verb']!r}"
+    if old.get("wormsym") != new["wormsym"]:
+        return f"was made by wormsym {old.get('wormsym')}, not {new['wormsym']}"
+    if old.get("route") != new["route"]:
+        return (
+            f"was made with {_option_text(verb, 'route', old.get('route'))}, "
+            f"not {_option_text(verb, 'route', new['route'])}"
+        )
+    for field in ("constants", "options"):
+        a, b = old.get(field) or {}, new[field]
+        for d in dict.fromkeys([*b, *a]):  # type: ignore[list-item]
+            if a.get(d) != b.get(d):  # type: ignore[union-attr]
+                return (
+                    f"was made with {_option_text(verb, d, a.get(d))}, "  # type: ignore[union-attr]
+                    f"not {_option_text(verb, d, b.get(d))}"
+                )
+    for field, what in (("grid", "a grid over"), ("columns", "the inputs")):
+        if list(old.get(field) or []) != new[field]:
+            return (
+                f"was made with {what} ({', '.join(map(str, old.get(field) or []))}), "
+                f"not ({', '.join(new[field])})"
+            )
+    return None
 
 
 # -- the table ------------------------------------------------------------------------------
@@ -491,10 +832,19 @@ def _arrow_column(values: list[object], numeric_input: bool):
     return pa.array([None if v is None else _cell(v) for v in values], pa.string())
 
 
-def write_table(path: str, fmt: str, plan_: Plan, rows: Sequence[dict]) -> None:
-    """Write the rows atomically (a temporary file beside ``path``, then os.replace)."""
-    from wormsym.app.motion import write_atomic
+def write_table(
+    path: str, fmt: str, plan_: Plan, rows: Sequence[dict], ident: dict | None = None
+) -> None:
+    """Write the rows and the identity atomically (temporary files, then os.replace).
 
+    The identity (:func:`identity`) is the Parquet table's schema metadata, or the CSV
+    table's sidecar ``FILE.csv.sweep.json``, moved into place before the table in one
+    :class:`~wormsym.app.motion.StagedFiles` step.
+    """
+    from wormsym.app.motion import StagedFiles
+
+    ident = identity(plan_) if ident is None else ident
+    meta = json.dumps(ident, sort_keys=True)
     cols = _columns(plan_.columns, rows)
     numeric = set(NUMERIC[plan_.verb.name])
 
@@ -507,7 +857,8 @@ def write_table(path: str, fmt: str, plan_: Plan, rows: Sequence[dict]) -> None:
                 _arrow_column([r.get(c) for r in rows], c in plan_.columns and c in numeric)
                 for c in cols
             ]
-            pq.write_table(pa.Table.from_arrays(arrays, names=cols), tmp)
+            table = pa.Table.from_arrays(arrays, names=cols)
+            pq.write_table(table.replace_schema_metadata({META_KEY: meta.encode()}), tmp)
             return
         with open(tmp, "w", newline="", encoding="utf-8") as fh:
             w = csv.writer(fh, lineterminator="\n")
@@ -515,7 +866,15 @@ def write_table(path: str, fmt: str, plan_: Plan, rows: Sequence[dict]) -> None:
             for r in rows:
                 w.writerow([_cell(r.get(c)) for c in cols])
 
-    write_atomic(path, write)
+    def write_meta(tmp: str) -> None:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(meta + "\n")
+
+    with StagedFiles() as st:
+        if fmt != "parquet":
+            st.add(path + SIDECAR, write_meta)
+        st.add(path, write)
+        st.commit()
 
 
 # -- running the points ---------------------------------------------------------------------
@@ -528,17 +887,17 @@ def _died(what: str) -> dict[str, object]:
     return {STATUS: ERROR, ERROR: what}
 
 
-def run_serial(tasks: Sequence[Task], fn: PointFn) -> Iterator[tuple[int, dict]]:
+def run_serial(tasks: Iterable[Task], fn: PointFn) -> Iterator[tuple[int, dict]]:
     """Each point in this process, in order."""
     for i, verb, argv in tasks:
         yield i, fn(verb, argv)
 
 
-def _chunk(tasks: Sequence[Task], workers: int) -> int:
+def _chunk(count: int, verb: str, workers: int) -> int:
     """Points a task: at least 8 tasks a worker, at most :data:`CHUNK` of the verb."""
-    if not tasks:
+    if count <= 0:
         return 1
-    return max(1, min(CHUNK.get(tasks[0][1].name, 1), len(tasks) // (8 * workers)))
+    return max(1, min(CHUNK.get(verb, 1), count // (8 * workers)))
 
 
 def run_chunk(fn: PointFn, verb: Verb, argvs: Sequence[Sequence[str]]) -> list[dict]:
@@ -546,117 +905,335 @@ def run_chunk(fn: PointFn, verb: Verb, argvs: Sequence[Sequence[str]]) -> list[d
     return [fn(verb, argv) for argv in argvs]
 
 
-def run_processes(
-    tasks: Sequence[Task], fn: PointFn, n: int, chunk: int | None = None
-) -> Iterator[tuple[int, dict]]:
-    """The points on ``n`` local processes, ``chunk`` points a task.
+def _watch_parent(ppid: int) -> None:
+    while True:
+        time.sleep(0.25)
+        if os.getppid() != ppid:
+            os._exit(1)
 
-    The points lost with a broken pool run again, one at a time in a fresh process (a point
-    that kills its process also then gets an error row). The default ``chunk`` gives each
-    process at least 8 tasks, of at most :data:`CHUNK` points.
+
+def worker_init() -> None:
+    """Set up a worker process: the parent alone handles Ctrl-C, and its death ends it.
+
+    SIGINT is ignored (a terminal's Ctrl-C reaches the whole process group: the parent
+    stops the workers), SIGTERM is the default again (not the parent's handler, inherited
+    by fork), and the worker exits when its parent dies: ``PR_SET_PDEATHSIG`` on Linux,
+    and on every system a thread that sees the parent change.
+    """
+    import signal
+    import threading
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    ppid = os.getppid()
+    if sys.platform.startswith("linux"):
+        with contextlib.suppress(Exception):
+            import ctypes
+
+            ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGKILL))  # PR_SET_PDEATHSIG
+    if os.getppid() != ppid:  # pragma: no cover (the parent died meanwhile)
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(ppid,), daemon=True).start()
+
+
+def _kill_pool(ex) -> None:
+    """Stop a process pool now: its processes killed, not awaited, and reaped."""
+    procs = list((getattr(ex, "_processes", None) or {}).values())
+    for p in procs:
+        with contextlib.suppress(Exception):
+            p.kill()
+    with contextlib.suppress(Exception):
+        ex.shutdown(wait=False, cancel_futures=True)
+    for p in procs:
+        with contextlib.suppress(Exception):
+            p.join(5)
+
+
+def _pool(n: int):
+    import concurrent.futures as cf
+
+    return cf.ProcessPoolExecutor(max_workers=n, initializer=worker_init)
+
+
+def _pool_pass(
+    it: Iterator[Task], fn: PointFn, n: int, chunk: int, lost: list[Task]
+) -> Iterator[tuple[int, dict]]:
+    """Run tasks from ``it`` on a pool of ``n`` until ``it`` is empty or the pool breaks.
+
+    The tasks a broken pool held are appended to ``lost``. Returns whether it broke.
     """
     import concurrent.futures as cf
     from concurrent.futures.process import BrokenProcessPool
 
-    chunk = chunk or _chunk(tasks, n)
-    lost: list[Task] = []
-    ex = cf.ProcessPoolExecutor(max_workers=n)
+    ex = _pool(n)
+    clean = False
     try:
-        futs = {}
-        for k in range(0, len(tasks), chunk):
-            part = list(tasks[k : k + chunk])
-            futs[ex.submit(run_chunk, fn, part[0][1], [t[2] for t in part])] = part
-        for f in cf.as_completed(futs):
-            try:
-                rs = f.result()
-            except BrokenProcessPool:
-                lost.extend(futs[f])
-                continue
-            for t, r in zip(futs[f], rs, strict=True):
-                yield t[0], r
+        pending: dict = {}
+        broken = False
+
+        def fill() -> bool:
+            while len(pending) < IN_FLIGHT * n:
+                part = list(itertools.islice(it, chunk))
+                if not part:
+                    return True
+                try:
+                    f = ex.submit(run_chunk, fn, part[0][1], [t[2] for t in part])
+                except BrokenProcessPool:
+                    lost.extend(part)
+                    return False
+                pending[f] = part
+            return True
+
+        broken = not fill()
+        while pending and not broken:
+            done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
+            for f in done:
+                part = pending.pop(f)
+                try:
+                    rs = f.result()
+                except BrokenProcessPool:
+                    lost.extend(part)
+                    broken = True
+                    continue
+                for t, r in zip(part, rs, strict=True):
+                    yield t[0], r
+            if not broken:
+                broken = not fill()
+        for part in pending.values():
+            lost.extend(part)
+        clean = not broken
+        return broken
     finally:
-        ex.shutdown(wait=True, cancel_futures=True)
-    ex = None
-    try:
-        for i, verb, argv in sorted(lost, key=lambda t: t[0]):
-            if ex is None:
-                ex = cf.ProcessPoolExecutor(max_workers=1)
-            try:
-                r = ex.submit(fn, verb, argv).result()
-            except BrokenProcessPool:
+        if clean:
+            ex.shutdown(wait=True)
+        else:  # broken, Ctrl-C, SIGTERM, or the caller stopped: nothing is awaited
+            _kill_pool(ex)
+
+
+def run_processes(
+    tasks: Iterable[Task], fn: PointFn, n: int, chunk: int | None = None, count: int = 0
+) -> Iterator[tuple[int, dict]]:
+    """The points on ``n`` local processes, ``chunk`` points a task.
+
+    At most :data:`IN_FLIGHT` tasks a process are submitted at a time (the tasks are
+    taken from ``tasks`` as they are needed). The points lost with a broken pool run
+    again, one at a time in a fresh process (a point that kills its process also then
+    gets an error row), and the rest on a fresh pool. The default ``chunk`` gives each
+    process at least 8 tasks (of ``count``), of at most :data:`CHUNK` points. On Ctrl-C,
+    SIGTERM (:class:`KeyboardInterrupt`) or when the caller stops, the processes are
+    killed at once: their running points are not awaited.
+    """
+    from concurrent.futures.process import BrokenProcessPool
+
+    it = iter(tasks)
+    first = next(it, None)
+    if first is None:
+        return
+    it = itertools.chain([first], it)
+    chunk = chunk or _chunk(count, first[1].name, n)
+    while True:
+        lost: list[Task] = []
+        broke = yield from _pool_pass(it, fn, n, chunk, lost)
+        ex = None
+        try:
+            for i, verb, argv in sorted(lost, key=lambda t: t[0]):
+                if ex is None:
+                    ex = _pool(1)
+                try:
+                    r = ex.submit(fn, verb, argv).result()
+                except BrokenProcessPool:
+                    _kill_pool(ex)
+                    ex = None
+                    r = _died("the worker process died on this point (also when run alone)")
+                yield i, r
+            if ex is not None:
                 ex.shutdown(wait=True)
                 ex = None
-                r = _died("the worker process died on this point (also when run alone)")
-            yield i, r
+        finally:
+            if ex is not None:
+                _kill_pool(ex)
+        if not broke:
+            return
+
+
+def check_scheduler(address: str) -> str:
+    """A Dask scheduler's address, checked: ``[SCHEME://]HOST:PORT``.
+
+    Raises
+    ------
+    ParameterError
+        Empty, an unknown scheme (:data:`SCHEMES`), a malformed host (an IPv6 address in
+        brackets, ``[::1]``), a port that is not a whole number 1..65535.
+    """
+    import ipaddress
+    import re
+
+    text = address.strip()
+    what = f"--scheduler {address!r}"
+    if not text:
+        raise ParameterError(f"{what}: give an address such as tcp://HOST:8786")
+    if len(text) > 300 or any(c.isspace() or not c.isprintable() for c in text):
+        raise ParameterError(f"{what}: not an address (tcp://HOST:PORT)")
+    scheme, sep, rest = text.partition("://")
+    if not sep:
+        scheme, rest = "tcp", text
+    if scheme.lower() not in SCHEMES:
+        raise ParameterError(f"{what}: unknown scheme {scheme!r} (one of {', '.join(SCHEMES)})")
+    if rest.startswith("["):
+        end = rest.find("]")
+        if end < 0:
+            raise ParameterError(f"{what}: an IPv6 address without its closing ']'")
+        host, after = rest[1:end], rest[end + 1 :]
+        try:
+            ipaddress.IPv6Address(host)
+        except ValueError:
+            raise ParameterError(f"{what}: {host!r} is not an IPv6 address") from None
+        if not after.startswith(":"):
+            raise ParameterError(f"{what}: no port (tcp://[HOST]:PORT)")
+        port = after[1:]
+        shown = f"[{host}]"
+    else:
+        host, sep, port = rest.rpartition(":")
+        if not sep or not host:
+            raise ParameterError(f"{what}: no port (tcp://HOST:PORT)")
+        label = r"(?!-)[A-Za-z0-9-]{1,63}(?<!-)"
+        if len(host) > 253 or not re.fullmatch(rf"{label}(\.{label})*\.?", host):
+            raise ParameterError(f"{what}: {host!r} is not a host name or an IPv4 address")
+        shown = host
+    if not (port.isascii() and port.isdigit() and len(port) <= 5 and 1 <= int(port) <= 65535):
+        raise ParameterError(f"{what}: the port must be a whole number 1..65535, got {port!r}")
+    return f"{scheme.lower()}://{shown}:{int(port)}"
+
+
+@contextlib.contextmanager
+def _signals_held() -> Iterator[None]:
+    """SIGINT and SIGTERM held back in this thread, delivered when the block ends.
+
+    The threads and processes it starts meanwhile keep them blocked.
+    """
+    import signal
+
+    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover (not POSIX)
+        yield
+        return
+    held = {signal.SIGINT, signal.SIGTERM}
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        yield
     finally:
-        if ex is not None:
-            ex.shutdown(wait=True, cancel_futures=True)
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+def _kill_cluster(cluster) -> None:
+    """Close a LocalCluster now: its worker processes killed, not awaited."""
+    pids = []
+    for w in list(getattr(cluster, "workers", {}).values()):
+        with contextlib.suppress(Exception):
+            pids.append(w.process.process.pid)
+    import signal
+
+    for pid in pids:
+        if pid:
+            with contextlib.suppress(OSError):
+                os.kill(pid, signal.SIGKILL)
+    with contextlib.suppress(Exception):
+        cluster.close(timeout=2)
 
 
 def run_dask(
-    tasks: Sequence[Task], fn: PointFn, address: str | None = None, n: int | None = None
+    tasks: Iterable[Task],
+    fn: PointFn,
+    address: str | None = None,
+    n: int | None = None,
+    count: int = 0,
 ) -> Iterator[tuple[int, dict]]:
     """The points on a Dask cluster (``address``), or on a LocalCluster of ``n`` workers.
 
     Each task (up to :data:`CHUNK` points, at least 8 tasks a worker) is retried twice if its
-    worker dies.
+    worker dies; at most :data:`IN_FLIGHT` tasks a worker are submitted at a time. The
+    local workers start with SIGINT and SIGTERM blocked (a terminal's Ctrl-C is the
+    parent's: it cancels the running tasks and kills the workers at once); a signal that
+    arrives while the cluster starts is delivered when it has started. An address is
+    given :data:`CONNECT_TIMEOUT` seconds to answer.
     """
     import logging
-    import signal
 
+    it = iter(tasks)
+    first = next(it, None)
+    if first is None:
+        return
+    it = itertools.chain([first], it)
     from dask.distributed import Client, LocalCluster, as_completed
 
-    cluster = None
-    if address is None:
-        # the workers ignore Ctrl-C (this process closes them): started with SIGINT ignored
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    cluster = client = None
+    pending: dict = {}
+    finished = False
+    try:
+        if address is None:
+            with _signals_held():
+                cluster = LocalCluster(
+                    n_workers=n,
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                    silence_logs=logging.ERROR,
+                )
         try:
-            cluster = LocalCluster(
-                n_workers=n,
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=None,
-                silence_logs=logging.ERROR,
+            client = Client(
+                cluster if cluster is not None else address, timeout=f"{CONNECT_TIMEOUT}s"
             )
-        finally:
-            signal.signal(signal.SIGINT, previous)
-    try:
-        client = Client(cluster if cluster is not None else address, timeout="10s")
-    except (OSError, TimeoutError) as exc:
-        if cluster is not None:
-            cluster.close()
-        raise ParameterError(
-            f"--scheduler {address!r}: cannot connect ({' '.join(str(exc).split())[:200]})"
-        ) from None
-    try:
+        except (OSError, TimeoutError) as exc:
+            raise ParameterError(
+                f"--scheduler {address!r}: cannot connect within {CONNECT_TIMEOUT:g} s "
+                f"({' '.join(str(exc).split())[:200]})"
+            ) from None
         workers = n or len(client.scheduler_info().get("workers", {})) or 1
-        chunk = _chunk(tasks, workers)
-        futs = {}
-        for k in range(0, len(tasks), chunk):
-            part = list(tasks[k : k + chunk])
-            args = (fn, part[0][1], [list(t[2]) for t in part])
-            futs[client.submit(run_chunk, *args, retries=2, pure=False)] = part
-        for f in as_completed(list(futs)):
+        chunk = _chunk(count, first[1].name, workers)
+        ac = as_completed()
+
+        def fill() -> None:
+            while len(pending) < IN_FLIGHT * workers:
+                part = list(itertools.islice(it, chunk))
+                if not part:
+                    return
+                args = (fn, part[0][1], [list(t[2]) for t in part])
+                f = client.submit(run_chunk, *args, retries=2, pure=False)
+                pending[f] = part
+                ac.add(f)
+
+        fill()
+        for f in ac:
+            part = pending.pop(f)
             try:
                 rs = f.result()
             except Exception as exc:  # the worker died more often than retried
-                rs = [_died(f"the Dask task failed: {type(exc).__name__}: {exc}"[:300])] * len(
-                    futs[f]
-                )
-            for t, r in zip(futs[f], rs, strict=True):
+                rs = [_died(f"the Dask task failed: {type(exc).__name__}: {exc}"[:300])] * len(part)
+            for t, r in zip(part, rs, strict=True):
                 yield t[0], r
+            fill()
+        finished = True
     finally:
-        with contextlib.suppress(Exception):
-            client.close()
-        if cluster is not None:
+        if not finished and client is not None and pending:
             with contextlib.suppress(Exception):
-                cluster.close()
+                client.cancel(list(pending), force=True)
+        if client is not None:
+            with contextlib.suppress(Exception):
+                client.close(timeout=2 if not finished else 10)
+        if cluster is not None:
+            if finished:
+                with contextlib.suppress(Exception):
+                    cluster.close()
+            else:
+                _kill_cluster(cluster)
 
 
 class Progress:
     """A progress bar with ETA on stderr: tqdm where installed, else a line every N points."""
 
-    def __init__(self, total: int, quiet: bool) -> None:
+    #: seconds at most between two lines of the fallback
+    EVERY_S = 10.0
+
+    def __init__(self, total: int, quiet: bool, note: str = "") -> None:
         self.total, self.done, self.quiet = total, 0, quiet or total == 0
         self.t0 = self.shown = time.monotonic()
         self.bar = None
@@ -665,6 +1242,7 @@ class Progress:
             try:
                 from tqdm import tqdm
             except ImportError:
+                print(f"{PROG}: 0/{total} points{note}", file=sys.stderr, flush=True)
                 return
             self.bar = tqdm(total=total, desc=PROG, unit="pt", file=sys.stderr)
 
@@ -675,8 +1253,10 @@ class Progress:
             return
         if self.bar is not None:
             self.bar.update(1)
-        elif (self.done % self.every == 0 and time.monotonic() - self.shown >= 1) or (
-            self.done == self.total
+        elif (
+            (self.done % self.every == 0 and time.monotonic() - self.shown >= 1)
+            or self.done == self.total
+            or time.monotonic() - self.shown >= self.EVERY_S
         ):
             self.shown = time.monotonic()
             dt = self.shown - self.t0
@@ -750,85 +1330,106 @@ def sweep(
     """
     fn = run_point if fn is None else fn  # looked up here: a test may replace it
     fmt = out.rsplit(".", 1)[-1].lower()
-    old_rows: list[dict] = []
-    if os.path.exists(out):
-        try:
-            cols, old_rows = read_table(out, fmt, plan_.columns)
-        except Exception as exc:
-            raise ParameterError(
-                f"--out {out!r} exists but is not a sweep table ({type(exc).__name__}: "
-                f"{' '.join(str(exc).split())[:200]}); choose another --out or remove it"
-            ) from None
-        dests = {a.dest for a in verb_parser(plan_.verb)._actions if a.option_strings}
-        have = list(itertools.takewhile(lambda c: c in dests, cols))  # the file's inputs
-        if old_rows and (tuple(have) != plan_.columns or STATUS not in cols):
-            raise ParameterError(
-                f"--out {out!r} holds a sweep over ({', '.join(have)}), not over "
-                f"({', '.join(plan_.columns)}); choose another --out or remove it"
-            )
-    old = {tuple(input_key(c, r[c]) for c in plan_.columns): r for r in old_rows}
-    keys = [p.key for p in plan_.points]
-    in_grid = set(keys)
-    extra = [r for k, r in old.items() if k not in in_grid]
-    tasks = [
-        (i, plan_.verb, p.argv)
-        for i, (p, k) in enumerate(zip(plan_.points, keys, strict=True))
-        if k not in old
-    ]
-    results: dict[int, dict] = {}
+    ident = identity(plan_)
+    old_rows = _resumed_rows(plan_, out, fmt, ident) if os.path.exists(out) else []
+    done: dict[int, dict] = {}  # point index -> row: the rows already there, then new ones
+    extra: list[dict] = []  # rows of the table that are not points of this sweep: kept
+    for r in old_rows:
+        i = plan_.index_of(tuple(input_key(c, r[c]) for c in plan_.columns))
+        if i is None:
+            extra.append(r)
+        else:
+            done[i] = r
+    skipped = len(done)
+    count = len(plan_.points) - skipped
+    tasks = (
+        (i, plan_.verb, p.argv) for i, p in enumerate(plan_.points) if not (skipped and i in done)
+    )
+    new = ok = 0
 
     def rows() -> list[dict]:
-        out_rows = list(extra)
-        for i, k in enumerate(keys):
-            if i in results:
-                out_rows.append(results[i])
-            elif k in old:
-                out_rows.append(old[k])
-        return out_rows
+        return [*extra, *(done[i] for i in sorted(done))]
 
     n = workers or os.cpu_count() or 1
-    if backend == "processes" and (n == 1 or len(tasks) <= 1):
+    if backend == "processes" and (n == 1 or count <= 1):
         backend = "serial"
     runner: Iterator[tuple[int, dict]]
     if backend == "serial":
         runner = run_serial(tasks, fn)
     elif backend == "processes":
-        runner = run_processes(tasks, fn, min(n, len(tasks)))
+        runner = run_processes(tasks, fn, min(n, count), count=count)
     else:
-        runner = run_dask(tasks, fn, scheduler, None if scheduler else n)
-    batch = batch or min(100, max(1, len(tasks) // 20))
-    progress = Progress(len(tasks), quiet)
+        runner = run_dask(tasks, fn, scheduler, None if scheduler else n, count=count)
+    batch = batch or min(100, max(1, count // 20))
+    progress = Progress(count, quiet, f" ({skipped} already in {out})" if skipped else "")
     written, last, cost = 0, time.monotonic(), 0.0
 
     def flush() -> None:
         nonlocal written, last, cost
         t = time.monotonic()
-        write_table(out, fmt, plan_, rows())
-        written, last = len(results), time.monotonic()
+        write_table(out, fmt, plan_, rows(), ident)
+        written, last = new, time.monotonic()
         cost = last - t
 
     try:
         for i, r in runner:
-            if i in results:  # never counted twice
+            if i in done:  # never counted twice
                 continue
-            results[i] = row_of(plan_, plan_.points[i], r)
+            done[i] = row_of(plan_, plan_.points[i], r)
+            new += 1
+            ok += done[i][STATUS] == "ok"
             progress.update()
             since = time.monotonic() - last
             # a batch, but no more than a tenth of the time rewriting the file
-            if (len(results) - written >= batch and since >= 10 * cost) or since > MAX_UNSAVED:
+            if (new - written >= batch and since >= 10 * cost) or since > MAX_UNSAVED:
                 flush()
     finally:
-        progress.close()
-        if len(results) > written or not os.path.exists(out):
-            flush()
-    ok = sum(1 for r in results.values() if r[STATUS] == "ok")
+        try:
+            runner.close()  # Ctrl-C, SIGTERM, an error: the workers stop first, not awaited
+        finally:
+            progress.close()
+            if new > written or not os.path.exists(out):
+                flush()  # the rows done, atomically (a second signal leaves the last table)
     return {
         "points": len(plan_.points),
-        "skipped": len(plan_.points) - len(tasks),
-        "run": len(results),
+        "skipped": skipped,
+        "run": new,
         "ok": ok,
-        "error": len(results) - ok,
+        "error": new - ok,
     }
+
+
+def _resumed_rows(plan_: Plan, out: str, fmt: str, ident: dict) -> list[dict]:
+    """The rows of an existing ``out`` that this sweep may resume, or a ParameterError.
+
+    The table must have been made by the same sweep: the same verb, wormsym version,
+    route, constants and other options, the same options gridded and the same input
+    columns (:func:`identity`); a table without an identity (an older wormsym's) is
+    refused too. The values of the gridded options may differ: the rows of both grids are
+    kept.
+    """
+    fix = "; use another --out or delete it"
+    try:
+        old_ident = read_identity(out, fmt)
+        cols, rows_ = read_table(out, fmt, plan_.columns)
+    except ParameterError:
+        raise
+    except Exception as exc:
+        raise ParameterError(
+            f"--out {out!r} exists but is not a sweep table ({type(exc).__name__}: "
+            f"{' '.join(str(exc).split())[:200]}){fix}"
+        ) from None
+    diff = identity_difference(plan_.verb, old_ident, ident)
+    if diff is not None:
+        raise ParameterError(f"--out {out!r} {diff}{fix}")
+    dests = {a.dest for a in verb_parser(plan_.verb)._actions if a.option_strings}
+    have = list(itertools.takewhile(lambda c: c in dests, cols))  # the file's inputs
+    if rows_ and (tuple(have) != plan_.columns or STATUS not in cols):
+        raise ParameterError(
+            f"--out {out!r} holds a sweep over ({', '.join(have)}), not over "
+            f"({', '.join(plan_.columns)}){fix}"
+        )
+    return rows_
 
 
 # -- the map --------------------------------------------------------------------------------
@@ -894,24 +1495,91 @@ def plot_map(path: str, plan_: Plan, out: str, value: str) -> None:
 # -- the command ----------------------------------------------------------------------------
 
 
+def max_workers() -> int:
+    """The most local processes or Dask workers a sweep starts: the cores it may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # pragma: no cover (not Linux)
+        return max(1, os.cpu_count() or 1)
+
+
+def check_out_path(path: str, option: str, formats: Sequence[str]) -> str:
+    """An output file checked before any work; its format.
+
+    :func:`wormsym.app.motion.check_output` (the suffix, the folder, a symbolic link or a
+    special file at the path), then: a name the file system takes (with the temporary
+    file's and the sidecar's longer names), a path not too long, an existing file that can
+    be read (it is resumed), and for a CSV table its sidecar ``FILE.csv.sweep.json``
+    neither a link nor a special file.
+
+    Raises
+    ------
+    ParameterError
+        The first condition violated.
+    """
+    from wormsym.app.motion import check_output
+
+    fmt = check_output(path, option, formats)
+    folder = os.path.dirname(os.path.abspath(path))
+    name = os.path.basename(path)
+    try:
+        name_max = os.pathconf(folder, "PC_NAME_MAX")
+        path_max = os.pathconf(folder, "PC_PATH_MAX")
+    except (OSError, ValueError, AttributeError):  # pragma: no cover (not POSIX)
+        name_max, path_max = 255, 4096
+    longest = len(os.fsencode(name)) + len(SIDECAR) + 16  # ".NAME.sweep.json.XXXXXXXX.json"
+    if longest > name_max:
+        raise ParameterError(
+            f"{option}: the file name is {len(os.fsencode(name))} bytes, too long (at most "
+            f"{name_max - len(SIDECAR) - 16} here)"
+        )
+    if len(os.fsencode(os.path.abspath(path))) + len(SIDECAR) + 16 > path_max:
+        raise ParameterError(f"{option}: the path is too long (at most {path_max} bytes)")
+    if os.path.exists(path) and not os.access(path, os.R_OK):
+        raise ParameterError(f"{option} {path!r} exists but cannot be read (permissions)")
+    if fmt == "csv" and option == "--out":
+        side = path + SIDECAR
+        if os.path.islink(side):
+            raise ParameterError(f"{option}: {side!r} is a symbolic link; not written through it")
+        if os.path.exists(side) and not os.path.isfile(side):
+            raise ParameterError(f"{option}: {side!r} exists and is not a regular file")
+    return fmt
+
+
+def _capped(n: int | None, option: str, quiet: bool) -> int | None:
+    cap = max_workers()
+    if n is None or n <= cap:
+        return n
+    print(f"{PROG}: {option} {n} capped at {cap} (the cores this process may use)", file=sys.stderr)
+    return cap
+
+
 def run(ns: argparse.Namespace, verb: Verb, verb_args: Sequence[str]) -> int:
     """Run ``wormsym sweep``; ParameterError propagates (one line, exit 2).
 
     ``ns`` holds the sweep's own options (parsed by the CLI), ``verb_args`` the verb's.
+    Everything is checked before any work: the outputs, the counts (capped at
+    :func:`max_workers`, one line), the scheduler's address, ``--points`` (a regular
+    file), the points and an existing table's identity.
     """
-    from wormsym.app.motion import check_output
-
     if ns.out is None:
         raise ParameterError("--out FILE is required (.csv or .parquet)")
-    fmt = check_output(ns.out, "--out", ("csv", "parquet"))
+    check_out_path(ns.out, "--out", ("csv", "parquet"))
     workers = _count(ns.workers, "--workers")
     dask_local = _count(ns.dask_local, "--dask-local")
+    scheduler = None if ns.scheduler is None else check_scheduler(ns.scheduler)
     if ns.dask and workers is None:
         raise ParameterError("--dask needs --workers N (or give --dask-local N)")
     if ns.scheduler is not None and (dask_local or ns.dask or workers):
         raise ParameterError("--scheduler runs on that cluster: not with --workers/--dask-local")
     if dask_local and workers:
         raise ParameterError("give --dask-local N or --workers N --dask, not both")
+    if ns.plot is not None:
+        check_out_path(ns.plot, "--plot", ("png", "svg", "pdf"))
+        if os.path.realpath(ns.plot) == os.path.realpath(ns.out):
+            raise ParameterError("--plot and --out name the same file")
+    elif ns.plot_value is not None:
+        raise ParameterError("--plot-value needs --plot")
     backend = "processes"
     if ns.scheduler is not None or dask_local or ns.dask:
         import importlib.util
@@ -923,23 +1591,15 @@ def run(ns: argparse.Namespace, verb: Verb, verb_args: Sequence[str]) -> int:
             )
         backend = "dask"
         workers = dask_local or workers
+    workers = _capped(workers, "--dask-local" if dask_local else "--workers", ns.quiet)
     p = plan(verb, verb_args, ns.points)
     value = ns.plot_value or PLOT_VALUE[verb.name]
-    if ns.plot is not None:
-        check_output(ns.plot, "--plot", ("png", "svg", "pdf"))
-        if os.path.realpath(ns.plot) == os.path.realpath(ns.out):
-            raise ParameterError("--plot and --out name the same file")
-        if len(p.swept) not in (1, 2):
-            raise ParameterError(
-                f"--plot draws one or two swept options, this sweep varies {len(p.swept)}"
-                + (f" ({', '.join(p.swept)})" if p.swept else "")
-            )
-    elif ns.plot_value is not None:
-        raise ParameterError("--plot-value needs --plot")
-    del fmt
-    counts = sweep(
-        p, ns.out, backend=backend, workers=workers, scheduler=ns.scheduler, quiet=ns.quiet
-    )
+    if ns.plot is not None and len(p.swept) not in (1, 2):
+        raise ParameterError(
+            f"--plot draws one or two swept options, this sweep varies {len(p.swept)}"
+            + (f" ({', '.join(p.swept)})" if p.swept else "")
+        )
+    counts = sweep(p, ns.out, backend=backend, workers=workers, scheduler=scheduler, quiet=ns.quiet)
     print(ns.out)
     if ns.plot is not None:
         plot_map(ns.plot, p, ns.out, value)
