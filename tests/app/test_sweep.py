@@ -280,12 +280,13 @@ def test_dask_local_cluster_equals_serial(tmp_path, monkeypatch):
     pytest.importorskip(
         "distributed", reason="dask.distributed is not installed (pip install 'wormsym[cluster]')"
     )
+    # set first: the workers fork from a server that keeps the environment it started with
+    marker = tmp_path / "marker"
+    monkeypatch.setenv("WORMSYM_TEST_MARKER", str(marker))
     serial = _sweep(tmp_path, "serial.csv", "--workers", "1")
     dask = _sweep(tmp_path, "dask.csv", "--dask-local", "2")
     assert dask.read_bytes() == serial.read_bytes()
     # a Dask worker that dies: the task is retried, no row lost or doubled
-    marker = tmp_path / "marker"
-    monkeypatch.setenv("WORMSYM_TEST_MARKER", str(marker))
     out = tmp_path / "dask2.csv"
     p = sweep.plan(EVALUATE, [*FIXED, *GRID])
     counts = sweep.sweep(p, str(out), backend="dask", workers=2, fn=dying_point)
@@ -415,3 +416,187 @@ def test_sweep_optimize_refuses_the_model_path(tmp_path, capsys):
     rc = main(["sweep", "optimize", "--model", "three-piece", "--out", str(tmp_path / "s.csv")])
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1 and "--model is not swept" in err
+
+
+# -- the table's identity ---------------------------------------------------------------------
+
+SIM_ARGV = [*FIXED, "--L", "31:32:0.5", "--Tmin", "9/4"]
+
+
+def _base(fmt):
+    if fmt == "parquet":
+        pytest.importorskip("pyarrow", reason="pyarrow is not installed (pip install pyarrow)")
+    return f"t.{fmt}"
+
+
+@pytest.mark.parametrize("fmt", ["csv", "parquet"])
+@pytest.mark.parametrize(
+    "verb, argv, words",
+    [
+        ("simulate", SIM_ARGV, "was made by 'evaluate', not 'simulate'"),  # the issue's case
+        ("evaluate", [*SIM_ARGV, "--exact"], "with no --route, not --route exact"),
+        ("evaluate", ["--T", "11", *SIM_ARGV[2:]], "with --T 10.0, not --T 11.0"),
+        ("evaluate", [*SIM_ARGV[:-1], "2"], "with --Tmin 2.25, not --Tmin 2.0"),
+        ("evaluate", [*SIM_ARGV[:-1], "2,9/4"], "with a grid over (L), not (L, Tmin)"),
+        ("evaluate", [*SIM_ARGV[:-4], "--L", "31", *SIM_ARGV[-2:]], "a grid over (L), not ()"),
+    ],
+)
+def test_a_resume_with_any_difference_is_refused(tmp_path, capsys, fmt, verb, argv, words):
+    out = tmp_path / _base(fmt)
+    assert (
+        main(["sweep", "evaluate", *SIM_ARGV, "--workers", "1", "--quiet", "--out", str(out)]) == 0
+    )
+    before = out.read_bytes()
+    capsys.readouterr()
+    rc = main(["sweep", verb, *argv, "--workers", "1", "--quiet", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1, err
+    assert words in err and "use another --out or delete it" in err, err
+    assert out.read_bytes() == before
+    # the same sweep again resumes: nothing to run
+    assert (
+        main(["sweep", "evaluate", *SIM_ARGV, "--workers", "1", "--quiet", "--out", str(out)]) == 0
+    )
+    assert out.read_bytes() == before
+
+
+@pytest.mark.parametrize("fmt", ["csv", "parquet"])
+def test_a_table_of_another_version_or_without_identity_is_refused(
+    tmp_path, capsys, monkeypatch, fmt
+):
+    out = tmp_path / _base(fmt)
+    argv = ["sweep", "evaluate", *SIM_ARGV, "--workers", "1", "--quiet", "--out", str(out)]
+    assert main(argv) == 0
+    monkeypatch.setattr(sweep, "_version", lambda: "0.0.0+other")
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "was made by wormsym " in err and "not 0.0.0+other" in err, err
+    monkeypatch.undo()
+    # the table alone (an older wormsym's): no identity, refused
+    if fmt == "csv":
+        Path(str(out) + sweep.SIDECAR).unlink()
+    else:
+        import pyarrow.parquet as pq
+
+        pq.write_table(pq.read_table(out).replace_schema_metadata(None), out)
+    assert main(argv) == 2
+    assert "an older wormsym (it has no sweep identity)" in capsys.readouterr().err
+
+
+def test_the_identity_is_canonical(tmp_path):
+    """--exact is --route exact, 1/10 is 0.1, an option at its default is that default."""
+    a = sweep.identity(sweep.plan(EVALUATE, [*SIM_ARGV, "--exact"]))
+    b = sweep.identity(sweep.plan(EVALUATE, [*SIM_ARGV[:4], "--f-fw", "0.1", *SIM_ARGV[6:],
+                                             "--route", "exact"]))  # fmt: skip
+    assert a == b and a["verb"] == "evaluate" and a["route"] == "exact"
+    assert a["constants"]["f_fw"] == "0.1" and "L" not in a["constants"]
+    assert a["grid"] == ["L"] and "Tmin" in a["options"]
+    out = tmp_path / "t.csv"
+    p = sweep.plan(EVALUATE, SIM_ARGV)
+    sweep.sweep(p, str(out), backend="serial")
+    assert json.loads(Path(str(out) + sweep.SIDECAR).read_text()) == sweep.identity(p)
+
+
+# -- bounded before it starts ---------------------------------------------------------------
+
+
+def _one_line_2(capsys, argv, words):
+    rc = main(argv)
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and err.startswith("wormsym sweep: error: "), err
+    assert words in err, err
+
+
+def test_points_takes_regular_files_only(tmp_path, capsys):
+    fifo = tmp_path / "p.csv"
+    os.mkfifo(fifo)  # no writer: opening it for reading would block
+    base = ["sweep", "evaluate", *FIXED, "--out", str(tmp_path / "o.csv"), "--points"]
+    _one_line_2(capsys, [*base, str(fifo)], "is a FIFO")
+    _one_line_2(capsys, [*base, str(tmp_path)], "is a folder")
+    _one_line_2(capsys, [*base, "/dev/null"], "is a device")
+    _one_line_2(capsys, [*base, str(tmp_path / "none.csv")], "cannot read")
+    assert not (tmp_path / "o.csv").exists()
+
+
+@pytest.mark.parametrize(
+    "address, words",
+    [
+        ("", "give an address"),
+        ("nonsense://x", "unknown scheme 'nonsense'"),
+        ("tcp://[::1:9", "without its closing ']'"),
+        ("tcp://[::1]:9", None),
+        ("tcp://host", "no port"),
+        ("tcp://host:99999999999999999999", "1..65535"),
+        ("tcp://host:0", "1..65535"),
+        ("tcp://ho st:8786", "not an address"),
+        ("tcp://-x-:8786", "not a host name"),
+        ("tcp://[nope]:8786", "not an IPv6 address"),
+    ],
+)
+def test_scheduler_addresses_are_checked(tmp_path, capsys, address, words):
+    if words is None:
+        assert sweep.check_scheduler(address) == address
+        return
+    argv = ["sweep", "evaluate", *FIXED, *GRID, "--out", str(tmp_path / "o.csv")]
+    _one_line_2(capsys, [*argv, "--scheduler", address], words)
+    assert sweep.check_scheduler("127.0.0.1:8786") == "tcp://127.0.0.1:8786"
+
+
+def test_worker_counts_are_capped_with_one_line(tmp_path, capsys):
+    out = tmp_path / "o.csv"
+    argv = [*FIXED, "--L", "31,32", "--Tmin", "9/4"]
+    assert (
+        main(["sweep", "evaluate", *argv, "--workers", "1000", "--quiet", "--out", str(out)]) == 0
+    )
+    err = capsys.readouterr().err
+    assert err == f"wormsym sweep: --workers 1000 capped at {sweep.max_workers()} (the cores " \
+        "this process may use)\n"  # fmt: skip
+    assert len(_rows(out)) == 2
+
+
+def test_output_paths_are_checked_before_any_work(tmp_path, capsys):
+    base = ["sweep", "evaluate", *FIXED, *GRID, "--out"]
+    _one_line_2(capsys, [*base, str(tmp_path / ("x" * 250 + ".csv"))], "at most 255")
+    _one_line_2(capsys, [*base, str(tmp_path / "none" / "o.csv")], "does not exist")
+    (tmp_path / "d.csv").mkdir()
+    _one_line_2(capsys, [*base, str(tmp_path / "d.csv")], "not a regular file")
+    (tmp_path / "s.csv.sweep.json").mkdir()
+    _one_line_2(capsys, [*base, str(tmp_path / "s.csv")], "s.csv.sweep.json' exists and is not")
+    if os.geteuid() != 0:  # root reads everything
+        unreadable = tmp_path / "u.csv"
+        unreadable.write_text("L\n")
+        unreadable.chmod(0)
+        _one_line_2(capsys, [*base, str(unreadable)], "cannot be read")
+
+
+def test_a_million_points_start_at_once(tmp_path, capsys, monkeypatch):
+    """The grid is made as it runs: the first rows and the progress come before any
+    other point is made (here the sweep stops after 150 points)."""
+    from tests.guard import cpu_guard
+
+    monkeypatch.setitem(sys.modules, "tqdm", None)
+    calls, real = [], sweep.run_point
+
+    def point(verb, argv):
+        calls.append(argv)
+        if len(calls) > 150:
+            raise KeyboardInterrupt
+        return real(verb, argv)
+
+    monkeypatch.setattr(sweep, "run_point", point)
+    out = tmp_path / "g.csv"
+    argv = ["sweep", "evaluate", *FIXED, "--Tmin", "9/4", "--L", "1:1e6:1", "--workers", "1"]
+    with cpu_guard(30, "a sweep of 10**6 points up to its 150th"):
+        assert main([*argv, "--out", str(out)]) == 130
+    err = capsys.readouterr().err.splitlines()
+    assert err[0] == "wormsym sweep: 0/1000000 points" and err[-1] == "wormsym sweep: interrupted"
+    rows = _rows(out)
+    assert len(rows) == 150 and [r["L"] for r in rows[:3]] == ["1", "2", "3"]
+    p = sweep.plan(EVALUATE, [*FIXED, "--Tmin", "9/4", "--L", "1:1e6:1"])
+    assert len(p.points) == 10**6 and p.points[-1].inputs[-1] == ("L", "1000000")
+    assert p.index_of(p.points[123456].key) == 123456
+
+
+def test_a_range_of_equal_doubles_is_refused():
+    with pytest.raises(ParameterError, match="appears twice"):
+        sweep.plan(EVALUATE, [*FIXED, "--Tmin", "9/4", "--L", "1:1.0000000000000003:1e-17"])

@@ -727,6 +727,11 @@ def identity_difference(verb: Verb, old: dict | None, new: dict) -> str | None:
             f"was made with {_option_text(verb, 'route', old.get('route'))}, "
             f"not {_option_text(verb, 'route', new['route'])}"
         )
+    if list(old.get("grid") or []) != new["grid"]:
+        return (
+            f"was made with a grid over ({', '.join(map(str, old.get('grid') or []))}), "
+            f"not ({', '.join(new['grid'])})"
+        )
     for field in ("constants", "options"):
         a, b = old.get(field) or {}, new[field]
         for d in dict.fromkeys([*b, *a]):  # type: ignore[list-item]
@@ -735,7 +740,7 @@ def identity_difference(verb: Verb, old: dict | None, new: dict) -> str | None:
                     f"was made with {_option_text(verb, d, a.get(d))}, "  # type: ignore[union-attr]
                     f"not {_option_text(verb, d, b.get(d))}"
                 )
-    for field, what in (("grid", "a grid over"), ("columns", "the inputs")):
+    for field, what in (("columns", "the inputs"),):
         if list(old.get(field) or []) != new[field]:
             return (
                 f"was made with {what} ({', '.join(map(str, old.get(field) or []))}), "
@@ -1106,22 +1111,72 @@ def check_scheduler(address: str) -> str:
 
 
 @contextlib.contextmanager
-def _signals_held() -> Iterator[None]:
-    """SIGINT and SIGTERM held back in this thread, delivered when the block ends.
+def _children_ignore_sigint() -> Iterator[None]:
+    """SIGINT ignored while the block starts processes: they inherit it through exec.
 
-    The threads and processes it starts meanwhile keep them blocked.
+    (A blocked signal would not do: a spawned process starts with none blocked.) A Ctrl-C
+    meanwhile is not seen; SIGTERM is, and the command line then ends every process
+    below it.
     """
     import signal
 
-    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover (not POSIX)
+    try:
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # pragma: no cover (not the main thread)
         yield
         return
-    held = {signal.SIGINT, signal.SIGTERM}
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        signal.signal(signal.SIGINT, previous)
+
+
+def _quiet_resource_tracker() -> None:
+    """Start multiprocessing's resource tracker with its stderr on /dev/null.
+
+    It only warns (semaphores "leaked" by workers killed on Ctrl-C, names unregistered
+    twice when the workers are killed while they start): tracebacks that are no error of
+    the sweep. Nothing is done if it runs already.
+    """
+    from multiprocessing import resource_tracker
+
+    try:
+        saved = os.dup(2)
+    except OSError:  # pragma: no cover (no stderr)
+        resource_tracker.ensure_running()
+        return
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 2)
+        resource_tracker.ensure_running()
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(devnull)
+
+
+@contextlib.contextmanager
+def _forkserver_workers() -> Iterator[None]:
+    """Dask's local workers forked from a server that ignores SIGINT, from their birth.
+
+    The server is started here with SIGINT ignored, which its children keep: a terminal's
+    Ctrl-C, which reaches the whole process group, is then the parent's alone, at any
+    moment, also while the cluster starts (spawned workers would take it while they import
+    and print a traceback). Where the server already runs (a second cluster in one
+    process) its children take the handlers it was started with.
+    """
+    import multiprocessing.forkserver
+
+    import dask
+
+    with dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"}):
+        from distributed.utils import get_mp_context
+
+        get_mp_context()  # the server's preload (distributed and its packages)
+        with _children_ignore_sigint():
+            _quiet_resource_tracker()
+            multiprocessing.forkserver.ensure_running()
+        yield
 
 
 def _kill_cluster(cluster) -> None:
@@ -1151,10 +1206,10 @@ def run_dask(
 
     Each task (up to :data:`CHUNK` points, at least 8 tasks a worker) is retried twice if its
     worker dies; at most :data:`IN_FLIGHT` tasks a worker are submitted at a time. The
-    local workers start with SIGINT and SIGTERM blocked (a terminal's Ctrl-C is the
-    parent's: it cancels the running tasks and kills the workers at once); a signal that
-    arrives while the cluster starts is delivered when it has started. An address is
-    given :data:`CONNECT_TIMEOUT` seconds to answer.
+    local workers start with SIGINT ignored (a terminal's Ctrl-C is the parent's: it
+    cancels the running tasks and kills the workers at once; while the cluster starts, a
+    second or two, Ctrl-C is not seen, SIGTERM is). An address is given
+    :data:`CONNECT_TIMEOUT` seconds to answer.
     """
     import logging
 
@@ -1163,21 +1218,24 @@ def run_dask(
     if first is None:
         return
     it = itertools.chain([first], it)
+    if address is None:
+        _quiet_resource_tracker()  # before dask is imported: it may start it
     from dask.distributed import Client, LocalCluster, as_completed
 
     cluster = client = None
     pending: dict = {}
     finished = False
+    stack = contextlib.ExitStack()
     try:
         if address is None:
-            with _signals_held():
-                cluster = LocalCluster(
-                    n_workers=n,
-                    threads_per_worker=1,
-                    processes=True,
-                    dashboard_address=None,
-                    silence_logs=logging.ERROR,
-                )
+            stack.enter_context(_forkserver_workers())
+            cluster = LocalCluster(
+                n_workers=n,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.CRITICAL,
+            )
         try:
             client = Client(
                 cluster if cluster is not None else address, timeout=f"{CONNECT_TIMEOUT}s"
@@ -1225,6 +1283,7 @@ def run_dask(
                     cluster.close()
             else:
                 _kill_cluster(cluster)
+        stack.close()
 
 
 class Progress:
@@ -1506,11 +1565,11 @@ def max_workers() -> int:
 def check_out_path(path: str, option: str, formats: Sequence[str]) -> str:
     """An output file checked before any work; its format.
 
-    :func:`wormsym.app.motion.check_output` (the suffix, the folder, a symbolic link or a
-    special file at the path), then: a name the file system takes (with the temporary
-    file's and the sidecar's longer names), a path not too long, an existing file that can
-    be read (it is resumed), and for a CSV table its sidecar ``FILE.csv.sweep.json``
-    neither a link nor a special file.
+    :func:`wormsym.app.motion.check_output` (the suffix, the name's length, the folder
+    and its permissions, a symbolic link or a special file at the path), then: an
+    existing file that can be read (it is resumed), and for a CSV table its sidecar
+    ``FILE.csv.sweep.json``: a name the file system takes, neither a link nor a special
+    file.
 
     Raises
     ------
@@ -1518,27 +1577,14 @@ def check_out_path(path: str, option: str, formats: Sequence[str]) -> str:
         The first condition violated.
     """
     from wormsym.app.motion import check_output
+    from wormsym.app.outdir import check_name
 
     fmt = check_output(path, option, formats)
-    folder = os.path.dirname(os.path.abspath(path))
-    name = os.path.basename(path)
-    try:
-        name_max = os.pathconf(folder, "PC_NAME_MAX")
-        path_max = os.pathconf(folder, "PC_PATH_MAX")
-    except (OSError, ValueError, AttributeError):  # pragma: no cover (not POSIX)
-        name_max, path_max = 255, 4096
-    longest = len(os.fsencode(name)) + len(SIDECAR) + 16  # ".NAME.sweep.json.XXXXXXXX.json"
-    if longest > name_max:
-        raise ParameterError(
-            f"{option}: the file name is {len(os.fsencode(name))} bytes, too long (at most "
-            f"{name_max - len(SIDECAR) - 16} here)"
-        )
-    if len(os.fsencode(os.path.abspath(path))) + len(SIDECAR) + 16 > path_max:
-        raise ParameterError(f"{option}: the path is too long (at most {path_max} bytes)")
     if os.path.exists(path) and not os.access(path, os.R_OK):
         raise ParameterError(f"{option} {path!r} exists but cannot be read (permissions)")
     if fmt == "csv" and option == "--out":
         side = path + SIDECAR
+        check_name(os.path.basename(side), option, repr(side))
         if os.path.islink(side):
             raise ParameterError(f"{option}: {side!r} is a symbolic link; not written through it")
         if os.path.exists(side) and not os.path.isfile(side):
