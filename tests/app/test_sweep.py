@@ -593,7 +593,7 @@ def test_a_million_points_start_at_once(tmp_path, capsys, monkeypatch):
     rows = _rows(out)
     assert len(rows) == 150 and [r["L"] for r in rows[:3]] == ["1", "2", "3"]
     p = sweep.plan(EVALUATE, [*FIXED, "--Tmin", "9/4", "--L", "1:1e6:1"])
-    assert len(p.points) == 10**6 and p.points[-1].inputs[-1] == ("L", "1000000")
+    assert len(p.points) == 10**6 and dict(p.points[-1].inputs)["L"] == "1000000"
     assert p.index_of(p.points[123456].key) == 123456
 
 
