@@ -600,3 +600,106 @@ def test_a_million_points_start_at_once(tmp_path, capsys, monkeypatch):
 def test_a_range_of_equal_doubles_is_refused():
     with pytest.raises(ParameterError, match="appears twice"):
         sweep.plan(EVALUATE, [*FIXED, "--Tmin", "9/4", "--L", "1:1.0000000000000003:1e-17"])
+
+
+# -- signals at any moment ----------------------------------------------------------------------
+
+#: each verb's sweep, long enough to be running when the signal comes
+SIGNAL_SWEEPS = {
+    "evaluate": [*FIXED, "--Tmin", "9/4", "--L", "20:60:0.01"],
+    "simulate": [*FIXED, "--Tmin", "9/4", "--L", "20:60:0.01"],
+    "optimize": ["--problem", "speed", "--T", "10", "--f-bw", "1", "--f-fw", "1/10",
+                 "--f-u", "5", "--L", "2.5:60:2.5"],
+}  # fmt: skip
+BACKENDS = {"serial": ["--workers", "1"], "pool": ["--workers", "2"], "dask": ["--dask-local", "2"]}
+
+
+def _session(sid):
+    """The processes of session ``sid`` that still run (not zombies)."""
+    out = []
+    for name in os.listdir("/proc"):
+        if name.isdigit():
+            try:
+                text = Path(f"/proc/{name}/stat").read_bytes()
+            except OSError:
+                continue
+            fields = text[text.rfind(b")") + 2 :].split()
+            if int(fields[3]) == sid and fields[0] != b"Z":
+                out.append(int(name))
+    return out
+
+
+def _signal_run(tmp_path, verb, backend, signum, delay):
+    """Send ``signum`` to the sweep's process group after ``delay`` s; check the contract."""
+    import signal
+    import time
+
+    out = tmp_path / f"{verb}-{backend}.csv"
+    argv = ["sweep", verb, *SIGNAL_SWEEPS[verb], *BACKENDS[backend], "--quiet", "--out", str(out)]
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).parents[2])}
+    cmd = [sys.executable, "-m", "wormsym", *argv]
+    pipe = subprocess.PIPE
+    p = subprocess.Popen(cmd, start_new_session=True, stdout=pipe, stderr=pipe, text=True, env=env)
+    time.sleep(delay)
+    os.killpg(p.pid, signum)  # as a terminal's Ctrl-C: the whole group
+    try:
+        _, err = p.communicate(timeout=60)  # a hang guard only
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+    word, code = ("interrupted", 130) if signum == signal.SIGINT else ("terminated", 143)
+    assert p.returncode == code, err[-2000:]
+    if backend == "dask":  # multiprocessing's resource tracker may add warnings (known)
+        assert f"wormsym sweep: {word}" in err.splitlines(), err[-2000:]
+    else:
+        assert err.splitlines()[-1] == f"wormsym sweep: {word}", err[-2000:]
+    for _ in range(40):  # no process of the sweep left (2 s at most)
+        if not _session(p.pid):
+            break
+        time.sleep(0.05)
+    assert not _session(p.pid)
+    assert not [f for f in tmp_path.iterdir() if f.name.startswith(".")]  # no temporary file
+    if out.exists():  # complete: a valid table with its identity, no point twice
+        rows = _rows(out)
+        keys = [r["L"] for r in rows]
+        assert len(set(keys)) == len(keys) and Path(str(out) + sweep.SIDECAR).exists()
+        assert all(r["status"] in ("ok", "error") for r in rows)
+        p_ = sweep.plan(sweep_verb(verb), SIGNAL_SWEEPS[verb])
+        assert all(p_.index_of(tuple(sweep.input_key(c, r[c]) for c in p_.columns)) is not None
+                   for r in rows)  # fmt: skip
+    return out
+
+
+def test_sigterm_cancels_a_process_pool_at_once(tmp_path):
+    """The issue's case: ``optimize`` on 2 processes, whose points take seconds each."""
+    import signal
+
+    _signal_run(tmp_path, "optimize", "pool", signal.SIGTERM, 3.0)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("backend", list(BACKENDS))
+@pytest.mark.parametrize("verb", list(SIGNAL_SWEEPS))
+def test_signals_at_random_times_end_every_sweep_cleanly(tmp_path, verb, backend):
+    """SIGINT and SIGTERM to the process group at seeded random times (also while a pool or
+    a cluster starts): one line, 130 or 143, no process left, a table that resumes."""
+    import random
+    import signal
+
+    if backend == "dask":
+        pytest.importorskip(
+            "distributed",
+            reason="dask.distributed is not installed (pip install 'wormsym[cluster]')",
+        )
+    rng = random.Random(f"{verb}-{backend}")
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        delay = rng.uniform(0.3, 4.0)
+        out = _signal_run(tmp_path, verb, backend, signum, delay)
+        if out.exists() and verb == "evaluate":  # resumes without a duplicate
+            before = len(_rows(out))
+            p = sweep.plan(EVALUATE, [*FIXED, "--Tmin", "9/4", "--L", "20:20.5:0.01"])
+            counts = sweep.sweep(p, str(out), backend="serial")
+            rows = _rows(out)
+            assert len({r["L"] for r in rows}) == len(rows) >= before
+            assert counts["skipped"] + counts["run"] == 51
+            out.unlink()
