@@ -560,8 +560,18 @@ def add_sweep_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--dask", action="store_true", help="with --workers N: a Dask LocalCluster of N workers"
     )
-    p.add_argument("--dask-local", metavar="N", help="a Dask LocalCluster of N workers")
-    p.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask cluster's scheduler")
+    p.add_argument(
+        "--dask-local",
+        metavar="N",
+        help="a Dask LocalCluster of N workers (N and --workers at most the cores: capped, "
+        "one line)",
+    )
+    p.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="an existing Dask cluster's scheduler, [tcp|tls|ws|wss://]HOST:PORT (checked "
+        "first; one that does not answer within 10 s is an error, exit 2)",
+    )
     p.add_argument(
         "--plot",
         metavar="FILE",
