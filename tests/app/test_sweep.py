@@ -189,7 +189,7 @@ def test_an_other_sweep_in_out_is_refused(tmp_path, capsys):
     before = out.read_bytes()
     argv = ["sweep", "evaluate", *FIXED[2:], "--T", "10", *GRID, "--exact", "--out", str(out)]
     assert main(argv) == 2
-    assert "holds a sweep over" in capsys.readouterr().err
+    assert "was made with no --route, not --route exact" in capsys.readouterr().err
     assert out.read_bytes() == before
     # the other way round: a sweep with --exact in --out, this one without
     exact = tmp_path / "exact.csv"
@@ -198,7 +198,7 @@ def test_an_other_sweep_in_out_is_refused(tmp_path, capsys):
     )
     capsys.readouterr()
     assert main(["sweep", "evaluate", *FIXED, *GRID, "--out", str(exact)]) == 2
-    assert "holds a sweep over" in capsys.readouterr().err
+    assert "was made with --route exact, not no --route" in capsys.readouterr().err
 
 
 def _interrupting_point(verb, argv):
@@ -280,12 +280,13 @@ def test_dask_local_cluster_equals_serial(tmp_path, monkeypatch):
     pytest.importorskip(
         "distributed", reason="dask.distributed is not installed (pip install 'wormsym[cluster]')"
     )
+    # set first: the workers fork from a server that keeps the environment it started with
+    marker = tmp_path / "marker"
+    monkeypatch.setenv("WORMSYM_TEST_MARKER", str(marker))
     serial = _sweep(tmp_path, "serial.csv", "--workers", "1")
     dask = _sweep(tmp_path, "dask.csv", "--dask-local", "2")
     assert dask.read_bytes() == serial.read_bytes()
     # a Dask worker that dies: the task is retried, no row lost or doubled
-    marker = tmp_path / "marker"
-    monkeypatch.setenv("WORMSYM_TEST_MARKER", str(marker))
     out = tmp_path / "dask2.csv"
     p = sweep.plan(EVALUATE, [*FIXED, *GRID])
     counts = sweep.sweep(p, str(out), backend="dask", workers=2, fn=dying_point)
@@ -406,14 +407,299 @@ def test_a_bad_points_file_is_one_line(tmp_path, capsys):
 
 
 def test_chunks_keep_every_worker_busy_and_optimize_points_alone():
-    tasks = [(i, EVALUATE, ("--json",)) for i in range(1000)]
-    assert sweep._chunk(tasks, 2) == 16 and sweep._chunk(tasks[:40], 2) == 2
-    assert sweep._chunk(tasks[:3], 2) == 1 and sweep._chunk([], 2) == 1
-    opt = [(i, sweep_verb("optimize"), ("--json",)) for i in range(1000)]
-    assert sweep._chunk(opt, 2) == 1
+    assert sweep._chunk(1000, "evaluate", 2) == 16 and sweep._chunk(40, "evaluate", 2) == 2
+    assert sweep._chunk(3, "evaluate", 2) == 1 and sweep._chunk(0, "evaluate", 2) == 1
+    assert sweep._chunk(1000, "optimize", 2) == 1
 
 
 def test_sweep_optimize_refuses_the_model_path(tmp_path, capsys):
     rc = main(["sweep", "optimize", "--model", "three-piece", "--out", str(tmp_path / "s.csv")])
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1 and "--model is not swept" in err
+
+
+# -- the table's identity ---------------------------------------------------------------------
+
+SIM_ARGV = [*FIXED, "--L", "31:32:0.5", "--Tmin", "9/4"]
+
+
+def _base(fmt):
+    if fmt == "parquet":
+        pytest.importorskip("pyarrow", reason="pyarrow is not installed (pip install pyarrow)")
+    return f"t.{fmt}"
+
+
+@pytest.mark.parametrize("fmt", ["csv", "parquet"])
+@pytest.mark.parametrize(
+    "verb, argv, words",
+    [
+        ("simulate", SIM_ARGV, "was made by 'evaluate', not 'simulate'"),  # the issue's case
+        ("evaluate", [*SIM_ARGV, "--exact"], "with no --route, not --route exact"),
+        ("evaluate", ["--T", "11", *SIM_ARGV[2:]], "with --T 10.0, not --T 11.0"),
+        ("evaluate", [*SIM_ARGV[:-1], "2"], "with --Tmin 2.25, not --Tmin 2.0"),
+        ("evaluate", [*SIM_ARGV[:-1], "2,9/4"], "with a grid over (L), not (L, Tmin)"),
+        ("evaluate", [*SIM_ARGV[:-4], "--L", "31", *SIM_ARGV[-2:]], "a grid over (L), not ()"),
+    ],
+)
+def test_a_resume_with_any_difference_is_refused(tmp_path, capsys, fmt, verb, argv, words):
+    out = tmp_path / _base(fmt)
+    assert (
+        main(["sweep", "evaluate", *SIM_ARGV, "--workers", "1", "--quiet", "--out", str(out)]) == 0
+    )
+    before = out.read_bytes()
+    capsys.readouterr()
+    rc = main(["sweep", verb, *argv, "--workers", "1", "--quiet", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1, err
+    assert words in err and "use another --out or delete it" in err, err
+    assert out.read_bytes() == before
+    # the same sweep again resumes: nothing to run
+    assert (
+        main(["sweep", "evaluate", *SIM_ARGV, "--workers", "1", "--quiet", "--out", str(out)]) == 0
+    )
+    assert out.read_bytes() == before
+
+
+@pytest.mark.parametrize("fmt", ["csv", "parquet"])
+def test_a_table_of_another_version_or_without_identity_is_refused(
+    tmp_path, capsys, monkeypatch, fmt
+):
+    out = tmp_path / _base(fmt)
+    argv = ["sweep", "evaluate", *SIM_ARGV, "--workers", "1", "--quiet", "--out", str(out)]
+    assert main(argv) == 0
+    monkeypatch.setattr(sweep, "_version", lambda: "0.0.0+other")
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "was made by wormsym " in err and "not 0.0.0+other" in err, err
+    monkeypatch.undo()
+    # the table alone (an older wormsym's): no identity, refused
+    if fmt == "csv":
+        Path(str(out) + sweep.SIDECAR).unlink()
+    else:
+        import pyarrow.parquet as pq
+
+        pq.write_table(pq.read_table(out).replace_schema_metadata(None), out)
+    assert main(argv) == 2
+    assert "an older wormsym (it has no sweep identity)" in capsys.readouterr().err
+
+
+def test_the_identity_is_canonical(tmp_path):
+    """--exact is --route exact, 1/10 is 0.1, an option at its default is that default."""
+    a = sweep.identity(sweep.plan(EVALUATE, [*SIM_ARGV, "--exact"]))
+    b = sweep.identity(sweep.plan(EVALUATE, [*SIM_ARGV[:4], "--f-fw", "0.1", *SIM_ARGV[6:],
+                                             "--route", "exact"]))  # fmt: skip
+    assert a == b and a["verb"] == "evaluate" and a["route"] == "exact"
+    assert a["constants"]["f_fw"] == "0.1" and "L" not in a["constants"]
+    assert a["grid"] == ["L"] and "Tmin" in a["options"]
+    out = tmp_path / "t.csv"
+    p = sweep.plan(EVALUATE, SIM_ARGV)
+    sweep.sweep(p, str(out), backend="serial")
+    assert json.loads(Path(str(out) + sweep.SIDECAR).read_text()) == sweep.identity(p)
+
+
+# -- bounded before it starts ---------------------------------------------------------------
+
+
+def _one_line_2(capsys, argv, words):
+    rc = main(argv)
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and err.startswith("wormsym sweep: error: "), err
+    assert words in err, err
+
+
+def test_points_takes_regular_files_only(tmp_path, capsys):
+    fifo = tmp_path / "p.csv"
+    os.mkfifo(fifo)  # no writer: opening it for reading would block
+    base = ["sweep", "evaluate", *FIXED, "--out", str(tmp_path / "o.csv"), "--points"]
+    _one_line_2(capsys, [*base, str(fifo)], "is a FIFO")
+    _one_line_2(capsys, [*base, str(tmp_path)], "is a folder")
+    _one_line_2(capsys, [*base, "/dev/null"], "is a device")
+    _one_line_2(capsys, [*base, str(tmp_path / "none.csv")], "cannot read")
+    assert not (tmp_path / "o.csv").exists()
+
+
+@pytest.mark.parametrize(
+    "address, words",
+    [
+        ("", "give an address"),
+        ("nonsense://x", "unknown scheme 'nonsense'"),
+        ("tcp://[::1:9", "without its closing ']'"),
+        ("tcp://[::1]:9", None),
+        ("tcp://host", "no port"),
+        ("tcp://host:99999999999999999999", "1..65535"),
+        ("tcp://host:0", "1..65535"),
+        ("tcp://ho st:8786", "not an address"),
+        ("tcp://-x-:8786", "not a host name"),
+        ("tcp://[nope]:8786", "not an IPv6 address"),
+    ],
+)
+def test_scheduler_addresses_are_checked(tmp_path, capsys, address, words):
+    if words is None:
+        assert sweep.check_scheduler(address) == address
+        return
+    argv = ["sweep", "evaluate", *FIXED, *GRID, "--out", str(tmp_path / "o.csv")]
+    _one_line_2(capsys, [*argv, "--scheduler", address], words)
+    assert sweep.check_scheduler("127.0.0.1:8786") == "tcp://127.0.0.1:8786"
+
+
+def test_worker_counts_are_capped_with_one_line(tmp_path, capsys):
+    out = tmp_path / "o.csv"
+    argv = [*FIXED, "--L", "31,32", "--Tmin", "9/4"]
+    assert (
+        main(["sweep", "evaluate", *argv, "--workers", "1000", "--quiet", "--out", str(out)]) == 0
+    )
+    err = capsys.readouterr().err
+    assert err == f"wormsym sweep: --workers 1000 capped at {sweep.max_workers()} (the cores " \
+        "this process may use)\n"  # fmt: skip
+    assert len(_rows(out)) == 2
+
+
+def test_output_paths_are_checked_before_any_work(tmp_path, capsys):
+    base = ["sweep", "evaluate", *FIXED, *GRID, "--out"]
+    _one_line_2(capsys, [*base, str(tmp_path / ("x" * 250 + ".csv"))], "at most 255")
+    _one_line_2(capsys, [*base, str(tmp_path / "none" / "o.csv")], "does not exist")
+    (tmp_path / "d.csv").mkdir()
+    _one_line_2(capsys, [*base, str(tmp_path / "d.csv")], "not a regular file")
+    (tmp_path / "s.csv.sweep.json").mkdir()
+    _one_line_2(capsys, [*base, str(tmp_path / "s.csv")], "s.csv.sweep.json' exists and is not")
+    if os.geteuid() != 0:  # root reads everything
+        unreadable = tmp_path / "u.csv"
+        unreadable.write_text("L\n")
+        unreadable.chmod(0)
+        _one_line_2(capsys, [*base, str(unreadable)], "cannot be read")
+
+
+def test_a_million_points_start_at_once(tmp_path, capsys, monkeypatch):
+    """The grid is made as it runs: the first rows and the progress come before any
+    other point is made (here the sweep stops after 150 points)."""
+    from tests.guard import cpu_guard
+
+    monkeypatch.setitem(sys.modules, "tqdm", None)
+    calls, real = [], sweep.run_point
+
+    def point(verb, argv):
+        calls.append(argv)
+        if len(calls) > 150:
+            raise KeyboardInterrupt
+        return real(verb, argv)
+
+    monkeypatch.setattr(sweep, "run_point", point)
+    out = tmp_path / "g.csv"
+    argv = ["sweep", "evaluate", *FIXED, "--Tmin", "9/4", "--L", "1:1e6:1", "--workers", "1"]
+    with cpu_guard(30, "a sweep of 10**6 points up to its 150th"):
+        assert main([*argv, "--out", str(out)]) == 130
+    err = capsys.readouterr().err.splitlines()
+    assert err[0] == "wormsym sweep: 0/1000000 points" and err[-1] == "wormsym sweep: interrupted"
+    rows = _rows(out)
+    assert len(rows) == 150 and [r["L"] for r in rows[:3]] == ["1", "2", "3"]
+    p = sweep.plan(EVALUATE, [*FIXED, "--Tmin", "9/4", "--L", "1:1e6:1"])
+    assert len(p.points) == 10**6 and dict(p.points[-1].inputs)["L"] == "1000000"
+    assert p.index_of(p.points[123456].key) == 123456
+
+
+def test_a_range_of_equal_doubles_is_refused():
+    with pytest.raises(ParameterError, match="appears twice"):
+        sweep.plan(EVALUATE, [*FIXED, "--Tmin", "9/4", "--L", "1:1.0000000000000003:1e-17"])
+
+
+# -- signals at any moment ----------------------------------------------------------------------
+
+#: each verb's sweep, long enough to be running when the signal comes
+SIGNAL_SWEEPS = {
+    "evaluate": [*FIXED, "--Tmin", "9/4", "--L", "20:60:0.01"],
+    "simulate": [*FIXED, "--Tmin", "9/4", "--L", "20:60:0.01"],
+    "optimize": ["--problem", "speed", "--T", "10", "--f-bw", "1", "--f-fw", "1/10",
+                 "--f-u", "5", "--L", "2.5:60:2.5"],
+}  # fmt: skip
+BACKENDS = {"serial": ["--workers", "1"], "pool": ["--workers", "2"], "dask": ["--dask-local", "2"]}
+
+
+def _session(sid):
+    """The processes of session ``sid`` that still run (not zombies)."""
+    out = []
+    for name in os.listdir("/proc"):
+        if name.isdigit():
+            try:
+                text = Path(f"/proc/{name}/stat").read_bytes()
+            except OSError:
+                continue
+            fields = text[text.rfind(b")") + 2 :].split()
+            if int(fields[3]) == sid and fields[0] != b"Z":
+                out.append(int(name))
+    return out
+
+
+def _signal_run(tmp_path, verb, backend, signum, delay):
+    """Send ``signum`` to the sweep's process group after ``delay`` s; check the contract."""
+    import signal
+    import time
+
+    out = tmp_path / f"{verb}-{backend}.csv"
+    argv = ["sweep", verb, *SIGNAL_SWEEPS[verb], *BACKENDS[backend], "--quiet", "--out", str(out)]
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).parents[2])}
+    cmd = [sys.executable, "-m", "wormsym", *argv]
+    pipe = subprocess.PIPE
+    p = subprocess.Popen(cmd, start_new_session=True, stdout=pipe, stderr=pipe, text=True, env=env)
+    time.sleep(delay)
+    os.killpg(p.pid, signum)  # as a terminal's Ctrl-C: the whole group
+    try:
+        _, err = p.communicate(timeout=60)  # a hang guard only
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+    word, code = ("interrupted", 130) if signum == signal.SIGINT else ("terminated", 143)
+    assert p.returncode == code, err[-2000:]
+    if backend == "dask":  # multiprocessing's resource tracker may add warnings (known)
+        assert f"wormsym sweep: {word}" in err.splitlines(), err[-2000:]
+    else:
+        assert err.splitlines()[-1] == f"wormsym sweep: {word}", err[-2000:]
+    for _ in range(40):  # no process of the sweep left (2 s at most)
+        if not _session(p.pid):
+            break
+        time.sleep(0.05)
+    assert not _session(p.pid)
+    assert not [f for f in tmp_path.iterdir() if f.name.startswith(".")]  # no temporary file
+    if out.exists():  # complete: a valid table with its identity, no point twice
+        rows = _rows(out)
+        keys = [r["L"] for r in rows]
+        assert len(set(keys)) == len(keys) and Path(str(out) + sweep.SIDECAR).exists()
+        assert all(r["status"] in ("ok", "error") for r in rows)
+        p_ = sweep.plan(sweep_verb(verb), SIGNAL_SWEEPS[verb])
+        assert all(p_.index_of(tuple(sweep.input_key(c, r[c]) for c in p_.columns)) is not None
+                   for r in rows)  # fmt: skip
+    return out
+
+
+def test_sigterm_cancels_a_process_pool_at_once(tmp_path):
+    """The issue's case: ``optimize`` on 2 processes, whose points take seconds each."""
+    import signal
+
+    _signal_run(tmp_path, "optimize", "pool", signal.SIGTERM, 3.0)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("backend", list(BACKENDS))
+@pytest.mark.parametrize("verb", list(SIGNAL_SWEEPS))
+def test_signals_at_random_times_end_every_sweep_cleanly(tmp_path, verb, backend):
+    """SIGINT and SIGTERM to the process group at seeded random times (also while a pool or
+    a cluster starts): one line, 130 or 143, no process left, a table that resumes."""
+    import random
+    import signal
+
+    if backend == "dask":
+        pytest.importorskip(
+            "distributed",
+            reason="dask.distributed is not installed (pip install 'wormsym[cluster]')",
+        )
+    rng = random.Random(f"{verb}-{backend}")
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        delay = rng.uniform(0.3, 4.0)
+        out = _signal_run(tmp_path, verb, backend, signum, delay)
+        if out.exists() and verb == "evaluate":  # resumes without a duplicate
+            before = len(_rows(out))
+            p = sweep.plan(EVALUATE, [*FIXED, "--Tmin", "9/4", "--L", "20:20.5:0.01"])
+            counts = sweep.sweep(p, str(out), backend="serial")
+            rows = _rows(out)
+            assert len({r["L"] for r in rows}) == len(rows) >= before
+            assert counts["skipped"] + counts["run"] == 51
+            out.unlink()
