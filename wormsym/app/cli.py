@@ -35,6 +35,7 @@ from collections.abc import Callable, Sequence
 from fractions import Fraction
 
 from wormsym.app.interrupt import EXIT_INTERRUPT, EXIT_TERMINATED, Terminated, redelivered
+from wormsym.app.schemas import JsonSchemaAction
 from wormsym.model.params import (
     DOUBLE_HUGE,
     GAIT_NAMES,
@@ -721,6 +722,7 @@ def build_parser() -> argparse.ArgumentParser:
         "register, register_counts, extensions",
     )
     d.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    d.add_argument("--json-schema", action=JsonSchemaAction)
     d.set_defaults(func=cmd_derive)
     e = _verb(
         sub,
@@ -732,6 +734,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_gait_options(e)
     e.add_argument("--json", action="store_true", help="print one JSON object")
+    e.add_argument("--json-schema", action=JsonSchemaAction)
     e.add_argument(
         "--route",
         action=_Route,
@@ -809,6 +812,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--method", action=_Replaced, replacement="--route (e.g. --route ivp)", nargs="?"
     )
     sm.add_argument("--json", action="store_true", help="print one JSON object")
+    sm.add_argument("--json-schema", action=JsonSchemaAction)
     sm.add_argument(
         "--rtol",
         default="1e-10",
@@ -858,6 +862,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="print one JSON object: models, a list of {name, description, blocks, "
         "actuators, period}",
     )
+    mo.add_argument("--json-schema", action=JsonSchemaAction)
     mo.set_defaults(func=cmd_models)
     x = _verb(
         sub,
@@ -879,6 +884,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--json", action="store_true", help="print one JSON object: lang, out, files (written)"
     )
     x.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    x.add_argument("--json-schema", action=JsonSchemaAction)
     x.set_defaults(func=cmd_export)
     xm = _verb(
         sub,
@@ -900,6 +906,7 @@ def build_parser() -> argparse.ArgumentParser:
     xm.add_argument(
         "--json", action="store_true", help="print one JSON object: model, setting, mjcf"
     )
+    xm.add_argument("--json-schema", action=JsonSchemaAction)
     xm.set_defaults(func=cmd_export_model)
     r = _verb(
         sub,
@@ -919,6 +926,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="print one JSON object: out, files (written), results (the rows of results.json)",
     )
+    r.add_argument("--json-schema", action=JsonSchemaAction)
     r.set_defaults(func=cmd_reproduce)
     bk = _verb(
         sub,

@@ -7,6 +7,7 @@ import json
 import math
 from typing import TYPE_CHECKING
 
+from wormsym.app.schemas import GAP, JsonSchemaAction
 from wormsym.model.params import (
     EXCURSIONS,
     GAIT_PARAMETERS,
@@ -48,7 +49,9 @@ DETAILS = (
     "the gap to the bound is closed (<= 1e-9); otherwise 'best_found'. With --model "
     "FILE: an N-block crawler (its blocks, friction and period from the file), every "
     "excursion E_k = L_k, forces |f_k| <= f_u,k; the bound is the proved energy floor "
-    "sum_i f_fw_i / (2 T), or null with the reason."
+    "sum_i f_fw_i / (2 T), or null with the reason.\n\n"
+    f"gap (--json, the text's 'within x %'): the {GAP}; null with --model where no bound "
+    "is proved."
 )
 #: commands shown under ``example:`` in the verb's help (each runs as shown)
 EXAMPLES = (
@@ -102,6 +105,7 @@ def add_options(o: argparse.ArgumentParser) -> argparse.ArgumentParser:
         help="no local search (< 5 s; the bound is the same); with --model: one start only",
     )
     o.add_argument("--json", action="store_true", help="print one JSON object")
+    o.add_argument("--json-schema", action=JsonSchemaAction)
     o.add_argument("--quiet", action="store_true", help="no progress on stderr")
     o.set_defaults(func=run)
     return o

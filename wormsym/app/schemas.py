@@ -1,0 +1,677 @@
+"""JSON Schemas (draft 2020-12) of what each verb's ``--json`` prints.
+
+``wormsym VERB --json-schema`` prints :func:`schema` of ``VERB`` and exits 0, without
+needing the verb's other options. Every key has its type and a one-line
+``description`` (units where they apply, what ``null`` means, the paper's label where the
+key is a paper formula); every key printed is ``required`` and the objects whose key set
+is fixed have ``additionalProperties: false``. ``simulate`` and ``optimize`` print one
+of two objects (the two-block worm, or a ``--model`` crawler): their schemas are a
+``oneOf`` of both, told apart by the key ``model`` (present only with ``--model``).
+
+One source of truth: ``evaluate``'s keys are the formulas of the catalogue, described by
+the generated :data:`wormsym.numeric.formulas.DOCS` and
+:data:`wormsym.numeric.formulas.LABELS` (what ``wormsym export`` writes from
+:mod:`wormsym.export.catalog`), not by a second copy here. This module imports nothing
+heavy at import time (``wormsym.app.optimize_verb`` reads :data:`GAP` from it while the
+parser is built); each schema function imports what it needs.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+#: the JSON Schema dialect of every schema here
+DIALECT = "https://json-schema.org/draft/2020-12/schema"
+
+#: what ``gap`` of ``wormsym optimize --json`` means (also in ``wormsym optimize --help``)
+GAP = (
+    "relative gap between the gait's value and the proved bound, clipped at 0: energy "
+    "(value - bound) / bound, speed (bound - value) / bound (dimensionless; 0.05 = within "
+    "5 % of the bound); status is 'optimal' exactly where gap <= 1e-9"
+)
+
+#: the units every dimensional key is in (the inputs' units; unit masses)
+UNITS = (
+    "Units: those of the inputs, with unit masses: time as T, distance as L, force as f_bw "
+    "(per unit mass: distance/time^2), velocity distance/time, work and energy "
+    "force x distance."
+)
+
+Schema = dict[str, Any]
+
+
+# -- building blocks -----------------------------------------------------------------------
+def _typed(kind: str | list[str], description: str, **more: Any) -> Schema:
+    return {"type": kind, "description": description, **more}
+
+
+def _num(description: str, **more: Any) -> Schema:
+    return _typed("number", description, **more)
+
+
+def _int(description: str, **more: Any) -> Schema:
+    return _typed("integer", description, **more)
+
+
+def _str(description: str, **more: Any) -> Schema:
+    return _typed("string", description, **more)
+
+
+def _bool(description: str) -> Schema:
+    return _typed("boolean", description)
+
+
+def _or_null(s: Schema, null_means: str) -> Schema:
+    """``s`` or ``null``; the description says what ``null`` means."""
+    kind = s["type"] if isinstance(s["type"], list) else [s["type"]]
+    out = dict(s, type=[*kind, "null"], description=f"{s['description']}; null: {null_means}")
+    if "enum" in out:
+        out["enum"] = [*out["enum"], None]
+    return out
+
+
+def _array(items: Schema, description: str, **more: Any) -> Schema:
+    return {"type": "array", "description": description, "items": items, **more}
+
+
+def _pair(description: str, first: Schema, second: Schema) -> Schema:
+    """A JSON array of exactly two items."""
+    return {
+        "type": "array",
+        "description": description,
+        "prefixItems": [first, second],
+        "items": False,
+        "minItems": 2,
+    }
+
+
+def _object(description: str, properties: dict[str, Schema], **more: Any) -> Schema:
+    """A fixed set of keys, all required, no others."""
+    return {
+        "type": "object",
+        "description": description,
+        "properties": properties,
+        "required": list(properties),
+        "additionalProperties": False,
+        **more,
+    }
+
+
+def _document(verb: str, body: Schema, title: str | None = None) -> Schema:
+    return {
+        "$schema": DIALECT,
+        "title": title or f"wormsym {verb} --json",
+        **body,
+    }
+
+
+# -- the verbs -----------------------------------------------------------------------------
+def evaluate_schema() -> Schema:
+    """``wormsym evaluate --json``: every formula of the catalogue, ``L_attainable``, warnings.
+
+    The descriptions are the catalogue's (the generated :mod:`wormsym.numeric.formulas`).
+
+    Returns
+    -------
+    dict
+        The JSON Schema.
+    """
+    from wormsym.model.labels import NEED_ATTAINABLE_L, NO_GAIT
+    from wormsym.numeric.formulas import ARGS, DOCS, LABELS
+
+    props: dict[str, Schema] = {}
+    for name in ARGS:
+        text = f"{DOCS[name]} (paper: {LABELS[name]})"
+        if name in NEED_ATTAINABLE_L:
+            text += f"; where L_attainable is false, {NO_GAIT}"
+        props[name] = _num(text)
+    props["L_attainable"] = _bool(
+        "E_min <= L <= E_max: E(T) = L can be met (eqn_excursion_compute_final_L)"
+    )
+    props["warnings"] = _array(
+        _str("one warning"),
+        "the warnings also printed on stderr (an unattainable L); empty if none",
+    )
+    return _document(
+        "evaluate",
+        _object(
+            "Every derived quantity at one gait point (the float route's values are within "
+            f"the error bound TOL of the exact ones; --exact: exact, printed as floats). {UNITS}",
+            props,
+        ),
+    )
+
+
+def _two_block_simulation() -> Schema:
+    from wormsym.design import KINDS
+
+    interval = {
+        "start": _num("start of the interval (time, t1 = 0)"),
+        "end": _num("end of the interval (time)"),
+    }
+    mode = _object(
+        "one run of the same case of TABLE I",
+        {
+            "case": _or_null(
+                _int("the case of TABLE I, 1-8", minimum=1, maximum=8),
+                "a block sticks off a friction threshold (no case)",
+            ),
+            "regime": _str(
+                "block 1 then block 2: + sliding forward, - backward, 0 stuck (e.g. '+0')",
+                pattern="^[-+0]{2}$",
+            ),
+            **interval,
+        },
+    )
+    force = _object(
+        "one piece of the force on [0, T/2) (f(t + T/2) = -f(t))",
+        {**interval, "F": _num("F = |f| on the piece (force)")},
+    )
+    props: dict[str, Schema] = {
+        "E": _num("excursion E(T) = max d - min d over the period, simulated (distance)"),
+        "X": _num("distance of the centre of mass in one period, simulated (eqn_V_final)"),
+        "V": _num("average velocity X / T, simulated (eqn_V_final)"),
+        "W": _num("the paper's work W_{T,T1} = int f v dt = actuator_work / 2 (eqn_work; energy)"),
+        "actuator_work": _num("the actuator's work int f (x2' - x1') dt over the period (energy)"),
+        "actuator_work_positive": _num(
+            "the positive part of actuator_work's integrand, integrated"
+        ),
+        "dissipation": _num("energy dissipated by friction over the period"),
+        "kinetic_energy_change": _num("kinetic energy at the period's end minus its start"),
+        "period_error": _num("max |(d, v, u)(T) - (d, v, u)(0)|: 0 for a periodic gait"),
+        "t_dmin": _num("time of minimum d (t1 = 0; eqn_excursion_compute)"),
+        "t_dmax": _num("time of maximum d (t1 = 0; eqn_excursion_compute)"),
+        "d_min": _num("least d = x2 - x1 over the period (distance)"),
+        "d_max": _num("largest d = x2 - x1 over the period (distance)"),
+        "modes": _array(mode, "the cases of TABLE I in time order"),
+        "switch_times": _array(_num("a time (t1 = 0)"), "the times where the case changes"),
+        "method": _str(
+            "the route: exact (event-driven, rational) or ivp (solve_ivp)", enum=["exact", "ivp"]
+        ),
+        "force": _array(force, "the force built from the derived values, on [0, T/2)"),
+        "design": _str("--design: the force's design of case 2", enum=list(KINDS)),
+        "L_attainable": _bool("E_min <= L <= E_max (eqn_excursion_compute_final_L)"),
+        "H_I": _str(
+            "how H and I were placed: to meet E(T) = L, or constant",
+            enum=["meet E(T) = L", "constant"],
+        ),
+        "P_u": _num("power per unit distance W / (T X), simulated (eqn_P_U)"),
+    }
+    return _object(
+        "the two-block worm (the gait options; no key model): one period simulated",
+        props,
+        title="two-block gait",
+    )
+
+
+def _model_simulation() -> Schema:
+    from wormsym.simulate.crawler import ROUTES
+
+    per_block = "one number per block, rear to front"
+    per_actuator = "one number per actuator k (blocks k and k + 1)"
+    mode = _object(
+        "one run of the same state of a block",
+        {
+            "start": _num("start (time)"),
+            "end": _num("end (time)"),
+            "state": _str("the block's motion", enum=["forward", "backward", "stuck"]),
+        },
+    )
+    props: dict[str, Schema] = {
+        "model": _str("the model's name (--model)"),
+        "N": _int("the number of blocks", minimum=1),
+        "period": _num("the model's period T (time)"),
+        "periods": _int("K, the periods simulated; the last one is reported", minimum=1),
+        "t_start": _num("start of the reported period, (K - 1) T (time)"),
+        "t_end": _num("end of the reported period, K T (time)"),
+        "exact": _bool("rational arithmetic (--exact)"),
+        "method": _str("the route (--route)", enum=list(ROUTES)),
+        "route": _str("the route in words", enum=list(ROUTES.values())),
+        "accuracy": _str("what the route's numbers are accurate to, in words"),
+        "energy_balance_residual": _num(
+            "sum W - sum D - kinetic_energy_change of the period (energy; 0 on the exact route)"
+        ),
+        "X": _num("distance of the centre of mass in the reported period"),
+        "V": _num("average velocity X / T"),
+        "block_displacement": _array(_num("distance"), f"displacement in the period, {per_block}"),
+        "actuator_work": _array(_num("energy"), f"int f_k d_k' dt, {per_actuator}"),
+        "actuator_work_positive": _array(
+            _num("energy"), f"the positive part of actuator_work's integrand, {per_actuator}"
+        ),
+        "dissipation": _array(_num("energy"), f"friction dissipation, {per_block}"),
+        "kinetic_energy_change": _num("kinetic energy at the period's end minus its start"),
+        "excursion_min": _array(_num("distance"), f"least d_k = x_{{k+1}} - x_k, {per_actuator}"),
+        "excursion_max": _array(_num("distance"), f"largest d_k, {per_actuator}"),
+        "E": _array(_num("distance"), f"excursion max d_k - min d_k, {per_actuator}"),
+        "period_error": _num("max |state(t_end) - state(t_start)| (velocities and the d_k)"),
+        "periodic": _bool("period_error at round-off (or within the ivp route's band)"),
+        "crossing": _array(
+            _int("an actuator k", minimum=0),
+            "the actuators whose blocks k, k + 1 passed through each other (d_k < 0)",
+        ),
+        "drift": _or_null(
+            _array(_int("an actuator k", minimum=0), "the actuators whose d_k drifts"),
+            "cannot be told (one period simulated and the motion not periodic)",
+        ),
+        "modes": _array(
+            _array(mode, "one block's states in time order"), "per block, rear to front"
+        ),
+    }
+    return _object(
+        "a crawler model (--model FILE; has the key model): the reported period",
+        props,
+        title="--model crawler",
+    )
+
+
+def simulate_schema() -> Schema:
+    """``wormsym simulate --json``: the two-block gait, or a ``--model`` crawler (oneOf).
+
+    Returns
+    -------
+    dict
+        The JSON Schema.
+    """
+    return _document(
+        "simulate",
+        {
+            "description": "One of two objects: the two-block gait (no key model) or a "
+            f"--model crawler (the key model). {UNITS}",
+            "oneOf": [_two_block_simulation(), _model_simulation()],
+        },
+    )
+
+
+def _necessary_conditions() -> Schema:
+    s = _object(
+        "the first-order (KKT) check of the gait (wormsym.optimize.necessary)",
+        {
+            "checked": _bool("the check applied (else reason says why)"),
+            "holds": _or_null(
+                _bool("multipliers exist to max_violation <= tolerance"), "not checked"
+            ),
+            "max_violation": _or_null(_num("the largest scaled KKT residual"), "not checked"),
+            "excursion_multiplier": _or_null(
+                _num("d value / d L from the excursion multipliers (0: E <= L inactive)"),
+                "not checked, or the check fails",
+            ),
+            "segments": _int("segments of the gait", minimum=0),
+            "variables": _int("parameters varied", minimum=0),
+            "step": _num("finite-difference step, relative to each variable's unit"),
+            "tolerance": _num("the largest scaled KKT residual accepted"),
+            "method": _str("what was done, in words"),
+            "reason": _or_null(
+                _str("why the check did not apply, or why it fails"), "it applied and holds"
+            ),
+        },
+    )
+    return s
+
+
+def _segments(description: str) -> Schema:
+    return _array(
+        _pair(
+            "one segment: [duration, force]",
+            _num("duration (time)"),
+            _num("the constant force f on the segment (signed)"),
+        ),
+        description,
+    )
+
+
+def _two_block_optimum() -> Schema:
+    from wormsym.model.params import EXCURSIONS, OBJECTIVES
+
+    props: dict[str, Schema] = {
+        "problem": _str(
+            "--problem: energy (least P_u) or speed (greatest V)", enum=list(OBJECTIVES)
+        ),
+        "excursion": _str("--excursion: E(T) = L or E(T) <= L", enum=list(EXCURSIONS)),
+        "status": _str(
+            "optimal where gap <= 1e-9 (the value meets the bound), else best_found",
+            enum=["optimal", "best_found"],
+        ),
+        "value": _num("P_u (energy) or V (speed) of the gait, measured by exact simulation"),
+        "bound": _num(
+            "proved lower bound on P_u (energy: f_fw / T, eqn_P_U) or upper bound on V (speed)"
+        ),
+        "gap": _num(GAP, minimum=0),
+        "strokes": _int("m, strokes per period", minimum=1),
+        "segments": _segments("the force over one period, in time order"),
+        "x1_dot0": _num("block 1's velocity at t = 0"),
+        "x2_dot0": _num("block 2's velocity at t = 0"),
+        "E": _num("excursion E(T) of the gait (distance)"),
+        "X": _num("distance of the centre of mass in one period (eqn_V_final)"),
+        "V": _num("average velocity X / T (eqn_V_final)"),
+        "P_u": _num("power per unit distance W / (T X) (eqn_P_U)"),
+        "paper_class_value": _or_null(
+            _num("value of the best sampled gait of the paper's class, same parameters"),
+            "none found (paper_class_reason says why)",
+        ),
+        "paper_class_reason": _or_null(
+            _str("why paper_class_value is null"), "paper_class_value is a number"
+        ),
+        "source": _str("where the gait came from, in words"),
+        "method": _str("how the gait and the bound were obtained, in words"),
+        "necessary_conditions": _or_null(_necessary_conditions(), "no check was run"),
+        "seconds": _num("wall time of the search (seconds)", minimum=0),
+    }
+    return _object(
+        "the two-block worm (the constants; no key model)", props, title="two-block gait"
+    )
+
+
+def _model_optimum() -> Schema:
+    actuator = _object(
+        "one actuator k, between blocks k and k + 1",
+        {
+            "actuator": _int("k", minimum=0),
+            "blocks": _pair(
+                "the blocks it joins, [k, k + 1]",
+                _int("rear block", minimum=0),
+                _int("front block", minimum=0),
+            ),
+            "f_u": _num("its force bound |f_k| <= f_u (force)"),
+            "L": _num("the excursion asked, E_k = L (distance)"),
+            "E": _num("its excursion max d_k - min d_k in the first period (distance)"),
+            "W": _num("half its work over the first period (the paper's normalisation; energy)"),
+            "segments": _segments("its force over one period, in time order"),
+        },
+    )
+    props: dict[str, Schema] = {
+        "model": _str("the model's name (--model)"),
+        "N": _int("the number of blocks", minimum=1),
+        "problem": _str(
+            "--problem: energy (least P_u) or speed (greatest V)", enum=["energy", "speed"]
+        ),
+        "excursion": _str("always equal: E_k = L_k", enum=["equal"]),
+        "status": _str(
+            "optimal where gap <= 1e-9 (the value meets the bound), else best_found",
+            enum=["optimal", "best_found"],
+        ),
+        "value": _num("P_u (energy) or V (speed) of the first exactly simulated period"),
+        "bound": _or_null(
+            _num("proved lower bound on P_u (energy: sum_i f_fw_i / (2 T)) or upper bound on V"),
+            "no bound is proved (bound_reason says why)",
+        ),
+        "bound_reason": _or_null(_str("why bound is null"), "bound is a number"),
+        "gap": _or_null(_num(GAP, minimum=0), "bound is null"),
+        "T": _num("the model's period (time)"),
+        "segments_per_period": _int(
+            "K, the common force segments per period (--segments)", minimum=1
+        ),
+        "actuators": _array(actuator, "per actuator k"),
+        "x0": _array(_num("position (distance)"), "initial positions, per block"),
+        "v0": _array(_num("velocity"), "initial velocities, per block"),
+        "X": _num("distance of the centre of mass in the first period"),
+        "V": _num("average velocity X / T"),
+        "P_u": _num("power per unit distance sum_k W_k / (T X), first period (eqn_P_U)"),
+        "period_error": _num("max |v(T) - v(0)| over the blocks (velocity)"),
+        "d_drift": _num("max over k of |d_k(T) - d_k(0)| (distance)"),
+        "crossing": _array(
+            _int("an actuator k", minimum=0),
+            "the actuators whose blocks passed through each other (d_k < 0)",
+        ),
+        "exact": _bool("re-simulated in rational arithmetic (always true)"),
+        "starts": _int("the starts tried", minimum=0),
+        "method": _str("how the gait was found and measured, in words"),
+        "necessary_conditions": _necessary_conditions(),
+        "seconds": _num("wall time of the search (seconds)", minimum=0),
+    }
+    return _object(
+        "a crawler model (--model FILE; has the key model)", props, title="--model crawler"
+    )
+
+
+def optimize_schema() -> Schema:
+    """``wormsym optimize --json``: the two-block answer, or a ``--model`` one (oneOf).
+
+    Returns
+    -------
+    dict
+        The JSON Schema.
+    """
+    return _document(
+        "optimize",
+        {
+            "description": "The best gait found beside a proved bound; one of two objects: "
+            f"the two-block worm (no key model) or a --model crawler (the key model). {UNITS}",
+            "oneOf": [_two_block_optimum(), _model_optimum()],
+        },
+    )
+
+
+def models_schema() -> Schema:
+    """``wormsym models --json``: the built-in models.
+
+    Returns
+    -------
+    dict
+        The JSON Schema.
+    """
+    model = _object(
+        "one built-in model",
+        {
+            "name": _str("its name (for --model)"),
+            "description": _str("what it is, in words"),
+            "blocks": _int("the number of blocks", minimum=1),
+            "actuators": _int("the number of actuators", minimum=0),
+            "period": _num("its period T (time)"),
+        },
+    )
+    return _document(
+        "models",
+        _object(
+            "The built-in crawler models (for simulate --model)",
+            {"models": _array(model, "one object per model, in the listing's order")},
+        ),
+    )
+
+
+def export_schema() -> Schema:
+    """``wormsym export --json``: the files written.
+
+    Returns
+    -------
+    dict
+        The JSON Schema.
+    """
+    return _document(
+        "export",
+        _object(
+            "The formulas written as code in one language",
+            {
+                "lang": _str("--lang: the language"),
+                "out": _str("--out: the folder written (as given)"),
+                "files": _array(_str("a path"), "the files written, in --out"),
+            },
+        ),
+    )
+
+
+def export_model_schema() -> Schema:
+    """``wormsym export-model --json``: the MJCF file written.
+
+    Returns
+    -------
+    dict
+        The JSON Schema.
+    """
+    return _document(
+        "export-model",
+        _object(
+            "A crawler model written for MuJoCo",
+            {
+                "model": _str("--model: the model file or built-in name"),
+                "setting": _str("--setting: MuJoCo's options", enum=["default", "tight"]),
+                "mjcf": _str("the path of the MJCF (XML) file written"),
+            },
+        ),
+    )
+
+
+def reproduce_schema() -> Schema:
+    """``wormsym reproduce --json``: the files and the results table.
+
+    Returns
+    -------
+    dict
+        The JSON Schema.
+    """
+    from wormsym.paper.reproduce import COLUMNS
+
+    value = ["number", "string", "array"]
+    texts = {
+        "quantity": _str("what is compared"),
+        "paper": _or_null(
+            _typed(value, "the paper's value (a number, a text, or an interval [lo, hi])"),
+            "the paper prints none",
+        ),
+        "wormsym": _typed(value, "wormsym's value (a number, a text, or an interval [lo, hi])"),
+        "agrees": _or_null(_bool("the two agree"), "nothing to compare (the paper prints none)"),
+        "explanation": _str("why they agree or not, in words"),
+    }
+    row = _object("one row of results.json", {k: texts[k] for k in COLUMNS})
+    return _document(
+        "reproduce",
+        _object(
+            "The paper's Simulations section reproduced: the files and the table",
+            {
+                "out": _str("the folder written (--out)"),
+                "files": _array(_str("a path"), "the figures and tables written"),
+                "results": _array(row, "the paper-vs-wormsym table (results.json)"),
+            },
+        ),
+    )
+
+
+def derive_schema() -> Schema:
+    """``wormsym derive --json``: every derived result, the register, the extensions.
+
+    Returns
+    -------
+    dict
+        The JSON Schema.
+    """
+    from wormsym.paper.register.core import STATUSES
+
+    texts = {
+        "sympy": _str("the result as SymPy text (wormsym derive)"),
+        "latex": _str("the result as LaTeX (wormsym derive --latex)"),
+    }
+    result = _object("one derived result", texts)
+    section = {
+        "type": "object",
+        "description": "one section of the paper: result name -> result, in order",
+        "additionalProperties": result,
+    }
+    entry = _object(
+        "one entry of the equation register",
+        {
+            "label": _str("the paper's label (or unlabelled:...)"),
+            "title": _str("what the entry is"),
+            "status": _str("printed vs derived", enum=list(STATUSES)),
+            "section": _str("the paper's section"),
+            "note": _str("the finding, in words (may be empty)"),
+            "evidence": _str("the test that settles it (may be empty)"),
+        },
+    )
+    extension = _object(
+        "one extension beyond the paper",
+        {
+            "label": _str("its label (ext:...)"),
+            "title": _str("what it is"),
+            "generalises": _str("the paper label it reduces to"),
+            **texts,
+        },
+    )
+    counts = _object(
+        "the number of register entries of each status",
+        {s: _int(f"entries with status {s!r}", minimum=0) for s in STATUSES},
+    )
+    return _document(
+        "derive",
+        _object(
+            "Every derived result of the paper and the equation register",
+            {
+                "results": {
+                    "type": "object",
+                    "description": "section -> (name -> result), in the paper's order",
+                    "additionalProperties": section,
+                },
+                "register": _array(entry, "every entry of the register, in the paper's order"),
+                "register_counts": counts,
+                "extensions": _array(extension, "every extension"),
+            },
+        ),
+    )
+
+
+#: verb -> its schema function (every verb with ``--json``)
+SCHEMAS = {
+    "derive": derive_schema,
+    "evaluate": evaluate_schema,
+    "simulate": simulate_schema,
+    "models": models_schema,
+    "export": export_schema,
+    "export-model": export_model_schema,
+    "reproduce": reproduce_schema,
+    "optimize": optimize_schema,
+}
+
+
+def schema(verb: str) -> Schema:
+    """The JSON Schema of ``wormsym VERB --json``.
+
+    Parameters
+    ----------
+    verb : str
+        A verb with ``--json`` (a key of :data:`SCHEMAS`).
+
+    Returns
+    -------
+    dict
+        The schema (draft 2020-12).
+    """
+    return SCHEMAS[verb]()
+
+
+def schema_text(verb: str) -> str:
+    """:func:`schema` as the JSON text ``wormsym VERB --json-schema`` prints.
+
+    Parameters
+    ----------
+    verb : str
+        A verb with ``--json``.
+
+    Returns
+    -------
+    str
+        Indented JSON.
+    """
+    import json
+
+    return json.dumps(schema(verb), indent=2)
+
+
+class JsonSchemaAction(argparse.Action):
+    """``--json-schema``: print :func:`schema_text` of the parser's verb, then exit 0.
+
+    Like ``--help`` and ``--version`` it acts while the command line is parsed, so the
+    verb's other options (even required ones) are not needed; the schema is built only
+    when asked for. The verb is the last word of the parser's ``prog``
+    (``wormsym evaluate``).
+    """
+
+    def __init__(self, option_strings: list[str], dest: str, **kwargs: Any) -> None:
+        kwargs.setdefault(
+            "help", "print the JSON Schema (draft 2020-12) of what --json prints, and exit"
+        )
+        super().__init__(
+            option_strings, argparse.SUPPRESS, nargs=0, default=argparse.SUPPRESS, **kwargs
+        )
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:  # noqa: D102
+        print(schema_text(parser.prog.split()[-1]))
+        parser.exit(0)
