@@ -9,8 +9,8 @@ of two objects (the two-block worm, or a ``--model`` crawler): their schemas are
 ``oneOf`` of both, told apart by the key ``model`` (present only with ``--model``).
 
 One source of truth: ``evaluate``'s keys are the formulas of the catalogue, described by
-the generated :data:`wormsym.numeric.formulas.DOCS` and
-:data:`wormsym.numeric.formulas.LABELS` (what ``wormsym export`` writes from
+the generated ``DOCS`` and ``LABELS`` of
+:mod:`wormsym.numeric.formulas` (what ``wormsym export`` writes from
 :mod:`wormsym.export.catalog`), not by a second copy here. This module imports nothing
 heavy at import time (``wormsym.app.optimize_verb`` reads :data:`GAP` from it while the
 parser is built); each schema function imports what it needs.
@@ -38,31 +38,29 @@ UNITS = (
     "force x distance."
 )
 
-Schema = dict[str, Any]
-
 
 # -- building blocks -----------------------------------------------------------------------
-def _typed(kind: str | list[str], description: str, **more: Any) -> Schema:
+def _typed(kind: str | list[str], description: str, **more: Any) -> dict[str, Any]:
     return {"type": kind, "description": description, **more}
 
 
-def _num(description: str, **more: Any) -> Schema:
+def _num(description: str, **more: Any) -> dict[str, Any]:
     return _typed("number", description, **more)
 
 
-def _int(description: str, **more: Any) -> Schema:
+def _int(description: str, **more: Any) -> dict[str, Any]:
     return _typed("integer", description, **more)
 
 
-def _str(description: str, **more: Any) -> Schema:
+def _str(description: str, **more: Any) -> dict[str, Any]:
     return _typed("string", description, **more)
 
 
-def _bool(description: str) -> Schema:
+def _bool(description: str) -> dict[str, Any]:
     return _typed("boolean", description)
 
 
-def _or_null(s: Schema, null_means: str) -> Schema:
+def _or_null(s: dict[str, Any], null_means: str) -> dict[str, Any]:
     """``s`` or ``null``; the description says what ``null`` means."""
     kind = s["type"] if isinstance(s["type"], list) else [s["type"]]
     out = dict(s, type=[*kind, "null"], description=f"{s['description']}; null: {null_means}")
@@ -71,11 +69,11 @@ def _or_null(s: Schema, null_means: str) -> Schema:
     return out
 
 
-def _array(items: Schema, description: str, **more: Any) -> Schema:
+def _array(items: dict[str, Any], description: str, **more: Any) -> dict[str, Any]:
     return {"type": "array", "description": description, "items": items, **more}
 
 
-def _pair(description: str, first: Schema, second: Schema) -> Schema:
+def _pair(description: str, first: dict[str, Any], second: dict[str, Any]) -> dict[str, Any]:
     """A JSON array of exactly two items."""
     return {
         "type": "array",
@@ -86,7 +84,7 @@ def _pair(description: str, first: Schema, second: Schema) -> Schema:
     }
 
 
-def _object(description: str, properties: dict[str, Schema], **more: Any) -> Schema:
+def _object(description: str, properties: dict[str, dict[str, Any]], **more: Any) -> dict[str, Any]:
     """A fixed set of keys, all required, no others."""
     return {
         "type": "object",
@@ -98,7 +96,7 @@ def _object(description: str, properties: dict[str, Schema], **more: Any) -> Sch
     }
 
 
-def _document(verb: str, body: Schema, title: str | None = None) -> Schema:
+def _document(verb: str, body: dict[str, Any], title: str | None = None) -> dict[str, Any]:
     return {
         "$schema": DIALECT,
         "title": title or f"wormsym {verb} --json",
@@ -107,7 +105,7 @@ def _document(verb: str, body: Schema, title: str | None = None) -> Schema:
 
 
 # -- the verbs -----------------------------------------------------------------------------
-def evaluate_schema() -> Schema:
+def evaluate_schema() -> dict[str, Any]:
     """``wormsym evaluate --json``: every formula of the catalogue, ``L_attainable``, warnings.
 
     The descriptions are the catalogue's (the generated :mod:`wormsym.numeric.formulas`).
@@ -120,7 +118,7 @@ def evaluate_schema() -> Schema:
     from wormsym.model.labels import NEED_ATTAINABLE_L, NO_GAIT
     from wormsym.numeric.formulas import ARGS, DOCS, LABELS
 
-    props: dict[str, Schema] = {}
+    props: dict[str, dict[str, Any]] = {}
     for name in ARGS:
         text = f"{DOCS[name]} (paper: {LABELS[name]})"
         if name in NEED_ATTAINABLE_L:
@@ -143,7 +141,7 @@ def evaluate_schema() -> Schema:
     )
 
 
-def _two_block_simulation() -> Schema:
+def _two_block_simulation() -> dict[str, Any]:
     from wormsym.design import KINDS
 
     interval = {
@@ -168,7 +166,7 @@ def _two_block_simulation() -> Schema:
         "one piece of the force on [0, T/2) (f(t + T/2) = -f(t))",
         {**interval, "F": _num("F = |f| on the piece (force)")},
     )
-    props: dict[str, Schema] = {
+    props: dict[str, dict[str, Any]] = {
         "E": _num("excursion E(T) = max d - min d over the period, simulated (distance)"),
         "X": _num("distance of the centre of mass in one period, simulated (eqn_V_final)"),
         "V": _num("average velocity X / T, simulated (eqn_V_final)"),
@@ -205,7 +203,7 @@ def _two_block_simulation() -> Schema:
     )
 
 
-def _model_simulation() -> Schema:
+def _model_simulation() -> dict[str, Any]:
     from wormsym.simulate.crawler import ROUTES
 
     per_block = "one number per block, rear to front"
@@ -218,7 +216,7 @@ def _model_simulation() -> Schema:
             "state": _str("the block's motion", enum=["forward", "backward", "stuck"]),
         },
     )
-    props: dict[str, Schema] = {
+    props: dict[str, dict[str, Any]] = {
         "model": _str("the model's name (--model)"),
         "N": _int("the number of blocks", minimum=1),
         "period": _num("the model's period T (time)"),
@@ -265,7 +263,7 @@ def _model_simulation() -> Schema:
     )
 
 
-def simulate_schema() -> Schema:
+def simulate_schema() -> dict[str, Any]:
     """``wormsym simulate --json``: the two-block gait, or a ``--model`` crawler (oneOf).
 
     Returns
@@ -283,7 +281,7 @@ def simulate_schema() -> Schema:
     )
 
 
-def _necessary_conditions() -> Schema:
+def _necessary_conditions() -> dict[str, Any]:
     s = _object(
         "the first-order (KKT) check of the gait (wormsym.optimize.necessary)",
         {
@@ -309,7 +307,7 @@ def _necessary_conditions() -> Schema:
     return s
 
 
-def _segments(description: str) -> Schema:
+def _segments(description: str) -> dict[str, Any]:
     return _array(
         _pair(
             "one segment: [duration, force]",
@@ -320,10 +318,10 @@ def _segments(description: str) -> Schema:
     )
 
 
-def _two_block_optimum() -> Schema:
+def _two_block_optimum() -> dict[str, Any]:
     from wormsym.model.params import EXCURSIONS, OBJECTIVES
 
-    props: dict[str, Schema] = {
+    props: dict[str, dict[str, Any]] = {
         "problem": _str(
             "--problem: energy (least P_u) or speed (greatest V)", enum=list(OBJECTIVES)
         ),
@@ -362,7 +360,7 @@ def _two_block_optimum() -> Schema:
     )
 
 
-def _model_optimum() -> Schema:
+def _model_optimum() -> dict[str, Any]:
     actuator = _object(
         "one actuator k, between blocks k and k + 1",
         {
@@ -379,7 +377,7 @@ def _model_optimum() -> Schema:
             "segments": _segments("its force over one period, in time order"),
         },
     )
-    props: dict[str, Schema] = {
+    props: dict[str, dict[str, Any]] = {
         "model": _str("the model's name (--model)"),
         "N": _int("the number of blocks", minimum=1),
         "problem": _str(
@@ -424,7 +422,7 @@ def _model_optimum() -> Schema:
     )
 
 
-def optimize_schema() -> Schema:
+def optimize_schema() -> dict[str, Any]:
     """``wormsym optimize --json``: the two-block answer, or a ``--model`` one (oneOf).
 
     Returns
@@ -442,7 +440,7 @@ def optimize_schema() -> Schema:
     )
 
 
-def models_schema() -> Schema:
+def models_schema() -> dict[str, Any]:
     """``wormsym models --json``: the built-in models.
 
     Returns
@@ -469,7 +467,7 @@ def models_schema() -> Schema:
     )
 
 
-def export_schema() -> Schema:
+def export_schema() -> dict[str, Any]:
     """``wormsym export --json``: the files written.
 
     Returns
@@ -490,7 +488,7 @@ def export_schema() -> Schema:
     )
 
 
-def export_model_schema() -> Schema:
+def export_model_schema() -> dict[str, Any]:
     """``wormsym export-model --json``: the MJCF file written.
 
     Returns
@@ -511,7 +509,7 @@ def export_model_schema() -> Schema:
     )
 
 
-def reproduce_schema() -> Schema:
+def reproduce_schema() -> dict[str, Any]:
     """``wormsym reproduce --json``: the files and the results table.
 
     Returns
@@ -546,7 +544,7 @@ def reproduce_schema() -> Schema:
     )
 
 
-def derive_schema() -> Schema:
+def derive_schema() -> dict[str, Any]:
     """``wormsym derive --json``: every derived result, the register, the extensions.
 
     Returns
@@ -621,7 +619,7 @@ SCHEMAS = {
 }
 
 
-def schema(verb: str) -> Schema:
+def schema(verb: str) -> dict[str, Any]:
     """The JSON Schema of ``wormsym VERB --json``.
 
     Parameters
