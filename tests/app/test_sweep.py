@@ -649,10 +649,9 @@ def _signal_run(tmp_path, verb, backend, signum, delay):
             os.killpg(p.pid, signal.SIGKILL)
     word, code = ("interrupted", 130) if signum == signal.SIGINT else ("terminated", 143)
     assert p.returncode == code, err[-2000:]
-    if backend == "dask":  # multiprocessing's resource tracker may add warnings (known)
-        assert f"wormsym sweep: {word}" in err.splitlines(), err[-2000:]
-    else:
-        assert err.splitlines()[-1] == f"wormsym sweep: {word}", err[-2000:]
+    lines = err.splitlines()
+    assert lines[-1] == f"wormsym sweep: {word}", err[-2000:]
+    assert all(line.startswith("wormsym") for line in lines), err[-2000:]  # no traceback
     for _ in range(40):  # no process of the sweep left (2 s at most)
         if not _session(p.pid):
             break

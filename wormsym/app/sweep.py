@@ -1179,6 +1179,51 @@ def _forkserver_workers() -> Iterator[None]:
         yield
 
 
+@contextlib.contextmanager
+def _stderr_held() -> Iterator[None]:
+    """File descriptor 2 into a temporary file while a LocalCluster starts.
+
+    Interrupted there (Ctrl-C, SIGTERM), the cluster's event-loop thread prints the
+    tracebacks of nannies that could not finish starting ("Nanny failed to start"): no
+    error of the sweep, and the command's one line must stay alone. So the start's output
+    is held: on an interrupt the workers are ended (:func:`wormsym.app.interrupt.end_children`)
+    and the held output dropped; otherwise (a start that succeeded or failed) it is
+    written to the real stderr as it would have been.
+    """
+    import tempfile
+
+    from wormsym.app.interrupt import end_children
+
+    with contextlib.suppress(OSError, ValueError, AttributeError):
+        sys.stderr.flush()
+    try:
+        saved = os.dup(2)
+    except OSError:  # pragma: no cover (no stderr)
+        yield
+        return
+    interrupted = False
+    with tempfile.TemporaryFile() as held:
+        os.dup2(held.fileno(), 2)
+        try:
+            yield
+        except KeyboardInterrupt:
+            interrupted = True
+            end_children(grace=0.2)
+            time.sleep(0.1)  # the loop thread's last words about the ended nannies
+            raise
+        finally:
+            with contextlib.suppress(OSError, ValueError, AttributeError):
+                sys.stderr.flush()
+            os.dup2(saved, 2)
+            os.close(saved)
+            if not interrupted:
+                held.seek(0)
+                text = held.read()
+                if text:
+                    with contextlib.suppress(OSError):
+                        os.write(2, text)
+
+
 def _kill_cluster(cluster) -> None:
     """Close a LocalCluster now: its worker processes killed, not awaited."""
     pids = []
@@ -1229,13 +1274,14 @@ def run_dask(
     try:
         if address is None:
             stack.enter_context(_forkserver_workers())
-            cluster = LocalCluster(
-                n_workers=n,
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=None,
-                silence_logs=logging.CRITICAL,
-            )
+            with _stderr_held():
+                cluster = LocalCluster(
+                    n_workers=n,
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                    silence_logs=logging.CRITICAL,
+                )
         try:
             client = Client(
                 cluster if cluster is not None else address, timeout=f"{CONNECT_TIMEOUT}s"
