@@ -981,3 +981,56 @@ def test_derive_json_is_the_report_as_data(capsys):
     assert n >= 3 and all(ln.startswith(f"wormsym derive: [{k}/{n}] ") for k, ln in
                           enumerate(lines, 1))  # fmt: skip
     assert lines[-2].endswith("the equation register (printed vs derived)")
+
+
+# -- bounded before it starts: output paths and model paths (issue 28) --------------------
+
+
+def _bad_output(argv, capsys, needle):
+    """One line naming the condition, exit 2, and nothing computed or printed first."""
+    rc = main(argv)
+    cap = capsys.readouterr()
+    assert rc == 2 and cap.out == "", (rc, cap)
+    (line,) = cap.err.splitlines()
+    assert needle in line, line
+    return line
+
+
+def test_an_unwritable_plot_folder_is_refused_before_the_simulation(capsys, monkeypatch):
+    """``/proc`` passes a permission check as root but takes no file: tried, not inferred."""
+    import wormsym.design as design
+
+    monkeypatch.setattr(design, "simulate_gait", lambda *a, **k: pytest.fail("simulated"))
+    if not Path("/proc").is_dir():
+        pytest.skip("no /proc here")
+    line = _bad_output(["simulate", *SIM, "--plot", "/proc/p.png"], capsys, "--plot")
+    assert "cannot create a file in the folder '/proc'" in line
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["simulate", *SIM, "--plot", "NAME.png"],
+        ["export-model", "--model", "inchworm", "--mjcf", "NAME.xml"],
+    ],
+    ids=["simulate --plot", "export-model --mjcf"],
+)
+def test_a_file_name_over_255_bytes_is_one_line(argv, tmp_path, capsys):
+    name = "a" * 300
+    argv = [str(tmp_path / a.replace("NAME", name)) if "NAME" in a else a for a in argv]
+    line = _bad_output(argv, capsys, "the file name has 304 bytes; at most 255")
+    assert "internal error" not in line
+
+
+def test_a_long_name_within_the_limit_is_written(tmp_path, capsys):
+    """255 bytes exactly: the temporary file beside it keeps a bounded name."""
+    path = tmp_path / ("b" * 251 + ".xml")
+    assert main(["export-model", "--model", "inchworm", "--mjcf", str(path)]) == 0
+    assert path.is_file() and [p.name for p in tmp_path.iterdir()] == [path.name]
+
+
+def test_a_model_path_with_a_trailing_slash_is_refused(capsys):
+    from wormsym.model.crawler import MODEL_DIR
+
+    path = str(MODEL_DIR / "inchworm.toml") + "/"
+    _bad_output(["simulate", "--model", path], capsys, "ends with '/', which names a folder")

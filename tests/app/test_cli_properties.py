@@ -590,3 +590,15 @@ def test_pipe_into_head_ends_quietly():
     cmd = " ".join([sys.executable, "-m", "wormsym", "evaluate", *POINT, "--json"])
     r = subprocess.run(f"{cmd} | head -3", shell=True, capture_output=True, text=True)
     assert r.stderr == "" and len(r.stdout.splitlines()) == 3, r.stderr
+
+
+def test_the_hang_guard_counts_cpu_time_not_the_wall_clock():
+    """A loaded machine stretches the wall clock, not the CPU time a run uses."""
+    from tests.guard import Hang
+
+    with cpu_guard(0.5, "a sleep"):
+        time.sleep(1.0)  # wall time passes; no CPU time is used
+    with pytest.raises(Hang, match="more than 0.2 s of CPU time"):
+        with cpu_guard(0.2, "a busy loop"):
+            while True:
+                pass
