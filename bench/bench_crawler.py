@@ -41,7 +41,7 @@ import numpy as np
 from wormsym.model.crawler import Block
 from wormsym.model.force import as_profile
 from wormsym.simulate import PiecewiseConstant, simulate_chain
-from wormsym.simulate.ivp import integrate_chain
+from wormsym.simulate.ivp import IvpOptions, integrate_chain
 
 N, T = 10, 10.0
 
@@ -176,16 +176,7 @@ def main() -> None:
     print(f"ODE route on [0, {tw:g}] ({n_win} actuator segments) ...", flush=True)
     t = time.process_time()
     st = integrate_chain(
-        [float(b.mass) for b in blocks],
-        [float(b.f_fw) for b in blocks],
-        [float(b.f_bw) for b in blocks],
-        [as_profile(f) for f in forces],
-        x0,
-        v0,
-        0.0,
-        tw,
-        rtol=1e-10,
-        atol=1e-12,
+        fblocks, [as_profile(f) for f in forces], x0, v0, (0.0, tw), IvpOptions(1e-10, 1e-12)
     )
     t_ivp_win = time.process_time() - t
     n_all = sum(len(f.values) for f in forces)

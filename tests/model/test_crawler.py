@@ -80,14 +80,11 @@ def test_schema_files_for_N_2_to_10(n, tmp_path, capsys):
     m = crawler.read_model(f)
     exact = runner.simulate_model(m, periods=1).result
     st_ = integrate_chain(
-        [float(b.mass) for b in m.blocks],
-        [float(b.f_fw) for b in m.blocks],
-        [float(b.f_bw) for b in m.blocks],
+        m.blocks,
         [as_profile(fc) for fc in m.forces(exact=False)],
         [float(x) for x in m.x0],
         [float(v) for v in m.v0],
-        0.0,
-        float(m.period),
+        (0.0, float(m.period)),
     )
     np.testing.assert_allclose(st_[-1].x1, [float(x) for x in exact.final_state[0]], atol=1e-8)
     np.testing.assert_allclose(st_[-1].v1, [float(v) for v in exact.final_state[1]], atol=1e-8)

@@ -25,8 +25,9 @@ from __future__ import annotations
 import bisect
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -93,39 +94,45 @@ class Stretch:
     dense: object
 
 
-def _rest_state(F: float, ff: float, fb: float) -> int:
-    return 1 if F > ff else (-1 if F < -fb else 0)
+@dataclass(frozen=True)
+class IvpOptions:
+    """The ``solve_ivp`` settings of a run of the ODE route.
+
+    Attributes
+    ----------
+    rtol, atol : float
+        ``solve_ivp`` tolerances.
+    integrator : str
+        A ``solve_ivp`` method (default ``DOP853``).
+    """
+
+    rtol: float = 1e-10
+    atol: float = 1e-12
+    integrator: str = "DOP853"
 
 
 def integrate_chain(
-    masses: Sequence[float],
-    f_fw: Sequence[float],
-    f_bw: Sequence[float],
+    blocks: Sequence[Block],
     forces: Sequence[Profile],
     x0: Sequence[float],
     v0: Sequence[float],
-    t0: float,
-    t1: float,
-    rtol: float = 1e-10,
-    atol: float = 1e-12,
-    method: str = "DOP853",
+    t_span: tuple[float, float],
+    options: IvpOptions | None = None,
 ) -> list[Stretch]:
     """Integrate ``N`` blocks under ``N - 1`` actuator forces with ``solve_ivp``.
 
     Parameters
     ----------
-    masses, f_fw, f_bw : sequence of float
-        Per block, rear to front.
+    blocks : sequence of wormsym.model.crawler.Block
+        Rear to front (mass and friction read as floats).
     forces : sequence of Profile
         The ``N - 1`` signed actuator forces (see :mod:`wormsym.simulate.chain`).
     x0, v0 : sequence of float
         Initial positions and velocities.
-    t0, t1 : float
+    t_span : (t0, t1)
         Time span.
-    rtol, atol : float
-        ``solve_ivp`` tolerances.
-    method : str
-        A ``solve_ivp`` method (default ``DOP853``).
+    options : IvpOptions, optional
+        Tolerances and integrator (default ``IvpOptions()``: DOP853, ``1e-10``, ``1e-12``).
 
     Returns
     -------
@@ -139,10 +146,20 @@ def integrate_chain(
     ParameterError
         More than :data:`~wormsym.model.force.MAX_SEGMENTS` force segments.
     """
+    t0, t1 = t_span
+    chain = _Chain(
+        np.asarray([b.mass for b in blocks], dtype=float),
+        np.asarray([b.f_fw for b in blocks], dtype=float),
+        np.asarray([b.f_bw for b in blocks], dtype=float),
+        tuple(forces),
+    )
     with warnings.catch_warnings(), np.errstate(over="raise", invalid="raise", divide="raise"):
         warnings.simplefilter("error", RuntimeWarning)
         try:
-            return _integrate_chain(masses, f_fw, f_bw, forces, x0, v0, t0, t1, rtol, atol, method)
+            z = np.concatenate(
+                [np.asarray(x0, float), np.asarray(v0, float), np.zeros(3 * chain.n - 2)]
+            )
+            return _integrate(chain, _cuts(chain, t0, t1), z, options or IvpOptions())
         except (FloatingPointError, RuntimeWarning, OverflowError) as exc:
             raise SimulationError(
                 f"the motion leaves the float range on [{t0:.6g}, {t1:.6g}] ({exc}); "
@@ -150,28 +167,50 @@ def integrate_chain(
             ) from None
 
 
-def _integrate_chain(
-    masses: Sequence[float],
-    f_fw: Sequence[float],
-    f_bw: Sequence[float],
-    forces: Sequence[Profile],
-    x0: Sequence[float],
-    v0: Sequence[float],
-    t0: float,
-    t1: float,
-    rtol: float,
-    atol: float,
-    method: str,
-) -> list[Stretch]:
-    """:func:`integrate_chain` without its float-range guard."""
-    from scipy.integrate import solve_ivp  # here: the exact route's start stays light
+@dataclass(frozen=True)
+class _Chain:
+    """The chain as float arrays (per block, rear to front) and its actuator forces.
 
-    n = len(masses)
-    m = np.asarray(masses, dtype=float)
-    ff = np.asarray(f_fw, dtype=float)
-    fb = np.asarray(f_bw, dtype=float)
-    piecewise = all(isinstance(f.func, PiecewiseConstant) for f in forces)
-    for k, f in enumerate(forces):
+    The integrated state ``z`` is ``(x, v, work, work_positive, dissipation)``: ``N``
+    positions, ``N`` velocities, ``N - 1`` works and positive works, ``N`` dissipations.
+    """
+
+    m: np.ndarray
+    ff: np.ndarray
+    fb: np.ndarray
+    forces: tuple[Profile, ...]
+
+    @property
+    def n(self) -> int:
+        """The number of blocks."""
+        return len(self.m)
+
+    @cached_property
+    def piecewise(self) -> bool:
+        """Whether every force is piecewise constant (no threshold events needed)."""
+        return all(isinstance(f.func, PiecewiseConstant) for f in self.forces)
+
+    def fvec(self, t: float) -> np.ndarray:
+        """The actuator forces at ``t``."""
+        return np.array([f(t) for f in self.forces])
+
+    def applied(self, fv: np.ndarray) -> np.ndarray:
+        """Per block, ``F_i = f_{i-1} - f_i`` from the actuator forces ``fv``."""
+        F = np.zeros(self.n)
+        F[1:] += fv
+        F[:-1] -= fv
+        return F
+
+
+def _cuts(chain: _Chain, t0: float, t1: float) -> list[float]:
+    """The force breaks on ``[t0, t1]`` (ends included), checked against ``MAX_SEGMENTS``.
+
+    For piecewise-constant forces, a break where no force changes value (e.g. a period
+    boundary of a periodic force) is no discontinuity and is dropped: one ``solve_ivp``
+    call per stretch instead of one per period (thousands of tiny calls made the route
+    slow).
+    """
+    for k, f in enumerate(chain.forces):
         if f.period:
             count = (t1 - t0) / f.period * max(len(f.breakpoints), 1)
             if not math.isfinite(count) or count > MAX_SEGMENTS:
@@ -179,239 +218,314 @@ def _integrate_chain(
                     f"actuator {k}'s force has about {count:.3g} segments on [{t0:.6g}, "
                     f"{t1:.6g}]; at most {MAX_SEGMENTS} are simulated (shorten the span)"
                 )
-    cuts = sorted({t0, t1, *(b for f in forces for b in f.breaks_in(t0, t1))})
+    cuts = sorted({t0, t1, *(b for f in chain.forces for b in f.breaks_in(t0, t1))})
     if len(cuts) > MAX_SEGMENTS:
         raise ParameterError(
             f"{len(cuts) - 1} force segments on [{t0:.6g}, {t1:.6g}]; at most {MAX_SEGMENTS} "
             "are simulated (shorten the span)"
         )
-    max_events = EVENT_BASE + EVENTS_PER_SEGMENT * n * (len(cuts) - 1)
-
-    def fvec(t: float) -> np.ndarray:
-        return np.array([f(t) for f in forces])
-
-    if piecewise and len(cuts) > 2:
-        # a break where no force changes value (e.g. a period boundary of a periodic
-        # force) is no discontinuity: integrate across it (one solve_ivp call per stretch
-        # instead of one per period: thousands of tiny calls made the route slow)
-        mids = [fvec(0.5 * (a + b)) for a, b in zip(cuts, cuts[1:], strict=False)]
+    if chain.piecewise and len(cuts) > 2:
+        mids = [chain.fvec(0.5 * (a + b)) for a, b in zip(cuts, cuts[1:], strict=False)]
         keep = [cuts[0]]
         keep += [c for c, u, w in zip(cuts[1:-1], mids, mids[1:], strict=False) if np.any(u != w)]
         cuts = [*keep, cuts[-1]]
+    return cuts
 
-    def applied(fv: np.ndarray) -> np.ndarray:
-        F = np.zeros(n)
-        F[1:] += fv
-        F[:-1] -= fv
-        return F
 
-    z = np.concatenate([np.asarray(x0, float), np.asarray(v0, float), np.zeros(3 * n - 2)])
-    iw, iwp, idd = 2 * n, 3 * n - 1, 4 * n - 2
+def _integrate(chain: _Chain, cuts: list[float], z: np.ndarray, opts: IvpOptions) -> list[Stretch]:
+    """The stretches from state ``z`` at ``cuts[0]`` to ``cuts[-1]``, segment by segment."""
+    n = chain.n
+    max_events = EVENT_BASE + EVENTS_PER_SEGMENT * n * (len(cuts) - 1)
     out: list[Stretch] = []
-    n_ev = 0
     for a, b in zip(cuts, cuts[1:], strict=False):
         tc = a
         while tc < b:
-            n_ev += 1
-            if n_ev > max_events:
+            if len(out) >= max_events:
                 raise SimulationError(
-                    f"more than {max_events} events on [{t0:.6g}, {t1:.6g}] "
+                    f"more than {max_events} events on [{cuts[0]:.6g}, {cuts[-1]:.6g}] "
                     f"({len(cuts) - 1} force segments, {n} blocks): the motion chatters"
                 )
-            fv_c = fvec(tc + 1e-9 * (b - tc))
-            F_c = applied(fv_c)
-            state = np.array(
-                [
-                    sign(z[n + i]) if z[n + i] != 0 else _rest_state(F_c[i], ff[i], fb[i])
-                    for i in range(n)
-                ]
-            )
-            edge = tuple(
-                0 if state[i] != 0 else (1 if F_c[i] == ff[i] else (-1 if F_c[i] == -fb[i] else 0))
-                for i in range(n)
-            )
-            fric = np.where(state > 0, ff, np.where(state < 0, -fb, 0.0))
-            moving = state != 0
-            fric_mag = np.where(state > 0, ff, np.where(state < 0, fb, 0.0))
-
-            acc_c = np.where(moving, (F_c - fric) / m, 0.0)
-
-            def rhs(
-                t,
-                y,
-                fric=fric,
-                moving=moving,
-                fric_mag=fric_mag,
-                fv_c=fv_c,
-                acc_c=acc_c,
-                state=state,
-            ):
-                if piecewise:  # constant between the cuts: no need to look the force up
-                    fv, acc = fv_c, acc_c
-                else:
-                    fv = fvec(t)
-                    acc = np.where(moving, (applied(fv) - fric) / m, 0.0)
-                p = fv * (y[n + 1 : 2 * n] - y[n : 2 * n - 1])
-                return np.concatenate(
-                    # |v_i| = state_i v_i while the regime holds: a smooth integrand (|v|
-                    # would kink where a block stops, inside the solver's last step)
-                    [y[n : 2 * n], acc, p, np.maximum(p, 0.0), fric_mag * state * y[n : 2 * n]]
-                )
-
-            events, kinds = [], []
-            for i in range(n):
-                if state[i] != 0:
-
-                    def ev(t, y, i=i):
-                        return y[n + i]
-
-                    ev.terminal, ev.direction = True, -int(state[i])
-                    events.append(ev)
-                    kinds.append(("stop", i))
-                elif not piecewise:
-                    # a stuck block under a general force: leaving [-f_bw, f_fw] ends it
-                    du = THRESHOLD_REL * (abs(ff[i]) + 1) if F_c[i] == ff[i] else 0.0
-                    dd = THRESHOLD_REL * (abs(fb[i]) + 1) if F_c[i] == -fb[i] else 0.0
-
-                    def up(t, y, i=i, du=du):
-                        return applied(fvec(t))[i] - ff[i] - du
-
-                    up.terminal, up.direction = True, 1
-
-                    def dn(t, y, i=i, dd=dd):
-                        return applied(fvec(t))[i] + fb[i] + dd
-
-                    dn.terminal, dn.direction = True, -1
-                    events += [up, dn]
-                    kinds += [("break", i), ("break", i)]
-            n_term = len(kinds)
-            for k in range(n - 1):
-
-                def vz(t, y, k=k):
-                    return y[n + k + 1] - y[n + k]
-
-                if piecewise:
-                    # x_{k+1}' - x_k' is linear here: a zero ahead only if it is approaching
-                    # zero (never registered when it is 0 and stays 0). Ending the stretch
-                    # there keeps the sign of the power f_k (x_{k+1}' - x_k') fixed on it.
-                    dv, da = z[n + k + 1] - z[n + k], acc_c[k + 1] - acc_c[k]
-                    tz = tc - dv / da if dv * da < 0 else np.inf
-                    if tc + TINY * (abs(tc) + 1) < tz < b:
-                        vz.terminal = True
-                        events.insert(n_term, vz)
-                        kinds.insert(n_term, ("vz", k))
-                        n_term += 1
-                else:
-                    vz.terminal = False
-                    events.append(vz)
-
+            reg = _regime(chain, z, tc + 1e-9 * (b - tc))
             if b - tc <= TINY * (abs(b) + 1):
-                # too short for solve_ivp ("required step size is less than spacing"):
-                # constant force and regime, closed form
-                dt = b - tc
-                acc = np.where(moving, (F_c - fric) / m, 0.0)
-                zn = z.copy()
-                zn[:n] = z[:n] + z[n : 2 * n] * dt + 0.5 * acc * dt * dt
-                zn[n : 2 * n] = z[n : 2 * n] + acc * dt
-                p = fv_c * (z[n + 1 : 2 * n] - z[n : 2 * n - 1])
-                zn[iw:iwp] += p * dt
-                zn[iwp:idd] += np.maximum(p, 0.0) * dt
-                zn[idd:] += fric_mag * state * z[n : 2 * n] * dt
-                z0c = z.copy()
-
-                def dense(t, z0c=z0c, acc=acc, tc=tc):
-                    s = np.asarray(t, dtype=float) - tc
-                    xs = z0c[:n, None] + z0c[n : 2 * n, None] * s + 0.5 * acc[:, None] * s * s
-                    vs = z0c[n : 2 * n, None] + acc[:, None] * s
-                    r = np.concatenate([xs, vs])
-                    return r[:, 0] if np.ndim(t) == 0 else r
-
-                te, y_end, stop_idx, tev_rel = b, zn, [], [() for _ in range(n - 1)]
+                step = _closed_form_step(chain, reg, z, tc, b)
             else:
-                with warnings.catch_warnings(), np.errstate(over="raise", invalid="raise"):
-                    warnings.simplefilter("error", RuntimeWarning)
-                    try:
-                        sol = solve_ivp(
-                            rhs,
-                            (tc, b),
-                            z,
-                            method=method,
-                            rtol=rtol,
-                            atol=atol,
-                            events=events,
-                            dense_output=True,
-                        )
-                    except (FloatingPointError, RuntimeWarning, OverflowError) as exc:
-                        raise SimulationError(
-                            f"the motion leaves the float range near t = {tc:.6g} ({exc}); "
-                            "rescale forces or time"
-                        ) from None
-                if sol.status == -1:
-                    raise SimulationError(f"solve_ivp failed near t = {tc:.6g}: {sol.message}")
-                te = b
-                stop_idx = []
-                term = sol.t_events[: len(kinds)]
-                for kk, tev in enumerate(term):
-                    for tt in tev:
-                        if tt >= tc:
-                            if tt < te:
-                                te, stop_idx = float(tt), [kk]
-                            elif tt == te:
-                                stop_idx.append(kk)
-                            break
-                if stop_idx and b - te <= SNAP * (b - a):
-                    te = b  # an event at a force break, up to the event tolerance
-                y_end = np.array(sol.sol(te))
-                dense = sol.sol
-                if piecewise:
-                    hit = {kinds[kk][1] for kk in stop_idx if kinds[kk][0] == "vz"}
-                    tev_rel = [(float(te),) if k in hit else () for k in range(n - 1)]
-                else:
-                    tev_rel = [
-                        tuple(float(tt) for tt in sol.t_events[len(kinds) + k] if tc <= tt <= te)
-                        for k in range(n - 1)
-                    ]
-            for kk in stop_idx:
-                if kinds[kk][0] == "stop":
-                    y_end[n + kinds[kk][1]] = 0.0
-            for i in range(n):
-                if state[i] == 0:
-                    y_end[n + i] = 0.0
-            if not np.all(np.isfinite(y_end)) or np.max(np.abs(y_end)) > FLOAT_LIMIT:
-                raise SimulationError(
-                    f"the motion leaves the float range near t = {te:.6g}: rescale forces or time"
-                )
-
-            def dense_xv(t, dense=dense):
-                return np.asarray(dense(t))[: 2 * n]
-
-            out.append(
-                Stretch(
-                    t0=float(tc),
-                    t1=float(te),
-                    x0=tuple(float(c) for c in z[:n]),
-                    v0=tuple(float(c) for c in z[n : 2 * n]),
-                    x1=tuple(float(c) for c in y_end[:n]),
-                    v1=tuple(float(c) for c in y_end[n : 2 * n]),
-                    state=tuple(int(s) for s in state),
-                    edge=edge,
-                    force=tuple(float(c) for c in fv_c),
-                    work=tuple(float(c) for c in y_end[iw:iwp] - z[iw:iwp]),
-                    # piecewise forces: the power keeps its sign on a stretch (see the vz
-                    # events), so its positive part integrates to max(work, 0)
-                    work_positive=tuple(
-                        float(max(w, 0.0)) if piecewise else float(wp)
-                        for w, wp in zip(
-                            y_end[iw:iwp] - z[iw:iwp], y_end[iwp:idd] - z[iwp:idd], strict=True
-                        )
-                    ),
-                    dissipation=tuple(float(c) for c in y_end[idd:] - z[idd:]),
-                    rel_zeros=tuple(tev_rel),
-                    dense=dense_xv,
-                )
-            )
-            z, tc = y_end, te
+                step = _solve_step(chain, reg, z, tc, (a, b), opts)
+            out.append(_stretch(chain, reg, z, tc, step))
+            z, tc = step.y_end, step.te
     return out
+
+
+@dataclass(frozen=True)
+class _Regime:
+    """The regimes of the blocks at the start of a stretch, with what follows from them.
+
+    Attributes
+    ----------
+    state, edge : numpy.ndarray, tuple
+        As :attr:`Stretch.state` and :attr:`Stretch.edge`.
+    fv, F : numpy.ndarray
+        The actuator forces just after the start and the push on each block.
+    fric, fric_mag, acc : numpy.ndarray
+        Per block, the signed friction force, its magnitude (0 if stuck) and the
+        acceleration under ``fv``.
+    """
+
+    state: np.ndarray
+    edge: tuple[int, ...]
+    fv: np.ndarray
+    F: np.ndarray
+    fric: np.ndarray
+    fric_mag: np.ndarray
+    acc: np.ndarray
+
+    @property
+    def moving(self) -> np.ndarray:
+        """Per block, whether it slides."""
+        return self.state != 0
+
+
+def _rest_state(F: float, ff: float, fb: float) -> int:
+    return 1 if F > ff else (-1 if F < -fb else 0)
+
+
+def _regime(chain: _Chain, z: np.ndarray, t: float) -> _Regime:
+    """The regimes from state ``z`` under the forces at ``t`` (just after the start)."""
+    n, ff, fb = chain.n, chain.ff, chain.fb
+    fv = chain.fvec(t)
+    F = chain.applied(fv)
+    state = np.array(
+        [sign(z[n + i]) if z[n + i] != 0 else _rest_state(F[i], ff[i], fb[i]) for i in range(n)]
+    )
+    edge = tuple(
+        0 if state[i] != 0 else (1 if F[i] == ff[i] else (-1 if F[i] == -fb[i] else 0))
+        for i in range(n)
+    )
+    fric = np.where(state > 0, ff, np.where(state < 0, -fb, 0.0))
+    fric_mag = np.where(state > 0, ff, np.where(state < 0, fb, 0.0))
+    acc = np.where(state != 0, (F - fric) / chain.m, 0.0)
+    return _Regime(state, edge, fv, F, fric, fric_mag, acc)
+
+
+@dataclass(frozen=True)
+class _Step:
+    """How a stretch ends: its end time and state, the events there, its dense output.
+
+    ``stop`` are the indices of the terminal events at ``te`` (see :func:`_events`),
+    ``rel_zeros`` as :attr:`Stretch.rel_zeros`, ``dense(t)`` the full state.
+    """
+
+    te: float
+    y_end: np.ndarray
+    stop: list[int]
+    kinds: list[tuple[str, int]]
+    rel_zeros: list[tuple[float, ...]]
+    dense: Callable
+
+
+def _closed_form_step(chain: _Chain, reg: _Regime, z: np.ndarray, tc: float, b: float) -> _Step:
+    """A stretch too short for ``solve_ivp``: constant force and regime, in closed form.
+
+    ``solve_ivp`` fails there ("required step size is less than spacing").
+    """
+    n, acc, dt = chain.n, reg.acc, b - tc
+    zn = z.copy()
+    zn[:n] = z[:n] + z[n : 2 * n] * dt + 0.5 * acc * dt * dt
+    zn[n : 2 * n] = z[n : 2 * n] + acc * dt
+    p = reg.fv * (z[n + 1 : 2 * n] - z[n : 2 * n - 1])
+    zn[2 * n : 3 * n - 1] += p * dt
+    zn[3 * n - 1 : 4 * n - 2] += np.maximum(p, 0.0) * dt
+    zn[4 * n - 2 :] += reg.fric_mag * reg.state * z[n : 2 * n] * dt
+    z0c = z.copy()
+
+    def dense(t):
+        s = np.asarray(t, dtype=float) - tc
+        xs = z0c[:n, None] + z0c[n : 2 * n, None] * s + 0.5 * acc[:, None] * s * s
+        vs = z0c[n : 2 * n, None] + acc[:, None] * s
+        r = np.concatenate([xs, vs])
+        return r[:, 0] if np.ndim(t) == 0 else r
+
+    return _Step(b, zn, [], [], [() for _ in range(n - 1)], dense)
+
+
+def _rhs(chain: _Chain, reg: _Regime) -> Callable:
+    """The right-hand side of ``z' = rhs(t, z)`` while the regimes ``reg`` hold."""
+    n, m, piecewise = chain.n, chain.m, chain.piecewise
+    fric, moving, fric_mag, state = reg.fric, reg.moving, reg.fric_mag, reg.state
+    fv_c, acc_c = reg.fv, reg.acc
+
+    def rhs(t, y):
+        if piecewise:  # constant between the cuts: no need to look the force up
+            fv, acc = fv_c, acc_c
+        else:
+            fv = chain.fvec(t)
+            acc = np.where(moving, (chain.applied(fv) - fric) / m, 0.0)
+        p = fv * (y[n + 1 : 2 * n] - y[n : 2 * n - 1])
+        return np.concatenate(
+            # |v_i| = state_i v_i while the regime holds: a smooth integrand (|v|
+            # would kink where a block stops, inside the solver's last step)
+            [y[n : 2 * n], acc, p, np.maximum(p, 0.0), fric_mag * state * y[n : 2 * n]]
+        )
+
+    return rhs
+
+
+def _events(
+    chain: _Chain, reg: _Regime, z: np.ndarray, tc: float, b: float
+) -> tuple[list[Callable], list[tuple[str, int]]]:
+    """The ``solve_ivp`` events of a stretch from ``tc`` and their kinds.
+
+    The terminal ones come first, one kind each: ``("stop", i)`` (a sliding block's
+    velocity reaches 0), ``("break", i)`` (a stuck block's push leaves its static band,
+    general forces only), ``("vz", k)`` (``x_{k+1}' = x_k'`` ahead, piecewise forces).
+    For general forces the zeros of ``x_{k+1}' - x_k'`` follow, non-terminal.
+    """
+    n, ff, fb, piecewise = chain.n, chain.ff, chain.fb, chain.piecewise
+    events: list[Callable] = []
+    kinds: list[tuple[str, int]] = []
+    for i in range(n):
+        if reg.state[i] != 0:
+
+            def ev(t, y, i=i):
+                return y[n + i]
+
+            ev.terminal, ev.direction = True, -int(reg.state[i])
+            events.append(ev)
+            kinds.append(("stop", i))
+        elif not piecewise:
+            # a stuck block under a general force: leaving [-f_bw, f_fw] ends it
+            du = THRESHOLD_REL * (abs(ff[i]) + 1) if reg.F[i] == ff[i] else 0.0
+            dd = THRESHOLD_REL * (abs(fb[i]) + 1) if reg.F[i] == -fb[i] else 0.0
+
+            def up(t, y, i=i, du=du):
+                return chain.applied(chain.fvec(t))[i] - ff[i] - du
+
+            up.terminal, up.direction = True, 1
+
+            def dn(t, y, i=i, dd=dd):
+                return chain.applied(chain.fvec(t))[i] + fb[i] + dd
+
+            dn.terminal, dn.direction = True, -1
+            events += [up, dn]
+            kinds += [("break", i), ("break", i)]
+    for k in range(n - 1):
+
+        def vz(t, y, k=k):
+            return y[n + k + 1] - y[n + k]
+
+        if piecewise:
+            # x_{k+1}' - x_k' is linear here: a zero ahead only if it is approaching
+            # zero (never registered when it is 0 and stays 0). Ending the stretch
+            # there keeps the sign of the power f_k (x_{k+1}' - x_k') fixed on it.
+            dv, da = z[n + k + 1] - z[n + k], reg.acc[k + 1] - reg.acc[k]
+            tz = tc - dv / da if dv * da < 0 else np.inf
+            if tc + TINY * (abs(tc) + 1) < tz < b:
+                vz.terminal = True
+                events.insert(len(kinds), vz)
+                kinds.append(("vz", k))
+        else:
+            vz.terminal = False
+            events.append(vz)
+    return events, kinds
+
+
+def _solve_step(
+    chain: _Chain,
+    reg: _Regime,
+    z: np.ndarray,
+    tc: float,
+    segment: tuple[float, float],
+    opts: IvpOptions,
+) -> _Step:
+    """Integrate from ``tc`` to the first terminal event or the segment's end."""
+    from scipy.integrate import solve_ivp  # here: the exact route's start stays light
+
+    n, (a, b) = chain.n, segment
+    events, kinds = _events(chain, reg, z, tc, b)
+    with warnings.catch_warnings(), np.errstate(over="raise", invalid="raise"):
+        warnings.simplefilter("error", RuntimeWarning)
+        try:
+            sol = solve_ivp(
+                _rhs(chain, reg),
+                (tc, b),
+                z,
+                method=opts.integrator,
+                rtol=opts.rtol,
+                atol=opts.atol,
+                events=events,
+                dense_output=True,
+            )
+        except (FloatingPointError, RuntimeWarning, OverflowError) as exc:
+            raise SimulationError(
+                f"the motion leaves the float range near t = {tc:.6g} ({exc}); "
+                "rescale forces or time"
+            ) from None
+    if sol.status == -1:
+        raise SimulationError(f"solve_ivp failed near t = {tc:.6g}: {sol.message}")
+    te, stop = b, []
+    for kk, tev in enumerate(sol.t_events[: len(kinds)]):
+        for tt in tev:
+            if tt >= tc:
+                if tt < te:
+                    te, stop = float(tt), [kk]
+                elif tt == te:
+                    stop.append(kk)
+                break
+    if stop and b - te <= SNAP * (b - a):
+        te = b  # an event at a force break, up to the event tolerance
+    if chain.piecewise:
+        hit = {kinds[kk][1] for kk in stop if kinds[kk][0] == "vz"}
+        rel_zeros = [(float(te),) if k in hit else () for k in range(n - 1)]
+    else:
+        rel_zeros = [
+            tuple(float(tt) for tt in sol.t_events[len(kinds) + k] if tc <= tt <= te)
+            for k in range(n - 1)
+        ]
+    return _Step(te, np.array(sol.sol(te)), stop, kinds, rel_zeros, sol.sol)
+
+
+def _stretch(chain: _Chain, reg: _Regime, z: np.ndarray, tc: float, step: _Step) -> Stretch:
+    """The stretch from state ``z`` at ``tc`` to ``step``: stopped blocks at rest, checked.
+
+    Sets ``step.y_end``'s velocity to 0 for every block stopped by an event or stuck.
+    """
+    n, y_end = chain.n, step.y_end
+    for kk in step.stop:
+        if step.kinds[kk][0] == "stop":
+            y_end[n + step.kinds[kk][1]] = 0.0
+    for i in range(n):
+        if reg.state[i] == 0:
+            y_end[n + i] = 0.0
+    if not np.all(np.isfinite(y_end)) or np.max(np.abs(y_end)) > FLOAT_LIMIT:
+        raise SimulationError(
+            f"the motion leaves the float range near t = {step.te:.6g}: rescale forces or time"
+        )
+    iw, iwp, idd = 2 * n, 3 * n - 1, 4 * n - 2
+    work = y_end[iw:iwp] - z[iw:iwp]
+
+    def dense_xv(t, dense=step.dense):
+        return np.asarray(dense(t))[: 2 * n]
+
+    return Stretch(
+        t0=float(tc),
+        t1=float(step.te),
+        x0=tuple(float(c) for c in z[:n]),
+        v0=tuple(float(c) for c in z[n : 2 * n]),
+        x1=tuple(float(c) for c in y_end[:n]),
+        v1=tuple(float(c) for c in y_end[n : 2 * n]),
+        state=tuple(int(s) for s in reg.state),
+        edge=reg.edge,
+        force=tuple(float(c) for c in reg.fv),
+        work=tuple(float(c) for c in work),
+        # piecewise forces: the power keeps its sign on a stretch (see the vz
+        # events), so its positive part integrates to max(work, 0)
+        work_positive=tuple(
+            float(max(w, 0.0)) if chain.piecewise else float(wp)
+            for w, wp in zip(work, y_end[iwp:idd] - z[iwp:idd], strict=True)
+        ),
+        dissipation=tuple(float(c) for c in y_end[idd:] - z[idd:]),
+        rel_zeros=tuple(step.rel_zeros),
+        dense=dense_xv,
+    )
 
 
 @dataclass
@@ -608,19 +722,7 @@ def simulate_chain_ivp(
         Block(to_float("mass", b.mass), to_float("f_fw", b.f_fw), to_float("f_bw", b.f_bw))
         for b in blks
     )
-    stretches = integrate_chain(
-        [b.mass for b in fblocks],
-        [b.f_fw for b in fblocks],
-        [b.f_bw for b in fblocks],
-        profiles,
-        xs,
-        vs,
-        t0,
-        t1,
-        rtol=rtol,
-        atol=atol,
-        method=method,
-    )
+    stretches = integrate_chain(fblocks, profiles, xs, vs, (t0, t1), IvpOptions(rtol, atol, method))
     return IvpChainResult(fblocks, profiles, stretches, rtol)
 
 
@@ -654,11 +756,11 @@ def simulate_ivp(
     method : str
         A ``solve_ivp`` method (default ``DOP853``).
     """
-    masses = (to_float("m1", fr.m1), to_float("m2", fr.m2))
-    ffw, fbw = (to_float("f_fw", fr.f_fw),) * 2, (to_float("f_bw", fr.f_bw),) * 2
-    stretches = integrate_chain(
-        masses, ffw, fbw, [force], y0[:2], y0[2:], t0, t1, rtol=rtol, atol=atol, method=method
-    )
+    m1, m2 = to_float("m1", fr.m1), to_float("m2", fr.m2)
+    ff, fb = to_float("f_fw", fr.f_fw), to_float("f_bw", fr.f_bw)
+    blocks = [Block(m1, ff, fb), Block(m2, ff, fb)]
+    opts = IvpOptions(rtol, atol, method)
+    stretches = integrate_chain(blocks, [force], y0[:2], y0[2:], (t0, t1), opts)
     pieces = []
     for s in stretches:
 
