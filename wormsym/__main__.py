@@ -1,5 +1,7 @@
 """``python -m wormsym`` and the ``wormsym`` console script."""
 
+import atexit
+import os
 import sys
 
 
@@ -45,9 +47,6 @@ def console() -> None:
     if interrupt is None:  # the guard never loaded (an interrupt before it)
         sys.exit(rc)
     interrupt.settled(rc)
-    import atexit
-    import os
-
     atexit._run_exitfuncs()
     interrupt.settled(rc)  # flush what the exit functions wrote
     os._exit(rc)

@@ -26,7 +26,7 @@ def zero(e):
 @functools.cache
 def paper_gait():
     """The paper's symmetric constant-piece gait, solved by the generic route only."""
-    blk = (S.Block(1, f_fw, f_bw),) * 2
+    blk = (S.SymbolicBlock(1, f_fw, f_bw),) * 2
     levels = (F1, F2a, F2b, F3, -F1, -F2a, -F2b, -F3)
     Fw, Bw = S.FORWARD, S.BACKWARD
     m1 = ((Fw,),) * 3 + ((Bw,),) * 2 + ((Fw,),) * 3
@@ -131,7 +131,7 @@ def test_infer_finds_the_paper_modes_at_a_point():
     durs = [sp.sympify(x).subs(s).subs(pt) for x in (T1, Tmin, D2b, D3) * 2]
     lev = [sp.sympify(x).subs(s).subs(pt) for x in (F1, F2a, F2b, F3)]
     lev = lev + [-x for x in lev]
-    blk = (S.Block(1, pt[f_fw], pt[f_bw]),) * 2
+    blk = (S.SymbolicBlock(1, pt[f_fw], pt[f_bw]),) * 2
     A, w = S.infer(blk, S.Schedule(durs, (lev,)), v0=(pt[u1] - pt[v1], pt[u1] + pt[v1]))
     assert A.modes == d.assumption.modes
     assert d.conditions_hold(pt), d.failed_conditions(pt)

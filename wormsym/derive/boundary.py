@@ -58,7 +58,7 @@ def _name_integral(expr: sp.Expr, fn: sp.FunctionClass) -> sp.Expr:
 
 
 @dataclass(frozen=True)
-class Piece:
+class CasePiece:
     """The state on one case of the first half period.
 
     Attributes
@@ -89,7 +89,7 @@ class Piece:
 
 
 @cache
-def half_period() -> tuple[Piece, Piece, Piece]:
+def half_period() -> tuple[CasePiece, CasePiece, CasePiece]:
     """The pieces of cases 1-3, chained by continuity of ``(v, u)``.
 
     ``T2, T3`` are symbols here; substitute :func:`wormsym.derive.gait.durations`.
@@ -104,7 +104,7 @@ def half_period() -> tuple[Piece, Piece, Piece]:
         fn = INTEGRAL_OF_CASE[case][0]
         vexpr = _name_integral(cf.v, fn).subs({ti_: starts[case], vi_: vi})
         uexpr = cf.u.subs({ti_: starts[case], ui_: ui})
-        piece = Piece(case, starts[case], ends[case], sp.expand(vexpr), sp.expand(uexpr))
+        piece = CasePiece(case, starts[case], ends[case], sp.expand(vexpr), sp.expand(uexpr))
         pieces.append(piece)
         vi, ui = sp.expand(piece.at_end(vexpr)), sp.expand(piece.at_end(uexpr))
     return tuple(pieces)  # type: ignore[return-value]

@@ -119,7 +119,7 @@ def initial_velocities(mass1=m1, mass2=m2, u=u1, v=v1) -> tuple[sp.Expr, sp.Expr
 def derive() -> UnequalGait:
     """Derive the unequal-block gait through :func:`wormsym.derive.schedule.derive`."""
     F1, F2a, F2b, F3, F4, F5a, F5b, F6 = LEVELS
-    blocks = (S.Block(m1, f_fw1, f_bw1), S.Block(m2, f_fw2, f_bw2))
+    blocks = (S.SymbolicBlock(m1, f_fw1, f_bw1), S.SymbolicBlock(m2, f_fw2, f_bw2))
     durs = (T1, Tmin, D2b, D3, T4, Tmax, D5b, D6)
     lev = (F1, F2a, F2b, F3, -F4, -F5a, -F5b, -F6)
     w0 = initial_velocities()

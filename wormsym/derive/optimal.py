@@ -17,10 +17,26 @@ from functools import cache
 
 import sympy as sp
 
-from wormsym.derive import boundary, excursion, gait, performance
+from wormsym.derive import boundary, bounds, excursion, gait, performance
 from wormsym.derive.calculus import cancel, fraction_polys, linear_root, poly_integral, tidy
 from wormsym.derive.excursion import D_IH
-from wormsym.model.symbols import JH, JI, T2, JGa, JGb, T, Tmin, f_bw, f_u, tau1, tau2
+from wormsym.model.symbols import (
+    JH,
+    JI,
+    T1,
+    T2,
+    T3,
+    JGa,
+    JGb,
+    T,
+    Tmin,
+    f_bw,
+    f_fw,
+    f_u,
+    tau1,
+    tau2,
+    u1,
+)
 
 s_loc = sp.Symbol("s", real=True)
 _lam = sp.Symbol("lambda", real=True)
@@ -193,17 +209,12 @@ def problem2() -> Problem2Result:
     neither block slides backward (an inchworm gait). The actuator's mechanical work
     equals ``D`` (the kinetic energy returns), and the paper's ``W`` is half of it.
     """
-    from wormsym.derive import bounds
-    from wormsym.model.symbols import T1, f_fw, u1
-
     pf = performance.derive()
     dV = sp.diff(pf.V, T1)
     V_up = tidy(pf.V.subs(u1, bounds.derive().u1_upper[0]))
     assert not V_up.has(T1)
     X, b1, b2 = sp.symbols("X b1 b2", nonnegative=True)
-    from wormsym.model.symbols import f_bw as fb
-
-    D = sum(f_fw * (X + bi) + fb * bi for bi in (b1, b2))
+    D = sum(f_fw * (X + bi) + f_bw * bi for bi in (b1, b2))
     # D is increasing in b1, b2 (positive coefficients): the minimum is at b = 0
     assert all(sp.diff(D, bi).is_positive for bi in (b1, b2))
     floor = sp.cancel(D.subs({b1: 0, b2: 0}) / X)
@@ -262,8 +273,6 @@ p_arc = sp.Symbol("p", real=True)
 
 def _J_one_arc(length: sp.Expr, sigma: sp.Expr, p: sp.Expr) -> sp.Expr:
     """``int_0^length X(s) ds`` for ``X' = f_bw + (f_u - f_bw) 1[p, p + sigma]``, ``X(0) = 0``."""
-    from wormsym.model.symbols import f_bw, f_u
-
     s = sp.Symbol("s", real=True)
     k = f_u - f_bw
     x1 = f_bw * s
@@ -279,8 +288,6 @@ def _J_one_arc(length: sp.Expr, sigma: sp.Expr, p: sp.Expr) -> sp.Expr:
 @cache
 def attainable() -> AttainableResult:
     """Derive the attainable ``E`` interval and an ``(H, I)`` pair with ``E(T) = L``."""
-    from wormsym.model.symbols import T1, T3, f_bw, f_u
-
     b = boundary.derive()
     dur = gait.durations()
     T3e = dur[T3]

@@ -43,12 +43,12 @@ from wormsym.model.modes import BACKWARD, FORWARD, STUCK, applied_force, block_m
 from wormsym.model.params import ParameterError
 
 __all__ = [
-    "Block",
+    "SymbolicBlock",
     "Schedule",
     "Site",
     "Assumption",
     "Interval",
-    "Excursion",
+    "ExcursionExtremes",
     "Derivation",
     "derive",
     "infer",
@@ -60,7 +60,7 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class Block:
+class SymbolicBlock:
     """One block: mass and friction pair (``0 < f_fw <= f_bw``, ``m > 0``)."""
 
     mass: sp.Expr
@@ -181,7 +181,7 @@ class Interval:
 
 
 @dataclass(frozen=True)
-class Excursion:
+class ExcursionExtremes:
     """``d_k`` at its assumed extrema: times, values and ``E_k = d_max - d_min``."""
 
     t_min: sp.Expr
@@ -200,7 +200,7 @@ class Derivation:
     result is valid where both are satisfied.
     """
 
-    blocks: tuple[Block, ...]
+    blocks: tuple[SymbolicBlock, ...]
     schedule: Schedule
     assumption: Assumption
     intervals: tuple[tuple[Interval, ...], ...]
@@ -213,7 +213,7 @@ class Derivation:
     V: sp.Expr
     work: tuple[sp.Expr, ...]
     dissipation: tuple[sp.Expr, ...]
-    excursions: tuple[Excursion, ...]
+    excursions: tuple[ExcursionExtremes, ...]
     x0: tuple[sp.Expr, ...] = field(default=())
     v0: tuple[sp.Expr, ...] = field(default=())
     #: substitutions made by :meth:`subs`, applied to ``conditions`` only when they
@@ -262,7 +262,7 @@ class Derivation:
             work=tuple(sb(e) for e in self.work),
             dissipation=tuple(sb(e) for e in self.dissipation),
             excursions=tuple(
-                Excursion(*(sb(getattr(e, f)) for f in _EXC)) for e in self.excursions
+                ExcursionExtremes(*(sb(getattr(e, f)) for f in _EXC)) for e in self.excursions
             ),
             x0=tuple(sb(e) for e in self.x0),
             v0=tuple(sb(e) for e in self.v0),
@@ -341,7 +341,7 @@ class Derivation:
 
                 vals.append((tz, simplify(x_at(f, tz) - x_at(r, tz))))
             (tmn, dmn), (tmx, dmx) = vals
-            exc.append(Excursion(tmn, dmn, tmx, dmx, simplify(dmx - dmn)))
+            exc.append(ExcursionExtremes(tmn, dmn, tmx, dmx, simplify(dmx - dmn)))
         return replace(
             self,
             intervals=tuple(rows),
@@ -491,13 +491,13 @@ def _block_mode(state: int, mass: sp.Expr, f_fw: sp.Expr, f_bw: sp.Expr):
     return block_mode(state, mass, f_fw, f_bw)  # pure: once per block and state
 
 
-def _mode(b: Block, state: int, a: sp.Expr):
+def _mode(b: SymbolicBlock, state: int, a: sp.Expr):
     bm = _block_mode(state, b.mass, b.f_fw, b.f_bw)
     return bm.acceleration.subs(applied_force, a), bm.start_condition.subs(applied_force, a)
 
 
 def derive(
-    blocks: Sequence[Block],
+    blocks: Sequence[SymbolicBlock],
     schedule: Schedule,
     assumption: Assumption,
     x0: Sequence | None = None,
@@ -507,7 +507,7 @@ def derive(
 
     Parameters
     ----------
-    blocks : sequence of Block
+    blocks : sequence of SymbolicBlock
         Rear to front, ``N >= 2``.
     schedule : Schedule
         ``N - 1`` actuators.
@@ -650,7 +650,7 @@ def derive(
                 conditions.append((f"{tag}: global against {other}", sp.Or(sp.Not(inside), better)))
             out.append((tz, dz))
         (tmn, dmn), (tmx, dmx) = out
-        excursions.append(Excursion(tmn, dmn, tmx, dmx, dmx - dmn))
+        excursions.append(ExcursionExtremes(tmn, dmn, tmx, dmx, dmx - dmn))
     return Derivation(
         blocks=blocks,
         schedule=schedule,
@@ -691,7 +691,7 @@ def _critical(rear: Interval, front: Interval):
     return tstar, d, local
 
 
-def _rest_state(a: Fraction, blk: Block) -> int:
+def _rest_state(a: Fraction, blk: SymbolicBlock) -> int:
     if a > blk.f_fw:
         return FORWARD
     if a < -blk.f_bw:
@@ -700,7 +700,7 @@ def _rest_state(a: Fraction, blk: Block) -> int:
 
 
 def infer(
-    blocks: Sequence[Block],
+    blocks: Sequence[SymbolicBlock],
     schedule: Schedule,
     v0: Sequence | None = None,
     max_periods: int = 50,

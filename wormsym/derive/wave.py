@@ -132,7 +132,7 @@ class WaveDerivation:
 
 def _numeric(n: int, pt: WavePoint):
     vals = pt.values()
-    blocks = tuple(S.Block(vals[m], vals[f_fw], vals[f_bw]) for _ in range(n))
+    blocks = tuple(S.SymbolicBlock(vals[m], vals[f_fw], vals[f_bw]) for _ in range(n))
     sched = S.Schedule((vals[tau],) * n, block_wave_levels(n, vals[A]))
     return blocks, sched
 
@@ -155,7 +155,7 @@ def derive(n: int, point: WavePoint | None = None) -> WaveDerivation:
     """
     pt = point or WavePoint()
     assumption, _ = S.infer(*_numeric(n, pt))
-    blocks = tuple(S.Block(m, f_fw, f_bw) for _ in range(n))
+    blocks = tuple(S.SymbolicBlock(m, f_fw, f_bw) for _ in range(n))
     sched = S.Schedule((tau,) * n, block_wave_levels(n, A))
     d = S.derive(blocks, sched, assumption, x0=range(n))
     per = dict(d.periodicity)

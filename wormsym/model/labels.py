@@ -1,5 +1,7 @@
 """Names of the conditions checked on inputs (no SymPy: shared by all layers)."""
 
+import math
+from decimal import Context, Decimal
 from fractions import Fraction
 
 #: the paper's label of each gait variable's bound
@@ -80,15 +82,35 @@ GAIT_BOUNDS: tuple[tuple[str, tuple[str, ...], str | None, str, bool], ...] = (
 
 
 def show_number(x: object, digits: int = 12) -> str:
-    """A number (int, float, Fraction, SymPy Rational) for a message, never overflowing."""
+    """The one formatter of numbers for text output and messages.
+
+    Parameters
+    ----------
+    x : object
+        An int, float, Fraction, SymPy Rational or numpy scalar; ``None``; anything else.
+    digits : int
+        Significant digits (Python's ``g`` format: ``0.1``, ``1.5e+20``).
+
+    Returns
+    -------
+    str
+        ``x`` to ``digits`` significant digits; a rational beyond the range of a double,
+        or so small that it would round to 0, in the same form from its exact value
+        (``1.5e+400``, ``2e-400``), never overflowing. ``None`` is ``"none"``; a bool, a
+        string or any other object is its ``str``.
+    """
+    if x is None:
+        return "none"
+    if isinstance(x, bool | str):
+        return str(x)
     try:
-        return f"{float(x):.{digits}g}"  # type: ignore[arg-type]
+        f = float(x)  # type: ignore[arg-type]
     except OverflowError:
-        q = Fraction(int(x.p), int(x.q)) if hasattr(x, "q") else Fraction(x)  # type: ignore[arg-type,union-attr]
-        e = len(str(abs(q.numerator))) - len(str(q.denominator))
-        m = q / Fraction(10) ** e
-        while abs(m) >= 10:
-            m, e = m / 10, e + 1
-        while abs(m) < 1:
-            m, e = m * 10, e - 1
-        return f"{float(m):.{min(digits, 6)}g}e{e:+d}"
+        f = math.inf
+    except (TypeError, ValueError):
+        return str(x)
+    if math.isfinite(f) and (f != 0 or x == 0) or isinstance(x, float):
+        return f"{f:.{digits}g}"
+    q = Fraction(int(x.p), int(x.q)) if hasattr(x, "q") else Fraction(x)  # type: ignore[arg-type,union-attr]
+    ctx = Context(prec=digits)
+    return format(ctx.normalize(ctx.divide(Decimal(q.numerator), Decimal(q.denominator))), "g")

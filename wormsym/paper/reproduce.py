@@ -25,6 +25,9 @@ import numpy as np
 from wormsym import numeric
 from wormsym.design import period_force, simulate_design
 from wormsym.model.params import Constants
+from wormsym.model.symbols import T, f_bw, f_fw, to_primary
+from wormsym.paper import printed
+from wormsym.paper.examples import figure2_conditions
 from wormsym.paper.second_problem import P_u_grid, place
 from wormsym.simulate import PiecewiseConstant, simulate
 from wormsym.simulate.result import summary
@@ -38,7 +41,7 @@ PAPER_T_DMIN, PAPER_T_DMAX = 2.24, 7.74
 FIG2 = dict(F=5.0, u1=1.0, v1_paper=-3.0, d1=10.0, rho=0.5, f_bw=0.5)
 
 
-class Progress:
+class ProgressBar:
     """A one-line progress bar on a terminal; silent otherwise."""
 
     def __init__(self, steps: int, enabled: bool | None = None):
@@ -54,6 +57,10 @@ class Progress:
             if self.k == self.n:
                 sys.stderr.write("\n")
             sys.stderr.flush()
+
+
+#: the old name, until wormsym/app/reproduce.py says ProgressBar (one class per name)
+Progress = ProgressBar
 
 
 @dataclass
@@ -80,11 +87,9 @@ def optimum_Tminr(T1r: float) -> float:
     return (float(numeric.Tmin_opt(**kw)) - lo) / (hi - lo)
 
 
-def compute(progress: Progress | None = None) -> Reproduction:
+def compute(progress: ProgressBar | None = None) -> Reproduction:
     """Compute every figure's data and the results table."""
-    from wormsym.paper.examples import figure2_conditions
-
-    prog = progress or Progress(5, enabled=False)
+    prog = progress or ProgressBar(5, enabled=False)
     rep = Reproduction()
     # -- Figure 2 ---------------------------------------------------------------------
     f2 = figure2_conditions()
@@ -163,9 +168,6 @@ def _mode_at(result, ts) -> np.ndarray:
 
 def _printed_T2() -> float:
     """The paper's printed eqn_T2 at the simulation parameters (the transcription)."""
-    from wormsym.model.symbols import T, f_bw, f_fw, to_primary
-    from wormsym.paper import printed
-
     vals = {T: PAPER.T, f_bw: PAPER.f_bw, f_fw: PAPER.f_fw}
     return float(to_primary(printed.T2_PRINTED).subs(vals))
 

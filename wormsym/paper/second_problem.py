@@ -29,13 +29,17 @@ constants and ``u_ratio = 0.2``: ``[21.7729, 26325/968 = 27.1952]``); above it, 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from fractions import Fraction
 from functools import cache
 
 import numpy as np
 import sympy as sp
 
+from wormsym.derive import bounds, optimal
+from wormsym.derive.calculus import tidy
 from wormsym.model.params import Constants
-from wormsym.model.symbols import PARAMETERS, K
+from wormsym.model.symbols import PARAMETERS, T1, K, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
+from wormsym.numeric import ARGS, PARAMS, formulas
 from wormsym.paper import printed
 from wormsym.paper.register import as_primary
 
@@ -69,8 +73,6 @@ class _Generated:
     """The generated evaluators (no validation), called with all nine parameters."""
 
     def __getitem__(self, name):
-        from wormsym.numeric import ARGS, PARAMS, formulas
-
         fn = getattr(formulas, name)
         idx = [PARAMS.index(a) for a in ARGS[name]]
         return lambda *a: fn(*(a[i] for i in idx))
@@ -290,10 +292,6 @@ def small_T1_limit() -> SmallT1Limit:
     to ``f_bw T3``: the ``f_u`` arcs of H and I shrink to nothing, so ``E_min`` and
     ``E_max`` meet. The gait becomes an inchworm, and ``P_u`` at ``L = E0`` is the floor.
     """
-    from wormsym.derive import bounds, optimal
-    from wormsym.derive.calculus import tidy
-    from wormsym.model.symbols import T1, L, Tmin, u1, v1
-
     bd, at = bounds.derive(), optimal.attainable()
     # the placement of :func:`place` (bounds_kind="derived"), symbolically; for small T1
     # the binding v1 lower bound is the K = 1 + eta branch (the other tends to
@@ -334,10 +332,6 @@ def small_T1_L_range(c: Constants, u_ratio: float) -> tuple[float, float]:
     the small-``T1`` end cannot meet ``E(T) = L``. Exact rational evaluation of the closed
     form (floats are taken at their exact binary value).
     """
-    from fractions import Fraction
-
-    from wormsym.model.symbols import T, Tmin, f_bw, f_fw, f_u
-
     lim = small_T1_limit()
     vals = {
         T: c.T,

@@ -31,6 +31,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from wormsym.design import EXAMPLE_POINT, build_gait
+from wormsym.simulate import simulate
+
 __all__ = [
     "DEFAULT",
     "EXPORT_NOTE",
@@ -269,16 +272,12 @@ class Reference:
 
 
 def _gait(params=None):
-    from wormsym.design import EXAMPLE_POINT, build_gait
-
     p = EXAMPLE_POINT if params is None else params
     return build_gait(p, "optimal", exact=False)
 
 
 def reference(periods: int, params=None) -> Reference:
     """Simulate the optimal gait exactly (event to event) over ``periods`` periods."""
-    from wormsym.simulate import simulate
-
     g = _gait(params)
     p = g.params
     T = float(p.T)

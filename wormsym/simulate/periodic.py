@@ -9,6 +9,7 @@ import numpy as np
 
 from wormsym.model.params import Friction, ParameterError
 from wormsym.simulate.result import SimulationResult
+from wormsym.simulate.run import simulate
 
 
 @dataclass(frozen=True)
@@ -74,8 +75,6 @@ def periodic_orbit(
     RuntimeError
         If no fixed point is found to ``tol``.
     """
-    from wormsym.simulate.run import simulate
-
     P = getattr(force, "period", None)
     if not P or not getattr(force, "periodic", True):
         raise ParameterError("a periodic orbit needs a periodic force")

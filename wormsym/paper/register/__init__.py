@@ -37,6 +37,8 @@ from __future__ import annotations
 from collections import Counter
 from functools import cache
 
+from wormsym.derive import extensions as ext
+from wormsym.derive import wave
 from wormsym.paper.register import (
     indices,
     modeling,
@@ -99,9 +101,6 @@ def extensions() -> tuple:
         From :func:`wormsym.derive.extensions.entries` and
         :func:`wormsym.derive.wave.entries`.
     """
-    from wormsym.derive import extensions as ext
-    from wormsym.derive import wave
-
     return ext.entries() + wave.entries()
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import re
+import textwrap
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
@@ -21,7 +22,7 @@ import sympy as sp
 from wormsym.derive import boundary, bounds, excursion, gait, optimal, performance
 from wormsym.derive.calculus import cancel, fraction_polys
 from wormsym.model import modes as model
-from wormsym.model.symbols import T2, T3, to_primary
+from wormsym.model.symbols import T2, T3, f_bw, f_fw, f_u, to_primary
 
 STATUSES = ("agrees", "erratum", "definition", "not a formula")
 
@@ -167,8 +168,6 @@ def find_paper() -> Path | None:
 
 def table(entries: tuple[Entry, ...], width: int = 100) -> str:
     """Entries as a plain-text table: label, status, and the note (wrapped)."""
-    import textwrap
-
     head = f"{'label':32s} {'status':14s} "
     rows = [head + "title / what differs", "-" * width]
     for en in entries:
@@ -185,8 +184,6 @@ def force_degree(expr: sp.Expr) -> sp.Expr:
     ``0`` for a dimensionless group, ``1`` for a force: computed from the definition
     (``expr(k f) / expr(f) = k**n``), not typed in.
     """
-    from wormsym.model.symbols import f_bw, f_fw, f_u
-
     k = sp.Symbol("k", positive=True)
     e = to_primary(expr)
     ratio = cancel(e.subs({f_fw: k * f_fw, f_bw: k * f_bw, f_u: k * f_u}, simultaneous=True) / e)

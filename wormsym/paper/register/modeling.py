@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import sympy as sp
 
+from wormsym.derive import gait
 from wormsym.model.symbols import T1, T3, F, f_bw, f_fw, t
 from wormsym.paper import printed
+from wormsym.paper.examples import figure2_conditions
 from wormsym.paper.register.core import Check, Derived, Record
 
 SECTION = "Modeling"
@@ -17,8 +19,6 @@ _Fpos = f_bw.subs(f_bw, f_fw + _bpos) + _epos  # F = f_bw + e with f_bw = f_fw +
 
 
 def _fig2():
-    from wormsym.paper.examples import figure2_conditions
-
     return figure2_conditions()
 
 
@@ -71,8 +71,6 @@ def _cases_u(d: Derived) -> tuple[Check, ...]:
 
 
 def _u_period(d: Derived) -> tuple[Check, ...]:
-    from wormsym.derive import gait
-
     dur = gait.durations()
     return tuple(
         Check(
