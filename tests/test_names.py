@@ -161,6 +161,12 @@ def sources() -> dict[str, str]:
     return {module_name(p): p.read_text() for p in sorted(PACKAGE.rglob("*.py"))}
 
 
+@cache
+def parse(src: str) -> ast.Module:
+    """``ast.parse(src)``, once per source (the package's are parsed by several tests)."""
+    return ast.parse(src)
+
+
 # -- one class per name ------------------------------------------------------------------
 
 
@@ -181,7 +187,7 @@ def class_names(srcs: dict[str, str]) -> dict[str, list[str]]:
     """Class (and type alias) name -> the modules that define it, at module level."""
     out: dict[str, list[str]] = defaultdict(list)
     for mod, src in srcs.items():
-        for node in ast.parse(src).body:
+        for node in parse(src).body:
             if isinstance(node, ast.ClassDef):
                 out[node.name].append(mod)
             for name in _is_type_alias(node):
@@ -259,13 +265,15 @@ def _module_level(tree: ast.Module):
             stack.extend(ast.iter_child_nodes(node))
 
 
-def _in_functions(tree: ast.Module):
+def _in_functions(node: ast.AST, fn: str | None = None):
     """``(function name, import statement)`` for every import inside a function."""
-    for fn in ast.walk(tree):
-        if isinstance(fn, ast.FunctionDef | ast.AsyncFunctionDef):
-            for node in ast.walk(fn):
-                if isinstance(node, ast.Import | ast.ImportFrom):
-                    yield fn.name, node
+    for child in ast.iter_child_nodes(node):
+        if isinstance(child, ast.Import | ast.ImportFrom) and fn is not None:
+            yield fn, child
+        elif isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef):
+            yield from _in_functions(child, child.name)
+        else:
+            yield from _in_functions(child, fn)
 
 
 def lazy_import_violations(srcs: dict[str, str]) -> set[tuple[str, str]]:
@@ -279,7 +287,7 @@ def lazy_import_violations(srcs: dict[str, str]) -> set[tuple[str, str]]:
     once too).
     """
     modules = set(srcs)
-    trees = {m: ast.parse(s) for m, s in srcs.items()}
+    trees = {m: parse(s) for m, s in srcs.items()}
     direct = {
         m: {t for node in _module_level(tr) for t in _targets(node, m, modules)}
         for m, tr in trees.items()
