@@ -112,7 +112,7 @@ def run(
     (:func:`wormsym.app.outdir.output_folder`).
     """
     out = output_folder(out, parents=True, what=what)
-    prog = R.Progress(6, enabled=progress)
+    prog = R.ProgressBar(6, enabled=progress)
     rep = R.compute(prog)
     paths = write(rep, out, what)
     prog.step("figures written")

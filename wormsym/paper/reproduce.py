@@ -59,8 +59,6 @@ class ProgressBar:
             sys.stderr.flush()
 
 
-#: the old name, until wormsym/app/reproduce.py says ProgressBar (one class per name)
-Progress = ProgressBar
 
 
 @dataclass
