@@ -59,8 +59,6 @@ class ProgressBar:
             sys.stderr.flush()
 
 
-
-
 @dataclass
 class Reproduction:
     """All data behind the figures and the results table."""
