@@ -44,13 +44,14 @@ LAYERS: dict[str, tuple[str, ...]] = {
     "paper": ("wormsym.paper",),
     "optimize": ("wormsym.optimize",),
     "peers": ("wormsym.peers",),
+    "verbs": ("wormsym.verbs",),
     "app": ("wormsym.app",),
     "entry": ("wormsym.__main__",),
 }
 #: the direction, lowest first: a module imports only its own layer and the layers of
 #: lower ranks (never a sibling of its rank, never a higher rank). The ranks are those of
 #: ARCHITECTURE.md: model -> simulate / derive -> numeric / export -> pipeline ->
-#: paper / optimize / peers -> app. ``root`` (the package itself: ``__version__``, no
+#: paper / optimize / peers -> verbs -> app. ``root`` (the package itself: ``__version__``, no
 #: imports) is below everything; ``entry`` (``python -m wormsym``) above the app it runs.
 #: ``pipeline`` is ``wormsym.design``, the one module that joins the generated numeric
 #: evaluators with the simulator (evaluate, build, simulate a gait): above both its
@@ -62,6 +63,7 @@ LAYER_ORDER: tuple[tuple[str, ...], ...] = (
     ("numeric", "export"),
     ("pipeline",),
     ("paper", "optimize", "peers"),
+    ("verbs",),
     ("app",),
     ("entry",),
 )

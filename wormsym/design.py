@@ -23,7 +23,13 @@ from fractions import Fraction
 from pathlib import Path
 
 from wormsym.model.force import PiecewiseConstant
-from wormsym.model.params import GAIT_NAMES, GaitParameters, Number, ParameterError
+from wormsym.model.params import (
+    GAIT_NAMES,
+    Arithmetic,
+    GaitParameters,
+    Number,
+    ParameterError,
+)
 
 KINDS = ("constant", "optimal")
 
@@ -224,7 +230,9 @@ def build_gait(
     """
     p = _gait_parameters(params)
     if values is None:
-        values = evaluate_gait(p, exact=exact, check=check, strict=strict)
+        values = evaluate_gait(p, "rational" if exact else "float", check, strict)
+        if not exact:
+            values = {k: v if k == "L_attainable" else Fraction(v) for k, v in values.items()}
     arcs = half_period_arcs(values, p.as_dict(), kind, unattainable=unattainable)
     meets_L = kind == "optimal" and (bool(values["L_attainable"]) or unattainable == "nearest")
     return GaitDesign(p, kind, values, arcs, meets_L)
@@ -307,31 +315,34 @@ def _gait_parameters(params: GaitParameters | Mapping) -> GaitParameters:
 
 
 def evaluate_gait(
-    params: GaitParameters | Mapping, exact: bool = True, check: bool = True, strict: bool = False
+    params: GaitParameters | Mapping,
+    arithmetic: Arithmetic = "rational",
+    check: bool = True,
+    strict: bool = False,
 ) -> dict:
-    """The derived values at ``params`` as exact Fractions (and ``L_attainable``).
+    """The derived values at ``params`` (and ``L_attainable``).
 
-    ``exact=True``: ``wormsym.numeric.evaluate_exact`` (exact rationals, the generated
-    evaluators; :func:`wormsym.export.exact.evaluate` is the same from the derivation);
-    ``exact=False``:
-    the generated numeric evaluators (:func:`wormsym.numeric.evaluate_point`, always
-    checked), their floats taken as Fractions.
+    ``arithmetic="rational"``: ``wormsym.numeric.evaluate_exact`` (exact Fractions, the
+    generated evaluators; :func:`wormsym.export.exact.evaluate` is the same from the
+    derivation); ``"float"``: the generated numeric evaluators
+    (:func:`wormsym.numeric.evaluate_point`, always checked, from the exact inputs where
+    the float path needs them), floats. ``strict``: an unattainable ``L`` is an error.
     """
     p = _gait_parameters(params)
     from wormsym import numeric
 
-    if exact:
+    if arithmetic == "rational":
         return numeric.evaluate_exact(p.as_dict(), check=check, strict=strict)
     from wormsym.model.labels import unattainable_message
 
     if not check:
-        raise ParameterError("check=False needs exact=True (the numeric evaluators always check)")
-    vals = numeric.evaluate_point(**{k: float(v) for k, v in p.as_dict().items()})
+        raise ParameterError("check=False needs rational arithmetic (the float evaluators check)")
+    vals = numeric.evaluate_point(**p.as_dict())
     if strict and not vals["L_attainable"]:
         raise ParameterError(
             unattainable_message(float(p.L), vals["E_min"], vals["E_max"])  # type: ignore[arg-type]
         )
-    return {k: (v if k == "L_attainable" else Fraction(v)) for k, v in vals.items()}
+    return vals
 
 
 def simulate_gait(

@@ -24,8 +24,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
-import numbers
 import os
 import re
 import sys
@@ -47,14 +45,16 @@ from wormsym.model.params import (
     GAIT_NAMES,
     GAIT_PARAMETERS,
     ROUTES,
-    GaitParameters,
     NoGaitFoundError,
     ParameterError,
     parse_number,
 )
+from wormsym.verbs.evaluate import EvaluateRequest, finite, scientific
 
 if typing.TYPE_CHECKING:
     from wormsym.app.sweep import Verb
+    from wormsym.simulate.crawler import CrawlerRun
+    from wormsym.verbs.simulate import SimulateRequest
 
 GAIT_OPTIONS = GAIT_NAMES  # the one parameter table, wormsym.model.params.GAIT_PARAMETERS
 GAIT_HELP = {p.name: p.help for p in GAIT_PARAMETERS}
@@ -79,61 +79,27 @@ def _option(name: str) -> str:
     return "--" + name.replace("_", "-")
 
 
-def _gait(ns: argparse.Namespace) -> GaitParameters:
-    return GaitParameters(**{k: parse_number(_option(k), getattr(ns, k)) for k in GAIT_OPTIONS})
-
-
-def _sci(x: Fraction) -> str:
-    """``x`` in scientific notation, also beyond the float range."""
-    from decimal import Context, Decimal
-
-    ctx = Context(prec=15)
-    return format(ctx.divide(Decimal(x.numerator), Decimal(x.denominator)), ".14e")
+def _numbers(ns: argparse.Namespace, names: Sequence[str] = GAIT_OPTIONS) -> dict:
+    """The numbers given for ``names`` (parsed, :func:`parse_number`; None: not given)."""
+    return {
+        k: None if getattr(ns, k) is None else parse_number(_option(k), getattr(ns, k))
+        for k in names
+    }
 
 
 def _fmt(x: object) -> str:
     if isinstance(x, float):
         return f"{x:.15g}"
     if isinstance(x, Fraction):
-        num = f"{float(x):.15g}" if abs(x) <= _HUGE else _sci(x)
+        num = f"{float(x):.15g}" if abs(x) <= _HUGE else scientific(x)
         exact = f"{x}"
         return num + ("" if x.denominator == 1 or len(exact) > 60 else f"  (= {exact})")
     return str(x)
 
 
-def _finite(key: str, x: object, hint: str) -> object:
-    """``x`` as a JSON-safe value, or a :class:`ParameterError` naming ``key``."""
-    if isinstance(x, bool) or x is None or isinstance(x, str):
-        return x
-    if type(x).__name__ == "bool_":  # numpy's bool
-        return bool(x)
-    if isinstance(x, Fraction):
-        if abs(x) > _HUGE:
-            raise ParameterError(
-                f"{key} = {_sci(x)} is beyond the range of a double, so --json cannot print "
-                "it; the table output (without --json) shows it"
-            )
-        return float(x)
-    if isinstance(x, numbers.Integral):
-        return int(x)
-    if isinstance(x, numbers.Real):
-        x = float(x)
-        if not math.isfinite(x):
-            raise ParameterError(
-                f"{key} is not finite ({x}) at these parameters: the float computation "
-                f"overflows or is undefined here{hint}"
-            )
-        return x
-    if isinstance(x, dict):
-        return {k: _finite(f"{key}.{k}" if key else k, v, hint) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_finite(f"{key}[{i}]", v, hint) for i, v in enumerate(x)]
-    raise TypeError(f"{key}: unexpected {type(x).__name__} in the output")  # a bug
-
-
 def _print_json(values: dict[str, object], hint: str = "") -> None:
     """One JSON object of finite numbers (``allow_nan=False``)."""
-    print(json.dumps(_finite("", values, hint), indent=2, allow_nan=False))
+    print(json.dumps(finite("", values, hint), indent=2, allow_nan=False))
 
 
 def _progress(ns: argparse.Namespace) -> Callable[[str], None] | None:
@@ -161,81 +127,29 @@ def cmd_derive(ns: argparse.Namespace) -> int:
     return 0
 
 
-def _numeric_values(p: GaitParameters, strict: bool) -> dict[str, object]:
-    from wormsym import numeric
-    from wormsym.model.labels import unattainable_message
-
-    values: dict[str, object] = numeric.evaluate_point(
-        **p.as_dict()  # exact inputs: the float path falls back to them where needed
+def evaluate_request(ns: argparse.Namespace) -> EvaluateRequest:
+    """``wormsym evaluate``'s options as the typed :class:`EvaluateRequest`."""
+    rational = (ns.route or "float") == "exact"
+    return EvaluateRequest(
+        **_numbers(ns),
+        arithmetic="rational" if rational else "float",
+        check=not ns.no_check,
+        strict=ns.strict,
     )
-    if strict and not values["L_attainable"]:
-        raise ParameterError(
-            unattainable_message(float(p.L), values["E_min"], values["E_max"])  # type: ignore[arg-type]
-        )
-    return values
-
-
-def _exact_values(p: GaitParameters, check: bool, strict: bool) -> dict[str, object]:
-    """:func:`wormsym.numeric.evaluate_exact` (no SymPy: a light start).
-
-    With ``check=False`` it names an undefined quantity.
-    """
-    from wormsym.numeric import evaluate_exact
-
-    return evaluate_exact(p.as_dict(), check=check, strict=strict)  # type: ignore[return-value]
-
-
-def evaluate_values(ns: argparse.Namespace) -> tuple[dict[str, object], list[str], str]:
-    """``wormsym evaluate``'s computation: the values, the warnings and the non-finite hint.
-
-    The one code path of ``cmd_evaluate`` and ``wormsym sweep evaluate``.
-    """
-    p = _gait(ns)
-    exact = (ns.route or "float") == "exact"
-    if exact:
-        values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
-    elif ns.no_check:
-        raise ParameterError(
-            "--no-check needs --exact (--route exact; the numeric evaluators always check)"
-        )
-    else:
-        values = _numeric_values(p, ns.strict)
-    hint = "" if exact else "; --exact evaluates it exactly"
-    _finite("", values, hint)  # also in the table: no silent NaN or inf
-    return values, _unattainable_warnings(p, values), hint
-
-
-def evaluate_json(ns: argparse.Namespace) -> dict[str, object]:
-    """The object ``wormsym evaluate --json`` prints (finite numbers only)."""
-    values, warned, hint = evaluate_values(ns)
-    return _evaluate_object(values, warned, hint)
-
-
-def _evaluate_object(values: dict[str, object], warned: list[str], hint: str) -> dict:
-    return _finite("", {**values, "warnings": warned}, hint)  # type: ignore[return-value]
 
 
 def cmd_evaluate(ns: argparse.Namespace) -> int:
     """Evaluate every derived quantity at one parameter point."""
-    values, warned, hint = evaluate_values(ns)
+    res = evaluate_request(ns).run()
     if ns.json:
-        print(json.dumps(_evaluate_object(values, warned, hint), indent=2, allow_nan=False))
+        print(json.dumps(res.as_json(), indent=2, allow_nan=False))
     else:
-        print(evaluate_table(values))
-    if warned:
+        print(evaluate_table(res.values))
+    if res.warnings:
         sys.stdout.flush()  # the output first; a closed pipe ends here, quietly
-    for w in warned:
+    for w in res.warnings:
         print(f"wormsym evaluate: warning: {w}", file=sys.stderr)
     return 0
-
-
-def _unattainable_warnings(p: GaitParameters, values: dict[str, object]) -> list[str]:
-    """The warnings of an evaluation: one if ``L`` is not attainable, else none."""
-    from wormsym.model.labels import unattainable_warning
-
-    if values.get("L_attainable", True):
-        return []
-    return [unattainable_warning(p.L, values["E_min"], values["E_max"])]
 
 
 def evaluate_table(values: dict[str, object]) -> str:
@@ -256,78 +170,56 @@ def evaluate_table(values: dict[str, object]) -> str:
     return "\n".join(lines)
 
 
-def _rtol(ns: argparse.Namespace) -> float:
-    """``--rtol`` as a float in ``[1e-13, 1e-3]`` (both routes of ``simulate``)."""
-    rtol = float(parse_number("--rtol", ns.rtol))
-    if not 1e-13 <= rtol <= 1e-3:
-        raise ParameterError(f"--rtol must satisfy 1e-13 <= rtol <= 1e-3, got {ns.rtol}")
-    return rtol
+def simulate_request(ns: argparse.Namespace) -> SimulateRequest:
+    """``wormsym simulate``'s two-block options as the typed :class:`SimulateRequest`."""
+    from wormsym.verbs.simulate import SimulateRequest  # SciPy: loaded by the verb only
+
+    return SimulateRequest(
+        **_numbers(ns),
+        design=ns.design,
+        route=ns.route or "exact",
+        rtol=parse_number("--rtol", ns.rtol),
+        check=not ns.no_check,
+        strict=ns.strict,
+        periods=ns.periods,
+    )
 
 
-def simulate_gait_run(ns: argparse.Namespace) -> tuple[GaitParameters, dict, object, dict]:
-    """``wormsym simulate``'s two-block computation: (point, values, run, summary).
+def _simulate_model(ns: argparse.Namespace) -> CrawlerRun:
+    from wormsym.model.crawler import load_model
+    from wormsym.verbs.simulate import checked_periods, simulate_crawler
 
-    The summary is the object ``simulate --json`` prints; the one code path of
-    ``cmd_simulate`` and ``wormsym sweep simulate``.
-    """
-    from wormsym.design import simulate_gait
-
-    missing = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is None]
-    if missing:
-        raise ParameterError(
-            f"the gait options {' '.join(missing)} are required (or give --model FILE)"
-        )
-    if ns.periods is not None:
-        raise ParameterError("--periods needs --model")
-    route = ns.route or "exact"
-    if route == "float":
-        raise ParameterError(
-            "--route float needs --model (the two-block simulation has the routes exact and ivp)"
-        )
-    p = _gait(ns)
-    rtol = _rtol(ns)
-    values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
-    run = simulate_gait(p, ns.design, method=route, rtol=rtol, values=values)
-    out = run.summary()
-    if out["X"] == 0:
-        raise ParameterError(
-            "P_u = W / (T X) is undefined: the simulated gait does not move (X = 0)"
-        )
-    _finite("", out, "")  # also in the table: no silent NaN or inf
-    return p, values, run, out
-
-
-def simulate_json(ns: argparse.Namespace) -> dict[str, object]:
-    """The object ``wormsym simulate --json`` prints (the two-block designs)."""
-    return _finite("", simulate_gait_run(ns)[3], "")  # type: ignore[return-value]
+    given = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is not None]
+    if given:
+        raise ParameterError(f"--model replaces the gait options; drop {' '.join(given)}")
+    for flag, bad in (
+        ("--design", ns.design != "optimal"),
+        ("--strict", ns.strict),
+        ("--no-check", ns.no_check),
+    ):
+        if bad:
+            raise ParameterError(f"{flag} does not apply to --model (the N-block routes)")
+    periods = checked_periods(ns.periods)
+    rtol = parse_number("--rtol", ns.rtol)
+    return simulate_crawler(load_model(ns.model), periods, ns.route or "float", rtol)
 
 
 def cmd_simulate(ns: argparse.Namespace) -> int:
     """Build the gait's force over one period from the derived values and simulate it."""
     from wormsym.app import motion
 
-    given = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is not None]
     dt = motion.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
     if ns.model is not None:
-        from wormsym.model import crawler
-        from wormsym.simulate import crawler as runner
+        from wormsym.simulate.crawler import render_run
 
-        crawler.model_cli_options(ns, given)
-        rtol = _rtol(ns)
-        route = ns.route or "float"
-        mrun = runner.simulate_model(
-            crawler.load_model(ns.model),
-            ns.periods,
-            route == "exact",
-            method="ivp" if route == "ivp" else "exact",
-            rtol=rtol,
-        )
-        print(runner.render_run(mrun, ns.json))
+        mrun = _simulate_model(ns)
+        print(render_run(mrun, ns.json))
         for line in mrun.warnings():
             print(f"wormsym simulate: warning: {line}", file=sys.stderr)
         motion.write_motion_outputs(ns, lambda: motion.from_crawler_run(mrun), dt)
         return 0
-    p, values, run, out = simulate_gait_run(ns)
+    res = simulate_request(ns).run()
+    out = res.summary
     if ns.json:
         _print_json(out)
     else:
@@ -341,14 +233,10 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
         print("force on [0, T/2) (F = |f|; f(t + T/2) = -f(t)):")
         for a in out["force"]:
             print(f"  [{a['start']:.12g}, {a['end']:.12g})  F = {a['F']:.12g}")
-    motion.write_motion_outputs(ns, lambda: motion.from_gait_run(run), dt)
-    if ns.design == "optimal" and not run.meets_L:  # after the output: an error stays one line
-        print(
-            f"wormsym simulate: note: L = {float(p.L):.12g} is not attainable "
-            f"(E in [{float(values['E_min']):.12g}, {float(values['E_max']):.12g}]); "
-            "H and I are constant, so E(T) != L",
-            file=sys.stderr,
-        )
+    motion.write_motion_outputs(ns, lambda: motion.from_gait_run(res.run), dt)
+    note = res.unattainable_note
+    if note is not None:  # after the output: an error stays one line
+        print(f"wormsym simulate: note: {note}", file=sys.stderr)
     return 0
 
 
@@ -511,6 +399,16 @@ def cmd_book(ns: argparse.Namespace) -> int:
     for p in paths[1:]:
         print(f"also: {p}")
     return 0
+
+
+def evaluate_json(ns: argparse.Namespace) -> dict[str, object]:
+    """The object ``wormsym evaluate --json`` prints."""
+    return evaluate_request(ns).run().as_json()
+
+
+def simulate_json(ns: argparse.Namespace) -> dict[str, object]:
+    """The object ``wormsym simulate --json`` prints (the two-block designs)."""
+    return simulate_request(ns).run().as_json()
 
 
 def sweep_verb(name: str) -> Verb:

@@ -5,27 +5,20 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from fractions import Fraction
 from typing import TYPE_CHECKING
 
 from wormsym.app.schemas import GAP, JsonSchemaAction
-from wormsym.model.params import (
-    EXCURSIONS,
-    GAIT_PARAMETERS,
-    OBJECTIVES,
-    ParameterError,
-    as_number,
-)
+from wormsym.model.params import EXCURSIONS, GAIT_PARAMETERS, OBJECTIVES, as_number, parse_number
 
 if TYPE_CHECKING:
-    from wormsym.optimize.core import OptimizeResult
+    from wormsym.verbs.optimize import OptimizeRequest
 
 #: the constants of the two-block search: the first five rows of the one parameter table,
 #: :data:`wormsym.model.params.GAIT_PARAMETERS` (``T, f_bw, f_fw, f_u, L``)
 CONSTANT_PARAMETERS = GAIT_PARAMETERS[:5]
 #: their names (the options' ``dest``), in the table's order
 CONSTANTS: tuple[str, ...] = tuple(p.name for p in CONSTANT_PARAMETERS)
-
-
 #: the options of the two-block path that a model file replaces
 MODEL_REPLACES = ("T", "f_bw", "f_fw")
 #: ``--model`` search settings: (option, default, text)
@@ -35,8 +28,6 @@ MODEL_SETTINGS = {
     "seed": ("0", "with --model: seed of the random starts (default 0)"),
     "budget": ("60", "with --model: wall-time budget of the search, seconds (default 60)"),
 }
-#: ``--model --fast``: the travelling-wave start only, within this budget (seconds)
-MODEL_FAST_BUDGET = 20.0
 
 
 #: the verb's line in ``wormsym --help`` and the first line of ``wormsym optimize --help``
@@ -119,138 +110,34 @@ def add_options(o: argparse.ArgumentParser) -> argparse.ArgumentParser:
     return o
 
 
-def _missing(ns: argparse.Namespace, names) -> list[str]:
-    return ["--" + k.replace("_", "-") for k in names if getattr(ns, k, None) is None]
+def _number_list(option: str, text: str) -> tuple[Fraction, ...]:
+    """``X`` or ``X,Y,...`` as numbers (:func:`parse_number`)."""
+    return tuple(parse_number(option, t.strip()) for t in str(text).split(","))
 
 
-def optimize_result(
-    ns: argparse.Namespace, progress: bool = True
-) -> tuple[OptimizeResult, dict[str, float]]:
-    """``wormsym optimize``'s two-block computation: the result and the constants as floats.
+def optimize_request(ns: argparse.Namespace) -> OptimizeRequest:
+    """``wormsym optimize``'s options as the typed :class:`OptimizeRequest` (both paths)."""
+    from wormsym.verbs.optimize import OptimizeRequest  # SciPy: loaded by the verb only
 
-    The one code path of :func:`run` and ``wormsym sweep optimize``. Progress goes to
-    stderr unless ``--quiet`` or ``progress=False`` (a sweep's point).
-    """
-    from wormsym.model.params import Constants
-    from wormsym.optimize.core import optimize
-    from wormsym.optimize.problem import Problem
-
-    if getattr(ns, "model", None) is not None:
-        raise ParameterError("--model is the N-block path (optimize_model)")
-    given = ["--" + k for k in MODEL_SETTINGS if getattr(ns, k, None) is not None]
-    if given:
-        verb = "needs" if len(given) == 1 else "need"
-        raise ParameterError(f"{' '.join(given)} {verb} --model (the N-block search)")
-    missing = _missing(ns, CONSTANTS)
-    if missing:
-        raise ParameterError(
-            f"the constants {' '.join(missing)} are required (or give --model FILE)"
-        )
-    vals = {}
-    for k in CONSTANTS:
-        try:
-            vals[k] = float(as_number(k, getattr(ns, k)))
-        except OverflowError:
-            raise ParameterError(f"{k} must be finite, got {getattr(ns, k)}") from None
-    for k, x in vals.items():
-        if not math.isfinite(x):
-            raise ParameterError(f"{k} must be finite, got {x}")
-    res = optimize(
-        Problem(ns.problem, ns.excursion, Constants(**vals)),
+    model = getattr(ns, "model", None)
+    # the constants: exact numbers (wider than a double: checked by the verb)
+    numbers = {k: None if getattr(ns, k) is None else as_number(k, getattr(ns, k))
+               for k in CONSTANTS if model is None or k in MODEL_REPLACES}  # fmt: skip
+    if model is not None:  # f_u and L: one value or one per actuator
+        for k in ("f_u", "L"):
+            text = getattr(ns, k)
+            numbers[k] = None if text is None else _number_list(f"--{k.replace('_', '-')}", text)
+    given = {k: getattr(ns, k, None) for k in MODEL_SETTINGS}
+    settings = {k: parse_number("--" + k, str(v)) for k, v in given.items() if v is not None}
+    return OptimizeRequest(
+        ns.problem, ns.excursion, **numbers, model=model, settings=settings or None,
         fast=ns.fast,
-        progress=progress and not ns.quiet,
-    )
-    return res, vals
-
-
-def _floats(option: str, text: str, count: int) -> list[float]:
-    """``X`` or ``X,Y,...`` (``count`` of them): positive finite numbers."""
-    from wormsym.model.params import parse_number
-
-    parts = [t.strip() for t in str(text).split(",")]
-    if len(parts) not in (1, count):
-        raise ParameterError(
-            f"{option} takes one value or {count} (one per actuator), got {len(parts)}"
-        )
-    out = []
-    for t in parts:
-        x = float(parse_number(option, t))
-        if not (math.isfinite(x) and x > 0):
-            raise ParameterError(f"{option} must be > 0, got {t}")
-        out.append(x)
-    return out * count if len(out) == 1 else out
-
-
-def _setting(ns: argparse.Namespace, name: str, lo: float, hi: float, integer: bool) -> float:
-    from wormsym.model.params import parse_number
-
-    text = getattr(ns, name)
-    if text is None:
-        text = MODEL_SETTINGS[name][0]
-    x = parse_number("--" + name, str(text))
-    if integer and x.denominator != 1:
-        raise ParameterError(f"--{name} must be an integer, got {text}")
-    if not lo <= x <= hi:
-        raise ParameterError(f"--{name} must be in [{lo:g}, {hi:g}], got {text}")
-    return int(x) if integer else float(x)
-
-
-def optimize_model(ns: argparse.Namespace, progress: bool = True):
-    """``wormsym optimize --model FILE``: the N-block search, re-simulated exactly.
-
-    Progress goes to stderr unless ``--quiet`` or ``progress=False``.
-
-    Returns
-    -------
-    wormsym.optimize.chain_search.CrawlerOptimum
-    """
-    from wormsym.model.crawler import load_model
-    from wormsym.optimize.chain_search import solve_crawler
-
-    wrong = ["--" + k.replace("_", "-") for k in MODEL_REPLACES if getattr(ns, k) is not None]
-    if wrong:
-        raise ParameterError(f"--model gives the period and the friction; drop {' '.join(wrong)}")
-    if ns.excursion != "equal":
-        raise ParameterError("--model searches E_k = L_k only (drop --excursion at-most)")
-    if ns.L is None:
-        raise ParameterError("--model needs --L X (or one per actuator: --L X,Y,...)")
-    model = load_model(ns.model)
-    nv = model.n - 1
-    L = _floats("--L", ns.L, nv)
-    if ns.f_u is None:
-        f_u = [float(max(abs(f) for _, f in a.segments)) for a in model.actuators]
-        zero = [k for k, x in enumerate(f_u) if not x > 0]
-        if zero:
-            raise ParameterError(
-                f"actuator {zero[0]} of {model.name!r} has no force in the file to take its "
-                "bound from; give --f-u X"
-            )
-    else:
-        f_u = _floats("--f-u", ns.f_u, nv)
-    K = _setting(ns, "segments", 2, 40, True)
-    starts = _setting(ns, "starts", 0, 100, True)
-    seed = _setting(ns, "seed", 0, 2**32 - 1, True)
-    budget = _setting(ns, "budget", 0.1, 86400, False)
-    if ns.fast:
-        starts, budget = 0, min(budget, MODEL_FAST_BUDGET)
-    return solve_crawler(
-        model,
-        ns.problem,
-        f_u,
-        L,
-        K=K,
-        n_random=starts,
-        seed=seed,
-        budget=budget,
-        progress=progress and not ns.quiet,
-    )
+    )  # fmt: skip
 
 
 def optimize_json(ns: argparse.Namespace) -> dict:
-    """The object ``wormsym optimize --json`` prints, without progress (a sweep's point)."""
-    if getattr(ns, "model", None) is not None:
-        return optimize_model(ns, progress=False).as_json()
-    return optimize_result(ns, progress=False)[0].as_json()
+    """The object ``wormsym optimize --json`` prints, without progress."""
+    return optimize_request(ns).run().as_json()
 
 
 def compute(ns: argparse.Namespace):
@@ -258,9 +145,7 @@ def compute(ns: argparse.Namespace):
 
     An ``OptimizeResult``, or with ``--model`` a ``CrawlerOptimum``.
     """
-    if ns.model is not None:
-        return optimize_model(ns)
-    return optimize_result(ns)[0]
+    return optimize_request(ns).run(progress=not ns.quiet)
 
 
 def show(ns: argparse.Namespace, res) -> None:

@@ -49,6 +49,10 @@ OBJECTIVES: tuple[Objective, ...] = get_args(Objective)
 EXCURSIONS: tuple[Excursion, ...] = get_args(Excursion)
 #: the values of :data:`Route`, in order
 ROUTES: tuple[Route, ...] = get_args(Route)
+#: the arithmetic of an evaluator: exact rationals (Fractions) or floats with an error bound
+Arithmetic = Literal["rational", "float"]
+#: the values of :data:`Arithmetic`, in order (the CLI's ``--arithmetic`` choices)
+ARITHMETICS: tuple[Arithmetic, ...] = get_args(Arithmetic)
 
 
 class ParameterError(ValueError):

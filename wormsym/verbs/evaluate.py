@@ -1,0 +1,191 @@
+"""``wormsym evaluate``: every derived quantity at one gait point, as a typed result.
+
+No SymPy and no SciPy here (a light start): the generated evaluators only.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass, field
+from decimal import Context, Decimal
+from fractions import Fraction
+
+from wormsym.design import evaluate_gait
+from wormsym.model.labels import unattainable_warning
+from wormsym.model.params import (
+    DOUBLE_HUGE,
+    GAIT_NAMES,
+    Arithmetic,
+    GaitParameters,
+    Number,
+    ParameterError,
+)
+
+
+def scientific(x: Fraction) -> str:
+    """``x`` in scientific notation, also beyond the float range.
+
+    Parameters
+    ----------
+    x : Fraction
+        Any rational number.
+
+    Returns
+    -------
+    str
+        15 significant digits, ``d.dddddddddddddde+XX``.
+    """
+    ctx = Context(prec=15)
+    return format(ctx.divide(Decimal(x.numerator), Decimal(x.denominator)), ".14e")
+
+
+def finite(key: str, x: object, hint: str = "") -> object:
+    """``x`` as a JSON-safe value (finite numbers only), or a :class:`ParameterError`.
+
+    Parameters
+    ----------
+    key : str
+        The name of ``x`` in the output (``a.b[2]`` for nested values), for the message.
+    x : object
+        A number, bool, string, None, or a dict or list of them.
+    hint : str
+        Added to the message of a value that is not finite.
+
+    Returns
+    -------
+    object
+        ``x`` with Fractions as floats and numpy scalars as Python ones.
+    """
+    if isinstance(x, bool) or x is None or isinstance(x, str):
+        return x
+    if type(x).__name__ == "bool_":  # numpy's bool
+        return bool(x)
+    if isinstance(x, Fraction):
+        if abs(x) > DOUBLE_HUGE:
+            raise ParameterError(
+                f"{key} = {scientific(x)} is beyond the range of a double, so --json cannot "
+                "print it; the table output (without --json) shows it"
+            )
+        return float(x)
+    if isinstance(x, numbers.Integral):
+        return int(x)
+    if isinstance(x, numbers.Real):
+        x = float(x)
+        if not math.isfinite(x):
+            raise ParameterError(
+                f"{key} is not finite ({x}) at these parameters: the float computation "
+                f"overflows or is undefined here{hint}"
+            )
+        return x
+    if isinstance(x, dict):
+        return {k: finite(f"{key}.{k}" if key else k, v, hint) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [finite(f"{key}[{i}]", v, hint) for i, v in enumerate(x)]
+    raise TypeError(f"{key}: unexpected {type(x).__name__} in the output")  # a bug
+
+
+@dataclass(frozen=True)
+class EvaluateResult:
+    """The values of ``wormsym evaluate`` at one point.
+
+    ``values`` maps each derived quantity to its value (Fractions with ``rational``
+    arithmetic, floats otherwise, and ``L_attainable``); ``warnings`` holds one line if
+    ``L`` is not attainable; ``hint`` ends the message of a value that is not finite.
+    """
+
+    values: dict[str, object]
+    warnings: list[str] = field(default_factory=list)
+    hint: str = ""
+
+    def as_json(self) -> dict[str, object]:
+        """The object ``wormsym evaluate --json`` prints (finite numbers only)."""
+        return finite("", {**self.values, "warnings": self.warnings}, self.hint)  # type: ignore[return-value]
+
+
+def evaluate_point(
+    point: GaitParameters,
+    arithmetic: Arithmetic = "float",
+    check: bool = True,
+    strict: bool = False,
+) -> EvaluateResult:
+    """Every derived quantity at ``point`` (:func:`wormsym.design.evaluate_gait`).
+
+    Parameters
+    ----------
+    point : GaitParameters
+        The nine parameters of the gait.
+    arithmetic : {"float", "rational"}
+        ``float``: the numpy evaluators, checked against an error bound; ``rational``:
+        exact rational arithmetic (the generated Fraction evaluators).
+    check : bool
+        ``False`` skips the existence conditions of STEP 4 (``rational`` only).
+    strict : bool
+        An unattainable ``L`` is an error.
+
+    Returns
+    -------
+    EvaluateResult
+        The values (every one finite: a value that is not is an error naming it).
+    """
+    if not check and arithmetic != "rational":
+        raise ParameterError(
+            "--no-check needs --exact (--arithmetic rational; the float evaluators always check)"
+        )
+    values = evaluate_gait(point, arithmetic, check=check, strict=strict)
+    hint = "" if arithmetic == "rational" else "; --exact evaluates it exactly"
+    finite("", values, hint)  # also in the table: no silent NaN or inf
+    warned = (
+        []
+        if values.get("L_attainable", True)
+        else [unattainable_warning(point.L, values["E_min"], values["E_max"])]
+    )
+    return EvaluateResult(values, warned, hint)
+
+
+def gait_point(numbers: dict[str, Number | None], hint: str = "") -> GaitParameters:
+    """The :class:`GaitParameters` of ``numbers``; a missing one is an error naming it.
+
+    Parameters
+    ----------
+    numbers : dict
+        Parameter name -> number (None: not given).
+    hint : str
+        Added to the message (e.g. ``" (or give --model FILE)"``).
+
+    Returns
+    -------
+    GaitParameters
+    """
+    missing = ["--" + k.replace("_", "-") for k in GAIT_NAMES if numbers.get(k) is None]
+    if missing:
+        raise ParameterError(f"the gait options {' '.join(missing)} are required{hint}")
+    return GaitParameters(**{k: numbers[k] for k in GAIT_NAMES})
+
+
+@dataclass(frozen=True)
+class EvaluateRequest:
+    """``wormsym evaluate``'s typed arguments; a sweep's point is ``replace(request, L=x)``."""
+
+    T: Number | None = None
+    f_bw: Number | None = None
+    f_fw: Number | None = None
+    f_u: Number | None = None
+    L: Number | None = None
+    T1: Number | None = None
+    u1: Number | None = None
+    v1: Number | None = None
+    Tmin: Number | None = None
+    arithmetic: Arithmetic = "float"
+    check: bool = True
+    strict: bool = False
+
+    def run(self) -> EvaluateResult:
+        """:func:`evaluate_point` at this request's point."""
+        p = gait_point({k: getattr(self, k) for k in GAIT_NAMES})
+        return evaluate_point(p, self.arithmetic, self.check, self.strict)
+
+
+def evaluate_json(request: EvaluateRequest) -> dict[str, object]:
+    """The object ``wormsym evaluate --json`` prints for ``request`` (a sweep's point)."""
+    return request.run().as_json()

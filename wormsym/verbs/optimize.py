@@ -1,0 +1,255 @@
+"""``wormsym optimize``: from typed arguments to typed results.
+
+The two-block search (:func:`optimize_point`) and the N-block one
+(:func:`optimize_crawler_point`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from wormsym.model.crawler import Crawler, load_model
+from wormsym.model.params import (
+    GAIT_PARAMETERS,
+    Constants,
+    Excursion,
+    Number,
+    Objective,
+    ParameterError,
+)
+from wormsym.optimize.chain_search import CrawlerOptimum, solve_crawler
+from wormsym.optimize.core import OptimizeResult, optimize
+from wormsym.optimize.problem import Problem
+
+#: the constants of the two-block search: the first five rows of the one parameter table,
+#: :data:`wormsym.model.params.GAIT_PARAMETERS` (``T, f_bw, f_fw, f_u, L``)
+CONSTANT_PARAMETERS = GAIT_PARAMETERS[:5]
+#: their names, in the table's order
+CONSTANTS: tuple[str, ...] = tuple(p.name for p in CONSTANT_PARAMETERS)
+#: the constants that a model file gives instead (the period and the friction)
+MODEL_REPLACES = ("T", "f_bw", "f_fw")
+#: ``--model --fast``: the travelling-wave start only, within this budget (seconds)
+MODEL_FAST_BUDGET = 20.0
+
+
+def optimize_point(problem: Problem, fast: bool = False, progress: bool = False) -> OptimizeResult:
+    """The two-block search: the best gait found, beside its proved bound.
+
+    Parameters
+    ----------
+    problem : Problem
+        The objective, the excursion condition and the constants.
+    fast : bool
+        No local search (the bound is the same).
+    progress : bool
+        One line a step on stderr.
+
+    Returns
+    -------
+    OptimizeResult
+    """
+    return optimize(problem, fast=fast, progress=progress)
+
+
+#: the N-block search's settings: name -> (default, lowest, highest, integer)
+SETTING_RANGES: dict[str, tuple[Number, float, float, bool]] = {
+    "segments": (4, 2, 40, True),
+    "starts": (3, 0, 100, True),
+    "seed": (0, 0, 2**32 - 1, True),
+    "budget": (60, 0.1, 86400, False),
+}
+
+
+@dataclass(frozen=True)
+class CrawlerSettings:
+    """The N-block search's settings, each checked against :data:`SETTING_RANGES`.
+
+    ``segments``: common force segments per period; ``starts``: random starts besides the
+    travelling wave; ``seed``: their seed; ``budget``: the search's wall-time budget (s).
+    """
+
+    segments: Number = 4
+    starts: Number = 3
+    seed: Number = 0
+    budget: Number = 60
+
+    def __post_init__(self) -> None:
+        for name, (_default, lo, hi, integer) in SETTING_RANGES.items():
+            x = getattr(self, name)
+            if integer and int(x) != x:
+                raise ParameterError(f"--{name} must be an integer, got {x}")
+            if not lo <= x <= hi:
+                raise ParameterError(f"--{name} must be in [{lo:g}, {hi:g}], got {x}")
+            object.__setattr__(self, name, int(x) if integer else float(x))
+
+
+def per_actuator(option: str, values: Sequence[Number], count: int) -> list[float]:
+    """One value for all ``count`` actuators, or one each: positive finite floats.
+
+    Parameters
+    ----------
+    option : str
+        The option's name, for the message.
+    values : sequence of numbers
+        One value or ``count`` of them.
+    count : int
+        The number of actuators.
+
+    Returns
+    -------
+    list of float
+        ``count`` values.
+    """
+    if len(values) not in (1, count):
+        raise ParameterError(
+            f"{option} takes one value or {count} (one per actuator), got {len(values)}"
+        )
+    out = []
+    for v in values:
+        x = float(v)
+        if not (math.isfinite(x) and x > 0):
+            raise ParameterError(f"{option} must be > 0, got {v}")
+        out.append(x)
+    return out * count if len(out) == 1 else out
+
+
+def optimize_crawler_point(
+    model: Crawler,
+    objective: Objective,
+    L: Sequence[Number],
+    f_u: Sequence[Number] | None = None,
+    settings: CrawlerSettings = CrawlerSettings(),
+    fast: bool = False,
+    progress: bool = False,
+) -> CrawlerOptimum:
+    """``wormsym optimize --model``: the N-block search, re-simulated exactly.
+
+    Parameters
+    ----------
+    model : Crawler
+        The crawler (its blocks, friction and period).
+    objective : {"energy", "speed"}
+        Minimise ``P_u`` or maximise ``V``.
+    L : sequence of numbers
+        The excursion ``E_k = L_k``: one for all actuators or one each.
+    f_u : sequence of numbers, optional
+        The force bounds ``|f_k| <= f_u,k`` (default: each actuator's largest force in the
+        file).
+    settings : CrawlerSettings
+        The search's settings.
+    fast : bool
+        The travelling-wave start only, within :data:`MODEL_FAST_BUDGET`.
+    progress : bool
+        One line a step on stderr.
+
+    Returns
+    -------
+    CrawlerOptimum
+    """
+    nv = model.n - 1
+    Ls = per_actuator("--L", L, nv)
+    if f_u is None:
+        bounds = [float(max(abs(f) for _, f in a.segments)) for a in model.actuators]
+        zero = [k for k, x in enumerate(bounds) if not x > 0]
+        if zero:
+            raise ParameterError(
+                f"actuator {zero[0]} of {model.name!r} has no force in the file to take its "
+                "bound from; give --f-u X"
+            )
+    else:
+        bounds = per_actuator("--f-u", f_u, nv)
+    starts, budget = settings.starts, settings.budget
+    if fast:
+        starts, budget = 0, min(budget, MODEL_FAST_BUDGET)
+    return solve_crawler(
+        model,
+        objective,
+        bounds,
+        Ls,
+        K=settings.segments,
+        n_random=starts,
+        seed=settings.seed,
+        budget=budget,
+        progress=progress,
+    )
+
+
+def _float_constant(name: str, x: Number) -> float:
+    try:
+        y = float(x)
+    except OverflowError:
+        raise ParameterError(f"{name} must be finite, got {x}") from None
+    if not math.isfinite(y):
+        raise ParameterError(f"{name} must be finite, got {y}")
+    return y
+
+
+@dataclass(frozen=True)
+class OptimizeRequest:
+    """``wormsym optimize``'s typed arguments (both paths).
+
+    A sweep's point is ``replace(request, L=x)``.
+
+    ``model`` None is the two-block search over the constants ``T, f_bw, f_fw, f_u, L``;
+    a model file's name is the N-block search (``f_u`` and ``L`` then tuples, one value or
+    one per actuator; ``settings`` its :class:`CrawlerSettings`, None: the defaults).
+    """
+
+    problem: Objective
+    excursion: Excursion = "equal"
+    T: Number | None = None
+    f_bw: Number | None = None
+    f_fw: Number | None = None
+    f_u: Number | tuple[Number, ...] | None = None
+    L: Number | tuple[Number, ...] | None = None
+    model: str | None = None
+    settings: dict[str, Number] | None = None
+    fast: bool = False
+
+    def run(self, progress: bool = False) -> OptimizeResult | CrawlerOptimum:
+        """The search of this request.
+
+        :func:`optimize_point`, or :func:`optimize_crawler_point` with a model.
+        """
+        if self.model is not None:
+            return self._crawler(progress)
+        if self.settings:
+            given = [f"--{k}" for k in self.settings]
+            verb = "needs" if len(given) == 1 else "need"
+            raise ParameterError(f"{' '.join(given)} {verb} --model (the N-block search)")
+        missing = ["--" + k.replace("_", "-") for k in CONSTANTS if getattr(self, k) is None]
+        if missing:
+            raise ParameterError(
+                f"the constants {' '.join(missing)} are required (or give --model FILE)"
+            )
+        vals = {k: _float_constant(k, getattr(self, k)) for k in CONSTANTS}
+        problem = Problem(self.problem, self.excursion, Constants(**vals))
+        return optimize_point(problem, self.fast, progress)
+
+    def _crawler(self, progress: bool) -> CrawlerOptimum:
+        wrong = ["--" + k.replace("_", "-") for k in MODEL_REPLACES if getattr(self, k) is not None]
+        if wrong:
+            raise ParameterError(
+                f"--model gives the period and the friction; drop {' '.join(wrong)}"
+            )
+        if self.excursion != "equal":
+            raise ParameterError("--model searches E_k = L_k only (drop --excursion at-most)")
+        if self.L is None:
+            raise ParameterError("--model needs --L X (or one per actuator: --L X,Y,...)")
+        model = load_model(self.model)  # type: ignore[arg-type]
+        settings = CrawlerSettings(**(self.settings or {}))
+        return optimize_crawler_point(
+            model, self.problem, _tuple(self.L), None if self.f_u is None else _tuple(self.f_u),
+            settings, self.fast, progress,
+        )  # fmt: skip
+
+
+def _tuple(x: Number | tuple[Number, ...]) -> tuple[Number, ...]:
+    return x if isinstance(x, tuple) else (x,)
+
+
+def optimize_json(request: OptimizeRequest) -> dict:
+    """The object ``wormsym optimize --json`` prints, without progress (a sweep's point)."""
+    return request.run().as_json()
