@@ -729,7 +729,7 @@ def test_every_option_of_every_verb_has_help():
             assert isinstance(a.help, str) and a.help.strip(), (
                 f"{name}: {a.option_strings or a.dest}"
             )
-    assert hidden == ["simulate --float", "simulate --method"]
+    assert hidden == ["evaluate --route", "simulate --float", "simulate --method"]
 
 
 @pytest.mark.parametrize("verb", VERBS)
@@ -828,29 +828,33 @@ def test_removed_route_flags_name_their_replacement(argv, flag, example, capsys)
     assert err == f"wormsym {verb}: error: {flag} was replaced by --route (e.g. {example})\n"
 
 
-def test_evaluate_route_float_is_the_default_and_exact_its_shorthand(capsys):
+def test_evaluate_arithmetic_float_is_the_default_and_exact_its_shorthand(capsys):
     assert main(["evaluate", *ARGS, "--json"]) == 0
     default = capsys.readouterr().out
-    assert main(["evaluate", *ARGS, "--json", "--route", "float"]) == 0
+    assert main(["evaluate", *ARGS, "--json", "--arithmetic", "float"]) == 0
     assert capsys.readouterr().out == default
     assert main(["evaluate", *ARGS, "--json", "--exact"]) == 0
     exact = capsys.readouterr().out
-    assert main(["evaluate", *ARGS, "--json", "--route", "exact"]) == 0
+    assert main(["evaluate", *ARGS, "--json", "--arithmetic", "rational"]) == 0
     assert capsys.readouterr().out == exact != default
     _one_line_error(
-        *_run(["evaluate", *ARGS, "--route", "float", "--exact"], capsys),
-        "--exact contradicts --route float",
+        *_run(["evaluate", *ARGS, "--arithmetic", "float", "--exact"], capsys),
+        "--exact contradicts --arithmetic float",
     )
-    _one_line_error(*_run(["evaluate", *ARGS, "--route", "ivp"], capsys), "invalid choice")
+    _one_line_error(*_run(["evaluate", *ARGS, "--arithmetic", "ivp"], capsys), "invalid choice")
+    _one_line_error(
+        *_run(["evaluate", *ARGS, "--route", "exact"], capsys),
+        "--route was replaced by --arithmetic",
+    )
     _one_line_error(*_run(["evaluate", *ARGS, "--method", "ivp"], capsys), "--method")
 
 
-def test_sweep_takes_the_route_as_one_column(tmp_path, monkeypatch, capsys):
-    """``--exact`` and ``--route exact`` are one input (the column ``route``), as one flag."""
+def test_sweep_takes_the_arithmetic_as_one_column(tmp_path, monkeypatch, capsys):
+    """``--exact`` and ``--arithmetic rational`` are one input (the column ``arithmetic``)."""
     point = ["--T", "10", "--f-bw", "1", "--f-fw", "1/10", "--f-u", "5", "--L", "32.261"]
     point += ["--T1", "1/3", "--u1", "17/4", "--v1=-11/2", "--Tmin", "2,9/4"]
     tables = []
-    for route in (["--exact"], ["--route", "exact"]):
+    for route in (["--exact"], ["--arithmetic", "rational"]):
         out = tmp_path / f"{len(route)}.csv"
         argv = ["sweep", "evaluate", *point, *route, "--workers", "1", "--quiet", "--out", str(out)]
         assert main(argv) == 0, capsys.readouterr().err
@@ -858,12 +862,12 @@ def test_sweep_takes_the_route_as_one_column(tmp_path, monkeypatch, capsys):
         tables.append(out.read_text())
     assert tables[0] == tables[1]
     header = tables[0].splitlines()[0].split(",")
-    assert "route" in header and "exact" not in header
-    assert {row.split(",")[header.index("route")] for row in tables[0].splitlines()[1:]} == {
-        "exact"
+    assert "arithmetic" in header and "exact" not in header
+    assert {row.split(",")[header.index("arithmetic")] for row in tables[0].splitlines()[1:]} == {
+        "rational"
     }
     monkeypatch.chdir(tmp_path)
-    argv = ["sweep", "evaluate", *point, "--exact", "--route", "exact", "--out", "x.csv"]
+    argv = ["sweep", "evaluate", *point, "--exact", "--arithmetic", "rational", "--out", "x.csv"]
     _one_line_error(*_run(argv, capsys), "given twice")
     argv = ["sweep", "simulate", *SIM, "--route", "float", "--out", "x.csv"]
     _one_line_error(*_run(argv, capsys), "--route float is not swept")

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from wormsym.app import sweep
-from wormsym.app.cli import main, sweep_verb
+from wormsym.app.cli import main, sweep_plan
 from wormsym.model.params import ParameterError
 
 #: the README's point, with L and Tmin swept: 5 x 4 = 20 points, all gaits
@@ -17,7 +17,6 @@ FIXED = [
     "--T", "10", "--f-bw", "1", "--f-fw", "1/10", "--f-u", "5",
     "--T1", "1/3", "--u1", "17/4", "--v1=-11/2",
 ]  # fmt: skip
-EVALUATE = sweep_verb("evaluate")
 GRID = ["--L", "31:33:0.5", "--Tmin", "2,2.1,2.2,9/4"]
 
 
@@ -189,7 +188,7 @@ def test_an_other_sweep_in_out_is_refused(tmp_path, capsys):
     before = out.read_bytes()
     argv = ["sweep", "evaluate", *FIXED[2:], "--T", "10", *GRID, "--exact", "--out", str(out)]
     assert main(argv) == 2
-    assert "was made with no --route, not --route exact" in capsys.readouterr().err
+    assert "was made with --arithmetic float, not --arithmetic rational" in capsys.readouterr().err
     assert out.read_bytes() == before
     # the other way round: a sweep with --exact in --out, this one without
     exact = tmp_path / "exact.csv"
@@ -198,18 +197,18 @@ def test_an_other_sweep_in_out_is_refused(tmp_path, capsys):
     )
     capsys.readouterr()
     assert main(["sweep", "evaluate", *FIXED, *GRID, "--out", str(exact)]) == 2
-    assert "was made with --route exact, not no --route" in capsys.readouterr().err
+    assert "was made with --arithmetic rational, not --arithmetic float" in capsys.readouterr().err
 
 
 def _interrupting_point(verb, argv):
-    if "--L=32" in argv and "--Tmin=2.2" in argv:
+    if ("L", "32") in argv and ("Tmin", "2.2") in argv:
         raise KeyboardInterrupt
     return sweep.run_point(verb, argv)
 
 
 def test_an_interrupted_sweep_leaves_a_valid_file_that_resumes_to_the_same_table(tmp_path):
     fresh = _sweep(tmp_path, "fresh.csv", "--workers", "1")
-    p = sweep.plan(EVALUATE, [*FIXED, *GRID])
+    p = sweep_plan("evaluate", [*FIXED, *GRID])
     out = tmp_path / "out.csv"
     with pytest.raises(KeyboardInterrupt):
         sweep.sweep(p, str(out), backend="serial", fn=_interrupting_point, batch=100)
@@ -229,7 +228,7 @@ def test_parquet_table_resumes(tmp_path):
     t = pq.read_table(out)
     assert t.num_rows == 20 and str(t.schema.field("L").type) == "double"
     assert t.column("status").to_pylist() == ["ok"] * 20
-    counts = sweep.sweep(sweep.plan(EVALUATE, [*FIXED, *GRID]), str(out), backend="serial")
+    counts = sweep.sweep(sweep_plan("evaluate", [*FIXED, *GRID]), str(out), backend="serial")
     assert counts["skipped"] == 20 and pq.read_table(out).equals(t)
 
 
@@ -239,14 +238,14 @@ def test_parquet_table_resumes(tmp_path):
 def dying_point(verb, argv):
     """Kill the process on L = 32, Tmin = 2.1 the first time (a marker file says so)."""
     marker = Path(os.environ["WORMSYM_TEST_MARKER"])
-    if "--L=32" in argv and "--Tmin=2.1" in argv and not marker.exists():
+    if ("L", "32") in argv and ("Tmin", "2.1") in argv and not marker.exists():
         marker.write_text("died")
         os._exit(3)
     return sweep.run_point(verb, argv)
 
 
 def always_dying_point(verb, argv):
-    if "--L=32" in argv and "--Tmin=2.1" in argv:
+    if ("L", "32") in argv and ("Tmin", "2.1") in argv:
         os._exit(3)
     return sweep.run_point(verb, argv)
 
@@ -255,7 +254,7 @@ def test_a_killed_worker_loses_no_row(tmp_path, monkeypatch):
     serial = _sweep(tmp_path, "serial.csv", "--workers", "1")
     marker = tmp_path / "marker"
     monkeypatch.setenv("WORMSYM_TEST_MARKER", str(marker))
-    p = sweep.plan(EVALUATE, [*FIXED, *GRID])
+    p = sweep_plan("evaluate", [*FIXED, *GRID])
     out = tmp_path / "procs.csv"
     counts = sweep.sweep(p, str(out), backend="processes", workers=2, fn=dying_point)
     assert marker.read_text() == "died"  # the worker did die
@@ -288,7 +287,7 @@ def test_dask_local_cluster_equals_serial(tmp_path, monkeypatch):
     assert dask.read_bytes() == serial.read_bytes()
     # a Dask worker that dies: the task is retried, no row lost or doubled
     out = tmp_path / "dask2.csv"
-    p = sweep.plan(EVALUATE, [*FIXED, *GRID])
+    p = sweep_plan("evaluate", [*FIXED, *GRID])
     counts = sweep.sweep(p, str(out), backend="dask", workers=2, fn=dying_point)
     assert marker.exists() and counts["ok"] == 20
     assert out.read_bytes() == serial.read_bytes()
@@ -364,7 +363,7 @@ def test_evaluate_does_not_import_the_sweep():
     argv = ["evaluate", *FIXED, "--L", "32.261", "--Tmin", "9/4"]
     code = (
         "import contextlib, io, sys\n"
-        "from wormsym.app.cli import main, sweep_verb\n"
+        "from wormsym.app.cli import main, sweep_plan\n"
         "with contextlib.redirect_stdout(io.StringIO()):\n"
         f"    rc = main({argv!r})\n"
         "print(rc, 'wormsym.app.sweep' in sys.modules, 'concurrent.futures' in sys.modules)\n"
@@ -434,7 +433,7 @@ def _base(fmt):
     "verb, argv, words",
     [
         ("simulate", SIM_ARGV, "was made by 'evaluate', not 'simulate'"),  # the issue's case
-        ("evaluate", [*SIM_ARGV, "--exact"], "with no --route, not --route exact"),
+        ("evaluate", [*SIM_ARGV, "--exact"], "with --arithmetic float, not --arithmetic rational"),
         ("evaluate", ["--T", "11", *SIM_ARGV[2:]], "with --T 10.0, not --T 11.0"),
         ("evaluate", [*SIM_ARGV[:-1], "2"], "with --Tmin 2.25, not --Tmin 2.0"),
         ("evaluate", [*SIM_ARGV[:-1], "2,9/4"], "with a grid over (L), not (L, Tmin)"),
@@ -484,15 +483,15 @@ def test_a_table_of_another_version_or_without_identity_is_refused(
 
 
 def test_the_identity_is_canonical(tmp_path):
-    """--exact is --route exact, 1/10 is 0.1, an option at its default is that default."""
-    a = sweep.identity(sweep.plan(EVALUATE, [*SIM_ARGV, "--exact"]))
-    b = sweep.identity(sweep.plan(EVALUATE, [*SIM_ARGV[:4], "--f-fw", "0.1", *SIM_ARGV[6:],
-                                             "--route", "exact"]))  # fmt: skip
-    assert a == b and a["verb"] == "evaluate" and a["route"] == "exact"
+    """--exact is --arithmetic rational, 1/10 is 0.1, an option at its default is that default."""
+    a = sweep.identity(sweep_plan("evaluate", [*SIM_ARGV, "--exact"]))
+    b = sweep.identity(sweep_plan("evaluate", [*SIM_ARGV[:4], "--f-fw", "0.1", *SIM_ARGV[6:],
+                                             "--arithmetic", "rational"]))  # fmt: skip
+    assert a == b and a["verb"] == "evaluate" and a["options"]["arithmetic"] == "rational"
     assert a["constants"]["f_fw"] == "0.1" and "L" not in a["constants"]
     assert a["grid"] == ["L"] and "Tmin" in a["options"]
     out = tmp_path / "t.csv"
-    p = sweep.plan(EVALUATE, SIM_ARGV)
+    p = sweep_plan("evaluate", SIM_ARGV)
     sweep.sweep(p, str(out), backend="serial")
     assert json.loads(Path(str(out) + sweep.SIDECAR).read_text()) == sweep.identity(p)
 
@@ -592,14 +591,14 @@ def test_a_million_points_start_at_once(tmp_path, capsys, monkeypatch):
     assert err[0] == "wormsym sweep: 0/1000000 points" and err[-1] == "wormsym sweep: interrupted"
     rows = _rows(out)
     assert len(rows) == 150 and [r["L"] for r in rows[:3]] == ["1", "2", "3"]
-    p = sweep.plan(EVALUATE, [*FIXED, "--Tmin", "9/4", "--L", "1:1e6:1"])
+    p = sweep_plan("evaluate", [*FIXED, "--Tmin", "9/4", "--L", "1:1e6:1"])
     assert len(p.points) == 10**6 and dict(p.points[-1].inputs)["L"] == "1000000"
     assert p.index_of(p.points[123456].key) == 123456
 
 
 def test_a_range_of_equal_doubles_is_refused():
     with pytest.raises(ParameterError, match="appears twice"):
-        sweep.plan(EVALUATE, [*FIXED, "--Tmin", "9/4", "--L", "1:1.0000000000000003:1e-17"])
+        sweep_plan("evaluate", [*FIXED, "--Tmin", "9/4", "--L", "1:1.0000000000000003:1e-17"])
 
 
 # -- signals at any moment ----------------------------------------------------------------------
@@ -663,7 +662,7 @@ def _signal_run(tmp_path, verb, backend, signum, delay):
         keys = [r["L"] for r in rows]
         assert len(set(keys)) == len(keys) and Path(str(out) + sweep.SIDECAR).exists()
         assert all(r["status"] in ("ok", "error") for r in rows)
-        p_ = sweep.plan(sweep_verb(verb), SIGNAL_SWEEPS[verb])
+        p_ = sweep_plan(verb, SIGNAL_SWEEPS[verb])
         assert all(p_.index_of(tuple(sweep.input_key(c, r[c]) for c in p_.columns)) is not None
                    for r in rows)  # fmt: skip
     return out
@@ -696,7 +695,7 @@ def test_signals_at_random_times_end_every_sweep_cleanly(tmp_path, verb, backend
         out = _signal_run(tmp_path, verb, backend, signum, delay)
         if out.exists() and verb == "evaluate":  # resumes without a duplicate
             before = len(_rows(out))
-            p = sweep.plan(EVALUATE, [*FIXED, "--Tmin", "9/4", "--L", "20:20.5:0.01"])
+            p = sweep_plan("evaluate", [*FIXED, "--Tmin", "9/4", "--L", "20:20.5:0.01"])
             counts = sweep.sweep(p, str(out), backend="serial")
             rows = _rows(out)
             assert len({r["L"] for r in rows}) == len(rows) >= before

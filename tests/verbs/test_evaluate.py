@@ -7,8 +7,10 @@ from wormsym.model.params import GaitParameters, ParameterError
 from wormsym.verbs.evaluate import EvaluateRequest, evaluate_point, finite, scientific
 
 #: the README's point (L attainable)
-POINT = dict(T=10, f_bw=1, f_fw=Fraction(1, 10), f_u=5, L=Fraction(32261, 1000),
-             T1=Fraction(1, 3), u1=Fraction(17, 4), v1=Fraction(-11, 2), Tmin=Fraction(9, 4))  # fmt: skip
+POINT = dict(
+    T=10, f_bw=1, f_fw=Fraction(1, 10), f_u=5, L=Fraction(32261, 1000),
+    T1=Fraction(1, 3), u1=Fraction(17, 4), v1=Fraction(-11, 2), Tmin=Fraction(9, 4),
+)  # fmt: skip
 
 
 def test_the_two_arithmetics_agree_at_the_readme_point():

@@ -23,6 +23,7 @@ The error contract (tested by ``tests/app/test_cli_properties.py``):
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import re
@@ -41,6 +42,7 @@ from wormsym.app.interrupt import (
 )
 from wormsym.app.schemas import JsonSchemaAction
 from wormsym.model.params import (
+    ARITHMETICS,
     DOUBLE_HUGE,
     GAIT_NAMES,
     GAIT_PARAMETERS,
@@ -52,7 +54,7 @@ from wormsym.model.params import (
 from wormsym.verbs.evaluate import EvaluateRequest, finite, scientific
 
 if typing.TYPE_CHECKING:
-    from wormsym.app.sweep import Verb
+    from wormsym.app.sweep import Plan
     from wormsym.simulate.crawler import CrawlerRun
     from wormsym.verbs.simulate import SimulateRequest
 
@@ -129,10 +131,9 @@ def cmd_derive(ns: argparse.Namespace) -> int:
 
 def evaluate_request(ns: argparse.Namespace) -> EvaluateRequest:
     """``wormsym evaluate``'s options as the typed :class:`EvaluateRequest`."""
-    rational = (ns.route or "float") == "exact"
     return EvaluateRequest(
         **_numbers(ns),
-        arithmetic="rational" if rational else "float",
+        arithmetic=ns.arithmetic or "float",
         check=not ns.no_check,
         strict=ns.strict,
     )
@@ -401,27 +402,85 @@ def cmd_book(ns: argparse.Namespace) -> int:
     return 0
 
 
-def evaluate_json(ns: argparse.Namespace) -> dict[str, object]:
-    """The object ``wormsym evaluate --json`` prints."""
-    return evaluate_request(ns).run().as_json()
+def _sweep_verb_ns(
+    name: str, args: Sequence[str], numeric: Sequence[str]
+) -> tuple[argparse.Namespace, argparse.ArgumentParser]:
+    """The verb's namespace of a sweep's arguments (parsed once), and its parser.
 
-
-def simulate_json(ns: argparse.Namespace) -> dict[str, object]:
-    """The object ``wormsym simulate --json`` prints (the two-block designs)."""
-    return simulate_request(ns).run().as_json()
-
-
-def sweep_verb(name: str) -> Verb:
-    """The :class:`wormsym.app.sweep.Verb` of ``name``.
-
-    This CLI's parser and the verb's ``--json`` function (:func:`evaluate_json`,
-    :func:`simulate_json`, ``optimize_json``).
+    An option the verb does not have is named first (with every numeric option given,
+    so that a missing one does not hide it).
     """
-    from wormsym.app.optimize_verb import optimize_json
-    from wormsym.app.sweep import Verb
+    import contextlib
+    import io
 
-    json_of = {"evaluate": evaluate_json, "simulate": simulate_json, "optimize": optimize_json}
-    return Verb(name, build_parser, json_of[name])
+    parser = build_parser().verbs[name]
+    err = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(err):
+            _, extra = parser.parse_known_args([*(f"{_option(d)}=1" for d in numeric), *args])
+            if extra:
+                raise ParameterError(
+                    f"{name} has no option {extra[0]!r} (see wormsym {name} --help)"
+                )
+            return parser.parse_args(list(args)), parser
+    except SystemExit:
+        msg = err.getvalue().strip().split("error: ", 1)[-1]
+        raise ParameterError(msg.split(" (see ")[0] or f"bad options for {name}") from None
+
+
+def _text(v: object) -> str:
+    return ("true" if v else "false") if isinstance(v, bool) else str(v)
+
+
+def sweep_plan(name: str, args: Sequence[str], points_file: str | None = None) -> Plan:
+    """The plan of ``wormsym sweep NAME ARGS``: the verb's options parsed once.
+
+    The numeric options (ranges, lists, or columns of ``points_file``) become the grid;
+    the others the verb's typed request (:mod:`wormsym.verbs`), of which every point is a
+    ``dataclasses.replace``.
+    """
+    from wormsym.app import optimize_verb, sweep
+    from wormsym.verbs import optimize, simulate
+    from wormsym.verbs.evaluate import evaluate_json
+
+    numeric = sweep.NUMERIC[name]
+    args = [a for a in args if a not in ("-h", "--help")]
+    seen: set[str] = set()
+    for a in args:
+        opt = a.partition("=")[0]
+        if opt == "--exact":  # its shorthand: one option
+            opt = "--arithmetic" if name == "evaluate" else "--route"
+        if opt in sweep.REFUSED[name]:
+            raise ParameterError(f"{opt} is not swept (sweep {name} runs the two-block path)")
+        if opt.startswith("--") and opt in seen:
+            raise ParameterError(f"{opt} is given twice")
+        seen.add(opt)
+    columns = [] if points_file is None else sweep.read_points_file(points_file, name)[0]
+    holders = [f"{_option(d)}=1" for d in columns]  # the file's columns: given at each point
+    ns, parser = _sweep_verb_ns(name, [*args, *holders], numeric)
+    given = {}
+    for d in numeric:
+        default = parser.get_default(d)
+        if getattr(ns, d) != default and d not in columns:
+            given[d] = getattr(ns, d)
+        setattr(ns, d, default)
+    make, json_of = {
+        "evaluate": (evaluate_request, evaluate_json),
+        "simulate": (simulate_request, simulate.simulate_json),
+        "optimize": (optimize_verb.optimize_request, optimize.optimize_json),
+    }[name]
+    request = make(ns)
+    if name == "simulate" and request.route == "float":
+        raise ParameterError("--route float is not swept (sweep simulate runs the two-block path)")
+    fields = dataclasses.fields(request)
+    flags = {
+        f.name: _text(getattr(request, f.name))
+        for f in fields
+        if f.name not in numeric and getattr(request, f.name) != f.default
+    }
+    options = tuple((f.name, _option(f.name)) for f in fields)
+    verb = sweep.Verb(name, request, json_of, options)
+    return sweep.plan(verb, given, flags, points_file)
 
 
 def cmd_sweep(ns: argparse.Namespace) -> int:
@@ -430,12 +489,13 @@ def cmd_sweep(ns: argparse.Namespace) -> int:
     The sweep's own options may follow the verb: they are parsed out of its arguments here,
     and the rest are the verb's.
     """
-    from wormsym.app.sweep import run
+    from wormsym.app.sweep import SweepOptions, run
 
     inner = _Parser(prog="wormsym sweep", allow_abbrev=False)
     add_sweep_options(inner)
     ns, rest = inner.parse_known_args(ns.verb_args, namespace=ns)
-    return run(ns, sweep_verb(ns.verb), rest)
+    opts = SweepOptions(**{f.name: getattr(ns, f.name) for f in dataclasses.fields(SweepOptions)})
+    return run(opts, lambda points: sweep_plan(ns.verb, rest, points))
 
 
 #: the verbs ``wormsym sweep`` runs
@@ -496,13 +556,13 @@ class _Parser(argparse.ArgumentParser):
         message = " ".join(message.split())
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
+    #: verb name -> its parser (set by :func:`build_parser`)
+    verbs: dict = {}
+
     def parse_args(self, args=None, namespace=None):  # noqa: D102
         ns, extra = self.parse_known_args(args, namespace)
         if extra:
-            parser: argparse.ArgumentParser = self
-            for a in self._actions:
-                if isinstance(a, argparse._SubParsersAction):
-                    parser = a.choices.get(getattr(ns, a.dest, None), self)
+            parser = self.verbs.get(getattr(ns, "command", None), self)
             parser.error(f"unrecognized arguments: {' '.join(extra)}")
         return ns
 
@@ -549,10 +609,10 @@ class _Version(argparse.Action):
 
 
 class _Route(argparse.Action):
-    """``--route R`` and its shorthand ``--exact`` (``--route exact``): one ``dest``.
+    """``--route R`` (or ``--arithmetic A``) and its shorthand ``--exact``: one ``dest``.
 
-    Both write ``route``; a second, different route on one command line is a usage error,
-    so the command line holds one route, as one flag would.
+    Both write it; a second, different value on one command line is a usage error, so the
+    command line holds one, as one flag would.
     """
 
     def __call__(self, parser, namespace, values, option_string=None) -> None:  # noqa: D102
@@ -561,7 +621,7 @@ class _Route(argparse.Action):
         if before is not None and before != value:
             given = option_string if self.nargs == 0 else f"{option_string} {value}"
             parser.error(
-                f"{given} contradicts --route {before} (--exact is --route exact; give one route)"
+                f"{given} contradicts --{self.dest} {before} (--exact is its shorthand; give one)"
             )
         setattr(namespace, self.dest, value)
 
@@ -628,6 +688,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--version", action=_Version, help="print the version and exit")
     sub = p.add_subparsers(dest="command", required=True, metavar="VERB", help="one of:")
+    p.verbs = sub.choices
     d = _verb(
         sub,
         "derive",
@@ -658,20 +719,24 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--json", action="store_true", help="print one JSON object")
     e.add_argument("--json-schema", action=JsonSchemaAction)
     e.add_argument(
-        "--route",
+        "--arithmetic",
         action=_Route,
-        choices=("float", "exact"),
-        help="float (default): the numpy evaluators, checked against an error bound; exact: "
-        "rational arithmetic (the generated Fraction evaluators)",
+        choices=ARITHMETICS,
+        help="float (default): the numpy evaluators, checked against an error bound; "
+        "rational: exact rational arithmetic (the generated Fraction evaluators)",
     )
     e.add_argument(
         "--exact",
         action=_Route,
         nargs=0,
-        const="exact",
-        dest="route",
-        help="shorthand for --route exact",
+        const="rational",
+        dest="arithmetic",
+        help="shorthand for --arithmetic rational",
     )
+    e.add_argument(
+        "--route", action=_Replaced, replacement="--arithmetic (e.g. --arithmetic rational)",
+        nargs="?",
+    )  # fmt: skip
     e.add_argument(
         "--strict",
         action="store_true",

@@ -22,10 +22,9 @@ a broken pool are run again one at a time; on Dask, a task is retried twice.
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 import csv
-import io
+import dataclasses
 import itertools
 import json
 import math
@@ -37,7 +36,6 @@ import warnings
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from functools import cache
 
 from wormsym.app.optimize_verb import CONSTANTS
 from wormsym.model.params import GAIT_NAMES, ParameterError, parse_number
@@ -222,10 +220,9 @@ def _distinct_as_doubles(values: Sequence[Fraction]) -> bool:
 
 @dataclass(frozen=True)
 class Point:
-    """One point of a sweep: its inputs (option -> text), the verb's argv, its key."""
+    """One point of a sweep: its inputs (option -> text) and its key."""
 
     inputs: tuple[tuple[str, str], ...]
-    argv: tuple[str, ...]
 
     @property
     def key(self) -> tuple[str, ...]:
@@ -247,9 +244,8 @@ class Plan:
 
     ``points`` is a :class:`Grid` (made on demand) or the list of ``--points``' rows;
     ``grid`` names the options given as a range or a list (or as columns of ``--points``),
-    ``swept`` those that take more than one value; ``first`` is the verb's namespace at the
-    first point; ``index_of`` maps a row's input key to its point's index (None: not a
-    point of this sweep).
+    ``swept`` those that take more than one value; ``index_of`` maps a row's input key to
+    its point's index (None: not a point of this sweep).
     """
 
     verb: Verb
@@ -257,7 +253,6 @@ class Plan:
     points: Sequence[Point]
     swept: tuple[str, ...]
     grid: tuple[str, ...] = ()
-    first: argparse.Namespace | None = None
     index_of: Callable[[tuple[str, ...]], int | None] = lambda key: None
 
 
@@ -327,75 +322,23 @@ class Grid(Sequence[Point]):
 
 @dataclass(frozen=True)
 class Verb:
-    """A verb a sweep runs: its name, the CLI's parser builder and its ``--json`` function.
+    """A verb a sweep runs: its name, its typed request, its ``--json`` function, options.
 
-    Both callables are module-level functions, so a :class:`Verb` pickles by reference to
-    the processes and Dask workers that run the points.
+    ``request`` is the verb's request dataclass (:mod:`wormsym.verbs`) with the fixed
+    options; a point is ``dataclasses.replace(request, **numbers)``, and ``json`` (a
+    module-level function of :mod:`wormsym.verbs`, so a :class:`Verb` pickles to the
+    processes and Dask workers) computes its ``--json`` object. ``options`` pairs each
+    field of the request with its option (``("L", "--L")``), in the columns' order.
     """
 
     name: str
-    build_parser: Callable[[], argparse.ArgumentParser]
-    json: Callable[[argparse.Namespace], dict]
+    request: object
+    json: Callable[[object], dict]
+    options: tuple[tuple[str, str], ...]
 
-
-@cache
-def _subparser(build: Callable[[], argparse.ArgumentParser], name: str) -> argparse.ArgumentParser:
-    for action in build()._actions:
-        if isinstance(action, argparse._SubParsersAction):
-            return action.choices[name]
-    raise LookupError(name)  # pragma: no cover
-
-
-def verb_parser(verb: Verb) -> argparse.ArgumentParser:
-    """The argument parser of ``wormsym VERB`` (the CLI's own; built once per process)."""
-    return _subparser(verb.build_parser, verb.name)
-
-
-def _options(verb: Verb) -> dict[str, argparse.Action]:
-    """Option string -> action of the verb."""
-    return {s: a for a in verb_parser(verb)._actions for s in a.option_strings}
-
-
-def _tokens(verb: Verb, args: Sequence[str]) -> list[tuple[argparse.Action, str, str | None]]:
-    """The verb's options as (action, option, value or None for a flag)."""
-    acts = _options(verb)
-    out = []
-    it = iter(args)
-    for a in it:
-        opt, eq, val = a.partition("=")
-        if opt in REFUSED[verb.name]:
-            raise ParameterError(f"{opt} is not swept (sweep {verb.name} runs the two-block path)")
-        if opt in ("-h", "--help", "--json"):
-            continue  # every point runs --json
-        if opt not in acts:
-            raise ParameterError(
-                f"{verb.name} has no option {opt!r} (see wormsym {verb.name} --help)"
-            )
-        act = acts[opt]
-        if act.nargs == 0:
-            if eq:
-                raise ParameterError(f"{opt} takes no value")
-            out.append((act, opt, None))
-            continue
-        if not eq:
-            val = next(it, None)
-            if val is None:
-                raise ParameterError(f"{opt} needs a value")
-        if val in REFUSED_VALUES.get((verb.name, opt), ()):
-            raise ParameterError(
-                f"{opt} {val} is not swept (sweep {verb.name} runs the two-block path)"
-            )
-        out.append((act, opt, val))
-    return out
-
-
-def _flag_text(act: argparse.Action) -> str:
-    """The input column's value of a flag: ``true``, or the value it stands for.
-
-    ``--exact`` is ``--route exact``: the column ``route`` holds ``exact`` either way.
-    """
-    const = getattr(act, "const", None)
-    return const if isinstance(const, str) else "true"
+    def option(self, dest: str) -> str:
+        """The option of the request's field ``dest``."""
+        return dict(self.options).get(dest, "--" + dest.replace("_", "-"))
 
 
 def _open_regular(path: str, option: str):
@@ -428,7 +371,7 @@ def _open_regular(path: str, option: str):
     return open(fd, newline="", encoding="utf-8")
 
 
-def _read_points_file(path: str, verb: str) -> tuple[list[str], list[list[str]]]:
+def read_points_file(path: str, verb: str) -> tuple[list[str], list[list[str]]]:
     """The columns (option dests) and rows of ``--points FILE.csv`` (a regular file)."""
     fh = _open_regular(path, "--points")
     try:
@@ -460,33 +403,34 @@ def _read_points_file(path: str, verb: str) -> tuple[list[str], list[list[str]]]
     return names, rows[1:]
 
 
-def plan(verb: Verb, args: Sequence[str], points_file: str | None = None) -> Plan:
-    """Parse the verb's options (ranges, lists) into the points of the sweep.
+def plan(
+    verb: Verb,
+    given: dict[str, str],
+    flags: dict[str, str] | None = None,
+    points_file: str | None = None,
+) -> Plan:
+    """The points of the sweep: the verb's numeric options (ranges, lists) and its flags.
 
-    The points of a grid are made as they are used (:class:`Grid`): planning a grid of
-    10**6 points takes no longer than one of ten.
+    ``given`` maps each numeric field given to its text (``"31:33:0.5"``, ``"2,2.1"``,
+    ``"9/4"``), ``flags`` each other field given to its value's text (an input column
+    too). The points of a grid are made as they are used (:class:`Grid`): planning a grid
+    of 10**6 points takes no longer than one of ten.
 
     Raises
     ------
     ParameterError
-        A bad range or list, an option the verb does not have or the sweep does not take,
-        a bad ``--points`` file, or options the verb itself refuses.
+        A bad range or list, or a bad ``--points`` file.
     """
     numeric = NUMERIC[verb.name]
-    given: dict[str, tuple[str, Sequence[Fraction], bool]] = {}  # dest -> (option, values, grid)
-    flags: dict[str, tuple[str, str | None, str]] = {}
-    for act, opt, val in _tokens(verb, args):
-        if act.dest in given or act.dest in flags:
-            raise ParameterError(f"{opt} is given twice")
-        if act.dest in numeric:
-            spec = val or ""
-            given[act.dest] = (opt, parse_values(opt, spec), ":" in spec or "," in spec)
-        else:
-            flags[act.dest] = (opt, val, _flag_text(act) if val is None else val)
+    opt_of = {d: verb.option(d) for d in (*numeric, *(flags or {}))}
+    fixed_text = dict(flags or {})
+    given_v = {d: (opt_of[d], parse_values(opt_of[d], spec), ":" in spec or "," in spec)
+               for d, spec in given.items()}  # fmt: skip
+    given = given_v  # type: ignore[assignment]
     file_cols: list[str] = []
     file_rows: list[list[str]] = []
     if points_file is not None:
-        file_cols, file_rows = _read_points_file(points_file, verb.name)
+        file_cols, file_rows = read_points_file(points_file, verb.name)
         for n in file_cols:
             if n in given:
                 raise ParameterError(
@@ -495,22 +439,11 @@ def plan(verb: Verb, args: Sequence[str], points_file: str | None = None) -> Pla
         for opt, vals, _ in given.values():
             if len(vals) > 1:
                 raise ParameterError(f"{opt}: a range or list with --points (give one value)")
-    order = list(dict.fromkeys(a.dest for a in verb_parser(verb)._actions if a.option_strings))
-    opt_of = {a.dest: a.option_strings[-1] for a in verb_parser(verb)._actions if a.option_strings}
-    cols = tuple(d for d in order if d in given or d in flags or d in file_cols)
-    fixed_argv = {d: (o if v is None else f"{o}={v}") for d, (o, v, _) in flags.items()}
-    fixed_text = {d: text for d, (_, _, text) in flags.items()}
+    order = [d for d, _ in verb.options]
+    cols = tuple(d for d in order if d in given or d in fixed_text or d in file_cols)
 
     def point(numbers: dict[str, str]) -> Point:
-        inputs, argv = [], []
-        for d in cols:
-            if d in numbers:
-                inputs.append((d, numbers[d]))
-                argv.append(f"{opt_of[d]}={numbers[d]}")
-            else:
-                inputs.append((d, fixed_text[d]))
-                argv.append(fixed_argv[d])
-        return Point(tuple(inputs), (*argv, "--json"))
+        return Point(tuple((d, numbers[d] if d in numbers else fixed_text[d]) for d in cols))
 
     points: Sequence[Point]
     if points_file is not None:
@@ -561,10 +494,7 @@ def plan(verb: Verb, args: Sequence[str], points_file: str | None = None) -> Pla
         points = g
         swept = tuple(d for d in names if len(given[d][1]) > 1)
         grid = tuple(d for d in names if given[d][2])
-    first = None
-    if len(points):  # the verb's own usage errors (a missing required option) before any work
-        first = _parse(verb, points[0].argv)
-    return Plan(verb, cols, points, swept, grid, first, index_of)
+    return Plan(verb, cols, points, swept, grid, index_of)
 
 
 def _col(points: Sequence[Point], name: str) -> list[str]:
@@ -574,19 +504,11 @@ def _col(points: Sequence[Point], name: str) -> list[str]:
 # -- one point ------------------------------------------------------------------------------
 
 
-def _parse(verb: Verb, argv: Sequence[str]) -> argparse.Namespace:
-    """The verb's namespace for ``argv``; a usage error is a :class:`ParameterError`."""
-    err = io.StringIO()
-    try:
-        with contextlib.redirect_stderr(err):
-            return verb_parser(verb).parse_args(list(argv))
-    except SystemExit:
-        msg = err.getvalue().strip().split("error: ", 1)[-1]
-        raise ParameterError(msg.split(" (see ")[0] or f"bad options for {verb.name}") from None
-
-
-def run_point(verb: Verb, argv: Sequence[str]) -> dict[str, object]:
+def run_point(verb: Verb, inputs: Sequence[tuple[str, str]]) -> dict[str, object]:
     """Run one point in this process: ``{"status": "ok", "json": {...}}`` or the error.
+
+    The point is the verb's request with the point's numbers,
+    ``dataclasses.replace(verb.request, L=...)``.
 
     A RuntimeWarning is an error, as in the CLI; any exception but an interrupt becomes
     ``{"status": "error", "error": one line}``.
@@ -594,7 +516,9 @@ def run_point(verb: Verb, argv: Sequence[str]) -> dict[str, object]:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error", RuntimeWarning)
-            out = verb.json(_parse(verb, argv))
+            numeric = NUMERIC[verb.name]
+            numbers = {d: parse_number(verb.option(d), t) for d, t in inputs if d in numeric}
+            out = verb.json(dataclasses.replace(verb.request, **numbers))  # type: ignore[type-var]
         json.dumps(out, allow_nan=False)  # finite, as --json prints it
         return {STATUS: "ok", "json": out}
     except ParameterError as exc:
@@ -640,26 +564,24 @@ def _norm(dest: str, value: object, numeric: Sequence[str]) -> object:
 def identity(plan_: Plan) -> dict[str, object]:
     """What makes the table: verb, route, constants, the other options, grid, version.
 
-    The verb's namespace at the first point, without the options the grid varies (their
+    The verb's request at the first point, without the options the grid varies (their
     values may change from one run to the next: the rows of both grids are kept), in
-    canonical form: ``--exact`` and ``--route exact`` are one route, ``1/10`` and ``0.1``
-    one number, and an option left at its default is that default.
+    canonical form: ``1/10`` and ``0.1`` one number, and an option left at its default is
+    that default.
     """
     verb = plan_.verb
     numeric = NUMERIC[verb.name]
-    refused = {a.dest for o, a in _options(verb).items() if o in REFUSED[verb.name]}
     constants: dict[str, object] = {}
     options: dict[str, object] = {}
     route = None
-    if plan_.first is not None:
-        ns = vars(plan_.first)
-        for a in verb_parser(verb)._actions:
-            d = a.dest
-            if not a.option_strings or d in ("help", "json") or d in refused:
+    if len(plan_.points):
+        first = dict(plan_.points[0].inputs)
+        for f in dataclasses.fields(verb.request):  # type: ignore[arg-type]
+            d = f.name
+            if d in plan_.grid:
                 continue
-            if d in plan_.grid or d not in ns:
-                continue
-            v = _norm(d, ns[d], numeric)
+            v = first.get(d) if d in numeric else getattr(verb.request, d)
+            v = _norm(d, v, numeric)
             if d == "route":
                 route = v
             elif d in CONSTANTS:
@@ -701,8 +623,7 @@ def read_identity(path: str, fmt: str) -> dict | None:
 
 
 def _option_text(verb: Verb, dest: str, value: object) -> str:
-    opts = [a.option_strings[-1] for a in verb_parser(verb)._actions if a.dest == dest]
-    opt = opts[0] if opts else f"--{dest}"
+    opt = verb.option(dest)
     if value is True:
         return opt
     if value is False or value is None:
@@ -884,8 +805,8 @@ def write_table(
 
 # -- running the points ---------------------------------------------------------------------
 
-Task = tuple[int, Verb, tuple[str, ...]]
-PointFn = Callable[[Verb, Sequence[str]], dict]
+Task = tuple[int, Verb, tuple[tuple[str, str], ...]]
+PointFn = Callable[[Verb, Sequence[tuple[str, str]]], dict]
 
 
 def _died(what: str) -> dict[str, object]:
@@ -905,9 +826,9 @@ def _chunk(count: int, verb: str, workers: int) -> int:
     return max(1, min(CHUNK.get(verb, 1), count // (8 * workers)))
 
 
-def run_chunk(fn: PointFn, verb: Verb, argvs: Sequence[Sequence[str]]) -> list[dict]:
+def run_chunk(fn: PointFn, verb: Verb, points: Sequence[Sequence[tuple[str, str]]]) -> list:
     """Several points in one task (fewer round trips to the pool for fast points)."""
-    return [fn(verb, argv) for argv in argvs]
+    return [fn(verb, inputs) for inputs in points]
 
 
 def _watch_parent(ppid: int) -> None:
@@ -1448,7 +1369,7 @@ def sweep(
     skipped = len(done)
     count = len(plan_.points) - skipped
     tasks = (
-        (i, plan_.verb, p.argv) for i, p in enumerate(plan_.points) if not (skipped and i in done)
+        (i, plan_.verb, p.inputs) for i, p in enumerate(plan_.points) if not (skipped and i in done)
     )
     new = ok = 0
 
@@ -1527,7 +1448,7 @@ def _resumed_rows(plan_: Plan, out: str, fmt: str, ident: dict) -> list[dict]:
     diff = identity_difference(plan_.verb, old_ident, ident)
     if diff is not None:
         raise ParameterError(f"--out {out!r} {diff}{fix}")
-    dests = {a.dest for a in verb_parser(plan_.verb)._actions if a.option_strings}
+    dests = {d for d, _ in plan_.verb.options}
     have = list(itertools.takewhile(lambda c: c in dests, cols))  # the file's inputs
     if rows_ and (tuple(have) != plan_.columns or STATUS not in cols):
         raise ParameterError(
@@ -1646,10 +1567,26 @@ def _capped(n: int | None, option: str, quiet: bool) -> int | None:
     return cap
 
 
-def run(ns: argparse.Namespace, verb: Verb, verb_args: Sequence[str]) -> int:
+@dataclass(frozen=True)
+class SweepOptions:
+    """The options of ``wormsym sweep`` itself (the CLI parses them; the verb's follow it)."""
+
+    out: str | None = None
+    points: str | None = None
+    workers: str | None = None
+    dask: bool = False
+    dask_local: str | None = None
+    scheduler: str | None = None
+    plot: str | None = None
+    plot_value: str | None = None
+    quiet: bool = False
+
+
+def run(ns: SweepOptions, make_plan: Callable[[str | None], Plan]) -> int:
     """Run ``wormsym sweep``; ParameterError propagates (one line, exit 2).
 
-    ``ns`` holds the sweep's own options (parsed by the CLI), ``verb_args`` the verb's.
+    ``ns`` holds the sweep's own options, ``make_plan(points_file)`` makes the plan of the
+    verb's typed points (the CLI parses the verb's options once into its request).
     Everything is checked before any work: the outputs, the counts (capped at
     :func:`max_workers`, one line), the scheduler's address, ``--points`` (a regular
     file), the points and an existing table's identity.
@@ -1684,8 +1621,8 @@ def run(ns: argparse.Namespace, verb: Verb, verb_args: Sequence[str]) -> int:
         backend = "dask"
         workers = dask_local or workers
     workers = _capped(workers, "--dask-local" if dask_local else "--workers", ns.quiet)
-    p = plan(verb, verb_args, ns.points)
-    value = ns.plot_value or PLOT_VALUE[verb.name]
+    p = make_plan(ns.points)
+    value = ns.plot_value or PLOT_VALUE[p.verb.name]
     if ns.plot is not None and len(p.swept) not in (1, 2):
         raise ParameterError(
             f"--plot draws one or two swept options, this sweep varies {len(p.swept)}"
