@@ -27,6 +27,7 @@ parts:
       - file: book/using
       - file: book/guide/building
       - file: book/guide/reference
+      - file: book/guide/glossary
   - caption: Reference
     chapters:
       - file: book/cite

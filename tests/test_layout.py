@@ -453,3 +453,62 @@ def test_every_test_directory_is_a_package_of_the_layer():
     ):
         assert (PACKAGE / d.name / "__init__.py").is_file(), f"tests/{d.name}: no such layer"
         assert (d / "__init__.py").is_file(), f"tests/{d.name}/__init__.py is missing"
+
+
+# -- the app only parses and prints -----------------------------------------------------------
+
+#: the computing layers: the app reaches them through wormsym.verbs only
+COMPUTING = ("wormsym.numeric", "wormsym.simulate", "wormsym.optimize", "wormsym.design",
+             "wormsym.derive")  # fmt: skip
+#: app modules that draw, write or present results and so need the computing layers' types
+PRESENTATION = {
+    "wormsym.app.motion": "the motion of a run (its simulated states)",
+    "wormsym.app.plots": "figures of results",
+    "wormsym.app.report": "the derivation report (SymPy's results as text)",
+    "wormsym.app.schemas": "the JSON Schemas name the evaluators' keys and the routes",
+    "wormsym.app.stored": "the book's stored searches (re-concluded on reading)",
+}
+#: argparse's private names that no function of the app may touch
+ARGPARSE_PRIVATE = ("_actions", "_SubParsersAction", "_option_string_actions", "_HelpAction",
+                    "_StoreAction", "_subparsers", "_positionals", "_optionals")  # fmt: skip
+
+
+def app_violations(module: str, src: str) -> list[str]:
+    """What in ``src`` (module ``module`` of the app) is not parsing or printing."""
+    out = []
+    for node in ast.walk(ast.parse(src)):
+        if isinstance(node, ast.Attribute) and node.attr in ARGPARSE_PRIVATE:
+            out.append(f"{module}:{node.lineno}: touches argparse's {node.attr}")
+        if isinstance(node, ast.ImportFrom | ast.Import) and module not in PRESENTATION:
+            names = [node.module or ""] if isinstance(node, ast.ImportFrom) else []
+            if isinstance(node, ast.ImportFrom) and node.module == "wormsym":
+                names = [f"wormsym.{a.name}" for a in node.names]
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            for n in names:
+                if any(n == c or n.startswith(c + ".") for c in COMPUTING):
+                    out.append(f"{module}:{node.lineno}: imports {n} (go through wormsym.verbs)")
+    return out
+
+
+def test_the_app_only_parses_and_prints():
+    """No function of wormsym/app touches argparse internals, and a verb's logic (a check,
+    a computation) lives below the app: the app imports the computing layers only through
+    wormsym.verbs (presentation modules aside, :data:`PRESENTATION`)."""
+    found = []
+    for path in sorted((PACKAGE / "app").glob("*.py")):
+        found += app_violations(f"wormsym.app.{path.stem}", path.read_text(encoding="utf-8"))
+    assert not found, "\n".join(found)
+    assert set(PRESENTATION) <= {f"wormsym.app.{p.stem}" for p in (PACKAGE / "app").glob("*.py")}
+
+
+def test_the_app_rule_can_fail():
+    bad = (
+        "import argparse\nfrom wormsym.design import simulate_gait\n"
+        "def f(p):\n"
+        "    return [a for a in p._actions if isinstance(a, argparse._SubParsersAction)]\n"
+        "def g():\n    from wormsym import numeric\n"
+    )
+    found = app_violations("wormsym.app.cli", bad)
+    assert len(found) == 4, found
+    assert app_violations("wormsym.app.plots", "from wormsym.optimize import study\n") == []

@@ -55,8 +55,7 @@ from wormsym.verbs.evaluate import EvaluateRequest, finite, scientific
 
 if typing.TYPE_CHECKING:
     from wormsym.app.sweep import Plan
-    from wormsym.simulate.crawler import CrawlerRun
-    from wormsym.verbs.simulate import SimulateRequest
+    from wormsym.verbs.simulate import CrawlerRun, SimulateRequest
 
 GAIT_OPTIONS = GAIT_NAMES  # the one parameter table, wormsym.model.params.GAIT_PARAMETERS
 GAIT_HELP = {p.name: p.help for p in GAIT_PARAMETERS}
@@ -211,7 +210,7 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
 
     dt = motion.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
     if ns.model is not None:
-        from wormsym.simulate.crawler import render_run
+        from wormsym.verbs.simulate import render_run
 
         mrun = _simulate_model(ns)
         print(render_run(mrun, ns.json))

@@ -13,8 +13,10 @@ from wormsym.design import GaitRun, simulate_gait
 from wormsym.model.crawler import MAX_PERIODS_ASKED, Crawler
 from wormsym.model.labels import show_number
 from wormsym.model.params import GAIT_NAMES, GaitParameters, Number, ParameterError, shorten
-from wormsym.simulate.crawler import CrawlerRun, simulate_model
+from wormsym.simulate.crawler import CrawlerRun, render_run, simulate_model
 from wormsym.verbs.evaluate import finite, gait_point
+
+__all__ = ["CrawlerRun", "render_run", "simulate_crawler", "simulate_point"]  # the app's names
 
 #: the tolerance of ``solve_ivp`` a simulation takes: ``RTOL_RANGE[0] <= rtol <= RTOL_RANGE[1]``
 RTOL_RANGE = (1e-13, 1e-3)
