@@ -23,9 +23,8 @@ The error contract (tested by ``tests/app/test_cli_properties.py``):
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
-import math
-import numbers
 import os
 import re
 import sys
@@ -43,18 +42,20 @@ from wormsym.app.interrupt import (
 )
 from wormsym.app.schemas import JsonSchemaAction
 from wormsym.model.params import (
+    ARITHMETICS,
     DOUBLE_HUGE,
     GAIT_NAMES,
     GAIT_PARAMETERS,
     ROUTES,
-    GaitParameters,
     NoGaitFoundError,
     ParameterError,
     parse_number,
 )
+from wormsym.verbs.evaluate import EvaluateRequest, finite, scientific
 
 if typing.TYPE_CHECKING:
-    from wormsym.app.sweep import Verb
+    from wormsym.app.sweep import Plan
+    from wormsym.verbs.simulate import CrawlerRun, SimulateRequest
 
 GAIT_OPTIONS = GAIT_NAMES  # the one parameter table, wormsym.model.params.GAIT_PARAMETERS
 GAIT_HELP = {p.name: p.help for p in GAIT_PARAMETERS}
@@ -79,61 +80,27 @@ def _option(name: str) -> str:
     return "--" + name.replace("_", "-")
 
 
-def _gait(ns: argparse.Namespace) -> GaitParameters:
-    return GaitParameters(**{k: parse_number(_option(k), getattr(ns, k)) for k in GAIT_OPTIONS})
-
-
-def _sci(x: Fraction) -> str:
-    """``x`` in scientific notation, also beyond the float range."""
-    from decimal import Context, Decimal
-
-    ctx = Context(prec=15)
-    return format(ctx.divide(Decimal(x.numerator), Decimal(x.denominator)), ".14e")
+def _numbers(ns: argparse.Namespace, names: Sequence[str] = GAIT_OPTIONS) -> dict:
+    """The numbers given for ``names`` (parsed, :func:`parse_number`; None: not given)."""
+    return {
+        k: None if getattr(ns, k) is None else parse_number(_option(k), getattr(ns, k))
+        for k in names
+    }
 
 
 def _fmt(x: object) -> str:
     if isinstance(x, float):
         return f"{x:.15g}"
     if isinstance(x, Fraction):
-        num = f"{float(x):.15g}" if abs(x) <= _HUGE else _sci(x)
+        num = f"{float(x):.15g}" if abs(x) <= _HUGE else scientific(x)
         exact = f"{x}"
         return num + ("" if x.denominator == 1 or len(exact) > 60 else f"  (= {exact})")
     return str(x)
 
 
-def _finite(key: str, x: object, hint: str) -> object:
-    """``x`` as a JSON-safe value, or a :class:`ParameterError` naming ``key``."""
-    if isinstance(x, bool) or x is None or isinstance(x, str):
-        return x
-    if type(x).__name__ == "bool_":  # numpy's bool
-        return bool(x)
-    if isinstance(x, Fraction):
-        if abs(x) > _HUGE:
-            raise ParameterError(
-                f"{key} = {_sci(x)} is beyond the range of a double, so --json cannot print "
-                "it; the table output (without --json) shows it"
-            )
-        return float(x)
-    if isinstance(x, numbers.Integral):
-        return int(x)
-    if isinstance(x, numbers.Real):
-        x = float(x)
-        if not math.isfinite(x):
-            raise ParameterError(
-                f"{key} is not finite ({x}) at these parameters: the float computation "
-                f"overflows or is undefined here{hint}"
-            )
-        return x
-    if isinstance(x, dict):
-        return {k: _finite(f"{key}.{k}" if key else k, v, hint) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_finite(f"{key}[{i}]", v, hint) for i, v in enumerate(x)]
-    raise TypeError(f"{key}: unexpected {type(x).__name__} in the output")  # a bug
-
-
 def _print_json(values: dict[str, object], hint: str = "") -> None:
     """One JSON object of finite numbers (``allow_nan=False``)."""
-    print(json.dumps(_finite("", values, hint), indent=2, allow_nan=False))
+    print(json.dumps(finite("", values, hint), indent=2, allow_nan=False))
 
 
 def _progress(ns: argparse.Namespace) -> Callable[[str], None] | None:
@@ -161,81 +128,28 @@ def cmd_derive(ns: argparse.Namespace) -> int:
     return 0
 
 
-def _numeric_values(p: GaitParameters, strict: bool) -> dict[str, object]:
-    from wormsym import numeric
-    from wormsym.model.labels import unattainable_message
-
-    values: dict[str, object] = numeric.evaluate_point(
-        **p.as_dict()  # exact inputs: the float path falls back to them where needed
+def evaluate_request(ns: argparse.Namespace) -> EvaluateRequest:
+    """``wormsym evaluate``'s options as the typed :class:`EvaluateRequest`."""
+    return EvaluateRequest(
+        **_numbers(ns),
+        arithmetic=ns.arithmetic or "float",
+        check=not ns.no_check,
+        strict=ns.strict,
     )
-    if strict and not values["L_attainable"]:
-        raise ParameterError(
-            unattainable_message(float(p.L), values["E_min"], values["E_max"])  # type: ignore[arg-type]
-        )
-    return values
-
-
-def _exact_values(p: GaitParameters, check: bool, strict: bool) -> dict[str, object]:
-    """:func:`wormsym.numeric.evaluate_exact` (no SymPy: a light start).
-
-    With ``check=False`` it names an undefined quantity.
-    """
-    from wormsym.numeric import evaluate_exact
-
-    return evaluate_exact(p.as_dict(), check=check, strict=strict)  # type: ignore[return-value]
-
-
-def evaluate_values(ns: argparse.Namespace) -> tuple[dict[str, object], list[str], str]:
-    """``wormsym evaluate``'s computation: the values, the warnings and the non-finite hint.
-
-    The one code path of ``cmd_evaluate`` and ``wormsym sweep evaluate``.
-    """
-    p = _gait(ns)
-    exact = (ns.route or "float") == "exact"
-    if exact:
-        values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
-    elif ns.no_check:
-        raise ParameterError(
-            "--no-check needs --exact (--route exact; the numeric evaluators always check)"
-        )
-    else:
-        values = _numeric_values(p, ns.strict)
-    hint = "" if exact else "; --exact evaluates it exactly"
-    _finite("", values, hint)  # also in the table: no silent NaN or inf
-    return values, _unattainable_warnings(p, values), hint
-
-
-def evaluate_json(ns: argparse.Namespace) -> dict[str, object]:
-    """The object ``wormsym evaluate --json`` prints (finite numbers only)."""
-    values, warned, hint = evaluate_values(ns)
-    return _evaluate_object(values, warned, hint)
-
-
-def _evaluate_object(values: dict[str, object], warned: list[str], hint: str) -> dict:
-    return _finite("", {**values, "warnings": warned}, hint)  # type: ignore[return-value]
 
 
 def cmd_evaluate(ns: argparse.Namespace) -> int:
     """Evaluate every derived quantity at one parameter point."""
-    values, warned, hint = evaluate_values(ns)
+    res = evaluate_request(ns).run()
     if ns.json:
-        print(json.dumps(_evaluate_object(values, warned, hint), indent=2, allow_nan=False))
+        print(json.dumps(res.as_json(), indent=2, allow_nan=False))
     else:
-        print(evaluate_table(values))
-    if warned:
+        print(evaluate_table(res.values))
+    if res.warnings:
         sys.stdout.flush()  # the output first; a closed pipe ends here, quietly
-    for w in warned:
+    for w in res.warnings:
         print(f"wormsym evaluate: warning: {w}", file=sys.stderr)
     return 0
-
-
-def _unattainable_warnings(p: GaitParameters, values: dict[str, object]) -> list[str]:
-    """The warnings of an evaluation: one if ``L`` is not attainable, else none."""
-    from wormsym.model.labels import unattainable_warning
-
-    if values.get("L_attainable", True):
-        return []
-    return [unattainable_warning(p.L, values["E_min"], values["E_max"])]
 
 
 def evaluate_table(values: dict[str, object]) -> str:
@@ -256,78 +170,56 @@ def evaluate_table(values: dict[str, object]) -> str:
     return "\n".join(lines)
 
 
-def _rtol(ns: argparse.Namespace) -> float:
-    """``--rtol`` as a float in ``[1e-13, 1e-3]`` (both routes of ``simulate``)."""
-    rtol = float(parse_number("--rtol", ns.rtol))
-    if not 1e-13 <= rtol <= 1e-3:
-        raise ParameterError(f"--rtol must satisfy 1e-13 <= rtol <= 1e-3, got {ns.rtol}")
-    return rtol
+def simulate_request(ns: argparse.Namespace) -> SimulateRequest:
+    """``wormsym simulate``'s two-block options as the typed :class:`SimulateRequest`."""
+    from wormsym.verbs.simulate import SimulateRequest  # SciPy: loaded by the verb only
+
+    return SimulateRequest(
+        **_numbers(ns),
+        design=ns.design,
+        route=ns.route or "exact",
+        rtol=parse_number("--rtol", ns.rtol),
+        check=not ns.no_check,
+        strict=ns.strict,
+        periods=ns.periods,
+    )
 
 
-def simulate_gait_run(ns: argparse.Namespace) -> tuple[GaitParameters, dict, object, dict]:
-    """``wormsym simulate``'s two-block computation: (point, values, run, summary).
+def _simulate_model(ns: argparse.Namespace) -> CrawlerRun:
+    from wormsym.model.crawler import load_model
+    from wormsym.verbs.simulate import checked_periods, simulate_crawler
 
-    The summary is the object ``simulate --json`` prints; the one code path of
-    ``cmd_simulate`` and ``wormsym sweep simulate``.
-    """
-    from wormsym.design import simulate_gait
-
-    missing = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is None]
-    if missing:
-        raise ParameterError(
-            f"the gait options {' '.join(missing)} are required (or give --model FILE)"
-        )
-    if ns.periods is not None:
-        raise ParameterError("--periods needs --model")
-    route = ns.route or "exact"
-    if route == "float":
-        raise ParameterError(
-            "--route float needs --model (the two-block simulation has the routes exact and ivp)"
-        )
-    p = _gait(ns)
-    rtol = _rtol(ns)
-    values = _exact_values(p, check=not ns.no_check, strict=ns.strict)
-    run = simulate_gait(p, ns.design, method=route, rtol=rtol, values=values)
-    out = run.summary()
-    if out["X"] == 0:
-        raise ParameterError(
-            "P_u = W / (T X) is undefined: the simulated gait does not move (X = 0)"
-        )
-    _finite("", out, "")  # also in the table: no silent NaN or inf
-    return p, values, run, out
-
-
-def simulate_json(ns: argparse.Namespace) -> dict[str, object]:
-    """The object ``wormsym simulate --json`` prints (the two-block designs)."""
-    return _finite("", simulate_gait_run(ns)[3], "")  # type: ignore[return-value]
+    given = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is not None]
+    if given:
+        raise ParameterError(f"--model replaces the gait options; drop {' '.join(given)}")
+    for flag, bad in (
+        ("--design", ns.design != "optimal"),
+        ("--strict", ns.strict),
+        ("--no-check", ns.no_check),
+    ):
+        if bad:
+            raise ParameterError(f"{flag} does not apply to --model (the N-block routes)")
+    periods = checked_periods(ns.periods)
+    rtol = parse_number("--rtol", ns.rtol)
+    return simulate_crawler(load_model(ns.model), periods, ns.route or "float", rtol)
 
 
 def cmd_simulate(ns: argparse.Namespace) -> int:
     """Build the gait's force over one period from the derived values and simulate it."""
     from wormsym.app import motion
 
-    given = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is not None]
     dt = motion.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
     if ns.model is not None:
-        from wormsym.model import crawler
-        from wormsym.simulate import crawler as runner
+        from wormsym.verbs.simulate import render_run
 
-        crawler.model_cli_options(ns, given)
-        rtol = _rtol(ns)
-        route = ns.route or "float"
-        mrun = runner.simulate_model(
-            crawler.load_model(ns.model),
-            ns.periods,
-            route == "exact",
-            method="ivp" if route == "ivp" else "exact",
-            rtol=rtol,
-        )
-        print(runner.render_run(mrun, ns.json))
+        mrun = _simulate_model(ns)
+        print(render_run(mrun, ns.json))
         for line in mrun.warnings():
             print(f"wormsym simulate: warning: {line}", file=sys.stderr)
         motion.write_motion_outputs(ns, lambda: motion.from_crawler_run(mrun), dt)
         return 0
-    p, values, run, out = simulate_gait_run(ns)
+    res = simulate_request(ns).run()
+    out = res.summary
     if ns.json:
         _print_json(out)
     else:
@@ -341,14 +233,10 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
         print("force on [0, T/2) (F = |f|; f(t + T/2) = -f(t)):")
         for a in out["force"]:
             print(f"  [{a['start']:.12g}, {a['end']:.12g})  F = {a['F']:.12g}")
-    motion.write_motion_outputs(ns, lambda: motion.from_gait_run(run), dt)
-    if ns.design == "optimal" and not run.meets_L:  # after the output: an error stays one line
-        print(
-            f"wormsym simulate: note: L = {float(p.L):.12g} is not attainable "
-            f"(E in [{float(values['E_min']):.12g}, {float(values['E_max']):.12g}]); "
-            "H and I are constant, so E(T) != L",
-            file=sys.stderr,
-        )
+    motion.write_motion_outputs(ns, lambda: motion.from_gait_run(res.run), dt)
+    note = res.unattainable_note
+    if note is not None:  # after the output: an error stays one line
+        print(f"wormsym simulate: note: {note}", file=sys.stderr)
     return 0
 
 
@@ -513,17 +401,85 @@ def cmd_book(ns: argparse.Namespace) -> int:
     return 0
 
 
-def sweep_verb(name: str) -> Verb:
-    """The :class:`wormsym.app.sweep.Verb` of ``name``.
+def _sweep_verb_ns(
+    name: str, args: Sequence[str], numeric: Sequence[str]
+) -> tuple[argparse.Namespace, argparse.ArgumentParser]:
+    """The verb's namespace of a sweep's arguments (parsed once), and its parser.
 
-    This CLI's parser and the verb's ``--json`` function (:func:`evaluate_json`,
-    :func:`simulate_json`, ``optimize_json``).
+    An option the verb does not have is named first (with every numeric option given,
+    so that a missing one does not hide it).
     """
-    from wormsym.app.optimize_verb import optimize_json
-    from wormsym.app.sweep import Verb
+    import contextlib
+    import io
 
-    json_of = {"evaluate": evaluate_json, "simulate": simulate_json, "optimize": optimize_json}
-    return Verb(name, build_parser, json_of[name])
+    parser = build_parser().verbs[name]
+    err = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(err):
+            _, extra = parser.parse_known_args([*(f"{_option(d)}=1" for d in numeric), *args])
+            if extra:
+                raise ParameterError(
+                    f"{name} has no option {extra[0]!r} (see wormsym {name} --help)"
+                )
+            return parser.parse_args(list(args)), parser
+    except SystemExit:
+        msg = err.getvalue().strip().split("error: ", 1)[-1]
+        raise ParameterError(msg.split(" (see ")[0] or f"bad options for {name}") from None
+
+
+def _text(v: object) -> str:
+    return ("true" if v else "false") if isinstance(v, bool) else str(v)
+
+
+def sweep_plan(name: str, args: Sequence[str], points_file: str | None = None) -> Plan:
+    """The plan of ``wormsym sweep NAME ARGS``: the verb's options parsed once.
+
+    The numeric options (ranges, lists, or columns of ``points_file``) become the grid;
+    the others the verb's typed request (:mod:`wormsym.verbs`), of which every point is a
+    ``dataclasses.replace``.
+    """
+    from wormsym.app import optimize_verb, sweep
+    from wormsym.verbs import optimize, simulate
+    from wormsym.verbs.evaluate import evaluate_json
+
+    numeric = sweep.NUMERIC[name]
+    args = [a for a in args if a not in ("-h", "--help")]
+    seen: set[str] = set()
+    for a in args:
+        opt = a.partition("=")[0]
+        if opt == "--exact":  # its shorthand: one option
+            opt = "--arithmetic" if name == "evaluate" else "--route"
+        if opt in sweep.REFUSED[name]:
+            raise ParameterError(f"{opt} is not swept (sweep {name} runs the two-block path)")
+        if opt.startswith("--") and opt in seen:
+            raise ParameterError(f"{opt} is given twice")
+        seen.add(opt)
+    columns = [] if points_file is None else sweep.read_points_file(points_file, name)[0]
+    holders = [f"{_option(d)}=1" for d in columns]  # the file's columns: given at each point
+    ns, parser = _sweep_verb_ns(name, [*args, *holders], numeric)
+    given = {}
+    for d in numeric:
+        default = parser.get_default(d)
+        if getattr(ns, d) != default and d not in columns:
+            given[d] = getattr(ns, d)
+        setattr(ns, d, default)
+    make, json_of = {
+        "evaluate": (evaluate_request, evaluate_json),
+        "simulate": (simulate_request, simulate.simulate_json),
+        "optimize": (optimize_verb.optimize_request, optimize.optimize_json),
+    }[name]
+    request = make(ns)
+    if name == "simulate" and request.route == "float":
+        raise ParameterError("--route float is not swept (sweep simulate runs the two-block path)")
+    fields = dataclasses.fields(request)
+    flags = {
+        f.name: _text(getattr(request, f.name))
+        for f in fields
+        if f.name not in numeric and getattr(request, f.name) != f.default
+    }
+    options = tuple((f.name, _option(f.name)) for f in fields)
+    verb = sweep.Verb(name, request, json_of, options)
+    return sweep.plan(verb, given, flags, points_file)
 
 
 def cmd_sweep(ns: argparse.Namespace) -> int:
@@ -532,12 +488,13 @@ def cmd_sweep(ns: argparse.Namespace) -> int:
     The sweep's own options may follow the verb: they are parsed out of its arguments here,
     and the rest are the verb's.
     """
-    from wormsym.app.sweep import run
+    from wormsym.app.sweep import SweepOptions, run
 
     inner = _Parser(prog="wormsym sweep", allow_abbrev=False)
     add_sweep_options(inner)
     ns, rest = inner.parse_known_args(ns.verb_args, namespace=ns)
-    return run(ns, sweep_verb(ns.verb), rest)
+    opts = SweepOptions(**{f.name: getattr(ns, f.name) for f in dataclasses.fields(SweepOptions)})
+    return run(opts, lambda points: sweep_plan(ns.verb, rest, points))
 
 
 #: the verbs ``wormsym sweep`` runs
@@ -598,13 +555,13 @@ class _Parser(argparse.ArgumentParser):
         message = " ".join(message.split())
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
+    #: verb name -> its parser (set by :func:`build_parser`)
+    verbs: dict = {}
+
     def parse_args(self, args=None, namespace=None):  # noqa: D102
         ns, extra = self.parse_known_args(args, namespace)
         if extra:
-            parser: argparse.ArgumentParser = self
-            for a in self._actions:
-                if isinstance(a, argparse._SubParsersAction):
-                    parser = a.choices.get(getattr(ns, a.dest, None), self)
+            parser = self.verbs.get(getattr(ns, "command", None), self)
             parser.error(f"unrecognized arguments: {' '.join(extra)}")
         return ns
 
@@ -651,10 +608,10 @@ class _Version(argparse.Action):
 
 
 class _Route(argparse.Action):
-    """``--route R`` and its shorthand ``--exact`` (``--route exact``): one ``dest``.
+    """``--route R`` (or ``--arithmetic A``) and its shorthand ``--exact``: one ``dest``.
 
-    Both write ``route``; a second, different route on one command line is a usage error,
-    so the command line holds one route, as one flag would.
+    Both write it; a second, different value on one command line is a usage error, so the
+    command line holds one, as one flag would.
     """
 
     def __call__(self, parser, namespace, values, option_string=None) -> None:  # noqa: D102
@@ -663,7 +620,7 @@ class _Route(argparse.Action):
         if before is not None and before != value:
             given = option_string if self.nargs == 0 else f"{option_string} {value}"
             parser.error(
-                f"{given} contradicts --route {before} (--exact is --route exact; give one route)"
+                f"{given} contradicts --{self.dest} {before} (--exact is its shorthand; give one)"
             )
         setattr(namespace, self.dest, value)
 
@@ -730,6 +687,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--version", action=_Version, help="print the version and exit")
     sub = p.add_subparsers(dest="command", required=True, metavar="VERB", help="one of:")
+    p.verbs = sub.choices
     d = _verb(
         sub,
         "derive",
@@ -760,20 +718,24 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--json", action="store_true", help="print one JSON object")
     e.add_argument("--json-schema", action=JsonSchemaAction)
     e.add_argument(
-        "--route",
+        "--arithmetic",
         action=_Route,
-        choices=("float", "exact"),
-        help="float (default): the numpy evaluators, checked against an error bound; exact: "
-        "rational arithmetic (the generated Fraction evaluators)",
+        choices=ARITHMETICS,
+        help="float (default): the numpy evaluators, checked against an error bound; "
+        "rational: exact rational arithmetic (the generated Fraction evaluators)",
     )
     e.add_argument(
         "--exact",
         action=_Route,
         nargs=0,
-        const="exact",
-        dest="route",
-        help="shorthand for --route exact",
+        const="rational",
+        dest="arithmetic",
+        help="shorthand for --arithmetic rational",
     )
+    e.add_argument(
+        "--route", action=_Replaced, replacement="--arithmetic (e.g. --arithmetic rational)",
+        nargs="?",
+    )  # fmt: skip
     e.add_argument(
         "--strict",
         action="store_true",
