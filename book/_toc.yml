@@ -42,4 +42,5 @@ parts:
           - file: book/api/paper
           - file: book/api/optimize
           - file: book/api/peers
+          - file: book/api/verbs
           - file: book/api/app
