@@ -131,16 +131,20 @@ def test_a_failed_rename_restores_the_outputs_done(tmp_path, monkeypatch):
         ),
         (
             lambda out, outside: (out / "wormsym.h").symlink_to("../outside/victim.h"),
-            "outside the folder: refused, nothing written",
+            "wormsym.h is a symbolic link to '../outside/victim.h': refused, nothing written",
         ),
-        (lambda out, outside: (out / "wormsym.h").mkdir(), "is a folder where a file must go"),
+        (
+            lambda out, outside: (out / "wormsym.h").symlink_to("wormsym.c"),
+            "wormsym.h is a symbolic link to 'wormsym.c': refused, nothing written",
+        ),
+        (lambda out, outside: (out / "wormsym.h").mkdir(), "is a folder, not a regular file"),
         (
             lambda out, outside: (out / "wormsym.h").chmod(0o444),
             "wormsym.h is read-only: nothing written",
         ),
         (lambda out, outside: os.mkfifo(out / "wormsym.h"), "is a special file"),
     ],
-    ids=["absolute link", "relative link", "folder", "read-only", "fifo"],
+    ids=["absolute link", "relative link", "link inside", "folder", "read-only", "fifo"],
 )
 def test_export_never_writes_outside_out_and_keeps_old_outputs(
     plant, needle, tmp_path, capsys, monkeypatch
@@ -167,15 +171,16 @@ def test_export_never_writes_outside_out_and_keeps_old_outputs(
     assert (out / "wormsym.c").read_text() == "old c output"
 
 
-def test_a_link_within_out_is_replaced_not_followed(tmp_path, capsys, monkeypatch):
+def test_a_link_within_out_is_refused_too(tmp_path, capsys, monkeypatch):
+    """One rule for links: refused whatever they point to (never followed, never replaced)."""
     files = {"wormsym_formulas.json": "{}"}
     monkeypatch.setattr(languages, "sources", lambda lang, status=None: files)
     out = tmp_path / "out"
     out.mkdir()
     (out / "mine.json").write_text("mine")
     (out / "wormsym_formulas.json").symlink_to("mine.json")
-    assert main(["export", "--lang", "json", "--out", str(out), "--quiet"]) == 0
-    target = out / "wormsym_formulas.json"
-    assert not target.is_symlink() and target.read_text() == "{}"
-    assert (out / "mine.json").read_text() == "mine"
-    assert sorted(os.listdir(out)) == ["mine.json", "wormsym_formulas.json"]
+    before = _snapshot(out)
+    assert main(["export", "--lang", "json", "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "wormsym_formulas.json is a symbolic link" in err, err
+    assert _snapshot(out) == before

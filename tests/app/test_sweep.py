@@ -561,11 +561,11 @@ def test_output_paths_are_checked_before_any_work(tmp_path, capsys):
     (tmp_path / "d.csv").mkdir()
     _one_line_2(capsys, [*base, str(tmp_path / "d.csv")], "not a regular file")
     (tmp_path / "s.csv.sweep.json").mkdir()
-    _one_line_2(capsys, [*base, str(tmp_path / "s.csv")], "s.csv.sweep.json' exists and is not")
+    _one_line_2(capsys, [*base, str(tmp_path / "s.csv")], "s.csv.sweep.json is a folder, not a")
     if os.geteuid() != 0:  # root reads everything
         unreadable = tmp_path / "u.csv"
         unreadable.write_text("L\n")
-        unreadable.chmod(0)
+        unreadable.chmod(0o200)  # writable (a read-only table is refused by the writer first)
         _one_line_2(capsys, [*base, str(unreadable)], "cannot be read")
 
 

@@ -304,10 +304,10 @@ def simulate_json(ns: argparse.Namespace) -> dict[str, object]:
 
 def cmd_simulate(ns: argparse.Namespace) -> int:
     """Build the gait's force over one period from the derived values and simulate it."""
-    from wormsym.app import motion
+    from wormsym.app import motion, outputs
 
     given = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is not None]
-    dt = motion.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
+    dt = outputs.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
     if ns.model is not None:
         from wormsym.model import crawler
         from wormsym.simulate import crawler as runner
@@ -325,7 +325,7 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
         print(runner.render_run(mrun, ns.json))
         for line in mrun.warnings():
             print(f"wormsym simulate: warning: {line}", file=sys.stderr)
-        motion.write_motion_outputs(ns, lambda: motion.from_crawler_run(mrun), dt)
+        outputs.write_motion_outputs(ns, lambda: motion.from_crawler_run(mrun), dt)
         return 0
     p, values, run, out = simulate_gait_run(ns)
     if ns.json:
@@ -341,7 +341,7 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
         print("force on [0, T/2) (F = |f|; f(t + T/2) = -f(t)):")
         for a in out["force"]:
             print(f"  [{a['start']:.12g}, {a['end']:.12g})  F = {a['F']:.12g}")
-    motion.write_motion_outputs(ns, lambda: motion.from_gait_run(run), dt)
+    outputs.write_motion_outputs(ns, lambda: motion.from_gait_run(run), dt)
     if ns.design == "optimal" and not run.meets_L:  # after the output: an error stays one line
         print(
             f"wormsym simulate: note: L = {float(p.L):.12g} is not attainable "
@@ -354,13 +354,13 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
 
 def cmd_optimize(ns: argparse.Namespace) -> int:
     """``wormsym optimize``: the search (``wormsym.app.optimize_verb``), then its pictures."""
-    from wormsym.app import motion
     from wormsym.app import optimize_verb as command
+    from wormsym.app import outputs
 
-    dt = motion.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
+    dt = outputs.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
     res = command.compute(ns)
     command.show(ns, res)
-    motion.write_optimize_outputs(ns, res, dt)
+    outputs.write_optimize_outputs(ns, res, dt)
     return 0
 
 
@@ -420,7 +420,8 @@ def models_json() -> list[dict[str, object]]:
 
 def cmd_export_model(ns: argparse.Namespace) -> int:
     """Write a crawler model for another tool (``--mjcf``: MuJoCo's XML)."""
-    from wormsym.app.motion import check_output, write_atomic
+    from wormsym.app.outdir import write_file
+    from wormsym.app.outputs import check_output
     from wormsym.model.crawler import load_model
     from wormsym.peers import mujoco_worm
 
@@ -428,14 +429,7 @@ def cmd_export_model(ns: argparse.Namespace) -> int:
     setting = {"default": mujoco_worm.DEFAULT, "tight": mujoco_worm.TIGHT}[ns.setting]
     xml = mujoco_worm.crawler_xml(load_model(ns.model), setting)
 
-    def write(tmp: str) -> None:
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(xml)
-
-    try:
-        path = write_atomic(ns.mjcf, write)
-    except OSError as exc:
-        raise ParameterError(f"--mjcf {ns.mjcf!r}: cannot write ({exc.strerror or exc})") from None
+    path = write_file(ns.mjcf, xml, "--mjcf")
     if ns.json:
         _print_json({"model": ns.model, "setting": ns.setting, "mjcf": str(path)})
     else:
@@ -857,7 +851,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="an unattainable L (E(T) = L impossible) is an error",
     )
     sm.add_argument("--no-check", action="store_true", help="skip the STEP 4 conditions")
-    from wormsym.app.motion import add_motion_options
+    from wormsym.app.outputs import add_motion_options
 
     add_motion_options(sm)  # --plot, --positions, --animate, --trajectory, --dt
     sm.set_defaults(func=cmd_simulate)

@@ -1,19 +1,38 @@
-"""Output folders of the verbs that write files, checked before any work, written safely.
+"""Output folders, and the one writer every file of wormsym goes through.
 
-One rule for all: the output is a folder. An empty name, an existing file, a path
-through a file, a path the system cannot use (too long), or a missing parent folder
-(unless ``parents=True``) is a :class:`~wormsym.model.params.ParameterError` naming the
-path, so the CLI reports it as one line (exit 2) instead of a traceback, and nothing is
-written into the current folder by accident (:func:`output_folder`).
+Folders (:func:`output_folder`): an empty name, an existing file, a path through a file, a
+path the system cannot use (too long), or a missing parent folder (unless
+``parents=True``) is a :class:`~wormsym.model.params.ParameterError` naming the path, so
+the CLI reports it as one line (exit 2) instead of a traceback, and nothing is written
+into the current folder by accident.
 
-Writing is all-or-nothing (:class:`OutputTransaction`, :func:`staged_outputs`): every
-output is written to a temporary file in the target folder and renamed into place only
-when all of them were written and every target was checked. A target that is a symbolic
-link pointing outside the folder is refused (the link is never followed, and nothing is
-written); a link pointing inside the folder is replaced by the file (what it points to
-is untouched). A target that is a folder, another special file or a read-only file is
-refused. A failed command leaves the old outputs as they were; files that are not
-outputs are never touched.
+Files (:class:`OutputTransaction`, :func:`staged_outputs`, :func:`write_file`): every
+file the package writes -- an export folder, ``reproduce``'s figures, a motion file of
+``--plot``, ``--animate`` or ``--trajectory``, ``export-model``'s XML, a sweep's table and
+its sidecar, the stored searches, the book's static scripts -- goes through one
+transaction with one set of rules:
+
+1. **Staged.** Each output is written to a temporary file ``.wormsym-tmp-*`` in its
+   target's own folder (created exclusively, so never through a planted link; its name
+   within :data:`NAME_MAX`, see :func:`temp_tail`). Nothing is in place yet: a writer
+   that fails, or any error before the commit (Ctrl-C too), removes them all and leaves
+   every target as it was.
+2. **Checked.** Before anything is renamed, every target is checked
+   (:func:`check_target`, also run by the verbs before any work): it may be missing or a
+   regular file the user may write. A **symbolic link is refused, whatever it points
+   to** -- never followed, never replaced -- and so are a folder, a special file (FIFO,
+   device, socket) and a read-only file: one line naming the target, nothing written.
+3. **Renamed, all or nothing.** Then each temporary file is flushed to disk and renamed
+   onto its target (``os.replace``: a reader never sees half a file, an old file is
+   replaced by a new one, never rewritten in place). Should a rename fail, the ones
+   already done are undone: the old files come back from hard-link backups, new ones
+   are removed, and the error is one line.
+4. **Mode.** A written file gets the mode a new file gets, ``0o666 & ~umask`` (not
+   ``mkstemp``'s ``0o600``; an old file's mode is not carried over).
+5. **Nothing else.** Files that are not outputs are never touched.
+
+``tests/app/test_outdir.py`` holds every kind of output to these rules and checks that no
+module of wormsym writes a file any other way (its allow-list names the exceptions).
 """
 
 from __future__ import annotations
@@ -23,6 +42,7 @@ import os
 import stat
 import tempfile
 from collections.abc import Callable, Iterator
+from dataclasses import dataclass
 from pathlib import Path
 
 from wormsym.model.params import ParameterError, shorten
@@ -155,109 +175,175 @@ def temp_tail(name: str) -> str:
     return name if len(data) <= keep else os.fsdecode(data[-keep:]).lstrip("\ufffd")
 
 
-class OutputTransaction:
-    """The outputs of one command, staged in their folder and renamed in all at once.
+#: what an output is made of: a text (written as UTF-8), bytes, or a writer called with the
+#: temporary file's path (for writers that take a path, such as ``savefig`` or pyarrow)
+Content = str | bytes | Callable[[str], object]
+
+
+def _refusal(target: Path) -> str | None:
+    """Why ``target`` must not be replaced (the rules of the module), or None if it may be."""
+    name = target.name
+    try:
+        st = os.lstat(target)
+    except FileNotFoundError:
+        return None
+    except OSError as exc:  # ELOOP, ENAMETOOLONG, ENOTDIR (a path through a file)
+        return f"{name}: {exc.strerror or exc} (the path cannot be used)"
+    if stat.S_ISLNK(st.st_mode):
+        return (
+            f"{name} is a symbolic link to {shorten(repr(os.readlink(target)), 60)}: refused, "
+            "nothing written (a link is never written through nor replaced; remove it)"
+        )
+    if stat.S_ISDIR(st.st_mode):
+        return f"{name} is a folder, not a regular file: nothing written"
+    if not stat.S_ISREG(st.st_mode):
+        return f"{name} is a special file, not a regular file: nothing written"
+    if not st.st_mode & 0o222 or not os.access(target, os.W_OK):  # (root ignores modes)
+        return f"{name} is read-only: nothing written (it is kept as it is)"
+    return None
+
+
+def check_target(target: str | os.PathLike[str], what: str) -> None:
+    """Refuse, before any work, a target the writer would refuse at its commit.
 
     Parameters
     ----------
-    folder : str or path-like
-        An existing folder (see :func:`output_folder`).
+    target : str or path-like
+        The file to be written.
     what : str
-        How messages name the folder (the CLI option).
+        How the message names it (the CLI option).
+
+    Raises
+    ------
+    ParameterError
+        ``target`` is a symbolic link (whatever it points to), a folder, a special file or
+        a read-only file (one line naming it; the rules of :mod:`wormsym.app.outdir`).
+    """
+    why = _refusal(Path(target))
+    if why is not None:
+        raise ParameterError(f"{what} {shorten(repr(os.fspath(target)))}: {why}")
+
+
+@dataclass
+class _Staged:
+    target: Path
+    tmp: Path
+    what: str
+
+
+class OutputTransaction:
+    """The outputs of one command, staged beside their targets and renamed in all at once.
+
+    Parameters
+    ----------
+    folder : str or path-like, optional
+        An existing folder (see :func:`output_folder`): the outputs are then plain file
+        names in it, and messages name the folder. Without it, each output is named by
+        its path (in any folder) and messages name that path.
+    what : str
+        How messages name the folder or the files (the CLI option).
 
     Notes
     -----
-    Use it as a context manager (or :func:`staged_outputs`): the outputs are committed
-    when the block ends normally and discarded when it raises (also on Ctrl-C)::
+    Use it as a context manager (or :func:`staged_outputs`, :func:`write_file`): the
+    outputs are committed when the block ends normally and discarded when it raises
+    (also on Ctrl-C)::
 
         with OutputTransaction(folder, "--out") as tx:
             tx.write_text("results.json", text)
             fig.savefig(tx.path("figure.png"), format="png")
         tx.paths  # the final paths, in order
 
-    Each output is a temporary file ``.wormsym-tmp-*`` in ``folder``; :meth:`commit`
-    checks every target first (a symbolic link pointing outside the folder, a folder, a
-    special file or a read-only file is refused with one line and nothing is renamed),
-    then renames each temporary file onto its name; should a rename still fail, the
-    ones done are undone from hard-link backups of the old files. Files of the folder
-    that are not outputs are never touched.
+        with OutputTransaction() as tx:  # files by path, in different folders
+            tx.write(ns.trajectory, write_csv, "--trajectory")
+            tx.write(ns.plot, lambda tmp: fig.savefig(tmp), "--plot")
+
+    The rules (staging, the checks of :meth:`commit`, the rollback, the mode) are those of
+    :mod:`wormsym.app.outdir`.
     """
 
-    def __init__(self, folder: str | os.PathLike[str], what: str = "--out") -> None:
-        self.folder = Path(folder)
+    def __init__(self, folder: str | os.PathLike[str] | None = None, what: str = "--out") -> None:
+        self.folder = None if folder is None else Path(folder)
         self.what = what
-        self._staged: dict[str, Path] = {}
+        self._staged: dict[str, _Staged] = {}
         self.paths: list[Path] = []
         self._done = False
 
     # -- staging --------------------------------------------------------------------
 
-    def path(self, name: str) -> Path:
+    def _target(self, name: str | os.PathLike[str]) -> Path:
+        text = os.fspath(name)
+        if self.folder is not None:
+            if not text or text in (".", "..") or "/" in text or os.sep in text or "\0" in text:
+                raise ValueError(f"an output name must be a plain file name, got {text!r}")
+            return self.folder / text
+        if not text or "\0" in text or Path(text).name in ("", ".", ".."):
+            raise ValueError(f"an output must name a file, got {text!r}")
+        return Path(text)
+
+    def path(self, name: str | os.PathLike[str], what: str | None = None) -> Path:
         """A temporary file to write the output ``name`` to (it exists, empty).
 
-        Write it by path (for writers such as ``savefig``); its suffix is the one of
-        ``name``, so that writers that infer a format from it still can.
+        ``name`` is a file name in :attr:`folder` or, without a folder, a file's path;
+        ``what`` names it in messages (default :attr:`what`). Write the temporary file by
+        path (for writers such as ``savefig``); its suffix is the one of ``name``, so that
+        writers that infer a format from it still can.
         """
         if self._done:
             raise RuntimeError("the transaction is already committed or aborted")
-        if not name or name in (".", "..") or "/" in name or os.sep in name or "\0" in name:
-            raise ValueError(f"an output name must be a plain file name, got {name!r}")
-        if name in self._staged:
-            raise ValueError(f"output {name!r} is staged twice")
+        target = self._target(name)
+        what = what or self.what
+        key = os.path.abspath(target)
+        if key in self._staged:
+            raise ValueError(f"output {os.fspath(name)!r} is staged twice")
         try:
             fd, tmp = tempfile.mkstemp(
-                prefix=TEMP_PREFIX, suffix="-" + temp_tail(name), dir=self.folder
+                prefix=TEMP_PREFIX, suffix="-" + temp_tail(target.name), dir=target.parent
             )  # O_EXCL: never follows a planted link
         except OSError as exc:
-            raise self._error(f"cannot create a temporary file ({exc.strerror or exc})") from None
+            raise self._error(
+                target, what, f"cannot create a temporary file ({exc.strerror or exc})"
+            ) from None
         os.close(fd)
-        self._staged[name] = Path(tmp)
-        self.paths.append(self.folder / name)
+        self._staged[key] = _Staged(target, Path(tmp), what)
+        self.paths.append(target)
         return Path(tmp)
+
+    def write(
+        self, name: str | os.PathLike[str], content: Content, what: str | None = None
+    ) -> Path:
+        """Stage ``content`` as the output ``name`` (see :meth:`path`); return its final path.
+
+        ``content`` is a text (UTF-8), bytes, or a writer ``content(tmp)`` that writes the
+        temporary file ``tmp`` by path. An ``OSError`` of the writing is a
+        :class:`~wormsym.model.params.ParameterError` naming the output.
+        """
+        tmp = self.path(name, what)
+        target = self.paths[-1]
+        try:
+            if callable(content):
+                content(str(tmp))
+            else:
+                tmp.write_bytes(content.encode("utf-8") if isinstance(content, str) else content)
+        except OSError as exc:
+            raise self._error(
+                target, what, f"cannot write {target.name} ({exc.strerror or exc}): nothing written"
+            ) from None
+        return target
 
     def write_bytes(self, name: str, data: bytes) -> Path:
         """Stage ``data`` as the output ``name``; return its final path."""
-        tmp = self.path(name)
-        try:
-            with open(tmp, "wb") as fh:
-                fh.write(data)
-                fh.flush()
-                os.fsync(fh.fileno())
-        except OSError as exc:
-            raise self._error(f"cannot write {name} ({exc.strerror or exc})") from None
-        return self.folder / name
+        return self.write(name, data)
 
     def write_text(self, name: str, text: str, encoding: str = "utf-8") -> Path:
         """Stage ``text`` as the output ``name``; return its final path."""
-        return self.write_bytes(name, text.encode(encoding))
+        return self.write(name, text.encode(encoding))
 
     # -- commit and abort -------------------------------------------------------------
 
-    def _error(self, message: str) -> ParameterError:
-        return ParameterError(f"{self.what} {shorten(repr(str(self.folder)))}: {message}")
-
-    def _check(self, name: str) -> None:
-        """Refuse a target that must not be replaced (before anything is renamed)."""
-        target = self.folder / name
-        try:
-            st = os.lstat(target)
-        except FileNotFoundError:
-            return
-        if stat.S_ISLNK(st.st_mode):
-            dest = os.path.realpath(target)
-            inside = os.path.commonpath([dest, os.path.realpath(self.folder)])
-            if inside != os.path.realpath(self.folder):
-                raise self._error(
-                    f"{name} is a symbolic link to {shorten(repr(dest), 60)}, outside the "
-                    "folder: refused, nothing written (the link is not followed; remove it)"
-                )
-            return  # a link within the folder: replaced by the file
-        if stat.S_ISDIR(st.st_mode):
-            raise self._error(f"{name} is a folder where a file must go: nothing written")
-        if not stat.S_ISREG(st.st_mode):
-            raise self._error(f"{name} is a special file, not a regular file: nothing written")
-        if not st.st_mode & 0o222 or not os.access(target, os.W_OK):  # (root ignores modes)
-            raise self._error(f"{name} is read-only: nothing written (it is kept as it is)")
+    def _error(self, target: Path, what: str | None, message: str) -> ParameterError:
+        shown = self.folder if self.folder is not None else target
+        return ParameterError(f"{what or self.what} {shorten(repr(str(shown)))}: {message}")
 
     def commit(self) -> list[Path]:
         """Check every target, then rename every staged file into place; return the paths.
@@ -271,8 +357,10 @@ class OutputTransaction:
         if self._done:
             return self.paths
         try:
-            for name in self._staged:
-                self._check(name)
+            for s in self._staged.values():
+                why = _refusal(s.target)
+                if why is not None:
+                    raise self._error(s.target, s.what, why)
             self._rename_all()
         finally:
             self.abort()  # removes what is left (nothing after success)
@@ -280,58 +368,45 @@ class OutputTransaction:
 
     def _rename_all(self) -> None:
         mode = 0o666 & ~_umask()
-        backups: dict[str, Path | None] = {}
-        done: list[str] = []
+        backups: list[Path] = []
+        done: list[tuple[_Staged, Path | None]] = []
         try:
-            for name, tmp in self._staged.items():
-                target = self.folder / name
-                os.chmod(tmp, mode)
-                backups[name] = self._backup(target)
-                os.replace(tmp, target)
-                done.append(name)
+            for s in self._staged.values():
+                fd = os.open(s.tmp, os.O_RDONLY)
+                try:
+                    os.fsync(fd)  # on disk before it replaces the old file
+                finally:
+                    os.close(fd)
+                os.chmod(s.tmp, mode)
+                bak = _backup(s.target)
+                if bak is not None:
+                    backups.append(bak)
+                os.replace(s.tmp, s.target)
+                done.append((s, bak))
         except OSError as exc:
-            for name in reversed(done):  # undo: the old outputs come back
-                target, bak = self.folder / name, backups.get(name)
+            for s, bak in reversed(done):  # undo: the old outputs come back
                 with contextlib.suppress(OSError):
                     if bak is not None:
-                        os.replace(bak, target)
+                        os.replace(bak, s.target)
                     else:
-                        os.unlink(target)
-            failed = next((n for n in self._staged if n not in done), "a file")
+                        os.unlink(s.target)
+            failed = list(self._staged.values())[len(done)]
             raise self._error(
-                f"cannot write {failed} ({exc.strerror or exc}): nothing written"
+                failed.target,
+                failed.what,
+                f"cannot write {failed.target.name} ({exc.strerror or exc}): nothing written",
             ) from None
         finally:
-            for bak in backups.values():
-                if bak is not None:
-                    with contextlib.suppress(OSError):
-                        os.unlink(bak)
+            for bak in backups:
+                with contextlib.suppress(OSError):
+                    os.unlink(bak)
         self._staged.clear()
 
-    def _backup(self, target: Path) -> Path | None:
-        """A hard link to the old regular file at ``target`` (None if there is none)."""
-        try:
-            st = os.lstat(target)
-        except FileNotFoundError:
-            return None
-        if not stat.S_ISREG(st.st_mode):
-            return None
-        for _ in range(100):
-            bak = self.folder / f"{TEMP_PREFIX}old-{os.urandom(6).hex()}-{target.name}"
-            try:
-                os.link(target, bak, follow_symlinks=False)
-                return bak
-            except FileExistsError:
-                continue
-            except OSError:
-                return None  # no hard links here: the rename is still atomic per file
-        return None
-
     def abort(self) -> None:
-        """Remove every staged temporary file; the folder is as it was."""
-        for tmp in self._staged.values():
+        """Remove every staged temporary file; every target is as it was."""
+        for s in self._staged.values():
             with contextlib.suppress(OSError):
-                os.unlink(tmp)
+                os.unlink(s.tmp)
         self._staged.clear()
         self._done = True
 
@@ -345,14 +420,60 @@ class OutputTransaction:
             self.abort()
 
 
+def _backup(target: Path) -> Path | None:
+    """A hard link, beside it, to the old regular file at ``target`` (None if there is none)."""
+    try:
+        st = os.lstat(target)
+    except FileNotFoundError:
+        return None
+    if not stat.S_ISREG(st.st_mode):
+        return None
+    for _ in range(100):
+        bak = target.parent / f"{TEMP_PREFIX}old-{os.urandom(6).hex()}-{temp_tail(target.name)}"
+        try:
+            os.link(target, bak, follow_symlinks=False)
+            return bak
+        except FileExistsError:
+            continue
+        except OSError:
+            return None  # no hard links here: the rename is still atomic per file
+    return None
+
+
+def write_file(path: str | os.PathLike[str], content: Content, what: str) -> Path:
+    """Write one file through the one writer: an :class:`OutputTransaction` of one output.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file (its folder must exist).
+    content : str, bytes or callable
+        What :meth:`OutputTransaction.write` takes.
+    what : str
+        How messages name the file (the CLI option, or what the file is).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    ParameterError
+        The target is refused or cannot be written (one line; nothing written).
+    """
+    with OutputTransaction(what=what) as tx:
+        tx.write(path, content)
+    return tx.paths[0]
+
+
 @contextlib.contextmanager
 def staged_outputs(
     out: str | os.PathLike[str], parents: bool = False, what: str = "--out"
 ) -> Iterator[OutputTransaction]:
     """:func:`output_folder`, then an :class:`OutputTransaction` on it (a context manager).
 
-    The one way a verb writes its files (``export``, ``reproduce``, the book's generated
-    scripts; ``--plot``, ``--animate`` and ``sweep`` outputs to come)::
+    The way a verb writes the files of one output folder (``export``, ``reproduce``)::
 
         with staged_outputs(ns.out) as tx:
             for name, text in files.items():
@@ -386,8 +507,8 @@ def write_export(
     The texts are :func:`wormsym.export.languages.sources` (the LaTeX and JSON documents
     with each formula's :func:`register_status`); ``out`` is created. All or nothing
     (:class:`OutputTransaction`): the files are written next to their targets and
-    renamed into place together; a target that is a symbolic link pointing outside
-    ``out``, a folder or a read-only file is a
+    renamed into place together; a target that is a symbolic link, a folder, a special
+    file or a read-only file is a
     :class:`~wormsym.model.params.ParameterError` (``what`` names ``out`` in it) and
     nothing is written. Returns the written paths.
 

@@ -14,6 +14,8 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
+from wormsym.app.outdir import OutputTransaction
+
 MODE_COLORS = {
     1: "#1f77b4",
     2: "#ff7f0e",
@@ -325,16 +327,20 @@ def save(fig, path_stem, tx=None) -> list[str]:
     """Save as PNG and SVG (deterministic metadata); return the paths.
 
     With ``tx`` (a :class:`wormsym.app.outdir.OutputTransaction`), ``path_stem`` is a
-    name in its folder and the files are staged in it (renamed in when it commits).
+    name in its folder and the files are staged in it (renamed in when it commits);
+    without it, the two files are written together by a transaction of their own.
     """
+    if tx is None:
+        with OutputTransaction() as own:
+            save(fig, path_stem, own)
+        return [str(p) for p in own.paths]
     out = []
     for ext in ("png", "svg"):
-        p = f"{path_stem}.{ext}"
         meta = {"Software": None} if ext == "png" else {"Date": None}
-        dest = p if tx is None else tx.path(f"{Path(path_stem).name}.{ext}")
+        name = f"{Path(path_stem).name}.{ext}" if tx.folder is not None else f"{path_stem}.{ext}"
         with plt.rc_context({"svg.hashsalt": "wormsym"}):
-            fig.savefig(dest, format=ext, metadata=meta)
-        out.append(p if tx is None else str(tx.folder / f"{Path(path_stem).name}.{ext}"))
+            fig.savefig(tx.path(name), format=ext, metadata=meta)
+        out.append(str(tx.paths[-1]))
     plt.close(fig)
     return out
 

@@ -247,7 +247,7 @@ class Store:
         return None
 
     def _add(self, key: str, entry: dict) -> None:
-        from wormsym.app.motion import write_atomic
+        from wormsym.app.outdir import write_file
 
         self._entries[key] = {"key": key, **entry}
         data = {
@@ -257,5 +257,4 @@ class Store:
         }
         text = json.dumps(data, indent=1, sort_keys=True) + "\n"
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(self.path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
-
+        write_file(self.path, text, "the stored searches")

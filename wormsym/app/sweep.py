@@ -840,13 +840,13 @@ def _arrow_column(values: list[object], numeric_input: bool):
 def write_table(
     path: str, fmt: str, plan_: Plan, rows: Sequence[dict], ident: dict | None = None
 ) -> None:
-    """Write the rows and the identity atomically (temporary files, then os.replace).
+    """Write the rows and the identity, all or nothing (the one writer).
 
     The identity (:func:`identity`) is the Parquet table's schema metadata, or the CSV
-    table's sidecar ``FILE.csv.sweep.json``, moved into place before the table in one
-    :class:`~wormsym.app.motion.StagedFiles` step.
+    table's sidecar ``FILE.csv.sweep.json``, renamed into place before the table in one
+    :class:`~wormsym.app.outdir.OutputTransaction`.
     """
-    from wormsym.app.motion import StagedFiles
+    from wormsym.app.outdir import OutputTransaction
 
     ident = identity(plan_) if ident is None else ident
     meta = json.dumps(ident, sort_keys=True)
@@ -871,15 +871,10 @@ def write_table(
             for r in rows:
                 w.writerow([_cell(r.get(c)) for c in cols])
 
-    def write_meta(tmp: str) -> None:
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(meta + "\n")
-
-    with StagedFiles() as st:
+    with OutputTransaction(what="--out") as tx:
         if fmt != "parquet":
-            st.add(path + SIDECAR, write_meta)
-        st.add(path, write)
-        st.commit()
+            tx.write(path + SIDECAR, meta + "\n")
+        tx.write(path, write)
 
 
 # -- running the points ---------------------------------------------------------------------
@@ -1563,7 +1558,7 @@ def plot_map(path: str, plan_: Plan, out: str, value: str) -> None:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from wormsym.app.motion import write_atomic
+    from wormsym.app.outdir import write_file
 
     fig = Figure(figsize=(6.4, 4.8), layout="constrained")
     FigureCanvasAgg(fig)
@@ -1594,7 +1589,7 @@ def plot_map(path: str, plan_: Plan, out: str, value: str) -> None:
     def write(tmp: str) -> None:
         fig.savefig(tmp, format=path.rsplit(".", 1)[-1].lower())
 
-    write_atomic(path, write)
+    write_file(path, write, "--plot")
 
 
 # -- the command ----------------------------------------------------------------------------
@@ -1611,19 +1606,19 @@ def max_workers() -> int:
 def check_out_path(path: str, option: str, formats: Sequence[str]) -> str:
     """An output file checked before any work; its format.
 
-    :func:`wormsym.app.motion.check_output` (the suffix, the name's length, the folder
-    and its permissions, a symbolic link or a special file at the path), then: an
-    existing file that can be read (it is resumed), and for a CSV table its sidecar
-    ``FILE.csv.sweep.json``: a name the file system takes, neither a link nor a special
-    file.
+    :func:`wormsym.app.outputs.check_output` (the suffix, the name's length, the folder
+    and its permissions, a target the writer refuses), then: an existing file that can
+    be read (it is resumed), and for a CSV table its sidecar ``FILE.csv.sweep.json``: a
+    name the file system takes and a target the writer accepts
+    (:func:`wormsym.app.outdir.check_target`).
 
     Raises
     ------
     ParameterError
         The first condition violated.
     """
-    from wormsym.app.motion import check_output
-    from wormsym.app.outdir import check_name
+    from wormsym.app.outdir import check_name, check_target
+    from wormsym.app.outputs import check_output
 
     fmt = check_output(path, option, formats)
     if os.path.exists(path) and not os.access(path, os.R_OK):
@@ -1631,10 +1626,7 @@ def check_out_path(path: str, option: str, formats: Sequence[str]) -> str:
     if fmt == "csv" and option == "--out":
         side = path + SIDECAR
         check_name(os.path.basename(side), option, repr(side))
-        if os.path.islink(side):
-            raise ParameterError(f"{option}: {side!r} is a symbolic link; not written through it")
-        if os.path.exists(side) and not os.path.isfile(side):
-            raise ParameterError(f"{option}: {side!r} exists and is not a regular file")
+        check_target(side, option)
     return fmt
 
 
