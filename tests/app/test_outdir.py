@@ -1,4 +1,4 @@
-"""Output folders: one rule for export and reproduce, checked before any work."""
+"""Output folders, and the one writer: one rule set for every file wormsym writes."""
 
 import os
 from pathlib import Path
@@ -6,9 +6,15 @@ from pathlib import Path
 import pytest
 
 from wormsym.app.cli import main
-from wormsym.app.outdir import OutputTransaction, _umask, output_folder
+from wormsym.app.outdir import (
+    TEMP_PREFIX,
+    OutputTransaction,
+    _umask,
+    check_target,
+    output_folder,
+)
 from wormsym.export import languages
-from wormsym.model.params import ParameterError
+from wormsym.model.params import ParameterError, shorten
 
 
 def test_new_and_existing_folders_are_accepted(tmp_path):
@@ -184,3 +190,228 @@ def test_a_link_within_out_is_refused_too(tmp_path, capsys, monkeypatch):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "wormsym_formulas.json is a symbolic link" in err, err
     assert _snapshot(out) == before
+
+
+# -- one writer, one rule set, for every kind of output ------------------------------------
+
+#: the README's point, two values of L: a two-row sweep table and its sidecar
+SWEEP = [
+    "sweep", "evaluate", "--T", "10", "--f-bw", "1", "--f-fw", "1/10", "--f-u", "5",
+    "--T1", "1/3", "--u1", "17/4", "--v1=-11/2", "--Tmin", "2", "--L", "31,32",
+    "--workers", "1", "--quiet",
+]  # fmt: skip
+
+
+def _runner(capsys, argv):
+    """Run a verb; a refusal (exit 2) is raised as the ParameterError it printed."""
+
+    def run():
+        rc = main(argv)
+        err = capsys.readouterr().err
+        if rc == 2:
+            assert err.count("\n") == 1, err  # one line
+            raise ParameterError(err)
+        assert rc == 0, err
+
+    return run
+
+
+def _motion_kind(tmp, capsys):
+    """``simulate --trajectory A/t.csv --plot B/p.png``: two files in two folders."""
+    (tmp / "a").mkdir()
+    (tmp / "b").mkdir()
+    targets = [tmp / "a" / "t.csv", tmp / "b" / "p.png"]
+    argv = ["simulate", "--model", "inchworm", "--trajectory", str(targets[0])]
+    return targets, _runner(capsys, [*argv, "--plot", str(targets[1])])
+
+
+def _sweep_kind(tmp, capsys):
+    """``sweep --out s.csv``: the table and its sidecar ``s.csv.sweep.json``."""
+    from wormsym.app.sweep import SIDECAR
+
+    out = tmp / "s.csv"
+    return [Path(str(out) + SIDECAR), out], _runner(capsys, [*SWEEP, "--out", str(out)])
+
+
+def _mjcf_kind(tmp, capsys):
+    """``export-model --mjcf m.xml``: MuJoCo's XML."""
+    out = tmp / "m.xml"
+    return [out], _runner(capsys, ["export-model", "--model", "inchworm", "--mjcf", str(out)])
+
+
+def _stored_kind(tmp, capsys):
+    """The stored searches file (``wormsym.app.stored.Store``), one entry added."""
+    from wormsym.app.stored import Store
+
+    store = Store(tmp / "stored.json")  # read before anything is planted (a FIFO would block)
+    return [store.path], lambda: store._add("k", {"value": 1.0})
+
+
+def _export_kind(tmp, capsys):
+    """``export --out folder``: the files of one language (sources stubbed: no SymPy)."""
+    out = tmp / "out"
+    return [out / "wormsym.c", out / "wormsym.h"], _runner(
+        capsys, ["export", "--lang", "c", "--out", str(out), "--quiet"]
+    )
+
+
+KINDS = {
+    "motion files": _motion_kind,
+    "sweep table": _sweep_kind,
+    "export-model": _mjcf_kind,
+    "stored searches": _stored_kind,
+    "export folder": _export_kind,
+}
+#: a second run leaves a finished sweep's table as it is (nothing to add): not rewritten
+ONCE = ("sweep table",)
+
+
+@pytest.fixture
+def kind(request, tmp_path, capsys, monkeypatch):
+    files = {"wormsym.c": "c", "wormsym.h": "h"}
+    monkeypatch.setattr(languages, "sources", lambda lang, status=None: files)
+    (tmp_path / "w").mkdir()
+    (tmp_path / "outside").mkdir()
+    (tmp_path / "outside" / "victim").write_text("precious")
+    targets, run = KINDS[request.param](tmp_path / "w", capsys)
+    return tmp_path, targets, run, request.param not in ONCE
+
+
+def _temporaries(root):
+    return [p for p in Path(root).rglob("*") if p.name.startswith(TEMP_PREFIX)]
+
+
+PLANTS = {
+    "link outside": (lambda t, root: t.symlink_to(root / "outside" / "victim"), "symbolic link"),
+    "link inside": (lambda t, root: t.symlink_to(t.parent / "mine"), "symbolic link"),
+    "dangling link": (lambda t, root: t.symlink_to("nowhere"), "symbolic link"),
+    "folder": (lambda t, root: t.mkdir(), "is a folder, not a regular file"),
+    "fifo": (lambda t, root: os.mkfifo(t), "is a special file"),
+    "read-only": (lambda t, root: t.chmod(0o444), "is read-only"),
+}
+
+
+@pytest.mark.parametrize("kind", KINDS, indirect=True)
+@pytest.mark.parametrize("plant", PLANTS)
+@pytest.mark.parametrize("where", ["first", "last"])
+def test_every_output_refuses_the_same_targets(kind, plant, where):
+    """Links (whatever they point to), folders, special and read-only files: refused,
+    one line naming the target, and nothing changes anywhere -- for every kind of output."""
+    root, targets, run, _ = kind
+    run()  # the old outputs
+    target = targets[0] if where == "first" else targets[-1]
+    (target.parent / "mine").write_text("mine")
+    make, needle = PLANTS[plant]
+    if plant != "read-only":
+        target.unlink()
+    make(target, root)
+    before = _snapshot(root)
+    with pytest.raises(ParameterError, match=needle) as exc:
+        run()
+    assert target.name in str(exc.value)
+    assert _snapshot(root) == before  # the other outputs too: all or nothing
+
+
+@pytest.mark.parametrize("kind", KINDS, indirect=True)
+def test_every_output_is_a_new_file_with_the_umasks_mode(kind):
+    """Written, rewritten: a new inode each time (never in place), mode 0o666 & ~umask, no
+    temporary file left."""
+    root, targets, run, rewrites = kind
+    old = os.umask(0o027)
+    try:
+        run()
+        assert all((t.stat().st_mode & 0o777) == 0o640 for t in targets)
+        if rewrites:
+            inodes = [t.stat().st_ino for t in targets]
+            for t in targets:
+                t.chmod(0o600)  # an old file's mode is not carried over
+            run()
+            assert all((t.stat().st_mode & 0o777) == 0o640 for t in targets)
+            assert all(t.stat().st_ino != i for t, i in zip(targets, inodes, strict=True))
+    finally:
+        os.umask(old)
+    assert _temporaries(root) == []
+
+
+@pytest.mark.parametrize("kind", KINDS, indirect=True)
+def test_a_failure_in_the_middle_of_a_commit_rolls_back(kind, monkeypatch):
+    """The last rename fails: the ones done are undone (the old outputs back, or none where
+    there were none), nothing is written, no temporary."""
+    root, targets, run, rewrites = kind
+    if rewrites:
+        run()  # the old outputs, to be restored
+    real = os.replace
+    renamed = []
+
+    def flaky(src, dst):
+        if Path(dst) == targets[-1]:
+            raise OSError(28, "No space left on device")
+        renamed.append(Path(dst))
+        return real(src, dst)
+
+    before = _snapshot(root)
+    monkeypatch.setattr(os, "replace", flaky)
+    with pytest.raises(ParameterError, match=r"No space left on device\): nothing written"):
+        run()
+    monkeypatch.setattr(os, "replace", real)
+    assert renamed[: len(targets) - 1] == targets[:-1]  # done, then undone
+    assert _snapshot(root) == before and _temporaries(root) == []
+
+
+def test_files_in_different_folders_are_committed_together(tmp_path, monkeypatch):
+    """An OutputTransaction over paths: old files restored in every folder on a failure."""
+    a, b = tmp_path / "a", tmp_path / "b"
+    a.mkdir()
+    b.mkdir()
+    (a / "x.txt").write_text("old x")
+    (b / "y.txt").write_text("old y")
+    before = _snapshot(tmp_path)
+    real = os.replace
+    monkeypatch.setattr(
+        os, "replace", lambda s, d: _raise(OSError(5, "I/O")) if Path(d).name == "z" else real(s, d)
+    )
+    with pytest.raises(
+        ParameterError,
+        match=r"^--z '.*z'( \(\d+ characters\))?: cannot write z \(I/O\): nothing written$",
+    ):
+        with OutputTransaction() as tx:
+            tx.write(a / "x.txt", "new x", "--x")
+            tx.write(b / "y.txt", b"new y", "--y")
+            tx.write(b / "z", lambda tmp: Path(tmp).write_text("z"), "--z")
+    monkeypatch.setattr(os, "replace", real)
+    assert _snapshot(tmp_path) == before
+    # the checks of the commit hold for targets given by path too (a link planted late)
+    with pytest.raises(
+        ParameterError, match=r"^--y '.*y.txt'( \(\d+ characters\))?: y.txt is a symbolic link"
+    ):
+        with OutputTransaction() as tx:
+            tx.write(a / "x.txt", "new x", "--x")
+            tx.write(b / "y.txt", "new y", "--y")
+            (b / "y.txt").unlink()
+            (b / "y.txt").symlink_to(a / "x.txt")
+    assert (a / "x.txt").read_text() == "old x" and _temporaries(tmp_path) == []
+    tx = OutputTransaction()
+    tx.write(a / "x.txt", "1")
+    with pytest.raises(ValueError, match="staged twice"):
+        tx.write(str(a / "." / "x.txt"), "2")
+    tx.abort()
+    assert _temporaries(tmp_path) == []
+
+
+def _raise(exc):
+    raise exc
+
+
+def test_check_target_is_the_commits_rule_before_any_work(tmp_path):
+    """check_target (run by the verbs before the work) refuses what the commit refuses."""
+    (tmp_path / "f").write_text("f")
+    check_target(tmp_path / "f", "--x")  # a writable file: fine
+    check_target(tmp_path / "new", "--x")  # nothing there: fine
+    for plant, needle in PLANTS.items():
+        target = tmp_path / plant.replace(" ", "-")
+        if plant == "read-only":
+            target.write_text("r")
+        PLANTS[plant][0](target, tmp_path)
+        with pytest.raises(ParameterError, match=needle[1]) as exc:
+            check_target(target, "--x")
+        assert str(exc.value).startswith(f"--x {shorten(repr(str(target)))}: {target.name} ")
