@@ -1,5 +1,6 @@
 """Output folders, and the one writer: one rule set for every file wormsym writes."""
 
+import ast
 import os
 from pathlib import Path
 
@@ -415,3 +416,128 @@ def test_check_target_is_the_commits_rule_before_any_work(tmp_path):
         with pytest.raises(ParameterError, match=needle[1]) as exc:
             check_target(target, "--x")
         assert str(exc.value).startswith(f"--x {shorten(repr(str(target)))}: {target.name} ")
+
+
+# -- no module writes a file but through the one writer -------------------------------------
+
+PACKAGE = Path(__file__).resolve().parents[2] / "wormsym"
+#: methods that write a file whatever their receiver, and module functions that do
+WRITE_METHODS = {"write_text", "write_bytes", "savefig", "write_table", "to_csv", "to_parquet"}
+WRITE_FUNCTIONS = {
+    ("os", "replace"), ("os", "rename"), ("os", "link"), ("os", "symlink"), ("os", "mkfifo"),
+    ("shutil", "copy"), ("shutil", "copy2"), ("shutil", "copyfile"), ("shutil", "copytree"),
+    ("shutil", "move"), ("tempfile", "mkstemp"), ("tempfile", "NamedTemporaryFile"),
+}  # fmt: skip
+#: the writers that do not go through the transaction, and why (module, function or None)
+ALLOWED = {
+    ("wormsym/app/outdir.py", None): "the one writer itself",
+    ("wormsym/app/book.py", None): "the book build's own folder (book/_build: its stamps, "
+    "timings, notebooks and MathJax copy), rebuilt by every `wormsym book`",
+    ("wormsym/design.py", "write_paper_model"): "the developer's generator of the committed "
+    "model file; the pipeline layer cannot import the app",
+    ("wormsym/app/drawing.py", "save_figure"): "writes the path it is given: the staged "
+    "temporary file of outputs.write_motion_outputs",
+    ("wormsym/app/drawing.py", "animate_motion"): "writes the path it is given, as save_figure",
+}
+
+
+def _writes(source: str, module: str = "<test>") -> list[str]:
+    """Each call in ``source`` that writes a file other than through the transaction.
+
+    Allowed: the :data:`ALLOWED` modules and functions; the transaction's own methods
+    (``tx.write_text``, ...); a writer handed a staged temporary file, i.e. a call whose
+    destination is the parameter ``tmp`` of an enclosing function or ``tx.path(...)``;
+    the null device (``os.open(os.devnull, ...)``).
+    """
+    found: list[str] = []
+
+    def staged(arg: ast.expr, params: set[str]) -> bool:
+        if isinstance(arg, ast.Name):
+            return arg.id == "tmp" and "tmp" in params
+        return (
+            isinstance(arg, ast.Call)
+            and isinstance(arg.func, ast.Attribute)
+            and arg.func.attr == "path"
+            and isinstance(arg.func.value, ast.Name)
+            and arg.func.value.id == "tx"
+        )
+
+    def writes(call: ast.Call) -> bool:
+        f = call.func
+        if isinstance(f, ast.Name) and f.id == "open":
+            mode = call.args[1] if len(call.args) > 1 else None
+            mode = next((k.value for k in call.keywords if k.arg == "mode"), mode)
+            return isinstance(mode, ast.Constant) and any(c in str(mode.value) for c in "wax+")
+        if not isinstance(f, ast.Attribute):
+            return False
+        if isinstance(f.value, ast.Name) and (f.value.id, f.attr) in WRITE_FUNCTIONS:
+            return True
+        if isinstance(f.value, ast.Name) and f.value.id == "os" and f.attr == "open":
+            flags = ast.dump(call.args[1]) if len(call.args) > 1 else ""
+            to_null = ast.dump(call.args[0]) == ast.dump(ast.parse("os.devnull").body[0].value)
+            return any(w in flags for w in ("O_WRONLY", "O_RDWR", "O_CREAT")) and not to_null
+        return f.attr in WRITE_METHODS and not (
+            isinstance(f.value, ast.Name) and f.value.id == "tx"
+        )
+
+    def visit(node: ast.AST, func: str | None, params: set[str]) -> None:
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.Lambda):
+            args = node.args
+            params = params | {a.arg for a in [*args.posonlyargs, *args.args, *args.kwonlyargs]}
+            if not isinstance(node, ast.Lambda) and func is None:
+                func = node.name
+        if isinstance(node, ast.Call) and writes(node):
+            if (module, None) not in ALLOWED and (module, func) not in ALLOWED:
+                if not any(staged(a, params) for a in node.args):
+                    found.append(f"{module}:{node.lineno}: {ast.unparse(node)[:80]}")
+        for child in ast.iter_child_nodes(node):
+            visit(child, func, params)
+
+    visit(ast.parse(source), None, set())
+    return found
+
+
+def test_no_module_writes_a_file_but_through_the_one_writer():
+    found = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        module = path.relative_to(PACKAGE.parent).as_posix()
+        found += _writes(path.read_text(encoding="utf-8"), module)
+    assert found == [], "write through wormsym.app.outdir (OutputTransaction, write_file):\n" + (
+        "\n".join(found)
+    )
+    for (module, func), why in ALLOWED.items():  # the allow-list names what exists
+        text = (PACKAGE.parent / module).read_text(encoding="utf-8")
+        assert why and (func is None or f"def {func}(" in text), (module, func)
+
+
+def test_the_scan_sees_every_way_of_writing():
+    """The scan is not blind: each way of writing is found, the allowed ones are not."""
+    bad = """
+import os, shutil
+def f(p, q, fig, tx):
+    Path(p).write_text("x")
+    p.write_bytes(b"x")
+    open(p, "w")
+    open(p, mode="ab")
+    fig.savefig(p)
+    os.replace(p, q)
+    shutil.copy2(p, q)
+    os.open(p, os.O_WRONLY | os.O_CREAT)
+    pq.write_table(t, p)
+"""
+    assert len(_writes(bad)) == 9
+    good = """
+def w(fig, tx, tmp):
+    open(tmp, "w")
+    fig.savefig(tmp)
+    pq.write_table(t, tmp)
+    fig.savefig(tx.path("a.png"))
+    tx.write_text("a", "x")
+    open(p)
+    open(p, "rb")
+    os.open(os.devnull, os.O_WRONLY)
+    tmp_dir.replace("a", "b")
+g = lambda tmp: open(tmp, "w")
+"""
+    assert _writes(good) == []
+    assert len(_writes("def w(p):\n    open(tmp, 'w')\n")) == 1  # ``tmp`` must be a parameter
