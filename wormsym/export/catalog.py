@@ -3,7 +3,8 @@
 One list, used by exact evaluation (:mod:`wormsym.export.exact`), the generated numeric
 evaluators (:mod:`wormsym.numeric`) and every export language
 (:mod:`wormsym.export.languages`). Expressions are in the primary symbols
-``T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin`` with ``t1 = 0``.
+``T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin`` with ``t1 = 0``; ``Formula.code`` is the form
+every language prints (:func:`compact`, in the parameters' code names).
 """
 
 from __future__ import annotations
@@ -14,7 +15,60 @@ from functools import cache
 import sympy as sp
 
 from wormsym.derive import boundary, bounds, excursion, gait, optimal, performance
-from wormsym.model.symbols import PARAMETERS, T1, T, Tmin
+from wormsym.model.symbols import CODE_NAME, PARAMETERS, T1, T, Tmin
+
+#: each primary symbol -> the real symbol of its code name (``T1``, ``f_bw``, ...)
+CODE_SYMBOL = {s: sp.Symbol(CODE_NAME[s], real=True) for s in PARAMETERS}
+
+#: the variables a sweep varies, outermost first in the Horner scheme
+_SWEEP = ("Tmin", "T1", "u1", "v1", "L")
+
+
+def _horner(expr: sp.Expr, gens: list[sp.Symbol]) -> sp.Expr:
+    """Nested Horner form in ``gens``; innermost coefficients factored."""
+    expr = sp.expand(expr)
+    gens = [g for g in gens if expr.has(g)]
+    if not gens:
+        return sp.factor(expr)
+    x, rest = gens[0], gens[1:]
+    out = sp.Integer(0)
+    for c in sp.Poly(expr, x).all_coeffs():
+        out = out * x + _horner(c, rest)
+    return out
+
+
+def zero_lhs(cond: sp.Basic) -> sp.Expr:
+    """``a - b`` of a condition ``Eq(a, b)`` (the only conditions the catalogue uses)."""
+    if not isinstance(cond, sp.Equality):
+        raise NotImplementedError(f"only Eq(...) conditions are exported, got {cond}")
+    return cond.lhs - cond.rhs
+
+
+def compact(expr: sp.Expr) -> sp.Expr:
+    """Rewrite an expression for fast numeric code.
+
+    ``numerator/denominator``, each in Horner form in the sweep variables
+    ``Tmin, T1, u1, v1, L`` with factored constant coefficients, so that with
+    common-subexpression elimination the constant parts are computed once.
+    """
+    expr = sp.sympify(expr)
+    if isinstance(expr, sp.Min | sp.Max):
+        return expr.func(*(compact(a) for a in expr.args))
+    if isinstance(expr, sp.Piecewise):  # a guard (band_guard): compact each part
+        return sp.Piecewise(
+            *(
+                (compact(e), c if c is sp.true else sp.Eq(compact(zero_lhs(c)), 0))
+                for e, c in expr.args
+            )
+        )
+    gens = [sp.Symbol(n, real=True) for n in _SWEEP]
+    num, den = sp.fraction(sp.cancel(sp.together(expr)))
+    return _horner(num, gens) / _horner(den, gens)
+
+
+@cache  # every language prints the same compacted expression (~0.1-0.3 s each)
+def _compact_code(expr: sp.Expr) -> sp.Expr:
+    return compact(expr.xreplace(CODE_SYMBOL))
 
 
 @dataclass(frozen=True)
@@ -43,6 +97,21 @@ class Formula:
         """The parameters the formula depends on, in the CLI order."""
         free = sp.sympify(self.expr).free_symbols
         return tuple(s for s in PARAMETERS if s in free)
+
+    @property
+    def code(self) -> sp.Expr:
+        """The expression every language prints: :func:`compact`, in the code names."""
+        return _compact_code(sp.sympify(self.expr))
+
+    @property
+    def code_args(self) -> list[sp.Symbol]:
+        """The code-name symbols of :attr:`args`."""
+        return [CODE_SYMBOL[s] for s in self.args]
+
+    @property
+    def arg_names(self) -> list[str]:
+        """The code names of :attr:`args` (``T, f_bw, ...``: the CLI options)."""
+        return [CODE_NAME[s] for s in self.args]
 
 
 def band_width(at: optimal.AttainableResult) -> sp.Expr:
