@@ -140,18 +140,18 @@ class Syntax:
     """
 
     mark: str  #: the comment mark of a documentation line
-    doc: Callable[[str], str] | None  #: a function's documentation (None: comment lines)
     indent: str
     finite: str
     rule: str
     open: str
     closed: str
-    assign: str
-    zero: str
     violation: str
     feasible: str
     attainable: str
     declarations: str = ""
+    doc: Callable[[str], str] | None = None  #: a function's documentation (None: comments)
+    assign: str = "$name = $value"
+    zero: str = "0.0"
     call: str = "wormsym_"
     ne: str = "!="
     int_suffix: str = ""  #: after an integer right side of a rule
@@ -172,13 +172,10 @@ $decl
 end function
 end interface"""
 
-_PYTHON_DOC = "\n    ".join
-
 #: every language's templates, by the name ``wormsym export --lang`` takes
 SYNTAX: dict[str, Syntax] = {
     "c": Syntax(
         mark="//",
-        doc=None,
         indent="   ",
         finite="if (!isfinite($k)) return $code;",
         rule="if (!($left $op $right)) return $code;",
@@ -231,7 +228,6 @@ int wormsym_attainable($sig) {
     ),
     "fortran": Syntax(
         mark="!",
-        doc=None,
         indent="",
         finite=_fortran_fail(".not. ieee_is_finite($k)"),
         rule=_fortran_fail(".not. ($left $op $right)"),
@@ -240,7 +236,6 @@ int wormsym_attainable($sig) {
             "lo - $x > FEAS_REL*max(abs($x), abs(lo)) .or. &\n"
             "    $x - hi > FEAS_REL*max(abs($x), abs(hi))"
         ),
-        assign="$name = $value",
         zero="0.0d0",
         ne="/=",
         int_suffix=".0d0",
@@ -290,7 +285,6 @@ end function""",
     ),
     "octave": Syntax(
         mark="  %",
-        doc=None,
         indent="  ",
         finite="code(code == 0 & ~isfinite($k)) = $code;",
         rule="code(code == 0 & ~($left $op $right)) = $code;",
@@ -342,8 +336,6 @@ end""",
         rule="$left $op $right || return $code",
         open="($x <= lo || $x >= hi) && return $code",
         closed="(below($x, lo) || below(hi, $x)) && return $code",
-        assign="$name = $value",
-        zero="0.0",
         violation='''\
 const WORMSYM_FEAS_REL = $rel
 const WORMSYM_VIOLATION_LABELS = [
@@ -384,14 +376,12 @@ end''',
     ),
     "python": Syntax(
         mark="#",
-        doc=lambda text: _PYTHON_DOC(wrap(text, 84)),
+        doc=lambda text: "\n    ".join(wrap(text, 84)),
         indent="        ",
         finite="if not numpy.isfinite($k):\n    return $code",
         rule="if not $left $op $right:\n    return $code",
         open="if $x <= lo or $x >= hi:\n    return $code",
         closed="if _below($x, lo) or _below(hi, $x):\n    return $code",
-        assign="$name = $value",
-        zero="0.0",
         call="",
         quote=repr,
         violation='''
@@ -462,10 +452,10 @@ def _checks(syn: Syntax) -> str:
 def conditions(lang: str) -> dict[str, str]:
     """The condition functions of ``lang`` (a key of :data:`SYNTAX`), as texts.
 
-    ``{"violation": ..., "feasible": ..., "attainable": ..., "declarations": ...}``: the
-    three functions (``violation`` with what it needs: constants, helpers, the label of
-    each code) and their declarations for a header (C, Fortran; empty elsewhere), each
-    without a final newline.
+    ``{"violation": ..., "feasible": ..., "attainable": ..., "declarations": ...,
+    "functions": ...}``: the three functions (``violation`` with what it needs: constants,
+    helpers, the label of each code), their declarations for a header (C, Fortran; empty
+    elsewhere) and the three functions in one text, each without a final newline.
     """
     syn = SYNTAX[lang]
     codes = violation_codes()
@@ -495,4 +485,5 @@ def conditions(lang: str) -> dict[str, str]:
         "checks": _checks(syn),
     }
     parts = ("violation", "feasible", "attainable", "declarations")
-    return {p: Template(getattr(syn, p)).substitute(fields) for p in parts}
+    out = {p: Template(getattr(syn, p)).substitute(fields) for p in parts}
+    return out | {"functions": "\n".join(out[p] for p in parts[:3])}

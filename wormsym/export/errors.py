@@ -54,10 +54,6 @@ class _Err:
         return _gamma(self.k) * self.M if self.poly else self.err
 
 
-def _abs_symbol(s: sp.Symbol) -> sp.Symbol:
-    return sp.Symbol("A_" + s.name, nonnegative=True)
-
-
 def error_model(e: sp.Expr) -> _Err:
     """The error model of an expression as :func:`~wormsym.export.catalog.compact` writes it.
 
@@ -68,7 +64,7 @@ def error_model(e: sp.Expr) -> _Err:
     overflow/underflow guard of :mod:`wormsym.numeric` is derived from it).
     """
     if isinstance(e, sp.Symbol):
-        return _Err(M=_abs_symbol(e), k=1, deg=1)
+        return _Err(M=sp.Symbol("A_" + e.name, nonnegative=True), k=1, deg=1)
     if isinstance(e, sp.Rational):
         return _Err(M=abs(e), k=0 if _dyadic(e) else 1, deg=0)
     if isinstance(e, sp.Min | sp.Max):

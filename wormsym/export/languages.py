@@ -23,39 +23,10 @@ from sympy.printing.jscode import JavascriptCodePrinter
 from sympy.printing.octave import OctaveCodePrinter
 from sympy.utilities.codegen import C99CodeGen, FCodeGen, JuliaCodeGen, OctaveCodeGen
 
-from wormsym.export.catalog import CODE_SYMBOL, Formula, catalog, compact
-from wormsym.export.conditions import (
-    PARAMS,
-    comment,
-    conditions,
-    domain_text,
-    function_doc,
-    violation_codes,
-    wrap,
-)
-from wormsym.export.errors import error_model
+from wormsym.export.catalog import CODE_SYMBOL, Formula, catalog
+from wormsym.export.conditions import PARAMS, comment, conditions, domain_text, function_doc, wrap
 from wormsym.export.numeric_package import evaluators_source, python_source
 from wormsym.model import labels
-
-__all__ = [
-    "LANGUAGES",
-    "c_sources",
-    "compact",
-    "domain_text",
-    "error_model",
-    "evaluators_source",
-    "fortran_sources",
-    "function_doc",
-    "javascript_function",
-    "javascript_sources",
-    "json_source",
-    "julia_sources",
-    "latex_source",
-    "octave_sources",
-    "python_source",
-    "sources",
-    "violation_codes",
-]
 
 LANGUAGES = ("python", "c", "fortran", "julia", "octave", "javascript", "latex", "json")
 
@@ -109,17 +80,12 @@ def _banner(lang: str, mark: str) -> list[str]:
     )
 
 
-def _joined(cond: dict[str, str]) -> str:
-    """The three condition functions of :func:`~wormsym.export.conditions.conditions`."""
-    return "\n".join(cond[p] for p in ("violation", "feasible", "attainable"))
-
-
 def c_sources(names: Sequence[str] | None = None) -> dict[str, str]:
     """``{"wormsym.h": ..., "wormsym.c": ...}``: one C99 function per formula.
 
     Beside them ``wormsym_violation`` (the code of the first violated input condition, 0
     if none), ``wormsym_violation_label``, ``wormsym_feasible`` and ``wormsym_attainable``
-    (:func:`violation_codes`, :func:`domain_text`); each function has a comment stating
+    (:mod:`wormsym.export.conditions`); each function has a comment stating
     its meaning, paper label, inputs and validity domain. ``names``: only these formulas'
     functions (each the same text as in the whole file; the condition functions always);
     a name that is no formula of the catalogue raises ``ValueError``.
@@ -135,7 +101,7 @@ def c_sources(names: Sequence[str] | None = None) -> dict[str, str]:
     end = hdr.rindex("#endif")
     hdr = head + hdr[:end] + cond["declarations"] + "\n" + hdr[end:]
     src = _annotate(files["wormsym.c"], r"^double (wormsym_\w+)\(", _commented("//"))
-    return {"wormsym.h": hdr, "wormsym.c": head + src + _joined(cond) + "\n"}
+    return {"wormsym.h": hdr, "wormsym.c": head + src + cond["functions"] + "\n"}
 
 
 def fortran_sources() -> dict[str, str]:
@@ -149,7 +115,7 @@ def fortran_sources() -> dict[str, str]:
     cond = conditions("fortran")
     head = "\n".join(_banner("fortran", "!")) + "\n"
     pattern = r"^REAL\*8 function (wormsym_\w+)\("
-    f90 = head + _annotate(files["wormsym.f90"], pattern, _commented("!")) + _joined(cond)
+    f90 = head + _annotate(files["wormsym.f90"], pattern, _commented("!")) + cond["functions"]
     h = head + files["wormsym.h"].rstrip("\n") + "\n" + cond["declarations"] + "\n"
     return {"wormsym.f90": f90 + "\n", "wormsym.h": h}
 
@@ -163,7 +129,7 @@ def julia_sources() -> dict[str, str]:
     ((name, text),) = _one_file(JuliaCodeGen).items()
     body = _annotate(text, r"^function (wormsym_\w+)\(", lambda d: ['"""', *wrap(d, 86), '"""'])
     banner = "\n".join(_banner("julia", "#"))
-    return {name: f"{banner}\n\n{body}\n{_joined(conditions('julia'))}\n"}
+    return {name: f"{banner}\n\n{body}\n{conditions('julia')['functions']}\n"}
 
 
 class _OctavePrinter(OctaveCodePrinter):
@@ -209,16 +175,12 @@ def octave_sources() -> dict[str, str]:
 StatusOf = Callable[[str], str]
 
 
-def _unregistered(label: str) -> str:
-    return "not registered"
-
-
 def latex_source(status: StatusOf | None = None) -> str:
     """A LaTeX document of all exported results with their paper labels.
 
     ``status``: a paper label -> its register status (default: ``"not registered"``).
     """
-    _status = status or _unregistered
+    _status = status or (lambda label: "not registered")
     parts = [
         r"\documentclass{article}",
         r"\usepackage{amsmath,breqn}",
@@ -244,7 +206,7 @@ def latex_source(status: StatusOf | None = None) -> str:
 
 def json_source(status: StatusOf | None = None) -> str:
     """A JSON list with one record per formula (``status`` as for :func:`latex_source`)."""
-    _status = status or _unregistered
+    _status = status or (lambda label: "not registered")
     rec = [
         {
             "name": f.name,
@@ -431,20 +393,16 @@ def sources(lang: str, status: StatusOf | None = None) -> dict[str, str]:
     ``status``: a paper label -> its register status, for the LaTeX and JSON documents
     (:func:`latex_source`).
     """
-    if lang == "python":
-        return {"formulas.py": python_source(), "evaluators.py": evaluators_source()}
-    if lang == "c":
-        return c_sources()
-    if lang == "fortran":
-        return fortran_sources()
-    if lang == "julia":
-        return julia_sources()
-    if lang == "octave":
-        return octave_sources()
-    if lang == "javascript":
-        return javascript_sources()
-    if lang == "latex":
-        return {"wormsym_formulas.tex": latex_source(status)}
-    if lang == "json":
-        return {"wormsym_formulas.json": json_source(status)}
-    raise ValueError(f"unknown language {lang!r}; choose from {', '.join(LANGUAGES)}")
+    make = {
+        "python": lambda: {"formulas.py": python_source(), "evaluators.py": evaluators_source()},
+        "c": c_sources,
+        "fortran": fortran_sources,
+        "julia": julia_sources,
+        "octave": octave_sources,
+        "javascript": javascript_sources,
+        "latex": lambda: {"wormsym_formulas.tex": latex_source(status)},
+        "json": lambda: {"wormsym_formulas.json": json_source(status)},
+    }
+    if lang not in make:
+        raise ValueError(f"unknown language {lang!r}; choose from {', '.join(LANGUAGES)}")
+    return make[lang]()
