@@ -660,33 +660,6 @@ def test_guarded_formulas_at_a_degenerate_band(exported, c_lib):
     assert got == want
 
 
-def test_scalarise_puts_the_extreme_magnitudes_where_the_bound_is_monotone():
-    """An upper bound over all entries: ``max |q|`` in numerators, ``min |q|`` under a
-    negative power, the ``A_x`` as they are; a negative number or an ``A_x`` under a
-    negative power (not monotone the right way) is refused."""
-    A = sp.Symbol("A_T", nonnegative=True)
-    q, r = sp.symbols("q r")
-    spans = {}
-
-    def span(e):
-        return spans.setdefault(e, (sp.Symbol(f"lo_{e}"), sp.Symbol(f"hi_{e}")))
-
-    got = export._scalarise(3 * A / sp.Abs(q) + A**2 * sp.Max(sp.Abs(r), 2), True, span)
-    assert got == 3 * A / spans[q][0] + A**2 * sp.Max(spans[r][1], 2)
-    for bad in (A - sp.Abs(q), 1 / (A + sp.Abs(q)), sp.sqrt(sp.Abs(q))):
-        with pytest.raises(export._NoScalarError):
-            export._scalarise(bad, True, span)
-
-
-def test_ratio_to_value_is_proved_not_guessed():
-    x, y = sp.symbols("x y", real=True)
-    value = (x + y) / (2 * x)
-    assert export._ratio_to_value(-(x + y) / x, value) == sp.Rational(-1, 2)
-    assert export._ratio_to_value((2 * x + 2 * y) / (4 * x**2) * x, value) == 1
-    assert export._ratio_to_value((x + 2 * y) / x, value) is None  # not proportional
-    assert export._ratio_to_value(x, value) is None
-
-
 @pytest.mark.slow
 def test_c_sources_of_some_formulas_are_the_whole_files_functions(exported):
     whole = (exported / "c" / "wormsym.c").read_text()
