@@ -15,7 +15,9 @@ def test_a_polynomial_node_has_the_gamma_bound_of_its_roundings():
     assert m.poly and m.k == 4 and m.deg == 2
     assert m.M == ax * ay + 3
     u = 2.0**-53
-    assert float(sp.cancel(m.abs_err() / (ax * ay + 3))) == pytest.approx(4 * u / (1 - 4 * u), rel=1e-15)
+    assert float(sp.cancel(m.abs_err() / (ax * ay + 3))) == pytest.approx(
+        4 * u / (1 - 4 * u), rel=1e-15
+    )
     assert errors.error_model(x * y + sp.Rational(1, 3)).k == 4  # max(2 + 1, 1) + 1
     assert errors.error_model(x**3).deg == 3
 
