@@ -83,3 +83,16 @@ def test_the_domain_text_states_the_band_and_every_code():
     rst = cond.domain_text(rst=True)
     first = rst.index("   0  feasible: no condition is violated")
     assert rst[first - 1] == "" and rst[first - 2].endswith("(0: none)::")
+
+
+def test_the_javascript_header_says_what_violation_returns():
+    """JavaScript's violation(p) returns null or an object, not a code (0: none)."""
+    from wormsym.export.languages import javascript_sources
+
+    header = javascript_sources()["wormsym.js"].split("(function (root, factory)")[0]
+    flat = " ".join(line.lstrip("/ ") for line in header.splitlines())
+    assert "violation(p) returns null where no condition is violated, else an object" in flat
+    assert "violation(p) is null (feasible(p))" in flat
+    assert "(0: none)" not in flat and "violation(...) = 0" not in flat
+    other = " ".join(cond.domain_text())
+    assert "returns the code of the first violated condition (0: none)" in other
