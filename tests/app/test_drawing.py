@@ -244,7 +244,7 @@ def test_optimize_model_plot_shades_the_exact_runs_sticks():
     from wormsym.model.crawler import load_model
     from wormsym.optimize.chain_search import solve_crawler
 
-    res = solve_crawler(load_model("three-piece"), "energy", 3, 4, n_random=0, budget=20)
+    res = solve_crawler(load_model("three-piece"), "energy", 3, 4, n_random=0)
     [(head, m)] = motion.optimize_motions(res)
     assert "three-piece" in head and res.run.periods == motion.OPTIMIZE_PERIODS
     fig = drawing.plot_motions([(head, m)])

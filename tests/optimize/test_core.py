@@ -205,7 +205,7 @@ def test_random_scales_give_a_checked_answer_or_a_clean_refusal(
 def test_local_search_improves_on_speed_and_keeps_the_bound():
     prob = Problem("speed", "equal", PAPER.replace(L=45.0))
     fast = optimize(prob, fast=True, paper=False)
-    full = optimize(prob, paper=False, budget=12.0)
+    full = optimize(prob, paper=False)
     check_answer(full)
     assert full.value >= fast.value
 

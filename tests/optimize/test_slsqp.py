@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from wormsym.optimize.slsqp import (
+    Budget,
     Evaluator,
     Layout,
     LocalProblem,
@@ -78,28 +79,42 @@ def test_evaluator_caches_and_refuses():
 
 def test_minimize_slsqp_reaches_the_hand_optimum():
     ev = Evaluator(_toy())
-    x = minimize_slsqp(ev, X0, 0.0, float("inf"))
+    x = minimize_slsqp(ev, X0)
     assert x is not None
     assert np.allclose(x, [0.25, 0.75, 1.0, 0.5], atol=1e-5)
 
 
 def test_minimize_slsqp_keeps_the_force_bound_and_the_inequality():
     # maximise f: the bound |f| <= 2 is active
-    x = minimize_slsqp(Evaluator(_toy(value=lambda r: -r["f"])), X0, 0.0, float("inf"))
+    x = minimize_slsqp(Evaluator(_toy(value=lambda r: -r["f"])), X0)
     assert x[2] == pytest.approx(2.0, abs=1e-8)
     # ... and with the inequality f <= 3/2 it is the inequality
     x = minimize_slsqp(
-        Evaluator(_toy(value=lambda r: -r["f"], slack=lambda r: 1.5 - r["f"])),
-        X0,
-        0.0,
-        float("inf"),
+        Evaluator(_toy(value=lambda r: -r["f"], slack=lambda r: 1.5 - r["f"])), X0
     )
     assert x[2] == pytest.approx(1.5, abs=1e-8)
     assert x[0] + x[1] == pytest.approx(1.0, abs=1e-10)
 
 
-def test_minimize_slsqp_out_of_time_is_none():
-    assert minimize_slsqp(Evaluator(_toy()), X0, 0.0, -1.0) is None
+def test_minimize_slsqp_out_of_budget_is_none():
+    assert minimize_slsqp(Evaluator(_toy(), Budget(0)), X0) is None
+
+
+def test_budget_counts_distinct_simulations_and_stops_slsqp_at_its_limit():
+    calls: list = []
+    free = Budget()
+    ev = Evaluator(_toy(calls=calls), free)
+    assert minimize_slsqp(ev, X0) is not None
+    assert free.used == len(ev) == len(calls) > 5 and not free.spent
+    ev(X0)  # cached: not counted again
+    assert free.used == len(calls)
+    # a limit below what SLSQP needs stops it, after the same count every time
+    spent = []
+    for _ in range(2):
+        b = Budget(5)
+        assert minimize_slsqp(Evaluator(_toy(), b), X0) is None
+        spent.append(b.used)
+    assert spent[0] == spent[1] >= 5 and b.spent
 
 
 def test_polish_solves_the_equalities_in_the_free_unknowns():
@@ -123,10 +138,13 @@ def test_multi_start_runs_every_start_in_order_within_the_budget():
         seen.append(s)
         return _toy(), np.array([s, 1 - s, 0.0, 0.0])
 
-    trials = list(multi_start([0.1, 0.5, 0.9], setup, 0.0, float("inf")))
+    trials = list(multi_start([0.1, 0.5, 0.9], setup))
     assert [t.index for t in trials] == [0, 1, 2] and seen == [0.1, 0.5, 0.9]
     for t in trials:
         assert np.allclose(t.x, [0.25, 0.75, 1.0, 0.5], atol=1e-5)
         assert len(t.ev) > 0
     seen.clear()
-    assert list(multi_start([0.1, 0.5], setup, 0.0, -1.0)) == [] and seen == []
+    assert list(multi_start([0.1, 0.5], setup, Budget(0))) == [] and seen == []
+    # one start's worth: the first runs, the next is not begun
+    one = Budget(len(trials[0].ev))
+    assert [t.index for t in multi_start([0.1, 0.5], setup, one)] == [0] and seen == [0.1]

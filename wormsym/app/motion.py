@@ -34,6 +34,8 @@ import numpy as np
 
 from wormsym.app.outdir import TEMP_PREFIX, check_name, check_writable, temp_tail
 from wormsym.model.params import ParameterError, shorten
+from wormsym.optimize.verdict import GaitAnswer
+from wormsym.simulate.crawler import CrawlerRun
 
 #: the formats of each output option, by suffix
 PLOT_FORMATS = ("png", "svg", "pdf")
@@ -345,50 +347,20 @@ def from_simulation(res, T: float, title: str) -> Motion:
 OPTIMIZE_PERIODS = 3
 
 
-def from_optimize_gait(gait, problem, title: str, periods: int = OPTIMIZE_PERIODS) -> Motion:
-    """A two-block gait of ``wormsym optimize`` simulated exactly over ``periods`` periods.
-
-    ``gait`` is a ``wormsym.optimize.problem.Gait`` (its ``segments`` and ``state0``),
-    ``problem`` the ``Problem`` whose friction it moves under; the reported period is the
-    last one.
-    """
-    from wormsym.simulate import simulate
-
-    force = gait.force()
-    res = simulate((problem.f_fw, problem.f_bw), force, (0.0, 0.0, *gait.state0), periods=periods)
-    return from_simulation(res, float(problem.T), title)
-
-
-def optimize_motions(res) -> list[tuple[str, Motion]]:
+def optimize_motions(res: GaitAnswer) -> list[tuple[str, Motion]]:
     """The motions ``optimize --plot`` draws, headed: the returned gait, then the paper's.
 
-    ``res`` is an ``OptimizeResult`` (two blocks: the returned gait, and the best gait of
-    the paper's class where there is one) or a ``CrawlerOptimum`` (``--model``: its exact
-    re-simulation, every period).
+    ``res`` is any :class:`~wormsym.optimize.verdict.GaitAnswer` (two blocks: the returned
+    gait, and the best gait of the paper's class where there is one; ``--model``: its
+    exact re-simulation, every period).
     """
-    if hasattr(res, "run"):  # the N-block answer
-        m = from_crawler_run(res.run)
-        name = res.model.name
-        head = f"{res.problem} gait found for {name!r} ({res.status})"
-        return [(head, replace(m, title=f"optimize --model {name}: {m.title}"))]
-    p = res.problem
-    what = "P_u" if p.problem == "energy" else "V"
-    point = f"T = {p.T:g}, L = {p.L:g}, f_fw = {p.f_fw:g}, f_bw = {p.f_bw:g}, f_u = {p.f_u:g}"
-    out = [
-        (
-            f"returned gait ({res.status}): {what} = {res.value:.6g}",
-            from_optimize_gait(res.gait, p, f"optimize --problem {p.problem}: {point}"),
-        )
-    ]
-    if res.paper_class is not None:
-        pc = res.paper_class
-        value = pc.P_u if p.problem == "energy" else pc.V
-        out.append(
-            (
-                f"paper's class gait: {what} = {value:.6g}",
-                from_optimize_gait(pc, p, "the paper's class (symmetric six-mode gait)"),
-            )
-        )
+    out = []
+    for s in res.shown(OPTIMIZE_PERIODS):
+        if isinstance(s.run, CrawlerRun):
+            m = from_crawler_run(s.run)
+            out.append((s.head, replace(m, title=f"{s.title}: {m.title}")))
+        else:
+            out.append((s.head, from_simulation(s.run, s.period, s.title)))
     return out
 
 

@@ -33,10 +33,13 @@ MODEL_SETTINGS = {
     "segments": ("4", "with --model: K common force segments per period (default 4)"),
     "starts": ("3", "with --model: random starts besides the travelling wave (default 3)"),
     "seed": ("0", "with --model: seed of the random starts (default 0)"),
-    "budget": ("60", "with --model: wall-time budget of the search, seconds (default 60)"),
+    "evaluations": (
+        "200000",
+        "with --model: the most float simulations of the search, a count (not seconds: "
+        "the same answer on every machine; default 200000)",
+    ),
+    "budget": (None, "retired (it was seconds): give --evaluations N, a count of simulations"),
 }
-#: ``--model --fast``: the travelling-wave start only, within this budget (seconds)
-MODEL_FAST_BUDGET = 20.0
 
 
 #: the verb's line in ``wormsym --help`` and the first line of ``wormsym optimize --help``
@@ -230,9 +233,11 @@ def optimize_model(ns: argparse.Namespace, progress: bool = True):
     K = _setting(ns, "segments", 2, 40, True)
     starts = _setting(ns, "starts", 0, 100, True)
     seed = _setting(ns, "seed", 0, 2**32 - 1, True)
-    budget = _setting(ns, "budget", 0.1, 86400, False)
+    if ns.budget is not None:
+        raise ParameterError(f"--budget {MODEL_SETTINGS['budget'][1]}")
+    evaluations = _setting(ns, "evaluations", 1, 10**9, True)
     if ns.fast:
-        starts, budget = 0, min(budget, MODEL_FAST_BUDGET)
+        starts = 0
     return solve_crawler(
         model,
         ns.problem,
@@ -241,7 +246,7 @@ def optimize_model(ns: argparse.Namespace, progress: bool = True):
         K=K,
         n_random=starts,
         seed=seed,
-        budget=budget,
+        evaluations=evaluations,
         progress=progress and not ns.quiet,
     )
 

@@ -10,7 +10,8 @@ were found. Every number of an answer read from a store is computed again on the
 the value the live run measured and refuses an entry that no longer reproduces it.
 
 An entry is keyed by its inputs (the problem, its constants as exact floats, ``fast``,
-``paper``, ``budget``) and the whole file by :func:`source_hash`, a SHA-256 of every file
+``paper``; the search is bounded by counts, never the clock, so nothing else changes
+its outcome) and the whole file by :func:`source_hash`, a SHA-256 of every file
 of the packages the search runs (``wormsym.model``, ``simulate``, ``numeric`` and
 ``optimize``). A file written by other sources is not read: its entries are searched again
 and the file rewritten for the current sources, so a change to the search can never be
@@ -34,7 +35,7 @@ from pathlib import Path
 
 from wormsym.model.params import ParameterError
 from wormsym.optimize.core import OptimizeResult, Scale, Searched, conclude, search
-from wormsym.optimize.problem import Gait, Problem, measure
+from wormsym.optimize.problem import Gait, GaitKind, Problem, measure
 
 __all__ = [
     "FORMAT",
@@ -75,7 +76,7 @@ def source_hash(root: Path = _PKG) -> str:
     return h.hexdigest()
 
 
-def _key(problem: Problem, fast: bool, paper: bool, budget: float) -> str:
+def _key(problem: Problem, fast: bool, paper: bool) -> str:
     c = problem.constants
     return json.dumps(
         {
@@ -84,7 +85,6 @@ def _key(problem: Problem, fast: bool, paper: bool, budget: float) -> str:
             "constants": {k: float(getattr(c, k)).hex() for k in ("T", "f_bw", "f_fw", "f_u", "L")},
             "fast": bool(fast),
             "paper": bool(paper),
-            "budget": float(budget).hex(),
         },
         sort_keys=True,
     )
@@ -98,6 +98,7 @@ def _gait_out(g: Gait | None) -> dict | None:
         "state0": [float(g.state0[0]), float(g.state0[1])],
         "source": g.source,
         "strokes": int(g.strokes),
+        "kind": g.kind.value,
     }
 
 
@@ -109,6 +110,7 @@ def _gait_in(d: dict | None, sp: Problem) -> Gait | None:
         (float(d["state0"][0]), float(d["state0"][1])),
         str(d["source"]),
         strokes=int(d["strokes"]),
+        kind=GaitKind(d.get("kind", GaitKind.GIVEN.value)),
     )
     return measure(g, sp)  # as the search measured it, in its units
 
@@ -180,7 +182,6 @@ class Store:
         *,
         fast: bool = False,
         paper: bool = True,
-        budget: float = 50.0,
     ) -> OptimizeResult:
         """:func:`wormsym.optimize.core.optimize`, with its search read from the store.
 
@@ -190,7 +191,7 @@ class Store:
         and the file is rewritten. A stored failure (no
         admissible gait) raises the same :class:`~wormsym.model.params.ParameterError`.
         """
-        key = _key(problem, fast, paper, budget)
+        key = _key(problem, fast, paper)
         e = self._entries.get(key)
         if e is not None:
             res = self._conclude(problem, e)
@@ -199,7 +200,7 @@ class Store:
                 return res
         t0 = time.perf_counter()
         try:  # a failure (no admissible gait, L out of reach) is stored too
-            found = search(problem, fast=fast, paper=paper, budget=budget)
+            found = search(problem, fast=fast, paper=paper)
             res = conclude(problem, found, started=t0)
         except ParameterError as exc:
             self._add(key, {"error": str(exc)})

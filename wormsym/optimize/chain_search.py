@@ -21,14 +21,24 @@ from __future__ import annotations
 
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from fractions import Fraction
 
 import numpy as np
 
+from wormsym.model.crawler import Actuator, Crawler
 from wormsym.model.force import PiecewiseConstant
-from wormsym.model.params import Objective
+from wormsym.model.params import (
+    OBJECTIVES,
+    Constants,
+    NoGaitFoundError,
+    Objective,
+    ParameterError,
+)
 from wormsym.optimize.necessary import not_applicable
+from wormsym.optimize.problem import Problem
 from wormsym.optimize.slsqp import (
+    Budget,
     Layout,
     LocalProblem,
     PolishOptions,
@@ -36,7 +46,9 @@ from wormsym.optimize.slsqp import (
     multi_start,
     polish,
 )
-from wormsym.simulate.chain import simulate_chain
+from wormsym.optimize.verdict import Shown, Verdict, verdict
+from wormsym.simulate.chain import ChainResult, simulate_chain
+from wormsym.simulate.crawler import CrawlerRun, simulate_model
 
 __all__ = [
     "ChainGait",
@@ -46,14 +58,14 @@ __all__ = [
     "solve_crawler",
 ]
 
-#: ``status`` is ``"optimal"`` only where the measured value meets a proved bound to this
-#: relative gap
-OPTIMAL_GAP = 1e-9
+#: the default budget of a search: the most float simulations its starts run together (a
+#: count, not the clock: the same answer on every machine)
+EVALUATIONS = 200_000
 #: admissible: periodic velocities and excursions, ``E_k = L_k``, to this relative tolerance
 ADMISSIBLE_REL = 1e-9
 
 
-def energy_floor_chain(model) -> float:
+def energy_floor_chain(model: Crawler) -> float:
     """``sum_i f_fw_i / (2 T)``: no periodic gait of the crawler has a smaller ``P_u``.
 
     Parameters
@@ -127,7 +139,7 @@ class ChainGait:
     d_drift: float
 
 
-def _run(blocks, durs, F, v0):
+def _run(blocks, durs, F, v0) -> dict:
     br = tuple(np.concatenate([[0.0], np.cumsum(durs)]))
     forces = [PiecewiseConstant(br, tuple(float(x) for x in row), periodic=True) for row in F]
     x0 = [float(i) for i in range(len(blocks))]
@@ -162,14 +174,14 @@ def _say(progress: bool, msg: str) -> None:
 
 
 def optimize_crawler(
-    model,
-    problem: str,
+    model: Crawler,
+    problem: Objective,
     f_u,
     L,
     K: int = 4,
     n_random: int = 3,
     seed: int = 0,
-    budget: float = 60.0,
+    budget: Budget | None = None,
     progress: bool = True,
 ) -> ChainGait | None:
     """Search an N-block crawler's best periodic gait with every excursion ``E_k = L_k``.
@@ -190,8 +202,10 @@ def optimize_crawler(
         Random starts besides the travelling wave.
     seed : int
         Seed of the random starts.
-    budget : float
-        Wall-time budget, seconds.
+    budget : Budget, optional
+        The most float simulations of the search (default :data:`EVALUATIONS`); it
+        counts what the search spends (``budget.used``, ``budget.spent``). The speed
+        search gives a third of it to the energy search it starts from.
     progress : bool
         Print one line per start to stderr: its value where it is admissible, else
         ``infeasible`` and why.
@@ -207,11 +221,14 @@ def optimize_crawler(
     nv = N - 1
     fu = _per_actuator("f_u", f_u, nv)
     Ls = _per_actuator("L", L, nv)
+    budget = Budget(EVALUATIONS) if budget is None else budget
     rng = np.random.default_rng(seed)
     starts: list = []
     eg = None
     if problem == "speed":  # start from the energy search's admissible gait
-        eg = optimize_crawler(model, "energy", fu, Ls, K, n_random, seed, budget / 3, progress)
+        inner = Budget(None if budget.limit is None else budget.limit // 3)
+        eg = optimize_crawler(model, "energy", fu, Ls, K, n_random, seed, inner, progress)
+        budget.used += inner.used
         if eg is not None:
             starts.append(
                 (np.asarray(eg.durations), np.asarray(eg.forces) / fu[:, None], np.asarray(eg.v0))
@@ -262,7 +279,7 @@ def optimize_crawler(
         return lp, np.concatenate([durs0, U0.ravel(), v])
 
     done = 0
-    for trial in multi_start(starts, setup, t0, budget):
+    for trial in multi_start(starts, setup, budget):
         done = trial.index + 1
         ev, x = trial.ev, trial.x
         # SLSQP meets sum(durations) = T only to its tolerance (about 1e-8): the gait is
@@ -300,11 +317,11 @@ def optimize_crawler(
         _say(progress, f"{head}: admissible, V = {g.V:.6g}, P_u = {g.P_u:.6g}, {took}")
         if best is None or (g.V > best.V if problem == "speed" else g.P_u < best.P_u):
             best = g
-    if done < len(starts):
+    if budget.spent:
         _say(
             progress,
-            f"{problem}: the time budget ({budget:.3g} s) ran out after {done} of "
-            f"{len(starts)} starts",
+            f"{problem}: the evaluation budget ({budget.limit} simulations) ran out after "
+            f"{done} of {len(starts)} starts",
         )
     return best
 
@@ -327,6 +344,9 @@ def _inadmissible(g: ChainGait, Ls) -> str:
 class CrawlerOptimum:
     """The answer of :func:`solve_crawler`: the gait, measured exactly, beside its bound.
 
+    A :class:`~wormsym.optimize.verdict.GaitAnswer`; ``value``, ``bound``, ``gap`` and
+    ``status`` read the verdict.
+
     Attributes
     ----------
     model : wormsym.model.crawler.Crawler
@@ -335,42 +355,75 @@ class CrawlerOptimum:
         The same blocks driven by the gait found (rational segments, initial velocities).
     run : wormsym.simulate.crawler.CrawlerRun
         ``gait_model`` simulated exactly over ``periods`` periods.
-    problem : str
-        ``"energy"`` or ``"speed"``.
+    problem : {"energy", "speed"}
+        The objective.
     f_u, L : tuple of float
         Per actuator, the force bound and the excursion asked.
-    value : float
-        ``P_u`` (energy) or ``V`` (speed) of the first exactly simulated period.
-    bound : float or None
-        A proved lower bound on ``P_u`` / upper bound on ``V`` (None: none is proved).
+    verdict : Verdict
+        ``P_u`` (energy) or ``V`` (speed) of the first exactly simulated period beside a
+        proved lower bound on ``P_u`` / upper bound on ``V`` (``bound`` None: none is
+        proved; :func:`~wormsym.optimize.verdict.verdict`).
     bound_reason : str or None
-        Why ``bound`` is None, if it is.
-    gap : float or None
-        ``(value - bound) / bound`` (energy) or ``(bound - value) / bound`` (speed).
-    status : {"optimal", "best_found"}
-        ``"optimal"`` only where ``gap <= OPTIMAL_GAP``.
+        Why ``verdict.bound`` is None, if it is.
     segments : int
         ``K``, the segments per period searched.
     starts : int
-        The starts tried.
+        The starts asked for.
     seconds : float
-        Wall time.
+        Wall time (reported only: nothing of the answer depends on it).
+    budget_note : str or None
+        Why the search stopped short of its starts' iteration limits (its evaluation
+        budget spent), else None.
     """
 
-    model: object
-    gait_model: object
-    run: object
-    problem: str
-    f_u: tuple
-    L: tuple
-    value: float
-    bound: float | None
+    model: Crawler
+    gait_model: Crawler
+    run: CrawlerRun
+    problem: Objective
+    f_u: tuple[float, ...]
+    L: tuple[float, ...]
+    verdict: Verdict
     bound_reason: str | None
-    gap: float | None
-    status: str
     segments: int
     starts: int
     seconds: float
+    budget_note: str | None = None
+
+    @property
+    def objective(self) -> Objective:
+        """``"energy"`` or ``"speed"``."""
+        return self.problem
+
+    @property
+    def value(self) -> float:
+        """``P_u`` (energy) or ``V`` (speed), measured exactly (``verdict.value``)."""
+        return self.verdict.value
+
+    @property
+    def bound(self) -> float | None:
+        """The proved bound, or None (``verdict.bound``)."""
+        return self.verdict.bound
+
+    @property
+    def gap(self) -> float | None:
+        """The relative gap to the bound, or None (``verdict.gap``)."""
+        return self.verdict.gap
+
+    @property
+    def status(self) -> str:
+        """``"optimal"`` or ``"best_found"`` (``verdict.status``)."""
+        return self.verdict.status
+
+    def shown(self, periods: int) -> list[Shown]:
+        """The gait found, as its exact re-simulation ``run`` (``run.periods`` periods).
+
+        ``periods`` is the re-simulation's, fixed by :func:`solve_crawler` (its
+        ``periods``); the title is the start of the run's own description.
+        """
+        head = f"{self.problem} gait found for {self.model.name!r} ({self.status})"
+        return [
+            Shown(head, f"optimize --model {self.model.name}", self.run, float(self.model.period))
+        ]
 
     def as_json(self) -> dict:
         """The keys of ``wormsym optimize --model FILE --json`` (floats)."""
@@ -399,11 +452,11 @@ class CrawlerOptimum:
             "N": n,
             "problem": self.problem,
             "excursion": "equal",
-            "status": self.status,
-            "value": self.value,
-            "bound": self.bound,
+            "status": self.verdict.status,
+            "value": self.verdict.value,
+            "bound": self.verdict.bound,
             "bound_reason": self.bound_reason,
-            "gap": self.gap,
+            "gap": self.verdict.gap,
             "T": float(T),
             "segments_per_period": self.segments,
             "actuators": acts,
@@ -423,6 +476,7 @@ class CrawlerOptimum:
                 f"SLSQP from {self.starts} starts over {self.segments} common segments per "
                 "period, Newton polish (floats); re-simulated exactly (rational arithmetic) over "
                 f"{self.run.periods} periods"
+                + ("" if self.budget_note is None else f"; {self.budget_note}")
             ),
             "necessary_conditions": not_applicable(
                 "the first-order check covers the two-block worm only, not --model crawlers"
@@ -431,18 +485,13 @@ class CrawlerOptimum:
         }
 
 
-def gait_as_model(model, gait: ChainGait, name: str | None = None):
+def gait_as_model(model: Crawler, gait: ChainGait, name: str | None = None) -> Crawler:
     """The crawler ``model`` driven by ``gait``: rational segments and initial velocities.
 
     Every float is taken as the rational it is; the last duration is ``T`` minus the
     others (exactly), so that the durations sum to the period. Blocks start at
     ``x_i = i`` as in the search (:func:`spaced` moves them apart).
     """
-    from fractions import Fraction
-
-    from wormsym.model.crawler import Actuator, Crawler
-    from wormsym.model.params import ParameterError
-
     T = Fraction(model.period)
     durs = [Fraction(d) for d in gait.durations[:-1]]
     durs.append(T - sum(durs, Fraction(0)))
@@ -463,38 +512,31 @@ def gait_as_model(model, gait: ChainGait, name: str | None = None):
     )
 
 
-def _gap(model):
-    """The least gap kept between neighbours: the model's least initial spacing, else 1."""
-    from fractions import Fraction
-
-    gaps = [Fraction(b) - Fraction(a) for a, b in zip(model.x0, model.x0[1:], strict=False)]
-    least = min(gaps)
+def least_spacing(model: Crawler) -> Fraction:
+    """The least spacing kept between neighbours: the model's least initial one, else 1."""
+    spacings = [Fraction(b) - Fraction(a) for a, b in zip(model.x0, model.x0[1:], strict=False)]
+    least = min(spacings)
     return least if least > 0 else Fraction(1)
 
 
-def spaced(gm, period, gap):
-    """``gm`` with its blocks spaced so that every ``d_k`` stays ``>= gap`` over ``period``.
+def spaced(gm: Crawler, period: ChainResult, spacing: Fraction) -> Crawler:
+    """``gm`` with its blocks placed so that every ``d_k`` stays ``>= spacing`` over ``period``.
 
     The blocks are points on a line and their motion does not depend on where they start,
     only on their velocities: shifting the initial positions moves each ``d_k(t)`` by a
     constant. ``period`` is ``gm`` simulated (exactly) over one period; actuator ``k``'s
-    least excursion there becomes ``gap`` (so that no blocks pass through each other).
+    least excursion there becomes ``spacing`` (so that no blocks pass through each other).
     """
-    from dataclasses import replace
-
     x0 = [gm.x0[0]]
     for k in range(gm.n - 1):
         d0 = gm.x0[k + 1] - gm.x0[k]
         d_min = period.excursion_extrema(k)["d_min"]
-        x0.append(x0[-1] + d0 - d_min + gap)
+        x0.append(x0[-1] + d0 - d_min + spacing)
     return replace(gm, x0=tuple(x0))
 
 
-def _speed_bound(model, f_u, L) -> tuple[float | None, str | None]:
+def _speed_bound(model: Crawler, f_u: float, L: float) -> tuple[float | None, str | None]:
     """The proved speed bound of a two-block crawler of the paper's kind, or (None, why)."""
-    from wormsym.model.params import Constants, ParameterError
-    from wormsym.optimize.problem import Problem
-
     b = model.blocks
     if (
         len(b) != 2
@@ -515,14 +557,14 @@ def _speed_bound(model, f_u, L) -> tuple[float | None, str | None]:
 
 
 def solve_crawler(
-    model,
+    model: Crawler,
     problem: Objective,
     f_u,
     L,
     K: int = 4,
     n_random: int = 3,
     seed: int = 0,
-    budget: float = 60.0,
+    evaluations: int | None = EVALUATIONS,
     periods: int = 3,
     progress: bool = False,
 ) -> CrawlerOptimum:
@@ -536,8 +578,13 @@ def solve_crawler(
         Minimise ``P_u`` or maximise ``V``.
     f_u, L : float or sequence of float
         Per actuator (or one for all): the force bound and the excursion ``E_k = L_k``.
-    K, n_random, seed, budget, progress
+    K, n_random, seed, progress
         As :func:`optimize_crawler`.
+    evaluations : int or None
+        The most float simulations of the search (its :class:`~wormsym.optimize.slsqp.Budget`;
+        None: every start runs to its iteration limit). A count, never the clock: the
+        same inputs give the same gait on every machine; where it runs out, the JSON's
+        ``method`` says so.
     periods : int
         Periods of the exact re-simulation (the value is the first's; the rest show the
         gait repeats).
@@ -554,11 +601,6 @@ def solve_crawler(
     RuntimeError
         An energy below the proved floor (a bug: never returned as a result).
     """
-    from fractions import Fraction
-
-    from wormsym.model.params import OBJECTIVES, NoGaitFoundError, ParameterError
-    from wormsym.simulate.crawler import simulate_model
-
     if problem not in OBJECTIVES:
         raise ParameterError(f"problem must be 'energy' or 'speed', got {problem!r}")
     t0 = time.perf_counter()
@@ -569,16 +611,20 @@ def solve_crawler(
     except ValueError as exc:
         raise ParameterError(str(exc)) from None
     starts = n_random + 1 + (1 if problem == "speed" else 0)
+    budget = Budget(evaluations)
     g = optimize_crawler(model, problem, fu, Ls, K, n_random, seed, budget, progress)
+    note = None
+    if budget.spent:
+        note = f"the evaluation budget ({evaluations} simulations) ran out before every start ended"
     if g is None:
         raise NoGaitFoundError(
             f"no admissible gait found for {model.name!r} with L = {_list(Ls)} and f_u = "
-            f"{_list(fu)} in {budget:g} s ({starts} start{'s' if starts > 1 else ''}, {K} segments "
-            "per period): try "
-            "more --starts, more --segments, a larger --budget, or another L"
+            f"{_list(fu)} in {budget.used} simulations ({starts} start{'s' if starts > 1 else ''}"
+            f", {K} segments per period): try more --starts, more --segments, more "
+            "--evaluations, or another L"
         )
     gm = gait_as_model(model, g)
-    gm = spaced(gm, simulate_model(gm, periods=1, exact=True).result, _gap(model))
+    gm = spaced(gm, simulate_model(gm, periods=1, exact=True).result, least_spacing(model))
     run = simulate_model(gm, periods=periods, exact=True)
     r = run.history[0]
     T = gm.period
@@ -601,20 +647,13 @@ def solve_crawler(
             f"the best gait found is not admissible when re-simulated exactly ({why}): try "
             "another --seed or more --starts"
         )
-    if problem == "energy":
-        P = sum(r.actuator_work) / (2 * T * X)  # exact
+    if problem == "energy":  # exact: the value and the floor as rationals
+        P = sum(r.actuator_work) / (2 * T * X)
         floor = sum((Fraction(b.f_fw) for b in model.blocks), Fraction(0)) / (2 * T)
-        if P < floor * (1 - Fraction(1, 10**6)):
-            raise RuntimeError(f"P_u = {float(P):.12g} is below the proved floor {float(floor)}")
-        value, bound, reason = float(P), float(floor), None
-        gap = float(max(Fraction(0), (P - floor) / floor))
+        v, reason = verdict(problem, P, floor, rtol=1e-6), None
     else:
-        value = float(X / T)
         bound, reason = _speed_bound(model, float(fu[0]), float(Ls[0]))
-        gap = None if bound is None else max(0.0, (bound - value) / bound)
-        if bound is not None and value > bound * (1 + 1e-9):
-            raise RuntimeError(f"V = {value:.12g} exceeds the proved bound {bound:.12g}")
-    status = "optimal" if gap is not None and gap <= OPTIMAL_GAP else "best_found"
+        v = verdict(problem, float(X / T), bound)
     return CrawlerOptimum(
         model,
         gm,
@@ -622,14 +661,12 @@ def solve_crawler(
         problem,
         tuple(float(x) for x in fu),
         tuple(float(x) for x in Ls),
-        value,
-        bound,
+        v,
         reason,
-        gap,
-        status,
         K,
         starts,
         time.perf_counter() - t0,
+        note,
     )
 
 

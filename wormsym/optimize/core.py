@@ -22,6 +22,7 @@ import math
 import sys
 import time
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 from scipy.optimize import brentq
@@ -29,14 +30,15 @@ from scipy.optimize import brentq
 from wormsym.model.params import NoGaitFoundError, ParameterError
 from wormsym.optimize import bounds, necessary
 from wormsym.optimize.necessary import NecessaryConditions
-from wormsym.optimize.problem import Gait, Problem, admissible, measure, verify
-from wormsym.optimize.relay import relay
+from wormsym.optimize.problem import Gait, GaitKind, Problem, admissible, measure, verify
+from wormsym.optimize.relay import RelayGait, relay
+from wormsym.optimize.verdict import Shown, Verdict, verdict
+from wormsym.simulate import simulate
 
 __all__ = [
     "Problem",
     "Gait",
     "OptimizeResult",
-    "OPTIMAL_GAP",
     "Scale",
     "backward_sliding",
     "check_scales",
@@ -86,15 +88,16 @@ def relay_on_curve(prob: Problem, L: float, F: float):
     return relay(T, fb, ff, F, c)
 
 
+def _relay_gait(rg: RelayGait, prob: Problem) -> Gait:
+    """The relay gait ``rg`` as a :class:`Gait`, measured at ``prob``."""
+    src = f"relay gait (c = {rg.c:.6g}, F = {rg.F:.6g})"
+    return measure(Gait(rg.segments, rg.state0, src, kind=GaitKind.RELAY), prob)
+
+
 def relay_candidates(prob: Problem, L: float, n: int = 24) -> list[Gait]:
     """Relay gaits with ``E = L`` over a grid of relay forces ``F`` in ``(f_fw, f_u]``."""
-    out = []
-    for F in np.linspace(prob.f_fw, prob.f_u, n + 1)[1:]:
-        rg = relay_on_curve(prob, L, float(F))
-        if rg is not None:
-            g = Gait(rg.segments, rg.state0, f"relay gait (c = {rg.c:.6g}, F = {rg.F:.6g})")
-            out.append(measure(g, prob))
-    return out
+    grid = (relay_on_curve(prob, L, float(F)) for F in np.linspace(prob.f_fw, prob.f_u, n + 1)[1:])
+    return [_relay_gait(rg, prob) for rg in grid if rg is not None]
 
 
 # -- the paper's class --------------------------------------------------------------------
@@ -170,8 +173,6 @@ def paper_class(
         )
         try:
             vals = numeric.evaluate_point(**{k: float(x) for k, x in kw.items()})
-            from fractions import Fraction
-
             values = {k: (v if k == "L_attainable" else Fraction(v)) for k, v in vals.items()}
             prm = {k: Fraction(float(kw[k])) for k in ("T", "T1", "Tmin", "f_bw", "f_u")}
             arcs = half_period_arcs(values, prm, "optimal")
@@ -183,7 +184,8 @@ def paper_class(
             for a_, b, v in zip(force.breaks, force.breaks[1:], force.values, strict=False)
         ]
         w0 = (float(u1[j] - v1[j]), float(u1[j] + v1[j]))
-        gt = measure(Gait(segs, w0, "paper's class (symmetric six-mode gait)"), prob)
+        src = "paper's class (symmetric six-mode gait)"
+        gt = measure(Gait(segs, w0, src, kind=GaitKind.PAPER_CLASS), prob)
         sub = prob.replace(excursion="equal", L=L)
         if admissible(gt, sub) and _better(gt, best, prob):
             best = gt
@@ -191,12 +193,6 @@ def paper_class(
 
 
 # -- scales -------------------------------------------------------------------------------
-#: wall-time cap of the fast search, seconds: it is bounded by its start and iteration
-#: counts (on a loaded machine its inner time caps can still cut a start short)
-FAST_BUDGET = 60.0
-#: the relative gap at or below which an answer is called optimal (a closed form or a
-#: matched bound); above it the answer is the best gait found
-OPTIMAL_GAP = 1e-9
 #: f_fw / f_bw below this: a gliding start (both blocks forward all period) loses less
 #: velocity per period than double precision resolves
 MIN_RHO = 1e-9
@@ -307,12 +303,13 @@ def check_scales(prob: Problem) -> None:
 
 # -- one stroke per period: the candidates of the earlier rounds ---------------------------
 def _single(
-    prob: Problem, fast: bool, progress: bool, paper: bool, budget: float, tag: str = ""
+    prob: Problem, fast: bool, progress: bool, paper: bool, tag: str = ""
 ) -> tuple[Gait | None, Gait | None, str | None, list[str]]:
     """The best gait of period ``prob.T`` found (one stroke), the paper's class, notes.
 
     Candidates: relay gaits, the paper's class, the multi-start search over forces with
     ``f(t + T/2) = -f(t)``, and local improvement without symmetry (unless ``fast``).
+    Bounded by counts alone (starts, SLSQP iterations, rounds): the same on any machine.
     """
     t0 = time.perf_counter()
     f_u, L, excursion, problem = prob.f_u, prob.L, prob.excursion, prob.problem
@@ -325,8 +322,7 @@ def _single(
             if problem == "energy":
                 rg = relay_on_curve(prob, Lt, f_u)
                 if rg is not None:
-                    g = Gait(rg.segments, rg.state0, f"relay gait (c = {rg.c:.6g}, F = {rg.F:.6g})")
-                    cands.append(measure(g, prob))
+                    cands.append(_relay_gait(rg, prob))
             else:
                 cands += relay_candidates(prob, Lt, 8 if fast else 24)
     _progress(progress, f"{tag}{len(cands)} relay gait(s) ({time.perf_counter() - t0:.2f} s)")
@@ -358,31 +354,19 @@ def _single(
         starts = default_starts(prob, 0 if fast else 8, relay_gaits=[r for r in rel if r])
         if fast:
             starts = starts[:4]
-        left = budget - (time.perf_counter() - t0)
-        found = symmetric_search(
-            prob,
-            starts,
-            progress=progress,
-            budget=max(0.2, 0.8 * left if fast else 0.6 * left),
-            maxiter=30 if fast else 80,
-        )
+        found = symmetric_search(prob, starts, progress=progress, maxiter=30 if fast else 80)
         for g in found:
             if _better(g, best, prob):
                 best = g
         method.append("multi-start search over forces with f(t + T/2) = -f(t) (exact events)")
         for _ in range(0 if fast else 2):  # refine: split every half-period segment in two
-            left = budget - (time.perf_counter() - t0)
-            if left < 0.15 * budget or best is None or not best.source.startswith("symmetric"):
+            if best is None or best.kind is not GaitKind.SYMMETRIC:
                 break
             half = best.segments[: len(best.segments) // 2]
             durs = [x for d, _ in half for x in (d / 2, d / 2)]
             vals = [x for _, v in half for x in (v, v)]
             ref = symmetric_search(
-                prob,
-                [(durs, vals, list(best.state0))],
-                progress=progress,
-                budget=0.5 * left,
-                maxiter=150,
+                prob, [(durs, vals, list(best.state0))], progress=progress, maxiter=150
             )
             if not ref or not _better(ref[0], best, prob):
                 break
@@ -391,10 +375,7 @@ def _single(
         if not fast and best is not None:
             cur = best
             for _ in range(3):  # general (asymmetric) rounds while they improve
-                left = budget - (time.perf_counter() - t0)
-                if left < 0.05 * budget:
-                    break
-                imp = improve(cur, prob, progress=progress, budget=min(15.0, left))
+                imp = improve(cur, prob, progress=progress)
                 if imp is None or not admissible(imp, prob) or not _better(imp, cur, prob):
                     break
                 cur = imp
@@ -411,6 +392,7 @@ def tile(g: Gait, m: int) -> Gait:
         g.state0,
         g.source if m == 1 else f"{m} strokes per period, each: {g.source}",
         strokes=m * g.strokes,
+        kind=g.kind,
     )
 
 
@@ -434,7 +416,6 @@ def _search(
     fast: bool,
     progress: bool,
     paper: bool,
-    budget: float,
     beyond_equal: bool = False,
 ) -> tuple[Gait | None, Gait | None, str | None, list[str]]:
     """The best gait over every stroke count (``prob`` in search units), class, notes.
@@ -449,13 +430,12 @@ def _search(
         ms = [m for m in ms if m == 1 or m >= m_eq]
     if prob.problem == "energy":
         ms = ms[:1] if prob.L <= relay_max_excursion(prob) * (1 + 1e-12) else ms
-    share = (0.8 if not fast else 1.0) * budget / len(ms)
     best, pc, reason, method = None, None, None, []
     for m in ms:
         sub = prob.replace(T=prob.T / m) if m > 1 else prob
         tag = f"{m} stroke(s): " if len(ms) > 1 else ""
         try:
-            g, pc_m, reason_m, meth = _single(sub, fast, progress, paper and m == 1, share, tag)
+            g, pc_m, reason_m, meth = _single(sub, fast, progress, paper and m == 1, tag)
         except ParameterError:
             continue
         if m == 1:
@@ -478,14 +458,12 @@ def _search(
     if not fast and best is not None and best.strokes > 1:
         from wormsym.optimize.search import improve
 
-        left = budget - (time.perf_counter() - t0)
-        if left > 1.0:
-            imp = improve(best, prob, progress=progress, budget=left)
-            if imp is not None and admissible(imp, prob) and _better(imp, best, prob):
-                imp.strokes = best.strokes
-                imp.source = f"local improvement (strokes free to differ) of: {best.source}"
-                best = imp
-            method.append("local improvement of the tiled gait without symmetry")
+        imp = improve(best, prob, progress=progress)
+        if imp is not None and admissible(imp, prob) and _better(imp, best, prob):
+            imp.strokes = best.strokes
+            imp.source = f"local improvement (strokes free to differ) of: {best.source}"
+            best = imp
+        method.append("local improvement of the tiled gait without symmetry")
     return best, pc, reason, method
 
 
@@ -522,7 +500,7 @@ def _lobe_candidates(
             g = Gait(
                 segs, st,
                 f"lobe gait: {2 * m} relay-type lobes (lengths/T {durs}), f = +-f_u and f_bw",
-                strokes=m,
+                strokes=m, kind=GaitKind.LOBE,
             )  # fmt: skip
             try:
                 g = measure(g, prob)
@@ -541,23 +519,21 @@ def _lobe_candidates(
 # -- the driver ----------------------------------------------------------------------------
 @dataclass
 class OptimizeResult:
-    """An answer: the best measured gait, the proved bound, their gap and its status.
+    """An answer: the best measured gait and its verdict against the proved bound.
+
+    A :class:`~wormsym.optimize.verdict.GaitAnswer`; ``value``, ``bound``, ``gap`` and
+    ``status`` read the verdict.
 
     Attributes
     ----------
     problem : Problem
         As asked (the caller's units).
     gait : Gait
-        Its ``segments``/``state0`` simulate exactly to ``value``.
-    value : float
-        ``P_u`` (energy) or ``V`` (speed) of ``gait``, measured.
-    bound : float
-        Proved lower bound on ``P_u`` / upper bound on ``V`` over every admissible force.
-    gap : float
-        ``(bound - value) / bound`` (speed) or ``(value - bound) / bound`` (energy), >= 0.
-    status : str
-        ``"optimal"`` only where ``gap <= OPTIMAL_GAP`` (the value meets the bound);
-        otherwise the gait is the best found, within ``gap`` of the bound.
+        Its ``segments``/``state0`` simulate exactly to ``verdict.value``.
+    verdict : Verdict
+        ``P_u`` (energy) or ``V`` (speed) of ``gait``, measured, beside the proved lower
+        bound on ``P_u`` / upper bound on ``V`` over every admissible force
+        (:func:`~wormsym.optimize.verdict.verdict`).
     paper_class : Gait or None
         The best sampled gait of the paper's class at the same parameters.
     paper_class_reason : str or None
@@ -572,15 +548,73 @@ class OptimizeResult:
 
     problem: Problem
     gait: Gait
-    value: float
-    bound: float
-    gap: float
-    status: str
+    verdict: Verdict
     paper_class: Gait | None
     paper_class_reason: str | None
     method: str
     seconds: float
     necessary: NecessaryConditions | None = None
+
+    @property
+    def objective(self) -> str:
+        """``"energy"`` or ``"speed"``."""
+        return self.problem.problem
+
+    @property
+    def value(self) -> float:
+        """``P_u`` (energy) or ``V`` (speed) of ``gait``, measured (``verdict.value``)."""
+        return self.verdict.value
+
+    @property
+    def bound(self) -> float:
+        """The proved bound (``verdict.bound``)."""
+        return self.verdict.bound  # type: ignore[return-value]  # always proved here
+
+    @property
+    def gap(self) -> float:
+        """The relative gap to the bound, ``>= 0`` (``verdict.gap``)."""
+        return self.verdict.gap  # type: ignore[return-value]
+
+    @property
+    def status(self) -> str:
+        """``"optimal"`` or ``"best_found"`` (``verdict.status``)."""
+        return self.verdict.status
+
+    @property
+    def words(self) -> str:
+        """The verdict in words (optimal, or the best found within the gap)."""
+        return self.verdict.words
+
+    def shown(self, periods: int) -> list[Shown]:
+        """The returned gait, then the paper's class gait if any, simulated exactly."""
+        p = self.problem
+        what = "P_u" if p.problem == "energy" else "V"
+        point = f"T = {p.T:g}, L = {p.L:g}, f_fw = {p.f_fw:g}, f_bw = {p.f_bw:g}, f_u = {p.f_u:g}"
+        rows = [
+            (
+                f"returned gait ({self.status}): {what} = {self.value:.6g}",
+                f"optimize --problem {p.problem}: {point}",
+                self.gait,
+            )
+        ]
+        if self.paper_class is not None:
+            pcv = _value(self.paper_class, p)
+            rows.append(
+                (
+                    f"paper's class gait: {what} = {pcv:.6g}",
+                    "the paper's class (symmetric six-mode gait)",
+                    self.paper_class,
+                )
+            )
+        return [
+            Shown(
+                head,
+                title,
+                simulate((p.f_fw, p.f_bw), g.force(), (0.0, 0.0, *g.state0), periods=periods),
+                float(p.T),
+            )
+            for head, title, g in rows
+        ]
 
     def as_json(self) -> dict:
         """The keys of ``wormsym optimize --json``."""
@@ -589,10 +623,10 @@ class OptimizeResult:
         return {
             "problem": self.problem.problem,
             "excursion": self.problem.excursion,
-            "status": self.status,
-            "value": self.value,
-            "bound": self.bound,
-            "gap": self.gap,
+            "status": self.verdict.status,
+            "value": self.verdict.value,
+            "bound": self.verdict.bound,
+            "gap": self.verdict.gap,
             "strokes": g.strokes,
             "segments": [[float(a), float(b)] for a, b in g.segments],
             "x1_dot0": g.state0[0],
@@ -608,13 +642,6 @@ class OptimizeResult:
             "necessary_conditions": None if self.necessary is None else self.necessary.as_json(),
             "seconds": self.seconds,
         }
-
-    @property
-    def words(self) -> str:
-        """The verdict in words (optimal, or the best found within the gap)."""
-        if self.status == "optimal":
-            return "optimal: the value meets the proved bound (gap <= 1e-9)"
-        return f"best gait found, within {100 * self.gap:.3g} % of a proved bound"
 
 
 def _progress(on: bool, msg: str) -> None:
@@ -686,7 +713,6 @@ def search(
     fast: bool = False,
     progress: bool = False,
     paper: bool = True,
-    budget: float = 50.0,
 ) -> Searched:
     """The search of :func:`optimize` alone (its arguments): the gaits, not yet the answer.
 
@@ -699,8 +725,6 @@ def search(
     excursion, objective = prob.excursion, prob.problem
     sc = Scale.of(prob)
     sp = sc.problem(prob)
-    if fast:
-        budget = FAST_BUDGET  # a safety cap: the fast search is bounded by its counts
     if (
         excursion == "at-most"
         and objective == "speed"
@@ -709,14 +733,14 @@ def search(
         # E = L is admissible too: the answer is never worse than that of E = L (the same
         # computation as for ``excursion="equal"``)
         eq = sp.replace(excursion="equal")
-        b_eq, pc, reason, method = _search(eq, fast, progress, paper, budget / 2)
-        best, _, _, m_am = _search(sp, fast, progress, False, budget / 2, beyond_equal=True)
+        b_eq, pc, reason, method = _search(eq, fast, progress, paper)
+        best, _, _, m_am = _search(sp, fast, progress, False, beyond_equal=True)
         if b_eq is not None:  # measured at the same units; E = L satisfies E <= L
             if best is None or (admissible(b_eq, sp) and _better(b_eq, best, sp)):
                 best = b_eq
         method = method + [x for x in m_am if x not in method] + ["the answer of E = L"]
     else:
-        best, pc, reason, method = _search(sp, fast, progress, paper, budget)
+        best, pc, reason, method = _search(sp, fast, progress, paper)
     return Searched(best, pc, reason, tuple(method))
 
 
@@ -726,15 +750,16 @@ def optimize(
     fast: bool = False,
     progress: bool = False,
     paper: bool = True,
-    budget: float = 50.0,
 ) -> OptimizeResult:
     """Search the energy or speed problem over ``T``-periodic forces ``|f| <= f_u``.
 
     The search runs in fixed units (:class:`Scale`) over gaits with ``m`` strokes
     per period for every admissible ``m`` (:func:`stroke_counts`), each stroke from the
     candidates of ``_single``; the answer is re-simulated exactly over three periods
-    at the caller's scale and compared with the proved bound. ``status`` is
-    ``"optimal"`` only where the gap is closed.
+    at the caller's scale and compared with the proved bound (its
+    :class:`~wormsym.optimize.verdict.Verdict`: ``status`` is ``"optimal"`` only where the
+    gap is closed). The search is bounded by counts (starts, SLSQP iterations, rounds),
+    never by the clock: the same problem gives the same gait on any machine.
 
     Parameters
     ----------
@@ -749,8 +774,6 @@ def optimize(
         Print progress to stderr.
     paper : bool
         Also compute the paper's class optimum (``paper_class``).
-    budget : float
-        Wall-time budget of the search, seconds.
 
     Returns
     -------
@@ -768,7 +791,7 @@ def optimize(
         (a bug: never returned as a result).
     """
     t0 = time.perf_counter()
-    found = search(problem, fast=fast, progress=progress, paper=paper, budget=budget)
+    found = search(problem, fast=fast, progress=progress, paper=paper)
     return conclude(problem, found, started=t0)
 
 
@@ -842,21 +865,11 @@ def conclude(problem: Problem, found: Searched, *, started: float | None = None)
             "exactly), re-simulated over 3 periods"
         )
     bound = sc.value(prob, sp.bound())  # the bounds scale exactly (and never underflow)
-    if objective == "energy":
-        if not value >= bound * (1 - rtol):
-            raise RuntimeError(
-                f"P_u = {value:.12g} is below the proved floor f_fw/T = {bound:.12g}"
-            )
-        if not backward_sliding(best):
-            # eqn_P_U: P_u = f_fw/T exactly when no block slides backward
-            value = bound
-            method.append("P_u = f_fw/T exactly: no block slides backward (eqn_P_U, equality)")
-        gap = max(0.0, (value - bound) / bound)
-    else:
-        if not value <= bound * (1 + 1e-9):
-            raise RuntimeError(f"V = {value:.12g} exceeds the proved bound {bound:.12g}")
-        gap = max(0.0, (bound - value) / bound)
-    status = "optimal" if gap <= OPTIMAL_GAP else "best_found"
+    v = verdict(objective, value, bound, rtol if objective == "energy" else 1e-9)
+    if objective == "energy" and not backward_sliding(best):
+        # eqn_P_U: P_u = f_fw/T exactly when no block slides backward
+        v = verdict(objective, bound, bound)
+        method.append("P_u = f_fw/T exactly: no block slides backward (eqn_P_U, equality)")
     method.append(
         "bound: energy floor f_fw/T (eqn_P_U)"
         if objective == "energy"
@@ -866,6 +879,5 @@ def conclude(problem: Problem, found: Searched, *, started: float | None = None)
     # the first-order check in the search's units (d value / d L scaled back)
     nc = necessary.check(best, sp).scaled(sc.value(prob, 1.0) / (sc.b * sc.a * sc.a))
     return OptimizeResult(
-        prob, g, value, bound, gap, status, pc, reason, "; ".join(method),
-        time.perf_counter() - t0, nc,
+        prob, g, v, pc, reason, "; ".join(method), time.perf_counter() - t0, nc,
     )  # fmt: skip

@@ -10,6 +10,7 @@ the excursion condition). Shared by :mod:`wormsym.optimize.core` and
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import Enum
 
 import numpy as np
 
@@ -118,6 +119,24 @@ class Problem:
         return bounds.speed_bound_all(self.T, self.L, self.f_bw, self.f_fw, self.f_u)
 
 
+class GaitKind(Enum):
+    """How a gait was made: what the searches branch on (never on its ``source`` text)."""
+
+    #: given from elsewhere (a stored search, a test, a caller)
+    GIVEN = "given"
+    #: a relay gait (:mod:`wormsym.optimize.relay`)
+    RELAY = "relay"
+    #: the paper's class (the symmetric six-mode gait, :mod:`wormsym.design`)
+    PAPER_CLASS = "paper_class"
+    #: the search over forces with ``f(t + T/2) = -f(t)``: its first half period repeats,
+    #: negated (so it can be refined by splitting the half-period segments)
+    SYMMETRIC = "symmetric"
+    #: local improvement by a general piecewise-constant force
+    LOCAL = "local"
+    #: relay-type lobe gaits (:mod:`wormsym.optimize.lobes`)
+    LOBE = "lobe"
+
+
 @dataclass
 class Gait:
     """A candidate gait and its exactly simulated performance.
@@ -134,6 +153,8 @@ class Gait:
         Strokes (swings of ``d`` out and back) per period: ``m`` for a gait of period
         ``T/m`` tiled ``m`` times (its segments repeat ``m`` times), ``m`` for a lobe gait
         of ``m`` lobe pairs (unequal lobes: its segments need not repeat), else 1.
+    kind : GaitKind
+        How it was made.
     E, X, V, P_u, period_error, d_drift, max_force : float
         Measured on one exactly simulated period.
     """
@@ -150,6 +171,7 @@ class Gait:
     max_force: float = float("nan")
     modes: list = field(default_factory=list)
     strokes: int = 1
+    kind: GaitKind = GaitKind.GIVEN
 
     def force(self) -> PiecewiseConstant:
         """The periodic force."""

@@ -16,6 +16,7 @@ import time
 
 import numpy as np
 
+from wormsym.optimize.problem import Gait, GaitKind, admissible, measure
 from wormsym.optimize.slsqp import (
     Evaluator,
     Layout,
@@ -88,7 +89,7 @@ def _local_problem(prob, layout: Layout, run, drift: bool, maxiter: int, xtol: f
     )
 
 
-def improve(gait, prob, progress: bool = False, maxiter: int = 60, budget: float = 40.0):
+def improve(gait, prob, progress: bool = False, maxiter: int = 60):
     """A better admissible gait near ``gait``, or None.
 
     The unknowns are ``x = [d_1 .. d_N, f_1 .. f_N, x1'(0), x2'(0)]`` (the ``N``
@@ -103,12 +104,8 @@ def improve(gait, prob, progress: bool = False, maxiter: int = 60, budget: float
     progress : bool
         Print progress to stderr.
     maxiter : int
-        SLSQP iterations.
-    budget : float
-        Wall-time budget in seconds.
+        SLSQP iterations (the search's budget: no clock).
     """
-    from wormsym.optimize.problem import Gait, admissible, measure
-
     t0 = time.perf_counter()
     N = len(gait.segments)
     x0 = np.array([s[0] for s in gait.segments] + [s[1] for s in gait.segments] + list(gait.state0))
@@ -123,9 +120,7 @@ def improve(gait, prob, progress: bool = False, maxiter: int = 60, budget: float
             xtol=1e-14,
         )
     )
-    x = minimize_slsqp(ev, x0, t0, budget)
-    if x is None:
-        return None
+    x = minimize_slsqp(ev, x0)
     if progress:
         print(
             f"wormsym optimize: local search {time.perf_counter() - t0:.1f} s, "
@@ -144,7 +139,8 @@ def improve(gait, prob, progress: bool = False, maxiter: int = 60, budget: float
     g = Gait(
         [[float(a), float(b)] for a, b in zip(x[:N], x[N : 2 * N], strict=True)],
         (float(x[2 * N]), float(x[2 * N + 1])),
-        gait.source if gait.source.startswith("local") else f"local improvement of: {gait.source}",
+        gait.source if gait.kind is GaitKind.LOCAL else f"local improvement of: {gait.source}",
+        kind=GaitKind.LOCAL,
     )
     g = measure(g, prob)
     return g if admissible(g, prob) else None
@@ -228,9 +224,7 @@ def _sym_run(prob, durs, vals, w0):
     return _lean(prob, d, v, w0)
 
 
-def symmetric_search(
-    prob, starts: list, progress: bool = False, budget: float = 30.0, maxiter: int = 80
-):
+def symmetric_search(prob, starts: list, progress: bool = False, maxiter: int = 80):
     """Multi-start search over forces with ``f(t + T/2) = -f(t)`` (``K`` free half segments).
 
     Per start the unknowns are ``x = [d_1 .. d_K, f_1 .. f_K, x1'(0), x2'(0)]`` on the
@@ -244,18 +238,14 @@ def symmetric_search(
         Initial guesses ``(durations, values, (x1', x2'))`` on the half period.
     progress : bool
         Print progress to stderr.
-    budget : float
-        Wall-time budget, seconds.
     maxiter : int
-        SLSQP iterations per start.
+        SLSQP iterations per start (with the starts, the search's budget: no clock).
 
     Returns
     -------
     list of Gait
         The admissible gaits found (measured), best first is not guaranteed.
     """
-    from wormsym.optimize.problem import Gait, admissible, measure
-
     t0 = time.perf_counter()
     T = prob.T
 
@@ -276,7 +266,7 @@ def symmetric_search(
         )
 
     found = []
-    for trial in multi_start(starts, setup, t0, budget):
+    for trial in multi_start(starts, setup):
         n_start, layout = trial.index, trial.ev.problem.layout
         K = layout.n_dur
         x = layout.project(trial.x)
@@ -292,6 +282,7 @@ def symmetric_search(
                     segs,
                     (float(x[2 * K]), float(x[2 * K + 1])),
                     f"symmetric search (K = {K}, start {n_start})",
+                    kind=GaitKind.SYMMETRIC,
                 ),
                 prob,
             )

@@ -17,17 +17,20 @@ rest, the same way for every search:
 * :func:`minimize_slsqp` runs SLSQP (finite differences) with the bounds
   ``1e-6 <= duration <= total``, ``|force| <= f_u``, the equalities, the sum of the
   durations equal to ``total`` and an optional inequality; ``None`` (or ``X <= 0``)
-  scores ``1e3`` and fills the residuals with ``1e3``; the wall-time budget stops it;
+  scores ``1e3`` and fills the residuals with ``1e3``; an evaluation :class:`Budget`
+  (a count of simulations, never the clock: the same answer on any machine) stops it;
 * :func:`polish` solves the (unscaled) equalities by ``scipy.optimize.root`` in a few
   chosen unknowns;
 * :func:`multi_start` runs :func:`minimize_slsqp` from each start while the budget lasts.
+
+Nothing here reads the clock: a search bounded by its starts, iterations and evaluation
+count returns the same point on a loaded machine as on an idle one.
 
 Floats only: no SymPy here (``tests/test_layout.py``).
 """
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, TypeVar
@@ -36,6 +39,7 @@ import numpy as np
 from scipy.optimize import minimize, root
 
 __all__ = [
+    "Budget",
     "Layout",
     "SlsqpOptions",
     "PolishOptions",
@@ -202,15 +206,43 @@ class LocalProblem:
     slack: Callable[[Measured | None], float] | None = None
 
 
+@dataclass
+class Budget:
+    """A count of simulations a search may run, shared by its starts.
+
+    Attributes
+    ----------
+    limit : int or None
+        The most simulations (None: no limit); SLSQP stops at its next objective call
+        once ``used >= limit``, and no start begins after that.
+    used : int
+        The simulations run so far (distinct points, every start's :class:`Evaluator`).
+    """
+
+    limit: int | None = None
+    used: int = 0
+
+    @property
+    def spent(self) -> bool:
+        """The limit is reached."""
+        return self.limit is not None and self.used >= self.limit
+
+
+class _SpentError(Exception):
+    """Raised inside SLSQP's objective once the :class:`Budget` is spent."""
+
+
 class Evaluator:
     """``run`` of a :class:`LocalProblem` at ``x``, cached by ``x``'s bytes.
 
     Calling it returns the measured mapping, or None where a duration is ``<= 0`` or the
-    simulator raised. ``len(evaluator)`` is the number of distinct points simulated.
+    simulator raised. ``len(evaluator)`` is the number of distinct points simulated; each
+    is counted in ``budget`` too, if one is given.
     """
 
-    def __init__(self, problem: LocalProblem) -> None:
+    def __init__(self, problem: LocalProblem, budget: Budget | None = None) -> None:
         self.problem = problem
+        self.budget = budget
         self.cache: dict[bytes, Measured | None] = {}
 
     def __len__(self) -> int:
@@ -220,6 +252,8 @@ class Evaluator:
         """The measured mapping at ``x`` (shape as :class:`Layout`), or None."""
         key = x.tobytes()
         if key not in self.cache:
+            if self.budget is not None:
+                self.budget.used += 1
             durs, forces, vels = self.problem.layout.split(x)
             if np.any(durs <= 0):
                 self.cache[key] = None
@@ -231,30 +265,29 @@ class Evaluator:
         return self.cache[key]
 
 
-def minimize_slsqp(ev: Evaluator, x0: np.ndarray, t0: float, budget: float) -> np.ndarray | None:
-    """SLSQP on ``ev.problem`` from ``x0``; its end point (a copy), or None out of time.
+def minimize_slsqp(ev: Evaluator, x0: np.ndarray) -> np.ndarray | None:
+    """SLSQP on ``ev.problem`` from ``x0``; its end point (a copy), or None out of budget.
 
     Parameters
     ----------
     ev : Evaluator
-        The problem's cached simulator (its cache is kept for the polish).
+        The problem's cached simulator (its cache is kept for the polish); its
+        ``budget``, if any, stops SLSQP at the first objective call once it is spent.
     x0 : numpy.ndarray
         The start, shape ``(n_dur + n_force + n_vel,)`` as :class:`Layout`.
-    t0, budget : float
-        ``time.perf_counter()`` at the search's start and its wall-time budget, seconds:
-        the objective stops SLSQP once ``perf_counter() - t0 > budget``.
 
     Returns
     -------
     numpy.ndarray or None
-        The end point, shape of ``x0`` (not necessarily feasible: polish it).
+        The end point, shape of ``x0`` (not necessarily feasible: polish it); None where
+        the budget ran out first.
     """
     p = ev.problem
     lay = p.layout
 
     def obj(x):
-        if time.perf_counter() - t0 > budget:
-            raise TimeoutError
+        if ev.budget is not None and ev.budget.spent:
+            raise _SpentError
         r = ev(x)
         if r is None or r["X"] <= 0:
             return 1e3
@@ -282,7 +315,7 @@ def minimize_slsqp(ev: Evaluator, x0: np.ndarray, t0: float, budget: float) -> n
             constraints=cons,
             options=p.slsqp.options(),
         )
-    except TimeoutError:
+    except _SpentError:
         return None
     return res.x.copy()
 
@@ -340,10 +373,9 @@ class Trial:
 def multi_start(
     starts: Iterable[S],
     setup: Callable[[S], tuple[LocalProblem, np.ndarray]],
-    t0: float,
-    budget: float,
+    budget: Budget | None = None,
 ) -> Iterator[Trial]:
-    """SLSQP from each start in turn while the wall-time budget lasts.
+    """SLSQP from each start in turn while the evaluation budget lasts.
 
     Parameters
     ----------
@@ -351,9 +383,9 @@ def multi_start(
         The starts, in the caller's own form.
     setup : callable
         ``setup(start) -> (problem, x0)``, called only when the start is run.
-    t0, budget : float
-        ``time.perf_counter()`` at the search's start and its budget, seconds: no start
-        begins after it, and one it interrupts ends the iteration.
+    budget : Budget, optional
+        The simulations all starts may run: no start begins once it is spent, and one it
+        interrupts ends the iteration. None: every start runs to its iteration limit.
 
     Yields
     ------
@@ -361,11 +393,11 @@ def multi_start(
         One per completed start, in order (polish and judge it in the loop's body).
     """
     for i, s in enumerate(starts):
-        if time.perf_counter() - t0 > budget:
+        if budget is not None and budget.spent:
             return
         problem, x0 = setup(s)
-        ev = Evaluator(problem)
-        x = minimize_slsqp(ev, x0, t0, budget)
+        ev = Evaluator(problem, budget)
+        x = minimize_slsqp(ev, x0)
         if x is None:
             return
         yield Trial(i, ev, x)
