@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import json
 import math
+import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
@@ -269,3 +273,90 @@ def test_optimize_takes_a_problem_and_keywords_only():
         optimize("speed", 10, 1, 0.1, 5, 35.0)  # type: ignore[call-arg]
     with pytest.raises(TypeError, match="Problem"):
         optimize("speed")  # type: ignore[arg-type]
+
+
+# -- determinism: the answer is a function of the inputs, never of the clock ---------------
+def _answer(res) -> str:
+    """The ``--json`` object of an answer, less the wall time (``seconds``), as text."""
+    return json.dumps({k: v for k, v in res.as_json().items() if k != "seconds"})
+
+
+def test_the_answer_and_its_verdict_do_not_read_the_clock(monkeypatch):
+    """A clock that jumps an hour at every reading changes nothing of either search."""
+    from wormsym.model.crawler import load_model
+    from wormsym.optimize.chain_search import solve_crawler
+
+    def run():
+        sp = optimize(Problem("speed", "equal", PAPER.replace(L=30.0)), fast=True, paper=False)
+        cr = solve_crawler(load_model("inchworm"), "energy", 1.0, 1.0, n_random=0)
+        return _answer(sp), _answer(cr)
+
+    want = run()
+    now = [0.0]
+
+    def jumpy() -> float:
+        now[0] += 3600.0
+        return now[0]
+
+    monkeypatch.setattr(time, "perf_counter", jumpy)
+    monkeypatch.setattr(time, "monotonic", jumpy)
+    monkeypatch.setattr(time, "time", jumpy)
+    assert run() == want
+    assert now[0] > 0  # the clock was read (for the reported seconds) and ignored
+
+
+def test_the_verdict_is_the_answers_and_the_gaits_are_shown():
+    res = optimize(Problem("speed", "equal", PAPER.replace(L=30.0)), fast=True)
+    v = res.verdict
+    assert (res.value, res.bound, res.gap, res.status) == (v.value, v.bound, v.gap, v.status)
+    j = res.as_json()
+    assert [j[k] for k in ("status", "value", "bound", "gap")] == [
+        v.status, v.value, v.bound, v.gap
+    ]  # fmt: skip
+    shown = res.shown(2)
+    assert [s.head.split(":")[0] for s in shown] == [
+        f"returned gait ({v.status})", "paper's class gait"
+    ]  # fmt: skip
+    assert all(s.period == 10.0 and s.run.t1 - s.run.t0 == pytest.approx(20.0) for s in shown)
+
+
+_DETERMINISM = """
+import json
+from wormsym.model.crawler import load_model
+from wormsym.model.params import Constants
+from wormsym.optimize.chain_search import solve_crawler
+from wormsym.optimize.core import optimize
+from wormsym.optimize.problem import Problem
+
+c = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=30.0)
+answers = [
+    optimize(Problem("speed", "equal", c)),
+    optimize(Problem("energy", "equal", c.replace(L=45.0))),
+    solve_crawler(load_model("inchworm"), "speed", 0.8, 4.0, n_random=1),
+]
+for a in answers:
+    print(json.dumps({k: v for k, v in a.as_json().items() if k != "seconds"}))
+"""
+
+
+@pytest.mark.slow
+def test_full_searches_give_the_same_bytes_alone_and_under_load():
+    """The full two-block search (speed L = 30, energy L = 45) and a ``--model`` search
+    print the same JSON (less ``seconds``) alone and beside two busy processes."""
+
+    def run() -> str:
+        out = subprocess.run(
+            [sys.executable, "-c", _DETERMINISM], capture_output=True, text=True, check=True
+        )
+        return out.stdout
+
+    alone = run()
+    busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
+    try:
+        loaded = run()
+    finally:
+        for p in busy:
+            p.kill()
+            p.wait()
+    assert len(alone.splitlines()) == 3
+    assert loaded == alone

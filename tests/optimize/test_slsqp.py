@@ -89,9 +89,7 @@ def test_minimize_slsqp_keeps_the_force_bound_and_the_inequality():
     x = minimize_slsqp(Evaluator(_toy(value=lambda r: -r["f"])), X0)
     assert x[2] == pytest.approx(2.0, abs=1e-8)
     # ... and with the inequality f <= 3/2 it is the inequality
-    x = minimize_slsqp(
-        Evaluator(_toy(value=lambda r: -r["f"], slack=lambda r: 1.5 - r["f"])), X0
-    )
+    x = minimize_slsqp(Evaluator(_toy(value=lambda r: -r["f"], slack=lambda r: 1.5 - r["f"])), X0)
     assert x[2] == pytest.approx(1.5, abs=1e-8)
     assert x[0] + x[1] == pytest.approx(1.0, abs=1e-10)
 
