@@ -236,3 +236,15 @@ def test_model_options_need_model_and_constants_need_no_model(capsys):
     assert "--T --f-bw --f-fw --f-u are required (or give --model FILE)" in err
     assert main(["optimize", "--model", "three-piece", "--problem", "energy"]) == 2
     assert "--model needs --L" in capsys.readouterr().err
+
+
+def test_model_budget_is_a_count_of_evaluations_and_the_old_seconds_option_is_retired(capsys):
+    from wormsym.app.cli import main
+
+    assert main([*MODEL, "--budget", "60"]) == 2
+    err = capsys.readouterr().err
+    assert "--budget" in err and "--evaluations N" in err and len(err.strip().splitlines()) == 1
+    assert main([*MODEL, "--evaluations", "0.5"]) == 2
+    assert "--evaluations must be an integer" in capsys.readouterr().err
+    assert main([*MODEL, "--evaluations", "1", "--json", "--quiet"]) == 3  # spent at once
+    assert "no admissible gait found" in capsys.readouterr().err

@@ -161,3 +161,24 @@ def test_bounds_per_actuator_are_checked():
         solve_crawler(m, "energy", [1, 2, 3], 4)
     with pytest.raises(ParameterError, match="> 0"):
         solve_crawler(m, "energy", 3, [4, -1])
+
+
+def test_the_budget_is_a_count_that_stops_the_same_start_and_is_reported():
+    """A budget of one start's simulations: that start runs as it would alone, the next
+    is not begun, and the answer says the budget ran out."""
+    from wormsym.model.crawler import load_model
+    from wormsym.optimize.chain_search import optimize_crawler, solve_crawler
+    from wormsym.optimize.slsqp import Budget
+
+    m = load_model("three-piece")
+    free = Budget()
+    alone = optimize_crawler(m, "energy", 5.0, 4.0, n_random=0, budget=free, progress=False)
+    assert alone is not None and free.used > 0 and not free.spent
+    one = Budget(free.used)
+    cut = optimize_crawler(m, "energy", 5.0, 4.0, n_random=2, budget=one, progress=False)
+    assert cut == alone and one.spent and one.used == free.used
+    res = solve_crawler(m, "energy", 5.0, 4.0, n_random=2, evaluations=free.used)
+    assert "the evaluation budget" in res.as_json()["method"]
+    full = solve_crawler(m, "energy", 5.0, 4.0, n_random=0)
+    assert full.budget_note is None and "budget" not in full.as_json()["method"]
+    assert res.budget_note is not None and res.value == full.value  # the same gait
