@@ -27,13 +27,17 @@ if TYPE_CHECKING:  # the names below load on first use (PEP 562): the package is
     # for its callers (``wormsym.app.optimize_verb``, the CLI's ``optimize`` verb), and
     # :mod:`wormsym.optimize.core` pulls in ``scipy.optimize`` (~0.6 s)
     from wormsym.optimize.core import OptimizeResult, optimize, paper_class
-    from wormsym.optimize.problem import Gait, Problem, admissible, measure
+    from wormsym.optimize.problem import Gait, GaitKind, Problem, admissible, measure
+    from wormsym.optimize.verdict import GaitAnswer, Verdict
 
 _LAZY = {
     "OptimizeResult": "core",
     "optimize": "core",
     "paper_class": "core",
     "Gait": "problem",
+    "GaitKind": "problem",
+    "GaitAnswer": "verdict",
+    "Verdict": "verdict",
     "Problem": "problem",
     "admissible": "problem",
     "measure": "problem",
@@ -58,6 +62,8 @@ def __dir__() -> list[str]:
 __all__ = [
     "Constants",
     "Gait",
+    "GaitAnswer",
+    "GaitKind",
     "OptimizeResult",
     "Problem",
     "RelayGait",
@@ -71,4 +77,5 @@ __all__ = [
     "relay",
     "speed_bound",
     "v_max",
+    "Verdict",
 ]
