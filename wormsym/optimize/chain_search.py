@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from fractions import Fraction
 
@@ -129,12 +130,12 @@ class ChainGait:
         ``max |x_i'(T) - x_i'(0)|`` and ``max_k |d_k(T) - d_k(0)|``.
     """
 
-    durations: list
-    forces: list
-    v0: list
+    durations: list[float]
+    forces: list[list[float]]
+    v0: list[float]
     V: float
     P_u: float
-    excursions: list
+    excursions: list[float]
     period_error: float
     d_drift: float
 
@@ -176,8 +177,8 @@ def _say(progress: bool, msg: str) -> None:
 def optimize_crawler(
     model: Crawler,
     problem: Objective,
-    f_u,
-    L,
+    f_u: float | Sequence[float],
+    L: float | Sequence[float],
     K: int = 4,
     n_random: int = 3,
     seed: int = 0,
@@ -559,8 +560,8 @@ def _speed_bound(model: Crawler, f_u: float, L: float) -> tuple[float | None, st
 def solve_crawler(
     model: Crawler,
     problem: Objective,
-    f_u,
-    L,
+    f_u: float | Sequence[float],
+    L: float | Sequence[float],
     K: int = 4,
     n_random: int = 3,
     seed: int = 0,
