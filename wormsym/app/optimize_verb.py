@@ -26,7 +26,12 @@ MODEL_SETTINGS = {
     "segments": ("4", "with --model: K common force segments per period (default 4)"),
     "starts": ("3", "with --model: random starts besides the travelling wave (default 3)"),
     "seed": ("0", "with --model: seed of the random starts (default 0)"),
-    "budget": ("60", "with --model: wall-time budget of the search, seconds (default 60)"),
+    "evaluations": (
+        "200000",
+        "with --model: the most float simulations of the search, a count (not seconds: "
+        "the same answer on every machine; default 200000)",
+    ),
+    "budget": (None, "retired (it was seconds): give --evaluations N, a count of simulations"),
 }
 
 
@@ -127,7 +132,9 @@ def optimize_request(ns: argparse.Namespace) -> OptimizeRequest:
         for k in ("f_u", "L"):
             text = getattr(ns, k)
             numbers[k] = None if text is None else _number_list(f"--{k.replace('_', '-')}", text)
-    given = {k: getattr(ns, k, None) for k in MODEL_SETTINGS}
+    if getattr(ns, "budget", None) is not None:
+        raise ParameterError(f"--budget {MODEL_SETTINGS['budget'][1]}")
+    given = {k: getattr(ns, k, None) for k in MODEL_SETTINGS if k != "budget"}
     settings = {k: parse_number("--" + k, str(v)) for k, v in given.items() if v is not None}
     return OptimizeRequest(
         ns.problem, ns.excursion, **numbers, model=model, settings=settings or None,

@@ -64,6 +64,7 @@ REFUSED: dict[str, tuple[str, ...]] = {
         "--starts",
         "--seed",
         "--budget",
+        "--evaluations",
         "--animate",
         "--trajectory",
         "--dt",

@@ -30,8 +30,6 @@ CONSTANT_PARAMETERS = GAIT_PARAMETERS[:5]
 CONSTANTS: tuple[str, ...] = tuple(p.name for p in CONSTANT_PARAMETERS)
 #: the constants that a model file gives instead (the period and the friction)
 MODEL_REPLACES = ("T", "f_bw", "f_fw")
-#: ``--model --fast``: the travelling-wave start only, within this budget (seconds)
-MODEL_FAST_BUDGET = 20.0
 
 
 def optimize_point(problem: Problem, fast: bool = False, progress: bool = False) -> OptimizeResult:
@@ -58,7 +56,7 @@ SETTING_RANGES: dict[str, tuple[Number, float, float, bool]] = {
     "segments": (4, 2, 40, True),
     "starts": (3, 0, 100, True),
     "seed": (0, 0, 2**32 - 1, True),
-    "budget": (60, 0.1, 86400, False),
+    "evaluations": (200_000, 1, 10**9, True),
 }
 
 
@@ -67,13 +65,14 @@ class CrawlerSettings:
     """The N-block search's settings, each checked against :data:`SETTING_RANGES`.
 
     ``segments``: common force segments per period; ``starts``: random starts besides the
-    travelling wave; ``seed``: their seed; ``budget``: the search's wall-time budget (s).
+    travelling wave; ``seed``: their seed; ``evaluations``: the most float simulations of
+    the search, a count (not seconds: the same answer on every machine).
     """
 
     segments: Number = 4
     starts: Number = 3
     seed: Number = 0
-    budget: Number = 60
+    evaluations: Number = 200_000
 
     def __post_init__(self) -> None:
         for name, (_default, lo, hi, integer) in SETTING_RANGES.items():
@@ -140,7 +139,7 @@ def optimize_crawler_point(
     settings : CrawlerSettings
         The search's settings.
     fast : bool
-        The travelling-wave start only, within :data:`MODEL_FAST_BUDGET`.
+        The travelling-wave start only.
     progress : bool
         One line a step on stderr.
 
@@ -160,18 +159,15 @@ def optimize_crawler_point(
             )
     else:
         bounds = per_actuator("--f-u", f_u, nv)
-    starts, budget = settings.starts, settings.budget
-    if fast:
-        starts, budget = 0, min(budget, MODEL_FAST_BUDGET)
     return solve_crawler(
         model,
         objective,
         bounds,
         Ls,
         K=settings.segments,
-        n_random=starts,
+        n_random=0 if fast else settings.starts,
         seed=settings.seed,
-        budget=budget,
+        evaluations=settings.evaluations,
         progress=progress,
     )
 
