@@ -24,6 +24,7 @@ import numpy as np
 from wormsym.optimize.verdict import GaitAnswer
 from wormsym.simulate.crawler import CrawlerRun
 
+
 @dataclass(frozen=True)
 class Motion:
     """A simulated motion of ``N`` blocks on ``[t_start, t_end]`` (floats).

@@ -9,7 +9,14 @@ from fractions import Fraction
 from typing import TYPE_CHECKING
 
 from wormsym.app.schemas import GAP, JsonSchemaAction
-from wormsym.model.params import EXCURSIONS, GAIT_PARAMETERS, OBJECTIVES, as_number, parse_number
+from wormsym.model.params import (
+    EXCURSIONS,
+    GAIT_PARAMETERS,
+    OBJECTIVES,
+    ParameterError,
+    as_number,
+    parse_number,
+)
 
 if TYPE_CHECKING:
     from wormsym.verbs.optimize import OptimizeRequest
