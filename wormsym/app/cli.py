@@ -23,7 +23,9 @@ The error contract (tested by ``tests/app/test_cli_properties.py``):
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
+import io
 import json
 import os
 import re
@@ -51,7 +53,7 @@ from wormsym.model.params import (
     ParameterError,
     parse_number,
 )
-from wormsym.verbs.evaluate import EvaluateRequest, finite, scientific
+from wormsym.verbs.evaluate import EvaluateRequest, evaluate_json, finite, scientific
 
 if typing.TYPE_CHECKING:
     from wormsym.app.sweep import Plan
@@ -403,9 +405,6 @@ def _sweep_verb_ns(
     An option the verb does not have is named first (with every numeric option given,
     so that a missing one does not hide it).
     """
-    import contextlib
-    import io
-
     parser = build_parser().verbs[name]
     err = io.StringIO()
     try:
@@ -434,7 +433,6 @@ def sweep_plan(name: str, args: Sequence[str], points_file: str | None = None) -
     """
     from wormsym.app import optimize_verb, sweep
     from wormsym.verbs import optimize, simulate
-    from wormsym.verbs.evaluate import evaluate_json
 
     numeric = sweep.NUMERIC[name]
     args = [a for a in args if a not in ("-h", "--help")]

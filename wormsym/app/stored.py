@@ -33,6 +33,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from wormsym.app.outdir import write_file
 from wormsym.model.params import ParameterError
 from wormsym.optimize.core import OptimizeResult, Scale, Searched, conclude, search
 from wormsym.optimize.problem import Gait, GaitKind, Problem, measure
@@ -248,8 +249,6 @@ class Store:
         return None
 
     def _add(self, key: str, entry: dict) -> None:
-        from wormsym.app.outdir import write_file
-
         self._entries[key] = {"key": key, **entry}
         data = {
             "format": FORMAT,
