@@ -48,6 +48,7 @@ LAZY_PACKAGES = frozenset(
         "IPython",
         "PIL",
         "selenium",
+        "pypdf",
         "yaml",
     }
 )

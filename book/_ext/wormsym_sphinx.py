@@ -15,12 +15,20 @@
 * The Explore page's generated scripts (``wormsym.app.book.write_explore_static``) are
   written by a child process while Sphinx reads the pages, into a folder that is added to
   ``html_static_path`` with ``book/_static`` (the page's own script and the CSS).
+* The PDF (and every builder that does not write HTML) leaves out the code that the HTML
+  folds: a code cell tagged ``hide-input`` or ``hide-cell`` keeps its output and loses its
+  source (:class:`DropFoldedCode`). myst-nb itself leaves out what ``remove-input``,
+  ``remove-output`` and ``remove-cell`` remove, for every builder; sphinx-togglebutton's
+  folding exists only in HTML, so without this the PDF printed every folded cell in full.
 """
 
 import re
 import subprocess
 import sys
 from pathlib import Path
+
+from docutils import nodes
+from sphinx.transforms.post_transforms import SphinxPostTransform
 
 _EXTERNAL = re.compile(r"https?://", re.I)
 
@@ -161,6 +169,57 @@ def definitions_on_demand() -> bool:
     return True
 
 
+#: the tags of a code cell whose source the HTML folds behind a button (sphinx-togglebutton,
+#: myst-nb's ``hide_mode``): the other builders leave that source out, keep the output
+FOLDED_CODE_TAGS = frozenset({"hide-input", "hide-cell"})
+
+
+def folded_tags(cell: nodes.Element) -> set[str]:
+    """The tags of :data:`FOLDED_CODE_TAGS` that a myst-nb code cell carries (else empty).
+
+    A code cell is myst-nb's ``container`` with ``nb_element="cell_code"``; its tags are
+    the cell's ``metadata.tags`` (``cell_metadata``).
+    """
+    if not isinstance(cell, nodes.container) or cell.get("nb_element") != "cell_code":
+        return set()
+    tags = (cell.get("cell_metadata") or {}).get("tags") or ()
+    return FOLDED_CODE_TAGS.intersection(tags)
+
+
+def drop_folded_code(doctree: nodes.Node) -> int:
+    """Remove the source of every folded code cell (:func:`folded_tags`) from ``doctree``.
+
+    The cell's ``cell_code_source`` container goes; its outputs stay where they were. A
+    cell left with nothing (no output) goes as a whole. Returns how many sources went.
+    """
+    removed = 0
+    for cell in list(doctree.findall(nodes.container)):
+        if not folded_tags(cell):
+            continue
+        for child in list(cell.children):
+            if isinstance(child, nodes.container) and (
+                child.get("nb_element") == "cell_code_source"
+            ):
+                cell.remove(child)
+                removed += 1
+        if not cell.children and cell.parent is not None:
+            cell.parent.remove(cell)
+    return removed
+
+
+class DropFoldedCode(SphinxPostTransform):
+    """Leave out the code the HTML folds (:func:`drop_folded_code`), for every builder
+    that does not write HTML (the PDF's LaTeX, text, man pages)."""
+
+    default_priority = 200  # before the LaTeX builder's own post-transforms
+
+    def is_supported(self) -> bool:
+        return self.app.builder.format != "html"
+
+    def run(self, **kwargs) -> None:
+        drop_folded_code(self.document)
+
+
 def setup(app):
     """Register the hooks (the page hook runs after the extensions that add scripts)."""
     definitions_on_demand()
@@ -170,4 +229,5 @@ def setup(app):
     app.connect("env-updated", _join_generator)
     app.connect("html-page-context", _dedupe_scripts, priority=900)
     app.connect("build-finished", _offline)
+    app.add_post_transform(DropFoldedCode)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -473,7 +473,77 @@ def build_html(
         tail = "".join(log)[-6000:]
         raise BuildError(f"jupyter-book build failed (exit {rc}):\n{tail}")
     say(f"{builder} build finished in {time.perf_counter() - t0:.1f} s")
-    return root / "_build" / ("html" if builder == "html" else "latex")
+    out = root / "_build" / ("html" if builder == "html" else "latex")
+    if builder == "pdflatex":
+        say(format_page_report(write_page_report(out / "wormsym.pdf")))
+    return out
+
+
+#: the PDF's page report beside it (:func:`write_page_report`)
+PAGE_REPORT = "wormsym.pages.json"
+
+
+def pdf_page_report(pdf: Path) -> dict:
+    """The PDF's page count and each chapter's pages, from its outline (bookmarks).
+
+    The chapters are the outline's top-level entries (hyperref makes one for each chapter
+    of the LaTeX build, and one for each index at the end), in their order; a chapter runs
+    from the page its bookmark points to up to the next one's, the last one to the end.
+    The pages before the first bookmark are the front matter (title page, contents).
+
+    Parameters
+    ----------
+    pdf : Path
+        The built PDF (``_build/latex/wormsym.pdf``).
+
+    Returns
+    -------
+    dict
+        ``{"pages": N, "front_matter": n, "chapters": [{"title", "first_page",
+        "pages"}, ...]}``; pages are counted from 1, as a PDF viewer shows them.
+
+    Raises
+    ------
+    BuildError
+        If pypdf (the ``book`` extra) is missing or the file is no readable PDF.
+    """
+    try:
+        import pypdf
+    except ImportError as err:
+        raise BuildError("pypdf is not installed: pip install -e '.[book]'") from err
+    try:
+        reader = pypdf.PdfReader(str(pdf))
+        total = len(reader.pages)
+        starts = [
+            (" ".join(str(entry.title).split()), reader.get_destination_page_number(entry) + 1)
+            for entry in reader.outline
+            if not isinstance(entry, list)  # a list holds the children of the entry before it
+        ]
+    except (OSError, pypdf.errors.PyPdfError) as err:
+        raise BuildError(f"{pdf}: not a readable PDF ({err})") from err
+    ends = [page for _, page in starts[1:]] + [total + 1]
+    chapters = [
+        {"title": title, "first_page": first, "pages": end - first}
+        for (title, first), end in zip(starts, ends, strict=True)
+    ]
+    front = starts[0][1] - 1 if starts else total
+    return {"pages": total, "front_matter": front, "chapters": chapters}
+
+
+def format_page_report(report: dict) -> str:
+    """One progress line for :func:`pdf_page_report`: ``pdf: N pages (chapter: pages, ...)``."""
+    parts = [f"front matter: {report['front_matter']}"] if report["front_matter"] else []
+    parts += [f"{c['title']}: {c['pages']}" for c in report["chapters"]]
+    return f"pdf: {report['pages']} pages ({', '.join(parts)})"
+
+
+def write_page_report(pdf: Path) -> dict:
+    """:func:`pdf_page_report` of ``pdf``, also written beside it as :data:`PAGE_REPORT`."""
+    import json
+
+    report = pdf_page_report(pdf)
+    (pdf.parent / PAGE_REPORT).write_text(json.dumps(report, indent=1) + "\n")
+    return report
 
 
 _NB_LOG = re.compile(
