@@ -542,6 +542,58 @@ def test_the_explore_generators_failure_is_one_error_with_its_last_line():
     assert ext._join_generator(None) == [] and "process" not in ext._generator
 
 
+def _cell(tags, source="x = 1", output="1"):
+    """A code cell as myst-nb renders it: the cell, its source and (if any) its output."""
+    from docutils import nodes
+
+    cell = nodes.container(nb_element="cell_code", cell_metadata={"tags": list(tags)})
+    cell += nodes.container("", nodes.literal_block(source, source),
+                            nb_element="cell_code_source", classes=["cell_input"])  # fmt: skip
+    if output is not None:
+        cell += nodes.container("", nodes.literal_block(output, output),
+                                nb_element="cell_code_output", classes=["cell_output"])  # fmt: skip
+    return cell
+
+
+def test_the_pdf_leaves_out_the_code_the_html_folds():
+    """``hide-input`` and ``hide-cell`` (folded in the HTML): the source goes, the output
+    stays; a folded cell without output goes whole; other cells are left as they are."""
+    pytest.importorskip("sphinx", reason="the book extra is not installed")
+    from docutils import nodes
+
+    ext = _extension()
+    doc = nodes.section()
+    cells = {
+        "hide-input": _cell(["hide-input"], "plumbing_a()", "table A"),
+        "hide-cell": _cell(["hide-cell", "other"], "plumbing_b()", "table B"),
+        "silent": _cell(["hide-input"], "plumbing_c()", None),
+        "open": _cell([], "shown_d()", "table D"),
+        "hide-output": _cell(["hide-output"], "shown_e()", "table E"),
+    }
+    for c in cells.values():
+        doc += c
+    assert ext.drop_folded_code(doc) == 3
+    text = doc.astext()
+    for word in ("plumbing_a", "plumbing_b", "plumbing_c"):
+        assert word not in text
+    for word in ("table A", "table B", "shown_d()", "table D", "shown_e()", "table E"):
+        assert word in text
+    assert cells["silent"] not in doc.children and len(doc.children) == 4
+    assert ext.folded_tags(nodes.container(cell_metadata={"tags": ["hide-input"]})) == set()
+
+
+def test_no_extension_adds_source_listings_to_the_pdf():
+    """The API reference is autodoc alone: no extension that adds pages of module source
+    (``viewcode``, ``linkcode``) is configured; Jupyter Book adds neither itself (the
+    built PDF is checked for their pages too, :func:`test_pdf_leaves_out_folded_code`)."""
+    import yaml
+
+    conf = yaml.safe_load((ROOT / "book" / "_config.yml").read_text())
+    sphinx = conf.get("sphinx") or {}
+    named = [*(sphinx.get("extra_extensions") or ()), *(sphinx.get("local_extensions") or {})]
+    assert not [e for e in named if re.search(r"viewcode|linkcode", e)], named
+
+
 def test_every_module_the_book_imports_is_installed_by_its_extra():
     """The Quickstart's first line installs ``.[book]`` and executes every page: each module
     a page's code imports is the standard library's, wormsym's, a core dependency or the
@@ -687,6 +739,127 @@ def test_pdf(pdf, pdf_pages):
         assert not [ln for ln in prose if raw in ln], raw
     leftover = [ln for ln in prose if re.search(r"\$[^$]{1,80}\$", ln)]
     assert leftover == [], leftover[:3]
+
+
+#: the tags whose code the HTML does not show: folded (a button unfolds it) or removed
+_HIDDEN_CODE_TAGS = {"hide-input", "hide-cell", "remove-input", "remove-cell"}
+_TAGGED_CELL = re.compile(r"^```\{code-cell\}[^\n]*\n(.*?)^```", re.M | re.S)
+
+
+def _flat(s: str) -> str:
+    """Letters and digits only, compatibility forms unfolded (ligatures: "\ufb01" -> "fi"):
+    PDF text has typographic quotes, hyphenation and wrapped code lines."""
+    import unicodedata
+
+    return re.sub(r"[^a-z0-9]", "", unicodedata.normalize("NFKC", s).lower())
+
+
+def toc_documents() -> list[Path]:
+    toc = (ROOT / "book" / "_toc.yml").read_text()
+    names = re.findall(r"^\s*(?:root|- file):\s*(\S+)\s*$", toc, re.M)
+    return [ROOT / f"{n}.md" for n in names]
+
+
+def hidden_code_lines() -> dict[tuple[str, int], str]:
+    """``{(document, cell number): line}``: for each code cell of the book whose code the
+    HTML hides (:data:`_HIDDEN_CODE_TAGS`), its longest line (20 letters and digits or
+    more) that occurs nowhere else in the book's sources, as :func:`_flat` text."""
+    docs = {d: d.read_text() for d in toc_documents()}
+    hidden, shown = {}, []
+    for d, text in docs.items():
+        rest = text
+        for k, m in enumerate(_TAGGED_CELL.finditer(text)):
+            head = m.group(1).split("\n", 1)[0]
+            tags = set(re.findall(r"[\w-]+", head)) if head.startswith(":tags:") else set()
+            if tags & _HIDDEN_CODE_TAGS:
+                hidden[d.relative_to(ROOT).as_posix(), k] = m.group(1).split("\n")[1:]
+                rest = rest.replace(m.group(0), "")
+        shown.append(rest)
+    elsewhere = _flat("\n".join(shown))
+    out = {}
+    for key, lines in hidden.items():
+        other = elsewhere + _flat("\n".join(ln for k, ls in hidden.items() if k != key
+                                             for ln in ls))  # fmt: skip
+        cands = [_flat(ln) for ln in lines]
+        cands = [c for c in cands if len(c) >= 20 and c not in other]
+        if cands:
+            out[key] = max(cands, key=len)
+    return out
+
+
+def folded_outputs() -> dict[tuple[str, int], str]:
+    """``{(chapter, cell index): line}``: for each executed cell of the book's cache whose
+    code is folded (``hide-input``, ``hide-cell``) and whose output is text (a stream, or
+    Markdown, or plain text where no picture or LaTeX is offered), one line of it (20
+    letters and digits or more, no math, link, table or markup), as :func:`_flat` text."""
+    from wormsym.app.book import executed_chapter, notebook_sources
+
+    out = {}
+    for path in notebook_sources(ROOT):
+        nb = executed_chapter(path.relative_to(ROOT), ROOT)
+        assert nb is not None, f"{path.name} is not in the book's cache"
+        for k, cell in enumerate(nb.cells):
+            tags = set(cell.get("metadata", {}).get("tags", ()))
+            if cell.cell_type != "code" or not tags & {"hide-input", "hide-cell"}:
+                continue
+            texts = []
+            for o in cell.get("outputs", ()):
+                if o.output_type == "stream":
+                    texts.append(o.text)
+                elif o.output_type in ("display_data", "execute_result"):
+                    data = o.get("data", {})
+                    if "text/markdown" in data:
+                        texts.append(data["text/markdown"])
+                    elif "text/plain" in data and not any(
+                        m.startswith("image/") or m == "text/latex" for m in data
+                    ):
+                        texts.append(data["text/plain"])
+            lines = [ln for t in texts for ln in t.splitlines()
+                     if not re.search(r"[$\\|<>`]|\]\(", ln)]  # fmt: skip
+            lines = [_flat(ln) for ln in lines if len(_flat(ln)) >= 20]
+            if lines:
+                out[path.relative_to(ROOT).as_posix(), k] = lines[0]
+    return out
+
+
+@pytest.mark.slow
+def test_pdf_leaves_out_folded_code(pdf, pdf_pages):
+    """The PDF shows what the HTML shows: no distinctive line of a code cell that the HTML
+    folds or removes (:func:`hidden_code_lines`) is in its text, while a line of each
+    folded cell's text output (:func:`folded_outputs`) is; and it has no pages of module
+    source (viewcode's "Source code for" pages)."""
+    flat = _flat("\n".join(pdf_pages))
+    code = hidden_code_lines()
+    assert len(code) >= 50, len(code)  # nearly every hidden cell of the book
+    printed = {k: v for k, v in code.items() if v in flat}
+    assert printed == {}, list(printed.items())[:5]
+    outputs = folded_outputs()
+    assert len(outputs) >= 10, len(outputs)
+    lost = {k: v for k, v in outputs.items() if v not in flat}
+    assert lost == {}, list(lost.items())[:5]
+    assert "sourcecodefor" not in flat
+
+
+@pytest.mark.slow
+def test_pdf_page_report(pdf, pdf_pages):
+    """The build's page report (``wormsym.pages.json`` beside the PDF) counts pypdf's pages,
+    its chapters are the book's top-level entries in order and fill the PDF, and each
+    chapter's first page carries its title (the page's own text, not the outline)."""
+    import json
+
+    from wormsym.app.book import PAGE_REPORT
+
+    report = json.loads((ROOT / "_build" / "latex" / PAGE_REPORT).read_text())
+    assert report["pages"] == len(pdf.pages) == len(pdf_pages)
+    chapters = report["chapters"]
+    assert report["front_matter"] + sum(c["pages"] for c in chapters) == len(pdf.pages)
+    assert all(c["pages"] >= 1 for c in chapters)
+    for c in chapters:
+        assert _flat(c["title"]) in _flat(pdf_pages[c["first_page"] - 1]), c
+    titles = [_flat(c["title"]) for c in chapters]
+    for d in toc_documents():
+        head = re.search(r"^# (.+)$", d.read_text(), re.M).group(1)
+        assert _flat(re.sub(r"\$[^$]*\$", "", head))[:20] in " ".join(titles), head
 
 
 # -- the PDF's pages: nothing past the text block ------------------------------------------

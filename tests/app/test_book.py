@@ -5,6 +5,7 @@ reused here for the report.
 """
 
 import functools
+import json
 import http.server
 import re
 import threading
@@ -530,3 +531,63 @@ def test_compile_package_writes_the_bytecode_once_for_every_kernel(tmp_path, mon
     assert list((tmp_path / "wormsym" / "sub" / "__pycache__").glob("a.*.pyc"))
     (tmp_path / "wormsym" / "bad.py").write_text("def (:\n")
     assert not book.compile_package(tmp_path)  # reported, not raised
+
+
+# -- the PDF's page report -------------------------------------------------------------
+
+
+def _outlined_pdf(path: Path, pages: int, chapters: list[tuple[str, int]]) -> Path:
+    """A PDF of ``pages`` blank pages with one top-level bookmark per ``(title, page)``
+    (pages from 1) and a nested section bookmark under each (which is no chapter)."""
+    pypdf = pytest.importorskip("pypdf")
+    w = pypdf.PdfWriter()
+    for _ in range(pages):
+        w.add_blank_page(width=595, height=842)
+    for title, page in chapters:
+        parent = w.add_outline_item(title=title, page_number=page - 1)
+        w.add_outline_item(
+            title=f"{title}, a section", page_number=min(page, pages - 1), parent=parent
+        )
+    with path.open("wb") as f:
+        w.write(f)
+    return path
+
+
+def test_the_page_report_counts_each_chapter_from_the_bookmarks(tmp_path):
+    from wormsym.app.book import PAGE_REPORT, format_page_report, write_page_report
+
+    pdf = _outlined_pdf(tmp_path / "b.pdf", 20, [("One", 3), ("Two  words", 7), ("Index", 18)])
+    report = write_page_report(pdf)
+    # by hand: pages 1-2 before the first bookmark; 3-6, 7-17, 18-20
+    assert report == {
+        "pages": 20,
+        "front_matter": 2,
+        "chapters": [
+            {"title": "One", "first_page": 3, "pages": 4},
+            {"title": "Two words", "first_page": 7, "pages": 11},
+            {"title": "Index", "first_page": 18, "pages": 3},
+        ],
+    }
+    assert json.loads((tmp_path / PAGE_REPORT).read_text()) == report
+    assert format_page_report(report) == (
+        "pdf: 20 pages (front matter: 2, One: 4, Two words: 11, Index: 3)"
+    )
+
+
+def test_the_page_report_of_a_pdf_without_bookmarks_or_front_matter(tmp_path):
+    from wormsym.app.book import format_page_report, pdf_page_report
+
+    bare = pdf_page_report(_outlined_pdf(tmp_path / "bare.pdf", 3, []))
+    assert bare == {"pages": 3, "front_matter": 3, "chapters": []}
+    first = pdf_page_report(_outlined_pdf(tmp_path / "first.pdf", 2, [("A", 1)]))
+    assert format_page_report(first) == "pdf: 2 pages (A: 2)"
+
+
+def test_the_page_report_of_no_pdf_is_one_build_error(tmp_path):
+    from wormsym.app.book import BuildError, pdf_page_report
+
+    (tmp_path / "x.pdf").write_text("not a PDF")
+    with pytest.raises(BuildError, match=r"x\.pdf: not a readable PDF"):
+        pdf_page_report(tmp_path / "x.pdf")
+    with pytest.raises(BuildError, match="not a readable PDF"):
+        pdf_page_report(tmp_path / "missing.pdf")

@@ -521,7 +521,7 @@ def pdf_page_report(pdf: Path) -> dict:
         ]
     except (OSError, pypdf.errors.PyPdfError) as err:
         raise BuildError(f"{pdf}: not a readable PDF ({err})") from err
-    ends = [page for _, page in starts[1:]] + [total + 1]
+    ends = [page for _, page in starts[1:]] + [total + 1] if starts else []
     chapters = [
         {"title": title, "first_page": first, "pages": end - first}
         for (title, first), end in zip(starts, ends, strict=True)
