@@ -762,8 +762,9 @@ def toc_documents() -> list[Path]:
 
 def hidden_code_lines() -> dict[tuple[str, int], str]:
     """``{(document, cell number): line}``: for each code cell of the book whose code the
-    HTML hides (:data:`_HIDDEN_CODE_TAGS`), its longest line (20 letters and digits or
-    more) that occurs nowhere else in the book's sources, as :func:`_flat` text."""
+    HTML hides (:data:`_HIDDEN_CODE_TAGS`), the longest piece of a line between string
+    literals (whose text may be printed as the output), of 20 letters and digits or
+    more, that occurs nowhere else in the book's sources, as :func:`_flat` text."""
     docs = {d: d.read_text() for d in toc_documents()}
     hidden, shown = {}, []
     for d, text in docs.items():
@@ -780,7 +781,8 @@ def hidden_code_lines() -> dict[tuple[str, int], str]:
     for key, lines in hidden.items():
         other = elsewhere + _flat("\n".join(ln for k, ls in hidden.items() if k != key
                                              for ln in ls))  # fmt: skip
-        cands = [_flat(ln) for ln in lines]
+        # a string literal's text may be the cell's output: only the code around it counts
+        cands = [_flat(piece) for ln in lines for piece in re.split(r"\"[^\"]*\"|'[^']*'", ln)]
         cands = [c for c in cands if len(c) >= 20 and c not in other]
         if cands:
             out[key] = max(cands, key=len)
@@ -814,8 +816,8 @@ def folded_outputs() -> dict[tuple[str, int], str]:
                         m.startswith("image/") or m == "text/latex" for m in data
                     ):
                         texts.append(data["text/plain"])
-            lines = [ln for t in texts for ln in t.splitlines()
-                     if not re.search(r"[$\\|<>`]|\]\(", ln)]  # fmt: skip
+            lines = [ln for t in texts for ln in t.splitlines()  # MyST targets: "(name)="
+                     if not re.search(r"[$\\|<>`]|\]\(|^\(.*\)=\s*$", ln)]  # fmt: skip
             lines = [_flat(ln) for ln in lines if len(_flat(ln)) >= 20]
             if lines:
                 out[path.relative_to(ROOT).as_posix(), k] = lines[0]
@@ -827,8 +829,11 @@ def test_pdf_leaves_out_folded_code(pdf, pdf_pages):
     """The PDF shows what the HTML shows: no distinctive line of a code cell that the HTML
     folds or removes (:func:`hidden_code_lines`) is in its text, while a line of each
     folded cell's text output (:func:`folded_outputs`) is; and it has no pages of module
-    source (viewcode's "Source code for" pages)."""
-    flat = _flat("\n".join(pdf_pages))
+    source (viewcode's "Source code for" pages). The chapters are read up to the API
+    reference, which names the package's functions that the cells call."""
+    mark = _flat("One page per layer of the package")  # the API reference's first words
+    api = next(i for i, pg in enumerate(pdf_pages) if mark in _flat(pg))
+    flat = _flat("\n".join(pdf_pages[:api]))
     code = hidden_code_lines()
     assert len(code) >= 50, len(code)  # nearly every hidden cell of the book
     printed = {k: v for k, v in code.items() if v in flat}
@@ -837,7 +842,7 @@ def test_pdf_leaves_out_folded_code(pdf, pdf_pages):
     assert len(outputs) >= 10, len(outputs)
     lost = {k: v for k, v in outputs.items() if v not in flat}
     assert lost == {}, list(lost.items())[:5]
-    assert "sourcecodefor" not in flat
+    assert "sourcecodefor" not in _flat("\n".join(pdf_pages))
 
 
 @pytest.mark.slow
@@ -856,10 +861,17 @@ def test_pdf_page_report(pdf, pdf_pages):
     assert all(c["pages"] >= 1 for c in chapters)
     for c in chapters:
         assert _flat(c["title"]) in _flat(pdf_pages[c["first_page"] - 1]), c
-    titles = [_flat(c["title"]) for c in chapters]
-    for d in toc_documents():
-        head = re.search(r"^# (.+)$", d.read_text(), re.M).group(1)
-        assert _flat(re.sub(r"\$[^$]*\$", "", head))[:20] in " ".join(titles), head
+    import yaml
+
+    toc = yaml.safe_load((ROOT / "book" / "_toc.yml").read_text())
+    files = [c["file"] for part in toc["parts"] for c in part["chapters"]]  # not sections
+    heads = [re.search(r"^# (.+)$", (ROOT / f"{f}.md").read_text(), re.M).group(1)
+             for f in files]  # fmt: skip
+    # the book's chapters in order, then the indices
+    assert [_flat(c["title"]) for c in chapters[: len(files)]] == [
+        _flat(re.sub(r"\$([^$]*)\$", r"\1", h)) for h in heads
+    ]
+    assert len(chapters) == len(files) + 2, [c["title"] for c in chapters[len(files) :]]
 
 
 # -- the PDF's pages: nothing past the text block ------------------------------------------

@@ -208,15 +208,19 @@ def drop_folded_code(doctree: nodes.Node) -> int:
 
 
 class DropFoldedCode(SphinxPostTransform):
-    """Leave out the code the HTML folds (:func:`drop_folded_code`), for every builder
-    that does not write HTML (the PDF's LaTeX, text, man pages)."""
+    """Leave out the code the HTML folds (:func:`drop_folded_code`).
+
+    For every builder that does not write HTML (the PDF's LaTeX, text, man pages).
+    """
 
     default_priority = 200  # before the LaTeX builder's own post-transforms
 
     def is_supported(self) -> bool:
+        """Whether the builder writes no HTML (where sphinx-togglebutton folds the code)."""
         return self.app.builder.format != "html"
 
     def run(self, **kwargs) -> None:
+        """Drop the folded cells' sources from the document being written."""
         drop_folded_code(self.document)
 
 

@@ -5,8 +5,8 @@ reused here for the report.
 """
 
 import functools
-import json
 import http.server
+import json
 import re
 import threading
 from html.parser import HTMLParser
