@@ -518,6 +518,8 @@ def test_definitions_on_demand_keep_sphinxs_analysis():
 def _extension():
     import importlib.util
 
+    pytest.importorskip("sphinx", reason="the book extra is not installed")  # its base class
+
     spec = importlib.util.spec_from_file_location(
         "wormsym_sphinx_under_test", ROOT / "book" / "_ext" / "wormsym_sphinx.py"
     )
@@ -580,6 +582,12 @@ def test_the_pdf_leaves_out_the_code_the_html_folds():
         assert word in text
     assert cells["silent"] not in doc.children and len(doc.children) == 4
     assert ext.folded_tags(nodes.container(cell_metadata={"tags": ["hide-input"]})) == set()
+    # the HTML keeps the code (sphinx-togglebutton folds it); LaTeX and text drop it
+    from types import SimpleNamespace
+
+    for fmt, drops in (("html", False), ("latex", True), ("text", True)):
+        stub = SimpleNamespace(app=SimpleNamespace(builder=SimpleNamespace(format=fmt)))
+        assert ext.DropFoldedCode.is_supported(stub) is drops, fmt
 
 
 def test_no_extension_adds_source_listings_to_the_pdf():
