@@ -29,6 +29,7 @@ from wormsym.model.params import (
     GaitParameters,
     Number,
     ParameterError,
+    Route,
 )
 
 KINDS = ("constant", "optimal")
@@ -214,13 +215,30 @@ class GaitDesign:
         return (0.0, 0.0, float(p.u1 - p.v1), float(p.u1 + p.v1))
 
 
+@dataclass(frozen=True)
+class EvaluationOptions:
+    """How the pipeline evaluates the derived values: the arguments of :func:`evaluate_gait`.
+
+    Attributes
+    ----------
+    arithmetic : {"rational", "float"}
+        Exact rational evaluators (default) or the float ones with an error bound.
+    check : bool
+        Check the existence conditions of STEP 4 (``False`` needs rational arithmetic).
+    strict : bool
+        An unattainable ``L`` is an error.
+    """
+
+    arithmetic: Arithmetic = "rational"
+    check: bool = True
+    strict: bool = False
+
+
 def build_gait(
     params: GaitParameters | Mapping,
     kind: str = "optimal",
     *,
-    exact: bool = True,
-    check: bool = True,
-    strict: bool = False,
+    evaluation: EvaluationOptions = EvaluationOptions(),
     unattainable: str = "constant",
     values: dict | None = None,
 ) -> GaitDesign:
@@ -230,8 +248,9 @@ def build_gait(
     """
     p = _gait_parameters(params)
     if values is None:
-        values = evaluate_gait(p, "rational" if exact else "float", check, strict)
-        if not exact:
+        ev = evaluation
+        values = evaluate_gait(p, ev.arithmetic, ev.check, ev.strict)
+        if ev.arithmetic == "float":
             values = {k: v if k == "L_attainable" else Fraction(v) for k, v in values.items()}
     arcs = half_period_arcs(values, p.as_dict(), kind, unattainable=unattainable)
     meets_L = kind == "optimal" and (bool(values["L_attainable"]) or unattainable == "nearest")
@@ -349,11 +368,9 @@ def simulate_gait(
     params: GaitParameters | Mapping,
     kind: str = "optimal",
     *,
-    method: str = "exact",
+    route: Route = "double",
     rtol: float = 1e-10,
-    exact: bool = True,
-    check: bool = True,
-    strict: bool = False,
+    evaluation: EvaluationOptions = EvaluationOptions(),
     unattainable: str = "constant",
     d0: float = 0.0,
     values: dict | None = None,
@@ -369,34 +386,28 @@ def simulate_gait(
         ``T, f_bw, f_fw, f_u, L, T1, u1, v1, Tmin`` (numbers or strings like "9/4").
     kind : {"optimal", "constant"}
         The design (module docstring).
-    method : {"exact", "ivp"}
-        Simulator route.
+    route : {"double", "ivp"}
+        The simulator's route (:data:`wormsym.model.params.Route`): the event-driven
+        simulator in doubles (default) or ``solve_ivp``.
     rtol : float
-        ``solve_ivp`` tolerance (``method="ivp"``).
-    exact, check, strict
-        As in :func:`evaluate_gait`.
+        ``solve_ivp`` tolerance (``route="ivp"``).
+    evaluation : EvaluationOptions
+        The arithmetic, ``check`` and ``strict`` of :func:`evaluate_gait` (default: exact
+        rational values, checked).
     unattainable : {"constant", "nearest"}
         As in :func:`half_period_arcs`.
     d0 : float
         ``d(t1)``: block 1 starts at 0, block 2 at ``d0``.
     values : dict, optional
-        Values already evaluated at ``params`` (then ``exact, check, strict`` are unused).
+        Values already evaluated at ``params`` (then ``evaluation`` is unused).
     """
     from wormsym.simulate import simulate
 
-    g = build_gait(
-        params,
-        kind,
-        exact=exact,
-        check=check,
-        strict=strict,
-        unattainable=unattainable,
-        values=values,
-    )
+    g = build_gait(params, kind, evaluation=evaluation, unattainable=unattainable, values=values)
     p = g.params
     force = g.force
     y0 = (0.0, float(d0), float(p.u1 - p.v1), float(p.u1 + p.v1))
-    result = simulate((p.f_fw, p.f_bw), force, y0, periods=1, method=method, rtol=rtol)
+    result = simulate((p.f_fw, p.f_bw), force, y0, periods=1, route=route, rtol=rtol)
     return GaitRun(p, kind, g.values, g.arcs, force, y0, result, g.meets_L)
 
 
@@ -405,7 +416,7 @@ def simulate_design(
     kind: str = "optimal",
     unattainable: str = "constant",
     d0: float = 0.0,
-    method: str = "exact",
+    route: Route = "double",
 ):
     """:func:`simulate_gait` with the numeric evaluators; returns ``(arcs, result)``.
 
@@ -417,8 +428,8 @@ def simulate_design(
         As in :func:`half_period_arcs`.
     d0 : float
         ``d(t1)``: block 1 starts at 0, block 2 at ``d0``.
-    method : {"exact", "ivp"}
-        Simulator route.
+    route : {"double", "ivp"}
+        The simulator's route.
 
     Returns
     -------
@@ -429,7 +440,14 @@ def simulate_design(
     """
     if not isinstance(params, GaitParameters):
         params = {k: (float(v) if isinstance(v, float) else v) for k, v in params.items()}
-    run = simulate_gait(params, kind, method=method, exact=False, unattainable=unattainable, d0=d0)
+    run = simulate_gait(
+        params,
+        kind,
+        route=route,
+        evaluation=EvaluationOptions("float"),
+        unattainable=unattainable,
+        d0=d0,
+    )
     return run.arcs, run.result
 
 

@@ -191,11 +191,20 @@ def test_gait_parameters_hold_constants_in_the_table_order():
 def test_mode_literals_and_their_values():
     from typing import get_args
 
-    from wormsym.model.params import EXCURSIONS, OBJECTIVES, ROUTES, Excursion, Objective, Route
+    from wormsym.model.params import (
+        EXCURSIONS,
+        OBJECTIVES,
+        ROUTE_WORDS,
+        ROUTES,
+        Excursion,
+        Objective,
+        Route,
+    )
 
     assert OBJECTIVES == ("energy", "speed") == get_args(Objective)
     assert EXCURSIONS == ("equal", "at-most") == get_args(Excursion)
-    assert ROUTES == ("exact", "float", "ivp") == get_args(Route)
+    assert ROUTES == ("rational", "double", "ivp") == get_args(Route) == tuple(ROUTE_WORDS)
+    assert len(set(ROUTE_WORDS.values())) == len(ROUTES)  # one meaning per value
 
 
 _POS = st.floats(1e-6, 1e6, allow_nan=False)

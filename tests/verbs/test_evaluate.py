@@ -4,7 +4,7 @@ from fractions import Fraction
 import pytest
 
 from wormsym.model.params import GaitParameters, ParameterError
-from wormsym.verbs.evaluate import EvaluateRequest, evaluate_point, finite, scientific
+from wormsym.verbs.evaluate import EvaluateRequest, evaluate_point, finite
 
 #: the README's point (L attainable)
 POINT = dict(
@@ -45,6 +45,5 @@ def test_finite_refuses_what_json_cannot_print():
     assert finite("", {"a": Fraction(1, 4), "b": [1, True]}) == {"a": 0.25, "b": [1, True]}
     with pytest.raises(ParameterError, match="x is not finite"):
         finite("x", float("inf"))
-    with pytest.raises(ParameterError, match="beyond the range of a double"):
-        finite("y", Fraction(10) ** 400)
-    assert scientific(Fraction(10) ** 400) == "1.00000000000000e+400"
+    with pytest.raises(ParameterError, match=r"y = 1\.5e\+400 is beyond the range of a double"):
+        finite("y", Fraction(3, 2) * Fraction(10) ** 400)

@@ -23,7 +23,9 @@ The error contract (tested by ``tests/app/test_cli_properties.py``):
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
+import io
 import json
 import os
 import re
@@ -41,17 +43,19 @@ from wormsym.app.interrupt import (
     redelivered,
 )
 from wormsym.app.schemas import JsonSchemaAction
+from wormsym.model.labels import NEED_ATTAINABLE_L, NO_GAIT, show_number
 from wormsym.model.params import (
     ARITHMETICS,
-    DOUBLE_HUGE,
     GAIT_NAMES,
     GAIT_PARAMETERS,
+    ROUTE_WORDS,
     ROUTES,
     NoGaitFoundError,
     ParameterError,
     parse_number,
+    shorten,
 )
-from wormsym.verbs.evaluate import EvaluateRequest, finite, scientific
+from wormsym.verbs.evaluate import EvaluateRequest, evaluate_json, finite
 
 if typing.TYPE_CHECKING:
     from wormsym.app.sweep import Plan
@@ -73,9 +77,6 @@ def _add_gait_options(p: argparse.ArgumentParser, required: bool = True) -> None
         )
 
 
-_HUGE = DOUBLE_HUGE  # numbers: the one parser, wormsym.model.params.parse_number
-
-
 def _option(name: str) -> str:
     return "--" + name.replace("_", "-")
 
@@ -90,11 +91,11 @@ def _numbers(ns: argparse.Namespace, names: Sequence[str] = GAIT_OPTIONS) -> dic
 
 def _fmt(x: object) -> str:
     if isinstance(x, float):
-        return f"{x:.15g}"
+        return show_number(x, 15)
     if isinstance(x, Fraction):
-        num = f"{float(x):.15g}" if abs(x) <= _HUGE else scientific(x)
         exact = f"{x}"
-        return num + ("" if x.denominator == 1 or len(exact) > 60 else f"  (= {exact})")
+        suffix = "" if x.denominator == 1 or len(exact) > 60 else f"  (= {exact})"
+        return show_number(x, 15) + suffix
     return str(x)
 
 
@@ -159,8 +160,6 @@ def evaluate_table(values: dict[str, object]) -> str:
     E(T) = L (:data:`wormsym.model.labels.NEED_ATTAINABLE_L`) are marked as values of no
     gait.
     """
-    from wormsym.model.labels import NEED_ATTAINABLE_L, NO_GAIT
-
     width = max(map(len, values))
     no_gait = values.get("L_attainable") is False
     lines = []
@@ -172,12 +171,12 @@ def evaluate_table(values: dict[str, object]) -> str:
 
 def simulate_request(ns: argparse.Namespace) -> SimulateRequest:
     """``wormsym simulate``'s two-block options as the typed :class:`SimulateRequest`."""
-    from wormsym.verbs.simulate import SimulateRequest  # SciPy: loaded by the verb only
+    from wormsym.verbs.simulate import DEFAULT_ROUTE, SimulateRequest  # the verb loads SciPy
 
     return SimulateRequest(
         **_numbers(ns),
         design=ns.design,
-        route=ns.route or "exact",
+        route=ns.route or DEFAULT_ROUTE,
         rtol=parse_number("--rtol", ns.rtol),
         check=not ns.no_check,
         strict=ns.strict,
@@ -187,7 +186,7 @@ def simulate_request(ns: argparse.Namespace) -> SimulateRequest:
 
 def _simulate_model(ns: argparse.Namespace) -> CrawlerRun:
     from wormsym.model.crawler import load_model
-    from wormsym.verbs.simulate import checked_periods, simulate_crawler
+    from wormsym.verbs.simulate import DEFAULT_ROUTE, checked_periods, simulate_crawler
 
     given = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is not None]
     if given:
@@ -201,7 +200,7 @@ def _simulate_model(ns: argparse.Namespace) -> CrawlerRun:
             raise ParameterError(f"{flag} does not apply to --model (the N-block routes)")
     periods = checked_periods(ns.periods)
     rtol = parse_number("--rtol", ns.rtol)
-    return simulate_crawler(load_model(ns.model), periods, ns.route or "float", rtol)
+    return simulate_crawler(load_model(ns.model), periods, ns.route or DEFAULT_ROUTE, rtol)
 
 
 def cmd_simulate(ns: argparse.Namespace) -> int:
@@ -268,8 +267,6 @@ def cmd_models(ns: argparse.Namespace) -> int:
     if ns.show is not None:
         path = crawler.builtin_path(ns.show)
         if path is None:
-            from wormsym.model.params import shorten
-
             raise ParameterError(
                 f"--show {shorten(repr(ns.show))} is not a built-in model; the built-in models "
                 f"are {', '.join(crawler.builtin_models())}"
@@ -383,8 +380,6 @@ def cmd_book(ns: argparse.Namespace) -> int:
 
     text = str(ns.jobs).strip()
     if not (text.isascii() and text.isdigit() and 1 <= int(text) <= MAX_JOBS):
-        from wormsym.model.params import shorten
-
         raise ParameterError(
             f"--jobs must be an integer in [1, {MAX_JOBS}], got {shorten(repr(ns.jobs))}"
         )
@@ -409,9 +404,6 @@ def _sweep_verb_ns(
     An option the verb does not have is named first (with every numeric option given,
     so that a missing one does not hide it).
     """
-    import contextlib
-    import io
-
     parser = build_parser().verbs[name]
     err = io.StringIO()
     try:
@@ -440,7 +432,6 @@ def sweep_plan(name: str, args: Sequence[str], points_file: str | None = None) -
     """
     from wormsym.app import optimize_verb, sweep
     from wormsym.verbs import optimize, simulate
-    from wormsym.verbs.evaluate import evaluate_json
 
     numeric = sweep.NUMERIC[name]
     args = [a for a in args if a not in ("-h", "--help")]
@@ -469,8 +460,6 @@ def sweep_plan(name: str, args: Sequence[str], points_file: str | None = None) -
         "optimize": (optimize_verb.optimize_request, optimize.optimize_json),
     }[name]
     request = make(ns)
-    if name == "simulate" and request.route == "float":
-        raise ParameterError("--route float is not swept (sweep simulate runs the two-block path)")
     fields = dataclasses.fields(request)
     flags = {
         f.name: _text(getattr(request, f.name))
@@ -754,7 +743,7 @@ def build_parser() -> argparse.ArgumentParser:
         [
             f"wormsym simulate {_EXAMPLE_SIM}",
             f"wormsym simulate {_EXAMPLE_SIM} --route ivp --json",
-            "wormsym simulate --model inchworm --route exact",
+            "wormsym simulate --model inchworm --route rational",
         ],
         "The two-block gait: its force built from the derived values, simulated over one "
         "period and compared with them. With --model: an N-block crawler model, period by "
@@ -765,9 +754,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--model",
         metavar="FILE",
         help="simulate a crawler model instead: a TOML file or a built-in name "
-        "(wormsym models lists them); N blocks, by default on the event route in "
-        "double precision (round-off accuracy; the JSON states the route, its accuracy and "
-        "the energy balance residual), --exact for rational arithmetic",
+        "(wormsym models lists them); N blocks, on the same routes (the JSON states the "
+        "route, its accuracy and the energy balance residual)",
     )
     sm.add_argument(
         "--periods",
@@ -778,22 +766,21 @@ def build_parser() -> argparse.ArgumentParser:
     sm.add_argument(
         "--route",
         action=_Route,
-        choices=ROUTES,
-        help="exact: the event-driven route in rational arithmetic (the default for the "
-        "two-block gait; with --model work, dissipation and kinetic energy balance exactly, "
-        "slower for long schedules); float: the same event route in double precision (the "
-        "default with --model, and only there); ivp: solve_ivp with mode switching (the same "
-        "report keys, for comparing the routes; --rtol)",
+        metavar="{" + ",".join(ROUTES) + "}",  # the former exact and float: one line each
+        help=f"double (default): {ROUTE_WORDS['double']} (round-off accuracy); rational: "
+        f"{ROUTE_WORDS['rational']}, the same algorithm (with --model only: work, "
+        "dissipation and kinetic energy balance exactly, slower for long schedules); ivp: "
+        f"{ROUTE_WORDS['ivp']} (the same report keys, for comparing the routes; --rtol)",
     )
     sm.add_argument(
         "--exact",
         action=_Route,
         nargs=0,
-        const="exact",
+        const="rational",
         dest="route",
-        help="shorthand for --route exact",
+        help="shorthand for --route rational",
     )
-    sm.add_argument("--float", action=_Replaced, replacement="--route (e.g. --route float)")
+    sm.add_argument("--float", action=_Replaced, replacement="--route double")
     sm.add_argument(
         "--method", action=_Replaced, replacement="--route (e.g. --route ivp)", nargs="?"
     )
@@ -1101,8 +1088,6 @@ def _run(func: Callable[[argparse.Namespace], int], ns: argparse.Namespace) -> i
 def _command_line(argv: Sequence[str] | None) -> str:
     """The command as typed (quoted for a shell, shortened), for the internal-error line."""
     import shlex
-
-    from wormsym.model.params import shorten
 
     return shorten(shlex.join(["wormsym", *(argv or [])]), 200)
 

@@ -9,6 +9,7 @@ from fractions import Fraction
 from typing import TYPE_CHECKING
 
 from wormsym.app.schemas import GAP, JsonSchemaAction
+from wormsym.model.labels import show_number
 from wormsym.model.params import EXCURSIONS, GAIT_PARAMETERS, OBJECTIVES, as_number, parse_number
 
 if TYPE_CHECKING:
@@ -164,7 +165,7 @@ def show(ns: argparse.Namespace, res) -> None:
         for k, v in out.items():
             if k in ("actuators", "necessary_conditions") or (k == "bound_reason" and v is None):
                 continue
-            print(f"{k:20s} {show_value(v)}")
+            print(f"{k:20s} {show_number(v)}")
         print(f"necessary conditions: not checked ({out['necessary_conditions']['reason']})")
         T = out["T"]
         for a in out["actuators"]:
@@ -179,7 +180,7 @@ def show(ns: argparse.Namespace, res) -> None:
     for k, v in out.items():
         if k in ("segments", "necessary_conditions") or (k == "paper_class_reason" and v is None):
             continue
-        print(f"{k:20s} {show_value(v)}")
+        print(f"{k:20s} {show_number(v)}")
     if res.necessary is not None:
         print(res.necessary.words)
     print("force over one period ([duration, force]):")
@@ -227,12 +228,3 @@ def force_text(f: float, f_u: float) -> str:
 def segment_text(duration: float, force: float, T: float, f_u: float) -> str:
     """One ``[duration, force]`` row of the text output (:func:`force_text`)."""
     return f"{_fixed(duration, PRINT_REL * T)}  {force_text(force, f_u)}"
-
-
-def show_value(v: object) -> str:
-    """A scalar of the text output: floats to 12 significant digits, None as ``none``."""
-    if v is None:
-        return "none"
-    if isinstance(v, float):
-        return f"{v:.12g}"
-    return str(v)

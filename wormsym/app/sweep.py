@@ -70,8 +70,6 @@ REFUSED: dict[str, tuple[str, ...]] = {
         "--positions",
     ),
 }
-#: option values of the verb that a sweep does not take: (verb, option) -> values
-REFUSED_VALUES: dict[tuple[str, str], tuple[str, ...]] = {("simulate", "--route"): ("float",)}
 #: at most this many points in one task of a pool (fast verbs; an ``optimize`` point takes
 #: seconds, so one a task: Ctrl-C and a dead worker then cost one point)
 CHUNK = {"evaluate": 16, "simulate": 16, "optimize": 1}
@@ -95,8 +93,9 @@ IN_FLIGHT = 4
 SIDECAR = ".sweep.json"
 #: the key of a Parquet table's identity in its schema metadata
 META_KEY = b"wormsym.sweep"
-#: the identity format (a table of another format is refused)
-IDENTITY_FORMAT = "wormsym-sweep/1"
+#: the identity format (a table of another format is refused). 2: the routes renamed
+#: (``--route rational|double|ivp``; the two-block default ``exact`` is ``double``)
+IDENTITY_FORMAT = "wormsym-sweep/2"
 
 
 # -- the points ---------------------------------------------------------------------------

@@ -27,9 +27,10 @@ Model files (TOML, read with ``tomllib``)::
 Optional keys: ``description`` (top level). Numbers are ints, fraction or decimal
 strings (``"9/4"``, ``"2.5"``) or TOML floats (taken as the decimal they are written
 as, ``0.1 = 1/10``), so a model file is always rational and its simulation can be exact
-(:func:`wormsym.simulate.crawler.simulate_model` with ``exact=True``,
-``wormsym simulate --model FILE --exact``; the command's default is the same event route
-in floats, accurate to round-off, which the report's ``route`` and ``accuracy`` say).
+(:func:`wormsym.simulate.crawler.simulate_model` with ``route="rational"``, its default;
+``wormsym simulate --model FILE --route rational``; the command's default is the same
+event route in doubles, ``--route double``, accurate to round-off, which the report's
+``route`` and ``accuracy`` say).
 Every rule broken gives one :class:`~wormsym.model.params.ParameterError` naming the key.
 
 This module imports no SymPy and nothing above the model layer: the built-in ``paper``
@@ -615,25 +616,3 @@ def models_listing() -> str:
     items = builtin_models()
     width = max(map(len, items))
     return "\n".join(f"{k:{width}s}  {v}" for k, v in items.items())
-
-
-def model_cli_options(ns, gait_options: Sequence[str]) -> None:
-    """Check the ``wormsym simulate --model`` options; ``ns.periods`` becomes an int."""
-    if gait_options:
-        raise ParameterError(f"--model replaces the gait options; drop {' '.join(gait_options)}")
-    for flag, bad in (
-        ("--design", ns.design != "optimal"),
-        ("--strict", ns.strict),
-        ("--no-check", ns.no_check),
-    ):
-        if bad:
-            raise ParameterError(f"{flag} does not apply to --model (the N-block routes)")
-    if ns.periods is not None:
-        text = str(ns.periods).strip()
-        ok = text.isascii() and text.isdigit() and len(text) <= 6
-        if not ok or not 1 <= int(text) <= MAX_PERIODS_ASKED:
-            raise ParameterError(
-                f"--periods must be an integer in [1, {MAX_PERIODS_ASKED}], got "
-                f"{shorten(repr(ns.periods))}"
-            )
-        ns.periods = int(text)

@@ -39,16 +39,25 @@ Number = int | float | Fraction
 Objective = Literal["energy", "speed"]
 #: the excursion condition of a gait: ``E(T) = L`` (equal) or ``E(T) <= L`` (at-most)
 Excursion = Literal["equal", "at-most"]
-#: the simulator's routes (``CrawlerRun.method``): event-driven in rational arithmetic,
-#: event-driven in doubles, or ``solve_ivp``
-Route = Literal["exact", "float", "ivp"]
+#: the simulator's route, one meaning per value on every path (``wormsym simulate
+#: --route``, :func:`wormsym.design.simulate_gait`, :func:`wormsym.simulate.simulate`,
+#: :func:`wormsym.simulate.crawler.simulate_model`): the event-driven simulator in exact
+#: rational arithmetic, the same event-driven algorithm in doubles, or scipy's
+#: ``solve_ivp`` with mode switching (the glossary, ``book/guide/glossary.md``)
+Route = Literal["rational", "double", "ivp"]
 
 #: the values of :data:`Objective`, in order (the CLI's ``--problem`` choices)
 OBJECTIVES: tuple[Objective, ...] = get_args(Objective)
 #: the values of :data:`Excursion`, in order (the CLI's ``--excursion`` choices)
 EXCURSIONS: tuple[Excursion, ...] = get_args(Excursion)
-#: the values of :data:`Route`, in order
+#: the values of :data:`Route`, in order (the CLI's ``--route`` choices)
 ROUTES: tuple[Route, ...] = get_args(Route)
+#: each route in words (the ``--help`` of ``--route`` and the JSON Schema say these)
+ROUTE_WORDS: dict[Route, str] = {
+    "rational": "event-driven, rational arithmetic",
+    "double": "event-driven, double-precision arithmetic",
+    "ivp": "solve_ivp (DOP853) with mode switching",
+}
 #: the arithmetic of an evaluator: exact rationals (Fractions) or floats with an error bound
 Arithmetic = Literal["rational", "float"]
 #: the values of :data:`Arithmetic`, in order (the CLI's ``--arithmetic`` choices)

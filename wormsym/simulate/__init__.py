@@ -5,11 +5,13 @@ joined by the actuator, the asymmetric Coulomb friction ``eqn_friction`` with st
 friction at rest, a force profile and an initial state. It imports neither SymPy nor
 the derivation modules, so it is an independent check of the derived formulas.
 
-Two routes:
+Two routes (:data:`wormsym.model.params.Route`; the third, ``"rational"``, runs crawler
+models, :func:`wormsym.simulate.crawler.simulate_model`):
 
-``method="exact"``
-    piecewise-constant forces; event to event in closed form (round-off accuracy).
-``method="ivp"``
+``route="double"``
+    piecewise-constant forces; event to event in closed form, in doubles (round-off
+    accuracy).
+``route="ivp"``
     any force; ``scipy.integrate.solve_ivp`` with mode switching at events.
 
 Both routes are written for a chain of ``N >= 2`` blocks with their own masses and

@@ -1,9 +1,10 @@
 """A crawler model simulated period by period, and the report of its last period.
 
 The runner of :mod:`wormsym.model.crawler`'s models (data): :func:`simulate_model`
-simulates a :class:`~wormsym.model.crawler.Crawler` with the exact event-driven route
-(:func:`~wormsym.simulate.chain.simulate_chain`) or ``solve_ivp``
-(:func:`~wormsym.simulate.ivp.simulate_chain_ivp`) until the motion repeats, and
+simulates a :class:`~wormsym.model.crawler.Crawler` on a :data:`~wormsym.model.params.Route`
+(the event-driven :func:`~wormsym.simulate.chain.simulate_chain` in rationals or in
+doubles, or ``solve_ivp``, :func:`~wormsym.simulate.ivp.simulate_chain_ivp`) until the
+motion repeats, and
 :class:`CrawlerRun` is what ``wormsym simulate --model`` reports.
 """
 
@@ -15,10 +16,9 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import TYPE_CHECKING
 
-from wormsym.model.crawler import MAX_PERIODS_ASKED, Crawler, load_model
+from wormsym.model.crawler import MAX_PERIODS_ASKED, Crawler
 from wormsym.model.force import MAX_SEGMENTS
-from wormsym.model.params import ROUTES as ROUTE_NAMES
-from wormsym.model.params import ParameterError, Route, shorten
+from wormsym.model.params import ROUTE_WORDS, ROUTES, ParameterError, Route, shorten
 from wormsym.simulate.chain import ChainResult, simulate_chain
 from wormsym.simulate.common import check_tolerance
 
@@ -35,8 +35,6 @@ IVP_PERIODIC_RTOL = 100
 #: The ODE route's budget of actuator segments (periods x segments per period): about
 #: 1-2 ms each (measured on the built-ins), so a run stays under a minute.
 IVP_MAX_SEGMENTS = 20_000
-#: The routes of :func:`simulate_model` (``method``).
-METHODS = ("exact", "ivp")
 
 
 @dataclass(frozen=True)
@@ -54,8 +52,8 @@ class CrawlerRun:
     periodic : bool
         ``period_error`` at round-off (exactly 0 on rational data; within the
         tolerance band of :func:`simulate_model` for the ODE route).
-    method : str
-        ``"exact"`` (rational), ``"float"`` (float events) or ``"ivp"`` (``solve_ivp``).
+    route : Route
+        ``"rational"``, ``"double"`` or ``"ivp"`` (:data:`~wormsym.model.params.ROUTE_WORDS`).
     history : tuple
         Every simulated period's result, in order (``history[-1] is result``).
     lowest : tuple
@@ -69,7 +67,7 @@ class CrawlerRun:
     result: ChainResult | IvpChainResult
     periods: int
     periodic: bool
-    method: Route = "exact"
+    route: Route = "rational"
     history: tuple = ()
     lowest: tuple = ()
     drift: tuple | None = ()
@@ -124,8 +122,7 @@ class CrawlerRun:
             "periods": self.periods,
             "t_start": float(r.t_start),
             "t_end": float(r.t_end),
-            "exact": isinstance(r.t_start, Fraction),
-            "method": self.method,
+            "route": self.route,
             **route_accuracy(self),
             "X": float(r.com_distance),
             "V": float(r.V),
@@ -151,17 +148,8 @@ class CrawlerRun:
         }
 
 
-#: ``route`` of the report, per ``CrawlerRun.method``
-ROUTES = {
-    "exact": "event-driven, rational arithmetic",
-    "float": "event-driven, double-precision arithmetic",
-    "ivp": "solve_ivp (DOP853) with mode switching",
-}
-assert tuple(ROUTES) == ROUTE_NAMES  # one list of routes: wormsym.model.params.Route
-
-
 def route_accuracy(run: CrawlerRun) -> dict[str, object]:
-    """The report's ``route``, ``accuracy`` and ``energy_balance_residual``.
+    """The report's ``accuracy`` and ``energy_balance_residual``.
 
     The residual is ``sum W - sum D - dKE`` of the reported period, computed in the
     route's own arithmetic (exactly 0 on the rational route) and reported as a float.
@@ -170,12 +158,12 @@ def route_accuracy(run: CrawlerRun) -> dict[str, object]:
     residual = sum(r.actuator_work) - sum(r.dissipation) - r.kinetic_energy_change
     scale = float(sum(abs(w) for w in r.actuator_work) + sum(abs(d) for d in r.dissipation))
     rel = f"{float(abs(residual)) / scale:.1e} of sum |W| + sum |D|" if scale else "no work"
-    if run.method == "exact":
+    if run.route == "rational":
         text = (
             "exact: every event time and state is a rational number; work, dissipation "
             f"and kinetic energy balance exactly (residual {residual})"
         )
-    elif run.method == "float":
+    elif run.route == "double":
         text = (
             "round-off: event times and states in doubles, a velocity zero within "
             "64 ulp of a force break taken at the break; energy balance residual "
@@ -184,11 +172,10 @@ def route_accuracy(run: CrawlerRun) -> dict[str, object]:
     else:
         tol = getattr(r, "rtol", None)
         text = (
-            f"integrator tolerance: states to about rtol = {tol:g} (atol 1e-12); energy "
-            f"balance residual {float(residual):.1e} ({rel})"
+            f"{ROUTE_WORDS['ivp']}, integrator tolerance: states to about rtol = {tol:g} "
+            f"(atol 1e-12); energy balance residual {float(residual):.1e} ({rel})"
         )
     return {
-        "route": ROUTES[run.method],
         "accuracy": text,
         "energy_balance_residual": float(residual),
     }
@@ -207,9 +194,8 @@ def _is_periodic(r: ChainResult | IvpChainResult, rel: float = PERIODIC_REL) -> 
 def simulate_model(
     model: Crawler,
     periods: int | None = None,
-    exact: bool = True,
+    route: Route = "rational",
     max_periods: int = MAX_PERIODS,
-    method: str = "exact",
     rtol: float = 1e-10,
 ) -> CrawlerRun:
     """Simulate a crawler period by period and return the last period.
@@ -221,23 +207,21 @@ def simulate_model(
     periods : int, optional
         Simulate exactly this many periods. Default: until the velocities and the
         excursions repeat after a period (``periodic``), at most ``max_periods``.
-    exact : bool, default True
-        With ``method="exact"``: rational arithmetic (a model is always rational);
-        ``False``: floats (the same event route, faster for long schedules). Ignored
-        by ``method="ivp"``.
+    route : {"rational", "double", "ivp"}
+        ``"rational"`` (default): the event-driven route
+        (:func:`~wormsym.simulate.chain.simulate_chain`) in exact rational arithmetic (a
+        model is always rational); ``"double"``: the same event-driven algorithm in
+        doubles (faster for long schedules); ``"ivp"``: ``solve_ivp`` with mode switching
+        (:func:`~wormsym.simulate.ivp.simulate_chain_ivp`, DOP853, ``atol = 1e-12``).
     max_periods : int
         The limit without ``periods``.
-    method : {"exact", "ivp"}
-        ``"exact"``: the event-driven route (:func:`~wormsym.simulate.chain.simulate_chain`);
-        ``"ivp"``: ``solve_ivp`` with mode switching
-        (:func:`~wormsym.simulate.ivp.simulate_chain_ivp`, DOP853, ``atol = 1e-12``).
     rtol : float
         The ODE route's relative tolerance (a positive number).
 
     Returns
     -------
     CrawlerRun
-        ``method`` is ``"exact"``, ``"float"`` or ``"ivp"``.
+        Its ``route`` is ``route``.
 
     Notes
     -----
@@ -247,8 +231,10 @@ def simulate_model(
     ``rel = max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)`` (``100 rtol``) for the ODE
     route, whose states carry the integrator's error.
     """
-    if method not in METHODS:
-        raise ParameterError(f"method must be 'exact' or 'ivp', got {shorten(repr(method))}")
+    if route not in ROUTES:
+        raise ParameterError(
+            f"route must be one of {', '.join(ROUTES)}, got {shorten(repr(route))}"
+        )
     rtol = check_tolerance("rtol", rtol)
     if periods is not None and (
         isinstance(periods, bool)
@@ -265,24 +251,22 @@ def simulate_model(
             f"{limit} periods of {shorten(repr(model.name))} are {work} actuator segments; at most "
             f"{MAX_SEGMENTS} are simulated (fewer periods)"
         )
-    if method == "ivp" and work > IVP_MAX_SEGMENTS:
+    if route == "ivp" and work > IVP_MAX_SEGMENTS:
         raise ParameterError(
             f"{limit} periods of {shorten(repr(model.name))} are {work} actuator segments; "
             f"the ODE route simulates at most {IVP_MAX_SEGMENTS} (about 2 ms each; fewer "
             "periods, or the exact route)"
         )
-    if method == "ivp":
+    exact = route == "rational"
+    if route == "ivp":
         from wormsym.simulate.ivp import simulate_chain_ivp  # scipy: only when asked
 
-        exact = False
         rel = max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)
-        name = "ivp"
 
         def step(x, v, ta, tb):
             return simulate_chain_ivp(model.blocks, forces, x, v, (ta, tb), rtol=rtol)
     else:
         rel = PERIODIC_REL
-        name = "exact" if exact else "float"
 
         def step(x, v, ta, tb):
             return simulate_chain(model.blocks, forces, x, v, (ta, tb), exact=exact)
@@ -306,7 +290,7 @@ def simulate_model(
             break
     assert res is not None
     drift = () if periodic else None if len(history) < 2 else drifting(history, rel)
-    return CrawlerRun(model, res, k + 1, periodic, name, tuple(history), tuple(lowest), drift)
+    return CrawlerRun(model, res, k + 1, periodic, route, tuple(history), tuple(lowest), drift)
 
 
 def drifting(history: Sequence[ChainResult | IvpChainResult], rel: float = PERIODIC_REL) -> tuple:
@@ -344,8 +328,6 @@ def report_keys() -> tuple[str, ...]:
         "periods",
         "t_start",
         "t_end",
-        "exact",
-        "method",
         "route",
         "accuracy",
         "energy_balance_residual",
@@ -391,19 +373,6 @@ def format_report(rep: Mapping) -> str:
         for m in ms:
             lines.append(f"    {m['state']:9s} {m['start']:.12g}  {m['end']:.12g}")
     return "\n".join(lines)
-
-
-def run_cli(
-    model: str,
-    periods: int | None,
-    as_json: bool,
-    exact: bool = False,
-    method: str = "exact",
-    rtol: float = 1e-10,
-) -> str:
-    """What ``wormsym simulate --model`` prints (default: the float event route)."""
-    run = simulate_model(load_model(model), periods=periods, exact=exact, method=method, rtol=rtol)
-    return render_run(run, as_json)
 
 
 def render_run(run: CrawlerRun, as_json: bool) -> str:

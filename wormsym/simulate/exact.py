@@ -108,15 +108,16 @@ def simulate_exact(
     Notes
     -----
     This is :func:`wormsym.simulate.chain.simulate_chain` with ``N = 2``, both blocks
-    having friction ``(f_fw, f_bw)`` and masses ``(m1, m2)``, run in floats.
+    having friction ``(f_fw, f_bw)`` and masses ``(m1, m2)``, run in floats (the
+    ``double`` route).
     """
     if not isinstance(force, PiecewiseConstant):
         raise ParameterError(
-            "the exact route needs a PiecewiseConstant force; use method='ivp' for others"
+            "the event-driven route needs a PiecewiseConstant force; use route='ivp' for others"
         )
     ff, fb = to_float("f_fw", fr.f_fw), to_float("f_bw", fr.f_bw)
     blocks = [Block(to_float(n, m), ff, fb) for n, m in (("m1", fr.m1), ("m2", fr.m2))]
     res = simulate_chain(
         blocks, [force.as_float()], y0[:2], y0[2:], (float(t0), float(t1)), exact=False
     )
-    return SimulationResult(worm_pieces(res), "exact", {"m1": fr.m1, "m2": fr.m2, "chain": res})
+    return SimulationResult(worm_pieces(res), "double", {"m1": fr.m1, "m2": fr.m2, "chain": res})

@@ -674,7 +674,7 @@ def simulate_chain_ivp(
     t_span: tuple[float, float],
     rtol: float = 1e-10,
     atol: float = 1e-12,
-    method: str = "DOP853",
+    integrator: str = "DOP853",
 ) -> IvpChainResult:
     """:func:`wormsym.simulate.chain.simulate_chain`'s chain, by :func:`integrate_chain`.
 
@@ -690,7 +690,7 @@ def simulate_chain_ivp(
         Time span, ``t1 > t0``.
     rtol, atol : float
         ``solve_ivp`` tolerances (positive).
-    method : str
+    integrator : str
         A ``solve_ivp`` method (default ``DOP853``).
 
     Returns
@@ -722,7 +722,8 @@ def simulate_chain_ivp(
         Block(to_float("mass", b.mass), to_float("f_fw", b.f_fw), to_float("f_bw", b.f_bw))
         for b in blks
     )
-    stretches = integrate_chain(fblocks, profiles, xs, vs, (t0, t1), IvpOptions(rtol, atol, method))
+    opts = IvpOptions(rtol, atol, integrator)
+    stretches = integrate_chain(fblocks, profiles, xs, vs, (t0, t1), opts)
     return IvpChainResult(fblocks, profiles, stretches, rtol)
 
 
@@ -734,7 +735,7 @@ def simulate_ivp(
     t1: float,
     rtol: float = 1e-10,
     atol: float = 1e-12,
-    method: str = "DOP853",
+    integrator: str = "DOP853",
 ) -> SimulationResult:
     """Integrate the two-block equations with ``solve_ivp`` on ``[t0, t1]``.
 
@@ -753,13 +754,13 @@ def simulate_ivp(
         Time span.
     rtol, atol : float
         Tolerances passed to ``solve_ivp``.
-    method : str
+    integrator : str
         A ``solve_ivp`` method (default ``DOP853``).
     """
     m1, m2 = to_float("m1", fr.m1), to_float("m2", fr.m2)
     ff, fb = to_float("f_fw", fr.f_fw), to_float("f_bw", fr.f_bw)
     blocks = [Block(m1, ff, fb), Block(m2, ff, fb)]
-    opts = IvpOptions(rtol, atol, method)
+    opts = IvpOptions(rtol, atol, integrator)
     stretches = integrate_chain(blocks, [force], y0[:2], y0[2:], (t0, t1), opts)
     pieces = []
     for s in stretches:

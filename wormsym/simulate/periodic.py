@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wormsym.model.params import Friction, ParameterError
+from wormsym.model.params import Friction, ParameterError, Route
 from wormsym.simulate.result import SimulationResult
 from wormsym.simulate.run import simulate
 
@@ -58,7 +58,7 @@ def periodic_orbit(
     force,
     guess: Sequence[float] = (0.0, 0.0),
     d0: float = 0.0,
-    method: str = "exact",
+    route: Route = "double",
     tol: float = 1e-12,
     max_iter: int = 500,
     **kwargs,
@@ -80,7 +80,7 @@ def periodic_orbit(
         raise ParameterError("a periodic orbit needs a periodic force")
 
     def run(w) -> SimulationResult:
-        return simulate(friction, force, (0.0, d0, w[0], w[1]), periods=1, method=method, **kwargs)
+        return simulate(friction, force, (0.0, d0, w[0], w[1]), periods=1, route=route, **kwargs)
 
     def pmap(w):
         r = run(w)

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wormsym.model.cases import case_of
+from wormsym.model.params import Route
 
 
 @dataclass(frozen=True)
@@ -76,8 +77,8 @@ class SimulationResult:
     ----------
     pieces : list of Piece
         The motion, event to event.
-    method : str
-        ``"exact"`` or ``"ivp"``.
+    route : Route
+        ``"double"`` (the event-driven simulator in doubles) or ``"ivp"``.
 
     Notes
     -----
@@ -87,7 +88,7 @@ class SimulationResult:
     """
 
     pieces: list[Piece]
-    method: str
+    route: Route
     info: dict = field(default_factory=dict)
 
     # -- time axis -----------------------------------------------------------------
@@ -238,7 +239,7 @@ def summary(result: SimulationResult, period: float | None = None) -> dict:
     Keys: ``E, X, V, W`` (the paper's normalisation, ``W = actuator_work / 2``),
     ``actuator_work, actuator_work_positive, dissipation, kinetic_energy_change,
     period_error`` (``max |(d, v, u)(t0+T) - (d, v, u)(t0)|``), ``t_dmin, t_dmax,
-    d_min, d_max, modes, switch_times, method``.
+    d_min, d_max, modes, switch_times, route``.
     """
     t0 = result.t0
     T = (result.t1 - t0) if period is None else float(period)
@@ -265,5 +266,5 @@ def summary(result: SimulationResult, period: float | None = None) -> dict:
             for m in result.modes()
         ],
         "switch_times": result.switch_times(),
-        "method": result.method,
+        "route": result.route,
     }

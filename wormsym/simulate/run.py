@@ -1,4 +1,4 @@
-"""The one entry point of the simulator: the exact event-driven route or solve_ivp.
+"""The one entry point of the simulator: the event-driven route in doubles or solve_ivp.
 
 Re-exported as :func:`wormsym.simulate.simulate`; a module of its own so that the
 package's modules (periodic orbits) can call it without importing the package.
@@ -10,7 +10,7 @@ import math
 from collections.abc import Callable, Sequence
 
 from wormsym.model.force import PiecewiseConstant, Profile, as_profile
-from wormsym.model.params import Friction, ParameterError
+from wormsym.model.params import Friction, ParameterError, Route
 from wormsym.simulate.common import SimulationError, as_friction, check_span, check_state
 from wormsym.simulate.exact import simulate_exact
 from wormsym.simulate.ivp import simulate_ivp
@@ -23,7 +23,7 @@ def simulate(
     y0: Sequence[float],
     t_span: tuple[float, float] | None = None,
     periods: int | None = None,
-    method: str = "exact",
+    route: Route = "double",
     rtol: float = 1e-10,
     atol: float = 1e-12,
 ) -> SimulationResult:
@@ -41,8 +41,10 @@ def simulate(
         Time span. Either this or ``periods``.
     periods : int, optional
         Number of periods of a periodic force, from its first break.
-    method : {"exact", "ivp"}
-        The exact event-driven route (piecewise-constant forces) or ``solve_ivp``.
+    route : {"double", "ivp"}
+        The event-driven simulator in doubles (piecewise-constant forces; closed form
+        from event to event) or scipy's ``solve_ivp``. The ``"rational"`` route runs
+        crawler models (:func:`wormsym.simulate.crawler.simulate_model`).
     rtol, atol : float
         Tolerances of the ``ivp`` route.
 
@@ -73,15 +75,18 @@ def simulate(
     except (TypeError, ValueError):
         raise ParameterError(f"t_span must be a pair (t0, t1), got {t_span!r}") from None
     t0, t1 = check_span(ta, tb)
-    if method == "exact":
+    if route == "double":
         result = simulate_exact(fr, force, y, t0, t1)  # type: ignore[arg-type]
-    elif method == "ivp":
+    elif route == "ivp":
         for name, tol in (("rtol", rtol), ("atol", atol)):
             if isinstance(tol, bool) or not isinstance(tol, int | float) or not tol > 0:
                 raise ParameterError(f"{name} must be a positive number, got {tol!r}")
         result = simulate_ivp(fr, as_profile(force), y, t0, t1, rtol=rtol, atol=atol)
     else:
-        raise ParameterError(f"method must be 'exact' or 'ivp', got {method!r}")
+        raise ParameterError(
+            f"route must be 'double' or 'ivp' (the two-block worm; 'rational' runs crawler "
+            f"models, simulate_model), got {route!r}"
+        )
     totals = (result.actuator_work, result.dissipation, result.kinetic_energy_change)
     if not all(math.isfinite(x) and abs(x) <= 1e300 for x in totals):
         raise SimulationError(

@@ -8,11 +8,10 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass, field
-from decimal import Context, Decimal
 from fractions import Fraction
 
 from wormsym.design import evaluate_gait
-from wormsym.model.labels import unattainable_warning
+from wormsym.model.labels import show_number, unattainable_warning
 from wormsym.model.params import (
     DOUBLE_HUGE,
     GAIT_NAMES,
@@ -21,23 +20,6 @@ from wormsym.model.params import (
     Number,
     ParameterError,
 )
-
-
-def scientific(x: Fraction) -> str:
-    """``x`` in scientific notation, also beyond the float range.
-
-    Parameters
-    ----------
-    x : Fraction
-        Any rational number.
-
-    Returns
-    -------
-    str
-        15 significant digits, ``d.dddddddddddddde+XX``.
-    """
-    ctx = Context(prec=15)
-    return format(ctx.divide(Decimal(x.numerator), Decimal(x.denominator)), ".14e")
 
 
 def finite(key: str, x: object, hint: str = "") -> object:
@@ -64,7 +46,7 @@ def finite(key: str, x: object, hint: str = "") -> object:
     if isinstance(x, Fraction):
         if abs(x) > DOUBLE_HUGE:
             raise ParameterError(
-                f"{key} = {scientific(x)} is beyond the range of a double, so --json cannot "
+                f"{key} = {show_number(x, 15)} is beyond the range of a double, so --json cannot "
                 "print it; the table output (without --json) shows it"
             )
         return float(x)

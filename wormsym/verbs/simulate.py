@@ -9,10 +9,19 @@ from __future__ import annotations
 from dataclasses import dataclass
 from fractions import Fraction
 
-from wormsym.design import GaitRun, simulate_gait
+from wormsym.design import EvaluationOptions, GaitRun, simulate_gait
 from wormsym.model.crawler import MAX_PERIODS_ASKED, Crawler
 from wormsym.model.labels import show_number
-from wormsym.model.params import GAIT_NAMES, GaitParameters, Number, ParameterError, shorten
+from wormsym.model.params import (
+    GAIT_NAMES,
+    ROUTE_WORDS,
+    ROUTES,
+    GaitParameters,
+    Number,
+    ParameterError,
+    Route,
+    shorten,
+)
 from wormsym.simulate.crawler import CrawlerRun, render_run, simulate_model
 from wormsym.verbs.evaluate import finite, gait_point
 
@@ -42,11 +51,53 @@ def checked_rtol(rtol: Number) -> float:
     return x
 
 
-def _two_block(route: str) -> None:
-    if route == "float":
+#: the default of ``--route`` on both paths (two-block and ``--model``)
+DEFAULT_ROUTE: Route = "double"
+#: the routes of the two-block gait (``rational`` runs crawler models)
+TWO_BLOCK_ROUTES: tuple[Route, ...] = ("double", "ivp")
+#: the former spellings of ``--route``: per path (two-block, ``--model``), the route meant
+FORMER_ROUTES: dict[str, tuple[Route, Route]] = {
+    "exact": ("double", "rational"),  # the two-block "exact" route ran in doubles
+    "float": ("double", "double"),
+}
+
+
+def checked_route(route: str, model: bool) -> Route:
+    """``route`` as a :data:`~wormsym.model.params.Route` of the path, or an error.
+
+    Parameters
+    ----------
+    route : str
+        A value of ``--route``.
+    model : bool
+        The ``--model`` path (N blocks; every route) or the two-block gait (``double``
+        and ``ivp``).
+
+    Returns
+    -------
+    Route
+
+    Raises
+    ------
+    ParameterError
+        A former spelling (one line naming the route it meant on this path) or a route
+        the path does not have.
+    """
+    if route in FORMER_ROUTES:
+        new = FORMER_ROUTES[route][model]
+        path = "with --model" if model else "for the two-block gait"
         raise ParameterError(
-            "--route float needs --model (the two-block simulation has the routes exact and ivp)"
+            f"--route {route} was replaced by --route {new} ({ROUTE_WORDS[new]}, what "
+            f"{route} meant {path})"
         )
+    if route not in (ROUTES if model else TWO_BLOCK_ROUTES):
+        raise ParameterError(
+            f"--route {shorten(route)} needs --model (the two-block gait has the routes "
+            f"{' and '.join(TWO_BLOCK_ROUTES)})"
+            if route in ROUTES
+            else f"--route must be one of {', '.join(ROUTES)}, got {shorten(repr(route))}"
+        )
+    return route  # type: ignore[return-value]
 
 
 @dataclass(frozen=True)
@@ -81,7 +132,7 @@ class SimulateResult:
 def simulate_point(
     point: GaitParameters,
     design: str = "optimal",
-    route: str = "exact",
+    route: Route = DEFAULT_ROUTE,
     rtol: Number = DEFAULT_RTOL,
     check: bool = True,
     strict: bool = False,
@@ -94,8 +145,8 @@ def simulate_point(
         The nine parameters of the gait.
     design : {"optimal", "constant"}
         The design of :func:`wormsym.design.simulate_gait`.
-    route : {"exact", "ivp"}
-        The simulator's route.
+    route : {"double", "ivp"}
+        The simulator's route (:func:`checked_route`).
     rtol : number
         ``solve_ivp``'s tolerance (:func:`checked_rtol`).
     check, strict : bool
@@ -105,9 +156,10 @@ def simulate_point(
     -------
     SimulateResult
     """
-    _two_block(route)
+    route = checked_route(route, model=False)
     tol = checked_rtol(rtol)
-    run = simulate_gait(point, design, method=route, rtol=tol, check=check, strict=strict)
+    evaluation = EvaluationOptions("rational", check, strict)
+    run = simulate_gait(point, design, route=route, rtol=tol, evaluation=evaluation)
     out = run.summary()
     if out["X"] == 0:
         raise ParameterError(
@@ -142,7 +194,10 @@ def checked_periods(periods: object) -> int | None:
 
 
 def simulate_crawler(
-    model: Crawler, periods: int | None = None, route: str = "float", rtol: Number = DEFAULT_RTOL
+    model: Crawler,
+    periods: int | None = None,
+    route: Route = DEFAULT_ROUTE,
+    rtol: Number = DEFAULT_RTOL,
 ) -> CrawlerRun:
     """``wormsym simulate --model``: an N-block crawler, period by period.
 
@@ -152,8 +207,8 @@ def simulate_crawler(
         The crawler model.
     periods : int, optional
         Simulate this many periods (default: until the motion repeats).
-    route : {"exact", "float", "ivp"}
-        The simulator's route.
+    route : {"double", "rational", "ivp"}
+        The simulator's route (:func:`checked_route`).
     rtol : number
         The ODE route's tolerance (:func:`checked_rtol`).
 
@@ -161,9 +216,8 @@ def simulate_crawler(
     -------
     CrawlerRun
     """
-    tol = checked_rtol(rtol)
-    method = "ivp" if route == "ivp" else "exact"
-    return simulate_model(model, periods, route == "exact", method=method, rtol=tol)
+    route = checked_route(route, model=True)
+    return simulate_model(model, periods, route, rtol=checked_rtol(rtol))
 
 
 @dataclass(frozen=True)
@@ -180,18 +234,20 @@ class SimulateRequest:
     v1: Number | None = None
     Tmin: Number | None = None
     design: str = "optimal"
-    route: str = "exact"
+    route: Route = DEFAULT_ROUTE
     rtol: Number = DEFAULT_RTOL
     check: bool = True
     strict: bool = False
     periods: int | None = None
+
+    def __post_init__(self) -> None:
+        checked_route(self.route, model=False)  # a sweep refuses it before any point
 
     def run(self) -> SimulateResult:
         """:func:`simulate_point` at this request's point (``periods`` needs a model)."""
         numbers = {k: getattr(self, k) for k in GAIT_NAMES}
         if None not in numbers.values() and self.periods is not None:
             raise ParameterError("--periods needs --model")
-        _two_block(self.route)
         p = gait_point(numbers, " (or give --model FILE)")
         return simulate_point(p, self.design, self.route, self.rtol, self.check, self.strict)
 
