@@ -94,7 +94,6 @@ ALLOWED: dict[tuple[str, str], str] = {
     ("wormsym.app.schemas", "json"): "TO MOVE",
     ("wormsym.app.schemas", "wormsym.design"): "TO MOVE",
     ("wormsym.app.schemas", "wormsym.model.labels"): "TO MOVE",
-    ("wormsym.app.schemas", "wormsym.model.params"): "TO MOVE",
     ("wormsym.app.stored", "wormsym.app.motion"): "TO MOVE",
     ("wormsym.app.sweep", "concurrent.futures"): "TO MOVE",
     ("wormsym.app.sweep", "concurrent.futures.process"): "TO MOVE",

@@ -21,6 +21,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from wormsym.model.params import EXCURSIONS, OBJECTIVES, ROUTE_WORDS, ROUTES
+
 #: the JSON Schema dialect of every schema here
 DIALECT = "https://json-schema.org/draft/2020-12/schema"
 
@@ -184,9 +186,7 @@ def _two_block_simulation() -> dict[str, Any]:
         "d_max": _num("largest d = x2 - x1 over the period (distance)"),
         "modes": _array(mode, "the cases of TABLE I in time order"),
         "switch_times": _array(_num("a time (t1 = 0)"), "the times where the case changes"),
-        "method": _str(
-            "the route: exact (event-driven, rational) or ivp (solve_ivp)", enum=["exact", "ivp"]
-        ),
+        "route": _route("double", "ivp"),
         "force": _array(force, "the force built from the derived values, on [0, T/2)"),
         "design": _str("--design: the force's design of case 2", enum=list(KINDS)),
         "L_attainable": _bool("E_min <= L <= E_max (eqn_excursion_compute_final_L)"),
@@ -203,9 +203,13 @@ def _two_block_simulation() -> dict[str, Any]:
     )
 
 
-def _model_simulation() -> dict[str, Any]:
-    from wormsym.simulate.crawler import ROUTES
+def _route(*routes: str) -> dict[str, Any]:
+    """The ``route`` key: ``--route``'s value, each described in words."""
+    words = "; ".join(f"{r}: {ROUTE_WORDS[r]}" for r in routes)  # type: ignore[index]
+    return _str(f"the simulator's route (--route; {words})", enum=list(routes))
 
+
+def _model_simulation() -> dict[str, Any]:
     per_block = "one number per block, rear to front"
     per_actuator = "one number per actuator k (blocks k and k + 1)"
     mode = _object(
@@ -223,12 +227,10 @@ def _model_simulation() -> dict[str, Any]:
         "periods": _int("K, the periods simulated; the last one is reported", minimum=1),
         "t_start": _num("start of the reported period, (K - 1) T (time)"),
         "t_end": _num("end of the reported period, K T (time)"),
-        "exact": _bool("rational arithmetic (--exact)"),
-        "method": _str("the route (--route)", enum=list(ROUTES)),
-        "route": _str("the route in words", enum=list(ROUTES.values())),
+        "route": _route(*ROUTES),
         "accuracy": _str("what the route's numbers are accurate to, in words"),
         "energy_balance_residual": _num(
-            "sum W - sum D - kinetic_energy_change of the period (energy; 0 on the exact route)"
+            "sum W - sum D - kinetic_energy_change of the period (energy; 0 on the rational route)"
         ),
         "X": _num("distance of the centre of mass in the reported period"),
         "V": _num("average velocity X / T"),
@@ -319,8 +321,6 @@ def _segments(description: str) -> dict[str, Any]:
 
 
 def _two_block_optimum() -> dict[str, Any]:
-    from wormsym.model.params import EXCURSIONS, OBJECTIVES
-
     props: dict[str, dict[str, Any]] = {
         "problem": _str(
             "--problem: energy (least P_u) or speed (greatest V)", enum=list(OBJECTIVES)

@@ -578,8 +578,8 @@ def solve_crawler(
             "more --starts, more --segments, a larger --budget, or another L"
         )
     gm = gait_as_model(model, g)
-    gm = spaced(gm, simulate_model(gm, periods=1, exact=True).result, _gap(model))
-    run = simulate_model(gm, periods=periods, exact=True)
+    gm = spaced(gm, simulate_model(gm, periods=1, route="rational").result, _gap(model))
+    run = simulate_model(gm, periods=periods, route="rational")
     r = run.history[0]
     T = gm.period
     (x0, v0), (x1, v1) = r.initial_state, r.final_state

@@ -160,7 +160,7 @@ class Gait:
 def measure(gait: Gait, prob: Problem) -> Gait:
     """Simulate one period exactly from ``gait.state0`` and record what it achieves."""
     r = simulate(
-        (prob.f_fw, prob.f_bw), gait.force(), (0.0, 0.0, *gait.state0), periods=1, method="exact"
+        (prob.f_fw, prob.f_bw), gait.force(), (0.0, 0.0, *gait.state0), periods=1, route="double"
     )
     s = summary(r, prob.T)
     y0, y1 = r.pieces[0].y0, r.final_state
@@ -212,7 +212,7 @@ def verify(g: Gait, prob: Problem, periods: int = 3) -> float:
     periodic gait gives round-off.
     """
     r = simulate(
-        (prob.f_fw, prob.f_bw), g.force(), (0.0, 0.0, *g.state0), periods=periods, method="exact"
+        (prob.f_fw, prob.f_bw), g.force(), (0.0, 0.0, *g.state0), periods=periods, route="double"
     )
     t = np.minimum(np.arange(periods + 1) * prob.T + r.t0, r.t1)
     s = r.sample(t)

@@ -153,7 +153,7 @@ def improve(gait, prob, progress: bool = False, maxiter: int = 60, budget: float
 def lean_period(f_fw, f_bw, durs, vals, w1, w2):
     """One period of piecewise-constant force, event to event, floats only (for the search).
 
-    The same rules as :func:`wormsym.simulate.simulate` (``method="exact"``): a moving
+    The same rules as :func:`wormsym.simulate.simulate` (``route="double"``): a moving
     block feels kinetic friction, a block at rest moves only if its push leaves
     ``[-f_bw, f_fw]``. Returns ``(w1, w2, x1, x2, d_min, d_max, work)`` at the end, with
     ``x1 = x2 = 0`` at the start; ``work`` is the actuator's ``int f (x2' - x1') dt``.

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wormsym.design import EXAMPLE_POINT, build_gait
+from wormsym.design import EXAMPLE_POINT, EvaluationOptions, build_gait
 from wormsym.simulate import simulate
 
 __all__ = [
@@ -273,7 +273,7 @@ class Reference:
 
 def _gait(params=None):
     p = EXAMPLE_POINT if params is None else params
-    return build_gait(p, "optimal", exact=False)
+    return build_gait(p, "optimal", evaluation=EvaluationOptions("float"))
 
 
 def reference(periods: int, params=None) -> Reference:
