@@ -12,7 +12,7 @@ def _params(p):
     return {"T": p[T], "T1": p[T1], "Tmin": p[Tmin], "f_bw": p[f_bw], "f_u": p[f_u]}
 
 
-def _run(p, kind, method="exact"):
+def _run(p, kind, route="double"):
     """The package's one pipeline (design.simulate_gait) with the point's exact values."""
     from fractions import Fraction
 
@@ -24,7 +24,7 @@ def _run(p, kind, method="exact"):
     names = {"T": T, "f_bw": f_bw, "f_fw": f_fw, "f_u": f_u, "L": L}
     names.update({"T1": T1, "u1": u1, "v1": v1, "Tmin": Tmin})
     gp = GaitParameters(**{k: Fraction(int(p[s].p), int(p[s].q)) for k, s in names.items()})
-    run = simulate_gait(gp, kind, method=method, values=vals)
+    run = simulate_gait(gp, kind, route=route, values=vals)
     # the pipeline's force is the documented one: the arcs, mirrored with f(t + T/2) = -f(t)
     prm = {k: Fraction(int(v.p), int(v.q)) for k, v in _params(p).items()}
     assert run.force == period_force(half_period_arcs(vals, prm, kind), prm["T"])

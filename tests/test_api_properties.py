@@ -281,41 +281,41 @@ def force(draw):
             ]
         ),
     ),
-    method=st.sampled_from(["exact", "exact", "exact", "ivp", "ivp", "bogus"]),
+    route=st.sampled_from(["double", "double", "double", "ivp", "ivp", "bogus"]),
 )
 @example(
     friction=(0.1, 1.0),
     fdata=([0.0, 1.0], [1.0], False),
     y0=(0.0, 0.0, 0.0, 0.0),
     span=("t_span", (0.0, 1.0)),
-    method="ivp",
+    route="ivp",
 )
 @example(
     friction=(0.1, 1.0),
     fdata=([0.0, 0.5, 1.0], [1e300, -1e300], True),
     y0=(0.0, 0.0, 0.0, 0.0),
     span=("periods", 1),
-    method="exact",
+    route="double",
 )
 @example(
     friction=(0.1, 1.0),
     fdata=([0.0, 0.5, 1.0], [3.0, -3.0], True),
     y0=(0.0, 0.0, 0.0, 0.0),
     span=("t_span", (0.0, 1e9)),
-    method="exact",
+    route="double",
 )
-def test_simulate_finite_or_parameter_error(friction, fdata, y0, span, method):
+def test_simulate_finite_or_parameter_error(friction, fdata, y0, span, route):
     breaks, values, periodic = fdata
 
     def call():
         f = PiecewiseConstant(tuple(breaks), tuple(values), periodic=periodic)
         kind, arg = span
-        return simulate(friction, f, y0, method=method, **{kind: arg})
+        return simulate(friction, f, y0, route=route, **{kind: arg})
 
     result, err = outcome(call)
     if err is not None:
         return
-    event(f"ok {method}")
+    event(f"ok {route}")
     assert result.pieces, "a result without pieces"
     totals = (result.actuator_work, result.dissipation, result.kinetic_energy_change)
     assert all(map(math.isfinite, totals)), totals

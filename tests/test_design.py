@@ -29,7 +29,14 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from wormsym import numeric
-from wormsym.design import half_period_arcs, period_force, simulate_design, simulate_gait
+from wormsym.design import (
+    EXAMPLE_POINT,
+    EvaluationOptions,
+    half_period_arcs,
+    period_force,
+    simulate_design,
+    simulate_gait,
+)
 from wormsym.export import exact
 from wormsym.model.params import GaitParameters, ParameterError
 from wormsym.model.symbols import T1, L, T, Tmin, f_bw, f_fw, f_u, u1, v1
@@ -83,7 +90,7 @@ def test_accepted_points_P_u_is_simulated_and_above_floor(T, fb, rho, eta, r1, r
     floor = ff / T
     assert vals["P_u_floor"] == pytest.approx(floor, rel=1e-12)
     assert vals["P_u"] >= floor * (1 - 1e-12)
-    run = simulate_gait({k: Fraction(v) for k, v in q.items()}, "optimal", exact=False)
+    run = simulate_gait({k: Fraction(v) for k, v in q.items()}, "optimal", evaluation=FLOAT)
     assert run.meets_L
     s = run.summary()
     assert s["P_u"] == pytest.approx(vals["P_u"], rel=1e-9)
@@ -97,6 +104,29 @@ def test_accepted_points_P_u_is_simulated_and_above_floor(T, fb, rho, eta, r1, r
 
 
 #: the minimal reproducer of the report (exact rationals): STEP 4 feasible, L below E_min
+#: the numeric evaluators' values (floats, checked)
+FLOAT = EvaluationOptions("float")
+
+
+def test_simulate_gait_takes_one_route_and_its_evaluation_options():
+    """``route`` picks the simulator, ``evaluation`` the arithmetic of the values: two words."""
+    import inspect
+
+    assert len(inspect.signature(simulate_gait).parameters) <= 8
+    a = simulate_gait(EXAMPLE_POINT)  # rational values, the event-driven route in doubles
+    b = simulate_gait(EXAMPLE_POINT, evaluation=FLOAT, route="ivp", rtol=1e-11)
+    assert a.result.route == "double" and b.result.route == "ivp"
+    assert isinstance(a.values["T2"], Fraction) and b.values["T2"] == pytest.approx(
+        float(a.values["T2"]), rel=1e-12
+    )
+    assert b.summary()["X"] == pytest.approx(a.summary()["X"], rel=1e-8)
+    for old in ("exact", "float", "rational"):  # former spellings; rational is N-block only
+        with pytest.raises(ParameterError, match="route must be 'double' or 'ivp'"):
+            simulate_gait(EXAMPLE_POINT, route=old)
+    with pytest.raises(ParameterError, match="check=False needs rational arithmetic"):
+        simulate_gait(EXAMPLE_POINT, evaluation=EvaluationOptions("float", check=False))
+
+
 REPRO = dict(
     T=Fraction(10),
     f_bw=Fraction(1),
@@ -119,7 +149,7 @@ def test_unattainable_P_u_undercuts():
     assert not vals["L_attainable"]
     assert vals["E_min"] > float(REPRO["L"])
     assert vals["W_T"] < 0 and vals["P_u"] < 0 < vals["P_u_floor"]
-    run = simulate_gait(REPRO, "optimal", method="exact", exact=False)
+    run = simulate_gait(REPRO, "optimal", route="double", evaluation=FLOAT)
     s = run.summary()
     assert not run.meets_L and s["E"] > float(REPRO["L"])
     assert s["W"] > 0  # the work of a simulated period: its dissipation
@@ -317,7 +347,7 @@ def test_degenerate_band_point_is_accepted_and_meets_L_exactly():
     assert E == sp.Rational(5627, 144)  # = L, exactly
     # the float evaluators (inputs rounded: the band has a width of rounding, lambda_L is
     # far outside [0, 1] and clipped by the design): the force is within rounding of it
-    run = simulate_gait(q, "optimal", exact=False)
+    run = simulate_gait(q, "optimal", evaluation=FLOAT)
     E, modes = _exact_excursion(run.arcs, q)
     assert modes == [1, 2, 3, 4, 5, 6]
     assert abs(E - sp.Rational(5627, 144)) < sp.Rational(1, 10**12) * 40

@@ -221,7 +221,7 @@ SIM = [
 ]
 
 
-@pytest.mark.parametrize("route", ["exact", "ivp"])
+@pytest.mark.parametrize("route", ["double", "ivp"])
 def test_simulate_json(capsys, route):
     assert main(["simulate", *SIM, "--json", "--route", route]) == 0
     d = json.loads(capsys.readouterr().out)
@@ -287,8 +287,11 @@ def _with(args, option, value):
         (["evaluate", *_with(ARGS, "--T", "9" * 309)], ("--T", "out of range")),
         (["evaluate", *_with(ARGS, "--T", "1" * 309)], ("violated",)),
         (["evaluate", *_with(ARGS, "--u1", "-" + "9" * 400), "--exact"], ("--u1", "range")),
-        (["simulate", *SIM, "--exact", "--route", "ivp"], ("contradicts --route exact",)),
-        (["simulate", *SIM, "--route", "float"], ("--route float needs --model",)),
+        (["simulate", *SIM, "--exact", "--route", "ivp"], ("contradicts --route rational",)),
+        (["simulate", *SIM, "--route", "rational"], ("--route rational needs --model",)),
+        (["simulate", *SIM, "--exact"], ("--route rational needs --model",)),
+        (["simulate", *SIM, "--route", "float"], ("--route float was replaced by --route double",)),
+        (["simulate", *SIM, "--route", "exact"], ("--route exact was replaced by --route double",)),
         (["simulate", *SIM, "--periods", "2"], ("--periods needs --model",)),
         (["evaluate", *_with(ARGS, "--f-u", "1e-400")], ("--f-u", "out of range")),
         (["evaluate", *_with(ARGS, "--L", "1e999999999")], ("--L", "out of range")),
@@ -430,7 +433,7 @@ def test_cli_model_route_ivp(capsys):
     rc, out, err = _cli(["simulate", "--model", "inchworm", "--route", "ivp", "--json"], capsys)
     assert rc == 0, err
     rep = json.loads(out)
-    assert rep["method"] == "ivp" and rep["exact"] is False and rep["N"] == 2
+    assert rep["route"] == "ivp" and rep["N"] == 2
     assert list(rep) == list(runner.report_keys())
     # the inchworm's closed form: block 1 slides 4/5 push for 1 s against f_fw = 1/10 --
     # a = 7/10, then decelerates at 1/10: travel 7/20 + 49/20 = 2.8 per block per period
@@ -438,46 +441,53 @@ def test_cli_model_route_ivp(capsys):
     rc, out, err = _cli(
         ["simulate", "--model", "inchworm", "--route", "ivp", "--rtol", "1e-8"], capsys
     )
-    assert rc == 0 and "method                   ivp" in out
-    # the default route with --model: float events (--route float selects the same)
+    assert rc == 0 and "route                    ivp" in out
+    # the default route with --model: the event-driven one in doubles (--route double)
     rc, out, err = _cli(["simulate", "--model", "inchworm", "--json"], capsys)
     default = json.loads(out)
-    assert default["method"] == "float" and default["exact"] is False
-    assert default["route"] == "event-driven, double-precision arithmetic"
+    assert default["route"] == "double"
     assert default["accuracy"].startswith("round-off")
-    rc, out, err = _cli(["simulate", "--model", "inchworm", "--route", "float", "--json"], capsys)
+    rc, out, err = _cli(["simulate", "--model", "inchworm", "--route", "double", "--json"], capsys)
     assert json.loads(out) == default
     rc, out, err = _cli(["simulate", "--model", "inchworm", "--exact", "--json"], capsys)
     exact = json.loads(out)
-    rc, out, err = _cli(["simulate", "--model", "inchworm", "--route", "exact", "--json"], capsys)
-    assert json.loads(out) == exact  # --exact is --route exact
-    assert exact["method"] == "exact" and exact["exact"] is True
-    assert exact["route"] == "event-driven, rational arithmetic"
+    rc, out, err = _cli(
+        ["simulate", "--model", "inchworm", "--route", "rational", "--json"], capsys
+    )
+    assert json.loads(out) == exact  # --exact is --route rational
+    assert exact["route"] == "rational"
     assert exact["accuracy"].startswith("exact") and exact["energy_balance_residual"] == 0
     assert exact["block_displacement"] == [2.8, 2.8]  # 14/5 per block, the closed form above
     assert default["block_displacement"] == pytest.approx([2.8, 2.8], rel=1e-14)
 
 
-def test_cli_two_block_exact_is_the_default(capsys):
-    # the two-block simulation's default route is exact: --exact and --route exact change nothing
+def test_cli_route_double_is_the_default_on_both_paths(capsys):
+    """``--route`` means the same on the two-block and the ``--model`` path: default double."""
     rc, out, err = _cli(["simulate", *SIM, "--json"], capsys)
-    rc2, out2, err2 = _cli(["simulate", *SIM, "--exact", "--json"], capsys)
-    rc3, out3, err3 = _cli(["simulate", *SIM, "--route", "exact", "--json"], capsys)
-    assert rc == rc2 == rc3 == 0 and out == out2 == out3
+    rc2, out2, err2 = _cli(["simulate", *SIM, "--route", "double", "--json"], capsys)
+    assert rc == rc2 == 0 and out == out2 and json.loads(out)["route"] == "double"
+    for path, meant in ((SIM, "double"), (["--model", "inchworm"], "rational")):
+        # the former spellings: one line naming the route they meant on this path, exit 2
+        rc, out, err = _cli(["simulate", *path, "--route", "exact"], capsys)
+        assert (rc, out) == (2, "") and err.count("\n") == 1, err
+        assert f"--route exact was replaced by --route {meant} (" in err, err
+        rc, out, err = _cli(["simulate", *path, "--route=float"], capsys)
+        assert (rc, out) == (2, "") and err.count("\n") == 1, err
+        assert "--route float was replaced by --route double (" in err, err
 
 
 @pytest.mark.parametrize(
     "args, msg",
     [
         (["--route", "ivp", "--exact"], "--exact contradicts --route ivp"),
-        (["--exact", "--route", "float"], "--route float contradicts --route exact"),
-        (["--route", "ivp", "--route", "float"], "--route float contradicts --route ivp"),
-        (["--route", "euler"], "argument --route: invalid choice: 'euler'"),
+        (["--exact", "--route", "double"], "--route double contradicts --route rational"),
+        (["--route", "ivp", "--route", "double"], "--route double contradicts --route ivp"),
+        (["--route", "euler"], "--route: invalid choice: 'euler' (choose from rational, double"),
         (["--route", "ivp", "--rtol", "1e-2"], "--rtol must satisfy 1e-13 <= rtol <= 1e-3"),
         (["--route", "ivp", "--rtol", "0"], "--rtol must satisfy 1e-13 <= rtol <= 1e-3"),
         (["--route", "ivp", "--rtol", "abc"], "--rtol"),
         (["--route", "ivp", "--rtol", "nan"], "--rtol"),
-        (["--rtol", "1"], "--rtol must satisfy"),  # checked on the exact route as well
+        (["--rtol", "1"], "--rtol must satisfy"),  # checked on the event-driven route as well
         (["--route", "ivp", "--no-check"], "--no-check does not apply to --model"),
     ],
 )
@@ -620,7 +630,7 @@ HEAVY = ("sympy", "scipy.optimize", "matplotlib", "casadi", "mujoco")
         ["evaluate", "--exact", *ARGS],
         ["simulate", *ARGS],
         ["simulate", "--model", "inchworm", "--json"],
-        ["simulate", "--model", "three-piece", "--route", "float"],
+        ["simulate", "--model", "three-piece", "--route", "double"],
         ["simulate", "--model", "three-piece", "--exact"],
         ["models"],
         ["--help"],
@@ -813,7 +823,7 @@ def test_models_options_exclude_each_other(capsys):
         (["simulate", *SIM, "--method", "ivp"], "--method", "--route ivp"),
         (["simulate", *SIM, "--method=exact"], "--method", "--route ivp"),
         (["simulate", *SIM, "--method"], "--method", "--route ivp"),
-        (["simulate", "--model", "inchworm", "--float"], "--float", "--route float"),
+        (["simulate", "--model", "inchworm", "--float"], "--float", "--route double"),
         (
             ["sweep", "simulate", *SIM, "--method", "ivp", "--out", "x.csv"],
             "--method",
@@ -870,7 +880,9 @@ def test_sweep_takes_the_arithmetic_as_one_column(tmp_path, monkeypatch, capsys)
     argv = ["sweep", "evaluate", *point, "--exact", "--arithmetic", "rational", "--out", "x.csv"]
     _one_line_error(*_run(argv, capsys), "given twice")
     argv = ["sweep", "simulate", *SIM, "--route", "float", "--out", "x.csv"]
-    _one_line_error(*_run(argv, capsys), "--route float is not swept")
+    _one_line_error(*_run(argv, capsys), "--route float was replaced by --route double")
+    argv = ["sweep", "simulate", *SIM, "--route", "rational", "--out", "x.csv"]
+    _one_line_error(*_run(argv, capsys), "--route rational needs --model")  # before any point
 
 
 # -- every verb: an unknown flag is one line ---------------------------------------------------

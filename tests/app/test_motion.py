@@ -364,7 +364,7 @@ def _file_work(rows, t_from=-np.inf, t_to=np.inf):
     return work
 
 
-@pytest.mark.parametrize("route", ["float", "exact", "ivp"])
+@pytest.mark.parametrize("route", ["double", "rational", "ivp"])
 @pytest.mark.parametrize("name, periods", [("paper", 6), ("paper", 20), ("tenths", 6)])
 def test_work_integrated_from_the_file_is_the_reported_work(name, periods, route, tmp_path, capsys):
     """Two-block models over many periods: the file's rows give the reported work to 1e-9."""
@@ -385,14 +385,13 @@ def test_work_integrated_from_the_file_is_the_reported_work(name, periods, route
     run = runner.simulate_model(
         crawler.load_model(model),
         periods=periods,
-        exact=route == "exact",
-        method="ivp" if route == "ivp" else "exact",
+        route=route,
     )
     total = [float(sum(r.actuator_work[k] for r in run.history)) for k in range(run.result.n - 1)]
     assert _file_work(rows) == pytest.approx(total, rel=1e-9, abs=1e-12)
 
 
-@pytest.mark.parametrize("route", ["exact", "ivp"])
+@pytest.mark.parametrize("route", ["double", "ivp"])
 def test_work_from_the_two_block_simulate_file(route, tmp_path, capsys):
     out = tmp_path / "t.csv"
     rc, text, err = _cli(
@@ -428,7 +427,7 @@ def test_work_from_the_optimize_file(tmp_path, capsys):
 def _pieces(run, k: int, i: int):
     """The simulator's pieces of every period: (starts, actuator k's force), (starts, block
     i stuck), each on its own pieces."""
-    if run.method == "ivp":
+    if run.route == "ivp":
         ss = [s for r in run.history for s in r.stretches]
         t0 = np.array([s.t0 for s in ss])
         return (t0, np.array([s.force[k] for s in ss])), (t0, [s.state[i] == 0 for s in ss])
@@ -448,7 +447,7 @@ def _holding(t0, vals, t, t_end):
     return np.array(out)
 
 
-@pytest.mark.parametrize("route", ["float", "exact", "ivp"])
+@pytest.mark.parametrize("route", ["double", "rational", "ivp"])
 @pytest.mark.parametrize("dt", [None, "1/10", "1/20"])
 def test_rows_carry_the_force_and_stick_from_the_row_to_the_next(route, dt, tmp_path, capsys):
     """f_k and stuck_i of a row (event or --dt) are the simulator's on (t, next row)."""
@@ -463,8 +462,7 @@ def test_rows_carry_the_force_and_stick_from_the_row_to_the_next(route, dt, tmp_
     run = runner.simulate_model(
         crawler.load_model(str(model)),
         periods=5,
-        exact=route == "exact",
-        method="ivp" if route == "ivp" else "exact",
+        route=route,
     )
     t_end = 5 * 4.0
     for i in (0, 1):

@@ -66,7 +66,7 @@ def test_schema_files_for_N_2_to_10(n, tmp_path, capsys):
     for k in KEYS:
         assert k in rep
     assert rep["N"] == n and rep["periods"] == 3
-    assert rep["exact"] is False and rep["method"] == "float"  # the default route: doubles
+    assert rep["route"] == "double"  # the default route: the event-driven one in doubles
     for k in ("block_displacement", "dissipation", "modes"):
         assert len(rep[k]) == n
     for k in ("actuator_work", "actuator_work_positive", "excursion_min", "excursion_max", "E"):
@@ -126,7 +126,7 @@ def test_paper_model_reproduces_wormsym_simulate(capsys):
     # each block's modes switch where the (independent) ODE route's regimes do
     from wormsym.design import simulate_gait
 
-    ivp = simulate_gait(EXAMPLE_POINT, "optimal", method="ivp").result
+    ivp = simulate_gait(EXAMPLE_POINT, "optimal", route="ivp").result
     for i in range(2):
         names = {1: "forward", -1: "backward", 0: "stuck"}
         ref = []
@@ -222,7 +222,7 @@ def test_work_and_range_are_bounded(tmp_path, capsys):
         'period = 1\n[[block]]\nmass = "1/1' + "0" * 300 + '"\nf_fw = 1\nf_bw = 2\n'
         '[[block]]\nmass = 1\nf_fw = 1\nf_bw = 2\n[[actuator]]\nsegments = [[1, "1e200"]]\n'
     )
-    for extra in ([], ["--route", "float"], ["--route", "ivp"]):
+    for extra in ([], ["--route", "rational"], ["--route", "ivp"]):
         rc, out, err = _cli(["simulate", "--model", str(p), "--periods", "1", *extra], capsys)
         assert rc == 2 and err.count("\n") == 1 and "float range" in err, err
     # more segment-periods than the simulator takes: refused before any work
@@ -550,7 +550,7 @@ def test_exact_route_balances_energy_exactly_and_float_default_agrees(tmp_path, 
         assert act.force(exact=True).breaks == tuple(sums)
         assert act.force(exact=False).breaks == tuple(float(s) for s in sums)
         assert sums[-1] == 3
-    r = runner.simulate_model(m, periods=1, exact=True).result
+    r = runner.simulate_model(m, periods=1, route="rational").result
     W, D, dKE = sum(r.actuator_work), sum(r.dissipation), r.kinetic_energy_change
     assert all(isinstance(x, Fraction) for x in (W, D, dKE))
     assert W == D + dKE and W != 0  # exactly, in rational arithmetic
@@ -559,12 +559,12 @@ def test_exact_route_balances_energy_exactly_and_float_default_agrees(tmp_path, 
     )
     assert rc == 0, err
     ex = json.loads(out)
-    assert ex["exact"] is True and ex["energy_balance_residual"] == 0
+    assert ex["route"] == "rational" and ex["energy_balance_residual"] == 0
     assert ex["actuator_work"] == [float(w) for w in r.actuator_work]
     rc, out, err = _cli(["simulate", "--model", str(path), "--periods", "1", "--json"], capsys)
     assert rc == 0, err
     fl = json.loads(out)
-    assert fl["method"] == "float" and fl["exact"] is False
+    assert fl["route"] == "double"
     scale = float(sum(abs(w) for w in r.actuator_work) + D)
     assert abs(fl["energy_balance_residual"]) <= 1e-12 * scale
     assert f"{abs(fl['energy_balance_residual']):.1e}" in fl["accuracy"]

@@ -23,15 +23,16 @@ def test_model_defaults_and_float_mode():
     assert m.x0 == (0, 1, 2) and m.v0 == (0, 0, 0)
     assert m.blocks[0].f_fw == R(1, 10)  # a TOML float is the decimal it is written as
     a = runner.simulate_model(m, periods=2)
-    b = runner.simulate_model(m, periods=2, exact=False)
+    b = runner.simulate_model(m, periods=2, route="double")
     ra, rb = a.report(), b.report()
-    assert ra["exact"] and not rb["exact"]
+    assert (ra["route"], rb["route"]) == ("rational", "double")  # the default: rational
+    assert isinstance(a.result.t_start, R) and isinstance(b.result.t_start, float)
     for k in ("X", "V", "period_error"):
         assert rb[k] == pytest.approx(ra[k], rel=1e-12, abs=1e-12)
     # the float route (vectorised pair quantities) against the rational one, N = 5
     m = crawler.load_model("wave-5")
     ra = runner.simulate_model(m, periods=3).report()
-    rb = runner.simulate_model(m, periods=3, exact=False).report()
+    rb = runner.simulate_model(m, periods=3, route="double").report()
     for k in (
         "block_displacement",
         "actuator_work",
@@ -105,11 +106,11 @@ def test_ivp_route_reports_what_the_exact_route_reports(name):
     m = _n4_unequal() if name == "n4" else crawler.load_model(name)
     periods = None if name in ("paper", "inchworm") else 4
     ex = runner.simulate_model(m, periods=periods)
-    iv = runner.simulate_model(m, periods=periods, method="ivp", rtol=1e-10)
+    iv = runner.simulate_model(m, periods=periods, route="ivp", rtol=1e-10)
     a, b = ex.report(), iv.report()
     assert tuple(b) == tuple(a) == runner.report_keys()
-    assert a["method"] == "exact" and a["exact"] is True
-    assert b["method"] == "ivp" and b["exact"] is False
+    assert a["route"] == "rational" and isinstance(ex.result.t_start, R)
+    assert b["route"] == "ivp" and isinstance(iv.result.t_start, float)
     assert b["periods"] == a["periods"] and b["periodic"] == a["periodic"]
     assert b["t_start"] == a["t_start"] and b["t_end"] == a["t_end"]
     for k in IVP_KEYS:
@@ -136,15 +137,16 @@ def test_ivp_route_reports_what_the_exact_route_reports(name):
 def test_ivp_route_periodicity_band_and_bad_arguments():
     m = crawler.load_model("inchworm")
     # a loose tolerance still closes the orbit after one period: the band is 100 rtol
-    run = runner.simulate_model(m, method="ivp", rtol=1e-6)
-    assert run.periodic and run.periods == 1 and run.method == "ivp"
+    run = runner.simulate_model(m, route="ivp", rtol=1e-6)
+    assert run.periodic and run.periods == 1 and run.route == "ivp"
     assert 0 < run.result.period_error  # not exactly periodic (the integrator's error)
-    assert runner.simulate_model(m, exact=False).method == "float"
-    with pytest.raises(ParameterError, match="method must be 'exact' or 'ivp'"):
-        runner.simulate_model(m, method="rk4")
+    assert runner.simulate_model(m, route="double").route == "double"
+    for bad in ("rk4", "exact", "float"):  # the former spellings are no routes
+        with pytest.raises(ParameterError, match="route must be one of rational, double, ivp"):
+            runner.simulate_model(m, route=bad)
     for bad in (0, -1e-8, float("nan"), True, "1e-8"):
         with pytest.raises(ParameterError, match="rtol must be a positive number"):
-            runner.simulate_model(m, method="ivp", rtol=bad)
+            runner.simulate_model(m, route="ivp", rtol=bad)
     # the ODE route's own budget (about 2 ms per segment): refused before any work
     long = crawler.parse_model(
         {
@@ -154,4 +156,4 @@ def test_ivp_route_periodicity_band_and_bad_arguments():
         }
     )
     with pytest.raises(ParameterError, match="the ODE route simulates at most 20000"):
-        runner.simulate_model(long, periods=41, method="ivp")
+        runner.simulate_model(long, periods=41, route="ivp")

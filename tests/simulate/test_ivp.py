@@ -24,7 +24,7 @@ def test_exact_and_ivp_agree(segs, w1, w2):
     fr = (0.5, 1.0)
     r1 = simulate(fr, force, (0, 0, w1, w2), t_span=(0, breaks[-1]))
     r2 = simulate(
-        fr, force, (0, 0, w1, w2), t_span=(0, breaks[-1]), method="ivp", rtol=1e-11, atol=1e-13
+        fr, force, (0, 0, w1, w2), t_span=(0, breaks[-1]), route="ivp", rtol=1e-11, atol=1e-13
     )
     ts = np.linspace(0, breaks[-1], 37)
     a, b = r1.sample(ts), r2.sample(ts)
@@ -42,7 +42,7 @@ def test_exact_and_ivp_agree(segs, w1, w2):
 def test_ivp_handles_smooth_force():
     fr = (0.1, 1.0)
     prof = Profile(lambda t: 3 * math.sin(2 * math.pi * t / 4), period=4.0)
-    r = simulate(fr, prof, (0, 0, 0, 0), t_span=(0, 8), method="ivp")
+    r = simulate(fr, prof, (0, 0, 0, 0), t_span=(0, 8), route="ivp")
     np.testing.assert_allclose(r.actuator_work, r.dissipation + r.kinetic_energy_change, rtol=1e-8)
     assert r.com_distance > 0  # the asymmetric friction drives it forward
 
@@ -71,8 +71,8 @@ def _assert_routes_agree(r_exact, r_ivp, T):
 def test_ivp_matches_exact_at_the_readme_point(kind):
     from wormsym.design import simulate_design
 
-    _, r1 = simulate_design(README_POINT, kind, method="exact")
-    _, r2 = simulate_design(README_POINT, kind, method="ivp")
+    _, r1 = simulate_design(README_POINT, kind, route="double")
+    _, r2 = simulate_design(README_POINT, kind, route="ivp")
     _assert_routes_agree(r1, r2, 10.0)
     if kind == "optimal":  # the f_bw arcs: block 1 pushed exactly at -f_bw sticks
         assert any(p.edge != (0, 0) for p in r2.pieces)
@@ -84,7 +84,7 @@ def test_ivp_matches_exact_at_the_readme_point(kind):
 def test_ivp_matches_exact_on_random_gaits(p, kind):
     """Random feasible points, both designs (bang-bang G: f_bw arcs at the threshold)."""
     r1, _ = _run(p, kind)
-    r2, _ = _run(p, kind, method="ivp")
+    r2, _ = _run(p, kind, route="ivp")
     _assert_routes_agree(r1, r2, float(p[T]))
 
 
@@ -92,13 +92,13 @@ def test_ivp_matches_exact_on_the_inchworm_gait():
     """F in (f_fw, f_bw]: one block slides, the other is held (here F < f_bw)."""
     force = PiecewiseConstant((0, 1, 8, 9, 16), (0.8, 0.0, -0.8, 0.0), periodic=True)
     r1 = simulate((0.1, 1.0), force, (0, 0, 0, 0), periods=3)
-    r2 = simulate((0.1, 1.0), force, (0, 0, 0, 0), periods=3, method="ivp")
+    r2 = simulate((0.1, 1.0), force, (0, 0, 0, 0), periods=3, route="ivp")
     _assert_routes_agree(r1, r2, 48.0)
     # and exactly at the backward threshold: F = f_bw holds the pushed-back block
     # (block 2: +0.9 for 1 s, then -0.1 until it stops at t = 10)
     force = PiecewiseConstant((0, 1, 10, 11, 20), (1.0, 0.0, -1.0, 0.0), periodic=True)
     r1 = simulate((0.1, 1.0), force, (0, 0, 0, 0), periods=2)
-    r2 = simulate((0.1, 1.0), force, (0, 0, 0, 0), periods=2, method="ivp")
+    r2 = simulate((0.1, 1.0), force, (0, 0, 0, 0), periods=2, route="ivp")
     _assert_routes_agree(r1, r2, 40.0)
     assert all(m["regime"] in ("0+", "00", "+0") for m in r2.modes())
 
@@ -108,12 +108,12 @@ def test_ivp_at_a_static_threshold_is_a_stick(f):
     """The reported hang: a block at rest pushed exactly at +-f_bw or +-f_fw."""
     force = PiecewiseConstant((0, 1), (f,))
     r1 = simulate((0.1, 1.0), force, (0, 0, 0, 0), t_span=(0, 1))
-    r2 = simulate((0.1, 1.0), force, (0, 0, 0, 0), t_span=(0, 1), method="ivp")
+    r2 = simulate((0.1, 1.0), force, (0, 0, 0, 0), t_span=(0, 1), route="ivp")
     np.testing.assert_allclose(r2.final_state, r1.final_state, atol=IVP_TOL)
     assert [p.regime for p in r2.pieces] == [p.regime for p in r1.pieces]
     # a general (non-piecewise) force sitting on the threshold, then leaving it
     prof = Profile(lambda t: f if t < 0.5 else 2 * f, breakpoints=(0.5,))
-    r3 = simulate((0.1, 1.0), prof, (0, 0, 0, 0), t_span=(0, 1), method="ivp")
+    r3 = simulate((0.1, 1.0), prof, (0, 0, 0, 0), t_span=(0, 1), route="ivp")
     r4 = simulate(
         (0.1, 1.0), PiecewiseConstant((0, 0.5, 1), (f, 2 * f)), (0, 0, 0, 0), t_span=(0, 1)
     )
@@ -127,12 +127,12 @@ def test_event_budget_scales_and_fails_cleanly(monkeypatch):
     n = 100
     force = PiecewiseConstant(tuple(np.linspace(0, 20, n + 1)), tuple([1.5, -1.5] * (n // 2)))
     monkeypatch.setattr(ivp, "EVENT_BASE", 10)
-    r = simulate((0.1, 1.0), force, (0, 0, 0, 0), t_span=(0, 20), method="ivp")
+    r = simulate((0.1, 1.0), force, (0, 0, 0, 0), t_span=(0, 20), route="ivp")
     assert len(r.pieces) >= n
     monkeypatch.setattr(ivp, "EVENT_BASE", 3)
     monkeypatch.setattr(ivp, "EVENTS_PER_SEGMENT", 0)
     with pytest.raises(SimulationError, match="more than 3 events") as exc:
-        simulate((0.1, 1.0), force, (0, 0, 0, 0), t_span=(0, 20), method="ivp")
+        simulate((0.1, 1.0), force, (0, 0, 0, 0), t_span=(0, 20), route="ivp")
     assert "\n" not in str(exc.value)
 
 
@@ -155,7 +155,7 @@ def test_exact_and_ivp_agree_on_threshold_forces(segs, w, periodic):
     force = PiecewiseConstant(tuple(breaks), tuple(v for _, v in segs), periodic=periodic)
     kw = dict(periods=2) if periodic else dict(t_span=(0.0, float(breaks[-1])))
     r1 = simulate(fr, force, (0, 0, w, 0.0), **kw)
-    r2 = simulate(fr, force, (0, 0, w, 0.0), method="ivp", **kw)
+    r2 = simulate(fr, force, (0, 0, w, 0.0), route="ivp", **kw)
     np.testing.assert_allclose(r2.final_state, r1.final_state, atol=IVP_TOL)
     for k in ("actuator_work", "actuator_work_positive", "dissipation"):
         assert abs(getattr(r1, k) - getattr(r2, k)) <= IVP_TOL, k
@@ -168,7 +168,7 @@ def test_ivp_integrates_across_breaks_where_the_force_does_not_change():
     force = PiecewiseConstant((0, 0.001), (0.0643237023454084,), periodic=True)
     y0, span = (3.0, -2.518, -7.6e-37, -1e-05), (0, 7.764)
     r1 = simulate((1.0, 2.0), force, y0, t_span=span)
-    r2 = simulate((1.0, 2.0), force, y0, t_span=span, method="ivp")
+    r2 = simulate((1.0, 2.0), force, y0, t_span=span, route="ivp")
     assert len(r2.pieces) <= 5, len(r2.pieces)
     ts = np.linspace(*span, 23)
     a, b = r1.sample(ts), r2.sample(ts)

@@ -31,7 +31,7 @@ def test_summary_of_a_block_that_stops(result):
     assert s["kinetic_energy_change"] == pytest.approx(-0.5, rel=1e-14)
     assert s["period_error"] == pytest.approx(1 / 1.4, rel=1e-14)  # d changed by 1/1.4
     assert s["d_min"] == pytest.approx(-1 / 1.4, rel=1e-14) and s["d_max"] == 0
-    assert s["method"] == "exact"
+    assert s["route"] == "double"
     assert [m["regime"] for m in s["modes"]] == ["+0", "00"]
     assert [m["case"] for m in s["modes"]] == [None, None]  # a block sticks: no case
 
@@ -57,13 +57,13 @@ def test_piece_case_follows_table_one_and_edges():
     assert piece((0, 1), -1, edge=(-1, 0)).case == 4
 
 
-@pytest.mark.parametrize("method", ["exact", "ivp"])
-def test_pieces_carry_their_force(method):
+@pytest.mark.parametrize("route", ["double", "ivp"])
+def test_pieces_carry_their_force(route):
     """Piece.force: the force on the piece (the schedule's at its middle, every period)."""
     import math
 
     f = PiecewiseConstant((0, 0.1, 1.1, 2.1, 3.1, 4), (0.0, 0.8, 0.0, -0.8, 0.0), periodic=True)
-    res = simulate((0.1, 1.0), f, (0, 0, 0, 0), periods=6, method=method)
+    res = simulate((0.1, 1.0), f, (0, 0, 0, 0), periods=6, route=route)
     assert len(res.pieces) > 6 * 5
     for p in res.pieces:
         if p.t1 > p.t0:

@@ -61,8 +61,10 @@ def test_simulator_reproduces_the_derived_gait(p, kind):
         (dict(t_span=(1.0, 1.0)), "empty"),
         (dict(t_span=(0.0, math.inf)), "finite"),
         (dict(y0=(0, 0, math.nan, 0)), "finite"),
-        (dict(force=lambda t: math.nan, method="ivp"), "not finite"),
-        (dict(method="rk4"), "method"),
+        (dict(force=lambda t: math.nan, route="ivp"), "not finite"),
+        (dict(route="rk4"), "route must be 'double' or 'ivp'"),
+        (dict(route="exact"), "route must be 'double' or 'ivp'"),  # a former spelling
+        (dict(route="rational"), "'rational' runs crawler models"),
         (dict(force=lambda t: 1.0), "PiecewiseConstant"),
     ],
 )
@@ -87,14 +89,14 @@ def test_long_spans_and_overflow_are_refused_before_work():
     with pytest.raises(ParameterError, match="at most 1000000"):
         simulate((0.1, 1.0), periodic, (0, 0, 0, 0), t_span=(0, 1e9))
     with pytest.raises(ParameterError, match="at most 1000000"):
-        simulate((0.1, 1.0), periodic, (0, 0, 0, 0), t_span=(0, 1e9), method="ivp")
+        simulate((0.1, 1.0), periodic, (0, 0, 0, 0), t_span=(0, 1e9), route="ivp")
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no RuntimeWarning reaches the user
-        for method in ("exact", "ivp"):
+        for route in ("double", "ivp"):
             for big in (1e300, 1e200):
                 huge = PiecewiseConstant((0, 5, 10), (big, -big), periodic=True)
                 with pytest.raises(SimulationError, match="float range"):
-                    simulate((0.1, 1.0), huge, (0, 0, 0, 0), periods=1, method=method)
+                    simulate((0.1, 1.0), huge, (0, 0, 0, 0), periods=1, route=route)
 
 
 @pytest.mark.parametrize(
@@ -107,7 +109,7 @@ def test_long_spans_and_overflow_are_refused_before_work():
         (dict(y0=(0, 0, 1j, 0)), "y0 \\(x1'\\) must be a real number"),
         (dict(y0=(None, 0, 0, 0)), "y0 \\(x1\\) must be a real number"),
         (dict(force=PiecewiseConstant((0, 1), (2.0,)), periods=2, t_span=None), "periodic"),
-        (dict(rtol=True, method="ivp"), "rtol must be a positive number"),
+        (dict(rtol=True, route="ivp"), "rtol must be a positive number"),
     ],
 )
 def test_bad_input_names_the_argument(kwargs, msg):

@@ -780,7 +780,7 @@ def build_parser() -> argparse.ArgumentParser:
         dest="route",
         help="shorthand for --route rational",
     )
-    sm.add_argument("--float", action=_Replaced, replacement="--route double")
+    sm.add_argument("--float", action=_Replaced, replacement="--route (e.g. --route double)")
     sm.add_argument(
         "--method", action=_Replaced, replacement="--route (e.g. --route ivp)", nargs="?"
     )

@@ -226,7 +226,7 @@ def from_crawler_run(run) -> Motion:
     """The motion of every simulated period of a :class:`~wormsym.simulate.crawler.CrawlerRun`."""
     history = list(run.history) or [run.result]
     n = run.result.n
-    if run.method == "ivp":
+    if run.route == "ivp":
         times = {float(s.t0) for r in history for s in r.stretches}
         sampler = _stretch_sampler(history)
     else:
@@ -234,7 +234,7 @@ def from_crawler_run(run) -> Motion:
         sampler = _track_sampler([[r.tracks[i] for r in history] for i in range(n)])
     times.add(float(history[-1].t_end))
     events = np.array(sorted(times))
-    if run.method == "ivp":  # one stretch: every block's regime and every force fixed
+    if run.route == "ivp":  # one stretch: every block's regime and every force fixed
         ss = [s for r in history for s in r.stretches]
         starts = [float(s.t0) for s in ss]
         forces = _on_intervals(events, starts, [[float(c) for c in s.force] for s in ss]).T
@@ -273,7 +273,7 @@ def from_crawler_run(run) -> Motion:
         )
     m = run.model
     return Motion(
-        title=f"model {m.name!r} ({n} blocks, {run.method} route, "
+        title=f"model {m.name!r} ({n} blocks, {run.route} route, "
         + ("1 period)" if run.periods == 1 else f"{run.periods} periods; the last reported)"),
         masses=tuple(float(b.mass) for b in m.blocks),
         events=events,
@@ -293,7 +293,7 @@ def from_gait_run(run) -> Motion:
     return from_simulation(
         run.result,
         float(p.T),
-        f"two-block worm, {run.kind} design ({run.result.method} route), T = {float(p.T):g}, "
+        f"two-block worm, {run.kind} design ({run.result.route} route), T = {float(p.T):g}, "
         f"L = {float(p.L):g}, f_fw = {float(p.f_fw):g}, f_bw = {float(p.f_bw):g}",
     )
 

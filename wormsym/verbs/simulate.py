@@ -84,18 +84,22 @@ def checked_route(route: str, model: bool) -> Route:
         the path does not have.
     """
     if route in FORMER_ROUTES:
-        new = FORMER_ROUTES[route][model]
-        path = "with --model" if model else "for the two-block gait"
+        two, crawler = FORMER_ROUTES[route]
+        new = crawler if model else two
+        path = "" if two == crawler else " with --model" if model else " for the two-block gait"
+        meant = f": what {route} meant{path}" if path else ""
         raise ParameterError(
-            f"--route {route} was replaced by --route {new} ({ROUTE_WORDS[new]}, what "
-            f"{route} meant {path})"
+            f"--route {route} was replaced by --route {new} ({ROUTE_WORDS[new]}{meant})"
         )
-    if route not in (ROUTES if model else TWO_BLOCK_ROUTES):
+    if route not in ROUTES:
         raise ParameterError(
-            f"--route {shorten(route)} needs --model (the two-block gait has the routes "
+            f"argument --route: invalid choice: {shorten(repr(route))} (choose from "
+            f"{', '.join(ROUTES)})"
+        )
+    if not model and route not in TWO_BLOCK_ROUTES:
+        raise ParameterError(
+            f"--route {route} needs --model (the two-block gait has the routes "
             f"{' and '.join(TWO_BLOCK_ROUTES)})"
-            if route in ROUTES
-            else f"--route must be one of {', '.join(ROUTES)}, got {shorten(repr(route))}"
         )
     return route  # type: ignore[return-value]
 
