@@ -236,7 +236,7 @@ def resample(g: Gait, N: int, T: float):
         w0 = periodic_orbit(FR, f, guess=g.state0).velocities
     except RuntimeError:
         w0 = g.state0
-    r = simulate(FR, f, (0.0, 0.0, *w0), periods=1, method="exact")
+    r = simulate(FR, f, (0.0, 0.0, *w0), periods=1, route="double")
     s = r.sample(np.minimum(grid + r.t0, r.t1))
     return fa, np.vstack([s["x1dot"], s["x2dot"]]), s["d"] - s["d"][0]
 

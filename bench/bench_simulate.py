@@ -46,28 +46,28 @@ def main() -> None:
     # reference values from the exact rational formulas
     X_ref = float(vals["X"])
 
-    def timed(method: str):
+    def timed(route: str):
         times, res = [], None
         for _ in range(args.repeat):
             t = time.perf_counter()
-            res = simulate(fr, force, y0, periods=1, method=method, rtol=1e-10, atol=1e-12)
+            res = simulate(fr, force, y0, periods=1, route=route, rtol=1e-10, atol=1e-12)
             times.append(time.perf_counter() - t)
         return statistics.median(times), res
 
-    t_ex, r_ex = timed("exact")
+    t_ex, r_ex = timed("double")
     t_iv, r_iv = timed("ivp")
     print(f"one period, {len(arcs) * 2} force segments, {args.repeat} runs each (median)")
     print(
         f"{'route':8s} {'time [s]':>11s} {'period err':>11s} {'X err':>10s} "
         f"{'work-diss':>10s} {'events':>7s}"
     )
-    for name, t, r in (("exact", t_ex, r_ex), ("ivp", t_iv, r_iv)):
+    for name, t, r in (("double", t_ex, r_ex), ("ivp", t_iv, r_iv)):
         s = summary(r, float(p.T))
         print(
             f"{name:8s} {t:11.3e} {s['period_error']:11.2e} {abs(s['X'] - X_ref):10.2e} "
             f"{abs(s['actuator_work'] - s['dissipation']):10.2e} {len(r.pieces):7d}"
         )
-    print(f"speed ratio ivp/exact: {t_iv / t_ex:.1f}x (goal >= 50x)")
+    print(f"speed ratio ivp/double: {t_iv / t_ex:.1f}x (goal >= 50x)")
     ivp_vs_exact()
 
 
@@ -80,14 +80,14 @@ def ivp_vs_exact() -> None:
     print("dissipation; in switch times), README point:")
     cases = []
     for kind in ("optimal", "constant"):
-        _, r1 = simulate_design(EXAMPLE_POINT, kind, method="exact")
+        _, r1 = simulate_design(EXAMPLE_POINT, kind, route="double")
         t = time.perf_counter()
-        _, r2 = simulate_design(EXAMPLE_POINT, kind, method="ivp")
+        _, r2 = simulate_design(EXAMPLE_POINT, kind, route="ivp")
         cases.append((kind, r1, r2, time.perf_counter() - t, float(EXAMPLE_POINT.T)))
     inch = PiecewiseConstant((0, 1, 10, 11, 20), (1.0, 0.0, -1.0, 0.0), periodic=True)
     r1 = simulate((0.1, 1.0), inch, (0, 0, 0, 0), periods=1)
     t = time.perf_counter()
-    r2 = simulate((0.1, 1.0), inch, (0, 0, 0, 0), periods=1, method="ivp")
+    r2 = simulate((0.1, 1.0), inch, (0, 0, 0, 0), periods=1, route="ivp")
     cases.append(("inchworm (F = f_bw)", r1, r2, time.perf_counter() - t, 20.0))
     keys = ("X", "V", "E", "W", "actuator_work_positive", "dissipation")
     for name, r1, r2, dt, T in cases:
