@@ -482,6 +482,23 @@ def test_a_table_of_another_version_or_without_identity_is_refused(
     assert "an older wormsym (it has no sweep identity)" in capsys.readouterr().err
 
 
+def test_a_table_made_before_the_route_renames_is_refused(tmp_path, capsys):
+    """Format 1 tables said --route exact for what is --route double now: not resumed."""
+    assert sweep.IDENTITY_FORMAT == "wormsym-sweep/2"
+    out = tmp_path / "t.csv"
+    argv = ["sweep", "simulate", *SIM_ARGV, "--workers", "1", "--quiet", "--out", str(out)]
+    assert main(argv) == 0
+    side = Path(str(out) + sweep.SIDECAR)
+    ident = json.loads(side.read_text())
+    assert ident["format"] == "wormsym-sweep/2" and ident["route"] == "double"
+    side.write_text(json.dumps({**ident, "format": "wormsym-sweep/1", "route": "exact"}))
+    before = out.read_bytes()
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "is not a wormsym-sweep/2 table" in err, err
+    assert "'wormsym-sweep/1'" in err and out.read_bytes() == before
+
+
 def test_the_identity_is_canonical(tmp_path):
     """--exact is --arithmetic rational, 1/10 is 0.1, an option at its default is that default."""
     a = sweep.identity(sweep_plan("evaluate", [*SIM_ARGV, "--exact"]))
