@@ -447,13 +447,13 @@ def test_no_check_outside_the_conditions(argv, command):
 @slow(12)
 @given(
     gait_args(bad_rate=3),
-    st.sampled_from(["exact", "ivp"]),
+    st.sampled_from(["double", "ivp"]),
     st.sampled_from(["optimal", "constant"]),
     st.sampled_from([None] * 6 + ["1e-6", "0", "-1", "nan", "1e400", "abc"]),
 )
-def test_simulate(args, method, design, rtol):
+def test_simulate(args, route, design, rtol):
     argv, bad = args
-    extra = ["--json", "--route", method, "--design", design]
+    extra = ["--json", "--route", route, "--design", design]
     if rtol is not None:
         extra += ["--rtol", rtol]
     check_contract(["simulate", *argv, *extra], bad_option=_bad(bad, argv))
