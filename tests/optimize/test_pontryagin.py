@@ -89,7 +89,7 @@ def test_lobe_jacobian_exact_and_against_the_numeric_lobe():
 def _J(ff, fb, br, vals, w0, cd):
     r = simulate(
         (ff, fb), PiecewiseConstant(tuple(br), tuple(vals), False), (0.0, 0.0, *w0),
-        t_span=(br[0], br[-1]), method="exact",
+        t_span=(br[0], br[-1]), route="double",
     )  # fmt: skip
     y = r.final_state
     return (y[0] + y[1]) / 2 + cd * (y[1] - y[0]), r
