@@ -76,13 +76,18 @@ float path and :func:`wormsym.derive.bounds.check_feasible` agree on every point
 within that band outside a closed bound, which only the float path accepts; a point
 exactly on a bound (rational inputs) is feasible in both.
 
-``invalid="raise"`` (default) raises :class:`~wormsym.model.params.ParameterError` naming the
-first violated condition; ``invalid="nan"`` returns NaN where a condition fails (or an
+``invalid="raise"`` (default) raises :class:`~wormsym.model.params.ParameterError` naming
+every violated condition in one line (the rules of the constants only, where one fails: the
+bounds of STEP 4 are formulas of valid constants); ``invalid="nan"`` returns NaN where a condition fails (or an
 input entry is NaN/infinite), i.e. exactly where :func:`violations` is true. A value
 that exists but does not fit in a float, or a formula that divides by zero at the point,
 is a :class:`~wormsym.model.params.ParameterError` naming the quantity in both modes (it is no
 violated condition, so a NaN there would be one that :func:`violations` cannot explain).
 No floating-point warning reaches the caller.
+
+:func:`ranges` gives, at one point, the admissible interval of each free parameter
+(``T1, u1, v1, Tmin, L``) with the others at their values, exactly (the bounds are rational
+in the inputs): ``wormsym evaluate --ranges``.
 """
 
 from __future__ import annotations
@@ -99,16 +104,19 @@ from wormsym.numeric.evaluators import *  # noqa: F403 (one function per formula
 from wormsym.numeric.validate import (
     ARGS,
     FEAS_REL,
+    FREE,
     LABELS,
     NAMES,
     PARAMS,
     TOL,
+    ParameterRange,
     _attainable,
     _check,
     _finish,
     _Inputs,
     _mode,
     _value,
+    ranges,
     violations,
 )
 
@@ -216,10 +224,13 @@ __all__ = [
     "PARAMS",
     "TOL",
     "FEAS_REL",
+    "FREE",
     "L_attainable",
+    "ParameterRange",
     "evaluate_all",
     "evaluate_exact",
     "evaluate_point",
+    "ranges",
     "violations",
     *_evaluators.__all__,  # one function per formula, in the generated order
 ]

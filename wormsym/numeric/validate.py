@@ -18,6 +18,7 @@ STEP 4 get a filter of the same kind (``_surely_inside``) before the exact decis
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from fractions import Fraction
 from numbers import Integral, Real
 
@@ -506,16 +507,29 @@ def _sign_entries(
     return s
 
 
+def joined(messages: list[str]) -> str:
+    """One line naming every violated condition: the message itself if there is one."""
+    if len(messages) == 1:
+        return messages[0]
+    return f"{len(messages)} conditions are violated: " + "; ".join(messages)
+
+
 def _check(inp: _Inputs, raise_: bool) -> np.ndarray:
-    """Where the conditions fail (``raise_=False``), or raise at the first failure."""
+    """Where the conditions fail (``raise_=False``), or raise naming every violated one.
+
+    With ``raise_`` the error is one line listing each violated condition (:func:`joined`;
+    an array's condition at its first failing entry). The bounds of STEP 4 presuppose the
+    physical constants: where a rule of ``CONSTANT_RULES`` fails, only those rules are named.
+    """
     bad = inp.bad.copy()
+    messages: list[str] = []
 
     def flag(mask, message_fn):
         nonlocal bad
         mask = mask & ~inp.bad
-        if raise_:  # the first violated condition raises; nothing to accumulate
+        if raise_:  # every violated condition is named, in one error at the end
             if np.any(mask):
-                raise ParameterError(message_fn(np.broadcast_to(mask, inp.shape)))
+                messages.append(message_fn(np.broadcast_to(mask, inp.shape)))
             return
         bad = bad | mask
 
@@ -529,6 +543,8 @@ def _check(inp: _Inputs, raise_: bool) -> np.ndarray:
             flag(mask, lambda m, ks=ks: f"{ETA_MESSAGE}: {_describe(m, inp, ks)}")
         else:
             flag(mask, lambda m, ks=ks, name=name: f"{name} is violated: {_describe(m, inp, ks)}")
+    if messages:  # the bounds of STEP 4 are formulas of valid constants only
+        raise ParameterError(joined(messages))
     for var, _needs, lo_name, hi_name, open_ in GAIT_BOUNDS:
         # each end is checked as far as its own formula's parameters are given (u1_hi needs
         # f_u, u1_lo does not: X(T, f_bw, f_fw, T1, u1) still checks u1 >= u1_lo)
@@ -574,6 +590,8 @@ def _check(inp: _Inputs, raise_: bool) -> np.ndarray:
             return f"{BOUND_LABEL[var]} is violated: {_describe(m, inp, (var,))}; {iv}"
 
         flag(mask, msg)
+    if messages:
+        raise ParameterError(joined(messages))
     return bad
 
 
@@ -679,3 +697,177 @@ def _attainable(inp: _Inputs) -> np.ndarray:
     L = inp.a["L"]
     out = (_sign_vs(inp, L, "L", "E_min") >= 0) & (_sign_vs(inp, L, "L", "E_max") <= 0)
     return np.broadcast_to(out & ~inp.bad, inp.shape)
+
+
+# -- the admissible interval of each free parameter ----------------------------------------
+
+#: the free parameters of :func:`ranges`, in the order of STEP 4 (each one's bounds are
+#: formulas of the constants and of the parameters before it; ``L``'s of all four)
+FREE: tuple[str, ...] = ("T1", "u1", "v1", "Tmin", "L")
+#: the paper's label of ``L``'s interval, ``E_min <= L <= E_max``
+L_LABEL = "eqn_excursion_compute_final_L"
+
+
+@dataclass(frozen=True)
+class ParameterRange:
+    """The admissible interval of one free parameter, the others fixed at their values.
+
+    ``lo`` and ``hi`` are exact (the generated ``NAME_exact`` evaluators on the exact
+    inputs: every bound of STEP 4 and ``E_min``, ``E_max`` is rational in them).
+    ``given`` are the free parameters the bounds depend on, ``assumes`` those of them that
+    are outside their own interval (the bounds are then those of an infeasible point);
+    ``inside`` says whether ``value`` is admissible (a closed bound with the band of
+    :data:`FEAS_REL` when ``band``).
+    """
+
+    name: str
+    value: Fraction
+    lo: Fraction
+    hi: Fraction
+    lo_open: bool
+    hi_open: bool
+    lo_name: str | None
+    hi_name: str
+    label: str
+    given: tuple[str, ...]
+    inside: bool
+    side: str  # "" inside, "lo" below the lower bound, "hi" above the upper one
+    assumes: tuple[str, ...] = ()
+
+    @property
+    def empty(self) -> bool:
+        """No value is admissible: ``lo > hi`` (or ``lo = hi`` with an open end)."""
+        return self.lo > self.hi or (self.lo == self.hi and (self.lo_open or self.hi_open))
+
+    def violation(self) -> str:
+        """The violated condition in one clause (the text of :func:`ranges`' users)."""
+        if self.empty:
+            where = f"the interval is empty ([{_show(self.lo)}, {_show(self.hi)}])"
+        else:
+            where = f"feasible interval {self.interval()}"
+        why = (
+            f" (its bounds assume {', '.join(self.assumes)}, outside their own intervals)"
+            if self.assumes
+            else ""
+        )
+        label = BOUND_LABEL.get(self.name, L_LABEL)
+        return f"{label} is violated: {self.name} = {_show(self.value)}; {where}{why}"
+
+    def interval(self) -> str:
+        """``(lo, hi]`` and the like, 12 significant digits."""
+        return (
+            f"{'(' if self.lo_open else '['}{_show(self.lo)}, "
+            f"{_show(self.hi)}{')' if self.hi_open else ']'}"
+        )
+
+
+def _show(q: Fraction) -> str:
+    """``q`` to 12 significant digits (also beyond the range of a double)."""
+    try:
+        return f"{float(q):.12g}"
+    except OverflowError:
+        return _big(q)
+
+
+def constant_violations(params: dict[str, Fraction]) -> list[str]:
+    """Every violated rule of ``CONSTANT_RULES`` at one exact point (its message)."""
+    ops = {">": lambda a, b: a > b, ">=": lambda a, b: a >= b, "!=": lambda a, b: a != b}
+    out = []
+    for left, rel, right, name in CONSTANT_RULES:
+        b = params[right] if isinstance(right, str) else right
+        if not ops[rel](params[left], b):
+            ks = (left, right) if isinstance(right, str) else (left,)
+            shown = ", ".join(f"{k} = {_show(params[k])}" for k in ks)
+            out.append(
+                f"{ETA_MESSAGE}: {shown}" if name == ETA_MESSAGE else f"{name} is violated: {shown}"
+            )
+    return out
+
+
+def _admits(x: Fraction, b: Fraction, above: bool, open_: bool, rel: Fraction) -> bool:
+    """``x > b`` / ``x >= b`` (``above``) or ``x < b`` / ``x <= b``, exactly.
+
+    A closed bound counts as met when missed by at most ``rel max(|x|, |b|)`` (the band of
+    :data:`FEAS_REL` that the float path allows; ``rel = 0``: exactly).
+    """
+    d = x - b if above else b - x
+    if open_:
+        return d > 0
+    return d >= -rel * max(abs(x), abs(b))
+
+
+def ranges(params: dict[str, object], band: bool = True) -> dict[str, ParameterRange]:
+    """The admissible interval of ``T1, u1, v1, Tmin`` and ``L``, each given the others.
+
+    Each interval is that parameter's condition of STEP 4 (``eqn_bound_final_T1``,
+    ``eqn_bound_final_u``, ``eqn_bound_final_v``, ``eqn_bound_final_Tmin``; for ``L``
+    ``E_min <= L <= E_max``, eqn_excursion_compute_final_L, with ``L > 0``) with every
+    other parameter at its given value. The bounds chain: ``u1``'s depend on ``T1``,
+    ``v1``'s and ``Tmin``'s on ``T1`` and ``u1``, ``L``'s on all four, so moving one
+    parameter moves the intervals after it (``given``). Exact: the bounds are rational in
+    the inputs, computed by the generated Fraction evaluators at the inputs' exact values.
+
+    Parameters
+    ----------
+    params : dict
+        All nine parameters (numbers: int, float, Fraction); the physical constants must
+        satisfy ``CONSTANT_RULES`` (the bounds are formulas of valid constants only).
+    band : bool, default True
+        Decide ``inside`` as the float evaluators do (a closed bound missed by at most
+        :data:`FEAS_REL`, relative, is met); ``False``: exactly, as ``--exact``.
+
+    Returns
+    -------
+    dict
+        ``name -> ParameterRange`` in the order of :data:`FREE`.
+
+    Raises
+    ------
+    ParameterError
+        Naming every violated rule of the constants, or a parameter that is missing.
+    """
+    missing = [k for k in PARAMS if k not in params]
+    if missing:
+        raise ParameterError(f"ranges need every parameter; missing: {', '.join(missing)}")
+    ex = {k: Fraction(params[k]) for k in PARAMS}  # type: ignore[arg-type]
+    bad = constant_violations(ex)
+    if bad:
+        raise ParameterError(joined(bad))
+    rel = Fraction(FEAS_REL) if band else Fraction(0)
+
+    def at(name: str) -> Fraction:
+        return Fraction(getattr(_gen, name + "_exact")(*(ex[k] for k in ARGS[name])))
+
+    out: dict[str, ParameterRange] = {}
+    rows = [
+        (var, (lo_name, hi_name, open_, open_ or lo_name is None))
+        for var, _needs, lo_name, hi_name, open_ in GAIT_BOUNDS
+    ]
+    rows.append(("L", ("E_min", "E_max", False, False)))
+    for var, (lo_name, hi_name, hi_open, lo_open) in rows:
+        lo = Fraction(0) if lo_name is None else at(lo_name)
+        hi = at(hi_name)
+        if var == "L" and lo <= 0:  # L > 0 (a constant's rule) is the tighter lower end
+            lo, lo_open, lo_name = Fraction(0), True, None
+        x = ex[var]
+        ok_lo = _admits(x, lo, True, lo_open, rel)
+        ok_hi = _admits(x, hi, False, hi_open, rel)
+        needs = ARGS[hi_name] + (() if lo_name is None else ARGS[lo_name])
+        given = tuple(k for k in FREE if k != var and k in needs)
+        assumes = tuple(k for k in given if not out[k].inside)
+        out[var] = ParameterRange(
+            name=var,
+            value=x,
+            lo=lo,
+            hi=hi,
+            lo_open=lo_open,
+            hi_open=hi_open,
+            lo_name=lo_name,
+            hi_name=hi_name,
+            label=BOUND_LABEL.get(var, L_LABEL),
+            given=given,
+            inside=ok_lo and ok_hi,
+            side="" if ok_lo and ok_hi else "lo" if not ok_lo else "hi",
+            assumes=assumes,
+        )
+    return out
