@@ -77,12 +77,13 @@ within that band outside a closed bound, which only the float path accepts; a po
 exactly on a bound (rational inputs) is feasible in both.
 
 ``invalid="raise"`` (default) raises :class:`~wormsym.model.params.ParameterError` naming
-every violated condition in one line (the rules of the constants only, where one fails: the
-bounds of STEP 4 are formulas of valid constants); ``invalid="nan"`` returns NaN where a
-condition fails (or an input entry is NaN/infinite), i.e. exactly where :func:`violations`
-is true. A value that exists but does not fit in a float, or a formula that divides by zero
-at the point, is a :class:`~wormsym.model.params.ParameterError` naming the quantity in both modes (it is no
-violated condition, so a NaN there would be one that :func:`violations` cannot explain).
+every violated condition in one line (the rules of the constants only, where one fails:
+the bounds of STEP 4 are formulas of valid constants); ``invalid="nan"`` returns NaN where
+a condition fails (or an input entry is NaN/infinite), i.e. exactly where
+:func:`violations` is true. A value that exists but does not fit in a float, or a formula
+that divides by zero at the point, is a :class:`~wormsym.model.params.ParameterError`
+naming the quantity in both modes (it is no violated condition, so a NaN there would be
+one that :func:`violations` cannot explain).
 No floating-point warning reaches the caller.
 
 :func:`ranges` gives, at one point, the admissible interval of each free parameter
