@@ -135,14 +135,17 @@ def evaluate_request(ns: argparse.Namespace) -> EvaluateRequest:
         arithmetic=ns.arithmetic or "float",
         check=not ns.no_check,
         strict=ns.strict,
+        ranges=ns.ranges,
     )
 
 
 def cmd_evaluate(ns: argparse.Namespace) -> int:
-    """Evaluate every derived quantity at one parameter point."""
+    """Evaluate every derived quantity at one parameter point (or, --ranges, the intervals)."""
     res = evaluate_request(ns).run()
     if ns.json:
         print(json.dumps(res.as_json(), indent=2, allow_nan=False))
+    elif res.ranges is not None:
+        print(ranges_table(res.ranges, res.violations))
     else:
         print(evaluate_table(res.values))
     if res.warnings:
@@ -167,6 +170,50 @@ def evaluate_table(values: dict[str, object]) -> str:
     for k, v in values.items():
         mark = f"  ({NO_GAIT})" if no_gait and k in NEED_ATTAINABLE_L else ""
         lines.append(f"{k:{width}s}  {_fmt(v)}{mark}")
+    return "\n".join(lines)
+
+
+def ranges_table(ranges: dict, violations: list[str]) -> str:
+    """``wormsym evaluate --ranges``: each free parameter's interval, one line each.
+
+    ``ranges`` maps a name to its :class:`wormsym.numeric.ParameterRange`; the intervals
+    are exact (shown to 12 digits, and as fractions where they are short), each with the
+    others fixed at their values; a parameter's ``given`` ones move its interval.
+    """
+    from wormsym.numeric.validate import _show
+
+    rows = [("name", "value", "admissible interval", "given", "status")]
+    exact = []
+    for k, r in ranges.items():
+        iv = ("empty " if r.empty else "") + r.interval()
+        if r.inside:
+            status = "inside" if k != "L" else "attainable"
+        else:
+            which = r.lo_name or "0" if r.side == "lo" else r.hi_name
+            status = ("beyond " if r.side == "hi" else "below ") + which
+            if k == "L":
+                status = f"not attainable ({status})"
+        if r.assumes:
+            status += f"; assumes {', '.join(r.assumes)} (outside)"
+        rows.append((k, _show(r.value), iv, ", ".join(r.given) or "-", status))
+        lo, hi = str(r.lo), str(r.hi)
+        if max(len(lo), len(hi)) <= 24 and (r.lo.denominator > 1 or r.hi.denominator > 1):
+            exact.append(f"{k} {'(' if r.lo_open else '['}{lo}, {hi}{')' if r.hi_open else ']'}")
+    widths = [max(len(row[i]) for row in rows) for i in range(4)]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(row[:4], widths, strict=True)) + "  " + row[4]
+             for row in rows]  # fmt: skip
+    if exact:
+        lines.append("exact: " + "; ".join(exact))
+    lines.append(
+        "each interval holds with the others at their values (STEP 4; L: [E_min, E_max], "
+        "eqn_excursion_compute_final_L); moving a parameter moves the intervals given it"
+    )
+    lines.append(
+        f"{len(violations)} condition{'s are' if len(violations) != 1 else ' is'} violated"
+        + (": " + "; ".join(violations) if violations else "")
+        if violations
+        else "feasible: every condition of STEP 4 holds"
+    )
     return "\n".join(lines)
 
 
@@ -704,9 +751,14 @@ def build_parser() -> argparse.ArgumentParser:
         sub,
         "evaluate",
         "evaluate every derived quantity at one point",
-        [f"wormsym evaluate {_EXAMPLE_POINT}", f"wormsym evaluate {_EXAMPLE_POINT} --exact"],
+        [
+            f"wormsym evaluate {_EXAMPLE_POINT}",
+            f"wormsym evaluate {_EXAMPLE_POINT} --exact",
+            f"wormsym evaluate {_EXAMPLE_POINT} --ranges",
+        ],
         "The generated evaluators (no SymPy: a light start) at one gait point, in floats with "
-        "an error bound or in exact rational arithmetic.",
+        "an error bound or in exact rational arithmetic. An infeasible point is one error "
+        "naming every violated condition; --ranges gives each parameter's interval.",
     )
     _add_gait_options(e)
     e.add_argument("--json", action="store_true", help="print one JSON object")
@@ -739,6 +791,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--no-check",
         action="store_true",
         help="with --exact: skip the existence conditions of STEP 4 (results may be meaningless)",
+    )
+    e.add_argument(
+        "--ranges",
+        action="store_true",
+        help="print instead the admissible interval of T1, u1, v1, Tmin and L, each with the "
+        "others at their values (exact), and every violated condition; exit 0 also at an "
+        "infeasible point",
     )
     e.set_defaults(func=cmd_evaluate)
     sm = _verb(

@@ -21,6 +21,12 @@ from wormsym.model.params import (
     Number,
     ParameterError,
 )
+from wormsym.numeric.validate import (
+    ParameterRange,
+    constant_violations,
+    joined,
+    ranges,
+)
 
 
 def scientific(x: Fraction) -> str:
@@ -92,15 +98,60 @@ class EvaluateResult:
     ``values`` maps each derived quantity to its value (Fractions with ``rational``
     arithmetic, floats otherwise, and ``L_attainable``); ``warnings`` holds one line if
     ``L`` is not attainable; ``hint`` ends the message of a value that is not finite.
+    With ``--ranges`` (:func:`evaluate_point` with ``show_ranges=True``) ``values`` is empty,
+    ``ranges`` holds each free parameter's admissible interval and ``violations`` every
+    violated condition (the point may be infeasible: that is what the ranges are for).
     """
 
     values: dict[str, object]
     warnings: list[str] = field(default_factory=list)
     hint: str = ""
+    ranges: dict[str, ParameterRange] | None = None
+    violations: list[str] = field(default_factory=list)
 
     def as_json(self) -> dict[str, object]:
         """The object ``wormsym evaluate --json`` prints (finite numbers only)."""
+        if self.ranges is not None:
+            return finite(  # type: ignore[return-value]
+                "",
+                {
+                    "ranges": {k: range_json(r) for k, r in self.ranges.items()},
+                    "violations": self.violations,
+                    "feasible": not self.violations,
+                },
+            )
         return finite("", {**self.values, "warnings": self.warnings}, self.hint)  # type: ignore[return-value]
+
+
+def range_json(r: ParameterRange) -> dict[str, object]:
+    """One parameter's interval as ``wormsym evaluate --ranges --json`` prints it."""
+    return {
+        "value": r.value,
+        "lo": r.lo,
+        "hi": r.hi,
+        "lo_open": r.lo_open,
+        "hi_open": r.hi_open,
+        "lo_exact": str(r.lo),
+        "hi_exact": str(r.hi),
+        "lo_bound": r.lo_name,
+        "hi_bound": r.hi_name,
+        "label": r.label,
+        "given": list(r.given),
+        "inside": r.inside,
+        "empty": r.empty,
+        "assumes": list(r.assumes),
+    }
+
+
+def point_violations(point: GaitParameters, arithmetic: Arithmetic = "float") -> list[str]:
+    """Every violated bound of STEP 4 at ``point``, each as one clause (none: feasible).
+
+    Decided exactly, from :func:`wormsym.numeric.ranges` (with ``float`` arithmetic a closed
+    bound missed by at most ``FEAS_REL`` counts as met, as the float evaluators decide);
+    ``L`` outside ``[E_min, E_max]`` is no violation (a warning, or ``--strict``'s error).
+    """
+    rs = ranges(point.as_dict(), band=arithmetic != "rational")
+    return [r.violation() for k, r in rs.items() if k != "L" and not r.inside]
 
 
 def evaluate_point(
@@ -108,6 +159,7 @@ def evaluate_point(
     arithmetic: Arithmetic = "float",
     check: bool = True,
     strict: bool = False,
+    show_ranges: bool = False,
 ) -> EvaluateResult:
     """Every derived quantity at ``point`` (:func:`wormsym.design.evaluate_gait`).
 
@@ -122,16 +174,35 @@ def evaluate_point(
         ``False`` skips the existence conditions of STEP 4 (``rational`` only).
     strict : bool
         An unattainable ``L`` is an error.
+    show_ranges : bool
+        Instead of the values, the admissible interval of each free parameter (``T1, u1,
+        v1, Tmin`` by ``eqn_bound_final_T1``, ``eqn_bound_final_u``, ``eqn_bound_final_v``,
+        ``eqn_bound_final_Tmin``; ``L`` by ``eqn_excursion_compute_final_L``) with the
+        others at their values, exact (:func:`wormsym.numeric.ranges`), and every violated
+        condition; an infeasible point is no error then.
 
     Returns
     -------
     EvaluateResult
         The values (every one finite: a value that is not is an error naming it).
+
+    Raises
+    ------
+    ParameterError
+        One line naming every violated condition of STEP 4 (without ``show_ranges``).
     """
     if not check and arithmetic != "rational":
         raise ParameterError(
             "--no-check needs --exact (--arithmetic rational; the float evaluators always check)"
         )
+    if show_ranges:
+        rs = ranges(point.as_dict(), band=arithmetic != "rational")
+        bad = [r.violation() for k, r in rs.items() if k != "L" and not r.inside]
+        return EvaluateResult({}, ranges=rs, violations=bad)
+    if check:
+        bad = point_violations(point, arithmetic)
+        if bad:
+            raise ParameterError(joined(bad))
     values = evaluate_gait(point, arithmetic, check=check, strict=strict)
     hint = "" if arithmetic == "rational" else "; --exact evaluates it exactly"
     finite("", values, hint)  # also in the table: no silent NaN or inf
@@ -160,7 +231,12 @@ def gait_point(numbers: dict[str, Number | None], hint: str = "") -> GaitParamet
     missing = ["--" + k.replace("_", "-") for k in GAIT_NAMES if numbers.get(k) is None]
     if missing:
         raise ParameterError(f"the gait options {' '.join(missing)} are required{hint}")
-    return GaitParameters(**{k: numbers[k] for k in GAIT_NAMES})
+    exact = {k: numbers[k] for k in GAIT_NAMES}
+    if all(isinstance(x, Fraction | int) for x in exact.values()):  # every rule at once
+        bad = constant_violations({k: Fraction(x) for k, x in exact.items()})  # type: ignore[arg-type]
+        if len(bad) > 1:
+            raise ParameterError(joined(bad))
+    return GaitParameters(**exact)
 
 
 @dataclass(frozen=True)
@@ -179,11 +255,12 @@ class EvaluateRequest:
     arithmetic: Arithmetic = "float"
     check: bool = True
     strict: bool = False
+    ranges: bool = False
 
     def run(self) -> EvaluateResult:
         """:func:`evaluate_point` at this request's point."""
         p = gait_point({k: getattr(self, k) for k in GAIT_NAMES})
-        return evaluate_point(p, self.arithmetic, self.check, self.strict)
+        return evaluate_point(p, self.arithmetic, self.check, self.strict, self.ranges)
 
 
 def evaluate_json(request: EvaluateRequest) -> dict[str, object]:
