@@ -39,6 +39,9 @@ SIM = [
     "--Tmin",
     "459/220",
 ]
+#: the evaluate guide's point of one's own (f_fw = 0.2, f_u = 4): u1, v1 and Tmin violated
+OWN = ["--T", "10", "--f-bw", "1", "--f-fw", "0.2", "--f-u", "4", "--L", "30", "--T1", "1/3"]
+OWN += ["--u1", "9", "--v1", "-6", "--Tmin", "9/4"]
 WALL_TIME_KEYS = {"seconds"}
 
 #: name -> (argv, is the output JSON)
@@ -46,6 +49,8 @@ CASES: dict[str, tuple[list[str], bool]] = {
     "evaluate": (["evaluate", *POINT], False),
     "evaluate_json": (["evaluate", *POINT, "--json"], True),
     "evaluate_exact_json": (["evaluate", *POINT, "--exact", "--json"], True),
+    "evaluate_ranges": (["evaluate", *OWN, "--ranges"], False),
+    "evaluate_ranges_json": (["evaluate", *OWN, "--ranges", "--json"], True),
     "simulate": (["simulate", *SIM], False),
     "simulate_json": (["simulate", *SIM, "--json"], True),
     "simulate_constant_json": (["simulate", *SIM, "--design", "constant", "--json"], True),

@@ -34,6 +34,7 @@ RECORDS = {
     "derive": "derive",
     "evaluate": "evaluate",
     "evaluate_exact": "evaluate",
+    "evaluate_ranges": "evaluate",
     "export": "export",
     "export_model_inchworm": "export-model",
     "models": "models",
@@ -184,7 +185,9 @@ def test_evaluate_keys_are_the_catalogue_and_its_descriptions():
     from wormsym.model.labels import NEED_ATTAINABLE_L
     from wormsym.numeric.formulas import ARGS, DOCS, LABELS
 
-    props = schemas.schema("evaluate")["properties"]
+    values, ranges = schemas.schema("evaluate")["oneOf"]
+    assert list(ranges["properties"]) == ["ranges", "violations", "feasible"]
+    props = values["properties"]
     assert list(props) == [*ARGS, "L_attainable", "warnings"]
     for name in ARGS:
         text = props[name]["description"]
@@ -249,6 +252,9 @@ def _planted() -> list[tuple[str, str, dict]]:
     plant("a missing key", "evaluate", lambda d: d.pop("P_u"))
     plant("a string for a number", "evaluate", lambda d: d.update(V="4.19"))
     plant("a null for a number", "evaluate", lambda d: d.update(T2=None))
+    plant("a missing interval", "evaluate_ranges", lambda d: d["ranges"].pop("u1"))
+    plant("a string for an end", "evaluate_ranges", lambda d: d["ranges"]["L"].update(lo="0"))
+    plant("values beside ranges", "evaluate_ranges", lambda d: d.update(P_u=1.0))
     plant("an extra key", "simulate", lambda d: d.update(model="paper"))
     plant("a missing key", "simulate_model_inchworm", lambda d: d.pop("periodic"))
     plant("a string in a mode", "simulate", lambda d: d["modes"][0].update(case="1"))

@@ -131,13 +131,67 @@ def evaluate_schema() -> dict[str, Any]:
         _str("one warning"),
         "the warnings also printed on stderr (an unattainable L); empty if none",
     )
+    values = _object(
+        "Every derived quantity at one gait point (the float route's values are within "
+        f"the error bound TOL of the exact ones; --exact: exact, printed as floats). {UNITS}",
+        props,
+    )
     return _document(
         "evaluate",
-        _object(
-            "Every derived quantity at one gait point (the float route's values are within "
-            f"the error bound TOL of the exact ones; --exact: exact, printed as floats). {UNITS}",
-            props,
-        ),
+        {
+            "description": "One of two objects: every derived quantity (no key ranges), or "
+            "with --ranges each free parameter's admissible interval (the key ranges).",
+            "oneOf": [values, _evaluate_ranges()],
+        },
+    )
+
+
+def _evaluate_ranges() -> dict[str, Any]:
+    """``wormsym evaluate --ranges --json``: each free parameter's interval, the violations."""
+    from wormsym.numeric.validate import FREE
+
+    one = _object(
+        "the admissible interval of one parameter with every other at its value (exact; "
+        "the bounds are rational in the inputs)",
+        {
+            "value": _num("the parameter's given value"),
+            "lo": _num("lower end of the interval (the exact value rounded once)"),
+            "hi": _num("upper end of the interval (the exact value rounded once)"),
+            "lo_open": _bool("the lower end is excluded"),
+            "hi_open": _bool("the upper end is excluded"),
+            "lo_exact": _str("the lower end as an exact rational, 'p/q' or 'p'"),
+            "hi_exact": _str("the upper end as an exact rational, 'p/q' or 'p'"),
+            "lo_bound": _or_null(
+                _str("the formula of the lower end (a key of evaluate --json)"), "the end is 0"
+            ),
+            "hi_bound": _str("the formula of the upper end (a key of evaluate --json)"),
+            "label": _str("the paper's label of the condition"),
+            "given": _array(
+                _str("a parameter"), "the other free parameters the interval depends on"
+            ),
+            "inside": _bool("the given value lies in the interval (for L: E(T) = L is attainable)"),
+            "empty": _bool("no value is admissible with the others at their values"),
+            "assumes": _array(
+                _str("a parameter"),
+                "those of given that are outside their own intervals (the interval is then "
+                "one of an infeasible point)",
+            ),
+        },
+    )
+    return _object(
+        "--ranges: the admissible interval of each free parameter (STEP 4; L: [E_min, "
+        "E_max], eqn_excursion_compute_final_L), each with the others at their values",
+        {
+            "ranges": _object(
+                "one interval per free parameter",
+                {k: dict(one, description=f"the interval of {k}") for k in FREE},
+            ),
+            "violations": _array(
+                _str("one violated condition, its paper label, value and interval"),
+                "every violated condition of STEP 4 (empty: the point is feasible)",
+            ),
+            "feasible": _bool("no condition of STEP 4 is violated"),
+        },
     )
 
 
