@@ -5,8 +5,11 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from wormsym.model.labels import FEAS_REL
+from wormsym import numeric
+from wormsym.model.labels import BOUND_LABEL, FEAS_REL
 from wormsym.model.params import ParameterError
 from wormsym.numeric import validate
 
@@ -66,8 +69,6 @@ OWN = dict(T=10, f_bw=1, f_fw=Fraction(1, 5), f_u=4, L=30, T1=Fraction(1, 3), u1
 
 
 def test_the_error_names_every_violated_condition():
-    from wormsym.model.labels import BOUND_LABEL
-
     # by hand: T1_hi = min(T f_fw/(f_bw+f_fw), T f_fw/(f_bw+f_fw) (f_u-f_bw)/(f_bw+f_u)) = 1,
     # u1_hi = (T (f_bw-f_fw)(f_fw+f_u) - 2 T1 (f_bw+f_fw)(f_bw-f_fw)) / (4 (f_bw+f_fw)) = 103/15
     with pytest.raises(ParameterError) as e:
@@ -104,8 +105,6 @@ def test_ranges_at_a_hand_computed_point():
 
 def _point(data) -> dict:
     """A feasible point (small-denominator rationals) drawn inside the intervals in order."""
-    from hypothesis import strategies as st
-
     frac = st.integers(1, 99).map(lambda k: Fraction(k, 100))
     c = dict(
         T=data.draw(st.integers(1, 20)),
@@ -124,10 +123,8 @@ def _point(data) -> dict:
 
 def _first_violation(p: dict) -> str | None:
     """The label of the first violated condition by the exact check of ``evaluate_exact``."""
-    from wormsym.numeric import evaluate_exact
-
     try:
-        evaluate_exact(p)
+        numeric.evaluate_exact(p)
     except ParameterError as e:
         return str(e).split(" is violated")[0]
     return None
@@ -146,11 +143,6 @@ def test_ranges_agree_with_evaluate_at_random_points():
     of 1e-9 beyond a closed end, or the end itself for an open one, is the named violation.
     The verdicts are evaluate's (``evaluate_exact``'s check, ``violations``, ``L_attainable``),
     never the ranges' own."""
-    from hypothesis import given, settings
-    from hypothesis import strategies as st
-
-    from wormsym import numeric
-    from wormsym.model.labels import BOUND_LABEL
 
     @settings(max_examples=40, deadline=None)
     @given(st.data())
@@ -190,8 +182,6 @@ def test_ranges_agree_with_evaluate_at_random_points():
 
 def test_the_float_band_decides_as_the_float_path():
     """Within FEAS_REL beyond a closed end the float path accepts, and so does band=True."""
-    from hypothesis import given, settings
-    from hypothesis import strategies as st
 
     @settings(max_examples=20, deadline=None)
     @given(st.data())

@@ -41,6 +41,7 @@ from wormsym.app.interrupt import (
     redelivered,
 )
 from wormsym.app.schemas import JsonSchemaAction
+from wormsym.model.labels import show_number
 from wormsym.model.params import (
     ARITHMETICS,
     DOUBLE_HUGE,
@@ -180,8 +181,6 @@ def ranges_table(ranges: dict, violations: list[str]) -> str:
     are exact (shown to 12 digits, and as fractions where they are short), each with the
     others fixed at their values; a parameter's ``given`` ones move its interval.
     """
-    from wormsym.numeric.validate import _show
-
     rows = [("name", "value", "admissible interval", "given", "status")]
     exact = []
     for k, r in ranges.items():
@@ -195,7 +194,7 @@ def ranges_table(ranges: dict, violations: list[str]) -> str:
                 status = f"not attainable ({status})"
         if r.assumes:
             status += f"; assumes {', '.join(r.assumes)} (outside)"
-        rows.append((k, _show(r.value), iv, ", ".join(r.given) or "-", status))
+        rows.append((k, show_number(r.value), iv, ", ".join(r.given) or "-", status))
         lo, hi = str(r.lo), str(r.hi)
         if max(len(lo), len(hi)) <= 24 and (r.lo.denominator > 1 or r.hi.denominator > 1):
             exact.append(f"{k} {'(' if r.lo_open else '['}{lo}, {hi}{')' if r.hi_open else ']'}")

@@ -10,6 +10,7 @@ import numbers
 from dataclasses import dataclass, field
 from decimal import Context, Decimal
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 from wormsym.design import evaluate_gait
 from wormsym.model.labels import unattainable_warning
@@ -21,12 +22,9 @@ from wormsym.model.params import (
     Number,
     ParameterError,
 )
-from wormsym.numeric.validate import (
-    ParameterRange,
-    constant_violations,
-    joined,
-    ranges,
-)
+
+if TYPE_CHECKING:
+    from wormsym.numeric.validate import ParameterRange
 
 
 def scientific(x: Fraction) -> str:
@@ -150,6 +148,8 @@ def point_violations(point: GaitParameters, arithmetic: Arithmetic = "float") ->
     bound missed by at most ``FEAS_REL`` counts as met, as the float evaluators decide);
     ``L`` outside ``[E_min, E_max]`` is no violation (a warning, or ``--strict``'s error).
     """
+    from wormsym.numeric.validate import ranges  # numpy: loaded by the verb only
+
     rs = ranges(point.as_dict(), band=arithmetic != "rational")
     return [r.violation() for k, r in rs.items() if k != "L" and not r.inside]
 
@@ -195,6 +195,8 @@ def evaluate_point(
         raise ParameterError(
             "--no-check needs --exact (--arithmetic rational; the float evaluators always check)"
         )
+    from wormsym.numeric.validate import joined, ranges  # numpy: loaded by the verb only
+
     if show_ranges:
         rs = ranges(point.as_dict(), band=arithmetic != "rational")
         bad = [r.violation() for k, r in rs.items() if k != "L" and not r.inside]
@@ -233,6 +235,8 @@ def gait_point(numbers: dict[str, Number | None], hint: str = "") -> GaitParamet
         raise ParameterError(f"the gait options {' '.join(missing)} are required{hint}")
     exact = {k: numbers[k] for k in GAIT_NAMES}
     if all(isinstance(x, Fraction | int) for x in exact.values()):  # every rule at once
+        from wormsym.numeric.validate import constant_violations, joined  # numpy: lazily
+
         bad = constant_violations({k: Fraction(x) for k, x in exact.items()})  # type: ignore[arg-type]
         if len(bad) > 1:
             raise ParameterError(joined(bad))
