@@ -1038,3 +1038,30 @@ def test_a_model_path_with_a_trailing_slash_is_refused(capsys):
 
     path = str(MODEL_DIR / "inchworm.toml") + "/"
     _bad_output(["simulate", "--model", path], capsys, "ends with '/', which names a folder")
+
+
+#: the evaluate guide's point of one's own: u1, v1 and Tmin out of their intervals
+OWN_POINT = "--T 10 --f-bw 1 --f-fw 0.2 --f-u 4 --L 30 --T1 1/3 --u1 9 --v1 -6 --Tmin 9/4".split()
+
+
+@pytest.mark.parametrize("extra", [[], ["--json"], ["--exact"]])
+def test_evaluate_lists_every_violation_in_one_error_line(extra, capsys):
+    rc, out, err = _cli(["evaluate", *OWN_POINT, *extra], capsys)
+    assert rc == 2 and out == "" and err.count("\n") == 1, err
+    assert err.startswith("wormsym evaluate: error: 3 conditions are violated: ")
+    for label in ("eqn_bound_final_u", "eqn_bound_final_v", "eqn_bound_final_Tmin"):
+        assert f"{label}" in err, label
+
+
+def test_evaluate_ranges_at_an_infeasible_point_exits_0(capsys):
+    rc, out, err = _cli(["evaluate", *OWN_POINT, "--ranges"], capsys)
+    assert rc == 0 and err == ""
+    rows = {ln.split()[0]: ln for ln in out.splitlines()}
+    assert "beyond u1_hi" in rows["u1"] and "inside" in rows["T1"]
+    assert "[1.86666666667, 6.86666666667]" in rows["u1"]  # 28/15, 103/15 by hand
+    assert "exact: " in out and "u1 [28/15, 103/15]" in out
+    assert out.splitlines()[-1].startswith("3 conditions are violated: ")
+    rc, out, err = _cli(["evaluate", *OWN_POINT, "--ranges", "--json"], capsys)
+    data = json.loads(out)
+    assert rc == 0 and data["feasible"] is False and len(data["violations"]) == 3
+    assert list(data["ranges"]) == ["T1", "u1", "v1", "Tmin", "L"]
