@@ -1065,3 +1065,30 @@ def test_evaluate_ranges_at_an_infeasible_point_exits_0(capsys):
     data = json.loads(out)
     assert rc == 0 and data["feasible"] is False and len(data["violations"]) == 3
     assert list(data["ranges"]) == ["T1", "u1", "v1", "Tmin", "L"]
+
+
+def test_guide_own_point_example_is_the_output(capsys):
+    """The evaluate guide's point of one's own: its error line, its table, its next steps."""
+    import re
+
+    guide = (Path(__file__).parents[2] / "book" / "guide" / "evaluate.md").read_text()
+    sec = guide[guide.index("## Your own point") : guide.index("## What `evaluate` checks")]
+    cmd = re.search(r"```bash\nwormsym evaluate (.*?)\n```", sec, re.S).group(1)
+    argv = cmd.replace("\\\n", " ").split()
+    assert argv == OWN_POINT
+    err_shown, table = re.findall(r"```text\n(.*?)```", sec, re.S)
+    rc, out, err = _cli(["evaluate", *argv], capsys)
+    assert rc == 2 and err.startswith(err_shown.strip().removesuffix(" ..."))
+    rc, out, err = _cli(["evaluate", *argv, "--ranges"], capsys)
+    lines = [x for x in table.splitlines() if x != "..."]
+    assert rc == 0 and len(lines) >= 5 and all(x in out.splitlines() for x in lines), lines
+    # the next steps as the guide tells them
+    step = dict(zip(argv[::2], argv[1::2], strict=True)) | {"--u1": "5"}
+    rc, out, _ = _cli(["evaluate", *sum(step.items(), ()), "--ranges"], capsys)
+    assert "[-6.66666666667, -5.66666666667]" in out and "[1.28333333333, 2.21666666667]" in out
+    step |= {"--v1": "-6", "--Tmin": "2"}
+    rc, out, _ = _cli(["evaluate", *sum(step.items(), ()), "--ranges"], capsys)
+    assert "[36.7140740741, 38.8622222222]" in out and "[36.7140740741" in sec
+    step |= {"--L": "37"}
+    rc, out, _ = _cli(["evaluate", *sum(step.items(), ())], capsys)
+    assert rc == 0 and out.splitlines()[-1].split() == ["L_attainable", "True"]
