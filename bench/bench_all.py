@@ -2,7 +2,7 @@
 
 1. cold start of the light verbs (``bench_startup``): median of whole processes, < 0.3 s;
 2. error-bounded ``numeric.P_u`` vs hand-written numpy on 10^6 points (``bench_numeric``),
-   <= 2x;
+   <= 2x, on the (T1, Tmin) grid and on the one-parameter sweep (``Tmin``, the others scalars);
 3. ``wormsym simulate --model FILE --periods 1 --json`` on the 10-block model of
    ``bench_crawler`` (9 actuators x 10^4 segments written as fractions), the default
    (float event) route: wall seconds of the whole command, median of 3, < 3 s;
@@ -125,6 +125,14 @@ def figures(
     out.append(
         (
             "error-bounded P_u (1e-10 or exact) / hand numpy, 10^6 points",
+            f"{t_gen / t_hand:.2f}x ({t_gen * 1e3:.0f} / {t_hand * 1e3:.0f} ms)",
+            "<= 2x",
+        )
+    )
+    t_gen, t_hand = bench_numeric.pu_ratio(kw=bench_numeric.pu_sweep())
+    out.append(
+        (
+            "the same, sweep of Tmin over 10^6 points (others scalars)",
             f"{t_gen / t_hand:.2f}x ({t_gen * 1e3:.0f} / {t_hand * 1e3:.0f} ms)",
             "<= 2x",
         )

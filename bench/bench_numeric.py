@@ -1,6 +1,8 @@
 """Benchmarks of the generated evaluators (ratios measured in one run).
 
-1. On a 1000 x 1000 grid of (T1, Tmin): each covered formula's error-bounded
+1. On two workloads of 10^6 points, (a) a 1000 x 1000 grid of (T1, Tmin) and (b) a
+   sweep of one parameter (``Tmin`` over 10^6 points, every other input a scalar, the
+   most common use; :data:`WORKLOADS`): each covered formula's error-bounded
    ``wormsym.numeric.NAME`` (validation included) vs hand-written numpy of the same formula
    (``HAND``), with the parts of the guaranteed path: the STEP 4 checks (``_check``) and
    the guaranteed value (``_value``: which tier settled it and how many entries were
@@ -113,9 +115,27 @@ def pu_grid(n: int = 1000) -> dict:
     return dict(**C, T1=T1, u1=u1, Tmin=Tmin)
 
 
-def pu_ratio(n: int = 1000, repeat: int = 7) -> tuple[float, float]:
-    """``(error-bounded numeric.P_u, hand-written numpy)`` median seconds on the grid."""
-    kw = pu_grid(n)
+def pu_sweep(n: int = 10**6) -> dict:
+    """The one-parameter sweep: ``Tmin`` over ``n`` feasible points, every other input a
+    scalar (``T1`` halfway to ``T1_hi``, ``u1 = 7``): the most common use."""
+    T1 = 0.5 * float(numeric.T1_hi(**C))
+    u1 = 7.0
+    lo = float(numeric.Tmin_lo(**C, T1=T1, u1=u1))
+    hi = float(numeric.Tmin_hi(**C, T1=T1, u1=u1))
+    return dict(**C, T1=T1, u1=u1, Tmin=lo + np.linspace(0, 1, n) * (hi - lo))
+
+
+#: the workloads of section 1, each the keyword arguments of 10^6 points
+WORKLOADS = {
+    "1000 x 1000 grid of (T1, Tmin)": lambda: pu_grid(1000),
+    "sweep of Tmin over 10^6 points, the others scalars": lambda: pu_sweep(10**6),
+}
+
+
+def pu_ratio(n: int = 1000, repeat: int = 7, kw: dict | None = None) -> tuple[float, float]:
+    """``(error-bounded numeric.P_u, hand-written numpy)`` median seconds on the grid
+    (``kw``: another workload's inputs, e.g. :func:`pu_sweep`)."""
+    kw = pu_grid(n) if kw is None else kw
     np.testing.assert_allclose(numeric.P_u(**kw), hand_P_u(**kw), rtol=1e-12)
     a, b = interleaved(lambda: numeric.P_u(**kw), lambda: hand_P_u(**kw), repeat=repeat)
     return statistics.median(a), statistics.median(b)
@@ -139,13 +159,14 @@ def _tier(name: str, kw: dict) -> str:
     return f"1 (coarse; {n} entries per entry)"
 
 
-def formula_rows(n: int = 1000, repeat: int = 15) -> list[dict]:
+def formula_rows(n: int = 1000, repeat: int = 15, grid: dict | None = None) -> list[dict]:
     """Section 1: per formula of :data:`HAND`, the median seconds of each part.
 
     The four parts are timed in turn (:func:`interleaved`); ``check`` includes the input
-    conversion, ``value`` is the guaranteed value on converted, checked inputs.
+    conversion, ``value`` is the guaranteed value on converted, checked inputs. ``grid``:
+    the inputs (default the ``n x n`` grid, :func:`pu_grid`).
     """
-    grid = pu_grid(n)
+    grid = pu_grid(n) if grid is None else grid
     rows = []
     for name, hand in HAND.items():
         kw = {k: grid[k] for k in validate.ARGS[name]}
@@ -202,31 +223,34 @@ def main() -> None:
     lo = numeric.Tmin_lo(**C, T1=T1, u1=u1)
     hi = numeric.Tmin_hi(**C, T1=T1, u1=u1)
     Tmin = lo + np.linspace(0, 1, n)[None, :] * (hi - lo)
-    rows = formula_rows(n)
-    t_gen = next(r["total"] for r in rows if r["name"] == "P_u")
-    t_gen_nocheck = timeit(
-        lambda: numeric.formulas.P_u(C["T"], C["f_bw"], C["f_fw"], C["f_u"], C["L"], T1, u1, Tmin)
-    )
-    print(f"1. on a {n}x{n} grid of (T1, Tmin), medians of 15 in turn, ms (goal: P_u <= 2x)")
-    print(
-        f"   {'formula':16s} {'numeric':>8s} {'hand':>8s} {'ratio':>6s} {'check':>8s} "
-        f"{'value':>8s}  tier"
-    )
-    for r in rows:
+    t_gen = 0.0
+    for k, (what, make) in enumerate(WORKLOADS.items()):
+        kw = make()
+        rows = formula_rows(n, grid=kw)
+        p = next(r for r in rows if r["name"] == "P_u")
+        args = [kw[a] for a in validate.ARGS["P_u"]]
+        nocheck = timeit(lambda args=args: numeric.formulas.P_u(*args))
+        if k == 0:
+            t_gen = p["total"]
+        print(f"1{'ab'[k]}. on a {what}, medians of 15 in turn, ms (goal: P_u <= 2x)")
         print(
-            f"   {r['name']:16s} {r['total'] * 1e3:8.2f} {r['hand'] * 1e3:8.2f} "
-            f"{r['ratio']:5.2f}x {r['check'] * 1e3:8.2f} {r['value'] * 1e3:8.2f}"
-            f"  {r['tier']}"
+            f"   {'formula':16s} {'numeric':>8s} {'hand':>8s} {'ratio':>6s} {'check':>8s} "
+            f"{'value':>8s}  tier"
         )
-    for r in rows:
-        if r["ratio"] > 2:
-            print(f"   {r['name']} is above 2x ({r['ratio']:.2f}x): {why(r)}")
-    p = next(r for r in rows if r["name"] == "P_u")
-    print(
-        f"   P_u: generated kernel alone (no validation) {t_gen_nocheck * 1e3:.2f} ms = "
-        f"{t_gen_nocheck / p['hand']:.2f}x hand; ratio validated/hand = "
-        f"{p['ratio']:.2f}x (goal <= 2x)"
-    )
+        for r in rows:
+            print(
+                f"   {r['name']:16s} {r['total'] * 1e3:8.2f} {r['hand'] * 1e3:8.2f} "
+                f"{r['ratio']:5.2f}x {r['check'] * 1e3:8.2f} {r['value'] * 1e3:8.2f}"
+                f"  {r['tier']}"
+            )
+        for r in rows:
+            if r["ratio"] > 2:
+                print(f"   {r['name']} is above 2x ({r['ratio']:.2f}x): {why(r)}")
+        print(
+            f"   P_u: generated kernel alone (no validation) {nocheck * 1e3:.2f} ms = "
+            f"{nocheck / p['hand']:.2f}x hand; ratio validated/hand = "
+            f"{p['ratio']:.2f}x (goal <= 2x)"
+        )
 
     import sympy as sp
 
