@@ -1050,3 +1050,57 @@ def test_a_model_path_with_a_trailing_slash_is_refused(capsys):
 
     path = str(MODEL_DIR / "inchworm.toml") + "/"
     _bad_output(["simulate", "--model", path], capsys, "ends with '/', which names a folder")
+
+
+#: the evaluate guide's point of one's own: u1, v1 and Tmin out of their intervals
+OWN_POINT = "--T 10 --f-bw 1 --f-fw 0.2 --f-u 4 --L 30 --T1 1/3 --u1 9 --v1 -6 --Tmin 9/4".split()
+
+
+@pytest.mark.parametrize("extra", [[], ["--json"], ["--exact"]])
+def test_evaluate_lists_every_violation_in_one_error_line(extra, capsys):
+    rc, out, err = _cli(["evaluate", *OWN_POINT, *extra], capsys)
+    assert rc == 2 and out == "" and err.count("\n") == 1, err
+    assert err.startswith("wormsym evaluate: error: 3 conditions are violated: ")
+    for label in ("eqn_bound_final_u", "eqn_bound_final_v", "eqn_bound_final_Tmin"):
+        assert f"{label}" in err, label
+
+
+def test_evaluate_ranges_at_an_infeasible_point_exits_0(capsys):
+    rc, out, err = _cli(["evaluate", *OWN_POINT, "--ranges"], capsys)
+    assert rc == 0 and err == ""
+    rows = {ln.split()[0]: ln for ln in out.splitlines()}
+    assert "beyond u1_hi" in rows["u1"] and "inside" in rows["T1"]
+    assert "[1.86666666667, 6.86666666667]" in rows["u1"]  # 28/15, 103/15 by hand
+    assert "exact: " in out and "u1 [28/15, 103/15]" in out
+    assert out.splitlines()[-1].startswith("3 conditions are violated: ")
+    rc, out, err = _cli(["evaluate", *OWN_POINT, "--ranges", "--json"], capsys)
+    data = json.loads(out)
+    assert rc == 0 and data["feasible"] is False and len(data["violations"]) == 3
+    assert list(data["ranges"]) == ["T1", "u1", "v1", "Tmin", "L"]
+
+
+def test_guide_own_point_example_is_the_output(capsys):
+    """The evaluate guide's point of one's own: its error line, its table, its next steps."""
+    import re
+
+    guide = (Path(__file__).parents[2] / "book" / "guide" / "evaluate.md").read_text()
+    sec = guide[guide.index("## Your own point") : guide.index("## What `evaluate` checks")]
+    cmd = re.search(r"```bash\nwormsym evaluate (.*?)\n```", sec, re.S).group(1)
+    argv = cmd.replace("\\\n", " ").split()
+    assert argv == OWN_POINT
+    err_shown, table = re.findall(r"```text\n(.*?)```", sec, re.S)
+    rc, out, err = _cli(["evaluate", *argv], capsys)
+    assert rc == 2 and err.startswith(err_shown.strip().removesuffix(" ..."))
+    rc, out, err = _cli(["evaluate", *argv, "--ranges"], capsys)
+    lines = [x for x in table.splitlines() if x != "..."]
+    assert rc == 0 and len(lines) >= 5 and all(x in out.splitlines() for x in lines), lines
+    # the next steps as the guide tells them
+    step = dict(zip(argv[::2], argv[1::2], strict=True)) | {"--u1": "5"}
+    rc, out, _ = _cli(["evaluate", *sum(step.items(), ()), "--ranges"], capsys)
+    assert "[-6.66666666667, -5.66666666667]" in out and "[1.28333333333, 2.21666666667]" in out
+    step |= {"--v1": "-6", "--Tmin": "2"}
+    rc, out, _ = _cli(["evaluate", *sum(step.items(), ()), "--ranges"], capsys)
+    assert "[36.7140740741, 38.8622222222]" in out and "[36.7140740741" in sec
+    step |= {"--L": "37"}
+    rc, out, _ = _cli(["evaluate", *sum(step.items(), ())], capsys)
+    assert rc == 0 and out.splitlines()[-1].split() == ["L_attainable", "True"]
