@@ -25,6 +25,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.legend import Legend
+from matplotlib.text import Text
+from matplotlib.transforms import Bbox
 
 if TYPE_CHECKING:
     from wormsym.app.motion import Motion
@@ -208,6 +211,170 @@ def _draw_column(axes: list, motion: Motion, positions: str, gid: str, labels: b
     for ax in axes:
         for side in ("top", "right"):
             ax.spines[side].set_visible(False)
+
+
+# -- the text of a figure: inside it, apart, and legends off the data -----------------------
+
+
+def _segments_hit(points: np.ndarray, box: Bbox) -> bool:
+    """Whether the polyline ``points`` (display coordinates, NaN breaks it) enters ``box``.
+
+    Liang-Barsky clipping of every segment against the rectangle, vectorised.
+    """
+    p0, p1 = points[:-1], points[1:]
+    ok = np.isfinite(p0).all(axis=1) & np.isfinite(p1).all(axis=1)
+    p0, p1 = p0[ok], p1[ok]
+    if not len(p0):
+        return False
+    d = p1 - p0
+    t0, t1 = np.zeros(len(p0)), np.ones(len(p0))
+    hit = np.ones(len(p0), dtype=bool)
+    for p, q in (
+        (-d[:, 0], p0[:, 0] - box.x0),
+        (d[:, 0], box.x1 - p0[:, 0]),
+        (-d[:, 1], p0[:, 1] - box.y0),
+        (d[:, 1], box.y1 - p0[:, 1]),
+    ):
+        flat = p == 0
+        hit &= ~(flat & (q < 0))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = np.where(flat, 0.0, q / np.where(flat, 1.0, p))
+        t0 = np.where(~flat & (p < 0), np.maximum(t0, r), t0)
+        t1 = np.where(~flat & (p > 0), np.minimum(t1, r), t1)
+    return bool((hit & (t0 <= t1)).any())
+
+
+def _points_in(points: np.ndarray, box: Bbox) -> bool:
+    x, y = points[:, 0], points[:, 1]
+    return bool(((x > box.x0) & (x < box.x1) & (y > box.y0) & (y < box.y1)).any())
+
+
+def _drawn_tick_labels(axis) -> list:
+    """The tick labels of ``axis`` that a draw shows (ticks inside the view interval)."""
+    lo, hi = sorted(axis.get_view_interval())
+    eps = 1e-9 * max(abs(lo), abs(hi), hi - lo, 1e-300)
+    out = []
+    for ticks in (
+        axis.get_major_ticks(len(axis.get_majorticklocs())),
+        axis.get_minor_ticks(len(axis.get_minorticklocs())),
+    ):
+        for tick in ticks:
+            if not (tick.get_visible() and lo - eps <= tick.get_loc() <= hi + eps):
+                continue
+            out += [lab for lab in (tick.label1, tick.label2) if lab.get_visible()]
+    return out
+
+
+def _texts(fig: Figure) -> list:
+    """``(name, artist)`` of every drawn text of ``fig``; a legend counts as one box."""
+    items = [(f"figure text {t.get_text()!r}", t) for t in fig.texts]
+    items += [(f"figure legend {i}", leg) for i, leg in enumerate(fig.legends)]
+    for n, ax in enumerate(fig.axes):
+        if not ax.get_visible():
+            continue
+        where = f"axes {n}"
+        items.append((f"{where} title {ax.title.get_text()!r}", ax.title))
+        for axis, nm in ((ax.xaxis, "x"), (ax.yaxis, "y")):
+            items.append((f"{where} {nm} label {axis.label.get_text()!r}", axis.label))
+            items.append((f"{where} {nm} offset text", axis.get_offset_text()))
+            items += [
+                (f"{where} {nm} tick label {t.get_text()!r}", t) for t in _drawn_tick_labels(axis)
+            ]
+        items += [(f"{where} text {t.get_text()!r}", t) for t in ax.texts]
+        leg = ax.get_legend()
+        if leg is not None:
+            items.append((f"{where} legend", leg))
+    return [
+        (name, a)
+        for name, a in items
+        if a.get_visible() and (isinstance(a, Legend) or a.get_text().strip())
+    ]
+
+
+def _extent(artist, renderer) -> Bbox:
+    """The window extent of a text (without an annotation's arrow) or of a legend."""
+    if isinstance(artist, Legend):
+        return artist.get_window_extent(renderer)
+    return Text.get_window_extent(artist, renderer)
+
+
+def text_overlaps(fig: Figure, tol: float = 0.5) -> list[str]:
+    """Every place where the text of ``fig`` fails to hold: one line each, empty if none.
+
+    Drawn on its canvas, from the renderer's bounding boxes (display pixels): every text
+    (titles, axis and tick labels, texts and annotations, figure texts) and every legend
+    (one box) must lie inside the figure; no two of them may overlap; no legend may cover a
+    data line of any axes (the line's drawn path: its segments, or its markers where it has
+    no line style, clipped to its axes); no text or legend may lie on an annotation's arrow
+    other than its own.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure, with a canvas (``FigureCanvasAgg``, or pyplot's).
+    tol : float
+        Pixels by which two boxes may touch (anti-aliasing, rounding).
+
+    Returns
+    -------
+    list of str
+        The violations, each naming the artists.
+    """
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    items = [(name, a, _extent(a, renderer)) for name, a in _texts(fig)]
+    items = [(n, a, b) for n, a, b in items if b.width > 0 and b.height > 0]
+    out = []
+    page = fig.bbox
+    for name, _, b in items:
+        if (
+            b.x0 < page.x0 - tol
+            or b.y0 < page.y0 - tol
+            or b.x1 > page.x1 + tol
+            or b.y1 > page.y1 + tol
+        ):
+            out.append(f"{name} is clipped: {_box(b)} outside the figure {_box(page)}")
+    for i, (na, _, ba) in enumerate(items):
+        for nb, _, bb in items[i + 1 :]:
+            w = min(ba.x1, bb.x1) - max(ba.x0, bb.x0)
+            h = min(ba.y1, bb.y1) - max(ba.y0, bb.y0)
+            if w > tol and h > tol:
+                out.append(f"{na} overlaps {nb} ({w:.0f} x {h:.0f} px)")
+    lines = [
+        (n, ln) for n, ax in enumerate(fig.axes) if ax.get_visible() for ln in ax.get_lines()
+    ]
+    arrows = [
+        (a, a.arrow_patch)
+        for ax in fig.axes
+        for a in ax.texts
+        if getattr(a, "arrow_patch", None) is not None and a.get_visible()
+    ]
+    for name, art, b in items:
+        box = Bbox.from_extents(b.x0 + tol, b.y0 + tol, b.x1 - tol, b.y1 - tol)
+        if isinstance(art, Legend):
+            for n, ln in lines:
+                if not ln.get_visible() or not len(ln.get_xydata()):
+                    continue
+                region = box
+                if ln.get_clip_on() and ln.get_clip_box() is not None:
+                    region = Bbox.intersection(box, ln.get_clip_box())
+                    if region is None:
+                        continue
+                pts = ln.get_transform().transform(ln.get_path().vertices)
+                styled = ln.get_linestyle() not in ("None", " ", "")
+                if _segments_hit(pts, region) if styled else _points_in(pts, region):
+                    out.append(f"{name} covers data line {ln.get_label()!r} of axes {n}")
+        for owner, patch in arrows:
+            if owner is art:
+                continue
+            path = patch.get_transform().transform_path(patch.get_path())
+            if _segments_hit(path.vertices, box):
+                out.append(f"{name} lies on the arrow of {owner.get_text()!r}")
+    return out
+
+
+def _box(b: Bbox) -> str:
+    return f"[{b.x0:.0f}, {b.x1:.0f}] x [{b.y0:.0f}, {b.y1:.0f}] px"
 
 
 def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
