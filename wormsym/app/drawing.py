@@ -65,6 +65,51 @@ def _new_figure(size: tuple[float, float], dpi: float) -> Figure:
     return fig
 
 
+def performance(motion: Motion) -> dict[str, float]:
+    """What the motion achieves over its reported period (the paper's indices).
+
+    ``X`` is the distance the centre of mass moves (eqn_X_P), ``V = X / T`` (eqn_V_T),
+    ``A = sum_k int f_k d_k' dt`` the actuators' signed work, ``P_u = A / (2 T X)``
+    (eqn_P_U with the paper's ``W = A / 2``, the normalisation of
+    :func:`wormsym.simulate.result.summary`) and ``A / X``, the actuator work per distance
+    (the gait's cost). Each force is constant between two events, so its work there is the
+    force times the change of ``d_k``: exact up to the sampler's rounding.
+
+    Parameters
+    ----------
+    motion : Motion
+        The simulated span; its reported period is ``[report_start, t_end]``.
+
+    Returns
+    -------
+    dict
+        ``T, X, V, A, P_u, A_per_X`` (floats; ``P_u`` and ``A_per_X`` are NaN where
+        ``X = 0``).
+    """
+    a, b = motion.report_start, motion.t_end
+    ev = motion.events
+    t = np.unique(np.concatenate([[a, b], ev[(ev > a) & (ev < b)]]))
+    x, _ = motion.sampler(t)
+    X = float(np.diff(motion.com(x)[[0, -1]])[0])
+    f = motion.force_at(t[:-1])
+    A = float(np.sum(f * np.diff(x[1:] - x[:-1], axis=1)))
+    T = float(motion.period)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        P_u = A / (2 * T * X) if X else float("nan")
+        per = A / X if X else float("nan")
+    return {"T": T, "X": X, "V": X / T, "A": A, "P_u": P_u, "A_per_X": per}
+
+
+def performance_lines(motion: Motion) -> list[str]:
+    """The lines a motion's column states: ``X``, ``V``, ``P_u``, its cost, every ``E_k``."""
+    p = performance(motion)
+    return [
+        f"reported period (T = {p['T']:g}): X = {p['X']:.6g}, V = X/T = {p['V']:.6g}",
+        f"P_u = {p['P_u']:.6g}, actuator work per distance A/X = {p['A_per_X']:.6g}",
+        ", ".join(f"E_{k} = {e['E']:.6g}" for k, e in enumerate(motion.excursions)),
+    ]
+
+
 def plot_motion(motion: Motion, positions: str = "relative") -> Figure:
     """The motion against time: positions, velocities, forces, excursions, stick intervals.
 
@@ -78,12 +123,19 @@ def plot_motion(motion: Motion, positions: str = "relative") -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
-        Five panels sharing the time axis.
+        Five panels sharing the time axis, headed by what the reported period achieves
+        (:func:`performance_lines`); the legends beside the panels.
     """
     return plot_motions([("", motion)], positions)
 
 
-def plot_motions(motions: Sequence[tuple[str, Motion]], positions: str = "relative") -> Figure:
+#: the quantity each problem of ``optimize`` measures, as an axis names it
+QUANTITY = {"energy": "P_u (energy per distance)", "speed": "V (speed)"}
+
+
+def plot_motions(
+    motions: Sequence[tuple[str, Motion]], positions: str = "relative", optimum=None
+) -> Figure:
     """Motions side by side, one column each, in the panels of :func:`plot_motion`.
 
     Parameters
@@ -93,11 +145,16 @@ def plot_motions(motions: Sequence[tuple[str, Motion]], positions: str = "relati
         carry the gids of :func:`plot_motion` prefixed with ``"c<c>-"`` (``c1-stick-0``).
     positions : {"relative", "absolute"}
         Positions relative to the centre of mass (default) or as simulated.
+    optimum : OptimizeResult or CrawlerOptimum, optional
+        ``optimize --plot``'s answer (``value, bound, gap, status, problem``): a panel on
+        top draws each column's value beside the proved bound (gid ``bound``) and states
+        the status and the gap.
 
     Returns
     -------
     matplotlib.figure.Figure
-        Five rows of panels; the rows share their value axes (the columns compare).
+        Five rows of panels (six with ``optimum``); the rows share their value axes (the
+        columns compare); the legends beside the last column.
     """
     if positions not in ("relative", "absolute"):
         raise ValueError(f"positions must be 'relative' or 'absolute', got {positions!r}")
@@ -105,27 +162,78 @@ def plot_motions(motions: Sequence[tuple[str, Motion]], positions: str = "relati
         raise ValueError("no motion to draw")
     cols = len(motions)
     n = max(m.n for _, m in motions)
-    fig = _new_figure((8.0 if cols == 1 else 4.8 * cols, 11.0), 100)  # <= 9.6 in for two
-    axes = fig.subplots(
-        5,
-        cols,
-        sharex="col",
-        sharey="row",
-        squeeze=False,
-        gridspec_kw={"height_ratios": [3, 3, 2.4, 3, 0.4 + 0.35 * n]},
-    )
+    top = 1 if optimum is not None else 0
+    ratios = [1.6] * top + [3, 3, 2.4, 3, 0.4 + 0.35 * n]
+    fig = _new_figure((8.0 if cols == 1 else 4.6 * cols + 1.2, 12.0 + 1.8 * top), 100)
+    gs = fig.add_gridspec(len(ratios), cols, height_ratios=ratios)
+    axes = np.empty((5, cols), dtype=object)
+    for c in range(cols):
+        for r in range(5):
+            axes[r, c] = fig.add_subplot(
+                gs[top + r, c],
+                sharex=axes[0, c] if r else None,
+                sharey=axes[r, 0] if c else None,
+            )
+            axes[r, c].tick_params(labelbottom=r == 4, labelleft=c == 0)
     for c, (heading, motion) in enumerate(motions):
-        _draw_column(list(axes[:, c]), motion, positions, "" if c == 0 else f"c{c}-", c == 0)
-        if heading:
-            axes[0, c].set_title(heading, fontsize=9)
+        last = c == cols - 1
+        _draw_column(list(axes[:, c]), motion, positions, "" if c == 0 else f"c{c}-", c == 0, last)
+        axes[0, c].set_title("\n".join([heading, *performance_lines(motion)]).strip(), fontsize=8)
+    if optimum is not None:
+        _draw_optimum(fig.add_subplot(gs[0, :]), optimum, motions)
     fig.suptitle(motions[0][1].title, fontsize=9)  # the other columns: their headings
-    fig.text(0.5, 0.005, UNITS, ha="center", va="bottom", fontsize=8, style="italic")
-    fig.tight_layout(rect=(0, 0.02, 1, 0.98))
+    fig.supxlabel(UNITS, fontsize=8, style="italic")
+    # constrained: each gap as its texts need (a grid's one spacing would take the largest)
+    fig.set_layout_engine("constrained", h_pad=0.03, w_pad=0.03, hspace=0.0, wspace=0.0)
     return fig
 
 
-def _draw_column(axes: list, motion: Motion, positions: str, gid: str, labels: bool) -> None:
-    """The five panels of one motion on ``axes``; ``gid`` prefixes the artists' gids."""
+def _draw_optimum(ax, res, motions: Sequence[tuple[str, Motion]]) -> None:
+    """Each column's value (bars, ``value`` first) and the proved bound; status and gap."""
+    kind = getattr(res.problem, "problem", res.problem)
+    values = [float(res.value)]
+    paper = getattr(res, "paper_class", None)
+    if paper is not None and len(motions) > 1:
+        values.append(float(paper.P_u if kind == "energy" else paper.V))
+    names = ["returned gait", "paper's class gait"][: len(values)]
+    y = np.arange(len(values))[::-1]
+    ax.barh(y, values, height=0.55, color=["C2", "C7"][: len(values)], label="measured value")
+    ax.set_yticks(y, names, fontsize=8)
+    ax.set_ylim(-0.7, len(values) - 0.3)
+    ax.set_xlabel(QUANTITY[kind], fontsize=8)
+    ax.tick_params(labelsize=8)
+    ax.grid(True, axis="x", alpha=0.3)
+    side = "lower" if kind == "energy" else "upper"
+    if res.bound is not None:
+        (b,) = ax.plot([res.bound] * 2, [-0.7, len(values) - 0.3], "k--", lw=1.4)
+        b.set_label(f"proved {side} bound")
+        b.set_gid("bound")
+        gap = "none" if res.gap is None else f"{100 * float(res.gap):.3g} %"
+        said = f"proved {side} bound {float(res.bound):.6g}, gap {gap}"
+    else:
+        said = "no bound proved" + (
+            f" ({res.bound_reason})" if getattr(res, "bound_reason", None) else ""
+        )
+    lo = min([*values, res.bound if res.bound is not None else values[0]])
+    ax.set_xlim(0 if lo >= 0 else 1.1 * lo, None)
+    ax.set_title(
+        f"status {res.status}: {kind.replace('energy', 'P_u').replace('speed', 'V')} = "
+        f"{float(res.value):.6g} measured, {said}",
+        fontsize=9,
+    )
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), borderaxespad=0, fontsize=7)
+    for s in ("top", "right"):
+        ax.spines[s].set_visible(False)
+
+
+def _draw_column(
+    axes: list, motion: Motion, positions: str, gid: str, labels: bool, legends: bool = True
+) -> None:
+    """The five panels of one motion on ``axes``; ``gid`` prefixes the artists' gids.
+
+    ``labels``: the value axes' labels (the first column); ``legends``: the legends, beside
+    the panels (the last column).
+    """
     n = motion.n
     t = motion.curve_times()
     x, v = motion.sampler(t)
@@ -171,30 +279,10 @@ def _draw_column(axes: list, motion: Motion, positions: str, gid: str, labels: b
             (xe, e["d_min"]),
             arrowprops={"arrowstyle": "<->", "color": c, "lw": 1},
         )
-        ax_d.text(  # one line per excursion, stacked at the lower right
-            0.995,
-            0.03 + 0.075 * (len(motion.excursions) - 1 - k),
-            f"E_{k} = {e['E']:.6g}",
-            transform=ax_d.transAxes,
-            ha="right",
-            va="bottom",
-            fontsize=8,
-            color=c,
-            bbox={"fc": "white", "ec": "none", "alpha": 0.7, "pad": 1},
-        )
     if motion.report_start > motion.t_start:
         for ax in (ax_x, ax_v, ax_f, ax_d):
             ax.axvline(motion.report_start, color="0.5", lw=0.8, ls="--")
-        ax_d.annotate(
-            "reported period",
-            (motion.report_start, 0.0),
-            xycoords=("data", "axes fraction"),
-            xytext=(3, 3),
-            textcoords="offset points",
-            va="bottom",
-            fontsize=8,
-            color="0.35",
-        )
+        ax_x.lines[-1].set_label("start of the reported period")
     for i in range(n):
         ivs = motion.stick[i]
         coll = ax_s.broken_barh(
@@ -207,7 +295,12 @@ def _draw_column(axes: list, motion: Motion, positions: str, gid: str, labels: b
     ax_s.set_xlim(motion.t_start, motion.t_end)
     for ax in (ax_x, ax_v, ax_f, ax_d):
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper left", fontsize=7, ncol=min(n, 5), framealpha=0.7)
+        if legends:
+            ax.legend(
+                loc="upper left", bbox_to_anchor=(1.01, 1), borderaxespad=0, fontsize=7
+            )
+    if legends and motion.excursions:
+        ax_d.get_legend().set_title("arrows: E_k = max - min", prop={"size": 7})
     for ax in axes:
         for side in ("top", "right"):
             ax.spines[side].set_visible(False)

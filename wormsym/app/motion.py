@@ -273,7 +273,8 @@ def from_gait_run(run) -> Motion:
         run.result,
         float(p.T),
         f"two-block worm, {run.kind} design ({run.result.method} route), T = {float(p.T):g}, "
-        f"L = {float(p.L):g}, f_fw = {float(p.f_fw):g}, f_bw = {float(p.f_bw):g}",
+        f"L = {float(p.L):g}, f_fw = {float(p.f_fw):g}, f_bw = {float(p.f_bw):g}, "
+        f"f_u = {float(p.f_u):g}",
     )
 
 

@@ -290,13 +290,17 @@ def check_motion_options(ns) -> float | None:
 
 
 def write_motion_outputs(
-    ns, motion: Callable[[], Motion | list[tuple[str, Motion]]], dt: float | None
+    ns,
+    motion: Callable[[], Motion | list[tuple[str, Motion]]],
+    dt: float | None,
+    optimum: object = None,
 ) -> list[Path]:
     """Write what ``--plot``, ``--animate`` and ``--trajectory`` ask for; return the paths.
 
     ``motion`` builds the :class:`~wormsym.app.motion.Motion`, or the figure's columns
     ``[(heading, Motion), ...]`` (only when an output is asked for); the animation and the
-    trajectory are of the first. All or nothing: one
+    trajectory are of the first; ``optimum``, ``optimize``'s answer, adds the panel of its
+    value beside the proved bound (:func:`wormsym.app.drawing.plot_motions`). All or nothing: one
     :class:`~wormsym.app.outdir.OutputTransaction` for every file. matplotlib is imported
     only for ``--plot`` and ``--animate``.
     """
@@ -312,7 +316,7 @@ def write_motion_outputs(
             from wormsym.app import drawing
 
             if ns.plot is not None:
-                fig = drawing.plot_motions(columns, ns.positions)
+                fig = drawing.plot_motions(columns, ns.positions, optimum)
                 tx.write(ns.plot, lambda tmp: drawing.save_figure(fig, tmp), "--plot")
             if ns.animate is not None:
                 tx.write(ns.animate, lambda tmp: drawing.animate_motion(m, tmp), "--animate")
@@ -325,4 +329,4 @@ def write_optimize_outputs(ns, res, dt: float | None) -> list[Path]:
     The figure puts the paper's class gait beside the returned one where there is one;
     the animation and the trajectory are the returned gait's.
     """
-    return write_motion_outputs(ns, lambda: optimize_motions(res), dt)
+    return write_motion_outputs(ns, lambda: optimize_motions(res), dt, optimum=res)
