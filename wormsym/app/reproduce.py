@@ -30,60 +30,86 @@ def write(rep: R.Reproduction, out: str | Path, what: str = "out") -> list[str]:
     return paths
 
 
-def _write_all(rep: R.Reproduction, tx) -> list[str]:
-    out = tx.folder
-    paths: list[str] = []
+def figures(rep: R.Reproduction) -> dict[str, object]:
+    """The reproduction's figures, by file stem: ``figure2`` ... ``figure5``.
+
+    Parameters
+    ----------
+    rep : Reproduction
+        The data (:func:`wormsym.paper.reproduce.compute`).
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+        Every title names its constants; the texts hold (tested with
+        :func:`wormsym.app.drawing.text_overlaps`).
+    """
     f2 = rep.fig2
-    paths += plots.save(
-        plots.figure2(
+    fr, fb = f2["friction"]
+    out = {
+        "figure2": plots.figure2(
             f2["sample"],
             f2["modes"],
-            f"Fig. 2: |f| = 5, rho = 0.5, f_bw = {R.FIG2['f_bw']}, u1 = 1, "
-            f"v1 = {f2['family']['v1']:.4f}, T = {f2['family']['T']:.4f} (simulated)",
-        ),
-        "figure2",
-        tx=tx,
-    )
+            f"Fig. 2: |f| = {R.FIG2['F']:g}, rho = {R.FIG2['rho']:g}, f_fw = {fr:g}, "
+            f"f_bw = {fb:g}, u1 = {R.FIG2['u1']:g}, v1 = {f2['family']['v1']:.4f}, "
+            f"T = {f2['family']['T']:.4f} (simulated)",
+        )
+    }
     f3 = rep.fig3
-    paths += plots.save(
-        plots.figure3(
-            f3["T1r"],
-            f3["Tminr"],
-            f3["P_u"],
-            f3["attainable"],
-            f3["line_Tminr"],
-            (R.PAPER_T1R, R.PAPER_TMINR),
-            f3["feasible"],
-            "Fig. 3: P_u, u_ratio = 0.2, v_ratio = 0.5 "
-            + (
-                "(L = 32.261 attainable nowhere)"
-                if not f3["attainable"].any()
-                else "(dotted: where L is attainable)"
-            ),
-        ),
-        "figure3",
-        tx=tx,
+    out["figure3"] = plots.figure3(
+        f3["T1r"],
+        f3["Tminr"],
+        f3["P_u"],
+        f3["attainable"],
+        f3["line_Tminr"],
+        (R.PAPER_T1R, R.PAPER_TMINR),
+        f3["feasible"],
+        f"Fig. 3: P_u, u_ratio = {R.U_RATIO:g}, v_ratio = {R.V_RATIO:g} "
+        + (
+            "(L attainable nowhere)"
+            if not f3["attainable"].any()
+            else "(dotted: where L is attainable)"
+        )
+        + "\n"
+        + ", ".join(f"{k} = {getattr(R.PAPER, k):g}" for k in _CONSTANTS[:5]),
     )
     f4 = rep.fig4
-    T = f4["point"]["T"]
+    p4 = f4["point"]
+    T = p4["T"]
     tt = np.linspace(0, T, 4001)
     fvals = np.array([f4["force"](x) for x in tt])
     marks = {"t_dmin": f4["summary"]["t_dmin"], "t_dmax": f4["summary"]["t_dmax"]}
-    paths += plots.save(
-        plots.figure4(
-            tt,
-            fvals,
-            marks,
-            "Fig. 4: the optimal force (bang-bang G; H, I at the nearest attainable E)",
-        ),
-        "figure4",
-        tx=tx,
+    out["figure4"] = plots.figure4(
+        tt,
+        fvals,
+        marks,
+        "Fig. 4: the optimal force (bang-bang G; H, I at the nearest attainable E)\n"
+        + _point_lines(p4),
     )
-    paths += plots.save(
-        plots.figure5(rep.fig5["sample"], "Fig. 5: x1, x2 and the centre of mass (simulated)"),
-        "figure5",
-        tx=tx,
+    out["figure5"] = plots.figure5(
+        rep.fig5["sample"],
+        "Fig. 5: x1, x2 and the centre of mass (simulated)\n" + _point_lines(p4),
     )
+    return out
+
+
+#: the constants a figure's title states, in this order
+_CONSTANTS = ("T", "f_fw", "f_bw", "f_u", "L", "T1", "u1", "v1", "Tmin")
+
+
+def _point_lines(point: dict) -> str:
+    """A point's constants, then its gait parameters: two lines of a title."""
+    return "\n".join(
+        ", ".join(f"{k} = {float(point[k]):.6g}" for k in keys if k in point)
+        for keys in (_CONSTANTS[:5], _CONSTANTS[5:])
+    )
+
+
+def _write_all(rep: R.Reproduction, tx) -> list[str]:
+    out = tx.folder
+    paths: list[str] = []
+    for stem, fig in figures(rep).items():
+        paths += plots.save(fig, stem, tx=tx)
     tx.write_text("results.json", json.dumps(rep.rows, indent=2) + "\n")
     md = [
         "# Paper vs wormsym: the Simulations section",
