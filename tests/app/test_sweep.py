@@ -701,3 +701,57 @@ def test_signals_at_random_times_end_every_sweep_cleanly(tmp_path, verb, backend
             assert len({r["L"] for r in rows}) == len(rows) >= before
             assert counts["skipped"] + counts["run"] == 51
             out.unlink()
+
+
+@pytest.fixture
+def drawn(monkeypatch):
+    """The figures ``--plot`` draws, kept as the sweep writes them."""
+    figs = []
+    real = sweep.plot_map
+
+    def keep(*a, **k):
+        figs.append(real(*a, **k))
+        return figs[-1]
+
+    monkeypatch.setattr(sweep, "plot_map", keep)
+    return figs
+
+
+def test_the_map_names_its_quantity_and_problem_and_holds_its_text(tmp_path, drawn):
+    pytest.importorskip("matplotlib")
+    from wormsym.app.drawing import text_overlaps
+
+    _sweep(tmp_path, "one.csv", "--workers", "1", "--plot", str(tmp_path / "one.png"),
+           argv=[*FIXED, "--L", "31:33:0.5", "--Tmin", "9/4"])  # fmt: skip
+    _sweep(tmp_path, "two.csv", "--workers", "1", "--plot", str(tmp_path / "two.png"))
+    one, two = drawn
+    (ax,) = one.axes
+    assert ax.get_ylabel() == "P_u (energy per distance)" and ax.get_xlabel().startswith("L")
+    title = ax.get_title()
+    assert "sweep evaluate: P_u over L" in title
+    for held in ("T = 10", "f_bw = 1", "f_fw = 0.1", "f_u = 5", "T1 = 1/3", "Tmin = 2.25"):
+        assert held in title, (held, title)
+    assert text_overlaps(one) == [] and text_overlaps(two) == []
+    assert two.axes[1].get_ylabel() == "P_u (energy per distance)"  # the colour bar
+
+
+def test_the_optimize_map_draws_the_proved_bound_beside_the_value(tmp_path, drawn):
+    pytest.importorskip("matplotlib")
+    from wormsym.app.drawing import text_overlaps
+
+    argv = ["--problem", "energy", "--fast", "--T", "10", "--f-bw", "1", "--f-fw", "0.1",
+            "--f-u", "5", "--L", "20,30"]  # fmt: skip
+    out = tmp_path / "opt.csv"
+    rc = main(["sweep", "optimize", *argv, "--out", str(out), "--quiet", "--workers", "1",
+               "--plot", str(tmp_path / "opt.png")])  # fmt: skip
+    assert rc == 0
+    rows = sorted(_rows(out), key=lambda r: float(r["L"]))
+    (fig,) = drawn
+    (ax,) = fig.axes
+    (bound,) = [ln for ln in ax.lines if ln.get_gid() == "bound"]
+    assert list(bound.get_xdata()) == [20.0, 30.0]
+    assert list(bound.get_ydata()) == [float(r["bound"]) for r in rows]  # the table's column
+    assert ax.get_ylabel() == "value: P_u (energy per distance)"
+    assert "sweep optimize --problem energy: value over L" in ax.get_title()
+    assert [t.get_text() for t in ax.get_legend().get_texts()][1] == "proved lower bound"
+    assert text_overlaps(fig) == []

@@ -1456,8 +1456,43 @@ def _resumed_rows(plan_: Plan, out: str, fmt: str, ident: dict) -> list[dict]:
 # -- the map --------------------------------------------------------------------------------
 
 
-def plot_map(path: str, plan_: Plan, out: str, value: str) -> None:
-    """Draw ``value`` over the swept options: lines for one, a heat map for two."""
+#: how ``--plot`` names a ``--json`` key on its axis (others: the key itself)
+QUANTITIES = {
+    "P_u": "P_u (energy per distance)",
+    "V": "V (speed)",
+    "X": "X (distance per period)",
+    "E": "E (excursion)",
+    "E_min": "E_min (least attainable excursion)",
+    "E_max": "E_max (greatest attainable excursion)",
+    "gap": "gap to the proved bound",
+    "seconds": "seconds",
+}
+
+
+def plot_map(path: str, plan_: Plan, out: str, value: str):
+    """Draw ``value`` over the swept options: lines for one, a heat map for two.
+
+    The axis names the quantity (:data:`QUANTITIES`; ``optimize``'s ``value`` as the
+    problem's ``P_u`` or ``V``), the title the verb, its problem and every option held
+    fixed; with one swept option and a ``bound`` column (``optimize``), the proved bound is
+    drawn beside the value (gid ``bound``).
+
+    Parameters
+    ----------
+    path : str
+        The figure's file (its suffix picks the format).
+    plan_ : Plan
+        The sweep.
+    out : str
+        The table written by the sweep.
+    value : str
+        The ``--json`` key drawn.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure written.
+    """
     fmt = out.rsplit(".", 1)[-1].lower()
     _, rows = read_table(out, fmt, plan_.columns)
     keys = {p.key for p in plan_.points}
@@ -1481,6 +1516,19 @@ def plot_map(path: str, plan_: Plan, out: str, value: str) -> None:
 
     from wormsym.app.outdir import write_file
 
+    problems = sorted({str(r["problem"]) for r in rows if r.get("problem") is not None})
+    quantity = QUANTITIES.get(value, value)
+    if value in ("value", "bound") and len(problems) == 1:
+        quantity = f"{value}: " + QUANTITIES["P_u" if problems[0] == "energy" else "V"]
+    fixed = [c for c in plan_.columns if c not in plan_.swept and c != "problem"]
+    held = [
+        f"{c} = {rows[0][c]:g}" if isinstance(rows[0][c], float) else f"{c} = {rows[0][c]}"
+        for c in fixed
+        if rows and rows[0].get(c) is not None
+    ]
+    head = f"wormsym sweep {plan_.verb.name}" + (
+        f" --problem {'/'.join(problems)}" if problems else ""
+    )
     fig = Figure(figsize=(6.4, 4.8), layout="constrained")
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
@@ -1489,9 +1537,15 @@ def plot_map(path: str, plan_: Plan, out: str, value: str) -> None:
         xs = [float(parse_number(x, r[x])) for r in rows]
         order = np.argsort(xs)
         ys = np.array([num(r[value]) for r in rows])[order]
-        ax.plot(np.array(xs)[order], ys, "o-", ms=3)
+        ax.plot(np.array(xs)[order], ys, "o-", ms=3, label=f"{value} (measured)")
+        if value == "value" and rows and "bound" in rows[0]:
+            bs = np.array([num(r["bound"]) for r in rows])[order]
+            side = {"energy": "lower ", "speed": "upper "}.get(problems[0] if problems else "", "")
+            (bl,) = ax.plot(np.array(xs)[order], bs, "k--", lw=1.2, label=f"proved {side}bound")
+            bl.set_gid("bound")
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), borderaxespad=0, fontsize=8)
         ax.set_xlabel(f"{x} (nondimensional)")
-        ax.set_ylabel(value)
+        ax.set_ylabel(quantity)
     else:
         xn, yn = plan_.swept
         xv = sorted({float(parse_number(xn, r[xn])) for r in rows})
@@ -1502,15 +1556,24 @@ def plot_map(path: str, plan_: Plan, out: str, value: str) -> None:
             j = xv.index(float(parse_number(xn, r[xn])))
             grid[i, j] = num(r[value])
         mesh = ax.pcolormesh(xv, yv, np.ma.masked_invalid(grid), shading="nearest")
-        fig.colorbar(mesh, ax=ax, label=value)
+        fig.colorbar(mesh, ax=ax, label=quantity)
         ax.set_xlabel(f"{xn} (nondimensional)")
         ax.set_ylabel(f"{yn} (nondimensional)")
-    ax.set_title(f"wormsym sweep {plan_.verb.name}: {value} (blank: no value at that point)")
+    title = f"{head}: {value} over {' and '.join(plan_.swept)}"
+    lines: list[str] = []
+    for part in held:  # the held options, lines of at most about 80 characters
+        if lines and len(lines[-1]) + len(part) < 80:
+            lines[-1] += f", {part}"
+        else:
+            lines.append(part)
+    title = "\n".join([title, *lines])
+    ax.set_title(title + "\n(blank: no value at that point)", fontsize=9)
 
     def write(tmp: str) -> None:
         fig.savefig(tmp, format=path.rsplit(".", 1)[-1].lower())
 
     write_file(path, write, "--plot")
+    return fig
 
 
 # -- the command ----------------------------------------------------------------------------
