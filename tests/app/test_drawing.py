@@ -34,6 +34,13 @@ def _stick_from_artists(fig, n):
     return out
 
 
+def _stated(fig, name):
+    """The values every text of ``fig`` states as ``name = value``."""
+    texts = [t.get_text() for t in fig.texts]
+    texts += [t.get_text() for ax in fig.axes for t in (ax.title, *ax.texts)]
+    return [v for t in texts for v in re.findall(rf"(?<![\w/]){re.escape(name)} = ([^,\s):]+)", t)]
+
+
 def _simulators_stick(run, i):
     """Block i's stuck modes straight from the simulator, merged where they touch."""
     ivs = []
@@ -70,8 +77,89 @@ def test_stick_shading_is_the_simulators_stick_intervals(name, periods):
         np.testing.assert_allclose(
             line.get_ydata(), [rep["excursion_min"][k], rep["excursion_max"][k]]
         )
-    texts = [t.get_text() for ax in fig.axes for t in ax.texts]
-    assert [t for t in texts if t.startswith("E_0 = ")] == [f"E_0 = {rep['E'][0]:.6g}"]
+    for k in range(run.result.n - 1):  # each E_k stated once, in the column's heading
+        assert _stated(fig, f"E_{k}") == [f"{rep['E'][k]:.6g}"]
+
+
+@pytest.mark.parametrize(
+    "name, kw",
+    [
+        ("paper", {}),
+        ("inchworm", {"method": "ivp"}),
+        ("wave-5", {}),
+        ("three-piece", {"periods": 3}),
+    ],
+)
+def test_every_model_plot_holds_its_text_and_states_what_the_gait_achieves(name, kw):
+    run = runner.simulate_model(crawler.load_model(name), **kw)
+    m = motion.from_crawler_run(run)
+    rep = run.report()
+    for positions in ("relative", "absolute"):
+        fig = drawing.plot_motion(m, positions)
+        assert drawing.text_overlaps(fig) == [], (name, positions)
+    # X, V and P_u stated as the simulator's report has them (its own sums of the pieces)
+    T, X = rep["period"], rep["X"]
+    P_u = sum(rep["actuator_work"]) / (2 * T * X)
+    got = drawing.performance(m)
+    assert got["X"] == pytest.approx(X, rel=1e-9, abs=1e-12)
+    assert got["V"] == pytest.approx(rep["V"], rel=1e-9, abs=1e-12)
+    assert got["P_u"] == pytest.approx(P_u, rel=1e-7)
+    assert got["A_per_X"] == pytest.approx(sum(rep["actuator_work"]) / X, rel=1e-7)
+    for key, want in (("X", X), ("V", rep["V"]), ("P_u", P_u)):
+        assert _stated(fig, key) == [f"{want:.6g}"], key
+    assert _stated(fig, "T") == [f"{T:g}"]
+
+
+def test_the_two_block_plot_holds_its_text_and_names_every_constant():
+    from wormsym.design import EXAMPLE_POINT, simulate_gait
+    from wormsym.simulate.result import summary
+
+    for kind in ("optimal", "constant"):
+        run = simulate_gait(EXAMPLE_POINT, kind)
+        fig = drawing.plot_motion(motion.from_gait_run(run))
+        assert drawing.text_overlaps(fig) == [], kind
+        p = EXAMPLE_POINT
+        for c in ("T", "L", "f_fw", "f_bw", "f_u"):
+            assert _stated(fig, c)[0] == f"{float(getattr(p, c)):g}", (kind, c)
+        s = summary(run.result, float(p.T))  # the simulator's W = A / 2 over the period
+        assert _stated(fig, "P_u") == [f"{s['W'] / (float(p.T) * s['X']):.6g}"]
+        assert _stated(fig, "X") == [f"{s['X']:.6g}"]
+
+
+def test_the_text_check_fails_on_a_planted_overlap():
+    """Each rule of text_overlaps, broken once on a figure that holds."""
+    run = runner.simulate_model(crawler.load_model("three-piece"), periods=3)
+    m = motion.from_crawler_run(run)
+
+    def planted(plant):
+        fig = drawing.plot_motion(m)
+        assert drawing.text_overlaps(fig) == []
+        plant(fig)
+        return drawing.text_overlaps(fig)
+
+    def on_title(fig):  # a text moved onto another
+        t = fig.axes[0].title
+        fig.axes[0].text(*t.get_position(), t.get_text(), transform=t.get_transform())
+
+    assert any(v.startswith("axes 0 title") and "overlaps axes 0 text" in v for v in planted(on_title))
+
+    def off_edge(fig):
+        fig.text(0.98, 0.5, "a note that runs off the edge", ha="left")
+
+    assert any("is clipped" in v for v in planted(off_edge))
+
+    def legend_inside(fig):  # the old place: upper left, over the data
+        fig.axes[0].legend(loc="upper left", fontsize=7)
+
+    assert any("axes 0 legend covers data line" in v for v in planted(legend_inside))
+
+    def on_arrow(fig):  # the old E_k place: on the arrows at the right end
+        ax = fig.axes[3]
+        arrow = ax.texts[0].arrow_patch
+        x, y = arrow.get_transform().transform_path(arrow.get_path()).vertices.mean(axis=0)
+        ax.annotate("E_0 = 1.23", (x, y), xycoords="figure pixels", ha="center")
+
+    assert any("lies on the arrow" in v for v in planted(on_arrow))
 
 
 def test_the_figure_has_labels_and_says_units_once():
@@ -224,8 +312,21 @@ def test_optimize_plot_puts_the_paper_class_beside_and_shades_the_simulators_sti
     assert res.paper_class is not None  # this point has a paper's class gait
     heads = motion.optimize_motions(res)
     assert [h.split(":")[0] for h, _ in heads] == ["returned gait (optimal)", "paper's class gait"]
-    fig = drawing.plot_motions(heads)
-    assert fig.get_size_inches()[0] == pytest.approx(9.6)  # two columns, <= 9.6 in
+    fig = drawing.plot_motions(heads, optimum=res)
+    assert fig.get_size_inches()[0] <= 10.4  # two columns and the legends
+    assert drawing.text_overlaps(fig) == []
+    # the top panel: each gait's value (bars) beside the proved bound, status and gap
+    top = fig.axes[-1]
+    (bound,) = [ln for ln in top.lines if ln.get_gid() == "bound"]
+    assert set(bound.get_xdata()) == {res.bound}
+    bars = sorted((p.get_y(), p.get_width()) for p in top.patches)
+    assert [w for _, w in bars] == [res.paper_class.P_u, res.value]  # paper's below
+    title = top.get_title()
+    assert f"status {res.status}" in title and f"gap {100 * res.gap:.3g} %" in title
+    assert f"proved lower bound {res.bound:.6g}" in title
+    assert top.get_xlabel() == "P_u (energy per distance)"
+    # the returned gait's P_u as the optimizer measured it (one period from its start)
+    assert drawing.performance(heads[0][1])["P_u"] == pytest.approx(res.value, rel=1e-6)
     seen = 0
     for prefix, g in (("", res.gait), ("c1-", res.paper_class)):
         got = _columns_stick(fig, prefix, 2)
@@ -236,8 +337,7 @@ def test_optimize_plot_puts_the_paper_class_beside_and_shades_the_simulators_sti
             seen += len(want[i])
     assert seen >= 4
     # the returned gait's excursion marks: E = L on the reported (last) period
-    texts = [t.get_text() for ax in fig.axes for t in ax.texts]
-    assert texts.count("E_0 = 45") == 2
+    assert _stated(fig, "E_0") == ["45", "45"]
 
 
 def test_optimize_model_plot_shades_the_exact_runs_sticks():
@@ -247,7 +347,10 @@ def test_optimize_model_plot_shades_the_exact_runs_sticks():
     res = solve_crawler(load_model("three-piece"), "energy", 3, 4, n_random=0, budget=20)
     [(head, m)] = motion.optimize_motions(res)
     assert "three-piece" in head and res.run.periods == motion.OPTIMIZE_PERIODS
-    fig = drawing.plot_motions([(head, m)])
+    fig = drawing.plot_motions([(head, m)], optimum=res)
+    assert drawing.text_overlaps(fig) == []
+    assert f"status {res.status}" in fig.axes[-1].get_title()
+    assert drawing.performance(m)["P_u"] == pytest.approx(res.value, rel=1e-6)
     got = _stick_from_artists(fig, 3)
     for i in range(3):
         want = _simulators_stick(res.run, i)

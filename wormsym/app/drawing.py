@@ -104,7 +104,7 @@ def performance_lines(motion: Motion) -> list[str]:
     """The lines a motion's column states: ``X``, ``V``, ``P_u``, its cost, every ``E_k``."""
     p = performance(motion)
     return [
-        f"reported period (T = {p['T']:g}): X = {p['X']:.6g}, V = X/T = {p['V']:.6g}",
+        f"reported period (T = {p['T']:g}): X = {p['X']:.6g}, V = {p['V']:.6g}",
         f"P_u = {p['P_u']:.6g}, actuator work per distance A/X = {p['A_per_X']:.6g}",
         ", ".join(f"E_{k} = {e['E']:.6g}" for k, e in enumerate(motion.excursions)),
     ]
