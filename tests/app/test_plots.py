@@ -152,3 +152,29 @@ def test_study_figures_have_one_panel_per_problem_and_gait():
     inch = Gait([[1.0, 0.8], [7.0, 0.0], [1.0, -0.8], [7.0, 0.0]], (0.0, 0.0), "inchworm")
     fig = figure_gaits([("a", inch), ("b", inch)], 0.1, 1.0, 16.0)
     assert len(fig.axes) >= 2
+
+
+def test_every_figure_holds_its_text():
+    """Every figure of the book and of reproduce (the functions they call): each text inside
+    the figure, none on another, no legend on a data line (wormsym.app.drawing's check)."""
+    import matplotlib.pyplot as plt
+
+    from wormsym.app.drawing import text_overlaps
+
+    for name, fig in _all_figures().items():
+        assert text_overlaps(fig) == [], name
+        plt.close(fig)
+
+
+def test_the_text_check_fails_on_a_figure_that_does_not_hold():
+    import matplotlib.pyplot as plt
+
+    from wormsym.app.drawing import text_overlaps
+
+    fig = _all_figures()["energy"]
+    (ax,) = fig.axes
+    ax.legend(loc="center")  # over the curves
+    assert any("legend covers data line" in v for v in text_overlaps(fig))
+    ax.set_title("a title far too long for its figure: " * 4)
+    assert any("title" in v and "is clipped" in v for v in text_overlaps(fig))
+    plt.close(fig)

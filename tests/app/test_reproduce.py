@@ -44,3 +44,20 @@ def test_write_is_all_or_nothing_and_stays_in_out(rep, tmp_path):
     assert (outside / "victim").read_text() == "precious"
     assert (out / "results.md").read_text() == "old table"  # the earlier outputs are kept
     assert sorted(os.listdir(out)) == sorted(p.rsplit("/", 1)[1] for p in first)
+
+
+def test_every_figure_holds_its_text_and_names_its_constants(rep):
+    import matplotlib.pyplot as plt
+
+    from wormsym.app.drawing import text_overlaps
+
+    figs = app_reproduce.figures(rep)
+    assert list(figs) == ["figure2", "figure3", "figure4", "figure5"]
+    for name, fig in figs.items():
+        assert text_overlaps(fig) == [], name
+        title = " ".join([fig.axes[0].get_title(), *(t.get_text() for t in fig.texts)])
+        for c in ("T", "f_fw", "f_bw") if name != "figure2" else ("f_fw", "f_bw", "u1"):
+            assert f"{c} = " in title, (name, c, title)
+        plt.close(fig)
+    for name in ("figure3", "figure4", "figure5"):
+        assert f"f_u = {reproduce.PAPER.f_u:g}" in figs[name].axes[0].get_title()
