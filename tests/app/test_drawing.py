@@ -141,7 +141,8 @@ def test_the_text_check_fails_on_a_planted_overlap():
         t = fig.axes[0].title
         fig.axes[0].text(*t.get_position(), t.get_text(), transform=t.get_transform())
 
-    assert any(v.startswith("axes 0 title") and "overlaps axes 0 text" in v for v in planted(on_title))
+    found = planted(on_title)
+    assert any(v.startswith("axes 0 title") and "overlaps axes 0 text" in v for v in found)
 
     def off_edge(fig):
         fig.text(0.98, 0.5, "a note that runs off the edge", ha="left")

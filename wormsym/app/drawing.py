@@ -296,9 +296,7 @@ def _draw_column(
     for ax in (ax_x, ax_v, ax_f, ax_d):
         ax.grid(True, alpha=0.3)
         if legends:
-            ax.legend(
-                loc="upper left", bbox_to_anchor=(1.01, 1), borderaxespad=0, fontsize=7
-            )
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), borderaxespad=0, fontsize=7)
     if legends and motion.excursions:
         ax_d.get_legend().set_title("arrows: E_k = max - min", prop={"size": 7})
     for ax in axes:
@@ -433,9 +431,7 @@ def text_overlaps(fig: Figure, tol: float = 0.5) -> list[str]:
             h = min(ba.y1, bb.y1) - max(ba.y0, bb.y0)
             if w > tol and h > tol:
                 out.append(f"{na} overlaps {nb} ({w:.0f} x {h:.0f} px)")
-    lines = [
-        (n, ln) for n, ax in enumerate(fig.axes) if ax.get_visible() for ln in ax.get_lines()
-    ]
+    lines = [(n, ln) for n, ax in enumerate(fig.axes) if ax.get_visible() for ln in ax.get_lines()]
     arrows = [
         (a, a.arrow_patch)
         for ax in fig.axes
