@@ -25,6 +25,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.legend import Legend
+from matplotlib.text import Text
+from matplotlib.transforms import Bbox
 
 if TYPE_CHECKING:
     from wormsym.app.motion import Motion
@@ -62,6 +65,51 @@ def _new_figure(size: tuple[float, float], dpi: float) -> Figure:
     return fig
 
 
+def performance(motion: Motion) -> dict[str, float]:
+    """What the motion achieves over its reported period (the paper's indices).
+
+    ``X`` is the distance the centre of mass moves (eqn_X_P), ``V = X / T`` (eqn_V_T),
+    ``A = sum_k int f_k d_k' dt`` the actuators' signed work, ``P_u = A / (2 T X)``
+    (eqn_P_U with the paper's ``W = A / 2``, the normalisation of
+    :func:`wormsym.simulate.result.summary`) and ``A / X``, the actuator work per distance
+    (the gait's cost). Each force is constant between two events, so its work there is the
+    force times the change of ``d_k``: exact up to the sampler's rounding.
+
+    Parameters
+    ----------
+    motion : Motion
+        The simulated span; its reported period is ``[report_start, t_end]``.
+
+    Returns
+    -------
+    dict
+        ``T, X, V, A, P_u, A_per_X`` (floats; ``P_u`` and ``A_per_X`` are NaN where
+        ``X = 0``).
+    """
+    a, b = motion.report_start, motion.t_end
+    ev = motion.events
+    t = np.unique(np.concatenate([[a, b], ev[(ev > a) & (ev < b)]]))
+    x, _ = motion.sampler(t)
+    X = float(np.diff(motion.com(x)[[0, -1]])[0])
+    f = motion.force_at(t[:-1])
+    A = float(np.sum(f * np.diff(x[1:] - x[:-1], axis=1)))
+    T = float(motion.period)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        P_u = A / (2 * T * X) if X else float("nan")
+        per = A / X if X else float("nan")
+    return {"T": T, "X": X, "V": X / T, "A": A, "P_u": P_u, "A_per_X": per}
+
+
+def performance_lines(motion: Motion) -> list[str]:
+    """The lines a motion's column states: ``X``, ``V``, ``P_u``, its cost, every ``E_k``."""
+    p = performance(motion)
+    return [
+        f"reported period (T = {p['T']:g}): X = {p['X']:.6g}, V = {p['V']:.6g}",
+        f"P_u = {p['P_u']:.6g}, actuator work per distance A/X = {p['A_per_X']:.6g}",
+        ", ".join(f"E_{k} = {e['E']:.6g}" for k, e in enumerate(motion.excursions)),
+    ]
+
+
 def plot_motion(motion: Motion, positions: str = "relative") -> Figure:
     """The motion against time: positions, velocities, forces, excursions, stick intervals.
 
@@ -75,12 +123,19 @@ def plot_motion(motion: Motion, positions: str = "relative") -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
-        Five panels sharing the time axis.
+        Five panels sharing the time axis, headed by what the reported period achieves
+        (:func:`performance_lines`); the legends beside the panels.
     """
     return plot_motions([("", motion)], positions)
 
 
-def plot_motions(motions: Sequence[tuple[str, Motion]], positions: str = "relative") -> Figure:
+#: the quantity each problem of ``optimize`` measures, as an axis names it
+QUANTITY = {"energy": "P_u (energy per distance)", "speed": "V (speed)"}
+
+
+def plot_motions(
+    motions: Sequence[tuple[str, Motion]], positions: str = "relative", optimum=None
+) -> Figure:
     """Motions side by side, one column each, in the panels of :func:`plot_motion`.
 
     Parameters
@@ -90,11 +145,16 @@ def plot_motions(motions: Sequence[tuple[str, Motion]], positions: str = "relati
         carry the gids of :func:`plot_motion` prefixed with ``"c<c>-"`` (``c1-stick-0``).
     positions : {"relative", "absolute"}
         Positions relative to the centre of mass (default) or as simulated.
+    optimum : OptimizeResult or CrawlerOptimum, optional
+        ``optimize --plot``'s answer (``value, bound, gap, status, problem``): a panel on
+        top draws each column's value beside the proved bound (gid ``bound``) and states
+        the status and the gap.
 
     Returns
     -------
     matplotlib.figure.Figure
-        Five rows of panels; the rows share their value axes (the columns compare).
+        Five rows of panels (six with ``optimum``); the rows share their value axes (the
+        columns compare); the legends beside the last column.
     """
     if positions not in ("relative", "absolute"):
         raise ValueError(f"positions must be 'relative' or 'absolute', got {positions!r}")
@@ -102,27 +162,78 @@ def plot_motions(motions: Sequence[tuple[str, Motion]], positions: str = "relati
         raise ValueError("no motion to draw")
     cols = len(motions)
     n = max(m.n for _, m in motions)
-    fig = _new_figure((8.0 if cols == 1 else 4.8 * cols, 11.0), 100)  # <= 9.6 in for two
-    axes = fig.subplots(
-        5,
-        cols,
-        sharex="col",
-        sharey="row",
-        squeeze=False,
-        gridspec_kw={"height_ratios": [3, 3, 2.4, 3, 0.4 + 0.35 * n]},
-    )
+    top = 1 if optimum is not None else 0
+    ratios = [1.6] * top + [3, 3, 2.4, 3, 0.4 + 0.35 * n]
+    fig = _new_figure((8.0 if cols == 1 else 4.6 * cols + 1.2, 12.0 + 1.8 * top), 100)
+    gs = fig.add_gridspec(len(ratios), cols, height_ratios=ratios)
+    axes = np.empty((5, cols), dtype=object)
+    for c in range(cols):
+        for r in range(5):
+            axes[r, c] = fig.add_subplot(
+                gs[top + r, c],
+                sharex=axes[0, c] if r else None,
+                sharey=axes[r, 0] if c else None,
+            )
+            axes[r, c].tick_params(labelbottom=r == 4, labelleft=c == 0)
     for c, (heading, motion) in enumerate(motions):
-        _draw_column(list(axes[:, c]), motion, positions, "" if c == 0 else f"c{c}-", c == 0)
-        if heading:
-            axes[0, c].set_title(heading, fontsize=9)
+        last = c == cols - 1
+        _draw_column(list(axes[:, c]), motion, positions, "" if c == 0 else f"c{c}-", c == 0, last)
+        axes[0, c].set_title("\n".join([heading, *performance_lines(motion)]).strip(), fontsize=8)
+    if optimum is not None:
+        _draw_optimum(fig.add_subplot(gs[0, :]), optimum, motions)
     fig.suptitle(motions[0][1].title, fontsize=9)  # the other columns: their headings
-    fig.text(0.5, 0.005, UNITS, ha="center", va="bottom", fontsize=8, style="italic")
-    fig.tight_layout(rect=(0, 0.02, 1, 0.98))
+    fig.supxlabel(UNITS, fontsize=8, style="italic")
+    # constrained: each gap as its texts need (a grid's one spacing would take the largest)
+    fig.set_layout_engine("constrained", h_pad=0.03, w_pad=0.03, hspace=0.0, wspace=0.0)
     return fig
 
 
-def _draw_column(axes: list, motion: Motion, positions: str, gid: str, labels: bool) -> None:
-    """The five panels of one motion on ``axes``; ``gid`` prefixes the artists' gids."""
+def _draw_optimum(ax, res, motions: Sequence[tuple[str, Motion]]) -> None:
+    """Each column's value (bars, ``value`` first) and the proved bound; status and gap."""
+    kind = getattr(res.problem, "problem", res.problem)
+    values = [float(res.value)]
+    paper = getattr(res, "paper_class", None)
+    if paper is not None and len(motions) > 1:
+        values.append(float(paper.P_u if kind == "energy" else paper.V))
+    names = ["returned gait", "paper's class gait"][: len(values)]
+    y = np.arange(len(values))[::-1]
+    ax.barh(y, values, height=0.55, color=["C2", "C7"][: len(values)], label="measured value")
+    ax.set_yticks(y, names, fontsize=8)
+    ax.set_ylim(-0.7, len(values) - 0.3)
+    ax.set_xlabel(QUANTITY[kind], fontsize=8)
+    ax.tick_params(labelsize=8)
+    ax.grid(True, axis="x", alpha=0.3)
+    side = "lower" if kind == "energy" else "upper"
+    if res.bound is not None:
+        (b,) = ax.plot([res.bound] * 2, [-0.7, len(values) - 0.3], "k--", lw=1.4)
+        b.set_label(f"proved {side} bound")
+        b.set_gid("bound")
+        gap = "none" if res.gap is None else f"{100 * float(res.gap):.3g} %"
+        said = f"proved {side} bound {float(res.bound):.6g}, gap {gap}"
+    else:
+        said = "no bound proved" + (
+            f" ({res.bound_reason})" if getattr(res, "bound_reason", None) else ""
+        )
+    lo = min([*values, res.bound if res.bound is not None else values[0]])
+    ax.set_xlim(0 if lo >= 0 else 1.1 * lo, None)
+    ax.set_title(
+        f"status {res.status}: {kind.replace('energy', 'P_u').replace('speed', 'V')} = "
+        f"{float(res.value):.6g} measured, {said}",
+        fontsize=9,
+    )
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), borderaxespad=0, fontsize=7)
+    for s in ("top", "right"):
+        ax.spines[s].set_visible(False)
+
+
+def _draw_column(
+    axes: list, motion: Motion, positions: str, gid: str, labels: bool, legends: bool = True
+) -> None:
+    """The five panels of one motion on ``axes``; ``gid`` prefixes the artists' gids.
+
+    ``labels``: the value axes' labels (the first column); ``legends``: the legends, beside
+    the panels (the last column).
+    """
     n = motion.n
     t = motion.curve_times()
     x, v = motion.sampler(t)
@@ -168,30 +279,10 @@ def _draw_column(axes: list, motion: Motion, positions: str, gid: str, labels: b
             (xe, e["d_min"]),
             arrowprops={"arrowstyle": "<->", "color": c, "lw": 1},
         )
-        ax_d.text(  # one line per excursion, stacked at the lower right
-            0.995,
-            0.03 + 0.075 * (len(motion.excursions) - 1 - k),
-            f"E_{k} = {e['E']:.6g}",
-            transform=ax_d.transAxes,
-            ha="right",
-            va="bottom",
-            fontsize=8,
-            color=c,
-            bbox={"fc": "white", "ec": "none", "alpha": 0.7, "pad": 1},
-        )
     if motion.report_start > motion.t_start:
         for ax in (ax_x, ax_v, ax_f, ax_d):
             ax.axvline(motion.report_start, color="0.5", lw=0.8, ls="--")
-        ax_d.annotate(
-            "reported period",
-            (motion.report_start, 0.0),
-            xycoords=("data", "axes fraction"),
-            xytext=(3, 3),
-            textcoords="offset points",
-            va="bottom",
-            fontsize=8,
-            color="0.35",
-        )
+        ax_x.lines[-1].set_label("start of the reported period")
     for i in range(n):
         ivs = motion.stick[i]
         coll = ax_s.broken_barh(
@@ -204,10 +295,175 @@ def _draw_column(axes: list, motion: Motion, positions: str, gid: str, labels: b
     ax_s.set_xlim(motion.t_start, motion.t_end)
     for ax in (ax_x, ax_v, ax_f, ax_d):
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper left", fontsize=7, ncol=min(n, 5), framealpha=0.7)
+        if legends:
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), borderaxespad=0, fontsize=7)
+    if legends and motion.excursions:
+        ax_d.get_legend().set_title("arrows: E_k = max - min", prop={"size": 7})
     for ax in axes:
         for side in ("top", "right"):
             ax.spines[side].set_visible(False)
+
+
+# -- the text of a figure: inside it, apart, and legends off the data -----------------------
+
+
+def _segments_hit(points: np.ndarray, box: Bbox) -> bool:
+    """Whether the polyline ``points`` (display coordinates, NaN breaks it) enters ``box``.
+
+    Liang-Barsky clipping of every segment against the rectangle, vectorised.
+    """
+    p0, p1 = points[:-1], points[1:]
+    ok = np.isfinite(p0).all(axis=1) & np.isfinite(p1).all(axis=1)
+    p0, p1 = p0[ok], p1[ok]
+    if not len(p0):
+        return False
+    d = p1 - p0
+    t0, t1 = np.zeros(len(p0)), np.ones(len(p0))
+    hit = np.ones(len(p0), dtype=bool)
+    for p, q in (
+        (-d[:, 0], p0[:, 0] - box.x0),
+        (d[:, 0], box.x1 - p0[:, 0]),
+        (-d[:, 1], p0[:, 1] - box.y0),
+        (d[:, 1], box.y1 - p0[:, 1]),
+    ):
+        flat = p == 0
+        hit &= ~(flat & (q < 0))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = np.where(flat, 0.0, q / np.where(flat, 1.0, p))
+        t0 = np.where(~flat & (p < 0), np.maximum(t0, r), t0)
+        t1 = np.where(~flat & (p > 0), np.minimum(t1, r), t1)
+    return bool((hit & (t0 <= t1)).any())
+
+
+def _points_in(points: np.ndarray, box: Bbox) -> bool:
+    x, y = points[:, 0], points[:, 1]
+    return bool(((x > box.x0) & (x < box.x1) & (y > box.y0) & (y < box.y1)).any())
+
+
+def _drawn_tick_labels(axis) -> list:
+    """The tick labels of ``axis`` that a draw shows (ticks inside the view interval)."""
+    lo, hi = sorted(axis.get_view_interval())
+    eps = 1e-9 * max(abs(lo), abs(hi), hi - lo, 1e-300)
+    out = []
+    for ticks in (
+        axis.get_major_ticks(len(axis.get_majorticklocs())),
+        axis.get_minor_ticks(len(axis.get_minorticklocs())),
+    ):
+        for tick in ticks:
+            if not (tick.get_visible() and lo - eps <= tick.get_loc() <= hi + eps):
+                continue
+            out += [lab for lab in (tick.label1, tick.label2) if lab.get_visible()]
+    return out
+
+
+def _texts(fig: Figure) -> list:
+    """``(name, artist)`` of every drawn text of ``fig``; a legend counts as one box."""
+    items = [(f"figure text {t.get_text()!r}", t) for t in fig.texts]
+    items += [(f"figure legend {i}", leg) for i, leg in enumerate(fig.legends)]
+    for n, ax in enumerate(fig.axes):
+        if not ax.get_visible():
+            continue
+        where = f"axes {n}"
+        items.append((f"{where} title {ax.title.get_text()!r}", ax.title))
+        for axis, nm in ((ax.xaxis, "x"), (ax.yaxis, "y")):
+            items.append((f"{where} {nm} label {axis.label.get_text()!r}", axis.label))
+            items.append((f"{where} {nm} offset text", axis.get_offset_text()))
+            items += [
+                (f"{where} {nm} tick label {t.get_text()!r}", t) for t in _drawn_tick_labels(axis)
+            ]
+        items += [(f"{where} text {t.get_text()!r}", t) for t in ax.texts]
+        leg = ax.get_legend()
+        if leg is not None:
+            items.append((f"{where} legend", leg))
+    return [
+        (name, a)
+        for name, a in items
+        if a.get_visible() and (isinstance(a, Legend) or a.get_text().strip())
+    ]
+
+
+def _extent(artist, renderer) -> Bbox:
+    """The window extent of a text (without an annotation's arrow) or of a legend."""
+    if isinstance(artist, Legend):
+        return artist.get_window_extent(renderer)
+    return Text.get_window_extent(artist, renderer)
+
+
+def text_overlaps(fig: Figure, tol: float = 0.5) -> list[str]:
+    """Every place where the text of ``fig`` fails to hold: one line each, empty if none.
+
+    Drawn on its canvas, from the renderer's bounding boxes (display pixels): every text
+    (titles, axis and tick labels, texts and annotations, figure texts) and every legend
+    (one box) must lie inside the figure; no two of them may overlap; no legend may cover a
+    data line of any axes (the line's drawn path: its segments, or its markers where it has
+    no line style, clipped to its axes); no text or legend may lie on an annotation's arrow
+    other than its own.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure, with a canvas (``FigureCanvasAgg``, or pyplot's).
+    tol : float
+        Pixels by which two boxes may touch (anti-aliasing, rounding).
+
+    Returns
+    -------
+    list of str
+        The violations, each naming the artists.
+    """
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    items = [(name, a, _extent(a, renderer)) for name, a in _texts(fig)]
+    items = [(n, a, b) for n, a, b in items if b.width > 0 and b.height > 0]
+    out = []
+    page = fig.bbox
+    for name, _, b in items:
+        if (
+            b.x0 < page.x0 - tol
+            or b.y0 < page.y0 - tol
+            or b.x1 > page.x1 + tol
+            or b.y1 > page.y1 + tol
+        ):
+            out.append(f"{name} is clipped: {_box(b)} outside the figure {_box(page)}")
+    for i, (na, _, ba) in enumerate(items):
+        for nb, _, bb in items[i + 1 :]:
+            w = min(ba.x1, bb.x1) - max(ba.x0, bb.x0)
+            h = min(ba.y1, bb.y1) - max(ba.y0, bb.y0)
+            if w > tol and h > tol:
+                out.append(f"{na} overlaps {nb} ({w:.0f} x {h:.0f} px)")
+    lines = [(n, ln) for n, ax in enumerate(fig.axes) if ax.get_visible() for ln in ax.get_lines()]
+    arrows = [
+        (a, a.arrow_patch)
+        for ax in fig.axes
+        for a in ax.texts
+        if getattr(a, "arrow_patch", None) is not None and a.get_visible()
+    ]
+    for name, art, b in items:
+        box = Bbox.from_extents(b.x0 + tol, b.y0 + tol, b.x1 - tol, b.y1 - tol)
+        if isinstance(art, Legend):
+            for n, ln in lines:
+                if not ln.get_visible() or not len(ln.get_xydata()):
+                    continue
+                region = box
+                if ln.get_clip_on() and ln.get_clip_box() is not None:
+                    region = Bbox.intersection(box, ln.get_clip_box())
+                    if region is None:
+                        continue
+                pts = ln.get_transform().transform(ln.get_path().vertices)
+                styled = ln.get_linestyle() not in ("None", " ", "")
+                if _segments_hit(pts, region) if styled else _points_in(pts, region):
+                    out.append(f"{name} covers data line {ln.get_label()!r} of axes {n}")
+        for owner, patch in arrows:
+            if owner is art:
+                continue
+            path = patch.get_transform().transform_path(patch.get_path())
+            if _segments_hit(path.vertices, box):
+                out.append(f"{name} lies on the arrow of {owner.get_text()!r}")
+    return out
+
+
+def _box(b: Bbox) -> str:
+    return f"[{b.x0:.0f}, {b.x1:.0f}] x [{b.y0:.0f}, {b.y1:.0f}] px"
 
 
 def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
