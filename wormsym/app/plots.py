@@ -192,10 +192,22 @@ def figure2(sample: dict, modes: np.ndarray, title: str):
     return nondimensional(fig)
 
 
-def figure3(T1r, Tminr, P_u, attainable, line_Tminr, paper_point, feasible, title: str):
+def figure3(
+    T1r,
+    Tminr,
+    P_u,
+    attainable,
+    line_Tminr,
+    paper_point,
+    feasible,
+    title: str,
+    printed_T1r_max: float | None = None,
+):
     """P_u over (T1r, Tminr) with the line of minima and the paper's point.
 
-    Attainability of L is outlined, the infeasible region (STEP 4) hatched.
+    Attainability of L is outlined, the infeasible region (STEP 4 as derived: ``feasible``
+    false) hatched; ``printed_T1r_max``, if given, is drawn as a dashed line: where the
+    paper's printed ``K`` of ``eqn_bound_final_v`` (an erratum) would end the feasible part.
     """
     fig, ax = plt.subplots(figsize=(6.4, 5.0), dpi=DPI)
     pc = ax.pcolormesh(T1r, Tminr, P_u.T, shading="auto", cmap="viridis", rasterized=True)
@@ -217,7 +229,17 @@ def figure3(T1r, Tminr, P_u, attainable, line_Tminr, paper_point, feasible, titl
             colors="none",
             hatches=["//"],
         )
-        ax.plot([], [], " ", label="hatched: no feasible gait (STEP 4)")
+        ax.plot([], [], " ", label="hatched: no feasible gait (STEP 4, as derived)")
+    if printed_T1r_max is not None:
+        ax.axvline(printed_T1r_max, color="w", ls="--", lw=1)
+        ax.plot(
+            [],
+            [],
+            "--",
+            color="0.3",
+            lw=1,
+            label=f"dashed: the paper's printed K (erratum) ends feasibility at T1r = {printed_T1r_max:.4f}",
+        )
     if attainable.any():
         ax.contour(T1r, Tminr, attainable.T.astype(float), levels=[0.5], colors="w", linestyles=":")
     ax.set_xlabel("T1r (relative position of T1 in its interval)")

@@ -60,6 +60,7 @@ def _write_all(rep: R.Reproduction, tx) -> list[str]:
                 if not f3["attainable"].any()
                 else "(dotted: where L is attainable)"
             ),
+            printed_T1r_max=float(f3["T1r_printed_max"]),
         ),
         "figure3",
         tx=tx,

@@ -2,12 +2,15 @@
 
 Parameters (the paper's): ``T = 10, f_bw = 1, f_fw = 0.1, f_u = 5, d1 = 40, t1 = 0,
 L = 32.261, u_ratio = 0.2, v_ratio = 0.5``. Placement of the gait variables
-(:mod:`wormsym.paper.second_problem`, ``bounds_kind="paper"``, i.e. the paper's own printed
-intervals): ``T1 = T1r * T rho/(1+rho)``; ``u1 = u_lo + u_ratio (u_hi - u_lo)`` with
-the bounds of ``eqn_bound_final_u``; ``v1 = v_lo + v_ratio (v_hi - v_lo)`` with the
-printed bounds of ``eqn_bound_final_v`` (the printed ``K``; its lower bound is stricter
-than the derived one, so every placed point is feasible); ``Tmin = Tmin_lo + Tminr
-(Tmin_hi - Tmin_lo)`` with ``eqn_bound_final_Tmin``.
+(:func:`place`): ``T1 = T1r * T rho/(1+rho)``, the paper's axis (its printed
+``eqn_bound_final_T1``); ``u1 = u_lo + u_ratio (u_hi - u_lo)`` with the bounds of
+``eqn_bound_final_u``; ``v1 = v_lo + v_ratio (v_hi - v_lo)`` with the *derived* bounds of
+``eqn_bound_final_v`` (the printed ``K`` has a spurious ``-1``, an erratum of the register:
+its interval is narrower, and empty from ``T1r = 4/7`` on, where feasible gaits exist);
+``Tmin = Tmin_lo + Tminr (Tmin_hi - Tmin_lo)`` with ``eqn_bound_final_Tmin``. So a point of
+figure 3 is feasible exactly where a feasible gait with its ``T1`` exists: for ``T1r`` below
+``(eta-1)/(eta+1) = 2/3`` (:func:`T1r_limits`), which the figure hatches beyond. At the
+paper's ``T1r = 0.363635`` both ``K`` agree, so the printed placement gives the same point.
 
 Everything numeric comes from the package (generated evaluators, the simulator); this
 module only assembles it and returns data (``compute``); ``wormsym reproduce``
@@ -19,16 +22,19 @@ from __future__ import annotations
 import sys
 from dataclasses import asdict, dataclass, field
 from fractions import Fraction
+from functools import cache
 
 import numpy as np
+import sympy as sp
 
 from wormsym import numeric
+from wormsym.derive import bounds
+from wormsym.derive.schedule import substitute
 from wormsym.design import period_force, simulate_design
 from wormsym.model.params import Constants
-from wormsym.model.symbols import T, f_bw, f_fw, to_primary
-from wormsym.paper import printed
+from wormsym.model.symbols import T1, T, f_bw, f_fw, f_u, to_primary
+from wormsym.paper import printed, second_problem
 from wormsym.paper.examples import figure2_conditions
-from wormsym.paper.second_problem import P_u_grid, place
 from wormsym.simulate import PiecewiseConstant, simulate
 from wormsym.simulate.result import summary
 
@@ -70,14 +76,54 @@ class Reproduction:
     rows: list = field(default_factory=list)
 
 
+@cache
+def T1r_limits() -> tuple[sp.Rational, sp.Rational]:
+    """The largest ``T1r`` of figure 3's axis with a non-empty ``v1`` interval, exactly.
+
+    The axis is ``T1r = T1 / (T rho/(1+rho))`` (the printed ``eqn_bound_final_T1``). The
+    ``v1`` interval of ``eqn_bound_final_v`` is ``[v1_lo, v1_hi]``; its width is linear in
+    ``T1`` on each branch of ``K`` and free of ``u1``, and it vanishes at one ``T1``.
+
+    Returns
+    -------
+    tuple of sympy.Rational
+        ``(derived, printed)``: with the derived ``v1_lo`` (``T1_hi`` of
+        :func:`wormsym.derive.bounds.bound_exprs`; ``(eta-1)/(eta+1)`` in general) and with
+        the paper's printed ``K`` (the root of the printed interval's width), at the
+        paper's constants :data:`PAPER`.
+    """
+    consts = zip((T, f_bw, f_fw, f_u), PAPER.astuple()[:4], strict=True)
+    vals = {s: sp.Rational(str(x)) for s, x in consts}
+    t1_axis, v_lo_printed = second_problem.paper_bound_exprs()
+    ex = bounds.bound_exprs()
+    axis = substitute(t1_axis, vals)
+    derived = sp.cancel(substitute(ex["T1_hi"], vals) / axis)
+    width = substitute(ex["v1_hi"] - v_lo_printed, vals)  # the printed interval's width
+    (root,) = sp.solveset(width, T1, sp.Interval.open(0, axis))
+    return derived, sp.cancel(root / axis)
+
+
+def place(T1r: np.ndarray | float, Tminr: np.ndarray | float) -> dict[str, np.ndarray]:
+    """The gait variables of figure 3's point ``(T1r, Tminr)`` (see the module docstring).
+
+    :func:`wormsym.paper.second_problem.place` with the derived bounds, ``T1r`` rescaled
+    from the paper's axis ``T1 / (T rho/(1+rho))`` to the derived interval of ``T1``
+    (``eqn_bound_final_T1`` with the ``v1`` interval non-empty): ``T1r`` above
+    ``T1r_limits()[0]`` places ``T1`` beyond it, where no gait exists.
+    """
+    scale = float(1 / T1r_limits()[0])
+    T1d = np.asarray(T1r, float) * scale
+    return second_problem.place(PAPER, T1d, Tminr, U_RATIO, V_RATIO, "derived")
+
+
 def _point(T1r: float, Tminr: float) -> dict[str, float]:
-    pl = place(PAPER, T1r, Tminr, U_RATIO, V_RATIO, "paper")
+    pl = place(T1r, Tminr)
     return {**asdict(PAPER), **{k: float(np.asarray(pl[k])) for k in ("T1", "u1", "v1", "Tmin")}}
 
 
 def optimum_Tminr(T1r: float) -> float:
     """The ``Tminr`` of the vertex of ``P_u(Tmin)`` (STEP 5) at a given ``T1r``."""
-    pl = place(PAPER, T1r, 0.0, U_RATIO, V_RATIO, "paper")
+    pl = place(T1r, 0.0)
     kw = {**asdict(PAPER), "T1": float(pl["T1"]), "u1": float(pl["u1"])}
     lo, hi = float(numeric.Tmin_lo(**kw)), float(numeric.Tmin_hi(**kw))
     return (float(numeric.Tmin_opt(**kw)) - lo) / (hi - lo)
@@ -89,8 +135,6 @@ def compute(progress: ProgressBar | None = None) -> Reproduction:
     rep = Reproduction()
     # -- Figure 2 ---------------------------------------------------------------------
     f2 = figure2_conditions()
-    import sympy as sp
-
     fb = sp.Rational(FIG2["f_bw"]).limit_denominator(1000)
     fam = {k: float(v.subs(sp.Symbol("f_bw", positive=True), fb)) for k, v in f2.family.items()}
     T2p = fam["T"]
@@ -112,28 +156,32 @@ def compute(progress: ProgressBar | None = None) -> Reproduction:
     }
     prog.step("figure 2: the constant-force orbit")
     # -- Figure 3 ---------------------------------------------------------------------
-    c = PAPER
     T1r = np.linspace(0.0025, 0.9975, 200)
     Tminr = np.linspace(0.0, 1.0, 201)
-    g = P_u_grid(c, T1r[:, None], Tminr[None, :], U_RATIO, V_RATIO, "paper")
+    scale = float(1 / T1r_limits()[0])
+    g = second_problem.P_u_grid(
+        PAPER, T1r[:, None] * scale, Tminr[None, :], U_RATIO, V_RATIO, "derived"
+    )
+    bad = numeric.violations(**asdict(PAPER), T1=g["T1"], u1=g["u1"], v1=g["v1"], Tmin=g["Tmin"])
+    feasible = np.broadcast_to(~np.asarray(bad), g["P_u"].shape)
     line = optimum_Tminr(PAPER_T1R)
-    k = np.unravel_index(np.argmin(g["P_u"]), g["P_u"].shape)
+    k = np.unravel_index(np.argmin(np.where(feasible, g["P_u"], np.inf)), g["P_u"].shape)
+    derived_max, printed_max = T1r_limits()
     rep.fig3 = {
         "T1r": T1r,
         "Tminr": Tminr,
         "P_u": g["P_u"],
-        "attainable": g["attainable"],
+        "attainable": g["attainable"] & feasible,  # where a gait exists and meets E(T) = L
         "E_max": g["E_max"],
         "E_min": g["E_min"],
         "line_Tminr": line,
         "grid_min": (float(T1r[k[0]]), float(Tminr[k[1]]), float(g["P_u"][k])),
+        "feasible": feasible,  # the figure's unhatched region (numeric.violations)
+        "v1_lo": g["v1_lo"],
+        "v1_hi": g["v1_hi"],
+        "T1r_feasible_max": derived_max,  # exact: the derived T1_hi on the paper's axis
+        "T1r_printed_max": printed_max,  # exact: where the printed K empties the v1 interval
     }
-    bad = numeric.violations(**asdict(PAPER), T1=g["T1"], u1=g["u1"], v1=g["v1"], Tmin=g["Tmin"])
-    rep.fig3["feasible"] = np.broadcast_to(~np.asarray(bad), g["P_u"].shape)
-    rep.fig3["v1_lo"], rep.fig3["v1_hi"] = g["v1_lo"], g["v1_hi"]
-    T1_hi = float(numeric.T1_hi(T=PAPER.T, f_bw=PAPER.f_bw, f_fw=PAPER.f_fw, f_u=PAPER.f_u))
-    T1_paper = float(place(c, 1.0, 0.0, U_RATIO, V_RATIO, "paper")["T1"])  # printed bound
-    rep.fig3["T1r_feasible_max"] = T1_hi / T1_paper
     prog.step("figure 3: P_u over (T1r, Tminr)")
     # -- Figure 4 and 5: the optimal force at the optimum, and the motion -----------------
     pt = _point(PAPER_T1R, line)
@@ -245,7 +293,8 @@ def _rows(rep: Reproduction) -> list[dict]:
             bool(v["L_attainable"]),
             "Infeasible setting: with u_ratio = 0.2 and v_ratio = 0.5, admissible H and I reach "
             f"only E in [{v['E_min']:.4f}, {v['E_max']:.4f}] at the optimum (and at most "
-            f"{float(np.nanmax(f3['E_max'])):.4f} anywhere on the (T1r, Tminr) grid), so "
+            f"{float(np.nanmax(np.where(f3['feasible'], f3['E_max'], np.nan))):.4f} anywhere "
+            "feasible on the (T1r, Tminr) grid), so "
             "E(T) = 32.261 cannot be met; figures 4 and 5 use the H and I of the nearest "
             f"attainable excursion, E = {s['E']:.4f} (simulated).",
         )
@@ -274,21 +323,22 @@ def _rows(rep: Reproduction) -> list[dict]:
             "later formulas (c2) use.",
         )
     )
-    lo_v = np.broadcast_to(f3["v1_lo"], f3["P_u"].shape)[:, 0]
-    hi_v = np.broadcast_to(f3["v1_hi"], f3["P_u"].shape)[:, 0]
-    empty = lo_v > hi_v  # the paper's v1 interval, along T1r
-    empty_paper = float(f3["T1r"][np.argmax(empty)]) if empty.any() else float("nan")
+    hi_d, hi_p = f3["T1r_feasible_max"], f3["T1r_printed_max"]
     rows.append(
         _row(
             "T1 interval of Fig. 3 (eqn_bound_final_T1)",
             "0 < T1r < 1",
-            f"feasible only for T1r < {f3['T1r_feasible_max']:.6f}",
+            f"feasible only for T1r < {float(hi_d):.6f}",
             False,
             "The printed interval 0 < T1 < T rho/(1+rho) is necessary, not sufficient: the v1 "
-            "interval of eqn_bound_final_v is empty for T1 > T rho/(1+rho) (eta-1)/(eta+1) "
-            f"(derived; T1r > {f3['T1r_feasible_max']:.4f}), and with the printed K already "
-            f"from T1r = {empty_paper:.4f} on the grid ((eta-1)/(eta+2) = 4/7). Figure 3 "
-            "hatches the infeasible part; the paper's T1r = 0.363635 lies in the feasible part.",
+            "interval of eqn_bound_final_v is empty for T1 >= T rho/(1+rho) (eta-1)/(eta+1) "
+            f"(derived: T1r >= {hi_d}). With the paper's printed K it would be empty already "
+            f"from T1r = {hi_p} ((eta-1)/(eta+2)), but that K is an erratum (a spurious -1; "
+            "register eqn_bound_final_v): between the two, exact simulation finds periodic "
+            "six-mode gaits with an admissible force. Figure 3 places v1 in the derived "
+            f"interval and hatches T1r >= {hi_d}, where no gait exists; a dashed line marks the "
+            f"printed K's T1r = {hi_p}. The paper's T1r = 0.363635 lies in the feasible part, "
+            "where both K agree.",
         )
     )
     fam = rep.fig2["family"]
