@@ -238,7 +238,8 @@ def figure3(
             "--",
             color="0.3",
             lw=1,
-            label=f"dashed: the paper's printed K (erratum) ends feasibility at T1r = {printed_T1r_max:.4f}",
+            label="dashed: the paper's printed K (erratum) ends feasibility at "
+            f"T1r = {printed_T1r_max:.4f}",
         )
     if attainable.any():
         ax.contour(T1r, Tminr, attainable.T.astype(float), levels=[0.5], colors="w", linestyles=":")
