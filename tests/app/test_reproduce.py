@@ -1,7 +1,9 @@
 """wormsym.app.reproduce: the reproduction written as figures and tables, all or nothing."""
 
+import json
 import os
 
+import numpy as np
 import pytest
 
 from wormsym.app import reproduce as app_reproduce
@@ -44,3 +46,42 @@ def test_write_is_all_or_nothing_and_stays_in_out(rep, tmp_path):
     assert (outside / "victim").read_text() == "precious"
     assert (out / "results.md").read_text() == "old table"  # the earlier outputs are kept
     assert sorted(os.listdir(out)) == sorted(p.rsplit("/", 1)[1] for p in first)
+
+
+def _rows_near(T1r, *marks, width=0.06):
+    """Every 7th row of the grid and every row within ``width`` of a mark."""
+    near = np.zeros(len(T1r), bool)
+    for m in marks:
+        near |= np.abs(T1r - m) < width
+    return sorted(set(range(0, len(T1r), 7)) | set(np.flatnonzero(near).tolist()))
+
+
+def test_figure3_hatching_agrees_with_evaluate(rep, capsys):
+    """On a grid of figure 3's axes, the hatched region (the data the figure is drawn
+    from: ``feasible`` false) is exactly where ``wormsym evaluate`` rejects the figure's
+    point, and there it names the T1 condition (no v1 at all: no gait with that T1);
+    elsewhere ``evaluate`` accepts the point and reports the figure's attainability of L.
+    The rows near the printed K's limit (4/7) and the derived one (2/3) are all checked."""
+    f3 = rep.fig3
+    pt = f3["point"]
+    eta = reproduce.PAPER.f_u / reproduce.PAPER.f_bw
+    rows = _rows_near(f3["T1r"], (eta - 1) / (eta + 2), (eta - 1) / (eta + 1))
+    cols = range(0, len(f3["Tminr"]), 25)
+    c = reproduce.PAPER
+    seen = set()
+    for i in rows:
+        for j in cols:
+            args = ["evaluate", "--T", repr(c.T), "--f-bw", repr(c.f_bw), "--f-fw", repr(c.f_fw)]
+            args += ["--f-u", repr(c.f_u), "--L", repr(c.L), "--json"]
+            for k in ("T1", "u1", "v1", "Tmin"):
+                args += [f"--{k}", repr(float(pt[k][i, j]))]
+            code = main(args)
+            out, err = capsys.readouterr()
+            hatched = not f3["feasible"][i, j]
+            assert (code != 0) == hatched, (f3["T1r"][i], f3["Tminr"][j], err)
+            if hatched:
+                assert code == 2 and "eqn_bound_final_T1" in err, err
+            else:
+                assert json.loads(out)["L_attainable"] == bool(f3["attainable"][i, j])
+            seen.add(hatched)
+    assert seen == {True, False}

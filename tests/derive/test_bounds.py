@@ -110,6 +110,41 @@ def test_v1_bound_printed_excludes_feasible_gait():
     assert (end.w1.subs(t, end.tb), end.w2.subs(t, end.tb)) == initial_velocities(p)
 
 
+@pytest.mark.slow
+def test_printed_K_empties_the_v1_interval_of_feasible_gaits():
+    """Figure 3's T1r = 3/5 (T1 = 3/5 T rho/(1+rho), between the printed K's 4/7 and the
+    derived 2/3), u1 at u_ratio = 1/5: the paper's printed v1 interval is empty, yet the v1
+    that makes both H(t1+T1)/T1 and I(t3+T3)/T3 admissible (solved here from the boundary
+    values, not from the bounds) gives an admissible force and an exact periodic gait."""
+    vals = dict(BASE)
+    T1max = BASE[T] * BASE[f_fw] / (BASE[f_bw] + BASE[f_fw])
+    vals[T1] = R(3, 5) * T1max
+    iv = bounds.feasible_intervals(vals)
+    vals[u1] = iv["u1"][0] + (iv["u1"][1] - iv["u1"][0]) / 5
+    K_val = as_primary(printed.K_PRINTED).subs(vals)
+    lo_p, hi_p = (as_primary(b.subs(K, K_val)).subs(vals) for b in printed.V1_BOUNDS)
+    assert lo_p > hi_p  # the printed eqn_bound_final_v admits no v1 at all
+    x = sp.Symbol("x", real=True)
+    b = exact.formulas()
+    ok = sp.Reals
+    for mean in ((b["H_end"] / T1).subs(vals), b["I_end"].subs(vals) / b["T3"].subs(vals)):
+        mean = mean.subs(v1, x)
+        ok = ok.intersect(sp.solve_univariate_inequality(mean >= BASE[f_bw], x, relational=False))
+        ok = ok.intersect(sp.solve_univariate_inequality(mean <= BASE[f_u], x, relational=False))
+    assert isinstance(ok, sp.Interval) and ok.measure > 0
+    vals[v1] = (ok.inf + ok.sup) / 2
+    vals[Tmin] = sum(bounds.feasible_intervals(vals)["Tmin"]) / 2
+    bounds.check_feasible(vals)  # the derived conditions accept it
+    p = _point(vals)
+    assert all(BASE[f_bw] <= m <= BASE[f_u] for m in _piece_means(p))
+    pcs = simulate(_constant_gait(p), p[f_fw], p[f_bw], initial_velocities(p))
+    modes = merged_modes(pcs)
+    assert [m for m, _ in modes] == [1, 2, 3, 4, 5, 6]
+    assert [d for _, d in modes] == [p[T1], p["T2"], p["T3"]] * 2
+    end = pcs[-1]
+    assert (end.w1.subs(t, end.tb), end.w2.subs(t, end.tb)) == initial_velocities(p)
+
+
 def test_T1_printed_interval_not_sufficient():
     """For T1 inside the paper's interval but above T rho/(1+rho) (eta-1)/(eta+1), no v1
     makes both H(t1+T1)/T1 and I(t3+T3)/T3 admissible."""

@@ -83,10 +83,10 @@ def test_entry_status_is_backed(label):
         assert entry.note and entry.evidence
         # an erratum with comparisons shows at least one printed form failing
         assert entry.comparisons == () or not all(c.expect_equal for c in entry.comparisons)
-    if entry.evidence:
-        path, _, name = entry.evidence.partition("::")
+    for ref in entry.evidence.split(";") if entry.evidence else ():
+        path, _, name = ref.strip().partition("::")
         text = (ROOT / path).read_text()
-        assert re.search(rf"^def {name}\(", text, re.M), entry.evidence
+        assert re.search(rf"^def {name}\(", text, re.M), (label, ref)
 
 
 def test_extensions_are_registered_apart_from_the_errata():

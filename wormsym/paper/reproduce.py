@@ -177,6 +177,7 @@ def compute(progress: ProgressBar | None = None) -> Reproduction:
         "line_Tminr": line,
         "grid_min": (float(T1r[k[0]]), float(Tminr[k[1]]), float(g["P_u"][k])),
         "feasible": feasible,  # the figure's unhatched region (numeric.violations)
+        "point": {k: np.broadcast_to(g[k], feasible.shape) for k in ("T1", "u1", "v1", "Tmin")},
         "v1_lo": g["v1_lo"],
         "v1_hi": g["v1_hi"],
         "T1r_feasible_max": derived_max,  # exact: the derived T1_hi on the paper's axis

@@ -85,8 +85,16 @@ RECORDS = (
         "erratum",
         "The upper bound and the 1+eta branch of K agree; the second branch of K has a "
         "spurious -1: I(t3+T3) <= f_u T3 gives v1 >= -(eta-1) f_bw T3 - u1, i.e. "
-        "K = min{1+eta, (eta-1)T3/T1}. The printed bound wrongly excludes feasible gaits.",
-        "tests/derive/test_bounds.py::test_v1_bound_printed_excludes_feasible_gait",
+        "K = min{1+eta, (eta-1)T3/T1}. The printed bound wrongly excludes feasible gaits: "
+        "it is stricter once (eta-1)T3/T1 - 1 < 1+eta, and its interval is empty for "
+        "T1 > T rho/(1+rho) (eta-1)/(eta+2) (K < 2), while the derived one is empty only "
+        "for T1 > T rho/(1+rho) (eta-1)/(eta+1). At the Simulations section's constants "
+        "(eta = 5) these are T1r = 4/7 and 2/3 of figure 3's axis; in between, e.g. at "
+        "T1r = 3/5, exact simulation gives a periodic six-mode gait with an admissible "
+        "force, so figure 3 hatches from T1r = 2/3 on only.",
+        "tests/derive/test_bounds.py::test_v1_bound_printed_excludes_feasible_gait; "
+        "tests/derive/test_bounds.py::test_printed_K_empties_the_v1_interval_of_feasible_gaits; "
+        "tests/app/test_reproduce.py::test_figure3_hatching_agrees_with_evaluate",
         (
             Check("v1 upper", lambda d: printed.V1_BOUNDS[1], lambda d: d.bounds.v1_upper[0]),
             Check(
@@ -117,8 +125,10 @@ RECORDS = (
         "erratum",
         "Necessary (T3 > 0) but not sufficient, contrary to the text after it: the v1 "
         "interval is empty unless also T1 <= T rho/(1+rho) (eta-1)/(eta+1) (with the "
-        "printed K: (eta-1)/(eta+2)).",
-        "tests/derive/test_bounds.py::test_T1_printed_interval_not_sufficient",
+        "printed K, itself an erratum (eqn_bound_final_v): (eta-1)/(eta+2)). Figure 3 "
+        "keeps the printed interval as its T1r axis and hatches from (eta-1)/(eta+1) on.",
+        "tests/derive/test_bounds.py::test_T1_printed_interval_not_sufficient; "
+        "tests/paper/test_reproduce.py::test_figure3_feasible_part_by_simulation",
         (
             Check(
                 "T1 upper (T3 > 0)", lambda d: printed.T1_BOUNDS[1], lambda d: d.bounds.T1_upper[0]
