@@ -1,5 +1,7 @@
 """The reproduction of the Simulations section: figure data checked against the simulator."""
 
+from fractions import Fraction
+
 import numpy as np
 import pytest
 
@@ -99,3 +101,47 @@ def test_paper_constants_are_one_constants_value():
     assert isinstance(reproduce.PAPER, Constants)
     assert reproduce.PAPER.astuple() == (10.0, 1.0, 0.1, 5.0, 32.261)
     assert reproduce.PAPER.rho == 0.1 and reproduce.PAPER.eta == 5.0
+
+
+def test_figure3_T1r_limits_are_the_derived_and_printed_ones():
+    """On figure 3's axis T1 / (T rho/(1+rho)): the derived v1 interval ends at
+    (eta-1)/(eta+1), the printed K's at (eta-1)/(eta+2) (the two forms of STEP 4, here
+    with eta = f_u/f_bw of the paper's constants, exact)."""
+    c = reproduce.PAPER
+    eta = Fraction(str(c.f_u)) / Fraction(str(c.f_bw))
+    derived, printed_k = reproduce.T1r_limits()
+    assert (Fraction(str(derived)), Fraction(str(printed_k))) == (
+        (eta - 1) / (eta + 1),
+        (eta - 1) / (eta + 2),
+    )
+
+
+def test_figure3_hatches_exactly_the_T1r_without_gaits(rep):
+    """Every column of the grid is hatched whole or not at all, from (eta-1)/(eta+1) on."""
+    f3 = rep.fig3
+    eta = reproduce.PAPER.f_u / reproduce.PAPER.f_bw
+    hatched = ~f3["feasible"]
+    expected = f3["T1r"] >= (eta - 1) / (eta + 1)
+    np.testing.assert_array_equal(hatched, np.broadcast_to(expected[:, None], hatched.shape))
+    c = reproduce.PAPER  # the axis: T1r of the printed 0 < T1 < T rho/(1+rho)
+    axis = c.T * (c.f_fw / c.f_bw) / (1 + c.f_fw / c.f_bw)
+    np.testing.assert_allclose(f3["point"]["T1"][:, 0], f3["T1r"] * axis, rtol=1e-14)
+
+
+@pytest.mark.parametrize("T1r", [0.6, 0.65])
+def test_figure3_feasible_part_by_simulation(rep, T1r):
+    """Between the printed K's limit (4/7, where the paper's v1 interval is empty) and the
+    derived 2/3: figure 3's point on its line of minima, with an attainable L, simulated
+    exactly, is a periodic six-mode gait with E = L, its force in [f_bw, f_u]."""
+    f3 = rep.fig3
+    i = int(np.argmin(np.abs(f3["T1r"] - T1r)))
+    j = int(np.argmin(np.abs(f3["Tminr"] - f3["line_Tminr"])))
+    assert f3["feasible"][i, j]
+    pt = reproduce._point(float(f3["T1r"][i]), float(f3["Tminr"][j]))
+    L = 0.5 * (float(numeric.E_min(**pt)) + float(numeric.E_max(**pt)))
+    arcs, r = simulate_design({**pt, "L": L}, "optimal", unattainable="constant", d0=40.0)
+    s = summary(r, pt["T"])
+    assert [m["case"] for m in s["modes"]] == [1, 2, 3, 4, 5, 6]
+    assert s["period_error"] < 1e-9
+    np.testing.assert_allclose(s["E"], L, rtol=1e-9)
+    assert all(pt["f_bw"] - 1e-12 <= F <= pt["f_u"] + 1e-12 for _, _, F in arcs)
