@@ -332,9 +332,9 @@ def _rows(rep: Reproduction) -> list[dict]:
             f"feasible only for T1r < {float(hi_d):.6f}",
             False,
             "The printed interval 0 < T1 < T rho/(1+rho) is necessary, not sufficient: the v1 "
-            "interval of eqn_bound_final_v is empty for T1 >= T rho/(1+rho) (eta-1)/(eta+1) "
-            f"(derived: T1r >= {hi_d}). With the paper's printed K it would be empty already "
-            f"from T1r = {hi_p} ((eta-1)/(eta+2)), but that K is an erratum (a spurious -1; "
+            "interval of eqn_bound_final_v is empty for T1 > T rho/(1+rho) (eta-1)/(eta+1) "
+            f"(derived: T1r > {hi_d}). With the paper's printed K it would be empty already "
+            f"for T1r > {hi_p} ((eta-1)/(eta+2)), but that K is an erratum (a spurious -1; "
             "register eqn_bound_final_v): between the two, exact simulation finds periodic "
             "six-mode gaits with an admissible force. Figure 3 places v1 in the derived "
             f"interval and hatches T1r >= {hi_d}, where no gait exists; a dashed line marks the "
