@@ -152,3 +152,33 @@ def test_study_figures_have_one_panel_per_problem_and_gait():
     inch = Gait([[1.0, 0.8], [7.0, 0.0], [1.0, -0.8], [7.0, 0.0]], (0.0, 0.0), "inchworm")
     fig = figure_gaits([("a", inch), ("b", inch)], 0.1, 1.0, 16.0)
     assert len(fig.axes) >= 2
+
+
+def test_figure3_hatches_where_no_gait_and_dashes_the_printed_limit():
+    """The hatched region is the ``feasible``-false part, labelled as derived; the printed
+    K's limit, when given, is a dashed vertical line with a legend entry saying so."""
+    import matplotlib.pyplot as plt
+
+    g = np.linspace(0.05, 0.95, 10)
+    P = np.add.outer(g, g)
+    feasible = np.broadcast_to((g < 0.6)[:, None], P.shape)
+    fig = plots.figure3(g, g, P, P > 9, 0.5, (0.36, 0.56), feasible, "P_u", printed_T1r_max=0.4)
+    (ax,) = [a for a in fig.axes if not hasattr(a, "_colorbar")]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "hatched: no feasible gait (STEP 4, as derived)" in labels
+    assert any("printed K (erratum)" in t and "0.4000" in t for t in labels), labels
+    dashed = [ln for ln in ax.lines if ln.get_linestyle() == "--" and len(ln.get_xdata()) == 2]
+    assert [list(ln.get_xdata()) for ln in dashed if ln.get_label()[0] == "_"] == [[0.4, 0.4]]
+    hatch = [c for c in ax.collections if list(getattr(c, "hatches", None) or []) == ["//"]]
+    assert len(hatch) == 1
+    # the hatched level set starts past the last feasible column
+    (path,) = [p for p in hatch[0].get_paths() if len(p.vertices)]
+    assert path.vertices[:, 0].min() >= g[g < 0.6].max() - 1e-12
+    fig.canvas.draw()
+    box = ax.get_legend().get_window_extent(fig.canvas.get_renderer())
+    assert not box.overlaps(ax.get_window_extent(fig.canvas.get_renderer()))
+    no_limit = plots.figure3(g, g, P, P > 9, 0.5, (0.36, 0.56), feasible, "P_u")
+    (ax2,) = [a for a in no_limit.axes if not hasattr(a, "_colorbar")]
+    assert not any("printed K" in t.get_text() for t in ax2.get_legend().get_texts())
+    plt.close(fig)
+    plt.close(no_limit)
