@@ -72,6 +72,7 @@ def figures(rep: R.Reproduction) -> dict[str, object]:
         )
         + "\n"
         + ", ".join(f"{k} = {getattr(R.PAPER, k):g}" for k in _CONSTANTS[:5]),
+        printed_T1r_max=float(f3["T1r_printed_max"]),
     )
     f4 = rep.fig4
     p4 = f4["point"]
