@@ -85,7 +85,7 @@ def test_stick_shading_is_the_simulators_stick_intervals(name, periods):
     "name, kw",
     [
         ("paper", {}),
-        ("inchworm", {"method": "ivp"}),
+        ("inchworm", {"route": "ivp"}),
         ("wave-5", {}),
         ("three-piece", {"periods": 3}),
     ],

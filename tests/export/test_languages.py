@@ -71,15 +71,19 @@ def expected(kw):
     """``(violation code, attainable)`` at ``kw`` by wormsym.numeric (exact decisions).
 
     The code is that of the first condition numeric raises for (its message starts with
-    the condition's label); attainable is ``numeric.L_attainable`` where feasible.
+    the condition's label, or lists every violated condition in order, ``N conditions are
+    violated: <first label> ...``); attainable is ``numeric.L_attainable`` where feasible.
     """
+    import re
+
     from wormsym.model.params import ParameterError
 
     try:
         numeric.evaluate_all(**kw)
     except ParameterError as err:
         table = _condition_table()
-        codes = [c for c, lab in enumerate(table, start=1) if str(err).startswith(lab)]
+        first = re.sub(r"^\d+ conditions are violated: ", "", str(err))
+        codes = [c for c, lab in enumerate(table, start=1) if first.startswith(lab)]
         assert len(codes) == 1, (str(err), codes)
         return codes[0], False
     return 0, bool(numeric.L_attainable(**kw))
