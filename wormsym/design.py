@@ -221,7 +221,7 @@ class EvaluationOptions:
 
     Attributes
     ----------
-    arithmetic : {"rational", "float"}
+    arithmetic : str
         Exact rational evaluators (default) or the float ones with an error bound.
     check : bool
         Check the existence conditions of STEP 4 (``False`` needs rational arithmetic).

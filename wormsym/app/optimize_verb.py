@@ -129,7 +129,7 @@ def _number_list(option: str, text: str) -> tuple[Fraction, ...]:
 
 
 def optimize_request(ns: argparse.Namespace) -> OptimizeRequest:
-    """``wormsym optimize``'s options as the typed :class:`OptimizeRequest` (both paths)."""
+    """``wormsym optimize``'s options as the typed :class:`~wormsym.verbs.optimize.OptimizeRequest` (both paths)."""
     from wormsym.verbs.optimize import OptimizeRequest  # SciPy: loaded by the verb only
 
     model = getattr(ns, "model", None)

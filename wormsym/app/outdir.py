@@ -284,8 +284,8 @@ class OutputTransaction:
     def path(self, name: str | os.PathLike[str], what: str | None = None) -> Path:
         """A temporary file to write the output ``name`` to (it exists, empty).
 
-        ``name`` is a file name in :attr:`folder` or, without a folder, a file's path;
-        ``what`` names it in messages (default :attr:`what`). Write the temporary file by
+        ``name`` is a file name in ``folder`` or, without a folder, a file's path;
+        ``what`` names it in messages (default ``what``). Write the temporary file by
         path (for writers such as ``savefig``); its suffix is the one of ``name``, so that
         writers that infer a format from it still can.
         """

@@ -97,8 +97,8 @@ def trajectory_columns(motion: Motion, dt: float | None = None) -> dict[str, np.
     ``k + 1``, signed: ``> 0`` pushes them apart) and ``stuck_i`` (1 where block ``i`` is
     held by static friction) are the values that hold just after ``t``, i.e. on the
     simulator's piece that starts at or contains ``t`` -- with event rows, from that row to
-    the next. Both are taken from the simulator's pieces (:attr:`Motion.forces`,
-    :attr:`Motion.stuck`), never recomputed from the schedule at ``t``, so a row at a force
+    the next. Both are taken from the simulator's pieces (``Motion.forces``,
+    ``Motion.stuck``), never recomputed from the schedule at ``t``, so a row at a force
     break carries the force after the break in every period. The last row (``t_end``) has
     nothing after it in the span: it carries the last piece's values (the left limits).
     With event rows, the actuator's work is then exactly

@@ -100,7 +100,10 @@ class Formula:
 
     @property
     def code(self) -> sp.Expr:
-        """The expression every language prints: :func:`compact`, in the code names."""
+        """What every language prints, the compacted expression in the code names.
+
+        It is :func:`compact` of the formula.
+        """
         return _compact_code(sp.sympify(self.expr))
 
     @property

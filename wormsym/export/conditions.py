@@ -5,7 +5,7 @@ condition violated, 0 if none), ``feasible`` (violation = 0) and ``attainable`` 
 and E_min <= L <= E_max). The conditions, their order and the band are those of
 :mod:`wormsym.numeric` (one declared source, :mod:`wormsym.model.labels`); the exports
 decide them in floats, numeric in exact arithmetic, so the two can differ only within
-rounding of a band's edge. :data:`SYNTAX` holds each language's templates (comment mark,
+rounding of a band's edge. ``SYNTAX`` holds each language's templates (comment mark,
 statements of each kind of check, the functions around them); :func:`conditions` is the
 one function that writes them. JavaScript carries the conditions as data and checks them
 in its runtime (:mod:`wormsym.export.languages`). The documentation texts every language
@@ -129,7 +129,7 @@ def function_doc(f: Formula) -> str:
 
 @dataclass(frozen=True)
 class Syntax:
-    """One language's templates of the condition functions (:class:`string.Template`).
+    """One language's templates of the condition functions (``string.Template``).
 
     The check statements (``finite``: ``$k``; ``rule``: ``$left $op $right``; ``open``
     and ``closed``: a bound of ``$x`` by ``lo`` and ``hi``; all fail with ``$code``) are
@@ -450,7 +450,7 @@ def _checks(syn: Syntax) -> str:
 
 @cache
 def conditions(lang: str) -> dict[str, str]:
-    """The condition functions of ``lang`` (a key of :data:`SYNTAX`), as texts.
+    """The condition functions of ``lang`` (a key of ``SYNTAX``), as texts.
 
     ``{"violation": ..., "feasible": ..., "attainable": ..., "declarations": ...,
     "functions": ...}``: the three functions (``violation`` with what it needs: constants,

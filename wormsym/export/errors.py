@@ -206,7 +206,7 @@ def scalarise(e: sp.Expr, up: bool, span: Callable[[sp.Expr], tuple]) -> sp.Expr
     decreasing under an odd number. An upper bound over the entries therefore puts
     ``max |q|`` where the polarity is up and ``min |q|`` where it is down (``span(q)``:
     the two scalars' symbols). An ``A_x`` in a down position, a negative number, a raw
-    input or anything else (a ``Piecewise``) raises :class:`NoScalarError`.
+    input or anything else (a ``Piecewise``) raises ``NoScalarError``.
     """
     if e.is_Number:
         if e.is_negative or not e.is_finite:

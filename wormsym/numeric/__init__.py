@@ -43,7 +43,7 @@ at moderate ``eta`` the fast path guarantees nearly every entry, but near ``eta 
 (``eta - 1 = 1e-7``) every entry of ``P_u`` is computed exactly, about 1 ms each
 (``bench/bench_numeric.py``, section 4).
 
-The error model (stated in full in :func:`wormsym.export.languages.python_source`):
+The error model (stated in full in ``wormsym.export.languages.python_source``):
 IEEE double precision, round to nearest, each operation of the generated code rounded
 once (relative error at most ``u = 2**-53``), no overflow or underflow within
 ``SAFE_EXPONENT``, the bound doubled for its second-order terms and its own rounding.

@@ -422,7 +422,7 @@ def _sign_inputs(inp: _Inputs, left: str, right: str | int) -> np.ndarray:
 
 
 def _sign_vs(inp: _Inputs, x: np.ndarray, xkey: str, name: str, band: bool = True) -> np.ndarray:
-    """Sign of ``x - formula``, decided exactly; ``0`` within the band of :data:`FEAS_REL`.
+    """Sign of ``x - formula``, decided exactly; ``0`` within the band of :data:`~wormsym.model.labels.FEAS_REL`.
 
     With ``band``, ``|x - bound| <= FEAS_REL max(|x|, |bound|)`` counts as on the bound
     (``0``); without it only exact equality does. The float value decides where its error
@@ -617,7 +617,7 @@ def _surely_inside(
 
     A filter in front of :func:`_outside` for large grids (``x`` spanning the broadcast
     shape, which is what makes the check cost): a ``True`` entry satisfies both bounds
-    (with :data:`FEAS_REL`'s band); a ``False`` one is decided by :func:`_outside`. Each
+    (with :data:`~wormsym.model.labels.FEAS_REL`'s band); a ``False`` one is decided by :func:`_outside`. Each
     bound ``b`` comes from its generated ``NAME_coarse`` with the ratio ``R``: every
     entry's ``|fl(b) - b| <= R |fl(b)| <= R max |fl(b)| = E``. With ``beta = FEAS_REL min
     |x|`` (the least band of any entry), ``x - fl(b) >= E - beta`` gives ``x - b >=
@@ -717,7 +717,7 @@ class ParameterRange:
     ``given`` are the free parameters the bounds depend on, ``assumes`` those of them that
     are outside their own interval (the bounds are then those of an infeasible point);
     ``inside`` says whether ``value`` is admissible (a closed bound with the band of
-    :data:`FEAS_REL` when ``band``).
+    :data:`~wormsym.model.labels.FEAS_REL` when ``band``).
     """
 
     name: str
@@ -736,7 +736,7 @@ class ParameterRange:
 
     @property
     def empty(self) -> bool:
-        """No value is admissible: ``lo > hi`` (or ``lo = hi`` with an open end)."""
+        """Whether no value is admissible (``lo > hi``, or ``lo = hi`` with an open end)."""
         return self.lo > self.hi or (self.lo == self.hi and (self.lo_open or self.hi_open))
 
     def violation(self) -> str:
@@ -788,7 +788,7 @@ def _admits(x: Fraction, b: Fraction, above: bool, open_: bool, rel: Fraction) -
     """``x > b`` / ``x >= b`` (``above``) or ``x < b`` / ``x <= b``, exactly.
 
     A closed bound counts as met when missed by at most ``rel max(|x|, |b|)`` (the band of
-    :data:`FEAS_REL` that the float path allows; ``rel = 0``: exactly).
+    :data:`~wormsym.model.labels.FEAS_REL` that the float path allows; ``rel = 0``: exactly).
     """
     d = x - b if above else b - x
     if open_:
@@ -814,12 +814,12 @@ def ranges(params: dict[str, object], band: bool = True) -> dict[str, ParameterR
         satisfy ``CONSTANT_RULES`` (the bounds are formulas of valid constants only).
     band : bool, default True
         Decide ``inside`` as the float evaluators do (a closed bound missed by at most
-        :data:`FEAS_REL`, relative, is met); ``False``: exactly, as ``--exact``.
+        :data:`~wormsym.model.labels.FEAS_REL`, relative, is met); ``False``: exactly, as ``--exact``.
 
     Returns
     -------
     dict
-        ``name -> ParameterRange`` in the order of :data:`FREE`.
+        ``name -> ParameterRange`` in the order of ``FREE``.
 
     Raises
     ------

@@ -204,7 +204,7 @@ def optimize_crawler(
     seed : int
         Seed of the random starts.
     budget : Budget, optional
-        The most float simulations of the search (default :data:`EVALUATIONS`); it
+        The most float simulations of the search (default ``EVALUATIONS``); it
         counts what the search spends (``budget.used``, ``budget.spent``). The speed
         search gives a third of it to the energy search it starts from.
     progress : bool

@@ -38,7 +38,7 @@ class Verdict:
     gap : float or None
         ``(value - bound) / bound`` (energy) or ``(bound - value) / bound`` (speed),
         ``>= 0``; None without a bound.
-    status : {"optimal", "best_found"}
+    status : str
         ``"optimal"`` only where ``gap <= OPTIMAL_GAP`` (the value meets the bound).
     """
 
@@ -138,7 +138,7 @@ class GaitAnswer(Protocol):
     """What every optimiser's answer offers: the verdict, its gaits drawn, its JSON.
 
     :class:`wormsym.optimize.core.OptimizeResult` (two blocks) and
-    :class:`wormsym.optimize.chain_search.CrawlerOptimum` (N blocks) are both one.
+    ``wormsym.optimize.chain_search.CrawlerOptimum`` (N blocks) are both one.
     """
 
     @property

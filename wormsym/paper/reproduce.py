@@ -2,14 +2,14 @@
 
 Parameters (the paper's): ``T = 10, f_bw = 1, f_fw = 0.1, f_u = 5, d1 = 40, t1 = 0,
 L = 32.261, u_ratio = 0.2, v_ratio = 0.5``. Placement of the gait variables
-(:func:`place`): ``T1 = T1r * T rho/(1+rho)``, the paper's axis (its printed
+(``place``): ``T1 = T1r * T rho/(1+rho)``, the paper's axis (its printed
 ``eqn_bound_final_T1``); ``u1 = u_lo + u_ratio (u_hi - u_lo)`` with the bounds of
 ``eqn_bound_final_u``; ``v1 = v_lo + v_ratio (v_hi - v_lo)`` with the *derived* bounds of
 ``eqn_bound_final_v`` (the printed ``K`` has a spurious ``-1``, an erratum of the register:
 its interval is narrower, and empty from ``T1r = 4/7`` on, where feasible gaits exist);
 ``Tmin = Tmin_lo + Tminr (Tmin_hi - Tmin_lo)`` with ``eqn_bound_final_Tmin``. So a point of
 figure 3 is feasible exactly where a feasible gait with its ``T1`` exists: for ``T1r`` below
-``(eta-1)/(eta+1) = 2/3`` (:func:`T1r_limits`), which the figure hatches beyond. At the
+``(eta-1)/(eta+1) = 2/3`` (``T1r_limits``), which the figure hatches beyond. At the
 paper's ``T1r = 0.363635`` both ``K`` agree, so the printed placement gives the same point.
 
 Everything numeric comes from the package (generated evaluators, the simulator); this

@@ -51,8 +51,8 @@ class CrawlerRun:
         ``K``, the number of periods simulated.
     periodic : bool
         ``period_error`` at round-off (exactly 0 on rational data; within the
-        tolerance band of :func:`simulate_model` for the ODE route).
-    route : Route
+        tolerance band of :func:`wormsym.simulate.crawler.simulate_model` for the ODE route).
+    route : str
         ``"rational"``, ``"double"`` or ``"ivp"`` (:data:`~wormsym.model.params.ROUTE_WORDS`).
     history : tuple
         Every simulated period's result, in order (``history[-1] is result``).
@@ -108,7 +108,7 @@ class CrawlerRun:
         return out
 
     def report(self) -> dict:
-        """The JSON-ready summary of the reported period (floats; see :func:`report_keys`)."""
+        """The JSON-ready summary of the reported period (floats; see :func:`wormsym.simulate.crawler.report_keys`)."""
         r = self.result
         ext = [r.excursion_extrema(k) for k in range(r.n - 1)]
 
@@ -207,7 +207,7 @@ def simulate_model(
     periods : int, optional
         Simulate exactly this many periods. Default: until the velocities and the
         excursions repeat after a period (``periodic``), at most ``max_periods``.
-    route : {"rational", "double", "ivp"}
+    route : str
         ``"rational"`` (default): the event-driven route
         (:func:`~wormsym.simulate.chain.simulate_chain`) in exact rational arithmetic (a
         model is always rational); ``"double"``: the same event-driven algorithm in

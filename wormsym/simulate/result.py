@@ -77,7 +77,7 @@ class SimulationResult:
     ----------
     pieces : list of Piece
         The motion, event to event.
-    route : Route
+    route : str
         ``"double"`` (the event-driven simulator in doubles) or ``"ivp"``.
 
     Notes

@@ -150,9 +150,9 @@ def simulate_point(
     design : {"optimal", "constant"}
         The design of :func:`wormsym.design.simulate_gait`.
     route : {"double", "ivp"}
-        The simulator's route (:func:`checked_route`).
+        The simulator's route (``checked_route``).
     rtol : number
-        ``solve_ivp``'s tolerance (:func:`checked_rtol`).
+        ``solve_ivp``'s tolerance (``checked_rtol``).
     check, strict : bool
         As in :func:`wormsym.design.evaluate_gait` (the values are exact).
 
@@ -212,9 +212,9 @@ def simulate_crawler(
     periods : int, optional
         Simulate this many periods (default: until the motion repeats).
     route : {"double", "rational", "ivp"}
-        The simulator's route (:func:`checked_route`).
+        The simulator's route (``checked_route``).
     rtol : number
-        The ODE route's tolerance (:func:`checked_rtol`).
+        The ODE route's tolerance (``checked_rtol``).
 
     Returns
     -------
