@@ -130,7 +130,10 @@ def cmd_derive(ns: argparse.Namespace) -> int:
 
 
 def evaluate_request(ns: argparse.Namespace) -> EvaluateRequest:
-    """``wormsym evaluate``'s options as the typed :class:`~wormsym.verbs.evaluate.EvaluateRequest`."""
+    """``wormsym evaluate``'s options as the typed request.
+
+    A :class:`~wormsym.verbs.evaluate.EvaluateRequest`.
+    """
     return EvaluateRequest(
         **_numbers(ns),
         arithmetic=ns.arithmetic or "float",
@@ -215,7 +218,10 @@ def ranges_table(ranges: dict, violations: list[str]) -> str:
 
 
 def simulate_request(ns: argparse.Namespace) -> SimulateRequest:
-    """``wormsym simulate``'s two-block options as the typed ``wormsym.verbs.simulate.SimulateRequest``."""
+    """``wormsym simulate``'s two-block options as the typed request.
+
+    A ``wormsym.verbs.simulate.SimulateRequest``.
+    """
     from wormsym.verbs.simulate import DEFAULT_ROUTE, SimulateRequest  # the verb loads SciPy
 
     return SimulateRequest(

@@ -129,7 +129,10 @@ def _number_list(option: str, text: str) -> tuple[Fraction, ...]:
 
 
 def optimize_request(ns: argparse.Namespace) -> OptimizeRequest:
-    """``wormsym optimize``'s options as the typed :class:`~wormsym.verbs.optimize.OptimizeRequest` (both paths)."""
+    """``wormsym optimize``'s options as the typed request (both paths).
+
+    A :class:`~wormsym.verbs.optimize.OptimizeRequest`.
+    """
     from wormsym.verbs.optimize import OptimizeRequest  # SciPy: loaded by the verb only
 
     model = getattr(ns, "model", None)

@@ -422,7 +422,9 @@ def _sign_inputs(inp: _Inputs, left: str, right: str | int) -> np.ndarray:
 
 
 def _sign_vs(inp: _Inputs, x: np.ndarray, xkey: str, name: str, band: bool = True) -> np.ndarray:
-    """Sign of ``x - formula``, decided exactly; ``0`` within the band of :data:`~wormsym.model.labels.FEAS_REL`.
+    """Sign of ``x - formula``, decided exactly; ``0`` within the band.
+
+    The band is :data:`~wormsym.model.labels.FEAS_REL`.
 
     With ``band``, ``|x - bound| <= FEAS_REL max(|x|, |bound|)`` counts as on the bound
     (``0``); without it only exact equality does. The float value decides where its error
@@ -617,7 +619,8 @@ def _surely_inside(
 
     A filter in front of :func:`_outside` for large grids (``x`` spanning the broadcast
     shape, which is what makes the check cost): a ``True`` entry satisfies both bounds
-    (with :data:`~wormsym.model.labels.FEAS_REL`'s band); a ``False`` one is decided by :func:`_outside`. Each
+    (with :data:`~wormsym.model.labels.FEAS_REL`'s band); a ``False`` one is decided by
+    :func:`_outside`. Each
     bound ``b`` comes from its generated ``NAME_coarse`` with the ratio ``R``: every
     entry's ``|fl(b) - b| <= R |fl(b)| <= R max |fl(b)| = E``. With ``beta = FEAS_REL min
     |x|`` (the least band of any entry), ``x - fl(b) >= E - beta`` gives ``x - b >=
@@ -814,7 +817,8 @@ def ranges(params: dict[str, object], band: bool = True) -> dict[str, ParameterR
         satisfy ``CONSTANT_RULES`` (the bounds are formulas of valid constants only).
     band : bool, default True
         Decide ``inside`` as the float evaluators do (a closed bound missed by at most
-        :data:`~wormsym.model.labels.FEAS_REL`, relative, is met); ``False``: exactly, as ``--exact``.
+        :data:`~wormsym.model.labels.FEAS_REL`, relative, is met); ``False``: exactly, as
+        ``--exact``.
 
     Returns
     -------

@@ -108,7 +108,10 @@ class CrawlerRun:
         return out
 
     def report(self) -> dict:
-        """The JSON-ready summary of the reported period (floats; see :func:`wormsym.simulate.crawler.report_keys`)."""
+        """The JSON-ready summary of the reported period (floats).
+
+        Its keys are :func:`wormsym.simulate.crawler.report_keys`.
+        """
         r = self.result
         ext = [r.excursion_extrema(k) for k in range(r.n - 1)]
 

@@ -27,7 +27,7 @@ if TYPE_CHECKING:
 
 
 def finite(key: str, x: object, hint: str = "") -> object:
-    """``x`` as a JSON-safe value (finite numbers only), or a :class:`~wormsym.model.params.ParameterError`.
+    """``x`` as a JSON-safe value (finite numbers only), or a ``ParameterError``.
 
     Parameters
     ----------
@@ -199,7 +199,7 @@ def evaluate_point(
 
 
 def gait_point(numbers: dict[str, Number | None], hint: str = "") -> GaitParameters:
-    """The :class:`~wormsym.model.params.GaitParameters` of ``numbers``; a missing one is an error naming it.
+    """The ``GaitParameters`` of ``numbers``; a missing one is an error naming it.
 
     Parameters
     ----------
