@@ -208,3 +208,17 @@ def test_figure3_hatches_where_no_gait_and_dashes_the_printed_limit():
     assert not any("printed K" in t.get_text() for t in ax2.get_legend().get_texts())
     plt.close(fig)
     plt.close(no_limit)
+
+
+def test_held_raises_on_a_figure_that_does_not_hold_its_text():
+    """The check the book's inline figures call before they are shown."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(4, 3))
+    ax.plot([0, 1], [0, 1], label="a line")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
+    assert plots.held(plots.nondimensional(fig)) is fig
+    ax.legend(loc="center")  # over the line
+    with pytest.raises(ValueError, match="legend covers data line"):
+        plots.held(fig)
+    plt.close(fig)

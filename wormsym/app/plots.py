@@ -14,6 +14,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
+from wormsym.app.drawing import text_overlaps
 from wormsym.app.outdir import OutputTransaction
 
 MODE_COLORS = {
@@ -51,6 +52,33 @@ def nondimensional(fig, legend_below: bool = False):
     """
     fig.tight_layout(rect=(0, 0.12 if legend_below else 0.04, 1, 1))
     fig.text(0.995, 0.005, NOTE, ha="right", va="bottom", fontsize=7.5, color="0.35")
+    return fig
+
+
+def held(fig):
+    """Raise unless ``fig`` holds its text (:func:`wormsym.app.drawing.text_overlaps`).
+
+    The book's inline figures call it before they are shown, so a label over the data or
+    another label, or one clipped at the edge, fails the build.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        A drawn or undrawn figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``fig``.
+
+    Raises
+    ------
+    ValueError
+        Every place where the text fails to hold, one a line.
+    """
+    bad = text_overlaps(fig)
+    if bad:
+        raise ValueError("the figure does not hold its text:\n" + "\n".join(bad))
     return fig
 
 
