@@ -222,3 +222,14 @@ def test_held_raises_on_a_figure_that_does_not_hold_its_text():
     with pytest.raises(ValueError, match="legend covers data line"):
         plots.held(fig)
     plt.close(fig)
+
+
+def test_held_takes_a_bare_figure():
+    """``matplotlib.figure.Figure()`` (no pyplot, the Using page's way) has no renderer."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(4, 3))
+    ax = fig.subplots()
+    ax.plot([0, 1], [0, 1], label="a line")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1))
+    assert plots.held(plots.nondimensional(fig)) is fig

@@ -411,6 +411,8 @@ def text_overlaps(fig: Figure, tol: float = 0.5) -> list[str]:
     list of str
         The violations, each naming the artists.
     """
+    if not hasattr(fig.canvas, "get_renderer"):  # a bare Figure(): no canvas of its own
+        FigureCanvasAgg(fig)
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     items = [(name, a, _extent(a, renderer)) for name, a in _texts(fig)]
