@@ -226,8 +226,12 @@ def gait_point(numbers: dict[str, Number | None], hint: str = "") -> GaitParamet
 
 
 @dataclass(frozen=True)
-class EvaluateRequest:
-    """``wormsym evaluate``'s typed arguments; a sweep's point is ``replace(request, L=x)``."""
+class GaitRequest:
+    """The nine numbers of a gait point, as a verb's request holds them (None: not given).
+
+    The base of :class:`EvaluateRequest` and ``wormsym.verbs.simulate.SimulateRequest``;
+    the names are :data:`wormsym.model.params.GAIT_NAMES`, in their order.
+    """
 
     T: Number | None = None
     f_bw: Number | None = None
@@ -238,6 +242,23 @@ class EvaluateRequest:
     u1: Number | None = None
     v1: Number | None = None
     Tmin: Number | None = None
+
+    def numbers(self) -> dict[str, Number | None]:
+        """``name -> number`` of the nine, in :data:`~wormsym.model.params.GAIT_NAMES`."""
+        return {k: getattr(self, k) for k in GAIT_NAMES}
+
+    def gait(self, hint: str = "") -> GaitParameters:
+        """The checked ``GaitParameters`` of the nine numbers.
+
+        ``hint`` ends the message naming a missing one.
+        """
+        return gait_point(self.numbers(), hint)
+
+
+@dataclass(frozen=True)
+class EvaluateRequest(GaitRequest):
+    """``wormsym evaluate``'s typed arguments; a sweep's point is ``replace(request, L=x)``."""
+
     arithmetic: Arithmetic = "float"
     check: bool = True
     strict: bool = False
@@ -245,8 +266,7 @@ class EvaluateRequest:
 
     def run(self) -> EvaluateResult:
         """:func:`evaluate_point` at this request's point."""
-        p = gait_point({k: getattr(self, k) for k in GAIT_NAMES})
-        return evaluate_point(p, self.arithmetic, self.check, self.strict, self.ranges)
+        return evaluate_point(self.gait(), self.arithmetic, self.check, self.strict, self.ranges)
 
 
 def evaluate_json(request: EvaluateRequest) -> dict[str, object]:

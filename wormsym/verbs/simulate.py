@@ -13,7 +13,6 @@ from wormsym.design import EvaluationOptions, GaitRun, simulate_gait
 from wormsym.model.crawler import MAX_PERIODS_ASKED, Crawler
 from wormsym.model.labels import show_number
 from wormsym.model.params import (
-    GAIT_NAMES,
     ROUTE_WORDS,
     ROUTES,
     GaitParameters,
@@ -23,7 +22,7 @@ from wormsym.model.params import (
     shorten,
 )
 from wormsym.simulate.crawler import CrawlerRun, render_run, simulate_model
-from wormsym.verbs.evaluate import finite, gait_point
+from wormsym.verbs.evaluate import GaitRequest, finite
 
 __all__ = ["CrawlerRun", "render_run", "simulate_crawler", "simulate_point"]  # the app's names
 
@@ -225,18 +224,9 @@ def simulate_crawler(
 
 
 @dataclass(frozen=True)
-class SimulateRequest:
+class SimulateRequest(GaitRequest):
     """``wormsym simulate``'s two-block arguments; a sweep's point is ``replace(request, L=x)``."""
 
-    T: Number | None = None
-    f_bw: Number | None = None
-    f_fw: Number | None = None
-    f_u: Number | None = None
-    L: Number | None = None
-    T1: Number | None = None
-    u1: Number | None = None
-    v1: Number | None = None
-    Tmin: Number | None = None
     design: str = "optimal"
     route: Route = DEFAULT_ROUTE
     rtol: Number = DEFAULT_RTOL
@@ -249,10 +239,9 @@ class SimulateRequest:
 
     def run(self) -> SimulateResult:
         """:func:`simulate_point` at this request's point (``periods`` needs a model)."""
-        numbers = {k: getattr(self, k) for k in GAIT_NAMES}
-        if None not in numbers.values() and self.periods is not None:
+        if None not in self.numbers().values() and self.periods is not None:
             raise ParameterError("--periods needs --model")
-        p = gait_point(numbers, " (or give --model FILE)")
+        p = self.gait(" (or give --model FILE)")
         return simulate_point(p, self.design, self.route, self.rtol, self.check, self.strict)
 
 
