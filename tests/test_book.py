@@ -380,7 +380,8 @@ def test_explore_page(server, browser):
         with pytest.raises(ParameterError) as err:
             numeric.evaluate_all(**_placed(st5["q"]))
         assert st5["label"], (key, st5["status"])
-        assert str(err.value).startswith(st5["label"]), (str(err.value), st5["label"])
+        first = re.sub(r"^\d+ conditions are violated: ", "", str(err.value))  # the first
+        assert first.startswith(st5["label"]), (first, st5["label"])
         assert st5["o"]["T2"] == "\u2014" and st5["arcs"] is None
         _type(browser, key, st4["q"][key])  # back to a feasible point
 

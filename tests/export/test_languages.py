@@ -67,6 +67,14 @@ def _condition_table():
     )
 
 
+def first_violation(err) -> str:
+    """numeric's message from its first violated condition on (it lists every one,
+    ``N conditions are violated: <first> ...``, where several are)."""
+    import re
+
+    return re.sub(r"^\d+ conditions are violated: ", "", str(err))
+
+
 def expected(kw):
     """``(violation code, attainable)`` at ``kw`` by wormsym.numeric (exact decisions).
 
@@ -74,15 +82,13 @@ def expected(kw):
     the condition's label, or lists every violated condition in order, ``N conditions are
     violated: <first label> ...``); attainable is ``numeric.L_attainable`` where feasible.
     """
-    import re
-
     from wormsym.model.params import ParameterError
 
     try:
         numeric.evaluate_all(**kw)
     except ParameterError as err:
         table = _condition_table()
-        first = re.sub(r"^\d+ conditions are violated: ", "", str(err))
+        first = first_violation(err)
         codes = [c for c, lab in enumerate(table, start=1) if first.startswith(lab)]
         assert len(codes) == 1, (str(err), codes)
         return codes[0], False
@@ -501,7 +507,8 @@ def test_javascript_conditions_match_numeric(exported):
         with pytest.raises(ParameterError) as err:
             numeric.evaluate_all(**kw)
         assert got is not None, kw
-        assert str(err.value).startswith(got["label"]), (str(err.value), got["label"])
+        first = first_violation(err.value)
+        assert first.startswith(got["label"]), (first, got["label"])
 
 
 @pytest.mark.slow
@@ -618,7 +625,7 @@ def test_javascript_violation_band_is_numerics(exported, T):
             numeric.evaluate_all(**kw)
             num = None
         except ParameterError as err:
-            num = str(err)
+            num = first_violation(err)
         assert (num is not None) == violated, (var, kw, num)
         assert (got is not None) == violated, (var, kw, got)
         if violated:
