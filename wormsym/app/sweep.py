@@ -1196,6 +1196,10 @@ def run_dask(
                     threads_per_worker=1,
                     processes=True,
                     dashboard_address=None,
+                    # the scheduler's HTTP server (health checks) on a free loopback port:
+                    # its default, 8787, warns "Port 8787 is already in use" on stderr
+                    # wherever another cluster runs (two sweeps, two test processes)
+                    scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
                     silence_logs=logging.CRITICAL,
                 )
         try:
