@@ -23,7 +23,13 @@ def run() -> int:
             from wormsym.app.cli import main
 
             rc = main()  # main answers Ctrl-C itself; this catches one that comes late
-    except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM once the guard is in place
+    except (KeyboardInterrupt, RuntimeError) as exc:  # Ctrl-C, or SIGTERM once guarded
+        if isinstance(exc, RuntimeError):  # an interrupt Python wrapped (a class created)
+            interrupt = sys.modules.get("wormsym.app.interrupt")
+            wrapped = interrupt.interrupt_in(exc) if interrupt is not None else None
+            if wrapped is None:
+                raise
+            exc = wrapped
         term = type(exc).__name__ == "Terminated"  # wormsym.app.interrupt.Terminated
         if sys.stderr is not None:
             print(f"wormsym: {'terminated' if term else 'interrupted'}", file=sys.stderr)

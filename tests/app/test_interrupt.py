@@ -377,3 +377,48 @@ def test_a_signal_ends_the_books_kernels_without_awaiting_them(signame, tmp_path
     assert "Traceback" not in rep["stderr"], rep
     assert rep["ended"] < 30, rep  # not the minute the chapters would take
     assert rep["left"] == 0 and rep["gone"] is not None, rep
+
+
+def test_an_interrupt_python_wraps_is_found_in_the_chain():
+    """Python 3.11 wraps an exception of ``__set_name__`` (a dataclass being created) in
+    RuntimeError; a Ctrl-C that lands there is still an interrupt."""
+    from wormsym.app.interrupt import Terminated, interrupt_in
+
+    class Field:
+        def __set_name__(self, owner, name):
+            raise KeyboardInterrupt
+
+    with pytest.raises(RuntimeError) as err:
+        type("Made", (), {"edge": Field()})
+    assert isinstance(interrupt_in(err.value), KeyboardInterrupt)
+    assert interrupt_in(ValueError("plain")) is None
+    try:
+        try:
+            raise Terminated
+        except Terminated as t:
+            raise RuntimeError("wrapped") from t
+    except RuntimeError as exc:
+        assert isinstance(interrupt_in(exc), Terminated)
+
+
+@pytest.mark.parametrize("inner, status, word", [
+    (KeyboardInterrupt, 130, "interrupted"), ("Terminated", 143, "terminated"),
+])  # fmt: skip
+def test_the_command_line_reports_a_wrapped_interrupt_as_one(
+    monkeypatch, capsys, inner, status, word
+):
+    """Not an internal error: the one line of the interrupt, its status."""
+    import wormsym.app.cli as cli
+    from wormsym.app import interrupt
+
+    kind = interrupt.Terminated if inner == "Terminated" else inner
+
+    def parser():
+        try:
+            raise kind
+        except KeyboardInterrupt as exc:
+            raise RuntimeError("Error calling __set_name__ on 'Field' instance") from exc
+
+    monkeypatch.setattr(cli, "build_parser", parser)
+    assert cli.main(["derive"]) == status
+    assert capsys.readouterr().err == f"wormsym: {word}\n"

@@ -40,6 +40,7 @@ from wormsym.app.interrupt import (
     EXIT_TERMINATED,
     Terminated,
     end_children,
+    interrupt_in,
     redelivered,
 )
 from wormsym.app.schemas import JsonSchemaAction
@@ -1200,6 +1201,14 @@ def _main(argv: Sequence[str] | None) -> int:
         _say(f"{name}: interrupted")
         return EXIT_INTERRUPT
     except Exception as exc:  # last resort: a bug, not a bad input -- say so, exit 1
+        wrapped = interrupt_in(exc)  # an interrupt Python wrapped (a class being created)
+        if wrapped is not None:
+            end_children()
+            if isinstance(wrapped, Terminated):
+                _say(f"{name}: terminated")
+                return EXIT_TERMINATED
+            _say(f"{name}: interrupted")
+            return EXIT_INTERRUPT
         if os.environ.get("WORMSYM_TRACEBACK"):
             raise
         _say(

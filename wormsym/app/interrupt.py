@@ -86,6 +86,24 @@ def _signum(kind: type) -> int:
     return _signal.SIGTERM if issubclass(kind, Terminated) else _signal.SIGINT
 
 
+def interrupt_in(exc: BaseException) -> KeyboardInterrupt | None:
+    """The interrupt (Ctrl-C, or :class:`Terminated`) that ``exc`` wraps, if any.
+
+    Python wraps an exception raised while a class is created in a ``RuntimeError``
+    ("Error calling __set_name__ on ..."; a dataclass's fields run such code on import),
+    so a Ctrl-C that lands there reaches the command line as that error, its cause the
+    interrupt. The chain of causes and contexts is followed.
+    """
+    seen: set[int] = set()
+    cur: BaseException | None = exc
+    while cur is not None and id(cur) not in seen:
+        if isinstance(cur, KeyboardInterrupt):
+            return cur
+        seen.add(id(cur))
+        cur = cur.__cause__ or cur.__context__
+    return None
+
+
 def settled(status: int) -> None:
     """The command has ended with ``status``: a later SIGINT or SIGTERM exits with it at once.
 
