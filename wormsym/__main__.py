@@ -5,12 +5,15 @@ import os
 import sys
 
 
-def run() -> int:
+def run(own_process: bool = False) -> int:
     """Run the command line; Ctrl-C while its module loads is one line, exit 130, as in main.
 
     SIGTERM after the guard is in place is one line, exit 143. A signal that comes once
     the command has ended, while the interpreter shuts down, ends the process at once with
     the command's own status (:func:`wormsym.app.interrupt.settled`).
+
+    ``own_process``: this process is the command's own (the console script), so an
+    interrupt ends every process below it (``wormsym.app.cli.OWN_PROCESS``).
 
     The console script's entry point: its import of :mod:`wormsym.app.cli` is guarded as
     ``python -m wormsym``'s is, and an interrupt Python swallows during that import (in
@@ -20,9 +23,10 @@ def run() -> int:
         from wormsym.app.interrupt import redelivered
 
         with redelivered():
-            from wormsym.app.cli import main
+            import wormsym.app.cli as cli  # through sys.modules: the guard sees its import
 
-            rc = main()  # main answers Ctrl-C itself; this catches one that comes late
+            cli.OWN_PROCESS = own_process  # an interrupt ends the processes below this one
+            rc = cli.main()  # main answers Ctrl-C itself; this catches one that comes late
     except (KeyboardInterrupt, RuntimeError) as exc:  # Ctrl-C, or SIGTERM once guarded
         if isinstance(exc, RuntimeError):  # an interrupt Python wrapped (a class created)
             interrupt = sys.modules.get("wormsym.app.interrupt")
@@ -48,7 +52,7 @@ def console() -> None:
     process exits without the rest of the interpreter's teardown, which has nothing left
     to write.
     """
-    rc = run()
+    rc = run(own_process=True)
     interrupt = sys.modules.get("wormsym.app.interrupt")
     if interrupt is None:  # the guard never loaded (an interrupt before it)
         sys.exit(rc)

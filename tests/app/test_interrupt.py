@@ -422,3 +422,31 @@ def test_the_command_line_reports_a_wrapped_interrupt_as_one(
     monkeypatch.setattr(cli, "build_parser", parser)
     assert cli.main(["derive"]) == status
     assert capsys.readouterr().err == f"wormsym: {word}\n"
+
+
+@pytest.mark.parametrize("during", ["BrokenPipeError", "ParameterError"])
+def test_an_error_while_an_interrupt_is_handled_is_the_interrupt(monkeypatch, capsys, during):
+    """Ctrl-C in ``sweep ... | head``: the group's SIGINT also ends ``head``, so a clean-up
+    print meets a closed pipe (or a save is refused): the status is still the interrupt's."""
+    import wormsym.app.cli as cli
+    from wormsym.model.params import ParameterError
+
+    kind = BrokenPipeError if during == "BrokenPipeError" else ParameterError
+
+    def parser():
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt:
+            raise kind("while cleaning up") from None
+
+    def parser_with_context():
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt:
+            raise kind("while cleaning up")  # noqa: B904 (the context is the point)
+
+    monkeypatch.setattr(cli, "build_parser", parser_with_context)
+    assert cli.main(["derive"]) == cli.EXIT_INTERRUPT
+    assert capsys.readouterr().err.endswith("wormsym: interrupted\n")
+    monkeypatch.setattr(cli, "build_parser", parser)  # "from None": not an interrupt's
+    assert cli.main(["derive"]) == (cli.EXIT_PIPE if during == "BrokenPipeError" else 2)

@@ -541,3 +541,70 @@ g = lambda tmp: open(tmp, "w")
 """
     assert _writes(good) == []
     assert len(_writes("def w(p):\n    open(tmp, 'w')\n")) == 1  # ``tmp`` must be a parameter
+
+
+# -- the rollback keeps every old file (review findings) -----------------------------------
+
+
+def _two_outputs(tmp_path, first_name):
+    (tmp_path / first_name).write_text("USER DATA")
+    (tmp_path / "b.txt").write_text("old b")
+    tx = OutputTransaction(tmp_path, "--out")
+    tx.write_text(first_name, "new first")
+    tx.write_text("b.txt", "new b")
+    return tx
+
+
+def _fail_second_replace(monkeypatch, exc):
+    real = os.replace
+    calls = []
+
+    def replace(src, dst, *a, **k):
+        if ".wormsym-tmp-" in os.fspath(src) and "-old-" not in os.fspath(src):
+            calls.append(dst)
+            if len(calls) == 2:
+                raise exc
+        return real(src, dst, *a, **k)
+
+    monkeypatch.setattr(os, "replace", replace)
+
+
+@pytest.mark.parametrize("name", ["a.txt", "a" * 240 + ".txt"], ids=["short", "240 bytes"])
+def test_a_failed_commit_restores_an_old_file_with_a_long_name(tmp_path, monkeypatch, name):
+    tx = _two_outputs(tmp_path, name)
+    _fail_second_replace(monkeypatch, OSError(28, "No space left on device"))
+    with pytest.raises(ParameterError, match="nothing written"):
+        tx.commit()
+    assert (tmp_path / name).read_text() == "USER DATA"
+    assert (tmp_path / "b.txt").read_text() == "old b"
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([name, "b.txt"])
+
+
+def test_without_hard_links_a_failed_commit_never_deletes_an_old_file(tmp_path, monkeypatch):
+    tx = _two_outputs(tmp_path, "a.txt")
+    monkeypatch.setattr(os, "link", lambda *a, **k: (_ for _ in ()).throw(OSError(1, "no")))
+    _fail_second_replace(monkeypatch, OSError(28, "No space left on device"))
+    with pytest.raises(ParameterError, match=r"a\.txt already replaced \(no backup"):
+        tx.commit()
+    assert (tmp_path / "a.txt").read_text() == "new first"  # replaced, not deleted
+    assert (tmp_path / "b.txt").read_text() == "old b"
+
+
+def test_an_interrupt_during_the_commit_undoes_the_renames(tmp_path, monkeypatch):
+    tx = _two_outputs(tmp_path, "a.txt")
+    _fail_second_replace(monkeypatch, KeyboardInterrupt())
+    with pytest.raises(KeyboardInterrupt):
+        tx.commit()
+    assert (tmp_path / "a.txt").read_text() == "USER DATA"
+    assert (tmp_path / "b.txt").read_text() == "old b"
+
+
+def test_a_temporary_name_never_cuts_a_character():
+    from wormsym.app.outdir import NAME_MAX, TEMP_PREFIX, temp_tail
+
+    for name in ("é" * 121 + ".parquet", "€" * 90 + ".csv", "a" * 250 + ".png"):
+        for extra in (0, 8):
+            tail = temp_tail(name, extra)
+            tail.encode("utf-8")  # no lone surrogate
+            assert name.endswith(tail)
+            assert len(os.fsencode(TEMP_PREFIX)) + 9 + extra + len(os.fsencode(tail)) <= NAME_MAX

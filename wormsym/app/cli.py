@@ -1165,6 +1165,26 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _main(argv)
 
 
+def _interrupted(name: str, exc: KeyboardInterrupt) -> int:
+    """The one line and the status of an interrupt (Ctrl-C, or SIGTERM as Terminated).
+
+    Every child process of the command is ended first (in the command line's own process
+    only: a caller that runs :func:`main` in-process keeps its children).
+    """
+    if OWN_PROCESS:
+        end_children()  # no worker, kernel or tool outlives the command
+    if isinstance(exc, Terminated):
+        _say(f"{name}: terminated")
+        return EXIT_TERMINATED
+    _say(f"{name}: interrupted")
+    return EXIT_INTERRUPT
+
+
+#: set by the console script (``wormsym.__main__.console``): the process is the command's
+#: own, so an interrupt ends every process below it
+OWN_PROCESS = False
+
+
 def _main(argv: Sequence[str] | None) -> int:
     name = "wormsym"
     args: list[str] | None = None
@@ -1178,45 +1198,41 @@ def _main(argv: Sequence[str] | None) -> int:
         func: Callable[[argparse.Namespace], int] = ns.func
         name = f"wormsym {ns.command}"
         return _run(func, ns)
-    except NoGaitFoundError as exc:
-        _say(f"{name}: no gait: {_one_line(str(exc))}")
-        return EXIT_NO_GAIT
-    except ParameterError as exc:
-        _say(f"{name}: error: {_one_line(str(exc))}")
-        return EXIT_USAGE
-    except _OutputError as exc:
-        _silence_stdout()
-        _say(f"{name}: error: {exc}")
-        return 2
-    except BrokenPipeError:
-        # the reader left (``| head``): no traceback, and no second error when Python
-        # flushes stdout at exit (the recipe of the ``signal`` module's documentation)
-        _silence_stdout()
-        return EXIT_PIPE
-    except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM (Terminated)
-        end_children()  # no worker, kernel or tool outlives the command
-        if isinstance(exc, Terminated):
-            _say(f"{name}: terminated")
-            return EXIT_TERMINATED
-        _say(f"{name}: interrupted")
-        return EXIT_INTERRUPT
-    except Exception as exc:  # last resort: a bug, not a bad input -- say so, exit 1
-        wrapped = interrupt_in(exc)  # an interrupt Python wrapped (a class being created)
+    except Exception as exc:
+        # an error raised while an interrupt was handled (a closed pipe, a refused write
+        # during a sweep's save), or an interrupt Python wrapped (a class being created):
+        # the interrupt is what happened
+        wrapped = interrupt_in(exc)
         if wrapped is not None:
-            end_children()
-            if isinstance(wrapped, Terminated):
-                _say(f"{name}: terminated")
-                return EXIT_TERMINATED
-            _say(f"{name}: interrupted")
-            return EXIT_INTERRUPT
+            if isinstance(exc, BrokenPipeError | _OutputError):
+                _silence_stdout()
+            return _interrupted(name, wrapped)
+        if isinstance(exc, NoGaitFoundError):
+            _say(f"{name}: no gait: {_one_line(str(exc))}")
+            return EXIT_NO_GAIT
+        if isinstance(exc, ParameterError):
+            _say(f"{name}: error: {_one_line(str(exc))}")
+            return EXIT_USAGE
+        if isinstance(exc, _OutputError):
+            _silence_stdout()
+            _say(f"{name}: error: {exc}")
+            return EXIT_USAGE
+        if isinstance(exc, BrokenPipeError):
+            # the reader left (``| head``): no traceback, and no second error when Python
+            # flushes stdout at exit (the recipe of the ``signal`` module's documentation)
+            _silence_stdout()
+            return EXIT_PIPE
         if os.environ.get("WORMSYM_TRACEBACK"):
             raise
+        # last resort: a bug, not a bad input -- say so, exit 1
         _say(
             f"{name}: internal error: {type(exc).__name__}: {_one_line(str(exc))[:300]} "
             f"(a bug in wormsym; to reproduce it: {_command_line(args)}; please report it "
             "with that command; WORMSYM_TRACEBACK=1 shows the traceback)"
         )
         return 1
+    except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM (Terminated)
+        return _interrupted(name, exc)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -92,7 +92,9 @@ def interrupt_in(exc: BaseException) -> KeyboardInterrupt | None:
     Python wraps an exception raised while a class is created in a ``RuntimeError``
     ("Error calling __set_name__ on ..."; a dataclass's fields run such code on import),
     so a Ctrl-C that lands there reaches the command line as that error, its cause the
-    interrupt. The chain of causes and contexts is followed.
+    interrupt; an error raised while an interrupt is handled (a closed pipe in a clean-up)
+    has it as its context. The chain is followed as a traceback shows it: the cause, else
+    the context unless suppressed (``raise ... from None``).
     """
     seen: set[int] = set()
     cur: BaseException | None = exc
@@ -100,7 +102,9 @@ def interrupt_in(exc: BaseException) -> KeyboardInterrupt | None:
         if isinstance(cur, KeyboardInterrupt):
             return cur
         seen.add(id(cur))
-        cur = cur.__cause__ or cur.__context__
+        # as a traceback shows the chain: the cause, else the context unless suppressed
+        # (``raise ... from None``)
+        cur = cur.__cause__ or (None if cur.__suppress_context__ else cur.__context__)
     return None
 
 

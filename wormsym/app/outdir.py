@@ -164,15 +164,22 @@ def _output_folder(text: str, parents: bool, what: str) -> Path:
     return path
 
 
-def temp_tail(name: str) -> str:
+def temp_tail(name: str, extra: int = 0) -> str:
     """The end of ``name`` that a temporary file's name keeps (its suffix included).
 
-    Short enough that the temporary name (``TEMP_PREFIX``, 8 random characters, ``-``)
-    stays within :data:`NAME_MAX` for every name :func:`check_writable` accepts.
+    Short enough that the temporary name (``TEMP_PREFIX``, 8 random characters, ``-``, and
+    ``extra`` more characters) stays within :data:`NAME_MAX` for every name
+    :func:`check_writable` accepts. The cut falls on a character boundary: a name in UTF-8
+    is never cut inside a character (which would leave a lone surrogate in the path).
     """
-    keep = NAME_MAX - len(TEMP_PREFIX) - 8 - 1
+    keep = NAME_MAX - len(TEMP_PREFIX) - 8 - 1 - extra
     data = os.fsencode(name)
-    return name if len(data) <= keep else os.fsdecode(data[-keep:]).lstrip("\ufffd")
+    if len(data) <= keep:
+        return name
+    tail = os.fsdecode(data[-keep:])
+    while tail and "\udc80" <= tail[0] <= "\udcbf":  # continuation bytes of a cut character
+        tail = tail[1:]
+    return tail
 
 
 #: what an output is made of: a text (written as UTF-8), bytes, or a writer called with the
@@ -369,7 +376,7 @@ class OutputTransaction:
     def _rename_all(self) -> None:
         mode = 0o666 & ~_umask()
         backups: list[Path] = []
-        done: list[tuple[_Staged, Path | None]] = []
+        done: list[tuple[_Staged, Path | None, bool]] = []
         try:
             for s in self._staged.values():
                 fd = os.open(s.tmp, os.O_RDONLY)
@@ -378,23 +385,34 @@ class OutputTransaction:
                 finally:
                     os.close(fd)
                 os.chmod(s.tmp, mode)
+                existed = os.path.lexists(s.target)
                 bak = _backup(s.target)
                 if bak is not None:
                     backups.append(bak)
                 os.replace(s.tmp, s.target)
-                done.append((s, bak))
-        except OSError as exc:
-            for s, bak in reversed(done):  # undo: the old outputs come back
+                done.append((s, bak, existed))
+        except BaseException as exc:  # an OSError, or Ctrl-C/SIGTERM mid-commit: undo
+            kept = []
+            for s, bak, existed in reversed(done):  # the old outputs come back
                 with contextlib.suppress(OSError):
                     if bak is not None:
                         os.replace(bak, s.target)
-                    else:
+                    elif not existed:
                         os.unlink(s.target)
+                    else:  # no backup could be made (no hard links): never delete it
+                        kept.append(s.target.name)
+            if not isinstance(exc, OSError):
+                raise
             failed = list(self._staged.values())[len(done)]
+            what = (
+                "nothing written"
+                if not kept
+                else f"{', '.join(sorted(kept))} already replaced (no backup could be made)"
+            )
             raise self._error(
                 failed.target,
                 failed.what,
-                f"cannot write {failed.target.name} ({exc.strerror or exc}): nothing written",
+                f"cannot write {failed.target.name} ({exc.strerror or exc}): {what}",
             ) from None
         finally:
             for bak in backups:
@@ -429,7 +447,8 @@ def _backup(target: Path) -> Path | None:
     if not stat.S_ISREG(st.st_mode):
         return None
     for _ in range(100):
-        bak = target.parent / f"{TEMP_PREFIX}old-{os.urandom(6).hex()}-{temp_tail(target.name)}"
+        tail = temp_tail(target.name, extra=len("old-") + 12 - 8)
+        bak = target.parent / f"{TEMP_PREFIX}old-{os.urandom(6).hex()}-{tail}"
         try:
             os.link(target, bak, follow_symlinks=False)
             return bak
