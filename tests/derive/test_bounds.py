@@ -42,6 +42,20 @@ def _constant_gait(p):
     return half + [(a + Th, b + Th, -c) for a, b, c in half]
 
 
+def _assert_periodic_six_mode_gait(vals):
+    """The gait at ``vals`` (the paper's design, constant forces): admissible force levels,
+    the six modes of the paper with the derived durations, periodic velocities, by the
+    independent exact simulator of ``tests/direct.py``."""
+    p = _point(vals)
+    assert all(BASE[f_bw] <= m <= BASE[f_u] for m in _piece_means(p))
+    pcs = simulate(_constant_gait(p), p[f_fw], p[f_bw], initial_velocities(p))
+    modes = merged_modes(pcs)
+    assert [m for m, _ in modes] == [1, 2, 3, 4, 5, 6]
+    assert [d for _, d in modes] == [p[T1], p["T2"], p["T3"]] * 2
+    end = pcs[-1]
+    assert (end.w1.subs(t, end.tb), end.w2.subs(t, end.tb)) == initial_velocities(p)
+
+
 fr = st.integers(-4, 20).map(lambda k: R(k, 16))
 
 
@@ -99,15 +113,7 @@ def test_v1_bound_printed_excludes_feasible_gait():
     iv = bounds.feasible_intervals(vals)
     vals[Tmin] = sum(iv["Tmin"]) / 2
     bounds.check_feasible(vals)
-    p = _point(vals)
-    means = _piece_means(p)
-    assert all(BASE[f_bw] <= m <= BASE[f_u] for m in means)
-    pcs = simulate(_constant_gait(p), p[f_fw], p[f_bw], initial_velocities(p))
-    modes = merged_modes(pcs)
-    assert [m for m, _ in modes] == [1, 2, 3, 4, 5, 6]
-    assert [d for _, d in modes] == [p[T1], p["T2"], p["T3"]] * 2
-    end = pcs[-1]
-    assert (end.w1.subs(t, end.tb), end.w2.subs(t, end.tb)) == initial_velocities(p)
+    _assert_periodic_six_mode_gait(vals)
 
 
 @pytest.mark.slow
@@ -135,14 +141,7 @@ def test_printed_K_empties_the_v1_interval_of_feasible_gaits():
     vals[v1] = (ok.inf + ok.sup) / 2
     vals[Tmin] = sum(bounds.feasible_intervals(vals)["Tmin"]) / 2
     bounds.check_feasible(vals)  # the derived conditions accept it
-    p = _point(vals)
-    assert all(BASE[f_bw] <= m <= BASE[f_u] for m in _piece_means(p))
-    pcs = simulate(_constant_gait(p), p[f_fw], p[f_bw], initial_velocities(p))
-    modes = merged_modes(pcs)
-    assert [m for m, _ in modes] == [1, 2, 3, 4, 5, 6]
-    assert [d for _, d in modes] == [p[T1], p["T2"], p["T3"]] * 2
-    end = pcs[-1]
-    assert (end.w1.subs(t, end.tb), end.w2.subs(t, end.tb)) == initial_velocities(p)
+    _assert_periodic_six_mode_gait(vals)
 
 
 def test_T1_printed_interval_not_sufficient():
