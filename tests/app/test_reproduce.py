@@ -102,3 +102,20 @@ def test_figure3_hatching_agrees_with_evaluate(rep, capsys):
                 assert json.loads(out)["L_attainable"] == bool(f3["attainable"][i, j])
             seen.add(hatched)
     assert seen == {True, False}
+
+
+def test_reproduce_beside_many_open_figures(tmp_path):
+    """A caller with 18 figures open (a notebook, a test process): reproduce's four reach
+    pyplot's warning count (it warns when the 21st opens), yet no RuntimeWarning, which the
+    command line would raise as an internal error."""
+    import matplotlib.pyplot as plt
+
+    from wormsym.app.cli import main
+
+    plt.close("all")
+    figs = [plt.figure() for _ in range(18)]
+    try:
+        assert main(["reproduce", "--out", str(tmp_path / "r")]) == 0
+    finally:
+        for f in figs:
+            plt.close(f)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import matplotlib.pyplot as plt
 import numpy as np
 
 from wormsym.app import plots
@@ -109,8 +110,12 @@ def _point_lines(point: dict) -> str:
 def _write_all(rep: R.Reproduction, tx) -> list[str]:
     out = tx.folder
     paths: list[str] = []
-    for stem, fig in figures(rep).items():
-        paths += plots.save(fig, stem, tx=tx)
+    # the four figures are open together until each is saved (and closed): pyplot's
+    # "more than 20 figures" RuntimeWarning would count the caller's open figures too (an
+    # in-process caller, a notebook), which the command line raises as an error
+    with plt.rc_context({"figure.max_open_warning": 0}):
+        for stem, fig in figures(rep).items():
+            paths += plots.save(fig, stem, tx=tx)
     tx.write_text("results.json", json.dumps(rep.rows, indent=2) + "\n")
     md = [
         "# Paper vs wormsym: the Simulations section",
