@@ -1,5 +1,7 @@
 """wormsym.app.plots: figures saved as PNG and SVG, byte-for-byte reproducible."""
 
+import sys
+
 import numpy as np
 import pytest
 
@@ -59,7 +61,7 @@ def test_wave_and_excursion_figures():
     assert sorted(flat) == [0.0, 0.5, 0.9, 1.0]
 
 
-def _all_figures():
+def _build_figures():
     """One figure of every plotting function of wormsym.app.plots."""
     from wormsym.app.plots import figure_gaits, figure_gaps, figure_sweep
     from wormsym.optimize.problem import Gait
@@ -154,6 +156,23 @@ def test_study_figures_have_one_panel_per_problem_and_gait():
     assert len(fig.axes) >= 2
 
 
+def _all_figures():
+    """:func:`_build_figures` with pyplot's open-figure warning off: they are open together
+    on purpose (more than its 20); :func:`_closed` closes them after each test."""
+    import matplotlib.pyplot as plt
+
+    with plt.rc_context({"figure.max_open_warning": 0}):
+        return _build_figures()
+
+
+@pytest.fixture(autouse=True)
+def _closed():
+    """Every test's figures closed after it: none accumulates toward pyplot's warning."""
+    yield
+    if "matplotlib.pyplot" in sys.modules:
+        sys.modules["matplotlib.pyplot"].close("all")
+
+
 def test_every_figure_holds_its_text():
     """Every figure of the book and of reproduce (the functions they call): each text inside
     the figure, none on another, no legend on a data line (wormsym.app.drawing's check)."""
@@ -171,7 +190,11 @@ def test_the_text_check_fails_on_a_figure_that_does_not_hold():
 
     from wormsym.app.drawing import text_overlaps
 
-    fig = _all_figures()["energy"]
+    figures = _all_figures()
+    for name, other in figures.items():
+        if name != "energy":
+            plt.close(other)
+    fig = figures["energy"]
     (ax,) = fig.axes
     ax.legend(loc="center")  # over the curves
     assert any("legend covers data line" in v for v in text_overlaps(fig))

@@ -306,6 +306,39 @@ def test_dask_scheduler_address(tmp_path):
     assert out.read_bytes() == serial.read_bytes()
 
 
+def test_dask_logs_are_held_until_released():
+    """A closed cluster's last words ("Batched Comm Closed" at INFO) stay off stderr.
+
+    A clean-clone CI run showed one after ``wormsym sweep: terminated`` (SIGTERM to an
+    ``optimize`` sweep on ``--dask-local 2``): ``silence_logs`` had ended with the cluster.
+    """
+    import io
+    import logging
+
+    pytest.importorskip(
+        "distributed", reason="dask.distributed is not installed (pip install 'wormsym[cluster]')"
+    )
+    import distributed  # noqa: F401  (its logging set up, as in a run)
+
+    log = logging.getLogger("distributed.batched")
+    stream = io.StringIO()
+    handler = logging.StreamHandler(stream)
+    root = logging.getLogger("distributed")
+    root.addHandler(handler)
+    try:
+        release = sweep._hold_logs()
+        log.warning("held warning")
+        log.info("held info")
+        log.critical("a critical record passes")
+        release()
+        log.warning("after release")
+    finally:
+        root.removeHandler(handler)
+    text = stream.getvalue()
+    assert "held" not in text
+    assert "a critical record passes" in text and "after release" in text
+
+
 # -- the map, the other verbs, the light start -----------------------------------------------
 
 

@@ -1140,6 +1140,38 @@ def _stderr_held() -> Iterator[None]:
                         os.write(2, text)
 
 
+#: the loggers a Dask run writes through (their handlers are held by :func:`_hold_logs`)
+DASK_LOGGERS = ("distributed", "tornado", "bokeh")
+
+
+def _hold_logs() -> Callable[[], None]:
+    """Only CRITICAL records through the Dask loggers' handlers; returns the release.
+
+    ``LocalCluster(silence_logs=...)`` quiets them only until the cluster closes; a cluster
+    closed on Ctrl-C or SIGTERM then logs, from its event-loop thread, the comms its killed
+    workers left ("Batched Comm Closed" with a traceback) after the command's one line.
+    :func:`run_dask` releases the hold when its points are all done and keeps it when it
+    ends early (an interrupt, an error, an abandoned iterator): the loop thread may still
+    speak after the cluster's ``close`` returned.
+    """
+    import logging
+
+    class _Critical(logging.Filter):
+        def filter(self, record: logging.LogRecord) -> bool:
+            return record.levelno >= logging.CRITICAL
+
+    held = _Critical()
+    handlers = [h for name in DASK_LOGGERS for h in logging.getLogger(name).handlers]
+    for h in handlers:
+        h.addFilter(held)
+
+    def release() -> None:
+        for h in handlers:
+            h.removeFilter(held)
+
+    return release
+
+
 def _kill_cluster(cluster) -> None:
     """Close a LocalCluster now: its worker processes killed, not awaited."""
     pids = []
@@ -1187,6 +1219,7 @@ def run_dask(
     pending: dict = {}
     finished = False
     stack = contextlib.ExitStack()
+    release_logs = _hold_logs()
     try:
         if address is None:
             stack.enter_context(_forkserver_workers())
@@ -1250,6 +1283,8 @@ def run_dask(
             else:
                 _kill_cluster(cluster)
         stack.close()
+        if finished:
+            release_logs()
 
 
 class Progress:
