@@ -330,13 +330,48 @@ def test_dask_logs_are_held_until_released():
         log.warning("held warning")
         log.info("held info")
         log.critical("a critical record passes")
+        logging.getLogger("asyncio").addHandler(handler)
+        logging.getLogger("asyncio").error("held asyncio error")
         release()
+        logging.getLogger("asyncio").error("asyncio after release")
+        logging.getLogger("asyncio").removeHandler(handler)
         log.warning("after release")
     finally:
         root.removeHandler(handler)
     text = stream.getvalue()
     assert "held" not in text
     assert "a critical record passes" in text and "after release" in text
+    assert "asyncio after release" in text
+
+
+def test_an_interrupted_start_waits_for_the_last_words(tmp_path, monkeypatch):
+    """``_settle`` returns once the held output is quiet, however late its last write.
+
+    A fake clock: the writer (the cluster's loop thread) writes at 0.0 to 1.0 s, then stops;
+    on a loaded machine a fixed 0.1 s wait let such writes through after the command's line.
+    """
+    clock = {"now": 0.0}
+    out = (tmp_path / "held").open("wb")
+    writes = [0.0, 0.25, 0.5, 0.75, 1.0]
+
+    def sleep(dt):
+        clock["now"] += dt
+        while writes and writes[0] <= clock["now"]:
+            writes.pop(0)
+            out.write(b"x")
+            out.flush()
+
+    clocks = {"monotonic": staticmethod(lambda: clock["now"]), "sleep": staticmethod(sleep)}
+    fake = type("FakeTime", (), clocks)
+    monkeypatch.setattr(sweep, "time", fake)
+    sweep._settle(out.fileno())
+    assert not writes  # every write happened before it returned
+    assert 1.0 + sweep.SETTLE_QUIET <= clock["now"] <= 1.0 + sweep.SETTLE_QUIET + 0.1
+    writes[:] = [x / 10 for x in range(100)]  # never quiet: bounded all the same
+    clock["now"] = 0.0
+    sweep._settle(out.fileno())
+    assert sweep.SETTLE_MOST <= clock["now"] <= sweep.SETTLE_MOST + 0.1
+    out.close()
 
 
 # -- the map, the other verbs, the light start -----------------------------------------------
@@ -699,7 +734,9 @@ def _signal_run(tmp_path, verb, backend, signum, delay):
     word, code = ("interrupted", 130) if signum == signal.SIGINT else ("terminated", 143)
     assert p.returncode == code, err[-2000:]
     lines = err.splitlines()
-    assert lines[-1] == f"wormsym sweep: {word}", err[-2000:]
+    # "wormsym: W" when the signal came while the command line was still starting (the
+    # parser not yet built: on a loaded machine the first delays fall there), else the verb's
+    assert lines[-1] in (f"wormsym sweep: {word}", f"wormsym: {word}"), err[-2000:]
     assert all(line.startswith("wormsym") for line in lines), err[-2000:]  # no traceback
     for _ in range(40):  # no process of the sweep left (2 s at most)
         if not _session(p.pid):

@@ -1125,7 +1125,7 @@ def _stderr_held() -> Iterator[None]:
         except KeyboardInterrupt:
             interrupted = True
             end_children(grace=0.2)
-            time.sleep(0.1)  # the loop thread's last words about the ended nannies
+            _settle(held.fileno())  # the loop thread's last words about the ended nannies
             raise
         finally:
             with contextlib.suppress(OSError, ValueError, AttributeError):
@@ -1140,7 +1140,7 @@ def _stderr_held() -> Iterator[None]:
                         os.write(2, text)
 
 
-#: the loggers a Dask run writes through (their handlers are held by :func:`_hold_logs`)
+#: the loggers a Dask run writes through (their handlers are held by ``_hold_logs``)
 DASK_LOGGERS = ("distributed", "tornado", "bokeh")
 
 
@@ -1161,15 +1161,44 @@ def _hold_logs() -> Callable[[], None]:
             return record.levelno >= logging.CRITICAL
 
     held = _Critical()
+    # the Dask loggers' own handlers, and the asyncio logger itself (it has no handler of
+    # its own: "Task exception was never retrieved" from a nanny that could not start
+    # reaches stderr through logging's last resort)
     handlers = [h for name in DASK_LOGGERS for h in logging.getLogger(name).handlers]
-    for h in handlers:
+    filtered = [*handlers, logging.getLogger("asyncio")]
+    for h in filtered:
         h.addFilter(held)
 
     def release() -> None:
-        for h in handlers:
+        for h in filtered:
             h.removeFilter(held)
 
     return release
+
+
+#: seconds without a new byte after which the held output of an interrupted start counts
+#: as complete, and the most ``_settle`` waits for that
+SETTLE_QUIET, SETTLE_MOST = 0.3, 2.0
+
+
+def _settle(fd: int) -> None:
+    """Wait until nothing more is written to ``fd``.
+
+    :data:`SETTLE_QUIET` s without a new byte, :data:`SETTLE_MOST` s at most (a fixed
+    0.1 s let a loaded machine's late tracebacks through after the command's line).
+    """
+    size, quiet_since = -1, time.monotonic()
+    end = quiet_since + SETTLE_MOST
+    while (now := time.monotonic()) < end:
+        try:
+            new = os.fstat(fd).st_size
+        except OSError:  # pragma: no cover
+            return
+        if new != size:
+            size, quiet_since = new, now
+        elif now - quiet_since >= SETTLE_QUIET:
+            return
+        time.sleep(0.05)
 
 
 def _kill_cluster(cluster) -> None:
