@@ -111,9 +111,10 @@ def test_cli_json_and_errors(capsys):
 def test_words_follow_the_status(capsys):
     """'global optimum' and 'certified' are never said of a search (issue: the words).
 
-    The CLI's help, the README, the book's guides, chapter 10 and the optimize modules'
-    docstrings may say "optimal" only of a status or of a closed gap; the speed answers are
-    best gaits found.
+    The CLI's help, every Markdown file of the repository (README, CHANGELOG, ARCHITECTURE,
+    the chapters, the book's pages) and the optimize modules' docstrings may say "optimal"
+    only of a status or of a closed gap; the speed answers are best gaits found, and no page
+    says that nothing beats them.
     """
     import re
     from pathlib import Path
@@ -121,15 +122,24 @@ def test_words_follow_the_status(capsys):
     root = Path(__file__).resolve().parents[2]
     assert main(["optimize", "--help"]) == 0
     texts = {"optimize --help": capsys.readouterr().out}
-    texts["README.md"] = (root / "README.md").read_text()
-    for f in sorted((root / "book" / "guide").glob("*.md")):
-        texts[f"book/guide/{f.name}"] = f.read_text()
-    assert "book/guide/optimize.md" in texts
-    texts["chapter 10"] = (root / "derivations" / "10-optimality.md").read_text()
+    skip = {".venv", "_build", "build", "node_modules", ".git"}
+    pages = [
+        f
+        for f in sorted(root.rglob("*.md"))
+        if not skip & set(f.relative_to(root).parts) and "golden" not in f.parts
+    ]
+    for f in pages:
+        texts[f.relative_to(root).as_posix()] = f.read_text()
+    for must in ("README.md", "CHANGELOG.md", "ARCHITECTURE.md", "book/guide/optimize.md"):
+        assert must in texts, must
+    assert "derivations/10-optimality.md" in texts
     for f in sorted((root / "wormsym" / "optimize").glob("*.py")):
         texts[f.name] = f.read_text()
     texts["optimize_verb.py"] = (root / "wormsym" / "app" / "optimize_verb.py").read_text()
-    bad = re.compile(r"global optim|certified (bound|answer|optim|gait)|global (gait|answer)", re.I)
+    bad = re.compile(
+        r"global optim|certified (bound|answer|optim|gait)|global (gait|answer)|nothing beats",
+        re.I,
+    )
     for name, text in texts.items():
         hits = [m.group(0) for m in bad.finditer(text)]
         assert not hits, f"{name}: {hits}"
