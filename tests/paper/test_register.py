@@ -10,6 +10,8 @@ import pytest
 import sympy as sp
 from direct import d_extrema, integral, merged_modes, simulate
 from gaits import make_point, simulated_gait
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from wormsym.derive import gait, optimal
 from wormsym.model.symbols import (
@@ -439,3 +441,69 @@ def test_unattainable_L_work_is_no_gaits_work():
     assert W / (vals[T] * X) >= floor
     (_, dlo), (_, dhi) = d_extrema(pcs)
     assert dhi - dlo != vals[L_SYM]  # and no H, I with the optimal G reach L (E_min > L)
+
+
+# -- u >= 0 on every periodic motion (the register's unlabelled:u_nonnegative) ----------
+
+
+def _u_pieces(res):
+    """Momentum ``p = sum m_i x_i'`` at every piece end of every track (p is linear
+    between them: each block's acceleration is constant on its pieces)."""
+    times = sorted({t for tr in res.tracks for t in (*tr.t0, *tr.t1)})
+    out = []
+    for t in times:
+        _, v = res.state_at(t)
+        out.append((t, sum(b.mass * w for b, w in zip(res.blocks, v, strict=True))))
+    return out
+
+
+@settings(max_examples=60, deadline=None)
+@given(data=st.data())
+def test_momentum_below_zero_always_rises_so_every_periodic_motion_has_u_nonnegative(data):
+    """Proof check of the register's note (exact, random forces and starts).
+
+    If ``p = sum m_i x_i' < 0`` some block i slides backward (friction ``+f_bw,i``) and
+    every other block's friction is at least ``-f_fw,j``, so ``p' >= margin =
+    min_i (f_bw,i - sum_{j != i} f_fw,j) > 0``. Hence ``p >= 0`` is never left once
+    reached, and a motion that starts with ``p < 0`` reaches it by ``-p(0) / margin``: on
+    a periodic motion ``p`` (and ``u``) is never negative.
+    """
+    from fractions import Fraction as Fr
+
+    from wormsym.model.crawler import Block
+    from wormsym.model.force import PiecewiseConstant
+    from wormsym.simulate.chain import simulate_chain
+
+    q = st.fractions(min_value=Fr(1, 10), max_value=3, max_denominator=20)
+    n = data.draw(st.sampled_from([2, 3]))
+    blocks = []
+    for _ in range(n):
+        mass, fw = data.draw(q), data.draw(q) / (4 * n)
+        blocks.append(Block(mass=mass, f_fw=fw, f_bw=fw + data.draw(q)))
+    margin = min(
+        b.f_bw - sum(o.f_fw for k, o in enumerate(blocks) if k != i) for i, b in enumerate(blocks)
+    )
+    assume(margin > 0)
+    forces = []
+    for _ in range(n - 1):
+        k = data.draw(st.integers(1, 6))
+        steps = data.draw(st.lists(q, min_size=k, max_size=k))
+        values = data.draw(st.lists(st.fractions(-5, 5, max_denominator=8), min_size=k, max_size=k))
+        breaks = [Fr(0)]
+        for s in steps:
+            breaks.append(breaks[-1] + s)
+        forces.append(PiecewiseConstant(breaks, values, periodic=True))
+    v0 = data.draw(st.lists(st.fractions(-4, 2, max_denominator=8), min_size=n, max_size=n))
+    res = simulate_chain(blocks, forces, [3 * k for k in range(n)], v0, (0, 12))
+    pts = _u_pieces(res)
+    reached = None
+    for (ta, pa), (tb, pb) in zip(pts, pts[1:], strict=False):
+        if reached is not None:
+            assert pb >= 0, (ta, pa, tb, pb)  # never left
+        if pa < 0 or pb < 0:  # below zero on part of [ta, tb]: p is linear there
+            assert pb - pa >= margin * (tb - ta), (ta, pa, tb, pb)
+        if reached is None and pb >= 0:  # the zero crossing (p linear on [ta, tb])
+            reached = ta if pa >= 0 else ta + (tb - ta) * -pa / (pb - pa)
+    p0 = pts[0][1]
+    if p0 < 0 and -p0 / margin <= 12:  # reached within the span: by -p(0) / margin
+        assert reached is not None and reached <= -p0 / margin

@@ -108,10 +108,16 @@ RECORDS = (
         "unlabelled:u_nonnegative",
         "'u(t) will always be nonnegative' (text after eqn_friction)",
         "agrees",
-        "Holds for the paper's gait under STEP 4, not as a consequence of asymmetry alone: u is "
-        "increasing on cases 1 and 3 (u' = beta), u(t1) = u1 >= beta (T/2 - T1) > 0 "
-        "(eqn_bound_final_u), and u(t3) = v(t3) > 0 since x1'(t3) = 0; so u > 0 on the period.",
-        "tests/paper/test_register.py::test_gait_moves_forward_and_closes",
+        "Holds on every periodic motion when f_bw > f_fw strictly, whatever the force: if "
+        "u < 0, some block slides backward (friction +f_bw) and the other's friction is at "
+        "least -f_fw, so u' >= (f_bw - f_fw)/2 > 0; u >= 0 is never left once reached and is "
+        "reached by 2|u(0)|/(f_bw - f_fw), so a periodic u is never negative (N blocks: the "
+        "momentum, when f_bw,i > sum of the others' f_fw,j for every i). Not 'for any t': a "
+        "start with u(0) < 0 has u < 0 until then. Not at f_bw = f_fw, which the text allows: "
+        "the mirror image of a forward gait is then a periodic gait with u < 0. The paper's "
+        "gait under STEP 4 has u > 0 on the whole period (checked exactly).",
+        "tests/paper/test_register.py::test_momentum_below_zero_always_rises_so_every_periodic_"
+        "motion_has_u_nonnegative",
     ),
     Record("table_example", "Caption label of TABLE I (same table as tbl_cases)", "not a formula"),
     Record(
