@@ -65,6 +65,15 @@ ALLOWED: dict[tuple[str, str], str] = {
     ("wormsym.__main__", "wormsym.app.cli"): (
         "loaded under the Ctrl-C guard of wormsym.app.interrupt (see run's docstring)"
     ),
+    ("wormsym.app.cli", "wormsym.verbs.outdir"): (
+        "start-up: the writer loads tempfile (and with it shutil, random, bz2, lzma: about "
+        "10 ms), which only the commands that write files need"
+    ),
+    ("wormsym.app.cli", "wormsym.verbs.sweep"): (
+        "start-up: the sweep's engine loads multiprocessing, concurrent.futures and logging "
+        "(about 50 ms), which no other verb needs (tests/app/test_sweep.py: "
+        "test_evaluate_does_not_import_the_sweep)"
+    ),
     # ---- TO MOVE (other branches): in-function imports of cheap modules in modules
     # ---- owned by the optimize, export, app and pipeline branches and by
     # ---- wormsym/simulate/crawler.py; move each to the top of its module (or give it
@@ -76,37 +85,18 @@ ALLOWED: dict[tuple[str, str], str] = {
     ("wormsym.app.book", "json"): "TO MOVE",
     ("wormsym.app.book", "multiprocessing"): "TO MOVE",
     ("wormsym.app.book", "wormsym"): "TO MOVE",
-    ("wormsym.app.book", "wormsym.app.outdir"): "TO MOVE",
     ("wormsym.app.cli", "shlex"): "TO MOVE",
     ("wormsym.app.cli", "textwrap"): "TO MOVE",
     ("wormsym.app.cli", "wormsym"): "TO MOVE",
     ("wormsym.app.cli", "wormsym.app.book"): "TO MOVE",
     ("wormsym.app.cli", "wormsym.app.extras"): "TO MOVE",
     ("wormsym.app.cli", "wormsym.app.optimize_verb"): "TO MOVE",
-    ("wormsym.app.cli", "wormsym.app.outdir"): "TO MOVE",
-    ("wormsym.app.cli", "wormsym.app.sweep"): "TO MOVE",
     ("wormsym.app.cli", "wormsym.model.crawler"): "TO MOVE",
     ("wormsym.app.cli", "wormsym.model.schema"): "TO MOVE",
     ("wormsym.app.drawing", "re"): "TO MOVE",
-    ("wormsym.app.interrupt", "os"): "TO MOVE",
     ("wormsym.app.schemas", "json"): "TO MOVE",
     ("wormsym.app.schemas", "wormsym.design"): "TO MOVE",
     ("wormsym.app.schemas", "wormsym.model.labels"): "TO MOVE",
-    ("wormsym.app.sweep", "concurrent.futures"): "TO MOVE",
-    ("wormsym.app.sweep", "concurrent.futures.process"): "TO MOVE",
-    ("wormsym.app.sweep", "ctypes"): "TO MOVE",
-    ("wormsym.app.sweep", "importlib.util"): "TO MOVE",
-    ("wormsym.app.sweep", "ipaddress"): "TO MOVE",
-    ("wormsym.app.sweep", "logging"): "TO MOVE",
-    ("wormsym.app.sweep", "multiprocessing"): "TO MOVE",
-    ("wormsym.app.sweep", "multiprocessing.forkserver"): "TO MOVE",
-    ("wormsym.app.sweep", "re"): "TO MOVE",
-    ("wormsym.app.sweep", "signal"): "TO MOVE",
-    ("wormsym.app.sweep", "tempfile"): "TO MOVE",
-    ("wormsym.app.sweep", "threading"): "TO MOVE",
-    ("wormsym.app.sweep", "wormsym"): "TO MOVE",
-    ("wormsym.app.sweep", "wormsym.app.interrupt"): "TO MOVE",
-    ("wormsym.app.sweep", "wormsym.app.outdir"): "TO MOVE",
     ("wormsym.design", "wormsym.model.crawler"): "TO MOVE",
     ("wormsym.design", "wormsym.model.labels"): "TO MOVE",
     ("wormsym.optimize.core", "wormsym.design"): "TO MOVE",

@@ -335,7 +335,8 @@ BOOK_CHILD = textwrap.dedent(
     """
     import sys
     from pathlib import Path
-    from wormsym.app.interrupt import Terminated, end_children, redelivered
+    from wormsym.app.interrupt import Terminated, redelivered
+    from wormsym.verbs.processes import end_children
     from wormsym.app.book import pre_execute
 
     with redelivered():

@@ -1,5 +1,5 @@
 """wormsym.app.outputs: the motion files of ``simulate`` and ``optimize`` -- their options,
-the trajectory table, and their writing through the one writer (wormsym.app.outdir)."""
+the trajectory table, and their writing through the one writer (wormsym.verbs.outdir)."""
 
 import csv
 import json
@@ -14,10 +14,10 @@ import pytest
 
 from wormsym.app import outputs
 from wormsym.app.cli import main
-from wormsym.app.outdir import write_file
 from wormsym.model import crawler
 from wormsym.model.params import ParameterError
 from wormsym.simulate import crawler as runner
+from wormsym.verbs.outdir import write_file
 
 ROOT = Path(__file__).resolve().parents[2]
 TWO_BLOCK = [

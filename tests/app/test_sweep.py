@@ -1,74 +1,20 @@
-import csv
 import json
 import os
 import subprocess
 import sys
-from fractions import Fraction
 from pathlib import Path
 
 import pytest
 
-from wormsym.app import sweep
+from tests.sweeps import FIXED, GRID, SIM_ARGV, rows_of, run_sweep, table_name
+from wormsym.app import sweep as app_sweep
 from wormsym.app.cli import main, sweep_plan
-from wormsym.model.params import ParameterError
+from wormsym.verbs import sweep, sweep_backends, sweep_table
 
 #: the README's point, with L and Tmin swept: 5 x 4 = 20 points, all gaits
-FIXED = [
-    "--T", "10", "--f-bw", "1", "--f-fw", "1/10", "--f-u", "5",
-    "--T1", "1/3", "--u1", "17/4", "--v1=-11/2",
-]  # fmt: skip
-GRID = ["--L", "31:33:0.5", "--Tmin", "2,2.1,2.2,9/4"]
-
-
-def _sweep(tmp_path, name, *extra, argv=None):
-    out = tmp_path / name
-    rc = main(["sweep", "evaluate", *(argv or [*FIXED, *GRID]), "--out", str(out), "--quiet",
-               *extra])  # fmt: skip
-    assert rc == 0
-    return out
-
-
-def _rows(path):
-    with open(path, newline="") as fh:
-        return list(csv.DictReader(fh))
 
 
 # -- grid parsing ---------------------------------------------------------------------------
-
-
-def test_a_range_includes_its_stop():
-    v = sweep.parse_values("--L", "5:65:2.5")
-    assert len(v) == 25 and v[0] == 5 and v[-1] == 65 and v[1] - v[0] == Fraction(5, 2)
-    assert sweep.parse_values("--x", "0:1:0.1")[-1] == 1
-    assert sweep.parse_values("--x", "1/3:1:1/3") == [Fraction(1, 3), Fraction(2, 3), 1]
-    assert sweep.parse_values("--x", "3:1:-1") == [3, 2, 1]
-    assert sweep.parse_values("--x", "2:2:1") == [2]
-
-
-def test_a_range_meets_its_stop_within_the_relative_tolerance():
-    over = sweep.parse_values("--x", "0:0.30000000001:0.1")
-    under = sweep.parse_values("--x", "0:0.29999999999:0.1")
-    assert len(over) == len(under) == 4
-    assert over[-1] == Fraction("0.30000000001") and under[-1] == Fraction("0.29999999999")
-    assert len(sweep.parse_values("--x", "0:0.2999:0.1")) == 3  # far from it: not included
-
-
-def test_lists_and_single_values():
-    assert sweep.parse_values("--L", "10,15,28") == [10, 15, 28]
-    assert sweep.parse_values("--v1", "-11/2") == [Fraction(-11, 2)]
-    assert [sweep.number_text(x) for x in (Fraction(15, 2), Fraction(1, 3), Fraction(-1, 8))] == [
-        "7.5",
-        "1/3",
-        "-0.125",
-    ]
-
-
-@pytest.mark.parametrize(
-    "spec", ["1:2", "1:2:0", "2:1:1", "1:2:3:4", "a,b", "1,,2", "inf", "1:1e400:1", "0:1e9:1e-3"]
-)
-def test_bad_specs_are_refused(spec):
-    with pytest.raises(ParameterError):
-        sweep.parse_values("--L", spec)
 
 
 @pytest.mark.parametrize(
@@ -125,8 +71,8 @@ def test_parquet_without_pyarrow_is_one_line(tmp_path, capsys, monkeypatch):
 
 
 def test_one_row_per_point_with_every_json_key(tmp_path, capsys):
-    out = _sweep(tmp_path, "s.csv", "--workers", "1")
-    rows = _rows(out)
+    out = run_sweep(tmp_path, "s.csv", "--workers", "1")
+    rows = rows_of(out)
     assert len(rows) == 20 and all(r["status"] == "ok" and r["error"] == "" for r in rows)
     assert [r["L"] for r in rows[:5]] == ["31", "31", "31", "31", "31.5"]  # grid order
     assert [r["Tmin"] for r in rows[:4]] == ["2", "2.1", "2.2", "2.25"]
@@ -147,44 +93,21 @@ def test_one_row_per_point_with_every_json_key(tmp_path, capsys):
 
 def test_a_bad_point_gets_an_error_row(tmp_path):
     argv = [*FIXED[:6], "--f-u", "1/2,5", *FIXED[8:], "--L", "32.261", "--Tmin", "9/4"]
-    rows = _rows(_sweep(tmp_path, "s.csv", "--workers", "1", argv=argv))
+    rows = rows_of(run_sweep(tmp_path, "s.csv", "--workers", "1", argv=argv))
     assert [r["status"] for r in rows] == ["error", "ok"]
     assert "f_u" in rows[0]["error"] and "\n" not in rows[0]["error"]
     assert rows[0]["P_u"] == "" and rows[1]["P_u"] != ""
 
 
 def test_serial_equals_two_processes(tmp_path):
-    serial = _sweep(tmp_path, "serial.csv", "--workers", "1")
-    procs = _sweep(tmp_path, "procs.csv", "--workers", "2")
-    assert _rows(serial) == _rows(procs)
+    serial = run_sweep(tmp_path, "serial.csv", "--workers", "1")
+    procs = run_sweep(tmp_path, "procs.csv", "--workers", "2")
+    assert rows_of(serial) == rows_of(procs)
     assert serial.read_bytes() == procs.read_bytes()
 
 
-def test_resume_skips_the_points_already_there(tmp_path, monkeypatch):
-    full = _sweep(tmp_path, "fresh.csv", "--workers", "1")
-    rows = _rows(full)
-    half = tmp_path / "half.csv"
-    half.write_text("L,Tmin\n" + "".join(f"{r['L']},{r['Tmin']}\n" for r in rows[:10]))
-    out = _sweep(tmp_path, "out.csv", "--workers", "1", "--points", str(half),
-                 argv=[*FIXED])  # fmt: skip
-    assert _rows(out) == rows[:10]
-    # a marker in a row already there: kept, so that row is not computed again
-    text = out.read_text().replace(rows[0]["P_u"], "12345", 1)
-    out.write_text(text)
-    calls = []
-    real = sweep.run_point
-    monkeypatch.setattr(sweep, "run_point", lambda v, a: calls.append(a) or real(v, a))
-    _sweep(tmp_path, "out.csv", "--workers", "1")
-    assert len(calls) == 10
-    again = _rows(out)
-    assert again[0]["P_u"] == "12345" and again[1:] == rows[1:]
-    calls.clear()
-    _sweep(tmp_path, "out.csv", "--workers", "1")
-    assert calls == []
-
-
 def test_an_other_sweep_in_out_is_refused(tmp_path, capsys):
-    out = _sweep(tmp_path, "s.csv", "--workers", "1")
+    out = run_sweep(tmp_path, "s.csv", "--workers", "1")
     before = out.read_bytes()
     argv = ["sweep", "evaluate", *FIXED[2:], "--T", "10", *GRID, "--exact", "--out", str(out)]
     assert main(argv) == 2
@@ -200,97 +123,10 @@ def test_an_other_sweep_in_out_is_refused(tmp_path, capsys):
     assert "was made with --arithmetic rational, not --arithmetic float" in capsys.readouterr().err
 
 
-def _interrupting_point(verb, argv):
-    if ("L", "32") in argv and ("Tmin", "2.2") in argv:
-        raise KeyboardInterrupt
-    return sweep.run_point(verb, argv)
-
-
-def test_an_interrupted_sweep_leaves_a_valid_file_that_resumes_to_the_same_table(tmp_path):
-    fresh = _sweep(tmp_path, "fresh.csv", "--workers", "1")
-    p = sweep_plan("evaluate", [*FIXED, *GRID])
-    out = tmp_path / "out.csv"
-    with pytest.raises(KeyboardInterrupt):
-        sweep.sweep(p, str(out), backend="serial", fn=_interrupting_point, batch=100)
-    part = _rows(out)
-    assert len(part) == 10 and part == _rows(fresh)[:10]  # the rows done before Ctrl-C
-    assert not [f for f in tmp_path.iterdir() if f.name.startswith(".")]  # no temporary file
-    counts = sweep.sweep(p, str(out), backend="serial")
-    assert counts["skipped"] == 10 and counts["run"] == 10
-    assert out.read_bytes() == fresh.read_bytes()
-
-
-def test_parquet_table_resumes(tmp_path):
-    pytest.importorskip("pyarrow", reason="pyarrow is not installed (pip install pyarrow)")
-    import pyarrow.parquet as pq
-
-    out = _sweep(tmp_path, "s.parquet", "--workers", "1")
-    t = pq.read_table(out)
-    assert t.num_rows == 20 and str(t.schema.field("L").type) == "double"
-    assert t.column("status").to_pylist() == ["ok"] * 20
-    counts = sweep.sweep(sweep_plan("evaluate", [*FIXED, *GRID]), str(out), backend="serial")
-    assert counts["skipped"] == 20 and pq.read_table(out).equals(t)
-
-
 # -- a process that dies --------------------------------------------------------------------
 
 
-def dying_point(verb, argv):
-    """Kill the process on L = 32, Tmin = 2.1 the first time (a marker file says so)."""
-    marker = Path(os.environ["WORMSYM_TEST_MARKER"])
-    if ("L", "32") in argv and ("Tmin", "2.1") in argv and not marker.exists():
-        marker.write_text("died")
-        os._exit(3)
-    return sweep.run_point(verb, argv)
-
-
-def always_dying_point(verb, argv):
-    if ("L", "32") in argv and ("Tmin", "2.1") in argv:
-        os._exit(3)
-    return sweep.run_point(verb, argv)
-
-
-def test_a_killed_worker_loses_no_row(tmp_path, monkeypatch):
-    serial = _sweep(tmp_path, "serial.csv", "--workers", "1")
-    marker = tmp_path / "marker"
-    monkeypatch.setenv("WORMSYM_TEST_MARKER", str(marker))
-    p = sweep_plan("evaluate", [*FIXED, *GRID])
-    out = tmp_path / "procs.csv"
-    counts = sweep.sweep(p, str(out), backend="processes", workers=2, fn=dying_point)
-    assert marker.read_text() == "died"  # the worker did die
-    assert counts == {"points": 20, "skipped": 0, "run": 20, "ok": 20, "error": 0}
-    assert out.read_bytes() == serial.read_bytes()
-    # a point that kills its process every time: an error row, every other row complete
-    out2 = tmp_path / "procs2.csv"
-    sweep.sweep(p, str(out2), backend="processes", workers=2, fn=always_dying_point)
-    rows = _rows(out2)
-    bad = [r for r in rows if r["status"] == "error"]
-    assert len(rows) == 20 and len(bad) == 1 and "died" in bad[0]["error"]
-    assert [r for r in rows if r["status"] == "ok"] == [
-        r for r in _rows(serial) if (r["L"], r["Tmin"]) != ("32", "2.1")
-    ]
-
-
 # -- Dask -----------------------------------------------------------------------------------
-
-
-@pytest.mark.slow
-def test_dask_local_cluster_equals_serial(tmp_path, monkeypatch):
-    pytest.importorskip(
-        "distributed", reason="dask.distributed is not installed (pip install 'wormsym[cluster]')"
-    )
-    # set first: the workers fork from a server that keeps the environment it started with
-    marker = tmp_path / "marker"
-    monkeypatch.setenv("WORMSYM_TEST_MARKER", str(marker))
-    serial = _sweep(tmp_path, "serial.csv", "--workers", "1")
-    dask = _sweep(tmp_path, "dask.csv", "--dask-local", "2")
-    assert dask.read_bytes() == serial.read_bytes()
-    # a Dask worker that dies: the task is retried, no row lost or doubled
-    out = tmp_path / "dask2.csv"
-    p = sweep_plan("evaluate", [*FIXED, *GRID])
-    counts = sweep.sweep(p, str(out), backend="dask", workers=2, fn=dying_point)
-    assert marker.exists() and counts["ok"] == 20
-    assert out.read_bytes() == serial.read_bytes()
 
 
 @pytest.mark.slow
@@ -300,43 +136,10 @@ def test_dask_scheduler_address(tmp_path):
     )
     from dask.distributed import LocalCluster
 
-    serial = _sweep(tmp_path, "serial.csv", "--workers", "1")
+    serial = run_sweep(tmp_path, "serial.csv", "--workers", "1")
     with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster:
-        out = _sweep(tmp_path, "dask.csv", "--scheduler", cluster.scheduler_address)
+        out = run_sweep(tmp_path, "dask.csv", "--scheduler", cluster.scheduler_address)
     assert out.read_bytes() == serial.read_bytes()
-
-
-def test_dask_logs_are_held_until_released():
-    """A closed cluster's last words ("Batched Comm Closed" at INFO) stay off stderr.
-
-    A clean-clone CI run showed one after ``wormsym sweep: terminated`` (SIGTERM to an
-    ``optimize`` sweep on ``--dask-local 2``): ``silence_logs`` had ended with the cluster.
-    """
-    import io
-    import logging
-
-    pytest.importorskip(
-        "distributed", reason="dask.distributed is not installed (pip install 'wormsym[cluster]')"
-    )
-    import distributed  # noqa: F401  (its logging set up, as in a run)
-
-    log = logging.getLogger("distributed.batched")
-    stream = io.StringIO()
-    handler = logging.StreamHandler(stream)
-    root = logging.getLogger("distributed")
-    root.addHandler(handler)
-    try:
-        release = sweep._hold_logs()
-        log.warning("held warning")
-        log.info("held info")
-        log.critical("a critical record passes")
-        release()
-        log.warning("after release")
-    finally:
-        root.removeHandler(handler)
-    text = stream.getvalue()
-    assert "held" not in text
-    assert "a critical record passes" in text and "after release" in text
 
 
 # -- the map, the other verbs, the light start -----------------------------------------------
@@ -345,10 +148,10 @@ def test_dask_logs_are_held_until_released():
 def test_plot_lines_and_heat_map(tmp_path):
     pytest.importorskip("matplotlib")
     one = tmp_path / "one.png"
-    _sweep(tmp_path, "one.csv", "--workers", "1", "--plot", str(one),
+    run_sweep(tmp_path, "one.csv", "--workers", "1", "--plot", str(one),
            argv=[*FIXED, "--L", "31:33:0.5", "--Tmin", "9/4"])  # fmt: skip
     two = tmp_path / "two.svg"
-    _sweep(tmp_path, "two.csv", "--workers", "1", "--plot", str(two), "--plot-value", "E_min")
+    run_sweep(tmp_path, "two.csv", "--workers", "1", "--plot", str(two), "--plot-value", "E_min")
     assert one.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert b"<svg" in two.read_bytes()[:1000]
 
@@ -372,27 +175,27 @@ def test_plot_leaves_the_callers_backend_and_pyplot_alone(tmp_path):
     assert (tmp_path / "o.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_simulate_sweep(tmp_path):
+def test_simulaterun_sweep(tmp_path):
     argv = [*FIXED, "--L", "32.261", "--Tmin", "2,9/4", "--design", "optimal"]
     out = tmp_path / "sim.csv"
     assert main(["sweep", "simulate", *argv, "--out", str(out), "--quiet", "--workers", "1"]) == 0
-    rows = _rows(out)
+    rows = rows_of(out)
     assert [r["status"] for r in rows] == ["ok", "ok"] and rows[0]["design"] == "optimal"
     assert json.loads(rows[0]["modes"]) and float(rows[0]["V"]) > 0
 
 
-def test_optimize_sweep(tmp_path):
+def test_optimizerun_sweep(tmp_path):
     argv = ["--problem", "energy", "--fast", "--T", "10", "--f-bw", "1", "--f-fw", "0.1",
             "--f-u", "5", "--L", "20,0"]  # fmt: skip
     out = tmp_path / "opt.csv"
     assert main(["sweep", "optimize", *argv, "--out", str(out), "--quiet", "--workers", "1"]) == 0
-    rows = _rows(out)
+    rows = rows_of(out)
     assert [r["status"] for r in rows] == ["ok", "error"] and "L" in rows[1]["error"]
     assert rows[0]["optimize_status"] in ("optimal", "best_found")  # the verb's own status
     assert float(rows[0]["value"]) >= float(rows[0]["bound"]) * (1 - 1e-9)
 
 
-def test_evaluate_does_not_import_the_sweep():
+def test_evaluate_does_not_import_therun_sweep():
     argv = ["evaluate", *FIXED, "--L", "32.261", "--Tmin", "9/4"]
     code = (
         "import contextlib, io, sys\n"
@@ -438,12 +241,6 @@ def test_a_bad_points_file_is_one_line(tmp_path, capsys):
     assert not (tmp_path / "o.csv").exists()
 
 
-def test_chunks_keep_every_worker_busy_and_optimize_points_alone():
-    assert sweep._chunk(1000, "evaluate", 2) == 16 and sweep._chunk(40, "evaluate", 2) == 2
-    assert sweep._chunk(3, "evaluate", 2) == 1 and sweep._chunk(0, "evaluate", 2) == 1
-    assert sweep._chunk(1000, "optimize", 2) == 1
-
-
 def test_sweep_optimize_refuses_the_model_path(tmp_path, capsys):
     rc = main(["sweep", "optimize", "--model", "three-piece", "--out", str(tmp_path / "s.csv")])
     err = capsys.readouterr().err
@@ -451,14 +248,6 @@ def test_sweep_optimize_refuses_the_model_path(tmp_path, capsys):
 
 
 # -- the table's identity ---------------------------------------------------------------------
-
-SIM_ARGV = [*FIXED, "--L", "31:32:0.5", "--Tmin", "9/4"]
-
-
-def _base(fmt):
-    if fmt == "parquet":
-        pytest.importorskip("pyarrow", reason="pyarrow is not installed (pip install pyarrow)")
-    return f"t.{fmt}"
 
 
 @pytest.mark.parametrize("fmt", ["csv", "parquet"])
@@ -474,7 +263,7 @@ def _base(fmt):
     ],
 )
 def test_a_resume_with_any_difference_is_refused(tmp_path, capsys, fmt, verb, argv, words):
-    out = tmp_path / _base(fmt)
+    out = tmp_path / table_name(fmt)
     assert (
         main(["sweep", "evaluate", *SIM_ARGV, "--workers", "1", "--quiet", "--out", str(out)]) == 0
     )
@@ -490,60 +279,6 @@ def test_a_resume_with_any_difference_is_refused(tmp_path, capsys, fmt, verb, ar
         main(["sweep", "evaluate", *SIM_ARGV, "--workers", "1", "--quiet", "--out", str(out)]) == 0
     )
     assert out.read_bytes() == before
-
-
-@pytest.mark.parametrize("fmt", ["csv", "parquet"])
-def test_a_table_of_another_version_or_without_identity_is_refused(
-    tmp_path, capsys, monkeypatch, fmt
-):
-    out = tmp_path / _base(fmt)
-    argv = ["sweep", "evaluate", *SIM_ARGV, "--workers", "1", "--quiet", "--out", str(out)]
-    assert main(argv) == 0
-    monkeypatch.setattr(sweep, "_version", lambda: "0.0.0+other")
-    assert main(argv) == 2
-    err = capsys.readouterr().err
-    assert "was made by wormsym " in err and "not 0.0.0+other" in err, err
-    monkeypatch.undo()
-    # the table alone (an older wormsym's): no identity, refused
-    if fmt == "csv":
-        Path(str(out) + sweep.SIDECAR).unlink()
-    else:
-        import pyarrow.parquet as pq
-
-        pq.write_table(pq.read_table(out).replace_schema_metadata(None), out)
-    assert main(argv) == 2
-    assert "an older wormsym (it has no sweep identity)" in capsys.readouterr().err
-
-
-def test_a_table_made_before_the_route_renames_is_refused(tmp_path, capsys):
-    """Format 1 tables said --route exact for what is --route double now: not resumed."""
-    assert sweep.IDENTITY_FORMAT == "wormsym-sweep/2"
-    out = tmp_path / "t.csv"
-    argv = ["sweep", "simulate", *SIM_ARGV, "--workers", "1", "--quiet", "--out", str(out)]
-    assert main(argv) == 0
-    side = Path(str(out) + sweep.SIDECAR)
-    ident = json.loads(side.read_text())
-    assert ident["format"] == "wormsym-sweep/2" and ident["route"] == "double"
-    side.write_text(json.dumps({**ident, "format": "wormsym-sweep/1", "route": "exact"}))
-    before = out.read_bytes()
-    assert main(argv) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "is not a wormsym-sweep/2 table" in err, err
-    assert "'wormsym-sweep/1'" in err and out.read_bytes() == before
-
-
-def test_the_identity_is_canonical(tmp_path):
-    """--exact is --arithmetic rational, 1/10 is 0.1, an option at its default is that default."""
-    a = sweep.identity(sweep_plan("evaluate", [*SIM_ARGV, "--exact"]))
-    b = sweep.identity(sweep_plan("evaluate", [*SIM_ARGV[:4], "--f-fw", "0.1", *SIM_ARGV[6:],
-                                             "--arithmetic", "rational"]))  # fmt: skip
-    assert a == b and a["verb"] == "evaluate" and a["options"]["arithmetic"] == "rational"
-    assert a["constants"]["f_fw"] == "0.1" and "L" not in a["constants"]
-    assert a["grid"] == ["L"] and "Tmin" in a["options"]
-    out = tmp_path / "t.csv"
-    p = sweep_plan("evaluate", SIM_ARGV)
-    sweep.sweep(p, str(out), backend="serial")
-    assert json.loads(Path(str(out) + sweep.SIDECAR).read_text()) == sweep.identity(p)
 
 
 # -- bounded before it starts ---------------------------------------------------------------
@@ -584,11 +319,11 @@ def test_points_takes_regular_files_only(tmp_path, capsys):
 )
 def test_scheduler_addresses_are_checked(tmp_path, capsys, address, words):
     if words is None:
-        assert sweep.check_scheduler(address) == address
+        assert sweep_backends.check_scheduler(address) == address
         return
     argv = ["sweep", "evaluate", *FIXED, *GRID, "--out", str(tmp_path / "o.csv")]
     _one_line_2(capsys, [*argv, "--scheduler", address], words)
-    assert sweep.check_scheduler("127.0.0.1:8786") == "tcp://127.0.0.1:8786"
+    assert sweep_backends.check_scheduler("127.0.0.1:8786") == "tcp://127.0.0.1:8786"
 
 
 def test_worker_counts_are_capped_with_one_line(tmp_path, capsys):
@@ -600,7 +335,7 @@ def test_worker_counts_are_capped_with_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err == f"wormsym sweep: --workers 1000 capped at {sweep.max_workers()} (the cores " \
         "this process may use)\n"  # fmt: skip
-    assert len(_rows(out)) == 2
+    assert len(rows_of(out)) == 2
 
 
 def test_output_paths_are_checked_before_any_work(tmp_path, capsys):
@@ -639,16 +374,11 @@ def test_a_million_points_start_at_once(tmp_path, capsys, monkeypatch):
         assert main([*argv, "--out", str(out)]) == 130
     err = capsys.readouterr().err.splitlines()
     assert err[0] == "wormsym sweep: 0/1000000 points" and err[-1] == "wormsym sweep: interrupted"
-    rows = _rows(out)
+    rows = rows_of(out)
     assert len(rows) == 150 and [r["L"] for r in rows[:3]] == ["1", "2", "3"]
     p = sweep_plan("evaluate", [*FIXED, "--Tmin", "9/4", "--L", "1:1e6:1"])
     assert len(p.points) == 10**6 and dict(p.points[-1].inputs)["L"] == "1000000"
     assert p.index_of(p.points[123456].key) == 123456
-
-
-def test_a_range_of_equal_doubles_is_refused():
-    with pytest.raises(ParameterError, match="appears twice"):
-        sweep_plan("evaluate", [*FIXED, "--Tmin", "9/4", "--L", "1:1.0000000000000003:1e-17"])
 
 
 # -- signals at any moment ----------------------------------------------------------------------
@@ -708,9 +438,9 @@ def _signal_run(tmp_path, verb, backend, signum, delay):
     assert not _session(p.pid)
     assert not [f for f in tmp_path.iterdir() if f.name.startswith(".")]  # no temporary file
     if out.exists():  # complete: a valid table with its identity, no point twice
-        rows = _rows(out)
+        rows = rows_of(out)
         keys = [r["L"] for r in rows]
-        assert len(set(keys)) == len(keys) and Path(str(out) + sweep.SIDECAR).exists()
+        assert len(set(keys)) == len(keys) and Path(str(out) + sweep_table.SIDECAR).exists()
         assert all(r["status"] in ("ok", "error") for r in rows)
         p_ = sweep_plan(verb, SIGNAL_SWEEPS[verb])
         assert all(p_.index_of(tuple(sweep.input_key(c, r[c]) for c in p_.columns)) is not None
@@ -744,10 +474,10 @@ def test_signals_at_random_times_end_every_sweep_cleanly(tmp_path, verb, backend
         delay = rng.uniform(0.3, 4.0)
         out = _signal_run(tmp_path, verb, backend, signum, delay)
         if out.exists() and verb == "evaluate":  # resumes without a duplicate
-            before = len(_rows(out))
+            before = len(rows_of(out))
             p = sweep_plan("evaluate", [*FIXED, "--Tmin", "9/4", "--L", "20:20.5:0.01"])
             counts = sweep.sweep(p, str(out), backend="serial")
-            rows = _rows(out)
+            rows = rows_of(out)
             assert len({r["L"] for r in rows}) == len(rows) >= before
             assert counts["skipped"] + counts["run"] == 51
             out.unlink()
@@ -757,13 +487,13 @@ def test_signals_at_random_times_end_every_sweep_cleanly(tmp_path, verb, backend
 def drawn(monkeypatch):
     """The figures ``--plot`` draws, kept as the sweep writes them."""
     figs = []
-    real = sweep.plot_map
+    real = app_sweep.plot_map
 
     def keep(*a, **k):
         figs.append(real(*a, **k))
         return figs[-1]
 
-    monkeypatch.setattr(sweep, "plot_map", keep)
+    monkeypatch.setattr(app_sweep, "plot_map", keep)
     return figs
 
 
@@ -771,9 +501,9 @@ def test_the_map_names_its_quantity_and_problem_and_holds_its_text(tmp_path, dra
     pytest.importorskip("matplotlib")
     from wormsym.app.drawing import text_overlaps
 
-    _sweep(tmp_path, "one.csv", "--workers", "1", "--plot", str(tmp_path / "one.png"),
+    run_sweep(tmp_path, "one.csv", "--workers", "1", "--plot", str(tmp_path / "one.png"),
            argv=[*FIXED, "--L", "31:33:0.5", "--Tmin", "9/4"])  # fmt: skip
-    _sweep(tmp_path, "two.csv", "--workers", "1", "--plot", str(tmp_path / "two.png"))
+    run_sweep(tmp_path, "two.csv", "--workers", "1", "--plot", str(tmp_path / "two.png"))
     one, two = drawn
     (ax,) = one.axes
     assert ax.get_ylabel() == "P_u (energy per distance)" and ax.get_xlabel().startswith("L")
@@ -795,7 +525,7 @@ def test_the_optimize_map_draws_the_proved_bound_beside_the_value(tmp_path, draw
     rc = main(["sweep", "optimize", *argv, "--out", str(out), "--quiet", "--workers", "1",
                "--plot", str(tmp_path / "opt.png")])  # fmt: skip
     assert rc == 0
-    rows = sorted(_rows(out), key=lambda r: float(r["L"]))
+    rows = sorted(rows_of(out), key=lambda r: float(r["L"]))
     (fig,) = drawn
     (ax,) = fig.axes
     (bound,) = [ln for ln in ax.lines if ln.get_gid() == "bound"]

@@ -20,7 +20,7 @@ import sympy as sp
 from sympy.functions.elementary.piecewise import ExprCondPair
 
 from wormsym import numeric
-from wormsym.app.outdir import write_export
+from wormsym.app.outputs import write_export
 from wormsym.export import catalog
 from wormsym.export import languages as export
 

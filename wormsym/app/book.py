@@ -30,7 +30,8 @@ import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from wormsym.app.interrupt import end_children
+from wormsym.verbs.outdir import OutputTransaction
+from wormsym.verbs.processes import end_children
 
 ROOT = Path(__file__).resolve().parent.parent.parent
 #: chapters executed at once before Jupyter Book renders them (``wormsym book --jobs``)
@@ -149,15 +150,13 @@ def write_explore_static(root: Path = ROOT) -> Path:
 
     The folder is one of the book's ``html_static_path`` entries (``book/_ext``); it is
     regenerated when the package changed (the same hash as the execution cache). The
-    scripts and the stamp are renamed in together (:class:`wormsym.app.outdir.OutputTransaction`).
+    scripts and the stamp are renamed in together (:class:`wormsym.verbs.outdir.OutputTransaction`).
     """
     out = root / "_build" / ".wormsym_static"
     stamp = out / ".package-hash"
     now = _package_hash(ROOT)
     if stamp.exists() and stamp.read_text() == now:
         return out
-    from wormsym.app.outdir import OutputTransaction
-
     out.mkdir(parents=True, exist_ok=True)
     with OutputTransaction(out, "the book's static folder") as tx:  # all or nothing
         for name, text in explore_sources().items():

@@ -39,7 +39,6 @@ from wormsym.app.interrupt import (
     EXIT_INTERRUPT,
     EXIT_TERMINATED,
     Terminated,
-    end_children,
     interrupt_in,
     redelivered,
 )
@@ -57,10 +56,11 @@ from wormsym.model.params import (
     shorten,
 )
 from wormsym.verbs.evaluate import EvaluateRequest, evaluate_json, finite
+from wormsym.verbs.processes import end_children
 
 if typing.TYPE_CHECKING:
-    from wormsym.app.sweep import Plan
     from wormsym.verbs.simulate import CrawlerRun, SimulateRequest
+    from wormsym.verbs.sweep import Plan
 
 GAIT_OPTIONS = GAIT_NAMES  # the one parameter table, wormsym.model.params.GAIT_PARAMETERS
 GAIT_HELP = {p.name: p.help for p in GAIT_PARAMETERS}
@@ -357,10 +357,10 @@ def models_json() -> list[dict[str, object]]:
 
 def cmd_export_model(ns: argparse.Namespace) -> int:
     """Write a crawler model for another tool (``--mjcf``: MuJoCo's XML)."""
-    from wormsym.app.outdir import write_file
     from wormsym.app.outputs import check_output
     from wormsym.model.crawler import load_model
     from wormsym.peers import mujoco_worm
+    from wormsym.verbs.outdir import write_file
 
     check_output(ns.mjcf, "--mjcf", ("xml",))
     setting = {"default": mujoco_worm.DEFAULT, "tight": mujoco_worm.TIGHT}[ns.setting]
@@ -376,7 +376,8 @@ def cmd_export_model(ns: argparse.Namespace) -> int:
 
 def cmd_export(ns: argparse.Namespace) -> int:
     """Write the formulas as code in one language."""
-    from wormsym.app.outdir import output_folder, write_export
+    from wormsym.app.outputs import write_export
+    from wormsym.verbs.outdir import output_folder
 
     out = output_folder(ns.out)
     try:
@@ -395,8 +396,8 @@ def cmd_export(ns: argparse.Namespace) -> int:
 
 def cmd_reproduce(ns: argparse.Namespace) -> int:
     """Reproduce the paper's Simulations section: figures and the results table."""
-    from wormsym.app.outdir import output_folder
     from wormsym.app.reproduce import DEFAULT_OUT, run
+    from wormsym.verbs.outdir import output_folder
 
     # checked before the computation; only the default's parents are created
     out = output_folder(DEFAULT_OUT if ns.out is None else ns.out, parents=ns.out is None)
@@ -476,22 +477,24 @@ def sweep_plan(name: str, args: Sequence[str], points_file: str | None = None) -
     the others the verb's typed request (:mod:`wormsym.verbs`), of which every point is a
     ``dataclasses.replace``.
     """
-    from wormsym.app import optimize_verb, sweep
+    from wormsym.app import optimize_verb
+    from wormsym.app.sweep import REFUSED
     from wormsym.verbs import optimize, simulate
+    from wormsym.verbs.sweep import NUMERIC, Verb, plan, read_points_file
 
-    numeric = sweep.NUMERIC[name]
+    numeric = NUMERIC[name]
     args = [a for a in args if a not in ("-h", "--help")]
     seen: set[str] = set()
     for a in args:
         opt = a.partition("=")[0]
         if opt == "--exact":  # its shorthand: one option
             opt = "--arithmetic" if name == "evaluate" else "--route"
-        if opt in sweep.REFUSED[name]:
+        if opt in REFUSED[name]:
             raise ParameterError(f"{opt} is not swept (sweep {name} runs the two-block path)")
         if opt.startswith("--") and opt in seen:
             raise ParameterError(f"{opt} is given twice")
         seen.add(opt)
-    columns = [] if points_file is None else sweep.read_points_file(points_file, name)[0]
+    columns = [] if points_file is None else read_points_file(points_file, name)[0]
     holders = [f"{_option(d)}=1" for d in columns]  # the file's columns: given at each point
     ns, parser = _sweep_verb_ns(name, [*args, *holders], numeric)
     given = {}
@@ -512,9 +515,7 @@ def sweep_plan(name: str, args: Sequence[str], points_file: str | None = None) -
         for f in fields
         if f.name not in numeric and getattr(request, f.name) != f.default
     }
-    options = tuple((f.name, _option(f.name)) for f in fields)
-    verb = sweep.Verb(name, request, json_of, options)
-    return sweep.plan(verb, given, flags, points_file)
+    return plan(Verb.of(name, request, json_of), given, flags, points_file)
 
 
 def cmd_sweep(ns: argparse.Namespace) -> int:

@@ -7,7 +7,7 @@ imports matplotlib; the command line imports it only when a picture is asked for
 
 The writers write to the path they are given; the command line gives them a temporary
 file beside the output, staged by the one writer
-(:func:`wormsym.app.outputs.write_motion_outputs`, :class:`wormsym.app.outdir.OutputTransaction`).
+(:func:`wormsym.app.outputs.write_motion_outputs`, :class:`wormsym.verbs.outdir.OutputTransaction`).
 
 Artists the tests read back carry a ``gid``: ``stick-<i>`` (block ``i``'s stick
 intervals, one rectangle per interval), ``E-<k>`` (excursion ``k``'s extremes); in the

@@ -20,15 +20,19 @@ thread again 10 ms later from a helper thread, by when the main thread runs ordi
 and the interrupt propagates to the command line's handler. Every other unraisable
 exception still reaches the hook that was in place before.
 
-The module imports only built-in modules (``_signal``, ``_thread``, ``sys``, ``time``): it
-loads before the command line's guard is in place, so it must cost nothing at start-up, and it must
-import nothing while an interrupt is being handled.
+The module imports only built-in modules (``_signal``, ``_thread``, ``sys``, ``time``) and
+``os``, which the interpreter has loaded before any of wormsym: it loads before the
+command line's guard is in place, so it must cost nothing at start-up, and it must import
+nothing while an interrupt is being handled. Ending the processes below a command
+(:func:`wormsym.verbs.processes.end_children`) is the verbs layer's, beside the sweep's
+process pools.
 """
 
 from __future__ import annotations
 
 import _signal
 import _thread
+import os
 import sys
 import time
 
@@ -117,8 +121,6 @@ def settled(status: int) -> None:
     default action (or print a traceback from a finalizer), misreporting a command whose
     results are complete. Standard output and error are flushed first.
     """
-    import os
-
     for stream in (sys.stdout, sys.stderr):
         try:
             if stream is not None:
@@ -134,107 +136,6 @@ def settled(status: int) -> None:
         _signal.signal(_signal.SIGTERM, leave)
     except ValueError:  # not the main thread
         pass
-
-
-def descendants(pid: int | None = None) -> list[int]:
-    """The process ids below ``pid`` (default: this process), children before grandchildren.
-
-    Read from ``/proc`` (each process's parent in ``/proc/PID/stat``); empty where there is
-    no ``/proc``.
-    """
-    import os
-
-    root = os.getpid() if pid is None else pid
-    parent: dict[int, int] = {}
-    try:
-        names = os.listdir("/proc")
-    except OSError:
-        return []
-    for name in names:
-        if not name.isdigit():
-            continue
-        try:
-            with open(f"/proc/{name}/stat", "rb") as fh:
-                stat = fh.read()
-        except OSError:  # gone meanwhile
-            continue
-        fields = stat[stat.rfind(b")") + 2 :].split()  # after "(comm)": state, ppid, ...
-        if len(fields) > 1:
-            parent[int(name)] = int(fields[1])
-    out, frontier = [], [root]
-    while frontier:
-        kids = [p for p, pp in parent.items() if pp in frontier]
-        out += kids
-        frontier = kids
-    return out
-
-
-def end_children(grace: float = 0.5) -> list[int]:
-    """End every process below this one: SIGTERM, then SIGKILL after ``grace`` seconds.
-
-    Called when a command is interrupted, so that no worker (a sweep's or the book's
-    process pool, a Jupyter kernel, Sphinx) outlives it: the whole tree is collected
-    first (a kernel's parent is a pool worker, which dies first), then signalled.
-    multiprocessing's resource tracker is left alone: it ends by itself when this process
-    exits, and it removes the semaphores of the workers ended here. Returns the process
-    ids that were signalled.
-    """
-    import os
-
-    tree = [p for p in descendants() if not _tracker(p)]
-    for pid in tree:
-        try:
-            os.kill(pid, _signal.SIGTERM)
-        except OSError:
-            pass
-    deadline = time.monotonic() + grace
-    alive = list(tree)
-    while alive and time.monotonic() < deadline:
-        _reap(tree)
-        alive = [p for p in alive if _running(p)]
-        if alive:
-            time.sleep(0.02)
-    for pid in alive:
-        try:
-            os.kill(pid, _signal.SIGKILL)
-        except OSError:
-            pass
-    _reap(tree)
-    return tree
-
-
-def _tracker(pid: int) -> bool:
-    """Whether ``pid`` is a multiprocessing resource tracker (by its command line)."""
-    try:
-        with open(f"/proc/{pid}/cmdline", "rb") as fh:
-            return b"multiprocessing.resource_tracker" in fh.read()
-    except OSError:
-        return False
-
-
-def _running(pid: int) -> bool:
-    """Whether ``pid`` exists and is not a zombie."""
-    try:
-        with open(f"/proc/{pid}/stat", "rb") as fh:
-            stat = fh.read()
-    except OSError:
-        return False
-    return stat[stat.rfind(b")") + 2 : stat.rfind(b")") + 3] != b"Z"
-
-
-def _reap(pids: list[int]) -> None:
-    """Collect those of ``pids`` that are this process's exited children, without blocking.
-
-    Only these: a ``waitpid(-1)`` would take the exit status of a child someone else
-    waits for.
-    """
-    import os
-
-    for pid in pids:
-        try:
-            os.waitpid(pid, os.WNOHANG)
-        except ChildProcessError:  # not ours, or already collected
-            pass
 
 
 class redelivered:  # noqa: N801 (used as a function: ``with redelivered():``)

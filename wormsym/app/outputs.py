@@ -1,11 +1,13 @@
-"""The motion files of ``simulate`` and ``optimize``: their options, checks and writers.
+"""The files of the commands: the motion files, and the folder of ``wormsym export``.
+
+The folder of ``wormsym export`` is written by :func:`write_export`. The motion files:
 
 ``--plot``, ``--positions``, ``--animate``, ``--trajectory`` and ``--dt``
 (:func:`add_motion_options`), checked before any work (:func:`check_motion_options`,
 :func:`check_output`: the suffix picks the format, the parent folder must exist, the
-target passes :func:`wormsym.app.outdir.check_target`), and written all or nothing
+target passes :func:`wormsym.verbs.outdir.check_target`), and written all or nothing
 through the one writer (:func:`write_motion_outputs`: one
-:class:`~wormsym.app.outdir.OutputTransaction` for every file a command asks for). The
+:class:`~wormsym.verbs.outdir.OutputTransaction` for every file a command asks for). The
 trajectory table (:func:`trajectory_columns`) is the simulator's own pieces as rows. The
 :class:`~wormsym.app.motion.Motion` drawn and tabulated comes from
 :mod:`wormsym.app.motion`; matplotlib is imported only to draw.
@@ -24,14 +26,14 @@ from pathlib import Path
 import numpy as np
 
 from wormsym.app.motion import Motion, optimize_motions
-from wormsym.app.outdir import (
+from wormsym.model.params import ParameterError, parse_number, shorten
+from wormsym.verbs.outdir import (
     OutputTransaction,
     check_name,
     check_target,
     check_writable,
     write_file,
 )
-from wormsym.model.params import ParameterError, parse_number, shorten
 
 #: the formats of each output option, by suffix
 PLOT_FORMATS = ("png", "svg", "pdf")
@@ -137,7 +139,7 @@ def write_trajectory(
         Rows at ``t_start + j dt`` instead of at every event.
     tx : OutputTransaction, optional
         Stage the file in this transaction (renamed in when it commits); without it, the
-        file is written on its own (:func:`~wormsym.app.outdir.write_file`).
+        file is written on its own (:func:`~wormsym.verbs.outdir.write_file`).
 
     Returns
     -------
@@ -181,7 +183,7 @@ def check_output(path: str, option: str, formats: Sequence[str]) -> str:
     ------
     ParameterError
         An unknown suffix, a name too long, a target the writer refuses
-        (:func:`~wormsym.app.outdir.check_target`), a missing or unwritable parent folder,
+        (:func:`~wormsym.verbs.outdir.check_target`), a missing or unwritable parent folder,
         a parquet file without pyarrow, an MP4 without ffmpeg.
     """
     text = os.fspath(path)
@@ -301,7 +303,7 @@ def write_motion_outputs(
     ``[(heading, Motion), ...]`` (only when an output is asked for); the animation and the
     trajectory are of the first; ``optimum``, ``optimize``'s answer, adds the panel of its
     value beside the proved bound (:func:`wormsym.app.drawing.plot_motions`). All or nothing: one
-    :class:`~wormsym.app.outdir.OutputTransaction` for every file. matplotlib is imported
+    :class:`~wormsym.verbs.outdir.OutputTransaction` for every file. matplotlib is imported
     only for ``--plot`` and ``--animate``.
     """
     if ns.plot is None and ns.animate is None and ns.trajectory is None:
@@ -330,3 +332,56 @@ def write_optimize_outputs(ns, res, dt: float | None) -> list[Path]:
     the animation and the trajectory are the returned gait's.
     """
     return write_motion_outputs(ns, lambda: optimize_motions(res), dt, optimum=res)
+
+
+# -- the files of ``wormsym export`` ---------------------------------------------------------
+
+
+def register_status(label: str) -> str:
+    """The status of a paper label in the register (``"not registered"`` if absent)."""
+    from wormsym.paper.register import by_label
+
+    e = by_label().get(label)
+    return e.status if e else "not registered"
+
+
+def write_export(
+    lang: str, out: str | Path, what: str = "out", progress: Callable[[str], None] | None = None
+) -> list[Path]:
+    """Write the files of ``wormsym export --lang LANG`` into the folder ``out``.
+
+    The texts are :func:`wormsym.export.languages.sources` (the LaTeX and JSON documents
+    with each formula's :func:`register_status`); ``out`` is created. All or nothing
+    (:class:`~wormsym.verbs.outdir.OutputTransaction`): the files are written next to
+    their targets and renamed into place together; a target that is a symbolic link, a
+    folder, a special file or a read-only file is a
+    :class:`~wormsym.model.params.ParameterError` (``what`` names ``out`` in it) and
+    nothing is written. Returns the written paths.
+
+    ``progress``, if given, hears ``"[k/n] what"`` before each step: the derivations
+    (:data:`wormsym.app.report.STEPS`, cached for the catalogue), the catalogue, the
+    printing, the writing.
+    """
+    from wormsym.app.report import STEPS, run_derivations
+    from wormsym.export.catalog import catalog
+    from wormsym.export.languages import sources
+
+    n = len(STEPS) + 3
+
+    def step(k: int, text: str) -> None:
+        if progress:
+            progress(f"[{k}/{n}] {text}")
+
+    if progress:  # the steps one by one; without progress ``sources`` runs them (cached)
+        run_derivations(progress, n)
+        step(n - 2, "the catalogue of formulas")
+        catalog()
+    step(n - 1, f"printing the formulas as {lang}")
+    files = sources(lang, status=register_status)
+    step(n, f"writing {len(files)} file{'s' * (len(files) != 1)} into {out}")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    with OutputTransaction(out, what) as tx:
+        for name, text in files.items():
+            tx.write_text(name, text)
+    return tx.paths

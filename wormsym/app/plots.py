@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from wormsym.app.drawing import text_overlaps
-from wormsym.app.outdir import OutputTransaction
+from wormsym.verbs.outdir import OutputTransaction
 
 MODE_COLORS = {
     1: "#1f77b4",
@@ -377,7 +377,7 @@ def excursions_figure(t, d, lows, highs):
 def save(fig, path_stem, tx=None) -> list[str]:
     """Save as PNG and SVG (deterministic metadata); return the paths.
 
-    With ``tx`` (a :class:`wormsym.app.outdir.OutputTransaction`), ``path_stem`` is a
+    With ``tx`` (a :class:`wormsym.verbs.outdir.OutputTransaction`), ``path_stem`` is a
     name in its folder and the files are staged in it (renamed in when it commits);
     without it, the two files are written together by a transaction of their own.
     """

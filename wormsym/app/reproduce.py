@@ -3,7 +3,7 @@
 :func:`wormsym.paper.reproduce.compute` returns the data (the simulated orbits, the
 ``P_u`` grid, the paper-vs-wormsym rows); this module draws the figures
 (:mod:`wormsym.app.plots`) and writes them with ``results.json`` and ``results.md``
-into one folder, all or nothing (:func:`wormsym.app.outdir.staged_outputs`).
+into one folder, all or nothing (:func:`wormsym.verbs.outdir.staged_outputs`).
 """
 
 from __future__ import annotations
@@ -15,15 +15,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from wormsym.app import plots
-from wormsym.app.outdir import output_folder, staged_outputs
 from wormsym.app.present import cell
 from wormsym.paper import reproduce as R  # noqa: N812
+from wormsym.verbs.outdir import output_folder, staged_outputs
 
 
 def write(rep: R.Reproduction, out: str | Path, what: str = "out") -> list[str]:
     """Write the figures (PNG and SVG), ``results.json`` and ``results.md``.
 
-    All or nothing (:func:`wormsym.app.outdir.staged_outputs`): the files are renamed
+    All or nothing (:func:`wormsym.verbs.outdir.staged_outputs`): the files are renamed
     into ``out`` together once all are written; ``what`` names ``out`` in errors.
     """
     with staged_outputs(out, parents=True, what=what) as tx:
@@ -141,7 +141,7 @@ def run(
 
     ``out`` is checked (and created, with its parents) before the computation starts:
     an empty path or a file is a :class:`~wormsym.model.params.ParameterError`
-    (:func:`wormsym.app.outdir.output_folder`).
+    (:func:`wormsym.verbs.outdir.output_folder`).
     """
     out = output_folder(out, parents=True, what=what)
     prog = R.ProgressBar(6, enabled=progress)

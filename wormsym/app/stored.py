@@ -33,10 +33,10 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from wormsym.app.outdir import write_file
 from wormsym.model.params import ParameterError
 from wormsym.optimize.core import OptimizeResult, Scale, Searched, conclude, search
 from wormsym.optimize.problem import Gait, GaitKind, Problem, measure
+from wormsym.verbs.outdir import write_file
 
 __all__ = [
     "FORMAT",

@@ -171,7 +171,7 @@ def octave_sources() -> dict[str, str]:
 
 
 #: a paper label -> its status in the register (``wormsym.paper.register``, a higher layer:
-#: the caller passes it, ``wormsym.app.outdir.write_export`` does)
+#: the caller passes it, ``wormsym.app.outputs.write_export`` does)
 StatusOf = Callable[[str], str]
 
 

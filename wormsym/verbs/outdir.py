@@ -1,5 +1,8 @@
 """Output folders, and the one writer every file of wormsym goes through.
 
+It sits in the verbs layer, below the app, so that a verb run from Python (a sweep's
+table, :mod:`wormsym.verbs.sweep`) writes by the same rules as the command line.
+
 Folders (:func:`output_folder`): an empty name, an existing file, a path through a file, a
 path the system cannot use (too long), or a missing parent folder (unless
 ``parents=True``) is a :class:`~wormsym.model.params.ParameterError` naming the path, so
@@ -31,7 +34,7 @@ transaction with one set of rules:
    ``mkstemp``'s ``0o600``; an old file's mode is not carried over).
 5. **Nothing else.** Files that are not outputs are never touched.
 
-``tests/app/test_outdir.py`` holds every kind of output to these rules and checks that no
+``tests/verbs/test_outdir.py`` holds every kind of output to these rules and checks that no
 module of wormsym writes a file any other way (its allow-list names the exceptions).
 """
 
@@ -224,7 +227,7 @@ def check_target(target: str | os.PathLike[str], what: str) -> None:
     ------
     ParameterError
         ``target`` is a symbolic link (whatever it points to), a folder, a special file or
-        a read-only file (one line naming it; the rules of :mod:`wormsym.app.outdir`).
+        a read-only file (one line naming it; the rules of :mod:`wormsym.verbs.outdir`).
     """
     why = _refusal(Path(target))
     if why is not None:
@@ -266,7 +269,7 @@ class OutputTransaction:
             tx.write(ns.plot, lambda tmp: fig.savefig(tmp), "--plot")
 
     The rules (staging, the checks of :meth:`commit`, the rollback, the mode) are those of
-    :mod:`wormsym.app.outdir`.
+    :mod:`wormsym.verbs.outdir`.
     """
 
     def __init__(self, folder: str | os.PathLike[str] | None = None, what: str = "--out") -> None:
@@ -508,53 +511,3 @@ def _umask() -> int:
     mask = os.umask(0o022)
     os.umask(mask)
     return mask
-
-
-def register_status(label: str) -> str:
-    """The status of a paper label in the register (``"not registered"`` if absent)."""
-    from wormsym.paper.register import by_label
-
-    e = by_label().get(label)
-    return e.status if e else "not registered"
-
-
-def write_export(
-    lang: str, out: str | Path, what: str = "out", progress: Callable[[str], None] | None = None
-) -> list[Path]:
-    """Write the files of ``wormsym export --lang LANG`` into the folder ``out``.
-
-    The texts are :func:`wormsym.export.languages.sources` (the LaTeX and JSON documents
-    with each formula's :func:`register_status`); ``out`` is created. All or nothing
-    (:class:`OutputTransaction`): the files are written next to their targets and
-    renamed into place together; a target that is a symbolic link, a folder, a special
-    file or a read-only file is a
-    :class:`~wormsym.model.params.ParameterError` (``what`` names ``out`` in it) and
-    nothing is written. Returns the written paths.
-
-    ``progress``, if given, hears ``"[k/n] what"`` before each step: the derivations
-    (:data:`wormsym.app.report.STEPS`, cached for the catalogue), the catalogue, the
-    printing, the writing.
-    """
-    from wormsym.app.report import STEPS, run_derivations
-    from wormsym.export.catalog import catalog
-    from wormsym.export.languages import sources
-
-    n = len(STEPS) + 3
-
-    def step(k: int, text: str) -> None:
-        if progress:
-            progress(f"[{k}/{n}] {text}")
-
-    if progress:  # the steps one by one; without progress ``sources`` runs them (cached)
-        run_derivations(progress, n)
-        step(n - 2, "the catalogue of formulas")
-        catalog()
-    step(n - 1, f"printing the formulas as {lang}")
-    files = sources(lang, status=register_status)
-    step(n, f"writing {len(files)} file{'s' * (len(files) != 1)} into {out}")
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    with OutputTransaction(out, what) as tx:
-        for name, text in files.items():
-            tx.write_text(name, text)
-    return tx.paths

@@ -1,4 +1,4 @@
-"""Output folders, and the one writer: one rule set for every file wormsym writes."""
+"""The one writer and output folders (wormsym.verbs.outdir): one rule set for every file."""
 
 import ast
 import os
@@ -7,15 +7,15 @@ from pathlib import Path
 import pytest
 
 from wormsym.app.cli import main
-from wormsym.app.outdir import (
+from wormsym.export import languages
+from wormsym.model.params import ParameterError, shorten
+from wormsym.verbs.outdir import (
     TEMP_PREFIX,
     OutputTransaction,
     _umask,
     check_target,
     output_folder,
 )
-from wormsym.export import languages
-from wormsym.model.params import ParameterError, shorten
 
 
 def test_new_and_existing_folders_are_accepted(tmp_path):
@@ -228,7 +228,7 @@ def _motion_kind(tmp, capsys):
 
 def _sweep_kind(tmp, capsys):
     """``sweep --out s.csv``: the table and its sidecar ``s.csv.sweep.json``."""
-    from wormsym.app.sweep import SIDECAR
+    from wormsym.verbs.sweep_table import SIDECAR
 
     out = tmp / "s.csv"
     return [Path(str(out) + SIDECAR), out], _runner(capsys, [*SWEEP, "--out", str(out)])
@@ -430,7 +430,7 @@ WRITE_FUNCTIONS = {
 }  # fmt: skip
 #: the writers that do not go through the transaction, and why (module, function or None)
 ALLOWED = {
-    ("wormsym/app/outdir.py", None): "the one writer itself",
+    ("wormsym/verbs/outdir.py", None): "the one writer itself",
     ("wormsym/app/book.py", None): "the book build's own folder (book/_build: its stamps, "
     "timings, notebooks and MathJax copy), rebuilt by every `wormsym book`",
     ("wormsym/design.py", "write_paper_model"): "the developer's generator of the committed "
@@ -502,7 +502,7 @@ def test_no_module_writes_a_file_but_through_the_one_writer():
     for path in sorted(PACKAGE.rglob("*.py")):
         module = path.relative_to(PACKAGE.parent).as_posix()
         found += _writes(path.read_text(encoding="utf-8"), module)
-    assert found == [], "write through wormsym.app.outdir (OutputTransaction, write_file):\n" + (
+    assert found == [], "write through wormsym.verbs.outdir (OutputTransaction, write_file):\n" + (
         "\n".join(found)
     )
     for (module, func), why in ALLOWED.items():  # the allow-list names what exists
@@ -600,7 +600,7 @@ def test_an_interrupt_during_the_commit_undoes_the_renames(tmp_path, monkeypatch
 
 
 def test_a_temporary_name_never_cuts_a_character():
-    from wormsym.app.outdir import NAME_MAX, TEMP_PREFIX, temp_tail
+    from wormsym.verbs.outdir import NAME_MAX, TEMP_PREFIX, temp_tail
 
     for name in ("é" * 121 + ".parquet", "€" * 90 + ".csv", "a" * 250 + ".png"):
         for extra in (0, 8):
