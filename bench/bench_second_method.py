@@ -38,7 +38,7 @@ from wormsym.model.params import Constants
 from wormsym.optimize import bounds, optimize
 from wormsym.optimize.core import _single, stroke_counts, tile
 from wormsym.optimize.problem import Gait, Problem
-from wormsym.peers.casadi_worm import solve
+from wormsym.peers.casadi_worm import InitialGuess, solve
 from wormsym.simulate import PiecewiseConstant, periodic_orbit, simulate
 from wormsym.simulate.result import summary
 
@@ -296,7 +296,8 @@ def fmt(e: dict | None) -> str:
 def attempt(L, N, label, f0, w0, d0, seed, details) -> dict:
     """One IPOPT solve, its force simulated exactly, raw and projected onto E = L."""
     T, f_u = PT["T"], PT["f_u"]
-    r = solve("speed", Constants(**PT, L=L), excursion="equal", N=N, seed=seed, f0=f0, w0=w0, d0=d0)
+    guess = InitialGuess(f=f0, w=w0, d=d0)
+    r = solve("speed", Constants(**PT, L=L), excursion="equal", N=N, seed=seed, guess=guess)
     rec = dict(label=label, N=N, sol=r, raw=None, pr=None, fpr=None, loud=[])
     if r.success:
         rec["raw"] = raw = exact(r.forces, T, r.velocities[:, 0])

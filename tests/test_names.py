@@ -8,7 +8,10 @@
   for a module of the package that loads such a package the importing module does not
   load itself, or for an entry of :data:`ALLOWED` with its reason (the start-up time of
   a verb, a guard that must be in place first). Everything else goes to the top of its
-  module. Entries of :data:`ALLOWED` that match no import any more fail too.
+  module. Entries of :data:`ALLOWED` that match no import any more fail too;
+* short signatures: no public function of the package takes more than
+  :data:`MAX_PARAMETERS` parameters (the generated numeric modules aside), the few listed
+  in :data:`LONG_SIGNATURES` with their reasons.
 """
 
 from __future__ import annotations
@@ -335,3 +338,77 @@ def test_type_checking_imports_are_not_module_level():
     tree = ast.parse("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    import sympy\n")
     mods = [t for node in _module_level(tree) for t in _targets(node, "wormsym.x", set())]
     assert mods == ["typing"]
+
+
+# -- short signatures ------------------------------------------------------------------------
+
+#: the most parameters a public function of the package takes (``self``/``cls`` not
+#: counted; ``*args`` and ``**kwargs`` count one each): more travel as a typed object (a
+#: dataclass of options, a ``Problem``, ``Constants``)
+MAX_PARAMETERS = 8
+#: modules the rule does not cover: generated, one parameter per input of the formula
+#: (``wormsym export --lang python`` writes them; the nine gait inputs and more)
+GENERATED = ("wormsym.numeric.formulas", "wormsym.numeric.evaluators")
+#: public functions with more parameters still, each with its reason
+LONG_SIGNATURES: dict[str, str] = {
+    "wormsym.optimize.lobes.search": "issue 32 helper rewrites it",
+}
+
+
+def long_signatures(srcs: dict[str, str]) -> dict[str, int]:
+    """``module.function`` (or ``module.Class.method``) -> its parameter count, for every
+    public function and public method of a public class with more than
+    :data:`MAX_PARAMETERS` (``__init__`` is public: it is the class's signature)."""
+    out: dict[str, int] = {}
+
+    def visit(body: list[ast.stmt], prefix: str, in_class: bool) -> None:
+        for node in body:
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                if node.name.startswith("_") and node.name != "__init__":
+                    continue
+                a = node.args
+                names = [x.arg for x in [*a.posonlyargs, *a.args, *a.kwonlyargs]]
+                if in_class and names and names[0] in ("self", "cls"):
+                    names = names[1:]
+                n = len(names) + (a.vararg is not None) + (a.kwarg is not None)
+                if n > MAX_PARAMETERS:
+                    out[f"{prefix}.{node.name}"] = n
+            elif isinstance(node, ast.ClassDef) and not node.name.startswith("_"):
+                visit(node.body, f"{prefix}.{node.name}", True)
+
+    for mod, src in srcs.items():
+        if mod not in GENERATED:
+            visit(parse(src).body, mod, False)
+    return out
+
+
+def test_no_public_function_takes_more_than_8_parameters():
+    found = long_signatures(sources())
+    bad = sorted(
+        f"{name}: {n} parameters" for name, n in found.items() if name not in LONG_SIGNATURES
+    )
+    assert not bad, (
+        f"public functions with more than {MAX_PARAMETERS} parameters (group them in an "
+        "options dataclass, a Problem or Constants):\n" + "\n".join(bad)
+    )
+    stale = sorted(set(LONG_SIGNATURES) - set(found))
+    assert not stale, f"LONG_SIGNATURES entries that are short now (delete them): {stale}"
+
+
+def test_the_parameter_check_can_fail():
+    srcs = {
+        "wormsym.a": (
+            "def nine(a, b, c, d, e, f, g, h, i): pass\n"
+            "def eight(a, b, c, d, e, f, g, *rest): pass\n"
+            "def _private(a, b, c, d, e, f, g, h, i): pass\n"
+            "def star(a, b, c, d, e, f, g, *args, **kw): pass\n"
+            "class C:\n"
+            "    def method(self, a, b, c, d, e, f, g, h): pass\n"
+            "    def __init__(self, a, b, c, d, e, f, g, h, *, i): pass\n"
+            "class _Hidden:\n"
+            "    def method(self, a, b, c, d, e, f, g, h, i): pass\n"
+        ),
+        "wormsym.numeric.formulas": "def P_u(a, b, c, d, e, f, g, h, i): pass\n",
+    }
+    assert long_signatures(srcs) == {"wormsym.a.nine": 9, "wormsym.a.star": 9,
+                                     "wormsym.a.C.__init__": 9}  # fmt: skip

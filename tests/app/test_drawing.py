@@ -9,6 +9,7 @@ import pytest
 from wormsym.app import drawing, motion
 from wormsym.app.cli import main
 from wormsym.model import crawler
+from wormsym.optimize.chain_search import CrawlerSettings
 from wormsym.simulate import crawler as runner
 
 TWO_BLOCK = [
@@ -345,7 +346,9 @@ def test_optimize_model_plot_shades_the_exact_runs_sticks():
     from wormsym.model.crawler import load_model
     from wormsym.optimize.chain_search import solve_crawler
 
-    res = solve_crawler(load_model("three-piece"), "energy", 3, 4, n_random=0)
+    res = solve_crawler(
+        load_model("three-piece"), "energy", 3, 4, settings=CrawlerSettings(starts=0)
+    )
     [(head, m)] = motion.optimize_motions(res)
     assert "three-piece" in head and res.run.periods == motion.OPTIMIZE_PERIODS
     fig = drawing.plot_motions([(head, m)], optimum=res)

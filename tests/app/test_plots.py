@@ -13,6 +13,21 @@ def _fig():
     return plots.figure4(t, np.array([1.0, 2.0, -1.0, -2.0, -2.0]), {"t2": 1.0}, "force")
 
 
+def _map3(g, P, attainable, feasible):
+    """Fig. 3's data on the grid ``g x g``: the minimum at Tminr = 0.5, the paper's point."""
+    return plots.Figure3Map(g, g, P, attainable, feasible, 0.5, (0.36, 0.56))
+
+
+def test_figure3_data_comes_from_the_reproductions_dict():
+    g = np.linspace(0.1, 0.9, 3)
+    P = np.add.outer(g, g)
+    fig3 = {"T1r": g, "Tminr": g, "P_u": P, "attainable": P > 1, "feasible": P < 2,
+            "line_Tminr": 0.5, "E_max": P}  # fmt: skip
+    m = plots.Figure3Map.of(fig3, (0.36, 0.56))
+    assert m.P_u is P and m.line_Tminr == 0.5 and m.paper_point == (0.36, 0.56)
+    assert m.feasible is fig3["feasible"] and m.attainable is fig3["attainable"]
+
+
 def test_save_writes_both_formats_deterministically(tmp_path):
     a = plots.save(_fig(), tmp_path / "a")
     b = plots.save(_fig(), tmp_path / "b")
@@ -84,7 +99,7 @@ def _build_figures():
     n = np.array([2, 3, 4])
     return {
         "figure2": plots.figure2(sample, modes, "Fig. 2"),
-        "figure3": plots.figure3(g, g, P, P > 0.2, 0.5, (0.36, 0.56), feasible, "Fig. 3"),
+        "figure3": plots.figure3(_map3(g, P, P > 0.2, feasible), "Fig. 3"),
         "figure4": _fig(),
         "figure5": plots.figure5(sample, "Fig. 5"),
         "mass_ratio": plots.mass_ratio_figure(u, u + 3, u, u + 3, u, u < 1.5, T=2.0),
@@ -211,7 +226,7 @@ def test_figure3_hatches_where_no_gait_and_dashes_the_printed_limit():
     g = np.linspace(0.05, 0.95, 10)
     P = np.add.outer(g, g)
     feasible = np.broadcast_to((g < 0.6)[:, None], P.shape)
-    fig = plots.figure3(g, g, P, P > 9, 0.5, (0.36, 0.56), feasible, "P_u", printed_T1r_max=0.4)
+    fig = plots.figure3(_map3(g, P, P > 9, feasible), "P_u", printed_T1r_max=0.4)
     (ax,) = [a for a in fig.axes if not hasattr(a, "_colorbar")]
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert "hatched: no feasible gait (STEP 4, as derived)" in labels
@@ -226,7 +241,7 @@ def test_figure3_hatches_where_no_gait_and_dashes_the_printed_limit():
     fig.canvas.draw()
     box = ax.get_legend().get_window_extent(fig.canvas.get_renderer())
     assert not box.overlaps(ax.get_window_extent(fig.canvas.get_renderer()))
-    no_limit = plots.figure3(g, g, P, P > 9, 0.5, (0.36, 0.56), feasible, "P_u")
+    no_limit = plots.figure3(_map3(g, P, P > 9, feasible), "P_u")
     (ax2,) = [a for a in no_limit.axes if not hasattr(a, "_colorbar")]
     assert not any("printed K" in t.get_text() for t in ax2.get_legend().get_texts())
     plt.close(fig)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import pytest
 
+from wormsym.optimize.chain_search import CrawlerSettings
+
 
 def test_three_block_crawler_energy_reaches_its_floor():
     """Stretch: on the three-piece model the search finds a gait at the N-block floor."""
@@ -11,7 +13,9 @@ def test_three_block_crawler_energy_reaches_its_floor():
     from wormsym.optimize.chain_search import energy_floor_chain, optimize_crawler
 
     m = load_model("three-piece")
-    g = optimize_crawler(m, "energy", f_u=5.0, L=4.0, n_random=0, progress=False)
+    g = optimize_crawler(
+        m, "energy", f_u=5.0, L=4.0, settings=CrawlerSettings(starts=0), progress=False
+    )
     assert g is not None
     assert all(abs(e - 4.0) <= 1e-9 * 4.0 for e in g.excursions)
     assert g.period_error <= 1e-9 and g.d_drift <= 1e-9
@@ -26,7 +30,7 @@ def test_a_speed_gait_with_sticking_blocks_verifies_exactly():
     from wormsym.model.crawler import load_model
     from wormsym.optimize.chain_search import solve_crawler
 
-    res = solve_crawler(load_model("inchworm"), "speed", 0.8, 4, n_random=0)
+    res = solve_crawler(load_model("inchworm"), "speed", 0.8, 4, settings=CrawlerSettings(starts=0))
     j = res.as_json()
     assert j["period_error"] <= 1e-9 and j["d_drift"] <= 1e-9 * 4
     assert abs(j["actuators"][0]["E"] - 4) <= 4e-9 and j["V"] > 0
@@ -89,7 +93,7 @@ def test_solve_crawler_meets_the_floor_and_is_verified_exactly():
     from wormsym.simulate.chain import simulate_chain
 
     m = load_model("three-piece")
-    res = solve_crawler(m, "energy", [3, 2.5], 4, n_random=0)
+    res = solve_crawler(m, "energy", [3, 2.5], 4, settings=CrawlerSettings(starts=0))
     j = res.as_json()
     assert j["status"] == "optimal" and j["bound"] == 1 / 30 and j["bound_reason"] is None
     assert abs(j["value"] - 1 / 30) <= 1e-9 / 30 and j["gap"] <= 1e-9
@@ -128,11 +132,13 @@ def test_speed_has_no_bound_for_three_blocks_and_the_paper_bound_for_two():
     from wormsym.optimize.bounds import speed_bound_all
     from wormsym.optimize.chain_search import solve_crawler
 
-    res = solve_crawler(load_model("three-piece"), "speed", 3, 4, n_random=0)
+    res = solve_crawler(
+        load_model("three-piece"), "speed", 3, 4, settings=CrawlerSettings(starts=0)
+    )
     assert res.bound is None and res.gap is None and res.status == "best_found"
     assert "no upper bound on V is proved" in res.bound_reason
     assert res.value > 0
-    res = solve_crawler(load_model("paper"), "speed", 5, 30, n_random=0)
+    res = solve_crawler(load_model("paper"), "speed", 5, 30, settings=CrawlerSettings(starts=0))
     assert res.bound == speed_bound_all(10, 30, 1, 0.1, 5)
     assert res.bound_reason is None and res.value <= res.bound
     assert res.status == ("optimal" if res.gap <= 1e-9 else "best_found")
@@ -144,7 +150,9 @@ def test_progress_says_infeasible_instead_of_numbers(capsys):
     from wormsym.optimize.chain_search import optimize_crawler
 
     # L far beyond what f_u = 0.8 reaches in T = 20: every start fails
-    g = optimize_crawler(load_model("inchworm"), "energy", 0.8, 1e4, n_random=0)
+    g = optimize_crawler(
+        load_model("inchworm"), "energy", 0.8, 1e4, settings=CrawlerSettings(starts=0)
+    )
     assert g is None
     err = capsys.readouterr().err.strip().splitlines()
     assert err and all("infeasible" in line for line in err), err
@@ -172,13 +180,19 @@ def test_the_budget_is_a_count_that_stops_the_same_start_and_is_reported():
 
     m = load_model("three-piece")
     free = Budget()
-    alone = optimize_crawler(m, "energy", 5.0, 4.0, n_random=0, budget=free, progress=False)
+    alone = optimize_crawler(
+        m, "energy", 5.0, 4.0, settings=CrawlerSettings(starts=0), budget=free, progress=False
+    )
     assert alone is not None and free.used > 0 and not free.spent
     one = Budget(free.used)
-    cut = optimize_crawler(m, "energy", 5.0, 4.0, n_random=2, budget=one, progress=False)
+    cut = optimize_crawler(
+        m, "energy", 5.0, 4.0, settings=CrawlerSettings(starts=2), budget=one, progress=False
+    )
     assert cut == alone and one.spent and one.used == free.used
-    res = solve_crawler(m, "energy", 5.0, 4.0, n_random=2, evaluations=free.used)
+    res = solve_crawler(
+        m, "energy", 5.0, 4.0, settings=CrawlerSettings(starts=2, evaluations=free.used)
+    )
     assert "the evaluation budget" in res.as_json()["method"]
-    full = solve_crawler(m, "energy", 5.0, 4.0, n_random=0)
+    full = solve_crawler(m, "energy", 5.0, 4.0, settings=CrawlerSettings(starts=0))
     assert full.budget_note is None and "budget" not in full.as_json()["method"]
     assert res.budget_note is not None and res.value == full.value  # the same gait

@@ -18,6 +18,7 @@ from wormsym.model.symbols import T as T_
 from wormsym.model.symbols import f_bw as fb_
 from wormsym.model.symbols import f_fw as ff_
 from wormsym.optimize import Problem, optimize, symbolic
+from wormsym.optimize.chain_search import CrawlerSettings
 from wormsym.optimize.relay import relay as relay_gait
 from wormsym.simulate import PiecewiseConstant, simulate
 from wormsym.simulate.result import summary
@@ -288,7 +289,9 @@ def test_the_answer_and_its_verdict_do_not_read_the_clock(monkeypatch):
 
     def run():
         sp = optimize(Problem("speed", "equal", PAPER.replace(L=30.0)), fast=True, paper=False)
-        cr = solve_crawler(load_model("inchworm"), "energy", 1.0, 1.0, n_random=0)
+        cr = solve_crawler(
+            load_model("inchworm"), "energy", 1.0, 1.0, settings=CrawlerSettings(starts=0)
+        )
         return _answer(sp), _answer(cr)
 
     want = run()
@@ -332,7 +335,7 @@ c = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=30.0)
 answers = [
     optimize(Problem("speed", "equal", c)),
     optimize(Problem("energy", "equal", c.replace(L=45.0))),
-    solve_crawler(load_model("inchworm"), "speed", 0.8, 4.0, n_random=1),
+    solve_crawler(load_model("inchworm"), "speed", 0.8, 4.0, settings=CrawlerSettings(starts=1)),
 ]
 for a in answers:
     print(json.dumps({k: v for k, v in a.as_json().items() if k != "seconds"}))

@@ -12,7 +12,7 @@ pytestmark = pytest.mark.slow  # a peer (CasADi/MuJoCo): pytest -m "not slow" sk
 
 casadi = pytest.importorskip("casadi", reason="casadi is missing (install the peers extra)")
 
-from wormsym.peers.casadi_worm import solve  # noqa: E402
+from wormsym.peers.casadi_worm import InitialGuess, solve  # noqa: E402
 
 P = dict(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0)
 
@@ -38,16 +38,15 @@ def test_a_given_guess_is_used_and_its_shape_checked():
     if r.success:
         # restarted from its own solution (another seed's random guess ignored), IPOPT stays
         d = np.concatenate([[0.0], np.cumsum(r.velocities[1, 1:] - r.velocities[0, 1:]) * 0.5])
-        again = solve(
-            "speed", Constants(**P, L=45.0), N=20, seed=7, f0=r.forces, w0=r.velocities, d0=d
-        )
+        guess = InitialGuess(f=r.forces, w=r.velocities, d=d)
+        again = solve("speed", Constants(**P, L=45.0), N=20, seed=7, guess=guess)
         assert again.success
         assert again.value == pytest.approx(r.value, rel=1e-3)
         assert again.value <= bounds.speed_bound_all(
             P["T"], again.E, P["f_bw"], P["f_fw"], P["f_u"]
         )
-    with pytest.raises(ValueError, match="f0 must have shape"):
-        solve("speed", Constants(**P, L=45.0), N=20, f0=np.zeros(19))
+    with pytest.raises(ValueError, match="guess.f must have shape"):
+        solve("speed", Constants(**P, L=45.0), N=20, guess=InitialGuess(f=np.zeros(19)))
 
 
 def test_an_unknown_problem_or_excursion_is_refused():

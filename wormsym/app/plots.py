@@ -9,6 +9,8 @@ them at (nearly) full size, and legends sit beside or below the data, not on it.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -220,23 +222,49 @@ def figure2(sample: dict, modes: np.ndarray, title: str):
     return nondimensional(fig)
 
 
-def figure3(
-    T1r,
-    Tminr,
-    P_u,
-    attainable,
-    line_Tminr,
-    paper_point,
-    feasible,
-    title: str,
-    printed_T1r_max: float | None = None,
-):
+@dataclass(frozen=True)
+class Figure3Map:
+    """What Fig. 3 draws: P_u over the grid of (T1r, Tminr), its regions and its points.
+
+    Attributes
+    ----------
+    T1r, Tminr : numpy.ndarray
+        The grid's axes.
+    P_u : numpy.ndarray
+        ``P_u`` at each ``(T1r, Tminr)``, shape ``(len(T1r), len(Tminr))``.
+    attainable, feasible : numpy.ndarray of bool
+        Where L is attainable (outlined) and where a gait exists (STEP 4 as derived; the
+        rest is hatched), of the shape of ``P_u``.
+    line_Tminr : float
+        The ``Tminr`` of the minimum over ``Tminr`` (the same for every ``T1r``).
+    paper_point : tuple of float
+        The paper's minimum ``(T1r, Tminr)``.
+    """
+
+    T1r: np.ndarray
+    Tminr: np.ndarray
+    P_u: np.ndarray
+    attainable: np.ndarray
+    feasible: np.ndarray
+    line_Tminr: float
+    paper_point: tuple[float, float]
+
+    @classmethod
+    def of(cls, fig3: Mapping[str, object], paper_point: tuple[float, float]) -> Figure3Map:
+        """From the reproduction's data, ``wormsym.paper.reproduce``'s ``fig3``."""
+        keys = ("T1r", "Tminr", "P_u", "attainable", "feasible", "line_Tminr")
+        return cls(**{k: fig3[k] for k in keys}, paper_point=paper_point)  # type: ignore[arg-type]
+
+
+def figure3(data: Figure3Map, title: str, printed_T1r_max: float | None = None):
     """P_u over (T1r, Tminr) with the line of minima and the paper's point.
 
     Attainability of L is outlined, the infeasible region (STEP 4 as derived: ``feasible``
     false) hatched; ``printed_T1r_max``, if given, is drawn as a dashed line: where the
     paper's printed ``K`` of ``eqn_bound_final_v`` (an erratum) would end the feasible part.
     """
+    T1r, Tminr, P_u, line_Tminr = data.T1r, data.Tminr, data.P_u, data.line_Tminr
+    attainable, feasible, paper_point = data.attainable, data.feasible, data.paper_point
     fig, ax = plt.subplots(figsize=(6.4, 5.0), dpi=DPI)
     pc = ax.pcolormesh(T1r, Tminr, P_u.T, shading="auto", cmap="viridis", rasterized=True)
     fig.colorbar(pc, ax=ax, label="P_u (optimal G, E(T) = L)")

@@ -58,13 +58,7 @@ def figures(rep: R.Reproduction) -> dict[str, object]:
     }
     f3 = rep.fig3
     out["figure3"] = plots.figure3(
-        f3["T1r"],
-        f3["Tminr"],
-        f3["P_u"],
-        f3["attainable"],
-        f3["line_Tminr"],
-        (R.PAPER_T1R, R.PAPER_TMINR),
-        f3["feasible"],
+        plots.Figure3Map.of(f3, (R.PAPER_T1R, R.PAPER_TMINR)),
         f"Fig. 3: P_u, u_ratio = {R.U_RATIO:g}, v_ratio = {R.V_RATIO:g} "
         + (
             "(L attainable nowhere)"

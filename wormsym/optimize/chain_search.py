@@ -33,6 +33,7 @@ from wormsym.model.params import (
     OBJECTIVES,
     Constants,
     NoGaitFoundError,
+    Number,
     Objective,
     ParameterError,
 )
@@ -52,8 +53,10 @@ from wormsym.simulate.chain import ChainResult, simulate_chain
 from wormsym.simulate.crawler import CrawlerRun, simulate_model
 
 __all__ = [
+    "SETTING_RANGES",
     "ChainGait",
     "CrawlerOptimum",
+    "CrawlerSettings",
     "energy_floor_chain",
     "optimize_crawler",
     "solve_crawler",
@@ -62,6 +65,42 @@ __all__ = [
 #: the default budget of a search: the most float simulations its starts run together (a
 #: count, not the clock: the same answer on every machine)
 EVALUATIONS = 200_000
+#: the N-block search's settings: name -> (default, least, greatest, whether an integer)
+SETTING_RANGES: dict[str, tuple[Number, float, float, bool]] = {
+    "segments": (4, 2, 40, True),
+    "starts": (3, 0, 100, True),
+    "seed": (0, 0, 2**32 - 1, True),
+    "evaluations": (EVALUATIONS, 1, 10**9, True),
+}
+
+
+@dataclass(frozen=True)
+class CrawlerSettings:
+    """The N-block search's settings, each checked against :data:`SETTING_RANGES`.
+
+    ``segments``: common force segments per period (``K``); ``starts``: random starts
+    besides the travelling wave; ``seed``: their seed; ``evaluations``: the most float
+    simulations of the search, a count (not seconds: the same answer on every machine;
+    None: every start runs to its iteration limit).
+    """
+
+    segments: Number = 4
+    starts: Number = 3
+    seed: Number = 0
+    evaluations: Number | None = EVALUATIONS
+
+    def __post_init__(self) -> None:
+        for name, (_default, lo, hi, integer) in SETTING_RANGES.items():
+            x = getattr(self, name)
+            if x is None and name == "evaluations":
+                continue
+            if integer and int(x) != x:
+                raise ParameterError(f"--{name} must be an integer, got {x}")
+            if not lo <= x <= hi:
+                raise ParameterError(f"--{name} must be in [{lo:g}, {hi:g}], got {x}")
+            object.__setattr__(self, name, int(x) if integer else float(x))
+
+
 #: admissible: periodic velocities and excursions, ``E_k = L_k``, to this relative tolerance
 ADMISSIBLE_REL = 1e-9
 
@@ -179,9 +218,7 @@ def optimize_crawler(
     problem: Objective,
     f_u: float | Sequence[float],
     L: float | Sequence[float],
-    K: int = 4,
-    n_random: int = 3,
-    seed: int = 0,
+    settings: CrawlerSettings = CrawlerSettings(),
     budget: Budget | None = None,
     progress: bool = True,
 ) -> ChainGait | None:
@@ -197,14 +234,11 @@ def optimize_crawler(
         Actuator bound ``|f_k| <= f_u,k``: one for every actuator, or one per actuator.
     L : float or sequence of float
         Excursion of every actuator, or one per actuator.
-    K : int
-        Segments per period (shared breaks).
-    n_random : int
-        Random starts besides the travelling wave.
-    seed : int
-        Seed of the random starts.
+    settings : CrawlerSettings
+        ``segments``: the segments per period ``K`` (shared breaks); ``starts``: random
+        starts besides the travelling wave; ``seed``: their seed.
     budget : Budget, optional
-        The most float simulations of the search (default ``EVALUATIONS``); it
+        The most float simulations of the search (default ``settings.evaluations``); it
         counts what the search spends (``budget.used``, ``budget.spent``). The speed
         search gives a third of it to the energy search it starts from.
     progress : bool
@@ -222,13 +256,14 @@ def optimize_crawler(
     nv = N - 1
     fu = _per_actuator("f_u", f_u, nv)
     Ls = _per_actuator("L", L, nv)
-    budget = Budget(EVALUATIONS) if budget is None else budget
-    rng = np.random.default_rng(seed)
+    K, n_random = settings.segments, settings.starts
+    budget = Budget(settings.evaluations) if budget is None else budget
+    rng = np.random.default_rng(settings.seed)
     starts: list = []
     eg = None
     if problem == "speed":  # start from the energy search's admissible gait
         inner = Budget(None if budget.limit is None else budget.limit // 3)
-        eg = optimize_crawler(model, "energy", fu, Ls, K, n_random, seed, inner, progress)
+        eg = optimize_crawler(model, "energy", fu, Ls, settings, inner, progress)
         budget.used += inner.used
         if eg is not None:
             starts.append(
@@ -562,10 +597,7 @@ def solve_crawler(
     problem: Objective,
     f_u: float | Sequence[float],
     L: float | Sequence[float],
-    K: int = 4,
-    n_random: int = 3,
-    seed: int = 0,
-    evaluations: int | None = EVALUATIONS,
+    settings: CrawlerSettings = CrawlerSettings(),
     periods: int = 3,
     progress: bool = False,
 ) -> CrawlerOptimum:
@@ -579,16 +611,16 @@ def solve_crawler(
         Minimise ``P_u`` or maximise ``V``.
     f_u, L : float or sequence of float
         Per actuator (or one for all): the force bound and the excursion ``E_k = L_k``.
-    K, n_random, seed, progress
-        As :func:`optimize_crawler`.
-    evaluations : int or None
-        The most float simulations of the search (its :class:`~wormsym.optimize.slsqp.Budget`;
-        None: every start runs to its iteration limit). A count, never the clock: the
-        same inputs give the same gait on every machine; where it runs out, the JSON's
-        ``method`` says so.
+    settings : CrawlerSettings
+        As :func:`optimize_crawler`; its ``evaluations`` are the most float simulations of
+        the search (its :class:`~wormsym.optimize.slsqp.Budget`; None: every start runs to
+        its iteration limit). A count, never the clock: the same inputs give the same gait
+        on every machine; where it runs out, the JSON's ``method`` says so.
     periods : int
         Periods of the exact re-simulation (the value is the first's; the rest show the
         gait repeats).
+    progress : bool
+        As :func:`optimize_crawler`: one line per start on stderr.
 
     Returns
     -------
@@ -611,9 +643,10 @@ def solve_crawler(
         Ls = _per_actuator("L", L, nv)
     except ValueError as exc:
         raise ParameterError(str(exc)) from None
-    starts = n_random + 1 + (1 if problem == "speed" else 0)
+    starts = settings.starts + 1 + (1 if problem == "speed" else 0)
+    evaluations = settings.evaluations
     budget = Budget(evaluations)
-    g = optimize_crawler(model, problem, fu, Ls, K, n_random, seed, budget, progress)
+    g = optimize_crawler(model, problem, fu, Ls, settings, budget, progress)
     note = None
     if budget.spent:
         note = f"the evaluation budget ({evaluations} simulations) ran out before every start ended"
@@ -621,7 +654,7 @@ def solve_crawler(
         raise NoGaitFoundError(
             f"no admissible gait found for {model.name!r} with L = {_list(Ls)} and f_u = "
             f"{_list(fu)} in {budget.used} simulations ({starts} start{'s' if starts > 1 else ''}"
-            f", {K} segments per period): try more --starts, more --segments, more "
+            f", {settings.segments} segments per period): try more --starts, more --segments, more "
             "--evaluations, or another L"
         )
     gm = gait_as_model(model, g)
@@ -664,7 +697,7 @@ def solve_crawler(
         tuple(float(x) for x in Ls),
         v,
         reason,
-        K,
+        settings.segments,
         starts,
         time.perf_counter() - t0,
         note,

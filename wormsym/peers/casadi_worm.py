@@ -8,7 +8,7 @@ friction force ``F_i`` in ``[-f_bw, f_fw]``, ``(f_fw - F_i) w_i^+ <= eps`` and
 ``(F_i + f_bw) w_i^- <= eps`` (relaxed complementarity, ``eps`` driven to ``1e-9`` by a
 short homotopy). Periodic velocities, periodic ``d``, ``max d - min d = L`` (or ``<= L``),
 ``|f| <= f_u``. IPOPT (bundled with CasADi) from random initial guesses, or from a given one
-(``f0``, ``w0``, ``d0``: e.g. a known gait resampled onto the grid): a local method.
+(:class:`InitialGuess`: e.g. a known gait resampled onto the grid): a local method.
 
 The returned force is also simulated exactly (:func:`wormsym.simulate.periodic_orbit`) and
 judged at its own excursion.
@@ -23,7 +23,27 @@ import numpy as np
 
 from wormsym.model.params import EXCURSIONS, OBJECTIVES, Constants, Excursion, Objective
 
-__all__ = ["CasadiSolve", "solve"]
+__all__ = ["CasadiSolve", "InitialGuess", "solve"]
+
+
+@dataclass(frozen=True)
+class InitialGuess:
+    """A given initial guess of :func:`solve` (each part instead of the random one).
+
+    Attributes
+    ----------
+    f : numpy.ndarray, optional
+        The ``N`` interval forces (clipped to ``[-f_u, f_u]``).
+    w : numpy.ndarray, optional
+        The ``(2, N + 1)`` grid velocities.
+    d : numpy.ndarray, optional
+        The ``N + 1`` grid values of ``d`` (instead of zeros); its range also sets the
+        guesses of ``min d`` and ``max d``.
+    """
+
+    f: np.ndarray | None = None
+    w: np.ndarray | None = None
+    d: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -64,9 +84,7 @@ def solve(
     N: int = 40,
     seed: int = 0,
     max_iter: int = 600,
-    f0: np.ndarray | None = None,
-    w0: np.ndarray | None = None,
-    d0: np.ndarray | None = None,
+    guess: InitialGuess | None = None,
 ) -> CasadiSolve:
     """Solve one instance from a random initial guess (``seed``) or a given one.
 
@@ -85,13 +103,8 @@ def solve(
         uniform in ``[-2, 8]``).
     max_iter : int
         IPOPT iterations per homotopy step.
-    f0 : numpy.ndarray, optional
-        The initial guess of the ``N`` interval forces (instead of the random one).
-    w0 : numpy.ndarray, optional
-        The initial guess of the ``(2, N + 1)`` grid velocities (instead of the random one).
-    d0 : numpy.ndarray, optional
-        The initial guess of the ``N + 1`` grid values of ``d`` (instead of zeros); its
-        range also sets the guesses of ``min d`` and ``max d``.
+    guess : InitialGuess, optional
+        A given initial guess (its parts instead of the random ones).
 
     Raises
     ------
@@ -109,13 +122,15 @@ def solve(
     T, f_bw, f_fw, f_u, L = c.T, c.f_bw, c.f_fw, c.f_u, c.L
 
     rng = np.random.default_rng(seed)
-    guess = {}
-    for name, x, shape in (("f0", f0, (N,)), ("w0", w0, (2, N + 1)), ("d0", d0, (N + 1,))):
+    given = InitialGuess() if guess is None else guess
+    guess_of = {}
+    for name, shape in (("f", (N,)), ("w", (2, N + 1)), ("d", (N + 1,))):
+        x = getattr(given, name)
         if x is not None:
             x = np.asarray(x, dtype=float)
             if x.shape != shape:
-                raise ValueError(f"{name} must have shape {shape}, got {x.shape}")
-            guess[name] = x
+                raise ValueError(f"guess.{name} must have shape {shape}, got {x.shape}")
+            guess_of[name] = x
     h = T / N
     opti = ca.Opti()
     f = opti.variable(N)
@@ -157,15 +172,15 @@ def solve(
     opti.minimize(obj)
     fg = rng.uniform(-f_u, f_u, N)  # drawn always: a seed's random guess does not change
     wg = rng.uniform(-2, 8, (2, N + 1))
-    fg = np.clip(guess.get("f0", fg), -f_u, f_u)
-    wg = guess.get("w0", wg)
-    dg = guess.get("d0", np.zeros(N + 1))
+    fg = np.clip(guess_of.get("f", fg), -f_u, f_u)
+    wg = guess_of.get("w", wg)
+    dg = guess_of.get("d", np.zeros(N + 1))
     opti.set_initial(f, fg)
     opti.set_initial(wp, np.maximum(wg, 0))
     opti.set_initial(wm, np.maximum(-wg, 0))
     opti.set_initial(Fr, np.where(wg[:, 1:] > 0, f_fw, -f_bw))
     opti.set_initial(d, dg)
-    if "d0" in guess:
+    if "d" in guess_of:
         opti.set_initial(dmin, float(dg.min()))
         opti.set_initial(dmax, float(dg.max()))
     else:

@@ -6,6 +6,7 @@ The two-block search (:func:`optimize_point`) and the N-block one
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -19,7 +20,8 @@ from wormsym.model.params import (
     Objective,
     ParameterError,
 )
-from wormsym.optimize.chain_search import CrawlerOptimum, solve_crawler
+from wormsym.optimize.chain_search import SETTING_RANGES as SETTING_RANGES
+from wormsym.optimize.chain_search import CrawlerOptimum, CrawlerSettings, solve_crawler
 from wormsym.optimize.core import OptimizeResult, optimize
 from wormsym.optimize.problem import Problem
 
@@ -50,38 +52,6 @@ def optimize_point(problem: Problem, fast: bool = False, progress: bool = False)
     """
     return optimize(problem, fast=fast, progress=progress)
 
-
-#: the N-block search's settings: name -> (default, lowest, highest, integer)
-SETTING_RANGES: dict[str, tuple[Number, float, float, bool]] = {
-    "segments": (4, 2, 40, True),
-    "starts": (3, 0, 100, True),
-    "seed": (0, 0, 2**32 - 1, True),
-    "evaluations": (200_000, 1, 10**9, True),
-}
-
-
-@dataclass(frozen=True)
-class CrawlerSettings:
-    """The N-block search's settings, each checked against :data:`SETTING_RANGES`.
-
-    ``segments``: common force segments per period; ``starts``: random starts besides the
-    travelling wave; ``seed``: their seed; ``evaluations``: the most float simulations of
-    the search, a count (not seconds: the same answer on every machine).
-    """
-
-    segments: Number = 4
-    starts: Number = 3
-    seed: Number = 0
-    evaluations: Number = 200_000
-
-    def __post_init__(self) -> None:
-        for name, (_default, lo, hi, integer) in SETTING_RANGES.items():
-            x = getattr(self, name)
-            if integer and int(x) != x:
-                raise ParameterError(f"--{name} must be an integer, got {x}")
-            if not lo <= x <= hi:
-                raise ParameterError(f"--{name} must be in [{lo:g}, {hi:g}], got {x}")
-            object.__setattr__(self, name, int(x) if integer else float(x))
 
 
 def per_actuator(option: str, values: Sequence[Number], count: int) -> list[float]:
@@ -119,7 +89,7 @@ def optimize_crawler_point(
     objective: Objective,
     L: Sequence[Number],
     f_u: Sequence[Number] | None = None,
-    settings: CrawlerSettings = CrawlerSettings(),
+    settings: CrawlerSettings | None = None,
     fast: bool = False,
     progress: bool = False,
 ) -> CrawlerOptimum:
@@ -136,8 +106,8 @@ def optimize_crawler_point(
     f_u : sequence of numbers, optional
         The force bounds ``|f_k| <= f_u,k`` (default: each actuator's largest force in the
         file).
-    settings : CrawlerSettings
-        The search's settings.
+    settings : CrawlerSettings, optional
+        The search's settings (default: ``CrawlerSettings()``).
     fast : bool
         The travelling-wave start only.
     progress : bool
@@ -159,17 +129,9 @@ def optimize_crawler_point(
             )
     else:
         bounds = per_actuator("--f-u", f_u, nv)
-    return solve_crawler(
-        model,
-        objective,
-        bounds,
-        Ls,
-        K=settings.segments,
-        n_random=0 if fast else settings.starts,
-        seed=settings.seed,
-        evaluations=settings.evaluations,
-        progress=progress,
-    )
+    settings = CrawlerSettings() if settings is None else settings
+    search = dataclasses.replace(settings, starts=0) if fast else settings
+    return solve_crawler(model, objective, bounds, Ls, search, progress=progress)
 
 
 def _float_constant(name: str, x: Number) -> float:
@@ -190,7 +152,8 @@ class OptimizeRequest:
 
     ``model`` None is the two-block search over the constants ``T, f_bw, f_fw, f_u, L``;
     a model file's name is the N-block search (``f_u`` and ``L`` then tuples, one value or
-    one per actuator; ``settings`` its :class:`CrawlerSettings`, None: the defaults).
+    one per actuator; ``settings`` its
+    :class:`~wormsym.optimize.chain_search.CrawlerSettings`, None: the defaults).
     """
 
     problem: Objective
