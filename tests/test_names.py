@@ -68,53 +68,31 @@ ALLOWED: dict[tuple[str, str], str] = {
     ("wormsym.__main__", "wormsym.app.cli"): (
         "loaded under the Ctrl-C guard of wormsym.app.interrupt (see run's docstring)"
     ),
-    ("wormsym.app.cli", "wormsym.verbs.outdir"): (
-        "start-up: the writer loads tempfile (and with it shutil, random, bz2, lzma: about "
-        "10 ms), which only the commands that write files need"
-    ),
     ("wormsym.app.cli", "wormsym.verbs.sweep"): (
         "start-up: the sweep's engine loads multiprocessing, concurrent.futures and logging "
         "(about 50 ms), which no other verb needs (tests/app/test_sweep.py: "
         "test_evaluate_does_not_import_the_sweep)"
     ),
-    # ---- TO MOVE (other branches): in-function imports of cheap modules in modules
-    # ---- owned by the optimize, export, app and pipeline branches and by
-    # ---- wormsym/simulate/crawler.py; move each to the top of its module (or give it
-    # ---- a reason above) and delete its line here.
-    ("wormsym.app.book", "compileall"): "TO MOVE",
-    ("wormsym.app.book", "concurrent.futures"): "TO MOVE",
-    ("wormsym.app.book", "importlib"): "TO MOVE",
-    ("wormsym.app.book", "importlib.util"): "TO MOVE",
-    ("wormsym.app.book", "json"): "TO MOVE",
-    ("wormsym.app.book", "multiprocessing"): "TO MOVE",
-    ("wormsym.app.book", "wormsym"): "TO MOVE",
-    ("wormsym.app.cli", "shlex"): "TO MOVE",
-    ("wormsym.app.cli", "textwrap"): "TO MOVE",
-    ("wormsym.app.cli", "wormsym"): "TO MOVE",
-    ("wormsym.app.cli", "wormsym.app.book"): "TO MOVE",
-    ("wormsym.app.cli", "wormsym.app.extras"): "TO MOVE",
-    ("wormsym.app.cli", "wormsym.app.optimize_verb"): "TO MOVE",
-    ("wormsym.app.cli", "wormsym.model.crawler"): "TO MOVE",
-    ("wormsym.app.cli", "wormsym.model.schema"): "TO MOVE",
-    ("wormsym.app.drawing", "re"): "TO MOVE",
-    ("wormsym.app.schemas", "json"): "TO MOVE",
-    ("wormsym.app.schemas", "wormsym.design"): "TO MOVE",
-    ("wormsym.app.schemas", "wormsym.model.labels"): "TO MOVE",
-    ("wormsym.design", "wormsym.model.crawler"): "TO MOVE",
-    ("wormsym.design", "wormsym.model.labels"): "TO MOVE",
-    ("wormsym.optimize.core", "wormsym.design"): "TO MOVE",
-    ("wormsym.optimize.core", "wormsym.numeric"): "TO MOVE",
-    ("wormsym.optimize.core", "wormsym.numeric.formulas"): "TO MOVE",
-    ("wormsym.optimize.core", "wormsym.optimize.lobes"): "TO MOVE",
-    ("wormsym.optimize.core", "wormsym.optimize.search"): "TO MOVE",
-    ("wormsym.optimize.pontryagin", "wormsym.model.symbols"): "TO MOVE",
-    ("wormsym.optimize.pontryagin", "wormsym.optimize.symbolic"): "TO MOVE",
-    ("wormsym.optimize.search", "wormsym.simulate"): "TO MOVE",
-    ("wormsym.optimize.study", "csv"): "TO MOVE",
-    ("wormsym.optimize.study", "re"): "TO MOVE",
-    ("wormsym.optimize.study", "wormsym.model.params"): "TO MOVE",
-    ("wormsym.simulate.crawler", "json"): "TO MOVE",
-    ("wormsym.simulate.crawler", "wormsym.simulate.ivp"): "TO MOVE",
+    ("wormsym.app.cli", "shlex"): (
+        "only an internal error's line quotes the command with it; not loaded at start-up "
+        "otherwise"
+    ),
+    ("wormsym.app.cli", "wormsym.app.book"): (
+        "start-up: the book build loads concurrent.futures, multiprocessing and compileall "
+        "(about 40 ms), which only `wormsym book` needs"
+    ),
+    ("wormsym.app.cli", "wormsym.app.extras"): (
+        "start-up: the extras' check loads importlib.metadata (tens of ms), needed only "
+        "when a verb misses an optional package"
+    ),
+    ("wormsym.app.cli", "wormsym.model.schema"): (
+        "start-up: the model files' JSON Schema (about 20 ms) is only "
+        "`wormsym models --schema`'s"
+    ),
+    ("wormsym.optimize.core", "wormsym.optimize.lobes"): (
+        "only the full search (not --fast) runs the lobe search (the optimize verb's "
+        "start, about 2 ms otherwise); issue 32 rewrites that module meanwhile"
+    ),
 }
 
 

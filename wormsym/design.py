@@ -22,7 +22,9 @@ from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 
+from wormsym.model.crawler import MODEL_DIR
 from wormsym.model.force import PiecewiseConstant
+from wormsym.model.labels import unattainable_message
 from wormsym.model.params import (
     GAIT_NAMES,
     Arithmetic,
@@ -352,7 +354,6 @@ def evaluate_gait(
 
     if arithmetic == "rational":
         return numeric.evaluate_exact(p.as_dict(), check=check, strict=strict)
-    from wormsym.model.labels import unattainable_message
 
     if not check:
         raise ParameterError("check=False needs rational arithmetic (the float evaluators check)")
@@ -503,8 +504,6 @@ def paper_model_source() -> str:
 
 def write_paper_model() -> Path:
     """Write :func:`paper_model_source` into the model layer's folder; return the path."""
-    from wormsym.model.crawler import MODEL_DIR
-
     path = MODEL_DIR / PAPER_MODEL_FILE
     path.write_text(paper_model_source())
     return path

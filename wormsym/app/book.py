@@ -19,7 +19,11 @@ from the book's own execution of its chapter (the cache), so the chapter runs on
 
 from __future__ import annotations
 
+import compileall
 import hashlib
+import importlib.util
+import json
+import multiprocessing
 import os
 import re
 import shutil
@@ -28,8 +32,12 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from importlib import metadata
+from multiprocessing import util
 from pathlib import Path
 
+from wormsym import __version__
 from wormsym.verbs.outdir import OutputTransaction
 from wormsym.verbs.processes import end_children
 
@@ -69,8 +77,6 @@ def compile_package(root: Path = ROOT) -> bool:
     package again. Returns whether every module compiled (a read-only folder is no error:
     the kernels then compile).
     """
-    import compileall
-
     return bool(compileall.compile_dir(str(root / "wormsym"), quiet=2))
 
 
@@ -101,8 +107,6 @@ def explore_sources() -> dict[str, str]:
     bounds of the paper's placement (:func:`wormsym.paper.second_problem.paper_bound_exprs`),
     printed by the same JavaScript printer.
     """
-    import json
-
     from wormsym.export.languages import javascript_function, javascript_sources
     from wormsym.paper import reproduce, second_problem
 
@@ -257,8 +261,6 @@ def _worker_start() -> None:
     A multiprocessing worker runs ``multiprocessing.util``'s finalizers when it exits (not
     ``atexit``), so the kernel is registered there.
     """
-    from multiprocessing import util
-
     util.Finalize(None, _drop_client, exitpriority=10)
 
 
@@ -330,9 +332,6 @@ def pre_execute(
     dict
         ``{chapter: seconds}`` of the chapters executed here (failed ones included).
     """
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-
     import nbformat
     from jupyter_cache import get_cache
     from jupyter_cache.base import CacheBundleIn
@@ -401,7 +400,6 @@ def _timings_path(root: Path) -> Path:
 
 
 def _read_timings(root: Path) -> dict[str, float]:
-    import json
 
     try:
         data = json.loads(_timings_path(root).read_text())
@@ -413,7 +411,6 @@ def _read_timings(root: Path) -> dict[str, float]:
 
 
 def _write_timings(root: Path, timings: dict[str, float]) -> None:
-    import json
 
     p = _timings_path(root)
     p.parent.mkdir(parents=True, exist_ok=True)
@@ -538,8 +535,6 @@ def format_page_report(report: dict) -> str:
 
 def write_page_report(pdf: Path) -> dict:
     """:func:`pdf_page_report` of ``pdf``, also written beside it as :data:`PAGE_REPORT`."""
-    import json
-
     report = pdf_page_report(pdf)
     (pdf.parent / PAGE_REPORT).write_text(json.dumps(report, indent=1) + "\n")
     return report
@@ -583,8 +578,6 @@ def mathjax_source() -> Path:
     BuildError
         If the package is not installed.
     """
-    import importlib.util
-
     spec = importlib.util.find_spec("sphinx-mathjax-offline")
     if spec is None or not spec.submodule_search_locations:
         raise BuildError("sphinx-mathjax-offline is not installed: pip install -e '.[book]'")
@@ -643,8 +636,6 @@ def report_inputs_hash(root: Path = ROOT) -> str:
     :data:`REPORT_DISTRIBUTIONS`. Nothing else enters the chapter: it imports the
     package and writes nothing it reads back.
     """
-    from importlib import metadata
-
     h = hashlib.sha256()
 
     def put(label: str, data: bytes) -> None:
@@ -799,8 +790,6 @@ def build(
 def citation(root: Path = ROOT) -> dict:
     """``CITATION.cff`` parsed (YAML), with ``version`` from the installed package."""
     import yaml
-
-    from wormsym import __version__
 
     data = yaml.safe_load((root / "CITATION.cff").read_text())
     return {**data, "version": __version__}

@@ -30,11 +30,14 @@ import json
 import os
 import re
 import sys
+import textwrap
 import typing
 import warnings
 from collections.abc import Callable, Sequence
 from fractions import Fraction
 
+import wormsym
+from wormsym.app import optimize_verb
 from wormsym.app.interrupt import (
     EXIT_INTERRUPT,
     EXIT_TERMINATED,
@@ -43,6 +46,8 @@ from wormsym.app.interrupt import (
     redelivered,
 )
 from wormsym.app.schemas import JsonSchemaAction
+from wormsym.model import crawler
+from wormsym.model.crawler import builtin_models, load_model
 from wormsym.model.labels import NEED_ATTAINABLE_L, NO_GAIT, show_number
 from wormsym.model.params import (
     ARITHMETICS,
@@ -56,6 +61,7 @@ from wormsym.model.params import (
     shorten,
 )
 from wormsym.verbs.evaluate import EvaluateRequest, evaluate_json, finite
+from wormsym.verbs.outdir import output_folder, write_file
 from wormsym.verbs.processes import end_children
 
 if typing.TYPE_CHECKING:
@@ -237,7 +243,6 @@ def simulate_request(ns: argparse.Namespace) -> SimulateRequest:
 
 
 def _simulate_model(ns: argparse.Namespace) -> CrawlerRun:
-    from wormsym.model.crawler import load_model
     from wormsym.verbs.simulate import DEFAULT_ROUTE, checked_periods, simulate_crawler
 
     given = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is not None]
@@ -293,12 +298,11 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
 
 def cmd_optimize(ns: argparse.Namespace) -> int:
     """``wormsym optimize``: the search (``wormsym.app.optimize_verb``), then its pictures."""
-    from wormsym.app import optimize_verb as command
     from wormsym.app import outputs
 
     dt = outputs.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
-    res = command.compute(ns)
-    command.show(ns, res)
+    res = optimize_verb.compute(ns)
+    optimize_verb.show(ns, res)
     outputs.write_optimize_outputs(ns, res, dt)
     return 0
 
@@ -314,7 +318,6 @@ def cmd_models(ns: argparse.Namespace) -> int:
 
         print(json.dumps(model_schema(), indent=2))
         return 0
-    from wormsym.model import crawler
 
     if ns.show is not None:
         path = crawler.builtin_path(ns.show)
@@ -338,8 +341,6 @@ def models_json() -> list[dict[str, object]]:
     One object per built-in model: its name, description, numbers of blocks and
     actuators, and period.
     """
-    from wormsym.model.crawler import builtin_models, load_model
-
     out: list[dict[str, object]] = []
     for name, description in builtin_models().items():
         m = load_model(name)
@@ -358,9 +359,7 @@ def models_json() -> list[dict[str, object]]:
 def cmd_export_model(ns: argparse.Namespace) -> int:
     """Write a crawler model for another tool (``--mjcf``: MuJoCo's XML)."""
     from wormsym.app.outputs import check_output
-    from wormsym.model.crawler import load_model
     from wormsym.peers import mujoco_worm
-    from wormsym.verbs.outdir import write_file
 
     check_output(ns.mjcf, "--mjcf", ("xml",))
     setting = {"default": mujoco_worm.DEFAULT, "tight": mujoco_worm.TIGHT}[ns.setting]
@@ -377,7 +376,6 @@ def cmd_export_model(ns: argparse.Namespace) -> int:
 def cmd_export(ns: argparse.Namespace) -> int:
     """Write the formulas as code in one language."""
     from wormsym.app.outputs import write_export
-    from wormsym.verbs.outdir import output_folder
 
     out = output_folder(ns.out)
     try:
@@ -397,7 +395,6 @@ def cmd_export(ns: argparse.Namespace) -> int:
 def cmd_reproduce(ns: argparse.Namespace) -> int:
     """Reproduce the paper's Simulations section: figures and the results table."""
     from wormsym.app.reproduce import DEFAULT_OUT, run
-    from wormsym.verbs.outdir import output_folder
 
     # checked before the computation; only the default's parents are created
     out = output_folder(DEFAULT_OUT if ns.out is None else ns.out, parents=ns.out is None)
@@ -477,7 +474,6 @@ def sweep_plan(name: str, args: Sequence[str], points_file: str | None = None) -
     the others the verb's typed request (:mod:`wormsym.verbs`), of which every point is a
     ``dataclasses.replace``.
     """
-    from wormsym.app import optimize_verb
     from wormsym.app.sweep import REFUSED
     from wormsym.verbs import optimize, simulate
     from wormsym.verbs.sweep import NUMERIC, Verb, plan, read_points_file
@@ -606,7 +602,6 @@ class _Help(argparse.HelpFormatter):
     """Help text: paragraphs wrapped to the terminal, indented lines (examples) as written."""
 
     def _fill_text(self, text: str, width: int, indent: str) -> str:
-        import textwrap
 
         out: list[str] = []
         para: list[str] = []
@@ -637,7 +632,6 @@ class _Version(argparse.Action):
         super().__init__(option_strings, dest, nargs=0, **kwargs)
 
     def __call__(self, parser, namespace, values, option_string=None) -> None:  # noqa: D102
-        import wormsym
 
         print(f"wormsym {wormsym.__version__}")
         parser.exit(0)
@@ -984,7 +978,6 @@ def build_parser() -> argparse.ArgumentParser:
         "cache (default %(default)s; 1: one after another, inside the build)",
     )
     bk.set_defaults(func=cmd_book)
-    from wormsym.app import optimize_verb
 
     op = _verb(
         sub, "optimize", optimize_verb.SUMMARY, optimize_verb.EXAMPLES, optimize_verb.DETAILS

@@ -18,6 +18,7 @@ the paper's class gait) column ``c > 0`` prefixes them with ``c<c>-``.
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -500,8 +501,6 @@ def offline_html(text: str) -> str:
     Its one external file (Font Awesome icons from a CDN) goes: the stylesheet link is
     dropped and the icons become Unicode symbols.
     """
-    import re
-
     text = re.sub(r"<link[^>]*font-awesome[^>]*>", "", text)
 
     def icon(m: re.Match) -> str:

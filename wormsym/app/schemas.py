@@ -19,8 +19,11 @@ parser is built); each schema function imports what it needs.
 from __future__ import annotations
 
 import argparse
+import json
 from typing import Any
 
+from wormsym.design import KINDS
+from wormsym.model.labels import NEED_ATTAINABLE_L, NO_GAIT
 from wormsym.model.params import EXCURSIONS, OBJECTIVES, ROUTE_WORDS, ROUTES
 
 #: the JSON Schema dialect of every schema here
@@ -117,7 +120,6 @@ def evaluate_schema() -> dict[str, Any]:
     dict
         The JSON Schema.
     """
-    from wormsym.model.labels import NEED_ATTAINABLE_L, NO_GAIT
     from wormsym.numeric.formulas import ARGS, DOCS, LABELS
 
     props: dict[str, dict[str, Any]] = {}
@@ -198,7 +200,6 @@ def _evaluate_ranges() -> dict[str, Any]:
 
 
 def _two_block_simulation() -> dict[str, Any]:
-    from wormsym.design import KINDS
 
     interval = {
         "start": _num("start of the interval (time, t1 = 0)"),
@@ -702,8 +703,6 @@ def schema_text(verb: str) -> str:
     str
         Indented JSON.
     """
-    import json
-
     return json.dumps(schema(verb), indent=2)
 
 

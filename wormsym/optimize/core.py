@@ -27,11 +27,15 @@ from fractions import Fraction
 import numpy as np
 from scipy.optimize import brentq
 
+from wormsym import numeric
+from wormsym.design import half_period_arcs, period_force
 from wormsym.model.params import NoGaitFoundError, ParameterError
+from wormsym.numeric import formulas
 from wormsym.optimize import bounds, necessary
 from wormsym.optimize.necessary import NecessaryConditions
 from wormsym.optimize.problem import Gait, GaitKind, Problem, admissible, measure, verify
 from wormsym.optimize.relay import RelayGait, relay
+from wormsym.optimize.search import default_starts, improve, symmetric_search
 from wormsym.optimize.verdict import Shown, Verdict, verdict
 from wormsym.simulate import simulate
 
@@ -114,9 +118,6 @@ def paper_class(
     ``E = L``). The best *measured* admissible gait is returned. A sampled optimum: a
     lower (speed) or upper (energy) estimate of the class's optimum.
     """
-    from wormsym import numeric
-    from wormsym.design import half_period_arcs, period_force
-    from wormsym.numeric import formulas
 
     def fn(name):  # a generated evaluator (no validation) called with all nine parameters
         idx = [numeric.PARAMS.index(a) for a in numeric.ARGS[name]]
@@ -348,8 +349,6 @@ def _single(
             best = g
     done = problem == "energy" and best is not None and best.P_u <= prob.floor * (1 + 1e-12)
     if not done:
-        from wormsym.optimize.search import default_starts, improve, symmetric_search
-
         rel = [relay_on_curve(prob, Lt, F) for Lt in targets for F in (f_u, 0.5 * f_u)]
         starts = default_starts(prob, 0 if fast else 8, relay_gaits=[r for r in rel if r])
         if fast:
@@ -456,8 +455,6 @@ def _search(
             "relay-type lobe gaits with unequal lobes (closed forms, wormsym.optimize.lobes)"
         )
     if not fast and best is not None and best.strokes > 1:
-        from wormsym.optimize.search import improve
-
         imp = improve(best, prob, progress=progress)
         if imp is not None and admissible(imp, prob) and _better(imp, best, prob):
             imp.strokes = best.strokes

@@ -59,7 +59,10 @@ from functools import cache
 import sympy as sp
 
 from wormsym.model.modes import friction, newton
-from wormsym.model.symbols import f_bw, f_fw
+from wormsym.model.symbols import T, f_bw, f_fw, f_u
+from wormsym.model.symbols import T as T_
+from wormsym.model.symbols import f_fw as f_fw_
+from wormsym.optimize import symbolic as sy
 
 __all__ = [
     "REGIMES",
@@ -284,8 +287,6 @@ def force_levels() -> dict:
     :func:`boundary_arc`'s control. Returns ``{"bang": ..., "edges": ..., "boundary": ...,
     "singular_p3": ...}``.
     """
-    from wormsym.model.symbols import f_u
-
     exceptional = sorted(
         {c.rhs.subs(p0, 1) for c in singular_conditions().values() if isinstance(c, sp.Eq)},
         key=float,
@@ -304,8 +305,6 @@ def lobe_jacobian() -> sp.Matrix:
 
     From :func:`wormsym.optimize.symbolic.lobe_closed_form` (the same symbols).
     """
-    from wormsym.optimize import symbolic as sy
-
     lc = sy.lobe_closed_form()
     outs = sp.Matrix([lc.t1, lc.t3, lc.u_out, lc.e, lc.area])
     return outs.jacobian([sy.u0_, sy.s_h, sy.tc_, sy.F, sy.c])
@@ -322,8 +321,6 @@ def equal_lobe_sensitivity() -> sp.Expr:
     Where this gait is the optimum and stays so as ``L`` moves, it is the excursion
     multiplier the first-order check reports (the envelope theorem).
     """
-    from wormsym.model.symbols import T
-
     m = sp.Symbol("m", positive=True, integer=True)
     J = lobe_jacobian()[:, :3]  # rows t1, t3, u_out, e, area; columns u0, s, t_c
     dD = J[0, :] + J[1, :] + sp.Matrix([[0, 1, 1]])
@@ -344,10 +341,6 @@ def equal_lobe_multiplier(segments, state0, strokes: int, T: float, f_fw: float)
     ValueError
         If the segments do not start with such a lobe.
     """
-    from wormsym.model.symbols import T as T_
-    from wormsym.model.symbols import f_fw as f_fw_
-    from wormsym.optimize import symbolic as sy
-
     (_, F), (s, c), (_, F3), (tc, z) = segments[:4]
     if not (F > 0 and F3 == -F and 0 < c < F and z == 0 and state0[0] == state0[1]):
         raise ValueError("the gait does not start with a lobe [F, c, -F, 0]")

@@ -27,7 +27,7 @@ from wormsym.optimize.slsqp import (
     multi_start,
     polish,
 )
-from wormsym.simulate import PiecewiseConstant
+from wormsym.simulate import PiecewiseConstant, periodic_orbit
 
 __all__ = ["improve", "symmetric_search", "default_starts", "lean_period"]
 
@@ -309,8 +309,6 @@ def default_starts(prob, n_random: int, seed: int = 0, relay_gaits=()):
     ``n_random`` random forces; each gets its periodic orbit (fixed point of the period map)
     as the initial velocities.
     """
-    from wormsym.simulate import periodic_orbit
-
     rng = np.random.default_rng(seed)
     fu, fb = prob.f_u, prob.f_bw
     guesses = []

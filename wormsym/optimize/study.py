@@ -8,12 +8,14 @@ row per point; :func:`gait_trace` simulates one period of a gait; :func:`read_ga
 
 from __future__ import annotations
 
+import csv
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from wormsym.model.params import Constants, Excursion, Objective
+from wormsym.model.params import Constants, Excursion, Objective, ParameterError
 from wormsym.optimize.core import OptimizeResult, optimize
 from wormsym.optimize.problem import Gait, Problem
 from wormsym.simulate import simulate
@@ -71,8 +73,6 @@ def sweep(
     ``solve`` is called as ``optimize`` is (the book passes
     :meth:`wormsym.app.stored.Store.optimize`, which reads the search from a file).
     """
-    from wormsym.model.params import ParameterError
-
     rows = []
     for c in points:
         try:
@@ -115,7 +115,6 @@ class GapRow:
 
 def read_gaps(path) -> list[GapRow]:
     """The rows of a speed-gap CSV (columns as :class:`GapRow`, then ``seconds``)."""
-    import csv
 
     def num(x: str) -> float:
         return float(x) if x else float("nan")
@@ -143,8 +142,6 @@ def bench_table(path, columns: list[str] | None = None) -> tuple[list[str], list
     ``columns`` are chosen (``"5.08 (E = 15, drift 3e-11)"`` -> ``"5.08"``), so that a table
     written for a terminal fits a book column.
     """
-    import re
-
     lines = [ln.strip() for ln in open(path).read().splitlines()]
     start = next(i for i, ln in enumerate(lines) if ln.startswith("|"))
     block = []

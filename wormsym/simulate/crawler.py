@@ -10,6 +10,7 @@ motion repeats, and
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -21,6 +22,7 @@ from wormsym.model.force import MAX_SEGMENTS
 from wormsym.model.params import ROUTE_WORDS, ROUTES, ParameterError, Route, shorten
 from wormsym.simulate.chain import ChainResult, simulate_chain
 from wormsym.simulate.common import check_tolerance
+from wormsym.simulate.ivp import simulate_chain_ivp
 
 if TYPE_CHECKING:
     from wormsym.simulate.ivp import IvpChainResult
@@ -262,8 +264,6 @@ def simulate_model(
         )
     exact = route == "rational"
     if route == "ivp":
-        from wormsym.simulate.ivp import simulate_chain_ivp  # scipy: only when asked
-
         rel = max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)
 
         def step(x, v, ta, tb):
@@ -380,8 +380,6 @@ def format_report(rep: Mapping) -> str:
 
 def render_run(run: CrawlerRun, as_json: bool) -> str:
     """The report of ``run`` as ``wormsym simulate --model`` prints it (JSON or text)."""
-    import json
-
     try:
         rep = run.report()
     except OverflowError:
