@@ -15,13 +15,14 @@ local processes and Dask (:mod:`wormsym.verbs.sweep_backends`) write the same ro
 
 Example (a Python user, no command line)::
 
+    from fractions import Fraction as F
+
     from wormsym.verbs.evaluate import EvaluateRequest, evaluate_json
     from wormsym.verbs.sweep import Verb, plan, sweep
 
-    request = EvaluateRequest(T="10", f_bw="1", f_fw="1/10", f_u="5", L="32",
-                              T1="1/3", u1="5", v1="-7", Tmin="2")
-    points = plan(Verb.of("evaluate", request, evaluate_json), {"L": "31:33:0.5"})
-    sweep(points, "table.csv", backend="serial")
+    request = EvaluateRequest(T=10, f_bw=1, f_fw=F(1, 10), f_u=5, T1=F(1, 3), u1=5, v1=-7)
+    grid = {"L": "31:33:0.5", "Tmin": [2, F(9, 4)]}  # a range (text) and typed values
+    counts = sweep(plan(Verb.of("evaluate", request, evaluate_json), grid), "table.csv")
 """
 
 from __future__ import annotations
