@@ -80,3 +80,62 @@ def test_stuck_blocks_are_decided_independently():
     # exactly at a threshold: the rear block pushed with -f_bw stays (a stick)
     r = simulate_chain(blocks, [PiecewiseConstant((0, 1), (1,)), f], [0, 1, 2], [0, 0, 0], (0, 1))
     assert r.tracks[0].state == [0] and r.tracks[0].edge == [-1]
+
+
+# -- the costs: positive and absolute actuator work on the three routes ------------------
+
+
+@given(chains(), st.fractions(1, 6, max_denominator=3))
+def test_positive_and_absolute_work_agree_on_the_three_routes(chain, span):
+    """Random chains: the rational route's positive and absolute work (exact, one root of
+    the linear power per piece) satisfy ``|W| <= W_abs = 2 W_pos - W`` and ``W_pos >= max(W,
+    0)`` exactly; the double route matches them to 1e-9 and the ODE route to 1e-6."""
+    from wormsym.simulate.ivp import simulate_chain_ivp
+
+    blocks, forces, v0 = chain
+    n = len(blocks)
+    r = simulate_chain(blocks, forces, list(range(n)), v0, (0, span))
+    W, P, A = r.actuator_work, r.actuator_work_positive, r.actuator_work_absolute
+    assert all(isinstance(x, Fraction) for x in (*P, *A))
+    for w, p, a in zip(W, P, A, strict=True):
+        assert a == 2 * p - w and p >= max(w, 0) and a >= abs(w) and a >= p
+    fblocks = [Block(float(b.mass), float(b.f_fw), float(b.f_bw)) for b in blocks]
+    ff = [f.as_float() for f in forces]
+    x0, w0 = [float(i) for i in range(n)], [float(v) for v in v0]
+    d = simulate_chain(fblocks, ff, x0, w0, (0.0, float(span)), exact=False)
+    o = simulate_chain_ivp(fblocks, ff, x0, w0, (0.0, float(span)))
+    for route, tol in ((d, 1e-9), (o, 1e-6)):
+        for k in ("actuator_work_positive", "actuator_work_absolute"):
+            exact = getattr(r, k)
+            got = getattr(route, k)
+            for x, y in zip(exact, got, strict=True):
+                assert abs(float(x) - y) <= tol * (1 + abs(float(x))), (k, x, y)
+
+
+def test_positive_work_by_hand():
+    """Two unit blocks (f_fw = 1/10, f_bw = 1) from rest, f = 1/2 on [0, 1], -2 on [1, 2].
+
+    By hand: on [0, 1] block 1 holds (-1/2 in [-1, 1/10]), block 2 accelerates at 2/5.
+    On [1, 2] block 1 slides forward at 19/10; block 2 brakes at -21/10 until it stops at
+    s = t - 1 = 4/21, then slides backward at -1. The power -2 (v2 - v1) is negative
+    until v2 = v1 (s = 1/10, inside the braking piece) and positive after. SymPy
+    integrates that motion; the simulator's rational results must equal it exactly."""
+    import sympy as sp
+
+    t, s = sp.symbols("t s")
+    R_ = sp.Rational
+    v2a = R_(2, 5) * t  # on [0, 1]
+    v1b = R_(19, 10) * s  # on s in [0, 1]
+    v2b = sp.Piecewise((R_(2, 5) - R_(21, 10) * s, s <= R_(4, 21)), (-(s - R_(4, 21)), True))
+    p_a = R_(1, 2) * v2a
+    p_b = -2 * (v2b - v1b)
+    net = sp.integrate(p_a, (t, 0, 1)) + sp.integrate(p_b, (s, 0, 1))
+    pos = sp.integrate(p_a, (t, 0, 1)) + sp.integrate(p_b, (s, R_(1, 10), 1))
+    ab = sp.integrate(p_a, (t, 0, 1)) + sp.integrate(sp.Abs(p_b), (s, 0, 1))
+    blocks = [Block(1, R(1, 10), 1)] * 2
+    f = PiecewiseConstant((0, 1, 2), (R(1, 2), -2))
+    r = simulate_chain(blocks, [f], [0, 1], [0, 0], (0, 2))
+    assert r.actuator_work == [R(str(sp.nsimplify(net)))]
+    assert r.actuator_work_positive == [R(str(pos))]
+    assert r.actuator_work_absolute == [R(str(ab))]
+    assert r.actuator_work_positive[0] > r.actuator_work[0]  # the root inside a piece counts

@@ -59,7 +59,16 @@ IVP_TOL = 1e-7
 def _assert_routes_agree(r_exact, r_ivp, T):
     """X, V, E, work (signed and positive), dissipation and switch times within 1e-7."""
     a, b = summary(r_exact, T), summary(r_ivp, T)
-    for k in ("X", "V", "E", "W", "actuator_work", "actuator_work_positive", "dissipation"):
+    for k in (
+        "X",
+        "V",
+        "E",
+        "W",
+        "actuator_work",
+        "actuator_work_positive",
+        "actuator_work_absolute",
+        "dissipation",
+    ):
         assert abs(a[k] - b[k]) <= IVP_TOL * max(1.0, abs(a[k])), (k, a[k], b[k])
     sa, sb = a["switch_times"], b["switch_times"]
     assert len(sa) == len(sb), (sa, sb)

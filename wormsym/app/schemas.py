@@ -231,6 +231,9 @@ def _two_block_simulation() -> dict[str, Any]:
         "actuator_work_positive": _num(
             "the positive part of actuator_work's integrand, integrated"
         ),
+        "actuator_work_absolute": _num(
+            "the absolute value of actuator_work's integrand, integrated (energy)"
+        ),
         "dissipation": _num("energy dissipated by friction over the period"),
         "kinetic_energy_change": _num("kinetic energy at the period's end minus its start"),
         "period_error": _num("max |(d, v, u)(T) - (d, v, u)(0)|: 0 for a periodic gait"),
@@ -292,6 +295,9 @@ def _model_simulation() -> dict[str, Any]:
         "actuator_work": _array(_num("energy"), f"int f_k d_k' dt, {per_actuator}"),
         "actuator_work_positive": _array(
             _num("energy"), f"the positive part of actuator_work's integrand, {per_actuator}"
+        ),
+        "actuator_work_absolute": _array(
+            _num("energy"), f"the absolute value of actuator_work's integrand, {per_actuator}"
         ),
         "dissipation": _array(_num("energy"), f"friction dissipation, {per_block}"),
         "kinetic_energy_change": _num("kinetic energy at the period's end minus its start"),

@@ -217,6 +217,17 @@ def _positive_part_integral(p0: Number, p1: Number, dt: Number) -> Number:
     return pos * dt * pos / (pos - neg) / 2
 
 
+def _absolute_integral(p0: Number, p1: Number, dt: Number) -> Number:
+    """``int |p|`` for ``p`` linear from ``p0`` to ``p1`` over ``dt`` (exact).
+
+    Where ``p`` changes sign it does so once, at ``dt p0 / (p0 - p1)``: the two
+    triangles on either side give ``dt (p0^2 + p1^2) / (2 |p0 - p1|)``.
+    """
+    if (p0 >= 0 and p1 >= 0) or (p0 <= 0 and p1 <= 0):
+        return abs(p0 + p1) * dt / 2
+    return (p0 * p0 + p1 * p1) * dt / abs(p0 - p1) / 2
+
+
 @dataclass
 class ChainResult(ChainQuantities):
     """The exact motion of an N-block chain on ``[t0, t1]``.
@@ -384,6 +395,37 @@ class ChainResult(ChainQuantities):
             for ta, tb, j, _, dva, _, dvb, _, _ in self._pair_states(k):
                 f = fl[j]
                 tot += _positive_part_integral(f * dva, f * dvb, tb - ta)
+            out.append(tot)
+        return out
+
+    @property
+    def actuator_work_absolute(self) -> list:
+        """Per actuator ``int |f_k (x_{k+1}' - x_k')| dt``: the work charged both ways.
+
+        On a common piece of blocks ``k, k + 1`` the force is constant and the relative
+        velocity linear, so the power is linear in ``t``: it changes sign at most once, at
+        a root found exactly (rational data) or to round-off (floats).
+        """
+        if not self.exact:
+            import numpy as np
+
+            out = []
+            for k in range(self.n - 1):
+                ta, tb, f, _, dva, _, dvb, _ = self._pair_arrays(k)
+                p0, p1, dt = f * dva, f * dvb, tb - ta
+                same = (p0 >= 0) == (p1 >= 0)
+                same |= (p0 == 0) | (p1 == 0)
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    cross = (p0 * p0 + p1 * p1) * dt / np.abs(p0 - p1) / 2
+                out.append(float(np.sum(np.where(same, np.abs(p0 + p1) * dt / 2, cross))))
+            return out
+        out = []
+        for k in range(self.n - 1):
+            fl = self.tracks[k + 1].fl
+            tot = 0 * self.blocks[0].f_fw
+            for ta, tb, j, _, dva, _, dvb, _, _ in self._pair_states(k):
+                f = fl[j]
+                tot += _absolute_integral(f * dva, f * dvb, tb - ta)
             out.append(tot)
         return out
 

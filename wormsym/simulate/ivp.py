@@ -617,6 +617,16 @@ class IvpChainResult(ChainQuantities):
         return self._summed("work_positive")
 
     @property
+    def actuator_work_absolute(self) -> list[float]:
+        """Per actuator ``int |f_k (x_{k+1}' - x_k')| dt``: ``2 W_positive - W``.
+
+        ``|p| = 2 max(p, 0) - p``, so the two integrals ``solve_ivp`` carries give it.
+        """
+        return [
+            2 * p - w for p, w in zip(self.actuator_work_positive, self.actuator_work, strict=True)
+        ]
+
+    @property
     def dissipation(self) -> list[float]:
         """Per block, the energy friction dissipates (``f_fw`` or ``f_bw`` times the path)."""
         return self._summed("dissipation")

@@ -182,6 +182,15 @@ class SimulationResult:
         return float(sum(p.work_positive for p in self.pieces))
 
     @property
+    def actuator_work_absolute(self) -> float:
+        """``int |f (x2' - x1')| dt``: the actuator's work charged both ways.
+
+        Per piece ``2 W_positive - W`` (``|p| = 2 max(p, 0) - p``); on the event-driven
+        route each piece's positive part is exact for its linear power (one root).
+        """
+        return float(sum(2 * p.work_positive - p.work for p in self.pieces))
+
+    @property
     def paper_work(self) -> float:
         """The paper's ``W = int f v dt`` (half the mechanical work)."""
         return self.actuator_work / 2
@@ -237,7 +246,9 @@ def summary(result: SimulationResult, period: float | None = None) -> dict:
     """The quantities ``wormsym simulate`` reports, over ``[t0, t0 + period]``.
 
     Keys: ``E, X, V, W`` (the paper's normalisation, ``W = actuator_work / 2``),
-    ``actuator_work, actuator_work_positive, dissipation, kinetic_energy_change,
+    ``actuator_work, actuator_work_positive, actuator_work_absolute`` (the actuator's
+    mechanical work per period: signed, its positive part, its absolute value),
+    ``dissipation, kinetic_energy_change,
     period_error`` (``max |(d, v, u)(t0+T) - (d, v, u)(t0)|``), ``t_dmin, t_dmax,
     d_min, d_max, modes, switch_times, route``.
     """
@@ -254,6 +265,7 @@ def summary(result: SimulationResult, period: float | None = None) -> dict:
         "W": result.paper_work,
         "actuator_work": result.actuator_work,
         "actuator_work_positive": result.actuator_work_positive,
+        "actuator_work_absolute": result.actuator_work_absolute,
         "dissipation": result.dissipation,
         "kinetic_energy_change": result.kinetic_energy_change,
         "period_error": float(err),
