@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 from wormsym.app.schemas import GAP, JsonSchemaAction
 from wormsym.model.labels import show_number
 from wormsym.model.params import (
+    COSTS,
     EXCURSIONS,
     GAIT_PARAMETERS,
     OBJECTIVES,
@@ -82,6 +83,15 @@ def add_options(o: argparse.ArgumentParser) -> argparse.ArgumentParser:
         default="equal",
         help="E(T) = L (default) or E(T) <= L",
     )
+    o.add_argument(
+        "--cost",
+        choices=COSTS,
+        default="net",
+        help="the work the energy problem charges per distance, W / (T X) with W half of: "
+        "the actuator's net signed work (default, the paper's P_u), its positive part "
+        "(nothing recovered while braking) or its absolute value; the floor f_fw / T "
+        "bounds all three",
+    )
     for param in CONSTANT_PARAMETERS:
         name, text = param.name, param.help
         extra = ""
@@ -149,7 +159,7 @@ def optimize_request(ns: argparse.Namespace) -> OptimizeRequest:
     settings = {k: parse_number("--" + k, str(v)) for k, v in given.items() if v is not None}
     return OptimizeRequest(
         ns.problem, ns.excursion, **numbers, model=model, settings=settings or None,
-        fast=ns.fast,
+        fast=ns.fast, cost=getattr(ns, "cost", "net"),
     )  # fmt: skip
 
 
@@ -182,13 +192,14 @@ def show(ns: argparse.Namespace, res) -> None:
         for k, v in out.items():
             if k in ("actuators", "necessary_conditions") or (k == "bound_reason" and v is None):
                 continue
-            print(f"{k:20s} {show_number(v)}")
+            print(f"{k:22s} {show_number(v)}")
         print(f"necessary conditions: not checked ({out['necessary_conditions']['reason']})")
         T = out["T"]
         for a in out["actuators"]:
             print(
                 f"actuator {a['actuator']} (blocks {a['blocks'][0]}, {a['blocks'][1]}): "
-                f"E = {a['E']:.12g}, L = {a['L']:.12g}, f_u = {a['f_u']:.12g}, W = {a['W']:.12g}"
+                f"E = {a['E']:.12g}, L = {a['L']:.12g}, f_u = {a['f_u']:.12g}, W = {a['W']:.12g}, "
+                f"W_positive = {a['W_positive']:.12g}, W_absolute = {a['W_absolute']:.12g}"
             )
             for d, f in a["segments"]:
                 print(f"  {segment_text(d, f, T=T, f_u=a['f_u'])}")
@@ -197,7 +208,7 @@ def show(ns: argparse.Namespace, res) -> None:
     for k, v in out.items():
         if k in ("segments", "necessary_conditions") or (k == "paper_class_reason" and v is None):
             continue
-        print(f"{k:20s} {show_number(v)}")
+        print(f"{k:22s} {show_number(v)}")
     if res.necessary is not None:
         print(res.necessary.words)
     print("force over one period ([duration, force]):")

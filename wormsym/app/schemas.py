@@ -21,7 +21,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from wormsym.model.params import EXCURSIONS, OBJECTIVES, ROUTE_WORDS, ROUTES
+from wormsym.model.params import COSTS, EXCURSIONS, OBJECTIVES, ROUTE_WORDS, ROUTES
 
 #: the JSON Schema dialect of every schema here
 DIALECT = "https://json-schema.org/draft/2020-12/schema"
@@ -386,13 +386,18 @@ def _two_block_optimum() -> dict[str, Any]:
             "--problem: energy (least P_u) or speed (greatest V)", enum=list(OBJECTIVES)
         ),
         "excursion": _str("--excursion: E(T) = L or E(T) <= L", enum=list(EXCURSIONS)),
+        "cost": _cost(),
         "status": _str(
             "optimal where gap <= 1e-9 (the value meets the bound), else best_found",
             enum=["optimal", "best_found"],
         ),
-        "value": _num("P_u (energy) or V (speed) of the gait, measured by exact simulation"),
+        "value": _num(
+            "the cost per distance of --cost (energy: P_u, P_positive or P_absolute) or V "
+            "(speed) of the gait, measured by exact simulation"
+        ),
         "bound": _num(
-            "proved lower bound on P_u (energy: f_fw / T, eqn_P_U) or upper bound on V (speed)"
+            "proved lower bound on the cost per distance (energy: f_fw / T, eqn_P_U, for every "
+            "cost) or upper bound on V (speed)"
         ),
         "gap": _num(GAP, minimum=0),
         "strokes": _int("m, strokes per period", minimum=1),
@@ -403,6 +408,15 @@ def _two_block_optimum() -> dict[str, Any]:
         "X": _num("distance of the centre of mass in one period (eqn_V_final)"),
         "V": _num("average velocity X / T (eqn_V_final)"),
         "P_u": _num("power per unit distance W / (T X) (eqn_P_U)"),
+        "P_positive": _num("positive cost per distance: (actuator_work_positive / 2) / (T X)"),
+        "P_absolute": _num("absolute cost per distance: (actuator_work_absolute / 2) / (T X)"),
+        "actuator_work": _num("the actuator's work int f (x2' - x1') dt over a period (energy)"),
+        "actuator_work_positive": _num(
+            "the positive part of actuator_work's integrand, integrated (energy)"
+        ),
+        "actuator_work_absolute": _num(
+            "the absolute value of actuator_work's integrand, integrated (energy)"
+        ),
         "paper_class_value": _or_null(
             _num("value of the best sampled gait of the paper's class, same parameters"),
             "none found (paper_class_reason says why)",
@@ -434,6 +448,8 @@ def _model_optimum() -> dict[str, Any]:
             "L": _num("the excursion asked, E_k = L (distance)"),
             "E": _num("its excursion max d_k - min d_k in the first period (distance)"),
             "W": _num("half its work over the first period (the paper's normalisation; energy)"),
+            "W_positive": _num("half the positive part of its power, integrated (energy)"),
+            "W_absolute": _num("half the absolute value of its power, integrated (energy)"),
             "segments": _segments("its force over one period, in time order"),
         },
     )
@@ -444,13 +460,20 @@ def _model_optimum() -> dict[str, Any]:
             "--problem: energy (least P_u) or speed (greatest V)", enum=["energy", "speed"]
         ),
         "excursion": _str("always equal: E_k = L_k", enum=["equal"]),
+        "cost": _cost(),
         "status": _str(
             "optimal where gap <= 1e-9 (the value meets the bound), else best_found",
             enum=["optimal", "best_found"],
         ),
-        "value": _num("P_u (energy) or V (speed) of the first exactly simulated period"),
+        "value": _num(
+            "the cost per distance of --cost (energy: P_u, P_positive or P_absolute) or V "
+            "(speed) of the first exactly simulated period"
+        ),
         "bound": _or_null(
-            _num("proved lower bound on P_u (energy: sum_i f_fw_i / (2 T)) or upper bound on V"),
+            _num(
+                "proved lower bound on the cost per distance (energy: sum_i f_fw_i / (2 T), "
+                "every cost) or upper bound on V"
+            ),
             "no bound is proved (bound_reason says why)",
         ),
         "bound_reason": _or_null(_str("why bound is null"), "bound is a number"),
@@ -465,6 +488,8 @@ def _model_optimum() -> dict[str, Any]:
         "X": _num("distance of the centre of mass in the first period"),
         "V": _num("average velocity X / T"),
         "P_u": _num("power per unit distance sum_k W_k / (T X), first period (eqn_P_U)"),
+        "P_positive": _num("positive cost per distance sum_k W_positive_k / (T X)"),
+        "P_absolute": _num("absolute cost per distance sum_k W_absolute_k / (T X)"),
         "period_error": _num("max |v(T) - v(0)| over the blocks (velocity)"),
         "d_drift": _num("max over k of |d_k(T) - d_k(0)| (distance)"),
         "crossing": _array(
@@ -479,6 +504,14 @@ def _model_optimum() -> dict[str, Any]:
     }
     return _object(
         "a crawler model (--model FILE; has the key model)", props, title="--model crawler"
+    )
+
+
+def _cost() -> dict[str, Any]:
+    return _str(
+        "--cost: the work the energy problem charges, net (signed, the paper's), positive "
+        "(its positive part) or absolute (its absolute value); net for the speed problem",
+        enum=list(COSTS),
     )
 
 

@@ -8,8 +8,8 @@ The five physical constants ``T, f_bw, f_fw, f_u, L`` travel as one typed value,
 the paper's second problem, the reproduction's :data:`wormsym.paper.reproduce.PAPER`);
 :class:`GaitParameters` adds the paper's gait variables ``T1, u1, v1, Tmin`` and its
 stricter rule ``f_u > f_bw``. The modes of the optimiser and of the simulator are
-:data:`Objective`, :data:`Excursion` and :data:`Route`, with their values in
-:data:`OBJECTIVES`, :data:`EXCURSIONS` and :data:`ROUTES`.
+:data:`Objective`, :data:`Excursion`, :data:`Cost` and :data:`Route`, with their values
+in :data:`OBJECTIVES`, :data:`EXCURSIONS`, :data:`COSTS` and :data:`ROUTES`.
 """
 
 from __future__ import annotations
@@ -39,6 +39,9 @@ Number = int | float | Fraction
 Objective = Literal["energy", "speed"]
 #: the excursion condition of a gait: ``E(T) = L`` (equal) or ``E(T) <= L`` (at-most)
 Excursion = Literal["equal", "at-most"]
+#: the work the energy problem charges: the net signed actuator work (the paper's), its
+#: positive part (no work recovered) or its absolute value (braking costs too)
+Cost = Literal["net", "positive", "absolute"]
 #: the simulator's route, one meaning per value on every path (``wormsym simulate
 #: --route``, :func:`wormsym.design.simulate_gait`, :func:`wormsym.simulate.simulate`,
 #: :func:`wormsym.simulate.crawler.simulate_model`): the event-driven simulator in exact
@@ -50,6 +53,8 @@ Route = Literal["rational", "double", "ivp"]
 OBJECTIVES: tuple[Objective, ...] = get_args(Objective)
 #: the values of :data:`Excursion`, in order (the CLI's ``--excursion`` choices)
 EXCURSIONS: tuple[Excursion, ...] = get_args(Excursion)
+#: the values of :data:`Cost`, in order (the CLI's ``--cost`` choices; ``net`` the default)
+COSTS: tuple[Cost, ...] = get_args(Cost)
 #: the values of :data:`Route`, in order (the CLI's ``--route`` choices)
 ROUTES: tuple[Route, ...] = get_args(Route)
 #: each route in words (the ``--help`` of ``--route`` and the JSON Schema say these)

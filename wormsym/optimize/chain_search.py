@@ -30,8 +30,10 @@ import numpy as np
 from wormsym.model.crawler import Actuator, Crawler
 from wormsym.model.force import PiecewiseConstant
 from wormsym.model.params import (
+    COSTS,
     OBJECTIVES,
     Constants,
+    Cost,
     NoGaitFoundError,
     Objective,
     ParameterError,
@@ -128,6 +130,9 @@ class ChainGait:
         Per actuator ``E_k``.
     period_error, d_drift : float
         ``max |x_i'(T) - x_i'(0)|`` and ``max_k |d_k(T) - d_k(0)|``.
+    P_cost : float
+        The cost per distance the search minimised (``P_u`` for the net cost; the positive
+        or absolute work instead of the signed one otherwise); nan where not measured.
     """
 
     durations: list[float]
@@ -138,6 +143,11 @@ class ChainGait:
     excursions: list[float]
     period_error: float
     d_drift: float
+    P_cost: float = float("nan")
+
+
+#: the key of ``_run``'s mapping that holds the work a cost charges (half of it, as ``W``)
+_WORK = {"net": "W", "positive": "W_positive", "absolute": "W_absolute"}
 
 
 def _run(blocks, durs, F, v0) -> dict:
@@ -153,6 +163,8 @@ def _run(blocks, durs, F, v0) -> dict:
         "E": [e["d_max"] - e["d_min"] for e in ext],
         "X": float(r.com_distance),
         "W": float(sum(r.actuator_work)) / 2,
+        "W_positive": float(sum(r.actuator_work_positive)) / 2,
+        "W_absolute": float(sum(r.actuator_work_absolute)) / 2,
         "T": br[-1],
     }
 
@@ -184,6 +196,8 @@ def optimize_crawler(
     seed: int = 0,
     budget: Budget | None = None,
     progress: bool = True,
+    *,
+    cost: Cost = "net",
 ) -> ChainGait | None:
     """Search an N-block crawler's best periodic gait with every excursion ``E_k = L_k``.
 
@@ -210,6 +224,9 @@ def optimize_crawler(
     progress : bool
         Print one line per start to stderr: its value where it is admissible, else
         ``infeasible`` and why.
+    cost : {"net", "positive", "absolute"}
+        The energy problem's cost: the signed, positive or absolute actuator work per
+        distance (:data:`~wormsym.model.params.Cost`).
 
     Returns
     -------
@@ -256,7 +273,7 @@ def optimize_crawler(
         value=(
             (lambda r: -r["X"] / T)
             if problem == "speed"
-            else (lambda r: 100 * r["W"] / (T * r["X"]))
+            else (lambda r: 100 * r[_WORK[cost]] / (T * r["X"]))
         ),
         residuals=lambda r: (
             r["dv"] + r["dd"] + [(e - x) / x for e, x in zip(r["E"], Ls, strict=True)]
@@ -310,13 +327,15 @@ def optimize_crawler(
             r["E"],
             max(abs(a) for a in r["dv"]),
             max(abs(a) for a in r["dd"]),
+            r[_WORK[cost]] / (T * r["X"]) if r["X"] > 0 else float("inf"),
         )
         why = _inadmissible(g, Ls)
         if why:
             _say(progress, f"{head}: infeasible ({why}), {took}")
             continue
-        _say(progress, f"{head}: admissible, V = {g.V:.6g}, P_u = {g.P_u:.6g}, {took}")
-        if best is None or (g.V > best.V if problem == "speed" else g.P_u < best.P_u):
+        shown = "" if cost == "net" else f", {cost} cost {g.P_cost:.6g}"
+        _say(progress, f"{head}: admissible, V = {g.V:.6g}, P_u = {g.P_u:.6g}{shown}, {took}")
+        if best is None or (g.V > best.V if problem == "speed" else g.P_cost < best.P_cost):
             best = g
     if budget.spent:
         _say(
@@ -375,6 +394,8 @@ class CrawlerOptimum:
     budget_note : str or None
         Why the search stopped short of its starts' iteration limits (its evaluation
         budget spent), else None.
+    cost : {"net", "positive", "absolute"}
+        The energy problem's cost (``verdict.value`` is that cost per distance).
     """
 
     model: Crawler
@@ -389,6 +410,7 @@ class CrawlerOptimum:
     starts: int
     seconds: float
     budget_note: str | None = None
+    cost: Cost = "net"
 
     @property
     def objective(self) -> Objective:
@@ -433,6 +455,7 @@ class CrawlerOptimum:
         T = self.gait_model.period
         ext = [r.excursion_extrema(k) for k in range(n - 1)]
         work = r.actuator_work
+        pos, ab = r.actuator_work_positive, r.actuator_work_absolute
         (x0, v0), (x1, v1) = r.initial_state, r.final_state
         acts = []
         for k, a in enumerate(self.gait_model.actuators):
@@ -444,6 +467,8 @@ class CrawlerOptimum:
                     "L": self.L[k],
                     "E": float(ext[k]["d_max"] - ext[k]["d_min"]),
                     "W": float(work[k] / 2),
+                    "W_positive": float(pos[k] / 2),
+                    "W_absolute": float(ab[k] / 2),
                     "segments": [[float(d), float(f)] for d, f in a.segments],
                 }
             )
@@ -453,6 +478,7 @@ class CrawlerOptimum:
             "N": n,
             "problem": self.problem,
             "excursion": "equal",
+            "cost": self.cost,
             "status": self.verdict.status,
             "value": self.verdict.value,
             "bound": self.verdict.bound,
@@ -466,6 +492,8 @@ class CrawlerOptimum:
             "X": float(X),
             "V": float(X / T),
             "P_u": float(sum(work) / (2 * T * X)),
+            "P_positive": float(sum(pos) / (2 * T * X)),
+            "P_absolute": float(sum(ab) / (2 * T * X)),
             "period_error": float(max(abs(b - a) for a, b in zip(v0, v1, strict=True))),
             "d_drift": float(
                 max(abs((x1[k + 1] - x1[k]) - (x0[k + 1] - x0[k])) for k in range(n - 1))
@@ -568,6 +596,8 @@ def solve_crawler(
     evaluations: int | None = EVALUATIONS,
     periods: int = 3,
     progress: bool = False,
+    *,
+    cost: Cost = "net",
 ) -> CrawlerOptimum:
     """``wormsym optimize --model``: search, re-simulate exactly, compare with the bound.
 
@@ -589,6 +619,10 @@ def solve_crawler(
     periods : int
         Periods of the exact re-simulation (the value is the first's; the rest show the
         gait repeats).
+    cost : {"net", "positive", "absolute"}
+        The energy problem's cost; the floor ``energy_floor_chain`` bounds all three (the
+        positive part of each actuator's power is at least the power, its absolute value
+        at least the positive part).
 
     Returns
     -------
@@ -604,6 +638,12 @@ def solve_crawler(
     """
     if problem not in OBJECTIVES:
         raise ParameterError(f"problem must be 'energy' or 'speed', got {problem!r}")
+    if cost not in COSTS:
+        raise ParameterError(f"cost must be one of {COSTS}, got {cost!r}")
+    if problem == "speed" and cost != "net":
+        raise ParameterError(
+            f"--cost {cost} needs --problem energy (the speed problem maximises V)"
+        )
     t0 = time.perf_counter()
     nv = model.n - 1
     try:
@@ -613,7 +653,7 @@ def solve_crawler(
         raise ParameterError(str(exc)) from None
     starts = n_random + 1 + (1 if problem == "speed" else 0)
     budget = Budget(evaluations)
-    g = optimize_crawler(model, problem, fu, Ls, K, n_random, seed, budget, progress)
+    g = optimize_crawler(model, problem, fu, Ls, K, n_random, seed, budget, progress, cost=cost)
     note = None
     if budget.spent:
         note = f"the evaluation budget ({evaluations} simulations) ran out before every start ended"
@@ -649,7 +689,12 @@ def solve_crawler(
             "another --seed or more --starts"
         )
     if problem == "energy":  # exact: the value and the floor as rationals
-        P = sum(r.actuator_work) / (2 * T * X)
+        charged = {
+            "net": r.actuator_work,
+            "positive": r.actuator_work_positive,
+            "absolute": r.actuator_work_absolute,
+        }[cost]
+        P = sum(charged) / (2 * T * X)
         floor = sum((Fraction(b.f_fw) for b in model.blocks), Fraction(0)) / (2 * T)
         v, reason = verdict(problem, P, floor, rtol=1e-6), None
     else:
@@ -668,6 +713,7 @@ def solve_crawler(
         starts,
         time.perf_counter() - t0,
         note,
+        cost,
     )
 
 

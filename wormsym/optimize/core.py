@@ -28,7 +28,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from wormsym.model.params import NoGaitFoundError, ParameterError
-from wormsym.optimize import bounds, necessary
+from wormsym.optimize import bounds, costs, necessary
 from wormsym.optimize.necessary import NecessaryConditions
 from wormsym.optimize.problem import Gait, GaitKind, Problem, admissible, measure, verify
 from wormsym.optimize.relay import RelayGait, relay
@@ -55,7 +55,8 @@ __all__ = [
 
 
 def _value(g: Gait, prob: Problem) -> float:
-    return g.P_u if prob.problem == "energy" else g.V
+    """The objective of ``prob`` at ``g``: its cost per distance (energy) or ``V``."""
+    return g.cost(prob.cost) if prob.problem == "energy" else g.V
 
 
 def _better(a: Gait, b: Gait | None, prob: Problem) -> bool:
@@ -319,7 +320,7 @@ def _single(
     targets = [L] if excursion == "equal" else sorted({min(L, Lr)})
     for Lt in targets:
         if Lt <= Lr * (1 + 1e-12):
-            if problem == "energy":
+            if problem == "energy" and prob.cost == "net":
                 rg = relay_on_curve(prob, Lt, f_u)
                 if rg is not None:
                     cands.append(_relay_gait(rg, prob))
@@ -327,6 +328,14 @@ def _single(
                 cands += relay_candidates(prob, Lt, 8 if fast else 24)
     _progress(progress, f"{tag}{len(cands)} relay gait(s) ({time.perf_counter() - t0:.2f} s)")
     method.append("relay gaits (no backward sliding, closed form)")
+    if problem == "energy" and prob.cost != "net":
+        gentle = costs.gentle_gait(prob)
+        if gentle is not None:
+            cands.append(gentle)
+        method.append(
+            "the gentle gait where L <= (f_fw T^2/8)(1 - f_fw/f_bw) (drive, coast: no negative "
+            "power, no backward sliding)"
+        )
     pc, reason = None, None
     if paper:
         try:
@@ -346,7 +355,9 @@ def _single(
     for g in cands:
         if admissible(g, prob) and _better(g, best, prob):
             best = g
-    done = problem == "energy" and best is not None and best.P_u <= prob.floor * (1 + 1e-12)
+    done = (
+        problem == "energy" and best is not None and _value(best, prob) <= prob.floor * (1 + 1e-12)
+    )
     if not done:
         from wormsym.optimize.search import default_starts, improve, symmetric_search
 
@@ -382,7 +393,35 @@ def _single(
             if _better(cur, best, prob):
                 best = cur
             method.append("local improvement without symmetry (general piecewise-constant force)")
+        if problem == "energy" and prob.cost != "net" and best is not None:
+            best = _improve_cost(best, prob, cands, fast, progress, tag)
+            method.append(f"local search of the {prob.cost} cost (SLSQP, each segment split)")
     return best, pc, reason, method
+
+
+def _improve_cost(
+    best: Gait, prob: Problem, cands: list[Gait], fast: bool, progress: bool, tag: str
+) -> Gait:
+    """``best`` or a gait of lower ``prob.cost`` from :func:`wormsym.optimize.costs.improve_cost`.
+
+    Started from ``best`` and (unless ``fast``) the cheapest relay gait of the cost.
+    """
+    t0 = time.perf_counter()
+    starts = [best]
+    if not fast:
+        ok = [g for g in cands if admissible(g, prob) and g is not best]
+        if ok:
+            starts.append(min(ok, key=lambda g: _value(g, prob)))
+    for g0 in starts:
+        imp = costs.improve_cost(g0, prob, maxiter=20 if fast else 60)
+        if imp is not None and _better(imp, best, prob):
+            best = imp
+    _progress(
+        progress,
+        f"{tag}{prob.cost} cost search: best {_value(best, prob):.10g} "
+        f"({time.perf_counter() - t0:.1f} s)",
+    )
+    return best
 
 
 def tile(g: Gait, m: int) -> Gait:
@@ -428,7 +467,7 @@ def _search(
     if beyond_equal:
         m_eq = len(stroke_counts(prob.replace(excursion="equal")))
         ms = [m for m in ms if m == 1 or m >= m_eq]
-    if prob.problem == "energy":
+    if prob.problem == "energy" and prob.cost == "net":
         ms = ms[:1] if prob.L <= relay_max_excursion(prob) * (1 + 1e-12) else ms
     best, pc, reason, method = None, None, None, []
     for m in ms:
@@ -588,7 +627,8 @@ class OptimizeResult:
     def shown(self, periods: int) -> list[Shown]:
         """The returned gait, then the paper's class gait if any, simulated exactly."""
         p = self.problem
-        what = "P_u" if p.problem == "energy" else "V"
+        what = {"net": "P_u", "positive": "P_positive", "absolute": "P_absolute"}[p.cost]
+        what = what if p.problem == "energy" else "V"
         point = f"T = {p.T:g}, L = {p.L:g}, f_fw = {p.f_fw:g}, f_bw = {p.f_bw:g}, f_u = {p.f_u:g}"
         rows = [
             (
@@ -623,6 +663,7 @@ class OptimizeResult:
         return {
             "problem": self.problem.problem,
             "excursion": self.problem.excursion,
+            "cost": self.problem.cost,
             "status": self.verdict.status,
             "value": self.verdict.value,
             "bound": self.verdict.bound,
@@ -635,6 +676,11 @@ class OptimizeResult:
             "X": g.X,
             "V": g.V,
             "P_u": g.P_u,
+            "P_positive": g.P_positive,
+            "P_absolute": g.P_absolute,
+            "actuator_work": g.work,
+            "actuator_work_positive": g.work_positive,
+            "actuator_work_absolute": g.work_absolute,
             "paper_class_value": None if pc is None else _value(pc, self.problem),
             "paper_class_reason": self.paper_class_reason,
             "source": g.source,
@@ -668,6 +714,11 @@ def _back(sc: Scale, gs: Gait, prob: Problem, at_scale: bool) -> Gait:
     g.V, g.P_u = gs.V * w, gs.P_u * sc.b / sc.a
     g.period_error, g.d_drift = gs.period_error * w, gs.d_drift * w * sc.a
     g.max_force, g.modes = gs.max_force * sc.b, gs.modes
+    g.P_positive, g.P_absolute = gs.P_positive * sc.b / sc.a, gs.P_absolute * sc.b / sc.a
+    wk = sc.b * w * sc.a  # force x distance
+    g.work, g.work_positive, g.work_absolute = (
+        gs.work * wk, gs.work_positive * wk, gs.work_absolute * wk,
+    )  # fmt: skip
     return g
 
 
@@ -866,18 +917,27 @@ def conclude(problem: Problem, found: Searched, *, started: float | None = None)
         )
     bound = sc.value(prob, sp.bound())  # the bounds scale exactly (and never underflow)
     v = verdict(objective, value, bound, rtol if objective == "energy" else 1e-9)
-    if objective == "energy" and not backward_sliding(best):
+    if objective == "energy" and prob.cost == "net" and not backward_sliding(best):
         # eqn_P_U: P_u = f_fw/T exactly when no block slides backward
         v = verdict(objective, bound, bound)
         method.append("P_u = f_fw/T exactly: no block slides backward (eqn_P_U, equality)")
-    method.append(
-        "bound: energy floor f_fw/T (eqn_P_U)"
-        if objective == "energy"
-        else "bound: min(layer-cake V_B(L), whole-swing V_S(L, T), period bound V_T) "
-        "(wormsym.optimize.bounds)"
-    )
-    # the first-order check in the search's units (d value / d L scaled back)
-    nc = necessary.check(best, sp).scaled(sc.value(prob, 1.0) / (sc.b * sc.a * sc.a))
+    if objective == "speed":
+        method.append(
+            "bound: min(layer-cake V_B(L), whole-swing V_S(L, T), period bound V_T) "
+            "(wormsym.optimize.bounds)"
+        )
+    elif prob.cost == "net":
+        method.append("bound: energy floor f_fw/T (eqn_P_U)")
+    else:
+        method.append(
+            f"bound: energy floor f_fw/T (eqn_P_U; the {prob.cost} work is at least the net "
+            "work, chapter 10)"
+        )
+    # the first-order check in the search's units (d value / d L scaled back); it is
+    # written for the net cost (P_u's derivatives), so other costs are not checked
+    nc = None
+    if prob.cost == "net":
+        nc = necessary.check(best, sp).scaled(sc.value(prob, 1.0) / (sc.b * sc.a * sc.a))
     return OptimizeResult(
         prob, g, v, pc, reason, "; ".join(method), time.perf_counter() - t0, nc,
     )  # fmt: skip

@@ -15,9 +15,11 @@ from enum import Enum
 import numpy as np
 
 from wormsym.model.params import (
+    COSTS,
     EXCURSIONS,
     OBJECTIVES,
     Constants,
+    Cost,
     Excursion,
     Objective,
     ParameterError,
@@ -43,13 +45,18 @@ class Problem:
         ``T, f_bw, f_fw, f_u, L`` (:class:`~wormsym.model.params.Constants`, which checks
         ``T > 0, f_bw > f_fw > 0, f_u >= f_bw, L > 0``: the rules of any gait); held as
         floats, the numbers of the search. Read them as ``prob.T``, ``prob.f_bw``, ...
+    cost : {"net", "positive", "absolute"}
+        :data:`~wormsym.model.params.Cost`: the work the energy problem charges per
+        distance, ``W / (T X)`` with ``W`` half the actuator's net work (the paper's
+        ``P_u``, ``eqn_P_U``), half its positive part, or half its absolute value. Only
+        the energy problem has a cost other than ``net``.
 
     Raises
     ------
     ParameterError
-        An unknown problem or excursion, constants beyond a double, or ``E = L`` asked
-        beyond the largest excursion any gait reaches
-        (:func:`wormsym.optimize.bounds.max_excursion`).
+        An unknown problem, excursion or cost, a cost other than ``net`` for the speed
+        problem, constants beyond a double, or ``E = L`` asked beyond the largest
+        excursion any gait reaches (:func:`wormsym.optimize.bounds.max_excursion`).
     TypeError
         ``constants`` is not a :class:`~wormsym.model.params.Constants`.
     """
@@ -57,10 +64,17 @@ class Problem:
     problem: Objective
     excursion: Excursion
     constants: Constants
+    cost: Cost = "net"
 
     def __post_init__(self) -> None:
         if self.problem not in OBJECTIVES:
             raise ParameterError(f"problem must be one of {OBJECTIVES}, got {self.problem!r}")
+        if self.cost not in COSTS:
+            raise ParameterError(f"cost must be one of {COSTS}, got {self.cost!r}")
+        if self.problem == "speed" and self.cost != "net":
+            raise ParameterError(
+                f"--cost {self.cost} needs --problem energy (the speed problem maximises V)"
+            )
         if self.excursion not in EXCURSIONS:
             raise ParameterError(f"excursion must be one of {EXCURSIONS}, got {self.excursion!r}")
         if not isinstance(self.constants, Constants):
@@ -102,18 +116,29 @@ class Problem:
         return self.constants.L  # type: ignore[return-value]
 
     def replace(self, **changes: object) -> Problem:
-        """A copy with ``problem``, ``excursion`` or some constants (``T=``, ``L=``...) changed."""
-        kw = {k: changes.pop(k) for k in ("problem", "excursion") if k in changes}
+        """A copy with ``problem``, ``excursion``, ``cost`` or constants (``T=``...) changed."""
+        kw = {k: changes.pop(k) for k in ("problem", "excursion", "cost") if k in changes}
         c = self.constants.replace(**changes) if changes else self.constants
-        return Problem(kw.get("problem", self.problem), kw.get("excursion", self.excursion), c)
+        return Problem(
+            kw.get("problem", self.problem),
+            kw.get("excursion", self.excursion),
+            c,
+            kw.get("cost", self.cost),
+        )
 
     @property
     def floor(self) -> float:
-        """``f_fw / T``."""
+        """``f_fw / T``: a lower bound on the cost per distance of every cost.
+
+        ``eqn_P_U``'s floor bounds the net cost; the positive part of the power is at
+        least the power and its absolute value at least its positive part, so the same
+        floor bounds the positive and the absolute cost (chapter 10,
+        :func:`wormsym.optimize.bounds.energy_floor`).
+        """
         return bounds.energy_floor(self.T, self.f_fw)
 
     def bound(self) -> float:
-        """The proved bound: lower on ``P_u`` (energy), upper on ``V`` (speed)."""
+        """The proved bound: lower on the cost per distance (energy), upper on ``V`` (speed)."""
         if self.problem == "energy":
             return self.floor
         return bounds.speed_bound_all(self.T, self.L, self.f_bw, self.f_fw, self.f_u)
@@ -157,6 +182,13 @@ class Gait:
         How it was made.
     E, X, V, P_u, period_error, d_drift, max_force : float
         Measured on one exactly simulated period.
+    work, work_positive, work_absolute : float
+        The actuator's mechanical work over that period (``int f (x2' - x1') dt``), the
+        integral of its power's positive part and of its absolute value.
+    P_positive, P_absolute : float
+        ``(work_positive / 2) / (T X)`` and ``(work_absolute / 2) / (T X)``: the positive
+        and the absolute cost per distance, normalised as ``P_u`` (the paper's
+        ``W = work / 2``).
     """
 
     segments: list
@@ -172,6 +204,15 @@ class Gait:
     modes: list = field(default_factory=list)
     strokes: int = 1
     kind: GaitKind = GaitKind.GIVEN
+    work: float = float("nan")
+    work_positive: float = float("nan")
+    work_absolute: float = float("nan")
+    P_positive: float = float("nan")
+    P_absolute: float = float("nan")
+
+    def cost(self, cost: Cost) -> float:
+        """The cost per distance of ``cost``: ``P_u``, ``P_positive`` or ``P_absolute``."""
+        return {"net": self.P_u, "positive": self.P_positive, "absolute": self.P_absolute}[cost]
 
     def force(self) -> PiecewiseConstant:
         """The periodic force."""
@@ -187,7 +228,13 @@ def measure(gait: Gait, prob: Problem) -> Gait:
     s = summary(r, prob.T)
     y0, y1 = r.pieces[0].y0, r.final_state
     gait.E, gait.X, gait.V = s["E"], s["X"], s["V"]
-    gait.P_u = s["W"] / (prob.T * s["X"]) if s["X"] > 0 else float("inf")
+    TX = prob.T * s["X"]
+    gait.P_u = s["W"] / TX if s["X"] > 0 else float("inf")
+    gait.work = s["actuator_work"]
+    gait.work_positive = s["actuator_work_positive"]
+    gait.work_absolute = s["actuator_work_absolute"]
+    gait.P_positive = s["actuator_work_positive"] / 2 / TX if s["X"] > 0 else float("inf")
+    gait.P_absolute = s["actuator_work_absolute"] / 2 / TX if s["X"] > 0 else float("inf")
     gait.period_error = max(abs(y1[2] - y0[2]), abs(y1[3] - y0[3]))
     gait.d_drift = abs((y1[1] - y1[0]) - (y0[1] - y0[0]))
     gait.max_force = max(abs(v) for _, v in gait.segments)

@@ -14,6 +14,7 @@ from wormsym.model.crawler import Crawler, load_model
 from wormsym.model.params import (
     GAIT_PARAMETERS,
     Constants,
+    Cost,
     Excursion,
     Number,
     Objective,
@@ -122,6 +123,7 @@ def optimize_crawler_point(
     settings: CrawlerSettings = CrawlerSettings(),
     fast: bool = False,
     progress: bool = False,
+    cost: Cost = "net",
 ) -> CrawlerOptimum:
     """``wormsym optimize --model``: the N-block search, re-simulated exactly.
 
@@ -142,6 +144,8 @@ def optimize_crawler_point(
         The travelling-wave start only.
     progress : bool
         One line a step on stderr.
+    cost : {"net", "positive", "absolute"}
+        The energy problem's cost (:data:`~wormsym.model.params.Cost`).
 
     Returns
     -------
@@ -169,6 +173,7 @@ def optimize_crawler_point(
         seed=settings.seed,
         evaluations=settings.evaluations,
         progress=progress,
+        cost=cost,
     )
 
 
@@ -191,6 +196,7 @@ class OptimizeRequest:
     ``model`` None is the two-block search over the constants ``T, f_bw, f_fw, f_u, L``;
     a model file's name is the N-block search (``f_u`` and ``L`` then tuples, one value or
     one per actuator; ``settings`` its :class:`CrawlerSettings`, None: the defaults).
+    ``cost`` is the work the energy problem charges (:data:`~wormsym.model.params.Cost`).
     """
 
     problem: Objective
@@ -203,6 +209,7 @@ class OptimizeRequest:
     model: str | None = None
     settings: dict[str, Number] | None = None
     fast: bool = False
+    cost: Cost = "net"
 
     def run(self, progress: bool = False) -> OptimizeResult | CrawlerOptimum:
         """The search of this request.
@@ -221,7 +228,7 @@ class OptimizeRequest:
                 f"the constants {' '.join(missing)} are required (or give --model FILE)"
             )
         vals = {k: _float_constant(k, getattr(self, k)) for k in CONSTANTS}
-        problem = Problem(self.problem, self.excursion, Constants(**vals))
+        problem = Problem(self.problem, self.excursion, Constants(**vals), self.cost)
         return optimize_point(problem, self.fast, progress)
 
     def _crawler(self, progress: bool) -> CrawlerOptimum:
@@ -238,7 +245,7 @@ class OptimizeRequest:
         settings = CrawlerSettings(**(self.settings or {}))
         return optimize_crawler_point(
             model, self.problem, _tuple(self.L), None if self.f_u is None else _tuple(self.f_u),
-            settings, self.fast, progress,
+            settings, self.fast, progress, self.cost,
         )  # fmt: skip
 
 
