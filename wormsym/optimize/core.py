@@ -393,23 +393,19 @@ def _single(
             if _better(cur, best, prob):
                 best = cur
             method.append("local improvement without symmetry (general piecewise-constant force)")
-        if problem == "energy" and prob.cost != "net" and best is not None:
-            best = _improve_cost(best, prob, cands, fast, progress, tag)
-            method.append(f"local search of the {prob.cost} cost (SLSQP, each segment split)")
     return best, pc, reason, method
 
 
-def _improve_cost(
-    best: Gait, prob: Problem, cands: list[Gait], fast: bool, progress: bool, tag: str
-) -> Gait:
+def _improve_cost(best: Gait, prob: Problem, fast: bool, progress: bool) -> Gait:
     """``best`` or a gait of lower ``prob.cost`` from :func:`wormsym.optimize.costs.improve_cost`.
 
-    Started from ``best`` and (unless ``fast``) the cheapest relay gait of the cost.
+    Started from ``best`` and (unless ``fast``) the relay gait of ``E = L`` cheapest in
+    the cost (a grid of relay forces).
     """
     t0 = time.perf_counter()
     starts = [best]
-    if not fast:
-        ok = [g for g in cands if admissible(g, prob) and g is not best]
+    if not fast and prob.L <= relay_max_excursion(prob) * (1 + 1e-12):
+        ok = [g for g in relay_candidates(prob, prob.L, 12) if admissible(g, prob)]
         if ok:
             starts.append(min(ok, key=lambda g: _value(g, prob)))
     for g0 in starts:
@@ -418,7 +414,7 @@ def _improve_cost(
             best = imp
     _progress(
         progress,
-        f"{tag}{prob.cost} cost search: best {_value(best, prob):.10g} "
+        f"{prob.cost} cost search: best {_value(best, prob):.10g} "
         f"({time.perf_counter() - t0:.1f} s)",
     )
     return best
@@ -467,7 +463,7 @@ def _search(
     if beyond_equal:
         m_eq = len(stroke_counts(prob.replace(excursion="equal")))
         ms = [m for m in ms if m == 1 or m >= m_eq]
-    if prob.problem == "energy" and prob.cost == "net":
+    if prob.problem == "energy" and (prob.cost == "net" or fast):
         ms = ms[:1] if prob.L <= relay_max_excursion(prob) * (1 + 1e-12) else ms
     best, pc, reason, method = None, None, None, []
     for m in ms:
@@ -485,6 +481,9 @@ def _search(
         if admissible(g, prob) and _better(g, best, prob):
             best = g
         _progress(progress, f"{tag}best {_value(g, prob):.10g} ({time.perf_counter() - t0:.1f} s)")
+        if prob.problem == "energy" and best is not None:
+            if _value(best, prob) <= prob.floor * (1 + 1e-12):
+                break  # the proved floor is met: no stroke count can do better
     if len(ms) > 1:
         method.append(
             f"gaits of period T/m tiled m times, m = 1..{ms[-1]} (kappa (T/m)^2/4 >= L for E = L)"
@@ -503,6 +502,10 @@ def _search(
             imp.source = f"local improvement (strokes free to differ) of: {best.source}"
             best = imp
         method.append("local improvement of the tiled gait without symmetry")
+    meets = best is not None and _value(best, prob) <= prob.floor * (1 + 1e-12)
+    if prob.problem == "energy" and prob.cost != "net" and best is not None and not meets:
+        best = _improve_cost(best, prob, fast, progress)
+        method.append(f"local search of the {prob.cost} cost (SLSQP, each segment split)")
     return best, pc, reason, method
 
 
