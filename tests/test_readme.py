@@ -372,3 +372,15 @@ def test_readme_speed_gaps_are_the_committed_table():
     assert float(m.group(1)) == round(100 * min(gaps), 1)
     assert float(m.group(2)) == round(100 * max(gaps), 1)
     assert float(m.group(3)) == min(float(r["L"]) for r in rows if float(r["gap"]) <= 0.02)
+
+
+@pytest.mark.slow
+def test_readme_cost_table_is_a_live_computation():
+    """The README's table of the three costs at the paper's constants (L = 10, 28, 45) is
+    what ``wormsym.optimize.study.cost_table`` computes now (the searches are bounded by
+    counts, so the same on every machine); chapter 10 computes the same table in a cell."""
+    from wormsym.optimize import study
+    from wormsym.paper.reproduce import PAPER
+
+    table = study.cost_table_markdown(study.cost_table(PAPER))
+    assert table in README.read_text(), table

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wormsym.model.params import Constants, Excursion, Objective
-from wormsym.optimize.core import OptimizeResult, optimize
+from wormsym.optimize.core import OptimizeResult, _relay_gait, optimize, relay_on_curve
 from wormsym.optimize.problem import Gait, Problem
 from wormsym.simulate import simulate
 
@@ -25,6 +25,9 @@ __all__ = [
     "read_gaps",
     "bench_table",
     "gait_trace",
+    "CostRow",
+    "cost_table",
+    "cost_table_markdown",
 ]
 
 
@@ -157,3 +160,77 @@ def bench_table(path, columns: list[str] | None = None) -> tuple[list[str], list
         return header, rows
     idx = [header.index(c) for c in columns]
     return columns, [[re.sub(r"\s*\(.*\)$", "", r[i]) for i in idx] for r in rows]
+
+
+#: the excursions of the table of the three costs (chapter 10 and the README)
+COST_TABLE_L = (10.0, 28.0, 45.0)
+
+
+@dataclass(frozen=True)
+class CostRow:
+    """One excursion of :func:`cost_table`: the relay gait's three costs, the best per cost.
+
+    Attributes
+    ----------
+    L : float
+        The excursion ``E(T) = L``.
+    floor : float
+        ``f_fw / T``, the proved floor of every cost.
+    relay : tuple of float
+        ``(P_u, P_positive, P_absolute)`` of the net optimum, the relay gait of full relay
+        force ``F = f_u`` (``P_u`` at the floor).
+    best : dict
+        Per cost, the answer of ``optimize(..., cost=cost, fast=True)``.
+    """
+
+    L: float
+    floor: float
+    relay: tuple[float, float, float]
+    best: dict[str, OptimizeResult]
+
+
+def cost_table(
+    constants: Constants, Ls: tuple[float, ...] = COST_TABLE_L, fast: bool = True
+) -> list[CostRow]:
+    """The three costs at ``constants`` for each ``L`` in ``Ls``: one :class:`CostRow` each.
+
+    Parameters
+    ----------
+    constants : Constants
+        ``T, f_bw, f_fw, f_u`` (``L`` is replaced by each of ``Ls``).
+    Ls : tuple of float
+        The excursions.
+    fast : bool
+        ``optimize``'s ``fast`` (the searches are bounded by counts: the same table on
+        every machine).
+
+    Returns
+    -------
+    list of CostRow
+    """
+    rows = []
+    for L in Ls:
+        prob = Problem("energy", "equal", constants.replace(L=L))
+        rg = relay_on_curve(prob, prob.L, prob.f_u)
+        g = _relay_gait(rg, prob)
+        best = {
+            c: optimize(prob.replace(cost=c), fast=fast) for c in ("net", "positive", "absolute")
+        }
+        rows.append(CostRow(float(L), prob.floor, (g.P_u, g.P_positive, g.P_absolute), best))
+    return rows
+
+
+def cost_table_markdown(rows: list[CostRow]) -> str:
+    """:func:`cost_table`'s rows as a Markdown table (4 significant digits)."""
+    head = (
+        "| L | relay gait: net | positive | absolute | best positive (gap) "
+        "| best absolute (gap) |\n|---|---|---|---|---|---|\n"
+    )
+    body = []
+    for r in rows:
+        pos, ab = r.best["positive"], r.best["absolute"]
+        body.append(
+            f"| {r.L:g} | {r.relay[0]:.4g} | {r.relay[1]:.4g} | {r.relay[2]:.4g} "
+            f"| {pos.value:.4g} ({100 * pos.gap:.0f} %) | {ab.value:.4g} ({100 * ab.gap:.0f} %) |"
+        )
+    return head + "\n".join(body)
