@@ -38,6 +38,7 @@ from wormsym.model.params import (
     Objective,
     ParameterError,
 )
+from wormsym.optimize import seeds
 from wormsym.optimize.necessary import not_applicable
 from wormsym.optimize.problem import Problem
 from wormsym.optimize.slsqp import (
@@ -259,6 +260,12 @@ def optimize_crawler(
     starts.append((None, wave, None))
     for _ in range(n_random):
         starts.append((None, rng.uniform(-1.0, 1.0, (nv, K)), None))
+    # structured starts (wormsym.optimize.seeds): relay and time-asymmetric strokes of E = L,
+    # after the others (which win a tie), each also a candidate as it is
+    seeded = seeds.structured_starts(model, fu, Ls, K)
+    starts += seeded
+    if seeded:
+        _say(progress, f"{problem}: {len(seeded)} structured start(s) (relay, asymmetric strokes)")
     t0 = time.perf_counter()
     best = eg if problem == "speed" else None  # an admissible gait is a speed candidate too
 
@@ -337,6 +344,21 @@ def optimize_crawler(
         _say(progress, f"{head}: admissible, V = {g.V:.6g}, P_u = {g.P_u:.6g}{shown}, {took}")
         if best is None or (g.V > best.V if problem == "speed" else g.P_cost < best.P_cost):
             best = g
+    if budget.spent:
+        seeded = []  # no simulation beyond the budget
+    for i, (durs0, U0, v) in enumerate(seeded):  # a structured start is a candidate itself
+        r = run(durs0, U0.ravel(), v)
+        budget.used += 1
+        g = ChainGait(
+            list(durs0), (U0 * fu[:, None]).tolist(), list(v), r["X"] / T,
+            r["W"] / (T * r["X"]) if r["X"] > 0 else float("inf"), r["E"],
+            max(abs(a) for a in r["dv"]), max(abs(a) for a in r["dd"]),
+            r[_WORK[cost]] / (T * r["X"]) if r["X"] > 0 else float("inf"),
+        )  # fmt: skip
+        if not _inadmissible(g, Ls):
+            _say(progress, f"{problem}: structured start {i + 1} as it is: V = {g.V:.6g}")
+            if best is None or (g.V > best.V if problem == "speed" else g.P_cost < best.P_cost):
+                best = g
     if budget.spent:
         _say(
             progress,
@@ -652,6 +674,7 @@ def solve_crawler(
     except ValueError as exc:
         raise ParameterError(str(exc)) from None
     starts = n_random + 1 + (1 if problem == "speed" else 0)
+    starts += len(seeds.structured_starts(model, fu, Ls, K)) * (2 if problem == "speed" else 1)
     budget = Budget(evaluations)
     g = optimize_crawler(model, problem, fu, Ls, K, n_random, seed, budget, progress, cost=cost)
     note = None
