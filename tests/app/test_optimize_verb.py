@@ -248,3 +248,31 @@ def test_model_budget_is_a_count_of_evaluations_and_the_old_seconds_option_is_re
     assert "--evaluations must be an integer" in capsys.readouterr().err
     assert main([*MODEL, "--evaluations", "1", "--json", "--quiet"]) == 3  # spent at once
     assert "no admissible gait found" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        ([*ENERGY, "--cost", "gross"], "argument --cost: invalid choice: 'gross'"),
+        ([*ENERGY[:2], "speed", *ENERGY[3:], "--cost", "positive"], "needs --problem energy"),
+        (["optimize", "--model", "inchworm", "--problem", "speed", "--L", "1", "--cost",
+          "absolute"], "--cost absolute needs --problem energy"),
+    ],
+)  # fmt: skip
+def test_bad_costs_are_one_line(argv, needle, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and needle in err, err
+
+
+def test_the_cost_is_in_the_json_and_the_text(capsys):
+    """--cost positive at L = 1 (the gentle gait exists): optimal, the value is P_positive,
+    and the text names the cost and the three works."""
+    argv = [*ENERGY[:-4], "--L", "1", "--fast", "--quiet", "--cost", "positive"]
+    assert main([*argv, "--json"]) == 0
+    j = json.loads(capsys.readouterr().out)
+    assert j["cost"] == "positive" and j["status"] == "optimal"
+    assert j["value"] == j["P_positive"] and j["P_positive"] <= j["P_absolute"] * (1 + 1e-12)
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "cost                   positive" in out and "actuator_work_absolute" in out
