@@ -44,6 +44,10 @@ def test_stored_answer_is_the_live_answer(tmp_path, problem):
     # other inputs are other entries
     again.optimize(problem.replace(L=44.0), fast=True, paper=False)
     assert (again.searched, len(again)) == (1, 2)
+    if problem.problem == "energy":  # another cost is another entry too
+        again.optimize(problem.replace(cost="positive", L=1.0), fast=True, paper=False)
+        again.optimize(problem.replace(L=1.0), fast=True, paper=False)
+        assert (again.searched, len(again)) == (3, 4)
     assert [p.name for p in tmp_path.iterdir()] == ["s.json"]  # no temporary file left
 
 

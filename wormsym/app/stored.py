@@ -86,6 +86,8 @@ def _key(problem: Problem, fast: bool, paper: bool) -> str:
             "constants": {k: float(getattr(c, k)).hex() for k in ("T", "f_bw", "f_fw", "f_u", "L")},
             "fast": bool(fast),
             "paper": bool(paper),
+            # the cost only where it is not the net one: the keys stored before it stay valid
+            **({} if problem.cost == "net" else {"cost": problem.cost}),
         },
         sort_keys=True,
     )
