@@ -65,7 +65,7 @@ def test_at_small_L_every_cost_is_optimal(cost):
 
 
 def test_the_relay_gaits_positive_work_at_L_45():
-    """The net-optimal relay gait at the paper's constants and L = 45 (issue 31): its
+    """The net-optimal relay gait at the paper's constants and L = 45: its
     positive work, re-measured on the rational route (its float durations, forces and
     velocities as the rationals they are), is about 7.1 times its net work."""
     prob = paper(45.0)
