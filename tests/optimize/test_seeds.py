@@ -55,7 +55,8 @@ def test_the_asymmetric_stroke_of_the_isotropic_crawler_is_that_gait():
 @pytest.mark.slow
 def test_the_search_finds_the_isotropic_forward_gait_fast():
     """``optimize --model isotropic --problem speed --L 16/23 --f-u 1 --fast``: a forward gait
-    at least as fast as the one by hand, verified exactly (the search found none before its structured starts)."""
+    at least as fast as the one by hand, verified exactly (without the structured starts the
+    search found none)."""
     m = crawler.parse_model(ISOTROPIC)
     res = solve_crawler(m, "speed", 1.0, R(16, 23), n_random=0)
     r = res.run.history[0]

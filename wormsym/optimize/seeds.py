@@ -1,9 +1,9 @@
 """Structured starts for the N-block search: strokes the two-block analysis found.
 
-``optimize --model`` is a local method (SLSQP from a few starts, :mod:`wormsym.optimize.
-chain_search`); from a travelling wave or random forces it misses gaits that exist. On a
-two-block crawler this module builds starts of a known kind, each already periodic and with
-``E = L``:
+``optimize --model`` is a local method (SLSQP from a few starts,
+:mod:`wormsym.optimize.chain_search`); from a travelling wave or random forces it misses
+gaits that exist. On a two-block crawler this module builds starts of a known kind, each
+already periodic and with ``E = L``:
 
 * **time-asymmetric strokes** (:func:`asymmetric_strokes`), which move a crawler even with
   isotropic friction: a slow swing at the static threshold of one block (that block holds,
