@@ -68,7 +68,11 @@ def check_answer(res):
     else:
         assert math.isclose(val, j["value"], rel_tol=1e-9)
     if p.problem == "energy":
-        assert j["value"] >= j["bound"] * (1 - 1e-9)
+        # the measured P_u may lie a round-off below the floor: about eps (f_u / f_fw)
+        # (1 + E/X) relative (at f_fw/f_bw = 3.6e-8 a gait was measured 2.5e-8 below it)
+        eps = 2.220446049250313e-16
+        tol = 1e-9 + 64 * eps * (p.f_u / p.f_fw) * (1 + s["E"] / s["X"])
+        assert j["value"] >= j["bound"] * (1 - tol)
     else:
         assert j["value"] <= j["bound"]
     signed = (j["value"] - j["bound"]) if p.problem == "energy" else (j["bound"] - j["value"])

@@ -481,7 +481,7 @@ def _search(
         if admissible(g, prob) and _better(g, best, prob):
             best = g
         _progress(progress, f"{tag}best {_value(g, prob):.10g} ({time.perf_counter() - t0:.1f} s)")
-        if prob.problem == "energy" and best is not None:
+        if prob.problem == "energy" and prob.cost != "net" and best is not None:
             if _value(best, prob) <= prob.floor * (1 + 1e-12):
                 break  # the proved floor is met: no stroke count can do better
     if len(ms) > 1:
