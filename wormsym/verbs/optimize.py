@@ -15,6 +15,7 @@ from wormsym.model.crawler import Crawler, load_model
 from wormsym.model.params import (
     GAIT_PARAMETERS,
     Constants,
+    Cost,
     Excursion,
     Number,
     Objective,
@@ -92,6 +93,7 @@ def optimize_crawler_point(
     settings: CrawlerSettings | None = None,
     fast: bool = False,
     progress: bool = False,
+    cost: Cost = "net",
 ) -> CrawlerOptimum:
     """``wormsym optimize --model``: the N-block search, re-simulated exactly.
 
@@ -112,6 +114,8 @@ def optimize_crawler_point(
         The travelling-wave start only.
     progress : bool
         One line a step on stderr.
+    cost : {"net", "positive", "absolute"}
+        The energy problem's cost (:data:`~wormsym.model.params.Cost`).
 
     Returns
     -------
@@ -131,7 +135,7 @@ def optimize_crawler_point(
         bounds = per_actuator("--f-u", f_u, nv)
     settings = CrawlerSettings() if settings is None else settings
     search = dataclasses.replace(settings, starts=0) if fast else settings
-    return solve_crawler(model, objective, bounds, Ls, search, progress=progress)
+    return solve_crawler(model, objective, bounds, Ls, search, progress=progress, cost=cost)
 
 
 def _float_constant(name: str, x: Number) -> float:
@@ -154,6 +158,7 @@ class OptimizeRequest:
     a model file's name is the N-block search (``f_u`` and ``L`` then tuples, one value or
     one per actuator; ``settings`` its
     :class:`~wormsym.optimize.chain_search.CrawlerSettings`, None: the defaults).
+    ``cost`` is the work the energy problem charges (:data:`~wormsym.model.params.Cost`).
     """
 
     problem: Objective
@@ -166,6 +171,7 @@ class OptimizeRequest:
     model: str | None = None
     settings: dict[str, Number] | None = None
     fast: bool = False
+    cost: Cost = "net"
 
     def run(self, progress: bool = False) -> OptimizeResult | CrawlerOptimum:
         """The search of this request.
@@ -184,7 +190,7 @@ class OptimizeRequest:
                 f"the constants {' '.join(missing)} are required (or give --model FILE)"
             )
         vals = {k: _float_constant(k, getattr(self, k)) for k in CONSTANTS}
-        problem = Problem(self.problem, self.excursion, Constants(**vals))
+        problem = Problem(self.problem, self.excursion, Constants(**vals), self.cost)
         return optimize_point(problem, self.fast, progress)
 
     def _crawler(self, progress: bool) -> CrawlerOptimum:
@@ -201,7 +207,7 @@ class OptimizeRequest:
         settings = CrawlerSettings(**(self.settings or {}))
         return optimize_crawler_point(
             model, self.problem, _tuple(self.L), None if self.f_u is None else _tuple(self.f_u),
-            settings, self.fast, progress,
+            settings, self.fast, progress, self.cost,
         )  # fmt: skip
 
 
