@@ -2,7 +2,8 @@
 
 A crawler is ``N >= 2`` blocks on a line, rear to front; block ``i`` has mass ``m_i``
 and its own asymmetric Coulomb friction ``0 < f_fw_i <= f_bw_i`` (static friction at
-rest, ``eqn_friction``). ``N - 1`` force-controlled actuators: actuator ``k`` pushes
+rest, ``eqn_friction``), or none at all (``f_fw_i = f_bw_i = 0``: an internal mass that
+touches no ground). ``N - 1`` force-controlled actuators: actuator ``k`` pushes
 block ``k+1`` forward and block ``k`` backward with ``f_k(t)`` (the paper's sign for
 ``N = 2``, ``eqn_dyn``), one period of a piecewise-constant force each. The physics
 is :mod:`wormsym.simulate.chain` (exact, rational on rational data) and the runner
@@ -23,6 +24,29 @@ Model files (TOML, read with ``tomllib``)::
     [initial]                    # optional; default: every block at rest, x_i = i - 1
     x = [0, 1, 2]
     v = [0, 0, 0]
+    [[link]]                     # optional, any number: a passive link between two blocks
+    kind = "spring"              # force stiffness * (x_j - x_i - rest_length), pulling them
+    blocks = [0, 2]              #   together when stretched
+    stiffness = 4
+    rest_length = 2
+    [[link]]
+    kind = "damper"              # force damping * (x_j' - x_i'), against their relative motion
+    blocks = [0, 1]
+    damping = "1/2"
+
+When is the motion well defined
+-------------------------------
+Every force of a model is internal (actuators and links act in equal and opposite pairs)
+and none depends on an acceleration, so each stuck block is held iff the non-friction
+force on it lies in its own static band: the friction law decides block by block, and the
+motion is well defined for any masses ``> 0``, any frictions (a frictionless block is
+always joined to its neighbours by its actuators), any number of links and any initial
+state. A crawler whose blocks are all frictionless keeps its total momentum: its centre
+of mass moves uniformly, it cannot crawl. What the loader refuses is a one-sided
+frictionless block (``f_fw = 0 < f_bw``: one of the two must not vanish alone), a link
+joining a block to itself or naming a block that does not exist, ``stiffness <= 0`` and
+``damping <= 0``. The event-driven routes (rational, double) simulate piecewise-constant
+forces on blocks that move on their own; a model with links needs the ``ivp`` route.
 
 Optional keys: ``description`` (top level). Numbers are ints, fraction or decimal
 strings (``"9/4"``, ``"2.5"``) or TOML floats (taken as the decimal they are written
@@ -77,18 +101,25 @@ MAX_DEPTH = 4
 MAX_SEGMENTS = 100_000
 #: At most this many blocks in one model.
 MAX_BLOCKS = 10_000
+#: At most this many ``[[link]]`` tables in one model.
+MAX_LINKS = 10_000
 #: At most this many arrays and tables in a model file, counted before parsing (every
 #: segment is one array; every ``[[block]]`` and ``[[actuator]]`` header two).
-MAX_BRACKETS = MAX_SEGMENTS + 4 * MAX_BLOCKS + 1000
+MAX_BRACKETS = MAX_SEGMENTS + 4 * MAX_BLOCKS + 4 * MAX_LINKS + 1000
 #: At most this many keys and values (``=`` and ``,``) in a model file, counted before
 #: parsing (two per segment, a few per block), so that 64 MiB of ``k = 1`` lines or of
 #: one long array is refused instead of parsed into millions of objects.
-MAX_VALUES = 2 * MAX_SEGMENTS + 10 * MAX_BLOCKS + 1000
+MAX_VALUES = 2 * MAX_SEGMENTS + 10 * MAX_BLOCKS + 8 * MAX_LINKS + 1000
 
-TOP_KEYS = ("name", "period", "description", "block", "actuator", "initial")
+TOP_KEYS = ("name", "period", "description", "block", "actuator", "initial", "link")
 BLOCK_KEYS = ("mass", "f_fw", "f_bw")
 ACTUATOR_KEYS = ("segments",)
 INITIAL_KEYS = ("x", "v")
+#: the link kinds and the keys of each (``kind`` and ``blocks`` in all)
+LINK_KEYS = {
+    "spring": ("kind", "blocks", "stiffness", "rest_length"),
+    "damper": ("kind", "blocks", "damping"),
+}
 
 
 class _TomlFloat(str):
@@ -150,7 +181,8 @@ class Block:
         ``m > 0``.
     f_fw, f_bw : number
         Kinetic friction against forward and backward sliding, ``0 < f_fw <= f_bw``
-        (``eqn_friction``); also the ends of the static band ``[-f_bw, f_fw]``.
+        (``eqn_friction``); also the ends of the static band ``[-f_bw, f_fw]``. Both
+        ``0``: a frictionless block (an internal mass), held only while no force acts.
     """
 
     mass: Number
@@ -160,14 +192,66 @@ class Block:
     def __post_init__(self) -> None:
         for name in ("mass", "f_fw", "f_bw"):
             object.__setattr__(self, name, as_number(name, getattr(self, name)))
-        for name in ("mass", "f_fw", "f_bw"):
-            if not getattr(self, name) > 0:
-                raise ParameterError(f"{name} > 0 is violated: {name} = {getattr(self, name)}")
+        if not self.mass > 0:
+            raise ParameterError(f"mass > 0 is violated: mass = {self.mass}")
+        if not (self.f_fw == 0 and self.f_bw == 0):
+            for name in ("f_fw", "f_bw"):
+                if not getattr(self, name) > 0:
+                    raise ParameterError(
+                        f"{name} > 0 is violated: {name} = {getattr(self, name)} (a block "
+                        "has 0 < f_fw <= f_bw, or f_fw = f_bw = 0: frictionless)"
+                    )
         if self.f_fw > self.f_bw:
             raise ParameterError(
                 f"f_fw <= f_bw is violated (friction must be larger backward): "
                 f"f_fw = {self.f_fw}, f_bw = {self.f_bw}"
             )
+
+    @property
+    def frictionless(self) -> bool:
+        """Whether the block touches no ground (``f_fw = f_bw = 0``)."""
+        return self.f_fw == 0 and self.f_bw == 0
+
+
+@dataclass(frozen=True)
+class Link:
+    """A passive link between two blocks: a linear spring or a linear damper.
+
+    With ``d = x_j - x_i`` (``blocks = (i, j)``), a spring exerts ``k (d - rest_length)``
+    on block ``i`` (forward when stretched) and the opposite on block ``j``; it stores
+    ``k (d - rest_length)^2 / 2``. A damper exerts ``c d'`` on block ``i`` and the
+    opposite on ``j``, and dissipates ``c d'^2`` per unit time.
+
+    Parameters
+    ----------
+    kind : str
+        ``"spring"`` or ``"damper"``.
+    blocks : (int, int)
+        ``(i, j)``, two different block indices.
+    stiffness, rest_length : Fraction
+        A spring's ``k > 0`` and its rest value of ``x_j - x_i`` (any sign).
+    damping : Fraction
+        A damper's ``c > 0``.
+    """
+
+    kind: str
+    blocks: tuple[int, int]
+    stiffness: Fraction = Fraction(0)
+    rest_length: Fraction = Fraction(0)
+    damping: Fraction = Fraction(0)
+
+    def __post_init__(self) -> None:
+        if self.kind not in LINK_KEYS:
+            raise ParameterError(
+                f"kind must be one of {', '.join(LINK_KEYS)}, got {shorten(repr(self.kind))}"
+            )
+        i, j = self.blocks
+        if i == j:
+            raise ParameterError(f"blocks = [{i}, {j}] joins a block to itself")
+        if self.kind == "spring" and not self.stiffness > 0:
+            raise ParameterError(f"stiffness must be > 0, got {shorten(self.stiffness)}")
+        if self.kind == "damper" and not self.damping > 0:
+            raise ParameterError(f"damping must be > 0, got {shorten(self.damping)}")
 
 
 @dataclass(frozen=True)
@@ -232,6 +316,8 @@ class Crawler:
         Initial positions and velocities (default ``x_i = i``, at rest).
     description : str
         Free text.
+    links : tuple of Link
+        Springs and dampers (default none).
     """
 
     name: str
@@ -241,6 +327,7 @@ class Crawler:
     x0: tuple[Fraction, ...]
     v0: tuple[Fraction, ...]
     description: str = ""
+    links: tuple[Link, ...] = ()
 
     def __post_init__(self) -> None:
         n = len(self.blocks)
@@ -269,6 +356,24 @@ class Crawler:
         for key, vec in (("initial.x", self.x0), ("initial.v", self.v0)):
             if len(vec) != n:
                 raise ParameterError(f"{key} needs {n} values (one per block), got {len(vec)}")
+        if len(self.links) > MAX_LINKS:
+            raise ParameterError(f"link: at most {MAX_LINKS} links, got {len(self.links)}")
+        for k, link in enumerate(self.links):
+            for b in link.blocks:
+                if not 0 <= b < n:
+                    raise ParameterError(
+                        f"link[{k}].blocks: block {b} does not exist (the blocks are 0 to {n - 1})"
+                    )
+
+    @property
+    def springs(self) -> tuple[Link, ...]:
+        """The links of kind ``spring``."""
+        return tuple(k for k in self.links if k.kind == "spring")
+
+    @property
+    def dampers(self) -> tuple[Link, ...]:
+        """The links of kind ``damper``."""
+        return tuple(k for k in self.links if k.kind == "damper")
 
     @property
     def n(self) -> int:
@@ -349,8 +454,11 @@ def parse_model(data: Mapping, source: str = "model") -> Crawler:
         if not m > 0:
             raise ParameterError(f"{where}.mass must be > 0, got {shorten(m)}")
         for key, val in (("f_fw", ff), ("f_bw", fb)):
-            if not val > 0:
-                raise ParameterError(f"{where}.{key} must be > 0, got {shorten(val)}")
+            if not (val > 0 or (ff == 0 and fb == 0)):
+                raise ParameterError(
+                    f"{where}.{key} must be > 0, got {shorten(val)} (or f_fw = f_bw = 0: a "
+                    "frictionless block)"
+                )
         if ff > fb:
             raise ParameterError(
                 f"{where}: f_fw <= f_bw is violated (f_fw = {shorten(ff)}, f_bw = {shorten(fb)}; "
@@ -397,7 +505,56 @@ def parse_model(data: Mapping, source: str = "model") -> Crawler:
             x0 = _vector("initial.x", ini["x"])
         if "v" in ini:
             v0 = _vector("initial.v", ini["v"])
-    return Crawler(name, period, tuple(blocks), tuple(acts), x0, v0, desc)
+    links = _links(data.get("link", []), len(blocks))
+    return Crawler(name, period, tuple(blocks), tuple(acts), x0, v0, desc, links)
+
+
+def _index(key: str, value: object, n: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ParameterError(
+            f"{key} must be a block index (an integer), got {shorten(repr(value))}"
+        )
+    if not 0 <= value < n:
+        raise ParameterError(f"{key} = {value}: no such block (the blocks are 0 to {n - 1})")
+    return value
+
+
+def _links(value: object, n: int) -> tuple[Link, ...]:
+    """The ``[[link]]`` tables (springs and dampers), one-line errors naming the key."""
+    if not isinstance(value, list):
+        raise ParameterError("link must be [[link]] tables")
+    if len(value) > MAX_LINKS:
+        raise ParameterError(f"link: at most {MAX_LINKS} links, got {len(value)}")
+    out = []
+    for k, t in enumerate(value):
+        where = f"link[{k}]"
+        if not isinstance(t, Mapping):
+            raise ParameterError(f"{where} must be a table, got {type(t).__name__}")
+        kind = t.get("kind")
+        if kind not in LINK_KEYS:
+            raise ParameterError(
+                f"{where}.kind must be one of {', '.join(repr(c) for c in LINK_KEYS)}, got "
+                f"{shorten(repr(kind))}"
+            )
+        keys = LINK_KEYS[kind]
+        _table(where, t, keys)
+        for key in keys:
+            if key not in t:
+                raise ParameterError(
+                    f"{where}.{key} is missing (a {kind} needs {', '.join(keys[1:])})"
+                )
+        pair = t["blocks"]
+        if not isinstance(pair, list) or len(pair) != 2:
+            raise ParameterError(f"{where}.blocks must be a pair [i, j] of block indices")
+        i, j = (_index(f"{where}.blocks[{c}]", pair[c], n) for c in (0, 1))
+        if i == j:
+            raise ParameterError(f"{where}.blocks = [{i}, {j}] joins a block to itself")
+        nums = {key: _number(f"{where}.{key}", t[key]) for key in keys[2:]}
+        for key in ("stiffness", "damping"):
+            if key in nums and not nums[key] > 0:
+                raise ParameterError(f"{where}.{key} must be > 0, got {shorten(nums[key])}")
+        out.append(Link(kind, (i, j), **nums))
+    return tuple(out)
 
 
 #: what the prescan skips (strings, comments) and counts (brackets)

@@ -4,7 +4,9 @@ The model file format is the one :func:`wormsym.model.crawler.parse_model` reads
 :mod:`wormsym.model.crawler`): TOML with ``name``, ``period``, ``description``, one
 ``[[block]]`` table per block (``mass``, ``f_fw``, ``f_bw``), one ``[[actuator]]`` per
 pair of neighbours (``segments``: ``[duration, force]`` pairs) and an optional
-``[initial]`` table (``x``, ``v``). An editor that validates TOML against a JSON Schema
+``[initial]`` table (``x``, ``v``) and any number of ``[[link]]`` tables (``kind =
+"spring"`` with ``blocks``, ``stiffness``, ``rest_length``; ``kind = "damper"`` with
+``blocks``, ``damping``). An editor that validates TOML against a JSON Schema
 (for example with a ``#:schema`` comment or a schema association) checks a model as it
 is typed.
 
@@ -20,7 +22,7 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import TYPE_CHECKING
 
-from wormsym.model.crawler import ACTUATOR_KEYS, BLOCK_KEYS, INITIAL_KEYS, TOP_KEYS
+from wormsym.model.crawler import ACTUATOR_KEYS, BLOCK_KEYS, INITIAL_KEYS, LINK_KEYS, TOP_KEYS
 
 if TYPE_CHECKING:
     from wormsym.model.crawler import Crawler
@@ -28,9 +30,7 @@ if TYPE_CHECKING:
 #: the largest finite double (a TOML ``inf`` is beyond it)
 _MAX = 1.7976931348623157e308
 #: a number written as a string: an integer, a fraction ``p/q`` (``q != 0``) or a decimal
-NUMBER_PATTERN = (
-    r"^\s*[+-]?([0-9]+/0*[1-9][0-9]*|([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?)\s*$"
-)
+NUMBER_PATTERN = r"^\s*[+-]?([0-9]+/0*[1-9][0-9]*|([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?)\s*$"
 #: the same, positive (a non-zero digit before anything but zeros and the point)
 POSITIVE_PATTERN = (
     r"^\s*\+?(?=[0.]*[1-9])"
@@ -39,6 +39,8 @@ POSITIVE_PATTERN = (
 #: the loader's rules that a JSON Schema cannot express
 BEYOND_SCHEMA = (
     "f_fw <= f_bw in every block",
+    "a block has f_fw > 0 or is frictionless (f_fw = f_bw = 0)",
+    "a link's two blocks exist and differ",
     "each actuator's durations sum to the period",
     "N - 1 actuator tables for N blocks",
     "initial.x and initial.v have one value per block",
@@ -46,6 +48,21 @@ BEYOND_SCHEMA = (
     "a number string's value lies in the range of a double (zero or 2.2e-308 to 1.8e308)",
     "the file is a regular file of at most 64 MiB, nested at most 4 deep",
 )
+
+
+#: the same, zero or positive
+NONNEGATIVE_PATTERN = (
+    r"^\s*\+?([0-9]+/0*[1-9][0-9]*|([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?)\s*$"
+)
+
+
+def _nonnegative() -> dict:
+    return {
+        "anyOf": [
+            {"type": "number", "minimum": 0, "maximum": _MAX},
+            {"type": "string", "pattern": NONNEGATIVE_PATTERN, "maxLength": 1000},
+        ]
+    }
 
 
 def _number(positive: bool = False) -> dict:
@@ -70,12 +87,15 @@ def model_schema() -> dict:
         "type": "object",
         "description": "one block, rear to front: its mass and its asymmetric Coulomb "
         "friction (kinetic f_fw against forward sliding, f_bw against backward; "
-        "0 < f_fw <= f_bw)",
+        "0 < f_fw <= f_bw, or f_fw = f_bw = 0 for a frictionless block)",
         "properties": {
             "mass": {**_number(True), "description": "m > 0"},
-            "f_fw": {**_number(True), "description": "friction against forward sliding, > 0"},
+            "f_fw": {
+                **_nonnegative(),
+                "description": "friction against forward sliding, > 0 (0: frictionless)",
+            },
             "f_bw": {
-                **_number(True),
+                **_nonnegative(),
                 "description": "friction against backward sliding, >= f_fw",
             },
         },
@@ -98,6 +118,40 @@ def model_schema() -> dict:
         "additionalProperties": False,
     }
     vector = {"type": "array", "items": _number(), "minItems": 2}
+    pair = {
+        "type": "array",
+        "description": "[i, j]: two different blocks (0 is the rear); d = x_j - x_i",
+        "items": {"type": "integer", "minimum": 0},
+        "minItems": 2,
+        "maxItems": 2,
+    }
+    kinds = {
+        "spring": (
+            "a linear spring: force stiffness * (x_j - x_i - rest_length) on block i, "
+            "the opposite on block j",
+            {
+                "stiffness": {**_number(True), "description": "k > 0"},
+                "rest_length": {**_number(), "description": "the rest value of x_j - x_i"},
+            },
+        ),
+        "damper": (
+            "a linear damper: force damping * (x_j' - x_i') on block i, the opposite on j",
+            {"damping": {**_number(True), "description": "c > 0"}},
+        ),
+    }
+    link = {
+        "description": "a passive link between two blocks (any number, any two blocks)",
+        "oneOf": [
+            {
+                "type": "object",
+                "description": words,
+                "properties": {"kind": {"const": kind}, "blocks": pair, **extra},
+                "required": list(LINK_KEYS[kind]),
+                "additionalProperties": False,
+            }
+            for kind, (words, extra) in kinds.items()
+        ],
+    }
     props = {
         "name": {"type": "string", "description": "a short name (default: the file's stem)"},
         "period": {**_number(True), "description": "the period T > 0"},
@@ -110,6 +164,7 @@ def model_schema() -> dict:
             "properties": {"x": vector, "v": vector},
             "additionalProperties": False,
         },
+        "link": {"type": "array", "items": link},
     }
     assert tuple(props) == TOP_KEYS and tuple(props["initial"]["properties"]) == INITIAL_KEYS
     return {
@@ -135,7 +190,7 @@ def as_mapping(model: Crawler) -> dict:
 
     ``parse_model(as_mapping(m))`` is ``m`` again.
     """
-    return {
+    out = {
         "name": model.name,
         "period": _text(Fraction(model.period)),
         "description": model.description,
@@ -148,3 +203,13 @@ def as_mapping(model: Crawler) -> dict:
             "v": [_text(Fraction(c)) for c in model.v0],
         },
     }
+    if model.links:
+        out["link"] = [
+            {
+                "kind": lk.kind,
+                "blocks": list(lk.blocks),
+                **{k: _text(Fraction(getattr(lk, k))) for k in LINK_KEYS[lk.kind][2:]},
+            }
+            for lk in model.links
+        ]
+    return out

@@ -137,6 +137,16 @@ class ChainQuantities:
         )
 
     @property
+    def spring_energy_change(self) -> Number:
+        """The springs' stored energy change; 0 here (a route with links overrides it)."""
+        return 0 * self.t_start
+
+    @property
+    def damper_dissipation(self) -> list:
+        """Per damper, its dissipation; none here (a route with links overrides it)."""
+        return []
+
+    @property
     def excursion_min(self) -> list:
         """``min d_k`` on the span, per actuator."""
         return [self.excursion_extrema(k)["d_min"] for k in range(self.n - 1)]

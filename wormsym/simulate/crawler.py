@@ -110,7 +110,7 @@ class CrawlerRun:
     def report(self) -> dict:
         """The JSON-ready summary of the reported period (floats).
 
-        Its keys are :func:`wormsym.simulate.crawler.report_keys`.
+        Its keys are :func:`wormsym.simulate.crawler.report_keys` (of ``bool(links)``).
         """
         r = self.result
         ext = [r.excursion_extrema(k) for k in range(r.n - 1)]
@@ -133,6 +133,14 @@ class CrawlerRun:
             "actuator_work": fl(r.actuator_work),
             "actuator_work_positive": fl(r.actuator_work_positive),
             "dissipation": fl(r.dissipation),
+            **(
+                {
+                    "damper_dissipation": fl(r.damper_dissipation),
+                    "spring_energy_change": float(r.spring_energy_change),
+                }
+                if self.model.links
+                else {}
+            ),
             "kinetic_energy_change": float(r.kinetic_energy_change),
             "excursion_min": [float(e["d_min"]) for e in ext],
             "excursion_max": [float(e["d_max"]) for e in ext],
@@ -154,12 +162,18 @@ class CrawlerRun:
 def route_accuracy(run: CrawlerRun) -> dict[str, object]:
     """The report's ``accuracy`` and ``energy_balance_residual``.
 
-    The residual is ``sum W - sum D - dKE`` of the reported period, computed in the
-    route's own arithmetic (exactly 0 on the rational route) and reported as a float.
+    The residual is ``sum W - sum D - dKE`` of the reported period (with links also
+    ``- sum D_c - dU``: the dampers' dissipation and the springs' stored energy change),
+    computed in the route's own arithmetic (exactly 0 on the rational route) and reported
+    as a float.
     """
     r = run.result
     residual = sum(r.actuator_work) - sum(r.dissipation) - r.kinetic_energy_change
     scale = float(sum(abs(w) for w in r.actuator_work) + sum(abs(d) for d in r.dissipation))
+    if run.model.links:
+        residual = residual - sum(r.damper_dissipation) - r.spring_energy_change
+        scale += float(sum(r.damper_dissipation)) + abs(float(r.spring_energy_change))
+        scale += abs(float(r.kinetic_energy_change))
     rel = f"{float(abs(residual)) / scale:.1e} of sum |W| + sum |D|" if scale else "no work"
     if run.route == "rational":
         text = (
@@ -260,8 +274,22 @@ def simulate_model(
             f"the ODE route simulates at most {IVP_MAX_SEGMENTS} (about 2 ms each; fewer "
             "periods, or the exact route)"
         )
+    if model.links and route != "ivp":
+        raise ParameterError(
+            f"model {shorten(repr(model.name))} has springs or dampers ([[link]]); the "
+            f"{route} route is event-driven for piecewise-constant forces alone: use --route ivp"
+        )
     exact = route == "rational"
-    if route == "ivp":
+    if route == "ivp" and model.links:
+        from wormsym.simulate.ivp import IvpOptions, simulate_linked_chain
+
+        rel = max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)
+
+        def step(x, v, ta, tb):
+            return simulate_linked_chain(
+                model.blocks, forces, model.links, (x, v), (ta, tb), IvpOptions(rtol=rtol)
+            )
+    elif route == "ivp":
         from wormsym.simulate.ivp import simulate_chain_ivp  # scipy: only when asked
 
         rel = max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)
@@ -322,9 +350,13 @@ def drifting(history: Sequence[ChainResult | IvpChainResult], rel: float = PERIO
     return tuple(out)
 
 
-def report_keys() -> tuple[str, ...]:
-    """The keys of :meth:`CrawlerRun.report`, in order."""
-    return (
+def report_keys(links: bool = False) -> tuple[str, ...]:
+    """The keys of :meth:`CrawlerRun.report`, in order.
+
+    ``damper_dissipation`` and ``spring_energy_change`` appear only for a model with
+    links (``[[link]]``, ``links=True``).
+    """
+    keys = (
         "model",
         "N",
         "period",
@@ -340,6 +372,8 @@ def report_keys() -> tuple[str, ...]:
         "actuator_work",
         "actuator_work_positive",
         "dissipation",
+        "damper_dissipation",
+        "spring_energy_change",
         "kinetic_energy_change",
         "excursion_min",
         "excursion_max",
@@ -350,6 +384,9 @@ def report_keys() -> tuple[str, ...]:
         "drift",
         "modes",
     )
+    if links:
+        return keys
+    return tuple(k for k in keys if k not in ("damper_dissipation", "spring_energy_change"))
 
 
 def format_report(rep: Mapping) -> str:

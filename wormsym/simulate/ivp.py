@@ -18,6 +18,15 @@ exactly on it, since an event function that is identically zero fires at every s
 :func:`wormsym.simulate.chain.simulate_chain` and returns an :class:`IvpChainResult`,
 which has the properties of :class:`~wormsym.simulate.chain.ChainResult` (the crawler
 report of ``wormsym simulate --model --route ivp``).
+
+Links (springs and dampers, :class:`wormsym.model.crawler.Link`) add the force
+``k (x_j - x_i - rest_length) + c (x_j' - x_i')`` on block ``i`` and its opposite on
+block ``j``. The push on a stuck block then changes with the other blocks' motion even
+under piecewise-constant forces, so its static band is watched by events as for a
+general force; the dampers' dissipation ``c (x_j' - x_i')^2`` is integrated with the
+state (``Stretch.damping``), and the springs' stored energy is a function of the
+positions (:attr:`IvpChainResult.spring_energy_change`), so that the balance
+``sum W = sum D + sum D_c + dU + dKE`` can be checked.
 """
 
 from __future__ import annotations
@@ -72,6 +81,8 @@ class Stretch:
         Per actuator, ``int f_k (x_{k+1}' - x_k') dt`` and its positive part.
     dissipation : tuple
         Per block, the friction dissipation.
+    damping : tuple
+        Per damper (in the order of the model's dampers), ``int c (x_j' - x_i')^2 dt``.
     rel_zeros : tuple of tuple
         Per actuator, times where ``x_{k+1}' = x_k'`` (extrema of ``d_k``).
     dense : callable
@@ -92,6 +103,7 @@ class Stretch:
     dissipation: tuple
     rel_zeros: tuple
     dense: object
+    damping: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -118,6 +130,7 @@ def integrate_chain(
     v0: Sequence[float],
     t_span: tuple[float, float],
     options: IvpOptions | None = None,
+    links: Sequence = (),
 ) -> list[Stretch]:
     """Integrate ``N`` blocks under ``N - 1`` actuator forces with ``solve_ivp``.
 
@@ -133,6 +146,8 @@ def integrate_chain(
         Time span.
     options : IvpOptions, optional
         Tolerances and integrator (default ``IvpOptions()``: DOP853, ``1e-10``, ``1e-12``).
+    links : sequence of wormsym.model.crawler.Link, optional
+        Springs and dampers between blocks (default none).
 
     Returns
     -------
@@ -152,12 +167,17 @@ def integrate_chain(
         np.asarray([b.f_fw for b in blocks], dtype=float),
         np.asarray([b.f_bw for b in blocks], dtype=float),
         tuple(forces),
+        _LinkArrays.of(links),
     )
     with warnings.catch_warnings(), np.errstate(over="raise", invalid="raise", divide="raise"):
         warnings.simplefilter("error", RuntimeWarning)
         try:
             z = np.concatenate(
-                [np.asarray(x0, float), np.asarray(v0, float), np.zeros(3 * chain.n - 2)]
+                [
+                    np.asarray(x0, float),
+                    np.asarray(v0, float),
+                    np.zeros(3 * chain.n - 2 + chain.links.n_dampers),
+                ]
             )
             return _integrate(chain, _cuts(chain, t0, t1), z, options or IvpOptions())
         except (FloatingPointError, RuntimeWarning, OverflowError) as exc:
@@ -168,17 +188,87 @@ def integrate_chain(
 
 
 @dataclass(frozen=True)
+class _LinkArrays:
+    """The springs (``si, sj, k, rest``) and dampers (``di, dj, c``) as float arrays."""
+
+    si: np.ndarray
+    sj: np.ndarray
+    k: np.ndarray
+    rest: np.ndarray
+    di: np.ndarray
+    dj: np.ndarray
+    c: np.ndarray
+
+    @classmethod
+    def of(cls, links: Sequence) -> _LinkArrays:
+        """From :class:`wormsym.model.crawler.Link` objects (any order of kinds)."""
+        sp = [lk for lk in links if lk.kind == "spring"]
+        dp = [lk for lk in links if lk.kind == "damper"]
+        ints = lambda xs: np.asarray(xs, dtype=int)  # noqa: E731
+        return cls(
+            ints([lk.blocks[0] for lk in sp]),
+            ints([lk.blocks[1] for lk in sp]),
+            np.asarray([float(lk.stiffness) for lk in sp], dtype=float),
+            np.asarray([float(lk.rest_length) for lk in sp], dtype=float),
+            ints([lk.blocks[0] for lk in dp]),
+            ints([lk.blocks[1] for lk in dp]),
+            np.asarray([float(lk.damping) for lk in dp], dtype=float),
+        )
+
+    @property
+    def any(self) -> bool:
+        """Whether there is a link at all."""
+        return bool(len(self.k) or len(self.c))
+
+    @property
+    def n_dampers(self) -> int:
+        """The number of dampers."""
+        return len(self.c)
+
+    def force(self, x: np.ndarray, v: np.ndarray, n: int) -> np.ndarray:
+        """Per block, the links' force at positions ``x`` and velocities ``v``."""
+        F = np.zeros(n)
+        if len(self.k):
+            s = self.k * (x[self.sj] - x[self.si] - self.rest)
+            np.add.at(F, self.si, s)
+            np.add.at(F, self.sj, -s)
+        if len(self.c):
+            d = self.c * (v[self.dj] - v[self.di])
+            np.add.at(F, self.di, d)
+            np.add.at(F, self.dj, -d)
+        return F
+
+    def damper_power(self, v: np.ndarray) -> np.ndarray:
+        """Per damper, the power it dissipates, ``c (v_j - v_i)^2``."""
+        dv = v[self.dj] - v[self.di]
+        return self.c * dv * dv
+
+    def spring_energy(self, x: Sequence[float]) -> float:
+        """The energy the springs store at positions ``x``."""
+        if not len(self.k):
+            return 0.0
+        xa = np.asarray(x, dtype=float)
+        e = xa[self.sj] - xa[self.si] - self.rest
+        return float(np.sum(0.5 * self.k * e * e))
+
+
+_NO_LINKS = _LinkArrays.of(())
+
+
+@dataclass(frozen=True)
 class _Chain:
     """The chain as float arrays (per block, rear to front) and its actuator forces.
 
-    The integrated state ``z`` is ``(x, v, work, work_positive, dissipation)``: ``N``
-    positions, ``N`` velocities, ``N - 1`` works and positive works, ``N`` dissipations.
+    The integrated state ``z`` is ``(x, v, work, work_positive, dissipation, damping)``:
+    ``N`` positions, ``N`` velocities, ``N - 1`` works and positive works, ``N``
+    dissipations, one damper dissipation per damper.
     """
 
     m: np.ndarray
     ff: np.ndarray
     fb: np.ndarray
     forces: tuple[Profile, ...]
+    links: _LinkArrays = _NO_LINKS
 
     @property
     def n(self) -> int:
@@ -189,6 +279,23 @@ class _Chain:
     def piecewise(self) -> bool:
         """Whether every force is piecewise constant (no threshold events needed)."""
         return all(isinstance(f.func, PiecewiseConstant) for f in self.forces)
+
+    @cached_property
+    def static(self) -> bool:
+        """Whether a stuck block's push stays constant between force breaks.
+
+        Piecewise-constant forces and no links: no threshold events, and the relative
+        velocities are linear on a stretch.
+        """
+        return self.piecewise and not self.links.any
+
+    def push(self, fv: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Per block, every force but friction: actuators ``fv`` and links at state ``y``."""
+        F = self.applied(fv)
+        if self.links.any:
+            n = self.n
+            F = F + self.links.force(y[:n], y[n : 2 * n], n)
+        return F
 
     def fvec(self, t: float) -> np.ndarray:
         """The actuator forces at ``t``."""
@@ -292,7 +399,7 @@ def _regime(chain: _Chain, z: np.ndarray, t: float) -> _Regime:
     """The regimes from state ``z`` under the forces at ``t`` (just after the start)."""
     n, ff, fb = chain.n, chain.ff, chain.fb
     fv = chain.fvec(t)
-    F = chain.applied(fv)
+    F = chain.push(fv, z)
     state = np.array(
         [sign(z[n + i]) if z[n + i] != 0 else _rest_state(F[i], ff[i], fb[i]) for i in range(n)]
     )
@@ -334,7 +441,8 @@ def _closed_form_step(chain: _Chain, reg: _Regime, z: np.ndarray, tc: float, b: 
     p = reg.fv * (z[n + 1 : 2 * n] - z[n : 2 * n - 1])
     zn[2 * n : 3 * n - 1] += p * dt
     zn[3 * n - 1 : 4 * n - 2] += np.maximum(p, 0.0) * dt
-    zn[4 * n - 2 :] += reg.fric_mag * reg.state * z[n : 2 * n] * dt
+    zn[4 * n - 2 : 5 * n - 2] += reg.fric_mag * reg.state * z[n : 2 * n] * dt
+    zn[5 * n - 2 :] += chain.links.damper_power(z[n : 2 * n]) * dt
     z0c = z.copy()
 
     def dense(t):
@@ -349,21 +457,29 @@ def _closed_form_step(chain: _Chain, reg: _Regime, z: np.ndarray, tc: float, b: 
 
 def _rhs(chain: _Chain, reg: _Regime) -> Callable:
     """The right-hand side of ``z' = rhs(t, z)`` while the regimes ``reg`` hold."""
-    n, m, piecewise = chain.n, chain.m, chain.piecewise
+    n, m, piecewise, static = chain.n, chain.m, chain.piecewise, chain.static
     fric, moving, fric_mag, state = reg.fric, reg.moving, reg.fric_mag, reg.state
     fv_c, acc_c = reg.fv, reg.acc
+    links = chain.links
 
     def rhs(t, y):
-        if piecewise:  # constant between the cuts: no need to look the force up
-            fv, acc = fv_c, acc_c
+        fv = fv_c if piecewise else chain.fvec(t)
+        if static:  # constant between the cuts: no need to look the force up
+            acc = acc_c
         else:
-            fv = chain.fvec(t)
-            acc = np.where(moving, (chain.applied(fv) - fric) / m, 0.0)
+            acc = np.where(moving, (chain.push(fv, y) - fric) / m, 0.0)
         p = fv * (y[n + 1 : 2 * n] - y[n : 2 * n - 1])
         return np.concatenate(
             # |v_i| = state_i v_i while the regime holds: a smooth integrand (|v|
             # would kink where a block stops, inside the solver's last step)
-            [y[n : 2 * n], acc, p, np.maximum(p, 0.0), fric_mag * state * y[n : 2 * n]]
+            [
+                y[n : 2 * n],
+                acc,
+                p,
+                np.maximum(p, 0.0),
+                fric_mag * state * y[n : 2 * n],
+                links.damper_power(y[n : 2 * n]),
+            ]
         )
 
     return rhs
@@ -379,7 +495,7 @@ def _events(
     general forces only), ``("vz", k)`` (``x_{k+1}' = x_k'`` ahead, piecewise forces).
     For general forces the zeros of ``x_{k+1}' - x_k'`` follow, non-terminal.
     """
-    n, ff, fb, piecewise = chain.n, chain.ff, chain.fb, chain.piecewise
+    n, ff, fb, piecewise = chain.n, chain.ff, chain.fb, chain.static
     events: list[Callable] = []
     kinds: list[tuple[str, int]] = []
     for i in range(n):
@@ -397,12 +513,12 @@ def _events(
             dd = THRESHOLD_REL * (abs(fb[i]) + 1) if reg.F[i] == -fb[i] else 0.0
 
             def up(t, y, i=i, du=du):
-                return chain.applied(chain.fvec(t))[i] - ff[i] - du
+                return chain.push(chain.fvec(t), y)[i] - ff[i] - du
 
             up.terminal, up.direction = True, 1
 
             def dn(t, y, i=i, dd=dd):
-                return chain.applied(chain.fvec(t))[i] + fb[i] + dd
+                return chain.push(chain.fvec(t), y)[i] + fb[i] + dd
 
             dn.terminal, dn.direction = True, -1
             events += [up, dn]
@@ -472,7 +588,7 @@ def _solve_step(
                 break
     if stop and b - te <= SNAP * (b - a):
         te = b  # an event at a force break, up to the event tolerance
-    if chain.piecewise:
+    if chain.static:
         hit = {kinds[kk][1] for kk in stop if kinds[kk][0] == "vz"}
         rel_zeros = [(float(te),) if k in hit else () for k in range(n - 1)]
     else:
@@ -499,7 +615,7 @@ def _stretch(chain: _Chain, reg: _Regime, z: np.ndarray, tc: float, step: _Step)
         raise SimulationError(
             f"the motion leaves the float range near t = {step.te:.6g}: rescale forces or time"
         )
-    iw, iwp, idd = 2 * n, 3 * n - 1, 4 * n - 2
+    iw, iwp, idd, idc = 2 * n, 3 * n - 1, 4 * n - 2, 5 * n - 2
     work = y_end[iw:iwp] - z[iw:iwp]
 
     def dense_xv(t, dense=step.dense):
@@ -519,12 +635,13 @@ def _stretch(chain: _Chain, reg: _Regime, z: np.ndarray, tc: float, step: _Step)
         # piecewise forces: the power keeps its sign on a stretch (see the vz
         # events), so its positive part integrates to max(work, 0)
         work_positive=tuple(
-            float(max(w, 0.0)) if chain.piecewise else float(wp)
+            float(max(w, 0.0)) if chain.static else float(wp)
             for w, wp in zip(work, y_end[iwp:idd] - z[iwp:idd], strict=True)
         ),
-        dissipation=tuple(float(c) for c in y_end[idd:] - z[idd:]),
+        dissipation=tuple(float(c) for c in y_end[idd:idc] - z[idd:idc]),
         rel_zeros=tuple(step.rel_zeros),
         dense=dense_xv,
+        damping=tuple(float(c) for c in y_end[idc:] - z[idc:]),
     )
 
 
@@ -546,6 +663,8 @@ class IvpChainResult(ChainQuantities):
         In time order, tiling ``[t_start, t_end]`` (each: all regimes fixed).
     rtol : float
         The ``solve_ivp`` relative tolerance of the run.
+    links : tuple of wormsym.model.crawler.Link
+        The springs and dampers (default none).
 
     Notes
     -----
@@ -563,6 +682,7 @@ class IvpChainResult(ChainQuantities):
     forces: tuple[Profile, ...]
     stretches: list[Stretch]
     rtol: float = 1e-10
+    links: tuple = ()
 
     @property
     def t_start(self) -> float:
@@ -620,6 +740,20 @@ class IvpChainResult(ChainQuantities):
     def dissipation(self) -> list[float]:
         """Per block, the energy friction dissipates (``f_fw`` or ``f_bw`` times the path)."""
         return self._summed("dissipation")
+
+    @property
+    def damper_dissipation(self) -> list[float]:
+        """Per damper (the model's dampers in order), ``int c (x_j' - x_i')^2 dt``."""
+        if not any(lk.kind == "damper" for lk in self.links):
+            return []
+        return self._summed("damping")
+
+    @property
+    def spring_energy_change(self) -> float:
+        """The springs' stored energy at ``t_end`` minus that at ``t_start`` (0 without)."""
+        arrays = _LinkArrays.of(self.links)
+        (xa, _), (xb, _) = self.initial_state, self.final_state
+        return arrays.spring_energy(xb) - arrays.spring_energy(xa)
 
     # -- excursions --------------------------------------------------------------------
     def excursion_extrema(self, k: int) -> dict:
@@ -725,6 +859,62 @@ def simulate_chain_ivp(
     opts = IvpOptions(rtol, atol, integrator)
     stretches = integrate_chain(fblocks, profiles, xs, vs, (t0, t1), opts)
     return IvpChainResult(fblocks, profiles, stretches, rtol)
+
+
+def simulate_linked_chain(
+    blocks: Sequence[Block],
+    forces: Sequence[PiecewiseConstant | Profile],
+    links: Sequence,
+    state: tuple[Sequence[float], Sequence[float]],
+    t_span: tuple[float, float],
+    options: IvpOptions | None = None,
+) -> IvpChainResult:
+    """A chain with springs and dampers (:class:`wormsym.model.crawler.Link`) on the ODE route.
+
+    :func:`simulate_chain_ivp` with links: the crawler runner's ``ivp`` route for models
+    with ``[[link]]`` tables.
+
+    Parameters
+    ----------
+    blocks : sequence of wormsym.model.crawler.Block
+        Rear to front (frictionless blocks allowed).
+    forces : sequence of PiecewiseConstant or Profile
+        The ``N - 1`` actuator forces.
+    links : sequence of wormsym.model.crawler.Link
+        Springs and dampers; their block indices must exist.
+    state : (x0, v0)
+        Positions and velocities at ``t_span[0]``.
+    t_span : (t0, t1)
+        Time span, ``t1 > t0``.
+    options : IvpOptions, optional
+        Tolerances and integrator.
+
+    Returns
+    -------
+    IvpChainResult
+        With ``links``, ``damper_dissipation`` and ``spring_energy_change``.
+    """
+    blks = _as_blocks(blocks)
+    n = len(blks)
+    for k, lk in enumerate(links):
+        if not all(0 <= b < n for b in lk.blocks):
+            raise ParameterError(f"link {k} joins blocks {lk.blocks}; the blocks are 0 to {n - 1}")
+    opts = options or IvpOptions()
+    x0, v0 = state
+    xs = [to_float(f"x0[{i}]", x) for i, x in enumerate(_as_vector("x0", x0, n))]
+    vs = [to_float(f"v0[{i}]", v) for i, v in enumerate(_as_vector("v0", v0, n))]
+    t0, t1 = check_span(*t_span)
+    fblocks = tuple(
+        Block(to_float("mass", b.mass), to_float("f_fw", b.f_fw), to_float("f_bw", b.f_bw))
+        for b in blks
+    )
+    profiles = tuple(as_profile(f) for f in forces)
+    if len(profiles) != n - 1:
+        raise ParameterError(
+            f"{n} blocks need N - 1 = {n - 1} actuator forces, got {len(profiles)}"
+        )
+    stretches = integrate_chain(fblocks, profiles, xs, vs, (t0, t1), opts, tuple(links))
+    return IvpChainResult(fblocks, profiles, stretches, opts.rtol, tuple(links))
 
 
 def simulate_ivp(
