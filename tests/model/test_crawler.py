@@ -174,7 +174,73 @@ BAD_FILES = [
     ("toml syntax", lambda: "period = = 3\n", "is not valid TOML"),
     ("missing key", lambda: 'name = "x"\nperiod = 1\n', "missing key 'block'"),
     ("one block", lambda: _toml(1, actuators=1), "a crawler needs N >= 2 blocks, got 1"),
+    (
+        "one-sided frictionless",
+        lambda: _toml(2, block=lambda i: "mass = 1\nf_fw = 0\nf_bw = 1"),
+        "block[0].f_fw must be > 0, got 0 (or f_fw = f_bw = 0: a frictionless block)",
+    ),
+    (
+        "link to itself",
+        lambda: _toml(2) + _link("spring", "[1, 1]"),
+        "link[0].blocks = [1, 1] joins a block to itself",
+    ),
+    (
+        "link to no block",
+        lambda: _toml(2) + _link("spring", "[0, 2]"),
+        "link[0].blocks[1] = 2: no such block (the blocks are 0 to 1)",
+    ),
+    (
+        "link kind",
+        lambda: _toml(2) + _link("rope", "[0, 1]"),
+        "link[0].kind must be one of 'spring', 'damper', got 'rope'",
+    ),
+    (
+        "link stiffness",
+        lambda: _toml(2) + _link("spring", "[0, 1]", stiffness="0"),
+        "link[0].stiffness must be > 0, got 0",
+    ),
+    (
+        "link damping",
+        lambda: _toml(2) + _link("damper", "[0, 1]", damping='"-1/2"'),
+        "link[0].damping must be > 0, got -1/2",
+    ),
+    (
+        "link missing key",
+        lambda: _toml(2) + '[[link]]\nkind = "spring"\nblocks = [0, 1]\nstiffness = 1\n',
+        "link[0].rest_length is missing (a spring needs blocks, stiffness, rest_length)",
+    ),
+    (
+        "link foreign key",
+        lambda: _toml(2) + _link("damper", "[0, 1]") + "stiffness = 1\n",
+        "unknown key link[0].stiffness (allowed: kind, blocks, damping)",
+    ),
+    (
+        "link pair",
+        lambda: _toml(2) + _link("damper", "[0]"),
+        "link[0].blocks must be a pair [i, j] of block indices",
+    ),
+    (
+        "link index",
+        lambda: _toml(2) + _link("damper", '[0, "1"]'),
+        "link[0].blocks[1] must be a block index (an integer), got '1'",
+    ),
+    (
+        "link not a table",
+        lambda: _toml(2, extra="link = [1]"),
+        "link[0] must be a table, got int",
+    ),
 ]
+
+
+def _link(kind, blocks, stiffness="2", damping="3"):
+    """A ``[[link]]`` table (appended after the last table of a model file)."""
+    if kind == "damper":
+        extra = f"damping = {damping}"
+    elif kind == "spring":
+        extra = f"stiffness = {stiffness}\nrest_length = 1"
+    else:
+        extra = "stiffness = 1"
+    return f'[[link]]\nkind = "{kind}"\nblocks = {blocks}\n{extra}\n'
 
 
 @pytest.mark.parametrize("case, text, msg", BAD_FILES, ids=[c[0] for c in BAD_FILES])

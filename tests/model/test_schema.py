@@ -21,6 +21,9 @@ LOADER_ONLY = {
     "wrong actuator count": "N - 1 actuator tables for N blocks",
     "durations": "each actuator's durations sum to the period",
     "f_fw > f_bw": "f_fw <= f_bw in every block",
+    "one-sided frictionless": "a block has f_fw > 0 or is frictionless (f_fw = f_bw = 0)",
+    "link to itself": "a link's two blocks exist and differ",
+    "link to no block": "a link's two blocks exist and differ",
 }
 
 

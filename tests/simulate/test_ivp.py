@@ -1,16 +1,23 @@
 """wormsym.simulate.ivp: the ODE route (solve_ivp) against the exact route."""
 
 import math
+from fractions import Fraction
 
 import numpy as np
 import pytest
+import sympy as sp
 from gaits import points
 from hypothesis import given
 from hypothesis import strategies as st
 from pipeline import _run
 
+from wormsym.model.crawler import Actuator, Block, Crawler, Link
+from wormsym.model.params import ParameterError
 from wormsym.model.symbols import T
 from wormsym.simulate import PiecewiseConstant, Profile, simulate
+from wormsym.simulate.chain import simulate_chain
+from wormsym.simulate.crawler import report_keys, simulate_model
+from wormsym.simulate.ivp import IvpOptions, simulate_linked_chain
 from wormsym.simulate.result import summary
 
 segments = st.lists(st.tuples(st.floats(0.05, 1.0), st.floats(-3.0, 3.0)), min_size=1, max_size=8)
@@ -175,3 +182,224 @@ def test_ivp_integrates_across_breaks_where_the_force_does_not_change():
     for k in ("x1", "x2", "x1dot", "x2dot"):
         np.testing.assert_allclose(a[k], b[k], atol=1e-8)
     np.testing.assert_allclose(r1.actuator_work, r2.actuator_work, atol=1e-8)
+
+
+# -- links: springs, dampers and frictionless blocks, against closed forms -----------
+# The closed forms are derived here with SymPy from Newton's equations (the simulator is
+# never consulted for an expected value): a frictionless spring pair, and spring pairs
+# on dry friction released from a stretched state, mode after mode (within a mode the
+# motion is a linear ODE with constant coefficients, solved by ``dsolve``).
+
+R = Fraction
+#: the tightest tolerances of DOP853 that solve_ivp accepts well (rtol >= 100 eps)
+TIGHT = IvpOptions(rtol=1e-13, atol=1e-15)
+
+
+def _pair(m0, m1, fr0, fr1, links, x0, v0=(0, 0), period=1, force=0):
+    return Crawler(
+        "pair",
+        R(period),
+        (Block(m0, *fr0), Block(m1, *fr1)),
+        (Actuator(((R(period), R(force)),)),),
+        tuple(R(c) for c in x0),
+        tuple(R(c) for c in v0),
+        links=tuple(links),
+    )
+
+
+def _mode(masses, pushes, x, v):
+    """SymPy's solution of ``m_i x_i'' = pushes_i(X)`` from ``(x, v)`` at ``t = 0``.
+
+    ``pushes`` are SymPy expressions in the position symbols ``X0, X1, ...``; returns
+    ``t`` and the positions as functions of ``t``.
+    """
+    t = sp.Symbol("t", real=True)
+    fs = [sp.Function(f"x{i}") for i in range(len(masses))]
+    xs = sp.symbols(f"X0:{len(masses)}")
+    subs = {a: f(t) for a, f in zip(xs, fs, strict=True)}
+    eqs = [
+        sp.Eq(m * f(t).diff(t, 2), p.subs(subs)) for m, f, p in zip(masses, fs, pushes, strict=True)
+    ]
+    ics = {f(0): x0 for f, x0 in zip(fs, x, strict=True)}
+    ics |= {f(t).diff(t).subs(t, 0): v0 for f, v0 in zip(fs, v, strict=True)}
+    sol = sp.dsolve(eqs, [f(t) for f in fs], ics=ics)
+    sol = sol if isinstance(sol, list) else [sol]
+    return t, [sp.simplify(s.rhs) for s in sol]
+
+
+def test_frictionless_spring_pair_period_and_amplitude():
+    m0, m1, k, L, e0 = R(1), R(3), R(4), R(1), R(1, 2)
+    X = sp.symbols("X0:2")
+    spring = k * (X[1] - X[0] - L)
+    t, (x0, x1) = _mode([m0, m1], [spring, -spring], [0, L + e0], [0, 0])
+    e = sp.simplify(x1 - x0 - L)
+    omega2 = sp.simplify(-e.diff(t, 2) / e)  # harmonic: e'' = -omega^2 e, a constant
+    assert omega2.free_symbols == set()
+    mu = m0 * m1 / (m0 + m1)
+    assert sp.simplify(2 * sp.pi / sp.sqrt(omega2) - 2 * sp.pi * sp.sqrt(mu / k)) == 0
+    half = sp.pi / sp.sqrt(omega2)
+    assert sp.simplify(e.subs(t, half) + e0) == 0  # the amplitude: -e0 half a period on
+    assert sp.simplify(x0.diff(t).subs(t, half)) == 0
+    model = _pair(m0, m1, (0, 0), (0, 0), [Link("spring", (0, 1), k, L)], (0, L + e0))
+    r = simulate_linked_chain(
+        model.blocks, model.forces(False), model.links, ([0, 1.5], [0, 0]), (0, 8), TIGHT
+    )
+    halff = float(half)
+    stops = [s for s in r.stretches if s.t1 - s.t0 > 1e-6 and s.t1 < 8]
+    assert len(stops) == int(8 / halff)  # both blocks stop every half period
+    for j, s in enumerate(stops, start=1):
+        assert abs(s.t1 - j * halff) <= 1e-12 * j * halff
+        amp = s.x1[1] - s.x1[0] - float(L)
+        assert abs(abs(amp) - float(e0)) <= 1e-12 * float(e0)
+        assert np.sign(amp) == (-1) ** j
+    # energy: the spring's stored energy and the kinetic energy trade, nothing lost
+    assert abs(r.kinetic_energy_change + r.spring_energy_change) <= 1e-12 * float(k * e0**2 / 2)
+    assert r.dissipation == [0.0, 0.0] and r.actuator_work == [0.0]
+
+
+def _released(masses, fr, k, L, x):
+    """Mode after mode from rest: ``([(t_stop, x)], x_rest)`` until every block stays.
+
+    Derived with SymPy: ``fr[i] = (f_fw, f_bw)``; at rest a block slides iff the spring's
+    push leaves its static band ``[-f_bw, f_fw]`` (``eqn_friction``); a mode ends where a
+    sliding block's velocity first returns to zero (every sliding block of these
+    releases stops at once, which is checked).
+    """
+    X = sp.symbols("X0:2")
+    out, clock = [], sp.Integer(0)
+    for _ in range(50):
+        e = x[1] - x[0] - L
+        push = [k * e, -k * e]
+        dirs = [1 if p > f[0] else -1 if p < -f[1] else 0 for p, f in zip(push, fr, strict=True)]
+        if not any(dirs):
+            return out, x
+        # the stuck blocks stay where they are: only the sliding ones are unknowns
+        moving = [i for i, d in enumerate(dirs) if d]
+        fixed = {X[i]: x[i] for i, d in enumerate(dirs) if not d}
+        spring = k * (X[1] - X[0] - L)
+        pushes = []
+        for i in moving:
+            fric = fr[i][0] if dirs[i] > 0 else fr[i][1]
+            pushes.append(((spring if i == 0 else -spring) - dirs[i] * fric).subs(fixed))
+        rename = {X[i]: sp.Symbol(f"X{j}") for j, i in enumerate(moving)}
+        pushes = [p.subs(rename, simultaneous=True) for p in pushes]
+        t, sol = _mode(
+            [masses[i] for i in moving], pushes, [x[i] for i in moving], [0] * len(moving)
+        )
+        xs = list(x)
+        for j, i in enumerate(moving):
+            xs[i] = sol[j]
+        zeros = [min(z for z in sp.solve(sp.diff(xs[i], t), t) if z.is_positive) for i in moving]
+        ts = zeros[0]
+        assert all(sp.simplify(z - ts) == 0 for z in zeros)  # all stop at once
+        x = [sp.nsimplify(sp.simplify(sp.sympify(xi).subs(t, ts))) for xi in xs]
+        clock += ts
+        out.append((clock, x))
+    raise AssertionError("no rest in 50 modes")
+
+
+@pytest.mark.parametrize(
+    "masses, fr, e0",
+    [
+        # block 1 anchored (its band holds any push); block 0 asymmetric
+        ((R(1), R(2)), ((R(1), R(2)), (R(50), R(50))), R(3)),
+        # equal masses, equal isotropic friction: both slide, mirror images (SymPy's
+        # dsolve of the two coupled equations takes ~20 s)
+        pytest.param(
+            (R(2), R(2)),
+            ((R(1, 4), R(1, 4)), (R(1, 4), R(1, 4))),
+            R(2),
+            marks=pytest.mark.slow,
+        ),
+        # block 0 frictionless, block 1 anchored: it never rests (energy only)
+        ((R(1), R(1)), ((R(0), R(0)), (R(50), R(50))), R(1)),
+    ],
+)
+def test_spring_pair_on_friction_comes_to_rest_where_the_closed_form_says(masses, fr, e0):
+    k, L = R(5), R(1)
+    x_start = [R(0), L + e0]
+    if fr[0] == (0, 0):
+        modes, x_rest = None, None
+    else:
+        modes, x_rest = _released(masses, fr, k, L, x_start)
+    model = _pair(*masses, *fr, [Link("spring", (0, 1), k, L)], x_start)
+    t_end = 10.0 if modes is None else float(modes[-1][0]) + 1
+    r = simulate_linked_chain(
+        model.blocks,
+        model.forces(False),
+        model.links,
+        ([float(c) for c in x_start], [0.0, 0.0]),
+        (0, t_end),
+        TIGHT,
+    )
+    x_end, v_end = r.final_state
+    if modes is not None:
+        assert len(modes) >= 2
+        assert v_end == [0.0, 0.0]
+        for a, b in zip(x_end, x_rest, strict=True):
+            assert abs(a - float(b)) <= 1e-12 * float(L + e0), (x_end, x_rest)
+        # the last motion ends at the closed form's last stop time
+        last = max(s.t1 for s in r.stretches if any(s.state))
+        assert abs(last - float(modes[-1][0])) <= 1e-11 * float(modes[-1][0])
+        stored = float(k * (x_rest[1] - x_rest[0] - L) ** 2 / 2 - k * e0**2 / 2)
+        assert abs(r.spring_energy_change - stored) <= 1e-12 * float(k * e0**2)
+    # the energy balance: no actuator, so 0 = D + dU + dKE, to the integrator's accuracy
+    # (rtol 1e-13 per step; measured up to 2e-12 of the stored energy over 10 time units)
+    residual = sum(r.dissipation) + r.spring_energy_change + r.kinetic_energy_change
+    assert abs(residual) <= 1e-11 * float(k * e0**2 / 2)
+
+
+def test_damper_dissipates_what_the_balance_misses():
+    # two blocks, a spring and a damper, driven by a force: W = D + D_c + dU + dKE
+    model = Crawler(
+        "driven",
+        R(4),
+        (Block(1, R(1, 10), R(1, 2)), Block(2, R(1, 5), 1)),
+        (Actuator(((R(1), R(3)), (R(1), R(0)), (R(1), R(-3)), (R(1), R(0)))),),
+        (R(0), R(1)),
+        (R(0), R(0)),
+        links=(Link("spring", (0, 1), R(2), R(1)), Link("damper", (1, 0), damping=R(1, 3))),
+    )
+    run = simulate_model(model, periods=3, route="ivp", rtol=1e-13)
+    r = run.result
+    assert len(r.damper_dissipation) == 1 and r.damper_dissipation[0] > 0
+    total = (
+        sum(r.dissipation)
+        + sum(r.damper_dissipation)
+        + r.spring_energy_change
+        + r.kinetic_energy_change
+    )
+    W = sum(r.actuator_work)
+    assert W > 0
+    rep = run.report()
+    assert tuple(rep) == report_keys(links=True)
+    assert abs(W - total) <= 1e-10 * W  # rtol 1e-13, atol 1e-12 of simulate_model
+    assert rep["energy_balance_residual"] == pytest.approx(W - total, abs=1e-15)
+    # without the damper's share the balance is off by it
+    assert abs(W - total + sum(r.damper_dissipation)) > 1e3 * abs(W - total)
+
+
+@pytest.mark.parametrize("route", ["rational", "double"])
+def test_event_routes_refuse_links_and_name_ivp(route):
+    model = _pair(1, 1, (R(1, 10), 1), (R(1, 10), 1), [Link("damper", (0, 1), damping=1)], (0, 1))
+    with pytest.raises(ParameterError, match="has springs or dampers.*use --route ivp"):
+        simulate_model(model, periods=1, route=route)
+
+
+def test_frictionless_block_on_the_exact_route():
+    # no links: the event route takes a frictionless block; f = 1 then -1 for a second
+    # each pushes block 1 forward by 1 > f_fw = 1/10 ... and block 0 backward from rest:
+    # x_0 = -t^2/2 to t = 1, then decelerated by the same force to rest at t = 2
+    f = PiecewiseConstant((0, 1, 2), (R(1), R(-1)), periodic=True)
+    r = simulate_chain([(1, 0, 0), (1, R(1, 10), 1)], [f], [0, 1], [0, 0], (0, 2), exact=True)
+    x, v = r.final_state
+    assert x[0] == -1 and v[0] == 0
+    residual = sum(r.actuator_work) - sum(r.dissipation) - r.kinetic_energy_change
+    assert residual == 0
+
+
+def test_frictionless_blocks_only_keep_their_momentum():
+    # every block frictionless: the centre of mass moves uniformly, whatever the forces
+    model = _pair(1, 2, (0, 0), (0, 0), [Link("spring", (0, 1), 3, 1)], (0, 1), v0=(1, R(1, 2)))
+    run = simulate_model(model, periods=2, route="ivp", rtol=1e-13)
+    assert run.result.V == pytest.approx(float((1 * 1 + 2 * R(1, 2)) / 3), rel=1e-12)
