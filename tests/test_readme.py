@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import json
 import re
 import shlex
 from pathlib import Path
@@ -306,10 +307,24 @@ def test_the_checks_can_fail():
 # -- the guides: what they copy is the original, and the book lists them ---------------
 
 
-def test_guide_model_file_is_the_builtin():
+def test_guide_model_files_are_the_builtins_and_run(tmp_path, capsys):
+    """Every model file the crawler guide shows is a built-in's file and simulates."""
     text = (GUIDE / "crawlers.md").read_text()
-    (shown,) = [body for info, body in _fenced(text) if info.strip() == "toml"]
-    assert shown == (ROOT / "wormsym" / "model" / "crawlers" / "inchworm.toml").read_text()
+    shown = [body for info, body in _fenced(text) if info.strip() == "toml"]
+    names = ["inchworm", "spring-pair", "capsule"]  # in the guide's order
+    assert len(shown) == len(names)
+    for body, name in zip(shown, names, strict=True):
+        assert body == (ROOT / "wormsym" / "model" / "crawlers" / f"{name}.toml").read_text()
+        path = tmp_path / f"{name}.toml"  # the example as a user would save it
+        path.write_text(body)
+        links = "[[link]]" in body
+        argv = ["simulate", "--model", str(path), "--json", *(["--route", "ivp"] if links else [])]
+        assert main(argv) == 0, name
+        rep = json.loads(capsys.readouterr().out)
+        assert rep["periodic"] and rep["X"] > 0 and not rep["crossing"], name
+        assert ("spring_energy_change" in rep) == links
+        scale = sum(map(abs, rep["actuator_work"])) + sum(rep["dissipation"])
+        assert abs(rep["energy_balance_residual"]) <= 1e-8 * scale
 
 
 def _apt_block(text: str) -> str:

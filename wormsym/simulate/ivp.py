@@ -344,6 +344,7 @@ def _integrate(chain: _Chain, cuts: list[float], z: np.ndarray, opts: IvpOptions
     n = chain.n
     max_events = EVENT_BASE + EVENTS_PER_SEGMENT * n * (len(cuts) - 1)
     out: list[Stretch] = []
+    kick: dict[int, int] = {}
     for a, b in zip(cuts, cuts[1:], strict=False):
         tc = a
         while tc < b:
@@ -352,13 +353,22 @@ def _integrate(chain: _Chain, cuts: list[float], z: np.ndarray, opts: IvpOptions
                     f"more than {max_events} events on [{cuts[0]:.6g}, {cuts[-1]:.6g}] "
                     f"({len(cuts) - 1} force segments, {n} blocks): the motion chatters"
                 )
-            reg = _regime(chain, z, tc + 1e-9 * (b - tc))
+            reg = _regime(chain, z, tc + 1e-9 * (b - tc), kick)
             if b - tc <= TINY * (abs(b) + 1):
                 step = _closed_form_step(chain, reg, z, tc, b)
             else:
                 step = _solve_step(chain, reg, z, tc, (a, b), opts)
             out.append(_stretch(chain, reg, z, tc, step))
             z, tc = step.y_end, step.te
+            # a stuck block whose push left its band at the stretch's end slides from
+            # there on, in that direction: with links the push is a function of the
+            # state, and at the event it lies on the threshold up to round-off (a
+            # stick decided from it again would end the next stretch at once)
+            kick = {
+                step.kinds[kk][1]: 1 if step.kinds[kk][0] == "up" else -1
+                for kk in step.stop
+                if step.kinds[kk][0] in ("up", "down") and chain.links.any
+            }
     return out
 
 
@@ -395,13 +405,25 @@ def _rest_state(F: float, ff: float, fb: float) -> int:
     return 1 if F > ff else (-1 if F < -fb else 0)
 
 
-def _regime(chain: _Chain, z: np.ndarray, t: float) -> _Regime:
-    """The regimes from state ``z`` under the forces at ``t`` (just after the start)."""
+def _regime(
+    chain: _Chain, z: np.ndarray, t: float, kick: dict[int, int] | None = None
+) -> _Regime:
+    """The regimes from state ``z`` under the forces at ``t`` (just after the start).
+
+    ``kick``: blocks at rest whose push just left the static band (a threshold event),
+    with the direction they slide in.
+    """
     n, ff, fb = chain.n, chain.ff, chain.fb
     fv = chain.fvec(t)
     F = chain.push(fv, z)
+    kick = kick or {}
     state = np.array(
-        [sign(z[n + i]) if z[n + i] != 0 else _rest_state(F[i], ff[i], fb[i]) for i in range(n)]
+        [
+            sign(z[n + i])
+            if z[n + i] != 0
+            else kick.get(i) or _rest_state(F[i], ff[i], fb[i])
+            for i in range(n)
+        ]
     )
     edge = tuple(
         0 if state[i] != 0 else (1 if F[i] == ff[i] else (-1 if F[i] == -fb[i] else 0))
@@ -491,8 +513,8 @@ def _events(
     """The ``solve_ivp`` events of a stretch from ``tc`` and their kinds.
 
     The terminal ones come first, one kind each: ``("stop", i)`` (a sliding block's
-    velocity reaches 0), ``("break", i)`` (a stuck block's push leaves its static band,
-    general forces only), ``("vz", k)`` (``x_{k+1}' = x_k'`` ahead, piecewise forces).
+    velocity reaches 0), ``("up", i)`` and ``("down", i)`` (a stuck block's push leaves its
+    static band above or below; general forces and links only), ``("vz", k)`` (``x_{k+1}' = x_k'`` ahead, piecewise forces).
     For general forces the zeros of ``x_{k+1}' - x_k'`` follow, non-terminal.
     """
     n, ff, fb, piecewise = chain.n, chain.ff, chain.fb, chain.static
@@ -500,9 +522,13 @@ def _events(
     kinds: list[tuple[str, int]] = []
     for i in range(n):
         if reg.state[i] != 0:
+            # a block that starts from rest starts its event function off zero on the
+            # side it slides to (1e-300 vanishes against any velocity it gains): an
+            # event function that is 0 at the start may fire there at once
+            nudge = 1e-300 * float(reg.state[i]) if z[n + i] == 0 else 0.0
 
-            def ev(t, y, i=i):
-                return y[n + i]
+            def ev(t, y, i=i, nudge=nudge):
+                return y[n + i] + nudge
 
             ev.terminal, ev.direction = True, -int(reg.state[i])
             events.append(ev)
@@ -522,7 +548,7 @@ def _events(
 
             dn.terminal, dn.direction = True, -1
             events += [up, dn]
-            kinds += [("break", i), ("break", i)]
+            kinds += [("up", i), ("down", i)]
     for k in range(n - 1):
 
         def vz(t, y, k=k):
