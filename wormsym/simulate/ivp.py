@@ -514,7 +514,8 @@ def _events(
 
     The terminal ones come first, one kind each: ``("stop", i)`` (a sliding block's
     velocity reaches 0), ``("up", i)`` and ``("down", i)`` (a stuck block's push leaves its
-    static band above or below; general forces and links only), ``("vz", k)`` (``x_{k+1}' = x_k'`` ahead, piecewise forces).
+    static band above or below; general forces and links only), ``("vz", k)``
+    (``x_{k+1}' = x_k'`` ahead, piecewise forces).
     For general forces the zeros of ``x_{k+1}' - x_k'`` follow, non-terminal.
     """
     n, ff, fb, piecewise = chain.n, chain.ff, chain.fb, chain.static
