@@ -405,9 +405,7 @@ def _rest_state(F: float, ff: float, fb: float) -> int:
     return 1 if F > ff else (-1 if F < -fb else 0)
 
 
-def _regime(
-    chain: _Chain, z: np.ndarray, t: float, kick: dict[int, int] | None = None
-) -> _Regime:
+def _regime(chain: _Chain, z: np.ndarray, t: float, kick: dict[int, int] | None = None) -> _Regime:
     """The regimes from state ``z`` under the forces at ``t`` (just after the start).
 
     ``kick``: blocks at rest whose push just left the static band (a threshold event),
@@ -419,9 +417,7 @@ def _regime(
     kick = kick or {}
     state = np.array(
         [
-            sign(z[n + i])
-            if z[n + i] != 0
-            else kick.get(i) or _rest_state(F[i], ff[i], fb[i])
+            sign(z[n + i]) if z[n + i] != 0 else kick.get(i) or _rest_state(F[i], ff[i], fb[i])
             for i in range(n)
         ]
     )
