@@ -127,3 +127,44 @@ def test_export_model_errors_are_one_line(tmp_path, capsys):
         assert rc == 2 and out == "" and err.count("\n") == 1 and needle in err, err
         assert err.startswith("wormsym export-model: error: ")
     assert target.read_text() == "keep"
+
+
+def test_spring_pair_in_mujoco_against_wormsym():
+    """A spring and a damper as fixed tendons: MuJoCo's motion against the ivp route.
+
+    Two frictionless blocks (masses 1 and 3) on a spring (k = 4, rest length 1) and a
+    damper (c = 1/5), released stretched by 1/2: no friction, so MuJoCo's soft friction
+    constraint plays no part, and what is compared is its integration of the tendons'
+    passive forces (semi-implicit Euler, timestep 1e-4) over two periods.
+    """
+    from fractions import Fraction as R
+
+    from wormsym.model.crawler import Actuator, Block, Crawler, Link
+    from wormsym.peers.mujoco_worm import LINKS_NOTE, crawler_xml, drive_chain
+    from wormsym.simulate.crawler import simulate_model
+
+    T = R(2) * R(27207, 10000)  # about two periods 2 pi sqrt(mu / k) = 2.7207
+    m = Crawler(
+        "spring pair",
+        T,
+        (Block(1, 0, 0), Block(3, 0, 0)),
+        (Actuator(((T, R(0)),)),),
+        (R(0), R(3, 2)),
+        (R(0), R(0)),
+        links=(Link("spring", (0, 1), R(4), R(1)), Link("damper", (0, 1), damping=R(1, 5))),
+    )
+    setting = Setting("fine", 1e-4)
+    xml = crawler_xml(m, setting)
+    assert LINKS_NOTE in xml and '<fixed name="spring0" stiffness="4" springlength="1">' in xml
+    mj = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(mj)
+    mujoco.mj_resetDataKeyframe(mj, data, 0)
+    q = drive_chain(mj, data, m)
+    ref = simulate_model(m, periods=1, route="ivp", rtol=1e-12).result
+    (x_end, _) = ref.final_state
+    # first order in the timestep: measured 1.3e-7 at 1e-4 (2.5e-7 at 2e-4, 6.2e-8 at 5e-5)
+    np.testing.assert_allclose(q[-1], x_end, atol=1e-5)
+    # the motion is not trivial: the damper took a share of the spring's energy
+    assert ref.spring_energy_change + ref.kinetic_energy_change < -0.05
+    d = q[:, 1] - q[:, 0]
+    assert d.min() < 1.0 < d.max()

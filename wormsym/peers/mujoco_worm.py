@@ -178,12 +178,51 @@ EXPORT_NOTE = (
 )
 
 
+#: what an exported model with springs or dampers adds to :data:`EXPORT_NOTE`
+LINKS_NOTE = (
+    "Each spring and damper between blocks i and j is a fixed tendon of length "
+    "x_j - x_i (joint x{j+1} with coef 1, joint x{i+1} with coef -1: the bodies sit at the "
+    "origin, so a slide joint's qpos is the block's position) with MuJoCo's passive tendon "
+    "spring and damper: stiffness k with springlength the rest length, or damping c."
+)
+
+
+def tendons_xml(model) -> str:
+    """The ``<tendon>`` element of a crawler's springs and dampers ('' without links).
+
+    A link between blocks ``i`` and ``j`` is a ``<fixed>`` tendon whose length is
+    ``x_j - x_i`` (the joints ``x{j+1}`` with ``coef = 1`` and ``x{i+1}`` with ``coef =
+    -1``); MuJoCo's passive tendon force ``-stiffness (length - springlength) - damping
+    length'`` then acts on ``x_j`` and its opposite on ``x_i``: the model's
+    ``k (d - rest_length)`` on block ``i`` and ``c d'`` (:class:`wormsym.model.crawler.Link`).
+    """
+    if not model.links:
+        return ""
+    out = []
+    for k, lk in enumerate(model.links):
+        i, j = lk.blocks
+        if lk.kind == "spring":
+            attrs = (
+                f'stiffness="{_xml_number(lk.stiffness)}" '
+                f'springlength="{_xml_number(lk.rest_length)}"'
+            )
+        else:
+            attrs = f'damping="{_xml_number(lk.damping)}"'
+        out.append(
+            f'<fixed name="{lk.kind}{k}" {attrs}>'
+            f'<joint joint="x{j + 1}" coef="1"/><joint joint="x{i + 1}" coef="-1"/></fixed>'
+        )
+    return f"<tendon>{''.join(out)}</tendon>"
+
+
 def crawler_xml(model, setting: Setting = DEFAULT) -> str:
     """MJCF of an N-block crawler model (:class:`wormsym.model.crawler.Crawler`).
 
     The chapter-11 worm's builder (:func:`model_xml`) with the model's masses, each
-    block's ``f_bw`` as its ``frictionloss``, and its initial state as the keyframe
-    ``initial``; an XML comment (:data:`EXPORT_NOTE`) says how to drive it.
+    block's ``f_bw`` as its ``frictionloss`` (0 for a frictionless block), its springs
+    and dampers as fixed tendons (:func:`tendons_xml`) and its initial state as the
+    keyframe ``initial``; an XML comment (:data:`EXPORT_NOTE`, with :data:`LINKS_NOTE`
+    for a model with links) says how to drive it.
     """
     xml = model_xml(
         setting,
@@ -192,7 +231,13 @@ def crawler_xml(model, setting: Setting = DEFAULT) -> str:
         name=model.name.replace('"', "'").replace("<", "(").replace("&", "and"),
         initial=(model.x0, model.v0),
     )
-    return f"<!-- {EXPORT_NOTE} -->\n{xml}\n"
+    note = EXPORT_NOTE
+    if model.links:
+        tendons = tendons_xml(model)
+        at = xml.index("</worldbody>") + len("</worldbody>")
+        xml = xml[:at] + tendons + xml[at:]
+        note = f"{EXPORT_NOTE} {LINKS_NOTE}"
+    return f"<!-- {note} -->\n{xml}\n"
 
 
 def step_mean_force(force, h: float, n: int) -> np.ndarray:
