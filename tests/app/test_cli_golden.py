@@ -65,6 +65,10 @@ CASES: dict[str, tuple[list[str], bool]] = {
         ["simulate", "--model", "three-piece", "--route", "ivp", "--periods", "2", "--json"],
         True,
     ),
+    "simulate_model_capsule_ivp_json": (
+        ["simulate", "--model", "capsule", "--route", "ivp", "--periods", "2", "--json"],
+        True,
+    ),
     "models": (["models"], False),
     "models_schema": (["models", "--schema"], True),
     "models_json": (["models", "--json"], True),

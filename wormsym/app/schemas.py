@@ -284,7 +284,8 @@ def _model_simulation() -> dict[str, Any]:
         "route": _route(*ROUTES),
         "accuracy": _str("what the route's numbers are accurate to, in words"),
         "energy_balance_residual": _num(
-            "sum W - sum D - kinetic_energy_change of the period (energy; 0 on the rational route)"
+            "sum W - sum D - kinetic_energy_change of the period (energy; 0 on the rational "
+            "route); with links also - sum damper_dissipation - spring_energy_change"
         ),
         "X": _num("distance of the centre of mass in the reported period"),
         "V": _num("average velocity X / T"),
@@ -294,6 +295,15 @@ def _model_simulation() -> dict[str, Any]:
             _num("energy"), f"the positive part of actuator_work's integrand, {per_actuator}"
         ),
         "dissipation": _array(_num("energy"), f"friction dissipation, {per_block}"),
+        "damper_dissipation": _array(
+            _num("energy"),
+            "int c (x_j' - x_i')^2 dt per damper, in the model file's order (models with "
+            "[[link]] tables only)",
+        ),
+        "spring_energy_change": _num(
+            "the springs' stored energy at the period's end minus its start (models with "
+            "[[link]] tables only)"
+        ),
         "kinetic_energy_change": _num("kinetic energy at the period's end minus its start"),
         "excursion_min": _array(_num("distance"), f"least d_k = x_{{k+1}} - x_k, {per_actuator}"),
         "excursion_max": _array(_num("distance"), f"largest d_k, {per_actuator}"),
@@ -312,11 +322,14 @@ def _model_simulation() -> dict[str, Any]:
             _array(mode, "one block's states in time order"), "per block, rear to front"
         ),
     }
-    return _object(
+    out = _object(
         "a crawler model (--model FILE; has the key model): the reported period",
         props,
         title="--model crawler",
     )
+    optional = ("damper_dissipation", "spring_energy_change")
+    out["required"] = [k for k in out["required"] if k not in optional]
+    return out
 
 
 def simulate_schema() -> dict[str, Any]:
