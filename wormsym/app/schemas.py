@@ -263,7 +263,7 @@ def _route(*routes: str) -> dict[str, Any]:
     return _str(f"the simulator's route (--route; {words})", enum=list(routes))
 
 
-def _model_simulation() -> dict[str, Any]:
+def _model_simulation(links: bool = False) -> dict[str, Any]:
     per_block = "one number per block, rear to front"
     per_actuator = "one number per actuator k (blocks k and k + 1)"
     mode = _object(
@@ -322,14 +322,20 @@ def _model_simulation() -> dict[str, Any]:
             _array(mode, "one block's states in time order"), "per block, rear to front"
         ),
     }
-    out = _object(
+    if links:
+        return _object(
+            "a crawler model with springs or dampers ([[link]] tables; has the keys model "
+            "and spring_energy_change): the reported period",
+            props,
+            title="--model crawler with links",
+        )
+    for key in ("damper_dissipation", "spring_energy_change"):
+        del props[key]
+    return _object(
         "a crawler model (--model FILE; has the key model): the reported period",
         props,
         title="--model crawler",
     )
-    optional = ("damper_dissipation", "spring_energy_change")
-    out["required"] = [k for k in out["required"] if k not in optional]
-    return out
 
 
 def simulate_schema() -> dict[str, Any]:
@@ -343,9 +349,14 @@ def simulate_schema() -> dict[str, Any]:
     return _document(
         "simulate",
         {
-            "description": "One of two objects: the two-block gait (no key model) or a "
-            f"--model crawler (the key model). {UNITS}",
-            "oneOf": [_two_block_simulation(), _model_simulation()],
+            "description": "One of three objects: the two-block gait (no key model), a "
+            "--model crawler (the key model) or a --model crawler with springs or dampers "
+            f"(the keys model and spring_energy_change). {UNITS}",
+            "oneOf": [
+                _two_block_simulation(),
+                _model_simulation(),
+                _model_simulation(links=True),
+            ],
         },
     )
 
