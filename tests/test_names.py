@@ -122,6 +122,10 @@ ALLOWED: dict[tuple[str, str], str] = {
     ("wormsym.optimize.study", "wormsym.model.params"): "TO MOVE",
     ("wormsym.simulate.crawler", "json"): "TO MOVE",
     ("wormsym.simulate.crawler", "wormsym.simulate.ivp"): "TO MOVE",
+    ("wormsym.simulate.crawler", "wormsym.simulate.closed"): (
+        "numpy and SciPy's expm: only for --route closed-form (the rational route's start "
+        "stays light)"
+    ),
 }
 
 

@@ -46,7 +46,8 @@ of mass moves uniformly, it cannot crawl. What the loader refuses is a one-sided
 frictionless block (``f_fw = 0 < f_bw``: one of the two must not vanish alone), a link
 joining a block to itself or naming a block that does not exist, ``stiffness <= 0`` and
 ``damping <= 0``. The event-driven routes (rational, double) simulate piecewise-constant
-forces on blocks that move on their own; a model with links needs the ``ivp`` route.
+forces on blocks that move on their own; a model with links needs the ``ivp`` or the
+``closed-form`` route.
 
 Optional keys: ``description`` (top level). Numbers are ints, fraction or decimal
 strings (``"9/4"``, ``"2.5"``) or TOML floats (taken as the decimal they are written

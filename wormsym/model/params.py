@@ -42,9 +42,10 @@ Excursion = Literal["equal", "at-most"]
 #: the simulator's route, one meaning per value on every path (``wormsym simulate
 #: --route``, :func:`wormsym.design.simulate_gait`, :func:`wormsym.simulate.simulate`,
 #: :func:`wormsym.simulate.crawler.simulate_model`): the event-driven simulator in exact
-#: rational arithmetic, the same event-driven algorithm in doubles, or scipy's
-#: ``solve_ivp`` with mode switching (the glossary, ``book/guide/glossary.md``)
-Route = Literal["rational", "double", "ivp"]
+#: rational arithmetic, the same event-driven algorithm in doubles, scipy's
+#: ``solve_ivp`` with mode switching, or each mode's closed form in doubles (crawler
+#: models; the glossary, ``book/guide/glossary.md``)
+Route = Literal["rational", "double", "ivp", "closed-form"]
 
 #: the values of :data:`Objective`, in order (the CLI's ``--problem`` choices)
 OBJECTIVES: tuple[Objective, ...] = get_args(Objective)
@@ -57,6 +58,8 @@ ROUTE_WORDS: dict[Route, str] = {
     "rational": "event-driven, rational arithmetic",
     "double": "event-driven, double-precision arithmetic",
     "ivp": "solve_ivp (DOP853) with mode switching",
+    "closed-form": "each mode's closed form (matrix exponential) in doubles, events by root "
+    "finding",
 }
 #: the arithmetic of an evaluator: exact rationals (Fractions) or floats with an error bound
 Arithmetic = Literal["rational", "float"]

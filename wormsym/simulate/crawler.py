@@ -53,7 +53,8 @@ class CrawlerRun:
         ``period_error`` at round-off (exactly 0 on rational data; within the
         tolerance band of :func:`wormsym.simulate.crawler.simulate_model` for the ODE route).
     route : str
-        ``"rational"``, ``"double"`` or ``"ivp"`` (:data:`~wormsym.model.params.ROUTE_WORDS`).
+        ``"rational"``, ``"double"``, ``"ivp"`` or ``"closed-form"``
+        (:data:`~wormsym.model.params.ROUTE_WORDS`).
     history : tuple
         Every simulated period's result, in order (``history[-1] is result``).
     lowest : tuple
@@ -170,15 +171,22 @@ def route_accuracy(run: CrawlerRun) -> dict[str, object]:
     r = run.result
     residual = sum(r.actuator_work) - sum(r.dissipation) - r.kinetic_energy_change
     scale = float(sum(abs(w) for w in r.actuator_work) + sum(abs(d) for d in r.dissipation))
+    words = "sum |W| + sum |D|"
     if run.model.links:
+        words = "sum |W| + sum |D| + sum D_c + |dU| + |dKE|"
         residual = residual - sum(r.damper_dissipation) - r.spring_energy_change
         scale += float(sum(r.damper_dissipation)) + abs(float(r.spring_energy_change))
         scale += abs(float(r.kinetic_energy_change))
-    rel = f"{float(abs(residual)) / scale:.1e} of sum |W| + sum |D|" if scale else "no work"
+    rel = f"{float(abs(residual)) / scale:.1e} of {words}" if scale else "no work"
     if run.route == "rational":
         text = (
             "exact: every event time and state is a rational number; work, dissipation "
             f"and kinetic energy balance exactly (residual {residual})"
+        )
+    elif run.route == "closed-form":
+        text = (
+            f"round-off: {ROUTE_WORDS['closed-form']}; energy balance residual "
+            f"{float(residual):.1e} ({rel})"
         )
     elif run.route == "double":
         text = (
@@ -229,7 +237,10 @@ def simulate_model(
         (:func:`~wormsym.simulate.chain.simulate_chain`) in exact rational arithmetic (a
         model is always rational); ``"double"``: the same event-driven algorithm in
         doubles (faster for long schedules); ``"ivp"``: ``solve_ivp`` with mode switching
-        (:func:`~wormsym.simulate.ivp.simulate_chain_ivp`, DOP853, ``atol = 1e-12``).
+        (:func:`~wormsym.simulate.ivp.simulate_chain_ivp`, DOP853, ``atol = 1e-12``);
+        ``"closed-form"``: each mode's closed form in doubles
+        (:func:`~wormsym.simulate.closed.simulate_chain_closed_form`). A model with links
+        (springs, dampers) runs on ``"ivp"`` and ``"closed-form"`` only.
     max_periods : int
         The limit without ``periods``.
     rtol : float
@@ -274,13 +285,21 @@ def simulate_model(
             f"the ODE route simulates at most {IVP_MAX_SEGMENTS} (about 2 ms each; fewer "
             "periods, or the exact route)"
         )
-    if model.links and route != "ivp":
+    if model.links and route not in ("ivp", "closed-form"):
         raise ParameterError(
             f"model {shorten(repr(model.name))} has springs or dampers ([[link]]); the "
-            f"{route} route is event-driven for piecewise-constant forces alone: use --route ivp"
+            f"{route} route is event-driven for piecewise-constant forces alone: use --route "
+            "ivp or --route closed-form"
         )
     exact = route == "rational"
-    if route == "ivp" and model.links:
+    if route == "closed-form":
+        from wormsym.simulate.closed import simulate_chain_closed_form
+
+        rel = PERIODIC_REL
+
+        def step(x, v, ta, tb):
+            return simulate_chain_closed_form(model.blocks, forces, model.links, (x, v), (ta, tb))
+    elif route == "ivp" and model.links:
         from wormsym.simulate.ivp import IvpOptions, simulate_linked_chain
 
         rel = max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)
