@@ -71,7 +71,7 @@ TAYLOR_TERMS = 18
 def expm(M: np.ndarray) -> np.ndarray:
     """The matrix exponential by scaling and squaring of the Taylor series.
 
-    ``M / 2^s`` has norm at most 1/2, its series is summed to :data:`TAYLOR_TERMS`
+    ``M / 2^s`` has norm at most 1/2, its series is summed to ``TAYLOR_TERMS`` (18)
     terms, and the result is squared ``s`` times. For the small matrices of a mode this
     is NumPy alone and much faster than ``scipy.linalg.expm`` (which measured 20 ms a
     call here, on a loaded machine); both are accurate to round-off times the norm.

@@ -25,7 +25,7 @@ block ``j``. The push on a stuck block then changes with the other blocks' motio
 under piecewise-constant forces, so its static band is watched by events as for a
 general force; the dampers' dissipation ``c (x_j' - x_i')^2`` is integrated with the
 state (``Stretch.damping``), and the springs' stored energy is a function of the
-positions (:attr:`IvpChainResult.spring_energy_change`), so that the balance
+positions (``IvpChainResult.spring_energy_change``), so that the balance
 ``sum W = sum D + sum D_c + dU + dKE`` can be checked.
 """
 
