@@ -33,3 +33,14 @@ def test_a_fast_search_at_the_papers_constants_reports_a_bound():
     res = OptimizeRequest("speed", T=10, f_bw=1, f_fw=0.1, f_u=5, L=45, fast=True).run()
     out = res.as_json()
     assert out["bound"] is not None and out["value"] <= out["bound"] * (1 + 1e-9)
+
+
+@pytest.mark.parametrize(
+    "name, what", [("capsule", "springs or dampers"), ("spring-pair", "springs")]
+)
+def test_the_crawler_search_refuses_links_in_one_line(name, what):
+    from wormsym.model.crawler import load_model
+    from wormsym.verbs.optimize import optimize_crawler_point
+
+    with pytest.raises(ParameterError, match=f"has {what}.*--route closed-form"):
+        optimize_crawler_point(load_model(name), "energy", [1])

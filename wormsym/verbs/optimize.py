@@ -146,7 +146,20 @@ def optimize_crawler_point(
     Returns
     -------
     CrawlerOptimum
+
+    Raises
+    ------
+    ParameterError
+        Also for a model with springs or dampers or a frictionless block, which the
+        search (on the event-driven routes, with the chain's proved bounds) does not take.
     """
+    if model.links or any(b.frictionless for b in model.blocks):
+        what = "springs or dampers ([[link]])" if model.links else "a frictionless block"
+        raise ParameterError(
+            f"model {model.name!r} has {what}; the N-block search of --model and its bounds "
+            "take blocks on friction under force actuators only (simulate it with --route "
+            "closed-form or --route ivp)"
+        )
     nv = model.n - 1
     Ls = per_actuator("--L", L, nv)
     if f_u is None:
