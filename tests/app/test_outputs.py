@@ -378,12 +378,13 @@ def test_rows_carry_the_force_and_stick_from_the_row_to_the_next(route, dt, tmp_
     assert seen >= 5 * len(starts) - 1
 
 
-@pytest.mark.slow  # 13-23 s: the animation's frames and two periods on the ivp route
+@pytest.mark.slow  # 13-23 s: the animation's frames and two periods
+@pytest.mark.parametrize("route", ["ivp", "closed-form"])
 @pytest.mark.parametrize("name", ["capsule", "spring-pair"])
-def test_link_models_plot_animate_and_write_their_trajectory(name, tmp_path, capsys):
-    """Springs, dampers, a frictionless block: --plot, --animate, --trajectory on ivp."""
+def test_link_models_plot_animate_and_write_their_trajectory(name, route, tmp_path, capsys):
+    """Springs, dampers, a frictionless block: --plot, --animate, --trajectory."""
     traj, fig, anim = tmp_path / "t.csv", tmp_path / "p.png", tmp_path / "a.html"
-    args = ["simulate", "--model", name, "--route", "ivp", "--periods", "2", "--json"]
+    args = ["simulate", "--model", name, "--route", route, "--periods", "2", "--json"]
     args += ["--trajectory", str(traj), "--plot", str(fig), "--animate", str(anim)]
     rc, text, err = _cli(args, capsys)
     assert rc == 0, err
@@ -394,7 +395,7 @@ def test_link_models_plot_animate_and_write_their_trajectory(name, tmp_path, cap
     # file is the reported work, links or not (the links' forces are not in f_k)
     got = _file_work(rows, rep["t_start"], rep["t_end"])
     assert got == pytest.approx(rep["actuator_work"], rel=1e-9, abs=1e-12)
-    run = runner.simulate_model(crawler.load_model(name), periods=2, route="ivp")
+    run = runner.simulate_model(crawler.load_model(name), periods=2, route=route)
     for r in rows[:: max(1, len(rows) // 20)]:
         x, v = run.history[-1 if float(r["t"]) >= rep["t_start"] else 0].state_at(float(r["t"]))
         assert float(r["x_0"]) == pytest.approx(x[0], abs=1e-12)
