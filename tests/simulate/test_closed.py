@@ -161,3 +161,45 @@ def test_a_general_force_is_refused():
     smooth = Profile(math.sin)
     with pytest.raises(ParameterError, match="closed-form route needs a piecewise-constant"):
         simulate_chain_closed_form(model.blocks, [smooth], (), ([0, 1], [0, 0]), (0, 1))
+
+
+@st.composite
+def _link_models(draw):
+    """2 or 3 blocks (some frictionless), 1 to 3 springs or dampers, 4-segment forces."""
+    n = draw(st.integers(2, 3))
+    blocks = []
+    for _ in range(n):
+        m = R(draw(st.integers(1, 4)))
+        if draw(st.booleans()) and draw(st.booleans()):
+            blocks.append(Block(m, 0, 0))
+        else:
+            ff = R(draw(st.integers(1, 5)), 10)
+            blocks.append(Block(m, ff, ff + R(draw(st.integers(0, 10)), 10)))
+    acts = tuple(
+        Actuator(tuple((R(1), R(draw(st.integers(-30, 30)), 10)) for _ in range(4)))
+        for _ in range(n - 1)
+    )
+    links = []
+    for _ in range(draw(st.integers(1, 3))):
+        i, j = draw(st.permutations(range(n)))[:2]
+        if draw(st.booleans()):
+            links.append(Link("spring", (i, j), R(draw(st.integers(1, 20)), 4), R(j - i)))
+        else:
+            links.append(Link("damper", (i, j), damping=R(draw(st.integers(1, 10)), 10)))
+    x0 = tuple(R(i) for i in range(n))
+    return Crawler("random", R(4), tuple(blocks), acts, x0, (R(0),) * n, links=tuple(links))
+
+
+@settings(max_examples=12, deadline=None)
+@given(_link_models())
+def test_random_link_models_balance_to_round_off_and_match_ivp(model):
+    r = simulate_model(model, periods=2, route="closed-form").result
+    parts = [sum(r.dissipation), sum(r.damper_dissipation), r.spring_energy_change]
+    parts.append(r.kinetic_energy_change)
+    scale = sum(map(abs, r.actuator_work)) + sum(map(abs, parts))
+    # measured up to 5e-15 on 75 random models
+    assert abs(sum(r.actuator_work) - sum(parts)) <= 1e-12 * max(scale, 1e-300)
+    ivp = simulate_model(model, periods=2, route="ivp", rtol=1e-12).result
+    # measured up to 9e-12 apart (ivp's tolerance)
+    np.testing.assert_allclose(r.final_state[0], ivp.final_state[0], rtol=0, atol=1e-7)
+    np.testing.assert_allclose(r.final_state[1], ivp.final_state[1], rtol=0, atol=1e-7)

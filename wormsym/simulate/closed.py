@@ -310,6 +310,18 @@ class _Mode:
 
             glo = g0[e] if j == 1 else g(lo)
             ghi = g(hi)
+            if j == 1 and g(lo) == 0 and glo != 0:
+                # from 0 (a block leaving rest, a relative velocity leaving 0): bracket
+                # from the first time it is on its starting side, so that the root found
+                # is the return to zero, not the start
+                t = hi
+                for _ in range(200):
+                    t *= 0.5
+                    if np.sign(g(t)) == np.sign(glo):
+                        lo = t
+                        break
+                else:
+                    glo = 0.0  # it leaves on the other side at once: an event at the start
             if glo == 0 or np.sign(glo) == np.sign(ghi):
                 te = lo
             else:
