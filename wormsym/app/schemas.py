@@ -267,7 +267,7 @@ def _route(*routes: str) -> dict[str, Any]:
     return _str(f"the simulator's route (--route; {words})", enum=list(routes))
 
 
-def _model_simulation() -> dict[str, Any]:
+def _model_simulation(links: bool = False) -> dict[str, Any]:
     per_block = "one number per block, rear to front"
     per_actuator = "one number per actuator k (blocks k and k + 1)"
     mode = _object(
@@ -288,7 +288,8 @@ def _model_simulation() -> dict[str, Any]:
         "route": _route(*ROUTES),
         "accuracy": _str("what the route's numbers are accurate to, in words"),
         "energy_balance_residual": _num(
-            "sum W - sum D - kinetic_energy_change of the period (energy; 0 on the rational route)"
+            "sum W - sum D - kinetic_energy_change of the period (energy; 0 on the rational "
+            "route); with links also - sum damper_dissipation - spring_energy_change"
         ),
         "X": _num("distance of the centre of mass in the reported period"),
         "V": _num("average velocity X / T"),
@@ -301,6 +302,15 @@ def _model_simulation() -> dict[str, Any]:
             _num("energy"), f"the absolute value of actuator_work's integrand, {per_actuator}"
         ),
         "dissipation": _array(_num("energy"), f"friction dissipation, {per_block}"),
+        "damper_dissipation": _array(
+            _num("energy"),
+            "int c (x_j' - x_i')^2 dt per damper, in the model file's order (models with "
+            "[[link]] tables only)",
+        ),
+        "spring_energy_change": _num(
+            "the springs' stored energy at the period's end minus its start (models with "
+            "[[link]] tables only)"
+        ),
         "kinetic_energy_change": _num("kinetic energy at the period's end minus its start"),
         "excursion_min": _array(_num("distance"), f"least d_k = x_{{k+1}} - x_k, {per_actuator}"),
         "excursion_max": _array(_num("distance"), f"largest d_k, {per_actuator}"),
@@ -319,6 +329,15 @@ def _model_simulation() -> dict[str, Any]:
             _array(mode, "one block's states in time order"), "per block, rear to front"
         ),
     }
+    if links:
+        return _object(
+            "a crawler model with springs or dampers ([[link]] tables; has the keys model "
+            "and spring_energy_change): the reported period",
+            props,
+            title="--model crawler with links",
+        )
+    for key in ("damper_dissipation", "spring_energy_change"):
+        del props[key]
     return _object(
         "a crawler model (--model FILE; has the key model): the reported period",
         props,
@@ -337,9 +356,14 @@ def simulate_schema() -> dict[str, Any]:
     return _document(
         "simulate",
         {
-            "description": "One of two objects: the two-block gait (no key model) or a "
-            f"--model crawler (the key model). {UNITS}",
-            "oneOf": [_two_block_simulation(), _model_simulation()],
+            "description": "One of three objects: the two-block gait (no key model), a "
+            "--model crawler (the key model) or a --model crawler with springs or dampers "
+            f"(the keys model and spring_energy_change). {UNITS}",
+            "oneOf": [
+                _two_block_simulation(),
+                _model_simulation(),
+                _model_simulation(links=True),
+            ],
         },
     )
 

@@ -21,8 +21,9 @@ from wormsym.model.crawler import MAX_PERIODS_ASKED, Crawler
 from wormsym.model.force import MAX_SEGMENTS
 from wormsym.model.params import ROUTE_WORDS, ROUTES, ParameterError, Route, shorten
 from wormsym.simulate.chain import ChainResult, simulate_chain
+from wormsym.simulate.closed import simulate_chain_closed_form
 from wormsym.simulate.common import check_tolerance
-from wormsym.simulate.ivp import simulate_chain_ivp
+from wormsym.simulate.ivp import IvpOptions, simulate_chain_ivp, simulate_linked_chain
 
 if TYPE_CHECKING:
     from wormsym.simulate.ivp import IvpChainResult
@@ -55,7 +56,8 @@ class CrawlerRun:
         ``period_error`` at round-off (exactly 0 on rational data; within the
         tolerance band of :func:`wormsym.simulate.crawler.simulate_model` for the ODE route).
     route : str
-        ``"rational"``, ``"double"`` or ``"ivp"`` (:data:`~wormsym.model.params.ROUTE_WORDS`).
+        ``"rational"``, ``"double"``, ``"ivp"`` or ``"closed-form"``
+        (:data:`~wormsym.model.params.ROUTE_WORDS`).
     history : tuple
         Every simulated period's result, in order (``history[-1] is result``).
     lowest : tuple
@@ -112,7 +114,7 @@ class CrawlerRun:
     def report(self) -> dict:
         """The JSON-ready summary of the reported period (floats).
 
-        Its keys are :func:`wormsym.simulate.crawler.report_keys`.
+        Its keys are :func:`wormsym.simulate.crawler.report_keys` (of ``bool(links)``).
         """
         r = self.result
         ext = [r.excursion_extrema(k) for k in range(r.n - 1)]
@@ -136,6 +138,14 @@ class CrawlerRun:
             "actuator_work_positive": fl(r.actuator_work_positive),
             "actuator_work_absolute": fl(r.actuator_work_absolute),
             "dissipation": fl(r.dissipation),
+            **(
+                {
+                    "damper_dissipation": fl(r.damper_dissipation),
+                    "spring_energy_change": float(r.spring_energy_change),
+                }
+                if self.model.links
+                else {}
+            ),
             "kinetic_energy_change": float(r.kinetic_energy_change),
             "excursion_min": [float(e["d_min"]) for e in ext],
             "excursion_max": [float(e["d_max"]) for e in ext],
@@ -157,17 +167,30 @@ class CrawlerRun:
 def route_accuracy(run: CrawlerRun) -> dict[str, object]:
     """The report's ``accuracy`` and ``energy_balance_residual``.
 
-    The residual is ``sum W - sum D - dKE`` of the reported period, computed in the
-    route's own arithmetic (exactly 0 on the rational route) and reported as a float.
+    The residual is ``sum W - sum D - dKE`` of the reported period (with links also
+    ``- sum D_c - dU``: the dampers' dissipation and the springs' stored energy change),
+    computed in the route's own arithmetic (exactly 0 on the rational route) and reported
+    as a float.
     """
     r = run.result
     residual = sum(r.actuator_work) - sum(r.dissipation) - r.kinetic_energy_change
     scale = float(sum(abs(w) for w in r.actuator_work) + sum(abs(d) for d in r.dissipation))
-    rel = f"{float(abs(residual)) / scale:.1e} of sum |W| + sum |D|" if scale else "no work"
+    words = "sum |W| + sum |D|"
+    if run.model.links:
+        words = "sum |W| + sum |D| + sum D_c + |dU| + |dKE|"
+        residual = residual - sum(r.damper_dissipation) - r.spring_energy_change
+        scale += float(sum(r.damper_dissipation)) + abs(float(r.spring_energy_change))
+        scale += abs(float(r.kinetic_energy_change))
+    rel = f"{float(abs(residual)) / scale:.1e} of {words}" if scale else "no work"
     if run.route == "rational":
         text = (
             "exact: every event time and state is a rational number; work, dissipation "
             f"and kinetic energy balance exactly (residual {residual})"
+        )
+    elif run.route == "closed-form":
+        text = (
+            f"round-off: {ROUTE_WORDS['closed-form']}; energy balance residual "
+            f"{float(residual):.1e} ({rel})"
         )
     elif run.route == "double":
         text = (
@@ -218,7 +241,10 @@ def simulate_model(
         (:func:`~wormsym.simulate.chain.simulate_chain`) in exact rational arithmetic (a
         model is always rational); ``"double"``: the same event-driven algorithm in
         doubles (faster for long schedules); ``"ivp"``: ``solve_ivp`` with mode switching
-        (:func:`~wormsym.simulate.ivp.simulate_chain_ivp`, DOP853, ``atol = 1e-12``).
+        (:func:`~wormsym.simulate.ivp.simulate_chain_ivp`, DOP853, ``atol = 1e-12``);
+        ``"closed-form"``: each mode's closed form in doubles
+        (:func:`~wormsym.simulate.closed.simulate_chain_closed_form`). A model with links
+        (springs, dampers) runs on ``"ivp"`` and ``"closed-form"`` only.
     max_periods : int
         The limit without ``periods``.
     rtol : float
@@ -263,8 +289,26 @@ def simulate_model(
             f"the ODE route simulates at most {IVP_MAX_SEGMENTS} (about 2 ms each; fewer "
             "periods, or the exact route)"
         )
+    if model.links and route not in ("ivp", "closed-form"):
+        raise ParameterError(
+            f"model {shorten(repr(model.name))} has springs or dampers ([[link]]); the "
+            f"{route} route is event-driven for piecewise-constant forces alone: use --route "
+            "ivp or --route closed-form"
+        )
     exact = route == "rational"
-    if route == "ivp":
+    if route == "closed-form":
+        rel = PERIODIC_REL
+
+        def step(x, v, ta, tb):
+            return simulate_chain_closed_form(model.blocks, forces, model.links, (x, v), (ta, tb))
+    elif route == "ivp" and model.links:
+        rel = max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)
+
+        def step(x, v, ta, tb):
+            return simulate_linked_chain(
+                model.blocks, forces, model.links, (x, v), (ta, tb), IvpOptions(rtol=rtol)
+            )
+    elif route == "ivp":
         rel = max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)
 
         def step(x, v, ta, tb):
@@ -323,9 +367,13 @@ def drifting(history: Sequence[ChainResult | IvpChainResult], rel: float = PERIO
     return tuple(out)
 
 
-def report_keys() -> tuple[str, ...]:
-    """The keys of :meth:`CrawlerRun.report`, in order."""
-    return (
+def report_keys(links: bool = False) -> tuple[str, ...]:
+    """The keys of :meth:`CrawlerRun.report`, in order.
+
+    ``damper_dissipation`` and ``spring_energy_change`` appear only for a model with
+    links (``[[link]]``, ``links=True``).
+    """
+    keys = (
         "model",
         "N",
         "period",
@@ -342,6 +390,8 @@ def report_keys() -> tuple[str, ...]:
         "actuator_work_positive",
         "actuator_work_absolute",
         "dissipation",
+        "damper_dissipation",
+        "spring_energy_change",
         "kinetic_energy_change",
         "excursion_min",
         "excursion_max",
@@ -352,6 +402,9 @@ def report_keys() -> tuple[str, ...]:
         "drift",
         "modes",
     )
+    if links:
+        return keys
+    return tuple(k for k in keys if k not in ("damper_dissipation", "spring_energy_change"))
 
 
 def format_report(rep: Mapping) -> str:
