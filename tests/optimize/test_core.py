@@ -331,7 +331,7 @@ _DETERMINISM = """
 import json
 from wormsym.model.crawler import load_model
 from wormsym.model.params import Constants
-from wormsym.optimize.chain_search import solve_crawler
+from wormsym.optimize.chain_search import CrawlerSettings, solve_crawler
 from wormsym.optimize.core import optimize
 from wormsym.optimize.problem import Problem
 

@@ -69,7 +69,7 @@ def test_the_full_search_finds_the_isotropic_forward_gait():
     m = crawler.parse_model(ISOTROPIC)
     res = solve_crawler(m, "speed", 1.0, R(16, 23))
     assert res.run.history[0].V >= R(1, 200)
-    res = solve_crawler(m, "speed", 1.0, R(1, 2), n_random=0)  # --L 1/2 --fast
+    res = solve_crawler(m, "speed", 1.0, R(1, 2), settings=CrawlerSettings(starts=0))  # --fast
     assert res.value > 0
 
 
