@@ -29,7 +29,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Lobe", "lobe", "LobeGait", "evaluate", "search", "to_segments"]
+__all__ = [
+    "Lobe",
+    "lobe",
+    "LobeGait",
+    "evaluate",
+    "patterns",
+    "SearchOptions",
+    "search",
+    "to_segments",
+]
 
 
 @dataclass(frozen=True)
@@ -60,25 +69,31 @@ class Lobe:
         return float(sum(self.durations))
 
 
-def _arcs(u0, s, tc, F: float, c: float, f_fw: float):
-    """``(t1, t3, u_out, e, area)`` of lobes entered at ``u0`` (floats or arrays alike)."""
-    t1 = u0 / (F + f_fw)
-    v1 = F * t1  # = u at the stop of block 1
+def _arcs(u0, s, tc, F: float, c: float, f_fw: float, cut=0.0):
+    """``(t1, t3, u_out, e, area)`` of lobes entered at ``u0`` (floats or arrays alike).
+
+    ``cut >= 0`` ends the first arc that much before block 1 stops (then ``s`` must be 0:
+    a hold needs block 1 at rest); both blocks slide forward throughout such a lobe.
+    """
+    t1 = u0 / (F + f_fw) - cut
+    v1 = F * t1  # v at the end of the first arc (= u there when block 1 stops)
+    u1 = u0 - f_fw * t1
     a = (c - f_fw) / 2
     v2 = v1 + a * s
+    u2 = u1 + a * s
     t3 = v2 / F
-    u3 = v2 - f_fw * t3
+    u3 = u2 - f_fw * t3
     e = F * t1 * t1 + 2 * (v1 * s + a * s * s / 2) + v2 * v2 / F
     area = (
         u0 * t1 - f_fw * t1 * t1 / 2
-        + v1 * s + a * s * s / 2
-        + v2 * t3 - f_fw * t3 * t3 / 2
+        + u1 * s + a * s * s / 2
+        + u2 * t3 - f_fw * t3 * t3 / 2
         + u3 * tc - f_fw * tc * tc / 2
     )  # fmt: skip
     return t1, t3, u3 - f_fw * tc, e, area
 
 
-def lobe(u0: float, s: float, tc: float, F: float, c: float, f_fw: float) -> Lobe:
+def lobe(u0: float, s: float, tc: float, F: float, c: float, f_fw: float, cut: float = 0.0) -> Lobe:
     """The lobe entered at ``u = u0, v = 0`` with hold ``s``, coast ``tc`` (module docstring).
 
     Parameters
@@ -91,12 +106,18 @@ def lobe(u0: float, s: float, tc: float, F: float, c: float, f_fw: float) -> Lob
         Bang level and hold force, ``f_fw < c <= f_bw`` (the caller's constraint), ``F > f_fw``.
     f_fw : float
         Forward friction.
+    cut : float
+        ``0 <= cut <= u0/(F + f_fw)``: the first arc ends ``cut`` before block 1 stops (a
+        *cut* lobe, ``s = 0``: both blocks slide forward throughout, ``v`` rises at ``F``
+        and falls at ``F``).
 
     Returns
     -------
     Lobe
     """
-    t1, t3, u_out, e, area = _arcs(u0, s, tc, F, c, f_fw)
+    if cut > 0 and s > 0:
+        raise ValueError("a cut lobe has no hold (block 1 never stops)")
+    t1, t3, u_out, e, area = _arcs(u0, s, tc, F, c, f_fw, cut)
     return Lobe(u0, u_out, (t1, s, t3, tc), e, area)
 
 
@@ -124,15 +145,18 @@ class LobeGait:
 
 
 def evaluate(x: np.ndarray, m: int, T: float, F: float, c: float, f_fw: float) -> LobeGait:
-    """The gait of ``2 m`` lobes with parameters ``x = (u0, s_1, tc_1, ..., s_2m, tc_2m)``.
+    """The gait of ``2 m`` lobes with parameters ``x = (u0, p_1, tc_1, ..., p_2m, tc_2m)``.
 
-    Each lobe is entered at the previous lobe's exit ``u``; the residuals say how far the
-    sequence is from closing (they are constraints of :func:`search`).
+    Each lobe is entered at the previous lobe's exit ``u``; ``p >= 0`` is its hold ``s``,
+    ``p < 0`` cuts its first arc by ``-p`` (at most to nothing, :func:`lobe`). The residuals
+    say how far the sequence is from closing (they are constraints of :func:`search`).
     """
     u = float(x[0])
     lobes = []
     for j in range(2 * m):
-        lb = lobe(u, float(x[1 + 2 * j]), float(x[2 + 2 * j]), F, c, f_fw)
+        p = float(x[1 + 2 * j])
+        cut = min(max(-p, 0.0), u / (F + f_fw))
+        lb = lobe(u, max(p, 0.0), float(x[2 + 2 * j]), F, c, f_fw, cut)
         lobes.append(lb)
         u = lb.u_out
     d = np.cumsum([(lb.e if j % 2 == 0 else -lb.e) for j, lb in enumerate(lobes)])
@@ -185,19 +209,89 @@ def _pairs(k: int) -> list[tuple[int, int]]:
 
 
 def _batch(X: np.ndarray, m: int, T: float, F: float, c: float, f_fw: float):
-    """:func:`evaluate` on the rows of ``X`` at once: ``(V, u_gap, d_gap, T_gap, moves)``."""
+    """:func:`evaluate` on the rows of ``X`` at once.
+
+    ``(V, u_gap, d_gap, T_gap, moves, entries)``; ``entries``: ``u`` entering each lobe.
+    """
     u = X[:, 0].copy()
     area = np.zeros(len(X))
     tot = np.zeros(len(X))
     moves = np.empty((len(X), 2 * m))
+    entries = np.empty((len(X), 2 * m))
     for j in range(2 * m):
-        s, tc = X[:, 1 + 2 * j], X[:, 2 + 2 * j]
-        t1, t3, u_out, moves[:, j], a_j = _arcs(u, s, tc, F, c, f_fw)
+        entries[:, j] = u
+        p, tc = X[:, 1 + 2 * j], X[:, 2 + 2 * j]
+        cut = np.minimum(np.maximum(-p, 0.0), u / (F + f_fw))
+        s = np.maximum(p, 0.0)
+        t1, t3, u_out, moves[:, j], a_j = _arcs(u, s, tc, F, c, f_fw, cut)
         area += a_j
         tot += t1 + s + t3 + tc
         u = u_out
     signs = np.where(np.arange(2 * m) % 2, -1.0, 1.0)
-    return area / T, u - X[:, 0], moves @ signs, tot - T, moves
+    return area / T, u - X[:, 0], moves @ signs, tot - T, moves, entries
+
+
+def patterns(m: int) -> list[tuple[bool, ...]]:
+    """The full/small patterns of ``2 m`` lobes, one per cyclic class, fewest full first.
+
+    ``True`` marks a *full* lobe (its move is pinned to ``L``), ``False`` a small one (its
+    move is free below ``L``). Rotating a cycle of lobes (and mirroring it, which swaps the
+    blocks) changes neither ``V`` nor ``E``, so one pattern per rotation class is enough;
+    the pattern with no full lobe is the ``E <= L`` formulation and is left out.
+    """
+    k = 2 * m
+    seen: set[tuple[bool, ...]] = set()
+    out = []
+    for bits in range(1, 2**k):
+        pat = tuple(bool(bits >> j & 1) for j in range(k))
+        canon = max(pat[r:] + pat[:r] for r in range(k))
+        if canon not in seen:
+            seen.add(canon)
+            out.append(canon)
+    out.sort(key=lambda q: (sum(q), tuple(not b for b in q)))
+    return out
+
+
+@dataclass(frozen=True)
+class SearchOptions:
+    """The budgets of :func:`search` (starts and iterations: no clock, deterministic).
+
+    Attributes
+    ----------
+    n_starts : int
+        Starts per formulation (the first is the equal split, the others random splits).
+    seed : int
+        Random seed of those starts.
+    maxiter : int
+        SLSQP iterations per start.
+    eq_lobes : tuple of int
+        For ``E = L``: the lobes tried, one at a time, as the one whose move equals ``L``.
+    cut : bool
+        Also search lobes whose first arc may end before the block stops (``p < 0`` in
+        :func:`evaluate`): the same formulations and starts, with the cut allowed.
+    patterns : int
+        At most this many full/small patterns (:func:`patterns`, fewest full lobes first),
+        each from its own structured start (full lobes longer, small ones without hold), in
+        both lobe kinds (with and without the cut).
+    """
+
+    n_starts: int = 4
+    seed: int = 0
+    maxiter: int = 200
+    eq_lobes: tuple[int, ...] = (0, 1)
+    cut: bool = False
+    patterns: int = 0
+
+
+def _pattern_start(x0: np.ndarray, pat: tuple[bool, ...], T: float, scale_u: float, cut: bool):
+    k = len(pat)
+    w = np.array([1.45 if f else 1.0 for f in pat])
+    share = w / w.sum() * T
+    x0[0] = 0.65 * scale_u
+    for j in range(k):
+        x0[1 + 2 * j] = 0.15 * share[j] if pat[j] else (-0.02 * share[j] if cut else 0.0)
+        x0[2 + 2 * j] = 0.05 * share[j]
+    return x0
 
 
 def search(
@@ -208,20 +302,20 @@ def search(
     f_u: float,
     m: int,
     equal: bool,
-    n_starts: int = 4,
-    seed: int = 0,
-    maxiter: int = 200,
-    eq_lobes: tuple[int, ...] = (0, 1),
+    options: SearchOptions | None = None,
 ) -> list[LobeGait]:
     """Lobe gaits of ``2 m`` lobes maximising ``V`` with ``E = L`` (or ``E <= L``).
 
     SLSQP on the closed forms (``F = f_u``, ``c = f_bw``; gradients by forward differences
     of the vectorised closed forms). The excursion is written smoothly: every pair of the
     partial sums ``P_i`` of the signed moves differs by at most ``L``; for ``E = L`` one
-    lobe's move equals ``L`` (tried for each lobe of the first pair; the others follow by
-    rotating the cycle), and the ``E <= L`` formulation with only its ``E = L`` results
-    kept. Starts: the equal split, then random unequal splits. Returns the
-    closed sequences found (residuals ``<= 1e-9`` relative), best first.
+    lobe's move equals ``L`` (tried for each lobe of ``options.eq_lobes``; the others follow
+    by rotating the cycle), and the ``E <= L`` formulation with only its ``E = L`` results
+    kept. Starts: the equal split, then random unequal splits; then, with
+    ``options.patterns``, every full/small pattern (:func:`patterns`): its full lobes pinned
+    to ``L`` (for ``E <= L`` too: a pattern is a face of the feasible set), from a start
+    that gives full lobes the longer share. Returns the closed sequences found (residuals
+    ``<= 1e-9`` relative), best first.
 
     Parameters
     ----------
@@ -231,14 +325,8 @@ def search(
         Lobe pairs per period.
     equal : bool
         ``E = L`` (else ``E <= L``).
-    n_starts : int
-        Starts per equality choice (the first is the equal split).
-    seed : int
-        Random seed of the other starts.
-    maxiter : int
-        SLSQP iterations per start.
-    eq_lobes : tuple of int
-        For ``E = L``: the lobes tried as the one whose move equals ``L``.
+    options : SearchOptions, optional
+        Budgets (defaults: :class:`SearchOptions`).
 
     Returns
     -------
@@ -246,55 +334,80 @@ def search(
     """
     from scipy.optimize import minimize
 
+    opt = options or SearchOptions()
     F, c = f_u, f_bw
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(opt.seed)
     k = 2 * m
     n = 1 + 2 * k
     scale_u = math.sqrt(f_u * L)
     pi, pj = (np.array(z, dtype=int) for z in zip(*_pairs(k), strict=True))  # k >= 2
     lower = np.tril(np.ones((k, k)), -1)  # P_i = sum of the signed moves before lobe i
+    signs = np.where(np.arange(k) % 2, -1.0, 1.0)
     cache: dict[bytes, tuple] = {}
 
-    def parts(x, lob):
+    def parts(x, pins, cut):
         key = x.tobytes()
         if key not in cache:
             if len(cache) > 64:
                 cache.clear()
             h = 1e-7 * np.maximum(1.0, np.abs(x))
             X = np.vstack([x, x + np.diag(h)])
-            V, ug, dg, tg, moves = _batch(X, m, T, F, c, f_fw)
-            signs = np.where(np.arange(k) % 2, -1.0, 1.0)
+            V, ug, dg, tg, moves, entries = _batch(X, m, T, F, c, f_fw)
             P = (moves * signs) @ lower.T
             diff = P[:, pj] - P[:, pi]
             ineq = np.hstack([(L - diff) / L, (L + diff) / L])
+            # a cut lobe's first arc cannot be cut by more than its length
+            cut_room = (entries / (F + f_fw) + X[:, 1::2]) / T
             eq = np.column_stack([ug / scale_u, dg / L, tg / T])
             objv = -V / scale_u
-            cache[key] = (objv, eq, ineq, moves)
-        objv, eq, ineq, moves = cache[key]
+            cache[key] = (objv, eq, ineq, moves, cut_room)
+        objv, eq, ineq, moves, cut_room = cache[key]
+        if cut:
+            ineq = np.hstack([ineq, cut_room])
         h = 1e-7 * np.maximum(1.0, np.abs(x))
-        if lob is not None:
-            eq = np.column_stack([eq, (moves[:, lob] - L) / L])
+        if pins:
+            eq = np.column_stack([eq, (moves[:, list(pins)] - L) / L])
         return (
             objv[0], (objv[1:] - objv[0]) / h,
             eq[0], ((eq[1:] - eq[0]) / h[:, None]).T,
             ineq[0], ((ineq[1:] - ineq[0]) / h[:, None]).T,
         )  # fmt: skip
 
-    bnds = [(1e-6, 4 * scale_u + f_bw * T)] + [(0.0, T)] * (2 * k)
     out = []
+
+    def run(x0, pins, cut):
+        cons = [
+            {"type": "eq", "fun": lambda x: parts(x, pins, cut)[2],
+             "jac": lambda x: parts(x, pins, cut)[3]},
+            {"type": "ineq", "fun": lambda x: parts(x, pins, cut)[4],
+             "jac": lambda x: parts(x, pins, cut)[5]},
+        ]  # fmt: skip
+        bnds = [(1e-6, 4 * scale_u + f_bw * T)] + [(-T if cut else 0.0, T), (0.0, T)] * k
+        try:
+            res = minimize(
+                lambda x: parts(x, pins, cut)[0], x0, jac=lambda x: parts(x, pins, cut)[1],
+                method="SLSQP", bounds=bnds, constraints=cons,
+                options={"maxiter": opt.maxiter, "ftol": 1e-14},
+            )  # fmt: skip
+        except (ValueError, ArithmeticError):
+            return
+        g = evaluate(res.x, m, T, F, c, f_fw)
+        ok = (
+            abs(g.u_gap) <= 1e-9 * scale_u
+            and abs(g.d_gap) <= 1e-9 * L
+            and abs(g.T_gap) <= 1e-9 * T
+            and (abs(g.E - L) <= 1e-9 * L if equal else g.E <= L * (1 + 1e-9))
+            and all(lb.u_out > 0 and min(lb.durations) >= 0 for lb in g.lobes)
+        )
+        if ok:
+            out.append(g)
+
     # E = L: one lobe's move pinned to L (each of ``eq_lobes``), and also the E <= L
     # formulation, whose optimum usually meets L (V grows with L) and which SLSQP reaches
     # from starts where the pinned one stalls; only sequences with E = L are kept
-    for lob in (*eq_lobes, None) if equal else (None,):
-        cons = [
-            {"type": "eq", "fun": lambda x, lob=lob: parts(x, lob)[2],
-             "jac": lambda x, lob=lob: parts(x, lob)[3]},
-        ]  # fmt: skip
-        cons.append(
-            {"type": "ineq", "fun": lambda x, lob=lob: parts(x, lob)[4],
-             "jac": lambda x, lob=lob: parts(x, lob)[5]}
-        )  # fmt: skip
-        for st in range(n_starts):
+    starts = []
+    for lob in (*opt.eq_lobes, None) if equal else (None,):
+        for st in range(opt.n_starts):
             x0 = np.empty(n)
             w = np.ones(k) if st == 0 else rng.uniform(0.4, 1.6, k)
             x0[0] = 0.6 * scale_u * (1 if st == 0 else rng.uniform(0.6, 1.3))
@@ -302,23 +415,15 @@ def search(
             for j in range(k):
                 x0[1 + 2 * j] = 0.15 * share[j]
                 x0[2 + 2 * j] = 0.25 * share[j]
-            try:
-                res = minimize(
-                    lambda x, lob=lob: parts(x, lob)[0], x0,
-                    jac=lambda x, lob=lob: parts(x, lob)[1], method="SLSQP", bounds=bnds,
-                    constraints=cons, options={"maxiter": maxiter, "ftol": 1e-14},
-                )  # fmt: skip
-            except (ValueError, ArithmeticError):
-                continue
-            g = evaluate(res.x, m, T, F, c, f_fw)
-            ok = (
-                abs(g.u_gap) <= 1e-9 * scale_u
-                and abs(g.d_gap) <= 1e-9 * L
-                and abs(g.T_gap) <= 1e-9 * T
-                and (abs(g.E - L) <= 1e-9 * L if equal else g.E <= L * (1 + 1e-9))
-                and all(lb.u_out > 0 and min(lb.durations) >= 0 for lb in g.lobes)
-            )
-            if ok:
-                out.append(g)
+            starts.append((x0, () if lob is None else (lob,)))
+    for x0, pins in starts:
+        run(x0, pins, False)
+    if opt.cut:
+        for x0, pins in starts:
+            run(x0.copy(), pins, True)
+    for pat in patterns(m)[: opt.patterns]:
+        pins = tuple(j for j in range(k) if pat[j])
+        for cut in (False, True):
+            run(_pattern_start(np.empty(n), pat, T, scale_u, cut), pins, cut)
     out.sort(key=lambda g: -g.V)
     return out
