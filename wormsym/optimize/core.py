@@ -488,13 +488,16 @@ def _lobe_candidates(
     counts = lobe_counts(prob)
     if fast:  # the counts that won on the paper's grid: m_eq and m_eq + 1
         counts = counts[-3:-1] if prob.excursion == "at-most" else counts[-2:]
+    opts = (
+        lobes.SearchOptions(n_starts=2, maxiter=120, eq_lobes=(0,), cut=True, patterns=2)
+        if fast
+        else lobes.SearchOptions(n_starts=6, maxiter=200, eq_lobes=(0, 1), cut=True, patterns=8)
+    )
     for m in counts:
         found = lobes.search(
-            prob.T, prob.L, prob.f_bw, prob.f_fw, prob.f_u, m, prob.excursion == "equal",
-            n_starts=2 if fast else 6, eq_lobes=(0,) if fast else (0, 1),
-            maxiter=120 if fast else 200,
+            prob.T, prob.L, prob.f_bw, prob.f_fw, prob.f_u, m, prob.excursion == "equal", opts
         )  # fmt: skip
-        for lg in found[:2]:
+        for lg in found[:3]:
             segs, st = lobes.to_segments(lg, prob.f_u, prob.f_bw, prob.T)
             durs = sorted(round(lb.duration / prob.T, 4) for lb in lg.lobes)
             g = Gait(

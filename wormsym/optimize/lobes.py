@@ -283,14 +283,33 @@ class SearchOptions:
     patterns: int = 0
 
 
-def _pattern_start(x0: np.ndarray, pat: tuple[bool, ...], T: float, scale_u: float, cut: bool):
+def _pattern_start(pat: tuple[bool, ...], T: float, L: float, F: float, c: float, f_fw: float):
+    """A start for a pattern ``pat`` (full lobes ``True``).
+
+    No coast, small lobes without hold, full lobes with the hold that makes their move
+    ``L`` (a quadratic), all entered at the ``u0`` (by bisection) that makes the durations
+    sum to ``T``.
+    """
     k = len(pat)
-    w = np.array([1.45 if f else 1.0 for f in pat])
-    share = w / w.sum() * T
-    x0[0] = 0.65 * scale_u
+    a = (c - f_fw) / 2
+
+    def lobes_at(u0):
+        t1 = u0 / (F + f_fw)
+        v1 = F * t1
+        qa, qb, qc = a + a * a / F, 2 * v1 * (1 + a / F), F * t1 * t1 + v1 * v1 / F - L
+        s = (-qb + math.sqrt(qb * qb - 4 * qa * qc)) / (2 * qa) if qc < 0 else 0.0
+        full = 2 * t1 + s + a * s / F  # t1 + s + t3, t3 = (v1 + a s)/F
+        return s, sum(full if f else 2 * t1 for f in pat)
+
+    lo, hi = 1e-3 * math.sqrt(F * L), 4 * math.sqrt(F * L)
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if lobes_at(mid)[1] < T else (lo, mid)
+    s_full = lobes_at(lo)[0]
+    x0 = np.zeros(1 + 2 * k)
+    x0[0] = lo
     for j in range(k):
-        x0[1 + 2 * j] = 0.15 * share[j] if pat[j] else (-0.02 * share[j] if cut else 0.0)
-        x0[2 + 2 * j] = 0.05 * share[j]
+        x0[1 + 2 * j] = s_full if pat[j] else 0.0
     return x0
 
 
@@ -424,6 +443,6 @@ def search(
     for pat in patterns(m)[: opt.patterns]:
         pins = tuple(j for j in range(k) if pat[j])
         for cut in (False, True):
-            run(_pattern_start(np.empty(n), pat, T, scale_u, cut), pins, cut)
+            run(_pattern_start(pat, T, L, F, c, f_fw), pins, cut)
     out.sort(key=lambda g: -g.V)
     return out
