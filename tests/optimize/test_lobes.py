@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import math
+from fractions import Fraction as Fr
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wormsym.model.params import Constants
-from wormsym.optimize import lobes
+from wormsym.optimize import lobes, optimize
 from wormsym.optimize.problem import Gait, Problem, admissible, measure
-from wormsym.simulate import PiecewiseConstant, simulate
+from wormsym.simulate import Block, PiecewiseConstant, simulate, simulate_chain
 from wormsym.simulate.result import summary
 
 T, FB, FF, FU = 10.0, 1.0, 0.1, 5.0
@@ -57,7 +60,7 @@ def test_closed_forms_match_the_exact_simulation(u0, s, tc):
 
 @pytest.mark.parametrize(("L", "m", "equal"), [(17.5, 2, True), (30.0, 1, True), (20.0, 1, False)])
 def test_search_returns_closed_gaits_the_simulator_confirms(L, m, equal):
-    gs = lobes.search(T, L, FB, FF, FU, m, equal, n_starts=3)
+    gs = lobes.search(T, L, FB, FF, FU, m, equal, lobes.SearchOptions(n_starts=3))
     assert gs, "no closed lobe gait found"
     prob = Problem("speed", "equal" if equal else "at-most", Constants(T, FB, FF, FU, L))
     for lg in gs[:2]:
@@ -76,7 +79,7 @@ def test_unequal_lobes_reach_what_equal_strokes_cannot():
     from wormsym.optimize.relay import relay
 
     L = 17.5
-    gs = lobes.search(T, L, FB, FF, FU, 2, True, n_starts=3)
+    gs = lobes.search(T, L, FB, FF, FU, 2, True, lobes.SearchOptions(n_starts=3))
     assert gs and abs(gs[0].E - L) <= 1e-9 * L
     durs = sorted(lb.duration for lb in gs[0].lobes)
     assert durs[-1] - durs[0] > 0.02 * T  # unequal
@@ -104,9 +107,93 @@ def test_equal_search_keeps_every_gait_the_at_most_search_finds_with_E_equal_L(L
     pinned-lobe formulation alone stalled below the 6-lobe gait (V 2.8529 against 2.8576)."""
     m = 3 if L == 5.0 else 1
     am = [
-        g for g in lobes.search(T, L, FB, FF, FU, m, False, n_starts=2) if abs(g.E - L) <= 1e-9 * L
+        g
+        for g in lobes.search(T, L, FB, FF, FU, m, False, lobes.SearchOptions(n_starts=2))
+        if abs(g.E - L) <= 1e-9 * L
     ]
-    eq = lobes.search(T, L, FB, FF, FU, m, True, n_starts=2, eq_lobes=(0,))
+    eq = lobes.search(T, L, FB, FF, FU, m, True, lobes.SearchOptions(n_starts=2, eq_lobes=(0,)))
     assert am, "the E <= L search meets L at this point"
     assert eq and eq[0].V >= am[0].V * (1 - 1e-12)
     assert all(abs(g.E - L) <= 1e-9 * L for g in eq)
+
+
+# A four-lobe gait at the paper's constants, L = 20, E = L (two full lobes of 20, two
+# small lobes of 10.32; one small lobe is *cut*: its first arc ends before the block stops,
+# the other holds for 0.0139). Found by lobes.search with cut lobes; its closure equations
+# (both full moves L, the small moves equal, u periodic, durations T: five equations in
+# u0 and the four holds/cut) solved to 60 digits with mpmath, then written as the force
+# below: (duration, force) per segment, from v = 0 with both blocks at u0.
+COUNTER_SEGMENTS = (
+    ("0.9699896014306441431755321374434565441288", 5),
+    ("0.9590607882978337848511811177388760609955", 1),
+    ("2.071186416426370948651251839294030175722", -5),
+    ("0.8451988599443151418950191502650649312822", -1),
+    ("2.106841186615887802604422732450250322337", 5),
+    ("2.024219963611343182894445370393377760676", -5),
+    ("0.01392216993966925507198155017787718954045", -1),
+    ("1.009581013733935740856166102237067015318", 5),
+)
+COUNTER_U0 = "4.946946967296285130195213900961628375057"
+
+
+def counterexample_speed() -> float:
+    """``V`` of the four-lobe gait, verified in exact rational arithmetic.
+
+    The exact event simulator (Fractions, no tolerance) runs one period from ``(u0, u0)``;
+    the checks: velocities and ``d`` periodic to 1e-30, ``E = 20`` to 1e-30, ``|f| <= f_u``,
+    no block ever slides backward (``P_u`` at the floor ``f_fw / T``). Returns ``V`` rounded
+    down to 1e-12.
+    """
+    durs = [Fr(a) for a, _ in COUNTER_SEGMENTS]
+    durs[-1] = 10 - sum(durs[:-1])  # the period exactly T = 10 (the change is 5e-41)
+    br = [Fr(0)]
+    for d in durs:
+        br.append(br[-1] + d)
+    vals = tuple(Fr(f) for _, f in COUNTER_SEGMENTS)
+    assert max(abs(f) for f in vals) <= 5
+    force = PiecewiseConstant(tuple(br), vals, periodic=True)
+    u0 = Fr(COUNTER_U0)
+    r = simulate_chain([Block(1, Fr(1, 10), 1)] * 2, [force], [0, 0], [u0, u0], (0, 10))
+    assert r.exact
+    (_, v0), (x1, v1) = r.initial_state, r.final_state
+    tiny = Fr(1, 10**30)
+    assert all(abs(b - a) <= tiny for a, b in zip(v0, v1, strict=True))
+    assert abs(x1[1] - x1[0]) <= tiny  # d returns (it starts at 0)
+    ext = r.excursion_extrema(0)
+    assert abs(ext["d_max"] - ext["d_min"] - 20) <= tiny
+    assert all(m["state"] in ("forward", "stuck") for i in (0, 1) for m in r.modes(i))
+    X = r.com_distance
+    # P_u = (W / 2) / (T X) at the floor f_fw / T: every friction loss is forward sliding
+    assert abs(r.actuator_work[0] / 2 / (10 * X) - Fr(1, 100)) <= tiny
+    return math.floor(float(X / 10) * 1e12) / 1e12
+
+
+def test_the_four_lobe_counterexample_verifies_exactly():
+    """The gait beats the relay gait at L = 20 (V = X/T of the relay: its closed form)."""
+    from wormsym.optimize.relay import relay
+
+    V = counterexample_speed()
+    lo, hi = FF * (1 + 1e-9), FB
+    for _ in range(200):
+        c = (lo + hi) / 2
+        lo, hi = (c, hi) if relay(T, FB, FF, FU, c).E < 20.0 else (lo, c)
+    assert V > 1.001 * relay(T, FB, FF, FU, (lo + hi) / 2).X / T
+
+
+@pytest.mark.slow
+def test_lobe_search_meets_the_counterexample():
+    """The lobe search at two pairs, with cut lobes, reaches the verified V (to 1e-9)."""
+    V = counterexample_speed()
+    gs = lobes.search(T, 20.0, FB, FF, FU, 2, True, lobes.SearchOptions(n_starts=6, cut=True))
+    assert gs and gs[0].V >= V - 1e-9
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("fast", [True, False])
+def test_optimize_meets_the_counterexample(fast):
+    """``optimize`` (both modes, both variants) meets the verified V within 2e-5 relative
+    (the fast mode's patterns converge to 5.157928, 1.6e-5 below)."""
+    V = counterexample_speed()
+    for exc in ("equal", "at-most"):
+        r = optimize(Problem("speed", exc, Constants(T, FB, FF, FU, 20.0)), fast=fast)
+        assert r.value >= V * (1 - 2e-5)
