@@ -9,6 +9,8 @@ checked against the bounds are the local search's (every ``optimize`` answer is)
 
 from __future__ import annotations
 
+from fractions import Fraction as Fr
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -33,17 +35,27 @@ def check_impulse_identity(result, T, ff, V):
     assert weighted == pytest.approx(V, rel=1e-8, abs=1e-8 * scale)
 
 
-def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1):
+def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1, lengths=None):
     """A random force of period ``T``, its periodic orbit, and its value against the bounds
     at its *own* excursion. None if no orbit.
 
     The force repeats ``strokes`` times a stroke of length ``T/strokes`` that is half-wave
     symmetric (``f(t + T/(2 strokes)) = -f(t)``, so ``d`` returns); with ``strokes > 1`` it
     has several d-swings per period and is judged against the bounds of period ``T``.
+    ``lengths`` (one weight per stroke) makes the strokes unequal: stroke ``k`` lasts
+    ``T lengths[k] / sum(lengths)`` (each still half-wave symmetric, so ``d`` returns after
+    each), hence lobes of unequal size in one period.
     """
-    d = np.array(fracs) / np.sum(fracs) * T / (2 * strokes)
-    half = np.concatenate([np.cumsum(d), T / (2 * strokes) + np.cumsum(d)])
-    br = np.concatenate([[0.0]] + [k * T / strokes + half for k in range(strokes)])
+    w = np.ones(strokes) if lengths is None else np.asarray(lengths, dtype=float)
+    Tk = w / w.sum() * T
+    fr = np.array(fracs) / np.sum(fracs)
+    br_list, start = [0.0], 0.0
+    for k in range(strokes):
+        d = fr * Tk[k] / 2
+        half = np.concatenate([np.cumsum(d), Tk[k] / 2 + np.cumsum(d)])
+        br_list.extend(start + half)
+        start += Tk[k]
+    br = np.array(br_list)
     br[-1] = T
     vals = (tuple(values) + tuple(-v for v in values)) * strokes
     force = PiecewiseConstant(tuple(br), vals, periodic=True)
@@ -60,6 +72,8 @@ def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1):
         assert s["V"] <= bounds.speed_bound(E, fb, ff, fu) * (1 + 1e-9)
         assert s["V"] <= bounds.speed_bound_period(T, fb, ff, fu) * (1 + 1e-9)
         assert s["V"] <= bounds.speed_bound_swings(T, E, fb, ff, fu) * (1 + 1e-9)
+        # the combined bound (the one Problem.bound and every verdict use)
+        assert s["V"] <= bounds.speed_bound_all(T, E, fb, ff, fu) * (1 + 1e-9)
     check_impulse_identity(orb.result, T, ff, s["V"])
     if s["X"] > 1e-9:
         assert s["W"] / (T * s["X"]) >= bounds.energy_floor(T, ff) * (1 - 1e-9)
@@ -95,6 +109,66 @@ def test_bounds_hold_for_random_multi_stroke_forces(data, n, strokes):
     values = data.draw(st.lists(st.floats(-fu, fu), min_size=n, max_size=n))
     fracs = data.draw(st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n))
     random_force_verdict(10.0, 0.1, 1.0, fu, values, fracs, strokes)
+
+
+def _near_band(fu, fb, ff):
+    """Force levels at and near the edges of the sticking band and the actuator bound."""
+    edges = [fu, fb, ff, (fb + ff) / 2]
+    return st.one_of(
+        st.floats(-fu, fu),
+        st.sampled_from([sg * e for e in edges for sg in (1, -1)]),
+        st.builds(
+            lambda e, sg, eps: max(-fu, min(fu, sg * e + eps)),
+            st.sampled_from(edges), st.sampled_from([1, -1]), st.floats(-0.02, 0.02),
+        ),
+    )  # fmt: skip
+
+
+@given(
+    data=st.data(),
+    n=st.integers(1, 4),
+    strokes=st.integers(1, 4),
+)
+@settings(max_examples=60)
+def test_bounds_hold_for_forces_near_the_band(data, n, strokes):
+    """Force levels at and near the sticking band's edges, 1-4 strokes per period: no such
+    force beats a bound, the combined one included. (Strokes of unequal length rarely keep
+    ``d`` periodic: of 30 seeded tries none did; the unequal lobes are checked by the lobe
+    gaits, tests/optimize/test_lobes.py.)"""
+    fu, fb, ff = 5.0, 1.0, 0.1
+    values = data.draw(st.lists(_near_band(fu, fb, ff), min_size=n, max_size=n))
+    fracs = data.draw(st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n))
+    random_force_verdict(10.0, ff, fb, fu, values, fracs, strokes)
+
+
+@pytest.mark.parametrize(("ff", "gap"), [(Fr(1, 20), 0.003), (Fr(1, 10), 0.0097)])
+def test_relay_gait_nearly_meets_the_combined_bound(ff, gap):
+    """The relay gait at full pump (c = f_bw, F = f_u), simulated exactly in rationals:
+    its V is below ``Problem.bound()`` at its own excursion and within ``gap`` of it
+    (at f_fw/f_bw = 1/20 the period bound is within 0.24 %: a bound 0.5 % too tight fails
+    here, at 1/10 within 0.96 %)."""
+    from wormsym.model.params import Constants
+    from wormsym.optimize.problem import Problem
+    from wormsym.simulate import Block, simulate_chain
+
+    T, fb, F = Fr(10), Fr(1), Fr(5)
+    c = fb
+    S = T / 2 * (F + ff) * (c - ff) / (c + ff)  # relay.py's closure, checked below
+    q = S / (F + ff)
+    p = T / 2 - q
+    s0 = (F - ff) * q
+    assert s0 + (c - ff) * p == S
+    br = (0, p, p + q, 2 * p + q, T)
+    force = PiecewiseConstant(br, (c, -F, -c, F), periodic=True)
+    r = simulate_chain([Block(1, ff, fb)] * 2, [force], [0, 0], [0, s0], (0, T))
+    (x0, v0), (x1, v1) = r.initial_state, r.final_state
+    assert list(v1) == list(v0) and x1[1] - x1[0] == x0[1] - x0[0]  # exactly periodic
+    ext = r.excursion_extrema(0)
+    E = float(ext["d_max"] - ext["d_min"])
+    V = float(r.com_distance / T)
+    prob = Problem("speed", "equal", Constants(10.0, 1.0, float(ff), 5.0, E))
+    assert V <= prob.bound()
+    assert V >= (1 - gap) * prob.bound()
 
 
 def test_random_forces_are_mostly_admissible():

@@ -178,6 +178,7 @@ def test_the_four_lobe_counterexample_verifies_exactly():
         c = (lo + hi) / 2
         lo, hi = (c, hi) if relay(T, FB, FF, FU, c).E < 20.0 else (lo, c)
     assert V > 1.001 * relay(T, FB, FF, FU, (lo + hi) / 2).X / T
+    assert V <= Problem("speed", "equal", Constants(T, FB, FF, FU, 20.0)).bound()
 
 
 @pytest.mark.slow

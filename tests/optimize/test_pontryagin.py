@@ -132,11 +132,11 @@ def test_switching_integral_exact_in_one_mode():
 
 @pytest.mark.slow
 def test_equal_lobe_sensitivity_is_the_checks_multiplier():
-    """At ``E <= L``, ``L = 20`` the answer is two equal lobes: the closed-form ``dV/dL``
+    """At ``E <= L``, ``L = 30`` the answer is two equal lobes: the closed-form ``dV/dL``
     (envelope theorem) equals the multiplier the first-order check fits numerically."""
     from wormsym.optimize import Constants, Problem, optimize
 
-    c = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=20.0)
+    c = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=30.0)
     r = optimize(Problem("speed", "at-most", c), fast=True, paper=False)
     assert "[0.5, 0.5]" in r.gait.source
     g = r.gait

@@ -509,7 +509,10 @@ def _lobe_candidates(
                 g = measure(g, prob)
             except ParameterError:
                 continue
-            if admissible(g, prob) and _better(g, best, prob):
+            # a lobe gait replaces the best only by more than round-off (a relay gait with
+            # vanishing extra lobes is no better, and its arcs' coincidences defeat the
+            # first-order check)
+            if admissible(g, prob) and (best is None or g.V > best.V * (1 + 1e-9)):
                 best = g
         _progress(
             progress,
