@@ -58,6 +58,48 @@ def test_closed_forms_match_the_exact_simulation(u0, s, tc):
     assert all(min(p.regime) >= 0 for p in r.pieces)
 
 
+@given(
+    u0=st.floats(0.5, 12.0),
+    p=st.lists(st.floats(-0.8, 1.5), min_size=4, max_size=4),
+    tc=st.lists(st.floats(0.0, 2.0), min_size=4, max_size=4),
+)
+@settings(max_examples=40, deadline=None)
+def test_cut_lobes_match_the_exact_simulation(u0, p, tc):
+    """Lobes with their first arc cut (``p < 0``): closed forms equal the exact simulation,
+    and no block stops in a cut lobe (both slide forward throughout)."""
+    arcs = [0.0 if abs(v) < 1e-6 else v for pair in zip(p, tc, strict=True) for v in pair]
+    x = np.array([u0] + arcs)
+    g = lobes.evaluate(x, 2, T, FU, FB, FF)
+    if min(lb.u_out for lb in g.lobes) <= 0 or min(lb.durations[0] for lb in g.lobes) < 1e-6:
+        return  # outside the family, or a cut that ate the whole arc
+    r, smp = simulate_lobes(g)
+    x1, x2, w1, w2 = r.final_state
+    assert (x1 + x2) / 2 == pytest.approx(g.V * T, rel=1e-9, abs=1e-9)
+    assert (w1 + w2) / 2 == pytest.approx(g.lobes[-1].u_out, rel=1e-9, abs=1e-9)
+    d = np.concatenate([[0.0], np.cumsum([lb.e * (-1) ** j for j, lb in enumerate(g.lobes)])])
+    assert x2 - x1 == pytest.approx(d[-1], rel=1e-9, abs=1e-9)
+    assert smp["E"] == pytest.approx(d.max() - d.min(), rel=1e-9, abs=1e-9)
+    assert all(min(q.regime) >= 0 for q in r.pieces)
+
+
+def test_a_cut_lobe_has_no_hold():
+    with pytest.raises(ValueError, match="no hold"):
+        lobes.lobe(5.0, 0.1, 0.0, FU, FB, FF, cut=0.2)
+    lb = lobes.lobe(5.0, 0.0, 0.0, FU, FB, FF, cut=0.2)
+    t1, s, t3, _ = lb.durations
+    assert s == 0 and t3 == pytest.approx(t1) and lb.e == pytest.approx(2 * FU * t1 * t1)
+
+
+@pytest.mark.parametrize(("m", "count"), [(1, 2), (2, 5), (3, 13), (4, 35)])
+def test_patterns_are_one_per_rotation_class(m, count):
+    """Binary necklaces of length 2m (Burnside's count), without the all-small one."""
+    pats = lobes.patterns(m)
+    assert len(pats) == count
+    classes = {min(q[r:] + q[:r] for r in range(2 * m)) for q in pats}
+    assert len(classes) == count and all(any(q) for q in pats)
+    assert [sum(q) for q in pats] == sorted(sum(q) for q in pats)  # fewest full first
+
+
 @pytest.mark.parametrize(("L", "m", "equal"), [(17.5, 2, True), (30.0, 1, True), (20.0, 1, False)])
 def test_search_returns_closed_gaits_the_simulator_confirms(L, m, equal):
     gs = lobes.search(T, L, FB, FF, FU, m, equal, lobes.SearchOptions(n_starts=3))

@@ -13,11 +13,17 @@ and ``v = 0``. For a positive lobe (the rear block is block 1; a negative lobe i
    both blocks slide forward (``u' = -f_fw``);
 4. a coast ``f = 0`` for a time ``t_c``: both blocks slide forward, ``v = 0``, ``u' = -f_fw``.
 
-Every quantity of a lobe is a closed form in ``(u0, s, t_c)`` (:func:`lobe`); a gait is a
+A *cut* lobe ends arc 1 before block 1 stops (after ``t1 = u0/(F + f_fw) - cut``); it has no
+hold (``s = 0``), both blocks slide forward throughout, ``v`` rises at ``F`` and falls at ``F``
+(``t3 = t1``). Small lobes that turn round early are cut lobes: at the paper's constants,
+``L = 20``, two full lobes and two small ones (one cut) beat the relay gait.
+
+Every quantity of a lobe is a closed form in ``(u0, s, t_c, cut)`` (:func:`lobe`); a gait is a
 cyclic sequence of ``2 m`` lobes of alternating sign with ``u`` periodic, durations summing to
 ``T`` and ``d``'s partial sums spanning the excursion. The lobes need not be equal: this
 family contains the relay gait (``m = 1``, equal lobes), its ``m``-fold tilings, and
-unequal splits. :func:`search` maximises the mean speed over it; every answer is converted to
+unequal splits. :func:`search` maximises the mean speed over it (random splits and, with
+:class:`SearchOptions`, every full/small pattern, :func:`patterns`); every answer is converted to
 a piecewise-constant force (:func:`to_segments`) and measured by the exact simulator by the
 caller. Unit masses throughout.
 """
