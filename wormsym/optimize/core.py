@@ -488,12 +488,18 @@ def _lobe_candidates(
     counts = lobe_counts(prob)
     if fast:  # the counts that won on the paper's grid: m_eq and m_eq + 1
         counts = counts[-3:-1] if prob.excursion == "at-most" else counts[-2:]
-    opts = (
-        lobes.SearchOptions(n_starts=2, maxiter=120, eq_lobes=(0,), cut=True, patterns=2)
-        if fast
-        else lobes.SearchOptions(n_starts=6, maxiter=200, eq_lobes=(0, 1), cut=True, patterns=8)
-    )
     for m in counts:
+        # cut lobes and patterns: every count in the full search (all patterns of up to two
+        # pairs, the eight with fewest full lobes beyond, four beyond three pairs); with
+        # --fast the two patterns with fewest full lobes (with and without the cut) up to
+        # three pairs only (12-lobe SLSQP runs cost seconds each)
+        opts = (
+            lobes.SearchOptions(n_starts=2, maxiter=120, eq_lobes=(0,),
+                                patterns=2 if m <= 3 else 0)
+            if fast
+            else lobes.SearchOptions(n_starts=6, maxiter=200, eq_lobes=(0, 1), cut=True,
+                                     patterns=8 if m <= 3 else 4)
+        )  # fmt: skip
         found = lobes.search(
             prob.T, prob.L, prob.f_bw, prob.f_fw, prob.f_u, m, prob.excursion == "equal", opts
         )  # fmt: skip
