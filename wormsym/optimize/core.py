@@ -492,10 +492,10 @@ def _lobe_candidates(
         # cut lobes and patterns: every count in the full search (all patterns of up to two
         # pairs, the eight with fewest full lobes beyond, four beyond three pairs); with
         # --fast the two patterns with fewest full lobes (with and without the cut) up to
-        # three pairs only (12-lobe SLSQP runs cost seconds each)
+        # two pairs only (a 6-lobe pattern run costs about 0.5 s, a 12-lobe one seconds)
         opts = (
             lobes.SearchOptions(n_starts=2, maxiter=120, eq_lobes=(0,),
-                                patterns=2 if m <= 3 else 0)
+                                patterns=2 if m <= 2 else 0)
             if fast
             else lobes.SearchOptions(n_starts=6, maxiter=200, eq_lobes=(0, 1), cut=True,
                                      patterns=8 if m <= 3 else 4)
