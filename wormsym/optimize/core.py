@@ -489,16 +489,17 @@ def _lobe_candidates(
     if fast:  # the counts that won on the paper's grid: m_eq and m_eq + 1
         counts = counts[-3:-1] if prob.excursion == "at-most" else counts[-2:]
     for m in counts:
-        # cut lobes and patterns: every count in the full search (all patterns of up to two
-        # pairs, the eight with fewest full lobes beyond, four beyond three pairs); with
-        # --fast the two patterns with fewest full lobes (with and without the cut) up to
-        # two pairs only (a 6-lobe pattern run costs about 0.5 s, a 12-lobe one seconds)
+        # cut lobes and patterns up to three pairs (a 6-lobe SLSQP run costs about 0.5 s, a
+        # 12-lobe one seconds: at L = 2.5 they took the full search from 96 s to 487 s):
+        # the full search every pattern of one and two pairs and eight of the thirteen of
+        # three, with the cut; --fast the two patterns with fewest full lobes (each with and
+        # without the cut) up to two pairs
         opts = (
             lobes.SearchOptions(n_starts=2, maxiter=120, eq_lobes=(0,),
                                 patterns=2 if m <= 2 else 0)
             if fast
-            else lobes.SearchOptions(n_starts=6, maxiter=200, eq_lobes=(0, 1), cut=True,
-                                     patterns=8 if m <= 3 else 4)
+            else lobes.SearchOptions(n_starts=6, maxiter=200, eq_lobes=(0, 1), cut=m <= 3,
+                                     patterns=8 if m <= 3 else 0)
         )  # fmt: skip
         found = lobes.search(
             prob.T, prob.L, prob.f_bw, prob.f_fw, prob.f_u, m, prob.excursion == "equal", opts
