@@ -124,8 +124,8 @@ def test_words_and_scaling(speed30):
 @pytest.mark.slow
 def test_the_caller_scale_multiplier():
     """Time by 2, force by 3: ``V`` scales by 6 and ``L`` by 12, ``dV/dL`` by 1/2."""
-    a = optimize(Problem("speed", "equal", PAPER), fast=True, paper=False)
-    c = Constants(T=20.0, f_bw=3.0, f_fw=0.3, f_u=15.0, L=240.0)
+    a = optimize(Problem("speed", "equal", PAPER.replace(L=30.0)), fast=True, paper=False)
+    c = Constants(T=20.0, f_bw=3.0, f_fw=0.3, f_u=15.0, L=360.0)
     b = optimize(Problem("speed", "equal", c), fast=True, paper=False)
     ma, mb = a.necessary.excursion_multiplier, b.necessary.excursion_multiplier
     assert math.isclose(mb, ma / 2, rel_tol=1e-6)
