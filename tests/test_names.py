@@ -89,10 +89,6 @@ ALLOWED: dict[tuple[str, str], str] = {
         "start-up: the model files' JSON Schema (about 20 ms) is only "
         "`wormsym models --schema`'s"
     ),
-    ("wormsym.optimize.core", "wormsym.optimize.lobes"): (
-        "only the full search (not --fast) runs the lobe search (the optimize verb's "
-        "start, about 2 ms otherwise); issue 32 rewrites that module meanwhile"
-    ),
 }
 
 
@@ -328,9 +324,7 @@ MAX_PARAMETERS = 8
 #: (``wormsym export --lang python`` writes them; the nine gait inputs and more)
 GENERATED = ("wormsym.numeric.formulas", "wormsym.numeric.evaluators")
 #: public functions with more parameters still, each with its reason
-LONG_SIGNATURES: dict[str, str] = {
-    "wormsym.optimize.lobes.search": "issue 32 helper rewrites it",
-}
+LONG_SIGNATURES: dict[str, str] = {}
 
 
 def long_signatures(srcs: dict[str, str]) -> dict[str, int]:

@@ -31,7 +31,7 @@ from wormsym import numeric
 from wormsym.design import half_period_arcs, period_force
 from wormsym.model.params import NoGaitFoundError, ParameterError
 from wormsym.numeric import formulas
-from wormsym.optimize import bounds, costs, necessary
+from wormsym.optimize import bounds, costs, lobes, necessary
 from wormsym.optimize.necessary import NecessaryConditions
 from wormsym.optimize.problem import Gait, GaitKind, Problem, admissible, measure, verify
 from wormsym.optimize.relay import RelayGait, relay
@@ -522,18 +522,26 @@ def _lobe_candidates(
     prob: Problem, fast: bool, progress: bool, best: Gait | None, t0: float
 ) -> Gait | None:
     """The best of ``best`` and the lobe gaits (:mod:`wormsym.optimize.lobes`), measured."""
-    from wormsym.optimize import lobes
-
     counts = lobe_counts(prob)
     if fast:  # the counts that won on the paper's grid: m_eq and m_eq + 1
         counts = counts[-3:-1] if prob.excursion == "at-most" else counts[-2:]
     for m in counts:
-        found = lobes.search(
-            prob.T, prob.L, prob.f_bw, prob.f_fw, prob.f_u, m, prob.excursion == "equal",
-            n_starts=2 if fast else 6, eq_lobes=(0,) if fast else (0, 1),
-            maxiter=120 if fast else 200,
+        # cut lobes and patterns up to three pairs (a 6-lobe SLSQP run costs about 0.5 s, a
+        # 12-lobe one seconds: at L = 2.5 they took the full search from 96 s to 487 s):
+        # the full search every pattern of one and two pairs and eight of the thirteen of
+        # three, with the cut; --fast the two patterns with fewest full lobes (each with and
+        # without the cut) up to two pairs
+        opts = (
+            lobes.SearchOptions(n_starts=2, maxiter=120, eq_lobes=(0,),
+                                patterns=2 if m <= 2 else 0)
+            if fast
+            else lobes.SearchOptions(n_starts=6, maxiter=200, eq_lobes=(0, 1), cut=m <= 3,
+                                     patterns=8 if m <= 3 else 0)
         )  # fmt: skip
-        for lg in found[:2]:
+        found = lobes.search(
+            prob.T, prob.L, prob.f_bw, prob.f_fw, prob.f_u, m, prob.excursion == "equal", opts
+        )  # fmt: skip
+        for lg in found[:3]:
             segs, st = lobes.to_segments(lg, prob.f_u, prob.f_bw, prob.T)
             durs = sorted(round(lb.duration / prob.T, 4) for lb in lg.lobes)
             g = Gait(
@@ -545,7 +553,10 @@ def _lobe_candidates(
                 g = measure(g, prob)
             except ParameterError:
                 continue
-            if admissible(g, prob) and _better(g, best, prob):
+            # a lobe gait replaces the best only by more than round-off (a relay gait with
+            # vanishing extra lobes is no better, and its arcs' coincidences defeat the
+            # first-order check)
+            if admissible(g, prob) and (best is None or g.V > best.V * (1 + 1e-9)):
                 best = g
         _progress(
             progress,
