@@ -21,19 +21,20 @@ class Hang(BaseException):
 
 
 @contextlib.contextmanager
-def cpu_guard(cpu_seconds: float, what: str = "the call"):
-    """Raise :class:`Hang` after ``cpu_seconds`` of CPU time, or ten times that of wall time."""
+def cpu_guard(cpu_seconds: float, what: str = "the call", wall_factor: float = WALL_FACTOR):
+    """Raise :class:`Hang` after ``cpu_seconds`` of CPU time, or ``wall_factor`` (ten)
+    times that of wall time."""
 
     def cpu(signum, frame):
         raise Hang(f"{what} used more than {cpu_seconds:g} s of CPU time")
 
     def wall(signum, frame):
-        raise Hang(f"{what} gave no result after {WALL_FACTOR * cpu_seconds:g} s (blocked?)")
+        raise Hang(f"{what} gave no result after {wall_factor * cpu_seconds:g} s (blocked?)")
 
     old_prof = signal.signal(signal.SIGPROF, cpu)
     old_alrm = signal.signal(signal.SIGALRM, wall)
     signal.setitimer(signal.ITIMER_PROF, cpu_seconds)
-    signal.setitimer(signal.ITIMER_REAL, WALL_FACTOR * cpu_seconds)
+    signal.setitimer(signal.ITIMER_REAL, wall_factor * cpu_seconds)
     try:
         yield
     finally:

@@ -598,7 +598,9 @@ def test_the_hang_guard_counts_cpu_time_not_the_wall_clock():
 
     with cpu_guard(0.5, "a sleep"):
         time.sleep(1.0)  # wall time passes; no CPU time is used
+    # the backstop far off: on a machine loaded past ten processes a core, a busy loop
+    # gets less than a tenth of one, and the default backstop (2 s) would come first
     with pytest.raises(Hang, match="more than 0.2 s of CPU time"):
-        with cpu_guard(0.2, "a busy loop"):
+        with cpu_guard(0.2, "a busy loop", wall_factor=1000):
             while True:
                 pass
