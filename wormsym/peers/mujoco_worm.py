@@ -37,6 +37,7 @@ from wormsym.simulate import simulate
 __all__ = [
     "DEFAULT",
     "EXPORT_NOTE",
+    "LINKS_NOTE",
     "TIGHT",
     "MujocoRun",
     "Reference",
@@ -48,6 +49,7 @@ __all__ = [
     "step_mean_force",
     "reference",
     "run",
+    "tendons_xml",
 ]
 
 
