@@ -216,7 +216,9 @@ def test_local_search_improves_on_speed_and_keeps_the_bound():
     fast = optimize(prob, fast=True, paper=False)
     full = optimize(prob, paper=False)
     check_answer(full)
-    assert full.value >= fast.value
+    # a lobe gait replaces the best only by more than 1e-9 relative (optimize.core), so the
+    # full search may keep a gait that round-off puts 4e-16 below fast's (L = 45: it does)
+    assert full.value >= fast.value * (1 - 1e-9)
 
 
 def test_paper_class_value_is_measured_and_not_better_than_the_answer():
