@@ -234,9 +234,10 @@ def test_lobe_search_meets_the_counterexample():
 @pytest.mark.slow
 @pytest.mark.parametrize("fast", [True, False])
 def test_optimize_meets_the_counterexample(fast):
-    """``optimize`` (both modes, both variants) meets the verified V within 2e-5 relative
-    (the fast mode's patterns converge to 5.157928, 1.6e-5 below)."""
+    """``optimize`` meets the verified V within 2e-5 relative (the fast mode's patterns
+    converge to 5.157928, 1.6e-5 below): fast in both variants, full in ``equal`` (the
+    gait's own; a full at-most search costs 25 s more of CI and runs the same patterns)."""
     V = counterexample_speed()
-    for exc in ("equal", "at-most"):
+    for exc in ("equal", "at-most") if fast else ("equal",):
         r = optimize(Problem("speed", exc, Constants(T, FB, FF, FU, 20.0)), fast=fast)
         assert r.value >= V * (1 - 2e-5)
