@@ -24,7 +24,8 @@ from __future__ import annotations
 import numpy as np
 
 from wormsym.model.crawler import Block
-from wormsym.optimize.problem import Gait, GaitKind, Problem, admissible, measure
+from wormsym.optimize.problem import Gait, GaitKind, Problem, measure
+from wormsym.optimize.search import polished_gait
 from wormsym.optimize.slsqp import (
     Evaluator,
     Layout,
@@ -32,7 +33,6 @@ from wormsym.optimize.slsqp import (
     PolishOptions,
     SlsqpOptions,
     minimize_slsqp,
-    polish,
 )
 from wormsym.simulate import PiecewiseConstant, simulate_chain
 
@@ -174,19 +174,5 @@ def improve_cost(gait: Gait, prob: Problem, maxiter: int = 60, split: bool = Tru
     x = minimize_slsqp(ev, x0)
     if x is None:
         return None
-    x = layout.project(x)
-    free = [2 * N, 2 * N + 1, N]
-    if prob.excursion == "equal":
-        free.append(N + 1)
-    x[free] = polish(ev, x, free)
-    if np.any(np.abs(x[N : 2 * N]) > prob.f_u) or np.any(x[:N] <= 0):
-        return None
-    g = Gait(
-        [[float(a), float(b)] for a, b in zip(x[:N], x[N : 2 * N], strict=True)],
-        (float(x[2 * N]), float(x[2 * N + 1])),
-        f"local search of the {prob.cost} cost from: {gait.source}",
-        kind=GaitKind.LOCAL,
-        strokes=gait.strokes,
-    )
-    g = measure(g, prob)
-    return g if admissible(g, prob) else None
+    source = f"local search of the {prob.cost} cost from: {gait.source}"
+    return polished_gait(ev, layout, x, prob, source, strokes=gait.strokes)

@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from wormsym.optimize.problem import Gait, GaitKind, admissible, measure
+from wormsym.optimize.problem import Gait, GaitKind, Problem, admissible, measure
 from wormsym.optimize.slsqp import (
     Evaluator,
     Layout,
@@ -128,7 +128,20 @@ def improve(gait, prob, progress: bool = False, maxiter: int = 60):
             file=sys.stderr,
             flush=True,
         )
-    # Newton polish: velocities, the first force and the first/last durations
+    source = gait.source if gait.kind is GaitKind.LOCAL else f"local improvement of: {gait.source}"
+    return polished_gait(ev, layout, x, prob, source)
+
+
+def polished_gait(
+    ev: Evaluator, layout: Layout, x: np.ndarray, prob: Problem, source: str, strokes: int = 1
+) -> Gait | None:
+    """The local searches' last step: project ``x``, Newton-polish it, measure the gait.
+
+    The polish frees the velocities, the first force and (``E = L``) the second; the gait
+    is returned only if its forces stay within ``f_u``, its durations positive, and it is
+    admissible when measured.
+    """
+    N = layout.n_dur
     x = layout.project(x)
     free = [2 * N, 2 * N + 1, N]
     if prob.excursion == "equal":
@@ -139,8 +152,9 @@ def improve(gait, prob, progress: bool = False, maxiter: int = 60):
     g = Gait(
         [[float(a), float(b)] for a, b in zip(x[:N], x[N : 2 * N], strict=True)],
         (float(x[2 * N]), float(x[2 * N + 1])),
-        gait.source if gait.kind is GaitKind.LOCAL else f"local improvement of: {gait.source}",
+        source,
         kind=GaitKind.LOCAL,
+        strokes=strokes,
     )
     g = measure(g, prob)
     return g if admissible(g, prob) else None

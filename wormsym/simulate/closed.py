@@ -41,8 +41,7 @@ import numpy as np
 from wormsym.model.crawler import Block
 from wormsym.model.force import PiecewiseConstant, as_profile
 from wormsym.model.params import ParameterError
-from wormsym.simulate.chain import _as_blocks, _as_vector
-from wormsym.simulate.common import SimulationError, check_span, to_float
+from wormsym.simulate.common import SimulationError
 from wormsym.simulate.ivp import (
     EVENT_BASE,
     EVENTS_PER_SEGMENT,
@@ -54,6 +53,7 @@ from wormsym.simulate.ivp import (
     _LinkArrays,
     _Regime,
     _regime,
+    float_chain_inputs,
 )
 
 #: grid points per ``1 / |A|`` (the fastest mode's time scale) when bracketing events
@@ -124,8 +124,8 @@ def simulate_chain_closed_form(
     SimulationError
         The motion chatters or leaves the float range.
     """
-    blks = _as_blocks(blocks)
-    n = len(blks)
+    fblocks, xs, vs, (t0, t1) = float_chain_inputs(blocks, links, state, t_span)
+    n = len(fblocks)
     fs = list(forces)
     if len(fs) != n - 1:
         raise ParameterError(f"{n} blocks need N - 1 = {n - 1} actuator forces, got {len(fs)}")
@@ -135,17 +135,6 @@ def simulate_chain_closed_form(
                 f"actuator {k}: the closed-form route needs a piecewise-constant force, got "
                 f"{type(f).__name__} (the ivp route takes any force)"
             )
-    for k, lk in enumerate(links):
-        if not all(0 <= b < n for b in lk.blocks):
-            raise ParameterError(f"link {k} joins blocks {lk.blocks}; the blocks are 0 to {n - 1}")
-    x0, v0 = state
-    xs = [to_float(f"x0[{i}]", x) for i, x in enumerate(_as_vector("x0", x0, n))]
-    vs = [to_float(f"v0[{i}]", v) for i, v in enumerate(_as_vector("v0", v0, n))]
-    t0, t1 = check_span(*t_span)
-    fblocks = tuple(
-        Block(to_float("mass", b.mass), to_float("f_fw", b.f_fw), to_float("f_bw", b.f_bw))
-        for b in blks
-    )
     profiles = tuple(as_profile(f) for f in fs)
     chain = _Chain(
         np.array([b.mass for b in fblocks], dtype=float),

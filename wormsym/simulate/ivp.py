@@ -894,6 +894,40 @@ def simulate_chain_ivp(
     return IvpChainResult(fblocks, profiles, stretches, rtol)
 
 
+def float_chain_inputs(
+    blocks: Sequence[Block | Sequence[float]],
+    links: Sequence,
+    state: tuple[Sequence[float], Sequence[float]],
+    t_span: tuple[float, float],
+) -> tuple[tuple[Block, ...], list[float], list[float], tuple[float, float]]:
+    """The checked float inputs of a chain with links (the ``ivp`` and ``closed-form`` routes).
+
+    Returns
+    -------
+    blocks, x0, v0, (t0, t1)
+        The blocks in floats, the start state and the span, each checked (finite, one
+        value a block, ``t1 > t0``).
+
+    Raises
+    ------
+    ParameterError
+        A bad value (the message names it), or a link naming a missing block.
+    """
+    blks = _as_blocks(blocks)
+    n = len(blks)
+    for k, lk in enumerate(links):
+        if not all(0 <= b < n for b in lk.blocks):
+            raise ParameterError(f"link {k} joins blocks {lk.blocks}; the blocks are 0 to {n - 1}")
+    x0, v0 = state
+    xs = [to_float(f"x0[{i}]", x) for i, x in enumerate(_as_vector("x0", x0, n))]
+    vs = [to_float(f"v0[{i}]", v) for i, v in enumerate(_as_vector("v0", v0, n))]
+    fblocks = tuple(
+        Block(to_float("mass", b.mass), to_float("f_fw", b.f_fw), to_float("f_bw", b.f_bw))
+        for b in blks
+    )
+    return fblocks, xs, vs, check_span(*t_span)
+
+
 def simulate_linked_chain(
     blocks: Sequence[Block],
     forces: Sequence[PiecewiseConstant | Profile],
@@ -927,20 +961,9 @@ def simulate_linked_chain(
     IvpChainResult
         With ``links``, ``damper_dissipation`` and ``spring_energy_change``.
     """
-    blks = _as_blocks(blocks)
-    n = len(blks)
-    for k, lk in enumerate(links):
-        if not all(0 <= b < n for b in lk.blocks):
-            raise ParameterError(f"link {k} joins blocks {lk.blocks}; the blocks are 0 to {n - 1}")
+    fblocks, xs, vs, (t0, t1) = float_chain_inputs(blocks, links, state, t_span)
+    n = len(fblocks)
     opts = options or IvpOptions()
-    x0, v0 = state
-    xs = [to_float(f"x0[{i}]", x) for i, x in enumerate(_as_vector("x0", x0, n))]
-    vs = [to_float(f"v0[{i}]", v) for i, v in enumerate(_as_vector("v0", v0, n))]
-    t0, t1 = check_span(*t_span)
-    fblocks = tuple(
-        Block(to_float("mass", b.mass), to_float("f_fw", b.f_fw), to_float("f_bw", b.f_bw))
-        for b in blks
-    )
     profiles = tuple(as_profile(f) for f in forces)
     if len(profiles) != n - 1:
         raise ParameterError(
