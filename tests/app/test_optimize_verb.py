@@ -210,12 +210,12 @@ def test_model_progress_on_stderr_and_quiet(capsys):
 
 
 @pytest.mark.slow
-def test_model_without_a_bound_says_why(capsys):
+def test_three_blocks_get_the_n_block_speed_bound(capsys):
     argv = ["optimize", "--model", "three-piece", "--problem", "speed", "--L", "4", "--fast"]
     assert main([*argv, "--json"]) == 0  # --fast: two starts, bounded by their count
     j = json.loads(capsys.readouterr().out)
-    assert j["bound"] is None and j["gap"] is None and j["status"] == "best_found"
-    assert j["bound_reason"].startswith("no upper bound on V is proved")
+    assert j["bound"] > j["V"] > 0 and j["bound_reason"] is None
+    assert j["status"] == "best_found" and 0 < j["gap"] < 1
 
 
 @pytest.mark.parametrize(

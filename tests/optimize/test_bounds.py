@@ -74,9 +74,14 @@ def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1, lengths=None):
         assert s["V"] <= bounds.speed_bound_swings(T, E, fb, ff, fu) * (1 + 1e-9)
         # the combined bound (the one Problem.bound and every verdict use)
         assert s["V"] <= bounds.speed_bound_all(T, E, fb, ff, fu) * (1 + 1e-9)
+        assert s["V"] <= bounds.speed_bound_anisotropy(T, fb, ff, fu) * (1 + 1e-9) + 1e-12
     check_impulse_identity(orb.result, T, ff, s["V"])
     if s["X"] > 1e-9:
         assert s["W"] / (T * s["X"]) >= bounds.energy_floor(T, ff) * (1 - 1e-9)
+        v_max = bounds.speed_bound_all(T, E, fb, ff, fu)
+        assert s["W"] / (T * s["X"]) >= bounds.energy_bound_speed(T, E, fb, ff, v_max) * (
+            1 - 1e-9
+        )
     smp = orb.result.sample(np.linspace(0, T, 401))
     w = max(np.abs(smp["x1dot"]).max(), np.abs(smp["x2dot"]).max())
     assert w <= bounds.velocity_bound(T, max(E, 1e-300), fb, ff, fu) * (1 + 1e-9)
@@ -237,3 +242,212 @@ def test_swings_bound_increases_with_L(L, dL):
     a = bounds.speed_bound_swings(10.0, L, 1.0, 0.1, 5.0)
     b = bounds.speed_bound_swings(10.0, L + dL, 1.0, 0.1, 5.0)
     assert b >= a * (1 - 1e-4)
+
+
+# -- the N-block speed bound -------------------------------------------------------------
+@given(
+    T=st.floats(0.5, 50.0),
+    ff=st.floats(0.01, 2.0),
+    extra=st.floats(0.0, 3.0),
+    fu=st.floats(0.05, 10.0),
+)
+@settings(max_examples=80, deadline=None)
+def test_chain_bound_is_the_period_bound_for_two_unit_blocks(T, ff, extra, fu):
+    """N = 2, unit masses, one friction: the N-block bound is the two-block V_T."""
+    fb = ff + extra
+    got = bounds.speed_bound_chain(T, [1.0, 1.0], [ff, ff], [fb, fb], [fu])
+    if fu <= ff:  # a block sliding forward cannot speed up: nothing moves forward
+        assert got == 0.0
+    else:
+        assert got == pytest.approx(bounds.speed_bound_period(T, fb, ff, fu), rel=1e-12)
+
+
+def _chain_root_by_bisection(T, m, ff, fb, fu):
+    """``X*/T`` found independently: the defining inequality written out in mpmath at 50
+    digits and bisected on ``X`` (not the function's piecewise-linear scan)."""
+    import mpmath
+
+    mp = mpmath.mp.clone()
+    mp.dps = 50
+    n = len(m)
+    g = [(fu[i - 1] if i else 0) + (fu[i] if i < n - 1 else 0) for i in range(n)]
+    kap = [
+        mp.mpf(g[i] ** 2 - ff[i] ** 2) / (2 * g[i] * m[i]) if g[i] > ff[i] else 0
+        for i in range(n)
+    ]
+    need = T * mp.fsum(ff)
+
+    def lhs(X):
+        tot = mp.mpf(0)
+        for i in range(n):
+            if kap[i] > 0:
+                tot += (ff[i] + fb[i]) * max(0, T - mp.sqrt(2 * X / kap[i]))
+        return tot
+
+    lo, hi = mp.mpf(0), mp.mpf(10) ** 6
+    for _ in range(200):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if lhs(mid) >= need else (lo, mid)
+    return float(lo / T)
+
+
+@given(data=st.data(), n=st.integers(2, 5))
+@settings(max_examples=60, deadline=None)
+def test_chain_bound_equals_its_root_found_by_bisection(data, n):
+    """Random masses, frictions (some blocks frictionless) and force bounds."""
+    T = data.draw(st.floats(1.0, 20.0))
+    m = data.draw(st.lists(st.floats(0.2, 5.0), min_size=n, max_size=n))
+    ff = data.draw(st.lists(st.one_of(st.just(0.0), st.floats(0.02, 1.0)), min_size=n, max_size=n))
+    extra = data.draw(st.lists(st.floats(0.0, 2.0), min_size=n, max_size=n))
+    fb = [0.0 if f == 0 else f + e for f, e in zip(ff, extra, strict=True)]
+    fu = data.draw(st.lists(st.floats(0.05, 6.0), min_size=n - 1, max_size=n - 1))
+    got = bounds.speed_bound_chain(T, m, ff, fb, fu)
+    if sum(ff) == 0:
+        assert got == float("inf")
+        return
+    want = _chain_root_by_bisection(T, m, ff, fb, fu)
+    assert got == pytest.approx(want, rel=1e-9, abs=1e-12)
+
+
+def test_the_relay_gait_meets_the_chain_bound_when_f_u_is_f_bw():
+    """Tightness: with ``f_u = f_bw`` the relay gait at full pump and relay force
+    (``c = F = f_bw``), simulated exactly, moves at the N-block bound (two blocks; unit
+    masses). A bound 1 % too tight fails here."""
+    from wormsym.simulate import Block, simulate_chain
+
+    T, fb, ff = Fr(10), Fr(1), Fr(1, 10)
+    c = F = fb
+    S = T / 2 * (F + ff) * (c - ff) / (c + ff)
+    q = S / (F + ff)
+    p = T / 2 - q
+    s0 = (F - ff) * q
+    force = PiecewiseConstant((0, p, p + q, 2 * p + q, T), (c, -F, -c, F), periodic=True)
+    r = simulate_chain([Block(1, ff, fb)] * 2, [force], [0, 0], [0, s0], (0, T))
+    (x0, v0), (x1, v1) = r.initial_state, r.final_state
+    assert list(v1) == list(v0) and x1[1] - x1[0] == x0[1] - x0[0]  # exactly periodic
+    V = float(r.com_distance / T)
+    bound = bounds.speed_bound_chain(10.0, [1.0, 1.0], [0.1, 0.1], [1.0, 1.0], [1.0])
+    assert V == pytest.approx(bound, rel=1e-12)
+
+
+def chain_velocity_orbit(m, ff, fb, fu, halves):
+    """A crawler of masses ``m`` and friction ``ff``, ``fb`` under zero-mean forces: actuator
+    ``k`` applies ``halves[k] = (cuts, values)`` over the first half period and the negated
+    values over the second. Run from rest for 60 periods in doubles; None unless the
+    velocities of the last period return (to 1e-9). Returns ``(min_i X_i / T, bound)``, ``X_i``
+    block ``i``'s distance over the last period: the bound's proof needs only the velocities
+    to return (``d`` may drift)."""
+    from wormsym.simulate import Block, simulate_chain
+
+    T, n = 10.0, len(m)
+    forces = []
+    for cuts, vals in halves:
+        br = [0.0, *cuts, T / 2, *(T / 2 + c for c in cuts), T]
+        if any(b <= a for a, b in zip(br, br[1:], strict=False)):
+            return None
+        forces.append(PiecewiseConstant(tuple(br), (*vals, *(-v for v in vals)), periodic=True))
+    P = 60
+    r = simulate_chain(
+        [Block(*b) for b in zip(m, ff, fb, strict=True)], forces, list(range(n)), [0.0] * n,
+        (0.0, P * T), exact=False,
+    )  # fmt: skip
+    xa, va = r.state_at((P - 1) * T)
+    xb, vb = r.state_at(P * T)
+    if max(abs(a - b) for a, b in zip(va, vb, strict=True)) > 1e-9 * max(1.0, *map(abs, vb)):
+        return None
+    X = min(b - a for a, b in zip(xa, xb, strict=True))
+    return X / T, bounds.speed_bound_chain(T, m, ff, fb, fu)
+
+
+@given(data=st.data(), n=st.sampled_from([3, 4]))
+@settings(max_examples=120, deadline=None)
+def test_chain_bound_holds_for_random_forces_on_three_and_four_blocks(data, n):
+    """Random masses, frictions, force bounds and forces (levels at and near the sticking
+    bands and the bounds, 1-5 per half period): no motion beats the N-block bound."""
+    draw = data.draw
+    m = draw(st.lists(st.floats(0.3, 3.0), min_size=n, max_size=n))
+    ff = draw(st.lists(st.floats(0.03, 0.6), min_size=n, max_size=n))
+    extra = draw(st.lists(st.floats(0.02, 1.5), min_size=n, max_size=n))
+    fb = [f + e for f, e in zip(ff, extra, strict=True)]
+    fu = draw(st.lists(st.floats(0.3, 5.0), min_size=n - 1, max_size=n - 1))
+    halves = []
+    for k in range(n - 1):
+        j = draw(st.integers(1, 5))
+        cuts = sorted(draw(st.lists(st.floats(0.01, 4.99), min_size=j - 1, max_size=j - 1)))
+        vals = draw(st.lists(_near_band(fu[k], fb[k], ff[k]), min_size=j, max_size=j))
+        halves.append((cuts, vals))
+    got = chain_velocity_orbit(m, ff, fb, fu, halves)
+    if got is not None:
+        V, bound = got
+        assert V <= bound * (1 + 1e-9) + 1e-12
+
+
+def test_random_chain_forces_mostly_return_and_some_come_near_the_bound():
+    """Not vacuous: most random chain forces reach returning velocities, and some reach a
+    fair fraction of the bound (seeded; measured: 40 of 40 return, the best at 0.39)."""
+    rng = np.random.default_rng(1)
+    ok = []
+    for _ in range(40):
+        n = int(rng.integers(3, 5))
+        m = rng.uniform(0.5, 2, n)
+        ff = rng.uniform(0.05, 0.5, n)
+        fb = ff + rng.uniform(0.05, 1.5, n)
+        fu = rng.uniform(0.5, 5, n - 1)
+        halves = []
+        for k in range(n - 1):
+            j = int(rng.integers(2, 6))
+            halves.append((sorted(rng.uniform(0, 5, j - 1)), list(rng.uniform(-fu[k], fu[k], j))))
+        got = chain_velocity_orbit(list(m), list(ff), list(fb), list(fu), halves)
+        if got is not None:
+            ok.append(got[0] / got[1])
+    assert len(ok) >= 30
+    assert max(ok) > 0.2
+
+
+# -- the bounds that carry the anisotropy ------------------------------------------------
+@pytest.mark.parametrize("ratio", [0.9, 0.99, 0.999])
+@given(data=st.data(), n=st.integers(1, 5), strokes=st.integers(1, 3))
+@settings(max_examples=40, deadline=None)
+def test_anisotropy_bounds_hold_for_random_forces_near_isotropy(ratio, data, n, strokes):
+    """f_fw/f_bw = 0.9, 0.99, 0.999: no random periodic force beats the anisotropy speed
+    bound or the energy bound built on it (``random_force_verdict`` checks both, with every
+    other bound), levels at and near the bands included."""
+    fu, fb = 5.0, 1.0
+    ff = ratio * fb
+    values = data.draw(st.lists(_near_band(fu, fb, ff), min_size=n, max_size=n))
+    fracs = data.draw(st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n))
+    random_force_verdict(10.0, ff, fb, fu, values, fracs, strokes)
+
+
+def test_anisotropy_bound_vanishes_linearly_and_the_energy_bound_grows_like_its_inverse():
+    """``V_A / beta`` is the same at every ratio near 1 (linear in ``beta``), below the other
+    bounds there; ``(P - f_fw/T)`` of the energy bound at ``E = L`` grows like ``1/beta``."""
+    T, fb, fu, L = 10.0, 1.0, 5.0, 28.0
+    rows = []
+    for ratio in (0.9, 0.99, 0.999, 0.9999):
+        ff = ratio * fb
+        beta = (fb - ff) / 2
+        va = bounds.speed_bound_anisotropy(T, fb, ff, fu)
+        rest = min(
+            bounds.speed_bound(L, fb, ff, fu),
+            bounds.speed_bound_swings(T, L, fb, ff, fu),
+            bounds.speed_bound_period(T, fb, ff, fu),
+        )
+        assert va < rest
+        e = bounds.energy_bound_speed(T, L, fb, ff, bounds.speed_bound_all(T, L, fb, ff, fu))
+        rows.append((va / beta, (e - ff / T) * beta))
+    slopes = [r[0] for r in rows[1:]]  # -> T (1/2 + kappa/alpha) at alpha = f_bw
+    assert max(slopes) / min(slopes) < 1.01
+    # beta (P - f_fw/T) -> (1/T) L / (T^2 (1/2 + kappa)) at alpha = f_bw = 1: 1/beta growth
+    k1 = 1 / (1 / fu + 1 / (fu + 1))
+    limit = L / (T**3 * (0.5 + k1))
+    inv = [r[1] for r in rows]
+    assert inv == sorted(inv) and inv[-1] == pytest.approx(limit, rel=1e-3)
+
+
+def test_anisotropy_bound_by_hand_at_one_point():
+    """At T = 10, f_bw = 1, f_fw = 9/10, f_u = 5: alpha = 19/20, beta = 1/20,
+    kappa = 1/(1/5 + 20/119) = 595/219 (by hand), so V_A = beta T (1/2 + kappa/alpha)."""
+    want = Fr(1, 2) * (Fr(1, 2) + Fr(595, 219) / Fr(19, 20))
+    got = bounds.speed_bound_anisotropy(10.0, 1.0, 0.9, 5.0)
+    assert got == pytest.approx(float(want), rel=1e-14)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from wormsym.optimize import bounds
 from wormsym.optimize.chain_search import CrawlerSettings
 
 
@@ -34,7 +35,9 @@ def test_a_speed_gait_with_sticking_blocks_verifies_exactly():
     j = res.as_json()
     assert j["period_error"] <= 1e-9 and j["d_drift"] <= 1e-9 * 4
     assert abs(j["actuators"][0]["E"] - 4) <= 4e-9 and j["V"] > 0
-    assert j["bound"] is None and "f_u >= f_bw" in j["bound_reason"]
+    # f_u < f_bw: the paper-kind bound does not apply; the N-block bound does
+    want = bounds.speed_bound_chain(20.0, [1.0, 1.0], [0.1, 0.1], [1.0, 1.0], [0.8])
+    assert j["bound"] == want and j["bound_reason"] is None and j["V"] <= want
 
 
 def _backward_distance(r, i):
@@ -127,19 +130,24 @@ def test_solve_crawler_meets_the_floor_and_is_verified_exactly():
 
 
 @pytest.mark.slow
-def test_speed_has_no_bound_for_three_blocks_and_the_paper_bound_for_two():
+def test_speed_is_bounded_for_three_blocks_and_for_two_by_the_least_bound():
     from wormsym.model.crawler import load_model
-    from wormsym.optimize.bounds import speed_bound_all
+    from wormsym.optimize.bounds import speed_bound_all, speed_bound_chain
     from wormsym.optimize.chain_search import solve_crawler
 
-    res = solve_crawler(
-        load_model("three-piece"), "speed", 3, 4, settings=CrawlerSettings(starts=0)
-    )
-    assert res.bound is None and res.gap is None and res.status == "best_found"
-    assert "no upper bound on V is proved" in res.bound_reason
-    assert res.value > 0
+    model = load_model("three-piece")
+    res = solve_crawler(model, "speed", 3, 4, settings=CrawlerSettings(starts=0))
+    b = model.blocks
+    want = speed_bound_chain(
+        float(model.period), [float(x.mass) for x in b], [float(x.f_fw) for x in b],
+        [float(x.f_bw) for x in b], [3.0, 3.0],
+    )  # fmt: skip
+    assert res.bound == want and res.bound_reason is None
+    assert 0 < res.value <= res.bound and res.status == "best_found"
     res = solve_crawler(load_model("paper"), "speed", 5, 30, settings=CrawlerSettings(starts=0))
-    assert res.bound == speed_bound_all(10, 30, 1, 0.1, 5)
+    assert res.bound == min(
+        speed_bound_all(10, 30, 1, 0.1, 5), speed_bound_chain(10, [1, 1], [0.1] * 2, [1] * 2, [5])
+    )
     assert res.bound_reason is None and res.value <= res.bound
     assert res.status == ("optimal" if res.gap <= 1e-9 else "best_found")
 

@@ -339,8 +339,8 @@ from wormsym.optimize.problem import Problem
 
 c = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=30.0)
 answers = [
-    optimize(Problem("speed", "equal", c)),
-    optimize(Problem("energy", "equal", c.replace(L=45.0))),
+    optimize(Problem("speed", "equal", c), fast=True),
+    optimize(Problem("energy", "equal", c.replace(L=45.0)), fast=True),
     solve_crawler(load_model("inchworm"), "speed", 0.8, 4.0, settings=CrawlerSettings(starts=1)),
 ]
 for a in answers:
@@ -349,9 +349,11 @@ for a in answers:
 
 
 @pytest.mark.slow
-def test_full_searches_give_the_same_bytes_alone_and_under_load():
-    """The full two-block search (speed L = 30, energy L = 45) and a ``--model`` search
-    print the same JSON (less ``seconds``) alone and beside two busy processes."""
+def test_searches_give_the_same_bytes_alone_and_under_load():
+    """The two-block search (speed L = 30, energy L = 45) and a ``--model`` search print the
+    same JSON (less ``seconds``) alone and beside two busy processes. The searches are the
+    ``--fast`` ones: the full search runs the same code with larger counts, and the clock is
+    read only for progress lines and ``seconds`` (the jumping-clock test above)."""
 
     def run() -> str:
         out = subprocess.run(

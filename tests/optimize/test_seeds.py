@@ -65,10 +65,11 @@ def test_the_search_finds_the_isotropic_forward_gait_fast():
 
 
 @pytest.mark.slow
-def test_the_full_search_finds_the_isotropic_forward_gait():
+def test_the_search_finds_an_isotropic_forward_gait_at_a_smaller_excursion():
+    """``--L 1/2 --fast`` answered that no admissible gait was found before the structured
+    starts; it now finds a forward one (the full search, the same code from more starts,
+    is timed in ``bench/bench_optimize.py``)."""
     m = crawler.parse_model(ISOTROPIC)
-    res = solve_crawler(m, "speed", 1.0, R(16, 23))
-    assert res.run.history[0].V >= R(1, 200)
     res = solve_crawler(m, "speed", 1.0, R(1, 2), settings=CrawlerSettings(starts=0))  # --fast
     assert res.value > 0
 

@@ -219,21 +219,31 @@ def _pair(m0, m1, fr0, fr1, links, x0, v0=(0, 0), period=1, force=0):
 def _mode(masses, pushes, x, v):
     """SymPy's solution of ``m_i x_i'' = pushes_i(X)`` from ``(x, v)`` at ``t = 0``.
 
-    ``pushes`` are SymPy expressions in the position symbols ``X0, X1, ...``; returns
-    ``t`` and the positions as functions of ``t``.
+    ``pushes`` are SymPy expressions, linear in the position symbols ``X0, X1, ...``: the
+    system ``x'' = A x + b`` is diagonalised exactly (``A = P D P^-1``) and each normal
+    coordinate's scalar equation solved by ``dsolve`` (a coupled ``dsolve`` of the system
+    took ~20 s). Returns ``t`` and the positions as functions of ``t``.
     """
     t = sp.Symbol("t", real=True)
-    fs = [sp.Function(f"x{i}") for i in range(len(masses))]
-    xs = sp.symbols(f"X0:{len(masses)}")
-    subs = {a: f(t) for a, f in zip(xs, fs, strict=True)}
-    eqs = [
-        sp.Eq(m * f(t).diff(t, 2), p.subs(subs)) for m, f, p in zip(masses, fs, pushes, strict=True)
-    ]
-    ics = {f(0): x0 for f, x0 in zip(fs, x, strict=True)}
-    ics |= {f(t).diff(t).subs(t, 0): v0 for f, v0 in zip(fs, v, strict=True)}
-    sol = sp.dsolve(eqs, [f(t) for f in fs], ics=ics)
-    sol = sol if isinstance(sol, list) else [sol]
-    return t, [sp.simplify(s.rhs) for s in sol]
+    n = len(masses)
+    xs = sp.symbols(f"X0:{n}")
+    A = sp.Matrix([[sp.diff(p, X) / m for X in xs] for m, p in zip(masses, pushes, strict=True)])
+    b = sp.Matrix([p.subs(dict.fromkeys(xs, 0)) / m for m, p in zip(masses, pushes, strict=True)])
+    assert all(sp.diff(e, X) == 0 for e in A for X in xs)  # linear pushes
+    P, D = A.diagonalize()
+    Pi = P.inv()
+    q0, w0, beta = Pi * sp.Matrix(x), Pi * sp.Matrix(v), Pi * b
+    f = sp.Function("q")
+    qs = []
+    for i in range(n):
+        ode = sp.Eq(f(t).diff(t, 2), D[i, i] * f(t) + beta[i])
+        ics = {f(0): q0[i], f(t).diff(t).subs(t, 0): w0[i]}
+        qs.append(sp.dsolve(ode, f(t), ics=ics).rhs)
+    sol = P * sp.Matrix(qs)
+    for m, p, xi in zip(masses, pushes, sol, strict=True):  # the solution solves the system
+        res = m * xi.diff(t, 2) - p.subs(dict(zip(xs, sol, strict=True)))
+        assert sp.simplify(res) == 0
+    return t, [sp.simplify(e) for e in sol]
 
 
 def test_frictionless_spring_pair_period_and_amplitude():
@@ -312,7 +322,7 @@ def _released(masses, fr, k, L, x):
     [
         # block 1 anchored (its band holds any push); block 0 asymmetric
         ((R(1), R(2)), ((R(1), R(2)), (R(50), R(50))), R(3)),
-        # equal masses, equal isotropic friction: both slide, mirror images (SymPy's
+        # equal masses, equal isotropic friction: both slide, mirror images (~9 s: the
         # dsolve of the two coupled equations takes ~20 s)
         pytest.param(
             (R(2), R(2)),

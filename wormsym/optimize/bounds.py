@@ -70,6 +70,51 @@ force is ``<= f_fw``; ``rho = 0`` while both blocks slide forward, ``rho <= alph
 ``g``). The impulse is delivered only where a block does not slide forward, and there
 ``|v| >= u``: a fast gait must take its impulse at high ``u``, with ``|v|`` as high.
 
+*Speed bound of an N-block crawler* (:func:`speed_bound_chain`). Blocks of masses ``m_i``
+and friction ``f_fw,i <= f_bw,i``, actuator ``k`` between blocks ``k`` and ``k+1`` with
+``|f_k| <= f_u,k``, no links; ``g_i`` is the sum of the bounds of the actuators at block
+``i``. The argument of the period bound, per block: (a) the momentum ``sum m_i x_i'``
+returns, so ``int sum F_i dt = 0``; a block sliding forward has ``F_i = f_fw,i``, any other
+``F_i >= -f_bw,i``, so the times ``s_i`` block ``i`` spends not sliding forward satisfy
+``sum c_i s_i >= T sum f_fw,i``, ``c_i = f_fw,i + f_bw,i``. (b) While block ``i`` slides
+forward, ``m_i x_i'' <= g_i - f_fw,i`` and ``>= -(g_i + f_fw,i)``; a forward stretch of length
+``l`` (from rest to rest) moves it at most ``kappa'_i l^2 / 2``,
+``kappa'_i = (g_i^2 - f_fw,i^2) / (2 g_i m_i)`` (0 when ``g_i <= f_fw,i``), and by convexity
+``X_i <= kappa'_i (T - s_i)^2 / 2`` when ``s_i > 0``. With ``X = min_i X_i`` (every block
+moves ``X`` on a gait, whose ``d_k`` are periodic) each block has ``s_i = 0`` or
+``s_i <= T - sqrt(2 X / kappa'_i)``, so (a) gives
+``sum_i c_i (T - sqrt(2 X / kappa'_i))_+ >= T sum_i f_fw,i``. The left side falls with
+``X``: ``X <= X*``, its root, found exactly (it is piecewise linear in ``sqrt(2 X)``), and
+``V <= X*/T``. Only velocities that return are used (``X`` is the least block's distance).
+For two unit masses of one friction, ``X*/T`` is :func:`speed_bound_period`; the relay gait
+with ``c = f_bw = f_u`` reaches it.
+
+*The anisotropy bound* (:func:`speed_bound_anisotropy`). Write each friction force as
+``F_i = alpha s_i - beta`` with ``s_i = sign(x_i')`` when sliding and ``s_i`` in ``[-1, 1]`` at
+rest, and ``sigma = (s_1 + s_2)/2``; then ``u' = beta - alpha sigma``. Every periodic motion has
+``u >= 0`` (``wormsym.paper.register``, ``unlabelled:u_nonnegative``), and where ``u > 0``
+friction's monotonicity gives ``sigma >= 0`` (where ``u = 0`` on a set of positive measure,
+``u' = 0`` there and ``sigma = beta/alpha``): ``u' <= beta`` almost everywhere, and
+``int sigma dt = beta T / alpha`` (``u`` returns). ``sigma = 1`` exactly while both blocks slide
+forward, so that set ``B`` has measure at most ``beta T / alpha``. ``d`` returns, so ``v``
+vanishes at some ``t0``; by (R) ``|v| <= f_u (t - t0)`` after ``t0`` and
+``<= (f_u + alpha)(t0 - t)`` before it, so every interval around ``t0`` on which ``|v| <= h``
+is at least ``h / kappa`` long; it leaves ``B`` once ``h / kappa > beta T / alpha``. There, one
+block does not slide forward and ``u <= |v| <= h``: some ``t1`` has
+``u(t1) <= kappa beta T / alpha`` (in the limit). From ``t1``, ``u`` rises at rate ``<= beta``, so
+``u(t) <= u(t1) + beta (t - t1)`` over the next period and
+``V = mean(u) <= beta T (1/2 + kappa / alpha)``: linear in ``beta = (f_bw - f_fw)/2``, it
+vanishes at isotropy, where every periodic gait stands still.
+
+*Energy from the anisotropy bound* (:func:`energy_bound_speed`). The dissipation, which
+is the actuator's work, is ``sum_i f_fw a_i + f_bw b_i`` with block ``i`` sliding ``a_i``
+forward and ``b_i`` backward, ``a_i - b_i = X``; ``d`` travels ``2E`` per period and
+``|d'| <= |x_1'| + |x_2'|``, so ``sum_i (a_i + b_i) >= 2E``: ``sum b_i >= E - X``. Hence
+``W >= f_fw X + alpha (E - X)_+`` (``W`` half the work) and
+``P_u = W / (T X) >= f_fw / T + (alpha / T) (E / X - 1)_+``, falling with ``X``: any speed
+bound ``X <= T V_max`` gives ``P_u >= f_fw/T + (alpha/T)(E/(T V_max) - 1)_+``, which grows
+like ``1/beta`` as the anisotropy vanishes.
+
 *Energy floor* (:func:`energy_floor`, :func:`wormsym.derive.optimal.problem2`):
 ``P_u >= f_fw / T``, with equality iff no block slides backward.
 """
@@ -77,6 +122,7 @@ force is ``<= f_fw``; ``rho = 0`` while both blocks slide forward, ``rho <= alph
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 __all__ = [
     "kappa",
@@ -85,6 +131,10 @@ __all__ = [
     "speed_bound_period",
     "speed_bound_all",
     "speed_bound_swings",
+    "chain_kappas",
+    "speed_bound_chain",
+    "speed_bound_anisotropy",
+    "energy_bound_speed",
     "impulse_mean",
     "energy_floor",
     "v_max",
@@ -187,14 +237,16 @@ def speed_bound_swings(
 
 
 def speed_bound_all(T: float, L: float, f_bw: float, f_fw: float, f_u: float) -> float:
-    """The proved speed bound: the least of the three speed bounds.
+    """The proved speed bound: the least of the four speed bounds.
 
-    :func:`speed_bound`, :func:`speed_bound_swings` and :func:`speed_bound_period`.
+    :func:`speed_bound`, :func:`speed_bound_swings`, :func:`speed_bound_period` and
+    :func:`speed_bound_anisotropy`.
     """
     return min(
         speed_bound(L, f_bw, f_fw, f_u),
         speed_bound_swings(T, L, f_bw, f_fw, f_u),
         speed_bound_period(T, f_bw, f_fw, f_u),
+        speed_bound_anisotropy(T, f_bw, f_fw, f_u),
     )
 
 
@@ -245,3 +297,108 @@ def velocity_bound(T: float, L: float, f_bw: float, f_fw: float, f_u: float) -> 
     ``|x_i'| = |u +- v| <= 2 sqrt(kappa L) + f_bw T``.
     """
     return 2 * v_max(L, f_bw, f_fw, f_u) + f_bw * T
+
+
+def chain_kappas(
+    masses: Sequence[float], f_fw: Sequence[float], f_u: Sequence[float]
+) -> list[float]:
+    """Per block, ``kappa'_i = (g_i^2 - f_fw,i^2)/(2 g_i m_i)`` (0 when ``g_i <= f_fw,i``).
+
+    ``g_i`` is the sum of the bounds ``f_u,k`` of the actuators at block ``i`` (actuator ``k``
+    joins blocks ``k`` and ``k+1``): a block sliding forward accelerates at most at
+    ``(g_i - f_fw,i)/m_i`` and decelerates at most at ``(g_i + f_fw,i)/m_i``.
+
+    Parameters
+    ----------
+    masses, f_fw : sequence of float
+        Per block (``N`` each).
+    f_u : sequence of float
+        Per actuator (``N - 1``).
+
+    Returns
+    -------
+    list of float
+    """
+    n = len(masses)
+    if len(f_fw) != n or len(f_u) != n - 1:
+        raise ValueError(f"{n} blocks need {n} friction values and {n - 1} actuator bounds")
+    out = []
+    for i in range(n):
+        g = (f_u[i - 1] if i > 0 else 0.0) + (f_u[i] if i < n - 1 else 0.0)
+        f = f_fw[i]
+        out.append((g * g - f * f) / (2 * g * masses[i]) if g > f else 0.0)
+    return out
+
+
+def speed_bound_chain(
+    T: float,
+    masses: Sequence[float],
+    f_fw: Sequence[float],
+    f_bw: Sequence[float],
+    f_u: Sequence[float],
+) -> float:
+    """Upper bound on ``V`` of every periodic gait of an N-block crawler (module docstring).
+
+    ``X*/T`` with ``X*`` the root of ``sum_i c_i (T - sqrt(2 X / kappa'_i))_+ = T sum_i f_fw,i``
+    (``c_i = f_fw,i + f_bw,i``, ``kappa'_i`` from :func:`chain_kappas`), solved exactly: with
+    ``y = sqrt(2 X)`` the left side is piecewise linear in ``y``. It uses the masses, the
+    friction, the force bounds and the period, not the excursion; springs and dampers are
+    not covered. For two unit masses of one friction it equals :func:`speed_bound_period`.
+
+    Parameters
+    ----------
+    T : float
+        Period.
+    masses, f_fw, f_bw : sequence of float
+        Per block; frictionless blocks (``f_fw = f_bw = 0``) take no part.
+    f_u : sequence of float
+        Per actuator (``N - 1``), ``> 0``.
+
+    Returns
+    -------
+    float
+        ``inf`` when no block has friction (momentum is then conserved: no bound).
+    """
+    ks = chain_kappas(masses, f_fw, f_u)
+    need = T * sum(f_fw)
+    terms = [(f + b, k) for f, b, k in zip(f_fw, f_bw, ks, strict=True) if f + b > 0]
+    if need <= 0:
+        return math.inf
+    # breakpoints y_i = T sqrt(kappa'_i), where block i's term reaches 0; scan from the top
+    active = sorted((t for t in terms if t[1] > 0), key=lambda t: -t[1])
+    y = 0.0
+    for m in range(len(active), 0, -1):
+        act = active[:m]
+        num = T * sum(c for c, _ in act) - need
+        den = sum(c / math.sqrt(k) for c, k in act)
+        if num <= 0:
+            continue
+        y = num / den
+        if y <= T * math.sqrt(act[-1][1]):  # every block of ``act`` still active at y
+            break
+    else:
+        y = 0.0
+    return y * y / 2 / T
+
+
+def speed_bound_anisotropy(T: float, f_bw: float, f_fw: float, f_u: float) -> float:
+    """``beta T (1/2 + kappa/alpha)``: ``V`` of every periodic gait is at most this.
+
+    Two unit masses of one friction (module docstring, *the anisotropy bound*). Linear in
+    ``beta = (f_bw - f_fw)/2``: it vanishes at isotropy.
+    """
+    alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
+    return beta * T * (0.5 + kappa(f_bw, f_fw, f_u) / alpha)
+
+
+def energy_bound_speed(T: float, E: float, f_bw: float, f_fw: float, V_max: float) -> float:
+    """``f_fw/T + (alpha/T)(E/(T V_max) - 1)_+``: ``P_u`` of every periodic gait is at least this.
+
+    Two unit masses of one friction, excursion ``E``, and ``V <= V_max`` a proved speed
+    bound (module docstring, *energy from the anisotropy bound*); never below
+    :func:`energy_floor`.
+    """
+    alpha = (f_fw + f_bw) / 2
+    if not V_max > 0:
+        return math.inf
+    return f_fw / T + alpha / T * max(0.0, E / (T * V_max) - 1.0)

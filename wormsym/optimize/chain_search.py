@@ -10,15 +10,15 @@ few starts (a travelling wave and random forces), :func:`optimize_crawler`.
 
 :func:`solve_crawler` is ``wormsym optimize --model``: it re-simulates the best gait found
 in exact rational arithmetic (the float durations, forces and velocities taken as the
-rationals they are), measures it there, and compares it with a proved bound where there
-is one: the energy floor :func:`energy_floor_chain` (any crawler), and for a two-block
-crawler of unit masses and common friction the paper's speed bound
-(:mod:`wormsym.optimize.bounds`). The speed of a crawler of more blocks has no proved
-bound here: ``bound`` is None with the reason.
+rationals they are), measures it there, and compares it with a proved bound: the energy
+floor :func:`energy_floor_chain` (any crawler), and the N-block speed bound
+:func:`wormsym.optimize.bounds.speed_bound_chain` (with, for a two-block crawler of unit
+masses and common friction, the paper-kind speed bound that also uses the excursion).
 """
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from collections.abc import Sequence
@@ -39,7 +39,7 @@ from wormsym.model.params import (
     Objective,
     ParameterError,
 )
-from wormsym.optimize import seeds
+from wormsym.optimize import bounds, seeds
 from wormsym.optimize.necessary import not_applicable
 from wormsym.optimize.problem import Problem
 from wormsym.optimize.slsqp import (
@@ -621,25 +621,39 @@ def spaced(gm: Crawler, period: ChainResult, spacing: Fraction) -> Crawler:
     return replace(gm, x0=tuple(x0))
 
 
-def _speed_bound(model: Crawler, f_u: float, L: float) -> tuple[float | None, str | None]:
-    """The proved speed bound of a two-block crawler of the paper's kind, or (None, why)."""
+def _speed_bound(
+    model: Crawler, f_u: Sequence[float], L: float
+) -> tuple[float | None, str | None]:
+    """The proved speed bound of a crawler, or (None, why).
+
+    Every crawler of blocks on friction under force actuators:
+    :func:`~wormsym.optimize.bounds.speed_bound_chain` (masses, friction, force bounds,
+    period). Two unit-mass blocks of one friction: also the paper-kind bound
+    (:meth:`~wormsym.optimize.problem.Problem.bound`, which uses the excursion); the least.
+    """
     b = model.blocks
-    if (
-        len(b) != 2
-        or any(x.mass != 1 for x in b)
-        or b[0].f_fw != b[1].f_fw
-        or (b[0].f_bw != b[1].f_bw)
-    ):
-        return None, (
-            "no upper bound on V is proved for this crawler: the proved speed bound "
-            "(wormsym.optimize.bounds) is for two unit-mass blocks of one friction"
-        )
+    chain = bounds.speed_bound_chain(
+        float(model.period),
+        [float(x.mass) for x in b],
+        [float(x.f_fw) for x in b],
+        [float(x.f_bw) for x in b],
+        [float(x) for x in f_u],
+    )
+    if not math.isfinite(chain):
+        return None, "no upper bound on V: no block has friction, so momentum is conserved"
+    paper_kind = (
+        len(b) == 2
+        and all(x.mass == 1 for x in b)
+        and b[0].f_fw == b[1].f_fw
+        and b[0].f_bw == b[1].f_bw
+    )
+    if not paper_kind:
+        return chain, None
     try:
-        c = Constants(float(model.period), float(b[0].f_bw), float(b[0].f_fw), f_u, L)
-        prob = Problem("speed", "equal", c)
-        return float(prob.bound()), None
-    except ParameterError as exc:
-        return None, f"the two-block speed bound does not apply: {exc}"
+        c = Constants(float(model.period), float(b[0].f_bw), float(b[0].f_fw), float(f_u[0]), L)
+        return min(chain, float(Problem("speed", "equal", c).bound())), None
+    except ParameterError:
+        return chain, None
 
 
 def solve_crawler(
@@ -755,7 +769,7 @@ def solve_crawler(
         floor = sum((Fraction(b.f_fw) for b in model.blocks), Fraction(0)) / (2 * T)
         v, reason = verdict(problem, P, floor, rtol=1e-6), None
     else:
-        bound, reason = _speed_bound(model, float(fu[0]), float(Ls[0]))
+        bound, reason = _speed_bound(model, [float(x) for x in fu], float(Ls[0]))
         v = verdict(problem, float(X / T), bound)
     return CrawlerOptimum(
         model,

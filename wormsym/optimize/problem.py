@@ -138,9 +138,19 @@ class Problem:
         return bounds.energy_floor(self.T, self.f_fw)
 
     def bound(self) -> float:
-        """The proved bound: lower on the cost per distance (energy), upper on ``V`` (speed)."""
+        """The proved bound: lower on the cost per distance (energy), upper on ``V`` (speed).
+
+        Energy: the floor ``f_fw/T``, and with ``E = L`` also
+        :func:`~wormsym.optimize.bounds.energy_bound_speed` at the speed bound (a gait that
+        must stay slow pays for its excursion); both bound every cost.
+        """
         if self.problem == "energy":
-            return self.floor
+            if self.excursion != "equal":
+                return self.floor
+            v_max = bounds.speed_bound_all(self.T, self.L, self.f_bw, self.f_fw, self.f_u)
+            return max(
+                self.floor, bounds.energy_bound_speed(self.T, self.L, self.f_bw, self.f_fw, v_max)
+            )
         return bounds.speed_bound_all(self.T, self.L, self.f_bw, self.f_fw, self.f_u)
 
 
