@@ -2,6 +2,11 @@
 
 Usage: ``.venv/bin/python bench/bench_optimize.py [--forces 1000]``
 
+``--models``: the full ``optimize --model`` search (default settings; ``--fast`` with
+``--fast``) on every built-in model and on the isotropic crawler of chapter 11, both
+problems, at each model's own excursions and largest forces: the time, the value, the
+bound and the gap of each.
+
 ``--grid FILE.csv``: the speed problem (both variants, ``--fast``) at the paper's constants
 for ``L = 2.5, 5, ..., 65``, one row per point (value, bound, gap, status, strokes, E,
 seconds); chapter 10 plots the committed ``bench/speed_gaps.csv``. ``--full`` runs the grid
@@ -27,7 +32,11 @@ def main() -> int:
     ap.add_argument("--forces", type=int, default=1000)
     ap.add_argument("--grid", help="write the speed grid to this CSV and stop")
     ap.add_argument("--full", action="store_true", help="the grid without --fast")
+    ap.add_argument("--models", action="store_true", help="optimize --model on the built-ins")
+    ap.add_argument("--fast", action="store_true", help="with --models: the --fast search")
     a = ap.parse_args()
+    if a.models:
+        return models(a.fast)
     P = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=30.0)  # L: set per run
     if a.grid:
         return grid(a.grid, P, not a.full)
@@ -60,6 +69,49 @@ def main() -> int:
                 flush=True,
             )
     print(f"bounds held for all {n_ok} admissible random forces of {a.forces}")
+    return 0
+
+
+ISOTROPIC = {
+    "name": "isotropic", "period": 100,
+    "block": [{"mass": 1, "f_fw": "1/2", "f_bw": "1/2"},
+              {"mass": 23, "f_fw": "1/10", "f_bw": "1/10"}],
+    "actuator": [{"segments": [[4, "1/2"], [16, 0], [1, -1], [79, 0]]}],
+}  # fmt: skip
+
+
+def models(fast: bool) -> int:
+    """Every built-in model and the isotropic crawler: the full (or fast) search, timed."""
+    from dataclasses import replace
+
+    from wormsym.model.crawler import builtin_models, load_model, parse_model
+    from wormsym.model.params import ParameterError
+    from wormsym.optimize.chain_search import CrawlerSettings, solve_crawler
+    from wormsym.simulate.crawler import simulate_model
+
+    settings = CrawlerSettings()
+    if fast:
+        settings = replace(settings, starts=0)
+    cases = [(name, load_model(name)) for name in builtin_models()]
+    cases.append(("isotropic", parse_model(ISOTROPIC)))
+    for name, m in cases:
+        route = "closed-form" if (m.links or any(b.frictionless for b in m.blocks)) else "rational"
+        r = simulate_model(m, periods=1, route=route).history[0]
+        Ls = [max(float(e["d_max"] - e["d_min"]), 1e-3) for e in
+              (r.excursion_extrema(k) for k in range(m.n - 1))]
+        fu = [float(max(abs(f) for _, f in a.segments)) for a in m.actuators]
+        for pb in ("speed", "energy"):
+            t = time.perf_counter()
+            try:
+                res = solve_crawler(m, pb, fu, Ls, settings=settings)
+                dt = time.perf_counter() - t
+                gap = "none" if res.gap is None else f"{res.gap:.4f}"
+                print(f"{name:12s} {pb:6s} L={[round(x, 4) for x in Ls]} f_u={fu}: {dt:6.1f} s"
+                      f"  value {res.value:.6g} bound {res.bound} gap {gap} {res.status}",
+                      flush=True)
+            except ParameterError as exc:
+                dt = time.perf_counter() - t
+                print(f"{name:12s} {pb:6s}: {dt:6.1f} s  {exc}", flush=True)
     return 0
 
 

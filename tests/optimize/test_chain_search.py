@@ -204,3 +204,52 @@ def test_the_budget_is_a_count_that_stops_the_same_start_and_is_reported():
     full = solve_crawler(m, "energy", 5.0, 4.0, settings=CrawlerSettings(starts=0))
     assert full.budget_note is None and "budget" not in full.as_json()["method"]
     assert res.budget_note is not None and res.value == full.value  # the same gait
+
+
+def test_a_linked_crawler_is_run_on_the_closed_form_route_from_its_own_positions():
+    """Springs: the search's simulation starts at the model's positions (a spring's force
+    depends on them) and is the closed-form route's; without links, at x_i = i."""
+    from fractions import Fraction
+
+    from wormsym.model.crawler import load_model
+    from wormsym.optimize.chain_search import _run, linked, start_positions
+    from wormsym.simulate import PiecewiseConstant
+    from wormsym.simulate.closed import simulate_chain_closed_form
+
+    m = load_model("spring-pair")
+    assert linked(m) and start_positions(m) == [Fraction(x) for x in m.x0]
+    assert start_positions(load_model("paper")) == [0, 1]
+    durs, F, v0 = [1.0, 1.0, 2.0], [[1.0, -0.5, 0.0]], [0.0, 0.1]
+    got = _run(m, durs, F, v0)
+    force = PiecewiseConstant((0.0, 1.0, 2.0, 4.0), (1.0, -0.5, 0.0), periodic=True)
+    x0 = [float(x) for x in m.x0]
+    r = simulate_chain_closed_form(m.blocks, [force], m.links, (x0, v0), (0.0, 4.0))
+    assert got["X"] == float(r.com_distance)
+    assert got["dv"] == [b - a for a, b in zip(v0, r.final_state[1], strict=True)]
+
+
+def test_a_linked_gait_is_confirmed_by_solve_ivp_or_refused(monkeypatch):
+    """``cross_check``: the closed-form run against solve_ivp; a disagreement (planted)
+    refuses the gait with one line."""
+    import dataclasses
+
+    from wormsym.model.crawler import load_model
+    from wormsym.model.params import NoGaitFoundError
+    from wormsym.optimize import chain_search
+    from wormsym.simulate.crawler import simulate_model
+
+    m = load_model("capsule")
+    run = simulate_model(m, periods=2, route="closed-form")
+    chain_search.cross_check(m, run, 2)  # confirmed
+    real = chain_search.simulate_model
+
+    def shifted(model, periods=None, route="rational", **kw):
+        out = real(model, periods=periods, route=route, **kw)
+        if route != "ivp":
+            return out
+        other = dataclasses.replace(model, x0=tuple(x + 1 for x in model.x0))  # all moved
+        return real(other, periods=periods, route=route, **kw)
+
+    monkeypatch.setattr(chain_search, "simulate_model", shifted)
+    with pytest.raises(NoGaitFoundError, match="not confirmed by solve_ivp"):
+        chain_search.cross_check(m, run, 2)

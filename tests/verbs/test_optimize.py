@@ -35,12 +35,14 @@ def test_a_fast_search_at_the_papers_constants_reports_a_bound():
     assert out["bound"] is not None and out["value"] <= out["bound"] * (1 + 1e-9)
 
 
-@pytest.mark.parametrize(
-    "name, what", [("capsule", "springs or dampers"), ("spring-pair", "springs")]
-)
-def test_the_crawler_search_refuses_links_in_one_line(name, what):
+def test_the_crawler_search_takes_links_and_says_how_it_verified():
+    """A crawler with springs is searched (no refusal): with a budget too small to end a
+    start, the answer is the one-line no-gait error naming the budget, not a link error."""
     from wormsym.model.crawler import load_model
+    from wormsym.model.params import NoGaitFoundError
+    from wormsym.optimize.chain_search import CrawlerSettings
     from wormsym.verbs.optimize import optimize_crawler_point
 
-    with pytest.raises(ParameterError, match=f"has {what}.*--route closed-form"):
-        optimize_crawler_point(load_model(name), "energy", [1])
+    settings = CrawlerSettings(starts=0, evaluations=3)
+    with pytest.raises(NoGaitFoundError, match="in 3 simulations"):
+        optimize_crawler_point(load_model("spring-pair"), "energy", [0.25], settings=settings)

@@ -53,6 +53,7 @@ from wormsym.optimize.slsqp import (
 )
 from wormsym.optimize.verdict import Shown, Verdict, verdict
 from wormsym.simulate.chain import ChainResult, simulate_chain
+from wormsym.simulate.closed import simulate_chain_closed_form
 from wormsym.simulate.crawler import CrawlerRun, simulate_model
 
 __all__ = [
@@ -147,7 +148,11 @@ def energy_floor_chain(model: Crawler) -> float:
        no block slides backward (every ``b_i = 0``).
 
     The masses, the force bounds, the excursion condition and the number of segments play
-    no part: the floor holds for every periodic gait that moves forward.
+    no part: the floor holds for every periodic gait that moves forward. With springs and
+    dampers (``[[link]]``) step 2 gains ``- sum int v_i s_i dt`` for the links' forces
+    ``s_i``: over a period that is ``Delta U`` (``= 0``, every ``d`` returns) plus the
+    dampers' dissipation (``>= 0``), so the floor holds there too; a frictionless block
+    adds nothing to it.
     """
     return float(sum(b.f_fw for b in model.blocks)) / (2 * float(model.period))
 
@@ -190,16 +195,38 @@ class ChainGait:
 _WORK = {"net": "W", "positive": "W_positive", "absolute": "W_absolute"}
 
 
-def _run(blocks, durs, F, v0) -> dict:
+def linked(model: Crawler) -> bool:
+    """Whether the crawler has springs or dampers or a frictionless block.
+
+    Its gaits are then searched on the closed-form route in doubles (from the model's
+    initial positions: a spring's force depends on them) and re-simulated on that route and
+    on the ``solve_ivp`` route, not in rationals (the event times are transcendental).
+    """
+    return bool(model.links) or any(b.frictionless for b in model.blocks)
+
+
+def start_positions(model: Crawler) -> list[Fraction]:
+    """Where the search starts the blocks: the model's ``x0`` if linked, else ``x_i = i``."""
+    if linked(model):
+        return [Fraction(x) for x in model.x0]
+    return [Fraction(i) for i in range(model.n)]
+
+
+def _run(model: Crawler, durs, F, v0) -> dict:
+    blocks = model.blocks
     br = tuple(np.concatenate([[0.0], np.cumsum(durs)]))
     forces = [PiecewiseConstant(br, tuple(float(x) for x in row), periodic=True) for row in F]
-    x0 = [float(i) for i in range(len(blocks))]
-    r = simulate_chain(blocks, forces, x0, [float(x) for x in v0], (0.0, br[-1]), exact=False)
+    x0 = [float(x) for x in start_positions(model)]
+    vs = [float(x) for x in v0]
+    if linked(model):
+        r = simulate_chain_closed_form(blocks, forces, model.links, (x0, vs), (0.0, br[-1]))
+    else:
+        r = simulate_chain(blocks, forces, x0, vs, (0.0, br[-1]), exact=False)
     x1, v1 = r.final_state
     ext = [r.excursion_extrema(k) for k in range(len(blocks) - 1)]
     return {
         "dv": [b - a for a, b in zip(v0, v1, strict=True)],
-        "dd": [(x1[k + 1] - x1[k]) - 1.0 for k in range(len(blocks) - 1)],
+        "dd": [(x1[k + 1] - x1[k]) - (x0[k + 1] - x0[k]) for k in range(len(blocks) - 1)],
         "E": [e["d_max"] - e["d_min"] for e in ext],
         "X": float(r.com_distance),
         "W": float(sum(r.actuator_work)) / 2,
@@ -305,7 +332,7 @@ def optimize_crawler(
     best = eg if problem == "speed" else None  # an admissible gait is a speed candidate too
 
     def run(durs, u, v0):
-        return _run(blocks, durs, u.reshape(nv, K) * fu[:, None], v0)
+        return _run(model, durs, u.reshape(nv, K) * fu[:, None], v0)
 
     # x = [d_1 .. d_K, u[0, :], .., u[N - 2, :], v_1 .. v_N] (fractions row-major (N - 1, K))
     layout = Layout(K, nv * K, N, T, 1.0)
@@ -556,12 +583,18 @@ class CrawlerOptimum:
                 max(abs((x1[k + 1] - x1[k]) - (x0[k + 1] - x0[k])) for k in range(n - 1))
             ),
             "crossing": list(self.run.crossing),
-            "exact": True,
+            "exact": not linked(self.model),
             "starts": self.starts,
             "method": (
                 f"SLSQP from {self.starts} starts over {self.segments} common segments per "
-                "period, Newton polish (floats); re-simulated exactly (rational arithmetic) over "
-                f"{self.run.periods} periods"
+                "period, Newton polish (floats); "
+                + (
+                    "re-simulated on the closed-form route (doubles) and confirmed by solve_ivp "
+                    f"to {CROSS_CHECK_REL:g} over "
+                    if linked(self.model)
+                    else "re-simulated exactly (rational arithmetic) over "
+                )
+                + f"{self.run.periods} periods"
                 + ("" if self.budget_note is None else f"; {self.budget_note}")
             ),
             "necessary_conditions": not_applicable(
@@ -575,8 +608,9 @@ def gait_as_model(model: Crawler, gait: ChainGait, name: str | None = None) -> C
     """The crawler ``model`` driven by ``gait``: rational segments and initial velocities.
 
     Every float is taken as the rational it is; the last duration is ``T`` minus the
-    others (exactly), so that the durations sum to the period. Blocks start at
-    ``x_i = i`` as in the search (:func:`spaced` moves them apart).
+    others (exactly), so that the durations sum to the period. Blocks start where the
+    search started them (:func:`start_positions`; :func:`spaced` moves unlinked blocks
+    apart); the model's springs and dampers are kept.
     """
     T = Fraction(model.period)
     durs = [Fraction(d) for d in gait.durations[:-1]]
@@ -592,9 +626,10 @@ def gait_as_model(model: Crawler, gait: ChainGait, name: str | None = None) -> C
         period=T,
         blocks=tuple(model.blocks),
         actuators=acts,
-        x0=tuple(Fraction(i) for i in range(model.n)),
+        x0=tuple(start_positions(model)),
         v0=tuple(Fraction(v) for v in gait.v0),
         description=f"the gait found for {model.name}",
+        links=tuple(model.links),
     )
 
 
@@ -631,6 +666,11 @@ def _speed_bound(
     period). Two unit-mass blocks of one friction: also the paper-kind bound
     (:meth:`~wormsym.optimize.problem.Problem.bound`, which uses the excursion); the least.
     """
+    if model.links:
+        return None, (
+            "no upper bound on V is proved for a crawler with springs or dampers (the N-block "
+            "bound needs each block's force to be the actuators' alone)"
+        )
     b = model.blocks
     chain = bounds.speed_bound_chain(
         float(model.period),
@@ -654,6 +694,41 @@ def _speed_bound(
         return min(chain, float(Problem("speed", "equal", c).bound())), None
     except ParameterError:
         return chain, None
+
+
+#: how far the closed-form and ``solve_ivp`` re-simulations of a linked gait may differ
+#: (relative to the largest velocity, the excursion and the distance)
+CROSS_CHECK_REL = 1e-7
+
+
+def cross_check(gm: Crawler, run: CrawlerRun, periods: int) -> None:
+    """Re-simulate a linked gait on the ``solve_ivp`` route and compare with ``run``.
+
+    ``run`` is ``gm`` on the closed-form route (the search's simulator); ``solve_ivp``
+    (DOP853, ``rtol = 1e-12``) is an independent integrator. The final states, every
+    excursion and the distance must agree to :data:`CROSS_CHECK_REL`; otherwise the gait is
+    refused (:class:`NoGaitFoundError`), never returned.
+
+    Raises
+    ------
+    NoGaitFoundError
+        The two routes disagree.
+    """
+    other = simulate_model(gm, periods=periods, route="ivp", rtol=1e-12)
+    a, b = run.history[0], other.history[0]
+    (xa, va), (xb, vb) = a.final_state, b.final_state
+    scale_v = max(1.0, *(abs(float(v)) for v in va))
+    scale_x = max(1.0, abs(float(a.com_distance)))
+    worst = max(
+        max(abs(float(p) - float(q)) for p, q in zip(va, vb, strict=True)) / scale_v,
+        max(abs(float(p) - float(q)) for p, q in zip(xa, xb, strict=True)) / scale_x,
+        abs(float(a.com_distance) - float(b.com_distance)) / scale_x,
+    )
+    if not worst <= CROSS_CHECK_REL:
+        raise NoGaitFoundError(
+            f"the gait found is not confirmed by solve_ivp (the closed-form and ivp routes "
+            f"differ by {worst:.2g} relative, more than {CROSS_CHECK_REL:g}): try another --seed"
+        )
 
 
 def solve_crawler(
@@ -736,8 +811,13 @@ def solve_crawler(
             "--evaluations, or another L"
         )
     gm = gait_as_model(model, g)
-    gm = spaced(gm, simulate_model(gm, periods=1, route="rational").result, least_spacing(model))
-    run = simulate_model(gm, periods=periods, route="rational")
+    if linked(model):  # a spring's force depends on the positions: they stay the search's
+        run = simulate_model(gm, periods=periods, route="closed-form")
+        cross_check(gm, run, periods)
+    else:
+        first = simulate_model(gm, periods=1, route="rational").result
+        gm = spaced(gm, first, least_spacing(model))
+        run = simulate_model(gm, periods=periods, route="rational")
     r = run.history[0]
     T = gm.period
     (x0, v0), (x1, v1) = r.initial_state, r.final_state
@@ -767,6 +847,8 @@ def solve_crawler(
         }[cost]
         P = sum(charged) / (2 * T * X)
         floor = sum((Fraction(b.f_fw) for b in model.blocks), Fraction(0)) / (2 * T)
+        if linked(model):
+            P, floor = float(P), float(floor)
         v, reason = verdict(problem, P, floor, rtol=1e-6), None
     else:
         bound, reason = _speed_bound(model, [float(x) for x in fu], float(Ls[0]))

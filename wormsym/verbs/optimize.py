@@ -124,16 +124,10 @@ def optimize_crawler_point(
     Raises
     ------
     ParameterError
-        Also for a model with springs or dampers or a frictionless block, which the
-        search (on the event-driven routes, with the chain's proved bounds) does not take.
+        Bad input, or no admissible gait found. A model with springs, dampers or a
+        frictionless block is searched on the closed-form route (doubles) and confirmed
+        by ``solve_ivp`` (:func:`~wormsym.optimize.chain_search.cross_check`).
     """
-    if model.links or any(b.frictionless for b in model.blocks):
-        what = "springs or dampers ([[link]])" if model.links else "a frictionless block"
-        raise ParameterError(
-            f"model {model.name!r} has {what}; the N-block search of --model and its bounds "
-            "take blocks on friction under force actuators only (simulate it with --route "
-            "closed-form or --route ivp)"
-        )
     nv = model.n - 1
     Ls = per_actuator("--L", L, nv)
     if f_u is None:
