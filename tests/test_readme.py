@@ -399,3 +399,23 @@ def test_readme_cost_table_is_a_live_computation():
 
     table = study.cost_table_markdown(study.cost_table(PAPER))
     assert table in README.read_text(), table
+
+
+def test_readme_gap_map_is_the_committed_table():
+    """The README's largest gaps across friction ratios are ``bench/gap_map.csv``'s
+    (``wormsym.optimize.study.gap_map_summary``)."""
+    from wormsym.optimize import study
+
+    text = " ".join(README.read_text().split())
+    m = re.search(
+        r"the largest speed gap is ([0-9.]+) % at f_fw/f_bw = 0.1, ([0-9.]+) % at 0.5, "
+        r"([0-9.]+) % at 0.9 and ([0-9.]+) % at 0.99; energy is at the floor within the "
+        r"relay's reach and up to ([0-9.]+) % above its bound beyond",
+        text,
+    )
+    assert m, "the README states the gap map"
+    summary = study.gap_map_summary(study.read_gap_map(ROOT / "bench" / "gap_map.csv"))
+    speed = {r[0]: r[3] for r in summary if r[1] == "speed"}
+    assert [m.group(k) for k in range(1, 5)] == [speed[x] for x in ("0.1", "0.5", "0.9", "0.99")]
+    energy = max(float(r[3]) for r in summary if r[1] == "energy")
+    assert float(m.group(5)) == energy

@@ -78,9 +78,9 @@ def test_wave_and_excursion_figures():
 
 def _build_figures():
     """One figure of every plotting function of wormsym.app.plots."""
-    from wormsym.app.plots import figure_gaits, figure_gaps, figure_sweep
+    from wormsym.app.plots import figure_gaits, figure_gap_map, figure_gaps, figure_sweep
     from wormsym.optimize.problem import Gait
-    from wormsym.optimize.study import GapRow, Row
+    from wormsym.optimize.study import GapRow, MapRow, Row
 
     t = np.linspace(0.0, 4.0, 9)
     sample = {"t": t, "v": np.sin(t), "u": np.cos(t), "d": 2 + np.sin(t)}
@@ -117,6 +117,10 @@ def _build_figures():
         "gaits": figure_gaits([("a", inch), ("b", inch), ("c", inch)], 0.1, 1.0, 16.0),
         "sweep": figure_sweep([1, 2], {"energy": rows, "speed": rows}, "L"),
         "gaps": figure_gaps(gaps),
+        "gap_map": figure_gap_map(
+            [MapRow(r, pb, e, L, 0.3, 0.35, 0.1 * L, "best_found") for r in (0.1, 0.9)
+             for pb in ("speed", "energy") for e in ("equal", "at-most") for L in (1.0, 2.0)]
+        ),  # fmt: skip
     }
 
 

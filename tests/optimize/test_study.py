@@ -37,3 +37,24 @@ def test_bench_table_reads_the_first_table_and_drops_notes(tmp_path):
     )
     assert study.bench_table(p) == (["a", "b", "c"], [["1", "5.08 (E = 15)", "x"]])
     assert study.bench_table(p, ["c", "b"]) == (["c", "b"], [["x", "5.08"]])
+
+
+def test_the_gap_map_is_read_and_summarised(tmp_path):
+    """A gap-map CSV of hand-made rows: read as typed rows; the summary counts the points
+    with a gait and takes the largest and median gap of both variants (by hand)."""
+    from wormsym.optimize.study import gap_map_summary, read_gap_map
+
+    path = tmp_path / "m.csv"
+    path.write_text(
+        "ratio,problem,excursion,L,value,bound,gap,status,seconds\n"
+        "0.5,speed,equal,1,1,2,0.5,best_found,1\n"
+        "0.5,speed,at-most,1,1.5,2,0.25,best_found,1\n"
+        "0.5,speed,equal,2,,,,none: no gait,1\n"
+        "0.5,energy,equal,1,1,1,0,optimal,1\n"
+    )
+    rows = read_gap_map(path)
+    assert len(rows) == 4 and rows[2].gap != rows[2].gap and rows[2].status.startswith("none")
+    assert gap_map_summary(rows) == [
+        ["0.5", "speed", "2/3", "50.0", "37.5"],
+        ["0.5", "energy", "1/1", "0.0", "0.0"],
+    ]

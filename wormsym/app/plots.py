@@ -516,6 +516,38 @@ def figure_sweep(x, rows_by_problem: dict, xlabel: str):
     return nondimensional(fig, legend_below=True)
 
 
+def figure_gap_map(rows: list):
+    """The gap to the proved bound (%) against ``L / E_max`` per friction ratio.
+
+    ``rows``: ``wormsym.optimize.study.MapRow`` (``read_gap_map``); one panel per problem,
+    one line per ratio ``f_fw/f_bw`` (``E = L`` solid, ``E <= L`` dashed); points where no
+    gait was found are left out.
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(MAX_WIDTH, 3.8), dpi=DPI)
+    ratios = sorted({r.ratio for r in rows})
+    colours = plt.get_cmap("viridis")(np.linspace(0, 0.9, len(ratios)))
+    for a, pb in zip(axes, ("speed", "energy"), strict=True):
+        for ratio, col in zip(ratios, colours, strict=True):
+            for exc, ls in (("equal", "-"), ("at-most", "--")):
+                rs = [r for r in rows if r.problem == pb and r.ratio == ratio
+                      and r.excursion == exc and r.gap == r.gap]  # fmt: skip
+                if not rs:
+                    continue
+                Ls = [r.L for r in rs]
+                top = max(r.L for r in rows if r.ratio == ratio) / 0.95
+                a.plot([x / top for x in Ls], [100 * r.gap for r in rs], ls, color=col,
+                       marker="o", ms=2.5,
+                       label=f"{ratio:g}" if exc == "equal" else None)  # fmt: skip
+        a.set_title(f"{pb} (solid E = L, dashed E <= L)", fontsize=9)
+        a.set_xlabel("L / E_max")
+        a.set_ylabel("gap to the proved bound (%)")
+        a.set_yscale("symlog", linthresh=1.0)
+        a.grid(True, alpha=0.3)
+    axes[0].legend(title="f_fw / f_bw", loc="upper center", bbox_to_anchor=(1.1, -0.2),
+                   ncol=len(ratios), fontsize=7.5)  # fmt: skip
+    return nondimensional(fig)
+
+
 def figure_gaps(rows: list):
     """Best speed found and proved bound against ``L`` (left), the gap in % (right).
 

@@ -25,6 +25,9 @@ __all__ = [
     "GapRow",
     "sweep",
     "read_gaps",
+    "MapRow",
+    "read_gap_map",
+    "gap_map_summary",
     "bench_table",
     "gait_trace",
     "CostRow",
@@ -136,6 +139,61 @@ def read_gaps(path) -> list[GapRow]:
             )
             for r in csv.DictReader(fh)
         ]
+
+
+@dataclass(frozen=True)
+class MapRow:
+    """One row of ``bench/gap_map.csv`` (written by ``bench/gap_map.py``).
+
+    ``value``, ``bound`` and ``gap`` are nan where no admissible gait was found (``status``
+    then says why).
+    """
+
+    ratio: float
+    problem: str
+    excursion: str
+    L: float
+    value: float
+    bound: float
+    gap: float
+    status: str
+
+
+def read_gap_map(path) -> list[MapRow]:
+    """The rows of a gap-map CSV (columns as :class:`MapRow`, then ``seconds``)."""
+
+    def num(x: str) -> float:
+        return float(x) if x else float("nan")
+
+    with open(path, newline="") as fh:
+        return [
+            MapRow(
+                float(r["ratio"]), r["problem"], r["excursion"], float(r["L"]), num(r["value"]),
+                num(r["bound"]), num(r["gap"]), r["status"],
+            )  # fmt: skip
+            for r in csv.DictReader(fh)
+        ]
+
+
+def gap_map_summary(rows: list[MapRow]) -> list[list[str]]:
+    """Per ratio and problem: the points with a gait, the largest and the median gap (%).
+
+    One row per ``(ratio, problem)``: ``[ratio, problem, "found/points", max %, median %]``
+    over both variants.
+    """
+    out = []
+    for ratio in sorted({r.ratio for r in rows}):
+        for pb in ("speed", "energy"):
+            rs = [r for r in rows if r.ratio == ratio and r.problem == pb]
+            gaps = sorted(r.gap for r in rs if r.gap == r.gap)
+            if gaps:
+                h = len(gaps) // 2
+                mid = gaps[h] if len(gaps) % 2 else (gaps[h - 1] + gaps[h]) / 2
+                cells = [f"{100 * gaps[-1]:.1f}", f"{100 * mid:.1f}"]
+            else:
+                cells = ["—", "—"]
+            out.append([f"{ratio:g}", pb, f"{len(gaps)}/{len(rs)}", *cells])
+    return out
 
 
 def bench_table(path, columns: list[str] | None = None) -> tuple[list[str], list[list[str]]]:
