@@ -341,7 +341,7 @@ c = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=30.0)
 answers = [
     optimize(Problem("speed", "equal", c), fast=True),
     optimize(Problem("energy", "equal", c.replace(L=45.0)), fast=True),
-    solve_crawler(load_model("inchworm"), "speed", 0.8, 4.0, settings=CrawlerSettings(starts=1)),
+    solve_crawler(load_model("inchworm"), "speed", 0.8, 4.0, settings=CrawlerSettings(starts=0)),
 ]
 for a in answers:
     print(json.dumps({k: v for k, v in a.as_json().items() if k != "seconds"}))

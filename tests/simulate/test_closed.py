@@ -48,6 +48,36 @@ def test_expm_is_scipys(entries, t):
     assert np.linalg.norm(got - want, 1) <= 1e-13 * scale
 
 
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.floats(-3, 3), min_size=20, max_size=20),
+    st.lists(st.floats(-5, 5), min_size=5, max_size=5),
+    st.lists(st.floats(-1, 1), min_size=5, max_size=5),
+    st.floats(0.0, 1.0),
+)
+def test_an_event_function_on_a_grid_cell_is_its_taylor_polynomial(entries, w, row, frac):
+    """``_Mode._cell_series``: on a cell of the event grid (``|A| h <= 1/GRID_PER_SCALE``
+    entrywise) ``row @ expm(A tau) w`` is the polynomial ``sum_k c_k tau^k``, to round-off
+    (scipy's expm the reference)."""
+    from wormsym.simulate import closed
+
+    A = np.zeros((5, 5))
+    A[:4] = np.array(entries).reshape(4, 5)  # the last row of a mode's matrix is zero
+    w = np.array(w)
+    w[4] = 1.0
+    row = np.array(row)
+    scale = float(np.max(np.abs(A[:, :4]), initial=0.0)) or 1.0
+    h = 1 / (closed.GRID_PER_SCALE * scale)
+    mode = object.__new__(closed._Mode)
+    mode.A = A
+    coef = mode._cell_series(w, row, h)
+    tau = frac * h
+    got = sum(c * tau**k for k, c in enumerate(coef))
+    want = float(row @ scipy_expm(A * tau) @ w)
+    size = np.abs(row).sum() * np.abs(scipy_expm(A * tau)).max() * np.abs(w).max()
+    assert abs(got - want) <= 1e-13 * max(size, 1e-300)
+
+
 def test_frictionless_spring_pair_period_amplitude_and_energy_to_round_off():
     m0, m1, k, L, e0 = R(1), R(3), R(4), R(1), R(1, 2)
     X = sp.symbols("X0:2")

@@ -63,6 +63,8 @@ MAX_GRID = 100_000
 #: where one block stops, another whose velocity is within this much (relative to the
 #: mode's largest speed) of zero stops with it
 ROUND_OFF_STOP = 1e-12
+#: the most Taylor terms of an event function on one grid cell (``_Mode._cell_series``)
+TAYLOR_CELL_TERMS = 40
 #: Taylor terms of :func:`expm` after scaling to norm <= 1/2 (the remainder is below
 #: 0.5^19 / 19!, about 1e-23 relative)
 TAYLOR_TERMS = 18
@@ -293,9 +295,15 @@ class _Mode:
             lo, hi = grid[j - 1], grid[j]
             if lo > best:
                 continue
+            # on the cell the state is the Taylor series of expm(A (t - lo)) at W[j - 1]:
+            # the event function is a polynomial in t - lo (its coefficients row @ A^k w / k!)
+            coef = self._cell_series(W[j - 1], row, hi - lo)
 
-            def g(t, row=row, off=off):
-                return float(row @ self.w(t) - off)
+            def g(t, coef=coef[::-1], lo=lo, off=off):
+                tau, acc = t - lo, 0.0
+                for c in coef:  # Horner
+                    acc = acc * tau + c
+                return acc - off
 
             glo = g0[e] if j == 1 else g(lo)
             ghi = g(hi)
@@ -321,6 +329,24 @@ class _Mode:
             elif te == best:
                 hits.append((kind, idx, d))
         return best, hits
+
+    def _cell_series(self, w: np.ndarray, row: np.ndarray, h: float) -> np.ndarray:
+        """``c_k = row @ A^k w / k!``: ``row @ expm(A tau) w = sum_k c_k tau^k`` for
+        ``tau`` in ``[0, h]``, summed until a term is below 1e-18 of the state's size.
+
+        The grid makes ``|A| h <= 1/GRID_PER_SCALE`` entrywise (:meth:`first_event`), so the
+        terms fall at least like ``(2 n / GRID_PER_SCALE)^k / k!``: round-off, as the matrix
+        exponential itself (a test compares the two on random modes).
+        """
+        size = max(float(np.max(np.abs(w))), 1e-300)
+        out, v, hk, A = [float(row @ w)], w, 1.0, self.A
+        for k in range(1, TAYLOR_CELL_TERMS + 1):
+            v = A @ v / k
+            hk *= h
+            out.append(float(row @ v))
+            if k >= 4 and float(np.abs(v).max()) * hk <= 1e-18 * size:
+                break
+        return out
 
     def stretch(self, tc: float, te: float, stops: list[tuple[str, int, int]]) -> Stretch:
         """The mode from ``tc`` to ``tc + te`` as a :class:`~wormsym.simulate.ivp.Stretch`."""
