@@ -331,9 +331,10 @@ class _Mode:
         return best, hits
 
     def _cell_series(self, w: np.ndarray, row: np.ndarray, h: float) -> np.ndarray:
-        """``c_k = row @ A^k w / k!``: ``row @ expm(A tau) w = sum_k c_k tau^k`` for
-        ``tau`` in ``[0, h]``, summed until a term is below 1e-18 of the state's size.
+        """The Taylor coefficients ``c_k = row @ A^k w / k!`` of an event function.
 
+        ``row @ expm(A tau) w = sum_k c_k tau^k`` for ``tau`` in ``[0, h]``, summed until a
+        term is below 1e-18 of the state's size.
         The grid makes ``|A| h <= 1/GRID_PER_SCALE`` entrywise (:meth:`first_event`), so the
         terms fall at least like ``(2 n / GRID_PER_SCALE)^k / k!``: round-off, as the matrix
         exponential itself (a test compares the two on random modes).
