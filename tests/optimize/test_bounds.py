@@ -72,6 +72,7 @@ def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1, lengths=None):
         assert s["V"] <= bounds.speed_bound(E, fb, ff, fu) * (1 + 1e-9)
         assert s["V"] <= bounds.speed_bound_period(T, fb, ff, fu) * (1 + 1e-9)
         assert s["V"] <= bounds.speed_bound_swings(T, E, fb, ff, fu) * (1 + 1e-9)
+        assert s["V"] <= bounds.speed_bound_slow_u(T, E, fb, ff, fu) * (1 + 1e-9)
         # the combined bound (the one Problem.bound and every verdict use)
         assert s["V"] <= bounds.speed_bound_all(T, E, fb, ff, fu) * (1 + 1e-9)
         assert s["V"] <= bounds.speed_bound_anisotropy(T, fb, ff, fu) * (1 + 1e-9) + 1e-12
@@ -375,7 +376,8 @@ def test_chain_bound_holds_for_random_forces_on_three_and_four_blocks(data, n):
         j = draw(st.integers(1, 5))
         cuts = sorted(draw(st.lists(st.floats(0.01, 4.99), min_size=j - 1, max_size=j - 1)))
         vals = draw(st.lists(_near_band(fu[k], fb[k], ff[k]), min_size=j, max_size=j))
-        halves.append((cuts, vals))
+        # admissible: |f_k| <= f_u,k (the band's edges may lie beyond the bound)
+        halves.append((cuts, [max(-fu[k], min(fu[k], v)) for v in vals]))
     got = chain_velocity_orbit(m, ff, fb, fu, halves)
     if got is not None:
         V, bound = got
@@ -451,3 +453,55 @@ def test_anisotropy_bound_by_hand_at_one_point():
     want = Fr(1, 2) * (Fr(1, 2) + Fr(595, 219) / Fr(19, 20))
     got = bounds.speed_bound_anisotropy(10.0, 1.0, 0.9, 5.0)
     assert got == pytest.approx(float(want), rel=1e-14)
+
+
+# -- the bound with a slow centre of mass ------------------------------------------------
+def test_slow_u_bound_by_direct_quadrature():
+    """Independent of the function's grid: h* found by bisection on the whole-swing
+    measure (a loop over every integer n), the integrand written out and integrated by the
+    trapezoid rule on a finer grid."""
+    T, fb, ff, fu = 10.0, 1.0, 0.1, 5.0
+    alpha, beta = (ff + fb) / 2, (fb - ff) / 2
+    k = 1 / (1 / fu + 1 / (fu + alpha))
+    theta = ff / alpha
+    for L in (10.0, 20.0, 45.0):
+
+        def M(h, L=L):
+            X = (L - h**2 / k) / (2 * h)
+            return max(0.0, max(min(n * X, T - n * h / k) for n in range(1, 60)))
+
+        lo, hi = 1e-12, np.sqrt(k * L)
+        for _ in range(100):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if M(mid) >= theta * T else (lo, mid)
+        h = np.linspace(1e-9, np.sqrt(k * L), 100001)
+        Mh = np.array([M(x) for x in h])
+        y = np.minimum(np.minimum(T, Mh / theta), T - np.maximum(h - hi, 0) * (1 / beta + 1 / ff))
+        y = np.maximum(y, 0)
+        direct = float(np.sum((y[1:] + y[:-1]) / 2 * np.diff(h)) / T)
+        got = bounds.speed_bound_slow_u(T, L, fb, ff, fu)
+        assert got == pytest.approx(direct, rel=5e-4)
+        assert got <= bounds.speed_bound_swings(T, L, fb, ff, fu)
+
+
+def test_slow_u_bound_bites_where_lobes_are_few():
+    """At the paper's constants it is below the whole-swing bound by 4 % at L = 20 and 6 %
+    at L = 45 (measured 6.241 against 6.514, 9.158 against 9.771), and never above it."""
+    T, fb, ff, fu = 10.0, 1.0, 0.1, 5.0
+    for L, gain in ((20.0, 0.04), (45.0, 0.06)):
+        s_u = bounds.speed_bound_slow_u(T, L, fb, ff, fu)
+        assert s_u <= (1 - gain) * bounds.speed_bound_swings(T, L, fb, ff, fu)
+    for L in np.linspace(0.5, 65, 14):
+        assert bounds.speed_bound_slow_u(T, L, fb, ff, fu) <= bounds.speed_bound_swings(
+            T, L, fb, ff, fu
+        ) * (1 + 1e-12)
+
+
+@given(L=st.floats(0.1, 65.0), dL=st.floats(0.0, 10.0))
+@settings(max_examples=40, deadline=None)
+def test_slow_u_bound_increases_with_L(L, dL):
+    """Monotone in L (h* and M grow with L), so it also bounds the variant E <= L."""
+    a = bounds.speed_bound_slow_u(10.0, L, 1.0, 0.1, 5.0, n_grid=1 << 13)
+    b = bounds.speed_bound_slow_u(10.0, L + dL, 1.0, 0.1, 5.0, n_grid=1 << 13)
+    slack = bounds.v_max(L + dL, 1.0, 0.1, 5.0) / (1 << 13)
+    assert b >= a - 2 * slack

@@ -70,6 +70,23 @@ force is ``<= f_fw``; ``rho = 0`` while both blocks slide forward, ``rho <= alph
 ``g``). The impulse is delivered only where a block does not slide forward, and there
 ``|v| >= u``: a fast gait must take its impulse at high ``u``, with ``|v|`` as high.
 
+*Speed bound with a slow centre of mass* (:func:`speed_bound_slow_u`). ``u`` moves slowly:
+``u' >= -f_fw`` (every friction force is at most ``f_fw``) and, since ``u >= 0`` on every
+periodic motion (``wormsym.paper.register``, ``unlabelled:u_nonnegative``), ``u' <= beta``.
+Let ``m = min u``. (a) ``rho = u' + f_fw`` lies in ``[0, alpha]`` and integrates to
+``f_fw T``, so ``rho > 0`` on a set of measure at least ``theta T``; there some block does not
+slide forward and ``|v| >= u >= m``. So ``meas{|v| > h} >= theta T`` for every ``h < m``, and
+with the whole-swing bound ``meas{|v| > h} <= M(h)``: ``m <= h* = sup{h : M(h) >= theta T}``.
+(b) For ``h >= m``, in a period starting at a minimum, ``u`` rises from ``m`` to ``h`` (at rate
+``<= beta``) before it first exceeds ``h`` and falls from ``h`` back to ``m`` (at rate
+``<= f_fw``) after it last does, both while ``u <= h``: ``meas{u > h} <= T - (h - m) r``,
+``r = 1/beta + 1/f_fw``. With step (ii) of the layer-cake bound,
+``V <= (1/T) int_0^{sqrt(kappa L)} min(T, M(h)/theta, T - (h - h*)_+ r) dh`` (the bound grows
+with ``m``, so ``m = h*`` is the worst case). Every term of the integrand falls with ``h``: the
+left Riemann sum is an upper bound, and ``h*`` is taken at the first grid point where
+``M < theta T`` (at or above the true one). Never above :func:`speed_bound_swings`; it
+increases with ``L``.
+
 *Speed bound of an N-block crawler* (:func:`speed_bound_chain`). Blocks of masses ``m_i``
 and friction ``f_fw,i <= f_bw,i``, actuator ``k`` between blocks ``k`` and ``k+1`` with
 ``|f_k| <= f_u,k``, no links; ``g_i`` is the sum of the bounds of the actuators at block
@@ -131,6 +148,7 @@ __all__ = [
     "speed_bound_period",
     "speed_bound_all",
     "speed_bound_swings",
+    "speed_bound_slow_u",
     "chain_kappas",
     "speed_bound_chain",
     "speed_bound_anisotropy",
@@ -236,15 +254,73 @@ def speed_bound_swings(
     return min(value, speed_bound(L, f_bw, f_fw, f_u))
 
 
-def speed_bound_all(T: float, L: float, f_bw: float, f_fw: float, f_u: float) -> float:
-    """The proved speed bound: the least of the four speed bounds.
+def _swing_measure(T: float, L: float, f_bw: float, f_fw: float, f_u: float, n_grid: int):
+    """``(h, M(h), cell)``: the whole-swing bound on ``meas{|v| > h}`` at the left ends."""
+    import numpy as np
 
-    :func:`speed_bound`, :func:`speed_bound_swings`, :func:`speed_bound_period` and
-    :func:`speed_bound_anisotropy`.
+    k = kappa(f_bw, f_fw, f_u)
+    hm = math.sqrt(k * L)
+    h = np.arange(n_grid) * (hm / n_grid)
+    hs = np.where(h > 0, h, 1.0)
+    X = (L - h * h / k) / (2 * hs)
+    c = h / k
+    n_star = 2 * T * h / (L + h * h / k)
+    best = np.zeros_like(h)
+    for n in (np.floor(n_star), np.floor(n_star) + 1):
+        n = np.maximum(n, 1.0)
+        best = np.maximum(best, np.minimum(n * X, T - n * c))
+    return h, np.maximum(np.where(h == 0, T, best), 0.0), hm / n_grid
+
+
+def speed_bound_slow_u(
+    T: float, L: float, f_bw: float, f_fw: float, f_u: float, n_grid: int = 1 << 15
+) -> float:
+    """Upper bound on ``V`` for every periodic gait with ``E(T) <= L``: ``u`` moves slowly.
+
+    ``(1/T) int_0^{sqrt(kappa L)} min(T, M(h)/theta, T - (h - h*)_+ (1/beta + 1/f_fw)) dh``
+    (module docstring, *speed bound with a slow centre of mass*), as the left Riemann sum of
+    its non-increasing integrand on ``n_grid`` cells; ``h* = sup{h : M(h) >= theta T}``.
+
+    Parameters
+    ----------
+    T, L : float
+        Period and excursion bound.
+    f_bw, f_fw, f_u : float
+        Friction coefficients (``f_bw > f_fw``) and the actuator bound.
+    n_grid : int
+        Cells of the Riemann sum.
+
+    Returns
+    -------
+    float
+        Never above :func:`speed_bound_swings`.
+    """
+    import numpy as np
+
+    alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
+    theta = f_fw / alpha
+    h, M, dh = _swing_measure(T, L, f_bw, f_fw, f_u, n_grid)
+    below = np.nonzero(M < theta * T)[0]
+    h_star = float(h[below[0]]) if len(below) else float(h[-1] + dh)  # an upper end
+    if not beta > 0:  # isotropy: u cannot rise, so u = m and V <= h*
+        return min(h_star, speed_bound_swings(T, L, f_bw, f_fw, f_u, n_grid))
+    rate = 1 / beta + 1 / f_fw
+    ramp = T - np.maximum(h - h_star, 0.0) * rate
+    integrand = np.maximum(np.minimum(np.minimum(T, M / theta), ramp), 0.0)
+    value = float(integrand.sum() * dh / T)
+    return min(value, speed_bound_swings(T, L, f_bw, f_fw, f_u, n_grid))
+
+
+def speed_bound_all(T: float, L: float, f_bw: float, f_fw: float, f_u: float) -> float:
+    """The proved speed bound: the least of the speed bounds.
+
+    :func:`speed_bound`, :func:`speed_bound_swings`, :func:`speed_bound_slow_u`,
+    :func:`speed_bound_period` and :func:`speed_bound_anisotropy`.
     """
     return min(
         speed_bound(L, f_bw, f_fw, f_u),
         speed_bound_swings(T, L, f_bw, f_fw, f_u),
+        speed_bound_slow_u(T, L, f_bw, f_fw, f_u),
         speed_bound_period(T, f_bw, f_fw, f_u),
         speed_bound_anisotropy(T, f_bw, f_fw, f_u),
     )

@@ -58,6 +58,11 @@ from wormsym.simulate.crawler import CrawlerRun, simulate_model
 
 __all__ = [
     "SETTING_RANGES",
+    "LINKED_EVALUATIONS",
+    "cross_check",
+    "linked",
+    "search_budget",
+    "start_positions",
     "ChainGait",
     "CrawlerOptimum",
     "CrawlerSettings",
@@ -69,6 +74,9 @@ __all__ = [
 #: the default budget of a search: the most float simulations its starts run together (a
 #: count, not the clock: the same answer on every machine)
 EVALUATIONS = 200_000
+#: the default budget of a search on a linked crawler (springs, dampers, a frictionless
+#: block: :func:`linked`), whose closed-form simulation costs some 100 times more per period
+LINKED_EVALUATIONS = 4_000
 #: the N-block search's settings: name -> (default, least, greatest, whether an integer)
 SETTING_RANGES: dict[str, tuple[Number, float, float, bool]] = {
     "segments": (4, 2, 40, True),
@@ -205,6 +213,16 @@ def linked(model: Crawler) -> bool:
     return bool(model.links) or any(b.frictionless for b in model.blocks)
 
 
+def search_budget(model: Crawler, settings: CrawlerSettings) -> int | None:
+    """The search's budget: ``settings.evaluations``, or less on a linked crawler.
+
+    The default (``EVALUATIONS``) becomes :data:`LINKED_EVALUATIONS` there.
+    """
+    if linked(model) and settings.evaluations == EVALUATIONS:
+        return LINKED_EVALUATIONS
+    return settings.evaluations
+
+
 def start_positions(model: Crawler) -> list[Fraction]:
     """Where the search starts the blocks: the model's ``x0`` if linked, else ``x_i = i``."""
     if linked(model):
@@ -302,7 +320,7 @@ def optimize_crawler(
     fu = _per_actuator("f_u", f_u, nv)
     Ls = _per_actuator("L", L, nv)
     K, n_random = settings.segments, settings.starts
-    budget = Budget(settings.evaluations) if budget is None else budget
+    budget = Budget(search_budget(model, settings)) if budget is None else budget
     rng = np.random.default_rng(settings.seed)
     starts: list = []
     eg = None
@@ -706,7 +724,7 @@ def cross_check(gm: Crawler, run: CrawlerRun, periods: int) -> None:
 
     ``run`` is ``gm`` on the closed-form route (the search's simulator); ``solve_ivp``
     (DOP853, ``rtol = 1e-12``) is an independent integrator. The final states, every
-    excursion and the distance must agree to :data:`CROSS_CHECK_REL`; otherwise the gait is
+    excursion and the distance must agree to ``CROSS_CHECK_REL`` (1e-7); otherwise the gait is
     refused (:class:`NoGaitFoundError`), never returned.
 
     Raises
@@ -797,7 +815,7 @@ def solve_crawler(
     starts = settings.starts + 1 + (1 if problem == "speed" else 0)
     K = settings.segments
     starts += len(seeds.structured_starts(model, fu, Ls, K)) * (2 if problem == "speed" else 1)
-    evaluations = settings.evaluations
+    evaluations = search_budget(model, settings)
     budget = Budget(evaluations)
     g = optimize_crawler(model, problem, fu, Ls, settings, budget, progress, cost=cost)
     note = None
