@@ -1,0 +1,49 @@
+"""wormsym.derive.capsule: the capsule mode by mode in closed form, against the simulator.
+
+The closed forms are SymPy's (``dsolve`` of each mode's linear ODE) with event times found
+by mpmath at 30 digits: a second simulator, independent of :mod:`wormsym.simulate`. The
+package's closed-form route (doubles) must agree with it to 1e-12.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from fractions import Fraction
+
+import pytest
+
+from wormsym.derive.capsule import capsule_modes
+from wormsym.model.crawler import Actuator, load_model
+from wormsym.simulate.crawler import simulate_model
+
+
+def _closed(model, periods):
+    b0, b1 = model.blocks
+    spring = next(lk for lk in model.links if lk.kind == "spring")
+    damper = next(lk for lk in model.links if lk.kind == "damper")
+    return capsule_modes(
+        (b0.mass, b1.mass), (b0.f_fw, b0.f_bw), (spring.stiffness, spring.rest_length),
+        damper.damping, list(model.actuators[0].segments),
+        (model.x0[0], model.x0[1], model.v0[0], model.v0[1]), periods=periods, dps=30,
+    )  # fmt: skip
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "segments, kinds",
+    [
+        (None, {"slide+", "slide-"}),  # the built-in: the shell never holds
+        (((Fraction(1), Fraction(-1)), (Fraction(3), Fraction(1, 3))), {"slide+", "slide-", "hold"}),  # a weaker drive
+    ],
+)
+def test_the_capsule_in_closed_form_is_the_closed_form_route(segments, kinds):
+    model = load_model("capsule")
+    if segments is not None:
+        model = dataclasses.replace(model, actuators=(Actuator(segments),))
+    cm = _closed(model, 2)
+    assert {m[2] for m in cm.modes} == kinds
+    (x, v) = simulate_model(model, periods=2, route="closed-form").history[-1].final_state
+    want = [float(s) for s in cm.state]
+    scale = max(1.0, *map(abs, want))
+    for a, b in zip([*x, *v], want, strict=True):
+        assert abs(a - b) <= 1e-12 * scale
