@@ -28,12 +28,16 @@ def _closed(model, periods):
     )  # fmt: skip
 
 
+WEAK = ((Fraction(1), Fraction(-1)), (Fraction(3), Fraction(1, 3)))
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "segments, kinds",
     [
         (None, {"slide+", "slide-"}),  # the built-in: the shell never holds
-        (((Fraction(1), Fraction(-1)), (Fraction(3), Fraction(1, 3))), {"slide+", "slide-", "hold"}),  # a weaker drive
+        # a weaker drive: the shell holds in every period
+        (WEAK, {"slide+", "slide-", "hold"}),
     ],
 )
 def test_the_capsule_in_closed_form_is_the_closed_form_route(segments, kinds):
