@@ -54,7 +54,10 @@ DETAILS = (
     "the gap to the bound is closed (<= 1e-9); otherwise 'best_found'. With --model "
     "FILE: an N-block crawler (its blocks, friction and period from the file), every "
     "excursion E_k = L_k, forces |f_k| <= f_u,k; the bound is the proved energy floor "
-    "sum_i f_fw_i / (2 T), or null with the reason.\n\n"
+    "sum_i f_fw_i / (2 T) or the N-block speed bound, or null with the reason (speed with "
+    "springs or dampers). A crawler with springs, dampers or a frictionless block is "
+    "searched on the closed-form route and its answer confirmed by solve_ivp (exact: "
+    "false).\n\n"
     f"gap (--json, the text's 'within x %'): the {GAP}; null with --model where no bound "
     "is proved."
 )
