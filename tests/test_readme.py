@@ -311,7 +311,7 @@ def test_guide_model_files_are_the_builtins_and_run(tmp_path, capsys):
     """Every model file the crawler guide shows is a built-in's file and simulates."""
     text = (GUIDE / "crawlers.md").read_text()
     shown = [body for info, body in _fenced(text) if info.strip() == "toml"]
-    names = ["inchworm", "spring-pair", "capsule"]  # in the guide's order
+    names = ["inchworm", "spring-pair", "capsule", "two-anchor", "smooth-anchor", "isotropic-pair"]
     assert len(shown) == len(names)
     for body, name in zip(shown, names, strict=True):
         assert body == (ROOT / "wormsym" / "model" / "crawlers" / f"{name}.toml").read_text()
@@ -323,6 +323,7 @@ def test_guide_model_files_are_the_builtins_and_run(tmp_path, capsys):
         rep = json.loads(capsys.readouterr().out)
         assert rep["periodic"] and rep["X"] > 0 and not rep["crossing"], name
         assert ("spring_energy_change" in rep) == links
+        assert ("actuator_impulses" in rep) == ('kind = "length"' in body)
         scale = sum(map(abs, rep["actuator_work"])) + sum(rep["dissipation"])
         assert abs(rep["energy_balance_residual"]) <= 1e-8 * scale
 

@@ -794,7 +794,11 @@ def test_models_show_prints_the_file_as_it_is(name, capsys):
 def test_models_show_of_an_unknown_name_is_one_line(name, capsys):
     rc, out, err = _run(["models", "--show", name], capsys)
     _one_line_error(rc, out, err, "wormsym models: error: --show")
-    assert "paper, capsule, inchworm, spring-pair, three-piece, wave-5" in err
+    builtins = (
+        "paper, capsule, inchworm, isotropic-pair, smooth-anchor, spring-pair, three-piece, "
+        "two-anchor, wave-5"
+    )
+    assert builtins in err
 
 
 def test_models_json_lists_every_builtin_model(capsys):

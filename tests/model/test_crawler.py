@@ -144,6 +144,18 @@ def _write(tmp_path, text):
     return str(p)
 
 
+def _stroke_toml(*acts, n=2, period=4, extra=""):
+    """A model of length actuators (each ``acts`` entry: the lines of one table)."""
+    lines = [f"period = {period}"]
+    for _ in range(n):
+        lines += ["[[block]]", 'mass = 1\nf_fw = "1/10"\nf_bw = 1']
+    for a in acts:
+        lines += ["[[actuator]]", a]
+    return "\n".join(lines) + "\n" + extra
+
+
+LENGTH = 'kind = "length"\npoints = [[0, 1], [3, 2], [4, 1]]'
+
 BAD_FILES = [
     ("wrong actuator count", lambda: _toml(3, actuators=1), "3 blocks need N - 1 = 2 actuator"),
     (
@@ -188,6 +200,56 @@ BAD_FILES = [
         "link to no block",
         lambda: _toml(2) + _link("spring", "[0, 2]"),
         "link[0].blocks[1] = 2: no such block (the blocks are 0 to 1)",
+    ),
+    (
+        "stroke times",
+        lambda: _stroke_toml('kind = "length"\npoints = [[0, 1], [3, 2], [2, 1], [4, 1]]'),
+        "actuator[0].points: a stroke's times must increase strictly",
+    ),
+    (
+        "stroke periodic",
+        lambda: _stroke_toml('kind = "length"\npoints = [[0, 1], [3, 2], [4, 2]]'),
+        "actuator[0].points: a stroke is periodic: d(T) = 2 must equal d(0) = 1",
+    ),
+    (
+        "stroke period",
+        lambda: _stroke_toml('kind = "length"\npoints = [[0, 1], [3, 2], [5, 1]]'),
+        "actuator[0]: the stroke's last time is 5, not the period 4",
+    ),
+    (
+        "stroke mean rate",
+        lambda: _stroke_toml('kind = "length"\nd0 = 1\nrates = [[0, 1], [4, 1]]'),
+        "actuator[0].rates: a stroke's rate must have zero mean",
+    ),
+    (
+        "stroke form",
+        lambda: _stroke_toml('kind = "length"\nsegments = [[4, 1]]'),
+        "actuator[0]: a length actuator has points or d0 and rates, got segments",
+    ),
+    (
+        "actuator kind",
+        lambda: _stroke_toml('kind = "angle"\npoints = [[0, 1], [4, 1]]'),
+        "actuator[0].kind must be one of 'force', 'length', got 'angle'",
+    ),
+    (
+        "stroke point",
+        lambda: _stroke_toml('kind = "length"\npoints = [[0, 1, 2], [4, 1]]'),
+        "actuator[0].points[0] must be a pair [t, d]",
+    ),
+    (
+        "mixed actuators",
+        lambda: _stroke_toml(LENGTH, "segments = [[4, 1]]", n=3),
+        "kind = 'length' mixed with kind = 'force' actuators",
+    ),
+    (
+        "stroke with link",
+        lambda: _stroke_toml(LENGTH) + _link("spring", "[0, 1]"),
+        "springs and dampers with length actuators are not supported",
+    ),
+    (
+        "stroke initial x",
+        lambda: _stroke_toml(LENGTH, extra="[initial]\nx = [0, 2]\n"),
+        "initial.x: x[1] - x[0] = 2 must equal the stroke's d(0) = 1 of actuator[0]",
     ),
     (
         "link kind",

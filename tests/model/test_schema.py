@@ -15,6 +15,14 @@ jsonschema = pytest.importorskip(
     "jsonschema", reason="jsonschema is not installed (the test extra)"
 )
 
+STROKE_RULE = (
+    "a stroke's times run from 0 to the period, strictly increasing, with d(T) = d(0) "
+    "(rates: r(T) = r(0) and zero mean)"
+)
+KIND_RULE = (
+    "the actuators are all force or all length; length actuators take no links and an "
+    "initial.x that fits every d(0)"
+)
 #: BAD_FILES cases the schema cannot reject (BEYOND_SCHEMA), and the TOML syntax error
 #: (no document to validate)
 LOADER_ONLY = {
@@ -24,6 +32,13 @@ LOADER_ONLY = {
     "one-sided frictionless": "a block has f_fw > 0 or is frictionless (f_fw = f_bw = 0)",
     "link to itself": "a link's two blocks exist and differ",
     "link to no block": "a link's two blocks exist and differ",
+    "stroke times": STROKE_RULE,
+    "stroke periodic": STROKE_RULE,
+    "stroke period": STROKE_RULE,
+    "stroke mean rate": STROKE_RULE,
+    "mixed actuators": KIND_RULE,
+    "stroke with link": KIND_RULE,
+    "stroke initial x": KIND_RULE,
 }
 
 

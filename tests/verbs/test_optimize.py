@@ -44,3 +44,11 @@ def test_the_crawler_search_refuses_links_in_one_line(name, what):
 
     with pytest.raises(ParameterError, match=f"has {what}.*--route closed-form"):
         optimize_crawler_point(load_model(name), "energy", [1])
+
+
+def test_the_crawler_search_refuses_length_actuators_in_one_line():
+    from wormsym.model.crawler import load_model
+    from wormsym.verbs.optimize import optimize_crawler_point
+
+    with pytest.raises(ParameterError, match="prescribes lengths.*quasistatic"):
+        optimize_crawler_point(load_model("two-anchor"), "energy", [1])

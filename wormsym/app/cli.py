@@ -823,7 +823,8 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"double (default): {ROUTE_WORDS['double']} (round-off accuracy); rational: "
         f"{ROUTE_WORDS['rational']}, the same algorithm (with --model only: work, "
         "dissipation and kinetic energy balance exactly, slower for long schedules); ivp: "
-        f"{ROUTE_WORDS['ivp']} (the same report keys, for comparing the routes; --rtol)",
+        f"{ROUTE_WORDS['ivp']} (the same report keys, for comparing the routes; --rtol); "
+        f"quasistatic: {ROUTE_WORDS['quasistatic']} (models of length actuators)",
     )
     sm.add_argument(
         "--exact",

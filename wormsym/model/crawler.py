@@ -86,6 +86,7 @@ from wormsym.model.params import (
     parse_number,
     shorten,
 )
+from wormsym.model.stroke import Stroke
 
 MODEL_DIR = Path(__file__).parent / "crawlers"
 #: the built-in ``paper`` model, a generated data file in :data:`MODEL_DIR`
@@ -114,7 +115,14 @@ MAX_VALUES = 2 * MAX_SEGMENTS + 10 * MAX_BLOCKS + 8 * MAX_LINKS + 1000
 
 TOP_KEYS = ("name", "period", "description", "block", "actuator", "initial", "link")
 BLOCK_KEYS = ("mass", "f_fw", "f_bw")
-ACTUATOR_KEYS = ("segments",)
+ACTUATOR_KEYS = ("kind", "segments", "points", "d0", "rates")
+#: the actuator kinds and the keys of each form (``kind`` may be left out for ``force``)
+ACTUATOR_FORMS = {
+    "force": (("segments",),),
+    "length": (("points",), ("d0", "rates")),
+}
+#: At most this many points in one length actuator's stroke.
+MAX_STROKE_POINTS = 10_000
 INITIAL_KEYS = ("x", "v")
 #: the link kinds and the keys of each (``kind`` and ``blocks`` in all)
 LINK_KEYS = {
@@ -257,15 +265,31 @@ class Link:
 
 @dataclass(frozen=True)
 class Actuator:
-    """One period of a piecewise-constant actuator force.
+    """One period of an actuator: a piecewise-constant force, or a prescribed length.
 
     Parameters
     ----------
     segments : sequence of (duration, force)
-        In order from ``t = 0``; durations ``> 0``.
+        ``kind = "force"``: in order from ``t = 0``; durations ``> 0``.
+    kind : str
+        ``"force"`` (default) or ``"length"``.
+    stroke : Stroke, optional
+        ``kind = "length"``: the prescribed ``d_k(t) = x_{k+1} - x_k``
+        (:class:`~wormsym.model.stroke.Stroke`); ``segments`` is then empty.
     """
 
     segments: tuple[tuple[Fraction, Fraction], ...]
+    kind: str = "force"
+    stroke: Stroke | None = None
+
+    def __post_init__(self) -> None:
+        if self.kind not in ACTUATOR_FORMS:
+            raise ParameterError(
+                f"actuator kind must be one of {', '.join(ACTUATOR_FORMS)}, got "
+                f"{shorten(repr(self.kind))}"
+            )
+        if (self.kind == "length") != (self.stroke is not None):
+            raise ParameterError("a length actuator has a stroke, a force actuator none")
 
     def force(self, exact: bool = True) -> PiecewiseConstant:
         """The periodic force ``f_k(t)``, breaks from ``t = 0``.
@@ -273,6 +297,8 @@ class Actuator:
         The breaks are the exact partial sums of the durations; with ``exact=False``
         each is then rounded to the nearest float (one rounding, no accumulated error).
         """
+        if self.stroke is not None:
+            raise ParameterError("a length actuator's force is an output, not a schedule")
         den, nums = self._breaks
         if exact:
             breaks: tuple = tuple(Fraction(n, den) for n in nums)
@@ -294,7 +320,9 @@ class Actuator:
 
     @property
     def duration(self) -> Fraction:
-        """Sum of the segment durations."""
+        """Sum of the segment durations (of a length actuator, its stroke's period)."""
+        if self.stroke is not None:
+            return self.stroke.period
         den, nums = self._breaks
         return Fraction(nums[-1], den)
 
@@ -341,7 +369,21 @@ class Crawler:
                 f"actuator: {n} blocks need N - 1 = {n - 1} actuator tables, got "
                 f"{len(self.actuators)}"
             )
+        kinds = {a.kind for a in self.actuators}
+        if len(kinds) > 1:
+            k = next(k for k, a in enumerate(self.actuators) if a.kind == "length")
+            raise ParameterError(
+                f"actuator[{k}]: kind = 'length' mixed with kind = 'force' actuators; a model's "
+                "actuators are all force or all length (a fully prescribed shape)"
+            )
         for k, act in enumerate(self.actuators):
+            if act.kind == "length":
+                if act.duration != self.period:
+                    raise ParameterError(
+                        f"actuator[{k}]: the stroke's last time is {shorten(act.duration)}, "
+                        f"not the period {shorten(self.period)}"
+                    )
+                continue
             if not act.segments:
                 raise ParameterError(f"actuator[{k}].segments must not be empty")
             for j, (d, _) in enumerate(act.segments):
@@ -365,6 +407,29 @@ class Crawler:
                     raise ParameterError(
                         f"link[{k}].blocks: block {b} does not exist (the blocks are 0 to {n - 1})"
                     )
+        if self.prescribed:
+            if self.links:
+                raise ParameterError(
+                    "link: springs and dampers with length actuators are not supported (the "
+                    "shape is prescribed; a link would only change the actuator forces)"
+                )
+            for k, a in enumerate(self.actuators):
+                d = self.x0[k + 1] - self.x0[k]
+                if a.stroke is not None and d != a.stroke.start:
+                    raise ParameterError(
+                        f"initial.x: x[{k + 1}] - x[{k}] = {shorten(d)} must equal the stroke's "
+                        f"d(0) = {shorten(a.stroke.start)} of actuator[{k}] (or leave x out)"
+                    )
+
+    @property
+    def prescribed(self) -> bool:
+        """Whether the shape is prescribed (every actuator a length actuator)."""
+        return all(a.kind == "length" for a in self.actuators)
+
+    @property
+    def strokes(self) -> tuple[Stroke, ...]:
+        """The length actuators' strokes (a prescribed shape), in order."""
+        return tuple(a.stroke for a in self.actuators if a.stroke is not None)
 
     @property
     def springs(self) -> tuple[Link, ...]:
@@ -382,7 +447,12 @@ class Crawler:
         return len(self.blocks)
 
     def forces(self, exact: bool = True) -> list[PiecewiseConstant]:
-        """The ``N - 1`` periodic actuator forces."""
+        """The ``N - 1`` periodic actuator forces (a force-driven model only)."""
+        if not all(a.kind == "force" for a in self.actuators):
+            raise ParameterError(
+                f"model {shorten(repr(self.name))} prescribes lengths (kind = 'length'), not "
+                "forces: its actuator forces are an output of the simulation"
+            )
         return [a.force(exact) for a in self.actuators]
 
 
@@ -435,14 +505,16 @@ def parse_model(data: Mapping, source: str = "model") -> Crawler:
         raise ParameterError(f"block: at most {MAX_BLOCKS} blocks, got {len(block_tables)}")
     act_tables = _tables("actuator", data["actuator"])
     total = sum(
-        len(a["segments"])
+        len(a[key])
         for a in act_tables
-        if isinstance(a, Mapping) and isinstance(a.get("segments"), list)
+        if isinstance(a, Mapping)
+        for key in ("segments", "points", "rates")
+        if isinstance(a.get(key), list)
     )
     if total > MAX_SEGMENTS:
         raise ParameterError(
-            f"actuator: at most {MAX_SEGMENTS} segments in all, got {total} (checked before "
-            "any number is read)"
+            f"actuator: at most {MAX_SEGMENTS} segments in all (stroke points included), got "
+            f"{total} (checked before any number is read)"
         )
     blocks = []
     for i, b in enumerate(block_tables):
@@ -480,25 +552,13 @@ def parse_model(data: Mapping, source: str = "model") -> Crawler:
         except TypeError:  # unhashable: a list or table where a number belongs
             return _number(key, value)
 
-    acts = []
-    for k, a in enumerate(act_tables):
-        where = f"actuator[{k}]"
-        _table(where, a, ACTUATOR_KEYS)
-        if "segments" not in a:
-            raise ParameterError(f"{where}.segments is missing")
-        segs = a["segments"]
-        if not isinstance(segs, list) or not segs:
-            raise ParameterError(f"{where}.segments must be a non-empty list of [duration, force]")
-        out = []
-        for j, s in enumerate(segs):
-            if not isinstance(s, list) or len(s) != 2:
-                raise ParameterError(f"{where}.segments[{j}] must be a pair [duration, force]")
-            out.append(
-                (num(f"{where}.segments[{j}][0]", s[0]), num(f"{where}.segments[{j}][1]", s[1]))
-            )
-        acts.append(Actuator(tuple(out)))
+    acts = [_actuator(f"actuator[{k}]", a, num) for k, a in enumerate(act_tables)]
     n = len(blocks)
     x0: tuple[Fraction, ...] = tuple(Fraction(i) for i in range(n))
+    if acts and all(a.stroke is not None for a in acts) and len(acts) == n - 1:
+        x0 = (Fraction(0),)  # a prescribed shape: block 0 at 0, the others at d_k(0)
+        for a in acts:
+            x0 += (x0[-1] + a.stroke.start,)  # type: ignore[union-attr]
     v0: tuple[Fraction, ...] = (Fraction(0),) * n
     if "initial" in data:
         ini = _table("initial", data["initial"], INITIAL_KEYS)
@@ -508,6 +568,58 @@ def parse_model(data: Mapping, source: str = "model") -> Crawler:
             v0 = _vector("initial.v", ini["v"])
     links = _links(data.get("link", []), len(blocks))
     return Crawler(name, period, tuple(blocks), tuple(acts), x0, v0, desc, links)
+
+
+def _pairs(where: str, value: object, what: str, num) -> list[tuple[Fraction, Fraction]]:
+    """A non-empty list of number pairs (``segments``, ``points``, ``rates``)."""
+    if not isinstance(value, list) or not value:
+        raise ParameterError(f"{where} must be a non-empty list of [{what}]")
+    out = []
+    for j, s in enumerate(value):
+        if not isinstance(s, list) or len(s) != 2:
+            raise ParameterError(f"{where}[{j}] must be a pair [{what}]")
+        out.append((num(f"{where}[{j}][0]", s[0]), num(f"{where}[{j}][1]", s[1])))
+    return out
+
+
+def _actuator(where: str, a: object, num) -> Actuator:
+    """One ``[[actuator]]`` table: ``kind = "force"`` (default) or ``kind = "length"``."""
+    _table(where, a, ACTUATOR_KEYS)
+    kind = a.get("kind", "force")  # type: ignore[union-attr]
+    if kind not in ACTUATOR_FORMS:
+        raise ParameterError(
+            f"{where}.kind must be one of {', '.join(repr(c) for c in ACTUATOR_FORMS)}, got "
+            f"{shorten(repr(kind))}"
+        )
+    forms = ACTUATOR_FORMS[kind]
+    given = {key for key in a if key != "kind"}  # type: ignore[union-attr]
+    form = next((f for f in forms if set(f) == given), None)
+    if form is None:
+        wanted = " or ".join(" and ".join(f) for f in forms)
+        raise ParameterError(
+            f"{where}: a {kind} actuator has {wanted}, got "
+            f"{', '.join(sorted(given)) or 'none of them'}"
+        )
+    if kind == "force":
+        segs = _pairs(f"{where}.segments", a["segments"], "duration, force", num)  # type: ignore[index]
+        return Actuator(tuple(segs))
+    try:
+        if form == ("points",):
+            pts = _pairs(f"{where}.points", a["points"], "t, d", num)  # type: ignore[index]
+            if len(pts) > MAX_STROKE_POINTS:
+                raise ParameterError(f"at most {MAX_STROKE_POINTS} points, got {len(pts)}")
+            stroke = Stroke.from_points(pts)
+        else:
+            d0 = _number(f"{where}.d0", a["d0"])  # type: ignore[index]
+            pts = _pairs(f"{where}.rates", a["rates"], "t, rate", num)  # type: ignore[index]
+            if len(pts) > MAX_STROKE_POINTS:
+                raise ParameterError(f"at most {MAX_STROKE_POINTS} rate points, got {len(pts)}")
+            stroke = Stroke.from_rates(d0, pts)
+    except ParameterError as exc:
+        if str(exc).startswith(where):
+            raise
+        raise ParameterError(f"{where}.{form[-1]}: {exc}") from None
+    return Actuator((), "length", stroke)
 
 
 def _index(key: str, value: object, n: int) -> int:

@@ -22,10 +22,17 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import TYPE_CHECKING
 
-from wormsym.model.crawler import ACTUATOR_KEYS, BLOCK_KEYS, INITIAL_KEYS, LINK_KEYS, TOP_KEYS
+from wormsym.model.crawler import (
+    ACTUATOR_FORMS,
+    ACTUATOR_KEYS,
+    BLOCK_KEYS,
+    INITIAL_KEYS,
+    LINK_KEYS,
+    TOP_KEYS,
+)
 
 if TYPE_CHECKING:
-    from wormsym.model.crawler import Crawler
+    from wormsym.model.crawler import Actuator, Crawler
 
 #: the largest finite double (a TOML ``inf`` is beyond it)
 _MAX = 1.7976931348623157e308
@@ -42,6 +49,10 @@ BEYOND_SCHEMA = (
     "a block has f_fw > 0 or is frictionless (f_fw = f_bw = 0)",
     "a link's two blocks exist and differ",
     "each actuator's durations sum to the period",
+    "a stroke's times run from 0 to the period, strictly increasing, with d(T) = d(0) "
+    "(rates: r(T) = r(0) and zero mean)",
+    "the actuators are all force or all length; length actuators take no links and an "
+    "initial.x that fits every d(0)",
     "N - 1 actuator tables for N blocks",
     "initial.x and initial.v have one value per block",
     "a TOML nan is not a number",
@@ -109,14 +120,48 @@ def model_schema() -> dict:
         "minItems": 2,
         "maxItems": 2,
     }
-    actuator = {
-        "type": "object",
-        "description": "actuator k joins blocks k and k + 1: one period of a piecewise-constant "
-        "force from t = 0; the durations sum to the period",
-        "properties": {"segments": {"type": "array", "items": segment, "minItems": 1}},
-        "required": list(ACTUATOR_KEYS),
-        "additionalProperties": False,
+    point = {
+        "type": "array",
+        "description": "[t, value]: a time from 0 to the period and the stroke's d (points) "
+        "or rate (rates) there",
+        "prefixItems": [_nonnegative(), _number()],
+        "minItems": 2,
+        "maxItems": 2,
     }
+    points = {"type": "array", "items": point, "minItems": 2}
+    forms = {
+        ("force", ("segments",)): (
+            "actuator k joins blocks k and k + 1: one period of a piecewise-constant force "
+            "from t = 0; the durations sum to the period (kind = 'force' may be left out)",
+            {"segments": {"type": "array", "items": segment, "minItems": 1}},
+        ),
+        ("length", ("points",)): (
+            "a length actuator: d_k = x_{k+1} - x_k prescribed, piecewise linear through "
+            "[t, d] points from t = 0 to the period, d(T) = d(0)",
+            {"points": points},
+        ),
+        ("length", ("d0", "rates")): (
+            "a length actuator: d_k prescribed, piecewise quadratic: d(0) = d0 and a "
+            "continuous piecewise-linear rate through [t, rate] points from t = 0 to the "
+            "period, r(T) = r(0), zero mean",
+            {"d0": {**_number(), "description": "d_k(0)"}, "rates": points},
+        ),
+    }
+    assert {k for k, _ in forms} == set(ACTUATOR_FORMS)
+    actuator = {
+        "description": "actuator k joins blocks k and k + 1: a force, or a prescribed length",
+        "oneOf": [
+            {
+                "type": "object",
+                "description": words,
+                "properties": {"kind": {"const": kind}, **extra},
+                "required": list(keys) if kind == "force" else ["kind", *keys],
+                "additionalProperties": False,
+            }
+            for (kind, keys), (words, extra) in forms.items()
+        ],
+    }
+    assert {k for f in forms for k in f[1]} | {"kind"} == set(ACTUATOR_KEYS)
     vector = {"type": "array", "items": _number(), "minItems": 2}
     pair = {
         "type": "array",
@@ -185,6 +230,23 @@ def _text(x: Fraction) -> int | str:
     return int(x) if x.denominator == 1 else str(x)
 
 
+def _actuator_mapping(a: Actuator) -> dict:
+    st = a.stroke
+    if st is None:
+        return {"segments": [[_text(d), _text(f)] for d, f in a.segments]}
+    if st.form == "points":
+        return {
+            "kind": "length",
+            "points": [[_text(t), _text(d)] for t, d in zip(st.times, st.values, strict=True)],
+        }
+    rates = [*st.rates, st.rates[0]]
+    return {
+        "kind": "length",
+        "d0": _text(st.start),
+        "rates": [[_text(t), _text(r)] for t, r in zip(st.times, rates, strict=True)],
+    }
+
+
 def as_mapping(model: Crawler) -> dict:
     """A model as the contents of its model file (exact: fractions as strings).
 
@@ -195,9 +257,7 @@ def as_mapping(model: Crawler) -> dict:
         "period": _text(Fraction(model.period)),
         "description": model.description,
         "block": [{k: _text(Fraction(getattr(b, k))) for k in BLOCK_KEYS} for b in model.blocks],
-        "actuator": [
-            {"segments": [[_text(d), _text(f)] for d, f in a.segments]} for a in model.actuators
-        ],
+        "actuator": [_actuator_mapping(a) for a in model.actuators],
         "initial": {
             "x": [_text(Fraction(c)) for c in model.x0],
             "v": [_text(Fraction(c)) for c in model.v0],

@@ -217,6 +217,39 @@ def tendons_xml(model) -> str:
     return f"<tendon>{''.join(out)}</tendon>"
 
 
+#: what an exported model with length actuators says instead of the actuator sentence
+STROKES_NOTE = (
+    "The actuators prescribe lengths (wormsym kind = 'length'): length actuator k is a "
+    "fixed tendon len{k} of length x_{k+1} - x_k (the bodies sit at the origin) driven by "
+    "a MuJoCo position servo (actuator stroke{k}, kp and kv below) whose ctrl is to be set "
+    "each step to the stroke d_k(t); a stiff servo approximates the prescribed length, "
+    "and its force approximates the actuator force that wormsym reports."
+)
+#: the position servo's gains of an exported length actuator (per unit of the blocks'
+#: total mass: a time constant of about 0.01 and critical damping)
+STROKE_KP, STROKE_KV = 1e4, 2e2
+
+
+def strokes_xml(model) -> str:
+    """The ``<tendon>`` and ``<actuator>`` elements of a model's length actuators.
+
+    Length actuator ``k`` is a ``<fixed>`` tendon ``len{k}`` (``x_{k+1} - x_k``) with a
+    ``<position>`` servo ``stroke{k}`` on it (``kp``, ``kv`` scaled by the total mass).
+    """
+    M = float(sum(b.mass for b in model.blocks))
+    tendons, servos = [], []
+    for k in range(model.n - 1):
+        tendons.append(
+            f'<fixed name="len{k}"><joint joint="x{k + 2}" coef="1"/>'
+            f'<joint joint="x{k + 1}" coef="-1"/></fixed>'
+        )
+        servos.append(
+            f'<position name="stroke{k}" tendon="len{k}" kp="{_xml_number(STROKE_KP * M)}" '
+            f'kv="{_xml_number(STROKE_KV * M)}"/>'
+        )
+    return f"<tendon>{''.join(tendons)}</tendon><actuator>{''.join(servos)}</actuator>"
+
+
 def crawler_xml(model, setting: Setting = DEFAULT) -> str:
     """MJCF of an N-block crawler model (:class:`wormsym.model.crawler.Crawler`).
 
@@ -234,6 +267,10 @@ def crawler_xml(model, setting: Setting = DEFAULT) -> str:
         initial=(model.x0, model.v0),
     )
     note = EXPORT_NOTE
+    if model.prescribed:
+        at = xml.index("</worldbody>") + len("</worldbody>")
+        xml = xml[:at] + strokes_xml(model) + xml[at:]
+        note = EXPORT_NOTE.split(" The actuators are not MJCF actuators")[0] + " " + STROKES_NOTE
     if model.links:
         tendons = tendons_xml(model)
         at = xml.index("</worldbody>") + len("</worldbody>")

@@ -24,6 +24,7 @@ from wormsym.simulate.chain import ChainResult, simulate_chain
 from wormsym.simulate.closed import simulate_chain_closed_form
 from wormsym.simulate.common import check_tolerance
 from wormsym.simulate.ivp import IvpOptions, simulate_chain_ivp, simulate_linked_chain
+from wormsym.simulate.strokes import simulate_strokes, simulate_strokes_quasistatic
 
 if TYPE_CHECKING:
     from wormsym.simulate.ivp import IvpChainResult
@@ -33,6 +34,8 @@ MAX_PERIODS = 50
 #: ``periodic`` on float data: ``period_error <= PERIODIC_REL * (1 + max |v| + max |d|)``
 #: (the ODE route: ``max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)`` instead of ``PERIODIC_REL``).
 PERIODIC_REL = 1e-10
+#: The routes of a model with length actuators (a prescribed shape).
+STROKE_ROUTES: tuple[Route, ...] = ("rational", "double", "quasistatic")
 #: The ODE route's periodicity band, in units of its ``rtol``.
 IVP_PERIODIC_RTOL = 100
 #: The ODE route's budget of actuator segments (periods x segments per period): about
@@ -147,6 +150,7 @@ class CrawlerRun:
                 else {}
             ),
             "kinetic_energy_change": float(r.kinetic_energy_change),
+            **(self._stroke_report() if self.model.prescribed else {}),
             "excursion_min": [float(e["d_min"]) for e in ext],
             "excursion_max": [float(e["d_max"]) for e in ext],
             "E": [float(e["d_max"] - e["d_min"]) for e in ext],
@@ -160,6 +164,19 @@ class CrawlerRun:
                     for m in r.modes(i)
                 ]
                 for i in range(r.n)
+            ],
+        }
+
+    def _stroke_report(self) -> dict:
+        """The actuator forces of a prescribed shape (an output): extremes and impulses."""
+        r = self.result
+        ext = [r.force_extrema(k) for k in range(r.n - 1)]
+        return {
+            "actuator_force_min": [float(lo) for lo, _ in ext],
+            "actuator_force_max": [float(hi) for _, hi in ext],
+            "actuator_impulses": [
+                [[float(imp.t), float(imp.impulse[k])] for imp in r.impulses]
+                for k in range(r.n - 1)
             ],
         }
 
@@ -182,7 +199,12 @@ def route_accuracy(run: CrawlerRun) -> dict[str, object]:
         scale += float(sum(r.damper_dissipation)) + abs(float(r.spring_energy_change))
         scale += abs(float(r.kinetic_energy_change))
     rel = f"{float(abs(residual)) / scale:.1e} of {words}" if scale else "no work"
-    if run.route == "rational":
+    if run.route == "quasistatic":
+        text = (
+            f"exact: {ROUTE_WORDS['quasistatic']}; no kinetic energy, the actuator work is the "
+            f"dissipation exactly (residual {residual})"
+        )
+    elif run.route == "rational":
         text = (
             "exact: every event time and state is a rational number; work, dissipation "
             f"and kinetic energy balance exactly (residual {residual})"
@@ -277,7 +299,9 @@ def simulate_model(
             f"periods must be an integer in [1, {MAX_PERIODS_ASKED}], got {shorten(repr(periods))}"
         )
     limit = periods if periods is not None else max_periods
-    work = limit * sum(len(a.segments) for a in model.actuators)
+    work = limit * sum(
+        len(a.stroke.rates) if a.stroke is not None else len(a.segments) for a in model.actuators
+    )
     if work > MAX_SEGMENTS:
         raise ParameterError(
             f"{limit} periods of {shorten(repr(model.name))} are {work} actuator segments; at most "
@@ -295,8 +319,31 @@ def simulate_model(
             f"{route} route is event-driven for piecewise-constant forces alone: use --route "
             "ivp or --route closed-form"
         )
-    exact = route == "rational"
-    if route == "closed-form":
+    if model.prescribed and route not in STROKE_ROUTES:
+        raise ParameterError(
+            f"model {shorten(repr(model.name))} prescribes lengths (kind = 'length'); the "
+            f"{route} route integrates given forces: use --route {', '.join(STROKE_ROUTES)}"
+        )
+    if route == "quasistatic" and not model.prescribed:
+        raise ParameterError(
+            f"the quasistatic route is the inertia-free limit of prescribed strokes; model "
+            f"{shorten(repr(model.name))} has force actuators (use kind = 'length' actuators, "
+            "or another route)"
+        )
+    exact = route in ("rational", "quasistatic")
+    if model.prescribed:
+        rel = PERIODIC_REL
+        strokes = model.strokes
+
+        if route == "quasistatic":
+
+            def step(x, v, ta, tb):
+                return simulate_strokes_quasistatic(model.blocks, strokes, x, (ta, tb), exact)
+        else:
+
+            def step(x, v, ta, tb):
+                return simulate_strokes(model.blocks, strokes, x, v, (ta, tb), exact)
+    elif route == "closed-form":
         rel = PERIODIC_REL
 
         def step(x, v, ta, tb):
@@ -320,7 +367,7 @@ def simulate_model(
             return simulate_chain(model.blocks, forces, x, v, (ta, tb), exact=exact)
 
     conv = Fraction if exact else float
-    forces = model.forces(exact)
+    forces = None if model.prescribed else model.forces(exact)
     x, v = [conv(c) for c in model.x0], [conv(c) for c in model.v0]
     T = conv(model.period)
     res = None
@@ -367,11 +414,13 @@ def drifting(history: Sequence[ChainResult | IvpChainResult], rel: float = PERIO
     return tuple(out)
 
 
-def report_keys(links: bool = False) -> tuple[str, ...]:
+def report_keys(links: bool = False, strokes: bool = False) -> tuple[str, ...]:
     """The keys of :meth:`CrawlerRun.report`, in order.
 
     ``damper_dissipation`` and ``spring_energy_change`` appear only for a model with
-    links (``[[link]]``, ``links=True``).
+    links (``[[link]]``, ``links=True``); ``actuator_force_min``, ``actuator_force_max``
+    and ``actuator_impulses`` only for a prescribed shape (length actuators,
+    ``strokes=True``).
     """
     keys = (
         "model",
@@ -393,6 +442,9 @@ def report_keys(links: bool = False) -> tuple[str, ...]:
         "damper_dissipation",
         "spring_energy_change",
         "kinetic_energy_change",
+        "actuator_force_min",
+        "actuator_force_max",
+        "actuator_impulses",
         "excursion_min",
         "excursion_max",
         "E",
@@ -402,9 +454,10 @@ def report_keys(links: bool = False) -> tuple[str, ...]:
         "drift",
         "modes",
     )
-    if links:
-        return keys
-    return tuple(k for k in keys if k not in ("damper_dissipation", "spring_energy_change"))
+    drop = () if links else ("damper_dissipation", "spring_energy_change")
+    if not strokes:
+        drop += ("actuator_force_min", "actuator_force_max", "actuator_impulses")
+    return tuple(k for k in keys if k not in drop)
 
 
 def format_report(rep: Mapping) -> str:

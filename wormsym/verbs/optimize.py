@@ -127,6 +127,12 @@ def optimize_crawler_point(
         Also for a model with springs or dampers or a frictionless block, which the
         search (on the event-driven routes, with the chain's proved bounds) does not take.
     """
+    if model.prescribed:
+        raise ParameterError(
+            f"model {model.name!r} prescribes lengths (kind = 'length'); the N-block search "
+            "optimises actuator forces (simulate it with --route rational, double or "
+            "quasistatic)"
+        )
     if model.links or any(b.frictionless for b in model.blocks):
         what = "springs or dampers ([[link]])" if model.links else "a frictionless block"
         raise ParameterError(
