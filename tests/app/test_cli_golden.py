@@ -65,6 +65,10 @@ CASES: dict[str, tuple[list[str], bool]] = {
         ["simulate", "--model", "three-piece", "--route", "ivp", "--periods", "2", "--json"],
         True,
     ),
+    "simulate_model_two_anchor_json": (
+        ["simulate", "--model", "two-anchor", "--route", "rational", "--json"],
+        True,
+    ),
     "simulate_model_capsule_ivp_json": (
         ["simulate", "--model", "capsule", "--route", "ivp", "--periods", "2", "--json"],
         True,

@@ -400,3 +400,41 @@ def test_link_models_plot_animate_and_write_their_trajectory(name, route, tmp_pa
         x, v = run.history[-1 if float(r["t"]) >= rep["t_start"] else 0].state_at(float(r["t"]))
         assert float(r["x_0"]) == pytest.approx(x[0], abs=1e-12)
         assert float(r["v_1"]) == pytest.approx(v[1], abs=1e-12)
+
+
+@pytest.mark.parametrize("name", ["two-anchor", "smooth-anchor", "isotropic-pair"])
+def test_length_models_plot_and_write_their_trajectory(name, tmp_path, capsys):
+    """Prescribed strokes: --plot and --trajectory; f_k is the force, an output."""
+    traj, fig = tmp_path / "t.csv", tmp_path / "p.png"
+    args = ["simulate", "--model", name, "--route", "rational", "--periods", "2", "--json"]
+    args += ["--trajectory", str(traj), "--plot", str(fig)]
+    rc, text, err = _cli(args, capsys)
+    assert rc == 0, err
+    rep = json.loads(text)
+    assert fig.stat().st_size > 10_000
+    rows = _dict_rows(traj)
+    run = runner.simulate_model(crawler.load_model(name), periods=2, route="rational")
+    r = run.result
+    # the file's work (force times the distance's change, row to row) plus the impulses'
+    # work where the rates jump is the reported work
+    impulses = [sum(i.work[k] for i in r.impulses) for k in range(r.n - 1)]
+    got = _file_work(rows, rep["t_start"], rep["t_end"])
+    assert [g + float(i) for g, i in zip(got, impulses, strict=True)] == pytest.approx(
+        rep["actuator_work"], rel=1e-9, abs=1e-12
+    )
+    assert (not r.impulses) == (name == "smooth-anchor")  # only corners make impulses
+    st = crawler.load_model(name).strokes[0]
+    for row in rows[:: max(1, len(rows) // 20)]:  # the shape is the prescribed one
+        t = Fraction(row["t"]) % st.period
+        j = max(i for i in range(len(st.rates)) if st.times[i] <= t)
+        h = t - st.times[j]
+        d = st.values[j] + st.rates[j] * h + st.curvatures[j] * h * h / 2
+        assert float(row["x_1"]) - float(row["x_0"]) == pytest.approx(float(d), abs=1e-12)
+
+
+@pytest.mark.slow  # the animation's frames
+def test_a_length_model_animates(tmp_path, capsys):
+    anim = tmp_path / "a.html"
+    rc, _, err = _cli(["simulate", "--model", "two-anchor", "--animate", str(anim)], capsys)
+    assert rc == 0, err
+    assert "<script" in anim.read_text()

@@ -50,6 +50,7 @@ RECORDS = {
     "simulate_model_paper_exact": "simulate",
     "simulate_model_three_ivp": "simulate",
     "simulate_model_capsule_ivp": "simulate",
+    "simulate_model_two_anchor": "simulate",
     "simulate_model_wave5": "simulate",
 }
 #: the verbs whose output prints a wall time (the records drop it: ``WALL_TIME_KEYS``)

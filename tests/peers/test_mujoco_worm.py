@@ -168,3 +168,28 @@ def test_spring_pair_in_mujoco_against_wormsym():
     assert ref.spring_energy_change + ref.kinetic_energy_change < -0.05
     d = q[:, 1] - q[:, 0]
     assert d.min() < 1.0 < d.max()
+
+
+def test_length_actuators_export_as_position_servos_on_tendons():
+    from wormsym.model import crawler
+    from wormsym.peers.mujoco_worm import STROKES_NOTE, crawler_xml, drive_strokes
+    from wormsym.simulate.crawler import simulate_model
+
+    m = crawler.load_model("two-anchor")
+    xml = crawler_xml(m, Setting("fine", 1e-3))
+    assert STROKES_NOTE in xml and '<position name="stroke0" tendon="len0"' in xml
+    mj = mujoco.MjModel.from_xml_string(xml)
+    assert (mj.nu, mj.ntendon) == (1, 1)
+    data = mujoco.MjData(mj)
+    mujoco.mj_resetDataKeyframe(mj, data, 0)
+    q = drive_strokes(mj, data, m, periods=3)
+    n = round(float(m.period) / 1e-3)
+    ref = simulate_model(m, periods=3).result
+    # the servo tracks the stroke (a stiff spring: measured max |d - stroke| = 9.5e-3, at
+    # the corners, where the rate jumps and the servo lags) ...
+    u = (np.arange(len(q)) * 1e-3) % 2
+    stroke = np.where(u < 1, 1 + u / 2, 1.5 - (u - 1) / 2)
+    assert np.max(np.abs(q[:, 1] - q[:, 0] - stroke)) < 2e-2
+    # ... and the crawler advances a per period: measured 0.49875 against the exact 1/2
+    # (the soft friction constraint creeps, as for the force-driven worm)
+    assert abs((q[3 * n, 0] - q[2 * n, 0]) - float(ref.block_displacement[0])) < 5e-3

@@ -267,7 +267,7 @@ def _route(*routes: str) -> dict[str, Any]:
     return _str(f"the simulator's route (--route; {words})", enum=list(routes))
 
 
-def _model_simulation(links: bool = False) -> dict[str, Any]:
+def _model_simulation(links: bool = False, strokes: bool = False) -> dict[str, Any]:
     per_block = "one number per block, rear to front"
     per_actuator = "one number per actuator k (blocks k and k + 1)"
     mode = _object(
@@ -312,6 +312,22 @@ def _model_simulation(links: bool = False) -> dict[str, Any]:
             "[[link]] tables only)"
         ),
         "kinetic_energy_change": _num("kinetic energy at the period's end minus its start"),
+        "actuator_force_min": _array(
+            _num("force"),
+            f"the least actuator force over the period's modes, {per_actuator} (length "
+            "actuators only: the force is an output)",
+        ),
+        "actuator_force_max": _array(
+            _num("force"), f"the largest actuator force, {per_actuator} (length actuators only)"
+        ),
+        "actuator_impulses": _array(
+            _array(
+                _array(_num("time, then impulse"), "[t, I]: an impulse I at the time t"),
+                "the impulses of one actuator where the strokes' rates jump",
+            ),
+            "per actuator k, its impulses in the period (length actuators only; the velocities "
+            "jump with the momentum kept)",
+        ),
         "excursion_min": _array(_num("distance"), f"least d_k = x_{{k+1}} - x_k, {per_actuator}"),
         "excursion_max": _array(_num("distance"), f"largest d_k, {per_actuator}"),
         "E": _array(_num("distance"), f"excursion max d_k - min d_k, {per_actuator}"),
@@ -329,6 +345,10 @@ def _model_simulation(links: bool = False) -> dict[str, Any]:
             _array(mode, "one block's states in time order"), "per block, rear to front"
         ),
     }
+    stroke_keys = ("actuator_force_min", "actuator_force_max", "actuator_impulses")
+    if not strokes:
+        for key in stroke_keys:
+            del props[key]
     if links:
         return _object(
             "a crawler model with springs or dampers ([[link]] tables; has the keys model "
@@ -338,6 +358,13 @@ def _model_simulation(links: bool = False) -> dict[str, Any]:
         )
     for key in ("damper_dissipation", "spring_energy_change"):
         del props[key]
+    if strokes:
+        return _object(
+            "a crawler model of length actuators (kind = 'length'; has the keys model and "
+            "actuator_impulses): the reported period",
+            props,
+            title="--model crawler with length actuators",
+        )
     return _object(
         "a crawler model (--model FILE; has the key model): the reported period",
         props,
@@ -356,13 +383,15 @@ def simulate_schema() -> dict[str, Any]:
     return _document(
         "simulate",
         {
-            "description": "One of three objects: the two-block gait (no key model), a "
-            "--model crawler (the key model) or a --model crawler with springs or dampers "
-            f"(the keys model and spring_energy_change). {UNITS}",
+            "description": "One of four objects: the two-block gait (no key model), a "
+            "--model crawler (the key model), a --model crawler with springs or dampers "
+            "(the keys model and spring_energy_change) or one of length actuators (the keys "
+            f"model and actuator_impulses). {UNITS}",
             "oneOf": [
                 _two_block_simulation(),
                 _model_simulation(),
                 _model_simulation(links=True),
+                _model_simulation(strokes=True),
             ],
         },
     )

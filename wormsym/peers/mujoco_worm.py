@@ -25,6 +25,7 @@ Work per period is ``sum_steps f_step * (dx2 - dx1)`` over the discrete trajecto
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -327,6 +328,54 @@ def drive_chain(mj_model, data, model, periods: int = 1, v_eps: float = 1e-12) -
                     ff[i] if v > v_eps else fb[i] if v < -v_eps else (ff[i] if push > 0 else fb[i])
                 )
                 qfrc[i] = push
+            mujoco.mj_step(mj_model, data)
+            out[k * n + j + 1] = data.qpos
+    return out
+
+
+def drive_strokes(mj_model, data, model, periods: int = 1, v_eps: float = 1e-12) -> np.ndarray:
+    """Step an exported model of length actuators (:func:`strokes_xml`) through periods.
+
+    Each step sets servo ``k``'s ``ctrl`` to the stroke ``d_k`` at the step's end and each
+    block's ``frictionloss`` to ``f_fw`` while it moves forward, ``f_bw`` backward, and at
+    rest the bound on the side its servo force pushes it (as :func:`drive_chain` does).
+    Returns ``qpos`` at every step, ``(steps + 1, N)``.
+    """
+    import mujoco
+
+    h = float(mj_model.opt.timestep)
+    T = float(model.period)
+    n = int(round(T / h))
+    if abs(n * h - T) > 1e-9 * T:
+        raise ValueError(f"the timestep must divide the period T = {T}, got {h}")
+    N = model.n
+    strokes = [s.converted(float) for s in model.strokes]
+
+    def d_at(st, t):
+        u = t - math.floor(t / T) * T
+        j = max(i for i in range(len(st.rates)) if st.times[i] <= u)
+        s = u - st.times[j]
+        return st.values[j] + st.rates[j] * s + st.curvatures[j] * s * s / 2
+
+    ff = [float(b.f_fw) for b in model.blocks]
+    fb = [float(b.f_bw) for b in model.blocks]
+    fr, vel, push = mj_model.dof_frictionloss, data.qvel, data.qfrc_actuator
+    out = np.empty((periods * n + 1, N))
+    out[0] = data.qpos
+    for k in range(periods):
+        for j in range(n):
+            t1 = (k * n + j + 1) * h
+            for a, st in enumerate(strokes):
+                data.ctrl[a] = d_at(st, t1)
+            for i in range(N):
+                v = vel[i]
+                fr[i] = (
+                    ff[i]
+                    if v > v_eps
+                    else fb[i]
+                    if v < -v_eps
+                    else (ff[i] if push[i] > 0 else fb[i])
+                )
             mujoco.mj_step(mj_model, data)
             out[k * n + j + 1] = data.qpos
     return out
