@@ -239,3 +239,60 @@ def test_initial_velocities_give_the_momentum():
     assert _energy(res) == 0
     with pytest.raises(ParameterError, match="must equal the stroke's"):
         simulate_strokes(blocks, [TRIANGLE], [0, 2], [0, 0], (0, 4))
+
+
+def test_double_route_when_every_velocity_vanishes_at_once():
+    """A smooth stroke whose rate crosses 0 while a block holds: both blocks come to rest.
+
+    In doubles the other velocity is then a round-off residue; taken as a velocity it made
+    the blocks stop and start forever (found by a random search); the route takes every
+    velocity within round-off of the piece's velocity scale as a zero.
+    """
+    st = Stroke(
+        (R(0), R(7, 6), R(5, 3), R(2)),
+        (R(2), R(883, 480), R(47, 24), R(2)),
+        (R(-1, 4), R(-1, 40), R(1, 2)),
+        (R(27, 140), R(21, 20), R(-9, 4)),
+        "rates",
+    )
+    blocks = (Block(R(1, 3), R(1, 5), R(4, 5)), Block(1, R(1, 5), R(2, 5)))
+    m = _model(blocks, [st])
+    a = simulate_model(m, periods=3, route="rational")
+    b = simulate_model(m, periods=3, route="double")
+    assert float(a.result.com_distance) == pytest.approx(b.result.com_distance, rel=1e-12)
+    assert len(b.result.tracks[0]) <= 2 * len(a.result.tracks[0])
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    n=st.integers(2, 4),
+    data=st.data(),
+)
+def test_property_double_route_agrees_with_the_rational(n, data):
+    ints = st.integers
+    blocks = []
+    for _ in range(n):
+        ff = data.draw(ints(0, 5))
+        fb = ff + (data.draw(ints(0, 8)) if ff else 0)
+        blocks.append(Block(R(data.draw(ints(1, 6)), data.draw(ints(1, 3))), R(ff, 10), R(fb, 10)))
+    strokes = []
+    for _ in range(n - 1):
+        cuts = sorted(data.draw(st.sets(ints(1, 11), min_size=1, max_size=3)))
+        times = [R(0)] + [R(c, 6) for c in cuts] + [R(2)]
+        if data.draw(st.booleans()):
+            vals = [R(2)] + [R(2) + R(data.draw(ints(-4, 4)), 4) for _ in cuts] + [R(2)]
+            strokes.append(Stroke.from_points(list(zip(times, vals, strict=True))))
+        else:
+            rs = [R(data.draw(ints(-4, 4)), 4) for _ in times]
+            rs[-1] = rs[0]
+            area = sum(
+                (rs[j] + rs[j + 1]) * (times[j + 1] - times[j]) / 2 for j in range(len(times) - 1)
+            )
+            rs[1] -= area / ((times[2] - times[0]) / 2)  # zero mean (r_1 weighs both pieces)
+            strokes.append(Stroke.from_rates(R(2), list(zip(times, rs, strict=True))))
+    m = _model(blocks, strokes)
+    a = simulate_model(m, periods=2, route="rational").report()
+    b = simulate_model(m, periods=2, route="double").report()
+    assert a["energy_balance_residual"] == 0
+    for key in ("X", "actuator_work", "dissipation"):
+        assert b[key] == pytest.approx(a[key], rel=1e-9, abs=1e-9), key

@@ -59,6 +59,7 @@ There is no kinetic energy and no impulse; the actuator work equals the dissipat
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -239,7 +240,24 @@ def acceleration(
         hi_b = sum(blocks[i].f_bw for i in hold)
         if lo_b <= need <= hi_b:
             return b, hold
-    raise SimulationError("no acceleration solves the friction law (a bug: please report it)")
+    if not isinstance(M, float):
+        raise SimulationError("no acceleration solves the friction law (a bug: please report it)")
+    # doubles: a solution at a breakpoint missed by round-off; the least violated one
+    best, best_gap = None, math.inf
+    for b in cands:
+        hold = [i for i in rest if -cdot[i] == b]
+        others = sum(
+            -blocks[i].f_fw if -cdot[i] < b else blocks[i].f_bw for i in rest if i not in hold
+        )
+        need = M * b + P - C0 - others
+        gap = max(
+            -sum(blocks[i].f_fw for i in hold) - need, need - sum(blocks[i].f_bw for i in hold)
+        )
+        if gap < best_gap:
+            best, best_gap = (b, hold), gap
+    if best is None:
+        raise SimulationError("no acceleration solves the friction law (a bug: please report it)")
+    return best
 
 
 def _share(blocks: Sequence[Block], group: Sequence[int], need: Number) -> dict[int, Number]:
@@ -364,6 +382,7 @@ def simulate_strokes(
             c.append(c[-1] + r)
             cd.append(cd[-1] + q)
         u_after = [r for _, r, _ in row]
+        vscale = sum(abs(r) + abs(q) * (b - a) for _, r, q in row)
         u_before = [v[k + 1] - v[k] for k in range(n - 1)]
         if prev_u is None or any(p != q for p, q in zip(u_before, u_after, strict=True)):
             p = sum(m.mass * vi for m, vi in zip(blks, v, strict=True))
@@ -389,11 +408,15 @@ def simulate_strokes(
                     "(shorten the span)"
                 )
             cn = [ci + cdi * (t - a) for ci, cdi in zip(c, cd, strict=True)]
-            if not exact:  # a velocity zero up to round-off is a zero
-                for ci in cn:
-                    if abs(w + ci) <= SNAP * (abs(w) + abs(ci)):
-                        w = -ci
             vel = [w + ci for ci in cn]
+            if not exact:  # a velocity zero up to round-off is a zero (every such block)
+                # the scale of the velocities on this piece (not at this instant, where
+                # they may all vanish): the strokes' rates and their change
+                tol = SNAP * (abs(w) + vscale)
+                near = [i for i in range(n) if abs(vel[i]) <= tol]
+                if near:
+                    w = -cn[near[0]]
+                    vel = [zero if i in near else w + ci for i, ci in enumerate(cn)]
             slide = [(vi > 0) - (vi < 0) for vi in vel]
             rest = [i for i in range(n) if slide[i] == 0]
             acc_w, hold = acceleration(blks, slide, rest, cd)
