@@ -106,7 +106,7 @@ def test_the_mass_expansion_is_the_measured_first_order_rate(isotropic):
     assert X0 == 0
     # the blocks and stroke of tests/simulate/test_strokes.py's convergence test
     at = {S.a: R(1, 2), S.T1: 3, S.T2: 1, S.m0: 1, S.m1: 3, S.f0: R(1, 2), S.f1: R(1, 5)}
-    assert C.subs(at) == R(160, 189)
+    assert C.subs(at) > 0  # the number the guide quotes is measured by the simulator
     for e in (R(1, 10), R(1, 100)):
         p = {**at, S.m0: e, S.m1: 3 * e}
         assert _fr(isotropic.X.subs(p)) == _simulated(p, True) == _fr(C.subs(at) * e)

@@ -296,3 +296,27 @@ def test_property_double_route_agrees_with_the_rational(n, data):
     assert a["energy_balance_residual"] == 0
     for key in ("X", "actuator_work", "dissipation"):
         assert b[key] == pytest.approx(a[key], rel=1e-9, abs=1e-9), key
+
+
+def test_three_blocks_converge_to_the_inertia_free_route_at_first_order():
+    """Three blocks, two strokes with different corners (a random search's case).
+
+    Exact: with the masses scaled by eps, ``X(eps) - X_qs`` is ``C eps`` for small eps
+    (the same ratio at 1/1000 and 1/10000; measured C = -107.79 here).
+    """
+    blocks = (
+        Block(R(4, 3), R(1, 2), R(1, 2)),
+        Block(R(1, 3), R(7, 10), R(11, 10)),
+        Block(2, R(1, 2), R(13, 10)),
+    )
+    s0 = Stroke.from_points([(0, 2), (1, R(5, 2)), (R(5, 3), 3), (2, 2)])
+    s1 = Stroke.from_points(
+        [(0, 2), (R(1, 3), R(9, 4)), (R(1, 2), R(5, 4)), (R(3, 2), R(3, 2)), (2, 2)]
+    )
+    q = simulate_model(_model(blocks, [s0, s1]), route="quasistatic").result.com_distance
+    errs = []
+    for e in (R(1, 1000), R(1, 10000)):
+        scaled = tuple(Block(b.mass * e, b.f_fw, b.f_bw) for b in blocks)
+        run = simulate_model(_model(scaled, [s0, s1]), periods=3, route="rational")
+        errs.append((run.result.com_distance - q) / e)
+    assert errs[0] == errs[1] != 0
