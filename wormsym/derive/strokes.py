@@ -61,7 +61,7 @@ class StrokeDisplacement:
         The massive displacement per cycle (of every block: the shape is periodic).
     X_quasistatic : sympy.Expr
         The inertia-free displacement per cycle.
-    conditions : tuple of sympy.Rel
+    conditions : tuple of sympy.Expr
         Where ``X`` holds: each one ``> 0`` (or ``>= 0``) in the region of the witness.
     holders : tuple of int
         Per piece, the block that holds once the transient is over.
@@ -244,7 +244,7 @@ def two_anchor(at: Mapping | None = None) -> StrokeDisplacement:
 
     ``d`` grows by ``a`` over ``T/2`` and shrinks back over ``T/2`` (rates ``+-2a/T``); the
     frictions are free symbols. The modes are those at ``at`` (default
-    :data:`TWO_ANCHOR_AT`).
+    ``TWO_ANCHOR_AT``).
     """
     at = TWO_ANCHOR_AT if at is None else at
     r = 2 * a / T
@@ -271,7 +271,7 @@ def _two_anchor_halves() -> list[tuple]:
 def two_anchor_quasistatic() -> sp.Expr:
     """The inertia-free displacement per cycle of the two-anchor crawler, every regime.
 
-    A sum of two ``Piecewise`` over the friction ratios (:func:`_two_anchor_halves`): the
+    A sum of two ``Piecewise`` over the friction ratios (``_two_anchor_halves``): the
     extension moves ``x_0`` by ``-a`` iff the front block holds (``f_fw1 > f_bw0``), the
     contraction by ``+a`` iff the front block holds (``f_bw1 > f_fw0``).
     """

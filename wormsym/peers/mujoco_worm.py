@@ -39,6 +39,7 @@ __all__ = [
     "DEFAULT",
     "EXPORT_NOTE",
     "LINKS_NOTE",
+    "STROKES_NOTE",
     "TIGHT",
     "MujocoRun",
     "Reference",
@@ -46,11 +47,13 @@ __all__ = [
     "compare",
     "crawler_xml",
     "drive_chain",
+    "drive_strokes",
     "model_xml",
     "step_mean_force",
     "reference",
     "run",
     "tendons_xml",
+    "strokes_xml",
 ]
 
 

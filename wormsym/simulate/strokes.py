@@ -111,9 +111,9 @@ class StrokeResult(ChainResult):
 
     Attributes
     ----------
-    strokes : tuple of Stroke
+    strokes : tuple of wormsym.model.stroke.Stroke
         The ``N - 1`` strokes.
-    impulses : list of Impulse
+    impulses : list of wormsym.simulate.strokes.Impulse
         In time order (one at ``t_start`` if the rates jump there, or if the initial
         velocities do not fit the stroke).
     start_state : tuple
