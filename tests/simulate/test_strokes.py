@@ -42,8 +42,11 @@ def _stroke_at(s: Stroke, t):
     )
 
 
-def check_newton(res, blocks, strokes):
-    """Every mode of ``res`` obeys Newton's equations, the friction law and the strokes."""
+def check_newton(res, blocks, strokes, massless=False):
+    """Every mode of ``res`` obeys Newton's equations, the friction law and the strokes.
+
+    ``massless``: the inertia-free route's equations, ``0 = f_{i-1} - f_i + R_i``.
+    """
     n = len(blocks)
     tr = res.tracks
     for j in range(len(tr[0])):
@@ -60,10 +63,10 @@ def check_newton(res, blocks, strokes):
             b = blocks[i]
             v0, v1 = tr[i].v0[j], tr[i].v1[j]
             # friction from Newton: R_i = m_i a_i - f_{i-1} + f_i
-            Ri = b.mass * tr[i].a[j] - tr[i].fl[j] + tr[i].fr[j]
+            Ri = (0 if massless else b.mass * tr[i].a[j]) - tr[i].fl[j] + tr[i].fr[j]
             state = tr[i].state[j]
             if state == 0:
-                assert v0 == 0 == v1 and tr[i].a[j] == 0
+                assert v0 == 0 == v1 and (massless or tr[i].a[j] == 0)
                 assert -b.f_fw <= Ri <= b.f_bw  # static friction within its band
             else:  # sliding one way throughout, kinetic friction against it
                 assert v0 * state >= 0 and v1 * state >= 0 and (v0 != 0 or v1 != 0)
@@ -120,7 +123,8 @@ def test_three_blocks_and_the_rule_of_several_holding():
         assert _energy(res) == 0
         x, v = res.final_state
     q = simulate_strokes_quasistatic(blocks, [s0, s1], x, (9, 12))
-    assert sum(q.actuator_work) == sum(q.dissipation)
+    check_newton(q, blocks, [s0, s1], massless=True)
+    assert sum(q.actuator_work) == sum(q.dissipation) and q.kinetic_energy_change == 0
 
 
 def test_acceleration_solves_the_set_valued_law():
@@ -294,6 +298,13 @@ def test_property_double_route_agrees_with_the_rational(n, data):
     a = simulate_model(m, periods=2, route="rational").report()
     b = simulate_model(m, periods=2, route="double").report()
     assert a["energy_balance_residual"] == 0
+    try:
+        q = simulate_model(m, periods=1, route="quasistatic").result
+    except ParameterError as exc:
+        assert "does not decide the motion" in str(exc)
+    else:
+        check_newton(q, m.blocks, strokes, massless=True)
+        assert sum(q.actuator_work) == sum(q.dissipation)
     for key in ("X", "actuator_work", "dissipation"):
         assert b[key] == pytest.approx(a[key], rel=1e-9, abs=1e-9), key
 
