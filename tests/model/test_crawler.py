@@ -232,6 +232,16 @@ BAD_FILES = [
         "actuator[0].kind must be one of 'force', 'length', got 'angle'",
     ),
     (
+        "actuator kind list",
+        lambda: _stroke_toml("kind = [1]\npoints = [[0, 1], [4, 1]]"),
+        "actuator[0].kind must be one of 'force', 'length', got [1]",
+    ),
+    (
+        "link kind list",
+        lambda: _toml(2) + _link("[1]", "[0, 1]").replace('kind = "[1]"', "kind = [1]"),
+        "link[0].kind must be one of 'spring', 'damper', got [1]",
+    ),
+    (
         "stroke point",
         lambda: _stroke_toml('kind = "length"\npoints = [[0, 1, 2], [4, 1]]'),
         "actuator[0].points[0] must be a pair [t, d]",

@@ -586,7 +586,7 @@ def _actuator(where: str, a: object, num) -> Actuator:
     """One ``[[actuator]]`` table: ``kind = "force"`` (default) or ``kind = "length"``."""
     _table(where, a, ACTUATOR_KEYS)
     kind = a.get("kind", "force")  # type: ignore[union-attr]
-    if kind not in ACTUATOR_FORMS:
+    if not isinstance(kind, str) or kind not in ACTUATOR_FORMS:
         raise ParameterError(
             f"{where}.kind must be one of {', '.join(repr(c) for c in ACTUATOR_FORMS)}, got "
             f"{shorten(repr(kind))}"
@@ -644,7 +644,7 @@ def _links(value: object, n: int) -> tuple[Link, ...]:
         if not isinstance(t, Mapping):
             raise ParameterError(f"{where} must be a table, got {type(t).__name__}")
         kind = t.get("kind")
-        if kind not in LINK_KEYS:
+        if not isinstance(kind, str) or kind not in LINK_KEYS:
             raise ParameterError(
                 f"{where}.kind must be one of {', '.join(repr(c) for c in LINK_KEYS)}, got "
                 f"{shorten(repr(kind))}"
