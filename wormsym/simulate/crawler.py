@@ -24,7 +24,7 @@ from wormsym.simulate.chain import ChainResult, simulate_chain
 from wormsym.simulate.closed import simulate_chain_closed_form
 from wormsym.simulate.common import check_tolerance
 from wormsym.simulate.ivp import IvpOptions, simulate_chain_ivp, simulate_linked_chain
-from wormsym.simulate.strokes import simulate_strokes, simulate_strokes_quasistatic
+from wormsym.simulate.strokes import MAX_MODES, simulate_strokes, simulate_strokes_quasistatic
 
 if TYPE_CHECKING:
     from wormsym.simulate.ivp import IvpChainResult
@@ -332,6 +332,13 @@ def simulate_model(
         )
     exact = route in ("rational", "quasistatic")
     if model.prescribed:
+        cuts = len({t for a in model.actuators if a.stroke is not None for t in a.stroke.times})
+        if limit * cuts * model.n > MAX_MODES:
+            raise ParameterError(
+                f"{limit} periods of {shorten(repr(model.name))} are at least "
+                f"{limit * cuts * model.n} block pieces (breaks of the strokes times blocks); at "
+                f"most {MAX_MODES} are simulated (fewer periods)"
+            )
         rel = PERIODIC_REL
         strokes = model.strokes
 

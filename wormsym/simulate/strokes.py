@@ -59,7 +59,6 @@ There is no kinetic energy and no impulse; the actuator work equals the dissipat
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -70,8 +69,9 @@ from wormsym.model.stroke import Stroke
 from wormsym.simulate.chain import SNAP, ChainResult, Track, _positive_part_integral
 from wormsym.simulate.common import SimulationError
 
-#: At most this many modes in one call (a bound on the work; far beyond any model's need).
-MAX_MODES = 2_000_000
+#: At most this many block pieces (modes times blocks) in one call: a bound on the work
+#: and the memory, far beyond a small model's need.
+MAX_MODES = 4_000_000
 
 
 @dataclass(frozen=True)
@@ -219,45 +219,38 @@ def acceleration(
     P = sum(b.mass * c for b, c in zip(blocks, cdot, strict=True))
     C0 = sum(_friction(b, s) for b, s in zip(blocks, slide, strict=True) if s != 0)
     C0 = C0 + 0 * M
-    cands = sorted({-cdot[i] for i in rest})
-    # a strictly between breakpoints: every block of Z slides one way (below: back, above: fw)
-    bounds = [None, *cands, None]
-    for lo, hi in zip(bounds, bounds[1:], strict=False):
-        probe_above = [i for i in rest if lo is not None and -cdot[i] <= lo]
-        RZ = sum(-blocks[i].f_fw for i in probe_above) + sum(
-            blocks[i].f_bw for i in rest if i not in probe_above
-        )
-        a = (C0 + RZ - P) / M
-        if (lo is None or a > lo) and (hi is None or a < hi):
+    # the blocks at rest grouped by their breakpoint -c_i', in increasing order, with the
+    # sums of their bands: O(|Z| log |Z|) in all
+    groups: dict = {}
+    for i in rest:
+        groups.setdefault(-cdot[i], []).append(i)
+    cands = sorted(groups)
+    fw = [sum(blocks[i].f_fw for i in groups[b]) for b in cands]
+    bw = [sum(blocks[i].f_bw for i in groups[b]) for b in cands]
+    K = len(cands)
+    below_fw = [0 * M]  # below_fw[l] = sum of fw over the first l groups
+    for x in fw:
+        below_fw.append(below_fw[-1] + x)
+    above_bw = [0 * M] * (K + 1)  # above_bw[l] = sum of bw over the groups l, l+1, ...
+    for l in range(K - 1, -1, -1):
+        above_bw[l] = above_bw[l + 1] + bw[l]
+    # w' strictly between breakpoints l - 1 and l: the first l groups slide forward, the
+    # others backward
+    for l in range(K + 1):
+        a = (C0 - below_fw[l] + above_bw[l] - P) / M
+        if (l == 0 or a > cands[l - 1]) and (l == K or a < cands[l]):
             return a, []
-    for b in cands:  # at a breakpoint: the blocks with -c_i' = b hold
-        hold = [i for i in rest if -cdot[i] == b]
-        others = sum(
-            -blocks[i].f_fw if -cdot[i] < b else blocks[i].f_bw for i in rest if i not in hold
-        )
-        need = M * b + P - C0 - others
-        lo_b = -sum(blocks[i].f_fw for i in hold)
-        hi_b = sum(blocks[i].f_bw for i in hold)
-        if lo_b <= need <= hi_b:
-            return b, hold
-    if not isinstance(M, float):
-        raise SimulationError("no acceleration solves the friction law (a bug: please report it)")
-    # doubles: a solution at a breakpoint missed by round-off; the least violated one
-    best, best_gap = None, math.inf
-    for b in cands:
-        hold = [i for i in rest if -cdot[i] == b]
-        others = sum(
-            -blocks[i].f_fw if -cdot[i] < b else blocks[i].f_bw for i in rest if i not in hold
-        )
-        need = M * b + P - C0 - others
-        gap = max(
-            -sum(blocks[i].f_fw for i in hold) - need, need - sum(blocks[i].f_bw for i in hold)
-        )
-        if gap < best_gap:
-            best, best_gap = (b, hold), gap
-    if best is None:
-        raise SimulationError("no acceleration solves the friction law (a bug: please report it)")
-    return best
+    best, best_gap = None, None
+    for l, b in enumerate(cands):  # at a breakpoint: the group there holds
+        need = M * b + P - C0 - (-below_fw[l] + above_bw[l + 1])
+        if -fw[l] <= need <= bw[l]:
+            return b, groups[b]
+        gap = max(-fw[l] - need, need - bw[l])
+        if best_gap is None or gap < best_gap:
+            best, best_gap = (b, groups[b]), gap
+    if isinstance(M, float) and best is not None:
+        return best  # doubles: a breakpoint missed by round-off, the least violated one
+    raise SimulationError("no acceleration solves the friction law (a bug: please report it)")
 
 
 def _share(blocks: Sequence[Block], group: Sequence[int], need: Number) -> dict[int, Number]:
@@ -401,11 +394,11 @@ def simulate_strokes(
         prev_u = u_after
         t = a
         while t < b:
-            modes += 1
+            modes += n
             if modes > MAX_MODES:
                 raise SimulationError(
-                    f"more than {MAX_MODES} modes on [{float(ta):.6g}, {float(tb):.6g}] "
-                    "(shorten the span)"
+                    f"more than {MAX_MODES} block pieces (modes times blocks) on "
+                    f"[{float(ta):.6g}, {float(tb):.6g}] (shorten the span)"
                 )
             cn = [ci + cdi * (t - a) for ci, cdi in zip(c, cd, strict=True)]
             vel = [w + ci for ci in cn]
@@ -416,10 +409,12 @@ def simulate_strokes(
                 near = [i for i in range(n) if abs(vel[i]) <= tol]
                 if near:
                     w = -cn[near[0]]
-                    vel = [zero if i in near else w + ci for i, ci in enumerate(cn)]
+                    near_set = set(near)
+                    vel = [zero if i in near_set else w + ci for i, ci in enumerate(cn)]
             slide = [(vi > 0) - (vi < 0) for vi in vel]
             rest = [i for i in range(n) if slide[i] == 0]
-            acc_w, hold = acceleration(blks, slide, rest, cd)
+            acc_w, hold_list = acceleration(blks, slide, rest, cd)
+            hold = set(hold_list)
             accs = [acc_w + cdi for cdi in cd]
             states = [
                 slide[i] if slide[i] else (0 if i in hold else ((accs[i] > 0) - (accs[i] < 0)))
@@ -439,7 +434,7 @@ def simulate_strokes(
             if hold:
                 need = M * acc_w + sum(m.mass * q for m, q in zip(blks, cd, strict=True))
                 need -= sum(R[i] for i in range(n) if i not in hold)
-                for i, r in _share(blks, hold, need).items():
+                for i, r in _share(blks, hold_list, need).items():
                     R[i] = r
             f = _forces(blks, accs, R)
             for i in range(n):
@@ -449,7 +444,7 @@ def simulate_strokes(
                 x[i] = tracks[i].x1[-1]
             for i in stopper:
                 tracks[i].v1[-1] = zero
-            anchor = stopper[0] if stopper else (hold[0] if hold else None)
+            anchor = stopper[0] if stopper else (hold_list[0] if hold_list else None)
             if anchor is None:
                 w = w + acc_w * (te - t)
             else:  # at rest: w = -c_anchor, computed as the next mode computes c
@@ -471,15 +466,26 @@ def _holder(blocks: Sequence[Block], c: Sequence[Number], cd: Sequence[Number]) 
     ``[-sum_G f_fw, sum_G f_bw]``; the monotone force balance has exactly one unless the
     frictions balance exactly (refused).
     """
-    keys = sorted({(ci, cdi) for ci, cdi in zip(c, cd, strict=True)})
+    groups: dict = {}
+    for i, key in enumerate(zip(c, cd, strict=True)):
+        groups.setdefault(key, []).append(i)
+    keys = sorted(groups)  # slowest first
+    fw = [sum(blocks[i].f_fw for i in groups[k]) for k in keys]
+    bw = [sum(blocks[i].f_bw for i in groups[k]) for k in keys]
+    zero = 0 * fw[0]
+    slower = [zero]  # slower[l]: sum of f_bw over the groups before l
+    for x in bw:
+        slower.append(slower[-1] + x)
+    faster = [zero] * (len(keys) + 1)  # faster[l]: sum of f_fw over the groups after l - 1
+    for l in range(len(keys) - 1, -1, -1):
+        faster[l] = faster[l + 1] + fw[l]
     found = []
-    for key in keys:
-        g = [i for i in range(len(c)) if (c[i], cd[i]) == key]
-        faster = sum(blocks[i].f_fw for i in range(len(c)) if (c[i], cd[i]) > key)
-        slower = sum(blocks[i].f_bw for i in range(len(c)) if (c[i], cd[i]) < key)
-        need = faster - slower
-        if -sum(blocks[i].f_fw for i in g) <= need <= sum(blocks[i].f_bw for i in g):
-            found.append(g)
+    for l, key in enumerate(keys):
+        need = faster[l + 1] - slower[l]
+        if -fw[l] <= need <= bw[l]:
+            found.append(groups[key])
+            if len(found) > 1:
+                break
     if len(found) != 1:
         raise ParameterError(
             "the inertia-free force balance does not decide the motion (a sum of forward "
@@ -538,12 +544,15 @@ def simulate_strokes_quasistatic(
             cd.append(cd[-1] + q)
         t = a
         while t < b:
-            modes += 1
+            modes += n
             if modes > MAX_MODES:
-                raise SimulationError(f"more than {MAX_MODES} modes (shorten the span)")
+                raise SimulationError(
+                    f"more than {MAX_MODES} block pieces (modes times blocks; shorten the span)"
+                )
             cn = [ci + cdi * (t - a) for ci, cdi in zip(c, cd, strict=True)]
-            g = _holder(blks, cn, cd)
-            j = g[0]
+            g_list = _holder(blks, cn, cd)
+            j = g_list[0]
+            g = set(g_list)
             vel = [ci - cn[j] for ci in cn]
             accs = [cdi - cd[j] for cdi in cd]
             te = b
@@ -559,7 +568,7 @@ def simulate_strokes_quasistatic(
             ]
             R = [_friction(blks[i], states[i]) if states[i] else zero for i in range(n)]
             need = -sum(R[i] for i in range(n) if i not in g)
-            for i, r in _share(blks, g, need).items():
+            for i, r in _share(blks, g_list, need).items():
                 R[i] = r
             f = _forces(blks, [zero] * n, R)  # no mass: f_i = f_{i-1} + R_i
             for i in range(n):
