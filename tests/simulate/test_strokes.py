@@ -331,3 +331,11 @@ def test_three_blocks_converge_to_the_inertia_free_route_at_first_order():
         run = simulate_model(_model(scaled, [s0, s1]), periods=3, route="rational")
         errs.append((run.result.com_distance - q) / e)
     assert errs[0] == errs[1] != 0
+
+
+def test_the_work_is_bounded_before_simulating():
+    n = 2000  # 2000 blocks, 3 breaks per period: 50 periods are 300,000 block pieces ...
+    st = TRIANGLE
+    m = _model(tuple(Block(1, R(1, 10), 1) for _ in range(n)), [st] * (n - 1))
+    with pytest.raises(ParameterError, match="block pieces .* fewer periods"):
+        simulate_model(m, periods=1000, route="double")  # ... 1000 periods are 6e6
