@@ -334,8 +334,10 @@ def test_three_blocks_converge_to_the_inertia_free_route_at_first_order():
 
 
 def test_the_work_is_bounded_before_simulating():
-    n = 2000  # 2000 blocks, 3 breaks per period: 50 periods are 300,000 block pieces ...
-    st = TRIANGLE
-    m = _model(tuple(Block(1, R(1, 10), 1) for _ in range(n)), [st] * (n - 1))
-    with pytest.raises(ParameterError, match="block pieces .* fewer periods"):
-        simulate_model(m, periods=1000, route="double")  # ... 1000 periods are 6e6
+    # 2000 blocks whose strokes break at 2000 different times: one period is 4e6 block
+    # pieces (breaks times blocks), within the segment bound, beyond the pieces'
+    n = 2000
+    strokes = [Stroke.from_points([(0, 1), (R(k + 1, n + 1), 2), (1, 1)]) for k in range(n - 1)]
+    m = _model(tuple(Block(1, R(1, 10), 1) for _ in range(n)), strokes)
+    with pytest.raises(ParameterError, match="block pieces.*fewer periods"):
+        simulate_model(m, periods=1, route="double")
