@@ -46,3 +46,11 @@ def test_the_crawler_search_takes_links_and_says_how_it_verified():
     settings = CrawlerSettings(starts=0, evaluations=3)
     with pytest.raises(NoGaitFoundError, match="in 3 simulations"):
         optimize_crawler_point(load_model("spring-pair"), "energy", [0.25], settings=settings)
+
+
+def test_the_crawler_search_refuses_length_actuators_in_one_line():
+    from wormsym.model.crawler import load_model
+    from wormsym.verbs.optimize import optimize_crawler_point
+
+    with pytest.raises(ParameterError, match="prescribes lengths.*quasistatic"):
+        optimize_crawler_point(load_model("two-anchor"), "energy", [1])

@@ -801,6 +801,11 @@ def solve_crawler(
         raise ParameterError(f"problem must be 'energy' or 'speed', got {problem!r}")
     if cost not in COSTS:
         raise ParameterError(f"cost must be one of {COSTS}, got {cost!r}")
+    if model.prescribed:
+        raise ParameterError(
+            f"model {model.name!r} prescribes lengths (kind = 'length'): the search optimises "
+            "actuator forces"
+        )
     if problem == "speed" and cost != "net":
         raise ParameterError(
             f"--cost {cost} needs --problem energy (the speed problem maximises V)"

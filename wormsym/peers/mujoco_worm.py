@@ -25,6 +25,7 @@ Work per period is ``sum_steps f_step * (dx2 - dx1)`` over the discrete trajecto
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -38,6 +39,7 @@ __all__ = [
     "DEFAULT",
     "EXPORT_NOTE",
     "LINKS_NOTE",
+    "STROKES_NOTE",
     "TIGHT",
     "MujocoRun",
     "Reference",
@@ -45,11 +47,13 @@ __all__ = [
     "compare",
     "crawler_xml",
     "drive_chain",
+    "drive_strokes",
     "model_xml",
     "step_mean_force",
     "reference",
     "run",
     "tendons_xml",
+    "strokes_xml",
 ]
 
 
@@ -217,6 +221,39 @@ def tendons_xml(model) -> str:
     return f"<tendon>{''.join(out)}</tendon>"
 
 
+#: what an exported model with length actuators says instead of the actuator sentence
+STROKES_NOTE = (
+    "The actuators prescribe lengths (wormsym kind = 'length'): length actuator k is a "
+    "fixed tendon len{k} of length x_{k+1} - x_k (the bodies sit at the origin) driven by "
+    "a MuJoCo position servo (actuator stroke{k}, kp and kv below) whose ctrl is to be set "
+    "each step to the stroke d_k(t); a stiff servo approximates the prescribed length, "
+    "and its force approximates the actuator force that wormsym reports."
+)
+#: the position servo's gains of an exported length actuator (per unit of the blocks'
+#: total mass: a time constant of about 0.01 and critical damping)
+STROKE_KP, STROKE_KV = 1e4, 2e2
+
+
+def strokes_xml(model) -> str:
+    """The ``<tendon>`` and ``<actuator>`` elements of a model's length actuators.
+
+    Length actuator ``k`` is a ``<fixed>`` tendon ``len{k}`` (``x_{k+1} - x_k``) with a
+    ``<position>`` servo ``stroke{k}`` on it (``kp``, ``kv`` scaled by the total mass).
+    """
+    M = float(sum(b.mass for b in model.blocks))
+    tendons, servos = [], []
+    for k in range(model.n - 1):
+        tendons.append(
+            f'<fixed name="len{k}"><joint joint="x{k + 2}" coef="1"/>'
+            f'<joint joint="x{k + 1}" coef="-1"/></fixed>'
+        )
+        servos.append(
+            f'<position name="stroke{k}" tendon="len{k}" kp="{_xml_number(STROKE_KP * M)}" '
+            f'kv="{_xml_number(STROKE_KV * M)}"/>'
+        )
+    return f"<tendon>{''.join(tendons)}</tendon><actuator>{''.join(servos)}</actuator>"
+
+
 def crawler_xml(model, setting: Setting = DEFAULT) -> str:
     """MJCF of an N-block crawler model (:class:`wormsym.model.crawler.Crawler`).
 
@@ -234,6 +271,10 @@ def crawler_xml(model, setting: Setting = DEFAULT) -> str:
         initial=(model.x0, model.v0),
     )
     note = EXPORT_NOTE
+    if model.prescribed:
+        at = xml.index("</worldbody>") + len("</worldbody>")
+        xml = xml[:at] + strokes_xml(model) + xml[at:]
+        note = EXPORT_NOTE.split(" The actuators are not MJCF actuators")[0] + " " + STROKES_NOTE
     if model.links:
         tendons = tendons_xml(model)
         at = xml.index("</worldbody>") + len("</worldbody>")
@@ -290,6 +331,54 @@ def drive_chain(mj_model, data, model, periods: int = 1, v_eps: float = 1e-12) -
                     ff[i] if v > v_eps else fb[i] if v < -v_eps else (ff[i] if push > 0 else fb[i])
                 )
                 qfrc[i] = push
+            mujoco.mj_step(mj_model, data)
+            out[k * n + j + 1] = data.qpos
+    return out
+
+
+def drive_strokes(mj_model, data, model, periods: int = 1, v_eps: float = 1e-12) -> np.ndarray:
+    """Step an exported model of length actuators (:func:`strokes_xml`) through periods.
+
+    Each step sets servo ``k``'s ``ctrl`` to the stroke ``d_k`` at the step's end and each
+    block's ``frictionloss`` to ``f_fw`` while it moves forward, ``f_bw`` backward, and at
+    rest the bound on the side its servo force pushes it (as :func:`drive_chain` does).
+    Returns ``qpos`` at every step, ``(steps + 1, N)``.
+    """
+    import mujoco
+
+    h = float(mj_model.opt.timestep)
+    T = float(model.period)
+    n = int(round(T / h))
+    if abs(n * h - T) > 1e-9 * T:
+        raise ValueError(f"the timestep must divide the period T = {T}, got {h}")
+    N = model.n
+    strokes = [s.converted(float) for s in model.strokes]
+
+    def d_at(st, t):
+        u = t - math.floor(t / T) * T
+        j = max(i for i in range(len(st.rates)) if st.times[i] <= u)
+        s = u - st.times[j]
+        return st.values[j] + st.rates[j] * s + st.curvatures[j] * s * s / 2
+
+    ff = [float(b.f_fw) for b in model.blocks]
+    fb = [float(b.f_bw) for b in model.blocks]
+    fr, vel, push = mj_model.dof_frictionloss, data.qvel, data.qfrc_actuator
+    out = np.empty((periods * n + 1, N))
+    out[0] = data.qpos
+    for k in range(periods):
+        for j in range(n):
+            t1 = (k * n + j + 1) * h
+            for a, st in enumerate(strokes):
+                data.ctrl[a] = d_at(st, t1)
+            for i in range(N):
+                v = vel[i]
+                fr[i] = (
+                    ff[i]
+                    if v > v_eps
+                    else fb[i]
+                    if v < -v_eps
+                    else (ff[i] if push[i] > 0 else fb[i])
+                )
             mujoco.mj_step(mj_model, data)
             out[k * n + j + 1] = data.qpos
     return out

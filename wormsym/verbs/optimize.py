@@ -128,6 +128,12 @@ def optimize_crawler_point(
         frictionless block is searched on the closed-form route (doubles) and confirmed
         by ``solve_ivp`` (:func:`~wormsym.optimize.chain_search.cross_check`).
     """
+    if model.prescribed:
+        raise ParameterError(
+            f"model {model.name!r} prescribes lengths (kind = 'length'); the N-block search "
+            "optimises actuator forces (simulate it with --route rational, double or "
+            "quasistatic)"
+        )
     nv = model.n - 1
     Ls = per_actuator("--L", L, nv)
     if f_u is None:
