@@ -203,7 +203,7 @@ def test_mode_literals_and_their_values():
 
     assert OBJECTIVES == ("energy", "speed") == get_args(Objective)
     assert EXCURSIONS == ("equal", "at-most") == get_args(Excursion)
-    assert ROUTES == ("rational", "double", "ivp", "closed-form") == get_args(Route)
+    assert ROUTES == ("rational", "double", "ivp", "closed-form", "verified") == get_args(Route)
     assert ROUTES == tuple(ROUTE_WORDS)
     assert len(set(ROUTE_WORDS.values())) == len(ROUTES)  # one meaning per value
 

@@ -46,9 +46,10 @@ Cost = Literal["net", "positive", "absolute"]
 #: --route``, :func:`wormsym.design.simulate_gait`, :func:`wormsym.simulate.simulate`,
 #: :func:`wormsym.simulate.crawler.simulate_model`): the event-driven simulator in exact
 #: rational arithmetic, the same event-driven algorithm in doubles, scipy's
-#: ``solve_ivp`` with mode switching, or each mode's closed form in doubles (crawler
-#: models; the glossary, ``book/guide/glossary.md``)
-Route = Literal["rational", "double", "ivp", "closed-form"]
+#: ``solve_ivp`` with mode switching, each mode's closed form in doubles, or the same
+#: closed forms in interval arithmetic with every number enclosed (crawler models; the
+#: glossary, ``book/guide/glossary.md``)
+Route = Literal["rational", "double", "ivp", "closed-form", "verified"]
 
 #: the values of :data:`Objective`, in order (the CLI's ``--problem`` choices)
 OBJECTIVES: tuple[Objective, ...] = get_args(Objective)
@@ -65,6 +66,8 @@ ROUTE_WORDS: dict[Route, str] = {
     "ivp": "solve_ivp (DOP853) with mode switching",
     "closed-form": "each mode's closed form (matrix exponential) in doubles, events by root "
     "finding",
+    "verified": "each mode's closed form in interval arithmetic (arb balls), every number "
+    "enclosed, events by interval Newton",
 }
 #: the arithmetic of an evaluator: exact rationals (Fractions) or floats with an error bound
 Arithmetic = Literal["rational", "float"]

@@ -24,6 +24,18 @@ from wormsym.simulate.chain import ChainResult, simulate_chain
 from wormsym.simulate.closed import simulate_chain_closed_form
 from wormsym.simulate.common import check_tolerance
 from wormsym.simulate.ivp import IvpOptions, simulate_chain_ivp, simulate_linked_chain
+from wormsym.simulate.verified import (
+    ATTEMPTS,
+    DEFAULT_DIGITS,
+    GUARD_BITS,
+    GUARD_GROWTH,
+    UndecidedError,
+    VerifiedChainResult,
+    ball_json,
+    ball_text,
+    check_digits,
+    simulate_chain_verified,
+)
 
 if TYPE_CHECKING:
     from wormsym.simulate.ivp import IvpChainResult
@@ -56,7 +68,7 @@ class CrawlerRun:
         ``period_error`` at round-off (exactly 0 on rational data; within the
         tolerance band of :func:`wormsym.simulate.crawler.simulate_model` for the ODE route).
     route : str
-        ``"rational"``, ``"double"``, ``"ivp"`` or ``"closed-form"``
+        ``"rational"``, ``"double"``, ``"ivp"``, ``"closed-form"`` or ``"verified"``
         (:data:`~wormsym.model.params.ROUTE_WORDS`).
     history : tuple
         Every simulated period's result, in order (``history[-1] is result``).
@@ -114,7 +126,11 @@ class CrawlerRun:
     def report(self) -> dict:
         """The JSON-ready summary of the reported period (floats).
 
-        Its keys are :func:`wormsym.simulate.crawler.report_keys` (of ``bool(links)``).
+        Its keys are :func:`wormsym.simulate.crawler.report_keys` (of ``bool(links)``),
+        and on the verified route also ``digits`` and ``enclosure``: every number of the
+        report as ``{"mid", "rad"}`` (a decimal midpoint and a radius: a ball proved to
+        hold the true value), with the final state and the event times; the plain keys
+        then hold the midpoints as floats.
         """
         r = self.result
         ext = [r.excursion_extrema(k) for k in range(r.n - 1)]
@@ -161,7 +177,27 @@ class CrawlerRun:
                 ]
                 for i in range(r.n)
             ],
+            **(self._enclosures() if self.route == "verified" else {}),
         }
+
+    def _enclosures(self) -> dict[str, object]:
+        """The verified route's ``digits`` and ``enclosure`` (and its midpoints as floats)."""
+        r = self.result
+        assert isinstance(r, VerifiedChainResult) and r.balls is not None
+        digits = r.balls.digits
+        balls = r.enclosed
+        mids: dict[str, object] = {}
+        enc: dict[str, object] = {}
+        for key, val in balls.items():
+            if isinstance(val, list):
+                enc[key] = [ball_json(b, digits) for b in val]
+                mids[key] = [float(b.mid()) for b in val]
+            else:
+                enc[key] = ball_json(val, digits)
+                mids[key] = float(val.mid())
+        for key in ("x_end", "v_end", "event_times"):
+            del mids[key]
+        return {**mids, "digits": digits, "enclosure": enc}
 
 
 def route_accuracy(run: CrawlerRun) -> dict[str, object]:
@@ -187,6 +223,16 @@ def route_accuracy(run: CrawlerRun) -> dict[str, object]:
             "exact: every event time and state is a rational number; work, dissipation "
             f"and kinetic energy balance exactly (residual {residual})"
         )
+    elif run.route == "verified":
+        b = r.balls
+        ball = r.enclosed["energy_balance_residual"]
+        holds = "contains 0" if ball.contains(0) else "does NOT contain 0 (a bug: report it)"
+        text = (
+            f"verified: {ROUTE_WORDS['verified']}; every number an enclosure at {b.prec} bits "
+            f"(--digits {b.digits}: radius <= 10^-{b.digits} x max(1, |value|)); the energy "
+            f"balance residual's enclosure {ball_text(ball, 6)} {holds}"
+        )
+        residual = ball.mid()
     elif run.route == "closed-form":
         text = (
             f"round-off: {ROUTE_WORDS['closed-form']}; energy balance residual "
@@ -226,6 +272,7 @@ def simulate_model(
     route: Route = "rational",
     max_periods: int = MAX_PERIODS,
     rtol: float = 1e-10,
+    digits: int = DEFAULT_DIGITS,
 ) -> CrawlerRun:
     """Simulate a crawler period by period and return the last period.
 
@@ -243,31 +290,48 @@ def simulate_model(
         doubles (faster for long schedules); ``"ivp"``: ``solve_ivp`` with mode switching
         (:func:`~wormsym.simulate.ivp.simulate_chain_ivp`, DOP853, ``atol = 1e-12``);
         ``"closed-form"``: each mode's closed form in doubles
-        (:func:`~wormsym.simulate.closed.simulate_chain_closed_form`). A model with links
-        (springs, dampers) runs on ``"ivp"`` and ``"closed-form"`` only.
+        (:func:`~wormsym.simulate.closed.simulate_chain_closed_form`); ``"verified"``: the
+        same closed forms in arb balls, every number enclosed
+        (:func:`~wormsym.simulate.verified.simulate_chain_verified`). A model with links
+        (springs, dampers) runs on ``"ivp"``, ``"closed-form"`` and ``"verified"`` only.
     max_periods : int
         The limit without ``periods``.
     rtol : float
         The ODE route's relative tolerance (a positive number).
+    digits : int
+        The verified route's digits: every enclosure's radius at most
+        ``10^-digits * max(1, |value|)`` (``wormsym.simulate.verified.DIGITS_RANGE``).
 
     Returns
     -------
     CrawlerRun
         Its ``route`` is ``route``.
 
+    Raises
+    ------
+    ParameterError
+        Bad input; on the verified route also
+        :class:`~wormsym.simulate.verified.UndecidedError`, an event the enclosures cannot
+        separate or decide, or enclosures that stay wider than asked.
+
     Notes
     -----
     ``periodic`` means ``period_error == 0`` on rational data and
     ``period_error <= rel * (1 + max_i |v_i| + max_k |d_k|)`` (at the period's start)
-    otherwise, with ``rel = PERIODIC_REL`` (1e-10) for floats and
-    ``rel = max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)`` (``100 rtol``) for the ODE
-    route, whose states carry the integrator's error.
+    otherwise, with ``rel = PERIODIC_REL`` (1e-10) for floats and the verified route's
+    midpoints, and ``rel = max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)`` (``100 rtol``)
+    for the ODE route, whose states carry the integrator's error. The verified route
+    starts at ``digits * log2(10) + GUARD_BITS`` bits and, where an enclosure of the
+    reported period is wider than asked, or an event is undecided, runs again with
+    ``GUARD_GROWTH`` times the guard bits (``ATTEMPTS`` runs at most; the enclosures grow
+    from event to event, so long runs need more bits).
     """
     if route not in ROUTES:
         raise ParameterError(
             f"route must be one of {', '.join(ROUTES)}, got {shorten(repr(route))}"
         )
     rtol = check_tolerance("rtol", rtol)
+    digits = check_digits(digits)
     if periods is not None and (
         isinstance(periods, bool)
         or not isinstance(periods, int)
@@ -289,12 +353,14 @@ def simulate_model(
             f"the ODE route simulates at most {IVP_MAX_SEGMENTS} (about 2 ms each; fewer "
             "periods, or the exact route)"
         )
-    if model.links and route not in ("ivp", "closed-form"):
+    if model.links and route not in ("ivp", "closed-form", "verified"):
         raise ParameterError(
             f"model {shorten(repr(model.name))} has springs or dampers ([[link]]); the "
             f"{route} route is event-driven for piecewise-constant forces alone: use --route "
-            "ivp or --route closed-form"
+            "ivp, --route closed-form or --route verified"
         )
+    if route == "verified":
+        return _verified_run(model, periods, limit, digits)
     exact = route == "rational"
     if route == "closed-form":
         rel = PERIODIC_REL
@@ -321,8 +387,14 @@ def simulate_model(
 
     conv = Fraction if exact else float
     forces = model.forces(exact)
-    x, v = [conv(c) for c in model.x0], [conv(c) for c in model.v0]
-    T = conv(model.period)
+    start = ([conv(c) for c in model.x0], [conv(c) for c in model.v0])
+    return _periods(model, route, step, start, (conv(model.period), limit, periods is None), rel)
+
+
+def _periods(model: Crawler, route: Route, step, start, plan, rel: float) -> CrawlerRun:
+    """Period after period from ``start`` (``plan``: period, limit, stop when periodic)."""
+    T, limit, until_periodic = plan
+    x, v = start
     res = None
     periodic = False
     history = []
@@ -332,13 +404,55 @@ def simulate_model(
         history.append(res)
         low = [res.excursion_extrema(j)["d_min"] for j in range(model.n - 1)]
         lowest = low if not lowest else [min(a, b) for a, b in zip(lowest, low, strict=True)]
-        x, v = res.final_state
+        x, v = (res.balls.x1, res.balls.v1) if route == "verified" else res.final_state
         periodic = _is_periodic(res, rel)
-        if periods is None and periodic:
+        if until_periodic and periodic:
             break
     assert res is not None
     drift = () if periodic else None if len(history) < 2 else drifting(history, rel)
     return CrawlerRun(model, res, k + 1, periodic, route, tuple(history), tuple(lowest), drift)
+
+
+def _verified_run(model: Crawler, periods: int | None, limit: int, digits: int) -> CrawlerRun:
+    """The verified route, period by period; again at more precision where too wide."""
+    forces = model.forces(True)
+    start = (tuple(model.x0), tuple(model.v0))
+    guard = GUARD_BITS
+    for attempt in range(ATTEMPTS):
+        bits = math.ceil(digits * math.log2(10)) + guard
+
+        def step(x, v, ta, tb, bits=bits):
+            return simulate_chain_verified(
+                model.blocks, forces, model.links, (x, v), (ta, tb), digits, bits
+            )
+
+        plan = (model.period, limit, periods is None)
+        try:
+            run = _periods(model, "verified", step, start, plan, PERIODIC_REL)
+        except UndecidedError:
+            # undecided at this precision: the enclosures may have grown too wide to tell
+            # (they grow from event to event); only at the last precision is it final
+            if attempt == ATTEMPTS - 1:
+                raise
+            guard *= GUARD_GROWTH
+            continue
+        wide = _too_wide(run.result, digits)
+        if wide is None:
+            return run
+        guard *= GUARD_GROWTH
+    raise UndecidedError(
+        f"the verified route's enclosure of {wide} stays wider than 10^-{digits} x max(1, "
+        f"|value|) at {bits} bits: ask for fewer --digits or fewer periods"
+    )
+
+
+def _too_wide(res: VerifiedChainResult, digits: int) -> str | None:
+    """The first enclosed quantity whose radius exceeds ``10^-digits max(1, |mid|)``."""
+    for key, val in res.enclosed.items():
+        for b in val if isinstance(val, list) else [val]:
+            if float(b.rad()) > 10.0**-digits * max(1.0, abs(float(b.mid()))):
+                return key
+    return None
 
 
 def drifting(history: Sequence[ChainResult | IvpChainResult], rel: float = PERIODIC_REL) -> tuple:

@@ -41,6 +41,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
+from functools import cached_property
 
 import numpy as np
 
@@ -54,8 +55,10 @@ from wormsym.simulate.ivp import EVENT_BASE, EVENTS_PER_SEGMENT, IvpChainResult,
 DIGITS_RANGE = (6, 100)
 #: the default of ``--digits``
 DEFAULT_DIGITS = 30
-#: guard bits above ``digits * log2(10)`` of the first attempt (then x3, up to ``ATTEMPTS``)
+#: guard bits above ``digits * log2(10)`` of the first attempt
 GUARD_BITS = 64
+#: each further attempt has this many times the guard bits
+GUARD_GROWTH = 4
 #: attempts at growing precision before the route refuses (enclosures still too wide)
 ATTEMPTS = 3
 #: an interval of the scan shorter than this fraction of the mode's span that still
@@ -110,6 +113,12 @@ class Balls:
         Per actuator, the least and largest ``d_k`` on the span.
     digits, prec : int
         The requested digits and the working precision in bits.
+    masses : tuple of Fraction
+        The blocks' masses (exact).
+    springs : tuple
+        ``(i, j, stiffness, rest_length)`` per spring (exact).
+    span : tuple of Fraction
+        ``(t0, t1)``.
     """
 
     x0: tuple
@@ -125,6 +134,9 @@ class Balls:
     d_max: list = field(default_factory=list)
     digits: int = DEFAULT_DIGITS
     prec: int = 0
+    masses: tuple = ()
+    springs: tuple = ()
+    span: tuple = ()
 
 
 @dataclass
@@ -136,6 +148,74 @@ class VerifiedChainResult(IvpChainResult):
     """
 
     balls: Balls | None = None
+
+    @cached_property
+    def enclosed(self) -> dict[str, object]:
+        """:meth:`enclosures`, computed once."""
+        return self.enclosures()
+
+    def enclosures(self) -> dict[str, object]:
+        """Every reported quantity of the span as a ball (or a list of balls).
+
+        The keys of :meth:`wormsym.simulate.crawler.CrawlerRun.report` that are numbers
+        (``X``, ``V``, the energy terms, the excursions, ``period_error``,
+        ``energy_balance_residual``), and ``x_end``, ``v_end`` (the final state) and
+        ``event_times`` (every stretch's end). ``damper_dissipation`` and
+        ``spring_energy_change`` only with links.
+        """
+        b = self.balls
+        assert b is not None
+        flint = _flint()
+        with flint.ctx.workprec(b.prec):
+            q = lambda x: flint.arb(flint.fmpq(x.numerator, x.denominator))  # noqa: E731
+            n = len(b.x0)
+            M = sum(b.masses, Fraction(0))
+            disp = [x1 - x0 for x0, x1 in zip(b.x0, b.x1, strict=True)]
+            X = sum((q(m) * d for m, d in zip(b.masses, disp, strict=True)), flint.arb(0)) / q(M)
+            V = X / q(b.span[1] - b.span[0])
+            pairs = zip(b.masses, b.v0, b.v1, strict=True)
+            ke = sum((q(m) * (v1 * v1 - v0 * v0) for m, v0, v1 in pairs), flint.arb(0)) / 2
+
+            def stored(x):
+                return sum(
+                    (q(k) * (x[j] - x[i] - q(r)) ** 2 / 2 for i, j, k, r in b.springs),
+                    flint.arb(0),
+                )
+
+            dU = stored(b.x1) - stored(b.x0)
+            absolute = [2 * p - w for p, w in zip(b.work_positive, b.work, strict=True)]
+            errs = [abs(v1 - v0) for v0, v1 in zip(b.v0, b.v1, strict=True)]
+            errs += [abs((b.x1[k + 1] - b.x1[k]) - (b.x0[k + 1] - b.x0[k])) for k in range(n - 1)]
+            err = errs[0]
+            for e in errs[1:]:
+                err = _max(err, e)
+            zero = flint.arb(0)
+            residual = sum(b.work, zero) - sum(b.dissipation, zero) - ke
+            out: dict[str, object] = {
+                "X": X,
+                "V": V,
+                "block_displacement": disp,
+                "actuator_work": list(b.work),
+                "actuator_work_positive": list(b.work_positive),
+                "actuator_work_absolute": absolute,
+                "dissipation": list(b.dissipation),
+            }
+            if self.links:
+                residual = residual - sum(b.damping, zero) - dU
+                out["damper_dissipation"] = list(b.damping)
+                out["spring_energy_change"] = dU
+            out |= {
+                "kinetic_energy_change": ke,
+                "excursion_min": list(b.d_min),
+                "excursion_max": list(b.d_max),
+                "E": [hi - lo for lo, hi in zip(b.d_min, b.d_max, strict=True)],
+                "period_error": err,
+                "energy_balance_residual": residual,
+                "x_end": list(b.x1),
+                "v_end": list(b.v1),
+                "event_times": list(b.times),
+            }
+        return out
 
 
 class _Chain:
@@ -233,10 +313,23 @@ class _Mode:
         return self.state[i] != 0 or self.chain.free[i]
 
     def w(self, t):
-        """The state ball at local time ``t`` (an arb ball or a number)."""
+        """The state ball at local time ``t`` (an arb ball or a number).
+
+        For a ball ``t = m +/- r``, the mean-value form ``w(m) + w'(t) (t - m)``: its radius
+        grows by ``|w'| r`` (the motion's speed), not by ``|A| |w| r`` (a naive exponential
+        of a ball matrix, tens of times wider here, which compounds from event to event).
+        """
         if self.zero:
             return self.w0
-        return (self.A * t).exp() * self.w0
+        f = self.chain.flint
+        if not isinstance(t, f.arb):
+            t = f.arb(t)
+        if t.rad() == 0:
+            return (self.A * t).exp() * self.w0
+        m = f.arb(t.mid())
+        wm = (self.A * m).exp() * self.w0
+        wd = self.A * ((self.A * t).exp() * self.w0)
+        return wm + wd * (t - m)
 
     def row(self, r: Sequence[Fraction]):
         """A rational row as a 1 x N arb matrix."""
@@ -625,7 +718,12 @@ def simulate_chain_verified(
             wq = None
             w0 = flint.arb_mat([[c] for c in (*x0, *v0)] + [[flint.arb(1)]])
         balls, stretches = _run(chain, fs, w0, wq, (t0, t1))
-        balls.digits, balls.prec = digits, bits
+        balls.digits, balls.prec, balls.span = digits, bits, (t0, t1)
+        balls.masses = tuple(Fraction(b.mass) for b in blocks)
+        balls.springs = tuple(
+            (lk.blocks[0], lk.blocks[1], Fraction(lk.stiffness), Fraction(lk.rest_length))
+            for lk in chain.springs
+        )
     profiles = tuple(as_profile(f) for f in fs)
     fblocks = tuple(Block(float(b.mass), float(b.f_fw), float(b.f_bw)) for b in blocks)
     return VerifiedChainResult(fblocks, profiles, stretches, 0.0, tuple(links), balls)
@@ -855,3 +953,24 @@ def _damper(mode: _Mode, lk: Link, te):
     G = E22.transpose() * E12
     val = (mode.w0.transpose() * G * mode.w0)[0, 0]
     return _nonneg(val)
+
+
+def ball_json(x, digits: int) -> dict[str, object]:
+    """``{"mid": decimal string, "rad": float}``: a ball that contains the enclosure ``x``.
+
+    The midpoint is printed to ``digits + 3`` significant digits; the radius bounds the
+    distance from that decimal to every point of ``x`` (its rounding included), rounded up.
+    """
+    flint = _flint()
+    with flint.ctx.workprec(4 * digits + 128):
+        mid = x.mid().str(digits + 3, radius=False)
+        rad = float((x - flint.arb(mid)).abs_upper())
+    return {"mid": mid, "rad": math.nextafter(rad, math.inf) if rad else 0.0}
+
+
+def ball_text(x, digits: int) -> str:
+    """The enclosure ``x`` as text: the digits it guarantees (at most ``digits``), its radius.
+
+    python-flint's ``[m +/- r]``; an exact value prints as its digits alone.
+    """
+    return x.str(digits, radius=True)
