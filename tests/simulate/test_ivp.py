@@ -392,7 +392,7 @@ def test_damper_dissipates_what_the_balance_misses():
 def test_event_routes_refuse_links_and_name_ivp(route):
     model = _pair(1, 1, (R(1, 10), 1), (R(1, 10), 1), [Link("damper", (0, 1), damping=1)], (0, 1))
     with pytest.raises(
-        ParameterError, match="springs or dampers.*--route ivp or --route closed-form"
+        ParameterError, match="springs or dampers.*--route closed-form or --route verified"
     ):
         simulate_model(model, periods=1, route=route)
 

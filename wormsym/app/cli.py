@@ -257,7 +257,8 @@ def _simulate_model(ns: argparse.Namespace) -> CrawlerRun:
             raise ParameterError(f"{flag} does not apply to --model (the N-block routes)")
     periods = checked_periods(ns.periods)
     rtol = parse_number("--rtol", ns.rtol)
-    return simulate_crawler(load_model(ns.model), periods, ns.route or DEFAULT_ROUTE, rtol)
+    route = ns.route or DEFAULT_ROUTE
+    return simulate_crawler(load_model(ns.model), periods, route, rtol, ns.digits)
 
 
 def cmd_simulate(ns: argparse.Namespace) -> int:
@@ -274,6 +275,8 @@ def cmd_simulate(ns: argparse.Namespace) -> int:
             print(f"wormsym simulate: warning: {line}", file=sys.stderr)
         outputs.write_motion_outputs(ns, lambda: motion.from_crawler_run(mrun), dt)
         return 0
+    if ns.digits is not None:
+        raise ParameterError("--digits needs --model and --route verified")
     res = simulate_request(ns).run()
     out = res.summary
     if ns.json:
@@ -823,7 +826,15 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"double (default): {ROUTE_WORDS['double']} (round-off accuracy); rational: "
         f"{ROUTE_WORDS['rational']}, the same algorithm (with --model only: work, "
         "dissipation and kinetic energy balance exactly, slower for long schedules); ivp: "
-        f"{ROUTE_WORDS['ivp']} (the same report keys, for comparing the routes; --rtol)",
+        f"{ROUTE_WORDS['ivp']} (the same report keys, for comparing the routes; --rtol); "
+        f"with --model also closed-form: {ROUTE_WORDS['closed-form']}, and verified: "
+        f"{ROUTE_WORDS['verified']} (--digits; needs python-flint, the verified extra)",
+    )
+    sm.add_argument(
+        "--digits",
+        metavar="D",
+        help="with --model --route verified: every reported enclosure's radius at most "
+        "10^-D x max(1, |value|), 6 <= D <= 100 (default 30)",
     )
     sm.add_argument(
         "--exact",

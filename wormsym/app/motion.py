@@ -208,7 +208,7 @@ def from_crawler_run(run) -> Motion:
     """The motion of every simulated period of a :class:`~wormsym.simulate.crawler.CrawlerRun`."""
     history = list(run.history) or [run.result]
     n = run.result.n
-    if run.route in ("ivp", "closed-form"):  # stretches with a dense output
+    if run.route in ("ivp", "closed-form", "verified"):  # stretches with a dense output
         times = {float(s.t0) for r in history for s in r.stretches}
         sampler = _stretch_sampler(history)
     else:
@@ -216,7 +216,7 @@ def from_crawler_run(run) -> Motion:
         sampler = _track_sampler([[r.tracks[i] for r in history] for i in range(n)])
     times.add(float(history[-1].t_end))
     events = np.array(sorted(times))
-    if run.route in ("ivp", "closed-form"):  # one stretch: every regime and force fixed
+    if run.route in ("ivp", "closed-form", "verified"):  # one stretch: every regime and force fixed
         ss = [s for r in history for s in r.stretches]
         starts = [float(s.t0) for s in ss]
         forces = _on_intervals(events, starts, [[float(c) for c in s.force] for s in ss]).T

@@ -267,7 +267,60 @@ def _route(*routes: str) -> dict[str, Any]:
     return _str(f"the simulator's route (--route; {words})", enum=list(routes))
 
 
-def _model_simulation(links: bool = False) -> dict[str, Any]:
+def _ball(what: str) -> dict[str, Any]:
+    return _object(
+        f"{what}: the ball mid +/- rad, proved to contain the true value",
+        {
+            "mid": _str("the midpoint, a decimal number (digits + 3 significant digits)"),
+            "rad": _num("the radius: no point of the enclosure is further from mid", minimum=0),
+        },
+    )
+
+
+def _enclosure(links: bool) -> dict[str, Any]:
+    """The verified route's ``enclosure``: a ball per number of the report."""
+    keys = [
+        "X",
+        "V",
+        "block_displacement",
+        "actuator_work",
+        "actuator_work_positive",
+        "actuator_work_absolute",
+        "dissipation",
+        *(("damper_dissipation", "spring_energy_change") if links else ()),
+        "kinetic_energy_change",
+        "excursion_min",
+        "excursion_max",
+        "E",
+        "period_error",
+        "energy_balance_residual",
+    ]
+    lists = {
+        "block_displacement",
+        "actuator_work",
+        "actuator_work_positive",
+        "actuator_work_absolute",
+        "dissipation",
+        "damper_dissipation",
+        "excursion_min",
+        "excursion_max",
+        "E",
+    }
+    props = {
+        k: _array(_ball(f"{k}[i]"), f"the enclosures of {k}, entry by entry")
+        if k in lists
+        else _ball(f"the enclosure of {k}")
+        for k in keys
+    }
+    props["x_end"] = _array(_ball("x_i at t_end"), "the positions at t_end, rear to front")
+    props["v_end"] = _array(_ball("x_i' at t_end"), "the velocities at t_end, rear to front")
+    props["event_times"] = _array(
+        _ball("an event time"), "the end of every stretch of the period (events and force breaks)"
+    )
+    return _object("every number of the report enclosed (the verified route)", props)
+
+
+def _model_simulation(links: bool = False, verified: bool = False) -> dict[str, Any]:
     per_block = "one number per block, rear to front"
     per_actuator = "one number per actuator k (blocks k and k + 1)"
     mode = _object(
@@ -329,6 +382,21 @@ def _model_simulation(links: bool = False) -> dict[str, Any]:
             _array(mode, "one block's states in time order"), "per block, rear to front"
         ),
     }
+    if not links:
+        for key in ("damper_dissipation", "spring_energy_change"):
+            del props[key]
+    if verified:
+        props["route"] = _route("verified")
+        props["digits"] = _int("--digits: each enclosure's radius <= 10^-digits max(1, |x|)")
+        props["enclosure"] = _enclosure(links)
+        return _object(
+            "a crawler model on --route verified (has the keys model and enclosure; the "
+            "numbers are the enclosures' midpoints)"
+            + (", with springs or dampers" if links else ""),
+            props,
+            title="--model crawler, verified" + (", with links" if links else ""),
+        )
+    props["route"] = _route(*(r for r in ROUTES if r != "verified"))
     if links:
         return _object(
             "a crawler model with springs or dampers ([[link]] tables; has the keys model "
@@ -336,8 +404,6 @@ def _model_simulation(links: bool = False) -> dict[str, Any]:
             props,
             title="--model crawler with links",
         )
-    for key in ("damper_dissipation", "spring_energy_change"):
-        del props[key]
     return _object(
         "a crawler model (--model FILE; has the key model): the reported period",
         props,
@@ -356,13 +422,16 @@ def simulate_schema() -> dict[str, Any]:
     return _document(
         "simulate",
         {
-            "description": "One of three objects: the two-block gait (no key model), a "
-            "--model crawler (the key model) or a --model crawler with springs or dampers "
-            f"(the keys model and spring_energy_change). {UNITS}",
+            "description": "One of five objects: the two-block gait (no key model), a "
+            "--model crawler (the key model), a --model crawler with springs or dampers "
+            "(the keys model and spring_energy_change), and either on the verified route "
+            f"(the key enclosure). {UNITS}",
             "oneOf": [
                 _two_block_simulation(),
                 _model_simulation(),
                 _model_simulation(links=True),
+                _model_simulation(verified=True),
+                _model_simulation(links=True, verified=True),
             ],
         },
     )

@@ -34,6 +34,7 @@ from wormsym.simulate.verified import (
     ball_json,
     ball_text,
     check_digits,
+    enclosure_text,
     simulate_chain_verified,
 )
 
@@ -524,7 +525,9 @@ def report_keys(links: bool = False) -> tuple[str, ...]:
 def format_report(rep: Mapping) -> str:
     """The report as text lines (``wormsym simulate --model`` without ``--json``).
 
-    Floats are shown to 12 significant digits; ``--json`` carries them in full.
+    Floats are shown to 12 significant digits; ``--json`` carries them in full. On the
+    verified route every enclosed number is shown as ``[digits +/- radius]``, only the
+    digits its enclosure guarantees, and the final state and event times follow.
     """
 
     def show(val: object) -> str:  # floats at 12 significant digits (the JSON keeps all)
@@ -534,11 +537,20 @@ def format_report(rep: Mapping) -> str:
             return "[" + ", ".join(show(v) for v in val) + "]"
         return str(val)
 
+    enc = rep.get("enclosure")
+
+    def ball(val: object) -> str:  # the verified route: the digits each enclosure guarantees
+        if isinstance(val, list):
+            return "[" + ", ".join(ball(v) for v in val) + "]"
+        return enclosure_text(val, rep["digits"])  # type: ignore[arg-type]
+
     lines = []
     for k, val in rep.items():
-        if k == "modes":
+        if k in ("modes", "enclosure"):
             continue
-        lines.append(f"{k:24s} {show(val)}")
+        lines.append(f"{k:24s} {ball(enc[k]) if enc and k in enc else show(val)}")
+    for k in ("x_end", "v_end", "event_times") if enc else ():
+        lines.append(f"{k:24s} {ball(enc[k])}")
     lines.append("modes per block (state, start, end):")
     for i, ms in enumerate(rep["modes"]):
         lines.append(f"  block {i}:")

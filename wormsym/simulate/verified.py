@@ -111,6 +111,9 @@ class Balls:
         Per actuator (the first two), per block and per damper, over the span.
     d_min, d_max : list of arb
         Per actuator, the least and largest ``d_k`` on the span.
+    turns : list of list of arb
+        Per actuator, the times where ``x_{k+1}' - x_k'`` changes sign inside a stretch
+        (the turning points of ``d_k``).
     digits, prec : int
         The requested digits and the working precision in bits.
     masses : tuple of Fraction
@@ -132,6 +135,7 @@ class Balls:
     damping: list = field(default_factory=list)
     d_min: list = field(default_factory=list)
     d_max: list = field(default_factory=list)
+    turns: list = field(default_factory=list)
     digits: int = DEFAULT_DIGITS
     prec: int = 0
     masses: tuple = ()
@@ -451,11 +455,13 @@ class _Scanner:
             return "unknown"
         return "one" if sb == 0 or sa != sb else "free"
 
-    def newton(self, e: int, a, b, sa: int):
+    def newton(self, e: int, a, b, sa: int, certain: bool = True):
         """The zero of function ``e`` in ``[a, b]`` (one, certified), narrowed to a ball.
 
         Interval Newton where it contracts, bisection by the sign at the midpoint where it
         does not; it ends where neither narrows the ball any more (the state's own radius).
+        ``certain=False``: ``g`` is monotone on ``[a, b]`` but a zero is not proved; the
+        ball returned holds it if there is one, and ``None`` proves there is none.
         """
         f, mode = self.f, self.mode
         row, drow = self.rows[e], self.drows[e]
@@ -467,6 +473,8 @@ class _Scanner:
             if dI > 0 or dI < 0:
                 N = m - gm / dI
                 if not N.overlaps(I):
+                    if not certain:
+                        return None  # every zero in I lies in N: there is none
                     raise UndecidedError("interval Newton left its bracket (an internal error)")
                 J = N.intersection(I)
                 if J.rad() < 0.5 * I.rad():
@@ -523,6 +531,20 @@ class _Scanner:
                 wb, wI = Eh * wa, EI * wa
             gb = self.values_at(wb)
             kinds = [self._classify(e, a, wI, ga[e], gb[e]) for e in range(len(self.fns))]
+            ends: list[tuple[int, object]] = []
+            if last and not first and "unknown" in kinds:
+                # the turning points at the mode's end: a zero on the end itself (d_k' = 0
+                # where a block stops) leaves g(S) undecided; where g is monotone on the
+                # interval, interval Newton encloses the zero it may have there (a ball
+                # that then merges with the end) or proves there is none
+                for e, k in enumerate(kinds):
+                    if k == "unknown" and _sign_of(ga[e]) not in (None, 0):
+                        dI = (self.drows[e] * wI)[0, 0]
+                        if dI > 0 or dI < 0:
+                            z = self.newton(e, a, b, _sign_of(ga[e]), certain=False)
+                            kinds[e] = "free" if z is None else "end"
+                            if z is not None:
+                                ends.append((e, z))
             if "unknown" in kinds:
                 h *= 0.5
                 if steps:  # a fresh state at a, from the closed form
@@ -545,6 +567,7 @@ class _Scanner:
                 for e, k in enumerate(kinds)
                 if k == "one"
             ]
+            hits += ends
             hits.sort(key=lambda p: float(p[1].mid()))
             if hits and first:
                 return hits
@@ -754,6 +777,7 @@ def _run(chain: _Chain, forces, w0, wq, span) -> tuple[Balls, list[Stretch]]:
         work_positive=[f.arb(0)] * (n - 1),
         dissipation=[f.arb(0)] * n,
         damping=[f.arb(0)] * len(chain.dampers),
+        turns=[[] for _ in range(n - 1)],
     )
     d_start = [w0[k + 1, 0] - w0[k, 0] for k in range(n - 1)]
     balls.d_min, balls.d_max = list(d_start), list(d_start)
@@ -813,7 +837,7 @@ def _run(chain: _Chain, forces, w0, wq, span) -> tuple[Balls, list[Stretch]]:
                         moving[j] = mode.state[j]
             s = _stretch(mode, tc, te, w0, w1, balls)
             stretches.append(s)
-            balls.times.append(tc + te)
+            balls.times.append(tc + te if hits else chain.arb(b))  # a break: exact
             w0 = w1
             if not mode.zero:
                 wq = None
@@ -852,6 +876,7 @@ def _stretch(mode: _Mode, tc, te, w0, w1, balls: Balls) -> Stretch:
         sc = _Scanner(mode, vz)
         for e, tz in sc.scan(te, first=False):
             zeros[vz[e].index].append(tz)
+            balls.turns[vz[e].index].append(tc + tz)
     work, wpos = [], []
     for k in range(n - 1):
         fk = ch.arb(mode.fv[k])
@@ -974,3 +999,14 @@ def ball_text(x, digits: int) -> str:
     python-flint's ``[m +/- r]``; an exact value prints as its digits alone.
     """
     return x.str(digits, radius=True)
+
+
+def enclosure_text(ball: dict, digits: int) -> str:
+    """A ``{"mid", "rad"}`` of the JSON report as text: ``[digits +/- radius]``.
+
+    Only the digits the ball guarantees are printed (python-flint's decimal output of the
+    ball ``mid +/- rad``, at most ``digits + 3`` of them); an exact value prints alone.
+    """
+    flint = _flint()
+    with flint.ctx.workprec(4 * digits + 128):
+        return flint.arb(ball["mid"], ball["rad"]).str(digits + 3, radius=True)

@@ -22,6 +22,7 @@ from wormsym.model.params import (
     shorten,
 )
 from wormsym.simulate.crawler import CrawlerRun, render_run, simulate_model
+from wormsym.simulate.verified import DEFAULT_DIGITS, check_digits
 from wormsym.verbs.evaluate import GaitRequest, finite
 
 __all__ = ["CrawlerRun", "render_run", "simulate_crawler", "simulate_point"]  # the app's names
@@ -201,6 +202,7 @@ def simulate_crawler(
     periods: int | None = None,
     route: Route = DEFAULT_ROUTE,
     rtol: Number = DEFAULT_RTOL,
+    digits: int | str | None = None,
 ) -> CrawlerRun:
     """``wormsym simulate --model``: an N-block crawler, period by period.
 
@@ -210,17 +212,23 @@ def simulate_crawler(
         The crawler model.
     periods : int, optional
         Simulate this many periods (default: until the motion repeats).
-    route : {"double", "rational", "ivp"}
+    route : {"double", "rational", "ivp", "closed-form", "verified"}
         The simulator's route (``checked_route``).
     rtol : number
         The ODE route's tolerance (``checked_rtol``).
+    digits : int or str, optional
+        The verified route's digits (``--digits``, in
+        ``wormsym.simulate.verified.DIGITS_RANGE``; default 30); only with ``verified``.
 
     Returns
     -------
     CrawlerRun
     """
     route = checked_route(route, model=True)
-    return simulate_model(model, periods, route, rtol=checked_rtol(rtol))
+    if digits is not None and route != "verified":
+        raise ParameterError(f"--digits applies to --route verified only, not --route {route}")
+    places = DEFAULT_DIGITS if digits is None else check_digits(digits)
+    return simulate_model(model, periods, route, rtol=checked_rtol(rtol), digits=places)
 
 
 @dataclass(frozen=True)
