@@ -422,11 +422,32 @@ def _cli(args, capsys):
         (["--model", "inchworm", "--design", "constant"], "does not apply to --model"),
         (["--model", "inchworm", "--strict"], "does not apply to --model"),
         (["--T", "10", "--periods", "2"], "are required"),
+        (["--model", "capsule", "--route", "verified", "--digits", "3"], "--digits must be"),
+        (["--model", "capsule", "--route", "verified", "--digits", "1e9"], "--digits must be"),
+        (["--model", "capsule", "--digits", "20"], "--digits applies to --route verified"),
+        (["--T", "10", "--digits", "20"], "--digits needs --model and --route verified"),
+        (["--model", "paper", "--route", "verified"], "does not decide whether it slides"),
     ],
 )
 def test_bad_model_options(args, msg, capsys):
     rc, out, err = _cli(["simulate", *args], capsys)
     assert rc == 2 and err.count("\n") == 1 and msg in err, err
+
+
+def test_cli_model_route_verified(capsys):
+    pytest.importorskip("flint", reason="python-flint (the verified extra) is not installed")
+    argv = ["simulate", "--model", "spring-pair", "--route", "verified", "--digits", "12"]
+    rc, out, err = _cli([*argv, "--json"], capsys)
+    assert rc == 0, err
+    rep = json.loads(out)
+    assert rep["route"] == "verified" and rep["digits"] == 12
+    assert list(rep) == [*runner.report_keys(links=True), "digits", "enclosure"]
+    ball = rep["enclosure"]["X"]
+    assert abs(float(ball["mid"]) - rep["X"]) <= 1e-15 and 0 < ball["rad"] < 1e-12
+    rc, out, err = _cli(argv, capsys)
+    assert rc == 0, err
+    (line,) = [ln for ln in out.splitlines() if ln.startswith("X ")]
+    assert "+/-" in line and ball["mid"][:12] in line  # the digits the ball guarantees
 
 
 def test_cli_model_route_ivp(capsys):

@@ -48,6 +48,7 @@ import numpy as np
 from wormsym.model.crawler import Block, Link
 from wormsym.model.force import PiecewiseConstant, as_profile
 from wormsym.model.params import ParameterError
+from wormsym.simulate.closed import expm
 from wormsym.simulate.common import SimulationError
 from wormsym.simulate.ivp import EVENT_BASE, EVENTS_PER_SEGMENT, IvpChainResult, Stretch
 
@@ -69,7 +70,7 @@ STEPS_PER_SCALE = 4
 
 
 def check_digits(digits: object) -> int:
-    """``digits`` as an int in :data:`DIGITS_RANGE`, or a one-line :class:`ParameterError`."""
+    """``digits`` as an int in ``DIGITS_RANGE``, or a one-line ``ParameterError``."""
     lo, hi = DIGITS_RANGE
     text = str(digits).strip()
     ok = isinstance(digits, int) and not isinstance(digits, bool)
@@ -93,7 +94,7 @@ def _flint():
 class UndecidedError(SimulationError):
     """The enclosures cannot decide what happens next: the route says so instead of guessing.
 
-    A :class:`~wormsym.simulate.common.SimulationError` (one line on the command line, exit 2).
+    A :class:`~wormsym.simulate.SimulationError` (one line on the command line, exit 2).
     """
 
 
@@ -222,7 +223,7 @@ class VerifiedChainResult(IvpChainResult):
         return out
 
 
-class _Chain:
+class _ArbChain:
     """The chain in exact rationals and in arb: masses, friction, links, forces."""
 
     def __init__(self, blocks: Sequence[Block], links: Sequence[Link], forces, flint) -> None:
@@ -283,10 +284,10 @@ def _sign_of(b) -> int | None:
     return 0 if b.is_zero() else None
 
 
-class _Mode:
+class _ArbMode:
     """One mode: ``A``, the event rows, the state at its start (balls, maybe exact)."""
 
-    def __init__(self, chain: _Chain, state: list[int], fv, w0, wq, kicked=()) -> None:
+    def __init__(self, chain: _ArbChain, state: list[int], fv, w0, wq, kicked=()) -> None:
         f = chain.flint
         n = chain.n
         N = 2 * n + 1
@@ -381,7 +382,7 @@ class _Fn:
     direction: int  # stop/break: the slide direction after; vz: 0
 
 
-def _functions(mode: _Mode) -> list[_Fn]:
+def _functions(mode: _ArbMode) -> list[_Fn]:
     ch, n = mode.chain, mode.n
     out = []
     for i in range(n):
@@ -401,7 +402,7 @@ def _functions(mode: _Mode) -> list[_Fn]:
     return out
 
 
-def _vz_functions(mode: _Mode) -> list[_Fn]:
+def _vz_functions(mode: _ArbMode) -> list[_Fn]:
     out = []
     n = mode.n
     for k in range(n - 1):
@@ -416,7 +417,7 @@ def _vz_functions(mode: _Mode) -> list[_Fn]:
 class _Scanner:
     """The zeros of a mode's functions on ``[0, S]``, each enclosed or refused."""
 
-    def __init__(self, mode: _Mode, fns: list[_Fn]) -> None:
+    def __init__(self, mode: _ArbMode, fns: list[_Fn]) -> None:
         f = mode.chain.flint
         self.f, self.mode, self.fns = f, mode, fns
         self.R = f.arb_mat([[mode.chain.arb(c) for c in fn.row] for fn in fns]) if fns else None
@@ -579,7 +580,7 @@ class _Scanner:
             h = min(2 * h, hmax)
 
 
-def _decide_rest(chain: _Chain, i: int, push) -> int:
+def _decide_rest(chain: _ArbChain, i: int, push) -> int:
     """A block at rest under ``push`` (ball or rational): +1, -1 or 0, decided or refused."""
     ff, fb = chain.ff[i], chain.fb[i]
     if isinstance(push, Fraction):
@@ -602,7 +603,9 @@ def _dot(r, v):
     return sum((a * b for a, b in zip(r, v, strict=True)), Fraction(0))
 
 
-def _regime(chain: _Chain, fv, w0, wq, kick: dict[int, int], moving: dict[int, int]) -> list[int]:
+def _regime(
+    chain: _ArbChain, fv, w0, wq, kick: dict[int, int], moving: dict[int, int]
+) -> list[int]:
     """The blocks' states at a mode's start.
 
     ``moving``: blocks known to slide on (their velocity's sign, certified); ``kick``:
@@ -634,7 +637,7 @@ def _regime(chain: _Chain, fv, w0, wq, kick: dict[int, int], moving: dict[int, i
         return state
     for _ in range(n + 1):  # exact start: a push on its threshold, moving out, slides
         changed = False
-        probe = _Mode(chain, state, fv, w0, wq)
+        probe = _ArbMode(chain, state, fv, w0, wq)
         for i, push in rest:
             if state[i] != 0:
                 continue
@@ -731,7 +734,7 @@ def simulate_chain_verified(
         raise ParameterError(f"t_span must have t1 > t0, got ({t0}, {t1})")
     bits = prec or math.ceil(digits * math.log2(10)) + GUARD_BITS
     with flint.ctx.workprec(bits):
-        chain = _Chain(blocks, links, fs, flint)
+        chain = _ArbChain(blocks, links, fs, flint)
         x0, v0 = state
         exact = all(isinstance(c, int | Fraction) for c in (*x0, *v0))
         if exact:
@@ -765,7 +768,7 @@ def _cuts(forces: Sequence[PiecewiseConstant], t0: Fraction, t1: Fraction) -> li
     return out
 
 
-def _run(chain: _Chain, forces, w0, wq, span) -> tuple[Balls, list[Stretch]]:
+def _run(chain: _ArbChain, forces, w0, wq, span) -> tuple[Balls, list[Stretch]]:
     f = chain.flint
     n = chain.n
     cuts = _cuts(forces, *span)
@@ -802,7 +805,7 @@ def _run(chain: _Chain, forces, w0, wq, span) -> tuple[Balls, list[Stretch]]:
                     f"more than {max_events} events on [{span[0]}, {span[1]}]: the motion chatters"
                 )
             state = _regime(chain, fv, w0, wq, kick, moving)
-            mode = _Mode(chain, state, fv, w0, wq, kick)
+            mode = _ArbMode(chain, state, fv, w0, wq, kick)
             S = chain.arb(b) - tc
             scan = _Scanner(mode, _functions(mode))
             hits = scan.scan(S, first=True) if not mode.zero else []
@@ -853,7 +856,7 @@ def _sgn(x: Fraction) -> int:
     return 1 if x > 0 else -1 if x < 0 else 0
 
 
-def _fix(mode: _Mode, w0, w1, f):
+def _fix(mode: _ArbMode, w0, w1, f):
     """Blocks at rest in the mode keep their exact position and velocity."""
     n = mode.n
     out = f.arb_mat(w1)
@@ -865,7 +868,7 @@ def _fix(mode: _Mode, w0, w1, f):
     return out
 
 
-def _stretch(mode: _Mode, tc, te, w0, w1, balls: Balls) -> Stretch:
+def _stretch(mode: _ArbMode, tc, te, w0, w1, balls: Balls) -> Stretch:
     """The mode as a float :class:`~wormsym.simulate.ivp.Stretch`; its balls into ``balls``."""
     ch, n = mode.chain, mode.n
     f = ch.flint
@@ -929,8 +932,6 @@ def _stretch(mode: _Mode, tc, te, w0, w1, balls: Balls) -> Stretch:
     t0f = fl(tc)
 
     def dense(t, A=A, wf=wf, t0f=t0f):
-        from wormsym.simulate.closed import expm
-
         ts = np.atleast_1d(np.asarray(t, dtype=float)) - t0f
         r = np.array([(expm(A * s) @ wf)[: 2 * n] for s in ts]).T
         return r[:, 0] if np.ndim(t) == 0 else r
@@ -955,7 +956,7 @@ def _stretch(mode: _Mode, tc, te, w0, w1, balls: Balls) -> Stretch:
     )
 
 
-def _damper(mode: _Mode, lk: Link, te):
+def _damper(mode: _ArbMode, lk: Link, te):
     """``int_0^te c (v_j - v_i)^2 dt`` by Van Loan's block exponential, in arb."""
     f, n, N = mode.chain.flint, mode.n, mode.N
     if mode.zero:
