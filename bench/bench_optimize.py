@@ -76,17 +76,8 @@ def grid(path: str, P: Constants, fast: bool) -> int:
             try:
                 r = optimize(Problem("speed", exc, P.replace(L=L)), fast=fast, paper=False)
                 j = r.as_json()
-                row = [
-                    L,
-                    exc,
-                    j["value"],
-                    j["bound"],
-                    j["gap"],
-                    j["status"],
-                    j["strokes"],
-                    j["E"],
-                    round(r.seconds, 2),
-                ]
+                row = [L, exc, j["value"], j["bound"], j["gap"], j["status"], j["strokes"],
+                       j["E"], round(r.seconds, 2)]
             except ParameterError as exc_:
                 row = [L, exc, "", "", "", f"none: {exc_}", "", "", ""]
             rows.append(row)

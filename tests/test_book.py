@@ -741,7 +741,9 @@ def test_pdf(pdf, pdf_pages):
     mark = norm("One page per layer of the package")  # the API reference's first words
     api = next((i for i, pg in enumerate(pages) if mark in norm(pg)), None)
     assert api is not None, "the PDF has the API reference"
-    prose = [ln for ln in "\n".join(pages[:api]).splitlines() if '"' not in ln and "'" not in ln]
+    prose = [
+        ln for ln in "\n".join(pages[:api]).splitlines() if '"' not in ln and "'" not in ln
+    ]
     for raw in ("\\frac", "\\left", "\\begin{", "\\mathtt", "$$"):
         assert not [ln for ln in prose if raw in ln], raw
     leftover = [ln for ln in prose if re.search(r"\$[^$]{1,80}\$", ln)]
@@ -1182,15 +1184,13 @@ def test_using_page_animations_play_offline(server, browser):
     assert (html / "book" / "using.html").exists()
     _load(browser, f"{base}/book/using.html")
     n_img = browser.execute_script(
-        "return [...document.querySelectorAll('main img')].filter(i => i.naturalWidth > 0).length"
+        "return [...document.querySelectorAll('main img')]"
+        ".filter(i => i.naturalWidth > 0).length"
     )
     assert n_img >= 5  # simulate --plot, optimize --plot, the sweep map, MuJoCo, --model
-    assert (
-        browser.execute_script(
-            "return document.querySelectorAll('.output.stderr, .output.traceback').length"
-        )
-        == 0
-    )
+    assert browser.execute_script(
+        "return document.querySelectorAll('.output.stderr, .output.traceback').length"
+    ) == 0
     names = browser.execute_script(
         "return Object.keys(window).filter(k => /^anim[0-9a-f]{32}$/.test(k))"
     )

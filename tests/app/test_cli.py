@@ -426,7 +426,6 @@ def _cli(args, capsys):
         (["--model", "capsule", "--route", "verified", "--digits", "1e9"], "--digits must be"),
         (["--model", "capsule", "--digits", "20"], "--digits applies to --route verified"),
         (["--T", "10", "--digits", "20"], "--digits needs --model and --route verified"),
-        (["--model", "paper", "--route", "verified"], "does not decide whether it slides"),
     ],
 )
 def test_bad_model_options(args, msg, capsys):
@@ -448,6 +447,9 @@ def test_cli_model_route_verified(capsys):
     assert rc == 0, err
     (line,) = [ln for ln in out.splitlines() if ln.startswith("X ")]
     assert "+/-" in line and ball["mid"][:12] in line  # the digits the ball guarantees
+    # a mode the balls cannot decide: one line, exit 2 (the paper's push exactly at -f_bw)
+    rc, out, err = _cli(["simulate", "--model", "paper", "--route", "verified"], capsys)
+    assert rc == 2 and err.count("\n") == 1 and "does not decide whether it slides" in err
 
 
 def test_cli_model_route_ivp(capsys):
