@@ -46,3 +46,5 @@ __all__ = [
     "simulate",
     "periodic_orbit",
 ]
+
+
