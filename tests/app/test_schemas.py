@@ -286,3 +286,22 @@ PLANTED = _planted()
 @pytest.mark.parametrize("what, verb, data", PLANTED, ids=[p[0] for p in PLANTED])
 def test_a_planted_wrong_output_fails(what, verb, data):
     assert _errors(verb, data), what
+
+
+@pytest.mark.parametrize("name", ["capsule", "inchworm"])
+def test_the_verified_route_validates_and_a_wrong_ball_fails(name, capsys):
+    pytest.importorskip("flint", reason="python-flint (the verified extra) is not installed")
+    argv = ["simulate", "--model", name, "--route", "verified", "--digits", "8", "--json"]
+    assert main(argv) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert _errors("simulate", data) == []
+    for change in (
+        lambda d: d["enclosure"]["X"].pop("rad"),
+        lambda d: d["enclosure"]["X"].update(rad=-1.0),
+        lambda d: d["enclosure"]["X"].update(mid=1.0),
+        lambda d: d.pop("enclosure"),
+        lambda d: d.update(route="closed-form"),
+    ):
+        wrong = copy.deepcopy(data)
+        change(wrong)
+        assert _errors("simulate", wrong)

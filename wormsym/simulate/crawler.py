@@ -323,7 +323,8 @@ def simulate_model(
     midpoints, and ``rel = max(PERIODIC_REL, IVP_PERIODIC_RTOL * rtol)`` (``100 rtol``)
     for the ODE route, whose states carry the integrator's error. The verified route
     starts at ``digits * log2(10) + GUARD_BITS`` bits and, where an enclosure of the
-    reported period is wider than asked, or an event is undecided, runs again with
+    reported period is wider than asked, runs again with the bits it lacked added (and a
+    margin; at least twice the guard bits), or where an event is undecided, with
     ``GUARD_GROWTH`` times the guard bits (``ATTEMPTS`` runs at most; the enclosures grow
     from event to event, so long runs need more bits).
     """
@@ -437,23 +438,30 @@ def _verified_run(model: Crawler, periods: int | None, limit: int, digits: int) 
                 raise
             guard *= GUARD_GROWTH
             continue
-        wide = _too_wide(run.result, digits)
+        wide, ratio = _too_wide(run.result, digits)
         if wide is None:
             return run
-        guard *= GUARD_GROWTH
+        # the radii scale with 2^-bits: the bits they lack, and a margin
+        guard += max(math.ceil(math.log2(ratio)) + GUARD_BITS // 2, guard)
     raise UndecidedError(
         f"the verified route's enclosure of {wide} stays wider than 10^-{digits} x max(1, "
         f"|value|) at {bits} bits: ask for fewer --digits or fewer periods"
     )
 
 
-def _too_wide(res: VerifiedChainResult, digits: int) -> str | None:
-    """The first enclosed quantity whose radius exceeds ``10^-digits max(1, |mid|)``."""
+def _too_wide(res: VerifiedChainResult, digits: int) -> tuple[str | None, float]:
+    """The enclosed quantity whose radius most exceeds ``10^-digits max(1, |mid|)``.
+
+    Returns its key and ``radius / (10^-digits max(1, |mid|))`` (``(None, ratio)`` when no
+    radius exceeds it).
+    """
+    worst, ratio = None, 0.0
     for key, val in res.enclosed.items():
         for b in val if isinstance(val, list) else [val]:
-            if float(b.rad()) > 10.0**-digits * max(1.0, abs(float(b.mid()))):
-                return key
-    return None
+            r = float(b.rad()) / (10.0**-digits * max(1.0, abs(float(b.mid()))))
+            if r > ratio:
+                ratio, worst = r, key
+    return (worst if ratio > 1 else None), ratio
 
 
 def drifting(history: Sequence[ChainResult | IvpChainResult], rel: float = PERIODIC_REL) -> tuple:
