@@ -785,71 +785,172 @@ def _run(chain: _ArbChain, forces, w0, wq, span) -> tuple[Balls, list[Stretch]]:
     d_start = [w0[k + 1, 0] - w0[k, 0] for k in range(n - 1)]
     balls.d_min, balls.d_max = list(d_start), list(d_start)
     stretches: list[Stretch] = []
+    start, exact, whole = w0, wq is not None, []
     for a, b, fv in cuts:
-        tc = f.arb(chain.arb(a))
-        moving: dict[int, int] = {}
-        kick: dict[int, int] = {}
-        for i in range(n):  # at a cut, the sliding blocks slide on (certified v != 0)
-            if not chain.free[i]:
-                s = _sign_of(w0[n + i, 0]) if wq is None else _sgn(wq[n + i])
-                if s is None:
-                    raise UndecidedError(
-                        f"block {i}'s velocity at the force break t = {a} is within its "
-                        "enclosure of zero: the verified route cannot tell whether it slides"
-                    )
-                if s:
-                    moving[i] = s
-        while True:
-            if len(stretches) >= max_events:
-                raise SimulationError(
-                    f"more than {max_events} events on [{span[0]}, {span[1]}]: the motion chatters"
-                )
-            state = _regime(chain, fv, w0, wq, kick, moving)
-            mode = _ArbMode(chain, state, fv, w0, wq, kick)
-            S = chain.arb(b) - tc
-            scan = _Scanner(mode, _functions(mode))
-            hits = scan.scan(S, first=True) if not mode.zero else []
-            if hits:
-                te = hits[0][1]
-                if not te < S:
-                    raise UndecidedError(
-                        f"an event falls on the force break t = {b} within its enclosure: the "
-                        "verified route cannot tell which comes first"
-                    )
-                rest = [h for h in hits[1:] if h[1].overlaps(te)]
-                if rest:
-                    raise UndecidedError(
-                        f"two events near t = {float((tc + te).mid()):.12g} cannot be told "
-                        "apart by their enclosures (simultaneous stops, or a tangency): the "
-                        "verified route refuses rather than guess"
-                    )
-                fn = scan.fns[hits[0][0]]
-            else:
-                te = S
-            w1 = mode.w(te)
-            w1 = _fix(mode, w0, w1, f)
-            kick, moving = {}, {}
-            if hits:
-                i = fn.index
-                if fn.kind == "stop":
-                    w1[n + i, 0] = f.arb(0)
-                else:
-                    kick[i] = fn.direction
-                for j in range(n):
-                    if mode.state[j] != 0 and not (fn.kind == "stop" and j == i):
-                        moving[j] = mode.state[j]
-            s = _stretch(mode, tc, te, w0, w1, balls)
-            stretches.append(s)
-            balls.times.append(tc + te if hits else chain.arb(b))  # a break: exact
-            w0 = w1
-            if not mode.zero:
-                wq = None
-            if not hits:
-                break
-            tc = tc + te
+        record = (balls, stretches, max_events, span)
+        w1, wq1, trace = _segment(chain, (w0, wq), (a, b), fv, record)
+        if wq is None and any(not m.zero for m, *_ in trace):
+            w1 = _narrowed(chain, w0, w1, trace, [(a, b, fv)])
+        w0, wq = w1, wq1
+        whole += trace
+    if not exact and len(cuts) > 1 and any(not m.zero for m, *_ in whole):
+        # the same over the whole span: the balls then grow with the span's own Jacobian,
+        # not with the product of its segments' (each wrapped in absolute values)
+        w0 = _narrowed(chain, start, w0, whole, cuts)
     balls.x1 = tuple(w0[i, 0] for i in range(n))
     balls.v1 = tuple(w0[n + i, 0] for i in range(n))
     return balls, stretches
+
+
+def _segment(chain: _ArbChain, start, cut, fv, record=None):
+    """One force segment ``[a, b)`` from the state ``start = (w0, wq)``, mode by mode.
+
+    ``record = (balls, stretches, max_events, span)`` collects the stretches and the
+    energy terms (``None``: only the motion). Returns the state at ``b`` (balls, and the
+    exact state if nothing moved) and the trace ``[(mode, event function or None, te,
+    state at the mode's start), ...]``.
+    """
+    f, n = chain.flint, chain.n
+    (w0, wq), (a, b) = start, cut
+    tc = f.arb(chain.arb(a))
+    moving: dict[int, int] = {}
+    kick: dict[int, int] = {}
+    trace: list = []
+    for i in range(n):  # at a cut, the sliding blocks slide on (certified v != 0)
+        if not chain.free[i]:
+            s = _sign_of(w0[n + i, 0]) if wq is None else _sgn(wq[n + i])
+            if s is None:
+                raise UndecidedError(
+                    f"block {i}'s velocity at the force break t = {a} is within its "
+                    "enclosure of zero: the verified route cannot tell whether it slides"
+                )
+            if s:
+                moving[i] = s
+    while True:
+        if record is not None and len(record[1]) >= record[2]:
+            span = record[3]
+            raise SimulationError(
+                f"more than {record[2]} events on [{span[0]}, {span[1]}]: the motion chatters"
+            )
+        if len(trace) > EVENT_BASE:
+            raise SimulationError(f"more than {EVENT_BASE} events on [{a}, {b}]: it chatters")
+        state = _regime(chain, fv, w0, wq, kick, moving)
+        mode = _ArbMode(chain, state, fv, w0, wq, kick)
+        S = chain.arb(b) - tc
+        scan = _Scanner(mode, _functions(mode))
+        hits = scan.scan(S, first=True) if not mode.zero else []
+        fn = None
+        if hits:
+            te = hits[0][1]
+            if not te < S:
+                raise UndecidedError(
+                    f"an event falls on the force break t = {b} within its enclosure: the "
+                    "verified route cannot tell which comes first"
+                )
+            rest = [h for h in hits[1:] if h[1].overlaps(te)]
+            if rest:
+                raise UndecidedError(
+                    f"two events near t = {float((tc + te).mid()):.12g} cannot be told "
+                    "apart by their enclosures (simultaneous stops, or a tangency): the "
+                    "verified route refuses rather than guess"
+                )
+            fn = scan.fns[hits[0][0]]
+        else:
+            te = S
+        w1 = mode.w(te)
+        w1 = _fix(mode, w0, w1, f)
+        kick, moving = {}, {}
+        if fn is not None:
+            i = fn.index
+            if fn.kind == "stop":
+                w1[n + i, 0] = f.arb(0)
+            else:
+                kick[i] = fn.direction
+            for j in range(n):
+                if mode.state[j] != 0 and not (fn.kind == "stop" and j == i):
+                    moving[j] = mode.state[j]
+        trace.append((mode, fn, te, w0))
+        if record is not None:
+            balls, stretches = record[0], record[1]
+            stretches.append(_stretch(mode, tc, te, w0, w1, balls))
+            balls.times.append(tc + te if hits else chain.arb(b))  # a break: exact
+        w0 = w1
+        if not mode.zero:
+            wq = None
+        if fn is None:
+            return w0, wq, trace
+        tc = tc + te
+
+
+def _narrowed(chain: _ArbChain, wa, wb, trace, cuts):
+    """The state at the end of ``cuts``' segments, narrowed by the mean-value form.
+
+    Ball arithmetic treats an event time and the state it came from as independent, so the
+    balls grow from event to event although the motion may contract. The map ``w_a -> w_b``
+    over the segments is smooth on the start ball, its modes fixed (the ball run proved
+    them), so ``w_b(x) in w_b(c) + J (x - c)`` with ``c`` the start's midpoint, ``w_b(c)``
+    the same segments from the point ``c`` and ``J`` an enclosure of the Jacobian over the
+    ball: per event mode ``Phi(te) + w'(te) dte/dw``, ``dte/dw = -r Phi(te) / (r w'(te))``
+    (the implicit function), a mode that ends at a force break ``Phi(S)`` and ``-w'(S)``
+    times its start time's gradient (0 again after the break: an exact time). The result
+    is intersected with the ball run's: both hold the state.
+    """
+    f, n = chain.flint, chain.n
+    N = 2 * n + 1
+    c = f.arb_mat([[f.arb(wa[r, 0].mid())] for r in range(N)])
+    wc, tc_trace = c, []
+    try:
+        for a, b, fv in cuts:
+            wc, _, part = _segment(chain, (wc, None), (a, b), fv)
+            tc_trace += part
+    except SimulationError:
+        return wb  # the midpoint's own run undecided: keep the ball run's state
+    sig = [(m.state, None if fn is None else (fn.kind, fn.index)) for m, fn, *_ in trace]
+    if sig != [(m.state, None if fn is None else (fn.kind, fn.index)) for m, fn, *_ in tc_trace]:
+        return wb
+    J = f.arb_mat(N, N)
+    for r in range(N):
+        J[r, r] = f.arb(1)
+    dt = f.arb_mat(1, N)  # the gradient of the mode's start time (0 at the cut)
+    for mode, fn, te, w0 in trace:
+        if mode.zero:
+            continue
+        A = mode.A
+        Phi = (A * te).exp()
+        wd = A * (Phi * w0)  # w'(te)
+        if fn is None:  # to the cut: w_b = Phi(b - tc) w, with tc's gradient dt
+            J = Phi * J - wd * dt
+            dt = f.arb_mat(1, N)  # the next mode starts at the cut: an exact time
+            continue
+        row = mode.row(fn.row)
+        gd = (row * wd)[0, 0]  # g'(te): excludes 0 (the event's Newton proved it)
+        if not (gd > 0 or gd < 0):
+            return wb
+        grad = (row * Phi) * (f.arb(-1) / gd)  # dte/dw, 1 x N
+        Jk = Phi + wd * grad
+        for i in range(n):  # blocks held in the mode keep their state exactly
+            if not mode.moving(i):
+                for col in range(N):
+                    Jk[i, col] = f.arb(1 if col == i else 0)
+                    Jk[n + i, col] = f.arb(1 if col == n + i else 0)
+        if fn.kind == "stop":  # the stopped velocity is 0 whatever the start
+            for col in range(N):
+                Jk[n + fn.index, col] = f.arb(0)
+        for col in range(N):
+            Jk[2 * n, col] = f.arb(1 if col == 2 * n else 0)
+        dt = dt + grad * J
+        J = Jk * J
+    aff = wc + J * (wa - c)
+    out = f.arb_mat(wb)
+    for r in range(N):
+        x, y = wb[r, 0], aff[r, 0]
+        if not x.overlaps(y):
+            raise UndecidedError(
+                "the verified route's two enclosures of one state are disjoint (an internal "
+                "error: please report it)"
+            )
+        out[r, 0] = x.intersection(y)
+    return out
 
 
 def _sgn(x: Fraction) -> int:
