@@ -120,11 +120,13 @@ def test_unforced_spring_pair_on_friction_rests_inside_the_enclosure(masses, fr,
     assert residual.contains(0) and residual.rad() < 10.0 ** -(digits - 5)
 
 
-@pytest.mark.parametrize("name", ["inchworm", "wave-5"])
-def test_without_links_the_exact_route_lies_in_the_enclosures(name):
+@pytest.mark.parametrize("name, periods", [("inchworm", 2), ("wave-5", 2), ("three-piece", 50)])
+def test_without_links_the_exact_route_lies_in_the_enclosures(name, periods):
+    # three-piece drifts for 50 periods, ~500 events: the narrowing at each force break and
+    # period end (the mean-value form) is what keeps its balls at 1e-34 (131 bits)
     model = load_model(name)
-    exact = simulate_model(model, periods=2, route="rational").result
-    run = simulate_model(model, periods=2, route="verified", digits=20)
+    exact = simulate_model(model, periods=periods, route="rational").result
+    run = simulate_model(model, periods=periods, route="verified", digits=20)
     enc = run.result.enclosed
     (x, v) = exact.final_state
     for ball, want in zip(enc["x_end"] + enc["v_end"], list(x) + list(v), strict=True):

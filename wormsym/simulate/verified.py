@@ -913,7 +913,8 @@ def _narrowed(chain: _ArbChain, wa, wb, trace, cuts):
         J[r, r] = f.arb(1)
     dt = f.arb_mat(1, N)  # the gradient of the mode's start time (0 at the cut)
     for mode, fn, te, w0 in trace:
-        if mode.zero:
+        if mode.zero:  # nothing moves, to the next break (an exact time)
+            dt = f.arb_mat(1, N)
             continue
         A = mode.A
         Phi = (A * te).exp()
