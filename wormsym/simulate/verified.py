@@ -102,27 +102,30 @@ class UndecidedError(SimulationError):
 class Balls:
     """The verified route's enclosures of one span (python-flint ``arb`` balls).
 
+    Every entry below is an ``arb`` ball, or a tuple or list of them, unless it says
+    otherwise.
+
     Attributes
     ----------
-    x0, v0, x1, v1 : tuple of arb
+    x0, v0, x1, v1 : tuple
         Positions and velocities at the span's start and end.
-    times : list of arb
+    times : list
         The end time of each stretch (events and force breaks), in order.
-    work, work_positive, dissipation, damping : list of arb
+    work, work_positive, dissipation, damping : list
         Per actuator (the first two), per block and per damper, over the span.
-    d_min, d_max : list of arb
+    d_min, d_max : list
         Per actuator, the least and largest ``d_k`` on the span.
-    turns : list of list of arb
-        Per actuator, the times where ``x_{k+1}' - x_k'`` changes sign inside a stretch
-        (the turning points of ``d_k``).
+    turns : list
+        Per actuator, a list of the times where ``x_{k+1}' - x_k'`` changes sign inside a
+        stretch (the turning points of ``d_k``).
     digits, prec : int
         The requested digits and the working precision in bits.
-    masses : tuple of Fraction
-        The blocks' masses (exact).
+    masses : tuple
+        The blocks' masses (exact rationals).
     springs : tuple
-        ``(i, j, stiffness, rest_length)`` per spring (exact).
-    span : tuple of Fraction
-        ``(t0, t1)``.
+        ``(i, j, stiffness, rest_length)`` per spring (exact rationals).
+    span : tuple
+        ``(t0, t1)`` (exact rationals).
     """
 
     x0: tuple
@@ -156,7 +159,7 @@ class VerifiedChainResult(IvpChainResult):
 
     @cached_property
     def enclosed(self) -> dict[str, object]:
-        """:meth:`enclosures`, computed once."""
+        """:meth:`wormsym.simulate.verified.VerifiedChainResult.enclosures`, computed once."""
         return self.enclosures()
 
     def enclosures(self) -> dict[str, object]:
