@@ -46,10 +46,11 @@ Cost = Literal["net", "positive", "absolute"]
 #: --route``, :func:`wormsym.design.simulate_gait`, :func:`wormsym.simulate.simulate`,
 #: :func:`wormsym.simulate.crawler.simulate_model`): the event-driven simulator in exact
 #: rational arithmetic, the same event-driven algorithm in doubles, scipy's
-#: ``solve_ivp`` with mode switching, each mode's closed form in doubles (crawler
-#: models), or the inertia-free limit of prescribed strokes (masses -> 0, exact; the
-#: glossary, ``book/guide/glossary.md``)
-Route = Literal["rational", "double", "ivp", "closed-form", "quasistatic"]
+#: ``solve_ivp`` with mode switching, each mode's closed form in doubles, the same
+#: closed forms in interval arithmetic with every number enclosed (crawler models), or the
+#: inertia-free limit of prescribed strokes (masses -> 0, exact; the glossary,
+#: ``book/guide/glossary.md``)
+Route = Literal["rational", "double", "ivp", "closed-form", "verified", "quasistatic"]
 
 #: the values of :data:`Objective`, in order (the CLI's ``--problem`` choices)
 OBJECTIVES: tuple[Objective, ...] = get_args(Objective)
@@ -66,6 +67,8 @@ ROUTE_WORDS: dict[Route, str] = {
     "ivp": "solve_ivp (DOP853) with mode switching",
     "closed-form": "each mode's closed form (matrix exponential) in doubles, events by root "
     "finding",
+    "verified": "each mode's closed form in interval arithmetic (arb balls), every number "
+    "enclosed, events by interval Newton",
     "quasistatic": "the inertia-free limit of prescribed strokes (masses -> 0: force balance "
     "at each instant), rational arithmetic",
 }
