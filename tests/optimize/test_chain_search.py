@@ -228,11 +228,15 @@ def test_a_linked_crawler_is_run_on_the_closed_form_route_from_its_own_positions
     assert got["dv"] == [b - a for a, b in zip(v0, r.final_state[1], strict=True)]
 
 
-def test_a_linked_gait_is_confirmed_by_solve_ivp_or_refused(monkeypatch):
-    """``cross_check``: the closed-form run against solve_ivp; a disagreement (planted)
-    refuses the gait with one line."""
+@pytest.mark.parametrize("planted", [None, "ivp", "verified"])
+def test_a_linked_gait_is_confirmed_by_solve_ivp_and_the_verified_route_or_refused(
+    monkeypatch, planted
+):
+    """``cross_check``: the closed-form run against solve_ivp and the verified route's
+    enclosures; a disagreement planted in either refuses the gait with one line."""
     import dataclasses
 
+    pytest.importorskip("flint", reason="the verified route needs python-flint")
     from wormsym.model.crawler import load_model
     from wormsym.model.params import NoGaitFoundError
     from wormsym.optimize import chain_search
@@ -240,16 +244,18 @@ def test_a_linked_gait_is_confirmed_by_solve_ivp_or_refused(monkeypatch):
 
     m = load_model("capsule")
     run = simulate_model(m, periods=2, route="closed-form")
-    chain_search.cross_check(m, run, 2)  # confirmed
     real = chain_search.simulate_model
 
     def shifted(model, periods=None, route="rational", **kw):
-        out = real(model, periods=periods, route=route, **kw)
-        if route != "ivp":
-            return out
-        other = dataclasses.replace(model, x0=tuple(x + 1 for x in model.x0))  # all moved
-        return real(other, periods=periods, route=route, **kw)
+        if route == planted:  # every block moved by 1: the same motion, other positions
+            model = dataclasses.replace(model, x0=tuple(x + 1 for x in model.x0))
+        return real(model, periods=periods, route=route, **kw)
 
     monkeypatch.setattr(chain_search, "simulate_model", shifted)
-    with pytest.raises(NoGaitFoundError, match="not confirmed by solve_ivp"):
-        chain_search.cross_check(m, run, 2)
+    if planted is None:
+        how = chain_search.cross_check(m, run, 2)
+        assert "solve_ivp" in how and "verified route's enclosures" in how
+    else:
+        who = "solve_ivp" if planted == "ivp" else "the verified route"
+        with pytest.raises(NoGaitFoundError, match=f"not confirmed by {who}"):
+            chain_search.cross_check(m, run, 2)

@@ -54,6 +54,7 @@ from wormsym.optimize.slsqp import (
 from wormsym.optimize.verdict import Shown, Verdict, verdict
 from wormsym.simulate.chain import ChainResult, simulate_chain
 from wormsym.simulate.closed import simulate_chain_closed_form
+from wormsym.simulate.common import SimulationError
 from wormsym.simulate.crawler import CrawlerRun, simulate_model
 
 __all__ = [
@@ -498,6 +499,9 @@ class CrawlerOptimum:
         budget spent), else None.
     cost : {"net", "positive", "absolute"}
         The energy problem's cost (``verdict.value`` is that cost per distance).
+    confirmed : str or None
+        A linked crawler's gait: how its closed-form run was confirmed
+        (:func:`cross_check`); None when it was re-simulated exactly.
     """
 
     model: Crawler
@@ -513,6 +517,7 @@ class CrawlerOptimum:
     seconds: float
     budget_note: str | None = None
     cost: Cost = "net"
+    confirmed: str | None = None
 
     @property
     def objective(self) -> Objective:
@@ -607,8 +612,7 @@ class CrawlerOptimum:
                 f"SLSQP from {self.starts} starts over {self.segments} common segments per "
                 "period, Newton polish (floats); "
                 + (
-                    "re-simulated on the closed-form route (doubles) and confirmed by solve_ivp "
-                    f"to {CROSS_CHECK_REL:g} over "
+                    f"re-simulated on the closed-form route (doubles), {self.confirmed}, over "
                     if linked(self.model)
                     else "re-simulated exactly (rational arithmetic) over "
                 )
@@ -717,20 +721,32 @@ def _speed_bound(
 #: how far the closed-form and ``solve_ivp`` re-simulations of a linked gait may differ
 #: (relative to the largest velocity, the excursion and the distance)
 CROSS_CHECK_REL = 1e-7
+#: how far a linked gait's closed-form state may lie outside the verified route's
+#: enclosures (relative to the largest velocity or the distance)
+VERIFIED_REL = 1e-9
 
 
-def cross_check(gm: Crawler, run: CrawlerRun, periods: int) -> None:
-    """Re-simulate a linked gait on the ``solve_ivp`` route and compare with ``run``.
+def cross_check(gm: Crawler, run: CrawlerRun, periods: int) -> str:
+    """Confirm a linked gait's closed-form run by two other routes; say how.
 
-    ``run`` is ``gm`` on the closed-form route (the search's simulator); ``solve_ivp``
-    (DOP853, ``rtol = 1e-12``) is an independent integrator. The final states, every
-    excursion and the distance must agree to ``CROSS_CHECK_REL`` (1e-7); otherwise the gait is
-    refused (:class:`NoGaitFoundError`), never returned.
+    ``run`` is ``gm`` on the closed-form route (the search's simulator). (1) ``solve_ivp``
+    (DOP853, ``rtol = 1e-12``), an independent integrator: the first period's final state
+    and distance must agree to ``CROSS_CHECK_REL`` (1e-7). (2) Where python-flint is
+    installed, the verified route (interval arithmetic, 15 digits): the first period's final
+    state must lie within ``VERIFIED_REL`` (1e-9) of its enclosures, which hold the true
+    state, so the reported one is within that of the truth. A disagreement refuses the gait
+    (:class:`NoGaitFoundError`); an enclosure the verified route cannot decide (a tangency)
+    leaves (1) alone, and the returned text says so.
+
+    Returns
+    -------
+    str
+        How the gait was confirmed (for the JSON's ``method``).
 
     Raises
     ------
     NoGaitFoundError
-        The two routes disagree.
+        The routes disagree.
     """
     other = simulate_model(gm, periods=periods, route="ivp", rtol=1e-12)
     a, b = run.history[0], other.history[0]
@@ -747,6 +763,23 @@ def cross_check(gm: Crawler, run: CrawlerRun, periods: int) -> None:
             f"the gait found is not confirmed by solve_ivp (the closed-form and ivp routes "
             f"differ by {worst:.2g} relative, more than {CROSS_CHECK_REL:g}): try another --seed"
         )
+    how = f"confirmed by solve_ivp to {CROSS_CHECK_REL:g}"
+    try:
+        ver = simulate_model(gm, periods=1, route="verified", digits=15).history[0]
+    except SimulationError as exc:  # undecided enclosures (UndecidedError)
+        return f"{how}; the verified route could not decide ({str(exc).splitlines()[0]})"
+    except ParameterError:  # python-flint not installed
+        return f"{how} (the verified route needs python-flint)"
+    balls = ver.balls
+    for got, enc, scale in ((xa, balls.x1, scale_x), (va, balls.v1, scale_v)):
+        for g, ball in zip(got, enc, strict=True):
+            off = abs(float(g) - float(ball.mid())) - float(ball.rad())
+            if off > VERIFIED_REL * scale:
+                raise NoGaitFoundError(
+                    f"the gait found is not confirmed by the verified route (a state lies "
+                    f"{off:.2g} outside its enclosure): try another --seed"
+                )
+    return f"{how} and within {VERIFIED_REL:g} of the verified route's enclosures"
 
 
 def solve_crawler(
@@ -836,8 +869,9 @@ def solve_crawler(
     gm = gait_as_model(model, g)
     if linked(model):  # a spring's force depends on the positions: they stay the search's
         run = simulate_model(gm, periods=periods, route="closed-form")
-        cross_check(gm, run, periods)
+        confirmed = cross_check(gm, run, periods)
     else:
+        confirmed = None
         first = simulate_model(gm, periods=1, route="rational").result
         gm = spaced(gm, first, least_spacing(model))
         run = simulate_model(gm, periods=periods, route="rational")
@@ -890,6 +924,7 @@ def solve_crawler(
         time.perf_counter() - t0,
         note,
         cost,
+        confirmed,
     )
 
 
