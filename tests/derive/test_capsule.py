@@ -51,3 +51,25 @@ def test_the_capsule_in_closed_form_is_the_closed_form_route(segments, kinds):
     scale = max(1.0, *map(abs, want))
     for a, b in zip([*x, *v], want, strict=True):
         assert abs(a - b) <= 1e-12 * scale
+
+
+@pytest.mark.slow
+def test_the_capsule_in_closed_form_lies_in_the_verified_enclosures():
+    """Two periods of the weaker drive (holds included): the closed form at 30 digits lies
+    inside the verified route's enclosures at 25 digits (their radius plus 1e-25)."""
+    flint = pytest.importorskip("flint", reason="the verified route needs python-flint")
+    import mpmath
+
+    model = dataclasses.replace(load_model("capsule"), actuators=(Actuator(WEAK),))
+    cm = _closed(model, 2)
+    run = simulate_model(model, periods=2, route="verified", digits=25)
+    balls = run.history[-1].balls
+    old = flint.ctx.prec
+    flint.ctx.prec = 200
+    try:
+        for ball, want in zip([*balls.x1, *balls.v1], cm.state, strict=True):
+            gap = ball - flint.arb(mpmath.nstr(want, 45))  # the closed form's value, exact
+            worst = abs(float(gap.mid())) + float(gap.rad())  # |true - closed| at most
+            assert worst <= 1e-25 * max(1.0, abs(float(want)))
+    finally:
+        flint.ctx.prec = old

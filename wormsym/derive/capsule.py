@@ -17,7 +17,8 @@ likewise with ``c d'``; the actuator pushes block 1 with ``+f`` and block 0 with
   ``x0' = X' - (m1/M) d'``; the mode ends where ``x0'`` returns to zero.
 
 Each mode's motion is the closed form of a constant-coefficient linear ODE, solved by SymPy
-(``dsolve``) from the mode's initial state; the events (a force break, the shell stopping,
+(``dsolve``, the initial state as symbols, so that numbers enter only at mpmath's
+precision); the events (a force break, the shell stopping,
 the push leaving the band) are the first roots of those closed forms, found with mpmath
 at ``dps`` digits by a sign scan and ``findroot``. This is a second simulator for the
 capsule, independent of :mod:`wormsym.simulate` (its tests compare the two).
@@ -27,6 +28,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import lru_cache
 
 import mpmath
 import sympy as sp
@@ -42,10 +44,9 @@ class CapsuleModes:
 
     Attributes
     ----------
-    modes : list of (t0, t1, kind, x0, x1)
-        Per mode its start and end times (mpmath numbers), ``"hold"`` or ``"slide+"`` /
-        ``"slide-"``, and ``x0(t), x1(t)`` as SymPy expressions in ``t`` from the mode's
-        start (``t = 0`` at ``t0``).
+    modes : list of (t0, t1, kind)
+        Per mode its start and end times (mpmath numbers) and ``"hold"``, ``"slide+"`` or
+        ``"slide-"`` (the shell's state).
     state : tuple
         ``(x0, x1, x0', x1')`` at the end, mpmath numbers at ``dps`` digits.
     """
@@ -54,15 +55,26 @@ class CapsuleModes:
     state: tuple
 
 
-def _oscillator(a: sp.Expr, b: sp.Expr, g: sp.Expr, y0: sp.Expr, w0: sp.Expr) -> sp.Expr:
-    """``y(t)`` with ``y'' + a y' + b y = g`` (constants), ``y(0) = y0``, ``y'(0) = w0``."""
+Y0, W0 = sp.symbols("y0 w0", real=True)
+
+
+@lru_cache(maxsize=64)
+def _oscillator(a: sp.Expr, b: sp.Expr, g: sp.Expr):
+    """``(y, y')`` as mpmath functions of ``(t, y0, w0)``: ``y'' + a y' + b y = g``.
+
+    SymPy's ``dsolve`` with the initial values as symbols (numbers enter only when the
+    functions are evaluated, at mpmath's precision: no 15-digit float inside a solve).
+    """
     y = sp.Function("y")
     sol = sp.dsolve(
         sp.Eq(y(t).diff(t, 2) + a * y(t).diff(t) + b * y(t), g),
         y(t),
-        ics={y(0): y0, y(t).diff(t).subs(t, 0): w0},
+        ics={y(0): Y0, y(t).diff(t).subs(t, 0): W0},
+    ).rhs
+    return (
+        sp.lambdify((t, Y0, W0), sol, "mpmath"),
+        sp.lambdify((t, Y0, W0), sol.diff(t), "mpmath"),
     )
-    return sol.rhs
 
 
 def _first_root(fn, span, dps: int, start_sign: int):
@@ -124,15 +136,14 @@ def capsule_modes(
         r = sp.Rational(r)
         return mp.mpf(int(r.p)) / int(r.q)
 
-    def sym(x) -> sp.Float:
-        return sp.Float(x, dps + 10)
-
     m0, m1 = (sp.Rational(x) for x in masses)
     ff, fb = (sp.Rational(x) for x in friction)
     k, rest = (sp.Rational(x) for x in spring)
     c = sp.Rational(damping)
     M = m0 + m1
     mu = m0 * m1 / M
+    nm0, nm1, nM = num(m0), num(m1), num(M)
+    nk, nl, nc, nff, nfb = num(k), num(rest), num(c), num(ff), num(fb)
     x0, x1, v0, v1 = (x if isinstance(x, mpmath.mpf) else num(x) for x in state)
     modes = []
     clock = mp.mpf(0)
@@ -141,48 +152,66 @@ def capsule_modes(
     for _ in range(periods):
         for dur, force in segments:
             f = sp.Rational(force)
+            nf = num(f)
             left = num(dur)
             while left > tiny:
                 if abs(v0) <= tiny:  # the shell at rest: does it hold?
                     v0 = mp.mpf(0)
-                    push = num(k) * (x1 - x0 - num(rest)) + num(c) * (v1 - v0) - num(f)
+                    push = nk * (x1 - x0 - nl) + nc * (v1 - v0) - nf
                     if kick:
                         s = kick
-                    elif -num(fb) <= push <= num(ff):
+                    elif -nfb <= push <= nff:
                         s = 0
                     else:
                         s = 1 if push > 0 else -1
                 else:
                     s = 1 if v0 > 0 else -1
                 kick = 0
-                d0, w0 = sym(x1 - x0), sym(v1 - v0)
+                d0, w0 = x1 - x0, v1 - v0
                 if s == 0:
-                    d = _oscillator(c / m1, k / m1, (k * rest + f) / m1, d0, w0)
-                    xs0 = sym(x0) + 0 * t
-                    xs1 = xs0 + d
-                    band = k * (d - rest) + c * d.diff(t) - f
-                    hi = _first_root(sp.lambdify(t, band - ff, "mpmath"), left, dps, -1)
-                    lo = _first_root(sp.lambdify(t, band + fb, "mpmath"), left, dps, 1)
+                    dfun, dder = _oscillator(c / m1, k / m1, (k * rest + f) / m1)
+                    xa = x0
+
+                    def pos(tau, xa=xa, dfun=dfun, d0=d0, w0=w0):
+                        return xa, xa + dfun(tau, d0, w0)
+
+                    def vel(tau, dder=dder, d0=d0, w0=w0):
+                        return mp.mpf(0), dder(tau, d0, w0)
+
+                    def band(tau, dfun=dfun, dder=dder, d0=d0, w0=w0, nf=nf):
+                        return nk * (dfun(tau, d0, w0) - nl) + nc * dder(tau, d0, w0) - nf
+
+                    hi = _first_root(lambda u: band(u) - nff, left, dps, -1)
+                    lo = _first_root(lambda u: band(u) + nfb, left, dps, 1)
                     ends = [(r, sg) for r, sg in ((hi, 1), (lo, -1)) if r is not None]
                 else:
                     Fs = ff if s > 0 else -fb
-                    X = (m0 * sym(x0) + m1 * sym(x1)) / M + (m0 * sym(v0) + m1 * sym(v1)) / M * t
-                    X = X - Fs / M * t**2 / 2
-                    d = _oscillator(c / mu, k / mu, (k * rest + f + m1 / M * Fs) / mu, d0, w0)
-                    xs0 = X - m1 / M * d
-                    xs1 = X + m0 / M * d
-                    r = _first_root(sp.lambdify(t, xs0.diff(t), "mpmath"), left, dps, s)
+                    nFs = num(Fs)
+                    dfun, dder = _oscillator(c / mu, k / mu, (k * rest + f + m1 / M * Fs) / mu)
+                    Xa = (nm0 * x0 + nm1 * x1) / nM
+                    Xd = (nm0 * v0 + nm1 * v1) / nM
+
+                    def pos(tau, Xa=Xa, Xd=Xd, nFs=nFs, dfun=dfun, d0=d0, w0=w0):
+                        X = Xa + Xd * tau - nFs / nM * tau**2 / 2
+                        dd = dfun(tau, d0, w0)
+                        return X - nm1 / nM * dd, X + nm0 / nM * dd
+
+                    def vel(tau, Xd=Xd, nFs=nFs, dder=dder, d0=d0, w0=w0):
+                        Xv = Xd - nFs / nM * tau
+                        dv = dder(tau, d0, w0)
+                        return Xv - nm1 / nM * dv, Xv + nm0 / nM * dv
+
+                    r = _first_root(lambda u: vel(u)[0], left, dps, s)
                     ends = [] if r is None else [(r, 0)]
                 tau, why = min([(left, 0), *ends], key=lambda e: e[0])
-                x0, x1 = (sp.lambdify(t, e, "mpmath")(tau) for e in (xs0, xs1))
-                v0, v1 = (sp.lambdify(t, e.diff(t), "mpmath")(tau) for e in (xs0, xs1))
+                (x0, x1), (v0, v1) = pos(tau), vel(tau)
                 if s == 0:
                     v0 = mp.mpf(0)
                     kick = why  # the push left the band: the shell slides that way (or 0)
                 elif ends and tau == ends[0][0]:
                     v0 = mp.mpf(0)  # the shell stopped
                 kind = "hold" if s == 0 else ("slide+" if s > 0 else "slide-")
-                modes.append((clock, clock + tau, kind, xs0, xs1))
+                modes.append((clock, clock + tau, kind))
                 clock += tau
                 left -= tau
     return CapsuleModes(modes, (x0, x1, v0, v1))
