@@ -44,9 +44,9 @@ class CapsuleModes:
 
     Attributes
     ----------
-    modes : list of (t0, t1, kind)
-        Per mode its start and end times (mpmath numbers) and ``"hold"``, ``"slide+"`` or
-        ``"slide-"`` (the shell's state).
+    modes : list
+        Per mode ``(t0, t1, kind)``: its start and end times (mpmath numbers) and
+        ``"hold"``, ``"slide+"`` or ``"slide-"`` (the shell's state).
     state : tuple
         ``(x0, x1, x0', x1')`` at the end, mpmath numbers at ``dps`` digits.
     """

@@ -735,7 +735,7 @@ def cross_check(gm: Crawler, run: CrawlerRun, periods: int) -> str:
     installed, the verified route (interval arithmetic, 15 digits): the first period's final
     state must lie within ``VERIFIED_REL`` (1e-9) of its enclosures, which hold the true
     state, so the reported one is within that of the truth. A disagreement refuses the gait
-    (:class:`NoGaitFoundError`); an enclosure the verified route cannot decide (a tangency)
+    (``NoGaitFoundError``); an enclosure the verified route cannot decide (a tangency)
     leaves (1) alone, and the returned text says so.
 
     Returns
@@ -745,7 +745,7 @@ def cross_check(gm: Crawler, run: CrawlerRun, periods: int) -> str:
 
     Raises
     ------
-    NoGaitFoundError
+    wormsym.model.params.NoGaitFoundError
         The routes disagree.
     """
     other = simulate_model(gm, periods=periods, route="ivp", rtol=1e-12)
