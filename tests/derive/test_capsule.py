@@ -73,3 +73,32 @@ def test_the_capsule_in_closed_form_lies_in_the_verified_enclosures():
             assert worst <= 1e-25 * max(1.0, abs(float(want)))
     finally:
         flint.ctx.prec = old
+
+
+@pytest.mark.slow
+def test_the_driven_spring_pair_in_closed_form_lies_in_the_verified_enclosures():
+    """``pair_modes`` on the built-in spring-pair (both blocks on friction, driven): two
+    periods through holds of either block and both sliding, within 1e-25 of the verified
+    route's enclosures."""
+    flint = pytest.importorskip("flint", reason="the verified route needs python-flint")
+    import mpmath
+
+    from wormsym.derive.capsule import pair_modes
+
+    m = load_model("spring-pair")
+    spring = next(lk for lk in m.links if lk.kind == "spring")
+    cm = pair_modes(
+        tuple(b.mass for b in m.blocks), tuple((b.f_fw, b.f_bw) for b in m.blocks),
+        (spring.stiffness, spring.rest_length), Fraction(0), list(m.actuators[0].segments),
+        (m.x0[0], m.x0[1], m.v0[0], m.v0[1]), periods=2, dps=30,
+    )  # fmt: skip
+    assert {"hold/slide+", "slide+/hold", "slide+/slide+"} <= {k for _, _, k in cm.modes}
+    balls = simulate_model(m, periods=2, route="verified", digits=25).history[-1].balls
+    old = flint.ctx.prec
+    flint.ctx.prec = 200
+    try:
+        for ball, want in zip([*balls.x1, *balls.v1], cm.state, strict=True):
+            gap = ball - flint.arb(mpmath.nstr(want, 45))
+            assert abs(float(gap.mid())) + float(gap.rad()) <= 1e-25 * max(1.0, abs(float(want)))
+    finally:
+        flint.ctx.prec = old

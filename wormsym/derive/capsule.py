@@ -22,6 +22,12 @@ precision); the events (a force break, the shell stopping,
 the push leaving the band) are the first roots of those closed forms, found with mpmath
 at ``dps`` digits by a sign scan and ``findroot``. This is a second simulator for the
 capsule, independent of :mod:`wormsym.simulate` (its tests compare the two).
+
+:func:`pair_modes` is the same for two blocks that both touch the ground (the built-in
+``spring-pair``: two masses on friction joined by a spring, driven by a periodic force):
+each block holds (while its push lies in its band) or slides; one block sliding is a
+damped oscillator in ``d`` with the other fixed, both sliding the centre-of-mass and
+relative motion above with both frictions.
 """
 
 from __future__ import annotations
@@ -33,7 +39,7 @@ from functools import lru_cache
 import mpmath
 import sympy as sp
 
-__all__ = ["CapsuleModes", "capsule_modes"]
+__all__ = ["CapsuleModes", "capsule_modes", "pair_modes"]
 
 t = sp.Symbol("t", real=True)
 
@@ -129,6 +135,40 @@ def capsule_modes(
     -------
     CapsuleModes
     """
+    out = pair_modes(
+        masses, (friction, (Fraction(0), Fraction(0))), spring, damping, segments, state,
+        periods, dps,
+    )  # fmt: skip
+    return CapsuleModes([(a, b, kind.split("/")[0]) for a, b, kind in out.modes], out.state)
+
+
+def pair_modes(
+    masses: tuple[Fraction, Fraction],
+    friction: tuple[tuple[Fraction, Fraction], tuple[Fraction, Fraction]],
+    spring: tuple[Fraction, Fraction],
+    damping: Fraction,
+    segments: list[tuple[Fraction, Fraction]],
+    state: tuple,
+    periods: int = 1,
+    dps: int = 40,
+) -> CapsuleModes:
+    """Two blocks on friction joined by a spring and a damper, mode by mode in closed form.
+
+    Block ``i`` (mass ``m_i``, friction ``friction[i] = (f_fw, f_bw)``, both 0 for a
+    frictionless block, which never holds) is pushed by ``P_0 = k (d - l) + c d' - f`` and
+    ``P_1 = -P_0`` (``d = x1 - x0``). At rest it holds while ``P_i`` lies in
+    ``[-f_bw,i, f_fw,i]``, else it slides in the push's direction; a sliding block has the
+    friction ``F_i = f_fw,i`` (forward) or ``-f_bw,i`` (backward) against it. One block
+    sliding: ``m_i d'' = -k (d - l) - c d' + f + (F_0 if i = 0 else -F_1)``, the other fixed;
+    both: ``M X'' = -(F_0 + F_1)`` and ``mu d'' = -k (d - l) - c d' + f + mu (F_0/m_0 -
+    F_1/m_1)``. Events: a sliding block's velocity returning to 0, a holding block's push
+    leaving its band, the force breaks. Arguments as :func:`capsule_modes`.
+
+    Returns
+    -------
+    CapsuleModes
+        ``kind`` of each mode is the pair of the blocks' states, e.g. ``"hold/slide+"``.
+    """
     mpmath.mp.dps = dps + 10
     mp = mpmath.mp
 
@@ -136,82 +176,119 @@ def capsule_modes(
         r = sp.Rational(r)
         return mp.mpf(int(r.p)) / int(r.q)
 
-    m0, m1 = (sp.Rational(x) for x in masses)
-    ff, fb = (sp.Rational(x) for x in friction)
+    m = [sp.Rational(x) for x in masses]
+    fr = [(sp.Rational(a), sp.Rational(b)) for a, b in friction]
+    free = [a == 0 and b == 0 for a, b in fr]
     k, rest = (sp.Rational(x) for x in spring)
     c = sp.Rational(damping)
-    M = m0 + m1
-    mu = m0 * m1 / M
-    nm0, nm1, nM = num(m0), num(m1), num(M)
-    nk, nl, nc, nff, nfb = num(k), num(rest), num(c), num(ff), num(fb)
-    x0, x1, v0, v1 = (x if isinstance(x, mpmath.mpf) else num(x) for x in state)
+    M = m[0] + m[1]
+    mu = m[0] * m[1] / M
+    nm, nM = [num(x) for x in m], num(M)
+    nk, nl, nc = num(k), num(rest), num(c)
+    x, v = [None, None], [None, None]
+    x[0], x[1], v[0], v[1] = (q if isinstance(q, mpmath.mpf) else num(q) for q in state)
     modes = []
     clock = mp.mpf(0)
     tiny = mp.mpf(10) ** (-(dps - 5))
-    kick = 0  # the direction a shell at rest must slide in (a band just left), else 0
+    kick = [0, 0]
+    names = {-1: "slide-", 0: "hold", 1: "slide+"}
     for _ in range(periods):
         for dur, force in segments:
             f = sp.Rational(force)
             nf = num(f)
             left = num(dur)
             while left > tiny:
-                if abs(v0) <= tiny:  # the shell at rest: does it hold?
-                    v0 = mp.mpf(0)
-                    push = nk * (x1 - x0 - nl) + nc * (v1 - v0) - nf
-                    if kick:
-                        s = kick
-                    elif -nfb <= push <= nff:
-                        s = 0
+                P0 = nk * (x[1] - x[0] - nl) + nc * (v[1] - v[0]) - nf
+                pushes = (P0, -P0)
+                s = [0, 0]
+                for i in (0, 1):
+                    if free[i]:
+                        s[i] = 2  # always moving, no friction
+                    elif abs(v[i]) > tiny:
+                        s[i] = 1 if v[i] > 0 else -1
+                    elif kick[i]:
+                        s[i] = kick[i]
+                    elif -num(fr[i][1]) <= pushes[i] <= num(fr[i][0]):
+                        s[i] = 0
                     else:
-                        s = 1 if push > 0 else -1
-                else:
-                    s = 1 if v0 > 0 else -1
-                kick = 0
-                d0, w0 = x1 - x0, v1 - v0
-                if s == 0:
-                    dfun, dder = _oscillator(c / m1, k / m1, (k * rest + f) / m1)
-                    xa = x0
+                        s[i] = 1 if pushes[i] > 0 else -1
+                    if s[i] == 0:
+                        v[i] = mp.mpf(0)
+                kick = [0, 0]
+                F = [0 if s[i] in (0, 2) else (fr[i][0] if s[i] > 0 else -fr[i][1]) for i in (0, 1)]
+                d0, w0 = x[1] - x[0], v[1] - v[0]
+                moving = [s[i] != 0 for i in (0, 1)]
+                events = []  # (function of tau, sign it starts with, what it ends)
+                if not any(moving):
+                    def pos(tau, x=tuple(x)):
+                        return list(x)
 
-                    def pos(tau, xa=xa, dfun=dfun, d0=d0, w0=w0):
-                        return xa, xa + dfun(tau, d0, w0)
+                    def vel(tau):
+                        return [mp.mpf(0), mp.mpf(0)]
+                elif moving[0] and moving[1]:
+                    g = (k * rest + f + mu * (F[0] / m[0] - F[1] / m[1])) / mu
+                    dfun, dder = _oscillator(c / mu, k / mu, g)
+                    nF = [num(q) for q in F]
+                    Xa = (nm[0] * x[0] + nm[1] * x[1]) / nM
+                    Xd = (nm[0] * v[0] + nm[1] * v[1]) / nM
 
-                    def vel(tau, dder=dder, d0=d0, w0=w0):
-                        return mp.mpf(0), dder(tau, d0, w0)
-
-                    def band(tau, dfun=dfun, dder=dder, d0=d0, w0=w0, nf=nf):
-                        return nk * (dfun(tau, d0, w0) - nl) + nc * dder(tau, d0, w0) - nf
-
-                    hi = _first_root(lambda u: band(u) - nff, left, dps, -1)
-                    lo = _first_root(lambda u: band(u) + nfb, left, dps, 1)
-                    ends = [(r, sg) for r, sg in ((hi, 1), (lo, -1)) if r is not None]
-                else:
-                    Fs = ff if s > 0 else -fb
-                    nFs = num(Fs)
-                    dfun, dder = _oscillator(c / mu, k / mu, (k * rest + f + m1 / M * Fs) / mu)
-                    Xa = (nm0 * x0 + nm1 * x1) / nM
-                    Xd = (nm0 * v0 + nm1 * v1) / nM
-
-                    def pos(tau, Xa=Xa, Xd=Xd, nFs=nFs, dfun=dfun, d0=d0, w0=w0):
-                        X = Xa + Xd * tau - nFs / nM * tau**2 / 2
+                    def pos(tau, Xa=Xa, Xd=Xd, nF=nF, dfun=dfun, d0=d0, w0=w0):
+                        X = Xa + Xd * tau - (nF[0] + nF[1]) / nM * tau**2 / 2
                         dd = dfun(tau, d0, w0)
-                        return X - nm1 / nM * dd, X + nm0 / nM * dd
+                        return [X - nm[1] / nM * dd, X + nm[0] / nM * dd]
 
-                    def vel(tau, Xd=Xd, nFs=nFs, dder=dder, d0=d0, w0=w0):
-                        Xv = Xd - nFs / nM * tau
+                    def vel(tau, Xd=Xd, nF=nF, dder=dder, d0=d0, w0=w0):
+                        Xv = Xd - (nF[0] + nF[1]) / nM * tau
                         dv = dder(tau, d0, w0)
-                        return Xv - nm1 / nM * dv, Xv + nm0 / nM * dv
+                        return [Xv - nm[1] / nM * dv, Xv + nm[0] / nM * dv]
+                else:
+                    i = 0 if moving[0] else 1  # the sliding block; the other is fixed
+                    j = 1 - i
+                    extra = F[0] if i == 0 else -F[1]
+                    dfun, dder = _oscillator(c / m[i], k / m[i], (k * rest + f + extra) / m[i])
+                    xj = x[j]
+                    sgn = -1 if i == 0 else 1  # x_i' = sgn d' (x_j fixed)
 
-                    r = _first_root(lambda u: vel(u)[0], left, dps, s)
-                    ends = [] if r is None else [(r, 0)]
-                tau, why = min([(left, 0), *ends], key=lambda e: e[0])
-                (x0, x1), (v0, v1) = pos(tau), vel(tau)
-                if s == 0:
-                    v0 = mp.mpf(0)
-                    kick = why  # the push left the band: the shell slides that way (or 0)
-                elif ends and tau == ends[0][0]:
-                    v0 = mp.mpf(0)  # the shell stopped
-                kind = "hold" if s == 0 else ("slide+" if s > 0 else "slide-")
-                modes.append((clock, clock + tau, kind))
+                    def pos(tau, xj=xj, i=i, dfun=dfun, d0=d0, w0=w0):
+                        dd = dfun(tau, d0, w0)
+                        out = [xj, xj]
+                        out[i] = xj - dd if i == 0 else xj + dd
+                        return out
+
+                    def vel(tau, i=i, dder=dder, d0=d0, w0=w0, sgn=sgn):
+                        out = [mp.mpf(0), mp.mpf(0)]
+                        out[i] = sgn * dder(tau, d0, w0)
+                        return out
+
+                    def push_j(tau, j=j, dfun=dfun, dder=dder, d0=d0, w0=w0, nf=nf):
+                        p0 = nk * (dfun(tau, d0, w0) - nl) + nc * dder(tau, d0, w0) - nf
+                        return p0 if j == 0 else -p0
+
+                    if not free[j]:
+                        ffj, fbj = num(fr[j][0]), num(fr[j][1])
+                        events.append((lambda u, pj=push_j, a=ffj: pj(u) - a, -1, ("kick", j, 1)))
+                        events.append((lambda u, pj=push_j, b=fbj: pj(u) + b, 1, ("kick", j, -1)))
+                for i in (0, 1):
+                    if s[i] in (1, -1):
+                        events.append((lambda u, i=i, vel=vel: vel(u)[i], s[i], ("stop", i, 0)))
+                ends = []
+                for fn, sign, what in events:
+                    r = _first_root(fn, left, dps, sign)
+                    if r is not None:
+                        ends.append((r, what))
+                tau, what = min([(left, None), *ends], key=lambda e: e[0])
+                x, v = pos(tau), vel(tau)
+                for i in (0, 1):
+                    if s[i] == 0:
+                        v[i] = mp.mpf(0)
+                if what is not None:
+                    kind_, i, sg = what
+                    if kind_ == "stop":
+                        v[i] = mp.mpf(0)
+                    else:
+                        kick[i] = sg
+                modes.append((clock, clock + tau, "/".join(
+                    "free" if q == 2 else names[q] for q in s)))
                 clock += tau
                 left -= tau
-    return CapsuleModes(modes, (x0, x1, v0, v1))
+    return CapsuleModes(modes, (x[0], x[1], v[0], v[1]))
