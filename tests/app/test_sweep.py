@@ -22,7 +22,7 @@ from wormsym.verbs import sweep, sweep_backends, sweep_table
     [
         (["--L", "1:2"], "START:STOP:STEP"),
         (["--L", "1,x"], "--L"),
-        (["--model", "inchworm"], "not swept"),
+        (["--model", "inchworm"], "replaces the gait options"),
         (["--nope", "1"], "no option"),
         (["--L", "1", "--L", "2"], "twice"),
     ],
@@ -34,6 +34,40 @@ def test_bad_sweeps_are_one_line_exit_2(tmp_path, capsys, args, words):
     assert rc == 2 and err.count("\n") == 1, err
     assert err.startswith("wormsym sweep: error: ") and words in err, err
     assert not (tmp_path / "o.csv").exists()
+
+
+@pytest.mark.parametrize(
+    "model, route, extra",
+    [
+        ("two-anchor", "rational", ["--periods", "1,2"]),  # length actuators
+        ("isotropic-pair", "quasistatic", ["--periods", "1,2"]),
+        ("capsule", "closed-form", ["--periods", "1,2"]),  # links, a frictionless mass
+        ("spring-pair", "verified", ["--periods", "1", "--digits", "10,20"]),
+    ],
+)
+def test_a_models_simulation_is_swept_on_every_kind(tmp_path, capsys, model, route, extra):
+    """``sweep simulate --model``: one row per point, each the point's own
+    ``simulate --model --json`` (its X and V, read back from the verb itself)."""
+    out = tmp_path / "m.csv"
+    argv = ["sweep", "simulate", "--model", model, "--route", route, *extra]
+    assert main([*argv, "--out", str(out), "--quiet"]) == 0
+    rows = rows_of(out)
+    assert len(rows) == 2 and all(r["status"] == "ok" for r in rows), rows
+    for r in rows:
+        one = ["simulate", "--model", model, "--route", route, "--periods", r["periods"], "--json"]
+        if "digits" in r:
+            one += ["--digits", r["digits"]]
+        capsys.readouterr()
+        assert main(one) == 0
+        obj = json.loads(capsys.readouterr().out)
+        assert float(r["X"]) == obj["X"] and float(r["V"]) == obj["V"]
+
+
+def test_a_models_sweep_refuses_the_verbs_own_outputs(tmp_path, capsys):
+    argv = ["sweep", "simulate", "--model", "capsule", "--periods", "1,2", "--animate", "a.html"]
+    assert main([*argv, "--out", str(tmp_path / "o.csv")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--animate is not swept" in err and "a model's" in err
 
 
 def test_sweep_options_are_checked_before_any_work(tmp_path, capsys):

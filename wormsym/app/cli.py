@@ -242,6 +242,26 @@ def simulate_request(ns: argparse.Namespace) -> SimulateRequest:
     )
 
 
+def simulate_model_request(ns: argparse.Namespace):
+    """``wormsym simulate --model``'s options as the typed request (a sweep's).
+
+    A ``wormsym.verbs.simulate.SimulateModelRequest``; the gait options are refused.
+    """
+    from wormsym.verbs.simulate import DEFAULT_ROUTE, SimulateModelRequest
+
+    given = [_option(k) for k in GAIT_OPTIONS if getattr(ns, k) is not None]
+    if given:
+        raise ParameterError(f"--model replaces the gait options; drop {' '.join(given)}")
+    load_model(ns.model)  # a bad file: one line before any point
+    return SimulateModelRequest(
+        model=ns.model,
+        periods=ns.periods,
+        route=ns.route or DEFAULT_ROUTE,
+        rtol=parse_number("--rtol", ns.rtol),
+        digits=ns.digits,
+    )
+
+
 def _simulate_model(ns: argparse.Namespace) -> CrawlerRun:
     from wormsym.verbs.simulate import DEFAULT_ROUTE, checked_periods, simulate_crawler
 
@@ -477,23 +497,27 @@ def sweep_plan(name: str, args: Sequence[str], points_file: str | None = None) -
     the others the verb's typed request (:mod:`wormsym.verbs`), of which every point is a
     ``dataclasses.replace``.
     """
-    from wormsym.app.sweep import REFUSED
+    from wormsym.app.sweep import MODEL_REFUSED, REFUSED
     from wormsym.verbs import optimize, simulate
     from wormsym.verbs.sweep import NUMERIC, Verb, plan, read_points_file
 
-    numeric = NUMERIC[name]
     args = [a for a in args if a not in ("-h", "--help")]
+    on_model = name == "simulate" and any(a.partition("=")[0] == "--model" for a in args)
+    key = "simulate-model" if on_model else name  # the sweep's verb (its table's name)
+    numeric = NUMERIC[key]
+    refused = MODEL_REFUSED if on_model else REFUSED[name]
     seen: set[str] = set()
     for a in args:
         opt = a.partition("=")[0]
         if opt == "--exact":  # its shorthand: one option
             opt = "--arithmetic" if name == "evaluate" else "--route"
-        if opt in REFUSED[name]:
-            raise ParameterError(f"{opt} is not swept (sweep {name} runs the two-block path)")
+        if opt in refused:
+            path = "a model's simulation" if on_model else "the two-block path"
+            raise ParameterError(f"{opt} is not swept (sweep {name} runs {path})")
         if opt.startswith("--") and opt in seen:
             raise ParameterError(f"{opt} is given twice")
         seen.add(opt)
-    columns = [] if points_file is None else read_points_file(points_file, name)[0]
+    columns = [] if points_file is None else read_points_file(points_file, key)[0]
     holders = [f"{_option(d)}=1" for d in columns]  # the file's columns: given at each point
     ns, parser = _sweep_verb_ns(name, [*args, *holders], numeric)
     given = {}
@@ -507,6 +531,8 @@ def sweep_plan(name: str, args: Sequence[str], points_file: str | None = None) -
         "simulate": (simulate_request, simulate.simulate_json),
         "optimize": (optimize_verb.optimize_request, optimize.optimize_json),
     }[name]
+    if on_model:
+        make, json_of = simulate_model_request, simulate.simulate_model_json
     request = make(ns)
     fields = dataclasses.fields(request)
     flags = {
@@ -514,7 +540,7 @@ def sweep_plan(name: str, args: Sequence[str], points_file: str | None = None) -
         for f in fields
         if f.name not in numeric and getattr(request, f.name) != f.default
     }
-    return plan(Verb.of(name, request, json_of), given, flags, points_file)
+    return plan(Verb.of(key, request, json_of), given, flags, points_file)
 
 
 def cmd_sweep(ns: argparse.Namespace) -> int:

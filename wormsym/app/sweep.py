@@ -53,8 +53,13 @@ REFUSED: dict[str, tuple[str, ...]] = {
         "--positions",
     ),
 }
+#: options of ``simulate --model`` that a sweep does not take (the verb's own outputs and
+#: the two-block options)
+MODEL_REFUSED: tuple[str, ...] = (
+    "--animate", "--trajectory", "--dt", "--positions", "--design", "--strict", "--no-check",
+)  # fmt: skip
 #: the ``--json`` key drawn by ``--plot`` unless ``--plot-value`` names another
-PLOT_VALUE = {"evaluate": "P_u", "simulate": "V", "optimize": "value"}
+PLOT_VALUE = {"evaluate": "P_u", "simulate": "V", "simulate-model": "V", "optimize": "value"}
 #: how ``--plot`` names a ``--json`` key on its axis (others: the key itself)
 QUANTITIES = {
     "P_u": "P_u (energy per distance)",

@@ -6,6 +6,7 @@ The two-block gait (:func:`simulate_point`) and an N-block crawler model
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -25,7 +26,14 @@ from wormsym.simulate.crawler import CrawlerRun, render_run, simulate_model
 from wormsym.simulate.verified import DEFAULT_DIGITS, check_digits
 from wormsym.verbs.evaluate import GaitRequest, finite
 
-__all__ = ["CrawlerRun", "render_run", "simulate_crawler", "simulate_point"]  # the app's names
+__all__ = [
+    "CrawlerRun",
+    "SimulateModelRequest",
+    "render_run",
+    "simulate_crawler",
+    "simulate_model_json",
+    "simulate_point",
+]  # the app's names
 
 #: the tolerance of ``solve_ivp`` a simulation takes: ``RTOL_RANGE[0] <= rtol <= RTOL_RANGE[1]``
 RTOL_RANGE = (1e-13, 1e-3)
@@ -256,3 +264,43 @@ class SimulateRequest(GaitRequest):
 def simulate_json(request: SimulateRequest) -> dict[str, object]:
     """The object ``wormsym simulate --json`` prints for ``request`` (a sweep's point)."""
     return request.run().as_json()
+
+
+@dataclass(frozen=True)
+class SimulateModelRequest:
+    """``wormsym simulate --model FILE``'s arguments; a sweep's point replaces its numbers.
+
+    ``model`` is a built-in model's name or a model file's path (read at each point, so a
+    sweep's workers need no model object); ``periods``, ``rtol`` and ``digits`` are the
+    numbers a sweep may vary (``sweep simulate --model M --digits 10:40:10``), ``route``
+    the simulator's route.
+    """
+
+    model: str
+    periods: int | str | None = None
+    route: Route = DEFAULT_ROUTE
+    rtol: Number = DEFAULT_RTOL
+    digits: int | str | None = None
+
+    def __post_init__(self) -> None:
+        checked_route(self.route, model=True)  # a sweep refuses it before any point
+
+    def run(self) -> CrawlerRun:
+        """:func:`simulate_crawler` on the model at this request's numbers."""
+        from wormsym.model.crawler import load_model
+
+        periods = checked_periods(None if self.periods is None else _integer(self.periods))
+        digits = None if self.digits is None else _integer(self.digits)
+        return simulate_crawler(load_model(self.model), periods, self.route, self.rtol, digits)
+
+
+def _integer(x: object) -> object:
+    """A whole number given as a float or a Fraction (a sweep's value) as its int text."""
+    if isinstance(x, float | Fraction) and x == int(x):
+        return str(int(x))
+    return x
+
+
+def simulate_model_json(request: SimulateModelRequest) -> dict[str, object]:
+    """The object ``wormsym simulate --model --json`` prints for ``request`` (a sweep's point)."""
+    return json.loads(render_run(request.run(), True))

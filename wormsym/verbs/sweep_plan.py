@@ -31,6 +31,8 @@ NUMERIC: dict[str, tuple[str, ...]] = {
     "evaluate": GAIT_NAMES,
     "simulate": (*GAIT_NAMES, "rtol"),
     "optimize": CONSTANT_NAMES,
+    # ``sweep simulate --model FILE``: the numbers of a model's simulation
+    "simulate-model": ("periods", "rtol", "digits"),
 }
 #: the columns of the sweep itself, after the verb's keys
 STATUS, ERROR = "status", "error"
