@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from wormsym.design import EvaluationOptions, GaitRun, simulate_gait
-from wormsym.model.crawler import MAX_PERIODS_ASKED, Crawler
+from wormsym.model.crawler import MAX_PERIODS_ASKED, Crawler, load_model
 from wormsym.model.labels import show_number
 from wormsym.model.params import (
     ROUTE_WORDS,
@@ -287,8 +287,6 @@ class SimulateModelRequest:
 
     def run(self) -> CrawlerRun:
         """:func:`simulate_crawler` on the model at this request's numbers."""
-        from wormsym.model.crawler import load_model
-
         periods = checked_periods(None if self.periods is None else _integer(self.periods))
         digits = None if self.digits is None else _integer(self.digits)
         return simulate_crawler(load_model(self.model), periods, self.route, self.rtol, digits)
