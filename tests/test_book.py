@@ -475,7 +475,7 @@ def test_every_public_module_is_on_its_layers_api_page():
 
 
 #: import name -> distribution, where they differ (the rest are their own distribution)
-_DIST_OF = {"IPython": "ipykernel"}
+_DIST_OF = {"IPython": "ipykernel", "flint": "python-flint"}
 
 
 #: run in a child: Sphinx's source analysis of every wormsym module, before and after
