@@ -476,21 +476,21 @@ def test_slow_u_bound_by_direct_quadrature():
             lo, hi = (mid, hi) if M(mid) >= theta * T else (lo, mid)
         h = np.linspace(1e-9, np.sqrt(k * L), 100001)
         Mh = np.array([M(x) for x in h])
-        y = np.minimum(np.minimum(T, Mh / theta), T - np.maximum(h - hi, 0) * (1 / beta + 1 / ff))
-        y = np.maximum(y, 0)
+        y_s = np.minimum(T, Mh / theta)  # the whole-swing bound's integrand
+        y = np.maximum(np.minimum(y_s, T - np.maximum(h - hi, 0) * (1 / beta + 1 / ff)), 0)
         direct = float(np.sum((y[1:] + y[:-1]) / 2 * np.diff(h)) / T)
+        direct_s = float(np.sum((y_s[1:] + y_s[:-1]) / 2 * np.diff(h)) / T)
         got = bounds.speed_bound_slow_u(T, L, fb, ff, fu)
         assert got == pytest.approx(direct, rel=5e-4)
         assert got <= bounds.speed_bound_swings(T, L, fb, ff, fu)
+        if L >= 20:  # where few lobes fit it bites: by 4 % at L = 20 and more beyond
+            assert direct <= 0.96 * direct_s, (L, direct, direct_s)
 
 
-def test_slow_u_bound_bites_where_lobes_are_few():
-    """At the paper's constants it is below the whole-swing bound by 4 % at L = 20 and 6 %
-    at L = 45 (measured 6.241 against 6.514, 9.158 against 9.771), and never above it."""
+def test_slow_u_bound_is_never_above_the_whole_swing_bound():
+    """At the paper's constants, on a grid of L (where it bites, the quadrature test above
+    shows it independently)."""
     T, fb, ff, fu = 10.0, 1.0, 0.1, 5.0
-    for L, gain in ((20.0, 0.04), (45.0, 0.06)):
-        s_u = bounds.speed_bound_slow_u(T, L, fb, ff, fu)
-        assert s_u <= (1 - gain) * bounds.speed_bound_swings(T, L, fb, ff, fu)
     for L in np.linspace(0.5, 65, 14):
         assert bounds.speed_bound_slow_u(T, L, fb, ff, fu) <= bounds.speed_bound_swings(
             T, L, fb, ff, fu

@@ -236,35 +236,28 @@ def speed_bound_swings(
     """
     import numpy as np
 
-    k = kappa(f_bw, f_fw, f_u)
     theta = f_fw / ((f_fw + f_bw) / 2)
+    _, M, dh = _swing_measure(T, L, f_bw, f_fw, f_u, n_grid)
+    integrand = np.minimum(T, M / theta)
+    value = float(integrand.sum() * dh / T)
+    return min(value, speed_bound(L, f_bw, f_fw, f_u))
+
+
+def _swing_measure(T: float, L: float, f_bw: float, f_fw: float, f_u: float, n_grid: int):
+    """``(h, M(h), cell)``: the whole-swing bound on ``meas{|v| > h}`` at the cells' left ends.
+
+    ``M(h) = max_n min(n X(h), T - n h/kappa)`` (module docstring), the maximum taken at the
+    integers around the real maximiser ``T / (X + c)``; ``M(0) = T`` (a lobe of any length).
+    """
+    import numpy as np
+
+    k = kappa(f_bw, f_fw, f_u)
     hm = math.sqrt(k * L)
     h = np.arange(n_grid) * (hm / n_grid)  # left ends of the cells
     hs = np.where(h > 0, h, 1.0)
     X = (L - h * h / k) / (2 * hs)  # (h = 0 is set apart below)
     c = h / k
     n_star = 2 * T * h / (L + h * h / k)  # the real maximiser T / (X + c)
-    best = np.zeros_like(h)
-    for n in (np.floor(n_star), np.floor(n_star) + 1):
-        n = np.maximum(n, 1.0)
-        best = np.maximum(best, np.minimum(n * X, T - n * c))
-    best = np.where(h == 0, T, best)  # M(0) = T (a lobe of any length)
-    integrand = np.minimum(T, np.maximum(best, 0.0) / theta)
-    value = float(integrand.sum() * (hm / n_grid) / T)
-    return min(value, speed_bound(L, f_bw, f_fw, f_u))
-
-
-def _swing_measure(T: float, L: float, f_bw: float, f_fw: float, f_u: float, n_grid: int):
-    """``(h, M(h), cell)``: the whole-swing bound on ``meas{|v| > h}`` at the left ends."""
-    import numpy as np
-
-    k = kappa(f_bw, f_fw, f_u)
-    hm = math.sqrt(k * L)
-    h = np.arange(n_grid) * (hm / n_grid)
-    hs = np.where(h > 0, h, 1.0)
-    X = (L - h * h / k) / (2 * hs)
-    c = h / k
-    n_star = 2 * T * h / (L + h * h / k)
     best = np.zeros_like(h)
     for n in (np.floor(n_star), np.floor(n_star) + 1):
         n = np.maximum(n, 1.0)

@@ -62,6 +62,7 @@ __all__ = [
     "LINKED_EVALUATIONS",
     "cross_check",
     "linked",
+    "refuse_prescribed",
     "search_budget",
     "start_positions",
     "ChainGait",
@@ -212,6 +213,22 @@ def linked(model: Crawler) -> bool:
     on the ``solve_ivp`` route, not in rationals (the event times are transcendental).
     """
     return bool(model.links) or any(b.frictionless for b in model.blocks)
+
+
+def refuse_prescribed(model: Crawler) -> None:
+    """One line if ``model`` prescribes lengths: the search optimises actuator forces.
+
+    Raises
+    ------
+    ParameterError
+        The model has length actuators (``kind = 'length'``).
+    """
+    if model.prescribed:
+        raise ParameterError(
+            f"model {model.name!r} prescribes lengths (kind = 'length'); the N-block search "
+            "optimises actuator forces (simulate it with --route rational, double or "
+            "quasistatic)"
+        )
 
 
 def search_budget(model: Crawler, settings: CrawlerSettings) -> int | None:
@@ -834,11 +851,7 @@ def solve_crawler(
         raise ParameterError(f"problem must be 'energy' or 'speed', got {problem!r}")
     if cost not in COSTS:
         raise ParameterError(f"cost must be one of {COSTS}, got {cost!r}")
-    if model.prescribed:
-        raise ParameterError(
-            f"model {model.name!r} prescribes lengths (kind = 'length'): the search optimises "
-            "actuator forces"
-        )
+    refuse_prescribed(model)
     if problem == "speed" and cost != "net":
         raise ParameterError(
             f"--cost {cost} needs --problem energy (the speed problem maximises V)"

@@ -119,12 +119,14 @@ class GapRow:
     E: float
 
 
+def _cell(x: str) -> float:
+    """A bench CSV's number cell: nan where it is empty (no gait found)."""
+    return float(x) if x else float("nan")
+
+
 def read_gaps(path) -> list[GapRow]:
     """The rows of a speed-gap CSV (columns as :class:`GapRow`, then ``seconds``)."""
-
-    def num(x: str) -> float:
-        return float(x) if x else float("nan")
-
+    num = _cell
     with open(path, newline="") as fh:
         return [
             GapRow(
@@ -161,10 +163,7 @@ class MapRow:
 
 def read_gap_map(path) -> list[MapRow]:
     """The rows of a gap-map CSV (columns as :class:`MapRow`, then ``seconds``)."""
-
-    def num(x: str) -> float:
-        return float(x) if x else float("nan")
-
+    num = _cell
     with open(path, newline="") as fh:
         return [
             MapRow(

@@ -460,7 +460,7 @@ class _Scanner:
         return "one" if sb == 0 or sa != sb else "free"
 
     def newton(self, e: int, a, b, sa: int, certain: bool = True):
-        """The zero of function ``e`` in ``[a, b]`` (one, certified), narrowed to a ball.
+        """The zero of function ``e`` in ``[a, b]`` (one, proved), narrowed to a ball.
 
         Interval Newton where it contracts, bisection by the sign at the midpoint where it
         does not; it ends where neither narrows the ball any more (the state's own radius).
@@ -611,7 +611,7 @@ def _regime(
 ) -> list[int]:
     """The blocks' states at a mode's start.
 
-    ``moving``: blocks known to slide on (their velocity's sign, certified); ``kick``:
+    ``moving``: blocks known to slide on (their velocity's sign, proved); ``kick``:
     blocks whose push just left the band. The others are at rest and decided by their
     push; at the exact start a push exactly on a threshold is decided by its first
     non-zero derivative under the regime of the rest (iterated).
@@ -819,7 +819,7 @@ def _segment(chain: _ArbChain, start, cut, fv, record=None):
     moving: dict[int, int] = {}
     kick: dict[int, int] = {}
     trace: list = []
-    for i in range(n):  # at a cut, the sliding blocks slide on (certified v != 0)
+    for i in range(n):  # at a cut, the sliding blocks slide on (proved v != 0)
         if not chain.free[i]:
             s = _sign_of(w0[n + i, 0]) if wq is None else _sgn(wq[n + i])
             if s is None:

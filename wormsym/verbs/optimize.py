@@ -22,7 +22,12 @@ from wormsym.model.params import (
     ParameterError,
 )
 from wormsym.optimize.chain_search import SETTING_RANGES as SETTING_RANGES
-from wormsym.optimize.chain_search import CrawlerOptimum, CrawlerSettings, solve_crawler
+from wormsym.optimize.chain_search import (
+    CrawlerOptimum,
+    CrawlerSettings,
+    refuse_prescribed,
+    solve_crawler,
+)
 from wormsym.optimize.core import OptimizeResult, optimize
 from wormsym.optimize.problem import Problem
 
@@ -128,12 +133,7 @@ def optimize_crawler_point(
         frictionless block is searched on the closed-form route (doubles) and confirmed
         by ``solve_ivp`` (:func:`~wormsym.optimize.chain_search.cross_check`).
     """
-    if model.prescribed:
-        raise ParameterError(
-            f"model {model.name!r} prescribes lengths (kind = 'length'); the N-block search "
-            "optimises actuator forces (simulate it with --route rational, double or "
-            "quasistatic)"
-        )
+    refuse_prescribed(model)  # before the bounds are read from its (absent) force segments
     nv = model.n - 1
     Ls = per_actuator("--L", L, nv)
     if f_u is None:
