@@ -97,8 +97,10 @@ def models(fast: bool) -> int:
     for name, m in cases:
         route = "closed-form" if (m.links or any(b.frictionless for b in m.blocks)) else "rational"
         r = simulate_model(m, periods=1, route=route).history[0]
-        Ls = [max(float(e["d_max"] - e["d_min"]), 1e-3) for e in
-              (r.excursion_extrema(k) for k in range(m.n - 1))]
+        Ls = [
+            max(float(e["d_max"] - e["d_min"]), 1e-3)
+            for e in (r.excursion_extrema(k) for k in range(m.n - 1))
+        ]
         fu = [float(max(abs(f) for _, f in a.segments)) for a in m.actuators]
         for pb in ("speed", "energy"):
             t = time.perf_counter()
@@ -106,9 +108,11 @@ def models(fast: bool) -> int:
                 res = solve_crawler(m, pb, fu, Ls, settings=settings)
                 dt = time.perf_counter() - t
                 gap = "none" if res.gap is None else f"{res.gap:.4f}"
-                print(f"{name:12s} {pb:6s} L={[round(x, 4) for x in Ls]} f_u={fu}: {dt:6.1f} s"
-                      f"  value {res.value:.6g} bound {res.bound} gap {gap} {res.status}",
-                      flush=True)
+                print(
+                    f"{name:12s} {pb:6s} L={[round(x, 4) for x in Ls]} f_u={fu}: {dt:6.1f} s"
+                    f"  value {res.value:.6g} bound {res.bound} gap {gap} {res.status}",
+                    flush=True,
+                )
             except ParameterError as exc:
                 dt = time.perf_counter() - t
                 print(f"{name:12s} {pb:6s}: {dt:6.1f} s  {exc}", flush=True)
@@ -128,8 +132,17 @@ def grid(path: str, P: Constants, fast: bool) -> int:
             try:
                 r = optimize(Problem("speed", exc, P.replace(L=L)), fast=fast, paper=False)
                 j = r.as_json()
-                row = [L, exc, j["value"], j["bound"], j["gap"], j["status"], j["strokes"],
-                       j["E"], round(r.seconds, 2)]
+                row = [
+                    L,
+                    exc,
+                    j["value"],
+                    j["bound"],
+                    j["gap"],
+                    j["status"],
+                    j["strokes"],
+                    j["E"],
+                    round(r.seconds, 2),
+                ]
             except ParameterError as exc_:
                 row = [L, exc, "", "", "", f"none: {exc_}", "", "", ""]
             rows.append(row)

@@ -43,4 +43,5 @@ parts:
           - file: book/api/optimize
           - file: book/api/peers
           - file: book/api/verbs
+          - file: book/api/display
           - file: book/api/app

@@ -28,7 +28,7 @@ settings.load_profile("wormsym")
 #: (xdist's own ``xdist_group`` marks rename node ids, which pytest 9 no longer allows.)
 XDIST_GROUPS = {
     "tests/test_book.py": "book",
-    "tests/app/test_book.py": "book",
+    "tests/verbs/test_book.py": "book",
     "tests/export/test_languages.py": "languages",
     "tests/paper/test_reproduce.py": "reproduce",
 }
@@ -41,7 +41,7 @@ def pytest_configure(config):
     every ``python -m wormsym`` the tests start would compile the package again.
     """
     if not hasattr(config, "workerinput"):  # the controller (or a run without xdist)
-        from wormsym.app.book import compile_package  # what the book build does
+        from wormsym.verbs.book import compile_package  # what the book build does
 
         compile_package()
 

@@ -1,6 +1,6 @@
 """The built book, checked in a real browser (headless Chromium via Selenium), and its PDF.
 
-The book is built once per session (``wormsym.app.book.build``; the execution cache makes a
+The book is built once per session (``wormsym.verbs.book.build``; the execution cache makes a
 rebuild cheap) and served on 127.0.0.1 to a browser whose network is blocked (every host
 but the loopback resolves to nothing, and a dead proxy catches the rest); every resource a
 page loads must come from the local server. Every page must load without console errors,
@@ -45,7 +45,7 @@ def _need_book():
 @pytest.fixture(scope="module")
 def built():
     _need_book()
-    from wormsym.app.book import build
+    from wormsym.verbs.book import build
 
     return build(report=True)
 
@@ -390,7 +390,7 @@ def test_explore_page(server, browser):
 def test_a_failing_cell_fails_the_build(tmp_path):
     """The book's own configuration turns a cell error into a failed build."""
     _need_book()
-    from wormsym.app.book import BuildError, build_html
+    from wormsym.verbs.book import BuildError, build_html
 
     shutil.copytree(ROOT / "book", tmp_path / "book")
     (tmp_path / "wormsym").mkdir()  # the package hash needs the folder
@@ -676,7 +676,7 @@ def test_citation_file():
     import wormsym
 
     assert wormsym.__version__ == version("wormsym") == project["version"]
-    from wormsym.app.book import cite_markdown
+    from wormsym.verbs.book import cite_markdown
 
     text = cite_markdown()
     assert cff["title"] in text and f"version {project['version']}" in text
@@ -694,7 +694,7 @@ def test_changelog_names_this_release():
 @pytest.mark.slow
 def test_cite_page_is_generated(built):
     page = (built[0].parent / "book" / "cite.html").read_text()
-    from wormsym.app.book import citation
+    from wormsym.verbs.book import citation
 
     text = re.sub(r"<[^>]+>", "", page)
     assert citation()["title"] in text and "@software{wormsym," in text
@@ -708,7 +708,7 @@ def pdf(built):
     if not (shutil.which("latexmk") and shutil.which("pdflatex")):
         pytest.skip("TeX Live is not installed (README: apt-get install texlive-...; .ci/run)")
     pypdf = pytest.importorskip("pypdf", reason="pypdf (test extra) is not installed")
-    from wormsym.app.book import build_html
+    from wormsym.verbs.book import build_html
 
     out = build_html(builder="pdflatex") / "wormsym.pdf"
     return pypdf.PdfReader(str(out))
@@ -741,9 +741,7 @@ def test_pdf(pdf, pdf_pages):
     mark = norm("One page per layer of the package")  # the API reference's first words
     api = next((i for i, pg in enumerate(pages) if mark in norm(pg)), None)
     assert api is not None, "the PDF has the API reference"
-    prose = [
-        ln for ln in "\n".join(pages[:api]).splitlines() if '"' not in ln and "'" not in ln
-    ]
+    prose = [ln for ln in "\n".join(pages[:api]).splitlines() if '"' not in ln and "'" not in ln]
     for raw in ("\\frac", "\\left", "\\begin{", "\\mathtt", "$$"):
         assert not [ln for ln in prose if raw in ln], raw
     leftover = [ln for ln in prose if re.search(r"\$[^$]{1,80}\$", ln)]
@@ -803,7 +801,7 @@ def folded_outputs() -> dict[tuple[str, int], str]:
     code is folded (``hide-input``, ``hide-cell``) and whose output is text (a stream, or
     Markdown, or plain text where no picture or LaTeX is offered), one line of it (20
     letters and digits or more, no math, link, table or markup), as :func:`_flat` text."""
-    from wormsym.app.book import executed_chapter, notebook_sources
+    from wormsym.verbs.book import executed_chapter, notebook_sources
 
     out = {}
     for path in notebook_sources(ROOT):
@@ -861,7 +859,7 @@ def test_pdf_page_report(pdf, pdf_pages):
     chapter's first page carries its title (the page's own text, not the outline)."""
     import json
 
-    from wormsym.app.book import PAGE_REPORT
+    from wormsym.verbs.book import PAGE_REPORT
 
     report = json.loads((ROOT / "_build" / "latex" / PAGE_REPORT).read_text())
     assert report["pages"] == len(pdf.pages) == len(pdf_pages)
@@ -1184,13 +1182,15 @@ def test_using_page_animations_play_offline(server, browser):
     assert (html / "book" / "using.html").exists()
     _load(browser, f"{base}/book/using.html")
     n_img = browser.execute_script(
-        "return [...document.querySelectorAll('main img')]"
-        ".filter(i => i.naturalWidth > 0).length"
+        "return [...document.querySelectorAll('main img')].filter(i => i.naturalWidth > 0).length"
     )
     assert n_img >= 5  # simulate --plot, optimize --plot, the sweep map, MuJoCo, --model
-    assert browser.execute_script(
-        "return document.querySelectorAll('.output.stderr, .output.traceback').length"
-    ) == 0
+    assert (
+        browser.execute_script(
+            "return document.querySelectorAll('.output.stderr, .output.traceback').length"
+        )
+        == 0
+    )
     names = browser.execute_script(
         "return Object.keys(window).filter(k => /^anim[0-9a-f]{32}$/.test(k))"
     )

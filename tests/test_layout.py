@@ -45,6 +45,7 @@ LAYERS: dict[str, tuple[str, ...]] = {
     "optimize": ("wormsym.optimize",),
     "peers": ("wormsym.peers",),
     "verbs": ("wormsym.verbs",),
+    "display": ("wormsym.display",),
     "app": ("wormsym.app",),
     "entry": ("wormsym.__main__",),
 }
@@ -64,6 +65,7 @@ LAYER_ORDER: tuple[tuple[str, ...], ...] = (
     ("pipeline",),
     ("paper", "optimize", "peers"),
     ("verbs",),
+    ("display",),
     ("app",),
     ("entry",),
 )
@@ -289,7 +291,7 @@ def test_the_direction_check_can_fail():
         "wormsym.derive.wave": {"wormsym.simulate.crawler", "wormsym.model.waves"},
         "wormsym.export.exact": {"wormsym.numeric.formulas"},
         "wormsym.app.cli": {"wormsym.paper.reproduce", "wormsym.model.crawler"},
-        "wormsym.paper.reproduce": {"wormsym.app.plots"},
+        "wormsym.paper.reproduce": {"wormsym.display.plots"},
         "wormsym.__main__": {"wormsym.app.cli"},
     }
     got = {(a, b) for a, b, _, _ in inversions(fake)}
@@ -297,7 +299,7 @@ def test_the_direction_check_can_fail():
         ("wormsym.model.crawler", "wormsym.simulate.chain"),  # up
         ("wormsym.derive.wave", "wormsym.simulate.crawler"),  # sibling
         ("wormsym.export.exact", "wormsym.numeric.formulas"),  # sibling
-        ("wormsym.paper.reproduce", "wormsym.app.plots"),  # up
+        ("wormsym.paper.reproduce", "wormsym.display.plots"),  # up
     }
     # the graph resolves relative imports and sees imports inside functions
     src = "from ..simulate import chain\n\ndef f():\n    from wormsym.app import plots\n"
@@ -461,14 +463,10 @@ def test_every_test_directory_is_a_package_of_the_layer():
 #: the computing layers: the app reaches them through wormsym.verbs only
 COMPUTING = ("wormsym.numeric", "wormsym.simulate", "wormsym.optimize", "wormsym.design",
              "wormsym.derive")  # fmt: skip
-#: app modules that draw, write or present results and so need the computing layers' types
-PRESENTATION = {
-    "wormsym.app.motion": "the motion of a run (its simulated states)",
-    "wormsym.app.plots": "figures of results",
-    "wormsym.app.report": "the derivation report (SymPy's results as text)",
-    "wormsym.app.schemas": "the JSON Schemas name the evaluators' keys and the routes",
-    "wormsym.app.stored": "the book's stored searches (re-concluded on reading)",
-}
+#: app modules that need the computing layers' types: none (the figures, the motions and the
+#: formula layout are the display layer, ``wormsym.display``; the report, the schemas, the
+#: stored searches and the book build are verbs)
+PRESENTATION: dict[str, str] = {}
 #: argparse's private names that no function of the app may touch
 ARGPARSE_PRIVATE = ("_actions", "_SubParsersAction", "_option_string_actions", "_HelpAction",
                     "_StoreAction", "_subparsers", "_positionals", "_optionals")  # fmt: skip
@@ -512,4 +510,4 @@ def test_the_app_rule_can_fail():
     )
     found = app_violations("wormsym.app.cli", bad)
     assert len(found) == 4, found
-    assert app_violations("wormsym.app.plots", "from wormsym.optimize import study\n") == []
+    assert app_violations("wormsym.app.cli", "from wormsym.verbs import optimize\n") == []

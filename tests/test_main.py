@@ -23,7 +23,6 @@ def test_python_m_wormsym_usage_error_exits_two():
     assert "no-such-command" in r.stderr
 
 
-
 def test_ctrl_c_while_the_command_line_loads_is_the_command_lines_status(monkeypatch, capsys):
     """``run``: an interrupt during the import of ``wormsym.app.cli`` is one line and the
     command line's own exit status."""

@@ -74,10 +74,9 @@ ALLOWED: dict[tuple[str, str], str] = {
         "test_evaluate_does_not_import_the_sweep)"
     ),
     ("wormsym.app.cli", "shlex"): (
-        "only an internal error's line quotes the command with it; not loaded at start-up "
-        "otherwise"
+        "only an internal error's line quotes the command with it; not loaded at start-up otherwise"
     ),
-    ("wormsym.app.cli", "wormsym.app.book"): (
+    ("wormsym.app.cli", "wormsym.verbs.book"): (
         "start-up: the book build loads concurrent.futures, multiprocessing and compileall "
         "(about 40 ms), which only `wormsym book` needs"
     ),
@@ -86,8 +85,7 @@ ALLOWED: dict[tuple[str, str], str] = {
         "when a verb misses an optional package"
     ),
     ("wormsym.app.cli", "wormsym.model.schema"): (
-        "start-up: the model files' JSON Schema (about 20 ms) is only "
-        "`wormsym models --schema`'s"
+        "start-up: the model files' JSON Schema (about 20 ms) is only `wormsym models --schema`'s"
     ),
 }
 

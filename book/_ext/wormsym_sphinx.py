@@ -12,7 +12,7 @@
   book never asks for those places (no ``viewcode``, no ``literalinclude :pyobject:``),
   so they are found only when asked for (:func:`definitions_on_demand`), the same way:
   about a third of the API pages' reading time.
-* The Explore page's generated scripts (``wormsym.app.book.write_explore_static``) are
+* The Explore page's generated scripts (``wormsym.verbs.book.write_explore_static``) are
   written by a child process while Sphinx reads the pages, into a folder that is added to
   ``html_static_path`` with ``book/_static`` (the page's own script and the CSS).
 * The PDF (and every builder that does not write HTML) leaves out the code that the HTML
@@ -99,7 +99,7 @@ def _builder_inited(app):
     # two threads importing one package can see it half initialised
     code = (
         "import sys; from pathlib import Path; "
-        "from wormsym.app.book import write_explore_static; "
+        "from wormsym.verbs.book import write_explore_static; "
         "write_explore_static(Path(sys.argv[1]))"
     )
     _generator["process"] = subprocess.Popen(

@@ -4,7 +4,7 @@
 // parameters); this file only places the gait variables, lays out and draws.
 //
 // The first part (wormsymExploreCore: place, firstViolation, arcs) is pure and also runs
-// under Node.js (module.exports), where tests/app/test_book.py compares it with
+// under Node.js (module.exports), where tests/verbs/test_book.py compares it with
 // wormsym.paper.second_problem.place and wormsym.design.half_period_arcs on random points.
 (function (root) {
   "use strict";

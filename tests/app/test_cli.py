@@ -946,8 +946,8 @@ def test_a_bad_choice_is_one_line(argv, capsys):
 
 def test_export_progress_is_one_line_a_step_and_quiet_silences_it(tmp_path, capsys, monkeypatch):
     """Stubbed derivations (the real export takes tens of seconds: the golden test runs it)."""
-    from wormsym.app import report
     from wormsym.export import catalog, languages
+    from wormsym.verbs import report
 
     calls = []
     monkeypatch.setattr(report, "STEPS", (("step a", lambda: calls.append("a")),

@@ -67,8 +67,6 @@ def slow(n: int) -> settings:
     return settings(max_examples=n)
 
 
-
-
 @pytest.fixture(scope="module", autouse=True)
 def _warm():
     """Run the derivations once outside the per-run guard (cached per process)."""

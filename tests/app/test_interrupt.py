@@ -212,14 +212,43 @@ VERB_RUNS = {
         ("s.png", "s.csv"),
     ),
     "simulate --model": (
-        ["simulate", "--model", "wave-5", "--periods", "3", "--plot", "m.svg",
-         "--trajectory", "m.csv", "--animate", "m.html"],
+        [
+            "simulate",
+            "--model",
+            "wave-5",
+            "--periods",
+            "3",
+            "--plot",
+            "m.svg",
+            "--trajectory",
+            "m.csv",
+            "--animate",
+            "m.html",
+        ],
         4.0,
         ("m.svg", "m.csv", "m.html"),
     ),  # fmt: skip
     "optimize": (
-        ["optimize", "--problem", "speed", "--T", "10", "--f-bw", "1", "--f-fw", "1/10",
-         "--f-u", "5", "--L", "30", "--plot", "o.png", "--trajectory", "o.csv", "--json"],
+        [
+            "optimize",
+            "--problem",
+            "speed",
+            "--T",
+            "10",
+            "--f-bw",
+            "1",
+            "--f-fw",
+            "1/10",
+            "--f-u",
+            "5",
+            "--L",
+            "30",
+            "--plot",
+            "o.png",
+            "--trajectory",
+            "o.csv",
+            "--json",
+        ],
         6.0,
         ("o.png", "o.csv"),
     ),  # fmt: skip
@@ -329,7 +358,7 @@ BOOK_CHAPTER = (
     "import time\ntime.sleep(60)\n```\n"
 )
 
-#: the book's chapter execution (``wormsym.app.book.pre_execute``, two kernels at once,
+#: the book's chapter execution (``wormsym.verbs.book.pre_execute``, two kernels at once,
 #: each in a pool worker) under the command line's signal handling
 BOOK_CHILD = textwrap.dedent(
     """
@@ -337,7 +366,7 @@ BOOK_CHILD = textwrap.dedent(
     from pathlib import Path
     from wormsym.app.interrupt import Terminated, redelivered
     from wormsym.verbs.processes import end_children
-    from wormsym.app.book import pre_execute
+    from wormsym.verbs.book import pre_execute
 
     with redelivered():
         try:

@@ -161,7 +161,7 @@ def test_outputs_refuse_symlinks_and_replace_files_atomically(tmp_path, capsys):
 
 def test_outputs_of_one_command_are_all_or_nothing(tmp_path, capsys, monkeypatch):
     """--trajectory and --plot written, --animate fails: no output moves, old files stay."""
-    from wormsym.app import drawing
+    from wormsym.display import drawing
 
     traj, plot, anim = tmp_path / "t.csv", tmp_path / "p.png", tmp_path / "a.gif"
     traj.write_text("old trajectory\n")

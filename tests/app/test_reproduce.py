@@ -51,7 +51,7 @@ def test_write_is_all_or_nothing_and_stays_in_out(rep, tmp_path):
 def test_every_figure_holds_its_text_and_names_its_constants(rep):
     import matplotlib.pyplot as plt
 
-    from wormsym.app.drawing import text_overlaps
+    from wormsym.display.drawing import text_overlaps
 
     figs = app_reproduce.figures(rep)
     assert list(figs) == ["figure2", "figure3", "figure4", "figure5"]

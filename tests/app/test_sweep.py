@@ -535,7 +535,7 @@ def drawn(monkeypatch):
 
 def test_the_map_names_its_quantity_and_problem_and_holds_its_text(tmp_path, drawn):
     pytest.importorskip("matplotlib")
-    from wormsym.app.drawing import text_overlaps
+    from wormsym.display.drawing import text_overlaps
 
     run_sweep(tmp_path, "one.csv", "--workers", "1", "--plot", str(tmp_path / "one.png"),
            argv=[*FIXED, "--L", "31:33:0.5", "--Tmin", "9/4"])  # fmt: skip
@@ -553,7 +553,7 @@ def test_the_map_names_its_quantity_and_problem_and_holds_its_text(tmp_path, dra
 
 def test_the_optimize_map_draws_the_proved_bound_beside_the_value(tmp_path, drawn):
     pytest.importorskip("matplotlib")
-    from wormsym.app.drawing import text_overlaps
+    from wormsym.display.drawing import text_overlaps
 
     argv = ["--problem", "energy", "--fast", "--T", "10", "--f-bw", "1", "--f-fw", "0.1",
             "--f-u", "5", "--L", "20,30"]  # fmt: skip

@@ -80,9 +80,7 @@ def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1, lengths=None):
     if s["X"] > 1e-9:
         assert s["W"] / (T * s["X"]) >= bounds.energy_floor(T, ff) * (1 - 1e-9)
         v_max = bounds.speed_bound_all(T, E, fb, ff, fu)
-        assert s["W"] / (T * s["X"]) >= bounds.energy_bound_speed(T, E, fb, ff, v_max) * (
-            1 - 1e-9
-        )
+        assert s["W"] / (T * s["X"]) >= bounds.energy_bound_speed(T, E, fb, ff, v_max) * (1 - 1e-9)
     smp = orb.result.sample(np.linspace(0, T, 401))
     w = max(np.abs(smp["x1dot"]).max(), np.abs(smp["x2dot"]).max())
     assert w <= bounds.velocity_bound(T, max(E, 1e-300), fb, ff, fu) * (1 + 1e-9)
@@ -273,8 +271,7 @@ def _chain_root_by_bisection(T, m, ff, fb, fu):
     n = len(m)
     g = [(fu[i - 1] if i else 0) + (fu[i] if i < n - 1 else 0) for i in range(n)]
     kap = [
-        mp.mpf(g[i] ** 2 - ff[i] ** 2) / (2 * g[i] * m[i]) if g[i] > ff[i] else 0
-        for i in range(n)
+        mp.mpf(g[i] ** 2 - ff[i] ** 2) / (2 * g[i] * m[i]) if g[i] > ff[i] else 0 for i in range(n)
     ]
     need = T * mp.fsum(ff)
 

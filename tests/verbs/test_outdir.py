@@ -241,8 +241,8 @@ def _mjcf_kind(tmp, capsys):
 
 
 def _stored_kind(tmp, capsys):
-    """The stored searches file (``wormsym.app.stored.Store``), one entry added."""
-    from wormsym.app.stored import Store
+    """The stored searches file (``wormsym.verbs.stored.Store``), one entry added."""
+    from wormsym.verbs.stored import Store
 
     store = Store(tmp / "stored.json")  # read before anything is planted (a FIFO would block)
     return [store.path], lambda: store._add("k", {"value": 1.0})
@@ -431,13 +431,13 @@ WRITE_FUNCTIONS = {
 #: the writers that do not go through the transaction, and why (module, function or None)
 ALLOWED = {
     ("wormsym/verbs/outdir.py", None): "the one writer itself",
-    ("wormsym/app/book.py", None): "the book build's own folder (book/_build: its stamps, "
+    ("wormsym/verbs/book.py", None): "the book build's own folder (book/_build: its stamps, "
     "timings, notebooks and MathJax copy), rebuilt by every `wormsym book`",
     ("wormsym/design.py", "write_paper_model"): "the developer's generator of the committed "
     "model file; the pipeline layer cannot import the app",
-    ("wormsym/app/drawing.py", "save_figure"): "writes the path it is given: the staged "
+    ("wormsym/display/drawing.py", "save_figure"): "writes the path it is given: the staged "
     "temporary file of outputs.write_motion_outputs",
-    ("wormsym/app/drawing.py", "animate_motion"): "writes the path it is given, as save_figure",
+    ("wormsym/display/drawing.py", "animate_motion"): "writes the path it is given, as save_figure",
 }
 
 

@@ -1,6 +1,7 @@
-"""Presentation only: the command line and the book.
+"""Presentation only: the command line.
 
-The ``wormsym`` command (``cli``; ``interrupt``: Ctrl-C is never lost), the book build
-(``book``), figures (``plots``), book helpers (``present``), the derivation report
-(``report``) and output folders (``outdir``). No mathematics here.
+The ``wormsym`` command (``cli``; ``optimize_verb``, ``sweep``: those verbs' options;
+``outputs``: the motion files and exports a verb writes; ``reproduce``: the reproduction's
+files; ``interrupt``: Ctrl-C is never lost; ``extras``: optional installs). It parses,
+calls the typed verbs of :mod:`wormsym.verbs` and prints; no mathematics here.
 """

@@ -45,7 +45,7 @@ from wormsym.app.interrupt import (
     interrupt_in,
     redelivered,
 )
-from wormsym.app.schemas import JsonSchemaAction
+from wormsym.app.options import JsonSchemaAction
 from wormsym.model import crawler
 from wormsym.model.crawler import builtin_models, load_model
 from wormsym.model.labels import NEED_ATTAINABLE_L, NO_GAIT, show_number
@@ -127,7 +127,7 @@ def _progress(ns: argparse.Namespace) -> Callable[[str], None] | None:
 
 def cmd_derive(ns: argparse.Namespace) -> int:
     """Run every derivation and print the results and the equation register."""
-    from wormsym.app import report
+    from wormsym.verbs import report
 
     if ns.json:
         _print_json(report.derivation_data(progress=_progress(ns)))
@@ -283,7 +283,8 @@ def _simulate_model(ns: argparse.Namespace) -> CrawlerRun:
 
 def cmd_simulate(ns: argparse.Namespace) -> int:
     """Build the gait's force over one period from the derived values and simulate it."""
-    from wormsym.app import motion, outputs
+    from wormsym.app import outputs
+    from wormsym.display import motion
 
     dt = outputs.check_motion_options(ns)  # --plot, --animate, --trajectory: before any work
     if ns.model is not None:
@@ -441,7 +442,7 @@ def cmd_book(ns: argparse.Namespace) -> int:
 
     extras.require("book", "wormsym book")
     try:
-        from wormsym.app.book import MAX_JOBS, BuildError, build
+        from wormsym.verbs.book import MAX_JOBS, BuildError, build
     except ModuleNotFoundError as exc:  # a package the extra brings in, removed since
         raise extras.missing_module(exc, "book", "wormsym book") from exc
 

@@ -8,7 +8,7 @@ import math
 from fractions import Fraction
 from typing import TYPE_CHECKING
 
-from wormsym.app.schemas import GAP, JsonSchemaAction
+from wormsym.app.options import JsonSchemaAction
 from wormsym.model.labels import show_number
 from wormsym.model.params import (
     COSTS,
@@ -19,6 +19,7 @@ from wormsym.model.params import (
     as_number,
     parse_number,
 )
+from wormsym.verbs.schemas import GAP
 
 if TYPE_CHECKING:
     from wormsym.verbs.optimize import OptimizeRequest

@@ -9,8 +9,8 @@ target passes :func:`wormsym.verbs.outdir.check_target`), and written all or not
 through the one writer (:func:`write_motion_outputs`: one
 :class:`~wormsym.verbs.outdir.OutputTransaction` for every file a command asks for). The
 trajectory table (:func:`trajectory_columns`) is the simulator's own pieces as rows. The
-:class:`~wormsym.app.motion.Motion` drawn and tabulated comes from
-:mod:`wormsym.app.motion`; matplotlib is imported only to draw.
+:class:`~wormsym.display.motion.Motion` drawn and tabulated comes from
+:mod:`wormsym.display.motion`; matplotlib is imported only to draw.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wormsym.app.motion import Motion, optimize_motions
+from wormsym.display.motion import Motion, optimize_motions
 from wormsym.model.params import ParameterError, parse_number, shorten
 from wormsym.verbs.outdir import (
     OutputTransaction,
@@ -299,10 +299,11 @@ def write_motion_outputs(
 ) -> list[Path]:
     """Write what ``--plot``, ``--animate`` and ``--trajectory`` ask for; return the paths.
 
-    ``motion`` builds the :class:`~wormsym.app.motion.Motion`, or the figure's columns
+    ``motion`` builds the :class:`~wormsym.display.motion.Motion`, or the figure's columns
     ``[(heading, Motion), ...]`` (only when an output is asked for); the animation and the
     trajectory are of the first; ``optimum``, ``optimize``'s answer, adds the panel of its
-    value beside the proved bound (:func:`wormsym.app.drawing.plot_motions`). All or nothing: one
+    value beside the proved bound (:func:`wormsym.display.drawing.plot_motions`). All or
+    nothing: one
     :class:`~wormsym.verbs.outdir.OutputTransaction` for every file. matplotlib is imported
     only for ``--plot`` and ``--animate``.
     """
@@ -315,7 +316,7 @@ def write_motion_outputs(
         if ns.trajectory is not None:
             write_trajectory(m, ns.trajectory, dt, tx)
         if ns.plot is not None or ns.animate is not None:
-            from wormsym.app import drawing
+            from wormsym.display import drawing
 
             if ns.plot is not None:
                 fig = drawing.plot_motions(columns, ns.positions, optimum)
@@ -359,12 +360,12 @@ def write_export(
     nothing is written. Returns the written paths.
 
     ``progress``, if given, hears ``"[k/n] what"`` before each step: the derivations
-    (:data:`wormsym.app.report.STEPS`, cached for the catalogue), the catalogue, the
+    (:data:`wormsym.verbs.report.STEPS`, cached for the catalogue), the catalogue, the
     printing, the writing.
     """
-    from wormsym.app.report import STEPS, run_derivations
     from wormsym.export.catalog import catalog
     from wormsym.export.languages import sources
+    from wormsym.verbs.report import STEPS, run_derivations
 
     n = len(STEPS) + 3
 

@@ -2,7 +2,7 @@
 
 :func:`wormsym.paper.reproduce.compute` returns the data (the simulated orbits, the
 ``P_u`` grid, the paper-vs-wormsym rows); this module draws the figures
-(:mod:`wormsym.app.plots`) and writes them with ``results.json`` and ``results.md``
+(:mod:`wormsym.display.plots`) and writes them with ``results.json`` and ``results.md``
 into one folder, all or nothing (:func:`wormsym.verbs.outdir.staged_outputs`).
 """
 
@@ -14,8 +14,8 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from wormsym.app import plots
-from wormsym.app.present import cell
+from wormsym.display import plots
+from wormsym.display.present import cell
 from wormsym.paper import reproduce as R  # noqa: N812
 from wormsym.verbs.outdir import output_folder, staged_outputs
 
@@ -43,7 +43,7 @@ def figures(rep: R.Reproduction) -> dict[str, object]:
     -------
     dict of str to matplotlib.figure.Figure
         Every title names its constants; the texts hold (tested with
-        :func:`wormsym.app.drawing.text_overlaps`).
+        :func:`wormsym.display.drawing.text_overlaps`).
     """
     f2 = rep.fig2
     fr, fb = f2["friction"]

@@ -220,6 +220,7 @@ def pair_modes(
                 moving = [s[i] != 0 for i in (0, 1)]
                 events = []  # (function of tau, sign it starts with, what it ends)
                 if not any(moving):
+
                     def pos(tau, x=tuple(x)):
                         return list(x)
 
@@ -287,8 +288,9 @@ def pair_modes(
                         v[i] = mp.mpf(0)
                     else:
                         kick[i] = sg
-                modes.append((clock, clock + tau, "/".join(
-                    "free" if q == 2 else names[q] for q in s)))
+                modes.append(
+                    (clock, clock + tau, "/".join("free" if q == 2 else names[q] for q in s))
+                )
                 clock += tau
                 left -= tau
     return CapsuleModes(modes, (x[0], x[1], v[0], v[1]))

@@ -695,9 +695,7 @@ def spaced(gm: Crawler, period: ChainResult, spacing: Fraction) -> Crawler:
     return replace(gm, x0=tuple(x0))
 
 
-def _speed_bound(
-    model: Crawler, f_u: Sequence[float], L: float
-) -> tuple[float | None, str | None]:
+def _speed_bound(model: Crawler, f_u: Sequence[float], L: float) -> tuple[float | None, str | None]:
     """The proved speed bound of a crawler, or (None, why).
 
     Every crawler of blocks on friction under force actuators:

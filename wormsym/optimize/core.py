@@ -739,7 +739,7 @@ class Searched:
 
     :func:`conclude` turns it into the answer: it measures the gait again, at the caller's
     scale too, computes the proved bound and the first-order check. So a ``Searched``
-    kept from an earlier run (``wormsym.app.stored``) gives the answer a live run gives.
+    kept from an earlier run (``wormsym.verbs.stored``) gives the answer a live run gives.
 
     Attributes
     ----------

@@ -3,7 +3,7 @@
 :func:`sweep` runs :func:`wormsym.optimize.core.optimize` over a list of points and returns one
 row per point; :func:`gait_trace` simulates one period of a gait; :func:`read_gaps` and
 :func:`bench_table` read the benches' tables. The figures are drawn in the app layer
-(``wormsym.app.plots.figure_gaits``, ``figure_sweep``, ``figure_gaps``).
+(``wormsym.display.plots.figure_gaits``, ``figure_sweep``, ``figure_gaps``).
 """
 
 from __future__ import annotations
@@ -77,7 +77,7 @@ def sweep(
     ``excursion`` and ``paper`` are those of :class:`~wormsym.optimize.problem.Problem`
     and :func:`~wormsym.optimize.core.optimize` (``paper=False``: no paper's class).
     ``solve`` is called as ``optimize`` is (the book passes
-    :meth:`wormsym.app.stored.Store.optimize`, which reads the search from a file).
+    :meth:`wormsym.verbs.stored.Store.optimize`, which reads the search from a file).
     """
     rows = []
     for c in points:
@@ -92,7 +92,7 @@ def sweep(
 def gait_trace(g: Gait, f_fw: float, f_bw: float, T: float) -> tuple:
     """One simulated period of ``g``: ``(t, sample, modes)`` on 801 times in ``[0, T]``.
 
-    The data of the chapter's gait figure (``wormsym.app.plots.figure_gaits``): the
+    The data of the chapter's gait figure (``wormsym.display.plots.figure_gaits``): the
     exact simulation's sample (:meth:`~wormsym.simulate.result.SimulationResult.sample`)
     and its modes (:meth:`~wormsym.simulate.result.SimulationResult.modes`).
     """
@@ -167,8 +167,14 @@ def read_gap_map(path) -> list[MapRow]:
     with open(path, newline="") as fh:
         return [
             MapRow(
-                float(r["ratio"]), r["problem"], r["excursion"], float(r["L"]), num(r["value"]),
-                num(r["bound"]), num(r["gap"]), r["status"],
+                float(r["ratio"]),
+                r["problem"],
+                r["excursion"],
+                float(r["L"]),
+                num(r["value"]),
+                num(r["bound"]),
+                num(r["gap"]),
+                r["status"],
             )  # fmt: skip
             for r in csv.DictReader(fh)
         ]

@@ -46,5 +46,3 @@ __all__ = [
     "simulate",
     "periodic_orbit",
 ]
-
-

@@ -59,7 +59,6 @@ def optimize_point(problem: Problem, fast: bool = False, progress: bool = False)
     return optimize(problem, fast=fast, progress=progress)
 
 
-
 def per_actuator(option: str, values: Sequence[Number], count: int) -> list[float]:
     """One value for all ``count`` actuators, or one each: positive finite floats.
 

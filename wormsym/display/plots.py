@@ -16,7 +16,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from wormsym.app.drawing import text_overlaps
+from wormsym.display.drawing import text_overlaps
 from wormsym.verbs.outdir import OutputTransaction
 
 MODE_COLORS = {
@@ -58,7 +58,7 @@ def nondimensional(fig, legend_below: bool = False):
 
 
 def held(fig):
-    """Raise unless ``fig`` holds its text (:func:`wormsym.app.drawing.text_overlaps`).
+    """Raise unless ``fig`` holds its text (:func:`wormsym.display.drawing.text_overlaps`).
 
     The book's inline figures call it before they are shown, so a label over the data or
     another label, or one clipped at the edge, fails the build.

@@ -1,4 +1,4 @@
-"""wormsym.app.book: the build log read as chapter progress, and the offline standalone report.
+"""wormsym.verbs.book: the build log read as chapter progress, and the offline standalone report.
 
 The built book is checked in tests/test_book.py; its browser set-up (network blocked) is
 reused here for the report.
@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_chapter_progress_lines():
-    from wormsym.app.book import chapter_progress
+    from wormsym.verbs.book import chapter_progress
 
     p = ROOT / "derivations" / "01-model.md"
     assert chapter_progress(f"{p}: Executing notebook using local CWD [mystnb]", ROOT) == (
@@ -49,7 +49,7 @@ class _Resources(HTMLParser):
 
 def test_copied_mathjax_is_complete(tmp_path):
     pytest.importorskip("jupyter_book", reason="the book extra is not installed")
-    from wormsym.app.book import copy_mathjax
+    from wormsym.verbs.book import copy_mathjax
 
     script = copy_mathjax(tmp_path / "mathjax")
     assert script == tmp_path / "mathjax" / "tex-chtml.js" and script.stat().st_size > 100_000
@@ -60,7 +60,7 @@ def test_copied_mathjax_is_complete(tmp_path):
 @pytest.fixture(scope="module")
 def report():
     pytest.importorskip("jupyter_book", reason="the book extra is not installed")
-    from wormsym.app.book import build
+    from wormsym.verbs.book import build
 
     return build(report=True)[1]  # as `wormsym book` makes it: from the book's execution
 
@@ -117,7 +117,7 @@ def test_report_typesets_its_math_offline(report, browser):  # noqa: F811 (the f
 
 def test_notebook_sources_are_the_toc_documents_with_a_jupytext_header():
     pytest.importorskip("myst_nb", reason="the book extra is not installed")
-    from wormsym.app.book import notebook_sources
+    from wormsym.verbs.book import notebook_sources
 
     toc = (ROOT / "book" / "_toc.yml").read_text()
     names = re.findall(r"^\s*(?:root|- file):\s*(\S+)\s*$", toc, re.M)
@@ -144,7 +144,7 @@ def _fake_report_root(tmp_path):
 
 def _fake_tools(monkeypatch, fail=None):
     """Record the report's tool runs; write their outputs as the tools would."""
-    from wormsym.app import book
+    from wormsym.verbs import book
 
     calls = []
 
@@ -174,7 +174,7 @@ def _fake_tools(monkeypatch, fail=None):
 
 
 def test_report_is_executed_again_only_when_an_input_changed(tmp_path, monkeypatch):
-    from wormsym.app import book
+    from wormsym.verbs import book
 
     root = _fake_report_root(tmp_path)
     calls = _fake_tools(monkeypatch)
@@ -211,7 +211,7 @@ def test_report_is_executed_again_only_when_an_input_changed(tmp_path, monkeypat
 def test_a_report_from_an_executed_chapter_is_converted_not_executed(tmp_path, monkeypatch):
     import nbformat
 
-    from wormsym.app import book
+    from wormsym.verbs import book
 
     root = _fake_report_root(tmp_path)
     calls = _fake_tools(monkeypatch)
@@ -236,7 +236,7 @@ def test_a_report_from_an_executed_chapter_is_converted_not_executed(tmp_path, m
 
 def test_executed_chapter_is_none_without_the_books_execution(tmp_path):
     pytest.importorskip("jupyter_cache", reason="the book extra is not installed")
-    from wormsym.app import book
+    from wormsym.verbs import book
 
     root = _fake_report_root(tmp_path)
     (root / "book").mkdir(exist_ok=True)
@@ -249,7 +249,7 @@ def test_executed_chapter_is_none_without_the_books_execution(tmp_path):
 
 
 def test_a_failed_report_leaves_no_stamp(tmp_path, monkeypatch):
-    from wormsym.app import book
+    from wormsym.verbs import book
 
     root = _fake_report_root(tmp_path)
     failing = [True]
@@ -283,7 +283,7 @@ def test_chapters_are_executed_ahead_into_the_books_cache(tmp_path):
     from myst_nb.core.read import read_myst_markdown_notebook
     from myst_parser.config.main import MdParserConfig
 
-    from wormsym.app.book import pre_execute
+    from wormsym.verbs.book import pre_execute
 
     root = tmp_path
     (root / "book").mkdir()
@@ -339,7 +339,7 @@ def test_one_kernel_runs_chapter_after_chapter_and_each_starts_clean(tmp_path):
     from myst_nb.core.read import read_myst_markdown_notebook
     from myst_parser.config.main import MdParserConfig
 
-    from wormsym.app.book import pre_execute
+    from wormsym.verbs.book import pre_execute
 
     root = tmp_path
     for d in ("book", "derivations", "_build"):
@@ -418,7 +418,7 @@ def _explore_under_node(tmp_path, points):
     node = shutil.which("node")
     if not node:
         pytest.skip("node (Node.js) is not installed: the Explore page's script is not run")
-    from wormsym.app.book import explore_sources
+    from wormsym.verbs.book import explore_sources
 
     for name, text in explore_sources().items():
         (tmp_path / name).write_text(text)
@@ -522,7 +522,7 @@ def test_explore_names_the_violated_constant_before_the_placement(tmp_path):
 
 
 def test_compile_package_writes_the_bytecode_once_for_every_kernel(tmp_path, monkeypatch):
-    from wormsym.app import book
+    from wormsym.verbs import book
 
     monkeypatch.setenv("PYTHONDONTWRITEBYTECODE", "1")  # the kernels would write nothing
     (tmp_path / "wormsym" / "sub").mkdir(parents=True)
@@ -554,7 +554,7 @@ def _outlined_pdf(path: Path, pages: int, chapters: list[tuple[str, int]]) -> Pa
 
 
 def test_the_page_report_counts_each_chapter_from_the_bookmarks(tmp_path):
-    from wormsym.app.book import PAGE_REPORT, format_page_report, write_page_report
+    from wormsym.verbs.book import PAGE_REPORT, format_page_report, write_page_report
 
     pdf = _outlined_pdf(tmp_path / "b.pdf", 20, [("One", 3), ("Two  words", 7), ("Index", 18)])
     report = write_page_report(pdf)
@@ -575,7 +575,7 @@ def test_the_page_report_counts_each_chapter_from_the_bookmarks(tmp_path):
 
 
 def test_the_page_report_of_a_pdf_without_bookmarks_or_front_matter(tmp_path):
-    from wormsym.app.book import format_page_report, pdf_page_report
+    from wormsym.verbs.book import format_page_report, pdf_page_report
 
     bare = pdf_page_report(_outlined_pdf(tmp_path / "bare.pdf", 3, []))
     assert bare == {"pages": 3, "front_matter": 3, "chapters": []}
@@ -584,7 +584,7 @@ def test_the_page_report_of_a_pdf_without_bookmarks_or_front_matter(tmp_path):
 
 
 def test_the_page_report_of_no_pdf_is_one_build_error(tmp_path):
-    from wormsym.app.book import BuildError, pdf_page_report
+    from wormsym.verbs.book import BuildError, pdf_page_report
 
     (tmp_path / "x.pdf").write_text("not a PDF")
     with pytest.raises(BuildError, match=r"x\.pdf: not a readable PDF"):

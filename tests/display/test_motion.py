@@ -1,4 +1,4 @@
-"""wormsym.app.motion: the motion as arrays (its files: tests/app/test_outputs.py), and the
+"""wormsym.display.motion: the motion as arrays (its files: tests/app/test_outputs.py), and the
 crossing and drift warnings of ``simulate --model``."""
 
 import json
@@ -7,8 +7,8 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from wormsym.app import motion
 from wormsym.app.cli import main
+from wormsym.display import motion
 from wormsym.model import crawler
 from wormsym.simulate import crawler as runner
 

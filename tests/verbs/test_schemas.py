@@ -1,4 +1,4 @@
-"""``wormsym VERB --json-schema`` (:mod:`wormsym.app.schemas`): the schemas hold the outputs.
+"""``wormsym VERB --json-schema`` (:mod:`wormsym.verbs.schemas`): the schemas hold the outputs.
 
 * every schema is a valid draft 2020-12 schema, every key in it has a description, and
   ``--json-schema`` prints it (exit 0) without the verb's other, required, options;
@@ -24,8 +24,8 @@ import jsonschema
 import pytest
 
 from tests.app.test_cli_golden import CASES, GOLDEN, SLOW_CASES, WALL_TIME_KEYS
-from wormsym.app import schemas
 from wormsym.app.cli import build_parser, main
+from wormsym.verbs import schemas
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -169,7 +169,7 @@ def test_json_schema_from_the_command_line():
 def test_the_module_loads_nothing_heavy():
     """``wormsym.app.cli`` imports this module to build its parser: no numpy, no SymPy."""
     code = (
-        "import sys; import wormsym.app.schemas as s; s.GAP; "
+        "import sys; import wormsym.verbs.schemas as s; s.GAP; "
         "print(sorted(m for m in ('numpy', 'sympy', 'wormsym.numeric', 'jsonschema') "
         "if m in sys.modules))"
     )

@@ -1,4 +1,4 @@
-"""Stored searches (``wormsym.app.stored``): answers read back are the live answers.
+"""Stored searches (``wormsym.verbs.stored``): answers read back are the live answers.
 
 The expected values come from ``wormsym.optimize.core.optimize`` run live at the same
 inputs, never from the store; a store written by other sources, an entry whose gait no
@@ -11,12 +11,12 @@ from pathlib import Path
 
 import pytest
 
-from wormsym.app import stored
-from wormsym.app.stored import Store, StoreError, source_hash
 from wormsym.model.params import ParameterError
 from wormsym.optimize import Problem
 from wormsym.optimize.core import optimize
 from wormsym.paper.reproduce import PAPER
+from wormsym.verbs import stored
+from wormsym.verbs.stored import Store, StoreError, source_hash
 
 ROOT = Path(__file__).resolve().parents[2]
 COMMITTED = ROOT / "derivations" / "stored-searches.json"

@@ -18,7 +18,6 @@ parser is built); each schema function imports what it needs.
 
 from __future__ import annotations
 
-import argparse
 import json
 from typing import Any
 
@@ -867,25 +866,3 @@ def schema_text(verb: str) -> str:
         Indented JSON.
     """
     return json.dumps(schema(verb), indent=2)
-
-
-class JsonSchemaAction(argparse.Action):
-    """``--json-schema``: print :func:`schema_text` of the parser's verb, then exit 0.
-
-    Like ``--help`` and ``--version`` it acts while the command line is parsed, so the
-    verb's other options (even required ones) are not needed; the schema is built only
-    when asked for. The verb is the last word of the parser's ``prog``
-    (``wormsym evaluate``).
-    """
-
-    def __init__(self, option_strings: list[str], dest: str, **kwargs: Any) -> None:
-        kwargs.setdefault(
-            "help", "print the JSON Schema (draft 2020-12) of what --json prints, and exit"
-        )
-        super().__init__(
-            option_strings, argparse.SUPPRESS, nargs=0, default=argparse.SUPPRESS, **kwargs
-        )
-
-    def __call__(self, parser, namespace, values, option_string=None) -> None:  # noqa: D102
-        print(schema_text(parser.prog.split()[-1]))
-        parser.exit(0)

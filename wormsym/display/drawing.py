@@ -1,6 +1,6 @@
 """Pictures of one simulated motion: the figure of ``--plot`` and the animation of ``--animate``.
 
-Plotting only: the data come from a :class:`wormsym.app.motion.Motion`. The figures are
+Plotting only: the data come from a :class:`wormsym.display.motion.Motion`. The figures are
 built on :class:`matplotlib.figure.Figure` with the Agg canvas (no pyplot, no display,
 no global backend switch), so that they work on a headless machine. This module
 imports matplotlib; the command line imports it only when a picture is asked for.
@@ -31,7 +31,7 @@ from matplotlib.text import Text
 from matplotlib.transforms import Bbox
 
 if TYPE_CHECKING:
-    from wormsym.app.motion import Motion
+    from wormsym.display.motion import Motion
 
 UNITS = "all quantities in nondimensional units (those of the model: masses, forces, times)"
 #: animation: frames per second

@@ -1,4 +1,4 @@
-"""wormsym.app.drawing: ``simulate --plot`` and ``simulate --animate`` on both paths."""
+"""wormsym.display.drawing: ``simulate --plot`` and ``simulate --animate`` on both paths."""
 
 import re
 import shutil
@@ -6,8 +6,8 @@ import shutil
 import numpy as np
 import pytest
 
-from wormsym.app import drawing, motion
 from wormsym.app.cli import main
+from wormsym.display import drawing, motion
 from wormsym.model import crawler
 from wormsym.optimize.chain_search import CrawlerSettings
 from wormsym.simulate import crawler as runner
@@ -401,7 +401,7 @@ def test_blitted_frames_hold_the_moving_artists_in_every_frame_format():
     import pytest
     from PIL import Image
 
-    from wormsym.app.drawing import _BlittedFrames, _new_figure
+    from wormsym.display.drawing import _BlittedFrames, _new_figure
 
     fig = _new_figure((2.0, 1.0), 50)
     ax = fig.add_axes((0, 0, 1, 1))

@@ -9,7 +9,7 @@ excursion's extremes over the reported period; ``wormsym optimize --plot / --ani
 --trajectory`` draw the returned gait the same way (:func:`optimize_motions`: three exactly
 simulated periods, the paper's class gait beside it). Everything comes from the simulator's
 own pieces of motion; nothing is recomputed. No matplotlib here (see
-:mod:`wormsym.app.drawing`); the options, checks and writers of the files are in
+:mod:`wormsym.display.drawing`); the options, checks and writers of the files are in
 :mod:`wormsym.app.outputs`.
 """
 

@@ -19,7 +19,7 @@ answered by an old result. The file is JSON (no pickle), rewritten atomically af
 new search, and read only up to :data:`MAX_BYTES`.
 
 The book's chapter "How good is the paper's gait?" reads its searches from the committed
-``derivations/stored-searches.json``; ``tests/app/test_stored.py`` checks that the
+``derivations/stored-searches.json``; ``tests/verbs/test_stored.py`` checks that the
 committed file belongs to the current sources (``wormsym book`` refreshes it).
 """
 

@@ -1,11 +1,11 @@
-"""wormsym.app.plots: figures saved as PNG and SVG, byte-for-byte reproducible."""
+"""wormsym.display.plots: figures saved as PNG and SVG, byte-for-byte reproducible."""
 
 import sys
 
 import numpy as np
 import pytest
 
-plots = pytest.importorskip("wormsym.app.plots")
+plots = pytest.importorskip("wormsym.display.plots")
 
 
 def _fig():
@@ -77,8 +77,8 @@ def test_wave_and_excursion_figures():
 
 
 def _build_figures():
-    """One figure of every plotting function of wormsym.app.plots."""
-    from wormsym.app.plots import figure_gaits, figure_gap_map, figure_gaps, figure_sweep
+    """One figure of every plotting function of wormsym.display.plots."""
+    from wormsym.display.plots import figure_gaits, figure_gap_map, figure_gaps, figure_sweep
     from wormsym.optimize.problem import Gait
     from wormsym.optimize.study import GapRow, MapRow, Row
 
@@ -118,8 +118,13 @@ def _build_figures():
         "sweep": figure_sweep([1, 2], {"energy": rows, "speed": rows}, "L"),
         "gaps": figure_gaps(gaps),
         "gap_map": figure_gap_map(
-            [MapRow(r, pb, e, L, 0.3, 0.35, 0.1 * L, "best_found") for r in (0.1, 0.9)
-             for pb in ("speed", "energy") for e in ("equal", "at-most") for L in (1.0, 2.0)]
+            [
+                MapRow(r, pb, e, L, 0.3, 0.35, 0.1 * L, "best_found")
+                for r in (0.1, 0.9)
+                for pb in ("speed", "energy")
+                for e in ("equal", "at-most")
+                for L in (1.0, 2.0)
+            ]
         ),  # fmt: skip
     }
 
@@ -151,7 +156,7 @@ def test_every_figure_explains_itself_and_fits_the_column():
 
 
 def test_regime_codes_are_explained_and_legible():
-    from wormsym.app.plots import REGIME_KEY
+    from wormsym.display.plots import REGIME_KEY
 
     fig = _all_figures()["gaits"]
     (leg,) = fig.legends
@@ -162,7 +167,7 @@ def test_regime_codes_are_explained_and_legible():
 
 
 def test_study_figures_have_one_panel_per_problem_and_gait():
-    from wormsym.app.plots import figure_gaits, figure_sweep
+    from wormsym.display.plots import figure_gaits, figure_sweep
     from wormsym.optimize.problem import Gait
     from wormsym.optimize.study import Row
 
@@ -194,10 +199,10 @@ def _closed():
 
 def test_every_figure_holds_its_text():
     """Every figure of the book and of reproduce (the functions they call): each text inside
-    the figure, none on another, no legend on a data line (wormsym.app.drawing's check)."""
+    the figure, none on another, no legend on a data line (wormsym.display.drawing's check)."""
     import matplotlib.pyplot as plt
 
-    from wormsym.app.drawing import text_overlaps
+    from wormsym.display.drawing import text_overlaps
 
     for name, fig in _all_figures().items():
         assert text_overlaps(fig) == [], name
@@ -207,7 +212,7 @@ def test_every_figure_holds_its_text():
 def test_the_text_check_fails_on_a_figure_that_does_not_hold():
     import matplotlib.pyplot as plt
 
-    from wormsym.app.drawing import text_overlaps
+    from wormsym.display.drawing import text_overlaps
 
     figures = _all_figures()
     for name, other in figures.items():

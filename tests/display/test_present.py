@@ -1,8 +1,8 @@
-"""wormsym.app.present: LaTeX width estimates and displays that fit the column."""
+"""wormsym.display.present: LaTeX width estimates and displays that fit the column."""
 
 import sympy as sp
 
-from wormsym.app import present
+from wormsym.display import present
 from wormsym.model.symbols import T1, L, Tmin, f_bw, f_fw, f_u, u1, v1
 
 

@@ -2,7 +2,8 @@
 
 import json
 
-from wormsym.app import cli, report
+from wormsym.app import cli
+from wormsym.verbs import report
 
 
 def test_derivation_report_names_each_step():
