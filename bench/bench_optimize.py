@@ -11,6 +11,14 @@ bound and the gap of each.
 for ``L = 2.5, 5, ..., 65``, one row per point (value, bound, gap, status, strokes, E,
 seconds); chapter 10 plots the committed ``bench/speed_gaps.csv``. ``--full`` runs the grid
 without ``--fast``.
+
+``--times FILE.csv``: the time of ``optimize`` (as the command runs it:
+``wormsym.verbs.optimize.optimize_point``, in this process, so without the interpreter's
+start-up) at the paper's constants for ``L = 2.5, 5, ..., 60``, both problems, both
+variants, ``--fast`` and full; one row per run (problem, excursion, L, fast, seconds,
+value, status) and, last, the slowest run of each kind against the goals (``--fast``
+< 5 s, full < 60 s). Run it alone on a quiet machine for the README's figures; on a loaded
+one the times are upper estimates.
 """
 
 from __future__ import annotations
@@ -34,7 +42,10 @@ def main() -> int:
     ap.add_argument("--full", action="store_true", help="the grid without --fast")
     ap.add_argument("--models", action="store_true", help="optimize --model on the built-ins")
     ap.add_argument("--fast", action="store_true", help="with --models: the --fast search")
+    ap.add_argument("--times", help="time every paper-constants point into this CSV and stop")
     a = ap.parse_args()
+    if a.times:
+        return times(a.times)
     if a.models:
         return models(a.fast)
     P = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=30.0)  # L: set per run
@@ -116,6 +127,49 @@ def models(fast: bool) -> int:
             except ParameterError as exc:
                 dt = time.perf_counter() - t
                 print(f"{name:12s} {pb:6s}: {dt:6.1f} s  {exc}", flush=True)
+    return 0
+
+
+#: the goals of the issue: the slowest ``--fast`` and full run at a paper-constants point
+GOALS = {True: 5.0, False: 60.0}
+
+
+def times(path: str) -> int:
+    """Every paper-constants point, both problems and variants, fast and full, timed."""
+    import csv
+
+    from wormsym.model.params import ParameterError
+    from wormsym.verbs.optimize import optimize_point
+
+    P = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=30.0)
+    cols = ["problem", "excursion", "L", "fast", "seconds", "value", "status"]
+    rows = []
+    for fast in (True, False):
+        for pb in ("speed", "energy"):
+            for exc in ("equal", "at-most"):
+                for k in range(1, 25):
+                    L = 2.5 * k
+                    t = time.perf_counter()
+                    try:
+                        r = optimize_point(Problem(pb, exc, P.replace(L=L)), fast=fast)
+                        value, status = r.value, r.status
+                    except ParameterError as exc_:
+                        value, status = "", f"none: {exc_}"
+                    row = [pb, exc, L, fast, round(time.perf_counter() - t, 2), value, status]
+                    rows.append(row)
+                    print(",".join(str(x) for x in row), flush=True)
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(cols)
+        w.writerows(rows)
+    for fast in (True, False):
+        worst = max((r for r in rows if r[3] is fast), key=lambda r: r[4])
+        ok = "meets" if worst[4] < GOALS[fast] else "MISSES"
+        print(
+            f"slowest {'--fast' if fast else 'full'}: {worst[4]} s ({worst[0]}, {worst[1]}, "
+            f"L = {worst[2]:g}); {ok} the goal < {GOALS[fast]:g} s",
+            flush=True,
+        )
     return 0
 
 
