@@ -8,7 +8,8 @@
    (float event) route: wall seconds of the whole command, median of 3, < 3 s;
 4. ``wormsym derive``: CPU seconds of one whole process, < 10 s;
 5. ``wormsym reproduce``: CPU seconds of one whole process (no slower than 7 s);
-6. ``wormsym optimize`` at the paper's constants, energy and speed at ``L = 30, 45, 62``:
+6. ``wormsym optimize`` at the paper's constants, energy and speed, both variants, at every
+   ``L = 2.5, 5, ..., 60`` (96 runs each of ``--fast`` and full):
    the slowest whole command with ``--fast`` (< 5 s) and without (< 60 s);
 7. with ``--suite``: ``pytest -m "not slow"`` (on 2 processes, ``-n 2``, when pytest-xdist
    is installed), wall and CPU seconds and the test count, < 90 s (minutes on a loaded
@@ -160,19 +161,23 @@ def figures(
     assert r.returncode == 0, r.stderr
     out.append(("wormsym reproduce", f"{cpu:.1f} s CPU ({wall:.1f} s wall)", "<= 7 s"))
     paper = ["--T", "10", "--f-bw", "1", "--f-fw", "1/10", "--f-u", "5", "--quiet", "--json"]
+    points = [f"{2.5 * k:g}" for k in range(1, 25)]  # L = 2.5, 5, ..., 60
     for mode, flags, goal in (("--fast", ["--fast"], "< 5 s"), ("full", [], "< 60 s")):
         walls = {}
         for pb in ("energy", "speed"):
-            for L in ("30", "45", "62"):
-                cmd = [sys.executable, "-m", "wormsym", "optimize", "--problem", pb, "--L", L]
-                wall, _, r = _child_cpu([*cmd, *paper, *flags])
-                assert r.returncode == 0, r.stderr
-                walls[pb, L] = wall
-        (pb, L), worst = max(walls.items(), key=lambda kv: kv[1])
+            for exc in ("equal", "at-most"):
+                for L in points:
+                    cmd = [sys.executable, "-m", "wormsym", "optimize", "--problem", pb]
+                    cmd += ["--excursion", exc, "--L", L]
+                    wall, _, r = _child_cpu([*cmd, *paper, *flags])
+                    assert r.returncode == 0, r.stderr
+                    walls[pb, exc, L] = wall
+        (pb, exc, L), worst = max(walls.items(), key=lambda kv: kv[1])
         out.append(
             (
-                f"optimize {mode}: slowest of energy/speed at L = 30, 45, 62",
-                f"{worst:.1f} s wall ({pb}, L = {L})",
+                f"optimize {mode}: slowest at the paper's constants, L = 2.5, 5, ..., 60, "
+                "both problems and variants",
+                f"{worst:.1f} s wall ({pb}, E {'=' if exc == 'equal' else '<='} L, L = {L})",
                 goal,
             )
         )
