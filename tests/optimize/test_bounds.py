@@ -13,7 +13,7 @@ from fractions import Fraction as Fr
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from wormsym.optimize import bounds
@@ -76,10 +76,16 @@ def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1, lengths=None):
         # the combined bound (the one Problem.bound and every verdict use)
         assert s["V"] <= bounds.speed_bound_all(T, E, fb, ff, fu) * (1 + 1e-9)
         assert s["V"] <= bounds.speed_bound_anisotropy(T, fb, ff, fu) * (1 + 1e-9) + 1e-12
+        assert s["V"] <= bounds.speed_bound_turns(T, E, fb, ff, fu) * (1 + 1e-9) + 1e-12
+        # the bounds of the speed problem, E = L at its own E and E <= L at a larger L
+        assert s["V"] <= bounds.speed_bound_problem(T, E, fb, ff, fu) * (1 + 1e-9) + 1e-12
+        L_above = E * 1.37 + 0.5
+        got = bounds.speed_bound_problem(T, L_above, fb, ff, fu, "at-most")
+        assert s["V"] <= got * (1 + 1e-9) + 1e-12
     check_impulse_identity(orb.result, T, ff, s["V"])
     if s["X"] > 1e-9:
         assert s["W"] / (T * s["X"]) >= bounds.energy_floor(T, ff) * (1 - 1e-9)
-        v_max = bounds.speed_bound_all(T, E, fb, ff, fu)
+        v_max = bounds.speed_bound_problem(T, E, fb, ff, fu)
         assert s["W"] / (T * s["X"]) >= bounds.energy_bound_speed(T, E, fb, ff, v_max) * (1 - 1e-9)
     smp = orb.result.sample(np.linspace(0, T, 401))
     w = max(np.abs(smp["x1dot"]).max(), np.abs(smp["x2dot"]).max())
@@ -502,3 +508,115 @@ def test_slow_u_bound_increases_with_L(L, dL):
     b = bounds.speed_bound_slow_u(10.0, L + dL, 1.0, 0.1, 5.0, n_grid=1 << 13)
     slack = bounds.v_max(L + dL, 1.0, 0.1, 5.0) / (1 << 13)
     assert b >= a - 2 * slack
+
+
+# -- the turns bound ------------------------------------------------------------------------
+@pytest.mark.slow
+@pytest.mark.parametrize("ratio", [0.3, 0.5, 0.7])
+@given(data=st.data(), n=st.integers(1, 5), strokes=st.integers(1, 3))
+@settings(max_examples=40, deadline=None)
+def test_turns_bound_holds_for_random_forces_where_it_bites(ratio, data, n, strokes):
+    """f_fw/f_bw = 0.3, 0.5, 0.7, where the turns bound is the least at large L: random
+    periodic forces, full-strength bang-bang levels and weak ones (small excursions, the
+    bound's second case) among them, checked by ``random_force_verdict``."""
+    fu, fb = 5.0, 1.0
+    ff = ratio * fb
+    scale = data.draw(st.sampled_from([1.0, 0.3, 0.05]))
+    values = data.draw(
+        st.lists(st.one_of(_near_band(fu, fb, ff), st.sampled_from([fu, -fu])), min_size=n,
+                 max_size=n)
+    )  # fmt: skip
+    fracs = data.draw(st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n))
+    random_force_verdict(10.0, ff, fb, fu, [v * scale for v in values], fracs, strokes)
+
+
+def _turns_by_brute_force(T, E, fb, ff, fu, n=20000):
+    """The bound's last step done without its closed form: ``phi(m)`` maximised over a grid
+    of ``m`` on which ``l(m) <= b*``, with ``l`` and ``phi`` written out from the proof
+    (mpmath, 30 digits); the grid's largest value is a lower estimate of the maximum."""
+    import mpmath as mp
+
+    mp.mp.dps = 30
+    T, E, fb, ff, fu = (mp.mpf(x) for x in (T, E, fb, ff, fu))
+    a, b = (ff + fb) / 2, (fb - ff) / 2
+    bstar = b * T / a
+    best = mp.mpf(0)
+    for k in range(n + 1):
+        m = bstar * fu * k / n  # l(m) >= 2 m / f_u, so m <= b* f_u / 2 holds every feasible m
+        if m == 0:
+            ell = mp.mpf(0)
+        else:
+            ell = min(4 * m / fu, E / (2 * m) + 2 * m / fu)
+        if ell <= bstar:
+            best = max(best, m + b * T / 2 - a * ell**2 / (2 * T))
+    return float(best)
+
+
+@pytest.mark.parametrize(
+    ("ratio", "E"), [(0.9, 30.0), (0.9, 0.1), (0.5, 30.0), (0.5, 2.0), (0.1, 3.0), (0.99, 5.0)]
+)
+def test_turns_bound_is_the_maximum_of_its_last_step(ratio, E):
+    """The closed form ``m_max + beta T f_fw / (2 alpha)`` against the maximisation it
+    solves, done by brute force: at least the grid's best value, and within the grid's
+    resolution of it (both cases of ``l``: ``E`` above and below ``f_u b*^2 / 4``)."""
+    T, fb, fu = 10.0, 1.0, 5.0
+    got = bounds.speed_bound_turns(T, E, fb, ratio, fu)
+    brute = _turns_by_brute_force(T, E, fb, ratio, fu)
+    assert got >= brute * (1 - 1e-12)
+    assert got == pytest.approx(brute, rel=2e-4)
+
+
+def test_turns_bound_by_hand_at_one_point():
+    """T = 10, f_bw = 1, f_fw = 9/10, f_u = 5, E = 30: alpha = 19/20, beta = 1/20,
+    b* = beta T / alpha = 10/19, E >= f_u b*^2 / 4 = 125/361, so m_max = f_u b* / 4 = 25/38
+    and the bound is 25/38 + beta T f_fw / (2 alpha) = 25/38 + 9/38 = 17/19 (by hand)."""
+    assert bounds.speed_bound_turns(10.0, 30.0, 1.0, 0.9, 5.0) == pytest.approx(17 / 19, rel=1e-14)
+
+
+def test_the_square_wave_reaches_the_turns_bounds_lead_term():
+    """The half-wave square force +-f_u of period T: its speed is ``beta T f_u / (4 alpha)``
+    (25/38 at f_fw = 9/10, by hand), 25/34 of the turns bound there; the turns bound lies
+    above it and below the anisotropy bound at every ratio where it applies."""
+    T, fb, fu = 10.0, 1.0, 5.0
+    for ratio in (0.3, 0.5, 0.9, 0.99):
+        f = PiecewiseConstant((0.0, T / 2, T), (fu, -fu), periodic=True)
+        orb = periodic_orbit((ratio, fb), f, tol=1e-13)
+        s = summary(orb.result, T)
+        a, b = (ratio + fb) / 2, (fb - ratio) / 2
+        assert s["V"] == pytest.approx(b * T * fu / (4 * a), rel=1e-9)
+        turns = bounds.speed_bound_turns(T, s["E"], fb, ratio, fu)
+        assert s["V"] < turns < bounds.speed_bound_anisotropy(T, fb, ratio, fu)
+    assert 25 / 38 / bounds.speed_bound_turns(T, 60.0, fb, 0.9, fu) == pytest.approx(25 / 34)
+
+
+@given(
+    ratio=st.sampled_from([0.1, 0.5, 0.9, 0.99]),
+    L=st.floats(0.01, 60.0),
+    frac=st.floats(1e-6, 1.0),
+)
+@example(ratio=0.9, L=0.2, frac=0.5)
+@example(ratio=0.5, L=5.0, frac=0.3)
+@example(ratio=0.99, L=0.003, frac=0.5)
+@settings(max_examples=15, deadline=None)
+def test_turns_bound_at_most_covers_every_excursion_below_L(ratio, L, frac):
+    """``E <= L``: at every ``E <= L`` the least of the growing bounds and the turns bound is
+    at most the variant's bound (the sup over ``E``), which is at most the growing bounds at
+    ``L``; ``E = L`` is never above it."""
+    T, fb, fu = 10.0, 1.0, 5.0
+    E = frac * L
+    at_most = bounds.speed_bound_turns_at_most(T, L, fb, ratio, fu)
+    pointwise = min(
+        bounds.speed_bound_all(T, E, fb, ratio, fu), bounds.speed_bound_turns(T, E, fb, ratio, fu)
+    )
+    assert pointwise <= at_most * (1 + 1e-12)
+    assert at_most <= bounds.speed_bound_all(T, L, fb, ratio, fu) * (1 + 1e-12)
+    assert bounds.speed_bound_problem(T, L, fb, ratio, fu) <= at_most * (1 + 1e-12)
+    assert bounds.speed_bound_problem(T, L, fb, ratio, fu, "at-most") == at_most
+
+
+def test_turns_bound_falls_with_E_and_needs_f_u_above_4_beta():
+    T, fb, fu = 10.0, 1.0, 5.0
+    vals = [bounds.speed_bound_turns(T, E, fb, 0.5, fu) for E in (0.0, 0.5, 2.0, 20.0, 30.0)]
+    assert vals == sorted(vals, reverse=True) and vals[-2] == vals[-1]
+    assert bounds.speed_bound_turns(T, 5.0, 1.0, 0.1, 1.7) == float("inf")  # f_u < 4 beta
+    assert bounds.speed_bound_turns(T, 5.0, 1.0, 0.0, 5.0) == float("inf")  # f_fw = 0

@@ -1,4 +1,4 @@
-"""Bounds valid for every admissible periodic force (numeric, SymPy-free).
+r"""Bounds valid for every admissible periodic force (numeric, SymPy-free).
 
 The closed forms are derived in :mod:`wormsym.optimize.symbolic`; a test checks that
 these functions equal them. Notation: unit masses, ``alpha = (f_fw + f_bw)/2``,
@@ -132,6 +132,31 @@ forward and ``b_i`` backward, ``a_i - b_i = X``; ``d`` travels ``2E`` per period
 bound ``X <= T V_max`` gives ``P_u >= f_fw/T + (alpha/T)(E/(T V_max) - 1)_+``, which grows
 like ``1/beta`` as the anisotropy vanishes.
 
+*The turns bound* (:func:`speed_bound_turns`). Let ``B = {u > |v|}``, the times at which both
+blocks slide forward (``x_1' = u - v > 0`` and ``x_2' = u + v > 0``, and conversely). On ``B``
+both friction forces are ``f_fw``: ``u' = -f_fw`` and ``v' = f``, so ``|v'| <= f_u``. Off ``B``,
+``u' <= beta`` (the anisotropy bound's first step). (a) ``u`` returns:
+``0 = int u' <= -f_fw |B| + beta (T - |B|)``, so ``|B| <= b* = beta T / alpha``. (b) Let
+``m = min u`` (``>= 0``), reached at ``t1``; over the period from ``t1``,
+``u(t) <= m + beta |[t1, t] \ B| - f_fw |[t1, t] & B| <= m + beta s - alpha (s - (T - |B|))_+``
+(``s = t - t1``; the ``B`` time placed last is the worst case), so
+``V <= m + beta T / 2 - alpha |B|^2 / (2 T)``. (c) ``A = {|v| < m}`` lies in ``B``; it is not
+the whole period (``u`` would fall throughout), and it holds the times ``t_a`` and ``t_b`` of the
+largest and least ``d`` (``v = 0`` there), ``E`` apart in ``d``. On ``A``, ``|v'| <= f_u``, so the
+component of ``A`` around a zero of ``v`` reaches ``m / f_u`` to each side. Either the components
+of ``t_a`` and ``t_b`` differ, ``|A| >= 4 m / f_u``, or one component holds the arc between
+them, on which ``|d'| = 2 |v| < 2 m``, so ``|A| >= E / (2 m) + 2 m / f_u``. Hence
+``|B| >= l(m) = min(4 m / f_u, E / (2 m) + 2 m / f_u)``. (d) ``l`` increases with ``m`` and
+``l(m) <= |B| <= b*``; on that range ``phi(m) = m + beta T / 2 - alpha l(m)^2 / (2 T)`` has
+``phi' >= 1 - 4 beta / f_u > 0`` (when ``f_u > 4 beta``), so ``V <= phi(m_max)`` with
+``l(m_max) = b*``: ``V <= m_max + beta T f_fw / (2 alpha)``, ``m_max = f_u b* / 4`` when
+``E >= f_u b*^2 / 4`` and ``(b* f_u + sqrt(b*^2 f_u^2 - 4 E f_u)) / 4`` below. Linear in ``beta``
+near isotropy, with the constant ``T (f_u / 2 + f_fw) / (2 alpha)`` against
+``T (1/2 + kappa / alpha)`` of the anisotropy bound; the half-wave square force ``+-f_u``
+reaches ``beta T f_u / (4 alpha)``. The bound *falls* as ``E`` grows, so for ``E <= L``
+:func:`speed_bound_turns_at_most` takes the largest value over every ``E <= L`` of the least
+of it and :func:`speed_bound_all` (which grows with ``E``).
+
 *Energy floor* (:func:`energy_floor`, :func:`wormsym.derive.optimal.problem2`):
 ``P_u >= f_fw / T``, with equality iff no block slides backward.
 """
@@ -153,6 +178,9 @@ __all__ = [
     "speed_bound_chain",
     "speed_bound_anisotropy",
     "energy_bound_speed",
+    "speed_bound_turns",
+    "speed_bound_turns_at_most",
+    "speed_bound_problem",
     "impulse_mean",
     "energy_floor",
     "v_max",
@@ -471,3 +499,70 @@ def energy_bound_speed(T: float, E: float, f_bw: float, f_fw: float, V_max: floa
     if not V_max > 0:
         return math.inf
     return f_fw / T + alpha / T * max(0.0, E / (T * V_max) - 1.0)
+
+
+def speed_bound_turns(T: float, E: float, f_bw: float, f_fw: float, f_u: float) -> float:
+    """``V`` of every periodic gait of excursion ``E`` is at most this (the turns bound).
+
+    Two unit masses of one friction (module docstring, *the turns bound*): the centre of mass
+    slows down at every turn of ``d``, where both blocks slide forward, for a time that grows
+    with its least speed, and the anisotropy pays for that time. ``inf`` (no bound from
+    this argument) unless ``f_u > 2 (f_bw - f_fw)`` and ``f_fw > 0``. It falls as ``E``
+    grows: for ``E <= L`` use :func:`speed_bound_turns_at_most`.
+
+    Parameters
+    ----------
+    T, E : float
+        The period and the gait's excursion ``E(T)`` (``>= 0``).
+    f_bw, f_fw, f_u : float
+        The frictions and the actuator's bound.
+
+    Returns
+    -------
+    float
+    """
+    alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
+    if not (f_fw > 0 and f_u > 4 * beta):
+        return math.inf
+    b = beta * T / alpha
+    if E >= f_u * b * b / 4:
+        m = f_u * b / 4
+    else:
+        m = (b * f_u + math.sqrt(max(b * b * f_u * f_u - 4 * E * f_u, 0.0))) / 4
+    return m + beta * T * f_fw / (2 * alpha)
+
+
+def speed_bound_turns_at_most(T: float, L: float, f_bw: float, f_fw: float, f_u: float) -> float:
+    """``V`` of every periodic gait with ``E <= L`` is at most this.
+
+    The largest, over ``0 < E <= L``, of ``min(speed_bound_all(E), speed_bound_turns(E))``,
+    bounded from above: the first grows with ``E``, the second falls and is constant above
+    ``E_c = f_u b*^2 / 4`` (module docstring, *the turns bound*). For ``E`` in
+    ``[min(L, E_c), L]`` the least is at most ``min(speed_bound_all(L), speed_bound_turns(L))``;
+    below ``min(L, E_c)`` it is at most ``speed_bound_all(min(L, E_c))`` and at most
+    ``speed_bound_turns(0)``. Never above :func:`speed_bound_all` at ``L``.
+    """
+    alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
+    top = speed_bound_all(T, L, f_bw, f_fw, f_u)
+    if not (f_fw > 0 and f_u > 4 * beta):
+        return top
+    b = beta * T / alpha
+    e_c = min(L, f_u * b * b / 4)
+    above = min(top, speed_bound_turns(T, L, f_bw, f_fw, f_u))
+    below = min(
+        speed_bound_all(T, e_c, f_bw, f_fw, f_u), speed_bound_turns(T, 0.0, f_bw, f_fw, f_u)
+    )
+    return min(top, max(above, below))
+
+
+def speed_bound_problem(
+    T: float, L: float, f_bw: float, f_fw: float, f_u: float, excursion: str = "equal"
+) -> float:
+    """The proved speed bound of the speed problem: ``E = L`` or ``E <= L``.
+
+    ``E = L``: the least of :func:`speed_bound_all` and :func:`speed_bound_turns` at ``L``;
+    ``E <= L``: :func:`speed_bound_turns_at_most`.
+    """
+    if excursion == "equal":
+        return min(speed_bound_all(T, L, f_bw, f_fw, f_u), speed_bound_turns(T, L, f_bw, f_fw, f_u))
+    return speed_bound_turns_at_most(T, L, f_bw, f_fw, f_u)

@@ -147,11 +147,13 @@ class Problem:
         if self.problem == "energy":
             if self.excursion != "equal":
                 return self.floor
-            v_max = bounds.speed_bound_all(self.T, self.L, self.f_bw, self.f_fw, self.f_u)
+            v_max = bounds.speed_bound_problem(self.T, self.L, self.f_bw, self.f_fw, self.f_u)
             return max(
                 self.floor, bounds.energy_bound_speed(self.T, self.L, self.f_bw, self.f_fw, v_max)
             )
-        return bounds.speed_bound_all(self.T, self.L, self.f_bw, self.f_fw, self.f_u)
+        return bounds.speed_bound_problem(
+            self.T, self.L, self.f_bw, self.f_fw, self.f_u, self.excursion
+        )
 
 
 class GaitKind(Enum):
