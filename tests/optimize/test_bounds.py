@@ -531,9 +531,11 @@ def test_turns_bound_holds_for_random_forces_where_it_bites(ratio, data, n, stro
 
 
 def _turns_by_brute_force(T, E, fb, ff, fu, n=20000):
-    """The bound's last step done without its closed form: ``phi(m)`` maximised over a grid
-    of ``m`` on which ``l(m) <= b*``, with ``l`` and ``phi`` written out from the proof
-    (mpmath, 30 digits); the grid's largest value is a lower estimate of the maximum."""
+    """The bound's last steps done without its closed forms: step (d), ``phi(m)`` maximised
+    over a grid of ``m`` on which ``l(m) <= b*``, and above ``E = f_u b*^2 / 8`` step (e), its
+    expression maximised over a grid of ``c`` in ``[0, b*/2]``, each written out from the
+    proof (mpmath, 30 digits); the least of the two. A grid's largest value is a lower
+    estimate of each maximum."""
     import mpmath as mp
 
     mp.mp.dps = 30
@@ -549,16 +551,27 @@ def _turns_by_brute_force(T, E, fb, ff, fu, n=20000):
             ell = min(4 * m / fu, E / (2 * m) + 2 * m / fu)
         if ell <= bstar:
             best = max(best, m + b * T / 2 - a * ell**2 / (2 * T))
-    return float(best)
+    if E <= fu * bstar**2 / 8:
+        return float(best)
+    kap = 1 / (1 / fu + 1 / (fu + a))
+    S = mp.sqrt(E / kap)
+    spread = max(
+        fu * c / 2 + b * T / 2 - a / T * (c * S + c**2 / 2 + (bstar - c) ** 2 / 2)
+        for c in (bstar / 2 * k / n for k in range(n + 1))
+    )
+    return float(min(best, spread))
 
 
 @pytest.mark.parametrize(
-    ("ratio", "E"), [(0.9, 30.0), (0.9, 0.1), (0.5, 30.0), (0.5, 2.0), (0.1, 3.0), (0.99, 5.0)]
-)
+    ("ratio", "E"),
+    [(0.9, 30.0), (0.9, 0.1), (0.5, 30.0), (0.5, 2.0), (0.1, 3.0), (0.99, 5.0), (0.1, 60.0),
+     (0.9, 0.05)],
+)  # fmt: skip
 def test_turns_bound_is_the_maximum_of_its_last_step(ratio, E):
-    """The closed form ``m_max + beta T f_fw / (2 alpha)`` against the maximisation it
-    solves, done by brute force: at least the grid's best value, and within the grid's
-    resolution of it (both cases of ``l``: ``E`` above and below ``f_u b*^2 / 4``)."""
+    """The closed forms (``m_max + beta T f_fw / (2 alpha)``; the concave maximum over
+    ``c``) against the maximisations they solve, done by brute force: at least the grids'
+    best value, and within the grids' resolution of it (``E`` below ``f_u b*^2 / 8``, between
+    it and ``f_u b*^2 / 4``, and above)."""
     T, fb, fu = 10.0, 1.0, 5.0
     got = bounds.speed_bound_turns(T, E, fb, ratio, fu)
     brute = _turns_by_brute_force(T, E, fb, ratio, fu)
@@ -567,16 +580,20 @@ def test_turns_bound_is_the_maximum_of_its_last_step(ratio, E):
 
 
 def test_turns_bound_by_hand_at_one_point():
-    """T = 10, f_bw = 1, f_fw = 9/10, f_u = 5, E = 30: alpha = 19/20, beta = 1/20,
-    b* = beta T / alpha = 10/19, E >= f_u b*^2 / 4 = 125/361, so m_max = f_u b* / 4 = 25/38
-    and the bound is 25/38 + beta T f_fw / (2 alpha) = 25/38 + 9/38 = 17/19 (by hand)."""
-    assert bounds.speed_bound_turns(10.0, 30.0, 1.0, 0.9, 5.0) == pytest.approx(17 / 19, rel=1e-14)
+    """T = 10, f_bw = 1, f_fw = 9/10, f_u = 5: alpha = 19/20, beta = 1/20, b* = 10/19,
+    kappa = 595/219 (by hand). At E = 16 kappa (so S = sqrt(E/kappa) = 4), step (d) gives
+    m_max = f_u b*/4 = 25/38 and 25/38 + 9/38 = 17/19; step (e) at c = b*/2 (the concave
+    maximum lies past it: f_u T/(2 alpha) = 500/19 > S - b*) gives
+    25/38 + 1/4 - beta b*/4 - beta S/2 = 25/38 + 1/4 - 1/152 - 1/10 = 609/760 < 17/19."""
+    E = 16 * 595 / 219
+    assert bounds.speed_bound_turns(10.0, E, 1.0, 0.9, 5.0) == pytest.approx(609 / 760, rel=1e-13)
+    assert float(Fr(25, 38) + Fr(1, 4) - Fr(1, 152) - Fr(1, 10)) == pytest.approx(609 / 760)
 
 
 def test_the_square_wave_reaches_the_turns_bounds_lead_term():
     """The half-wave square force +-f_u of period T: its speed is ``beta T f_u / (4 alpha)``
-    (25/38 at f_fw = 9/10, by hand), 25/34 of the turns bound there; the turns bound lies
-    above it and below the anisotropy bound at every ratio where it applies."""
+    (25/38 at f_fw = 9/10, by hand); the turns bound at its excursion lies above it and
+    below the anisotropy bound at every ratio where it applies."""
     T, fb, fu = 10.0, 1.0, 5.0
     for ratio in (0.3, 0.5, 0.9, 0.99):
         f = PiecewiseConstant((0.0, T / 2, T), (fu, -fu), periodic=True)
@@ -586,7 +603,6 @@ def test_the_square_wave_reaches_the_turns_bounds_lead_term():
         assert s["V"] == pytest.approx(b * T * fu / (4 * a), rel=1e-9)
         turns = bounds.speed_bound_turns(T, s["E"], fb, ratio, fu)
         assert s["V"] < turns < bounds.speed_bound_anisotropy(T, fb, ratio, fu)
-    assert 25 / 38 / bounds.speed_bound_turns(T, 60.0, fb, 0.9, fu) == pytest.approx(25 / 34)
 
 
 @given(
@@ -616,7 +632,8 @@ def test_turns_bound_at_most_covers_every_excursion_below_L(ratio, L, frac):
 
 def test_turns_bound_falls_with_E_and_needs_f_u_above_4_beta():
     T, fb, fu = 10.0, 1.0, 5.0
-    vals = [bounds.speed_bound_turns(T, E, fb, 0.5, fu) for E in (0.0, 0.5, 2.0, 20.0, 30.0)]
-    assert vals == sorted(vals, reverse=True) and vals[-2] == vals[-1]
+    grid = [0.0, 0.5, 2.0, 6.0, 7.0, 14.0, 20.0, 30.0, 60.0]
+    vals = [bounds.speed_bound_turns(T, E, fb, 0.5, fu) for E in grid]
+    assert vals == sorted(vals, reverse=True) and vals[-1] < vals[0]
     assert bounds.speed_bound_turns(T, 5.0, 1.0, 0.1, 1.7) == float("inf")  # f_u < 4 beta
     assert bounds.speed_bound_turns(T, 5.0, 1.0, 0.0, 5.0) == float("inf")  # f_fw = 0

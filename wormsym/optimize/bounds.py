@@ -153,7 +153,17 @@ them, on which ``|d'| = 2 |v| < 2 m``, so ``|A| >= E / (2 m) + 2 m / f_u``. Henc
 ``E >= f_u b*^2 / 4`` and ``(b* f_u + sqrt(b*^2 f_u^2 - 4 E f_u)) / 4`` below. Linear in ``beta``
 near isotropy, with the constant ``T (f_u / 2 + f_fw) / (2 alpha)`` against
 ``T (1/2 + kappa / alpha)`` of the anisotropy bound; the half-wave square force ``+-f_u``
-reaches ``beta T f_u / (4 alpha)``. The bound *falls* as ``E`` grows, so for ``E <= L``
+reaches ``beta T f_u / (4 alpha)``. (e) The turns are apart: ``d`` moves by ``E`` between
+``t_a`` and ``t_b`` on either arc, so each arc lasts at least ``S = sqrt(E / kappa)`` (the
+argument of :func:`max_excursion`). Above ``E = f_u b*^2 / 8`` the two components of (c) are
+distinct (one component would need ``E / (2 m) + 2 m / f_u <= b*``), so write
+``u' = beta - alpha sigma`` (``sigma`` of the anisotropy bound, in ``[0, 1]``, ``= 1`` on ``B``,
+``int sigma = b*``): ``V = m + beta T / 2 - (alpha / T) int_0^T sigma(t1 + r) (T - r) dr``. The
+earlier turn's core (``sigma = 1`` on ``2 m / f_u`` around it) ends at least ``S`` before the
+period does, and the rest of ``sigma``'s mass, ``b* - c`` with ``c = 2 m / f_u``, weighs at
+least ``(b* - c)^2 / 2`` placed last: ``V <= f_u c / 2 + beta T / 2 - (alpha / T)(c S + c^2 / 2
++ (b* - c)^2 / 2)``, concave in ``c``, maximised over ``0 <= c <= b* / 2``; the bound is the
+least of this and (d). Neither grows with ``E``, so for ``E <= L``
 :func:`speed_bound_turns_at_most` takes the largest value over every ``E <= L`` of the least
 of it and :func:`speed_bound_all` (which grows with ``E``).
 
@@ -506,9 +516,11 @@ def speed_bound_turns(T: float, E: float, f_bw: float, f_fw: float, f_u: float) 
 
     Two unit masses of one friction (module docstring, *the turns bound*): the centre of mass
     slows down at every turn of ``d``, where both blocks slide forward, for a time that grows
-    with its least speed, and the anisotropy pays for that time. ``inf`` (no bound from
-    this argument) unless ``f_u > 2 (f_bw - f_fw)`` and ``f_fw > 0``. It falls as ``E``
-    grows: for ``E <= L`` use :func:`speed_bound_turns_at_most`.
+    with its least speed, and the anisotropy pays for that time; above
+    ``E = f_u b*^2 / 8`` the two turns are also at least ``sqrt(E / kappa)`` apart, which
+    spreads that time over the period. ``inf`` (no bound from this argument) unless
+    ``f_u > 2 (f_bw - f_fw)`` and ``f_fw > 0``. It does not increase with ``E``: for
+    ``E <= L`` use :func:`speed_bound_turns_at_most`.
 
     Parameters
     ----------
@@ -529,30 +541,61 @@ def speed_bound_turns(T: float, E: float, f_bw: float, f_fw: float, f_u: float) 
         m = f_u * b / 4
     else:
         m = (b * f_u + math.sqrt(max(b * b * f_u * f_u - 4 * E * f_u, 0.0))) / 4
-    return m + beta * T * f_fw / (2 * alpha)
+    first = m + beta * T * f_fw / (2 * alpha)
+    if E <= f_u * b * b / 8:  # the turns' zones may be one: only the first argument
+        return first
+    S = math.sqrt(E / kappa(f_bw, f_fw, f_u))  # the least time between the two turns
+    c = min(max((f_u * T / (2 * alpha) - S + b) / 2, 0.0), b / 2)  # the concave maximum
+    spread = f_u * c / 2 + beta * T / 2 - alpha / T * (c * S + c * c - b * c + b * b / 2)
+    return min(first, spread)
 
 
-def speed_bound_turns_at_most(T: float, L: float, f_bw: float, f_fw: float, f_u: float) -> float:
+#: cells of each level, and levels, of the search in :func:`speed_bound_turns_at_most`
+TURNS_GRID = (16, 3)
+
+
+def speed_bound_turns_at_most(
+    T: float, L: float, f_bw: float, f_fw: float, f_u: float, grid: tuple[int, int] = TURNS_GRID
+) -> float:
     """``V`` of every periodic gait with ``E <= L`` is at most this.
 
     The largest, over ``0 < E <= L``, of ``min(speed_bound_all(E), speed_bound_turns(E))``,
-    bounded from above: the first grows with ``E``, the second falls and is constant above
-    ``E_c = f_u b*^2 / 4`` (module docstring, *the turns bound*). For ``E`` in
-    ``[min(L, E_c), L]`` the least is at most ``min(speed_bound_all(L), speed_bound_turns(L))``;
-    below ``min(L, E_c)`` it is at most ``speed_bound_all(min(L, E_c))`` and at most
-    ``speed_bound_turns(0)``. Never above :func:`speed_bound_all` at ``L``.
+    bounded from above: the first grows with ``E`` and the second does not, so on a cell
+    ``[E_k, E_(k+1)]`` their least is at most
+    ``min(speed_bound_all(E_(k+1)), speed_bound_turns(E_k))``, and the largest of these over
+    equal cells is at the first cell where the first reaches the second (found by
+    bisection). ``grid = (n, levels)``: ``n`` cells, then the search again on the two cells
+    around that one, ``levels`` times; each level's largest value bounds the whole range (to
+    the left the growing bounds, to the right the turns bound, are below its end cells'
+    values). Never above :func:`speed_bound_all` at ``L``.
     """
-    alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
     top = speed_bound_all(T, L, f_bw, f_fw, f_u)
-    if not (f_fw > 0 and f_u > 4 * beta):
+    if not math.isfinite(speed_bound_turns(T, L, f_bw, f_fw, f_u)):
         return top
-    b = beta * T / alpha
-    e_c = min(L, f_u * b * b / 4)
-    above = min(top, speed_bound_turns(T, L, f_bw, f_fw, f_u))
-    below = min(
-        speed_bound_all(T, e_c, f_bw, f_fw, f_u), speed_bound_turns(T, 0.0, f_bw, f_fw, f_u)
-    )
-    return min(top, max(above, below))
+    n, levels = grid
+    a, z = 0.0, L
+    best = top
+    for _ in range(levels):
+        edges = [a + (z - a) * k / n for k in range(n)] + [z]
+
+        def grows(k: int, edges: list[float] = edges) -> float:  # at the cell's upper end
+            return speed_bound_all(T, edges[k + 1], f_bw, f_fw, f_u)
+
+        def falls(k: int, edges: list[float] = edges) -> float:  # at the cell's lower end
+            return speed_bound_turns(T, edges[k], f_bw, f_fw, f_u)
+
+        # grows(k) - falls(k) does not decrease with k: the first cell where it is >= 0
+        lo, hi = 0, n
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if grows(mid) >= falls(mid):
+                hi = mid
+            else:
+                lo = mid + 1
+        level = max(falls(lo) if lo < n else 0.0, grows(lo - 1) if lo > 0 else 0.0)
+        best = min(best, level)
+        a, z = edges[max(lo - 1, 0)], edges[min(lo + 1, n)]
+    return min(best, top)
 
 
 def speed_bound_problem(
