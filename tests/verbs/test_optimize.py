@@ -1,3 +1,5 @@
+from fractions import Fraction
+
 import pytest
 
 from wormsym.model.params import ParameterError
@@ -48,9 +50,15 @@ def test_the_crawler_search_takes_links_and_says_how_it_verified():
         optimize_crawler_point(load_model("spring-pair"), "energy", [0.25], settings=settings)
 
 
-def test_the_crawler_search_refuses_length_actuators_in_one_line():
+def test_the_force_search_sends_length_actuators_to_the_stroke_search():
     from wormsym.model.crawler import load_model
-    from wormsym.verbs.optimize import optimize_crawler_point
+    from wormsym.verbs.optimize import OptimizeRequest, optimize_crawler_point
 
-    with pytest.raises(ParameterError, match="prescribes lengths.*quasistatic"):
+    with pytest.raises(ParameterError, match="prescribes lengths.*optimize_strokes_point"):
         optimize_crawler_point(load_model("two-anchor"), "energy", [1])
+    res = OptimizeRequest("energy", L=(Fraction(1, 2),), model="two-anchor", fast=True).run()
+    assert res.as_json()["stroke_pieces"] >= 2 and res.status == "optimal"
+    with pytest.raises(ParameterError, match="--rate-max needs a model of length actuators"):
+        OptimizeRequest("energy", L=(1,), model="inchworm", rate_max=(1,)).run()
+    with pytest.raises(ParameterError, match="--rate-max needs --model"):
+        OptimizeRequest("energy", rate_max=(1,)).run()

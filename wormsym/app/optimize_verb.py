@@ -114,6 +114,14 @@ def add_options(o: argparse.ArgumentParser) -> argparse.ArgumentParser:
         help="optimise an N-block crawler instead: a TOML model file or a built-in name "
         "(wormsym models lists them); its own forces are ignored",
     )
+    o.add_argument(
+        "--rate-max",
+        metavar="X",
+        help="with --model of length actuators: the rate limit |d_k'| <= X (one or X,Y,... "
+        "per actuator; required for --problem speed, whose V is unbounded without it); "
+        "there --L is the most excursion E_k <= L_k and --f-u an optional limit on the "
+        "actuator force (strokes of the rates form only)",
+    )
     for name, (_default, text) in MODEL_SETTINGS.items():
         o.add_argument("--" + name, metavar="N", default=None, help=text)
     o.add_argument(
@@ -156,13 +164,15 @@ def optimize_request(ns: argparse.Namespace) -> OptimizeRequest:
         for k in ("f_u", "L"):
             text = getattr(ns, k)
             numbers[k] = None if text is None else _number_list(f"--{k.replace('_', '-')}", text)
+    rate = getattr(ns, "rate_max", None)
+    rate_max = None if rate is None else _number_list("--rate-max", rate)
     if getattr(ns, "budget", None) is not None:
         raise ParameterError(f"--budget {MODEL_SETTINGS['budget'][1]}")
     given = {k: getattr(ns, k, None) for k in MODEL_SETTINGS if k != "budget"}
     settings = {k: parse_number("--" + k, str(v)) for k, v in given.items() if v is not None}
     return OptimizeRequest(
         ns.problem, ns.excursion, **numbers, model=model, settings=settings or None,
-        fast=ns.fast, cost=getattr(ns, "cost", "net"),
+        fast=ns.fast, cost=getattr(ns, "cost", "net"), rate_max=rate_max,
     )  # fmt: skip
 
 
@@ -198,6 +208,19 @@ def show(ns: argparse.Namespace, res) -> None:
             print(f"{k:22s} {show_number(v)}")
         print(f"necessary conditions: not checked ({out['necessary_conditions']['reason']})")
         T = out["T"]
+        if "stroke_pieces" in out:  # a model of length actuators: the strokes found
+            for a in out["actuators"]:
+                print(
+                    f"actuator {a['actuator']} (blocks {a['blocks'][0]}, {a['blocks'][1]}): "
+                    f"{a['form']} stroke, E = {a['E']:.12g} <= L = {a['L']:.12g}, max |rate| = "
+                    f"{a['rate_max']:.12g}, force in [{a['force_min']:.6g}, "
+                    f"{a['force_max']:.6g}] and {a['impulses']} impulse(s), W = {a['W']:.12g}"
+                )
+                rows = a["points"] if a["form"] == "points" else a["rates"]
+                print(f"  [t, {'d' if a['form'] == 'points' else 'rate'}]:")
+                for t, y in rows:
+                    print(f"  {_fixed(t, PRINT_REL * T)}  {y:.12g}")
+            return
         for a in out["actuators"]:
             print(
                 f"actuator {a['actuator']} (blocks {a['blocks'][0]}, {a['blocks'][1]}): "

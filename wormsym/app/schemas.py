@@ -632,6 +632,57 @@ def _model_optimum() -> dict[str, Any]:
     )
 
 
+def _stroke_optimum() -> dict[str, Any]:
+    """``optimize --model`` on a model of length actuators (the key ``stroke_pieces``)."""
+    base = _model_optimum()["properties"]
+    pair = _pair("[t, y]", _num("time"), _num("d (distance) or its rate"))
+    actuator = _object(
+        "one length actuator k, between blocks k and k + 1: the stroke found",
+        {
+            **{k: base["actuators"]["items"]["properties"][k] for k in ("actuator", "blocks")},
+            "L": _num("the most excursion asked, E_k <= L (distance)"),
+            "E": _num("its excursion max d_k - min d_k (distance)"),
+            "form": _str("the stroke's form, the model's own", enum=["points", "rates"]),
+            "points": _array(pair, "[t, d_k(t)] at the breakpoints, t from 0 to T"),
+            "rates": _array(pair, "[t, d_k'(t+)] at the breakpoints (the rate after each)"),
+            "rate_max": _num("max |d_k'| over the period (velocity)"),
+            "force_min": _num("least actuator force over the period, impulses aside"),
+            "force_max": _num("greatest actuator force over the period, impulses aside"),
+            "impulses": _int("the rate jumps where it gives an impulse", minimum=0),
+            **{k: base["actuators"]["items"]["properties"][k]
+               for k in ("W", "W_positive", "W_absolute")},  # fmt: skip
+        },
+    )
+    keep = ("model", "N", "problem", "cost", "status", "value", "bound_reason", "gap", "T",
+            "X", "V", "P_u", "P_positive", "P_absolute", "period_error", "starts", "method",
+            "necessary_conditions", "seconds")  # fmt: skip
+    limit = _or_null(_array(_num("per actuator"), "one per actuator"), "no such limit")
+    props = {
+        **{k: base[k] for k in keep},
+        "excursion": _str("always at-most: E_k <= L_k", enum=["at-most"]),
+        "bound": _or_null(
+            _num(
+                "proved lower bound on the cost per distance (energy: sum_i f_fw_i / (2 T)) "
+                "or upper bound on V under the rate limit (speed)"
+            ),
+            "no bound is proved (bound_reason says why)",
+        ),
+        "stroke_pieces": _int("K, the pieces of each stroke (--segments)", minimum=1),
+        "rate_limit": limit,
+        "force_limit": limit,
+        "actuators": _array(actuator, "per actuator k"),
+        "periods_to_orbit": _int("periods of the exact re-simulation", minimum=1),
+        "exact": _bool("re-simulated in rational arithmetic (always true)"),
+        "evaluations": _int("the strokes the search simulated (in doubles)", minimum=0),
+    }
+    return _object(
+        "a crawler model of length actuators (has the keys model and stroke_pieces): the "
+        "strokes found",
+        props,
+        title="--model crawler of length actuators",
+    )
+
+
 def _cost() -> dict[str, Any]:
     return _str(
         "--cost: the work the energy problem charges, net (signed, the paper's), positive "
@@ -651,9 +702,10 @@ def optimize_schema() -> dict[str, Any]:
     return _document(
         "optimize",
         {
-            "description": "The best gait found beside a proved bound; one of two objects: "
-            f"the two-block worm (no key model) or a --model crawler (the key model). {UNITS}",
-            "oneOf": [_two_block_optimum(), _model_optimum()],
+            "description": "The best gait found beside a proved bound; one of three objects: "
+            "the two-block worm (no key model), a --model crawler (the key model) or one of "
+            f"length actuators (the keys model and stroke_pieces). {UNITS}",
+            "oneOf": [_two_block_optimum(), _model_optimum(), _stroke_optimum()],
         },
     )
 

@@ -62,7 +62,6 @@ __all__ = [
     "LINKED_EVALUATIONS",
     "cross_check",
     "linked",
-    "refuse_prescribed",
     "search_budget",
     "start_positions",
     "ChainGait",
@@ -213,22 +212,6 @@ def linked(model: Crawler) -> bool:
     on the ``solve_ivp`` route, not in rationals (the event times are transcendental).
     """
     return bool(model.links) or any(b.frictionless for b in model.blocks)
-
-
-def refuse_prescribed(model: Crawler) -> None:
-    """One line if ``model`` prescribes lengths: the search optimises actuator forces.
-
-    Raises
-    ------
-    ParameterError
-        The model has length actuators (``kind = 'length'``).
-    """
-    if model.prescribed:
-        raise ParameterError(
-            f"model {model.name!r} prescribes lengths (kind = 'length'); the N-block search "
-            "optimises actuator forces (simulate it with --route rational, double or "
-            "quasistatic)"
-        )
 
 
 def search_budget(model: Crawler, settings: CrawlerSettings) -> int | None:
@@ -851,7 +834,11 @@ def solve_crawler(
         raise ParameterError(f"problem must be 'energy' or 'speed', got {problem!r}")
     if cost not in COSTS:
         raise ParameterError(f"cost must be one of {COSTS}, got {cost!r}")
-    refuse_prescribed(model)
+    if model.prescribed:  # strokes, not forces: wormsym.optimize.stroke_search
+        raise ParameterError(
+            f"model {model.name!r} prescribes lengths (kind = 'length'): its strokes are "
+            "searched by wormsym.optimize.stroke_search.solve_strokes, not by the force search"
+        )
     if problem == "speed" and cost != "net":
         raise ParameterError(
             f"--cost {cost} needs --problem energy (the speed problem maximises V)"

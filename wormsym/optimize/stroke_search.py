@@ -178,8 +178,11 @@ class StrokeShape:
 
 
 def _zero_mean(r: list, h: list) -> list:
-    """The ``K`` rates with the last changed so that the periodic piecewise-linear rate
-    through ``r_0, ..., r_{K-1}, r_0`` has zero integral (exact on Fractions)."""
+    """The ``K`` rates with the last changed for a zero mean (exact on Fractions).
+
+    The periodic piecewise-linear rate through ``r_0, ..., r_{K-1}, r_0`` then has zero
+    integral over the durations ``h``.
+    """
     K = len(h)
     if K == 1:
         return [r[0] * 0]
@@ -296,8 +299,10 @@ _WORK = {"net": "actuator_work", "positive": "actuator_work_positive",
 
 
 def _measure(r: StrokeResult, problem: Objective, cost: Cost) -> tuple[float, float]:
-    """``(V, cost per distance)`` of one period (the cost ``sum W / (2 T X)``; inf if
-    ``X <= 0``)."""
+    """``(V, cost per distance)`` of one period.
+
+    The cost is ``sum W / (2 T X)`` of the asked work; inf if ``X <= 0``.
+    """
     T = r.t_end - r.t_start
     X = r.com_distance
     P = sum(getattr(r, _WORK[cost])) / (2 * T * X) if X > 0 else math.inf
@@ -344,7 +349,7 @@ class StrokeGait:
     score: float
 
 
-class _Spent(Exception):
+class _SpentError(Exception):
     pass
 
 
@@ -358,7 +363,7 @@ class _Search:
 
     def gait(self, p: np.ndarray) -> StrokeGait:
         if self.budget is not None and self.used >= self.budget:
-            raise _Spent
+            raise _SpentError
         self.used += 1
         p = np.asarray(p, dtype=float)
         try:
@@ -376,7 +381,8 @@ class _Search:
             score = P if V > 0 else PENALTY * (1 - V)
         if miss > 0:
             score = PENALTY * (1 + miss)
-        mom = sum(float(b.mass) * v for b, v in zip(self.model.blocks, r.initial_state[1], strict=True))
+        v_start = r.initial_state[1]
+        mom = sum(float(b.mass) * v for b, v in zip(self.model.blocks, v_start, strict=True))
         g = StrokeGait(p, sts, float(V), float(P), mom, float(score))
         if miss == 0 and V > 0 and _better(g, self.best):
             self.best = g
@@ -451,8 +457,10 @@ def _say(progress: bool, msg: str) -> None:
 
 
 def _refine(ts: list, ys: list, K: int) -> tuple[list, list]:
-    """Split the longest pieces at their midpoints until there are ``K`` (``ys`` linear
-    on each piece: values of ``d`` or of its rate)."""
+    """Split the longest pieces at their midpoints until there are ``K``.
+
+    ``ys`` is linear on each piece: the values of ``d`` or of its rate.
+    """
     ts, ys = list(map(float, ts)), list(map(float, ys))
     while len(ts) - 1 < K:
         j = max(range(len(ts) - 1), key=lambda i: ts[i + 1] - ts[i])
@@ -612,7 +620,7 @@ def optimize_strokes(
         if search.best is not None:  # a last local search from the best
             x_best = search.best.params
             _nelder_mead(search, x_best, None if budget is None else budget - search.used)
-    except _Spent:
+    except _SpentError:
         _say(progress, f"{problem}: the evaluation budget ({budget} strokes) ran out")
     return search.best, search.used, len(starts)
 
@@ -626,7 +634,7 @@ def _nelder_mead(search: _Search, p: np.ndarray, maxfev: int | None) -> np.ndarr
             "maxfev": maxfev if maxfev is not None else 200 * len(p), "maxiter": 10**9}  # fmt: skip
     try:
         res = minimize(search, p, method="Nelder-Mead", options=opts)
-    except _Spent:
+    except _SpentError:
         raise
     return np.asarray(res.x)
 
@@ -869,7 +877,9 @@ def solve_strokes(
     if cost not in COSTS:
         raise ParameterError(f"cost must be one of {COSTS}, got {cost!r}")
     if problem == "speed" and cost != "net":
-        raise ParameterError(f"--cost {cost} needs --problem energy (the speed problem maximises V)")
+        raise ParameterError(
+            f"--cost {cost} needs --problem energy (the speed problem maximises V)"
+        )
     if not model.prescribed:
         raise ParameterError(f"model {model.name!r} has force actuators (not strokes)")
     _check_limits(model, limits, problem)

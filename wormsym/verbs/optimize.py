@@ -25,11 +25,14 @@ from wormsym.optimize.chain_search import SETTING_RANGES as SETTING_RANGES
 from wormsym.optimize.chain_search import (
     CrawlerOptimum,
     CrawlerSettings,
-    refuse_prescribed,
     solve_crawler,
 )
 from wormsym.optimize.core import OptimizeResult, optimize
 from wormsym.optimize.problem import Problem
+from wormsym.optimize.stroke_search import StrokeLimits, StrokeOptimum, solve_strokes
+
+#: ``--fast`` on a model of length actuators: the most strokes simulated
+FAST_STROKES = 1_000
 
 #: the constants of the two-block search: the first five rows of the one parameter table,
 #: :data:`wormsym.model.params.GAIT_PARAMETERS` (``T, f_bw, f_fw, f_u, L``)
@@ -133,7 +136,11 @@ def optimize_crawler_point(
         frictionless block is searched on the closed-form route (doubles) and confirmed
         by ``solve_ivp`` (:func:`~wormsym.optimize.chain_search.cross_check`).
     """
-    refuse_prescribed(model)  # before the bounds are read from its (absent) force segments
+    if model.prescribed:  # before the bounds are read from its (absent) force segments
+        raise ParameterError(
+            f"model {model.name!r} prescribes lengths (kind = 'length'): its strokes are "
+            "searched by optimize_strokes_point"
+        )
     nv = model.n - 1
     Ls = per_actuator("--L", L, nv)
     if f_u is None:
@@ -149,6 +156,48 @@ def optimize_crawler_point(
     settings = CrawlerSettings() if settings is None else settings
     search = dataclasses.replace(settings, starts=0) if fast else settings
     return solve_crawler(model, objective, bounds, Ls, search, progress=progress, cost=cost)
+
+
+def optimize_strokes_point(
+    model: Crawler,
+    objective: Objective,
+    limits: StrokeLimits,
+    settings: CrawlerSettings | None = None,
+    fast: bool = False,
+    progress: bool = False,
+    cost: Cost = "net",
+) -> StrokeOptimum:
+    """``wormsym optimize --model`` on a model of length actuators: the stroke search.
+
+    Parameters
+    ----------
+    model : Crawler
+        Every actuator a length actuator (``model.prescribed``).
+    objective : {"energy", "speed"}
+        Least cost per distance, or greatest ``V``.
+    limits : StrokeLimits
+        ``E_k <= L_k`` and the optional rate (``--rate-max``, required for speed) and
+        force (``--f-u``) limits.
+    settings : CrawlerSettings, optional
+        ``segments`` pieces per stroke, ``starts``, ``seed``, ``evaluations``.
+    fast : bool
+        One local search, at most :data:`FAST_STROKES` strokes simulated.
+    progress : bool
+        One line a step on stderr.
+    cost : {"net", "positive", "absolute"}
+        The energy problem's cost.
+
+    Returns
+    -------
+    StrokeOptimum
+        :func:`~wormsym.optimize.stroke_search.solve_strokes`.
+    """
+    settings = CrawlerSettings() if settings is None else settings
+    if fast:
+        ev = settings.evaluations
+        ev = FAST_STROKES if ev is None else min(int(ev), FAST_STROKES)
+        settings = dataclasses.replace(settings, starts=0, evaluations=ev)
+    return solve_strokes(model, objective, limits, settings, progress, cost=cost)
 
 
 def _float_constant(name: str, x: Number) -> float:
@@ -171,7 +220,10 @@ class OptimizeRequest:
     a model file's name is the N-block search (``f_u`` and ``L`` then tuples, one value or
     one per actuator; ``settings`` its
     :class:`~wormsym.optimize.chain_search.CrawlerSettings`, None: the defaults).
-    ``cost`` is the work the energy problem charges (:data:`~wormsym.model.params.Cost`).
+    ``cost`` is the work the energy problem charges (:data:`~wormsym.model.params.Cost`);
+    ``rate_max`` the rate limit ``|d_k'| <= r_u,k`` of a model of length actuators (one
+    value or one per actuator; there ``f_u`` is the optional force limit and ``L`` the
+    most excursion).
     """
 
     problem: Objective
@@ -185,14 +237,17 @@ class OptimizeRequest:
     settings: dict[str, Number] | None = None
     fast: bool = False
     cost: Cost = "net"
+    rate_max: tuple[Number, ...] | None = None
 
-    def run(self, progress: bool = False) -> OptimizeResult | CrawlerOptimum:
+    def run(self, progress: bool = False) -> OptimizeResult | CrawlerOptimum | StrokeOptimum:
         """The search of this request.
 
         :func:`optimize_point`, or :func:`optimize_crawler_point` with a model.
         """
         if self.model is not None:
             return self._crawler(progress)
+        if self.rate_max is not None:
+            raise ParameterError("--rate-max needs --model (a model of length actuators)")
         if self.settings:
             given = [f"--{k}" for k in self.settings]
             verb = "needs" if len(given) == 1 else "need"
@@ -206,22 +261,42 @@ class OptimizeRequest:
         problem = Problem(self.problem, self.excursion, Constants(**vals), self.cost)
         return optimize_point(problem, self.fast, progress)
 
-    def _crawler(self, progress: bool) -> CrawlerOptimum:
+    def _crawler(self, progress: bool) -> CrawlerOptimum | StrokeOptimum:
         wrong = ["--" + k.replace("_", "-") for k in MODEL_REPLACES if getattr(self, k) is not None]
         if wrong:
             raise ParameterError(
                 f"--model gives the period and the friction; drop {' '.join(wrong)}"
             )
-        if self.excursion != "equal":
-            raise ParameterError("--model searches E_k = L_k only (drop --excursion at-most)")
         if self.L is None:
             raise ParameterError("--model needs --L X (or one per actuator: --L X,Y,...)")
         model = load_model(self.model)  # type: ignore[arg-type]
         settings = CrawlerSettings(**(self.settings or {}))
+        if model.prescribed:
+            return self._strokes(model, settings, progress)
+        if self.rate_max is not None:
+            raise ParameterError(
+                f"--rate-max needs a model of length actuators; {model.name!r} has force "
+                "actuators (their bound is --f-u)"
+            )
+        if self.excursion != "equal":
+            raise ParameterError("--model searches E_k = L_k only (drop --excursion at-most)")
         return optimize_crawler_point(
             model, self.problem, _tuple(self.L), None if self.f_u is None else _tuple(self.f_u),
             settings, self.fast, progress, self.cost,
         )  # fmt: skip
+
+
+    def _strokes(self, model: Crawler, settings: CrawlerSettings, progress: bool):
+        """The stroke search of a model of length actuators (``E_k <= L_k``)."""
+        nv = model.n - 1
+        L = tuple(per_actuator("--L", _tuple(self.L), nv))  # type: ignore[arg-type]
+        rate = self.rate_max
+        rate = None if rate is None else tuple(per_actuator("--rate-max", rate, nv))
+        f_u = None if self.f_u is None else tuple(per_actuator("--f-u", _tuple(self.f_u), nv))
+        limits = StrokeLimits(L, rate, f_u)
+        return optimize_strokes_point(
+            model, self.problem, limits, settings, self.fast, progress, self.cost
+        )
 
 
 def _tuple(x: Number | tuple[Number, ...]) -> tuple[Number, ...]:
