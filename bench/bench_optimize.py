@@ -4,8 +4,9 @@ Usage: ``.venv/bin/python bench/bench_optimize.py [--forces 1000]``
 
 ``--models``: the full ``optimize --model`` search (default settings; ``--fast`` with
 ``--fast``) on every built-in model and on the isotropic crawler of chapter 11, both
-problems, at each model's own excursions and largest forces: the time, the value, the
-bound and the gap of each.
+problems, at each model's own excursions and largest forces (a model of length
+actuators: its own excursion, the rate limit twice its own largest rate): the time, the
+value, the bound and the gap of each.
 
 ``--grid FILE.csv``: the speed problem (both variants, ``--fast``) at the paper's constants
 for ``L = 2.5, 5, ..., 65``, one row per point (value, bound, gap, status, strokes, E,
@@ -95,6 +96,9 @@ def models(fast: bool) -> int:
     cases = [(name, load_model(name)) for name in builtin_models()]
     cases.append(("isotropic", parse_model(ISOTROPIC)))
     for name, m in cases:
+        if m.prescribed:
+            strokes(name, m, settings)
+            continue
         route = "closed-form" if (m.links or any(b.frictionless for b in m.blocks)) else "rational"
         r = simulate_model(m, periods=1, route=route).history[0]
         Ls = [max(float(e["d_max"] - e["d_min"]), 1e-3) for e in
@@ -113,6 +117,28 @@ def models(fast: bool) -> int:
                 dt = time.perf_counter() - t
                 print(f"{name:12s} {pb:6s}: {dt:6.1f} s  {exc}", flush=True)
     return 0
+
+
+def strokes(name: str, m, settings) -> None:
+    """A model of length actuators: the stroke search at its own excursion, the rate limit
+    twice its own largest rate."""
+    from wormsym.model.params import ParameterError
+    from wormsym.optimize import stroke_search as ss
+
+    own = m.strokes
+    Ls = tuple(float(ss.stroke_excursion(s)[0]) for s in own)
+    rates = tuple(2 * float(ss.rate_extreme(s)) for s in own)
+    for pb in ("speed", "energy"):
+        t = time.perf_counter()
+        try:
+            res = ss.solve_strokes(m, pb, ss.StrokeLimits(Ls, rates), settings)
+            dt = time.perf_counter() - t
+            gap = "none" if res.gap is None else f"{res.gap:.4g}"
+            print(f"{name:12s} {pb:6s} L={list(Ls)} rate_max={list(rates)}: {dt:6.1f} s  value "
+                  f"{res.value:.6g} bound {res.bound} gap {gap} {res.status}", flush=True)
+        except ParameterError as exc:
+            dt = time.perf_counter() - t
+            print(f"{name:12s} {pb:6s}: {dt:6.1f} s  {exc}", flush=True)
 
 
 def grid(path: str, P: Constants, fast: bool) -> int:

@@ -88,14 +88,14 @@ def test_no_random_stroke_beats_the_speed_bound_or_the_energy_floor(case):
     r = ss.float_orbit(blocks, [s.converted(float)])
     if r is None:
         return
-    rate = ss._rate_extreme(s)
+    rate = ss.rate_extreme(s)
     bound = ss.speed_bound_strokes([b.mass for b in blocks], [rate])
     assert r.V <= float(bound) * (1 + 1e-9) + 1e-12
     X = r.com_distance
     if X > 1e-9:
         floor = float(sum(b.f_fw for b in blocks)) / 20
         for cost in ("net", "positive", "absolute"):
-            _, P = ss._measure(r, "energy", cost)
+            _, P = ss.measure(r, cost)
             assert P >= floor * (1 - 1e-9)
 
 
@@ -103,14 +103,13 @@ def _settings(evaluations: int) -> CrawlerSettings:
     return CrawlerSettings(starts=1, evaluations=evaluations)
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("name", LENGTH_MODELS)
 @pytest.mark.parametrize("problem", ["speed", "energy"])
 def test_every_length_model_gets_a_forward_gait_verified_exactly(name, problem):
     m = load_model(name)
     own = m.strokes[0]
     E, _ = ss.stroke_excursion(own)
-    limits = ss.StrokeLimits((float(E),), (2 * float(ss._rate_extreme(own)),))
+    limits = ss.StrokeLimits((float(E),), (2 * float(ss.rate_extreme(own)),))
     res = ss.solve_strokes(m, problem, limits, _settings(1500))
     r = res.run.result
     assert r.com_distance > 0
@@ -119,10 +118,10 @@ def test_every_length_model_gets_a_forward_gait_verified_exactly(name, problem):
     assert float(err) <= 1e-9
     for s in res.gait_model.strokes:
         assert ss.stroke_excursion(s)[0] <= Fraction(float(E))
-        assert ss._rate_extreme(s) <= Fraction(limits.rate[0])
+        assert ss.rate_extreme(s) <= Fraction(limits.rate[0])
     # the model's own stroke is admissible: the answer is no worse than it
     base = ss.float_orbit(m.blocks, [own.converted(float)])
-    V0, P0 = ss._measure(base, problem, "net")
+    V0, P0 = ss.measure(base)
     if problem == "speed":
         assert res.value >= V0 * (1 - 1e-9)
         assert res.bound is not None and res.value <= res.bound

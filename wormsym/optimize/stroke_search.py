@@ -79,6 +79,13 @@ __all__ = [
     "StrokeGait",
     "StrokeOptimum",
     "stroke_excursion",
+    "rate_extreme",
+    "measure",
+    "end_velocities",
+    "seed_strokes",
+    "speed_bound_strokes",
+    "strokes_as_model",
+    "verify_strokes",
     "float_orbit",
     "optimize_strokes",
     "solve_strokes",
@@ -227,7 +234,7 @@ def stroke_excursion(s: Stroke):
     return max(vals) - min(vals), min(vals)
 
 
-def _rate_extreme(s: Stroke):
+def rate_extreme(s: Stroke):
     """``max |d'|`` over a period (the rate is linear on each piece)."""
     out = 0 * s.times[0]
     for j in range(len(s.rates)):
@@ -298,7 +305,7 @@ _WORK = {"net": "actuator_work", "positive": "actuator_work_positive",
          "absolute": "actuator_work_absolute"}  # fmt: skip
 
 
-def _measure(r: StrokeResult, problem: Objective, cost: Cost) -> tuple[float, float]:
+def measure(r: StrokeResult, cost: Cost = "net") -> tuple[float, float]:
     """``(V, cost per distance)`` of one period.
 
     The cost is ``sum W / (2 T X)`` of the asked work; inf if ``X <= 0``.
@@ -314,7 +321,7 @@ def _violation(r: StrokeResult, strokes: Sequence[Stroke], limits: StrokeLimits,
     worst = 0.0
     for k, s in enumerate(strokes):
         if limits.rate is not None:
-            worst = max(worst, float(_rate_extreme(s)) / (limits.rate[k] * shrink) - 1)
+            worst = max(worst, float(rate_extreme(s)) / (limits.rate[k] * shrink) - 1)
         if limits.f_u is not None:
             lo, hi = r.force_extrema(k)
             worst = max(worst, float(max(-lo, hi)) / (limits.f_u[k] * shrink) - 1)
@@ -373,7 +380,7 @@ class _Search:
             r = None
         if r is None:
             return StrokeGait(p, [], -math.inf, math.inf, 0.0, PENALTY * 10)
-        V, P = _measure(r, self.problem, self.cost)
+        V, P = measure(r, self.cost)
         miss = _violation(r, sts, self.limits, 1 - MARGIN)
         if self.problem == "speed":
             score = -V
@@ -771,7 +778,7 @@ class StrokeOptimum:
                 "points": [[float(t), float(d)] for t, d in zip(s.times, s.values, strict=True)],
                 "rates": [[float(t), float(x)] for t, x in
                           zip(s.times, (*s.rates, s.rates[0]), strict=True)],  # fmt: skip
-                "rate_max": float(_rate_extreme(s)),
+                "rate_max": float(rate_extreme(s)),
                 "force_min": float(lo),
                 "force_max": float(hi),
                 "impulses": sum(1 for imp in r.impulses if imp.impulse[k] != 0),
@@ -932,7 +939,7 @@ def verify_strokes(
     miss = _violation(r, gm.strokes, limits, 1.0)
     if miss > 0:
         why.append(f"a rate or force limit exceeded by {miss:.2g} (relative)")
-    V, P = _measure(r, problem, cost)
+    V, P = measure(r, cost)
     if not V > 0:
         why.append("does not move forward")
     found, exact = (g.V, V) if problem == "speed" else (g.P_cost, P)
