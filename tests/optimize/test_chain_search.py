@@ -259,3 +259,21 @@ def test_a_linked_gait_is_confirmed_by_solve_ivp_and_the_verified_route_or_refus
         who = "solve_ivp" if planted == "ivp" else "the verified route"
         with pytest.raises(NoGaitFoundError, match=f"not confirmed by {who}"):
             chain_search.cross_check(m, run, 2)
+
+
+def test_the_default_budget_falls_with_the_blocks_and_a_given_one_is_kept():
+    from wormsym.model.crawler import load_model
+    from wormsym.optimize.chain_search import (
+        EVALUATIONS,
+        LINKED_EVALUATIONS,
+        CrawlerSettings,
+        search_budget,
+    )
+
+    default = CrawlerSettings()
+    assert search_budget(load_model("paper"), default) == EVALUATIONS
+    assert search_budget(load_model("three-piece"), default) == round(EVALUATIONS * 8 / 27)
+    assert search_budget(load_model("wave-5"), default) == 12_800
+    assert search_budget(load_model("spring-pair"), default) == LINKED_EVALUATIONS
+    given = CrawlerSettings(evaluations=EVALUATIONS + 1)
+    assert search_budget(load_model("wave-5"), given) == EVALUATIONS + 1

@@ -38,7 +38,8 @@ MODEL_SETTINGS = {
     "evaluations": (
         "200000",
         "with --model: the most float simulations of the search, a count (not seconds: "
-        "the same answer on every machine; default 200000)",
+        "the same answer on every machine; default 200000, times (2/N)^3 for N > 2 blocks, "
+        "4000 with springs or dampers, 6000 strokes for length actuators)",
     ),
     "budget": (None, "retired (it was seconds): give --evaluations N, a count of simulations"),
 }

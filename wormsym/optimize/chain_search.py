@@ -215,13 +215,20 @@ def linked(model: Crawler) -> bool:
 
 
 def search_budget(model: Crawler, settings: CrawlerSettings) -> int | None:
-    """The search's budget: ``settings.evaluations``, or less on a linked crawler.
+    """The search's budget: ``settings.evaluations``, or less for a linked or long crawler.
 
-    The default (``EVALUATIONS``) becomes :data:`LINKED_EVALUATIONS` there.
+    The default (``EVALUATIONS``) becomes :data:`LINKED_EVALUATIONS` on a linked crawler
+    and ``EVALUATIONS (2 / N)^3`` on one of ``N > 2`` blocks: a simulation's events, the
+    unknowns of a finite-difference gradient and the polish's equations each grow about
+    like ``N``, and the cube keeps a full search of the built-in crawlers within a minute
+    (``wave-5``: 12800 simulations, its speed answer bit-identical to 200000's,
+    ``bench/bench_optimize.py --models``). Any other ``--evaluations`` is taken as given.
     """
-    if linked(model) and settings.evaluations == EVALUATIONS:
+    if settings.evaluations != EVALUATIONS:
+        return settings.evaluations
+    if linked(model):
         return LINKED_EVALUATIONS
-    return settings.evaluations
+    return EVALUATIONS if model.n <= 2 else round(EVALUATIONS * (2 / model.n) ** 3)
 
 
 def start_positions(model: Crawler) -> list[Fraction]:

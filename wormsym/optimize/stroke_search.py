@@ -108,6 +108,9 @@ MIN_PIECE = 1e-3
 #: the search keeps its limits this much (relative) inside the asked ones, so that the
 #: rational stroke meets them exactly
 MARGIN = 1e-12
+#: an impulse smaller than this is round-off of a continuous rate (the float route), not
+#: an unbounded force
+IMPULSE_FLOOR = 1e-12
 #: a float scoring an inadmissible stroke (plus how far it misses)
 PENALTY = 1e3
 
@@ -325,7 +328,7 @@ def _violation(r: StrokeResult, strokes: Sequence[Stroke], limits: StrokeLimits,
         if limits.f_u is not None:
             lo, hi = r.force_extrema(k)
             worst = max(worst, float(max(-lo, hi)) / (limits.f_u[k] * shrink) - 1)
-            if any(imp.impulse[k] != 0 for imp in r.impulses):
+            if any(abs(float(imp.impulse[k])) > IMPULSE_FLOOR for imp in r.impulses):
                 worst = max(worst, 1.0)
     return max(worst, 0.0)
 
@@ -612,7 +615,8 @@ def optimize_strokes(
         for name, p in starts:
             g = search.gait(p)
             scored.append((g.score, len(scored), name, p))
-            _say(progress, f"{problem} seed {name}: V = {g.V:.6g}, score {g.score:.6g}")
+            said = "outside the limits" if g.score >= PENALTY else f"score {g.score:.6g}"
+            _say(progress, f"{problem} seed {name}: V = {g.V:.6g}, {said}")
         scored.sort(key=lambda t: (t[0], t[1]))
         local = scored[: 1 + settings.starts] if settings.starts else scored[:1]
         left = None if budget is None else budget - search.used
@@ -781,7 +785,7 @@ class StrokeOptimum:
                 "rate_max": float(rate_extreme(s)),
                 "force_min": float(lo),
                 "force_max": float(hi),
-                "impulses": sum(1 for imp in r.impulses if imp.impulse[k] != 0),
+                "impulses": sum(1 for imp in r.impulses if abs(imp.impulse[k]) > IMPULSE_FLOOR),
                 "W": float(r.actuator_work[k] / 2),
                 "W_positive": float(r.actuator_work_positive[k] / 2),
                 "W_absolute": float(r.actuator_work_absolute[k] / 2),
