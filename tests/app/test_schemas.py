@@ -199,9 +199,10 @@ def test_evaluate_keys_are_the_catalogue_and_its_descriptions():
 
 def test_gap_is_described_once_in_the_schema_and_the_help(capsys):
     s = schemas.schema("optimize")
-    two_block, model = s["oneOf"]
+    two_block, model, strokes = s["oneOf"]
     assert two_block["properties"]["gap"]["description"] == schemas.GAP
-    assert model["properties"]["gap"]["description"].startswith(schemas.GAP + "; null: ")
+    for crawler in (model, strokes):
+        assert crawler["properties"]["gap"]["description"].startswith(schemas.GAP + "; null: ")
     assert "(value - bound) / bound" in schemas.GAP and "(bound - value) / bound" in schemas.GAP
     assert main(["optimize", "--help"]) == 0
     assert schemas.GAP in " ".join(capsys.readouterr().out.split())

@@ -66,6 +66,7 @@ from wormsym.model.params import (
     ParameterError,
 )
 from wormsym.model.stroke import Stroke
+from wormsym.optimize.chain_search import EVALUATIONS, CrawlerSettings
 from wormsym.optimize.necessary import not_applicable
 from wormsym.optimize.verdict import Shown, Verdict, verdict
 from wormsym.simulate.crawler import CrawlerRun, simulate_model
@@ -359,7 +360,7 @@ class StrokeGait:
     score: float
 
 
-class _SpentError(Exception):
+class _StrokesSpentError(Exception):
     pass
 
 
@@ -373,7 +374,7 @@ class _Search:
 
     def gait(self, p: np.ndarray) -> StrokeGait:
         if self.budget is not None and self.used >= self.budget:
-            raise _SpentError
+            raise _StrokesSpentError
         self.used += 1
         p = np.asarray(p, dtype=float)
         try:
@@ -565,7 +566,7 @@ def optimize_strokes(
     model: Crawler,
     problem: Objective,
     limits: StrokeLimits,
-    settings=None,
+    settings: CrawlerSettings | None = None,
     progress: bool = True,
     *,
     cost: Cost = "net",
@@ -595,8 +596,6 @@ def optimize_strokes(
     (StrokeGait or None, int, int)
         The best admissible gait (None: none found), the strokes simulated and the starts.
     """
-    from wormsym.optimize.chain_search import EVALUATIONS, CrawlerSettings
-
     settings = CrawlerSettings() if settings is None else settings
     pieces = None if settings.segments == 4 else settings.segments
     shape = _shape(model, limits, pieces)
@@ -631,7 +630,7 @@ def optimize_strokes(
         if search.best is not None:  # a last local search from the best
             x_best = search.best.params
             _nelder_mead(search, x_best, None if budget is None else budget - search.used)
-    except _SpentError:
+    except _StrokesSpentError:
         _say(progress, f"{problem}: the evaluation budget ({budget} strokes) ran out")
     return search.best, search.used, len(starts)
 
@@ -645,7 +644,7 @@ def _nelder_mead(search: _Search, p: np.ndarray, maxfev: int | None) -> np.ndarr
             "maxfev": maxfev if maxfev is not None else 200 * len(p), "maxiter": 10**9}  # fmt: skip
     try:
         res = minimize(search, p, method="Nelder-Mead", options=opts)
-    except _SpentError:
+    except _StrokesSpentError:
         raise
     return np.asarray(res.x)
 
@@ -849,7 +848,7 @@ def solve_strokes(
     model: Crawler,
     problem: Objective,
     limits: StrokeLimits,
-    settings=None,
+    settings: CrawlerSettings | None = None,
     progress: bool = False,
     *,
     cost: Cost = "net",
