@@ -105,14 +105,14 @@ def models(fast: bool) -> int:
               (r.excursion_extrema(k) for k in range(m.n - 1))]
         fu = [float(max(abs(f) for _, f in a.segments)) for a in m.actuators]
         for pb in ("speed", "energy"):
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             try:
                 res = solve_crawler(m, pb, fu, Ls, settings=settings)
-                dt = time.perf_counter() - t
+                dt, dc = time.perf_counter() - t, time.process_time() - c
                 gap = "none" if res.gap is None else f"{res.gap:.4f}"
                 print(f"{name:12s} {pb:6s} L={[round(x, 4) for x in Ls]} f_u={fu}: {dt:6.1f} s"
-                      f"  value {res.value:.6g} bound {res.bound} gap {gap} {res.status}",
-                      flush=True)
+                      f" (CPU {dc:.1f} s)  value {res.value!r} bound {res.bound} gap {gap} "
+                      f"{res.status}", flush=True)
             except ParameterError as exc:
                 dt = time.perf_counter() - t
                 print(f"{name:12s} {pb:6s}: {dt:6.1f} s  {exc}", flush=True)
@@ -129,13 +129,14 @@ def strokes(name: str, m, settings) -> None:
     Ls = tuple(float(ss.stroke_excursion(s)[0]) for s in own)
     rates = tuple(2 * float(ss.rate_extreme(s)) for s in own)
     for pb in ("speed", "energy"):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         try:
             res = ss.solve_strokes(m, pb, ss.StrokeLimits(Ls, rates), settings)
-            dt = time.perf_counter() - t
+            dt, dc = time.perf_counter() - t, time.process_time() - c
             gap = "none" if res.gap is None else f"{res.gap:.4g}"
-            print(f"{name:12s} {pb:6s} L={list(Ls)} rate_max={list(rates)}: {dt:6.1f} s  value "
-                  f"{res.value:.6g} bound {res.bound} gap {gap} {res.status}", flush=True)
+            print(f"{name:12s} {pb:6s} L={list(Ls)} rate_max={list(rates)}: {dt:6.1f} s (CPU "
+                  f"{dc:.1f} s)  value {res.value!r} bound {res.bound} gap {gap} {res.status}",
+                  flush=True)
         except ParameterError as exc:
             dt = time.perf_counter() - t
             print(f"{name:12s} {pb:6s}: {dt:6.1f} s  {exc}", flush=True)
