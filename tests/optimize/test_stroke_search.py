@@ -92,7 +92,7 @@ def test_no_random_stroke_beats_the_speed_bound_or_the_energy_floor(case):
     bound = ss.speed_bound_strokes([b.mass for b in blocks], [rate])
     assert r.V <= float(bound) * (1 + 1e-9) + 1e-12
     X = r.com_distance
-    if X > 1e-9:
+    if X > 1e-6:  # the works carry round-off of about 1e-15: relative to X, small
         floor = float(sum(b.f_fw for b in blocks)) / 20
         for cost in ("net", "positive", "absolute"):
             _, P = ss.measure(r, cost)

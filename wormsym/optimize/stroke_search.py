@@ -40,8 +40,12 @@ limits) is checked there, and a value that disagrees with the search's by more t
 The bounds: the energy floor ``sum_i f_fw_i / (2 T)``
 (:func:`~wormsym.optimize.chain_search.energy_floor_chain`) holds for every cost (its
 proof needs only the work balance, and the impulses' work is the kinetic energy they
-change: :mod:`wormsym.simulate.strokes`). No upper bound on ``V`` is proved for strokes:
-the speed answer is ``best_found`` with ``bound`` null.
+change: :mod:`wormsym.simulate.strokes`). Under ``positive`` or ``absolute`` costs a
+corner's impulse loses work growing like ``E^2`` against a distance like ``E``: on
+``points`` strokes the floor is then the infimum, approached by vanishing strokes (which
+the admissible set ``E_k <= L_k`` contains). The speed problem is unbounded without a
+rate limit (``n`` triangle teeth of excursion ``E`` move two-anchor ``n E`` per period), so
+it needs ``limits.rate``; under it :func:`speed_bound_strokes` is proved.
 """
 
 from __future__ import annotations
@@ -56,12 +60,13 @@ from fractions import Fraction
 import numpy as np
 from scipy.optimize import minimize
 
-from wormsym.model.crawler import Actuator, Crawler
+from wormsym.model.crawler import Actuator, Block, Crawler
 from wormsym.model.params import (
     COSTS,
     OBJECTIVES,
     Cost,
     NoGaitFoundError,
+    Number,
     Objective,
     ParameterError,
 )
@@ -222,7 +227,7 @@ def _float_rates(ts: list[float], r: list[float], d0: float) -> Stroke:
     return Stroke(tuple(ts), tuple(ds), tuple(rs[:-1]), tuple(qs), "rates")
 
 
-def stroke_excursion(s: Stroke):
+def stroke_excursion(s: Stroke) -> tuple[Number, Number]:
     """``(max d - min d, min d)`` of one period of a stroke (exact on Fractions).
 
     The candidates are the breakpoints and, on a quadratic piece, the zero of its rate.
@@ -238,7 +243,7 @@ def stroke_excursion(s: Stroke):
     return max(vals) - min(vals), min(vals)
 
 
-def rate_extreme(s: Stroke):
+def rate_extreme(s: Stroke) -> Number:
     """``max |d'|`` over a period (the rate is linear on each piece)."""
     out = 0 * s.times[0]
     for j in range(len(s.rates)):
@@ -254,7 +259,9 @@ def _x0(strokes: Sequence[Stroke]) -> list:
     return x
 
 
-def end_velocities(blocks, strokes: Sequence[Stroke], momentum):
+def end_velocities(
+    blocks: Sequence[Block], strokes: Sequence[Stroke], momentum: Number
+) -> list[Number]:
     """The velocities just before ``t = 0`` of a periodic orbit of momentum ``momentum``.
 
     They are the period's end, ``w + c_i(T^-)`` with ``c_i = sum_{k < i} d_k'`` at the
@@ -270,7 +277,7 @@ def end_velocities(blocks, strokes: Sequence[Stroke], momentum):
     return [w + ci for ci in c]
 
 
-def float_orbit(blocks, strokes: Sequence[Stroke]) -> StrokeResult | None:
+def float_orbit(blocks: Sequence[Block], strokes: Sequence[Stroke]) -> StrokeResult | None:
     """The strokes' periodic orbit in doubles, found on the momentum at ``t = 0``.
 
     The strokes fix every velocity up to the common ``w``, and a rate jump keeps the
@@ -415,7 +422,7 @@ def _better(g: StrokeGait, best: StrokeGait | None) -> bool:
     return g.score < best.score - tol or (abs(g.score - best.score) <= tol and g.V > best.V)
 
 
-def speed_bound_strokes(masses: Sequence, rates: Sequence):
+def speed_bound_strokes(masses: Sequence[Number], rates: Sequence[Number]) -> Number:
     """``V <= max_i sum_j (m_j / M) sum_{k between i and j} r_u,k`` under ``|d_k'| <= r_u,k``.
 
     Parameters
