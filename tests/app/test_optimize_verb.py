@@ -286,3 +286,16 @@ def test_the_cost_is_in_the_json_and_the_text(capsys):
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert "cost                   positive" in out and "actuator_work_absolute" in out
+
+
+def test_text_output_of_a_length_model_prints_its_stroke(capsys):
+    argv = ["optimize", "--model", "two-anchor", "--problem", "energy", "--L", "1/2", "--fast",
+            "--quiet", "--evaluations", "300"]  # fmt: skip
+    assert main(argv) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith("optimal: the value meets the proved bound")
+    head = next(i for i, line in enumerate(out) if line.startswith("actuator 0 (blocks 0, 1)"))
+    assert "points stroke" in out[head] and out[head + 1].strip() == "[t, d]:"
+    t_first = float(out[head + 2].split()[0])
+    t_last = float(out[-1].split()[0])
+    assert (t_first, t_last) == (0.0, 2.0)  # from t = 0 to the period
