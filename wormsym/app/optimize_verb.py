@@ -58,7 +58,9 @@ DETAILS = (
     "sum_i f_fw_i / (2 T) or the N-block speed bound, or null with the reason (speed with "
     "springs or dampers). A crawler with springs, dampers or a frictionless block is "
     "searched on the closed-form route and its answer confirmed by solve_ivp (exact: "
-    "false).\n\n"
+    "false). A model of length actuators (kind = 'length') has its strokes searched "
+    "instead: E_k <= L_k, --rate-max required for speed (bound: the proved rate-limit "
+    "bound), --f-u an optional force limit.\n\n"
     f"gap (--json, the text's 'within x %'): the {GAP}; null with --model where no bound "
     "is proved."
 )
@@ -66,6 +68,7 @@ DETAILS = (
 EXAMPLES = (
     "wormsym optimize --problem energy --T 10 --f-bw 1 --f-fw 1/10 --f-u 5 --L 45 --fast",
     "wormsym optimize --model inchworm --problem energy --L 1 --fast --json",
+    "wormsym optimize --model two-anchor --problem speed --L 1/2 --rate-max 1 --fast --json",
 )
 
 
