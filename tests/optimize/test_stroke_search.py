@@ -212,3 +212,17 @@ def test_cli_json_of_a_length_model():
     out = json.loads(p.stdout)
     jsonschema.validate(out, schemas.schema("optimize"))
     assert out["bound"] == 0.5 and out["value"] <= 0.5 and out["V"] > 0
+
+
+def test_a_force_limit_holds_exactly_on_a_rates_stroke():
+    """The own stroke of smooth-anchor needs |f| up to 0.6 (the front's mass 1 times the
+    stroke's acceleration 1/2, plus its friction 1/10, while the rear holds); under
+    f_u = 1/5 the answer stays within it, exactly, without impulses."""
+    m = load_model("smooth-anchor")
+    own = ss.float_orbit(m.blocks, [m.strokes[0].converted(float)])
+    assert max(-own.force_extrema(0)[0], own.force_extrema(0)[1]) > 0.5
+    res = ss.solve_strokes(m, "energy", ss.StrokeLimits((0.5,), None, (0.2,)), _settings(400))
+    r = res.run.result
+    lo, hi = r.force_extrema(0)
+    assert Fraction(-1, 5) <= lo and hi <= Fraction(1, 5)
+    assert not r.impulses and r.com_distance > 0
