@@ -39,7 +39,8 @@ MODEL_SETTINGS = {
     "evaluations": (
         "200000",
         "with --model: the most float simulations of the search, a count (not seconds: "
-        "the same answer on every machine; default 200000)",
+        "the same answer on every machine; default 200000, times (2/N)^3 for N > 2 blocks, "
+        "4000 with springs or dampers, 6000 strokes for length actuators)",
     ),
     "budget": (None, "retired (it was seconds): give --evaluations N, a count of simulations"),
 }
@@ -58,7 +59,9 @@ DETAILS = (
     "sum_i f_fw_i / (2 T) or the N-block speed bound, or null with the reason (speed with "
     "springs or dampers). A crawler with springs, dampers or a frictionless block is "
     "searched on the closed-form route and its answer confirmed by solve_ivp (exact: "
-    "false).\n\n"
+    "false). A model of length actuators (kind = 'length') has its strokes searched "
+    "instead: E_k <= L_k, --rate-max required for speed (bound: the proved rate-limit "
+    "bound), --f-u an optional force limit.\n\n"
     f"gap (--json, the text's 'within x %'): the {GAP}; null with --model where no bound "
     "is proved."
 )
@@ -66,6 +69,7 @@ DETAILS = (
 EXAMPLES = (
     "wormsym optimize --problem energy --T 10 --f-bw 1 --f-fw 1/10 --f-u 5 --L 45 --fast",
     "wormsym optimize --model inchworm --problem energy --L 1 --fast --json",
+    "wormsym optimize --model two-anchor --problem speed --L 1/2 --rate-max 1 --fast --json",
 )
 
 
@@ -115,6 +119,14 @@ def add_options(o: argparse.ArgumentParser) -> argparse.ArgumentParser:
         help="optimise an N-block crawler instead: a TOML model file or a built-in name "
         "(wormsym models lists them); its own forces are ignored",
     )
+    o.add_argument(
+        "--rate-max",
+        metavar="X",
+        help="with --model of length actuators: the rate limit |d_k'| <= X (one or X,Y,... "
+        "per actuator; required for --problem speed, whose V is unbounded without it); "
+        "there --L is the most excursion E_k <= L_k and --f-u an optional limit on the "
+        "actuator force (strokes of the rates form only)",
+    )
     for name, (_default, text) in MODEL_SETTINGS.items():
         o.add_argument("--" + name, metavar="N", default=None, help=text)
     o.add_argument(
@@ -157,13 +169,15 @@ def optimize_request(ns: argparse.Namespace) -> OptimizeRequest:
         for k in ("f_u", "L"):
             text = getattr(ns, k)
             numbers[k] = None if text is None else _number_list(f"--{k.replace('_', '-')}", text)
+    rate = getattr(ns, "rate_max", None)
+    rate_max = None if rate is None else _number_list("--rate-max", rate)
     if getattr(ns, "budget", None) is not None:
         raise ParameterError(f"--budget {MODEL_SETTINGS['budget'][1]}")
     given = {k: getattr(ns, k, None) for k in MODEL_SETTINGS if k != "budget"}
     settings = {k: parse_number("--" + k, str(v)) for k, v in given.items() if v is not None}
     return OptimizeRequest(
         ns.problem, ns.excursion, **numbers, model=model, settings=settings or None,
-        fast=ns.fast, cost=getattr(ns, "cost", "net"),
+        fast=ns.fast, cost=getattr(ns, "cost", "net"), rate_max=rate_max,
     )  # fmt: skip
 
 
@@ -199,6 +213,19 @@ def show(ns: argparse.Namespace, res) -> None:
             print(f"{k:22s} {show_number(v)}")
         print(f"necessary conditions: not checked ({out['necessary_conditions']['reason']})")
         T = out["T"]
+        if "stroke_pieces" in out:  # a model of length actuators: the strokes found
+            for a in out["actuators"]:
+                print(
+                    f"actuator {a['actuator']} (blocks {a['blocks'][0]}, {a['blocks'][1]}): "
+                    f"{a['form']} stroke, E = {a['E']:.12g} <= L = {a['L']:.12g}, max |rate| = "
+                    f"{a['rate_max']:.12g}, force in [{a['force_min']:.6g}, "
+                    f"{a['force_max']:.6g}] and {a['impulses']} impulse(s), W = {a['W']:.12g}"
+                )
+                rows = a["points"] if a["form"] == "points" else a["rates"]
+                print(f"  [t, {'d' if a['form'] == 'points' else 'rate'}]:")
+                for t, y in rows:
+                    print(f"  {_fixed(t, PRINT_REL * T)}  {y:.12g}")
+            return
         for a in out["actuators"]:
             print(
                 f"actuator {a['actuator']} (blocks {a['blocks'][0]}, {a['blocks'][1]}): "

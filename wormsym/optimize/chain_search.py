@@ -62,7 +62,6 @@ __all__ = [
     "LINKED_EVALUATIONS",
     "cross_check",
     "linked",
-    "refuse_prescribed",
     "search_budget",
     "start_positions",
     "ChainGait",
@@ -215,30 +214,21 @@ def linked(model: Crawler) -> bool:
     return bool(model.links) or any(b.frictionless for b in model.blocks)
 
 
-def refuse_prescribed(model: Crawler) -> None:
-    """One line if ``model`` prescribes lengths: the search optimises actuator forces.
-
-    Raises
-    ------
-    ParameterError
-        The model has length actuators (``kind = 'length'``).
-    """
-    if model.prescribed:
-        raise ParameterError(
-            f"model {model.name!r} prescribes lengths (kind = 'length'); the N-block search "
-            "optimises actuator forces (simulate it with --route rational, double or "
-            "quasistatic)"
-        )
-
-
 def search_budget(model: Crawler, settings: CrawlerSettings) -> int | None:
-    """The search's budget: ``settings.evaluations``, or less on a linked crawler.
+    """The search's budget: ``settings.evaluations``, or less for a linked or long crawler.
 
-    The default (``EVALUATIONS``) becomes :data:`LINKED_EVALUATIONS` there.
+    The default (``EVALUATIONS``) becomes :data:`LINKED_EVALUATIONS` on a linked crawler
+    and ``EVALUATIONS (2 / N)^3`` on one of ``N > 2`` blocks: a simulation's events, the
+    unknowns of a finite-difference gradient and the polish's equations each grow about
+    like ``N``, and the cube keeps a full search of the built-in crawlers within a minute
+    (``wave-5``: 12800 simulations, its speed answer bit-identical to 200000's,
+    ``bench/bench_optimize.py --models``). Any other ``--evaluations`` is taken as given.
     """
-    if linked(model) and settings.evaluations == EVALUATIONS:
+    if settings.evaluations != EVALUATIONS:
+        return settings.evaluations
+    if linked(model):
         return LINKED_EVALUATIONS
-    return settings.evaluations
+    return EVALUATIONS if model.n <= 2 else round(EVALUATIONS * (2 / model.n) ** 3)
 
 
 def start_positions(model: Crawler) -> list[Fraction]:
@@ -849,7 +839,11 @@ def solve_crawler(
         raise ParameterError(f"problem must be 'energy' or 'speed', got {problem!r}")
     if cost not in COSTS:
         raise ParameterError(f"cost must be one of {COSTS}, got {cost!r}")
-    refuse_prescribed(model)
+    if model.prescribed:  # strokes, not forces: wormsym.optimize.stroke_search
+        raise ParameterError(
+            f"model {model.name!r} prescribes lengths (kind = 'length'): its strokes are "
+            "searched by wormsym.optimize.stroke_search.solve_strokes, not by the force search"
+        )
     if problem == "speed" and cost != "net":
         raise ParameterError(
             f"--cost {cost} needs --problem energy (the speed problem maximises V)"
