@@ -25,13 +25,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wormsym.app import schemas
 from wormsym.model.crawler import Block, load_model
 from wormsym.model.params import NoGaitFoundError, ParameterError
 from wormsym.model.stroke import Stroke
 from wormsym.optimize import stroke_search as ss
 from wormsym.optimize.chain_search import CrawlerSettings
 from wormsym.simulate.crawler import simulate_model
+from wormsym.verbs import schemas
 
 LENGTH_MODELS = ("two-anchor", "smooth-anchor", "isotropic-pair")
 

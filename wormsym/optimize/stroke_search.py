@@ -786,8 +786,10 @@ class StrokeOptimum:
                 "E": float(E),
                 "form": s.form,
                 "points": [[float(t), float(d)] for t, d in zip(s.times, s.values, strict=True)],
-                "rates": [[float(t), float(x)] for t, x in
-                          zip(s.times, (*s.rates, s.rates[0]), strict=True)],  # fmt: skip
+                "rates": [
+                    [float(t), float(x)]
+                    for t, x in zip(s.times, (*s.rates, s.rates[0]), strict=True)
+                ],  # fmt: skip
                 "rate_max": float(rate_extreme(s)),
                 "force_min": float(lo),
                 "force_max": float(hi),

@@ -284,7 +284,6 @@ class OptimizeRequest:
             settings, self.fast, progress, self.cost,
         )  # fmt: skip
 
-
     def _strokes(self, model: Crawler, settings: CrawlerSettings, progress: bool):
         """The stroke search of a model of length actuators (``E_k <= L_k``)."""
         nv = model.n - 1

@@ -648,8 +648,10 @@ def _stroke_optimum() -> dict[str, Any]:
             "force_min": _num("least actuator force over the period, impulses aside"),
             "force_max": _num("greatest actuator force over the period, impulses aside"),
             "impulses": _int("the rate jumps where it gives an impulse", minimum=0),
-            **{k: base["actuators"]["items"]["properties"][k]
-               for k in ("W", "W_positive", "W_absolute")},  # fmt: skip
+            **{
+                k: base["actuators"]["items"]["properties"][k]
+                for k in ("W", "W_positive", "W_absolute")
+            },  # fmt: skip
         },
     )
     keep = ("model", "N", "problem", "cost", "status", "value", "bound_reason", "gap", "T",
