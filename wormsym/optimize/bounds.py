@@ -87,6 +87,38 @@ left Riemann sum is an upper bound, and ``h*`` is taken at the first grid point 
 ``M < theta T`` (at or above the true one). Never above :func:`speed_bound_swings`; it
 increases with ``L``.
 
+*Per-lobe inequalities* (:mod:`wormsym.optimize.lobe_bound`; issue 32, item 2). Split a
+period into *runs*, maximal intervals where ``v`` keeps a weak sign (``v = 0`` at their
+ends; there is an even number of them, rising and falling alternately). On run ``k`` (length
+``tau``) ``d`` moves monotonically by ``e = 2 int |v| dt``; ``e <= E`` (``d`` stays inside its
+range) and the rises add up to the falls (``d`` returns). Let ``rho = u' + f_fw`` (impulse
+identity), ``P = int rho dt`` and ``C = int u rho dt`` over the run: ``sum P = f_fw T`` and
+``sum C = f_fw T V`` over the period. Facts used: (a) ``0 <= rho <= alpha`` almost
+everywhere: every friction force is at most ``f_fw``; where ``u > 0`` a block slides forward
+(its force is ``f_fw``) and the other's is ``>= -f_bw``; where ``u = 0`` on a set of positive
+measure ``u' = 0`` there (this uses ``u >= 0``, ``unlabelled:u_nonnegative``); (b) where
+``rho > 0`` some friction force is below ``f_fw``, so that block does not slide forward and
+``u <= |v|`` (``min(x1', x2') = u - |v|``); (c) where ``rho = 0`` both forces equal ``f_fw``, so
+``v' = f`` and ``|v'| <= f_u``. Let ``t_a``, ``t_b`` be the first and the last instant of the
+run's impulse set ``{rho > 0}``, ``u_a = u(t_a)``, ``u_b = u(t_b)``, ``D = t_b - t_a``. By (b)
+and continuity ``|v| >= u`` at ``t_a`` and ``t_b``. (1) On ``[t_a, t_b]``, ``u = u_a + R - f_fw
+(t - t_a)`` with ``R(t) = int_{t_a}^t rho <= alpha (t - t_a)``, so ``int (t - t_a) dR >= P^2 /
+(2 alpha)`` and ``C = u_a P + P^2/2 - f_fw int (t - t_a) dR <= (u_a + beta P / (2 alpha)) P``.
+(2) Before ``t_a`` and after ``t_b`` the run has no impulse, so by (c) ``|v|`` climbs from 0 to
+``|v(t_a)| >= u_a`` and falls from ``|v(t_b)| >= u_b`` to 0 at rate ``<= f_u``: those stretches
+last at least ``u_a/f_u`` and ``u_b/f_u`` and ``d`` moves at least ``u_a^2/f_u + u_b^2/f_u`` on
+them; on the impulse set ``|v| >= u`` and, by (a), ``int u dt >= C/alpha``. Hence
+``e >= (u_a^2 + u_b^2)/f_u + 2 C / alpha`` and ``tau >= (u_a + u_b)/f_u + D``. (3) ``rho <= alpha``
+gives ``D >= P/alpha``, and ``u_b - u_a = P - f_fw D`` (``u' = rho - f_fw``). (4) Every run has
+``e <= kappa tau^2`` (the largest-excursion argument on one run). The best gait known at
+``L = 20`` (four lobes, ``V = 5.158009``) meets (1)-(3) with equality on every run with impulse.
+These inequalities define a finite-dimensional relaxation: maximise ``sum C / (f_fw T)`` over
+sets of runs that satisfy them with ``sum tau = T``, ``sum P = f_fw T``, rises equal to falls,
+``e <= L``. Its supremum bounds ``V``; what :func:`wormsym.optimize.lobe_bound.lobe_relaxation`
+returns is a local search's best point of it (a lower estimate of the supremum, 5.3414 at
+``L = 20``, 3.4 % above the best gait), **not** a proved bound: the certified maximisation over
+the number of runs and the splits is open, so it is not in :func:`speed_bound_all`.
+
 *Speed bound of an N-block crawler* (:func:`speed_bound_chain`). Blocks of masses ``m_i``
 and friction ``f_fw,i <= f_bw,i``, actuator ``k`` between blocks ``k`` and ``k+1`` with
 ``|f_k| <= f_u,k``, no links; ``g_i`` is the sum of the bounds of the actuators at block

@@ -1,0 +1,139 @@
+"""wormsym.optimize.lobe_bound: the per-lobe inequalities on random admissible periodic
+forces and on the best gaits known; the relaxation's value at the paper's constants.
+
+Every inequality of the module docstring of ``wormsym.optimize.bounds`` (*per-lobe
+inequalities*) is checked run by run on the simulator's motion (double-precision event
+route, ``u`` and ``v`` linear on each piece), with a stated tolerance of ``1e-8`` times the
+run's scale; so are the sums over the runs (impulse ``f_fw T``, ``sum C = f_fw T V``, rises
+equal falls).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from wormsym.optimize import bounds, lobe_bound
+from wormsym.simulate import PiecewiseConstant, periodic_orbit, simulate
+from wormsym.simulate.result import summary
+
+T, FB, FF, FU = 10.0, 1.0, 0.1, 5.0
+
+
+def check_runs(pieces, T, fb, ff, fu, V, E):
+    """Every per-lobe inequality on every run, and the three sums over the period."""
+    runs = lobe_bound.run_measures(pieces, ff)
+    if not runs:
+        return runs
+    assert len(runs) % 2 == 0 and all(
+        a.sign != b.sign for a, b in zip(runs, runs[1:] + runs[:1], strict=True)
+    )
+    scale = max(1.0, E, V, max(r.u_b for r in runs) ** 2)
+    tol = 1e-8 * scale
+    for r in runs:
+        assert r.e <= E + tol  # a run moves d monotonically, inside its range
+        for name, slack in lobe_bound.run_slacks(r, fb, ff, fu).items():
+            assert slack >= -tol, (name, slack, r)
+    assert sum(r.tau for r in runs) == pytest.approx(T, rel=1e-12)
+    assert sum(r.P for r in runs) == pytest.approx(ff * T, rel=1e-8, abs=tol)
+    assert sum(r.C for r in runs) == pytest.approx(ff * T * V, rel=1e-8, abs=tol)
+    up = sum(r.e for r in runs if r.sign > 0)
+    down = sum(r.e for r in runs if r.sign < 0)
+    assert up == pytest.approx(down, rel=1e-8, abs=tol)
+    return runs
+
+
+def orbit_runs(values, fracs, strokes, lengths, ff=FF, fb=FB):
+    """The runs of a random force's periodic orbit (strokes half-wave symmetric, of
+    unequal lengths when ``lengths`` differ), or None without an admissible orbit."""
+    w = np.asarray(lengths[:strokes], dtype=float)
+    Tk = w / w.sum() * T
+    fr = np.array(fracs) / np.sum(fracs)
+    br, start = [0.0], 0.0
+    for k in range(strokes):
+        d = fr * Tk[k] / 2
+        br.extend(start + np.concatenate([np.cumsum(d), Tk[k] / 2 + np.cumsum(d)]))
+        start += Tk[k]
+    br[-1] = T
+    vals = (tuple(values) + tuple(-v for v in values)) * strokes
+    try:
+        orb = periodic_orbit((ff, fb), PiecewiseConstant(tuple(br), vals, periodic=True), tol=1e-12)
+    except RuntimeError:
+        return None
+    s = summary(orb.result, T)
+    if abs(orb.d_drift) > 1e-9 * max(1.0, s["E"]) or not s["E"] > 0:
+        return None
+    return check_runs(orb.result.pieces, T, fb, ff, FU, s["V"], s["E"])
+
+
+def _level():
+    edges = [FU, FB, FF, (FB + FF) / 2]
+    return st.one_of(
+        st.floats(-FU, FU),
+        st.sampled_from([sg * e for e in edges for sg in (1, -1)]),
+        st.builds(lambda e, sg, eps: max(-FU, min(FU, sg * e + eps)),
+                  st.sampled_from(edges), st.sampled_from([1, -1]), st.floats(-0.02, 0.02)),
+    )  # fmt: skip
+
+
+@given(data=st.data(), n=st.integers(1, 5), strokes=st.integers(1, 4))
+@settings(max_examples=60, deadline=None)
+def test_per_lobe_inequalities_hold_for_random_periodic_forces(data, n, strokes):
+    """Random levels (uniform, at and near the sticking band's edges), 1-4 strokes per
+    period of unequal lengths: every run of every orbit satisfies every inequality."""
+    values = data.draw(st.lists(_level(), min_size=n, max_size=n))
+    fracs = data.draw(st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n))
+    lengths = data.draw(st.lists(st.floats(0.5, 2.0), min_size=4, max_size=4))
+    orbit_runs(values, fracs, strokes, lengths)
+
+
+def test_random_forces_give_runs_with_impulse_and_several_runs():
+    """The property test above is not empty: seeded forces give orbits with 2 and more
+    runs, runs with impulse, and runs whose inequalities are nearly tight."""
+    rng = np.random.default_rng(7)
+    counts, tight = [], []
+    for _ in range(40):
+        n, strokes = int(rng.integers(1, 5)), int(rng.integers(1, 4))
+        runs = orbit_runs(list(rng.uniform(-FU, FU, n)), list(rng.uniform(0.05, 1, n)),
+                          strokes, list(rng.uniform(0.5, 2, 4)))  # fmt: skip
+        if runs:
+            counts.append(len(runs))
+            tight += [lobe_bound.run_slacks(r, FB, FF, FU)["excursion"] / max(r.e, 1e-300)
+                      for r in runs if r.P > 0]  # fmt: skip
+    assert len(counts) >= 10 and max(counts) >= 4
+    assert tight and min(tight) < 0.5
+
+
+def test_per_lobe_inequalities_on_the_four_lobe_gait():
+    """The best gait known at L = 20 (V = 5.158009, test_lobes's exact counterexample),
+    simulated in double precision: four runs, every inequality holds, and its two full
+    lobes are near their excursion inequality (the relaxation is not far from it)."""
+    from tests.optimize.test_lobes import COUNTER_SEGMENTS, COUNTER_U0
+
+    durs = [float(a) for a, _ in COUNTER_SEGMENTS]
+    br = np.concatenate([[0.0], np.cumsum(durs)])
+    br[-1] = T
+    force = PiecewiseConstant(tuple(br), tuple(float(f) for _, f in COUNTER_SEGMENTS), True)
+    u0 = float(COUNTER_U0)
+    r = simulate((FF, FB), force, (0.0, 0.0, u0, u0), periods=1)
+    s = summary(r, T)
+    assert s["V"] == pytest.approx(5.158008693, abs=1e-8)
+    runs = check_runs(r.pieces, T, FB, FF, FU, s["V"], s["E"])
+    assert len(runs) == 4
+    full = [x for x in runs if x.e > 19.99]
+    assert len(full) == 2
+    for x in full:
+        assert lobe_bound.run_slacks(x, FB, FF, FU)["excursion"] < 0.1 * x.e
+
+
+@pytest.mark.slow
+def test_relaxation_at_the_paper_constants_lies_above_the_best_gaits():
+    """The relaxation's best point found at L = 20 (four runs) is above the best gait known
+    (5.158009) and below the proved bound ``speed_bound_all``; it is 3-4 % above the gait
+    (measured 5.3414: the relaxation is not a proof, see the module docstring)."""
+    got = lobe_bound.lobe_relaxation(T, 20.0, FB, FF, FU, runs=4, starts=30)
+    assert got > 5.158009
+    assert got < bounds.speed_bound_all(T, 20.0, FB, FF, FU)
+    assert 1.02 < got / 5.158009 < 1.05
