@@ -68,6 +68,7 @@ def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1, lengths=None):
         return None
     E = s["E"]
     assert E <= bounds.max_excursion(T, fb, ff, fu) * (1 + 1e-9)
+    assert E <= bounds.excursion_limit(T, fb, ff, fu) * (1 + 1e-9)  # cached per constants
     if E > 0:
         assert s["V"] <= bounds.speed_bound(E, fb, ff, fu) * (1 + 1e-9)
         assert s["V"] <= bounds.speed_bound_period(T, fb, ff, fu) * (1 + 1e-9)
@@ -505,3 +506,78 @@ def test_slow_u_bound_increases_with_L(L, dL):
     b = bounds.speed_bound_slow_u(10.0, L + dL, 1.0, 0.1, 5.0, n_grid=1 << 13)
     slack = bounds.v_max(L + dL, 1.0, 0.1, 5.0) / (1 << 13)
     assert b >= a - 2 * slack
+
+
+# -- the largest excursion with the impulse ----------------------------------------------
+def _area_by_quadrature(tau, P, fu, alpha, n=200001):
+    """``2 int_0^tau min(f_u t, f_u s + min(P, alpha s)) dt`` (``s = tau - t``), trapezoid."""
+    t = np.linspace(0.0, tau, n)
+    s = tau - t
+    y = np.minimum(fu * t, fu * s + np.minimum(P, alpha * s))
+    return 2 * float(np.sum((y[1:] + y[:-1]) / 2 * np.diff(t)))
+
+
+def test_swing_area_by_hand_in_exact_arithmetic():
+    """At the paper's constants, the even split (tau = 5, P = 1/2): ``f_u t`` meets
+    ``5 s + 1/2`` at ``t = 51/20`` (``s = 49/20``, beyond ``P/alpha = 10/11``), so
+    ``A/2 = int_0^{51/20} 5t + int_0^{10/11} (111/20) s + int_{10/11}^{49/20} (5s + 1/2)``."""
+    a = Fr(5, 2) * Fr(51, 20) ** 2
+    b = Fr(111, 40) * Fr(10, 11) ** 2
+    c = Fr(5, 2) * (Fr(49, 20) ** 2 - Fr(10, 11) ** 2) + Fr(1, 2) * (Fr(49, 20) - Fr(10, 11))
+    want = 2 * (a + b + c)
+    got = float(bounds.swing_area(5.0, 0.5, 5.0, 0.55))
+    assert got == pytest.approx(float(want), rel=1e-14)
+    assert got == pytest.approx(_area_by_quadrature(5.0, 0.5, 5.0, 0.55), rel=1e-8)
+
+
+@pytest.mark.parametrize(
+    ("tau", "P"), [(5.0, 0.5), (2.0, 0.05), (7.5, 0.9), (3.0, 3.0), (0.4, 0.2), (6.0, 0.0)]
+)
+def test_swing_area_closed_form_against_quadrature(tau, P):
+    """Both pieces of the closed form (the late crossing and the ``kappa tau^2`` one)."""
+    for fu, alpha in ((5.0, 0.55), (2.0, 0.75)):
+        assert float(bounds.swing_area(tau, P, fu, alpha)) == pytest.approx(
+            _area_by_quadrature(tau, P, fu, alpha), rel=1e-7
+        )
+
+
+@pytest.mark.parametrize(("ff", "fu"), [(0.1, 5.0), (0.02, 5.0), (0.1, 2.0), (0.5, 5.0)])
+def test_excursion_limit_against_an_independent_scan(ff, fu):
+    """``excursion_limit`` is at least the largest ``min(A(tau, P), A(T - tau, f_fw T - P))``
+    of a scan of splits with ``A`` by quadrature (so never below the quantity it bounds), at
+    most 0.05 % above it (the grid's margin), and never above ``kappa T^2/4``."""
+    T, fb = 10.0, 1.0
+    alpha = (ff + fb) / 2
+    Pt = ff * T
+    best = 0.0
+    for tau in np.linspace(0.0, T, 81):
+        for P in np.linspace(0.0, Pt, 41):
+            best = max(best, min(float(bounds.swing_area(tau, P, fu, alpha)),
+                                 float(bounds.swing_area(T - tau, Pt - P, fu, alpha))))  # fmt: skip
+    got = bounds.excursion_limit(T, fb, ff, fu)
+    even = _area_by_quadrature(T / 2, Pt / 2, fu, alpha)  # the even split, by quadrature
+    assert got >= best * (1 - 1e-12) and got >= even * (1 - 1e-8)
+    assert got <= best * (1 + 5e-4)
+    assert got <= bounds.max_excursion(T, fb, ff, fu) * (1 + 1e-12)
+
+
+def test_square_wave_reaches_62_43_below_the_excursion_limit():
+    """The square wave ``f = +-f_u`` (half a period each) at the paper's constants: its
+    periodic orbit, re-simulated in exact rational arithmetic from the rounded velocities,
+    returns to 1e-9 and has ``E = 62.434`` (beyond the relay gaits' 60.45), below the proved
+    limit 64.528 (3.2 % short of it)."""
+    from wormsym.simulate import Block, simulate_chain
+
+    force = PiecewiseConstant((0.0, 5.0, 10.0), (5.0, -5.0), periodic=True)
+    orb = periodic_orbit((0.1, 1.0), force, tol=1e-12)
+    v0 = [Fr(x).limit_denominator(10**15) for x in orb.velocities]
+    exact = PiecewiseConstant((0, 5, 10), (5, -5), periodic=True)
+    r = simulate_chain([Block(1, Fr(1, 10), 1)] * 2, [exact], [0, 0], v0, (0, 10))
+    assert r.exact
+    (_, w0), (x1, w1) = r.initial_state, r.final_state
+    assert all(abs(b - a) <= Fr(1, 10**9) for a, b in zip(w0, w1, strict=True))
+    assert abs(x1[1] - x1[0]) <= Fr(1, 10**9)
+    ext = r.excursion_extrema(0)
+    E = float(ext["d_max"] - ext["d_min"])
+    assert E == pytest.approx(62.434090909, abs=1e-6)
+    assert E > 60.45 and E < bounds.excursion_limit(10.0, 1.0, 0.1, 5.0) * (1 - 0.03)

@@ -12,6 +12,7 @@ f_fw / T.
 import pytest
 
 from wormsym.model.params import EXCURSIONS, OBJECTIVES, Constants, ParameterError
+from wormsym.optimize import bounds
 from wormsym.optimize.problem import Gait, Problem, admissible, measure
 
 INCHWORM = [[1.0, 0.8], [7.0, 0.0], [1.0, -0.8], [7.0, 0.0]]
@@ -68,12 +69,16 @@ def test_constants_are_held_as_floats_and_read_through():
     assert prob.constants == Constants(10.0, 1.0, 0.1, 5.0, 25.0)
     assert all(type(x) is float for x in prob.constants.astuple())
     assert (prob.T, prob.f_bw, prob.f_fw, prob.f_u, prob.L) == (10.0, 1.0, 0.1, 5.0, 25.0)
-    # kappa T^2/4, kappa = 1/(1/f_u + 1/(f_u + alpha)), alpha = (f_fw + f_bw)/2 = 0.55
-    Emax = 100 / 4 / (1 / 5 + 1 / 5.55)
+    # kappa T^2/4, kappa = 1/(1/f_u + 1/(f_u + alpha)), alpha = (f_fw + f_bw)/2 = 0.55: the
+    # old limit is now refused, the proved excursion_limit (below it) is the edge
+    kT = 100 / 4 / (1 / 5 + 1 / 5.55)
+    Emax = bounds.excursion_limit(10.0, 1.0, 0.1, 5.0)
+    assert 64.52 < Emax < 64.53 < kT  # checked independently in tests/optimize/test_bounds.py
     assert Problem("speed", "equal", c.replace(L=Emax * (1 - 1e-9))).L < Emax
     assert Problem("speed", "at-most", c.replace(L=1e3)).L == 1e3  # E <= L: any L
-    with pytest.raises(ParameterError, match="infeasible"):
-        Problem("speed", "equal", c.replace(L=Emax * (1 + 1e-9)))
+    for L in (Emax * (1 + 1e-9), kT):
+        with pytest.raises(ParameterError, match="infeasible.*proved largest excursion"):
+            Problem("speed", "equal", c.replace(L=L))
     with pytest.raises(TypeError, match="must be a wormsym.model.params.Constants"):
         Problem("speed", "equal", (10, 1, 0.1, 5, 25))  # type: ignore[arg-type]
     assert OBJECTIVES == ("energy", "speed") and EXCURSIONS == ("equal", "at-most")

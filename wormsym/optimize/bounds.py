@@ -20,6 +20,22 @@ rate ``<= f_u``) and ``v(t) <= (f_u + alpha)(tau - t)``, so
 ``L <= int 2 v_+ dt <= 2 int min(f_u t, (f_u + alpha)(tau - t)) dt = kappa tau^2`` with
 ``1/kappa = 1/f_u + 1/(f_u + alpha)``: ``L <= kappa T^2 / 4``.
 
+*Largest excursion with the impulse* (:func:`excursion_limit`). With ``rho = u' + f_fw``
+(impulse identity, ``0 <= rho <= alpha``) the rates of (R) sharpen: ``v' = f - (F2 - F1)/2`` and
+``F2 - F1 = 2 F2 - 2 f_fw + 2 rho <= 2 rho`` (every friction force is at most ``f_fw``), so
+``v' >= -(f_u + rho)``, and ``v' <= f_u`` while ``v > 0`` (monotonicity); symmetrically for
+``v < 0``. On the rise of ``d`` from its minimum to its maximum (length ``tau_1``, impulse
+``P_1 = int rho dt`` on it, ``v = 0`` at both ends) ``v(t) <= f_u t`` and, from the first zero of
+``v`` after ``t``, ``v(t) <= f_u (tau_1 - t) + min(P_1, alpha (tau_1 - t))``. So
+``L <= A(tau_1, P_1) = 2 int_0^tau_1 min(f_u t, f_u s + min(P_1, alpha s)) dt`` (``s = tau_1 - t``),
+likewise ``L <= A(tau_2, P_2)`` on the fall, with ``tau_1 + tau_2 = T`` and
+``P_1 + P_2 = f_fw T`` (``u`` returns). ``A`` grows in both arguments and is a closed form
+(two linear pieces meet); the function returns ``max over (tau_1, P_1) of min(A(tau_1, P_1),
+A(T - tau_1, f_fw T - P_1))``, maximised over ``P_1`` by bisection at the crossing and over
+``tau_1`` on a grid whose cells are bounded by their corners (an upper bound by
+construction). Without the impulse budget (``P_1 = infinity``) ``A = kappa tau^2``: the bound
+is never above :func:`max_excursion`.
+
 *Speed bound* (:func:`speed_bound`). (i) On a swing with ``|v| > h`` during a time
 ``delta > 0``, ``d`` moves at least ``h^2/f_u + 2 h delta + h^2/(f_u + alpha)``
 (rise, plateau, fall) and at most ``L``; the swing lasts at least ``delta + h/kappa``.
@@ -170,12 +186,15 @@ like ``1/beta`` as the anisotropy vanishes.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 
 __all__ = [
     "kappa",
     "max_excursion",
+    "excursion_limit",
+    "swing_area",
     "speed_bound",
     "speed_bound_period",
     "speed_bound_all",
@@ -211,6 +230,84 @@ def kappa(f_bw: float, f_fw: float, f_u: float) -> float:
 def max_excursion(T: float, f_bw: float, f_fw: float, f_u: float) -> float:
     """``kappa T^2 / 4``: no periodic gait with ``|f| <= f_u`` reaches a larger ``E(T)``."""
     return kappa(f_bw, f_fw, f_u) * T * T / 4
+
+
+def swing_area(tau, P, f_u: float, alpha: float):
+    """``A(tau, P)``: the largest monotone move of ``d`` on a stretch of length ``tau`` that
+    takes the impulse ``P`` (module docstring, *largest excursion with the impulse*).
+
+    Parameters
+    ----------
+    tau, P : array_like
+        Stretch lengths and impulses (broadcast together).
+    f_u, alpha : float
+        The actuator bound and ``(f_fw + f_bw)/2``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``A(T/2, f_fw T/2)`` is the value of :func:`excursion_limit`'s objective at the even
+        split, at most the limit.
+    """
+    import numpy as np
+
+    tau, P = np.broadcast_arrays(np.asarray(tau, dtype=float), np.asarray(P, dtype=float))
+    k = 1.0 / (1.0 / f_u + 1.0 / (f_u + alpha))
+    s0 = P / alpha
+    ts = (f_u * tau + P) / (2 * f_u)  # where f_u t meets f_u s + P
+    ss = tau - ts
+    late = f_u * tau - P >= 2 * f_u * P / alpha  # the crossing lies on the f_u s + P piece
+    area = np.where(
+        late,
+        f_u * ts**2 / 2 + (f_u + alpha) * s0**2 / 2 + f_u * (ss**2 - s0**2) / 2 + P * (ss - s0),
+        k * tau**2 / 2,
+    )
+    return 2 * np.where(tau > 0, area, 0.0)
+
+
+def excursion_limit(T: float, f_bw: float, f_fw: float, f_u: float, n_grid: int = 1 << 14) -> float:
+    """An upper bound on the excursion ``E(T)`` of every periodic gait with ``|f| <= f_u``.
+
+    ``max over (tau_1, P_1) of min(A(tau_1, P_1), A(T - tau_1, f_fw T - P_1))`` (module
+    docstring, *largest excursion with the impulse*): for each cell ``[t_i, t_i+1]`` of
+    ``tau_1`` the value at ``(t_i+1, .)`` against ``(T - t_i, .)`` (``A`` grows in ``tau``), the
+    ``P_1`` split by bisection on the crossing, bounded by the bracket's corners. Never above
+    :func:`max_excursion`.
+
+    Parameters
+    ----------
+    T : float
+        Period.
+    f_bw, f_fw, f_u : float
+        Friction coefficients and the actuator bound.
+    n_grid : int
+        Cells of ``tau_1`` in ``[0, T]``.
+
+    Returns
+    -------
+    float
+    """
+    return _excursion_limit(float(T), float(f_bw), float(f_fw), float(f_u), int(n_grid))
+
+
+@functools.lru_cache(maxsize=64)
+def _excursion_limit(T: float, f_bw: float, f_fw: float, f_u: float, n_grid: int) -> float:
+    import numpy as np
+
+    alpha = (f_fw + f_bw) / 2
+    Pt = f_fw * T
+    t = np.arange(n_grid + 1) * (T / n_grid)
+    hi_t, lo_t = t[1:], T - t[:-1]  # the cell's own stretch at its top, the other's at its top
+    lo = np.zeros(n_grid)
+    hi = np.full(n_grid, Pt)
+    for _ in range(60):  # A(hi_t, P) grows, A(lo_t, Pt - P) falls in P: bisect their crossing
+        mid = (lo + hi) / 2
+        up = swing_area(hi_t, mid, f_u, alpha) < swing_area(lo_t, Pt - mid, f_u, alpha)
+        lo, hi = np.where(up, mid, lo), np.where(up, hi, mid)
+    # on [lo, hi] the min is at most min(A(hi_t, hi), A(lo_t, Pt - lo)); left of lo it is at
+    # most A(hi_t, lo) < A(lo_t, Pt - lo), right of hi at most A(lo_t, Pt - hi)
+    cell = np.minimum(swing_area(hi_t, hi, f_u, alpha), swing_area(lo_t, Pt - lo, f_u, alpha))
+    return min(float(cell.max()), max_excursion(T, f_bw, f_fw, f_u))
 
 
 def v_max(L: float, f_bw: float, f_fw: float, f_u: float) -> float:

@@ -894,8 +894,8 @@ def conclude(problem: Problem, found: Searched, *, started: float | None = None)
         Lr = relay_max_excursion(prob)
         raise NoGaitFoundError(
             f"no admissible gait found for L = {L:.12g} (the relay gaits reach E <= {Lr:.12g}; "
-            f"no gait reaches more than kappa T^2/4 = "
-            f"{bounds.max_excursion(T, f_bw, f_fw, f_u):.12g})"
+            f"no gait reaches more than {bounds.excursion_limit(T, f_bw, f_fw, f_u):.12g}, "
+            "proved)"
         )
     err = verify(best, sp, periods=3)
     tol = 1e-9 * max(1.0, bounds.velocity_bound(sp.T, sp.L, sp.f_bw, sp.f_fw, sp.f_u))

@@ -56,7 +56,7 @@ class Problem:
     ParameterError
         An unknown problem, excursion or cost, a cost other than ``net`` for the speed
         problem, constants beyond a double, or ``E = L`` asked beyond the largest
-        excursion any gait reaches (:func:`wormsym.optimize.bounds.max_excursion`).
+        excursion any gait reaches (:func:`wormsym.optimize.bounds.excursion_limit`).
     TypeError
         ``constants`` is not a :class:`~wormsym.model.params.Constants`.
     """
@@ -83,12 +83,16 @@ class Problem:
                 f"{type(self.constants).__name__}"
             )
         object.__setattr__(self, "constants", self.constants.as_floats())
-        Emax = bounds.max_excursion(self.T, self.f_bw, self.f_fw, self.f_u)
-        if self.excursion == "equal" and self.L > Emax:
-            raise ParameterError(
-                f"E(T) = L is infeasible: L = {self.L:.12g} exceeds kappa T^2/4 = {Emax:.12g}, "
-                "the largest excursion of any periodic gait with |f| <= f_u"
-            )
+        alpha = (self.f_fw + self.f_bw) / 2
+        even = bounds.swing_area(self.T / 2, self.f_fw * self.T / 2, self.f_u, alpha)
+        if self.excursion == "equal" and self.L > float(even):  # below it the limit is never hit
+            Emax = bounds.excursion_limit(self.T, self.f_bw, self.f_fw, self.f_u)
+            if self.L > Emax:
+                raise ParameterError(
+                    f"E(T) = L is infeasible: L = {self.L:.12g} exceeds {Emax:.12g}, the proved "
+                    "largest excursion of any periodic gait with |f| <= f_u (at most kappa "
+                    "T^2/4; bounds.excursion_limit)"
+                )
 
     @property
     def T(self) -> float:
