@@ -233,8 +233,9 @@ def max_excursion(T: float, f_bw: float, f_fw: float, f_u: float) -> float:
 
 
 def swing_area(tau, P, f_u: float, alpha: float):
-    """``A(tau, P)``: the largest monotone move of ``d`` on a stretch of length ``tau`` that
-    takes the impulse ``P`` (module docstring, *largest excursion with the impulse*).
+    """``A(tau, P)``: the largest monotone move of ``d`` on a stretch that takes impulse ``P``.
+
+    The stretch is ``tau`` long (module docstring, *largest excursion with the impulse*).
 
     Parameters
     ----------

@@ -118,10 +118,8 @@ def run_measures(pieces, f_fw: float) -> list[Run]:
             D = float(np.sum(dt[idx[pos[int(imp[0])] : pos[int(imp[-1])] + 1]]))
         else:
             ua = ub = D = 0.0
-        runs.append(
-            Run(int(sign), float(np.sum(dt[idx])), float(np.sum(np.abs(v0[idx] + v1[idx]) * dt[idx])),
-                P, C, ua, ub, D)
-        )  # fmt: skip
+        e = float(np.sum(np.abs(v0[idx] + v1[idx]) * dt[idx]))
+        runs.append(Run(int(sign), float(np.sum(dt[idx])), e, P, C, ua, ub, D))
 
     for i in order:
         if sgn[i] != 0 and sgn[i] != current:
@@ -149,7 +147,9 @@ def run_slacks(run: Run, f_bw: float, f_fw: float, f_u: float) -> dict[str, floa
     Parameters
     ----------
     run : Run
+        One run of :func:`run_measures`.
     f_bw, f_fw, f_u : float
+        Friction coefficients and the actuator bound.
 
     Returns
     -------
@@ -180,6 +180,17 @@ def lobe_relaxation(
     ``tau_k = (u_a + u_b)/f_u + P_k/alpha + g_k``; ``sum tau_k <= T``,
     ``sum P_k <= f_fw T``, rises equal falls. Runs without impulse are the runs with
     ``P_k = u_a = 0``. Every gait with ``E <= L`` and at most ``runs`` runs is a point of it.
+
+    Parameters
+    ----------
+    T, L : float
+        Period and excursion bound.
+    f_bw, f_fw, f_u : float
+        Friction coefficients and the actuator bound.
+    runs : int
+        The number of runs (even: they alternate).
+    starts : int
+        Random SLSQP starts (seeded).
 
     Returns
     -------
