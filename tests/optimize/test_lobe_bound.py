@@ -108,8 +108,8 @@ def test_random_forces_give_runs_with_impulse_and_several_runs():
 
 def test_per_lobe_inequalities_on_the_four_lobe_gait():
     """The best gait known at L = 20 (V = 5.158009, test_lobes's exact counterexample),
-    simulated in double precision: four runs, every inequality holds, and its two full
-    lobes are near their excursion inequality (the relaxation is not far from it)."""
+    simulated in double precision: four runs, every inequality holds, and on every run that
+    takes impulse the first three hold with equality (the inequalities are sharp there)."""
     from tests.optimize.test_lobes import COUNTER_SEGMENTS, COUNTER_U0
 
     durs = [float(a) for a, _ in COUNTER_SEGMENTS]
@@ -124,8 +124,10 @@ def test_per_lobe_inequalities_on_the_four_lobe_gait():
     assert len(runs) == 4
     full = [x for x in runs if x.e > 19.99]
     assert len(full) == 2
-    for x in full:
-        assert lobe_bound.run_slacks(x, FB, FF, FU)["excursion"] < 0.1 * x.e
+    for x in runs:  # every run that takes impulse meets (1)-(3) with equality
+        if x.P > 1e-9:
+            sl = lobe_bound.run_slacks(x, FB, FF, FU)
+            assert all(abs(sl[k]) <= 1e-9 * x.e for k in ("contribution", "excursion", "time"))
 
 
 @pytest.mark.slow
@@ -137,3 +139,12 @@ def test_relaxation_at_the_paper_constants_lies_above_the_best_gaits():
     assert got > 5.158009
     assert got < bounds.speed_bound_all(T, 20.0, FB, FF, FU)
     assert 1.02 < got / 5.158009 < 1.05
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("L", "runs", "best"), [(15.0, 4, 5.0910646), (60.0, 2, 10.1821292)])
+def test_relaxation_lies_above_the_best_gaits_found(L, runs, best):
+    """Every gait is a point of the relaxation, so its best point found must not fall below
+    a gait found by ``optimize`` (bench/speed_gaps.csv, E <= L); here it is within 0.1 %."""
+    got = lobe_bound.lobe_relaxation(T, L, FB, FF, FU, runs=runs, starts=12)
+    assert best <= got <= best * 1.001

@@ -175,7 +175,7 @@ def lobe_relaxation(
 
     Over ``runs`` runs of alternating sign, run ``k`` with impulse ``P_k``, ``u_a``, a gap
     ``g_k = D_k - P_k/alpha >= 0`` and an excursion ``e_k`` above its lower bound:
-    ``C_k = (u_a + beta P_k/(2 alpha)) P_k``, ``u_b = u_a + beta P_k/alpha - f_fw g_k >= 0``,
+    ``0 <= C_k <= (u_a + beta P_k/(2 alpha)) P_k``, ``u_b = u_a + beta P_k/alpha - f_fw g_k >= 0``,
     ``e_k >= (u_a^2 + u_b^2)/f_u + 2 C_k/alpha``, ``e_k <= min(L, kappa tau_k^2)``,
     ``tau_k = (u_a + u_b)/f_u + P_k/alpha + g_k``; ``sum tau_k <= T``,
     ``sum P_k <= f_fw T``, rises equal falls. Runs without impulse are the runs with
@@ -207,16 +207,18 @@ def lobe_relaxation(
     signs = np.array([(-1) ** i for i in range(n)], dtype=float)
 
     def parts(x):
-        ua, P, g, xx = x.reshape(n, 4).T
+        ua, P, g, xx, short = x.reshape(n, 5).T
         ub = ua + c * P - f_fw * g
-        C = (ua + b * P) * P
+        C = (ua + b * P) * P - short  # C at most its bound (1)
         e = (ua**2 + ub**2) / f_u + 2 * C / alpha + xx
         tau = (ua + ub) / f_u + P / alpha + g
         return C, e, tau, ub, P
 
     def ineq(x):
         C, e, tau, ub, P = parts(x)
-        return np.concatenate([L - e, ub, k * tau**2 - e, [T - tau.sum(), f_fw * T - P.sum()]])
+        return np.concatenate(
+            [L - e, ub, C, k * tau**2 - e, [T - tau.sum(), f_fw * T - P.sum()]]
+        )
 
     cons = [
         {"type": "ineq", "fun": ineq},
@@ -228,10 +230,10 @@ def lobe_relaxation(
     for _ in range(starts):
         x0 = np.column_stack([
             rng.uniform(0.2, 1.0, n) * top, rng.uniform(0, 2 * f_fw * T / n, n),
-            rng.uniform(0, 0.3, n), rng.uniform(0, 0.2 * L, n),
+            rng.uniform(0, 0.3, n), rng.uniform(0, 0.2 * L, n), np.zeros(n),
         ]).ravel()  # fmt: skip
         res = minimize(lambda x: -float(parts(x)[0].sum()), x0, constraints=cons,
-                       bounds=[(0, None)] * (4 * n), method="SLSQP",
+                       bounds=[(0, None)] * (5 * n), method="SLSQP",
                        options={"maxiter": 1000})  # fmt: skip
         if res.success and np.all(ineq(res.x) >= -1e-9):
             best = max(best, -float(res.fun))
