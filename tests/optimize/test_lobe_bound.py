@@ -109,7 +109,7 @@ def test_random_forces_give_runs_with_impulse_and_several_runs():
 def test_per_lobe_inequalities_on_the_four_lobe_gait():
     """The best gait known at L = 20 (V = 5.158009, test_lobes's exact counterexample),
     simulated in double precision: four runs, every inequality holds, and on every run that
-    takes impulse the first three hold with equality (the inequalities are sharp there)."""
+    takes impulse all but the swing bound hold with equality (they are sharp there)."""
     from tests.optimize.test_lobes import COUNTER_SEGMENTS, COUNTER_U0
 
     durs = [float(a) for a, _ in COUNTER_SEGMENTS]
@@ -127,7 +127,7 @@ def test_per_lobe_inequalities_on_the_four_lobe_gait():
     for x in runs:  # every run that takes impulse meets (1)-(3) with equality
         if x.P > 1e-9:
             sl = lobe_bound.run_slacks(x, FB, FF, FU)
-            assert all(abs(sl[k]) <= 1e-9 * x.e for k in ("contribution", "excursion", "time"))
+            assert all(abs(sl[k]) <= 1e-9 * x.e for k in sl if k != "swing"), sl
 
 
 @pytest.mark.slow

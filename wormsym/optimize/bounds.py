@@ -123,7 +123,8 @@ and continuity ``|v| >= u`` at ``t_a`` and ``t_b``. (1) On ``[t_a, t_b]``, ``u =
 (2) Before ``t_a`` and after ``t_b`` the run has no impulse, so by (c) ``|v|`` climbs from 0 to
 ``|v(t_a)| >= u_a`` and falls from ``|v(t_b)| >= u_b`` to 0 at rate ``<= f_u``: those stretches
 last at least ``u_a/f_u`` and ``u_b/f_u`` and ``d`` moves at least ``u_a^2/f_u + u_b^2/f_u`` on
-them; on the impulse set ``|v| >= u`` and, by (a), ``int u dt >= C/alpha``. Hence
+them; on the impulse set ``|v| >= u`` and, by (a) and ``u >= 0`` (``u rho <= alpha u``),
+``int u dt >= C/alpha``. Hence
 ``e >= (u_a^2 + u_b^2)/f_u + 2 C / alpha`` and ``tau >= (u_a + u_b)/f_u + D``. (3) ``rho <= alpha``
 gives ``D >= P/alpha``, and ``u_b - u_a = P - f_fw D`` (``u' = rho - f_fw``). (4) Every run has
 ``e <= kappa tau^2`` (the largest-excursion argument on one run). The best gait known at
