@@ -103,7 +103,7 @@ left Riemann sum is an upper bound, and ``h*`` is taken at the first grid point 
 ``M < theta T`` (at or above the true one). Never above :func:`speed_bound_swings`; it
 increases with ``L``.
 
-*Per-lobe inequalities* (:mod:`wormsym.optimize.lobe_bound`; issue 32, item 2). Split a
+*Per-lobe inequalities* (:mod:`wormsym.optimize.lobe_bound`). Split a
 period into *runs*, maximal intervals where ``v`` keeps a weak sign (``v = 0`` at their
 ends; there is an even number of them, rising and falling alternately). On run ``k`` (length
 ``tau``) ``d`` moves monotonically by ``e = 2 int |v| dt``; ``e <= E`` (``d`` stays inside its

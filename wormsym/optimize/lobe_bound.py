@@ -1,7 +1,7 @@
 """Per-lobe inequalities for every admissible periodic gait, and their relaxation (numeric).
 
-Issue 32, item 2. The inequalities below are proved (module docstring of
-:mod:`wormsym.optimize.bounds`, *per-lobe inequalities*, and ``derivations/10-optimality.md``);
+The per-lobe inequalities are proved in the module docstring of
+:mod:`wormsym.optimize.bounds` (*per-lobe inequalities*) and in ``derivations/10-optimality.md``;
 :func:`run_measures` measures them on a simulated motion, and the tests check every one of
 them on random admissible periodic forces and on the best gaits known.
 
