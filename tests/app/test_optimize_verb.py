@@ -286,3 +286,21 @@ def test_the_cost_is_in_the_json_and_the_text(capsys):
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert "cost                   positive" in out and "actuator_work_absolute" in out
+
+
+@pytest.mark.slow
+def test_excursion_beyond_reach_refused_above_the_proved_limit_and_not_found_below(capsys):
+    """At the paper's constants the proved limit is 64.528 (``bounds.excursion_limit``):
+    ``--L 65`` is refused in one line naming it (exit 2); at ``--L 64`` (between the gaits
+    found and the limit) the search runs and says no admissible gait was found, with the
+    relay gaits' reach and the limit (exit 3)."""
+    base = ["optimize", "--problem", "speed", "--T", "10", "--f-bw", "1", "--f-fw", "1/10",
+            "--f-u", "5", "--fast", "--quiet"]  # fmt: skip
+    assert main([*base, "--L", "65"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert "infeasible" in err and "64.528" in err and "proved largest excursion" in err
+    assert main([*base, "--L", "64"]) == 3
+    err = capsys.readouterr().err.strip()
+    assert "no admissible gait found for L = 64" in err
+    assert "60.45" in err and "64.528" in err and "proved" in err
