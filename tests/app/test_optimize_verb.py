@@ -93,7 +93,7 @@ def test_cli_json_and_errors(capsys):
         ["--f-u", "1/2"],
         ["--L", "1e400"],
         ["--T", "abc"],
-        ["--L", "64"],  # within the proved limit 65.76, beyond every gait found: exit 3
+        ["--L", "64"],  # within the proved limit 64.528, beyond every gait found: exit 3
     ):
         args = {"--T": "10", "--f-bw": "1", "--f-fw": "1/10", "--f-u": "5", "--L": "30"}
         args[bad[0]] = bad[1]
