@@ -93,7 +93,7 @@ def test_cli_json_and_errors(capsys):
         ["--f-u", "1/2"],
         ["--L", "1e400"],
         ["--T", "abc"],
-        ["--L", "64"],  # within the proved limit 65.76, beyond every gait found: exit 3
+        ["--L", "64"],  # within the proved limit 64.528, beyond every gait found: exit 3
     ):
         args = {"--T": "10", "--f-bw": "1", "--f-fw": "1/10", "--f-u": "5", "--L": "30"}
         args[bad[0]] = bad[1]
@@ -299,3 +299,21 @@ def test_text_output_of_a_length_model_prints_its_stroke(capsys):
     t_first = float(out[head + 2].split()[0])
     t_last = float(out[-1].split()[0])
     assert (t_first, t_last) == (0.0, 2.0)  # from t = 0 to the period
+
+
+@pytest.mark.slow
+def test_excursion_beyond_reach_refused_above_the_proved_limit_and_not_found_below(capsys):
+    """At the paper's constants the proved limit is 64.528 (``bounds.excursion_limit``):
+    ``--L 65`` is refused in one line naming it (exit 2); at ``--L 64`` (between the gaits
+    found and the limit) the search runs and says no admissible gait was found, with the
+    relay gaits' reach and the limit (exit 3)."""
+    base = ["optimize", "--problem", "speed", "--T", "10", "--f-bw", "1", "--f-fw", "1/10",
+            "--f-u", "5", "--fast", "--quiet"]  # fmt: skip
+    assert main([*base, "--L", "65"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert "infeasible" in err and "64.528" in err and "proved largest excursion" in err
+    assert main([*base, "--L", "64"]) == 3
+    err = capsys.readouterr().err.strip()
+    assert "no admissible gait found for L = 64" in err
+    assert "60.45" in err and "64.528" in err and "proved" in err
