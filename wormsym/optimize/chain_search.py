@@ -51,7 +51,7 @@ from wormsym.optimize.slsqp import (
     multi_start,
     polish,
 )
-from wormsym.optimize.verdict import Shown, Verdict, verdict
+from wormsym.optimize.verdict import Rated, Shown, Verdict, verdict
 from wormsym.simulate.chain import ChainResult, simulate_chain
 from wormsym.simulate.closed import simulate_chain_closed_form
 from wormsym.simulate.common import SimulationError
@@ -471,7 +471,7 @@ def _inadmissible(g: ChainGait, Ls) -> str:
 
 
 @dataclass(frozen=True)
-class CrawlerOptimum:
+class CrawlerOptimum(Rated):
     """The answer of :func:`solve_crawler`: the gait, measured exactly, beside its bound.
 
     A :class:`~wormsym.optimize.verdict.GaitAnswer`; ``value``, ``bound``, ``gap`` and
@@ -525,31 +525,6 @@ class CrawlerOptimum:
     budget_note: str | None = None
     cost: Cost = "net"
     confirmed: str | None = None
-
-    @property
-    def objective(self) -> Objective:
-        """``"energy"`` or ``"speed"``."""
-        return self.problem
-
-    @property
-    def value(self) -> float:
-        """``P_u`` (energy) or ``V`` (speed), measured exactly (``verdict.value``)."""
-        return self.verdict.value
-
-    @property
-    def bound(self) -> float | None:
-        """The proved bound, or None (``verdict.bound``)."""
-        return self.verdict.bound
-
-    @property
-    def gap(self) -> float | None:
-        """The relative gap to the bound, or None (``verdict.gap``)."""
-        return self.verdict.gap
-
-    @property
-    def status(self) -> str:
-        """``"optimal"`` or ``"best_found"`` (``verdict.status``)."""
-        return self.verdict.status
 
     def shown(self, periods: int) -> list[Shown]:
         """The gait found, as its exact re-simulation ``run`` (``run.periods`` periods).

@@ -216,9 +216,7 @@ def lobe_relaxation(
 
     def ineq(x):
         C, e, tau, ub, P = parts(x)
-        return np.concatenate(
-            [L - e, ub, C, k * tau**2 - e, [T - tau.sum(), f_fw * T - P.sum()]]
-        )
+        return np.concatenate([L - e, ub, C, k * tau**2 - e, [T - tau.sum(), f_fw * T - P.sum()]])
 
     cons = [
         {"type": "ineq", "fun": ineq},

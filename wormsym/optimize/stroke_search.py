@@ -73,7 +73,7 @@ from wormsym.model.params import (
 from wormsym.model.stroke import Stroke
 from wormsym.optimize.chain_search import EVALUATIONS, CrawlerSettings
 from wormsym.optimize.necessary import not_applicable
-from wormsym.optimize.verdict import Shown, Verdict, verdict
+from wormsym.optimize.verdict import Rated, Shown, Verdict, verdict
 from wormsym.simulate.crawler import CrawlerRun, simulate_model
 from wormsym.simulate.strokes import StrokeResult, simulate_strokes
 
@@ -698,7 +698,7 @@ def strokes_as_model(
 
 
 @dataclass(frozen=True)
-class StrokeOptimum:
+class StrokeOptimum(Rated):
     """The answer of :func:`solve_strokes`: the strokes found, measured exactly.
 
     A :class:`~wormsym.optimize.verdict.GaitAnswer`.
@@ -735,31 +735,6 @@ class StrokeOptimum:
     evaluations: int
     seconds: float
     cost: Cost = "net"
-
-    @property
-    def objective(self) -> Objective:
-        """``"energy"`` or ``"speed"``."""
-        return self.problem
-
-    @property
-    def value(self) -> float:
-        """The verdict's value."""
-        return self.verdict.value
-
-    @property
-    def bound(self) -> float | None:
-        """The proved bound, or None."""
-        return self.verdict.bound
-
-    @property
-    def gap(self) -> float | None:
-        """The relative gap, or None."""
-        return self.verdict.gap
-
-    @property
-    def status(self) -> str:
-        """``"optimal"`` or ``"best_found"``."""
-        return self.verdict.status
 
     def shown(self, periods: int) -> list[Shown]:
         """The strokes found, as their exact run (``periods`` fixed by the search)."""

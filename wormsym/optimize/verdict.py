@@ -15,7 +15,7 @@ from typing import Literal, Protocol
 
 from wormsym.model.params import Objective
 
-__all__ = ["OPTIMAL_GAP", "Verdict", "verdict", "Shown", "GaitAnswer"]
+__all__ = ["OPTIMAL_GAP", "Verdict", "verdict", "Shown", "Rated", "GaitAnswer"]
 
 #: the relative gap at or below which an answer is called optimal (a closed form or a
 #: matched bound); above it the answer is the best gait found
@@ -132,6 +132,43 @@ class Shown:
     title: str
     run: object
     period: float
+
+
+class Rated:
+    """The verdict's numbers and the objective as attributes of an answer that holds them.
+
+    For the dataclasses of the N-block and the stroke searches (``CrawlerOptimum``,
+    ``StrokeOptimum``): their ``verdict`` and ``problem`` fields, read through one set of
+    properties.
+    """
+
+    verdict: Verdict
+    problem: Objective
+
+    @property
+    def objective(self) -> Objective:
+        """``"energy"`` or ``"speed"``."""
+        return self.problem
+
+    @property
+    def value(self) -> float:
+        """``P_u`` (energy) or ``V`` (speed), measured exactly (``verdict.value``)."""
+        return self.verdict.value
+
+    @property
+    def bound(self) -> float | None:
+        """The proved bound, or None (``verdict.bound``)."""
+        return self.verdict.bound
+
+    @property
+    def gap(self) -> float | None:
+        """The relative gap to the bound, or None (``verdict.gap``)."""
+        return self.verdict.gap
+
+    @property
+    def status(self) -> str:
+        """``"optimal"`` or ``"best_found"`` (``verdict.status``)."""
+        return self.verdict.status
 
 
 class GaitAnswer(Protocol):
