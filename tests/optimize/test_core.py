@@ -371,3 +371,17 @@ def test_searches_give_the_same_bytes_alone_and_under_load():
             p.wait()
     assert len(alone.splitlines()) == 3
     assert loaded == alone
+
+
+def test_at_most_beyond_the_excursion_limit_is_searched_not_refused():
+    """``E <= L`` with ``L`` above the proved largest excursion (64.528 at the paper's
+    constants) but below ``kappa T^2/4``: every gait with ``E`` up to the limit is admissible,
+    so the search answers (it once asked ``E = L`` at that ``L`` first and was refused); the
+    gait found has ``E`` below the limit."""
+    from wormsym.optimize import bounds
+
+    c = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=65.0)
+    assert bounds.excursion_limit(10.0, 1.0, 0.1, 5.0) < 65.0 < bounds.max_excursion(10, 1, 0.1, 5)
+    r = optimize(Problem("speed", "at-most", c), fast=True)
+    assert r.value > 10 and r.value <= r.bound
+    assert r.as_json()["E"] <= bounds.excursion_limit(10.0, 1.0, 0.1, 5.0)

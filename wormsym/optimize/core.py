@@ -790,7 +790,7 @@ def search(
     if (
         excursion == "at-most"
         and objective == "speed"
-        and sp.L <= bounds.max_excursion(sp.T, sp.f_bw, sp.f_fw, sp.f_u)
+        and sp.L <= bounds.excursion_limit(sp.T, sp.f_bw, sp.f_fw, sp.f_u)
     ):
         # E = L is admissible too: the answer is never worse than that of E = L (the same
         # computation as for ``excursion="equal"``)
