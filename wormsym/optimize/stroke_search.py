@@ -707,10 +707,11 @@ class StrokeOptimum(Rated):
     ----------
     model, gait_model : Crawler
         The model asked about, and the same blocks under the strokes found (rational).
-    run : CrawlerRun
+    run : wormsym.simulate.crawler.CrawlerRun
         ``gait_model`` on the rational route from rest until periodic; ``run.result`` is
         the reported (periodic) period.
-    problem : {"energy", "speed"}
+    problem : str
+        ``"energy"`` or ``"speed"``.
     limits : StrokeLimits
     verdict : Verdict
         ``V`` or the cost per distance of the reported period beside the floor (energy)
@@ -720,7 +721,8 @@ class StrokeOptimum(Rated):
         Pieces per stroke, starts, strokes simulated by the search.
     seconds : float
         Wall time (reported only).
-    cost : {"net", "positive", "absolute"}
+    cost : str
+        ``"net"``, ``"positive"`` or ``"absolute"``.
     """
 
     model: Crawler
