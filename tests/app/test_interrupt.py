@@ -18,8 +18,9 @@ import pytest
 ROOT = Path(__file__).parents[2]
 
 #: a KeyboardInterrupt raised where Python cannot propagate it (a ``__del__``), then
-#: ordinary work for up to 0.5 s (the second delivery comes after 10 ms); prints how the
-#: block ended
+#: ordinary work for up to 3 s (the second delivery comes after 10 ms, and ends the work at
+#: once; the 3 s leave room for a loaded machine, and only the unhooked case waits them out);
+#: prints how the block ended
 CHILD = textwrap.dedent(
     """
     import sys, time
@@ -31,7 +32,7 @@ CHILD = textwrap.dedent(
 
     def work():
         Swallowed()
-        for _ in range(50):
+        for _ in range(300):
             time.sleep(0.01)
 
     try:
