@@ -1,7 +1,16 @@
+import signal
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
+
+# The signal tests deliver SIGINT to the commands they start, as a terminal's Ctrl-C does. A
+# shell without job control starts a background job (``cmd &``) with SIGINT ignored, and an
+# ignored signal stays ignored in every child, so there SIGINT could never reach a command
+# and those tests would measure the environment, not wormsym. The session therefore runs
+# with Python's own SIGINT handler, which the commands it starts see as the default action.
+if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 import pytest  # noqa: E402
 from hypothesis import HealthCheck, Phase, settings  # noqa: E402
