@@ -39,3 +39,25 @@ def test_ctrl_c_while_the_command_line_loads_is_the_command_lines_status(monkeyp
     monkeypatch.setattr(sys, "meta_path", [Interrupting(), *sys.meta_path])
     assert entry.run() == EXIT_INTERRUPT
     assert capsys.readouterr().err == "wormsym: interrupted\n"
+
+
+def test_ctrl_c_while_the_entry_module_itself_runs_is_one_line_exit_130():
+    """An interrupt during ``wormsym/__main__.py``'s own first statements (its imports,
+    before ``run`` installs the command line's answer): one line, exit 130, no traceback.
+    The interrupt is raised by an import hook when the module imports ``atexit`` (where a
+    loaded machine once delivered a real Ctrl-C)."""
+    import subprocess
+    import sys
+
+    child = (
+        "import runpy, sys\n"
+        "class Boom:\n"
+        "    def find_spec(self, name, path, target=None):\n"
+        "        if name == 'atexit':\n"
+        "            raise KeyboardInterrupt\n"
+        "sys.modules.pop('atexit', None)\n"
+        "sys.meta_path.insert(0, Boom())\n"
+        "runpy.run_module('wormsym', run_name='__main__', alter_sys=True)\n"
+    )
+    r = subprocess.run([sys.executable, "-c", child], capture_output=True, text=True, timeout=60)
+    assert (r.returncode, r.stdout, r.stderr) == (130, "", "wormsym: interrupted\n"), r

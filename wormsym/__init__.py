@@ -5,8 +5,9 @@ law and modes, crawler models), :mod:`wormsym.derive` (the paper's steps in its 
 the generic schedule route), :mod:`wormsym.paper` (printed forms, the register, examples,
 the reproduction), :mod:`wormsym.export` and :mod:`wormsym.numeric` (code generated from
 the derivations), :mod:`wormsym.simulate` (the physics, no SymPy), :mod:`wormsym.design`
-(evaluate, build, simulate), :mod:`wormsym.optimize`, :mod:`wormsym.peers` and
-:mod:`wormsym.app` (command line and book).
+(evaluate, build, simulate), :mod:`wormsym.optimize`, :mod:`wormsym.peers`,
+:mod:`wormsym.verbs` (each verb as a typed function, the book build), :mod:`wormsym.display`
+(figures, motions, formulas laid out) and :mod:`wormsym.app` (the command line).
 """
 
 
