@@ -138,12 +138,23 @@ class Rated:
     """The verdict's numbers and the objective as attributes of an answer that holds them.
 
     For the dataclasses of the N-block and the stroke searches (``CrawlerOptimum``,
-    ``StrokeOptimum``): their ``verdict`` and ``problem`` fields, read through one set of
-    properties.
+    ``StrokeOptimum``): their ``verdict``, ``problem`` and ``bound_reason`` fields, read
+    through one set of properties and written into ``--json`` by one method.
     """
 
     verdict: Verdict
     problem: Objective
+    bound_reason: str | None
+
+    def verdict_keys(self) -> dict:
+        """The verdict's keys of ``--json``, in their order (with ``bound_reason``)."""
+        return {
+            "status": self.verdict.status,
+            "value": self.verdict.value,
+            "bound": self.verdict.bound,
+            "bound_reason": self.bound_reason,
+            "gap": self.verdict.gap,
+        }
 
     @property
     def objective(self) -> Objective:
