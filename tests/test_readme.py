@@ -372,13 +372,14 @@ def test_guide_pages_are_plain_markdown():
 
 
 def test_readme_speed_gaps_are_the_committed_table():
-    """The README's range of speed gaps is that of ``bench/speed_gaps.csv``."""
+    """The README's range of speed gaps is that of ``bench/speed_gaps.csv``, and its largest
+    gap to the per-lobe bound that of ``bench/lobe_bound.csv``."""
     import csv
 
     text = " ".join(README.read_text().split())
     m = re.search(
-        r"within ([0-9.]+) % to ([0-9.]+) % of the proved bound, at most 2 % only "
-        r"for `L >= ([0-9.]+)`",
+        r"\): ([0-9.]+)-([0-9.]+) % below the verdicts' bound, at most ([0-9.]+) % below the "
+        r"proved per-lobe bound",
         text,
     )
     assert m, "the README states the speed gaps"
@@ -387,7 +388,9 @@ def test_readme_speed_gaps_are_the_committed_table():
     gaps = [float(r["gap"]) for r in rows]
     assert float(m.group(1)) == round(100 * min(gaps), 1)
     assert float(m.group(2)) == round(100 * max(gaps), 1)
-    assert float(m.group(3)) == min(float(r["L"]) for r in rows if float(r["gap"]) <= 0.02)
+    with (ROOT / "bench" / "lobe_bound.csv").open() as f:
+        lob = [float(r["lobe_gap"]) for r in csv.DictReader(f)]
+    assert float(m.group(3)) == round(100 * max(lob), 2)
 
 
 @pytest.mark.slow

@@ -53,7 +53,9 @@ def _dedupe_scripts(app, pagename, templatename, context, doctree):
     css = context.get("css_files")
     if css:
         context["css_files"] = [
-            c for c in css if not _EXTERNAL.search(getattr(c, "filename", "") or "")
+            c
+            for c in css
+            if not _EXTERNAL.search(getattr(c, "filename", "") or "")
             and "thebe" not in (getattr(c, "filename", "") or "").lower()
         ]
 
@@ -118,8 +120,7 @@ def _join_generator(app, env=None):
         if proc.returncode != 0:
             last = (err.strip().splitlines() or ["no message"])[-1]
             raise RuntimeError(
-                f"the Explore page's scripts were not generated (exit {proc.returncode}): "
-                f"{last}"
+                f"the Explore page's scripts were not generated (exit {proc.returncode}): {last}"
             )
     return []
 

@@ -148,3 +148,101 @@ def test_relaxation_lies_above_the_best_gaits_found(L, runs, best):
     a gait found by ``optimize`` (bench/speed_gaps.csv, E <= L); here it is within 0.1 %."""
     got = lobe_bound.lobe_relaxation(T, L, FB, FF, FU, runs=runs, starts=12)
     assert best <= got <= best * 1.001
+
+
+# --- the per-lobe bound (proved; bounds' module docstring, *per-lobe bound*) -------------
+
+COARSE = (100, 24)
+
+
+def _run_value_brute(tau, ell, mu, fb=FB, ff=FF, fu=FU, n=1601):
+    """The largest ``C - mu P`` of one run with time ``<= tau`` and least excursion ``<= ell``,
+    by brute force over ``(u_a, P, g)`` straight from the inequalities (1)-(3) (no relaxed
+    step): a lower estimate that the table's cell bound must not fall below."""
+    alpha, beta = (ff + fb) / 2, (fb - ff) / 2
+    best = 0.0
+    for P in np.linspace(0, alpha * tau, 81)[1:]:
+        for g in np.linspace(0, tau, 41):
+            ua = np.linspace(0, fu * tau, n)
+            ub = ua + beta * P / alpha - ff * g
+            C = (ua + beta * P / (2 * alpha)) * P
+            lo = (ua**2 + ub**2) / fu + 2 * C / alpha
+            t = (ua + ub) / fu + P / alpha + g
+            ok = (ub >= 0) & (lo <= ell) & (t <= tau)
+            if ok.any():
+                best = max(best, float(np.max(C[ok])) - mu * P)
+    return best
+
+
+@pytest.mark.parametrize(
+    ("tau", "ell", "mu"), [(3.0, 20.0, 4.1), (1.5, 6.0, 2.0), (2.2, 12.0, 3.0)]
+)
+def test_run_value_table_is_above_every_run_of_its_cell(tau, ell, mu):
+    """The table's entry at ``(tau, ell)`` bounds every run the inequalities admit there (a
+    brute-force search straight from (1)-(3) stays below it) and is within 3 % of the best
+    such run (the relaxed steps cost little)."""
+    N, M = 10, 10
+    W = lobe_bound.run_value_table(tau, ell, FB, FF, FU, mu, (N, M))
+    got = float(W[N, M])
+    brute = _run_value_brute(tau, ell, mu)
+    assert brute > 0
+    assert got >= brute * (1 - 1e-12)
+    assert got <= brute * 1.03 + 1e-9
+
+
+def test_side_capacity_is_the_largest_sum_over_splits():
+    """``side_capacity`` against a brute force over splits of ``t`` into up to four runs."""
+    from itertools import product
+
+    kap, L = bounds.kappa(FB, FF, FU), 20.0
+    for t in (0.7, 2.756, 4.1, 6.0, 9.3):
+        grid = np.linspace(0, t, 61)
+        brute = max(sum(min(L, kap * x * x) for x in xs) for xs in product(grid, repeat=3)
+                    if sum(xs) <= t + 1e-12)  # fmt: skip
+        got = lobe_bound.side_capacity(t, L, kap)
+        assert got >= brute - 1e-9
+        assert got <= brute + 2 * kap * t * (t / 60) + 1e-9  # the brute grid's resolution
+
+
+@pytest.mark.parametrize(
+    ("L", "best"),
+    # the best gaits found (bench/speed_gaps.csv, E <= L), and the relaxation's best point
+    [(2.5, 2.0501174), (5.0, 2.8665149), (20.0, 5.3413957), (60.0, 10.1828846)],
+)
+def test_lobe_bound_lies_above_the_relaxation_and_bites(L, best):
+    """The proved per-lobe bound is above every point of the relaxation found (which lies
+    above every gait), and at the paper's constants within 5 % of the best gait (its gap
+    against the gaits of ``optimize``: 2.0 % at L = 2.5, 4.6 % at L = 20)."""
+    ref = bounds.speed_bound_all(T, L, FB, FF, FU)
+    got = lobe_bound.speed_bound_lobes(T, L, FB, FF, FU, ref)
+    assert got >= best
+    assert got < ref
+    limit = 5.158009 / 0.95 if L == 20.0 else best * 1.02  # L = 20: the four-lobe gait's 5 %
+    assert got <= limit
+
+
+def test_lobe_bound_is_valid_on_any_grid_and_tightens_with_it():
+    """Every grid gives a bound above the relaxation's best point at L = 20, and the fine
+    grid's is below the coarse one's."""
+    ref = bounds.speed_bound_all(T, 20.0, FB, FF, FU)
+    coarse = lobe_bound.speed_bound_lobes(T, 20.0, FB, FF, FU, ref, grid=COARSE)
+    fine = lobe_bound.speed_bound_lobes(T, 20.0, FB, FF, FU, ref)
+    assert 5.3413957 < fine < coarse
+
+
+@given(data=st.data(), n=st.integers(1, 4), strokes=st.integers(1, 4))
+@settings(max_examples=12, deadline=None)
+def test_no_random_force_beats_the_lobe_bound(data, n, strokes):
+    """Random admissible periodic forces (several strokes, unequal lobes, levels at and near
+    the sticking band) never beat the per-lobe bound at their own excursion (coarse grid:
+    also a bound, see the docstring)."""
+    values = data.draw(st.lists(_level(), min_size=n, max_size=n))
+    fracs = data.draw(st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n))
+    lengths = data.draw(st.lists(st.floats(0.3, 1.0), min_size=4, max_size=4))
+    runs = orbit_runs(values, fracs, strokes, lengths)
+    if not runs:
+        return
+    V = sum(r.C for r in runs) / (FF * T)
+    E = max(r.e for r in runs)
+    ref = bounds.speed_bound_all(T, E, FB, FF, FU)
+    assert V <= lobe_bound.speed_bound_lobes(T, E, FB, FF, FU, ref, grid=COARSE) * (1 + 1e-9)

@@ -131,10 +131,42 @@ gives ``D >= P/alpha``, and ``u_b - u_a = P - f_fw D`` (``u' = rho - f_fw``). (4
 ``L = 20`` (four lobes, ``V = 5.158009``) meets (1)-(3) with equality on every run with impulse.
 These inequalities define a finite-dimensional relaxation: maximise ``sum C / (f_fw T)`` over
 sets of runs that satisfy them with ``sum tau = T``, ``sum P = f_fw T``, rises equal to falls,
-``e <= L``. Its supremum bounds ``V``; what :func:`wormsym.optimize.lobe_bound.lobe_relaxation`
-returns is a local search's best point of it (a lower estimate of the supremum, 5.3414 at
-``L = 20``, 3.4 % above the best gait), **not** a proved bound: the certified maximisation over
-the number of runs and the splits is open, so it is not in :func:`speed_bound_all`.
+``e <= L``. Its supremum bounds ``V``; :func:`wormsym.optimize.lobe_bound.lobe_relaxation`
+returns a local search's best point of it (a lower estimate of the supremum, 5.3414 at
+``L = 20``).
+
+*Per-lobe bound* (:func:`wormsym.optimize.lobe_bound.speed_bound_lobes`). The relaxation
+bounded from above, with every step an inequality. (1) With ``s = u_a + u_b`` and
+``g = D - P/alpha >= 0``, (3) gives ``u_a = (s - P + f_fw D)/2``, so ``u_a + beta P/(2 alpha) =
+(s + f_fw g)/2`` (``1 - beta/alpha = f_fw/alpha``), and (2) gives ``g <= tau - s/f_u - P/alpha``:
+``C <= a P - k P^2`` with ``a = (s (1 - f_fw/f_u) + f_fw tau)/2``, ``k = f_fw/(2 alpha)``. With
+``u_a^2 + u_b^2 >= s^2/2``, a run's least excursion ``lo = (u_a^2 + u_b^2)/f_u + 2C/alpha``
+(``<= e``) gives ``C <= alpha (lo - s^2/(2 f_u))/2``, and ``0 <= s <= f_u tau``,
+``s^2 <= 2 f_u lo``. (2) Price the impulse: for every ``mu >= 0``,
+``sum C = sum (C - mu P) + mu sum P = sum (C - mu P) + mu f_fw T``. A run's ``C - mu P`` is at
+most ``w(tau, lo)``, the largest of ``min(a P - k P^2, alpha (lo - s^2/(2 f_u))/2) - mu P`` over
+those ``s`` and ``0 <= P <= alpha (tau - s/f_u)`` (0 for a run without impulse); ``w`` grows
+with ``tau`` and with ``lo`` (its constraints loosen), and ``lo <= e <= min(L, kappa tau^2)``.
+On a cell of ``s`` the largest value is at most that with ``a`` at the cell's top and the
+other terms at its bottom, a concave function of ``P`` maximised in closed form
+(:func:`wormsym.optimize.lobe_bound.run_value_table`). (3) The balance: the rises' ``e`` add
+up to the falls', and each ``e`` lies in ``[lo, min(L, kappa tau^2)]``, so the rises' ``lo``
+add up to at most the falls' ``sum min(L, kappa tau^2)``, which is at most
+``K(t) = q L + min(L, kappa (t - q t_L)^2)`` for the falls' total time ``t`` (``t_L =
+sqrt(L/kappa)``, ``q = floor(t/t_L)``: ``min(L, kappa tau^2)`` is convex up to ``t_L`` and flat
+after, so two short runs merge without losing capacity), and symmetrically.
+(4) On a grid (``h = T/N``, ``delta = L/M``) a run with ``tau`` in ``((i-1)h, ih]`` and ``lo`` in
+``((j-1)delta, j delta]`` is worth at most ``W_ij = w(ih, j delta)`` and uses more than
+``(i-1)h`` of time and ``(j-1) delta`` of ``lo``. A run with ``tau <= h`` is worth at most
+``(a - mu) P <= 0`` when ``mu >= f_u h/2`` (``a <= f_u tau/2``); drop it. The largest sum
+``G(n, m)`` of ``W`` over runs of one sign with ``sum (i-1) <= n`` and ``sum (j-1) <= m`` is an
+unbounded knapsack, solved exactly by dynamic programming over ``n``; with ``n_r =
+floor(t_r/h)`` for the rises' time ``t_r`` (the falls have ``t_f <= T - n_r h``),
+``sum (C - mu P) <= max over n_r of G(n_r, floor(K(T - n_r h)/delta)) + G(N - n_r,
+floor(K((n_r + 1) h)/delta))``. So ``V <= (mu f_fw T + that)/(f_fw T)`` for every admissible
+gait with ``E <= L``, for every ``mu >= f_u h/2`` and every grid; the choice of ``mu`` (a
+golden section on a coarse grid: the value is convex in ``mu``) only makes it tighter. Two
+equal unit masses; the bound grows with ``L``, so it also bounds ``E <= L``.
 
 *Speed bound of an N-block crawler* (:func:`speed_bound_chain`). Blocks of masses ``m_i``
 and friction ``f_fw,i <= f_bw,i``, actuator ``k`` between blocks ``k`` and ``k+1`` with
@@ -735,7 +767,9 @@ def speed_bound_problem(
     """The proved speed bound of the speed problem: ``E = L`` or ``E <= L``.
 
     ``E = L``: the least of :func:`speed_bound_all` and :func:`speed_bound_turns` at ``L``;
-    ``E <= L``: :func:`speed_bound_turns_at_most`.
+    ``E <= L``: :func:`speed_bound_turns_at_most`. (The per-lobe bound
+    :func:`wormsym.optimize.lobe_bound.speed_bound_lobes` is proved too and tighter at the
+    paper's constants; it is not part of this bound yet: it costs about a second a call.)
     """
     if excursion == "equal":
         return min(speed_bound_all(T, L, f_bw, f_fw, f_u), speed_bound_turns(T, L, f_bw, f_fw, f_u))

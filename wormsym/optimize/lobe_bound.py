@@ -1,27 +1,38 @@
-"""Per-lobe inequalities for every admissible periodic gait, and their relaxation (numeric).
+"""Per-lobe inequalities for every admissible periodic gait, their relaxation and the bound.
 
 The per-lobe inequalities are proved in the module docstring of
 :mod:`wormsym.optimize.bounds` (*per-lobe inequalities*) and in ``derivations/10-optimality.md``;
 :func:`run_measures` measures them on a simulated motion, and the tests check every one of
 them on random admissible periodic forces and on the best gaits known.
 
-Their consequence is a finite-dimensional *relaxation* (:func:`lobe_relaxation`): the largest
-``sum C_k / (f_fw T)`` over sets of runs that satisfy them. Every gait is a point of it, so its
-supremum bounds ``V``. What this module computes is **not** that supremum: it is the best
-point a multi-start local search (SLSQP) finds, a *lower* estimate of the supremum. It is
-not a proved bound and is kept out of :func:`wormsym.optimize.bounds.speed_bound_all`; the
-certified outer maximisation (over the number of runs and every split of time, impulse and
-excursion) is open. Unit masses throughout.
+Their consequence is a finite-dimensional *relaxation*: the largest ``sum C_k / (f_fw T)``
+over sets of runs that satisfy them. Every gait is a point of it, so its supremum bounds
+``V``. :func:`lobe_relaxation` is a multi-start local search over it (SLSQP): a *lower*
+estimate of the supremum, not a bound. :func:`speed_bound_lobes` bounds the supremum from
+above (the impulse priced, time and the rises-equal-falls balance kept exact on a grid, each
+run bounded in closed form on its cell): a proved bound (*per-lobe bound* in
+:mod:`wormsym.optimize.bounds`). It costs about a second a call, so the verdicts of
+``optimize`` (:func:`wormsym.optimize.bounds.speed_bound_problem`) do not use it yet;
+``bench/lobe_bound.py`` tabulates it at the paper's constants. Unit masses throughout.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Run", "run_measures", "run_slacks", "lobe_relaxation"]
+__all__ = [
+    "Run",
+    "run_measures",
+    "run_slacks",
+    "lobe_relaxation",
+    "run_value_table",
+    "side_capacity",
+    "speed_bound_lobes",
+]
 
 #: ``rho`` above this counts as impulse (``rho`` is a difference quotient of ``u``)
 RHO_TOL = 1e-9
@@ -236,3 +247,172 @@ def lobe_relaxation(
         if res.success and np.all(ineq(res.x) >= -1e-9):
             best = max(best, -float(res.fun))
     return best / (f_fw * T)
+
+
+#: ``(time cells, excursion cells)`` of :func:`speed_bound_lobes`
+LOBE_GRID = (400, 24)
+#: the coarse grid on which :func:`speed_bound_lobes` chooses the impulse price ``mu``
+LOBE_PRICE_GRID = (80, 16)
+#: golden-section steps of the price search
+PRICE_STEPS = 8
+
+
+def _cell_upper(tau, ell, s0, s1, f_fw: float, f_u: float, alpha: float, mu: float):
+    """The largest ``C - mu P`` of a run with time ``<= tau``, ``lo <= ell``, ``s in [s0, s1]``.
+
+    ``C <= a P - k P^2`` with ``a = (s1 (1 - f_fw/f_u) + f_fw tau)/2``, ``k = f_fw/(2 alpha)``,
+    and ``C <= B = alpha (ell - s0^2/(2 f_u))/2``, for ``0 <= P <= alpha (tau - s0/f_u)``: the
+    least of the two is concave in ``P``, so its largest value less ``mu P`` is at the clipped
+    stationary point (module docstring of :mod:`wormsym.optimize.bounds`, *per-lobe bound*).
+    """
+    a = (s1 * (1 - f_fw / f_u) + f_fw * tau) / 2
+    k = f_fw / (2 * alpha)
+    B = alpha * (ell - s0**2 / (2 * f_u)) / 2
+    p_max = np.maximum(alpha * (tau - s0 / f_u), 0.0)
+    disc = a * a - 4 * k * B
+    with np.errstate(invalid="ignore"):
+        p_cross = np.where(disc >= 0, (a - np.sqrt(np.maximum(disc, 0.0))) / (2 * k), np.inf)
+    P = np.clip((a - mu) / (2 * k), 0.0, np.minimum(p_cross, p_max))
+    return np.where(B >= 0, np.minimum(a * P - k * P * P, B) - mu * P, 0.0)
+
+
+def run_value_table(
+    T: float, L: float, f_bw: float, f_fw: float, f_u: float, mu: float, grid: tuple[int, int],
+    cells: tuple[int, int, int] = (256, 64, 12),
+) -> np.ndarray:  # fmt: skip
+    """``W[i, j]``: at least ``C - mu P`` of every run with ``tau <= i h`` and ``lo <= j delta``.
+
+    ``h = T/N``, ``delta = L/M`` (``grid = (N, M)``); ``lo = (u_a^2 + u_b^2)/f_u + 2C/alpha``,
+    the run's least excursion. The sum ``s = u_a + u_b`` runs over
+    ``[0, min(f_u tau, sqrt(2 f_u ell))]`` in ``cells[0]`` cells bounded by
+    :func:`_cell_upper`; the ``cells[2]`` cells of largest bound are split into ``cells[1]``
+    each, and the rest keep their bound (an upper bound by construction).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(N + 1, M + 1)``, ``>= 0`` (a run without impulse has value 0).
+    """
+    N, M = grid
+    n1, n2, K = cells
+    alpha = (f_fw + f_bw) / 2
+    kap = 1.0 / (1.0 / f_u + 1.0 / (f_u + alpha))
+    tau = (T / N) * np.arange(N + 1)[:, None, None]
+    ell = (L / M) * np.arange(M + 1)[None, :, None]
+    ell = np.minimum(np.minimum(ell, L), kap * tau**2)  # lo <= e <= min(L, kappa tau^2)
+    top = np.minimum(f_u * tau, np.sqrt(2 * f_u * ell))
+    k = np.arange(n1 + 1) / n1
+    s0, s1 = top * k[:-1], top * k[1:]
+    U = _cell_upper(tau, ell, s0, s1, f_fw, f_u, alpha, mu)
+    order = np.argsort(-U, axis=2)
+    best = np.take_along_axis(U, order[..., K : K + 1], axis=2)[..., 0]
+    s0f, s1f = np.broadcast_to(s0, U.shape), np.broadcast_to(s1, U.shape)
+    split = np.arange(n2 + 1) / n2
+    for q in range(K):
+        c = order[..., q : q + 1]
+        a0 = np.take_along_axis(s0f, c, axis=2)
+        a1 = np.take_along_axis(s1f, c, axis=2)
+        r0, r1 = a0 + (a1 - a0) * split[:-1], a0 + (a1 - a0) * split[1:]
+        best = np.maximum(best, _cell_upper(tau, ell, r0, r1, f_fw, f_u, alpha, mu).max(axis=2))
+    return np.maximum(best, 0.0)
+
+
+def side_capacity(t: float, L: float, kap: float) -> float:
+    """The largest ``sum min(L, kappa tau_k^2)`` over runs with ``sum tau_k <= t``.
+
+    Whole runs of ``sqrt(L/kappa)`` and one remainder (``min(L, kappa tau^2)`` is convex up to
+    there and flat after: two short runs merge into a longer one without losing capacity).
+    """
+    t_full = math.sqrt(L / kap)
+    q = math.floor(t / t_full)
+    return q * L + min(L, kap * (t - q * t_full) ** 2)
+
+
+def _floor(x: float) -> int:
+    return math.floor(x * (1 + 1e-12) + 1e-12)  # never below the exact floor by round-off
+
+
+def _lobe_value(T, L, f_bw, f_fw, f_u, mu, grid) -> float:
+    """``mu f_fw T`` plus the grid's largest sum of run values (an upper bound of ``sum C``)."""
+    N, M = grid
+    alpha = (f_fw + f_bw) / 2
+    kap = 1.0 / (1.0 / f_u + 1.0 / (f_u + alpha))
+    h, dl = T / N, L / M
+    W = run_value_table(T, L, f_bw, f_fw, f_u, mu, grid)
+    NA = _floor(side_capacity(T, L, kap) / dl)
+    G = np.zeros((N + 1, NA + 1))
+    # a run cell longer than the last one that adds value is dominated by that one
+    grows = np.nonzero((W[1:, 1:] > W[:-1, 1:]).any(axis=1))[0]
+    i_top = max(int(grows[-1]) + 1 if len(grows) else 1, 2)
+    items = W[2 : i_top + 1, 1:]  # run cells i >= 2 (use i - 1 >= 1 time cells), j >= 1 (j - 1)
+    for n in range(1, N + 1):
+        k = min(n, len(items))
+        if k:
+            reach = (items[:k, :, None] + G[n - 1 :: -1][:k, None, :]).max(axis=0)
+        best = G[n - 1].copy()
+        for j in range(min(M, NA + 1) if k else 0):
+            np.maximum(best[j:], reach[j, : NA + 1 - j], out=best[j:])
+        G[n] = np.maximum.accumulate(best)
+    total = 0.0
+    for n_r in range(N + 1):
+        a_r = min(NA, _floor(side_capacity(max(T - n_r * h, 0.0), L, kap) / dl))
+        a_f = min(NA, _floor(side_capacity(min(T, (n_r + 1) * h), L, kap) / dl))
+        total = max(total, G[n_r, a_r] + G[N - n_r, a_f])
+    return mu * f_fw * T + total
+
+
+@functools.lru_cache(maxsize=256)
+def _speed_bound_lobes(T, L, f_bw, f_fw, f_u, v_b, grid, price_grid, steps) -> float:
+    floor = f_u * T / min(grid[0], price_grid[0]) / 2  # every mu >= f_u h / 2 is a valid price
+    a, b = max(0.45 * v_b, floor), max(1.0 * v_b, 2 * floor)
+    g = (math.sqrt(5) - 1) / 2
+
+    def coarse(mu: float) -> float:
+        return _lobe_value(T, L, f_bw, f_fw, f_u, mu, price_grid)
+
+    c, d = b - g * (b - a), a + g * (b - a)
+    fc, fd = coarse(c), coarse(d)
+    for _ in range(steps):  # the value is convex in mu (a largest of affine functions)
+        if fc <= fd:
+            b, d, fd = d, c, fc
+            c = b - g * (b - a)
+            fc = coarse(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + g * (b - a)
+            fd = coarse(d)
+    mu = max((a + b) / 2, floor)
+    return (1 + 1e-12) * _lobe_value(T, L, f_bw, f_fw, f_u, mu, grid) / (f_fw * T)
+
+
+def speed_bound_lobes(
+    T: float, L: float, f_bw: float, f_fw: float, f_u: float, reference: float,
+    grid: tuple[int, int] = LOBE_GRID, price_grid: tuple[int, int] = LOBE_PRICE_GRID,
+) -> float:  # fmt: skip
+    """The per-lobe speed bound: ``V`` of every periodic gait with ``E <= L`` is at most this.
+
+    The per-lobe inequalities summed over the runs of both signs, with the impulse priced at
+    ``mu`` and the time and the rises-equal-falls balance kept exact on a grid (module
+    docstring of :mod:`wormsym.optimize.bounds`, *per-lobe bound*, where it is proved). Every
+    ``mu >= f_u h/2`` gives a bound; ``mu`` is chosen by golden section on ``price_grid``
+    over ``[0.45, 1] * reference`` (where the best price lies at the paper's constants; the
+    choice only makes the bound tighter), the bound is computed on ``grid``.
+
+    Parameters
+    ----------
+    T, L : float
+        Period and excursion bound (it also bounds ``E <= L``: it grows with ``L``).
+    f_bw, f_fw, f_u : float
+        Friction coefficients and the actuator bound.
+    reference : float
+        Any proved upper bound of ``V`` (e.g. :func:`wormsym.optimize.bounds.speed_bound_all`):
+        it places the price search, not the bound.
+    grid, price_grid : tuple of int
+        ``(N, M)``: ``N`` time cells of ``T/N`` and ``M`` excursion cells of ``L/M``.
+
+    Returns
+    -------
+    float
+    """
+    args = (float(T), float(L), float(f_bw), float(f_fw), float(f_u), float(reference))
+    return _speed_bound_lobes(*args, tuple(grid), tuple(price_grid), PRICE_STEPS)
