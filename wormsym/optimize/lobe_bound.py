@@ -285,7 +285,7 @@ def run_value_table(
     ``h = T/N``, ``delta = L/M`` (``grid = (N, M)``); ``lo = (u_a^2 + u_b^2)/f_u + 2C/alpha``,
     the run's least excursion. The sum ``s = u_a + u_b`` runs over
     ``[0, min(f_u tau, sqrt(2 f_u ell))]`` in ``cells[0]`` cells bounded by
-    :func:`_cell_upper`; the ``cells[2]`` cells of largest bound are split into ``cells[1]``
+    ``_cell_upper``; the ``cells[2]`` cells of largest bound are split into ``cells[1]``
     each, and the rest keep their bound (an upper bound by construction).
 
     Returns
