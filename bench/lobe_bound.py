@@ -16,7 +16,7 @@ import sys
 import time
 from pathlib import Path
 
-from wormsym.optimize.bounds import speed_bound_all, speed_bound_problem
+from wormsym.optimize.bounds import speed_bound_problem
 from wormsym.optimize.lobe_bound import speed_bound_lobes
 from wormsym.optimize.study import read_gaps
 from wormsym.paper.reproduce import PAPER
@@ -36,7 +36,7 @@ def main() -> int:
             continue
         bound = speed_bound_problem(T, r.L, fb, ff, fu, "at-most")
         t = time.perf_counter()
-        lobes = speed_bound_lobes(T, r.L, fb, ff, fu, speed_bound_all(T, r.L, fb, ff, fu))
+        lobes = speed_bound_lobes(T, r.L, fb, ff, fu)
         sec = time.perf_counter() - t
         if lobes < r.value:
             raise SystemExit(f"L = {r.L:g}: the per-lobe bound {lobes} is below a gait {r.value}")

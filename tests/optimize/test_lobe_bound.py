@@ -224,9 +224,8 @@ def test_lobe_bound_lies_above_the_relaxation_and_bites(L, best):
 def test_lobe_bound_is_valid_on_any_grid_and_tightens_with_it():
     """Every grid gives a bound above the relaxation's best point at L = 20, and the fine
     grid's is below the coarse one's."""
-    ref = bounds.speed_bound_all(T, 20.0, FB, FF, FU)
-    coarse = lobe_bound.speed_bound_lobes(T, 20.0, FB, FF, FU, ref, grid=COARSE)
-    fine = lobe_bound.speed_bound_lobes(T, 20.0, FB, FF, FU, ref)
+    coarse = lobe_bound.speed_bound_lobes(T, 20.0, FB, FF, FU, grid=COARSE)
+    fine = lobe_bound.speed_bound_lobes(T, 20.0, FB, FF, FU)
     assert 5.3413957 < fine < coarse
 
 
@@ -244,5 +243,4 @@ def test_no_random_force_beats_the_lobe_bound(data, n, strokes):
         return
     V = sum(r.C for r in runs) / (FF * T)
     E = max(r.e for r in runs)
-    ref = bounds.speed_bound_all(T, E, FB, FF, FU)
-    assert V <= lobe_bound.speed_bound_lobes(T, E, FB, FF, FU, ref, grid=COARSE) * (1 + 1e-9)
+    assert V <= lobe_bound.speed_bound_lobes(T, E, FB, FF, FU, grid=COARSE) * (1 + 1e-9)

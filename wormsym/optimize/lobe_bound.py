@@ -24,6 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wormsym.optimize.bounds import kappa, speed_bound_all
+
 __all__ = [
     "Run",
     "run_measures",
@@ -167,7 +169,7 @@ def run_slacks(run: Run, f_bw: float, f_fw: float, f_u: float) -> dict[str, floa
     dict of str to float
     """
     alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
-    k = 1.0 / (1.0 / f_u + 1.0 / (f_u + alpha))
+    k = kappa(f_bw, f_fw, f_u)
     r = run
     return {
         "contribution": (r.u_a + beta * r.P / (2 * alpha)) * r.P - r.C,
@@ -182,7 +184,7 @@ def run_slacks(run: Run, f_bw: float, f_fw: float, f_u: float) -> dict[str, floa
 def lobe_relaxation(
     T: float, L: float, f_bw: float, f_fw: float, f_u: float, runs: int = 4, starts: int = 40
 ) -> float:
-    """Best point found of the per-lobe relaxation: ``max sum C_k / (f_fw T)`` (not certified).
+    """Best point found of the relaxation ``max sum C_k / (f_fw T)``: a lower estimate, no bound.
 
     Over ``runs`` runs of alternating sign, run ``k`` with impulse ``P_k``, ``u_a``, a gap
     ``g_k = D_k - P_k/alpha >= 0`` and an excursion ``e_k`` above its lower bound:
@@ -214,7 +216,7 @@ def lobe_relaxation(
     n = runs
     alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
     b, c = beta / (2 * alpha), beta / alpha
-    k = 1.0 / (1.0 / f_u + 1.0 / (f_u + alpha))
+    k = kappa(f_bw, f_fw, f_u)
     signs = np.array([(-1) ** i for i in range(n)], dtype=float)
 
     def parts(x):
@@ -296,7 +298,7 @@ def run_value_table(
     N, M = grid
     n1, n2, K = cells
     alpha = (f_fw + f_bw) / 2
-    kap = 1.0 / (1.0 / f_u + 1.0 / (f_u + alpha))
+    kap = kappa(f_bw, f_fw, f_u)
     tau = (T / N) * np.arange(N + 1)[:, None, None]
     ell = (L / M) * np.arange(M + 1)[None, :, None]
     ell = np.minimum(np.minimum(ell, L), kap * tau**2)  # lo <= e <= min(L, kappa tau^2)
@@ -335,8 +337,7 @@ def _floor(x: float) -> int:
 def _lobe_value(T, L, f_bw, f_fw, f_u, mu, grid) -> float:
     """``mu f_fw T`` plus the grid's largest sum of run values (an upper bound of ``sum C``)."""
     N, M = grid
-    alpha = (f_fw + f_bw) / 2
-    kap = 1.0 / (1.0 / f_u + 1.0 / (f_u + alpha))
+    kap = kappa(f_bw, f_fw, f_u)
     h, dl = T / N, L / M
     W = run_value_table(T, L, f_bw, f_fw, f_u, mu, grid)
     NA = _floor(side_capacity(T, L, kap) / dl)
@@ -386,7 +387,7 @@ def _speed_bound_lobes(T, L, f_bw, f_fw, f_u, v_b, grid, price_grid, steps) -> f
 
 
 def speed_bound_lobes(
-    T: float, L: float, f_bw: float, f_fw: float, f_u: float, reference: float,
+    T: float, L: float, f_bw: float, f_fw: float, f_u: float, reference: float | None = None,
     grid: tuple[int, int] = LOBE_GRID, price_grid: tuple[int, int] = LOBE_PRICE_GRID,
 ) -> float:  # fmt: skip
     """The per-lobe speed bound: ``V`` of every periodic gait with ``E <= L`` is at most this.
@@ -404,8 +405,8 @@ def speed_bound_lobes(
         Period and excursion bound (it also bounds ``E <= L``: it grows with ``L``).
     f_bw, f_fw, f_u : float
         Friction coefficients and the actuator bound.
-    reference : float
-        Any proved upper bound of ``V`` (e.g. :func:`wormsym.optimize.bounds.speed_bound_all`):
+    reference : float, optional
+        Any proved upper bound of ``V``, default :func:`wormsym.optimize.bounds.speed_bound_all`:
         it places the price search, not the bound.
     grid, price_grid : tuple of int
         ``(N, M)``: ``N`` time cells of ``T/N`` and ``M`` excursion cells of ``L/M``.
@@ -414,5 +415,7 @@ def speed_bound_lobes(
     -------
     float
     """
+    if reference is None:
+        reference = speed_bound_all(T, L, f_bw, f_fw, f_u)
     args = (float(T), float(L), float(f_bw), float(f_fw), float(f_u), float(reference))
     return _speed_bound_lobes(*args, tuple(grid), tuple(price_grid), PRICE_STEPS)
