@@ -203,7 +203,8 @@ HARNESS = textwrap.dedent(
 
 #: the exit status and the word of each signal
 SIGNALS = {"SIGINT": (130, "interrupted"), "SIGTERM": (143, "terminated")}
-_SIM = "--T 10 --f-bw 1 --f-fw 1/10 --f-u 5 --L 28 --T1 10/33 --u1 15/4 --v1 -655/132".split()
+_PAPER = "--T 10 --f-bw 1 --f-fw 1/10 --f-u 5".split()
+_SIM = [*_PAPER, *"--L 28 --T1 10/33 --u1 15/4 --v1 -655/132".split()]
 #: verb -> (arguments, the longest delay drawn (about the verb's run time), output files)
 VERB_RUNS = {
     "evaluate": (["evaluate", *_SIM, "--Tmin", "459/220", "--exact"], 0.6, ()),
@@ -234,20 +235,8 @@ VERB_RUNS = {
             "optimize",
             "--problem",
             "speed",
-            "--T",
-            "10",
-            "--f-bw",
-            "1",
-            "--f-fw",
-            "1/10",
-            "--f-u",
-            "5",
-            "--L",
-            "30",
-            "--plot",
-            "o.png",
-            "--trajectory",
-            "o.csv",
+            *_PAPER,
+            *"--L 30 --plot o.png --trajectory o.csv".split(),
             "--json",
         ],
         6.0,
