@@ -105,10 +105,12 @@ def test_a_stored_failure_raises_the_live_error(tmp_path):
     [
         ("{not json", "not a JSON store"),
         ('{"format": "something else"}', "not a store of searches"),
-        (json.dumps({"format": stored.FORMAT, "source": source_hash(), "entries": 3}), "a list"),
+        (None, "a list"),  # a current store whose entries are not a list
     ],
 )
 def test_a_bad_file_is_one_clear_error(tmp_path, text, words):
+    if text is None:  # the source hash of the package as it is now, not at collection
+        text = json.dumps({"format": stored.FORMAT, "source": source_hash(), "entries": 3})
     path = tmp_path / "s.json"
     path.write_text(text)
     with pytest.raises(StoreError, match=words) as e:
