@@ -3,9 +3,10 @@
 Usage: ``.venv/bin/python bench/lobe_bound.py [--out bench/lobe_bound.csv]``
 
 For each ``L`` of ``bench/speed_gaps.csv`` (variant ``E <= L``, where a gait was found): the
-best gait found, the proved bound of the verdicts (``speed_bound_problem``, ``E <= L``), the
+best gait found, the least of the closed-form bounds (``speed_bound_closed``, ``E <= L``), the
 proved per-lobe bound (``wormsym.optimize.lobe_bound.speed_bound_lobes``, default grids), both
-gaps and the per-lobe bound's time. Chapter 10 and the README read the committed CSV.
+gaps and the per-lobe bound's time. The verdicts use the least of the two. Chapter 10 and the
+README read the committed CSV.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import sys
 import time
 from pathlib import Path
 
-from wormsym.optimize.bounds import speed_bound_problem
+from wormsym.optimize.bounds import speed_bound_closed
 from wormsym.optimize.lobe_bound import speed_bound_lobes
 from wormsym.optimize.study import read_gaps
 from wormsym.paper.reproduce import PAPER
@@ -34,7 +35,7 @@ def main() -> int:
     for r in table:
         if r.excursion != "at-most" or r.value != r.value:
             continue
-        bound = speed_bound_problem(T, r.L, fb, ff, fu, "at-most")
+        bound = speed_bound_closed(T, r.L, fb, ff, fu, "at-most")
         t = time.perf_counter()
         lobes = speed_bound_lobes(T, r.L, fb, ff, fu)
         sec = time.perf_counter() - t

@@ -373,13 +373,13 @@ def test_guide_pages_are_plain_markdown():
 
 def test_readme_speed_gaps_are_the_committed_table():
     """The README's range of speed gaps is that of ``bench/speed_gaps.csv``, and its largest
-    gap to the per-lobe bound that of ``bench/lobe_bound.csv``."""
+    gap to the closed-form bounds alone that of ``bench/lobe_bound.csv``."""
     import csv
 
     text = " ".join(README.read_text().split())
     m = re.search(
-        r"\): ([0-9.]+)-([0-9.]+) % below the verdicts' bound, at most ([0-9.]+) % below the "
-        r"proved per-lobe bound",
+        r"\): ([0-9.]+)-([0-9.]+) % below the verdicts' bound \(the per-lobe bound included; "
+        r"the closed-form bounds alone: up to ([0-9.]+) %",
         text,
     )
     assert m, "the README states the speed gaps"
@@ -389,8 +389,8 @@ def test_readme_speed_gaps_are_the_committed_table():
     assert float(m.group(1)) == round(100 * min(gaps), 1)
     assert float(m.group(2)) == round(100 * max(gaps), 1)
     with (ROOT / "bench" / "lobe_bound.csv").open() as f:
-        lob = [float(r["lobe_gap"]) for r in csv.DictReader(f)]
-    assert float(m.group(3)) == round(100 * max(lob), 2)
+        lob = [float(r["gap"]) for r in csv.DictReader(f)]
+    assert float(m.group(3)) == round(100 * max(lob), 1)
 
 
 @pytest.mark.slow

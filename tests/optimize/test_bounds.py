@@ -9,6 +9,7 @@ checked against the bounds are the local search's (every ``optimize`` answer is)
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction as Fr
 
 import numpy as np
@@ -16,7 +17,7 @@ import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from wormsym.optimize import bounds
+from wormsym.optimize import bounds, lobe_bound
 from wormsym.simulate import PiecewiseConstant, periodic_orbit
 from wormsym.simulate.result import summary
 
@@ -35,7 +36,13 @@ def check_impulse_identity(result, T, ff, V):
     assert weighted == pytest.approx(V, rel=1e-8, abs=1e-8 * scale)
 
 
-def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1, lengths=None):
+#: the excursions at which the verdicts' bound (``E <= L``) is checked: the paper's grid
+VERDICT_L_STEP = 2.5
+
+
+def random_force_verdict(
+    T, ff, fb, fu, values, fracs, strokes=1, lengths=None, verdict=True, verdict_at_E=False
+):  # fmt: skip
     """A random force of period ``T``, its periodic orbit, and its value against the bounds
     at its *own* excursion. None if no orbit.
 
@@ -45,6 +52,13 @@ def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1, lengths=None):
     ``lengths`` (one weight per stroke) makes the strokes unequal: stroke ``k`` lasts
     ``T lengths[k] / sum(lengths)`` (each still half-wave symmetric, so ``d`` returns after
     each), hence lobes of unequal size in one period.
+
+    The verdicts' bound (``lobe_bound.speed_bound_problem``, what ``Problem.bound`` returns,
+    the per-lobe bound included) is checked for ``E <= L`` at the next ``L`` of the paper's
+    grid above ``E`` (it grows with ``L``; the grid keeps the number of per-lobe bounds
+    computed small), and with ``verdict_at_E`` also for ``E = L`` at the force's own ``E``;
+    ``verdict=False`` leaves it out (the tests away from the paper's friction, where each
+    ratio would compute its own; the per-lobe bound there: tests/optimize/test_lobe_bound.py).
     """
     w = np.ones(strokes) if lengths is None else np.asarray(lengths, dtype=float)
     Tk = w / w.sum() * T
@@ -78,15 +92,23 @@ def random_force_verdict(T, ff, fb, fu, values, fracs, strokes=1, lengths=None):
         assert s["V"] <= bounds.speed_bound_all(T, E, fb, ff, fu) * (1 + 1e-9)
         assert s["V"] <= bounds.speed_bound_anisotropy(T, fb, ff, fu) * (1 + 1e-9) + 1e-12
         assert s["V"] <= bounds.speed_bound_turns(T, E, fb, ff, fu) * (1 + 1e-9) + 1e-12
-        # the bounds of the speed problem, E = L at its own E and E <= L at a larger L
-        assert s["V"] <= bounds.speed_bound_problem(T, E, fb, ff, fu) * (1 + 1e-9) + 1e-12
+        # the closed-form bounds of the speed problem, E = L at its own E, E <= L above it
+        assert s["V"] <= bounds.speed_bound_closed(T, E, fb, ff, fu) * (1 + 1e-9) + 1e-12
         L_above = E * 1.37 + 0.5
-        got = bounds.speed_bound_problem(T, L_above, fb, ff, fu, "at-most")
+        got = bounds.speed_bound_closed(T, L_above, fb, ff, fu, "at-most")
         assert s["V"] <= got * (1 + 1e-9) + 1e-12
+        # the verdicts' bound (Problem.bound), the per-lobe bound included
+        if verdict:
+            L_grid = VERDICT_L_STEP * math.ceil(E / VERDICT_L_STEP * (1 + 1e-12))
+            got = lobe_bound.speed_bound_problem(T, L_grid, fb, ff, fu, "at-most")
+            assert s["V"] <= got * (1 + 1e-9) + 1e-12
+        if verdict_at_E:
+            got = lobe_bound.speed_bound_problem(T, E, fb, ff, fu)
+            assert s["V"] <= got * (1 + 1e-9) + 1e-12
     check_impulse_identity(orb.result, T, ff, s["V"])
     if s["X"] > 1e-9:
         assert s["W"] / (T * s["X"]) >= bounds.energy_floor(T, ff) * (1 - 1e-9)
-        v_max = bounds.speed_bound_problem(T, E, fb, ff, fu)
+        v_max = bounds.speed_bound_closed(T, E, fb, ff, fu)
         assert s["W"] / (T * s["X"]) >= bounds.energy_bound_speed(T, E, fb, ff, v_max) * (1 - 1e-9)
     smp = orb.result.sample(np.linspace(0, T, 401))
     w = max(np.abs(smp["x1dot"]).max(), np.abs(smp["x2dot"]).max())
@@ -150,6 +172,22 @@ def test_bounds_hold_for_forces_near_the_band(data, n, strokes):
     values = data.draw(st.lists(_near_band(fu, fb, ff), min_size=n, max_size=n))
     fracs = data.draw(st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n))
     random_force_verdict(10.0, ff, fb, fu, values, fracs, strokes)
+
+
+@given(
+    data=st.data(),
+    n=st.integers(1, 4),
+    strokes=st.integers(1, 4),
+)
+@settings(max_examples=12, deadline=None)
+def test_no_random_force_beats_the_verdicts_bound_at_its_own_excursion(data, n, strokes):
+    """``E = L`` at the force's own excursion: the verdicts' bound (``Problem.bound``, the
+    per-lobe bound included) computed at each force's ``E``, not on the paper's grid (a
+    per-lobe bound a force, so 12 forces: levels anywhere and near the bands, 1-4 strokes)."""
+    fu, fb, ff = 5.0, 1.0, 0.1
+    values = data.draw(st.lists(_near_band(fu, fb, ff), min_size=n, max_size=n))
+    fracs = data.draw(st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n))
+    random_force_verdict(10.0, ff, fb, fu, values, fracs, strokes, verdict_at_E=True)
 
 
 @pytest.mark.parametrize(("ff", "gap"), [(Fr(1, 20), 0.003), (Fr(1, 10), 0.0097)])
@@ -422,7 +460,7 @@ def test_anisotropy_bounds_hold_for_random_forces_near_isotropy(ratio, data, n, 
     ff = ratio * fb
     values = data.draw(st.lists(_near_band(fu, fb, ff), min_size=n, max_size=n))
     fracs = data.draw(st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n))
-    random_force_verdict(10.0, ff, fb, fu, values, fracs, strokes)
+    random_force_verdict(10.0, ff, fb, fu, values, fracs, strokes, verdict=False)
 
 
 def test_anisotropy_bound_vanishes_linearly_and_the_energy_bound_grows_like_its_inverse():
@@ -528,7 +566,9 @@ def test_turns_bound_holds_for_random_forces_where_it_bites(ratio, data, n, stro
                  max_size=n)
     )  # fmt: skip
     fracs = data.draw(st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n))
-    random_force_verdict(10.0, ff, fb, fu, [v * scale for v in values], fracs, strokes)
+    random_force_verdict(
+        10.0, ff, fb, fu, [v * scale for v in values], fracs, strokes, verdict=False
+    )
 
 
 def _turns_by_brute_force(T, E, fb, ff, fu, n=20000):
@@ -627,8 +667,8 @@ def test_turns_bound_at_most_covers_every_excursion_below_L(ratio, L, frac):
     )
     assert pointwise <= at_most * (1 + 1e-12)
     assert at_most <= bounds.speed_bound_all(T, L, fb, ratio, fu) * (1 + 1e-12)
-    assert bounds.speed_bound_problem(T, L, fb, ratio, fu) <= at_most * (1 + 1e-12)
-    assert bounds.speed_bound_problem(T, L, fb, ratio, fu, "at-most") == at_most
+    assert bounds.speed_bound_closed(T, L, fb, ratio, fu) <= at_most * (1 + 1e-12)
+    assert bounds.speed_bound_closed(T, L, fb, ratio, fu, "at-most") == at_most
 
 
 def test_turns_bound_falls_with_E_and_needs_f_u_above_4_beta():

@@ -155,6 +155,23 @@ def test_several_strokes_per_period_are_searched(L):
             assert res.value >= s["V"] * (1 - 1e-12)
 
 
+def test_a_stroke_count_above_its_own_limit_is_skipped_not_the_problem():
+    """Between the proved limit of period T/2 and ``kappa (T/2)^2/4`` the count m = 2 is
+    listed but its stroke is infeasible: the search skips it and answers with m = 1 (it
+    used to refuse the whole problem as infeasible, at L = 16.439573 of the gap map)."""
+    from wormsym.optimize import bounds
+    from wormsym.optimize.core import stroke_counts
+
+    half = PAPER.T / 2
+    lim = bounds.excursion_limit(half, PAPER.f_bw, PAPER.f_fw, PAPER.f_u)
+    L = (lim + bounds.max_excursion(half, PAPER.f_bw, PAPER.f_fw, PAPER.f_u)) / 2
+    prob = Problem("speed", "equal", PAPER.replace(L=L))
+    assert 2 in stroke_counts(prob)
+    res = optimize(prob, fast=True, paper=False)
+    check_answer(res)
+    assert abs(res.gait.E - L) <= 1e-9 * L and res.value <= res.bound
+
+
 @pytest.mark.slow
 def test_at_most_is_never_worse_than_equal_and_grows_with_L():
     am = {}

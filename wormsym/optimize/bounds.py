@@ -274,7 +274,7 @@ __all__ = [
     "energy_bound_speed",
     "speed_bound_turns",
     "speed_bound_turns_at_most",
-    "speed_bound_problem",
+    "speed_bound_closed",
     "impulse_mean",
     "energy_floor",
     "v_max",
@@ -761,15 +761,14 @@ def speed_bound_turns_at_most(
     return min(best, top)
 
 
-def speed_bound_problem(
+def speed_bound_closed(
     T: float, L: float, f_bw: float, f_fw: float, f_u: float, excursion: str = "equal"
 ) -> float:
-    """The proved speed bound of the speed problem: ``E = L`` or ``E <= L``.
+    """The least of the closed-form speed bounds of the speed problem: ``E = L`` or ``E <= L``.
 
     ``E = L``: the least of :func:`speed_bound_all` and :func:`speed_bound_turns` at ``L``;
-    ``E <= L``: :func:`speed_bound_turns_at_most`. (The per-lobe bound
-    :func:`wormsym.optimize.lobe_bound.speed_bound_lobes` is proved too and tighter at the
-    paper's constants; it is not part of this bound yet: it costs about a second a call.)
+    ``E <= L``: :func:`speed_bound_turns_at_most`. The verdicts use the least of this and
+    the per-lobe bound, :func:`wormsym.optimize.lobe_bound.speed_bound_problem`.
     """
     if excursion == "equal":
         return min(speed_bound_all(T, L, f_bw, f_fw, f_u), speed_bound_turns(T, L, f_bw, f_fw, f_u))

@@ -466,9 +466,11 @@ def _search(
         ms = ms[:1] if prob.L <= relay_max_excursion(prob) * (1 + 1e-12) else ms
     best, pc, reason, method = None, None, None, []
     for m in ms:
-        sub = prob.replace(T=prob.T / m) if m > 1 else prob
         tag = f"{m} stroke(s): " if len(ms) > 1 else ""
         try:
+            # a stroke of period T/m may be refused (its L above the proved limit of T/m,
+            # which is below kappa (T/m)^2/4): that count is skipped, not the problem
+            sub = prob.replace(T=prob.T / m) if m > 1 else prob
             g, pc_m, reason_m, meth = _single(sub, fast, progress, paper and m == 1, tag)
         except ParameterError:
             continue
@@ -934,8 +936,8 @@ def conclude(problem: Problem, found: Searched, *, started: float | None = None)
         method.append("P_u = f_fw/T exactly: no block slides backward (eqn_P_U, equality)")
     if objective == "speed":
         method.append(
-            "bound: min(layer-cake V_B(L), whole-swing V_S(L, T), period bound V_T) "
-            "(wormsym.optimize.bounds)"
+            "bound: the least of the closed-form bounds (layer-cake V_B, whole-swing V_S, "
+            "period V_T, turns) and the per-lobe bound (wormsym.optimize.lobe_bound)"
         )
     elif prob.cost == "net":
         method.append("bound: energy floor f_fw/T (eqn_P_U)")

@@ -11,9 +11,9 @@ over sets of runs that satisfy them. Every gait is a point of it, so its supremu
 estimate of the supremum, not a bound. :func:`speed_bound_lobes` bounds the supremum from
 above (the impulse priced, time and the rises-equal-falls balance kept exact on a grid, each
 run bounded in closed form on its cell): a proved bound (*per-lobe bound* in
-:mod:`wormsym.optimize.bounds`). It costs about a second a call, so the verdicts of
-``optimize`` (:func:`wormsym.optimize.bounds.speed_bound_problem`) do not use it yet;
-``bench/lobe_bound.py`` tabulates it at the paper's constants. Unit masses throughout.
+:mod:`wormsym.optimize.bounds`). :func:`speed_bound_problem`, the bound of every speed
+verdict, is the least of it and the closed-form bounds; ``bench/lobe_bound.py`` tabulates
+both at the paper's constants. Unit masses throughout.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wormsym.optimize.bounds import kappa, speed_bound_all
+from wormsym.optimize.bounds import kappa, speed_bound_all, speed_bound_closed
 
 __all__ = [
     "Run",
@@ -34,6 +34,7 @@ __all__ = [
     "run_value_table",
     "side_capacity",
     "speed_bound_lobes",
+    "speed_bound_problem",
 ]
 
 #: ``rho`` above this counts as impulse (``rho`` is a difference quotient of ``u``)
@@ -278,17 +279,26 @@ def _cell_upper(tau, ell, s0, s1, f_fw: float, f_u: float, alpha: float, mu: flo
     return np.where(B >= 0, np.minimum(a * P - k * P * P, B) - mu * P, 0.0)
 
 
+#: the search over ``s`` of :func:`run_value_table`: ``n0`` cells, then ``(split, keep)``
+#: per level: the ``keep`` cells of largest bound are each split in ``split``
+RUN_CELLS = (96, (6, 16), (6, 16), (6, 8))
+#: the same, for the coarse tables of the price search (they only place ``mu``)
+PRICE_CELLS = (48, (6, 8), (6, 8))
+
+
 def run_value_table(
     T: float, L: float, f_bw: float, f_fw: float, f_u: float, mu: float, grid: tuple[int, int],
-    cells: tuple[int, int, int] = (256, 64, 12),
+    cells: tuple = RUN_CELLS,
 ) -> np.ndarray:  # fmt: skip
     """``W[i, j]``: at least ``C - mu P`` of every run with ``tau <= i h`` and ``lo <= j delta``.
 
     ``h = T/N``, ``delta = L/M`` (``grid = (N, M)``); ``lo = (u_a^2 + u_b^2)/f_u + 2C/alpha``,
     the run's least excursion. The sum ``s = u_a + u_b`` runs over
-    ``[0, min(f_u tau, sqrt(2 f_u ell))]`` in ``cells[0]`` cells bounded by
-    ``_cell_upper``; the ``cells[2]`` cells of largest bound are split into ``cells[1]``
-    each, and the rest keep their bound (an upper bound by construction).
+    ``[0, min(f_u tau, sqrt(2 f_u ell))]``, covered by ``cells[0]`` cells each bounded by
+    ``_cell_upper``; at each further level ``(split, keep)`` the ``keep`` cells of largest
+    bound are split into ``split`` cells, the others keep their bound. The largest bound
+    over the final cover is an upper bound by construction (a branch and bound without
+    pruning: every cell of the cover is bounded).
 
     Returns
     -------
@@ -296,27 +306,28 @@ def run_value_table(
         Shape ``(N + 1, M + 1)``, ``>= 0`` (a run without impulse has value 0).
     """
     N, M = grid
-    n1, n2, K = cells
     alpha = (f_fw + f_bw) / 2
     kap = kappa(f_bw, f_fw, f_u)
     tau = (T / N) * np.arange(N + 1)[:, None, None]
     ell = (L / M) * np.arange(M + 1)[None, :, None]
     ell = np.minimum(np.minimum(ell, L), kap * tau**2)  # lo <= e <= min(L, kappa tau^2)
     top = np.minimum(f_u * tau, np.sqrt(2 * f_u * ell))
-    k = np.arange(n1 + 1) / n1
-    s0, s1 = top * k[:-1], top * k[1:]
+    k = np.arange(cells[0] + 1) / cells[0]
+    shape = (N + 1, M + 1, cells[0])
+    s0, s1 = np.broadcast_to(top * k[:-1], shape), np.broadcast_to(top * k[1:], shape)
+    best = np.zeros((N + 1, M + 1))
+    for split, keep in cells[1:]:
+        U = _cell_upper(tau, ell, s0, s1, f_fw, f_u, alpha, mu)
+        order = np.argpartition(-U, keep, axis=2)
+        rest = np.take_along_axis(U, order[..., keep:], axis=2)
+        best = np.maximum(best, rest.max(axis=2))  # the cells not split keep their bound
+        a0 = np.take_along_axis(s0, order[..., :keep], axis=2)[..., None]
+        a1 = np.take_along_axis(s1, order[..., :keep], axis=2)[..., None]
+        q = np.arange(split + 1) / split
+        s0 = (a0 + (a1 - a0) * q[:-1]).reshape(N + 1, M + 1, keep * split)
+        s1 = (a0 + (a1 - a0) * q[1:]).reshape(N + 1, M + 1, keep * split)
     U = _cell_upper(tau, ell, s0, s1, f_fw, f_u, alpha, mu)
-    order = np.argsort(-U, axis=2)
-    best = np.take_along_axis(U, order[..., K : K + 1], axis=2)[..., 0]
-    s0f, s1f = np.broadcast_to(s0, U.shape), np.broadcast_to(s1, U.shape)
-    split = np.arange(n2 + 1) / n2
-    for q in range(K):
-        c = order[..., q : q + 1]
-        a0 = np.take_along_axis(s0f, c, axis=2)
-        a1 = np.take_along_axis(s1f, c, axis=2)
-        r0, r1 = a0 + (a1 - a0) * split[:-1], a0 + (a1 - a0) * split[1:]
-        best = np.maximum(best, _cell_upper(tau, ell, r0, r1, f_fw, f_u, alpha, mu).max(axis=2))
-    return np.maximum(best, 0.0)
+    return np.maximum(np.maximum(best, U.max(axis=2)), 0.0)
 
 
 def side_capacity(t: float, L: float, kap: float) -> float:
@@ -334,12 +345,12 @@ def _floor(x: float) -> int:
     return math.floor(x * (1 + 1e-12) + 1e-12)  # never below the exact floor by round-off
 
 
-def _lobe_value(T, L, f_bw, f_fw, f_u, mu, grid) -> float:
+def _lobe_value(T, L, f_bw, f_fw, f_u, mu, grid, cells=RUN_CELLS) -> float:
     """``mu f_fw T`` plus the grid's largest sum of run values (an upper bound of ``sum C``)."""
     N, M = grid
     kap = kappa(f_bw, f_fw, f_u)
     h, dl = T / N, L / M
-    W = run_value_table(T, L, f_bw, f_fw, f_u, mu, grid)
+    W = run_value_table(T, L, f_bw, f_fw, f_u, mu, grid, cells)
     NA = _floor(side_capacity(T, L, kap) / dl)
     G = np.zeros((N + 1, NA + 1))
     # a run cell longer than the last one that adds value is dominated by that one
@@ -369,7 +380,7 @@ def _speed_bound_lobes(T, L, f_bw, f_fw, f_u, v_b, grid, price_grid, steps) -> f
     g = (math.sqrt(5) - 1) / 2
 
     def coarse(mu: float) -> float:
-        return _lobe_value(T, L, f_bw, f_fw, f_u, mu, price_grid)
+        return _lobe_value(T, L, f_bw, f_fw, f_u, mu, price_grid, PRICE_CELLS)
 
     c, d = b - g * (b - a), a + g * (b - a)
     fc, fd = coarse(c), coarse(d)
@@ -419,3 +430,33 @@ def speed_bound_lobes(
         reference = speed_bound_all(T, L, f_bw, f_fw, f_u)
     args = (float(T), float(L), float(f_bw), float(f_fw), float(f_u), float(reference))
     return _speed_bound_lobes(*args, tuple(grid), tuple(price_grid), PRICE_STEPS)
+
+
+def speed_bound_problem(
+    T: float, L: float, f_bw: float, f_fw: float, f_u: float, excursion: str = "equal"
+) -> float:
+    """The proved speed bound of the speed problem (``E = L`` or ``E <= L``): every verdict's.
+
+    The least of the closed-form bounds
+    (:func:`wormsym.optimize.bounds.speed_bound_closed`) and the per-lobe bound
+    :func:`speed_bound_lobes` at ``L`` (it bounds every gait with ``E <= L``, so also
+    ``E = L``). The per-lobe bound needs ``f_fw > 0`` (it divides by the impulse
+    ``f_fw T``); without it the closed-form bounds stand alone. Two equal unit masses.
+
+    Parameters
+    ----------
+    T, L : float
+        Period and excursion.
+    f_bw, f_fw, f_u : float
+        Friction coefficients and the actuator bound.
+    excursion : {"equal", "at-most"}
+        ``E = L`` or ``E <= L``.
+
+    Returns
+    -------
+    float
+    """
+    closed = speed_bound_closed(T, L, f_bw, f_fw, f_u, excursion)
+    if not (f_fw > 0 and L > 0 and math.isfinite(closed)):
+        return closed
+    return min(closed, speed_bound_lobes(T, L, f_bw, f_fw, f_u))

@@ -24,7 +24,7 @@ from wormsym.model.params import (
     Objective,
     ParameterError,
 )
-from wormsym.optimize import bounds
+from wormsym.optimize import bounds, lobe_bound
 from wormsym.simulate import PiecewiseConstant, simulate
 from wormsym.simulate.result import summary
 
@@ -144,18 +144,19 @@ class Problem:
     def bound(self) -> float:
         """The proved bound: lower on the cost per distance (energy), upper on ``V`` (speed).
 
-        Energy: the floor ``f_fw/T``, and with ``E = L`` also
-        :func:`~wormsym.optimize.bounds.energy_bound_speed` at the speed bound (a gait that
+        Speed: :func:`~wormsym.optimize.lobe_bound.speed_bound_problem` (the closed-form
+        bounds and the per-lobe bound). Energy: the floor ``f_fw/T``, and with ``E = L`` also
+        :func:`~wormsym.optimize.bounds.energy_bound_speed` at that speed bound (a gait that
         must stay slow pays for its excursion); both bound every cost.
         """
         if self.problem == "energy":
             if self.excursion != "equal":
                 return self.floor
-            v_max = bounds.speed_bound_problem(self.T, self.L, self.f_bw, self.f_fw, self.f_u)
+            v_max = lobe_bound.speed_bound_problem(self.T, self.L, self.f_bw, self.f_fw, self.f_u)
             return max(
                 self.floor, bounds.energy_bound_speed(self.T, self.L, self.f_bw, self.f_fw, v_max)
             )
-        return bounds.speed_bound_problem(
+        return lobe_bound.speed_bound_problem(
             self.T, self.L, self.f_bw, self.f_fw, self.f_u, self.excursion
         )
 
