@@ -144,6 +144,7 @@ def times(path: str) -> int:
     import csv
 
     from wormsym.model.params import ParameterError
+    from wormsym.optimize.lobe_bound import _speed_bound_lobes
     from wormsym.verbs.optimize import optimize_point
 
     P = Constants(T=10.0, f_bw=1.0, f_fw=0.1, f_u=5.0, L=30.0)
@@ -154,6 +155,7 @@ def times(path: str) -> int:
             for exc in ("equal", "at-most"):
                 for k in range(1, 25):
                     L = 2.5 * k
+                    _speed_bound_lobes.cache_clear()  # every run pays for its own bound
                     t = time.perf_counter()
                     try:
                         r = optimize_point(Problem(pb, exc, P.replace(L=L)), fast=fast)

@@ -306,7 +306,7 @@ def test_excursion_beyond_reach_refused_above_the_proved_limit_and_not_found_bel
     """At the paper's constants the proved limit is 64.528 (``bounds.excursion_limit``):
     ``--L 65`` is refused in one line naming it (exit 2); at ``--L 64`` (between the gaits
     found and the limit) the search runs and says no admissible gait was found, with the
-    relay gaits' reach and the limit (exit 3)."""
+    square wave's and the relay gaits' reach and the limit (exit 3)."""
     base = ["optimize", "--problem", "speed", "--T", "10", "--f-bw", "1", "--f-fw", "1/10",
             "--f-u", "5", "--fast", "--quiet"]  # fmt: skip
     assert main([*base, "--L", "65"]) == 2
@@ -317,3 +317,4 @@ def test_excursion_beyond_reach_refused_above_the_proved_limit_and_not_found_bel
     err = capsys.readouterr().err.strip()
     assert "no admissible gait found for L = 64" in err
     assert "60.45" in err and "64.528" in err and "proved" in err
+    assert "the square wave f = +-f_u reaches E = 62.434" in err  # the furthest gait known

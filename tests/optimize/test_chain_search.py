@@ -134,6 +134,7 @@ def test_speed_is_bounded_for_three_blocks_and_for_two_by_the_least_bound():
     from wormsym.model.crawler import load_model
     from wormsym.optimize.bounds import speed_bound_all, speed_bound_chain
     from wormsym.optimize.chain_search import solve_crawler
+    from wormsym.optimize.lobe_bound import speed_bound_problem
 
     model = load_model("three-piece")
     res = solve_crawler(model, "speed", 3, 4, settings=CrawlerSettings(starts=0))
@@ -146,8 +147,10 @@ def test_speed_is_bounded_for_three_blocks_and_for_two_by_the_least_bound():
     assert 0 < res.value <= res.bound and res.status == "best_found"
     res = solve_crawler(load_model("paper"), "speed", 5, 30, settings=CrawlerSettings(starts=0))
     assert res.bound == min(
-        speed_bound_all(10, 30, 1, 0.1, 5), speed_bound_chain(10, [1, 1], [0.1] * 2, [1] * 2, [5])
-    )
+        speed_bound_problem(10, 30, 1, 0.1, 5),
+        speed_bound_chain(10, [1, 1], [0.1] * 2, [1] * 2, [5]),
+    )  # the two-block verdicts' bound (the per-lobe bound included), below speed_bound_all
+    assert res.bound < speed_bound_all(10, 30, 1, 0.1, 5)
     assert res.bound_reason is None and res.value <= res.bound
     assert res.status == ("optimal" if res.gap <= 1e-9 else "best_found")
 

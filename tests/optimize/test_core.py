@@ -155,6 +155,16 @@ def test_several_strokes_per_period_are_searched(L):
             assert res.value >= s["V"] * (1 - 1e-12)
 
 
+def test_the_square_wave_is_the_furthest_gait_known():
+    """``square_wave_excursion`` at the paper's constants is the 62.434 that the exact
+    rational re-simulation of tests/optimize/test_bounds.py measures (``optimize``'s message
+    where no gait is found reports it: tests/app/test_optimize_verb.py)."""
+    from wormsym.optimize.core import square_wave_excursion
+
+    E = square_wave_excursion(Problem("speed", "equal", PAPER.replace(L=62.5)))
+    assert E == pytest.approx(62.434090909, abs=1e-6)
+
+
 def test_a_stroke_count_above_its_own_limit_is_skipped_not_the_problem():
     """Between the proved limit of period T/2 and ``kappa (T/2)^2/4`` the count m = 2 is
     listed but its stroke is infeasible: the search skips it and answers with m = 1 (it

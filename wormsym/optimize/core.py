@@ -37,7 +37,8 @@ from wormsym.optimize.problem import Gait, GaitKind, Problem, admissible, measur
 from wormsym.optimize.relay import RelayGait, relay
 from wormsym.optimize.search import default_starts, improve, symmetric_search
 from wormsym.optimize.verdict import Shown, Verdict, verdict
-from wormsym.simulate import simulate
+from wormsym.simulate import PiecewiseConstant, periodic_orbit, simulate
+from wormsym.simulate.result import summary
 
 __all__ = [
     "Problem",
@@ -77,6 +78,24 @@ def _better(a: Gait, b: Gait | None, prob: Problem) -> bool:
 def relay_max_excursion(prob: Problem) -> float:
     """The largest ``E`` of a relay gait (pump ``c = f_bw``, relay ``F = f_u``)."""
     return relay(prob.T, prob.f_bw, prob.f_fw, prob.f_u, prob.f_bw).E
+
+
+def square_wave_excursion(prob: Problem) -> float | None:
+    """``E`` of the square wave ``f = +-f_u`` (half a period each), or None without an orbit.
+
+    Its periodic orbit by the exact-event simulator (``d`` returns by the half-wave
+    symmetry). At the paper's constants it reaches 62.434, beyond the relay gaits' 60.45;
+    a search over half-wave-symmetric forces of 2-4 levels per half period (Nelder-Mead, 12
+    starts) found nothing further (chapter 10).
+    """
+    T, fu = prob.T, prob.f_u
+    force = PiecewiseConstant((0.0, T / 2, T), (fu, -fu), periodic=True)
+    try:
+        orb = periodic_orbit((prob.f_fw, prob.f_bw), force, tol=1e-12)
+    except (RuntimeError, ParameterError):
+        return None
+    E = summary(orb.result, T)["E"]
+    return E if abs(orb.d_drift) <= 1e-9 * max(1.0, E) else None
 
 
 def relay_on_curve(prob: Problem, L: float, F: float):
@@ -894,8 +913,10 @@ def conclude(problem: Problem, found: Searched, *, started: float | None = None)
     method = list(found.method)
     if best is None:
         Lr = relay_max_excursion(prob)
+        Es = square_wave_excursion(prob)
+        sq = f"the square wave f = +-f_u reaches E = {Es:.12g}, " if Es else ""
         raise NoGaitFoundError(
-            f"no admissible gait found for L = {L:.12g} (the relay gaits reach E <= {Lr:.12g}; "
+            f"no admissible gait found for L = {L:.12g} ({sq}the relay gaits E <= {Lr:.12g}; "
             f"no gait reaches more than {bounds.excursion_limit(T, f_bw, f_fw, f_u):.12g}, "
             "proved)"
         )
