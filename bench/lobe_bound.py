@@ -1,4 +1,4 @@
-"""The per-lobe speed bound at the paper's constants, against the bound the verdicts use.
+"""The per-lobe speed bound at the paper's constants, against the closed-form bounds.
 
 Usage: ``.venv/bin/python bench/lobe_bound.py [--out bench/lobe_bound.csv]``
 

@@ -14,7 +14,7 @@ from fractions import Fraction as Fr
 
 import numpy as np
 import pytest
-from hypothesis import example, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from wormsym.optimize import bounds, lobe_bound
@@ -41,7 +41,8 @@ VERDICT_L_STEP = 2.5
 
 
 def random_force_verdict(
-    T, ff, fb, fu, values, fracs, strokes=1, lengths=None, verdict=True, verdict_at_E=False
+    T, ff, fb, fu, values, fracs, strokes=1, lengths=None, verdict=True, verdict_at_E=False,
+    verdict_step=VERDICT_L_STEP,
 ):  # fmt: skip
     """A random force of period ``T``, its periodic orbit, and its value against the bounds
     at its *own* excursion. None if no orbit.
@@ -54,11 +55,13 @@ def random_force_verdict(
     each), hence lobes of unequal size in one period.
 
     The verdicts' bound (``lobe_bound.speed_bound_problem``, what ``Problem.bound`` returns,
-    the per-lobe bound included) is checked for ``E <= L`` at the next ``L`` of the paper's
-    grid above ``E`` (it grows with ``L``; the grid keeps the number of per-lobe bounds
-    computed small), and with ``verdict_at_E`` also for ``E = L`` at the force's own ``E``;
-    ``verdict=False`` leaves it out (the tests away from the paper's friction, where each
-    ratio would compute its own; the per-lobe bound there: tests/optimize/test_lobe_bound.py).
+    the per-lobe bound included) is checked for ``E <= L`` at the next ``L`` above ``E`` of
+    a grid of step ``verdict_step`` (its proof bounds every gait with ``E <= L``; the grid
+    keeps the number of per-lobe bounds computed small), and with ``verdict_at_E`` also for
+    ``E = L`` at the force's own ``E``; ``verdict=False`` leaves it out (the tests near
+    isotropy, where each ratio would compute its own and the per-lobe bound is far above the
+    others; it is checked away from the paper's friction by
+    ``test_the_verdicts_bound_holds_away_from_the_paper_friction``).
     """
     w = np.ones(strokes) if lengths is None else np.asarray(lengths, dtype=float)
     Tk = w / w.sum() * T
@@ -88,7 +91,7 @@ def random_force_verdict(
         assert s["V"] <= bounds.speed_bound_period(T, fb, ff, fu) * (1 + 1e-9)
         assert s["V"] <= bounds.speed_bound_swings(T, E, fb, ff, fu) * (1 + 1e-9)
         assert s["V"] <= bounds.speed_bound_slow_u(T, E, fb, ff, fu) * (1 + 1e-9)
-        # the combined bound (the one Problem.bound and every verdict use)
+        # the least of the level-set bounds
         assert s["V"] <= bounds.speed_bound_all(T, E, fb, ff, fu) * (1 + 1e-9)
         assert s["V"] <= bounds.speed_bound_anisotropy(T, fb, ff, fu) * (1 + 1e-9) + 1e-12
         assert s["V"] <= bounds.speed_bound_turns(T, E, fb, ff, fu) * (1 + 1e-9) + 1e-12
@@ -99,7 +102,7 @@ def random_force_verdict(
         assert s["V"] <= got * (1 + 1e-9) + 1e-12
         # the verdicts' bound (Problem.bound), the per-lobe bound included
         if verdict:
-            L_grid = VERDICT_L_STEP * math.ceil(E / VERDICT_L_STEP * (1 + 1e-12))
+            L_grid = verdict_step * math.ceil(E / verdict_step * (1 + 1e-12))
             got = lobe_bound.speed_bound_problem(T, L_grid, fb, ff, fu, "at-most")
             assert s["V"] <= got * (1 + 1e-9) + 1e-12
         if verdict_at_E:
@@ -187,7 +190,23 @@ def test_no_random_force_beats_the_verdicts_bound_at_its_own_excursion(data, n, 
     fu, fb, ff = 5.0, 1.0, 0.1
     values = data.draw(st.lists(_near_band(fu, fb, ff), min_size=n, max_size=n))
     fracs = data.draw(st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n))
-    random_force_verdict(10.0, ff, fb, fu, values, fracs, strokes, verdict_at_E=True)
+    s = random_force_verdict(10.0, ff, fb, fu, values, fracs, strokes, verdict_at_E=True)
+    assume(s is not None and s["E"] > 0)  # a gait that moves d: the check above ran
+
+
+@pytest.mark.parametrize(("ratio", "fu"), [(0.3, 5.0), (0.7, 2.0), (0.5, 1.05)])
+@given(data=st.data(), n=st.integers(1, 4), strokes=st.integers(1, 3))
+@settings(max_examples=10, deadline=None)
+def test_the_verdicts_bound_holds_away_from_the_paper_friction(ratio, fu, data, n, strokes):
+    """f_fw/f_bw = 0.3, 0.7, 0.5 with f_u/f_bw = 5, 2, 1.05: no random periodic force beats
+    the verdicts' bound (the per-lobe bound included, which decides the gap map at 0.3),
+    checked on a grid of step 5 in ``L`` above each force's excursion."""
+    fb = 1.0
+    ff = ratio * fb
+    values = data.draw(st.lists(_near_band(fu, fb, ff), min_size=n, max_size=n))
+    fracs = data.draw(st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n))
+    s = random_force_verdict(10.0, ff, fb, fu, values, fracs, strokes, verdict_step=5.0)
+    assume(s is not None and s["E"] > 0)
 
 
 @pytest.mark.parametrize(("ff", "gap"), [(Fr(1, 20), 0.003), (Fr(1, 10), 0.0097)])

@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from wormsym.model.params import Constants
+from wormsym.model.params import Constants, ParameterError
 from wormsym.model.symbols import T as T_
 from wormsym.model.symbols import f_bw as fb_
 from wormsym.model.symbols import f_fw as ff_
@@ -177,6 +177,8 @@ def test_a_stroke_count_above_its_own_limit_is_skipped_not_the_problem():
     L = (lim + bounds.max_excursion(half, PAPER.f_bw, PAPER.f_fw, PAPER.f_u)) / 2
     prob = Problem("speed", "equal", PAPER.replace(L=L))
     assert 2 in stroke_counts(prob)
+    with pytest.raises(ParameterError, match="infeasible"):
+        prob.replace(T=half)  # the stroke's problem is refused: the skipped path runs
     res = optimize(prob, fast=True, paper=False)
     check_answer(res)
     assert abs(res.gait.E - L) <= 1e-9 * L and res.value <= res.bound

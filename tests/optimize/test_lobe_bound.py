@@ -190,6 +190,26 @@ def test_run_value_table_is_above_every_run_of_its_cell(tau, ell, mu):
     assert got <= brute * 1.03 + 1e-9
 
 
+@pytest.mark.parametrize("mu", [0.5, 2.0, 4.1])
+def test_run_value_table_is_above_its_pointwise_maximum_everywhere(mu):
+    """Every entry of the table (branch and bound over cells of ``s``) is at least the
+    largest value of the cell function at single points ``s`` (``s0 = s1 = s``: the exact
+    per-``s`` maximum over ``P``) on a fine grid of ``s``, and close to it: the cover of
+    cells loses no part of ``[0, s_max]``."""
+    N, M, Tt, Lt = 24, 6, 10.0, 20.0
+    W = lobe_bound.run_value_table(Tt, Lt, FB, FF, FU, mu, (N, M))
+    alpha = (FF + FB) / 2
+    kap = bounds.kappa(FB, FF, FU)
+    tau = (Tt / N) * np.arange(N + 1)[:, None, None]
+    ell = np.minimum(np.minimum((Lt / M) * np.arange(M + 1)[None, :, None], Lt), kap * tau**2)
+    top = np.minimum(FU * tau, np.sqrt(2 * FU * ell))
+    s = top * np.linspace(0.0, 1.0, 4001)
+    point = np.maximum(lobe_bound._cell_upper(tau, ell, s, s, FF, FU, alpha, mu).max(axis=2), 0)
+    assert (W >= point * (1 - 1e-12) - 1e-15).all()
+    assert (W <= point + 0.01 * point.max()).all()  # within 1 % of the largest entry
+    assert point.max() > 0
+
+
 def test_side_capacity_is_the_largest_sum_over_splits():
     """``side_capacity`` against a brute force over splits of ``t`` into up to four runs."""
     from itertools import product
@@ -212,7 +232,7 @@ def test_side_capacity_is_the_largest_sum_over_splits():
 def test_lobe_bound_lies_above_the_relaxation_and_bites(L, best):
     """The proved per-lobe bound is above every point of the relaxation found (which lies
     above every gait), and at the paper's constants within 5 % of the best gait (its gap
-    against the gaits of ``optimize``: 2.0 % at L = 2.5, 4.6 % at L = 20)."""
+    against the gaits of ``optimize``: 2.0 % at L = 2.5, 4.52 % at L = 20)."""
     ref = bounds.speed_bound_all(T, L, FB, FF, FU)
     got = lobe_bound.speed_bound_lobes(T, L, FB, FF, FU, ref)
     assert got >= best
@@ -244,3 +264,26 @@ def test_no_random_force_beats_the_lobe_bound(data, n, strokes):
     V = sum(r.C for r in runs) / (FF * T)
     E = max(r.e for r in runs)
     assert V <= lobe_bound.speed_bound_lobes(T, E, FB, FF, FU, grid=COARSE) * (1 + 1e-9)
+
+
+def test_small_excursions_keep_the_work_bounded():
+    """Where ``L`` is small against ``kappa T^2`` the excursion grid is coarsened (still a
+    bound, above the relaxation's points) and below ``L = 4.1e-6`` (paper's constants) the
+    argument gives no bound (``inf``): the verdicts then take the closed-form bounds alone,
+    and nothing allocates a table of ``T/sqrt(L/kappa)`` columns."""
+    kap = bounds.kappa(FB, FF, FU)
+    edge = kap * (T / (lobe_bound.LOBE_WORK - 1)) ** 2  # M = 1 just fits above it
+    assert 4.0e-6 < edge < 4.2e-6
+    assert lobe_bound.speed_bound_lobes(T, 0.99 * edge, FB, FF, FU) == float("inf")
+    closed = bounds.speed_bound_closed(T, 0.99 * edge, FB, FF, FU)
+    assert lobe_bound.speed_bound_problem(T, 0.99 * edge, FB, FF, FU) == closed
+    for L in (1.01 * edge, 0.01, 1.0):
+        got = lobe_bound.speed_bound_lobes(T, L, FB, FF, FU)
+        assert 0 < got < float("inf")
+    # the relay gait of E = 1 (c by a root) lies below the coarsened bound at L = 1
+    from wormsym.optimize.core import relay_on_curve
+    from wormsym.optimize.problem import Problem
+    from wormsym.paper.reproduce import PAPER
+
+    rg = relay_on_curve(Problem("speed", "equal", PAPER.replace(L=1.0)), 1.0, FU)
+    assert rg is not None and rg.V <= lobe_bound.speed_bound_lobes(T, 1.0, FB, FF, FU)

@@ -166,7 +166,8 @@ floor(t_r/h)`` for the rises' time ``t_r`` (the falls have ``t_f <= T - n_r h``)
 floor(K((n_r + 1) h)/delta))``. So ``V <= (mu f_fw T + that)/(f_fw T)`` for every admissible
 gait with ``E <= L``, for every ``mu >= f_u h/2`` and every grid; the choice of ``mu`` (a
 golden section on a coarse grid: the value is convex in ``mu``) only makes it tighter. Two
-equal unit masses; the bound grows with ``L``, so it also bounds ``E <= L``.
+equal unit masses; it bounds every gait with ``E <= L`` directly (each run's ``e`` is at most
+``L``), so ``E = L`` too; its computed values on different grids need not grow with ``L``.
 
 *Speed bound of an N-block crawler* (:func:`speed_bound_chain`). Blocks of masses ``m_i``
 and friction ``f_fw,i <= f_bw,i``, actuator ``k`` between blocks ``k`` and ``k+1`` with

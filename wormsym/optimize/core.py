@@ -916,7 +916,8 @@ def conclude(problem: Problem, found: Searched, *, started: float | None = None)
         Es = square_wave_excursion(prob)
         sq = f"the square wave f = +-f_u reaches E = {Es:.12g}, " if Es else ""
         raise NoGaitFoundError(
-            f"no admissible gait found for L = {L:.12g} ({sq}the relay gaits E <= {Lr:.12g}; "
+            f"no admissible gait found for L = {L:.12g} ({sq}the relay gaits reach E <= "
+            f"{Lr:.12g}; "
             f"no gait reaches more than {bounds.excursion_limit(T, f_bw, f_fw, f_u):.12g}, "
             "proved)"
         )
@@ -958,7 +959,8 @@ def conclude(problem: Problem, found: Searched, *, started: float | None = None)
     if objective == "speed":
         method.append(
             "bound: the least of the closed-form bounds (layer-cake V_B, whole-swing V_S, "
-            "period V_T, turns) and the per-lobe bound (wormsym.optimize.lobe_bound)"
+            "slow centre of mass V_U, period V_T, anisotropy V_A, turns V_R) and the per-lobe "
+            "bound (wormsym.optimize.lobe_bound)"
         )
     elif prob.cost == "net":
         method.append("bound: energy floor f_fw/T (eqn_P_U)")

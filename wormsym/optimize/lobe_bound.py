@@ -258,6 +258,10 @@ LOBE_GRID = (400, 24)
 LOBE_PRICE_GRID = (80, 16)
 #: golden-section steps of the price search
 PRICE_STEPS = 8
+#: the largest ``M^2 (T/sqrt(L/kappa) + 1)`` of :func:`speed_bound_lobes` (its knapsack's
+#: work per time cell, up to the factor ``N``): at the paper's constants the default grid
+#: is kept for ``L >= 1.58``
+LOBE_WORK = 8000
 
 
 def _cell_upper(tau, ell, s0, s1, f_fw: float, f_u: float, alpha: float, mu: float):
@@ -273,8 +277,9 @@ def _cell_upper(tau, ell, s0, s1, f_fw: float, f_u: float, alpha: float, mu: flo
     B = alpha * (ell - s0**2 / (2 * f_u)) / 2
     p_max = np.maximum(alpha * (tau - s0 / f_u), 0.0)
     disc = a * a - 4 * k * B
-    with np.errstate(invalid="ignore"):
-        p_cross = np.where(disc >= 0, (a - np.sqrt(np.maximum(disc, 0.0))) / (2 * k), np.inf)
+    den = a + np.sqrt(np.maximum(disc, 0.0))  # the smaller root as 2B/den: no cancellation
+    with np.errstate(invalid="ignore", divide="ignore"):
+        p_cross = np.where(disc >= 0, np.where(den > 0, 2 * B / den, 0.0), np.inf)
     P = np.clip((a - mu) / (2 * k), 0.0, np.minimum(p_cross, p_max))
     return np.where(B >= 0, np.minimum(a * P - k * P * P, B) - mu * P, 0.0)
 
@@ -324,8 +329,10 @@ def run_value_table(
         a0 = np.take_along_axis(s0, order[..., :keep], axis=2)[..., None]
         a1 = np.take_along_axis(s1, order[..., :keep], axis=2)[..., None]
         q = np.arange(split + 1) / split
-        s0 = (a0 + (a1 - a0) * q[:-1]).reshape(N + 1, M + 1, keep * split)
-        s1 = (a0 + (a1 - a0) * q[1:]).reshape(N + 1, M + 1, keep * split)
+        edges = a0 + (a1 - a0) * q
+        edges[..., -1] = a1[..., 0]  # the last sub-cell ends exactly where its parent does
+        s0 = edges[..., :-1].reshape(N + 1, M + 1, keep * split)
+        s1 = edges[..., 1:].reshape(N + 1, M + 1, keep * split)
     U = _cell_upper(tau, ell, s0, s1, f_fw, f_u, alpha, mu)
     return np.maximum(np.maximum(best, U.max(axis=2)), 0.0)
 
@@ -341,6 +348,10 @@ def side_capacity(t: float, L: float, kap: float) -> float:
     return q * L + min(L, kap * (t - q * t_full) ** 2)
 
 
+#: elements of one block of the knapsack's dynamic programme (it stays in the cache)
+DP_BLOCK = 1 << 17
+
+
 def _floor(x: float) -> int:
     return math.floor(x * (1 + 1e-12) + 1e-12)  # never below the exact floor by round-off
 
@@ -353,18 +364,26 @@ def _lobe_value(T, L, f_bw, f_fw, f_u, mu, grid, cells=RUN_CELLS) -> float:
     W = run_value_table(T, L, f_bw, f_fw, f_u, mu, grid, cells)
     NA = _floor(side_capacity(T, L, kap) / dl)
     G = np.zeros((N + 1, NA + 1))
+    R = np.zeros((N + 1, NA + 1))  # R[N - m] = G[m]: the rows G[n - 1], G[n - 2], ... contiguous
     # a run cell longer than the last one that adds value is dominated by that one
     grows = np.nonzero((W[1:, 1:] > W[:-1, 1:]).any(axis=1))[0]
     i_top = max(int(grows[-1]) + 1 if len(grows) else 1, 2)
-    items = W[2 : i_top + 1, 1:]  # run cells i >= 2 (use i - 1 >= 1 time cells), j >= 1 (j - 1)
+    # run cells i >= 2 (they use i - 1 >= 1 time cells), j >= 1 (j - 1 excursion cells)
+    items = W[2 : i_top + 1, 1 : min(M, NA + 1) + 1]
     for n in range(1, N + 1):
         k = min(n, len(items))
-        if k:
-            reach = (items[:k, :, None] + G[n - 1 :: -1][:k, None, :]).max(axis=0)
         best = G[n - 1].copy()
-        for j in range(min(M, NA + 1) if k else 0):
-            np.maximum(best[j:], reach[j, : NA + 1 - j], out=best[j:])
+        if k:
+            rows = R[N - n + 1 : N - n + 1 + k]  # G[n - 1 - q] for q = 0 .. k - 1
+            step = max(1, DP_BLOCK // (k * (NA + 1)))  # excursion columns per block
+            for j0 in range(0, items.shape[1], step):
+                blk = items[:k, j0 : j0 + step]
+                reach = (blk[:, :, None] + rows[:, None, :]).max(axis=0)
+                for dj in range(blk.shape[1]):
+                    j = j0 + dj
+                    np.maximum(best[j:], reach[dj, : NA + 1 - j], out=best[j:])
         G[n] = np.maximum.accumulate(best)
+        R[N - n] = G[n]
     total = 0.0
     for n_r in range(N + 1):
         a_r = min(NA, _floor(side_capacity(max(T - n_r * h, 0.0), L, kap) / dl))
@@ -410,10 +429,19 @@ def speed_bound_lobes(
     over ``[0.45, 1] * reference`` (where the best price lies at the paper's constants; the
     choice only makes the bound tighter), the bound is computed on ``grid``.
 
+    The knapsack's excursion budget has about ``M (T/sqrt(L/kappa) + 1)`` cells, so its work
+    grows like ``M^2 T/sqrt(L/kappa)``: where ``L`` is small against ``kappa T^2``, ``M`` is
+    lowered to keep ``M^2 (T/sqrt(L/kappa) + 1) <= LOBE_WORK`` (a coarser grid is still a
+    bound), and where even ``M = 1`` exceeds it the result is ``inf`` (no bound from this
+    argument: the closed-form bounds stand alone). At the paper's constants that is
+    ``L < 1.58`` for the first and ``L < 4.1e-6`` for the second.
+
     Parameters
     ----------
     T, L : float
-        Period and excursion bound (it also bounds ``E <= L``: it grows with ``L``).
+        Period and excursion bound. The proof bounds every gait with ``E <= L`` directly
+        (each run's excursion is at most ``L``); the computed values on different ``L``
+        (different grids) need not be monotone in ``L``.
     f_bw, f_fw, f_u : float
         Friction coefficients and the actuator bound.
     reference : float, optional
@@ -425,7 +453,14 @@ def speed_bound_lobes(
     Returns
     -------
     float
+        The bound, or ``inf``.
     """
+    c = T / math.sqrt(L / kappa(f_bw, f_fw, f_u)) + 1  # run lengths of a full run per period
+    m_top = math.floor(math.sqrt(LOBE_WORK / c))
+    if m_top < 1:
+        return math.inf
+    grid = (grid[0], min(grid[1], m_top))
+    price_grid = (price_grid[0], min(price_grid[1], m_top))
     if reference is None:
         reference = speed_bound_all(T, L, f_bw, f_fw, f_u)
     args = (float(T), float(L), float(f_bw), float(f_fw), float(f_u), float(reference))
@@ -457,6 +492,6 @@ def speed_bound_problem(
     float
     """
     closed = speed_bound_closed(T, L, f_bw, f_fw, f_u, excursion)
-    if not (f_fw > 0 and L > 0 and math.isfinite(closed)):
+    if not (f_fw > 0 and L > 0):
         return closed
     return min(closed, speed_bound_lobes(T, L, f_bw, f_fw, f_u))
