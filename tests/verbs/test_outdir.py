@@ -608,3 +608,38 @@ def test_a_temporary_name_never_cuts_a_character():
             tail.encode("utf-8")  # no lone surrogate
             assert name.endswith(tail)
             assert len(os.fsencode(TEMP_PREFIX)) + 9 + extra + len(os.fsencode(tail)) <= NAME_MAX
+
+
+def test_a_signal_while_a_temporary_file_is_made_leaves_none(tmp_path, monkeypatch):
+    """A SIGTERM whose handler raises right after the temporary file is created (here sent
+    from inside ``os.close``, the step after the creation; another thread's signal runs the
+    handler in the main thread at any bytecode) leaves no ``.wormsym-tmp-*``: the file is
+    registered before it is created, so the transaction's abort removes it (a signalled
+    ``sweep`` once left one on a loaded machine)."""
+    import signal
+
+    from wormsym.verbs import outdir
+
+    class TermError(Exception):
+        pass
+
+    def on_term(signum, frame):
+        raise TermError
+
+    real_close = os.close
+
+    def close_and_signal(fd):
+        real_close(fd)
+        os.kill(os.getpid(), signal.SIGTERM)
+        for _ in range(1000):  # the handler runs here
+            pass
+
+    old = signal.signal(signal.SIGTERM, on_term)
+    try:
+        monkeypatch.setattr(outdir.os, "close", close_and_signal)
+        with pytest.raises(TermError), OutputTransaction(tmp_path) as tx:
+            tx.path("table.csv")
+    finally:
+        monkeypatch.undo()
+        signal.signal(signal.SIGTERM, old)
+    assert sorted(p.name for p in tmp_path.iterdir()) == []

@@ -30,8 +30,8 @@ transaction with one set of rules:
    replaced by a new one, never rewritten in place). Should a rename fail, the ones
    already done are undone: the old files come back from hard-link backups, new ones
    are removed, and the error is one line.
-4. **Mode.** A written file gets the mode a new file gets, ``0o666 & ~umask`` (not
-   ``mkstemp``'s ``0o600``; an old file's mode is not carried over).
+4. **Mode.** A written file gets the mode a new file gets, ``0o666 & ~umask`` (not the
+   temporary file's ``0o600``; an old file's mode is not carried over).
 5. **Nothing else.** Files that are not outputs are never touched.
 
 ``tests/verbs/test_outdir.py`` holds every kind of output to these rules and checks that no
@@ -42,8 +42,8 @@ from __future__ import annotations
 
 import contextlib
 import os
+import secrets
 import stat
-import tempfile
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -92,15 +92,18 @@ def check_writable(folder: Path, what: str, shown: str, name: str = "") -> None:
         whole = len(os.fsencode(os.path.abspath(folder / name)))
         if whole > PATH_MAX:
             raise ParameterError(f"{what} {shown}: the path has {whole} bytes; at most {PATH_MAX}")
-    try:
-        fd, probe = tempfile.mkstemp(prefix=TEMP_PREFIX, suffix="-probe", dir=folder)
+    probe = folder / f"{TEMP_PREFIX}{secrets.token_hex(4)}-probe"
+    try:  # named first: the probe is removed whatever interrupts it once it exists
+        fd = os.open(probe, os.O_RDWR | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0))
     except OSError as exc:
         raise ParameterError(
             f"{what} {shown}: cannot create a file in the folder {shorten(repr(str(folder)))} "
             f"({exc.strerror or exc})"
         ) from None
-    os.close(fd)
-    os.unlink(probe)
+    try:
+        os.close(fd)
+    finally:
+        os.unlink(probe)
 
 
 def output_folder(out: str | os.PathLike[str], parents: bool = False, what: str = "--out") -> Path:
@@ -306,18 +309,30 @@ class OutputTransaction:
         key = os.path.abspath(target)
         if key in self._staged:
             raise ValueError(f"output {os.fspath(name)!r} is staged twice")
-        try:
-            fd, tmp = tempfile.mkstemp(
-                prefix=TEMP_PREFIX, suffix="-" + temp_tail(target.name), dir=target.parent
-            )  # O_EXCL: never follows a planted link
-        except OSError as exc:
-            raise self._error(
-                target, what, f"cannot create a temporary file ({exc.strerror or exc})"
-            ) from None
+        # the name is registered before the file is created, so that a signal's exception at
+        # any moment after the creation (another thread's signal runs its Python handler in
+        # the main thread at any bytecode) leaves no file that abort() does not know of
+        flags = os.O_RDWR | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0)
+        for _ in range(100):
+            tmp = target.parent / f"{TEMP_PREFIX}{secrets.token_hex(4)}-{temp_tail(target.name)}"
+            self._staged[key] = _Staged(target, tmp, what)
+            try:
+                fd = os.open(tmp, flags, 0o600)  # O_EXCL: never follows a planted link
+            except FileExistsError:
+                del self._staged[key]
+                continue
+            except OSError as exc:
+                del self._staged[key]
+                raise self._error(
+                    target, what, f"cannot create a temporary file ({exc.strerror or exc})"
+                ) from None
+            break
+        else:
+            del self._staged[key]
+            raise self._error(target, what, "cannot create a temporary file (100 names taken)")
         os.close(fd)
-        self._staged[key] = _Staged(target, Path(tmp), what)
         self.paths.append(target)
-        return Path(tmp)
+        return tmp
 
     def write(
         self, name: str | os.PathLike[str], content: Content, what: str | None = None
