@@ -11,6 +11,7 @@ their parent, and an interrupt kills them at once, unawaited
 
 from __future__ import annotations
 
+import atexit
 import concurrent.futures as cf
 import contextlib
 import ctypes
@@ -433,6 +434,22 @@ def _kill_cluster(cluster) -> None:
         cluster.close(timeout=2)
 
 
+def _drop_unfinished_clusters() -> None:
+    """After an interrupt or an error: every local cluster distributed still holds, killed.
+
+    A cluster whose start was interrupted was never returned to us, but distributed keeps
+    it and, at exit, closes it again from an ``atexit`` hook that can fail on its half-started
+    workers and print a traceback after the command's one line. The workers are ended
+    here, so the hook is removed.
+    """
+    with contextlib.suppress(Exception):
+        from distributed.deploy import spec
+
+        for c in list(getattr(spec.SpecCluster, "_instances", ())):
+            _kill_cluster(c)
+        atexit.unregister(spec.close_clusters)
+
+
 def run_dask(
     tasks: Iterable[Task],
     fn: PointFn,
@@ -525,6 +542,8 @@ def run_dask(
                     cluster.close()
             else:
                 _kill_cluster(cluster)
+        if not finished and address is None:
+            _drop_unfinished_clusters()
         stack.close()
         if finished:
             release_logs()
