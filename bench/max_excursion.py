@@ -19,31 +19,29 @@ import time
 import numpy as np
 from scipy.optimize import minimize
 
+from wormsym.optimize import Problem
 from wormsym.optimize.bounds import excursion_limit
+from wormsym.optimize.core import orbit_excursion, square_wave_excursion
 from wormsym.paper.reproduce import PAPER
-from wormsym.simulate import PiecewiseConstant, periodic_orbit
-from wormsym.simulate.result import summary
+from wormsym.simulate import PiecewiseConstant
 
 
-def excursion(levels, weights, T: float, f_bw: float, f_fw: float) -> float:
+def excursion(levels, weights, prob: Problem) -> float:
     """``E`` of the half-wave-symmetric force (0 where it has no periodic orbit)."""
+    T = prob.T
     w = np.abs(weights) + 1e-6
     d = w / w.sum() * T / 2
     breaks = [0.0, *np.cumsum(d), *(T / 2 + np.cumsum(d))]
     breaks[-1] = T
     force = PiecewiseConstant(tuple(breaks), (*levels, *(-v for v in levels)), periodic=True)
-    try:
-        orb = periodic_orbit((f_fw, f_bw), force, tol=1e-12)
-    except (RuntimeError, ValueError):
-        return 0.0
-    E = summary(orb.result, T)["E"]
-    return E if abs(orb.d_drift) <= 1e-9 * max(1.0, E) else 0.0
+    return orbit_excursion(prob, force) or 0.0
 
 
 def main() -> int:
+    prob = Problem("speed", "at-most", PAPER)
     T, fb, ff, fu = PAPER.T, PAPER.f_bw, PAPER.f_fw, PAPER.f_u
     rng = np.random.default_rng(0)
-    square = excursion([fu], [1.0], T, fb, ff)
+    square = square_wave_excursion(prob)
     best, t0 = 0.0, time.perf_counter()
     for n in (2, 3, 4):
         for start in range(4):
@@ -52,7 +50,7 @@ def main() -> int:
                 x0[:n] = fu
 
             def loss(x, n=n):
-                return -excursion(np.clip(x[:n], -fu, fu), x[n:], T, fb, ff)
+                return -excursion(np.clip(x[:n], -fu, fu), x[n:], prob)
 
             r = minimize(loss, x0, method="Nelder-Mead",
                          options={"maxiter": 400, "xatol": 1e-6, "fatol": 1e-9})  # fmt: skip

@@ -80,22 +80,30 @@ def relay_max_excursion(prob: Problem) -> float:
     return relay(prob.T, prob.f_bw, prob.f_fw, prob.f_u, prob.f_bw).E
 
 
-def square_wave_excursion(prob: Problem) -> float | None:
-    """``E`` of the square wave ``f = +-f_u`` (half a period each), or None without an orbit.
+def orbit_excursion(prob: Problem, force: PiecewiseConstant) -> float | None:
+    """``E`` of the periodic orbit of ``force`` (period ``prob.T``), or None without one.
 
-    Its periodic orbit by the exact-event simulator (``d`` returns by the half-wave
-    symmetry). At the paper's constants it reaches 62.434, beyond the relay gaits' 60.45;
-    a search over half-wave-symmetric forces of 2-4 levels per half period (Nelder-Mead, 12
-    starts) found nothing further (chapter 10).
+    The orbit by the exact-event simulator; None where none is found or ``d`` does not
+    return (drift above ``1e-9`` of ``E``).
     """
-    T, fu = prob.T, prob.f_u
-    force = PiecewiseConstant((0.0, T / 2, T), (fu, -fu), periodic=True)
     try:
         orb = periodic_orbit((prob.f_fw, prob.f_bw), force, tol=1e-12)
     except (RuntimeError, ParameterError):
         return None
-    E = summary(orb.result, T)["E"]
+    E = summary(orb.result, prob.T)["E"]
     return E if abs(orb.d_drift) <= 1e-9 * max(1.0, E) else None
+
+
+def square_wave_excursion(prob: Problem) -> float | None:
+    """``E`` of the square wave ``f = +-f_u`` (half a period each), or None without an orbit.
+
+    ``d`` returns by the half-wave symmetry. At the paper's constants it reaches 62.434,
+    beyond the relay gaits' 60.45; a search over half-wave-symmetric forces of 2-4 levels
+    per half period (``bench/max_excursion.py``, Nelder-Mead, 12 starts) found nothing
+    further (chapter 10).
+    """
+    T, fu = prob.T, prob.f_u
+    return orbit_excursion(prob, PiecewiseConstant((0.0, T / 2, T), (fu, -fu), periodic=True))
 
 
 def relay_on_curve(prob: Problem, L: float, F: float):
