@@ -14,7 +14,7 @@ from fractions import Fraction as Fr
 
 import numpy as np
 import pytest
-from hypothesis import assume, example, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 from wormsym.optimize import bounds, lobe_bound
@@ -95,6 +95,7 @@ def random_force_verdict(
         assert s["V"] <= bounds.speed_bound_all(T, E, fb, ff, fu) * (1 + 1e-9)
         assert s["V"] <= bounds.speed_bound_anisotropy(T, fb, ff, fu) * (1 + 1e-9) + 1e-12
         assert s["V"] <= bounds.speed_bound_turns(T, E, fb, ff, fu) * (1 + 1e-9) + 1e-12
+        assert s["V"] <= bounds.speed_bound_windows(T, fb, ff, fu) * (1 + 1e-9) + 1e-12
         # the closed-form bounds of the speed problem, E = L at its own E, E <= L above it
         assert s["V"] <= bounds.speed_bound_closed(T, E, fb, ff, fu) * (1 + 1e-9) + 1e-12
         L_above = E * 1.37 + 0.5
@@ -687,7 +688,8 @@ def test_turns_bound_at_most_covers_every_excursion_below_L(ratio, L, frac):
     assert pointwise <= at_most * (1 + 1e-12)
     assert at_most <= bounds.speed_bound_all(T, L, fb, ratio, fu) * (1 + 1e-12)
     assert bounds.speed_bound_closed(T, L, fb, ratio, fu) <= at_most * (1 + 1e-12)
-    assert bounds.speed_bound_closed(T, L, fb, ratio, fu, "at-most") == at_most
+    windows = bounds.speed_bound_windows(T, fb, ratio, fu)
+    assert bounds.speed_bound_closed(T, L, fb, ratio, fu, "at-most") == min(at_most, windows)
 
 
 def test_turns_bound_falls_with_E_and_needs_f_u_above_4_beta():
@@ -772,3 +774,135 @@ def test_square_wave_reaches_62_43_below_the_excursion_limit():
     E = float(ext["d_max"] - ext["d_min"])
     assert E == pytest.approx(62.434090909, abs=1e-6)
     assert E > 60.45 and E < bounds.excursion_limit(10.0, 1.0, 0.1, 5.0) * (1 - 0.03)
+
+
+# -- the impulse-windows bound -------------------------------------------------------------
+def test_windows_bound_by_hand_at_one_point():
+    """T = 10, f_bw = 1, f_fw = 1/2, f_u = 5: alpha = 3/4, beta = 1/4, so the two-window case
+    is T beta (f_u^2 + f_fw^2)/(4 alpha f_u) = (10/4)(101/4)/15 = 101/24 (by hand); the
+    one-window case (at most 2.09, its value at u_a = 0: (3/4) 5 (10/3)^2 / 20 = 25/12) is
+    below it, and the relay gait's 25/6 is within the factor 1 + 1/100."""
+    got = bounds.speed_bound_windows(10.0, 1.0, 0.5, 5.0)
+    assert got == pytest.approx(101 / 24, rel=1e-14)
+    assert bounds._one_window(10.0, 0.75, 0.25, 0.5, 5.0) < 25 / 12
+    assert got / (25 / 6) == pytest.approx(1.01, rel=1e-14)
+
+
+@given(
+    ff=st.floats(0.01, 0.999),
+    fu_over=st.floats(1.0, 10.0),
+    T=st.floats(0.5, 20.0),
+)
+@settings(max_examples=60, deadline=None)
+def test_one_window_case_is_where_its_two_terms_meet(ff, fu_over, T):
+    """The one-window case against a direct maximisation of ``min(first, second)`` over a
+    fine grid of ``u_a``: never below any grid value, and within the grid's step of the
+    largest."""
+    fb = 1.0
+    fu = fu_over * fb
+    alpha, beta = (ff + fb) / 2, (fb - ff) / 2
+    G, b = beta * T / alpha, beta / (2 * alpha)
+    ua = np.linspace(0.0, fu * G, 200001)
+    vals = np.minimum(ua + b * ff * T, alpha * fu * (G - ua / fu) ** 2 / (4 * ff * T))
+    got = bounds._one_window(T, alpha, beta, ff, fu)
+    assert got >= vals.max() * (1 - 1e-12)
+    assert got <= vals.max() + (ua[1] - ua[0]) * 1.0001
+
+
+@given(
+    data=st.data(),
+    n=st.integers(2, 6),
+    ratio=st.sampled_from([0.1, 0.3, 0.5, 0.7, 0.9, 0.99]),
+    fu=st.sampled_from([1.0, 1.3, 2.0, 5.0]),
+)
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+def test_no_point_of_the_windows_relaxation_beats_the_two_window_bound(data, n, ratio, fu):
+    """Random points of the relaxation with ``n`` windows (impulses, slacks and gaps drawn,
+    ``u_a(1)`` the largest the turn inequalities allow): ``sum P_k (u_a(k) + b P_k)/(f_fw T)``
+    never exceeds the two-window case. This checks the merging argument and the
+    combination, not only their end formula. About one draw in ten is feasible (``u >= 0``
+    everywhere), so the filter health check is off."""
+    T, fb = 10.0, 1.0
+    ff = ratio * fb
+    alpha, beta = (ff + fb) / 2, (fb - ff) / 2
+    c, b = beta / alpha, beta / (2 * alpha)
+    pos = st.floats(0.0, 1.0)
+    wp = np.array(data.draw(st.lists(pos, min_size=n, max_size=n)))
+    ws = np.array(data.draw(st.lists(pos, min_size=2 * n, max_size=2 * n)))
+    assume(wp.sum() > 1e-6 and ws.sum() > 1e-6)
+    P = wp / wp.sum() * ff * T
+    slack = ws / ws.sum() * c * T  # the windows' slacks g' and the gaps g: u returns
+    gp, g = slack[:n], slack[n:]
+    # u_a(k), u_b(k) = x + offsets; the turn in gap k: u_b(k) + u_a(k+1) <= f_u g_k
+    oa, ob = np.zeros(n), np.zeros(n)
+    for k in range(n):
+        ob[k] = oa[k] + c * P[k] - ff * gp[k]
+        if k + 1 < n:
+            oa[k + 1] = ob[k] - ff * g[k]
+    assert ob[-1] - ff * g[-1] == pytest.approx(0.0, abs=1e-9)  # back to u_a(1)
+    nxt = np.roll(oa, -1)
+    x = float(np.min((fu * g - ob - nxt) / 2))
+    assume(x + min(oa.min(), ob.min()) >= 0)  # u >= 0 everywhere
+    value = float(np.sum(P * (x + oa + b * P))) / (ff * T)
+    two = T * beta * (fu * fu + ff * ff) / (4 * alpha * fu)
+    assert value <= two * (1 + 1e-12)
+    assert value <= bounds.speed_bound_windows(T, fb, ff, fu) * (1 + 1e-12)
+
+
+def test_the_two_window_bound_is_the_relaxations_supremum():
+    """A point of the two-window relaxation reaches the bound: all impulse in window 2
+    (``s = 0``), gap ``gamma = (f_u - f_fw) c T / (2 f_u)``, ``x`` at both turn inequalities."""
+    T, fb = 10.0, 1.0
+    for ff, fu in ((0.1, 5.0), (0.5, 5.0), (0.9, 1.2)):
+        alpha, beta = (ff + fb) / 2, (fb - ff) / 2
+        c, b = beta / alpha, beta / (2 * alpha)
+        gam = (fu - ff) * c * T / (2 * fu)
+        x = (fu + ff) * gam / 2
+        assert x == pytest.approx((fu - ff) * (c * T - gam) / 2, rel=1e-14)
+        value = x - ff * gam + b * ff * T  # x - f_fw (1 - s) gamma + b f_fw T at s = 0
+        two = T * beta * (fu * fu + ff * ff) / (4 * alpha * fu)
+        assert value == pytest.approx(two, rel=1e-13)
+
+
+def test_the_relay_gait_at_full_pump_is_within_the_windows_factor():
+    """The relay gait with full pump ``c = f_bw`` and relay force ``f_u``, simulated exactly:
+    ``V = f_u T beta / (4 alpha)`` and the windows bound is ``1 + (f_fw/f_u)^2`` times it
+    wherever the two-window case is the larger (every ratio from 0.3 at ``f_u = 5 f_bw``)."""
+    from wormsym.optimize.relay import relay
+
+    T, fb, fu = 10.0, 1.0, 5.0
+    for ratio in (0.3, 0.5, 0.7, 0.9, 0.99, 0.999):
+        ff = ratio * fb
+        rg = relay(T, fb, ff, fu, fb)
+        f = PiecewiseConstant(
+            tuple(np.concatenate([[0.0], np.cumsum([d for d, _ in rg.segments])])),
+            tuple(v for _, v in rg.segments), periodic=True,
+        )  # fmt: skip
+        orb = periodic_orbit((ff, fb), f, tol=1e-13)
+        V = summary(orb.result, T)["V"]
+        alpha, beta = (ff + fb) / 2, (fb - ff) / 2
+        assert V == pytest.approx(fu * T * beta / (4 * alpha), rel=1e-9)
+        w = bounds.speed_bound_windows(T, fb, ff, fu)
+        assert w / V == pytest.approx(1 + (ff / fu) ** 2, rel=1e-8)
+
+
+def test_windows_bound_vanishes_linearly_near_isotropy():
+    """``V_W / beta = T (f_u^2 + f_fw^2)/(4 alpha f_u)`` at 0.9, 0.99, 0.999 (the two-window
+    case), below the anisotropy and turns bounds there, and the verdicts' closed bound is
+    at most it at every ``L``."""
+    T, fb, fu = 10.0, 1.0, 5.0
+    for ratio in (0.9, 0.99, 0.999):
+        ff = ratio * fb
+        alpha, beta = (ff + fb) / 2, (fb - ff) / 2
+        w = bounds.speed_bound_windows(T, fb, ff, fu)
+        assert w / beta == pytest.approx(T * (fu**2 + ff**2) / (4 * alpha * fu), rel=1e-13)
+        assert w < bounds.speed_bound_anisotropy(T, fb, ff, fu)
+        for L in (1.0, 10.0, 60.0):
+            assert w < bounds.speed_bound_turns(T, L, fb, ff, fu)
+            for exc in ("equal", "at-most"):
+                assert bounds.speed_bound_closed(T, L, fb, ff, fu, exc) <= w
+
+
+def test_windows_bound_needs_forward_friction():
+    assert bounds.speed_bound_windows(10.0, 1.0, 0.0, 5.0) == math.inf
+    assert bounds.speed_bound_windows(10.0, 1.0, 0.5, 0.4) == math.inf  # f_u < f_fw

@@ -42,7 +42,24 @@ def check_runs(pieces, T, fb, ff, fu, V, E):
     up = sum(r.e for r in runs if r.sign > 0)
     down = sum(r.e for r in runs if r.sign < 0)
     assert up == pytest.approx(down, rel=1e-8, abs=tol)
+    check_chain(runs, ff, fu, tol)
+    assert V <= bounds.speed_bound_windows(T, fb, ff, fu) * (1 + 1e-9) + 1e-12
     return runs
+
+
+def check_chain(runs, ff, fu, tol):
+    """The impulse-windows facts between consecutive windows (module docstring of
+    ``wormsym.optimize.bounds``, *the impulse-windows bound*): across the gap ``g`` from
+    ``t_b`` of one window to ``t_a`` of the next, ``u_a = u_b - f_fw g`` (``u`` falls at
+    exactly ``f_fw`` there) and ``u_b + u_a <= f_u g`` (the turn inside the gap)."""
+    imp = [k for k, r in enumerate(runs) if r.P > tol]
+    for i, k in enumerate(imp):
+        j = imp[(i + 1) % len(imp)]
+        between = [(k + q) % len(runs) for q in range(1, (j - k) % len(runs) or len(runs))]
+        gap = runs[k].tau - runs[k].head - runs[k].D + sum(runs[q].tau for q in between)
+        gap += runs[j].head
+        assert runs[j].u_a == pytest.approx(runs[k].u_b - ff * gap, abs=tol)
+        assert runs[k].u_b + runs[j].u_a <= fu * gap + tol
 
 
 def orbit_runs(values, fracs, strokes, lengths, ff=FF, fb=FB):
@@ -175,7 +192,8 @@ def _run_value_brute(tau, ell, mu, fb=FB, ff=FF, fu=FU, n=1601):
 
 
 @pytest.mark.parametrize(
-    ("tau", "ell", "mu"), [(3.0, 20.0, 4.1), (1.5, 6.0, 2.0), (2.2, 12.0, 3.0)]
+    ("tau", "ell", "mu"),
+    [(3.0, 20.0, 4.1), (1.5, 6.0, 2.0), (2.2, 12.0, 3.0), (2.2, 12.0, -1.0), (1.5, 6.0, -0.3)],
 )
 def test_run_value_table_is_above_every_run_of_its_cell(tau, ell, mu):
     """The table's entry at ``(tau, ell)`` bounds every run the inequalities admit there (a
@@ -190,7 +208,7 @@ def test_run_value_table_is_above_every_run_of_its_cell(tau, ell, mu):
     assert got <= brute * 1.03 + 1e-9
 
 
-@pytest.mark.parametrize("mu", [0.5, 2.0, 4.1])
+@pytest.mark.parametrize("mu", [-1.0, 0.5, 2.0, 4.1])
 def test_run_value_table_is_above_its_pointwise_maximum_everywhere(mu):
     """Every entry of the table (branch and bound over cells of ``s``) is at least the
     largest value of the cell function at single points ``s`` (``s0 = s1 = s``: the exact
@@ -208,6 +226,36 @@ def test_run_value_table_is_above_its_pointwise_maximum_everywhere(mu):
     assert (W >= point * (1 - 1e-12) - 1e-15).all()
     assert (W <= point + 0.01 * point.max()).all()  # within 1 % of the largest entry
     assert point.max() > 0
+
+
+@pytest.mark.parametrize(
+    ("ff", "L", "gait"),
+    # the four-lobe gait at the paper's constants; the relay gait at full pump (c = f_bw,
+    # F = f_u: V = f_u T beta/(4 alpha), E = 20.15 <= L) at f_fw/f_bw = 0.7
+    [(0.1, 20.0, 5.158009), (0.7, 23.58871, 5.0 * 10.0 * 0.15 / (4 * 0.85))],
+)
+def test_every_price_gives_a_bound_above_a_gait(ff, L, gait):
+    """``mu f_fw T`` plus the knapsack is a bound for every real ``mu``: below ``f_u h/2``
+    the runs shorter than a time cell are charged by their time. A gait known at these
+    constants stays below it at prices on both sides of that floor and below zero."""
+    grid = (40, 8)
+    floor = FU * T / grid[0] / 2
+    for mu in (-2.0, -0.5, 0.0, floor / 2, floor, 1.0, 4.0):
+        got = lobe_bound._lobe_value(T, L, FB, ff, FU, mu, grid) / (ff * T)
+        assert got >= gait, (mu, got)
+
+
+def test_runs_shorter_than_a_time_cell_are_charged_by_their_time():
+    """On a grid of 4 time cells the relay gait of period ``T/8``, tiled 8 times, has only
+    runs shorter than a cell (``T/16`` against ``h = T/4``): the knapsack holds none of them,
+    and below ``mu = f_u h/2`` the bound stands only by their charge ``alpha (f_u h/2 - mu)``
+    per unit time. The gait stays below it at every price."""
+    from wormsym.optimize.relay import relay
+
+    rg = relay(T / 8, FB, FF, FU, FB)
+    for mu in (-1.0, 0.0, 0.5 * FU * T / 8):
+        got = lobe_bound._lobe_value(T, rg.E, FB, FF, FU, mu, (4, 4)) / (FF * T)
+        assert got >= rg.V, (mu, got, rg.V)
 
 
 def test_side_capacity_is_the_largest_sum_over_splits():

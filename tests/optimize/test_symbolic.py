@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from fractions import Fraction as Fr
 
 import numpy as np
 import pytest
@@ -42,6 +43,13 @@ def test_closed_forms_equal_the_numeric_code():
             float(symbolic.max_excursion().subs(sub)),
             rel_tol=1e-12,
         )
+    # the windows bound's two-window case, exactly at rational points
+    sym = symbolic.speed_bound_windows()
+    for T, fb, ff, fu in ((10, 1, Fr(1, 2), 5), (7, 3, 1, 4), (Fr(5, 2), 2, Fr(1, 10), 9)):
+        want = sym.subs({T_: T, fb_: fb, ff_: ff, fu_: fu})
+        num = bounds.speed_bound_windows(float(T), float(fb), float(ff), float(fu))
+        one = bounds._one_window(float(T), (ff + fb) / 2, (fb - ff) / 2, float(ff), float(fu))
+        assert math.isclose(num, max(float(want), one), rel_tol=1e-14)
     # at c = f_bw, F = f_u the relay's V is T beta f_u / (4 alpha), the paper's V_max
     V = sp.factor((cf.X / T_).subs({symbolic.c: fb_, symbolic.F: fu_}))
     assert sp.simplify(V - T_ * (fb_ - ff_) * fu_ / (4 * (fb_ + ff_))) == 0

@@ -142,30 +142,37 @@ bounded from above, with every step an inequality. (1) With ``s = u_a + u_b`` an
 ``C <= a P - k P^2`` with ``a = (s (1 - f_fw/f_u) + f_fw tau)/2``, ``k = f_fw/(2 alpha)``. With
 ``u_a^2 + u_b^2 >= s^2/2``, a run's least excursion ``lo = (u_a^2 + u_b^2)/f_u + 2C/alpha``
 (``<= e``) gives ``C <= alpha (lo - s^2/(2 f_u))/2``, and ``0 <= s <= f_u tau``,
-``s^2 <= 2 f_u lo``. (2) Price the impulse: for every ``mu >= 0``,
+``s^2 <= 2 f_u lo``. (2) Price the impulse: for every real ``mu``,
 ``sum C = sum (C - mu P) + mu sum P = sum (C - mu P) + mu f_fw T``. A run's ``C - mu P`` is at
 most ``w(tau, lo)``, the largest of ``min(a P - k P^2, alpha (lo - s^2/(2 f_u))/2) - mu P`` over
 those ``s`` and ``0 <= P <= alpha (tau - s/f_u)`` (0 for a run without impulse); ``w`` grows
 with ``tau`` and with ``lo`` (its constraints loosen), and ``lo <= e <= min(L, kappa tau^2)``.
 On a cell of ``s`` the largest value is at most that with ``a`` at the cell's top and the
-other terms at its bottom, a concave function of ``P`` maximised in closed form
-(:func:`wormsym.optimize.lobe_bound.run_value_table`). (3) The balance: the rises' ``e`` add
-up to the falls', and each ``e`` lies in ``[lo, min(L, kappa tau^2)]``, so the rises' ``lo``
-add up to at most the falls' ``sum min(L, kappa tau^2)``, which is at most
+other terms at its bottom, a concave function of ``P``, maximised exactly over its
+candidates: the parabola's clipped stationary point, its two crossings of the constant and
+the end of the range (:func:`wormsym.optimize.lobe_bound.run_value_table`). (3) The balance:
+the rises' ``e`` add up to the falls', and each ``e`` lies in ``[lo, min(L, kappa tau^2)]``,
+so the rises' ``lo`` add up to at most the falls' ``sum min(L, kappa tau^2)``, which is at most
 ``K(t) = q L + min(L, kappa (t - q t_L)^2)`` for the falls' total time ``t`` (``t_L =
 sqrt(L/kappa)``, ``q = floor(t/t_L)``: ``min(L, kappa tau^2)`` is convex up to ``t_L`` and flat
 after, so two short runs merge without losing capacity), and symmetrically.
 (4) On a grid (``h = T/N``, ``delta = L/M``) a run with ``tau`` in ``((i-1)h, ih]`` and ``lo`` in
 ``((j-1)delta, j delta]`` is worth at most ``W_ij = w(ih, j delta)`` and uses more than
 ``(i-1)h`` of time and ``(j-1) delta`` of ``lo``. A run with ``tau <= h`` is worth at most
-``(a - mu) P <= 0`` when ``mu >= f_u h/2`` (``a <= f_u tau/2``); drop it. The largest sum
+``(a - mu) P <= (f_u h/2 - mu) P <= c tau`` with ``c = alpha (f_u h/2 - mu)_+``
+(``a <= f_u tau/2``, ``P <= alpha tau``): with ``q = floor(t/h)`` for the total time ``t`` of
+such runs of one sign, they are worth less than ``c h (q + 1)``, and the others of that sign
+use at most ``n - q`` cells of its ``n`` (their ``tau`` exceed ``(i-1) h``). The largest sum
 ``G(n, m)`` of ``W`` over runs of one sign with ``sum (i-1) <= n`` and ``sum (j-1) <= m`` is an
-unbounded knapsack, solved exactly by dynamic programming over ``n``; with ``n_r =
+unbounded knapsack, solved exactly by dynamic programming over ``n``, then replaced by
+``max over q of G(n - q, m) + c h (q + 1)`` for the short runs (``= G`` when
+``mu >= f_u h/2``, where they are worth nothing; their ``lo`` is dropped from the balance, a
+relaxation); with ``n_r =
 floor(t_r/h)`` for the rises' time ``t_r`` (the falls have ``t_f <= T - n_r h``),
 ``sum (C - mu P) <= max over n_r of G(n_r, floor(K(T - n_r h)/delta)) + G(N - n_r,
 floor(K((n_r + 1) h)/delta))``. So ``V <= (mu f_fw T + that)/(f_fw T)`` for every admissible
-gait with ``E <= L``, for every ``mu >= f_u h/2`` and every grid; the choice of ``mu`` (a
-golden section on a coarse grid: the value is convex in ``mu``) only makes it tighter. Two
+gait with ``E <= L``, for every real ``mu`` and every grid; the choice of ``mu`` (a golden
+section on a coarse grid: the value is convex in ``mu``) only makes it tighter. Two
 equal unit masses; it bounds every gait with ``E <= L`` directly (each run's ``e`` is at most
 ``L``), so ``E = L`` too; its computed values on different grids need not grow with ``L``.
 
@@ -249,6 +256,42 @@ least of this and (d). Neither grows with ``E``, so for ``E <= L``
 :func:`speed_bound_turns_at_most` takes the largest value over every ``E <= L`` of the least
 of it and :func:`speed_bound_all` (which grows with ``E``).
 
+*The impulse-windows bound* (:func:`speed_bound_windows`). Take the runs of the per-lobe
+inequalities above (maximal intervals where ``v`` keeps a weak sign), each with its impulse ``P
+= int rho`` and ``C = int u rho`` (``V = sum C / (f_fw T)``, ``sum P = f_fw T``), and call a
+run's *window* ``[t_a, t_b]``, from its first to its last instant of impulse. With ``b = beta/(2
+alpha)``, ``c = beta/alpha`` and the per-lobe facts (1)-(3): (i) ``C <= (u_a + b P) P`` and
+``u_b = u_a + c P - f_fw g'`` with ``g' = D - P/alpha >= 0``. Outside the windows ``rho = 0``:
+both friction forces are ``f_fw``, so ``u' = -f_fw`` and ``v' = f``. Number the runs that take
+impulse ``k = 1 .. n`` in the period's (cyclic) order and let the *gap* ``g_k`` run from ``t_b``
+of window ``k`` to ``t_a`` of window ``k + 1``: (ii) ``u_a(k+1) = u_b(k) - f_fw g_k``; (iii) run
+``k`` ends inside the gap, where ``v`` vanishes, and ``|v| >= u`` at ``t_b`` and ``t_a``
+(per-lobe fact (b)) while ``|v'| <= f_u``: ``u_b(k) + u_a(k+1) <= f_u g_k``. ``u`` returns, so
+``sum (g' + g) = c T``.
+(n >= 2) Bound ``sum P_k (u_a(k) + b P_k)`` under (i)-(iii). Merging two neighbouring windows
+(the gap between them becomes slack of the merged window, which keeps ``u_a(k)`` and takes ``P_k
++ P_(k+1)``) drops one constraint (iii) and raises the objective by ``P_(k+1) (u_a(k) + c P_k -
+u_a(k+1)) >= 0`` (``u_a(k+1) <= u_b(k) <= u_a(k) + c P_k``): ``n = 2`` is the worst case. There,
+moving a window's slack ``g'`` into the gap after it keeps both ``u_a`` and loosens (iii) (its
+left side grows by ``f_fw delta``, its right by ``f_u delta``), so ``g' = 0``. With ``x =
+u_a(1)``, ``P_1 = s f_fw T``, ``g_1 = gamma`` and ``g_2 = c T - gamma``, (iii) reads ``x <= (f_u
++ f_fw) gamma / 2 - c s f_fw T`` and ``x <= (f_u - f_fw)(c T - gamma) / 2``, and ``V <= x - f_fw
+(1 - s) gamma + b f_fw T``. Their combination with weights ``lambda = (f_u + f_fw (1 - 2 s)) /
+(2 f_u)`` (in ``[0, 1]``) and ``1 - lambda`` removes ``gamma``: ``V <= c T ((f_u - f_fw)^2 / 2 -
+2 f_fw^2 s (1 - s)) / (2 f_u) + c T f_fw / 2 <= T beta (f_u^2 + f_fw^2) / (4 alpha f_u)``
+(:func:`wormsym.optimize.symbolic.speed_bound_windows` checks the identity).
+(n = 1) One run takes all the impulse; the others (at least one) take none, so ``v' = f`` on
+them and each moves ``d`` by at most ``f_u tau^2 / 2``; they hold every run of the other sign,
+whose moves add up to the impulse run's ``e >= 2 C / alpha`` (per-lobe fact (2)), so ``C <=
+alpha f_u tau_0^2 / 4`` for their total time ``tau_0 <= T - D - u_a / f_u <= c T - u_a / f_u``
+(the impulse run's head lasts at least ``u_a / f_u``; ``D >= P / alpha = f_fw T / alpha``). With
+``C <= (u_a + b f_fw T) f_fw T``: ``V <= min(u_a + b f_fw T, alpha f_u (c T - u_a / f_u)^2 / (4
+f_fw T))``, at most its value where the two meet (the first grows with ``u_a``, the second
+falls). (``n = 0`` is impossible: ``sum P = f_fw T > 0``.) The bound is the larger of the two
+cases, for every excursion; it is linear in ``beta``. The relay gait with full pump ``c = f_bw``
+and relay force ``f_u`` reaches ``f_u T beta / (4 alpha)``, so where the first case is the
+larger the bound is within the factor ``1 + (f_fw / f_u)^2`` of it.
+
 *Energy floor* (:func:`energy_floor`, :func:`wormsym.derive.optimal.problem2`):
 ``P_u >= f_fw / T``, with equality iff no block slides backward.
 """
@@ -276,6 +319,7 @@ __all__ = [
     "speed_bound_turns",
     "speed_bound_turns_at_most",
     "speed_bound_closed",
+    "speed_bound_windows",
     "impulse_mean",
     "energy_floor",
     "v_max",
@@ -519,6 +563,56 @@ def speed_bound_all(T: float, L: float, f_bw: float, f_fw: float, f_u: float) ->
         speed_bound_period(T, f_bw, f_fw, f_u),
         speed_bound_anisotropy(T, f_bw, f_fw, f_u),
     )
+
+
+def speed_bound_windows(T: float, f_bw: float, f_fw: float, f_u: float) -> float:
+    """``V`` of every periodic gait is at most this, whatever its excursion (the windows bound).
+
+    Two unit masses of one friction (module docstring, *the impulse-windows bound*, where
+    it is proved): ``u`` is chained through the runs' impulse windows, it falls at exactly
+    ``f_fw`` between them, and each turn of ``d`` between two windows takes a time that
+    grows with ``u`` on both sides. The largest of two cases:
+
+    - at least two runs take impulse: ``V <= T beta (f_u^2 + f_fw^2) / (4 alpha f_u)``, the
+      relay gait's ``f_u T beta / (4 alpha)`` (full pump, relay force ``f_u``) times
+      ``1 + (f_fw/f_u)^2``;
+    - one run takes all of it: ``V <= max over u_a >= 0 of min(u_a + beta f_fw T/(2 alpha),
+      alpha f_u (beta T/alpha - u_a/f_u)^2 / (4 f_fw T))``, the second from the excursion
+      that the impulse-free runs must give back.
+
+    Linear in ``beta = (f_bw - f_fw)/2`` as the anisotropy vanishes. ``inf`` without
+    ``f_fw > 0``.
+
+    Parameters
+    ----------
+    T : float
+        The period.
+    f_bw, f_fw, f_u : float
+        The frictions and the actuator's bound (``f_u >= f_fw``).
+
+    Returns
+    -------
+    float
+    """
+    if not (f_fw > 0 and f_u >= f_fw and T > 0):
+        return math.inf
+    alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
+    two = T * beta * (f_u * f_u + f_fw * f_fw) / (4 * alpha * f_u)
+    return max(two, _one_window(T, alpha, beta, f_fw, f_u))
+
+
+def _one_window(T: float, alpha: float, beta: float, f_fw: float, f_u: float) -> float:
+    """The windows bound's case of one run with impulse (module docstring)."""
+    G, b = beta * T / alpha, beta / (2 * alpha)  # the time without impulse, C <= (u_a + b P) P
+    top = alpha * f_u * G * G / (4 * f_fw * T)  # the second term at u_a = 0
+    if b * f_fw * T >= top:
+        return top
+    # u_a + b f_fw T = alpha w^2 / (4 f_fw T f_u), w = f_u G - u_a: the positive root
+    B, C0 = 2 * f_fw * T * f_u, 4 * f_fw * T * f_u * (f_u * G + b * f_fw * T)
+    w = C0 / (B + math.sqrt(B * B + alpha * C0))
+    if w >= f_u * G:
+        return top
+    return f_u * G - w + b * f_fw * T
 
 
 def impulse_mean(t0, t1, u0, u1, f_fw: float) -> tuple[float, float]:
@@ -768,9 +862,12 @@ def speed_bound_closed(
     """The least of the closed-form speed bounds of the speed problem: ``E = L`` or ``E <= L``.
 
     ``E = L``: the least of :func:`speed_bound_all` and :func:`speed_bound_turns` at ``L``;
-    ``E <= L``: :func:`speed_bound_turns_at_most`. The verdicts use the least of this and
-    the per-lobe bound, :func:`wormsym.optimize.lobe_bound.speed_bound_problem`.
+    ``E <= L``: :func:`speed_bound_turns_at_most`; both with :func:`speed_bound_windows`
+    (it holds for every excursion). The verdicts use the least of this and the per-lobe
+    bound, :func:`wormsym.optimize.lobe_bound.speed_bound_problem`.
     """
+    windows = speed_bound_windows(T, f_bw, f_fw, f_u)
     if excursion == "equal":
-        return min(speed_bound_all(T, L, f_bw, f_fw, f_u), speed_bound_turns(T, L, f_bw, f_fw, f_u))
-    return speed_bound_turns_at_most(T, L, f_bw, f_fw, f_u)
+        turns = speed_bound_turns(T, L, f_bw, f_fw, f_u)
+        return min(speed_bound_all(T, L, f_bw, f_fw, f_u), turns, windows)
+    return min(speed_bound_turns_at_most(T, L, f_bw, f_fw, f_u), windows)

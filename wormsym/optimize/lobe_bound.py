@@ -31,6 +31,7 @@ __all__ = [
     "run_measures",
     "run_slacks",
     "lobe_relaxation",
+    "chain_relaxation",
     "run_value_table",
     "side_capacity",
     "speed_bound_lobes",
@@ -59,6 +60,9 @@ class Run:
         ``u`` at the first and the last instant of impulse (``rho > 0``); 0 without impulse.
     D : float
         ``t_b - t_a``, from the first to the last instant of impulse (0 without impulse).
+    head : float
+        From the run's start to ``t_a`` (0 without impulse): with ``tau - head - D`` after
+        ``t_b``, the run's share of the gaps between impulse windows.
     """
 
     sign: int
@@ -69,6 +73,7 @@ class Run:
     u_a: float
     u_b: float
     D: float
+    head: float = 0.0
 
 
 def _subpieces(pieces):
@@ -130,10 +135,11 @@ def run_measures(pieces, f_fw: float) -> list[Run]:
             # times measured along the rotated order (the run may wrap the period's end)
             pos = {int(i): k for k, i in enumerate(idx)}
             D = float(np.sum(dt[idx[pos[int(imp[0])] : pos[int(imp[-1])] + 1]]))
+            head = float(np.sum(dt[idx[: pos[int(imp[0])]]]))
         else:
-            ua = ub = D = 0.0
+            ua = ub = D = head = 0.0
         e = float(np.sum(np.abs(v0[idx] + v1[idx]) * dt[idx]))
-        runs.append(Run(int(sign), float(np.sum(dt[idx])), e, P, C, ua, ub, D))
+        runs.append(Run(int(sign), float(np.sum(dt[idx])), e, P, C, ua, ub, D, head))
 
     for i in order:
         if sgn[i] != 0 and sgn[i] != current:
@@ -183,8 +189,9 @@ def run_slacks(run: Run, f_bw: float, f_fw: float, f_u: float) -> dict[str, floa
 
 
 def lobe_relaxation(
-    T: float, L: float, f_bw: float, f_fw: float, f_u: float, runs: int = 4, starts: int = 40
-) -> float:
+    T: float, L: float, f_bw: float, f_fw: float, f_u: float, runs: int = 4, starts: int = 40,
+    exact: bool = False,
+) -> float:  # fmt: skip
     """Best point found of the relaxation ``max sum C_k / (f_fw T)``: a lower estimate, no bound.
 
     Over ``runs`` runs of alternating sign, run ``k`` with impulse ``P_k``, ``u_a``, a gap
@@ -192,8 +199,10 @@ def lobe_relaxation(
     ``0 <= C_k <= (u_a + beta P_k/(2 alpha)) P_k``, ``u_b = u_a + beta P_k/alpha - f_fw g_k >= 0``,
     ``e_k >= (u_a^2 + u_b^2)/f_u + 2 C_k/alpha``, ``e_k <= min(L, kappa tau_k^2)``,
     ``tau_k = (u_a + u_b)/f_u + P_k/alpha + g_k``; ``sum tau_k <= T``,
-    ``sum P_k <= f_fw T``, rises equal falls. Runs without impulse are the runs with
-    ``P_k = u_a = 0``. Every gait with ``E <= L`` and at most ``runs`` runs is a point of it.
+    ``sum P_k <= f_fw T`` (with ``exact``, both with equality, as on every gait: the runs
+    fill the period and the momentum returns), rises equal falls. Runs without impulse are
+    the runs with ``P_k = u_a = 0``. Every gait with ``E <= L`` and at most ``runs`` runs is
+    a point of it.
 
     Parameters
     ----------
@@ -205,6 +214,9 @@ def lobe_relaxation(
         The number of runs (even: they alternate).
     starts : int
         Random SLSQP starts (seeded).
+    exact : bool
+        The sums of the lengths and of the impulses as equalities (a smaller relaxation,
+        harder for the local search with many runs).
 
     Returns
     -------
@@ -228,14 +240,20 @@ def lobe_relaxation(
         tau = (ua + ub) / f_u + P / alpha + g
         return C, e, tau, ub, P
 
+    def sums(x):
+        C, e, tau, ub, P = parts(x)
+        return np.array([T - tau.sum(), f_fw * T - P.sum()])
+
     def ineq(x):
         C, e, tau, ub, P = parts(x)
-        return np.concatenate([L - e, ub, C, k * tau**2 - e, [T - tau.sum(), f_fw * T - P.sum()]])
+        own = np.concatenate([L - e, ub, C, k * tau**2 - e])
+        return own if exact else np.concatenate([own, sums(x)])
 
-    cons = [
-        {"type": "ineq", "fun": ineq},
-        {"type": "eq", "fun": lambda x: float(np.dot(signs, parts(x)[1]))},
-    ]
+    def eq(x):
+        balance = np.array([float(np.dot(signs, parts(x)[1]))])
+        return np.concatenate([balance, sums(x)]) if exact else balance
+
+    cons = [{"type": "ineq", "fun": ineq}, {"type": "eq", "fun": eq}]
     rng = np.random.default_rng(0)
     top = math.sqrt(f_u * L)
     best = 0.0
@@ -247,7 +265,72 @@ def lobe_relaxation(
         res = minimize(lambda x: -float(parts(x)[0].sum()), x0, constraints=cons,
                        bounds=[(0, None)] * (5 * n), method="SLSQP",
                        options={"maxiter": 1000})  # fmt: skip
-        if res.success and np.all(ineq(res.x) >= -1e-9):
+        if res.success and np.all(ineq(res.x) >= -1e-9) and np.all(np.abs(eq(res.x)) <= 1e-8):
+            best = max(best, -float(res.fun))
+    return best / (f_fw * T)
+
+
+def chain_relaxation(
+    T: float, L: float, f_bw: float, f_fw: float, f_u: float, runs: int = 4, starts: int = 40
+) -> float:
+    """Best point found of the relaxation with ``u`` chained through the runs: no bound.
+
+    :func:`lobe_relaxation` with each run's entry level tied to the last run's exit, as the
+    impulse-windows bound ties them (module docstring of :mod:`wormsym.optimize.bounds`):
+    run ``k`` starts (where ``v`` vanishes) at ``u = w_k``, falls at ``f_fw`` for a head
+    ``pre_k >= u_a/f_u`` to ``u_a = w_k - f_fw pre_k``, takes its impulse
+    (``u_b = u_a + beta P/alpha - f_fw g'``, ``g' >= 0``), and falls for a tail
+    ``post_k >= u_b/f_u`` to ``w_(k+1) = u_b - f_fw post_k``; ``w`` returns after the last
+    run. The per-lobe inequalities hold on every run, the lengths add up to ``T`` (so the
+    impulses to ``f_fw T``), rises equal falls and ``e <= L``. Every gait with ``runs``
+    runs, *all of which take impulse*, is a point of it.
+
+    Returns
+    -------
+    float
+        The best value of ``starts`` SLSQP starts (seeded): a lower estimate of the
+        supremum, **not** a proved bound.
+    """
+    from scipy.optimize import minimize
+
+    n = runs
+    alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
+    b, c = beta / (2 * alpha), beta / alpha
+    k = kappa(f_bw, f_fw, f_u)
+    signs = np.array([(-1) ** i for i in range(n)], dtype=float)
+
+    def parts(x):
+        w, pre, P, g, post, short, xx = x.reshape(n, 7).T
+        ua = w - f_fw * pre
+        ub = ua + c * P - f_fw * g
+        C = (ua + b * P) * P - short  # C at most its bound (1)
+        e = (ua**2 + ub**2) / f_u + 2 * C / alpha + xx
+        tau = pre + P / alpha + g + post
+        return w, ua, ub, ub - f_fw * post, C, e, tau, pre, post
+
+    def ineq(x):
+        w, ua, ub, _, C, e, tau, pre, post = parts(x)
+        return np.concatenate([L - e, ua, ub, C, k * tau**2 - e, pre - ua / f_u,
+                               post - ub / f_u])  # fmt: skip
+
+    def eq(x):
+        w, _, _, w_end, _, e, tau, _, _ = parts(x)
+        return np.concatenate([np.roll(w_end, 1) - w, [float(np.dot(signs, e)), T - tau.sum()]])
+
+    cons = [{"type": "ineq", "fun": ineq}, {"type": "eq", "fun": eq}]
+    rng = np.random.default_rng(0)
+    top = math.sqrt(f_u * L)
+    best = 0.0
+    for _ in range(starts):
+        x0 = np.column_stack([
+            rng.uniform(0.2, 1.0, n) * top, rng.uniform(0, 0.3, n),
+            rng.uniform(0, 2 * f_fw * T / n, n), rng.uniform(0, 0.3, n), rng.uniform(0, 0.3, n),
+            np.zeros(n), rng.uniform(0, 0.2 * L, n),
+        ]).ravel()  # fmt: skip
+        res = minimize(lambda x: -float(parts(x)[4].sum()), x0, constraints=cons,
+                       bounds=[(0, None)] * (7 * n), method="SLSQP",
+                       options={"maxiter": 1000})  # fmt: skip
+        if res.success and np.all(ineq(res.x) >= -1e-8) and np.all(np.abs(eq(res.x)) <= 1e-8):
             best = max(best, -float(res.fun))
     return best / (f_fw * T)
 
@@ -256,8 +339,12 @@ def lobe_relaxation(
 LOBE_GRID = (400, 24)
 #: the coarse grid on which :func:`speed_bound_lobes` chooses the impulse price ``mu``
 LOBE_PRICE_GRID = (80, 16)
-#: golden-section steps of the price search
-PRICE_STEPS = 8
+#: golden-section steps of the price search, over ``[PRICE_SPLIT, 1]`` and over
+#: ``[-1, PRICE_SPLIT]`` times the reference bound
+PRICE_STEPS = (8, 12)
+#: where the price search splits its range (the best price lies above it at the paper's
+#: constants, below it towards isotropy), and the step of the probe that decides the side
+PRICE_SPLIT, PRICE_PROBE = 0.45, 0.05
 #: the largest ``M^2 (T/sqrt(L/kappa) + 1)`` of :func:`speed_bound_lobes` (its knapsack's
 #: work per time cell, up to the factor ``N``): at the paper's constants the default grid
 #: is kept for ``L >= 1.58``
@@ -269,19 +356,32 @@ def _cell_upper(tau, ell, s0, s1, f_fw: float, f_u: float, alpha: float, mu: flo
 
     ``C <= a P - k P^2`` with ``a = (s1 (1 - f_fw/f_u) + f_fw tau)/2``, ``k = f_fw/(2 alpha)``,
     and ``C <= B = alpha (ell - s0^2/(2 f_u))/2``, for ``0 <= P <= alpha (tau - s0/f_u)``: the
-    least of the two is concave in ``P``, so its largest value less ``mu P`` is at the clipped
-    stationary point (module docstring of :mod:`wormsym.optimize.bounds`, *per-lobe bound*).
+    least of the two less ``mu P`` is concave in ``P`` (for every real ``mu``), so its largest
+    value is at a candidate: the parabola's clipped stationary point, the two points where
+    the parabola meets ``B`` (the kinks), or the end ``P = alpha (tau - s0/f_u)`` (module
+    docstring of :mod:`wormsym.optimize.bounds`, *per-lobe bound*).
     """
     a = (s1 * (1 - f_fw / f_u) + f_fw * tau) / 2
     k = f_fw / (2 * alpha)
     B = alpha * (ell - s0**2 / (2 * f_u)) / 2
     p_max = np.maximum(alpha * (tau - s0 / f_u), 0.0)
     disc = a * a - 4 * k * B
-    den = a + np.sqrt(np.maximum(disc, 0.0))  # the smaller root as 2B/den: no cancellation
+    root = np.sqrt(np.maximum(disc, 0.0))
+    den = a + root  # the smaller root as 2B/den: no cancellation
     with np.errstate(invalid="ignore", divide="ignore"):
         p_cross = np.where(disc >= 0, np.where(den > 0, 2 * B / den, 0.0), np.inf)
-    P = np.clip((a - mu) / (2 * k), 0.0, np.minimum(p_cross, p_max))
-    return np.where(B >= 0, np.minimum(a * P - k * P * P, B) - mu * P, 0.0)
+    p_top = np.where(disc >= 0, (a + root) / (2 * k), np.inf)  # the larger root (mu < 0)
+
+    def value(P):
+        return np.minimum(a * P - k * P * P, B) - mu * P
+
+    if mu >= 0:  # past the first kink the function falls: the clipped stationary point
+        best = value(np.clip((a - mu) / (2 * k), 0.0, np.minimum(p_cross, p_max)))
+    else:
+        best = value(np.clip((a - mu) / (2 * k), 0.0, p_max))
+        for P in (np.minimum(p_cross, p_max), np.minimum(p_top, p_max), p_max):
+            best = np.maximum(best, value(P))
+    return np.where(B >= 0, best, 0.0)
 
 
 #: the search over ``s`` of :func:`run_value_table`: ``n0`` cells, then ``(split, keep)``
@@ -360,6 +460,7 @@ def _lobe_value(T, L, f_bw, f_fw, f_u, mu, grid, cells=RUN_CELLS) -> float:
     """``mu f_fw T`` plus the grid's largest sum of run values (an upper bound of ``sum C``)."""
     N, M = grid
     kap = kappa(f_bw, f_fw, f_u)
+    alpha = (f_fw + f_bw) / 2
     h, dl = T / N, L / M
     W = run_value_table(T, L, f_bw, f_fw, f_u, mu, grid, cells)
     NA = _floor(side_capacity(T, L, kap) / dl)
@@ -384,6 +485,14 @@ def _lobe_value(T, L, f_bw, f_fw, f_u, mu, grid, cells=RUN_CELLS) -> float:
                     np.maximum(best[j:], reach[dj, : NA + 1 - j], out=best[j:])
         G[n] = np.maximum.accumulate(best)
         R[N - n] = G[n]
+    # runs with tau <= h (not in the knapsack) are worth at most (f_u h/2 - mu) P <= c tau,
+    # c = alpha (f_u h/2 - mu)_+; with q = floor(t/h) for their total time t of one sign they
+    # are worth less than c h (q + 1), and the other runs of that sign use at most n - q cells
+    c = alpha * max(f_u * h / 2 - mu, 0.0)
+    if c > 0:
+        for n in range(1, N + 1):
+            np.maximum(G[n], G[n - 1] + c * h, out=G[n])
+        G += c * h
     total = 0.0
     for n_r in range(N + 1):
         a_r = min(NA, _floor(side_capacity(max(T - n_r * h, 0.0), L, kap) / dl))
@@ -394,12 +503,18 @@ def _lobe_value(T, L, f_bw, f_fw, f_u, mu, grid, cells=RUN_CELLS) -> float:
 
 @functools.lru_cache(maxsize=256)
 def _speed_bound_lobes(T, L, f_bw, f_fw, f_u, v_b, grid, price_grid, steps) -> float:
-    floor = f_u * T / min(grid[0], price_grid[0]) / 2  # every mu >= f_u h / 2 is a valid price
-    a, b = max(0.45 * v_b, floor), max(1.0 * v_b, 2 * floor)
     g = (math.sqrt(5) - 1) / 2
 
     def coarse(mu: float) -> float:
         return _lobe_value(T, L, f_bw, f_fw, f_u, mu, price_grid, PRICE_CELLS)
+
+    # every real mu is a valid price, and the value is convex in mu: if it still falls below
+    # PRICE_SPLIT * v_b the best price lies below (towards isotropy, negative), else above
+    edge = PRICE_SPLIT * v_b
+    if coarse(edge - PRICE_PROBE * v_b) < coarse(edge):
+        a, b, steps = -v_b, edge, steps[1]
+    else:
+        a, b, steps = edge, v_b, steps[0]
 
     c, d = b - g * (b - a), a + g * (b - a)
     fc, fd = coarse(c), coarse(d)
@@ -412,7 +527,7 @@ def _speed_bound_lobes(T, L, f_bw, f_fw, f_u, v_b, grid, price_grid, steps) -> f
             a, c, fc = c, d, fd
             d = a + g * (b - a)
             fd = coarse(d)
-    mu = max((a + b) / 2, floor)
+    mu = (a + b) / 2
     return (1 + 1e-12) * _lobe_value(T, L, f_bw, f_fw, f_u, mu, grid) / (f_fw * T)
 
 
@@ -425,9 +540,12 @@ def speed_bound_lobes(
     The per-lobe inequalities summed over the runs of both signs, with the impulse priced at
     ``mu`` and the time and the rises-equal-falls balance kept exact on a grid (module
     docstring of :mod:`wormsym.optimize.bounds`, *per-lobe bound*, where it is proved). Every
-    ``mu >= f_u h/2`` gives a bound; ``mu`` is chosen by golden section on ``price_grid``
-    over ``[0.45, 1] * reference`` (where the best price lies at the paper's constants; the
-    choice only makes the bound tighter), the bound is computed on ``grid``.
+    real ``mu`` gives a bound (below ``f_u h/2`` the runs shorter than a time cell are
+    charged by their time); ``mu`` is chosen by golden section on ``price_grid``, over
+    ``[0.45, 1] * reference`` or, where the value still falls below ``0.45 * reference``
+    (it is convex in ``mu``), over ``[-1, 0.45] * reference``: the best price is near ``0.66``
+    of it at the paper's constants and negative towards isotropy. The choice only makes the
+    bound tighter; the bound is computed on ``grid``.
 
     The knapsack's excursion budget has about ``M (T/sqrt(L/kappa) + 1)`` cells, so its work
     grows like ``M^2 T/sqrt(L/kappa)``: where ``L`` is small against ``kappa T^2``, ``M`` is

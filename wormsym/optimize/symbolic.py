@@ -7,6 +7,8 @@
   block equations arc by arc: the stop of the rear block, the hold, the hand-over, the coast.
 * :func:`speed_bound`: the layer-cake integral of :mod:`wormsym.optimize.bounds`.
 * :func:`max_excursion`: the bang-bang swing of ``|v|``.
+* :func:`speed_bound_windows`: the impulse-windows bound's case of two windows, from the
+  chained ``u`` (the weights that remove the gap, and the identity they certify).
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ __all__ = [
     "speed_bound_period",
     "max_excursion",
     "kappa",
+    "speed_bound_windows",
 ]
 
 c, F, t, h, tau = sp.symbols("c F t h tau", positive=True)
@@ -186,3 +189,40 @@ def speed_bound() -> sp.Expr:
     assert sp.simplify(phi.subs(x, x1) - theta) == 0
     integral = x1 + sp.integrate(phi / theta, (x, x1, 1))
     return sp.sqrt(k * L) * integral
+
+
+@cache
+def speed_bound_windows() -> sp.Expr:
+    """``T beta (f_u^2 + f_fw^2) / (4 alpha f_u)``: the windows bound with two windows.
+
+    From two windows chained through ``u`` (:mod:`wormsym.optimize.bounds`, *the
+    impulse-windows bound*): window 1 enters at ``u_a = x`` with impulse ``P_1 = s f_fw T``,
+    window 2 at ``u_a = x + c P_1 - f_fw gamma`` with the rest; the gaps are ``gamma`` and
+    ``c T - gamma``. The objective ``sum P_k (u_a(k) + b P_k) / (f_fw T)`` plus ``lambda`` and
+    ``1 - lambda`` times the two turn inequalities' slacks is made free of ``gamma``; what is
+    left, the bound plus ``-c T f_fw^2 s (1 - s) / f_u``, is checked identically, so the bound
+    holds for every ``0 <= s <= 1``, where ``lambda = (f_u + f_fw (1 - 2 s)) / (2 f_u)`` lies in
+    ``[0, 1]`` (``f_u >= f_fw``).
+    """
+    x, s, g, lam = sp.symbols("x s gamma lambda")
+    alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
+    c_, b_ = beta / alpha, beta / (2 * alpha)
+    F_ = f_fw * T  # the impulse of a period
+    P1, P2 = s * F_, (1 - s) * F_
+    ua1 = x
+    ub1 = ua1 + c_ * P1  # no slack inside the windows (the worst case)
+    ua2 = ub1 - f_fw * g
+    ub2 = ua2 + c_ * P2
+    objective = (P1 * (ua1 + b_ * P1) + P2 * (ua2 + b_ * P2)) / F_
+    slack1 = f_u * g - (ub1 + ua2)  # the turn in gap 1: u_b(1) + u_a(2) <= f_u gamma
+    slack2 = f_u * (c_ * T - g) - (ub2 + ua1)  # and in gap 2
+    assert sp.cancel(ua1 - (ub2 - f_fw * (c_ * T - g))) == 0  # u returns over the period
+    comb = objective + lam * slack1 / 2 + (1 - lam) * slack2 / 2
+    assert sp.cancel(sp.diff(comb, x)) == 0  # x drops out
+    lam_sol = sp.solve(sp.diff(comb, g), lam)[0]
+    assert sp.cancel(lam_sol - (f_u + f_fw * (1 - 2 * s)) / (2 * f_u)) == 0
+    rest = sp.cancel(comb.subs(lam, lam_sol))
+    assert not rest.has(x) and not rest.has(g)
+    bound = sp.factor(rest.subs(s, 0))
+    assert sp.cancel(rest - bound + c_ * T * f_fw**2 * s * (1 - s) / f_u) == 0
+    return bound

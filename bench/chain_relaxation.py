@@ -1,0 +1,60 @@
+"""The map's largest speed gaps beside the relaxations, unchained and with ``u`` chained.
+
+Usage: ``.venv/bin/python bench/chain_relaxation.py [--out bench/chain_relaxation.csv]``
+
+For each friction ratio of ``bench/gap_map.csv`` from 0.3 to 0.9, the point of the largest
+speed gap (``E = L``): the best gait found, the proved bound, and the best points that a
+multi-start local search finds in three relaxations with 2, 4 and 6 runs:
+``wormsym.optimize.lobe_bound.lobe_relaxation`` (the per-lobe inequalities, each run's
+entry level of ``u`` free; the runs' lengths and impulses at most ``T`` and ``f_fw T``), the
+same with ``exact=True`` (both sums exact, as on every gait) and
+``wormsym.optimize.lobe_bound.chain_relaxation`` (exact sums, ``u`` chained through the
+runs). Both values are *lower* estimates of their suprema,
+**not** bounds: they say how far a bound built on each set of inequalities could go at
+best. Chapter 10 reads the committed ``bench/chain_relaxation.csv``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+import time
+from pathlib import Path
+
+from wormsym.optimize.lobe_bound import chain_relaxation, lobe_relaxation
+from wormsym.optimize.study import read_gap_map
+
+COLUMNS = ["ratio", "L", "best_found", "bound", "unchained", "exact", "chained", "seconds"]
+RATIOS = (0.3, 0.5, 0.7, 0.9)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", default="bench/chain_relaxation.csv")
+    ap.add_argument("--starts", type=int, default=40)
+    a = ap.parse_args()
+    T, fb, fu = 10.0, 1.0, 5.0
+    gmap = read_gap_map(Path(__file__).with_name("gap_map.csv"))
+    rows = []
+    for ratio in RATIOS:
+        pts = [r for r in gmap if r.ratio == ratio and r.problem == "speed"
+               and r.excursion == "equal" and r.gap == r.gap]  # fmt: skip
+        r = max(pts, key=lambda r: r.gap)
+        t = time.perf_counter()
+        args = (T, r.L, fb, ratio, fu)
+        un = max(lobe_relaxation(*args, runs=n, starts=a.starts) for n in (2, 4, 6))
+        ex = max(lobe_relaxation(*args, runs=n, starts=a.starts, exact=True) for n in (2, 4, 6))
+        ch = max(chain_relaxation(*args, runs=n, starts=a.starts) for n in (2, 4, 6))
+        rows.append([ratio, r.L, r.value, r.bound, un, ex, ch, round(time.perf_counter() - t, 1)])
+        print(",".join(str(x) for x in rows[-1]), flush=True)
+    with open(a.out, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(COLUMNS)
+        w.writerows(rows)
+    print(f"{len(rows)} points -> {a.out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
