@@ -36,6 +36,44 @@ def check_impulse_identity(result, T, ff, V):
     assert weighted == pytest.approx(V, rel=1e-8, abs=1e-8 * scale)
 
 
+def check_turn_area(result, T, E, fb, ff, fu, s):
+    """The steps of ``energy_bound_turns`` on one orbit: ``sum b_i >= E - X + int_F
+    min(x_1', x_2')`` (``F``: both blocks slide forward), and that integral is at least
+    ``f_u (V - b f_fw T)_+^2 / (f_u^2 - f_fw^2)``."""
+    area = back = 0.0
+    for p in result.pieces:
+        dt = p.t1 - p.t0
+        if not dt > 0:
+            continue
+        w = np.array([[p.y0[2], p.y0[3]], [p.y1[2], p.y1[3]]])  # x1', x2' at the ends
+        for i in range(2):  # backward travel of block i (linear velocity on the piece)
+            a0, a1 = w[0, i], w[1, i]
+            if a0 < 0 or a1 < 0:
+                if a0 <= 0 and a1 <= 0:
+                    back += -(a0 + a1) / 2 * dt
+                else:  # one sign change: the negative triangle
+                    neg, pos = (a0, a1) if a0 < 0 else (a1, a0)
+                    back += neg * neg / (2 * (pos - neg)) * dt
+        m0, m1 = w[0].min(), w[1].min()  # min(x1', x2') is linear unless they cross
+        if w[0, 0] - w[0, 1] != 0 and (w[0, 0] - w[0, 1]) * (w[1, 0] - w[1, 1]) < 0:
+            sub = 40  # they cross inside the piece: integrate finely
+            t = np.linspace(0, 1, sub + 1)
+            mins = np.minimum(w[0, 0] + (w[1, 0] - w[0, 0]) * t, w[0, 1] + (w[1, 1] - w[0, 1]) * t)
+            pos = np.maximum(mins, 0.0)
+            area += float(np.sum(pos[:-1] + pos[1:]) / 2) * dt / sub
+        elif m0 >= 0 and m1 >= 0:
+            area += (m0 + m1) / 2 * dt
+        elif m0 > 0 or m1 > 0:
+            pos, neg = max(m0, m1), min(m0, m1)
+            area += pos * pos / (2 * (pos - neg)) * dt
+    scale = 1e-8 * max(1.0, E, s["X"])
+    assert back >= E - s["X"] + area - scale * 10
+    alpha, beta = (ff + fb) / 2, (fb - ff) / 2
+    if fu > ff:
+        c0 = beta / (2 * alpha) * ff * T
+        assert area >= fu * max(s["V"] - c0, 0.0) ** 2 / (fu * fu - ff * ff) - scale * 10
+
+
 #: the excursions at which the verdicts' bound (``E <= L``) is checked: the paper's grid
 VERDICT_L_STEP = 2.5
 
@@ -114,6 +152,10 @@ def random_force_verdict(
         assert s["W"] / (T * s["X"]) >= bounds.energy_floor(T, ff) * (1 - 1e-9)
         v_max = bounds.speed_bound_closed(T, E, fb, ff, fu)
         assert s["W"] / (T * s["X"]) >= bounds.energy_bound_speed(T, E, fb, ff, v_max) * (1 - 1e-9)
+        if fu > ff:
+            got = bounds.energy_bound_turns(T, E, fb, ff, fu, v_max)
+            assert s["W"] / (T * s["X"]) >= got * (1 - 1e-9)
+        check_turn_area(orb.result, T, E, fb, ff, fu, s)
     smp = orb.result.sample(np.linspace(0, T, 401))
     w = max(np.abs(smp["x1dot"]).max(), np.abs(smp["x2dot"]).max())
     assert w <= bounds.velocity_bound(T, max(E, 1e-300), fb, ff, fu) * (1 + 1e-9)
@@ -906,3 +948,40 @@ def test_windows_bound_vanishes_linearly_near_isotropy():
 def test_windows_bound_needs_forward_friction():
     assert bounds.speed_bound_windows(10.0, 1.0, 0.0, 5.0) == math.inf
     assert bounds.speed_bound_windows(10.0, 1.0, 0.5, 0.4) == math.inf  # f_u < f_fw
+
+
+# -- the energy bound from the turns -------------------------------------------------------
+@given(
+    ratio=st.sampled_from([0.1, 0.3, 0.5, 0.7, 0.9, 0.99]),
+    E=st.floats(0.5, 65.0),
+    vfrac=st.floats(0.05, 1.5),
+)
+@settings(max_examples=60, deadline=None)
+def test_energy_bound_turns_is_the_least_over_the_speeds(ratio, E, vfrac):
+    """The closed form against a brute-force minimum over a fine grid of ``X`` in
+    ``(0, T V_max]``: never above any grid value, within the grid's resolution of the least,
+    and never below ``energy_bound_speed``."""
+    T, fb, fu = 10.0, 1.0, 5.0
+    ff = ratio * fb
+    v_max = vfrac * bounds.speed_bound_windows(T, fb, ff, fu)
+    alpha, beta = (ff + fb) / 2, (fb - ff) / 2
+    c0 = beta / (2 * alpha) * ff * T
+    kt = fu / (fu * fu - ff * ff)
+    X = np.linspace(T * v_max * 1e-4, T * v_max, 200001)
+    h = E / X - 1 + kt * np.maximum(X / T - c0, 0.0) ** 2 / X
+    brute = ff / T + alpha / T * max(0.0, float(h.min()))
+    got = bounds.energy_bound_turns(T, E, fb, ff, fu, v_max)
+    assert got <= brute * (1 + 1e-12)
+    assert got >= brute - alpha / T * 1e-6 * (1 + float(np.abs(h).max()))
+    assert got >= bounds.energy_bound_speed(T, E, fb, ff, v_max) * (1 - 1e-12)
+
+
+def test_energy_bound_turns_by_hand_at_one_point():
+    """T = 10, f_bw = 1, f_fw = 1/2, f_u = 5, E = 45, V_max = 4: alpha = 3/4, beta = 1/4,
+    b f_fw T = 5/6, k = 5/(25 - 1/4) = 20/99. The stationary point X* = T sqrt((E + k c^2)/k)
+    lies above T V_max = 40, so X = 40: h = 45/40 - 1 + (20/99)(4 - 5/6)^2/40 = 1/8 +
+    (20/99)(361/36)/40 = 1/8 + 361/7128, and the bound is 1/20 + (3/40) h (by hand)."""
+    want = Fr(1, 20) + Fr(3, 40) * (Fr(1, 8) + Fr(361, 7128))
+    got = bounds.energy_bound_turns(10.0, 45.0, 1.0, 0.5, 5.0, 4.0)
+    assert got == pytest.approx(float(want), rel=1e-13)
+    assert bounds.energy_bound_turns(10.0, 45.0, 1.0, 0.5, 5.0, 0.0) == math.inf

@@ -335,3 +335,27 @@ def test_small_excursions_keep_the_work_bounded():
 
     rg = relay_on_curve(Problem("speed", "equal", PAPER.replace(L=1.0)), 1.0, FU)
     assert rg is not None and rg.V <= lobe_bound.speed_bound_lobes(T, 1.0, FB, FF, FU)
+
+
+@pytest.mark.parametrize("ff", [0.1, 0.7, 0.9])
+def test_cell_bound_is_the_largest_value_of_its_function_at_every_price(ff):
+    """``_cell_upper`` against a dense grid over ``P`` of the function it maximises,
+    ``min(a P - k P^2, B) - mu P`` on ``[0, alpha (tau - s0/f_u)]``, at random cells and
+    prices of both signs (a negative price can put the largest value past the kinks, or at
+    the end of the range)."""
+    FF = ff  # noqa: N806 (the module's name for f_fw, here per case)
+    rng = np.random.default_rng(3)
+    alpha = (FF + FB) / 2
+    k = FF / (2 * alpha)
+    for _ in range(400):
+        tau, ell = rng.uniform(0.1, 5.0), 10 ** rng.uniform(-2, 1.6)  # B above, below a
+        s1 = rng.uniform(0, FU * tau)
+        s0 = s1 * rng.uniform(0.5, 1.0)
+        mu = rng.uniform(-6.0, 6.0)
+        got = float(lobe_bound._cell_upper(tau, ell, s0, s1, FF, FU, alpha, mu))
+        a = (s1 * (1 - FF / FU) + FF * tau) / 2
+        B = alpha * (ell - s0**2 / (2 * FU)) / 2
+        P = np.linspace(0.0, max(alpha * (tau - s0 / FU), 0.0), 20001)
+        want = float(np.max(np.minimum(a * P - k * P * P, B) - mu * P)) if B >= 0 else 0.0
+        assert got >= want - 1e-12 * (1 + abs(want))
+        assert got <= want + (P[1] - P[0]) * (abs(a) + abs(mu) + 2 * k * P[-1]) + 1e-12

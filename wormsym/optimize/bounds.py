@@ -221,6 +221,23 @@ forward and ``b_i`` backward, ``a_i - b_i = X``; ``d`` travels ``2E`` per period
 bound ``X <= T V_max`` gives ``P_u >= f_fw/T + (alpha/T)(E/(T V_max) - 1)_+``, which grows
 like ``1/beta`` as the anisotropy vanishes.
 
+*Energy from the turns* (:func:`energy_bound_turns`). Pointwise ``|x_2' - x_1'| = |x_1'| +
+|x_2'| - 2 min(|x_1'|, |x_2'|)`` where the two velocities have one sign, and ``d`` travels at
+least ``2E``: ``2E <= 2X + 2 sum b_i - 2 int_F (u - |v|) dt`` with ``F`` the set where both
+blocks slide forward (there ``min(x_1', x_2') = u - |v|``), so ``sum b_i >= E - X +
+int_F (u - |v|)``. At a turn ``z`` of ``d`` where ``u(z) = u_z > 0``, ``F`` holds the
+interval around ``z`` where ``u - |v| > 0``; on it ``u' = -f_fw`` and ``|v'| <= f_u``, so
+``u - |v| >= u_z - (f_u - f_fw)(z - t)`` before ``z`` and ``>= u_z - (f_u + f_fw)(t - z)`` after:
+``int_F (u - |v|) >= f_u u_z^2 / (f_u^2 - f_fw^2)``. Every window of the impulse-windows
+bound (below) is entered after a turn, and ``u`` only falls from the turn to the window, so
+its ``u_a`` is at most that turn's ``u_z``; with ``C <= (u_a + b P) P``,
+``V = sum C / (f_fw T) <= max u_a + b f_fw T``: some turn has ``u_z >= V - b f_fw T``. With
+``W = f_fw X + alpha sum b_i`` (half the work) and ``V = X/T``:
+``P_u >= f_fw/T + (alpha/T)(E/X - 1 + f_u (X/T - b f_fw T)_+^2 / ((f_u^2 - f_fw^2) X))_+``,
+and ``X <= T V_max``; the least value over that range is in closed form (below
+``X = b f_fw T^2`` the function falls, above it is ``(E + k c^2)/X + k X/T^2 - 1 - 2 k c/T``
+with ``k = f_u/(f_u^2 - f_fw^2)``, ``c = b f_fw T``: convex).
+
 *The turns bound* (:func:`speed_bound_turns`). Let ``B = {u > |v|}``, the times at which both
 blocks slide forward (``x_1' = u - v > 0`` and ``x_2' = u + v > 0``, and conversely). On ``B``
 both friction forces are ``f_fw``: ``u' = -f_fw`` and ``v' = f``, so ``|v'| <= f_u``. Off ``B``,
@@ -316,6 +333,7 @@ __all__ = [
     "speed_bound_chain",
     "speed_bound_anisotropy",
     "energy_bound_speed",
+    "energy_bound_turns",
     "speed_bound_turns",
     "speed_bound_turns_at_most",
     "speed_bound_closed",
@@ -767,6 +785,48 @@ def energy_bound_speed(T: float, E: float, f_bw: float, f_fw: float, V_max: floa
     if not V_max > 0:
         return math.inf
     return f_fw / T + alpha / T * max(0.0, E / (T * V_max) - 1.0)
+
+
+def energy_bound_turns(
+    T: float, E: float, f_bw: float, f_fw: float, f_u: float, V_max: float
+) -> float:  # fmt: skip
+    """``P_u`` of every periodic gait of excursion ``E`` with ``V <= V_max`` is at least this.
+
+    Two unit masses of one friction (module docstring, *energy from the turns*): the
+    backward sliding is at least ``E - X`` plus the time integral of ``min(x_1', x_2')``
+    while both blocks slide forward, and around the turn before the window of the largest
+    ``u_a`` that integral is at least ``f_u (V - b f_fw T)_+^2 / (f_u^2 - f_fw^2)``
+    (``b = beta/(2 alpha)``). So ``P_u >= f_fw/T + (alpha/T) min over 0 < X <= T V_max of
+    (E/X - 1 + f_u (X/T - b f_fw T)_+^2 / ((f_u^2 - f_fw^2) X))_+``, in closed form (the
+    function of ``X`` falls up to ``b f_fw T^2`` and is convex after). Never below
+    :func:`energy_bound_speed` with the same ``V_max``.
+
+    Parameters
+    ----------
+    T, E : float
+        The period and the gait's excursion.
+    f_bw, f_fw, f_u : float
+        The frictions and the actuator's bound (``f_u > f_fw``).
+    V_max : float
+        A proved bound on ``V`` of these gaits.
+
+    Returns
+    -------
+    float
+    """
+    if not (V_max > 0 and f_fw > 0 and f_u > f_fw):
+        return math.inf if not V_max > 0 else energy_bound_speed(T, E, f_bw, f_fw, V_max)
+    alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
+    c0 = beta / (2 * alpha) * f_fw * T  # the speed a single window reaches at u_a = 0
+    kt = f_u / (f_u * f_u - f_fw * f_fw)  # area of min(x_1', x_2') per u^2 at a turn
+    X_max = T * V_max
+
+    def h(X: float) -> float:
+        return E / X - 1 + kt * max(X / T - c0, 0.0) ** 2 / X
+
+    X = T * math.sqrt((E + kt * c0 * c0) / kt)  # the convex branch's stationary point
+    X = X_max if X_max <= c0 * T else min(max(X, c0 * T), X_max)
+    return f_fw / T + alpha / T * max(0.0, h(X))
 
 
 def speed_bound_turns(T: float, E: float, f_bw: float, f_fw: float, f_u: float) -> float:

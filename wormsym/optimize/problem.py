@@ -146,16 +146,16 @@ class Problem:
 
         Speed: :func:`~wormsym.optimize.lobe_bound.speed_bound_problem` (the closed-form
         bounds and the per-lobe bound). Energy: the floor ``f_fw/T``, and with ``E = L`` also
-        :func:`~wormsym.optimize.bounds.energy_bound_speed` at that speed bound (a gait that
-        must stay slow pays for its excursion); both bound every cost.
+        :func:`~wormsym.optimize.bounds.energy_bound_turns` at that speed bound (a gait that
+        must stay slow pays for its excursion, and a fast one for its turns; never below
+        :func:`~wormsym.optimize.bounds.energy_bound_speed`); both bound every cost.
         """
         if self.problem == "energy":
             if self.excursion != "equal":
                 return self.floor
-            v_max = lobe_bound.speed_bound_problem(self.T, self.L, self.f_bw, self.f_fw, self.f_u)
-            return max(
-                self.floor, bounds.energy_bound_speed(self.T, self.L, self.f_bw, self.f_fw, v_max)
-            )
+            T, L, fb, ff, fu = self.T, self.L, self.f_bw, self.f_fw, self.f_u
+            v_max = lobe_bound.speed_bound_problem(T, L, fb, ff, fu)
+            return max(self.floor, bounds.energy_bound_turns(T, L, fb, ff, fu, v_max))
         return lobe_bound.speed_bound_problem(
             self.T, self.L, self.f_bw, self.f_fw, self.f_u, self.excursion
         )
