@@ -11,7 +11,9 @@ same with ``exact=True`` (both sums exact, as on every gait) and
 ``wormsym.optimize.lobe_bound.chain_relaxation`` (exact sums, ``u`` chained through the
 runs). Both values are *lower* estimates of their suprema,
 **not** bounds: they say how far a bound built on each set of inequalities could go at
-best. Chapter 10 reads the committed ``bench/chain_relaxation.csv``.
+best. Then the same at the paper's constants, at every ``L`` of ``bench/speed_gaps.csv``
+whose gap is above 2 % (``E <= L``). The column ``table`` names the table each point comes
+from. Chapter 10 reads the committed ``bench/chain_relaxation.csv``.
 """
 
 from __future__ import annotations
@@ -23,9 +25,9 @@ import time
 from pathlib import Path
 
 from wormsym.optimize.lobe_bound import chain_relaxation, lobe_relaxation
-from wormsym.optimize.study import read_gap_map
+from wormsym.optimize.study import read_gap_map, read_gaps
 
-COLUMNS = ["ratio", "L", "best_found", "bound", "unchained", "exact", "chained", "seconds"]
+COLUMNS = ["table", "ratio", "L", "best_found", "bound", "unchained", "exact", "chained", "seconds"]
 RATIOS = (0.3, 0.5, 0.7, 0.9)
 
 
@@ -36,17 +38,22 @@ def main() -> int:
     a = ap.parse_args()
     T, fb, fu = 10.0, 1.0, 5.0
     gmap = read_gap_map(Path(__file__).with_name("gap_map.csv"))
-    rows = []
+    points = []
     for ratio in RATIOS:
         pts = [r for r in gmap if r.ratio == ratio and r.problem == "speed"
                and r.excursion == "equal" and r.gap == r.gap]  # fmt: skip
-        r = max(pts, key=lambda r: r.gap)
+        points.append(("gap_map", ratio, max(pts, key=lambda r: r.gap)))
+    gaps = read_gaps(Path(__file__).with_name("speed_gaps.csv"))
+    points += [("speed_gaps", 0.1, r) for r in gaps if r.excursion == "at-most" and r.gap > 0.02]
+    rows = []
+    for table, ratio, r in points:
         t = time.perf_counter()
         args = (T, r.L, fb, ratio, fu)
         un = max(lobe_relaxation(*args, runs=n, starts=a.starts) for n in (2, 4, 6))
         ex = max(lobe_relaxation(*args, runs=n, starts=a.starts, exact=True) for n in (2, 4, 6))
         ch = max(chain_relaxation(*args, runs=n, starts=a.starts) for n in (2, 4, 6))
-        rows.append([ratio, r.L, r.value, r.bound, un, ex, ch, round(time.perf_counter() - t, 1)])
+        rows.append([table, ratio, r.L, r.value, r.bound, un, ex, ch,
+                     round(time.perf_counter() - t, 1)])  # fmt: skip
         print(",".join(str(x) for x in rows[-1]), flush=True)
     with open(a.out, "w", newline="") as fh:
         w = csv.writer(fh)
