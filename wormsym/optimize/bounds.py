@@ -231,12 +231,20 @@ interval around ``z`` where ``u - |v| > 0``; on it ``u' = -f_fw`` and ``|v'| <= 
 ``int_F (u - |v|) >= f_u u_z^2 / (f_u^2 - f_fw^2)``. Every window of the impulse-windows
 bound (below) is entered after a turn, and ``u`` only falls from the turn to the window, so
 its ``u_a`` is at most that turn's ``u_z``; with ``C <= (u_a + b P) P``,
-``V = sum C / (f_fw T) <= max u_a + b f_fw T``: some turn has ``u_z >= V - b f_fw T``. With
-``W = f_fw X + alpha sum b_i`` (half the work) and ``V = X/T``:
-``P_u >= f_fw/T + (alpha/T)(E/X - 1 + f_u (X/T - b f_fw T)_+^2 / ((f_u^2 - f_fw^2) X))_+``,
-and ``X <= T V_max``; the least value over that range is in closed form (below
-``X = b f_fw T^2`` the function falls, above it is ``(E + k c^2)/X + k X/T^2 - 1 - 2 k c/T``
-with ``k = f_u/(f_u^2 - f_fw^2)``, ``c = b f_fw T``: convex).
+``V = sum C / (f_fw T) <= max u_a + b f_fw T``: some turn has ``u_z >= V - c``,
+``c = b f_fw T``. Where ``V`` exceeds the one-window case of the impulse-windows bound, two
+runs take impulse; let window ``m`` have the largest ``u_a = U`` and the share ``p`` of the
+impulse. ``u`` rises only inside windows, by at most ``2 b`` times their impulse, so the turn in
+the gap after window ``m`` (before the next window, whose ``u_a`` it bounds) has
+``u_z >= U - 2 c (1 - p)``, while ``V <= U + c (p^2 + (1 - p)^2)``; each of the two turns' levels
+at its own least over ``p``: ``U >= V - c`` and ``U - 2 c (1 - p) >= V - 3 c``, and the two
+turns lie in different gaps. With ``W = f_fw X + alpha sum b_i`` (half the work), ``V = X/T``
+and ``k = f_u/(f_u^2 - f_fw^2)``: ``P_u >= f_fw/T + (alpha/T)(E/X - 1 + k area(X/T)/X)_+``
+with ``area(V) = (V - c)_+^2``, plus ``(V - 3 c)_+^2`` above the one-window speed, and
+``X <= T V_max``. On each of the two ranges of ``X`` the function is convex (``(X/T - a)_+^2/X``
+is), so its least value is its stationary point clipped to the range
+(``T sqrt((E + k c^2)/k)``, or ``T sqrt((E + 10 k c^2)/(2 k))`` past ``X = 3 c T`` with two
+turns).
 
 *The turns bound* (:func:`speed_bound_turns`). Let ``B = {u > |v|}``, the times at which both
 blocks slide forward (``x_1' = u - v > 0`` and ``x_2' = u + v > 0``, and conversely). On ``B``
@@ -795,11 +803,13 @@ def energy_bound_turns(
     Two unit masses of one friction (module docstring, *energy from the turns*): the
     backward sliding is at least ``E - X`` plus the time integral of ``min(x_1', x_2')``
     while both blocks slide forward, and around the turn before the window of the largest
-    ``u_a`` that integral is at least ``f_u (V - b f_fw T)_+^2 / (f_u^2 - f_fw^2)``
-    (``b = beta/(2 alpha)``). So ``P_u >= f_fw/T + (alpha/T) min over 0 < X <= T V_max of
-    (E/X - 1 + f_u (X/T - b f_fw T)_+^2 / ((f_u^2 - f_fw^2) X))_+``, in closed form (the
-    function of ``X`` falls up to ``b f_fw T^2`` and is convex after). Never below
-    :func:`energy_bound_speed` with the same ``V_max``.
+    ``u_a`` that integral is at least ``f_u (V - c)_+^2 / (f_u^2 - f_fw^2)``
+    (``c = beta f_fw T/(2 alpha)``); above the one-window case of
+    :func:`speed_bound_windows` two runs take impulse, and the turn after that window adds
+    ``f_u (V - 3 c)_+^2 / (f_u^2 - f_fw^2)``. So ``P_u >= f_fw/T + (alpha/T) min over
+    0 < X <= T V_max of (E/X - 1 + area(X/T)/X)_+``, in closed form on each of the two
+    ranges of ``X`` (convex on each). Never below :func:`energy_bound_speed` with the same
+    ``V_max``.
 
     Parameters
     ----------
@@ -820,13 +830,23 @@ def energy_bound_turns(
     c0 = beta / (2 * alpha) * f_fw * T  # the speed a single window reaches at u_a = 0
     kt = f_u / (f_u * f_u - f_fw * f_fw)  # area of min(x_1', x_2') per u^2 at a turn
     X_max = T * V_max
+    X_one = T * _one_window(T, alpha, beta, f_fw, f_u)  # faster: two runs take impulse
 
-    def h(X: float) -> float:
-        return E / X - 1 + kt * max(X / T - c0, 0.0) ** 2 / X
+    def h(X: float, turns: int) -> float:
+        area = max(X / T - c0, 0.0) ** 2 + (turns > 1) * max(X / T - 3 * c0, 0.0) ** 2
+        return E / X - 1 + kt * area / X
 
-    X = T * math.sqrt((E + kt * c0 * c0) / kt)  # the convex branch's stationary point
-    X = X_max if X_max <= c0 * T else min(max(X, c0 * T), X_max)
-    return f_fw / T + alpha / T * max(0.0, h(X))
+    def least(turns: int, lo: float, hi: float) -> float:
+        # h is convex in X: its stationary point (past c0 T) clipped to [lo, hi]
+        X = T * math.sqrt((E + kt * c0 * c0) / kt)
+        if turns > 1 and X > 3 * c0 * T:
+            X = T * math.sqrt((E + 10 * kt * c0 * c0) / (2 * kt))
+        return h(min(max(X, lo), hi), turns)
+
+    best = least(1, 0.0, min(X_one, X_max)) if X_one > 0 else math.inf
+    if X_one < X_max:
+        best = min(best, least(2, X_one, X_max))
+    return f_fw / T + alpha / T * max(0.0, best)
 
 
 def speed_bound_turns(T: float, E: float, f_bw: float, f_fw: float, f_u: float) -> float:
