@@ -224,8 +224,6 @@ def lobe_relaxation(
         The best value of ``starts`` SLSQP starts: a lower estimate of the relaxation's
         supremum, **not** a proved bound.
     """
-    from scipy.optimize import minimize
-
     n = runs
     alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
     b, c = beta / (2 * alpha), beta / alpha
@@ -253,21 +251,38 @@ def lobe_relaxation(
         balance = np.array([float(np.dot(signs, parts(x)[1]))])
         return np.concatenate([balance, sums(x)]) if exact else balance
 
-    cons = [{"type": "ineq", "fun": ineq}, {"type": "eq", "fun": eq}]
-    rng = np.random.default_rng(0)
     top = math.sqrt(f_u * L)
-    best = 0.0
-    for _ in range(starts):
-        x0 = np.column_stack([
+
+    def start(rng):
+        return np.column_stack([
             rng.uniform(0.2, 1.0, n) * top, rng.uniform(0, 2 * f_fw * T / n, n),
             rng.uniform(0, 0.3, n), rng.uniform(0, 0.2 * L, n), np.zeros(n),
         ]).ravel()  # fmt: skip
-        res = minimize(lambda x: -float(parts(x)[0].sum()), x0, constraints=cons,
-                       bounds=[(0, None)] * (5 * n), method="SLSQP",
-                       options={"maxiter": 1000})  # fmt: skip
-        if res.success and np.all(ineq(res.x) >= -1e-9) and np.all(np.abs(eq(res.x)) <= 1e-8):
-            best = max(best, -float(res.fun))
+
+    best = _best_of_starts(lambda x: float(parts(x)[0].sum()), ineq, eq, start, starts, 1e-9)
     return best / (f_fw * T)
+
+
+def _best_of_starts(value, ineq, eq, start, starts: int, ineq_tol: float) -> float:
+    """The largest ``value`` SLSQP reaches from ``starts`` seeded starts: no bound.
+
+    Starts from ``start(rng)``; only points with ``ineq >= -ineq_tol``, ``|eq| <= 1e-8`` and
+    every variable ``>= 0`` count; 0 if none converges to such a point.
+    """
+    from scipy.optimize import minimize
+
+    cons = [{"type": "ineq", "fun": ineq}, {"type": "eq", "fun": eq}]
+    rng = np.random.default_rng(0)
+    best = 0.0
+    for _ in range(starts):
+        x0 = start(rng)
+        res = minimize(lambda x: -value(x), x0, constraints=cons,
+                       bounds=[(0, None)] * len(x0), method="SLSQP",
+                       options={"maxiter": 1000})  # fmt: skip
+        ok = np.all(ineq(res.x) >= -ineq_tol) and np.all(np.abs(eq(res.x)) <= 1e-8)
+        if res.success and ok:
+            best = max(best, -float(res.fun))
+    return best
 
 
 def chain_relaxation(
@@ -291,8 +306,6 @@ def chain_relaxation(
         The best value of ``starts`` SLSQP starts (seeded): a lower estimate of the
         supremum, **not** a proved bound.
     """
-    from scipy.optimize import minimize
-
     n = runs
     alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
     b, c = beta / (2 * alpha), beta / alpha
@@ -317,21 +330,16 @@ def chain_relaxation(
         w, _, _, w_end, _, e, tau, _, _ = parts(x)
         return np.concatenate([np.roll(w_end, 1) - w, [float(np.dot(signs, e)), T - tau.sum()]])
 
-    cons = [{"type": "ineq", "fun": ineq}, {"type": "eq", "fun": eq}]
-    rng = np.random.default_rng(0)
     top = math.sqrt(f_u * L)
-    best = 0.0
-    for _ in range(starts):
-        x0 = np.column_stack([
+
+    def start(rng):
+        return np.column_stack([
             rng.uniform(0.2, 1.0, n) * top, rng.uniform(0, 0.3, n),
             rng.uniform(0, 2 * f_fw * T / n, n), rng.uniform(0, 0.3, n), rng.uniform(0, 0.3, n),
             np.zeros(n), rng.uniform(0, 0.2 * L, n),
         ]).ravel()  # fmt: skip
-        res = minimize(lambda x: -float(parts(x)[4].sum()), x0, constraints=cons,
-                       bounds=[(0, None)] * (7 * n), method="SLSQP",
-                       options={"maxiter": 1000})  # fmt: skip
-        if res.success and np.all(ineq(res.x) >= -1e-8) and np.all(np.abs(eq(res.x)) <= 1e-8):
-            best = max(best, -float(res.fun))
+
+    best = _best_of_starts(lambda x: float(parts(x)[4].sum()), ineq, eq, start, starts, 1e-8)
     return best / (f_fw * T)
 
 
