@@ -39,8 +39,8 @@ def check_impulse_identity(result, T, ff, V):
 def check_turn_area(result, T, E, fb, ff, fu, s):
     """The steps of ``energy_bound_turns`` on one orbit: ``sum b_i >= E - X + int_F
     min(x_1', x_2')`` (``F``: both blocks slide forward), and that integral is at least
-    ``f_u (V - c)_+^2 / (f_u^2 - f_fw^2)``, ``c = beta f_fw T/(2 alpha)``, plus
-    ``f_u (V - 3 c)_+^2 / (f_u^2 - f_fw^2)`` above the one-window speed."""
+    ``k (V - c)_+^2``, ``k = (f_u + f_fw)/(f_u (f_u - f_fw))``, ``c = beta f_fw T/(2 alpha)``,
+    twice that above the one-window speed."""
     area = back = 0.0
     for p in result.pieces:
         dt = p.t1 - p.t0
@@ -74,8 +74,8 @@ def check_turn_area(result, T, E, fb, ff, fu, s):
         c0 = beta / (2 * alpha) * ff * T
         turns = max(s["V"] - c0, 0.0) ** 2
         if s["V"] > bounds._one_window(T, alpha, beta, ff, fu):  # two runs take impulse
-            turns += max(s["V"] - 3 * c0, 0.0) ** 2
-        assert area >= fu * turns / (fu * fu - ff * ff) - scale * 10
+            turns *= 2
+        assert area >= (fu + ff) / (fu * (fu - ff)) * turns - scale * 10
 
 
 #: the excursions at which the verdicts' bound (``E <= L``) is checked: the paper's grid
@@ -970,10 +970,10 @@ def test_energy_bound_turns_is_the_least_over_the_speeds(ratio, E, vfrac):
     v_max = vfrac * bounds.speed_bound_windows(T, fb, ff, fu)
     alpha, beta = (ff + fb) / 2, (fb - ff) / 2
     c0 = beta / (2 * alpha) * ff * T
-    kt = fu / (fu * fu - ff * ff)
+    kt = (fu + ff) / (fu * (fu - ff))
     X = np.linspace(T * v_max * 1e-4, T * v_max, 200001)
     two = X > T * bounds._one_window(T, alpha, beta, ff, fu)  # above it: two turns
-    area = np.maximum(X / T - c0, 0.0) ** 2 + two * np.maximum(X / T - 3 * c0, 0.0) ** 2
+    area = (1 + two) * np.maximum(X / T - c0, 0.0) ** 2
     h = E / X - 1 + kt * area / X
     brute = ff / T + alpha / T * max(0.0, float(h.min()))
     got = bounds.energy_bound_turns(T, E, fb, ff, fu, v_max)
@@ -984,12 +984,12 @@ def test_energy_bound_turns_is_the_least_over_the_speeds(ratio, E, vfrac):
 
 def test_energy_bound_turns_by_hand_at_one_point():
     """T = 10, f_bw = 1, f_fw = 1/2, f_u = 5, E = 45, V_max = 4: alpha = 3/4, beta = 1/4,
-    c = b f_fw T = 5/6, k = 5/(25 - 1/4) = 20/99. V_max is above the one-window speed (1.84),
-    so two turns count there; the stationary point T sqrt((E + 10 k c^2)/(2 k)) lies above
-    T V_max = 40, so X = 40: h = 45/40 - 1 + (20/99)((4 - 5/6)^2 + (4 - 5/2)^2)/40 = 1/8 +
-    (20/99)(442/36)/40 = 1/8 + 221/3564 (below the one-turn range's least, about 1.46), and
-    the bound is 1/20 + (3/40) h (by hand)."""
-    want = Fr(1, 20) + Fr(3, 40) * (Fr(1, 8) + Fr(221, 3564))
+    c = b f_fw T = 5/6, k = (f_u + f_fw)/(f_u (f_u - f_fw)) = 11/45. V_max is above the
+    one-window speed (1.84), so two turns count there; the stationary point
+    T sqrt((E + 2 k c^2)/(2 k)) lies above T V_max = 40, so X = 40:
+    h = 45/40 - 1 + 2 (11/45)(4 - 5/6)^2/40 = 1/8 + 3971/32400 (below the one-turn range's
+    least, about 1.45), and the bound is 1/20 + (3/40) h (by hand)."""
+    want = Fr(1, 20) + Fr(3, 40) * (Fr(1, 8) + Fr(3971, 32400))
     got = bounds.energy_bound_turns(10.0, 45.0, 1.0, 0.5, 5.0, 4.0)
     assert got == pytest.approx(float(want), rel=1e-13)
     assert bounds.energy_bound_turns(10.0, 45.0, 1.0, 0.5, 5.0, 0.0) == math.inf

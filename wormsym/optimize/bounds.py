@@ -228,23 +228,29 @@ blocks slide forward (there ``min(x_1', x_2') = u - |v|``), so ``sum b_i >= E - 
 int_F (u - |v|)``. At a turn ``z`` of ``d`` where ``u(z) = u_z > 0``, ``F`` holds the
 interval around ``z`` where ``u - |v| > 0``; on it ``u' = -f_fw`` and ``|v'| <= f_u``, so
 ``u - |v| >= u_z - (f_u - f_fw)(z - t)`` before ``z`` and ``>= u_z - (f_u + f_fw)(t - z)`` after:
-``int_F (u - |v|) >= f_u u_z^2 / (f_u^2 - f_fw^2)``. Every window of the impulse-windows
-bound (below) is entered after a turn, and ``u`` only falls from the turn to the window, so
-its ``u_a`` is at most that turn's ``u_z``; with ``C <= (u_a + b P) P``,
-``V = sum C / (f_fw T) <= max u_a + b f_fw T``: some turn has ``u_z >= V - c``,
-``c = b f_fw T``. Where ``V`` exceeds the one-window case of the impulse-windows bound, two
-runs take impulse; let window ``m`` have the largest ``u_a = U`` and the share ``p`` of the
-impulse. ``u`` rises only inside windows, by at most ``2 b`` times their impulse, so the turn in
-the gap after window ``m`` (before the next window, whose ``u_a`` it bounds) has
-``u_z >= U - 2 c (1 - p)``, while ``V <= U + c (p^2 + (1 - p)^2)``; each of the two turns' levels
-at its own least over ``p``: ``U >= V - c`` and ``U - 2 c (1 - p) >= V - 3 c``, and the two
-turns lie in different gaps. With ``W = f_fw X + alpha sum b_i`` (half the work), ``V = X/T``
-and ``k = f_u/(f_u^2 - f_fw^2)``: ``P_u >= f_fw/T + (alpha/T)(E/X - 1 + k area(X/T)/X)_+``
-with ``area(V) = (V - c)_+^2``, plus ``(V - 3 c)_+^2`` above the one-window speed, and
-``X <= T V_max``. On each of the two ranges of ``X`` the function is convex (``(X/T - a)_+^2/X``
+``int_F (u - |v|) >= f_u u_z^2 / (f_u^2 - f_fw^2)``; the stretches of different turns are
+disjoint when an impulse instant lies between them (there ``|v| >= u``). Number the windows
+of the impulse-windows bound (below) ``k = 1 .. n``, with ``x_k = u_a(k)`` and the shares
+``p_k = P_k / (f_fw T)`` of the impulse. The run of window ``k`` starts at a turn ``z`` in
+the gap before the window, and from ``z`` to ``t_a`` it takes no impulse: ``u`` falls at exactly
+``f_fw`` while ``|v|`` climbs from 0 to at least ``x_k`` at rate at most ``f_u``, so
+``u_z >= (1 + f_fw/f_u) x_k``. With ``C <= (x_k + b P_k) P_k``,
+``V = sum C / (f_fw T) <= sum p_k x_k + c sum p_k^2``, ``c = b f_fw T``. (n = 1) ``x_1 >= V - c``.
+(n >= 2) The turns lie in different gaps. Let window ``m`` have the largest ``x_m = U``, its
+share ``q = p_m > 0``, ``R = 1 - q > 0``, and ``y = sum_(k != m) p_k x_k / R``. ``u`` rises only
+inside windows, by at most ``2 b`` times their impulse, so from any window to window ``m`` it
+rises by at most ``2 c R``: ``x_k >= U - 2 c R``, hence ``y >= U - 2 c R``, and ``y <= U``.
+Cauchy-Schwarz with ``sum_(k != m) p_k^2 <= R^2`` gives ``sum_(k != m) x_k^2 >= y^2``, and
+``V <= q U + R y + c (q^2 + R^2)`` reads ``V - c <= q U + R y - 2 c q R``. If ``y < V - c``
+this gives ``q U > q (V - c) + 2 c q R``, so ``y >= U - 2 c R > V - c``, a contradiction:
+``U >= y >= V - c`` and ``sum_k x_k^2 >= U^2 + y^2 >= 2 (V - c)_+^2``. Two runs take impulse
+wherever ``V`` exceeds the one-window case of the impulse-windows bound. With ``W = f_fw X +
+alpha sum b_i`` (half the work), ``V = X/T`` and ``k = f_u (1 + f_fw/f_u)^2 / (f_u^2 -
+f_fw^2) = (f_u + f_fw) / (f_u (f_u - f_fw))``: ``P_u >= f_fw/T + (alpha/T)(E/X - 1 + k
+area(X/T)/X)_+`` with ``area(V) = (V - c)_+^2``, twice that above the one-window speed, and
+``X <= T V_max``. On each of the two ranges of ``X`` the function is convex (``(X/T - c)_+^2/X``
 is), so its least value is its stationary point clipped to the range
-(``T sqrt((E + k c^2)/k)``, or ``T sqrt((E + 10 k c^2)/(2 k))`` past ``X = 3 c T`` with two
-turns).
+(``T sqrt((E + j k c^2)/(j k))`` with ``j`` turns).
 
 *The turns bound* (:func:`speed_bound_turns`). Let ``B = {u > |v|}``, the times at which both
 blocks slide forward (``x_1' = u - v > 0`` and ``x_2' = u + v > 0``, and conversely). On ``B``
@@ -802,14 +808,14 @@ def energy_bound_turns(
 
     Two unit masses of one friction (module docstring, *energy from the turns*): the
     backward sliding is at least ``E - X`` plus the time integral of ``min(x_1', x_2')``
-    while both blocks slide forward, and around the turn before the window of the largest
-    ``u_a`` that integral is at least ``f_u (V - c)_+^2 / (f_u^2 - f_fw^2)``
-    (``c = beta f_fw T/(2 alpha)``); above the one-window case of
-    :func:`speed_bound_windows` two runs take impulse, and the turn after that window adds
-    ``f_u (V - 3 c)_+^2 / (f_u^2 - f_fw^2)``. So ``P_u >= f_fw/T + (alpha/T) min over
-    0 < X <= T V_max of (E/X - 1 + area(X/T)/X)_+``, in closed form on each of the two
-    ranges of ``X`` (convex on each). Never below :func:`energy_bound_speed` with the same
-    ``V_max``.
+    while both blocks slide forward. Around the turn that starts the run of an impulse
+    window with ``u_a = x`` that integral is at least ``k x^2`` with ``k = (f_u + f_fw) /
+    (f_u (f_u - f_fw))`` (the turn's ``u`` is at least ``(1 + f_fw/f_u) x``), and the windows'
+    ``x`` have ``sum x^2 >= (V - c)_+^2``, ``c = beta f_fw T/(2 alpha)``, or twice that above
+    the one-window case of :func:`speed_bound_windows`, where two runs take impulse. So
+    ``P_u >= f_fw/T + (alpha/T) min over 0 < X <= T V_max of (E/X - 1 + area(X/T)/X)_+``,
+    in closed form on each of the two ranges of ``X`` (convex on each). Never below
+    :func:`energy_bound_speed` with the same ``V_max``.
 
     Parameters
     ----------
@@ -828,19 +834,16 @@ def energy_bound_turns(
         return math.inf if not V_max > 0 else energy_bound_speed(T, E, f_bw, f_fw, V_max)
     alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
     c0 = beta / (2 * alpha) * f_fw * T  # the speed a single window reaches at u_a = 0
-    kt = f_u / (f_u * f_u - f_fw * f_fw)  # area of min(x_1', x_2') per u^2 at a turn
+    kt = (f_u + f_fw) / (f_u * (f_u - f_fw))  # area of min(x_1', x_2') per u_a^2 at a turn
     X_max = T * V_max
     X_one = T * _one_window(T, alpha, beta, f_fw, f_u)  # faster: two runs take impulse
 
     def h(X: float, turns: int) -> float:
-        area = max(X / T - c0, 0.0) ** 2 + (turns > 1) * max(X / T - 3 * c0, 0.0) ** 2
-        return E / X - 1 + kt * area / X
+        return E / X - 1 + kt * turns * max(X / T - c0, 0.0) ** 2 / X
 
     def least(turns: int, lo: float, hi: float) -> float:
         # h is convex in X: its stationary point (past c0 T) clipped to [lo, hi]
-        X = T * math.sqrt((E + kt * c0 * c0) / kt)
-        if turns > 1 and X > 3 * c0 * T:
-            X = T * math.sqrt((E + 10 * kt * c0 * c0) / (2 * kt))
+        X = T * math.sqrt((E + turns * kt * c0 * c0) / (turns * kt))
         return h(min(max(X, lo), hi), turns)
 
     best = least(1, 0.0, min(X_one, X_max)) if X_one > 0 else math.inf
