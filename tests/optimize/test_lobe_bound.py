@@ -51,7 +51,9 @@ def check_chain(runs, ff, fu, tol):
     """The impulse-windows facts between consecutive windows (module docstring of
     ``wormsym.optimize.bounds``, *the impulse-windows bound*): across the gap ``g`` from
     ``t_b`` of one window to ``t_a`` of the next, ``u_a = u_b - f_fw g`` (``u`` falls at
-    exactly ``f_fw`` there) and ``u_b + u_a <= f_u g`` (the turn inside the gap)."""
+    exactly ``f_fw`` there) and ``u_b + u_a <= f_u g`` (the turn inside the gap); and each
+    window's run has a head of at least ``u_a / f_u`` (``|v|`` climbs from 0 to ``u_a``), so the
+    turn that starts it has ``u >= (1 + f_fw/f_u) u_a`` (the energy bound from the turns)."""
     imp = [k for k, r in enumerate(runs) if r.P > tol]
     for i, k in enumerate(imp):
         j = imp[(i + 1) % len(imp)]
@@ -60,6 +62,7 @@ def check_chain(runs, ff, fu, tol):
         gap += runs[j].head
         assert runs[j].u_a == pytest.approx(runs[k].u_b - ff * gap, abs=tol)
         assert runs[k].u_b + runs[j].u_a <= fu * gap + tol
+        assert fu * runs[j].head >= runs[j].u_a - tol
 
 
 def orbit_runs(values, fracs, strokes, lengths, ff=FF, fb=FB):
