@@ -9,7 +9,8 @@ multi-start local search finds in three relaxations with 2, 4 and 6 runs:
 entry level of ``u`` free; the runs' lengths and impulses at most ``T`` and ``f_fw T``), the
 same with ``exact=True`` (both sums exact, as on every gait) and
 ``wormsym.optimize.lobe_bound.chain_relaxation`` (exact sums, ``u`` chained through the
-runs). Both values are *lower* estimates of their suprema,
+runs; ``chained_two`` is its best point with two runs alone, one window of impulse each).
+All are *lower* estimates of their suprema,
 **not** bounds: they say how far a bound built on each set of inequalities could go at
 best. Then the same at the paper's constants, at every ``L`` of ``bench/speed_gaps.csv``
 whose gap is above 2 % (``E <= L``). The column ``table`` names the table each point comes
@@ -27,7 +28,18 @@ from pathlib import Path
 from wormsym.optimize.lobe_bound import chain_relaxation, lobe_relaxation
 from wormsym.optimize.study import read_gap_map, read_gaps
 
-COLUMNS = ["table", "ratio", "L", "best_found", "bound", "unchained", "exact", "chained", "seconds"]
+COLUMNS = [
+    "table",
+    "ratio",
+    "L",
+    "best_found",
+    "bound",
+    "unchained",
+    "exact",
+    "chained",
+    "chained_two",
+    "seconds",
+]
 RATIOS = (0.3, 0.5, 0.7, 0.9)
 
 
@@ -51,8 +63,8 @@ def main() -> int:
         args = (T, r.L, fb, ratio, fu)
         un = max(lobe_relaxation(*args, runs=n, starts=a.starts) for n in (2, 4, 6))
         ex = max(lobe_relaxation(*args, runs=n, starts=a.starts, exact=True) for n in (2, 4, 6))
-        ch = max(chain_relaxation(*args, runs=n, starts=a.starts) for n in (2, 4, 6))
-        rows.append([table, ratio, r.L, r.value, r.bound, un, ex, ch,
+        ch = [chain_relaxation(*args, runs=n, starts=a.starts) for n in (2, 4, 6)]
+        rows.append([table, ratio, r.L, r.value, r.bound, un, ex, max(ch), ch[0],
                      round(time.perf_counter() - t, 1)])  # fmt: skip
         print(",".join(str(x) for x in rows[-1]), flush=True)
     with open(a.out, "w", newline="") as fh:

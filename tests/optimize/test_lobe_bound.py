@@ -362,3 +362,15 @@ def test_cell_bound_is_the_largest_value_of_its_function_at_every_price(ff):
         want = float(np.max(np.minimum(a * P - k * P * P, B) - mu * P)) if B >= 0 else 0.0
         assert got >= want - 1e-12 * (1 + abs(want))
         assert got <= want + (P[1] - P[0]) * (abs(a) + abs(mu) + 2 * k * P[-1]) + 1e-12
+
+
+def test_knapsack_value_by_hand():
+    """Four time cells, one excursion cell, one run cell worth 1 (``tau <= 3h``, so it uses 2
+    cells, and no excursion cell): each sign holds ``floor(n/2)`` of them, so the best total
+    is 2; with short runs worth ``c = 0.1`` per unit time (``h = 1/4``) the rows become
+    ``[0.025, 0.05, 1.025, 1.05, 2.025]`` and the best total 2.05 (by hand)."""
+    W = np.zeros((5, 2))
+    W[3, 1] = 1.0
+    args = (1.0, 1.0, FB, FF, FU, W, (4, 1))
+    assert lobe_bound.knapsack_value(*args, 0.0) == 2.0
+    assert lobe_bound.knapsack_value(*args, 0.1) == pytest.approx(2.05, abs=1e-15)

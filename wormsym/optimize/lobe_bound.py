@@ -33,6 +33,7 @@ __all__ = [
     "lobe_relaxation",
     "chain_relaxation",
     "run_value_table",
+    "knapsack_value",
     "side_capacity",
     "speed_bound_lobes",
     "speed_bound_problem",
@@ -466,11 +467,35 @@ def _floor(x: float) -> int:
 
 def _lobe_value(T, L, f_bw, f_fw, f_u, mu, grid, cells=RUN_CELLS) -> float:
     """``mu f_fw T`` plus the grid's largest sum of run values (an upper bound of ``sum C``)."""
+    alpha = (f_fw + f_bw) / 2
+    W = run_value_table(T, L, f_bw, f_fw, f_u, mu, grid, cells)
+    # runs with tau <= h (not in the knapsack) are worth at most (f_u h/2 - mu) P <= c tau,
+    # c = alpha (f_u h/2 - mu)_+
+    c = alpha * max(f_u * (T / grid[0]) / 2 - mu, 0.0)
+    return mu * f_fw * T + knapsack_value(T, L, f_bw, f_fw, f_u, W, grid, c)
+
+
+def knapsack_value(
+    T: float, L: float, f_bw: float, f_fw: float, f_u: float, W: np.ndarray,
+    grid: tuple[int, int], c: float,
+) -> float:  # fmt: skip
+    """The per-lobe knapsack: the largest sum of run values ``W`` over both signs' runs.
+
+    Module docstring of :mod:`wormsym.optimize.bounds`, *per-lobe bound*, steps (3) and (4):
+    ``W[i, j]`` bounds a run with ``tau <= i h`` and ``lo <= j delta`` (``grid = (N, M)``,
+    ``h = T/N``, ``delta = L/M``), which uses more than ``(i - 1) h`` of time and ``(j - 1)
+    delta`` of ``lo``; each sign's runs are an unbounded knapsack over time and ``lo``, the
+    rises' ``lo`` within the falls' capacity and conversely, and the runs shorter than a time
+    cell are worth at most ``c`` per unit of their time.
+
+    Returns
+    -------
+    float
+        The largest total (without the price term ``mu f_fw T``).
+    """
     N, M = grid
     kap = kappa(f_bw, f_fw, f_u)
-    alpha = (f_fw + f_bw) / 2
     h, dl = T / N, L / M
-    W = run_value_table(T, L, f_bw, f_fw, f_u, mu, grid, cells)
     NA = _floor(side_capacity(T, L, kap) / dl)
     G = np.zeros((N + 1, NA + 1))
     R = np.zeros((N + 1, NA + 1))  # R[N - m] = G[m]: the rows G[n - 1], G[n - 2], ... contiguous
@@ -493,10 +518,8 @@ def _lobe_value(T, L, f_bw, f_fw, f_u, mu, grid, cells=RUN_CELLS) -> float:
                     np.maximum(best[j:], reach[dj, : NA + 1 - j], out=best[j:])
         G[n] = np.maximum.accumulate(best)
         R[N - n] = G[n]
-    # runs with tau <= h (not in the knapsack) are worth at most (f_u h/2 - mu) P <= c tau,
-    # c = alpha (f_u h/2 - mu)_+; with q = floor(t/h) for their total time t of one sign they
+    # with q = floor(t/h) for the total time t of one sign's runs shorter than a cell, they
     # are worth less than c h (q + 1), and the other runs of that sign use at most n - q cells
-    c = alpha * max(f_u * h / 2 - mu, 0.0)
     if c > 0:
         for n in range(1, N + 1):
             np.maximum(G[n], G[n - 1] + c * h, out=G[n])
@@ -506,7 +529,7 @@ def _lobe_value(T, L, f_bw, f_fw, f_u, mu, grid, cells=RUN_CELLS) -> float:
         a_r = min(NA, _floor(side_capacity(max(T - n_r * h, 0.0), L, kap) / dl))
         a_f = min(NA, _floor(side_capacity(min(T, (n_r + 1) * h), L, kap) / dl))
         total = max(total, G[n_r, a_r] + G[N - n_r, a_f])
-    return mu * f_fw * T + total
+    return total
 
 
 @functools.lru_cache(maxsize=256)
