@@ -13,8 +13,10 @@ by a test that checks the result itself. Usage::
     .venv/bin/python bench/mutation.py vertex T1-closed  # some, by id
     .venv/bin/python bench/mutation.py --head     # on the last commit, not the work tree
 
-It prints one line per mutation (caught by which test, or SURVIVED) and exits 1 if any
-mutation survives or no longer applies (its text is not in the source: update the list).
+It prints one line per mutation (caught by which test, SURVIVED, or BROKEN where pytest
+stopped for another reason than a failing test, e.g. a test file that is gone) and exits 1
+if any mutation survives, is broken or no longer applies (its text is not in the source:
+update the list; ``tests/test_bench.py`` checks that every one applies).
 """
 
 from __future__ import annotations
@@ -249,7 +251,7 @@ MUTATIONS = (
       ("tests/test_design.py::test_complete_optimal_force_simulated",
        "tests/simulate/test_run.py", "tests/simulate/test_exact.py",
        "tests/simulate/test_ivp.py", "tests/simulate/test_periodic.py",
-       "tests/simulate/test_force.py"),
+       "tests/simulate/test_chain.py"),
       "simulator: forward sliding decelerated by f_bw"),
     M("sim-threshold", "wormsym/simulate/chain.py",
       "if F > ff:", "if F >= ff:",
@@ -298,13 +300,15 @@ def run_one(m: Mutation, tmp: Path, head: bool = False) -> tuple[str, str, float
     shutil.rmtree(work, ignore_errors=True)
     if r.returncode == 0:
         return "SURVIVED", "all selected tests pass", dt
+    if r.returncode != 1:  # not a failing test: a usage error, a missing file, an interrupt
+        tail = out.strip().splitlines()[-1:] or ["?"]
+        return "BROKEN", f"pytest exit {r.returncode}: {tail[0][:80]}", dt
     hits = re.findall(r"^(FAILED|ERROR) (\S+)(?: - (.*))?$", out, re.M)
     if hits:
         kind, node, why = hits[0]
         why = f" [{why[:70]}]" if why else ""
         return "caught", (node if kind == "FAILED" else f"{node} (error)") + why, dt
-    tail = out.strip().splitlines()[-1:] or ["?"]
-    return "caught", f"pytest exit {r.returncode}: {tail[0][:80]}", dt
+    return "caught", "a test failed", dt
 
 
 def main(argv: list[str] | None = None) -> int:
