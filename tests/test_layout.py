@@ -390,6 +390,7 @@ CROSS_CUTTING = {
     "app/test_cli_golden.py": "every verb's output at fixed inputs against its record",
     "test_readme.py": "README.md and book/guide/ name what exists; the examples are real",
     "test_names.py": "one class per name across the package; imports at the top",
+    "test_bench.py": "the bench scripts' tables (bench/mutation.py) follow the code they plant in",
 }
 
 
