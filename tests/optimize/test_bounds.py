@@ -988,8 +988,9 @@ def test_energy_bound_turns_by_hand_at_one_point():
     one-window speed (1.84), so two turns count there; the stationary point
     T sqrt((E + 2 k c^2)/(2 k)) lies above T V_max = 40, so X = 40:
     h = 45/40 - 1 + 2 (11/45)(4 - 5/6)^2/40 = 1/8 + 3971/32400 (below the one-turn range's
-    least, about 1.45), and the bound is 1/20 + (3/40) h (by hand)."""
+    least, about 1.46), and the bound is 1/20 + (3/40) h (by hand)."""
     want = Fr(1, 20) + Fr(3, 40) * (Fr(1, 8) + Fr(3971, 32400))
     got = bounds.energy_bound_turns(10.0, 45.0, 1.0, 0.5, 5.0, 4.0)
     assert got == pytest.approx(float(want), rel=1e-13)
     assert bounds.energy_bound_turns(10.0, 45.0, 1.0, 0.5, 5.0, 0.0) == math.inf
+    assert bounds.energy_bound_turns(10.0, 0.0, 1.0, 1.0, 5.0, 4.0) == 0.1  # no excursion: floor

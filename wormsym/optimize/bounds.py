@@ -235,22 +235,25 @@ of the impulse-windows bound (below) ``k = 1 .. n``, with ``x_k = u_a(k)`` and t
 the gap before the window, and from ``z`` to ``t_a`` it takes no impulse: ``u`` falls at exactly
 ``f_fw`` while ``|v|`` climbs from 0 to at least ``x_k`` at rate at most ``f_u``, so
 ``u_z >= (1 + f_fw/f_u) x_k``. With ``C <= (x_k + b P_k) P_k``,
-``V = sum C / (f_fw T) <= sum p_k x_k + c sum p_k^2``, ``c = b f_fw T``. (n = 1) ``x_1 >= V - c``.
-(n >= 2) The turns lie in different gaps. Let window ``m`` have the largest ``x_m = U``, its
+``V = sum C / (f_fw T) <= sum p_k x_k + c sum p_k^2``, ``c = b f_fw T``, ``b = beta/(2 alpha)``.
+(n = 1) ``x_1 >= V - c``.
+(n >= 2) The turns lie in different gaps, so a window (with ``|v| >= u`` at its ``t_a`` and
+``t_b``) separates any two of their stretches. Let window ``m`` have the largest ``x_m = U``, its
 share ``q = p_m > 0``, ``R = 1 - q > 0``, and ``y = sum_(k != m) p_k x_k / R``. ``u`` rises only
 inside windows, by at most ``2 b`` times their impulse, so from any window to window ``m`` it
 rises by at most ``2 c R``: ``x_k >= U - 2 c R``, hence ``y >= U - 2 c R``, and ``y <= U``.
 Cauchy-Schwarz with ``sum_(k != m) p_k^2 <= R^2`` gives ``sum_(k != m) x_k^2 >= y^2``, and
 ``V <= q U + R y + c (q^2 + R^2)`` reads ``V - c <= q U + R y - 2 c q R``. If ``y < V - c``
 this gives ``q U > q (V - c) + 2 c q R``, so ``y >= U - 2 c R > V - c``, a contradiction:
-``U >= y >= V - c`` and ``sum_k x_k^2 >= U^2 + y^2 >= 2 (V - c)_+^2``. Two runs take impulse
-wherever ``V`` exceeds the one-window case of the impulse-windows bound. With ``W = f_fw X +
-alpha sum b_i`` (half the work), ``V = X/T`` and ``k = f_u (1 + f_fw/f_u)^2 / (f_u^2 -
-f_fw^2) = (f_u + f_fw) / (f_u (f_u - f_fw))``: ``P_u >= f_fw/T + (alpha/T)(E/X - 1 + k
-area(X/T)/X)_+`` with ``area(V) = (V - c)_+^2``, twice that above the one-window speed, and
-``X <= T V_max``. On each of the two ranges of ``X`` the function is convex (``(X/T - c)_+^2/X``
-is), so its least value is its stationary point clipped to the range
-(``T sqrt((E + j k c^2)/(j k))`` with ``j`` turns).
+``U >= y >= V - c`` and ``sum_k x_k^2 >= U^2 + y^2 >= 2 (V - c)_+^2``. At least two runs
+take impulse wherever ``V`` exceeds the one-window case of the impulse-windows bound. With
+``W = f_fw X + alpha sum b_i`` (half the work), ``V = X/T`` and
+``k_t = f_u (1 + f_fw/f_u)^2 / (f_u^2 - f_fw^2) = (f_u + f_fw) / (f_u (f_u - f_fw))``:
+``P_u >= f_fw/T + (alpha/T)(E/X - 1 + k_t area(X/T)/X)_+`` with ``area(V) = (V - c)_+^2``,
+twice that above the one-window speed, and ``X <= T V_max``. On each of the two ranges of
+``X`` the function is convex (``(X/T - c)_+^2/X`` is), so its least value is its stationary
+point clipped to the range
+(``T sqrt((E + j k_t c^2)/(j k_t))`` with ``j`` turns).
 
 *The turns bound* (:func:`speed_bound_turns`). Let ``B = {u > |v|}``, the times at which both
 blocks slide forward (``x_1' = u - v > 0`` and ``x_2' = u + v > 0``, and conversely). On ``B``
@@ -809,11 +812,12 @@ def energy_bound_turns(
     Two unit masses of one friction (module docstring, *energy from the turns*): the
     backward sliding is at least ``E - X`` plus the time integral of ``min(x_1', x_2')``
     while both blocks slide forward. Around the turn that starts the run of an impulse
-    window with ``u_a = x`` that integral is at least ``k x^2`` with ``k = (f_u + f_fw) /
+    window with ``u_a = x`` that integral is at least ``k_t x^2`` with ``k_t = (f_u + f_fw) /
     (f_u (f_u - f_fw))`` (the turn's ``u`` is at least ``(1 + f_fw/f_u) x``), and the windows'
-    ``x`` have ``sum x^2 >= (V - c)_+^2``, ``c = beta f_fw T/(2 alpha)``, or twice that above
-    the one-window case of :func:`speed_bound_windows`, where two runs take impulse. So
-    ``P_u >= f_fw/T + (alpha/T) min over 0 < X <= T V_max of (E/X - 1 + area(X/T)/X)_+``,
+    ``x`` have ``sum x^2 >= area(V)``: ``(V - c)_+^2``, ``c = beta f_fw T/(2 alpha)``, or twice
+    that above the one-window case of :func:`speed_bound_windows`, where at least two runs
+    take impulse. So ``P_u >= f_fw/T + (alpha/T) min over 0 < X <= T V_max of
+    (E/X - 1 + k_t area(X/T)/X)_+``,
     in closed form on each of the two ranges of ``X`` (convex on each). Never below
     :func:`energy_bound_speed` with the same ``V_max``.
 
@@ -832,6 +836,8 @@ def energy_bound_turns(
     """
     if not (V_max > 0 and f_fw > 0 and f_u > f_fw):
         return math.inf if not V_max > 0 else energy_bound_speed(T, E, f_bw, f_fw, V_max)
+    if not E > 0:  # no excursion: the floor (and no stationary point to clip)
+        return f_fw / T
     alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
     c0 = beta / (2 * alpha) * f_fw * T  # the speed a single window reaches at u_a = 0
     kt = (f_u + f_fw) / (f_u * (f_u - f_fw))  # area of min(x_1', x_2') per u_a^2 at a turn
