@@ -31,6 +31,7 @@ import time
 import numpy as np
 
 from wormsym.optimize import Constants, Problem, optimize
+from wormsym.optimize.study import write_table
 
 sys.path.insert(0, "tests/optimize")
 from test_bounds import random_force_verdict  # noqa: E402
@@ -141,7 +142,6 @@ GOALS = {True: 5.0, False: 60.0}
 
 def times(path: str) -> int:
     """Every paper-constants point, both problems and variants, fast and full, timed."""
-    import csv
 
     from wormsym.model.params import ParameterError
     from wormsym.optimize.lobe_bound import _speed_bound_lobes
@@ -165,10 +165,7 @@ def times(path: str) -> int:
                     row = [pb, exc, L, fast, round(time.perf_counter() - t, 2), value, status]
                     rows.append(row)
                     print(",".join(str(x) for x in row), flush=True)
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(cols)
-        w.writerows(rows)
+    write_table(path, cols, rows)
     for fast in (True, False):
         worst = max((r for r in rows if r[3] is fast), key=lambda r: r[4])
         ok = "meets" if worst[4] < GOALS[fast] else "MISSES"
@@ -206,7 +203,6 @@ def strokes(name: str, m, settings) -> None:
 
 
 def grid(path: str, P: Constants, fast: bool) -> int:
-    import csv
 
     from wormsym.model.params import ParameterError
 
@@ -233,10 +229,7 @@ def grid(path: str, P: Constants, fast: bool) -> int:
                 row = [L, exc, "", "", "", f"none: {exc_}", "", "", ""]
             rows.append(row)
             print(",".join(str(x) for x in row), flush=True)
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(cols)
-        w.writerows(rows)
+    write_table(path, cols, rows)
     return 0
 
 

@@ -20,13 +20,12 @@ from. Chapter 10 reads the committed ``bench/chain_relaxation.csv``.
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 import time
 from pathlib import Path
 
 from wormsym.optimize.lobe_bound import chain_relaxation, lobe_relaxation
-from wormsym.optimize.study import read_gap_map, read_gaps
+from wormsym.optimize.study import read_gap_map, read_gaps, write_table
 
 COLUMNS = [
     "table",
@@ -67,10 +66,7 @@ def main() -> int:
         rows.append([table, ratio, r.L, r.value, r.bound, un, ex, max(ch), ch[0],
                      round(time.perf_counter() - t, 1)])  # fmt: skip
         print(",".join(str(x) for x in rows[-1]), flush=True)
-    with open(a.out, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(COLUMNS)
-        w.writerows(rows)
+    write_table(a.out, COLUMNS, rows)
     print(f"{len(rows)} points -> {a.out}", file=sys.stderr)
     return 0
 

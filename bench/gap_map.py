@@ -13,13 +13,13 @@ committed ``bench/gap_map.csv``.
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 import time
 
 from wormsym.model.params import Constants, ParameterError
 from wormsym.optimize import Problem, optimize
 from wormsym.optimize.bounds import max_excursion
+from wormsym.optimize.study import write_table
 
 RATIOS = (0.1, 0.3, 0.5, 0.7, 0.9, 0.99)
 FRACTIONS = tuple((2 * k + 1) / 20 for k in range(10))  # 5 %, 15 %, ..., 95 %
@@ -49,10 +49,7 @@ def main() -> int:
                     row.append(round(time.perf_counter() - t, 2))
                     rows.append(row)
                     print(",".join(str(x) for x in row), flush=True)
-    with open(a.out, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(COLUMNS)
-        w.writerows(rows)
+    write_table(a.out, COLUMNS, rows)
     print(f"{len(rows)} points in {time.perf_counter() - t_all:.0f} s -> {a.out}", file=sys.stderr)
     return 0
 

@@ -12,14 +12,13 @@ README read the committed CSV.
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 import time
 from pathlib import Path
 
 from wormsym.optimize.bounds import speed_bound_closed
 from wormsym.optimize.lobe_bound import speed_bound_lobes
-from wormsym.optimize.study import read_gaps
+from wormsym.optimize.study import read_gaps, write_table
 from wormsym.paper.reproduce import PAPER
 
 COLUMNS = ["L", "best_found", "bound", "lobe_bound", "gap", "lobe_gap", "seconds"]
@@ -46,10 +45,7 @@ def main() -> int:
         print(f"L = {r.L:g}: best {r.value:.6g}, bound {bound:.6g} ({100 * rows[-1][4]:.1f} %), "
               f"per-lobe {lobes:.6g} ({100 * rows[-1][5]:.2f} %), {sec:.2f} s",
               file=sys.stderr, flush=True)  # fmt: skip
-    with open(a.out, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(COLUMNS)
-        w.writerows(rows)
+    write_table(a.out, COLUMNS, rows)
     return 0
 
 

@@ -19,7 +19,6 @@ Chapter 10 reads the committed ``bench/lobe_potential.csv``.
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import sys
 import time
@@ -29,7 +28,7 @@ import numpy as np
 
 from wormsym.optimize.bounds import kappa, speed_bound_all
 from wormsym.optimize.lobe_bound import knapsack_value
-from wormsym.optimize.study import read_gap_map
+from wormsym.optimize.study import read_gap_map, write_table
 
 COLUMNS = ["ratio", "L", "best_found", "bound", "none", "quadratic", "piecewise", "seconds"]
 RATIOS = (0.5, 0.7, 0.9)
@@ -108,10 +107,7 @@ def main() -> int:
         rows.append([ff, p.L, p.value, p.bound, none, min(quad.values()), min(res.fun, pwl(x0)),
                      round(time.perf_counter() - t, 1)])  # fmt: skip
         print(",".join(str(x) for x in rows[-1]), flush=True)
-    with open(a.out, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(COLUMNS)
-        w.writerows(rows)
+    write_table(a.out, COLUMNS, rows)
     print(f"{len(rows)} points -> {a.out}", file=sys.stderr)
     return 0
 

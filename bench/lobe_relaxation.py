@@ -14,7 +14,6 @@ relaxation, so an estimate below the best gait found is a failed local search (f
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import sys
 import time
@@ -22,7 +21,7 @@ from pathlib import Path
 
 from wormsym.optimize.bounds import speed_bound_all
 from wormsym.optimize.lobe_bound import lobe_relaxation
-from wormsym.optimize.study import read_gaps
+from wormsym.optimize.study import read_gaps, write_table
 from wormsym.paper.reproduce import PAPER
 
 COLUMNS = ["L", "best_found", "bound", "relaxation", "runs", "gap_if_bound", "seconds"]
@@ -51,10 +50,7 @@ def main() -> int:
         flag = "  (below the best gait: the local search failed)" if rel < r.value else ""
         print(f"L = {r.L:g}: best {r.value:.6g}, relaxation {rel:.6g} ({n_best} runs), "
               f"bound {bound:.6g}{flag}", file=sys.stderr, flush=True)  # fmt: skip
-    with open(a.out, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(COLUMNS)
-        w.writerows(rows)
+    write_table(a.out, COLUMNS, rows)
     return 0
 
 
