@@ -29,9 +29,9 @@ import sys
 import time
 
 import numpy as np
+from csv_table import write_table
 
 from wormsym.optimize import Constants, Problem, optimize
-from wormsym.optimize.study import write_table
 
 sys.path.insert(0, "tests/optimize")
 from test_bounds import random_force_verdict  # noqa: E402

@@ -24,8 +24,10 @@ import sys
 import time
 from pathlib import Path
 
+from csv_table import write_table
+
 from wormsym.optimize.lobe_bound import chain_relaxation, lobe_relaxation
-from wormsym.optimize.study import read_gap_map, read_gaps, write_table
+from wormsym.optimize.study import read_gap_map, read_gaps
 
 COLUMNS = [
     "table",

@@ -16,10 +16,11 @@ import argparse
 import sys
 import time
 
+from csv_table import write_table
+
 from wormsym.model.params import Constants, ParameterError
 from wormsym.optimize import Problem, optimize
 from wormsym.optimize.bounds import max_excursion
-from wormsym.optimize.study import write_table
 
 RATIOS = (0.1, 0.3, 0.5, 0.7, 0.9, 0.99)
 FRACTIONS = tuple((2 * k + 1) / 20 for k in range(10))  # 5 %, 15 %, ..., 95 %

@@ -16,9 +16,11 @@ import sys
 import time
 from pathlib import Path
 
+from csv_table import write_table
+
 from wormsym.optimize.bounds import speed_bound_closed
 from wormsym.optimize.lobe_bound import speed_bound_lobes
-from wormsym.optimize.study import read_gaps, write_table
+from wormsym.optimize.study import read_gaps
 from wormsym.paper.reproduce import PAPER
 
 COLUMNS = ["L", "best_found", "bound", "lobe_bound", "gap", "lobe_gap", "seconds"]

@@ -25,10 +25,11 @@ import time
 from pathlib import Path
 
 import numpy as np
+from csv_table import write_table
 
 from wormsym.optimize.bounds import kappa, speed_bound_all
 from wormsym.optimize.lobe_bound import knapsack_value
-from wormsym.optimize.study import read_gap_map, write_table
+from wormsym.optimize.study import read_gap_map
 
 COLUMNS = ["ratio", "L", "best_found", "bound", "none", "quadratic", "piecewise", "seconds"]
 RATIOS = (0.5, 0.7, 0.9)

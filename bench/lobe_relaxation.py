@@ -19,9 +19,11 @@ import sys
 import time
 from pathlib import Path
 
+from csv_table import write_table
+
 from wormsym.optimize.bounds import speed_bound_all
 from wormsym.optimize.lobe_bound import lobe_relaxation
-from wormsym.optimize.study import read_gaps, write_table
+from wormsym.optimize.study import read_gaps
 from wormsym.paper.reproduce import PAPER
 
 COLUMNS = ["L", "best_found", "bound", "relaxation", "runs", "gap_if_bound", "seconds"]

@@ -58,20 +58,3 @@ def test_the_gap_map_is_read_and_summarised(tmp_path):
         ["0.5", "speed", "2/3", "50.0", "37.5"],
         ["0.5", "energy", "1/1", "0.0", "0.0"],
     ]
-
-
-def test_write_table_is_what_read_gap_map_reads(tmp_path):
-    """A bench table written by ``write_table`` reads back row for row (the map's reader)."""
-    from wormsym.optimize import study
-
-    p = tmp_path / "map.csv"
-    cols = ["ratio", "problem", "excursion", "L", "value", "bound", "gap", "status", "seconds"]
-    rows = [[0.5, "speed", "equal", 10.0, 2.0, 2.5, 0.2, "best_found", 1.0],
-            [0.5, "energy", "equal", 63.5, "", "", "", "none: no gait, proved", 0.1]]  # fmt: skip
-    study.write_table(p, cols, rows)
-    assert p.read_text().splitlines()[0] == ",".join(cols)
-    got = study.read_gap_map(p)
-    assert [(r.ratio, r.problem, r.L, r.value, r.bound) for r in got[:1]] == [
-        (0.5, "speed", 10.0, 2.0, 2.5)
-    ]
-    assert len(got) == 2 and got[1].value != got[1].value  # the empty cell reads as nan

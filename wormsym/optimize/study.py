@@ -2,9 +2,8 @@
 
 :func:`sweep` runs :func:`wormsym.optimize.core.optimize` over a list of points and returns one
 row per point; :func:`gait_trace` simulates one period of a gait; :func:`read_gaps` and
-:func:`bench_table` read the benches' tables, :func:`write_table` writes them. The figures
-are drawn in the app layer (``wormsym.display.plots.figure_gaits``, ``figure_sweep``,
-``figure_gaps``).
+:func:`bench_table` read the benches' tables. The figures are drawn in the app layer
+(``wormsym.display.plots.figure_gaits``, ``figure_sweep``, ``figure_gaps``).
 """
 
 from __future__ import annotations
@@ -30,7 +29,6 @@ __all__ = [
     "read_gap_map",
     "gap_map_summary",
     "bench_table",
-    "write_table",
     "gait_trace",
     "CostRow",
     "cost_table",
@@ -249,24 +247,6 @@ class CostRow:
     floor: float
     relay: tuple[float, float, float]
     best: dict[str, OptimizeResult]
-
-
-def write_table(path, columns: list[str], rows: list[list]) -> None:
-    """Write a bench's table: a CSV file with the header ``columns`` and one line per row.
-
-    Parameters
-    ----------
-    path : str or os.PathLike
-        The file (overwritten).
-    columns : list of str
-        The header.
-    rows : list of list
-        The rows, each as long as ``columns``; values are written with ``str``.
-    """
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(columns)
-        w.writerows(rows)
 
 
 def cost_table(
