@@ -27,6 +27,7 @@ def check_runs(pieces, T, fb, ff, fu, V, E):
     runs = lobe_bound.run_measures(pieces, ff)
     if not runs:
         return runs
+    assert all(np.isfinite(list(vars(r).values())).all() for r in runs), runs
     assert len(runs) % 2 == 0 and all(
         a.sign != b.sign for a, b in zip(runs, runs[1:] + runs[:1], strict=True)
     )
@@ -374,3 +375,27 @@ def test_knapsack_value_by_hand():
     args = (1.0, 1.0, FB, FF, FU, W, (4, 1))
     assert lobe_bound.knapsack_value(*args, 0.0) == 2.0
     assert lobe_bound.knapsack_value(*args, 0.1) == pytest.approx(2.05, abs=1e-15)
+
+
+def test_a_zero_of_v_on_a_piece_end_leaves_no_empty_part():
+    """A zero of ``v`` that rounds onto a piece's start (``v0`` a rounding error away from
+    0) split the piece into an empty part and the rest: the empty part's ``rho`` was ``0/0``
+    and made ``P`` and ``C`` of its run NaN (seen on the best gait found at ``f_fw = 0.7``,
+    ``L = 10.1``). Two linear pieces on ``[1, 2]`` and ``[2, 4]``, ``v`` from ``-1e-17`` to 1
+    and back to ``-1`` (the zero at ``1 + 1e-17`` rounds onto 1), ``u`` rising at ``1/4``
+    then ``1/8``: every measure is finite and the sums are the exact ones."""
+    from types import SimpleNamespace
+
+    def piece(t0, t1, u0, u1, v0, v1):
+        return SimpleNamespace(t0=t0, t1=t1, y0=(u0 - v0, u0 + v0, u0 - v0, u0 + v0),
+                  y1=(u1 - v1, u1 + v1, u1 - v1, u1 + v1))  # fmt: skip
+
+    ff = 0.5
+    pieces = [piece(1.0, 2.0, 0.0, 0.25, -1e-17, 1.0), piece(2.0, 4.0, 0.25, 0.5, 1.0, -1.0)]
+    assert lobe_bound._subpieces(pieces)[:, 1].tolist() == [2.0, 3.0, 4.0]  # no empty part
+    runs = lobe_bound.run_measures(pieces, ff)
+    assert all(np.isfinite(list(vars(r).values())).all() for r in runs), runs
+    assert sorted(r.sign for r in runs) == [-1, 1]
+    # rho = u' + f_fw: 3/4 on [1, 2], 5/8 on [2, 4]
+    assert sum(r.P for r in runs) == pytest.approx(0.75 + 1.25, abs=1e-15)
+    assert sum(r.tau for r in runs) == pytest.approx(3.0, abs=1e-15)

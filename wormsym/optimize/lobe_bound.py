@@ -89,7 +89,9 @@ def _subpieces(pieces):
         if v0 * v1 < 0:
             s = v0 / (v0 - v1)
             tm, um = t0 + s * (t1 - t0), u0 + s * (u1 - u0)
-            out += [(t0, tm, u0, um, v0, 0.0), (tm, t1, um, u1, 0.0, v1)]
+            # a zero of v that rounds onto an end leaves an empty part: drop it (its rho is 0/0)
+            parts = ((t0, tm, u0, um, v0, 0.0), (tm, t1, um, u1, 0.0, v1))
+            out += [q for q in parts if q[1] > q[0]]
         else:
             out.append((t0, t1, u0, u1, v0, v1))
     return np.array(out, dtype=float)
