@@ -82,6 +82,33 @@ def check_turn_area(result, T, E, fb, ff, fu, s):
 VERDICT_L_STEP = 2.5
 
 
+def stroke_orbit(T, ff, fb, values, fracs, strokes=1, lengths=None):
+    """``(orbit, summary)`` of the force of :func:`random_force_verdict` (``strokes``
+    half-wave symmetric strokes, of lengths in the ratio ``lengths``), or None where it has
+    no periodic orbit with ``d`` periodic."""
+    w = np.ones(strokes) if lengths is None else np.asarray(lengths, dtype=float)
+    Tk = w / w.sum() * T
+    fr = np.array(fracs) / np.sum(fracs)
+    br_list, start = [0.0], 0.0
+    for k in range(strokes):
+        d = fr * Tk[k] / 2
+        half = np.concatenate([np.cumsum(d), Tk[k] / 2 + np.cumsum(d)])
+        br_list.extend(start + half)
+        start += Tk[k]
+    br = np.array(br_list)
+    br[-1] = T
+    vals = (tuple(values) + tuple(-v for v in values)) * strokes
+    force = PiecewiseConstant(tuple(br), vals, periodic=True)
+    try:
+        orb = periodic_orbit((ff, fb), force, tol=1e-12)
+    except RuntimeError:
+        return None
+    s = summary(orb.result, T)
+    if abs(orb.d_drift) > 1e-9 * max(1.0, s["E"]):
+        return None
+    return orb, s
+
+
 def random_force_verdict(
     T, ff, fb, fu, values, fracs, strokes=1, lengths=None, verdict=True, verdict_at_E=False,
     verdict_step=VERDICT_L_STEP,
@@ -105,26 +132,10 @@ def random_force_verdict(
     others; it is checked away from the paper's friction by
     ``test_the_verdicts_bound_holds_away_from_the_paper_friction``).
     """
-    w = np.ones(strokes) if lengths is None else np.asarray(lengths, dtype=float)
-    Tk = w / w.sum() * T
-    fr = np.array(fracs) / np.sum(fracs)
-    br_list, start = [0.0], 0.0
-    for k in range(strokes):
-        d = fr * Tk[k] / 2
-        half = np.concatenate([np.cumsum(d), Tk[k] / 2 + np.cumsum(d)])
-        br_list.extend(start + half)
-        start += Tk[k]
-    br = np.array(br_list)
-    br[-1] = T
-    vals = (tuple(values) + tuple(-v for v in values)) * strokes
-    force = PiecewiseConstant(tuple(br), vals, periodic=True)
-    try:
-        orb = periodic_orbit((ff, fb), force, tol=1e-12)
-    except RuntimeError:
+    got = stroke_orbit(T, ff, fb, values, fracs, strokes, lengths)
+    if got is None:
         return None
-    s = summary(orb.result, T)
-    if abs(orb.d_drift) > 1e-9 * max(1.0, s["E"]):
-        return None
+    orb, s = got
     E = s["E"]
     assert E <= bounds.max_excursion(T, fb, ff, fu) * (1 + 1e-9)
     assert E <= bounds.excursion_limit(T, fb, ff, fu) * (1 + 1e-9)  # cached per constants
@@ -930,6 +941,109 @@ def test_the_relay_gait_at_full_pump_is_within_the_windows_factor():
         assert V == pytest.approx(fu * T * beta / (4 * alpha), rel=1e-9)
         w = bounds.speed_bound_windows(T, fb, ff, fu)
         assert w / V == pytest.approx(1 + (ff / fu) ** 2, rel=1e-8)
+
+
+# -- the windows bound with the excursion ----------------------------------------------------
+def _split_by_scan(T, L, fb, ff, fu, ns=2001, nsig=2001):
+    """The least share ``s`` in ``[0, 1/2]`` of a scan of ``(s, sigma_1)`` at which both
+    stretches reach ``L`` (``A(Q/alpha + sigma, Q) >= L`` for each), or None: a share the scan
+    finds is one of ``S_L``, so it is at least ``inf S_L``."""
+    alpha, beta = (ff + fb) / 2, (fb - ff) / 2
+    F, cT = ff * T, beta * T / alpha
+    sh = np.linspace(0.0, 0.5, ns)[:, None]
+    sig = np.linspace(0.0, cT, nsig)[None, :]
+    a1 = bounds.swing_area(sh * F / alpha + sig, sh * F, fu, alpha)
+    a2 = bounds.swing_area((1 - sh) * F / alpha + cT - sig, (1 - sh) * F, fu, alpha)
+    ok = ((a1 >= L) & (a2 >= L)).any(axis=1)
+    return float(sh[ok, 0].min()) if ok.any() else None
+
+
+@pytest.mark.parametrize(
+    ("ratio", "L"),
+    [(0.5, 36.773256), (0.5, 43.459302), (0.5, 60.0), (0.7, 10.1), (0.7, 43.8),
+     (0.9, 3.396119), (0.9, 30.565068)],
+)  # fmt: skip
+def test_windows_split_share_against_an_independent_scan(ratio, L):
+    """``windows_split_share`` is at most the least share a scan of ``(s, sigma_1)`` finds
+    (so at most ``inf S_L``: the bound is valid) and within ``1e-3`` of it (it bites)."""
+    got = bounds.windows_split_share(10.0, L, 1.0, ratio, 5.0)
+    scan = _split_by_scan(10.0, L, 1.0, ratio, 5.0)
+    assert scan is not None and 0 < got <= scan <= got + 1e-3
+
+
+def _stretch_measures(result, T, ff):
+    """``(Q_1, Q_2, sigma_1, sigma_2)`` of a periodic orbit: the impulse ``int rho`` and the
+    slack ``int (1 - rho/alpha)`` (``alpha`` applied by the caller) on the rise stretch, from
+    the least to the largest ``d``, and on the fall stretch; ``u`` is linear on each piece."""
+    pcs = [p for p in result.pieces if p.t1 > p.t0]
+    ends = [(p.state(t)[1] - p.state(t)[0], t) for p in pcs for t in (p.t0, p.t1, *p.v_zeros)]
+    t_min, t_max = min(ends)[1], max(ends)[1]
+    t0, t1 = pcs[0].t0, pcs[-1].t1
+
+    def over(a, b):  # (int rho, length) on the cyclic interval from a to b
+        spans = [(a, b)] if a <= b else [(a, t1), (t0, b)]
+        q = dur = 0.0
+        for p in pcs:
+            rho = ((p.y1[2] + p.y1[3]) - (p.y0[2] + p.y0[3])) / (2 * (p.t1 - p.t0)) + ff
+            for lo, hi in spans:
+                ov = max(0.0, min(hi, p.t1) - max(lo, p.t0))
+                q, dur = q + rho * ov, dur + ov
+        return q, dur
+
+    return over(t_min, t_max), over(t_max, t_min)
+
+
+def test_each_stretch_moves_d_by_E_within_its_impulse_and_slack():
+    """The steps of the windows bound with the excursion on seeded random periodic forces at
+    ``f_fw/f_bw`` = 0.5, 0.7 and 0.9 (1-3 strokes of unequal length, levels up to ``f_u``): on
+    each of the two stretches of ``d``, ``E <= A(Q/alpha + sigma, Q)`` with its impulse ``Q`` and
+    slack ``sigma = duration - Q/alpha >= 0``; the slacks add up to ``c T``; the rise stretch's
+    share of the impulse lies in ``[s_lo, 1 - s_lo]``; ``V`` is at most the bound. Forces
+    whose ``s_lo > 0`` are among them (the bound bites there)."""
+    rng = np.random.default_rng(3)
+    T, fb, fu = 10.0, 1.0, 5.0
+    biting = 0
+    for ratio in (0.5, 0.7, 0.9):
+        ff = ratio * fb
+        alpha, beta = (ff + fb) / 2, (fb - ff) / 2
+        for _ in range(40):
+            strokes, n = int(rng.integers(1, 4)), int(rng.integers(1, 4))
+            values = list(rng.choice([fu, -fu, fb, -fb, 0.0], n) * rng.uniform(0.8, 1.0, n))
+            got = stroke_orbit(T, ff, fb, values, list(rng.uniform(0.05, 1, n)), strokes,
+                               list(rng.uniform(0.5, 2, strokes)))  # fmt: skip
+            if got is None or not got[1]["E"] > 0:
+                continue
+            orb, s = got
+            (q1, d1), (q2, d2) = _stretch_measures(orb.result, T, ff)
+            sig1, sig2 = d1 - q1 / alpha, d2 - q2 / alpha
+            assert min(sig1, sig2) >= -1e-9 and d1 + d2 == pytest.approx(T, rel=1e-12)
+            assert sig1 + sig2 == pytest.approx(beta * T / alpha, rel=1e-8, abs=1e-9)
+            for q, sig in ((q1, sig1), (q2, sig2)):
+                reach = float(bounds.swing_area(q / alpha + max(sig, 0.0), q, fu, alpha))
+                assert s["E"] <= reach * (1 + 1e-9)
+            lo = bounds.windows_split_share(T, s["E"], fb, ff, fu)
+            assert lo - 1e-9 <= q1 / (ff * T) <= 1 - lo + 1e-9
+            assert s["V"] <= bounds.speed_bound_windows_split(T, s["E"], fb, ff, fu) * (1 + 1e-9)
+            biting += lo > 0
+    assert biting >= 10
+
+
+def test_windows_split_bound_by_hand_and_its_range():
+    """At ``f_fw/f_bw = 1/2`` (``beta T/alpha = 10/3``, ``f_fw^2/f_u = 1/20``) the bound is
+    ``101/24 - (1/6) s_lo (1 - s_lo)``; at ``L = 43.46`` it lies between the relay gait's
+    ``25/6`` and the windows bound ``101/24``; ``s_lo`` grows with ``L``, is 0 at ``L = 20``
+    (the bound is then the windows bound) and at the paper's friction, where the slack
+    ``c T = 8.18`` lets either stretch reach any excursion."""
+    s = bounds.windows_split_share(10.0, 43.459302, 1.0, 0.5, 5.0)
+    got = bounds.speed_bound_windows_split(10.0, 43.459302, 1.0, 0.5, 5.0)
+    assert got == pytest.approx(101 / 24 - s * (1 - s) / 6, rel=1e-13)
+    assert 25 / 6 < got < 101 / 24 - 0.015
+    shares = [bounds.windows_split_share(10.0, L, 1.0, 0.5, 5.0) for L in range(20, 62, 4)]
+    assert shares[0] == 0 and all(a <= b for a, b in zip(shares, shares[1:], strict=False))
+    assert bounds.speed_bound_windows_split(
+        10.0, 20.0, 1.0, 0.5, 5.0
+    ) == bounds.speed_bound_windows(10.0, 1.0, 0.5, 5.0)
+    assert max(bounds.windows_split_share(10.0, L, 1.0, 0.1, 5.0) for L in (20, 40, 64)) == 0
 
 
 def test_windows_bound_vanishes_linearly_near_isotropy():

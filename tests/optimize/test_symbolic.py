@@ -50,6 +50,13 @@ def test_closed_forms_equal_the_numeric_code():
         num = bounds.speed_bound_windows(float(T), float(fb), float(ff), float(fu))
         one = bounds._one_window(float(T), (ff + fb) / 2, (fb - ff) / 2, float(ff), float(fu))
         assert math.isclose(num, max(float(want), one), rel_tol=1e-14)
+    # the two-window case at a split s of the impulse (the windows bound with the excursion)
+    at = symbolic.speed_bound_windows_share()
+    for T, fb, ff, fu in ((10, 1, Fr(1, 2), 5), (7, 3, 1, 4)):
+        for s in (Fr(0), Fr(1, 7), Fr(1, 3), Fr(1, 2)):
+            want = at.subs({T_: T, fb_: fb, ff_: ff, fu_: fu, symbolic.share: s})
+            num = bounds.two_window_case(float(T), float(fb), float(ff), float(fu), float(s))
+            assert math.isclose(num, float(want), rel_tol=1e-14)
     # at c = f_bw, F = f_u the relay's V is T beta f_u / (4 alpha), the paper's V_max
     V = sp.factor((cf.X / T_).subs({symbolic.c: fb_, symbolic.F: fu_}))
     assert sp.simplify(V - T_ * (fb_ - ff_) * fu_ / (4 * (fb_ + ff_))) == 0

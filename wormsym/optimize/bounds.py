@@ -326,6 +326,30 @@ cases, for every excursion; it is linear in ``beta``. The relay gait with full p
 and relay force ``f_u`` reaches ``f_u T beta / (4 alpha)``, so where the first case is the
 larger the bound is within the factor ``1 + (f_fw / f_u)^2`` of it.
 
+*The windows bound with the excursion* (:func:`speed_bound_windows_split`). For a gait
+with ``E = L``. Cut the period at ``t_min`` and ``t_max``, where ``d`` is least and largest
+(zeros of ``v``; split the runs there), into the rise stretch from ``t_min`` to ``t_max`` and
+the fall stretch, with impulses ``Q_1 = s F`` and ``Q_2 = (1 - s) F`` (``F = f_fw T``). Every
+run, so every window, lies in one stretch. A stretch lasts its impulse time ``Q_j / alpha``
+plus its slack ``sigma_j = int (1 - rho / alpha) dt >= 0`` (``rho <= alpha``), and
+``sigma_1 + sigma_2 = T - F / alpha = c T``. On each stretch ``d`` moves by ``L`` with ``v = 0``
+at both ends, so ``L <= A(Q_j / alpha + sigma_j, Q_j)`` (:func:`swing_area`, the largest
+excursion with the impulse; ``A`` grows in both arguments). So ``s`` lies in the set ``S_L``
+of shares for which one ``sigma_1`` in ``[0, c T]`` meets both; ``S_L`` is symmetric
+(``s <-> 1 - s``, ``sigma_1 <-> c T - sigma_1``). Let ``s_lo <= inf S_L``. If ``s_lo > 0``, both
+stretches take impulse, so at least two runs do (the case of one window is out), and the
+windows bound's merging of neighbouring windows, done *within* each stretch, leaves two
+windows with the shares ``s`` and ``1 - s``: its two-window case at that ``s``,
+``V <= T beta (f_u^2 + f_fw^2) / (4 alpha f_u) - (c T f_fw^2 / f_u) s (1 - s)``
+(:func:`wormsym.optimize.symbolic.speed_bound_windows` checks it for every ``s``), is largest
+at ``s = s_lo``. To find ``s_lo``: the least slack ``sigma_2*(s)`` with which the fall stretch
+reaches ``L`` grows with ``s``, so a cell ``[s_0, s_1]`` of ``[0, 1/2]`` holds no share of
+``S_L`` if the fall stretch misses ``L`` with all the slack at ``s_0``, or if
+``A(s_1 F / alpha + c T - sigma_2*(s_0), s_1 F) < L`` (``sigma_2*(s_0)`` taken from below by
+bisection, every comparison with a relative margin of ``1e-12``); ``s_lo`` is the left end of
+the first cell not ruled out. With ``s_lo = 0`` the bound is :func:`speed_bound_windows`.
+Only ``E = L``: ``S_L`` widens as ``L`` falls, to all of ``[0, 1]``.
+
 *Energy floor* (:func:`energy_floor`, :func:`wormsym.derive.optimal.problem2`):
 ``P_u >= f_fw / T``, with equality iff no block slides backward.
 """
@@ -355,6 +379,9 @@ __all__ = [
     "speed_bound_turns_at_most",
     "speed_bound_closed",
     "speed_bound_windows",
+    "windows_split_share",
+    "speed_bound_windows_split",
+    "two_window_case",
     "impulse_mean",
     "energy_floor",
     "v_max",
@@ -632,8 +659,7 @@ def speed_bound_windows(T: float, f_bw: float, f_fw: float, f_u: float) -> float
     if not (f_fw > 0 and f_u >= f_fw and T > 0):
         return math.inf
     alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
-    two = T * beta * (f_u * f_u + f_fw * f_fw) / (4 * alpha * f_u)
-    return max(two, _one_window(T, alpha, beta, f_fw, f_u))
+    return max(two_window_case(T, f_bw, f_fw, f_u, 0.0), _one_window(T, alpha, beta, f_fw, f_u))
 
 
 def _one_window(T: float, alpha: float, beta: float, f_fw: float, f_u: float) -> float:
@@ -648,6 +674,97 @@ def _one_window(T: float, alpha: float, beta: float, f_fw: float, f_u: float) ->
     if w >= f_u * G:
         return top
     return f_u * G - w + b * f_fw * T
+
+
+#: cells of ``[0, 1/2]`` on which :func:`windows_split_share` rules out impulse shares
+SPLIT_CELLS = 4096
+#: relative margin of :func:`windows_split_share`'s comparisons with ``L`` (round-off of ``A``)
+SPLIT_MARGIN = 1e-12
+
+
+@functools.lru_cache(maxsize=1024)
+def windows_split_share(T: float, L: float, f_bw: float, f_fw: float, f_u: float) -> float:
+    """``s_lo``: at most the least share of the impulse of either stretch of ``d`` at ``E = L``.
+
+    Module docstring, *the windows bound with the excursion*: the rise stretch (from ``d``'s
+    least to its largest value) and the fall stretch each move ``d`` by ``L`` with their share
+    of the impulse ``f_fw T`` and of the slack ``c T``, ``c = beta/alpha``; every share of
+    ``S_L`` (the shares for which both can) is at least this, and at most ``1 - s_lo``.
+
+    Returns
+    -------
+    float
+        In ``[0, 1/2]``; ``1/2`` also where no share is left (no gait has ``E = L``), 0
+        without ``f_fw > 0``.
+    """
+    import numpy as np
+
+    if not (f_fw > 0 and f_u >= f_fw and T > 0 and L > 0 and f_bw > f_fw):
+        return 0.0
+    alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
+    F, cT = f_fw * T, beta * T / alpha
+    reach = L * (1 - SPLIT_MARGIN)  # a computed A below this is below L
+
+    def area(tau, Q):
+        return swing_area(tau, Q, f_u, alpha)
+
+    edges = np.linspace(0.0, 0.5, SPLIT_CELLS + 1)
+    s0, s1 = edges[:-1], edges[1:]
+    Q2 = (1 - s0) * F  # the fall stretch's impulse at the cell's left end (its most)
+    misses = area(Q2 / alpha + cT, Q2) < reach  # even with all the slack
+    # sigma_2*(s0) from below: lo keeps area < reach (so lo < sigma_2*), hi keeps area >= reach
+    lo, hi = np.zeros_like(s0), np.full_like(s0, cT)
+    at_zero = area(Q2 / alpha, Q2) >= reach
+    for _ in range(64):
+        mid = (lo + hi) / 2
+        up = area(Q2 / alpha + mid, Q2) >= reach
+        hi, lo = np.where(up, mid, hi), np.where(up, lo, mid)
+    lo = np.where(at_zero, 0.0, lo)
+    Q1 = s1 * F
+    first_misses = area(Q1 / alpha + np.maximum(cT - lo, 0.0), Q1) < reach
+    out = misses | first_misses
+    keep = np.nonzero(~out)[0]
+    return float(s0[keep[0]]) if len(keep) else 0.5
+
+
+def speed_bound_windows_split(T: float, L: float, f_bw: float, f_fw: float, f_u: float) -> float:
+    """The windows bound at ``E = L``: each stretch of ``d`` needs its share of the impulse.
+
+    Module docstring, *the windows bound with the excursion*, where it is proved: with
+    ``s_lo = windows_split_share(...) > 0`` every gait with ``E = L`` has two windows with
+    shares in ``[s_lo, 1 - s_lo]``, and ``V <= T beta (f_u^2 + f_fw^2) / (4 alpha f_u) - (beta T
+    f_fw^2 / (alpha f_u)) s_lo (1 - s_lo)``: between :func:`speed_bound_windows` (``s_lo = 0``,
+    returned as it is) and the relay gait's ``f_u T beta / (4 alpha)`` (``s_lo = 1/2``). At
+    ``f_fw/f_bw = 0.5``, ``f_u = 5 f_bw``, ``T = 10``, ``L = 43.46`` it is ``4.1917`` against
+    ``4.2083`` and the relay gait's ``4.1667``.
+
+    Parameters
+    ----------
+    T, L : float
+        The period and the excursion ``E = L``.
+    f_bw, f_fw, f_u : float
+        The frictions and the actuator's bound.
+
+    Returns
+    -------
+    float
+    """
+    windows = speed_bound_windows(T, f_bw, f_fw, f_u)
+    s = windows_split_share(float(T), float(L), float(f_bw), float(f_fw), float(f_u))
+    if not s > 0:
+        return windows
+    return min(windows, two_window_case(T, f_bw, f_fw, f_u, s))
+
+
+def two_window_case(T: float, f_bw: float, f_fw: float, f_u: float, s: float) -> float:
+    """The impulse-windows bound's two-window case at the shares ``s`` and ``1 - s``.
+
+    ``T beta (f_u^2 + f_fw^2) / (4 alpha f_u) - (beta T / alpha) f_fw^2 s (1 - s) / f_u``
+    (:func:`wormsym.optimize.symbolic.speed_bound_windows_share`, checked identically).
+    """
+    alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
+    lead = T * beta * (f_u * f_u + f_fw * f_fw) / (4 * alpha * f_u)
+    return lead - (beta * T / alpha) * f_fw * f_fw / f_u * s * (1 - s)
 
 
 def impulse_mean(t0, t1, u0, u1, f_fw: float) -> tuple[float, float]:
@@ -950,13 +1067,15 @@ def speed_bound_closed(
 ) -> float:
     """The least of the closed-form speed bounds of the speed problem: ``E = L`` or ``E <= L``.
 
-    ``E = L``: the least of :func:`speed_bound_all` and :func:`speed_bound_turns` at ``L``;
-    ``E <= L``: :func:`speed_bound_turns_at_most`; both with :func:`speed_bound_windows`
-    (it holds for every excursion). The verdicts use the least of this and the per-lobe
-    bound, :func:`wormsym.optimize.lobe_bound.speed_bound_problem`.
+    ``E = L``: the least of :func:`speed_bound_all`, :func:`speed_bound_turns` and
+    :func:`speed_bound_windows_split` at ``L``; ``E <= L``: :func:`speed_bound_turns_at_most`;
+    both with :func:`speed_bound_windows` (it holds for every excursion). The verdicts use
+    the least of this and the per-lobe bound,
+    :func:`wormsym.optimize.lobe_bound.speed_bound_problem`.
     """
     windows = speed_bound_windows(T, f_bw, f_fw, f_u)
     if excursion == "equal":
         turns = speed_bound_turns(T, L, f_bw, f_fw, f_u)
-        return min(speed_bound_all(T, L, f_bw, f_fw, f_u), turns, windows)
+        split = speed_bound_windows_split(T, L, f_bw, f_fw, f_u)
+        return min(speed_bound_all(T, L, f_bw, f_fw, f_u), turns, windows, split)
     return min(speed_bound_turns_at_most(T, L, f_bw, f_fw, f_u), windows)

@@ -8,7 +8,8 @@
 * :func:`speed_bound`: the layer-cake integral of :mod:`wormsym.optimize.bounds`.
 * :func:`max_excursion`: the bang-bang swing of ``|v|``.
 * :func:`speed_bound_windows`: the impulse-windows bound's case of two windows, from the
-  chained ``u`` (the weights that remove the gap, and the identity they certify).
+  chained ``u`` (the weights that remove the gap, and the identity they certify), and
+  :func:`speed_bound_windows_share` the same at a given split of the impulse.
 """
 
 from __future__ import annotations
@@ -30,6 +31,8 @@ __all__ = [
     "max_excursion",
     "kappa",
     "speed_bound_windows",
+    "speed_bound_windows_share",
+    "share",
 ]
 
 c, F, t, h, tau = sp.symbols("c F t h tau", positive=True)
@@ -191,20 +194,25 @@ def speed_bound() -> sp.Expr:
     return sp.sqrt(k * L) * integral
 
 
+#: the first window's share of the impulse in :func:`speed_bound_windows_share`
+share = sp.Symbol("s")
+
+
 @cache
-def speed_bound_windows() -> sp.Expr:
-    """``T beta (f_u^2 + f_fw^2) / (4 alpha f_u)``: the windows bound with two windows.
+def speed_bound_windows_share() -> sp.Expr:
+    """The windows bound's two-window case at the first window's share ``s`` of the impulse.
 
     From two windows chained through ``u`` (:mod:`wormsym.optimize.bounds`, *the
     impulse-windows bound*): window 1 enters at ``u_a = x`` with impulse ``P_1 = s f_fw T``,
     window 2 at ``u_a = x + c P_1 - f_fw gamma`` with the rest; the gaps are ``gamma`` and
     ``c T - gamma``. The objective ``sum P_k (u_a(k) + b P_k) / (f_fw T)`` plus ``lambda`` and
     ``1 - lambda`` times the two turn inequalities' slacks is made free of ``gamma``; what is
-    left, the bound plus ``-c T f_fw^2 s (1 - s) / f_u``, is checked identically, so the bound
-    holds for every ``0 <= s <= 1``, where ``lambda = (f_u + f_fw (1 - 2 s)) / (2 f_u)`` lies in
-    ``[0, 1]`` (``f_u >= f_fw``).
+    left, ``T beta (f_u^2 + f_fw^2) / (4 alpha f_u) - (beta T / alpha) f_fw^2 s (1 - s) / f_u``,
+    is checked identically, so it bounds every gait whose two windows have the shares ``s``
+    and ``1 - s``, where ``lambda = (f_u + f_fw (1 - 2 s)) / (2 f_u)`` lies in ``[0, 1]``
+    (``f_u >= f_fw``). The windows bound with the excursion takes it at its least share.
     """
-    x, s, g, lam = sp.symbols("x s gamma lambda")
+    s, x, g, lam = share, *sp.symbols("x gamma lambda")
     alpha, beta = (f_fw + f_bw) / 2, (f_bw - f_fw) / 2
     c_, b_ = beta / alpha, beta / (2 * alpha)
     F_ = f_fw * T  # the impulse of a period
@@ -223,6 +231,15 @@ def speed_bound_windows() -> sp.Expr:
     assert sp.cancel(lam_sol - (f_u + f_fw * (1 - 2 * s)) / (2 * f_u)) == 0
     rest = sp.cancel(comb.subs(lam, lam_sol))
     assert not rest.has(x) and not rest.has(g)
-    bound = sp.factor(rest.subs(s, 0))
-    assert sp.cancel(rest - bound + c_ * T * f_fw**2 * s * (1 - s) / f_u) == 0
-    return bound
+    lead = T * beta * (f_u**2 + f_fw**2) / (4 * alpha * f_u)
+    assert sp.cancel(rest - lead + c_ * T * f_fw**2 * s * (1 - s) / f_u) == 0
+    return rest
+
+
+@cache
+def speed_bound_windows() -> sp.Expr:
+    """``T beta (f_u^2 + f_fw^2) / (4 alpha f_u)``: the windows bound with two windows.
+
+    :func:`speed_bound_windows_share` at ``s = 0``, its largest value over ``0 <= s <= 1``.
+    """
+    return sp.factor(speed_bound_windows_share().subs(share, 0))
