@@ -731,22 +731,41 @@ def test_the_square_wave_reaches_the_turns_bounds_lead_term():
 @example(ratio=0.9, L=0.2, frac=0.5)
 @example(ratio=0.5, L=5.0, frac=0.3)
 @example(ratio=0.99, L=0.003, frac=0.5)
+@example(ratio=0.9, L=57.0, frac=0.62)
+@example(ratio=0.7, L=57.0, frac=0.5)
 @settings(max_examples=15, deadline=None)
 def test_turns_bound_at_most_covers_every_excursion_below_L(ratio, L, frac):
-    """``E <= L``: at every ``E <= L`` the least of the growing bounds and the turns bound is
-    at most the variant's bound (the sup over ``E``), which is at most the growing bounds at
-    ``L``; ``E = L`` is never above it."""
+    """``E <= L``: at every ``E <= L`` the least of the growing bounds, the turns bound and the
+    windows bound with the excursion is at most the variant's bound (the sup over ``E``),
+    which is at most the growing bounds at ``L``; ``E = L`` is never above it."""
     T, fb, fu = 10.0, 1.0, 5.0
     E = frac * L
     at_most = bounds.speed_bound_turns_at_most(T, L, fb, ratio, fu)
     pointwise = min(
-        bounds.speed_bound_all(T, E, fb, ratio, fu), bounds.speed_bound_turns(T, E, fb, ratio, fu)
-    )
+        bounds.speed_bound_all(T, E, fb, ratio, fu), bounds.speed_bound_turns(T, E, fb, ratio, fu),
+        bounds.speed_bound_windows_split(T, E, fb, ratio, fu),
+    )  # fmt: skip
     assert pointwise <= at_most * (1 + 1e-12)
     assert at_most <= bounds.speed_bound_all(T, L, fb, ratio, fu) * (1 + 1e-12)
     assert bounds.speed_bound_closed(T, L, fb, ratio, fu) <= at_most * (1 + 1e-12)
     windows = bounds.speed_bound_windows(T, fb, ratio, fu)
     assert bounds.speed_bound_closed(T, L, fb, ratio, fu, "at-most") == min(at_most, windows)
+
+
+@pytest.mark.parametrize(("ratio", "L"), [(0.7, 57.0), (0.9, 57.0), (0.9, 3.396119)])
+def test_at_most_bound_against_a_scan_of_the_excursion(ratio, L):
+    """``E <= L`` with the windows bound with the excursion: the variant's bound is at least
+    the least of the growing bounds, the turns bound and the split bound at each of 600
+    excursions up to ``L`` (so it bounds every gait there), within 0.2 % of the largest."""
+    T, fb, fu = 10.0, 1.0, 5.0
+    at_most = bounds.speed_bound_turns_at_most(T, L, fb, ratio, fu)
+    scan = max(
+        min(bounds.speed_bound_all(T, E, fb, ratio, fu),
+            bounds.speed_bound_turns(T, E, fb, ratio, fu),
+            bounds.speed_bound_windows_split(T, E, fb, ratio, fu))
+        for E in np.linspace(L / 600, L, 600)
+    )  # fmt: skip
+    assert scan <= at_most * (1 + 1e-12) and at_most <= scan * 1.002
 
 
 def test_turns_bound_falls_with_E_and_needs_f_u_above_4_beta():
@@ -944,18 +963,27 @@ def test_the_relay_gait_at_full_pump_is_within_the_windows_factor():
 
 
 # -- the windows bound with the excursion ----------------------------------------------------
-def _split_by_scan(T, L, fb, ff, fu, ns=2001, nsig=2001):
-    """The least share ``s`` in ``[0, 1/2]`` of a scan of ``(s, sigma_1)`` at which both
-    stretches reach ``L`` (``A(Q/alpha + sigma, Q) >= L`` for each), or None: a share the scan
-    finds is one of ``S_L``, so it is at least ``inf S_L``."""
+def _split_by_scan(T, L, fb, ff, fu, ns=20001):
+    """The least share ``s`` of a scan of ``[0, 1/2]`` (``ns`` points) at which both stretches
+    reach ``L`` within the slack ``c T``: each stretch's least slack (``A(Q/alpha + sigma, Q) >=
+    L``) by 80 bisection steps, the share kept if the two add up to at most ``c T``; or None.
+    A share it finds is one of ``S_L``, so it is at least ``inf S_L``; it exceeds ``inf S_L`` by
+    less than the scan's step where the least slacks are continuous in ``s``."""
     alpha, beta = (ff + fb) / 2, (fb - ff) / 2
     F, cT = ff * T, beta * T / alpha
-    sh = np.linspace(0.0, 0.5, ns)[:, None]
-    sig = np.linspace(0.0, cT, nsig)[None, :]
-    a1 = bounds.swing_area(sh * F / alpha + sig, sh * F, fu, alpha)
-    a2 = bounds.swing_area((1 - sh) * F / alpha + cT - sig, (1 - sh) * F, fu, alpha)
-    ok = ((a1 >= L) & (a2 >= L)).any(axis=1)
-    return float(sh[ok, 0].min()) if ok.any() else None
+    sh = np.linspace(0.0, 0.5, ns)
+
+    def least_slack(Q):
+        lo, hi = np.zeros_like(Q), np.full_like(Q, cT)
+        reach = bounds.swing_area(Q / alpha + hi, Q, fu, alpha) >= L
+        for _ in range(80):
+            mid = (lo + hi) / 2
+            up = bounds.swing_area(Q / alpha + mid, Q, fu, alpha) >= L
+            lo, hi = np.where(up, lo, mid), np.where(up, mid, hi)
+        return np.where(reach, hi, np.inf)
+
+    ok = least_slack(sh * F) + least_slack((1 - sh) * F) <= cT
+    return float(sh[ok].min()) if ok.any() else None
 
 
 @pytest.mark.parametrize(
@@ -964,11 +992,12 @@ def _split_by_scan(T, L, fb, ff, fu, ns=2001, nsig=2001):
      (0.9, 3.396119), (0.9, 30.565068)],
 )  # fmt: skip
 def test_windows_split_share_against_an_independent_scan(ratio, L):
-    """``windows_split_share`` is at most the least share a scan of ``(s, sigma_1)`` finds
-    (so at most ``inf S_L``: the bound is valid) and within ``1e-3`` of it (it bites)."""
+    """``windows_split_share`` is at most the least share an independent scan finds (a
+    necessary check of its validity: that share lies in ``S_L``) and within ``2e-4`` of it (it
+    bites: its cells are ``1/8192`` wide)."""
     got = bounds.windows_split_share(10.0, L, 1.0, ratio, 5.0)
     scan = _split_by_scan(10.0, L, 1.0, ratio, 5.0)
-    assert scan is not None and 0 < got <= scan <= got + 1e-3
+    assert scan is not None and 0 < got <= scan <= got + 2e-4
 
 
 def _stretch_measures(result, T, ff):
@@ -999,15 +1028,19 @@ def test_each_stretch_moves_d_by_E_within_its_impulse_and_slack():
     each of the two stretches of ``d``, ``E <= A(Q/alpha + sigma, Q)`` with its impulse ``Q`` and
     slack ``sigma = duration - Q/alpha >= 0``; the slacks add up to ``c T``; the rise stretch's
     share of the impulse lies in ``[s_lo, 1 - s_lo]``; ``V`` is at most the bound. Forces
-    whose ``s_lo > 0`` are among them (the bound bites there)."""
+    whose ``s_lo > 0`` are among them (the bound bites there), some with a share far from
+    1/2 (0.26-0.83; one stroke gives exactly 1/2 by symmetry)."""
     rng = np.random.default_rng(3)
     T, fb, fu = 10.0, 1.0, 5.0
-    biting = 0
-    for ratio in (0.5, 0.7, 0.9):
+    biting = uneven = 0
+    # the shares differ from 1/2 only with several strokes: 150 more forces of 2-3 at 0.9
+    for ratio, count, strokes_from in ((0.5, 40, 1), (0.7, 40, 1), (0.9, 40, 1), (0.9, 150, 2)):
         ff = ratio * fb
         alpha, beta = (ff + fb) / 2, (fb - ff) / 2
-        for _ in range(40):
-            strokes, n = int(rng.integers(1, 4)), int(rng.integers(1, 4))
+        if count == 150:
+            rng = np.random.default_rng(2027)
+        for _ in range(count):
+            strokes, n = int(rng.integers(strokes_from, 4)), int(rng.integers(1, 4))
             values = list(rng.choice([fu, -fu, fb, -fb, 0.0], n) * rng.uniform(0.8, 1.0, n))
             got = stroke_orbit(T, ff, fb, values, list(rng.uniform(0.05, 1, n)), strokes,
                                list(rng.uniform(0.5, 2, strokes)))  # fmt: skip
@@ -1025,7 +1058,8 @@ def test_each_stretch_moves_d_by_E_within_its_impulse_and_slack():
             assert lo - 1e-9 <= q1 / (ff * T) <= 1 - lo + 1e-9
             assert s["V"] <= bounds.speed_bound_windows_split(T, s["E"], fb, ff, fu) * (1 + 1e-9)
             biting += lo > 0
-    assert biting >= 10
+            uneven += lo > 0 and abs(q1 / (ff * T) - 0.5) > 1e-6
+    assert biting >= 10 and uneven >= 3
 
 
 def test_windows_split_bound_by_hand_and_its_range():

@@ -330,18 +330,23 @@ larger the bound is within the factor ``1 + (f_fw / f_u)^2`` of it.
 with ``E = L``. Cut the period at ``t_min`` and ``t_max``, where ``d`` is least and largest
 (zeros of ``v``; split the runs there), into the rise stretch from ``t_min`` to ``t_max`` and
 the fall stretch, with impulses ``Q_1 = s F`` and ``Q_2 = (1 - s) F`` (``F = f_fw T``). Every
-run, so every window, lies in one stretch. A stretch lasts its impulse time ``Q_j / alpha``
+run, so every window, lies in one stretch. The facts (i)-(iii) of the impulse-windows bound
+hold for the runs so cut: (iii) needs only a zero of ``v`` in each gap, and where a cut falls
+while impulse is taken the gap has length 0 and ``u = 0`` there (``u <= |v| = 0``, per-lobe fact
+(b)), so (iii) holds with both sides 0. A stretch lasts its impulse time ``Q_j / alpha``
 plus its slack ``sigma_j = int (1 - rho / alpha) dt >= 0`` (``rho <= alpha``), and
 ``sigma_1 + sigma_2 = T - F / alpha = c T``. On each stretch ``d`` moves by ``L`` with ``v = 0``
 at both ends, so ``L <= A(Q_j / alpha + sigma_j, Q_j)`` (:func:`swing_area`, the largest
-excursion with the impulse; ``A`` grows in both arguments). So ``s`` lies in the set ``S_L``
+excursion with the impulse). ``A`` grows in both arguments: its integrand
+``min(f_u t, f_u s + min(P, alpha s))`` (``s = tau - t``) does not fall as ``tau`` or ``P``
+grows, and its range ``[0, tau]`` grows with ``tau``. So ``s`` lies in the set ``S_L``
 of shares for which one ``sigma_1`` in ``[0, c T]`` meets both; ``S_L`` is symmetric
 (``s <-> 1 - s``, ``sigma_1 <-> c T - sigma_1``). Let ``s_lo <= inf S_L``. If ``s_lo > 0``, both
 stretches take impulse, so at least two runs do (the case of one window is out), and the
 windows bound's merging of neighbouring windows, done *within* each stretch, leaves two
 windows with the shares ``s`` and ``1 - s``: its two-window case at that ``s``,
 ``V <= T beta (f_u^2 + f_fw^2) / (4 alpha f_u) - (c T f_fw^2 / f_u) s (1 - s)``
-(:func:`wormsym.optimize.symbolic.speed_bound_windows` checks it for every ``s``), is largest
+(:func:`wormsym.optimize.symbolic.speed_bound_windows_share` checks it for every ``s``), is largest
 at ``s = s_lo``. To find ``s_lo``: the least slack ``sigma_2*(s)`` with which the fall stretch
 reaches ``L`` grows with ``s``, so a cell ``[s_0, s_1]`` of ``[0, 1/2]`` holds no share of
 ``S_L`` if the fall stretch misses ``L`` with all the slack at ``s_0``, or if
@@ -676,8 +681,9 @@ def _one_window(T: float, alpha: float, beta: float, f_fw: float, f_u: float) ->
     return f_u * G - w + b * f_fw * T
 
 
-#: cells of ``[0, 1/2]`` on which :func:`windows_split_share` rules out impulse shares
-SPLIT_CELLS = 4096
+#: cells of ``[0, 1/2]`` on which :func:`windows_split_share` rules out impulse shares, and
+#: the bisection steps of the least slack (``c T / 2^64``: far below the cells' width)
+SPLIT_CELLS, SPLIT_STEPS = 4096, 64
 #: relative margin of :func:`windows_split_share`'s comparisons with ``L`` (round-off of ``A``)
 SPLIT_MARGIN = 1e-12
 
@@ -708,6 +714,9 @@ def windows_split_share(T: float, L: float, f_bw: float, f_fw: float, f_u: float
     def area(tau, Q):
         return swing_area(tau, Q, f_u, alpha)
 
+    if float(area(cT, 0.0)) >= L * (1 + SPLIT_MARGIN):
+        return 0.0  # a stretch without impulse reaches L in the slack alone: no share ruled out
+
     edges = np.linspace(0.0, 0.5, SPLIT_CELLS + 1)
     s0, s1 = edges[:-1], edges[1:]
     Q2 = (1 - s0) * F  # the fall stretch's impulse at the cell's left end (its most)
@@ -715,7 +724,7 @@ def windows_split_share(T: float, L: float, f_bw: float, f_fw: float, f_u: float
     # sigma_2*(s0) from below: lo keeps area < reach (so lo < sigma_2*), hi keeps area >= reach
     lo, hi = np.zeros_like(s0), np.full_like(s0, cT)
     at_zero = area(Q2 / alpha, Q2) >= reach
-    for _ in range(64):
+    for _ in range(SPLIT_STEPS):
         mid = (lo + hi) / 2
         up = area(Q2 / alpha + mid, Q2) >= reach
         hi, lo = np.where(up, mid, hi), np.where(up, lo, mid)
@@ -1023,15 +1032,17 @@ def speed_bound_turns_at_most(
 ) -> float:
     """``V`` of every periodic gait with ``E <= L`` is at most this.
 
-    The largest, over ``0 < E <= L``, of ``min(speed_bound_all(E), speed_bound_turns(E))``,
-    bounded from above: the first grows with ``E`` and the second does not, so on a cell
-    ``[E_k, E_(k+1)]`` their least is at most
-    ``min(speed_bound_all(E_(k+1)), speed_bound_turns(E_k))``, and the largest of these over
-    equal cells is at the first cell where the first reaches the second (found by
-    bisection). ``grid = (n, levels)``: ``n`` cells, then the search again on the two cells
-    around that one, ``levels`` times; each level's largest value bounds the whole range (to
-    the left the growing bounds, to the right the turns bound, are below its end cells'
-    values). Never above :func:`speed_bound_all` at ``L``.
+    The largest, over ``0 < E <= L``, of ``min(speed_bound_all(E), falls(E))`` with
+    ``falls = min(speed_bound_turns, speed_bound_windows_split)``, bounded from above: the first
+    grows with ``E``; the turns bound does not, and the split bound at ``E_k`` bounds every gait
+    with ``E >= E_k`` (its set of impulse shares only shrinks as ``E`` grows), so on a cell
+    ``[E_k, E_(k+1)]`` their least is at most ``min(speed_bound_all(E_(k+1)), falls(E_k))``,
+    and the largest of these over equal cells is at the first cell where the first reaches
+    the second (found by bisection). ``grid = (n, levels)``: ``n`` cells, then the search
+    again on the two cells around that one, ``levels`` times; each level's largest value
+    bounds the whole range (to the left of its cell the growing bounds at its left end, to
+    the right ``falls`` at its right end bound every gait). Never above
+    :func:`speed_bound_all` at ``L``.
     """
     top = speed_bound_all(T, L, f_bw, f_fw, f_u)
     if not math.isfinite(speed_bound_turns(T, L, f_bw, f_fw, f_u)):
@@ -1046,7 +1057,9 @@ def speed_bound_turns_at_most(
             return speed_bound_all(T, edges[k + 1], f_bw, f_fw, f_u)
 
         def falls(k: int, edges: list[float] = edges) -> float:  # at the cell's lower end
-            return speed_bound_turns(T, edges[k], f_bw, f_fw, f_u)
+            E = edges[k]
+            return min(speed_bound_turns(T, E, f_bw, f_fw, f_u),
+                       speed_bound_windows_split(T, E, f_bw, f_fw, f_u))  # fmt: skip
 
         # grows(k) - falls(k) does not decrease with k: the first cell where it is >= 0
         lo, hi = 0, n
