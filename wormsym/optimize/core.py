@@ -967,8 +967,14 @@ def conclude(problem: Problem, found: Searched, *, started: float | None = None)
     if objective == "speed":
         method.append(
             "bound: the least of the closed-form bounds (layer-cake V_B, whole-swing V_S, "
-            "slow centre of mass V_U, period V_T, anisotropy V_A, turns V_R) and the per-lobe "
-            "bound (wormsym.optimize.lobe_bound)"
+            "slow centre of mass V_U, period V_T, anisotropy V_A, turns V_R, impulse windows "
+            "V_W and the windows bound with the excursion) and the per-lobe bound "
+            "(wormsym.optimize.lobe_bound)"
+        )
+    elif prob.cost == "net" and prob.excursion == "equal":
+        method.append(
+            "bound: the energy bound from the turns at the speed bound, never below the floor "
+            "f_fw/T (eqn_P_U)"
         )
     elif prob.cost == "net":
         method.append("bound: energy floor f_fw/T (eqn_P_U)")
