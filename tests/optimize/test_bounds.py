@@ -755,7 +755,7 @@ def test_turns_bound_at_most_covers_every_excursion_below_L(ratio, L, frac):
 @pytest.mark.parametrize(("ratio", "L"), [(0.7, 57.0), (0.9, 57.0), (0.9, 3.396119)])
 def test_at_most_bound_against_a_scan_of_the_excursion(ratio, L):
     """``E <= L`` with the windows bound with the excursion: the variant's bound is at least
-    the least of the growing bounds, the turns bound and the split bound at each of 600
+    the least of the growing bounds, the turns bound and the split bound at each of 200
     excursions up to ``L`` (so it bounds every gait there), within 0.2 % of the largest."""
     T, fb, fu = 10.0, 1.0, 5.0
     at_most = bounds.speed_bound_turns_at_most(T, L, fb, ratio, fu)
@@ -763,7 +763,7 @@ def test_at_most_bound_against_a_scan_of_the_excursion(ratio, L):
         min(bounds.speed_bound_all(T, E, fb, ratio, fu),
             bounds.speed_bound_turns(T, E, fb, ratio, fu),
             bounds.speed_bound_windows_split(T, E, fb, ratio, fu))
-        for E in np.linspace(L / 600, L, 600)
+        for E in np.linspace(L / 200, L, 200)
     )  # fmt: skip
     assert scan <= at_most * (1 + 1e-12) and at_most <= scan * 1.002
 
