@@ -142,7 +142,6 @@ GOALS = {True: 5.0, False: 60.0}
 
 def times(path: str) -> int:
     """Every paper-constants point, both problems and variants, fast and full, timed."""
-
     from wormsym.model.params import ParameterError
     from wormsym.optimize.lobe_bound import _speed_bound_lobes
     from wormsym.verbs.optimize import optimize_point
@@ -203,7 +202,6 @@ def strokes(name: str, m, settings) -> None:
 
 
 def grid(path: str, P: Constants, fast: bool) -> int:
-
     from wormsym.model.params import ParameterError
 
     cols = ["L", "excursion", "value", "bound", "gap", "status", "strokes", "E", "seconds"]

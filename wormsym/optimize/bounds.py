@@ -1086,9 +1086,9 @@ def speed_bound_closed(
     the least of this and the per-lobe bound,
     :func:`wormsym.optimize.lobe_bound.speed_bound_problem`.
     """
-    windows = speed_bound_windows(T, f_bw, f_fw, f_u)
-    if excursion == "equal":
+    if excursion == "equal":  # the split bound is never above speed_bound_windows
         turns = speed_bound_turns(T, L, f_bw, f_fw, f_u)
         split = speed_bound_windows_split(T, L, f_bw, f_fw, f_u)
-        return min(speed_bound_all(T, L, f_bw, f_fw, f_u), turns, windows, split)
+        return min(speed_bound_all(T, L, f_bw, f_fw, f_u), turns, split)
+    windows = speed_bound_windows(T, f_bw, f_fw, f_u)
     return min(speed_bound_turns_at_most(T, L, f_bw, f_fw, f_u), windows)

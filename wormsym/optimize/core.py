@@ -971,18 +971,15 @@ def conclude(problem: Problem, found: Searched, *, started: float | None = None)
             "V_W and the windows bound with the excursion) and the per-lobe bound "
             "(wormsym.optimize.lobe_bound)"
         )
-    elif prob.cost == "net" and prob.excursion == "equal":
-        method.append(
-            "bound: the energy bound from the turns at the speed bound, never below the floor "
-            "f_fw/T (eqn_P_U)"
+    else:  # Problem.bound: with E = L the bound from the turns, for every cost
+        what = ("the energy bound from the turns at the speed bound, never below the floor "
+                "f_fw/T" if prob.excursion == "equal" else "energy floor f_fw/T")  # fmt: skip
+        why = (
+            ""
+            if prob.cost == "net"
+            else f"; the {prob.cost} work is at least the net work, chapter 10"
         )
-    elif prob.cost == "net":
-        method.append("bound: energy floor f_fw/T (eqn_P_U)")
-    else:
-        method.append(
-            f"bound: energy floor f_fw/T (eqn_P_U; the {prob.cost} work is at least the net "
-            "work, chapter 10)"
-        )
+        method.append(f"bound: {what} (eqn_P_U{why})")
     # the first-order check in the search's units (d value / d L scaled back); it is
     # written for the net cost (P_u's derivatives), so other costs are not checked
     nc = None
